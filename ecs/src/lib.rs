@@ -1,0 +1,1 @@
+//! walkedit-ecs: the entity-component-system under WalkEdit.

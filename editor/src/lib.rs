@@ -1,0 +1,1 @@
+//! walkedit: the WalkEdit program as a library.

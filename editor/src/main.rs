@@ -1,0 +1,2 @@
+//! The `walkedit` binary.
+fn main() {}

@@ -1,0 +1,1 @@
+//! walkedit-engine: the world database and services of WalkEdit.

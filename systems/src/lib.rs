@@ -1,0 +1,1 @@
+//! walkedit-systems: the per-frame systems of WalkEdit.

@@ -1,0 +1,1 @@
+//! walkedit-tests: integration tests.
