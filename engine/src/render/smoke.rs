@@ -1,0 +1,338 @@
+//! The Vulkan smoke test: clear an image on the GPU and read it back.
+//!
+//! It exercises the whole path a rendered frame takes to a PNG (image and buffer creation,
+//! memory types, a one-time command buffer, synchronization2 barriers, a fenced submit, a host
+//! read) without shaders, so a broken driver or setup shows up before the renderer does.
+
+use ash::vk;
+
+use super::context::GpuContext;
+use super::error::{RenderError, VkResultExt};
+use super::guard::{DeviceChild, Owned};
+use super::memory::require_memory_type;
+
+/// How long to wait for the GPU before reporting `VK_TIMEOUT`, in nanoseconds.
+const FENCE_TIMEOUT_NS: u64 = 60_000_000_000;
+
+/// The image format of the smoke test: 8-bit RGBA, normalised.
+const FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
+
+/// Bytes per pixel of [`FORMAT`].
+const BYTES_PER_PIXEL: u64 = 4;
+
+/// Clears a `width`×`height` `R8G8B8A8_UNORM` image to `rgba` on the GPU and returns its pixels,
+/// tightly packed RGBA8, rows top to bottom (`width * height * 4` bytes).
+///
+/// Every object it creates is destroyed before it returns, on error paths too.
+pub fn clear_and_read_back(
+    ctx: &GpuContext,
+    width: u32,
+    height: u32,
+    rgba: [f32; 4],
+) -> Result<Vec<u8>, RenderError> {
+    let max = ctx.limits().max_image_dimension2_d;
+    let size_error = || RenderError::ImageSize { width, height, max };
+    if width == 0 || height == 0 || width > max || height > max {
+        return Err(size_error());
+    }
+    let byte_len = u64::from(width) * u64::from(height) * BYTES_PER_PIXEL;
+    let len = usize::try_from(byte_len).map_err(|_| size_error())?;
+    let device = ctx.device();
+
+    let image = create_image(ctx, width, height)?;
+    let readback = create_readback_buffer(ctx, byte_len)?;
+
+    let alloc_info = vk::CommandBufferAllocateInfo::default()
+        .command_pool(ctx.command_pool())
+        .level(vk::CommandBufferLevel::PRIMARY)
+        .command_buffer_count(1);
+    // SAFETY: the pool belongs to this device; `GpuContext` is not `Sync`, so no other thread
+    // uses the pool meanwhile (external synchronisation).
+    let buffers =
+        unsafe { device.allocate_command_buffers(&alloc_info) }.vk("vkAllocateCommandBuffers")?;
+    // SAFETY: the command buffer was just allocated from this pool on this device; it is only
+    // pending between the submit below and the fence wait, and every return in between waits
+    // for the device first.
+    let commands = unsafe { Owned::new(device, (ctx.command_pool(), buffers[0])) };
+    let cmd = commands.handle().1;
+
+    record(
+        device,
+        cmd,
+        image.object.handle(),
+        readback.object.handle(),
+        width,
+        height,
+        rgba,
+    )?;
+
+    // SAFETY: the device is live; the create info is fully initialised.
+    let fence = unsafe { device.create_fence(&vk::FenceCreateInfo::default(), None) }
+        .vk("vkCreateFence")?;
+    // SAFETY: created on this device just above; it is waited on before the guard drops.
+    let fence = unsafe { Owned::new(device, fence) };
+
+    let command_infos = [vk::CommandBufferSubmitInfo::default().command_buffer(cmd)];
+    let submits = [vk::SubmitInfo2::default().command_buffer_infos(&command_infos)];
+    // SAFETY: the command buffer is fully recorded and not pending; the fence is unsignalled
+    // and unused; the queue is externally synchronised because `GpuContext` is not `Sync`.
+    // Everything the commands use (image, buffer, their memory) lives until after the wait.
+    unsafe { device.queue_submit2(ctx.queue(), &submits, fence.handle()) }.vk("vkQueueSubmit2")?;
+
+    // SAFETY: the fence belongs to this device and was submitted with the work above.
+    let waited = unsafe { device.wait_for_fences(&[fence.handle()], true, FENCE_TIMEOUT_NS) };
+    if let Err(result) = waited {
+        // The guards are about to destroy objects the GPU may still use: let it finish first.
+        // SAFETY: the device is live; waiting has no other precondition.
+        let _ = unsafe { device.device_wait_idle() };
+        return Err(RenderError::Vk {
+            call: "vkWaitForFences",
+            result,
+        });
+    }
+
+    // SAFETY: the memory is host visible, was allocated on this device with at least
+    // `byte_len` bytes, is not mapped yet, and the GPU is done with it (fence waited).
+    let mapped = unsafe {
+        device.map_memory(
+            readback.memory.handle(),
+            0,
+            byte_len,
+            vk::MemoryMapFlags::empty(),
+        )
+    }
+    .vk("vkMapMemory")?;
+    debug_assert!(
+        !mapped.is_null(),
+        "vkMapMemory succeeded with a null pointer"
+    );
+    // SAFETY: the mapping covers `byte_len` = `len` bytes starting at `mapped`, stays valid
+    // until the unmap below, and no one writes it meanwhile (the copy completed and the
+    // host-read barrier plus the fence made the writes visible; the memory is host coherent).
+    let pixels =
+        unsafe { std::slice::from_raw_parts(mapped.cast::<u8>().cast_const(), len) }.to_vec();
+    // SAFETY: the memory was mapped just above and the slice into it is gone (copied out).
+    unsafe { device.unmap_memory(readback.memory.handle()) };
+
+    Ok(pixels)
+}
+
+/// An object with the memory bound to it; drops the object first, then the memory.
+struct Bound<'d, T: DeviceChild> {
+    /// The image or buffer.
+    object: Owned<'d, T>,
+    /// Its dedicated memory.
+    memory: Owned<'d, vk::DeviceMemory>,
+}
+
+/// Allocates `requirements.size` bytes of memory type `type_index`.
+fn allocate<'d>(
+    device: &'d ash::Device,
+    requirements: &vk::MemoryRequirements,
+    type_index: u32,
+) -> Result<Owned<'d, vk::DeviceMemory>, RenderError> {
+    let info = vk::MemoryAllocateInfo::default()
+        .allocation_size(requirements.size)
+        .memory_type_index(type_index);
+    // SAFETY: the device is live; `type_index` is one of its memory types (chosen from its
+    // properties) and the size comes from the object's requirements.
+    let memory = unsafe { device.allocate_memory(&info, None) }.vk("vkAllocateMemory")?;
+    // SAFETY: allocated on this device just above; objects bound to it are used by GPU work
+    // only while the submission is waited on.
+    Ok(unsafe { Owned::new(device, memory) })
+}
+
+/// The device-local image the smoke test clears.
+fn create_image(
+    ctx: &GpuContext,
+    width: u32,
+    height: u32,
+) -> Result<Bound<'_, vk::Image>, RenderError> {
+    let device = ctx.device();
+    let info = vk::ImageCreateInfo::default()
+        .image_type(vk::ImageType::TYPE_2D)
+        .format(FORMAT)
+        .extent(vk::Extent3D {
+            width,
+            height,
+            depth: 1,
+        })
+        .mip_levels(1)
+        .array_layers(1)
+        .samples(vk::SampleCountFlags::TYPE_1)
+        .tiling(vk::ImageTiling::OPTIMAL)
+        .usage(vk::ImageUsageFlags::TRANSFER_DST | vk::ImageUsageFlags::TRANSFER_SRC)
+        .sharing_mode(vk::SharingMode::EXCLUSIVE)
+        .initial_layout(vk::ImageLayout::UNDEFINED);
+    // SAFETY: the device is live; the extent was checked against maxImageDimension2D, and
+    // R8G8B8A8_UNORM optimal tiling with transfer usage is a format every device supports.
+    let image = unsafe { device.create_image(&info, None) }.vk("vkCreateImage")?;
+    // SAFETY: created on this device just above; used by GPU work only while it is waited on.
+    let image = unsafe { Owned::new(device, image) };
+    // SAFETY: the image is live and belongs to this device.
+    let requirements = unsafe { device.get_image_memory_requirements(image.handle()) };
+    let type_index = require_memory_type(
+        ctx.memory_properties(),
+        &requirements,
+        vk::MemoryPropertyFlags::DEVICE_LOCAL,
+        vk::MemoryPropertyFlags::empty(),
+        "the cleared image",
+    )?;
+    let memory = allocate(device, &requirements, type_index)?;
+    // SAFETY: the image has no memory yet; the memory has the size and a type the image's
+    // requirements allow, and offset 0 satisfies any alignment.
+    unsafe { device.bind_image_memory(image.handle(), memory.handle(), 0) }
+        .vk("vkBindImageMemory")?;
+    Ok(Bound {
+        object: image,
+        memory,
+    })
+}
+
+/// The host-visible, host-coherent buffer the image is copied into.
+fn create_readback_buffer(
+    ctx: &GpuContext,
+    byte_len: u64,
+) -> Result<Bound<'_, vk::Buffer>, RenderError> {
+    let device = ctx.device();
+    let info = vk::BufferCreateInfo::default()
+        .size(byte_len)
+        .usage(vk::BufferUsageFlags::TRANSFER_DST)
+        .sharing_mode(vk::SharingMode::EXCLUSIVE);
+    // SAFETY: the device is live; the size is non-zero.
+    let buffer = unsafe { device.create_buffer(&info, None) }.vk("vkCreateBuffer")?;
+    // SAFETY: created on this device just above; used by GPU work only while it is waited on.
+    let buffer = unsafe { Owned::new(device, buffer) };
+    // SAFETY: the buffer is live and belongs to this device.
+    let requirements = unsafe { device.get_buffer_memory_requirements(buffer.handle()) };
+    let type_index = require_memory_type(
+        ctx.memory_properties(),
+        &requirements,
+        vk::MemoryPropertyFlags::HOST_VISIBLE | vk::MemoryPropertyFlags::HOST_COHERENT,
+        // Cached memory makes host reads fast.
+        vk::MemoryPropertyFlags::HOST_CACHED,
+        "the readback buffer",
+    )?;
+    let memory = allocate(device, &requirements, type_index)?;
+    // SAFETY: the buffer has no memory yet; the memory has the size and a type the buffer's
+    // requirements allow, and offset 0 satisfies any alignment.
+    unsafe { device.bind_buffer_memory(buffer.handle(), memory.handle(), 0) }
+        .vk("vkBindBufferMemory")?;
+    Ok(Bound {
+        object: buffer,
+        memory,
+    })
+}
+
+/// Records the clear, the copy into `buffer` and the barriers around them into `cmd`.
+fn record(
+    device: &ash::Device,
+    cmd: vk::CommandBuffer,
+    image: vk::Image,
+    buffer: vk::Buffer,
+    width: u32,
+    height: u32,
+    rgba: [f32; 4],
+) -> Result<(), RenderError> {
+    let color = vk::ImageSubresourceRange {
+        aspect_mask: vk::ImageAspectFlags::COLOR,
+        base_mip_level: 0,
+        level_count: 1,
+        base_array_layer: 0,
+        layer_count: 1,
+    };
+    let image_barrier = |src_stage, src_access, dst_stage, dst_access, old, new| {
+        vk::ImageMemoryBarrier2::default()
+            .src_stage_mask(src_stage)
+            .src_access_mask(src_access)
+            .dst_stage_mask(dst_stage)
+            .dst_access_mask(dst_access)
+            .old_layout(old)
+            .new_layout(new)
+            .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+            .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+            .image(image)
+            .subresource_range(color)
+    };
+    type S = vk::PipelineStageFlags2;
+    type A = vk::AccessFlags2;
+    type L = vk::ImageLayout;
+
+    // Nothing to wait for: the old contents are discarded (UNDEFINED).
+    let to_clear = [image_barrier(
+        S::NONE,
+        A::NONE,
+        S::CLEAR,
+        A::TRANSFER_WRITE,
+        L::UNDEFINED,
+        L::TRANSFER_DST_OPTIMAL,
+    )];
+    // The copy reads what the clear wrote.
+    let to_copy = [image_barrier(
+        S::CLEAR,
+        A::TRANSFER_WRITE,
+        S::COPY,
+        A::TRANSFER_READ,
+        L::TRANSFER_DST_OPTIMAL,
+        L::TRANSFER_SRC_OPTIMAL,
+    )];
+    // The host reads what the copy wrote, after the fence.
+    let to_host = [vk::BufferMemoryBarrier2::default()
+        .src_stage_mask(S::COPY)
+        .src_access_mask(A::TRANSFER_WRITE)
+        .dst_stage_mask(S::HOST)
+        .dst_access_mask(A::HOST_READ)
+        .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+        .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+        .buffer(buffer)
+        .offset(0)
+        .size(vk::WHOLE_SIZE)];
+    let clear_value = vk::ClearColorValue { float32: rgba };
+    let region = vk::BufferImageCopy {
+        buffer_offset: 0,
+        // Zero row length and image height mean tightly packed.
+        buffer_row_length: 0,
+        buffer_image_height: 0,
+        image_subresource: vk::ImageSubresourceLayers {
+            aspect_mask: vk::ImageAspectFlags::COLOR,
+            mip_level: 0,
+            base_array_layer: 0,
+            layer_count: 1,
+        },
+        image_offset: vk::Offset3D::default(),
+        image_extent: vk::Extent3D {
+            width,
+            height,
+            depth: 1,
+        },
+    };
+
+    let begin =
+        vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
+    // SAFETY: `cmd` was freshly allocated from a pool of this device and is in the initial
+    // state; the pool is externally synchronised (`GpuContext` is not `Sync`). The image and
+    // the buffer are live, bound to memory, and were created with the usages these commands
+    // need (TRANSFER_DST|TRANSFER_SRC, TRANSFER_DST); the layouts follow the barriers; the
+    // copy region lies inside both; synchronization2 was enabled at device creation.
+    unsafe {
+        device
+            .begin_command_buffer(cmd, &begin)
+            .vk("vkBeginCommandBuffer")?;
+        device.cmd_pipeline_barrier2(
+            cmd,
+            &vk::DependencyInfo::default().image_memory_barriers(&to_clear),
+        );
+        device.cmd_clear_color_image(cmd, image, L::TRANSFER_DST_OPTIMAL, &clear_value, &[color]);
+        device.cmd_pipeline_barrier2(
+            cmd,
+            &vk::DependencyInfo::default().image_memory_barriers(&to_copy),
+        );
+        device.cmd_copy_image_to_buffer(cmd, image, L::TRANSFER_SRC_OPTIMAL, buffer, &[region]);
+        device.cmd_pipeline_barrier2(
+            cmd,
+            &vk::DependencyInfo::default().buffer_memory_barriers(&to_host),
+        );
+        device.end_command_buffer(cmd).vk("vkEndCommandBuffer")?;
+    }
+    Ok(())
+}
