@@ -1,1 +1,2 @@
+//! Criterion benchmarks of walkedit-ecs against hecs (written next).
 fn main() {}

@@ -1,0 +1,257 @@
+//! Access sets: which components a query or a system reads and writes.
+//!
+//! A query builds its [`Access`] once, when the world first meets it; a query that would hand
+//! out two references to one column of which at least one is mutable (`(&mut A, &mut A)` or
+//! `(&A, &mut A)`) is refused there with a panic naming the component. A system declares its
+//! access in the schedule ([`SystemAccess`]); while it runs, the world checks every query,
+//! component and resource access against that declaration and panics on an undeclared one, so
+//! the schedule table printed for a reader is the truth about what each system touches.
+
+use std::any::{type_name, TypeId};
+
+use crate::component::{Component, ComponentId, ComponentSet, Components};
+
+/// What one query reads, writes, requires and excludes.
+#[derive(Clone, Default, Debug)]
+pub struct Access {
+    reads: ComponentSet,
+    writes: ComponentSet,
+    required: ComponentSet,
+    excluded: ComponentSet,
+    conflicts: Vec<ComponentId>,
+}
+
+impl Access {
+    /// Records a shared borrow of `id`.
+    pub fn add_read(&mut self, id: ComponentId) {
+        if self.writes.contains(id) {
+            self.conflicts.push(id);
+        }
+        self.reads.insert(id);
+    }
+
+    /// Records a mutable borrow of `id`.
+    pub fn add_write(&mut self, id: ComponentId) {
+        if self.writes.contains(id) || self.reads.contains(id) {
+            self.conflicts.push(id);
+        }
+        self.writes.insert(id);
+    }
+
+    /// Only archetypes with `id` match.
+    pub fn require(&mut self, id: ComponentId) {
+        self.required.insert(id);
+    }
+
+    /// Only archetypes without `id` match.
+    pub fn exclude(&mut self, id: ComponentId) {
+        self.excluded.insert(id);
+    }
+
+    /// Whether an archetype with this component set matches.
+    #[must_use]
+    pub fn matches(&self, set: &ComponentSet) -> bool {
+        set.is_superset(&self.required) && !set.intersects(&self.excluded)
+    }
+
+    /// Components borrowed twice where one borrow is mutable.
+    #[must_use]
+    pub fn conflicts(&self) -> &[ComponentId] {
+        &self.conflicts
+    }
+
+    /// Components read (shared borrows).
+    #[must_use]
+    pub fn reads(&self) -> &ComponentSet {
+        &self.reads
+    }
+
+    /// Components written (mutable borrows).
+    #[must_use]
+    pub fn writes(&self) -> &ComponentSet {
+        &self.writes
+    }
+
+    /// Panics, naming the query and the component, when the access aliases a column.
+    pub(crate) fn assert_no_conflict(&self, query: &str, components: &Components) {
+        if let Some(&id) = self.conflicts.first() {
+            panic!(
+                "query `{query}` borrows component `{}` mutably while also borrowing it \
+                 elsewhere in the same query; split it into two queries",
+                components.name(id)
+            );
+        }
+    }
+}
+
+/// One declared entry: a type, its name, and how to register it.
+#[derive(Clone, Copy, Debug)]
+struct Declared {
+    type_id: TypeId,
+    name: &'static str,
+    register: Option<fn(&mut Components) -> ComponentId>,
+    write: bool,
+}
+
+/// What a system declares it reads and writes, by type.
+#[derive(Clone, Default, Debug)]
+pub struct SystemAccess {
+    components: Vec<Declared>,
+    resources: Vec<Declared>,
+}
+
+impl SystemAccess {
+    /// Declares a shared read of component `T`.
+    pub fn read<T: Component>(&mut self) {
+        self.components
+            .push(declared::<T>(Some(|c| c.register::<T>()), false));
+    }
+
+    /// Declares a write of component `T` (which includes reading it).
+    pub fn write<T: Component>(&mut self) {
+        self.components
+            .push(declared::<T>(Some(|c| c.register::<T>()), true));
+    }
+
+    /// Declares a shared read of resource `R`.
+    pub fn read_resource<R: 'static>(&mut self) {
+        self.resources.push(declared::<R>(None, false));
+    }
+
+    /// Declares a write of resource `R`.
+    pub fn write_resource<R: 'static>(&mut self) {
+        self.resources.push(declared::<R>(None, true));
+    }
+
+    /// Names of the components and resources read (not written), in declaration order.
+    pub fn read_names(&self) -> impl Iterator<Item = (&'static str, bool)> + '_ {
+        self.names(false)
+    }
+
+    /// Names of the components and resources written, in declaration order.
+    pub fn write_names(&self) -> impl Iterator<Item = (&'static str, bool)> + '_ {
+        self.names(true)
+    }
+
+    fn names(&self, write: bool) -> impl Iterator<Item = (&'static str, bool)> + '_ {
+        let components = self.components.iter().map(|d| (d, false));
+        let resources = self.resources.iter().map(|d| (d, true));
+        components
+            .chain(resources)
+            .filter(move |(d, _)| d.write == write)
+            .map(|(d, is_resource)| (d.name, is_resource))
+    }
+
+    /// Resolves the declaration against a world's component ids.
+    pub(crate) fn resolve(&self, name: &'static str, components: &mut Components) -> ActiveAccess {
+        let mut active = ActiveAccess {
+            system: name,
+            reads: ComponentSet::default(),
+            writes: ComponentSet::default(),
+            resource_reads: Vec::new(),
+            resource_writes: Vec::new(),
+        };
+        for d in &self.components {
+            let id = (d.register.expect("component declarations can register"))(components);
+            active.reads.insert(id);
+            if d.write {
+                active.writes.insert(id);
+            }
+        }
+        for d in &self.resources {
+            active.resource_reads.push(d.type_id);
+            if d.write {
+                active.resource_writes.push(d.type_id);
+            }
+        }
+        active
+    }
+}
+
+fn declared<T: 'static>(
+    register: Option<fn(&mut Components) -> ComponentId>,
+    write: bool,
+) -> Declared {
+    Declared {
+        type_id: TypeId::of::<T>(),
+        name: short_name(type_name::<T>()),
+        register,
+        write,
+    }
+}
+
+/// A type name without its module paths (`alloc::vec::Vec<my::Pos>` → `Vec<Pos>`).
+#[must_use]
+pub fn short_name(full: &'static str) -> &'static str {
+    if full.contains('<') {
+        return full;
+    }
+    full.rsplit("::").next().unwrap_or(full)
+}
+
+/// The declared access of the running system, resolved to ids.
+#[derive(Clone, Debug)]
+pub(crate) struct ActiveAccess {
+    pub system: &'static str,
+    reads: ComponentSet,
+    writes: ComponentSet,
+    resource_reads: Vec<TypeId>,
+    resource_writes: Vec<TypeId>,
+}
+
+impl ActiveAccess {
+    /// Panics unless the query's access is within the declaration.
+    pub fn check_query(&self, query: &Access, name: &str, components: &Components) {
+        for id in query.writes.iter() {
+            self.check_component(id, true, name, components);
+        }
+        for id in query.reads.iter() {
+            self.check_component(id, false, name, components);
+        }
+    }
+
+    /// Panics unless the component access is declared.
+    pub fn check_component(
+        &self,
+        id: ComponentId,
+        write: bool,
+        what: &str,
+        components: &Components,
+    ) {
+        let ok = if write {
+            self.writes.contains(id)
+        } else {
+            self.reads.contains(id)
+        };
+        if !ok {
+            panic!(
+                "system `{}` {} component `{}` through `{what}` but does not declare it \
+                 (add `.{}::<{}>()` to its schedule entry)",
+                self.system,
+                if write { "writes" } else { "reads" },
+                components.name(id),
+                if write { "writes" } else { "reads" },
+                short_name(components.name(id)),
+            );
+        }
+    }
+
+    /// Panics unless the resource access is declared.
+    pub fn check_resource(&self, type_id: TypeId, name: &'static str, write: bool) {
+        let ok = if write {
+            self.resource_writes.contains(&type_id)
+        } else {
+            self.resource_reads.contains(&type_id)
+        };
+        if !ok {
+            panic!(
+                "system `{}` {} resource `{name}` but does not declare it \
+                 (add `.{}_resource::<{}>()` to its schedule entry)",
+                self.system,
+                if write { "writes" } else { "reads" },
+                if write { "writes" } else { "reads" },
+                short_name(name),
+            );
+        }
+    }
+}

@@ -1,0 +1,32 @@
+//! The errors of world operations.
+
+use std::fmt;
+
+use crate::entity::Entity;
+
+/// What went wrong in a world operation.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum EcsError {
+    /// The entity was despawned (or never existed in this world).
+    NoSuchEntity(Entity),
+    /// The entity lacks a component the operation needs.
+    MissingComponent {
+        /// The entity.
+        entity: Entity,
+        /// The type name of the missing component.
+        component: &'static str,
+    },
+}
+
+impl fmt::Display for EcsError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::NoSuchEntity(e) => write!(f, "entity {e} does not exist (despawned or stale)"),
+            Self::MissingComponent { entity, component } => {
+                write!(f, "entity {entity} has no `{component}` component")
+            }
+        }
+    }
+}
+
+impl std::error::Error for EcsError {}

@@ -1,0 +1,320 @@
+//! What a query hands out per row: `&T`, `&mut T`, `Option<&T>`, `Option<&mut T>`, `Entity`, and
+//! tuples of these.
+//!
+//! A [`Fetch`] resolves its component ids once ([`Fetch::init`]), reports its [`Access`], takes
+//! a base pointer to each column of a matching archetype ([`Fetch::base`]) and turns a row
+//! index into an item ([`Fetch::get`]). The raw pointers are what let one query borrow several
+//! columns of one archetype at once; soundness rests on the access check (no column is borrowed
+//! mutably twice, nor mutably and shared) and on the query borrowing the world for as long as
+//! its items live.
+
+use std::marker::PhantomData;
+use std::ptr::NonNull;
+
+use crate::access::Access;
+use crate::archetype::Archetype;
+use crate::column::{typed, typed_mut};
+use crate::component::{Component, ComponentId, Components};
+use crate::entity::Entity;
+
+/// One element of a query.
+///
+/// # Safety
+/// An implementation must report through [`Fetch::access`] every component whose column
+/// [`Fetch::base`] takes a pointer to, as a write when [`Fetch::get`] hands out `&mut`, and must
+/// require (in `access`) every component whose column `base` needs. [`Fetch::get`] may only
+/// dereference the pointer `base` returned at an in-bounds row.
+pub unsafe trait Fetch {
+    /// The item handed out for one row, borrowing the world for `'w`.
+    type Item<'w>;
+    /// A `'static` stand-in for the fetch type, used to key the query cache.
+    type Key: 'static;
+    /// Resolved component ids.
+    type State: Copy + Default + Send + Sync + 'static;
+    /// Base pointers into one archetype's columns.
+    type Ptr: Copy;
+
+    /// Resolves the ids, registering unknown component types.
+    fn init(components: &mut Components) -> Self::State;
+    /// Resolves the ids without registering; `None` when a required type is unknown.
+    fn lookup(components: &Components) -> Option<Self::State>;
+    /// Reports reads, writes and required components.
+    fn access(state: Self::State, access: &mut Access);
+    /// A pointer value that is never dereferenced (before the first archetype).
+    fn dangling() -> Self::Ptr;
+    /// Base pointers for a matching archetype.
+    fn base(state: Self::State, archetype: &mut Archetype) -> Self::Ptr;
+    /// The item at `row`.
+    ///
+    /// # Safety
+    /// `ptr` came from [`Fetch::base`] of an archetype that is still borrowed by the caller for
+    /// `'w` and not resized since; `row` is below that archetype's length; no other live item
+    /// aliases the same row mutably.
+    unsafe fn get<'w>(ptr: Self::Ptr, row: usize) -> Self::Item<'w>;
+}
+
+/// A fetch that only reads, so it can run on a shared world.
+///
+/// # Safety
+/// [`ReadOnlyFetch::base_shared`] must return what [`Fetch::base`] would, and [`Fetch::get`]
+/// must never write through it.
+pub unsafe trait ReadOnlyFetch: Fetch {
+    /// Base pointers for a matching archetype, from a shared borrow.
+    fn base_shared(state: Self::State, archetype: &Archetype) -> Self::Ptr;
+}
+
+/// Cache key for `&T`.
+pub struct Read<T>(PhantomData<T>);
+/// Cache key for `&mut T`.
+pub struct Write<T>(PhantomData<T>);
+
+fn column_of(archetype: &Archetype, id: ComponentId) -> usize {
+    archetype
+        .column_index(id)
+        .expect("a matched archetype has every required column")
+}
+
+// SAFETY: `access` reports the one column `base` points into as a read and requires it; `get`
+// only creates a shared reference at the given row.
+unsafe impl<T: Component> Fetch for &T {
+    type Item<'w> = &'w T;
+    type Key = Read<T>;
+    type State = ComponentId;
+    type Ptr = NonNull<T>;
+
+    fn init(components: &mut Components) -> ComponentId {
+        components.register::<T>()
+    }
+    fn lookup(components: &Components) -> Option<ComponentId> {
+        components.get::<T>()
+    }
+    fn access(state: ComponentId, access: &mut Access) {
+        access.add_read(state);
+        access.require(state);
+    }
+    fn dangling() -> NonNull<T> {
+        NonNull::dangling()
+    }
+    fn base(state: ComponentId, archetype: &mut Archetype) -> NonNull<T> {
+        Self::base_shared(state, archetype)
+    }
+    #[inline(always)]
+    unsafe fn get<'w>(ptr: NonNull<T>, row: usize) -> &'w T {
+        // SAFETY: the caller guarantees `row` is in bounds of the column `ptr` points to and that
+        // the column stays borrowed, unresized, for `'w`.
+        unsafe { ptr.add(row).as_ref() }
+    }
+}
+
+// SAFETY: `base_shared` is `base`; `get` only reads.
+unsafe impl<T: Component> ReadOnlyFetch for &T {
+    fn base_shared(state: ComponentId, archetype: &Archetype) -> NonNull<T> {
+        let column = typed::<T>(archetype.column(column_of(archetype, state)));
+        NonNull::from(column.as_slice()).cast()
+    }
+}
+
+// SAFETY: `access` reports the one column `base` points into as a write and requires it; the
+// pointer comes from a mutable borrow of the column.
+unsafe impl<T: Component> Fetch for &mut T {
+    type Item<'w> = &'w mut T;
+    type Key = Write<T>;
+    type State = ComponentId;
+    type Ptr = NonNull<T>;
+
+    fn init(components: &mut Components) -> ComponentId {
+        components.register::<T>()
+    }
+    fn lookup(components: &Components) -> Option<ComponentId> {
+        components.get::<T>()
+    }
+    fn access(state: ComponentId, access: &mut Access) {
+        access.add_write(state);
+        access.require(state);
+    }
+    fn dangling() -> NonNull<T> {
+        NonNull::dangling()
+    }
+    fn base(state: ComponentId, archetype: &mut Archetype) -> NonNull<T> {
+        let index = column_of(archetype, state);
+        NonNull::from(typed_mut::<T>(archetype.column_mut(index)).as_mut_slice()).cast()
+    }
+    #[inline(always)]
+    unsafe fn get<'w>(ptr: NonNull<T>, row: usize) -> &'w mut T {
+        // SAFETY: as for `&T`; the access check guarantees no other borrow of this column, and
+        // each row is handed out once per iteration.
+        unsafe { ptr.add(row).as_mut() }
+    }
+}
+
+// SAFETY: reports a read of the optional column without requiring it; `base` yields `None` when
+// the archetype lacks it.
+unsafe impl<T: Component> Fetch for Option<&T> {
+    type Item<'w> = Option<&'w T>;
+    type Key = Option<Read<T>>;
+    type State = Option<ComponentId>;
+    type Ptr = Option<NonNull<T>>;
+
+    fn init(components: &mut Components) -> Self::State {
+        Some(components.register::<T>())
+    }
+    fn lookup(components: &Components) -> Option<Self::State> {
+        Some(components.get::<T>())
+    }
+    fn access(state: Self::State, access: &mut Access) {
+        if let Some(id) = state {
+            access.add_read(id);
+        }
+    }
+    fn dangling() -> Self::Ptr {
+        None
+    }
+    fn base(state: Self::State, archetype: &mut Archetype) -> Self::Ptr {
+        Self::base_shared(state, archetype)
+    }
+    #[inline(always)]
+    unsafe fn get<'w>(ptr: Self::Ptr, row: usize) -> Self::Item<'w> {
+        // SAFETY: as for `&T`, when the column exists.
+        ptr.map(|p| unsafe { p.add(row).as_ref() })
+    }
+}
+
+// SAFETY: `base_shared` is `base`; `get` only reads.
+unsafe impl<T: Component> ReadOnlyFetch for Option<&T> {
+    fn base_shared(state: Self::State, archetype: &Archetype) -> Self::Ptr {
+        let index = archetype.column_index(state?)?;
+        Some(NonNull::from(typed::<T>(archetype.column(index)).as_slice()).cast())
+    }
+}
+
+// SAFETY: reports a write of the optional column without requiring it.
+unsafe impl<T: Component> Fetch for Option<&mut T> {
+    type Item<'w> = Option<&'w mut T>;
+    type Key = Option<Write<T>>;
+    type State = Option<ComponentId>;
+    type Ptr = Option<NonNull<T>>;
+
+    fn init(components: &mut Components) -> Self::State {
+        Some(components.register::<T>())
+    }
+    fn lookup(components: &Components) -> Option<Self::State> {
+        Some(components.get::<T>())
+    }
+    fn access(state: Self::State, access: &mut Access) {
+        if let Some(id) = state {
+            access.add_write(id);
+        }
+    }
+    fn dangling() -> Self::Ptr {
+        None
+    }
+    fn base(state: Self::State, archetype: &mut Archetype) -> Self::Ptr {
+        let index = archetype.column_index(state?)?;
+        let column = typed_mut::<T>(archetype.column_mut(index));
+        Some(NonNull::from(column.as_mut_slice()).cast())
+    }
+    #[inline(always)]
+    unsafe fn get<'w>(ptr: Self::Ptr, row: usize) -> Self::Item<'w> {
+        // SAFETY: as for `&mut T`, when the column exists.
+        ptr.map(|p| unsafe { p.add(row).as_mut() })
+    }
+}
+
+// SAFETY: reads only the archetype's entity list, which no query can borrow mutably.
+unsafe impl Fetch for Entity {
+    type Item<'w> = Entity;
+    type Key = Entity;
+    type State = ();
+    type Ptr = NonNull<Entity>;
+
+    fn init(_: &mut Components) {}
+    fn lookup(_: &Components) -> Option<()> {
+        Some(())
+    }
+    fn access((): (), _: &mut Access) {}
+    fn dangling() -> NonNull<Entity> {
+        NonNull::dangling()
+    }
+    fn base((): (), archetype: &mut Archetype) -> NonNull<Entity> {
+        Self::base_shared((), archetype)
+    }
+    #[inline(always)]
+    unsafe fn get<'w>(ptr: NonNull<Entity>, row: usize) -> Self::Item<'w> {
+        // SAFETY: the caller guarantees `row` is in bounds of the entity list.
+        unsafe { *ptr.add(row).as_ptr() }
+    }
+}
+
+// SAFETY: `base_shared` is `base`; `get` only reads.
+unsafe impl ReadOnlyFetch for Entity {
+    fn base_shared((): (), archetype: &Archetype) -> NonNull<Entity> {
+        NonNull::from(archetype.entities()).cast()
+    }
+}
+
+macro_rules! tuple_fetch {
+    ($(($t:ident, $s:ident)),+) => {
+        // SAFETY: each element upholds the contract for its own columns, and `access` gathers
+        // all of them, so a column shared by two elements is caught as a conflict.
+        unsafe impl<$($t: Fetch),+> Fetch for ($($t,)+) {
+            type Item<'w> = ($($t::Item<'w>,)+);
+            type Key = ($($t::Key,)+);
+            type State = ($($t::State,)+);
+            type Ptr = ($($t::Ptr,)+);
+
+            fn init(components: &mut Components) -> Self::State {
+                ($($t::init(components),)+)
+            }
+            fn lookup(components: &Components) -> Option<Self::State> {
+                Some(($($t::lookup(components)?,)+))
+            }
+            #[allow(non_snake_case)]
+            fn access(state: Self::State, access: &mut Access) {
+                let ($($s,)+) = state;
+                $($t::access($s, access);)+
+            }
+            fn dangling() -> Self::Ptr {
+                ($($t::dangling(),)+)
+            }
+            #[allow(non_snake_case)]
+            fn base(state: Self::State, archetype: &mut Archetype) -> Self::Ptr {
+                let ($($s,)+) = state;
+                ($($t::base($s, archetype),)+)
+            }
+            #[inline(always)]
+            #[allow(non_snake_case)]
+            unsafe fn get<'w>(ptr: Self::Ptr, row: usize) -> Self::Item<'w> {
+                let ($($s,)+) = ptr;
+                // SAFETY: forwarded from the caller, element by element.
+                unsafe { ($($t::get($s, row),)+) }
+            }
+        }
+
+        // SAFETY: every element is read-only and `base_shared` forwards element by element.
+        unsafe impl<$($t: ReadOnlyFetch),+> ReadOnlyFetch for ($($t,)+) {
+            #[allow(non_snake_case)]
+            fn base_shared(state: Self::State, archetype: &Archetype) -> Self::Ptr {
+                let ($($s,)+) = state;
+                ($($t::base_shared($s, archetype),)+)
+            }
+        }
+    };
+}
+
+tuple_fetch!((A, a));
+tuple_fetch!((A, a), (B, b));
+tuple_fetch!((A, a), (B, b), (C, c));
+tuple_fetch!((A, a), (B, b), (C, c), (D, d));
+tuple_fetch!((A, a), (B, b), (C, c), (D, d), (E, e));
+tuple_fetch!((A, a), (B, b), (C, c), (D, d), (E, e), (F, f));
+tuple_fetch!((A, a), (B, b), (C, c), (D, d), (E, e), (F, f), (G, g));
+tuple_fetch!(
+    (A, a),
+    (B, b),
+    (C, c),
+    (D, d),
+    (E, e),
+    (F, f),
+    (G, g),
+    (H, h)
+);
