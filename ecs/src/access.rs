@@ -123,23 +123,25 @@ impl SystemAccess {
         self.resources.push(declared::<R>(None, true));
     }
 
-    /// Names of the components and resources read (not written), in declaration order.
-    pub fn read_names(&self) -> impl Iterator<Item = (&'static str, bool)> + '_ {
+    /// Short names of the components and resources read (not written), in declaration order;
+    /// the flag is true for resources.
+    pub fn read_names(&self) -> impl Iterator<Item = (String, bool)> + '_ {
         self.names(false)
     }
 
-    /// Names of the components and resources written, in declaration order.
-    pub fn write_names(&self) -> impl Iterator<Item = (&'static str, bool)> + '_ {
+    /// Short names of the components and resources written, in declaration order; the flag is
+    /// true for resources.
+    pub fn write_names(&self) -> impl Iterator<Item = (String, bool)> + '_ {
         self.names(true)
     }
 
-    fn names(&self, write: bool) -> impl Iterator<Item = (&'static str, bool)> + '_ {
+    fn names(&self, write: bool) -> impl Iterator<Item = (String, bool)> + '_ {
         let components = self.components.iter().map(|d| (d, false));
         let resources = self.resources.iter().map(|d| (d, true));
         components
             .chain(resources)
             .filter(move |(d, _)| d.write == write)
-            .map(|(d, is_resource)| (d.name, is_resource))
+            .map(|(d, is_resource)| (short_name(d.name), is_resource))
     }
 
     /// Resolves the declaration against a world's component ids.
@@ -174,19 +176,33 @@ fn declared<T: 'static>(
 ) -> Declared {
     Declared {
         type_id: TypeId::of::<T>(),
-        name: short_name(type_name::<T>()),
+        name: type_name::<T>(),
         register,
         write,
     }
 }
 
-/// A type name without its module paths (`alloc::vec::Vec<my::Pos>` → `Vec<Pos>`).
+/// A type name with every module path dropped (`alloc::vec::Vec<my::Pos>` → `Vec<Pos>`).
 #[must_use]
-pub fn short_name(full: &'static str) -> &'static str {
-    if full.contains('<') {
-        return full;
+pub fn short_name(full: &str) -> String {
+    let mut out = String::with_capacity(full.len());
+    let mut segment_start = 0;
+    for (i, c) in full.char_indices() {
+        if c == ':' {
+            continue;
+        }
+        if !(c.is_alphanumeric() || c == '_') {
+            out.push_str(last_segment(&full[segment_start..i]));
+            out.push(c);
+            segment_start = i + c.len_utf8();
+        }
     }
-    full.rsplit("::").next().unwrap_or(full)
+    out.push_str(last_segment(&full[segment_start..]));
+    out
+}
+
+fn last_segment(path: &str) -> &str {
+    path.rsplit("::").next().unwrap_or(path)
 }
 
 /// The declared access of the running system, resolved to ids.
@@ -237,7 +253,7 @@ impl ActiveAccess {
     }
 
     /// Panics unless the resource access is declared.
-    pub fn check_resource(&self, type_id: TypeId, name: &'static str, write: bool) {
+    pub fn check_resource(&self, type_id: TypeId, name: &str, write: bool) {
         let ok = if write {
             self.resource_writes.contains(&type_id)
         } else {
@@ -253,5 +269,20 @@ impl ActiveAccess {
                 short_name(name),
             );
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::short_name;
+
+    #[test]
+    fn short_names_drop_every_module_path() {
+        assert_eq!(short_name("my::Pos"), "Pos");
+        assert_eq!(
+            short_name("walkedit_ecs::events::Events<schedule::WallHit>"),
+            "Events<WallHit>"
+        );
+        assert_eq!(short_name("(a::B, &c::D)"), "(B, &D)");
     }
 }

@@ -185,16 +185,18 @@ impl Schedule {
 impl fmt::Display for Schedule {
     /// The schedule as a table: order, system, what it reads, what it writes.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let join = |names: Vec<(&'static str, bool)>| {
+        let join = |names: Vec<(String, bool)>| {
             let text: Vec<String> = names
                 .into_iter()
-                .map(|(n, is_resource)| {
-                    if is_resource {
-                        format!("res {n}")
-                    } else {
-                        n.to_string()
-                    }
-                })
+                .map(
+                    |(n, is_resource)| {
+                        if is_resource {
+                            format!("res {n}")
+                        } else {
+                            n
+                        }
+                    },
+                )
                 .collect();
             if text.is_empty() {
                 "-".to_string()
