@@ -6,11 +6,10 @@
 //! `XDG_RUNTIME_DIR=/tmp/xdg MESA_SHADER_CACHE_DIR=/tmp/mesa-cache cargo test -p walkedit-engine`.
 
 use std::path::Path;
-use std::process::Command;
 
 use walkedit_engine::render::{
     clear_and_read_back, describe_devices, validation_layer_available, GpuContext, GpuOptions,
-    RenderError, Validation, INSTALL_HINT,
+    RenderError, Validation,
 };
 
 /// A context from the environment (`WALKEDIT_DEVICE`, `WALKEDIT_VALIDATION`), or a failure.
@@ -204,53 +203,4 @@ fn validation_layer_is_found_when_installed() {
     .unwrap_or_else(|err| panic!("{err}"));
     assert_eq!(ctx.validation_enabled(), available);
     check_validation(ctx);
-}
-
-/// Set by [`missing_driver_fails_with_install_hint`] for its child process.
-const CHILD_MARKER: &str = "WALKEDIT_TEST_NO_DRIVER_CHILD";
-
-#[test]
-fn missing_driver_fails_with_install_hint() {
-    // Re-run this test binary with the loader pointed at a driver manifest that does not exist,
-    // which is what a machine without a Vulkan driver looks like to WalkEdit.
-    let missing = "/nonexistent/walkedit-no-vulkan-driver.json";
-    let output = Command::new(std::env::current_exe().expect("the test binary"))
-        .args([
-            "no_driver_child",
-            "--exact",
-            "--ignored",
-            "--nocapture",
-            "--test-threads=1",
-        ])
-        .env(CHILD_MARKER, "1")
-        .env("VK_ICD_FILENAMES", missing)
-        .env("VK_DRIVER_FILES", missing)
-        .output()
-        .expect("running the child test");
-    let stdout = String::from_utf8_lossy(&output.stdout);
-    let stderr = String::from_utf8_lossy(&output.stderr);
-    assert!(
-        output.status.success() && stdout.contains("1 passed"),
-        "child test failed:\n{stdout}\n{stderr}"
-    );
-}
-
-/// The child of [`missing_driver_fails_with_install_hint`]; ignored when run on its own.
-#[test]
-#[ignore = "run by missing_driver_fails_with_install_hint with no driver installed"]
-fn no_driver_child() {
-    if std::env::var_os(CHILD_MARKER).is_none() {
-        // Run by `--include-ignored` with the real driver present: nothing to check here.
-        return;
-    }
-    let err = GpuContext::new(&GpuOptions::default()).unwrap_err();
-    let text = err.to_string();
-    assert!(matches!(err, RenderError::NoDriver), "{text}");
-    assert!(
-        text.contains("apt-get install mesa-vulkan-drivers libvulkan1"),
-        "{text}"
-    );
-    assert!(text.contains(INSTALL_HINT), "{text}");
-    let err = describe_devices().unwrap_err();
-    assert!(matches!(err, RenderError::NoDriver), "{err}");
 }

@@ -1,1 +1,2 @@
-//! walkedit-tests: integration tests.
+//! walkedit-tests: integration tests of the whole program (scenario replays, golden frames,
+//! round trips). Shared helpers for the tests in `tests/tests/` live here.
