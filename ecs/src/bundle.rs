@@ -58,7 +58,7 @@ impl Bundle for () {
 }
 
 macro_rules! tuple_bundle {
-    ($(($t:ident, $v:ident, $i:tt)),+) => {
+    ($($t:ident $v:ident $i:tt),+) => {
         impl<$($t: Component),+> Bundle for ($($t,)+) {
             fn register(components: &mut Components, ids: &mut Vec<ComponentId>) {
                 $(ids.push(components.register::<$t>());)+
@@ -99,58 +99,4 @@ macro_rules! tuple_bundle {
     };
 }
 
-tuple_bundle!((A, a, 0));
-tuple_bundle!((A, a, 0), (B, b, 1));
-tuple_bundle!((A, a, 0), (B, b, 1), (C, c, 2));
-tuple_bundle!((A, a, 0), (B, b, 1), (C, c, 2), (D, d, 3));
-tuple_bundle!((A, a, 0), (B, b, 1), (C, c, 2), (D, d, 3), (E, e, 4));
-tuple_bundle!(
-    (A, a, 0),
-    (B, b, 1),
-    (C, c, 2),
-    (D, d, 3),
-    (E, e, 4),
-    (F, f, 5)
-);
-tuple_bundle!(
-    (A, a, 0),
-    (B, b, 1),
-    (C, c, 2),
-    (D, d, 3),
-    (E, e, 4),
-    (F, f, 5),
-    (G, g, 6)
-);
-tuple_bundle!(
-    (A, a, 0),
-    (B, b, 1),
-    (C, c, 2),
-    (D, d, 3),
-    (E, e, 4),
-    (F, f, 5),
-    (G, g, 6),
-    (H, h, 7)
-);
-tuple_bundle!(
-    (A, a, 0),
-    (B, b, 1),
-    (C, c, 2),
-    (D, d, 3),
-    (E, e, 4),
-    (F, f, 5),
-    (G, g, 6),
-    (H, h, 7),
-    (I, i, 8)
-);
-tuple_bundle!(
-    (A, a, 0),
-    (B, b, 1),
-    (C, c, 2),
-    (D, d, 3),
-    (E, e, 4),
-    (F, f, 5),
-    (G, g, 6),
-    (H, h, 7),
-    (I, i, 8),
-    (J, j, 9)
-);
+for_each_prefix!(tuple_bundle; A a 0, B b 1, C c 2, D d 3, E e 4, F f 5, G g 6, H h 7, I i 8, J j 9);

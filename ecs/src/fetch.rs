@@ -253,7 +253,7 @@ unsafe impl ReadOnlyFetch for Entity {
 }
 
 macro_rules! tuple_fetch {
-    ($(($t:ident, $s:ident)),+) => {
+    ($($t:ident $s:ident $i:tt),+) => {
         // SAFETY: each element upholds the contract for its own columns, and `access` gathers
         // all of them, so a column shared by two elements is caught as a conflict.
         unsafe impl<$($t: Fetch),+> Fetch for ($($t,)+) {
@@ -301,20 +301,4 @@ macro_rules! tuple_fetch {
     };
 }
 
-tuple_fetch!((A, a));
-tuple_fetch!((A, a), (B, b));
-tuple_fetch!((A, a), (B, b), (C, c));
-tuple_fetch!((A, a), (B, b), (C, c), (D, d));
-tuple_fetch!((A, a), (B, b), (C, c), (D, d), (E, e));
-tuple_fetch!((A, a), (B, b), (C, c), (D, d), (E, e), (F, f));
-tuple_fetch!((A, a), (B, b), (C, c), (D, d), (E, e), (F, f), (G, g));
-tuple_fetch!(
-    (A, a),
-    (B, b),
-    (C, c),
-    (D, d),
-    (E, e),
-    (F, f),
-    (G, g),
-    (H, h)
-);
+for_each_prefix!(tuple_fetch; A a 0, B b 1, C c 2, D d 3, E e 4, F f 5, G g 6, H h 7);

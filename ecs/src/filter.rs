@@ -50,7 +50,7 @@ impl<T: Component> Filter for Without<T> {
 }
 
 macro_rules! tuple_filter {
-    ($($t:ident),+) => {
+    ($($t:ident $v:ident $i:tt),+) => {
         impl<$($t: Filter),+> Filter for ($($t,)+) {
             fn init(components: &mut Components, access: &mut Access) {
                 $($t::init(components, access);)+
@@ -62,7 +62,4 @@ macro_rules! tuple_filter {
     };
 }
 
-tuple_filter!(A);
-tuple_filter!(A, B);
-tuple_filter!(A, B, C);
-tuple_filter!(A, B, C, D);
+for_each_prefix!(tuple_filter; A a 0, B b 1, C c 2, D d 3);

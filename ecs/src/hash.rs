@@ -146,7 +146,7 @@ impl<T: StateHash> StateHash for Option<T> {
 }
 
 macro_rules! tuple_state_hash {
-    ($($t:ident $i:tt),+) => {
+    ($($t:ident $v:ident $i:tt),+) => {
         impl<$($t: StateHash),+> StateHash for ($($t,)+) {
             fn state_hash(&self, hasher: &mut StateHasher) {
                 $(self.$i.state_hash(hasher);)+
@@ -154,10 +154,7 @@ macro_rules! tuple_state_hash {
         }
     };
 }
-tuple_state_hash!(A 0);
-tuple_state_hash!(A 0, B 1);
-tuple_state_hash!(A 0, B 1, C 2);
-tuple_state_hash!(A 0, B 1, C 2, D 3);
+for_each_prefix!(tuple_state_hash; A a 0, B b 1, C c 2, D d 3);
 
 #[cfg(test)]
 mod tests {

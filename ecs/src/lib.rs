@@ -14,6 +14,9 @@
 //! Unsafe code is confined to [`fetch`] and [`query`], where a query hands out references into
 //! several columns of one table at once; see the safety contract on [`Fetch`].
 
+#[macro_use]
+mod macros;
+
 pub mod access;
 mod archetype;
 mod bundle;

@@ -248,16 +248,13 @@ impl World {
         }
         let new_row = target.len();
         bundle.put(target.columns_mut(), &edge.cols, new_row);
-        let new_row = target.push_entity(entity);
-        if let Some(moved) = source.swap_remove_entity(row) {
-            self.entities.set_row(moved.index(), location.row);
-        }
-        self.entities.set_location(
+        finish_move(
+            &mut self.entities,
+            source,
+            target,
+            edge.target,
             entity,
-            Location {
-                archetype: edge.target,
-                row: new_row,
-            },
+            location,
         );
         Ok(())
     }
@@ -306,16 +303,13 @@ impl World {
                     .swap_remove_into(row, target.column_mut(to));
             }
         }
-        let new_row = target.push_entity(entity);
-        if let Some(moved) = source.swap_remove_entity(row) {
-            self.entities.set_row(moved.index(), location.row);
-        }
-        self.entities.set_location(
+        finish_move(
+            &mut self.entities,
+            source,
+            target,
+            edge.target,
             entity,
-            Location {
-                archetype: edge.target,
-                row: new_row,
-            },
+            location,
         );
         Ok(removed)
     }
@@ -681,6 +675,29 @@ impl World {
             moves: from.ids().iter().map(|&id| to.column_index(id)).collect(),
         })
     }
+}
+
+/// Completes moving `entity`'s components from `source` (at `from`) into `target`: appends its
+/// row there, closes the gap in `source`, and records both changed locations.
+fn finish_move(
+    entities: &mut Entities,
+    source: &mut Archetype,
+    target: &mut Archetype,
+    target_index: u32,
+    entity: Entity,
+    from: Location,
+) {
+    let row = target.push_entity(entity);
+    if let Some(moved) = source.swap_remove_entity(from.row as usize) {
+        entities.set_row(moved.index(), from.row);
+    }
+    entities.set_location(
+        entity,
+        Location {
+            archetype: target_index,
+            row,
+        },
+    );
 }
 
 fn row_archetype(location: Location) -> usize {
