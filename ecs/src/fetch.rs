@@ -63,6 +63,58 @@ pub unsafe trait ReadOnlyFetch: Fetch {
     fn base_shared(state: Self::State, archetype: &Archetype) -> Self::Ptr;
 }
 
+/// A pointer to the first row of a column, carrying the column's length in debug builds so
+/// that every row access checks its bound there.
+pub struct ColumnPtr<T> {
+    base: NonNull<T>,
+    #[cfg(debug_assertions)]
+    len: usize,
+}
+
+impl<T> Clone for ColumnPtr<T> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<T> Copy for ColumnPtr<T> {}
+
+impl<T> ColumnPtr<T> {
+    fn dangling() -> Self {
+        Self::from_slice(&[])
+    }
+
+    fn from_slice(column: &[T]) -> Self {
+        Self {
+            base: NonNull::from(column).cast(),
+            #[cfg(debug_assertions)]
+            len: column.len(),
+        }
+    }
+
+    fn from_mut_slice(column: &mut [T]) -> Self {
+        Self {
+            #[cfg(debug_assertions)]
+            len: column.len(),
+            base: NonNull::from(column).cast(),
+        }
+    }
+
+    /// The pointer to `row`.
+    ///
+    /// # Safety
+    /// `row` is below the length of the column this pointer was taken from, and that column
+    /// is still borrowed and has not been resized since.
+    #[inline(always)]
+    unsafe fn at(self, row: usize) -> NonNull<T> {
+        #[cfg(debug_assertions)]
+        debug_assert!(row < self.len, "row {row} out of a column of {}", self.len);
+        // SAFETY: the caller guarantees `row` is in bounds of the column, so the offset stays
+        // inside its allocation.
+        unsafe { self.base.add(row) }
+    }
+}
+
 /// Cache key for `&T`.
 pub struct Read<T>(PhantomData<T>);
 /// Cache key for `&mut T`.
@@ -80,7 +132,7 @@ unsafe impl<T: Component> Fetch for &T {
     type Item<'w> = &'w T;
     type Key = Read<T>;
     type State = ComponentId;
-    type Ptr = NonNull<T>;
+    type Ptr = ColumnPtr<T>;
 
     fn init(components: &mut Components) -> ComponentId {
         components.register::<T>()
@@ -92,25 +144,25 @@ unsafe impl<T: Component> Fetch for &T {
         access.add_read(state);
         access.require(state);
     }
-    fn dangling() -> NonNull<T> {
-        NonNull::dangling()
+    fn dangling() -> ColumnPtr<T> {
+        ColumnPtr::dangling()
     }
-    fn base(state: ComponentId, archetype: &mut Archetype) -> NonNull<T> {
+    fn base(state: ComponentId, archetype: &mut Archetype) -> ColumnPtr<T> {
         Self::base_shared(state, archetype)
     }
     #[inline(always)]
-    unsafe fn get<'w>(ptr: NonNull<T>, row: usize) -> &'w T {
+    unsafe fn get<'w>(ptr: ColumnPtr<T>, row: usize) -> &'w T {
         // SAFETY: the caller guarantees `row` is in bounds of the column `ptr` points to and that
         // the column stays borrowed, unresized, for `'w`.
-        unsafe { ptr.add(row).as_ref() }
+        unsafe { ptr.at(row).as_ref() }
     }
 }
 
 // SAFETY: `base_shared` is `base`; `get` only reads.
 unsafe impl<T: Component> ReadOnlyFetch for &T {
-    fn base_shared(state: ComponentId, archetype: &Archetype) -> NonNull<T> {
+    fn base_shared(state: ComponentId, archetype: &Archetype) -> ColumnPtr<T> {
         let column = typed::<T>(archetype.column(column_of(archetype, state)));
-        NonNull::from(column.as_slice()).cast()
+        ColumnPtr::from_slice(column)
     }
 }
 
@@ -120,7 +172,7 @@ unsafe impl<T: Component> Fetch for &mut T {
     type Item<'w> = &'w mut T;
     type Key = Write<T>;
     type State = ComponentId;
-    type Ptr = NonNull<T>;
+    type Ptr = ColumnPtr<T>;
 
     fn init(components: &mut Components) -> ComponentId {
         components.register::<T>()
@@ -132,18 +184,18 @@ unsafe impl<T: Component> Fetch for &mut T {
         access.add_write(state);
         access.require(state);
     }
-    fn dangling() -> NonNull<T> {
-        NonNull::dangling()
+    fn dangling() -> ColumnPtr<T> {
+        ColumnPtr::dangling()
     }
-    fn base(state: ComponentId, archetype: &mut Archetype) -> NonNull<T> {
+    fn base(state: ComponentId, archetype: &mut Archetype) -> ColumnPtr<T> {
         let index = column_of(archetype, state);
-        NonNull::from(typed_mut::<T>(archetype.column_mut(index)).as_mut_slice()).cast()
+        ColumnPtr::from_mut_slice(typed_mut::<T>(archetype.column_mut(index)))
     }
     #[inline(always)]
-    unsafe fn get<'w>(ptr: NonNull<T>, row: usize) -> &'w mut T {
+    unsafe fn get<'w>(ptr: ColumnPtr<T>, row: usize) -> &'w mut T {
         // SAFETY: as for `&T`; the access check guarantees no other borrow of this column, and
         // each row is handed out once per iteration.
-        unsafe { ptr.add(row).as_mut() }
+        unsafe { ptr.at(row).as_mut() }
     }
 }
 
@@ -153,7 +205,7 @@ unsafe impl<T: Component> Fetch for Option<&T> {
     type Item<'w> = Option<&'w T>;
     type Key = Option<Read<T>>;
     type State = Option<ComponentId>;
-    type Ptr = Option<NonNull<T>>;
+    type Ptr = Option<ColumnPtr<T>>;
 
     fn init(components: &mut Components) -> Self::State {
         Some(components.register::<T>())
@@ -175,7 +227,7 @@ unsafe impl<T: Component> Fetch for Option<&T> {
     #[inline(always)]
     unsafe fn get<'w>(ptr: Self::Ptr, row: usize) -> Self::Item<'w> {
         // SAFETY: as for `&T`, when the column exists.
-        ptr.map(|p| unsafe { p.add(row).as_ref() })
+        ptr.map(|p| unsafe { p.at(row).as_ref() })
     }
 }
 
@@ -183,7 +235,7 @@ unsafe impl<T: Component> Fetch for Option<&T> {
 unsafe impl<T: Component> ReadOnlyFetch for Option<&T> {
     fn base_shared(state: Self::State, archetype: &Archetype) -> Self::Ptr {
         let index = archetype.column_index(state?)?;
-        Some(NonNull::from(typed::<T>(archetype.column(index)).as_slice()).cast())
+        Some(ColumnPtr::from_slice(typed::<T>(archetype.column(index))))
     }
 }
 
@@ -192,7 +244,7 @@ unsafe impl<T: Component> Fetch for Option<&mut T> {
     type Item<'w> = Option<&'w mut T>;
     type Key = Option<Write<T>>;
     type State = Option<ComponentId>;
-    type Ptr = Option<NonNull<T>>;
+    type Ptr = Option<ColumnPtr<T>>;
 
     fn init(components: &mut Components) -> Self::State {
         Some(components.register::<T>())
@@ -211,12 +263,12 @@ unsafe impl<T: Component> Fetch for Option<&mut T> {
     fn base(state: Self::State, archetype: &mut Archetype) -> Self::Ptr {
         let index = archetype.column_index(state?)?;
         let column = typed_mut::<T>(archetype.column_mut(index));
-        Some(NonNull::from(column.as_mut_slice()).cast())
+        Some(ColumnPtr::from_mut_slice(column))
     }
     #[inline(always)]
     unsafe fn get<'w>(ptr: Self::Ptr, row: usize) -> Self::Item<'w> {
         // SAFETY: as for `&mut T`, when the column exists.
-        ptr.map(|p| unsafe { p.add(row).as_mut() })
+        ptr.map(|p| unsafe { p.at(row).as_mut() })
     }
 }
 
@@ -225,30 +277,30 @@ unsafe impl Fetch for Entity {
     type Item<'w> = Entity;
     type Key = Entity;
     type State = ();
-    type Ptr = NonNull<Entity>;
+    type Ptr = ColumnPtr<Entity>;
 
     fn init(_: &mut Components) {}
     fn lookup(_: &Components) -> Option<()> {
         Some(())
     }
     fn access((): (), _: &mut Access) {}
-    fn dangling() -> NonNull<Entity> {
-        NonNull::dangling()
+    fn dangling() -> ColumnPtr<Entity> {
+        ColumnPtr::dangling()
     }
-    fn base((): (), archetype: &mut Archetype) -> NonNull<Entity> {
+    fn base((): (), archetype: &mut Archetype) -> ColumnPtr<Entity> {
         Self::base_shared((), archetype)
     }
     #[inline(always)]
-    unsafe fn get<'w>(ptr: NonNull<Entity>, row: usize) -> Self::Item<'w> {
+    unsafe fn get<'w>(ptr: ColumnPtr<Entity>, row: usize) -> Self::Item<'w> {
         // SAFETY: the caller guarantees `row` is in bounds of the entity list.
-        unsafe { *ptr.add(row).as_ptr() }
+        unsafe { *ptr.at(row).as_ptr() }
     }
 }
 
 // SAFETY: `base_shared` is `base`; `get` only reads.
 unsafe impl ReadOnlyFetch for Entity {
-    fn base_shared((): (), archetype: &Archetype) -> NonNull<Entity> {
-        NonNull::from(archetype.entities()).cast()
+    fn base_shared((): (), archetype: &Archetype) -> ColumnPtr<Entity> {
+        ColumnPtr::from_slice(archetype.entities())
     }
 }
 

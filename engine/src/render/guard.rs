@@ -11,9 +11,16 @@ pub(crate) trait DeviceChild: Copy {
     /// `self` was created on `device`, is not null, is destroyed only once, and no pending GPU
     /// work uses it any more.
     unsafe fn destroy(self, device: &ash::Device);
+
+    /// Whether the handle is null (never a live object).
+    fn is_null(self) -> bool;
 }
 
 impl DeviceChild for vk::Image {
+    fn is_null(self) -> bool {
+        self == Self::null()
+    }
+
     unsafe fn destroy(self, device: &ash::Device) {
         debug_assert!(self != Self::null(), "destroying a null image");
         // SAFETY: forwarded from this function's contract.
@@ -22,6 +29,10 @@ impl DeviceChild for vk::Image {
 }
 
 impl DeviceChild for vk::Buffer {
+    fn is_null(self) -> bool {
+        self == Self::null()
+    }
+
     unsafe fn destroy(self, device: &ash::Device) {
         debug_assert!(self != Self::null(), "destroying a null buffer");
         // SAFETY: forwarded from this function's contract.
@@ -30,6 +41,10 @@ impl DeviceChild for vk::Buffer {
 }
 
 impl DeviceChild for vk::DeviceMemory {
+    fn is_null(self) -> bool {
+        self == Self::null()
+    }
+
     unsafe fn destroy(self, device: &ash::Device) {
         debug_assert!(self != Self::null(), "freeing null memory");
         // SAFETY: forwarded from this function's contract; freeing implicitly unmaps.
@@ -38,6 +53,10 @@ impl DeviceChild for vk::DeviceMemory {
 }
 
 impl DeviceChild for vk::Fence {
+    fn is_null(self) -> bool {
+        self == Self::null()
+    }
+
     unsafe fn destroy(self, device: &ash::Device) {
         debug_assert!(self != Self::null(), "destroying a null fence");
         // SAFETY: forwarded from this function's contract (a fence of a completed submission
@@ -48,6 +67,10 @@ impl DeviceChild for vk::Fence {
 
 /// A command buffer together with the pool it was allocated from.
 impl DeviceChild for (vk::CommandPool, vk::CommandBuffer) {
+    fn is_null(self) -> bool {
+        self.1 == vk::CommandBuffer::null()
+    }
+
     unsafe fn destroy(self, device: &ash::Device) {
         debug_assert!(
             self.1 != vk::CommandBuffer::null(),
@@ -77,6 +100,7 @@ impl<'d, T: DeviceChild> Owned<'d, T> {
     /// caller ensures that no pending GPU work uses it when the guard is dropped (wait for the
     /// submission's fence, or for the device to go idle, before an error return).
     pub(crate) unsafe fn new(device: &'d ash::Device, handle: T) -> Self {
+        debug_assert!(!handle.is_null(), "guarding a null handle");
         Self { device, handle }
     }
 
