@@ -1,0 +1,129 @@
+//! Floor plans as written in scene files: storeys with walls, openings, slabs, holes, stairs
+//! and elevators (DESIGN §13). These are the inputs of structure extrusion and of cells and
+//! portals; coordinates are world metres, plan points are (x, y) and heights are z.
+
+use glam::Vec2;
+
+use crate::scene::SourcePos;
+
+/// The default wall thickness when a `wall` statement gives none, in metres.
+pub const DEFAULT_WALL_THICKNESS: f32 = 0.2;
+/// The default door head height above the storey floor, in metres.
+pub const DEFAULT_DOOR_HEAD: f32 = 2.1;
+
+/// One storey: a floor level, its height and its plan.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Storey {
+    /// Name, used to name its structure (`ground.wall3`).
+    pub name: String,
+    /// Height of the floor surface.
+    pub z: f32,
+    /// Floor-to-floor height (the ceiling is at `z + height`).
+    pub height: f32,
+    /// Wall centre lines.
+    pub walls: Vec<Wall>,
+    /// Door and window openings, each lying on a wall's centre line.
+    pub openings: Vec<Opening>,
+    /// Floor slabs (rectangles) of this storey.
+    pub slabs: Vec<Slab>,
+    /// Holes cut through this storey's slabs (stairwells, shafts).
+    pub holes: Vec<Rect>,
+    /// Flights of stairs rising from this storey's floor to the next storey.
+    pub stairs: Vec<Stairs>,
+    /// Elevator shafts starting on this storey.
+    pub elevators: Vec<Elevator>,
+    /// Where the `storey` statement is.
+    pub at: SourcePos,
+}
+
+/// An axis-aligned rectangle in plan.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Rect {
+    /// Minimum corner.
+    pub min: Vec2,
+    /// Maximum corner.
+    pub max: Vec2,
+    /// Where the statement is.
+    pub at: SourcePos,
+}
+
+/// A wall: a centre-line segment with a thickness, full storey height.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Wall {
+    /// One end of the centre line.
+    pub a: Vec2,
+    /// The other end.
+    pub b: Vec2,
+    /// Thickness across the centre line.
+    pub thickness: f32,
+    /// Where the statement is.
+    pub at: SourcePos,
+}
+
+/// What an opening is.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum OpeningKind {
+    /// A door from the floor up to `head`.
+    Door {
+        /// Height of the top of the opening above the storey floor.
+        head: f32,
+    },
+    /// A window from `sill` up to `head`.
+    Window {
+        /// Height of the bottom of the opening above the storey floor.
+        sill: f32,
+        /// Height of the top of the opening above the storey floor.
+        head: f32,
+    },
+}
+
+/// A door or window: a segment on a wall's centre line.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Opening {
+    /// One end.
+    pub a: Vec2,
+    /// The other end.
+    pub b: Vec2,
+    /// Door or window, with heights.
+    pub kind: OpeningKind,
+    /// Where the statement is.
+    pub at: SourcePos,
+}
+
+/// A rectangular floor slab at the storey's floor height.
+pub type Slab = Rect;
+
+/// The direction a flight of stairs rises towards.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Direction {
+    /// Rises towards +X.
+    PosX,
+    /// Rises towards −X.
+    NegX,
+    /// Rises towards +Y.
+    PosY,
+    /// Rises towards −Y.
+    NegY,
+}
+
+/// A straight flight of stairs filling a rectangle, rising to the next storey.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Stairs {
+    /// The footprint.
+    pub rect: Rect,
+    /// The direction of rise.
+    pub dir: Direction,
+    /// Number of steps.
+    pub steps: u32,
+}
+
+/// An elevator: a car moving in a shaft, stopping at the given floor heights.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Elevator {
+    /// Name of the car (the platform's name).
+    pub name: String,
+    /// The shaft's footprint.
+    pub rect: Rect,
+    /// Floor heights the car stops at, ascending.
+    pub stops: Vec<f32>,
+}
