@@ -4,6 +4,7 @@
 //! behaviours), instances, and the building's structure with its cells and portals. A spatial
 //! index answers the ray and point probes the editing systems ask. The Vulkan renderer draws it.
 
+pub mod asset;
 pub mod building;
 pub mod geom;
 pub mod mesh;
