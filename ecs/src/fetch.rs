@@ -31,6 +31,8 @@ pub unsafe trait Fetch {
     type Key: 'static;
     /// Resolved component ids.
     type State: Copy + Default + Send + Sync + 'static;
+    /// Where its columns are in one matching archetype (resolved once per archetype, cached).
+    type Columns: Copy + Send + Sync + 'static;
     /// Base pointers into one archetype's columns.
     type Ptr: Copy;
 
@@ -42,8 +44,10 @@ pub unsafe trait Fetch {
     fn access(state: Self::State, access: &mut Access);
     /// A pointer value that is never dereferenced (before the first archetype).
     fn dangling() -> Self::Ptr;
-    /// Base pointers for a matching archetype.
-    fn base(state: Self::State, archetype: &mut Archetype) -> Self::Ptr;
+    /// Finds its columns in a matching archetype.
+    fn columns(state: Self::State, archetype: &Archetype) -> Self::Columns;
+    /// Base pointers for a matching archetype, from the columns found there.
+    fn base(columns: Self::Columns, archetype: &mut Archetype) -> Self::Ptr;
     /// The item at `row`.
     ///
     /// # Safety
@@ -60,7 +64,7 @@ pub unsafe trait Fetch {
 /// must never write through it.
 pub unsafe trait ReadOnlyFetch: Fetch {
     /// Base pointers for a matching archetype, from a shared borrow.
-    fn base_shared(state: Self::State, archetype: &Archetype) -> Self::Ptr;
+    fn base_shared(columns: Self::Columns, archetype: &Archetype) -> Self::Ptr;
 }
 
 /// A pointer to the first row of a column, carrying the column's length in debug builds so
@@ -132,6 +136,7 @@ unsafe impl<T: Component> Fetch for &T {
     type Item<'w> = &'w T;
     type Key = Read<T>;
     type State = ComponentId;
+    type Columns = usize;
     type Ptr = ColumnPtr<T>;
 
     fn init(components: &mut Components) -> ComponentId {
@@ -147,8 +152,11 @@ unsafe impl<T: Component> Fetch for &T {
     fn dangling() -> ColumnPtr<T> {
         ColumnPtr::dangling()
     }
-    fn base(state: ComponentId, archetype: &mut Archetype) -> ColumnPtr<T> {
-        Self::base_shared(state, archetype)
+    fn columns(state: ComponentId, archetype: &Archetype) -> usize {
+        column_of(archetype, state)
+    }
+    fn base(column: usize, archetype: &mut Archetype) -> ColumnPtr<T> {
+        Self::base_shared(column, archetype)
     }
     #[inline(always)]
     unsafe fn get<'w>(ptr: ColumnPtr<T>, row: usize) -> &'w T {
@@ -160,9 +168,8 @@ unsafe impl<T: Component> Fetch for &T {
 
 // SAFETY: `base_shared` is `base`; `get` only reads.
 unsafe impl<T: Component> ReadOnlyFetch for &T {
-    fn base_shared(state: ComponentId, archetype: &Archetype) -> ColumnPtr<T> {
-        let column = typed::<T>(archetype.column(column_of(archetype, state)));
-        ColumnPtr::from_slice(column)
+    fn base_shared(column: usize, archetype: &Archetype) -> ColumnPtr<T> {
+        ColumnPtr::from_slice(typed::<T>(archetype.column(column)))
     }
 }
 
@@ -172,6 +179,7 @@ unsafe impl<T: Component> Fetch for &mut T {
     type Item<'w> = &'w mut T;
     type Key = Write<T>;
     type State = ComponentId;
+    type Columns = usize;
     type Ptr = ColumnPtr<T>;
 
     fn init(components: &mut Components) -> ComponentId {
@@ -187,9 +195,11 @@ unsafe impl<T: Component> Fetch for &mut T {
     fn dangling() -> ColumnPtr<T> {
         ColumnPtr::dangling()
     }
-    fn base(state: ComponentId, archetype: &mut Archetype) -> ColumnPtr<T> {
-        let index = column_of(archetype, state);
-        ColumnPtr::from_mut_slice(typed_mut::<T>(archetype.column_mut(index)))
+    fn columns(state: ComponentId, archetype: &Archetype) -> usize {
+        column_of(archetype, state)
+    }
+    fn base(column: usize, archetype: &mut Archetype) -> ColumnPtr<T> {
+        ColumnPtr::from_mut_slice(typed_mut::<T>(archetype.column_mut(column)))
     }
     #[inline(always)]
     unsafe fn get<'w>(ptr: ColumnPtr<T>, row: usize) -> &'w mut T {
@@ -205,6 +215,7 @@ unsafe impl<T: Component> Fetch for Option<&T> {
     type Item<'w> = Option<&'w T>;
     type Key = Option<Read<T>>;
     type State = Option<ComponentId>;
+    type Columns = Option<usize>;
     type Ptr = Option<ColumnPtr<T>>;
 
     fn init(components: &mut Components) -> Self::State {
@@ -221,8 +232,11 @@ unsafe impl<T: Component> Fetch for Option<&T> {
     fn dangling() -> Self::Ptr {
         None
     }
-    fn base(state: Self::State, archetype: &mut Archetype) -> Self::Ptr {
-        Self::base_shared(state, archetype)
+    fn columns(state: Self::State, archetype: &Archetype) -> Option<usize> {
+        archetype.column_index(state?)
+    }
+    fn base(column: Option<usize>, archetype: &mut Archetype) -> Self::Ptr {
+        Self::base_shared(column, archetype)
     }
     #[inline(always)]
     unsafe fn get<'w>(ptr: Self::Ptr, row: usize) -> Self::Item<'w> {
@@ -233,9 +247,8 @@ unsafe impl<T: Component> Fetch for Option<&T> {
 
 // SAFETY: `base_shared` is `base`; `get` only reads.
 unsafe impl<T: Component> ReadOnlyFetch for Option<&T> {
-    fn base_shared(state: Self::State, archetype: &Archetype) -> Self::Ptr {
-        let index = archetype.column_index(state?)?;
-        Some(ColumnPtr::from_slice(typed::<T>(archetype.column(index))))
+    fn base_shared(column: Option<usize>, archetype: &Archetype) -> Self::Ptr {
+        column.map(|index| ColumnPtr::from_slice(typed::<T>(archetype.column(index))))
     }
 }
 
@@ -244,6 +257,7 @@ unsafe impl<T: Component> Fetch for Option<&mut T> {
     type Item<'w> = Option<&'w mut T>;
     type Key = Option<Write<T>>;
     type State = Option<ComponentId>;
+    type Columns = Option<usize>;
     type Ptr = Option<ColumnPtr<T>>;
 
     fn init(components: &mut Components) -> Self::State {
@@ -260,10 +274,11 @@ unsafe impl<T: Component> Fetch for Option<&mut T> {
     fn dangling() -> Self::Ptr {
         None
     }
-    fn base(state: Self::State, archetype: &mut Archetype) -> Self::Ptr {
-        let index = archetype.column_index(state?)?;
-        let column = typed_mut::<T>(archetype.column_mut(index));
-        Some(ColumnPtr::from_mut_slice(column))
+    fn columns(state: Self::State, archetype: &Archetype) -> Option<usize> {
+        archetype.column_index(state?)
+    }
+    fn base(column: Option<usize>, archetype: &mut Archetype) -> Self::Ptr {
+        column.map(|index| ColumnPtr::from_mut_slice(typed_mut::<T>(archetype.column_mut(index))))
     }
     #[inline(always)]
     unsafe fn get<'w>(ptr: Self::Ptr, row: usize) -> Self::Item<'w> {
@@ -277,6 +292,7 @@ unsafe impl Fetch for Entity {
     type Item<'w> = Entity;
     type Key = Entity;
     type State = ();
+    type Columns = ();
     type Ptr = ColumnPtr<Entity>;
 
     fn init(_: &mut Components) {}
@@ -287,6 +303,7 @@ unsafe impl Fetch for Entity {
     fn dangling() -> ColumnPtr<Entity> {
         ColumnPtr::dangling()
     }
+    fn columns((): (), _: &Archetype) {}
     fn base((): (), archetype: &mut Archetype) -> ColumnPtr<Entity> {
         Self::base_shared((), archetype)
     }
@@ -312,6 +329,7 @@ macro_rules! tuple_fetch {
             type Item<'w> = ($($t::Item<'w>,)+);
             type Key = ($($t::Key,)+);
             type State = ($($t::State,)+);
+            type Columns = ($($t::Columns,)+);
             type Ptr = ($($t::Ptr,)+);
 
             fn init(components: &mut Components) -> Self::State {
@@ -329,8 +347,13 @@ macro_rules! tuple_fetch {
                 ($($t::dangling(),)+)
             }
             #[allow(non_snake_case)]
-            fn base(state: Self::State, archetype: &mut Archetype) -> Self::Ptr {
+            fn columns(state: Self::State, archetype: &Archetype) -> Self::Columns {
                 let ($($s,)+) = state;
+                ($($t::columns($s, archetype),)+)
+            }
+            #[allow(non_snake_case)]
+            fn base(columns: Self::Columns, archetype: &mut Archetype) -> Self::Ptr {
+                let ($($s,)+) = columns;
                 ($($t::base($s, archetype),)+)
             }
             #[inline(always)]
@@ -345,8 +368,8 @@ macro_rules! tuple_fetch {
         // SAFETY: every element is read-only and `base_shared` forwards element by element.
         unsafe impl<$($t: ReadOnlyFetch),+> ReadOnlyFetch for ($($t,)+) {
             #[allow(non_snake_case)]
-            fn base_shared(state: Self::State, archetype: &Archetype) -> Self::Ptr {
-                let ($($s,)+) = state;
+            fn base_shared(columns: Self::Columns, archetype: &Archetype) -> Self::Ptr {
+                let ($($s,)+) = columns;
                 ($($t::base_shared($s, archetype),)+)
             }
         }

@@ -23,13 +23,17 @@ use crate::fetch::{Fetch, ReadOnlyFetch};
 use crate::filter::Filter;
 use crate::world::World;
 
-/// One cached query: its state, access and matched archetypes.
+/// One cached query: its state, access, and each matched archetype with the columns the fetch
+/// found there (a `Vec<(u32, Q::Columns)>`, typed by the query).
 struct CachedQuery {
     state: Box<dyn Any + Send + Sync>,
     access: Access,
-    matched: Vec<u32>,
+    matched: Box<dyn Any + Send + Sync>,
     seen: usize,
 }
+
+/// A matched archetype and where the fetch's columns are in it.
+type Matched<Q> = (u32, <Q as Fetch>::Columns);
 
 /// The world's query cache.
 #[derive(Default)]
@@ -44,7 +48,7 @@ impl QueryCache {
         &mut self,
         components: &mut Components,
         archetypes: &[Archetype],
-    ) -> (&[u32], &Access, Q::State) {
+    ) -> (&[Matched<Q>], &Access, Q::State) {
         let key = TypeId::of::<(Q::Key, F)>();
         let index = match self.index.get(&key) {
             Some(&index) => index,
@@ -57,7 +61,7 @@ impl QueryCache {
                 self.entries.push(CachedQuery {
                     state: Box::new(state),
                     access,
-                    matched: Vec::new(),
+                    matched: Box::new(Vec::<Matched<Q>>::new()),
                     seen: 0,
                 });
                 self.index.insert(key, self.entries.len() - 1);
@@ -65,23 +69,28 @@ impl QueryCache {
             }
         };
         let entry = &mut self.entries[index];
-        for (i, archetype) in archetypes.iter().enumerate().skip(entry.seen) {
-            if entry.access.matches(archetype.set()) {
-                entry.matched.push(i as u32);
-            }
-        }
-        entry.seen = archetypes.len();
         let state = *entry
             .state
             .downcast_ref::<Q::State>()
             .expect("query cache entry holds its own state");
-        (&entry.matched, &entry.access, state)
+        let matched = entry
+            .matched
+            .downcast_mut::<Vec<Matched<Q>>>()
+            .expect("query cache entry holds its own matches");
+        for (i, archetype) in archetypes.iter().enumerate().skip(entry.seen) {
+            if entry.access.matches(archetype.set()) {
+                matched.push((i as u32, Q::columns(state, archetype)));
+            }
+        }
+        entry.seen = archetypes.len();
+        (matched, &entry.access, state)
     }
 
     /// The matched archetypes of an up-to-date entry, without touching the cache.
-    fn current<Q: Fetch, F: Filter>(&self, archetypes: usize) -> Option<&[u32]> {
+    fn current<Q: Fetch, F: Filter>(&self, archetypes: usize) -> Option<&[Matched<Q>]> {
         let entry = &self.entries[*self.index.get(&TypeId::of::<(Q::Key, F)>())?];
-        (entry.seen == archetypes).then_some(&entry.matched[..])
+        let matched = entry.matched.downcast_ref::<Vec<Matched<Q>>>()?;
+        (entry.seen == archetypes).then_some(&matched[..])
     }
 }
 
@@ -91,7 +100,7 @@ pub trait BorrowMode<Q: Fetch> {
     ///
     /// # Safety
     /// `archetype` points to a live archetype borrowed as the mode says for the iterator's life.
-    unsafe fn base(state: Q::State, archetype: *mut Archetype) -> Q::Ptr;
+    unsafe fn base(columns: Q::Columns, archetype: *mut Archetype) -> Q::Ptr;
 }
 
 /// Iteration over an exclusively borrowed world (may hand out `&mut T`).
@@ -101,19 +110,19 @@ pub struct Shared;
 
 impl<Q: Fetch> BorrowMode<Q> for Exclusive {
     #[inline]
-    unsafe fn base(state: Q::State, archetype: *mut Archetype) -> Q::Ptr {
+    unsafe fn base(columns: Q::Columns, archetype: *mut Archetype) -> Q::Ptr {
         debug_assert!(!archetype.is_null());
         // SAFETY: the caller guarantees the archetype is live and exclusively borrowed.
-        Q::base(state, unsafe { &mut *archetype })
+        Q::base(columns, unsafe { &mut *archetype })
     }
 }
 
 impl<Q: ReadOnlyFetch> BorrowMode<Q> for Shared {
     #[inline]
-    unsafe fn base(state: Q::State, archetype: *mut Archetype) -> Q::Ptr {
+    unsafe fn base(columns: Q::Columns, archetype: *mut Archetype) -> Q::Ptr {
         debug_assert!(!archetype.is_null());
         // SAFETY: the caller guarantees the archetype is live; only a shared borrow is made.
-        Q::base_shared(state, unsafe { &*archetype })
+        Q::base_shared(columns, unsafe { &*archetype })
     }
 }
 
@@ -121,9 +130,8 @@ impl<Q: ReadOnlyFetch> BorrowMode<Q> for Shared {
 pub struct QueryIter<'w, Q: Fetch, M: BorrowMode<Q> = Exclusive> {
     archetypes: *mut Archetype,
     archetype_count: usize,
-    matched: Cow<'w, [u32]>,
+    matched: Cow<'w, [Matched<Q>]>,
     next_archetype: usize,
-    state: Q::State,
     ptr: Q::Ptr,
     row: usize,
     len: usize,
@@ -131,18 +139,12 @@ pub struct QueryIter<'w, Q: Fetch, M: BorrowMode<Q> = Exclusive> {
 }
 
 impl<'w, Q: Fetch, M: BorrowMode<Q>> QueryIter<'w, Q, M> {
-    fn new(
-        archetypes: *mut Archetype,
-        count: usize,
-        matched: Cow<'w, [u32]>,
-        state: Q::State,
-    ) -> Self {
+    fn new(archetypes: *mut Archetype, count: usize, matched: Cow<'w, [Matched<Q>]>) -> Self {
         Self {
             archetypes,
             archetype_count: count,
             matched,
             next_archetype: 0,
-            state,
             ptr: Q::dangling(),
             row: 0,
             len: 0,
@@ -151,12 +153,7 @@ impl<'w, Q: Fetch, M: BorrowMode<Q>> QueryIter<'w, Q, M> {
     }
 
     fn empty() -> Self {
-        Self::new(
-            std::ptr::null_mut(),
-            0,
-            Cow::Borrowed(&[]),
-            Q::State::default(),
-        )
+        Self::new(std::ptr::null_mut(), 0, Cow::Borrowed(&[]))
     }
 
     fn rows_left(&self) -> usize {
@@ -164,7 +161,7 @@ impl<'w, Q: Fetch, M: BorrowMode<Q>> QueryIter<'w, Q, M> {
             .iter()
             // SAFETY: matched indices are below `archetype_count`, and the archetypes are live
             // for `'w`; only the length is read.
-            .map(|&i| unsafe { (*self.archetypes.add(i as usize)).len() })
+            .map(|&(i, _)| unsafe { (*self.archetypes.add(i as usize)).len() })
             .sum();
         later + (self.len - self.row)
     }
@@ -184,14 +181,14 @@ impl<'w, Q: Fetch, M: BorrowMode<Q>> Iterator for QueryIter<'w, Q, M> {
                 // row is yielded once.
                 return Some(unsafe { Q::get(self.ptr, row) });
             }
-            let &index = self.matched.get(self.next_archetype)?;
+            let &(index, columns) = self.matched.get(self.next_archetype)?;
             self.next_archetype += 1;
             debug_assert!((index as usize) < self.archetype_count);
             // SAFETY: `index` is a valid archetype index (the cache only records existing ones),
             // so the pointer is in bounds of the borrowed archetype slice.
             let archetype = unsafe { self.archetypes.add(index as usize) };
             // SAFETY: the archetype is live and borrowed as `M` says for `'w`.
-            self.ptr = unsafe { M::base(self.state, archetype) };
+            self.ptr = unsafe { M::base(columns, archetype) };
             // SAFETY: as above; only the length is read.
             self.len = unsafe { (*archetype).len() };
             self.row = 0;
@@ -221,17 +218,12 @@ impl World {
     /// Panics as [`World::query`] does.
     pub fn query_filtered<Q: Fetch, F: Filter>(&mut self) -> QueryIter<'_, Q> {
         let (components, archetypes, queries, active) = self.query_parts();
-        let (matched, access, state) = queries.entry::<Q, F>(components, archetypes);
+        let (matched, access, _) = queries.entry::<Q, F>(components, archetypes);
         if let Some(active) = active {
             active.check_query(access, type_name::<Q>(), components);
         }
         let count = archetypes.len();
-        QueryIter::new(
-            archetypes.as_mut_ptr(),
-            count,
-            Cow::Borrowed(matched),
-            state,
-        )
+        QueryIter::new(archetypes.as_mut_ptr(), count, Cow::Borrowed(matched))
     }
 
     /// The items `Q` fetches for one entity; `None` when it is dead or does not match.
@@ -248,7 +240,8 @@ impl World {
         if !access.matches(archetype.set()) {
             return None;
         }
-        let ptr = Q::base(state, archetype);
+        let columns = Q::columns(state, archetype);
+        let ptr = Q::base(columns, archetype);
         // SAFETY: `ptr` comes from this entity's archetype, borrowed through `&mut self` for the
         // item's life; the row is the entity's row, in bounds.
         Some(unsafe { Q::get(ptr, location.row as usize) })
@@ -285,14 +278,17 @@ impl World {
                 }
                 access.assert_no_conflict(type_name::<Q>(), components);
                 Cow::Owned(
-                    (0..archetypes.len() as u32)
-                        .filter(|&i| access.matches(archetypes[i as usize].set()))
+                    archetypes
+                        .iter()
+                        .enumerate()
+                        .filter(|(_, a)| access.matches(a.set()))
+                        .map(|(i, a)| (i as u32, Q::columns(state, a)))
                         .collect(),
                 )
             }
         };
         // The shared mode only ever makes shared references from this pointer.
         let base = archetypes.as_ptr().cast_mut();
-        QueryIter::new(base, archetypes.len(), matched, state)
+        QueryIter::new(base, archetypes.len(), matched)
     }
 }

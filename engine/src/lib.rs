@@ -8,6 +8,7 @@ pub mod asset;
 pub mod building;
 pub mod geom;
 pub mod mesh;
+pub mod progress;
 pub mod scene;
 
 // The Vulkan wrapper: the one module allowed to call `ash` (raw Vulkan is `unsafe` FFI). Every
