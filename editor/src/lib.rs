@@ -4,6 +4,8 @@
 //! issue. Until then the program checks the one thing every later piece needs — a working
 //! Vulkan driver — and says plainly what is not built yet.
 
+pub mod progress_bar;
+
 use std::fmt::Write as _;
 
 use walkedit_engine::render::{clear_and_read_back, GpuContext, GpuOptions, RenderError};
