@@ -4,7 +4,9 @@
 //! issue. Until then the program checks the one thing every later piece needs — a working
 //! Vulkan driver — and says plainly what is not built yet.
 
+pub mod cli;
 pub mod progress_bar;
+pub mod stats;
 
 use std::fmt::Write as _;
 
@@ -33,27 +35,28 @@ pub fn startup_report() -> Result<String, RenderError> {
     Ok(report)
 }
 
+/// Opens the editor window on `scene`, or on the embedded default building.
+///
+/// Until the window exists this checks the Vulkan driver and reports what is missing.
+#[must_use]
+pub fn open_window(scene: Option<&std::path::Path>) -> std::process::ExitCode {
+    if let Some(scene) = scene {
+        println!("scene: {}", scene.display());
+    }
+    match startup_report() {
+        Ok(report) => {
+            print!("{report}");
+            std::process::ExitCode::SUCCESS
+        }
+        Err(error) => {
+            eprintln!("walkedit: {error}");
+            std::process::ExitCode::from(1)
+        }
+    }
+}
+
 /// The command-line entry point; returns the process exit status.
 #[must_use]
 pub fn main_with_args(args: &[String]) -> std::process::ExitCode {
-    match args.first().map(String::as_str) {
-        Some("--help" | "-h") => {
-            println!("usage: walkedit [SCENE]\n\nOpens the editor on SCENE, or on the embedded default building.");
-            std::process::ExitCode::SUCCESS
-        }
-        Some("--version" | "-V") => {
-            println!("walkedit {}", env!("CARGO_PKG_VERSION"));
-            std::process::ExitCode::SUCCESS
-        }
-        _ => match startup_report() {
-            Ok(report) => {
-                print!("{report}");
-                std::process::ExitCode::SUCCESS
-            }
-            Err(error) => {
-                eprintln!("walkedit: {error}");
-                std::process::ExitCode::from(1)
-            }
-        },
-    }
+    cli::run(args)
 }

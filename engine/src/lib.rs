@@ -6,6 +6,7 @@
 
 pub mod asset;
 pub mod building;
+pub mod database;
 pub mod geom;
 pub mod mesh;
 pub mod progress;

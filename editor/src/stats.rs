@@ -1,0 +1,68 @@
+//! `walkedit stats SCENE [--json]`: load and preprocess a scene, print counts and stage times.
+
+use std::path::Path;
+use std::process::ExitCode;
+
+use walkedit_engine::database::{load_path, Counts, LoadReport};
+
+use crate::progress_bar::ProgressBar;
+
+/// The report as JSON: `{"counts": {...}, "stages": [{"name", "seconds"}], "total_seconds"}`.
+#[must_use]
+pub fn to_json(counts: &Counts, report: &LoadReport, warnings: usize) -> serde_json::Value {
+    serde_json::json!({
+        "counts": {
+            "objects": counts.objects,
+            "classes": counts.classes,
+            "triangles": counts.triangles(),
+            "object_triangles": counts.object_triangles,
+            "structure_triangles": counts.structure_triangles,
+            "storeys": counts.storeys,
+            "cells": counts.cells,
+            "portals": counts.portals,
+        },
+        "stages": report.stages.iter().map(|s| serde_json::json!({
+            "name": s.name,
+            "seconds": s.elapsed.as_secs_f64(),
+        })).collect::<Vec<_>>(),
+        "total_seconds": report.total_seconds(),
+        "warnings": warnings,
+    })
+}
+
+/// Runs the subcommand.
+#[must_use]
+pub fn run(scene: &Path, json: bool) -> ExitCode {
+    let mut bar = ProgressBar::stderr();
+    let (db, report) = match load_path(scene, &mut bar) {
+        Ok(loaded) => loaded,
+        Err(e) => {
+            eprintln!("walkedit: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    for w in &db.warnings {
+        eprintln!("warning: {w}");
+    }
+    let counts = db.counts();
+    if json {
+        println!("{}", to_json(&counts, &report, db.warnings.len()));
+    } else {
+        println!("objects    {:>10}", counts.objects);
+        println!("classes    {:>10}", counts.classes);
+        println!(
+            "triangles  {:>10}  ({} objects, {} structure)",
+            counts.triangles(),
+            counts.object_triangles,
+            counts.structure_triangles
+        );
+        println!("storeys    {:>10}", counts.storeys);
+        println!("cells      {:>10}", counts.cells);
+        println!("portals    {:>10}", counts.portals);
+        for s in &report.stages {
+            println!("{:<24} {:>8.3} s", s.name, s.elapsed.as_secs_f64());
+        }
+        println!("{:<24} {:>8.3} s", "total", report.total_seconds());
+    }
+    ExitCode::SUCCESS
+}

@@ -1,0 +1,94 @@
+//! The world database: everything loaded from a scene, ready for the systems.
+//!
+//! Loading runs in named, timed stages (see [`load`]): read and parse the scene files, build
+//! the object classes (OBJ files or primitives), place the instances, extrude the structure
+//! from the floor plans, build cells and portals, then the spatial index. Every failure is a
+//! [`LoadError`] naming `file:line:column`.
+
+mod class;
+mod error;
+mod load;
+
+use glam::Affine3A;
+
+pub use class::{build_classes, Class, MeshOverride};
+pub use error::LoadError;
+pub use load::{load_path, load_scene, LoadReport};
+
+use crate::geom::Aabb;
+use crate::scene::{Scene, SourcePos};
+
+/// One placed object (a furniture instance).
+#[derive(Clone, Debug)]
+pub struct Instance {
+    /// The unique instance name.
+    pub name: String,
+    /// Index into [`WorldDb::classes`].
+    pub class: usize,
+    /// World from local.
+    pub placement: Affine3A,
+    /// World bounds (the class bounds transformed).
+    pub bounds: Aabb,
+    /// The `instance` statement (writeback replaces it).
+    pub at: SourcePos,
+}
+
+/// Counts of what a database holds.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Counts {
+    /// Object instances.
+    pub objects: usize,
+    /// Object classes.
+    pub classes: usize,
+    /// Triangles of all instances (each instance counts its class's triangles).
+    pub object_triangles: usize,
+    /// Triangles of the structure.
+    pub structure_triangles: usize,
+    /// Storeys.
+    pub storeys: usize,
+    /// Cells.
+    pub cells: usize,
+    /// Portals.
+    pub portals: usize,
+}
+
+impl Counts {
+    /// All triangles: objects and structure.
+    #[must_use]
+    pub fn triangles(&self) -> usize {
+        self.object_triangles + self.structure_triangles
+    }
+}
+
+/// A loaded scene: classes, instances, and where everything came from.
+#[derive(Debug)]
+pub struct WorldDb {
+    /// The parsed scene: its files and statements.
+    pub scene: Scene,
+    /// Object classes in declaration order.
+    pub classes: Vec<Class>,
+    /// Instances in statement order.
+    pub instances: Vec<Instance>,
+    /// Non-fatal problems met while loading, as `file:line:column: reason`.
+    pub warnings: Vec<String>,
+}
+
+impl WorldDb {
+    /// What the database holds.
+    #[must_use]
+    pub fn counts(&self) -> Counts {
+        Counts {
+            objects: self.instances.len(),
+            classes: self.classes.len(),
+            object_triangles: self
+                .instances
+                .iter()
+                .map(|i| self.classes[i.class].mesh.triangle_count())
+                .sum(),
+            structure_triangles: 0,
+            storeys: self.scene.ast.storeys.len(),
+            cells: 0,
+            portals: 0,
+        }
+    }
+}
