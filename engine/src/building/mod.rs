@@ -1,3 +1,28 @@
 //! The building: floor plans, the structure extruded from them, and cells and portals.
 
 pub mod plan;
+
+pub mod assemble;
+pub mod cells;
+pub mod elevator;
+mod emit;
+pub mod error;
+pub mod grid;
+mod locate;
+mod network;
+mod planar;
+pub mod portals;
+mod rooms;
+pub mod slabs;
+pub mod stairs;
+pub mod structure;
+mod triangulate;
+pub mod validate;
+pub mod walls;
+
+pub use assemble::{build, BuiltBuilding};
+pub use cells::{Cell, CellGraph, CellId};
+pub use elevator::Platform;
+pub use error::{PlanError, PlanWarning};
+pub use portals::{Portal, PortalId, PortalKind};
+pub use structure::{PieceKind, Structure, StructurePiece};

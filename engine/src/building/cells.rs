@@ -1,0 +1,208 @@
+//! Cells and portals (thesis §3.2.5, DESIGN §7): the rooms of the building and the openings
+//! between them, for visibility (walk portals from the eye's cell) and for the cell-based
+//! search of implicit grouping.
+//!
+//! # Cells from plans
+//! Per storey, the wall centre lines, the opening segments (as tagged constraints), the slab
+//! outlines and a frame 1 m around the whole building go into a constrained Delaunay
+//! triangulation ([`super::rooms`]). Faces whose centroid lies on a slab are indoors; indoor
+//! faces are flood-filled across every edge that is not a wall or an opening, and each
+//! connected set is a room cell, `<storey>.cell<i>`. Everything else of the storey — the
+//! triangulated faces off the slabs and all of the plane beyond the frame — is one
+//! **outdoors cell per storey**, `<storey>.outdoors` ([`Cell::outdoors`]), so exterior doors
+//! and windows are portals like any other. Outdoors cells of different storeys are not joined
+//! to each other.
+//!
+//! A cell's volume is its plan triangles times the storey's height range `[z, z + height)`
+//! (the slab of the storey above lies at the top of that range). Heights are half-open, so a
+//! box resting on a floor is in the storey of that floor only.
+//!
+//! Portals: each door or window whose two sides lie in different cells (the quad of its cut,
+//! in the wall's centre plane); each hole, and each elevator shaft's footprint on the storeys
+//! it passes through, joins the cell below (at the rectangle's centre, on the storey below)
+//! and the cell above (on the hole's storey), as the rectangle at the upper floor's height.
+//!
+//! # Grid cells
+//! [`CellGraph::grid`] covers scenes without plans with box cells and [`PortalKind::Open`]
+//! portals between face neighbours.
+//!
+//! The fields are public for reading; build a graph only through the constructors, which also
+//! build the point-location bins and the adjacency lists.
+
+use glam::{Vec2, Vec3};
+
+use super::error::{PlanError, PlanWarning};
+use super::locate::Layer;
+use super::plan::Storey;
+use super::portals::{Portal, PortalId};
+use crate::geom::Aabb;
+
+/// Index of a cell in [`CellGraph::cells`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct CellId(pub u32);
+
+impl CellId {
+    /// The index as `usize`.
+    #[must_use]
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+/// A cell: a room of a storey, a storey's outdoors, or a box of a grid.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Cell {
+    /// `<storey>.cell<i>`, `<storey>.outdoors` or `grid.cell<i>`.
+    pub name: String,
+    /// Index of its storey in the plan (the z-slice for grid cells).
+    pub storey: usize,
+    /// Its plan area as counter-clockwise triangles (for outdoors: the part inside the frame).
+    pub triangles: Vec<[Vec2; 3]>,
+    /// Its box: the triangles' extent, from the floor to the storey's top.
+    pub bounds: Aabb,
+    /// Whether this is a storey's outdoors cell (which also holds everything beyond the frame).
+    pub outdoors: bool,
+}
+
+impl Cell {
+    /// The plan area of its triangles.
+    #[must_use]
+    pub fn area(&self) -> f32 {
+        self.triangles
+            .iter()
+            .map(|t| (t[1] - t[0]).perp_dot(t[2] - t[0]).abs() * 0.5)
+            .sum()
+    }
+}
+
+/// Cells joined by portals.
+#[derive(Clone, Debug, Default)]
+pub struct CellGraph {
+    /// The cells.
+    pub cells: Vec<Cell>,
+    /// The portals.
+    pub portals: Vec<Portal>,
+    /// Point-location layers.
+    layers: Vec<Layer>,
+    /// For each cell, its portals and the cells beyond them, by portal id.
+    adjacency: Vec<Vec<(PortalId, CellId)>>,
+}
+
+impl CellGraph {
+    /// A graph of `cells` and `portals` located through `layers`.
+    #[must_use]
+    pub(crate) fn assemble(cells: Vec<Cell>, portals: Vec<Portal>, layers: Vec<Layer>) -> Self {
+        let mut adjacency = vec![Vec::new(); cells.len()];
+        for (i, p) in portals.iter().enumerate() {
+            let id = PortalId(u32::try_from(i).unwrap_or(u32::MAX));
+            if let Some(list) = adjacency.get_mut(p.a.index()) {
+                list.push((id, p.b));
+            }
+            if p.b != p.a {
+                if let Some(list) = adjacency.get_mut(p.b.index()) {
+                    list.push((id, p.a));
+                }
+            }
+        }
+        Self {
+            cells,
+            portals,
+            layers,
+            adjacency,
+        }
+    }
+
+    /// The cells and portals of a building's plans, and the plans' warnings.
+    ///
+    /// # Errors
+    /// The first plan statement that cannot be built (see [`super::validate`] and
+    /// [`super::network`]).
+    pub fn from_storeys(storeys: &[Storey]) -> Result<(CellGraph, Vec<PlanWarning>), PlanError> {
+        let mut prepared = super::assemble::prepare(storeys)?;
+        let graph = super::rooms::storey_cells(&mut prepared)?;
+        Ok((graph, prepared.warnings))
+    }
+
+    /// The cell with this name.
+    #[must_use]
+    pub fn find(&self, name: &str) -> Option<CellId> {
+        self.cells
+            .iter()
+            .position(|c| c.name == name)
+            .and_then(|i| u32::try_from(i).ok())
+            .map(CellId)
+    }
+
+    /// The cell holding `p`: the layer (storey) whose height range holds `p.z` — the highest
+    /// floor at or below it —, then the triangle holding `(p.x, p.y)` (the lowest cell id on a
+    /// shared edge), else that storey's outdoors. `None` above and below every storey, and off
+    /// a grid.
+    #[must_use]
+    pub fn cell_at(&self, p: Vec3) -> Option<CellId> {
+        let pick = |closed_top: bool| {
+            self.layers
+                .iter()
+                .filter(|l| l.holds_z(p.z) || (closed_top && p.z == l.z1))
+                .fold(None::<&Layer>, |best, l| match best {
+                    Some(b) if b.z0 >= l.z0 => Some(b),
+                    _ => Some(l),
+                })
+        };
+        pick(false)
+            .or_else(|| pick(true))
+            .and_then(|l| l.locate(p.truncate()))
+    }
+
+    /// Every cell whose volume the box touches (boundaries included, except that a box resting
+    /// exactly on a storey's top is not in that storey), ascending ids.
+    #[must_use]
+    pub fn cells_touching(&self, b: &Aabb) -> Vec<CellId> {
+        if b.is_empty() || b.min.is_nan() || b.max.is_nan() {
+            return Vec::new();
+        }
+        let mut out = Vec::new();
+        for l in &self.layers {
+            if b.min.z < l.z1 && b.max.z >= l.z0 {
+                l.touching(b.min.truncate(), b.max.truncate(), &mut out);
+            }
+        }
+        out.sort_unstable();
+        out.dedup();
+        out
+    }
+
+    /// The portals of cell `c` and the cells beyond them, by ascending portal id.
+    pub fn neighbours(&self, c: CellId) -> impl Iterator<Item = (PortalId, CellId)> + '_ {
+        self.adjacency
+            .get(c.index())
+            .map_or(&[][..], Vec::as_slice)
+            .iter()
+            .copied()
+    }
+
+    /// Which cells can be reached from `c` through portals (`c` itself included), by cell index.
+    #[must_use]
+    pub fn reachable_from(&self, c: CellId) -> Vec<bool> {
+        let mut seen = vec![false; self.cells.len()];
+        if c.index() >= seen.len() {
+            return seen;
+        }
+        seen[c.index()] = true;
+        let mut stack = vec![c];
+        while let Some(x) = stack.pop() {
+            for (_, y) in self.neighbours(x) {
+                if !seen[y.index()] {
+                    seen[y.index()] = true;
+                    stack.push(y);
+                }
+            }
+        }
+        seen
+    }
+
+    /// The number of layers (storeys, or z-slices of a grid).
+    #[must_use]
+    pub fn layer_count(&self) -> usize {
+        self.layers.len()
+    }
+}
