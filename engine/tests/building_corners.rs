@@ -194,3 +194,25 @@ fn openings_are_cut_through_and_their_reveals_closed() {
     assert_eq!(across(5.0, 2.7), 0, "the window reaches the wall top");
     assert_eq!(across(2.5, 1.5), 2, "between the openings");
 }
+
+#[test]
+fn sharp_corners_are_mitred_inside_and_bevelled_outside() {
+    // Two walls meeting at 20°: the inner mitre lies 0.58 m out along the bisector, the outer
+    // mitre would reach as far behind the node and is bevelled instead.
+    let mut p = Plan::new("s", 0.0, 3.0, 1);
+    let (c, s) = (20f32.to_radians().cos(), 20f32.to_radians().sin());
+    p.wall(0.0, 0.0, 4.0, 0.0);
+    p.wall(0.0, 0.0, 4.0 * c, 4.0 * s);
+    let m = walls(p.done());
+    check_vertical(
+        &m,
+        &[
+            (-0.01, 0.0),
+            (0.45, 0.09),
+            (0.3, 0.05),
+            (1.0, 0.08),
+            (0.52, 0.1),
+        ],
+        &[(-0.03, 0.0), (0.7, 0.13), (1.0, 0.2), (-0.05, -0.05)],
+    );
+}

@@ -128,3 +128,80 @@ fn one_room_walls_are_closed_with_the_door_cut() {
     assert!((ceiling.bounds().max.z - 3.0).abs() < 1e-6);
     assert!((volume(ceiling) - 24.0 * 0.2).abs() < 1e-3);
 }
+
+/// The same room with its slab drawn to the walls' outer or inner faces.
+fn one_room_with_slab(
+    x0: f32,
+    y0: f32,
+    x1: f32,
+    y1: f32,
+) -> walkedit_engine::building::plan::Storey {
+    let mut p = Plan::new("ground", 0.0, 3.0, 1);
+    p.room(0.0, 0.0, 6.0, 4.0);
+    p.door(2.0, 0.0, 3.0, 0.0, 2.1);
+    p.slab(x0, y0, x1, y1);
+    p.done()
+}
+
+#[test]
+fn slabs_drawn_to_the_wall_faces_give_the_same_room() {
+    for (slab, what) in [
+        ([-0.1, -0.1, 6.1, 4.1], "outer faces"),
+        ([0.1, 0.1, 5.9, 3.9], "inner faces"),
+    ] {
+        let storeys = [one_room_with_slab(slab[0], slab[1], slab[2], slab[3])];
+        let (g, warnings) = CellGraph::from_storeys(&storeys).expect("builds");
+        assert!(warnings.is_empty(), "{what}: {warnings:?}");
+        assert_eq!(
+            g.cells.len(),
+            2,
+            "{what}: {:?}",
+            g.cells
+                .iter()
+                .map(|c| (&c.name, c.area()))
+                .collect::<Vec<_>>()
+        );
+        let room = g.find("ground.cell0").unwrap();
+        assert!((g.cells[room.index()].area() - 24.0).abs() < 1e-3, "{what}");
+        assert_eq!(g.portals.len(), 1, "{what}: {:?}", g.portals);
+        assert_eq!(g.portals[0].kind, PortalKind::Door);
+        assert_eq!(
+            g.cell_at(Vec3::new(3.0, -0.05, 1.0)),
+            g.find("ground.outdoors"),
+            "{what}"
+        );
+        assert_eq!(g.cell_at(Vec3::new(3.0, 0.05, 1.0)), Some(room), "{what}");
+    }
+}
+
+#[test]
+fn an_open_deck_meets_the_outdoors_through_an_open_portal() {
+    let mut p = Plan::new("ground", 0.0, 3.0, 1);
+    p.wall(0.0, 4.0, 0.0, 0.0);
+    p.wall(0.0, 0.0, 6.0, 0.0);
+    p.wall(6.0, 0.0, 6.0, 4.0);
+    let slab = p.slab(0.0, 0.0, 6.0, 4.0);
+    let storeys = [p.done()];
+    let (g, warnings) = CellGraph::from_storeys(&storeys).expect("builds");
+    assert!(warnings.is_empty(), "{warnings:?}");
+    let deck = g.find("ground.cell0").unwrap();
+    let out = g.find("ground.outdoors").unwrap();
+    assert_eq!(g.cells.len(), 2);
+    assert_eq!(g.portals.len(), 1, "{:?}", g.portals);
+    let open = &g.portals[0];
+    assert_eq!(open.kind, PortalKind::Open);
+    assert_eq!((open.a, open.b, open.at), (deck, out, slab));
+    let quad = [
+        Vec3::new(0.0, 4.0, 0.0),
+        Vec3::new(6.0, 4.0, 0.0),
+        Vec3::new(6.0, 4.0, 2.8),
+        Vec3::new(0.0, 4.0, 2.8),
+    ];
+    assert!(
+        same_corners(&open.polygon, &quad, 1e-5),
+        "{:?}",
+        open.polygon
+    );
+    assert!(open.normal().y > 0.99, "from the deck out");
+    assert!(g.reachable_from(deck)[out.index()]);
+}

@@ -8,7 +8,7 @@ use std::time::Instant;
 
 use building_support::Plan;
 use walkedit_engine::building::plan::Storey;
-use walkedit_engine::building::{build, CellId, PortalKind};
+use walkedit_engine::building::{build, CellGraph, CellId, PortalKind};
 
 const N: usize = 12;
 const SIDE: f32 = 3.0;
@@ -65,6 +65,15 @@ fn a_plan_of_three_hundred_walls_builds() {
     }
     let b = last.unwrap();
     times.sort_by(f64::total_cmp);
+    let mut cell_times = Vec::new();
+    for _ in 0..5 {
+        let t = Instant::now();
+        let (g, _) = CellGraph::from_storeys(&storeys).expect("builds");
+        cell_times.push(t.elapsed().as_secs_f64() * 1e3);
+        assert_eq!(g.cells.len(), N * N + 1);
+    }
+    cell_times.sort_by(f64::total_cmp);
+    println!("cells and portals alone: median {:.2} ms", cell_times[2]);
     println!(
         "build of {} walls, {} openings: median {:.2} ms (min {:.2} ms); {} pieces, {} triangles, {} cells, {} portals",
         storeys[0].walls.len(),

@@ -5,25 +5,30 @@
 //! # Cells from plans
 //! Per storey, the wall centre lines, the opening segments (as tagged constraints), the slab
 //! outlines and a frame 1 m around the whole building go into a constrained Delaunay
-//! triangulation ([`super::rooms`]). Faces whose centroid lies on a slab are indoors; indoor
-//! faces are flood-filled across every edge that is not a wall or an opening, and each
-//! connected set is a room cell, `<storey>.cell<i>`. Everything else of the storey — the
-//! triangulated faces off the slabs and all of the plane beyond the frame — is one
-//! **outdoors cell per storey**, `<storey>.outdoors` ([`Cell::outdoors`]), so exterior doors
-//! and windows are portals like any other. Outdoors cells of different storeys are not joined
-//! to each other.
+//! triangulation (spade, via the `triangulate` module). A face is indoors when it lies on a slab, or when
+//! walls and openings close it off from the frame (so a slab drawn to the walls' inner faces
+//! still gives rooms reaching the centre lines). Indoor faces are flood-filled across every
+//! edge that is not a wall or an opening, and each connected set is a room cell,
+//! `<storey>.cell<i>`, numbered in the order the triangulation lists their first faces. A set
+//! that is open to the frame and lies wholly under the walls (the strip of a slab drawn to the
+//! walls' outer faces) is not a room. Everything else of the storey — the triangulated faces
+//! off the slabs and all of the plane beyond the frame — is one **outdoors cell per storey**,
+//! `<storey>.outdoors` ([`Cell::outdoors`]), so exterior doors and windows are portals like
+//! any other. Outdoors cells of different storeys are not joined to each other.
 //!
 //! A cell's volume is its plan triangles times the storey's height range `[z, z + height)`
 //! (the slab of the storey above lies at the top of that range). Heights are half-open, so a
 //! box resting on a floor is in the storey of that floor only.
 //!
-//! Portals: each door or window whose two sides lie in different cells (the quad of its cut,
-//! in the wall's centre plane); each hole, and each elevator shaft's footprint on the storeys
-//! it passes through, joins the cell below (at the rectangle's centre, on the storey below)
-//! and the cell above (on the hole's storey), as the rectangle at the upper floor's height.
+//! Portals ([`super::PortalKind`]): each door or window whose two sides lie in different cells (the
+//! quad of its cut, in the wall's centre plane); each straight run of slab edge where a room
+//! meets the outdoors without a wall (an open deck; floor to the underside of the slab above);
+//! each hole, and each elevator shaft's footprint on the storeys it passes through, joining
+//! the cell below (at the rectangle's centre, on the storey below) and the cell above (on the
+//! hole's storey), as the rectangle at the upper floor's height.
 //!
 //! # Grid cells
-//! [`CellGraph::grid`] covers scenes without plans with box cells and [`PortalKind::Open`]
+//! [`CellGraph::grid`] covers scenes without plans with box cells and [`super::PortalKind::Open`]
 //! portals between face neighbours.
 //!
 //! The fields are public for reading; build a graph only through the constructors, which also
@@ -115,8 +120,8 @@ impl CellGraph {
     /// The cells and portals of a building's plans, and the plans' warnings.
     ///
     /// # Errors
-    /// The first plan statement that cannot be built (see [`super::validate`] and
-    /// [`super::network`]).
+    /// The first plan statement that cannot be built (see the `validate` module and
+    /// the wall network).
     pub fn from_storeys(storeys: &[Storey]) -> Result<(CellGraph, Vec<PlanWarning>), PlanError> {
         let mut prepared = super::assemble::prepare(storeys)?;
         let graph = super::rooms::storey_cells(&mut prepared)?;

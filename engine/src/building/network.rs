@@ -17,8 +17,11 @@
 //! points, so the footprints of all arms tile the junction without gaps or overlaps (an L gets
 //! a diagonal mitre, a T a square notch filled by the stem, an X four quarter squares). Where
 //! a reflex mitre would reach farther than four half-thicknesses from the node it is bevelled
-//! (the [`Gap`] triangle between the two face points closes it); acute mitres that far out are
-//! clamped. Collinear arms of different thickness meet in a step face (also a [`Gap`]).
+//! (the [`Gap`] triangle between the two face points closes it). An acute mitre (the inner
+//! corner of two walls meeting at a sharp angle) is kept as long as it lies within half of both
+//! wall pieces; beyond that — very sharp angles on short walls — it is pulled back towards the
+//! node and the two walls overlap a little there. Collinear arms of different thickness meet
+//! in a step face (also a [`Gap`]).
 //!
 //! Along each wall piece, the straight part `[ta, tb]` (full thickness on both faces) lies
 //! between the two end fans; openings are cut in the straight part only, so an opening drawn
@@ -101,6 +104,8 @@ pub(crate) struct Arm {
     pub dir: DVec2,
     /// Half the thickness.
     pub half: f64,
+    /// Length of the wall piece.
+    pub len: f64,
     /// Angle of `dir`.
     pub angle: f64,
     /// Corner point on the arm's left face (seen looking along `dir`).
@@ -369,6 +374,7 @@ impl Network {
                     sub: k,
                     dir,
                     half: s.half,
+                    len: s.len,
                     angle: dir.y.atan2(dir.x),
                     left: DVec2::ZERO,
                     right: DVec2::ZERO,
@@ -405,14 +411,25 @@ impl Network {
                 } else {
                     let t = cross(rj - li, aj.dir) / denom;
                     let x = li + ai.dir * t;
-                    let limit = MITRE_LIMIT * ai.half.max(aj.half);
-                    let reach = (x - p).length();
-                    if reach <= limit {
-                        (x, x)
-                    } else if gap > std::f64::consts::PI {
-                        (li, rj)
+                    if gap > std::f64::consts::PI {
+                        let limit = MITRE_LIMIT * ai.half.max(aj.half);
+                        if (x - p).length() <= limit {
+                            (x, x)
+                        } else {
+                            (li, rj)
+                        }
                     } else {
-                        let c = p + (x - p) * (limit / reach);
+                        // Keep the inner corner within half of each piece.
+                        let along_i = (x - p).dot(ai.dir);
+                        let along_j = (x - p).dot(aj.dir);
+                        let mut k: f64 = 1.0;
+                        if along_i > 0.5 * ai.len {
+                            k = k.min(0.5 * ai.len / along_i);
+                        }
+                        if along_j > 0.5 * aj.len {
+                            k = k.min(0.5 * aj.len / along_j);
+                        }
+                        let c = p + (x - p) * k;
                         (c, c)
                     }
                 };

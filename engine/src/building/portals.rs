@@ -27,7 +27,8 @@ pub enum PortalKind {
     Window,
     /// A hole in a slab (stairwell, elevator shaft): the hole's rectangle at the upper floor.
     Vertical,
-    /// The shared face of two neighbouring cells of a grid (scenes without plans).
+    /// An opening without a statement: where a room meets the outdoors along a slab edge
+    /// with no wall, or the shared face of two neighbouring cells of a grid.
     Open,
 }
 
@@ -43,7 +44,7 @@ pub struct Portal {
     pub polygon: Vec<Vec3>,
     /// What it is.
     pub kind: PortalKind,
-    /// The statement it comes from (line 0 for grid portals, which have none).
+    /// The statement it comes from (the slab for open edges; line 0 for grid portals).
     pub at: SourcePos,
 }
 

@@ -1,19 +1,30 @@
 //! Rooms by flood fill over each storey's constrained triangulation, and the portals between
 //! them (see [`super::cells`] for the model).
 
+use std::collections::BTreeMap;
+
 use glam::{DVec2, Vec2};
+use spade::handles::{FixedFaceHandle, InnerTag};
 use spade::Triangulation;
 
 use super::assemble::Prepared;
 use super::cells::{Cell, CellGraph, CellId};
 use super::error::{PlanError, PlanWarning};
 use super::locate::Layer;
+use super::network::Network;
 use super::plan::OpeningKind;
-use super::planar::PRect;
+use super::planar::{project, PRect, EPS_PLAN};
 use super::portals::{Portal, PortalKind};
 use super::slabs::SLAB_THICKNESS;
-use super::triangulate::{triangulate, Tag, TaggedSeg};
+use super::triangulate::{triangulate, Planar, Tag, TaggedSeg};
 use crate::geom::Aabb;
+
+/// A straight run of open slab edge: its room, whether it runs along y, and its line's
+/// coordinate in micrometres.
+type RunKey = (CellId, bool, i64);
+/// A piece of a run: its extent along the line, and whether the room is on the side of
+/// higher coordinates.
+type RunPiece = (f64, f64, bool);
 
 fn cell_id(i: usize) -> CellId {
     CellId(u32::try_from(i).unwrap_or(u32::MAX))
@@ -67,6 +78,85 @@ fn storey_segments(p: &Prepared<'_>, s: usize) -> Vec<TaggedSeg> {
     segs
 }
 
+/// Connected sets of the faces marked in `include`, joined across edges that are neither walls
+/// nor openings; each set in order of its first face, faces in discovery order.
+fn flood(planar: &Planar, include: &[bool]) -> (Vec<usize>, Vec<Vec<usize>>) {
+    let cdt = &planar.cdt;
+    let mut set = vec![usize::MAX; include.len()];
+    let mut sets: Vec<Vec<usize>> = Vec::new();
+    for f in cdt.inner_faces() {
+        let fi = f.fix().index();
+        if !include[fi] || set[fi] != usize::MAX {
+            continue;
+        }
+        let r = sets.len();
+        set[fi] = r;
+        let mut members = vec![fi];
+        let mut stack = vec![f.fix()];
+        while let Some(h) = stack.pop() {
+            for e in cdt.face(h).adjacent_edges() {
+                if matches!(planar.tag(e.fix()), Some(Tag::Wall(_) | Tag::Opening(_))) {
+                    continue;
+                }
+                let Some(nb) = e.rev().face().as_inner() else {
+                    continue;
+                };
+                let ni = nb.fix().index();
+                if include[ni] && set[ni] == usize::MAX {
+                    set[ni] = r;
+                    members.push(ni);
+                    stack.push(nb.fix());
+                }
+            }
+        }
+        sets.push(members);
+    }
+    (set, sets)
+}
+
+/// Whether a region lies wholly within the thickness of the walls: thin (twice its area over
+/// its boundary length at most the largest half thickness) and with every face's centroid
+/// inside some wall piece's band.
+fn under_walls(
+    planar: &Planar,
+    net: &Network,
+    members: &[usize],
+    handle: &[Option<FixedFaceHandle<InnerTag>>],
+    centroid: &[DVec2],
+    max_half: f64,
+) -> bool {
+    let cdt = &planar.cdt;
+    let mut mine = vec![false; centroid.len()];
+    for &fi in members {
+        mine[fi] = true;
+    }
+    let (mut area, mut boundary) = (0.0, 0.0);
+    for h in members.iter().filter_map(|&fi| handle[fi]) {
+        let f = cdt.face(h);
+        area += f.area();
+        for e in f.adjacent_edges() {
+            if !e
+                .rev()
+                .face()
+                .as_inner()
+                .is_some_and(|g| mine[g.fix().index()])
+            {
+                boundary += e.length_2().sqrt();
+            }
+        }
+    }
+    if boundary <= 0.0 || 2.0 * area / boundary > max_half + EPS_PLAN {
+        return false;
+    }
+    members.iter().all(|&fi| {
+        let c = centroid[fi];
+        net.subs.iter().any(|sub| {
+            let (t, d) = project(c, sub.p0, sub.at(sub.len, 0.0));
+            t >= -EPS_PLAN && t <= sub.len + EPS_PLAN && d <= sub.half + EPS_PLAN
+        })
+    })
+}
+
 /// The cells and portals of all storeys.
 ///
 /// # Errors
@@ -98,44 +188,49 @@ pub(crate) fn storey_cells(p: &mut Prepared<'_>) -> Result<CellGraph, PlanError>
         let cdt = &planar.cdt;
         let slabs: Vec<PRect> = st.slabs.iter().map(PRect::of).collect();
         let nf = cdt.num_all_faces();
-        let mut inside = vec![false; nf];
+        let mut on_slab = vec![false; nf];
         let mut tri: Vec<Option<[Vec2; 3]>> = vec![None; nf];
-        for f in cdt.inner_faces() {
-            let q = f.positions().map(|v| DVec2::new(v.x, v.y));
-            let c = (q[0] + q[1] + q[2]) / 3.0;
-            inside[f.fix().index()] = slabs.iter().any(|r| r.contains(c, 0.0));
-            tri[f.fix().index()] = Some(q.map(|v| v.as_vec2()));
-        }
-        // Flood fill indoor faces across edges that are not walls or openings.
-        let mut room = vec![usize::MAX; nf];
-        let mut rooms: Vec<Vec<usize>> = Vec::new();
+        let mut centroid = vec![DVec2::ZERO; nf];
+        let mut all = vec![false; nf];
+        let mut handle: Vec<Option<FixedFaceHandle<InnerTag>>> = vec![None; nf];
         for f in cdt.inner_faces() {
             let fi = f.fix().index();
-            if !inside[fi] || room[fi] != usize::MAX {
-                continue;
-            }
-            let r = rooms.len();
-            room[fi] = r;
-            let mut members = vec![fi];
-            let mut stack = vec![f.fix()];
-            while let Some(h) = stack.pop() {
-                for e in cdt.face(h).adjacent_edges() {
-                    if matches!(planar.tag(e.fix()), Some(Tag::Wall(_) | Tag::Opening(_))) {
-                        continue;
-                    }
-                    let Some(nb) = e.rev().face().as_inner() else {
-                        continue;
-                    };
-                    let ni = nb.fix().index();
-                    if inside[ni] && room[ni] == usize::MAX {
-                        room[ni] = r;
-                        members.push(ni);
-                        stack.push(nb.fix());
-                    }
+            handle[fi] = Some(f.fix());
+            let q = f.positions().map(|v| DVec2::new(v.x, v.y));
+            let c = (q[0] + q[1] + q[2]) / 3.0;
+            on_slab[fi] = slabs.iter().any(|r| r.contains(c, 0.0));
+            tri[fi] = Some(q.map(|v| v.as_vec2()));
+            centroid[fi] = c;
+            all[fi] = true;
+        }
+        // Regions closed by walls and openings are rooms whatever the slabs say; the region
+        // around the building is indoors only where it is on a slab.
+        let (_, regions) = flood(&planar, &all);
+        let mut exterior = vec![false; nf];
+        for members in &regions {
+            let open = members.iter().filter_map(|&fi| handle[fi]).any(|h| {
+                cdt.face(h)
+                    .adjacent_edges()
+                    .iter()
+                    .any(|e| e.rev().face().is_outer())
+            });
+            if open {
+                for &fi in members {
+                    exterior[fi] = true;
                 }
             }
-            rooms.push(members);
         }
+        let inside: Vec<bool> = (0..nf)
+            .map(|fi| all[fi] && (on_slab[fi] || !exterior[fi]))
+            .collect();
+        let (_, mut rooms) = flood(&planar, &inside);
+        // A strip of slab outside the walls but under them (a slab drawn to the walls' outer
+        // faces) is not a room: it joins the outdoors.
+        let max_half = net.subs.iter().map(|x| x.half).fold(0.0, f64::max);
+        rooms.retain(|members| {
+            !(members.iter().any(|&fi| exterior[fi])
+                && under_walls(&planar, net, members, &handle, &centroid, max_half))
+        });
         let base = cells.len();
         let z0 = st.z;
         let z1 = st.z + st.height;
@@ -256,6 +351,89 @@ pub(crate) fn storey_cells(p: &mut Prepared<'_>) -> Result<CellGraph, PlanError>
                 },
                 at: o.at,
             });
+        }
+
+        // Open edges: slab outline between a room and the outdoors, one portal per straight run.
+        let mut runs: BTreeMap<RunKey, Vec<RunPiece>> = BTreeMap::new();
+        for e in cdt.undirected_edges() {
+            let d = e.as_directed();
+            if planar.tag(d.fix()) != Some(Tag::Outline) {
+                continue;
+            }
+            let (fa, fb) = (d.face(), d.rev().face());
+            let (Some(ca), Some(cb)) = (face_cell[fa.fix().index()], face_cell[fb.fix().index()])
+            else {
+                continue;
+            };
+            let (room_face, room) = match (ca == outdoors, cb == outdoors) {
+                (false, true) => (fa.fix().index(), ca),
+                (true, false) => (fb.fix().index(), cb),
+                _ => continue,
+            };
+            let [a, b] = e.positions().map(|v| DVec2::new(v.x, v.y));
+            let side = centroid[room_face];
+            // Slab outlines are axis-aligned: x = c (along y) or y = c (along x).
+            let along_y = (a.x - b.x).abs() <= (a.y - b.y).abs();
+            let (c, lo, hi, room_above) = if along_y {
+                (a.x, a.y.min(b.y), a.y.max(b.y), side.x > a.x)
+            } else {
+                (a.y, a.x.min(b.x), a.x.max(b.x), side.y > a.y)
+            };
+            #[allow(clippy::cast_possible_truncation)]
+            let key = (c * 1e6).round() as i64;
+            runs.entry((room, along_y, key))
+                .or_default()
+                .push((lo, hi, room_above));
+        }
+        let (zl, zh) = (st.z, st.z + st.height - SLAB_THICKNESS);
+        for ((room, along_y, key), mut pieces) in runs {
+            pieces.sort_by(|x, y| x.0.total_cmp(&y.0));
+            #[allow(clippy::cast_precision_loss)]
+            let c = key as f64 * 1e-6;
+            let mut merged: Vec<(f64, f64, bool)> = Vec::new();
+            for piece in pieces {
+                match merged.last_mut() {
+                    Some(last) if piece.0 <= last.1 + 1e-6 => last.1 = last.1.max(piece.1),
+                    _ => merged.push(piece),
+                }
+            }
+            for (lo, hi, room_above) in merged {
+                let at = |u: f64| {
+                    if along_y {
+                        DVec2::new(c, u)
+                    } else {
+                        DVec2::new(u, c)
+                    }
+                };
+                let (p0, p1) = (at(lo).as_vec2(), at(hi).as_vec2());
+                let mut polygon = vec![p0.extend(zl), p1.extend(zl), p1.extend(zh), p0.extend(zh)];
+                // This winding faces +x along y and −y along x; turn it to face the outdoors.
+                if room_above == along_y {
+                    polygon.reverse();
+                }
+                // Named after the slab whose edge it is.
+                let mid = at((lo + hi) * 0.5);
+                let slab_at = st
+                    .slabs
+                    .iter()
+                    .find(|r| {
+                        let r = PRect::of(r);
+                        r.contains(mid, 1e-6)
+                            && !PRect {
+                                min: r.min + DVec2::splat(1e-6),
+                                max: r.max - DVec2::splat(1e-6),
+                            }
+                            .contains(mid, 0.0)
+                    })
+                    .map_or(st.at, |r| r.at);
+                portals.push(Portal {
+                    a: room,
+                    b: outdoors,
+                    polygon,
+                    kind: PortalKind::Open,
+                    at: slab_at,
+                });
+            }
         }
     }
 

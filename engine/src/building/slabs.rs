@@ -1,7 +1,7 @@
 //! Slabs and ceilings: thin solids over a union of rectangles minus others (holes, shafts),
 //! triangulated with spade.
 //!
-//! The rectangles' edges go into a constrained triangulation ([`super::triangulate`]); a face is
+//! The rectangles' edges go into a constrained triangulation (spade, via the `triangulate` module); a face is
 //! inside when its centroid lies in some included rectangle and in no excluded one (faces never
 //! straddle a rectangle edge, since every edge is a constraint). Inside faces give the top face
 //! at `z_top` and the bottom face `thickness` below; an edge between an inside and an outside

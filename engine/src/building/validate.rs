@@ -9,7 +9,7 @@
 //! [`MAX_RISER`], holes not inside a slab.
 //!
 //! Checks that need the wall network (crossing walls, openings off their wall) are in
-//! [`super::network`].
+//! the `network` module.
 
 use glam::Vec2;
 

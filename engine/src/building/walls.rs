@@ -1,7 +1,7 @@
 //! Wall solids: each wall statement extruded from its storey's floor to the underside of the
 //! slab above (`height − SLAB_THICKNESS`), joined at junctions and cut by its openings.
 //!
-//! A wall is built piece by piece (see [`super::network`]): the two end fans of each piece
+//! A wall is built piece by piece (see the `network` module): the two end fans of each piece
 //! (full height) and its straight part, which is split along its length at the openings'
 //! ends. Within each stretch the solid is `[0, top]` minus the cuts of the openings covering
 //! it — a door keeps the part above its head, a window the parts below its sill and above its
