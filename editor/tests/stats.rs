@@ -31,25 +31,67 @@ fn stats_counts_objects_classes_and_triangles() {
         ],
     );
     let out = walkedit(&["stats", dir.join("main.walk").to_str().unwrap(), "--json"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let report: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON report");
     assert_eq!(report["counts"]["objects"], 3);
     assert_eq!(report["counts"]["classes"], 2);
     // Two boxes of 12 triangles and one 8-sided cylinder of 32.
     assert_eq!(report["counts"]["object_triangles"], 2 * 12 + 32);
+    // No floor plan: the scene gets a grid of cells.
+    assert!(report["counts"]["cells"].as_u64().unwrap() >= 1, "{report}");
     let stages: Vec<&str> = report["stages"]
         .as_array()
         .unwrap()
         .iter()
         .map(|s| s["name"].as_str().unwrap())
         .collect();
-    assert!(stages.contains(&"parse scene") && stages.contains(&"classes"), "{stages:?}");
+    assert!(
+        stages.contains(&"parse scene") && stages.contains(&"classes"),
+        "{stages:?}"
+    );
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn stats_builds_structure_and_cells_from_a_floor_plan() {
+    let plan = "storey ground 0 3\nwall 0 0 6 0\nwall 6 0 6 4\nwall 6 4 0 4\nwall 0 4 0 0\n\
+                door 2 0 3 0\nslab 0 0 6 4\nbox crate 1 1 1\ninstance a crate translate 3 2 0\n";
+    let dir = scene_dir("plan", &[("main.walk", plan)]);
+    let out = walkedit(&["stats", dir.join("main.walk").to_str().unwrap(), "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON report");
+    assert_eq!(report["counts"]["storeys"], 1);
+    assert!(report["counts"]["structure_triangles"].as_u64().unwrap() > 12, "{report}");
+    // The room and the outdoors, joined by the door.
+    assert_eq!(report["counts"]["cells"], 2, "{report}");
+    assert_eq!(report["counts"]["portals"], 1, "{report}");
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn crossing_walls_are_an_error_at_the_wall() {
+    let plan = "storey ground 0 3\nwall 0 0 4 4\nwall 0 4 4 0\n";
+    let dir = scene_dir("cross", &[("main.walk", plan)]);
+    let out = walkedit(&["stats", dir.join("main.walk").to_str().unwrap()]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("main.walk:3:1") || stderr.contains("main.walk:2:1"), "{stderr}");
     std::fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
 fn a_bad_scene_exits_2_naming_file_line_and_column() {
-    let dir = scene_dir("bad", &[("main.walk", "box crate 1 1 1\ninstance a crate translate 1 x 0\n")]);
+    let dir = scene_dir(
+        "bad",
+        &[(
+            "main.walk",
+            "box crate 1 1 1\ninstance a crate translate 1 x 0\n",
+        )],
+    );
     let out = walkedit(&["stats", dir.join("main.walk").to_str().unwrap()]);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{stderr}");
@@ -59,7 +101,10 @@ fn a_bad_scene_exits_2_naming_file_line_and_column() {
 
 #[test]
 fn a_missing_obj_file_is_an_error_at_its_mesh_statement() {
-    let dir = scene_dir("noobj", &[("main.walk", "# models\n  mesh chair \"models/chair.obj\"\n")]);
+    let dir = scene_dir(
+        "noobj",
+        &[("main.walk", "# models\n  mesh chair \"models/chair.obj\"\n")],
+    );
     let out = walkedit(&["stats", dir.join("main.walk").to_str().unwrap()]);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{stderr}");

@@ -3,7 +3,9 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use crate::database::{build_classes, Instance, LoadError, MeshOverride, WorldDb};
+use crate::building::{self, BuiltBuilding, CellGraph};
+use crate::database::{build_classes, Instance, LoadError, MeshOverride, WorldDb, GRID_CELL_SIZE};
+use crate::geom::Aabb;
 use crate::progress::{stage, Progress, StageTime};
 use crate::scene::{self, Scene};
 
@@ -73,15 +75,53 @@ pub fn load_scene(
                     class,
                     placement,
                     bounds: classes[class].bounds.transformed(&placement),
+                    cells: Vec::new(),
                     at: def.at,
                 })
             })
             .collect::<Result<Vec<_>, LoadError>>()
     })?;
+    let BuiltBuilding {
+        structure,
+        platforms,
+        mut cells,
+        warnings: plan_warnings,
+    } = stage(progress, &mut report.stages, "structure and cells", |_| {
+        building::build(&scene.ast.storeys)
+    })
+    .map_err(|e| {
+        let location = scene.located(e.at).to_string();
+        let rendered = e.render(&scene.files);
+        LoadError {
+            message: rendered
+                .strip_prefix(&format!("{location}: "))
+                .unwrap_or(&rendered)
+                .to_string(),
+            location,
+        }
+    })?;
+    warnings.extend(plan_warnings.iter().map(|w| w.render(&scene.files)));
+    let mut instances = instances;
+    stage(progress, &mut report.stages, "cell membership", |p| {
+        if scene.ast.storeys.is_empty() {
+            let bounds = instances.iter().fold(Aabb::EMPTY, |b, i| b.union(i.bounds));
+            cells = CellGraph::grid(bounds, GRID_CELL_SIZE);
+        }
+        let total = instances.len();
+        for (n, instance) in instances.iter_mut().enumerate() {
+            instance.cells = cells.cells_touching(&instance.bounds);
+            if n % 1024 == 0 {
+                p.advance(n, total);
+            }
+        }
+    });
     Ok(WorldDb {
         scene,
         classes,
         instances,
+        structure,
+        platforms,
+        cells,
         warnings,
     })
 }

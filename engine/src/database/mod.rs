@@ -15,8 +15,12 @@ pub use class::{build_classes, Class, MeshOverride};
 pub use error::LoadError;
 pub use load::{load_path, load_scene, LoadReport};
 
+use crate::building::{CellGraph, CellId, Platform, Structure};
 use crate::geom::Aabb;
 use crate::scene::{Scene, SourcePos};
+
+/// The edge of the cells of a scene without floor plans, in metres.
+pub const GRID_CELL_SIZE: f32 = 8.0;
 
 /// One placed object (a furniture instance).
 #[derive(Clone, Debug)]
@@ -29,6 +33,8 @@ pub struct Instance {
     pub placement: Affine3A,
     /// World bounds (the class bounds transformed).
     pub bounds: Aabb,
+    /// The cells its bounds touch, ascending.
+    pub cells: Vec<CellId>,
     /// The `instance` statement (writeback replaces it).
     pub at: SourcePos,
 }
@@ -69,6 +75,12 @@ pub struct WorldDb {
     pub classes: Vec<Class>,
     /// Instances in statement order.
     pub instances: Vec<Instance>,
+    /// Immovable structure extruded from the floor plans (walls, slabs, stairs, shafts).
+    pub structure: Structure,
+    /// Elevator cars: movable platforms with their stops.
+    pub platforms: Vec<Platform>,
+    /// Cells and portals (rooms and openings, or a grid for scenes without plans).
+    pub cells: CellGraph,
     /// Non-fatal problems met while loading, as `file:line:column: reason`.
     pub warnings: Vec<String>,
 }
@@ -85,10 +97,10 @@ impl WorldDb {
                 .iter()
                 .map(|i| self.classes[i.class].mesh.triangle_count())
                 .sum(),
-            structure_triangles: 0,
+            structure_triangles: self.structure.triangle_count(),
             storeys: self.scene.ast.storeys.len(),
-            cells: 0,
-            portals: 0,
+            cells: self.cells.cells.len(),
+            portals: self.cells.portals.len(),
         }
     }
 }
