@@ -5,6 +5,7 @@
 //! index answers the ray and point probes the editing systems ask. The Vulkan renderer draws it.
 
 pub mod building;
+pub mod generate;
 pub mod geom;
 pub mod mesh;
 pub mod scene;

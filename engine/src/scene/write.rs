@@ -49,6 +49,12 @@ pub fn quoted(text: &str) -> String {
     out
 }
 
+/// `include "<path>"` (the path relative to the including file's folder, `/` separators).
+#[must_use]
+pub fn include_line(path: &str) -> String {
+    format!("include {}", quoted(path))
+}
+
 /// `storey <name> <z> <height>`.
 #[must_use]
 pub fn storey_line(s: &Storey) -> String {

@@ -1,0 +1,247 @@
+//! The classes a preset declares: furniture kinds with their meshes and behaviours, and
+//! primitive classes, in declaration order.
+//!
+//! Behaviours follow DESIGN §5: furniture that stands on the floor slides on horizontal
+//! surfaces, falls under pseudo-gravity and stops at walls; small objects (books, cups,
+//! monitors, keyboards, blocks) only slide and fall, so they can be stacked; wall objects
+//! stick flush to walls; ceiling fixtures hang from ceilings.
+
+use crate::geom::Aabb;
+use crate::mesh::MeshData;
+use crate::scene::{ClassSource, UpAxis};
+
+use super::primitive::primitive_bounds;
+use super::{furniture, piano};
+
+/// How a class behaves when manipulated (its `behave` line).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Behaviour {
+    /// `on-horizontal pseudo-gravity stop-at-wall`: floor-standing furniture.
+    Furniture,
+    /// `on-horizontal pseudo-gravity`: small things that rest on other things.
+    Small,
+    /// `on-surface on-wall`: pictures and boards, flush against a wall.
+    Wall,
+    /// `on-surface anti-gravity`: fixtures hanging from the ceiling.
+    Ceiling,
+}
+
+impl Behaviour {
+    /// The relocation procedure's name.
+    #[must_use]
+    pub fn relocation(self) -> &'static str {
+        match self {
+            Behaviour::Furniture | Behaviour::Small => "on-horizontal",
+            Behaviour::Wall | Behaviour::Ceiling => "on-surface",
+        }
+    }
+
+    /// The association procedures' names, in chain order.
+    #[must_use]
+    pub fn associations(self) -> &'static [&'static str] {
+        match self {
+            Behaviour::Furniture => &["pseudo-gravity", "stop-at-wall"],
+            Behaviour::Small => &["pseudo-gravity"],
+            Behaviour::Wall => &["on-wall"],
+            Behaviour::Ceiling => &["anti-gravity"],
+        }
+    }
+}
+
+/// A furniture class with a procedural mesh.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    /// Office desk.
+    Desk,
+    /// Swivel chair.
+    Chair,
+    /// Flat-panel monitor.
+    Monitor,
+    /// Keyboard.
+    Keyboard,
+    /// A book, one of [`furniture::BOOKS`].
+    Book(u8),
+    /// Mug.
+    Cup,
+    /// Bookcase with shelves.
+    Bookcase,
+    /// Four-drawer file cabinet.
+    FileCabinet,
+    /// A framed picture, one of [`furniture::PICTURES`].
+    Picture(u8),
+    /// Whiteboard.
+    Whiteboard,
+    /// Linear pendant luminaire (offices).
+    CeilingLight,
+    /// Pendant lamp (the lounge).
+    PendantLamp,
+    /// Potted plant.
+    Plant,
+    /// Waste-paper basket.
+    TrashCan,
+    /// Three-seat sofa.
+    Sofa,
+    /// Coffee table.
+    CoffeeTable,
+    /// Grand piano.
+    Piano,
+    /// Plain table.
+    Table,
+}
+
+impl Kind {
+    /// The class name in scene files.
+    #[must_use]
+    pub fn name(self) -> String {
+        match self {
+            Kind::Desk => "desk".into(),
+            Kind::Chair => "chair".into(),
+            Kind::Monitor => "monitor".into(),
+            Kind::Keyboard => "keyboard".into(),
+            Kind::Book(i) => format!("book_{}", char::from(b'a' + i)),
+            Kind::Cup => "cup".into(),
+            Kind::Bookcase => "bookcase".into(),
+            Kind::FileCabinet => "file_cabinet".into(),
+            Kind::Picture(i) => format!("picture_{}", char::from(b'a' + i)),
+            Kind::Whiteboard => "whiteboard".into(),
+            Kind::CeilingLight => "ceiling_light".into(),
+            Kind::PendantLamp => "pendant_lamp".into(),
+            Kind::Plant => "plant".into(),
+            Kind::TrashCan => "trash_can".into(),
+            Kind::Sofa => "sofa".into(),
+            Kind::CoffeeTable => "coffee_table".into(),
+            Kind::Piano => "piano".into(),
+            Kind::Table => "table".into(),
+        }
+    }
+
+    /// Its behaviour.
+    #[must_use]
+    pub fn behaviour(self) -> Behaviour {
+        match self {
+            Kind::Monitor | Kind::Keyboard | Kind::Book(_) | Kind::Cup => Behaviour::Small,
+            Kind::Picture(_) | Kind::Whiteboard => Behaviour::Wall,
+            Kind::CeilingLight | Kind::PendantLamp => Behaviour::Ceiling,
+            _ => Behaviour::Furniture,
+        }
+    }
+
+    /// The up axis its OBJ file is written with: the plant is written Y-up (as most modelling
+    /// tools export) to exercise the loader's conversion; everything else Z-up.
+    #[must_use]
+    pub fn up(self) -> UpAxis {
+        match self {
+            Kind::Plant => UpAxis::Y,
+            _ => UpAxis::Z,
+        }
+    }
+
+    /// Builds its mesh (local coordinates, Z up).
+    #[must_use]
+    pub fn mesh(self) -> MeshData {
+        match self {
+            Kind::Desk => furniture::desk(),
+            Kind::Chair => furniture::chair(),
+            Kind::Monitor => furniture::monitor(),
+            Kind::Keyboard => furniture::keyboard(),
+            Kind::Book(i) => {
+                let ([t, d, h], cover) = furniture::BOOKS[usize::from(i)];
+                furniture::book(t, d, h, cover)
+            }
+            Kind::Cup => furniture::cup(),
+            Kind::Bookcase => furniture::bookcase(),
+            Kind::FileCabinet => furniture::file_cabinet(),
+            Kind::Picture(i) => {
+                let [w, d, h] = furniture::PICTURES[usize::from(i)];
+                furniture::picture(w, d, h, 0x9C_7E00 + u64::from(i))
+            }
+            Kind::Whiteboard => furniture::whiteboard(),
+            Kind::CeilingLight => furniture::ceiling_light(),
+            Kind::PendantLamp => furniture::pendant_lamp(),
+            Kind::Plant => furniture::plant(),
+            Kind::TrashCan => furniture::trash_can(),
+            Kind::Sofa => furniture::sofa(),
+            Kind::CoffeeTable => furniture::coffee_table(),
+            Kind::Piano => piano::piano(),
+            Kind::Table => furniture::table(),
+        }
+    }
+}
+
+/// Index of a class in its [`Catalogue`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ClassId(pub usize);
+
+/// One declared class.
+#[derive(Clone, Debug)]
+pub struct ClassSpec {
+    /// Its name.
+    pub name: String,
+    /// Mesh or primitive; a mesh's path is `models/<name>.obj`.
+    pub source: ClassSource,
+    /// The mesh of a mesh class.
+    pub mesh: Option<MeshData>,
+    /// Its behaviour.
+    pub behaviour: Behaviour,
+    /// Its local bounds.
+    pub bounds: Aabb,
+}
+
+/// The classes of one preset, in declaration order.
+#[derive(Clone, Debug, Default)]
+pub struct Catalogue {
+    /// The classes.
+    pub classes: Vec<ClassSpec>,
+    kinds: Vec<(Kind, ClassId)>,
+}
+
+impl Catalogue {
+    /// Declares a furniture class (once; later calls return the same id).
+    pub fn kind(&mut self, kind: Kind) -> ClassId {
+        if let Some((_, id)) = self.kinds.iter().find(|(k, _)| *k == kind) {
+            return *id;
+        }
+        let mesh = kind.mesh();
+        let name = kind.name();
+        let id = ClassId(self.classes.len());
+        self.classes.push(ClassSpec {
+            source: ClassSource::Mesh {
+                path: format!("models/{name}.obj").into(),
+                up: kind.up(),
+                scale: 1.0,
+            },
+            name,
+            bounds: mesh.bounds(),
+            mesh: Some(mesh),
+            behaviour: kind.behaviour(),
+        });
+        self.kinds.push((kind, id));
+        id
+    }
+
+    /// Declares a primitive class (`box`, `cylinder` or `wedge`).
+    pub fn primitive(&mut self, name: &str, source: ClassSource, behaviour: Behaviour) -> ClassId {
+        let bounds = primitive_bounds(&source).expect("a primitive class source");
+        let id = ClassId(self.classes.len());
+        self.classes.push(ClassSpec {
+            name: name.to_string(),
+            source,
+            mesh: None,
+            bounds,
+            behaviour,
+        });
+        id
+    }
+
+    /// The class.
+    #[must_use]
+    pub fn get(&self, id: ClassId) -> &ClassSpec {
+        &self.classes[id.0]
+    }
+
+    /// The local bounds of a class.
+    #[must_use]
+    pub fn bounds(&self, id: ClassId) -> Aabb {
+        self.classes[id.0].bounds
+    }
+}
