@@ -312,12 +312,15 @@ pub fn furnish_lounge(room: &mut Room, cat: &Catalogue, kit: &Kit, lk: &LoungeKi
             }
         }
     }
-    let sides = side_order(room, rng);
+    // The lounge's walls all have doors or none matters more than another: spread the piano
+    // and the sofas over the walls, each trying a different wall first.
+    let mut sides = Side::ALL.to_vec();
+    rng.shuffle(&mut sides);
     if let Some((_, p)) = room.place_against(cat, lk.piano, &sides, 0.4, 1.0, 0.0, rng) {
         room.add("piano", lk.piano, p);
     }
     for _ in 0..3 {
-        let sides = side_order(room, rng);
+        sides.rotate_left(1);
         let Some((_, sofa)) = room.place_against(cat, lk.sofa, &sides, 0.05, 1.3, 0.0, rng) else {
             continue;
         };
