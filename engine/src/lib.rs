@@ -7,6 +7,7 @@
 pub mod asset;
 pub mod building;
 pub mod database;
+pub mod generate;
 pub mod geom;
 pub mod mesh;
 pub mod progress;
