@@ -7,6 +7,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
+use walkedit_engine::generate::Preset;
 
 /// WalkEdit: walk through large building models and furnish them by direct manipulation.
 #[derive(Debug, Parser)]
@@ -22,10 +23,29 @@ pub struct Cli {
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
+    /// Write a procedural building: `DIR/<preset>.walk` with its storeys, rooms and OBJ models.
+    Generate {
+        /// The preset: hall (the default building), room, corner, stack, storeys, ramp, blockworld.
+        #[arg(long)]
+        preset: Preset,
+        /// The folder to write into (created if missing).
+        #[arg(long)]
+        out: PathBuf,
+        /// The seed; the same seed writes the same files.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+    },
     /// Load and preprocess a scene; print counts and the time of every load stage.
     Stats {
-        /// The scene file.
-        scene: PathBuf,
+        /// The scene file (or use --preset for a generated building in memory).
+        #[arg(required_unless_present = "preset")]
+        scene: Option<PathBuf>,
+        /// Generate this preset in memory and load it instead of a file (generation is timed too).
+        #[arg(long, conflicts_with = "scene")]
+        preset: Option<Preset>,
+        /// The seed for --preset.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
         /// Print the report as JSON.
         #[arg(long)]
         json: bool,
@@ -49,7 +69,39 @@ pub fn run(args: &[String]) -> ExitCode {
         }
     };
     match cli.command {
-        Some(Command::Stats { scene, json }) => crate::stats::run(&scene, json),
+        Some(Command::Generate { preset, out, seed }) => generate(preset, &out, seed),
+        Some(Command::Stats {
+            scene,
+            preset,
+            seed,
+            json,
+        }) => {
+            let source = match (scene, preset) {
+                (Some(path), _) => crate::stats::Source::File(path),
+                (None, Some(preset)) => crate::stats::Source::Preset(preset, seed),
+                (None, None) => unreachable!("clap requires a scene or a preset"),
+            };
+            crate::stats::run(&source, json)
+        }
         None => crate::open_window(cli.scene.as_deref()),
+    }
+}
+
+fn generate(preset: Preset, out: &std::path::Path, seed: u64) -> ExitCode {
+    let generated = walkedit_engine::generate::generate(preset, seed);
+    match generated.write_to(out) {
+        Ok(root) => {
+            println!(
+                "wrote {} ({} files, {} instances)",
+                root.display(),
+                generated.files.len() + 2 * generated.meshes.len(),
+                generated.ast.instances.len()
+            );
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("walkedit: cannot write {}: {e}", out.display());
+            ExitCode::from(2)
+        }
     }
 }

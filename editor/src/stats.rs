@@ -1,9 +1,11 @@
 //! `walkedit stats SCENE [--json]`: load and preprocess a scene, print counts and stage times.
 
-use std::path::Path;
+use std::path::PathBuf;
 use std::process::ExitCode;
 
-use walkedit_engine::database::{load_path, Counts, LoadReport};
+use walkedit_engine::database::{load_generated, load_path, Counts, LoadReport};
+use walkedit_engine::generate::{generate, Preset};
+use walkedit_engine::progress::stage;
 
 use crate::progress_bar::ProgressBar;
 
@@ -30,11 +32,34 @@ pub fn to_json(counts: &Counts, report: &LoadReport, warnings: usize) -> serde_j
     })
 }
 
+/// What `stats` loads.
+#[derive(Clone, Debug)]
+pub enum Source {
+    /// A scene file on disk.
+    File(PathBuf),
+    /// A preset generated in memory with a seed.
+    Preset(Preset, u64),
+}
+
 /// Runs the subcommand.
 #[must_use]
-pub fn run(scene: &Path, json: bool) -> ExitCode {
+pub fn run(source: &Source, json: bool) -> ExitCode {
     let mut bar = ProgressBar::stderr();
-    let (db, report) = match load_path(scene, &mut bar) {
+    let loaded = match source {
+        Source::File(path) => load_path(path, &mut bar),
+        Source::Preset(preset, seed) => {
+            let mut times = Vec::new();
+            let generated = stage(&mut bar, &mut times, "generate", |_| {
+                generate(*preset, *seed)
+            });
+            load_generated(&generated, &mut bar).map(|(db, mut report)| {
+                times.append(&mut report.stages);
+                report.stages = times;
+                (db, report)
+            })
+        }
+    };
+    let (db, report) = match loaded {
         Ok(loaded) => loaded,
         Err(e) => {
             eprintln!("walkedit: {e}");

@@ -62,10 +62,17 @@ fn stats_builds_structure_and_cells_from_a_floor_plan() {
                 door 2 0 3 0\nslab 0 0 6 4\nbox crate 1 1 1\ninstance a crate translate 3 2 0\n";
     let dir = scene_dir("plan", &[("main.walk", plan)]);
     let out = walkedit(&["stats", dir.join("main.walk").to_str().unwrap(), "--json"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let report: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON report");
     assert_eq!(report["counts"]["storeys"], 1);
-    assert!(report["counts"]["structure_triangles"].as_u64().unwrap() > 12, "{report}");
+    assert!(
+        report["counts"]["structure_triangles"].as_u64().unwrap() > 12,
+        "{report}"
+    );
     // The room and the outdoors, joined by the door.
     assert_eq!(report["counts"]["cells"], 2, "{report}");
     assert_eq!(report["counts"]["portals"], 1, "{report}");
@@ -79,7 +86,10 @@ fn crossing_walls_are_an_error_at_the_wall() {
     let out = walkedit(&["stats", dir.join("main.walk").to_str().unwrap()]);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{stderr}");
-    assert!(stderr.contains("main.walk:3:1") || stderr.contains("main.walk:2:1"), "{stderr}");
+    assert!(
+        stderr.contains("main.walk:3:1") || stderr.contains("main.walk:2:1"),
+        "{stderr}"
+    );
     std::fs::remove_dir_all(dir).unwrap();
 }
 

@@ -1,11 +1,13 @@
 //! The load pipeline: named, timed stages from scene files to a ready database.
 
 use std::collections::BTreeMap;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use crate::building::{self, BuiltBuilding, CellGraph};
 use crate::database::{build_classes, Instance, LoadError, MeshOverride, WorldDb, GRID_CELL_SIZE};
+use crate::generate::{self, Generated};
 use crate::geom::Aabb;
+use crate::mesh::MeshData;
 use crate::progress::{stage, Progress, StageTime};
 use crate::scene::{self, Scene};
 
@@ -34,6 +36,43 @@ pub fn load_path(
         scene::load_scene(path)
     })?;
     let db = load_scene(scene, None, progress, &mut report)?;
+    Ok((db, report))
+}
+
+/// The folder a generated scene pretends to live in when loaded from memory.
+pub const EMBEDDED_ROOT: &str = "/walkedit-embedded";
+
+/// Loads a generated scene from memory: its files are parsed as if they were on disk under
+/// [`EMBEDDED_ROOT`], and its class meshes are taken as they are instead of reading OBJ files.
+pub fn load_generated(
+    generated: &Generated,
+    progress: &mut dyn Progress,
+) -> Result<(WorldDb, LoadReport), LoadError> {
+    let root = Path::new(EMBEDDED_ROOT).join(generated.preset.name());
+    let files: BTreeMap<PathBuf, &str> = generated
+        .files
+        .iter()
+        .map(|f| (root.join(&f.path), f.text.as_str()))
+        .collect();
+    let meshes: BTreeMap<PathBuf, &MeshData> = generated
+        .meshes
+        .iter()
+        .map(|(class, mesh)| (root.join(generate::model_path(class)), mesh))
+        .collect();
+    let mut report = LoadReport::default();
+    let root_file = root.join(&generated.files[0].path);
+    let scene = stage(progress, &mut report.stages, "parse scene", |_| {
+        scene::load_scene_with(&root_file, &mut |path| {
+            files
+                .get(path)
+                .map(|text| (*text).to_string())
+                .ok_or_else(|| {
+                    std::io::Error::new(std::io::ErrorKind::NotFound, "not in the generated scene")
+                })
+        })
+    })?;
+    let lookup = |path: &Path| meshes.get(path).map(|m| (*m).clone());
+    let db = load_scene(scene, Some(&lookup), progress, &mut report)?;
     Ok((db, report))
 }
 

@@ -206,7 +206,7 @@ impl Catalogue {
         let id = ClassId(self.classes.len());
         self.classes.push(ClassSpec {
             source: ClassSource::Mesh {
-                path: format!("models/{name}.obj").into(),
+                path: super::model_path(&name).into(),
                 up: kind.up(),
                 scale: 1.0,
             },

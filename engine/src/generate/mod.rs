@@ -167,6 +167,12 @@ impl Generated {
     }
 }
 
+/// Where the OBJ model of mesh class `class` is written, relative to the output folder.
+#[must_use]
+pub fn model_path(class: &str) -> String {
+    format!("models/{class}.obj")
+}
+
 /// Generates a preset in memory; the same seed gives the same scene.
 #[must_use]
 pub fn generate(preset: Preset, seed: u64) -> Generated {

@@ -1,0 +1,106 @@
+//! Every generated preset loads through the whole pipeline (parse, classes, structure, cells)
+//! and keeps its invariants: objects inside cells, every room reachable through portals.
+
+use walkedit_engine::database::{load_generated, WorldDb};
+use walkedit_engine::generate::{generate, Preset};
+use walkedit_engine::progress::Silent;
+
+fn load(preset: Preset, seed: u64) -> WorldDb {
+    let generated = generate(preset, seed);
+    let (db, _) = load_generated(&generated, &mut Silent)
+        .unwrap_or_else(|e| panic!("{preset} does not load: {e}"));
+    assert_eq!(db.instances.len(), generated.ast.instances.len());
+    assert_eq!(db.classes.len(), generated.ast.classes.len());
+    db
+}
+
+fn check_rooms_and_cells(preset: Preset, db: &WorldDb) {
+    let cells = &db.cells;
+    // Rooms: indoor cells of storeys with walls (a roof slab on its own is not a room).
+    let storeys = &db.scene.ast.storeys;
+    let rooms: Vec<usize> = (0..cells.cells.len())
+        .filter(|&i| !cells.cells[i].outdoors && !storeys[cells.cells[i].storey].walls.is_empty())
+        .collect();
+    if rooms.is_empty() {
+        // A plan without walls (blockworld): one open floor.
+        assert!(
+            storeys.iter().all(|s| s.walls.is_empty()),
+            "{preset}: no room cells"
+        );
+        return check_objects(preset, db);
+    }
+    let reach = cells.reachable_from(walkedit_engine::building::CellId(rooms[0] as u32));
+    for &r in &rooms {
+        assert!(
+            reach[r],
+            "{preset}: room {} is not reachable from {}",
+            cells.cells[r].name, cells.cells[rooms[0]].name
+        );
+    }
+    check_objects(preset, db);
+}
+
+fn check_objects(preset: Preset, db: &WorldDb) {
+    let cells = &db.cells;
+    for instance in &db.instances {
+        assert!(
+            !instance.cells.is_empty(),
+            "{preset}: {} touches no cell",
+            instance.name
+        );
+        assert!(
+            instance
+                .cells
+                .iter()
+                .any(|c| !cells.cells[c.0 as usize].outdoors),
+            "{preset}: {} is only outdoors",
+            instance.name
+        );
+    }
+}
+
+#[test]
+fn small_presets_load_with_reachable_rooms_and_objects_in_cells() {
+    for preset in [
+        Preset::Room,
+        Preset::Corner,
+        Preset::Stack,
+        Preset::Storeys,
+        Preset::Ramp,
+        Preset::Blockworld,
+    ] {
+        let db = load(preset, 1);
+        assert!(db.warnings.is_empty(), "{preset}: {:?}", db.warnings);
+        assert!(
+            db.counts().structure_triangles > 0,
+            "{preset}: no structure"
+        );
+        check_rooms_and_cells(preset, &db);
+    }
+}
+
+#[test]
+fn the_storeys_preset_has_an_elevator_platform_and_stairs() {
+    let db = load(Preset::Storeys, 1);
+    assert_eq!(db.platforms.len(), 1);
+    assert!(db.platforms[0].stops.len() >= 2);
+    assert!(db
+        .structure
+        .pieces
+        .iter()
+        .any(|p| p.name.contains(".stairs")));
+}
+
+#[test]
+fn the_hall_loads_at_full_size() {
+    let db = load(Preset::Hall, 1);
+    let counts = db.counts();
+    assert!(counts.objects >= 14_000, "{counts:?}");
+    assert!(counts.object_triangles >= 2_200_000, "{counts:?}");
+    assert!(
+        counts.storeys >= 6 && counts.cells >= 300 && counts.portals >= 300,
+        "{counts:?}"
+    );
+    assert_eq!(db.platforms.len(), 2, "two elevators");
+    check_rooms_and_cells(Preset::Hall, &db);
+}
