@@ -104,3 +104,42 @@ fn the_hall_loads_at_full_size() {
     assert_eq!(db.platforms.len(), 2, "two elevators");
     check_rooms_and_cells(Preset::Hall, &db);
 }
+
+#[test]
+fn a_preset_written_to_disk_loads_like_the_one_in_memory() {
+    use walkedit_engine::database::load_path;
+    let generated = generate(Preset::Room, 5);
+    let dir = std::env::temp_dir().join(format!("walkedit-db-disk-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let root = generated.write_to(&dir).unwrap();
+    let (disk, _) = load_path(&root, &mut Silent).unwrap_or_else(|e| panic!("{e}"));
+    let (memory, _) = load_generated(&generated, &mut Silent).unwrap();
+    assert_eq!(disk.counts(), memory.counts());
+    for (a, b) in disk.classes.iter().zip(&memory.classes) {
+        assert_eq!(a.name, b.name);
+        assert_eq!(
+            a.mesh.triangle_count(),
+            b.mesh.triangle_count(),
+            "{}",
+            a.name
+        );
+        // OBJ text round-trips floats to within print precision; Y-up models are turned back.
+        assert!(
+            (a.bounds.min - b.bounds.min).abs().max_element() < 1e-5,
+            "{}",
+            a.name
+        );
+        assert!(
+            (a.bounds.max - b.bounds.max).abs().max_element() < 1e-5,
+            "{}",
+            a.name
+        );
+    }
+    for (a, b) in disk.instances.iter().zip(&memory.instances) {
+        assert_eq!(
+            (&a.name, a.class, a.placement),
+            (&b.name, b.class, b.placement)
+        );
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -291,7 +291,7 @@ fn every_preset_rereads_to_its_ast() {
 #[test]
 fn the_layout_is_root_classes_storeys_rooms() {
     let g = generate(Preset::Hall, 1);
-    assert_eq!(g.files[1].path, "classes.walk");
+    assert_eq!(g.files[1].path, "models/classes.walk");
     let storeys: Vec<&str> = g.files[2..2 + g.ast.storeys.len()]
         .iter()
         .map(|f| f.path.as_str())

@@ -105,7 +105,7 @@ fn written_models_read_back_to_the_class_meshes() {
             tris,
             norms,
             colors,
-        } = read_obj(&dir.join(path));
+        } = read_obj(&dir.join("models").join(path));
         assert_eq!(tris.len(), mesh.triangle_count(), "{}", c.name);
         // The loader's Y-up conversion: (x, y, z) ↦ (x, −z, y).
         let to_world = |p: Vec3| match up {
@@ -140,7 +140,7 @@ fn the_root_file_is_at_the_top_and_everything_it_names_exists() {
         let top: Vec<String> = std::fs::read_dir(&dir)
             .unwrap()
             .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-            .filter(|n| n.ends_with(".walk") && n != "classes.walk")
+            .filter(|n| n.ends_with(".walk"))
             .collect();
         assert_eq!(
             top,
@@ -161,7 +161,7 @@ fn the_root_file_is_at_the_top_and_everything_it_names_exists() {
         }
         for c in &g.ast.classes {
             if let ClassSource::Mesh { path, .. } = &c.source {
-                let obj = dir.join(path);
+                let obj = dir.join("models").join(path);
                 assert!(obj.is_file(), "{preset}: missing {}", path.display());
                 assert!(obj.with_extension("mtl").is_file());
             }

@@ -177,7 +177,7 @@ pub struct ClassId(pub usize);
 pub struct ClassSpec {
     /// Its name.
     pub name: String,
-    /// Mesh or primitive; a mesh's path is `models/<name>.obj`.
+    /// Mesh or primitive; a mesh's path is `<name>.obj`, relative to `models/classes.walk`.
     pub source: ClassSource,
     /// The mesh of a mesh class.
     pub mesh: Option<MeshData>,
@@ -206,7 +206,7 @@ impl Catalogue {
         let id = ClassId(self.classes.len());
         self.classes.push(ClassSpec {
             source: ClassSource::Mesh {
-                path: super::model_path(&name).into(),
+                path: format!("{name}.obj").into(),
                 up: kind.up(),
                 scale: 1.0,
             },

@@ -1,5 +1,6 @@
 //! The file layout of a generated building, like the thesis's database (§3.6.1): the root
-//! `<preset>.walk` includes `classes.walk` (every class and its `behave` line), one structure
+//! `<preset>.walk` — the only scene file at the top of the folder (DESIGN §13) — includes
+//! `models/classes.walk` (every class and its `behave` line, beside the models), one structure
 //! file per storey (`storeys/<storey>.walk`: the storey statement and its plan) and one contents
 //! file per furnished room (`rooms/<storey>/<room>.walk`: its instances). Class meshes go to
 //! `models/<class>.obj` with `models/<class>.mtl`.
@@ -8,6 +9,9 @@
 //! statement's file, line and column is recorded, so the [`SceneAst`] handed out is exactly what
 //! parsing the files gives. Writing to disk replaces each file atomically (a temporary file in
 //! the same folder, then a rename).
+
+/// The file of class statements, beside the OBJ models it names.
+pub const CLASSES_FILE: &str = "models/classes.walk";
 
 use std::fs;
 use std::io;
@@ -176,7 +180,7 @@ pub fn assemble(preset: Preset, seed: u64, model: Model) -> Generated {
     ));
     root.comment("classes, then one structure file per storey, then one contents file per room");
     root.blank();
-    root.raw(&write::include_line("classes.walk"));
+    root.raw(&write::include_line(CLASSES_FILE));
     root.blank();
     for s in &model.storeys {
         root.raw(&write::include_line(&storey_path(s)));
@@ -219,7 +223,7 @@ pub fn assemble(preset: Preset, seed: u64, model: Model) -> Generated {
         ast.behaviors.push(b);
     }
     files.push(GeneratedFile {
-        path: "classes.walk".into(),
+        path: CLASSES_FILE.into(),
         text: classes.text,
     });
 
