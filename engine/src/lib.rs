@@ -8,6 +8,7 @@ pub mod building;
 pub mod geom;
 pub mod mesh;
 pub mod scene;
+pub mod spatial;
 
 // The Vulkan wrapper: the one module allowed to call `ash` (raw Vulkan is `unsafe` FFI). Every
 // unsafe block there carries a `// SAFETY:` comment; the contract is stated on `GpuContext`.

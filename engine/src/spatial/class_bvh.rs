@@ -1,0 +1,391 @@
+//! The bottom level: one compressed wide BVH per class mesh, in the class's local coordinates.
+
+use std::time::Duration;
+
+use glam::{UVec2, Vec3, Vec3A};
+use obvhs::{
+    cwbvh::{builder::build_cwbvh_from_tris, node::CwBvhNode, Traversal},
+    ray::Ray as BvhRay,
+    traverse,
+    triangle::Triangle,
+    BvhBuildParams,
+};
+
+use super::SpatialError;
+use crate::geom::Aabb;
+use crate::mesh::MeshData;
+
+/// Build settings of class BVHs: built once per class, so a slower, better build pays off.
+const CLASS_BUILD: BvhBuildParams = BvhBuildParams::medium_build();
+
+/// A ray as `obvhs` takes it. Negative zeros in the direction become positive: `obvhs` takes
+/// the octant from `d < 0` but the inverse from the sign bit, and a `-0.0` component makes
+/// `CwBvh` nodes miss rays they should hit.
+#[inline(always)]
+pub(crate) fn bvh_ray(origin: Vec3A, direction: Vec3A, tmin: f32, tmax: f32) -> BvhRay {
+    BvhRay::new(origin, direction + Vec3A::ZERO, tmin, tmax)
+}
+
+/// A triangle as traversal reads it: one corner and the two edges leaving it.
+#[derive(Clone, Copy, Debug)]
+struct PackedTriangle {
+    a: Vec3A,
+    e1: Vec3A,
+    e2: Vec3A,
+}
+
+impl PackedTriangle {
+    fn new([a, b, c]: [Vec3; 3]) -> Self {
+        let a = Vec3A::from(a);
+        Self {
+            a,
+            e1: Vec3A::from(b) - a,
+            e2: Vec3A::from(c) - a,
+        }
+    }
+
+    /// Möller–Trumbore, two-sided, as `geom::ray_triangle`: the ray parameter of the hit if it
+    /// lies in `[tmin, tmax]`, otherwise infinity.
+    #[inline(always)]
+    fn intersect(&self, ray: &BvhRay) -> f32 {
+        let p = ray.direction.cross(self.e2);
+        let det = self.e1.dot(p);
+        if det == 0.0 {
+            return f32::INFINITY;
+        }
+        let inv = 1.0 / det;
+        let s = ray.origin - self.a;
+        let u = s.dot(p) * inv;
+        if !(0.0..=1.0).contains(&u) {
+            return f32::INFINITY;
+        }
+        let q = s.cross(self.e1);
+        let v = ray.direction.dot(q) * inv;
+        if v < 0.0 || u + v > 1.0 {
+            return f32::INFINITY;
+        }
+        let t = self.e2.dot(q) * inv;
+        if t >= ray.tmin && t <= ray.tmax {
+            t
+        } else {
+            f32::INFINITY
+        }
+    }
+
+    /// The (unnormalised) face normal `e1 × e2`.
+    fn normal(&self) -> Vec3A {
+        self.e1.cross(self.e2)
+    }
+}
+
+/// The best hit found so far by a closest-hit probe, ordered by `(t, id, slot, triangle)`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Closest {
+    /// Ray parameter of the best hit (the probe's `t_max` while nothing was hit).
+    pub t: f32,
+    /// Caller's id of the instance hit.
+    pub id: u32,
+    /// Slot index of the instance hit (`u32::MAX`: nothing hit).
+    pub slot: u32,
+    /// Triangle index in the class mesh.
+    pub triangle: u32,
+    /// The triangle's local face normal (unnormalised).
+    pub local_normal: Vec3A,
+}
+
+impl Closest {
+    /// Nothing hit yet; hits up to and including `t_max` count.
+    pub fn none(t_max: f32) -> Self {
+        Self {
+            t: t_max,
+            id: u32::MAX,
+            slot: u32::MAX,
+            triangle: u32::MAX,
+            local_normal: Vec3A::ZERO,
+        }
+    }
+
+    /// Whether some hit was recorded.
+    pub fn found(&self) -> bool {
+        self.slot != u32::MAX
+    }
+
+    /// Whether a hit at `t` on `(id, slot, triangle)` comes before the best so far.
+    #[inline(always)]
+    pub fn beaten_by(&self, t: f32, id: u32, slot: u32, triangle: u32) -> bool {
+        t < self.t || (t == self.t && (id, slot, triangle) < (self.id, self.slot, self.triangle))
+    }
+}
+
+/// No BVH: the class has no triangles.
+pub(crate) const NO_ROOT: u32 = u32::MAX;
+
+/// A class mesh as the index knows it: its triangles and bounds (local coordinates) and where
+/// its BVH starts in the index's [`ClassArena`].
+#[derive(Clone, Debug)]
+pub struct ClassBvh {
+    /// The triangle corners in class-mesh order.
+    triangles: Vec<[Vec3; 3]>,
+    /// The bounds of the mesh's vertices.
+    bounds: Aabb,
+    /// The root node in the arena, or [`NO_ROOT`].
+    pub(crate) root: u32,
+}
+
+impl ClassBvh {
+    /// The bounds of the mesh's vertices (local coordinates).
+    #[must_use]
+    pub fn bounds(&self) -> Aabb {
+        self.bounds
+    }
+
+    /// The number of triangles of the mesh.
+    #[must_use]
+    pub fn triangle_count(&self) -> usize {
+        self.triangles.len()
+    }
+
+    /// The corners of triangle `i` (local coordinates).
+    #[must_use]
+    pub fn triangle(&self, i: usize) -> [Vec3; 3] {
+        self.triangles[i]
+    }
+}
+
+/// Every class's BVH in one place: the `CwBvh` nodes of all classes concatenated (child and
+/// primitive offsets rebased), and their triangles in BVH order. A probe then reaches a class
+/// by its root index alone, with no per-class indirection, and small classes (structure pieces
+/// of a dozen triangles) sit next to each other in memory.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct ClassArena {
+    /// `CwBvh` nodes of all classes.
+    nodes: Vec<CwBvhNode>,
+    /// Triangles of all classes in BVH primitive order (duplicates where the builder split one).
+    packed: Vec<PackedTriangle>,
+    /// The class-mesh triangle index of each entry of `packed`.
+    order: Vec<u32>,
+}
+
+impl ClassArena {
+    /// Checks the mesh, builds its BVH into the arena and returns the class record.
+    ///
+    /// # Errors
+    /// A partial triangle, an out-of-range vertex index or a non-finite vertex position.
+    pub fn add(&mut self, mesh: &MeshData) -> Result<ClassBvh, SpatialError> {
+        if !mesh.indices.len().is_multiple_of(3) {
+            return Err(SpatialError::PartialTriangle {
+                len: mesh.indices.len(),
+            });
+        }
+        if let Some(vertex) = mesh.positions.iter().position(|p| !p.is_finite()) {
+            return Err(SpatialError::NonFiniteVertex { vertex });
+        }
+        let vertices = mesh.positions.len();
+        if let Some(i) = mesh.indices.iter().position(|&i| i as usize >= vertices) {
+            return Err(SpatialError::IndexOutOfRange {
+                triangle: i / 3,
+                index: mesh.indices[i],
+                vertices,
+            });
+        }
+        let triangles: Vec<[Vec3; 3]> = (0..mesh.triangle_count())
+            .map(|i| mesh.triangle(i))
+            .collect();
+        let root = if triangles.is_empty() {
+            NO_ROOT
+        } else {
+            let tris: Vec<Triangle> = triangles
+                .iter()
+                .map(|&[a, b, c]| Triangle {
+                    v0: a.into(),
+                    v1: b.into(),
+                    v2: c.into(),
+                })
+                .collect();
+            let bvh = build_cwbvh_from_tris(&tris, CLASS_BUILD, &mut Duration::default());
+            let root = u32::try_from(self.nodes.len()).expect("arena over u32::MAX nodes");
+            let first = u32::try_from(self.packed.len()).expect("arena over u32::MAX triangles");
+            self.nodes.extend(bvh.nodes.iter().map(|n| CwBvhNode {
+                child_base_idx: n.child_base_idx + root,
+                primitive_base_idx: n.primitive_base_idx + first,
+                ..*n
+            }));
+            self.packed.extend(
+                bvh.primitive_indices
+                    .iter()
+                    .map(|&i| PackedTriangle::new(triangles[i as usize])),
+            );
+            self.order.extend_from_slice(&bvh.primitive_indices);
+            root
+        };
+        Ok(ClassBvh {
+            triangles,
+            bounds: mesh.bounds(),
+            root,
+        })
+    }
+
+    /// Updates `best` with the closest hit of the local `ray` on the class whose BVH starts at
+    /// `root`, for the instance `(id, slot)`; `ray.tmax` is ignored (the bound is `best.t`).
+    /// `state` is scratch, reused across classes.
+    #[inline]
+    pub fn closest_hit(
+        &self,
+        root: u32,
+        ray: &BvhRay,
+        (id, slot): (u32, u32),
+        best: &mut Closest,
+        state: &mut Traversal,
+    ) {
+        if root == NO_ROOT {
+            return;
+        }
+        let mut ray = *ray;
+        ray.tmax = best.t;
+        state.reinit(ray.direction);
+        state.current_group.x = root;
+        let mut node;
+        traverse!(
+            self,
+            node,
+            state,
+            node.intersect_ray(&ray, state.oct_inv4),
+            {
+                let p = state.primitive_id as usize;
+                let tri = &self.packed[p];
+                let t = tri.intersect(&ray);
+                if t <= best.t {
+                    let triangle = self.order[p];
+                    if best.beaten_by(t, id, slot, triangle) {
+                        *best = Closest {
+                            t,
+                            id,
+                            slot,
+                            triangle,
+                            local_normal: tri.normal(),
+                        };
+                        ray.tmax = t;
+                    }
+                }
+            }
+        );
+    }
+
+    /// Whether the local `ray` meets any triangle, with `t` in `[ray.tmin, ray.tmax]`, of the
+    /// class whose BVH starts at `root`. `state` is scratch.
+    #[inline]
+    pub fn any_hit(&self, root: u32, ray: &BvhRay, state: &mut Traversal) -> bool {
+        if root == NO_ROOT {
+            return false;
+        }
+        state.reinit(ray.direction);
+        state.current_group.x = root;
+        let mut node;
+        let mut hit = false;
+        'search: {
+            traverse!(
+                self,
+                node,
+                state,
+                node.intersect_ray(ray, state.oct_inv4),
+                {
+                    if self.packed[state.primitive_id as usize].intersect(ray) < f32::INFINITY {
+                        hit = true;
+                        break 'search;
+                    }
+                }
+            );
+        }
+        hit
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ray(o: Vec3, d: Vec3, tmax: f32) -> BvhRay {
+        bvh_ray(o.into(), d.into(), 1e-4, tmax)
+    }
+
+    fn unit_box() -> MeshData {
+        let mut m = MeshData::default();
+        m.push_box(&Aabb::from_corners(Vec3::ZERO, Vec3::ONE), [1.0; 3]);
+        m
+    }
+
+    #[test]
+    fn closest_hit_reports_the_near_face_of_a_box() {
+        let mut arena = ClassArena::default();
+        // A class before it, so the box's nodes and triangles are rebased.
+        let first = arena.add(&unit_box()).unwrap();
+        let c = arena.add(&unit_box()).unwrap();
+        assert!(c.root > first.root);
+        let mut state = Traversal::default();
+        let mut best = Closest::none(f32::MAX);
+        let r = ray(Vec3::new(-2.0, 0.5, 0.25), Vec3::X, 0.0);
+        arena.closest_hit(c.root, &r, (7, 3), &mut best, &mut state);
+        assert!(best.found());
+        assert!((best.t - 2.0).abs() < 1e-6);
+        assert_eq!((best.id, best.slot), (7, 3));
+        // The −X face is triangles 8 and 9 of `push_box`.
+        assert!(
+            best.triangle == 8 || best.triangle == 9,
+            "{}",
+            best.triangle
+        );
+        assert!(best.local_normal.normalize().dot(Vec3A::X).abs() > 0.999);
+        let any = |o: Vec3, d: Vec3, tmax: f32| {
+            arena.any_hit(c.root, &ray(o, d, tmax), &mut Traversal::default())
+        };
+        assert!(any(Vec3::new(-2.0, 0.5, 0.25), Vec3::X, 2.5));
+        assert!(!any(Vec3::new(-2.0, 0.5, 0.25), Vec3::X, 1.5));
+        assert!(!any(Vec3::new(-2.0, 0.5, 0.25), -Vec3::X, 10.0));
+        // Negative zeros in the direction (here from negation) must not make nodes miss.
+        assert!(any(Vec3::new(0.5, 0.5, 3.0), -Vec3::Z, 10.0));
+        assert!(any(
+            Vec3::new(0.5, 0.5, 3.0),
+            Vec3::new(-0.0, 0.0, -1.0),
+            10.0
+        ));
+    }
+
+    #[test]
+    fn bad_meshes_are_refused_and_empty_ones_never_hit() {
+        let mut arena = ClassArena::default();
+        let mut m = MeshData::default();
+        m.push_triangle(Vec3::ZERO, Vec3::X, Vec3::Y, [1.0; 3]);
+        let mut partial = m.clone();
+        partial.indices.push(0);
+        assert_eq!(
+            arena.add(&partial).unwrap_err(),
+            SpatialError::PartialTriangle { len: 4 }
+        );
+        let mut out = m.clone();
+        out.indices[1] = 9;
+        assert_eq!(
+            arena.add(&out).unwrap_err(),
+            SpatialError::IndexOutOfRange {
+                triangle: 0,
+                index: 9,
+                vertices: 3
+            }
+        );
+        let mut nan = m.clone();
+        nan.positions[2].x = f32::NAN;
+        assert_eq!(
+            arena.add(&nan).unwrap_err(),
+            SpatialError::NonFiniteVertex { vertex: 2 }
+        );
+        let one = arena.add(&m).unwrap();
+        let down = ray(Vec3::new(0.2, 0.2, 1.0), -Vec3::Z, f32::MAX);
+        let mut state = Traversal::default();
+        assert!(arena.any_hit(one.root, &down, &mut state));
+        let empty = arena.add(&MeshData::default()).unwrap();
+        assert_eq!(empty.root, NO_ROOT);
+        assert!(!arena.any_hit(empty.root, &down, &mut state));
+        let mut best = Closest::none(f32::MAX);
+        arena.closest_hit(empty.root, &down, (0, 0), &mut best, &mut state);
+        assert!(!best.found());
+    }
+}
