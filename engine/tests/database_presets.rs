@@ -143,3 +143,47 @@ fn a_preset_written_to_disk_loads_like_the_one_in_memory() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn probes_find_objects_structure_and_what_objects_rest_on() {
+    use walkedit_engine::database::ProbeTarget;
+    use walkedit_engine::geom::Ray;
+    let db = load(Preset::Room, 1);
+    let none = |_: u32| false;
+    // Gravity objects rest on their support: a ray down from 1 cm above the centre of their
+    // bottom, ignoring the object itself, meets the support after 1 cm.
+    let mut checked = 0;
+    for (n, instance) in db.instances.iter().enumerate() {
+        let class = &db.classes[instance.class];
+        let rests = class
+            .behavior
+            .as_ref()
+            .is_some_and(|b| b.associations.iter().any(|a| a == "pseudo-gravity"));
+        if !rests {
+            continue;
+        }
+        let from = instance.bounds.center().with_z(instance.bounds.min.z + 0.01);
+        let me = ProbeTarget::Object(n).id();
+        let hit = db.spatial.first_hit(&Ray::new(from, -glam::Vec3::Z), 10.0, &|id| id == me);
+        let hit = hit.unwrap_or_else(|| panic!("nothing below {}", instance.name));
+        assert!((hit.t - 0.01).abs() < 2e-3, "{} floats {} m above its support", instance.name, hit.t - 0.01);
+        checked += 1;
+    }
+    assert!(checked > 10, "only {checked} gravity objects");
+    // Down from the middle of the ceiling height onto a floor point with nothing on it hits the
+    // slab, a structure piece named after its storey.
+    let room = db.cells.cells.iter().find(|c| !c.outdoors).unwrap();
+    let floor = room.bounds.min.z;
+    let mut found_slab = false;
+    for [a, b, c] in &room.triangles {
+        let p = ((*a + *b + *c) / 3.0).extend(floor + 1.0);
+        let hit = db.spatial.first_hit(&Ray::new(p, -glam::Vec3::Z), 5.0, &none).expect("a floor");
+        if let ProbeTarget::Structure(piece) = ProbeTarget::from_id(hit.id) {
+            let name = &db.structure.pieces[piece].name;
+            assert!(name.contains(".slab"), "{name} inside the room at {p}");
+            assert!((hit.point.z - floor).abs() < 1e-3);
+            found_slab = true;
+        }
+    }
+    assert!(found_slab, "no floor point reached the slab");
+}

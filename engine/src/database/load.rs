@@ -4,12 +4,19 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use crate::building::{self, BuiltBuilding, CellGraph};
-use crate::database::{build_classes, Instance, LoadError, MeshOverride, WorldDb, GRID_CELL_SIZE};
+use glam::Affine3A;
+
+use crate::building::{Platform, Structure};
+use crate::database::{
+    build_classes, Class, Instance, LoadError, MeshOverride, ProbeTarget, WorldDb, GRID_CELL_SIZE,
+};
 use crate::generate::{self, Generated};
 use crate::geom::Aabb;
 use crate::mesh::MeshData;
 use crate::progress::{stage, Progress, StageTime};
+use crate::scene::SourcePos;
 use crate::scene::{self, Scene};
+use crate::spatial::{SpatialError, SpatialIndex};
 
 /// How a load went: the time of every stage.
 #[derive(Clone, Debug, Default)]
@@ -115,6 +122,7 @@ pub fn load_scene(
                     placement,
                     bounds: classes[class].bounds.transformed(&placement),
                     cells: Vec::new(),
+                    slot: None,
                     at: def.at,
                 })
             })
@@ -154,6 +162,13 @@ pub fn load_scene(
             }
         }
     });
+    let spatial = stage(progress, &mut report.stages, "spatial index", |p| {
+        build_spatial(&classes, &mut instances, &structure, &platforms, p)
+    })
+    .map_err(|(e, at)| LoadError {
+        location: scene.located(at).to_string(),
+        message: format!("the spatial index refused this geometry: {e}"),
+    })?;
     Ok(WorldDb {
         scene,
         classes,
@@ -161,6 +176,61 @@ pub fn load_scene(
         structure,
         platforms,
         cells,
+        spatial,
         warnings,
     })
+}
+
+/// One BVH per class and per structure piece and elevator car, and the top level over all.
+fn build_spatial(
+    classes: &[Class],
+    instances: &mut [Instance],
+    structure: &Structure,
+    platforms: &[Platform],
+    progress: &mut dyn Progress,
+) -> Result<SpatialIndex, (SpatialError, SourcePos)> {
+    let mut index = SpatialIndex::new();
+    let total = classes.len() + structure.pieces.len() + platforms.len() + instances.len();
+    let mut done = 0;
+    let mut class_ids = Vec::with_capacity(classes.len());
+    for class in classes {
+        class_ids.push(index.add_class(&class.mesh).map_err(|e| (e, class.at))?);
+        done += 1;
+        progress.advance(done, total);
+    }
+    for (n, instance) in instances.iter_mut().enumerate() {
+        let slot = index.add_instance(
+            ProbeTarget::Object(n).id(),
+            class_ids[instance.class],
+            instance.placement,
+        );
+        instance.slot = Some(slot.map_err(|e| (e, instance.at))?);
+    }
+    for (n, piece) in structure.pieces.iter().enumerate() {
+        if piece.mesh.indices.is_empty() {
+            continue;
+        }
+        let at = |e| (e, piece.at);
+        let class = index.add_class(&piece.mesh).map_err(at)?;
+        index
+            .add_instance(ProbeTarget::Structure(n).id(), class, Affine3A::IDENTITY)
+            .map_err(at)?;
+    }
+    for (n, platform) in platforms.iter().enumerate() {
+        let Some(origin) = platform.car_origin(0) else {
+            continue;
+        };
+        let at = |e| (e, platform.at);
+        let class = index.add_class(&platform.car).map_err(at)?;
+        index
+            .add_instance(
+                ProbeTarget::Platform(n).id(),
+                class,
+                Affine3A::from_translation(origin),
+            )
+            .map_err(at)?;
+    }
+    index.update();
+    progress.advance(total, total);
+    Ok(index)
 }

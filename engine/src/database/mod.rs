@@ -18,9 +18,48 @@ pub use load::{load_generated, load_path, load_scene, LoadReport, EMBEDDED_ROOT}
 use crate::building::{CellGraph, CellId, Platform, Structure};
 use crate::geom::Aabb;
 use crate::scene::{Scene, SourcePos};
+use crate::spatial::{InstanceSlot, SpatialIndex};
 
 /// The edge of the cells of a scene without floor plans, in metres.
 pub const GRID_CELL_SIZE: f32 = 8.0;
+
+/// What a probe hit: the id the spatial index reports, decoded.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ProbeTarget {
+    /// An object: index into [`WorldDb::instances`].
+    Object(usize),
+    /// A structure piece: index into [`Structure::pieces`].
+    Structure(usize),
+    /// An elevator car: index into [`WorldDb::platforms`].
+    Platform(usize),
+}
+
+const STRUCTURE_BIT: u32 = 1 << 31;
+const PLATFORM_BIT: u32 = 1 << 30;
+
+impl ProbeTarget {
+    /// The id this target has in the spatial index.
+    #[must_use]
+    pub fn id(self) -> u32 {
+        match self {
+            ProbeTarget::Object(i) => u32::try_from(i).expect("object index fits 30 bits"),
+            ProbeTarget::Structure(i) => STRUCTURE_BIT | u32::try_from(i).expect("piece index"),
+            ProbeTarget::Platform(i) => PLATFORM_BIT | u32::try_from(i).expect("platform index"),
+        }
+    }
+
+    /// The target a spatial-index id stands for.
+    #[must_use]
+    pub fn from_id(id: u32) -> Self {
+        if id & STRUCTURE_BIT != 0 {
+            ProbeTarget::Structure((id & !STRUCTURE_BIT) as usize)
+        } else if id & PLATFORM_BIT != 0 {
+            ProbeTarget::Platform((id & !PLATFORM_BIT) as usize)
+        } else {
+            ProbeTarget::Object(id as usize)
+        }
+    }
+}
 
 /// One placed object (a furniture instance).
 #[derive(Clone, Debug)]
@@ -35,6 +74,8 @@ pub struct Instance {
     pub bounds: Aabb,
     /// The cells its bounds touch, ascending.
     pub cells: Vec<CellId>,
+    /// Its entry in [`WorldDb::spatial`] (set when the index is built).
+    pub slot: Option<InstanceSlot>,
     /// The `instance` statement (writeback replaces it).
     pub at: SourcePos,
 }
@@ -67,7 +108,6 @@ impl Counts {
 }
 
 /// A loaded scene: classes, instances, and where everything came from.
-#[derive(Debug)]
 pub struct WorldDb {
     /// The parsed scene: its files and statements.
     pub scene: Scene,
@@ -81,8 +121,20 @@ pub struct WorldDb {
     pub platforms: Vec<Platform>,
     /// Cells and portals (rooms and openings, or a grid for scenes without plans).
     pub cells: CellGraph,
+    /// Ray and point probes over objects, structure and elevator cars (ids: [`ProbeTarget`]).
+    pub spatial: SpatialIndex,
     /// Non-fatal problems met while loading, as `file:line:column: reason`.
     pub warnings: Vec<String>,
+}
+
+impl std::fmt::Debug for WorldDb {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("WorldDb")
+            .field("root_dir", &self.scene.root_dir)
+            .field("counts", &self.counts())
+            .field("warnings", &self.warnings.len())
+            .finish_non_exhaustive()
+    }
 }
 
 impl WorldDb {
