@@ -162,11 +162,21 @@ fn probes_find_objects_structure_and_what_objects_rest_on() {
         if !rests {
             continue;
         }
-        let from = instance.bounds.center().with_z(instance.bounds.min.z + 0.01);
+        let from = instance
+            .bounds
+            .center()
+            .with_z(instance.bounds.min.z + 0.01);
         let me = ProbeTarget::Object(n).id();
-        let hit = db.spatial.first_hit(&Ray::new(from, -glam::Vec3::Z), 10.0, &|id| id == me);
+        let hit = db
+            .spatial
+            .first_hit(&Ray::new(from, -glam::Vec3::Z), 10.0, &|id| id == me);
         let hit = hit.unwrap_or_else(|| panic!("nothing below {}", instance.name));
-        assert!((hit.t - 0.01).abs() < 2e-3, "{} floats {} m above its support", instance.name, hit.t - 0.01);
+        assert!(
+            (hit.t - 0.01).abs() < 2e-3,
+            "{} floats {} m above its support",
+            instance.name,
+            hit.t - 0.01
+        );
         checked += 1;
     }
     assert!(checked > 10, "only {checked} gravity objects");
@@ -177,7 +187,10 @@ fn probes_find_objects_structure_and_what_objects_rest_on() {
     let mut found_slab = false;
     for [a, b, c] in &room.triangles {
         let p = ((*a + *b + *c) / 3.0).extend(floor + 1.0);
-        let hit = db.spatial.first_hit(&Ray::new(p, -glam::Vec3::Z), 5.0, &none).expect("a floor");
+        let hit = db
+            .spatial
+            .first_hit(&Ray::new(p, -glam::Vec3::Z), 5.0, &none)
+            .expect("a floor");
         if let ProbeTarget::Structure(piece) = ProbeTarget::from_id(hit.id) {
             let name = &db.structure.pieces[piece].name;
             assert!(name.contains(".slab"), "{name} inside the room at {p}");
