@@ -13,10 +13,12 @@
 //!   rooms (0.5–2 m above the floor, uniform random directions), closest hit each, one thread.
 //!   parry3d's side is a `TriMesh` per class (each with its own BVH) and a `Bvh` over the
 //!   instance AABBs, casting into each candidate's `TriMesh` with the instance's pose.
-//! - `update_50` (`walkedit`): 50 instances moved (`set_placement` × 50) and `update` (a refit).
-//! - `top_level_rebuild` (`walkedit`): one instance removed and re-added, and `update` (a full
-//!   rebuild of the top level: the cost of the rebuild policy).
 //! - `containing` (`walkedit`): [`RAYS`] point probes at the rays' origins.
+//! - `update_50` (`walkedit`): 50 instances moved (`set_placement` × 50) and `update` (a refit).
+//! - `remove_add_1` (`walkedit`): one instance removed, added again and `update` (absorbed
+//!   without a rebuild: a dead leaf and a pending entry, until enough edits pile up).
+//! - `top_level_rebuild` (`walkedit`): `SpatialIndex::rebuild`, what `update` does when edits
+//!   have piled up or refits have loosened the tree.
 //!
 //! Before measuring, the batch is checked: hit for hit against parry3d (mismatches are
 //! printed, and must be about zero) and, for the first rays, against brute force.
@@ -25,7 +27,7 @@
 //! `docs/benchmarks.md`.
 
 use std::hint::black_box;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use glam::{Affine3A, Quat, Vec3};
@@ -37,7 +39,7 @@ use parry3d::shape::TriMesh;
 use walkedit_engine::geom::{Aabb, Ray};
 use walkedit_engine::mesh::MeshData;
 use walkedit_engine::spatial::reference::brute_force_first_hit;
-use walkedit_engine::spatial::{exclude_none, InstanceSlot, SpatialIndex};
+use walkedit_engine::spatial::{exclude_none, InstanceSlot, SpatialIndex, UpdateKind};
 
 /// Rays (and points) per measured batch.
 const RAYS: usize = 10_000;
@@ -518,84 +520,20 @@ fn probes(c: &mut Criterion) {
         triangles
     );
     assert!(instances.len() >= 14_000 && triangles >= 2_200_000);
+    let start = Instant::now();
     let mut ours = build_ours(&meshes, &instances);
+    let ours_build = start.elapsed();
+    let start = Instant::now();
     let parry = build_parry(&meshes, &instances);
-    let mut rays = bench_rays();
-    if std::env::var_os("EXP_SORT").is_some() {
-        rays.sort_by(|a, b| {
-            (
-                a.origin.z as i32,
-                (a.origin.y / 4.0) as i32,
-                (a.origin.x / 6.0) as i32,
-            )
-                .cmp(&(
-                    b.origin.z as i32,
-                    (b.origin.y / 4.0) as i32,
-                    (b.origin.x / 6.0) as i32,
-                ))
-        });
-    }
-    if std::env::var_os("SKIP_CHECK").is_none() {
-        check(&ours, &parry, &rays);
-    }
-    {
-        let reps: usize = std::env::var("PROFILE_REPS")
-            .ok()
-            .and_then(|v| v.parse().ok())
-            .unwrap_or(1);
-        let mut to = Vec::new();
-        let mut tp = Vec::new();
-        for _ in 0..reps {
-            let t0 = std::time::Instant::now();
-            for ray in &rays {
-                black_box(ours.index.first_hit(ray, f32::INFINITY, &exclude_none));
-            }
-            to.push(t0.elapsed().as_secs_f64() * 1e3);
-            let t0 = std::time::Instant::now();
-            for ray in &rays {
-                black_box(parry.first_hit(ray));
-            }
-            tp.push(t0.elapsed().as_secs_f64() * 1e3);
-        }
-        to.sort_by(f64::total_cmp);
-        tp.sort_by(f64::total_cmp);
-        eprintln!(
-            "ours min {:.2} med {:.2} ms; parry min {:.2} med {:.2} ms; ratio(min) {:.2}",
-            to[0],
-            to[reps / 2],
-            tp[0],
-            tp[reps / 2],
-            tp[0] / to[0]
-        );
-        let mut visits = 0usize;
-        let mut ours_visits = 0usize;
-        for ray in &rays {
-            let pr = ParryRay::new(ray.origin, ray.direction);
-            let cnt = std::cell::Cell::new(0usize);
-            parry.top.cast_ray(&pr, f32::MAX, |leaf, best| {
-                cnt.set(cnt.get() + 1);
-                let (class, pose) = &parry.instances[leaf as usize];
-                parry.meshes[*class].cast_ray(pose, &pr, best, false)
-            });
-            visits += cnt.get();
-            let c2 = std::cell::Cell::new(0usize);
-            black_box(ours.index.first_hit(ray, f32::INFINITY, &|_| {
-                c2.set(c2.get() + 1);
-                false
-            }));
-            ours_visits += c2.get();
-        }
-        walkedit_engine::spatial::top_level::NODE_VISITS
-            .with(|c| eprintln!("node visits per ray (incl. timing loops) {}", c.get()));
-        eprintln!(
-            "leaf visits per ray: parry {:.2} ours {:.2}",
-            visits as f64 / rays.len() as f64,
-            ours_visits as f64 / rays.len() as f64
-        );
-        if std::env::var_os("STATS_ONLY").is_some() {
-            std::process::exit(0);
-        }
-    }
+    let parry_build = start.elapsed();
+    let (top_bytes, top_nodes, class_bytes, class_nodes, class_triangles) = ours.index.footprint();
+    eprintln!(
+        "build: walkedit {ours_build:.2?} (top level {top_nodes} nodes, {top_bytes} B; class \
+         BVHs {class_nodes} nodes, {class_triangles} triangles, {class_bytes} B), \
+         parry3d {parry_build:.2?}"
+    );
+    let rays = bench_rays();
+    check(&ours, &parry, &rays);
 
     let mut group = c.benchmark_group("first_hit");
     group.throughput(Throughput::Elements(RAYS as u64));
@@ -667,17 +605,19 @@ fn probes(c: &mut Criterion) {
                     .set_placement(*slot, placements[phase])
                     .expect("live slot");
             }
-            black_box(ours.index.update())
+            let kind = ours.index.update();
+            debug_assert_eq!(kind, UpdateKind::Refit);
+            black_box(kind)
         });
     });
     group.finish();
 
-    let mut group = c.benchmark_group("top_level_rebuild");
-    group.sample_size(30);
+    // One instance removed and added again (a cut and paste): absorbed by the top level.
+    let mut group = c.benchmark_group("remove_add_1");
+    let mut slot = ours.slots[first_furniture];
+    let class = ours.index.class_of(slot).expect("live slot");
+    let placement = instances[first_furniture].1;
     group.bench_function("walkedit", |b| {
-        let mut slot = ours.slots[first_furniture];
-        let class = ours.index.class_of(slot).expect("live slot");
-        let placement = instances[first_furniture].1;
         b.iter(|| {
             let id = ours.index.remove_instance(slot).expect("live slot");
             slot = ours
@@ -685,6 +625,16 @@ fn probes(c: &mut Criterion) {
                 .add_instance(id, class, placement)
                 .expect("rigid placement");
             black_box(ours.index.update())
+        });
+    });
+    group.finish();
+
+    let mut group = c.benchmark_group("top_level_rebuild");
+    group.sample_size(10);
+    group.bench_function("walkedit", |b| {
+        b.iter(|| {
+            ours.index.rebuild();
+            black_box(ours.index.len())
         });
     });
     group.finish();

@@ -279,6 +279,40 @@ fn probes_match_brute_force_after_moves_removals_and_additions() {
     assert_eq!(scene.index.update(), UpdateKind::Refit);
     check_rays(&scene.index, &mut rng, scene.region, 1000);
 
+    // A few removals and additions are absorbed without a rebuild (dead leaves and the
+    // pending list); probes must still be exact, and removed instances gone.
+    let mut removed = Vec::new();
+    for _ in 0..3 {
+        let k = 1 + rng.below(scene.slots.len() as u64 - 1) as usize;
+        let slot = scene.slots.swap_remove(k);
+        removed.push(scene.index.remove_instance(slot).unwrap());
+    }
+    for _ in 0..4 {
+        add_random(&mut scene, &mut rng);
+    }
+    assert_eq!(scene.index.update(), UpdateKind::Refit);
+    let hits = check_rays(&scene.index, &mut rng, scene.region, 1000);
+    assert!(hits > 300, "{hits}");
+    check_containing(&scene, &mut rng, 300);
+    let mut all_hits = Vec::new();
+    for _ in 0..500 {
+        let (ray, t_max) = random_ray(&mut rng, scene.region);
+        if let Some(h) = scene.index.first_hit(&ray, t_max, &exclude_none) {
+            all_hits.push(h.id);
+        }
+    }
+    assert!(removed.iter().all(|id| !all_hits.contains(id)));
+    // Newly added instances (the pending list) are found.
+    let added: Vec<u32> = scene.slots[scene.slots.len() - 4..]
+        .iter()
+        .map(|&s| scene.index.id(s).unwrap())
+        .collect();
+    assert!(
+        added.iter().any(|id| all_hits.contains(id)),
+        "no ray hit an added instance"
+    );
+
+    // Many more: rebuilt.
     for _ in 0..10 {
         let k = 1 + rng.below(scene.slots.len() as u64 - 1) as usize;
         let slot = scene.slots.swap_remove(k);
@@ -290,14 +324,14 @@ fn probes_match_brute_force_after_moves_removals_and_additions() {
     assert_eq!(scene.index.update(), UpdateKind::Rebuild);
     let hits = check_rays(&scene.index, &mut rng, scene.region, 1000);
     assert!(hits > 300, "{hits}");
+    check_containing(&scene, &mut rng, 300);
 }
 
-#[test]
-fn containing_matches_brute_force_in_order() {
-    let mut rng = Rng(0x5EED_0003);
-    let scene = build_scene(&mut rng);
+/// Compares `containing` with brute force at `count` random points; returns how many points
+/// lie in two or more bounds.
+fn check_containing(scene: &Scene, rng: &mut Rng, count: usize) -> usize {
     let mut several = 0;
-    for _ in 0..1000 {
+    for _ in 0..count {
         let p = rng.vec(scene.region.0, scene.region.1);
         let ours = scene.index.containing(p);
         assert_eq!(ours, brute_force_containing(&scene.index, p), "at {p}");
@@ -312,6 +346,14 @@ fn containing_matches_brute_force_in_order() {
             several += 1;
         }
     }
+    several
+}
+
+#[test]
+fn containing_matches_brute_force_in_order() {
+    let mut rng = Rng(0x5EED_0003);
+    let scene = build_scene(&mut rng);
+    let several = check_containing(&scene, &mut rng, 1000);
     assert!(several > 50, "only {several} points in two or more bounds");
 }
 

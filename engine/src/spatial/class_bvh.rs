@@ -1,10 +1,15 @@
 //! The bottom level: one compressed wide BVH per class mesh, in the class's local coordinates.
 
+use std::collections::HashMap;
 use std::time::Duration;
 
-use glam::{UVec2, Vec3, Vec3A};
+use glam::{UVec2, Vec3, Vec3A, Vec4};
 use obvhs::{
-    cwbvh::{builder::build_cwbvh_from_tris, node::CwBvhNode, Traversal},
+    cwbvh::{
+        builder::build_cwbvh_from_tris,
+        node::{extract_byte64, CwBvhNode},
+        Traversal,
+    },
     ray::Ray as BvhRay,
     traverse,
     triangle::Triangle,
@@ -16,14 +21,80 @@ use crate::geom::Aabb;
 use crate::mesh::MeshData;
 
 /// Build settings of class BVHs: built once per class, so a slower, better build pays off.
-const CLASS_BUILD: BvhBuildParams = BvhBuildParams::medium_build();
+const CLASS_BUILD: BvhBuildParams = BvhBuildParams::very_slow_build();
 
 /// A ray as `obvhs` takes it. Negative zeros in the direction become positive: `obvhs` takes
 /// the octant from `d < 0` but the inverse from the sign bit, and a `-0.0` component makes
-/// `CwBvh` nodes miss rays they should hit.
+/// `CwBvh` nodes miss rays they should hit. The inverse direction is `obvhs`'s
+/// `safe_inverse` (components below `f32::EPSILON` in size invert to `±1/ε`), computed without
+/// branches.
 #[inline(always)]
 pub(crate) fn bvh_ray(origin: Vec3A, direction: Vec3A, tmin: f32, tmax: f32) -> BvhRay {
-    BvhRay::new(origin, direction + Vec3A::ZERO, tmin, tmax)
+    let direction = direction + Vec3A::ZERO;
+    BvhRay {
+        origin,
+        direction,
+        inv_direction: direction.signum() / direction.abs().max(Vec3A::splat(f32::EPSILON)),
+        tmin,
+        tmax,
+    }
+}
+
+/// The near clip `obvhs` applies to `CwBvh` node entries.
+const CW_NODE_EPSILON: f32 = 1e-4;
+
+/// Which children of `node` the ray enters: the same hit mask as `obvhs`'s
+/// `CwBvhNode::intersect_ray` (the same arithmetic, lane for lane), with the quantised child
+/// planes widened from bytes to floats eight at a time in plain code the compiler vectorises,
+/// rather than one `_mm_set_ps` of four bytes at a time.
+#[inline(always)]
+fn intersect_node(node: &CwBvhNode, ray: &BvhRay, oct_inv4: u32) -> u32 {
+    let adj_inv = node.compute_extent() * ray.inv_direction;
+    let adj_origin = (Vec3A::from(node.p) - ray.origin) * ray.inv_direction;
+    // (An indexed loop: the compiler turns it into two byte-to-float unpacks; `map` it does
+    // not.)
+    let widen = |q: &[u8; 8]| {
+        let mut out = [0.0f32; 8];
+        for i in 0..8 {
+            out[i] = f32::from(q[i]);
+        }
+        out
+    };
+    let pick = |negative: bool, lo: &[u8; 8], hi: &[u8; 8]| {
+        if negative {
+            (widen(hi), widen(lo))
+        } else {
+            (widen(lo), widen(hi))
+        }
+    };
+    let (near_x, far_x) = pick(ray.direction.x < 0.0, &node.child_min_x, &node.child_max_x);
+    let (near_y, far_y) = pick(ray.direction.y < 0.0, &node.child_min_y, &node.child_max_y);
+    let (near_z, far_z) = pick(ray.direction.z < 0.0, &node.child_min_z, &node.child_max_z);
+    let half = |a: &[f32; 8], h: usize| Vec4::from_slice(&a[h * 4..h * 4 + 4]);
+    let mut entered = 0u32;
+    for h in 0..2 {
+        let tmin = (half(&near_x, h) * adj_inv.x + Vec4::splat(adj_origin.x))
+            .max(
+                (half(&near_y, h) * adj_inv.y + Vec4::splat(adj_origin.y))
+                    .max(half(&near_z, h) * adj_inv.z + Vec4::splat(adj_origin.z)),
+            )
+            .max(Vec4::splat(CW_NODE_EPSILON));
+        let tmax = (half(&far_x, h) * adj_inv.x + Vec4::splat(adj_origin.x))
+            .min(
+                (half(&far_y, h) * adj_inv.y + Vec4::splat(adj_origin.y))
+                    .min(half(&far_z, h) * adj_inv.z + Vec4::splat(adj_origin.z)),
+            )
+            .min(Vec4::splat(ray.tmax));
+        entered |= tmin.cmple(tmax).bitmask() << (4 * h);
+    }
+    let (child_bits8, bit_index8) = node.get_child_and_index_bits(oct_inv4);
+    let mut hit_mask = 0;
+    while entered != 0 {
+        let child = entered.trailing_zeros() as usize;
+        entered &= entered - 1;
+        hit_mask |= extract_byte64(child_bits8, child) << extract_byte64(bit_index8, child);
+    }
+    hit_mask
 }
 
 /// A triangle as traversal reads it: one corner and the two edges leaving it.
@@ -117,11 +188,14 @@ impl Closest {
     }
 }
 
+/// Meshes of at most this many triangles share one BVH with their translated copies.
+const SHARED_MAX_TRIANGLES: usize = 64;
+
 /// No BVH: the class has no triangles.
 pub(crate) const NO_ROOT: u32 = u32::MAX;
 
 /// A class mesh as the index knows it: its triangles and bounds (local coordinates) and where
-/// its BVH starts in the index's [`ClassArena`].
+/// its BVH starts in the index's class arena.
 #[derive(Clone, Debug)]
 pub struct ClassBvh {
     /// The triangle corners in class-mesh order.
@@ -130,6 +204,9 @@ pub struct ClassBvh {
     bounds: Aabb,
     /// The root node in the arena, or [`NO_ROOT`].
     pub(crate) root: u32,
+    /// Where the BVH's origin lies in the class's coordinates (the BVH holds the triangles
+    /// moved by `-offset`).
+    pub(crate) offset: Vec3,
 }
 
 impl ClassBvh {
@@ -154,8 +231,14 @@ impl ClassBvh {
 
 /// Every class's BVH in one place: the `CwBvh` nodes of all classes concatenated (child and
 /// primitive offsets rebased), and their triangles in BVH order. A probe then reaches a class
-/// by its root index alone, with no per-class indirection, and small classes (structure pieces
-/// of a dozen triangles) sit next to each other in memory.
+/// by its root index alone, with no per-class indirection. Small meshes (up to
+/// [`SHARED_MAX_TRIANGLES`]) are stored moved to their own minimum corner, and a mesh whose
+/// moved triangles match an earlier one's to a millionth of its size (two cells of
+/// [`share_key`]'s grid) shares that BVH: structure pieces are meshes in world coordinates,
+/// and a building repeats walls and slabs of one size, which then cost one BVH and stay in
+/// cache for every ray. (Translated copies rarely match bit for bit: `4.05 − 3.95` and
+/// `14.05 − 13.95` round differently in `f32`; the shared mesh is the copy's own to within
+/// the precision of its world coordinates.)
 #[derive(Clone, Debug, Default)]
 pub(crate) struct ClassArena {
     /// `CwBvh` nodes of all classes.
@@ -164,9 +247,67 @@ pub(crate) struct ClassArena {
     packed: Vec<PackedTriangle>,
     /// The class-mesh triangle index of each entry of `packed`.
     order: Vec<u32>,
+    /// Small meshes (moved to their corner) by [`share_key`]: each with its root and its moved
+    /// triangles. Looked up, never iterated.
+    shared: HashMap<Vec<i32>, Vec<SharedMesh>>,
 }
 
+/// The sharing key of a small mesh moved to its corner: its corners rounded to a grid of
+/// `2^(⌊log₂ size⌋ − 20)` (about a millionth of its size), with that exponent.
+fn share_key(local: &[[Vec3; 3]]) -> Vec<i32> {
+    let size = local
+        .iter()
+        .flatten()
+        .fold(0.0f32, |m, p| m.max(p.max_element()));
+    let exponent = if size > 0.0 {
+        size.log2().floor() as i32 - SHARE_GRID_BITS
+    } else {
+        0
+    };
+    let cell = 2f32.powi(exponent);
+    std::iter::once(exponent)
+        .chain(
+            local
+                .iter()
+                .flatten()
+                .flat_map(|p| (*p / cell).round().to_array().map(|c| c as i32)),
+        )
+        .collect()
+}
+
+/// A small mesh whose BVH others may share: its root and its triangles moved to its corner.
+type SharedMesh = (u32, Vec<[Vec3; 3]>);
+
+/// [`share_key`]'s grid: `2^-20` of a mesh's size.
+const SHARE_GRID_BITS: i32 = 20;
+
 impl ClassArena {
+    /// The root of an earlier small mesh with the same key whose moved corners are all within
+    /// two grid cells of `local`'s.
+    fn find_shared(&self, key: &[i32], local: &[[Vec3; 3]]) -> Option<u32> {
+        let cell = 2f32.powi(key[0]);
+        self.shared.get(key)?.iter().find_map(|(root, other)| {
+            let close = other.len() == local.len()
+                && other
+                    .iter()
+                    .flatten()
+                    .zip(local.iter().flatten())
+                    .all(|(a, b)| (*a - *b).abs().max_element() <= 2.0 * cell);
+            close.then_some(*root)
+        })
+    }
+
+    /// Heap bytes of the nodes and triangles (what probes read), and their counts.
+    pub fn footprint(&self) -> (usize, usize, usize) {
+        (
+            self.nodes.len() * std::mem::size_of::<CwBvhNode>()
+                + self.packed.len() * std::mem::size_of::<PackedTriangle>()
+                + self.order.len() * 4,
+            self.nodes.len(),
+            self.packed.len(),
+        )
+    }
+
     /// Checks the mesh, builds its BVH into the arena and returns the class record.
     ///
     /// # Errors
@@ -191,37 +332,68 @@ impl ClassArena {
         let triangles: Vec<[Vec3; 3]> = (0..mesh.triangle_count())
             .map(|i| mesh.triangle(i))
             .collect();
-        let root = if triangles.is_empty() {
-            NO_ROOT
-        } else {
-            let tris: Vec<Triangle> = triangles
+        let bounds = mesh.bounds();
+        if triangles.is_empty() {
+            return Ok(ClassBvh {
+                triangles,
+                bounds,
+                root: NO_ROOT,
+                offset: Vec3::ZERO,
+            });
+        }
+        // Small meshes are stored moved to their own corner, so that copies that differ only
+        // by where they stand (walls, slabs and boxes of one size) share one BVH.
+        let small = triangles.len() <= SHARED_MAX_TRIANGLES;
+        let offset = if small {
+            triangles
                 .iter()
-                .map(|&[a, b, c]| Triangle {
-                    v0: a.into(),
-                    v1: b.into(),
-                    v2: c.into(),
-                })
-                .collect();
-            let bvh = build_cwbvh_from_tris(&tris, CLASS_BUILD, &mut Duration::default());
-            let root = u32::try_from(self.nodes.len()).expect("arena over u32::MAX nodes");
-            let first = u32::try_from(self.packed.len()).expect("arena over u32::MAX triangles");
-            self.nodes.extend(bvh.nodes.iter().map(|n| CwBvhNode {
-                child_base_idx: n.child_base_idx + root,
-                primitive_base_idx: n.primitive_base_idx + first,
-                ..*n
-            }));
-            self.packed.extend(
-                bvh.primitive_indices
-                    .iter()
-                    .map(|&i| PackedTriangle::new(triangles[i as usize])),
-            );
-            self.order.extend_from_slice(&bvh.primitive_indices);
-            root
+                .flatten()
+                .fold(Vec3::INFINITY, |m, &p| m.min(p))
+        } else {
+            Vec3::ZERO
         };
+        let local: Vec<[Vec3; 3]> = triangles.iter().map(|t| t.map(|p| p - offset)).collect();
+        let key = small.then(|| share_key(&local));
+        if let Some(key) = &key {
+            if let Some(root) = self.find_shared(key, &local) {
+                return Ok(ClassBvh {
+                    triangles,
+                    bounds,
+                    root,
+                    offset,
+                });
+            }
+        }
+        let tris: Vec<Triangle> = local
+            .iter()
+            .map(|&[a, b, c]| Triangle {
+                v0: a.into(),
+                v1: b.into(),
+                v2: c.into(),
+            })
+            .collect();
+        let bvh = build_cwbvh_from_tris(&tris, CLASS_BUILD, &mut Duration::default());
+        let root = u32::try_from(self.nodes.len()).expect("arena over u32::MAX nodes");
+        let first = u32::try_from(self.packed.len()).expect("arena over u32::MAX triangles");
+        self.nodes.extend(bvh.nodes.iter().map(|n| CwBvhNode {
+            child_base_idx: n.child_base_idx + root,
+            primitive_base_idx: n.primitive_base_idx + first,
+            ..*n
+        }));
+        self.packed.extend(
+            bvh.primitive_indices
+                .iter()
+                .map(|&i| PackedTriangle::new(local[i as usize])),
+        );
+        self.order.extend_from_slice(&bvh.primitive_indices);
+        if let Some(key) = key {
+            self.shared.entry(key).or_default().push((root, local));
+        }
         Ok(ClassBvh {
             triangles,
-            bounds: mesh.bounds(),
+            bounds,
             root,
+            offset,
         })
     }
 
@@ -249,7 +421,7 @@ impl ClassArena {
             self,
             node,
             state,
-            node.intersect_ray(&ray, state.oct_inv4),
+            intersect_node(node, &ray, state.oct_inv4),
             {
                 let p = state.primitive_id as usize;
                 let tri = &self.packed[p];
@@ -287,7 +459,7 @@ impl ClassArena {
                 self,
                 node,
                 state,
-                node.intersect_ray(ray, state.oct_inv4),
+                intersect_node(node, ray, state.oct_inv4),
                 {
                     if self.packed[state.primitive_id as usize].intersect(ray) < f32::INFINITY {
                         hit = true;
@@ -318,7 +490,9 @@ mod tests {
     fn closest_hit_reports_the_near_face_of_a_box() {
         let mut arena = ClassArena::default();
         // A class before it, so the box's nodes and triangles are rebased.
-        let first = arena.add(&unit_box()).unwrap();
+        let mut other = MeshData::default();
+        other.push_box(&Aabb::from_corners(Vec3::ZERO, Vec3::splat(3.0)), [1.0; 3]);
+        let first = arena.add(&other).unwrap();
         let c = arena.add(&unit_box()).unwrap();
         assert!(c.root > first.root);
         let mut state = Traversal::default();
@@ -348,6 +522,31 @@ mod tests {
             Vec3::new(-0.0, 0.0, -1.0),
             10.0
         ));
+    }
+
+    #[test]
+    fn translated_copies_of_small_meshes_share_one_bvh() {
+        let mut arena = ClassArena::default();
+        let boxed = |min: Vec3, size: Vec3| {
+            let mut m = MeshData::default();
+            m.push_box(&Aabb::from_corners(min, min + size), [1.0; 3]);
+            m
+        };
+        let a = arena
+            .add(&boxed(Vec3::new(6.0, 0.0, 0.0), Vec3::new(6.0, 0.1, 2.8)))
+            .unwrap();
+        let b = arena
+            .add(&boxed(Vec3::new(12.0, 4.0, 3.0), Vec3::new(6.0, 0.1, 2.8)))
+            .unwrap();
+        let c = arena
+            .add(&boxed(Vec3::new(12.0, 4.0, 3.0), Vec3::new(4.0, 0.1, 2.8)))
+            .unwrap();
+        assert_eq!(a.root, b.root);
+        assert_ne!(a.root, c.root);
+        assert_eq!(b.offset, Vec3::new(12.0, 4.0, 3.0));
+        // Each keeps its own triangles and bounds.
+        assert_eq!(b.bounds().min, Vec3::new(12.0, 4.0, 3.0));
+        assert_eq!(b.triangle(0)[0].x, 12.0);
     }
 
     #[test]

@@ -3,8 +3,8 @@
 use glam::Affine3A;
 
 use super::class_bvh::{ClassArena, ClassBvh, NO_ROOT};
-use super::instances::{checked_inverse, Instance, InstanceStore, NO_LEAF};
-use super::top_level::TopLevel;
+use super::instances::{checked_inverse, Instance, InstanceStore};
+use super::top_level::{LeafRef, TopLevel};
 use super::{ClassId, InstanceSlot, SpatialError};
 use crate::geom::Aabb;
 use crate::mesh::MeshData;
@@ -14,9 +14,11 @@ use crate::mesh::MeshData;
 pub enum UpdateKind {
     /// Nothing had changed.
     UpToDate,
-    /// Only placements had changed: the moved leaves were refitted.
+    /// Moved instances were refitted; additions and removals, if any, were absorbed without a
+    /// rebuild (the pending list and dead leaves).
     Refit,
-    /// Instances had been added or removed, or refits had degraded the tree: it was rebuilt.
+    /// The top level was rebuilt: too many additions and removals since the last rebuild, or
+    /// refits had degraded the tree.
     Rebuild,
 }
 
@@ -30,7 +32,7 @@ pub struct SpatialIndex {
     /// Slot indices of instances moved since the last update (each once).
     moved: Vec<u32>,
     /// Instances were added or removed since the last update.
-    structure_changed: bool,
+    edited: bool,
 }
 
 impl SpatialIndex {
@@ -65,7 +67,7 @@ impl SpatialIndex {
     }
 
     /// Places an instance of `class` (enabled), with the caller's `id` that probes report.
-    /// The top level takes it in at the next [`update`](Self::update).
+    /// Probes see it after the next [`update`](Self::update).
     ///
     /// # Errors
     /// An unknown class, or a placement that is not finite and invertible.
@@ -80,17 +82,23 @@ impl SpatialIndex {
             .ok_or(SpatialError::UnknownClass(class))?
             .bounds();
         let inverse = checked_inverse(&placement).ok_or(SpatialError::SingularPlacement { id })?;
-        self.structure_changed = true;
-        Ok(self.instances.insert(Instance {
+        let slot = self.instances.insert(Instance {
             id,
             class,
             placement,
             inverse,
             bounds: class_bounds.transformed(&placement),
             enabled: true,
-            leaf: NO_LEAF,
+            leaf: LeafRef::None,
             moved: false,
-        }))
+        });
+        let inst = self.instances.at_mut(slot.index);
+        if !inst.bounds.is_empty() {
+            let leaf = inst.top_leaf(slot, &self.classes[class.index()]);
+            inst.leaf = self.top.add(leaf, &inst.bounds);
+        }
+        self.edited = true;
+        Ok(slot)
     }
 
     /// Moves an instance; the top level follows at the next [`update`](Self::update).
@@ -112,7 +120,7 @@ impl SpatialIndex {
         inst.placement = placement;
         inst.inverse = inverse;
         inst.bounds = class_bounds.transformed(&placement);
-        if inst.leaf != NO_LEAF && !inst.moved {
+        if inst.leaf != LeafRef::None && !inst.moved {
             inst.moved = true;
             self.moved.push(slot.index);
         }
@@ -127,14 +135,15 @@ impl SpatialIndex {
     pub fn set_enabled(&mut self, slot: InstanceSlot, enabled: bool) -> Result<(), SpatialError> {
         let inst = self.instances.get_mut(slot)?;
         inst.enabled = enabled;
-        if inst.leaf != NO_LEAF {
-            let root = self.classes[inst.class.index()].root;
-            self.top.leaf_mut(inst.leaf).root = if enabled { root } else { NO_ROOT };
+        let root = self.classes[inst.class.index()].root;
+        if let Some(leaf) = self.top.leaf_mut(inst.leaf) {
+            leaf.root = if enabled { root } else { NO_ROOT };
         }
         Ok(())
     }
 
     /// Removes an instance, returning its id; the slot may be reused under a new generation.
+    /// Probes stop seeing it at once.
     ///
     /// # Errors
     /// A stale slot.
@@ -143,63 +152,64 @@ impl SpatialIndex {
         if inst.moved {
             self.moved.retain(|&s| s != slot.index);
         }
-        self.structure_changed = true;
+        if let Some(shifted) = self.top.remove(inst.leaf) {
+            // A pending entry moved into the removed one's place.
+            self.instances.at_mut(shifted).leaf = inst.leaf;
+        }
+        self.edited = true;
         Ok(inst.id)
     }
 
     /// Brings the top level up to date with the edits since the last update (the policy is in
-    /// the [module docs](super)): rebuilds after additions or removals, refits after moves, and
-    /// rebuilds when refits have degraded the tree past
+    /// the [module docs](super)): refits moved instances, and rebuilds when additions and
+    /// removals have piled up or refits have degraded the tree past
     /// [`REBUILD_COST_RATIO`](super::REBUILD_COST_RATIO).
     pub fn update(&mut self) -> UpdateKind {
-        if self.structure_changed {
-            self.rebuild();
-            return UpdateKind::Rebuild;
-        }
-        if self.moved.is_empty() {
-            return UpdateKind::UpToDate;
-        }
+        let changed = self.edited || !self.moved.is_empty();
         for slot in std::mem::take(&mut self.moved) {
             let handle = self.instances.handle(slot);
             let inst = self.instances.at_mut(slot);
             inst.moved = false;
-            let root = self.classes[inst.class.index()].root;
-            self.top
-                .refit_leaf(inst.leaf, inst.top_leaf(handle, root), &inst.bounds);
+            let leaf = inst.top_leaf(handle, &self.classes[inst.class.index()]);
+            self.top.refit(inst.leaf, leaf, &inst.bounds);
         }
-        if self.top.degraded() {
+        self.edited = false;
+        if self.top.needs_rebuild() {
             self.rebuild();
             UpdateKind::Rebuild
-        } else {
+        } else if changed {
             UpdateKind::Refit
+        } else {
+            UpdateKind::UpToDate
         }
     }
 
-    /// Rebuilds the top level from the live instances in slot order.
-    fn rebuild(&mut self) {
+    /// Rebuilds the top level now from the live instances, in slot order (after loading a
+    /// scene, say; [`update`](Self::update) decides this by itself otherwise).
+    pub fn rebuild(&mut self) {
         let mut entries = Vec::with_capacity(self.instances.len());
         for (slot, inst) in self.instances.iter_mut() {
-            inst.leaf = NO_LEAF;
+            inst.leaf = LeafRef::None;
             inst.moved = false;
             if !inst.bounds.is_empty() {
-                let root = self.classes[inst.class.index()].root;
-                entries.push((inst.top_leaf(slot, root), inst.bounds));
+                let leaf = inst.top_leaf(slot, &self.classes[inst.class.index()]);
+                entries.push((leaf, inst.bounds));
             }
         }
         let (top, leaves) = TopLevel::build(&entries);
         debug_assert_eq!(top.leaf_count(), entries.len());
         for ((data, _), leaf) in entries.iter().zip(leaves) {
-            self.instances.at_mut(data.slot).leaf = leaf;
+            self.instances.at_mut(data.slot).leaf = LeafRef::Tree(leaf);
         }
         self.top = top;
         self.moved.clear();
-        self.structure_changed = false;
+        self.edited = false;
     }
 
     /// Whether every edit has reached the top level (probes may be asked).
     #[must_use]
     pub fn is_up_to_date(&self) -> bool {
-        !self.structure_changed && self.moved.is_empty()
+        !self.edited && self.moved.is_empty()
     }
 
     /// The top level's cost (summed half area of its inner nodes) relative to right after its
@@ -207,6 +217,16 @@ impl SpatialIndex {
     #[must_use]
     pub fn top_level_cost_ratio(&self) -> f64 {
         self.top.cost_ratio()
+    }
+
+    /// What the probes read, for the record: (heap bytes of the top level, its four-wide nodes,
+    /// heap bytes of the class BVHs and triangles, their `CwBvh` nodes, their triangles in BVH
+    /// order).
+    #[must_use]
+    pub fn footprint(&self) -> (usize, usize, usize, usize, usize) {
+        let (top_bytes, top_nodes) = self.top.footprint();
+        let (class_bytes, class_nodes, triangles) = self.arena.footprint();
+        (top_bytes, top_nodes, class_bytes, class_nodes, triangles)
     }
 
     /// The number of live instances.

@@ -2,13 +2,10 @@
 
 use glam::Affine3A;
 
-use super::class_bvh::NO_ROOT;
-use super::top_level::TopLeaf;
+use super::class_bvh::{ClassBvh, NO_ROOT};
+use super::top_level::{LeafRef, TopLeaf};
 use super::{ClassId, InstanceSlot, SpatialError};
 use crate::geom::Aabb;
-
-/// No top-level leaf (the instance is not in the top level: just added, or empty bounds).
-pub(crate) const NO_LEAF: u32 = u32::MAX;
 
 /// One placed instance of a class.
 #[derive(Clone, Debug)]
@@ -25,18 +22,24 @@ pub(crate) struct Instance {
     pub bounds: Aabb,
     /// Whether probes see it (stowed objects are disabled).
     pub enabled: bool,
-    /// Its leaf index in the top level, or [`NO_LEAF`].
-    pub leaf: u32,
+    /// Where it is in the top level.
+    pub leaf: LeafRef,
     /// Whether its placement changed since the last update.
     pub moved: bool,
 }
 
 impl Instance {
-    /// What the top level keeps of this instance in `slot`, whose class BVH starts at `root`
-    /// in the class arena (a disabled instance gets no root: probes find nothing to test).
-    pub fn top_leaf(&self, slot: InstanceSlot, root: u32) -> TopLeaf {
-        let root = if self.enabled { root } else { NO_ROOT };
-        TopLeaf::new(&self.placement, &self.inverse, root, self.id, slot)
+    /// What the top level keeps of this instance in `slot`, of class `class` (a disabled
+    /// instance gets no root: probes find nothing to test).
+    pub fn top_leaf(&self, slot: InstanceSlot, class: &ClassBvh) -> TopLeaf {
+        let root = if self.enabled { class.root } else { NO_ROOT };
+        TopLeaf::new(
+            &self.placement,
+            &self.inverse,
+            (root, class.offset),
+            self.id,
+            slot,
+        )
     }
 }
 

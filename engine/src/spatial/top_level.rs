@@ -1,33 +1,44 @@
 //! The top level: a BVH over the world bounds of instances, one instance per leaf.
 //!
 //! `obvhs` builds it as a binary `Bvh2` (PLOC with reinsertion, one instance per leaf); the
-//! result is then collapsed into a four-wide tree of our own layout for traversal and refit.
-//! Measured on the 14,400-instance hall-like scene, rays spent most of their time in the
-//! top level's memory traffic: `Bvh2` nodes are 48 bytes and a ray reads both children of
-//! every node it enters, about 34 node pairs a ray. A four-wide node holds its four children's
-//! boxes as structure-of-arrays in two cache lines, is tested with one SIMD pass, and halves the
-//! depth; children are visited nearest first and a popped subtree is skipped when the best hit
-//! so far is nearer than its entry. Refit stays simple: a moved leaf's box goes into its lane and
-//! each ancestor's lane in its parent becomes the union of its children, bottom-up.
+//! result is then collapsed into a four-wide tree of our own layout, which probes traverse and
+//! refits update. Measured on the 14,400-instance hall-like scene, traversing the `Bvh2` itself
+//! cost a ray about 34 node pairs of 2 × 48 bytes and left the index slower than parry3d; the
+//! four-wide node holds its children's boxes as structure of arrays in two cache lines, is
+//! tested in one SIMD pass and halves the depth (about 12 nodes a ray). Children are visited
+//! nearest entry first (leaves and nodes alike) and a subtree taken off the stack is skipped
+//! when the best hit so far is nearer than its entry. Each leaf's probe data ([`TopLeaf`]: the
+//! inverse placement, the class BVH root, id and slot) is one cache line, in tree order.
+//!
+//! Refit: a moved leaf's box goes into its lane, and each ancestor's lane in its parent becomes
+//! the union of its children, bottom-up, until a box no longer changes. Additions go onto a
+//! short pending list that probes test one by one; removals leave a dead leaf that probes skip
+//! (see [`TopLevel::needs_rebuild`] for when the tree is rebuilt instead).
 
 use std::time::Duration;
 
-use glam::{Affine3A, Mat3A, Vec3A, Vec4};
+use glam::{Affine3A, Mat3A, Vec3, Vec3A, Vec4};
 use obvhs::{
     aabb::Aabb as BvhAabb,
     bvh2::{builder::build_bvh2, Bvh2},
-    fast_stack,
-    faststack::FastStack,
     ray::Ray as BvhRay,
     BvhBuildParams,
 };
 
+use super::class_bvh::NO_ROOT;
 use super::InstanceSlot;
 use crate::geom::Aabb;
 
 /// The top level is rebuilt when refits have grown its cost (the summed half surface area of
 /// its inner nodes' boxes) past this multiple of its cost right after the last rebuild.
 pub const REBUILD_COST_RATIO: f32 = 1.3;
+
+/// Instances added or removed since the last rebuild that the top level absorbs without one:
+/// at most this many, and at most one in sixteen of its leaves.
+pub const MAX_EDITS_BEFORE_REBUILD: usize = 32;
+
+/// The slot of a removed (dead) leaf.
+const DEAD_SLOT: u32 = u32::MAX;
 
 /// Boxes entered up to this fraction beyond the current bound are still visited: a hit on a
 /// box's face can compute a hair nearer than the box's own entry, and an equal hit in a
@@ -38,6 +49,13 @@ const TIE_SLACK: f32 = 1e-4;
 #[inline(always)]
 fn reach(bound: f32) -> f32 {
     (bound + bound.abs() * TIE_SLACK).min(f32::MAX)
+}
+
+thread_local! {
+    /// The top-level traversal stack, kept per thread so a probe neither allocates nor clears
+    /// a fixed array.
+    static TRAVERSAL_STACK: std::cell::Cell<Vec<(u32, f32)>> =
+        const { std::cell::Cell::new(Vec::new()) };
 }
 
 /// Build settings of the binary tree: one instance per leaf.
@@ -105,9 +123,9 @@ impl Node4 {
     }
 
     /// Entry parameters of the ray into the four boxes, and the mask of boxes it enters
-    /// within `[tmin, bound]`.
+    /// within `[tmin, limit]`.
     #[inline(always)]
-    fn intersect(&self, ray: &SimdRay, bound: f32) -> (Vec4, u32) {
+    fn intersect(&self, ray: &SimdRay, limit: f32) -> (Vec4, u32) {
         let tx0 = (Vec4::from_array(self.min_x) - ray.ox) * ray.ix;
         let tx1 = (Vec4::from_array(self.max_x) - ray.ox) * ray.ix;
         let ty0 = (Vec4::from_array(self.min_y) - ray.oy) * ray.iy;
@@ -117,7 +135,7 @@ impl Node4 {
         let near = tx0.min(tx1).max(ty0.min(ty1)).max(tz0.min(tz1));
         let far = tx0.max(tx1).min(ty0.max(ty1)).min(tz0.max(tz1));
         let enter = near.max(ray.tmin);
-        let leave = far.min(Vec4::splat(reach(bound)));
+        let leave = far.min(Vec4::splat(limit));
         (enter, enter.cmple(leave).bitmask() & self.lanes)
     }
 
@@ -180,15 +198,18 @@ pub(crate) struct TopLeaf {
 
 impl TopLeaf {
     /// The leaf of the instance in `slot`, placed by world-from-local `placement` with inverse
-    /// `inverse`.
+    /// `inverse`, whose class BVH starts at `root` with its origin at `offset` in class
+    /// coordinates.
     pub fn new(
         placement: &Affine3A,
         inverse: &Affine3A,
-        root: u32,
+        (root, offset): (u32, Vec3),
         id: u32,
         slot: InstanceSlot,
     ) -> Self {
-        let t = placement.translation;
+        // World from BVH coordinates is `placement` after a move by `offset`: same linear part,
+        // origin at the world position of `offset`.
+        let t = placement.transform_point3a(offset.into());
         let m = inverse.matrix3;
         Self {
             columns: [
@@ -239,9 +260,26 @@ impl TopLeaf {
     }
 }
 
-/// The top-level tree over instance leaves.
+/// Where an instance is in the top level.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum LeafRef {
+    /// Nowhere: its bounds are empty (a class without vertices), so no probe can find it.
+    None,
+    /// A leaf of the tree.
+    Tree(u32),
+    /// An entry of the pending list (added since the last rebuild).
+    Pending(u32),
+}
+
+/// The top-level tree over instance leaves, plus the instances added since it was built (the
+/// pending list, tested one by one) and the count of its leaves removed since (dead leaves,
+/// skipped).
 #[derive(Clone, Default)]
 pub(crate) struct TopLevel {
+    /// Instances added since the build: their world bounds and leaf data.
+    pending: Vec<(BvhAabb, TopLeaf)>,
+    /// Leaves removed since the build.
+    dead: usize,
     nodes: Vec<Node4>,
     /// Per node: its parent and its lane there (`NO_PARENT` for the root).
     parents: Vec<(u32, u8)>,
@@ -356,9 +394,69 @@ impl TopLevel {
         self.leaves.len()
     }
 
+    /// Heap bytes of the nodes and leaf data (what probes read), and the node count.
+    pub fn footprint(&self) -> (usize, usize) {
+        (
+            self.nodes.len() * std::mem::size_of::<Node4>()
+                + self.leaves.len() * std::mem::size_of::<TopLeaf>()
+                + self.pending.len() * std::mem::size_of::<(BvhAabb, TopLeaf)>(),
+            self.nodes.len(),
+        )
+    }
+
     /// Leaf data, to update in place (enabling takes effect at once).
-    pub fn leaf_mut(&mut self, leaf: u32) -> &mut TopLeaf {
-        &mut self.leaves[leaf as usize]
+    pub fn leaf_mut(&mut self, at: LeafRef) -> Option<&mut TopLeaf> {
+        match at {
+            LeafRef::None => None,
+            LeafRef::Tree(i) => Some(&mut self.leaves[i as usize]),
+            LeafRef::Pending(i) => Some(&mut self.pending[i as usize].1),
+        }
+    }
+
+    /// Takes in an instance added since the build: onto the pending list.
+    pub fn add(&mut self, data: TopLeaf, bounds: &Aabb) -> LeafRef {
+        self.pending
+            .push((BvhAabb::new(bounds.min.into(), bounds.max.into()), data));
+        LeafRef::Pending(self.pending.len() as u32 - 1)
+    }
+
+    /// Lets go of an instance. A tree leaf becomes dead (skipped by every probe); a pending
+    /// entry is swapped out, and the slot index of the entry moved into its place is returned.
+    pub fn remove(&mut self, at: LeafRef) -> Option<u32> {
+        match at {
+            LeafRef::None => None,
+            LeafRef::Tree(i) => {
+                let leaf = &mut self.leaves[i as usize];
+                leaf.root = NO_ROOT;
+                leaf.slot = DEAD_SLOT;
+                self.dead += 1;
+                None
+            }
+            LeafRef::Pending(i) => {
+                self.pending.swap_remove(i as usize);
+                self.pending.get(i as usize).map(|(_, leaf)| leaf.slot)
+            }
+        }
+    }
+
+    /// Gives a moved instance its new data and bounds (refitting the tree if it is a leaf).
+    pub fn refit(&mut self, at: LeafRef, data: TopLeaf, bounds: &Aabb) {
+        match at {
+            LeafRef::None => {}
+            LeafRef::Tree(i) => self.refit_leaf(i, data, bounds),
+            LeafRef::Pending(i) => {
+                self.pending[i as usize] =
+                    (BvhAabb::new(bounds.min.into(), bounds.max.into()), data);
+            }
+        }
+    }
+
+    /// Whether to rebuild: more additions and removals since the build than
+    /// [`MAX_EDITS_BEFORE_REBUILD`] or than a sixteenth of the leaves (so small trees rebuild
+    /// at once, large ones absorb a few edits), or refits have degraded the tree.
+    pub fn needs_rebuild(&self) -> bool {
+        let edits = self.pending.len() + self.dead;
+        edits > (self.leaves.len() / 16).min(MAX_EDITS_BEFORE_REBUILD) || self.degraded()
     }
 
     /// Whether refits have degraded the tree enough to rebuild it (see [`REBUILD_COST_RATIO`]).
@@ -400,9 +498,10 @@ impl TopLevel {
         }
     }
 
-    /// Visits, nearest box first, every leaf whose box the ray enters at a parameter no greater
-    /// than the current bound (plus [`TIE_SLACK`]). `leaf(leaf data, bound)` returns the new
-    /// bound; returning a bound below `ray.tmin` ends the traversal.
+    /// Visits the pending entries, then, nearest box first, every leaf whose box the ray enters
+    /// at a parameter no greater than the current bound (plus [`TIE_SLACK`]).
+    /// `leaf(leaf data, bound)` returns the new bound; returning a bound below `ray.tmin` ends
+    /// the traversal.
     #[inline]
     pub fn traverse_ray(
         &self,
@@ -410,28 +509,52 @@ impl TopLevel {
         mut bound: f32,
         mut leaf: impl FnMut(&TopLeaf, f32) -> f32,
     ) {
+        let mut limit = reach(bound);
+        for (b, data) in &self.pending {
+            if b.intersect_ray(ray) <= limit {
+                bound = leaf(data, bound);
+                if bound < ray.tmin {
+                    return;
+                }
+                limit = reach(bound);
+            }
+        }
         if self.nodes.is_empty() {
             return;
         }
         let simd = SimdRay::new(ray);
-        // Entries are (child, entry parameter): a node index, or a leaf index with LEAF_BIT.
-        fast_stack!((u32, f32), (96, 192), self.depth * WIDTH + 1, stack, {
-            stack.push((0, ray.tmin));
-            while let Some((child, entry)) = stack.pop() {
-                if entry > reach(bound) {
-                    continue;
-                }
+        // Taken out of the thread's slot and put back, so a re-entrant probe (from a leaf
+        // callback) simply gets a fresh stack.
+        let mut stack = TRAVERSAL_STACK.take();
+        stack.clear();
+        'walk: {
+            // Entries are (child, entry parameter): a node index, or a leaf index with LEAF_BIT.
+            // The nearest child of a node is taken next without going through the stack.
+            let mut next = Some(0u32);
+            loop {
+                let child = match next.take() {
+                    Some(child) => child,
+                    None => loop {
+                        let Some((child, entry)) = stack.pop() else {
+                            break 'walk;
+                        };
+                        if entry <= limit {
+                            break child;
+                        }
+                    },
+                };
                 if child & LEAF_BIT != 0 {
                     bound = leaf(&self.leaves[(child & !LEAF_BIT) as usize], bound);
                     if bound < ray.tmin {
-                        return;
+                        break 'walk;
                     }
+                    limit = reach(bound);
                     continue;
                 }
                 let node = &self.nodes[child as usize];
-                NODE_VISITS.with(|c| c.set(c.get() + 1));
-                let (enter, mut mask) = node.intersect(&simd, bound);
-                // The entered children, nearest first (at most four: insertion sort).
+                let (enter, mut mask) = node.intersect(&simd, limit);
+                // The entered children, nearest first (at most four: insertion sort, stable, so
+                // boxes entered at the same parameter keep lane order).
                 let enter = enter.to_array();
                 let mut order = [(0.0f32, 0u32); WIDTH];
                 let mut count = 0;
@@ -447,16 +570,25 @@ impl TopLevel {
                     order[at] = item;
                     count += 1;
                 }
-                // Onto the stack farthest first: the nearest child, leaf or node, comes next.
-                for &(t, child) in order[..count].iter().rev() {
-                    stack.push((child, t));
+                if count > 0 {
+                    // The others onto the stack, farthest first; the nearest next.
+                    for &(t, child) in order[1..count].iter().rev() {
+                        stack.push((child, t));
+                    }
+                    next = Some(order[0].1);
                 }
             }
-        });
+        }
+        TRAVERSAL_STACK.set(stack);
     }
 
-    /// Calls `leaf(slot index)` for every leaf whose box holds `point`.
+    /// Calls `leaf(slot index)` for every live leaf and pending entry whose box holds `point`.
     pub fn point_traverse(&self, point: Vec3A, mut leaf: impl FnMut(u32)) {
+        for (b, data) in &self.pending {
+            if b.contains_point(point) {
+                leaf(data.slot);
+            }
+        }
         if self.nodes.is_empty() {
             return;
         }
@@ -469,7 +601,10 @@ impl TopLevel {
                 mask &= mask - 1;
                 let child = node.child[lane];
                 if child & LEAF_BIT != 0 {
-                    leaf(self.leaves[(child & !LEAF_BIT) as usize].slot);
+                    let slot = self.leaves[(child & !LEAF_BIT) as usize].slot;
+                    if slot != DEAD_SLOT {
+                        leaf(slot);
+                    }
                 } else {
                     stack.push(child);
                 }
@@ -489,7 +624,13 @@ mod tests {
             index: slot,
             generation: 0,
         };
-        TopLeaf::new(&Affine3A::IDENTITY, &Affine3A::IDENTITY, 0, slot, handle)
+        TopLeaf::new(
+            &Affine3A::IDENTITY,
+            &Affine3A::IDENTITY,
+            (0, Vec3::ZERO),
+            slot,
+            handle,
+        )
     }
 
     /// Every leaf is reachable once, every lane box holds its subtree, and refits keep it so.
@@ -543,9 +684,4 @@ mod tests {
         check(&top, &boxes);
         assert!(top.cost_ratio() > 1.0);
     }
-}
-
-thread_local! {
-    /// Temporary.
-    pub static NODE_VISITS: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
 }
