@@ -43,7 +43,8 @@
 //!   bottom-up (stopping where a box no longer changes);
 //! - added instances → a **pending list** that every probe tests one by one; removed instances →
 //!   a **dead leaf** that every probe skips. Neither touches the tree;
-//! - **rebuild** (about a frame's time for 14,000 instances; see `docs/benchmarks.md`) when
+//! - **rebuild** (~60 ms for 14,000 instances with the thorough build chosen for fast probes; see
+//!   `docs/benchmarks.md`) when
 //!   additions plus removals since the last rebuild exceed [`MAX_EDITS_BEFORE_REBUILD`] or a
 //!   sixteenth of the leaves (small indexes rebuild at once), or when refits have grown the tree's
 //!   cost (the summed half surface area of its inner boxes) past [`REBUILD_COST_RATIO`] times its

@@ -8,7 +8,10 @@
 //! tested in one SIMD pass and halves the depth (about 12 nodes a ray). Children are visited
 //! nearest entry first (leaves and nodes alike) and a subtree taken off the stack is skipped
 //! when the best hit so far is nearer than its entry. Each leaf's probe data ([`TopLeaf`]: the
-//! inverse placement, the class BVH root, id and slot) is one cache line, in tree order.
+//! inverse placement, the class BVH root, id and slot) is one cache line, in tree order. When a
+//! node is entered, its entered children's memory is read at once (a word of each) and the
+//! value discarded: a prefetch in safe code, so the loads overlap instead of each waiting until
+//! its child is taken off the stack (about 10 % of a probe on the hall-like scene).
 //!
 //! Refit: a moved leaf's box goes into its lane, and each ancestor's lane in its parent becomes
 //! the union of its children, bottom-up, until a box no longer changes. Additions go onto a
@@ -58,7 +61,10 @@ thread_local! {
         const { std::cell::Cell::new(Vec::new()) };
 }
 
-/// Build settings of the binary tree: one instance per leaf.
+/// Build settings of the binary tree: one instance per leaf, and the most reinsertion
+/// `obvhs` offers (two full passes). On the hall-like scene that is ~60 ms a rebuild (rare: the
+/// pending list and dead leaves absorb edits) for about a third fewer nodes visited per ray
+/// than `medium_build`'s ~7 ms.
 const TOP_BUILD: BvhBuildParams = BvhBuildParams {
     max_prims_per_leaf: 1,
     ..BvhBuildParams::very_slow_build()
@@ -527,6 +533,7 @@ impl TopLevel {
         // callback) simply gets a fresh stack.
         let mut stack = TRAVERSAL_STACK.take();
         stack.clear();
+        let mut touch = 0u32;
         'walk: {
             // Entries are (child, entry parameter): a node index, or a leaf index with LEAF_BIT.
             // The nearest child of a node is taken next without going through the stack.
@@ -562,6 +569,15 @@ impl TopLevel {
                     let lane = mask.trailing_zeros() as usize;
                     mask &= mask - 1;
                     let item = (enter[lane], node.child[lane]);
+                    // Touch what the child will need when it is taken: the load starts now,
+                    // and nothing waits for it until then.
+                    touch = touch.wrapping_add(if item.1 & LEAF_BIT != 0 {
+                        self.leaves[(item.1 & !LEAF_BIT) as usize].root
+                    } else {
+                        // Both cache lines of the node.
+                        let next = &self.nodes[item.1 as usize];
+                        next.lanes ^ next.min_x[0].to_bits()
+                    });
                     let mut at = count;
                     while at > 0 && order[at - 1].0 > item.0 {
                         order[at] = order[at - 1];
@@ -580,6 +596,7 @@ impl TopLevel {
             }
         }
         TRAVERSAL_STACK.set(stack);
+        std::hint::black_box(touch);
     }
 
     /// Calls `leaf(slot index)` for every live leaf and pending entry whose box holds `point`.
