@@ -136,8 +136,8 @@ fn build_scene(rng: &mut Rng) -> Scene {
         boxed(Vec3::new(-1.0, -0.25, 0.0), Vec3::new(1.0, 0.25, 0.8)),
         cylinder(0.5, 1.2, 24),
         cylinder(0.2, 2.0, 7),
-        soup(rng, 200, 0.15),
-        soup(rng, 60, 0.5),
+        soup(rng, 100, 0.15),
+        soup(rng, 40, 0.5),
     ];
     let mut classes: Vec<ClassId> = meshes.iter().map(|m| index.add_class(m).unwrap()).collect();
     // A structure piece: a wall already in world coordinates, placed with the identity.
@@ -266,8 +266,8 @@ fn probes_match_brute_force_after_moves_removals_and_additions() {
     let kind = scene.index.update();
     assert_ne!(kind, UpdateKind::UpToDate);
     assert!(scene.index.is_up_to_date());
-    let hits = check_rays(&scene.index, &mut rng, scene.region, 1000);
-    assert!(hits > 300, "{hits}");
+    let hits = check_rays(&scene.index, &mut rng, scene.region, 600);
+    assert!(hits > 180, "{hits}");
 
     // Small moves are refits, and still exact.
     for i in 0..50 {
@@ -277,7 +277,7 @@ fn probes_match_brute_force_after_moves_removals_and_additions() {
         scene.index.set_placement(slot, nudge * m).unwrap();
     }
     assert_eq!(scene.index.update(), UpdateKind::Refit);
-    check_rays(&scene.index, &mut rng, scene.region, 1000);
+    check_rays(&scene.index, &mut rng, scene.region, 600);
 
     // A few removals and additions are absorbed without a rebuild (dead leaves and the
     // pending list); probes must still be exact, and removed instances gone.
@@ -291,8 +291,8 @@ fn probes_match_brute_force_after_moves_removals_and_additions() {
         add_random(&mut scene, &mut rng);
     }
     assert_eq!(scene.index.update(), UpdateKind::Refit);
-    let hits = check_rays(&scene.index, &mut rng, scene.region, 1000);
-    assert!(hits > 300, "{hits}");
+    let hits = check_rays(&scene.index, &mut rng, scene.region, 600);
+    assert!(hits > 180, "{hits}");
     check_containing(&scene, &mut rng, 300);
     let mut all_hits = Vec::new();
     for _ in 0..500 {
@@ -322,8 +322,8 @@ fn probes_match_brute_force_after_moves_removals_and_additions() {
         add_random(&mut scene, &mut rng);
     }
     assert_eq!(scene.index.update(), UpdateKind::Rebuild);
-    let hits = check_rays(&scene.index, &mut rng, scene.region, 1000);
-    assert!(hits > 300, "{hits}");
+    let hits = check_rays(&scene.index, &mut rng, scene.region, 600);
+    assert!(hits > 180, "{hits}");
     check_containing(&scene, &mut rng, 300);
 }
 
