@@ -1,6 +1,7 @@
 //! Choosing the physical device and creating the logical device, its queue and command pool.
 //!
-//! A device fits when it supports Vulkan 1.3 with `synchronization2` and has a graphics queue.
+//! A device fits when it supports Vulkan 1.3 with `synchronization2` and `dynamicRendering` and
+//! has a graphics queue.
 //! Among fitting devices a discrete GPU wins, then an integrated one, then a virtual one, then a
 //! CPU implementation (lavapipe); ties keep the loader's order. The selector (`WALKEDIT_DEVICE`)
 //! instead picks the first fitting device whose name contains it, ignoring case.
@@ -87,7 +88,13 @@ pub(crate) fn probe(instance: &ash::Instance, physical: vk::PhysicalDevice) -> P
         // SAFETY: `physical` is a live device of a 1.3 instance and supports 1.3 (checked
         // above), so `VkPhysicalDeviceVulkan13Features` is a valid struct to chain.
         unsafe { instance.get_physical_device_features2(physical, &mut features) };
-        (features13.synchronization2 == vk::FALSE).then(|| "lacks synchronization2".to_owned())
+        if features13.synchronization2 == vk::FALSE {
+            Some("lacks synchronization2".to_owned())
+        } else if features13.dynamic_rendering == vk::FALSE {
+            Some("lacks dynamic rendering".to_owned())
+        } else {
+            None
+        }
     };
 
     Probe {
@@ -193,12 +200,14 @@ impl VulkanDevice {
         let queue_infos = [vk::DeviceQueueCreateInfo::default()
             .queue_family_index(queue_family)
             .queue_priorities(&priorities)];
-        let mut features13 = vk::PhysicalDeviceVulkan13Features::default().synchronization2(true);
+        let mut features13 = vk::PhysicalDeviceVulkan13Features::default()
+            .synchronization2(true)
+            .dynamic_rendering(true);
         let create_info = vk::DeviceCreateInfo::default()
             .queue_create_infos(&queue_infos)
             .push_next(&mut features13);
         // SAFETY: `physical` belongs to the live instance; the queue family exists and the
-        // enabled feature (synchronization2) was reported as supported by `probe`.
+        // enabled features (synchronization2, dynamic rendering) were reported as supported by `probe`.
         let device = unsafe {
             instance
                 .instance

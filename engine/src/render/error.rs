@@ -61,6 +61,11 @@ pub enum RenderError {
         /// The largest side the device supports (`maxImageDimension2D`).
         max: u32,
     },
+
+    /// The world cannot be drawn as given (too large for 32-bit indices, an instance of a
+    /// class the renderer does not have, ...).
+    #[error("cannot draw the world: {0}")]
+    Geometry(String),
 }
 
 /// The device list of an error message: comma separated, or "(none)".

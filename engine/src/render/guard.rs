@@ -65,6 +65,32 @@ impl DeviceChild for vk::Fence {
     }
 }
 
+/// Implements [`DeviceChild`] for a handle type destroyed by one `vkDestroy*` call.
+macro_rules! device_child {
+    ($ty:ty, $destroy:ident, $what:literal) => {
+        impl DeviceChild for $ty {
+            fn is_null(self) -> bool {
+                self == Self::null()
+            }
+
+            unsafe fn destroy(self, device: &ash::Device) {
+                debug_assert!(self != Self::null(), concat!("destroying a null ", $what));
+                // SAFETY: forwarded from this function's contract.
+                unsafe { device.$destroy(self, None) }
+            }
+        }
+    };
+}
+
+device_child!(vk::ImageView, destroy_image_view, "image view");
+device_child!(vk::ShaderModule, destroy_shader_module, "shader module");
+device_child!(
+    vk::PipelineLayout,
+    destroy_pipeline_layout,
+    "pipeline layout"
+);
+device_child!(vk::Pipeline, destroy_pipeline, "pipeline");
+
 /// A command buffer together with the pool it was allocated from.
 impl DeviceChild for (vk::CommandPool, vk::CommandBuffer) {
     fn is_null(self) -> bool {

@@ -13,8 +13,15 @@
 //! synchronization validation) is on in debug builds and with `WALKEDIT_VALIDATION=1`, when the
 //! layer is installed; the errors it reports are counted ([`GpuContext::validation_errors`]).
 //!
-//! This first piece is the smoke test [`clear_and_read_back`]: clear an image on the GPU and
-//! read its pixels back.
+//! Drawing. [`OffscreenRenderer`] draws a world database from a [`Camera`] into an offscreen
+//! colour + depth target with one lit-mesh pipeline (dynamic rendering; shaders compiled from
+//! `shaders/` by naga at build time) and reads the frame back as an [`Image`], which
+//! [`write_png`] stores; [`render_offscreen`] does one frame. Classes and structure are
+//! uploaded once into shared buffers; each frame draws every class instanced. The smoke test
+//! [`clear_and_read_back`] clears an image and reads it back, without shaders.
+//!
+//! Still to come (DESIGN §8): two frames in flight with per-frame deletion queues, overlay
+//! lines, egui, a swapchain window, and drawing only the portal-visible set.
 //!
 //! ```no_run
 //! use walkedit_engine::render::{clear_and_read_back, GpuContext};
@@ -33,17 +40,26 @@
 //! shared::<walkedit_engine::render::GpuContext>();
 //! ```
 
+mod camera;
 mod context;
 mod device;
 mod error;
 mod guard;
+mod image;
 mod instance;
 mod memory;
+mod offscreen;
+mod pipeline;
+mod resource;
+mod shaders;
 mod smoke;
 mod validation;
 
+pub use camera::{Camera, NEAR_PLANE};
 pub use context::{GpuContext, GpuOptions};
 pub use error::{RenderError, INSTALL_HINT};
+pub use image::{write_png, Image};
 pub use instance::{describe_devices, validation_layer_available};
+pub use offscreen::{key_light_direction, render_offscreen, OffscreenRenderer, CLEAR_COLOR};
 pub use smoke::clear_and_read_back;
 pub use validation::{Validation, ValidationCounts};

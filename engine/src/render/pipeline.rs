@@ -1,0 +1,224 @@
+//! The graphics pipeline for lit opaque meshes (`shaders/mesh.{vert,frag}`), for dynamic
+//! rendering into an `R8G8B8A8_UNORM` colour and a `D32_SFLOAT` depth attachment.
+//!
+//! Fixed choices: triangle lists; **no back-face culling** (class meshes are wound outward,
+//! but OBJ models in the wild are not always, and structure faces are seen from both sides:
+//! the fragment shader lights both sides alike); reversed depth (`GREATER`, cleared to 0);
+//! viewport and scissor are dynamic state.
+
+use ash::vk;
+use glam::{Mat4, Vec3};
+
+use super::context::GpuContext;
+use super::error::{RenderError, VkResultExt};
+use super::guard::Owned;
+use super::shaders;
+
+/// The colour attachment's format.
+pub(crate) const COLOR_FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
+
+/// The depth attachment's format.
+pub(crate) const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
+
+/// Floats per vertex: position, normal, colour.
+pub(crate) const VERTEX_FLOATS: usize = 9;
+
+/// Floats per instance: model matrix (16), normal matrix as three vec4 columns (12), tint (4).
+pub(crate) const INSTANCE_FLOATS: usize = 32;
+
+/// The push constants of both stages, mirroring the `Push` block of the shaders.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct PushConstants {
+    /// World to clip space.
+    pub(crate) view_proj: Mat4,
+    /// The eye in world coordinates.
+    pub(crate) eye: Vec3,
+    /// Unit vector towards the key light.
+    pub(crate) light_dir: Vec3,
+    /// Strength of the key light.
+    pub(crate) key: f32,
+    /// Strength of the ambient light.
+    pub(crate) ambient: f32,
+}
+
+/// Size of [`PushConstants`] in bytes (within the 128 bytes every device offers).
+pub(crate) const PUSH_CONSTANT_BYTES: u32 = 112;
+
+impl PushConstants {
+    /// The bytes the shaders read: `mat4 view_proj; vec4 eye; vec4 light_dir; vec4 light`.
+    #[must_use]
+    pub(crate) fn to_bytes(self) -> Vec<u8> {
+        let mut floats = Vec::with_capacity(28);
+        floats.extend_from_slice(&self.view_proj.to_cols_array());
+        floats.extend_from_slice(&self.eye.extend(1.0).to_array());
+        floats.extend_from_slice(&self.light_dir.extend(0.0).to_array());
+        floats.extend_from_slice(&[self.key, self.ambient, 0.0, 0.0]);
+        let bytes: Vec<u8> = floats.iter().flat_map(|f| f.to_le_bytes()).collect();
+        debug_assert_eq!(bytes.len(), PUSH_CONSTANT_BYTES as usize);
+        bytes
+    }
+}
+
+/// The mesh pipeline and its layout. Drops the pipeline, then the layout.
+pub(crate) struct MeshPipeline<'d> {
+    /// The pipeline.
+    pipeline: Owned<'d, vk::Pipeline>,
+    /// Its layout: one push-constant range, no descriptor sets.
+    layout: Owned<'d, vk::PipelineLayout>,
+}
+
+impl<'d> MeshPipeline<'d> {
+    /// Creates the layout and the pipeline (the shader modules are destroyed afterwards).
+    pub(crate) fn new(ctx: &'d GpuContext) -> Result<Self, RenderError> {
+        let device = ctx.device();
+        let ranges = [vk::PushConstantRange {
+            stage_flags: vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT,
+            offset: 0,
+            size: PUSH_CONSTANT_BYTES,
+        }];
+        let layout_info = vk::PipelineLayoutCreateInfo::default().push_constant_ranges(&ranges);
+        // SAFETY: the device is live; 112 bytes of push constants are within the 128 that
+        // `maxPushConstantsSize` guarantees.
+        let layout = unsafe { device.create_pipeline_layout(&layout_info, None) }
+            .vk("vkCreatePipelineLayout")?;
+        // SAFETY: created on this device just above; pipelines using it are destroyed first
+        // (field order) and no pending work uses it when dropped (module invariant of
+        // `resource`).
+        let layout = unsafe { Owned::new(device, layout) };
+
+        let vert = shaders::module(ctx, shaders::MESH_VERT)?;
+        let frag = shaders::module(ctx, shaders::MESH_FRAG)?;
+        let stages = [
+            vk::PipelineShaderStageCreateInfo::default()
+                .stage(vk::ShaderStageFlags::VERTEX)
+                .module(vert.handle())
+                .name(c"main"),
+            vk::PipelineShaderStageCreateInfo::default()
+                .stage(vk::ShaderStageFlags::FRAGMENT)
+                .module(frag.handle())
+                .name(c"main"),
+        ];
+
+        let float = 4u32;
+        let bindings = [
+            vk::VertexInputBindingDescription {
+                binding: 0,
+                stride: VERTEX_FLOATS as u32 * float,
+                input_rate: vk::VertexInputRate::VERTEX,
+            },
+            vk::VertexInputBindingDescription {
+                binding: 1,
+                stride: INSTANCE_FLOATS as u32 * float,
+                input_rate: vk::VertexInputRate::INSTANCE,
+            },
+        ];
+        let attribute = |location: u32, binding: u32, format, floats: u32| {
+            vk::VertexInputAttributeDescription {
+                location,
+                binding,
+                format,
+                offset: floats * float,
+            }
+        };
+        let vec3 = vk::Format::R32G32B32_SFLOAT;
+        let vec4 = vk::Format::R32G32B32A32_SFLOAT;
+        let mut attributes = vec![
+            attribute(0, 0, vec3, 0),
+            attribute(1, 0, vec3, 3),
+            attribute(2, 0, vec3, 6),
+        ];
+        // Model matrix columns (3..=6), normal matrix columns (7..=9), tint (10).
+        for i in 0..8 {
+            attributes.push(attribute(3 + i, 1, vec4, 4 * i));
+        }
+        let vertex_input = vk::PipelineVertexInputStateCreateInfo::default()
+            .vertex_binding_descriptions(&bindings)
+            .vertex_attribute_descriptions(&attributes);
+        let input_assembly = vk::PipelineInputAssemblyStateCreateInfo::default()
+            .topology(vk::PrimitiveTopology::TRIANGLE_LIST);
+        let viewport = vk::PipelineViewportStateCreateInfo::default()
+            .viewport_count(1)
+            .scissor_count(1);
+        let rasterization = vk::PipelineRasterizationStateCreateInfo::default()
+            .polygon_mode(vk::PolygonMode::FILL)
+            .cull_mode(vk::CullModeFlags::NONE)
+            .front_face(vk::FrontFace::COUNTER_CLOCKWISE)
+            .line_width(1.0);
+        let multisample = vk::PipelineMultisampleStateCreateInfo::default()
+            .rasterization_samples(vk::SampleCountFlags::TYPE_1);
+        let depth = vk::PipelineDepthStencilStateCreateInfo::default()
+            .depth_test_enable(true)
+            .depth_write_enable(true)
+            .depth_compare_op(vk::CompareOp::GREATER);
+        let blend_attachments = [vk::PipelineColorBlendAttachmentState::default()
+            .blend_enable(false)
+            .color_write_mask(vk::ColorComponentFlags::RGBA)];
+        let blend =
+            vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
+        let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
+        let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
+        let color_formats = [COLOR_FORMAT];
+        let mut rendering = vk::PipelineRenderingCreateInfo::default()
+            .color_attachment_formats(&color_formats)
+            .depth_attachment_format(DEPTH_FORMAT);
+        let info = vk::GraphicsPipelineCreateInfo::default()
+            .stages(&stages)
+            .vertex_input_state(&vertex_input)
+            .input_assembly_state(&input_assembly)
+            .viewport_state(&viewport)
+            .rasterization_state(&rasterization)
+            .multisample_state(&multisample)
+            .depth_stencil_state(&depth)
+            .color_blend_state(&blend)
+            .dynamic_state(&dynamic)
+            .layout(layout.handle())
+            .push_next(&mut rendering);
+        // SAFETY: the device is live with dynamic rendering enabled; the shader modules, the
+        // layout and every referenced state struct are live for the call; the attribute
+        // formats are mandatory vertex formats and the vertex interface matches the shaders.
+        let pipelines =
+            unsafe { device.create_graphics_pipelines(vk::PipelineCache::null(), &[info], None) }
+                .map_err(|(_, result)| RenderError::Vk {
+                call: "vkCreateGraphicsPipelines",
+                result,
+            })?;
+        // SAFETY: created on this device just above; destroyed before its layout (field
+        // order), when no pending work uses it.
+        let pipeline = unsafe { Owned::new(device, pipelines[0]) };
+        Ok(Self { pipeline, layout })
+    }
+
+    /// The pipeline.
+    #[must_use]
+    pub(crate) fn handle(&self) -> vk::Pipeline {
+        self.pipeline.handle()
+    }
+
+    /// Its layout.
+    #[must_use]
+    pub(crate) fn layout(&self) -> vk::PipelineLayout {
+        self.layout.handle()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn push_constants_have_the_shader_layout() {
+        let bytes = PushConstants {
+            view_proj: Mat4::from_cols_array(&std::array::from_fn(|i| i as f32)),
+            eye: Vec3::new(1.0, 2.0, 3.0),
+            light_dir: Vec3::Z,
+            key: 0.7,
+            ambient: 0.3,
+        }
+        .to_bytes();
+        assert_eq!(bytes.len(), 112);
+        let float = |i: usize| f32::from_le_bytes(bytes[i * 4..i * 4 + 4].try_into().unwrap());
+        assert_eq!(float(5), 5.0, "column-major matrix");
+        assert_eq!((float(16), float(18), float(19)), (1.0, 3.0, 1.0), "eye");
+        assert_eq!((float(22), float(24), float(25)), (1.0, 0.7, 0.3), "light");
+    }
+}

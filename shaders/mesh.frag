@@ -1,0 +1,35 @@
+#version 450
+// Lit opaque meshes, fragment stage (DESIGN §8): one key light plus ambient, times the vertex
+// (MTL diffuse) colour. Lighting is two-sided: the normal is turned towards the eye, so faces
+// seen from behind (culling is off) are lit like their front. Colours are linear; the output
+// is encoded to sRGB here because the target is UNORM and the PNG it becomes is sRGB.
+
+layout(push_constant) uniform Push {
+    mat4 view_proj;
+    vec4 eye;
+    vec4 light_dir;
+    vec4 light;
+} pc;
+
+layout(location = 0) in vec3 v_normal;
+layout(location = 1) in vec3 v_color;
+layout(location = 2) in vec3 v_world;
+
+layout(location = 0) out vec4 o_color;
+
+vec3 srgb_encode(vec3 c) {
+    vec3 x = clamp(c, vec3(0.0), vec3(1.0));
+    vec3 low = x * 12.92;
+    vec3 high = 1.055 * pow(x, vec3(1.0 / 2.4)) - 0.055;
+    return mix(low, high, step(vec3(0.0031308), x));
+}
+
+void main() {
+    vec3 n = normalize(v_normal);
+    if (dot(n, pc.eye.xyz - v_world) < 0.0) {
+        n = -n;
+    }
+    float key = max(dot(n, pc.light_dir.xyz), 0.0) * pc.light.x;
+    vec3 lit = v_color * (pc.light.y + key);
+    o_color = vec4(srgb_encode(lit), 1.0);
+}

@@ -1,0 +1,41 @@
+#version 450
+// Lit opaque meshes, vertex stage (DESIGN §8).
+//
+// Per vertex (binding 0): position, normal and MTL diffuse colour in the class's local frame.
+// Per instance (binding 1): the model matrix (four columns), the normal matrix (three columns,
+// the inverse transpose of the model's linear part) and a colour tint.
+
+layout(location = 0) in vec3 a_position;
+layout(location = 1) in vec3 a_normal;
+layout(location = 2) in vec3 a_color;
+
+layout(location = 3) in vec4 i_model0;
+layout(location = 4) in vec4 i_model1;
+layout(location = 5) in vec4 i_model2;
+layout(location = 6) in vec4 i_model3;
+layout(location = 7) in vec4 i_normal0;
+layout(location = 8) in vec4 i_normal1;
+layout(location = 9) in vec4 i_normal2;
+layout(location = 10) in vec4 i_tint;
+
+// 112 bytes; the layout is mirrored by `PushConstants` in engine/src/render/pipeline.rs.
+layout(push_constant) uniform Push {
+    mat4 view_proj;   // world -> clip (Vulkan: Y down, depth 0..1, reversed)
+    vec4 eye;         // xyz: the eye in world coordinates
+    vec4 light_dir;   // xyz: unit vector towards the key light
+    vec4 light;       // x: key light strength, y: ambient strength
+} pc;
+
+layout(location = 0) out vec3 v_normal;
+layout(location = 1) out vec3 v_color;
+layout(location = 2) out vec3 v_world;
+
+void main() {
+    mat4 model = mat4(i_model0, i_model1, i_model2, i_model3);
+    mat3 normal_matrix = mat3(i_normal0.xyz, i_normal1.xyz, i_normal2.xyz);
+    vec4 world = model * vec4(a_position, 1.0);
+    v_world = world.xyz;
+    v_normal = normal_matrix * a_normal;
+    v_color = a_color * i_tint.rgb;
+    gl_Position = pc.view_proj * world;
+}
