@@ -50,6 +50,39 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Render one view of a scene offscreen into a PNG; times go to stderr.
+    Render {
+        /// The scene file (or use --preset for a generated building in memory).
+        #[arg(required_unless_present = "preset")]
+        scene: Option<PathBuf>,
+        /// Generate this preset in memory and render it instead of a file.
+        #[arg(long, conflicts_with = "scene")]
+        preset: Option<Preset>,
+        /// The seed for --preset.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// The eye in world coordinates, metres: X,Y,Z (Z up).
+        #[arg(long, value_parser = crate::render::parse_eye, allow_hyphen_values = true)]
+        eye: [f32; 3],
+        /// Heading in degrees: 0 looks along +X, 90 along +Y.
+        #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+        yaw: f32,
+        /// Elevation in degrees, positive upward.
+        #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+        pitch: f32,
+        /// Vertical field of view in degrees.
+        #[arg(long, default_value_t = 60.0)]
+        fov: f32,
+        /// The PNG file to write (replaced atomically).
+        #[arg(long)]
+        out: PathBuf,
+        /// Image size in pixels, WxH.
+        #[arg(long, value_parser = crate::render::parse_size, default_value = "1280x720")]
+        size: (u32, u32),
+        /// Render this many frames (the median frame time is reported).
+        #[arg(long, default_value_t = 1)]
+        frames: u32,
+    },
 }
 
 /// Runs the command line; returns the exit status.
@@ -82,6 +115,37 @@ pub fn run(args: &[String]) -> ExitCode {
                 (None, None) => unreachable!("clap requires a scene or a preset"),
             };
             crate::stats::run(&source, json)
+        }
+        Some(Command::Render {
+            scene,
+            preset,
+            seed,
+            eye,
+            yaw,
+            pitch,
+            fov,
+            out,
+            size,
+            frames,
+        }) => {
+            let source = match (scene, preset) {
+                (Some(path), _) => crate::render::Source::File(path),
+                (None, Some(preset)) => crate::render::Source::Preset(preset, seed),
+                (None, None) => unreachable!("clap requires a scene or a preset"),
+            };
+            let camera = walkedit_engine::render::Camera {
+                eye: eye.into(),
+                yaw_deg: yaw,
+                pitch_deg: pitch,
+                fov_y_deg: fov,
+            };
+            let view = crate::render::View {
+                camera,
+                size,
+                out,
+                frames,
+            };
+            crate::render::run(&source, &view)
         }
         None => crate::open_window(cli.scene.as_deref()),
     }

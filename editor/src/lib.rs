@@ -6,6 +6,7 @@
 
 pub mod cli;
 pub mod progress_bar;
+pub mod render;
 pub mod stats;
 
 use std::fmt::Write as _;
