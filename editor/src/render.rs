@@ -113,6 +113,11 @@ pub fn run(source: &Source, view: &View) -> ExitCode {
         eprintln!("walkedit: cannot write {}: {e}", view.out.display());
         return ExitCode::from(2);
     }
+    let stats = renderer.last_frame_stats();
+    eprintln!(
+        "drawn: {} instances in {} draws, {} triangles; {} culled by the frustum",
+        stats.instances, stats.draws, stats.triangles, stats.culled
+    );
     report(&ctx, load, setup, &mut times, &view.out, view.size);
     ExitCode::SUCCESS
 }

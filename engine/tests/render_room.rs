@@ -8,7 +8,7 @@
 use glam::{Affine3A, Vec3, Vec4};
 use walkedit_engine::database::{load_generated, WorldDb};
 use walkedit_engine::generate::{generate, Preset};
-use walkedit_engine::geom::{ray_triangle, Ray};
+use walkedit_engine::geom::{ray_triangle, Aabb, Ray};
 use walkedit_engine::mesh::MeshData;
 use walkedit_engine::progress::Silent;
 use walkedit_engine::render::{
@@ -267,8 +267,10 @@ fn moving_an_instance_changes_the_next_frame() {
         .iter()
         .position(|i| i.name.ends_with("whiteboard1"))
         .expect("the room has a whiteboard");
-    db.instances[board].placement =
-        Affine3A::from_translation(Vec3::new(0.0, -1.6, 0.0)) * db.instances[board].placement;
+    let shift = Vec3::new(0.0, -1.6, 0.0);
+    let moved = &mut db.instances[board];
+    moved.placement = Affine3A::from_translation(shift) * moved.placement;
+    moved.bounds = Aabb::from_corners(moved.bounds.min + shift, moved.bounds.max + shift);
     let after = renderer.render(&db, &camera, W, H).unwrap();
     save("room-moved-whiteboard", &after);
     assert_ne!(before.pixel(W / 2, H / 2), after.pixel(W / 2, H / 2));
@@ -295,6 +297,34 @@ fn bad_sizes_and_worlds_are_errors() {
     assert!(matches!(err, RenderError::Geometry(_)), "{err}");
     // The renderer still works after errors.
     renderer.render(&db, &camera, 10, 10).unwrap();
+    drop(renderer);
+    check_validation(ctx);
+}
+
+#[test]
+fn frustum_culling_leaves_the_frame_unchanged() {
+    let db = room();
+    let ctx = context();
+    let mut renderer = OffscreenRenderer::new(&ctx, &db).unwrap();
+    let total = (db.instances.len() + db.structure.pieces.len()) as u32;
+    for camera in [
+        looking_at_east_wall(),
+        Camera::new(Vec3::new(1.0, 1.0, 1.6), 30.0, -10.0),
+        Camera::new(Vec3::new(1.8, 0.3, 1.6), 90.0, 0.0),
+    ] {
+        renderer.set_frustum_culling(true);
+        let culled = renderer.render(&db, &camera, W, H).unwrap();
+        let stats = renderer.last_frame_stats();
+        renderer.set_frustum_culling(false);
+        let all = renderer.render(&db, &camera, W, H).unwrap();
+        let all_stats = renderer.last_frame_stats();
+        assert!(culled == all, "culling changed the frame from {camera:?}");
+        assert_eq!(all_stats.culled, 0);
+        assert_eq!(all_stats.instances, total);
+        assert_eq!(stats.instances + stats.culled, total);
+        assert!(stats.culled > 0, "nothing culled from {camera:?}");
+        assert!(stats.triangles < all_stats.triangles);
+    }
     drop(renderer);
     check_validation(ctx);
 }

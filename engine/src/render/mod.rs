@@ -20,6 +20,22 @@
 //! uploaded once into shared buffers; each frame draws every class instanced. The smoke test
 //! [`clear_and_read_back`] clears an image and reads it back, without shaders.
 //!
+//! ```no_run
+//! use glam::Vec3;
+//! use walkedit_engine::database::load_generated;
+//! use walkedit_engine::generate::{generate, Preset};
+//! use walkedit_engine::progress::Silent;
+//! use walkedit_engine::render::{write_png, Camera, GpuContext, OffscreenRenderer};
+//!
+//! let (db, _) = load_generated(&generate(Preset::Room, 1), &mut Silent).unwrap();
+//! let ctx = GpuContext::from_env()?;
+//! let mut renderer = OffscreenRenderer::new(&ctx, &db)?;
+//! let camera = Camera::new(Vec3::new(1.0, 1.0, 1.6), 30.0, -10.0);
+//! let frame = renderer.render(&db, &camera, 1280, 720)?;
+//! write_png("/tmp/room.png".as_ref(), &frame).unwrap();
+//! # Ok::<(), walkedit_engine::render::RenderError>(())
+//! ```
+//!
 //! Still to come (DESIGN §8): two frames in flight with per-frame deletion queues, overlay
 //! lines, egui, a swapchain window, and drawing only the portal-visible set.
 //!
@@ -44,6 +60,7 @@ mod camera;
 mod context;
 mod device;
 mod error;
+mod frustum;
 mod guard;
 mod image;
 mod instance;
@@ -58,8 +75,11 @@ mod validation;
 pub use camera::{Camera, NEAR_PLANE};
 pub use context::{GpuContext, GpuOptions};
 pub use error::{RenderError, INSTALL_HINT};
+pub use frustum::Frustum;
 pub use image::{write_png, Image};
 pub use instance::{describe_devices, validation_layer_available};
-pub use offscreen::{key_light_direction, render_offscreen, OffscreenRenderer, CLEAR_COLOR};
+pub use offscreen::{
+    key_light_direction, render_offscreen, FrameStats, OffscreenRenderer, CLEAR_COLOR,
+};
 pub use smoke::clear_and_read_back;
 pub use validation::{Validation, ValidationCounts};

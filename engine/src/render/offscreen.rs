@@ -5,7 +5,9 @@
 //! structure piece (already in world coordinates), into one shared vertex buffer and one
 //! shared index buffer, each mesh at its own offsets. Every frame rebuilds the instance buffer
 //! from the database's instances, grouped by class in database order (model matrix, normal
-//! matrix, tint; structure pieces get the identity), and records one instanced indexed draw
+//! matrix, tint; structure pieces get the identity), leaving out what lies outside the view
+//! frustum ([`Frustum`], by `Instance::bounds`; a stopgap until the visibility system hands in
+//! the visible set; [`OffscreenRenderer::set_frustum_culling`]), and records one instanced indexed draw
 //! per mesh that has instances, with dynamic rendering into colour (`R8G8B8A8_UNORM`) and
 //! depth (`D32_SFLOAT`, reversed) targets. The colour image is then copied to a host buffer.
 //! One frame is in flight at a time: [`OffscreenRenderer::render`] waits for its fence, so the
@@ -20,6 +22,7 @@ use glam::{Affine3A, Mat3, Vec3};
 use super::camera::Camera;
 use super::context::GpuContext;
 use super::error::{RenderError, VkResultExt};
+use super::frustum::Frustum;
 use super::guard::Owned;
 use super::image::Image;
 use super::pipeline::{
@@ -27,6 +30,7 @@ use super::pipeline::{
 };
 use super::resource::{whole, HostBuffer, Image2d};
 use crate::database::WorldDb;
+use crate::geom::Aabb;
 use crate::mesh::MeshData;
 
 /// How long to wait for a frame before reporting `VK_TIMEOUT`, in nanoseconds.
@@ -111,6 +115,19 @@ impl<'c> Target<'c> {
     }
 }
 
+/// What the last frame drew.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct FrameStats {
+    /// Instances drawn (structure pieces count one each).
+    pub instances: u32,
+    /// Instances left out by frustum culling.
+    pub culled: u32,
+    /// Instanced draw calls.
+    pub draws: u32,
+    /// Triangles drawn, over all instances.
+    pub triangles: u64,
+}
+
 /// Renders a world offscreen; keeps the uploaded geometry, the targets and the instance
 /// buffer across frames. Borrows the context, so it is dropped (and its objects destroyed)
 /// before the context.
@@ -129,6 +146,12 @@ pub struct OffscreenRenderer<'c> {
     meshes: Vec<MeshRange>,
     /// The number of classes of the world the geometry came from.
     class_count: usize,
+    /// The world bounds of each structure piece.
+    piece_bounds: Vec<Aabb>,
+    /// Whether instances outside the view frustum are left out.
+    frustum_culling: bool,
+    /// What the last frame drew.
+    stats: FrameStats,
     /// The lit-mesh pipeline.
     pipeline: MeshPipeline<'c>,
 }
@@ -180,8 +203,28 @@ impl<'c> OffscreenRenderer<'c> {
             indices,
             meshes: ranges,
             class_count: db.classes.len(),
+            piece_bounds: db
+                .structure
+                .pieces
+                .iter()
+                .map(|p| p.mesh.bounds())
+                .collect(),
+            frustum_culling: true,
+            stats: FrameStats::default(),
             pipeline,
         })
+    }
+
+    /// Turns frustum culling on (the default) or off. Either way the frame is the same; off
+    /// draws every instance.
+    pub fn set_frustum_culling(&mut self, on: bool) {
+        self.frustum_culling = on;
+    }
+
+    /// What the last frame drew.
+    #[must_use]
+    pub fn last_frame_stats(&self) -> FrameStats {
+        self.stats
     }
 
     /// Renders `db` (the world this renderer was made for, its instances as they are now)
@@ -209,8 +252,16 @@ impl<'c> OffscreenRenderer<'c> {
                 db.structure.pieces.len()
             )));
         }
-        let (instance_floats, batches) = instance_data(db, self.meshes.len())?;
-        let instance_bytes = floats_to_bytes(&instance_floats);
+        let view_proj = camera.view_projection(width as f32 / height as f32);
+        let frustum = self
+            .frustum_culling
+            .then(|| Frustum::from_view_projection(&view_proj));
+        let FrameInstances {
+            floats,
+            batches,
+            culled,
+        } = instance_data(db, &self.piece_bounds, frustum.as_ref())?;
+        let instance_bytes = floats_to_bytes(&floats);
         let needed = instance_bytes.len() as u64;
         if self.instances.as_ref().is_none_or(|b| b.size() < needed) {
             // Dropping the old buffer is safe: no frame is in flight between calls.
@@ -236,7 +287,7 @@ impl<'c> OffscreenRenderer<'c> {
         }
         let target = self.target.as_ref().expect("made just above");
         let push = PushConstants {
-            view_proj: camera.view_projection(width as f32 / height as f32),
+            view_proj,
             eye: camera.eye,
             light_dir: key_light_direction(),
             key: KEY_LIGHT,
@@ -249,6 +300,15 @@ impl<'c> OffscreenRenderer<'c> {
             .filter(|(mesh, batch)| mesh.index_count > 0 && !batch.is_empty())
             .map(|(mesh, batch)| (*mesh, batch))
             .collect();
+        self.stats = FrameStats {
+            instances: draws.iter().map(|(_, b)| b.len() as u32).sum(),
+            culled,
+            draws: draws.len() as u32,
+            triangles: draws
+                .iter()
+                .map(|(m, b)| u64::from(m.index_count / 3) * b.len() as u64)
+                .sum(),
+        };
         let frame = Frame {
             target,
             pipeline: &self.pipeline,
@@ -349,14 +409,27 @@ fn push_instance(out: &mut Vec<f32>, placement: &Affine3A, tint: [f32; 4]) {
     out.extend_from_slice(&tint);
 }
 
-/// The instance data of a frame and, for each of the `mesh_count` meshes (classes then
-/// structure pieces), the range of its instances in it.
+/// The instances of one frame.
+struct FrameInstances {
+    /// Their data, [`INSTANCE_FLOATS`] each.
+    floats: Vec<f32>,
+    /// For each mesh (classes, then structure pieces) the range of its instances.
+    batches: Vec<Range<u32>>,
+    /// How many the frustum left out.
+    culled: u32,
+}
+
+/// The instance data of a frame; for each mesh (classes, then the structure pieces with
+/// `piece_bounds`) the range of its instances in it; and how many instances `frustum` culled.
 fn instance_data(
     db: &WorldDb,
-    mesh_count: usize,
-) -> Result<(Vec<f32>, Vec<Range<u32>>), RenderError> {
+    piece_bounds: &[Aabb],
+    frustum: Option<&Frustum>,
+) -> Result<FrameInstances, RenderError> {
     let classes = db.classes.len();
+    let visible = |bounds: &Aabb| frustum.is_none_or(|f| f.intersects(bounds));
     let mut by_class: Vec<Vec<usize>> = vec![Vec::new(); classes];
+    let mut culled = 0u32;
     for (index, instance) in db.instances.iter().enumerate() {
         let list = by_class.get_mut(instance.class).ok_or_else(|| {
             RenderError::Geometry(format!(
@@ -364,14 +437,18 @@ fn instance_data(
                 instance.name, instance.class
             ))
         })?;
-        list.push(index);
+        if visible(&instance.bounds) {
+            list.push(index);
+        } else {
+            culled += 1;
+        }
     }
-    let total = db.instances.len() + (mesh_count - classes);
+    let total = db.instances.len() + piece_bounds.len();
     if u32::try_from(total).is_err() {
         return Err(RenderError::Geometry(format!("{total} instances")));
     }
     let mut floats = Vec::with_capacity(total * INSTANCE_FLOATS);
-    let mut batches = Vec::with_capacity(mesh_count);
+    let mut batches = Vec::with_capacity(classes + piece_bounds.len());
     let white = [1.0; 4];
     for list in &by_class {
         let first = (floats.len() / INSTANCE_FLOATS) as u32;
@@ -380,12 +457,21 @@ fn instance_data(
         }
         batches.push(first..first + list.len() as u32);
     }
-    for _ in classes..mesh_count {
+    for bounds in piece_bounds {
         let first = (floats.len() / INSTANCE_FLOATS) as u32;
-        push_instance(&mut floats, &Affine3A::IDENTITY, white);
-        batches.push(first..first + 1);
+        if visible(bounds) {
+            push_instance(&mut floats, &Affine3A::IDENTITY, white);
+            batches.push(first..first + 1);
+        } else {
+            culled += 1;
+            batches.push(first..first);
+        }
     }
-    Ok((floats, batches))
+    Ok(FrameInstances {
+        floats,
+        batches,
+        culled,
+    })
 }
 
 /// What one frame draws and where.
