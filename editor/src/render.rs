@@ -10,7 +10,7 @@ use std::time::{Duration, Instant};
 use walkedit_engine::database::{load_generated, load_path};
 use walkedit_engine::generate::{generate, Preset};
 use walkedit_engine::progress::Silent;
-use walkedit_engine::render::{write_png, Camera, GpuContext, OffscreenRenderer};
+use walkedit_engine::render::{write_png, Camera, GpuContext, OffscreenRenderer, RenderError};
 
 /// What `render` loads.
 #[derive(Clone, Debug)]
@@ -58,8 +58,8 @@ pub fn parse_size(text: &str) -> Result<(u32, u32), String> {
     Ok((w, h))
 }
 
-/// Runs the subcommand: exit 0 on success, 2 on bad input (scene, size, output path), 1 when
-/// the machine cannot render (no Vulkan driver, a device error).
+/// Runs the subcommand: exit 0 on success, 2 on bad input (scene, size, a world that cannot be
+/// drawn, output path), 1 when the machine cannot render (no Vulkan driver, a device error).
 #[must_use]
 pub fn run(source: &Source, view: &View) -> ExitCode {
     let started = Instant::now();
@@ -90,7 +90,8 @@ pub fn run(source: &Source, view: &View) -> ExitCode {
         Ok(renderer) => renderer,
         Err(e) => {
             eprintln!("walkedit: {e}");
-            return ExitCode::from(1);
+            let bad_input = matches!(e, RenderError::Geometry(_));
+            return ExitCode::from(if bad_input { 2 } else { 1 });
         }
     };
     let setup = setup_started.elapsed();
@@ -103,7 +104,9 @@ pub fn run(source: &Source, view: &View) -> ExitCode {
             Ok(frame) => image = Some(frame),
             Err(e) => {
                 eprintln!("walkedit: {e}");
-                return ExitCode::from(2);
+                let bad_input =
+                    matches!(e, RenderError::ImageSize { .. } | RenderError::Geometry(_));
+                return ExitCode::from(if bad_input { 2 } else { 1 });
             }
         }
         times.push(frame_started.elapsed());

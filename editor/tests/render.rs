@@ -107,6 +107,12 @@ fn bad_input_exits_2_with_a_message() {
         ),
         (
             vec![
+                "--preset", "room", "--eye", "1,2,3", "--size", "100000x4", "--out", out,
+            ],
+            "image size 100000x4",
+        ),
+        (
+            vec![
                 "--preset",
                 "room",
                 "--eye",
