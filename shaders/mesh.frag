@@ -25,7 +25,12 @@ vec3 srgb_encode(vec3 c) {
 }
 
 void main() {
-    vec3 n = normalize(v_normal);
+    // A degenerate normal (zero length) would make the colour NaN: treat it as facing up.
+    vec3 n = vec3(0.0, 0.0, 1.0);
+    float len = length(v_normal);
+    if (len > 1e-12) {
+        n = v_normal / len;
+    }
     if (dot(n, pc.eye.xyz - v_world) < 0.0) {
         n = -n;
     }

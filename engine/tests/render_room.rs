@@ -328,3 +328,26 @@ fn frustum_culling_leaves_the_frame_unchanged() {
     drop(renderer);
     check_validation(ctx);
 }
+
+#[test]
+fn zero_normals_are_lit_as_facing_up_not_black() {
+    let mut db = room();
+    let ctx = context();
+    // Looking east at the middle of the whiteboard, whose face looks west (no key light).
+    let camera = Camera::new(Vec3::new(1.0, 2.5, 1.5), 0.0, 0.0);
+    let before = render_offscreen(&ctx, &db, &camera, W, H).unwrap();
+    let board = db
+        .instances
+        .iter()
+        .find(|i| i.name.ends_with("whiteboard1"))
+        .expect("the room has a whiteboard")
+        .class;
+    for normal in &mut db.classes[board].mesh.normals {
+        *normal = Vec3::ZERO;
+    }
+    let after = render_offscreen(&ctx, &db, &camera, W, H).unwrap();
+    let (old, new) = (before.pixel(W / 2, H / 2), after.pixel(W / 2, H / 2));
+    // Facing up, the board now gets most of the key light: brighter in every channel.
+    assert!((0..3).all(|c| new[c] > old[c]), "{old:?} -> {new:?}");
+    check_validation(ctx);
+}
