@@ -200,3 +200,27 @@ fn probes_find_objects_structure_and_what_objects_rest_on() {
     }
     assert!(found_slab, "no floor point reached the slab");
 }
+
+#[test]
+fn a_storey_without_walls_is_open_to_the_sky() {
+    let db = load(Preset::Room, 1);
+    let storeys = &db.scene.ast.storeys;
+    for piece in &db.structure.pieces {
+        if piece.name.ends_with(".ceiling") {
+            let storey = piece.name.trim_end_matches(".ceiling");
+            let s = storeys
+                .iter()
+                .find(|s| s.name == storey)
+                .expect("a ceiling names its storey");
+            assert!(
+                !s.walls.is_empty(),
+                "{} floats over an open storey",
+                piece.name
+            );
+        }
+    }
+    assert!(
+        storeys.iter().any(|s| s.walls.is_empty()),
+        "the room preset has a roof deck"
+    );
+}

@@ -9,7 +9,7 @@
 //! |---|---|---|
 //! | wall | `<storey>.wall<i>` | the `i`-th `wall` statement of the storey (0-based) |
 //! | slab | `<storey>.slab<i>` | the `i`-th `slab` statement, minus the storey's holes, elevator shafts and earlier slabs |
-//! | ceiling | `<storey>.ceiling` | the part of the storey's slabs not covered by the slabs of the storey directly above (the whole of them at the top storey) |
+//! | ceiling | `<storey>.ceiling` | the part of the storey's slabs not covered by the slabs of the storey directly above (the whole of them at the top storey); none for a storey without walls (a roof deck or open floor) |
 //! | stairs | `<storey>.stairs<i>` | the `i`-th `stairs` statement |
 //! | elevator shaft | `<storey>.shaft<i>` | the `i`-th `elevator` statement |
 //!
@@ -164,21 +164,24 @@ pub(crate) fn build_structure(p: &Prepared<'_>) -> (Structure, Vec<Platform>) {
         let ceiling_at = |q: DVec2| {
             slabs.iter().any(|r| r.contains(q, 0.0)) && !covered.iter().any(|r| r.contains(q, 0.0))
         };
-        let mesh = region_prism(
-            &slabs,
-            &covered,
-            &|q| ceiling_at(q) || above.is_some_and(|u| in_floor(p, u, q)),
-            z + height,
-            t,
-            SLAB_COLORS,
-        );
-        add(
-            &mut pieces,
-            format!("{name}.ceiling"),
-            PieceKind::Ceiling,
-            mesh,
-            st.at,
-        );
+        // A storey without walls (a roof deck, an open floor) is open to the sky: no ceiling.
+        if !st.walls.is_empty() {
+            let mesh = region_prism(
+                &slabs,
+                &covered,
+                &|q| ceiling_at(q) || above.is_some_and(|u| in_floor(p, u, q)),
+                z + height,
+                t,
+                SLAB_COLORS,
+            );
+            add(
+                &mut pieces,
+                format!("{name}.ceiling"),
+                PieceKind::Ceiling,
+                mesh,
+                st.at,
+            );
+        }
         let rise = p.order.above[s].map_or(height, |u| f64::from(p.storeys[u].z) - z);
         for (i, stairs) in st.stairs.iter().enumerate() {
             add(
