@@ -232,7 +232,8 @@ impl ClassBvh {
 /// Every class's BVH in one place: the `CwBvh` nodes of all classes concatenated (child and
 /// primitive offsets rebased), and their triangles in BVH order. A probe then reaches a class
 /// by its root index alone, with no per-class indirection. Small meshes (up to
-/// [`SHARED_MAX_TRIANGLES`]) are stored moved to their own minimum corner, and a mesh whose
+/// [`SHARED_MAX_TRIANGLES`]) that stand away from their origin are stored moved to their own
+/// minimum corner, and a mesh whose
 /// moved triangles match an earlier one's to a millionth of its size (two cells of
 /// [`share_key`]'s grid) shares that BVH: structure pieces are meshes in world coordinates,
 /// and a building repeats walls and slabs of one size, which then cost one BVH and stay in
@@ -341,14 +342,20 @@ impl ClassArena {
                 offset: Vec3::ZERO,
             });
         }
-        // Small meshes are stored moved to their own corner, so that copies that differ only
-        // by where they stand (walls, slabs and boxes of one size) share one BVH.
+        // Small meshes far from their origin are stored moved to their own corner, so that
+        // copies that differ only by where they stand (walls, slabs and boxes of one size)
+        // share one BVH.
         let small = triangles.len() <= SHARED_MAX_TRIANGLES;
-        let offset = if small {
-            triangles
-                .iter()
-                .flatten()
-                .fold(Vec3::INFINITY, |m, &p| m.min(p))
+        // (Only meshes that stand away from their origin by more than their size, such as
+        // structure in world coordinates, are moved: a class modelled around its origin keeps
+        // its own coordinates and their precision.)
+        let corner = triangles
+            .iter()
+            .flatten()
+            .fold(Vec3::INFINITY, |m, &p| m.min(p));
+        let size = bounds.size().max_element();
+        let offset = if small && corner.abs().max_element() > size {
+            corner
         } else {
             Vec3::ZERO
         };
@@ -533,7 +540,7 @@ mod tests {
             m
         };
         let a = arena
-            .add(&boxed(Vec3::new(6.0, 0.0, 0.0), Vec3::new(6.0, 0.1, 2.8)))
+            .add(&boxed(Vec3::new(18.0, 0.0, 0.0), Vec3::new(6.0, 0.1, 2.8)))
             .unwrap();
         let b = arena
             .add(&boxed(Vec3::new(12.0, 4.0, 3.0), Vec3::new(6.0, 0.1, 2.8)))
@@ -547,6 +554,11 @@ mod tests {
         // Each keeps its own triangles and bounds.
         assert_eq!(b.bounds().min, Vec3::new(12.0, 4.0, 3.0));
         assert_eq!(b.triangle(0)[0].x, 12.0);
+        // A class modelled around its origin keeps its own coordinates.
+        let d = arena
+            .add(&boxed(Vec3::new(-0.5, -0.5, 0.0), Vec3::ONE))
+            .unwrap();
+        assert_eq!(d.offset, Vec3::ZERO);
     }
 
     #[test]
