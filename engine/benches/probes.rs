@@ -1,12 +1,10 @@
-//! Criterion benchmarks of the spatial index's probes on a synthetic hall-like building, against
-//! parry3d's two-level equivalent in the same run.
+//! Criterion benchmarks of the spatial index's probes on the `hall` building, against parry3d's
+//! two-level equivalent in the same run.
 //!
-//! The scene ([`bench_scene`]) stands in for the procedural `hall` building until that
-//! generator exists: two storeys of 6 m × 4 m offices in rows along 2 m corridors (walls as thin
-//! boxes, doors onto the corridor, floor slabs and a roof), about 14,400 instances of 40
-//! furniture classes (50–3,000 triangles: subdivided boxes, cylinders, UV spheres) and ≥ 2.2M
-//! instance triangles. Placements are rotations and translations only (no scale), because
-//! parry3d places shapes by rigid isometries: both sides then see identical geometry.
+//! The scene ([`bench_scene`]) is the embedded default building, preset `hall` seed 1, loaded
+//! through the world database: about 17,000 furniture instances of 24 classes (≈ 3.5 M instance
+//! triangles) and the structure pieces. Its placements are rotations and translations only, so
+//! parry3d, which places shapes by rigid isometries, sees identical geometry.
 //!
 //! Groups:
 //! - `first_hit` (`walkedit`, `parry3d`): a fixed batch of [`RAYS`] random rays from inside
@@ -30,14 +28,17 @@ use std::hint::black_box;
 use std::time::{Duration, Instant};
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use glam::{Affine3A, Quat, Vec3};
+use glam::{Affine3A, Quat, Vec2, Vec3};
 use parry3d::bounding_volume::Aabb as ParryAabb;
 use parry3d::math::Pose;
 use parry3d::partitioning::{Bvh, BvhBuildStrategy};
 use parry3d::query::{Ray as ParryRay, RayCast};
 use parry3d::shape::TriMesh;
-use walkedit_engine::geom::{Aabb, Ray};
+use walkedit_engine::database::load_generated;
+use walkedit_engine::generate::{generate, Preset};
+use walkedit_engine::geom::Ray;
 use walkedit_engine::mesh::MeshData;
+use walkedit_engine::progress::Silent;
 use walkedit_engine::spatial::reference::brute_force_first_hit;
 use walkedit_engine::spatial::{exclude_none, InstanceSlot, SpatialIndex, UpdateKind};
 
@@ -45,25 +46,6 @@ use walkedit_engine::spatial::{exclude_none, InstanceSlot, SpatialIndex, UpdateK
 const RAYS: usize = 10_000;
 /// Rays also checked against brute force before measuring.
 const BRUTE_FORCE_RAYS: usize = 100;
-
-// ----- layout ---------------------------------------------------------------------------------
-
-const STOREYS: usize = 2;
-/// Offices along each corridor side.
-const ROOMS_X: usize = 20;
-/// Corridors per storey, each with a row of offices on both sides.
-const BANDS: usize = 6;
-const ROOM_W: f32 = 6.0;
-const ROOM_D: f32 = 4.0;
-const CORRIDOR: f32 = 2.0;
-const STOREY_H: f32 = 3.0;
-const SLAB_T: f32 = 0.2;
-const WALL_T: f32 = 0.1;
-const DOOR_W: f32 = 1.0;
-const DOOR_H: f32 = 2.1;
-/// Furniture classes and objects per office.
-const FURNITURE_CLASSES: usize = 40;
-const PER_ROOM: usize = 27;
 
 /// SplitMix64: a small seeded generator, so every run builds the same scene and rays.
 struct Rng(u64);
@@ -97,266 +79,55 @@ impl Rng {
     }
 }
 
-// ----- class meshes ---------------------------------------------------------------------------
+// ----- the scene: the hall building ---------------------------------------------------------
 
-/// A flat grid of `n × n` quads from `origin` spanning `u` and `v`.
-fn push_grid(m: &mut MeshData, origin: Vec3, u: Vec3, v: Vec3, n: usize, color: [f32; 3]) {
-    let at = |i: usize, j: usize| origin + u * (i as f32 / n as f32) + v * (j as f32 / n as f32);
-    for i in 0..n {
-        for j in 0..n {
-            m.push_quad(
-                at(i, j),
-                at(i + 1, j),
-                at(i + 1, j + 1),
-                at(i, j + 1),
-                color,
-            );
-        }
-    }
-}
-
-/// A box `size` with its bottom centre at the origin, each face an `n × n` grid.
-fn subdivided_box(size: Vec3, n: usize) -> MeshData {
-    let mut m = MeshData::default();
-    let c = [0.7, 0.6, 0.5];
-    let o = Vec3::new(-size.x / 2.0, -size.y / 2.0, 0.0);
-    let (x, y, z) = (Vec3::X * size.x, Vec3::Y * size.y, Vec3::Z * size.z);
-    push_grid(&mut m, o, y, x, n, c);
-    push_grid(&mut m, o + z, x, y, n, c);
-    push_grid(&mut m, o, x, z, n, c);
-    push_grid(&mut m, o + y, z, x, n, c);
-    push_grid(&mut m, o, z, y, n, c);
-    push_grid(&mut m, o + x, y, z, n, c);
-    m
-}
-
-/// A cylinder (elliptic when `size.x != size.y`) standing on the origin, `sides` around.
-fn cylinder(size: Vec3, sides: usize) -> MeshData {
-    let mut m = MeshData::default();
-    let c = [0.4, 0.5, 0.6];
-    let at = |i: usize, z: f32| {
-        let a = std::f32::consts::TAU * (i % sides) as f32 / sides as f32;
-        Vec3::new(size.x / 2.0 * a.cos(), size.y / 2.0 * a.sin(), z)
-    };
-    for i in 0..sides {
-        let (a0, a1) = (at(i, 0.0), at(i + 1, 0.0));
-        let (b0, b1) = (at(i, size.z), at(i + 1, size.z));
-        m.push_quad(a0, a1, b1, b0, c);
-        m.push_triangle(Vec3::ZERO, a1, a0, c);
-        m.push_triangle(Vec3::Z * size.z, b0, b1, c);
-    }
-    m
-}
-
-/// An ellipsoid in the box `size` standing on the origin: `rings` latitude bands of `segments`.
-fn uv_sphere(size: Vec3, rings: usize, segments: usize) -> MeshData {
-    let mut m = MeshData::default();
-    let c = [0.3, 0.6, 0.3];
-    let at = |r: usize, s: usize| {
-        let theta = std::f32::consts::PI * r as f32 / rings as f32;
-        let phi = std::f32::consts::TAU * (s % segments) as f32 / segments as f32;
-        Vec3::new(
-            size.x / 2.0 * theta.sin() * phi.cos(),
-            size.y / 2.0 * theta.sin() * phi.sin(),
-            size.z / 2.0 * (1.0 - theta.cos()),
-        )
-    };
-    for r in 0..rings {
-        for s in 0..segments {
-            let (a, b) = (at(r, s), at(r, s + 1));
-            let (c0, d) = (at(r + 1, s), at(r + 1, s + 1));
-            if r == 0 {
-                m.push_triangle(a, d, c0, c);
-            } else if r == rings - 1 {
-                m.push_triangle(a, b, c0, c);
-            } else {
-                m.push_quad(a, b, d, c0, c);
-            }
-        }
-    }
-    m
-}
-
-/// Furniture class `k` of [`FURNITURE_CLASSES`]: about `50 · 60^(k/39)` triangles (50–3,000).
-fn furniture(k: usize, rng: &mut Rng) -> MeshData {
-    let target = 50.0 * 60f32.powf(k as f32 / (FURNITURE_CLASSES - 1) as f32);
-    let size = Vec3::new(
-        rng.range(0.1, 1.6),
-        rng.range(0.1, 1.2),
-        rng.range(0.1, 1.8),
-    );
-    match k % 3 {
-        0 => subdivided_box(size, ((target / 12.0).sqrt().round() as usize).max(2)),
-        1 => cylinder(size, ((target / 4.0).round() as usize).max(12)),
-        _ => {
-            let segments = (target.sqrt().round() as usize).max(6);
-            let rings = ((target / (2.0 * segments as f32)).round() as usize + 1).max(3);
-            uv_sphere(size, rings, segments)
-        }
-    }
-}
-
-/// A structure piece: a box already in world coordinates.
-fn slab(min: Vec3, max: Vec3) -> MeshData {
-    let mut m = MeshData::default();
-    m.push_box(&Aabb::from_corners(min, max), [0.9, 0.9, 0.9]);
-    m
-}
-
-/// The y range of each office row of a storey: `(y0, y1, door on the +y side)`.
-fn room_rows() -> Vec<(f32, f32, bool)> {
-    let band = 2.0 * ROOM_D + CORRIDOR;
-    (0..BANDS)
-        .flat_map(|b| {
-            let y = b as f32 * band;
-            [
-                (y, y + ROOM_D, true),
-                (y + ROOM_D + CORRIDOR, y + band, false),
-            ]
-        })
-        .collect()
-}
-
-/// The scene: class meshes, and instances as (class index, world from local). Structure pieces
-/// are meshes in world coordinates with the identity placement. Replaceable by the `hall`
-/// generator's output.
-fn bench_scene() -> (Vec<MeshData>, Vec<(usize, Affine3A)>) {
-    let mut rng = Rng(0x4A11_0001);
-    let mut meshes: Vec<MeshData> = (0..FURNITURE_CLASSES)
-        .map(|k| furniture(k, &mut rng))
-        .collect();
-    let mut instances = Vec::new();
-    let mut structure = |meshes: &mut Vec<MeshData>, m: MeshData| {
-        meshes.push(m);
-        instances.push((meshes.len() - 1, Affine3A::IDENTITY));
-    };
-    let width = ROOMS_X as f32 * ROOM_W;
-    let depth = BANDS as f32 * (2.0 * ROOM_D + CORRIDOR);
-    for s in 0..=STOREYS {
-        // Floor slab of storey `s` (the roof for `s == STOREYS`): its top is the floor.
-        let z = s as f32 * STOREY_H;
-        structure(
-            &mut meshes,
-            slab(Vec3::new(0.0, 0.0, z - SLAB_T), Vec3::new(width, depth, z)),
-        );
-    }
-    let mut furniture_at = Vec::new();
-    for s in 0..STOREYS {
-        let z0 = s as f32 * STOREY_H;
-        let z1 = z0 + STOREY_H - SLAB_T;
-        for (y0, y1, door_up) in room_rows() {
-            // The wall away from the corridor, and the corridor wall with a door per office.
-            let (back, front) = if door_up { (y0, y1) } else { (y1, y0) };
-            for i in 0..ROOMS_X {
-                let x0 = i as f32 * ROOM_W;
-                let x1 = x0 + ROOM_W;
-                let wy = |y: f32| (y - WALL_T / 2.0, y + WALL_T / 2.0);
-                let (b0, b1) = wy(back);
-                structure(
-                    &mut meshes,
-                    slab(Vec3::new(x0, b0, z0), Vec3::new(x1, b1, z1)),
-                );
-                let (f0, f1) = wy(front);
-                let door0 = x0 + ROOM_W / 2.0 - DOOR_W / 2.0;
-                let door1 = door0 + DOOR_W;
-                let mut m = slab(Vec3::new(x0, f0, z0), Vec3::new(door0, f1, z1));
-                m.append(&slab(Vec3::new(door1, f0, z0), Vec3::new(x1, f1, z1)));
-                m.append(&slab(
-                    Vec3::new(door0, f0, z0 + DOOR_H),
-                    Vec3::new(door1, f1, z1),
-                ));
-                structure(&mut meshes, m);
-                furniture_at.push((x0, x1, y0, y1, z0));
-            }
-            for i in 0..=ROOMS_X {
-                let x = i as f32 * ROOM_W;
-                structure(
-                    &mut meshes,
-                    slab(
-                        Vec3::new(x - WALL_T / 2.0, y0, z0),
-                        Vec3::new(x + WALL_T / 2.0, y1, z1),
-                    ),
-                );
-            }
-        }
-        // Corridor end walls.
-        for b in 0..BANDS {
-            let y0 = b as f32 * (2.0 * ROOM_D + CORRIDOR) + ROOM_D;
-            for x in [0.0, width] {
-                structure(
-                    &mut meshes,
-                    slab(
-                        Vec3::new(x - WALL_T / 2.0, y0, z0),
-                        Vec3::new(x + WALL_T / 2.0, y0 + CORRIDOR, z1),
-                    ),
-                );
-            }
-        }
-    }
-    // Furniture: small classes more often (weight ∝ 1 / triangles).
-    let weights: Vec<f32> = meshes[..FURNITURE_CLASSES]
+/// The `hall` preset (seed 1), loaded through the world database: every class mesh placed by
+/// its instances, then every structure piece (walls, slabs, stairs, shafts) as a class of its
+/// own with the identity placement. Its placements are translations and rotations only.
+fn bench_scene() -> (Vec<MeshData>, Vec<(usize, Affine3A)>, Vec<RayRegion>) {
+    let (db, _) = load_generated(&generate(Preset::Hall, 1), &mut Silent).expect("hall loads");
+    let mut meshes: Vec<MeshData> = db.classes.iter().map(|c| c.mesh.clone()).collect();
+    let mut instances: Vec<(usize, Affine3A)> = db
+        .instances
         .iter()
-        .map(|m| 1.0 / m.triangle_count() as f32)
+        .map(|i| (i.class, i.placement))
         .collect();
-    let total: f32 = weights.iter().sum();
-    for (x0, x1, y0, y1, z0) in furniture_at {
-        for _ in 0..PER_ROOM {
-            let mut pick = rng.range(0.0, total);
-            let class = weights
-                .iter()
-                .position(|&w| {
-                    pick -= w;
-                    pick <= 0.0
-                })
-                .unwrap_or(FURNITURE_CLASSES - 1);
-            let z = if rng.unit() < 0.3 { z0 + 0.75 } else { z0 };
-            let at = Vec3::new(
-                rng.range(x0 + 0.3, x1 - 0.3),
-                rng.range(y0 + 0.3, y1 - 0.3),
-                z,
-            );
-            let yaw = Quat::from_rotation_z(rng.range(0.0, std::f32::consts::TAU));
-            // One in ten has fallen over: a general rotation.
-            let rotation = if rng.unit() < 0.1 {
-                yaw * Quat::from_axis_angle(rng.direction(), rng.range(0.0, 3.0))
-            } else {
-                yaw
-            };
-            instances.push((class, Affine3A::from_rotation_translation(rotation, at)));
-        }
+    for piece in db
+        .structure
+        .pieces
+        .iter()
+        .filter(|p| !p.mesh.indices.is_empty())
+    {
+        meshes.push(piece.mesh.clone());
+        instances.push((meshes.len() - 1, Affine3A::IDENTITY));
     }
-    (meshes, instances)
+    // Rays start inside rooms: the triangles of every indoor cell of a storey with walls.
+    let storeys = &db.scene.ast.storeys;
+    let regions = db
+        .cells
+        .cells
+        .iter()
+        .filter(|c| !c.outdoors && !storeys[c.storey].walls.is_empty())
+        .flat_map(|c| c.triangles.iter().map(move |t| (*t, c.bounds.min.z)))
+        .collect();
+    (meshes, instances, regions)
 }
 
-/// Where rays start: office interiors, 0.5–2 m above the floor.
-fn bench_ray_regions() -> Vec<Aabb> {
-    let mut regions = Vec::new();
-    for s in 0..STOREYS {
-        let z0 = s as f32 * STOREY_H;
-        for (y0, y1, _) in room_rows() {
-            for i in 0..ROOMS_X {
-                let x0 = i as f32 * ROOM_W;
-                regions.push(Aabb::from_corners(
-                    Vec3::new(x0 + 0.2, y0 + 0.2, z0 + 0.5),
-                    Vec3::new(x0 + ROOM_W - 0.2, y1 - 0.2, z0 + 2.0),
-                ));
-            }
-        }
-    }
-    regions
-}
+/// A triangle of a room's floor plan and the room's floor height.
+type RayRegion = ([Vec2; 3], f32);
 
-fn bench_rays() -> Vec<Ray> {
-    let regions = bench_ray_regions();
+/// [`RAYS`] rays from random points of the rooms, 0.5–2 m above the floor, in random directions.
+fn bench_rays(regions: &[RayRegion]) -> Vec<Ray> {
     let mut rng = Rng(0x4A11_0002);
     (0..RAYS)
         .map(|_| {
-            let r = regions[(rng.next_u64() % regions.len() as u64) as usize];
-            let o = Vec3::new(
-                rng.range(r.min.x, r.max.x),
-                rng.range(r.min.y, r.max.y),
-                rng.range(r.min.z, r.max.z),
-            );
+            let ([a, b, c], floor) = regions[(rng.next_u64() % regions.len() as u64) as usize];
+            let (mut u, mut v) = (rng.unit(), rng.unit());
+            if u + v > 1.0 {
+                (u, v) = (1.0 - u, 1.0 - v);
+            }
+            let p = a + (b - a) * u + (c - a) * v;
+            let o = p.extend(floor + rng.range(0.5, 2.0));
             Ray::new(o, rng.direction())
         })
         .collect()
@@ -508,7 +279,7 @@ fn check(ours: &Ours, parry: &Parry, rays: &[Ray]) {
 // ----- benchmarks -----------------------------------------------------------------------------
 
 fn probes(c: &mut Criterion) {
-    let (meshes, instances) = bench_scene();
+    let (meshes, instances, regions) = bench_scene();
     let triangles: usize = instances
         .iter()
         .map(|&(class, _)| meshes[class].triangle_count())
@@ -532,7 +303,7 @@ fn probes(c: &mut Criterion) {
          BVHs {class_nodes} nodes, {class_triangles} triangles, {class_bytes} B), \
          parry3d {parry_build:.2?}"
     );
-    let rays = bench_rays();
+    let rays = bench_rays(&regions);
     check(&ours, &parry, &rays);
 
     let mut group = c.benchmark_group("first_hit");
@@ -580,10 +351,8 @@ fn probes(c: &mut Criterion) {
 
     // 50 furniture instances spread over the building, each with two nearby placements to
     // alternate between (a drag moving a group by a few centimetres per frame).
-    let first_furniture = instances
-        .iter()
-        .position(|&(class, _)| class < FURNITURE_CLASSES)
-        .expect("offices are furnished");
+    // The hall's furniture instances come first, its structure pieces after them.
+    let first_furniture = 0;
     let moved: Vec<(InstanceSlot, [Affine3A; 2])> = (0..50)
         .map(|k| {
             let i = first_furniture + k * 257;
