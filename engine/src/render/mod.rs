@@ -70,6 +70,7 @@ mod pipeline;
 mod resource;
 mod shaders;
 mod smoke;
+mod submit;
 mod validation;
 
 pub use camera::{Camera, NEAR_PLANE};

@@ -23,18 +23,15 @@ use super::camera::Camera;
 use super::context::GpuContext;
 use super::error::{RenderError, VkResultExt};
 use super::frustum::Frustum;
-use super::guard::Owned;
 use super::image::Image;
 use super::pipeline::{
     MeshPipeline, PushConstants, COLOR_FORMAT, DEPTH_FORMAT, INSTANCE_FLOATS, VERTEX_FLOATS,
 };
 use super::resource::{whole, HostBuffer, Image2d};
+use super::submit::submit_and_wait;
 use crate::database::WorldDb;
 use crate::geom::Aabb;
 use crate::mesh::MeshData;
-
-/// How long to wait for a frame before reporting `VK_TIMEOUT`, in nanoseconds.
-const FENCE_TIMEOUT_NS: u64 = 60_000_000_000;
 
 /// The colour of pixels where nothing is drawn (RGBA8, as stored in the image).
 pub const CLEAR_COLOR: [u8; 4] = [150, 170, 195, 255];
@@ -318,7 +315,9 @@ impl<'c> OffscreenRenderer<'c> {
             push,
             draws: &draws,
         };
-        submit_and_wait(ctx, &frame)?;
+        // SAFETY: everything the frame's commands use (target, pipeline, buffers) is owned by
+        // `self` or borrowed by `frame` and outlives the call.
+        unsafe { submit_and_wait(ctx, |cmd| record(ctx.device(), cmd, &frame)) }?;
         let pixels = target
             .readback
             .read(ctx.device(), width as usize * height as usize * 4)?;
@@ -490,48 +489,6 @@ struct Frame<'a, 'c> {
     push: PushConstants,
     /// One instanced draw per mesh: its range and its instances.
     draws: &'a [(MeshRange, Range<u32>)],
-}
-
-/// Records `frame` into a fresh command buffer, submits it and waits for it.
-fn submit_and_wait(ctx: &GpuContext, frame: &Frame<'_, '_>) -> Result<(), RenderError> {
-    let device = ctx.device();
-    let alloc_info = vk::CommandBufferAllocateInfo::default()
-        .command_pool(ctx.command_pool())
-        .level(vk::CommandBufferLevel::PRIMARY)
-        .command_buffer_count(1);
-    // SAFETY: the pool belongs to this device; `GpuContext` is not `Sync`, so no other thread
-    // uses the pool meanwhile (external synchronisation).
-    let buffers =
-        unsafe { device.allocate_command_buffers(&alloc_info) }.vk("vkAllocateCommandBuffers")?;
-    // SAFETY: allocated from this pool on this device just above; it is pending only between
-    // the submit and the fence wait below, and every return in between waits for the device.
-    let commands = unsafe { Owned::new(device, (ctx.command_pool(), buffers[0])) };
-    let cmd = commands.handle().1;
-    record(device, cmd, frame)?;
-
-    // SAFETY: the device is live; the create info is fully initialised.
-    let fence = unsafe { device.create_fence(&vk::FenceCreateInfo::default(), None) }
-        .vk("vkCreateFence")?;
-    // SAFETY: created on this device just above; waited on before the guard drops.
-    let fence = unsafe { Owned::new(device, fence) };
-    let command_infos = [vk::CommandBufferSubmitInfo::default().command_buffer(cmd)];
-    let submits = [vk::SubmitInfo2::default().command_buffer_infos(&command_infos)];
-    // SAFETY: the command buffer is fully recorded and not pending; the fence is unsignalled;
-    // the queue is externally synchronised (`GpuContext` is not `Sync`). Everything the
-    // commands use is borrowed by `frame` and outlives the wait below.
-    unsafe { device.queue_submit2(ctx.queue(), &submits, fence.handle()) }.vk("vkQueueSubmit2")?;
-    // SAFETY: the fence belongs to this device and was submitted with the work above.
-    let waited = unsafe { device.wait_for_fences(&[fence.handle()], true, FENCE_TIMEOUT_NS) };
-    if let Err(result) = waited {
-        // The guards are about to destroy objects the GPU may still use: let it finish first.
-        // SAFETY: the device is live; waiting has no other precondition.
-        let _ = unsafe { device.device_wait_idle() };
-        return Err(RenderError::Vk {
-            call: "vkWaitForFences",
-            result,
-        });
-    }
-    Ok(())
 }
 
 /// Records the frame: layout transitions, the rendering pass with its draws, the copy of the

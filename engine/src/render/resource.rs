@@ -19,7 +19,7 @@ use super::guard::Owned;
 use super::memory::require_memory_type;
 
 /// Allocates memory for `requirements` with `required` (and, if possible, `preferred`) flags.
-fn allocate<'d>(
+pub(crate) fn allocate<'d>(
     ctx: &'d GpuContext,
     requirements: &vk::MemoryRequirements,
     required: vk::MemoryPropertyFlags,

@@ -9,10 +9,8 @@ use ash::vk;
 use super::context::GpuContext;
 use super::error::{RenderError, VkResultExt};
 use super::guard::{DeviceChild, Owned};
-use super::memory::require_memory_type;
-
-/// How long to wait for the GPU before reporting `VK_TIMEOUT`, in nanoseconds.
-const FENCE_TIMEOUT_NS: u64 = 60_000_000_000;
+use super::resource::{allocate, HostBuffer};
+use super::submit::submit_and_wait;
 
 /// The image format of the smoke test: 8-bit RGBA, normalised.
 const FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
@@ -40,106 +38,30 @@ pub fn clear_and_read_back(
     let device = ctx.device();
 
     let image = create_image(ctx, width, height)?;
-    let readback = create_readback_buffer(ctx, byte_len)?;
-
-    let alloc_info = vk::CommandBufferAllocateInfo::default()
-        .command_pool(ctx.command_pool())
-        .level(vk::CommandBufferLevel::PRIMARY)
-        .command_buffer_count(1);
-    // SAFETY: the pool belongs to this device; `GpuContext` is not `Sync`, so no other thread
-    // uses the pool meanwhile (external synchronisation).
-    let buffers =
-        unsafe { device.allocate_command_buffers(&alloc_info) }.vk("vkAllocateCommandBuffers")?;
-    // SAFETY: the command buffer was just allocated from this pool on this device; it is only
-    // pending between the submit below and the fence wait, and every return in between waits
-    // for the device first.
-    let commands = unsafe { Owned::new(device, (ctx.command_pool(), buffers[0])) };
-    let cmd = commands.handle().1;
-
-    record(
-        device,
-        cmd,
-        image.object.handle(),
-        readback.object.handle(),
-        width,
-        height,
-        rgba,
+    let readback = HostBuffer::new(
+        ctx,
+        byte_len,
+        vk::BufferUsageFlags::TRANSFER_DST,
+        // Cached memory makes host reads fast.
+        vk::MemoryPropertyFlags::HOST_CACHED,
+        "the readback buffer",
     )?;
-
-    // SAFETY: the device is live; the create info is fully initialised.
-    let fence = unsafe { device.create_fence(&vk::FenceCreateInfo::default(), None) }
-        .vk("vkCreateFence")?;
-    // SAFETY: created on this device just above; it is waited on before the guard drops.
-    let fence = unsafe { Owned::new(device, fence) };
-
-    let command_infos = [vk::CommandBufferSubmitInfo::default().command_buffer(cmd)];
-    let submits = [vk::SubmitInfo2::default().command_buffer_infos(&command_infos)];
-    // SAFETY: the command buffer is fully recorded and not pending; the fence is unsignalled
-    // and unused; the queue is externally synchronised because `GpuContext` is not `Sync`.
-    // Everything the commands use (image, buffer, their memory) lives until after the wait.
-    unsafe { device.queue_submit2(ctx.queue(), &submits, fence.handle()) }.vk("vkQueueSubmit2")?;
-
-    // SAFETY: the fence belongs to this device and was submitted with the work above.
-    let waited = unsafe { device.wait_for_fences(&[fence.handle()], true, FENCE_TIMEOUT_NS) };
-    if let Err(result) = waited {
-        // The guards are about to destroy objects the GPU may still use: let it finish first.
-        // SAFETY: the device is live; waiting has no other precondition.
-        let _ = unsafe { device.device_wait_idle() };
-        return Err(RenderError::Vk {
-            call: "vkWaitForFences",
-            result,
-        });
-    }
-
-    // SAFETY: the memory is host visible, was allocated on this device with at least
-    // `byte_len` bytes, is not mapped yet, and the GPU is done with it (fence waited).
-    let mapped = unsafe {
-        device.map_memory(
-            readback.memory.handle(),
-            0,
-            byte_len,
-            vk::MemoryMapFlags::empty(),
-        )
-    }
-    .vk("vkMapMemory")?;
-    debug_assert!(
-        !mapped.is_null(),
-        "vkMapMemory succeeded with a null pointer"
-    );
-    // SAFETY: the mapping covers `byte_len` = `len` bytes starting at `mapped`, stays valid
-    // until the unmap below, and no one writes it meanwhile (the copy completed and the
-    // host-read barrier plus the fence made the writes visible; the memory is host coherent).
-    let pixels =
-        unsafe { std::slice::from_raw_parts(mapped.cast::<u8>().cast_const(), len) }.to_vec();
-    // SAFETY: the memory was mapped just above and the slice into it is gone (copied out).
-    unsafe { device.unmap_memory(readback.memory.handle()) };
-
-    Ok(pixels)
+    let (image_handle, buffer) = (image.object.handle(), readback.handle());
+    // SAFETY: the image, its memory and the readback buffer are owned here and outlive the call.
+    unsafe {
+        submit_and_wait(ctx, |cmd| {
+            record(device, cmd, image_handle, buffer, width, height, rgba)
+        })
+    }?;
+    readback.read(device, len)
 }
 
 /// An object with the memory bound to it; drops the object first, then the memory.
 struct Bound<'d, T: DeviceChild> {
     /// The image or buffer.
     object: Owned<'d, T>,
-    /// Its dedicated memory.
-    memory: Owned<'d, vk::DeviceMemory>,
-}
-
-/// Allocates `requirements.size` bytes of memory type `type_index`.
-fn allocate<'d>(
-    device: &'d ash::Device,
-    requirements: &vk::MemoryRequirements,
-    type_index: u32,
-) -> Result<Owned<'d, vk::DeviceMemory>, RenderError> {
-    let info = vk::MemoryAllocateInfo::default()
-        .allocation_size(requirements.size)
-        .memory_type_index(type_index);
-    // SAFETY: the device is live; `type_index` is one of its memory types (chosen from its
-    // properties) and the size comes from the object's requirements.
-    let memory = unsafe { device.allocate_memory(&info, None) }.vk("vkAllocateMemory")?;
-    // SAFETY: allocated on this device just above; objects bound to it are used by GPU work
-    // only while the submission is waited on.
-    Ok(unsafe { Owned::new(device, memory) })
+    /// Its dedicated memory, held only to be freed after the object.
+    _memory: Owned<'d, vk::DeviceMemory>,
 }
 
 /// The device-local image the smoke test clears.
@@ -171,56 +93,20 @@ fn create_image(
     let image = unsafe { Owned::new(device, image) };
     // SAFETY: the image is live and belongs to this device.
     let requirements = unsafe { device.get_image_memory_requirements(image.handle()) };
-    let type_index = require_memory_type(
-        ctx.memory_properties(),
+    let memory = allocate(
+        ctx,
         &requirements,
         vk::MemoryPropertyFlags::DEVICE_LOCAL,
         vk::MemoryPropertyFlags::empty(),
         "the cleared image",
     )?;
-    let memory = allocate(device, &requirements, type_index)?;
     // SAFETY: the image has no memory yet; the memory has the size and a type the image's
     // requirements allow, and offset 0 satisfies any alignment.
     unsafe { device.bind_image_memory(image.handle(), memory.handle(), 0) }
         .vk("vkBindImageMemory")?;
     Ok(Bound {
         object: image,
-        memory,
-    })
-}
-
-/// The host-visible, host-coherent buffer the image is copied into.
-fn create_readback_buffer(
-    ctx: &GpuContext,
-    byte_len: u64,
-) -> Result<Bound<'_, vk::Buffer>, RenderError> {
-    let device = ctx.device();
-    let info = vk::BufferCreateInfo::default()
-        .size(byte_len)
-        .usage(vk::BufferUsageFlags::TRANSFER_DST)
-        .sharing_mode(vk::SharingMode::EXCLUSIVE);
-    // SAFETY: the device is live; the size is non-zero.
-    let buffer = unsafe { device.create_buffer(&info, None) }.vk("vkCreateBuffer")?;
-    // SAFETY: created on this device just above; used by GPU work only while it is waited on.
-    let buffer = unsafe { Owned::new(device, buffer) };
-    // SAFETY: the buffer is live and belongs to this device.
-    let requirements = unsafe { device.get_buffer_memory_requirements(buffer.handle()) };
-    let type_index = require_memory_type(
-        ctx.memory_properties(),
-        &requirements,
-        vk::MemoryPropertyFlags::HOST_VISIBLE | vk::MemoryPropertyFlags::HOST_COHERENT,
-        // Cached memory makes host reads fast.
-        vk::MemoryPropertyFlags::HOST_CACHED,
-        "the readback buffer",
-    )?;
-    let memory = allocate(device, &requirements, type_index)?;
-    // SAFETY: the buffer has no memory yet; the memory has the size and a type the buffer's
-    // requirements allow, and offset 0 satisfies any alignment.
-    unsafe { device.bind_buffer_memory(buffer.handle(), memory.handle(), 0) }
-        .vk("vkBindBufferMemory")?;
-    Ok(Bound {
-        object: buffer,
-        memory,
+        _memory: memory,
     })
 }
 
