@@ -30,8 +30,9 @@ pub fn startup_report() -> Result<String, RenderError> {
     );
     let _ = writeln!(
         report,
-        "Not built yet: the editor window and the embedded default building (see the issues \
-         for the world database, the renderer and the editor)."
+        "Not built yet: the editor window (the editor issue). The default building is ready: \
+         `walkedit stats --preset hall` loads it, `walkedit render --preset hall --eye 4.5,0.8,1.7 \
+         --yaw 60 --out hall.png` draws it."
     );
     Ok(report)
 }
