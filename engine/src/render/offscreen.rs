@@ -27,7 +27,7 @@ use super::image::Image;
 use super::pipeline::{
     MeshPipeline, PushConstants, COLOR_FORMAT, DEPTH_FORMAT, INSTANCE_FLOATS, VERTEX_FLOATS,
 };
-use super::resource::{whole, HostBuffer, Image2d};
+use super::resource::{copy_to_host_barrier, whole, whole_color_copy, HostBuffer, Image2d};
 use super::submit::submit_and_wait;
 use crate::database::WorldDb;
 use crate::geom::Aabb;
@@ -552,16 +552,7 @@ fn record(
         L::COLOR_ATTACHMENT_OPTIMAL,
         L::TRANSFER_SRC_OPTIMAL,
     )];
-    let to_host = [vk::BufferMemoryBarrier2::default()
-        .src_stage_mask(S::COPY)
-        .src_access_mask(A::TRANSFER_WRITE)
-        .dst_stage_mask(S::HOST)
-        .dst_access_mask(A::HOST_READ)
-        .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-        .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-        .buffer(target.readback.handle())
-        .offset(0)
-        .size(vk::WHOLE_SIZE)];
+    let to_host = [copy_to_host_barrier(target.readback.handle())];
 
     let clear = CLEAR_COLOR.map(|c| f32::from(c) / 255.0);
     let color_attachments = [vk::RenderingAttachmentInfo::default()
@@ -601,23 +592,7 @@ fn record(
         min_depth: 0.0,
         max_depth: 1.0,
     };
-    let region = vk::BufferImageCopy {
-        buffer_offset: 0,
-        buffer_row_length: 0,
-        buffer_image_height: 0,
-        image_subresource: vk::ImageSubresourceLayers {
-            aspect_mask: vk::ImageAspectFlags::COLOR,
-            mip_level: 0,
-            base_array_layer: 0,
-            layer_count: 1,
-        },
-        image_offset: vk::Offset3D::default(),
-        image_extent: vk::Extent3D {
-            width,
-            height,
-            depth: 1,
-        },
-    };
+    let region = whole_color_copy(width, height);
     let push = frame.push.to_bytes();
     let begin =
         vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);

@@ -9,7 +9,7 @@ use ash::vk;
 use super::context::GpuContext;
 use super::error::{RenderError, VkResultExt};
 use super::guard::{DeviceChild, Owned};
-use super::resource::{allocate, HostBuffer};
+use super::resource::{allocate, copy_to_host_barrier, whole_color_copy, HostBuffer};
 use super::submit::submit_and_wait;
 
 /// The image format of the smoke test: 8-bit RGBA, normalised.
@@ -163,35 +163,9 @@ fn record(
         L::TRANSFER_SRC_OPTIMAL,
     )];
     // The host reads what the copy wrote, after the fence.
-    let to_host = [vk::BufferMemoryBarrier2::default()
-        .src_stage_mask(S::COPY)
-        .src_access_mask(A::TRANSFER_WRITE)
-        .dst_stage_mask(S::HOST)
-        .dst_access_mask(A::HOST_READ)
-        .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-        .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-        .buffer(buffer)
-        .offset(0)
-        .size(vk::WHOLE_SIZE)];
+    let to_host = [copy_to_host_barrier(buffer)];
     let clear_value = vk::ClearColorValue { float32: rgba };
-    let region = vk::BufferImageCopy {
-        buffer_offset: 0,
-        // Zero row length and image height mean tightly packed.
-        buffer_row_length: 0,
-        buffer_image_height: 0,
-        image_subresource: vk::ImageSubresourceLayers {
-            aspect_mask: vk::ImageAspectFlags::COLOR,
-            mip_level: 0,
-            base_array_layer: 0,
-            layer_count: 1,
-        },
-        image_offset: vk::Offset3D::default(),
-        image_extent: vk::Extent3D {
-            width,
-            height,
-            depth: 1,
-        },
-    };
+    let region = whole_color_copy(width, height);
 
     let begin =
         vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
