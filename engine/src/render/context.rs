@@ -2,8 +2,11 @@
 
 use std::cell::Cell;
 use std::marker::PhantomData;
+use std::sync::{Arc, Mutex};
 
 use ash::vk;
+use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
+use gpu_allocator::AllocationSizes;
 
 use super::device::{self, VulkanDevice};
 use super::error::RenderError;
@@ -66,7 +69,14 @@ impl GpuOptions {
 /// The validation layer is loaded in debug builds and when `WALKEDIT_VALIDATION=1`, if it is
 /// installed; [`GpuContext::validation_errors`] counts the errors it reported.
 pub struct GpuContext {
-    // Field order is drop order: the device (and its pool) before the instance it came from.
+    // Field order is drop order: the allocator (freeing its memory blocks) before the device,
+    // the device (and its pool) before the instance it came from.
+    /// Device memory for buffers and images (`gpu-allocator`); shared with the egui renderer.
+    #[allow(
+        dead_code,
+        reason = "the renderer's buffers and images move onto it next"
+    )]
+    allocator: Arc<Mutex<Allocator>>,
     /// The device, its queue and command pool.
     device: VulkanDevice,
     /// The loader, the instance and the debug messenger.
@@ -86,7 +96,21 @@ impl GpuContext {
         let instance = VulkanInstance::new(options.validation)?;
         // On error `instance` is dropped, destroying the messenger and the instance.
         let device = VulkanDevice::new(&instance, options.device.as_deref())?;
+        // On error `device` then `instance` are dropped.
+        let allocator = Allocator::new(&AllocatorCreateDesc {
+            instance: instance.instance.clone(),
+            device: device.device.clone(),
+            physical_device: device.physical,
+            debug_settings: gpu_allocator::AllocatorDebugSettings::default(),
+            buffer_device_address: false,
+            allocation_sizes: AllocationSizes::default(),
+        })
+        .map_err(|source| RenderError::Allocation {
+            resource: "the allocator",
+            source,
+        })?;
         Ok(Self {
+            allocator: Arc::new(Mutex::new(allocator)),
             device,
             instance,
             _not_sync: PhantomData,
@@ -141,6 +165,24 @@ impl GpuContext {
     /// The logical device.
     pub(crate) fn device(&self) -> &ash::Device {
         &self.device.device
+    }
+
+    /// The physical device in use.
+    #[allow(dead_code, reason = "used by the allocator-backed resources next")]
+    pub(crate) fn physical_device(&self) -> vk::PhysicalDevice {
+        self.device.physical
+    }
+
+    /// The Vulkan instance.
+    #[allow(dead_code, reason = "used by the allocator-backed resources next")]
+    pub(crate) fn instance(&self) -> &ash::Instance {
+        &self.instance.instance
+    }
+
+    /// The device-memory allocator (every buffer and image of the renderer, and egui's).
+    #[allow(dead_code, reason = "used by the allocator-backed resources next")]
+    pub(crate) fn allocator(&self) -> &Arc<Mutex<Allocator>> {
+        &self.allocator
     }
 
     /// The graphics queue.

@@ -161,6 +161,8 @@ pub(crate) fn choose(probes: &[Probe], selector: Option<&str>) -> Result<usize, 
 /// Dropping it waits for the device to go idle, then destroys the pool and the device. It must
 /// be dropped before the [`VulkanInstance`] it was created from.
 pub(crate) struct VulkanDevice {
+    /// The chosen physical device.
+    pub(crate) physical: vk::PhysicalDevice,
     /// The name of the chosen physical device.
     pub(crate) name: String,
     /// Its type.
@@ -226,6 +228,7 @@ impl VulkanDevice {
         let queue = unsafe { device.get_device_queue(queue_family, 0) };
 
         let mut this = Self {
+            physical,
             name: chosen.name.clone(),
             device_type: chosen.device_type,
             properties,

@@ -66,6 +66,16 @@ pub enum RenderError {
     /// class the renderer does not have, ...).
     #[error("cannot draw the world: {0}")]
     Geometry(String),
+
+    /// `gpu-allocator` could not make or place an allocation.
+    #[error("memory allocation for {resource} failed: {source}")]
+    Allocation {
+        /// What the memory was for.
+        resource: &'static str,
+        /// The allocator's error.
+        #[source]
+        source: gpu_allocator::AllocationError,
+    },
 }
 
 /// The device list of an error message: comma separated, or "(none)".
