@@ -1,2 +1,4 @@
 //! walkedit-tests: integration tests of the whole program (scenario replays, golden frames,
 //! round trips). Shared helpers for the tests in `tests/tests/` live here.
+
+pub mod golden;

@@ -87,6 +87,35 @@ fn write_png_file(path: &Path, image: &Image) -> io::Result<()> {
     out.into_inner().map_err(|e| e.into_error())?.sync_all()
 }
 
+/// Reads an 8-bit RGBA PNG (what [`write_png`] writes); other colour types and depths are an
+/// `InvalidData` error naming the file.
+pub fn read_png(path: &Path) -> io::Result<Image> {
+    let named = |what: String| {
+        io::Error::new(
+            io::ErrorKind::InvalidData,
+            format!("{}: {what}", path.display()),
+        )
+    };
+    let decoder = png::Decoder::new(io::BufReader::new(std::fs::File::open(path)?));
+    let mut reader = decoder.read_info().map_err(|e| named(e.to_string()))?;
+    let mut pixels = vec![0; reader.output_buffer_size()];
+    let info = reader
+        .next_frame(&mut pixels)
+        .map_err(|e| named(e.to_string()))?;
+    if info.color_type != png::ColorType::Rgba || info.bit_depth != png::BitDepth::Eight {
+        return Err(named(format!(
+            "{:?} {:?} PNG, not 8-bit RGBA",
+            info.bit_depth, info.color_type
+        )));
+    }
+    pixels.truncate(info.buffer_size());
+    Ok(Image {
+        width: info.width,
+        height: info.height,
+        pixels,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -102,12 +131,7 @@ mod tests {
             pixels: (0..24).map(|i| i * 10).collect(),
         };
         write_png(&path, &image).unwrap();
-        let decoder = png::Decoder::new(std::fs::File::open(&path).unwrap());
-        let mut reader = decoder.read_info().unwrap();
-        let mut buf = vec![0; reader.output_buffer_size()];
-        let info = reader.next_frame(&mut buf).unwrap();
-        assert_eq!((info.width, info.height), (3, 2));
-        assert_eq!(&buf[..info.buffer_size()], &image.pixels[..]);
+        assert_eq!(read_png(&path).unwrap(), image);
         assert_eq!(image.pixel(2, 1), [200, 210, 220, 230]);
         let names: Vec<_> = std::fs::read_dir(&dir)
             .unwrap()

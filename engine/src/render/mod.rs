@@ -77,7 +77,7 @@ pub use camera::{Camera, NEAR_PLANE};
 pub use context::{GpuContext, GpuOptions};
 pub use error::{RenderError, INSTALL_HINT};
 pub use frustum::Frustum;
-pub use image::{write_png, Image};
+pub use image::{read_png, write_png, Image};
 pub use instance::{describe_devices, validation_layer_available};
 pub use offscreen::{
     key_light_direction, render_offscreen, FrameStats, OffscreenRenderer, CLEAR_COLOR,
