@@ -16,6 +16,8 @@ use naga::ShaderStage;
 const SHADERS: &[(&str, ShaderStage)] = &[
     ("mesh.vert", ShaderStage::Vertex),
     ("mesh.frag", ShaderStage::Fragment),
+    ("line.vert", ShaderStage::Vertex),
+    ("line.frag", ShaderStage::Fragment),
 ];
 
 fn main() {

@@ -66,6 +66,8 @@ mod image;
 mod instance;
 mod memory;
 mod offscreen;
+mod overlay;
+mod overlay_pipeline;
 mod pipeline;
 mod resource;
 mod shaders;
@@ -81,6 +83,12 @@ pub use image::{write_png, Image};
 pub use instance::{describe_devices, validation_layer_available};
 pub use offscreen::{
     key_light_direction, render_offscreen, FrameStats, OffscreenRenderer, CLEAR_COLOR,
+};
+pub use overlay::{
+    octahedron_radius, overlays_for, LineSet, LineVertex, OverlayLines, OverlayOptions,
+    PortalDebug, BOX_MARGIN, CELL_COLOR, CELL_OUTLINE_LIFT, HINT_X_COLOR, HINT_Y_COLOR,
+    HINT_Z_COLOR, HOVER_COLOR, LINE_VERTEX_FLOATS, PORTAL_COLOR, PORTAL_RECT_COLOR,
+    SEE_THROUGH_ALPHA, SELECTION_COLOR,
 };
 pub use smoke::clear_and_read_back;
 pub use validation::{Validation, ValidationCounts};

@@ -24,6 +24,8 @@ use super::context::GpuContext;
 use super::error::{RenderError, VkResultExt};
 use super::frustum::Frustum;
 use super::image::Image;
+use super::overlay::OverlayLines;
+use super::overlay_pipeline::OverlayRenderer;
 use super::pipeline::{
     MeshPipeline, PushConstants, COLOR_FORMAT, DEPTH_FORMAT, INSTANCE_FLOATS, VERTEX_FLOATS,
 };
@@ -151,6 +153,8 @@ pub struct OffscreenRenderer<'c> {
     stats: FrameStats,
     /// The lit-mesh pipeline.
     pipeline: MeshPipeline<'c>,
+    /// The overlay line pipelines and buffer, made with the first frame that has overlays.
+    overlay: Option<OverlayRenderer<'c>>,
 }
 
 impl std::fmt::Debug for OffscreenRenderer<'_> {
@@ -209,6 +213,7 @@ impl<'c> OffscreenRenderer<'c> {
             frustum_culling: true,
             stats: FrameStats::default(),
             pipeline,
+            overlay: None,
         })
     }
 
@@ -232,6 +237,31 @@ impl<'c> OffscreenRenderer<'c> {
         camera: &Camera,
         width: u32,
         height: u32,
+    ) -> Result<Image, RenderError> {
+        self.render_frame(db, camera, width, height, None)
+    }
+
+    /// Like [`OffscreenRenderer::render`], with `overlays` drawn over the meshes (see
+    /// [`OverlayLines`] for the layers and how each is depth tested).
+    pub fn render_with_overlays(
+        &mut self,
+        db: &WorldDb,
+        camera: &Camera,
+        width: u32,
+        height: u32,
+        overlays: &OverlayLines,
+    ) -> Result<Image, RenderError> {
+        self.render_frame(db, camera, width, height, Some(overlays))
+    }
+
+    /// One frame, with overlay lines when given.
+    fn render_frame(
+        &mut self,
+        db: &WorldDb,
+        camera: &Camera,
+        width: u32,
+        height: u32,
+        overlays: Option<&OverlayLines>,
     ) -> Result<Image, RenderError> {
         let ctx = self.ctx;
         let max = ctx.limits().max_image_dimension2_d;
@@ -306,9 +336,20 @@ impl<'c> OffscreenRenderer<'c> {
                 .map(|(m, b)| u64::from(m.index_count / 3) * b.len() as u64)
                 .sum(),
         };
+        if overlays.is_some() && self.overlay.is_none() {
+            self.overlay = Some(OverlayRenderer::new(ctx, COLOR_FORMAT, 1)?);
+        }
+        let overlay = match (overlays, self.overlay.as_mut()) {
+            (Some(lines), Some(renderer)) => {
+                renderer.prepare(0, lines)?;
+                Some(&*renderer)
+            }
+            _ => None,
+        };
         let frame = Frame {
             target,
             pipeline: &self.pipeline,
+            overlay,
             vertices: self.vertices.handle(),
             indices: self.indices.handle(),
             instances: instances.handle(),
@@ -479,6 +520,8 @@ struct Frame<'a, 'c> {
     target: &'a Target<'c>,
     /// The mesh pipeline.
     pipeline: &'a MeshPipeline<'c>,
+    /// The overlay lines of this frame, prepared in slot 0.
+    overlay: Option<&'a OverlayRenderer<'c>>,
     /// The shared vertex buffer.
     vertices: vk::Buffer,
     /// The shared index buffer.
@@ -641,6 +684,9 @@ fn record(
                     instances.start,
                 );
             }
+        }
+        if let Some(overlay) = frame.overlay {
+            overlay.record(device, cmd, 0, &frame.push.view_proj, area.extent);
         }
         device.cmd_end_rendering(cmd);
         device.cmd_pipeline_barrier2(

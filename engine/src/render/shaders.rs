@@ -16,6 +16,12 @@ pub(crate) const MESH_VERT: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/me
 /// `shaders/mesh.frag`: lit meshes, fragment stage.
 pub(crate) const MESH_FRAG: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/mesh.frag.spv"));
 
+/// `shaders/line.vert`: overlay lines, vertex stage.
+pub(crate) const LINE_VERT: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/line.vert.spv"));
+
+/// `shaders/line.frag`: overlay lines, fragment stage.
+pub(crate) const LINE_FRAG: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/line.frag.spv"));
+
 /// The words of a little-endian SPIR-V binary. `None` when it is not one (length not a
 /// multiple of four, too short for a header, or a wrong magic number).
 #[must_use]
@@ -52,7 +58,12 @@ mod tests {
 
     #[test]
     fn embedded_shaders_are_spirv_1_0_modules() {
-        for (name, bytes) in [("mesh.vert", MESH_VERT), ("mesh.frag", MESH_FRAG)] {
+        for (name, bytes) in [
+            ("mesh.vert", MESH_VERT),
+            ("mesh.frag", MESH_FRAG),
+            ("line.vert", LINE_VERT),
+            ("line.frag", LINE_FRAG),
+        ] {
             let words = words(bytes).unwrap_or_else(|| panic!("{name} is not SPIR-V"));
             // Word 1 is the version: 0x00MMmm00, naga's default 1.0.
             assert_eq!(words[1], 0x0001_0000, "{name} version");
