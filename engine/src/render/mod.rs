@@ -20,6 +20,11 @@
 //! uploaded once into shared buffers; each frame draws every class instanced. The smoke test
 //! [`clear_and_read_back`] clears an image and reads it back, without shaders.
 //!
+//! Overlays. [`OverlayLines`] collects the lines drawn over a frame (hover and selection
+//! boxes, the selection-point octahedron, hint lines, the portal debug view) on the CPU;
+//! [`overlays_for`] builds the editor's standard set. A line pipeline draws them after the
+//! meshes, in the same pass ([`OffscreenRenderer::render_with_overlays`]).
+//!
 //! ```no_run
 //! use glam::Vec3;
 //! use walkedit_engine::database::load_generated;
@@ -36,8 +41,8 @@
 //! # Ok::<(), walkedit_engine::render::RenderError>(())
 //! ```
 //!
-//! Still to come (DESIGN §8): two frames in flight with per-frame deletion queues, overlay
-//! lines, egui, a swapchain window, and drawing only the portal-visible set.
+//! Still to come (DESIGN §8): two frames in flight with per-frame deletion queues, egui, a
+//! swapchain window, and drawing only the portal-visible set.
 //!
 //! ```no_run
 //! use walkedit_engine::render::{clear_and_read_back, GpuContext};

@@ -9,7 +9,9 @@
 //! frustum ([`Frustum`], by `Instance::bounds`; a stopgap until the visibility system hands in
 //! the visible set; [`OffscreenRenderer::set_frustum_culling`]), and records one instanced indexed draw
 //! per mesh that has instances, with dynamic rendering into colour (`R8G8B8A8_UNORM`) and
-//! depth (`D32_SFLOAT`, reversed) targets. The colour image is then copied to a host buffer.
+//! depth (`D32_SFLOAT`, reversed) targets, then the frame's overlay lines, if any
+//! ([`OffscreenRenderer::render_with_overlays`], drawn by `overlay_pipeline.rs`). The colour
+//! image is then copied to a host buffer.
 //! One frame is in flight at a time: [`OffscreenRenderer::render`] waits for its fence, so the
 //! host may change every buffer between frames. The same frame rendered twice on the same
 //! device is byte-identical.
@@ -647,7 +649,9 @@ fn record(
     // formats with dynamic viewport and scissor, both set before drawing; the push constants
     // are the layout's 112 bytes for both stages; each draw's index range and vertex offset
     // lie inside the shared buffers (`pack_meshes`) and its instance range inside the
-    // instance buffer (`instance_data`); the copy region lies inside image and buffer.
+    // instance buffer (`instance_data`); the copy region lies inside image and buffer. The
+    // overlay's lines are recorded inside the pass, whose formats its pipelines were made for
+    // (`COLOR_FORMAT`, `DEPTH_FORMAT`).
     unsafe {
         device
             .begin_command_buffer(cmd, &begin)

@@ -563,6 +563,74 @@ mod tests {
         assert!(octahedron_radius(eye, eye, 60.0, 0, 10.0).is_finite());
     }
 
+    fn room() -> WorldDb {
+        crate::database::load_generated(
+            &crate::generate::generate(crate::generate::Preset::Room, 1),
+            &mut crate::progress::Silent,
+        )
+        .expect("the room preset loads")
+        .0
+    }
+
+    #[test]
+    fn overlays_for_builds_the_standard_set() {
+        let db = room();
+        let eye = Vec3::new(1.0, 1.0, 1.6);
+        let mut options = OverlayOptions::new(eye, 60.0, 720);
+        let point = Vec3::new(2.0, 2.0, 1.0);
+        let lines = overlays_for(&db, Some(0), &[1, 2], Some(point), &options);
+        assert_eq!(lines.world.vertices.len(), 24, "the hover box");
+        assert!(lines.world.vertices.iter().all(|v| v.color == HOVER_COLOR));
+        assert_eq!(
+            lines.see_through.vertices.len(),
+            2 * 24 + 24,
+            "two boxes, an octahedron"
+        );
+        assert!(lines
+            .see_through
+            .vertices
+            .iter()
+            .all(|v| v.color == SELECTION_COLOR));
+        assert!(lines.screen.is_empty());
+        // The octahedron comes last, sized for 10 pixels.
+        let radius = octahedron_radius(eye, point, 60.0, 720, 10.0);
+        assert!(lines.see_through.vertices[48..]
+            .iter()
+            .all(|v| (v.position.distance(point) - radius).abs() < 1e-5));
+        options.hint_lines = true;
+        let with_hints = overlays_for(&db, None, &[], Some(point), &options);
+        assert_eq!(with_hints.world.vertices.len(), 6);
+        assert_eq!(with_hints.see_through.vertices.len(), 24);
+        // Indices outside the world are ignored; no point, no octahedron.
+        let none = overlays_for(&db, Some(usize::MAX), &[db.instances.len()], None, &options);
+        assert!(none.is_empty());
+    }
+
+    #[test]
+    fn the_selection_box_is_the_local_box_under_the_placement() {
+        let mut db = room();
+        let index = 0;
+        let class = db.instances[index].class;
+        // Turn the object 30° about Z: its box turns too (not the world box of the turn).
+        let turn = Affine3A::from_rotation_z(30f32.to_radians());
+        db.instances[index].placement = turn * db.instances[index].placement;
+        let options = OverlayOptions::new(Vec3::ZERO, 60.0, 720);
+        let lines = overlays_for(&db, None, &[index], None, &options);
+        let mut expected = LineSet::default();
+        expected.push_oriented_box(
+            &db.classes[class].bounds,
+            &db.instances[index].placement,
+            SELECTION_COLOR,
+        );
+        assert_eq!(lines.see_through, expected);
+        let world_box = db.classes[class]
+            .bounds
+            .transformed(&db.instances[index].placement);
+        let span = Aabb::from_points(lines.see_through.vertices.iter().map(|v| v.position));
+        // The oriented box's corners lie within (about) its world box, touching it.
+        assert!((span.min - world_box.min).abs().max_element() < 2.0 * BOX_MARGIN);
+    }
+
     #[test]
     fn portal_debug_outlines_portals_rects_and_the_eye_cell() {
         let mut lines = OverlayLines::new();

@@ -338,6 +338,11 @@ impl<'c> OverlayRenderer<'c> {
         view_proj: &Mat4,
         extent: vk::Extent2D,
     ) {
+        debug_assert_eq!(
+            device.handle(),
+            self.ctx.device().handle(),
+            "recording on another device"
+        );
         let Some(Slot {
             buffer: Some(buffer),
             prepared,
@@ -414,6 +419,53 @@ impl<'c> OverlayRenderer<'c> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::render::pipeline::COLOR_FORMAT;
+    use glam::Vec3;
+
+    fn context() -> GpuContext {
+        GpuContext::from_env().unwrap_or_else(|err| panic!("cannot set up Vulkan: {err}"))
+    }
+
+    #[test]
+    fn pipelines_are_made_for_offscreen_and_swapchain_formats() {
+        let ctx = context();
+        for format in [COLOR_FORMAT, vk::Format::B8G8R8A8_UNORM] {
+            let pipeline = LinePipeline::new(&ctx, format).unwrap();
+            assert_ne!(pipeline.depth_tested(), pipeline.always());
+        }
+        assert_eq!(ctx.validation_errors(), 0);
+    }
+
+    #[test]
+    fn prepare_lays_the_layers_out_back_to_back_and_grows_the_buffer() {
+        let ctx = context();
+        let mut overlay = OverlayRenderer::new(&ctx, COLOR_FORMAT, 2).unwrap();
+        let mut lines = OverlayLines::new();
+        lines.push_line(Vec3::ZERO, Vec3::X, [1.0; 4]);
+        lines.see_through.push_octahedron(Vec3::ZERO, 1.0, [1.0; 4]);
+        lines.push_screen_rect(glam::Vec2::ZERO, glam::Vec2::ONE, [1.0; 4]);
+        overlay.prepare(1, &lines).unwrap();
+        assert_eq!(
+            overlay.slots[1].prepared,
+            Prepared {
+                world: 0..2,
+                see_through: 2..26,
+                screen: 26..34
+            }
+        );
+        assert!(overlay.slots[0].buffer.is_none(), "slot 0 untouched");
+        let small = overlay.slots[1].buffer.as_ref().unwrap().size();
+        for i in 0..200 {
+            lines.push_line(Vec3::ZERO, Vec3::splat(i as f32), [1.0; 4]);
+        }
+        overlay.prepare(1, &lines).unwrap();
+        let grown = overlay.slots[1].buffer.as_ref().unwrap().size();
+        assert!(grown > small && grown >= (lines.vertex_count() * 28) as u64);
+        let err = overlay.prepare(2, &lines).unwrap_err();
+        assert!(matches!(err, RenderError::Geometry(_)), "{err}");
+        drop(overlay);
+        assert_eq!(ctx.validation_errors(), 0);
+    }
 
     #[test]
     fn push_constants_have_the_shader_layout() {
