@@ -214,6 +214,11 @@ fn the_hover_box_is_white_and_changes_nothing_else() {
     save("hover", &with);
     let changed = check_box_frame(&camera, &plain, &with, &lines.world.vertices, WHITE);
     assert!(changed > 200, "only {changed} pixels changed");
+    // The same overlay frame again is byte-identical.
+    let again = renderer
+        .render_with_overlays(&db, &camera, W, H, &lines)
+        .unwrap();
+    assert!(again == with, "the same overlay frame differs");
     // Empty overlays draw the plain frame.
     let empty = renderer
         .render_with_overlays(&db, &camera, W, H, &OverlayLines::new())
