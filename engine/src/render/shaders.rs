@@ -22,6 +22,15 @@ pub(crate) const LINE_VERT: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/li
 /// `shaders/line.frag`: overlay lines, fragment stage.
 pub(crate) const LINE_FRAG: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/line.frag.spv"));
 
+/// Every embedded shader with its file name under `shaders/`.
+#[cfg(test)]
+pub(crate) const ALL: &[(&str, &[u8])] = &[
+    ("mesh.vert", MESH_VERT),
+    ("mesh.frag", MESH_FRAG),
+    ("line.vert", LINE_VERT),
+    ("line.frag", LINE_FRAG),
+];
+
 /// The words of a little-endian SPIR-V binary. `None` when it is not one (length not a
 /// multiple of four, too short for a header, or a wrong magic number).
 #[must_use]
@@ -58,18 +67,42 @@ mod tests {
 
     #[test]
     fn embedded_shaders_are_spirv_1_0_modules() {
-        for (name, bytes) in [
-            ("mesh.vert", MESH_VERT),
-            ("mesh.frag", MESH_FRAG),
-            ("line.vert", LINE_VERT),
-            ("line.frag", LINE_FRAG),
-        ] {
+        for &(name, bytes) in ALL {
             let words = words(bytes).unwrap_or_else(|| panic!("{name} is not SPIR-V"));
             // Word 1 is the version: 0x00MMmm00, naga's default 1.0.
             assert_eq!(words[1], 0x0001_0000, "{name} version");
             // Word 3 is the id bound, word 4 reserved (zero).
             assert!(words[3] > 1, "{name} id bound");
             assert_eq!(words[4], 0, "{name} schema");
+        }
+    }
+
+    /// The validation layer runs the SPIR-V validator (`spirv-val`) on every module created:
+    /// creating each embedded shader with the layer loaded must report no error.
+    #[test]
+    fn embedded_shaders_pass_the_spirv_validator() {
+        let layer = super::super::validation_layer_available().expect("listing layers");
+        assert!(
+            layer,
+            "the Vulkan validation layer is not installed: apt-get install vulkan-validationlayers"
+        );
+        let ctx = GpuContext::new(&super::super::GpuOptions {
+            device: None,
+            validation: super::super::Validation::IfAvailable,
+        })
+        .unwrap_or_else(|e| panic!("cannot set up Vulkan: {e}"));
+        assert!(
+            ctx.validation_messages_counted(),
+            "validation is not counting"
+        );
+        for &(name, bytes) in ALL {
+            let module = module(&ctx, bytes).unwrap_or_else(|e| panic!("{name}: {e}"));
+            drop(module);
+            assert_eq!(
+                ctx.validation_errors(),
+                0,
+                "{name} fails SPIR-V validation (printed above)"
+            );
         }
     }
 
