@@ -81,6 +81,8 @@ pub struct GpuContext {
     device: VulkanDevice,
     /// The loader, the instance and the debug messenger.
     instance: VulkanInstance,
+    /// Whether the instance has surface extensions and the device `VK_KHR_swapchain`.
+    presentation: bool,
     /// Makes the context `!Sync` (queue and pool need external synchronisation).
     _not_sync: PhantomData<Cell<()>>,
 }
@@ -93,9 +95,47 @@ impl GpuContext {
 
     /// A context with the given options.
     pub fn new(options: &GpuOptions) -> Result<Self, RenderError> {
-        let instance = VulkanInstance::new(options.validation)?;
+        Self::create(options, None)
+    }
+
+    /// A context that can also present to windows of `display` (a winit event loop's or
+    /// window's display handle): the instance gets the display's surface extensions
+    /// (`ash_window::enumerate_required_extensions`) and the device `VK_KHR_swapchain`. Whether
+    /// the chosen queue can present to a particular window is checked when its
+    /// [`super::Surface`] is made.
+    pub fn with_presentation(
+        options: &GpuOptions,
+        display: raw_window_handle::RawDisplayHandle,
+    ) -> Result<Self, RenderError> {
+        Self::create(options, Some(display))
+    }
+
+    /// A context with the given options, able to present to `display` when given.
+    fn create(
+        options: &GpuOptions,
+        display: Option<raw_window_handle::RawDisplayHandle>,
+    ) -> Result<Self, RenderError> {
+        let surface_extensions: Vec<&std::ffi::CStr> = match display {
+            None => Vec::new(),
+            Some(display) => ash_window::enumerate_required_extensions(display)
+                .map_err(|result| {
+                    RenderError::Presentation(format!(
+                        "no Vulkan surface support for this window system ({result})"
+                    ))
+                })?
+                .iter()
+                // SAFETY: `ash_window` returns pointers to `ash`'s static NUL-terminated
+                // extension names.
+                .map(|&name| unsafe { std::ffi::CStr::from_ptr(name) })
+                .collect(),
+        };
+        let instance = VulkanInstance::with_extensions(options.validation, &surface_extensions)?;
         // On error `instance` is dropped, destroying the messenger and the instance.
-        let device = VulkanDevice::new(&instance, options.device.as_deref())?;
+        let device = if display.is_some() {
+            VulkanDevice::with_swapchain(&instance, options.device.as_deref(), true)?
+        } else {
+            VulkanDevice::new(&instance, options.device.as_deref())?
+        };
         // On error `device` then `instance` are dropped.
         let allocator = Allocator::new(&AllocatorCreateDesc {
             instance: instance.instance.clone(),
@@ -113,6 +153,7 @@ impl GpuContext {
             allocator: Arc::new(Mutex::new(allocator)),
             device,
             instance,
+            presentation: display.is_some(),
             _not_sync: PhantomData,
         })
     }
@@ -160,6 +201,22 @@ impl GpuContext {
     #[must_use]
     pub fn validation_counts(&self) -> ValidationCounts {
         self.instance.counts()
+    }
+
+    /// Whether the context was made to present to windows ([`Self::with_presentation`]).
+    #[must_use]
+    pub fn presentation(&self) -> bool {
+        self.presentation
+    }
+
+    /// The loader's entry points.
+    pub(crate) fn entry(&self) -> &ash::Entry {
+        &self.instance.entry
+    }
+
+    /// The queue family of [`Self::queue`].
+    pub(crate) fn queue_family(&self) -> u32 {
+        self.device.queue_family
     }
 
     /// The logical device.

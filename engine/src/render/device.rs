@@ -156,6 +156,20 @@ pub(crate) fn choose(probes: &[Probe], selector: Option<&str>) -> Result<usize, 
         })
 }
 
+/// Whether `physical` offers the device extension `name`.
+fn has_device_extension(
+    instance: &ash::Instance,
+    physical: vk::PhysicalDevice,
+    name: &std::ffi::CStr,
+) -> Result<bool, RenderError> {
+    // SAFETY: `physical` was enumerated from the live `instance`.
+    let extensions = unsafe { instance.enumerate_device_extension_properties(physical) }
+        .vk("vkEnumerateDeviceExtensionProperties")?;
+    Ok(extensions
+        .iter()
+        .any(|extension| extension.extension_name_as_c_str() == Ok(name)))
+}
+
 /// The logical device with one graphics queue and a command pool on its family.
 ///
 /// Dropping it waits for the device to go idle, then destroys the pool and the device. It must
@@ -187,11 +201,32 @@ impl VulkanDevice {
         instance: &VulkanInstance,
         selector: Option<&str>,
     ) -> Result<Self, RenderError> {
-        let probes: Vec<Probe> = instance
+        Self::with_swapchain(instance, selector, false)
+    }
+
+    /// Like [`Self::new`]; with `swapchain`, only devices offering `VK_KHR_swapchain` fit and
+    /// the extension is enabled (for presenting to a window).
+    pub(crate) fn with_swapchain(
+        instance: &VulkanInstance,
+        selector: Option<&str>,
+        swapchain: bool,
+    ) -> Result<Self, RenderError> {
+        let mut probes: Vec<Probe> = instance
             .physical_devices()?
             .into_iter()
             .map(|physical| probe(&instance.instance, physical))
             .collect();
+        if swapchain {
+            for probe in probes.iter_mut().filter(|p| p.problem.is_none()) {
+                if !has_device_extension(
+                    &instance.instance,
+                    probe.physical,
+                    ash::khr::swapchain::NAME,
+                )? {
+                    probe.problem = Some("lacks VK_KHR_swapchain".to_owned());
+                }
+            }
+        }
         let chosen = &probes[choose(&probes, selector)?];
         let physical = chosen.physical;
         let queue_family = chosen
@@ -205,11 +240,18 @@ impl VulkanDevice {
         let mut features13 = vk::PhysicalDeviceVulkan13Features::default()
             .synchronization2(true)
             .dynamic_rendering(true);
+        let extensions = if swapchain {
+            vec![ash::khr::swapchain::NAME.as_ptr()]
+        } else {
+            Vec::new()
+        };
         let create_info = vk::DeviceCreateInfo::default()
             .queue_create_infos(&queue_infos)
+            .enabled_extension_names(&extensions)
             .push_next(&mut features13);
         // SAFETY: `physical` belongs to the live instance; the queue family exists and the
-        // enabled features (synchronization2, dynamic rendering) were reported as supported by `probe`.
+        // enabled features (synchronization2, dynamic rendering) were reported as supported by
+        // `probe`, the swapchain extension (when asked for) by `has_device_extension`.
         let device = unsafe {
             instance
                 .instance

@@ -67,6 +67,22 @@ pub enum RenderError {
     #[error("cannot draw the world: {0}")]
     Geometry(String),
 
+    /// A Vulkan extension the window needs (surface or swapchain) is not offered.
+    #[error("the Vulkan extension {name} is not available; presenting to a window needs it")]
+    MissingExtension {
+        /// The extension's name, e.g. `VK_KHR_xlib_surface`.
+        name: String,
+    },
+
+    /// The window system cannot be used with Vulkan (unsupported platform, a window whose
+    /// handle is gone, or a device queue that cannot present to it).
+    #[error("cannot present to the window: {0}")]
+    Presentation(String),
+
+    /// egui's renderer (`egui-ash-renderer`) failed.
+    #[error("the egui renderer failed: {0}")]
+    Egui(String),
+
     /// `gpu-allocator` could not make or place an allocation.
     #[error("memory allocation for {resource} failed: {source}")]
     Allocation {

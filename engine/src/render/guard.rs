@@ -90,6 +90,8 @@ device_child!(
     "pipeline layout"
 );
 device_child!(vk::Pipeline, destroy_pipeline, "pipeline");
+device_child!(vk::Semaphore, destroy_semaphore, "semaphore");
+device_child!(vk::CommandPool, destroy_command_pool, "command pool");
 
 /// A command buffer together with the pool it was allocated from.
 impl DeviceChild for (vk::CommandPool, vk::CommandBuffer) {

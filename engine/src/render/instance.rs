@@ -84,6 +84,16 @@ impl VulkanInstance {
     /// Loads Vulkan and creates a 1.3 instance, validated when `validation` asks and the layer is
     /// installed.
     pub(crate) fn new(validation: Validation) -> Result<Self, RenderError> {
+        Self::with_extensions(validation, &[])
+    }
+
+    /// Like [`Self::new`], also enabling the instance extensions `required` (e.g. the surface
+    /// extensions of a window system, from `ash_window::enumerate_required_extensions`); a
+    /// missing one is an error naming it.
+    pub(crate) fn with_extensions(
+        validation: Validation,
+        required: &[&CStr],
+    ) -> Result<Self, RenderError> {
         let entry = load_entry()?;
 
         // SAFETY: `entry` holds a loaded Vulkan loader; the call has no other precondition.
@@ -130,6 +140,14 @@ impl VulkanInstance {
         }
         if validation_features {
             extensions.push(ash::ext::validation_features::NAME.as_ptr());
+        }
+        for &name in required {
+            if !has_extension(&entry, None, name)? {
+                return Err(RenderError::MissingExtension {
+                    name: name.to_string_lossy().into_owned(),
+                });
+            }
+            extensions.push(name.as_ptr());
         }
 
         let counters = Arc::new(MessageCounters::default());

@@ -59,6 +59,7 @@
 mod camera;
 mod context;
 mod device;
+mod egui_pass;
 mod error;
 mod frustum;
 mod guard;
@@ -71,10 +72,14 @@ mod resource;
 mod shaders;
 mod smoke;
 mod submit;
+mod surface;
+mod swapchain;
 mod validation;
+mod window;
 
 pub use camera::{Camera, NEAR_PLANE};
 pub use context::{GpuContext, GpuOptions};
+pub use egui_pass::{render_egui_offscreen, EguiFrame, OffscreenEgui, EGUI_CLEAR_COLOR};
 pub use error::{RenderError, INSTALL_HINT};
 pub use frustum::Frustum;
 pub use image::{write_png, Image};
@@ -83,4 +88,7 @@ pub use offscreen::{
     key_light_direction, render_offscreen, FrameStats, OffscreenRenderer, CLEAR_COLOR,
 };
 pub use smoke::clear_and_read_back;
+pub use surface::{PresentTarget, Surface};
+pub use swapchain::PresentMode;
 pub use validation::{Validation, ValidationCounts};
+pub use window::{FrameStatus, WindowRenderer, FRAMES_IN_FLIGHT};
