@@ -10,8 +10,8 @@ use std::sync::Arc;
 
 use raw_window_handle::HasDisplayHandle;
 use walkedit_engine::render::{
-    validation_layer_available, EguiFrame, FrameStatus, GpuContext, GpuOptions, PresentMode,
-    WindowRenderer,
+    clear_and_read_back, validation_layer_available, EguiFrame, FrameStatus, GpuContext,
+    GpuOptions, PresentMode, WindowRenderer,
 };
 use winit::application::ApplicationHandler;
 use winit::dpi::PhysicalSize;
@@ -41,6 +41,8 @@ enum Phase {
     Minimising(u32),
     /// Drawing until a frame is presented again.
     Restoring,
+    /// A second renderer asking for MAILBOX presents a few frames.
+    Mailbox,
     /// Finished (or failed): everything is dropped and the loop exits.
     Done,
 }
@@ -54,6 +56,8 @@ struct Log {
     second_extent: Option<[u32; 2]>,
     /// Frames presented at the first and the second size.
     presented: [u32; 2],
+    /// Wall time of the frames at the second size (egui run, drawn, presented), seconds.
+    second_size_seconds: f64,
     /// Whether the X server really minimised the window (zero inner size).
     minimised_by_server: bool,
     /// What drawing a zero-size window gave.
@@ -67,6 +71,11 @@ struct Log {
     /// Present mode in use and whether the format is sRGB.
     present_mode: Option<PresentMode>,
     srgb: Option<bool>,
+    /// Frames a second renderer asking for MAILBOX presented, and the mode it got.
+    mailbox_presented: u32,
+    mailbox_mode: Option<PresentMode>,
+    /// The error of a renderer made on a context without presentation support.
+    without_presentation: Option<String>,
     /// The first error, if any.
     error: Option<String>,
 }
@@ -74,6 +83,8 @@ struct Log {
 /// The winit application: one window, its renderer, egui's context and winit state.
 struct Harness<'c> {
     ctx: &'c GpuContext,
+    /// A context made without presentation support.
+    plain: &'c GpuContext,
     window: Option<Arc<Window>>,
     renderer: Option<WindowRenderer<'c>>,
     egui_ctx: egui::Context,
@@ -84,9 +95,10 @@ struct Harness<'c> {
 }
 
 impl<'c> Harness<'c> {
-    fn new(ctx: &'c GpuContext) -> Self {
+    fn new(ctx: &'c GpuContext, plain: &'c GpuContext) -> Self {
         Self {
             ctx,
+            plain,
             window: None,
             renderer: None,
             egui_ctx: egui::Context::default(),
@@ -149,11 +161,13 @@ impl<'c> Harness<'c> {
                 }
             }
             Phase::Resized => {
+                let started = std::time::Instant::now();
                 let status = self.frame(size)?;
                 let extent = self.renderer.as_ref().and_then(|r| r.extent());
                 if status == FrameStatus::Presented && extent != self.log.first_extent {
                     self.log.presented[1] += 1;
                     self.log.second_extent = extent;
+                    self.log.second_size_seconds += started.elapsed().as_secs_f64();
                 }
                 if self.log.presented[1] == FRAMES {
                     window.set_minimized(true);
@@ -179,6 +193,33 @@ impl<'c> Harness<'c> {
             Phase::Restoring => {
                 if self.frame(size)? == FrameStatus::Presented {
                     self.log.restored = true;
+                    self.record_counters();
+                    // One swapchain per window at a time: the first renderer goes first.
+                    self.renderer = None;
+                    let renderer =
+                        WindowRenderer::new(self.ctx, window.clone(), size, PresentMode::Mailbox)
+                            .map_err(|e| format!("cannot make a MAILBOX renderer: {e}"))?;
+                    self.log.mailbox_mode = renderer.present_mode();
+                    self.renderer = Some(renderer);
+                    // egui's textures belong to the renderer: a new one needs a fresh context
+                    // (whose first frame sends the font atlas again).
+                    self.egui_ctx = egui::Context::default();
+                    self.egui_state = Some(egui_winit::State::new(
+                        self.egui_ctx.clone(),
+                        egui::ViewportId::ROOT,
+                        &*window,
+                        Some(window.scale_factor() as f32),
+                        None,
+                        None,
+                    ));
+                    self.phase = Phase::Mailbox;
+                }
+            }
+            Phase::Mailbox => {
+                if self.frame(size)? == FrameStatus::Presented {
+                    self.log.mailbox_presented += 1;
+                }
+                if self.log.mailbox_presented == 3 {
                     self.phase = Phase::Done;
                 }
             }
@@ -187,14 +228,19 @@ impl<'c> Harness<'c> {
         Ok(())
     }
 
-    /// Records the renderer's counters and drops the renderer, egui's state and the window.
-    fn finish(&mut self) {
-        if let Some(renderer) = self.renderer.take() {
+    /// Records the first renderer's counters.
+    fn record_counters(&mut self) {
+        if let Some(renderer) = self.renderer.as_ref() {
             self.log.recreations = renderer.recreations();
             self.log.total_presented = renderer.frames_presented();
             self.log.present_mode = renderer.present_mode();
             self.log.srgb = renderer.srgb_format();
         }
+    }
+
+    /// Drops the renderer, egui's state and the window.
+    fn finish(&mut self) {
+        self.renderer = None;
         self.egui_state = None;
         self.window = None;
     }
@@ -213,6 +259,14 @@ impl ApplicationHandler for Harness<'_> {
             Err(err) => return self.fail(format!("cannot open a window: {err}")),
         };
         let inner = window.inner_size();
+        self.log.without_presentation = WindowRenderer::new(
+            self.plain,
+            window.clone(),
+            [inner.width, inner.height],
+            PresentMode::Fifo,
+        )
+        .err()
+        .map(|e| e.to_string());
         match WindowRenderer::new(
             self.ctx,
             window.clone(),
@@ -279,13 +333,21 @@ fn a_window_presents_resizes_and_survives_minimising() {
     let ctx = GpuContext::with_presentation(&GpuOptions::from_env(), display)
         .unwrap_or_else(|err| panic!("cannot set up Vulkan for a window: {err}"));
     assert!(ctx.presentation());
-    let mut harness = Harness::new(&ctx);
+    let plain = GpuContext::from_env().unwrap_or_else(|err| panic!("cannot set up Vulkan: {err}"));
+    assert!(!plain.presentation());
+    let mut harness = Harness::new(&ctx, &plain);
     event_loop
         .run_app(&mut harness)
         .expect("the event loop runs");
     let log = std::mem::take(&mut harness.log);
     drop(harness);
     eprintln!("{log:?}");
+    eprintln!(
+        "{:.2} ms per frame at {}x{} (egui, draw, present; FIFO)",
+        log.second_size_seconds * 1000.0 / f64::from(FRAMES.max(1)),
+        SECOND[0],
+        SECOND[1]
+    );
 
     assert_eq!(log.error, None, "{log:?}");
     assert_eq!(log.first_extent, Some(FIRST), "{log:?}");
@@ -309,6 +371,17 @@ fn a_window_presents_resizes_and_survives_minimising() {
     assert_eq!(log.present_mode, Some(PresentMode::Fifo));
     // The scene shader encodes sRGB itself: the swapchain must be UNORM where offered.
     assert_eq!(log.srgb, Some(false), "{log:?}");
+    assert_eq!(log.mailbox_presented, 3, "{log:?}");
+    assert!(log.mailbox_mode.is_some(), "{log:?}");
+    let refused = log.without_presentation.as_deref().unwrap_or("accepted");
+    assert!(
+        refused.contains("with_presentation"),
+        "a context without presentation support: {refused}"
+    );
+
+    // A presenting context still renders offscreen.
+    let pixels = clear_and_read_back(&ctx, 4, 4, [1.0, 0.0, 0.0, 1.0]).expect("offscreen clear");
+    assert_eq!(&pixels[..4], &[255, 0, 0, 255]);
 
     if cfg!(debug_assertions) && validation_layer_available().expect("listing layers") {
         assert!(
@@ -321,7 +394,15 @@ fn a_window_presents_resizes_and_survives_minimising() {
         0,
         "validation errors (printed above as [vulkan ERROR ...])"
     );
-    let counts = ctx.validation_counts();
+    assert_eq!(
+        plain.validation_errors(),
+        0,
+        "validation errors on the plain context"
+    );
+    let counts = [ctx.validation_counts(), plain.validation_counts()];
     drop(ctx);
-    assert_eq!(counts.errors(), 0, "validation errors while destroying");
+    drop(plain);
+    for counts in counts {
+        assert_eq!(counts.errors(), 0, "validation errors while destroying");
+    }
 }

@@ -36,6 +36,12 @@
 //! # Ok::<(), walkedit_engine::render::RenderError>(())
 //! ```
 //!
+//! Windows. [`GpuContext::with_presentation`] makes a context that can also present to the
+//! windows of a display (surface extensions, `VK_KHR_swapchain`); [`WindowRenderer`] owns a
+//! window's [`Surface`], its swapchain (recreated on resize, out-of-date and suboptimal; a
+//! minimised window skips frames) and two frames in flight, and draws egui ([`EguiFrame`]) over
+//! the cleared frame. [`OffscreenEgui`] draws egui frames into an offscreen image instead.
+//!
 //! Still to come (DESIGN §8): two frames in flight with per-frame deletion queues, overlay
 //! lines, egui, a swapchain window, and drawing only the portal-visible set.
 //!

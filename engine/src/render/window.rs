@@ -190,6 +190,8 @@ impl<'c> WindowRenderer<'c> {
     /// A renderer for `window`, whose inner size is `size` pixels (zero when minimised).
     ///
     /// The context must come from [`GpuContext::with_presentation`] with the window's display.
+    /// egui's textures live in the renderer: the `egui::Context` whose frames it draws must
+    /// send its textures to it from its first frame on (use a fresh context per renderer).
     pub fn new(
         ctx: &'c GpuContext,
         window: Arc<dyn PresentTarget>,
