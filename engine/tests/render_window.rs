@@ -74,6 +74,8 @@ struct Log {
     /// Frames a second renderer asking for MAILBOX presented, and the mode it got.
     mailbox_presented: u32,
     mailbox_mode: Option<PresentMode>,
+    /// The error of a frame whose egui texture the renderer never received.
+    foreign_texture_error: Option<String>,
     /// The error of a renderer made on a context without presentation support.
     without_presentation: Option<String>,
     /// The first error, if any.
@@ -201,6 +203,9 @@ impl<'c> Harness<'c> {
                             .map_err(|e| format!("cannot make a MAILBOX renderer: {e}"))?;
                     self.log.mailbox_mode = renderer.present_mode();
                     self.renderer = Some(renderer);
+                    // The old egui context's font atlas was sent to the old renderer: this
+                    // frame fails after acquiring an image, and the renderer must recover.
+                    self.log.foreign_texture_error = self.frame(size).err();
                     // egui's textures belong to the renderer: a new one needs a fresh context
                     // (whose first frame sends the font atlas again).
                     self.egui_ctx = egui::Context::default();
@@ -372,6 +377,8 @@ fn a_window_presents_resizes_and_survives_minimising() {
     // The scene shader encodes sRGB itself: the swapchain must be UNORM where offered.
     assert_eq!(log.srgb, Some(false), "{log:?}");
     assert_eq!(log.mailbox_presented, 3, "{log:?}");
+    let foreign = log.foreign_texture_error.as_deref().unwrap_or("no error");
+    assert!(foreign.contains("Bad texture"), "{foreign}");
     assert!(log.mailbox_mode.is_some(), "{log:?}");
     let refused = log.without_presentation.as_deref().unwrap_or("accepted");
     assert!(

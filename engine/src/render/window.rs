@@ -23,9 +23,10 @@
 //! 6. Submit (waiting for image-available at colour output, signalling the image's
 //!    render-finished semaphore and the slot's fence), then present.
 //!
-//! Errors. Vulkan errors other than out-of-date and suboptimal are returned; after one that
-//! happened between acquiring and submitting, the renderer should be dropped (its acquired
-//! image can no longer be presented).
+//! Errors. Vulkan and egui errors other than out-of-date and suboptimal are returned. After
+//! one between acquiring and submitting, the acquire's semaphore signal is consumed by an
+//! empty submission and the swapchain is replaced on the next frame, so the renderer stays
+//! usable.
 
 use std::sync::Arc;
 
@@ -144,6 +145,23 @@ impl<'c> FrameSlot<'c> {
 fn wait_for(device: &ash::Device, fences: &[vk::Fence]) -> Result<(), RenderError> {
     // SAFETY: the fences belong to this device; each was created signalled or submitted.
     unsafe { device.wait_for_fences(fences, true, FENCE_TIMEOUT_NS) }.vk("vkWaitForFences")
+}
+
+/// Submits a batch that only waits for `slot`'s image-available semaphore (signalling its
+/// fence), after a frame failed between acquiring and submitting.
+fn release_acquired(ctx: &GpuContext, slot: &FrameSlot<'_>) -> Result<(), RenderError> {
+    let device = ctx.device();
+    let fence = slot.fence.handle();
+    // SAFETY: the fence belongs to this device and no pending submission uses it (waited for
+    // before the acquire).
+    unsafe { device.reset_fences(&[fence]) }.vk("vkResetFences")?;
+    let waits = [vk::SemaphoreSubmitInfo::default()
+        .semaphore(slot.image_available.handle())
+        .stage_mask(vk::PipelineStageFlags2::ALL_COMMANDS)];
+    let submits = [vk::SubmitInfo2::default().wait_semaphore_infos(&waits)];
+    // SAFETY: the semaphore has a pending signal from this frame's acquire and no other
+    // wait; the fence is unsignalled; the queue is externally synchronised.
+    unsafe { device.queue_submit2(ctx.queue(), &submits, fence) }.vk("vkQueueSubmit2")
 }
 
 /// Presents frames to one window: its surface, swapchain, frames in flight and egui.
@@ -308,12 +326,6 @@ impl<'c> WindowRenderer<'c> {
                 return Ok(FrameStatus::Recreated);
             }
         };
-        if self.egui.has_uploads() {
-            let fences: Vec<vk::Fence> = self.frames.iter().map(|f| f.fence.handle()).collect();
-            wait_for(device, &fences)?;
-        }
-        let frees = self.egui.upload_textures()?;
-        let slot = &self.frames[self.current];
         let (image, view, render_finished) = swapchain.image(index);
         let (depth_image, depth_view) = swapchain.depth();
         let target = SceneTarget {
@@ -324,19 +336,39 @@ impl<'c> WindowRenderer<'c> {
             depth_format: DEPTH_FORMAT,
             extent: swapchain.extent(),
         };
-        // SAFETY: the slot's fence has signalled, so no command buffer of its pool is pending;
-        // the pool is used by this slot only.
-        unsafe {
-            device.reset_command_pool(slot.pool.handle(), vk::CommandPoolResetFlags::empty())
-        }
-        .vk("vkResetCommandPool")?;
+        let frames = &self.frames;
         let egui = &mut self.egui;
-        record_frame(device, &target, image, depth_image, scene, |cmd| match ui {
-            Some((context, shapes, pixels_per_point)) => {
-                egui.draw(cmd, target.extent, context, shapes, pixels_per_point)
+        let recorded = (|| {
+            if egui.has_uploads() {
+                let fences: Vec<vk::Fence> = frames.iter().map(|f| f.fence.handle()).collect();
+                wait_for(device, &fences)?;
             }
-            None => Ok(()),
-        })?;
+            let frees = egui.upload_textures()?;
+            // SAFETY: the slot's fence has signalled, so no command buffer of its pool is
+            // pending; the pool is used by this slot only.
+            unsafe {
+                device.reset_command_pool(slot.pool.handle(), vk::CommandPoolResetFlags::empty())
+            }
+            .vk("vkResetCommandPool")?;
+            record_frame(device, &target, image, depth_image, scene, |cmd| match ui {
+                Some((context, shapes, pixels_per_point)) => {
+                    egui.draw(cmd, target.extent, context, shapes, pixels_per_point)
+                }
+                None => Ok(()),
+            })?;
+            Ok(frees)
+        })();
+        let frees = match recorded {
+            Ok(frees) => frees,
+            Err(err) => {
+                // The acquired image cannot be drawn: consume the acquire's semaphore signal
+                // so the slot can be used again, and replace the swapchain (the image is
+                // never presented).
+                self.stale = true;
+                release_acquired(ctx, slot)?;
+                return Err(err);
+            }
+        };
         let fence = slot.fence.handle();
         // SAFETY: the fence belongs to this device and is not in use by a pending submission
         // (waited above).
