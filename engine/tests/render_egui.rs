@@ -73,9 +73,9 @@ fn run(egui_ctx: &egui::Context, time: f64) -> (egui::FullOutput, egui::Rect) {
 }
 
 /// Renders the UI's frames at 0, 0.1, ... 0.5 s (egui windows size themselves in the first
-/// frame and fade in over about 0.2 s) with one renderer; returns the last frame and the
-/// window's rectangle.
-fn settled_frame(ctx: &GpuContext) -> (Image, egui::Rect) {
+/// frame and fade in over about 0.2 s) with one renderer, over `background` or else the
+/// clear colour; returns the last frame and the window's rectangle.
+fn settled_frame_over(ctx: &GpuContext, background: Option<&Image>) -> (Image, egui::Rect) {
     let egui_ctx = egui::Context::default();
     let mut renderer = OffscreenEgui::new(ctx).unwrap();
     let mut last = None;
@@ -85,10 +85,78 @@ fn settled_frame(ctx: &GpuContext) -> (Image, egui::Rect) {
             context: &egui_ctx,
             output,
         };
-        let image = renderer.render(frame, W, H, CLEAR).unwrap();
+        let image = match background {
+            Some(background) => renderer.render_over(frame, background),
+            None => renderer.render(frame, W, H, CLEAR),
+        }
+        .unwrap();
         last = Some((image, rect));
     }
     last.expect("six frames rendered")
+}
+
+/// [`settled_frame_over`] the clear colour.
+fn settled_frame(ctx: &GpuContext) -> (Image, egui::Rect) {
+    settled_frame_over(ctx, None)
+}
+
+#[test]
+fn the_ui_is_drawn_over_a_given_image() {
+    let ctx = context();
+    // A uniform image of the clear colour gives the same frame as clearing.
+    let uniform = Image {
+        width: W,
+        height: H,
+        pixels: CLEAR.repeat((W * H) as usize),
+    };
+    let (cleared, _) = settled_frame(&ctx);
+    let (over_uniform, _) = settled_frame_over(&ctx, Some(&uniform));
+    assert!(
+        cleared == over_uniform,
+        "drawing over a uniform image differs from a clear"
+    );
+
+    // Over a gradient: the gradient survives outside the window, the window covers it.
+    let gradient = Image {
+        width: W,
+        height: H,
+        pixels: (0..H)
+            .flat_map(|y| (0..W).flat_map(move |x| [(x % 256) as u8, (y % 256) as u8, 90, 255]))
+            .collect(),
+    };
+    let (image, rect) = settled_frame_over(&ctx, Some(&gradient));
+    for (x, y) in [(2, 2), (W - 3, H - 3), (2, H - 3), (W - 3, 2)] {
+        assert_eq!(image.pixel(x, y), gradient.pixel(x, y), "pixel ({x}, {y})");
+    }
+    let centre = rect.center();
+    let (cx, cy) = (centre.x as u32, centre.y as u32);
+    assert_eq!(
+        image.pixel(cx, cy),
+        cleared.pixel(cx, cy),
+        "the window is opaque"
+    );
+    assert_ne!(image.pixel(cx, cy), gradient.pixel(cx, cy));
+
+    // A background whose pixels do not match its size is an error, not a panic.
+    let bad = Image {
+        width: 4,
+        height: 4,
+        pixels: vec![0; 15],
+    };
+    let egui_ctx = egui::Context::default();
+    let (output, _) = run(&egui_ctx, 0.0);
+    let err = OffscreenEgui::new(&ctx)
+        .unwrap()
+        .render_over(
+            EguiFrame {
+                context: &egui_ctx,
+                output,
+            },
+            &bad,
+        )
+        .unwrap_err();
+    assert!(err.to_string().contains("15 bytes"), "{err}");
+    check_validation(ctx);
 }
 
 #[test]

@@ -20,8 +20,9 @@
 //! - **Colour.** With a `*_UNORM` target egui's shader encodes sRGB itself, as the scene's
 //!   `mesh.frag` does; with a `*_SRGB` target it writes linear colour.
 //!
-//! [`OffscreenEgui`] renders egui alone into an `R8G8B8A8_UNORM` image and reads it back
-//! (golden frames of the UI, headless screenshots); [`render_egui_offscreen`] does one frame.
+//! [`OffscreenEgui`] renders egui into an `R8G8B8A8_UNORM` image, over a clear colour or over
+//! a given image (a scene frame), and reads it back (golden frames of the UI, headless
+//! screenshots); [`render_egui_offscreen`] does one frame.
 
 use ash::vk;
 use egui::epaint::textures::TexturesDelta;
@@ -272,6 +273,43 @@ impl<'c> OffscreenEgui<'c> {
         height: u32,
         clear: [u8; 4],
     ) -> Result<Image, RenderError> {
+        self.render_on(frame, width, height, Background::Clear(clear))
+    }
+
+    /// Draws `frame` over a copy of `background` (e.g. a scene frame from
+    /// [`super::OffscreenRenderer`]) and reads the result back: a screenshot with the UI.
+    pub fn render_over(
+        &mut self,
+        frame: EguiFrame<'_>,
+        background: &Image,
+    ) -> Result<Image, RenderError> {
+        let expected = background.width as usize * background.height as usize * 4;
+        if background.pixels.len() != expected {
+            // Deltas must not be lost even though nothing is drawn.
+            self.pass.queue_textures(frame.output.textures_delta);
+            return Err(RenderError::Egui(format!(
+                "the background image is {}x{} but has {} bytes, not {expected}",
+                background.width,
+                background.height,
+                background.pixels.len()
+            )));
+        }
+        self.render_on(
+            frame,
+            background.width,
+            background.height,
+            Background::Image(&background.pixels),
+        )
+    }
+
+    /// Draws `frame` over `background` into a `width`×`height` image and reads it back.
+    fn render_on(
+        &mut self,
+        frame: EguiFrame<'_>,
+        width: u32,
+        height: u32,
+        background: Background<'_>,
+    ) -> Result<Image, RenderError> {
         let EguiFrame { context, output } = frame;
         let egui::FullOutput {
             textures_delta,
@@ -294,14 +332,16 @@ impl<'c> OffscreenEgui<'c> {
                     width,
                     height,
                     OFFSCREEN_FORMAT,
-                    vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
+                    vk::ImageUsageFlags::COLOR_ATTACHMENT
+                        | vk::ImageUsageFlags::TRANSFER_SRC
+                        | vk::ImageUsageFlags::TRANSFER_DST,
                     vk::ImageAspectFlags::COLOR,
                     "the egui colour target",
                 )?,
                 readback: HostBuffer::new(
                     ctx,
                     u64::from(width) * u64::from(height) * 4,
-                    vk::BufferUsageFlags::TRANSFER_DST,
+                    vk::BufferUsageFlags::TRANSFER_DST | vk::BufferUsageFlags::TRANSFER_SRC,
                     vk::MemoryPropertyFlags::HOST_CACHED,
                     "the egui readback buffer",
                 )?,
@@ -309,15 +349,19 @@ impl<'c> OffscreenEgui<'c> {
             });
         }
         let target = self.target.as_ref().expect("made just above");
+        let device = ctx.device();
+        if let Background::Image(pixels) = background {
+            // No frame is in flight between calls: the buffer is free for the host.
+            target.readback.write(device, pixels)?;
+        }
         // No frame is in flight between calls: uploads and frees are safe now.
         let frees = self.pass.upload_textures()?;
         let pass = &mut self.pass;
-        let device = ctx.device();
         // SAFETY: the target, its readback buffer and the egui renderer's pipeline, buffers
         // and textures are owned by `self` and outlive the call.
         unsafe {
             submit_and_wait(ctx, |cmd| {
-                record_offscreen(device, cmd, target, clear, |cmd| {
+                record_offscreen(device, cmd, target, background, |cmd| {
                     pass.draw(cmd, extent, context, shapes, pixels_per_point)
                 })
             })
@@ -334,6 +378,15 @@ impl<'c> OffscreenEgui<'c> {
     }
 }
 
+/// What egui is drawn over offscreen.
+#[derive(Clone, Copy)]
+enum Background<'a> {
+    /// A uniform RGBA8 colour.
+    Clear([u8; 4]),
+    /// RGBA8 pixels of the target's size, already written into the readback buffer.
+    Image(&'a [u8]),
+}
+
 /// Renders one egui frame offscreen: [`OffscreenEgui::new`] then [`OffscreenEgui::render`].
 /// `frame` must carry every texture its shapes use (the first frame of a context does).
 pub fn render_egui_offscreen(
@@ -346,13 +399,14 @@ pub fn render_egui_offscreen(
     OffscreenEgui::new(ctx)?.render(frame, width, height, clear)
 }
 
-/// Records the offscreen egui frame: to attachment layout, a rendering instance cleared to
-/// `clear` in which `draw` records egui, then the copy into the readback buffer.
+/// Records the offscreen egui frame: the background (a clear, or a copy from the readback
+/// buffer), a rendering instance in which `draw` records egui, then the copy into the
+/// readback buffer.
 fn record_offscreen(
     device: &ash::Device,
     cmd: vk::CommandBuffer,
     target: &EguiTarget<'_>,
-    clear: [u8; 4],
+    background: Background<'_>,
     draw: impl FnOnce(vk::CommandBuffer) -> Result<(), RenderError>,
 ) -> Result<(), RenderError> {
     type S = vk::PipelineStageFlags2;
@@ -381,6 +435,34 @@ fn record_offscreen(
         L::UNDEFINED,
         L::COLOR_ATTACHMENT_OPTIMAL,
     )];
+    // With a background image: first a copy into the image, then to attachment layout; the
+    // buffer's read by that copy must precede the final copy's write to it.
+    let buffer_read = [vk::BufferMemoryBarrier2::default()
+        .src_stage_mask(S::COPY)
+        .src_access_mask(A::NONE)
+        .dst_stage_mask(S::COPY)
+        .dst_access_mask(A::TRANSFER_WRITE)
+        .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+        .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+        .buffer(target.readback.handle())
+        .offset(0)
+        .size(vk::WHOLE_SIZE)];
+    let to_upload = [barrier(
+        S::COPY,
+        A::NONE,
+        S::COPY,
+        A::TRANSFER_WRITE,
+        L::UNDEFINED,
+        L::TRANSFER_DST_OPTIMAL,
+    )];
+    let uploaded = [barrier(
+        S::COPY,
+        A::TRANSFER_WRITE,
+        S::COLOR_ATTACHMENT_OUTPUT,
+        A::COLOR_ATTACHMENT_READ | A::COLOR_ATTACHMENT_WRITE,
+        L::TRANSFER_DST_OPTIMAL,
+        L::COLOR_ATTACHMENT_OPTIMAL,
+    )];
     let to_copy = [barrier(
         S::COLOR_ATTACHMENT_OUTPUT,
         A::COLOR_ATTACHMENT_WRITE,
@@ -390,10 +472,14 @@ fn record_offscreen(
         L::TRANSFER_SRC_OPTIMAL,
     )];
     let to_host = [copy_to_host_barrier(target.readback.handle())];
+    let (load_op, clear) = match background {
+        Background::Clear(clear) => (vk::AttachmentLoadOp::CLEAR, clear),
+        Background::Image(_) => (vk::AttachmentLoadOp::LOAD, [0; 4]),
+    };
     let attachments = [vk::RenderingAttachmentInfo::default()
         .image_view(target.color.view())
         .image_layout(L::COLOR_ATTACHMENT_OPTIMAL)
-        .load_op(vk::AttachmentLoadOp::CLEAR)
+        .load_op(load_op)
         .store_op(vk::AttachmentStoreOp::STORE)
         .clear_value(vk::ClearValue {
             color: vk::ClearColorValue {
@@ -412,16 +498,37 @@ fn record_offscreen(
         vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
     // SAFETY: `cmd` is freshly allocated (initial state) from the context's pool, which is
     // externally synchronised (`GpuContext` is not `Sync`); the image was made with colour
-    // attachment and transfer source usage, its view covers it, and the layouts follow the
-    // barriers; the copy region is the whole image and fits the buffer (4 bytes a pixel).
+    // attachment and transfer source and destination usage, its view covers it, and the
+    // layouts follow the barriers; the buffer has transfer source and destination usage;
+    // the copy regions are the whole image and fit the buffer (4 bytes a pixel).
     unsafe {
         device
             .begin_command_buffer(cmd, &begin)
             .vk("vkBeginCommandBuffer")?;
-        device.cmd_pipeline_barrier2(
-            cmd,
-            &vk::DependencyInfo::default().image_memory_barriers(&to_attachment),
-        );
+        if let Background::Image(_) = background {
+            device.cmd_pipeline_barrier2(
+                cmd,
+                &vk::DependencyInfo::default().image_memory_barriers(&to_upload),
+            );
+            device.cmd_copy_buffer_to_image(
+                cmd,
+                target.readback.handle(),
+                target.color.image(),
+                L::TRANSFER_DST_OPTIMAL,
+                &[whole_color_copy(extent.width, extent.height)],
+            );
+            device.cmd_pipeline_barrier2(
+                cmd,
+                &vk::DependencyInfo::default()
+                    .image_memory_barriers(&uploaded)
+                    .buffer_memory_barriers(&buffer_read),
+            );
+        } else {
+            device.cmd_pipeline_barrier2(
+                cmd,
+                &vk::DependencyInfo::default().image_memory_barriers(&to_attachment),
+            );
+        }
         device.cmd_begin_rendering(cmd, &rendering);
     }
     // egui's renderer sets its own pipeline, viewport, scissors and buffers; its pipeline was
