@@ -252,3 +252,79 @@ fn one_shot_rendering_and_bad_sizes() {
     drop(renderer);
     check_validation(ctx);
 }
+
+#[test]
+fn new_glyphs_update_the_font_atlas_without_disturbing_old_ones() {
+    let ctx = context();
+    let egui_ctx = egui::Context::default();
+    let mut renderer = OffscreenEgui::new(&ctx).unwrap();
+    let first_label = Cell::new(egui::Rect::NOTHING);
+    let frame = |time: f64, more: bool| {
+        egui_ctx.run_ui(input(time), |ui| {
+            egui::Window::new("WalkEdit")
+                .fixed_pos([40.0, 30.0])
+                .fixed_size([200.0, 90.0])
+                .show(ui.ctx(), |ui| {
+                    first_label.set(ui.label("Furnish the building").rect);
+                    if more {
+                        // Glyphs outside the ones egui loads up front.
+                        ui.label("Grüße: € Ω π ∑ ß");
+                    }
+                });
+        })
+    };
+    let mut before = None;
+    for step in 0..=5 {
+        let output = frame(f64::from(step) * 0.1, false);
+        let frame = EguiFrame {
+            context: &egui_ctx,
+            output,
+        };
+        before = Some(renderer.render(frame, W, H, CLEAR).unwrap());
+    }
+    let before = before.expect("rendered");
+    let output = frame(0.6, true);
+    let partial = output
+        .textures_delta
+        .set
+        .values()
+        .flatten()
+        .any(|delta| delta.pos.is_some());
+    assert!(
+        partial,
+        "the new glyphs came as a whole texture, not a patch"
+    );
+    let after = renderer
+        .render(
+            EguiFrame {
+                context: &egui_ctx,
+                output,
+            },
+            W,
+            H,
+            CLEAR,
+        )
+        .unwrap();
+    write_png(
+        &std::env::temp_dir().join("walkedit-egui-glyphs.png"),
+        &after,
+    )
+    .unwrap();
+    let label = first_label.get();
+    assert!(label.width() > 50.0, "{label:?}");
+    let mut differing = 0;
+    for y in label.min.y as u32..label.max.y.ceil() as u32 {
+        for x in label.min.x as u32..label.max.x.ceil() as u32 {
+            if before.pixel(x, y) != after.pixel(x, y) {
+                differing += 1;
+            }
+        }
+    }
+    assert_eq!(
+        differing, 0,
+        "the first label changed when glyphs were added"
+    );
+    assert!(before != after, "the new label is not drawn");
+    drop(renderer);
+    check_validation(ctx);
+}

@@ -14,6 +14,9 @@
 //!   texture being replaced (the window waits for its frames' fences first, offscreen frames
 //!   are never in flight between calls). It returns the ids to free, which the caller hands to
 //!   [`EguiPass::free_textures`] once the frame that last drew with them has completed.
+//!   A patch (new glyphs in the font atlas) is applied to a kept copy of the texture, which is
+//!   uploaded whole: `egui-ash-renderer` writes patches after a transition from `UNDEFINED`,
+//!   which allows a driver to discard the rest of the texture.
 //! - **Frames in flight.** The renderer cycles its per-frame buffers on every non-empty draw,
 //!   so at most one [`EguiPass::draw`] per frame: the buffers a draw overwrites were last used
 //!   [`super::window::FRAMES_IN_FLIGHT`] draws ago, by a frame whose fence has signalled.
@@ -24,9 +27,12 @@
 //! a given image (a scene frame), and reads it back (golden frames of the UI, headless
 //! screenshots); [`render_egui_offscreen`] does one frame.
 
+use std::collections::BTreeMap;
+
 use ash::vk;
 use egui::epaint::textures::TexturesDelta;
-use egui::TextureId;
+use egui::epaint::ImageDelta;
+use egui::{ColorImage, TextureId, TextureOptions};
 use egui_ash_renderer::allocator::GpuAllocator;
 use egui_ash_renderer::{DynamicRendering, Options, RenderMode, Renderer};
 
@@ -72,6 +78,9 @@ pub(crate) struct EguiPass<'c> {
     depth_format: Option<vk::Format>,
     /// Texture sets and frees received but not applied yet.
     pending: TexturesDelta,
+    /// A copy of each managed texture as last uploaded, in id order (see
+    /// [`Self::upload_textures`]).
+    images: BTreeMap<TextureId, (ColorImage, TextureOptions)>,
 }
 
 impl<'c> EguiPass<'c> {
@@ -95,6 +104,7 @@ impl<'c> EguiPass<'c> {
             color_format,
             depth_format,
             pending: TexturesDelta::default(),
+            images: BTreeMap::new(),
         })
     }
 
@@ -128,17 +138,37 @@ impl<'c> EguiPass<'c> {
     /// free, to pass to [`Self::free_textures`] once the frame drawn next has completed.
     ///
     /// The caller guarantees that no GPU work in flight samples the textures being set.
+    ///
+    /// A patch (egui's new glyphs in the font atlas) is applied to the kept copy of the
+    /// texture and the whole texture uploaded again: `egui-ash-renderer` writes patches after
+    /// a transition from `UNDEFINED`, which lets a driver discard the rest of the texture
+    /// (lavapipe keeps it; GPUs with compressed images need not).
     pub(crate) fn upload_textures(&mut self) -> Result<Vec<TextureId>, RenderError> {
         let mut sets: Vec<_> = self.pending.set.drain().collect();
         sets.sort_unstable_by_key(|(id, _)| *id);
         let mut frees: Vec<TextureId> = self.pending.free.drain().collect();
         frees.sort_unstable();
-        for (id, deltas) in &sets {
-            for delta in deltas {
-                self.renderer
-                    .set_texture(self.ctx.queue(), self.ctx.command_pool(), *id, delta)
-                    .map_err(egui_error)?;
+        for (id, deltas) in sets {
+            for delta in &deltas {
+                let egui::ImageData::Color(patch) = &delta.image;
+                match delta.pos {
+                    None => {
+                        self.images.insert(id, ((**patch).clone(), delta.options));
+                    }
+                    Some(pos) => {
+                        let (image, options) = self.images.get_mut(&id).ok_or_else(|| {
+                            RenderError::Egui(format!("a patch for the unknown texture {id:?}"))
+                        })?;
+                        blit(image, patch, pos)?;
+                        *options = delta.options;
+                    }
+                }
             }
+            let (image, options) = self.images.get(&id).expect("inserted or patched above");
+            let whole = ImageDelta::full(image.clone(), *options);
+            self.renderer
+                .set_texture(self.ctx.queue(), self.ctx.command_pool(), id, &whole)
+                .map_err(egui_error)?;
         }
         Ok(frees)
     }
@@ -148,6 +178,7 @@ impl<'c> EguiPass<'c> {
     /// The caller guarantees that the frames that drew with them have completed.
     pub(crate) fn free_textures(&mut self, ids: &[TextureId]) -> Result<(), RenderError> {
         for &id in ids {
+            self.images.remove(&id);
             self.renderer.free_texture(id).map_err(egui_error)?;
         }
         Ok(())
@@ -169,6 +200,28 @@ impl<'c> EguiPass<'c> {
             .cmd_draw(cmd, extent, pixels_per_point, &primitives)
             .map_err(egui_error)
     }
+}
+
+/// Copies `patch` into `image` with its top left corner at `pos`.
+fn blit(image: &mut ColorImage, patch: &ColorImage, pos: [usize; 2]) -> Result<(), RenderError> {
+    let [width, height] = image.size;
+    let [patch_width, patch_height] = patch.size;
+    if pos[0] + patch_width > width
+        || pos[1] + patch_height > height
+        || patch.pixels.len() != patch_width * patch_height
+        || image.pixels.len() != width * height
+    {
+        return Err(RenderError::Egui(format!(
+            "a {patch_width}x{patch_height} texture patch at {pos:?} does not fit a \
+             {width}x{height} texture"
+        )));
+    }
+    for row in 0..patch_height {
+        let from = row * patch_width;
+        let to = (pos[1] + row) * width + pos[0];
+        image.pixels[to..to + patch_width].copy_from_slice(&patch.pixels[from..from + patch_width]);
+    }
+    Ok(())
 }
 
 impl Drop for EguiPass<'_> {
@@ -560,4 +613,32 @@ fn record_offscreen(
         device.end_command_buffer(cmd).vk("vkEndCommandBuffer")?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use egui::Color32;
+
+    fn image(width: usize, height: usize, colour: Color32) -> ColorImage {
+        ColorImage::new([width, height], vec![colour; width * height])
+    }
+
+    #[test]
+    fn a_patch_lands_at_its_position_and_nowhere_else() {
+        let mut atlas = image(4, 3, Color32::BLACK);
+        blit(&mut atlas, &image(2, 2, Color32::WHITE), [1, 1]).unwrap();
+        let white: Vec<usize> = (0..12)
+            .filter(|&i| atlas.pixels[i] == Color32::WHITE)
+            .collect();
+        assert_eq!(white, vec![5, 6, 9, 10]);
+    }
+
+    #[test]
+    fn a_patch_outside_the_texture_is_an_error() {
+        let mut atlas = image(4, 3, Color32::BLACK);
+        let err = blit(&mut atlas, &image(2, 2, Color32::WHITE), [3, 0]).unwrap_err();
+        assert!(err.to_string().contains("does not fit"), "{err}");
+        assert!(atlas.pixels.iter().all(|&p| p == Color32::BLACK));
+    }
 }
