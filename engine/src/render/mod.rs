@@ -41,8 +41,14 @@
 //! # Ok::<(), walkedit_engine::render::RenderError>(())
 //! ```
 //!
-//! Still to come (DESIGN §8): two frames in flight with per-frame deletion queues, egui, a
-//! swapchain window, and drawing only the portal-visible set.
+//! Windows. [`GpuContext::with_presentation`] makes a context that can also present to the
+//! windows of a display (surface extensions, `VK_KHR_swapchain`); [`WindowRenderer`] owns a
+//! window's [`Surface`], its swapchain (recreated on resize, out-of-date and suboptimal; a
+//! minimised window skips frames) and two frames in flight, and draws egui ([`EguiFrame`]) over
+//! the cleared frame. [`OffscreenEgui`] draws egui frames into an offscreen image instead.
+//!
+//! Still to come (DESIGN §8): two frames in flight with per-frame deletion queues for the
+//! scene, and drawing only the portal-visible set.
 //!
 //! ```no_run
 //! use walkedit_engine::render::{clear_and_read_back, GpuContext};
@@ -64,6 +70,7 @@
 mod camera;
 mod context;
 mod device;
+mod egui_pass;
 mod error;
 mod frustum;
 mod guard;
@@ -78,10 +85,14 @@ mod resource;
 mod shaders;
 mod smoke;
 mod submit;
+mod surface;
+mod swapchain;
 mod validation;
+mod window;
 
 pub use camera::{Camera, NEAR_PLANE};
 pub use context::{GpuContext, GpuOptions};
+pub use egui_pass::{render_egui_offscreen, EguiFrame, OffscreenEgui, EGUI_CLEAR_COLOR};
 pub use error::{RenderError, INSTALL_HINT};
 pub use frustum::Frustum;
 pub use image::{read_png, write_png, Image};
@@ -96,4 +107,7 @@ pub use overlay::{
     SEE_THROUGH_ALPHA, SELECTION_COLOR,
 };
 pub use smoke::clear_and_read_back;
+pub use surface::{PresentTarget, Surface};
+pub use swapchain::PresentMode;
 pub use validation::{Validation, ValidationCounts};
+pub use window::{FrameStatus, WindowRenderer, FRAMES_IN_FLIGHT};
