@@ -2,7 +2,10 @@
 // Lit opaque meshes, fragment stage (DESIGN §8): one key light plus ambient, times the vertex
 // (MTL diffuse) colour. Lighting is two-sided: the normal is turned towards the eye, so faces
 // seen from behind (culling is off) are lit like their front. Colours are linear; the output
-// is encoded to sRGB here because the target is UNORM and the PNG it becomes is sRGB.
+// is encoded to sRGB here when the target is UNORM (the offscreen image: the PNG it becomes
+// is sRGB); an sRGB swapchain format encodes on store instead.
+// Highlights: a hovered instance is drawn a quarter of the way towards white; the alpha is
+// the instance tint's (1 except for a selection drawn transparent).
 
 layout(push_constant) uniform Push {
     mat4 view_proj;
@@ -14,6 +17,10 @@ layout(push_constant) uniform Push {
 layout(location = 0) in vec3 v_normal;
 layout(location = 1) in vec3 v_color;
 layout(location = 2) in vec3 v_world;
+layout(location = 3) in float v_alpha;
+layout(location = 4) flat in uint v_flags;
+
+const uint FLAG_HOVERED = 1u;
 
 layout(location = 0) out vec4 o_color;
 
@@ -36,5 +43,10 @@ void main() {
     }
     float key = max(dot(n, pc.light_dir.xyz), 0.0) * pc.light.x;
     vec3 lit = v_color * (pc.light.y + key);
-    o_color = vec4(srgb_encode(lit), 1.0);
+    if ((v_flags & FLAG_HOVERED) != 0u) {
+        lit = mix(lit, vec3(1.0), 0.25);
+    }
+    // light.z: 1 when the target is UNORM (encode here), 0 when it is an sRGB format.
+    vec3 encoded = pc.light.z > 0.5 ? srgb_encode(lit) : clamp(lit, vec3(0.0), vec3(1.0));
+    o_color = vec4(encoded, v_alpha);
 }

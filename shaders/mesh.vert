@@ -3,7 +3,9 @@
 //
 // Per vertex (binding 0): position, normal and MTL diffuse colour in the class's local frame.
 // Per instance (binding 1): the model matrix (four columns), the normal matrix (three columns,
-// the inverse transpose of the model's linear part) and a colour tint.
+// the inverse transpose of the model's linear part), a colour tint (alpha: the transparent
+// style's opacity) and the highlight flags (bit 0 hovered, 1 selected, 2 focal; mirrored by
+// `InstanceFlags` in engine/src/render/pipeline.rs).
 
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
@@ -17,18 +19,21 @@ layout(location = 7) in vec4 i_normal0;
 layout(location = 8) in vec4 i_normal1;
 layout(location = 9) in vec4 i_normal2;
 layout(location = 10) in vec4 i_tint;
+layout(location = 11) in uint i_flags;
 
 // 112 bytes; the layout is mirrored by `PushConstants` in engine/src/render/pipeline.rs.
 layout(push_constant) uniform Push {
     mat4 view_proj;   // world -> clip (Vulkan: Y down, depth 0..1, reversed)
     vec4 eye;         // xyz: the eye in world coordinates
     vec4 light_dir;   // xyz: unit vector towards the key light
-    vec4 light;       // x: key light strength, y: ambient strength
+    vec4 light;       // x: key light strength, y: ambient strength, z: 1 = encode sRGB in the shader
 } pc;
 
 layout(location = 0) out vec3 v_normal;
 layout(location = 1) out vec3 v_color;
 layout(location = 2) out vec3 v_world;
+layout(location = 3) out float v_alpha;
+layout(location = 4) flat out uint v_flags;
 
 void main() {
     mat4 model = mat4(i_model0, i_model1, i_model2, i_model3);
@@ -37,5 +42,7 @@ void main() {
     v_world = world.xyz;
     v_normal = normal_matrix * a_normal;
     v_color = a_color * i_tint.rgb;
+    v_alpha = i_tint.a;
+    v_flags = i_flags;
     gl_Position = pc.view_proj * world;
 }

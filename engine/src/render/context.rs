@@ -72,10 +72,6 @@ pub struct GpuContext {
     // Field order is drop order: the allocator (freeing its memory blocks) before the device,
     // the device (and its pool) before the instance it came from.
     /// Device memory for buffers and images (`gpu-allocator`); shared with the egui renderer.
-    #[allow(
-        dead_code,
-        reason = "the renderer's buffers and images move onto it next"
-    )]
     allocator: Arc<Mutex<Allocator>>,
     /// The device, its queue and command pool.
     device: VulkanDevice,
@@ -168,21 +164,23 @@ impl GpuContext {
     }
 
     /// The physical device in use.
-    #[allow(dead_code, reason = "used by the allocator-backed resources next")]
     pub(crate) fn physical_device(&self) -> vk::PhysicalDevice {
         self.device.physical
     }
 
     /// The Vulkan instance.
-    #[allow(dead_code, reason = "used by the allocator-backed resources next")]
     pub(crate) fn instance(&self) -> &ash::Instance {
         &self.instance.instance
     }
 
     /// The device-memory allocator (every buffer and image of the renderer, and egui's).
-    #[allow(dead_code, reason = "used by the allocator-backed resources next")]
     pub(crate) fn allocator(&self) -> &Arc<Mutex<Allocator>> {
         &self.allocator
+    }
+
+    /// The queue family of the graphics queue.
+    pub(crate) fn queue_family(&self) -> u32 {
+        self.device.queue_family
     }
 
     /// The graphics queue.
@@ -195,9 +193,21 @@ impl GpuContext {
         self.device.command_pool
     }
 
-    /// The memory types and heaps of the device.
-    pub(crate) fn memory_properties(&self) -> &vk::PhysicalDeviceMemoryProperties {
-        &self.device.memory_properties
+    /// Allocations of the allocator not yet freed (zero once every buffer and image of the
+    /// renderer is gone: a test reads it to find leaks).
+    #[must_use]
+    pub fn live_allocations(&self) -> usize {
+        self.allocator
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
+            .generate_report()
+            .allocations
+            .len()
+    }
+
+    /// Whether the device draws polygons as lines (`fillModeNonSolid`, enabled when offered).
+    pub(crate) fn wireframe_supported(&self) -> bool {
+        self.device.fill_mode_non_solid
     }
 
     /// The device's limits.

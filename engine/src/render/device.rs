@@ -169,8 +169,8 @@ pub(crate) struct VulkanDevice {
     pub(crate) device_type: vk::PhysicalDeviceType,
     /// Its properties (limits included).
     pub(crate) properties: vk::PhysicalDeviceProperties,
-    /// Its memory types and heaps.
-    pub(crate) memory_properties: vk::PhysicalDeviceMemoryProperties,
+    /// Whether `fillModeNonSolid` is enabled (wireframe pipelines); enabled when offered.
+    pub(crate) fill_mode_non_solid: bool,
     /// The logical device and its functions.
     pub(crate) device: ash::Device,
     /// The queue family of [`Self::queue`].
@@ -205,11 +205,18 @@ impl VulkanDevice {
         let mut features13 = vk::PhysicalDeviceVulkan13Features::default()
             .synchronization2(true)
             .dynamic_rendering(true);
+        // SAFETY: `physical` belongs to the live instance.
+        let offered = unsafe { instance.instance.get_physical_device_features(physical) };
+        let fill_mode_non_solid = offered.fill_mode_non_solid == vk::TRUE;
+        let features =
+            vk::PhysicalDeviceFeatures::default().fill_mode_non_solid(fill_mode_non_solid);
         let create_info = vk::DeviceCreateInfo::default()
             .queue_create_infos(&queue_infos)
+            .enabled_features(&features)
             .push_next(&mut features13);
         // SAFETY: `physical` belongs to the live instance; the queue family exists and the
-        // enabled features (synchronization2, dynamic rendering) were reported as supported by `probe`.
+        // enabled features (synchronization2, dynamic rendering) were reported as supported by `probe`,
+        // and fillModeNonSolid only when the device offers it.
         let device = unsafe {
             instance
                 .instance
@@ -218,12 +225,6 @@ impl VulkanDevice {
         .vk("vkCreateDevice")?;
         // SAFETY: `physical` belongs to the live instance.
         let properties = unsafe { instance.instance.get_physical_device_properties(physical) };
-        // SAFETY: as above.
-        let memory_properties = unsafe {
-            instance
-                .instance
-                .get_physical_device_memory_properties(physical)
-        };
         // SAFETY: the device was created with one queue in `queue_family`, so index 0 exists.
         let queue = unsafe { device.get_device_queue(queue_family, 0) };
 
@@ -232,7 +233,7 @@ impl VulkanDevice {
             name: chosen.name.clone(),
             device_type: chosen.device_type,
             properties,
-            memory_properties,
+            fill_mode_non_solid,
             device,
             queue_family,
             queue,

@@ -76,6 +76,10 @@ pub enum RenderError {
         #[source]
         source: gpu_allocator::AllocationError,
     },
+
+    /// Host-visible memory came without a host mapping, so it cannot be written or read.
+    #[error("host-visible memory is not mapped")]
+    NotMapped,
 }
 
 /// The device list of an error message: comma separated, or "(none)".

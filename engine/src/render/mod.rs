@@ -56,23 +56,27 @@
 //! shared::<walkedit_engine::render::GpuContext>();
 //! ```
 
+mod batches;
 mod camera;
 mod context;
+mod deletion;
 mod device;
 mod error;
+mod frames;
 mod frustum;
 mod guard;
 mod image;
 mod instance;
-mod memory;
 mod offscreen;
 mod pipeline;
 mod resource;
+mod scene;
 mod shaders;
 mod smoke;
 mod submit;
 mod validation;
 
+pub use batches::{FrameInput, SelectionDisplay, TRANSPARENT_ALPHA};
 pub use camera::{Camera, NEAR_PLANE};
 pub use context::{GpuContext, GpuOptions};
 pub use error::{RenderError, INSTALL_HINT};
@@ -82,5 +86,6 @@ pub use instance::{describe_devices, validation_layer_available};
 pub use offscreen::{
     key_light_direction, render_offscreen, FrameStats, OffscreenRenderer, CLEAR_COLOR,
 };
+pub use pipeline::InstanceFlags;
 pub use smoke::clear_and_read_back;
 pub use validation::{Validation, ValidationCounts};

@@ -1,34 +1,39 @@
-//! [`OffscreenRenderer`]: draws a [`WorldDb`] from a [`Camera`] into an offscreen image and
-//! reads it back ([`Image`]).
+//! [`OffscreenRenderer`]: draws a [`WorldDb`] from a [`Camera`] into an offscreen image, two
+//! frames in flight, and reads frames back ([`Image`]) when asked.
 //!
-//! Geometry is uploaded once, when the renderer is made: the meshes of all classes, then every
-//! structure piece (already in world coordinates), into one shared vertex buffer and one
-//! shared index buffer, each mesh at its own offsets. Every frame rebuilds the instance buffer
-//! from the database's instances, grouped by class in database order (model matrix, normal
-//! matrix, tint; structure pieces get the identity), leaving out what lies outside the view
-//! frustum ([`Frustum`], by `Instance::bounds`; a stopgap until the visibility system hands in
-//! the visible set; [`OffscreenRenderer::set_frustum_culling`]), and records one instanced indexed draw
-//! per mesh that has instances, with dynamic rendering into colour (`R8G8B8A8_UNORM`) and
-//! depth (`D32_SFLOAT`, reversed) targets. The colour image is then copied to a host buffer.
-//! One frame is in flight at a time: [`OffscreenRenderer::render`] waits for its fence, so the
-//! host may change every buffer between frames. The same frame rendered twice on the same
-//! device is byte-identical.
+//! Geometry. The meshes of all classes and every structure piece (already in world
+//! coordinates) live in one shared vertex buffer and one shared index buffer, each mesh at
+//! its own offsets; a CPU copy is kept so that [`OffscreenRenderer::add_class`] (the
+//! knapsack loading a new OBJ class) and [`OffscreenRenderer::replace_geometry`] can build
+//! bigger buffers. The old buffers may still be read by frames in flight, so they go into a
+//! deletion queue (`frames.rs`), never dropped under the GPU.
+//!
+//! Frames. Each frame builds its instance data from the database and a [`FrameInput`]
+//! (`batches.rs`: the visible set or frustum culling, highlight flags, the selection's display
+//! style) into its slot's instance buffer and records the scene pass (`scene.rs`) into colour
+//! (`R8G8B8A8_UNORM`) and depth (`D32_SFLOAT`, reversed) targets shared by both slots (the
+//! barriers order one frame's writes after the other's). [`OffscreenRenderer::submit_frame`]
+//! only submits: it waits for frame `N − 2`, not for the frame it submits.
+//! [`OffscreenRenderer::render_frame`] (and [`OffscreenRenderer::render`]) also copy the
+//! colour into a read-back buffer, wait for that frame's fence and return the pixels. The
+//! same frame rendered twice on the same device is byte-identical.
 
-use std::ops::Range;
+use std::time::Instant;
 
 use ash::vk;
-use glam::{Affine3A, Mat3, Vec3};
+use glam::Vec3;
+use gpu_allocator::MemoryLocation;
 
+use super::batches::{count, frame_batches, FrameInput, MeshTable};
 use super::camera::Camera;
 use super::context::GpuContext;
-use super::error::{RenderError, VkResultExt};
+use super::error::RenderError;
+use super::frames::FramesInFlight;
 use super::frustum::Frustum;
 use super::image::Image;
-use super::pipeline::{
-    MeshPipeline, PushConstants, COLOR_FORMAT, DEPTH_FORMAT, INSTANCE_FLOATS, VERTEX_FLOATS,
-};
+use super::pipeline::{MeshPipelines, PushConstants, COLOR_FORMAT, DEPTH_FORMAT, VERTEX_FLOATS};
 use super::resource::{copy_to_host_barrier, whole, whole_color_copy, HostBuffer, Image2d};
-use super::submit::submit_and_wait;
+use super::scene::{record_scene, to_attachment_barriers, AttachmentTarget, MeshRange, SceneDraws};
 use crate::database::WorldDb;
 use crate::geom::Aabb;
 use crate::mesh::MeshData;
@@ -49,15 +54,13 @@ const KEY_LIGHT: f32 = 0.65;
 /// Strength of the ambient light.
 const AMBIENT_LIGHT: f32 = 0.35;
 
-/// Where one mesh lies in the shared vertex and index buffers.
-#[derive(Clone, Copy, Debug)]
-struct MeshRange {
-    /// Its first index in the index buffer.
-    first_index: u32,
-    /// Its number of indices.
-    index_count: u32,
-    /// Its first vertex in the vertex buffer (added to each of its indices).
-    vertex_offset: i32,
+/// Whether the fragment shader must encode sRGB itself: the format stores what it is given.
+#[must_use]
+pub(crate) fn encode_in_shader(format: vk::Format) -> bool {
+    !matches!(
+        format,
+        vk::Format::R8G8B8A8_SRGB | vk::Format::B8G8R8A8_SRGB | vk::Format::A8B8G8R8_SRGB_PACK32
+    )
 }
 
 /// The colour and depth targets of one size, and the buffer the colour is read back into.
@@ -99,7 +102,7 @@ impl<'c> Target<'c> {
             ctx,
             u64::from(width) * u64::from(height) * 4,
             vk::BufferUsageFlags::TRANSFER_DST,
-            vk::MemoryPropertyFlags::HOST_CACHED,
+            MemoryLocation::GpuToCpu,
             "the readback buffer",
         )?;
         Ok(Self {
@@ -112,108 +115,175 @@ impl<'c> Target<'c> {
     }
 }
 
-/// What the last frame drew.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+/// What a frame drew, and what it cost.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct FrameStats {
     /// Instances drawn (structure pieces count one each).
     pub instances: u32,
-    /// Instances left out by frustum culling.
+    /// Instances and pieces left out by frustum culling (zero with a visible set).
     pub culled: u32,
     /// Instanced draw calls.
     pub draws: u32,
     /// Triangles drawn, over all instances.
     pub triangles: u64,
+    /// Host milliseconds spent building and uploading the instance data and recording.
+    pub cpu_ms: f64,
+    /// GPU milliseconds of the rendering pass (timestamps), of the newest frame known to be
+    /// complete: this frame after a read-back, else an earlier one; `None` on a device
+    /// without timestamps on its graphics queue, or before any frame completed.
+    pub gpu_ms: Option<f64>,
 }
 
-/// Renders a world offscreen; keeps the uploaded geometry, the targets and the instance
-/// buffer across frames. Borrows the context, so it is dropped (and its objects destroyed)
-/// before the context.
-pub struct OffscreenRenderer<'c> {
-    /// The context everything here was created on.
-    ctx: &'c GpuContext,
-    /// The targets of the last frame's size.
-    target: Option<Target<'c>>,
-    /// Per-instance data of the last frame (grown on demand).
-    instances: Option<HostBuffer<'c>>,
+/// The shared geometry: buffers and the CPU copy they were filled from.
+struct Geometry<'c> {
     /// All vertices: position, normal, colour.
     vertices: HostBuffer<'c>,
     /// All indices, each mesh's relative to its own first vertex.
     indices: HostBuffer<'c>,
-    /// The classes' meshes (one per class, in order), then the structure pieces'.
-    meshes: Vec<MeshRange>,
-    /// The number of classes of the world the geometry came from.
-    class_count: usize,
+    /// The CPU copy of the vertex data.
+    vertex_data: Vec<f32>,
+    /// The CPU copy of the index data.
+    index_data: Vec<u32>,
+    /// The mesh of each class.
+    classes: Vec<MeshRange>,
+    /// The mesh of each structure piece.
+    pieces: Vec<MeshRange>,
     /// The world bounds of each structure piece.
     piece_bounds: Vec<Aabb>,
-    /// Whether instances outside the view frustum are left out.
-    frustum_culling: bool,
-    /// What the last frame drew.
-    stats: FrameStats,
-    /// The lit-mesh pipeline.
-    pipeline: MeshPipeline<'c>,
 }
 
-impl std::fmt::Debug for OffscreenRenderer<'_> {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("OffscreenRenderer")
-            .field("meshes", &self.meshes.len())
-            .field("classes", &self.class_count)
-            .finish_non_exhaustive()
-    }
-}
-
-impl<'c> OffscreenRenderer<'c> {
-    /// Creates the pipeline and uploads the meshes of `db`'s classes and structure.
-    pub fn new(ctx: &'c GpuContext, db: &WorldDb) -> Result<Self, RenderError> {
-        let meshes: Vec<&MeshData> = db
-            .classes
-            .iter()
-            .map(|class| &class.mesh)
-            .chain(db.structure.pieces.iter().map(|piece| &piece.mesh))
-            .collect();
-        let (vertex_floats, index_data, ranges) = pack_meshes(&meshes)?;
-        let device = ctx.device();
-        let vertex_bytes = floats_to_bytes(&vertex_floats);
-        let index_bytes: Vec<u8> = index_data.iter().flat_map(|i| i.to_le_bytes()).collect();
-        let vertices = HostBuffer::new(
-            ctx,
-            vertex_bytes.len() as u64,
-            vk::BufferUsageFlags::VERTEX_BUFFER,
-            vk::MemoryPropertyFlags::DEVICE_LOCAL,
-            "the vertex buffer",
-        )?;
-        vertices.write(device, &vertex_bytes)?;
-        let indices = HostBuffer::new(
-            ctx,
-            index_bytes.len() as u64,
-            vk::BufferUsageFlags::INDEX_BUFFER,
-            vk::MemoryPropertyFlags::DEVICE_LOCAL,
-            "the index buffer",
-        )?;
-        indices.write(device, &index_bytes)?;
-        let pipeline = MeshPipeline::new(ctx)?;
+impl<'c> Geometry<'c> {
+    /// Uploads the classes and structure of `db`.
+    fn new(ctx: &'c GpuContext, db: &WorldDb) -> Result<Self, RenderError> {
+        let (mut vertex_data, mut index_data) = (Vec::new(), Vec::new());
+        let class_meshes: Vec<&MeshData> = db.classes.iter().map(|c| &c.mesh).collect();
+        let classes = append_meshes(&mut vertex_data, &mut index_data, &class_meshes)?;
+        let piece_meshes: Vec<&MeshData> = db.structure.pieces.iter().map(|p| &p.mesh).collect();
+        let pieces = append_meshes(&mut vertex_data, &mut index_data, &piece_meshes)?;
+        let (vertices, indices) = upload(ctx, &vertex_data, &index_data)?;
         Ok(Self {
-            ctx,
-            target: None,
-            instances: None,
             vertices,
             indices,
-            meshes: ranges,
-            class_count: db.classes.len(),
+            vertex_data,
+            index_data,
+            classes,
+            pieces,
             piece_bounds: db
                 .structure
                 .pieces
                 .iter()
                 .map(|p| p.mesh.bounds())
                 .collect(),
+        })
+    }
+
+    /// The meshes as the batches see them.
+    fn table(&self) -> MeshTable<'_> {
+        MeshTable {
+            classes: &self.classes,
+            pieces: &self.pieces,
+            piece_bounds: &self.piece_bounds,
+        }
+    }
+}
+
+/// New vertex and index buffers holding `vertex_data` and `index_data`.
+fn upload<'c>(
+    ctx: &'c GpuContext,
+    vertex_data: &[f32],
+    index_data: &[u32],
+) -> Result<(HostBuffer<'c>, HostBuffer<'c>), RenderError> {
+    let vertex_bytes: Vec<u8> = vertex_data.iter().flat_map(|f| f.to_le_bytes()).collect();
+    let index_bytes: Vec<u8> = index_data.iter().flat_map(|i| i.to_le_bytes()).collect();
+    let mut vertices = HostBuffer::new(
+        ctx,
+        vertex_bytes.len() as u64,
+        vk::BufferUsageFlags::VERTEX_BUFFER,
+        MemoryLocation::CpuToGpu,
+        "the vertex buffer",
+    )?;
+    vertices.write(&vertex_bytes)?;
+    let mut indices = HostBuffer::new(
+        ctx,
+        index_bytes.len() as u64,
+        vk::BufferUsageFlags::INDEX_BUFFER,
+        MemoryLocation::CpuToGpu,
+        "the index buffer",
+    )?;
+    indices.write(&index_bytes)?;
+    Ok((vertices, indices))
+}
+
+/// Renders a world offscreen with two frames in flight; keeps the uploaded geometry, the
+/// targets and the frame slots across frames. Borrows the context, so it is dropped (after
+/// waiting for its frames) before the context.
+pub struct OffscreenRenderer<'c> {
+    /// The context everything here was created on.
+    ctx: &'c GpuContext,
+    /// The two frame slots (command buffers, fences, instance buffers, deletion queues).
+    frames: FramesInFlight<'c>,
+    /// The targets of the last frame's size.
+    target: Option<Target<'c>>,
+    /// The shared vertex and index buffers.
+    geometry: Geometry<'c>,
+    /// Whether instances outside the view frustum are left out (without a visible set).
+    frustum_culling: bool,
+    /// What the last frame drew.
+    stats: FrameStats,
+    /// The mesh pipelines, one set per colour format asked for.
+    pipelines: Vec<MeshPipelines<'c>>,
+}
+
+impl std::fmt::Debug for OffscreenRenderer<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("OffscreenRenderer")
+            .field("classes", &self.geometry.classes.len())
+            .field("pieces", &self.geometry.pieces.len())
+            .field("frames", &self.frames.submitted())
+            .finish_non_exhaustive()
+    }
+}
+
+impl Drop for OffscreenRenderer<'_> {
+    fn drop(&mut self) {
+        // Every frame must be complete before the buffers, targets and pipelines go.
+        if let Err(e) = self.frames.wait_all() {
+            eprintln!("walkedit: waiting for the last frames failed: {e}");
+            // SAFETY: the device is live; waiting has no other precondition.
+            let _ = unsafe { self.ctx.device().device_wait_idle() };
+        }
+    }
+}
+
+/// Where a submitted frame's colour goes after the pass.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Readback {
+    /// Stays in the colour target.
+    No,
+    /// Copied into the read-back buffer.
+    Yes,
+}
+
+impl<'c> OffscreenRenderer<'c> {
+    /// Creates the pipelines and frame slots and uploads the meshes of `db`'s classes and
+    /// structure.
+    pub fn new(ctx: &'c GpuContext, db: &WorldDb) -> Result<Self, RenderError> {
+        let geometry = Geometry::new(ctx, db)?;
+        let pipelines = vec![MeshPipelines::new(ctx, COLOR_FORMAT)?];
+        let frames = FramesInFlight::new(ctx)?;
+        Ok(Self {
+            ctx,
+            frames,
+            target: None,
+            geometry,
             frustum_culling: true,
             stats: FrameStats::default(),
-            pipeline,
+            pipelines,
         })
     }
 
     /// Turns frustum culling on (the default) or off. Either way the frame is the same; off
-    /// draws every instance.
+    /// draws every instance (when no visible set is given).
     pub fn set_frustum_culling(&mut self, on: bool) {
         self.frustum_culling = on;
     }
@@ -224,8 +294,65 @@ impl<'c> OffscreenRenderer<'c> {
         self.stats
     }
 
+    /// Frames submitted so far.
+    #[must_use]
+    pub fn frames_submitted(&self) -> u64 {
+        self.frames.submitted()
+    }
+
+    /// Resources waiting in the frames' deletion queues for the frames that may use them.
+    #[must_use]
+    pub fn pending_deletions(&self) -> usize {
+        self.frames.pending_deletions()
+    }
+
+    /// Whether [`super::SelectionDisplay::Wireframe`] draws lines on this device (else the
+    /// selection is drawn solid).
+    #[must_use]
+    pub fn wireframe_supported(&self) -> bool {
+        self.ctx.wireframe_supported()
+    }
+
+    /// Whether frames are timed on the GPU ([`FrameStats::gpu_ms`]).
+    #[must_use]
+    pub fn gpu_timed(&self) -> bool {
+        self.frames.timed()
+    }
+
+    /// Adds the mesh of a new class (the next class index, returned): the shared buffers are
+    /// rebuilt bigger, the old ones retired until the frames in flight are done with them.
+    pub fn add_class(&mut self, mesh: &MeshData) -> Result<usize, RenderError> {
+        let (mut vertex_data, mut index_data) = (
+            self.geometry.vertex_data.clone(),
+            self.geometry.index_data.clone(),
+        );
+        let range = append_meshes(&mut vertex_data, &mut index_data, &[mesh])?;
+        let (vertices, indices) = upload(self.ctx, &vertex_data, &index_data)?;
+        let old_vertices = std::mem::replace(&mut self.geometry.vertices, vertices);
+        let old_indices = std::mem::replace(&mut self.geometry.indices, indices);
+        self.frames.retire((old_vertices, old_indices));
+        self.geometry.vertex_data = vertex_data;
+        self.geometry.index_data = index_data;
+        self.geometry.classes.extend(range);
+        Ok(self.geometry.classes.len() - 1)
+    }
+
+    /// Replaces all geometry by `db`'s classes and structure (after structure editing); the
+    /// old buffers are retired until the frames in flight are done with them.
+    pub fn replace_geometry(&mut self, db: &WorldDb) -> Result<(), RenderError> {
+        let geometry = Geometry::new(self.ctx, db)?;
+        let old = std::mem::replace(&mut self.geometry, geometry);
+        self.frames.retire(old);
+        Ok(())
+    }
+
+    /// Waits for every frame in flight and empties the deletion queues.
+    pub fn wait_idle(&mut self) -> Result<(), RenderError> {
+        self.frames.wait_all()
+    }
+
     /// Renders `db` (the world this renderer was made for, its instances as they are now)
-    /// from `camera` into a `width`×`height` image and reads it back.
+    /// from `camera` into a `width`×`height` image and reads it back; nothing selected.
     pub fn render(
         &mut self,
         db: &WorldDb,
@@ -233,99 +360,254 @@ impl<'c> OffscreenRenderer<'c> {
         width: u32,
         height: u32,
     ) -> Result<Image, RenderError> {
-        let ctx = self.ctx;
-        let max = ctx.limits().max_image_dimension2_d;
+        self.render_frame(db, camera, width, height, &FrameInput::default())
+    }
+
+    /// Renders a frame with `input` (visible set, selection, hover, selection display),
+    /// waits for it and reads it back.
+    pub fn render_frame(
+        &mut self,
+        db: &WorldDb,
+        camera: &Camera,
+        width: u32,
+        height: u32,
+        input: &FrameInput<'_>,
+    ) -> Result<Image, RenderError> {
+        let frame = self.submit(db, camera, width, height, input, Readback::Yes)?;
+        self.frames.wait_for(frame)?;
+        self.stats.gpu_ms = self.gpu_ms();
+        let target = self.target.as_ref().expect("made by the frame");
+        let pixels = target.readback.read(width as usize * height as usize * 4)?;
+        Ok(Image {
+            width,
+            height,
+            pixels,
+        })
+    }
+
+    /// Submits a frame with `input` without waiting for it (the benchmark's and the
+    /// window's path): waits only for the frame two before it. Returns the frame's number.
+    pub fn submit_frame(
+        &mut self,
+        db: &WorldDb,
+        camera: &Camera,
+        width: u32,
+        height: u32,
+        input: &FrameInput<'_>,
+    ) -> Result<u64, RenderError> {
+        self.submit(db, camera, width, height, input, Readback::No)
+    }
+
+    /// The GPU time of the newest complete frame, in milliseconds.
+    fn gpu_ms(&self) -> Option<f64> {
+        self.frames
+            .last_gpu_time()
+            .map(|t| t.as_secs_f64() * 1000.0)
+    }
+
+    /// Checks the size and the world against the renderer's geometry.
+    fn check(&self, db: &WorldDb, width: u32, height: u32) -> Result<(), RenderError> {
+        let max = self.ctx.limits().max_image_dimension2_d;
         if width == 0 || height == 0 || width > max || height > max {
             return Err(RenderError::ImageSize { width, height, max });
         }
-        if db.classes.len() != self.class_count
-            || db.structure.pieces.len() + self.class_count != self.meshes.len()
-        {
+        let (classes, pieces) = (self.geometry.classes.len(), self.geometry.pieces.len());
+        if db.classes.len() != classes || db.structure.pieces.len() != pieces {
             return Err(RenderError::Geometry(format!(
-                "the renderer was made for {} classes and {} structure pieces, the world has {} and {}",
-                self.class_count,
-                self.meshes.len() - self.class_count,
+                "the renderer has {classes} classes and {pieces} structure pieces, the world has {} and {}",
                 db.classes.len(),
                 db.structure.pieces.len()
             )));
         }
+        Ok(())
+    }
+
+    /// Builds, records and submits one frame into the offscreen targets.
+    fn submit(
+        &mut self,
+        db: &WorldDb,
+        camera: &Camera,
+        width: u32,
+        height: u32,
+        input: &FrameInput<'_>,
+        readback: Readback,
+    ) -> Result<u64, RenderError> {
+        self.check(db, width, height)?;
+        let started = Instant::now();
+        let ctx = self.ctx;
         let view_proj = camera.view_projection(width as f32 / height as f32);
         let frustum = self
             .frustum_culling
             .then(|| Frustum::from_view_projection(&view_proj));
-        let FrameInstances {
-            floats,
-            batches,
-            culled,
-        } = instance_data(db, &self.piece_bounds, frustum.as_ref())?;
-        let instance_bytes = floats_to_bytes(&floats);
-        let needed = instance_bytes.len() as u64;
-        if self.instances.as_ref().is_none_or(|b| b.size() < needed) {
-            // Dropping the old buffer is safe: no frame is in flight between calls.
-            self.instances = None;
-            self.instances = Some(HostBuffer::new(
-                ctx,
-                needed.next_power_of_two(),
-                vk::BufferUsageFlags::VERTEX_BUFFER,
-                vk::MemoryPropertyFlags::DEVICE_LOCAL,
-                "the instance buffer",
-            )?);
-        }
-        let instances = self.instances.as_ref().expect("made just above");
-        instances.write(ctx.device(), &instance_bytes)?;
-
+        let batches = frame_batches(
+            db,
+            self.geometry.table(),
+            input,
+            frustum.as_ref(),
+            ctx.wireframe_supported(),
+        )?;
         if self
             .target
             .as_ref()
             .is_none_or(|t| (t.width, t.height) != (width, height))
         {
-            self.target = None;
-            self.target = Some(Target::new(ctx, width, height)?);
+            let target = Target::new(ctx, width, height)?;
+            if let Some(old) = self.target.replace(target) {
+                self.frames.retire(old);
+            }
         }
         let target = self.target.as_ref().expect("made just above");
+        let (color, depth, readback_buffer) = (
+            target.color.image(),
+            target.depth.image(),
+            target.readback.handle(),
+        );
+        let attachments = AttachmentTarget {
+            color_view: target.color.view(),
+            color_format: COLOR_FORMAT,
+            depth_view: target.depth.view(),
+            extent: vk::Extent2D { width, height },
+        };
         let push = PushConstants {
             view_proj,
             eye: camera.eye,
             light_dir: key_light_direction(),
             key: KEY_LIGHT,
             ambient: AMBIENT_LIGHT,
+            encode_srgb: encode_in_shader(COLOR_FORMAT),
         };
-        let draws: Vec<(MeshRange, Range<u32>)> = self
-            .meshes
-            .iter()
-            .zip(batches)
-            .filter(|(mesh, batch)| mesh.index_count > 0 && !batch.is_empty())
-            .map(|(mesh, batch)| (*mesh, batch))
-            .collect();
-        self.stats = FrameStats {
-            instances: draws.iter().map(|(_, b)| b.len() as u32).sum(),
-            culled,
-            draws: draws.len() as u32,
-            triangles: draws
-                .iter()
-                .map(|(m, b)| u64::from(m.index_count / 3) * b.len() as u64)
-                .sum(),
-        };
-        let frame = Frame {
-            target,
-            pipeline: &self.pipeline,
-            vertices: self.vertices.handle(),
-            indices: self.indices.handle(),
+        let (vertices, indices) = (
+            self.geometry.vertices.handle(),
+            self.geometry.indices.handle(),
+        );
+        let pipelines = &self.pipelines[0];
+        let device = ctx.device();
+
+        let (slot, cmd) = self.frames.begin()?;
+        let bytes = batches.bytes();
+        let needed = bytes.len() as u64;
+        if slot.instances.as_ref().is_none_or(|b| b.size() < needed) {
+            // The slot's previous frame is complete (`begin` waited): the old buffer is idle.
+            slot.instances = None;
+            slot.instances = Some(HostBuffer::new(
+                ctx,
+                needed.next_power_of_two(),
+                vk::BufferUsageFlags::VERTEX_BUFFER,
+                MemoryLocation::CpuToGpu,
+                "the instance buffer",
+            )?);
+        }
+        let instances = slot.instances.as_mut().expect("made just above");
+        instances.write(&bytes)?;
+        let scene = SceneDraws {
+            pipelines,
+            vertices,
+            indices,
             instances: instances.handle(),
             push,
-            draws: &draws,
+            passes: &batches.passes,
         };
-        // SAFETY: everything the frame's commands use (target, pipeline, buffers) is owned by
-        // `self` or borrowed by `frame` and outlives the call.
-        unsafe { submit_and_wait(ctx, |cmd| record(ctx.device(), cmd, &frame)) }?;
-        let pixels = target
-            .readback
-            .read(ctx.device(), width as usize * height as usize * 4)?;
-        Ok(Image {
-            width,
-            height,
-            pixels,
-        })
+        let to_attachments = to_attachment_barriers(color, depth);
+        // SAFETY: `cmd` records (begun by `begin`) outside a pass; the barriers name live
+        // images of this renderer, whole.
+        unsafe {
+            device.cmd_pipeline_barrier2(
+                cmd,
+                &vk::DependencyInfo::default().image_memory_barriers(&to_attachments),
+            );
+        }
+        // SAFETY: the barriers above put the views' images into the attachment layouts; the
+        // pipelines were made for COLOR_FORMAT; the draws lie inside the buffers
+        // (`append_meshes`, `frame_batches`, the instance buffer sized to the data); the
+        // buffers, targets and pipelines outlive the frame (owned by the renderer, which
+        // waits on drop, or retired into a deletion queue when replaced).
+        unsafe { record_scene(device, cmd, &attachments, &scene, &mut |_| {}) };
+        if readback == Readback::Yes {
+            // SAFETY: as above; the copy region lies inside the image and the buffer.
+            unsafe { record_copy(device, cmd, color, readback_buffer, width, height) };
+        }
+        // SAFETY: see the records above; the slot owns the instance buffer until it is
+        // reused, after its fence.
+        let frame =
+            unsafe { self.frames.submit(&[], &[]) }.inspect_err(|_| self.frames.abandon())?;
+        let (instances_drawn, triangles) = batches
+            .passes
+            .iter()
+            .map(|(_, draws)| count(draws))
+            .fold((0, 0), |(i, t), (a, b)| (i + a, t + b));
+        self.stats = FrameStats {
+            instances: instances_drawn,
+            culled: batches.culled,
+            draws: batches.passes.iter().map(|(_, d)| d.len() as u32).sum(),
+            triangles,
+            cpu_ms: started.elapsed().as_secs_f64() * 1000.0,
+            gpu_ms: self.gpu_ms(),
+        };
+        Ok(frame)
+    }
+}
+
+/// Records the copy of the colour target into the read-back buffer and the barriers around
+/// it (to the copy, and from the copy to host reads after the fence).
+///
+/// # Safety
+///
+/// `cmd` records outside a pass; `color` is the renderer's colour target of
+/// `width`×`height` in `COLOR_ATTACHMENT_OPTIMAL` after the scene pass, `buffer` its read-back
+/// buffer of `width * height * 4` bytes.
+unsafe fn record_copy(
+    device: &ash::Device,
+    cmd: vk::CommandBuffer,
+    color: vk::Image,
+    buffer: vk::Buffer,
+    width: u32,
+    height: u32,
+) {
+    type S = vk::PipelineStageFlags2;
+    type A = vk::AccessFlags2;
+    let to_copy = [vk::ImageMemoryBarrier2::default()
+        .src_stage_mask(S::COLOR_ATTACHMENT_OUTPUT)
+        .src_access_mask(A::COLOR_ATTACHMENT_WRITE)
+        .dst_stage_mask(S::COPY)
+        .dst_access_mask(A::TRANSFER_READ)
+        .old_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+        .new_layout(vk::ImageLayout::TRANSFER_SRC_OPTIMAL)
+        .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+        .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+        .image(color)
+        .subresource_range(whole(vk::ImageAspectFlags::COLOR))];
+    // The previous read-back's copy wrote the buffer too (read by the host since).
+    let buffer_before = [vk::BufferMemoryBarrier2::default()
+        .src_stage_mask(S::COPY)
+        .src_access_mask(A::TRANSFER_WRITE)
+        .dst_stage_mask(S::COPY)
+        .dst_access_mask(A::TRANSFER_WRITE)
+        .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+        .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+        .buffer(buffer)
+        .offset(0)
+        .size(vk::WHOLE_SIZE)];
+    let to_host = [copy_to_host_barrier(buffer)];
+    let region = whole_color_copy(width, height);
+    // SAFETY: this function's contract; the layouts follow the barriers.
+    unsafe {
+        device.cmd_pipeline_barrier2(
+            cmd,
+            &vk::DependencyInfo::default()
+                .image_memory_barriers(&to_copy)
+                .buffer_memory_barriers(&buffer_before),
+        );
+        device.cmd_copy_image_to_buffer(
+            cmd,
+            color,
+            vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+            buffer,
+            &[region],
+        );
+        device.cmd_pipeline_barrier2(
+            cmd,
+            &vk::DependencyInfo::default().buffer_memory_barriers(&to_host),
+        );
     }
 }
 
@@ -341,29 +623,21 @@ pub fn render_offscreen(
     OffscreenRenderer::new(ctx, db)?.render(db, camera, width, height)
 }
 
-/// The bytes of `floats`, little-endian (the GPU's byte order on every supported host).
-fn floats_to_bytes(floats: &[f32]) -> Vec<u8> {
-    floats.iter().flat_map(|f| f.to_le_bytes()).collect()
-}
-
-/// Interleaved vertices, indices and each mesh's range in them.
-type Packed = (Vec<f32>, Vec<u32>, Vec<MeshRange>);
-
-/// Packs `meshes` into one vertex and one index array.
-fn pack_meshes(meshes: &[&MeshData]) -> Result<Packed, RenderError> {
-    let vertex_count: usize = meshes.iter().map(|m| m.positions.len()).sum();
-    let index_count: usize = meshes.iter().map(|m| m.indices.len()).sum();
-    let too_large = || {
-        RenderError::Geometry(format!(
-            "{vertex_count} vertices and {index_count} indices exceed 32-bit offsets"
-        ))
-    };
+/// Appends `meshes` to the interleaved vertex and index arrays; returns each mesh's range.
+/// On error (a malformed mesh, or 32-bit offsets exceeded) the arrays are unchanged.
+fn append_meshes(
+    vertices: &mut Vec<f32>,
+    indices: &mut Vec<u32>,
+    meshes: &[&MeshData],
+) -> Result<Vec<MeshRange>, RenderError> {
+    let vertex_count: usize =
+        vertices.len() / VERTEX_FLOATS + meshes.iter().map(|m| m.positions.len()).sum::<usize>();
+    let index_count: usize = indices.len() + meshes.iter().map(|m| m.indices.len()).sum::<usize>();
     if i32::try_from(vertex_count).is_err() || u32::try_from(index_count).is_err() {
-        return Err(too_large());
+        return Err(RenderError::Geometry(format!(
+            "{vertex_count} vertices and {index_count} indices exceed 32-bit offsets"
+        )));
     }
-    let mut vertices = Vec::with_capacity(vertex_count * VERTEX_FLOATS);
-    let mut indices = Vec::with_capacity(index_count);
-    let mut ranges = Vec::with_capacity(meshes.len());
     for (number, mesh) in meshes.iter().enumerate() {
         let n = mesh.positions.len();
         if mesh.normals.len() != n || mesh.colors.len() != n {
@@ -378,6 +652,11 @@ fn pack_meshes(meshes: &[&MeshData]) -> Result<Packed, RenderError> {
                 "mesh {number} has index {bad} but only {n} vertices"
             )));
         }
+    }
+    vertices.reserve(vertex_count * VERTEX_FLOATS - vertices.len());
+    indices.reserve(index_count - indices.len());
+    let mut ranges = Vec::with_capacity(meshes.len());
+    for mesh in meshes {
         ranges.push(MeshRange {
             first_index: indices.len() as u32,
             index_count: mesh.indices.len() as u32,
@@ -390,275 +669,5 @@ fn pack_meshes(meshes: &[&MeshData]) -> Result<Packed, RenderError> {
         }
         indices.extend_from_slice(&mesh.indices);
     }
-    Ok((vertices, indices, ranges))
-}
-
-/// Appends an instance's model matrix, normal matrix and tint to `out`.
-fn push_instance(out: &mut Vec<f32>, placement: &Affine3A, tint: [f32; 4]) {
-    let linear = Mat3::from(placement.matrix3);
-    let normal = if linear.determinant().abs() > f32::MIN_POSITIVE {
-        linear.inverse().transpose()
-    } else {
-        linear
-    };
-    out.extend_from_slice(&glam::Mat4::from(*placement).to_cols_array());
-    for column in [normal.x_axis, normal.y_axis, normal.z_axis] {
-        out.extend_from_slice(&column.extend(0.0).to_array());
-    }
-    out.extend_from_slice(&tint);
-}
-
-/// The instances of one frame.
-struct FrameInstances {
-    /// Their data, [`INSTANCE_FLOATS`] each.
-    floats: Vec<f32>,
-    /// For each mesh (classes, then structure pieces) the range of its instances.
-    batches: Vec<Range<u32>>,
-    /// How many the frustum left out.
-    culled: u32,
-}
-
-/// The instance data of a frame; for each mesh (classes, then the structure pieces with
-/// `piece_bounds`) the range of its instances in it; and how many instances `frustum` culled.
-fn instance_data(
-    db: &WorldDb,
-    piece_bounds: &[Aabb],
-    frustum: Option<&Frustum>,
-) -> Result<FrameInstances, RenderError> {
-    let classes = db.classes.len();
-    let visible = |bounds: &Aabb| frustum.is_none_or(|f| f.intersects(bounds));
-    let mut by_class: Vec<Vec<usize>> = vec![Vec::new(); classes];
-    let mut culled = 0u32;
-    for (index, instance) in db.instances.iter().enumerate() {
-        let list = by_class.get_mut(instance.class).ok_or_else(|| {
-            RenderError::Geometry(format!(
-                "instance {:?} is of class {} but the world has {classes} classes",
-                instance.name, instance.class
-            ))
-        })?;
-        if visible(&instance.bounds) {
-            list.push(index);
-        } else {
-            culled += 1;
-        }
-    }
-    let total = db.instances.len() + piece_bounds.len();
-    if u32::try_from(total).is_err() {
-        return Err(RenderError::Geometry(format!("{total} instances")));
-    }
-    let mut floats = Vec::with_capacity(total * INSTANCE_FLOATS);
-    let mut batches = Vec::with_capacity(classes + piece_bounds.len());
-    let white = [1.0; 4];
-    for list in &by_class {
-        let first = (floats.len() / INSTANCE_FLOATS) as u32;
-        for &index in list {
-            push_instance(&mut floats, &db.instances[index].placement, white);
-        }
-        batches.push(first..first + list.len() as u32);
-    }
-    for bounds in piece_bounds {
-        let first = (floats.len() / INSTANCE_FLOATS) as u32;
-        if visible(bounds) {
-            push_instance(&mut floats, &Affine3A::IDENTITY, white);
-            batches.push(first..first + 1);
-        } else {
-            culled += 1;
-            batches.push(first..first);
-        }
-    }
-    Ok(FrameInstances {
-        floats,
-        batches,
-        culled,
-    })
-}
-
-/// What one frame draws and where.
-struct Frame<'a, 'c> {
-    /// The targets and readback buffer.
-    target: &'a Target<'c>,
-    /// The mesh pipeline.
-    pipeline: &'a MeshPipeline<'c>,
-    /// The shared vertex buffer.
-    vertices: vk::Buffer,
-    /// The shared index buffer.
-    indices: vk::Buffer,
-    /// This frame's instance buffer.
-    instances: vk::Buffer,
-    /// Camera and light.
-    push: PushConstants,
-    /// One instanced draw per mesh: its range and its instances.
-    draws: &'a [(MeshRange, Range<u32>)],
-}
-
-/// Records the frame: layout transitions, the rendering pass with its draws, the copy of the
-/// colour image into the readback buffer.
-fn record(
-    device: &ash::Device,
-    cmd: vk::CommandBuffer,
-    frame: &Frame<'_, '_>,
-) -> Result<(), RenderError> {
-    type S = vk::PipelineStageFlags2;
-    type A = vk::AccessFlags2;
-    type L = vk::ImageLayout;
-    let target = frame.target;
-    let (width, height) = (target.width, target.height);
-    let color_range = whole(vk::ImageAspectFlags::COLOR);
-    let depth_range = whole(vk::ImageAspectFlags::DEPTH);
-    let barrier = |image, range, src_stage, src_access, dst_stage, dst_access, old, new| {
-        vk::ImageMemoryBarrier2::default()
-            .src_stage_mask(src_stage)
-            .src_access_mask(src_access)
-            .dst_stage_mask(dst_stage)
-            .dst_access_mask(dst_access)
-            .old_layout(old)
-            .new_layout(new)
-            .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-            .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-            .image(image)
-            .subresource_range(range)
-    };
-    // The previous frame's copy read the colour image and its tests wrote depth: both are
-    // discarded (UNDEFINED), but the writes must not overtake those accesses.
-    let to_attachments = [
-        barrier(
-            target.color.image(),
-            color_range,
-            S::COPY,
-            A::NONE,
-            S::COLOR_ATTACHMENT_OUTPUT,
-            A::COLOR_ATTACHMENT_WRITE,
-            L::UNDEFINED,
-            L::COLOR_ATTACHMENT_OPTIMAL,
-        ),
-        barrier(
-            target.depth.image(),
-            depth_range,
-            S::EARLY_FRAGMENT_TESTS | S::LATE_FRAGMENT_TESTS,
-            A::DEPTH_STENCIL_ATTACHMENT_WRITE,
-            S::EARLY_FRAGMENT_TESTS | S::LATE_FRAGMENT_TESTS,
-            A::DEPTH_STENCIL_ATTACHMENT_READ | A::DEPTH_STENCIL_ATTACHMENT_WRITE,
-            L::UNDEFINED,
-            L::DEPTH_ATTACHMENT_OPTIMAL,
-        ),
-    ];
-    let to_copy = [barrier(
-        target.color.image(),
-        color_range,
-        S::COLOR_ATTACHMENT_OUTPUT,
-        A::COLOR_ATTACHMENT_WRITE,
-        S::COPY,
-        A::TRANSFER_READ,
-        L::COLOR_ATTACHMENT_OPTIMAL,
-        L::TRANSFER_SRC_OPTIMAL,
-    )];
-    let to_host = [copy_to_host_barrier(target.readback.handle())];
-
-    let clear = CLEAR_COLOR.map(|c| f32::from(c) / 255.0);
-    let color_attachments = [vk::RenderingAttachmentInfo::default()
-        .image_view(target.color.view())
-        .image_layout(L::COLOR_ATTACHMENT_OPTIMAL)
-        .load_op(vk::AttachmentLoadOp::CLEAR)
-        .store_op(vk::AttachmentStoreOp::STORE)
-        .clear_value(vk::ClearValue {
-            color: vk::ClearColorValue { float32: clear },
-        })];
-    let depth_attachment = vk::RenderingAttachmentInfo::default()
-        .image_view(target.depth.view())
-        .image_layout(L::DEPTH_ATTACHMENT_OPTIMAL)
-        .load_op(vk::AttachmentLoadOp::CLEAR)
-        .store_op(vk::AttachmentStoreOp::DONT_CARE)
-        .clear_value(vk::ClearValue {
-            // Reversed depth: 0 is infinitely far.
-            depth_stencil: vk::ClearDepthStencilValue {
-                depth: 0.0,
-                stencil: 0,
-            },
-        });
-    let area = vk::Rect2D {
-        offset: vk::Offset2D::default(),
-        extent: vk::Extent2D { width, height },
-    };
-    let rendering = vk::RenderingInfo::default()
-        .render_area(area)
-        .layer_count(1)
-        .color_attachments(&color_attachments)
-        .depth_attachment(&depth_attachment);
-    let viewport = vk::Viewport {
-        x: 0.0,
-        y: 0.0,
-        width: width as f32,
-        height: height as f32,
-        min_depth: 0.0,
-        max_depth: 1.0,
-    };
-    let region = whole_color_copy(width, height);
-    let push = frame.push.to_bytes();
-    let begin =
-        vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
-    // SAFETY: `cmd` was freshly allocated from a pool of this device (initial state; the pool
-    // is externally synchronised because `GpuContext` is not `Sync`). Every image, view and
-    // buffer is live, bound to memory and created with the usage its command needs
-    // (colour/depth attachment and transfer source; vertex, index and transfer destination
-    // buffers); the layouts follow the barriers; the pipeline was made for these attachment
-    // formats with dynamic viewport and scissor, both set before drawing; the push constants
-    // are the layout's 112 bytes for both stages; each draw's index range and vertex offset
-    // lie inside the shared buffers (`pack_meshes`) and its instance range inside the
-    // instance buffer (`instance_data`); the copy region lies inside image and buffer.
-    unsafe {
-        device
-            .begin_command_buffer(cmd, &begin)
-            .vk("vkBeginCommandBuffer")?;
-        device.cmd_pipeline_barrier2(
-            cmd,
-            &vk::DependencyInfo::default().image_memory_barriers(&to_attachments),
-        );
-        device.cmd_begin_rendering(cmd, &rendering);
-        device.cmd_bind_pipeline(
-            cmd,
-            vk::PipelineBindPoint::GRAPHICS,
-            frame.pipeline.handle(),
-        );
-        device.cmd_set_viewport(cmd, 0, &[viewport]);
-        device.cmd_set_scissor(cmd, 0, &[area]);
-        device.cmd_push_constants(
-            cmd,
-            frame.pipeline.layout(),
-            vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT,
-            0,
-            &push,
-        );
-        if !frame.draws.is_empty() {
-            device.cmd_bind_vertex_buffers(cmd, 0, &[frame.vertices, frame.instances], &[0, 0]);
-            device.cmd_bind_index_buffer(cmd, frame.indices, 0, vk::IndexType::UINT32);
-            for (mesh, instances) in frame.draws {
-                device.cmd_draw_indexed(
-                    cmd,
-                    mesh.index_count,
-                    instances.end - instances.start,
-                    mesh.first_index,
-                    mesh.vertex_offset,
-                    instances.start,
-                );
-            }
-        }
-        device.cmd_end_rendering(cmd);
-        device.cmd_pipeline_barrier2(
-            cmd,
-            &vk::DependencyInfo::default().image_memory_barriers(&to_copy),
-        );
-        device.cmd_copy_image_to_buffer(
-            cmd,
-            target.color.image(),
-            L::TRANSFER_SRC_OPTIMAL,
-            target.readback.handle(),
-            &[region],
-        );
-        device.cmd_pipeline_barrier2(
-            cmd,
-            &vk::DependencyInfo::default().buffer_memory_barriers(&to_host),
-        );
-        device.end_command_buffer(cmd).vk("vkEndCommandBuffer")?;
-    }
-    Ok(())
+    Ok(ranges)
 }

@@ -1,5 +1,12 @@
-//! The graphics pipeline for lit opaque meshes (`shaders/mesh.{vert,frag}`), for dynamic
-//! rendering into an `R8G8B8A8_UNORM` colour and a `D32_SFLOAT` depth attachment.
+//! The graphics pipelines for lit meshes (`shaders/mesh.{vert,frag}`), for dynamic rendering
+//! into a colour attachment of a given format (`R8G8B8A8_UNORM` offscreen, the swapchain's
+//! `B8G8R8A8_SRGB`/`_UNORM` in a window) and a `D32_SFLOAT` depth attachment.
+//!
+//! [`MeshPipelines`] holds, for one colour format, one layout and the pipelines of the three
+//! [`MeshStyle`]s: opaque (everything, and the selection shown solid), transparent (the
+//! selection drawn after the opaque meshes, alpha blended, depth tested but not written) and
+//! wireframe (the selection as lines: `polygonMode LINE`, made only when the device enabled
+//! `fillModeNonSolid`). All share the vertex layout and the push constants.
 //!
 //! Fixed choices: triangle lists; **no back-face culling** (class meshes are wound outward,
 //! but OBJ models in the wild are not always, and structure faces are seen from both sides:
@@ -14,7 +21,7 @@ use super::error::{RenderError, VkResultExt};
 use super::guard::Owned;
 use super::shaders;
 
-/// The colour attachment's format.
+/// The offscreen colour attachment's format.
 pub(crate) const COLOR_FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
 
 /// The depth attachment's format.
@@ -23,8 +30,50 @@ pub(crate) const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
 /// Floats per vertex: position, normal, colour.
 pub(crate) const VERTEX_FLOATS: usize = 9;
 
-/// Floats per instance: model matrix (16), normal matrix as three vec4 columns (12), tint (4).
-pub(crate) const INSTANCE_FLOATS: usize = 32;
+/// Words (4 bytes) per instance: model matrix (16 floats), normal matrix as three vec4
+/// columns (12), tint (4, alpha used by the transparent style), highlight flags (one `u32`,
+/// [`InstanceFlags`]) and three words of padding.
+pub(crate) const INSTANCE_FLOATS: usize = 36;
+
+/// Per-instance highlight flags, mirrored by the `FLAG_*` constants of the shaders.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub struct InstanceFlags(pub u32);
+
+impl InstanceFlags {
+    /// No highlight.
+    pub const NONE: Self = Self(0);
+    /// Under the pointer (drawn lighter).
+    pub const HOVERED: Self = Self(1);
+    /// In the selection.
+    pub const SELECTED: Self = Self(2);
+    /// The focal object of the selection.
+    pub const FOCAL: Self = Self(4);
+
+    /// Whether every flag of `other` is set.
+    #[must_use]
+    pub const fn contains(self, other: Self) -> bool {
+        self.0 & other.0 == other.0
+    }
+}
+
+impl std::ops::BitOr for InstanceFlags {
+    type Output = Self;
+
+    fn bitor(self, other: Self) -> Self {
+        Self(self.0 | other.0)
+    }
+}
+
+/// How a mesh pipeline draws its triangles.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum MeshStyle {
+    /// Filled, opaque, depth written.
+    Opaque,
+    /// Filled, alpha blended (the tint's alpha), depth tested but not written.
+    Transparent,
+    /// Edges only (`polygonMode LINE`), depth tested and written.
+    Wireframe,
+}
 
 /// The push constants of both stages, mirroring the `Push` block of the shaders.
 #[derive(Clone, Copy, Debug)]
@@ -39,6 +88,8 @@ pub(crate) struct PushConstants {
     pub(crate) key: f32,
     /// Strength of the ambient light.
     pub(crate) ambient: f32,
+    /// Whether the fragment shader encodes to sRGB (UNORM targets) or the format does.
+    pub(crate) encode_srgb: bool,
 }
 
 /// Size of [`PushConstants`] in bytes (within the 128 bytes every device offers).
@@ -52,24 +103,37 @@ impl PushConstants {
         floats.extend_from_slice(&self.view_proj.to_cols_array());
         floats.extend_from_slice(&self.eye.extend(1.0).to_array());
         floats.extend_from_slice(&self.light_dir.extend(0.0).to_array());
-        floats.extend_from_slice(&[self.key, self.ambient, 0.0, 0.0]);
+        floats.extend_from_slice(&[
+            self.key,
+            self.ambient,
+            if self.encode_srgb { 1.0 } else { 0.0 },
+            0.0,
+        ]);
         let bytes: Vec<u8> = floats.iter().flat_map(|f| f.to_le_bytes()).collect();
         debug_assert_eq!(bytes.len(), PUSH_CONSTANT_BYTES as usize);
         bytes
     }
 }
 
-/// The mesh pipeline and its layout. Drops the pipeline, then the layout.
-pub(crate) struct MeshPipeline<'d> {
-    /// The pipeline.
-    pipeline: Owned<'d, vk::Pipeline>,
-    /// Its layout: one push-constant range, no descriptor sets.
+/// The mesh pipelines of one colour format and their shared layout. Drops the pipelines,
+/// then the layout.
+pub(crate) struct MeshPipelines<'d> {
+    /// Filled, opaque.
+    opaque: Owned<'d, vk::Pipeline>,
+    /// Filled, alpha blended.
+    transparent: Owned<'d, vk::Pipeline>,
+    /// Lines; `None` when the device lacks `fillModeNonSolid`.
+    wireframe: Option<Owned<'d, vk::Pipeline>>,
+    /// The colour format they draw into.
+    color_format: vk::Format,
+    /// The layout: one push-constant range, no descriptor sets.
     layout: Owned<'d, vk::PipelineLayout>,
 }
 
-impl<'d> MeshPipeline<'d> {
-    /// Creates the layout and the pipeline (the shader modules are destroyed afterwards).
-    pub(crate) fn new(ctx: &'d GpuContext) -> Result<Self, RenderError> {
+impl<'d> MeshPipelines<'d> {
+    /// Creates the layout and the pipelines for colour attachments of `color_format` (the
+    /// shader modules are destroyed afterwards).
+    pub(crate) fn new(ctx: &'d GpuContext, color_format: vk::Format) -> Result<Self, RenderError> {
         let device = ctx.device();
         let ranges = [vk::PushConstantRange {
             stage_flags: vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT,
@@ -82,123 +146,174 @@ impl<'d> MeshPipeline<'d> {
         let layout = unsafe { device.create_pipeline_layout(&layout_info, None) }
             .vk("vkCreatePipelineLayout")?;
         // SAFETY: created on this device just above; pipelines using it are destroyed first
-        // (field order) and no pending work uses it when dropped (module invariant of
-        // `resource`).
+        // (field order) and no pending work uses it when dropped (the renderer waits for its
+        // frames before dropping its pipelines).
         let layout = unsafe { Owned::new(device, layout) };
-
-        let vert = shaders::module(ctx, shaders::MESH_VERT)?;
-        let frag = shaders::module(ctx, shaders::MESH_FRAG)?;
-        let stages = [
-            vk::PipelineShaderStageCreateInfo::default()
-                .stage(vk::ShaderStageFlags::VERTEX)
-                .module(vert.handle())
-                .name(c"main"),
-            vk::PipelineShaderStageCreateInfo::default()
-                .stage(vk::ShaderStageFlags::FRAGMENT)
-                .module(frag.handle())
-                .name(c"main"),
-        ];
-
-        let float = 4u32;
-        let bindings = [
-            vk::VertexInputBindingDescription {
-                binding: 0,
-                stride: VERTEX_FLOATS as u32 * float,
-                input_rate: vk::VertexInputRate::VERTEX,
-            },
-            vk::VertexInputBindingDescription {
-                binding: 1,
-                stride: INSTANCE_FLOATS as u32 * float,
-                input_rate: vk::VertexInputRate::INSTANCE,
-            },
-        ];
-        let attribute = |location: u32, binding: u32, format, floats: u32| {
-            vk::VertexInputAttributeDescription {
-                location,
-                binding,
-                format,
-                offset: floats * float,
-            }
+        let make = |style| create(ctx, layout.handle(), color_format, style);
+        let opaque = make(MeshStyle::Opaque)?;
+        let transparent = make(MeshStyle::Transparent)?;
+        let wireframe = if ctx.wireframe_supported() {
+            Some(make(MeshStyle::Wireframe)?)
+        } else {
+            None
         };
-        let vec3 = vk::Format::R32G32B32_SFLOAT;
-        let vec4 = vk::Format::R32G32B32A32_SFLOAT;
-        let mut attributes = vec![
-            attribute(0, 0, vec3, 0),
-            attribute(1, 0, vec3, 3),
-            attribute(2, 0, vec3, 6),
-        ];
-        // Model matrix columns (3..=6), normal matrix columns (7..=9), tint (10).
-        for i in 0..8 {
-            attributes.push(attribute(3 + i, 1, vec4, 4 * i));
-        }
-        let vertex_input = vk::PipelineVertexInputStateCreateInfo::default()
-            .vertex_binding_descriptions(&bindings)
-            .vertex_attribute_descriptions(&attributes);
-        let input_assembly = vk::PipelineInputAssemblyStateCreateInfo::default()
-            .topology(vk::PrimitiveTopology::TRIANGLE_LIST);
-        let viewport = vk::PipelineViewportStateCreateInfo::default()
-            .viewport_count(1)
-            .scissor_count(1);
-        let rasterization = vk::PipelineRasterizationStateCreateInfo::default()
-            .polygon_mode(vk::PolygonMode::FILL)
-            .cull_mode(vk::CullModeFlags::NONE)
-            .front_face(vk::FrontFace::COUNTER_CLOCKWISE)
-            .line_width(1.0);
-        let multisample = vk::PipelineMultisampleStateCreateInfo::default()
-            .rasterization_samples(vk::SampleCountFlags::TYPE_1);
-        let depth = vk::PipelineDepthStencilStateCreateInfo::default()
-            .depth_test_enable(true)
-            .depth_write_enable(true)
-            .depth_compare_op(vk::CompareOp::GREATER);
-        let blend_attachments = [vk::PipelineColorBlendAttachmentState::default()
-            .blend_enable(false)
-            .color_write_mask(vk::ColorComponentFlags::RGBA)];
-        let blend =
-            vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
-        let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
-        let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
-        let color_formats = [COLOR_FORMAT];
-        let mut rendering = vk::PipelineRenderingCreateInfo::default()
-            .color_attachment_formats(&color_formats)
-            .depth_attachment_format(DEPTH_FORMAT);
-        let info = vk::GraphicsPipelineCreateInfo::default()
-            .stages(&stages)
-            .vertex_input_state(&vertex_input)
-            .input_assembly_state(&input_assembly)
-            .viewport_state(&viewport)
-            .rasterization_state(&rasterization)
-            .multisample_state(&multisample)
-            .depth_stencil_state(&depth)
-            .color_blend_state(&blend)
-            .dynamic_state(&dynamic)
-            .layout(layout.handle())
-            .push_next(&mut rendering);
-        // SAFETY: the device is live with dynamic rendering enabled; the shader modules, the
-        // layout and every referenced state struct are live for the call; the attribute
-        // formats are mandatory vertex formats and the vertex interface matches the shaders.
-        let pipelines =
-            unsafe { device.create_graphics_pipelines(vk::PipelineCache::null(), &[info], None) }
-                .map_err(|(_, result)| RenderError::Vk {
-                call: "vkCreateGraphicsPipelines",
-                result,
-            })?;
-        // SAFETY: created on this device just above; destroyed before its layout (field
-        // order), when no pending work uses it.
-        let pipeline = unsafe { Owned::new(device, pipelines[0]) };
-        Ok(Self { pipeline, layout })
+        Ok(Self {
+            opaque,
+            transparent,
+            wireframe,
+            color_format,
+            layout,
+        })
     }
 
-    /// The pipeline.
+    /// The pipeline of `style`; `None` for a wireframe the device cannot draw.
     #[must_use]
-    pub(crate) fn handle(&self) -> vk::Pipeline {
-        self.pipeline.handle()
+    pub(crate) fn handle(&self, style: MeshStyle) -> Option<vk::Pipeline> {
+        match style {
+            MeshStyle::Opaque => Some(self.opaque.handle()),
+            MeshStyle::Transparent => Some(self.transparent.handle()),
+            MeshStyle::Wireframe => self.wireframe.as_ref().map(Owned::handle),
+        }
     }
 
-    /// Its layout.
+    /// The colour format the pipelines draw into.
+    #[must_use]
+    pub(crate) fn color_format(&self) -> vk::Format {
+        self.color_format
+    }
+
+    /// Their layout.
     #[must_use]
     pub(crate) fn layout(&self) -> vk::PipelineLayout {
         self.layout.handle()
     }
+}
+
+/// One mesh pipeline of `style` with `layout`, drawing into `color_format`.
+fn create<'d>(
+    ctx: &'d GpuContext,
+    layout: vk::PipelineLayout,
+    color_format: vk::Format,
+    style: MeshStyle,
+) -> Result<Owned<'d, vk::Pipeline>, RenderError> {
+    let device = ctx.device();
+    let vert = shaders::module(ctx, shaders::MESH_VERT)?;
+    let frag = shaders::module(ctx, shaders::MESH_FRAG)?;
+    let stages = [
+        vk::PipelineShaderStageCreateInfo::default()
+            .stage(vk::ShaderStageFlags::VERTEX)
+            .module(vert.handle())
+            .name(c"main"),
+        vk::PipelineShaderStageCreateInfo::default()
+            .stage(vk::ShaderStageFlags::FRAGMENT)
+            .module(frag.handle())
+            .name(c"main"),
+    ];
+
+    let float = 4u32;
+    let bindings = [
+        vk::VertexInputBindingDescription {
+            binding: 0,
+            stride: VERTEX_FLOATS as u32 * float,
+            input_rate: vk::VertexInputRate::VERTEX,
+        },
+        vk::VertexInputBindingDescription {
+            binding: 1,
+            stride: INSTANCE_FLOATS as u32 * float,
+            input_rate: vk::VertexInputRate::INSTANCE,
+        },
+    ];
+    let attribute =
+        |location: u32, binding: u32, format, floats: u32| vk::VertexInputAttributeDescription {
+            location,
+            binding,
+            format,
+            offset: floats * float,
+        };
+    let vec3 = vk::Format::R32G32B32_SFLOAT;
+    let vec4 = vk::Format::R32G32B32A32_SFLOAT;
+    let mut attributes = vec![
+        attribute(0, 0, vec3, 0),
+        attribute(1, 0, vec3, 3),
+        attribute(2, 0, vec3, 6),
+    ];
+    // Model matrix columns (3..=6), normal matrix columns (7..=9), tint (10), flags (11).
+    for i in 0..8 {
+        attributes.push(attribute(3 + i, 1, vec4, 4 * i));
+    }
+    attributes.push(attribute(11, 1, vk::Format::R32_UINT, 32));
+    let vertex_input = vk::PipelineVertexInputStateCreateInfo::default()
+        .vertex_binding_descriptions(&bindings)
+        .vertex_attribute_descriptions(&attributes);
+    let input_assembly = vk::PipelineInputAssemblyStateCreateInfo::default()
+        .topology(vk::PrimitiveTopology::TRIANGLE_LIST);
+    let viewport = vk::PipelineViewportStateCreateInfo::default()
+        .viewport_count(1)
+        .scissor_count(1);
+    let polygon_mode = if style == MeshStyle::Wireframe {
+        vk::PolygonMode::LINE
+    } else {
+        vk::PolygonMode::FILL
+    };
+    let rasterization = vk::PipelineRasterizationStateCreateInfo::default()
+        .polygon_mode(polygon_mode)
+        .cull_mode(vk::CullModeFlags::NONE)
+        .front_face(vk::FrontFace::COUNTER_CLOCKWISE)
+        .line_width(1.0);
+    let multisample = vk::PipelineMultisampleStateCreateInfo::default()
+        .rasterization_samples(vk::SampleCountFlags::TYPE_1);
+    let depth = vk::PipelineDepthStencilStateCreateInfo::default()
+        .depth_test_enable(true)
+        .depth_write_enable(style != MeshStyle::Transparent)
+        .depth_compare_op(vk::CompareOp::GREATER);
+    let blend_attachments = [if style == MeshStyle::Transparent {
+        vk::PipelineColorBlendAttachmentState::default()
+            .blend_enable(true)
+            .src_color_blend_factor(vk::BlendFactor::SRC_ALPHA)
+            .dst_color_blend_factor(vk::BlendFactor::ONE_MINUS_SRC_ALPHA)
+            .color_blend_op(vk::BlendOp::ADD)
+            .src_alpha_blend_factor(vk::BlendFactor::ONE)
+            .dst_alpha_blend_factor(vk::BlendFactor::ONE_MINUS_SRC_ALPHA)
+            .alpha_blend_op(vk::BlendOp::ADD)
+            .color_write_mask(vk::ColorComponentFlags::RGBA)
+    } else {
+        vk::PipelineColorBlendAttachmentState::default()
+            .blend_enable(false)
+            .color_write_mask(vk::ColorComponentFlags::RGBA)
+    }];
+    let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
+    let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
+    let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
+    let color_formats = [color_format];
+    let mut rendering = vk::PipelineRenderingCreateInfo::default()
+        .color_attachment_formats(&color_formats)
+        .depth_attachment_format(DEPTH_FORMAT);
+    let info = vk::GraphicsPipelineCreateInfo::default()
+        .stages(&stages)
+        .vertex_input_state(&vertex_input)
+        .input_assembly_state(&input_assembly)
+        .viewport_state(&viewport)
+        .rasterization_state(&rasterization)
+        .multisample_state(&multisample)
+        .depth_stencil_state(&depth)
+        .color_blend_state(&blend)
+        .dynamic_state(&dynamic)
+        .layout(layout)
+        .push_next(&mut rendering);
+    // SAFETY: the device is live with dynamic rendering enabled; the shader modules, the
+    // layout and every referenced state struct are live for the call; the attribute formats
+    // are mandatory vertex formats and the vertex interface matches the shaders; LINE
+    // polygon mode is asked for only when fillModeNonSolid is enabled; the colour format
+    // is one the caller renders into (a colour-attachment format of the device).
+    let pipelines =
+        unsafe { device.create_graphics_pipelines(vk::PipelineCache::null(), &[info], None) }
+            .map_err(|(_, result)| RenderError::Vk {
+                call: "vkCreateGraphicsPipelines",
+                result,
+            })?;
+    // SAFETY: created on this device just above; destroyed before its layout (field order
+    // of `MeshPipelines`), when no pending work uses it.
+    Ok(unsafe { Owned::new(device, pipelines[0]) })
 }
 
 #[cfg(test)]
@@ -213,12 +328,17 @@ mod tests {
             light_dir: Vec3::Z,
             key: 0.7,
             ambient: 0.3,
+            encode_srgb: true,
         }
         .to_bytes();
         assert_eq!(bytes.len(), 112);
         let float = |i: usize| f32::from_le_bytes(bytes[i * 4..i * 4 + 4].try_into().unwrap());
         assert_eq!(float(5), 5.0, "column-major matrix");
         assert_eq!((float(16), float(18), float(19)), (1.0, 3.0, 1.0), "eye");
-        assert_eq!((float(22), float(24), float(25)), (1.0, 0.7, 0.3), "light");
+        assert_eq!(
+            (float(22), float(24), float(25), float(26)),
+            (1.0, 0.7, 0.3, 1.0),
+            "light"
+        );
     }
 }

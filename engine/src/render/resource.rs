@@ -1,67 +1,110 @@
-//! Buffers and images with their own (dedicated) memory, for the offscreen renderer.
+//! Buffers and images in memory from `gpu-allocator` (the context's [`Allocator`]).
 //!
-//! Allocation is manual, one `vkAllocateMemory` per resource: the renderer makes a handful of
-//! long-lived resources (shared vertex and index buffers, an instance buffer, the targets and
-//! a readback buffer), far below any allocation limit. Buffers live in host-visible, coherent
-//! memory (device-local too where the device offers it, as lavapipe and resizable-BAR GPUs
-//! do), so uploads are a plain copy without staging. `gpu-allocator` and staged uploads to
-//! device-local memory come with streaming geometry.
+//! Every buffer and image of the renderer is placed by the allocator, which suballocates
+//! large device-memory blocks: [`MemoryLocation::CpuToGpu`] for what the host writes each
+//! frame or once (vertex, index and instance data; host visible and coherent, device local
+//! too where the device offers it, as lavapipe and resizable-BAR GPUs do, so uploads are a
+//! plain copy without staging), [`MemoryLocation::GpuToCpu`] for read-back buffers (host
+//! cached where available) and [`MemoryLocation::GpuOnly`] for images. Host-visible
+//! allocations stay mapped for their whole life.
 //!
-//! Invariant: every submission that uses these resources is waited on (its fence) before the
-//! function that submitted it returns, so outside such a function no GPU work uses them and
-//! the host may write, read or destroy them.
+//! A resource is freed in `Drop`: the allocation goes back to the allocator first, then the
+//! buffer or image is destroyed (the order of the crate's examples; nothing uses the memory
+//! in between). Every allocation is freed before the context drops the allocator, because
+//! each resource borrows the context. Whoever drops a resource makes sure no pending GPU
+//! work uses it: the frames in flight put it in a deletion queue (`deletion.rs`) that is
+//! emptied only once the frames that used it have completed; one-time submissions wait for
+//! their fence before returning.
+
+use std::sync::{Arc, Mutex, PoisonError};
 
 use ash::vk;
+use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme, Allocator};
+use gpu_allocator::MemoryLocation;
 
 use super::context::GpuContext;
 use super::error::{RenderError, VkResultExt};
 use super::guard::Owned;
-use super::memory::require_memory_type;
 
-/// Allocates memory for `requirements` with `required` (and, if possible, `preferred`) flags.
-pub(crate) fn allocate<'d>(
-    ctx: &'d GpuContext,
-    requirements: &vk::MemoryRequirements,
-    required: vk::MemoryPropertyFlags,
-    preferred: vk::MemoryPropertyFlags,
-    resource: &'static str,
-) -> Result<Owned<'d, vk::DeviceMemory>, RenderError> {
-    let type_index = require_memory_type(
-        ctx.memory_properties(),
-        requirements,
-        required,
-        preferred,
-        resource,
-    )?;
-    let info = vk::MemoryAllocateInfo::default()
-        .allocation_size(requirements.size)
-        .memory_type_index(type_index);
-    // SAFETY: the device is live; `type_index` is one of its memory types (chosen from its
-    // properties) and the size comes from the object's requirements.
-    let memory = unsafe { ctx.device().allocate_memory(&info, None) }.vk("vkAllocateMemory")?;
-    // SAFETY: allocated on this device just above; the module invariant keeps GPU work from
-    // using it when the guard drops.
-    Ok(unsafe { Owned::new(ctx.device(), memory) })
+/// An allocation of the context's allocator, returned to it on drop.
+struct Memory {
+    /// The allocator it came from.
+    allocator: Arc<Mutex<Allocator>>,
+    /// The allocation; `None` only while being freed.
+    allocation: Option<Allocation>,
 }
 
-/// A host-visible buffer with its own memory. Drops the buffer, then the memory.
+impl Memory {
+    /// Allocates memory for `requirements` at `location` (`linear` for buffers).
+    fn new(
+        ctx: &GpuContext,
+        requirements: vk::MemoryRequirements,
+        location: MemoryLocation,
+        linear: bool,
+        resource: &'static str,
+    ) -> Result<Self, RenderError> {
+        let allocator = Arc::clone(ctx.allocator());
+        let allocation = allocator
+            .lock()
+            .unwrap_or_else(PoisonError::into_inner)
+            .allocate(&AllocationCreateDesc {
+                name: resource,
+                requirements,
+                location,
+                linear,
+                allocation_scheme: AllocationScheme::GpuAllocatorManaged,
+            })
+            .map_err(|source| RenderError::Allocation { resource, source })?;
+        Ok(Self {
+            allocator,
+            allocation: Some(allocation),
+        })
+    }
+
+    /// The allocation.
+    fn allocation(&self) -> &Allocation {
+        self.allocation.as_ref().expect("present until dropped")
+    }
+
+    /// The allocation, mutably (for its mapped bytes).
+    fn allocation_mut(&mut self) -> &mut Allocation {
+        self.allocation.as_mut().expect("present until dropped")
+    }
+}
+
+impl Drop for Memory {
+    fn drop(&mut self) {
+        if let Some(allocation) = self.allocation.take() {
+            let freed = self
+                .allocator
+                .lock()
+                .unwrap_or_else(PoisonError::into_inner)
+                .free(allocation);
+            if let Err(e) = freed {
+                eprintln!("walkedit: freeing device memory failed: {e}");
+            }
+        }
+    }
+}
+
+/// A buffer with its memory. Frees the memory, then destroys the buffer.
 pub(crate) struct HostBuffer<'d> {
+    /// Its memory (freed first: see the module docs).
+    memory: Memory,
     /// The buffer.
     buffer: Owned<'d, vk::Buffer>,
-    /// Its memory (host visible and coherent).
-    memory: Owned<'d, vk::DeviceMemory>,
     /// The size in bytes the buffer was created with.
     size: u64,
 }
 
 impl<'d> HostBuffer<'d> {
-    /// A buffer of `size` bytes (at least 4) for `usage`; `preferred` memory flags are used
-    /// when the device has them (`DEVICE_LOCAL` for drawing, `HOST_CACHED` for reading back).
+    /// A buffer of `size` bytes (at least 4) for `usage`, in memory at `location`
+    /// (`CpuToGpu` or `GpuToCpu`: mapped, so [`Self::write`] and [`Self::read`] work).
     pub(crate) fn new(
         ctx: &'d GpuContext,
         size: u64,
         usage: vk::BufferUsageFlags,
-        preferred: vk::MemoryPropertyFlags,
+        location: MemoryLocation,
         resource: &'static str,
     ) -> Result<Self, RenderError> {
         let device = ctx.device();
@@ -72,24 +115,22 @@ impl<'d> HostBuffer<'d> {
             .sharing_mode(vk::SharingMode::EXCLUSIVE);
         // SAFETY: the device is live; the size is non-zero.
         let buffer = unsafe { device.create_buffer(&info, None) }.vk("vkCreateBuffer")?;
-        // SAFETY: created on this device just above; the module invariant applies.
+        // SAFETY: created on this device just above; not yet used by any GPU work, and later
+        // dropped only when no pending work uses it (module docs).
         let buffer = unsafe { Owned::new(device, buffer) };
         // SAFETY: the buffer is live and belongs to this device.
         let requirements = unsafe { device.get_buffer_memory_requirements(buffer.handle()) };
-        let memory = allocate(
-            ctx,
-            &requirements,
-            vk::MemoryPropertyFlags::HOST_VISIBLE | vk::MemoryPropertyFlags::HOST_COHERENT,
-            preferred,
-            resource,
-        )?;
-        // SAFETY: the buffer has no memory yet; the memory has the size and a type its
-        // requirements allow, and offset 0 satisfies any alignment.
-        unsafe { device.bind_buffer_memory(buffer.handle(), memory.handle(), 0) }
-            .vk("vkBindBufferMemory")?;
+        let memory = Memory::new(ctx, requirements, location, true, resource)?;
+        let allocation = memory.allocation();
+        // SAFETY: the buffer has no memory yet; the allocation was made for its requirements
+        // (size, alignment of the offset, memory type) and is not bound to anything else.
+        unsafe {
+            device.bind_buffer_memory(buffer.handle(), allocation.memory(), allocation.offset())
+        }
+        .vk("vkBindBufferMemory")?;
         Ok(Self {
-            buffer,
             memory,
+            buffer,
             size,
         })
     }
@@ -106,86 +147,49 @@ impl<'d> HostBuffer<'d> {
         self.size
     }
 
-    /// Copies `bytes` into the buffer from its start.
-    ///
-    /// # Panics
-    ///
-    /// If `bytes` is longer than the buffer.
-    pub(crate) fn write(&self, device: &ash::Device, bytes: &[u8]) -> Result<(), RenderError> {
-        assert!(
-            bytes.len() as u64 <= self.size,
-            "write past the end of a buffer"
-        );
-        if bytes.is_empty() {
-            return Ok(());
+    /// Copies `bytes` into the buffer from its start. The caller makes sure no pending GPU
+    /// work reads the bytes written (module docs); the memory is coherent, so the next
+    /// submission sees them without a flush.
+    pub(crate) fn write(&mut self, bytes: &[u8]) -> Result<(), RenderError> {
+        if bytes.len() as u64 > self.size {
+            return Err(RenderError::Geometry(format!(
+                "{} bytes do not fit a buffer of {}",
+                bytes.len(),
+                self.size
+            )));
         }
-        // SAFETY: the memory is host visible, belongs to `device` (the buffer's device), is
-        // not mapped (every map in this module is unmapped before returning), and by the
-        // module invariant no GPU work uses it.
-        let mapped = unsafe {
-            device.map_memory(
-                self.memory.handle(),
-                0,
-                vk::WHOLE_SIZE,
-                vk::MemoryMapFlags::empty(),
-            )
-        }
-        .vk("vkMapMemory")?;
-        debug_assert!(
-            !mapped.is_null(),
-            "vkMapMemory succeeded with a null pointer"
-        );
-        // SAFETY: the mapping covers the whole allocation (at least `self.size` >= `bytes.len()`
-        // bytes) and cannot overlap `bytes`, a host allocation; nothing else accesses it now.
-        // The memory is coherent, so no flush is needed before the next submission.
-        unsafe {
-            std::ptr::copy_nonoverlapping(bytes.as_ptr(), mapped.cast::<u8>(), bytes.len());
-            device.unmap_memory(self.memory.handle());
-        }
+        let mapped = self
+            .memory
+            .allocation_mut()
+            .mapped_slice_mut()
+            .ok_or(RenderError::NotMapped)?;
+        mapped[..bytes.len()].copy_from_slice(bytes);
         Ok(())
     }
 
-    /// The first `len` bytes of the buffer.
-    ///
-    /// # Panics
-    ///
-    /// If `len` exceeds the buffer's size.
-    pub(crate) fn read(&self, device: &ash::Device, len: usize) -> Result<Vec<u8>, RenderError> {
-        assert!(len as u64 <= self.size, "read past the end of a buffer");
-        // SAFETY: as in `write`.
-        let mapped = unsafe {
-            device.map_memory(
-                self.memory.handle(),
-                0,
-                vk::WHOLE_SIZE,
-                vk::MemoryMapFlags::empty(),
-            )
-        }
-        .vk("vkMapMemory")?;
-        debug_assert!(
-            !mapped.is_null(),
-            "vkMapMemory succeeded with a null pointer"
-        );
-        // SAFETY: the mapping covers at least `len` bytes and stays valid until the unmap; the
-        // GPU's writes were made visible to the host by a host-read barrier and the fence wait
-        // (module invariant), and the memory is coherent.
-        let bytes =
-            unsafe { std::slice::from_raw_parts(mapped.cast::<u8>().cast_const(), len) }.to_vec();
-        // SAFETY: mapped just above; the slice into it was copied out and is gone.
-        unsafe { device.unmap_memory(self.memory.handle()) };
-        Ok(bytes)
+    /// The first `len` bytes of the buffer. The caller waited for the GPU's writes (fence)
+    /// and made them visible to the host (a host-read barrier); the memory is coherent.
+    pub(crate) fn read(&self, len: usize) -> Result<Vec<u8>, RenderError> {
+        let mapped = self
+            .memory
+            .allocation()
+            .mapped_slice()
+            .ok_or(RenderError::NotMapped)?;
+        mapped.get(..len).map(<[u8]>::to_vec).ok_or_else(|| {
+            RenderError::Geometry(format!("{len} bytes read from a buffer of {}", self.size))
+        })
     }
 }
 
-/// A device-local 2D image with its memory and a view of the whole image. Drops the view,
-/// the image, then the memory.
+/// A device-local 2D image with its memory and a view of the whole image. Destroys the
+/// view, frees the memory, then destroys the image.
 pub(crate) struct Image2d<'d> {
     /// The view of the whole image.
     view: Owned<'d, vk::ImageView>,
+    /// Its memory.
+    _memory: Memory,
     /// The image.
     image: Owned<'d, vk::Image>,
-    /// Its memory.
-    _memory: Owned<'d, vk::DeviceMemory>,
 }
 
 impl<'d> Image2d<'d> {
@@ -217,24 +221,24 @@ impl<'d> Image2d<'d> {
             .sharing_mode(vk::SharingMode::EXCLUSIVE)
             .initial_layout(vk::ImageLayout::UNDEFINED);
         // SAFETY: the device is live; the extent is within maxImageDimension2D (checked by the
-        // caller); R8G8B8A8_UNORM colour attachments and D32_SFLOAT depth attachments with
-        // optimal tiling are formats Vulkan requires every device to support.
+        // caller); the renderer's formats (R8G8B8A8_UNORM colour, D32_SFLOAT depth, with
+        // optimal tiling and attachment/transfer usage) are ones Vulkan requires every device
+        // to support.
         let image = unsafe { device.create_image(&info, None) }.vk("vkCreateImage")?;
-        // SAFETY: created on this device just above; the module invariant applies.
+        // SAFETY: created on this device just above; dropped only when no pending work uses
+        // it (module docs).
         let image = unsafe { Owned::new(device, image) };
         // SAFETY: the image is live and belongs to this device.
         let requirements = unsafe { device.get_image_memory_requirements(image.handle()) };
-        let memory = allocate(
-            ctx,
-            &requirements,
-            vk::MemoryPropertyFlags::DEVICE_LOCAL,
-            vk::MemoryPropertyFlags::empty(),
-            resource,
-        )?;
-        // SAFETY: the image has no memory yet; the memory has the size and a type its
-        // requirements allow, and offset 0 satisfies any alignment.
-        unsafe { device.bind_image_memory(image.handle(), memory.handle(), 0) }
-            .vk("vkBindImageMemory")?;
+        let memory = Memory::new(ctx, requirements, MemoryLocation::GpuOnly, false, resource)?;
+        let allocation = memory.allocation();
+        // SAFETY: the image has no memory yet; the allocation was made for its requirements
+        // (optimal tiling, so `linear: false` keeps it apart from linear resources per
+        // bufferImageGranularity) and is not bound to anything else.
+        unsafe {
+            device.bind_image_memory(image.handle(), allocation.memory(), allocation.offset())
+        }
+        .vk("vkBindImageMemory")?;
         let view_info = vk::ImageViewCreateInfo::default()
             .image(image.handle())
             .view_type(vk::ImageViewType::TYPE_2D)
@@ -243,12 +247,12 @@ impl<'d> Image2d<'d> {
         // SAFETY: the image is live, bound to memory, and the view matches its format and
         // its only subresource.
         let view = unsafe { device.create_image_view(&view_info, None) }.vk("vkCreateImageView")?;
-        // SAFETY: created on this device just above; the module invariant applies.
+        // SAFETY: created on this device just above; dropped with the image.
         let view = unsafe { Owned::new(device, view) };
         Ok(Self {
             view,
-            image,
             _memory: memory,
+            image,
         })
     }
 

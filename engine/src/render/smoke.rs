@@ -1,16 +1,16 @@
 //! The Vulkan smoke test: clear an image on the GPU and read it back.
 //!
 //! It exercises the whole path a rendered frame takes to a PNG (image and buffer creation,
-//! memory types, a one-time command buffer, synchronization2 barriers, a fenced submit, a host
+//! memory from the allocator, a one-time command buffer, synchronization2 barriers, a fenced submit, a host
 //! read) without shaders, so a broken driver or setup shows up before the renderer does.
 
 use ash::vk;
 
 use super::context::GpuContext;
 use super::error::{RenderError, VkResultExt};
-use super::guard::{DeviceChild, Owned};
-use super::resource::{allocate, copy_to_host_barrier, whole_color_copy, HostBuffer};
+use super::resource::{copy_to_host_barrier, whole_color_copy, HostBuffer, Image2d};
 use super::submit::submit_and_wait;
+use gpu_allocator::MemoryLocation;
 
 /// The image format of the smoke test: 8-bit RGBA, normalised.
 const FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
@@ -37,77 +37,33 @@ pub fn clear_and_read_back(
     let len = usize::try_from(byte_len).map_err(|_| size_error())?;
     let device = ctx.device();
 
-    let image = create_image(ctx, width, height)?;
+    let image = Image2d::new(
+        ctx,
+        width,
+        height,
+        FORMAT,
+        // Colour-attachment usage only makes the image viewable; the test clears and copies.
+        vk::ImageUsageFlags::TRANSFER_DST
+            | vk::ImageUsageFlags::TRANSFER_SRC
+            | vk::ImageUsageFlags::COLOR_ATTACHMENT,
+        vk::ImageAspectFlags::COLOR,
+        "the cleared image",
+    )?;
     let readback = HostBuffer::new(
         ctx,
         byte_len,
         vk::BufferUsageFlags::TRANSFER_DST,
-        // Cached memory makes host reads fast.
-        vk::MemoryPropertyFlags::HOST_CACHED,
+        MemoryLocation::GpuToCpu,
         "the readback buffer",
     )?;
-    let (image_handle, buffer) = (image.object.handle(), readback.handle());
+    let (image_handle, buffer) = (image.image(), readback.handle());
     // SAFETY: the image, its memory and the readback buffer are owned here and outlive the call.
     unsafe {
         submit_and_wait(ctx, |cmd| {
             record(device, cmd, image_handle, buffer, width, height, rgba)
         })
     }?;
-    readback.read(device, len)
-}
-
-/// An object with the memory bound to it; drops the object first, then the memory.
-struct Bound<'d, T: DeviceChild> {
-    /// The image or buffer.
-    object: Owned<'d, T>,
-    /// Its dedicated memory, held only to be freed after the object.
-    _memory: Owned<'d, vk::DeviceMemory>,
-}
-
-/// The device-local image the smoke test clears.
-fn create_image(
-    ctx: &GpuContext,
-    width: u32,
-    height: u32,
-) -> Result<Bound<'_, vk::Image>, RenderError> {
-    let device = ctx.device();
-    let info = vk::ImageCreateInfo::default()
-        .image_type(vk::ImageType::TYPE_2D)
-        .format(FORMAT)
-        .extent(vk::Extent3D {
-            width,
-            height,
-            depth: 1,
-        })
-        .mip_levels(1)
-        .array_layers(1)
-        .samples(vk::SampleCountFlags::TYPE_1)
-        .tiling(vk::ImageTiling::OPTIMAL)
-        .usage(vk::ImageUsageFlags::TRANSFER_DST | vk::ImageUsageFlags::TRANSFER_SRC)
-        .sharing_mode(vk::SharingMode::EXCLUSIVE)
-        .initial_layout(vk::ImageLayout::UNDEFINED);
-    // SAFETY: the device is live; the extent was checked against maxImageDimension2D, and
-    // R8G8B8A8_UNORM optimal tiling with transfer usage is a format every device supports.
-    let image = unsafe { device.create_image(&info, None) }.vk("vkCreateImage")?;
-    // SAFETY: created on this device just above; used by GPU work only while it is waited on.
-    let image = unsafe { Owned::new(device, image) };
-    // SAFETY: the image is live and belongs to this device.
-    let requirements = unsafe { device.get_image_memory_requirements(image.handle()) };
-    let memory = allocate(
-        ctx,
-        &requirements,
-        vk::MemoryPropertyFlags::DEVICE_LOCAL,
-        vk::MemoryPropertyFlags::empty(),
-        "the cleared image",
-    )?;
-    // SAFETY: the image has no memory yet; the memory has the size and a type the image's
-    // requirements allow, and offset 0 satisfies any alignment.
-    unsafe { device.bind_image_memory(image.handle(), memory.handle(), 0) }
-        .vk("vkBindImageMemory")?;
-    Ok(Bound {
-        object: image,
-        _memory: memory,
-    })
+    readback.read(len)
 }
 
 /// Records the clear, the copy into `buffer` and the barriers around them into `cmd`.

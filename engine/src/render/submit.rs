@@ -1,8 +1,8 @@
 //! One-time submissions: record a command buffer, submit it with a fence and wait for it.
 //!
-//! Both the smoke test and the offscreen renderer submit this way: everything a submission
-//! uses is idle again when [`submit_and_wait`] returns, which is the invariant the resource
-//! guards rely on (see `resource.rs`).
+//! The smoke test submits this way: everything a submission uses is idle again when
+//! [`submit_and_wait`] returns. The renderer's frames do not wait like this: they are two in
+//! flight (`frames.rs`).
 
 use ash::vk;
 

@@ -1,0 +1,278 @@
+//! What one frame draws: [`FrameInput`] (the visible set, the selection, the hovered object,
+//! how the selection is shown) turned into instance data and instanced draws per pass.
+//!
+//! Instances are grouped by class in database order, then the structure pieces (identity
+//! placement) follow; each group becomes one instanced draw. With a visible set the renderer
+//! draws exactly that set (the visibility system already culled it); without one it frustum
+//! culls every instance and piece by its bounds. Selected instances shown transparent or as
+//! wireframe are left out of the opaque pass and drawn in a second pass of their style; shown
+//! as a box they are not drawn at all (the overlay lines draw the box).
+
+use glam::{Affine3A, Mat3};
+
+use super::error::RenderError;
+use super::frustum::Frustum;
+use super::pipeline::{InstanceFlags, MeshStyle, INSTANCE_FLOATS};
+use super::scene::{Draw, MeshRange};
+use crate::database::WorldDb;
+use crate::geom::Aabb;
+
+/// Opacity of a selection shown [`SelectionDisplay::Transparent`].
+pub const TRANSPARENT_ALPHA: f32 = 0.35;
+
+/// How the selected objects are shown (thesis §2.3.3).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum SelectionDisplay {
+    /// Drawn like every other object (the selection box overlay marks them).
+    #[default]
+    Solid,
+    /// Drawn after the opaque meshes, alpha blended, so what lies behind shows through.
+    Transparent,
+    /// Drawn as the edges of their triangles (falls back to solid on a device without
+    /// `fillModeNonSolid`).
+    Wireframe,
+    /// Not drawn as meshes: only their box (an overlay) shows them.
+    Box,
+}
+
+/// What the caller decides per frame, beyond the camera. `Default` draws everything the
+/// frustum does not cull, with nothing selected or hovered.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct FrameInput<'a> {
+    /// The instances to draw (indices into `WorldDb::instances`, ascending), as the
+    /// visibility system found them; `None` frustum-culls all instances.
+    pub visible_instances: Option<&'a [u32]>,
+    /// The structure pieces to draw (indices into `WorldDb::structure.pieces`, ascending);
+    /// `None` frustum-culls all pieces.
+    pub visible_pieces: Option<&'a [u32]>,
+    /// The selected instances (indices, any order).
+    pub selected: &'a [u32],
+    /// The instance under the pointer.
+    pub hovered: Option<u32>,
+    /// The focal object of the selection.
+    pub focal: Option<u32>,
+    /// How the selection is shown.
+    pub selection_display: SelectionDisplay,
+}
+
+/// The instance data and draws of one frame.
+#[derive(Debug, Default)]
+pub(crate) struct FrameBatches {
+    /// The instance buffer's contents, [`INSTANCE_FLOATS`] words each.
+    pub(crate) words: Vec<u32>,
+    /// The passes: opaque first, then the selection's (if any).
+    pub(crate) passes: Vec<(MeshStyle, Vec<Draw>)>,
+    /// Instances and pieces left out by frustum culling.
+    pub(crate) culled: u32,
+}
+
+impl FrameBatches {
+    /// The instance data as bytes (little-endian words).
+    #[must_use]
+    pub(crate) fn bytes(&self) -> Vec<u8> {
+        self.words.iter().flat_map(|w| w.to_le_bytes()).collect()
+    }
+}
+
+/// The geometry the renderer has: class meshes (by class index) and structure piece meshes
+/// with their world bounds.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct MeshTable<'a> {
+    /// Mesh of each class.
+    pub(crate) classes: &'a [MeshRange],
+    /// Mesh of each structure piece.
+    pub(crate) pieces: &'a [MeshRange],
+    /// World bounds of each structure piece.
+    pub(crate) piece_bounds: &'a [Aabb],
+}
+
+/// Appends an instance's model matrix, normal matrix, tint and flags to `out`.
+fn push_instance(out: &mut Vec<u32>, placement: &Affine3A, tint: [f32; 4], flags: InstanceFlags) {
+    let linear = Mat3::from(placement.matrix3);
+    let normal = if linear.determinant().abs() > f32::MIN_POSITIVE {
+        linear.inverse().transpose()
+    } else {
+        linear
+    };
+    let floats = glam::Mat4::from(*placement).to_cols_array();
+    out.extend(floats.iter().map(|f| f.to_bits()));
+    for column in [normal.x_axis, normal.y_axis, normal.z_axis] {
+        out.extend(column.extend(0.0).to_array().iter().map(|f| f.to_bits()));
+    }
+    out.extend(tint.iter().map(|f| f.to_bits()));
+    out.extend([flags.0, 0, 0, 0]);
+}
+
+/// Checks that every index of `set` is below `len`.
+fn check_indices(set: &[u32], len: usize, what: &str) -> Result<(), RenderError> {
+    match set.iter().find(|&&i| i as usize >= len) {
+        Some(bad) => Err(RenderError::Geometry(format!(
+            "{what} {bad} does not exist (the world has {len})"
+        ))),
+        None => Ok(()),
+    }
+}
+
+/// Builds the frame's instance data and draws. `wireframe` says whether the device can draw
+/// the wireframe style (else the selection is drawn solid).
+pub(crate) fn frame_batches(
+    db: &WorldDb,
+    meshes: MeshTable<'_>,
+    input: &FrameInput<'_>,
+    frustum: Option<&Frustum>,
+    wireframe: bool,
+) -> Result<FrameBatches, RenderError> {
+    let classes = meshes.classes.len();
+    let count = db.instances.len();
+    let pieces = meshes.pieces.len();
+    if u32::try_from(count + pieces).is_err() {
+        return Err(RenderError::Geometry(format!(
+            "{} instances",
+            count + pieces
+        )));
+    }
+    let mut culled = 0u32;
+    // The instances to consider: the visible set, or all that the frustum keeps.
+    let candidates: Vec<usize> = match input.visible_instances {
+        Some(set) => {
+            check_indices(set, count, "instance")?;
+            set.iter().map(|&i| i as usize).collect()
+        }
+        None => {
+            let kept: Vec<usize> = (0..count)
+                .filter(|&i| frustum.is_none_or(|f| f.intersects(&db.instances[i].bounds)))
+                .collect();
+            culled += (count - kept.len()) as u32;
+            kept
+        }
+    };
+    check_indices(input.selected, count, "selected instance")?;
+    for one in [input.hovered, input.focal].into_iter().flatten() {
+        check_indices(&[one], count, "highlighted instance")?;
+    }
+    let mut selected = vec![false; count];
+    for &i in input.selected {
+        selected[i as usize] = true;
+    }
+    let style = match input.selection_display {
+        SelectionDisplay::Solid => None,
+        SelectionDisplay::Transparent => Some(MeshStyle::Transparent),
+        SelectionDisplay::Wireframe => wireframe.then_some(MeshStyle::Wireframe),
+        SelectionDisplay::Box => Some(MeshStyle::Opaque),
+    };
+    let draw_selection = input.selection_display != SelectionDisplay::Box;
+
+    let mut opaque: Vec<Vec<usize>> = vec![Vec::new(); classes];
+    let mut apart: Vec<Vec<usize>> = vec![Vec::new(); classes];
+    for index in candidates {
+        let instance = &db.instances[index];
+        if instance.class >= classes {
+            return Err(RenderError::Geometry(format!(
+                "instance {:?} is of class {} but the renderer has {classes} classes",
+                instance.name, instance.class
+            )));
+        }
+        if selected[index] && style.is_some() {
+            if draw_selection {
+                apart[instance.class].push(index);
+            }
+        } else {
+            opaque[instance.class].push(index);
+        }
+    }
+    let flags_of = |index: usize| {
+        let mut flags = InstanceFlags::NONE;
+        if input.hovered == Some(index as u32) {
+            flags = flags | InstanceFlags::HOVERED;
+        }
+        if selected[index] {
+            flags = flags | InstanceFlags::SELECTED;
+        }
+        if input.focal == Some(index as u32) {
+            flags = flags | InstanceFlags::FOCAL;
+        }
+        flags
+    };
+    let mut words = Vec::with_capacity((count + pieces) * INSTANCE_FLOATS);
+    let first = |words: &Vec<u32>| (words.len() / INSTANCE_FLOATS) as u32;
+    let batch = |words: &mut Vec<u32>, class: usize, list: &[usize], alpha: f32| {
+        let start = first(words);
+        for &index in list {
+            let tint = [1.0, 1.0, 1.0, alpha];
+            push_instance(words, &db.instances[index].placement, tint, flags_of(index));
+        }
+        Draw {
+            mesh: meshes.classes[class],
+            instances: start..first(words),
+        }
+    };
+    let mut opaque_draws = Vec::new();
+    for (class, list) in opaque.iter().enumerate() {
+        if !list.is_empty() {
+            opaque_draws.push(batch(&mut words, class, list, 1.0));
+        }
+    }
+    let alpha = if style == Some(MeshStyle::Transparent) {
+        TRANSPARENT_ALPHA
+    } else {
+        1.0
+    };
+    let mut selection_draws = Vec::new();
+    for (class, list) in apart.iter().enumerate() {
+        if !list.is_empty() {
+            selection_draws.push(batch(&mut words, class, list, alpha));
+        }
+    }
+    let piece_list: Vec<usize> = match input.visible_pieces {
+        Some(set) => {
+            check_indices(set, pieces, "structure piece")?;
+            set.iter().map(|&i| i as usize).collect()
+        }
+        None => {
+            let kept: Vec<usize> = (0..pieces)
+                .filter(|&p| frustum.is_none_or(|f| f.intersects(&meshes.piece_bounds[p])))
+                .collect();
+            culled += (pieces - kept.len()) as u32;
+            kept
+        }
+    };
+    for piece in piece_list {
+        let start = first(&words);
+        push_instance(
+            &mut words,
+            &Affine3A::IDENTITY,
+            [1.0; 4],
+            InstanceFlags::NONE,
+        );
+        opaque_draws.push(Draw {
+            mesh: meshes.pieces[piece],
+            instances: start..start + 1,
+        });
+    }
+    let keep = |draws: Vec<Draw>| -> Vec<Draw> {
+        draws
+            .into_iter()
+            .filter(|d| d.mesh.index_count > 0 && !d.instances.is_empty())
+            .collect()
+    };
+    let mut passes = vec![(MeshStyle::Opaque, keep(opaque_draws))];
+    if let (Some(style), true) = (style, draw_selection) {
+        passes.push((style, keep(selection_draws)));
+    }
+    Ok(FrameBatches {
+        words,
+        passes,
+        culled,
+    })
+}
+
+/// Instances and triangles of a list of draws.
+#[must_use]
+pub(crate) fn count(draws: &[Draw]) -> (u32, u64) {
+    let instances: u32 = draws.iter().map(|d| d.instances.len() as u32).sum();
+    let triangles = draws
+        .iter()
+        .map(|d| u64::from(d.mesh.index_count / 3) * d.instances.len() as u64)
+        .sum();
+    (instances, triangles)
+}
