@@ -11,7 +11,7 @@ use walkedit_engine::database::{load_generated, WorldDb};
 use walkedit_engine::generate::{generate, Preset};
 use walkedit_engine::progress::Silent;
 use walkedit_engine::render::{
-    render_offscreen, validation_layer_available, Camera, FrameInput, GpuContext, Image,
+    render_offscreen, validation_layer_available, write_png, Camera, FrameInput, GpuContext, Image,
     OffscreenRenderer, SelectionDisplay, TRANSPARENT_ALPHA,
 };
 
@@ -59,6 +59,12 @@ fn check_validation(ctx: GpuContext) {
     let counts = ctx.validation_counts();
     drop(ctx);
     assert_eq!(counts.errors(), 0, "validation errors while destroying");
+}
+
+/// Writes `image` under the system temp folder for a look.
+fn save(name: &str, image: &Image) {
+    let path = std::env::temp_dir().join(format!("walkedit-frames-{name}.png"));
+    write_png(&path, image).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
 }
 
 /// The pixels in a `size`×`size` square around the centre of the frame.
@@ -236,6 +242,14 @@ fn the_selection_is_shown_solid_transparent_wireframe_or_as_its_box() {
     let transparent = frame(SelectionDisplay::Transparent);
     let wireframe = frame(SelectionDisplay::Wireframe);
     let plain = renderer.render(&db, &camera, W, H).unwrap();
+    for (name, image) in [
+        ("solid", &solid),
+        ("box", &boxed),
+        ("transparent", &transparent),
+        ("wireframe", &wireframe),
+    ] {
+        save(name, image);
+    }
     assert!(solid == plain, "a solid selection looks like no selection");
 
     // As its box: the board is not drawn, the wall behind it shows.

@@ -141,7 +141,8 @@ impl<'c> FrameSlot<'c> {
     }
 
     /// Resets the pool and begins the slot's command buffer. The slot's frame must have been
-    /// waited for ([`FramesInFlight::begin`] does).
+    /// waited for ([`FramesInFlight::begin`] does). A buffer left recording by an error
+    /// (nothing submitted) is reset here too.
     fn begin(&mut self) -> Result<vk::CommandBuffer, RenderError> {
         debug_assert!(self.pending.is_none(), "recording a slot still in flight");
         let device = self.ctx.device();
@@ -325,13 +326,6 @@ impl<'c> FramesInFlight<'c> {
         slot.pending = Some(frame);
         self.next += 1;
         Ok(frame)
-    }
-
-    /// Abandons a command buffer begun by [`Self::begin`] after a recording error: the next
-    /// `begin` resets the pool, so nothing is submitted.
-    pub(crate) fn abandon(&mut self) {
-        let slot = &mut self.slots[(self.next % FRAMES_IN_FLIGHT as u64) as usize];
-        slot.timed = false;
     }
 
     /// Waits for frame `frame` (if still pending) and empties its slot's deletion queue.

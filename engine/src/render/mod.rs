@@ -13,12 +13,26 @@
 //! synchronization validation) is on in debug builds and with `WALKEDIT_VALIDATION=1`, when the
 //! layer is installed; the errors it reports are counted ([`GpuContext::validation_errors`]).
 //!
-//! Drawing. [`OffscreenRenderer`] draws a world database from a [`Camera`] into an offscreen
-//! colour + depth target with one lit-mesh pipeline (dynamic rendering; shaders compiled from
-//! `shaders/` by naga at build time) and reads the frame back as an [`Image`], which
-//! [`write_png`] stores; [`render_offscreen`] does one frame. Classes and structure are
-//! uploaded once into shared buffers; each frame draws every class instanced. The smoke test
-//! [`clear_and_read_back`] clears an image and reads it back, without shaders.
+//! Memory. Every buffer and image is placed by `gpu-allocator` (the context's allocator,
+//! shared with egui); host-visible memory stays mapped, so uploads are plain copies.
+//!
+//! Drawing. [`OffscreenRenderer`] draws a world database from a [`Camera`] with lit-mesh
+//! pipelines (dynamic rendering; shaders compiled from `shaders/` by naga at build time),
+//! made per colour format. Classes and structure live in shared vertex and index buffers;
+//! each frame draws the visible set (a [`FrameInput`] from the visibility system, or frustum
+//! culling without one) instanced per class, with per-instance highlight flags
+//! ([`InstanceFlags`]: hovered objects drawn lighter) and the selection shown solid,
+//! transparent, as wireframe or only as its box ([`SelectionDisplay`], thesis §2.3.3). Two
+//! frames are in flight: each slot owns its command buffer, fence, timestamp queries,
+//! instance buffer and a deletion queue, so replacing geometry ([`OffscreenRenderer::add_class`])
+//! or deleting objects that an in-flight frame still draws is safe (thesis §3.5).
+//! [`OffscreenRenderer::submit_frame`] only submits; [`OffscreenRenderer::render_frame`]
+//! waits for its frame and reads it back as an [`Image`], which [`write_png`] stores;
+//! [`render_offscreen`] does one frame. The scene pass records into any colour + depth
+//! attachment with a hook for extra passes inside it (overlay lines, egui), so a swapchain
+//! window records the same pass into its images. [`FrameStats`] gives what a frame drew
+//! and its CPU and GPU milliseconds. The smoke test [`clear_and_read_back`] clears an image
+//! and reads it back, without shaders.
 //!
 //! ```no_run
 //! use glam::Vec3;
@@ -36,8 +50,8 @@
 //! # Ok::<(), walkedit_engine::render::RenderError>(())
 //! ```
 //!
-//! Still to come (DESIGN §8): two frames in flight with per-frame deletion queues, overlay
-//! lines, egui, a swapchain window, and drawing only the portal-visible set.
+//! Still to come (DESIGN §8): overlay lines (the selection's box among them), egui, and a
+//! swapchain window.
 //!
 //! ```no_run
 //! use walkedit_engine::render::{clear_and_read_back, GpuContext};

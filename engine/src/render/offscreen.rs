@@ -33,7 +33,9 @@ use super::frustum::Frustum;
 use super::image::Image;
 use super::pipeline::{MeshPipelines, PushConstants, COLOR_FORMAT, DEPTH_FORMAT, VERTEX_FLOATS};
 use super::resource::{copy_to_host_barrier, whole, whole_color_copy, HostBuffer, Image2d};
-use super::scene::{record_scene, to_attachment_barriers, AttachmentTarget, MeshRange, SceneDraws};
+use super::scene::{
+    record_scene, to_attachment_barriers, AttachmentTarget, FrameTarget, MeshRange, SceneDraws,
+};
 use crate::database::WorldDb;
 use crate::geom::Aabb;
 use crate::mesh::MeshData;
@@ -433,19 +435,7 @@ impl<'c> OffscreenRenderer<'c> {
         readback: Readback,
     ) -> Result<u64, RenderError> {
         self.check(db, width, height)?;
-        let started = Instant::now();
         let ctx = self.ctx;
-        let view_proj = camera.view_projection(width as f32 / height as f32);
-        let frustum = self
-            .frustum_culling
-            .then(|| Frustum::from_view_projection(&view_proj));
-        let batches = frame_batches(
-            db,
-            self.geometry.table(),
-            input,
-            frustum.as_ref(),
-            ctx.wireframe_supported(),
-        )?;
         if self
             .target
             .as_ref()
@@ -468,19 +458,98 @@ impl<'c> OffscreenRenderer<'c> {
             depth_view: target.depth.view(),
             extent: vk::Extent2D { width, height },
         };
+        let device = ctx.device();
+        let before = |cmd| {
+            let to_attachments = to_attachment_barriers(color, depth);
+            // SAFETY: `cmd` records outside a pass; the barriers name live images of this
+            // renderer, whole.
+            unsafe {
+                device.cmd_pipeline_barrier2(
+                    cmd,
+                    &vk::DependencyInfo::default().image_memory_barriers(&to_attachments),
+                );
+            }
+        };
+        let after = |cmd| {
+            if readback == Readback::Yes {
+                // SAFETY: `cmd` records outside a pass, after the scene pass drew into the
+                // colour target; the copy region lies inside the image and the buffer.
+                unsafe { record_copy(device, cmd, color, readback_buffer, width, height) };
+            }
+        };
+        let target = FrameTarget {
+            attachments,
+            before: &before,
+            after: &after,
+            extra: &mut |_| {},
+            wait: &[],
+            signal: &[],
+        };
+        // SAFETY: the closures record valid commands on this renderer's live targets, which
+        // outlive the frame (owned by the renderer, which waits on drop, or retired into a
+        // deletion queue when replaced); no semaphores.
+        unsafe { self.submit_to_target(db, camera, input, target) }
+    }
+
+    /// Builds the frame's instances into the next frame slot, records `target.before`, the
+    /// scene pass into `target.attachments` (with `target.extra` inside it) and
+    /// `target.after`, and submits with `target`'s semaphores. The swapchain window calls
+    /// this with the acquired image; the offscreen frames with their own targets. Pipelines
+    /// for a new colour format are made on first use. Returns the frame's number.
+    ///
+    /// # Safety
+    ///
+    /// `before` puts the attachments' images into the layouts `record_scene` needs; the
+    /// closures record valid commands outside (`before`, `after`) or inside (`extra`) the
+    /// pass; the views, images and semaphores stay alive until the frame completes (wait for
+    /// it, or retire them with the frames); `db` is the world the geometry came from.
+    pub(crate) unsafe fn submit_to_target(
+        &mut self,
+        db: &WorldDb,
+        camera: &Camera,
+        input: &FrameInput<'_>,
+        target: FrameTarget<'_>,
+    ) -> Result<u64, RenderError> {
+        let vk::Extent2D { width, height } = target.attachments.extent;
+        self.check(db, width, height)?;
+        let started = Instant::now();
+        let ctx = self.ctx;
+        let format = target.attachments.color_format;
+        let pipelines = match self
+            .pipelines
+            .iter()
+            .position(|p| p.color_format() == format)
+        {
+            Some(index) => index,
+            None => {
+                self.pipelines.push(MeshPipelines::new(ctx, format)?);
+                self.pipelines.len() - 1
+            }
+        };
+        let view_proj = camera.view_projection(width as f32 / height as f32);
+        let frustum = self
+            .frustum_culling
+            .then(|| Frustum::from_view_projection(&view_proj));
+        let batches = frame_batches(
+            db,
+            self.geometry.table(),
+            input,
+            frustum.as_ref(),
+            ctx.wireframe_supported(),
+        )?;
         let push = PushConstants {
             view_proj,
             eye: camera.eye,
             light_dir: key_light_direction(),
             key: KEY_LIGHT,
             ambient: AMBIENT_LIGHT,
-            encode_srgb: encode_in_shader(COLOR_FORMAT),
+            encode_srgb: encode_in_shader(format),
         };
         let (vertices, indices) = (
             self.geometry.vertices.handle(),
             self.geometry.indices.handle(),
         );
-        let pipelines = &self.pipelines[0];
+        let pipelines = &self.pipelines[pipelines];
         let device = ctx.device();
 
         let (slot, cmd) = self.frames.begin()?;
@@ -489,13 +558,14 @@ impl<'c> OffscreenRenderer<'c> {
         if slot.instances.as_ref().is_none_or(|b| b.size() < needed) {
             // The slot's previous frame is complete (`begin` waited): the old buffer is idle.
             slot.instances = None;
-            slot.instances = Some(HostBuffer::new(
+            let made = HostBuffer::new(
                 ctx,
                 needed.next_power_of_two(),
                 vk::BufferUsageFlags::VERTEX_BUFFER,
                 MemoryLocation::CpuToGpu,
                 "the instance buffer",
-            )?);
+            );
+            slot.instances = Some(made?);
         }
         let instances = slot.instances.as_mut().expect("made just above");
         instances.write(&bytes)?;
@@ -507,29 +577,17 @@ impl<'c> OffscreenRenderer<'c> {
             push,
             passes: &batches.passes,
         };
-        let to_attachments = to_attachment_barriers(color, depth);
-        // SAFETY: `cmd` records (begun by `begin`) outside a pass; the barriers name live
-        // images of this renderer, whole.
-        unsafe {
-            device.cmd_pipeline_barrier2(
-                cmd,
-                &vk::DependencyInfo::default().image_memory_barriers(&to_attachments),
-            );
-        }
-        // SAFETY: the barriers above put the views' images into the attachment layouts; the
-        // pipelines were made for COLOR_FORMAT; the draws lie inside the buffers
-        // (`append_meshes`, `frame_batches`, the instance buffer sized to the data); the
-        // buffers, targets and pipelines outlive the frame (owned by the renderer, which
-        // waits on drop, or retired into a deletion queue when replaced).
-        unsafe { record_scene(device, cmd, &attachments, &scene, &mut |_| {}) };
-        if readback == Readback::Yes {
-            // SAFETY: as above; the copy region lies inside the image and the buffer.
-            unsafe { record_copy(device, cmd, color, readback_buffer, width, height) };
-        }
+        (target.before)(cmd);
+        // SAFETY: `before` put the views' images into the attachment layouts (this function's
+        // contract); the pipelines were made for the target's format; the draws lie inside
+        // the buffers (`append_meshes`, `frame_batches`, the instance buffer sized to the
+        // data); the shared buffers and pipelines outlive the frame (owned by the renderer,
+        // which waits on drop, or retired into a deletion queue when replaced).
+        unsafe { record_scene(device, cmd, &target.attachments, &scene, target.extra) };
+        (target.after)(cmd);
         // SAFETY: see the records above; the slot owns the instance buffer until it is
-        // reused, after its fence.
-        let frame =
-            unsafe { self.frames.submit(&[], &[]) }.inspect_err(|_| self.frames.abandon())?;
+        // reused, after its fence; the semaphores are the caller's (this function's contract).
+        let frame = unsafe { self.frames.submit(target.wait, target.signal) }?;
         let (instances_drawn, triangles) = batches
             .passes
             .iter()

@@ -29,6 +29,23 @@ pub(crate) struct AttachmentTarget {
     pub(crate) extent: vk::Extent2D,
 }
 
+/// Where a frame goes and what the caller records around the scene pass
+/// (`OffscreenRenderer::submit_to_target`).
+pub(crate) struct FrameTarget<'a> {
+    /// The attachments of the pass.
+    pub(crate) attachments: AttachmentTarget,
+    /// Records before the pass: the barriers into the attachment layouts.
+    pub(crate) before: &'a dyn Fn(vk::CommandBuffer),
+    /// Records after the pass: a copy out, or the barrier to `PRESENT_SRC_KHR`.
+    pub(crate) after: &'a dyn Fn(vk::CommandBuffer),
+    /// Records inside the pass after the meshes: overlay lines, egui.
+    pub(crate) extra: &'a mut dyn FnMut(vk::CommandBuffer),
+    /// Semaphores the submission waits for (the swapchain image's acquisition).
+    pub(crate) wait: &'a [vk::SemaphoreSubmitInfo<'a>],
+    /// Semaphores the submission signals (rendering finished, for the present).
+    pub(crate) signal: &'a [vk::SemaphoreSubmitInfo<'a>],
+}
+
 /// Where one mesh lies in the shared vertex and index buffers.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) struct MeshRange {
@@ -171,7 +188,6 @@ pub(crate) unsafe fn record_scene(
 /// Barriers that put a colour image and a depth image (both single-level 2D) into the
 /// attachment layouts from `UNDEFINED` (their contents are cleared), after the previous
 /// frame's colour writes, its copy out of the colour image and its depth tests.
-#[must_use]
 pub(crate) fn to_attachment_barriers(
     color: vk::Image,
     depth: vk::Image,
