@@ -276,3 +276,129 @@ pub(crate) fn count(draws: &[Draw]) -> (u32, u64) {
         .sum();
     (instances, triangles)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::database::load_generated;
+    use crate::generate::{generate, Preset};
+    use crate::progress::Silent;
+
+    /// The room preset and a mesh table with one mesh per class and piece.
+    fn room() -> (WorldDb, Vec<MeshRange>, Vec<MeshRange>, Vec<Aabb>) {
+        let db = load_generated(&generate(Preset::Room, 1), &mut Silent)
+            .expect("the room preset loads")
+            .0;
+        let mesh = |n: usize| MeshRange {
+            first_index: n as u32 * 3,
+            index_count: 3,
+            vertex_offset: 0,
+        };
+        let classes = (0..db.classes.len()).map(mesh).collect();
+        let pieces = (0..db.structure.pieces.len()).map(mesh).collect();
+        let bounds = db
+            .structure
+            .pieces
+            .iter()
+            .map(|p| p.mesh.bounds())
+            .collect();
+        (db, classes, pieces, bounds)
+    }
+
+    /// The flags and tint alpha of instance `n` of the batches.
+    fn instance(batches: &FrameBatches, n: u32) -> (u32, f32) {
+        let at = n as usize * INSTANCE_FLOATS;
+        (
+            batches.words[at + 32],
+            f32::from_bits(batches.words[at + 31]),
+        )
+    }
+
+    #[test]
+    fn the_selection_goes_to_its_own_pass_in_its_style() {
+        let (db, classes, pieces, piece_bounds) = room();
+        let table = MeshTable {
+            classes: &classes,
+            pieces: &pieces,
+            piece_bounds: &piece_bounds,
+        };
+        let all = (db.instances.len() + db.structure.pieces.len()) as u32;
+        let selected = [1u32];
+        let with = |display| FrameInput {
+            selected: &selected,
+            hovered: Some(0),
+            focal: Some(1),
+            selection_display: display,
+            ..FrameInput::default()
+        };
+        let drawn = |b: &FrameBatches| -> u32 { b.passes.iter().map(|(_, d)| count(d).0).sum() };
+
+        let solid = frame_batches(&db, table, &with(SelectionDisplay::Solid), None, true).unwrap();
+        assert_eq!(solid.passes.len(), 1);
+        assert_eq!(drawn(&solid), all);
+
+        let transparent =
+            frame_batches(&db, table, &with(SelectionDisplay::Transparent), None, true).unwrap();
+        let (style, draws) = &transparent.passes[1];
+        assert_eq!(*style, MeshStyle::Transparent);
+        assert_eq!(count(draws).0, 1);
+        let (flags, alpha) = instance(&transparent, draws[0].instances.start);
+        assert_eq!(flags, (InstanceFlags::SELECTED | InstanceFlags::FOCAL).0);
+        assert_eq!(alpha, TRANSPARENT_ALPHA);
+        assert_eq!(drawn(&transparent), all);
+        // The hovered instance (0, of the first class) comes first.
+        assert_eq!(instance(&transparent, 0), (InstanceFlags::HOVERED.0, 1.0));
+
+        let wire =
+            frame_batches(&db, table, &with(SelectionDisplay::Wireframe), None, true).unwrap();
+        assert_eq!(wire.passes[1].0, MeshStyle::Wireframe);
+        let fallback =
+            frame_batches(&db, table, &with(SelectionDisplay::Wireframe), None, false).unwrap();
+        assert_eq!(fallback.passes.len(), 1, "no wireframe: drawn solid");
+        assert_eq!(drawn(&fallback), all);
+
+        let boxed = frame_batches(&db, table, &with(SelectionDisplay::Box), None, true).unwrap();
+        assert_eq!(boxed.passes.len(), 1);
+        assert_eq!(drawn(&boxed), all - 1, "the boxed selection is not drawn");
+    }
+
+    #[test]
+    fn a_visible_set_is_drawn_as_given_and_bad_indices_are_errors() {
+        let (db, classes, pieces, piece_bounds) = room();
+        let table = MeshTable {
+            classes: &classes,
+            pieces: &pieces,
+            piece_bounds: &piece_bounds,
+        };
+        let (instances, no_pieces) = ([0u32, 2], []);
+        let input = FrameInput {
+            visible_instances: Some(&instances),
+            visible_pieces: Some(&no_pieces),
+            ..FrameInput::default()
+        };
+        let batches = frame_batches(&db, table, &input, None, true).unwrap();
+        assert_eq!(count(&batches.passes[0].1).0, 2);
+        assert_eq!(batches.words.len(), 2 * INSTANCE_FLOATS);
+        let bad = [db.instances.len() as u32];
+        for input in [
+            FrameInput {
+                visible_instances: Some(&bad),
+                ..FrameInput::default()
+            },
+            FrameInput {
+                visible_pieces: Some(&bad[..0]),
+                selected: &bad,
+                ..FrameInput::default()
+            },
+            FrameInput {
+                hovered: Some(bad[0]),
+                ..FrameInput::default()
+            },
+        ] {
+            assert!(matches!(
+                frame_batches(&db, table, &input, None, true),
+                Err(RenderError::Geometry(_))
+            ));
+        }
+    }
+}
