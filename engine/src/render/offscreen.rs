@@ -128,7 +128,8 @@ pub struct FrameStats {
     pub draws: u32,
     /// Triangles drawn, over all instances.
     pub triangles: u64,
-    /// Host milliseconds spent building and uploading the instance data and recording.
+    /// Host milliseconds spent building and uploading the instance data, recording and
+    /// submitting (not waiting for frame `N − 2`).
     pub cpu_ms: f64,
     /// GPU milliseconds of the rendering pass (timestamps), of the newest frame known to be
     /// complete: this frame after a read-back, else an earlier one; `None` on a device
@@ -552,7 +553,10 @@ impl<'c> OffscreenRenderer<'c> {
         let pipelines = &self.pipelines[pipelines];
         let device = ctx.device();
 
+        let waiting = Instant::now();
         let (slot, cmd) = self.frames.begin()?;
+        // Waiting for frame N − 2 is GPU time, not the frame's CPU cost.
+        let waited = waiting.elapsed();
         let bytes = batches.bytes();
         let needed = bytes.len() as u64;
         if slot.instances.as_ref().is_none_or(|b| b.size() < needed) {
@@ -598,7 +602,7 @@ impl<'c> OffscreenRenderer<'c> {
             culled: batches.culled,
             draws: batches.passes.iter().map(|(_, d)| d.len() as u32).sum(),
             triangles,
-            cpu_ms: started.elapsed().as_secs_f64() * 1000.0,
+            cpu_ms: started.elapsed().saturating_sub(waited).as_secs_f64() * 1000.0,
             gpu_ms: self.gpu_ms(),
         };
         Ok(frame)
