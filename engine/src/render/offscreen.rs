@@ -376,7 +376,22 @@ impl<'c> OffscreenRenderer<'c> {
         height: u32,
         input: &FrameInput<'_>,
     ) -> Result<Image, RenderError> {
-        let frame = self.submit(db, camera, width, height, input, Readback::Yes)?;
+        self.render_frame_with(db, camera, width, height, input, &mut |_| {})
+    }
+
+    /// [`Self::render_frame`] with `extra` recording more commands inside the scene pass
+    /// after the meshes (overlay lines, egui: pipelines made for [`COLOR_FORMAT`] and
+    /// [`DEPTH_FORMAT`]; everything they use must outlive the call, which waits).
+    pub(crate) fn render_frame_with(
+        &mut self,
+        db: &WorldDb,
+        camera: &Camera,
+        width: u32,
+        height: u32,
+        input: &FrameInput<'_>,
+        extra: &mut dyn FnMut(vk::CommandBuffer),
+    ) -> Result<Image, RenderError> {
+        let frame = self.submit(db, camera, (width, height), input, Readback::Yes, extra)?;
         self.frames.wait_for(frame)?;
         self.stats.gpu_ms = self.gpu_ms();
         let target = self.target.as_ref().expect("made by the frame");
@@ -398,7 +413,14 @@ impl<'c> OffscreenRenderer<'c> {
         height: u32,
         input: &FrameInput<'_>,
     ) -> Result<u64, RenderError> {
-        self.submit(db, camera, width, height, input, Readback::No)
+        self.submit(
+            db,
+            camera,
+            (width, height),
+            input,
+            Readback::No,
+            &mut |_| {},
+        )
     }
 
     /// The GPU time of the newest complete frame, in milliseconds.
@@ -425,15 +447,16 @@ impl<'c> OffscreenRenderer<'c> {
         Ok(())
     }
 
-    /// Builds, records and submits one frame into the offscreen targets.
+    /// Builds, records and submits one frame into the offscreen targets; `extra` records
+    /// inside the scene pass after the meshes.
     fn submit(
         &mut self,
         db: &WorldDb,
         camera: &Camera,
-        width: u32,
-        height: u32,
+        (width, height): (u32, u32),
         input: &FrameInput<'_>,
         readback: Readback,
+        extra: &mut dyn FnMut(vk::CommandBuffer),
     ) -> Result<u64, RenderError> {
         self.check(db, width, height)?;
         let ctx = self.ctx;
@@ -482,7 +505,7 @@ impl<'c> OffscreenRenderer<'c> {
             attachments,
             before: &before,
             after: &after,
-            extra: &mut |_| {},
+            extra,
             wait: &[],
             signal: &[],
         };
