@@ -183,8 +183,8 @@ pub(crate) struct VulkanDevice {
     pub(crate) device_type: vk::PhysicalDeviceType,
     /// Its properties (limits included).
     pub(crate) properties: vk::PhysicalDeviceProperties,
-    /// Its memory types and heaps.
-    pub(crate) memory_properties: vk::PhysicalDeviceMemoryProperties,
+    /// Whether `fillModeNonSolid` is enabled (wireframe pipelines); enabled when offered.
+    pub(crate) fill_mode_non_solid: bool,
     /// The logical device and its functions.
     pub(crate) device: ash::Device,
     /// The queue family of [`Self::queue`].
@@ -245,13 +245,20 @@ impl VulkanDevice {
         } else {
             Vec::new()
         };
+        // SAFETY: `physical` belongs to the live instance.
+        let offered = unsafe { instance.instance.get_physical_device_features(physical) };
+        let fill_mode_non_solid = offered.fill_mode_non_solid == vk::TRUE;
+        let features =
+            vk::PhysicalDeviceFeatures::default().fill_mode_non_solid(fill_mode_non_solid);
         let create_info = vk::DeviceCreateInfo::default()
             .queue_create_infos(&queue_infos)
             .enabled_extension_names(&extensions)
+            .enabled_features(&features)
             .push_next(&mut features13);
         // SAFETY: `physical` belongs to the live instance; the queue family exists and the
         // enabled features (synchronization2, dynamic rendering) were reported as supported by
-        // `probe`, the swapchain extension (when asked for) by `has_device_extension`.
+        // `probe`, fillModeNonSolid only when the device offers it, and the swapchain extension
+        // (when asked for) by `has_device_extension`.
         let device = unsafe {
             instance
                 .instance
@@ -260,12 +267,6 @@ impl VulkanDevice {
         .vk("vkCreateDevice")?;
         // SAFETY: `physical` belongs to the live instance.
         let properties = unsafe { instance.instance.get_physical_device_properties(physical) };
-        // SAFETY: as above.
-        let memory_properties = unsafe {
-            instance
-                .instance
-                .get_physical_device_memory_properties(physical)
-        };
         // SAFETY: the device was created with one queue in `queue_family`, so index 0 exists.
         let queue = unsafe { device.get_device_queue(queue_family, 0) };
 
@@ -274,7 +275,7 @@ impl VulkanDevice {
             name: chosen.name.clone(),
             device_type: chosen.device_type,
             properties,
-            memory_properties,
+            fill_mode_non_solid,
             device,
             queue_family,
             queue,

@@ -35,6 +35,7 @@ use egui::epaint::ImageDelta;
 use egui::{ColorImage, TextureId, TextureOptions};
 use egui_ash_renderer::allocator::GpuAllocator;
 use egui_ash_renderer::{DynamicRendering, Options, RenderMode, Renderer};
+use gpu_allocator::MemoryLocation;
 
 use super::context::GpuContext;
 use super::error::{RenderError, VkResultExt};
@@ -395,18 +396,18 @@ impl<'c> OffscreenEgui<'c> {
                     ctx,
                     u64::from(width) * u64::from(height) * 4,
                     vk::BufferUsageFlags::TRANSFER_DST | vk::BufferUsageFlags::TRANSFER_SRC,
-                    vk::MemoryPropertyFlags::HOST_CACHED,
+                    MemoryLocation::GpuToCpu,
                     "the egui readback buffer",
                 )?,
                 extent,
             });
         }
+        if let (Background::Image(pixels), Some(target)) = (&background, self.target.as_mut()) {
+            // No frame is in flight between calls: the buffer is free for the host.
+            target.readback.write(pixels)?;
+        }
         let target = self.target.as_ref().expect("made just above");
         let device = ctx.device();
-        if let Background::Image(pixels) = background {
-            // No frame is in flight between calls: the buffer is free for the host.
-            target.readback.write(device, pixels)?;
-        }
         // No frame is in flight between calls: uploads and frees are safe now.
         let frees = self.pass.upload_textures()?;
         let pass = &mut self.pass;
@@ -420,9 +421,7 @@ impl<'c> OffscreenEgui<'c> {
             })
         }?;
         self.pass.free_textures(&frees)?;
-        let pixels = target
-            .readback
-            .read(device, width as usize * height as usize * 4)?;
+        let pixels = target.readback.read(width as usize * height as usize * 4)?;
         Ok(Image {
             width,
             height,

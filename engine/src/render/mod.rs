@@ -13,12 +13,26 @@
 //! synchronization validation) is on in debug builds and with `WALKEDIT_VALIDATION=1`, when the
 //! layer is installed; the errors it reports are counted ([`GpuContext::validation_errors`]).
 //!
-//! Drawing. [`OffscreenRenderer`] draws a world database from a [`Camera`] into an offscreen
-//! colour + depth target with one lit-mesh pipeline (dynamic rendering; shaders compiled from
-//! `shaders/` by naga at build time) and reads the frame back as an [`Image`], which
-//! [`write_png`] stores; [`render_offscreen`] does one frame. Classes and structure are
-//! uploaded once into shared buffers; each frame draws every class instanced. The smoke test
-//! [`clear_and_read_back`] clears an image and reads it back, without shaders.
+//! Memory. Every buffer and image is placed by `gpu-allocator` (the context's allocator,
+//! shared with egui); host-visible memory stays mapped, so uploads are plain copies.
+//!
+//! Drawing. [`OffscreenRenderer`] draws a world database from a [`Camera`] with lit-mesh
+//! pipelines (dynamic rendering; shaders compiled from `shaders/` by naga at build time),
+//! made per colour format. Classes and structure live in shared vertex and index buffers;
+//! each frame draws the visible set (a [`FrameInput`] from the visibility system, or frustum
+//! culling without one) instanced per class, with per-instance highlight flags
+//! ([`InstanceFlags`]: hovered objects drawn lighter) and the selection shown solid,
+//! transparent, as wireframe or only as its box ([`SelectionDisplay`], thesis §2.3.3). Two
+//! frames are in flight: each slot owns its command buffer, fence, timestamp queries,
+//! instance buffer and a deletion queue, so replacing geometry ([`OffscreenRenderer::add_class`])
+//! or deleting objects that an in-flight frame still draws is safe (thesis §3.5).
+//! [`OffscreenRenderer::submit_frame`] only submits; [`OffscreenRenderer::render_frame`]
+//! waits for its frame and reads it back as an [`Image`], which [`write_png`] stores;
+//! [`render_offscreen`] does one frame. The scene pass records into any colour + depth
+//! attachment with a hook for extra passes inside it (overlay lines, egui), so a swapchain
+//! window records the same pass into its images. [`FrameStats`] gives what a frame drew
+//! and its CPU and GPU milliseconds. The smoke test [`clear_and_read_back`] clears an image
+//! and reads it back, without shaders.
 //!
 //! Overlays. [`OverlayLines`] collects the lines drawn over a frame (hover and selection
 //! boxes, the selection-point octahedron, hint lines, the portal debug view) on the CPU;
@@ -47,9 +61,6 @@
 //! minimised window skips frames) and two frames in flight, and draws egui ([`EguiFrame`]) over
 //! the cleared frame. [`OffscreenEgui`] draws egui frames into an offscreen image instead.
 //!
-//! Still to come (DESIGN §8): two frames in flight with per-frame deletion queues for the
-//! scene, and drawing only the portal-visible set.
-//!
 //! ```no_run
 //! use walkedit_engine::render::{clear_and_read_back, GpuContext};
 //!
@@ -67,21 +78,24 @@
 //! shared::<walkedit_engine::render::GpuContext>();
 //! ```
 
+mod batches;
 mod camera;
 mod context;
+mod deletion;
 mod device;
 mod egui_pass;
 mod error;
+mod frames;
 mod frustum;
 mod guard;
 mod image;
 mod instance;
-mod memory;
 mod offscreen;
 mod overlay;
 mod overlay_pipeline;
 mod pipeline;
 mod resource;
+mod scene;
 mod shaders;
 mod smoke;
 mod submit;
@@ -90,6 +104,7 @@ mod swapchain;
 mod validation;
 mod window;
 
+pub use batches::{FrameInput, SelectionDisplay, TRANSPARENT_ALPHA};
 pub use camera::{Camera, NEAR_PLANE};
 pub use context::{GpuContext, GpuOptions};
 pub use egui_pass::{render_egui_offscreen, EguiFrame, OffscreenEgui, EGUI_CLEAR_COLOR};
@@ -106,6 +121,7 @@ pub use overlay::{
     HINT_Z_COLOR, HOVER_COLOR, LINE_VERTEX_FLOATS, PORTAL_COLOR, PORTAL_RECT_COLOR,
     SEE_THROUGH_ALPHA, SELECTION_COLOR,
 };
+pub use pipeline::InstanceFlags;
 pub use smoke::clear_and_read_back;
 pub use surface::{PresentTarget, Surface};
 pub use swapchain::PresentMode;

@@ -26,6 +26,7 @@ use std::ops::Range;
 
 use ash::vk;
 use glam::Mat4;
+use gpu_allocator::MemoryLocation;
 
 use super::context::GpuContext;
 use super::error::{RenderError, VkResultExt};
@@ -313,12 +314,12 @@ impl<'c> OverlayRenderer<'c> {
                 self.ctx,
                 needed.next_power_of_two(),
                 vk::BufferUsageFlags::VERTEX_BUFFER,
-                vk::MemoryPropertyFlags::DEVICE_LOCAL,
+                MemoryLocation::CpuToGpu,
                 "the overlay vertex buffer",
             )?);
         }
-        if let Some(buffer) = &entry.buffer {
-            buffer.write(self.ctx.device(), &bytes)?;
+        if let Some(buffer) = &mut entry.buffer {
+            buffer.write(&bytes)?;
         }
         entry.prepared = prepared;
         Ok(())
