@@ -13,6 +13,7 @@ pub mod mesh;
 pub mod progress;
 pub mod scene;
 pub mod spatial;
+pub mod visibility;
 
 // The Vulkan wrapper: the one module allowed to call `ash` (raw Vulkan is `unsafe` FFI). Every
 // unsafe block there carries a `// SAFETY:` comment; the contract is stated on `GpuContext`.

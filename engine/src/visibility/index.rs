@@ -1,0 +1,210 @@
+//! [`Visibility`]: the cell index the portal walk reads — for each cell, the instances and the
+//! structure pieces it holds — and the portal geometry it tests, prepared once per database.
+
+use glam::Vec3;
+
+use crate::building::{CellGraph, CellId};
+use crate::database::{Instance, WorldDb};
+use crate::geom::Aabb;
+use crate::render::NEAR_PLANE;
+
+/// How close (in metres, to a portal's box) the eye must be for the portal to pass the whole
+/// current rectangle: a little more than the reach of the near plane's corners (its half
+/// diagonal is under 0.1 m for fields of view up to 90° and aspects up to 2.4).
+pub const PORTAL_NEAR_REACH: f32 = 2.5 * NEAR_PLANE;
+
+/// What the portal walk needs to know about one portal.
+#[derive(Clone, Debug)]
+pub(super) struct PortalGeometry {
+    /// Its unit normal, pointing from cell `a` into cell `b`.
+    pub normal: Vec3,
+    /// `normal · x` for the points `x` of its plane.
+    pub offset: f32,
+    /// Its box grown by [`PORTAL_NEAR_REACH`]: an eye inside it is "at" the portal.
+    pub near_box: Aabb,
+}
+
+/// The cells' contents for visibility: built once from a database, kept up to date with
+/// [`Visibility::update_instance`] when objects move.
+///
+/// Instances are named by their index in [`WorldDb::instances`], which must stay stable: the
+/// editor removes an object from the visible sets with [`Visibility::remove_instance`] (deleted,
+/// or stowed in the knapsack) and files it again with [`Visibility::add_instance`]; when the
+/// database renumbers its instances, build a new `Visibility`. Structure is immovable and filed
+/// once. Everything is kept in ascending order, so the index built from the same database is
+/// the same whatever its history of edits.
+#[derive(Clone, Debug, Default)]
+pub struct Visibility {
+    /// Per cell: the instances filed in it, ascending.
+    pub(super) cell_instances: Vec<Vec<u32>>,
+    /// Per cell: the structure pieces touching it, ascending.
+    pub(super) cell_pieces: Vec<Vec<u32>>,
+    /// Per instance: the cells it is filed in (`None`: removed).
+    pub(super) filed: Vec<Option<Vec<CellId>>>,
+    /// Instances filed in no cell (outside every storey): always frustum culled. Ascending.
+    pub(super) unplaced_instances: Vec<u32>,
+    /// Pieces touching no cell: always frustum culled. Ascending.
+    pub(super) unplaced_pieces: Vec<u32>,
+    /// Per portal: its plane and near box.
+    pub(super) portals: Vec<PortalGeometry>,
+    /// The outdoors cells, ascending: all one open space (see the `walk_portals` module).
+    pub(super) outdoors: Vec<CellId>,
+    /// The number of structure pieces.
+    pub(super) piece_count: usize,
+    /// The number of instances filed (not removed).
+    pub(super) live: usize,
+}
+
+/// The index as `u32` (database sizes are bounded far below that).
+fn index_u32(i: usize) -> u32 {
+    u32::try_from(i).unwrap_or(u32::MAX)
+}
+
+impl Visibility {
+    /// The index of `db`: its instances by their `cells`, its structure pieces by the cells
+    /// their boxes touch, its portals' planes.
+    #[must_use]
+    pub fn new(db: &WorldDb) -> Self {
+        let graph = &db.cells;
+        let n = graph.cells.len();
+        let mut vis = Self {
+            cell_instances: vec![Vec::new(); n],
+            cell_pieces: vec![Vec::new(); n],
+            filed: Vec::with_capacity(db.instances.len()),
+            portals: portal_geometry(graph),
+            outdoors: (0..n)
+                .filter(|&c| graph.cells[c].outdoors)
+                .map(|c| CellId(index_u32(c)))
+                .collect(),
+            piece_count: db.structure.pieces.len(),
+            ..Self::default()
+        };
+        for (i, instance) in db.instances.iter().enumerate() {
+            vis.add_instance(i, instance);
+        }
+        for (j, piece) in db.structure.pieces.iter().enumerate() {
+            let cells = graph.cells_touching(&piece.mesh.bounds());
+            let cells: Vec<CellId> = cells.into_iter().filter(|c| c.index() < n).collect();
+            if cells.is_empty() {
+                vis.unplaced_pieces.push(index_u32(j));
+            }
+            for c in cells {
+                vis.cell_pieces[c.index()].push(index_u32(j));
+            }
+        }
+        vis
+    }
+
+    /// Files instance `index` in the cells `instance.cells` lists (replacing what it was filed
+    /// under, if anything); the index may be one past the last known instance.
+    pub fn add_instance(&mut self, index: usize, instance: &Instance) {
+        self.remove_instance(index);
+        if self.filed.len() <= index {
+            self.filed.resize(index + 1, None);
+        }
+        let id = index_u32(index);
+        let cells: Vec<CellId> = instance
+            .cells
+            .iter()
+            .copied()
+            .filter(|c| c.index() < self.cell_instances.len())
+            .collect();
+        if cells.is_empty() {
+            insert_sorted(&mut self.unplaced_instances, id);
+        }
+        for c in &cells {
+            insert_sorted(&mut self.cell_instances[c.index()], id);
+        }
+        self.filed[index] = Some(cells);
+        self.live += 1;
+    }
+
+    /// Re-files instance `index` after it moved (its `cells` changed).
+    pub fn update_instance(&mut self, index: usize, instance: &Instance) {
+        self.add_instance(index, instance);
+    }
+
+    /// Takes instance `index` out of every cell: it is in no visible set until added again.
+    /// Unknown or already removed indices are ignored.
+    pub fn remove_instance(&mut self, index: usize) {
+        let Some(Some(cells)) = self.filed.get_mut(index).map(Option::take) else {
+            return;
+        };
+        self.live -= 1;
+        let id = index_u32(index);
+        if cells.is_empty() {
+            remove_sorted(&mut self.unplaced_instances, id);
+        }
+        for c in cells {
+            remove_sorted(&mut self.cell_instances[c.index()], id);
+        }
+    }
+
+    /// The cells instance `index` is filed in (`None`: unknown or removed).
+    #[must_use]
+    pub fn instance_cells(&self, index: usize) -> Option<&[CellId]> {
+        self.filed.get(index).and_then(|c| c.as_deref())
+    }
+
+    /// The instances filed in cell `c`, ascending.
+    #[must_use]
+    pub fn cell_instances(&self, c: CellId) -> &[u32] {
+        self.cell_instances.get(c.index()).map_or(&[], Vec::as_slice)
+    }
+
+    /// The structure pieces touching cell `c`, ascending.
+    #[must_use]
+    pub fn cell_pieces(&self, c: CellId) -> &[u32] {
+        self.cell_pieces.get(c.index()).map_or(&[], Vec::as_slice)
+    }
+
+    /// The pieces that touch no cell (always frustum culled), ascending.
+    #[must_use]
+    pub fn unplaced_pieces(&self) -> &[u32] {
+        &self.unplaced_pieces
+    }
+
+    /// The number of instances currently filed.
+    #[must_use]
+    pub fn instance_count(&self) -> usize {
+        self.live
+    }
+}
+
+fn insert_sorted(v: &mut Vec<u32>, x: u32) {
+    if let Err(at) = v.binary_search(&x) {
+        v.insert(at, x);
+    }
+}
+
+fn remove_sorted(v: &mut Vec<u32>, x: u32) {
+    if let Ok(at) = v.binary_search(&x) {
+        v.remove(at);
+    }
+}
+
+/// The planes and near boxes of every portal of `graph`.
+fn portal_geometry(graph: &CellGraph) -> Vec<PortalGeometry> {
+    graph
+        .portals
+        .iter()
+        .map(|p| {
+            let normal = p.normal();
+            let offset = p.polygon.first().map_or(0.0, |q| normal.dot(*q));
+            let b = Aabb::from_points(p.polygon.iter().copied());
+            let near_box = if b.is_empty() {
+                b
+            } else {
+                Aabb::from_corners(
+                    b.min - Vec3::splat(PORTAL_NEAR_REACH),
+                    b.max + Vec3::splat(PORTAL_NEAR_REACH),
+                )
+            };
+            PortalGeometry {
+                normal,
+                offset,
+                near_box,
+            }
+        })
+        .collect()
+}
