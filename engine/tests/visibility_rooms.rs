@@ -76,8 +76,15 @@ fn a_closed_wall_hides_the_next_room() {
     assert!(has(&seen.frustum, &db, "hidden"), "in the frustum");
     assert!(!has(&seen.portal, &db, "hidden"), "behind the wall");
     assert!(!has(&seen.portal, &db, "seen"));
-    let east = db.cells.cell_at(Vec3::new(8.0, 3.0, 1.0)).expect("east room");
-    assert!(!seen.portal.cells.contains(&east), "{:?}", seen.portal.cells);
+    let east = db
+        .cells
+        .cell_at(Vec3::new(8.0, 3.0, 1.0))
+        .expect("east room");
+    assert!(
+        !seen.portal.cells.contains(&east),
+        "{:?}",
+        seen.portal.cells
+    );
 }
 
 #[test]
@@ -86,10 +93,20 @@ fn a_door_in_view_shows_what_is_behind_it_and_only_that() {
     // Looking east-north-east: the door is in view, `seen` lies behind it on the line of
     // sight, `hidden` is in the next room too but off to the side of the door.
     let seen = look(&db, Camera::new(Vec3::new(1.0, 1.0, 1.6), 20.0, 0.0));
-    assert!(has(&seen.portal, &db, "seen"), "{:?}", seen.portal.instances);
+    assert!(
+        has(&seen.portal, &db, "seen"),
+        "{:?}",
+        seen.portal.instances
+    );
     assert!(has(&seen.frustum, &db, "hidden"));
-    assert!(!has(&seen.portal, &db, "hidden"), "off the door's rectangle");
-    let east = db.cells.cell_at(Vec3::new(8.0, 3.0, 1.0)).expect("east room");
+    assert!(
+        !has(&seen.portal, &db, "hidden"),
+        "off the door's rectangle"
+    );
+    let east = db
+        .cells
+        .cell_at(Vec3::new(8.0, 3.0, 1.0))
+        .expect("east room");
     assert!(seen.portal.cells.contains(&east));
     assert!(
         seen.portal
@@ -122,7 +139,12 @@ fn an_eye_in_the_doorway_sees_both_rooms() {
             assert!(has(&seen.frustum, &db, name), "{name} in the frustum");
             assert!(has(&seen.portal, &db, name), "x = {x}: {name} seen");
         }
-        assert_eq!(seen.portal.cells.len(), 2, "both rooms: {:?}", seen.portal.cells);
+        assert_eq!(
+            seen.portal.cells.len(),
+            2,
+            "both rooms: {:?}",
+            seen.portal.cells
+        );
     }
 }
 
@@ -174,7 +196,10 @@ fn moved_and_removed_instances_are_refiled() {
     vis.remove_instance(hidden);
     let stats = vis.compute(&db, &camera, ASPECT, &mut set);
     assert!(!set.instances.contains(&(hidden as u32)));
-    assert_eq!(stats.instances_visible + stats.instances_culled, db.instances.len() - 1);
+    assert_eq!(
+        stats.instances_visible + stats.instances_culled,
+        db.instances.len() - 1
+    );
     vis.add_instance(hidden, &db.instances[hidden]);
     vis.compute(&db, &camera, ASPECT, &mut set);
     assert!(set.instances.contains(&(hidden as u32)));

@@ -149,7 +149,9 @@ impl Visibility {
     /// The instances filed in cell `c`, ascending.
     #[must_use]
     pub fn cell_instances(&self, c: CellId) -> &[u32] {
-        self.cell_instances.get(c.index()).map_or(&[], Vec::as_slice)
+        self.cell_instances
+            .get(c.index())
+            .map_or(&[], Vec::as_slice)
     }
 
     /// The structure pieces touching cell `c`, ascending.

@@ -68,12 +68,10 @@ pub fn walk_path(db: &WorldDb, storey: usize, steps: usize) -> Vec<Camera> {
             .collect()
     };
     // The start: most doors, then lowest id.
-    let Some(&start) = rooms.iter().max_by(|&&a, &&b| {
-        doors(a)
-            .len()
-            .cmp(&doors(b).len())
-            .then_with(|| b.cmp(&a))
-    }) else {
+    let Some(&start) = rooms
+        .iter()
+        .max_by(|&&a, &&b| doors(a).len().cmp(&doors(b).len()).then_with(|| b.cmp(&a)))
+    else {
         return Vec::new();
     };
     let route = Route { db, graph, z };
@@ -269,7 +267,7 @@ impl Route<'_> {
             let q = |v: f32| (f64::from(v) * 1e4).round() as i64;
             (q(p.x), q(p.y))
         };
-        let mut edges: BTreeMap<((i64, i64), (i64, i64)), Vec<usize>> = BTreeMap::new();
+        let mut edges: BTreeMap<(Key, Key), Vec<usize>> = BTreeMap::new();
         for (t, tri) in tris.iter().enumerate() {
             for e in 0..3 {
                 let (p, q) = (key(tri[e]), key(tri[(e + 1) % 3]));
@@ -328,6 +326,9 @@ impl Route<'_> {
         way
     }
 }
+
+/// A plan point rounded to 0.1 mm, to match the corners of neighbouring triangles.
+type Key = (i64, i64);
 
 fn area(t: &[Vec2; 3]) -> f32 {
     (t[1] - t[0]).perp_dot(t[2] - t[0]).abs() * 0.5

@@ -258,8 +258,14 @@ mod tests {
         ];
         let r = project_polygon(&vp(), &quad, PORTAL_W_MIN);
         let half = 1.0 / (10.0 * 30f32.to_radians().tan());
-        assert!((r.max - Vec2::splat(half)).abs().max_element() < 1e-4, "{r:?}");
-        assert!((r.min + Vec2::splat(half)).abs().max_element() < 1e-4, "{r:?}");
+        assert!(
+            (r.max - Vec2::splat(half)).abs().max_element() < 1e-4,
+            "{r:?}"
+        );
+        assert!(
+            (r.min + Vec2::splat(half)).abs().max_element() < 1e-4,
+            "{r:?}"
+        );
         // Behind the eye: nothing.
         let behind: Vec<Vec3> = quad.iter().map(|p| Vec3::new(-p.x, p.y, p.z)).collect();
         assert!(project_polygon(&vp(), &behind, PORTAL_W_MIN).is_empty());

@@ -219,9 +219,10 @@ impl Visibility {
             }
             let rect = s.cell_rects[d.index()];
             for (pid, c) in graph.neighbours(d) {
-                let (Some(portal), Some(geometry)) =
-                    (graph.portals.get(pid.index()), self.portals.get(pid.index()))
-                else {
+                let (Some(portal), Some(geometry)) = (
+                    graph.portals.get(pid.index()),
+                    self.portals.get(pid.index()),
+                ) else {
                     continue;
                 };
                 if c.index() >= s.cell_rects.len() || c == d {
