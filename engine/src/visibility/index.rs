@@ -49,8 +49,8 @@ pub struct Visibility {
     pub(super) portals: Vec<PortalGeometry>,
     /// The outdoors cells, ascending: all one open space (see the `walk_portals` module).
     pub(super) outdoors: Vec<CellId>,
-    /// The number of structure pieces.
-    pub(super) piece_count: usize,
+    /// Per structure piece: its box (structure never moves).
+    pub(super) piece_bounds: Vec<Aabb>,
     /// The number of instances filed (not removed).
     pub(super) live: usize,
 }
@@ -76,14 +76,19 @@ impl Visibility {
                 .filter(|&c| graph.cells[c].outdoors)
                 .map(|c| CellId(index_u32(c)))
                 .collect(),
-            piece_count: db.structure.pieces.len(),
+            piece_bounds: db
+                .structure
+                .pieces
+                .iter()
+                .map(|p| p.mesh.bounds())
+                .collect(),
             ..Self::default()
         };
         for (i, instance) in db.instances.iter().enumerate() {
             vis.add_instance(i, instance);
         }
-        for (j, piece) in db.structure.pieces.iter().enumerate() {
-            let cells = graph.cells_touching(&piece.mesh.bounds());
+        for (j, bounds) in vis.piece_bounds.iter().enumerate() {
+            let cells = graph.cells_touching(bounds);
             let cells: Vec<CellId> = cells.into_iter().filter(|c| c.index() < n).collect();
             if cells.is_empty() {
                 vis.unplaced_pieces.push(index_u32(j));

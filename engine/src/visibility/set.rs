@@ -138,3 +138,29 @@ impl VisibleSet {
         objects + pieces
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn stamps_wrap_without_keeping_old_marks() {
+        let mut s = Scratch::default();
+        s.begin(3, 2, 4, 5);
+        assert_eq!(s.stamp, 1);
+        assert_eq!(
+            (s.instance_marks.len(), s.piece_marks.len()),
+            (3, 2),
+            "sized for the index"
+        );
+        s.cell_rects[1] = ScreenRect::FULL;
+        s.instance_marks[2] = s.stamp;
+        s.stamp = u32::MAX;
+        s.instance_marks[0] = u32::MAX;
+        s.begin(3, 2, 4, 5);
+        assert_eq!(s.stamp, 1, "wrapped past zero");
+        assert_eq!(s.instance_marks, vec![0, 0, 0], "old marks forgotten");
+        assert!(s.cell_rects.iter().all(ScreenRect::is_empty));
+        assert_eq!(s.portal_rects.len(), 5);
+    }
+}

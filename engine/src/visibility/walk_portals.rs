@@ -180,7 +180,7 @@ impl Visibility {
         out.clear();
         out.scratch.begin(
             self.filed.len(),
-            self.piece_count,
+            self.piece_bounds.len(),
             self.cell_instances.len(),
             db.cells.portals.len().min(self.portals.len()),
         );
@@ -298,13 +298,13 @@ impl Visibility {
                 }
             }
             for &p in &self.cell_pieces[c] {
-                let (Some(mark), Some(piece)) = (
+                let (Some(mark), Some(bounds)) = (
                     s.piece_marks.get_mut(p as usize),
-                    db.structure.pieces.get(p as usize),
+                    self.piece_bounds.get(p as usize),
                 ) else {
                     continue;
                 };
-                if *mark != stamp && view.keeps(&piece.mesh.bounds(), rect) {
+                if *mark != stamp && view.keeps(bounds, rect) {
                     *mark = stamp;
                     out.pieces.push(p);
                 }
@@ -329,8 +329,8 @@ impl Visibility {
             }
         }
         for &p in &self.unplaced_pieces {
-            if let Some(piece) = db.structure.pieces.get(p as usize) {
-                if view.frustum.intersects(&piece.mesh.bounds()) {
+            if let Some(bounds) = self.piece_bounds.get(p as usize) {
+                if view.frustum.intersects(bounds) {
                     out.pieces.push(p);
                 }
             }
@@ -350,8 +350,8 @@ impl Visibility {
                 }
             }
         }
-        for (p, piece) in db.structure.pieces.iter().enumerate() {
-            if view.frustum.intersects(&piece.mesh.bounds()) {
+        for (p, bounds) in self.piece_bounds.iter().enumerate() {
+            if view.frustum.intersects(bounds) {
                 out.pieces.push(u32::try_from(p).unwrap_or(u32::MAX));
             }
         }
