@@ -156,6 +156,31 @@ fn storeys_portal_culling_hides_nothing_a_ray_hits() {
 }
 
 #[test]
+fn small_presets_portal_culling_hides_nothing_a_ray_hits() {
+    for preset in [
+        Preset::Room,
+        Preset::Corner,
+        Preset::Stack,
+        Preset::Ramp,
+        Preset::Blockworld,
+    ] {
+        let db = load(preset);
+        let mut cameras = walk_path(&db, 0, 60);
+        assert_eq!(cameras.len(), 60, "{preset}: a walk (or a turn in place)");
+        cameras.extend(random_cameras(&db, 60, 3));
+        let (walked, checked) = check_conservative(&db, &cameras, preset.name());
+        println!(
+            "{preset}: {} cameras ({walked} walked portals), {checked} hits checked",
+            cameras.len()
+        );
+        assert!(
+            walked * 2 >= cameras.len(),
+            "{preset}: most cameras walk portals: {walked}"
+        );
+    }
+}
+
+#[test]
 fn hall_portal_culling_hides_nothing_a_ray_hits() {
     let db = hall();
     let mut cameras: Vec<Camera> = walk_path(db, 1, 600).into_iter().step_by(6).collect();
