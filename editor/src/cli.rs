@@ -82,6 +82,12 @@ pub enum Command {
         /// Render this many frames (the median frame time is reported).
         #[arg(long, default_value_t = 1)]
         frames: u32,
+        /// How objects out of sight are left out: portal-cell visibility or the frustum only.
+        #[arg(long, value_enum, default_value = "portal")]
+        culling: crate::render::Culling,
+        /// Draw the portal debug view: portals passed, their screen rectangles, the eye cell.
+        #[arg(long)]
+        portals: bool,
     },
 }
 
@@ -127,6 +133,8 @@ pub fn run(args: &[String]) -> ExitCode {
             out,
             size,
             frames,
+            culling,
+            portals,
         }) => {
             let source = match (scene, preset) {
                 (Some(path), _) => crate::render::Source::File(path),
@@ -144,6 +152,8 @@ pub fn run(args: &[String]) -> ExitCode {
                 size,
                 out,
                 frames,
+                culling,
+                portals,
             };
             crate::render::run(&source, &view)
         }

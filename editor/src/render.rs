@@ -1,7 +1,11 @@
 //! `walkedit render`: draw one view of a scene (or a generated preset) offscreen into a PNG.
 //!
-//! Times go to stderr: loading, the renderer's setup (pipeline and geometry upload) and the
-//! frame (instance upload, drawing and read-back; the median of `--frames` frames).
+//! What is drawn is what the visibility system finds from the eye (portal culling, the
+//! default; `--culling frustum` culls by the view frustum only); `--portals` draws the portal
+//! debug view over the frame (the portals passed, the screen rectangles they were seen
+//! through, the eye cell's outline). Times go to stderr: loading, the renderer's setup
+//! (pipeline and geometry upload), the visibility computation and the frame (instance upload,
+//! drawing and read-back; the median of `--frames` frames).
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -10,7 +14,11 @@ use std::time::{Duration, Instant};
 use walkedit_engine::database::{load_generated, load_path};
 use walkedit_engine::generate::{generate, Preset};
 use walkedit_engine::progress::Silent;
-use walkedit_engine::render::{write_png, Camera, GpuContext, OffscreenRenderer, RenderError};
+use walkedit_engine::render::{
+    push_visibility_debug, write_png, Camera, FrameInput, GpuContext, OffscreenRenderer,
+    OverlayLines, RenderError,
+};
+use walkedit_engine::visibility::{Visibility, VisibleSet};
 
 /// What `render` loads.
 #[derive(Clone, Debug)]
@@ -32,6 +40,19 @@ pub struct View {
     pub out: PathBuf,
     /// How many frames to render (the last is written; the median time is reported).
     pub frames: u32,
+    /// How objects out of sight are left out.
+    pub culling: Culling,
+    /// Whether to draw the portal debug view.
+    pub portals: bool,
+}
+
+/// How `render` leaves out what the eye cannot see.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Culling {
+    /// Portal-cell visibility, then the frustum (what the editor draws).
+    Portal,
+    /// The view frustum only.
+    Frustum,
 }
 
 /// Parses `X,Y,Z` (three numbers, metres) for `--eye`.
@@ -94,13 +115,34 @@ pub fn run(source: &Source, view: &View) -> ExitCode {
             return ExitCode::from(if bad_input { 2 } else { 1 });
         }
     };
+    let visibility = Visibility::new(&db);
     let setup = setup_started.elapsed();
     let (width, height) = view.size;
+    let aspect = width as f32 / height as f32;
+    let mut set = VisibleSet::new();
     let mut times = Vec::new();
     let mut image = None;
+    let mut seen = None;
     for _ in 0..view.frames.max(1) {
         let frame_started = Instant::now();
-        match renderer.render(&db, &view.camera, width, height) {
+        let stats = match view.culling {
+            Culling::Portal => visibility.compute(&db, &view.camera, aspect, &mut set),
+            Culling::Frustum => {
+                visibility.compute_frustum_only(&db, &view.camera, aspect, &mut set)
+            }
+        };
+        let mut lines = OverlayLines::new();
+        if view.portals {
+            push_visibility_debug(&mut lines, &db, &set, stats.eye_cell);
+        }
+        let input = FrameInput {
+            visible_instances: Some(&set.instances),
+            visible_pieces: Some(&set.pieces),
+            overlays: Some(&lines),
+            ..FrameInput::default()
+        };
+        seen = Some(stats);
+        match renderer.render_frame(&db, &view.camera, width, height, &input) {
             Ok(frame) => image = Some(frame),
             Err(e) => {
                 eprintln!("walkedit: {e}");
@@ -117,9 +159,24 @@ pub fn run(source: &Source, view: &View) -> ExitCode {
         return ExitCode::from(2);
     }
     let stats = renderer.last_frame_stats();
+    let seen = seen.expect("at least one frame");
+    let cell = seen
+        .eye_cell
+        .and_then(|c| db.cells.cells.get(c.index()))
+        .map_or("no cell", |c| c.name.as_str());
     eprintln!(
-        "drawn: {} instances in {} draws, {} triangles; {} culled by the frustum",
-        stats.instances, stats.draws, stats.triangles, stats.culled
+        "visibility ({:?}): eye in {cell}{}; {} cells visited, {} of {} portals passed; {:.1} us",
+        view.culling,
+        seen.fallback
+            .map_or(String::new(), |f| format!(" (fallback: {f:?})")),
+        seen.cells_visited,
+        seen.portals_passed,
+        seen.portals_tested,
+        seen.micros
+    );
+    eprintln!(
+        "drawn: {} instances and pieces in {} draws, {} triangles; {} objects out of sight",
+        stats.instances, stats.draws, stats.triangles, seen.instances_culled
     );
     report(&ctx, load, setup, &mut times, &view.out, view.size);
     ExitCode::SUCCESS

@@ -132,3 +132,75 @@ fn bad_input_exits_2_with_a_message() {
     }
     assert!(!std::path::Path::new(out).exists());
 }
+
+/// The triangles of the `drawn:` line of a render's stderr.
+fn triangles_drawn(stderr: &str) -> u64 {
+    let line = stderr
+        .lines()
+        .find(|l| l.starts_with("drawn:"))
+        .unwrap_or_else(|| panic!("no drawn line in {stderr}"));
+    let before = line.split(" triangles").next().expect("a triangles count");
+    before
+        .rsplit(' ')
+        .next()
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("no count in {line}"))
+}
+
+#[test]
+fn portal_culling_draws_less_than_the_frustum_and_the_portal_view_draws_over_it() {
+    let view = |culling: &str, portals: bool, name: &str| {
+        let out = out_path(name);
+        let mut args = vec![
+            "render",
+            "--preset",
+            "storeys",
+            "--eye",
+            "0.6,0.6,1.7",
+            "--yaw",
+            "30",
+            "--pitch",
+            "-10",
+            "--size",
+            "160x90",
+            "--culling",
+            culling,
+            "--out",
+        ];
+        let path = out.to_str().unwrap().to_owned();
+        args.push(&path);
+        if portals {
+            args.push("--portals");
+        }
+        let output = walkedit(&args);
+        let stderr = String::from_utf8_lossy(&output.stderr).into_owned();
+        assert!(output.status.success(), "{stderr}");
+        let pixels = read_png(&out).2;
+        let _ = std::fs::remove_file(&out);
+        (stderr, pixels)
+    };
+    let (portal, plain) = view("portal", false, "portal");
+    let (frustum, _) = view("frustum", false, "frustum");
+    let (_, debug) = view("portal", true, "debug");
+    assert!(
+        portal.contains("visibility (Portal): eye in ground.cell"),
+        "{portal}"
+    );
+    assert!(frustum.contains("visibility (Frustum)"), "{frustum}");
+    let (p, f) = (triangles_drawn(&portal), triangles_drawn(&frustum));
+    assert!(p > 0 && p < f, "portal {p} triangles, frustum {f}");
+    assert_ne!(plain, debug, "the portal view drew nothing");
+    let bad = walkedit(&[
+        "render",
+        "--preset",
+        "room",
+        "--eye",
+        "1,1,1",
+        "--culling",
+        "occlusion",
+        "--out",
+        "/tmp/never.png",
+    ]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("portal"));
+}

@@ -116,9 +116,9 @@ pub use offscreen::{
     key_light_direction, render_offscreen, FrameStats, OffscreenRenderer, CLEAR_COLOR,
 };
 pub use overlay::{
-    octahedron_radius, overlays_for, LineSet, LineVertex, OverlayLines, OverlayOptions,
-    PortalDebug, BOX_MARGIN, CELL_COLOR, CELL_OUTLINE_LIFT, HINT_X_COLOR, HINT_Y_COLOR,
-    HINT_Z_COLOR, HOVER_COLOR, LINE_VERTEX_FLOATS, PORTAL_COLOR, PORTAL_RECT_COLOR,
+    octahedron_radius, overlays_for, push_visibility_debug, LineSet, LineVertex, OverlayLines,
+    OverlayOptions, PortalDebug, BOX_MARGIN, CELL_COLOR, CELL_OUTLINE_LIFT, HINT_X_COLOR,
+    HINT_Y_COLOR, HINT_Z_COLOR, HOVER_COLOR, LINE_VERTEX_FLOATS, PORTAL_COLOR, PORTAL_RECT_COLOR,
     SEE_THROUGH_ALPHA, SELECTION_COLOR,
 };
 pub use pipeline::InstanceFlags;

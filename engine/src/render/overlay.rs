@@ -24,8 +24,10 @@
 
 use glam::{Affine3A, Vec2, Vec3};
 
+use crate::building::CellId;
 use crate::database::WorldDb;
 use crate::geom::Aabb;
+use crate::visibility::VisibleSet;
 
 /// White: the hover box.
 pub const HOVER_COLOR: [f32; 4] = [1.0, 1.0, 1.0, 1.0];
@@ -407,6 +409,63 @@ pub fn overlays_for(
     lines
 }
 
+/// Pushes the portal/cell debug view of a visible set onto `lines`: each portal the
+/// visibility walk passed with the screen rectangle it was seen through, and the floor
+/// outline of `eye_cell` (the edges of its plan triangles that no other of its triangles
+/// shares), at its storey's floor height.
+pub fn push_visibility_debug(
+    lines: &mut OverlayLines,
+    db: &WorldDb,
+    set: &VisibleSet,
+    eye_cell: Option<CellId>,
+) {
+    let portals: Vec<PortalDebug> = set
+        .portals
+        .iter()
+        .filter_map(|(id, rect)| {
+            let portal = db.cells.portals.get(id.index())?;
+            Some((portal.polygon.clone(), Some((rect.min, rect.max))))
+        })
+        .collect();
+    lines.push_portal_debug(&portals, &[]);
+    let Some(cell) = eye_cell.and_then(|c| db.cells.cells.get(c.index())) else {
+        return;
+    };
+    let z = cell.bounds.min.z + CELL_OUTLINE_LIFT;
+    // Edges keyed by their endpoints' bit patterns, smaller first: an edge two triangles share
+    // appears twice and is inside the cell.
+    let key = |a: Vec2, b: Vec2| {
+        let (a, b) = (
+            (a.x.to_bits(), a.y.to_bits()),
+            (b.x.to_bits(), b.y.to_bits()),
+        );
+        if a <= b {
+            (a, b)
+        } else {
+            (b, a)
+        }
+    };
+    let mut edges: Vec<(((u32, u32), (u32, u32)), Vec2, Vec2)> = cell
+        .triangles
+        .iter()
+        .flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])])
+        .map(|(a, b)| (key(a, b), a, b))
+        .collect();
+    edges.sort_by_key(|(k, _, _)| *k);
+    let mut i = 0;
+    while i < edges.len() {
+        let mut j = i + 1;
+        while j < edges.len() && edges[j].0 == edges[i].0 {
+            j += 1;
+        }
+        if j - i == 1 {
+            let (_, a, b) = edges[i];
+            lines.world.push_line(a.extend(z), b.extend(z), CELL_COLOR);
+        }
+        i = j;
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -660,5 +719,54 @@ mod tests {
             .iter()
             .all(|v| (v.position.z - CELL_OUTLINE_LIFT).abs() < 1e-6
                 || (v.position.z - 1.0 - CELL_OUTLINE_LIFT).abs() < 1e-6));
+    }
+
+    #[test]
+    fn visibility_debug_outlines_the_eye_cell_and_the_portals_passed() {
+        use crate::database::load_generated;
+        use crate::generate::{generate, Preset};
+        use crate::progress::Silent;
+        use crate::render::Camera;
+        use crate::visibility::{Visibility, VisibleSet};
+
+        let (db, _) = load_generated(&generate(Preset::Room, 1), &mut Silent).unwrap();
+        let camera = Camera::new(Vec3::new(2.0, 3.0, 1.6), -90.0, 0.0);
+        let mut set = VisibleSet::new();
+        let stats = Visibility::new(&db).compute(&db, &camera, 16.0 / 9.0, &mut set);
+        let cell = stats.eye_cell.expect("the eye is in the office");
+        let mut lines = OverlayLines::new();
+        push_visibility_debug(&mut lines, &db, &set, Some(cell));
+        // Looking south at the door: it is passed, outlined and its rectangle drawn.
+        assert!(!set.portals.is_empty(), "the door is seen");
+        assert_eq!(lines.screen.line_count(), 4 * set.portals.len());
+        // The office is a rectangle: every outline edge lies on its box's border, and the
+        // outline closes (each corner of the box is met).
+        let b = db.cells.cells[cell.index()].bounds;
+        let cell_lines: Vec<_> = lines
+            .world
+            .vertices
+            .chunks_exact(2)
+            .filter(|l| l[0].color == CELL_COLOR)
+            .collect();
+        assert!(cell_lines.len() >= 4, "{} outline edges", cell_lines.len());
+        let on_border = |p: Vec3| {
+            (p.x - b.min.x).abs() < 1e-4
+                || (p.x - b.max.x).abs() < 1e-4
+                || (p.y - b.min.y).abs() < 1e-4
+                || (p.y - b.max.y).abs() < 1e-4
+        };
+        for l in &cell_lines {
+            assert!(
+                on_border(l[0].position) && on_border(l[1].position),
+                "{l:?}"
+            );
+            assert!((l[0].position.z - b.min.z - CELL_OUTLINE_LIFT).abs() < 1e-5);
+        }
+        let length: f32 = cell_lines
+            .iter()
+            .map(|l| l[0].position.distance(l[1].position))
+            .sum();
+        let perimeter = 2.0 * (b.max.x - b.min.x + b.max.y - b.min.y);
+        assert!((length - perimeter).abs() < 1e-3, "{length} vs {perimeter}");
     }
 }
