@@ -409,6 +409,9 @@ pub fn overlays_for(
     lines
 }
 
+/// A plan edge by the bit patterns of its endpoints, smaller first.
+type EdgeKey = ((u32, u32), (u32, u32));
+
 /// Pushes the portal/cell debug view of a visible set onto `lines`: each portal the
 /// visibility walk passed with the screen rectangle it was seen through, and the floor
 /// outline of `eye_cell` (the edges of its plan triangles that no other of its triangles
@@ -445,7 +448,7 @@ pub fn push_visibility_debug(
             (b, a)
         }
     };
-    let mut edges: Vec<(((u32, u32), (u32, u32)), Vec2, Vec2)> = cell
+    let mut edges: Vec<(EdgeKey, Vec2, Vec2)> = cell
         .triangles
         .iter()
         .flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])])
