@@ -24,10 +24,15 @@ const uint FLAG_HOVERED = 1u;
 
 layout(location = 0) out vec4 o_color;
 
+// The sRGB curve 1.055 x^(1/2.4) - 0.055 through three square roots (within 0.4/255 of it:
+// at most one level of an 8-bit channel), far cheaper than pow on a CPU rasteriser.
 vec3 srgb_encode(vec3 c) {
     vec3 x = clamp(c, vec3(0.0), vec3(1.0));
     vec3 low = x * 12.92;
-    vec3 high = 1.055 * pow(x, vec3(1.0 / 2.4)) - 0.055;
+    vec3 s1 = sqrt(x);
+    vec3 s2 = sqrt(s1);
+    vec3 s3 = sqrt(s2);
+    vec3 high = 0.585122381 * s1 + 0.783140355 * s2 - 0.368262736 * s3;
     return mix(low, high, step(vec3(0.0031308), x));
 }
 

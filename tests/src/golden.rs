@@ -139,8 +139,10 @@ impl GoldenDir {
     #[must_use]
     pub fn workspace() -> Self {
         let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
-        let target = std::env::var_os("CARGO_TARGET_DIR")
-            .map_or_else(|| manifest.join("../target"), PathBuf::from);
+        let target = std::env::var_os("CARGO_TARGET_DIR").map_or_else(
+            || manifest.parent().unwrap_or(manifest).join("target"),
+            PathBuf::from,
+        );
         Self {
             golden: manifest.join("golden"),
             failures: target.join("golden-failures"),
