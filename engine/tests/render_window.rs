@@ -1,5 +1,7 @@
-//! A winit window on the machine's Vulkan device (lavapipe under Xvfb on CI): frames with an
-//! egui window presented through the swapchain, a resize, a minimised (zero-size) window.
+//! A winit window on the machine's Vulkan device (lavapipe under Xvfb on CI): frames of the
+//! room preset with a hover box and an egui window presented through the swapchain, a
+//! captured frame compared with the same frame rendered offscreen, an object deleted while
+//! frames are in flight, a resize, a minimised (zero-size) window, frames without a world.
 //!
 //! Needs an X server: run under Xvfb (`Xvfb :94 -screen 0 1280x1024x24 &` and `DISPLAY=:94`).
 //! Without `DISPLAY` the test fails saying so; it never skips. winit allows one event loop per
@@ -8,10 +10,15 @@
 
 use std::sync::Arc;
 
+use glam::Vec3;
 use raw_window_handle::HasDisplayHandle;
+use walkedit_engine::database::{load_generated, WorldDb};
+use walkedit_engine::generate::{generate, Preset};
+use walkedit_engine::progress::Silent;
 use walkedit_engine::render::{
-    clear_and_read_back, validation_layer_available, EguiFrame, FrameStatus, GpuContext,
-    GpuOptions, PresentMode, WindowRenderer,
+    clear_and_read_back, overlays_for, validation_layer_available, Camera, EguiFrame, FrameInput,
+    FrameStatus, GpuContext, GpuOptions, Image, OffscreenRenderer, OverlayOptions, PresentMode,
+    WindowRenderer,
 };
 use winit::application::ApplicationHandler;
 use winit::dpi::PhysicalSize;
@@ -24,8 +31,8 @@ use winit::window::{Window, WindowId};
 const FRAMES: u32 = 10;
 
 /// The window's first size and the size it is resized to.
-const FIRST: [u32; 2] = [320, 240];
-const SECOND: [u32; 2] = [400, 300];
+const FIRST: [u32; 2] = [1280, 720];
+const SECOND: [u32; 2] = [640, 360];
 
 /// Event-loop iterations after which the test gives up (a resize that never arrives).
 const GIVE_UP: u32 = 3000;
@@ -56,8 +63,14 @@ struct Log {
     second_extent: Option<[u32; 2]>,
     /// Frames presented at the first and the second size.
     presented: [u32; 2],
-    /// Wall time of the frames at the second size (egui run, drawn, presented), seconds.
-    second_size_seconds: f64,
+    /// Wall time of each frame at the first size (egui run, scene and egui drawn, presented),
+    /// milliseconds.
+    first_size_ms: Vec<f64>,
+    /// Captured window frames and the same frames rendered offscreen: after the first
+    /// frames, and at the second size after an object was deleted.
+    captures: Vec<(Image, Image)>,
+    /// Instances before and after the deletion.
+    instances: [usize; 2],
     /// Whether the X server really minimised the window (zero inner size).
     minimised_by_server: bool,
     /// What drawing a zero-size window gave.
@@ -89,6 +102,12 @@ struct Harness<'c> {
     plain: &'c GpuContext,
     window: Option<Arc<Window>>,
     renderer: Option<WindowRenderer<'c>>,
+    /// The room and its scene renderer (whose frames the window presents).
+    db: WorldDb,
+    scene: Option<OffscreenRenderer<'c>>,
+    /// The eye, and the instance under the cursor (drawn lighter, with its hover box).
+    camera: Camera,
+    hovered: usize,
     egui_ctx: egui::Context,
     egui_state: Option<egui_winit::State>,
     phase: Phase,
@@ -98,11 +117,25 @@ struct Harness<'c> {
 
 impl<'c> Harness<'c> {
     fn new(ctx: &'c GpuContext, plain: &'c GpuContext) -> Self {
+        let db = load_generated(&generate(Preset::Room, 1), &mut Silent)
+            .expect("the room preset loads")
+            .0;
+        let scene = OffscreenRenderer::new(ctx, &db)
+            .unwrap_or_else(|err| panic!("cannot make the scene renderer: {err}"));
+        let hovered = db
+            .instances
+            .iter()
+            .position(|i| i.name.contains("whiteboard"))
+            .unwrap_or(0);
         Self {
             ctx,
             plain,
             window: None,
             renderer: None,
+            db,
+            scene: Some(scene),
+            camera: Camera::new(Vec3::new(1.0, 1.0, 1.6), 30.0, -10.0),
+            hovered,
             egui_ctx: egui::Context::default(),
             egui_state: None,
             phase: Phase::First,
@@ -118,15 +151,58 @@ impl<'c> Harness<'c> {
         self.phase = Phase::Done;
     }
 
-    /// Runs egui for one frame and draws it for a window of `size`.
+    /// Runs egui for one frame and draws it over the clear colour for a window of `size`.
     fn frame(&mut self, size: [u32; 2]) -> Result<FrameStatus, String> {
-        let (Some(window), Some(renderer), Some(state)) = (
+        self.draw(size, false, true)
+    }
+
+    /// Draws the room (with the hover box) for a window of `size`, with or without egui.
+    fn scene_frame(&mut self, size: [u32; 2], ui: bool) -> Result<FrameStatus, String> {
+        self.draw(size, true, ui)
+    }
+
+    /// The frame's input: the hovered object lighter, its hover box as an overlay line.
+    fn overlays(&self, height: u32) -> walkedit_engine::render::OverlayLines {
+        let options = OverlayOptions::new(self.camera.eye, self.camera.fov_y_deg, height);
+        overlays_for(&self.db, Some(self.hovered), &[], None, &options)
+    }
+
+    /// Renders the frame the window drew last offscreen (the same input and size).
+    fn offscreen(&mut self, size: [u32; 2]) -> Result<Image, String> {
+        let lines = self.overlays(size[1]);
+        let input = FrameInput {
+            hovered: Some(self.hovered as u32),
+            overlays: Some(&lines),
+            ..FrameInput::default()
+        };
+        let scene = self.scene.as_mut().ok_or("no scene renderer")?;
+        scene
+            .render_frame(&self.db, &self.camera, size[0], size[1], &input)
+            .map_err(|e| e.to_string())
+    }
+
+    /// Runs egui (when `ui`) and draws a frame for a window of `size`: the room when
+    /// `world`, else the clear colour.
+    fn draw(&mut self, size: [u32; 2], world: bool, ui: bool) -> Result<FrameStatus, String> {
+        let lines = self.overlays(size[1].max(1));
+        let (Some(window), Some(renderer), Some(state), Some(scene)) = (
             self.window.as_ref(),
             self.renderer.as_mut(),
             self.egui_state.as_mut(),
+            self.scene.as_mut(),
         ) else {
             return Err("no window yet".to_owned());
         };
+        if !ui {
+            let input = FrameInput {
+                hovered: Some(self.hovered as u32),
+                overlays: Some(&lines),
+                ..FrameInput::default()
+            };
+            return renderer
+                .draw_scene(scene, &self.db, &self.camera, &input, size, None)
+                .map_err(|e| e.to_string());
+        }
         let input = state.take_egui_input(window);
         let mut output = self.egui_ctx.run_ui(input, |ui| {
             egui::Window::new("WalkEdit").show(ui.ctx(), |ui| {
@@ -135,15 +211,41 @@ impl<'c> Harness<'c> {
             });
         });
         state.handle_platform_output(window, std::mem::take(&mut output.platform_output));
-        renderer
-            .draw_frame(
-                size,
-                Some(EguiFrame {
-                    context: &self.egui_ctx,
-                    output,
-                }),
-            )
-            .map_err(|e| e.to_string())
+        let ui = Some(EguiFrame {
+            context: &self.egui_ctx,
+            output,
+        });
+        let drawn = if world {
+            let input = FrameInput {
+                hovered: Some(self.hovered as u32),
+                overlays: Some(&lines),
+                ..FrameInput::default()
+            };
+            renderer.draw_scene(scene, &self.db, &self.camera, &input, size, ui)
+        } else {
+            renderer.draw_frame(size, ui)
+        };
+        drawn.map_err(|e| e.to_string())
+    }
+
+    /// Draws one frame without egui with a capture asked for, and renders it offscreen.
+    fn capture(&mut self, size: [u32; 2]) -> Result<(), String> {
+        self.renderer
+            .as_mut()
+            .ok_or("no renderer")?
+            .capture_next_frame();
+        let status = self.scene_frame(size, false)?;
+        if status != FrameStatus::Presented {
+            return Err(format!("the captured frame was not presented: {status:?}"));
+        }
+        let captured = self
+            .renderer
+            .as_mut()
+            .and_then(WindowRenderer::take_capture)
+            .ok_or("nothing was captured")?;
+        let offscreen = self.offscreen(size)?;
+        self.log.captures.push((captured, offscreen));
+        Ok(())
     }
 
     /// One step of the script.
@@ -153,25 +255,41 @@ impl<'c> Harness<'c> {
         let size = [inner.width, inner.height];
         match self.phase {
             Phase::First => {
-                if self.frame(size)? == FrameStatus::Presented {
+                let started = std::time::Instant::now();
+                if self.scene_frame(size, true)? == FrameStatus::Presented {
+                    self.log
+                        .first_size_ms
+                        .push(started.elapsed().as_secs_f64() * 1000.0);
                     self.log.presented[0] += 1;
                     self.log.first_extent = self.renderer.as_ref().and_then(|r| r.extent());
                 }
                 if self.log.presented[0] == FRAMES {
+                    self.capture(size)?;
                     let _ = window.request_inner_size(PhysicalSize::new(SECOND[0], SECOND[1]));
                     self.phase = Phase::Resized;
                 }
             }
             Phase::Resized => {
-                let started = std::time::Instant::now();
-                let status = self.frame(size)?;
+                let status = self.scene_frame(size, true)?;
                 let extent = self.renderer.as_ref().and_then(|r| r.extent());
                 if status == FrameStatus::Presented && extent != self.log.first_extent {
                     self.log.presented[1] += 1;
                     self.log.second_extent = extent;
-                    self.log.second_size_seconds += started.elapsed().as_secs_f64();
+                }
+                if self.log.presented[1] == FRAMES / 2 {
+                    // Delete an object other than the hovered one while the last two frames,
+                    // which drew it, may still be in flight.
+                    let count = self.db.instances.len();
+                    let victim = (0..count).rev().find(|&i| i != self.hovered);
+                    let victim = victim.ok_or("the room has one object")?;
+                    self.db.instances.remove(victim);
+                    if victim < self.hovered {
+                        self.hovered -= 1;
+                    }
+                    self.log.instances = [count, self.db.instances.len()];
                 }
                 if self.log.presented[1] == FRAMES {
+                    self.capture(size)?;
                     window.set_minimized(true);
                     self.phase = Phase::Minimising(0);
                 }
@@ -246,6 +364,7 @@ impl<'c> Harness<'c> {
     /// Drops the renderer, egui's state and the window.
     fn finish(&mut self) {
         self.renderer = None;
+        self.scene = None;
         self.egui_state = None;
         self.window = None;
     }
@@ -344,17 +463,56 @@ fn a_window_presents_resizes_and_survives_minimising() {
     event_loop
         .run_app(&mut harness)
         .expect("the event loop runs");
-    let log = std::mem::take(&mut harness.log);
+    let mut log = std::mem::take(&mut harness.log);
     drop(harness);
-    eprintln!("{log:?}");
+    let mut times = log.first_size_ms.clone();
+    times.sort_by(f64::total_cmp);
+    let median = times.get(times.len() / 2).copied().unwrap_or(f64::NAN);
     eprintln!(
-        "{:.2} ms per frame at {}x{} (egui, draw, present; FIFO)",
-        log.second_size_seconds * 1000.0 / f64::from(FRAMES.max(1)),
-        SECOND[0],
-        SECOND[1]
+        "median {median:.2} ms per frame over {} frames of the room at {}x{} (egui run, scene, \
+         hover box and egui drawn, presented; FIFO; {} build)",
+        times.len(),
+        FIRST[0],
+        FIRST[1],
+        if cfg!(debug_assertions) {
+            "debug"
+        } else {
+            "release"
+        }
     );
+    let captures = std::mem::take(&mut log.captures);
+    eprintln!("{log:?}");
 
     assert_eq!(log.error, None, "{log:?}");
+    assert_eq!(log.first_size_ms.len(), FRAMES as usize, "{log:?}");
+    // What the window presented is what the scene renderer draws offscreen, byte for byte
+    // (both UNORM; the swapchain's BGRA read back as RGBA).
+    assert_eq!(captures.len(), 2, "{log:?}");
+    for ((window, offscreen), size) in captures.iter().zip([FIRST, SECOND]) {
+        assert_eq!([window.width, window.height], size);
+        assert_eq!([offscreen.width, offscreen.height], size);
+        let differing = window
+            .pixels
+            .chunks_exact(4)
+            .zip(offscreen.pixels.chunks_exact(4))
+            .filter(|(a, b)| a != b)
+            .count();
+        assert_eq!(
+            differing, 0,
+            "pixels differ between the window and offscreen at {size:?}"
+        );
+        let clear = walkedit_engine::render::CLEAR_COLOR;
+        let drawn = window
+            .pixels
+            .chunks_exact(4)
+            .filter(|p| *p != clear)
+            .count();
+        assert!(
+            drawn > window.pixels.len() / 8,
+            "the room covers the frame: {drawn} pixels"
+        );
+    }
+    assert_eq!(log.instances[1] + 1, log.instances[0], "{log:?}");
     assert_eq!(log.first_extent, Some(FIRST), "{log:?}");
     assert_eq!(
         log.second_extent,
@@ -405,6 +563,11 @@ fn a_window_presents_resizes_and_survives_minimising() {
         plain.validation_errors(),
         0,
         "validation errors on the plain context"
+    );
+    assert_eq!(
+        ctx.live_allocations(),
+        0,
+        "allocations left after the renderers went"
     );
     let counts = [ctx.validation_counts(), plain.validation_counts()];
     drop(ctx);

@@ -14,6 +14,7 @@
 //! into the deletion queue of the newest submitted frame's slot (see `deletion.rs` for why one
 //! queue suffices), or drops it at once when no frame is pending.
 
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Duration;
 
 use ash::vk;
@@ -223,7 +224,12 @@ pub(crate) struct FramesInFlight<'c> {
     timestamps: Option<Timestamps>,
     /// GPU time of the newest frame known to be complete.
     last_gpu: Option<Duration>,
+    /// Tells this ring's frame numbers apart from another ring's (unique in the process).
+    id: u64,
 }
+
+/// The id of the next [`FramesInFlight`].
+static NEXT_RING_ID: AtomicU64 = AtomicU64::new(0);
 
 impl<'c> FramesInFlight<'c> {
     /// Two idle slots.
@@ -254,7 +260,15 @@ impl<'c> FramesInFlight<'c> {
             next: 0,
             timestamps,
             last_gpu: None,
+            id: NEXT_RING_ID.fetch_add(1, Ordering::Relaxed),
         })
+    }
+
+    /// This ring's id: a frame is named by the ring's id and its number (a window's
+    /// image-available semaphore is reused once the frame that waited on it completed).
+    #[must_use]
+    pub(crate) fn id(&self) -> u64 {
+        self.id
     }
 
     /// Frames submitted so far.

@@ -58,8 +58,10 @@
 //! Windows. [`GpuContext::with_presentation`] makes a context that can also present to the
 //! windows of a display (surface extensions, `VK_KHR_swapchain`); [`WindowRenderer`] owns a
 //! window's [`Surface`], its swapchain (recreated on resize, out-of-date and suboptimal; a
-//! minimised window skips frames) and two frames in flight, and draws egui ([`EguiFrame`]) over
-//! the cleared frame. [`OffscreenEgui`] draws egui frames into an offscreen image instead.
+//! minimised window skips frames) and its semaphores, and presents the scene renderer's
+//! frames ([`WindowRenderer::draw_scene`]: meshes, overlay lines and egui ([`EguiFrame`]) in
+//! one pass into the acquired image, with the scene renderer's frames in flight).
+//! [`OffscreenEgui`] draws egui frames into an offscreen image instead.
 //!
 //! ```no_run
 //! use walkedit_engine::render::{clear_and_read_back, GpuContext};

@@ -358,6 +358,17 @@ impl<'c> OffscreenRenderer<'c> {
         Ok(())
     }
 
+    /// The context the renderer draws with.
+    #[must_use]
+    pub(crate) fn context(&self) -> &'c GpuContext {
+        self.ctx
+    }
+
+    /// The frames in flight (a window waits for the frame that used its semaphore).
+    pub(crate) fn frames_mut(&mut self) -> &mut FramesInFlight<'c> {
+        &mut self.frames
+    }
+
     /// Waits for every frame in flight and empties the deletion queues.
     pub fn wait_idle(&mut self) -> Result<(), RenderError> {
         self.frames.wait_all()

@@ -132,6 +132,8 @@ pub(crate) struct Swapchain<'c> {
     extent: vk::Extent2D,
     /// The present mode in use.
     present_mode: vk::PresentModeKHR,
+    /// Whether the images can be copied from (`TRANSFER_SRC` usage).
+    copyable: bool,
     /// The images (owned by the swapchain).
     images: Vec<vk::Image>,
     /// A view of each image.
@@ -168,6 +170,15 @@ impl<'c> Swapchain<'c> {
         .into_iter()
         .find(|&flag| capabilities.supported_composite_alpha.contains(flag))
         .unwrap_or(vk::CompositeAlphaFlagsKHR::OPAQUE);
+        // Copying out (a frame capture) where the surface allows it.
+        let copyable = capabilities
+            .supported_usage_flags
+            .contains(vk::ImageUsageFlags::TRANSFER_SRC);
+        let usage = if copyable {
+            vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC
+        } else {
+            vk::ImageUsageFlags::COLOR_ATTACHMENT
+        };
         let info = vk::SwapchainCreateInfoKHR::default()
             .surface(surface.handle())
             .min_image_count(image_count(&capabilities))
@@ -175,7 +186,7 @@ impl<'c> Swapchain<'c> {
             .image_color_space(format.color_space)
             .image_extent(extent)
             .image_array_layers(1)
-            .image_usage(vk::ImageUsageFlags::COLOR_ATTACHMENT)
+            .image_usage(usage)
             .image_sharing_mode(vk::SharingMode::EXCLUSIVE)
             .pre_transform(capabilities.current_transform)
             .composite_alpha(composite)
@@ -205,6 +216,7 @@ impl<'c> Swapchain<'c> {
             format: format.format,
             extent,
             present_mode,
+            copyable,
             images: Vec::new(),
             views: Vec::new(),
             render_finished: Vec::new(),
@@ -253,6 +265,12 @@ impl<'c> Swapchain<'c> {
     #[must_use]
     pub(crate) fn present_mode(&self) -> vk::PresentModeKHR {
         self.present_mode
+    }
+
+    /// Whether the images can be copied from (a frame capture).
+    #[must_use]
+    pub(crate) fn copyable(&self) -> bool {
+        self.copyable
     }
 
     /// Image `index`, its view and the semaphore its rendering signals.

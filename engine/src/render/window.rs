@@ -1,7 +1,15 @@
-//! [`WindowRenderer`]: frames presented to a window through a swapchain, with egui on top.
+//! [`WindowRenderer`]: the scene, overlay lines and egui presented to a window through a
+//! swapchain.
 //!
-//! Design. One call, [`WindowRenderer::draw_frame`], does a whole frame, so no caller can
-//! acquire an image and forget to present it:
+//! Design. One call, [`WindowRenderer::draw_scene`], does a whole frame, so no caller can
+//! acquire an image and forget to present it. The frame is the scene renderer's: the window
+//! hands [`OffscreenRenderer`] the acquired image as the target of its scene pass
+//! (`OffscreenRenderer::submit_to_target`), so the scene renderer's frames in flight (command
+//! buffer, fence, instance buffer, overlay line buffer and deletion queue per slot) are the
+//! only ones, and deleting an object between frames is safe (DESIGN §8, thesis §3.5). What
+//! the window keeps per frame slot is only what the swapchain adds: an image-available
+//! semaphore, the frame that last waited on it (named by its ring and number) and the egui
+//! textures to free once that frame has completed.
 //!
 //! 1. If the window's size changed since the swapchain was made, or the last acquire or
 //!    present reported the swapchain suboptimal or out of date, a new swapchain is made
@@ -9,45 +17,60 @@
 //!    resizes are rare, and waiting retires every frame that used it). A zero size
 //!    (minimised window) skips the frame ([`FrameStatus::Minimised`]), keeping egui's texture
 //!    deltas for the next drawn frame.
-//! 2. Frame slot `n % 2` (two frames in flight, DESIGN §8): wait for its fence, free the egui
-//!    textures its last frame was the last to use, reset its command pool.
+//! 2. Window slot `n % 2`: wait for the frame that last used its semaphore (normally frame
+//!    `N − 2` of the scene renderer, which the scene renderer waits for anyway), free the egui
+//!    textures that frame was the last to use.
 //! 3. Acquire an image (signalling the slot's image-available semaphore). Out of date: make a
 //!    new swapchain and skip the frame ([`FrameStatus::Recreated`]).
-//! 4. Upload egui's new textures (after waiting for both slots' fences when there are any, so
+//! 4. Upload egui's new textures (after waiting for both slots' frames when there are any, so
 //!    no frame in flight samples a texture being replaced).
-//! 5. Record: the colour and depth attachments move to attachment layouts and are cleared
-//!    (colour [`super::CLEAR_COLOR`], depth 0, the reversed-depth far plane); the scene hook
-//!    (crate-internal, for the scene renderer) records its own rendering into them; egui is
-//!    drawn over the colour; the image moves to `PRESENT_SRC_KHR`. Barriers separate the
-//!    three rendering instances, so synchronization validation stays quiet.
-//! 6. Submit (waiting for image-available at colour output, signalling the image's
-//!    render-finished semaphore and the slot's fence), then present.
+//! 5. The scene renderer records and submits: barriers of the swapchain image and the depth
+//!    image into attachment layouts, the scene pass (clear, meshes, the frame's overlay lines,
+//!    then egui inside the same pass), the barrier to `PRESENT_SRC_KHR` (after a copy into a
+//!    host buffer when a capture was asked for, [`WindowRenderer::capture_next_frame`]); the
+//!    submission waits for image-available at colour output and signals the image's
+//!    render-finished semaphore.
+//! 6. Present.
 //!
-//! Errors. Vulkan and egui errors other than out-of-date and suboptimal are returned. After
-//! one between acquiring and submitting, the acquire's semaphore signal is consumed by an
-//! empty submission and the swapchain is replaced on the next frame, so the renderer stays
-//! usable.
+//! [`WindowRenderer::draw_frame`] (egui over the clear colour, no world) records the same
+//! frame without meshes into the window's own small ring of frames in flight; a slot's
+//! frame may thus come from either ring, and a frame of a ring not at hand (another scene
+//! renderer) is waited for with the whole device.
+//!
+//! Errors. Vulkan errors other than out-of-date and suboptimal are returned. After one
+//! between acquiring and submitting, the acquire's semaphore signal is consumed by an empty
+//! submission (waited for) and the swapchain is replaced on the next frame, so the renderer
+//! stays usable. An egui error (a texture the renderer never received) leaves the rest of
+//! the UI undrawn: the frame is still submitted and presented, then the error is returned.
 
 use std::sync::Arc;
 
 use ash::vk;
 use egui::TextureId;
+use gpu_allocator::MemoryLocation;
 
+use super::batches::FrameInput;
+use super::camera::Camera;
 use super::context::GpuContext;
 use super::egui_pass::{EguiFrame, EguiPass};
 use super::error::{RenderError, VkResultExt};
+use super::frames::FramesInFlight;
 use super::guard::Owned;
-use super::offscreen::CLEAR_COLOR;
+use super::image::Image;
+use super::offscreen::{OffscreenRenderer, CLEAR_COLOR};
 use super::pipeline::DEPTH_FORMAT;
-use super::resource::whole;
-use super::submit::FENCE_TIMEOUT_NS;
+use super::resource::{copy_to_host_barrier, whole, whole_color_copy, HostBuffer};
+use super::scene::{to_attachment_barriers, AttachmentTarget, FrameTarget};
 use super::surface::{PresentTarget, Surface};
 use super::swapchain::{choose_format, Acquired, PresentMode, Swapchain};
+use crate::database::WorldDb;
 
 /// Frames recorded and submitted before the CPU waits for the oldest (DESIGN §8).
 pub const FRAMES_IN_FLIGHT: usize = 2;
 
-/// What [`WindowRenderer::draw_frame`] did.
+const _: () = assert!(FRAMES_IN_FLIGHT == super::frames::FRAMES_IN_FLIGHT);
+
+/// What [`WindowRenderer::draw_scene`] did.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum FrameStatus {
     /// The frame was drawn and presented.
@@ -58,124 +81,129 @@ pub enum FrameStatus {
     Recreated,
 }
 
-/// Where the scene hook records: the frame's command buffer and attachments.
-///
-/// The attachments are in `COLOR_ATTACHMENT_OPTIMAL` and `DEPTH_ATTACHMENT_OPTIMAL`, cleared,
-/// with their clear writes made visible to attachment reads and writes; the hook begins and
-/// ends its own rendering instance(s) and leaves both images in those layouts.
-#[allow(
-    dead_code,
-    reason = "read by the scene renderer's hook once it is connected"
-)]
-pub(crate) struct SceneTarget {
-    /// The frame's command buffer, recording, outside any rendering instance.
-    pub(crate) cmd: vk::CommandBuffer,
-    /// The colour attachment's view.
-    pub(crate) color_view: vk::ImageView,
-    /// The colour attachment's format (`B8G8R8A8_UNORM` on lavapipe).
-    pub(crate) color_format: vk::Format,
-    /// The depth attachment's view.
-    pub(crate) depth_view: vk::ImageView,
-    /// The depth attachment's format.
-    pub(crate) depth_format: vk::Format,
-    /// The attachments' extent.
-    pub(crate) extent: vk::Extent2D,
+/// A submitted frame: the id of the ring of frames in flight that submitted it and its
+/// number there.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct FrameId {
+    /// [`FramesInFlight::id`] of its ring.
+    ring: u64,
+    /// Its frame number in that ring.
+    number: u64,
 }
 
-/// Records the scene into a frame's attachments (see [`SceneTarget`]).
-pub(crate) type SceneHook<'a> =
-    dyn FnMut(&ash::Device, &SceneTarget) -> Result<(), RenderError> + 'a;
-
-/// The objects of one frame in flight.
-struct FrameSlot<'c> {
-    /// The pool of the frame's command buffer, reset when the frame is reused.
-    pool: Owned<'c, vk::CommandPool>,
-    /// The frame's command buffer (freed with the pool).
-    cmd: vk::CommandBuffer,
+/// What the window keeps per frame slot: the swapchain's share of a frame in flight.
+struct WindowSlot<'c> {
     /// Signalled by acquire when the image may be rendered to.
     image_available: Owned<'c, vk::Semaphore>,
-    /// Signalled when the frame's commands complete (created signalled).
-    fence: Owned<'c, vk::Fence>,
-    /// egui textures to free once this slot's last frame has completed.
+    /// The frame that last waited on the semaphore, until it is known to be complete.
+    used_by: Option<FrameId>,
+    /// egui textures to free once that frame has completed.
     free_after: Vec<TextureId>,
 }
 
-impl<'c> FrameSlot<'c> {
-    /// A slot with a signalled fence (so the first wait returns at once).
+impl<'c> WindowSlot<'c> {
+    /// A slot with a new, unsignalled semaphore.
     fn new(ctx: &'c GpuContext) -> Result<Self, RenderError> {
         let device = ctx.device();
-        let pool_info = vk::CommandPoolCreateInfo::default()
-            .flags(vk::CommandPoolCreateFlags::TRANSIENT)
-            .queue_family_index(ctx.queue_family());
-        // SAFETY: the device is live and the family is its graphics family.
-        let pool =
-            unsafe { device.create_command_pool(&pool_info, None) }.vk("vkCreateCommandPool")?;
-        // SAFETY: created on this device; destroyed when the slot drops, after the owner
-        // waited for the device.
-        let pool = unsafe { Owned::new(device, pool) };
-        let alloc_info = vk::CommandBufferAllocateInfo::default()
-            .command_pool(pool.handle())
-            .level(vk::CommandBufferLevel::PRIMARY)
-            .command_buffer_count(1);
-        // SAFETY: the pool belongs to this device and is used by this slot only.
-        let cmd = unsafe { device.allocate_command_buffers(&alloc_info) }
-            .vk("vkAllocateCommandBuffers")?[0];
         // SAFETY: the device is live; the create info is fully initialised.
         let semaphore =
             unsafe { device.create_semaphore(&vk::SemaphoreCreateInfo::default(), None) }
                 .vk("vkCreateSemaphore")?;
-        // SAFETY: created on this device; destroyed after the owner waited for the device.
+        // SAFETY: created on this device; destroyed when the slot drops, after the owner
+        // waited for the device.
         let image_available = unsafe { Owned::new(device, semaphore) };
-        let fence_info = vk::FenceCreateInfo::default().flags(vk::FenceCreateFlags::SIGNALED);
-        // SAFETY: as above.
-        let fence = unsafe { device.create_fence(&fence_info, None) }.vk("vkCreateFence")?;
-        // SAFETY: as above.
-        let fence = unsafe { Owned::new(device, fence) };
         Ok(Self {
-            pool,
-            cmd,
             image_available,
-            fence,
+            used_by: None,
             free_after: Vec::new(),
         })
     }
 }
 
-/// Waits for `fences` to signal.
-fn wait_for(device: &ash::Device, fences: &[vk::Fence]) -> Result<(), RenderError> {
-    // SAFETY: the fences belong to this device; each was created signalled or submitted.
-    unsafe { device.wait_for_fences(fences, true, FENCE_TIMEOUT_NS) }.vk("vkWaitForFences")
+/// Waits until the frame that last used `slot` has completed — in `own` or `scene` when it
+/// is theirs, else by waiting for the device — then frees the egui textures it was the last
+/// to use.
+fn settle(
+    ctx: &GpuContext,
+    slot: &mut WindowSlot<'_>,
+    egui: &mut EguiPass<'_>,
+    own: &mut FramesInFlight<'_>,
+    scene: Option<&mut FramesInFlight<'_>>,
+) -> Result<(), RenderError> {
+    if let Some(frame) = slot.used_by {
+        if frame.ring == own.id() {
+            own.wait_for(frame.number)?;
+        } else if let Some(scene) = scene.filter(|s| s.id() == frame.ring) {
+            scene.wait_for(frame.number)?;
+        } else {
+            // SAFETY: the device is live; waiting has no other precondition.
+            unsafe { ctx.device().device_wait_idle() }.vk("vkDeviceWaitIdle")?;
+        }
+        slot.used_by = None;
+    }
+    let done = std::mem::take(&mut slot.free_after);
+    egui.free_textures(&done)
 }
 
-/// Submits a batch that only waits for `slot`'s image-available semaphore (signalling its
-/// fence), after a frame failed between acquiring and submitting.
-fn release_acquired(ctx: &GpuContext, slot: &FrameSlot<'_>) -> Result<(), RenderError> {
+/// Submits a batch that only waits for `semaphore` and waits for the queue, after a frame
+/// failed between acquiring and submitting: the semaphore is then unsignalled and unused.
+fn release_acquired(ctx: &GpuContext, semaphore: vk::Semaphore) -> Result<(), RenderError> {
     let device = ctx.device();
-    let fence = slot.fence.handle();
-    // SAFETY: the fence belongs to this device and no pending submission uses it (waited for
-    // before the acquire).
-    unsafe { device.reset_fences(&[fence]) }.vk("vkResetFences")?;
     let waits = [vk::SemaphoreSubmitInfo::default()
-        .semaphore(slot.image_available.handle())
+        .semaphore(semaphore)
         .stage_mask(vk::PipelineStageFlags2::ALL_COMMANDS)];
     let submits = [vk::SubmitInfo2::default().wait_semaphore_infos(&waits)];
     // SAFETY: the semaphore has a pending signal from this frame's acquire and no other
-    // wait; the fence is unsignalled; the queue is externally synchronised.
-    unsafe { device.queue_submit2(ctx.queue(), &submits, fence) }.vk("vkQueueSubmit2")
+    // wait; the queue is externally synchronised (`GpuContext` is not `Sync`).
+    unsafe { device.queue_submit2(ctx.queue(), &submits, vk::Fence::null()) }
+        .vk("vkQueueSubmit2")?;
+    // SAFETY: as above.
+    unsafe { device.queue_wait_idle(ctx.queue()) }.vk("vkQueueWaitIdle")
 }
 
-/// Presents frames to one window: its surface, swapchain, frames in flight and egui.
+/// The scene a frame draws: the renderer (on the window's context) and its inputs.
+struct SceneCall<'r, 'c> {
+    /// The scene renderer, whose frame the window's frame is.
+    renderer: &'r mut OffscreenRenderer<'c>,
+    /// The world it was made for.
+    db: &'r WorldDb,
+    /// The eye.
+    camera: &'r Camera,
+    /// Visible set, selection, hover, display style and overlay lines.
+    input: &'r FrameInput<'r>,
+}
+
+/// What a recorded and submitted frame leaves to do.
+struct Submitted<'c> {
+    /// The frame.
+    frame: FrameId,
+    /// egui textures to free once it has completed.
+    frees: Vec<TextureId>,
+    /// The buffer the image was copied into, when captured.
+    capture: Option<HostBuffer<'c>>,
+    /// An error of egui's drawing (the frame was submitted without the rest of the UI).
+    ui_error: Option<RenderError>,
+}
+
+/// Presents frames to one window: its surface, swapchain, semaphores and egui; the frames
+/// in flight are the scene renderer's.
 ///
 /// Borrows the context, so it is dropped before it; dropping waits for the device to go idle,
-/// then destroys the frames' objects, egui's, the swapchain and last the surface (whose
-/// window it keeps alive).
+/// then destroys the semaphores, the ring of clear-only frames, egui's objects, the swapchain
+/// and last the surface (whose window it keeps alive).
 pub struct WindowRenderer<'c> {
     /// The context.
     ctx: &'c GpuContext,
-    /// The frames in flight.
-    frames: Vec<FrameSlot<'c>>,
+    /// The swapchain's share of each frame in flight (slot `n % 2` for window frame `n`).
+    slots: [WindowSlot<'c>; FRAMES_IN_FLIGHT],
+    /// The frames in flight of [`Self::draw_frame`] (no world).
+    frames: FramesInFlight<'c>,
     /// The slot the next frame uses.
     current: usize,
+    /// Whether the next presented frame is copied into [`Self::captured`].
+    capture_requested: bool,
+    /// The last captured frame, RGBA8.
+    captured: Option<Image>,
     /// egui's renderer.
     egui: EguiPass<'c>,
     /// The swapchain; none while the window is minimised.
@@ -222,14 +250,17 @@ impl<'c> WindowRenderer<'c> {
             Some(swapchain) => swapchain.format(),
             None => choose_format(&surface.formats()?).format,
         };
-        let egui = EguiPass::new(ctx, color_format, None)?;
-        let frames = (0..FRAMES_IN_FLIGHT)
-            .map(|_| FrameSlot::new(ctx))
-            .collect::<Result<Vec<_>, _>>()?;
+        // egui draws inside the scene pass, which has a depth attachment (egui ignores it).
+        let egui = EguiPass::new(ctx, color_format, Some(DEPTH_FORMAT))?;
+        let slots = [WindowSlot::new(ctx)?, WindowSlot::new(ctx)?];
+        let frames = FramesInFlight::new(ctx)?;
         Ok(Self {
             ctx,
+            slots,
             frames,
             current: 0,
+            capture_requested: false,
+            captured: None,
             egui,
             swapchain,
             made_for: size,
@@ -283,23 +314,63 @@ impl<'c> WindowRenderer<'c> {
     }
 
     /// Draws and presents one frame for a window of `size` pixels: the clear colour and
-    /// `ui` (egui) over it. See the module docs for the steps.
+    /// `ui` (egui) over it, no world. See the module docs for the steps.
     pub fn draw_frame(
         &mut self,
         size: [u32; 2],
         ui: Option<EguiFrame<'_>>,
     ) -> Result<FrameStatus, RenderError> {
-        self.draw_frame_with(size, None, ui)
+        self.draw(None, size, ui)
     }
 
-    /// [`Self::draw_frame`] with the scene recorded by `scene` between the clear and egui.
-    pub(crate) fn draw_frame_with(
+    /// Draws and presents one frame for a window of `size` pixels: `db` from `camera` with
+    /// `input` (visible set, selection, hover, display style, overlay lines) drawn by
+    /// `scene`, and `ui` (egui) over it. The frame is `scene`'s next frame (its frames in
+    /// flight, instance buffers and deletion queues); `scene` must be made on this window's
+    /// context. See the module docs for the steps.
+    pub fn draw_scene(
         &mut self,
+        scene: &mut OffscreenRenderer<'c>,
+        db: &WorldDb,
+        camera: &Camera,
+        input: &FrameInput<'_>,
         size: [u32; 2],
-        scene: Option<&mut SceneHook<'_>>,
         ui: Option<EguiFrame<'_>>,
     ) -> Result<FrameStatus, RenderError> {
-        let ui = ui.map(|EguiFrame { context, output }| {
+        if !std::ptr::eq(scene.context(), self.ctx) {
+            return Err(RenderError::Presentation(
+                "the scene renderer was made on another context than the window's".to_owned(),
+            ));
+        }
+        let call = SceneCall {
+            renderer: scene,
+            db,
+            camera,
+            input,
+        };
+        self.draw(Some(call), size, ui)
+    }
+
+    /// Copies the next presented frame into host memory (for tests and bug reports; the
+    /// frame waits for the GPU). Nothing is captured where the surface does not allow
+    /// copying its images or their format is not 8-bit RGBA or BGRA.
+    pub fn capture_next_frame(&mut self) {
+        self.capture_requested = true;
+    }
+
+    /// The frame captured after [`Self::capture_next_frame`], as RGBA8 (taken out).
+    pub fn take_capture(&mut self) -> Option<Image> {
+        self.captured.take()
+    }
+
+    /// The frame of [`Self::draw_frame`] and [`Self::draw_scene`].
+    fn draw(
+        &mut self,
+        mut scene: Option<SceneCall<'_, 'c>>,
+        size: [u32; 2],
+        ui: Option<EguiFrame<'_>>,
+    ) -> Result<FrameStatus, RenderError> {
+        let mut ui = ui.map(|EguiFrame { context, output }| {
             self.egui.queue_textures(output.textures_delta);
             (context, output.shapes, output.pixels_per_point)
         });
@@ -309,17 +380,20 @@ impl<'c> WindowRenderer<'c> {
         if self.stale || self.swapchain.is_none() || self.made_for != size {
             self.recreate(size)?;
         }
+        let ctx = self.ctx;
+        let slot_index = self.current;
+        settle(
+            ctx,
+            &mut self.slots[slot_index],
+            &mut self.egui,
+            &mut self.frames,
+            scene.as_mut().map(|c| c.renderer.frames_mut()),
+        )?;
         let Some(swapchain) = self.swapchain.as_ref() else {
             return Ok(FrameStatus::Minimised);
         };
-        let ctx = self.ctx;
-        let device = ctx.device();
-        let slot = &mut self.frames[self.current];
-        wait_for(device, &[slot.fence.handle()])?;
-        let done = std::mem::take(&mut slot.free_after);
-        self.egui.free_textures(&done)?;
-        let slot = &self.frames[self.current];
-        let (index, suboptimal) = match swapchain.acquire(slot.image_available.handle())? {
+        let semaphore = self.slots[slot_index].image_available.handle();
+        let (index, suboptimal) = match swapchain.acquire(semaphore)? {
             Acquired::Image { index, suboptimal } => (index, suboptimal),
             Acquired::OutOfDate => {
                 self.recreate(size)?;
@@ -328,75 +402,164 @@ impl<'c> WindowRenderer<'c> {
         };
         let (image, view, render_finished) = swapchain.image(index);
         let (depth_image, depth_view) = swapchain.depth();
-        let target = SceneTarget {
-            cmd: slot.cmd,
-            color_view: view,
-            color_format: swapchain.format(),
-            depth_view,
-            depth_format: DEPTH_FORMAT,
-            extent: swapchain.extent(),
-        };
-        let frames = &self.frames;
+        let extent = swapchain.extent();
+        let format = swapchain.format();
+        let capture = self.capture_requested && swapchain.copyable() && capturable(format);
+        let slots = &mut self.slots;
         let egui = &mut self.egui;
-        let recorded = (|| {
+        let frames = &mut self.frames;
+        let recorded = (|| -> Result<Submitted<'c>, RenderError> {
             if egui.has_uploads() {
-                let fences: Vec<vk::Fence> = frames.iter().map(|f| f.fence.handle()).collect();
-                wait_for(device, &fences)?;
+                for slot in slots.iter_mut() {
+                    let ring = scene.as_mut().map(|c| c.renderer.frames_mut());
+                    settle(ctx, slot, egui, frames, ring)?;
+                }
             }
             let frees = egui.upload_textures()?;
-            // SAFETY: the slot's fence has signalled, so no command buffer of its pool is
-            // pending; the pool is used by this slot only.
-            unsafe {
-                device.reset_command_pool(slot.pool.handle(), vk::CommandPoolResetFlags::empty())
-            }
-            .vk("vkResetCommandPool")?;
-            record_frame(device, &target, image, depth_image, scene, |cmd| match ui {
-                Some((context, shapes, pixels_per_point)) => {
-                    egui.draw(cmd, target.extent, context, shapes, pixels_per_point)
+            let capture = match capture {
+                true => Some(HostBuffer::new(
+                    ctx,
+                    u64::from(extent.width) * u64::from(extent.height) * 4,
+                    vk::BufferUsageFlags::TRANSFER_DST,
+                    MemoryLocation::GpuToCpu,
+                    "the window capture",
+                )?),
+                false => None,
+            };
+            let copy_to = capture.as_ref().map(HostBuffer::handle);
+            let device = ctx.device();
+            let before = |cmd| {
+                let barriers = to_attachment_barriers(image, depth_image);
+                // SAFETY: `cmd` records outside a pass; the barriers name the acquired
+                // swapchain image (its acquisition is waited for at colour output, the
+                // barrier's first scope) and the swapchain's depth image, both live and whole.
+                unsafe {
+                    device.cmd_pipeline_barrier2(
+                        cmd,
+                        &vk::DependencyInfo::default().image_memory_barriers(&barriers),
+                    );
                 }
-                None => Ok(()),
-            })?;
-            Ok(frees)
+            };
+            let after = |cmd| {
+                // SAFETY: `cmd` records outside a pass, after the scene pass left the image in
+                // `COLOR_ATTACHMENT_OPTIMAL`; the buffer holds `extent`'s pixels.
+                unsafe { record_to_present(device, cmd, image, copy_to, extent) };
+            };
+            let mut ui_error = None;
+            let mut draw_ui = |cmd| {
+                if let Some((context, shapes, pixels_per_point)) = ui.take() {
+                    if let Err(err) = egui.draw(cmd, extent, context, shapes, pixels_per_point) {
+                        ui_error = Some(err);
+                    }
+                }
+            };
+            let waits = [vk::SemaphoreSubmitInfo::default()
+                .semaphore(semaphore)
+                .stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)];
+            let signals = [vk::SemaphoreSubmitInfo::default()
+                .semaphore(render_finished)
+                .stage_mask(vk::PipelineStageFlags2::ALL_COMMANDS)];
+            let attachments = AttachmentTarget {
+                color_view: view,
+                color_format: format,
+                depth_view,
+                extent,
+            };
+            let frame = match scene.as_mut() {
+                Some(call) => {
+                    let target = FrameTarget {
+                        attachments,
+                        before: &before,
+                        after: &after,
+                        extra: &mut draw_ui,
+                        wait: &waits,
+                        signal: &signals,
+                    };
+                    // SAFETY: `before` puts the swapchain image and the depth image into the
+                    // attachment layouts; the closures record valid commands outside or (egui)
+                    // inside the pass; the image, views and semaphores belong to the
+                    // swapchain, which is destroyed only after waiting for the device
+                    // (`recreate`, drop); the capture buffer lives until the frame is waited
+                    // for below (or is retired into the ring); the image-available semaphore
+                    // has a pending signal from this acquire, and the image's render-finished
+                    // semaphore is unsignalled (its last present waited on it).
+                    let number = unsafe {
+                        call.renderer
+                            .submit_to_target(call.db, call.camera, call.input, target)
+                    }?;
+                    FrameId {
+                        ring: call.renderer.frames_mut().id(),
+                        number,
+                    }
+                }
+                None => {
+                    let (_, cmd) = frames.begin()?;
+                    before(cmd);
+                    // SAFETY: `before` put the attachments into their layouts; `draw_ui`
+                    // records egui (made for this format with a depth attachment) inside
+                    // the pass and leaves it open.
+                    unsafe { record_clear(device, cmd, &attachments, &mut draw_ui) };
+                    after(cmd);
+                    // SAFETY: as for the scene's frame above; the commands use only the
+                    // swapchain's objects, egui's (freed after the frame completes) and the
+                    // capture buffer.
+                    let number = unsafe { frames.submit(&waits, &signals) }?;
+                    FrameId {
+                        ring: frames.id(),
+                        number,
+                    }
+                }
+            };
+            Ok(Submitted {
+                frame,
+                frees,
+                capture,
+                ui_error,
+            })
         })();
-        let frees = match recorded {
-            Ok(frees) => frees,
+        let submitted = match recorded {
+            Ok(submitted) => submitted,
             Err(err) => {
                 // The acquired image cannot be drawn: consume the acquire's semaphore signal
                 // so the slot can be used again, and replace the swapchain (the image is
                 // never presented).
                 self.stale = true;
-                release_acquired(ctx, slot)?;
+                release_acquired(ctx, semaphore)?;
                 return Err(err);
             }
         };
-        let fence = slot.fence.handle();
-        // SAFETY: the fence belongs to this device and is not in use by a pending submission
-        // (waited above).
-        unsafe { device.reset_fences(&[fence]) }.vk("vkResetFences")?;
-        let waits = [vk::SemaphoreSubmitInfo::default()
-            .semaphore(slot.image_available.handle())
-            .stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)];
-        let signals = [vk::SemaphoreSubmitInfo::default()
-            .semaphore(render_finished)
-            .stage_mask(vk::PipelineStageFlags2::ALL_COMMANDS)];
-        let commands = [vk::CommandBufferSubmitInfo::default().command_buffer(slot.cmd)];
-        let submits = [vk::SubmitInfo2::default()
-            .wait_semaphore_infos(&waits)
-            .command_buffer_infos(&commands)
-            .signal_semaphore_infos(&signals)];
-        // SAFETY: the command buffer is fully recorded and not pending; the image-available
-        // semaphore has a pending signal from this frame's acquire; the image's
-        // render-finished semaphore is unsignalled (its last present has waited on it, since
-        // the image was acquired again); the fence is unsignalled; the queue is externally
-        // synchronised (`GpuContext` is not `Sync`); everything the commands use lives in
-        // `self` until the fence signals or the device is idle.
-        unsafe { device.queue_submit2(ctx.queue(), &submits, fence) }.vk("vkQueueSubmit2")?;
-        self.frames[self.current].free_after = frees;
-        self.current = (self.current + 1) % FRAMES_IN_FLIGHT;
+        let slot = &mut self.slots[slot_index];
+        slot.used_by = Some(submitted.frame);
+        slot.free_after = submitted.frees;
+        self.current = (slot_index + 1) % FRAMES_IN_FLIGHT;
+        let captured = match submitted.capture {
+            Some(buffer) => {
+                self.capture_requested = false;
+                let ring = match scene.as_mut() {
+                    Some(call) => call.renderer.frames_mut(),
+                    None => &mut self.frames,
+                };
+                match ring.wait_for(submitted.frame.number) {
+                    Ok(()) => Some(read_capture(&buffer, extent, format)),
+                    Err(err) => {
+                        ring.retire(buffer);
+                        return Err(err);
+                    }
+                }
+            }
+            None => None,
+        };
+        let swapchain = self.swapchain.as_ref().expect("acquired from above");
         let replace = swapchain.present(ctx.queue(), index)?;
         self.stale = suboptimal || replace;
         self.presented += 1;
-        Ok(FrameStatus::Presented)
+        if let Some(captured) = captured {
+            self.captured = Some(captured?);
+        }
+        match submitted.ui_error {
+            Some(err) => Err(err),
+            None => Ok(FrameStatus::Presented),
+        }
     }
 
     /// Makes a new swapchain for `size` (none if its extent is zero), after waiting for the
@@ -405,7 +568,9 @@ impl<'c> WindowRenderer<'c> {
         let device = self.ctx.device();
         // SAFETY: the device is live; waiting has no other precondition.
         unsafe { device.device_wait_idle() }.vk("vkDeviceWaitIdle")?;
-        for slot in &mut self.frames {
+        for slot in &mut self.slots {
+            // The device is idle: every frame that used the slot has completed.
+            slot.used_by = None;
             let done = std::mem::take(&mut slot.free_after);
             self.egui.free_textures(&done)?;
         }
@@ -439,35 +604,121 @@ impl Drop for WindowRenderer<'_> {
         if let Err(result) = unsafe { self.ctx.device().device_wait_idle() } {
             eprintln!("walkedit: vkDeviceWaitIdle failed while closing a window: {result}");
         }
-        for slot in &mut self.frames {
+        for slot in &mut self.slots {
             let done = std::mem::take(&mut slot.free_after);
             if let Err(err) = self.egui.free_textures(&done) {
                 eprintln!("walkedit: freeing egui textures failed: {err}");
             }
         }
-        // Fields drop next: frames, egui, the swapchain, then the surface.
+        // Fields drop next: semaphores, the clear-only frames, egui, the swapchain, then the
+        // surface.
     }
 }
 
-/// Records a window frame into `target.cmd` (see the module docs, step 5).
-fn record_frame(
+/// Whether a capture of `format` images can be returned as RGBA8 (8-bit RGBA or BGRA).
+#[must_use]
+fn capturable(format: vk::Format) -> bool {
+    matches!(
+        format,
+        vk::Format::B8G8R8A8_UNORM
+            | vk::Format::B8G8R8A8_SRGB
+            | vk::Format::R8G8B8A8_UNORM
+            | vk::Format::R8G8B8A8_SRGB
+    )
+}
+
+/// Reads a completed frame's capture as RGBA8.
+fn read_capture(
+    buffer: &HostBuffer<'_>,
+    extent: vk::Extent2D,
+    format: vk::Format,
+) -> Result<Image, RenderError> {
+    let (width, height) = (extent.width, extent.height);
+    let mut pixels = buffer.read(width as usize * height as usize * 4)?;
+    if matches!(
+        format,
+        vk::Format::B8G8R8A8_UNORM | vk::Format::B8G8R8A8_SRGB
+    ) {
+        for pixel in pixels.chunks_exact_mut(4) {
+            pixel.swap(0, 2);
+        }
+    }
+    Ok(Image {
+        width,
+        height,
+        pixels,
+    })
+}
+
+/// Records the scene pass of a frame without a world: the clear (colour [`CLEAR_COLOR`],
+/// depth 0, the reversed-depth far plane) and `extra` (egui) inside it.
+///
+/// # Safety
+///
+/// `cmd` records outside a pass; the views are live, of images in the attachment layouts, of
+/// `target.extent`; `extra` records valid commands inside the pass and leaves it open.
+unsafe fn record_clear(
     device: &ash::Device,
-    target: &SceneTarget,
+    cmd: vk::CommandBuffer,
+    target: &AttachmentTarget,
+    extra: &mut dyn FnMut(vk::CommandBuffer),
+) {
+    let color = [vk::RenderingAttachmentInfo::default()
+        .image_view(target.color_view)
+        .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+        .load_op(vk::AttachmentLoadOp::CLEAR)
+        .store_op(vk::AttachmentStoreOp::STORE)
+        .clear_value(vk::ClearValue {
+            color: vk::ClearColorValue {
+                float32: CLEAR_COLOR.map(|c| f32::from(c) / 255.0),
+            },
+        })];
+    let depth = vk::RenderingAttachmentInfo::default()
+        .image_view(target.depth_view)
+        .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
+        .load_op(vk::AttachmentLoadOp::CLEAR)
+        .store_op(vk::AttachmentStoreOp::DONT_CARE)
+        .clear_value(vk::ClearValue {
+            depth_stencil: vk::ClearDepthStencilValue {
+                depth: 0.0,
+                stencil: 0,
+            },
+        });
+    let rendering = vk::RenderingInfo::default()
+        .render_area(vk::Rect2D {
+            offset: vk::Offset2D::default(),
+            extent: target.extent,
+        })
+        .layer_count(1)
+        .color_attachments(&color)
+        .depth_attachment(&depth);
+    // SAFETY: this function's contract.
+    unsafe { device.cmd_begin_rendering(cmd, &rendering) };
+    extra(cmd);
+    // SAFETY: the pass begun above is still open (`extra`'s contract).
+    unsafe { device.cmd_end_rendering(cmd) };
+}
+
+/// Records the move of a swapchain image from `COLOR_ATTACHMENT_OPTIMAL` (after the scene
+/// pass) to `PRESENT_SRC_KHR`; with `copy_to`, copies it into that buffer first and makes
+/// the copy visible to host reads after the frame's fence.
+///
+/// # Safety
+///
+/// `cmd` records outside a pass; `image` is a live swapchain image of `extent` in
+/// `COLOR_ATTACHMENT_OPTIMAL` (with `TRANSFER_SRC` usage when copied); `copy_to` holds
+/// `extent`'s pixels at 4 bytes each.
+unsafe fn record_to_present(
+    device: &ash::Device,
+    cmd: vk::CommandBuffer,
     image: vk::Image,
-    depth_image: vk::Image,
-    scene: Option<&mut SceneHook<'_>>,
-    draw_ui: impl FnOnce(vk::CommandBuffer) -> Result<(), RenderError>,
-) -> Result<(), RenderError> {
+    copy_to: Option<vk::Buffer>,
+    extent: vk::Extent2D,
+) {
     type S = vk::PipelineStageFlags2;
     type A = vk::AccessFlags2;
     type L = vk::ImageLayout;
-    let cmd = target.cmd;
-    let color_range = whole(vk::ImageAspectFlags::COLOR);
-    let depth_range = whole(vk::ImageAspectFlags::DEPTH);
-    let depth_stages = S::EARLY_FRAGMENT_TESTS | S::LATE_FRAGMENT_TESTS;
-    let depth_access = A::DEPTH_STENCIL_ATTACHMENT_READ | A::DEPTH_STENCIL_ATTACHMENT_WRITE;
-    let color_access = A::COLOR_ATTACHMENT_READ | A::COLOR_ATTACHMENT_WRITE;
-    let barrier = |image, range, src_stage, src_access, dst_stage, dst_access, old, new| {
+    let barrier = |src_stage, src_access, dst_stage, dst_access, old, new| {
         vk::ImageMemoryBarrier2::default()
             .src_stage_mask(src_stage)
             .src_access_mask(src_access)
@@ -478,152 +729,57 @@ fn record_frame(
             .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
             .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
             .image(image)
-            .subresource_range(range)
+            .subresource_range(whole(vk::ImageAspectFlags::COLOR))
     };
-    // The colour image comes from acquire (its semaphore is waited on at colour output, the
-    // first scope here); the depth image was last written by the previous frame on this queue.
-    let to_attachments = [
-        barrier(
-            image,
-            color_range,
-            S::COLOR_ATTACHMENT_OUTPUT,
-            A::NONE,
-            S::COLOR_ATTACHMENT_OUTPUT,
-            color_access,
-            L::UNDEFINED,
-            L::COLOR_ATTACHMENT_OPTIMAL,
-        ),
-        barrier(
-            depth_image,
-            depth_range,
-            depth_stages,
-            A::DEPTH_STENCIL_ATTACHMENT_WRITE,
-            depth_stages,
-            depth_access,
-            L::UNDEFINED,
-            L::DEPTH_ATTACHMENT_OPTIMAL,
-        ),
-    ];
-    // Between rendering instances: earlier attachment writes before later reads and writes.
-    let between = [
-        barrier(
-            image,
-            color_range,
+    let Some(buffer) = copy_to else {
+        let to_present = [barrier(
             S::COLOR_ATTACHMENT_OUTPUT,
             A::COLOR_ATTACHMENT_WRITE,
-            S::COLOR_ATTACHMENT_OUTPUT,
-            color_access,
+            S::NONE,
+            A::NONE,
             L::COLOR_ATTACHMENT_OPTIMAL,
-            L::COLOR_ATTACHMENT_OPTIMAL,
-        ),
-        barrier(
-            depth_image,
-            depth_range,
-            depth_stages,
-            A::DEPTH_STENCIL_ATTACHMENT_WRITE,
-            depth_stages,
-            depth_access,
-            L::DEPTH_ATTACHMENT_OPTIMAL,
-            L::DEPTH_ATTACHMENT_OPTIMAL,
-        ),
-    ];
-    let to_present = [barrier(
-        image,
-        color_range,
-        S::COLOR_ATTACHMENT_OUTPUT,
-        A::COLOR_ATTACHMENT_WRITE,
-        S::NONE,
-        A::NONE,
-        L::COLOR_ATTACHMENT_OPTIMAL,
-        L::PRESENT_SRC_KHR,
-    )];
-    let area = vk::Rect2D {
-        offset: vk::Offset2D::default(),
-        extent: target.extent,
-    };
-    let clear_color = [vk::RenderingAttachmentInfo::default()
-        .image_view(target.color_view)
-        .image_layout(L::COLOR_ATTACHMENT_OPTIMAL)
-        .load_op(vk::AttachmentLoadOp::CLEAR)
-        .store_op(vk::AttachmentStoreOp::STORE)
-        .clear_value(vk::ClearValue {
-            color: vk::ClearColorValue {
-                float32: CLEAR_COLOR.map(|c| f32::from(c) / 255.0),
-            },
-        })];
-    let clear_depth = vk::RenderingAttachmentInfo::default()
-        .image_view(target.depth_view)
-        .image_layout(L::DEPTH_ATTACHMENT_OPTIMAL)
-        .load_op(vk::AttachmentLoadOp::CLEAR)
-        .store_op(vk::AttachmentStoreOp::STORE)
-        .clear_value(vk::ClearValue {
-            // Reversed depth: 0 is infinitely far.
-            depth_stencil: vk::ClearDepthStencilValue {
-                depth: 0.0,
-                stencil: 0,
-            },
-        });
-    let clearing = vk::RenderingInfo::default()
-        .render_area(area)
-        .layer_count(1)
-        .color_attachments(&clear_color)
-        .depth_attachment(&clear_depth);
-    let load_color = [vk::RenderingAttachmentInfo::default()
-        .image_view(target.color_view)
-        .image_layout(L::COLOR_ATTACHMENT_OPTIMAL)
-        .load_op(vk::AttachmentLoadOp::LOAD)
-        .store_op(vk::AttachmentStoreOp::STORE)];
-    let ui_pass = vk::RenderingInfo::default()
-        .render_area(area)
-        .layer_count(1)
-        .color_attachments(&load_color);
-    let begin =
-        vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
-    // SAFETY: `cmd` is in the initial state (its pool was reset) and its pool is used by one
-    // frame slot only; the swapchain image and depth image are live, made with attachment
-    // usage, their views cover them, and the layouts follow the barriers.
-    unsafe {
-        device
-            .begin_command_buffer(cmd, &begin)
-            .vk("vkBeginCommandBuffer")?;
-        device.cmd_pipeline_barrier2(
-            cmd,
-            &vk::DependencyInfo::default().image_memory_barriers(&to_attachments),
-        );
-        device.cmd_begin_rendering(cmd, &clearing);
-        device.cmd_end_rendering(cmd);
-    }
-    if let Some(scene) = scene {
-        // SAFETY: as above; outside any rendering instance.
+            L::PRESENT_SRC_KHR,
+        )];
+        // SAFETY: this function's contract; the layout follows the scene pass.
         unsafe {
             device.cmd_pipeline_barrier2(
                 cmd,
-                &vk::DependencyInfo::default().image_memory_barriers(&between),
+                &vk::DependencyInfo::default().image_memory_barriers(&to_present),
             );
         }
-        scene(device, target)?;
-    }
-    // SAFETY: as above; the hook left the images in attachment layouts, outside a rendering
-    // instance (its contract).
+        return;
+    };
+    let to_copy = [barrier(
+        S::COLOR_ATTACHMENT_OUTPUT,
+        A::COLOR_ATTACHMENT_WRITE,
+        S::COPY,
+        A::TRANSFER_READ,
+        L::COLOR_ATTACHMENT_OPTIMAL,
+        L::TRANSFER_SRC_OPTIMAL,
+    )];
+    let to_present = [barrier(
+        S::COPY,
+        A::NONE,
+        S::NONE,
+        A::NONE,
+        L::TRANSFER_SRC_OPTIMAL,
+        L::PRESENT_SRC_KHR,
+    )];
+    let to_host = [copy_to_host_barrier(buffer)];
+    let region = whole_color_copy(extent.width, extent.height);
+    // SAFETY: this function's contract; the layouts follow the barriers; the buffer is new,
+    // written by this copy only.
     unsafe {
         device.cmd_pipeline_barrier2(
             cmd,
-            &vk::DependencyInfo::default().image_memory_barriers(&between[..1]),
+            &vk::DependencyInfo::default().image_memory_barriers(&to_copy),
         );
-        device.cmd_begin_rendering(cmd, &ui_pass);
-    }
-    // egui sets its own pipeline (made for this colour format, no depth), viewport, scissors.
-    let drawn = draw_ui(cmd);
-    // SAFETY: ends the rendering instance begun above, also after a failed draw.
-    unsafe { device.cmd_end_rendering(cmd) };
-    drawn?;
-    // SAFETY: as above.
-    unsafe {
+        device.cmd_copy_image_to_buffer(cmd, image, L::TRANSFER_SRC_OPTIMAL, buffer, &[region]);
         device.cmd_pipeline_barrier2(
             cmd,
-            &vk::DependencyInfo::default().image_memory_barriers(&to_present),
+            &vk::DependencyInfo::default()
+                .image_memory_barriers(&to_present)
+                .buffer_memory_barriers(&to_host),
         );
-        device.end_command_buffer(cmd).vk("vkEndCommandBuffer")?;
     }
-    Ok(())
 }
