@@ -66,8 +66,9 @@ struct Log {
     /// Wall time of each frame at the first size (egui run, scene and egui drawn, presented),
     /// milliseconds.
     first_size_ms: Vec<f64>,
-    /// Captured window frames and the same frames rendered offscreen: after the first
-    /// frames, and at the second size after an object was deleted.
+    /// Captured window frames and the same frames rendered offscreen without egui: after the
+    /// first frames without and with egui, and at the second size after an object was
+    /// deleted.
     captures: Vec<(Image, Image)>,
     /// Instances before and after the deletion.
     instances: [usize; 2],
@@ -228,13 +229,14 @@ impl<'c> Harness<'c> {
         drawn.map_err(|e| e.to_string())
     }
 
-    /// Draws one frame without egui with a capture asked for, and renders it offscreen.
-    fn capture(&mut self, size: [u32; 2]) -> Result<(), String> {
+    /// Draws one frame (with egui when `ui`) with a capture asked for, and renders it
+    /// offscreen without egui.
+    fn capture(&mut self, size: [u32; 2], ui: bool) -> Result<(), String> {
         self.renderer
             .as_mut()
             .ok_or("no renderer")?
             .capture_next_frame();
-        let status = self.scene_frame(size, false)?;
+        let status = self.scene_frame(size, ui)?;
         if status != FrameStatus::Presented {
             return Err(format!("the captured frame was not presented: {status:?}"));
         }
@@ -264,7 +266,8 @@ impl<'c> Harness<'c> {
                     self.log.first_extent = self.renderer.as_ref().and_then(|r| r.extent());
                 }
                 if self.log.presented[0] == FRAMES {
-                    self.capture(size)?;
+                    self.capture(size, false)?;
+                    self.capture(size, true)?;
                     let _ = window.request_inner_size(PhysicalSize::new(SECOND[0], SECOND[1]));
                     self.phase = Phase::Resized;
                 }
@@ -289,7 +292,7 @@ impl<'c> Harness<'c> {
                     self.log.instances = [count, self.db.instances.len()];
                 }
                 if self.log.presented[1] == FRAMES {
-                    self.capture(size)?;
+                    self.capture(size, false)?;
                     window.set_minimized(true);
                     self.phase = Phase::Minimising(0);
                 }
@@ -487,16 +490,30 @@ fn a_window_presents_resizes_and_survives_minimising() {
     assert_eq!(log.first_size_ms.len(), FRAMES as usize, "{log:?}");
     // What the window presented is what the scene renderer draws offscreen, byte for byte
     // (both UNORM; the swapchain's BGRA read back as RGBA).
-    assert_eq!(captures.len(), 2, "{log:?}");
-    for ((window, offscreen), size) in captures.iter().zip([FIRST, SECOND]) {
-        assert_eq!([window.width, window.height], size);
-        assert_eq!([offscreen.width, offscreen.height], size);
-        let differing = window
+    assert_eq!(captures.len(), 3, "{log:?}");
+    let differing = |window: &Image, offscreen: &Image| {
+        window
             .pixels
             .chunks_exact(4)
             .zip(offscreen.pixels.chunks_exact(4))
             .filter(|(a, b)| a != b)
-            .count();
+            .count()
+    };
+    // The control: egui's window drawn over the scene changes part of the frame.
+    let with_ui = differing(&captures[1].0, &captures[1].1);
+    let pixels = (FIRST[0] * FIRST[1]) as usize;
+    eprintln!("{with_ui} pixels differ where egui is drawn over the captured scene");
+    assert!(
+        with_ui > 1000 && with_ui < pixels / 2,
+        "{with_ui} pixels differ with egui drawn over the scene"
+    );
+    for ((window, offscreen), size) in [&captures[0], &captures[2]]
+        .into_iter()
+        .zip([FIRST, SECOND])
+    {
+        assert_eq!([window.width, window.height], size);
+        assert_eq!([offscreen.width, offscreen.height], size);
+        let differing = differing(window, offscreen);
         assert_eq!(
             differing, 0,
             "pixels differ between the window and offscreen at {size:?}"

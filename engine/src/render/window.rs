@@ -177,8 +177,6 @@ struct SceneCall<'r, 'c> {
 struct Submitted<'c> {
     /// The frame.
     frame: FrameId,
-    /// egui textures to free once it has completed.
-    frees: Vec<TextureId>,
     /// The buffer the image was copied into, when captured.
     capture: Option<HostBuffer<'c>>,
     /// An error of egui's drawing (the frame was submitted without the rest of the UI).
@@ -415,7 +413,10 @@ impl<'c> WindowRenderer<'c> {
                     settle(ctx, slot, egui, frames, ring)?;
                 }
             }
+            // Kept by the slot at once, so a failure below still frees them (after the
+            // release of the acquired image waited for the queue).
             let frees = egui.upload_textures()?;
+            slots[slot_index].free_after.extend(frees);
             let capture = match capture {
                 true => Some(HostBuffer::new(
                     ctx,
@@ -512,7 +513,6 @@ impl<'c> WindowRenderer<'c> {
             };
             Ok(Submitted {
                 frame,
-                frees,
                 capture,
                 ui_error,
             })
@@ -528,9 +528,7 @@ impl<'c> WindowRenderer<'c> {
                 return Err(err);
             }
         };
-        let slot = &mut self.slots[slot_index];
-        slot.used_by = Some(submitted.frame);
-        slot.free_after = submitted.frees;
+        self.slots[slot_index].used_by = Some(submitted.frame);
         self.current = (slot_index + 1) % FRAMES_IN_FLIGHT;
         let captured = match submitted.capture {
             Some(buffer) => {
