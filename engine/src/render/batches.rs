@@ -54,6 +54,10 @@ pub struct FrameInput<'a> {
     pub focal: Option<u32>,
     /// How the selection is shown.
     pub selection_display: SelectionDisplay,
+    /// The floor height of each elevator car (`WorldDb::platforms`, in order); `None` puts
+    /// every car at its lowest stop. Cars are drawn when the frustum keeps them, visible set
+    /// or not (the visibility system files objects, not cars).
+    pub platform_heights: Option<&'a [f32]>,
     /// Lines drawn over the meshes (hover and selection boxes, octahedron, hint lines,
     /// portal debug); `None` draws none.
     pub overlays: Option<&'a OverlayLines>,
@@ -88,6 +92,10 @@ pub(crate) struct MeshTable<'a> {
     pub(crate) pieces: &'a [MeshRange],
     /// World bounds of each structure piece.
     pub(crate) piece_bounds: &'a [Aabb],
+    /// Car mesh of each elevator platform.
+    pub(crate) platforms: &'a [MeshRange],
+    /// Local bounds of each car mesh.
+    pub(crate) platform_bounds: &'a [Aabb],
 }
 
 /// Appends an instance's model matrix, normal matrix, tint and flags to `out`.
@@ -253,6 +261,35 @@ pub(crate) fn frame_batches(
             instances: start..start + 1,
         });
     }
+    let cars = meshes.platforms.len().min(db.platforms.len());
+    if let Some(heights) = input.platform_heights {
+        if heights.len() != db.platforms.len() || heights.iter().any(|z| !z.is_finite()) {
+            return Err(RenderError::Geometry(format!(
+                "{} elevator car heights for {} cars (finite floor heights, one per car)",
+                heights.len(),
+                db.platforms.len()
+            )));
+        }
+    }
+    for car in 0..cars {
+        let platform = &db.platforms[car];
+        let z = match input.platform_heights {
+            Some(heights) => heights[car],
+            None => platform.stops.first().copied().unwrap_or(0.0),
+        };
+        let placement = Affine3A::from_translation(platform.car_center.extend(z));
+        let bounds = meshes.platform_bounds[car].transformed(&placement);
+        if frustum.is_some_and(|f| !f.intersects(&bounds)) {
+            culled += 1;
+            continue;
+        }
+        let start = first(&words);
+        push_instance(&mut words, &placement, [1.0; 4], InstanceFlags::NONE);
+        opaque_draws.push(Draw {
+            mesh: meshes.platforms[car],
+            instances: start..start + 1,
+        });
+    }
     let keep = |draws: Vec<Draw>| -> Vec<Draw> {
         draws
             .into_iter()
@@ -325,6 +362,8 @@ mod tests {
             classes: &classes,
             pieces: &pieces,
             piece_bounds: &piece_bounds,
+            platforms: &[],
+            platform_bounds: &[],
         };
         let all = (db.instances.len() + db.structure.pieces.len()) as u32;
         let selected = [1u32];
@@ -373,6 +412,8 @@ mod tests {
             classes: &classes,
             pieces: &pieces,
             piece_bounds: &piece_bounds,
+            platforms: &[],
+            platform_bounds: &[],
         };
         let (instances, no_pieces) = ([0u32, 2], []);
         let input = FrameInput {

@@ -158,6 +158,10 @@ struct Geometry<'c> {
     pieces: Vec<MeshRange>,
     /// The world bounds of each structure piece.
     piece_bounds: Vec<Aabb>,
+    /// The car mesh of each elevator platform.
+    platforms: Vec<MeshRange>,
+    /// The local bounds of each car mesh.
+    platform_bounds: Vec<Aabb>,
 }
 
 impl<'c> Geometry<'c> {
@@ -168,6 +172,8 @@ impl<'c> Geometry<'c> {
         let classes = append_meshes(&mut vertex_data, &mut index_data, &class_meshes)?;
         let piece_meshes: Vec<&MeshData> = db.structure.pieces.iter().map(|p| &p.mesh).collect();
         let pieces = append_meshes(&mut vertex_data, &mut index_data, &piece_meshes)?;
+        let car_meshes: Vec<&MeshData> = db.platforms.iter().map(|p| &p.car).collect();
+        let platforms = append_meshes(&mut vertex_data, &mut index_data, &car_meshes)?;
         let (vertices, indices) = upload(ctx, &vertex_data, &index_data)?;
         Ok(Self {
             vertices,
@@ -182,6 +188,8 @@ impl<'c> Geometry<'c> {
                 .iter()
                 .map(|p| p.mesh.bounds())
                 .collect(),
+            platforms,
+            platform_bounds: db.platforms.iter().map(|p| p.car.bounds()).collect(),
         })
     }
 
@@ -191,6 +199,8 @@ impl<'c> Geometry<'c> {
             classes: &self.classes,
             pieces: &self.pieces,
             piece_bounds: &self.piece_bounds,
+            platforms: &self.platforms,
+            platform_bounds: &self.platform_bounds,
         }
     }
 }
@@ -479,6 +489,13 @@ impl<'c> OffscreenRenderer<'c> {
                 "the renderer has {classes} classes and {pieces} structure pieces, the world has {} and {}",
                 db.classes.len(),
                 db.structure.pieces.len()
+            )));
+        }
+        let cars = self.geometry.platforms.len();
+        if db.platforms.len() != cars {
+            return Err(RenderError::Geometry(format!(
+                "the renderer has {cars} elevator cars, the world has {}",
+                db.platforms.len()
             )));
         }
         Ok(())
