@@ -3,7 +3,6 @@
 //!
 //! Never skips: without a Vulkan driver the test fails saying how to install one.
 
-use glam::Vec3;
 use walkedit_engine::database::load_generated;
 use walkedit_engine::generate::{generate, Preset};
 use walkedit_engine::progress::Silent;
