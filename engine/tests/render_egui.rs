@@ -6,11 +6,13 @@
 //! renderer and the context are destroyed. The frame is written to the system temp folder
 //! (`walkedit-egui-window.png`) for a look.
 
+mod render_support;
+
+use render_support::{check_validation, context};
 use std::cell::Cell;
 
 use walkedit_engine::render::{
-    render_egui_offscreen, validation_layer_available, write_png, EguiFrame, GpuContext, Image,
-    OffscreenEgui, RenderError,
+    render_egui_offscreen, write_png, EguiFrame, GpuContext, Image, OffscreenEgui, RenderError,
 };
 
 const W: u32 = 320;
@@ -18,28 +20,6 @@ const H: u32 = 240;
 
 /// Behind the UI: a blue that egui's dark theme does not use.
 const CLEAR: [u8; 4] = [40, 60, 120, 255];
-
-fn context() -> GpuContext {
-    GpuContext::from_env().unwrap_or_else(|err| panic!("cannot set up Vulkan: {err}"))
-}
-
-/// No validation error so far, and none while `ctx` is destroyed.
-fn check_validation(ctx: GpuContext) {
-    if cfg!(debug_assertions) && validation_layer_available().expect("listing layers") {
-        assert!(
-            ctx.validation_messages_counted(),
-            "validation is not counting"
-        );
-    }
-    assert_eq!(
-        ctx.validation_errors(),
-        0,
-        "validation errors (printed above as [vulkan ERROR ...])"
-    );
-    let counts = ctx.validation_counts();
-    drop(ctx);
-    assert_eq!(counts.errors(), 0, "validation errors while destroying");
-}
 
 /// The input of a frame at `time` seconds on a `W`×`H` screen.
 fn input(time: f64) -> egui::RawInput {

@@ -6,65 +6,23 @@
 //! must report no error, also while the renderer and the context are destroyed, and every
 //! device-memory allocation must be freed.
 
+mod render_support;
+
 use glam::Vec3;
-use walkedit_engine::database::{load_generated, WorldDb};
-use walkedit_engine::generate::{generate, Preset};
-use walkedit_engine::progress::Silent;
+use render_support::{check_validation, context, room, save, whiteboard};
+use walkedit_engine::database::WorldDb;
 use walkedit_engine::render::{
-    render_offscreen, validation_layer_available, write_png, Camera, FrameInput, GpuContext, Image,
-    OffscreenRenderer, SelectionDisplay, TRANSPARENT_ALPHA,
+    render_offscreen, Camera, FrameInput, GpuContext, Image, OffscreenRenderer, SelectionDisplay,
+    TRANSPARENT_ALPHA,
 };
 
 /// Frame size of the tests: small, so debug builds stay quick.
 const W: u32 = 160;
 const H: u32 = 90;
 
-fn context() -> GpuContext {
-    GpuContext::from_env().unwrap_or_else(|err| panic!("cannot set up Vulkan: {err}"))
-}
-
-fn room() -> WorldDb {
-    load_generated(&generate(Preset::Room, 1), &mut Silent)
-        .expect("the room preset loads")
-        .0
-}
-
 /// Looking east at the middle of the whiteboard, which fills the centre of the frame.
 fn facing_the_whiteboard() -> Camera {
     Camera::new(Vec3::new(1.0, 2.5, 1.5), 0.0, 0.0)
-}
-
-/// The index of the room's whiteboard instance.
-fn whiteboard(db: &WorldDb) -> usize {
-    db.instances
-        .iter()
-        .position(|i| i.name.ends_with("whiteboard1"))
-        .expect("the room has a whiteboard")
-}
-
-/// No validation error so far, none while `ctx` is destroyed, and no allocation left.
-fn check_validation(ctx: GpuContext) {
-    if cfg!(debug_assertions) && validation_layer_available().expect("listing layers") {
-        assert!(
-            ctx.validation_messages_counted(),
-            "validation is not counting"
-        );
-    }
-    assert_eq!(
-        ctx.validation_errors(),
-        0,
-        "validation errors (printed above as [vulkan ERROR ...])"
-    );
-    assert_eq!(ctx.live_allocations(), 0, "device memory leaked");
-    let counts = ctx.validation_counts();
-    drop(ctx);
-    assert_eq!(counts.errors(), 0, "validation errors while destroying");
-}
-
-/// Writes `image` under the system temp folder for a look.
-fn save(name: &str, image: &Image) {
-    let path = std::env::temp_dir().join(format!("walkedit-frames-{name}.png"));
-    write_png(&path, image).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
 }
 
 /// The pixels in a `size`×`size` square around the centre of the frame.

@@ -6,15 +6,14 @@
 //! one. Validation (on in debug builds where installed) must report no error. Frames are
 //! written under the system temp folder (`walkedit-overlay-*.png`) for a look.
 
+mod render_support;
+
 use glam::{Vec2, Vec3};
-use walkedit_engine::database::{load_generated, WorldDb};
-use walkedit_engine::generate::{generate, Preset};
+use render_support::{check_validation, context, room, save, whiteboard};
 use walkedit_engine::geom::Aabb;
-use walkedit_engine::progress::Silent;
 use walkedit_engine::render::{
-    octahedron_radius, overlays_for, validation_layer_available, write_png, Camera, GpuContext,
-    Image, OffscreenRenderer, OverlayLines, OverlayOptions, BOX_MARGIN, HINT_X_COLOR, HINT_Z_COLOR,
-    PORTAL_RECT_COLOR,
+    octahedron_radius, overlays_for, Camera, Image, OffscreenRenderer, OverlayLines,
+    OverlayOptions, BOX_MARGIN, HINT_X_COLOR, HINT_Z_COLOR, PORTAL_RECT_COLOR,
 };
 
 /// Frame size of the tests: small, so debug builds stay quick, large enough for clear lines.
@@ -23,47 +22,6 @@ const H: u32 = 180;
 
 const WHITE: [u8; 4] = [255, 255, 255, 255];
 const BLACK: [u8; 4] = [0, 0, 0, 255];
-
-fn context() -> GpuContext {
-    GpuContext::from_env().unwrap_or_else(|err| panic!("cannot set up Vulkan: {err}"))
-}
-
-fn room() -> WorldDb {
-    load_generated(&generate(Preset::Room, 1), &mut Silent)
-        .expect("the room preset loads")
-        .0
-}
-
-/// No validation error so far, and none while `ctx` is destroyed.
-fn check_validation(ctx: GpuContext) {
-    if cfg!(debug_assertions) && validation_layer_available().expect("listing layers") {
-        assert!(
-            ctx.validation_messages_counted(),
-            "validation is not counting"
-        );
-    }
-    assert_eq!(
-        ctx.validation_errors(),
-        0,
-        "validation errors (printed above as [vulkan ERROR ...])"
-    );
-    let counts = ctx.validation_counts();
-    drop(ctx);
-    assert_eq!(counts.errors(), 0, "validation errors while destroying");
-}
-
-fn save(name: &str, image: &Image) {
-    let path = std::env::temp_dir().join(format!("walkedit-overlay-{name}.png"));
-    write_png(&path, image).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-}
-
-/// The whiteboard on the east wall (its placement turns it a quarter round Z).
-fn whiteboard(db: &WorldDb) -> usize {
-    db.instances
-        .iter()
-        .position(|i| i.name.ends_with("whiteboard1"))
-        .expect("the room has a whiteboard")
-}
 
 /// West of the whiteboard, level with its middle, looking east at it.
 fn facing_the_whiteboard() -> Camera {
@@ -211,7 +169,7 @@ fn the_hover_box_is_white_and_changes_nothing_else() {
     let with = renderer
         .render_with_overlays(&db, &camera, W, H, &lines)
         .unwrap();
-    save("hover", &with);
+    save("overlay-hover", &with);
     let changed = check_box_frame(&camera, &plain, &with, &lines.world.vertices, WHITE);
     assert!(changed > 200, "only {changed} pixels changed");
     // The same overlay frame again is byte-identical.
@@ -244,7 +202,7 @@ fn the_selection_box_is_black() {
     let with = renderer
         .render_with_overlays(&db, &camera, W, H, &lines)
         .unwrap();
-    save("selection", &with);
+    save("overlay-selection", &with);
     let changed = check_box_frame(&camera, &plain, &with, &lines.see_through.vertices, BLACK);
     assert!(changed > 200, "only {changed} pixels changed");
     drop(renderer);
@@ -282,7 +240,7 @@ fn the_octahedron_marks_the_selection_point_at_a_constant_size() {
         let with = renderer
             .render_with_overlays(&db, &camera, W, H, &lines)
             .unwrap();
-        save(&format!("octahedron-{eye_x}"), &with);
+        save(&format!("overlay-octahedron-{eye_x}"), &with);
         let changed = differences(&plain, &with);
         assert!(changed.len() >= 8, "only {} pixels changed", changed.len());
         let centre = project(&camera, point);
@@ -337,7 +295,7 @@ fn a_box_behind_a_wall_is_hidden_unless_it_is_see_through() {
     let faded = renderer
         .render_with_overlays(&db, &camera, W, H, &see_through)
         .unwrap();
-    save("see-through", &faded);
+    save("overlay-see-through", &faded);
     let changed = differences(&plain, &faded);
     assert!(changed.len() > 100, "only {} pixels changed", changed.len());
     for &(x, y) in &changed {
@@ -372,7 +330,7 @@ fn hint_lines_and_the_portal_rectangle_are_drawn() {
     let with = renderer
         .render_with_overlays(&db, &camera, W, H, &lines)
         .unwrap();
-    save("hints", &with);
+    save("overlay-hints", &with);
     let to_byte = |c: [f32; 4]| c.map(|v| (v * 255.0).round() as u8);
     let centre = project(&camera, point);
     // The red X line crosses the frame on the point's row, left and right of it; the blue

@@ -5,57 +5,24 @@
 //! renderer and the context are destroyed. Frames are written under the system temp folder
 //! (`walkedit-render-*.png`) for a look.
 
+mod render_support;
+
 use glam::{Affine3A, Vec3, Vec4};
-use walkedit_engine::database::{load_generated, WorldDb};
-use walkedit_engine::generate::{generate, Preset};
+use render_support::{check_validation, context, room, save};
+use walkedit_engine::database::WorldDb;
 use walkedit_engine::geom::{ray_triangle, Aabb, Ray};
 use walkedit_engine::mesh::MeshData;
-use walkedit_engine::progress::Silent;
 use walkedit_engine::render::{
-    key_light_direction, render_offscreen, validation_layer_available, write_png, Camera,
-    GpuContext, Image, OffscreenRenderer, RenderError, CLEAR_COLOR,
+    key_light_direction, render_offscreen, Camera, OffscreenRenderer, RenderError, CLEAR_COLOR,
 };
 
 /// Frame size of the tests: small, so debug builds stay quick.
 const W: u32 = 160;
 const H: u32 = 90;
 
-fn context() -> GpuContext {
-    GpuContext::from_env().unwrap_or_else(|err| panic!("cannot set up Vulkan: {err}"))
-}
-
-fn room() -> WorldDb {
-    load_generated(&generate(Preset::Room, 1), &mut Silent)
-        .expect("the room preset loads")
-        .0
-}
-
 /// Inside the office, 1.6 m up, looking east (+X) at the bare wall right of the whiteboard.
 fn looking_at_east_wall() -> Camera {
     Camera::new(Vec3::new(1.0, 0.9, 1.6), 0.0, 0.0)
-}
-
-/// No validation error so far, and none while `ctx` is destroyed.
-fn check_validation(ctx: GpuContext) {
-    if cfg!(debug_assertions) && validation_layer_available().expect("listing layers") {
-        assert!(
-            ctx.validation_messages_counted(),
-            "validation is not counting"
-        );
-    }
-    assert_eq!(
-        ctx.validation_errors(),
-        0,
-        "validation errors (printed above as [vulkan ERROR ...])"
-    );
-    let counts = ctx.validation_counts();
-    drop(ctx);
-    assert_eq!(counts.errors(), 0, "validation errors while destroying");
-}
-
-fn save(name: &str, image: &Image) {
-    let path = std::env::temp_dir().join(format!("walkedit-render-{name}.png"));
-    write_png(&path, image).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
 }
 
 /// The sRGB byte of a linear value (the shader's encoding).
@@ -162,7 +129,7 @@ fn the_room_renders_lit_walls_floor_and_ceiling() {
     let db = room();
     let ctx = context();
     let image = render_offscreen(&ctx, &db, &looking_at_east_wall(), W, H).unwrap();
-    save("room-east-wall", &image);
+    save("render-room-east-wall", &image);
     assert_eq!(image.pixels.len(), (W * H * 4) as usize);
 
     // Not uniform: walls, floor, ceiling and furniture in several shades.
@@ -189,7 +156,7 @@ fn the_room_renders_lit_walls_floor_and_ceiling() {
     // pixel the floor (facing up: ambient plus most of the key light).
     let along = Camera::new(Vec3::new(1.8, 0.3, 1.6), 90.0, 0.0);
     let long_view = render_offscreen(&ctx, &db, &along, W, H).unwrap();
-    save("room-along", &long_view);
+    save("render-room-along", &long_view);
     let top = long_view.pixel(W / 2, 0);
     let bottom = long_view.pixel(W / 2, H - 1);
     for (x, y) in [(W / 2, 0), (W / 2, H - 1)] {
@@ -226,7 +193,7 @@ fn the_same_frame_is_byte_identical() {
         assert!(first == second, "two frames of one renderer differ");
         first
     };
-    save("room-corner", &once);
+    save("render-room-corner", &once);
     let fresh = render_offscreen(&ctx, &db, &camera, W, H).unwrap();
     assert!(once == fresh, "a fresh renderer draws a different frame");
     check_validation(ctx);
@@ -272,7 +239,7 @@ fn moving_an_instance_changes_the_next_frame() {
     moved.placement = Affine3A::from_translation(shift) * moved.placement;
     moved.bounds = Aabb::from_corners(moved.bounds.min + shift, moved.bounds.max + shift);
     let after = renderer.render(&db, &camera, W, H).unwrap();
-    save("room-moved-whiteboard", &after);
+    save("render-room-moved-whiteboard", &after);
     assert_ne!(before.pixel(W / 2, H / 2), after.pixel(W / 2, H / 2));
     drop(renderer);
     check_validation(ctx);

@@ -5,19 +5,15 @@
 //! install one. Run them as `cargo xtask test`, or by hand as
 //! `XDG_RUNTIME_DIR=/tmp/xdg MESA_SHADER_CACHE_DIR=/tmp/mesa-cache cargo test -p walkedit-engine`.
 
+mod render_support;
+
+use render_support::{check_validation, context};
 use std::path::Path;
 
 use walkedit_engine::render::{
     clear_and_read_back, describe_devices, validation_layer_available, GpuContext, GpuOptions,
     RenderError, Validation,
 };
-
-/// A context from the environment (`WALKEDIT_DEVICE`, `WALKEDIT_VALIDATION`), or a failure.
-/// Without a driver the error ([`RenderError::NoDriver`], [`RenderError::LoaderNotFound`])
-/// says how to install one.
-fn context() -> GpuContext {
-    GpuContext::from_env().unwrap_or_else(|err| panic!("cannot set up Vulkan: {err}"))
-}
 
 /// The byte a UNORM8 channel holds for `x`: round to nearest (Vulkan spec, "Conversion from
 /// Floating-Point to Normalized Fixed-Point").
@@ -46,34 +42,6 @@ fn check_clear(ctx: &GpuContext, width: u32, height: u32, rgba: [f32; 4]) {
             index / width as usize
         );
     }
-}
-
-/// Asserts that validation ran (when it should) and reported no error, also while the context
-/// was destroyed (leaked objects are reported by `vkDestroyDevice`).
-fn check_validation(ctx: GpuContext) {
-    let available = validation_layer_available().expect("listing the instance layers");
-    if cfg!(debug_assertions) && available {
-        assert!(
-            ctx.validation_enabled(),
-            "VK_LAYER_KHRONOS_validation is installed but not enabled in a debug build"
-        );
-        assert!(
-            ctx.validation_messages_counted(),
-            "the validation layer runs but no debug messenger counts its messages"
-        );
-    }
-    assert_eq!(
-        ctx.validation_errors(),
-        0,
-        "validation errors (printed above as [vulkan ERROR ...])"
-    );
-    let counts = ctx.validation_counts();
-    drop(ctx);
-    assert_eq!(
-        counts.errors(),
-        0,
-        "validation errors while destroying the context (printed above as [vulkan ERROR ...])"
-    );
 }
 
 #[test]

@@ -32,7 +32,7 @@ use super::context::GpuContext;
 use super::error::{RenderError, VkResultExt};
 use super::guard::Owned;
 use super::overlay::{LineVertex, OverlayLines, LINE_VERTEX_FLOATS, SEE_THROUGH_ALPHA};
-use super::pipeline::DEPTH_FORMAT;
+use super::pipeline::{create_pipeline, PipelineDesc};
 use super::resource::HostBuffer;
 use super::shaders;
 
@@ -124,19 +124,6 @@ fn create<'d>(
     color_format: vk::Format,
     depth_test: bool,
 ) -> Result<Owned<'d, vk::Pipeline>, RenderError> {
-    let device = ctx.device();
-    let vert = shaders::module(ctx, shaders::LINE_VERT)?;
-    let frag = shaders::module(ctx, shaders::LINE_FRAG)?;
-    let stages = [
-        vk::PipelineShaderStageCreateInfo::default()
-            .stage(vk::ShaderStageFlags::VERTEX)
-            .module(vert.handle())
-            .name(c"main"),
-        vk::PipelineShaderStageCreateInfo::default()
-            .stage(vk::ShaderStageFlags::FRAGMENT)
-            .module(frag.handle())
-            .name(c"main"),
-    ];
     let float = 4u32;
     let bindings = [vk::VertexInputBindingDescription {
         binding: 0,
@@ -157,70 +144,22 @@ fn create<'d>(
             offset: 3 * float,
         },
     ];
-    let vertex_input = vk::PipelineVertexInputStateCreateInfo::default()
-        .vertex_binding_descriptions(&bindings)
-        .vertex_attribute_descriptions(&attributes);
-    let input_assembly = vk::PipelineInputAssemblyStateCreateInfo::default()
-        .topology(vk::PrimitiveTopology::LINE_LIST);
-    let viewport = vk::PipelineViewportStateCreateInfo::default()
-        .viewport_count(1)
-        .scissor_count(1);
-    let rasterization = vk::PipelineRasterizationStateCreateInfo::default()
-        .polygon_mode(vk::PolygonMode::FILL)
-        .cull_mode(vk::CullModeFlags::NONE)
-        .front_face(vk::FrontFace::COUNTER_CLOCKWISE)
-        .line_width(1.0);
-    let multisample = vk::PipelineMultisampleStateCreateInfo::default()
-        .rasterization_samples(vk::SampleCountFlags::TYPE_1);
-    let depth = vk::PipelineDepthStencilStateCreateInfo::default()
-        .depth_test_enable(depth_test)
-        .depth_write_enable(false)
-        .depth_compare_op(if depth_test {
-            vk::CompareOp::GREATER_OR_EQUAL
-        } else {
-            vk::CompareOp::ALWAYS
-        });
-    let blend_attachments = [vk::PipelineColorBlendAttachmentState::default()
-        .blend_enable(true)
-        .src_color_blend_factor(vk::BlendFactor::SRC_ALPHA)
-        .dst_color_blend_factor(vk::BlendFactor::ONE_MINUS_SRC_ALPHA)
-        .color_blend_op(vk::BlendOp::ADD)
-        .src_alpha_blend_factor(vk::BlendFactor::ONE)
-        .dst_alpha_blend_factor(vk::BlendFactor::ONE_MINUS_SRC_ALPHA)
-        .alpha_blend_op(vk::BlendOp::ADD)
-        .color_write_mask(vk::ColorComponentFlags::RGBA)];
-    let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
-    let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
-    let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
-    let color_formats = [color_format];
-    let mut rendering = vk::PipelineRenderingCreateInfo::default()
-        .color_attachment_formats(&color_formats)
-        .depth_attachment_format(DEPTH_FORMAT);
-    let info = vk::GraphicsPipelineCreateInfo::default()
-        .stages(&stages)
-        .vertex_input_state(&vertex_input)
-        .input_assembly_state(&input_assembly)
-        .viewport_state(&viewport)
-        .rasterization_state(&rasterization)
-        .multisample_state(&multisample)
-        .depth_stencil_state(&depth)
-        .color_blend_state(&blend)
-        .dynamic_state(&dynamic)
-        .layout(layout)
-        .push_next(&mut rendering);
-    // SAFETY: the device is live with dynamic rendering enabled; the shader modules, the
-    // layout and every referenced state struct are live for the call; the attribute formats
-    // are mandatory vertex formats and the vertex interface matches `line.vert`; line width
-    // 1.0 needs no `wideLines`; blending on UNORM colour formats is mandatory.
-    let pipelines =
-        unsafe { device.create_graphics_pipelines(vk::PipelineCache::null(), &[info], None) }
-            .map_err(|(_, result)| RenderError::Vk {
-                call: "vkCreateGraphicsPipelines",
-                result,
-            })?;
-    // SAFETY: created on this device just above; destroyed before its layout (field order of
-    // `LinePipeline`), when no pending work uses it.
-    Ok(unsafe { Owned::new(device, pipelines[0]) })
+    create_pipeline(
+        ctx,
+        layout,
+        &PipelineDesc {
+            vert: shaders::LINE_VERT,
+            frag: shaders::LINE_FRAG,
+            bindings: &bindings,
+            attributes: &attributes,
+            topology: vk::PrimitiveTopology::LINE_LIST,
+            wireframe: false,
+            depth_compare: depth_test.then_some(vk::CompareOp::GREATER_OR_EQUAL),
+            depth_write: false,
+            blend: true,
+            color_format,
+        },
+    )
 }
 
 /// The vertex ranges of one prepared frame in its slot's buffer.

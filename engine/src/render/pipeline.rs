@@ -196,20 +196,6 @@ fn create<'d>(
     color_format: vk::Format,
     style: MeshStyle,
 ) -> Result<Owned<'d, vk::Pipeline>, RenderError> {
-    let device = ctx.device();
-    let vert = shaders::module(ctx, shaders::MESH_VERT)?;
-    let frag = shaders::module(ctx, shaders::MESH_FRAG)?;
-    let stages = [
-        vk::PipelineShaderStageCreateInfo::default()
-            .stage(vk::ShaderStageFlags::VERTEX)
-            .module(vert.handle())
-            .name(c"main"),
-        vk::PipelineShaderStageCreateInfo::default()
-            .stage(vk::ShaderStageFlags::FRAGMENT)
-            .module(frag.handle())
-            .name(c"main"),
-    ];
-
     let float = 4u32;
     let bindings = [
         vk::VertexInputBindingDescription {
@@ -242,15 +228,85 @@ fn create<'d>(
         attributes.push(attribute(3 + i, 1, vec4, 4 * i));
     }
     attributes.push(attribute(11, 1, vk::Format::R32_UINT, 32));
+    create_pipeline(
+        ctx,
+        layout,
+        &PipelineDesc {
+            vert: shaders::MESH_VERT,
+            frag: shaders::MESH_FRAG,
+            bindings: &bindings,
+            attributes: &attributes,
+            topology: vk::PrimitiveTopology::TRIANGLE_LIST,
+            wireframe: style == MeshStyle::Wireframe,
+            depth_compare: Some(vk::CompareOp::GREATER),
+            depth_write: style != MeshStyle::Transparent,
+            blend: style == MeshStyle::Transparent,
+            color_format,
+        },
+    )
+}
+
+/// What differs between the renderer's graphics pipelines. Shared by all: one viewport and
+/// scissor as dynamic state, no back-face culling, line width 1, one sample, straight alpha
+/// blending when on, and dynamic rendering into one colour attachment of `color_format` and
+/// a [`DEPTH_FORMAT`] depth attachment.
+pub(crate) struct PipelineDesc<'a> {
+    /// The vertex shader's SPIR-V.
+    pub(crate) vert: &'a [u8],
+    /// The fragment shader's SPIR-V.
+    pub(crate) frag: &'a [u8],
+    /// The vertex buffer bindings.
+    pub(crate) bindings: &'a [vk::VertexInputBindingDescription],
+    /// The vertex attributes (formats the shaders' inputs declare).
+    pub(crate) attributes: &'a [vk::VertexInputAttributeDescription],
+    /// Triangle or line lists.
+    pub(crate) topology: vk::PrimitiveTopology,
+    /// Triangles rasterised as their edges (needs `fillModeNonSolid`).
+    pub(crate) wireframe: bool,
+    /// The depth test's comparison (reversed depth); `None` turns the test off.
+    pub(crate) depth_compare: Option<vk::CompareOp>,
+    /// Whether depth is written.
+    pub(crate) depth_write: bool,
+    /// Whether colour is alpha blended (source alpha over the target).
+    pub(crate) blend: bool,
+    /// The colour attachment's format.
+    pub(crate) color_format: vk::Format,
+}
+
+/// Creates the graphics pipeline `desc` describes with `layout`. Wireframe without the
+/// device feature is a [`RenderError::Geometry`] error.
+pub(crate) fn create_pipeline<'d>(
+    ctx: &'d GpuContext,
+    layout: vk::PipelineLayout,
+    desc: &PipelineDesc<'_>,
+) -> Result<Owned<'d, vk::Pipeline>, RenderError> {
+    if desc.wireframe && !ctx.wireframe_supported() {
+        return Err(RenderError::Geometry(
+            "wireframe drawing needs the fillModeNonSolid feature".to_owned(),
+        ));
+    }
+    let device = ctx.device();
+    let vert = shaders::module(ctx, desc.vert)?;
+    let frag = shaders::module(ctx, desc.frag)?;
+    let stages = [
+        vk::PipelineShaderStageCreateInfo::default()
+            .stage(vk::ShaderStageFlags::VERTEX)
+            .module(vert.handle())
+            .name(c"main"),
+        vk::PipelineShaderStageCreateInfo::default()
+            .stage(vk::ShaderStageFlags::FRAGMENT)
+            .module(frag.handle())
+            .name(c"main"),
+    ];
     let vertex_input = vk::PipelineVertexInputStateCreateInfo::default()
-        .vertex_binding_descriptions(&bindings)
-        .vertex_attribute_descriptions(&attributes);
-    let input_assembly = vk::PipelineInputAssemblyStateCreateInfo::default()
-        .topology(vk::PrimitiveTopology::TRIANGLE_LIST);
+        .vertex_binding_descriptions(desc.bindings)
+        .vertex_attribute_descriptions(desc.attributes);
+    let input_assembly =
+        vk::PipelineInputAssemblyStateCreateInfo::default().topology(desc.topology);
     let viewport = vk::PipelineViewportStateCreateInfo::default()
         .viewport_count(1)
         .scissor_count(1);
-    let polygon_mode = if style == MeshStyle::Wireframe {
+    let polygon_mode = if desc.wireframe {
         vk::PolygonMode::LINE
     } else {
         vk::PolygonMode::FILL
@@ -263,10 +319,10 @@ fn create<'d>(
     let multisample = vk::PipelineMultisampleStateCreateInfo::default()
         .rasterization_samples(vk::SampleCountFlags::TYPE_1);
     let depth = vk::PipelineDepthStencilStateCreateInfo::default()
-        .depth_test_enable(true)
-        .depth_write_enable(style != MeshStyle::Transparent)
-        .depth_compare_op(vk::CompareOp::GREATER);
-    let blend_attachments = [if style == MeshStyle::Transparent {
+        .depth_test_enable(desc.depth_compare.is_some())
+        .depth_write_enable(desc.depth_write)
+        .depth_compare_op(desc.depth_compare.unwrap_or(vk::CompareOp::ALWAYS));
+    let blend_attachments = [if desc.blend {
         vk::PipelineColorBlendAttachmentState::default()
             .blend_enable(true)
             .src_color_blend_factor(vk::BlendFactor::SRC_ALPHA)
@@ -284,7 +340,7 @@ fn create<'d>(
     let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
     let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
     let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
-    let color_formats = [color_format];
+    let color_formats = [desc.color_format];
     let mut rendering = vk::PipelineRenderingCreateInfo::default()
         .color_attachment_formats(&color_formats)
         .depth_attachment_format(DEPTH_FORMAT);
@@ -302,17 +358,18 @@ fn create<'d>(
         .push_next(&mut rendering);
     // SAFETY: the device is live with dynamic rendering enabled; the shader modules, the
     // layout and every referenced state struct are live for the call; the attribute formats
-    // are mandatory vertex formats and the vertex interface matches the shaders; LINE
-    // polygon mode is asked for only when fillModeNonSolid is enabled; the colour format
-    // is one the caller renders into (a colour-attachment format of the device).
+    // are mandatory vertex formats matching the shaders' inputs (the callers' descriptions);
+    // LINE polygon mode only when fillModeNonSolid is enabled (checked above); line width 1
+    // needs no wideLines; the colour format is one the caller renders into, on which
+    // blending is supported (UNORM and sRGB 8-bit formats).
     let pipelines =
         unsafe { device.create_graphics_pipelines(vk::PipelineCache::null(), &[info], None) }
             .map_err(|(_, result)| RenderError::Vk {
                 call: "vkCreateGraphicsPipelines",
                 result,
             })?;
-    // SAFETY: created on this device just above; destroyed before its layout (field order
-    // of `MeshPipelines`), when no pending work uses it.
+    // SAFETY: created on this device just above; the owner destroys it before its layout,
+    // when no pending work uses it.
     Ok(unsafe { Owned::new(device, pipelines[0]) })
 }
 
