@@ -96,6 +96,23 @@ impl Aabb {
         (self.min + eps).cmplt(other.max).all() && (other.min + eps).cmplt(self.max).all()
     }
 
+    /// The twelve edges as pairs of indices into [`Aabb::corners`]: four along X, four along
+    /// Y, four along Z.
+    pub const EDGES: [(usize, usize); 12] = [
+        (0, 1),
+        (2, 3),
+        (4, 5),
+        (6, 7),
+        (0, 2),
+        (1, 3),
+        (4, 6),
+        (5, 7),
+        (0, 4),
+        (1, 5),
+        (2, 6),
+        (3, 7),
+    ];
+
     /// The eight corners.
     #[must_use]
     pub fn corners(&self) -> [Vec3; 8] {

@@ -40,7 +40,9 @@ use gpu_allocator::MemoryLocation;
 use super::context::GpuContext;
 use super::error::{RenderError, VkResultExt};
 use super::image::Image;
-use super::resource::{copy_to_host_barrier, whole, whole_color_copy, HostBuffer, Image2d};
+use super::resource::{
+    copy_to_host_barrier, image_barrier, whole, whole_color_copy, HostBuffer, Image2d,
+};
 use super::submit::submit_and_wait;
 
 /// The number of frames the egui renderer keeps buffers for (the window's frames in flight).
@@ -466,17 +468,13 @@ fn record_offscreen(
     type L = vk::ImageLayout;
     let range = whole(vk::ImageAspectFlags::COLOR);
     let barrier = |src_stage, src_access, dst_stage, dst_access, old, new| {
-        vk::ImageMemoryBarrier2::default()
-            .src_stage_mask(src_stage)
-            .src_access_mask(src_access)
-            .dst_stage_mask(dst_stage)
-            .dst_access_mask(dst_access)
-            .old_layout(old)
-            .new_layout(new)
-            .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-            .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-            .image(target.color.image())
-            .subresource_range(range)
+        image_barrier(
+            target.color.image(),
+            range,
+            (src_stage, src_access),
+            (dst_stage, dst_access),
+            (old, new),
+        )
     };
     // The previous frame's copy read the image; its contents are discarded (UNDEFINED).
     let to_attachment = [barrier(

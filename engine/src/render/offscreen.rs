@@ -37,7 +37,9 @@ use super::image::Image;
 use super::overlay::OverlayLines;
 use super::overlay_pipeline::OverlayRenderer;
 use super::pipeline::{MeshPipelines, PushConstants, COLOR_FORMAT, DEPTH_FORMAT, VERTEX_FLOATS};
-use super::resource::{copy_to_host_barrier, whole, whole_color_copy, HostBuffer, Image2d};
+use super::resource::{
+    copy_to_host_barrier, image_barrier, whole, whole_color_copy, HostBuffer, Image2d,
+};
 use super::scene::{
     record_scene, to_attachment_barriers, AttachmentTarget, FrameTarget, MeshRange, SceneDraws,
 };
@@ -738,17 +740,16 @@ unsafe fn record_copy(
 ) {
     type S = vk::PipelineStageFlags2;
     type A = vk::AccessFlags2;
-    let to_copy = [vk::ImageMemoryBarrier2::default()
-        .src_stage_mask(S::COLOR_ATTACHMENT_OUTPUT)
-        .src_access_mask(A::COLOR_ATTACHMENT_WRITE)
-        .dst_stage_mask(S::COPY)
-        .dst_access_mask(A::TRANSFER_READ)
-        .old_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
-        .new_layout(vk::ImageLayout::TRANSFER_SRC_OPTIMAL)
-        .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-        .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-        .image(color)
-        .subresource_range(whole(vk::ImageAspectFlags::COLOR))];
+    let to_copy = [image_barrier(
+        color,
+        whole(vk::ImageAspectFlags::COLOR),
+        (S::COLOR_ATTACHMENT_OUTPUT, A::COLOR_ATTACHMENT_WRITE),
+        (S::COPY, A::TRANSFER_READ),
+        (
+            vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
+            vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+        ),
+    )];
     // The previous read-back's copy wrote the buffer too (read by the host since).
     let buffer_before = [vk::BufferMemoryBarrier2::default()
         .src_stage_mask(S::COPY)

@@ -86,22 +86,6 @@ pub struct LineSet {
     pub vertices: Vec<LineVertex>,
 }
 
-/// The twelve edges of a box as pairs of indices into [`Aabb::corners`].
-const BOX_EDGES: [(usize, usize); 12] = [
-    (0, 1),
-    (2, 3),
-    (4, 5),
-    (6, 7),
-    (0, 2),
-    (1, 3),
-    (4, 6),
-    (5, 7),
-    (0, 4),
-    (1, 5),
-    (2, 6),
-    (3, 7),
-];
-
 impl LineSet {
     /// Removes every line.
     pub fn clear(&mut self) {
@@ -159,7 +143,7 @@ impl LineSet {
             }
             out
         });
-        for (a, b) in BOX_EDGES {
+        for (a, b) in Aabb::EDGES {
             self.push_line(grown[a], grown[b], color);
         }
     }

@@ -315,3 +315,24 @@ pub(crate) fn copy_to_host_barrier(buffer: vk::Buffer) -> vk::BufferMemoryBarrie
         .offset(0)
         .size(vk::WHOLE_SIZE)
 }
+/// A barrier on `range` of `image` within one queue family: from the `src` (stage, access)
+/// pair to the `dst` pair, changing the layout from `layouts.0` to `layouts.1`.
+pub(crate) fn image_barrier(
+    image: vk::Image,
+    range: vk::ImageSubresourceRange,
+    src: (vk::PipelineStageFlags2, vk::AccessFlags2),
+    dst: (vk::PipelineStageFlags2, vk::AccessFlags2),
+    layouts: (vk::ImageLayout, vk::ImageLayout),
+) -> vk::ImageMemoryBarrier2<'static> {
+    vk::ImageMemoryBarrier2::default()
+        .src_stage_mask(src.0)
+        .src_access_mask(src.1)
+        .dst_stage_mask(dst.0)
+        .dst_access_mask(dst.1)
+        .old_layout(layouts.0)
+        .new_layout(layouts.1)
+        .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+        .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+        .image(image)
+        .subresource_range(range)
+}

@@ -15,6 +15,7 @@ use ash::vk;
 
 use super::offscreen::CLEAR_COLOR;
 use super::pipeline::{MeshPipelines, MeshStyle, PushConstants};
+use super::resource::image_barrier;
 
 /// The attachments of one frame.
 #[derive(Clone, Copy, Debug)]
@@ -195,17 +196,13 @@ pub(crate) fn to_attachment_barriers(
     type S = vk::PipelineStageFlags2;
     type A = vk::AccessFlags2;
     let barrier = |image, aspect, src_stage, src_access, dst_stage, dst_access, new| {
-        vk::ImageMemoryBarrier2::default()
-            .src_stage_mask(src_stage)
-            .src_access_mask(src_access)
-            .dst_stage_mask(dst_stage)
-            .dst_access_mask(dst_access)
-            .old_layout(vk::ImageLayout::UNDEFINED)
-            .new_layout(new)
-            .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-            .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-            .image(image)
-            .subresource_range(super::resource::whole(aspect))
+        image_barrier(
+            image,
+            super::resource::whole(aspect),
+            (src_stage, src_access),
+            (dst_stage, dst_access),
+            (vk::ImageLayout::UNDEFINED, new),
+        )
     };
     let tests = S::EARLY_FRAGMENT_TESTS | S::LATE_FRAGMENT_TESTS;
     [

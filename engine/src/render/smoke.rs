@@ -8,7 +8,7 @@ use ash::vk;
 
 use super::context::GpuContext;
 use super::error::{RenderError, VkResultExt};
-use super::resource::{copy_to_host_barrier, whole_color_copy, HostBuffer, Image2d};
+use super::resource::{copy_to_host_barrier, image_barrier, whole_color_copy, HostBuffer, Image2d};
 use super::submit::submit_and_wait;
 use gpu_allocator::MemoryLocation;
 
@@ -84,17 +84,13 @@ fn record(
         layer_count: 1,
     };
     let image_barrier = |src_stage, src_access, dst_stage, dst_access, old, new| {
-        vk::ImageMemoryBarrier2::default()
-            .src_stage_mask(src_stage)
-            .src_access_mask(src_access)
-            .dst_stage_mask(dst_stage)
-            .dst_access_mask(dst_access)
-            .old_layout(old)
-            .new_layout(new)
-            .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-            .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-            .image(image)
-            .subresource_range(color)
+        image_barrier(
+            image,
+            color,
+            (src_stage, src_access),
+            (dst_stage, dst_access),
+            (old, new),
+        )
     };
     type S = vk::PipelineStageFlags2;
     type A = vk::AccessFlags2;

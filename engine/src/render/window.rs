@@ -59,7 +59,7 @@ use super::guard::Owned;
 use super::image::Image;
 use super::offscreen::{OffscreenRenderer, CLEAR_COLOR};
 use super::pipeline::DEPTH_FORMAT;
-use super::resource::{copy_to_host_barrier, whole, whole_color_copy, HostBuffer};
+use super::resource::{copy_to_host_barrier, image_barrier, whole, whole_color_copy, HostBuffer};
 use super::scene::{to_attachment_barriers, AttachmentTarget, FrameTarget};
 use super::surface::{PresentTarget, Surface};
 use super::swapchain::{choose_format, Acquired, PresentMode, Swapchain};
@@ -717,17 +717,13 @@ unsafe fn record_to_present(
     type A = vk::AccessFlags2;
     type L = vk::ImageLayout;
     let barrier = |src_stage, src_access, dst_stage, dst_access, old, new| {
-        vk::ImageMemoryBarrier2::default()
-            .src_stage_mask(src_stage)
-            .src_access_mask(src_access)
-            .dst_stage_mask(dst_stage)
-            .dst_access_mask(dst_access)
-            .old_layout(old)
-            .new_layout(new)
-            .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-            .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-            .image(image)
-            .subresource_range(whole(vk::ImageAspectFlags::COLOR))
+        image_barrier(
+            image,
+            whole(vk::ImageAspectFlags::COLOR),
+            (src_stage, src_access),
+            (dst_stage, dst_access),
+            (old, new),
+        )
     };
     let Some(buffer) = copy_to else {
         let to_present = [barrier(

@@ -147,22 +147,6 @@ pub fn project_polygon(view_proj: &Mat4, polygon: &[Vec3], w_min: f32) -> Screen
     rect
 }
 
-/// The edges of a box, as pairs of indices into [`Aabb::corners`].
-const BOX_EDGES: [(usize, usize); 12] = [
-    (0, 1),
-    (2, 3),
-    (4, 5),
-    (6, 7),
-    (0, 2),
-    (1, 3),
-    (4, 6),
-    (5, 7),
-    (0, 4),
-    (1, 5),
-    (2, 6),
-    (3, 7),
-];
-
 /// The screen rectangle of `bounds` after clipping the box against `w ≥ w_min`; empty when
 /// none of it is in front of that plane (or the box is empty).
 #[must_use]
@@ -196,7 +180,7 @@ pub fn project_aabb(view_proj: &Mat4, bounds: &Aabb, w_min: f32) -> ScreenRect {
         }
     }
     if !all_in_front {
-        for (i, j) in BOX_EDGES {
+        for (i, j) in Aabb::EDGES {
             let (a, b) = (corners[i], corners[j]);
             if (a.w >= w_min) != (b.w >= w_min) {
                 rect = rect.including_clip(crossing(a, b, w_min));
