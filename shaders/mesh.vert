@@ -1,5 +1,7 @@
 #version 450
-// Lit opaque meshes, vertex stage (DESIGN §8).
+// Lit opaque meshes, vertex stage (DESIGN §8): transforms, and lights each vertex with one
+// key light plus ambient times its MTL diffuse colour, two-sided (the normal turned towards
+// the eye); a hovered instance is drawn a quarter of the way towards white.
 //
 // Per vertex (binding 0): position, normal and MTL diffuse colour in the class's local frame.
 // Per instance (binding 1): the model matrix (four columns), the normal matrix (three columns,
@@ -29,20 +31,30 @@ layout(push_constant) uniform Push {
     vec4 light;       // x: key light strength, y: ambient strength, z: 1 = encode sRGB in the shader
 } pc;
 
-layout(location = 0) out vec3 v_normal;
-layout(location = 1) out vec3 v_color;
-layout(location = 2) out vec3 v_world;
-layout(location = 3) out float v_alpha;
-layout(location = 4) flat out uint v_flags;
+layout(location = 0) out vec3 v_lit;
+layout(location = 1) out float v_alpha;
+
+const uint FLAG_HOVERED = 1u;
 
 void main() {
     mat4 model = mat4(i_model0, i_model1, i_model2, i_model3);
     mat3 normal_matrix = mat3(i_normal0.xyz, i_normal1.xyz, i_normal2.xyz);
     vec4 world = model * vec4(a_position, 1.0);
-    v_world = world.xyz;
-    v_normal = normal_matrix * a_normal;
-    v_color = a_color * i_tint.rgb;
+    // A degenerate normal (zero length) would make the colour NaN: treat it as facing up.
+    vec3 n = normal_matrix * a_normal;
+    float len = length(n);
+    n = len > 1e-12 ? n / len : vec3(0.0, 0.0, 1.0);
+    // Two-sided: the normal is turned towards the eye. On a flat face every vertex lies in
+    // the face's plane, so all its vertices agree, as every pixel of it would.
+    if (dot(n, pc.eye.xyz - world.xyz) < 0.0) {
+        n = -n;
+    }
+    float key = max(dot(n, pc.light_dir.xyz), 0.0) * pc.light.x;
+    vec3 lit = a_color * i_tint.rgb * (pc.light.y + key);
+    if ((i_flags & FLAG_HOVERED) != 0u) {
+        lit = mix(lit, vec3(1.0), 0.25);
+    }
+    v_lit = lit;
     v_alpha = i_tint.a;
-    v_flags = i_flags;
     gl_Position = pc.view_proj * world;
 }
