@@ -40,17 +40,6 @@ pub enum RenderError {
         result: vk::Result,
     },
 
-    /// No memory type of the device has the properties a resource needs.
-    #[error("no memory type with {required:?} fits {resource} (allowed types: {type_bits:#b})")]
-    NoSuitableMemoryType {
-        /// What the memory was for, e.g. "readback buffer".
-        resource: &'static str,
-        /// The property flags the memory must have.
-        required: vk::MemoryPropertyFlags,
-        /// The memory types the resource allows (`VkMemoryRequirements::memoryTypeBits`).
-        type_bits: u32,
-    },
-
     /// An image size outside what the device (or the operation) supports.
     #[error("image size {width}x{height} is outside 1..={max} per side")]
     ImageSize {
