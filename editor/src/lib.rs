@@ -5,6 +5,8 @@
 //! Vulkan driver — and says plainly what is not built yet.
 
 pub mod cli;
+pub mod commands;
+pub mod input;
 pub mod progress_bar;
 pub mod render;
 pub mod stats;

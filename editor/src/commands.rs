@@ -1,0 +1,219 @@
+//! The editor's commands by stable name (DESIGN §13): every menu item and shortcut maps to one,
+//! and sessions name them in `command` events. A session naming a command that is not listed
+//! here fails at load, before any frame runs.
+//!
+//! Options are set with `option.<name>=<value>`, for the names and values of [`OPTIONS`].
+
+/// A command: its stable name, the shortcut users expect (if any) and what it does.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct CommandInfo {
+    /// The stable name used by sessions, menus and the help overlay.
+    pub name: &'static str,
+    /// The keyboard shortcut, as the help overlay shows it.
+    pub shortcut: Option<&'static str>,
+    /// One line for the help overlay and the menus.
+    pub help: &'static str,
+}
+
+/// Shorthand for the table.
+const fn command(
+    name: &'static str,
+    shortcut: Option<&'static str>,
+    help: &'static str,
+) -> CommandInfo {
+    CommandInfo {
+        name,
+        shortcut,
+        help,
+    }
+}
+
+/// Every command, in menu order.
+pub const COMMANDS: &[CommandInfo] = &[
+    command("file.open", Some("Ctrl+O"), "open a scene file"),
+    command(
+        "save",
+        Some("Ctrl+S"),
+        "write the edits back into the scene files",
+    ),
+    command("file.write_script", None, "write the edit log as a script"),
+    command(
+        "file.load_script",
+        None,
+        "load a script and redo it onto the scene",
+    ),
+    command(
+        "screenshot",
+        Some("F12"),
+        "write the current frame as a PNG",
+    ),
+    command("quit", Some("Ctrl+Q"), "leave the editor"),
+    command("undo", Some("Ctrl+Z"), "undo the last gesture"),
+    command(
+        "redo",
+        Some("Ctrl+Shift+Z, Ctrl+Y"),
+        "redo the gesture undone last",
+    ),
+    command(
+        "delete",
+        Some("Del"),
+        "delete the selection (stowed until the session ends)",
+    ),
+    command("edit.options", None, "open the options window"),
+    command("selection.clear", Some("Esc"), "clear the selection"),
+    command("view.walk", None, "walk at eye height"),
+    command("view.fly", None, "fly freely"),
+    command(
+        "view.toggle_mode",
+        Some("Tab"),
+        "switch between walking and flying",
+    ),
+    command("view.selection_solid", None, "show the selection solid"),
+    command(
+        "view.selection_transparent",
+        None,
+        "show the selection transparent",
+    ),
+    command(
+        "view.selection_wireframe",
+        None,
+        "show the selection as a wireframe",
+    ),
+    command("view.selection_box", None, "show the selection as its box"),
+    command(
+        "view.hint_lines",
+        Some("H"),
+        "show or hide the axis hint lines",
+    ),
+    command(
+        "view.minimap",
+        Some("M"),
+        "show or hide the floor-plan minimap",
+    ),
+    command("view.stats", None, "show or hide the frame statistics"),
+    command("view.portals", None, "show or hide the portal debug view"),
+    command("help", Some("F1"), "show every mouse and key binding"),
+    command(
+        "knapsack.cut",
+        Some("Ctrl+X"),
+        "move the selection and its group into the knapsack",
+    ),
+    command(
+        "knapsack.copy",
+        Some("Ctrl+C"),
+        "copy the selection and its group into the knapsack",
+    ),
+    command(
+        "knapsack.paste",
+        Some("Ctrl+V"),
+        "warp the knapsack's item to the cursor",
+    ),
+    command(
+        "knapsack.paste_copy",
+        None,
+        "paste a copy of the knapsack's item",
+    ),
+    command("knapsack.rename", None, "rename the knapsack's item"),
+    command("knapsack.delete", None, "delete the knapsack's item"),
+    command(
+        "knapsack.load",
+        None,
+        "load objects from an OBJ or .walk file into the knapsack",
+    ),
+];
+
+/// An option: its name and the values it takes (the first is the default).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct OptionInfo {
+    /// The name in `option.<name>=<value>`.
+    pub name: &'static str,
+    /// The values it takes; the first is the default.
+    pub values: &'static [&'static str],
+}
+
+/// Every option.
+pub const OPTIONS: &[OptionInfo] = &[
+    OptionInfo {
+        name: "grouping",
+        values: &["on", "off"],
+    },
+    OptionInfo {
+        name: "select_by",
+        values: &["faces", "boxes"],
+    },
+    OptionInfo {
+        name: "collision",
+        values: &["off", "on"],
+    },
+    OptionInfo {
+        name: "scaling",
+        values: &["off", "on"],
+    },
+    OptionInfo {
+        name: "redo",
+        values: &["drop", "insert"],
+    },
+];
+
+/// The command called `name`.
+#[must_use]
+pub fn find(name: &str) -> Option<&'static CommandInfo> {
+    COMMANDS.iter().find(|c| c.name == name)
+}
+
+/// Checks a `command` event's name: a listed command, or `option.<name>=<value>` with a known
+/// option and one of its values. The error says what is known.
+pub fn check(name: &str) -> Result<(), String> {
+    if find(name).is_some() {
+        return Ok(());
+    }
+    if let Some(setting) = name.strip_prefix("option.") {
+        let Some((option, value)) = setting.split_once('=') else {
+            return Err(format!("{name:?} is not option.<name>=<value>"));
+        };
+        let Some(info) = OPTIONS.iter().find(|o| o.name == option) else {
+            let known: Vec<&str> = OPTIONS.iter().map(|o| o.name).collect();
+            return Err(format!(
+                "unknown option {option:?} (options: {})",
+                known.join(", ")
+            ));
+        };
+        if !info.values.contains(&value) {
+            return Err(format!(
+                "option {option:?} takes {}, not {value:?}",
+                info.values.join(" or ")
+            ));
+        }
+        return Ok(());
+    }
+    Err(format!(
+        "unknown command {name:?} (see `walkedit --help` and docs/session-format.md for the list)"
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_are_unique_and_checked() {
+        let mut names: Vec<&str> = COMMANDS.iter().map(|c| c.name).collect();
+        names.sort_unstable();
+        let before = names.len();
+        names.dedup();
+        assert_eq!(names.len(), before, "a command name is listed twice");
+        assert!(check("undo").is_ok());
+        assert!(check("knapsack.paste").is_ok());
+        assert!(check("option.grouping=off").is_ok());
+        assert!(check("option.grouping=maybe")
+            .unwrap_err()
+            .contains("on or off"));
+        assert!(check("option.colour=red")
+            .unwrap_err()
+            .contains("unknown option"));
+        assert!(check("option.grouping")
+            .unwrap_err()
+            .contains("<name>=<value>"));
+        assert!(check("undoo").unwrap_err().contains("unknown command"));
+    }
+}
