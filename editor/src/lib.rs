@@ -4,6 +4,7 @@
 //! issue. Until then the program checks the one thing every later piece needs — a working
 //! Vulkan driver — and says plainly what is not built yet.
 
+pub mod app;
 pub mod cli;
 pub mod commands;
 pub mod input;

@@ -1,0 +1,217 @@
+//! The editor's app core: the ECS world and the per-frame schedule (DESIGN §3), driven by a
+//! window or by a recorded session through the same [`App::step`] — one code path, fixed
+//! 1/64 s frames ([`FRAME_SECONDS`]).
+//!
+//! # Design
+//! [`App`] owns a [`World`] whose resources are the whole editor state: the [`WorldDb`] (one
+//! resource; its instances are not copied into entities yet), the [`Visibility`] index, the
+//! [`Avatar`] and [`Viewport`], the frame's [`InputFrame`], the [`Selection`], the [`Hover`],
+//! the [`ViewOptions`] and [`Settings`], the [`VisibleSet`] with its [`VisibilityStats`], and
+//! the [`FramePacket`]. A step sends the frame's [`Event`]s into the world and runs the
+//! schedule ([`frame_schedule`]): `input` folds the events into the [`InputFrame`], `camera`
+//! walks or flies the avatar (no walking through walls), `pick` keeps the hover and the
+//! selection as thesis §2.3.1 describes and applies the view commands, `visibility` finds the
+//! visible set, and `render` fills the packet that [`App::frame_input`] lends to the renderer.
+//! Every system is a plain `fn(&mut World)` declaring its access; the table prints with
+//! `{}` on the schedule.
+//!
+//! Determinism: nothing reads a clock or a hash-map order; [`App::state_hash`] digests the
+//! avatar, what persists of the input (pointer, buttons and modifiers held), the selection,
+//! the hover, the options and every object's name, class and placement, the same on every run
+//! for the same events.
+
+mod avatar;
+mod camera;
+mod input_frame;
+mod options;
+mod packet;
+mod pick;
+mod projection;
+mod schedule;
+mod selection;
+mod visible;
+
+use walkedit_ecs::{Schedule, StateHasher, World};
+use walkedit_engine::database::WorldDb;
+use walkedit_engine::render::{Camera, FrameInput};
+use walkedit_engine::visibility::{Visibility, VisibilityStats, VisibleSet};
+
+pub use avatar::{camera_of, clamped, Avatar, Viewport, MAX_PITCH_DEG};
+pub use camera::{apply_move, camera_system, walk_motion, walk_step, WALK_RADIUS};
+pub use input_frame::{
+    fold_events, input_system, key_walk, Click, InputFrame, ModeChange, Move, KEY_WALK_SPEED,
+};
+pub use options::{apply_option_command, SelectBy, Settings, ViewOptions};
+pub use packet::{fill_packet, render_system, FramePacket};
+pub use pick::{pick, pick_at, pick_system, Picked};
+pub use projection::{pixel_ray, world_to_pixel};
+pub use schedule::frame_schedule;
+pub use selection::{Hover, Selection};
+pub use visible::visibility_system;
+
+use crate::input::{CameraPose, Event};
+
+/// The length of one frame in seconds: the fixed step of every simulation.
+pub const FRAME_SECONDS: f32 = 1.0 / 64.0;
+
+/// The editor: its world, its schedule and the frame count.
+pub struct App {
+    world: World,
+    schedule: Schedule,
+    frame: u64,
+}
+
+impl App {
+    /// The editor on `db`, drawing `viewport` (width, height) pixels, the avatar at `camera`.
+    #[must_use]
+    pub fn new(db: WorldDb, viewport: (u32, u32), camera: CameraPose) -> Self {
+        let mut world = World::new();
+        let viewport = Viewport::new(viewport.0, viewport.1);
+        let avatar = Avatar::new(camera);
+        world.insert_resource(Visibility::new(&db));
+        world.insert_resource(db);
+        world.insert_resource(viewport);
+        world.insert_resource(avatar);
+        world.insert_resource(InputFrame::default());
+        world.insert_resource(Selection::default());
+        world.insert_resource(Hover::default());
+        world.insert_resource(ViewOptions::default());
+        world.insert_resource(Settings::default());
+        world.insert_resource(VisibleSet::new());
+        world.insert_resource(VisibilityStats::default());
+        world.insert_resource(FramePacket::new(avatar.camera(), viewport));
+        world.add_event::<Event>();
+        world.hash_resource::<Avatar>();
+        world.hash_resource::<InputFrame>();
+        world.hash_resource::<Selection>();
+        world.hash_resource::<Hover>();
+        world.hash_resource::<ViewOptions>();
+        world.hash_resource::<Settings>();
+        Self {
+            world,
+            schedule: frame_schedule(),
+            frame: 0,
+        }
+    }
+
+    /// Runs one frame of [`FRAME_SECONDS`] with `events`.
+    pub fn step(&mut self, events: &[Event]) {
+        for event in events {
+            self.world.send_event(event.clone());
+        }
+        self.schedule.run(&mut self.world);
+        self.frame += 1;
+    }
+
+    /// The last frame's packet as the renderer takes it (before the first frame: the whole
+    /// world, frustum culled, nothing selected).
+    #[must_use]
+    pub fn frame_input(&self) -> FrameInput<'_> {
+        self.packet().frame_input()
+    }
+
+    /// The last frame's packet.
+    #[must_use]
+    pub fn packet(&self) -> &FramePacket {
+        self.world.resource::<FramePacket>()
+    }
+
+    /// A digest of everything observable: the avatar, the pointer, buttons and modifiers
+    /// held, the selection, the hover, the options and every object's name, class and
+    /// placement. The same events give the same hashes.
+    #[must_use]
+    pub fn state_hash(&self) -> u64 {
+        let mut hasher = StateHasher::default();
+        hasher.add(&self.world.state_hash());
+        let db = self.db();
+        hasher.add(&db.instances.len());
+        for instance in &db.instances {
+            hasher.add(&instance.name);
+            hasher.add(&instance.class);
+            hasher.add(&instance.placement.to_cols_array());
+        }
+        hasher.finish()
+    }
+
+    /// The number of frames run.
+    #[must_use]
+    pub fn frame_number(&self) -> u64 {
+        self.frame
+    }
+
+    /// The schedule of a frame (prints as a table).
+    #[must_use]
+    pub fn schedule(&self) -> &Schedule {
+        &self.schedule
+    }
+
+    /// The world.
+    #[must_use]
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    /// The world, mutably (for tests and the later systems' setup).
+    pub fn world_mut(&mut self) -> &mut World {
+        &mut self.world
+    }
+
+    /// The world database.
+    #[must_use]
+    pub fn db(&self) -> &WorldDb {
+        self.world.resource::<WorldDb>()
+    }
+
+    /// The avatar's pose.
+    #[must_use]
+    pub fn pose(&self) -> CameraPose {
+        self.world.resource::<Avatar>().pose
+    }
+
+    /// The avatar's camera.
+    #[must_use]
+    pub fn camera(&self) -> Camera {
+        self.world.resource::<Avatar>().camera()
+    }
+
+    /// The viewport.
+    #[must_use]
+    pub fn viewport(&self) -> Viewport {
+        *self.world.resource::<Viewport>()
+    }
+
+    /// Sets the viewport (a resized window); zero sizes become 1.
+    pub fn set_viewport(&mut self, width: u32, height: u32) {
+        self.world.insert_resource(Viewport::new(width, height));
+    }
+
+    /// The selection.
+    #[must_use]
+    pub fn selection(&self) -> &Selection {
+        self.world.resource::<Selection>()
+    }
+
+    /// The object under the pointer.
+    #[must_use]
+    pub fn hover(&self) -> Option<usize> {
+        self.world.resource::<Hover>().0
+    }
+
+    /// The view options.
+    #[must_use]
+    pub fn options(&self) -> &ViewOptions {
+        self.world.resource::<ViewOptions>()
+    }
+
+    /// The option settings.
+    #[must_use]
+    pub fn settings(&self) -> &Settings {
+        self.world.resource::<Settings>()
+    }
+
+    /// This frame's input.
+    #[must_use]
+    pub fn input(&self) -> &InputFrame {
+        self.world.resource::<InputFrame>()
+    }
+}

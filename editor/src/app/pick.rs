@@ -1,0 +1,124 @@
+//! The `pick` system (DESIGN §3 step 4; thesis §2.3.1–2.3.3): the object under the pointer
+//! ([`Hover`]), shift-click and alt-click selection, and the view and option commands.
+//!
+//! The ray runs from the eye through the pointer pixel. Only objects can be picked: structure
+//! and elevator cars hide what lies behind them but are never picked. By faces, the first
+//! surface the ray meets decides; by boxes, the nearest object whose world box the ray enters
+//! (from outside: a box around the eye is not entered) in front of the first structure hit.
+//!
+//! In a frame, the commands come first (in order), then the left-button presses (in order),
+//! each at the pointer where it happened: shift-click selects the object alone, makes it focal
+//! and puts the selection point where it was hit; on nothing (or on structure) it clears the
+//! selection. Alt-click toggles the object (the last clicked is focal); on nothing it does
+//! nothing. Shift wins when both are held. Last, the hover is picked at the final pointer.
+
+use glam::Vec3;
+use walkedit_ecs::World;
+use walkedit_engine::database::{ProbeTarget, WorldDb};
+use walkedit_engine::geom::Ray;
+use walkedit_engine::spatial::exclude_none;
+
+use super::avatar::{Avatar, Viewport};
+use super::input_frame::InputFrame;
+use super::options::{apply_option_command, SelectBy, Settings, ViewOptions};
+use super::projection::pixel_ray;
+use super::selection::{Hover, Selection};
+use crate::input::Button;
+
+/// What a pick found: the object and the point on it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Picked {
+    /// Index into `WorldDb::instances`.
+    pub object: usize,
+    /// Where the ray met it (its face, or its box when picking by boxes).
+    pub point: Vec3,
+}
+
+/// The object `ray` picks (see the module docs), if any.
+#[must_use]
+pub fn pick(db: &WorldDb, ray: &Ray, by: SelectBy) -> Option<Picked> {
+    match by {
+        SelectBy::Faces => {
+            let hit = db.spatial.first_hit(ray, f32::MAX, &exclude_none)?;
+            match ProbeTarget::from_id(hit.id) {
+                ProbeTarget::Object(object) if object < db.instances.len() => Some(Picked {
+                    object,
+                    point: hit.point,
+                }),
+                _ => None,
+            }
+        }
+        SelectBy::Boxes => {
+            let not_objects = |id: u32| matches!(ProbeTarget::from_id(id), ProbeTarget::Object(_));
+            let wall = db
+                .spatial
+                .first_hit(ray, f32::MAX, &not_objects)
+                .map_or(f32::MAX, |hit| hit.t);
+            let mut best: Option<(f32, usize)> = None;
+            for (object, instance) in db.instances.iter().enumerate() {
+                if instance.bounds.is_empty() || instance.bounds.contains(ray.origin) {
+                    continue;
+                }
+                if let Some((near, _)) = instance.bounds.ray_interval(ray, 0.0, wall) {
+                    if best.is_none_or(|(t, _)| near < t) {
+                        best = Some((near, object));
+                    }
+                }
+            }
+            best.map(|(t, object)| Picked {
+                object,
+                point: ray.at(t),
+            })
+        }
+    }
+}
+
+/// The pick at `pixel` from the avatar's eye, if any.
+#[must_use]
+pub fn pick_at(
+    db: &WorldDb,
+    avatar: &Avatar,
+    viewport: Viewport,
+    pixel: Option<[f32; 2]>,
+    by: SelectBy,
+) -> Option<Picked> {
+    let ray = pixel_ray(&avatar.camera(), viewport, pixel?)?;
+    pick(db, &ray, by)
+}
+
+/// The `pick` system (see the module docs).
+pub fn pick_system(world: &mut World) {
+    let frame = world.resource::<InputFrame>().clone();
+    let mut selection = world.resource::<Selection>().clone();
+    let mut view = *world.resource::<ViewOptions>();
+    let mut settings = world.resource::<Settings>().clone();
+    for command in &frame.commands {
+        if command == "selection.clear" {
+            selection.clear();
+        } else {
+            apply_option_command(&mut view, &mut settings, command);
+        }
+    }
+    let db = world.resource::<WorldDb>();
+    let avatar = *world.resource::<Avatar>();
+    let viewport = *world.resource::<Viewport>();
+    for click in frame.pressed.iter().filter(|c| c.button == Button::Left) {
+        if !click.mods.shift && !click.mods.alt {
+            continue;
+        }
+        let picked = pick_at(db, &avatar, viewport, click.pointer, view.select_by);
+        match (click.mods.shift, picked) {
+            (true, Some(p)) => selection.select_only(p.object, p.point),
+            (true, None) => selection.clear(),
+            (false, Some(p)) => selection.toggle(p.object, p.point),
+            (false, None) => {}
+        }
+    }
+    selection.retain_existing(db.instances.len());
+    let hover =
+        Hover(pick_at(db, &avatar, viewport, frame.pointer, view.select_by).map(|p| p.object));
+    *world.resource_mut::<Selection>() = selection;
+    *world.resource_mut::<ViewOptions>() = view;
+    *world.resource_mut::<Settings>() = settings;
+    *world.resource_mut::<Hover>() = hover;
+}

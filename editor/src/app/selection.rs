@@ -1,0 +1,134 @@
+//! [`Selection`] and [`Hover`]: what is selected, which object is focal, where the selection
+//! point is, and what lies under the pointer (thesis §2.3.1).
+
+use glam::Vec3;
+use walkedit_ecs::{StateHash, StateHasher};
+
+/// The selected objects (resource). Shift-click selects one object alone; alt-click toggles
+/// one in or out; the last object clicked is the focal object, and the selection point (the
+/// octahedron) is where the focal object was grasped.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Selection {
+    /// Selected objects (indices into `WorldDb::instances`), in the order they were clicked.
+    pub objects: Vec<usize>,
+    /// The focal object: the last one clicked that is still selected.
+    pub focal: Option<usize>,
+    /// The selection point: where the focal object was grasped.
+    pub point: Option<Vec3>,
+    /// Where each object of [`Self::objects`] was grasped, in the same order (the focal one's
+    /// is [`Self::point`]); the point of an object that becomes focal again.
+    pub grasps: Vec<Vec3>,
+}
+
+impl Selection {
+    /// Whether `object` is selected.
+    #[must_use]
+    pub fn contains(&self, object: usize) -> bool {
+        self.objects.contains(&object)
+    }
+
+    /// Nothing selected.
+    pub fn clear(&mut self) {
+        *self = Self::default();
+    }
+
+    /// Selects `object` alone, grasped at `point` (shift-click).
+    pub fn select_only(&mut self, object: usize, point: Vec3) {
+        self.objects = vec![object];
+        self.grasps = vec![point];
+        self.focal = Some(object);
+        self.point = Some(point);
+    }
+
+    /// Toggles `object` (alt-click at `point`): added, it becomes focal, grasped at `point`;
+    /// removed, the focal object is the last one still selected if it was the one removed.
+    pub fn toggle(&mut self, object: usize, point: Vec3) {
+        if let Some(at) = self.objects.iter().position(|&o| o == object) {
+            self.objects.remove(at);
+            if at < self.grasps.len() {
+                self.grasps.remove(at);
+            }
+            if self.focal == Some(object) {
+                self.focal = self.objects.last().copied();
+                self.point = self.focal.and(self.grasps.last().copied());
+            }
+        } else {
+            self.objects.push(object);
+            self.grasps.push(point);
+            self.focal = Some(object);
+            self.point = Some(point);
+        }
+    }
+
+    /// Drops every object index not below `count` (objects that do not exist).
+    pub fn retain_existing(&mut self, count: usize) {
+        if self.objects.iter().all(|&o| o < count) && self.focal.is_none_or(|f| f < count) {
+            return;
+        }
+        let keep: Vec<bool> = self.objects.iter().map(|&o| o < count).collect();
+        let mut i = 0;
+        self.grasps.retain(|_| {
+            i += 1;
+            keep.get(i - 1).copied().unwrap_or(false)
+        });
+        self.objects.retain(|&o| o < count);
+        if self
+            .focal
+            .is_some_and(|f| f >= count || !self.objects.contains(&f))
+        {
+            self.focal = self.objects.last().copied();
+            self.point = self.focal.and(self.grasps.last().copied());
+        }
+    }
+}
+
+impl StateHash for Selection {
+    fn state_hash(&self, hasher: &mut StateHasher) {
+        hasher.add(&self.objects);
+        hasher.add(&self.focal);
+        hasher.add(&self.point.map(|p| p.to_array()));
+        let grasps: Vec<[f32; 3]> = self.grasps.iter().map(|p| p.to_array()).collect();
+        hasher.add(&grasps);
+    }
+}
+
+/// The object under the pointer, as a shift-click would pick it now (resource). The frame
+/// shows its box only while shift or alt is held; the status line names it always.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Hover(pub Option<usize>);
+
+impl StateHash for Hover {
+    fn state_hash(&self, hasher: &mut StateHasher) {
+        hasher.add(&self.0);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn toggling_keeps_the_focal_object_and_point_with_the_last_clicked() {
+        let mut s = Selection::default();
+        s.select_only(3, Vec3::X);
+        s.toggle(5, Vec3::Y);
+        assert_eq!(
+            (s.objects.clone(), s.focal, s.point),
+            (vec![3, 5], Some(5), Some(Vec3::Y))
+        );
+        s.toggle(5, Vec3::Z);
+        assert_eq!(
+            (s.objects.clone(), s.focal, s.point),
+            (vec![3], Some(3), Some(Vec3::X))
+        );
+        s.toggle(3, Vec3::Z);
+        assert_eq!(s, Selection::default());
+        s.select_only(9, Vec3::ONE);
+        s.toggle(2, Vec3::Z);
+        s.retain_existing(5);
+        assert_eq!(
+            (s.objects.clone(), s.focal, s.grasps.clone()),
+            (vec![2], Some(2), vec![Vec3::Z])
+        );
+    }
+}
