@@ -151,3 +151,34 @@ fn the_same_events_give_the_same_hashes_and_different_events_different_ones() {
     assert_eq!(sorted.len(), 4, "an empty frame changes nothing: {first:?}");
     assert_eq!(first[3], first[4]);
 }
+
+#[test]
+fn walking_through_the_door_passes_and_a_corner_holds() {
+    // The door is in the south wall at x 0.4..1.3: walking south through its middle leaves the
+    // room.
+    let mut app = App::new(
+        room(),
+        VIEWPORT,
+        pose(Vec3::new(0.85, 1.0, 1.6), -90.0, 0.0, CameraMode::Walk),
+    );
+    walk_east(&mut app, 64); // forward: south
+    let eye = app.pose().eye;
+    assert!(eye.y < -0.5, "out through the door: {eye}");
+    // Into the north-west corner at 45° over the desk, fast: held inside by both walls.
+    let mut app = App::new(
+        room(),
+        VIEWPORT,
+        pose(Vec3::new(1.0, 3.0, 1.6), 135.0, 0.0, CameraMode::Walk),
+    );
+    for _ in 0..128 {
+        app.step(&[Event::Walk {
+            forward: 6.0,
+            strafe: 0.0,
+            turn_deg: 0.0,
+            pitch_deg: 0.0,
+        }]);
+    }
+    let eye = app.pose().eye;
+    assert!(eye.x > 0.1 && eye.y < 4.7, "inside the corner: {eye}");
+    assert!(eye.x < 0.6 && eye.y > 4.2, "walked into it: {eye}");
+}
