@@ -4,11 +4,13 @@
 //! issue. Until then the program checks the one thing every later piece needs — a working
 //! Vulkan driver — and says plainly what is not built yet.
 
+pub mod atomic_write;
 pub mod cli;
 pub mod commands;
 pub mod input;
 pub mod progress_bar;
 pub mod render;
+pub mod session;
 pub mod stats;
 
 use std::fmt::Write as _;

@@ -1,0 +1,459 @@
+//! The state document (DESIGN §13): the world after a frame, as `walkedit replay --state`
+//! writes it, for tests and outside tools to compare.
+//!
+//! Objects come in database order (the order of the `instance` statements). Poses are the
+//! decomposition of each placement (`Affine3A::to_scale_rotation_translation`); the rotation
+//! quaternion is written with `w ≥ 0` (q and −q are the same rotation), and the scale is one
+//! number when its three factors agree to 1e-5 relative, else `[sx, sy, sz]` (a mirror gives a
+//! negative factor). `rests_on` and `stowed` are filled by the app once links and the
+//! knapsack exist; [`state_of`] leaves them empty and false.
+//!
+//! The `hash` is FNV-1a 64 over a byte stream of everything in the document except `frame` and
+//! `hash` themselves (see [`StateHasher`] and `docs/session-format.md`), so equal states hash
+//! equally on every machine, and a state read back from its JSON hashes to the same value.
+
+use glam::{Affine3A, Quat, Vec3};
+use walkedit_engine::database::WorldDb;
+
+use super::error::{shown, Spot};
+use super::json::{self, array_of, bool_of, floats_of, str_of, strings_of, u64_of, Fields, Node};
+use super::number::{push_f32, push_floats, push_str, push_strings};
+use super::SessionError;
+use crate::input::CameraMode;
+
+/// The world after a frame.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StateDoc {
+    /// The frame this is the state after (1 is the first frame run; 0 is before any).
+    pub frame: u64,
+    /// [`StateDoc::compute_hash`] of this state.
+    pub hash: u64,
+    /// Every object, in database order.
+    pub objects: Vec<ObjectState>,
+    /// The avatar.
+    pub avatar: AvatarState,
+    /// The names of the selected objects, in selection order.
+    pub selection: Vec<String>,
+}
+
+/// One object's state.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ObjectState {
+    /// The instance name.
+    pub name: String,
+    /// Its class's name.
+    pub class: String,
+    /// Translation of its placement, metres.
+    pub position: Vec3,
+    /// Rotation of its placement (written `[x, y, z, w]`, `w ≥ 0`).
+    pub rotation: Quat,
+    /// Scale of its placement.
+    pub scale: Scale,
+    /// The names of the objects or structure it rests on (its references).
+    pub rests_on: Vec<String>,
+    /// Whether it is in the knapsack (deleted or cut, kept until the session ends).
+    pub stowed: bool,
+}
+
+/// An object's scale: one factor, or one per axis.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Scale {
+    /// The same factor on every axis (written as a number).
+    Uniform(f32),
+    /// Factors along local x, y, z (written `[sx, sy, sz]`).
+    Axes(Vec3),
+}
+
+impl Scale {
+    /// The factors along x, y, z.
+    #[must_use]
+    pub fn to_vec3(self) -> Vec3 {
+        match self {
+            Self::Uniform(s) => Vec3::splat(s),
+            Self::Axes(v) => v,
+        }
+    }
+
+    /// `Uniform` when the three factors agree to 1e-5 relative (the x factor is kept), else
+    /// `Axes`.
+    #[must_use]
+    pub fn from_vec3(v: Vec3) -> Self {
+        let tolerance = 1e-5 * v.abs().max_element();
+        if (v.x - v.y).abs() <= tolerance && (v.x - v.z).abs() <= tolerance {
+            Self::Uniform(v.x)
+        } else {
+            Self::Axes(v)
+        }
+    }
+}
+
+/// The avatar's state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AvatarState {
+    /// The eye, world coordinates in metres.
+    pub eye: Vec3,
+    /// Walking or flying.
+    pub mode: CameraMode,
+}
+
+impl ObjectState {
+    /// The state of an object placed by `placement`, not resting on anything, not stowed.
+    #[must_use]
+    pub fn from_placement(name: &str, class: &str, placement: &Affine3A) -> Self {
+        let (scale, rotation, position) = placement.to_scale_rotation_translation();
+        let rotation = if rotation.w < 0.0 {
+            -rotation
+        } else {
+            rotation
+        };
+        Self {
+            name: name.to_string(),
+            class: class.to_string(),
+            position,
+            rotation,
+            scale: Scale::from_vec3(scale),
+            rests_on: Vec::new(),
+            stowed: false,
+        }
+    }
+}
+
+/// The state of the objects as `db` placed them, with the given frame, avatar and selection
+/// (indices into `db.instances`; indices past the end are skipped). The hash is computed.
+#[must_use]
+pub fn state_of(db: &WorldDb, frame: u64, avatar: AvatarState, selection: &[usize]) -> StateDoc {
+    let objects = db
+        .instances
+        .iter()
+        .map(|i| {
+            let class = db.classes.get(i.class).map_or("", |c| c.name.as_str());
+            ObjectState::from_placement(&i.name, class, &i.placement)
+        })
+        .collect();
+    let selection = selection
+        .iter()
+        .filter_map(|&i| db.instances.get(i).map(|inst| inst.name.clone()))
+        .collect();
+    let mut doc = StateDoc {
+        frame,
+        hash: 0,
+        objects,
+        avatar,
+        selection,
+    };
+    doc.hash = doc.compute_hash();
+    doc
+}
+
+/// FNV-1a 64 over the state's byte stream (documented in `docs/session-format.md`): feed the
+/// objects in order, then the avatar, then the selection.
+#[derive(Clone, Copy, Debug)]
+pub struct StateHasher(u64);
+
+impl Default for StateHasher {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl StateHasher {
+    const OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
+    const PRIME: u64 = 0x0000_0100_0000_01b3;
+
+    /// A hasher with nothing fed.
+    #[must_use]
+    pub fn new() -> Self {
+        Self(Self::OFFSET)
+    }
+
+    fn bytes(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.0 ^= u64::from(b);
+            self.0 = self.0.wrapping_mul(Self::PRIME);
+        }
+    }
+
+    /// A string: its UTF-8 bytes, then a 0 byte.
+    fn text(&mut self, s: &str) {
+        self.bytes(s.as_bytes());
+        self.bytes(&[0]);
+    }
+
+    /// Floats as little-endian IEEE bits (`-0` fed as `0`).
+    fn floats(&mut self, values: &[f32]) {
+        for v in values {
+            let v = if *v == 0.0 { 0.0f32 } else { *v };
+            self.bytes(&v.to_bits().to_le_bytes());
+        }
+    }
+
+    /// A count as 8 little-endian bytes.
+    fn count(&mut self, n: usize) {
+        self.bytes(&(n as u64).to_le_bytes());
+    }
+
+    /// Feeds one object: name, class, position, rotation x y z w, scale x y z, the count and
+    /// names of `rests_on`, then `stowed` as one byte.
+    pub fn object(&mut self, o: &ObjectState) {
+        self.text(&o.name);
+        self.text(&o.class);
+        self.floats(&o.position.to_array());
+        self.floats(&o.rotation.to_array());
+        self.floats(&o.scale.to_vec3().to_array());
+        self.count(o.rests_on.len());
+        for r in &o.rests_on {
+            self.text(r);
+        }
+        self.bytes(&[u8::from(o.stowed)]);
+    }
+
+    /// Feeds the avatar: eye x y z, then the mode's name.
+    pub fn avatar(&mut self, a: &AvatarState) {
+        self.floats(&a.eye.to_array());
+        self.text(a.mode.name());
+    }
+
+    /// Feeds the selection: its count, then the names.
+    pub fn selection<S: AsRef<str>>(&mut self, names: &[S]) {
+        self.count(names.len());
+        for n in names {
+            self.text(n.as_ref());
+        }
+    }
+
+    /// The hash of what was fed.
+    #[must_use]
+    pub fn finish(self) -> u64 {
+        self.0
+    }
+}
+
+impl StateDoc {
+    /// The hash of the objects (count first), avatar and selection ([`StateHasher`]).
+    #[must_use]
+    pub fn compute_hash(&self) -> u64 {
+        let mut h = StateHasher::new();
+        h.count(self.objects.len());
+        for o in &self.objects {
+            h.object(o);
+        }
+        h.avatar(&self.avatar);
+        h.selection(&self.selection);
+        h.finish()
+    }
+
+    /// The JSON text: fixed key order, one object per line, shortest round-trip floats.
+    #[must_use]
+    pub fn to_json(&self) -> String {
+        let mut out = String::new();
+        out.push_str("{\n  \"frame\": ");
+        out.push_str(&self.frame.to_string());
+        out.push_str(",\n  \"hash\": \"");
+        out.push_str(&format!("{:016x}", self.hash));
+        out.push_str("\",\n  \"objects\": [");
+        for (i, o) in self.objects.iter().enumerate() {
+            out.push_str(if i == 0 { "\n    " } else { ",\n    " });
+            out.push_str("{ \"name\": ");
+            push_str(&mut out, &o.name);
+            out.push_str(", \"class\": ");
+            push_str(&mut out, &o.class);
+            out.push_str(", \"position\": ");
+            push_floats(&mut out, &o.position.to_array());
+            out.push_str(", \"rotation\": ");
+            push_floats(&mut out, &o.rotation.to_array());
+            out.push_str(", \"scale\": ");
+            match o.scale {
+                Scale::Uniform(s) => push_f32(&mut out, s),
+                Scale::Axes(v) => push_floats(&mut out, &v.to_array()),
+            }
+            out.push_str(", \"rests_on\": ");
+            push_strings(&mut out, &o.rests_on);
+            out.push_str(", \"stowed\": ");
+            out.push_str(if o.stowed { "true" } else { "false" });
+            out.push_str(" }");
+        }
+        out.push_str(if self.objects.is_empty() {
+            "],\n"
+        } else {
+            "\n  ],\n"
+        });
+        out.push_str("  \"avatar\": { \"eye\": ");
+        push_floats(&mut out, &self.avatar.eye.to_array());
+        out.push_str(", \"mode\": ");
+        push_str(&mut out, self.avatar.mode.name());
+        out.push_str(" },\n  \"selection\": ");
+        push_strings(&mut out, &self.selection);
+        out.push_str("\n}\n");
+        out
+    }
+
+    /// Writes the JSON text to `path` atomically ([`crate::atomic_write`]).
+    pub fn save(&self, path: &std::path::Path) -> std::io::Result<()> {
+        crate::atomic_write::write_atomically(path, self.to_json().as_bytes())
+    }
+
+    /// Reads a state document; `path` names the file in errors. The hash is read as written,
+    /// not checked (compare it with [`Self::compute_hash`]).
+    pub fn parse(text: &str, path: &str) -> Result<Self, SessionError> {
+        read(text).map_err(|spot| spot.in_file(path))
+    }
+}
+
+fn read(text: &str) -> Result<StateDoc, Spot> {
+    let root = json::parse(text)?;
+    let what = "the state";
+    let top = Fields::of(
+        &root,
+        what,
+        &["frame", "hash", "objects", "avatar", "selection"],
+    )?;
+    let frame = u64_of(top.require("frame", what)?, "frame", u64::MAX)?;
+    let hash_node = top.require("hash", what)?;
+    let hash_text = str_of(hash_node, "hash")?;
+    let hash = (hash_text.len() == 16 && hash_text.bytes().all(|b| b.is_ascii_hexdigit()))
+        .then(|| u64::from_str_radix(hash_text, 16).ok())
+        .flatten()
+        .ok_or_else(|| {
+            hash_node.spot(format!(
+                "hash must be 16 hex digits, not \"{}\"",
+                shown(hash_text)
+            ))
+        })?;
+    let objects = array_of(top.require("objects", what)?, "objects")?
+        .iter()
+        .map(object)
+        .collect::<Result<_, _>>()?;
+    let avatar_node = top.require("avatar", what)?;
+    let avatar_fields = Fields::of(avatar_node, "avatar", &["eye", "mode"])?;
+    let avatar = AvatarState {
+        eye: Vec3::from_array(floats_of::<3>(
+            avatar_fields.require("eye", "avatar")?,
+            "eye",
+            "[x, y, z]",
+        )?),
+        mode: super::read::mode(avatar_fields.require("mode", "avatar")?)?,
+    };
+    let selection = strings_of(top.require("selection", what)?, "selection")?;
+    Ok(StateDoc {
+        frame,
+        hash,
+        objects,
+        avatar,
+        selection,
+    })
+}
+
+fn object(node: &Node<'_>) -> Result<ObjectState, Spot> {
+    let what = "an object";
+    let f = Fields::of(
+        node,
+        what,
+        &[
+            "name", "class", "position", "rotation", "scale", "rests_on", "stowed",
+        ],
+    )?;
+    let scale_node = f.require("scale", what)?;
+    let scale = match scale_node.value {
+        json::Value::Number(_) => Scale::Uniform(json::f32_of(scale_node, "scale")?),
+        _ => Scale::Axes(Vec3::from_array(floats_of::<3>(
+            scale_node,
+            "scale",
+            "[sx, sy, sz] (or one number)",
+        )?)),
+    };
+    Ok(ObjectState {
+        name: str_of(f.require("name", what)?, "name")?.to_string(),
+        class: str_of(f.require("class", what)?, "class")?.to_string(),
+        position: Vec3::from_array(floats_of::<3>(
+            f.require("position", what)?,
+            "position",
+            "[x, y, z]",
+        )?),
+        rotation: Quat::from_array(floats_of::<4>(
+            f.require("rotation", what)?,
+            "rotation",
+            "[x, y, z, w]",
+        )?),
+        scale,
+        rests_on: strings_of(f.require("rests_on", what)?, "rests_on")?,
+        stowed: bool_of(f.require("stowed", what)?, "stowed")?,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample() -> StateDoc {
+        let placement = Affine3A::from_scale_rotation_translation(
+            Vec3::new(1.0, 2.0, 1.0),
+            Quat::from_rotation_z(1.0),
+            Vec3::new(1.5, -2.0, 0.0),
+        );
+        let mut doc = StateDoc {
+            frame: 3,
+            hash: 0,
+            objects: vec![
+                ObjectState::from_placement("desk1", "desk", &Affine3A::IDENTITY),
+                ObjectState {
+                    rests_on: vec!["desk1".into()],
+                    stowed: true,
+                    ..ObjectState::from_placement("lamp \"big\"", "lamp", &placement)
+                },
+            ],
+            avatar: AvatarState {
+                eye: Vec3::new(0.0, 1.0, 1.6),
+                mode: CameraMode::Fly,
+            },
+            selection: vec!["desk1".into()],
+        };
+        doc.hash = doc.compute_hash();
+        doc
+    }
+
+    #[test]
+    fn state_round_trips_and_hashes_what_it_holds() {
+        let doc = sample();
+        let text = doc.to_json();
+        assert!(text.contains("\"scale\": 1,"), "{text}");
+        assert!(
+            text.contains("\"scale\": [1, 2, 1]") || text.contains("\"scale\": ["),
+            "{text}"
+        );
+        let back = StateDoc::parse(&text, "s.json").unwrap();
+        assert_eq!(back, doc);
+        assert_eq!(back.compute_hash(), doc.hash);
+        assert_eq!(back.to_json(), text);
+        let mut moved = doc.clone();
+        moved.objects[0].position.x += 0.001;
+        assert_ne!(moved.compute_hash(), doc.hash);
+        let mut renamed = doc.clone();
+        renamed.selection.clear();
+        assert_ne!(renamed.compute_hash(), doc.hash);
+    }
+
+    #[test]
+    fn bad_state_fields_are_located() {
+        let text = sample()
+            .to_json()
+            .replace("\"stowed\": true", "\"stowed\": 1");
+        let e = StateDoc::parse(&text, "s.json").unwrap_err();
+        let line = text.lines().nth(5).unwrap();
+        let column = line[..line.find("\"stowed\": 1").unwrap()].chars().count() + 11;
+        assert_eq!((e.line, e.column as usize), (6, column), "{e}");
+        assert!(e.message.contains("true or false"), "{e}");
+        let text = sample()
+            .to_json()
+            .replace(&format!("{:016x}", sample().hash), "xyz");
+        let e = StateDoc::parse(&text, "s.json").unwrap_err();
+        assert_eq!((e.line, e.column), (3, 11), "{e}");
+    }
+
+    #[test]
+    fn rotation_is_written_with_nonnegative_w() {
+        let placement = Affine3A::from_rotation_z(3.5);
+        let o = ObjectState::from_placement("a", "b", &placement);
+        assert!(o.rotation.w >= 0.0);
+        assert!(matches!(o.scale, Scale::Uniform(_)));
+    }
+}
