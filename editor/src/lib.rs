@@ -5,11 +5,13 @@
 //! Vulkan driver — and says plainly what is not built yet.
 
 pub mod app;
+pub mod atomic_write;
 pub mod cli;
 pub mod commands;
 pub mod input;
 pub mod progress_bar;
 pub mod render;
+pub mod session;
 pub mod stats;
 
 use std::fmt::Write as _;
