@@ -50,6 +50,30 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Run a recorded session headless and deterministically (docs/session-format.md).
+    Replay {
+        /// SCENE SESSION, or only SESSION with --preset.
+        #[arg(required = true, num_args = 1..=2, value_names = ["SCENE", "SESSION"])]
+        paths: Vec<PathBuf>,
+        /// Generate this preset in memory as the scene instead of a file.
+        #[arg(long)]
+        preset: Option<Preset>,
+        /// The seed for --preset.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Write the state after the last frame to this JSON file.
+        #[arg(long)]
+        state: Option<PathBuf>,
+        /// Write frames as PNGs into this folder (frame-NNNNNN.png).
+        #[arg(long)]
+        frames: Option<PathBuf>,
+        /// With --frames: write every Nth frame (1, 1 + N, ...).
+        #[arg(long, default_value_t = 1)]
+        every: u32,
+        /// Write the state hash of every frame to this file.
+        #[arg(long)]
+        hashes: Option<PathBuf>,
+    },
     /// Render one view of a scene offscreen into a PNG; times go to stderr.
     Render {
         /// The scene file (or use --preset for a generated building in memory).
@@ -156,6 +180,38 @@ pub fn run(args: &[String]) -> ExitCode {
                 portals,
             };
             crate::render::run(&source, &view)
+        }
+        Some(Command::Replay {
+            paths,
+            preset,
+            seed,
+            state,
+            frames,
+            every,
+            hashes,
+        }) => {
+            let (scene, session) = match (paths.as_slice(), preset) {
+                ([scene, session], None) => (crate::replay::Source::File(scene.clone()), session),
+                ([session], Some(preset)) => (crate::replay::Source::Preset(preset, seed), session),
+                ([_, _], Some(_)) => {
+                    eprintln!(
+                        "walkedit: replay takes SCENE SESSION, or --preset P SESSION, not both"
+                    );
+                    return ExitCode::from(2);
+                }
+                _ => {
+                    eprintln!("walkedit: replay takes SCENE SESSION (or --preset P SESSION)");
+                    return ExitCode::from(2);
+                }
+            };
+            crate::replay::run(&crate::replay::Replay {
+                scene,
+                session: session.clone(),
+                state,
+                frames,
+                every,
+                hashes,
+            })
         }
         None => crate::open_window(cli.scene.as_deref()),
     }

@@ -1,8 +1,10 @@
 //! walkedit: the WalkEdit program as a library, so tests drive the same app the user runs.
 //!
-//! The editor window, the headless replay and the full command line arrive with the editor
-//! issue. Until then the program checks the one thing every later piece needs — a working
-//! Vulkan driver — and says plainly what is not built yet.
+//! The app core ([`app`]: the ECS world and the frame schedule), the input events and command
+//! names ([`input`], [`commands`]), the session, state and hashes formats ([`session`]) and
+//! the headless replay ([`replay`]) are built; the editor window arrives with the rest of the
+//! editor issue. Until then `walkedit` without a subcommand checks the Vulkan driver and says
+//! plainly what is not built yet.
 
 pub mod app;
 pub mod atomic_write;
@@ -11,6 +13,7 @@ pub mod commands;
 pub mod input;
 pub mod progress_bar;
 pub mod render;
+pub mod replay;
 pub mod session;
 pub mod stats;
 

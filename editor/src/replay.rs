@@ -1,0 +1,173 @@
+//! `walkedit replay SCENE SESSION [--state OUT.json] [--frames DIR] [--every N] [--hashes
+//! OUT.txt]`: runs a recorded session headless and deterministically (DESIGN §13).
+//!
+//! The session is read and checked first — a malformed one, or one naming an unknown event or
+//! command, fails before the scene is loaded or any frame runs, with its file, line and column
+//! and exit status 2. Then the scene is loaded and the app ([`crate::app::App`]) runs the
+//! session's frames one fixed step each, exactly as the window would. After every frame the
+//! state hash (the hash of [`StateDoc`]: every object's pose and name, the avatar and the
+//! selection) goes to `--hashes`; every `--every`th frame is rendered offscreen into
+//! `--frames DIR/frame-NNNNNN.png`; after the last frame the state goes to `--state`. Outputs
+//! are written atomically and never over the scene or the session file; nothing is written
+//! when the input is bad.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use walkedit_engine::database::{load_generated, load_path};
+use walkedit_engine::generate::{generate, Preset};
+use walkedit_engine::progress::Silent;
+use walkedit_engine::render::{write_png, GpuContext, OffscreenRenderer};
+
+use crate::app::App;
+use crate::atomic_write::refuse_input;
+use crate::session::hashes::{self, FrameHash};
+use crate::session::state::{state_of, AvatarState, StateDoc};
+use crate::session::Session;
+
+/// What `replay` loads.
+#[derive(Clone, Debug)]
+pub enum Source {
+    /// A scene file on disk.
+    File(PathBuf),
+    /// A preset generated in memory with a seed.
+    Preset(Preset, u64),
+}
+
+/// The replay's inputs and outputs.
+#[derive(Clone, Debug)]
+pub struct Replay {
+    /// The scene.
+    pub scene: Source,
+    /// The session file.
+    pub session: PathBuf,
+    /// Where to write the state after the last frame.
+    pub state: Option<PathBuf>,
+    /// Where to write frames as PNGs.
+    pub frames: Option<PathBuf>,
+    /// Write every this many frames (frames 1, 1 + N, 1 + 2N, ...).
+    pub every: u32,
+    /// Where to write the state hash of every frame.
+    pub hashes: Option<PathBuf>,
+}
+
+/// The state after `app`'s last frame.
+#[must_use]
+pub fn state_now(app: &App) -> StateDoc {
+    let pose = app.pose();
+    let avatar = AvatarState {
+        eye: pose.eye,
+        mode: pose.mode,
+    };
+    state_of(
+        app.db(),
+        app.frame_number(),
+        avatar,
+        &app.selection().objects,
+    )
+}
+
+/// Runs the replay: exit 0 on success, 2 on bad input (session, scene, output paths), 1 when
+/// the machine cannot render the asked-for frames (no Vulkan driver, a device error).
+#[must_use]
+pub fn run(replay: &Replay) -> ExitCode {
+    let session = match Session::load(&replay.session) {
+        Ok(session) => session,
+        Err(e) => return fail(2, &e),
+    };
+    let mut inputs: Vec<&Path> = vec![&replay.session];
+    if let Source::File(path) = &replay.scene {
+        inputs.push(path);
+    }
+    for output in [&replay.state, &replay.hashes].into_iter().flatten() {
+        if let Err(e) = refuse_input(output, &inputs) {
+            return fail(2, &e);
+        }
+    }
+    if replay.every == 0 {
+        return fail(2, &"--every must be at least 1");
+    }
+    let loaded = match &replay.scene {
+        Source::File(path) => load_path(path, &mut Silent),
+        Source::Preset(preset, seed) => load_generated(&generate(*preset, *seed), &mut Silent),
+    };
+    let db = match loaded {
+        Ok((db, _)) => db,
+        Err(e) => return fail(2, &e),
+    };
+    for w in &db.warnings {
+        eprintln!("warning: {w}");
+    }
+    if let Some(dir) = &replay.frames {
+        if let Err(e) = std::fs::create_dir_all(dir) {
+            return fail(2, &format!("cannot create {}: {e}", dir.display()));
+        }
+    }
+    let ctx = match replay.frames.as_ref().map(|_| GpuContext::from_env()) {
+        None => None,
+        Some(Ok(ctx)) => Some(ctx),
+        Some(Err(e)) => return fail(1, &e),
+    };
+    let (width, height) = session.viewport;
+    let mut app = App::new(db, session.viewport, session.camera);
+    let mut renderer = match &ctx {
+        None => None,
+        Some(ctx) => match OffscreenRenderer::new(ctx, app.db()) {
+            Ok(renderer) => Some(renderer),
+            Err(e) => return fail(1, &e),
+        },
+    };
+    let mut frame_hashes = Vec::new();
+    for (index, events) in session.frames_expanded().enumerate() {
+        app.step(events);
+        let frame = app.frame_number();
+        if replay.hashes.is_some() {
+            frame_hashes.push(FrameHash {
+                frame,
+                hash: state_now(&app).hash,
+            });
+        }
+        if let (Some(renderer), Some(dir)) = (renderer.as_mut(), &replay.frames) {
+            if index % replay.every as usize == 0 {
+                let image = match renderer.render_frame(
+                    app.db(),
+                    &app.camera(),
+                    width,
+                    height,
+                    &app.frame_input(),
+                ) {
+                    Ok(image) => image,
+                    Err(e) => return fail(1, &e),
+                };
+                let path = dir.join(format!("frame-{frame:06}.png"));
+                if let Err(e) = write_png(&path, &image) {
+                    return fail(2, &format!("cannot write {}: {e}", path.display()));
+                }
+            }
+        }
+    }
+    drop(renderer);
+    if let Some(path) = &replay.hashes {
+        if let Err(e) = hashes::save(path, &frame_hashes) {
+            return fail(2, &format!("cannot write {}: {e}", path.display()));
+        }
+    }
+    let state = state_now(&app);
+    if let Some(path) = &replay.state {
+        if let Err(e) = state.save(path) {
+            return fail(2, &format!("cannot write {}: {e}", path.display()));
+        }
+    }
+    println!(
+        "replayed {} frames; state hash {:016x}",
+        app.frame_number(),
+        state.hash
+    );
+    ExitCode::SUCCESS
+}
+
+/// Prints `error` and returns `status`.
+fn fail(status: u8, error: &dyn std::fmt::Display) -> ExitCode {
+    eprintln!("walkedit: {error}");
+    ExitCode::from(status)
+}
