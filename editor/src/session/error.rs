@@ -64,24 +64,7 @@ impl Spot {
     }
 }
 
-/// Text as shown inside a message: at most 40 characters, control characters escaped.
-#[must_use]
-pub(crate) fn shown(text: &str) -> String {
-    const MAX: usize = 40;
-    let mut out = String::new();
-    for (count, c) in text.chars().enumerate() {
-        if count == MAX {
-            out.push('…');
-            break;
-        }
-        if c.is_control() {
-            out.extend(c.escape_default());
-        } else {
-            out.push(c);
-        }
-    }
-    out
-}
+pub(crate) use walkedit_engine::scene::error::shown;
 
 #[cfg(test)]
 mod tests {

@@ -50,8 +50,9 @@ impl SceneError {
 }
 
 /// Source text as shown inside a message: at most 40 characters, control characters escaped.
+/// Every file format's errors quote their input through this.
 #[must_use]
-pub(crate) fn shown(text: &str) -> String {
+pub fn shown(text: &str) -> String {
     const MAX: usize = 40;
     let mut out = String::new();
     for (count, c) in text.chars().enumerate() {
