@@ -562,3 +562,30 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn the_fuzz_seeds_read_as_their_names_say() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../fuzz/corpus/session_parser");
+    let read = |name: &str| {
+        let path = dir.join(name);
+        std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+    };
+    for good in [
+        "seed-example.json",
+        "seed-every-event.json",
+        "seed-unicode-crlf.json",
+    ] {
+        let s = Session::parse(&read(good), good).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(Session::parse(&s.to_json(), good).unwrap(), s);
+    }
+    let every = Session::parse(&read("seed-every-event.json"), "every").unwrap();
+    assert_eq!(every.frame_count(), 1_000_006);
+    for bad in ["seed-bad-repeat.json", "seed-bad-command.json"] {
+        assert!(Session::parse(&read(bad), bad).is_err(), "{bad}");
+    }
+    StateDoc::parse(&read("seed-state.json"), "state").unwrap();
+    assert_eq!(
+        hashes::parse(&read("seed-hashes.txt"), "h").unwrap().len(),
+        3
+    );
+}
