@@ -51,7 +51,10 @@ fuzz_target!(|data: &[u8]| {
         Err(err) => assert_inside(&err, &text),
     }
     match hashes::parse(&text, "fuzz.txt") {
-        Ok(list) => assert_eq!(hashes::parse(&hashes::to_text(&list), "c.txt").unwrap(), list),
+        Ok(list) => assert_eq!(
+            hashes::parse(&hashes::to_text(&list), "c.txt").unwrap(),
+            list
+        ),
         Err(err) => assert_inside(&err, &text),
     }
 });
