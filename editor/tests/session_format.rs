@@ -179,6 +179,11 @@ fn frame_errors_name_the_line_and_column_of_the_bad_value() {
         ),
         ("{ \"repeat\": 2.5, \"events\": [] }", 17, "whole number"),
         (
+            "{ \"events\": [ { \"pointer\": [1e400, 0] } ] }",
+            37,
+            "JSON syntax: number out of range",
+        ),
+        (
             "{ \"events\": [ { \"command\": \"undoo\" } ] }",
             32,
             "unknown command \"undoo\"",
