@@ -11,7 +11,7 @@
 //! type, a missing or unknown field, an unknown event kind, button, modifier, mode, key or
 //! command, a version other than 1, a zero or absurd viewport, a number beyond `f32`, a
 //! `repeat` of 0 — is a [`SessionError`] naming `file:line:column` of the offending value. The
-//! positions come from a JSON tree that records where each value starts ([`json`]); the
+//! positions come from a JSON tree that records where each value starts (`session/json.rs`); the
 //! decoding is a hand walk over that tree rather than serde derives, so each check can point at
 //! its own value. Writing is canonical: fixed key order, one frame per line, every float in its
 //! shortest round-trip form, so `Session::parse(&s.to_json(), ..) == s` and equal sessions give

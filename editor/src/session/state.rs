@@ -145,25 +145,21 @@ pub fn state_of(db: &WorldDb, frame: u64, avatar: AvatarState, selection: &[usiz
     doc
 }
 
-/// FNV-1a 64 over the state's byte stream (documented in `docs/session-format.md`): feed the
-/// objects in order, then the avatar, then the selection.
+/// FNV-1a 64 over the state's byte stream (documented in `docs/session-format.md`): made with
+/// the object count, then fed the objects in order, the avatar, and the selection.
 #[derive(Clone, Copy, Debug)]
 pub struct StateHasher(u64);
-
-impl Default for StateHasher {
-    fn default() -> Self {
-        Self::new()
-    }
-}
 
 impl StateHasher {
     const OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
     const PRIME: u64 = 0x0000_0100_0000_01b3;
 
-    /// A hasher with nothing fed.
+    /// A hasher for a state of `objects` objects (the count is the first thing fed).
     #[must_use]
-    pub fn new() -> Self {
-        Self(Self::OFFSET)
+    pub fn new(objects: usize) -> Self {
+        let mut h = Self(Self::OFFSET);
+        h.count(objects);
+        h
     }
 
     fn bytes(&mut self, bytes: &[u8]) {
@@ -232,8 +228,7 @@ impl StateDoc {
     /// The hash of the objects (count first), avatar and selection ([`StateHasher`]).
     #[must_use]
     pub fn compute_hash(&self) -> u64 {
-        let mut h = StateHasher::new();
-        h.count(self.objects.len());
+        let mut h = StateHasher::new(self.objects.len());
         for o in &self.objects {
             h.object(o);
         }
