@@ -30,8 +30,9 @@ pub fn save(path: &std::path::Path, hashes: &[FrameHash]) -> std::io::Result<()>
 }
 
 /// Reads a hashes file; `path` names it in errors. Frames must increase from line to line;
-/// a `\r` before a line's `\n` and a last line without `\n` are accepted.
+/// a byte-order mark, a `\r` before a line's `\n` and a last line without `\n` are accepted.
 pub fn parse(text: &str, path: &str) -> Result<Vec<FrameHash>, SessionError> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut out: Vec<FrameHash> = Vec::new();
     for (i, line) in text.split_terminator('\n').enumerate() {
         let line_no = u32::try_from(i + 1).unwrap_or(u32::MAX);
@@ -110,6 +111,7 @@ mod tests {
         assert_eq!(text, "1 00000000deadbeef\n2 ffffffffffffffff\n");
         assert_eq!(parse(&text, "h.txt").unwrap(), hashes);
         assert_eq!(parse(&text.replace('\n', "\r\n"), "h.txt").unwrap(), hashes);
+        assert_eq!(parse(&format!("\u{feff}{text}"), "h.txt").unwrap(), hashes);
         let e = parse("1 00000000deadbeef\n12 00000000DEADBEEF\n", "h.txt").unwrap_err();
         assert_eq!(
             e.to_string(),
