@@ -228,7 +228,7 @@ fn frame_errors_name_the_line_and_column_of_the_bad_value() {
         ("{ \"events\": [], \"events\": [] }", 21, "appears twice"),
         ("{ \"events\": [ 5 ] }", 19, "an event must be an object"),
         ("{ \"events\": [ {} ] }", 19, "an event needs one of"),
-        ("[]", 5, "frame 0 must be an object"),
+        ("[]", 5, "frames[0] must be an object"),
     ];
     for (frame, column, message) in cases {
         let (l, c, m) = error_of(&with_frame(frame));

@@ -108,7 +108,7 @@ pub(crate) fn mode(node: &Node<'_>) -> Result<CameraMode, Spot> {
 }
 
 fn frame(node: &Node<'_>, index: usize) -> Result<Frame, Spot> {
-    let what = format!("frame {index}");
+    let what = format!("frames[{index}]");
     let fields = Fields::of(node, &what, &["events", "repeat"])?;
     let repeat = match fields.get("repeat") {
         None => 1,
