@@ -179,6 +179,11 @@ fn frame_errors_name_the_line_and_column_of_the_bad_value() {
         ),
         ("{ \"repeat\": 2.5, \"events\": [] }", 17, "whole number"),
         (
+            "{ \"events\": [ { \"pointer\": [1e400, 0] } ] }",
+            37,
+            "JSON syntax: number out of range",
+        ),
+        (
             "{ \"events\": [ { \"command\": \"undoo\" } ] }",
             32,
             "unknown command \"undoo\"",
@@ -223,7 +228,7 @@ fn frame_errors_name_the_line_and_column_of_the_bad_value() {
         ("{ \"events\": [], \"events\": [] }", 21, "appears twice"),
         ("{ \"events\": [ 5 ] }", 19, "an event must be an object"),
         ("{ \"events\": [ {} ] }", 19, "an event needs one of"),
-        ("[]", 5, "frame 0 must be an object"),
+        ("[]", 5, "frames[0] must be an object"),
     ];
     for (frame, column, message) in cases {
         let (l, c, m) = error_of(&with_frame(frame));
@@ -561,4 +566,31 @@ proptest! {
             assert_inside(e.line, e.column, &text);
         }
     }
+}
+
+#[test]
+fn the_fuzz_seeds_read_as_their_names_say() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../fuzz/corpus/session_parser");
+    let read = |name: &str| {
+        let path = dir.join(name);
+        std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+    };
+    for good in [
+        "seed-example.json",
+        "seed-every-event.json",
+        "seed-unicode-crlf.json",
+    ] {
+        let s = Session::parse(&read(good), good).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(Session::parse(&s.to_json(), good).unwrap(), s);
+    }
+    let every = Session::parse(&read("seed-every-event.json"), "every").unwrap();
+    assert_eq!(every.frame_count(), 1_000_006);
+    for bad in ["seed-bad-repeat.json", "seed-bad-command.json"] {
+        assert!(Session::parse(&read(bad), bad).is_err(), "{bad}");
+    }
+    StateDoc::parse(&read("seed-state.json"), "state").unwrap();
+    assert_eq!(
+        hashes::parse(&read("seed-hashes.txt"), "h").unwrap().len(),
+        3
+    );
 }
