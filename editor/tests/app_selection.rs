@@ -107,7 +107,7 @@ fn the_hover_box_shows_only_while_shift_is_held() {
     assert_eq!(app.hover(), Some(chair));
     assert_eq!(app.frame_input().hovered, None);
     assert!(app.frame_input().overlays.unwrap().is_empty());
-    app.step(&[Event::Key("shift".into(), SHIFT)]);
+    app.step(&[Event::Key("Shift".into(), SHIFT)]);
     assert_eq!(app.frame_input().hovered, Some(chair as u32));
     let overlays = app.frame_input().overlays.unwrap();
     assert_eq!(overlays.world.vertices.len(), 24, "the white box");
@@ -123,7 +123,7 @@ fn the_hover_box_shows_only_while_shift_is_held() {
     // Back on the chair, then shift released.
     app.step(&[Event::PointerWorld(centre(&app, chair))]);
     assert_eq!(app.frame_input().hovered, Some(chair as u32));
-    app.step(&[Event::Key("shift".into(), Mods::NONE)]);
+    app.step(&[Event::Key("Shift".into(), Mods::NONE)]);
     assert_eq!(app.frame_input().hovered, None);
     // A shift-click shows it on its frame; the release without shift hides it.
     app.step(&[Event::Down(Button::Left, SHIFT)]);

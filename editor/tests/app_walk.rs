@@ -126,7 +126,7 @@ fn session_hashes(turn: f32) -> Vec<u64> {
             turn_deg: turn,
             pitch_deg: -1.0,
         }],
-        vec![Event::Key("shift".into(), SHIFT)],
+        vec![Event::Key("Shift".into(), SHIFT)],
     ];
     frames.push(click_at(centre(&app, chair), SHIFT));
     frames.push(vec![Event::Command("view.hint_lines".into())]);

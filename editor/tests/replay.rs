@@ -12,6 +12,7 @@ const SESSION: &str = r#"{ "version": 1,
   "frames": [
     { "events": [ { "pointer_world": [0.96, 3.51, 0.45] }, { "down": "left", "mods": ["shift"] } ] },
     { "events": [ { "up": "left", "mods": ["shift"] } ] },
+    { "events": [ { "key": "Shift" } ] },
     { "repeat": 12, "events": [ { "walk": { "forward": 0.5, "turn_deg": 1.5 } } ] },
     { "events": [ { "command": "view.selection_wireframe" } ] }
   ] }"#;
@@ -75,7 +76,7 @@ fn a_session_replays_identically_and_its_state_names_the_selection() {
         let stderr = String::from_utf8_lossy(&output.stderr);
         assert!(output.status.success(), "{stderr}");
         assert!(
-            String::from_utf8_lossy(&output.stdout).contains("replayed 15 frames"),
+            String::from_utf8_lossy(&output.stdout).contains("replayed 16 frames"),
             "{}",
             String::from_utf8_lossy(&output.stdout)
         );
@@ -83,22 +84,27 @@ fn a_session_replays_identically_and_its_state_names_the_selection() {
     let read = |d: &Path, f: &str| std::fs::read_to_string(d.join(f)).unwrap();
     // One hash line per frame; both runs (one and two rasteriser threads) agree exactly.
     let hashes = read(&a, "hashes.txt");
-    assert_eq!(hashes.lines().count(), 15, "{hashes}");
+    assert_eq!(hashes.lines().count(), 16, "{hashes}");
     assert_eq!(hashes, read(&b, "hashes.txt"));
     assert_eq!(read(&a, "state.json"), read(&b, "state.json"));
     let (fa, fb) = (frames(&a), frames(&b));
     let names: Vec<&str> = fa.iter().map(|(n, _)| n.as_str()).collect();
     assert_eq!(
         names,
-        ["frame-000001.png", "frame-000006.png", "frame-000011.png"]
+        [
+            "frame-000001.png",
+            "frame-000006.png",
+            "frame-000011.png",
+            "frame-000016.png"
+        ]
     );
     assert!(fa == fb, "frames differ between LP_NUM_THREADS=1 and 2");
     // The walk of frame 3 changes the state; the empty frames repeated after it do not
     // (`repeat` runs the events once); the click selected the chair.
     let lines: Vec<&str> = hashes.lines().collect();
     let hash = |i: usize| lines[i].split(' ').nth(1);
-    assert_ne!(hash(1), hash(2));
-    assert_eq!(hash(2), hash(8));
+    assert_ne!(hash(2), hash(3));
+    assert_eq!(hash(3), hash(9));
     let state = read(&a, "state.json");
     assert!(
         state.contains(r#""selection": ["ground_office_chair1"]"#)
@@ -106,7 +112,7 @@ fn a_session_replays_identically_and_its_state_names_the_selection() {
         "{state}"
     );
     assert!(
-        state.contains(r#""frame": 15"#) || state.contains(r#""frame":15"#),
+        state.contains(r#""frame": 16"#) || state.contains(r#""frame":16"#),
         "{state}"
     );
     let last = lines.last().unwrap().split(' ').nth(1).unwrap();

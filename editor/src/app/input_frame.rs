@@ -5,8 +5,8 @@
 //! held. The modifiers held are those of the latest `down`, `up` or `key` event (each carries
 //! the modifiers held when it happened); a window sends a `key` event named after the modifier
 //! (`shift`, `alt`, `ctrl`) with the new set when one is pressed or released, and a session
-//! does the same, so "holding shift" is `{ "key": "shift", "mods": ["shift"] }` and letting go
-//! is `{ "key": "shift" }`.
+//! does the same, so "holding shift" is `{ "key": "Shift", "mods": ["shift"] }` and letting go
+//! is `{ "key": "Shift" }`.
 //!
 //! What lasts one frame: the presses and releases of buttons (with the pointer where they
 //! happened), the keys pressed, the UI commands, and the [`Move`]s for the camera system, in

@@ -66,6 +66,9 @@ pub const KEYS: &[&str] = &[
     "PageUp",
     "PageDown",
     "Insert",
+    "Shift",
+    "Alt",
+    "Ctrl",
 ];
 
 /// Checks a `key` event's name; the error says what is accepted.
