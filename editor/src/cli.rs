@@ -15,6 +15,13 @@ use walkedit_engine::generate::Preset;
 pub struct Cli {
     /// The scene to open (a `.walk` file); the embedded default building when omitted.
     pub scene: Option<PathBuf>,
+    /// Quit the window after this many app frames (1/64 s each).
+    #[arg(long, value_name = "N")]
+    pub exit_after: Option<u64>,
+    /// Record every frame's events into this session file (saved on exit; replay it with
+    /// `walkedit replay SCENE FILE`).
+    #[arg(long, value_name = "FILE")]
+    pub record: Option<PathBuf>,
     /// A subcommand instead of opening the window.
     #[command(subcommand)]
     pub command: Option<Command>,
@@ -213,7 +220,11 @@ pub fn run(args: &[String]) -> ExitCode {
                 hashes,
             })
         }
-        None => crate::open_window(cli.scene.as_deref()),
+        None => crate::window::run(&crate::window::Options {
+            scene: cli.scene,
+            exit_after: cli.exit_after,
+            record: cli.record,
+        }),
     }
 }
 

@@ -2,9 +2,8 @@
 //!
 //! The app core ([`app`]: the ECS world and the frame schedule), the input events and command
 //! names ([`input`], [`commands`]), the session, state and hashes formats ([`session`]) and
-//! the headless replay ([`replay`]) are built; the editor window arrives with the rest of the
-//! editor issue. Until then `walkedit` without a subcommand checks the Vulkan driver and says
-//! plainly what is not built yet.
+//! the headless replay ([`replay`]) and the editor window ([`window`]: `walkedit [SCENE]`)
+//! are built.
 
 pub mod app;
 pub mod atomic_write;
@@ -16,6 +15,7 @@ pub mod render;
 pub mod replay;
 pub mod session;
 pub mod stats;
+pub mod window;
 
 use std::fmt::Write as _;
 
@@ -38,31 +38,11 @@ pub fn startup_report() -> Result<String, RenderError> {
     );
     let _ = writeln!(
         report,
-        "Not built yet: the editor window (the editor issue). The default building is ready: \
+        "`walkedit [SCENE]` opens the editor window (the default building without SCENE); \
          `walkedit stats --preset hall` loads it, `walkedit render --preset hall --eye 4.5,0.8,1.7 \
          --yaw 60 --out hall.png` draws it."
     );
     Ok(report)
-}
-
-/// Opens the editor window on `scene`, or on the embedded default building.
-///
-/// Until the window exists this checks the Vulkan driver and reports what is missing.
-#[must_use]
-pub fn open_window(scene: Option<&std::path::Path>) -> std::process::ExitCode {
-    if let Some(scene) = scene {
-        println!("scene: {}", scene.display());
-    }
-    match startup_report() {
-        Ok(report) => {
-            print!("{report}");
-            std::process::ExitCode::SUCCESS
-        }
-        Err(error) => {
-            eprintln!("walkedit: {error}");
-            std::process::ExitCode::from(1)
-        }
-    }
 }
 
 /// The command-line entry point; returns the process exit status.

@@ -22,7 +22,12 @@ fn a_missing_vulkan_driver_is_an_error_that_says_how_to_install_one() {
 
 #[test]
 fn with_the_driver_present_the_program_reports_its_device() {
+    assert!(
+        std::env::var_os("DISPLAY").is_some_and(|d| !d.is_empty()),
+        "DISPLAY is not set: the window needs an X server; run `cargo xtask test` or under Xvfb"
+    );
     let output = Command::new(env!("CARGO_BIN_EXE_walkedit"))
+        .args(["--exit-after", "1"])
         .output()
         .expect("running walkedit");
     let stdout = String::from_utf8_lossy(&output.stdout);

@@ -1,0 +1,595 @@
+//! `walkedit [SCENE] [--exit-after N] [--record FILE]`: the editor window (DESIGN §13).
+//!
+//! # Design
+//! One code path with the headless replay: the window turns winit's events into
+//! [`crate::input::Event`]s ([`keys`]), collects them for the next app frame and runs
+//! [`App::step`] on a fixed 1/64 s clock ([`clock`]); the shortcuts and the egui menus
+//! ([`ui`]) send [`Event::Command`]s by their stable names. `--record FILE` pushes every
+//! frame's events into a [`Session`], so `walkedit replay SCENE FILE` reaches the same state
+//! hash that the window prints on exit.
+//!
+//! Input: egui sees every winit event first; while it wants the pointer (a menu under the
+//! cursor) mouse buttons do not reach the app, so clicking a menu selects nothing. Modifier
+//! changes become `Key("Shift"|"Alt"|"Ctrl")` events; W/A/S/D and the arrows send one `Key`
+//! per frame while held; dragging with the right button held looks around (`Walk` turns).
+//!
+//! Drawing: a [`WindowRenderer`] presents the app's [`App::frame_input`] through the scene
+//! renderer, with egui over it, at the window's current inner size (zero while minimised:
+//! nothing is drawn). Ownership: the context outlives the [`Editor`], whose renderers are
+//! dropped first (the scene renderer, then the window renderer, then the window).
+
+pub mod clock;
+pub mod keys;
+pub mod start;
+pub mod ui;
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::Arc;
+use std::time::Instant;
+
+use raw_window_handle::HasDisplayHandle;
+use walkedit_engine::database::{load_generated, load_path, WorldDb};
+use walkedit_engine::generate::{generate, Preset};
+use walkedit_engine::progress::Silent;
+use walkedit_engine::render::{
+    write_png, EguiFrame, FrameStats, FrameStatus, GpuContext, GpuOptions, OffscreenRenderer,
+    PresentMode, WindowRenderer,
+};
+use walkedit_engine::visibility::VisibilityStats;
+use winit::application::ApplicationHandler;
+use winit::dpi::PhysicalSize;
+use winit::event::{ElementState, MouseButton, WindowEvent};
+use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
+use winit::keyboard::PhysicalKey;
+use winit::window::{Window, WindowId};
+
+use crate::app::App;
+use crate::input::{Button, Event, Mods};
+use crate::session::Session;
+use clock::StepClock;
+use ui::UiState;
+
+/// The window's first inner size.
+pub const START_SIZE: (u32, u32) = (1280, 720);
+
+/// Degrees turned per pixel of right-drag.
+pub const LOOK_DEG_PER_PIXEL: f32 = 0.2;
+
+/// What `walkedit` without a subcommand was asked for.
+#[derive(Clone, Debug, Default)]
+pub struct Options {
+    /// The scene file; the embedded `hall` when `None`.
+    pub scene: Option<PathBuf>,
+    /// Quit after this many app frames.
+    pub exit_after: Option<u64>,
+    /// Record every frame's events into this session file (saved on exit).
+    pub record: Option<PathBuf>,
+}
+
+/// Commands the window itself carries out (besides sending them to the app).
+const WINDOW_COMMANDS: &[&str] = &["quit", "help", "screenshot", "edit.options", "file.open"];
+
+/// Commands the app carries out.
+fn app_implements(name: &str) -> bool {
+    name.starts_with("view.") || name.starts_with("option.") || name == "selection.clear"
+}
+
+/// Runs the window: exit 0 when closed or after `--exit-after` frames, 2 on a bad scene or
+/// record path, 1 without a display or a Vulkan device.
+#[must_use]
+pub fn run(options: &Options) -> ExitCode {
+    let loaded = match &options.scene {
+        Some(path) => load_path(path, &mut Silent),
+        None => load_generated(&generate(Preset::Hall, 1), &mut Silent),
+    };
+    let db = match loaded {
+        Ok((db, _)) => db,
+        Err(e) => return fail(2, &e),
+    };
+    for w in &db.warnings {
+        eprintln!("warning: {w}");
+    }
+    if let Some(record) = &options.record {
+        let inputs: Vec<&Path> = options.scene.iter().map(PathBuf::as_path).collect();
+        if let Err(e) = crate::atomic_write::refuse_input(record, &inputs) {
+            return fail(2, &e);
+        }
+    }
+    let no_display = "walkedit: no display to open the window on (DISPLAY and WAYLAND_DISPLAY \
+                      are unset or the X server cannot be reached); without one, \
+                      `walkedit replay SCENE SESSION` runs a recorded session and `walkedit \
+                      render SCENE --eye X,Y,Z --out FILE.png` draws a view";
+    let unset = |name: &str| std::env::var_os(name).is_none_or(|v| v.is_empty());
+    if unset("DISPLAY") && unset("WAYLAND_DISPLAY") {
+        // Say first whether the driver would work, so a missing driver is named too.
+        if let Err(e) = GpuContext::from_env() {
+            return fail(1, &e);
+        }
+        eprintln!("{no_display}");
+        return ExitCode::from(1);
+    }
+    let event_loop = match EventLoop::new() {
+        Ok(event_loop) => event_loop,
+        Err(e) => {
+            eprintln!("{no_display} ({e})");
+            return ExitCode::from(1);
+        }
+    };
+    let display = match event_loop.display_handle() {
+        Ok(handle) => handle.as_raw(),
+        Err(e) => {
+            eprintln!("{no_display} ({e})");
+            return ExitCode::from(1);
+        }
+    };
+    let ctx = match GpuContext::with_presentation(&GpuOptions::from_env(), display) {
+        Ok(ctx) => ctx,
+        // A missing driver also lacks the surface extensions: name the driver first.
+        Err(e) => return fail(1, &GpuContext::from_env().err().map_or(e, |driver| driver)),
+    };
+    println!(
+        "WalkEdit {}: Vulkan device `{}` ({})",
+        env!("CARGO_PKG_VERSION"),
+        ctx.device_name(),
+        ctx.device_type()
+    );
+    let mut editor = Editor::new(&ctx, db, options);
+    if let Err(e) = event_loop.run_app(&mut editor) {
+        editor
+            .error
+            .get_or_insert(format!("the event loop failed: {e}"));
+    }
+    let status = editor.finish(options);
+    drop(editor);
+    let errors = ctx.validation_errors();
+    drop(ctx);
+    if errors > 0 {
+        eprintln!("walkedit: {errors} Vulkan validation errors (printed above)");
+        return ExitCode::from(1);
+    }
+    status
+}
+
+/// Prints `error` and returns `status`.
+fn fail(status: u8, error: &dyn std::fmt::Display) -> ExitCode {
+    eprintln!("walkedit: {error}");
+    ExitCode::from(status)
+}
+
+/// The running editor: the app, its window, renderers and egui, the input being collected.
+struct Editor<'c> {
+    ctx: &'c GpuContext,
+    /// The scene until the window exists and the app is made on it.
+    db: Option<WorldDb>,
+    app: Option<App>,
+    start: crate::input::CameraPose,
+    session: Option<Session>,
+    exit_after: Option<u64>,
+    /// Whether to record a session.
+    record: bool,
+    // Drop order: the scene renderer, the window renderer, egui's state, the window.
+    scene: Option<OffscreenRenderer<'c>>,
+    renderer: Option<WindowRenderer<'c>>,
+    egui_state: Option<egui_winit::State>,
+    window: Option<Arc<Window>>,
+    egui_ctx: egui::Context,
+    ui: UiState,
+    /// Events for the next app frame.
+    pending: Vec<Event>,
+    mods: Mods,
+    /// Walking keys held, in the order pressed.
+    held: Vec<&'static str>,
+    /// Buttons whose press went to the app (their release goes there too).
+    app_buttons: Vec<Button>,
+    cursor: Option<[f32; 2]>,
+    clock: StepClock,
+    last_tick: Option<Instant>,
+    /// Wall milliseconds of each presented frame (egui run, drawn, presented).
+    frame_ms: Vec<f64>,
+    last_stats: FrameStats,
+    screenshot: bool,
+    error: Option<String>,
+    quit: bool,
+}
+
+impl<'c> Editor<'c> {
+    fn new(ctx: &'c GpuContext, db: WorldDb, options: &Options) -> Self {
+        let start = start::start_pose(&db);
+        Self {
+            ctx,
+            db: Some(db),
+            app: None,
+            start,
+            session: None,
+            exit_after: options.exit_after,
+            record: options.record.is_some(),
+            scene: None,
+            renderer: None,
+            egui_state: None,
+            window: None,
+            egui_ctx: egui::Context::default(),
+            ui: UiState::default(),
+            pending: Vec::new(),
+            mods: Mods::NONE,
+            held: Vec::new(),
+            app_buttons: Vec::new(),
+            cursor: None,
+            clock: StepClock::default(),
+            last_tick: None,
+            frame_ms: Vec::new(),
+            last_stats: FrameStats::default(),
+            screenshot: false,
+            error: None,
+            quit: false,
+        }
+    }
+
+    /// Opens the window, makes the app at its size and the renderers.
+    fn open(&mut self, event_loop: &ActiveEventLoop, record: bool) -> Result<(), String> {
+        let attributes = Window::default_attributes()
+            .with_title("WalkEdit")
+            .with_inner_size(PhysicalSize::new(START_SIZE.0, START_SIZE.1));
+        let window = Arc::new(
+            event_loop
+                .create_window(attributes)
+                .map_err(|e| format!("cannot open a window: {e}"))?,
+        );
+        let inner = window.inner_size();
+        let viewport = (inner.width.max(1), inner.height.max(1));
+        let db = self.db.take().ok_or("the scene was already taken")?;
+        let app = App::new(db, viewport, self.start);
+        self.scene = Some(
+            OffscreenRenderer::new(self.ctx, app.db())
+                .map_err(|e| format!("cannot make the scene renderer: {e}"))?,
+        );
+        self.renderer = Some(
+            WindowRenderer::new(
+                self.ctx,
+                window.clone(),
+                [inner.width, inner.height],
+                PresentMode::Fifo,
+            )
+            .map_err(|e| format!("cannot make the window renderer: {e}"))?,
+        );
+        self.egui_state = Some(egui_winit::State::new(
+            self.egui_ctx.clone(),
+            egui::ViewportId::ROOT,
+            &*window,
+            Some(window.scale_factor() as f32),
+            None,
+            None,
+        ));
+        if record {
+            self.session = Some(Session::new(viewport, self.start));
+        }
+        self.app = Some(app);
+        self.window = Some(window);
+        Ok(())
+    }
+
+    /// Sends a command to the app and carries out the window's share of it.
+    fn command(&mut self, name: &'static str) {
+        self.pending.push(Event::Command(name.to_owned()));
+        match name {
+            "quit" => self.quit = true,
+            "help" => self.ui.help = !self.ui.help,
+            "edit.options" => self.ui.options = true,
+            "screenshot" => self.screenshot = true,
+            "file.open" => {
+                self.ui.message =
+                    "file.open: not yet (pass the scene on the command line)".to_owned()
+            }
+            _ => {}
+        }
+        if !app_implements(name) && !WINDOW_COMMANDS.contains(&name) {
+            self.ui.message = format!("{name}: not built yet (accepted and ignored)");
+        }
+    }
+
+    /// A key press or release from winit.
+    fn key(&mut self, code: PhysicalKey, state: ElementState, repeat: bool) {
+        let PhysicalKey::Code(code) = code else {
+            return;
+        };
+        let Some(name) = keys::key_name(code) else {
+            return;
+        };
+        if keys::is_walk_key(name) && !self.mods.ctrl && !self.mods.alt {
+            match state {
+                ElementState::Pressed if !self.held.contains(&name) => self.held.push(name),
+                ElementState::Released => self.held.retain(|k| *k != name),
+                ElementState::Pressed => {}
+            }
+            return;
+        }
+        if state != ElementState::Pressed || repeat {
+            return;
+        }
+        match keys::shortcut(name, self.mods) {
+            Some(command) => self.command(command),
+            None => self.pending.push(Event::Key(name.to_owned(), self.mods)),
+        }
+    }
+
+    /// A mouse button from winit, unless egui wants the pointer.
+    fn button(&mut self, button: MouseButton, state: ElementState) {
+        let button = match button {
+            MouseButton::Left => Button::Left,
+            MouseButton::Middle => Button::Middle,
+            MouseButton::Right => Button::Right,
+            _ => return,
+        };
+        match state {
+            ElementState::Pressed => {
+                if self.egui_ctx.egui_wants_pointer_input() || self.egui_ctx.is_pointer_over_egui()
+                {
+                    return;
+                }
+                self.app_buttons.push(button);
+                self.pending.push(Event::Down(button, self.mods));
+            }
+            ElementState::Released => {
+                if let Some(i) = self.app_buttons.iter().position(|b| *b == button) {
+                    self.app_buttons.remove(i);
+                    self.pending.push(Event::Up(button, self.mods));
+                }
+            }
+        }
+    }
+
+    /// The pointer moved: a `Pointer` event, and a look while the right button is held.
+    fn cursor_moved(&mut self, x: f32, y: f32) {
+        if self.cursor == Some([x, y]) {
+            return;
+        }
+        if let (Some([ox, oy]), true) = (self.cursor, self.app_buttons.contains(&Button::Right)) {
+            self.pending.push(Event::Walk {
+                forward: 0.0,
+                strafe: 0.0,
+                turn_deg: -(x - ox) * LOOK_DEG_PER_PIXEL,
+                pitch_deg: -(y - oy) * LOOK_DEG_PER_PIXEL,
+            });
+        }
+        self.cursor = Some([x, y]);
+        self.pending.push(Event::Pointer([x, y]));
+    }
+
+    /// Runs the app frames that are due; true when `--exit-after` is reached.
+    fn run_due_frames(&mut self) -> bool {
+        let now = Instant::now();
+        let elapsed = self
+            .last_tick
+            .map_or(crate::app::FRAME_SECONDS.into(), |t| {
+                now.duration_since(t).as_secs_f64()
+            });
+        self.last_tick = Some(now);
+        let steps = self.clock.advance(elapsed);
+        let Some(app) = self.app.as_mut() else {
+            return false;
+        };
+        for _ in 0..steps {
+            let mut events = std::mem::take(&mut self.pending);
+            for key in &self.held {
+                events.push(Event::Key((*key).to_owned(), self.mods));
+            }
+            app.step(&events);
+            if let Some(session) = self.session.as_mut() {
+                session.push_frame(events);
+            }
+            if self.exit_after.is_some_and(|n| app.frame_number() >= n) {
+                return true;
+            }
+        }
+        false
+    }
+
+    /// The status line for the app's last frame.
+    fn status_line(&self, app: &App) -> String {
+        let db = app.db();
+        let name = |i: usize| db.instances.get(i).map_or("?", |o| o.name.as_str());
+        let hover = app
+            .hover()
+            .map_or("nothing".to_owned(), |i| name(i).to_owned());
+        let selection = app.selection();
+        let selected = if selection.objects.is_empty() {
+            "none".to_owned()
+        } else {
+            let names: Vec<&str> = selection.objects.iter().map(|&i| name(i)).collect();
+            let focal = selection.focal.map_or("none", name);
+            format!("{} (focal {focal})", names.join(", "))
+        };
+        let fps = self
+            .frame_ms
+            .iter()
+            .rev()
+            .take(30)
+            .copied()
+            .collect::<Vec<_>>();
+        let fps = if fps.is_empty() {
+            0.0
+        } else {
+            1000.0 * fps.len() as f64 / fps.iter().sum::<f64>().max(1e-6)
+        };
+        let vis = app.world().resource::<VisibilityStats>();
+        format!(
+            "under cursor: {hover} | selected: {selected} | {} | {fps:.0} fps | visible: {} cells, \
+             {} objects, {} triangles",
+            app.pose().mode.name(),
+            vis.cells_visited,
+            vis.instances_visible,
+            self.last_stats.triangles
+        )
+    }
+
+    /// Runs egui and draws one frame at the window's current size.
+    fn redraw(&mut self) -> Result<(), String> {
+        let started = Instant::now();
+        let (Some(window), Some(app)) = (self.window.clone(), self.app.as_ref()) else {
+            return Ok(());
+        };
+        self.ui.status = self.status_line(app);
+        let inner = window.inner_size();
+        let size = [inner.width, inner.height];
+        let (Some(state), Some(renderer), Some(scene)) = (
+            self.egui_state.as_mut(),
+            self.renderer.as_mut(),
+            self.scene.as_mut(),
+        ) else {
+            return Ok(());
+        };
+        let input = state.take_egui_input(&window);
+        let mut clicked = Vec::new();
+        let ui_state = &mut self.ui;
+        let mut output = self.egui_ctx.run_ui(input, |ui| {
+            clicked = ui::draw(ui, ui_state);
+        });
+        state.handle_platform_output(&window, std::mem::take(&mut output.platform_output));
+        if self.screenshot {
+            renderer.capture_next_frame();
+        }
+        let frame = EguiFrame {
+            context: &self.egui_ctx,
+            output,
+        };
+        let status = renderer
+            .draw_scene(
+                scene,
+                app.db(),
+                &app.camera(),
+                &app.frame_input(),
+                size,
+                Some(frame),
+            )
+            .map_err(|e| e.to_string())?;
+        if status == FrameStatus::Presented {
+            self.last_stats = scene.last_frame_stats();
+            self.frame_ms.push(started.elapsed().as_secs_f64() * 1000.0);
+            if self.screenshot {
+                self.screenshot = false;
+                let path =
+                    PathBuf::from(format!("walkedit-screenshot-{:06}.png", app.frame_number()));
+                self.ui.message = match renderer.take_capture() {
+                    Some(image) => match write_png(&path, &image) {
+                        Ok(()) => format!("wrote {}", path.display()),
+                        Err(e) => format!("cannot write {}: {e}", path.display()),
+                    },
+                    None => "screenshot: this surface cannot be captured".to_owned(),
+                };
+            }
+        }
+        for name in clicked {
+            self.command(name);
+        }
+        Ok(())
+    }
+
+    /// Drops the renderers and the window, saves the session and prints the figures.
+    fn finish(&mut self, options: &Options) -> ExitCode {
+        self.scene = None;
+        self.renderer = None;
+        self.egui_state = None;
+        self.window = None;
+        if let Some(error) = &self.error {
+            eprintln!("walkedit: {error}");
+            return ExitCode::from(1);
+        }
+        let Some(app) = self.app.as_ref() else {
+            eprintln!("walkedit: the window never opened");
+            return ExitCode::from(1);
+        };
+        if let (Some(session), Some(path)) = (&self.session, &options.record) {
+            if let Err(e) = session.save(path) {
+                return fail(2, &format!("cannot write {}: {e}", path.display()));
+            }
+            println!(
+                "recorded {} frames into {}",
+                session.frame_count(),
+                path.display()
+            );
+        }
+        let mut times = self.frame_ms.clone();
+        times.sort_by(f64::total_cmp);
+        if let Some(median) = times.get(times.len() / 2) {
+            println!(
+                "median frame time {median:.2} ms over {} presented frames",
+                times.len()
+            );
+        }
+        println!(
+            "ran {} frames; state hash {:016x}",
+            app.frame_number(),
+            crate::replay::state_now(app).hash
+        );
+        ExitCode::SUCCESS
+    }
+}
+
+impl ApplicationHandler for Editor<'_> {
+    fn resumed(&mut self, event_loop: &ActiveEventLoop) {
+        if self.window.is_some() || self.error.is_some() {
+            return;
+        }
+        if let Err(e) = self.open(event_loop, self.record) {
+            self.error = Some(e);
+            event_loop.exit();
+            return;
+        }
+        event_loop.set_control_flow(ControlFlow::Poll);
+    }
+
+    fn window_event(&mut self, event_loop: &ActiveEventLoop, _: WindowId, event: WindowEvent) {
+        if let (Some(window), Some(state)) = (self.window.as_ref(), self.egui_state.as_mut()) {
+            let _ = state.on_window_event(window, &event);
+        }
+        match event {
+            WindowEvent::CloseRequested => {
+                self.quit = true;
+                event_loop.exit();
+            }
+            WindowEvent::Resized(size) => {
+                if let Some(app) = self.app.as_mut() {
+                    if size.width > 0 && size.height > 0 {
+                        app.set_viewport(size.width, size.height);
+                    }
+                }
+            }
+            WindowEvent::ModifiersChanged(modifiers) => {
+                let new = keys::mods_of(modifiers.state());
+                for (name, mods) in keys::modifier_events(self.mods, new) {
+                    self.pending.push(Event::Key(name.to_owned(), mods));
+                }
+                self.mods = new;
+            }
+            WindowEvent::KeyboardInput { event, .. }
+                if !self.egui_ctx.egui_wants_keyboard_input() =>
+            {
+                self.key(event.physical_key, event.state, event.repeat);
+            }
+            WindowEvent::CursorMoved { position, .. } => {
+                self.cursor_moved(position.x as f32, position.y as f32);
+            }
+            WindowEvent::MouseInput { state, button, .. } => self.button(button, state),
+            WindowEvent::RedrawRequested => {
+                if let Err(e) = self.redraw() {
+                    self.error = Some(e);
+                    event_loop.exit();
+                }
+            }
+            _ => {}
+        }
+    }
+
+    fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
+        if self.error.is_some() {
+            return;
+        }
+        if self.run_due_frames() || self.quit {
+            event_loop.exit();
+            return;
+        }
+        if let Some(window) = self.window.as_ref() {
+            window.request_redraw();
+        }
+    }
+}

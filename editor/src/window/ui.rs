@@ -1,0 +1,131 @@
+//! The window's egui UI: the menu bar, the status line, the help overlay (F1) and the
+//! placeholder windows. It only shows state and returns the commands clicked, by their stable
+//! names; the window sends them to the app like any shortcut.
+
+use crate::commands::COMMANDS;
+
+/// What the status line and the overlays show this frame.
+#[derive(Clone, Debug, Default)]
+pub struct UiState {
+    /// The status line.
+    pub status: String,
+    /// A passing message (a command not built yet, a screenshot written).
+    pub message: String,
+    /// Whether the help overlay is open.
+    pub help: bool,
+    /// Whether the options placeholder is open.
+    pub options: bool,
+}
+
+/// The mouse bindings the help overlay lists after the commands.
+pub const MOUSE_BINDINGS: &[(&str, &str)] = &[
+    (
+        "Shift + hover",
+        "show the box of the object under the cursor",
+    ),
+    (
+        "Shift + click",
+        "select the object under the cursor (only it)",
+    ),
+    ("Alt + click", "add or remove an object from the selection"),
+    ("Right-drag", "look around (turn and pitch)"),
+    (
+        "W A S D, arrows",
+        "walk forward, left, back, right while held",
+    ),
+];
+
+/// The menus: (title, command names in order).
+const MENUS: &[(&str, &[&str])] = &[
+    ("File", &["file.open", "save", "screenshot", "quit"]),
+    ("Edit", &["undo", "redo", "edit.options"]),
+    (
+        "View",
+        &[
+            "view.toggle_mode",
+            "view.selection_solid",
+            "view.selection_transparent",
+            "view.selection_wireframe",
+            "view.selection_box",
+            "view.hint_lines",
+            "view.portals",
+            "view.stats",
+            "help",
+        ],
+    ),
+];
+
+/// Draws the UI into `ui` and returns the commands clicked this frame.
+pub fn draw(ui: &mut egui::Ui, state: &mut UiState) -> Vec<&'static str> {
+    let mut clicked = Vec::new();
+    egui::Panel::top("menu").show(ui, |ui| {
+        egui::MenuBar::new().ui(ui, |ui| {
+            for (title, names) in MENUS {
+                ui.menu_button(*title, |ui| {
+                    for name in *names {
+                        let info = COMMANDS.iter().find(|c| c.name == *name);
+                        let label = info.map_or(*name, |c| c.help);
+                        let shortcut = info.and_then(|c| c.shortcut).unwrap_or("");
+                        let button = egui::Button::new(label).shortcut_text(shortcut);
+                        if ui.add(button).clicked() {
+                            clicked.push(*name);
+                            ui.close();
+                        }
+                    }
+                });
+            }
+        });
+    });
+    egui::Panel::bottom("status").show(ui, |ui| {
+        ui.horizontal(|ui| {
+            ui.label(&state.status);
+            if !state.message.is_empty() {
+                ui.separator();
+                ui.label(&state.message);
+            }
+        });
+    });
+    let ctx = ui.ctx().clone();
+    if state.help {
+        egui::Window::new("Help (F1)")
+            .open(&mut state.help)
+            .show(&ctx, |ui| {
+                egui::Grid::new("help").striped(true).show(ui, |ui| {
+                    for command in COMMANDS {
+                        ui.label(command.shortcut.unwrap_or(""));
+                        ui.label(command.name);
+                        ui.label(command.help);
+                        ui.end_row();
+                    }
+                    for (binding, help) in MOUSE_BINDINGS {
+                        ui.label(*binding);
+                        ui.label("");
+                        ui.label(*help);
+                        ui.end_row();
+                    }
+                });
+            });
+    }
+    if state.options {
+        egui::Window::new("Options")
+            .open(&mut state.options)
+            .show(&ctx, |ui| {
+                ui.label("Not yet: the option settings (select by faces or boxes, ...) go here.");
+            });
+    }
+    clicked
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_menu_item_is_a_listed_command() {
+        for (_, names) in MENUS {
+            for name in *names {
+                assert!(crate::commands::find(name).is_some(), "{name}");
+            }
+        }
+    }
+}
