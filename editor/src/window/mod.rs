@@ -19,6 +19,7 @@
 //! dropped first (the scene renderer, then the window renderer, then the window).
 
 pub mod clock;
+pub mod collect;
 pub mod keys;
 pub mod start;
 pub mod ui;
@@ -45,16 +46,14 @@ use winit::keyboard::PhysicalKey;
 use winit::window::{Window, WindowId};
 
 use crate::app::App;
-use crate::input::{Button, Event, Mods};
+use crate::input::{Button, Event};
 use crate::session::Session;
 use clock::StepClock;
+use collect::Collector;
 use ui::UiState;
 
 /// The window's first inner size.
 pub const START_SIZE: (u32, u32) = (1280, 720);
-
-/// Degrees turned per pixel of right-drag.
-pub const LOOK_DEG_PER_PIXEL: f32 = 0.2;
 
 /// What `walkedit` without a subcommand was asked for.
 #[derive(Clone, Debug, Default)]
@@ -175,14 +174,8 @@ struct Editor<'c> {
     window: Option<Arc<Window>>,
     egui_ctx: egui::Context,
     ui: UiState,
-    /// Events for the next app frame.
-    pending: Vec<Event>,
-    mods: Mods,
-    /// Walking keys held, in the order pressed.
-    held: Vec<&'static str>,
-    /// Buttons whose press went to the app (their release goes there too).
-    app_buttons: Vec<Button>,
-    cursor: Option<[f32; 2]>,
+    /// The input collected for the next app frame.
+    input: Collector,
     clock: StepClock,
     last_tick: Option<Instant>,
     /// Wall milliseconds of each presented frame (egui run, drawn, presented).
@@ -210,11 +203,7 @@ impl<'c> Editor<'c> {
             window: None,
             egui_ctx: egui::Context::default(),
             ui: UiState::default(),
-            pending: Vec::new(),
-            mods: Mods::NONE,
-            held: Vec::new(),
-            app_buttons: Vec::new(),
-            cursor: None,
+            input: Collector::default(),
             clock: StepClock::default(),
             last_tick: None,
             frame_ms: Vec::new(),
@@ -270,7 +259,7 @@ impl<'c> Editor<'c> {
 
     /// Sends a command to the app and carries out the window's share of it.
     fn command(&mut self, name: &'static str) {
-        self.pending.push(Event::Command(name.to_owned()));
+        self.input.push(Event::Command(name.to_owned()));
         match name {
             "quit" => self.quit = true,
             "help" => self.ui.help = !self.ui.help,
@@ -295,24 +284,12 @@ impl<'c> Editor<'c> {
         let Some(name) = keys::key_name(code) else {
             return;
         };
-        if keys::is_walk_key(name) && !self.mods.ctrl && !self.mods.alt {
-            match state {
-                ElementState::Pressed if !self.held.contains(&name) => self.held.push(name),
-                ElementState::Released => self.held.retain(|k| *k != name),
-                ElementState::Pressed => {}
-            }
-            return;
-        }
-        if state != ElementState::Pressed || repeat {
-            return;
-        }
-        match keys::shortcut(name, self.mods) {
-            Some(command) => self.command(command),
-            None => self.pending.push(Event::Key(name.to_owned(), self.mods)),
+        if let Some(command) = self.input.key(name, state == ElementState::Pressed, repeat) {
+            self.command(command);
         }
     }
 
-    /// A mouse button from winit, unless egui wants the pointer.
+    /// A mouse button from winit; a press egui wants does not reach the app.
     fn button(&mut self, button: MouseButton, state: ElementState) {
         let button = match button {
             MouseButton::Left => Button::Left,
@@ -320,39 +297,10 @@ impl<'c> Editor<'c> {
             MouseButton::Right => Button::Right,
             _ => return,
         };
-        match state {
-            ElementState::Pressed => {
-                if self.egui_ctx.egui_wants_pointer_input() || self.egui_ctx.is_pointer_over_egui()
-                {
-                    return;
-                }
-                self.app_buttons.push(button);
-                self.pending.push(Event::Down(button, self.mods));
-            }
-            ElementState::Released => {
-                if let Some(i) = self.app_buttons.iter().position(|b| *b == button) {
-                    self.app_buttons.remove(i);
-                    self.pending.push(Event::Up(button, self.mods));
-                }
-            }
-        }
-    }
-
-    /// The pointer moved: a `Pointer` event, and a look while the right button is held.
-    fn cursor_moved(&mut self, x: f32, y: f32) {
-        if self.cursor == Some([x, y]) {
-            return;
-        }
-        if let (Some([ox, oy]), true) = (self.cursor, self.app_buttons.contains(&Button::Right)) {
-            self.pending.push(Event::Walk {
-                forward: 0.0,
-                strafe: 0.0,
-                turn_deg: -(x - ox) * LOOK_DEG_PER_PIXEL,
-                pitch_deg: -(y - oy) * LOOK_DEG_PER_PIXEL,
-            });
-        }
-        self.cursor = Some([x, y]);
-        self.pending.push(Event::Pointer([x, y]));
+        let to_egui =
+            self.egui_ctx.egui_wants_pointer_input() || self.egui_ctx.is_pointer_over_egui();
+        self.input
+            .button(button, state == ElementState::Pressed, to_egui);
     }
 
     /// Runs the app frames that are due; true when `--exit-after` is reached.
@@ -369,10 +317,7 @@ impl<'c> Editor<'c> {
             return false;
         };
         for _ in 0..steps {
-            let mut events = std::mem::take(&mut self.pending);
-            for key in &self.held {
-                events.push(Event::Key((*key).to_owned(), self.mods));
-            }
+            let events = self.input.take_frame();
             app.step(&events);
             if let Some(session) = self.session.as_mut() {
                 session.push_frame(events);
@@ -555,11 +500,7 @@ impl ApplicationHandler for Editor<'_> {
                 }
             }
             WindowEvent::ModifiersChanged(modifiers) => {
-                let new = keys::mods_of(modifiers.state());
-                for (name, mods) in keys::modifier_events(self.mods, new) {
-                    self.pending.push(Event::Key(name.to_owned(), mods));
-                }
-                self.mods = new;
+                self.input.modifiers(keys::mods_of(modifiers.state()));
             }
             WindowEvent::KeyboardInput { event, .. }
                 if !self.egui_ctx.egui_wants_keyboard_input() =>
@@ -567,7 +508,8 @@ impl ApplicationHandler for Editor<'_> {
                 self.key(event.physical_key, event.state, event.repeat);
             }
             WindowEvent::CursorMoved { position, .. } => {
-                self.cursor_moved(position.x as f32, position.y as f32);
+                self.input
+                    .cursor_moved(position.x as f32, position.y as f32);
             }
             WindowEvent::MouseInput { state, button, .. } => self.button(button, state),
             WindowEvent::RedrawRequested => {
