@@ -6,7 +6,9 @@
 //! [`App::step`] on a fixed 1/64 s clock ([`clock`]); the shortcuts and the egui menus
 //! ([`ui`]) send [`Event::Command`]s by their stable names. `--record FILE` pushes every
 //! frame's events into a [`Session`], so `walkedit replay SCENE FILE` reaches the same state
-//! hash that the window prints on exit.
+//! hash that the window prints on exit. A session has one viewport (the window's first
+//! size): a run resized while recording picks with the new size, which the session does not
+//! say, so its replay may differ from the point of the resize on.
 //!
 //! Input: egui sees every winit event first; while it wants the pointer (a menu under the
 //! cursor) mouse buttons do not reach the app, so clicking a menu selects nothing. Modifier

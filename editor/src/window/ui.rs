@@ -42,6 +42,8 @@ const MENUS: &[(&str, &[&str])] = &[
     (
         "View",
         &[
+            "view.walk",
+            "view.fly",
             "view.toggle_mode",
             "view.selection_solid",
             "view.selection_transparent",
