@@ -318,6 +318,9 @@ impl<'c> Editor<'c> {
         let Some(app) = self.app.as_mut() else {
             return false;
         };
+        if self.exit_after.is_some_and(|n| app.frame_number() >= n) {
+            return true;
+        }
         for _ in 0..steps {
             let events = self.input.take_frame();
             app.step(&events);
