@@ -122,6 +122,45 @@ pub fn draw(ui: &mut egui::Ui, state: &mut UiState) -> Vec<&'static str> {
 mod tests {
     use super::*;
 
+    /// Shapes egui paints for `state` on its second frame (windows size themselves first).
+    fn shapes(state: &mut UiState) -> usize {
+        let ctx = egui::Context::default();
+        let mut clicked = Vec::new();
+        let mut count = 0;
+        for _ in 0..2 {
+            let input = egui::RawInput {
+                screen_rect: Some(egui::Rect::from_min_size(
+                    egui::Pos2::ZERO,
+                    egui::vec2(1280.0, 720.0),
+                )),
+                ..egui::RawInput::default()
+            };
+            let mut output = ctx.run_ui(input, |ui| clicked.extend(draw(ui, state)));
+            // No renderer takes the font atlas here.
+            output.textures_delta.clear();
+            count = output.shapes.len();
+        }
+        assert!(clicked.is_empty(), "nothing was clicked: {clicked:?}");
+        count
+    }
+
+    #[test]
+    fn the_help_overlay_adds_to_the_menu_and_status_line() {
+        let mut closed = UiState {
+            status: "under cursor: nothing".to_owned(),
+            ..UiState::default()
+        };
+        let mut open = UiState {
+            help: true,
+            ..closed.clone()
+        };
+        let without = shapes(&mut closed);
+        let with = shapes(&mut open);
+        assert!(without > 0);
+        assert!(with > without, "{with} shapes with help, {without} without");
+        assert!(open.help, "the overlay stays open until closed");
+    }
+
     #[test]
     fn every_menu_item_is_a_listed_command() {
         for (_, names) in MENUS {
