@@ -138,6 +138,12 @@ pub fn run(args: &[String]) -> ExitCode {
             };
         }
     };
+    if cli.command.is_some() && (cli.exit_after.is_some() || cli.record.is_some()) {
+        eprintln!(
+            "walkedit: --exit-after and --record are options of the window, not of a subcommand"
+        );
+        return ExitCode::from(2);
+    }
     match cli.command {
         Some(Command::Generate { preset, out, seed }) => generate(preset, &out, seed),
         Some(Command::Stats {
