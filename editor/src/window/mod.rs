@@ -23,6 +23,7 @@
 pub mod clock;
 pub mod collect;
 pub mod keys;
+pub mod minimap;
 pub mod start;
 pub mod ui;
 
@@ -379,6 +380,7 @@ impl<'c> Editor<'c> {
             return Ok(());
         };
         self.ui.status = self.status_line(app);
+        self.ui.minimap = app.options().minimap.then(|| minimap::MinimapView::of(app));
         let inner = window.inner_size();
         let size = [inner.width, inner.height];
         let (Some(state), Some(renderer), Some(scene)) = (

@@ -2,6 +2,7 @@
 //! placeholder windows. It only shows state and returns the commands clicked, by their stable
 //! names; the window sends them to the app like any shortcut.
 
+use super::minimap::{self, MinimapView};
 use crate::commands::COMMANDS;
 
 /// What the status line and the overlays show this frame.
@@ -15,6 +16,8 @@ pub struct UiState {
     pub help: bool,
     /// Whether the options placeholder is open.
     pub options: bool,
+    /// The floor-plan minimap of this frame, when it is shown.
+    pub minimap: Option<MinimapView>,
 }
 
 /// The mouse bindings the help overlay lists after the commands.
@@ -51,6 +54,7 @@ const MENUS: &[(&str, &[&str])] = &[
             "view.selection_box",
             "view.hint_lines",
             "view.portals",
+            "view.minimap",
             "view.stats",
             "help",
         ],
@@ -107,6 +111,13 @@ pub fn draw(ui: &mut egui::Ui, state: &mut UiState) -> Vec<&'static str> {
                     }
                 });
             });
+    }
+    if let Some(view) = &state.minimap {
+        egui::Window::new(format!("Minimap: {}", view.storey))
+            .id(egui::Id::new("minimap"))
+            .default_pos([10.0, 40.0])
+            .resizable(false)
+            .show(&ctx, |ui| minimap::draw(ui, view, 240.0));
     }
     if state.options {
         egui::Window::new("Options")
