@@ -22,7 +22,7 @@ use walkedit_engine::render::{write_png, GpuContext, OffscreenRenderer};
 use crate::app::App;
 use crate::atomic_write::refuse_input;
 use crate::session::hashes::{self, FrameHash};
-use crate::session::state::{state_of, AvatarState, StateDoc};
+use crate::session::state::{state_hash_of, state_of, AvatarState, StateDoc};
 use crate::session::Session;
 
 /// What `replay` loads.
@@ -51,20 +51,30 @@ pub struct Replay {
     pub hashes: Option<PathBuf>,
 }
 
+/// The avatar as the state writes it.
+fn avatar_of(app: &App) -> AvatarState {
+    let pose = app.pose();
+    AvatarState {
+        eye: pose.eye,
+        mode: pose.mode,
+    }
+}
+
 /// The state after `app`'s last frame.
 #[must_use]
 pub fn state_now(app: &App) -> StateDoc {
-    let pose = app.pose();
-    let avatar = AvatarState {
-        eye: pose.eye,
-        mode: pose.mode,
-    };
     state_of(
         app.db(),
         app.frame_number(),
-        avatar,
+        avatar_of(app),
         &app.selection().objects,
     )
+}
+
+/// The hash of [`state_now`] without building the document (after every frame).
+#[must_use]
+pub fn state_hash_now(app: &App) -> u64 {
+    state_hash_of(app.db(), avatar_of(app), &app.selection().objects)
 }
 
 /// Runs the replay: exit 0 on success, 2 on bad input (session, scene, output paths), 1 when
@@ -124,7 +134,7 @@ pub fn run(replay: &Replay) -> ExitCode {
         if replay.hashes.is_some() {
             frame_hashes.push(FrameHash {
                 frame,
-                hash: state_now(&app).hash,
+                hash: state_hash_now(&app),
             });
         }
         if let (Some(renderer), Some(dir)) = (renderer.as_mut(), &replay.frames) {

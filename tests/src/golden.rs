@@ -71,12 +71,12 @@ pub enum Outcome {
     Blessed,
 }
 
-/// The FNV-1a 64 hash of `bytes`.
+/// The FNV-1a 64 hash of `bytes` (the world's state hasher over raw bytes).
 #[must_use]
 pub fn fnv1a64(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |hash, &b| {
-        (hash ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
-    })
+    let mut hasher = walkedit_ecs::StateHasher::default();
+    hasher.write(bytes);
+    hasher.finish()
 }
 
 /// The record of a golden frame: device, size and hash.

@@ -100,22 +100,59 @@ impl ObjectState {
     /// The state of an object placed by `placement`, not resting on anything, not stowed.
     #[must_use]
     pub fn from_placement(name: &str, class: &str, placement: &Affine3A) -> Self {
-        let (scale, rotation, position) = placement.to_scale_rotation_translation();
-        let rotation = if rotation.w < 0.0 {
-            -rotation
-        } else {
-            rotation
-        };
+        let (position, rotation, scale) = pose_of(placement);
         Self {
             name: name.to_string(),
             class: class.to_string(),
             position,
             rotation,
-            scale: Scale::from_vec3(scale),
+            scale,
             rests_on: Vec::new(),
             stowed: false,
         }
     }
+}
+
+/// A placement as the state writes it: translation, rotation with `w ≥ 0`, scale.
+fn pose_of(placement: &Affine3A) -> (Vec3, Quat, Scale) {
+    let (scale, rotation, position) = placement.to_scale_rotation_translation();
+    let rotation = if rotation.w < 0.0 {
+        -rotation
+    } else {
+        rotation
+    };
+    (position, rotation, Scale::from_vec3(scale))
+}
+
+/// The class name of `instance` as the state writes it (empty for an unknown class).
+fn class_name<'a>(db: &'a WorldDb, instance: &walkedit_engine::database::Instance) -> &'a str {
+    db.classes
+        .get(instance.class)
+        .map_or("", |c| c.name.as_str())
+}
+
+/// The hash [`state_of`] would give (its `hash` field) without building the document: what a
+/// replay computes after every frame.
+#[must_use]
+pub fn state_hash_of(db: &WorldDb, avatar: AvatarState, selection: &[usize]) -> u64 {
+    let mut h = StateHasher::new(db.instances.len());
+    for instance in &db.instances {
+        let (position, rotation, scale) = pose_of(&instance.placement);
+        h.object_parts(
+            &instance.name,
+            class_name(db, instance),
+            (position, rotation, scale),
+            &[] as &[String],
+            false,
+        );
+    }
+    h.avatar(&avatar);
+    let names: Vec<&str> = selection
+        .iter()
+        .filter_map(|&i| db.instances.get(i).map(|inst| inst.name.as_str()))
+        .collect();
+    h.selection(&names);
+    h.finish()
 }
 
 /// The state of the objects as `db` placed them, with the given frame, avatar and selection
@@ -125,10 +162,7 @@ pub fn state_of(db: &WorldDb, frame: u64, avatar: AvatarState, selection: &[usiz
     let objects = db
         .instances
         .iter()
-        .map(|i| {
-            let class = db.classes.get(i.class).map_or("", |c| c.name.as_str());
-            ObjectState::from_placement(&i.name, class, &i.placement)
-        })
+        .map(|i| ObjectState::from_placement(&i.name, class_name(db, i), &i.placement))
         .collect();
     let selection = selection
         .iter()
@@ -147,26 +181,21 @@ pub fn state_of(db: &WorldDb, frame: u64, avatar: AvatarState, selection: &[usiz
 
 /// FNV-1a 64 over the state's byte stream (documented in `docs/session-format.md`): made with
 /// the object count, then fed the objects in order, the avatar, and the selection.
-#[derive(Clone, Copy, Debug)]
-pub struct StateHasher(u64);
+#[derive(Clone, Debug)]
+pub struct StateHasher(walkedit_ecs::StateHasher);
 
 impl StateHasher {
-    const OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
-    const PRIME: u64 = 0x0000_0100_0000_01b3;
-
     /// A hasher for a state of `objects` objects (the count is the first thing fed).
     #[must_use]
     pub fn new(objects: usize) -> Self {
-        let mut h = Self(Self::OFFSET);
+        let mut h = Self(walkedit_ecs::StateHasher::default());
         h.count(objects);
         h
     }
 
+    /// Raw bytes, through the world's FNV-1a hasher.
     fn bytes(&mut self, bytes: &[u8]) {
-        for &b in bytes {
-            self.0 ^= u64::from(b);
-            self.0 = self.0.wrapping_mul(Self::PRIME);
-        }
+        self.0.write(bytes);
     }
 
     /// A string: its UTF-8 bytes, then a 0 byte.
@@ -191,16 +220,34 @@ impl StateHasher {
     /// Feeds one object: name, class, position, rotation x y z w, scale x y z, the count and
     /// names of `rests_on`, then `stowed` as one byte.
     pub fn object(&mut self, o: &ObjectState) {
-        self.text(&o.name);
-        self.text(&o.class);
-        self.floats(&o.position.to_array());
-        self.floats(&o.rotation.to_array());
-        self.floats(&o.scale.to_vec3().to_array());
-        self.count(o.rests_on.len());
-        for r in &o.rests_on {
-            self.text(r);
+        self.object_parts(
+            &o.name,
+            &o.class,
+            (o.position, o.rotation, o.scale),
+            &o.rests_on,
+            o.stowed,
+        );
+    }
+
+    /// [`Self::object`] from borrowed parts (no document needed).
+    fn object_parts<S: AsRef<str>>(
+        &mut self,
+        name: &str,
+        class: &str,
+        (position, rotation, scale): (Vec3, Quat, Scale),
+        rests_on: &[S],
+        stowed: bool,
+    ) {
+        self.text(name);
+        self.text(class);
+        self.floats(&position.to_array());
+        self.floats(&rotation.to_array());
+        self.floats(&scale.to_vec3().to_array());
+        self.count(rests_on.len());
+        for r in rests_on {
+            self.text(r.as_ref());
         }
-        self.bytes(&[u8::from(o.stowed)]);
+        self.bytes(&[u8::from(stowed)]);
     }
 
     /// Feeds the avatar: eye x y z, then the mode's name.
@@ -220,7 +267,7 @@ impl StateHasher {
     /// The hash of what was fed.
     #[must_use]
     pub fn finish(self) -> u64 {
-        self.0
+        self.0.finish()
     }
 }
 
@@ -404,6 +451,30 @@ mod tests {
         };
         doc.hash = doc.compute_hash();
         doc
+    }
+
+    #[test]
+    fn the_direct_hash_is_the_documents() {
+        use walkedit_engine::database::load_generated;
+        use walkedit_engine::generate::{generate, Preset};
+        use walkedit_engine::progress::Silent;
+        let (mut db, _) = load_generated(&generate(Preset::Room, 1), &mut Silent).unwrap();
+        db.instances[3].placement = Affine3A::from_scale_rotation_translation(
+            Vec3::new(1.0, 2.0, 0.5),
+            Quat::from_rotation_z(-2.0),
+            Vec3::new(1.0, 1.0, 0.3),
+        );
+        let avatar = AvatarState {
+            eye: Vec3::new(1.0, 2.0, 1.6),
+            mode: CameraMode::Walk,
+        };
+        for selection in [&[][..], &[5, 2], &[1, 999]] {
+            assert_eq!(
+                state_hash_of(&db, avatar, selection),
+                state_of(&db, 7, avatar, selection).hash,
+                "{selection:?}"
+            );
+        }
     }
 
     #[test]

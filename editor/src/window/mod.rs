@@ -471,7 +471,7 @@ impl<'c> Editor<'c> {
         println!(
             "ran {} frames; state hash {:016x}",
             app.frame_number(),
-            crate::replay::state_now(app).hash
+            crate::replay::state_hash_now(app)
         );
         ExitCode::SUCCESS
     }
