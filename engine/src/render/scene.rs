@@ -105,36 +105,10 @@ pub(crate) unsafe fn record_scene(
         target.color_format,
         "pipelines of another colour format"
     );
-    let clear = CLEAR_COLOR.map(|c| f32::from(c) / 255.0);
-    let color_attachments = [vk::RenderingAttachmentInfo::default()
-        .image_view(target.color_view)
-        .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
-        .load_op(vk::AttachmentLoadOp::CLEAR)
-        .store_op(vk::AttachmentStoreOp::STORE)
-        .clear_value(vk::ClearValue {
-            color: vk::ClearColorValue { float32: clear },
-        })];
-    let depth_attachment = vk::RenderingAttachmentInfo::default()
-        .image_view(target.depth_view)
-        .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
-        .load_op(vk::AttachmentLoadOp::CLEAR)
-        .store_op(vk::AttachmentStoreOp::DONT_CARE)
-        .clear_value(vk::ClearValue {
-            // Reversed depth: 0 is infinitely far.
-            depth_stencil: vk::ClearDepthStencilValue {
-                depth: 0.0,
-                stencil: 0,
-            },
-        });
     let area = vk::Rect2D {
         offset: vk::Offset2D::default(),
         extent: target.extent,
     };
-    let rendering = vk::RenderingInfo::default()
-        .render_area(area)
-        .layer_count(1)
-        .color_attachments(&color_attachments)
-        .depth_attachment(&depth_attachment);
     let viewport = vk::Viewport {
         x: 0.0,
         y: 0.0,
@@ -149,7 +123,7 @@ pub(crate) unsafe fn record_scene(
     // scissor (set before drawing); the push constants are the layout's 112 bytes for both
     // stages and are pushed after each pipeline bind; the draws lie inside the buffers.
     unsafe {
-        device.cmd_begin_rendering(cmd, &rendering);
+        begin_cleared_pass(device, cmd, target);
         device.cmd_set_viewport(cmd, 0, &[viewport]);
         device.cmd_set_scissor(cmd, 0, &[area]);
         for (style, draws) in scene.passes {
@@ -184,6 +158,50 @@ pub(crate) unsafe fn record_scene(
     extra(cmd);
     // SAFETY: the pass begun above is still open (`extra`'s contract).
     unsafe { device.cmd_end_rendering(cmd) };
+}
+
+/// Begins the rendering pass of a frame on `target`: colour cleared to [`CLEAR_COLOR`] and
+/// stored, depth cleared to 0 (the reversed-depth far plane) and not stored.
+///
+/// # Safety
+///
+/// `cmd` records outside a pass; the views are live, of images in the attachment layouts,
+/// of `target.extent`. The caller ends the pass.
+pub(crate) unsafe fn begin_cleared_pass(
+    device: &ash::Device,
+    cmd: vk::CommandBuffer,
+    target: &AttachmentTarget,
+) {
+    let clear = CLEAR_COLOR.map(|c| f32::from(c) / 255.0);
+    let color_attachments = [vk::RenderingAttachmentInfo::default()
+        .image_view(target.color_view)
+        .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+        .load_op(vk::AttachmentLoadOp::CLEAR)
+        .store_op(vk::AttachmentStoreOp::STORE)
+        .clear_value(vk::ClearValue {
+            color: vk::ClearColorValue { float32: clear },
+        })];
+    let depth_attachment = vk::RenderingAttachmentInfo::default()
+        .image_view(target.depth_view)
+        .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
+        .load_op(vk::AttachmentLoadOp::CLEAR)
+        .store_op(vk::AttachmentStoreOp::DONT_CARE)
+        .clear_value(vk::ClearValue {
+            depth_stencil: vk::ClearDepthStencilValue {
+                depth: 0.0,
+                stencil: 0,
+            },
+        });
+    let rendering = vk::RenderingInfo::default()
+        .render_area(vk::Rect2D {
+            offset: vk::Offset2D::default(),
+            extent: target.extent,
+        })
+        .layer_count(1)
+        .color_attachments(&color_attachments)
+        .depth_attachment(&depth_attachment);
+    // SAFETY: this function's contract.
+    unsafe { device.cmd_begin_rendering(cmd, &rendering) };
 }
 
 /// Barriers that put a colour image and a depth image (both single-level 2D) into the

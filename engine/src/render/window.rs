@@ -57,10 +57,10 @@ use super::error::{RenderError, VkResultExt};
 use super::frames::FramesInFlight;
 use super::guard::Owned;
 use super::image::Image;
-use super::offscreen::{OffscreenRenderer, CLEAR_COLOR};
+use super::offscreen::OffscreenRenderer;
 use super::pipeline::DEPTH_FORMAT;
 use super::resource::{copy_to_host_barrier, image_barrier, whole, whole_color_copy, HostBuffer};
-use super::scene::{to_attachment_barriers, AttachmentTarget, FrameTarget};
+use super::scene::{begin_cleared_pass, to_attachment_barriers, AttachmentTarget, FrameTarget};
 use super::surface::{PresentTarget, Surface};
 use super::swapchain::{choose_format, Acquired, PresentMode, Swapchain};
 use crate::database::WorldDb;
@@ -648,7 +648,7 @@ fn read_capture(
     })
 }
 
-/// Records the scene pass of a frame without a world: the clear (colour [`CLEAR_COLOR`],
+/// Records the scene pass of a frame without a world: the clear (colour `CLEAR_COLOR`,
 /// depth 0, the reversed-depth far plane) and `extra` (egui) inside it.
 ///
 /// # Safety
@@ -661,37 +661,8 @@ unsafe fn record_clear(
     target: &AttachmentTarget,
     extra: &mut dyn FnMut(vk::CommandBuffer),
 ) {
-    let color = [vk::RenderingAttachmentInfo::default()
-        .image_view(target.color_view)
-        .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
-        .load_op(vk::AttachmentLoadOp::CLEAR)
-        .store_op(vk::AttachmentStoreOp::STORE)
-        .clear_value(vk::ClearValue {
-            color: vk::ClearColorValue {
-                float32: CLEAR_COLOR.map(|c| f32::from(c) / 255.0),
-            },
-        })];
-    let depth = vk::RenderingAttachmentInfo::default()
-        .image_view(target.depth_view)
-        .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
-        .load_op(vk::AttachmentLoadOp::CLEAR)
-        .store_op(vk::AttachmentStoreOp::DONT_CARE)
-        .clear_value(vk::ClearValue {
-            depth_stencil: vk::ClearDepthStencilValue {
-                depth: 0.0,
-                stencil: 0,
-            },
-        });
-    let rendering = vk::RenderingInfo::default()
-        .render_area(vk::Rect2D {
-            offset: vk::Offset2D::default(),
-            extent: target.extent,
-        })
-        .layer_count(1)
-        .color_attachments(&color)
-        .depth_attachment(&depth);
     // SAFETY: this function's contract.
-    unsafe { device.cmd_begin_rendering(cmd, &rendering) };
+    unsafe { begin_cleared_pass(device, cmd, target) };
     extra(cmd);
     // SAFETY: the pass begun above is still open (`extra`'s contract).
     unsafe { device.cmd_end_rendering(cmd) };
