@@ -20,11 +20,7 @@ impl SessionError {
     /// An error in `file` at `line`, `column` (both at least 1; the message is kept on one line).
     #[must_use]
     pub fn in_file(file: &str, line: u32, column: u32, message: impl Into<String>) -> Self {
-        let message = message
-            .into()
-            .chars()
-            .map(|c| if c == '\n' || c == '\r' { ' ' } else { c })
-            .collect();
+        let message = walkedit_engine::scene::error::one_line(message);
         Self {
             file: file.to_string(),
             line: line.max(1),

@@ -213,24 +213,27 @@ fn upload<'c>(
     vertex_data: &[f32],
     index_data: &[u32],
 ) -> Result<(HostBuffer<'c>, HostBuffer<'c>), RenderError> {
-    let vertex_bytes: Vec<u8> = vertex_data.iter().flat_map(|f| f.to_le_bytes()).collect();
-    let index_bytes: Vec<u8> = index_data.iter().flat_map(|i| i.to_le_bytes()).collect();
-    let mut vertices = HostBuffer::new(
-        ctx,
-        vertex_bytes.len() as u64,
+    let filled = |bytes: Vec<u8>, usage, name| -> Result<HostBuffer<'c>, RenderError> {
+        let mut buffer = HostBuffer::new(
+            ctx,
+            bytes.len() as u64,
+            usage,
+            MemoryLocation::CpuToGpu,
+            name,
+        )?;
+        buffer.write(&bytes)?;
+        Ok(buffer)
+    };
+    let vertices = filled(
+        vertex_data.iter().flat_map(|f| f.to_le_bytes()).collect(),
         vk::BufferUsageFlags::VERTEX_BUFFER,
-        MemoryLocation::CpuToGpu,
         "the vertex buffer",
     )?;
-    vertices.write(&vertex_bytes)?;
-    let mut indices = HostBuffer::new(
-        ctx,
-        index_bytes.len() as u64,
+    let indices = filled(
+        index_data.iter().flat_map(|i| i.to_le_bytes()).collect(),
         vk::BufferUsageFlags::INDEX_BUFFER,
-        MemoryLocation::CpuToGpu,
         "the index buffer",
     )?;
-    indices.write(&index_bytes)?;
     Ok((vertices, indices))
 }
 

@@ -34,12 +34,7 @@ impl SceneError {
     /// An error in the file shown as `file` at `line`, `column`.
     #[must_use]
     pub fn in_file(file: &str, line: u32, column: u32, message: impl Into<String>) -> Self {
-        // Keep the Display on one line whatever an OS error message or a token holds.
-        let message: String = message
-            .into()
-            .chars()
-            .map(|c| if c == '\n' || c == '\r' { ' ' } else { c })
-            .collect();
+        let message = one_line(message);
         Self {
             file: file.to_string(),
             line: line.max(1),
@@ -47,6 +42,17 @@ impl SceneError {
             message,
         }
     }
+}
+
+/// `message` with line breaks turned into spaces, so an error's Display stays on one line
+/// whatever an OS error message or a quoted token holds.
+#[must_use]
+pub fn one_line(message: impl Into<String>) -> String {
+    message
+        .into()
+        .chars()
+        .map(|c| if c == '\n' || c == '\r' { ' ' } else { c })
+        .collect()
 }
 
 /// Source text as shown inside a message: at most 40 characters, control characters escaped.
