@@ -1,1 +1,12 @@
-//! walkedit-systems: the per-frame systems of WalkEdit.
+//! walkedit-systems: the editing model of WalkEdit and the association plug-in API.
+//!
+//! [`association`] is the framework of object associations (thesis §3.2, DESIGN §5): the
+//! relocation and association traits, the association data packet, the probe, scratch
+//! storage, the registry and the manipulation that runs a drag. [`relocations`] and
+//! [`associations`] hold the built-in procedures. A plug-in crate depends on this crate alone,
+//! implements [`association::Relocation`] or [`association::Association`], and registers
+//! them through [`association::Plugin`].
+
+pub mod association;
+pub mod associations;
+pub mod relocations;

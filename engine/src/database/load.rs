@@ -83,6 +83,25 @@ pub fn load_generated(
     Ok((db, report))
 }
 
+/// Loads a scene held in memory as if it were the file `path` (a scene without `include`s or
+/// OBJ meshes: primitives and plans only) — for tests and tools that write scenes on the fly.
+pub fn load_text(path: &Path, text: &str) -> Result<WorldDb, LoadError> {
+    let mut report = LoadReport::default();
+    let target = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
+    let target = scene::load::normalize(&target);
+    let scene = scene::load_scene_with(path, &mut |p| {
+        if p == target {
+            Ok(text.to_owned())
+        } else {
+            Err(std::io::Error::new(
+                std::io::ErrorKind::NotFound,
+                "only the scene text itself is in memory",
+            ))
+        }
+    })?;
+    load_scene(scene, None, &mut crate::progress::Silent, &mut report)
+}
+
 /// Builds the database of an already parsed scene; `meshes` supplies in-memory class meshes.
 pub fn load_scene(
     scene: Scene,

@@ -13,7 +13,7 @@ use glam::Affine3A;
 
 pub use class::{build_classes, Class, MeshOverride};
 pub use error::LoadError;
-pub use load::{load_generated, load_path, load_scene, LoadReport, EMBEDDED_ROOT};
+pub use load::{load_generated, load_path, load_scene, load_text, LoadReport, EMBEDDED_ROOT};
 
 use crate::building::{CellGraph, CellId, Platform, Structure};
 use crate::geom::Aabb;

@@ -1,0 +1,183 @@
+//! [`Manipulation`]: one drag from grab to release (DESIGN §3 steps 5–7, thesis §3.2.2–3.2.6).
+//!
+//! At grab time the manipulation records the pose of the focal object, its selection point and
+//! the grab pose of every object of its group. Every frame [`Manipulation::step`] builds a
+//! fresh [`Adp`] at the grab pose, lets the focal object's relocation move it where the
+//! pointer says, runs the association chain in order — each procedure receives the cumulative
+//! motion and the links found so far — and keeps the result as the frame's motion and pending
+//! links. The group's poses are always `motion * grab pose`, so the same pointer always gives
+//! the same poses (no hysteresis); nothing is re-associated until [`Manipulation::release`].
+
+use glam::{Affine3A, Vec3};
+use walkedit_engine::database::WorldDb;
+
+use super::{Adp, Behavior, DragMode, Links, PointerDrag, Probe, Registry, Scratch};
+
+/// One manipulation of the focal object and its group.
+#[derive(Debug)]
+pub struct Manipulation {
+    focal: usize,
+    mode: DragMode,
+    point: Vec3,
+    group: Vec<usize>,
+    grab_poses: Vec<Affine3A>,
+    behavior: Behavior,
+    relocation_scratch: Scratch,
+    association_scratch: Vec<Scratch>,
+    motion: Affine3A,
+    links: Links,
+}
+
+impl Manipulation {
+    /// A manipulation of `focal`, grasped at `point`, moving `group` (ascending; it must hold
+    /// `focal`) under `behavior`.
+    #[must_use]
+    pub fn begin(
+        db: &WorldDb,
+        focal: usize,
+        point: Vec3,
+        group: Vec<usize>,
+        behavior: Behavior,
+        mode: DragMode,
+    ) -> Self {
+        debug_assert!(
+            group.binary_search(&focal).is_ok(),
+            "the group holds the focal object"
+        );
+        let grab_poses = group.iter().map(|&o| db.instances[o].placement).collect();
+        let association_scratch = behavior
+            .associations
+            .iter()
+            .map(|_| Scratch::default())
+            .collect();
+        Self {
+            focal,
+            mode,
+            point,
+            group,
+            grab_poses,
+            behavior,
+            relocation_scratch: Scratch::default(),
+            association_scratch,
+            motion: Affine3A::IDENTITY,
+            links: Links::none(),
+        }
+    }
+
+    /// The focal object.
+    #[must_use]
+    pub fn focal(&self) -> usize {
+        self.focal
+    }
+
+    /// Translate or rotate.
+    #[must_use]
+    pub fn mode(&self) -> DragMode {
+        self.mode
+    }
+
+    /// The selection point at grab time.
+    #[must_use]
+    pub fn point(&self) -> Vec3 {
+        self.point
+    }
+
+    /// The moving group, ascending (holds the focal object).
+    #[must_use]
+    pub fn group(&self) -> &[usize] {
+        &self.group
+    }
+
+    /// The behaviour the manipulation runs.
+    #[must_use]
+    pub fn behavior(&self) -> &Behavior {
+        &self.behavior
+    }
+
+    /// The latest frame's motion (identity before the first step).
+    #[must_use]
+    pub fn motion(&self) -> Affine3A {
+        self.motion
+    }
+
+    /// The links the latest frame's chain found for the focal object.
+    #[must_use]
+    pub fn links(&self) -> &Links {
+        &self.links
+    }
+
+    /// Each group member with its pose under the latest motion.
+    pub fn poses(&self) -> impl Iterator<Item = (usize, Affine3A)> + '_ {
+        self.group
+            .iter()
+            .zip(&self.grab_poses)
+            .map(|(&o, &grab)| (o, self.motion * grab))
+    }
+
+    /// Each group member with its grab pose.
+    pub fn grab_poses(&self) -> impl Iterator<Item = (usize, Affine3A)> + '_ {
+        self.group
+            .iter()
+            .copied()
+            .zip(self.grab_poses.iter().copied())
+    }
+
+    /// The packet at the focal object's grab pose.
+    #[must_use]
+    pub fn grab_adp(&self, db: &WorldDb) -> Adp {
+        let instance = &db.instances[self.focal];
+        let placement = self.grab_poses[self.group.binary_search(&self.focal).unwrap_or(0)];
+        Adp::new(
+            self.focal,
+            placement,
+            db.classes[instance.class].bounds,
+            self.point,
+            instance.cells.clone(),
+        )
+    }
+
+    /// One drag frame: relocation from the grab pose by `pointer`, then the chain; returns the
+    /// motion (also kept, with the links).
+    pub fn step(&mut self, db: &WorldDb, registry: &Registry, pointer: &PointerDrag) -> Affine3A {
+        let mut adp = self.grab_adp(db);
+        let probe = Probe::new(db, pointer.eye, &self.group);
+        if let Some(relocation) = registry.relocation(&self.behavior.relocation) {
+            relocation.relocate(pointer, &mut adp, &probe, &mut self.relocation_scratch);
+        }
+        self.links = run_chain(
+            registry,
+            &self.behavior.associations,
+            &mut adp,
+            &probe,
+            &mut self.association_scratch,
+        );
+        self.motion = adp.motion();
+        self.motion
+    }
+
+    /// Ends the manipulation: the final poses of the group and the focal object's new links.
+    #[must_use]
+    pub fn release(self) -> (Vec<(usize, Affine3A)>, Links) {
+        let poses = self.poses().collect();
+        (poses, self.links)
+    }
+}
+
+/// Runs the associations `chain` in order on `adp`, each with its own scratch (grown to fit),
+/// and returns the links they found, merged in chain order. Unregistered names are skipped.
+pub fn run_chain(
+    registry: &Registry,
+    chain: &[String],
+    adp: &mut Adp,
+    probe: &Probe,
+    scratch: &mut Vec<Scratch>,
+) -> Links {
+    scratch.resize_with(chain.len().max(scratch.len()), Scratch::default);
+    let mut links = Links::none();
+    for (name, scratch) in chain.iter().zip(scratch.iter_mut()) {
+        if let Some(association) = registry.association(name) {
+            links.merge(association.associate(adp, probe, scratch));
+        }
+    }
+    links
+}
