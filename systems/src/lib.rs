@@ -9,4 +9,5 @@
 
 pub mod association;
 pub mod associations;
+pub mod placement;
 pub mod relocations;
