@@ -3,6 +3,8 @@
 //! here fails at load, before any frame runs.
 //!
 //! Options are set with `option.<name>=<value>`, for the names and values of [`OPTIONS`].
+//! Commands with an argument ([`EDIT_COMMANDS`]) move the selection by numbers or change its
+//! behaviour.
 
 /// A command: its stable name, the shortcut users expect (if any) and what it does.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -122,6 +124,34 @@ pub const COMMANDS: &[CommandInfo] = &[
     ),
 ];
 
+/// The commands that take an argument after `=`: their form and what they do.
+pub const EDIT_COMMANDS: &[(&str, &str)] = &[
+    (
+        "selection.offset=<dx>,<dy>,<dz>",
+        "move the selection and its group by an offset in metres",
+    ),
+    (
+        "selection.rotate=<x|y|z>,<degrees>",
+        "turn the selection and its group about the focal object's centre",
+    ),
+    (
+        "behavior.relocation=<name>",
+        "give the selected objects this relocation procedure",
+    ),
+    (
+        "behavior.add=<name>",
+        "append an association to the selected objects' chains",
+    ),
+    (
+        "behavior.remove=<name>",
+        "take an association out of the selected objects' chains",
+    ),
+    (
+        "behavior.move=<name>,<index>",
+        "move an association to a place in the chain",
+    ),
+];
+
 /// An option: its name and the values it takes (the first is the default).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct OptionInfo {
@@ -166,6 +196,9 @@ pub fn find(name: &str) -> Option<&'static CommandInfo> {
 pub fn check(name: &str) -> Result<(), String> {
     if find(name).is_some() {
         return Ok(());
+    }
+    if let Some(checked) = crate::app::check_edit_command(name) {
+        return checked.map_err(|e| format!("command {name:?}: {e}"));
     }
     if let Some(setting) = name.strip_prefix("option.") {
         let Some((option, value)) = setting.split_once('=') else {
@@ -215,5 +248,11 @@ mod tests {
             .unwrap_err()
             .contains("<name>=<value>"));
         assert!(check("undoo").unwrap_err().contains("unknown command"));
+        assert!(check("selection.offset=1,0,-0.5").is_ok());
+        assert!(check("selection.offset=1,0").is_err());
+        assert!(check("selection.rotate=z,45").is_ok());
+        assert!(check("selection.rotate=w,45").is_err());
+        assert!(check("behavior.add=on-wall").is_ok());
+        assert!(check("behavior.move=on-wall,one").is_err());
     }
 }

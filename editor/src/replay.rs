@@ -22,7 +22,7 @@ use walkedit_engine::render::{write_png, GpuContext, OffscreenRenderer};
 use crate::app::App;
 use crate::atomic_write::refuse_input;
 use crate::session::hashes::{self, FrameHash};
-use crate::session::state::{state_hash_of, state_of, AvatarState, StateDoc};
+use crate::session::state::{state_hash_with, state_with, AvatarState, StateDoc};
 use crate::session::Session;
 
 /// What `replay` loads.
@@ -63,18 +63,23 @@ fn avatar_of(app: &App) -> AvatarState {
 /// The state after `app`'s last frame.
 #[must_use]
 pub fn state_now(app: &App) -> StateDoc {
-    state_of(
-        app.db(),
+    let (db, links) = (app.db(), app.links());
+    state_with(
+        db,
         app.frame_number(),
         avatar_of(app),
         &app.selection().objects,
+        &|object| links.names(db, object),
     )
 }
 
 /// The hash of [`state_now`] without building the document (after every frame).
 #[must_use]
 pub fn state_hash_now(app: &App) -> u64 {
-    state_hash_of(app.db(), avatar_of(app), &app.selection().objects)
+    let (db, links) = (app.db(), app.links());
+    state_hash_with(db, avatar_of(app), &app.selection().objects, &|object| {
+        links.names(db, object)
+    })
 }
 
 /// Runs the replay: exit 0 on success, 2 on bad input (session, scene, output paths), 1 when
@@ -119,7 +124,10 @@ pub fn run(replay: &Replay) -> ExitCode {
         Some(Err(e)) => return fail(1, &e),
     };
     let (width, height) = session.viewport;
-    let mut app = App::new(db, session.viewport, session.camera);
+    let mut app = match App::builder(db, session.viewport, session.camera).build() {
+        Ok(app) => app,
+        Err(e) => return fail(2, &e),
+    };
     let mut renderer = match &ctx {
         None => None,
         Some(ctx) => match OffscreenRenderer::new(ctx, app.db()) {

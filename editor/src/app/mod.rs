@@ -22,7 +22,10 @@
 
 mod avatar;
 mod camera;
+mod drag;
+mod edit_log;
 mod input_frame;
+mod links;
 mod options;
 mod packet;
 mod pick;
@@ -35,12 +38,19 @@ use walkedit_ecs::{Schedule, StateHasher, World};
 use walkedit_engine::database::WorldDb;
 use walkedit_engine::render::{Camera, FrameInput};
 use walkedit_engine::visibility::{Visibility, VisibilityStats, VisibleSet};
+use walkedit_systems::association::{Behaviors, Plugin, Registry, RegistryError};
 
 pub use avatar::{camera_of, clamped, Avatar, Viewport, MAX_PITCH_DEG};
 pub use camera::{apply_move, camera_system, walk_motion, walk_step, WALK_RADIUS};
+pub use drag::{
+    associate_system, check_edit_command, drag_system, relocate_system, sync_spatial_system, Drag,
+    Notice,
+};
+pub use edit_log::{Chunk, EditLog, ObjectEdit};
 pub use input_frame::{
     fold_events, input_system, key_walk, Click, InputFrame, ModeChange, Move, KEY_WALK_SPEED,
 };
+pub use links::LinkTable;
 pub use options::{apply_option_command, SelectBy, Settings, ViewOptions};
 pub use packet::{fill_packet, render_system, FramePacket};
 pub use pick::{pick, pick_at, pick_system, Picked};
@@ -61,15 +71,82 @@ pub struct App {
     frame: u64,
 }
 
+/// Builds an [`App`]: the database, the view, and the procedures plug-ins add.
+pub struct AppBuilder {
+    db: WorldDb,
+    viewport: (u32, u32),
+    camera: CameraPose,
+    registry: Registry,
+}
+
+impl AppBuilder {
+    /// Registers a plug-in's procedures.
+    pub fn plugin(mut self, plugin: &dyn Plugin) -> Result<Self, RegistryError> {
+        self.registry.add_plugin(plugin)?;
+        Ok(self)
+    }
+
+    /// The registry so far (the built-ins and the plug-ins added).
+    #[must_use]
+    pub fn registry(&self) -> &Registry {
+        &self.registry
+    }
+
+    /// The app; a `behave` line naming an unregistered procedure is an error naming its file,
+    /// line and column.
+    pub fn build(self) -> Result<App, String> {
+        let behaviors = Behaviors::from_db(&self.db, &self.registry)?;
+        Ok(App::assemble(
+            self.db,
+            self.viewport,
+            self.camera,
+            self.registry,
+            behaviors,
+        ))
+    }
+}
+
 impl App {
-    /// The editor on `db`, drawing `viewport` (width, height) pixels, the avatar at `camera`.
+    /// A builder for the editor on `db`, drawing `viewport` (width, height) pixels, the avatar
+    /// at `camera`, with the built-in procedures.
+    #[must_use]
+    pub fn builder(db: WorldDb, viewport: (u32, u32), camera: CameraPose) -> AppBuilder {
+        AppBuilder {
+            db,
+            viewport,
+            camera,
+            registry: Registry::with_builtins(),
+        }
+    }
+
+    /// The editor on `db` with the built-in procedures. A `behave` line naming an unknown
+    /// procedure gets the default behaviour; use [`App::builder`] to have it refused instead.
     #[must_use]
     pub fn new(db: WorldDb, viewport: (u32, u32), camera: CameraPose) -> Self {
+        let registry = Registry::with_builtins();
+        let behaviors = Behaviors::from_db(&db, &registry)
+            .unwrap_or_else(|_| Behaviors(vec![Default::default(); db.instances.len()]));
+        Self::assemble(db, viewport, camera, registry, behaviors)
+    }
+
+    fn assemble(
+        db: WorldDb,
+        viewport: (u32, u32),
+        camera: CameraPose,
+        registry: Registry,
+        behaviors: Behaviors,
+    ) -> Self {
         let mut world = World::new();
         let viewport = Viewport::new(viewport.0, viewport.1);
         let avatar = Avatar::new(camera);
+        world.insert_resource(LinkTable::new(db.instances.len()));
         world.insert_resource(Visibility::new(&db));
         world.insert_resource(db);
+        world.insert_resource(registry);
+        world.insert_resource(behaviors);
+        world.insert_resource(Drag::default());
+        world.insert_resource(EditLog::default());
+        world.insert_resource(Notice::default());
         world.insert_resource(viewport);
         world.insert_resource(avatar);
         world.insert_resource(InputFrame::default());
@@ -87,6 +164,10 @@ impl App {
         world.hash_resource::<Hover>();
         world.hash_resource::<ViewOptions>();
         world.hash_resource::<Settings>();
+        world.hash_resource::<LinkTable>();
+        world.hash_resource::<Drag>();
+        world.hash_resource::<EditLog>();
+        world.hash_resource::<Notice>();
         Self {
             world,
             schedule: frame_schedule(),
@@ -207,6 +288,42 @@ impl App {
     #[must_use]
     pub fn settings(&self) -> &Settings {
         self.world.resource::<Settings>()
+    }
+
+    /// Every object's links.
+    #[must_use]
+    pub fn links(&self) -> &LinkTable {
+        self.world.resource::<LinkTable>()
+    }
+
+    /// Every object's behaviour.
+    #[must_use]
+    pub fn behaviors(&self) -> &Behaviors {
+        self.world.resource::<Behaviors>()
+    }
+
+    /// The procedures registered.
+    #[must_use]
+    pub fn registry(&self) -> &Registry {
+        self.world.resource::<Registry>()
+    }
+
+    /// The manipulation state.
+    #[must_use]
+    pub fn drag(&self) -> &Drag {
+        self.world.resource::<Drag>()
+    }
+
+    /// The undo log.
+    #[must_use]
+    pub fn edit_log(&self) -> &EditLog {
+        self.world.resource::<EditLog>()
+    }
+
+    /// What the last gesture could not do, if anything.
+    #[must_use]
+    pub fn notice(&self) -> Option<&str> {
+        self.world.resource::<Notice>().0.as_deref()
     }
 
     /// This frame's input.

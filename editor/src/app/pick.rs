@@ -7,8 +7,9 @@
 //! (from outside: a box around the eye is not entered) in front of the first structure hit.
 //!
 //! In a frame, the commands come first (in order), then the left-button presses (in order),
-//! each at the pointer where it happened: shift-click selects the object alone, makes it focal
-//! and puts the selection point where it was hit; on nothing (or on structure) it clears the
+//! each at the pointer where it happened: shift-click (left or middle button) selects the object
+//! alone, makes it focal and puts the selection point where it was hit (the `drag` system then
+//! starts moving it while the button is held); on nothing (or on structure) it clears the
 //! selection. Alt-click toggles the object (the last clicked is focal); on nothing it does
 //! nothing. Shift wins when both are held. Last, the hover is picked at the final pointer.
 
@@ -102,8 +103,13 @@ pub fn pick_system(world: &mut World) {
     let db = world.resource::<WorldDb>();
     let avatar = *world.resource::<Avatar>();
     let viewport = *world.resource::<Viewport>();
-    for click in frame.pressed.iter().filter(|c| c.button == Button::Left) {
-        if !click.mods.shift && !click.mods.alt {
+    for click in &frame.pressed {
+        let selects = match click.button {
+            Button::Left => click.mods.shift || click.mods.alt,
+            Button::Middle => click.mods.shift,
+            Button::Right => false,
+        };
+        if !selects {
             continue;
         }
         let picked = pick_at(db, &avatar, viewport, click.pointer, view.select_by);

@@ -1,18 +1,24 @@
 //! The editor's frame schedule (DESIGN §3): the systems in their fixed order, each declaring
 //! what it reads and writes.
 //!
-//! Built now: 1 `input`, 2 `camera`, 4 `pick`, 11 `visibility`, 12 `render`. The slots of the
-//! systems still to come stay where DESIGN §3 puts them: `avatar_gravity` after `camera`;
-//! `drag`, `relocate`, `associate`, `collide`, `group` and `sync_spatial` (in that order)
-//! between `pick` and `visibility`.
+//! Built now: 1 `input`, 2 `camera`, 4 `pick`, 5 `drag`, 6 `relocate`, 7 `associate`,
+//! 10 `sync_spatial`, 11 `visibility`, 12 `render`. The slots of the systems still to come stay
+//! where DESIGN §3 puts them: `avatar_gravity` after `camera`; `collide` and `group` between
+//! `associate` and `sync_spatial`.
 
 use walkedit_ecs::{Schedule, System};
 use walkedit_engine::database::WorldDb;
 use walkedit_engine::visibility::{Visibility, VisibilityStats, VisibleSet};
+use walkedit_systems::association::{Behaviors, Registry};
 
 use super::avatar::{Avatar, Viewport};
 use super::camera::camera_system;
+use super::drag::{
+    associate_system, drag_system, relocate_system, sync_spatial_system, Drag, Notice,
+};
+use super::edit_log::EditLog;
 use super::input_frame::{input_system, InputFrame};
+use super::links::LinkTable;
 use super::options::{Settings, ViewOptions};
 use super::packet::{render_system, FramePacket};
 use super::pick::pick_system;
@@ -47,6 +53,41 @@ pub fn frame_schedule() -> Schedule {
                 .writes_resource::<Hover>()
                 .writes_resource::<ViewOptions>()
                 .writes_resource::<Settings>(),
+        )
+        .with(
+            System::new("drag", drag_system)
+                .reads_resource::<InputFrame>()
+                .reads_resource::<WorldDb>()
+                .reads_resource::<Registry>()
+                .reads_resource::<Avatar>()
+                .reads_resource::<Viewport>()
+                .reads_resource::<ViewOptions>()
+                .reads_resource::<Settings>()
+                .writes_resource::<Drag>()
+                .writes_resource::<Selection>()
+                .writes_resource::<LinkTable>()
+                .writes_resource::<EditLog>()
+                .writes_resource::<Behaviors>()
+                .writes_resource::<Notice>(),
+        )
+        .with(
+            System::new("relocate", relocate_system)
+                .reads_resource::<WorldDb>()
+                .reads_resource::<Registry>()
+                .writes_resource::<Drag>(),
+        )
+        .with(
+            System::new("associate", associate_system)
+                .reads_resource::<WorldDb>()
+                .reads_resource::<Registry>()
+                .writes_resource::<Drag>()
+                .writes_resource::<Selection>(),
+        )
+        .with(
+            System::new("sync_spatial", sync_spatial_system)
+                .writes_resource::<Drag>()
+                .writes_resource::<WorldDb>()
+                .writes_resource::<Visibility>(),
         )
         .with(
             System::new("visibility", visibility_system)

@@ -60,6 +60,27 @@ impl Selection {
         }
     }
 
+    /// Makes `object` (already selected) the focal object, grasped at `point`.
+    pub fn focus(&mut self, object: usize, point: Vec3) {
+        if self.contains(object) {
+            self.focal = Some(object);
+            self.regrasp(point);
+        }
+    }
+
+    /// Moves the selection point of the focal object to `point` (it moved with the object).
+    pub fn regrasp(&mut self, point: Vec3) {
+        let Some(focal) = self.focal else {
+            return;
+        };
+        self.point = Some(point);
+        if let Some(at) = self.objects.iter().position(|&o| o == focal) {
+            if let Some(g) = self.grasps.get_mut(at) {
+                *g = point;
+            }
+        }
+    }
+
     /// Drops every object index not below `count` (objects that do not exist).
     pub fn retain_existing(&mut self, count: usize) {
         if self.objects.iter().all(|&o| o < count) && self.focal.is_none_or(|f| f < count) {

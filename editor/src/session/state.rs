@@ -5,8 +5,8 @@
 //! decomposition of each placement (`Affine3A::to_scale_rotation_translation`); the rotation
 //! quaternion is written with `w ≥ 0` (q and −q are the same rotation), and the scale is one
 //! number when its three factors agree to 1e-5 relative, else `[sx, sy, sz]` (a mirror gives a
-//! negative factor). `rests_on` and `stowed` are filled by the app once links and the
-//! knapsack exist; [`state_of`] leaves them empty and false.
+//! negative factor). `rests_on` comes from the app's links ([`state_with`]; [`state_of`] leaves
+//! it empty); `stowed` is filled once the knapsack exists.
 //!
 //! The `hash` is FNV-1a 64 over a byte stream of everything in the document except `frame` and
 //! `hash` themselves (see [`StateHasher`] and `docs/session-format.md`), so equal states hash
@@ -135,14 +135,28 @@ fn class_name<'a>(db: &'a WorldDb, instance: &walkedit_engine::database::Instanc
 /// replay computes after every frame.
 #[must_use]
 pub fn state_hash_of(db: &WorldDb, avatar: AvatarState, selection: &[usize]) -> u64 {
+    state_hash_with(db, avatar, selection, &|_| Vec::new())
+}
+
+/// The names each object rests on, by object index (what the app's links say).
+pub type RestsOn<'a> = &'a dyn Fn(usize) -> Vec<&'a str>;
+
+/// [`state_hash_of`] with each object's `rests_on` from `rests_on`.
+#[must_use]
+pub fn state_hash_with(
+    db: &WorldDb,
+    avatar: AvatarState,
+    selection: &[usize],
+    rests_on: RestsOn<'_>,
+) -> u64 {
     let mut h = StateHasher::new(db.instances.len());
-    for instance in &db.instances {
+    for (index, instance) in db.instances.iter().enumerate() {
         let (position, rotation, scale) = pose_of(&instance.placement);
         h.object_parts(
             &instance.name,
             class_name(db, instance),
             (position, rotation, scale),
-            &[] as &[String],
+            &rests_on(index),
             false,
         );
     }
@@ -159,10 +173,27 @@ pub fn state_hash_of(db: &WorldDb, avatar: AvatarState, selection: &[usize]) -> 
 /// (indices into `db.instances`; indices past the end are skipped). The hash is computed.
 #[must_use]
 pub fn state_of(db: &WorldDb, frame: u64, avatar: AvatarState, selection: &[usize]) -> StateDoc {
+    state_with(db, frame, avatar, selection, &|_| Vec::new())
+}
+
+/// [`state_of`] with each object's `rests_on` from `rests_on`.
+#[must_use]
+pub fn state_with(
+    db: &WorldDb,
+    frame: u64,
+    avatar: AvatarState,
+    selection: &[usize],
+    rests_on: RestsOn<'_>,
+) -> StateDoc {
     let objects = db
         .instances
         .iter()
-        .map(|i| ObjectState::from_placement(&i.name, class_name(db, i), &i.placement))
+        .enumerate()
+        .map(|(index, i)| {
+            let mut object = ObjectState::from_placement(&i.name, class_name(db, i), &i.placement);
+            object.rests_on = rests_on(index).into_iter().map(str::to_owned).collect();
+            object
+        })
         .collect();
     let selection = selection
         .iter()

@@ -136,14 +136,34 @@ impl Manipulation {
         )
     }
 
-    /// One drag frame: relocation from the grab pose by `pointer`, then the chain; returns the
-    /// motion (also kept, with the links).
+    /// One drag frame: [`relocate`](Self::relocate) then [`associate`](Self::associate);
+    /// returns the motion (also kept, with the links).
     pub fn step(&mut self, db: &WorldDb, registry: &Registry, pointer: &PointerDrag) -> Affine3A {
+        let adp = self.relocate(db, registry, pointer);
+        self.associate(db, registry, adp, pointer.eye)
+    }
+
+    /// The relocation phase: a packet at the grab pose moved where `pointer` puts it on the
+    /// focal object's relocation manifold (unchanged if the relocation is not registered).
+    pub fn relocate(&mut self, db: &WorldDb, registry: &Registry, pointer: &PointerDrag) -> Adp {
         let mut adp = self.grab_adp(db);
         let probe = Probe::new(db, pointer.eye, &self.group);
         if let Some(relocation) = registry.relocation(&self.behavior.relocation) {
             relocation.relocate(pointer, &mut adp, &probe, &mut self.relocation_scratch);
         }
+        adp
+    }
+
+    /// The association phase: the chain run in order on the relocated `adp`, seen from `eye`;
+    /// keeps and returns the final motion, keeps the links.
+    pub fn associate(
+        &mut self,
+        db: &WorldDb,
+        registry: &Registry,
+        mut adp: Adp,
+        eye: Vec3,
+    ) -> Affine3A {
+        let probe = Probe::new(db, eye, &self.group);
         self.links = run_chain(
             registry,
             &self.behavior.associations,

@@ -1,0 +1,573 @@
+//! The manipulation systems (DESIGN §3 steps 5–7 and 10; thesis §2.3.1, §3.2.2–3.2.6):
+//! `drag`, `relocate`, `associate` and `sync_spatial`.
+//!
+//! # Gestures
+//! - **Drag**: a left (translate) or middle (rotate) press with shift or ctrl on a *selected*
+//!   object starts a manipulation of it (now the focal object, grasped where the press hit it)
+//!   and its group (the selection plus, with grouping on, what rests on it). Shift-press on an
+//!   unselected object selects it first (the `pick` system runs before), so shift-press-drag
+//!   is "select and move" in one gesture; ctrl-press grabs an object of a larger selection
+//!   without changing it. While the button is held, `relocate` moves a fresh ADP from the grab
+//!   pose along the focal object's relocation manifold and `associate` runs its chain; the
+//!   group takes `motion × grab pose`. Nothing is re-associated before the release, so moving
+//!   the pointer back restores the grab pose exactly. The release takes the final pointer,
+//!   commits the poses and the focal object's new links and closes one undo chunk.
+//! - **Warp**: a ctrl+left click on anything but the selection moves the focal object and its
+//!   group so the focal object's bounds rest against the surface under the cursor (centred
+//!   on the point hit, out along its normal), then runs the focal object's chain from there
+//!   with the bounds centre as the selection point (thesis §3.2.6: select, warp, fine-tune).
+//! - **Commands**: `undo`, `redo`; `selection.offset=<dx>,<dy>,<dz>` (metres) and
+//!   `selection.rotate=<x|y|z>,<degrees>` (about the focal object's bounds centre) move the
+//!   group exactly, without associations; `behavior.relocation|add|remove|move=…` change the
+//!   behaviour of every selected object ([`BehaviorEdit`]). Whatever cannot be done (undo
+//!   while dragging, an unknown procedure, nothing under the cursor) is said in the
+//!   [`Notice`].
+//!
+//! In a frame the commands come first, then the presses, then the releases (a press and
+//! release in one frame is a click: it begins and ends at once, and moves nothing).
+
+use glam::{Affine3A, Quat, Vec2, Vec3};
+use walkedit_ecs::{StateHash, StateHasher, World};
+use walkedit_engine::database::WorldDb;
+use walkedit_engine::geom::Ray;
+use walkedit_engine::visibility::Visibility;
+use walkedit_systems::association::{
+    run_chain, Adp, BehaviorEdit, Behaviors, DragMode, Links, Manipulation, PointerDrag, Probe,
+    Registry,
+};
+use walkedit_systems::placement::place_objects;
+
+use super::avatar::{Avatar, Viewport};
+use super::edit_log::{Chunk, EditLog, ObjectEdit};
+use super::input_frame::{Click, InputFrame};
+use super::links::LinkTable;
+use super::options::{Settings, ViewOptions};
+use super::pick::pick_at;
+use super::projection::pixel_ray;
+use super::selection::Selection;
+use crate::input::Button;
+
+/// What the last gesture or command could not do, for the status line (resource).
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Notice(pub Option<String>);
+
+/// The manipulation in progress and this frame's moves (resource).
+#[derive(Debug, Default)]
+pub struct Drag {
+    active: Option<Active>,
+    pointer: Option<PointerDrag>,
+    adp: Option<Adp>,
+    /// Placements for `sync_spatial` to apply this frame.
+    pub pending: Vec<(usize, Affine3A)>,
+}
+
+#[derive(Debug)]
+struct Active {
+    manipulation: Manipulation,
+    button: Button,
+    grab_pixel: Vec2,
+    grab_ray: Ray,
+    links_before: Links,
+}
+
+impl Drag {
+    /// The manipulation in progress, if any.
+    #[must_use]
+    pub fn manipulation(&self) -> Option<&Manipulation> {
+        self.active.as_ref().map(|a| &a.manipulation)
+    }
+
+    /// Whether a manipulation is in progress.
+    #[must_use]
+    pub fn is_active(&self) -> bool {
+        self.active.is_some()
+    }
+}
+
+impl StateHash for Drag {
+    fn state_hash(&self, hasher: &mut StateHasher) {
+        match &self.active {
+            None => hasher.add(&0u8),
+            Some(a) => {
+                let m = &a.manipulation;
+                hasher.add(&1u8);
+                hasher.add(&m.focal());
+                hasher.add(m.group());
+                hasher.add(&m.point().to_array());
+                hasher.add(&m.motion().to_cols_array());
+                hasher.add(&a.grab_pixel.to_array());
+            }
+        }
+    }
+}
+
+impl StateHash for Notice {
+    fn state_hash(&self, hasher: &mut StateHasher) {
+        hasher.add(&self.0);
+    }
+}
+
+/// The pointer of a drag frame at `pixel`.
+fn pointer_drag(
+    active: &Active,
+    avatar: &Avatar,
+    viewport: Viewport,
+    pixel: [f32; 2],
+) -> Option<PointerDrag> {
+    let camera = avatar.camera();
+    let ray = pixel_ray(&camera, viewport, pixel)?;
+    Some(PointerDrag {
+        pixel: Vec2::from(pixel),
+        grab_pixel: active.grab_pixel,
+        viewport: Vec2::new(viewport.width as f32, viewport.height as f32),
+        eye: camera.eye,
+        forward: camera.forward(),
+        ray,
+        grab_ray: active.grab_ray,
+        mode: active.manipulation.mode(),
+        selection_point: active.manipulation.point(),
+    })
+}
+
+/// The chunk of moving `group` from where it is by `motion`, the focal object's links
+/// becoming `focal_links`.
+fn moved_chunk(
+    db: &WorldDb,
+    links: &LinkTable,
+    label: &str,
+    group: &[usize],
+    motion: Affine3A,
+    focal: Option<(usize, Links)>,
+) -> Chunk {
+    let edits = group
+        .iter()
+        .map(|&object| {
+            let before = db.instances[object].placement;
+            let links_before = links.of(object).clone();
+            let links_after = match &focal {
+                Some((f, l)) if *f == object => l.clone(),
+                _ => links_before.clone(),
+            };
+            ObjectEdit {
+                object,
+                before,
+                after: motion * before,
+                links_before,
+                links_after,
+            }
+        })
+        .collect();
+    Chunk {
+        label: label.to_owned(),
+        edits,
+    }
+}
+
+/// Everything the drag system changes, taken out of the world for the frame.
+struct Edit<'w> {
+    db: &'w WorldDb,
+    registry: &'w Registry,
+    avatar: Avatar,
+    viewport: Viewport,
+    view: ViewOptions,
+    grouping: bool,
+    scaling: bool,
+    drag: Drag,
+    selection: Selection,
+    links: LinkTable,
+    log: EditLog,
+    behaviors: Behaviors,
+    notice: Notice,
+}
+
+impl Edit<'_> {
+    fn say(&mut self, message: impl Into<String>) {
+        self.notice.0 = Some(message.into());
+    }
+
+    /// Applies a chunk's afters (or befores when `undo`) and records nothing.
+    fn apply_chunk(&mut self, chunk: &Chunk, undo: bool) {
+        for e in &chunk.edits {
+            let (pose, links) = if undo {
+                (e.before, &e.links_before)
+            } else {
+                (e.after, &e.links_after)
+            };
+            self.drag.pending.push((e.object, pose));
+            self.links.set(e.object, links.clone());
+        }
+    }
+
+    /// Applies a new chunk and closes it in the log.
+    fn commit(&mut self, chunk: Chunk) {
+        self.apply_chunk(&chunk, false);
+        self.log.push(chunk);
+    }
+
+    /// Moves the selection point (and the focal object's grasp) with `motion`.
+    fn move_selection_point(&mut self, motion: Affine3A) {
+        if let Some(p) = self.selection.point {
+            self.selection.regrasp(motion.transform_point3(p));
+        }
+    }
+
+    fn command(&mut self, command: &str) {
+        let busy = self.drag.active.is_some();
+        match command {
+            "undo" | "redo" if busy => self.say(format!("{command}: finish the drag first")),
+            "undo" => match self.log.undo().cloned() {
+                Some(chunk) => self.apply_chunk(&chunk, true),
+                None => self.say("nothing to undo"),
+            },
+            "redo" => match self.log.redo().cloned() {
+                Some(chunk) => self.apply_chunk(&chunk, false),
+                None => self.say("nothing to redo"),
+            },
+            _ => {
+                if let Some(edit) = BehaviorEdit::parse(command) {
+                    self.behavior_edit(edit);
+                } else if let Some(arg) = command.strip_prefix("selection.offset=") {
+                    self.numeric(command, parse_offset(arg).map(Affine3A::from_translation));
+                } else if let Some(arg) = command.strip_prefix("selection.rotate=") {
+                    let motion = parse_rotation(arg).and_then(|q| {
+                        let focal = self.selection.focal.ok_or("nothing is selected")?;
+                        let c = self.db.instances[focal].bounds.center();
+                        Ok(Affine3A::from_translation(c)
+                            * Affine3A::from_quat(q)
+                            * Affine3A::from_translation(-c))
+                    });
+                    self.numeric(command, motion);
+                }
+            }
+        }
+    }
+
+    fn behavior_edit(&mut self, edit: Result<BehaviorEdit, String>) {
+        let edit = match edit {
+            Ok(edit) => edit,
+            Err(e) => return self.say(e),
+        };
+        if self.selection.objects.is_empty() {
+            return self.say("behaviour: nothing is selected");
+        }
+        for &object in &self.selection.objects.clone() {
+            let Some(behavior) = self.behaviors.0.get_mut(object) else {
+                continue;
+            };
+            if let Err(e) = edit.apply(behavior, self.registry) {
+                return self.say(e.to_string());
+            }
+        }
+    }
+
+    fn numeric(&mut self, command: &str, motion: Result<Affine3A, String>) {
+        if self.drag.active.is_some() {
+            return self.say(format!("{command}: finish the drag first"));
+        }
+        let motion = match motion {
+            Ok(m) if !self.selection.objects.is_empty() => m,
+            Ok(_) => return self.say(format!("{command}: nothing is selected")),
+            Err(e) => return self.say(format!("{command}: {e}")),
+        };
+        let group = self.links.group_of(&self.selection.objects, self.grouping);
+        let chunk = moved_chunk(self.db, &self.links, command, &group, motion, None);
+        self.commit(chunk);
+        self.move_selection_point(motion);
+    }
+
+    fn press(&mut self, click: &Click) {
+        if self.drag.active.is_some() || !(click.mods.shift || click.mods.ctrl) {
+            return;
+        }
+        let mode = match click.button {
+            Button::Left => DragMode::Translate,
+            Button::Middle => DragMode::Rotate,
+            Button::Right => return,
+        };
+        let Some(pixel) = click.pointer else {
+            return;
+        };
+        let picked = pick_at(
+            self.db,
+            &self.avatar,
+            self.viewport,
+            Some(pixel),
+            self.view.select_by,
+        );
+        match picked {
+            Some(p) if self.selection.contains(p.object) => {
+                self.selection.focus(p.object, p.point);
+                self.begin(p.object, p.point, mode, click.button, pixel);
+            }
+            _ if click.mods.ctrl && click.button == Button::Left => self.warp(pixel),
+            _ => {}
+        }
+    }
+
+    fn begin(
+        &mut self,
+        focal: usize,
+        point: Vec3,
+        mode: DragMode,
+        button: Button,
+        pixel: [f32; 2],
+    ) {
+        let behavior = self.behaviors.of(focal);
+        if behavior.relocation == "scale" && !self.scaling {
+            return self.say("scaling is off: turn it on in the options (option.scaling=on)");
+        }
+        let Some(grab_ray) = pixel_ray(&self.avatar.camera(), self.viewport, pixel) else {
+            return;
+        };
+        let group = self.links.group_of(&self.selection.objects, self.grouping);
+        let manipulation = Manipulation::begin(self.db, focal, point, group, behavior, mode);
+        self.drag.active = Some(Active {
+            manipulation,
+            button,
+            grab_pixel: Vec2::from(pixel),
+            grab_ray,
+            links_before: self.links.of(focal).clone(),
+        });
+    }
+
+    fn release(&mut self, click: &Click) {
+        let Some(active) = self.drag.active.take_if(|a| a.button == click.button) else {
+            return;
+        };
+        let mut active = active;
+        if let Some(pointer) = click
+            .pointer
+            .and_then(|p| pointer_drag(&active, &self.avatar, self.viewport, p))
+        {
+            active.manipulation.step(self.db, self.registry, &pointer);
+        }
+        let focal = active.manipulation.focal();
+        let motion = active.manipulation.motion();
+        let grab_point = active.manipulation.point();
+        let grab: Vec<(usize, Affine3A)> = active.manipulation.grab_poses().collect();
+        let (poses, links) = active.manipulation.release();
+        let edits = grab
+            .iter()
+            .zip(&poses)
+            .map(|(&(object, before), &(_, after))| {
+                let links_before = if object == focal {
+                    active.links_before.clone()
+                } else {
+                    self.links.of(object).clone()
+                };
+                let links_after = if object == focal {
+                    links.clone()
+                } else {
+                    links_before.clone()
+                };
+                ObjectEdit {
+                    object,
+                    before,
+                    after,
+                    links_before,
+                    links_after,
+                }
+            })
+            .collect();
+        self.commit(Chunk {
+            label: "drag".to_owned(),
+            edits,
+        });
+        self.selection.regrasp(motion.transform_point3(grab_point));
+    }
+
+    fn warp(&mut self, pixel: [f32; 2]) {
+        let Some(focal) = self.selection.focal else {
+            return;
+        };
+        let camera = self.avatar.camera();
+        let Some(ray) = pixel_ray(&camera, self.viewport, pixel) else {
+            return;
+        };
+        let group = self.links.group_of(&self.selection.objects, self.grouping);
+        let probe = Probe::new(self.db, camera.eye, &group);
+        let Some(hit) = probe.under_cursor(&ray) else {
+            return self.say("warp: nothing under the cursor");
+        };
+        let instance = &self.db.instances[focal];
+        let bounds = instance.bounds;
+        let size = bounds.size();
+        let n = hit.normal;
+        let out = 0.5 * (n.x.abs() * size.x + n.y.abs() * size.y + n.z.abs() * size.z);
+        let target = hit.point + n * (out + 1e-3);
+        let mut adp = Adp::new(
+            focal,
+            instance.placement,
+            self.db.classes[instance.class].bounds,
+            bounds.center(),
+            instance.cells.clone(),
+        );
+        adp.translate(target - bounds.center());
+        let chain = self.behaviors.of(focal).associations;
+        let links = run_chain(self.registry, &chain, &mut adp, &probe, &mut Vec::new());
+        let motion = adp.motion();
+        let chunk = moved_chunk(
+            self.db,
+            &self.links,
+            "warp",
+            &group,
+            motion,
+            Some((focal, links)),
+        );
+        self.commit(chunk);
+        self.move_selection_point(motion);
+    }
+}
+
+/// `<dx>,<dy>,<dz>` in metres.
+fn parse_offset(arg: &str) -> Result<Vec3, String> {
+    let parts: Vec<&str> = arg.split(',').map(str::trim).collect();
+    let numbers: Result<Vec<f32>, _> = parts.iter().map(|p| p.parse::<f32>()).collect();
+    match numbers {
+        Ok(v) if v.len() == 3 && v.iter().all(|x| x.is_finite()) => Ok(Vec3::new(v[0], v[1], v[2])),
+        _ => Err(format!("{arg:?} is not <dx>,<dy>,<dz> in metres")),
+    }
+}
+
+/// `<x|y|z>,<degrees>`.
+fn parse_rotation(arg: &str) -> Result<Quat, String> {
+    let bad = || format!("{arg:?} is not <x|y|z>,<degrees>");
+    let (axis, degrees) = arg.split_once(',').ok_or_else(bad)?;
+    let degrees: f32 = degrees.trim().parse().map_err(|_| bad())?;
+    if !degrees.is_finite() {
+        return Err(bad());
+    }
+    let axis = match axis.trim() {
+        "x" => Vec3::X,
+        "y" => Vec3::Y,
+        "z" => Vec3::Z,
+        _ => return Err(bad()),
+    };
+    Ok(Quat::from_axis_angle(axis, degrees.to_radians()))
+}
+
+/// Whether a command is one the drag system takes, and its argument is well formed; `None`
+/// when the command is not one of them. Sessions check this at load.
+#[must_use]
+pub fn check_edit_command(command: &str) -> Option<Result<(), String>> {
+    if let Some(edit) = BehaviorEdit::parse(command) {
+        return Some(edit.map(|_| ()));
+    }
+    if let Some(arg) = command.strip_prefix("selection.offset=") {
+        return Some(parse_offset(arg).map(|_| ()));
+    }
+    if let Some(arg) = command.strip_prefix("selection.rotate=") {
+        return Some(parse_rotation(arg).map(|_| ()));
+    }
+    None
+}
+
+/// Takes the drag system's state out of `world` for a frame.
+fn take_edit(world: &mut World) -> (Drag, Selection, LinkTable, EditLog, Behaviors, Notice) {
+    (
+        std::mem::take(world.resource_mut::<Drag>()),
+        std::mem::take(world.resource_mut::<Selection>()),
+        std::mem::take(world.resource_mut::<LinkTable>()),
+        std::mem::take(world.resource_mut::<EditLog>()),
+        std::mem::take(world.resource_mut::<Behaviors>()),
+        std::mem::take(world.resource_mut::<Notice>()),
+    )
+}
+
+/// The `drag` system: commands, presses (begin, warp) and releases (commit); see the module
+/// docs.
+pub fn drag_system(world: &mut World) {
+    let frame = world.resource::<InputFrame>().clone();
+    let (mut drag, selection, links, log, behaviors, notice) = take_edit(world);
+    drag.pending.clear();
+    drag.pointer = None;
+    drag.adp = None;
+    let settings = world.resource::<Settings>();
+    let mut edit = Edit {
+        db: world.resource::<WorldDb>(),
+        registry: world.resource::<Registry>(),
+        avatar: *world.resource::<Avatar>(),
+        viewport: *world.resource::<Viewport>(),
+        view: *world.resource::<ViewOptions>(),
+        grouping: settings.get("grouping") != Some("off"),
+        scaling: settings.get("scaling") == Some("on"),
+        drag,
+        selection,
+        links,
+        log,
+        behaviors,
+        notice,
+    };
+    for command in &frame.commands {
+        edit.command(command);
+    }
+    for click in &frame.pressed {
+        edit.press(click);
+    }
+    for click in &frame.released {
+        edit.release(click);
+    }
+    if let Some(active) = &edit.drag.active {
+        if let Some(pixel) = frame.pointer {
+            edit.drag.pointer = pointer_drag(active, &edit.avatar, edit.viewport, pixel);
+        }
+    }
+    let Edit {
+        drag,
+        selection,
+        links,
+        log,
+        behaviors,
+        notice,
+        ..
+    } = edit;
+    *world.resource_mut::<Drag>() = drag;
+    *world.resource_mut::<Selection>() = selection;
+    *world.resource_mut::<LinkTable>() = links;
+    *world.resource_mut::<EditLog>() = log;
+    *world.resource_mut::<Behaviors>() = behaviors;
+    *world.resource_mut::<Notice>() = notice;
+}
+
+/// The `relocate` system: the focal object's relocation from the grab pose by this frame's
+/// pointer.
+pub fn relocate_system(world: &mut World) {
+    let mut drag = std::mem::take(world.resource_mut::<Drag>());
+    if let (Some(active), Some(pointer)) = (&mut drag.active, drag.pointer) {
+        let db = world.resource::<WorldDb>();
+        let registry = world.resource::<Registry>();
+        drag.adp = Some(active.manipulation.relocate(db, registry, &pointer));
+    }
+    *world.resource_mut::<Drag>() = drag;
+}
+
+/// The `associate` system: the chain on the relocated packet; the group's poses become
+/// pending and the selection point follows.
+pub fn associate_system(world: &mut World) {
+    let mut drag = std::mem::take(world.resource_mut::<Drag>());
+    if let (Some(active), Some(adp), Some(pointer)) =
+        (&mut drag.active, drag.adp.take(), drag.pointer)
+    {
+        let db = world.resource::<WorldDb>();
+        let registry = world.resource::<Registry>();
+        let motion = active
+            .manipulation
+            .associate(db, registry, adp, pointer.eye);
+        let point = motion.transform_point3(active.manipulation.point());
+        drag.pending.extend(active.manipulation.poses());
+        world.resource_mut::<Selection>().regrasp(point);
+    }
+    *world.resource_mut::<Drag>() = drag;
+}
+
+/// The `sync_spatial` system: the pending placements applied to the database, the spatial
+/// index and the visibility index.
+pub fn sync_spatial_system(world: &mut World) {
+    let pending = std::mem::take(&mut world.resource_mut::<Drag>().pending);
+    if pending.is_empty() {
+        return;
+    }
+    world.resource_scope(|world, visibility: &mut Visibility| {
+        place_objects(world.resource_mut::<WorldDb>(), visibility, pending);
+    });
+}
