@@ -21,7 +21,10 @@ const SHADERS: &[(&str, ShaderStage)] = &[
 ];
 
 fn main() {
-    let shader_dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shaders");
+    // The manifest folder as cargo gives it at run time: a build script compiled once may run
+    // for a checkout at another path (a shared target folder), so no `env!` here.
+    let manifest = std::env::var_os("CARGO_MANIFEST_DIR").expect("cargo sets CARGO_MANIFEST_DIR");
+    let shader_dir = Path::new(&manifest).join("../shaders");
     let out_dir = PathBuf::from(std::env::var_os("OUT_DIR").expect("cargo sets OUT_DIR"));
     for &(name, stage) in SHADERS {
         let path = shader_dir.join(name);
