@@ -2,3 +2,4 @@
 //! round trips). Shared helpers for the tests in `tests/tests/` live here.
 
 pub mod golden;
+pub mod scenario;

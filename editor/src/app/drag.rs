@@ -24,7 +24,8 @@
 //!   [`Notice`].
 //!
 //! In a frame the commands come first, then the presses, then the releases (a press and
-//! release in one frame is a click: it begins and ends at once, and moves nothing).
+//! release in one frame, or a release where the press was with no frame between, is a click:
+//! it moves nothing and commits nothing).
 
 use glam::{Affine3A, Quat, Vec2, Vec3};
 use walkedit_ecs::{StateHash, StateHasher, World};
@@ -68,6 +69,7 @@ struct Active {
     grab_pixel: Vec2,
     grab_ray: Ray,
     links_before: Links,
+    stepped: bool,
 }
 
 impl Drag {
@@ -327,6 +329,7 @@ impl Edit<'_> {
             grab_pixel: Vec2::from(pixel),
             grab_ray,
             links_before: self.links.of(focal).clone(),
+            stepped: false,
         });
     }
 
@@ -335,6 +338,11 @@ impl Edit<'_> {
             return;
         };
         let mut active = active;
+        let moved = active.stepped || click.pointer.is_some_and(|p| Vec2::from(p) != active.grab_pixel);
+        if !moved {
+            // A click: nothing moved, nothing to commit.
+            return;
+        }
         if let Some(pointer) = click
             .pointer
             .and_then(|p| pointer_drag(&active, &self.avatar, self.viewport, p))
@@ -537,6 +545,7 @@ pub fn relocate_system(world: &mut World) {
         let db = world.resource::<WorldDb>();
         let registry = world.resource::<Registry>();
         drag.adp = Some(active.manipulation.relocate(db, registry, &pointer));
+        active.stepped = true;
     }
     *world.resource_mut::<Drag>() = drag;
 }
