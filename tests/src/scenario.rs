@@ -52,7 +52,10 @@ pub fn pointer(p: Vec3) -> String {
 #[must_use]
 pub fn down(button: &str, mods: &[&str]) -> String {
     let mods: Vec<String> = mods.iter().map(|m| format!("\"{m}\"")).collect();
-    format!("{{ \"down\": \"{button}\", \"mods\": [{}] }}", mods.join(", "))
+    format!(
+        "{{ \"down\": \"{button}\", \"mods\": [{}] }}",
+        mods.join(", ")
+    )
 }
 
 /// `button` released.

@@ -14,7 +14,8 @@
 //! for faces within [`MAX_SLOPE_DEG`] of horizontal (a steeper face is a side, not a support).
 //! The bottom then touches F's plane: O moves along the ray until the lowest corner of its
 //! local bounds lies on that plane. A ray that meets nothing leaves O where it is, resting on
-//! nothing. Anti-gravity is the same with up and down exchanged: rays go up, O's top (local
+//! nothing. The ray starts [`PROBE_BACKOFF`] behind S, so an S lying on its support finds it
+//! again on the next iteration. Anti-gravity is the same with up and down exchanged: rays go up, O's top (local
 //! +Z) meets the ceiling, and a hidden S is pushed down to the bottom of B.
 
 use glam::{Quat, Vec3};
@@ -30,6 +31,10 @@ pub const MAX_SLOPE_DEG: f32 = 50.0;
 const SETTLED: f32 = 1e-5;
 /// How far a probe ray reaches (metres).
 const REACH: f32 = 1.0e4;
+/// How far behind the selection point (against the fall, metres) the probe ray starts, so a
+/// selection point lying on its support (a cup grasped at its foot, a lamp settled against
+/// the ceiling) still meets that support instead of the surface beyond it.
+pub const PROBE_BACKOFF: f32 = 1e-3;
 
 /// Pseudo-gravity (`down`) or anti-gravity (up).
 #[derive(Clone, Copy, Debug)]
@@ -117,7 +122,8 @@ impl Association for Gravity {
         let mut rests_on = None;
         for _ in 0..MAX_ITERATIONS {
             let s = adp.point();
-            let Some(hit) = probe.first_hit(s, self.fall, REACH) else {
+            let from = s - self.fall * PROBE_BACKOFF;
+            let Some(hit) = probe.first_hit(from, self.fall, REACH) else {
                 break;
             };
             let inside = probe.containing(s).into_iter().next();

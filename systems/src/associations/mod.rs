@@ -3,7 +3,9 @@
 
 mod gravity;
 
-pub use gravity::{Gravity, ANTI_GRAVITY, MAX_ITERATIONS, MAX_SLOPE_DEG, PSEUDO_GRAVITY};
+pub use gravity::{
+    Gravity, ANTI_GRAVITY, MAX_ITERATIONS, MAX_SLOPE_DEG, PROBE_BACKOFF, PSEUDO_GRAVITY,
+};
 
 use crate::association::{Registry, RegistryError};
 
