@@ -2,16 +2,32 @@
 //! `on-surface`, and the classic modes — major-axis plane translation (`plane-xy`,
 //! `plane-xz`, `plane-yz`), `crystal-ball` rotation and `scale`.
 
+mod crystal_ball;
 mod on_horizontal;
+mod on_surface;
+mod plane;
+mod scale;
 
+pub use crystal_ball::{trackball_rotation, view_axes, CrystalBall};
 pub use on_horizontal::{
     ray_plane, rotate_by_pointer, translate_on_plane, OnHorizontal, MAX_REACH, RADIANS_PER_PIXEL,
 };
+pub use on_surface::{
+    grab_surface, surface_motion, turn_between, GrabSurface, OnSurface, SurfaceMotion,
+};
+pub use plane::{plane_offset, relocate_in_plane, PlaneXy, PlaneXz, PlaneYz};
+pub use scale::{bottom_centre, scale_factor, Scale, MAX_SCALE, MIN_SCALE, SCALE_PER_PIXEL};
 
 use crate::association::{Registry, RegistryError};
 
 /// Registers every built-in relocation.
 pub fn register(registry: &mut Registry) -> Result<(), RegistryError> {
     registry.add_relocation(OnHorizontal)?;
+    registry.add_relocation(OnSurface)?;
+    registry.add_relocation(PlaneXy)?;
+    registry.add_relocation(PlaneXz)?;
+    registry.add_relocation(PlaneYz)?;
+    registry.add_relocation(CrystalBall)?;
+    registry.add_relocation(Scale)?;
     Ok(())
 }
