@@ -196,6 +196,25 @@ fn fig9_picture_turns_round_an_outside_wall_corner() {
         off_ray(&pointer, s) < 1e-4,
         "the selection point follows the cursor"
     );
+    // A sweep along the wall and round the corner: the back always lies on the wall under the
+    // cursor, square to it.
+    for k in 0..=20 {
+        let t = k as f32 / 20.0;
+        let (target, turned) = if t < 0.5 {
+            (Vec3::new(3.0 + 4.0 * t, -0.1, 1.4), false)
+        } else {
+            (Vec3::new(5.1, 6.0 * (t - 0.5), 1.4), true)
+        };
+        drag.step(&db, &registry, &towards(eye, PICTURE_GRAB, target));
+        let b = bounds(&db, pic, pose(&drag));
+        let back = if turned { b.min.x - 5.1 } else { b.max.y + 0.1 };
+        assert!(
+            back.abs() < 1e-4,
+            "at {target}: the back is {back} off the wall"
+        );
+    }
+    drag.step(&db, &registry, &pointer);
+    assert_eq!(pose(&drag), now, "the same pointer gives the same pose");
     // Nothing under the cursor (out of the room into the open): the last motion stays.
     drag.step(
         &db,
@@ -465,6 +484,47 @@ fn fig2_scale_grows_about_the_bottom_centre() {
     let b = bounds(&db, crate1, step(-1.0e5));
     assert!((b.size().z - 10.0).abs() < 1e-3, "{b:?}");
     assert_eq!(step(0.0), grab);
+}
+
+#[test]
+fn every_relocation_returns_to_the_grab_pose_with_the_pointer() {
+    let db = load("crate.walk", CRATE);
+    let registry = Registry::with_builtins();
+    let crate1 = object(&db, "crate1");
+    let grab = db.instances[crate1].placement;
+    // Off to one side, so that no major-axis plane through the grab point holds the eye.
+    let eye = Vec3::new(3.0, 1.0, 1.6);
+    for name in [
+        "on-surface",
+        "plane-xy",
+        "plane-xz",
+        "plane-yz",
+        "crystal-ball",
+        "scale",
+    ] {
+        for mode in [DragMode::Translate, DragMode::Rotate] {
+            let mut drag =
+                Manipulation::begin(&db, crate1, CRATE_GRAB, vec![crate1], behavior(name), mode);
+            for (k, target) in [
+                Vec3::new(6.0, 6.0, 0.0),
+                Vec3::new(4.0, 9.9, 1.0),
+                Vec3::new(5.2, 4.0, 0.3),
+            ]
+            .into_iter()
+            .enumerate()
+            {
+                let mut pointer = towards(eye, CRATE_GRAB, target);
+                pointer.mode = mode;
+                pointer.pixel += Vec2::new(37.0, -23.0) * (k as f32 + 1.0);
+                drag.step(&db, &registry, &pointer);
+                assert_ne!(pose(&drag), grab, "{name} {mode:?} moved to {target}");
+            }
+            let mut back = towards(eye, CRATE_GRAB, CRATE_GRAB);
+            back.mode = mode;
+            drag.step(&db, &registry, &back);
+            assert_eq!(pose(&drag), grab, "{name} {mode:?} back at the grab pose");
+        }
+    }
 }
 
 #[test]
