@@ -1,6 +1,6 @@
 //! The built-in relocations other than `on-horizontal`, driven through a [`Manipulation`] on
 //! small scenes: `on-surface` slides a picture along a wall and round its corners (thesis
-//! figs. 8, 9), the major-axis plane modes keep their third coordinate (fig. 3), and the
+//! figs. 5, 8, 9), the major-axis plane modes keep their third coordinate (fig. 3), and the
 //! crystal ball and scaling modes turn and grow an object about the right points (fig. 2).
 
 use std::f32::consts::FRAC_PI_2;
@@ -160,7 +160,7 @@ fn fig9_picture_slides_along_a_wall_at_the_same_distance_and_unrotated() {
 }
 
 #[test]
-fn fig9_picture_turns_round_an_outside_wall_corner() {
+fn fig5_picture_turns_round_an_outside_wall_corner() {
     let db = load("outside.walk", OUTSIDE_CORNER);
     let registry = Registry::with_builtins();
     let pic = object(&db, "pic1");
