@@ -98,12 +98,25 @@ fn keys_walk_at_walking_speed_and_turns_clamp_the_pitch() {
 }
 
 #[test]
-fn the_schedule_runs_input_camera_pick_visibility_render() {
+fn the_schedule_runs_its_systems_in_design_order() {
     let app = app_in_room();
     let table = app.schedule().to_string();
     println!("{table}");
     let names: Vec<&str> = app.schedule().systems().map(|s| s.name()).collect();
-    assert_eq!(names, ["input", "camera", "pick", "visibility", "render"]);
+    assert_eq!(
+        names,
+        [
+            "input",
+            "camera",
+            "pick",
+            "drag",
+            "relocate",
+            "associate",
+            "sync_spatial",
+            "visibility",
+            "render"
+        ]
+    );
     let rows: Vec<&str> = table.lines().skip(2).collect();
     for (row, name) in rows.iter().zip(&names) {
         assert!(row.contains(&format!(" {name} ")), "{row}");

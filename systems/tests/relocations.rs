@@ -495,6 +495,7 @@ fn every_relocation_returns_to_the_grab_pose_with_the_pointer() {
     // Off to one side, so that no major-axis plane through the grab point holds the eye.
     let eye = Vec3::new(3.0, 1.0, 1.6);
     for name in [
+        "on-horizontal",
         "on-surface",
         "plane-xy",
         "plane-xz",

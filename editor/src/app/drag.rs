@@ -338,7 +338,10 @@ impl Edit<'_> {
             return;
         };
         let mut active = active;
-        let moved = active.stepped || click.pointer.is_some_and(|p| Vec2::from(p) != active.grab_pixel);
+        let moved = active.stepped
+            || click
+                .pointer
+                .is_some_and(|p| Vec2::from(p) != active.grab_pixel);
         if !moved {
             // A click: nothing moved, nothing to commit.
             return;

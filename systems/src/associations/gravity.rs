@@ -6,7 +6,7 @@
 //!    a. cast a ray from S straight down to the first face F of some object A;
 //!    b. find the smallest bounds B holding S;
 //!    c. if there is no B, or B is A, or S is visible from the eye, drop the bottom of O onto
-//!       F; else lift the bottom of O to the top of B's bounds.
+//!    F; else lift the bottom of O to the top of B's bounds.
 //! 2. O now rests on A (or on B when lifted).
 //!
 //! Dropping onto F also turns O so its local −Z axis meets F's normal (a box on a ramp lies

@@ -33,7 +33,8 @@ pub fn ray_plane(origin: Vec3, direction: Vec3, point: Vec3, normal: Vec3) -> Op
 }
 
 /// Translates `adp` by where the cursor ray meets the plane through the grab selection point
-/// with `normal`, or by the last offset that worked (kept in `scratch`).
+/// with `normal` (exactly nothing for the grab ray; see [`super::plane_offset`]), or by the
+/// last offset that worked (kept in `scratch`).
 pub fn translate_on_plane(
     pointer: &PointerDrag,
     adp: &mut Adp,
@@ -41,17 +42,21 @@ pub fn translate_on_plane(
     scratch: &mut Scratch,
 ) {
     let last = scratch.get_or_insert_with(|| Vec3::ZERO);
-    let s = pointer.selection_point;
-    if let Some(i) = ray_plane(pointer.ray.origin, pointer.ray.direction, s, normal) {
-        *last = i - s;
+    if let Some(offset) = super::plane_offset(pointer, normal) {
+        *last = offset;
     }
-    adp.translate(*last);
+    if *last != Vec3::ZERO {
+        adp.translate(*last);
+    }
 }
 
-/// Rotates `adp` by the pointer's x offset about `axis` through its bounds centre.
+/// Rotates `adp` by the pointer's x offset about `axis` through its bounds centre (nothing at
+/// all for no offset, so the grab pose comes back exactly).
 pub fn rotate_by_pointer(pointer: &PointerDrag, adp: &mut Adp, axis: Vec3) {
     let angle = -pointer.offset().x * RADIANS_PER_PIXEL;
-    adp.rotate_about(adp.world_bounds().center(), axis, angle);
+    if angle != 0.0 {
+        adp.rotate_about(adp.world_bounds().center(), axis, angle);
+    }
 }
 
 impl Relocation for OnHorizontal {
