@@ -6,7 +6,7 @@
 //!    a. cast a ray from S straight down to the first face F of some object A;
 //!    b. find the smallest bounds B holding S;
 //!    c. if there is no B, or B is A, or S is visible from the eye, drop the bottom of O onto
-//!       F; else lift the bottom of O to the top of B's bounds.
+//!    F; else lift the bottom of O to the top of B's bounds.
 //! 2. O now rests on A (or on B when lifted).
 //!
 //! Dropping onto F also turns O so its local −Z axis meets F's normal (a box on a ramp lies
@@ -44,7 +44,7 @@ pub const PSEUDO_GRAVITY: Gravity = Gravity { fall: Vec3::NEG_Z };
 pub const ANTI_GRAVITY: Gravity = Gravity { fall: Vec3::Z };
 
 /// The corner of `bounds` furthest along `direction`, as a distance along it.
-fn extreme(bounds: &Aabb, direction: Vec3) -> f32 {
+pub(crate) fn extreme(bounds: &Aabb, direction: Vec3) -> f32 {
     bounds
         .corners()
         .iter()
@@ -74,7 +74,7 @@ impl Gravity {
 
     /// Moves `adp` along the fall until its leading side lies on the plane through `point`
     /// with `normal`; returns the height change.
-    fn settle_on_plane(&self, adp: &mut Adp, point: Vec3, normal: Vec3) -> f32 {
+    pub(crate) fn settle_on_plane(&self, adp: &mut Adp, point: Vec3, normal: Vec3) -> f32 {
         let placement = adp.placement();
         let lead = adp
             .local_bounds()
