@@ -286,6 +286,18 @@ fn stop_at_wall_furniture_pushed_past_a_wall_stops_against_it() {
     let pose = drag.to(Vec3::new(4.0, 7.0, 0.75));
     let b = drag.bounds(pose);
     assert!(close(b.max.y, NORTH) && close(b.center().x, 4.0), "{b:?}");
+    // Anywhere the pointer goes, towards corners too, the desk stays inside the room.
+    for x in [-1.0, 0.5, 1.5, 2.5, 3.5, 4.5, 5.5, 7.0] {
+        for y in [4.5, 5.5, 6.5, 8.0, 12.0] {
+            let pose = drag.to(Vec3::new(x, y, 0.75));
+            let b = drag.bounds(pose);
+            assert!(
+                b.min.x >= 0.1 - EPS && b.max.x <= EAST + EPS && b.max.y <= NORTH + EPS,
+                "out of the room for ({x}, {y}): {b:?}"
+            );
+            assert!(close(b.min.z, 0.0), "{b:?}");
+        }
+    }
     // Without stop-at-wall the same drag goes through.
     let mut free = Drag::begin(&db, "desk1", grab, eye, &chain[1..]);
     let pose = free.to(Vec3::new(3.0, 7.0, 0.75));

@@ -14,11 +14,17 @@
 //!    side a `box` calls its back).
 //! 3. Pseudo-gravity runs sideways along that axis: the object turns about the vertical line
 //!    through the point the ray hit until the axis points straight into the wall (its side
-//!    flush; turning about the vertical only keeps it upright), and then moves along the axis
-//!    until the extreme corner of its local bounds on that side touches the wall's plane — the
-//!    same "bounding box extreme touches the support" rule as gravity's (fig. 12), with the
-//!    wall as the support.
+//!    flush; turning about the vertical only keeps an upright object upright, and a tilt that
+//!    `pseudo-gravity` gave it on a ramp is kept), and then moves along the axis until the
+//!    extreme corner of its local bounds on that side touches the wall's plane — the same
+//!    "bounding box extreme touches the support" rule as gravity's (fig. 12, the code is
+//!    [`Gravity`]'s, with the axis as the fall), with the wall as the support.
 //! 4. The object now rests on the wall: the links name it.
+//!
+//! One pass is enough: afterwards the probe from S along the axis meets the same wall at the
+//! same depth, so gravity's loop would stop at once. Gravity's other branch — lifting a hidden
+//! S out of the bounds it is inside — is not run sideways: it would push the object out of the
+//! far side of whatever it is inside, towards or into the wall.
 //!
 //! Turning about the hit point H keeps S in front of H: S was at H − r·d (d the probe
 //! direction), afterwards it is at H + r·n̂ (n̂ the wall's horizontal normal). With no vertical
