@@ -298,6 +298,8 @@ fn stop_at_wall_furniture_pushed_past_a_wall_stops_against_it() {
             assert!(close(b.min.z, 0.0), "{b:?}");
         }
     }
+    // Back to the grab: exactly the grab pose.
+    assert_eq!(drag.to(grab), db.instances[drag.object].placement);
     // Without stop-at-wall the same drag goes through.
     let mut free = Drag::begin(&db, "desk1", grab, eye, &chain[1..]);
     let pose = free.to(Vec3::new(3.0, 7.0, 0.75));

@@ -166,3 +166,30 @@ impl Association for StopAtWall {
         Links::none()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use glam::{Affine3A, Vec3};
+    use walkedit_engine::database::ProbeTarget;
+    use walkedit_engine::geom::Aabb;
+
+    use super::crossing;
+    use crate::association::{Adp, ProbeHit};
+
+    #[test]
+    fn crossing_is_how_far_the_bounds_reach_behind_the_plane() {
+        let bounds = Aabb::from_corners(Vec3::new(-0.5, -0.25, 0.0), Vec3::new(0.5, 0.25, 1.0));
+        let at = Affine3A::from_translation(Vec3::new(0.0, 5.8, 0.0));
+        let adp = Adp::new(0, at, bounds, Vec3::ZERO, Vec::new());
+        let wall = |y: f32| ProbeHit {
+            target: ProbeTarget::Structure(0),
+            distance: 1.0,
+            point: Vec3::new(3.0, y, 1.0),
+            normal: Vec3::NEG_Y,
+            bounds: Aabb::EMPTY,
+        };
+        // The bounds reach y = 6.05: 0.15 behind a wall face at 5.9, 0.25 in front of one at 6.3.
+        assert!((crossing(&adp, &wall(5.9)) - 0.15).abs() < 1e-5);
+        assert!((crossing(&adp, &wall(6.3)) + 0.25).abs() < 1e-5);
+    }
+}
