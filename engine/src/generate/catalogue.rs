@@ -16,7 +16,8 @@ use super::{furniture, piano};
 /// How a class behaves when manipulated (its `behave` line).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Behaviour {
-    /// `on-horizontal pseudo-gravity stop-at-wall`: floor-standing furniture.
+    /// `on-horizontal stop-at-wall pseudo-gravity`: floor-standing furniture (stopped at walls
+    /// first, so gravity probes from where it stops).
     Furniture,
     /// `on-horizontal pseudo-gravity`: small things that rest on other things.
     Small,
@@ -40,7 +41,7 @@ impl Behaviour {
     #[must_use]
     pub fn associations(self) -> &'static [&'static str] {
         match self {
-            Behaviour::Furniture => &["pseudo-gravity", "stop-at-wall"],
+            Behaviour::Furniture => &["stop-at-wall", "pseudo-gravity"],
             Behaviour::Small => &["pseudo-gravity"],
             Behaviour::Wall => &["on-wall"],
             Behaviour::Ceiling => &["anti-gravity"],

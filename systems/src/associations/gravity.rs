@@ -49,7 +49,7 @@ pub const PSEUDO_GRAVITY: Gravity = Gravity { fall: Vec3::NEG_Z };
 pub const ANTI_GRAVITY: Gravity = Gravity { fall: Vec3::Z };
 
 /// The corner of `bounds` furthest along `direction`, as a distance along it.
-fn extreme(bounds: &Aabb, direction: Vec3) -> f32 {
+pub(crate) fn extreme(bounds: &Aabb, direction: Vec3) -> f32 {
     bounds
         .corners()
         .iter()
@@ -79,7 +79,7 @@ impl Gravity {
 
     /// Moves `adp` along the fall until its leading side lies on the plane through `point`
     /// with `normal`; returns the height change.
-    fn settle_on_plane(&self, adp: &mut Adp, point: Vec3, normal: Vec3) -> f32 {
+    pub(crate) fn settle_on_plane(&self, adp: &mut Adp, point: Vec3, normal: Vec3) -> f32 {
         let placement = adp.placement();
         let lead = adp
             .local_bounds()
