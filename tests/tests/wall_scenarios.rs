@@ -68,12 +68,13 @@ fn fig11_a_turned_bookcase_turns_its_back_flush_to_the_wall() {
 fn fig9_a_picture_slid_along_the_wall_stays_flush_and_turns_round_the_corner() {
     let grab = Vec3::new(6.5, 5.85, 1.7); // the middle of its front
     let eye = Vec3::new(4.0, 2.5, 1.6);
-    // Along the north wall: the same distance out, unturned.
+    // Along the north wall: the same distance out, unturned. The selection point stays on the
+    // cursor ray, on the manifold 5 cm in front of the wall (where the picture's front is).
     let along = drag(
         "left",
         &["shift"],
         grab,
-        &[Vec3::new(6.8, 5.9, 1.75), Vec3::new(7.0, 5.9, 1.8)],
+        &[Vec3::new(6.8, 5.85, 1.75), Vec3::new(7.0, 5.85, 1.8)],
     );
     let s = state(&replay(scene(ROOM), &session(eye, 45.0, 0.0, &along)));
     let picture = object(&s, "picture1");
