@@ -455,3 +455,37 @@ fn fig13_a_cup_grasped_at_its_foot_stays_on_the_table_top_it_stands_on() {
     );
     assert_eq!(object(&s, "cup1").rests_on, ["table1"]);
 }
+
+#[test]
+fn scaling_is_refused_until_the_option_turns_it_on() {
+    let top = Vec3::new(6.0, 4.6, 0.3);
+    let above = [Vec3::new(6.0, 4.6, 0.5), Vec3::new(6.0, 4.6, 0.8)];
+    let eye = Vec3::new(6.0, 5.7, 1.6);
+    let mut frames = vec![
+        frame(&[pointer(top), down("left", &["shift"]), up("left")]),
+        frame(&[command("behavior.relocation=scale")]),
+    ];
+    frames.extend(drag("left", &["shift"], top, &above));
+    let app = replay(scene(ROOM), &session(eye, -90.0, -35.0, &frames));
+    assert!(app
+        .notice()
+        .is_some_and(|n| n.contains("option.scaling=on")));
+    let s = state(&app);
+    assert_eq!(object(&s, "crate1").scale.to_vec3(), Vec3::ONE);
+    let mut on = vec![frame(&[command("option.scaling=on")])];
+    on.extend(frames);
+    let s = state(&replay(scene(ROOM), &session(eye, -90.0, -35.0, &on)));
+    let crate_ = object(&s, "crate1");
+    let scale = crate_.scale.to_vec3();
+    assert!(
+        scale.x > 1.2 && scale.x == scale.y && scale.y == scale.z,
+        "grown evenly: {scale}"
+    );
+    // About its bottom centre: it still stands on the floor where it stood.
+    assert_near(
+        "bottom centre kept",
+        crate_.position,
+        Vec3::new(6.0, 4.6, 0.0),
+        1e-4,
+    );
+}
