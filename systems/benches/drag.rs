@@ -1,0 +1,261 @@
+//! Criterion benchmark of one drag frame on the `hall` building (preset `hall`, seed 1), the
+//! figure of the object-associations issue: median < 0.3 ms, p99 < 1 ms.
+//!
+//! The focal object is the first desk of the ground floor (class `desk`, bottom below
+//! [`GROUND_TOP`]); its group is the desk and the [`GROUP`] − 1 objects whose bounds centres lie
+//! nearest to its own (ties by index), ascending. The desk is grasped at the centre of its top
+//! under `on-horizontal` and the chain [`CHAIN`], seen from an eye [`EYE_BACK`] metres in front
+//! of it in the same room. One frame ([`Frame::run`]) is what the editor's drag does:
+//!
+//! 1. a [`PointerDrag`] whose cursor ray aims at a point of the floor in front of the desk,
+//!    going round an ellipse across its front in [`SWEEP`] steps (frame `i` uses step
+//!    `i mod SWEEP`, so every run sees the same rays and every frame moves the whole group);
+//! 2. [`Manipulation::step`]: the relocation and the chain from the grab pose;
+//! 3. [`place_objects`] of the group's [`GROUP`] poses: bounds, cells, visibility filing and
+//!    the spatial index's update.
+//!
+//! Criterion reports the median; before it runs, [`report`] times [`TIMED_FRAMES`] frames one
+//! by one with [`Instant`] and prints their median, p99 and maximum, and the medians and p99 of
+//! the two halves (relocation + chain, placing the group).
+//!
+//! Run with `cargo bench -p walkedit-systems --bench drag`.
+
+use std::f32::consts::TAU;
+use std::hint::black_box;
+use std::time::{Duration, Instant};
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use glam::{Vec2, Vec3};
+use walkedit_engine::database::{load_generated, WorldDb};
+use walkedit_engine::generate::{generate, Preset};
+use walkedit_engine::geom::Ray;
+use walkedit_engine::progress::Silent;
+use walkedit_engine::visibility::Visibility;
+use walkedit_plugin_offset_from_wall::OffsetFromWallPlugin;
+use walkedit_systems::association::{Behavior, DragMode, Manipulation, PointerDrag, Registry};
+use walkedit_systems::placement::place_objects;
+
+/// The association chain of the dragged desk. The issue's chain is `pseudo-gravity`,
+/// `stop-at-wall`, `on-wall`; until those two are built in, the measured chain is this one.
+const CHAIN: [&str; 3] = ["pseudo-gravity", "anti-gravity", "offset-from-wall"];
+/// The relocation of the dragged desk.
+const RELOCATION: &str = "on-horizontal";
+/// Objects in the moving group, the desk included.
+const GROUP: usize = 50;
+/// Steps of the cursor's round in front of the desk.
+const SWEEP: usize = 64;
+/// Frames timed one by one for the median and p99.
+const TIMED_FRAMES: usize = 2000;
+/// A ground-floor object's bottom lies below this height (metres).
+const GROUND_TOP: f32 = 0.5;
+/// How far in front of the desk the eye stands (metres), and its height.
+const EYE_BACK: f32 = 2.0;
+/// The eye's height above the floor (metres).
+const EYE_HEIGHT: f32 = 1.6;
+/// The viewport (pixels).
+const VIEWPORT: Vec2 = Vec2::new(1280.0, 720.0);
+
+/// Everything one drag frame needs.
+struct Frame {
+    db: WorldDb,
+    visibility: Visibility,
+    registry: Registry,
+    drag: Manipulation,
+    eye: Vec3,
+    grab: Vec3,
+    /// The floor point the sweep crosses, straight in front of the desk.
+    floor: Vec3,
+    /// Horizontal unit vector across the desk's front.
+    across: Vec3,
+}
+
+impl Frame {
+    fn new() -> Self {
+        let (db, _) = load_generated(&generate(Preset::Hall, 1), &mut Silent).expect("hall loads");
+        let mut registry = Registry::with_builtins();
+        registry
+            .add_plugin(&OffsetFromWallPlugin)
+            .expect("the plug-in registers");
+        registry
+            .find_relocation(RELOCATION)
+            .expect("the relocation is registered");
+        for name in CHAIN {
+            registry
+                .find_association(name)
+                .expect("every association of the chain is registered");
+        }
+        let desk = db
+            .instances
+            .iter()
+            .position(|i| db.classes[i.class].name == "desk" && i.bounds.min.z < GROUND_TOP)
+            .expect("hall has a desk on the ground floor");
+        let centre = db.instances[desk].bounds.center();
+        let mut near: Vec<(f32, usize)> = db
+            .instances
+            .iter()
+            .enumerate()
+            .filter(|&(i, _)| i != desk)
+            .map(|(i, o)| (o.bounds.center().distance_squared(centre), i))
+            .collect();
+        near.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let mut group: Vec<usize> = near.iter().take(GROUP - 1).map(|&(_, i)| i).collect();
+        group.push(desk);
+        group.sort_unstable();
+
+        let bounds = db.instances[desk].bounds;
+        let grab = Vec3::new(centre.x, centre.y, bounds.max.z);
+        // The eye stands in front of the desk, in the desk's room if one of the four sides
+        // allows it (the first that does, in the order of the desk's local +Y — its front, the
+        // back of a furniture class facing −Y —, −X, +X, −Y).
+        let placement = db.instances[desk].placement;
+        let room = db.cells.cell_at(centre);
+        let sides = [Vec3::Y, Vec3::NEG_X, Vec3::X, Vec3::NEG_Y].map(|local| {
+            let v = placement.transform_vector3(local);
+            Vec3::new(v.x, v.y, 0.0).normalize_or(Vec3::NEG_Y)
+        });
+        let eye_at =
+            |side: Vec3| Vec3::new(centre.x, centre.y, bounds.min.z + EYE_HEIGHT) + side * EYE_BACK;
+        let front = sides
+            .iter()
+            .copied()
+            .find(|&side| room.is_some() && db.cells.cell_at(eye_at(side)) == room)
+            .unwrap_or(sides[0]);
+        let eye = eye_at(front);
+        let floor = Vec3::new(centre.x, centre.y, bounds.min.z) + front * (EYE_BACK * 0.5);
+        let across = Vec3::new(-front.y, front.x, 0.0);
+
+        let behavior = Behavior {
+            relocation: RELOCATION.to_owned(),
+            associations: CHAIN.iter().map(|s| (*s).to_owned()).collect(),
+        };
+        let drag = Manipulation::begin(&db, desk, grab, group, behavior, DragMode::Translate);
+        let visibility = Visibility::new(&db);
+        Self {
+            db,
+            visibility,
+            registry,
+            drag,
+            eye,
+            grab,
+            floor,
+            across,
+        }
+    }
+
+    /// The pointer of frame `i`: aimed at a floor point going round an ellipse in front of the
+    /// desk, 1.5 m either side of it and 0.5 m nearer and further.
+    fn pointer(&self, i: usize) -> PointerDrag {
+        let phase = (i % SWEEP) as f32 / SWEEP as f32;
+        let toward = Vec3::new(self.across.y, -self.across.x, 0.0);
+        let target = self.floor
+            + self.across * (1.5 * (phase * TAU).sin())
+            + toward * (0.5 * (phase * TAU).cos());
+        let grab_direction = (self.grab - self.eye).normalize();
+        PointerDrag {
+            pixel: VIEWPORT * 0.5 + Vec2::new(400.0 * (phase * TAU).sin(), 200.0),
+            grab_pixel: VIEWPORT * 0.5,
+            viewport: VIEWPORT,
+            eye: self.eye,
+            forward: grab_direction,
+            ray: Ray::new(self.eye, (target - self.eye).normalize()),
+            grab_ray: Ray::new(self.eye, grab_direction),
+            mode: DragMode::Translate,
+            selection_point: self.grab,
+        }
+    }
+
+    /// One drag frame; returns how many objects moved.
+    fn run(&mut self, i: usize) -> usize {
+        self.step(i);
+        self.place()
+    }
+
+    /// The relocation and the chain of frame `i`.
+    fn step(&mut self, i: usize) {
+        let pointer = self.pointer(i);
+        self.drag.step(&self.db, &self.registry, &pointer);
+    }
+
+    /// The group placed where the latest step put it; returns how many objects moved.
+    fn place(&mut self) -> usize {
+        place_objects(&mut self.db, &mut self.visibility, self.drag.poses())
+    }
+}
+
+fn percentile(sorted: &[f64], p: f64) -> f64 {
+    let i = ((sorted.len() - 1) as f64 * p).round() as usize;
+    sorted[i]
+}
+
+/// Times [`TIMED_FRAMES`] frames one by one and prints their median, p99 and maximum.
+fn report(frame: &mut Frame) {
+    for i in 0..SWEEP {
+        frame.run(i);
+    }
+    let mut us = Vec::with_capacity(TIMED_FRAMES);
+    let (mut step_us, mut place_us) = (Vec::new(), Vec::new());
+    let mut moved = 0;
+    let mut full = 0;
+    for i in 0..TIMED_FRAMES {
+        let t = Instant::now();
+        frame.step(i);
+        let stepped = t.elapsed();
+        let m = frame.place();
+        let total = t.elapsed();
+        us.push(total.as_secs_f64() * 1e6);
+        step_us.push(stepped.as_secs_f64() * 1e6);
+        place_us.push((total - stepped).as_secs_f64() * 1e6);
+        moved += m;
+        full += usize::from(m == GROUP);
+    }
+    for v in [&mut us, &mut step_us, &mut place_us] {
+        v.sort_by(f64::total_cmp);
+    }
+    let desk = frame.drag.focal();
+    println!(
+        "drag frame on hall: desk {:?} grasped at {:.2}, seen from {:.2}, group of {} objects, chain {RELOCATION} + {}\n  \
+         {TIMED_FRAMES} frames: median {:.1} us, p99 {:.1} us, max {:.1} us; {:.1} objects moved a frame, all {GROUP} in {full} frames; links {:?}\n  \
+         of which relocation + chain: median {:.1} us, p99 {:.1} us; placing the group: median {:.1} us, p99 {:.1} us",
+        frame.db.instances[desk].name,
+        frame.grab,
+        frame.eye,
+        frame.drag.group().len(),
+        CHAIN.join(" + "),
+        percentile(&us, 0.5),
+        percentile(&us, 0.99),
+        us[us.len() - 1],
+        moved as f64 / TIMED_FRAMES as f64,
+        frame
+            .drag
+            .links()
+            .rests_on
+            .iter()
+            .map(|t| walkedit_systems::association::target_name(&frame.db, *t))
+            .collect::<Vec<_>>(),
+        percentile(&step_us, 0.5),
+        percentile(&step_us, 0.99),
+        percentile(&place_us, 0.5),
+        percentile(&place_us, 0.99),
+    );
+}
+
+fn benches(c: &mut Criterion) {
+    let mut frame = Frame::new();
+    assert_eq!(frame.drag.group().len(), GROUP);
+    report(&mut frame);
+
+    let mut group = c.benchmark_group("drag");
+    group.measurement_time(Duration::from_secs(5));
+    group.sample_size(50);
+    let mut i = 0;
+    group.bench_function("hall_frame", |b| {
+        b.iter(|| {
+            i += 1;
+            black_box(frame.run(i))
+        });
+    });
+    group.finish();
+}
+
+criterion_group!(drag, benches);
+criterion_main!(drag);
