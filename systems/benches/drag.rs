@@ -35,9 +35,10 @@ use walkedit_plugin_offset_from_wall::OffsetFromWallPlugin;
 use walkedit_systems::association::{Behavior, DragMode, Manipulation, PointerDrag, Registry};
 use walkedit_systems::placement::place_objects;
 
-/// The association chain of the dragged desk. The chain is `pseudo-gravity`,
-/// `stop-at-wall`, `on-wall`; until those two are built in, the measured chain is this one.
-const CHAIN: [&str; 3] = ["pseudo-gravity", "anti-gravity", "offset-from-wall"];
+/// The association chain of the dragged desk: the chain. Where `stop-at-wall` and
+/// `on-wall` are not built in, measure `["pseudo-gravity", "anti-gravity", "offset-from-wall"]`
+/// instead (the plug-in is registered for it); `docs/benchmarks.md` gives both figures.
+const CHAIN: [&str; 3] = ["pseudo-gravity", "stop-at-wall", "on-wall"];
 /// The relocation of the dragged desk.
 const RELOCATION: &str = "on-horizontal";
 /// Objects in the moving group, the desk included.
