@@ -124,7 +124,10 @@ pub fn run(replay: &Replay) -> ExitCode {
         Some(Err(e)) => return fail(1, &e),
     };
     let (width, height) = session.viewport;
-    let mut app = match App::builder(db, session.viewport, session.camera).build() {
+    let mut app = match App::builder(db, session.viewport, session.camera)
+        .bundled_plugins()
+        .build()
+    {
         Ok(app) => app,
         Err(e) => return fail(2, &e),
     };

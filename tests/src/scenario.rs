@@ -86,6 +86,7 @@ pub fn replay(db: WorldDb, json: &str) -> App {
     let session = Session::parse(json, "scenario.json")
         .unwrap_or_else(|e| panic!("the scenario's session: {e}\n{json}"));
     let mut app = App::builder(db, session.viewport, session.camera)
+        .bundled_plugins()
         .build()
         .unwrap_or_else(|e| panic!("the scenario's scene: {e}"));
     for events in session.frames_expanded() {

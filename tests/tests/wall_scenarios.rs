@@ -172,3 +172,37 @@ fn stop_at_wall_a_desk_pushed_at_a_wall_stops_in_front_of_it() {
     assert!(far_side > 5.5, "it went up to the wall: {far_side}");
     assert!(desk.position.z.abs() < 1e-4);
 }
+
+#[test]
+fn the_bundled_offset_from_wall_plug_in_keeps_a_desk_half_a_metre_out_from_the_wall() {
+    use walkedit_tests::scenario::{command, down, frame, pointer, up};
+    let grab = Vec3::new(4.0, 3.0, 0.75); // the desk's top
+    let mut frames = vec![
+        frame(&[pointer(grab), down("left", &["shift"]), up("left")]),
+        frame(&[command("behavior.add=offset-from-wall")]),
+    ];
+    frames.extend(drag(
+        "left",
+        &["shift"],
+        grab,
+        &[Vec3::new(4.0, 4.5, 0.75), Vec3::new(4.0, 5.3, 0.75)],
+    ));
+    let app = replay(
+        scene(ROOM),
+        &session(Vec3::new(4.0, 1.0, 1.6), 90.0, -20.0, &frames),
+    );
+    assert_eq!(app.notice(), None);
+    let s = state(&app);
+    let desk = object(&s, "desk1");
+    // The north wall's face is at y = 5.9; the desk reaches 0.35 m from its origin.
+    assert!(
+        (5.9 - (desk.position.y + 0.35) - 0.5).abs() < 1e-3,
+        "0.5 m out: {}",
+        desk.position
+    );
+    assert!(
+        desk.rests_on.iter().any(|r| r == "ground.wall2"),
+        "{:?}",
+        desk.rests_on
+    );
+}

@@ -86,6 +86,14 @@ impl AppBuilder {
         Ok(self)
     }
 
+    /// Registers the plug-ins that ship with the program (the example `offset-from-wall`
+    /// association, `plugins/offset-from-wall`): what `walkedit` and `walkedit replay` run.
+    #[must_use]
+    pub fn bundled_plugins(self) -> Self {
+        self.plugin(&walkedit_plugin_offset_from_wall::OffsetFromWallPlugin)
+            .expect("the bundled plug-ins' names differ from the built-ins'")
+    }
+
     /// The registry so far (the built-ins and the plug-ins added).
     #[must_use]
     pub fn registry(&self) -> &Registry {

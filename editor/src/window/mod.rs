@@ -230,7 +230,9 @@ impl<'c> Editor<'c> {
         let inner = window.inner_size();
         let viewport = (inner.width.max(1), inner.height.max(1));
         let db = self.db.take().ok_or("the scene was already taken")?;
-        let app = App::builder(db, viewport, self.start).build()?;
+        let app = App::builder(db, viewport, self.start)
+            .bundled_plugins()
+            .build()?;
         self.scene = Some(
             OffscreenRenderer::new(self.ctx, app.db())
                 .map_err(|e| format!("cannot make the scene renderer: {e}"))?,
