@@ -61,6 +61,11 @@ pub const COMMANDS: &[CommandInfo] = &[
         Some("Del"),
         "delete the selection (stowed until the session ends)",
     ),
+    command(
+        "edit.transform",
+        None,
+        "move or turn the selection by numbers",
+    ),
     command("edit.options", None, "open the options window"),
     command("selection.clear", Some("Esc"), "clear the selection"),
     command("view.walk", None, "walk at eye height"),
@@ -94,6 +99,7 @@ pub const COMMANDS: &[CommandInfo] = &[
     ),
     command("view.stats", None, "show or hide the frame statistics"),
     command("view.portals", None, "show or hide the portal debug view"),
+    command("view.behavior", None, "show or hide the behaviour panel"),
     command("help", Some("F1"), "show every mouse and key binding"),
     command(
         "knapsack.cut",

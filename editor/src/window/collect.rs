@@ -192,4 +192,29 @@ mod tests {
             ]
         );
     }
+
+    #[test]
+    fn middle_button_drags_carry_the_ctrl_modifier() {
+        let mut c = Collector::default();
+        let ctrl = Mods {
+            ctrl: true,
+            ..Mods::NONE
+        };
+        c.modifiers(ctrl);
+        c.button(Button::Middle, true, false);
+        c.cursor_moved(30.0, 40.0);
+        c.button(Button::Middle, false, false);
+        c.modifiers(Mods::NONE);
+        assert_eq!(
+            c.take_frame(),
+            vec![
+                key("Ctrl", ctrl),
+                Event::Down(Button::Middle, ctrl),
+                Event::Pointer([30.0, 40.0]),
+                Event::Up(Button::Middle, ctrl),
+                key("Ctrl", Mods::NONE),
+            ],
+            "a middle drag turns, and does not look around"
+        );
+    }
 }

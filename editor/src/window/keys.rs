@@ -198,6 +198,9 @@ mod tests {
         assert_eq!(shortcut("Z", ctrl_shift), Some("redo"));
         assert_eq!(shortcut("Y", ctrl), Some("redo"));
         assert_eq!(shortcut("Delete", Mods::NONE), Some("delete"));
+        assert_eq!(shortcut("S", ctrl), Some("save"));
+        assert_eq!(shortcut("S", Mods::NONE), None, "S alone walks back");
+        assert_eq!(shortcut("Delete", ctrl), None);
         assert_eq!(shortcut("Tab", Mods::NONE), Some("view.toggle_mode"));
         assert_eq!(shortcut("Escape", Mods::NONE), Some("selection.clear"));
         assert_eq!(shortcut("W", Mods::NONE), None);

@@ -20,12 +20,17 @@
 //! nothing is drawn). Ownership: the context outlives the [`Editor`], whose renderers are
 //! dropped first (the scene renderer, then the window renderer, then the window).
 
+pub mod behavior_panel;
 pub mod clock;
 pub mod collect;
 pub mod keys;
 pub mod minimap;
+pub mod options_window;
 pub mod start;
+pub mod transform_dialog;
 pub mod ui;
+#[cfg(test)]
+mod ui_harness;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -70,11 +75,23 @@ pub struct Options {
 }
 
 /// Commands the window itself carries out (besides sending them to the app).
-const WINDOW_COMMANDS: &[&str] = &["quit", "help", "screenshot", "edit.options", "file.open"];
+const WINDOW_COMMANDS: &[&str] = &[
+    "quit",
+    "help",
+    "screenshot",
+    "edit.options",
+    "edit.transform",
+    "file.open",
+];
 
 /// Commands the app carries out.
 fn app_implements(name: &str) -> bool {
-    name.starts_with("view.") || name.starts_with("option.") || name == "selection.clear"
+    name.starts_with("view.")
+        || name.starts_with("option.")
+        || name.starts_with("selection.")
+        || name.starts_with("behavior.")
+        || name == "undo"
+        || name == "redo"
 }
 
 /// Runs the window: exit 0 when closed or after `--exit-after` frames, 2 on a bad scene or
@@ -261,12 +278,14 @@ impl<'c> Editor<'c> {
     }
 
     /// Sends a command to the app and carries out the window's share of it.
-    fn command(&mut self, name: &'static str) {
+    fn command(&mut self, name: &str) {
         self.input.push(Event::Command(name.to_owned()));
         match name {
             "quit" => self.quit = true,
             "help" => self.ui.help = !self.ui.help,
             "edit.options" => self.ui.options = true,
+            "edit.transform" => self.ui.transform = true,
+            "view.behavior" => self.ui.behavior = !self.ui.behavior,
             "screenshot" => self.screenshot = true,
             "file.open" => {
                 self.ui.message =
@@ -363,9 +382,12 @@ impl<'c> Editor<'c> {
             1000.0 * fps.len() as f64 / fps.iter().sum::<f64>().max(1e-6)
         };
         let vis = app.world().resource::<VisibilityStats>();
+        let drag = app.drag().manipulation().map_or(String::new(), |m| {
+            format!("{} | ", ui::drag_status(name(m.focal()), m.group().len()))
+        });
         format!(
-            "under cursor: {hover} | selected: {selected} | {} | {fps:.0} fps | visible: {} cells, \
-             {} objects, {} triangles",
+            "{drag}under cursor: {hover} | selected: {selected} | {} | {fps:.0} fps | visible: {} \
+             cells, {} objects, {} triangles",
             app.pose().mode.name(),
             vis.cells_visited,
             vis.instances_visible,
@@ -381,6 +403,15 @@ impl<'c> Editor<'c> {
         };
         self.ui.status = self.status_line(app);
         self.ui.minimap = app.options().minimap.then(|| minimap::MinimapView::of(app));
+        self.ui.notice = app.notice().map(str::to_owned);
+        self.ui.settings.clone_from(app.settings());
+        self.ui.view = *app.options();
+        self.ui.selection = transform_dialog::TransformView::of(app);
+        self.ui.focal_behavior = self
+            .ui
+            .behavior
+            .then(|| behavior_panel::BehaviorView::of(app))
+            .flatten();
         let inner = window.inner_size();
         let size = [inner.width, inner.height];
         let (Some(state), Some(renderer), Some(scene)) = (
@@ -431,7 +462,7 @@ impl<'c> Editor<'c> {
             }
         }
         for name in clicked {
-            self.command(name);
+            self.command(&name);
         }
         Ok(())
     }

@@ -1,9 +1,22 @@
-//! The window's egui UI: the menu bar, the status line, the help overlay (F1) and the
-//! placeholder windows. It only shows state and returns the commands clicked, by their stable
-//! names; the window sends them to the app like any shortcut.
+//! The window's egui UI: the menu bar, the status line, the help overlay (F1), the options
+//! window ([`options_window`]), the numeric offset/rotation dialog ([`transform_dialog`]),
+//! the behaviour panel ([`behavior_panel`]) and the minimap.
+//!
+//! # Design
+//! The UI only shows state and returns the commands clicked, by their stable names and with
+//! their arguments (`option.grouping=off`, `selection.offset=1,0,0`, `behavior.add=on-wall`);
+//! the window sends them to the app as `Event::Command`s like any shortcut, so whatever the UI
+//! does a session can replay, and every string it returns passes [`crate::commands::check`].
+//! [`UiState`] holds what the window copies from the app each frame (the status line, the
+//! notice, the settings, the focal object's behaviour) and what is the UI's own between frames
+//! (which windows are open, what is typed into the dialog).
 
+use super::behavior_panel::{self, BehaviorView};
 use super::minimap::{self, MinimapView};
-use crate::commands::COMMANDS;
+use super::options_window;
+use super::transform_dialog::{self, TransformInput, TransformView};
+use crate::app::{Settings, ViewOptions};
+use crate::commands::{COMMANDS, EDIT_COMMANDS};
 
 /// What the status line and the overlays show this frame.
 #[derive(Clone, Debug, Default)]
@@ -12,12 +25,28 @@ pub struct UiState {
     pub status: String,
     /// A passing message (a command not built yet, a screenshot written).
     pub message: String,
+    /// What the app's last gesture or command could not do (`App::notice`).
+    pub notice: Option<String>,
     /// Whether the help overlay is open.
     pub help: bool,
-    /// Whether the options placeholder is open.
+    /// Whether the options window is open.
     pub options: bool,
+    /// Whether the numeric offset/rotation dialog is open.
+    pub transform: bool,
+    /// Whether the behaviour panel is shown.
+    pub behavior: bool,
     /// The floor-plan minimap of this frame, when it is shown.
     pub minimap: Option<MinimapView>,
+    /// The app's option settings this frame.
+    pub settings: Settings,
+    /// The app's view options this frame.
+    pub view: ViewOptions,
+    /// The selection as the dialog shows it (`None`: nothing selected).
+    pub selection: Option<TransformView>,
+    /// What is typed into the dialog.
+    pub transform_input: TransformInput,
+    /// The focal object's behaviour (`None`: no focal object).
+    pub focal_behavior: Option<BehaviorView>,
 }
 
 /// The mouse bindings the help overlay lists after the commands.
@@ -31,6 +60,27 @@ pub const MOUSE_BINDINGS: &[(&str, &str)] = &[
         "select the object under the cursor (only it)",
     ),
     ("Alt + click", "add or remove an object from the selection"),
+    (
+        "Shift + left-drag",
+        "move the object under the cursor (selecting it) and its group",
+    ),
+    (
+        "Shift + middle-drag",
+        "turn the object under the cursor and its group",
+    ),
+    (
+        "Ctrl + drag on a selected object",
+        "move or turn the whole selection, grasped there",
+    ),
+    (
+        "Ctrl + click",
+        "warp the selection to the surface under the cursor",
+    ),
+    (
+        "Drag back",
+        "moving back to where the drag began restores the pose exactly",
+    ),
+    ("Shift + click on nothing", "clear the selection"),
     ("Right-drag", "look around (turn and pitch)"),
     (
         "W A S D, arrows",
@@ -41,7 +91,7 @@ pub const MOUSE_BINDINGS: &[(&str, &str)] = &[
 /// The menus: (title, command names in order).
 const MENUS: &[(&str, &[&str])] = &[
     ("File", &["file.open", "save", "screenshot", "quit"]),
-    ("Edit", &["undo", "redo", "edit.options"]),
+    ("Edit", &["undo", "redo", "edit.transform", "edit.options"]),
     (
         "View",
         &[
@@ -56,13 +106,21 @@ const MENUS: &[(&str, &[&str])] = &[
             "view.portals",
             "view.minimap",
             "view.stats",
+            "view.behavior",
             "help",
         ],
     ),
 ];
 
+/// The status line's words for a drag of `focal` with a moving group of `group` objects (the
+/// focal object among them).
+#[must_use]
+pub fn drag_status(focal: &str, group: usize) -> String {
+    format!("moving {focal} (+{} in its group)", group.saturating_sub(1))
+}
+
 /// Draws the UI into `ui` and returns the commands clicked this frame.
-pub fn draw(ui: &mut egui::Ui, state: &mut UiState) -> Vec<&'static str> {
+pub fn draw(ui: &mut egui::Ui, state: &mut UiState) -> Vec<String> {
     let mut clicked = Vec::new();
     egui::Panel::top("menu").show(ui, |ui| {
         egui::MenuBar::new().ui(ui, |ui| {
@@ -74,7 +132,7 @@ pub fn draw(ui: &mut egui::Ui, state: &mut UiState) -> Vec<&'static str> {
                         let shortcut = info.and_then(|c| c.shortcut).unwrap_or("");
                         let button = egui::Button::new(label).shortcut_text(shortcut);
                         if ui.add(button).clicked() {
-                            clicked.push(*name);
+                            clicked.push((*name).to_owned());
                             ui.close();
                         }
                     }
@@ -85,6 +143,10 @@ pub fn draw(ui: &mut egui::Ui, state: &mut UiState) -> Vec<&'static str> {
     egui::Panel::bottom("status").show(ui, |ui| {
         ui.horizontal(|ui| {
             ui.label(&state.status);
+            if let Some(notice) = &state.notice {
+                ui.separator();
+                ui.colored_label(ui.visuals().warn_fg_color, notice);
+            }
             if !state.message.is_empty() {
                 ui.separator();
                 ui.label(&state.message);
@@ -94,22 +156,36 @@ pub fn draw(ui: &mut egui::Ui, state: &mut UiState) -> Vec<&'static str> {
     let ctx = ui.ctx().clone();
     if state.help {
         egui::Window::new("Help (F1)")
+            .resizable(false)
             .open(&mut state.help)
             .show(&ctx, |ui| {
-                egui::Grid::new("help").striped(true).show(ui, |ui| {
-                    for command in COMMANDS {
-                        ui.label(command.shortcut.unwrap_or(""));
-                        ui.label(command.name);
-                        ui.label(command.help);
-                        ui.end_row();
-                    }
-                    for (binding, help) in MOUSE_BINDINGS {
-                        ui.label(*binding);
-                        ui.label("");
-                        ui.label(*help);
-                        ui.end_row();
-                    }
-                });
+                // Taller than a small window: scroll the rest.
+                let height = (ctx.content_rect().height() - 120.0).max(120.0);
+                egui::ScrollArea::vertical()
+                    .max_height(height)
+                    .min_scrolled_height(height)
+                    .show(ui, |ui| {
+                        egui::Grid::new("help").striped(true).show(ui, |ui| {
+                            for command in COMMANDS {
+                                ui.label(command.shortcut.unwrap_or(""));
+                                ui.label(command.name);
+                                ui.label(command.help);
+                                ui.end_row();
+                            }
+                            for (form, help) in EDIT_COMMANDS {
+                                ui.label("");
+                                ui.label(*form);
+                                ui.label(*help);
+                                ui.end_row();
+                            }
+                            for (binding, help) in MOUSE_BINDINGS {
+                                ui.label(*binding);
+                                ui.label("");
+                                ui.label(*help);
+                                ui.end_row();
+                            }
+                        });
+                    });
             });
     }
     if let Some(view) = &state.minimap {
@@ -121,9 +197,32 @@ pub fn draw(ui: &mut egui::Ui, state: &mut UiState) -> Vec<&'static str> {
     }
     if state.options {
         egui::Window::new("Options")
+            .default_pos([300.0, 40.0])
             .open(&mut state.options)
             .show(&ctx, |ui| {
-                ui.label("Not yet: the option settings (select by faces or boxes, ...) go here.");
+                clicked.extend(options_window::draw(ui, &state.settings, &state.view));
+            });
+    }
+    if state.transform {
+        egui::Window::new("Move or turn by numbers")
+            .id(egui::Id::new("transform"))
+            .default_pos([300.0, 420.0])
+            .open(&mut state.transform)
+            .show(&ctx, |ui| {
+                clicked.extend(transform_dialog::draw(
+                    ui,
+                    state.selection.as_ref(),
+                    &mut state.transform_input,
+                ));
+            });
+    }
+    if state.behavior {
+        egui::Window::new("Behaviour")
+            .id(egui::Id::new("behavior"))
+            .default_pos([900.0, 40.0])
+            .open(&mut state.behavior)
+            .show(&ctx, |ui| {
+                clicked.extend(behavior_panel::draw(ui, state.focal_behavior.as_ref()));
             });
     }
     clicked
@@ -131,7 +230,10 @@ pub fn draw(ui: &mut egui::Ui, state: &mut UiState) -> Vec<&'static str> {
 
 #[cfg(test)]
 mod tests {
+    use glam::Vec3;
+
     use super::*;
+    use crate::window::ui_harness::Harness;
 
     /// Shapes egui paints for `state` on its second frame (windows size themselves first).
     fn shapes(state: &mut UiState) -> usize {
@@ -155,6 +257,36 @@ mod tests {
         count
     }
 
+    /// A state with a focal object and every window open.
+    fn everything_open() -> UiState {
+        UiState {
+            status: "under cursor: nothing".to_owned(),
+            options: true,
+            transform: true,
+            behavior: true,
+            selection: Some(TransformView {
+                selected: 1,
+                focal: "cup1".to_owned(),
+                position: Vec3::new(5.0, 5.0, 0.75),
+            }),
+            transform_input: TransformInput {
+                offset: [0.5, 0.0, 0.0],
+                ..TransformInput::default()
+            },
+            focal_behavior: Some(BehaviorView {
+                name: "cup1".to_owned(),
+                class: "cup".to_owned(),
+                relocation: "on-horizontal".to_owned(),
+                chain: vec!["pseudo-gravity".to_owned()],
+                relocations: vec!["on-horizontal"],
+                associations: vec!["pseudo-gravity", "anti-gravity"],
+                rests_on: vec!["table1".to_owned()],
+                selected: 1,
+            }),
+            ..UiState::default()
+        }
+    }
+
     #[test]
     fn the_help_overlay_adds_to_the_menu_and_status_line() {
         let mut closed = UiState {
@@ -170,6 +302,149 @@ mod tests {
         assert!(without > 0);
         assert!(with > without, "{with} shapes with help, {without} without");
         assert!(open.help, "the overlay stays open until closed");
+    }
+
+    #[test]
+    fn each_window_adds_to_the_frame() {
+        let mut base = UiState {
+            status: "under cursor: nothing".to_owned(),
+            ..UiState::default()
+        };
+        let without = shapes(&mut base);
+        let full = everything_open();
+        for (name, mut state) in [
+            (
+                "options",
+                UiState {
+                    options: true,
+                    ..base.clone()
+                },
+            ),
+            (
+                "transform",
+                UiState {
+                    transform: true,
+                    selection: full.selection.clone(),
+                    ..base.clone()
+                },
+            ),
+            (
+                "transform, nothing selected",
+                UiState {
+                    transform: true,
+                    ..base.clone()
+                },
+            ),
+            (
+                "behaviour",
+                UiState {
+                    behavior: true,
+                    focal_behavior: full.focal_behavior.clone(),
+                    ..base.clone()
+                },
+            ),
+        ] {
+            let with = shapes(&mut state);
+            assert!(with > without, "{name}: {with} shapes, {without} without");
+        }
+    }
+
+    #[test]
+    fn the_help_overlay_lists_the_edit_commands_and_manipulation_bindings() {
+        let mut state = UiState {
+            help: true,
+            ..UiState::default()
+        };
+        // Tall enough for every row without scrolling.
+        let mut h = Harness::with_size(1280.0, 2000.0);
+        let mut paint = |ui: &mut egui::Ui| draw(ui, &mut state);
+        h.settle(&mut paint);
+        for (form, _) in EDIT_COMMANDS {
+            assert!(h.shows(form), "help lacks {form}");
+        }
+        for binding in [
+            "Shift + left-drag",
+            "Shift + middle-drag",
+            "Ctrl + drag on a selected object",
+            "Ctrl + click",
+            "Drag back",
+        ] {
+            assert!(h.shows(binding), "help lacks {binding}");
+        }
+        assert!(h.shows("edit.transform") && h.shows("view.behavior"));
+    }
+
+    #[test]
+    fn the_status_line_shows_the_notice_and_the_drag() {
+        assert_eq!(drag_status("cup1", 1), "moving cup1 (+0 in its group)");
+        assert_eq!(drag_status("table1", 4), "moving table1 (+3 in its group)");
+        assert_eq!(drag_status("x", 0), "moving x (+0 in its group)");
+        let mut state = UiState {
+            status: drag_status("table1", 3),
+            notice: Some("nothing to undo".to_owned()),
+            ..UiState::default()
+        };
+        let mut h = Harness::new();
+        let mut paint = |ui: &mut egui::Ui| draw(ui, &mut state);
+        h.settle(&mut paint);
+        assert!(h.shows("moving table1 (+2 in its group)"));
+        assert!(h.shows("nothing to undo"));
+    }
+
+    #[test]
+    fn menus_open_the_new_windows_by_their_commands() {
+        let mut state = UiState::default();
+        let mut h = Harness::new();
+        let mut paint = |ui: &mut egui::Ui| draw(ui, &mut state);
+        h.settle(&mut paint);
+        assert!(h.click("Edit", 0, &mut paint).is_empty());
+        assert_eq!(
+            h.click("move or turn the selection by numbers", 0, &mut paint),
+            ["edit.transform"]
+        );
+        assert!(h.click("View", 0, &mut paint).is_empty());
+        assert_eq!(
+            h.click("show or hide the behaviour panel", 0, &mut paint),
+            ["view.behavior"]
+        );
+    }
+
+    #[test]
+    fn every_command_the_windows_return_is_accepted() {
+        let mut state = everything_open();
+        let mut h = Harness::new();
+        let mut paint = |ui: &mut egui::Ui| draw(ui, &mut state);
+        h.settle(&mut paint);
+        let mut got = Vec::new();
+        for (text, nth) in [
+            ("off", 0),
+            ("boxes", 0),
+            ("transparent", 0),
+            ("stats", 0),
+            ("Apply offset", 0),
+            ("Apply rotation", 0),
+            ("remove", 0),
+            ("an association…", 0),
+            ("anti-gravity", 0),
+        ] {
+            got.extend(h.click(text, nth, &mut paint));
+        }
+        assert_eq!(
+            got,
+            [
+                "option.grouping=off",
+                "option.select_by=boxes",
+                "view.selection_transparent",
+                "view.stats",
+                "selection.offset=0.5,0,0",
+                "selection.rotate=z,90",
+                "behavior.remove=pseudo-gravity",
+                "behavior.add=anti-gravity",
+            ]
+        );
+        for command in &got {
+            assert_eq!(crate::commands::check(command), Ok(()), "{command}");
+        }
     }
 
     #[test]

@@ -1,0 +1,202 @@
+//! The options window (Edit → Options, `edit.options`): every option of
+//! [`commands::OPTIONS`](crate::commands::OPTIONS) as a row of radio buttons, one per value,
+//! the current one marked (thesis §3.2.5: "this assumption may be asserted in the options menu
+//! of WALKEDIT"), and the view's display options as radio buttons and toggles.
+//!
+//! # Design
+//! The window changes nothing itself: it shows the app's [`Settings`] and [`ViewOptions`] of
+//! this frame and returns the command a click stands for — `option.<name>=<value>` for a
+//! value that is not the current one, a `view.*` command for a display choice or toggle —
+//! which the window sends to the app like any menu item. The next frame shows the new value
+//! because the app changed it, so the window never disagrees with a replayed session.
+
+use walkedit_engine::render::SelectionDisplay;
+
+use crate::app::{Settings, ViewOptions};
+use crate::commands::OPTIONS;
+
+/// Each selection display: its `view.*` command and its label.
+pub const DISPLAYS: &[(SelectionDisplay, &str, &str)] = &[
+    (SelectionDisplay::Solid, "view.selection_solid", "solid"),
+    (
+        SelectionDisplay::Transparent,
+        "view.selection_transparent",
+        "transparent",
+    ),
+    (
+        SelectionDisplay::Wireframe,
+        "view.selection_wireframe",
+        "wireframe",
+    ),
+    (SelectionDisplay::Box, "view.selection_box", "box"),
+];
+
+/// Each view toggle: its `view.*` command and its label.
+pub const TOGGLES: &[(&str, &str)] = &[
+    ("view.hint_lines", "hint lines"),
+    ("view.portals", "portals"),
+    ("view.minimap", "minimap"),
+    ("view.stats", "stats"),
+];
+
+/// What each option does, for the window's rows.
+const OPTION_HELP: &[(&str, &str)] = &[
+    ("grouping", "objects resting on the selection move with it"),
+    ("select_by", "pick objects by their faces or by their boxes"),
+    ("collision", "stop moving objects at what they would hit"),
+    ("scaling", "allow the scaling relocation"),
+    ("redo", "what a new edit does with the gestures undone"),
+];
+
+/// The command setting option `name` to `value`.
+#[must_use]
+pub fn option_command(name: &str, value: &str) -> String {
+    format!("option.{name}={value}")
+}
+
+/// Whether view toggle `command` is on in `view`.
+#[must_use]
+pub fn toggle_is_on(view: &ViewOptions, command: &str) -> bool {
+    match command {
+        "view.hint_lines" => view.hint_lines,
+        "view.portals" => view.portals,
+        "view.minimap" => view.minimap,
+        "view.stats" => view.stats,
+        _ => false,
+    }
+}
+
+/// Draws the options' rows into `ui`; returns the commands clicked.
+pub fn draw(ui: &mut egui::Ui, settings: &Settings, view: &ViewOptions) -> Vec<String> {
+    let mut clicked = Vec::new();
+    ui.heading("Options");
+    egui::Grid::new("options").striped(true).show(ui, |ui| {
+        for option in OPTIONS {
+            let current = settings.get(option.name).unwrap_or(option.values[0]);
+            ui.label(option.name);
+            ui.horizontal(|ui| {
+                for value in option.values {
+                    let chosen = *value == current;
+                    if ui.radio(chosen, *value).clicked() && !chosen {
+                        clicked.push(option_command(option.name, value));
+                    }
+                }
+            });
+            let help = OPTION_HELP.iter().find(|(n, _)| *n == option.name);
+            ui.label(help.map_or("", |(_, h)| *h));
+            ui.end_row();
+        }
+    });
+    ui.separator();
+    ui.heading("View");
+    ui.horizontal(|ui| {
+        ui.label("selection shown");
+        for (display, command, label) in DISPLAYS {
+            let chosen = view.selection_display == *display;
+            if ui.radio(chosen, *label).clicked() && !chosen {
+                clicked.push((*command).to_owned());
+            }
+        }
+    });
+    ui.horizontal(|ui| {
+        for (command, label) in TOGGLES {
+            let mut on = toggle_is_on(view, command);
+            if ui.checkbox(&mut on, *label).clicked() {
+                clicked.push((*command).to_owned());
+            }
+        }
+    });
+    clicked
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::app::apply_option_command;
+    use crate::commands::check;
+    use crate::window::ui_harness::Harness;
+
+    #[test]
+    fn every_command_it_can_return_is_accepted() {
+        for option in OPTIONS {
+            for value in option.values {
+                let command = option_command(option.name, value);
+                assert_eq!(check(&command), Ok(()), "{command}");
+            }
+        }
+        for (_, command, _) in DISPLAYS {
+            assert_eq!(check(command), Ok(()), "{command}");
+        }
+        for (command, _) in TOGGLES {
+            assert_eq!(check(command), Ok(()), "{command}");
+            // A toggle reads back what its command changed.
+            let mut view = ViewOptions::default();
+            let before = toggle_is_on(&view, command);
+            assert!(apply_option_command(
+                &mut view,
+                &mut Settings::default(),
+                command
+            ));
+            assert_ne!(toggle_is_on(&view, command), before, "{command}");
+        }
+        assert_eq!(option_command("grouping", "off"), "option.grouping=off");
+    }
+
+    /// Draws the window for `settings` and `view` and clicks the `nth` `text` if given.
+    fn run(
+        h: &mut Harness,
+        settings: &Settings,
+        view: &ViewOptions,
+        click: Option<(&str, usize)>,
+    ) -> Vec<String> {
+        let mut paint = |ui: &mut egui::Ui| draw(ui, settings, view);
+        h.settle(&mut paint);
+        match click {
+            Some((text, nth)) => h.click(text, nth, &mut paint),
+            None => Vec::new(),
+        }
+    }
+
+    #[test]
+    fn clicking_a_value_returns_its_option_command_and_the_app_applies_it() {
+        let mut settings = Settings::default();
+        let mut view = ViewOptions::default();
+        let mut h = Harness::new();
+        run(&mut h, &settings, &view, None);
+        assert!(h.shows("grouping") && h.shows("select_by") && h.shows("redo"));
+        // The first "off" is grouping's (its values are on, off).
+        let got = run(&mut h, &settings, &view, Some(("off", 0)));
+        assert_eq!(got, ["option.grouping=off"]);
+        // The current value returns nothing.
+        assert!(run(&mut h, &settings, &view, Some(("faces", 0))).is_empty());
+        let got = run(&mut h, &settings, &view, Some(("boxes", 0)));
+        assert_eq!(got, ["option.select_by=boxes"]);
+        for command in &got {
+            assert!(apply_option_command(&mut view, &mut settings, command));
+        }
+        assert_eq!(settings.get("select_by"), Some("boxes"));
+        // Now "faces" is the one to click, and "boxes" returns nothing.
+        assert!(run(&mut h, &settings, &view, Some(("boxes", 0))).is_empty());
+        let got = run(&mut h, &settings, &view, Some(("faces", 0)));
+        assert_eq!(got, ["option.select_by=faces"]);
+    }
+
+    #[test]
+    fn view_choices_and_toggles_return_their_view_commands() {
+        let settings = Settings::default();
+        let view = ViewOptions {
+            minimap: true,
+            ..ViewOptions::default()
+        };
+        let mut h = Harness::new();
+        let mut paint = |ui: &mut egui::Ui| draw(ui, &settings, &view);
+        h.settle(&mut paint);
+        assert_eq!(
+            h.click("wireframe", 0, &mut paint),
+            ["view.selection_wireframe"]
+        );
+        assert!(h.click("solid", 0, &mut paint).is_empty(), "already solid");
+        assert_eq!(h.click("hint lines", 0, &mut paint), ["view.hint_lines"]);
+        assert_eq!(h.click("minimap", 0, &mut paint), ["view.minimap"]);
+    }
+}
