@@ -280,12 +280,9 @@ impl<'c> Editor<'c> {
     /// Sends a command to the app and carries out the window's share of it.
     fn command(&mut self, name: &str) {
         self.input.push(Event::Command(name.to_owned()));
+        self.ui.window_command(name);
         match name {
             "quit" => self.quit = true,
-            "help" => self.ui.help = !self.ui.help,
-            "edit.options" => self.ui.options = true,
-            "edit.transform" => self.ui.transform = true,
-            "view.behavior" => self.ui.behavior = !self.ui.behavior,
             "screenshot" => self.screenshot = true,
             "file.open" => {
                 self.ui.message =
@@ -402,16 +399,7 @@ impl<'c> Editor<'c> {
             return Ok(());
         };
         self.ui.status = self.status_line(app);
-        self.ui.minimap = app.options().minimap.then(|| minimap::MinimapView::of(app));
-        self.ui.notice = app.notice().map(str::to_owned);
-        self.ui.settings.clone_from(app.settings());
-        self.ui.view = *app.options();
-        self.ui.selection = transform_dialog::TransformView::of(app);
-        self.ui.focal_behavior = self
-            .ui
-            .behavior
-            .then(|| behavior_panel::BehaviorView::of(app))
-            .flatten();
+        self.ui.refresh(app);
         let inner = window.inner_size();
         let size = [inner.width, inner.height];
         let (Some(state), Some(renderer), Some(scene)) = (

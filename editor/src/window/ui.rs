@@ -15,7 +15,7 @@ use super::behavior_panel::{self, BehaviorView};
 use super::minimap::{self, MinimapView};
 use super::options_window;
 use super::transform_dialog::{self, TransformInput, TransformView};
-use crate::app::{Settings, ViewOptions};
+use crate::app::{App, Settings, ViewOptions};
 use crate::commands::{COMMANDS, EDIT_COMMANDS};
 
 /// What the status line and the overlays show this frame.
@@ -47,6 +47,36 @@ pub struct UiState {
     pub transform_input: TransformInput,
     /// The focal object's behaviour (`None`: no focal object).
     pub focal_behavior: Option<BehaviorView>,
+}
+
+impl UiState {
+    /// Copies what the windows show from `app`'s last frame (all but the status line, which
+    /// the window writes with its frame timings).
+    pub fn refresh(&mut self, app: &App) {
+        self.minimap = app.options().minimap.then(|| MinimapView::of(app));
+        self.notice = app.notice().map(str::to_owned);
+        self.settings.clone_from(app.settings());
+        self.view = *app.options();
+        self.selection = TransformView::of(app);
+        self.focal_behavior = if self.behavior {
+            BehaviorView::of(app)
+        } else {
+            None
+        };
+    }
+
+    /// Opens or closes the window `command` stands for (`help`, `edit.options`,
+    /// `edit.transform`, `view.behavior`); false for any other command.
+    pub fn window_command(&mut self, command: &str) -> bool {
+        match command {
+            "help" => self.help = !self.help,
+            "edit.options" => self.options = true,
+            "edit.transform" => self.transform = true,
+            "view.behavior" => self.behavior = !self.behavior,
+            _ => return false,
+        }
+        true
+    }
 }
 
 /// The mouse bindings the help overlay lists after the commands.
@@ -230,9 +260,13 @@ pub fn draw(ui: &mut egui::Ui, state: &mut UiState) -> Vec<String> {
 
 #[cfg(test)]
 mod tests {
+    use std::path::Path;
+
     use glam::Vec3;
+    use walkedit_engine::database::load_text;
 
     use super::*;
+    use crate::input::{CameraMode, CameraPose, Event};
     use crate::window::ui_harness::Harness;
 
     /// Shapes egui paints for `state` on its second frame (windows size themselves first).
@@ -445,6 +479,94 @@ mod tests {
         for command in &got {
             assert_eq!(crate::commands::check(command), Ok(()), "{command}");
         }
+    }
+
+    /// Draws `state` until settled and clicks each `(text, nth)` in turn; returns the commands.
+    fn clicks(h: &mut Harness, state: &mut UiState, texts: &[(&str, usize)]) -> Vec<String> {
+        let mut paint = |ui: &mut egui::Ui| draw(ui, state);
+        let mut got = h.settle(&mut paint);
+        for (text, nth) in texts {
+            got.extend(h.click(text, *nth, &mut paint));
+        }
+        got
+    }
+
+    /// Sends `commands` to `app` as one frame's events, and to the UI's windows.
+    fn send(app: &mut App, state: &mut UiState, commands: Vec<String>) {
+        for command in &commands {
+            assert_eq!(crate::commands::check(command), Ok(()), "{command}");
+            state.window_command(command);
+        }
+        let events: Vec<Event> = commands.into_iter().map(Event::Command).collect();
+        app.step(&events);
+        state.refresh(app);
+    }
+
+    #[test]
+    fn the_windows_drive_the_app_through_their_commands() {
+        let scene = "storey ground 0 3\nslab 0 0 10 10\nbox table 1.2 0.8 0.75\n\
+                     instance table1 table translate 5 4 0\n";
+        let db = load_text(Path::new("t.walk"), scene).expect("scene loads");
+        let pose = CameraPose {
+            eye: Vec3::new(5.0, 1.0, 1.6),
+            yaw_deg: 90.0,
+            pitch_deg: 0.0,
+            fov_y_deg: 60.0,
+            mode: CameraMode::Fly,
+        };
+        let mut app = App::new(db, (320, 180), pose);
+        app.step(&[]);
+        app.world_mut()
+            .resource_mut::<crate::app::Selection>()
+            .select_only(0, Vec3::new(5.0, 4.0, 0.75));
+        let mut state = UiState::default();
+        state.refresh(&app);
+        let mut h = Harness::new();
+        let position = |app: &App| Vec3::from(app.db().instances[0].placement.translation);
+
+        // Edit → "move or turn the selection by numbers" opens the dialog; it moves the table.
+        let got = clicks(
+            &mut h,
+            &mut state,
+            &[("Edit", 0), ("move or turn the selection by numbers", 0)],
+        );
+        assert_eq!(got, ["edit.transform"]);
+        send(&mut app, &mut state, got);
+        assert!(state.transform);
+        state.transform_input.offset = [1.0, 0.0, 0.0];
+        let got = clicks(&mut h, &mut state, &[("Apply offset", 0)]);
+        assert_eq!(got, ["selection.offset=1,0,0"]);
+        send(&mut app, &mut state, got);
+        assert!((position(&app) - Vec3::new(6.0, 4.0, 0.0)).length() < 1e-5);
+        let shown = state.selection.as_ref().expect("still selected");
+        assert!((shown.position - Vec3::new(6.0, 4.0, 0.0)).length() < 1e-5);
+
+        // The behaviour panel takes pseudo-gravity out of the chain.
+        send(&mut app, &mut state, vec!["view.behavior".to_owned()]);
+        let chain = |s: &UiState| s.focal_behavior.as_ref().map(|b| b.chain.clone());
+        assert_eq!(chain(&state), Some(vec!["pseudo-gravity".to_owned()]));
+        let got = clicks(&mut h, &mut state, &[("remove", 0)]);
+        assert_eq!(got, ["behavior.remove=pseudo-gravity"]);
+        send(&mut app, &mut state, got);
+        assert_eq!(chain(&state), Some(Vec::new()));
+
+        // Edit → undo puts the table back.
+        let got = clicks(
+            &mut h,
+            &mut state,
+            &[("Edit", 0), ("undo the last gesture", 0)],
+        );
+        assert_eq!(got, ["undo"]);
+        send(&mut app, &mut state, got);
+        assert!((position(&app) - Vec3::new(5.0, 4.0, 0.0)).length() < 1e-5);
+        assert_eq!(state.notice, None);
+        let got = clicks(
+            &mut h,
+            &mut state,
+            &[("Edit", 0), ("undo the last gesture", 0)],
+        );
+        send(&mut app, &mut state, got);
+        assert_eq!(state.notice.as_deref(), Some("nothing to undo"));
     }
 
     #[test]
