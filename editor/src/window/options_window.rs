@@ -39,7 +39,7 @@ pub const TOGGLES: &[(&str, &str)] = &[
     ("view.stats", "stats"),
 ];
 
-/// What each option does, for the window's rows.
+/// What each option does, shown when the pointer rests on its name.
 const OPTION_HELP: &[(&str, &str)] = &[
     ("grouping", "objects resting on the selection move with it"),
     ("select_by", "pick objects by their faces or by their boxes"),
@@ -69,11 +69,12 @@ pub fn toggle_is_on(view: &ViewOptions, command: &str) -> bool {
 /// Draws the options' rows into `ui`; returns the commands clicked.
 pub fn draw(ui: &mut egui::Ui, settings: &Settings, view: &ViewOptions) -> Vec<String> {
     let mut clicked = Vec::new();
-    ui.heading("Options");
     egui::Grid::new("options").striped(true).show(ui, |ui| {
         for option in OPTIONS {
             let current = settings.get(option.name).unwrap_or(option.values[0]);
-            ui.label(option.name);
+            let help = OPTION_HELP.iter().find(|(n, _)| *n == option.name);
+            ui.label(option.name)
+                .on_hover_text(help.map_or("", |(_, h)| *h));
             ui.horizontal(|ui| {
                 for value in option.values {
                     let chosen = *value == current;
@@ -82,8 +83,6 @@ pub fn draw(ui: &mut egui::Ui, settings: &Settings, view: &ViewOptions) -> Vec<S
                     }
                 }
             });
-            let help = OPTION_HELP.iter().find(|(n, _)| *n == option.name);
-            ui.label(help.map_or("", |(_, h)| *h));
             ui.end_row();
         }
     });

@@ -228,6 +228,7 @@ pub fn draw(ui: &mut egui::Ui, state: &mut UiState) -> Vec<String> {
     if state.options {
         egui::Window::new("Options")
             .default_pos([300.0, 40.0])
+            .resizable(false)
             .open(&mut state.options)
             .show(&ctx, |ui| {
                 clicked.extend(options_window::draw(ui, &state.settings, &state.view));
@@ -237,6 +238,7 @@ pub fn draw(ui: &mut egui::Ui, state: &mut UiState) -> Vec<String> {
         egui::Window::new("Move or turn by numbers")
             .id(egui::Id::new("transform"))
             .default_pos([300.0, 420.0])
+            .resizable(false)
             .open(&mut state.transform)
             .show(&ctx, |ui| {
                 clicked.extend(transform_dialog::draw(
@@ -249,7 +251,9 @@ pub fn draw(ui: &mut egui::Ui, state: &mut UiState) -> Vec<String> {
     if state.behavior {
         egui::Window::new("Behaviour")
             .id(egui::Id::new("behavior"))
-            .default_pos([900.0, 40.0])
+            .pivot(egui::Align2::RIGHT_TOP)
+            .default_pos([ctx.content_rect().right() - 10.0, 40.0])
+            .resizable(false)
             .open(&mut state.behavior)
             .show(&ctx, |ui| {
                 clicked.extend(behavior_panel::draw(ui, state.focal_behavior.as_ref()));
@@ -567,6 +571,81 @@ mod tests {
         );
         send(&mut app, &mut state, got);
         assert_eq!(state.notice.as_deref(), Some("nothing to undo"));
+    }
+
+    /// Every window drawn by the real egui renderer on the machine's Vulkan device (lavapipe
+    /// on CI), validation-clean; the frame is written to `walkedit-ui-windows.png` in the
+    /// system temp folder for a look.
+    #[test]
+    fn every_window_renders_validation_clean() {
+        use walkedit_engine::render::{write_png, EguiFrame, GpuContext, OffscreenEgui};
+        let ctx = GpuContext::from_env().unwrap_or_else(|e| {
+            panic!(
+                "cannot set up Vulkan: {e} (install Mesa's lavapipe: `apt-get install \
+                 mesa-vulkan-drivers`)"
+            )
+        });
+        const CLEAR: [u8; 4] = [40, 60, 120, 255];
+        let mut state = UiState {
+            notice: Some("nothing to undo".to_owned()),
+            ..everything_open()
+        };
+        let egui_ctx = egui::Context::default();
+        let mut renderer = OffscreenEgui::new(&ctx).expect("the egui renderer");
+        let mut image = None;
+        // Windows size themselves in the first frame and fade in over about 0.2 s.
+        for step in 0..6 {
+            let input = egui::RawInput {
+                screen_rect: Some(egui::Rect::from_min_size(
+                    egui::Pos2::ZERO,
+                    egui::vec2(1280.0, 720.0),
+                )),
+                time: Some(f64::from(step) * 0.1),
+                ..egui::RawInput::default()
+            };
+            let output = egui_ctx.run_ui(input, |ui| {
+                let _ = draw(ui, &mut state);
+            });
+            let frame = EguiFrame {
+                context: &egui_ctx,
+                output,
+            };
+            image = Some(renderer.render(frame, 1280, 720, CLEAR).expect("a frame"));
+        }
+        let image = image.expect("six frames");
+        let _ = write_png(
+            &std::env::temp_dir().join("walkedit-ui-windows.png"),
+            &image,
+        );
+        drop(renderer);
+        assert_eq!(
+            ctx.validation_errors(),
+            0,
+            "validation errors (printed above)"
+        );
+        let painted = |x0: u32, y0: u32, x1: u32, y1: u32| {
+            let mut n = 0;
+            for y in y0..y1 {
+                for x in x0..x1 {
+                    let at = 4 * (y * image.width + x) as usize;
+                    if image.pixels[at..at + 4] != CLEAR {
+                        n += 1;
+                    }
+                }
+            }
+            n
+        };
+        // The options, dialog and behaviour windows where they open, and the status line.
+        for (name, area) in [
+            ("options", (310, 50, 400, 120)),
+            ("dialog", (310, 430, 400, 480)),
+            ("behaviour", (1100, 50, 1200, 120)),
+            ("status line", (0, 700, 1280, 720)),
+        ] {
+            let (x0, y0, x1, y1) = area;
+            let n = painted(x0, y0, x1, y1);
+            assert!(n > (x1 - x0) * (y1 - y0) / 2, "{name}: {n} pixels painted");
+        }
     }
 
     #[test]
