@@ -21,7 +21,7 @@
 //!   group exactly, without associations; `behavior.relocation|add|remove|move=…` change the
 //!   behaviour of every selected object ([`BehaviorEdit`]). Whatever cannot be done (undo
 //!   while dragging, an unknown procedure, nothing under the cursor) is said in the
-//!   [`Notice`].
+//!   [`Notice`], which lasts until the next command or button press.
 //!
 //! In a frame the commands come first, then the presses, then the releases (a press and
 //! release in one frame, or a release where the press was with no frame between, is a click:
@@ -509,6 +509,10 @@ pub fn drag_system(world: &mut World) {
         behaviors,
         notice,
     };
+    if !frame.commands.is_empty() || !frame.pressed.is_empty() {
+        // A new gesture or command: the last one's notice has been seen.
+        edit.notice.0 = None;
+    }
     for command in &frame.commands {
         edit.command(command);
     }

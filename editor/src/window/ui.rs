@@ -120,7 +120,17 @@ pub const MOUSE_BINDINGS: &[(&str, &str)] = &[
 
 /// The menus: (title, command names in order).
 const MENUS: &[(&str, &[&str])] = &[
-    ("File", &["file.open", "save", "screenshot", "quit"]),
+    (
+        "File",
+        &[
+            "file.open",
+            "save",
+            "file.write_script",
+            "file.load_script",
+            "screenshot",
+            "quit",
+        ],
+    ),
     ("Edit", &["undo", "redo", "edit.transform", "edit.options"]),
     (
         "View",
