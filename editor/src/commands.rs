@@ -156,6 +156,18 @@ pub const EDIT_COMMANDS: &[(&str, &str)] = &[
         "behavior.move=<name>,<index>",
         "move an association to a place in the chain",
     ),
+    (
+        "knapsack.rename=<name>",
+        "rename the knapsack's item (its focal object)",
+    ),
+    (
+        "knapsack.select=<index>",
+        "pick the knapsack's item the other knapsack commands act on",
+    ),
+    (
+        "knapsack.load=<path>",
+        "load objects from an OBJ or .walk file into the knapsack",
+    ),
 ];
 
 /// An option: its name and the values it takes (the first is the default).
@@ -202,6 +214,9 @@ pub fn find(name: &str) -> Option<&'static CommandInfo> {
 pub fn check(name: &str) -> Result<(), String> {
     if find(name).is_some() {
         return Ok(());
+    }
+    if let Some(checked) = crate::app::check_knapsack_command(name) {
+        return checked.map_err(|e| format!("command {name:?}: {e}"));
     }
     if let Some(checked) = crate::app::check_edit_command(name) {
         return checked.map_err(|e| format!("command {name:?}: {e}"));
@@ -260,5 +275,9 @@ mod tests {
         assert!(check("selection.rotate=w,45").is_err());
         assert!(check("behavior.add=on-wall").is_ok());
         assert!(check("behavior.move=on-wall,one").is_err());
+        assert!(check("knapsack.rename=desk2").is_ok());
+        assert!(check("knapsack.rename=two words").is_err());
+        assert!(check("knapsack.select=0").is_ok());
+        assert!(check("knapsack.select=first").is_err());
     }
 }

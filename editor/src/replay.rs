@@ -22,7 +22,7 @@ use walkedit_engine::render::{write_png, GpuContext, OffscreenRenderer};
 use crate::app::App;
 use crate::atomic_write::refuse_input;
 use crate::session::hashes::{self, FrameHash};
-use crate::session::state::{state_hash_with, state_with, AvatarState, StateDoc};
+use crate::session::state::{state_hash_stowed, state_stowed, AvatarState, StateDoc};
 use crate::session::Session;
 
 /// What `replay` loads.
@@ -63,23 +63,28 @@ fn avatar_of(app: &App) -> AvatarState {
 /// The state after `app`'s last frame.
 #[must_use]
 pub fn state_now(app: &App) -> StateDoc {
-    let (db, links) = (app.db(), app.links());
-    state_with(
+    let (db, links, stowed) = (app.db(), app.links(), app.stowed());
+    state_stowed(
         db,
         app.frame_number(),
         avatar_of(app),
         &app.selection().objects,
         &|object| links.names(db, object),
+        &|object| stowed.exists(object).then(|| stowed.is_stowed(object)),
     )
 }
 
 /// The hash of [`state_now`] without building the document (after every frame).
 #[must_use]
 pub fn state_hash_now(app: &App) -> u64 {
-    let (db, links) = (app.db(), app.links());
-    state_hash_with(db, avatar_of(app), &app.selection().objects, &|object| {
-        links.names(db, object)
-    })
+    let (db, links, stowed) = (app.db(), app.links(), app.stowed());
+    state_hash_stowed(
+        db,
+        avatar_of(app),
+        &app.selection().objects,
+        &|object| links.names(db, object),
+        &|object| stowed.exists(object).then(|| stowed.is_stowed(object)),
+    )
 }
 
 /// Runs the replay: exit 0 on success, 2 on bad input (session, scene, output paths), 1 when

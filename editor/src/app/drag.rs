@@ -16,12 +16,13 @@
 //!   group so the focal object's bounds rest against the surface under the cursor (centred
 //!   on the point hit, out along its normal), then runs the focal object's chain from there
 //!   with the bounds centre as the selection point (thesis §3.2.6: select, warp, fine-tune).
-//! - **Commands**: `undo`, `redo`; `selection.offset=<dx>,<dy>,<dz>` (metres) and
+//! - **Commands**: `selection.offset=<dx>,<dy>,<dz>` (metres) and
 //!   `selection.rotate=<x|y|z>,<degrees>` (about the focal object's bounds centre) move the
 //!   group exactly, without associations; `behavior.relocation|add|remove|move=…` change the
-//!   behaviour of every selected object ([`BehaviorEdit`]). Whatever cannot be done (undo
-//!   while dragging, an unknown procedure, nothing under the cursor) is said in the
-//!   [`Notice`], which lasts until the next command or button press.
+//!   behaviour of every selected object ([`BehaviorEdit`]). Whatever cannot be done (an
+//!   unknown procedure, nothing under the cursor) is said in the [`Notice`], which lasts until
+//!   the next command or button press. `undo`, `redo` and the knapsack's commands are the
+//!   `knapsack` system's (`knapsack.rs`), which runs next.
 //!
 //! In a frame the commands come first, then the presses, then the releases (a press and
 //! release in one frame, or a release where the press was with no frame between, is a click:
@@ -159,10 +160,7 @@ fn moved_chunk(
             }
         })
         .collect();
-    Chunk {
-        label: label.to_owned(),
-        edits,
-    }
+    Chunk::transforms(label, edits)
 }
 
 /// Everything the drag system changes, taken out of the world for the frame.
@@ -189,7 +187,7 @@ impl Edit<'_> {
 
     /// Applies a chunk's afters (or befores when `undo`) and records nothing.
     fn apply_chunk(&mut self, chunk: &Chunk, undo: bool) {
-        for e in &chunk.edits {
+        for e in chunk.transform_edits() {
             let (pose, links) = if undo {
                 (e.before, &e.links_before)
             } else {
@@ -214,33 +212,19 @@ impl Edit<'_> {
     }
 
     fn command(&mut self, command: &str) {
-        let busy = self.drag.active.is_some();
-        match command {
-            "undo" | "redo" if busy => self.say(format!("{command}: finish the drag first")),
-            "undo" => match self.log.undo().cloned() {
-                Some(chunk) => self.apply_chunk(&chunk, true),
-                None => self.say("nothing to undo"),
-            },
-            "redo" => match self.log.redo().cloned() {
-                Some(chunk) => self.apply_chunk(&chunk, false),
-                None => self.say("nothing to redo"),
-            },
-            _ => {
-                if let Some(edit) = BehaviorEdit::parse(command) {
-                    self.behavior_edit(edit);
-                } else if let Some(arg) = command.strip_prefix("selection.offset=") {
-                    self.numeric(command, parse_offset(arg).map(Affine3A::from_translation));
-                } else if let Some(arg) = command.strip_prefix("selection.rotate=") {
-                    let motion = parse_rotation(arg).and_then(|q| {
-                        let focal = self.selection.focal.ok_or("nothing is selected")?;
-                        let c = self.db.instances[focal].bounds.center();
-                        Ok(Affine3A::from_translation(c)
-                            * Affine3A::from_quat(q)
-                            * Affine3A::from_translation(-c))
-                    });
-                    self.numeric(command, motion);
-                }
-            }
+        if let Some(edit) = BehaviorEdit::parse(command) {
+            self.behavior_edit(edit);
+        } else if let Some(arg) = command.strip_prefix("selection.offset=") {
+            self.numeric(command, parse_offset(arg).map(Affine3A::from_translation));
+        } else if let Some(arg) = command.strip_prefix("selection.rotate=") {
+            let motion = parse_rotation(arg).and_then(|q| {
+                let focal = self.selection.focal.ok_or("nothing is selected")?;
+                let c = self.db.instances[focal].bounds.center();
+                Ok(Affine3A::from_translation(c)
+                    * Affine3A::from_quat(q)
+                    * Affine3A::from_translation(-c))
+            });
+            self.numeric(command, motion);
         }
     }
 
@@ -380,10 +364,7 @@ impl Edit<'_> {
                 }
             })
             .collect();
-        self.commit(Chunk {
-            label: "drag".to_owned(),
-            edits,
-        });
+        self.commit(Chunk::transforms("drag", edits));
         self.selection.regrasp(motion.transform_point3(grab_point));
     }
 
@@ -489,7 +470,8 @@ fn take_edit(world: &mut World) -> (Drag, Selection, LinkTable, EditLog, Behavio
 /// docs.
 pub fn drag_system(world: &mut World) {
     let frame = world.resource::<InputFrame>().clone();
-    let (mut drag, selection, links, log, behaviors, notice) = take_edit(world);
+    let (mut drag, selection, links, mut log, behaviors, notice) = take_edit(world);
+    log.keep_redo = world.resource::<Settings>().get("redo") == Some("insert");
     drag.pending.clear();
     drag.pointer = None;
     drag.adp = None;

@@ -1,13 +1,38 @@
-//! [`EditLog`]: the undo log (thesis §3.3) as far as manipulation needs it — every gesture
-//! (a drag from grab to release, a warp, a numeric move) closes one chunk holding each moved
-//! object's placement and links before and after. `undo` puts the befores back, `redo` the
-//! afters; a new chunk drops what was undone.
+//! [`EditLog`]: the operation log (thesis §3.3). Each node is one atomic operation on one
+//! object — [`Operation::Transform`], [`Operation::Copy`], [`Operation::Delete`] (the object
+//! is stowed, never destroyed during a session), [`Operation::Restore`] (a stowed object comes
+//! back, as a paste does) and [`Operation::Rename`] — and keeps everything needed to do and to
+//! undo itself. The nodes of one gesture (a drag from grab to release, a warp, a numeric move,
+//! one knapsack or delete command) are closed by one chunk mark: here a [`Chunk`] is the run of
+//! nodes up to a mark, so `undo` and `redo` step one gesture at a time, undoing its nodes last
+//! first.
+//!
+//! A chunk may also carry what the gesture did to the selection and to the knapsack (before
+//! and after), so a cut puts the selection back on undo and an undone paste puts the item back
+//! in the knapsack.
+//!
+//! A new chunk drops the undone chunks (the redo list) by default; with `option.redo=insert`
+//! ([`EditLog::keep_redo`]) they are kept, so a modification can be inserted before redoing
+//! them (thesis §3.3, "insert").
+//!
+//! Doing and undoing a chunk on the world is [`apply_chunk`]: transforms go through
+//! [`place_objects`], stows and restores through [`set_presence`], copies through
+//! [`append_copy`].
 
 use glam::Affine3A;
-use walkedit_ecs::{StateHash, StateHasher};
+use walkedit_ecs::{StateHash, StateHasher, World};
+use walkedit_engine::database::WorldDb;
+use walkedit_engine::visibility::Visibility;
 use walkedit_systems::association::Links;
+use walkedit_systems::placement::place_objects;
 
-/// One object's change in a chunk.
+use super::copies::append_copy;
+use super::knapsack::Knapsack;
+use super::links::LinkTable;
+use super::selection::Selection;
+use super::stowed::{set_presence, Presence, Stowed};
+
+/// One object's move in a chunk: a transform node.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ObjectEdit {
     /// Index into `WorldDb::instances`.
@@ -22,49 +47,157 @@ pub struct ObjectEdit {
     pub links_after: Links,
 }
 
-/// One gesture's edits: undone and redone as a whole.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Chunk {
-    /// What the gesture was (`drag`, `warp`, `selection.offset`, …).
-    pub label: String,
-    /// The objects it changed, ascending.
-    pub edits: Vec<ObjectEdit>,
+/// One node of the log: an operation on one object that can do and undo itself.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Operation {
+    /// The object moved (and its links changed).
+    Transform(ObjectEdit),
+    /// `object` (its index, appended to `WorldDb::instances` when first done) was made as a
+    /// copy of `source`, called `name`, placed at `placement`, resting on `links`.
+    Copy {
+        /// The object copied.
+        source: usize,
+        /// The new object's index.
+        object: usize,
+        /// The new object's name.
+        name: String,
+        /// The new object's placement.
+        placement: Affine3A,
+        /// The new object's links.
+        links: Links,
+    },
+    /// The object was stowed (deleted or cut: invisible and intangible); its links became
+    /// `links_after` (only those inside what was stowed with it).
+    Delete {
+        /// The object.
+        object: usize,
+        /// Links before.
+        links_before: Links,
+        /// Links after.
+        links_after: Links,
+    },
+    /// The stowed object came back into the world (a paste).
+    Restore {
+        /// The object.
+        object: usize,
+    },
+    /// The object was renamed.
+    Rename {
+        /// The object.
+        object: usize,
+        /// Its name before.
+        from: String,
+        /// Its name after.
+        to: String,
+    },
 }
 
-/// The undo log (resource).
+impl Operation {
+    /// The object the node operates on.
+    #[must_use]
+    pub fn object(&self) -> usize {
+        match self {
+            Self::Transform(e) => e.object,
+            Self::Copy { object, .. }
+            | Self::Delete { object, .. }
+            | Self::Restore { object }
+            | Self::Rename { object, .. } => *object,
+        }
+    }
+
+    /// Whether doing the node changes anything.
+    #[must_use]
+    pub fn changes(&self) -> bool {
+        match self {
+            Self::Transform(e) => e.before != e.after || e.links_before != e.links_after,
+            Self::Rename { from, to, .. } => from != to,
+            _ => true,
+        }
+    }
+}
+
+/// One gesture's nodes, closed by a chunk mark: undone and redone as a whole.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Chunk {
+    /// What the gesture was (`drag`, `warp`, `selection.offset`, `knapsack.cut`, …).
+    pub label: String,
+    /// Its nodes, in the order done.
+    pub ops: Vec<Operation>,
+    /// The selection before and after, when the gesture changed it.
+    pub selection: Option<(Selection, Selection)>,
+    /// The knapsack before and after, when the gesture changed it.
+    pub knapsack: Option<(Knapsack, Knapsack)>,
+}
+
+impl Chunk {
+    /// A chunk of transform nodes (what a drag, a warp or a numeric move makes).
+    #[must_use]
+    pub fn transforms(label: &str, edits: Vec<ObjectEdit>) -> Self {
+        Self {
+            label: label.to_owned(),
+            ops: edits.into_iter().map(Operation::Transform).collect(),
+            ..Self::default()
+        }
+    }
+
+    /// The transform nodes of the chunk, in order.
+    pub fn transform_edits(&self) -> impl Iterator<Item = &ObjectEdit> {
+        self.ops.iter().filter_map(|op| match op {
+            Operation::Transform(e) => Some(e),
+            _ => None,
+        })
+    }
+
+    /// Whether doing the chunk changes anything.
+    #[must_use]
+    pub fn changes(&self) -> bool {
+        self.ops.iter().any(Operation::changes)
+            || self.selection.as_ref().is_some_and(|(b, a)| b != a)
+            || self.knapsack.as_ref().is_some_and(|(b, a)| b != a)
+    }
+}
+
+/// The operation log (resource).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct EditLog {
     /// Chunks done, oldest first.
     pub done: Vec<Chunk>,
     /// Chunks undone, most recently undone last.
     pub undone: Vec<Chunk>,
+    /// Keep the undone chunks when a new one is closed (`option.redo=insert`).
+    pub keep_redo: bool,
 }
 
 impl EditLog {
-    /// Closes a chunk (one that changes nothing is dropped) and forgets what was undone.
+    /// Closes a chunk (one that changes nothing is dropped) and, unless
+    /// [`Self::keep_redo`], forgets what was undone.
     pub fn push(&mut self, chunk: Chunk) {
-        let changes = chunk
-            .edits
-            .iter()
-            .any(|e| e.before != e.after || e.links_before != e.links_after);
-        if changes {
+        if chunk.changes() {
             self.done.push(chunk);
-            self.undone.clear();
+            if !self.keep_redo {
+                self.undone.clear();
+            }
         }
     }
 
-    /// Takes the last chunk done, to put its befores back.
+    /// Takes the last chunk done, to undo it.
     pub fn undo(&mut self) -> Option<&Chunk> {
         let chunk = self.done.pop()?;
         self.undone.push(chunk);
         self.undone.last()
     }
 
-    /// Takes the last chunk undone, to put its afters back.
+    /// Takes the last chunk undone, to redo it.
     pub fn redo(&mut self) -> Option<&Chunk> {
         let chunk = self.undone.pop()?;
         self.done.push(chunk);
         self.done.last()
+    }
+
+    /// The number of nodes done (every chunk's operations).
+    #[must_use]
+    pub fn nodes(&self) -> usize {
+        self.done.iter().map(|c| c.ops.len()).sum()
     }
 }
 
@@ -72,5 +205,127 @@ impl StateHash for EditLog {
     fn state_hash(&self, hasher: &mut StateHasher) {
         hasher.add(&self.done.len());
         hasher.add(&self.undone.len());
+        hasher.add(&self.keep_redo);
     }
+}
+
+/// Does one node (`undo`: undoes it) on the world.
+pub fn apply_operation(world: &mut World, op: &Operation, undo: bool) {
+    match op {
+        Operation::Transform(e) => {
+            let (pose, links) = if undo {
+                (e.before, &e.links_before)
+            } else {
+                (e.after, &e.links_after)
+            };
+            world.resource_scope(|world, visibility: &mut Visibility| {
+                place_objects(
+                    world.resource_mut::<WorldDb>(),
+                    visibility,
+                    [(e.object, pose)],
+                );
+                // A stowed object moved stays out of the visible sets.
+                if !world.resource::<Stowed>().is_placed(e.object) {
+                    visibility.remove_instance(e.object);
+                }
+            });
+            world
+                .resource_mut::<LinkTable>()
+                .set(e.object, links.clone());
+        }
+        Operation::Copy {
+            source,
+            object,
+            name,
+            placement,
+            links,
+        } => {
+            if undo {
+                set_presence(world, *object, Presence::Gone);
+                world
+                    .resource_mut::<LinkTable>()
+                    .set(*object, Links::none());
+            } else if *object >= world.resource::<WorldDb>().instances.len() {
+                append_copy(world, *source, name, *placement, links.clone());
+            } else {
+                set_presence(world, *object, Presence::Placed);
+                world
+                    .resource_mut::<LinkTable>()
+                    .set(*object, links.clone());
+            }
+        }
+        Operation::Delete {
+            object,
+            links_before,
+            links_after,
+        } => {
+            let (presence, links) = if undo {
+                (Presence::Placed, links_before)
+            } else {
+                (Presence::Stowed, links_after)
+            };
+            set_presence(world, *object, presence);
+            world
+                .resource_mut::<LinkTable>()
+                .set(*object, links.clone());
+        }
+        Operation::Restore { object } => {
+            let presence = if undo {
+                Presence::Stowed
+            } else {
+                Presence::Placed
+            };
+            set_presence(world, *object, presence);
+        }
+        Operation::Rename { object, from, to } => {
+            let name = if undo { from } else { to };
+            if let Some(instance) = world.resource_mut::<WorldDb>().instances.get_mut(*object) {
+                instance.name.clone_from(name);
+            }
+        }
+    }
+}
+
+/// Does a chunk (its nodes in order, then its selection and knapsack afters), or undoes it
+/// (its nodes last first, then the befores).
+pub fn apply_chunk(world: &mut World, chunk: &Chunk, undo: bool) {
+    if undo {
+        for op in chunk.ops.iter().rev() {
+            apply_operation(world, op, true);
+        }
+    } else {
+        for op in &chunk.ops {
+            apply_operation(world, op, false);
+        }
+    }
+    if let Some((before, after)) = &chunk.selection {
+        *world.resource_mut::<Selection>() = if undo { before } else { after }.clone();
+    }
+    if let Some((before, after)) = &chunk.knapsack {
+        *world.resource_mut::<Knapsack>() = if undo { before } else { after }.clone();
+    }
+}
+
+/// Undoes the last chunk done; `false` when there is none.
+pub fn undo(world: &mut World) -> bool {
+    let Some(chunk) = world.resource_mut::<EditLog>().undo().cloned() else {
+        return false;
+    };
+    apply_chunk(world, &chunk, true);
+    true
+}
+
+/// Redoes the last chunk undone; `false` when there is none.
+pub fn redo(world: &mut World) -> bool {
+    let Some(chunk) = world.resource_mut::<EditLog>().redo().cloned() else {
+        return false;
+    };
+    apply_chunk(world, &chunk, false);
+    true
+}
+
+/// Does a new chunk on the world and closes it in the log.
+pub fn commit(world: &mut World, chunk: Chunk) {
+    apply_chunk(world, &chunk, false);
+    world.resource_mut::<EditLog>().push(chunk);
 }

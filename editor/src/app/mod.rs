@@ -22,9 +22,11 @@
 
 mod avatar;
 mod camera;
+mod copies;
 mod drag;
 mod edit_log;
 mod input_frame;
+mod knapsack;
 mod links;
 mod options;
 mod packet;
@@ -32,6 +34,7 @@ mod pick;
 mod projection;
 mod schedule;
 mod selection;
+mod stowed;
 mod visible;
 
 use walkedit_ecs::{Schedule, StateHasher, World};
@@ -42,14 +45,18 @@ use walkedit_systems::association::{Behaviors, Plugin, Registry, RegistryError};
 
 pub use avatar::{camera_of, clamped, Avatar, Viewport, MAX_PITCH_DEG};
 pub use camera::{apply_move, camera_system, walk_motion, walk_step, WALK_RADIUS};
+pub use copies::{append_copy, name_taken, CopyNames};
 pub use drag::{
     associate_system, check_edit_command, drag_system, relocate_system, sync_spatial_system, Drag,
     Notice,
 };
-pub use edit_log::{Chunk, EditLog, ObjectEdit};
+pub use edit_log::{
+    apply_chunk, apply_operation, commit, redo, undo, Chunk, EditLog, ObjectEdit, Operation,
+};
 pub use input_frame::{
     fold_events, input_system, key_walk, Click, InputFrame, ModeChange, Move, KEY_WALK_SPEED,
 };
+pub use knapsack::{check_knapsack_command, knapsack_system, Item, Knapsack};
 pub use links::LinkTable;
 pub use options::{apply_option_command, SelectBy, Settings, ViewOptions};
 pub use packet::{fill_packet, render_system, FramePacket};
@@ -57,6 +64,7 @@ pub use pick::{pick, pick_at, pick_system, Picked};
 pub use projection::{pixel_ray, world_to_pixel};
 pub use schedule::frame_schedule;
 pub use selection::{Hover, Selection};
+pub use stowed::{set_presence, Presence, Stowed};
 pub use visible::visibility_system;
 
 use crate::input::{CameraPose, Event};
@@ -148,6 +156,9 @@ impl App {
         let viewport = Viewport::new(viewport.0, viewport.1);
         let avatar = Avatar::new(camera);
         world.insert_resource(LinkTable::new(db.instances.len()));
+        world.insert_resource(Stowed::new(db.instances.len()));
+        world.insert_resource(CopyNames::for_scene(&db));
+        world.insert_resource(Knapsack::default());
         world.insert_resource(Visibility::new(&db));
         world.insert_resource(db);
         world.insert_resource(registry);
@@ -175,6 +186,9 @@ impl App {
         world.hash_resource::<LinkTable>();
         world.hash_resource::<Drag>();
         world.hash_resource::<EditLog>();
+        world.hash_resource::<Stowed>();
+        world.hash_resource::<Knapsack>();
+        world.hash_resource::<CopyNames>();
         world.hash_resource::<Notice>();
         Self {
             world,
@@ -322,10 +336,22 @@ impl App {
         self.world.resource::<Drag>()
     }
 
-    /// The undo log.
+    /// The operation log.
     #[must_use]
     pub fn edit_log(&self) -> &EditLog {
         self.world.resource::<EditLog>()
+    }
+
+    /// Where every object is: placed, stowed or gone (an undone copy).
+    #[must_use]
+    pub fn stowed(&self) -> &Stowed {
+        self.world.resource::<Stowed>()
+    }
+
+    /// The knapsack.
+    #[must_use]
+    pub fn knapsack(&self) -> &Knapsack {
+        self.world.resource::<Knapsack>()
     }
 
     /// What the last gesture could not do, if anything.

@@ -1,8 +1,8 @@
 //! The editor's frame schedule (DESIGN §3): the systems in their fixed order, each declaring
 //! what it reads and writes.
 //!
-//! Built now: 1 `input`, 2 `camera`, 4 `pick`, 5 `drag`, 6 `relocate`, 7 `associate`,
-//! 10 `sync_spatial`, 11 `visibility`, 12 `render`. The slots of the systems still to come stay
+//! Built now: 1 `input`, 2 `camera`, 4 `pick`, 5 `drag` (then `knapsack`), 6 `relocate`,
+//! 7 `associate`, 10 `sync_spatial`, 11 `visibility`, 12 `render`. The slots of the systems still to come stay
 //! where DESIGN §3 puts them: `avatar_gravity` after `camera`; `collide` and `group` between
 //! `associate` and `sync_spatial`.
 
@@ -13,16 +13,19 @@ use walkedit_systems::association::{Behaviors, Registry};
 
 use super::avatar::{Avatar, Viewport};
 use super::camera::camera_system;
+use super::copies::CopyNames;
 use super::drag::{
     associate_system, drag_system, relocate_system, sync_spatial_system, Drag, Notice,
 };
 use super::edit_log::EditLog;
 use super::input_frame::{input_system, InputFrame};
+use super::knapsack::{knapsack_system, Knapsack};
 use super::links::LinkTable;
 use super::options::{Settings, ViewOptions};
 use super::packet::{render_system, FramePacket};
 use super::pick::pick_system;
 use super::selection::{Hover, Selection};
+use super::stowed::Stowed;
 use super::visible::visibility_system;
 use crate::input::Event;
 
@@ -68,6 +71,25 @@ pub fn frame_schedule() -> Schedule {
                 .writes_resource::<LinkTable>()
                 .writes_resource::<EditLog>()
                 .writes_resource::<Behaviors>()
+                .writes_resource::<Notice>(),
+        )
+        .with(
+            System::new("knapsack", knapsack_system)
+                .reads_resource::<InputFrame>()
+                .reads_resource::<Registry>()
+                .reads_resource::<Avatar>()
+                .reads_resource::<Viewport>()
+                .reads_resource::<Settings>()
+                .writes_resource::<Drag>()
+                .writes_resource::<WorldDb>()
+                .writes_resource::<Visibility>()
+                .writes_resource::<Selection>()
+                .writes_resource::<LinkTable>()
+                .writes_resource::<Behaviors>()
+                .writes_resource::<EditLog>()
+                .writes_resource::<Stowed>()
+                .writes_resource::<Knapsack>()
+                .writes_resource::<CopyNames>()
                 .writes_resource::<Notice>(),
         )
         .with(

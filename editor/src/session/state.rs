@@ -6,7 +6,8 @@
 //! quaternion is written with `w ≥ 0` (q and −q are the same rotation), and the scale is one
 //! number when its three factors agree to 1e-5 relative, else `[sx, sy, sz]` (a mirror gives a
 //! negative factor). `rests_on` comes from the app's links ([`state_with`]; [`state_of`] leaves
-//! it empty); `stowed` is filled once the knapsack exists.
+//! it empty); `stowed` from the app's stowed table ([`state_stowed`]), which also leaves out
+//! undone copies (they are not part of the scene).
 //!
 //! The `hash` is FNV-1a 64 over a byte stream of everything in the document except `frame` and
 //! `hash` themselves (see [`StateHasher`] and `docs/session-format.md`), so equal states hash
@@ -141,6 +142,10 @@ pub fn state_hash_of(db: &WorldDb, avatar: AvatarState, selection: &[usize]) -> 
 /// The names each object rests on, by object index (what the app's links say).
 pub type RestsOn<'a> = &'a dyn Fn(usize) -> Vec<&'a str>;
 
+/// Whether each object is stowed (`Some(true)`), in the world (`Some(false)`), or not part of
+/// the scene (`None`: an undone copy, left out of the state), by object index.
+pub type StowedOf<'a> = &'a dyn Fn(usize) -> Option<bool>;
+
 /// [`state_hash_of`] with each object's `rests_on` from `rests_on`.
 #[must_use]
 pub fn state_hash_with(
@@ -149,15 +154,34 @@ pub fn state_hash_with(
     selection: &[usize],
     rests_on: RestsOn<'_>,
 ) -> u64 {
-    let mut h = StateHasher::new(db.instances.len());
+    state_hash_stowed(db, avatar, selection, rests_on, &|_| Some(false))
+}
+
+/// [`state_hash_with`] with each object's `stowed` from `stowed` (objects it says are not in
+/// the scene are left out).
+#[must_use]
+pub fn state_hash_stowed(
+    db: &WorldDb,
+    avatar: AvatarState,
+    selection: &[usize],
+    rests_on: RestsOn<'_>,
+    stowed: StowedOf<'_>,
+) -> u64 {
+    let present = (0..db.instances.len())
+        .filter(|&i| stowed(i).is_some())
+        .count();
+    let mut h = StateHasher::new(present);
     for (index, instance) in db.instances.iter().enumerate() {
+        let Some(is_stowed) = stowed(index) else {
+            continue;
+        };
         let (position, rotation, scale) = pose_of(&instance.placement);
         h.object_parts(
             &instance.name,
             class_name(db, instance),
             (position, rotation, scale),
             &rests_on(index),
-            false,
+            is_stowed,
         );
     }
     h.avatar(&avatar);
@@ -185,14 +209,30 @@ pub fn state_with(
     selection: &[usize],
     rests_on: RestsOn<'_>,
 ) -> StateDoc {
+    state_stowed(db, frame, avatar, selection, rests_on, &|_| Some(false))
+}
+
+/// [`state_with`] with each object's `stowed` from `stowed` (objects it says are not in the
+/// scene are left out).
+#[must_use]
+pub fn state_stowed(
+    db: &WorldDb,
+    frame: u64,
+    avatar: AvatarState,
+    selection: &[usize],
+    rests_on: RestsOn<'_>,
+    stowed: StowedOf<'_>,
+) -> StateDoc {
     let objects = db
         .instances
         .iter()
         .enumerate()
-        .map(|(index, i)| {
+        .filter_map(|(index, i)| {
+            let is_stowed = stowed(index)?;
             let mut object = ObjectState::from_placement(&i.name, class_name(db, i), &i.placement);
             object.rests_on = rests_on(index).into_iter().map(str::to_owned).collect();
-            object
+            object.stowed = is_stowed;
+            Some(object)
         })
         .collect();
     let selection = selection

@@ -1,0 +1,516 @@
+//! [`Knapsack`] and the `knapsack` system (thesis §3.4): the inventory the user carries
+//! objects in while walking, and every command that stows, copies, pastes or renames objects,
+//! with `undo` and `redo` of the operation log (thesis §3.3).
+//!
+//! # The knapsack
+//! An item is a focal object and its group (the selection and, with grouping on, what rests on
+//! it), in the order stowed; only the focal object's name shows in the list. Objects in the
+//! knapsack keep their placement and the links among them, but are stowed: invisible and
+//! intangible ([`super::stowed`]).
+//!
+//! # Commands
+//! - `delete` (Del): stows the selection and its group for good (one chunk).
+//! - `knapsack.cut` (Ctrl+X): stows the selection and its group as one new item.
+//! - `knapsack.copy` (Ctrl+C): copies of the selection and its group (links inside the group
+//!   go copy to copy) go into the knapsack as one new item; the originals stay.
+//! - `knapsack.paste` (Ctrl+V): the selected item (or the last) leaves the knapsack: restored,
+//!   and warped like a ctrl+click warp — its focal object's bounds against the surface under
+//!   the pointer (the viewport centre without one), then its chain — the group following the
+//!   same motion. The pasted focal object becomes the selection.
+//! - `knapsack.paste_copy`: the same with a copy of the item; the item stays.
+//! - `knapsack.rename=<name>`: renames the item's focal object; a taken name is refused.
+//! - `knapsack.delete`: the item leaves the list; its objects stay stowed for good.
+//! - `knapsack.select=<index>`: picks the item the other commands act on (not logged).
+//! - `undo`, `redo`: one chunk of the log each.
+//!
+//! Every command but `knapsack.select` closes one chunk in the log. The system runs right after
+//! `drag`, so in one frame the drag system's commands come first; it first applies what the
+//! drag system left pending, so the two compose.
+
+use glam::Affine3A;
+use walkedit_ecs::{StateHash, StateHasher, World};
+use walkedit_engine::database::{ProbeTarget, WorldDb};
+use walkedit_engine::visibility::Visibility;
+use walkedit_systems::association::{run_chain, Adp, Behaviors, Links, Probe, Registry};
+use walkedit_systems::placement::place_objects;
+
+use super::avatar::{Avatar, Viewport};
+use super::copies::{name_taken, CopyNames};
+use super::drag::{Drag, Notice};
+use super::edit_log::{self, Chunk, EditLog, ObjectEdit, Operation};
+use super::input_frame::InputFrame;
+use super::links::LinkTable;
+use super::options::Settings;
+use super::projection::pixel_ray;
+use super::selection::Selection;
+use super::stowed::Stowed;
+
+/// One item of the knapsack: a focal object and its group.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Item {
+    /// The object whose name the list shows.
+    pub focal: usize,
+    /// The objects stowed with it (the focal one included), ascending.
+    pub group: Vec<usize>,
+}
+
+/// The knapsack (resource): its items in the order stowed and the one picked.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Knapsack {
+    /// The items, oldest first.
+    pub items: Vec<Item>,
+    /// The item the commands act on (`None`: the last).
+    pub selected: Option<usize>,
+}
+
+impl Knapsack {
+    /// The index of the item the commands act on: the selected one, else the last.
+    #[must_use]
+    pub fn current(&self) -> Option<usize> {
+        match self.selected {
+            Some(i) if i < self.items.len() => Some(i),
+            _ => self.items.len().checked_sub(1),
+        }
+    }
+}
+
+impl StateHash for Knapsack {
+    fn state_hash(&self, hasher: &mut StateHasher) {
+        hasher.add(&self.items.len());
+        for item in &self.items {
+            hasher.add(&item.focal);
+            hasher.add(&item.group);
+        }
+        hasher.add(&self.selected);
+    }
+}
+
+/// Whether `command` is a knapsack command with an argument and the argument is well formed;
+/// `None` when it is not one of them. Sessions check this at load.
+#[must_use]
+pub fn check_knapsack_command(command: &str) -> Option<Result<(), String>> {
+    if let Some(name) = command.strip_prefix("knapsack.rename=") {
+        return Some(check_name(name));
+    }
+    if let Some(index) = command.strip_prefix("knapsack.select=") {
+        return Some(
+            index
+                .trim()
+                .parse::<usize>()
+                .map(|_| ())
+                .map_err(|_| format!("{index:?} is not an item number")),
+        );
+    }
+    if let Some(path) = command.strip_prefix("knapsack.load=") {
+        return Some(if path.trim().is_empty() {
+            Err("knapsack.load needs a path".to_owned())
+        } else {
+            Ok(())
+        });
+    }
+    None
+}
+
+/// A new object name: not empty, no white space or `#`.
+fn check_name(name: &str) -> Result<(), String> {
+    if name.is_empty() || name.chars().any(|c| c.is_whitespace() || c == '#') {
+        Err(format!("{name:?} is not an object name"))
+    } else {
+        Ok(())
+    }
+}
+
+/// Only the links of `links` to objects of `group` (`map` renames them), the structure and
+/// everything else outside dropped: what a stowed object keeps.
+fn links_inside(links: &Links, group: &[usize], map: &dyn Fn(usize) -> usize) -> Links {
+    Links {
+        rests_on: links
+            .rests_on
+            .iter()
+            .filter_map(|t| match t {
+                ProbeTarget::Object(o) if group.binary_search(o).is_ok() => {
+                    Some(ProbeTarget::Object(map(*o)))
+                }
+                _ => None,
+            })
+            .collect(),
+    }
+}
+
+/// The knapsack system's view of the world for one command.
+struct Command<'w> {
+    world: &'w mut World,
+}
+
+impl Command<'_> {
+    fn say(&mut self, message: impl Into<String>) {
+        self.world.resource_mut::<Notice>().0 = Some(message.into());
+    }
+
+    fn grouping(&self) -> bool {
+        self.world.resource::<Settings>().get("grouping") != Some("off")
+    }
+
+    /// The selection's moving group (placed objects only) and its focal object.
+    fn selected_group(&self) -> Option<(usize, Vec<usize>)> {
+        let selection = self.world.resource::<Selection>();
+        let stowed = self.world.resource::<Stowed>();
+        let objects: Vec<usize> = selection
+            .objects
+            .iter()
+            .copied()
+            .filter(|&o| stowed.is_placed(o))
+            .collect();
+        let focal = selection
+            .focal
+            .filter(|f| objects.contains(f))
+            .or_else(|| objects.first().copied())?;
+        let group: Vec<usize> = self
+            .world
+            .resource::<LinkTable>()
+            .group_of(&objects, self.grouping())
+            .into_iter()
+            .filter(|&o| stowed.is_placed(o))
+            .collect();
+        Some((focal, group))
+    }
+
+    fn run(&mut self, command: &str) {
+        let busy = self.world.resource::<Drag>().is_active();
+        let ours =
+            matches!(command, "undo" | "redo" | "delete") || command.starts_with("knapsack.");
+        if !ours {
+            return;
+        }
+        if busy {
+            return self.say(format!("{command}: finish the drag first"));
+        }
+        match command {
+            "undo" => {
+                if !edit_log::undo(self.world) {
+                    self.say("nothing to undo");
+                }
+            }
+            "redo" => {
+                if !edit_log::redo(self.world) {
+                    self.say("nothing to redo");
+                }
+            }
+            "delete" => self.stow(command, false),
+            "knapsack.cut" => self.stow(command, true),
+            "knapsack.copy" => self.copy_in(),
+            "knapsack.paste" => self.paste(false),
+            "knapsack.paste_copy" => self.paste(true),
+            "knapsack.delete" => self.drop_item(),
+            _ => {
+                if let Some(name) = command.strip_prefix("knapsack.rename=") {
+                    self.rename(name);
+                } else if let Some(index) = command.strip_prefix("knapsack.select=") {
+                    self.select(index);
+                } else if command.starts_with("knapsack.load=") {
+                    self.say("knapsack.load: loading files into the knapsack is not built yet");
+                } else {
+                    self.say(format!("{command}: takes an argument ({command}=…)"));
+                }
+            }
+        }
+    }
+
+    /// `delete` (`into_knapsack` false) and `knapsack.cut`.
+    fn stow(&mut self, command: &str, into_knapsack: bool) {
+        let Some((focal, group)) = self.selected_group() else {
+            return self.say(format!("{command}: nothing is selected"));
+        };
+        let links = self.world.resource::<LinkTable>();
+        let ops = group
+            .iter()
+            .map(|&object| {
+                let links_before = links.of(object).clone();
+                Operation::Delete {
+                    object,
+                    links_after: links_inside(&links_before, &group, &|o| o),
+                    links_before,
+                }
+            })
+            .collect();
+        let selection = self.world.resource::<Selection>().clone();
+        let knapsack = self.world.resource::<Knapsack>().clone();
+        let mut after = knapsack.clone();
+        if into_knapsack {
+            after.items.push(Item { focal, group });
+            after.selected = None;
+        }
+        edit_log::commit(
+            self.world,
+            Chunk {
+                label: command.to_owned(),
+                ops,
+                selection: Some((selection, Selection::default())),
+                knapsack: into_knapsack.then_some((knapsack, after)),
+            },
+        );
+    }
+
+    /// The copy nodes of `group` (new objects appended after the last), the copies' indices
+    /// in the same order, and the copy of `focal`.
+    fn copies_of(&mut self, focal: usize, group: &[usize]) -> (Vec<Operation>, Vec<usize>, usize) {
+        let first = self.world.resource::<WorldDb>().instances.len();
+        let index_of = |o: usize| first + group.binary_search(&o).unwrap_or(0);
+        let mut names = *self.world.resource::<CopyNames>();
+        let mut ops = Vec::with_capacity(group.len());
+        let mut taken: Vec<String> = Vec::new();
+        for (k, &source) in group.iter().enumerate() {
+            let db = self.world.resource::<WorldDb>();
+            let instance = &db.instances[source];
+            let name = loop {
+                let name = names.name_for(db, &instance.name);
+                if !taken.contains(&name) {
+                    break name;
+                }
+            };
+            taken.push(name.clone());
+            let links = links_inside(
+                self.world.resource::<LinkTable>().of(source),
+                group,
+                &index_of,
+            );
+            ops.push(Operation::Copy {
+                source,
+                object: first + k,
+                name,
+                placement: instance.placement,
+                links,
+            });
+        }
+        *self.world.resource_mut::<CopyNames>() = names;
+        let copies = (first..first + group.len()).collect();
+        (ops, copies, index_of(focal))
+    }
+
+    /// `knapsack.copy`.
+    fn copy_in(&mut self) {
+        let Some((focal, group)) = self.selected_group() else {
+            return self.say("knapsack.copy: nothing is selected");
+        };
+        let (mut ops, copies, focal_copy) = self.copies_of(focal, &group);
+        let stows: Vec<Operation> = ops
+            .iter()
+            .map(|op| match op {
+                Operation::Copy { object, links, .. } => Operation::Delete {
+                    object: *object,
+                    links_before: links.clone(),
+                    links_after: links.clone(),
+                },
+                other => other.clone(),
+            })
+            .collect();
+        ops.extend(stows);
+        let knapsack = self.world.resource::<Knapsack>().clone();
+        let mut after = knapsack.clone();
+        after.items.push(Item {
+            focal: focal_copy,
+            group: copies,
+        });
+        after.selected = None;
+        edit_log::commit(
+            self.world,
+            Chunk {
+                label: "knapsack.copy".to_owned(),
+                ops,
+                selection: None,
+                knapsack: Some((knapsack, after)),
+            },
+        );
+    }
+
+    /// The warp of `focal` (its group `moving` blind to the probes) to the surface under the
+    /// pointer, then its chain: the motion and the focal object's new links.
+    fn warp(&self, focal: usize, moving: &[usize]) -> Result<(Affine3A, Links), String> {
+        let db = self.world.resource::<WorldDb>();
+        let avatar = self.world.resource::<Avatar>();
+        let viewport = *self.world.resource::<Viewport>();
+        let pixel = self
+            .world
+            .resource::<InputFrame>()
+            .pointer
+            .unwrap_or([viewport.width as f32 / 2.0, viewport.height as f32 / 2.0]);
+        let camera = avatar.camera();
+        let ray = pixel_ray(&camera, viewport, pixel).ok_or("the pointer is off the view")?;
+        let probe = Probe::new(db, camera.eye, moving);
+        let hit = probe.under_cursor(&ray).ok_or("nothing under the cursor")?;
+        let instance = &db.instances[focal];
+        let bounds = instance.bounds;
+        let size = bounds.size();
+        let n = hit.normal;
+        let out = 0.5 * (n.x.abs() * size.x + n.y.abs() * size.y + n.z.abs() * size.z);
+        let target = hit.point + n * (out + 1e-3);
+        let mut adp = Adp::new(
+            focal,
+            instance.placement,
+            db.classes[instance.class].bounds,
+            bounds.center(),
+            instance.cells.clone(),
+        );
+        adp.translate(target - bounds.center());
+        let chain = self.world.resource::<Behaviors>().of(focal).associations;
+        let registry = self.world.resource::<Registry>();
+        let links = run_chain(registry, &chain, &mut adp, &probe, &mut Vec::new());
+        Ok((adp.motion(), links))
+    }
+
+    /// `knapsack.paste` (`copy` false) and `knapsack.paste_copy`.
+    fn paste(&mut self, copy: bool) {
+        let label = if copy {
+            "knapsack.paste_copy"
+        } else {
+            "knapsack.paste"
+        };
+        let knapsack = self.world.resource::<Knapsack>().clone();
+        let Some(at) = knapsack.current() else {
+            return self.say(format!("{label}: the knapsack is empty"));
+        };
+        let item = knapsack.items[at].clone();
+        let (motion, focal_links) = match self.warp(item.focal, &item.group) {
+            Ok(warp) => warp,
+            Err(e) => return self.say(format!("{label}: {e}")),
+        };
+        let (mut ops, objects, focal) = if copy {
+            let (ops, copies, focal) = self.copies_of(item.focal, &item.group);
+            (ops, copies, focal)
+        } else {
+            let ops = item
+                .group
+                .iter()
+                .map(|&object| Operation::Restore { object })
+                .collect();
+            (ops, item.group.clone(), item.focal)
+        };
+        let db = self.world.resource::<WorldDb>();
+        let links = self.world.resource::<LinkTable>();
+        for (&object, &source) in objects.iter().zip(&item.group) {
+            let before = db.instances[source].placement;
+            let links_before = if copy {
+                match ops.iter().find(|op| op.object() == object) {
+                    Some(Operation::Copy { links, .. }) => links.clone(),
+                    _ => Links::none(),
+                }
+            } else {
+                links.of(object).clone()
+            };
+            let links_after = if object == focal {
+                focal_links.clone()
+            } else {
+                links_before.clone()
+            };
+            ops.push(Operation::Transform(ObjectEdit {
+                object,
+                before,
+                after: motion * before,
+                links_before,
+                links_after,
+            }));
+        }
+        let center = db.instances[item.focal].bounds.center();
+        let mut selection = Selection::default();
+        selection.select_only(focal, motion.transform_point3(center));
+        let mut after = knapsack.clone();
+        if !copy {
+            after.items.remove(at);
+            after.selected = None;
+        }
+        let before_selection = self.world.resource::<Selection>().clone();
+        edit_log::commit(
+            self.world,
+            Chunk {
+                label: label.to_owned(),
+                ops,
+                selection: Some((before_selection, selection)),
+                knapsack: (!copy).then_some((knapsack, after)),
+            },
+        );
+    }
+
+    /// `knapsack.rename=<name>`.
+    fn rename(&mut self, name: &str) {
+        if let Err(e) = check_name(name) {
+            return self.say(format!("knapsack.rename: {e}"));
+        }
+        let knapsack = self.world.resource::<Knapsack>();
+        let Some(at) = knapsack.current() else {
+            return self.say("knapsack.rename: the knapsack is empty");
+        };
+        let object = knapsack.items[at].focal;
+        let db = self.world.resource::<WorldDb>();
+        let from = db.instances[object].name.clone();
+        if from == name {
+            return;
+        }
+        if name_taken(db, name) {
+            return self.say(format!("knapsack.rename: the name {name:?} is taken"));
+        }
+        edit_log::commit(
+            self.world,
+            Chunk {
+                label: "knapsack.rename".to_owned(),
+                ops: vec![Operation::Rename {
+                    object,
+                    from,
+                    to: name.to_owned(),
+                }],
+                ..Chunk::default()
+            },
+        );
+    }
+
+    /// `knapsack.delete`.
+    fn drop_item(&mut self) {
+        let knapsack = self.world.resource::<Knapsack>().clone();
+        let Some(at) = knapsack.current() else {
+            return self.say("knapsack.delete: the knapsack is empty");
+        };
+        let mut after = knapsack.clone();
+        after.items.remove(at);
+        after.selected = None;
+        edit_log::commit(
+            self.world,
+            Chunk {
+                label: "knapsack.delete".to_owned(),
+                knapsack: Some((knapsack, after)),
+                ..Chunk::default()
+            },
+        );
+    }
+
+    /// `knapsack.select=<index>`.
+    fn select(&mut self, index: &str) {
+        let count = self.world.resource::<Knapsack>().items.len();
+        match index.trim().parse::<usize>() {
+            Ok(i) if i < count => self.world.resource_mut::<Knapsack>().selected = Some(i),
+            _ => self.say(format!(
+                "knapsack.select: {index:?} is not an item (the knapsack holds {count})"
+            )),
+        }
+    }
+}
+
+/// The `knapsack` system: `delete`, `undo`, `redo` and the `knapsack.*` commands; see the
+/// module docs.
+pub fn knapsack_system(world: &mut World) {
+    let insert = world.resource::<Settings>().get("redo") == Some("insert");
+    world.resource_mut::<EditLog>().keep_redo = insert;
+    let commands = world.resource::<InputFrame>().commands.clone();
+    if commands.is_empty() {
+        return;
+    }
+    // What the drag system moved this frame lands first, so the log's befores are current.
+    let pending = std::mem::take(&mut world.resource_mut::<Drag>().pending);
+    if !pending.is_empty() {
+        world.resource_scope(|world, visibility: &mut Visibility| {
+            place_objects(world.resource_mut::<WorldDb>(), visibility, pending);
+        });
+    }
+    let mut command = Command { world };
+    for name in &commands {
+        command.run(name);
+    }
+}
