@@ -57,7 +57,8 @@ pub fn pick(db: &WorldDb, ray: &Ray, by: SelectBy) -> Option<Picked> {
                 .map_or(f32::MAX, |hit| hit.t);
             let mut best: Option<(f32, usize)> = None;
             for (object, instance) in db.instances.iter().enumerate() {
-                if instance.bounds.is_empty() || instance.bounds.contains(ray.origin) {
+                let stowed = instance.slot.and_then(|s| db.spatial.is_enabled(s)) == Some(false);
+                if stowed || instance.bounds.is_empty() || instance.bounds.contains(ray.origin) {
                     continue;
                 }
                 if let Some((near, _)) = instance.bounds.ray_interval(ray, 0.0, wall) {

@@ -134,6 +134,10 @@ impl<'a> Probe<'a> {
             .iter()
             .enumerate()
             .filter(|(i, inst)| !self.is_moving(*i) && inst.cells.contains(&cell))
+            // A stowed object (disabled in the spatial index) is intangible.
+            .filter(|(_, inst)| {
+                inst.slot.and_then(|s| self.db.spatial.is_enabled(s)) != Some(false)
+            })
             .map(|(i, _)| i)
             .collect()
     }
