@@ -100,6 +100,7 @@ pub const COMMANDS: &[CommandInfo] = &[
     command("view.stats", None, "show or hide the frame statistics"),
     command("view.portals", None, "show or hide the portal debug view"),
     command("view.behavior", None, "show or hide the behaviour panel"),
+    command("view.knapsack", None, "show or hide the knapsack panel"),
     command("help", Some("F1"), "show every mouse and key binding"),
     command(
         "knapsack.cut",

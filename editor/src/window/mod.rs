@@ -24,6 +24,7 @@ pub mod behavior_panel;
 pub mod clock;
 pub mod collect;
 pub mod keys;
+pub mod knapsack_panel;
 pub mod minimap;
 pub mod options_window;
 pub mod start;
@@ -90,8 +91,10 @@ fn app_implements(name: &str) -> bool {
         || name.starts_with("option.")
         || name.starts_with("selection.")
         || name.starts_with("behavior.")
+        || name.starts_with("knapsack.")
         || name == "undo"
         || name == "redo"
+        || name == "delete"
 }
 
 /// Runs the window: exit 0 when closed or after `--exit-after` frames, 2 on a bad scene or

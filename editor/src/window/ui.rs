@@ -1,6 +1,7 @@
 //! The window's egui UI: the menu bar, the status line, the help overlay (F1), the options
 //! window ([`options_window`]), the numeric offset/rotation dialog ([`transform_dialog`]),
-//! the behaviour panel ([`behavior_panel`]) and the minimap.
+//! the behaviour panel ([`behavior_panel`]), the knapsack panel ([`knapsack_panel`]) and the
+//! minimap.
 //!
 //! # Design
 //! The UI only shows state and returns the commands clicked, by their stable names and with
@@ -12,6 +13,7 @@
 //! (which windows are open, what is typed into the dialog).
 
 use super::behavior_panel::{self, BehaviorView};
+use super::knapsack_panel::{self, KnapsackView};
 use super::minimap::{self, MinimapView};
 use super::options_window;
 use super::transform_dialog::{self, TransformInput, TransformView};
@@ -47,6 +49,12 @@ pub struct UiState {
     pub transform_input: TransformInput,
     /// The focal object's behaviour (`None`: no focal object).
     pub focal_behavior: Option<BehaviorView>,
+    /// Whether the knapsack panel is shown.
+    pub knapsack: bool,
+    /// The knapsack as the panel shows it.
+    pub knapsack_view: KnapsackView,
+    /// What is typed into the knapsack panel's rename field.
+    pub knapsack_rename: String,
 }
 
 impl UiState {
@@ -63,16 +71,20 @@ impl UiState {
         } else {
             None
         };
+        if self.knapsack {
+            self.knapsack_view = KnapsackView::of(app);
+        }
     }
 
     /// Opens or closes the window `command` stands for (`help`, `edit.options`,
-    /// `edit.transform`, `view.behavior`); false for any other command.
+    /// `edit.transform`, `view.behavior`, `view.knapsack`); false for any other command.
     pub fn window_command(&mut self, command: &str) -> bool {
         match command {
             "help" => self.help = !self.help,
             "edit.options" => self.options = true,
             "edit.transform" => self.transform = true,
             "view.behavior" => self.behavior = !self.behavior,
+            "view.knapsack" => self.knapsack = !self.knapsack,
             _ => return false,
         }
         true
@@ -147,6 +159,7 @@ const MENUS: &[(&str, &[&str])] = &[
             "view.minimap",
             "view.stats",
             "view.behavior",
+            "view.knapsack",
             "help",
         ],
     ),
@@ -269,6 +282,20 @@ pub fn draw(ui: &mut egui::Ui, state: &mut UiState) -> Vec<String> {
                 clicked.extend(behavior_panel::draw(ui, state.focal_behavior.as_ref()));
             });
     }
+    if state.knapsack {
+        egui::Window::new("Knapsack")
+            .id(egui::Id::new("knapsack"))
+            .default_pos([10.0, 420.0])
+            .resizable(false)
+            .open(&mut state.knapsack)
+            .show(&ctx, |ui| {
+                clicked.extend(knapsack_panel::draw(
+                    ui,
+                    &state.knapsack_view,
+                    &mut state.knapsack_rename,
+                ));
+            });
+    }
     clicked
 }
 
@@ -388,6 +415,13 @@ mod tests {
                 UiState {
                     behavior: true,
                     focal_behavior: full.focal_behavior.clone(),
+                    ..base.clone()
+                },
+            ),
+            (
+                "knapsack",
+                UiState {
+                    knapsack: true,
                     ..base.clone()
                 },
             ),
