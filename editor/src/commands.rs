@@ -183,6 +183,14 @@ pub const OPTIONS: &[OptionInfo] = &[
         name: "redo",
         values: &["drop", "insert"],
     },
+    OptionInfo {
+        name: "one_reference",
+        values: &["on", "off"],
+    },
+    OptionInfo {
+        name: "grouping_steps",
+        values: &["16", "1", "2", "4", "8", "32", "64", "256"],
+    },
 ];
 
 /// The command called `name`.

@@ -9,5 +9,6 @@
 
 pub mod association;
 pub mod associations;
+pub mod grouping;
 pub mod placement;
 pub mod relocations;

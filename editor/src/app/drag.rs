@@ -40,6 +40,7 @@ use walkedit_systems::placement::place_objects;
 
 use super::avatar::{Avatar, Viewport};
 use super::edit_log::{Chunk, EditLog, ObjectEdit};
+use super::group::{moving_group, GroupJob};
 use super::input_frame::{Click, InputFrame};
 use super::links::LinkTable;
 use super::options::{Settings, ViewOptions};
@@ -83,6 +84,21 @@ impl Drag {
     #[must_use]
     pub fn is_active(&self) -> bool {
         self.active.is_some()
+    }
+
+    /// Adds `object`, standing at `pose`, to the manipulation in progress (a late member found
+    /// by grouping): it jumps to the cumulative motion at once. False without a manipulation,
+    /// or when it is a member already.
+    pub fn join(&mut self, object: usize, pose: Affine3A) -> bool {
+        let Some(active) = &mut self.active else {
+            return false;
+        };
+        if !active.manipulation.join(object, pose) {
+            return false;
+        }
+        self.pending
+            .push((object, active.manipulation.motion() * pose));
+        true
     }
 }
 
@@ -169,6 +185,7 @@ fn moved_chunk(
 struct Edit<'w> {
     db: &'w WorldDb,
     registry: &'w Registry,
+    job: &'w GroupJob,
     avatar: Avatar,
     viewport: Viewport,
     view: ViewOptions,
@@ -271,7 +288,13 @@ impl Edit<'_> {
             Ok(_) => return self.say(format!("{command}: nothing is selected")),
             Err(e) => return self.say(format!("{command}: {e}")),
         };
-        let group = self.links.group_of(&self.selection.objects, self.grouping);
+        let group = moving_group(
+            self.job,
+            &mut self.links,
+            self.db,
+            &self.selection.objects,
+            self.grouping,
+        );
         let chunk = moved_chunk(self.db, &self.links, command, &group, motion, None);
         self.commit(chunk);
         self.move_selection_point(motion);
@@ -321,7 +344,13 @@ impl Edit<'_> {
         let Some(grab_ray) = pixel_ray(&self.avatar.camera(), self.viewport, pixel) else {
             return;
         };
-        let group = self.links.group_of(&self.selection.objects, self.grouping);
+        let group = moving_group(
+            self.job,
+            &mut self.links,
+            self.db,
+            &self.selection.objects,
+            self.grouping,
+        );
         let manipulation = Manipulation::begin(self.db, focal, point, group, behavior, mode);
         self.drag.active = Some(Active {
             manipulation,
@@ -395,7 +424,13 @@ impl Edit<'_> {
         let Some(ray) = pixel_ray(&camera, self.viewport, pixel) else {
             return;
         };
-        let group = self.links.group_of(&self.selection.objects, self.grouping);
+        let group = moving_group(
+            self.job,
+            &mut self.links,
+            self.db,
+            &self.selection.objects,
+            self.grouping,
+        );
         let probe = Probe::new(self.db, camera.eye, &group);
         let Some(hit) = probe.under_cursor(&ray) else {
             return self.say("warp: nothing under the cursor");
@@ -497,6 +532,7 @@ pub fn drag_system(world: &mut World) {
     let mut edit = Edit {
         db: world.resource::<WorldDb>(),
         registry: world.resource::<Registry>(),
+        job: world.resource::<GroupJob>(),
         avatar: *world.resource::<Avatar>(),
         viewport: *world.resource::<Viewport>(),
         view: *world.resource::<ViewOptions>(),

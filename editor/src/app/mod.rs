@@ -24,6 +24,7 @@ mod avatar;
 mod camera;
 mod drag;
 mod edit_log;
+mod group;
 mod input_frame;
 mod links;
 mod options;
@@ -47,6 +48,7 @@ pub use drag::{
     Notice,
 };
 pub use edit_log::{Chunk, EditLog, ObjectEdit};
+pub use group::{group_system, moving_group, GroupJob};
 pub use input_frame::{
     fold_events, input_system, key_walk, Click, InputFrame, ModeChange, Move, KEY_WALK_SPEED,
 };
@@ -145,6 +147,7 @@ impl App {
         world.insert_resource(registry);
         world.insert_resource(behaviors);
         world.insert_resource(Drag::default());
+        world.insert_resource(GroupJob::default());
         world.insert_resource(EditLog::default());
         world.insert_resource(Notice::default());
         world.insert_resource(viewport);
@@ -166,6 +169,7 @@ impl App {
         world.hash_resource::<Settings>();
         world.hash_resource::<LinkTable>();
         world.hash_resource::<Drag>();
+        world.hash_resource::<GroupJob>();
         world.hash_resource::<EditLog>();
         world.hash_resource::<Notice>();
         Self {

@@ -2,9 +2,9 @@
 //! what it reads and writes.
 //!
 //! Built now: 1 `input`, 2 `camera`, 4 `pick`, 5 `drag`, 6 `relocate`, 7 `associate`,
-//! 10 `sync_spatial`, 11 `visibility`, 12 `render`. The slots of the systems still to come stay
-//! where DESIGN §3 puts them: `avatar_gravity` after `camera`; `collide` and `group` between
-//! `associate` and `sync_spatial`.
+//! 9 `group`, 10 `sync_spatial`, 11 `visibility`, 12 `render`. The slots of the systems still to
+//! come stay where DESIGN §3 puts them: `avatar_gravity` after `camera`; `collide` between
+//! `associate` and `group`.
 
 use walkedit_ecs::{Schedule, System};
 use walkedit_engine::database::WorldDb;
@@ -17,6 +17,7 @@ use super::drag::{
     associate_system, drag_system, relocate_system, sync_spatial_system, Drag, Notice,
 };
 use super::edit_log::EditLog;
+use super::group::{group_system, GroupJob};
 use super::input_frame::{input_system, InputFrame};
 use super::links::LinkTable;
 use super::options::{Settings, ViewOptions};
@@ -63,6 +64,7 @@ pub fn frame_schedule() -> Schedule {
                 .reads_resource::<Viewport>()
                 .reads_resource::<ViewOptions>()
                 .reads_resource::<Settings>()
+                .reads_resource::<GroupJob>()
                 .writes_resource::<Drag>()
                 .writes_resource::<Selection>()
                 .writes_resource::<LinkTable>()
@@ -80,6 +82,23 @@ pub fn frame_schedule() -> Schedule {
             System::new("associate", associate_system)
                 .reads_resource::<WorldDb>()
                 .reads_resource::<Registry>()
+                .writes_resource::<Drag>()
+                .writes_resource::<Selection>(),
+        )
+        .with(
+            System::new("group", group_system)
+                .reads_resource::<InputFrame>()
+                .reads_resource::<WorldDb>()
+                .reads_resource::<Registry>()
+                .reads_resource::<Behaviors>()
+                .reads_resource::<Visibility>()
+                .reads_resource::<Avatar>()
+                .reads_resource::<Viewport>()
+                .reads_resource::<ViewOptions>()
+                .reads_resource::<Settings>()
+                .reads_resource::<EditLog>()
+                .writes_resource::<GroupJob>()
+                .writes_resource::<LinkTable>()
                 .writes_resource::<Drag>()
                 .writes_resource::<Selection>(),
         )

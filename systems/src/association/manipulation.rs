@@ -122,6 +122,20 @@ impl Manipulation {
             .zip(self.grab_poses.iter().copied())
     }
 
+    /// Adds `object` to the moving group at `pose` (where it stood when it joined, its grab
+    /// pose from now on): a late member found by grouping takes `motion × pose`, jumping to the
+    /// cumulative motion so far. False (nothing changes) when it is a member already.
+    pub fn join(&mut self, object: usize, pose: Affine3A) -> bool {
+        match self.group.binary_search(&object) {
+            Ok(_) => false,
+            Err(at) => {
+                self.group.insert(at, object);
+                self.grab_poses.insert(at, pose);
+                true
+            }
+        }
+    }
+
     /// The packet at the focal object's grab pose.
     #[must_use]
     pub fn grab_adp(&self, db: &WorldDb) -> Adp {

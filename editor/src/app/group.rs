@@ -1,0 +1,213 @@
+//! The `group` system (DESIGN §3 step 9, §6; thesis §3.2.5): steps the dynamic gathering of the
+//! selection's group and lets the objects it finds join a drag in progress.
+//!
+//! # Design
+//! [`GroupJob`] (resource) holds the [`Gathering`] and what starts it again: a gathering starts
+//! whenever the selection changes and after every edit (a drag's release, a warp, a numeric
+//! move, undo, redo — the group moved, so its cells and its neighbours changed), but never in
+//! the middle of a drag. Each frame it makes at most `option.grouping_steps` queries
+//! (deterministic). During a drag the objects still to be asked are asked where they would be
+//! had they moved with the group (the motion already applied), and each member found that the
+//! manipulation lacks joins it at the pose it stands at: it takes `motion × that pose` at
+//! once, and the release's undo chunk keeps that pose as its before.
+//!
+//! Alt-click (thesis §3.2.5, "grouping manually"): on an object of the group that is not
+//! selected, it takes the object — and whatever rests only on it — out of the group; on any
+//! other object the `pick` system toggles it in or out of the selection, and the gathering of
+//! the new selection adds or drops its dependents with it. `option.grouping=off` stops the
+//! gathering: the selection moves alone. `option.one_reference=off` drops the thesis's "one
+//! reference, no insertion" assumption: every gathering searches its cells afresh.
+
+use glam::Affine3A;
+use walkedit_ecs::{StateHash, StateHasher, World};
+use walkedit_engine::database::WorldDb;
+use walkedit_engine::visibility::Visibility;
+use walkedit_systems::association::{Behaviors, Registry};
+use walkedit_systems::grouping::{
+    GatherWorld, Gathering, GatheringOptions, LinkTable, DEFAULT_STEPS_PER_FRAME,
+};
+
+use super::avatar::{Avatar, Viewport};
+use super::drag::Drag;
+use super::edit_log::EditLog;
+use super::input_frame::InputFrame;
+use super::options::{Settings, ViewOptions};
+use super::pick::pick_at;
+use super::selection::Selection;
+use crate::input::Button;
+
+/// The gathering of the selection's group and what it was started for (resource).
+#[derive(Clone, Debug, Default)]
+pub struct GroupJob {
+    gathering: Gathering,
+    seeds: Vec<usize>,
+    excluded: Vec<usize>,
+    edit_mark: (usize, usize),
+    options: Option<GatheringOptions>,
+    dragging: bool,
+    applied: Option<Affine3A>,
+}
+
+impl GroupJob {
+    /// The gathering (its members, counters and cells).
+    #[must_use]
+    pub fn gathering(&self) -> &Gathering {
+        &self.gathering
+    }
+
+    /// The objects taken out of the group by alt-click, ascending.
+    #[must_use]
+    pub fn excluded(&self) -> &[usize] {
+        &self.excluded
+    }
+}
+
+impl StateHash for GroupJob {
+    fn state_hash(&self, hasher: &mut StateHasher) {
+        hasher.add(self.gathering.members());
+        hasher.add(&self.excluded);
+        hasher.add(&self.gathering.queries());
+    }
+}
+
+fn sorted(objects: &[usize]) -> Vec<usize> {
+    let mut v = objects.to_vec();
+    v.sort_unstable();
+    v.dedup();
+    v
+}
+
+/// The group that moves with `selection` now: with grouping on, its cached closure (stale and
+/// loop-closing links dropped), without the objects taken out by hand, plus what the running
+/// gathering of this selection found; the selection alone with grouping off. Ascending.
+pub fn moving_group(
+    job: &GroupJob,
+    links: &mut LinkTable,
+    db: &WorldDb,
+    selection: &[usize],
+    grouping: bool,
+) -> Vec<usize> {
+    let seeds = sorted(selection);
+    if !grouping {
+        return seeds;
+    }
+    let mut group = links.closure(db, &seeds, &job.excluded);
+    if job.seeds == seeds {
+        for &m in job.gathering.members() {
+            if let Err(at) = group.binary_search(&m) {
+                group.insert(at, m);
+            }
+        }
+    }
+    group
+}
+
+/// The options the settings give.
+fn options_of(settings: &Settings) -> GatheringOptions {
+    GatheringOptions {
+        one_reference: settings.get("one_reference") != Some("off"),
+        steps_per_frame: settings
+            .get("grouping_steps")
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(DEFAULT_STEPS_PER_FRAME),
+    }
+}
+
+/// Alt-clicks on unselected members of the group: taken out again, and out of the group.
+fn manual_grouping(world: &World, job: &mut GroupJob, selection: &mut Selection) {
+    let frame = world.resource::<InputFrame>();
+    let db = world.resource::<WorldDb>();
+    let avatar = *world.resource::<Avatar>();
+    let viewport = *world.resource::<Viewport>();
+    let by = world.resource::<ViewOptions>().select_by;
+    for click in &frame.pressed {
+        if click.button != Button::Left || !click.mods.alt || click.mods.shift {
+            continue;
+        }
+        let Some(p) = pick_at(db, &avatar, viewport, click.pointer, by) else {
+            continue;
+        };
+        let implicit = job.gathering.members().binary_search(&p.object).is_ok()
+            && job.seeds.binary_search(&p.object).is_err();
+        if implicit && selection.contains(p.object) {
+            // `pick` toggled it into the selection: the gesture means "not in the group".
+            selection.toggle(p.object, p.point);
+            if let Err(at) = job.excluded.binary_search(&p.object) {
+                job.excluded.insert(at, p.object);
+            }
+        } else if let Ok(at) = job.excluded.binary_search(&p.object) {
+            job.excluded.remove(at);
+        }
+    }
+}
+
+/// The `group` system (see the module docs).
+pub fn group_system(world: &mut World) {
+    let mut job = std::mem::take(world.resource_mut::<GroupJob>());
+    let mut links = std::mem::take(world.resource_mut::<LinkTable>());
+    let mut drag = std::mem::take(world.resource_mut::<Drag>());
+    let mut selection = std::mem::take(world.resource_mut::<Selection>());
+    let settings = world.resource::<Settings>();
+    let grouping = settings.get("grouping") != Some("off");
+    let options = options_of(settings);
+    if grouping {
+        manual_grouping(world, &mut job, &mut selection);
+    }
+    let log = world.resource::<EditLog>();
+    let edit_mark = (log.done.len(), log.undone.len());
+    let gather = GatherWorld {
+        db: world.resource::<WorldDb>(),
+        registry: world.resource::<Registry>(),
+        behaviors: world.resource::<Behaviors>(),
+        visibility: world.resource::<Visibility>(),
+    };
+    let dragging = drag.is_active();
+    let mid_drag = dragging && job.dragging;
+    let seeds = sorted(&selection.objects);
+    if !grouping || seeds.is_empty() {
+        job.gathering.stop();
+        job.seeds.clear();
+        job.excluded.clear();
+    } else if !mid_drag
+        && (seeds != job.seeds
+            || edit_mark != job.edit_mark
+            || job.options != Some(options)
+            || job.dragging != dragging)
+    {
+        if !seeds.iter().any(|s| job.seeds.contains(s)) {
+            job.excluded.clear();
+        }
+        job.excluded.retain(|e| seeds.binary_search(e).is_err());
+        job.gathering
+            .start(gather, &mut links, &seeds, &job.excluded, options);
+        job.seeds = seeds;
+        job.options = Some(options);
+    }
+    job.edit_mark = edit_mark;
+    if !dragging {
+        job.applied = None;
+    }
+    if grouping && !job.seeds.is_empty() {
+        let frame = job.applied.unwrap_or(Affine3A::IDENTITY);
+        job.gathering
+            .step(gather, &mut links, frame, options.steps_per_frame);
+        if dragging {
+            for &m in job.gathering.members() {
+                if job.excluded.binary_search(&m).is_ok() {
+                    continue;
+                }
+                if let Some(instance) = gather.db.instances.get(m) {
+                    drag.join(m, instance.placement);
+                }
+            }
+        }
+    }
+    if let Some(m) = drag.manipulation() {
+        job.applied = Some(m.motion());
+    }
+    job.dragging = dragging;
+    *world.resource_mut::<GroupJob>() = job;
+    *world.resource_mut::<LinkTable>() = links;
+    *world.resource_mut::<Drag>() = drag;
+    *world.resource_mut::<Selection>() = selection;
+}

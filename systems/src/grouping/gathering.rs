@@ -1,0 +1,362 @@
+//! [`Gathering`]: the dynamic gathering job (thesis §3.2.5 "Dynamic Gathering", fig. 17).
+//!
+//! A gathering is seeded with the selection. [`Gathering::start`] returns at once with the
+//! cached closure of the seeds ([`LinkTable::closure`]: the likely candidates, the objects
+//! known to rest on the group, are taken first) and queues the cells the group touches. Each
+//! [`Gathering::step`] then asks at most a given number of objects — one *step* is one
+//! object's query ([`query_links`]), never a time budget, so replays are deterministic:
+//!
+//! 1. seeds whose links were never computed are asked first, so a loop through a seed is seen
+//!    (and broken) before anything joins through it;
+//! 2. then, cell by cell in the order they were queued, every object filed in the cell
+//!    (`Visibility::cell_instances`, ascending) that is not a member and was not asked in this
+//!    run is asked what it rests on; its answer goes into the cache, and if it rests on a
+//!    member it joins, with its own cached closure, and the cells of the new members not yet
+//!    queued in this run are queued (the recursion of fig. 17: block 2 lies in cells A and B,
+//!    so B is searched and block 3 found; cell D, touched by no member, is never searched).
+//!
+//! A new selection interrupts a gathering by starting another; what the first one asked stays
+//! in the cache, so the next picks up where it left off. With the "one reference, no
+//! insertion" assumption on ([`GatheringOptions::one_reference`], the default as in the
+//! thesis) every cell is searched once across all gatherings and an object whose links are
+//! cached is not asked again; off, each gathering searches its cells afresh. During a drag the
+//! members have left their grab poses: a query then places the object asked where it would be
+//! had it moved with the group (the `frame` of [`Gathering::step`]); only an answer naming a
+//! member is cached then, and the cell is not marked searched.
+
+use std::collections::VecDeque;
+
+use glam::Affine3A;
+use walkedit_engine::building::CellId;
+use walkedit_engine::database::{ProbeTarget, WorldDb};
+use walkedit_engine::visibility::Visibility;
+
+use super::{query_links, LinkTable};
+use crate::association::{Behaviors, Registry};
+
+/// How a gathering runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct GatheringOptions {
+    /// The "one reference, no insertion" assumption: search each cell once across gatherings.
+    pub one_reference: bool,
+    /// The number of queries a frame may make.
+    pub steps_per_frame: usize,
+}
+
+/// The default number of queries per frame.
+pub const DEFAULT_STEPS_PER_FRAME: usize = 16;
+
+impl Default for GatheringOptions {
+    fn default() -> Self {
+        Self {
+            one_reference: true,
+            steps_per_frame: DEFAULT_STEPS_PER_FRAME,
+        }
+    }
+}
+
+/// What a gathering reads: the world, the procedures and behaviours, the objects per cell.
+#[derive(Clone, Copy)]
+pub struct GatherWorld<'a> {
+    /// The world database.
+    pub db: &'a WorldDb,
+    /// The procedures.
+    pub registry: &'a Registry,
+    /// Every object's behaviour.
+    pub behaviors: &'a Behaviors,
+    /// The objects filed in each cell.
+    pub visibility: &'a Visibility,
+}
+
+/// The dynamic gathering job (resource state; see the module docs).
+#[derive(Clone, Debug, Default)]
+pub struct Gathering {
+    options: GatheringOptions,
+    seeds: Vec<usize>,
+    excluded: Vec<usize>,
+    members: Vec<usize>,
+    unknown_seeds: VecDeque<usize>,
+    cells: VecDeque<CellId>,
+    queued: Vec<bool>,
+    searched: Vec<bool>,
+    current: Option<CellId>,
+    current_clean: bool,
+    candidates: Vec<usize>,
+    asked: Vec<bool>,
+    queried: Vec<usize>,
+    explored: Vec<CellId>,
+    ever_asked: Vec<bool>,
+    queries: u64,
+}
+
+fn flag(flags: &mut Vec<bool>, at: usize) -> &mut bool {
+    if flags.len() <= at {
+        flags.resize(at + 1, false);
+    }
+    &mut flags[at]
+}
+
+impl Gathering {
+    /// No gathering yet.
+    #[must_use]
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Starts a gathering of `seeds` (any order), leaving out `excluded` objects (and what
+    /// rests only on them); the cached closure joins at once. Interrupts the one running.
+    pub fn start(
+        &mut self,
+        world: GatherWorld<'_>,
+        links: &mut LinkTable,
+        seeds: &[usize],
+        excluded: &[usize],
+        options: GatheringOptions,
+    ) {
+        let db = world.db;
+        let mut seeds: Vec<usize> = seeds
+            .iter()
+            .copied()
+            .filter(|&s| s < db.instances.len())
+            .collect();
+        seeds.sort_unstable();
+        seeds.dedup();
+        let mut excluded = excluded.to_vec();
+        excluded.sort_unstable();
+        excluded.dedup();
+        if !options.one_reference {
+            self.searched.clear();
+        }
+        self.options = options;
+        self.members = links.closure(db, &seeds, &excluded);
+        self.unknown_seeds = seeds
+            .iter()
+            .copied()
+            .filter(|&s| !links.is_known(s))
+            .collect();
+        self.seeds = seeds;
+        self.excluded = excluded;
+        self.cells.clear();
+        self.queued = vec![false; db.cells.cells.len()];
+        self.current = None;
+        self.candidates.clear();
+        self.asked = vec![false; db.instances.len()];
+        self.queried.clear();
+        self.explored.clear();
+        for m in self.members.clone() {
+            self.queue_cells(db, m);
+        }
+    }
+
+    /// Stops the gathering and forgets its group (grouping turned off); the cache and the
+    /// searched cells stay.
+    pub fn stop(&mut self) {
+        self.seeds.clear();
+        self.members.clear();
+        self.unknown_seeds.clear();
+        self.cells.clear();
+        self.current = None;
+        self.candidates.clear();
+    }
+
+    fn queue_cells(&mut self, db: &WorldDb, object: usize) {
+        let Some(instance) = db.instances.get(object) else {
+            return;
+        };
+        for &c in &instance.cells {
+            let queued = flag(&mut self.queued, c.index());
+            if *queued {
+                continue;
+            }
+            *queued = true;
+            if self.options.one_reference && self.searched.get(c.index()).copied() == Some(true) {
+                continue;
+            }
+            self.cells.push_back(c);
+        }
+    }
+
+    /// Adds `object` and its cached closure to the members; queues their cells.
+    fn join(&mut self, db: &WorldDb, links: &mut LinkTable, object: usize) {
+        for n in links.closure(db, &[object], &self.excluded) {
+            if let Err(at) = self.members.binary_search(&n) {
+                self.members.insert(at, n);
+                self.queue_cells(db, n);
+            }
+        }
+    }
+
+    fn is_member(&self, object: usize) -> bool {
+        self.members.binary_search(&object).is_ok()
+    }
+
+    /// Asks `object` what it rests on (at `frame ×` its pose); caches the answer and joins it
+    /// when it rests on a member.
+    fn ask(
+        &mut self,
+        world: GatherWorld<'_>,
+        links: &mut LinkTable,
+        object: usize,
+        frame: Affine3A,
+    ) {
+        let found = query_links(world.db, world.registry, world.behaviors, object, frame);
+        *flag(&mut self.asked, object) = true;
+        *flag(&mut self.ever_asked, object) = true;
+        self.queried.push(object);
+        self.queries += 1;
+        let on_member = |links: &crate::association::Links| {
+            links.rests_on.iter().any(
+                |t| matches!(t, ProbeTarget::Object(r) if self.members.binary_search(r).is_ok()),
+            )
+        };
+        if !frame.abs_diff_eq(Affine3A::IDENTITY, 1e-6) && !on_member(&found) {
+            // A hypothetical placement says nothing about the objects that did not move.
+            self.current_clean = false;
+            return;
+        }
+        let kept = links.record(world.db, object, found);
+        if !self.is_member(object) && !self.excluded.contains(&object) && on_member(&kept) {
+            self.join(world.db, links, object);
+        }
+    }
+
+    /// Makes at most `steps` queries (see the module docs), with the objects asked placed at
+    /// `frame ×` their pose (identity outside a drag; the drag's applied motion during one);
+    /// returns the number made.
+    pub fn step(
+        &mut self,
+        world: GatherWorld<'_>,
+        links: &mut LinkTable,
+        frame: Affine3A,
+        steps: usize,
+    ) -> usize {
+        let moving = !frame.abs_diff_eq(Affine3A::IDENTITY, 1e-6);
+        let mut made = 0;
+        while made < steps {
+            if let Some(seed) = self.unknown_seeds.pop_front() {
+                if !moving && !links.is_known(seed) {
+                    self.ask(world, links, seed, frame);
+                    made += 1;
+                }
+                continue;
+            }
+            if let Some(object) = self.candidates.pop() {
+                let asked = self.asked.get(object).copied().unwrap_or(false);
+                let member = self.is_member(object);
+                let skip = asked
+                    || self.excluded.contains(&object)
+                    || (member && (moving || links.is_known(object)))
+                    || (self.options.one_reference && links.is_known(object));
+                if !skip {
+                    self.ask(world, links, object, frame);
+                    made += 1;
+                }
+                continue;
+            }
+            if let Some(c) = self.current.take() {
+                if self.options.one_reference && self.current_clean {
+                    *flag(&mut self.searched, c.index()) = true;
+                }
+            }
+            let Some(c) = self.cells.pop_front() else {
+                break;
+            };
+            self.explored.push(c);
+            self.current = Some(c);
+            self.current_clean = true;
+            self.candidates = world
+                .visibility
+                .cell_instances(c)
+                .iter()
+                .rev()
+                .map(|&i| i as usize)
+                .collect();
+        }
+        made
+    }
+
+    /// Runs the gathering to its end (no step limit); returns the number of queries made.
+    pub fn finish(&mut self, world: GatherWorld<'_>, links: &mut LinkTable) -> usize {
+        self.step(world, links, Affine3A::IDENTITY, usize::MAX)
+    }
+
+    /// Whether nothing is left to ask.
+    #[must_use]
+    pub fn is_done(&self) -> bool {
+        self.unknown_seeds.is_empty()
+            && self.candidates.is_empty()
+            && self.current.is_none()
+            && self.cells.is_empty()
+    }
+
+    /// The options of the latest start.
+    #[must_use]
+    pub fn options(&self) -> GatheringOptions {
+        self.options
+    }
+
+    /// The seeds, ascending.
+    #[must_use]
+    pub fn seeds(&self) -> &[usize] {
+        &self.seeds
+    }
+
+    /// The objects left out by hand, ascending.
+    #[must_use]
+    pub fn excluded(&self) -> &[usize] {
+        &self.excluded
+    }
+
+    /// The group found so far (the seeds included), ascending.
+    #[must_use]
+    pub fn members(&self) -> &[usize] {
+        &self.members
+    }
+
+    /// The objects asked in this gathering, in order.
+    #[must_use]
+    pub fn queried(&self) -> &[usize] {
+        &self.queried
+    }
+
+    /// Whether `object` was ever asked by any gathering since load.
+    #[must_use]
+    pub fn ever_queried(&self, object: usize) -> bool {
+        self.ever_asked.get(object).copied().unwrap_or(false)
+    }
+
+    /// The number of queries of all gatherings since load.
+    #[must_use]
+    pub fn queries(&self) -> u64 {
+        self.queries
+    }
+
+    /// The cells this gathering searched, in order.
+    #[must_use]
+    pub fn explored_cells(&self) -> &[CellId] {
+        &self.explored
+    }
+
+    /// Whether a cell was marked searched under the one-reference assumption.
+    #[must_use]
+    pub fn is_searched(&self, cell: CellId) -> bool {
+        self.searched.get(cell.index()).copied().unwrap_or(false)
+    }
+}
+
+/// Every object's links computed from scratch: each object asked once, in index order, its
+/// answer recorded (with loop breaking); returns the number of objects asked.
+pub fn gather_all(world: GatherWorld<'_>, links: &mut LinkTable) -> usize {
+    let n = world.db.instances.len();
+    for object in 0..n {
+        let found = query_links(
+            world.db,
+            world.registry,
+            world.behaviors,
+            object,
+            Affine3A::IDENTITY,
+        );
+        links.record(world.db, object, found);
+    }
+    n
+}

@@ -1,0 +1,54 @@
+//! Grouping queries (thesis §2.3.2 fig. 6, §3.2.5; DESIGN §5): what does an object rest on
+//! where it stands? Its own association chain answers, run in *query mode*: an [`Adp`] at the
+//! object's pose with the selection point at its bounds centre, a [`Probe`] blind to that
+//! object alone, and the eye at the selection point itself, so pseudo-gravity's visibility
+//! rule always drops the ray onto the face below (cup A's ray meets the floor, box C's the
+//! table top, cup B's box C). The motion the chain computes is thrown away; only its links
+//! count.
+//!
+//! During a drag the moving group has left its grab pose while the objects still to be asked
+//! have not; a query then places the object where it would be had it travelled with the group
+//! (`frame × pose`), so its relation to the group is the one it had at grab time.
+
+use glam::Affine3A;
+use walkedit_engine::database::WorldDb;
+
+use crate::association::{run_chain, Adp, Behavior, Behaviors, Links, Probe, Registry};
+
+/// The links `object`'s chain finds with the object placed at `frame × its pose` (identity:
+/// where it stands); none for an unknown index.
+#[must_use]
+pub fn query_links(
+    db: &WorldDb,
+    registry: &Registry,
+    behaviors: &Behaviors,
+    object: usize,
+    frame: Affine3A,
+) -> Links {
+    let Some(instance) = db.instances.get(object) else {
+        return Links::none();
+    };
+    let Some(class) = db.classes.get(instance.class) else {
+        return Links::none();
+    };
+    let placement = frame * instance.placement;
+    let point = class.bounds.transformed(&placement).center();
+    let mut adp = Adp::new(
+        object,
+        placement,
+        class.bounds,
+        point,
+        instance.cells.clone(),
+    );
+    let moving = [object];
+    let probe = Probe::new(db, point, &moving);
+    let fallback;
+    let chain: &[String] = match behaviors.0.get(object) {
+        Some(b) => &b.associations,
+        None => {
+            fallback = Behavior::default();
+            &fallback.associations
+        }
+    };
+    run_chain(registry, chain, &mut adp, &probe, &mut Vec::new())
+}
