@@ -140,7 +140,12 @@ fn session_hashes(turn: f32) -> Vec<u64> {
             turn_deg: turn,
             pitch_deg: -1.0,
         }],
-        vec![Event::Key("Shift".into(), SHIFT)],
+        // The selection's grouping search finishes within the click's frame, so the empty
+        // frame at the end has nothing left to do.
+        vec![
+            Event::Key("Shift".into(), SHIFT),
+            Event::Command("option.grouping_steps=256".into()),
+        ],
     ];
     frames.push(click_at(centre(&app, chair), SHIFT));
     frames.push(vec![Event::Command("view.hint_lines".into())]);

@@ -113,8 +113,10 @@ fn options_of(settings: &Settings) -> GatheringOptions {
     }
 }
 
-/// Alt-clicks on unselected members of the group: taken out again, and out of the group.
-fn manual_grouping(world: &World, job: &mut GroupJob, selection: &mut Selection) {
+/// Alt-clicks on unselected members of the group: taken out again, and out of the group;
+/// true when the objects left out changed.
+fn manual_grouping(world: &World, job: &mut GroupJob, selection: &mut Selection) -> bool {
+    let before = job.excluded.clone();
     let frame = world.resource::<InputFrame>();
     let db = world.resource::<WorldDb>();
     let avatar = *world.resource::<Avatar>();
@@ -139,6 +141,7 @@ fn manual_grouping(world: &World, job: &mut GroupJob, selection: &mut Selection)
             job.excluded.remove(at);
         }
     }
+    job.excluded != before
 }
 
 /// The `group` system (see the module docs).
@@ -150,9 +153,7 @@ pub fn group_system(world: &mut World) {
     let settings = world.resource::<Settings>();
     let grouping = settings.get("grouping") != Some("off");
     let options = options_of(settings);
-    if grouping {
-        manual_grouping(world, &mut job, &mut selection);
-    }
+    let by_hand = grouping && manual_grouping(world, &mut job, &mut selection);
     let log = world.resource::<EditLog>();
     let edit_mark = (log.done.len(), log.undone.len());
     let gather = GatherWorld {
@@ -169,7 +170,8 @@ pub fn group_system(world: &mut World) {
         job.seeds.clear();
         job.excluded.clear();
     } else if !mid_drag
-        && (seeds != job.seeds
+        && (by_hand
+            || seeds != job.seeds
             || edit_mark != job.edit_mark
             || job.options != Some(options)
             || job.dragging != dragging)

@@ -7,7 +7,8 @@
 //! object's query ([`query_links`]), never a time budget, so replays are deterministic:
 //!
 //! 1. seeds whose links were never computed are asked first, so a loop through a seed is seen
-//!    (and broken) before anything joins through it;
+//!    (and broken) before anything joins through it, and so are the objects whose cached link
+//!    was found stale since (their cells may be marked searched already);
 //! 2. then, cell by cell in the order they were queued, every object filed in the cell
 //!    (`Visibility::cell_instances`, ascending) that is not a member and was not asked in this
 //!    run is asked what it rests on; its answer goes into the cache, and if it rests on a
@@ -231,10 +232,19 @@ impl Gathering {
         steps: usize,
     ) -> usize {
         let moving = !frame.abs_diff_eq(Affine3A::IDENTITY, 1e-6);
+        for object in links.take_dropped() {
+            if object < world.db.instances.len() && !self.unknown_seeds.contains(&object) {
+                if let Some(asked) = self.asked.get_mut(object) {
+                    *asked = false;
+                }
+                self.unknown_seeds.push_back(object);
+            }
+        }
         let mut made = 0;
         while made < steps {
             if let Some(seed) = self.unknown_seeds.pop_front() {
-                if !moving && !links.is_known(seed) {
+                let asked = self.asked.get(seed).copied().unwrap_or(false);
+                if !moving && !asked && (!links.is_known(seed) || !self.is_member(seed)) {
                     self.ask(world, links, seed, frame);
                     made += 1;
                 }

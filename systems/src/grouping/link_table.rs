@@ -21,6 +21,7 @@ pub struct LinkTable {
     links: Vec<Links>,
     known: Vec<bool>,
     dependents: Vec<Vec<usize>>,
+    dropped: Vec<usize>,
 }
 
 /// The objects a link list names, without structure and cars.
@@ -39,6 +40,7 @@ impl LinkTable {
             links: vec![Links::none(); objects],
             known: vec![false; objects],
             dependents: vec![Vec::new(); objects],
+            dropped: Vec::new(),
         }
     }
 
@@ -105,7 +107,7 @@ impl LinkTable {
     }
 
     /// Takes `target` out of the links of `object`; an object left with no reference becomes
-    /// unknown again, so the next gathering asks its chain.
+    /// unknown again, and the object is noted for the next gathering to ask its chain.
     pub fn drop_reference(&mut self, object: usize, target: ProbeTarget) {
         let mut links = self.of(object).clone();
         links.rests_on.retain(|t| *t != target);
@@ -114,6 +116,15 @@ impl LinkTable {
         if empty {
             self.known[object] = false;
         }
+        if !self.dropped.contains(&object) {
+            self.dropped.push(object);
+        }
+    }
+
+    /// The objects that lost a reference by [`Self::drop_reference`] since the last call, in
+    /// the order they lost it: a gathering asks them again.
+    pub fn take_dropped(&mut self) -> Vec<usize> {
+        std::mem::take(&mut self.dropped)
     }
 
     /// Whether `dependent` (transitively) rests on `reference` through cached links.
