@@ -20,7 +20,8 @@
 //! in the cache, so the next picks up where it left off. With the "one reference, no
 //! insertion" assumption on ([`GatheringOptions::one_reference`], the default as in the
 //! thesis) every cell is searched once across all gatherings and an object whose links are
-//! cached is not asked again; off, each gathering searches its cells afresh. During a drag the
+//! cached is not asked again; off, each gathering searches its cells afresh and asks every
+//! object there that is not already a member (members come from admitted cached links). During a drag the
 //! members have left their grab poses: a query then places the object asked where it would be
 //! had it moved with the group (the `frame` of [`Gathering::step`]); only an answer naming a
 //! member is cached then, and the cell is not marked searched.
@@ -369,4 +370,166 @@ pub fn gather_all(world: GatherWorld<'_>, links: &mut LinkTable) -> usize {
         links.record(world.db, object, found);
     }
     n
+}
+
+#[cfg(test)]
+mod tests {
+    use std::path::Path;
+
+    use walkedit_engine::database::load_text;
+
+    use super::*;
+
+    const SCENE: &str = "\
+storey ground 0 3
+slab 0 0 10 10
+box table 1.2 0.8 0.75
+box cup 0.08 0.08 0.1
+box crate 0.3 0.3 0.3
+instance table1 table translate 5 5 0
+instance cupA cup translate 5 4 0
+instance boxC crate translate 5.2 5 0.75
+instance cupB cup translate 5.2 5 1.05
+";
+
+    struct Fixture {
+        db: WorldDb,
+        registry: Registry,
+        behaviors: Behaviors,
+        visibility: Visibility,
+    }
+
+    impl Fixture {
+        fn new() -> Self {
+            let db = load_text(Path::new("fig6.walk"), SCENE).expect("scene loads");
+            let registry = Registry::with_builtins();
+            let behaviors = Behaviors::from_db(&db, &registry).expect("behaviours");
+            let visibility = Visibility::new(&db);
+            Self {
+                db,
+                registry,
+                behaviors,
+                visibility,
+            }
+        }
+
+        fn world(&self) -> GatherWorld<'_> {
+            GatherWorld {
+                db: &self.db,
+                registry: &self.registry,
+                behaviors: &self.behaviors,
+                visibility: &self.visibility,
+            }
+        }
+    }
+
+    #[test]
+    fn a_step_asks_at_most_its_budget_and_small_steps_find_the_same_group() {
+        let f = Fixture::new();
+        let mut links = LinkTable::new(4);
+        let mut g = Gathering::new();
+        g.start(
+            f.world(),
+            &mut links,
+            &[0],
+            &[],
+            GatheringOptions::default(),
+        );
+        assert_eq!(g.members(), [0], "nothing is cached at load");
+        let mut frames = 0;
+        while !g.is_done() {
+            assert!(g.step(f.world(), &mut links, Affine3A::IDENTITY, 1) <= 1);
+            frames += 1;
+        }
+        assert_eq!(g.members(), [0, 2, 3], "box C and cup B, not cup A");
+        assert_eq!(g.queried(), [0, 1, 2, 3]);
+        assert!(frames >= 4);
+
+        let mut all_at_once = LinkTable::new(4);
+        let mut h = Gathering::new();
+        h.start(
+            f.world(),
+            &mut all_at_once,
+            &[0],
+            &[],
+            GatheringOptions::default(),
+        );
+        h.finish(f.world(), &mut all_at_once);
+        assert_eq!(h.members(), g.members());
+        assert_eq!(all_at_once, links);
+    }
+
+    #[test]
+    fn an_interrupted_gathering_leaves_its_work_in_the_cache_for_the_next() {
+        let f = Fixture::new();
+        let mut links = LinkTable::new(4);
+        let mut g = Gathering::new();
+        g.start(
+            f.world(),
+            &mut links,
+            &[0],
+            &[],
+            GatheringOptions::default(),
+        );
+        g.step(f.world(), &mut links, Affine3A::IDENTITY, 3); // table, cup A, box C
+        assert_eq!(g.members(), [0, 2]);
+        // A new selection (cup A) interrupts; then the table is selected again.
+        g.start(
+            f.world(),
+            &mut links,
+            &[1],
+            &[],
+            GatheringOptions::default(),
+        );
+        g.start(
+            f.world(),
+            &mut links,
+            &[0],
+            &[],
+            GatheringOptions::default(),
+        );
+        assert_eq!(g.members(), [0, 2], "box C at once, from the cache");
+        g.finish(f.world(), &mut links);
+        assert_eq!(g.members(), [0, 2, 3]);
+        assert_eq!(g.queried(), [3], "only cup B was left to ask");
+        assert_eq!(g.queries(), 4);
+
+        // With the cell searched once, a later gathering asks nobody; without the assumption
+        // it searches the cell again, asking what the cache does not already hold as a member.
+        g.start(
+            f.world(),
+            &mut links,
+            &[0],
+            &[],
+            GatheringOptions::default(),
+        );
+        g.finish(f.world(), &mut links);
+        assert!(g.queried().is_empty());
+        assert_eq!(g.members(), [0, 2, 3]);
+        let off = GatheringOptions {
+            one_reference: false,
+            ..GatheringOptions::default()
+        };
+        g.start(f.world(), &mut links, &[0], &[], off);
+        g.finish(f.world(), &mut links);
+        assert_eq!(g.queried(), [1]);
+        assert_eq!(g.members(), [0, 2, 3]);
+    }
+
+    #[test]
+    fn excluded_objects_and_what_rests_only_on_them_stay_out() {
+        let f = Fixture::new();
+        let mut links = LinkTable::new(4);
+        let mut g = Gathering::new();
+        g.start(
+            f.world(),
+            &mut links,
+            &[0],
+            &[2],
+            GatheringOptions::default(),
+        );
+        g.finish(f.world(), &mut links);
+        assert_eq!(g.members(), [0]);
+        assert_eq!(g.excluded(), [2]);
+    }
 }

@@ -1,0 +1,128 @@
+//! Criterion benchmarks of implicit grouping (thesis §3.2.5; DESIGN §6), recorded in
+//! `docs/benchmarks.md`.
+//!
+//! - `desk/cached_closure`: the group of a desk carrying 30 things (20 cups on it, 5 books on
+//!   it with a cup on each), all links cached: [`LinkTable::closure`] from the desk.
+//! - `desk/uncached_gathering`: the same desk with an empty cache: a whole
+//!   [`Gathering`] — start, then every step to the end — over the cells it touches, which also
+//!   hold 40 bins on the floor; the table and the gathering are made afresh (not measured).
+//! - `hall/gather_all`: every link of the `hall` preset (seed 1) computed from scratch, each
+//!   object's chain asked once in query mode ([`gather_all`]).
+//!
+//! Run with `cargo bench -p walkedit-systems --bench grouping`.
+
+use std::fmt::Write;
+use std::hint::black_box;
+use std::path::Path;
+use std::time::Duration;
+
+use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
+use walkedit_engine::database::{load_generated, load_text, WorldDb};
+use walkedit_engine::generate::{generate, Preset};
+use walkedit_engine::progress::Silent;
+use walkedit_engine::visibility::Visibility;
+use walkedit_systems::association::{Behavior, Behaviors, Registry};
+use walkedit_systems::grouping::{gather_all, GatherWorld, Gathering, GatheringOptions, LinkTable};
+
+/// Two rooms joined by a door; in the first a desk with 30 things on it and 40 bins around.
+fn desk_scene() -> String {
+    let mut s = String::from(
+        "storey ground 0 3\n\
+         wall 0 0 12 0\nwall 12 0 12 8\nwall 12 8 0 8\nwall 0 8 0 0\n\
+         wall 6 0 6 8\ndoor 6 3 6 4\nslab 0 0 12 8\n\
+         box desk 2 1 0.75\nbox cup 0.08 0.08 0.1\nbox book 0.2 0.3 0.04\nbox bin 0.3 0.3 0.4\n\
+         instance desk1 desk translate 3 4 0\n",
+    );
+    for i in 0..20 {
+        let (x, y) = (2.2 + 0.4 * (i % 5) as f32, 3.65 + 0.2 * (i / 5) as f32);
+        writeln!(s, "instance cup{i} cup translate {x} {y} 0.75").unwrap();
+    }
+    for i in 0..5 {
+        let x = 2.2 + 0.4 * i as f32;
+        writeln!(s, "instance book{i} book translate {x} 4.3 0.75").unwrap();
+        writeln!(s, "instance bookcup{i} cup translate {x} 4.3 0.79").unwrap();
+    }
+    for i in 0..40 {
+        let (x, y) = (0.5 + 0.6 * (i % 9) as f32, if i < 20 { 0.6 } else { 7.2 });
+        writeln!(s, "instance bin{i} bin translate {x} {y} 0").unwrap();
+    }
+    s
+}
+
+/// Every object's behaviour from its class, or the default where a `behave` line names a
+/// procedure this crate does not register.
+fn behaviors(db: &WorldDb, registry: &Registry) -> Behaviors {
+    Behaviors::from_db(db, registry)
+        .unwrap_or_else(|_| Behaviors(vec![Behavior::default(); db.instances.len()]))
+}
+
+fn desk(c: &mut Criterion) {
+    let db = load_text(Path::new("desk.walk"), &desk_scene()).expect("the desk scene loads");
+    let registry = Registry::with_builtins();
+    let behaviors = behaviors(&db, &registry);
+    let visibility = Visibility::new(&db);
+    let world = GatherWorld {
+        db: &db,
+        registry: &registry,
+        behaviors: &behaviors,
+        visibility: &visibility,
+    };
+    let desk = 0;
+    let mut cached = LinkTable::new(db.instances.len());
+    let mut gathering = Gathering::new();
+    gathering.start(
+        world,
+        &mut cached,
+        &[desk],
+        &[],
+        GatheringOptions::default(),
+    );
+    gathering.finish(world, &mut cached);
+    assert_eq!(gathering.members().len(), 31, "the desk and its 30 things");
+    assert_eq!(cached.closure(&db, &[desk], &[]).len(), 31);
+
+    let mut group = c.benchmark_group("desk");
+    group.bench_function("cached_closure", |b| {
+        b.iter(|| black_box(cached.closure(&db, black_box(&[desk]), &[])));
+    });
+    group.bench_function("uncached_gathering", |b| {
+        b.iter_batched(
+            || (LinkTable::new(db.instances.len()), Gathering::new()),
+            |(mut links, mut gathering)| {
+                gathering.start(world, &mut links, &[desk], &[], GatheringOptions::default());
+                gathering.finish(world, &mut links);
+                black_box(gathering.members().len())
+            },
+            BatchSize::SmallInput,
+        );
+    });
+    group.finish();
+}
+
+fn hall(c: &mut Criterion) {
+    let generated = generate(Preset::Hall, 1);
+    let (db, _) = load_generated(&generated, &mut Silent).expect("hall loads");
+    let registry = Registry::with_builtins();
+    let behaviors = behaviors(&db, &registry);
+    let visibility = Visibility::new(&db);
+    let world = GatherWorld {
+        db: &db,
+        registry: &registry,
+        behaviors: &behaviors,
+        visibility: &visibility,
+    };
+    let mut group = c.benchmark_group("hall");
+    group.sample_size(10);
+    group.measurement_time(Duration::from_secs(10));
+    group.bench_function("gather_all", |b| {
+        b.iter_batched(
+            || LinkTable::new(db.instances.len()),
+            |mut links| black_box(gather_all(world, &mut links)),
+            BatchSize::LargeInput,
+        );
+    });
+    group.finish();
+}
+
+criterion_group!(benches, desk, hall);
+criterion_main!(benches);
