@@ -474,6 +474,56 @@ fn two_wedges_resting_on_each_other_do_not_lock_each_other() {
 }
 
 #[test]
+fn back_to_back_on_wall_objects_do_not_lock_each_other() {
+    // Each finds the other's back as its closest wall: the loop breaks at the bookcase's link
+    // to the smaller locker. The bookcase carries the locker against it; the locker moves
+    // away alone.
+    let eye = Vec3::new(6.0, 1.5, 1.6);
+    let mut frames = vec![click(&["shift"], Vec3::new(4.5, 1.6, 1.0))]; // the case's east side
+    frames.extend(idle(2));
+    let selected = replay(scene(CYCLES), &session(eye, 180.0, -10.0, &frames));
+    assert_eq!(selected.selection().objects, [index(&selected, "case1")]);
+    let s = state(&selected);
+    assert_eq!(
+        object(&s, "case1").rests_on,
+        ["ground.slab0"],
+        "the loop is broken"
+    );
+    assert_eq!(object(&s, "locker1").rests_on, ["case1", "ground.slab0"]);
+    frames.push(frame(&[command("selection.offset=0,1,0")]));
+    let app = replay(scene(CYCLES), &session(eye, 180.0, -10.0, &frames));
+    assert_near(
+        "the bookcase",
+        position(&app, "case1"),
+        Vec3::new(4.0, 2.675, 0.0),
+        1e-4,
+    );
+    assert_near(
+        "the locker with it",
+        position(&app, "locker1"),
+        Vec3::new(4.0, 2.325, 0.0),
+        1e-4,
+    );
+
+    let mut frames = vec![click(&["shift"], Vec3::new(4.3, 1.3, 0.6))]; // the locker's east side
+    frames.extend(idle(2));
+    frames.push(frame(&[command("selection.offset=0,-0.5,0")]));
+    let app = replay(scene(CYCLES), &session(eye, 180.0, -10.0, &frames));
+    assert_eq!(app.selection().objects, [index(&app, "locker1")]);
+    assert_near(
+        "the locker",
+        position(&app, "locker1"),
+        Vec3::new(4.0, 0.825, 0.0),
+        1e-4,
+    );
+    assert_eq!(
+        position(&app, "case1"),
+        Vec3::new(4.0, 1.675, 0.0),
+        "the bookcase stays"
+    );
+}
+
+#[test]
 fn alt_click_takes_a_member_and_what_rests_on_it_out_of_the_group() {
     let mut frames = vec![click(&["shift"], Vec3::new(1.6, 3.0, 0.75))];
     frames.extend(idle(2));
