@@ -111,6 +111,14 @@ fn hall(c: &mut Criterion) {
         behaviors: &behaviors,
         visibility: &visibility,
     };
+    let mut links = LinkTable::new(db.instances.len());
+    let asked = gather_all(world, &mut links);
+    let linked = (0..asked).filter(|&o| !links.of(o).is_empty()).count();
+    eprintln!("hall: {asked} objects asked, {linked} rest on something");
+    assert!(
+        linked * 10 >= asked * 9,
+        "most objects of hall rest on something"
+    );
     let mut group = c.benchmark_group("hall");
     group.sample_size(10);
     group.measurement_time(Duration::from_secs(10));

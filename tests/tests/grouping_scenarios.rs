@@ -586,3 +586,28 @@ fn a_grouping_session_replays_to_the_same_state_hash_every_time() {
     assert_eq!(a.hash, b.hash);
     assert_eq!(a, b);
 }
+
+#[test]
+fn a_quick_release_leaves_nothing_on_the_desk_behind() {
+    // One query a frame and the button up three frames into the drag: the release finishes the
+    // search first, so everything on the desk arrives with it, in the same undo chunk.
+    let grab = Vec3::new(3.75, 3.3, 0.75);
+    let to = Vec3::new(3.75, 3.8, 0.75);
+    let mut frames = vec![frame(&[command("option.grouping_steps=1")])];
+    frames.extend(drag("left", &["shift"], grab, &path(grab, to, 3)));
+    // The search after the release asks again, at rest, what it asked during the drag.
+    frames.extend(idle(20));
+    let app = replay(scene(DESK), &session(DESK_EYE, 90.0, -35.0, &frames));
+    let d = Vec3::new(0.0, 0.5, 0.0);
+    assert_near("the desk", position(&app, "desk1"), DESK_AT + d, 1e-4);
+    for (name, at) in ON_DESK {
+        assert_near(name, position(&app, name), at + d, 1e-4);
+    }
+    assert_eq!(app.edit_log().done.len(), 1);
+    assert_eq!(app.edit_log().done[0].edits.len(), 1 + ON_DESK.len());
+    let s = state(&app);
+    assert_eq!(object(&s, "cup2").rests_on, ["desk1"]);
+    assert_eq!(object(&s, "book1").rests_on, ["desk1"]);
+    assert_eq!(object(&s, "cup8").rests_on, ["book1"]);
+    assert!(job(&app).gathering().is_done());
+}

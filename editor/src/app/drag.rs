@@ -11,7 +11,9 @@
 //!   pose along the focal object's relocation manifold and `associate` runs its chain; the
 //!   group takes `motion × grab pose`. Nothing is re-associated before the release, so moving
 //!   the pointer back restores the grab pose exactly. The release takes the final pointer,
-//!   commits the poses and the focal object's new links and closes one undo chunk.
+//!   lets the group's gathering finish (so nothing resting on the group is left behind by a
+//!   quick release; see the `group` module), commits the poses and the focal object's new
+//!   links and closes one undo chunk.
 //! - **Warp**: a ctrl+left click on anything but the selection moves the focal object and its
 //!   group so the focal object's bounds rest against the surface under the cursor (centred
 //!   on the point hit, out along its normal), then runs the focal object's chain from there
@@ -36,11 +38,12 @@ use walkedit_systems::association::{
     run_chain, Adp, BehaviorEdit, Behaviors, DragMode, Links, Manipulation, PointerDrag, Probe,
     Registry,
 };
+use walkedit_systems::grouping::GatherWorld;
 use walkedit_systems::placement::place_objects;
 
 use super::avatar::{Avatar, Viewport};
 use super::edit_log::{Chunk, EditLog, ObjectEdit};
-use super::group::{moving_group, GroupJob};
+use super::group::{finish_before_release, moving_group, GroupJob};
 use super::input_frame::{Click, InputFrame};
 use super::links::LinkTable;
 use super::options::{Settings, ViewOptions};
@@ -185,7 +188,8 @@ fn moved_chunk(
 struct Edit<'w> {
     db: &'w WorldDb,
     registry: &'w Registry,
-    job: &'w GroupJob,
+    job: GroupJob,
+    visibility: &'w Visibility,
     avatar: Avatar,
     viewport: Viewport,
     view: ViewOptions,
@@ -289,7 +293,7 @@ impl Edit<'_> {
             Err(e) => return self.say(format!("{command}: {e}")),
         };
         let group = moving_group(
-            self.job,
+            &self.job,
             &mut self.links,
             self.db,
             &self.selection.objects,
@@ -345,7 +349,7 @@ impl Edit<'_> {
             return;
         };
         let group = moving_group(
-            self.job,
+            &self.job,
             &mut self.links,
             self.db,
             &self.selection.objects,
@@ -380,6 +384,20 @@ impl Edit<'_> {
             .and_then(|p| pointer_drag(&active, &self.avatar, self.viewport, p))
         {
             active.manipulation.step(self.db, self.registry, &pointer);
+        }
+        let world = GatherWorld {
+            db: self.db,
+            registry: self.registry,
+            behaviors: &self.behaviors,
+            visibility: self.visibility,
+        };
+        if self.grouping {
+            finish_before_release(
+                &mut self.job,
+                world,
+                &mut self.links,
+                &mut active.manipulation,
+            );
         }
         let focal = active.manipulation.focal();
         let motion = active.manipulation.motion();
@@ -425,7 +443,7 @@ impl Edit<'_> {
             return;
         };
         let group = moving_group(
-            self.job,
+            &self.job,
             &mut self.links,
             self.db,
             &self.selection.objects,
@@ -525,6 +543,7 @@ fn take_edit(world: &mut World) -> (Drag, Selection, LinkTable, EditLog, Behavio
 pub fn drag_system(world: &mut World) {
     let frame = world.resource::<InputFrame>().clone();
     let (mut drag, selection, links, log, behaviors, notice) = take_edit(world);
+    let job = std::mem::take(world.resource_mut::<GroupJob>());
     drag.pending.clear();
     drag.pointer = None;
     drag.adp = None;
@@ -532,7 +551,8 @@ pub fn drag_system(world: &mut World) {
     let mut edit = Edit {
         db: world.resource::<WorldDb>(),
         registry: world.resource::<Registry>(),
-        job: world.resource::<GroupJob>(),
+        job,
+        visibility: world.resource::<Visibility>(),
         avatar: *world.resource::<Avatar>(),
         viewport: *world.resource::<Viewport>(),
         view: *world.resource::<ViewOptions>(),
@@ -566,8 +586,10 @@ pub fn drag_system(world: &mut World) {
         log,
         behaviors,
         notice,
+        job,
         ..
     } = edit;
+    *world.resource_mut::<GroupJob>() = job;
     *world.resource_mut::<Drag>() = drag;
     *world.resource_mut::<Selection>() = selection;
     *world.resource_mut::<LinkTable>() = links;

@@ -9,7 +9,9 @@
 //! (deterministic). During a drag the objects still to be asked are asked where they would be
 //! had they moved with the group (the motion already applied), and each member found that the
 //! manipulation lacks joins it at the pose it stands at: it takes `motion × that pose` at
-//! once, and the release's undo chunk keeps that pose as its before.
+//! once, and the release's undo chunk keeps that pose as its before. A release first lets the
+//! gathering run to its end ([`finish_before_release`]), so a quick drag leaves nothing
+//! behind.
 //!
 //! Alt-click (thesis §3.2.5, "grouping manually"): on an object of the group that is not
 //! selected, it takes the object — and whatever rests only on it — out of the group; on any
@@ -22,7 +24,7 @@ use glam::Affine3A;
 use walkedit_ecs::{StateHash, StateHasher, World};
 use walkedit_engine::database::WorldDb;
 use walkedit_engine::visibility::Visibility;
-use walkedit_systems::association::{Behaviors, Registry};
+use walkedit_systems::association::{Behaviors, Manipulation, Registry};
 use walkedit_systems::grouping::{
     GatherWorld, Gathering, GatheringOptions, LinkTable, DEFAULT_STEPS_PER_FRAME,
 };
@@ -100,6 +102,30 @@ pub fn moving_group(
         }
     }
     group
+}
+
+/// Runs the gathering of a drag about to be released to its end and joins every member found
+/// to `manipulation`, so the release commits them with the group (they take the drag's final
+/// motion; their befores are where they stood). Nothing happens outside a drag the gathering
+/// has followed.
+pub fn finish_before_release(
+    job: &mut GroupJob,
+    world: GatherWorld<'_>,
+    links: &mut LinkTable,
+    manipulation: &mut Manipulation,
+) {
+    if !job.dragging || job.seeds.is_empty() {
+        return;
+    }
+    let frame = job.applied.unwrap_or(Affine3A::IDENTITY);
+    job.gathering.step(world, links, frame, usize::MAX);
+    for &m in job.gathering.members() {
+        if job.excluded.binary_search(&m).is_err() {
+            if let Some(instance) = world.db.instances.get(m) {
+                manipulation.join(m, instance.placement);
+            }
+        }
+    }
 }
 
 /// The options the settings give.

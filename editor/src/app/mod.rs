@@ -48,7 +48,7 @@ pub use drag::{
     Notice,
 };
 pub use edit_log::{Chunk, EditLog, ObjectEdit};
-pub use group::{group_system, moving_group, GroupJob};
+pub use group::{finish_before_release, group_system, moving_group, GroupJob};
 pub use input_frame::{
     fold_events, input_system, key_walk, Click, InputFrame, ModeChange, Move, KEY_WALK_SPEED,
 };

@@ -21,10 +21,15 @@
 //! insertion" assumption on ([`GatheringOptions::one_reference`], the default as in the
 //! thesis) every cell is searched once across all gatherings and an object whose links are
 //! cached is not asked again; off, each gathering searches its cells afresh and asks every
-//! object there that is not already a member (members come from admitted cached links). During a drag the
-//! members have left their grab poses: a query then places the object asked where it would be
-//! had it moved with the group (the `frame` of [`Gathering::step`]); only an answer naming a
-//! member is cached then, and the cell is not marked searched.
+//! object there that is not already a member (members come from admitted cached links).
+//!
+//! During a drag the members have left their grab poses: a query then places the object asked
+//! where it would be had it moved with the group (the `frame` of [`Gathering::step`]), blind to
+//! the members that joined in the same step (they have not moved yet). Such an answer only
+//! decides membership and is not cached; an object whose answer names no member is asked again
+//! whenever another member joins (it may stand on one not yet found, such as a cup on a book on
+//! the desk), and the cell is not marked searched, so the gathering after the release asks
+//! these objects again at rest.
 
 use std::collections::VecDeque;
 
@@ -33,8 +38,8 @@ use walkedit_engine::building::CellId;
 use walkedit_engine::database::{ProbeTarget, WorldDb};
 use walkedit_engine::visibility::Visibility;
 
-use super::{query_links, LinkTable};
-use crate::association::{Behaviors, Registry};
+use super::{breaks_loop, query_links, LinkTable};
+use crate::association::{Behaviors, Links, Registry};
 
 /// How a gathering runs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -78,6 +83,9 @@ pub struct Gathering {
     excluded: Vec<usize>,
     members: Vec<usize>,
     unknown_seeds: VecDeque<usize>,
+    deferred: Vec<usize>,
+    retry: VecDeque<usize>,
+    fresh: Vec<usize>,
     cells: VecDeque<CellId>,
     queued: Vec<bool>,
     searched: Vec<bool>,
@@ -138,6 +146,9 @@ impl Gathering {
             .collect();
         self.seeds = seeds;
         self.excluded = excluded;
+        self.deferred.clear();
+        self.retry.clear();
+        self.fresh.clear();
         self.cells.clear();
         self.queued = vec![false; db.cells.cells.len()];
         self.current = None;
@@ -156,6 +167,8 @@ impl Gathering {
         self.seeds.clear();
         self.members.clear();
         self.unknown_seeds.clear();
+        self.deferred.clear();
+        self.retry.clear();
         self.cells.clear();
         self.current = None;
         self.candidates.clear();
@@ -178,12 +191,25 @@ impl Gathering {
         }
     }
 
-    /// Adds `object` and its cached closure to the members; queues their cells.
-    fn join(&mut self, db: &WorldDb, links: &mut LinkTable, object: usize) {
+    /// Adds `object` and its cached closure to the members; queues their cells. During a drag
+    /// (`moving`) the new members are blind spots until they move, and every object deferred
+    /// so far is asked again.
+    fn join(&mut self, db: &WorldDb, links: &mut LinkTable, object: usize, moving: bool) {
         for n in links.closure(db, &[object], &self.excluded) {
             if let Err(at) = self.members.binary_search(&n) {
                 self.members.insert(at, n);
                 self.queue_cells(db, n);
+                if moving {
+                    self.fresh.push(n);
+                }
+            }
+        }
+        if moving {
+            for d in std::mem::take(&mut self.deferred) {
+                if let Some(asked) = self.asked.get_mut(d) {
+                    *asked = false;
+                }
+                self.retry.push_back(d);
             }
         }
     }
@@ -192,8 +218,19 @@ impl Gathering {
         self.members.binary_search(&object).is_ok()
     }
 
-    /// Asks `object` what it rests on (at `frame ×` its pose); caches the answer and joins it
-    /// when it rests on a member.
+    /// Whether `links` name a member.
+    fn on_member(&self, links: &Links) -> bool {
+        links
+            .rests_on
+            .iter()
+            .any(|t| matches!(t, ProbeTarget::Object(r) if self.members.binary_search(r).is_ok()))
+    }
+
+    /// Asks `object` what it rests on (at `frame ×` its pose) and joins it when it rests on a
+    /// member. At rest the answer goes into the cache; during a drag it only decides
+    /// membership (the world around the moved group is not the one the object stands in), an
+    /// answer naming no member defers the object until the next member joins, and the cell is
+    /// not marked searched.
     fn ask(
         &mut self,
         world: GatherWorld<'_>,
@@ -201,24 +238,40 @@ impl Gathering {
         object: usize,
         frame: Affine3A,
     ) {
-        let found = query_links(world.db, world.registry, world.behaviors, object, frame);
+        let moving = !frame.abs_diff_eq(Affine3A::IDENTITY, 1e-6);
+        let db = world.db;
+        let found = query_links(
+            db,
+            world.registry,
+            world.behaviors,
+            object,
+            frame,
+            &self.fresh,
+        );
         *flag(&mut self.asked, object) = true;
         *flag(&mut self.ever_asked, object) = true;
         self.queried.push(object);
         self.queries += 1;
-        let on_member = |links: &crate::association::Links| {
-            links.rests_on.iter().any(
-                |t| matches!(t, ProbeTarget::Object(r) if self.members.binary_search(r).is_ok()),
-            )
+        let joins = |g: &Self, kept: &Links| {
+            !g.is_member(object) && !g.excluded.contains(&object) && g.on_member(kept)
         };
-        if !frame.abs_diff_eq(Affine3A::IDENTITY, 1e-6) && !on_member(&found) {
-            // A hypothetical placement says nothing about the objects that did not move.
+        if moving {
             self.current_clean = false;
+            let mut kept = found;
+            kept.rests_on.retain(|t| match t {
+                ProbeTarget::Object(r) => *r != object && !breaks_loop(db, links, object, *r),
+                _ => true,
+            });
+            if joins(self, &kept) {
+                self.join(db, links, object, true);
+            } else if !self.is_member(object) {
+                self.deferred.push(object);
+            }
             return;
         }
-        let kept = links.record(world.db, object, found);
-        if !self.is_member(object) && !self.excluded.contains(&object) && on_member(&kept) {
-            self.join(world.db, links, object);
+        let kept = links.record(db, object, found);
+        if joins(self, &kept) {
+            self.join(db, links, object, false);
         }
     }
 
@@ -233,6 +286,7 @@ impl Gathering {
         steps: usize,
     ) -> usize {
         let moving = !frame.abs_diff_eq(Affine3A::IDENTITY, 1e-6);
+        self.fresh.clear();
         for object in links.take_dropped() {
             if object < world.db.instances.len() && !self.unknown_seeds.contains(&object) {
                 if let Some(asked) = self.asked.get_mut(object) {
@@ -247,6 +301,13 @@ impl Gathering {
                 let asked = self.asked.get(seed).copied().unwrap_or(false);
                 if !moving && !asked && (!links.is_known(seed) || !self.is_member(seed)) {
                     self.ask(world, links, seed, frame);
+                    made += 1;
+                }
+                continue;
+            }
+            if let Some(object) = self.retry.pop_front() {
+                if !self.asked.get(object).copied().unwrap_or(false) && !self.is_member(object) {
+                    self.ask(world, links, object, frame);
                     made += 1;
                 }
                 continue;
@@ -295,6 +356,7 @@ impl Gathering {
     #[must_use]
     pub fn is_done(&self) -> bool {
         self.unknown_seeds.is_empty()
+            && self.retry.is_empty()
             && self.candidates.is_empty()
             && self.current.is_none()
             && self.cells.is_empty()
@@ -366,6 +428,7 @@ pub fn gather_all(world: GatherWorld<'_>, links: &mut LinkTable) -> usize {
             world.behaviors,
             object,
             Affine3A::IDENTITY,
+            &[],
         );
         links.record(world.db, object, found);
     }

@@ -85,9 +85,14 @@ impl LinkTable {
         self.dependents.get(object).map_or(&[], Vec::as_slice)
     }
 
-    /// Replaces the links of `object` (now known) and keeps the dependents in step.
+    /// Replaces the links of `object` (now known, unless they are the same as before: an undo
+    /// chunk puts back the links of every object it moved, computed or not) and keeps the
+    /// dependents in step.
     pub fn set(&mut self, object: usize, links: Links) {
         self.grow(object);
+        if self.links[object] == links {
+            return;
+        }
         let old = std::mem::take(&mut self.links[object]);
         for r in objects(&old) {
             if let Some(d) = self.dependents.get_mut(r) {
@@ -164,6 +169,7 @@ impl LinkTable {
             _ => true,
         });
         self.set(object, links.clone());
+        self.known[object] = true;
         links
     }
 

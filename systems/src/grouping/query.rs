@@ -16,7 +16,8 @@ use walkedit_engine::database::WorldDb;
 use crate::association::{run_chain, Adp, Behavior, Behaviors, Links, Probe, Registry};
 
 /// The links `object`'s chain finds with the object placed at `frame × its pose` (identity:
-/// where it stands); none for an unknown index.
+/// where it stands), its probe blind to the object and to the objects of `also_blind` (any
+/// order); none for an unknown index.
 #[must_use]
 pub fn query_links(
     db: &WorldDb,
@@ -24,6 +25,7 @@ pub fn query_links(
     behaviors: &Behaviors,
     object: usize,
     frame: Affine3A,
+    also_blind: &[usize],
 ) -> Links {
     let Some(instance) = db.instances.get(object) else {
         return Links::none();
@@ -40,8 +42,15 @@ pub fn query_links(
         point,
         instance.cells.clone(),
     );
-    let moving = [object];
-    let probe = Probe::new(db, point, &moving);
+    let alone = [object];
+    let mut blind = Vec::new();
+    if !also_blind.is_empty() {
+        blind.extend_from_slice(also_blind);
+        blind.push(object);
+        blind.sort_unstable();
+        blind.dedup();
+    }
+    let probe = Probe::new(db, point, if blind.is_empty() { &alone } else { &blind });
     let fallback;
     let chain: &[String] = match behaviors.0.get(object) {
         Some(b) => &b.associations,
