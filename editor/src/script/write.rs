@@ -1,0 +1,82 @@
+//! The canonical text of a script.
+
+use std::fmt::Write as _;
+
+use glam::Affine3A;
+
+use super::{Script, ScriptOp, HEADER};
+
+/// A name as a token: bare when it is plain, else quoted with `\"` and `\\` escaped.
+fn name(out: &mut String, text: &str) {
+    let plain = !text.is_empty()
+        && text
+            .chars()
+            .all(|c| !c.is_whitespace() && c != '"' && c != '#' && c != '\\');
+    if plain {
+        out.push_str(text);
+    } else {
+        out.push_str(&walkedit_engine::scene::write::quoted(text));
+    }
+}
+
+/// A float in its shortest exact form (`-0` as `0`).
+fn number(out: &mut String, v: f32) {
+    if v == 0.0 {
+        out.push('0');
+    } else {
+        let _ = write!(out, "{v}");
+    }
+}
+
+/// The 3×4 matrix of `m`, row by row.
+fn matrix(out: &mut String, m: &Affine3A) {
+    let cols = [
+        m.matrix3.x_axis,
+        m.matrix3.y_axis,
+        m.matrix3.z_axis,
+        m.translation,
+    ];
+    for row in 0..3 {
+        for col in cols {
+            out.push(' ');
+            number(out, col[row]);
+        }
+    }
+}
+
+impl Script {
+    /// The canonical text: the header, then one operation per line.
+    #[must_use]
+    pub fn to_text(&self) -> String {
+        let mut out = String::from(HEADER);
+        out.push('\n');
+        for op in &self.ops {
+            match op {
+                ScriptOp::Move { name: n, placement } => {
+                    out.push_str("move ");
+                    name(&mut out, n);
+                    matrix(&mut out, placement);
+                }
+                ScriptOp::Copy { source, name: n } => {
+                    out.push_str("copy ");
+                    name(&mut out, source);
+                    out.push(' ');
+                    name(&mut out, n);
+                }
+                ScriptOp::Delete { name: n } => {
+                    out.push_str("delete ");
+                    name(&mut out, n);
+                }
+                ScriptOp::Rename { from, to } => {
+                    out.push_str("rename ");
+                    name(&mut out, from);
+                    out.push(' ');
+                    name(&mut out, to);
+                }
+                ScriptOp::Chunk => out.push_str("chunk"),
+            }
+            out.push('\n');
+        }
+        out
+    }
+}
