@@ -46,6 +46,14 @@ const OPTION_HELP: &[(&str, &str)] = &[
     ("collision", "stop moving objects at what they would hit"),
     ("scaling", "allow the scaling relocation"),
     ("redo", "what a new edit does with the gestures undone"),
+    (
+        "one_reference",
+        "assume one reference per object and no insertion: search each cell once",
+    ),
+    (
+        "grouping_steps",
+        "how many objects the grouping search asks per frame",
+    ),
 ];
 
 /// The command setting option `name` to `value`.
@@ -197,5 +205,16 @@ mod tests {
         assert!(h.click("solid", 0, &mut paint).is_empty(), "already solid");
         assert_eq!(h.click("hint lines", 0, &mut paint), ["view.hint_lines"]);
         assert_eq!(h.click("minimap", 0, &mut paint), ["view.minimap"]);
+    }
+
+    #[test]
+    fn every_option_has_its_help() {
+        for option in crate::commands::OPTIONS {
+            assert!(
+                OPTION_HELP.iter().any(|(n, _)| *n == option.name),
+                "no help for option {}",
+                option.name
+            );
+        }
     }
 }
