@@ -139,10 +139,13 @@ fn one_undo_takes_back_one_gesture_of_several_nodes() {
     let mut app = start();
     let before = state_hash_now(&app);
     command(&mut app, "knapsack.copy");
-    // Each copy is a copy node and a delete (stow) node, closed by one chunk mark.
+    // Each copy (of the table and what the grouping found on it) is a copy node and a delete
+    // (stow) node, all closed by one chunk mark.
+    let copies = app.db().instances.len() - 6;
+    assert!(copies >= 1);
     let log = app.edit_log();
     assert_eq!(log.done.len(), 1);
-    assert_eq!(log.nodes(), 2);
+    assert_eq!(log.nodes(), 2 * copies);
     command(&mut app, "undo");
     assert_eq!(state_hash_now(&app), before);
     assert_eq!(app.notice(), None);

@@ -11,7 +11,9 @@
 //!   pose along the focal object's relocation manifold and `associate` runs its chain; the
 //!   group takes `motion × grab pose`. Nothing is re-associated before the release, so moving
 //!   the pointer back restores the grab pose exactly. The release takes the final pointer,
-//!   commits the poses and the focal object's new links and closes one undo chunk.
+//!   lets the group's gathering finish (so nothing resting on the group is left behind by a
+//!   quick release; see the `group` module), commits the poses and the focal object's new
+//!   links and closes one undo chunk.
 //! - **Warp**: a ctrl+left click on anything but the selection moves the focal object and its
 //!   group so the focal object's bounds rest against the surface under the cursor (centred
 //!   on the point hit, out along its normal), then runs the focal object's chain from there
@@ -37,10 +39,12 @@ use walkedit_systems::association::{
     run_chain, Adp, BehaviorEdit, Behaviors, DragMode, Links, Manipulation, PointerDrag, Probe,
     Registry,
 };
+use walkedit_systems::grouping::GatherWorld;
 use walkedit_systems::placement::place_objects;
 
 use super::avatar::{Avatar, Viewport};
 use super::edit_log::{Chunk, EditLog, ObjectEdit};
+use super::group::{finish_before_release, moving_group, GroupJob};
 use super::input_frame::{Click, InputFrame};
 use super::links::LinkTable;
 use super::options::{Settings, ViewOptions};
@@ -84,6 +88,21 @@ impl Drag {
     #[must_use]
     pub fn is_active(&self) -> bool {
         self.active.is_some()
+    }
+
+    /// Adds `object`, standing at `pose`, to the manipulation in progress (a late member found
+    /// by grouping): it jumps to the cumulative motion at once. False without a manipulation,
+    /// or when it is a member already.
+    pub fn join(&mut self, object: usize, pose: Affine3A) -> bool {
+        let Some(active) = &mut self.active else {
+            return false;
+        };
+        if !active.manipulation.join(object, pose) {
+            return false;
+        }
+        self.pending
+            .push((object, active.manipulation.motion() * pose));
+        true
     }
 }
 
@@ -167,6 +186,8 @@ fn moved_chunk(
 struct Edit<'w> {
     db: &'w WorldDb,
     registry: &'w Registry,
+    job: GroupJob,
+    visibility: &'w Visibility,
     avatar: Avatar,
     viewport: Viewport,
     view: ViewOptions,
@@ -255,7 +276,13 @@ impl Edit<'_> {
             Ok(_) => return self.say(format!("{command}: nothing is selected")),
             Err(e) => return self.say(format!("{command}: {e}")),
         };
-        let group = self.links.group_of(&self.selection.objects, self.grouping);
+        let group = moving_group(
+            &self.job,
+            &mut self.links,
+            self.db,
+            &self.selection.objects,
+            self.grouping,
+        );
         let chunk = moved_chunk(self.db, &self.links, command, &group, motion, None);
         self.commit(chunk);
         self.move_selection_point(motion);
@@ -305,7 +332,13 @@ impl Edit<'_> {
         let Some(grab_ray) = pixel_ray(&self.avatar.camera(), self.viewport, pixel) else {
             return;
         };
-        let group = self.links.group_of(&self.selection.objects, self.grouping);
+        let group = moving_group(
+            &self.job,
+            &mut self.links,
+            self.db,
+            &self.selection.objects,
+            self.grouping,
+        );
         let manipulation = Manipulation::begin(self.db, focal, point, group, behavior, mode);
         self.drag.active = Some(Active {
             manipulation,
@@ -335,6 +368,20 @@ impl Edit<'_> {
             .and_then(|p| pointer_drag(&active, &self.avatar, self.viewport, p))
         {
             active.manipulation.step(self.db, self.registry, &pointer);
+        }
+        let world = GatherWorld {
+            db: self.db,
+            registry: self.registry,
+            behaviors: &self.behaviors,
+            visibility: self.visibility,
+        };
+        if self.grouping {
+            finish_before_release(
+                &mut self.job,
+                world,
+                &mut self.links,
+                &mut active.manipulation,
+            );
         }
         let focal = active.manipulation.focal();
         let motion = active.manipulation.motion();
@@ -376,7 +423,13 @@ impl Edit<'_> {
         let Some(ray) = pixel_ray(&camera, self.viewport, pixel) else {
             return;
         };
-        let group = self.links.group_of(&self.selection.objects, self.grouping);
+        let group = moving_group(
+            &self.job,
+            &mut self.links,
+            self.db,
+            &self.selection.objects,
+            self.grouping,
+        );
         let probe = Probe::new(self.db, camera.eye, &group);
         let Some(hit) = probe.under_cursor(&ray) else {
             return self.say("warp: nothing under the cursor");
@@ -472,6 +525,7 @@ pub fn drag_system(world: &mut World) {
     let frame = world.resource::<InputFrame>().clone();
     let (mut drag, selection, links, mut log, behaviors, notice) = take_edit(world);
     log.keep_redo = world.resource::<Settings>().get("redo") == Some("insert");
+    let job = std::mem::take(world.resource_mut::<GroupJob>());
     drag.pending.clear();
     drag.pointer = None;
     drag.adp = None;
@@ -479,6 +533,8 @@ pub fn drag_system(world: &mut World) {
     let mut edit = Edit {
         db: world.resource::<WorldDb>(),
         registry: world.resource::<Registry>(),
+        job,
+        visibility: world.resource::<Visibility>(),
         avatar: *world.resource::<Avatar>(),
         viewport: *world.resource::<Viewport>(),
         view: *world.resource::<ViewOptions>(),
@@ -516,8 +572,10 @@ pub fn drag_system(world: &mut World) {
         log,
         behaviors,
         notice,
+        job,
         ..
     } = edit;
+    *world.resource_mut::<GroupJob>() = job;
     *world.resource_mut::<Drag>() = drag;
     *world.resource_mut::<Selection>() = selection;
     *world.resource_mut::<LinkTable>() = links;

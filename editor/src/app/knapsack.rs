@@ -38,6 +38,7 @@ use super::avatar::{Avatar, Viewport};
 use super::copies::{name_taken, CopyNames};
 use super::drag::{Drag, Notice};
 use super::edit_log::{self, Chunk, EditLog, ObjectEdit, Operation};
+use super::group::{moving_group, GroupJob};
 use super::input_frame::InputFrame;
 use super::links::LinkTable;
 use super::options::Settings;
@@ -152,7 +153,7 @@ impl Command<'_> {
     }
 
     /// The selection's moving group (placed objects only) and its focal object.
-    fn selected_group(&self) -> Option<(usize, Vec<usize>)> {
+    fn selected_group(&mut self) -> Option<(usize, Vec<usize>)> {
         let selection = self.world.resource::<Selection>();
         let stowed = self.world.resource::<Stowed>();
         let objects: Vec<usize> = selection
@@ -165,13 +166,14 @@ impl Command<'_> {
             .focal
             .filter(|f| objects.contains(f))
             .or_else(|| objects.first().copied())?;
-        let group: Vec<usize> = self
-            .world
-            .resource::<LinkTable>()
-            .group_of(&objects, self.grouping())
-            .into_iter()
-            .filter(|&o| stowed.is_placed(o))
-            .collect();
+        let grouping = self.grouping();
+        let world = &mut *self.world;
+        let group = world.resource_scope(|world, links: &mut LinkTable| {
+            let job = world.resource::<GroupJob>();
+            moving_group(job, links, world.resource::<WorldDb>(), &objects, grouping)
+        });
+        let stowed = self.world.resource::<Stowed>();
+        let group = group.into_iter().filter(|&o| stowed.is_placed(o)).collect();
         Some((focal, group))
     }
 

@@ -25,6 +25,7 @@ mod camera;
 mod copies;
 mod drag;
 mod edit_log;
+mod group;
 mod input_frame;
 mod knapsack;
 mod links;
@@ -53,6 +54,7 @@ pub use drag::{
 pub use edit_log::{
     apply_chunk, apply_operation, commit, redo, undo, Chunk, EditLog, ObjectEdit, Operation,
 };
+pub use group::{finish_before_release, group_system, moving_group, GroupJob};
 pub use input_frame::{
     fold_events, input_system, key_walk, Click, InputFrame, ModeChange, Move, KEY_WALK_SPEED,
 };
@@ -164,6 +166,7 @@ impl App {
         world.insert_resource(registry);
         world.insert_resource(behaviors);
         world.insert_resource(Drag::default());
+        world.insert_resource(GroupJob::default());
         world.insert_resource(EditLog::default());
         world.insert_resource(Notice::default());
         world.insert_resource(viewport);
@@ -185,6 +188,7 @@ impl App {
         world.hash_resource::<Settings>();
         world.hash_resource::<LinkTable>();
         world.hash_resource::<Drag>();
+        world.hash_resource::<GroupJob>();
         world.hash_resource::<EditLog>();
         world.hash_resource::<Stowed>();
         world.hash_resource::<Knapsack>();

@@ -2,9 +2,9 @@
 //! what it reads and writes.
 //!
 //! Built now: 1 `input`, 2 `camera`, 4 `pick`, 5 `drag` (then `knapsack`), 6 `relocate`,
-//! 7 `associate`, 10 `sync_spatial`, 11 `visibility`, 12 `render`. The slots of the systems still to come stay
-//! where DESIGN §3 puts them: `avatar_gravity` after `camera`; `collide` and `group` between
-//! `associate` and `sync_spatial`.
+//! 7 `associate`, 9 `group`, 10 `sync_spatial`, 11 `visibility`, 12 `render`. The slots of the
+//! systems still to come stay where DESIGN §3 puts them: `avatar_gravity` after `camera`;
+//! `collide` between `associate` and `group`.
 
 use walkedit_ecs::{Schedule, System};
 use walkedit_engine::database::WorldDb;
@@ -18,6 +18,7 @@ use super::drag::{
     associate_system, drag_system, relocate_system, sync_spatial_system, Drag, Notice,
 };
 use super::edit_log::EditLog;
+use super::group::{group_system, GroupJob};
 use super::input_frame::{input_system, InputFrame};
 use super::knapsack::{knapsack_system, Knapsack};
 use super::links::LinkTable;
@@ -66,6 +67,8 @@ pub fn frame_schedule() -> Schedule {
                 .reads_resource::<Viewport>()
                 .reads_resource::<ViewOptions>()
                 .reads_resource::<Settings>()
+                .reads_resource::<Visibility>()
+                .writes_resource::<GroupJob>()
                 .writes_resource::<Drag>()
                 .writes_resource::<Selection>()
                 .writes_resource::<LinkTable>()
@@ -76,6 +79,7 @@ pub fn frame_schedule() -> Schedule {
         .with(
             System::new("knapsack", knapsack_system)
                 .reads_resource::<InputFrame>()
+                .reads_resource::<GroupJob>()
                 .reads_resource::<Registry>()
                 .reads_resource::<Avatar>()
                 .reads_resource::<Viewport>()
@@ -102,6 +106,23 @@ pub fn frame_schedule() -> Schedule {
             System::new("associate", associate_system)
                 .reads_resource::<WorldDb>()
                 .reads_resource::<Registry>()
+                .writes_resource::<Drag>()
+                .writes_resource::<Selection>(),
+        )
+        .with(
+            System::new("group", group_system)
+                .reads_resource::<InputFrame>()
+                .reads_resource::<WorldDb>()
+                .reads_resource::<Registry>()
+                .reads_resource::<Behaviors>()
+                .reads_resource::<Visibility>()
+                .reads_resource::<Avatar>()
+                .reads_resource::<Viewport>()
+                .reads_resource::<ViewOptions>()
+                .reads_resource::<Settings>()
+                .reads_resource::<EditLog>()
+                .writes_resource::<GroupJob>()
+                .writes_resource::<LinkTable>()
                 .writes_resource::<Drag>()
                 .writes_resource::<Selection>(),
         )

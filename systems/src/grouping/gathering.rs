@@ -1,0 +1,598 @@
+//! [`Gathering`]: the dynamic gathering job (thesis §3.2.5 "Dynamic Gathering", fig. 17).
+//!
+//! A gathering is seeded with the selection. [`Gathering::start`] returns at once with the
+//! cached closure of the seeds ([`LinkTable::closure`]: the likely candidates, the objects
+//! known to rest on the group, are taken first) and queues the cells the group touches. Each
+//! [`Gathering::step`] then asks at most a given number of objects — one *step* is one
+//! object's query ([`query_links`]), never a time budget, so replays are deterministic:
+//!
+//! 1. seeds whose links were never computed are asked first, so a loop through a seed is seen
+//!    (and broken) before anything joins through it, and so are the objects whose cached link
+//!    was found stale since (their cells may be marked searched already);
+//! 2. then, cell by cell in the order they were queued, every object filed in the cell
+//!    (`Visibility::cell_instances`, ascending) that is not a member and was not asked in this
+//!    run is asked what it rests on; its answer goes into the cache, and if it rests on a
+//!    member it joins, with its own cached closure, and the cells of the new members not yet
+//!    queued in this run are queued (the recursion of fig. 17: block 2 lies in cells A and B,
+//!    so B is searched and block 3 found; cell D, touched by no member, is never searched).
+//!
+//! A new selection interrupts a gathering by starting another; what the first one asked stays
+//! in the cache, so the next picks up where it left off. With the "one reference, no
+//! insertion" assumption on ([`GatheringOptions::one_reference`], the default as in the
+//! thesis) every cell is searched once across all gatherings and an object whose links are
+//! cached is not asked again; off, each gathering searches its cells afresh and asks every
+//! object there that is not already a member (members come from admitted cached links).
+//!
+//! During a drag the members have left their grab poses: a query then places the object asked
+//! where it would be had it moved with the group (the `frame` of [`Gathering::step`]), blind to
+//! the members that joined in the same step (they have not moved yet). Such an answer only
+//! decides membership and is not cached; an object whose answer names no member is asked again
+//! whenever another member joins (it may stand on one not yet found, such as a cup on a book on
+//! the desk), and the cell is not marked searched, so the gathering after the release asks
+//! these objects again at rest.
+
+use std::collections::VecDeque;
+
+use glam::Affine3A;
+use walkedit_engine::building::CellId;
+use walkedit_engine::database::{ProbeTarget, WorldDb};
+use walkedit_engine::visibility::Visibility;
+
+use super::{breaks_loop, query_links, LinkTable};
+use crate::association::{Behaviors, Links, Registry};
+
+/// How a gathering runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct GatheringOptions {
+    /// The "one reference, no insertion" assumption: search each cell once across gatherings.
+    pub one_reference: bool,
+    /// The number of queries a frame may make.
+    pub steps_per_frame: usize,
+}
+
+/// The default number of queries per frame.
+pub const DEFAULT_STEPS_PER_FRAME: usize = 16;
+
+impl Default for GatheringOptions {
+    fn default() -> Self {
+        Self {
+            one_reference: true,
+            steps_per_frame: DEFAULT_STEPS_PER_FRAME,
+        }
+    }
+}
+
+/// What a gathering reads: the world, the procedures and behaviours, the objects per cell.
+#[derive(Clone, Copy)]
+pub struct GatherWorld<'a> {
+    /// The world database.
+    pub db: &'a WorldDb,
+    /// The procedures.
+    pub registry: &'a Registry,
+    /// Every object's behaviour.
+    pub behaviors: &'a Behaviors,
+    /// The objects filed in each cell.
+    pub visibility: &'a Visibility,
+}
+
+/// The dynamic gathering job (resource state; see the module docs).
+#[derive(Clone, Debug, Default)]
+pub struct Gathering {
+    options: GatheringOptions,
+    seeds: Vec<usize>,
+    excluded: Vec<usize>,
+    members: Vec<usize>,
+    unknown_seeds: VecDeque<usize>,
+    deferred: Vec<usize>,
+    retry: VecDeque<usize>,
+    fresh: Vec<usize>,
+    cells: VecDeque<CellId>,
+    queued: Vec<bool>,
+    searched: Vec<bool>,
+    current: Option<CellId>,
+    current_clean: bool,
+    candidates: Vec<usize>,
+    asked: Vec<bool>,
+    queried: Vec<usize>,
+    explored: Vec<CellId>,
+    ever_asked: Vec<bool>,
+    queries: u64,
+}
+
+fn flag(flags: &mut Vec<bool>, at: usize) -> &mut bool {
+    if flags.len() <= at {
+        flags.resize(at + 1, false);
+    }
+    &mut flags[at]
+}
+
+impl Gathering {
+    /// No gathering yet.
+    #[must_use]
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Starts a gathering of `seeds` (any order), leaving out `excluded` objects (and what
+    /// rests only on them); the cached closure joins at once. Interrupts the one running.
+    pub fn start(
+        &mut self,
+        world: GatherWorld<'_>,
+        links: &mut LinkTable,
+        seeds: &[usize],
+        excluded: &[usize],
+        options: GatheringOptions,
+    ) {
+        let db = world.db;
+        let mut seeds: Vec<usize> = seeds
+            .iter()
+            .copied()
+            .filter(|&s| s < db.instances.len())
+            .collect();
+        seeds.sort_unstable();
+        seeds.dedup();
+        let mut excluded = excluded.to_vec();
+        excluded.sort_unstable();
+        excluded.dedup();
+        if !options.one_reference {
+            self.searched.clear();
+        }
+        self.options = options;
+        self.members = links.closure(db, &seeds, &excluded);
+        self.unknown_seeds = seeds
+            .iter()
+            .copied()
+            .filter(|&s| !links.is_known(s))
+            .collect();
+        self.seeds = seeds;
+        self.excluded = excluded;
+        self.deferred.clear();
+        self.retry.clear();
+        self.fresh.clear();
+        self.cells.clear();
+        self.queued = vec![false; db.cells.cells.len()];
+        self.current = None;
+        self.candidates.clear();
+        self.asked = vec![false; db.instances.len()];
+        self.queried.clear();
+        self.explored.clear();
+        for m in self.members.clone() {
+            self.queue_cells(db, m);
+        }
+    }
+
+    /// Stops the gathering and forgets its group (grouping turned off); the cache and the
+    /// searched cells stay.
+    pub fn stop(&mut self) {
+        self.seeds.clear();
+        self.members.clear();
+        self.unknown_seeds.clear();
+        self.deferred.clear();
+        self.retry.clear();
+        self.cells.clear();
+        self.current = None;
+        self.candidates.clear();
+    }
+
+    fn queue_cells(&mut self, db: &WorldDb, object: usize) {
+        let Some(instance) = db.instances.get(object) else {
+            return;
+        };
+        for &c in &instance.cells {
+            let queued = flag(&mut self.queued, c.index());
+            if *queued {
+                continue;
+            }
+            *queued = true;
+            if self.options.one_reference && self.searched.get(c.index()).copied() == Some(true) {
+                continue;
+            }
+            self.cells.push_back(c);
+        }
+    }
+
+    /// Adds `object` and its cached closure to the members; queues their cells. During a drag
+    /// (`moving`) the new members are blind spots until they move, and every object deferred
+    /// so far is asked again.
+    fn join(&mut self, db: &WorldDb, links: &mut LinkTable, object: usize, moving: bool) {
+        for n in links.closure(db, &[object], &self.excluded) {
+            if let Err(at) = self.members.binary_search(&n) {
+                self.members.insert(at, n);
+                self.queue_cells(db, n);
+                if moving {
+                    self.fresh.push(n);
+                }
+            }
+        }
+        if moving {
+            for d in std::mem::take(&mut self.deferred) {
+                if let Some(asked) = self.asked.get_mut(d) {
+                    *asked = false;
+                }
+                self.retry.push_back(d);
+            }
+        }
+    }
+
+    fn is_member(&self, object: usize) -> bool {
+        self.members.binary_search(&object).is_ok()
+    }
+
+    /// Whether `links` name a member.
+    fn on_member(&self, links: &Links) -> bool {
+        links
+            .rests_on
+            .iter()
+            .any(|t| matches!(t, ProbeTarget::Object(r) if self.members.binary_search(r).is_ok()))
+    }
+
+    /// Asks `object` what it rests on (at `frame ×` its pose) and joins it when it rests on a
+    /// member. At rest the answer goes into the cache; during a drag it only decides
+    /// membership (the world around the moved group is not the one the object stands in), an
+    /// answer naming no member defers the object until the next member joins, and the cell is
+    /// not marked searched.
+    fn ask(
+        &mut self,
+        world: GatherWorld<'_>,
+        links: &mut LinkTable,
+        object: usize,
+        frame: Affine3A,
+    ) {
+        let moving = !frame.abs_diff_eq(Affine3A::IDENTITY, 1e-6);
+        let db = world.db;
+        let found = query_links(
+            db,
+            world.registry,
+            world.behaviors,
+            object,
+            frame,
+            &self.fresh,
+        );
+        *flag(&mut self.asked, object) = true;
+        *flag(&mut self.ever_asked, object) = true;
+        self.queried.push(object);
+        self.queries += 1;
+        let joins = |g: &Self, kept: &Links| {
+            !g.is_member(object) && !g.excluded.contains(&object) && g.on_member(kept)
+        };
+        if moving {
+            self.current_clean = false;
+            let mut kept = found;
+            kept.rests_on.retain(|t| match t {
+                ProbeTarget::Object(r) => *r != object && !breaks_loop(db, links, object, *r),
+                _ => true,
+            });
+            if joins(self, &kept) {
+                self.join(db, links, object, true);
+            } else if !self.is_member(object) {
+                self.deferred.push(object);
+            }
+            return;
+        }
+        let kept = links.record(db, object, found);
+        if joins(self, &kept) {
+            self.join(db, links, object, false);
+        }
+    }
+
+    /// Makes at most `steps` queries (see the module docs), with the objects asked placed at
+    /// `frame ×` their pose (identity outside a drag; the drag's applied motion during one);
+    /// returns the number made.
+    pub fn step(
+        &mut self,
+        world: GatherWorld<'_>,
+        links: &mut LinkTable,
+        frame: Affine3A,
+        steps: usize,
+    ) -> usize {
+        let moving = !frame.abs_diff_eq(Affine3A::IDENTITY, 1e-6);
+        self.fresh.clear();
+        for object in links.take_dropped() {
+            if object < world.db.instances.len() && !self.unknown_seeds.contains(&object) {
+                if let Some(asked) = self.asked.get_mut(object) {
+                    *asked = false;
+                }
+                self.unknown_seeds.push_back(object);
+            }
+        }
+        let mut made = 0;
+        while made < steps {
+            if let Some(seed) = self.unknown_seeds.pop_front() {
+                let asked = self.asked.get(seed).copied().unwrap_or(false);
+                if !moving && !asked && (!links.is_known(seed) || !self.is_member(seed)) {
+                    self.ask(world, links, seed, frame);
+                    made += 1;
+                }
+                continue;
+            }
+            if let Some(object) = self.retry.pop_front() {
+                if !self.asked.get(object).copied().unwrap_or(false) && !self.is_member(object) {
+                    self.ask(world, links, object, frame);
+                    made += 1;
+                }
+                continue;
+            }
+            if let Some(object) = self.candidates.pop() {
+                let asked = self.asked.get(object).copied().unwrap_or(false);
+                let member = self.is_member(object);
+                let skip = asked
+                    || self.excluded.contains(&object)
+                    || (member && (moving || links.is_known(object)))
+                    || (self.options.one_reference && links.is_known(object));
+                if !skip {
+                    self.ask(world, links, object, frame);
+                    made += 1;
+                }
+                continue;
+            }
+            if let Some(c) = self.current.take() {
+                if self.options.one_reference && self.current_clean {
+                    *flag(&mut self.searched, c.index()) = true;
+                }
+            }
+            let Some(c) = self.cells.pop_front() else {
+                break;
+            };
+            self.explored.push(c);
+            self.current = Some(c);
+            self.current_clean = true;
+            self.candidates = world
+                .visibility
+                .cell_instances(c)
+                .iter()
+                .rev()
+                .map(|&i| i as usize)
+                .collect();
+        }
+        made
+    }
+
+    /// Runs the gathering to its end (no step limit); returns the number of queries made.
+    pub fn finish(&mut self, world: GatherWorld<'_>, links: &mut LinkTable) -> usize {
+        self.step(world, links, Affine3A::IDENTITY, usize::MAX)
+    }
+
+    /// Whether nothing is left to ask.
+    #[must_use]
+    pub fn is_done(&self) -> bool {
+        self.unknown_seeds.is_empty()
+            && self.retry.is_empty()
+            && self.candidates.is_empty()
+            && self.current.is_none()
+            && self.cells.is_empty()
+    }
+
+    /// The options of the latest start.
+    #[must_use]
+    pub fn options(&self) -> GatheringOptions {
+        self.options
+    }
+
+    /// The seeds, ascending.
+    #[must_use]
+    pub fn seeds(&self) -> &[usize] {
+        &self.seeds
+    }
+
+    /// The objects left out by hand, ascending.
+    #[must_use]
+    pub fn excluded(&self) -> &[usize] {
+        &self.excluded
+    }
+
+    /// The group found so far (the seeds included), ascending.
+    #[must_use]
+    pub fn members(&self) -> &[usize] {
+        &self.members
+    }
+
+    /// The objects asked in this gathering, in order.
+    #[must_use]
+    pub fn queried(&self) -> &[usize] {
+        &self.queried
+    }
+
+    /// Whether `object` was ever asked by any gathering since load.
+    #[must_use]
+    pub fn ever_queried(&self, object: usize) -> bool {
+        self.ever_asked.get(object).copied().unwrap_or(false)
+    }
+
+    /// The number of queries of all gatherings since load.
+    #[must_use]
+    pub fn queries(&self) -> u64 {
+        self.queries
+    }
+
+    /// The cells this gathering searched, in order.
+    #[must_use]
+    pub fn explored_cells(&self) -> &[CellId] {
+        &self.explored
+    }
+
+    /// Whether a cell was marked searched under the one-reference assumption.
+    #[must_use]
+    pub fn is_searched(&self, cell: CellId) -> bool {
+        self.searched.get(cell.index()).copied().unwrap_or(false)
+    }
+}
+
+/// Every object's links computed from scratch: each object asked once, in index order, its
+/// answer recorded (with loop breaking); returns the number of objects asked.
+pub fn gather_all(world: GatherWorld<'_>, links: &mut LinkTable) -> usize {
+    let n = world.db.instances.len();
+    for object in 0..n {
+        let found = query_links(
+            world.db,
+            world.registry,
+            world.behaviors,
+            object,
+            Affine3A::IDENTITY,
+            &[],
+        );
+        links.record(world.db, object, found);
+    }
+    n
+}
+
+#[cfg(test)]
+mod tests {
+    use std::path::Path;
+
+    use walkedit_engine::database::load_text;
+
+    use super::*;
+
+    const SCENE: &str = "\
+storey ground 0 3
+slab 0 0 10 10
+box table 1.2 0.8 0.75
+box cup 0.08 0.08 0.1
+box crate 0.3 0.3 0.3
+instance table1 table translate 5 5 0
+instance cupA cup translate 5 4 0
+instance boxC crate translate 5.2 5 0.75
+instance cupB cup translate 5.2 5 1.05
+";
+
+    struct Fixture {
+        db: WorldDb,
+        registry: Registry,
+        behaviors: Behaviors,
+        visibility: Visibility,
+    }
+
+    impl Fixture {
+        fn new() -> Self {
+            let db = load_text(Path::new("fig6.walk"), SCENE).expect("scene loads");
+            let registry = Registry::with_builtins();
+            let behaviors = Behaviors::from_db(&db, &registry).expect("behaviours");
+            let visibility = Visibility::new(&db);
+            Self {
+                db,
+                registry,
+                behaviors,
+                visibility,
+            }
+        }
+
+        fn world(&self) -> GatherWorld<'_> {
+            GatherWorld {
+                db: &self.db,
+                registry: &self.registry,
+                behaviors: &self.behaviors,
+                visibility: &self.visibility,
+            }
+        }
+    }
+
+    #[test]
+    fn a_step_asks_at_most_its_budget_and_small_steps_find_the_same_group() {
+        let f = Fixture::new();
+        let mut links = LinkTable::new(4);
+        let mut g = Gathering::new();
+        g.start(
+            f.world(),
+            &mut links,
+            &[0],
+            &[],
+            GatheringOptions::default(),
+        );
+        assert_eq!(g.members(), [0], "nothing is cached at load");
+        let mut frames = 0;
+        while !g.is_done() {
+            assert!(g.step(f.world(), &mut links, Affine3A::IDENTITY, 1) <= 1);
+            frames += 1;
+        }
+        assert_eq!(g.members(), [0, 2, 3], "box C and cup B, not cup A");
+        assert_eq!(g.queried(), [0, 1, 2, 3]);
+        assert!(frames >= 4);
+
+        let mut all_at_once = LinkTable::new(4);
+        let mut h = Gathering::new();
+        h.start(
+            f.world(),
+            &mut all_at_once,
+            &[0],
+            &[],
+            GatheringOptions::default(),
+        );
+        h.finish(f.world(), &mut all_at_once);
+        assert_eq!(h.members(), g.members());
+        assert_eq!(all_at_once, links);
+    }
+
+    #[test]
+    fn an_interrupted_gathering_leaves_its_work_in_the_cache_for_the_next() {
+        let f = Fixture::new();
+        let mut links = LinkTable::new(4);
+        let mut g = Gathering::new();
+        g.start(
+            f.world(),
+            &mut links,
+            &[0],
+            &[],
+            GatheringOptions::default(),
+        );
+        g.step(f.world(), &mut links, Affine3A::IDENTITY, 3); // table, cup A, box C
+        assert_eq!(g.members(), [0, 2]);
+        // A new selection (cup A) interrupts; then the table is selected again.
+        g.start(
+            f.world(),
+            &mut links,
+            &[1],
+            &[],
+            GatheringOptions::default(),
+        );
+        g.start(
+            f.world(),
+            &mut links,
+            &[0],
+            &[],
+            GatheringOptions::default(),
+        );
+        assert_eq!(g.members(), [0, 2], "box C at once, from the cache");
+        g.finish(f.world(), &mut links);
+        assert_eq!(g.members(), [0, 2, 3]);
+        assert_eq!(g.queried(), [3], "only cup B was left to ask");
+        assert_eq!(g.queries(), 4);
+
+        // With the cell searched once, a later gathering asks nobody; without the assumption
+        // it searches the cell again, asking what the cache does not already hold as a member.
+        g.start(
+            f.world(),
+            &mut links,
+            &[0],
+            &[],
+            GatheringOptions::default(),
+        );
+        g.finish(f.world(), &mut links);
+        assert!(g.queried().is_empty());
+        assert_eq!(g.members(), [0, 2, 3]);
+        let off = GatheringOptions {
+            one_reference: false,
+            ..GatheringOptions::default()
+        };
+        g.start(f.world(), &mut links, &[0], &[], off);
+        g.finish(f.world(), &mut links);
+        assert_eq!(g.queried(), [1]);
+        assert_eq!(g.members(), [0, 2, 3]);
+    }
+
+    #[test]
+    fn excluded_objects_and_what_rests_only_on_them_stay_out() {
+        let f = Fixture::new();
+        let mut links = LinkTable::new(4);
+        let mut g = Gathering::new();
+        g.start(
+            f.world(),
+            &mut links,
+            &[0],
+            &[2],
+            GatheringOptions::default(),
+        );
+        g.finish(f.world(), &mut links);
+        assert_eq!(g.members(), [0]);
+        assert_eq!(g.excluded(), [2]);
+    }
+}
