@@ -155,6 +155,10 @@ pub fn run(replay: &Replay) -> ExitCode {
         }
         if let (Some(renderer), Some(dir)) = (renderer.as_mut(), &replay.frames) {
             if index % replay.every as usize == 0 {
+                // Classes loaded at run time (knapsack.load) get their meshes first.
+                if let Err(e) = renderer.learn_classes(app.db()) {
+                    return fail(1, &e);
+                }
                 let image = match renderer.render_frame(
                     app.db(),
                     &app.camera(),

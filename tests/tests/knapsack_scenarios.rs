@@ -245,3 +245,78 @@ fn the_knapsack_commands_pass_the_session_check() {
         assert_eq!(commands::check(name), Ok(()), "{name}");
     }
 }
+
+#[test]
+fn an_obj_file_loads_into_the_knapsack_and_pastes_like_any_item() {
+    // `models/table.obj` is found beside the scene; its class and instance names are taken,
+    // so both get a suffix.
+    let mut frames = vec![frame(&[command("knapsack.load=models/table.obj")])];
+    let app = replay(scene(ROOM), &session(TABLE_EYE, 90.0, -25.0, &frames));
+    assert_eq!(app.notice(), None);
+    let s = state(&app);
+    assert_eq!(s.objects.len(), 7);
+    let loaded = &s.objects[6];
+    assert!(loaded.stowed);
+    assert!(loaded.name.starts_with("table1_"), "{}", loaded.name);
+    assert!(loaded.class.starts_with("table_"), "{}", loaded.class);
+    assert_eq!(app.knapsack().items.len(), 1);
+    frames.push(frame(&[other_spot()]));
+    frames.push(frame(&[pointer(PASTE_AT)]));
+    frames.push(frame(&[command("knapsack.paste")]));
+    let app = replay(scene(ROOM), &session(TABLE_EYE, 90.0, -25.0, &frames));
+    let s = state(&app);
+    let loaded = &s.objects[6];
+    assert!(!loaded.stowed);
+    assert_near(
+        "the loaded table on the floor",
+        loaded.position,
+        PASTE_AT,
+        1e-3,
+    );
+    assert_eq!(loaded.rests_on, ["ground.slab0"]);
+    // Undoing the paste and the load leaves the scene as it was.
+    frames.push(frame(&[command("undo")]));
+    frames.push(frame(&[command("undo")]));
+    let app = replay(scene(ROOM), &session(TABLE_EYE, 90.0, -25.0, &frames));
+    let s = state(&app);
+    assert_eq!(s.objects.len(), 6);
+    assert!(app.knapsack().items.is_empty());
+    frames.push(frame(&[command("redo")]));
+    let app = replay(scene(ROOM), &session(TABLE_EYE, 90.0, -25.0, &frames));
+    assert_eq!(state(&app).objects.len(), 7);
+    assert_eq!(app.knapsack().items.len(), 1);
+}
+
+#[test]
+fn a_walk_files_instances_each_become_an_item_and_a_missing_file_is_refused() {
+    let dir = std::env::temp_dir().join(format!("walkedit-knapsack-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("stools.walk");
+    std::fs::write(
+        &path,
+        "box stool 0.4 0.4 0.45\nbehave stool on-horizontal pseudo-gravity\n\
+         instance stool1 stool\ninstance stool2 stool translate 1 0 0\n",
+    )
+    .unwrap();
+    let frames = vec![
+        frame(&[command(&format!("knapsack.load={}", path.display()))]),
+        frame(&[command("knapsack.load=no/such/file.walk")]),
+    ];
+    let app = replay(scene(ROOM), &session(TABLE_EYE, 90.0, -25.0, &frames));
+    let _ = std::fs::remove_dir_all(&dir);
+    assert!(
+        app.notice()
+            .is_some_and(|n| n.starts_with("knapsack.load:")),
+        "{:?}",
+        app.notice()
+    );
+    let s = state(&app);
+    assert_eq!(s.objects.len(), 8);
+    assert_eq!(
+        (s.objects[6].name.as_str(), s.objects[7].name.as_str()),
+        ("stool1", "stool2")
+    );
+    assert!(s.objects[6].stowed && s.objects[7].stowed);
+    assert_eq!(app.knapsack().items.len(), 2);
+    assert_eq!(app.behaviors().of(7).associations, ["pseudo-gravity"]);
+}

@@ -1,7 +1,8 @@
 //! [`EditLog`]: the operation log (thesis §3.3). Each node is one atomic operation on one
 //! object — [`Operation::Transform`], [`Operation::Copy`], [`Operation::Delete`] (the object
 //! is stowed, never destroyed during a session), [`Operation::Restore`] (a stowed object comes
-//! back, as a paste does) and [`Operation::Rename`] — and keeps everything needed to do and to
+//! back, as a paste does), [`Operation::Load`] (an object loaded into the knapsack) and
+//! [`Operation::Rename`] — and keeps everything needed to do and to
 //! undo itself. The nodes of one gesture (a drag from grab to release, a warp, a numeric move,
 //! one knapsack or delete command) are closed by one chunk mark: here a [`Chunk`] is the run of
 //! nodes up to a mark, so `undo` and `redo` step one gesture at a time, undoing its nodes last
@@ -81,6 +82,12 @@ pub enum Operation {
         /// The object.
         object: usize,
     },
+    /// The object was loaded from a file into the knapsack (`knapsack.load`): stowed when
+    /// done, gone (not part of the scene) when undone.
+    Load {
+        /// The object.
+        object: usize,
+    },
     /// The object was renamed.
     Rename {
         /// The object.
@@ -101,6 +108,7 @@ impl Operation {
             Self::Copy { object, .. }
             | Self::Delete { object, .. }
             | Self::Restore { object }
+            | Self::Load { object }
             | Self::Rename { object, .. } => *object,
         }
     }
@@ -274,6 +282,14 @@ pub fn apply_operation(world: &mut World, op: &Operation, undo: bool) {
                 Presence::Stowed
             } else {
                 Presence::Placed
+            };
+            set_presence(world, *object, presence);
+        }
+        Operation::Load { object } => {
+            let presence = if undo {
+                Presence::Gone
+            } else {
+                Presence::Stowed
             };
             set_presence(world, *object, presence);
         }

@@ -20,6 +20,8 @@
 //! - `knapsack.paste_copy`: the same with a copy of the item; the item stays.
 //! - `knapsack.rename=<name>`: renames the item's focal object; a taken name is refused.
 //! - `knapsack.delete`: the item leaves the list; its objects stay stowed for good.
+//! - `knapsack.load=<path>`: objects from an OBJ or `.walk` file become new stowed objects,
+//!   one item each ([`super::knapsack_load`]).
 //! - `knapsack.select=<index>`: picks the item the other commands act on (not logged).
 //! - `undo`, `redo`: one chunk of the log each.
 //!
@@ -40,6 +42,7 @@ use super::drag::{Drag, Notice};
 use super::edit_log::{self, Chunk, EditLog, ObjectEdit, Operation};
 use super::group::{moving_group, GroupJob};
 use super::input_frame::InputFrame;
+use super::knapsack_load::load_into_knapsack;
 use super::links::LinkTable;
 use super::options::Settings;
 use super::projection::pixel_ray;
@@ -209,8 +212,11 @@ impl Command<'_> {
                     self.rename(name);
                 } else if let Some(index) = command.strip_prefix("knapsack.select=") {
                     self.select(index);
-                } else if command.starts_with("knapsack.load=") {
-                    self.say("knapsack.load: loading files into the knapsack is not built yet");
+                } else if let Some(path) = command.strip_prefix("knapsack.load=") {
+                    match load_into_knapsack(self.world, path) {
+                        Ok(chunk) => edit_log::commit(self.world, chunk),
+                        Err(e) => self.say(format!("knapsack.load: {e}")),
+                    }
                 } else {
                     self.say(format!("{command}: takes an argument ({command}=…)"));
                 }

@@ -28,6 +28,7 @@ mod edit_log;
 mod group;
 mod input_frame;
 mod knapsack;
+mod knapsack_load;
 mod links;
 mod options;
 mod packet;
@@ -59,6 +60,7 @@ pub use input_frame::{
     fold_events, input_system, key_walk, Click, InputFrame, ModeChange, Move, KEY_WALK_SPEED,
 };
 pub use knapsack::{check_knapsack_command, knapsack_system, Item, Knapsack};
+pub use knapsack_load::load_into_knapsack;
 pub use links::LinkTable;
 pub use options::{apply_option_command, SelectBy, Settings, ViewOptions};
 pub use packet::{fill_packet, render_system, FramePacket};

@@ -428,6 +428,8 @@ impl<'c> Editor<'c> {
             context: &self.egui_ctx,
             output,
         };
+        // Classes loaded at run time (knapsack.load) get their meshes first.
+        scene.learn_classes(app.db()).map_err(|e| e.to_string())?;
         let status = renderer
             .draw_scene(
                 scene,

@@ -364,6 +364,16 @@ impl<'c> OffscreenRenderer<'c> {
         Ok(self.geometry.classes.len() - 1)
     }
 
+    /// Adds the meshes of `db`'s classes this renderer does not have yet (classes added at run
+    /// time, as `knapsack.load` does); returns how many were added.
+    pub fn learn_classes(&mut self, db: &WorldDb) -> Result<usize, RenderError> {
+        let known = self.geometry.classes.len();
+        for class in db.classes.iter().skip(known) {
+            self.add_class(&class.mesh)?;
+        }
+        Ok(db.classes.len().saturating_sub(known))
+    }
+
     /// Replaces all geometry by `db`'s classes and structure (after structure editing); the
     /// old buffers are retired until the frames in flight are done with them.
     pub fn replace_geometry(&mut self, db: &WorldDb) -> Result<(), RenderError> {

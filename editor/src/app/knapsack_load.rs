@@ -1,0 +1,200 @@
+//! `knapsack.load=<path>` (thesis §3.4.2): objects from an OBJ file or a `.walk` file go
+//! straight into the knapsack as new stowed objects — "one class is created for each
+//! definition, and one object is created for each instance and inserted into the knapsack".
+//!
+//! A `.walk` file is loaded as a scene of its own (its classes, `behave` lines and instances;
+//! its plans, if any, are ignored); an OBJ file is one class named after the file and one
+//! instance of it at the origin. Each class is added to the database and the spatial index
+//! (the renderers learn the new meshes before their next frame:
+//! `OffscreenRenderer::learn_classes`); a class name already taken gets a random suffix, and
+//! so does an instance name. Each object is created stowed (an entry of every per-object
+//! table, disabled in the spatial index, filed in no cell) and is one knapsack item; the
+//! log's [`Operation::Load`] nodes make it gone on undo and stowed again on redo. The classes
+//! stay when the load is undone (nothing refers to them then).
+
+use std::path::{Path, PathBuf};
+
+use walkedit_ecs::World;
+use walkedit_engine::database::{load_path, load_text, Instance, ProbeTarget, WorldDb};
+use walkedit_engine::progress::Silent;
+use walkedit_engine::scene::{FileId, SourcePos};
+use walkedit_systems::association::{Behavior, Behaviors, Links, Registry};
+
+use super::copies::{name_taken, CopyNames};
+use super::edit_log::{Chunk, Operation};
+use super::knapsack::{Item, Knapsack};
+use super::links::LinkTable;
+use super::stowed::{Presence, Stowed};
+
+/// Where a loaded object's statement is: none (line 0), until writeback gives it one.
+const NO_STATEMENT: SourcePos = SourcePos {
+    file: FileId(0),
+    line: 0,
+    column: 0,
+};
+
+/// The file `path` names: as given when it exists, else beside the scene.
+fn resolve(db: &WorldDb, path: &str) -> PathBuf {
+    let given = PathBuf::from(path.trim());
+    if given.is_relative() && !given.exists() {
+        let beside = db.scene.root_dir.join(&given);
+        if beside.exists() {
+            return beside;
+        }
+    }
+    given
+}
+
+/// A class name made of the file stem's letters, digits and underscores.
+fn class_name_of(path: &Path) -> String {
+    let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("");
+    let name: String = stem
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    if name.is_empty() || name.starts_with(|c: char| c.is_ascii_digit()) {
+        format!("obj_{name}")
+    } else {
+        name
+    }
+}
+
+/// The scene `path` holds (an OBJ file becomes one class and one instance of it).
+fn load_file(path: &Path) -> Result<WorldDb, String> {
+    let is_obj = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("obj"));
+    if !is_obj {
+        return load_path(path, &mut Silent)
+            .map(|(db, _)| db)
+            .map_err(|e| e.to_string());
+    }
+    if !path.is_file() {
+        return Err(format!("{}: no such file", path.display()));
+    }
+    let file = path
+        .file_name()
+        .and_then(|f| f.to_str())
+        .ok_or_else(|| format!("{}: not a file name", path.display()))?;
+    let class = class_name_of(path);
+    let text = format!("mesh {class} \"{file}\"\ninstance {class}1 {class}\n");
+    let dir = path.parent().unwrap_or(Path::new("."));
+    load_text(&dir.join(format!("{class}.knapsack.walk")), &text).map_err(|e| e.to_string())
+}
+
+/// A name not taken in `db`: `name`, else `name_<suffix>`.
+fn free_name(db: &WorldDb, names: &mut CopyNames, name: &str) -> String {
+    if name_taken(db, name) {
+        names.name_for(db, name)
+    } else {
+        name.to_owned()
+    }
+}
+
+/// Loads `path`'s objects into the world as gone objects and returns the chunk that stows them
+/// into the knapsack (one item each), or what went wrong.
+pub fn load_into_knapsack(world: &mut World, path: &str) -> Result<Chunk, String> {
+    let file = resolve(world.resource::<WorldDb>(), path);
+    let loaded = load_file(&file)?;
+    if loaded.instances.is_empty() {
+        return Err(format!("{}: no instances to load", file.display()));
+    }
+    let registry = world.resource::<Registry>();
+    let behaviors: Vec<Behavior> = loaded
+        .classes
+        .iter()
+        .map(|class| {
+            class
+                .behavior
+                .as_ref()
+                .map(|def| Behavior {
+                    relocation: def.relocation.clone(),
+                    associations: def.associations.clone(),
+                })
+                .filter(|b| b.check(registry).is_ok())
+                .unwrap_or_default()
+        })
+        .collect();
+    let mut names = *world.resource::<CopyNames>();
+    let db = world.resource_mut::<WorldDb>();
+    let mut class_ids = Vec::with_capacity(loaded.classes.len());
+    let mut class_index = Vec::with_capacity(loaded.classes.len());
+    for class in &loaded.classes {
+        let id = db
+            .spatial
+            .add_class(&class.mesh)
+            .map_err(|e| e.to_string())?;
+        let mut class = class.clone();
+        if db.classes.iter().any(|c| c.name == class.name) {
+            let suffix = names.name_for(db, &class.name);
+            class.name = suffix;
+        }
+        class.at = NO_STATEMENT;
+        class_ids.push(id);
+        class_index.push(db.classes.len());
+        db.classes.push(class);
+    }
+    let mut objects = Vec::with_capacity(loaded.instances.len());
+    for source in &loaded.instances {
+        let object = db.instances.len();
+        let class = class_index[source.class];
+        let slot = db
+            .spatial
+            .add_instance(
+                ProbeTarget::Object(object).id(),
+                class_ids[source.class],
+                source.placement,
+            )
+            .map_err(|e| e.to_string())?;
+        // Stowed from the start: intangible and filed in no cell.
+        let _ = db.spatial.set_enabled(slot, false);
+        let bounds = db.classes[class].bounds.transformed(&source.placement);
+        let name = free_name(db, &mut names, &source.name);
+        db.instances.push(Instance {
+            name,
+            class,
+            placement: source.placement,
+            bounds,
+            cells: db.cells.cells_touching(&bounds),
+            slot: Some(slot),
+            at: NO_STATEMENT,
+        });
+        objects.push((object, behaviors[source.class].clone()));
+    }
+    db.spatial.update();
+    *world.resource_mut::<CopyNames>() = names;
+    for (object, behavior) in &objects {
+        world
+            .resource_mut::<LinkTable>()
+            .set(*object, Links::none());
+        let table = world.resource_mut::<Behaviors>();
+        if table.0.len() <= *object {
+            table.0.resize(*object + 1, Behavior::default());
+        }
+        table.0[*object] = behavior.clone();
+        world.resource_mut::<Stowed>().set(*object, Presence::Gone);
+    }
+    let knapsack = world.resource::<Knapsack>().clone();
+    let mut after = knapsack.clone();
+    after.items.extend(objects.iter().map(|&(object, _)| Item {
+        focal: object,
+        group: vec![object],
+    }));
+    after.selected = None;
+    Ok(Chunk {
+        label: "knapsack.load".to_owned(),
+        ops: objects
+            .iter()
+            .map(|&(object, _)| Operation::Load { object })
+            .collect(),
+        selection: None,
+        knapsack: Some((knapsack, after)),
+    })
+}
