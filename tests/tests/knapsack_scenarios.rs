@@ -27,10 +27,27 @@ fn other_spot() -> String {
 /// Where the table is pasted: the floor in view from the other spot.
 const PASTE_AT: Vec3 = Vec3::new(4.5, 2.0, 0.0);
 
-/// Nudge the cup on the table (it now rests on the table), then select the table.
+/// Where the second cup is warped to on the table top.
+const CUP2_ON_TABLE: Vec3 = Vec3::new(2.3, 3.2, 0.75);
+
+/// Warp the floor cup onto the table (ctrl+click there with it selected) and nudge the cup on
+/// the table: both now rest on the table. Then select the table.
 fn loaded_table_selected() -> Vec<String> {
+    let mut frames = vec![
+        frame(&[
+            pointer(Vec3::new(2.0, 2.0, 0.1)),
+            down("left", &["shift"]),
+            up("left"),
+        ]),
+        frame(&[pointer(CUP2_ON_TABLE), down("left", &["ctrl"]), up("left")]),
+    ];
     let cup_top = Vec3::new(2.0, 3.0, 0.85);
-    let mut frames = drag("left", &["shift"], cup_top, &[Vec3::new(2.1, 3.0, 0.85)]);
+    frames.extend(drag(
+        "left",
+        &["shift"],
+        cup_top,
+        &[Vec3::new(2.1, 3.0, 0.85)],
+    ));
     frames.push(frame(&[
         pointer(TABLE_TOP),
         down("left", &["shift"]),
@@ -67,7 +84,15 @@ fn a_cut_table_and_the_cup_on_it_arrive_together_where_it_is_pasted_and_settle()
         1e-3,
     );
     assert_eq!(cup.rests_on, ["table1"]);
-    assert!(!table.stowed && !cup.stowed);
+    let cup2 = object(&s, "cup2");
+    assert_near(
+        "the warped cup where it sat on the table",
+        cup2.position,
+        PASTE_AT + (CUP2_ON_TABLE - Vec3::new(2.0, 3.0, 0.0)),
+        1e-3,
+    );
+    assert_eq!(cup2.rests_on, ["table1"]);
+    assert!(!table.stowed && !cup.stowed && !cup2.stowed);
     assert!(app.knapsack().items.is_empty());
     assert_eq!(s.selection, ["table1"]);
     assert_eq!(app.notice(), None);
@@ -81,14 +106,16 @@ fn what_is_cut_is_invisible_and_intangible() {
     let app = replay(scene(ROOM), &session(TABLE_EYE, 90.0, -25.0, &frames));
     let s = state(&app);
     assert!(object(&s, "table1").stowed && object(&s, "cup1").stowed);
-    assert!(!object(&s, "cup2").stowed);
+    assert!(object(&s, "cup2").stowed, "it rested on the table");
+    assert!(!object(&s, "ramp1").stowed);
     assert!(s.selection.is_empty());
-    let (table, cup) = (0u32, 1u32);
     let visible = &app.world().resource::<VisibleSet>().instances;
-    assert!(
-        !visible.contains(&table) && !visible.contains(&cup),
-        "stowed objects are in the visible set: {visible:?}"
-    );
+    for stowed in [0u32, 1, 2] {
+        assert!(
+            !visible.contains(&stowed),
+            "stowed object {stowed} is in the visible set: {visible:?}"
+        );
+    }
     assert!(!visible.is_empty(), "the rest of the room is still visible");
     // A probe through where the table top was hits the floor behind it.
     let pixel = world_to_pixel(&app.camera(), app.viewport(), TABLE_TOP).expect("in view");
@@ -101,7 +128,7 @@ fn what_is_cut_is_invisible_and_intangible() {
             by,
         );
         assert!(
-            hit.is_none_or(|h| h.object > 1),
+            hit.is_none_or(|h| h.object > 2),
             "{by:?}: the pick saw a stowed object: {hit:?}"
         );
     }
@@ -128,7 +155,7 @@ fn undoing_a_paste_puts_the_item_back_in_the_knapsack() {
     let s = state(&app);
     assert_eq!(app.knapsack().items.len(), 1);
     assert_eq!(app.knapsack().items[0].focal, 0);
-    assert_eq!(app.knapsack().items[0].group, [0, 1]);
+    assert_eq!(app.knapsack().items[0].group, [0, 1, 2]);
     assert!(object(&s, "table1").stowed && object(&s, "cup1").stowed);
     // Redo pastes it again, exactly.
     frames.push(frame(&[command("redo")]));
@@ -171,14 +198,14 @@ fn copies_have_unique_names_the_same_on_every_replay() {
     let a = state(&replay(scene(ROOM), &json));
     let b = state(&replay(scene(ROOM), &json));
     assert_eq!(a, b, "two replays agree, names included");
-    // 6 objects, two copies of table and cup in the knapsack, one more pair pasted.
-    assert_eq!(a.objects.len(), 12);
+    // 6 objects, two copies of the loaded table in the knapsack, one more pasted.
+    assert_eq!(a.objects.len(), 15);
     let mut names: Vec<&str> = a.objects.iter().map(|o| o.name.as_str()).collect();
     names.sort_unstable();
     names.dedup();
-    assert_eq!(names.len(), 12, "names are unique: {names:?}");
+    assert_eq!(names.len(), 15, "names are unique: {names:?}");
     let copies: Vec<&walkedit::session::state::ObjectState> = a.objects[6..].iter().collect();
-    for (copy, source) in copies.iter().zip(["table1", "cup1"].iter().cycle()) {
+    for (copy, source) in copies.iter().zip(["table1", "cup1", "cup2"].iter().cycle()) {
         assert!(
             copy.name.starts_with(&format!("{source}_")),
             "{} is a copy of {source}",
@@ -186,17 +213,17 @@ fn copies_have_unique_names_the_same_on_every_replay() {
         );
     }
     assert!(
-        copies[..4].iter().all(|c| c.stowed),
+        copies[..6].iter().all(|c| c.stowed),
         "the copies in the knapsack"
     );
-    assert!(copies[4..].iter().all(|c| !c.stowed), "the pasted copy");
+    assert!(copies[6..].iter().all(|c| !c.stowed), "the pasted copy");
     // The pasted copy of the cup rests on the pasted copy of the table, which is where the
     // originals' offset puts it; the originals stayed.
-    assert_eq!(copies[5].rests_on, [copies[4].name.clone()]);
-    assert_near("the pasted table copy", copies[4].position, PASTE_AT, 1e-3);
+    assert_eq!(copies[7].rests_on, [copies[6].name.clone()]);
+    assert_near("the pasted table copy", copies[6].position, PASTE_AT, 1e-3);
     assert_near(
         "the pasted cup copy",
-        copies[5].position,
+        copies[7].position,
         PASTE_AT + Vec3::new(0.1, 0.0, 0.75),
         1e-3,
     );

@@ -1,5 +1,5 @@
 //! The operation log's property (thesis §3.3): random sequences of moves, copies, deletes,
-//! cuts, pastes, renames, undos and redos on `tests/scenes/furnished-room.walk` — undoing
+//! cuts, pastes, renames, loads into the knapsack, undos and redos on `tests/scenes/furnished-room.walk` — undoing
 //! everything restores the original state exactly (the state hash of `state_now`), and redoing
 //! everything then reaches the state the sequence ended in.
 
@@ -21,6 +21,7 @@ enum Step {
     Paste,
     PasteCopy,
     Rename(u8),
+    Load,
     Undo,
     Redo,
 }
@@ -41,6 +42,7 @@ impl Step {
             Self::Paste => "knapsack.paste".into(),
             Self::PasteCopy => "knapsack.paste_copy".into(),
             Self::Rename(n) => format!("knapsack.rename=thing{n}"),
+            Self::Load => "knapsack.load=models/table.obj".into(),
             Self::Undo => "undo".into(),
             Self::Redo => "redo".into(),
         }
@@ -58,6 +60,7 @@ fn step() -> impl Strategy<Value = Step> {
         2 => Just(Step::Paste),
         1 => Just(Step::PasteCopy),
         1 => (0u8..4).prop_map(Step::Rename),
+        1 => Just(Step::Load),
         3 => Just(Step::Undo),
         2 => Just(Step::Redo),
     ]
@@ -87,7 +90,7 @@ fn command(app: &mut App, name: &str) {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
 
     #[test]
     fn undoing_everything_restores_the_start_and_redoing_everything_the_end(
