@@ -110,6 +110,7 @@ fn the_schedule_runs_its_systems_in_design_order() {
             "camera",
             "pick",
             "drag",
+            "knapsack",
             "relocate",
             "associate",
             "group",
