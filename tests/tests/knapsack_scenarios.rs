@@ -21,7 +21,11 @@ const TABLE_TOP: Vec3 = Vec3::new(1.7, 3.0, 0.75);
 
 /// The other spot: looking north at the free floor east of the table.
 fn other_spot() -> String {
-    "{ \"camera\": { \"eye\": [4.5, 0.5, 1.6], \"yaw_deg\": 90, \"pitch_deg\": -40, \"fov_y_deg\": 60, \"mode\": \"fly\" } }".to_owned()
+    concat!(
+        "{ \"camera\": { \"eye\": [4.5, 0.5, 1.6], \"yaw_deg\": 90, \"pitch_deg\": -40, ",
+        "\"fov_y_deg\": 60, \"mode\": \"fly\" } }"
+    )
+    .to_owned()
 }
 
 /// Where the table is pasted: the floor in view from the other spot.

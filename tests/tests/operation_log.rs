@@ -1,7 +1,8 @@
 //! The operation log's property (thesis §3.3): random sequences of moves, copies, deletes,
-//! cuts, pastes, renames, loads into the knapsack, undos and redos on `tests/scenes/furnished-room.walk` — undoing
-//! everything restores the original state exactly (the state hash of `state_now`), and redoing
-//! everything then reaches the state the sequence ended in.
+//! cuts, pastes, renames, loads into the knapsack, undos and redos on
+//! `tests/scenes/furnished-room.walk` — undoing everything restores the original state exactly
+//! (the state hash of `state_now`), and redoing everything then reaches the state the sequence
+//! ended in.
 
 use glam::Vec3;
 use proptest::prelude::*;

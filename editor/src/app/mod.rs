@@ -6,12 +6,17 @@
 //! [`App`] owns a [`World`] whose resources are the whole editor state: the [`WorldDb`] (one
 //! resource; its instances are not copied into entities yet), the [`Visibility`] index, the
 //! [`Avatar`] and [`Viewport`], the frame's [`InputFrame`], the [`Selection`], the [`Hover`],
-//! the [`ViewOptions`] and [`Settings`], the [`VisibleSet`] with its [`VisibilityStats`], and
-//! the [`FramePacket`]. A step sends the frame's [`Event`]s into the world and runs the
-//! schedule ([`frame_schedule`]): `input` folds the events into the [`InputFrame`], `camera`
-//! walks or flies the avatar (no walking through walls), `pick` keeps the hover and the
-//! selection as thesis §2.3.1 describes and applies the view commands, `visibility` finds the
-//! visible set, and `render` fills the packet that [`App::frame_input`] lends to the renderer.
+//! the [`ViewOptions`] and [`Settings`], the [`VisibleSet`] with its [`VisibilityStats`], the
+//! [`FramePacket`], and the editing state: the operation log ([`EditLog`], thesis §3.3), where
+//! each object is ([`Stowed`]: placed, stowed or gone — objects are never removed from
+//! `WorldDb::instances` during a session, so indices stay stable), the [`Knapsack`] (thesis
+//! §3.4) and the seeded generator of copy names ([`CopyNames`]). A step sends the frame's
+//! [`Event`]s into the world and runs the schedule ([`frame_schedule`]): `input` folds the
+//! events into the [`InputFrame`], `camera` walks or flies the avatar (no walking through
+//! walls), `pick` keeps the hover and the selection as thesis §2.3.1 describes and applies the
+//! view commands, `drag` and `knapsack` edit (every edit a chunk of the log; `knapsack` also
+//! undoes and redoes), `visibility` finds the visible set, and `render` fills the packet that
+//! [`App::frame_input`] lends to the renderer.
 //! Every system is a plain `fn(&mut World)` declaring its access; the table prints with
 //! `{}` on the schedule.
 //!
