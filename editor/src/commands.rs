@@ -45,6 +45,16 @@ pub const COMMANDS: &[CommandInfo] = &[
         "load a script and redo it onto the scene",
     ),
     command(
+        "file.recover",
+        None,
+        "redo the unsaved gestures an unfinished session left in its journal",
+    ),
+    command(
+        "file.discard_journal",
+        None,
+        "throw away the journal an unfinished session left",
+    ),
+    command(
         "screenshot",
         Some("F12"),
         "write the current frame as a PNG",

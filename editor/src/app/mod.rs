@@ -40,6 +40,7 @@ mod packet;
 mod pick;
 mod projection;
 mod schedule;
+mod scripting;
 mod selection;
 mod stowed;
 mod visible;
@@ -72,6 +73,7 @@ pub use packet::{fill_packet, render_system, FramePacket};
 pub use pick::{pick, pick_at, pick_system, Picked};
 pub use projection::{pixel_ray, world_to_pixel};
 pub use schedule::frame_schedule;
+pub use scripting::{redo_script, script_from, script_of};
 pub use selection::{Hover, Selection};
 pub use stowed::{set_presence, Presence, Stowed};
 pub use visible::visibility_system;
@@ -369,6 +371,24 @@ impl App {
     #[must_use]
     pub fn notice(&self) -> Option<&str> {
         self.world.resource::<Notice>().0.as_deref()
+    }
+
+    /// The operation log as an edit script (`file.write_script`).
+    #[must_use]
+    pub fn script(&self) -> crate::script::Script {
+        script_of(self.db(), self.edit_log())
+    }
+
+    /// Redoes an edit script read from `file` onto the world (`file.load_script`): refused
+    /// whole, with the line of the first problem, if an operation names an object that is not
+    /// there; otherwise one log chunk per gesture. Returns the chunks redone.
+    pub fn redo_script(
+        &mut self,
+        text: &str,
+        file: &str,
+    ) -> Result<usize, crate::session::SessionError> {
+        let (script, lines) = crate::script::Script::parse_with_lines(text, file)?;
+        redo_script(&mut self.world, &script, &lines, file)
     }
 
     /// This frame's input.

@@ -4,7 +4,8 @@
 //!
 //! # Design
 //! A [`Script`] is a list of [`ScriptOp`]s — `move` (the object's placement after the
-//! operation, as its 3×4 matrix, exactly), `copy`, `delete`, `rename` — with `chunk` marks
+//! operation, as its 3×4 matrix, exactly), `copy`, `delete`, `restore`, `rename` — with `chunk`
+//! marks
 //! closing each gesture. [`Script::parse`] reads the text with `file:line:column` errors (the
 //! session's error type) and never panics; [`Script::to_text`] writes the canonical text, which
 //! reads back to the same script (floats in their shortest exact form).
@@ -36,6 +37,12 @@ pub enum ScriptOp {
     },
     /// The object is deleted (stowed until the session ends).
     Delete {
+        /// The object.
+        name: String,
+    },
+    /// The deleted (stowed) object comes back where it was stowed (a paste from the
+    /// knapsack writes `restore` and then the `move` of the warp).
+    Restore {
         /// The object.
         name: String,
     },

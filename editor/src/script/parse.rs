@@ -114,6 +114,10 @@ fn op(tokens: &[Token], end: u32) -> Result<ScriptOp, (u32, String)> {
             want(1, "a name")?;
             ScriptOp::Delete { name: name(0)? }
         }
+        "restore" => {
+            want(1, "a name")?;
+            ScriptOp::Restore { name: name(0)? }
+        }
         "rename" => {
             want(2, "the old name and the new one")?;
             ScriptOp::Rename {
@@ -129,7 +133,7 @@ fn op(tokens: &[Token], end: u32) -> Result<ScriptOp, (u32, String)> {
             return Err((
                 *at,
                 format!(
-                    "unknown operation `{verb}` (expected move, copy, delete, rename or chunk)"
+                    "unknown operation `{verb}` (expected move, copy, delete, restore, rename or chunk)"
                 ),
             ))
         }
@@ -139,6 +143,12 @@ fn op(tokens: &[Token], end: u32) -> Result<ScriptOp, (u32, String)> {
 impl Script {
     /// Reads a script; `file` names it in errors (`file:line:column: message`).
     pub fn parse(text: &str, file: &str) -> Result<Self, SessionError> {
+        Self::parse_with_lines(text, file).map(|(script, _)| script)
+    }
+
+    /// [`Script::parse`], with the 1-based line of each operation (for errors found when the
+    /// script is redone onto a scene).
+    pub fn parse_with_lines(text: &str, file: &str) -> Result<(Self, Vec<u32>), SessionError> {
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let mut lines = text.split('\n').enumerate();
         let err = |line: usize, column: u32, message: String| {
@@ -158,6 +168,7 @@ impl Script {
             ));
         }
         let mut ops = Vec::new();
+        let mut at = Vec::new();
         for (index, line) in lines {
             let line = line.strip_suffix('\r').unwrap_or(line);
             let tokens = tokens(line).map_err(|(c, m)| err(index, c, m))?;
@@ -166,8 +177,9 @@ impl Script {
             }
             let end = u32::try_from(line.chars().count() + 1).unwrap_or(u32::MAX);
             ops.push(op(&tokens, end).map_err(|(c, m)| err(index, c, m))?);
+            at.push(u32::try_from(index + 1).unwrap_or(u32::MAX));
         }
-        Ok(Self { ops })
+        Ok((Self { ops }, at))
     }
 }
 

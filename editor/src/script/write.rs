@@ -67,6 +67,10 @@ impl Script {
                     out.push_str("delete ");
                     name(&mut out, n);
                 }
+                ScriptOp::Restore { name: n } => {
+                    out.push_str("restore ");
+                    name(&mut out, n);
+                }
                 ScriptOp::Rename { from, to } => {
                     out.push_str("rename ");
                     name(&mut out, from);

@@ -23,6 +23,7 @@
 pub mod behavior_panel;
 pub mod clock;
 pub mod collect;
+pub mod journal;
 pub mod keys;
 pub mod knapsack_panel;
 pub mod minimap;
@@ -83,6 +84,10 @@ const WINDOW_COMMANDS: &[&str] = &[
     "edit.options",
     "edit.transform",
     "file.open",
+    "file.write_script",
+    "file.load_script",
+    "file.recover",
+    "file.discard_journal",
 ];
 
 /// Commands the app carries out.
@@ -207,6 +212,12 @@ struct Editor<'c> {
     screenshot: bool,
     error: Option<String>,
     quit: bool,
+    /// The scene file (`None`: the embedded building): scripts and the journal sit beside it.
+    scene_path: Option<PathBuf>,
+    /// The journal of this session's unsaved gestures.
+    journal: journal::Journal,
+    /// A journal an unfinished session left: its text, offered for recovery.
+    recovery: Option<String>,
 }
 
 impl<'c> Editor<'c> {
@@ -234,6 +245,9 @@ impl<'c> Editor<'c> {
             screenshot: false,
             error: None,
             quit: false,
+            scene_path: options.scene.clone(),
+            journal: journal::Journal::new(journal::journal_path(options.scene.as_deref())),
+            recovery: None,
         }
     }
 
@@ -277,9 +291,51 @@ impl<'c> Editor<'c> {
         if record {
             self.session = Some(Session::new(viewport, self.start));
         }
+        if let Some((text, chunks)) = journal::left_behind(self.journal.path()) {
+            self.ui.recovery = Some(format!(
+                "An unfinished session left {chunks} unsaved gestures in {}.",
+                self.journal.path().display()
+            ));
+            self.recovery = Some(text);
+        }
         self.app = Some(app);
         self.window = Some(window);
         Ok(())
+    }
+
+    /// The window's share of the script and journal commands.
+    fn script_command(&mut self, name: &str) {
+        let Some(app) = self.app.as_mut() else {
+            return;
+        };
+        let script = journal::script_path(self.scene_path.as_deref());
+        let message = match name {
+            "file.write_script" => journal::write_script(app, &script),
+            "file.load_script" => journal::load_script(app, &script),
+            "file.recover" => {
+                self.ui.recovery = None;
+                match self.recovery.take() {
+                    Some(text) => {
+                        let file = self.journal.path().display().to_string();
+                        match app.redo_script(&text, &file) {
+                            Ok(chunks) => format!("recovered {chunks} gestures"),
+                            Err(e) => format!("cannot recover: {e}"),
+                        }
+                    }
+                    None => "nothing to recover".to_owned(),
+                }
+            }
+            "file.discard_journal" => {
+                self.ui.recovery = None;
+                self.recovery = None;
+                match self.journal.remove() {
+                    Ok(()) => "discarded the unsaved gestures of the last session".to_owned(),
+                    Err(e) => format!("cannot remove {}: {e}", self.journal.path().display()),
+                }
+            }
+            _ => return,
+        };
+        self.ui.message = message;
     }
 
     /// Sends a command to the app and carries out the window's share of it.
@@ -292,6 +348,9 @@ impl<'c> Editor<'c> {
             "file.open" => {
                 self.ui.message =
                     "file.open: not yet (pass the scene on the command line)".to_owned()
+            }
+            "file.write_script" | "file.load_script" | "file.recover" | "file.discard_journal" => {
+                self.script_command(name);
             }
             _ => {}
         }
@@ -351,6 +410,12 @@ impl<'c> Editor<'c> {
             }
             if self.exit_after.is_some_and(|n| app.frame_number() >= n) {
                 return true;
+            }
+        }
+        if steps > 0 && self.recovery.is_none() {
+            // Not while a journal waits for recovery: it would be overwritten.
+            if let Err(e) = self.journal.sync(app) {
+                self.ui.message = format!("cannot write {}: {e}", self.journal.path().display());
             }
         }
         false

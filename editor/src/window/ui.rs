@@ -55,6 +55,8 @@ pub struct UiState {
     pub knapsack_view: KnapsackView,
     /// What is typed into the knapsack panel's rename field.
     pub knapsack_rename: String,
+    /// An unfinished session's journal waiting to be recovered or discarded: what to say.
+    pub recovery: Option<String>,
 }
 
 impl UiState {
@@ -248,6 +250,23 @@ pub fn draw(ui: &mut egui::Ui, state: &mut UiState) -> Vec<String> {
             .resizable(false)
             .show(&ctx, |ui| minimap::draw(ui, view, 240.0));
     }
+    if let Some(offer) = &state.recovery {
+        egui::Window::new("Recover unsaved edits?")
+            .collapsible(false)
+            .resizable(false)
+            .anchor(egui::Align2::CENTER_CENTER, [0.0, 0.0])
+            .show(&ctx, |ui| {
+                ui.label(offer.as_str());
+                ui.horizontal(|ui| {
+                    if ui.button("Recover").clicked() {
+                        clicked.push("file.recover".to_owned());
+                    }
+                    if ui.button("Discard").clicked() {
+                        clicked.push("file.discard_journal".to_owned());
+                    }
+                });
+            });
+    }
     if state.options {
         egui::Window::new("Options")
             .default_pos([300.0, 40.0])
@@ -388,6 +407,13 @@ mod tests {
         let without = shapes(&mut base);
         let full = everything_open();
         for (name, mut state) in [
+            (
+                "recovery",
+                UiState {
+                    recovery: Some("An unfinished session left 3 unsaved gestures.".into()),
+                    ..base.clone()
+                },
+            ),
             (
                 "options",
                 UiState {

@@ -1,0 +1,280 @@
+//! Edit scripts and the operation log (thesis §3.3; `docs/script-format.md`): the log written
+//! as a [`Script`] by object name, and a script redone onto the world as chunks of the log.
+//!
+//! Writing walks the chunks done, oldest first, with every object's name as it was at that
+//! point (the names now with the log's renames undone); a copy is written as `copy` then the
+//! `move` to its placement, a paste as `restore` then its `move`. Objects loaded into the
+//! knapsack from a file are left out (a script names only the scene's objects and their
+//! copies), as are operations on them.
+//!
+//! Redoing checks the whole script first — every name it moves, deletes, restores or renames
+//! must exist at that point, every new name must be free — and refuses it with the line of the
+//! first problem, before anything changes; then it does the operations chunk by chunk, each
+//! chunk one gesture of the log (so `undo` takes a redone script back a gesture at a time).
+
+use std::collections::BTreeMap;
+
+use walkedit_ecs::World;
+use walkedit_engine::database::WorldDb;
+use walkedit_systems::association::Links;
+
+use super::edit_log::{apply_operation, Chunk, EditLog, ObjectEdit, Operation};
+use super::links::LinkTable;
+use super::stowed::{Presence, Stowed};
+use crate::script::{Script, ScriptOp};
+use crate::session::SessionError;
+
+/// The log's chunks done, as a script.
+#[must_use]
+pub fn script_of(db: &WorldDb, log: &EditLog) -> Script {
+    script_from(db, log, 0)
+}
+
+/// The log's chunks done from chunk `first` on, as a script (what a journal holds after a
+/// save: the gestures since).
+#[must_use]
+pub fn script_from(db: &WorldDb, log: &EditLog, first: usize) -> Script {
+    let done = log.done.get(first..).unwrap_or(&[]);
+    let mut names: Vec<String> = db.instances.iter().map(|i| i.name.clone()).collect();
+    let mut loaded = vec![false; names.len()];
+    for chunk in &log.done {
+        for op in &chunk.ops {
+            if let Operation::Load { object } = op {
+                if let Some(l) = loaded.get_mut(*object) {
+                    *l = true;
+                }
+            }
+        }
+    }
+    for op in done.iter().rev().flat_map(|c| c.ops.iter().rev()) {
+        match op {
+            Operation::Rename { object, from, .. } => {
+                if let Some(n) = names.get_mut(*object) {
+                    n.clone_from(from);
+                }
+            }
+            _ => {}
+        }
+    }
+    let mut ops = Vec::new();
+    for chunk in done {
+        let before = ops.len();
+        for op in &chunk.ops {
+            if loaded.get(op.object()).copied().unwrap_or(false) {
+                continue;
+            }
+            let name = |i: usize, names: &[String]| names.get(i).cloned().unwrap_or_default();
+            match op {
+                Operation::Transform(e) => {
+                    if e.before != e.after {
+                        ops.push(ScriptOp::Move {
+                            name: name(e.object, &names),
+                            placement: e.after,
+                        });
+                    }
+                }
+                Operation::Copy {
+                    source,
+                    object,
+                    name: copy,
+                    placement,
+                    ..
+                } => {
+                    if let Some(n) = names.get_mut(*object) {
+                        n.clone_from(copy);
+                    }
+                    ops.push(ScriptOp::Copy {
+                        source: name(*source, &names),
+                        name: copy.clone(),
+                    });
+                    ops.push(ScriptOp::Move {
+                        name: copy.clone(),
+                        placement: *placement,
+                    });
+                }
+                Operation::Delete { object, .. } => ops.push(ScriptOp::Delete {
+                    name: name(*object, &names),
+                }),
+                Operation::Restore { object } => ops.push(ScriptOp::Restore {
+                    name: name(*object, &names),
+                }),
+                Operation::Load { .. } => {}
+                Operation::Rename { object, from, to } => {
+                    ops.push(ScriptOp::Rename {
+                        from: from.clone(),
+                        to: to.clone(),
+                    });
+                    if let Some(n) = names.get_mut(*object) {
+                        n.clone_from(to);
+                    }
+                }
+            }
+        }
+        if ops.len() > before {
+            ops.push(ScriptOp::Chunk);
+        }
+    }
+    Script { ops }
+}
+
+/// What an object is at a point of a dry run.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Seen {
+    Placed,
+    Stowed,
+}
+
+/// Checks `script` against the world's objects without changing anything: the first problem
+/// with its line (`lines[i]` is the line of `script.ops[i]`).
+fn check(world: &World, script: &Script, lines: &[u32], file: &str) -> Result<(), SessionError> {
+    let db = world.resource::<WorldDb>();
+    let stowed = world.resource::<Stowed>();
+    let mut objects: BTreeMap<String, Seen> = BTreeMap::new();
+    for (i, instance) in db.instances.iter().enumerate() {
+        match stowed.of(i) {
+            Presence::Placed => objects.insert(instance.name.clone(), Seen::Placed),
+            Presence::Stowed => objects.insert(instance.name.clone(), Seen::Stowed),
+            Presence::Gone => None,
+        };
+    }
+    let taken: Vec<&str> = db.instances.iter().map(|i| i.name.as_str()).collect();
+    for (index, op) in script.ops.iter().enumerate() {
+        let line = lines.get(index).copied().unwrap_or(1);
+        let fail = |message: String| Err(SessionError::in_file(file, line, 1, message));
+        let need = |name: &str, objects: &BTreeMap<String, Seen>| objects.get(name).copied();
+        match op {
+            ScriptOp::Move { name, .. } => {
+                if need(name, &objects).is_none() {
+                    return fail(format!("no object called `{name}` to move"));
+                }
+            }
+            ScriptOp::Copy { source, name } => {
+                if need(source, &objects) != Some(Seen::Placed) {
+                    return fail(format!("no object called `{source}` in the world to copy"));
+                }
+                if objects.contains_key(name) || taken.contains(&name.as_str()) {
+                    return fail(format!("the name `{name}` is taken"));
+                }
+                objects.insert(name.clone(), Seen::Placed);
+            }
+            ScriptOp::Delete { name } => {
+                if need(name, &objects) != Some(Seen::Placed) {
+                    return fail(format!("no object called `{name}` in the world to delete"));
+                }
+                objects.insert(name.clone(), Seen::Stowed);
+            }
+            ScriptOp::Restore { name } => {
+                if need(name, &objects) != Some(Seen::Stowed) {
+                    return fail(format!("no deleted object called `{name}` to restore"));
+                }
+                objects.insert(name.clone(), Seen::Placed);
+            }
+            ScriptOp::Rename { from, to } => {
+                let Some(seen) = need(from, &objects) else {
+                    return fail(format!("no object called `{from}` to rename"));
+                };
+                if objects.contains_key(to) {
+                    return fail(format!("the name `{to}` is taken"));
+                }
+                objects.remove(from);
+                objects.insert(to.clone(), seen);
+            }
+            ScriptOp::Chunk => {}
+        }
+    }
+    Ok(())
+}
+
+/// The index of the live (not gone) object called `name`.
+fn find(world: &World, name: &str) -> Option<usize> {
+    let stowed = world.resource::<Stowed>();
+    world
+        .resource::<WorldDb>()
+        .instances
+        .iter()
+        .enumerate()
+        .position(|(i, inst)| inst.name == name && stowed.exists(i))
+}
+
+/// The log node a script operation stands for, at this point of the world.
+fn operation(world: &World, op: &ScriptOp) -> Option<Operation> {
+    let db = world.resource::<WorldDb>();
+    let links = world.resource::<LinkTable>();
+    Some(match op {
+        ScriptOp::Move { name, placement } => {
+            let object = find(world, name)?;
+            let current = links.of(object).clone();
+            Operation::Transform(ObjectEdit {
+                object,
+                before: db.instances[object].placement,
+                after: *placement,
+                links_before: current.clone(),
+                links_after: current,
+            })
+        }
+        ScriptOp::Copy { source, name } => {
+            let source = find(world, source)?;
+            Operation::Copy {
+                source,
+                object: db.instances.len(),
+                name: name.clone(),
+                placement: db.instances[source].placement,
+                links: Links::none(),
+            }
+        }
+        ScriptOp::Delete { name } => {
+            let object = find(world, name)?;
+            Operation::Delete {
+                object,
+                links_before: links.of(object).clone(),
+                links_after: Links::none(),
+            }
+        }
+        ScriptOp::Restore { name } => Operation::Restore {
+            object: find(world, name)?,
+        },
+        ScriptOp::Rename { from, to } => Operation::Rename {
+            object: find(world, from)?,
+            from: from.clone(),
+            to: to.clone(),
+        },
+        ScriptOp::Chunk => return None,
+    })
+}
+
+/// Redoes `script` onto the world as chunks of the log (see the module docs); returns the
+/// number of chunks. `lines` and `file` locate errors.
+pub fn redo_script(
+    world: &mut World,
+    script: &Script,
+    lines: &[u32],
+    file: &str,
+) -> Result<usize, SessionError> {
+    check(world, script, lines, file)?;
+    let mut chunk = Chunk {
+        label: "script".to_owned(),
+        ..Chunk::default()
+    };
+    let mut chunks = 0;
+    for op in &script.ops {
+        if *op == ScriptOp::Chunk {
+            if !chunk.ops.is_empty() {
+                world
+                    .resource_mut::<EditLog>()
+                    .push(std::mem::take(&mut chunk));
+                chunk.label = "script".to_owned();
+                chunks += 1;
+            }
+            continue;
+        }
+        if let Some(node) = operation(world, op) {
+            apply_operation(world, &node, false);
+            chunk.ops.push(node);
+        }
+    }
+    if !chunk.ops.is_empty() {
+        world.resource_mut::<EditLog>().push(chunk);
+        chunks += 1;
+    }
+    Ok(chunks)
+}
