@@ -5,6 +5,7 @@
 //! index answers the ray and point probes the editing systems ask. The Vulkan renderer draws it.
 
 pub mod asset;
+pub mod atomic_write;
 pub mod building;
 pub mod database;
 pub mod generate;

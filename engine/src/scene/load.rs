@@ -85,6 +85,7 @@ struct Loader<'r> {
     resolve: Resolve,
     root_dir: PathBuf,
     files: Vec<SourceFile>,
+    texts: Vec<String>,
     by_path: BTreeMap<PathBuf, FileId>,
     /// The files being loaded, root first.
     stack: Vec<FileId>,
@@ -105,6 +106,7 @@ impl<'r> Loader<'r> {
             resolve,
             root_dir: root.parent().map(Path::to_path_buf).unwrap_or_default(),
             files: Vec::new(),
+            texts: Vec::new(),
             by_path: BTreeMap::new(),
             stack: Vec::new(),
             chain: Vec::new(),
@@ -120,6 +122,7 @@ impl<'r> Loader<'r> {
         Ok(Scene {
             root_dir: self.root_dir,
             files: self.files,
+            texts: self.texts,
             ast: self.ast,
         })
     }
@@ -160,6 +163,7 @@ impl<'r> Loader<'r> {
             display: display.clone(),
             included_from,
         });
+        self.texts.push(text.to_owned());
         let ParsedFile {
             mut ast,
             includes,

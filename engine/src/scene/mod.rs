@@ -10,12 +10,14 @@
 
 pub mod ast;
 mod check;
+pub mod consolidate;
 pub mod error;
 mod lexer;
 pub mod load;
 pub mod parse;
 pub mod source;
 pub mod write;
+pub mod writeback;
 
 use std::path::PathBuf;
 
@@ -35,6 +37,9 @@ pub struct Scene {
     pub root_dir: PathBuf,
     /// The files read, in load order; file 0 is the root file.
     pub files: Vec<SourceFile>,
+    /// The text of each file as read, indexed like `files` (writeback edits it and checks
+    /// that the file on disk still holds it).
+    pub texts: Vec<String>,
     /// The statements of all files, includes expanded in place.
     pub ast: SceneAst,
 }

@@ -1,0 +1,523 @@
+//! Writeback (thesis §3.6.3): an editing session's result written into the scene's own files.
+//!
+//! The input is one modification per object ([`InstanceChange`], the thesis's "modification
+//! node"): the object's original `instance` statement and what stands in its place — no copy
+//! (deleted), one (moved and/or renamed) or several (copies made of it), each with its name,
+//! class and final placement. Objects new to the scene (no statement: loaded from a file into
+//! the knapsack, or copies whose statement is unknown) are **appended to the root file**: the
+//! root is the one file every scene has, and a copy's own statement already takes its other
+//! copies in place, so only objects with no statement at all land there.
+//!
+//! The sweep visits the scene's files in load order (the root, then its includes depth first,
+//! as `load` numbered them). In each file, each affected statement — one line — is replaced by
+//! one `instance` line per surviving copy, in the copies' order: the first keeps the line's
+//! indentation and its trailing comment, the others follow it with the same indentation. A
+//! deleted object's line goes (a trailing comment stays, alone on its line). Every other byte
+//! of the file is kept as it was, line endings included.
+//!
+//! With consolidation on ([`WritebackOptions::consolidate`], the default; thesis §3.7) a
+//! rewritten statement's operations are its placement [`consolidate`]d; off, the statement
+//! keeps its own operations and the motion since load (`placement · original⁻¹`,
+//! consolidated) is appended. A placement consolidation cannot rebuild (a shear) keeps the
+//! original operations and appends the motion even with consolidation on.
+//!
+//! Files are checked before anything is written: each file to be written must still hold the
+//! text it was loaded with (or, after an earlier writeback of the same load, the text that one
+//! wrote: [`WritebackOptions::written_before`]), otherwise nothing is written and the error
+//! names the file. A file whose new text equals what is on disk is not touched at all. Each
+//! changed file is replaced atomically ([`crate::atomic_write::write_atomically`]), so a
+//! failure part way leaves every file whole: those before it new, it and those after it old.
+//!
+//! Writeback always edits the texts the scene was **loaded** with, and every change is
+//! relative to the load, so saving again after more edits rewrites the files from the same
+//! base and never applies an edit twice.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::io;
+use std::path::{Path, PathBuf};
+
+use glam::Affine3A;
+
+use crate::scene::consolidate::{consolidate, consolidate_exact, placements_match};
+use crate::scene::parse::is_valid_name;
+use crate::scene::write::instance_line;
+use crate::scene::{FileId, InstanceDef, Scene, SourcePos, TransformOp};
+
+/// How close a copy's placement must stay to its statement's to leave the line untouched.
+const UNMOVED_TOLERANCE: f32 = 1e-6;
+
+/// One surviving copy of an object: the `instance` line written for it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct InstanceCopy {
+    /// The instance name (a valid bare name, unique in the scene).
+    pub name: String,
+    /// Its class name.
+    pub class: String,
+    /// World from local.
+    pub placement: Affine3A,
+}
+
+/// What became of one object of the scene since it was loaded (thesis §3.6.3).
+#[derive(Clone, Debug, PartialEq)]
+pub struct InstanceChange {
+    /// Its original `instance` statement, or `None` for an object new to the scene.
+    pub statement: Option<SourcePos>,
+    /// What stands in its place, in the order written: none when it was deleted, one when it
+    /// was moved or renamed, several when copies were made of it.
+    pub copies: Vec<InstanceCopy>,
+}
+
+/// How to write back.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct WritebackOptions {
+    /// Rewrite each changed statement's operations as its consolidated placement (thesis
+    /// §3.7); off, keep its operations and append the motion. On by default.
+    pub consolidate: bool,
+    /// The text an earlier writeback of this same load left in each file it wrote (merge
+    /// every [`WritebackReport::texts`] in): what those files are expected to hold on disk.
+    /// Files not named are expected to hold the text they were loaded with.
+    pub written_before: BTreeMap<FileId, String>,
+}
+
+impl Default for WritebackOptions {
+    fn default() -> Self {
+        Self {
+            consolidate: true,
+            written_before: BTreeMap::new(),
+        }
+    }
+}
+
+/// What a writeback did.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct WritebackReport {
+    /// The files replaced, in load order.
+    pub files_written: Vec<PathBuf>,
+    /// Statements rewritten in place (moved, renamed or copied objects).
+    pub replaced: usize,
+    /// `instance` lines added: copies beyond the first, and new objects.
+    pub added: usize,
+    /// Statements removed (deleted objects).
+    pub removed: usize,
+    /// The new text of every file written (for [`WritebackOptions::written_before`]).
+    pub texts: BTreeMap<FileId, String>,
+}
+
+/// Why a writeback wrote nothing, or stopped.
+#[derive(Debug, thiserror::Error)]
+pub enum WritebackError {
+    /// A file to be written no longer holds the text it was loaded with; nothing was written.
+    #[error("{file}: changed on disk since the scene was loaded; nothing was written (reload the scene first)")]
+    ChangedOnDisk {
+        /// The file.
+        file: PathBuf,
+    },
+    /// A file to be written cannot be read back for the check; nothing was written.
+    #[error("{file}: cannot read it to check it before writing: {source}; nothing was written")]
+    Unreadable {
+        /// The file.
+        file: PathBuf,
+        /// The reason.
+        source: io::Error,
+    },
+    /// Writing a file failed; it was left as it was, and so were the files after it.
+    #[error("{file}: cannot write it: {source} ({} file(s) before it were written)", written.len())]
+    Unwritable {
+        /// The file.
+        file: PathBuf,
+        /// The reason.
+        source: io::Error,
+        /// The files already replaced, in order.
+        written: Vec<PathBuf>,
+    },
+    /// A change names a position where the scene has no `instance` statement.
+    #[error("{at}: no instance statement here to write back")]
+    NoStatement {
+        /// The position, as `file:line:column`.
+        at: String,
+    },
+    /// Two changes name the same statement.
+    #[error("{at}: two changes for the same instance statement")]
+    TwoChanges {
+        /// The position, as `file:line:column`.
+        at: String,
+    },
+    /// A copy's name or class is not a valid bare name.
+    #[error("`{name}` is not a valid instance or class name (letters, digits, `_.:-`)")]
+    BadName {
+        /// The name.
+        name: String,
+    },
+    /// Two instances of the written scene would have the same name.
+    #[error("two instances would be named `{name}`")]
+    DuplicateName {
+        /// The name.
+        name: String,
+    },
+}
+
+/// Where writeback reads and writes the scene's files: the disk, or a stand-in for tests.
+pub trait SceneFiles {
+    /// The text of `path` now.
+    ///
+    /// # Errors
+    /// It cannot be read.
+    fn read(&mut self, path: &Path) -> io::Result<String>;
+    /// Replaces `path` with `bytes`, atomically: afterwards it holds either all old or all new.
+    ///
+    /// # Errors
+    /// It cannot be written (it is then unchanged).
+    fn replace(&mut self, path: &Path, bytes: &[u8]) -> io::Result<()>;
+}
+
+/// The real file system, each file replaced with [`crate::atomic_write::write_atomically`].
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Disk;
+
+impl SceneFiles for Disk {
+    fn read(&mut self, path: &Path) -> io::Result<String> {
+        std::fs::read_to_string(path)
+    }
+
+    fn replace(&mut self, path: &Path, bytes: &[u8]) -> io::Result<()> {
+        crate::atomic_write::write_atomically(path, bytes)
+    }
+}
+
+/// Writes `changes` back into the scene's files on disk (see the module docs).
+///
+/// # Errors
+/// See [`WritebackError`]: a stale or unreadable file, a bad change or name (nothing written),
+/// or a failed write (the files before it written, the rest untouched).
+pub fn write_back(
+    scene: &Scene,
+    changes: &[InstanceChange],
+    options: &WritebackOptions,
+) -> Result<WritebackReport, WritebackError> {
+    write_back_with(scene, changes, options, &mut Disk)
+}
+
+/// [`write_back`] through `files` instead of the disk.
+///
+/// # Errors
+/// As [`write_back`].
+pub fn write_back_with(
+    scene: &Scene,
+    changes: &[InstanceChange],
+    options: &WritebackOptions,
+    files: &mut dyn SceneFiles,
+) -> Result<WritebackReport, WritebackError> {
+    let plan = plan(scene, changes, options)?;
+    let mut report = WritebackReport {
+        replaced: plan.replaced,
+        added: plan.added,
+        removed: plan.removed,
+        ..WritebackReport::default()
+    };
+    // The new text of every file that changes, in load order.
+    // Files an earlier writeback changed are rewritten even without edits now: they go back
+    // to the text loaded.
+    let no_edits = BTreeMap::new();
+    let touched: BTreeSet<FileId> = plan
+        .edits
+        .keys()
+        .chain(options.written_before.keys())
+        .copied()
+        .collect();
+    let mut writes: Vec<(FileId, &Path, String)> = Vec::new();
+    for file in touched {
+        let Some((source, loaded)) = scene
+            .files
+            .get(file.0 as usize)
+            .zip(scene.texts.get(file.0 as usize))
+        else {
+            continue;
+        };
+        let edits = plan.edits.get(&file).unwrap_or(&no_edits);
+        let text = edit_text(scene, loaded, edits)?;
+        let expected = options.written_before.get(&file).unwrap_or(loaded);
+        if text != *expected {
+            writes.push((file, &source.path, text));
+        }
+    }
+    for (file, path, _) in &writes {
+        let expected = options
+            .written_before
+            .get(file)
+            .or_else(|| scene.texts.get(file.0 as usize));
+        let now = files
+            .read(path)
+            .map_err(|source| WritebackError::Unreadable {
+                file: path.to_path_buf(),
+                source,
+            })?;
+        if Some(&now) != expected {
+            return Err(WritebackError::ChangedOnDisk {
+                file: path.to_path_buf(),
+            });
+        }
+    }
+    for (file, path, text) in writes {
+        files
+            .replace(path, text.as_bytes())
+            .map_err(|source| WritebackError::Unwritable {
+                file: path.to_path_buf(),
+                source,
+                written: report.files_written.clone(),
+            })?;
+        report.files_written.push(path.to_path_buf());
+        report.texts.insert(file, text);
+    }
+    Ok(report)
+}
+
+/// What to do at one line: the statements that take its place (none: it goes).
+#[derive(Debug)]
+struct LineEdit {
+    at: SourcePos,
+    lines: Vec<String>,
+}
+
+/// The edits of every file, and the counts for the report.
+#[derive(Debug, Default)]
+struct Plan {
+    /// Per file, per line number: the edit. New objects are under line `u32::MAX` of file 0.
+    edits: BTreeMap<FileId, BTreeMap<u32, LineEdit>>,
+    replaced: usize,
+    added: usize,
+    removed: usize,
+}
+
+/// Pseudo line number of the lines appended to the root file.
+const APPEND: u32 = u32::MAX;
+
+/// Checks `changes` against the scene and turns them into line edits.
+fn plan(
+    scene: &Scene,
+    changes: &[InstanceChange],
+    options: &WritebackOptions,
+) -> Result<Plan, WritebackError> {
+    let statements: BTreeMap<SourcePos, &InstanceDef> =
+        scene.ast.instances.iter().map(|d| (d.at, d)).collect();
+    let located = |at: SourcePos| scene.located(at).to_string();
+    let mut plan = Plan::default();
+    let mut changed: BTreeSet<SourcePos> = BTreeSet::new();
+    let mut appended: Vec<String> = Vec::new();
+    for change in changes {
+        for copy in &change.copies {
+            for name in [&copy.name, &copy.class] {
+                if !is_valid_name(name) {
+                    return Err(WritebackError::BadName { name: name.clone() });
+                }
+            }
+        }
+        let Some(at) = change.statement else {
+            for copy in &change.copies {
+                appended.push(instance_line(&InstanceDef {
+                    name: copy.name.clone(),
+                    class: copy.class.clone(),
+                    ops: consolidate(&copy.placement),
+                    at: SourcePos {
+                        file: FileId(0),
+                        line: APPEND,
+                        column: 1,
+                    },
+                }));
+            }
+            plan.added += change.copies.len();
+            continue;
+        };
+        let def = statements
+            .get(&at)
+            .ok_or_else(|| WritebackError::NoStatement { at: located(at) })?;
+        if !changed.insert(at) {
+            return Err(WritebackError::TwoChanges { at: located(at) });
+        }
+        if let [copy] = change.copies.as_slice() {
+            if copy.name == def.name
+                && copy.class == def.class
+                && placements_match(&copy.placement, &def.placement(), UNMOVED_TOLERANCE)
+            {
+                continue; // untouched: the line stays as it is
+            }
+        }
+        let lines: Vec<String> = change
+            .copies
+            .iter()
+            .map(|copy| copy_line(def, copy, options.consolidate))
+            .collect();
+        if lines.is_empty() {
+            plan.removed += 1;
+        } else {
+            plan.replaced += 1;
+            plan.added += lines.len() - 1;
+        }
+        plan.edits
+            .entry(at.file)
+            .or_default()
+            .insert(at.line, LineEdit { at, lines });
+    }
+    check_names(scene, changes, &changed)?;
+    if !appended.is_empty() {
+        plan.edits.entry(FileId(0)).or_default().insert(
+            APPEND,
+            LineEdit {
+                at: SourcePos {
+                    file: FileId(0),
+                    line: APPEND,
+                    column: 1,
+                },
+                lines: appended,
+            },
+        );
+    }
+    Ok(plan)
+}
+
+/// Fails when a name would be declared twice in the written scene.
+fn check_names(
+    scene: &Scene,
+    changes: &[InstanceChange],
+    changed: &BTreeSet<SourcePos>,
+) -> Result<(), WritebackError> {
+    let kept = scene
+        .ast
+        .instances
+        .iter()
+        .filter(|d| !changed.contains(&d.at))
+        .map(|d| d.name.as_str());
+    let written = changes
+        .iter()
+        .filter(|c| c.statement.is_none() || c.statement.is_some_and(|at| changed.contains(&at)))
+        .flat_map(|c| c.copies.iter().map(|copy| copy.name.as_str()));
+    let mut seen = BTreeSet::new();
+    for name in kept.chain(written) {
+        if !seen.insert(name) {
+            return Err(WritebackError::DuplicateName {
+                name: name.to_string(),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// The `instance` statement written for `copy` of the object of statement `def`.
+fn copy_line(def: &InstanceDef, copy: &InstanceCopy, consolidated: bool) -> String {
+    let exact = if consolidated {
+        consolidate_exact(&copy.placement)
+    } else {
+        None
+    };
+    let ops = exact.unwrap_or_else(|| {
+        let motion = copy.placement * def.placement().inverse();
+        let mut ops: Vec<TransformOp> = def.ops.clone();
+        if !placements_match(&motion, &Affine3A::IDENTITY, UNMOVED_TOLERANCE) {
+            ops.extend(consolidate(&motion));
+        }
+        ops
+    });
+    instance_line(&InstanceDef {
+        name: copy.name.clone(),
+        class: copy.class.clone(),
+        ops,
+        at: def.at,
+    })
+}
+
+/// `loaded` with `edits` made: each edited line replaced, new lines appended, the rest as is.
+fn edit_text(
+    scene: &Scene,
+    loaded: &str,
+    edits: &BTreeMap<u32, LineEdit>,
+) -> Result<String, WritebackError> {
+    let line_count = loaded.split_inclusive('\n').count();
+    if let Some(edit) = edits
+        .values()
+        .find(|e| e.at.line != APPEND && e.at.line as usize > line_count)
+    {
+        // The scene's text is not the one its statements were parsed from.
+        return Err(WritebackError::NoStatement {
+            at: scene.located(edit.at).to_string(),
+        });
+    }
+    let mut out = String::with_capacity(loaded.len() + 64 * edits.len());
+    for (index, raw) in loaded.split_inclusive('\n').enumerate() {
+        let number = u32::try_from(index + 1).unwrap_or(APPEND - 1);
+        match edits.get(&number) {
+            None => out.push_str(raw),
+            Some(edit) => replace_line(&mut out, raw, number == 1, edit).ok_or_else(|| {
+                WritebackError::NoStatement {
+                    at: scene.located(edit.at).to_string(),
+                }
+            })?,
+        }
+    }
+    if let Some(edit) = edits.get(&APPEND) {
+        let ending = if loaded.contains("\r\n") {
+            "\r\n"
+        } else {
+            "\n"
+        };
+        if !out.is_empty() && !out.ends_with('\n') {
+            out.push_str(ending);
+        }
+        for line in &edit.lines {
+            out.push_str(line);
+            out.push_str(ending);
+        }
+    }
+    Ok(out)
+}
+
+/// Writes into `out` what takes the place of line `raw` (with its line ending); `None` when
+/// the line holds no `instance` statement at the edit's column.
+fn replace_line(out: &mut String, raw: &str, first_line: bool, edit: &LineEdit) -> Option<()> {
+    let body = raw.strip_suffix('\n').unwrap_or(raw);
+    let body = body.strip_suffix('\r').unwrap_or(body);
+    let ending = &raw[body.len()..];
+    // The parser counts columns after a byte-order mark.
+    let bom = if first_line && body.starts_with('\u{feff}') {
+        '\u{feff}'.len_utf8()
+    } else {
+        0
+    };
+    let skip = (edit.at.column as usize).checked_sub(1)?;
+    let start = match body[bom..].char_indices().nth(skip) {
+        Some((i, _)) => bom + i,
+        None => return None,
+    };
+    let statement = &body[start..];
+    let after_keyword = statement.strip_prefix("instance")?;
+    if !after_keyword.is_empty() && !after_keyword.starts_with(char::is_whitespace) {
+        return None;
+    }
+    let indent = &body[bom..start];
+    // A trailing comment, with the spaces before it (an instance line holds no quoted string).
+    let comment = statement.find('#').map_or("", |hash| {
+        let before = statement[..hash].trim_end().len();
+        &statement[before..]
+    });
+    let between = if ending.is_empty() { "\n" } else { ending };
+    if edit.lines.is_empty() {
+        if !comment.is_empty() {
+            out.push_str(&body[..start]);
+            out.push_str(comment.trim_start());
+            out.push_str(ending);
+        }
+        return Some(());
+    }
+    for (n, line) in edit.lines.iter().enumerate() {
+        let last = n + 1 == edit.lines.len();
+        if n == 0 {
+            out.push_str(&body[..start]);
+        } else {
+            out.push_str(indent);
+        }
+        out.push_str(line);
+        if n == 0 {
+            out.push_str(comment);
+        }
+        out.push_str(if last { ending } else { between });
+    }
+    Some(())
+}
