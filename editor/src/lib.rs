@@ -13,6 +13,7 @@ pub mod input;
 pub mod progress_bar;
 pub mod render;
 pub mod replay;
+pub mod save;
 pub mod session;
 pub mod stats;
 pub mod window;

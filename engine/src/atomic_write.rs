@@ -4,7 +4,7 @@
 //! failure the temporary file is removed and the target is left as it was.
 
 use std::io::{self, Write as _};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Distinguishes temporary files of concurrent writes within one process.
@@ -17,6 +17,24 @@ static SERIAL: AtomicU64 = AtomicU64::new(0);
 /// `path` names no file, or creating, writing, syncing or renaming the temporary file failed
 /// (the target is then as it was).
 pub fn write_atomically(path: &Path, bytes: &[u8]) -> io::Result<()> {
+    let temp = temp_beside(path)?;
+    let written = write_synced(&temp, bytes).and_then(|()| std::fs::rename(&temp, path));
+    if written.is_err() {
+        let _ = std::fs::remove_file(&temp);
+    }
+    written?;
+    if let Some(dir) = path.parent() {
+        sync_folder(dir);
+    }
+    Ok(())
+}
+
+/// A fresh temporary file name in `path`'s folder (`.<name>.<pid>.<n>.tmp`), for writing the
+/// new bytes of `path` before renaming them over it.
+///
+/// # Errors
+/// `path` names no file.
+pub fn temp_beside(path: &Path) -> io::Result<PathBuf> {
     let file_name = path.file_name().ok_or_else(|| {
         io::Error::new(
             io::ErrorKind::InvalidInput,
@@ -30,23 +48,25 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> io::Result<()> {
         std::process::id(),
         SERIAL.fetch_add(1, Ordering::Relaxed)
     ));
-    let temp = path.with_file_name(temp_name);
-    let written = write_synced(&temp, bytes).and_then(|()| std::fs::rename(&temp, path));
-    if written.is_err() {
-        let _ = std::fs::remove_file(&temp);
-    }
-    written?;
-    // Make the rename itself durable where the platform allows opening a folder.
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        if let Ok(dir) = std::fs::File::open(dir) {
-            let _ = dir.sync_all();
-        }
-    }
-    Ok(())
+    Ok(path.with_file_name(temp_name))
 }
 
-/// Writes `bytes` to `path` directly and syncs it.
-fn write_synced(path: &Path, bytes: &[u8]) -> io::Result<()> {
+/// Makes the renames done in folder `dir` durable, where the platform allows opening a
+/// folder (best effort: a failure is ignored).
+pub fn sync_folder(dir: &Path) {
+    if dir.as_os_str().is_empty() {
+        return;
+    }
+    if let Ok(dir) = std::fs::File::open(dir) {
+        let _ = dir.sync_all();
+    }
+}
+
+/// Writes `bytes` to `path` directly (creating or truncating it) and syncs it.
+///
+/// # Errors
+/// Creating, writing or syncing failed.
+pub fn write_synced(path: &Path, bytes: &[u8]) -> io::Result<()> {
     let mut file = std::fs::File::create(path)?;
     file.write_all(bytes)?;
     file.sync_all()

@@ -230,13 +230,7 @@ fn a_round_trip_keeps_poses_names_counts_comments_and_untouched_lines() {
         ROOM_B
     );
     assert_eq!(mtime(&dir.join("rooms/b.walk")), b_time);
-    let leftovers: Vec<_> = std::fs::read_dir(&dir)
-        .unwrap()
-        .chain(std::fs::read_dir(dir.join("rooms")).unwrap())
-        .map(|e| e.unwrap().file_name())
-        .filter(|n| n.to_string_lossy().ends_with(".tmp"))
-        .collect();
-    assert!(leftovers.is_empty(), "{leftovers:?}");
+    assert!(temporaries(&dir).is_empty(), "{:?}", temporaries(&dir));
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -294,23 +288,95 @@ fn saving_again_from_the_same_load_rewrites_from_the_loaded_text() {
     let _ = std::fs::remove_dir_all(root.parent().unwrap());
 }
 
-/// The disk, except that the second file replaced fails.
+/// The disk, except that the second file fails: while staging it, or when swapping it in.
 struct FailSecond {
-    replaced: usize,
+    at_stage: bool,
+    commits: usize,
+    disk: Disk,
+}
+
+impl FailSecond {
+    fn new(at_stage: bool) -> Self {
+        Self {
+            at_stage,
+            commits: 0,
+            disk: Disk::default(),
+        }
+    }
 }
 
 impl SceneFiles for FailSecond {
     fn read(&mut self, path: &Path) -> io::Result<String> {
-        Disk.read(path)
+        self.disk.read(path)
     }
 
-    fn replace(&mut self, path: &Path, bytes: &[u8]) -> io::Result<()> {
-        self.replaced += 1;
-        if self.replaced == 2 {
-            return Err(io::Error::new(io::ErrorKind::StorageFull, "no space left"));
+    fn stage(&mut self, files: &[(&Path, &[u8])]) -> Result<(), (usize, io::Error)> {
+        assert_eq!(files.len(), 2, "the edits touch two files");
+        if self.at_stage {
+            // The first is staged, then the second fails.
+            self.disk.stage(&files[..1])?;
+            return Err((
+                1,
+                io::Error::new(io::ErrorKind::StorageFull, "no space left"),
+            ));
         }
-        Disk.replace(path, bytes)
+        self.disk.stage(files)
     }
+
+    fn commit(&mut self, path: &Path) -> io::Result<()> {
+        self.commits += 1;
+        if self.commits == 2 {
+            return Err(io::Error::new(io::ErrorKind::PermissionDenied, "read-only"));
+        }
+        self.disk.commit(path)
+    }
+
+    fn discard(&mut self) {
+        self.disk.discard();
+    }
+
+    fn finish(&mut self) {
+        self.disk.finish();
+    }
+}
+
+fn temporaries(dir: &Path) -> Vec<std::ffi::OsString> {
+    std::fs::read_dir(dir)
+        .unwrap()
+        .chain(std::fs::read_dir(dir.join("rooms")).unwrap())
+        .map(|e| e.unwrap().file_name())
+        .filter(|n| n.to_string_lossy().ends_with(".tmp"))
+        .collect()
+}
+
+#[test]
+fn a_failure_while_staging_the_second_file_leaves_both_old() {
+    let root = scene_folder("fail-stage");
+    let dir = root.parent().unwrap().to_path_buf();
+    let db = load(&root);
+    let (changes, _) = edits(&db);
+    let e = write_back_with(
+        &db.scene,
+        &changes,
+        &WritebackOptions::default(),
+        &mut FailSecond::new(true),
+    )
+    .unwrap_err();
+    match &e {
+        WritebackError::Unwritable { file, written, .. } => {
+            assert_eq!(*file, db.scene.files[1].path);
+            assert!(written.is_empty());
+        }
+        other => panic!("expected a write failure, got {other}"),
+    }
+    assert!(e.to_string().contains("a.walk"), "{e}");
+    assert_eq!(std::fs::read_to_string(&root).unwrap(), MAIN);
+    assert_eq!(
+        std::fs::read_to_string(dir.join("rooms/a.walk")).unwrap(),
+        ROOM_A
+    );
+    assert!(temporaries(&dir).is_empty(), "{:?}", temporaries(&dir));
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -323,7 +389,7 @@ fn a_failure_between_two_files_leaves_each_whole() {
         &db.scene,
         &changes,
         &WritebackOptions::default(),
-        &mut FailSecond { replaced: 0 },
+        &mut FailSecond::new(false),
     )
     .unwrap_err();
     match &e {
@@ -342,6 +408,7 @@ fn a_failure_between_two_files_leaves_each_whole() {
         std::fs::read_to_string(dir.join("rooms/a.walk")).unwrap(),
         ROOM_A
     );
+    assert!(temporaries(&dir).is_empty(), "{:?}", temporaries(&dir));
     let again = load(&root);
     assert_eq!(again.instances.len(), db.instances.len() - 1);
     let _ = std::fs::remove_dir_all(&dir);

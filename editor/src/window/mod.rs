@@ -82,6 +82,7 @@ const WINDOW_COMMANDS: &[&str] = &[
     "edit.options",
     "edit.transform",
     "file.open",
+    "save",
 ];
 
 /// Commands the app carries out.
@@ -202,6 +203,8 @@ struct Editor<'c> {
     frame_ms: Vec<f64>,
     last_stats: FrameStats,
     screenshot: bool,
+    /// What the saves so far wrote into the scene files (`save`, Ctrl+S).
+    saver: crate::save::Saver,
     error: Option<String>,
     quit: bool,
 }
@@ -229,6 +232,7 @@ impl<'c> Editor<'c> {
             frame_ms: Vec::new(),
             last_stats: FrameStats::default(),
             screenshot: false,
+            saver: crate::save::Saver::default(),
             error: None,
             quit: false,
         }
@@ -290,11 +294,23 @@ impl<'c> Editor<'c> {
                 self.ui.message =
                     "file.open: not yet (pass the scene on the command line)".to_owned()
             }
+            "save" => self.save(),
             _ => {}
         }
         if !app_implements(name) && !WINDOW_COMMANDS.contains(&name) {
             self.ui.message = format!("{name}: not built yet (accepted and ignored)");
         }
+    }
+
+    /// Writes the edits back into the scene files ([`crate::save`]) and shows what it did.
+    fn save(&mut self) {
+        let Some(app) = self.app.as_ref() else {
+            return;
+        };
+        // Nothing is deleted yet: deletion arrives with the operation log's stowed flag.
+        self.ui.message = match self.saver.save(app.db(), &|_| false) {
+            Ok(line) | Err(line) => line,
+        };
     }
 
     /// A key press or release from winit.

@@ -24,9 +24,12 @@
 //! Files are checked before anything is written: each file to be written must still hold the
 //! text it was loaded with (or, after an earlier writeback of the same load, the text that one
 //! wrote: [`WritebackOptions::written_before`]), otherwise nothing is written and the error
-//! names the file. A file whose new text equals what is on disk is not touched at all. Each
-//! changed file is replaced atomically ([`crate::atomic_write::write_atomically`]), so a
-//! failure part way leaves every file whole: those before it new, it and those after it old.
+//! names the file. A file whose new text equals what is on disk is not touched at all. Every
+//! changed file's new text is first written to a temporary file in its folder and synced (all
+//! of them, several at once); only when all are staged is each renamed over its file (an
+//! atomic replacement), and each folder written into is synced at the end. A failure while
+//! staging (a full disk, a read-only folder) leaves every file as it was; a failed rename
+//! leaves every file whole, those before it new, it and those after it old.
 //!
 //! Writeback always edits the texts the scene was **loaded** with, and every change is
 //! relative to the load, so saving again after more edits rewrites the files from the same
@@ -120,7 +123,8 @@ pub enum WritebackError {
         /// The reason.
         source: io::Error,
     },
-    /// Writing a file failed; it was left as it was, and so were the files after it.
+    /// Writing a file failed; it was left as it was, and so were the files after it (and all
+    /// files, when it failed before any was replaced: `written` is then empty).
     #[error("{file}: cannot write it: {source} ({} file(s) before it were written)", written.len())]
     Unwritable {
         /// The file.
@@ -157,30 +161,129 @@ pub enum WritebackError {
 }
 
 /// Where writeback reads and writes the scene's files: the disk, or a stand-in for tests.
+///
+/// Writing goes in two phases: [`stage`](SceneFiles::stage) puts every new text beside its
+/// file, durably, without touching the file; then [`commit`](SceneFiles::commit) swaps each
+/// in (a rename), and [`finish`](SceneFiles::finish) makes the swaps durable. A failure while
+/// staging leaves every file as it was ([`discard`](SceneFiles::discard) removes what was
+/// staged).
 pub trait SceneFiles {
     /// The text of `path` now.
     ///
     /// # Errors
     /// It cannot be read.
     fn read(&mut self, path: &Path) -> io::Result<String>;
-    /// Replaces `path` with `bytes`, atomically: afterwards it holds either all old or all new.
+    /// Writes each new text beside its file and syncs it, leaving the files themselves alone.
     ///
     /// # Errors
-    /// It cannot be written (it is then unchanged).
-    fn replace(&mut self, path: &Path, bytes: &[u8]) -> io::Result<()>;
+    /// The index in `files` of a file that could not be staged, and why.
+    fn stage(&mut self, files: &[(&Path, &[u8])]) -> Result<(), (usize, io::Error)>;
+    /// Replaces `path` with its staged text, atomically (all old or all new).
+    ///
+    /// # Errors
+    /// It cannot be replaced (it is then unchanged).
+    fn commit(&mut self, path: &Path) -> io::Result<()>;
+    /// Removes whatever was staged and not committed.
+    fn discard(&mut self);
+    /// Makes the commits durable (syncs the folders written into).
+    fn finish(&mut self);
 }
 
-/// The real file system, each file replaced with [`crate::atomic_write::write_atomically`].
-#[derive(Clone, Copy, Debug, Default)]
-pub struct Disk;
+/// The real file system: each new text staged as a temporary file in its file's folder and
+/// synced (several at once, on up to [`STAGE_THREADS`] threads: the syncs are most of the
+/// time), renamed over its file, then each folder written into synced once.
+#[derive(Clone, Debug, Default)]
+pub struct Disk {
+    /// Target and temporary file of each staged text not yet committed.
+    staged: BTreeMap<PathBuf, PathBuf>,
+    /// The folders of the files replaced so far.
+    folders: BTreeSet<PathBuf>,
+}
+
+/// The most threads [`Disk`] stages files on.
+pub const STAGE_THREADS: usize = 8;
 
 impl SceneFiles for Disk {
     fn read(&mut self, path: &Path) -> io::Result<String> {
         std::fs::read_to_string(path)
     }
 
-    fn replace(&mut self, path: &Path, bytes: &[u8]) -> io::Result<()> {
-        crate::atomic_write::write_atomically(path, bytes)
+    fn stage(&mut self, files: &[(&Path, &[u8])]) -> Result<(), (usize, io::Error)> {
+        let mut temps = Vec::with_capacity(files.len());
+        for (n, (path, _)) in files.iter().enumerate() {
+            temps.push(crate::atomic_write::temp_beside(path).map_err(|e| (n, e))?);
+        }
+        let threads = std::thread::available_parallelism()
+            .map_or(1, std::num::NonZeroUsize::get)
+            .clamp(1, STAGE_THREADS);
+        let chunk = files.len().div_ceil(threads).max(1);
+        let results: Vec<io::Result<()>> = std::thread::scope(|scope| {
+            let handles: Vec<_> = files
+                .chunks(chunk)
+                .zip(temps.chunks(chunk))
+                .map(|(files, temps)| {
+                    scope.spawn(move || {
+                        files
+                            .iter()
+                            .zip(temps)
+                            .map(|((_, bytes), temp)| {
+                                crate::atomic_write::write_synced(temp, bytes)
+                            })
+                            .collect::<Vec<_>>()
+                    })
+                })
+                .collect();
+            handles
+                .into_iter()
+                .flat_map(|h| {
+                    h.join().unwrap_or_else(|_| {
+                        vec![Err(io::Error::other("a staging thread panicked"))]
+                    })
+                })
+                .collect()
+        });
+        for ((path, _), temp) in files.iter().zip(&temps) {
+            self.staged.insert(path.to_path_buf(), temp.clone());
+        }
+        let failed = results
+            .into_iter()
+            .enumerate()
+            .find_map(|(n, r)| r.err().map(|e| (n, e)));
+        if let Some(failed) = failed {
+            self.discard();
+            return Err(failed);
+        }
+        if temps.len() != files.len() {
+            self.discard();
+            return Err((temps.len(), io::Error::other("a file was not staged")));
+        }
+        Ok(())
+    }
+
+    fn commit(&mut self, path: &Path) -> io::Result<()> {
+        let temp = self.staged.remove(path).ok_or_else(|| {
+            io::Error::new(io::ErrorKind::NotFound, "no new text was staged for it")
+        })?;
+        if let Err(e) = std::fs::rename(&temp, path) {
+            let _ = std::fs::remove_file(&temp);
+            return Err(e);
+        }
+        if let Some(dir) = path.parent() {
+            self.folders.insert(dir.to_path_buf());
+        }
+        Ok(())
+    }
+
+    fn discard(&mut self) {
+        for temp in std::mem::take(&mut self.staged).into_values() {
+            let _ = std::fs::remove_file(temp);
+        }
+    }
+
+    fn finish(&mut self) {
+        for dir in std::mem::take(&mut self.folders) {
+            crate::atomic_write::sync_folder(&dir);
+        }
     }
 }
 
@@ -194,7 +297,7 @@ pub fn write_back(
     changes: &[InstanceChange],
     options: &WritebackOptions,
 ) -> Result<WritebackReport, WritebackError> {
-    write_back_with(scene, changes, options, &mut Disk)
+    write_back_with(scene, changes, options, &mut Disk::default())
 }
 
 /// [`write_back`] through `files` instead of the disk.
@@ -257,17 +360,34 @@ pub fn write_back_with(
             });
         }
     }
+    let staged: Vec<(&Path, &[u8])> = writes
+        .iter()
+        .map(|(_, path, text)| (*path, text.as_bytes()))
+        .collect();
+    if let Err((n, source)) = files.stage(&staged) {
+        files.discard();
+        return Err(WritebackError::Unwritable {
+            file: staged
+                .get(n)
+                .map_or_else(PathBuf::new, |(p, _)| p.to_path_buf()),
+            source,
+            written: Vec::new(),
+        });
+    }
     for (file, path, text) in writes {
-        files
-            .replace(path, text.as_bytes())
-            .map_err(|source| WritebackError::Unwritable {
+        if let Err(source) = files.commit(path) {
+            files.discard();
+            files.finish();
+            return Err(WritebackError::Unwritable {
                 file: path.to_path_buf(),
                 source,
-                written: report.files_written.clone(),
-            })?;
+                written: report.files_written,
+            });
+        }
         report.files_written.push(path.to_path_buf());
         report.texts.insert(file, text);
     }
+    files.finish();
     Ok(report)
 }
 

@@ -1,0 +1,242 @@
+//! Saving: the edited database written back into its scene files (thesis §3.6.3).
+//!
+//! [`changes_of`] condenses the database into one modification per object, by comparing each
+//! instance with the `instance` statement it was loaded from (`Instance::at`): an instance
+//! whose name or placement differs from its statement's was moved or renamed; several
+//! instances naming the same statement are copies of that object (written as one line each in
+//! its place, in instance order, so the original's line comes first); a statement no live
+//! instance names any more was deleted; an instance whose position names no statement is new
+//! (appended to the root file). Deleted objects stay in the database while they can be
+//! undone, so whether an instance counts as deleted is the caller's to say (`is_deleted`,
+//! e.g. the operation log's stowed flag). Unchanged objects give no modification.
+//!
+//! [`save`] writes the modifications back with [`write_back`], which edits the texts the
+//! scene was loaded with: every save rewrites the files from that same base, so the caller
+//! keeps the texts each save wrote ([`Saver`] does) and passes them to the next one as what
+//! the disk should hold.
+//!
+//! The window's `save` command (Ctrl+S) calls [`Saver::save`] and shows [`report_line`] in the
+//! status line. A recorded session replays `save` as a no-op: replay must not write the scene
+//! files; an app that wants a replayed save to write calls [`save`] itself on that command.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use walkedit_engine::database::{WorldDb, EMBEDDED_ROOT};
+use walkedit_engine::scene::writeback::{
+    write_back, InstanceChange, InstanceCopy, WritebackOptions, WritebackReport,
+};
+use walkedit_engine::scene::SourcePos;
+
+/// One modification per changed object of `db` (see the module docs); `is_deleted(i)` says
+/// whether instance `i` of `db.instances` was deleted. Statement order, then new objects in
+/// instance order.
+#[must_use]
+pub fn changes_of(db: &WorldDb, is_deleted: &dyn Fn(usize) -> bool) -> Vec<InstanceChange> {
+    let mut copies: BTreeMap<SourcePos, Vec<usize>> = db
+        .scene
+        .ast
+        .instances
+        .iter()
+        .map(|d| (d.at, Vec::new()))
+        .collect();
+    let mut new = Vec::new();
+    for (i, instance) in db.instances.iter().enumerate() {
+        if is_deleted(i) {
+            continue;
+        }
+        match copies.get_mut(&instance.at) {
+            Some(list) => list.push(i),
+            None => new.push(i),
+        }
+    }
+    let copy = |i: usize| {
+        let instance = &db.instances[i];
+        InstanceCopy {
+            name: instance.name.clone(),
+            class: db
+                .classes
+                .get(instance.class)
+                .map_or_else(String::new, |c| c.name.clone()),
+            placement: instance.placement,
+        }
+    };
+    let mut changes = Vec::new();
+    for def in &db.scene.ast.instances {
+        let list = copies.get(&def.at).map_or(&[][..], Vec::as_slice);
+        if let [only] = list {
+            let instance = &db.instances[*only];
+            if instance.name == def.name && instance.placement == def.placement() {
+                continue;
+            }
+        }
+        changes.push(InstanceChange {
+            statement: Some(def.at),
+            copies: list.iter().map(|&i| copy(i)).collect(),
+        });
+    }
+    changes.extend(new.into_iter().map(|i| InstanceChange {
+        statement: None,
+        copies: vec![copy(i)],
+    }));
+    changes
+}
+
+/// Writes the edits of `db` back into its scene files (`is_deleted` as for [`changes_of`]).
+///
+/// # Errors
+/// The scene is the built-in building (no files), or [`write_back`] failed; the message
+/// names the file.
+pub fn save(
+    db: &WorldDb,
+    is_deleted: &dyn Fn(usize) -> bool,
+    options: &WritebackOptions,
+) -> Result<WritebackReport, String> {
+    if db.scene.root_dir.starts_with(Path::new(EMBEDDED_ROOT)) {
+        return Err(
+            "save: the built-in building has no scene files; write it out with \
+             `walkedit generate --preset hall --out DIR` and open DIR/hall.walk"
+                .to_owned(),
+        );
+    }
+    write_back(&db.scene, &changes_of(db, is_deleted), options).map_err(|e| format!("save: {e}"))
+}
+
+/// What a save did, for the status line.
+#[must_use]
+pub fn report_line(report: &WritebackReport) -> String {
+    if report.files_written.is_empty() {
+        return "save: nothing to write (the scene files already hold every edit)".to_owned();
+    }
+    format!(
+        "saved: {} file(s) written; {} statement(s) replaced, {} added, {} removed",
+        report.files_written.len(),
+        report.replaced,
+        report.added,
+        report.removed
+    )
+}
+
+/// Successive saves of one loaded scene: remembers what each save wrote.
+#[derive(Clone, Debug, Default)]
+pub struct Saver {
+    /// Consolidation and the texts written so far.
+    pub options: WritebackOptions,
+}
+
+impl Saver {
+    /// [`save`] with the texts of the earlier saves; the status line on success.
+    ///
+    /// # Errors
+    /// As [`save`].
+    pub fn save(
+        &mut self,
+        db: &WorldDb,
+        is_deleted: &dyn Fn(usize) -> bool,
+    ) -> Result<String, String> {
+        let report = save(db, is_deleted, &self.options)?;
+        let line = report_line(&report);
+        self.options.written_before.extend(report.texts);
+        Ok(line)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::{Affine3A, Vec3};
+    use walkedit_engine::database::load_text;
+
+    const SCENE: &str = "\
+box desk 1 1 1
+instance a desk translate 1 0 0
+instance b desk
+instance c desk rotate z 90
+";
+
+    fn db() -> WorldDb {
+        load_text(Path::new("/nowhere/changes.walk"), SCENE).expect("the scene loads")
+    }
+
+    #[test]
+    fn an_unedited_database_has_no_changes() {
+        assert!(changes_of(&db(), &|_| false).is_empty());
+    }
+
+    #[test]
+    fn moves_renames_copies_deletions_and_new_objects_are_condensed() {
+        let mut db = db();
+        db.instances[0].placement = Affine3A::from_translation(Vec3::new(2.0, 0.0, 0.0));
+        db.instances[1].name = "b2".into();
+        // A copy of `c`, and an object from elsewhere (its position names no statement).
+        let mut copy = db.instances[2].clone();
+        copy.name = "c.copy".into();
+        db.instances.push(copy);
+        let mut visitor = db.instances[1].clone();
+        visitor.name = "visitor".into();
+        visitor.at.line = 99;
+        db.instances.push(visitor);
+        let deleted = |i: usize| i == 2;
+        let changes = changes_of(&db, &deleted);
+        assert_eq!(changes.len(), 4, "{changes:#?}");
+        let at = |i: usize| db.scene.ast.instances[i].at;
+        assert_eq!(changes[0].statement, Some(at(0)));
+        assert_eq!(changes[0].copies[0].placement.translation.x, 2.0);
+        assert_eq!(changes[1].statement, Some(at(1)));
+        assert_eq!(changes[1].copies[0].name, "b2");
+        // `c` itself was deleted, its copy lives on in its place.
+        assert_eq!(changes[2].statement, Some(at(2)));
+        let names: Vec<&str> = changes[2].copies.iter().map(|c| c.name.as_str()).collect();
+        assert_eq!(names, ["c.copy"]);
+        assert_eq!(changes[3].statement, None);
+        assert_eq!(changes[3].copies[0].name, "visitor");
+        assert_eq!(changes[3].copies[0].class, "desk");
+
+        // Deleting the copy too leaves the statement with no copy: deleted.
+        let changes = changes_of(&db, &|i| i == 2 || i == 3);
+        assert!(changes[2].copies.is_empty());
+    }
+
+    #[test]
+    fn the_built_in_building_is_refused_with_a_hint() {
+        let generated =
+            walkedit_engine::generate::generate(walkedit_engine::generate::Preset::Room, 1);
+        let (db, _) = walkedit_engine::database::load_generated(
+            &generated,
+            &mut walkedit_engine::progress::Silent,
+        )
+        .expect("the room loads");
+        let e = save(&db, &|_| false, &WritebackOptions::default()).unwrap_err();
+        assert!(e.contains("walkedit generate"), "{e}");
+    }
+
+    #[test]
+    fn saving_twice_writes_each_edit_once() {
+        let dir = std::env::temp_dir().join(format!("walkedit-save-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let root = dir.join("scene.walk");
+        std::fs::write(&root, SCENE).unwrap();
+        let (mut db, _) =
+            walkedit_engine::database::load_path(&root, &mut walkedit_engine::progress::Silent)
+                .unwrap();
+        let mut saver = Saver::default();
+        db.instances[1].placement = Affine3A::from_translation(Vec3::new(0.0, 3.0, 0.0));
+        let line = saver.save(&db, &|_| false).unwrap();
+        assert!(
+            line.starts_with("saved: 1 file(s) written; 1 statement(s) replaced"),
+            "{line}"
+        );
+        db.instances[2].name = "c2".into();
+        let line = saver.save(&db, &|_| false).unwrap();
+        assert!(line.contains("2 statement(s) replaced"), "{line}");
+        let line = saver.save(&db, &|_| false).unwrap();
+        assert!(line.contains("nothing to write"), "{line}");
+        let text = std::fs::read_to_string(&root).unwrap();
+        assert_eq!(
+            text,
+            "box desk 1 1 1\ninstance a desk translate 1 0 0\ninstance b desk translate 0 3 0\ninstance c2 desk rotate z 90\n"
+        );
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
