@@ -594,3 +594,39 @@ proptest! {
         prop_assert!(ops.is_some(), "{:?}", consolidate(&p));
     }
 }
+
+#[test]
+fn the_documented_example_holds() {
+    let dir = std::env::temp_dir().join(format!("walkedit-writeback-doc-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let root = dir.join("doc.walk");
+    let head = "box desk 1.6 0.8 0.75\nbox chair 0.5 0.5 0.9\n";
+    std::fs::write(
+        &root,
+        format!(
+            "{head}instance desk1 desk rotate z 90 translate 2 2 0 rotate z 10   # by the window\n\
+             instance chair1 chair rotate z 180 translate 2 1.4 0\n"
+        ),
+    )
+    .unwrap();
+    let db = load(&root);
+    let desk = Affine3A::from_translation(Vec3::new(2.5, 2.0, 0.0))
+        * Affine3A::from_rotation_z(100f32.to_radians());
+    let chair = db.instances[index(&db, "chair1")].placement;
+    let copy = Affine3A::from_translation(Vec3::X) * chair;
+    let changes = [
+        change(&db, "desk1", &[("desk1", desk)]),
+        change(&db, "chair1", &[("chair1", chair), ("chair1.2", copy)]),
+    ];
+    write_back(&db.scene, &changes, &WritebackOptions::default()).unwrap();
+    assert_eq!(
+        std::fs::read_to_string(&root).unwrap(),
+        format!(
+            "{head}instance desk1 desk rotate z 100 translate 2.5 2 0   # by the window\n\
+             instance chair1 chair rotate z 180 translate 2 1.4 0\n\
+             instance chair1.2 chair rotate z 180 translate 3 1.4 0\n"
+        )
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
