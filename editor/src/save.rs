@@ -24,7 +24,7 @@ use std::path::Path;
 
 use walkedit_engine::database::{WorldDb, EMBEDDED_ROOT};
 use walkedit_engine::scene::writeback::{
-    write_back, InstanceChange, InstanceCopy, WritebackOptions, WritebackReport,
+    write_back, InstanceChange, InstanceCopy, WritebackError, WritebackOptions, WritebackReport,
 };
 use walkedit_engine::scene::SourcePos;
 
@@ -82,6 +82,28 @@ pub fn changes_of(db: &WorldDb, is_deleted: &dyn Fn(usize) -> bool) -> Vec<Insta
     changes
 }
 
+/// Why [`save`] wrote nothing or stopped.
+#[derive(Debug)]
+pub enum Failed {
+    /// The scene is the built-in building: it has no files.
+    Embedded,
+    /// Writeback refused or failed.
+    Writeback(WritebackError),
+}
+
+impl std::fmt::Display for Failed {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Failed::Embedded => f.write_str(EMBEDDED_HINT),
+            Failed::Writeback(e) => write!(f, "save: {e}"),
+        }
+    }
+}
+
+/// What saving the built-in building says.
+const EMBEDDED_HINT: &str = "save: the built-in building has no scene files; write it out with \
+     `walkedit generate --preset hall --out DIR` and open DIR/hall.walk";
+
 /// Writes the edits of `db` back into its scene files (`is_deleted` as for [`changes_of`]).
 ///
 /// # Errors
@@ -91,15 +113,11 @@ pub fn save(
     db: &WorldDb,
     is_deleted: &dyn Fn(usize) -> bool,
     options: &WritebackOptions,
-) -> Result<WritebackReport, String> {
+) -> Result<WritebackReport, Failed> {
     if db.scene.root_dir.starts_with(Path::new(EMBEDDED_ROOT)) {
-        return Err(
-            "save: the built-in building has no scene files; write it out with \
-             `walkedit generate --preset hall --out DIR` and open DIR/hall.walk"
-                .to_owned(),
-        );
+        return Err(Failed::Embedded);
     }
-    write_back(&db.scene, &changes_of(db, is_deleted), options).map_err(|e| format!("save: {e}"))
+    write_back(&db.scene, &changes_of(db, is_deleted), options).map_err(Failed::Writeback)
 }
 
 /// What a save did, for the status line.
@@ -125,7 +143,8 @@ pub struct Saver {
 }
 
 impl Saver {
-    /// [`save`] with the texts of the earlier saves; the status line on success.
+    /// [`save`] with the texts of the earlier saves; the status line on success. The texts
+    /// of the files written are remembered, also when a later file of the same save failed.
     ///
     /// # Errors
     /// As [`save`].
@@ -134,10 +153,20 @@ impl Saver {
         db: &WorldDb,
         is_deleted: &dyn Fn(usize) -> bool,
     ) -> Result<String, String> {
-        let report = save(db, is_deleted, &self.options)?;
-        let line = report_line(&report);
-        self.options.written_before.extend(report.texts);
-        Ok(line)
+        match save(db, is_deleted, &self.options) {
+            Ok(report) => {
+                let line = report_line(&report);
+                self.options.written_before.extend(report.texts);
+                Ok(line)
+            }
+            Err(Failed::Writeback(e)) => {
+                if let WritebackError::Unwritable { texts, .. } = &e {
+                    self.options.written_before.extend(texts.clone());
+                }
+                Err(format!("save: {e}"))
+            }
+            Err(Failed::Embedded) => Err(EMBEDDED_HINT.to_owned()),
+        }
     }
 }
 
@@ -207,7 +236,8 @@ instance c desk rotate z 90
         )
         .expect("the room loads");
         let e = save(&db, &|_| false, &WritebackOptions::default()).unwrap_err();
-        assert!(e.contains("walkedit generate"), "{e}");
+        assert!(e.to_string().contains("walkedit generate"), "{e}");
+        assert!(Saver::default().save(&db, &|_| false).is_err());
     }
 
     #[test]

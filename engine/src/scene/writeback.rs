@@ -133,6 +133,8 @@ pub enum WritebackError {
         source: io::Error,
         /// The files already replaced, in order.
         written: Vec<PathBuf>,
+        /// Their new texts (for [`WritebackOptions::written_before`], as a report's).
+        texts: BTreeMap<FileId, String>,
     },
     /// A change names a position where the scene has no `instance` statement.
     #[error("{at}: no instance statement here to write back")]
@@ -191,7 +193,8 @@ pub trait SceneFiles {
 
 /// The real file system: each new text staged as a temporary file in its file's folder and
 /// synced (several at once, on up to [`STAGE_THREADS`] threads: the syncs are most of the
-/// time), renamed over its file, then each folder written into synced once.
+/// time, spent waiting on the disk), renamed over its file, then each folder written into
+/// synced once.
 #[derive(Clone, Debug, Default)]
 pub struct Disk {
     /// Target and temporary file of each staged text not yet committed.
@@ -213,16 +216,15 @@ impl SceneFiles for Disk {
         for (n, (path, _)) in files.iter().enumerate() {
             temps.push(crate::atomic_write::temp_beside(path).map_err(|e| (n, e))?);
         }
-        let threads = std::thread::available_parallelism()
-            .map_or(1, std::num::NonZeroUsize::get)
-            .clamp(1, STAGE_THREADS);
+        // The work is waiting on the disk, not computing: more threads than cores help.
+        let threads = STAGE_THREADS.min(files.len()).max(1);
         let chunk = files.len().div_ceil(threads).max(1);
         let results: Vec<io::Result<()>> = std::thread::scope(|scope| {
             let handles: Vec<_> = files
                 .chunks(chunk)
                 .zip(temps.chunks(chunk))
                 .map(|(files, temps)| {
-                    scope.spawn(move || {
+                    let handle = scope.spawn(move || {
                         files
                             .iter()
                             .zip(temps)
@@ -230,14 +232,17 @@ impl SceneFiles for Disk {
                                 crate::atomic_write::write_synced(temp, bytes)
                             })
                             .collect::<Vec<_>>()
-                    })
+                    });
+                    (handle, files.len())
                 })
                 .collect();
             handles
                 .into_iter()
-                .flat_map(|h| {
-                    h.join().unwrap_or_else(|_| {
-                        vec![Err(io::Error::other("a staging thread panicked"))]
+                .flat_map(|(handle, len)| {
+                    handle.join().unwrap_or_else(|_| {
+                        (0..len)
+                            .map(|_| Err(io::Error::other("a staging thread panicked")))
+                            .collect()
                     })
                 })
                 .collect()
@@ -252,10 +257,6 @@ impl SceneFiles for Disk {
         if let Some(failed) = failed {
             self.discard();
             return Err(failed);
-        }
-        if temps.len() != files.len() {
-            self.discard();
-            return Err((temps.len(), io::Error::other("a file was not staged")));
         }
         Ok(())
     }
@@ -317,9 +318,8 @@ pub fn write_back_with(
         removed: plan.removed,
         ..WritebackReport::default()
     };
-    // The new text of every file that changes, in load order.
-    // Files an earlier writeback changed are rewritten even without edits now: they go back
-    // to the text loaded.
+    // The new text of every file that changes, in load order. Files an earlier writeback
+    // changed are rebuilt even without edits now: they go back to the text loaded.
     let no_edits = BTreeMap::new();
     let touched: BTreeSet<FileId> = plan
         .edits
@@ -372,6 +372,7 @@ pub fn write_back_with(
                 .map_or_else(PathBuf::new, |(p, _)| p.to_path_buf()),
             source,
             written: Vec::new(),
+            texts: BTreeMap::new(),
         });
     }
     for (file, path, text) in writes {
@@ -382,6 +383,7 @@ pub fn write_back_with(
                 file: path.to_path_buf(),
                 source,
                 written: report.files_written,
+                texts: report.texts,
             });
         }
         report.files_written.push(path.to_path_buf());
@@ -560,16 +562,23 @@ fn edit_text(
             at: scene.located(edit.at).to_string(),
         });
     }
+    let file_ending = if loaded.contains("\r\n") {
+        "\r\n"
+    } else {
+        "\n"
+    };
     let mut out = String::with_capacity(loaded.len() + 64 * edits.len());
     for (index, raw) in loaded.split_inclusive('\n').enumerate() {
         let number = u32::try_from(index + 1).unwrap_or(APPEND - 1);
         match edits.get(&number) {
             None => out.push_str(raw),
-            Some(edit) => replace_line(&mut out, raw, number == 1, edit).ok_or_else(|| {
-                WritebackError::NoStatement {
-                    at: scene.located(edit.at).to_string(),
-                }
-            })?,
+            Some(edit) => {
+                replace_line(&mut out, raw, number == 1, file_ending, edit).ok_or_else(|| {
+                    WritebackError::NoStatement {
+                        at: scene.located(edit.at).to_string(),
+                    }
+                })?
+            }
         }
     }
     if let Some(edit) = edits.get(&APPEND) {
@@ -589,9 +598,16 @@ fn edit_text(
     Ok(out)
 }
 
-/// Writes into `out` what takes the place of line `raw` (with its line ending); `None` when
-/// the line holds no `instance` statement at the edit's column.
-fn replace_line(out: &mut String, raw: &str, first_line: bool, edit: &LineEdit) -> Option<()> {
+/// Writes into `out` what takes the place of line `raw` (with its line ending; lines added
+/// after a last line without one end in `file_ending`); `None` when the line holds no
+/// `instance` statement at the edit's column.
+fn replace_line(
+    out: &mut String,
+    raw: &str,
+    first_line: bool,
+    file_ending: &str,
+    edit: &LineEdit,
+) -> Option<()> {
     let body = raw.strip_suffix('\n').unwrap_or(raw);
     let body = body.strip_suffix('\r').unwrap_or(body);
     let ending = &raw[body.len()..];
@@ -617,7 +633,11 @@ fn replace_line(out: &mut String, raw: &str, first_line: bool, edit: &LineEdit) 
         let before = statement[..hash].trim_end().len();
         &statement[before..]
     });
-    let between = if ending.is_empty() { "\n" } else { ending };
+    let between = if ending.is_empty() {
+        file_ending
+    } else {
+        ending
+    };
     if edit.lines.is_empty() {
         if !comment.is_empty() {
             out.push_str(&body[..start]);
@@ -640,4 +660,107 @@ fn replace_line(out: &mut String, raw: &str, first_line: bool, edit: &LineEdit) 
         out.push_str(if last { ending } else { between });
     }
     Some(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::load_scene_with;
+    use glam::Vec3;
+
+    /// One scene file in memory.
+    struct Memory {
+        path: PathBuf,
+        text: String,
+        staged: Option<String>,
+    }
+
+    impl SceneFiles for Memory {
+        fn read(&mut self, _: &Path) -> io::Result<String> {
+            Ok(self.text.clone())
+        }
+
+        fn stage(&mut self, files: &[(&Path, &[u8])]) -> Result<(), (usize, io::Error)> {
+            assert_eq!(files.len(), 1);
+            assert_eq!(files[0].0, self.path);
+            self.staged = Some(String::from_utf8_lossy(files[0].1).into_owned());
+            Ok(())
+        }
+
+        fn commit(&mut self, _: &Path) -> io::Result<()> {
+            self.text = self.staged.take().unwrap_or_default();
+            Ok(())
+        }
+
+        fn discard(&mut self) {
+            self.staged = None;
+        }
+
+        fn finish(&mut self) {}
+    }
+
+    /// `text` written back with `edit` applied to its instances (name → copies).
+    fn written(text: &str, edit: &dyn Fn(&InstanceDef) -> Option<Vec<InstanceCopy>>) -> String {
+        let path = PathBuf::from("/mem/scene.walk");
+        let scene = load_scene_with(&path, &mut |_| Ok(text.to_owned())).expect("it parses");
+        let mut changes: Vec<InstanceChange> = scene
+            .ast
+            .instances
+            .iter()
+            .filter_map(|d| {
+                edit(d).map(|copies| InstanceChange {
+                    statement: Some(d.at),
+                    copies,
+                })
+            })
+            .collect();
+        changes.push(InstanceChange {
+            statement: None,
+            copies: vec![copy("new", Affine3A::from_translation(Vec3::Z))],
+        });
+        let mut files = Memory {
+            path,
+            text: text.to_owned(),
+            staged: None,
+        };
+        write_back_with(&scene, &changes, &WritebackOptions::default(), &mut files)
+            .expect("writeback succeeds");
+        files.text
+    }
+
+    fn copy(name: &str, placement: Affine3A) -> InstanceCopy {
+        InstanceCopy {
+            name: name.to_owned(),
+            class: "c".to_owned(),
+            placement,
+        }
+    }
+
+    #[test]
+    fn a_byte_order_mark_crlf_and_a_missing_final_newline_are_kept() {
+        let text = "\u{feff}instance a c translate 1 0 0\r\nbox c 1 1 1\r\ninstance b c # last";
+        let out = written(text, &|d| {
+            let moved = Affine3A::from_translation(Vec3::X) * d.placement();
+            Some(vec![
+                copy(&d.name, moved),
+                copy(&format!("{}2", d.name), moved),
+            ])
+        });
+        assert_eq!(
+            out,
+            "\u{feff}instance a c translate 2 0 0\r\ninstance a2 c translate 2 0 0\r\n\
+             box c 1 1 1\r\ninstance b c translate 1 0 0 # last\r\ninstance b2 c translate 1 0 0\r\n\
+             instance new c translate 0 0 1\r\n"
+        );
+    }
+
+    #[test]
+    fn a_deleted_line_goes_but_its_comment_stays() {
+        let text = "box c 1 1 1\n  instance a c   # the first\ninstance b c\ninstance d c\n";
+        let out = written(text, &|d| (d.name != "d").then(Vec::new));
+        assert_eq!(
+            out,
+            "box c 1 1 1\n  # the first\ninstance d c\ninstance new c translate 0 0 1\n"
+        );
+    }
 }
