@@ -499,6 +499,10 @@ fn bad_changes_are_typed_errors_and_write_nothing() {
     let spaced = change(&db, "desk1", &[("a desk", p)]);
     let e = write_back(&db.scene, &[spaced], &WritebackOptions::default()).unwrap_err();
     assert!(matches!(e, WritebackError::BadName { .. }), "{e}");
+    let mut classless = change(&db, "desk1", &[("desk1", p)]);
+    classless.copies[0].class = "sofa".into();
+    let e = write_back(&db.scene, &[classless], &WritebackOptions::default()).unwrap_err();
+    assert!(matches!(e, WritebackError::UnknownClass { .. }), "{e}");
     let nowhere = InstanceChange {
         statement: Some(SourcePos {
             file: FileId(0),

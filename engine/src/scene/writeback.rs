@@ -21,7 +21,9 @@
 //! consolidated) is appended. A placement consolidation cannot rebuild (a shear) keeps the
 //! original operations and appends the motion even with consolidation on.
 //!
-//! Files are checked before anything is written: each file to be written must still hold the
+//! The changes are checked before anything is written: each statement named exists and is
+//! named once, every name is a valid bare name and unique in the scene as written, every class
+//! is declared. Then the files are checked: each file to be written must still hold the
 //! text it was loaded with (or, after an earlier writeback of the same load, the text that one
 //! wrote: [`WritebackOptions::written_before`]), otherwise nothing is written and the error
 //! names the file. A file whose new text equals what is on disk is not touched at all. Every
@@ -153,6 +155,14 @@ pub enum WritebackError {
     BadName {
         /// The name.
         name: String,
+    },
+    /// A copy names a class the scene does not declare.
+    #[error("instance `{name}`: unknown class `{class}` (the scene declares no such class)")]
+    UnknownClass {
+        /// The instance.
+        name: String,
+        /// The class.
+        class: String,
     },
     /// Two instances of the written scene would have the same name.
     #[error("two instances would be named `{name}`")]
@@ -425,12 +435,19 @@ fn plan(
     let mut plan = Plan::default();
     let mut changed: BTreeSet<SourcePos> = BTreeSet::new();
     let mut appended: Vec<String> = Vec::new();
+    let classes: BTreeSet<&str> = scene.ast.classes.iter().map(|c| c.name.as_str()).collect();
     for change in changes {
         for copy in &change.copies {
             for name in [&copy.name, &copy.class] {
                 if !is_valid_name(name) {
                     return Err(WritebackError::BadName { name: name.clone() });
                 }
+            }
+            if !classes.contains(copy.class.as_str()) {
+                return Err(WritebackError::UnknownClass {
+                    name: copy.name.clone(),
+                    class: copy.class.clone(),
+                });
             }
         }
         let Some(at) = change.statement else {
