@@ -144,8 +144,20 @@ pub fn run(replay: &Replay) -> ExitCode {
         },
     };
     let mut frame_hashes = Vec::new();
+    let mut saver = crate::save::Saver::default();
     for (index, events) in session.frames_expanded().enumerate() {
         app.step(events);
+        if events
+            .iter()
+            .any(|e| matches!(e, crate::input::Event::Command(c) if c == "save"))
+        {
+            // `save` writes the edits back into the scene's files, as Ctrl+S does.
+            let stowed = app.stowed();
+            match saver.save(app.db(), &|i| !stowed.is_placed(i)) {
+                Ok(line) => eprintln!("walkedit: frame {}: {line}", app.frame_number()),
+                Err(line) => eprintln!("walkedit: frame {}: save: {line}", app.frame_number()),
+            }
+        }
         let frame = app.frame_number();
         if replay.hashes.is_some() {
             frame_hashes.push(FrameHash {

@@ -46,8 +46,12 @@ fn edits() -> Vec<String> {
     frames
 }
 
-/// What a script carries of an object: its name, pose and whether it is deleted.
-fn carried(s: &StateDoc) -> Vec<(String, [f32; 3], [f32; 4], [f32; 3], bool)> {
+/// What a script carries of an object: its name, position, rotation, scale and whether it is
+/// deleted.
+type Carried = (String, [f32; 3], [f32; 4], [f32; 3], bool);
+
+/// What a script carries of every object.
+fn carried(s: &StateDoc) -> Vec<Carried> {
     s.objects
         .iter()
         .map(|o: &ObjectState| {

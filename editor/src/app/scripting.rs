@@ -47,13 +47,10 @@ pub fn script_from(db: &WorldDb, log: &EditLog, first: usize) -> Script {
         }
     }
     for op in done.iter().rev().flat_map(|c| c.ops.iter().rev()) {
-        match op {
-            Operation::Rename { object, from, .. } => {
-                if let Some(n) = names.get_mut(*object) {
-                    n.clone_from(from);
-                }
+        if let Operation::Rename { object, from, .. } = op {
+            if let Some(n) = names.get_mut(*object) {
+                n.clone_from(from);
             }
-            _ => {}
         }
     }
     let mut ops = Vec::new();

@@ -88,6 +88,7 @@ const WINDOW_COMMANDS: &[&str] = &[
     "file.load_script",
     "file.recover",
     "file.discard_journal",
+    "save",
 ];
 
 /// Commands the app carries out.
@@ -210,6 +211,8 @@ struct Editor<'c> {
     frame_ms: Vec<f64>,
     last_stats: FrameStats,
     screenshot: bool,
+    /// What the saves so far wrote into the scene files (`save`, Ctrl+S).
+    saver: crate::save::Saver,
     error: Option<String>,
     quit: bool,
     /// The scene file (`None`: the embedded building): scripts and the journal sit beside it.
@@ -243,6 +246,7 @@ impl<'c> Editor<'c> {
             frame_ms: Vec::new(),
             last_stats: FrameStats::default(),
             screenshot: false,
+            saver: crate::save::Saver::default(),
             error: None,
             quit: false,
             scene_path: options.scene.clone(),
@@ -352,11 +356,31 @@ impl<'c> Editor<'c> {
             "file.write_script" | "file.load_script" | "file.recover" | "file.discard_journal" => {
                 self.script_command(name);
             }
+            "save" => self.save(),
             _ => {}
         }
         if !app_implements(name) && !WINDOW_COMMANDS.contains(&name) {
             self.ui.message = format!("{name}: not built yet (accepted and ignored)");
         }
+    }
+
+    /// Writes the edits back into the scene files ([`crate::save`]) and shows what it did.
+    fn save(&mut self) {
+        let Some(app) = self.app.as_ref() else {
+            return;
+        };
+        // Stowed objects (deleted, or in the knapsack) and undone copies are not written.
+        let stowed = app.stowed();
+        self.ui.message = match self.saver.save(app.db(), &|i| !stowed.is_placed(i)) {
+            Ok(line) => match self.journal.saved(app) {
+                Ok(()) => line,
+                Err(e) => format!(
+                    "{line}; cannot update {}: {e}",
+                    self.journal.path().display()
+                ),
+            },
+            Err(line) => line,
+        };
     }
 
     /// A key press or release from winit.
