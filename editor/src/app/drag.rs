@@ -36,8 +36,7 @@ use walkedit_engine::database::WorldDb;
 use walkedit_engine::geom::Ray;
 use walkedit_engine::visibility::Visibility;
 use walkedit_systems::association::{
-    run_chain, Adp, BehaviorEdit, Behaviors, DragMode, Links, Manipulation, PointerDrag, Probe,
-    Registry,
+    warp, Adp, BehaviorEdit, Behaviors, DragMode, Links, Manipulation, PointerDrag, Probe, Registry,
 };
 use walkedit_systems::grouping::GatherWorld;
 use walkedit_systems::placement::place_objects;
@@ -431,26 +430,11 @@ impl Edit<'_> {
             self.grouping,
         );
         let probe = Probe::new(self.db, camera.eye, &group);
-        let Some(hit) = probe.under_cursor(&ray) else {
+        let chain = self.behaviors.of(focal).associations;
+        let Some((motion, links)) = warp(self.db, self.registry, &chain, focal, &probe, &ray)
+        else {
             return self.say("warp: nothing under the cursor");
         };
-        let instance = &self.db.instances[focal];
-        let bounds = instance.bounds;
-        let size = bounds.size();
-        let n = hit.normal;
-        let out = 0.5 * (n.x.abs() * size.x + n.y.abs() * size.y + n.z.abs() * size.z);
-        let target = hit.point + n * (out + 1e-3);
-        let mut adp = Adp::new(
-            focal,
-            instance.placement,
-            self.db.classes[instance.class].bounds,
-            bounds.center(),
-            instance.cells.clone(),
-        );
-        adp.translate(target - bounds.center());
-        let chain = self.behaviors.of(focal).associations;
-        let links = run_chain(self.registry, &chain, &mut adp, &probe, &mut Vec::new());
-        let motion = adp.motion();
         let chunk = moved_chunk(
             self.db,
             &self.links,

@@ -33,7 +33,7 @@ use glam::Affine3A;
 use walkedit_ecs::{StateHash, StateHasher, World};
 use walkedit_engine::database::{ProbeTarget, WorldDb};
 use walkedit_engine::visibility::Visibility;
-use walkedit_systems::association::{run_chain, Adp, Behaviors, Links, Probe, Registry};
+use walkedit_systems::association::{warp, Behaviors, Links, Probe, Registry};
 use walkedit_systems::placement::place_objects;
 
 use super::avatar::{Avatar, Viewport};
@@ -345,25 +345,10 @@ impl Command<'_> {
         let camera = avatar.camera();
         let ray = pixel_ray(&camera, viewport, pixel).ok_or("the pointer is off the view")?;
         let probe = Probe::new(db, camera.eye, moving);
-        let hit = probe.under_cursor(&ray).ok_or("nothing under the cursor")?;
-        let instance = &db.instances[focal];
-        let bounds = instance.bounds;
-        let size = bounds.size();
-        let n = hit.normal;
-        let out = 0.5 * (n.x.abs() * size.x + n.y.abs() * size.y + n.z.abs() * size.z);
-        let target = hit.point + n * (out + 1e-3);
-        let mut adp = Adp::new(
-            focal,
-            instance.placement,
-            db.classes[instance.class].bounds,
-            bounds.center(),
-            instance.cells.clone(),
-        );
-        adp.translate(target - bounds.center());
         let chain = self.world.resource::<Behaviors>().of(focal).associations;
         let registry = self.world.resource::<Registry>();
-        let links = run_chain(registry, &chain, &mut adp, &probe, &mut Vec::new());
-        Ok((adp.motion(), links))
+        warp(db, registry, &chain, focal, &probe, &ray)
+            .ok_or_else(|| "nothing under the cursor".to_owned())
     }
 
     /// `knapsack.paste` (`copy` false) and `knapsack.paste_copy`.

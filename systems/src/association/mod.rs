@@ -10,7 +10,8 @@
 //! between frames in its own [`Scratch`]. Procedures are found by stable name in the
 //! [`Registry`]; each object's [`Behavior`] names its relocation and chain (class defaults
 //! from `behave` lines, changed per object with [`BehaviorEdit`]). [`Manipulation`] runs a
-//! drag from grab to release; [`run_chain`] runs a chain alone (warp, grouping queries).
+//! drag from grab to release; [`run_chain`] runs a chain alone (grouping queries), and
+//! [`warp()`] jumps an object to the surface under the cursor and runs its chain.
 
 mod adp;
 mod behavior;
@@ -21,6 +22,7 @@ mod probe;
 mod procedure;
 mod registry;
 mod scratch;
+mod warp;
 
 pub use adp::Adp;
 pub use behavior::{Behavior, BehaviorEdit, Behaviors, DEFAULT_ASSOCIATIONS, DEFAULT_RELOCATION};
@@ -31,3 +33,4 @@ pub use probe::{target_name, Probe, ProbeHit};
 pub use procedure::{Association, Relocation};
 pub use registry::{Plugin, Registry, RegistryError};
 pub use scratch::Scratch;
+pub use warp::warp;
