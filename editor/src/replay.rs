@@ -153,6 +153,10 @@ pub fn run(replay: &Replay) -> ExitCode {
         {
             // `save` writes the edits back into the scene's files, as Ctrl+S does.
             let stowed = app.stowed();
+            saver
+                .options
+                .new_classes
+                .clone_from(&app.loaded_classes().0);
             match saver.save(app.db(), &|i| !stowed.is_placed(i)) {
                 Ok(line) => eprintln!("walkedit: frame {}: {line}", app.frame_number()),
                 Err(line) => eprintln!("walkedit: frame {}: save: {line}", app.frame_number()),

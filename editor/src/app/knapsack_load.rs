@@ -17,7 +17,9 @@ use std::path::{Path, PathBuf};
 use walkedit_ecs::World;
 use walkedit_engine::database::{load_path, load_text, Instance, ProbeTarget, WorldDb};
 use walkedit_engine::progress::Silent;
-use walkedit_engine::scene::{FileId, SourcePos};
+use walkedit_engine::scene::write::{behavior_line, class_line};
+use walkedit_engine::scene::writeback::NewClass;
+use walkedit_engine::scene::{ClassSource, FileId, SourcePos};
 use walkedit_systems::association::{Behavior, Behaviors, Links, Registry};
 
 use super::copies::{name_taken, CopyNames};
@@ -89,6 +91,53 @@ fn load_file(path: &Path) -> Result<WorldDb, String> {
     load_text(&dir.join(format!("{class}.knapsack.walk")), &text).map_err(|e| e.to_string())
 }
 
+/// The classes loaded at run time, with the statements that declare them where writeback
+/// appends objects of theirs to the scene (resource).
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct LoadedClasses(pub Vec<NewClass>);
+
+/// The statements declaring `loaded`'s class `original` as `name` in a scene whose root
+/// folder is `root`: the class line (an OBJ path made relative to `root` when it lies under
+/// it, else absolute) and its `behave` line.
+fn declaration(loaded: &WorldDb, original: &str, name: &str, root: &Path) -> Option<Vec<String>> {
+    let def = loaded
+        .scene
+        .ast
+        .classes
+        .iter()
+        .find(|c| c.name == original)?;
+    let mut def = def.clone();
+    def.name = name.to_owned();
+    let mut shown = None;
+    if let ClassSource::Mesh { path, .. } = &mut def.source {
+        let declaring = loaded
+            .scene
+            .files
+            .get(def.at.file.0 as usize)
+            .and_then(|f| f.path.parent().map(Path::to_path_buf))
+            .unwrap_or_default();
+        let absolute = declaring.join(&*path);
+        *path = absolute.clone();
+        shown = Some(match absolute.strip_prefix(root) {
+            Ok(relative) => relative.to_string_lossy().replace('\\', "/"),
+            Err(_) => absolute.display().to_string(),
+        });
+    }
+    let mut lines = vec![class_line(&def, shown.as_deref())];
+    let behavior = loaded
+        .scene
+        .ast
+        .behaviors
+        .iter()
+        .find(|b| b.class == original);
+    if let Some(b) = behavior {
+        let mut b = b.clone();
+        b.class = name.to_owned();
+        lines.push(behavior_line(&b));
+    }
+    Some(lines)
+}
+
 /// A name not taken in `db`: `name`, else `name_<suffix>`.
 fn free_name(db: &WorldDb, names: &mut CopyNames, name: &str) -> String {
     if name_taken(db, name) {
@@ -123,6 +172,7 @@ pub fn load_into_knapsack(world: &mut World, path: &str) -> Result<Chunk, String
         })
         .collect();
     let mut names = *world.resource::<CopyNames>();
+    let mut declarations = Vec::new();
     let db = world.resource_mut::<WorldDb>();
     let mut class_ids = Vec::with_capacity(loaded.classes.len());
     let mut class_index = Vec::with_capacity(loaded.classes.len());
@@ -131,10 +181,17 @@ pub fn load_into_knapsack(world: &mut World, path: &str) -> Result<Chunk, String
             .spatial
             .add_class(&class.mesh)
             .map_err(|e| e.to_string())?;
+        let original = class.name.clone();
         let mut class = class.clone();
         if db.classes.iter().any(|c| c.name == class.name) {
             let suffix = names.name_for(db, &class.name);
             class.name = suffix;
+        }
+        if let Some(lines) = declaration(&loaded, &original, &class.name, &db.scene.root_dir) {
+            declarations.push(NewClass {
+                name: class.name.clone(),
+                lines,
+            });
         }
         class.at = NO_STATEMENT;
         class_ids.push(id);
@@ -170,6 +227,7 @@ pub fn load_into_knapsack(world: &mut World, path: &str) -> Result<Chunk, String
     }
     db.spatial.update();
     *world.resource_mut::<CopyNames>() = names;
+    world.resource_mut::<LoadedClasses>().0.extend(declarations);
     for (object, behavior) in &objects {
         world
             .resource_mut::<LinkTable>()

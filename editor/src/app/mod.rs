@@ -66,7 +66,7 @@ pub use input_frame::{
     fold_events, input_system, key_walk, Click, InputFrame, ModeChange, Move, KEY_WALK_SPEED,
 };
 pub use knapsack::{check_knapsack_command, knapsack_system, Item, Knapsack};
-pub use knapsack_load::load_into_knapsack;
+pub use knapsack_load::{load_into_knapsack, LoadedClasses};
 pub use links::LinkTable;
 pub use options::{apply_option_command, SelectBy, Settings, ViewOptions};
 pub use packet::{fill_packet, render_system, FramePacket};
@@ -175,6 +175,7 @@ impl App {
         world.insert_resource(registry);
         world.insert_resource(behaviors);
         world.insert_resource(Drag::default());
+        world.insert_resource(LoadedClasses::default());
         world.insert_resource(GroupJob::default());
         world.insert_resource(EditLog::default());
         world.insert_resource(Notice::default());
@@ -371,6 +372,12 @@ impl App {
     #[must_use]
     pub fn notice(&self) -> Option<&str> {
         self.world.resource::<Notice>().0.as_deref()
+    }
+
+    /// The classes loaded at run time with their declarations (for writeback).
+    #[must_use]
+    pub fn loaded_classes(&self) -> &LoadedClasses {
+        self.world.resource::<LoadedClasses>()
     }
 
     /// The operation log as an edit script (`file.write_script`).

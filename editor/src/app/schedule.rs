@@ -21,6 +21,7 @@ use super::edit_log::EditLog;
 use super::group::{group_system, GroupJob};
 use super::input_frame::{input_system, InputFrame};
 use super::knapsack::{knapsack_system, Knapsack};
+use super::knapsack_load::LoadedClasses;
 use super::links::LinkTable;
 use super::options::{Settings, ViewOptions};
 use super::packet::{render_system, FramePacket};
@@ -84,6 +85,7 @@ pub fn frame_schedule() -> Schedule {
                 .reads_resource::<Avatar>()
                 .reads_resource::<Viewport>()
                 .reads_resource::<Settings>()
+                .writes_resource::<LoadedClasses>()
                 .writes_resource::<Drag>()
                 .writes_resource::<WorldDb>()
                 .writes_resource::<Visibility>()

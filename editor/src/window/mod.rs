@@ -371,6 +371,10 @@ impl<'c> Editor<'c> {
         };
         // Stowed objects (deleted, or in the knapsack) and undone copies are not written.
         let stowed = app.stowed();
+        self.saver
+            .options
+            .new_classes
+            .clone_from(&app.loaded_classes().0);
         self.ui.message = match self.saver.save(app.db(), &|i| !stowed.is_placed(i)) {
             Ok(line) => match self.journal.saved(app) {
                 Ok(()) => line,

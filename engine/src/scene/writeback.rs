@@ -82,6 +82,18 @@ pub struct WritebackOptions {
     /// every [`WritebackReport::texts`] in): what those files are expected to hold on disk.
     /// Files not named are expected to hold the text they were loaded with.
     pub written_before: BTreeMap<FileId, String>,
+    /// Classes the scene does not declare (loaded into the editor at run time), with the
+    /// statements that declare them; those an appended object uses are appended first.
+    pub new_classes: Vec<NewClass>,
+}
+
+/// A class to declare in the root file, before the objects appended there that use it.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct NewClass {
+    /// The class name.
+    pub name: String,
+    /// Its statements: the class line (`mesh`, `box`, …) and its `behave` line, if any.
+    pub lines: Vec<String>,
 }
 
 impl Default for WritebackOptions {
@@ -89,6 +101,7 @@ impl Default for WritebackOptions {
         Self {
             consolidate: true,
             written_before: BTreeMap::new(),
+            new_classes: Vec::new(),
         }
     }
 }
@@ -435,7 +448,16 @@ fn plan(
     let mut plan = Plan::default();
     let mut changed: BTreeSet<SourcePos> = BTreeSet::new();
     let mut appended: Vec<String> = Vec::new();
-    let classes: BTreeSet<&str> = scene.ast.classes.iter().map(|c| c.name.as_str()).collect();
+    let mut classes: BTreeSet<&str> = scene.ast.classes.iter().map(|c| c.name.as_str()).collect();
+    let mut declared: Vec<String> = Vec::new();
+    for class in &options.new_classes {
+        if !is_valid_name(&class.name) {
+            return Err(WritebackError::BadName {
+                name: class.name.clone(),
+            });
+        }
+        classes.insert(class.name.as_str());
+    }
     for change in changes {
         for copy in &change.copies {
             for name in [&copy.name, &copy.class] {
@@ -452,6 +474,11 @@ fn plan(
         }
         let Some(at) = change.statement else {
             for copy in &change.copies {
+                let new = options.new_classes.iter().find(|c| c.name == copy.class);
+                if let Some(class) = new.filter(|c| !declared.contains(&c.name)) {
+                    declared.push(class.name.clone());
+                    appended.extend(class.lines.iter().cloned());
+                }
                 appended.push(instance_line(&InstanceDef {
                     name: copy.name.clone(),
                     class: copy.class.clone(),
