@@ -16,6 +16,7 @@ const PACKAGES: &[&str] = &[
     "mesa-vulkan-drivers",
     "vulkan-validationlayers",
     "xvfb",
+    "xdotool",
 ];
 
 const USAGE: &str = "usage: cargo xtask <command> [args...]
