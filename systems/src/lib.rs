@@ -9,6 +9,7 @@
 
 pub mod association;
 pub mod associations;
+pub mod avatar;
 pub mod grouping;
 pub mod placement;
 pub mod relocations;
