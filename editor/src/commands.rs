@@ -85,6 +85,11 @@ pub const COMMANDS: &[CommandInfo] = &[
         Some("Tab"),
         "switch between walking and flying",
     ),
+    command(
+        "elevator.ride",
+        Some("E"),
+        "ride the elevator car you stand on to its next stop",
+    ),
     command("view.selection_solid", None, "show the selection solid"),
     command(
         "view.selection_transparent",
@@ -179,6 +184,10 @@ pub const EDIT_COMMANDS: &[(&str, &str)] = &[
         "knapsack.load=<path>",
         "load objects from an OBJ or .walk file into the knapsack",
     ),
+    (
+        "elevator.call=<stop index>",
+        "send the elevator car you stand on (else the nearest) to a stop",
+    ),
 ];
 
 /// An option: its name and the values it takes (the first is the default).
@@ -220,6 +229,46 @@ pub const OPTIONS: &[OptionInfo] = &[
         name: "grouping_steps",
         values: &["16", "1", "2", "4", "8", "32", "64", "256"],
     },
+    OptionInfo {
+        name: "eye_height",
+        values: &["initial", "1.6", "1.5", "1.7", "1.8", "1.2"],
+    },
+    OptionInfo {
+        name: "rise",
+        values: &["75", "25", "50", "90", "100"],
+    },
+    OptionInfo {
+        name: "fall_acceleration",
+        values: &["9.8", "2.5", "4.9", "19.6"],
+    },
+    OptionInfo {
+        name: "landing_damping",
+        values: &["4.5", "0", "1", "2", "3", "6", "9"],
+    },
+    OptionInfo {
+        name: "small_step",
+        values: &["50", "0", "25", "75"],
+    },
+    OptionInfo {
+        name: "toe_hold",
+        values: &["20", "0", "10", "30"],
+    },
+    OptionInfo {
+        name: "walk_collision",
+        values: &["on", "off"],
+    },
+    OptionInfo {
+        name: "capsule_radius",
+        values: &["0.25", "0.15", "0.35"],
+    },
+    OptionInfo {
+        name: "step_over",
+        values: &["0.35", "0.2", "0.5"],
+    },
+    OptionInfo {
+        name: "elevator_speed",
+        values: &["1.5", "0.5", "1", "3"],
+    },
 ];
 
 /// The command called `name`.
@@ -238,6 +287,9 @@ pub fn check(name: &str) -> Result<(), String> {
         return checked.map_err(|e| format!("command {name:?}: {e}"));
     }
     if let Some(checked) = crate::app::check_edit_command(name) {
+        return checked.map_err(|e| format!("command {name:?}: {e}"));
+    }
+    if let Some(checked) = crate::app::check_elevator_command(name) {
         return checked.map_err(|e| format!("command {name:?}: {e}"));
     }
     if let Some(setting) = name.strip_prefix("option.") {
@@ -298,5 +350,9 @@ mod tests {
         assert!(check("knapsack.rename=two words").is_err());
         assert!(check("knapsack.select=0").is_ok());
         assert!(check("knapsack.select=first").is_err());
+        assert!(check("elevator.call=1").is_ok());
+        assert!(check("elevator.call=up").is_err());
+        assert!(check("elevator.ride").is_ok());
+        assert!(check("option.eye_height=1.7").is_ok());
     }
 }

@@ -61,17 +61,18 @@ fn walking_into_a_wall_stops_before_it_and_flying_passes_through() {
 
 #[test]
 fn keys_walk_at_walking_speed_and_turns_clamp_the_pitch() {
+    // North along x = 2.2: the walking capsule (radius 0.25) clears the desk's east end (x 1.73).
     let mut app = App::new(
         room(),
         VIEWPORT,
-        pose(Vec3::new(1.8, 2.4, 1.6), 90.0, 0.0, CameraMode::Walk),
+        pose(Vec3::new(2.2, 2.4, 1.6), 90.0, 0.0, CameraMode::Walk),
     );
     for _ in 0..64 {
         app.step(&[Event::Key("w".into(), Mods::NONE)]);
     }
     let eye = app.pose().eye;
     assert!((eye.y - (2.4 + KEY_WALK_SPEED)).abs() < 1e-3, "{eye}");
-    assert!((eye.x - 1.8).abs() < 1e-4, "{eye}");
+    assert!((eye.x - 2.2).abs() < 1e-4, "{eye}");
     // Ctrl+S is a shortcut, not a step back.
     app.step(&[Event::Key(
         "s".into(),
@@ -108,6 +109,7 @@ fn the_schedule_runs_its_systems_in_design_order() {
         [
             "input",
             "camera",
+            "avatar_gravity",
             "pick",
             "drag",
             "knapsack",
@@ -127,6 +129,11 @@ fn the_schedule_runs_its_systems_in_design_order() {
         rows[1].contains("res Avatar"),
         "camera writes the avatar: {}",
         rows[1]
+    );
+    assert!(
+        rows[2].contains("res Avatar") && rows[2].contains("res Elevators"),
+        "avatar_gravity writes the avatar and the cars: {}",
+        rows[2]
     );
 }
 

@@ -2,11 +2,19 @@
 //!
 //! A walk turns first (`turn_deg` to the left, `pitch_deg` up, pitch clamped to ±89°), then
 //! moves `forward` and `strafe` metres per second for one frame ([`FRAME_SECONDS`]) along the
-//! new heading on the horizontal plane; z is kept as it is in both modes (eye height over the
-//! floors arrives with avatar gravity). In fly mode the eye passes through everything. In walk
-//! mode it does not pass through walls or objects: [`walk_motion`] probes the segment ahead
-//! (one ray, [`WALK_RADIUS`] beyond the step), stops that far short of what it meets and slides
-//! along it by dropping the part of the motion that goes into the surface.
+//! new heading on the horizontal plane; z is kept as it is in both modes (the eye height over
+//! the floors is the `avatar_gravity` system's). In fly mode the eye passes through everything.
+//! In walk mode the avatar is a [`Capsule`] (radius [`WALK_RADIUS`], from [`STEP_OVER`] above
+//! the feet — the set eye height below the eye — up to the eye) that does not pass through
+//! structure or objects: [`capsule_motion`] probes the way ahead with horizontal rays at the
+//! capsule's bottom, middle and top, each from its axis and from either side of it, stops
+//! [`WALK_RADIUS`] short of the nearest surface met and slides along it by dropping the part of
+//! the motion that goes into the surface. What is lower than [`STEP_OVER`] (a stair, a
+//! threshold, a rug) is walked onto, and gravity lifts the eye. The probes are rays, as the
+//! thesis's database offers (§4.1: "our system only supports ray projections"), not a swept
+//! volume: a rod thinner than the gaps between them can slip through. `option.walk_collision=off`
+//! lets the walking eye pass through everything; `option.capsule_radius` and
+//! `option.step_over` set its size. [`walk_motion`] is the single-ray probe at the eye alone.
 
 use glam::Vec3;
 use walkedit_ecs::World;
@@ -15,15 +23,124 @@ use walkedit_engine::geom::Ray;
 use walkedit_engine::spatial::exclude_none;
 
 use super::avatar::{clamped, Avatar};
+use super::gravity::Gravity;
 use super::input_frame::{InputFrame, ModeChange, Move};
+use super::options::Settings;
 use super::FRAME_SECONDS;
 use crate::input::{CameraMode, CameraPose};
 
 /// How close, in metres, the walking eye comes to a wall or an object.
 pub const WALK_RADIUS: f32 = 0.25;
 
+/// How far above the feet the walking capsule begins, metres: lower things are walked onto.
+pub const STEP_OVER: f32 = 0.35;
+
+/// The eye height the capsule assumes before gravity has measured one, metres.
+pub const DEFAULT_EYE_HEIGHT: f32 = 1.6;
+
 /// Slides tried per step: the first contact and up to two more surfaces (a corner).
 const SLIDES: usize = 3;
+
+/// The part of the radius the side probes stand off the capsule's axis.
+const SIDE_PROBE: f32 = 0.7;
+
+/// The walking avatar's body: a vertical capsule from [`Capsule::step_over`] above the feet
+/// up to the eye.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Capsule {
+    /// Its radius: how close the walking eye comes to a wall or an object, metres.
+    pub radius: f32,
+    /// The eye's height above the feet, metres.
+    pub eye_height: f32,
+    /// How far above the feet it begins, metres.
+    pub step_over: f32,
+}
+
+impl Capsule {
+    /// The capsule of the options (`walk_collision`, `capsule_radius`, `step_over`) for an
+    /// avatar whose set eye height is `eye_height`; `None` when walking collision is off.
+    #[must_use]
+    pub fn from_settings(settings: &Settings, eye_height: Option<f32>) -> Option<Self> {
+        if settings.get("walk_collision") == Some("off") {
+            return None;
+        }
+        let number = |name: &str, default: f32| {
+            settings
+                .get(name)
+                .and_then(|v| v.parse::<f32>().ok())
+                .filter(|v| v.is_finite() && *v >= 0.0)
+                .unwrap_or(default)
+        };
+        Some(Self {
+            radius: number("capsule_radius", WALK_RADIUS),
+            eye_height: eye_height
+                .filter(|h| h.is_finite() && *h > 0.0)
+                .unwrap_or(DEFAULT_EYE_HEIGHT),
+            step_over: number("step_over", STEP_OVER),
+        })
+    }
+
+    /// How far below the eye its probes are cast: the top, the middle and the bottom.
+    #[must_use]
+    pub fn probe_depths(&self) -> [f32; 3] {
+        let span = (self.eye_height - self.step_over).max(0.0);
+        [0.0, span * 0.5, span]
+    }
+}
+
+/// Where the walking capsule with its eye at `eye` ends up moving by `motion` (see the module
+/// docs): the whole way when no probe meets anything within the radius past the end of it,
+/// else stopped that far short of the nearest surface met and slid along it.
+#[must_use]
+pub fn capsule_motion(db: &WorldDb, eye: Vec3, motion: Vec3, capsule: &Capsule) -> Vec3 {
+    if !eye.is_finite() || !motion.is_finite() {
+        return eye;
+    }
+    let radius = if capsule.radius.is_finite() {
+        capsule.radius.max(0.0)
+    } else {
+        WALK_RADIUS
+    };
+    let depths = capsule.probe_depths();
+    let mut eye = eye;
+    let mut remaining = motion;
+    for _ in 0..SLIDES {
+        let length = remaining.length();
+        if length <= 1e-6 {
+            break;
+        }
+        let direction = remaining / length;
+        let side =
+            Vec3::new(-direction.y, direction.x, 0.0).normalize_or_zero() * radius * SIDE_PROBE;
+        let mut nearest: Option<(f32, Vec3)> = None;
+        for depth in depths {
+            for offset in [Vec3::ZERO, side, -side] {
+                let origin = eye - Vec3::Z * depth + offset;
+                let ray = Ray::new(origin, direction);
+                if let Some(hit) = db.spatial.first_hit(&ray, length + radius, &exclude_none) {
+                    if nearest.is_none_or(|(t, _)| hit.t < t) {
+                        nearest = Some((hit.t, hit.normal));
+                    }
+                }
+            }
+        }
+        let Some((t, normal)) = nearest else {
+            eye += remaining;
+            break;
+        };
+        let free = (t - radius).clamp(0.0, length);
+        eye += direction * free;
+        let left = remaining - direction * free;
+        // The normal faces the eye: a negative dot product is the part going into the surface.
+        let mut normal = normal;
+        normal.z = 0.0;
+        let normal = normal.normalize_or_zero();
+        let into = left.dot(normal).min(0.0);
+        remaining = left - normal * into;
+        remaining.z = 0.0;
+    }
+    eye
+}
 
 /// Where the walking eye at `eye` ends up moving by `motion`: the whole way when nothing is
 /// within [`WALK_RADIUS`] past the end of it, else stopped that far short of the surface hit
@@ -60,10 +177,12 @@ pub fn walk_motion(db: &WorldDb, eye: Vec3, motion: Vec3) -> Vec3 {
     eye
 }
 
-/// `pose` after one frame of walking (see the module docs).
+/// `pose` after one frame of walking (see the module docs); a walking `body` does not pass
+/// through structure or objects (`None`: it passes through everything).
 #[must_use]
 pub fn walk_step(
     db: &WorldDb,
+    body: Option<&Capsule>,
     pose: CameraPose,
     forward: f32,
     strafe: f32,
@@ -87,14 +206,22 @@ pub fn walk_step(
     }
     pose.eye = match pose.mode {
         CameraMode::Fly => pose.eye + motion,
-        CameraMode::Walk => walk_motion(db, pose.eye, motion),
+        CameraMode::Walk => match body {
+            Some(capsule) => capsule_motion(db, pose.eye, motion, capsule),
+            None => pose.eye + motion,
+        },
     };
     pose
 }
 
-/// Applies one move to `pose`.
+/// Applies one move to `pose` (a walk with `body`, see [`walk_step`]).
 #[must_use]
-pub fn apply_move(db: &WorldDb, pose: CameraPose, step: &Move) -> CameraPose {
+pub fn apply_move(
+    db: &WorldDb,
+    body: Option<&Capsule>,
+    pose: CameraPose,
+    step: &Move,
+) -> CameraPose {
     match *step {
         Move::Set(new_pose) => clamped(new_pose),
         Move::Walk {
@@ -102,7 +229,7 @@ pub fn apply_move(db: &WorldDb, pose: CameraPose, step: &Move) -> CameraPose {
             strafe,
             turn_deg,
             pitch_deg,
-        } => walk_step(db, pose, forward, strafe, turn_deg, pitch_deg),
+        } => walk_step(db, body, pose, forward, strafe, turn_deg, pitch_deg),
         Move::Mode(change) => {
             let mode = match change {
                 ModeChange::Set(mode) => mode,
@@ -123,9 +250,11 @@ pub fn camera_system(world: &mut World) {
         return;
     }
     let db = world.resource::<WorldDb>();
+    let eye_height = world.resource::<Gravity>().state.eye_height;
+    let body = Capsule::from_settings(world.resource::<Settings>(), eye_height);
     let mut pose = world.resource::<Avatar>().pose;
     for step in &frame.moves {
-        pose = apply_move(db, pose, step);
+        pose = apply_move(db, body.as_ref(), pose, step);
     }
     world.resource_mut::<Avatar>().pose = pose;
 }

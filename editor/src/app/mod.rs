@@ -13,7 +13,8 @@
 //! §3.4) and the seeded generator of copy names ([`CopyNames`]). A step sends the frame's
 //! [`Event`]s into the world and runs the schedule ([`frame_schedule`]): `input` folds the
 //! events into the [`InputFrame`], `camera` walks or flies the avatar (no walking through
-//! walls), `pick` keeps the hover and the selection as thesis §2.3.1 describes and applies the
+//! walls), `avatar_gravity` keeps the walking eye over the floors and moves the elevator cars
+//! ([`Gravity`], [`Elevators`], thesis §4.1), `pick` keeps the hover and the selection as thesis §2.3.1 describes and applies the
 //! view commands, `drag` and `knapsack` edit (every edit a chunk of the log; `knapsack` also
 //! undoes and redoes), `visibility` finds the visible set, and `render` fills the packet that
 //! [`App::frame_input`] lends to the renderer.
@@ -30,6 +31,7 @@ mod camera;
 mod copies;
 mod drag;
 mod edit_log;
+mod gravity;
 mod group;
 mod input_frame;
 mod knapsack;
@@ -52,7 +54,10 @@ use walkedit_engine::visibility::{Visibility, VisibilityStats, VisibleSet};
 use walkedit_systems::association::{Behaviors, Plugin, Registry, RegistryError};
 
 pub use avatar::{camera_of, clamped, Avatar, Viewport, MAX_PITCH_DEG};
-pub use camera::{apply_move, camera_system, walk_motion, walk_step, WALK_RADIUS};
+pub use camera::{
+    apply_move, camera_system, capsule_motion, walk_motion, walk_step, Capsule, DEFAULT_EYE_HEIGHT,
+    STEP_OVER, WALK_RADIUS,
+};
 pub use copies::{append_copy, name_taken, CopyNames};
 pub use drag::{
     associate_system, check_edit_command, drag_system, relocate_system, sync_spatial_system, Drag,
@@ -60,6 +65,10 @@ pub use drag::{
 };
 pub use edit_log::{
     apply_chunk, apply_operation, commit, redo, undo, Chunk, EditLog, ObjectEdit, Operation,
+};
+pub use gravity::{
+    avatar_gravity_system, car_under, check_elevator_command, floor_below, gravity_params,
+    toe_hold_below, Elevators, Gravity, DEFAULT_ELEVATOR_SPEED, FLOOR_RANGE,
 };
 pub use group::{finish_before_release, group_system, moving_group, GroupJob};
 pub use input_frame::{
@@ -171,6 +180,8 @@ impl App {
         world.insert_resource(CopyNames::for_scene(&db));
         world.insert_resource(Knapsack::default());
         world.insert_resource(Visibility::new(&db));
+        world.insert_resource(Elevators::for_db(&db));
+        world.insert_resource(Gravity::default());
         world.insert_resource(db);
         world.insert_resource(registry);
         world.insert_resource(behaviors);
@@ -190,6 +201,8 @@ impl App {
         world.insert_resource(FramePacket::new(avatar.camera(), viewport));
         world.add_event::<Event>();
         world.hash_resource::<Avatar>();
+        world.hash_resource::<Gravity>();
+        world.hash_resource::<Elevators>();
         world.hash_resource::<InputFrame>();
         world.hash_resource::<Selection>();
         world.hash_resource::<Hover>();

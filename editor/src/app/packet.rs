@@ -1,7 +1,7 @@
 //! [`FramePacket`] and the `render` system (DESIGN §3 step 12): everything the host (the
 //! offscreen renderer or the window) needs to draw the frame, as plain data — the camera, the
-//! visible instances and pieces, the selection, the hover, the display style and the overlay
-//! lines. [`FramePacket::frame_input`] lends it to the renderer as a [`FrameInput`].
+//! visible instances and pieces, the selection, the hover, the display style, the overlay
+//! lines and the elevator cars' heights. [`FramePacket::frame_input`] lends it to the renderer as a [`FrameInput`].
 //!
 //! Only existing objects reach the packet (unknown indices are dropped, so the renderer never
 //! refuses a frame). The hover box is shown only while shift or alt is held.
@@ -15,6 +15,7 @@ use walkedit_engine::render::{
 use walkedit_engine::visibility::{VisibilityStats, VisibleSet};
 
 use super::avatar::{Avatar, Viewport};
+use super::gravity::Elevators;
 use super::input_frame::InputFrame;
 use super::options::ViewOptions;
 use super::selection::{Hover, Selection};
@@ -42,6 +43,8 @@ pub struct FramePacket {
     pub selection_display: SelectionDisplay,
     /// The overlay lines: hover and selection boxes, octahedron, hint lines, portal debug.
     pub overlays: OverlayLines,
+    /// The floor height of each elevator car (`WorldDb::platforms`, in order).
+    pub platform_heights: Vec<f32>,
 }
 
 impl FramePacket {
@@ -59,6 +62,7 @@ impl FramePacket {
             focal: None,
             selection_display: SelectionDisplay::Solid,
             overlays: OverlayLines::new(),
+            platform_heights: Vec::new(),
         }
     }
 
@@ -72,7 +76,7 @@ impl FramePacket {
             hovered: self.hovered,
             focal: self.focal,
             selection_display: self.selection_display,
-            platform_heights: None,
+            platform_heights: self.filled.then_some(self.platform_heights.as_slice()),
             overlays: Some(&self.overlays),
         }
     }
@@ -110,6 +114,16 @@ pub fn fill_packet(world: &World, packet: &mut FramePacket) {
     packet.hovered = shown_hover.and_then(|h| existing(h, count));
     packet.focal = selection.focal.and_then(|f| existing(f, count));
     packet.selection_display = view.selection_display;
+    let heights = world.resource::<Elevators>().heights();
+    packet.platform_heights = if heights.len() == db.platforms.len() {
+        heights
+    } else {
+        let lowest = |p: &walkedit_engine::building::Platform| p.stops.first().copied();
+        db.platforms
+            .iter()
+            .map(|p| lowest(p).unwrap_or(0.0))
+            .collect()
+    };
     let selected: Vec<usize> = packet.selected.iter().map(|&i| i as usize).collect();
     let mut options = OverlayOptions::new(camera.eye, camera.fov_y_deg, viewport.height);
     options.hint_lines = view.hint_lines;

@@ -1,10 +1,10 @@
 //! The editor's frame schedule (DESIGN §3): the systems in their fixed order, each declaring
 //! what it reads and writes.
 //!
-//! Built now: 1 `input`, 2 `camera`, 4 `pick`, 5 `drag` (then `knapsack`), 6 `relocate`,
+//! Built now: 1 `input`, 2 `camera`, 3 `avatar_gravity`, 4 `pick`, 5 `drag` (then `knapsack`), 6 `relocate`,
 //! 7 `associate`, 9 `group`, 10 `sync_spatial`, 11 `visibility`, 12 `render`. The slots of the
-//! systems still to come stay where DESIGN §3 puts them: `avatar_gravity` after `camera`;
-//! `collide` between `associate` and `group`.
+//! system still to come stays where DESIGN §3 puts it: `collide` between `associate` and
+//! `group`.
 
 use walkedit_ecs::{Schedule, System};
 use walkedit_engine::database::WorldDb;
@@ -18,6 +18,7 @@ use super::drag::{
     associate_system, drag_system, relocate_system, sync_spatial_system, Drag, Notice,
 };
 use super::edit_log::EditLog;
+use super::gravity::{avatar_gravity_system, Elevators, Gravity};
 use super::group::{group_system, GroupJob};
 use super::input_frame::{input_system, InputFrame};
 use super::knapsack::{knapsack_system, Knapsack};
@@ -45,7 +46,18 @@ pub fn frame_schedule() -> Schedule {
             System::new("camera", camera_system)
                 .reads_resource::<InputFrame>()
                 .reads_resource::<WorldDb>()
+                .reads_resource::<Gravity>()
+                .reads_resource::<Settings>()
                 .writes_resource::<Avatar>(),
+        )
+        .with(
+            System::new("avatar_gravity", avatar_gravity_system)
+                .reads_resource::<InputFrame>()
+                .reads_resource::<Settings>()
+                .writes_resource::<WorldDb>()
+                .writes_resource::<Avatar>()
+                .writes_resource::<Gravity>()
+                .writes_resource::<Elevators>(),
         )
         .with(
             System::new("pick", pick_system)
@@ -152,6 +164,7 @@ pub fn frame_schedule() -> Schedule {
                 .reads_resource::<Hover>()
                 .reads_resource::<ViewOptions>()
                 .reads_resource::<InputFrame>()
+                .reads_resource::<Elevators>()
                 .writes_resource::<FramePacket>(),
         )
 }

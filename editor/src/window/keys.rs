@@ -157,6 +157,7 @@ pub fn shortcut(key: &str, mods: Mods) -> Option<&'static str> {
         "Escape" => "selection.clear",
         "H" => "view.hint_lines",
         "M" => "view.minimap",
+        "E" => "elevator.ride",
         _ => return None,
     })
 }
@@ -198,6 +199,7 @@ mod tests {
         assert_eq!(shortcut("Z", ctrl_shift), Some("redo"));
         assert_eq!(shortcut("Y", ctrl), Some("redo"));
         assert_eq!(shortcut("Delete", Mods::NONE), Some("delete"));
+        assert_eq!(shortcut("E", Mods::NONE), Some("elevator.ride"));
         assert_eq!(shortcut("S", ctrl), Some("save"));
         assert_eq!(shortcut("S", Mods::NONE), None, "S alone walks back");
         assert_eq!(shortcut("Delete", ctrl), None);

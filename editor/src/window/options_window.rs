@@ -54,7 +54,47 @@ const OPTION_HELP: &[(&str, &str)] = &[
         "grouping_steps",
         "how many objects the grouping search asks per frame",
     ),
+    (
+        "eye_height",
+        "the walking eye's height over the floor in metres (initial: as found at the start)",
+    ),
+    (
+        "rise",
+        "the percentage of a too-low eye height made up each frame (thesis 4.1: 75)",
+    ),
+    (
+        "fall_acceleration",
+        "how fast a fall speeds up, metres per second squared",
+    ),
+    (
+        "landing_damping",
+        "the speed in m/s a landing takes off the bounce (small falls do not bounce)",
+    ),
+    (
+        "small_step",
+        "a drop smaller than this percentage of the eye height is a gentle step down",
+    ),
+    (
+        "toe_hold",
+        "how far ahead, in percent of the eye height, a second ray bridges cracks",
+    ),
+    ("walk_collision", "walking stops at walls and furniture"),
+    (
+        "capsule_radius",
+        "how close in metres the walking body comes to walls and furniture",
+    ),
+    (
+        "step_over",
+        "what is lower than this many metres is walked onto, not into",
+    ),
+    (
+        "elevator_speed",
+        "how fast elevator cars move, metres per second",
+    ),
 ];
+
+/// The height of the scrolled list of options, points.
+const OPTIONS_HEIGHT: f32 = 200.0;
 
 /// The command setting option `name` to `value`.
 #[must_use]
@@ -77,23 +117,30 @@ pub fn toggle_is_on(view: &ViewOptions, command: &str) -> bool {
 /// Draws the options' rows into `ui`; returns the commands clicked.
 pub fn draw(ui: &mut egui::Ui, settings: &Settings, view: &ViewOptions) -> Vec<String> {
     let mut clicked = Vec::new();
-    egui::Grid::new("options").striped(true).show(ui, |ui| {
-        for option in OPTIONS {
-            let current = settings.get(option.name).unwrap_or(option.values[0]);
-            let help = OPTION_HELP.iter().find(|(n, _)| *n == option.name);
-            ui.label(option.name)
-                .on_hover_text(help.map_or("", |(_, h)| *h));
-            ui.horizontal(|ui| {
-                for value in option.values {
-                    let chosen = *value == current;
-                    if ui.radio(chosen, *value).clicked() && !chosen {
-                        clicked.push(option_command(option.name, value));
-                    }
+    // The list scrolls: with the gravity options it is taller than the room above the
+    // dialogs that open below it.
+    egui::ScrollArea::vertical()
+        .id_salt("options_list")
+        .max_height(OPTIONS_HEIGHT)
+        .show(ui, |ui| {
+            egui::Grid::new("options").striped(true).show(ui, |ui| {
+                for option in OPTIONS {
+                    let current = settings.get(option.name).unwrap_or(option.values[0]);
+                    let help = OPTION_HELP.iter().find(|(n, _)| *n == option.name);
+                    ui.label(option.name)
+                        .on_hover_text(help.map_or("", |(_, h)| *h));
+                    ui.horizontal(|ui| {
+                        for value in option.values {
+                            let chosen = *value == current;
+                            if ui.radio(chosen, *value).clicked() && !chosen {
+                                clicked.push(option_command(option.name, value));
+                            }
+                        }
+                    });
+                    ui.end_row();
                 }
             });
-            ui.end_row();
-        }
-    });
+        });
     ui.separator();
     ui.heading("View");
     ui.horizontal(|ui| {
