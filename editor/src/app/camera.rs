@@ -7,7 +7,7 @@
 //! In walk mode the avatar is a [`Capsule`] (radius [`WALK_RADIUS`], from [`STEP_OVER`] above
 //! the feet — the set eye height below the eye — up to the eye) that does not pass through
 //! structure or objects: [`capsule_motion`] probes the way ahead with horizontal rays at the
-//! capsule's bottom, middle and top, each from its axis and from either side of it, stops
+//! capsule's heights from the bottom to the top ([`PROBE_SPACING`] apart), each from its axis and from either side of it, stops
 //! [`WALK_RADIUS`] short of the nearest surface met and slides along it by dropping the part of
 //! the motion that goes into the surface. What is lower than [`STEP_OVER`] (a stair, a
 //! threshold, a rug) is walked onto, and gravity lifts the eye. The probes are rays, as the
@@ -40,6 +40,10 @@ pub const DEFAULT_EYE_HEIGHT: f32 = 1.6;
 
 /// Slides tried per step: the first contact and up to two more surfaces (a corner).
 const SLIDES: usize = 3;
+
+/// The largest vertical gap between the capsule's probes, metres (a desk top between two
+/// probes would otherwise slip through).
+pub const PROBE_SPACING: f32 = 0.25;
 
 /// The part of the radius the side probes stand off the capsule's axis.
 const SIDE_PROBE: f32 = 0.7;
@@ -80,22 +84,91 @@ impl Capsule {
         })
     }
 
-    /// How far below the eye its probes are cast: the top, the middle and the bottom.
+    /// How far below the eye its probes are cast: from the top (0) down to the bottom,
+    /// [`PROBE_SPACING`] apart or closer.
     #[must_use]
-    pub fn probe_depths(&self) -> [f32; 3] {
+    pub fn probe_depths(&self) -> Vec<f32> {
         let span = (self.eye_height - self.step_over).max(0.0);
-        [0.0, span * 0.5, span]
+        let gaps = (span / PROBE_SPACING).ceil().clamp(1.0, 64.0) as usize;
+        (0..=gaps).map(|i| span * i as f32 / gaps as f32).collect()
     }
 }
 
 /// Where the walking capsule with its eye at `eye` ends up moving by `motion` (see the module
 /// docs): the whole way when no probe meets anything within the radius past the end of it,
-/// else stopped that far short of the nearest surface met and slid along it.
+/// else stopped that far short of the nearest surface met and slid along it; then, if the
+/// place reached has something under the eye's ring higher than the capsule's bottom (a desk
+/// top the side probes passed over or under), the move is cut to its x or y part that is
+/// free, or not made.
 #[must_use]
 pub fn capsule_motion(db: &WorldDb, eye: Vec3, motion: Vec3, capsule: &Capsule) -> Vec3 {
     if !eye.is_finite() || !motion.is_finite() {
         return eye;
     }
+    let reached = swept(db, eye, motion, capsule);
+    let feet = feet_of(db, eye, capsule);
+    if occupied(db, eye, feet, capsule) {
+        // Already overlapping something (placed so): let it walk out.
+        return reached;
+    }
+    let step = reached - eye;
+    for candidate in [
+        reached,
+        eye + Vec3::new(step.x, 0.0, 0.0),
+        eye + Vec3::new(0.0, step.y, 0.0),
+    ] {
+        if !occupied(db, candidate, feet, capsule) {
+            return candidate;
+        }
+    }
+    eye
+}
+
+/// Points on the ring the capsule's downward probes are cast from, as parts of its radius.
+const RING: [(f32, f32); 9] = [
+    (0.0, 0.0),
+    (0.9, 0.0),
+    (0.636, 0.636),
+    (0.0, 0.9),
+    (-0.636, 0.636),
+    (-0.9, 0.0),
+    (-0.636, -0.636),
+    (0.0, -0.9),
+    (0.636, -0.636),
+];
+
+/// The height of the capsule's feet for an eye at `eye`: the set eye height below it, or the
+/// floor straight down if that is higher (the eye still rising onto a stair).
+fn feet_of(db: &WorldDb, eye: Vec3, capsule: &Capsule) -> f32 {
+    let set = eye.z - capsule.eye_height;
+    let down = Ray::new(eye, Vec3::NEG_Z);
+    match db
+        .spatial
+        .first_hit(&down, capsule.eye_height, &exclude_none)
+    {
+        Some(hit) => set.max(eye.z - hit.t),
+        None => set,
+    }
+}
+
+/// Whether something under the capsule's ring at `eye` stands higher than its bottom
+/// (`step_over` above `feet`).
+fn occupied(db: &WorldDb, eye: Vec3, feet: f32, capsule: &Capsule) -> bool {
+    let reach = eye.z - (feet + capsule.step_over);
+    if !(reach > 0.0) {
+        return false;
+    }
+    let radius = capsule.radius.max(0.0);
+    RING.iter().any(|&(x, y)| {
+        let origin = eye + Vec3::new(x, y, 0.0) * radius;
+        db.spatial
+            .first_hit(&Ray::new(origin, Vec3::NEG_Z), reach, &exclude_none)
+            .is_some()
+    })
+}
+
+/// The horizontal sweep of [`capsule_motion`]: stopped and slid at what its side probes meet.
+fn swept(db: &WorldDb, eye: Vec3, motion: Vec3, capsule: &Capsule) -> Vec3 {
     let radius = if capsule.radius.is_finite() {
         capsule.radius.max(0.0)
     } else {
@@ -113,7 +186,7 @@ pub fn capsule_motion(db: &WorldDb, eye: Vec3, motion: Vec3, capsule: &Capsule) 
         let side =
             Vec3::new(-direction.y, direction.x, 0.0).normalize_or_zero() * radius * SIDE_PROBE;
         let mut nearest: Option<(f32, Vec3)> = None;
-        for depth in depths {
+        for &depth in &depths {
             for offset in [Vec3::ZERO, side, -side] {
                 let origin = eye - Vec3::Z * depth + offset;
                 let ray = Ray::new(origin, direction);

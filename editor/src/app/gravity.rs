@@ -151,14 +151,28 @@ pub fn toe_hold_below(db: &WorldDb, eye: Vec3, ahead: Vec3) -> Option<f32> {
     floor_below(db, eye + ahead).map(|(t, _)| t)
 }
 
-/// The car a resting avatar at `eye` stands on, if any.
+/// The car a resting avatar at `eye` stands on, if any (the cars where `elevators` has them): the one the ray straight down meets
+/// first, or one whose floor is level with the floor met (within [`LEVEL`]) and whose shaft
+/// the eye is over (a car at the lowest stop lies flush on the slab).
 #[must_use]
-pub fn car_under(db: &WorldDb, eye: Vec3) -> Option<usize> {
-    match floor_below(db, eye)? {
-        (_, ProbeTarget::Platform(i)) => Some(i),
-        _ => None,
+pub fn car_under(db: &WorldDb, elevators: &Elevators, eye: Vec3) -> Option<usize> {
+    let (t, target) = floor_below(db, eye)?;
+    if let ProbeTarget::Platform(i) = target {
+        return Some(i);
     }
+    let floor = eye.z - t;
+    db.platforms.iter().enumerate().find_map(|(i, p)| {
+        let height = elevators.cars.get(i)?.height;
+        let over = eye.x >= p.rect.min.x
+            && eye.x <= p.rect.max.x
+            && eye.y >= p.rect.min.y
+            && eye.y <= p.rect.max.y;
+        (over && (height - floor).abs() <= LEVEL).then_some(i)
+    })
 }
+
+/// How close a car's floor and the floor met must be to count as standing on the car, metres.
+pub const LEVEL: f32 = 0.01;
 
 /// The car nearest `eye` on the plan (ties: the first).
 fn nearest_car(db: &WorldDb, eye: Vec3) -> Option<usize> {
@@ -188,7 +202,7 @@ pub fn check_elevator_command(command: &str) -> Option<Result<(), String>> {
 fn elevator_commands(db: &WorldDb, elevators: &mut Elevators, commands: &[String], eye: Vec3) {
     for command in commands {
         if command == "elevator.ride" {
-            if let Some(i) = car_under(db, eye) {
+            if let Some(i) = car_under(db, elevators, eye) {
                 if let (Some(car), Some(p)) = (elevators.cars.get_mut(i), db.platforms.get(i)) {
                     let next = car.next_stop(&p.stops);
                     car.call(&p.stops, next);
@@ -198,7 +212,7 @@ fn elevator_commands(db: &WorldDb, elevators: &mut Elevators, commands: &[String
             let Ok(stop) = arg.parse::<usize>() else {
                 continue;
             };
-            let Some(i) = car_under(db, eye).or_else(|| nearest_car(db, eye)) else {
+            let Some(i) = car_under(db, elevators, eye).or_else(|| nearest_car(db, eye)) else {
                 continue;
             };
             if let (Some(car), Some(p)) = (elevators.cars.get_mut(i), db.platforms.get(i)) {
@@ -254,7 +268,7 @@ pub fn avatar_gravity_system(world: &mut World) {
     elevator_commands(db, &mut elevators, &commands, pose.eye);
     let walking = pose.mode == CameraMode::Walk && pose.eye.is_finite();
     let standing_on = if walking && !gravity.state.airborne() {
-        car_under(db, pose.eye)
+        car_under(db, &elevators, pose.eye)
     } else {
         None
     };

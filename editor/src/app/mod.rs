@@ -56,7 +56,7 @@ use walkedit_systems::association::{Behaviors, Plugin, Registry, RegistryError};
 pub use avatar::{camera_of, clamped, Avatar, Viewport, MAX_PITCH_DEG};
 pub use camera::{
     apply_move, camera_system, capsule_motion, walk_motion, walk_step, Capsule, DEFAULT_EYE_HEIGHT,
-    STEP_OVER, WALK_RADIUS,
+    PROBE_SPACING, STEP_OVER, WALK_RADIUS,
 };
 pub use copies::{append_copy, name_taken, CopyNames};
 pub use drag::{
