@@ -191,7 +191,26 @@ fn walking_through_the_door_passes_and_a_corner_holds() {
     walk_east(&mut app, 64); // forward: south
     let eye = app.pose().eye;
     assert!(eye.y < -0.5, "out through the door: {eye}");
-    // Into the north-west corner at 45° over the desk, fast: held inside by both walls.
+    // Into the south-west corner at 45° (the one corner without furniture), fast: held inside
+    // by both walls.
+    let mut app = App::new(
+        room(),
+        VIEWPORT,
+        pose(Vec3::new(1.0, 1.0, 1.6), -135.0, 0.0, CameraMode::Walk),
+    );
+    for _ in 0..128 {
+        app.step(&[Event::Walk {
+            forward: 6.0,
+            strafe: 0.0,
+            turn_deg: 0.0,
+            pitch_deg: 0.0,
+        }]);
+    }
+    let eye = app.pose().eye;
+    assert!(eye.x > 0.1 && eye.y > 0.1, "inside the corner: {eye}");
+    assert!(eye.x < 0.6 && eye.y < 0.6, "walked into it: {eye}");
+    // Towards the north-west corner over the desk: the walking capsule stops at the desk (its
+    // south edge at y 3.88) and slides west along it, no longer passing over it.
     let mut app = App::new(
         room(),
         VIEWPORT,
@@ -206,6 +225,10 @@ fn walking_through_the_door_passes_and_a_corner_holds() {
         }]);
     }
     let eye = app.pose().eye;
-    assert!(eye.x > 0.1 && eye.y < 4.7, "inside the corner: {eye}");
-    assert!(eye.x < 0.6 && eye.y > 4.2, "walked into it: {eye}");
+    assert!(eye.y < 3.88 - WALK_RADIUS + 0.02, "held by the desk: {eye}");
+    assert!(
+        eye.x < 0.6 && eye.x > 0.1,
+        "slid along it to the wall: {eye}"
+    );
+    assert_eq!(eye.z, 1.6, "the eye stays at its height");
 }

@@ -36,12 +36,8 @@ fn walking_session(eye: Vec3, yaw_deg: f32, frames: &[String]) -> String {
     )
 }
 
-/// `n` frames walking forward at `speed` m/s (one frame entry with its repeat).
-fn walk(speed: f32, n: u32) -> String {
-    format!("{{ \"repeat\": {n}, \"events\": [{{ \"walk\": {{ \"forward\": {speed} }} }}] }}")
-}
-
-/// One frame walking, then `n - 1` standing still, so `repeat` cannot be used: frames of walking.
+/// `n` frames walking forward at `speed` m/s, one entry each (a `repeat` would walk only its
+/// first frame).
 fn walking(speed: f32, n: u32) -> Vec<String> {
     (0..n)
         .map(|_| format!("{{ \"events\": [{{ \"walk\": {{ \"forward\": {speed} }} }}] }}"))

@@ -155,7 +155,7 @@ fn feet_of(db: &WorldDb, eye: Vec3, capsule: &Capsule) -> f32 {
 /// (`step_over` above `feet`).
 fn occupied(db: &WorldDb, eye: Vec3, feet: f32, capsule: &Capsule) -> bool {
     let reach = eye.z - (feet + capsule.step_over);
-    if !(reach > 0.0) {
+    if reach.is_nan() || reach <= 0.0 {
         return false;
     }
     let radius = capsule.radius.max(0.0);

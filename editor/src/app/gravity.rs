@@ -141,7 +141,7 @@ pub fn floor_below(db: &WorldDb, eye: Vec3) -> Option<(f32, ProbeTarget)> {
 #[must_use]
 pub fn toe_hold_below(db: &WorldDb, eye: Vec3, ahead: Vec3) -> Option<f32> {
     let length = ahead.length();
-    if !(length > 1e-6) || !eye.is_finite() {
+    if length.is_nan() || length <= 1e-6 || !eye.is_finite() {
         return None;
     }
     let way = Ray::new(eye, ahead / length);
