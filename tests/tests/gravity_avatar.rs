@@ -326,3 +326,32 @@ fn walking_into_a_wall_stops_at_the_wall_and_into_a_desk_at_the_desk() {
         eyes.last().unwrap()
     );
 }
+
+#[test]
+fn walking_after_flying_falls_back_to_the_floor_and_flying_ignores_gravity() {
+    // Flying 2.7 m over the ground floor in the middle of the room, then walking: the eye falls
+    // (1.1 m, more than half the eye height) to the default eye height over the floor.
+    let flying = walking_session(Vec3::new(3.0, 2.5, 2.7), 0.0, &[still(32)])
+        .replace("\"mode\": \"walk\"", "\"mode\": \"fly\"");
+    let (_, eyes) = replay_curve(storeys(), &flying);
+    assert!(
+        heights(&eyes).iter().all(|&h| h == 2.7),
+        "flying keeps its height"
+    );
+    let frames = [command("view.walk"), still(200)];
+    let json = walking_session(Vec3::new(3.0, 2.5, 2.7), 0.0, &frames)
+        .replace("\"mode\": \"walk\"", "\"mode\": \"fly\"");
+    let (_, eyes) = replay_curve(storeys(), &json);
+    let z = heights(&eyes);
+    assert!(z[..16].windows(2).all(|w| w[1] < w[0]), "falls: {z:?}");
+    let d: Vec<f32> = (1..8).map(|i| z[i - 1] - z[i]).collect();
+    assert!(
+        d.windows(2).all(|w| w[1] > w[0]),
+        "faster and faster: {d:?}"
+    );
+    assert!(
+        z[150..].iter().all(|&h| (h - EYE).abs() < 1e-3),
+        "at the default height over the floor: {:?}",
+        &z[140..]
+    );
+}

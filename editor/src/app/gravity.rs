@@ -8,7 +8,8 @@
 //! - [`Gravity`]: the avatar's [`GravityState`] (set eye height, vertical velocity) and what
 //!   the last step did. A `camera` event forgets the set height (it is measured again on the
 //!   next walking frame, as the thesis's "first call"); a change of mode keeps it, so flying
-//!   up and walking again falls back to the floor.
+//!   up and walking again falls back to the floor (to the default 1.6 m over it when no
+//!   height was known yet).
 //! - [`Elevators`]: one [`ElevatorCar`] per `WorldDb::platforms` entry (height, target stop,
 //!   speed). `elevator.call=<stop>` sends the car the avatar stands on (else the nearest one)
 //!   to that stop; `elevator.ride` (key `E`) sends the car the avatar stands on to its next
@@ -30,6 +31,7 @@ use walkedit_engine::spatial::exclude_none;
 use walkedit_systems::avatar::{gravity_step, ElevatorCar, GravityParams, GravityState, Phase};
 
 use super::avatar::Avatar;
+use super::camera::DEFAULT_EYE_HEIGHT;
 use super::input_frame::{InputFrame, Move};
 use super::options::Settings;
 use super::FRAME_SECONDS;
@@ -252,6 +254,7 @@ fn move_cars(db: &mut WorldDb, elevators: &mut Elevators, speed: f32) -> Vec<f32
 pub fn avatar_gravity_system(world: &mut World) {
     let frame = world.resource::<InputFrame>();
     let reset = frame.moves.iter().any(|m| matches!(m, Move::Set(_)));
+    let mode_changed = frame.moves.iter().any(|m| matches!(m, Move::Mode(_)));
     let commands = frame.commands.clone();
     let settings = world.resource::<Settings>();
     let params = gravity_params(settings);
@@ -262,6 +265,10 @@ pub fn avatar_gravity_system(world: &mut World) {
     let mut gravity = *world.resource::<Gravity>();
     if reset {
         gravity.state.reset();
+    }
+    if mode_changed && gravity.state.eye_height.is_none() {
+        // Walking after flying with no height known yet: the default, not the flight's.
+        gravity.state.eye_height = Some(DEFAULT_EYE_HEIGHT);
     }
     let mut elevators = std::mem::take(world.resource_mut::<Elevators>());
     let db = world.resource_mut::<WorldDb>();
@@ -302,4 +309,47 @@ pub fn avatar_gravity_system(world: &mut World) {
     world.resource_mut::<Avatar>().pose = pose;
     *world.resource_mut::<Gravity>() = gravity;
     *world.resource_mut::<Elevators>() = elevators;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::app::camera::Capsule;
+
+    #[test]
+    fn the_options_give_the_parameters() {
+        let mut settings = Settings::default();
+        assert_eq!(gravity_params(&settings), GravityParams::default());
+        for setting in [
+            "eye_height=1.7",
+            "rise=50",
+            "fall_acceleration=4.9",
+            "landing_damping=0",
+            "small_step=25",
+            "toe_hold=0",
+        ] {
+            assert!(settings.set(setting), "{setting}");
+        }
+        let p = gravity_params(&settings);
+        assert_eq!(p.eye_height, Some(1.7));
+        assert_eq!(p.rise_fraction, 0.5);
+        assert_eq!(p.fall_acceleration, 4.9);
+        assert_eq!(p.landing_damping, 0.0);
+        assert_eq!(p.small_step_fraction, 0.25);
+        assert_eq!(p.toe_hold_fraction, 0.0);
+        let body = Capsule::from_settings(&settings, Some(1.7)).expect("collision on");
+        assert_eq!(body.radius, 0.25);
+        assert!(settings.set("walk_collision=off"));
+        assert_eq!(Capsule::from_settings(&settings, Some(1.7)), None);
+    }
+
+    #[test]
+    fn elevator_commands_are_checked() {
+        assert_eq!(check_elevator_command("elevator.call=1"), Some(Ok(())));
+        assert!(matches!(
+            check_elevator_command("elevator.call=-1"),
+            Some(Err(_))
+        ));
+        assert_eq!(check_elevator_command("elevator.ride"), None);
+    }
 }
