@@ -288,7 +288,7 @@ pub fn avatar_gravity_system(world: &mut World) {
             .state
             .eye_height
             .or(params.eye_height)
-            .unwrap_or(1.6);
+            .unwrap_or(DEFAULT_EYE_HEIGHT);
         let yaw = pose.yaw_deg.to_radians();
         let ahead = Vec3::new(yaw.cos(), yaw.sin(), 0.0) * (height * params.toe_hold_fraction);
         let eye_distance = floor_below(db, pose.eye).map(|(t, _)| t);
