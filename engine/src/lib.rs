@@ -11,6 +11,7 @@ pub mod database;
 pub mod generate;
 pub mod geom;
 pub mod mesh;
+pub mod physics;
 pub mod progress;
 pub mod scene;
 pub mod spatial;

@@ -1,0 +1,1 @@
+//! Times of impact between moving convex pieces.

@@ -1,0 +1,10 @@
+//! The physical database: convex pieces and mass properties of every class (thesis §4.2).
+//!
+//! The pseudo-static simulation of the thesis needs, for every object class, a shape that
+//! collision detection can work on quickly — a union of convex pieces — and the mass
+//! properties that the simulation's forces act through. Both are built once at load, in the
+//! class's local coordinates, and carried by [`crate::database::Class`].
+
+pub mod advance;
+pub mod convex;
+pub mod gjk;
