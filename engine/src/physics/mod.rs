@@ -8,3 +8,4 @@
 pub mod advance;
 pub mod convex;
 pub mod gjk;
+pub mod hull;
