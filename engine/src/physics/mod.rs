@@ -9,3 +9,4 @@ pub mod advance;
 pub mod convex;
 pub mod gjk;
 pub mod hull;
+pub mod mass;
