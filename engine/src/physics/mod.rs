@@ -7,6 +7,7 @@
 
 pub mod advance;
 pub mod convex;
+pub mod decompose;
 pub mod gjk;
 pub mod hull;
 pub mod mass;
