@@ -7,6 +7,7 @@ use crate::asset::{self, primitive::PRIMITIVE_COLOR};
 use crate::database::LoadError;
 use crate::geom::Aabb;
 use crate::mesh::MeshData;
+use crate::physics::pieces::{self, Fallback, PolyObject, Shape};
 use crate::scene::{BehaviorDef, ClassDef, ClassSource, Scene, SourcePos};
 
 /// One object class.
@@ -22,6 +23,8 @@ pub struct Class {
     pub behavior: Option<BehaviorDef>,
     /// Where the class is declared.
     pub at: SourcePos,
+    /// Its physical data: convex pieces and mass properties (DESIGN §11, thesis §4.2).
+    pub physics: PolyObject,
 }
 
 /// Supplies meshes that are already in memory (a generated building), by OBJ path.
@@ -41,18 +44,51 @@ pub fn build_classes(
     let total = scene.ast.classes.len();
     let mut classes = Vec::with_capacity(total);
     for (i, def) in scene.ast.classes.iter().enumerate() {
-        let mesh = class_mesh(scene, def, meshes, &mut warnings)?;
+        let (mesh, from_memory) = class_mesh(scene, def, meshes, &mut warnings)?;
         let bounds = mesh.bounds();
+        let physics = class_physics(scene, def, &mesh, from_memory, &mut warnings);
         classes.push(Class {
             name: def.name.clone(),
             mesh,
             bounds,
             behavior: behaviors.get(def.name.as_str()).map(|b| (*b).clone()),
             at: def.at,
+            physics,
         });
         on_class(i + 1, total);
     }
     Ok((classes, warnings))
+}
+
+/// The class's polyobject; a fallback to its bounding box is warned about, naming the file.
+fn class_physics(
+    scene: &Scene,
+    def: &ClassDef,
+    mesh: &MeshData,
+    from_memory: bool,
+    warnings: &mut Vec<String>,
+) -> PolyObject {
+    let shape = match def.source {
+        ClassSource::Mesh { .. } => Shape::Mesh,
+        ClassSource::Box { .. } => Shape::Box,
+        ClassSource::Cylinder { .. } | ClassSource::Wedge { .. } => Shape::Convex,
+    };
+    let (physics, fallback) = pieces::build(mesh, shape);
+    // Generated meshes (given in memory) have open parts by design (cups, shades, canvases);
+    // a modeller's OBJ file is warned about.
+    let quiet = from_memory && fallback == Some(Fallback::Open);
+    if let (Some(why), false) = (fallback, quiet) {
+        let file = match &def.source {
+            ClassSource::Mesh { path, .. } => format!(" `{}`", path.display()),
+            _ => String::new(),
+        };
+        warnings.push(format!(
+            "{}: class `{}`: mesh{file}: {why}",
+            scene.located(def.at),
+            def.name
+        ));
+    }
+    physics
 }
 
 fn class_mesh(
@@ -60,30 +96,33 @@ fn class_mesh(
     def: &ClassDef,
     meshes: Option<MeshOverride<'_>>,
     warnings: &mut Vec<String>,
-) -> Result<MeshData, LoadError> {
+) -> Result<(MeshData, bool), LoadError> {
     let located = |message: String| LoadError {
         location: scene.located(def.at).to_string(),
         message,
     };
-    Ok(match &def.source {
-        ClassSource::Mesh { path, up, scale } => {
-            if let Some(mesh) = meshes.and_then(|m| m(path)) {
-                return Ok(mesh);
+    Ok((
+        match &def.source {
+            ClassSource::Mesh { path, up, scale } => {
+                if let Some(mesh) = meshes.and_then(|m| m(path)) {
+                    return Ok((mesh, true));
+                }
+                let loaded = asset::load_obj(path, *up, *scale)
+                    .map_err(|e| located(format!("class `{}`: {e}", def.name)))?;
+                warnings.extend(
+                    loaded
+                        .warnings
+                        .into_iter()
+                        .map(|w| format!("{}: {w}", scene.located(def.at))),
+                );
+                loaded.mesh
             }
-            let loaded = asset::load_obj(path, *up, *scale)
-                .map_err(|e| located(format!("class `{}`: {e}", def.name)))?;
-            warnings.extend(
-                loaded
-                    .warnings
-                    .into_iter()
-                    .map(|w| format!("{}: {w}", scene.located(def.at))),
-            );
-            loaded.mesh
-        }
-        ClassSource::Box { w, d, h } => asset::box_mesh(*w, *d, *h, PRIMITIVE_COLOR),
-        ClassSource::Cylinder { r, h, sides } => {
-            asset::cylinder_mesh(*r, *h, *sides, PRIMITIVE_COLOR)
-        }
-        ClassSource::Wedge { w, d, h } => asset::wedge_mesh(*w, *d, *h, PRIMITIVE_COLOR),
-    })
+            ClassSource::Box { w, d, h } => asset::box_mesh(*w, *d, *h, PRIMITIVE_COLOR),
+            ClassSource::Cylinder { r, h, sides } => {
+                asset::cylinder_mesh(*r, *h, *sides, PRIMITIVE_COLOR)
+            }
+            ClassSource::Wedge { w, d, h } => asset::wedge_mesh(*w, *d, *h, PRIMITIVE_COLOR),
+        },
+        false,
+    ))
 }

@@ -4,53 +4,87 @@
 //! decomposition routine ("due to the lack of a good convex decomposition routine, we have not
 //! been able to test…"). This one is deliberately simple and bounded:
 //!
+//! - **Input.** The class as *atoms*: closed triangle sets (its parts — connected
+//!   components, objects or groups — each closed, or closed up by the caller).
 //! - **Measure.** The *hull excess* of a decomposition is `(Σ vol(hull_i) − V) / V`, where `V`
-//!   is the closed mesh's volume ([`super::mass`]) and `hull_i` the convex hull of the surface
-//!   triangles in piece `i`. For a convex class it is 0; each piece's hull holds its part of
-//!   the solid, so the excess measures the empty space the pieces wrongly fill (overlaps, not
-//!   present here since cells are disjoint, would count too).
+//!   is the atoms' total volume ([`super::mass`]) and `hull_i` the convex hull of piece `i`.
+//!   It is 0 for a convex class and grows with the empty space the pieces wrongly fill.
 //! - **Splitting.** While the excess exceeds [`EXCESS_BOUND`] and there are fewer than
-//!   [`MAX_PIECES`] pieces, the piece with the largest hull is split by the best of the planes
-//!   at [`CANDIDATES`] of its bounds on each axis: its triangles are clipped by the plane and
-//!   each side is hulled, and the plane minimising the two hulls' volume wins. A piece whose
-//!   best split saves less than [`MIN_GAIN`] of its hull volume, or whose every split leaves a
-//!   flat side, is final.
+//!   [`MAX_PIECES`] pieces, the piece with the largest hull is split by the best of a few
+//!   axis-aligned planes per axis ([`CANDIDATES`] at most): a piece of several atoms is
+//!   partitioned by atom centre, at planes between the atoms' sorted centres; a piece of one
+//!   atom has its triangles clipped by planes at its vertices' distinct coordinates (the inner
+//!   faces of hollow furniture). The plane minimising the two hulls' total volume wins; a
+//!   piece whose best split saves less than [`MIN_GAIN`] of its hull volume (a convex one), or
+//!   whose every split leaves a flat side, is final.
 //!
-//! Clipping (rather than sorting whole triangles to one side) keeps the pieces disjoint and
-//! every surface point in exactly one piece, so every mesh vertex is inside the union.
+//! Clipping keeps the pieces of one atom disjoint and every surface point in one piece, so
+//! every mesh vertex is inside the union of the pieces.
 
 use glam::Vec3;
 
 use super::convex::ConvexPiece;
 use super::hull::{convex_hull, HullError};
 use super::mass::piece_mass;
+use crate::geom::Aabb;
 
 /// The largest number of pieces a class is split into.
 pub const MAX_PIECES: usize = 16;
 /// Splitting stops once the hull excess is at most this.
 pub const EXCESS_BOUND: f32 = 0.15;
-/// The candidate split planes, as fractions of a piece's extent on each axis.
-pub const CANDIDATES: [f32; 3] = [0.25, 0.5, 0.75];
+/// The most candidate split planes tried per axis.
+pub const CANDIDATES: usize = 7;
+/// Of a many-atom piece's candidate planes per axis, how many (the best by bounding boxes)
+/// are hulled.
+pub const HULLED_PER_AXIS: usize = 2;
 /// A split must shrink its piece's hull volume by at least this fraction.
-pub const MIN_GAIN: f32 = 0.05;
+pub const MIN_GAIN: f32 = 1e-3;
 
 /// A triangle by its corners.
 pub type Triangle = [Vec3; 3];
 
-/// One cell of the decomposition: its triangles and their hull.
-struct Cell {
+/// A closed triangle set with its hull.
+#[derive(Clone)]
+struct Atom {
     triangles: Vec<Triangle>,
+    hull: ConvexPiece,
+    centre: Vec3,
+}
+
+impl Atom {
+    fn new(triangles: Vec<Triangle>) -> Result<Self, HullError> {
+        let hull = hull_of(&triangles)?;
+        let centre = hull.bounds().center();
+        Ok(Self {
+            triangles,
+            hull,
+            centre,
+        })
+    }
+}
+
+/// One cell of the decomposition: its atoms and their common hull.
+struct Cell {
+    atoms: Vec<Atom>,
     hull: ConvexPiece,
     volume: f32,
     done: bool,
 }
 
 impl Cell {
-    fn new(triangles: Vec<Triangle>) -> Result<Self, HullError> {
-        let hull = hull_of(&triangles)?;
+    fn new(atoms: Vec<Atom>) -> Result<Self, HullError> {
+        let hull = if atoms.len() == 1 {
+            atoms[0].hull.clone()
+        } else {
+            let points: Vec<Vec3> = atoms
+                .iter()
+                .flat_map(|a| a.hull.vertices.iter().copied())
+                .collect();
+            convex_hull(&dedup(points))?
+        };
         let volume = piece_mass(&hull).volume;
         Ok(Self {
-            triangles,
+            atoms,
             hull,
             volume,
             done: false,
@@ -58,16 +92,19 @@ impl Cell {
     }
 }
 
-/// The convex hull of the triangles' corners (duplicates removed first).
-pub fn hull_of(triangles: &[Triangle]) -> Result<ConvexPiece, HullError> {
-    let mut points: Vec<Vec3> = triangles.iter().flatten().copied().collect();
+fn dedup(mut points: Vec<Vec3>) -> Vec<Vec3> {
     points.sort_unstable_by(|a, b| {
         a.x.total_cmp(&b.x)
             .then(a.y.total_cmp(&b.y))
             .then(a.z.total_cmp(&b.z))
     });
     points.dedup();
-    convex_hull(&points)
+    points
+}
+
+/// The convex hull of the triangles' corners (duplicates removed first).
+pub fn hull_of(triangles: &[Triangle]) -> Result<ConvexPiece, HullError> {
+    convex_hull(&dedup(triangles.iter().flatten().copied().collect()))
 }
 
 /// The outcome of a decomposition.
@@ -79,15 +116,23 @@ pub struct Decomposition {
     pub excess: f32,
 }
 
-/// Decomposes a closed mesh of volume `volume` whose triangles are given in `parts` (its
-/// objects, groups or connected components; one part for a mesh given whole). Each part
-/// starts as one piece; an error if some part is flat.
+/// Decomposes a class given as closed parts of total volume `volume`: each part one piece if
+/// there are at most [`MAX_PIECES`], else all in one, then split while the hull excess is too
+/// large. An error if some part (or the whole) is flat.
 pub fn decompose(parts: Vec<Vec<Triangle>>, volume: f32) -> Result<Decomposition, HullError> {
-    let mut cells = parts
+    let atoms = parts
         .into_iter()
         .filter(|p| !p.is_empty())
-        .map(Cell::new)
+        .map(Atom::new)
         .collect::<Result<Vec<_>, _>>()?;
+    let mut cells = if atoms.len() <= MAX_PIECES {
+        atoms
+            .into_iter()
+            .map(|a| Cell::new(vec![a]))
+            .collect::<Result<Vec<_>, _>>()?
+    } else {
+        vec![Cell::new(atoms)?]
+    };
     let excess = |cells: &[Cell]| {
         let total: f32 = cells.iter().map(|c| c.volume).sum();
         (total - volume) / volume.max(f32::MIN_POSITIVE)
@@ -114,25 +159,87 @@ pub fn decompose(parts: Vec<Vec<Triangle>>, volume: f32) -> Result<Decomposition
     })
 }
 
+/// Up to [`CANDIDATES`] values spread evenly over the sorted, distinct `values`, strictly
+/// inside their range.
+fn spread(mut values: Vec<f32>) -> Vec<f32> {
+    values.sort_unstable_by(f32::total_cmp);
+    values.dedup_by(|a, b| (*a - *b).abs() <= 1e-6 * (1.0 + a.abs()));
+    if values.len() < 3 {
+        return Vec::new();
+    }
+    let inner = &values[1..values.len() - 1];
+    if inner.len() <= CANDIDATES {
+        return inner.to_vec();
+    }
+    let mut picked: Vec<f32> = (0..CANDIDATES)
+        .map(|k| inner[(k * 2 + 1) * inner.len() / (CANDIDATES * 2)])
+        .collect();
+    picked.dedup();
+    picked
+}
+
 /// The best split of a cell, if one saves at least [`MIN_GAIN`] of its hull volume.
 fn best_split(cell: &Cell) -> Option<(Cell, Cell)> {
-    let bounds = cell.hull.bounds();
     let mut best: Option<(Cell, Cell)> = None;
     let mut best_volume = cell.volume * (1.0 - MIN_GAIN);
+    let mut consider = |below: Vec<Atom>, above: Vec<Atom>| {
+        if below.is_empty() || above.is_empty() {
+            return;
+        }
+        let (Ok(b), Ok(a)) = (Cell::new(below), Cell::new(above)) else {
+            return;
+        };
+        if b.volume + a.volume < best_volume {
+            best_volume = b.volume + a.volume;
+            best = Some((b, a));
+        }
+    };
     for axis in 0..3 {
-        let (lo, hi) = (bounds.min[axis], bounds.max[axis]);
-        for t in CANDIDATES {
-            let at = lo + (hi - lo) * t;
-            let (below, above) = clip(&cell.triangles, axis, at);
-            if below.is_empty() || above.is_empty() {
-                continue;
+        if let [atom] = &cell.atoms[..] {
+            let coords = atom.triangles.iter().flatten().map(|p| p[axis]).collect();
+            for at in spread(coords) {
+                let (below, above) = clip(&atom.triangles, axis, at);
+                let (Ok(b), Ok(a)) = (Atom::new(below), Atom::new(above)) else {
+                    continue;
+                };
+                consider(vec![b], vec![a]);
             }
-            let (Ok(b), Ok(a)) = (Cell::new(below), Cell::new(above)) else {
-                continue;
+        } else {
+            let centres: Vec<f32> = cell.atoms.iter().map(|a| a.centre[axis]).collect();
+            let mut sorted = centres.clone();
+            sorted.sort_unstable_by(f32::total_cmp);
+            sorted.dedup();
+            let planes: Vec<f32> = sorted.windows(2).map(|w| (w[0] + w[1]) * 0.5).collect();
+            let n = planes.len();
+            let picks: Vec<f32> = if n <= CANDIDATES {
+                planes
+            } else {
+                (0..CANDIDATES)
+                    .map(|k| planes[(k * 2 + 1) * n / (CANDIDATES * 2)])
+                    .collect()
             };
-            if b.volume + a.volume < best_volume {
-                best_volume = b.volume + a.volume;
-                best = Some((b, a));
+            // Hulls are dear: rank the planes by the two sides' bounding boxes' volume and
+            // hull only the best few.
+            let mut ranked: Vec<(f32, f32)> = picks
+                .into_iter()
+                .map(|at| {
+                    let side = |below: bool| {
+                        cell.atoms
+                            .iter()
+                            .filter(|a| (a.centre[axis] < at) == below)
+                            .fold(Aabb::EMPTY, |b, a| b.union(a.hull.bounds()))
+                    };
+                    (side(true).volume() + side(false).volume(), at)
+                })
+                .collect();
+            ranked.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+            for &(_, at) in ranked.iter().take(HULLED_PER_AXIS) {
+                let (below, above): (Vec<Atom>, Vec<Atom>) = cell
+                    .atoms
+                    .iter()
+                    .cloned()
+                    .partition(|a| a.centre[axis] < at);
+                consider(below, above);
             }
         }
     }
@@ -182,7 +289,6 @@ fn fan(poly: &[Vec3], out: &mut Vec<Triangle>) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geom::Aabb;
     use crate::mesh::MeshData;
 
     fn triangles(m: &MeshData) -> Vec<Triangle> {

@@ -75,15 +75,71 @@ pub fn convex_hull(points: &[Vec3]) -> Result<ConvexPiece, HullError> {
         .max_element()
         .max(hi.abs().max(lo.abs()).max_element() * 1e-3);
     let eps = TOLERANCE * extent.max(f64::MIN_POSITIVE);
-    let simplex = initial_simplex(&p, eps).ok_or(HullError::Degenerate)?;
+    if p.len() > PREFILTER_ABOVE {
+        // Points well inside the hull of the extreme points in a few directions are inside
+        // the hull: drop them before the main pass (which is linear in the hull's faces per
+        // point).
+        let mut extreme: Vec<usize> = DIRECTIONS
+            .iter()
+            .map(|d| farthest(&p, |x| x.dot(DVec3::from_array(*d))).0)
+            .collect();
+        extreme.sort_unstable();
+        extreme.dedup();
+        let inner: Vec<DVec3> = extreme.iter().map(|&i| p[i]).collect();
+        if let Ok(core) = hull_core(&inner, eps) {
+            let planes: Vec<(DVec3, f64)> = core
+                .faces
+                .iter()
+                .map(|f| (f.normal.as_dvec3(), f64::from(f.offset)))
+                .collect();
+            let kept: Vec<DVec3> = p
+                .iter()
+                .copied()
+                .filter(|x| planes.iter().any(|(n, d)| n.dot(*x) - d > -4.0 * eps))
+                .chain(inner)
+                .collect();
+            return hull_core(&kept, eps);
+        }
+    }
+    hull_core(&p, eps)
+}
+
+/// Point sets larger than this are first filtered by an inner polytope.
+const PREFILTER_ABOVE: usize = 64;
+
+/// The directions whose extreme points span the inner polytope: the 26 of a 3 × 3 × 3 grid.
+const DIRECTIONS: [[f64; 3]; 26] = {
+    let mut out = [[0.0; 3]; 26];
+    let mut n = 0;
+    let mut i = 0;
+    while i < 27 {
+        if i != 13 {
+            out[n] = [
+                (i % 3) as f64 - 1.0,
+                ((i / 3) % 3) as f64 - 1.0,
+                (i / 9) as f64 - 1.0,
+            ];
+            n += 1;
+        }
+        i += 1;
+    }
+    out
+};
+
+/// The hull proper of `p` at tolerance `eps`.
+fn hull_core(p: &[DVec3], eps: f64) -> Result<ConvexPiece, HullError> {
+    if p.len() < 4 {
+        return Err(HullError::Degenerate);
+    }
+    let simplex = initial_simplex(p, eps).ok_or(HullError::Degenerate)?;
     let mut tris: Vec<Tri> = Vec::new();
     let centre = simplex.iter().map(|&i| p[i as usize]).sum::<DVec3>() / 4.0;
     for f in [[0, 1, 2], [0, 1, 3], [0, 2, 3], [1, 2, 3]] {
         let mut v = f.map(|k| simplex[k]);
-        let mut t = Tri::new(&p, v);
+        let mut t = Tri::new(p, v);
         if t.dist(centre) > 0.0 {
             v.swap(1, 2);
-            t = Tri::new(&p, v);
+            t = Tri::new(p, v);
         }
         tris.push(t);
     }
@@ -94,36 +150,42 @@ pub fn convex_hull(points: &[Vec3]) -> Result<ConvexPiece, HullError> {
             edge_owner.insert((t.v[k], t.v[(k + 1) % 3]), i);
         }
     }
-    // Farthest from the simplex's centre first: the hull grows to nearly its final shape early.
-    let mut order: Vec<u32> = (0..p.len() as u32)
-        .filter(|i| !simplex.contains(i))
-        .collect();
-    order.sort_by(|&a, &b| {
-        let (da, db) = (
-            (p[a as usize] - centre).length_squared(),
-            (p[b as usize] - centre).length_squared(),
-        );
-        db.total_cmp(&da).then(a.cmp(&b))
-    });
-    let mut visible = vec![false; 0];
-    for &pi in &order {
-        let x = p[pi as usize];
-        let mut best = None;
-        let mut best_d = eps;
-        for (i, t) in tris.iter().enumerate() {
-            if t.alive {
-                let d = t.dist(x);
-                if d > best_d {
-                    best_d = d;
-                    best = Some(i);
-                }
-            }
+    // Conflict lists: every point outside the hull waits on one face it is outside of.
+    let mut outside: Vec<Vec<u32>> = vec![Vec::new(); tris.len()];
+    for pi in 0..p.len() as u32 {
+        if simplex.contains(&pi) {
+            continue;
         }
-        let Some(start) = best else { continue };
+        if let Some(f) = (0..tris.len()).find(|&f| tris[f].dist(p[pi as usize]) > eps) {
+            outside[f].push(pi);
+        }
+    }
+    // `seen[i] == stamp`: triangle i is visible from the current apex.
+    let mut seen: Vec<u32> = vec![0; tris.len()];
+    let mut stamp = 0u32;
+    let mut cursor = 0;
+    while cursor < tris.len() {
+        if !tris[cursor].alive || outside[cursor].is_empty() {
+            cursor += 1;
+            continue;
+        }
+        let start = cursor;
+        // The apex: the farthest of the face's outside points.
+        let pi = *outside[start]
+            .iter()
+            .max_by(|&&a, &&b| {
+                let (da, db) = (
+                    tris[start].dist(p[a as usize]),
+                    tris[start].dist(p[b as usize]),
+                );
+                da.total_cmp(&db).then(b.cmp(&a))
+            })
+            .unwrap_or(&outside[start][0]);
+        let x = p[pi as usize];
         // The visible region: connected triangles that `x` is above.
-        visible.clear();
-        visible.resize(tris.len(), false);
-        visible[start] = true;
+        stamp += 1;
+        seen.resize(tris.len(), 0);
+        seen[start] = stamp;
         let mut stack = vec![start];
         let mut region = Vec::new();
         while let Some(i) = stack.pop() {
@@ -131,8 +193,8 @@ pub fn convex_hull(points: &[Vec3]) -> Result<ConvexPiece, HullError> {
             let v = tris[i].v;
             for k in 0..3 {
                 if let Some(&j) = edge_owner.get(&(v[(k + 1) % 3], v[k])) {
-                    if !visible[j] && tris[j].alive && tris[j].dist(x) > eps * 0.5 {
-                        visible[j] = true;
+                    if seen[j] != stamp && tris[j].alive && tris[j].dist(x) > eps * 0.5 {
+                        seen[j] = stamp;
                         stack.push(j);
                     }
                 }
@@ -145,28 +207,43 @@ pub fn convex_hull(points: &[Vec3]) -> Result<ConvexPiece, HullError> {
             for k in 0..3 {
                 let (a, b) = (v[k], v[(k + 1) % 3]);
                 match edge_owner.get(&(b, a)) {
-                    Some(&j) if visible[j] => {}
+                    Some(&j) if seen[j] == stamp => {}
                     _ => horizon.push((a, b)),
                 }
             }
         }
+        let mut orphans = Vec::new();
         for &i in &region {
             tris[i].alive = false;
+            orphans.append(&mut outside[i]);
             let v = tris[i].v;
             for k in 0..3 {
                 edge_owner.remove(&(v[k], v[(k + 1) % 3]));
             }
         }
+        let first_new = tris.len();
         for (a, b) in horizon {
-            let t = Tri::new(&p, [a, b, pi]);
+            let t = Tri::new(p, [a, b, pi]);
             let i = tris.len();
             for (e0, e1) in [(a, b), (b, pi), (pi, a)] {
                 edge_owner.insert((e0, e1), i);
             }
             tris.push(t);
+            outside.push(Vec::new());
         }
+        orphans.sort_unstable();
+        for q in orphans {
+            if q == pi {
+                continue;
+            }
+            let y = p[q as usize];
+            if let Some(f) = (first_new..tris.len()).find(|&f| tris[f].dist(y) > eps) {
+                outside[f].push(q);
+            }
+        }
+        cursor = cursor.min(first_new);
     }
-    Ok(merge_faces(&p, &tris, &edge_owner, eps))
+    Ok(merge_faces(p, &tris, &edge_owner, eps))
 }
 
 /// Four affinely independent points: the extreme pair, the farthest from their line, the

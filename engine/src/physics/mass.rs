@@ -208,21 +208,26 @@ pub fn box_mass(b: &Aabb) -> MassProperties {
 /// welded, every directed edge is matched by as many of its opposite.
 #[must_use]
 pub fn is_closed(mesh: &MeshData) -> bool {
-    let mut weld: BTreeMap<[u32; 3], u32> = BTreeMap::new();
-    let ids: Vec<u32> = mesh
-        .positions
-        .iter()
-        .map(|p| {
-            let n = weld.len() as u32;
-            *weld
-                .entry(p.to_array().map(|c| (c + 0.0).to_bits()))
-                .or_insert(n)
-        })
+    let triangles: Vec<[Vec3; 3]> = (0..mesh.triangle_count())
+        .map(|i| mesh.triangle(i))
         .collect();
+    triangles_closed(&triangles)
+}
+
+/// [`is_closed`] for a triangle soup.
+#[must_use]
+pub fn triangles_closed(triangles: &[[Vec3; 3]]) -> bool {
+    let mut weld: BTreeMap<[u32; 3], u32> = BTreeMap::new();
+    let mut id = |p: Vec3| {
+        let n = weld.len() as u32;
+        *weld
+            .entry(p.to_array().map(|c| (c + 0.0).to_bits()))
+            .or_insert(n)
+    };
     let mut balance: BTreeMap<(u32, u32), i32> = BTreeMap::new();
     let mut any = false;
-    for t in mesh.indices.chunks_exact(3) {
-        let v = [0, 1, 2].map(|k| ids[t[k] as usize]);
+    for t in triangles {
+        let v = t.map(&mut id);
         if v[0] == v[1] || v[1] == v[2] || v[2] == v[0] {
             continue;
         }
@@ -234,6 +239,19 @@ pub fn is_closed(mesh: &MeshData) -> bool {
         }
     }
     any && balance.values().all(|&n| n == 0)
+}
+
+/// The mass properties of a closed triangle soup (overlapping closed parts count twice).
+#[must_use]
+pub fn triangles_mass(triangles: &[[Vec3; 3]]) -> MassProperties {
+    let bounds = Aabb::from_points(triangles.iter().flatten().copied());
+    let origin = reference(&bounds);
+    let mut acc = Integrals::default();
+    for t in triangles {
+        let [a, b, c] = t.map(|v| v.as_dvec3() - origin);
+        acc.add(a, b, c);
+    }
+    acc.properties(origin)
 }
 
 #[cfg(test)]

@@ -11,3 +11,4 @@ pub mod decompose;
 pub mod gjk;
 pub mod hull;
 pub mod mass;
+pub mod pieces;
