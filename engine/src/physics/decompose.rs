@@ -33,10 +33,10 @@ pub const MAX_PIECES: usize = 16;
 /// Splitting stops once the hull excess is at most this.
 pub const EXCESS_BOUND: f32 = 0.15;
 /// The most candidate split planes tried per axis.
-pub const CANDIDATES: usize = 7;
+pub const CANDIDATES: usize = 4;
 /// Of a many-atom piece's candidate planes per axis, how many (the best by bounding boxes)
 /// are hulled.
-pub const HULLED_PER_AXIS: usize = 2;
+pub const HULLED_PER_AXIS: usize = 1;
 /// A split must shrink its piece's hull volume by at least this fraction.
 pub const MIN_GAIN: f32 = 1e-3;
 

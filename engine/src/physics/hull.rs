@@ -11,7 +11,8 @@
 //! [`COPLANAR_COS`], vertices within the tolerance of the plane) are merged into convex
 //! polygon faces, and only the vertices the faces use are kept.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
+use std::hash::{BuildHasherDefault, Hasher};
 
 use glam::{DVec3, Vec3};
 use thiserror::Error;
@@ -104,6 +105,34 @@ pub fn convex_hull(points: &[Vec3]) -> Result<ConvexPiece, HullError> {
     hull_core(&p, eps)
 }
 
+/// Directed edges to their triangles; a multiplicative hash (the map is never iterated, so
+/// its order is not observable).
+type EdgeMap = HashMap<(u32, u32), usize, BuildHasherDefault<EdgeHasher>>;
+
+/// A Fibonacci-multiplicative hasher for small integer keys.
+#[derive(Default)]
+struct EdgeHasher(u64);
+
+impl Hasher for EdgeHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(u64::from(b));
+        }
+    }
+
+    fn write_u32(&mut self, n: u32) {
+        self.write_u64(u64::from(n));
+    }
+
+    fn write_u64(&mut self, n: u64) {
+        self.0 = (self.0.rotate_left(5) ^ n).wrapping_mul(0x9e37_79b9_7f4a_7c15);
+    }
+}
+
 /// Point sets larger than this are first filtered by an inner polytope.
 const PREFILTER_ABOVE: usize = 64;
 
@@ -143,8 +172,8 @@ fn hull_core(p: &[DVec3], eps: f64) -> Result<ConvexPiece, HullError> {
         }
         tris.push(t);
     }
-    // Directed edge (a, b) → the triangle that has it.
-    let mut edge_owner: BTreeMap<(u32, u32), usize> = BTreeMap::new();
+    // Directed edge (a, b) → the triangle that has it (looked up only, never iterated).
+    let mut edge_owner = EdgeMap::default();
     for (i, t) in tris.iter().enumerate() {
         for k in 0..3 {
             edge_owner.insert((t.v[k], t.v[(k + 1) % 3]), i);
@@ -299,12 +328,7 @@ fn farthest(p: &[DVec3], f: impl Fn(DVec3) -> f64) -> (usize, f64) {
 }
 
 /// Merges coplanar adjacent triangles into polygons and compacts the vertices.
-fn merge_faces(
-    p: &[DVec3],
-    tris: &[Tri],
-    edge_owner: &BTreeMap<(u32, u32), usize>,
-    eps: f64,
-) -> ConvexPiece {
+fn merge_faces(p: &[DVec3], tris: &[Tri], edge_owner: &EdgeMap, eps: f64) -> ConvexPiece {
     let alive: Vec<usize> = (0..tris.len()).filter(|&i| tris[i].alive).collect();
     let mut group = vec![usize::MAX; tris.len()];
     let mut groups: Vec<Vec<usize>> = Vec::new();
