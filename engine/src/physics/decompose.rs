@@ -10,22 +10,30 @@
 //!   is the atoms' total volume ([`super::mass`]) and `hull_i` the convex hull of piece `i`.
 //!   It is 0 for a convex class and grows with the empty space the pieces wrongly fill.
 //! - **Splitting.** While the excess exceeds [`EXCESS_BOUND`] and there are fewer than
-//!   [`MAX_PIECES`] pieces, the piece with the largest hull is split by the best of a few
-//!   axis-aligned planes per axis ([`CANDIDATES`] at most): a piece of several atoms is
-//!   partitioned by atom centre, at planes between the atoms' sorted centres; a piece of one
-//!   atom has its triangles clipped by planes at its vertices' distinct coordinates (the inner
-//!   faces of hollow furniture). The plane minimising the two hulls' total volume wins; a
-//!   piece whose best split saves less than [`MIN_GAIN`] of its hull volume (a convex one), or
-//!   whose every split leaves a flat side, is final.
+//!   [`MAX_PIECES`] pieces, the piece with the largest excess (its hull's volume less its
+//!   atoms') is split by the best of a few axis-aligned planes per axis ([`CANDIDATES`] at
+//!   most): a piece of several atoms is partitioned by atom centre, at planes between the
+//!   atoms' sorted centres (ranked by the sides' bounding boxes, the best
+//!   [`HULLED_PER_AXIS`] hulled); a piece of one atom has its triangles clipped, at the
+//!   coordinates where most of its vertices lie (faces in the plane: the inner faces of
+//!   hollow furniture) and at evenly spread ones. Clipped sides are closed again by caps, so
+//!   their volumes stay exact. The plane minimising the two hulls' total volume wins if it
+//!   saves at least [`MIN_GAIN`]; if none does, a loose piece (excess above the bound) is
+//!   *peeled*: the split that cuts off the largest tight side (a panel off a carcass) is
+//!   taken, since a hollow's excess only falls once its walls are apart. A side clipped off
+//!   an atom that encloses nothing ([`AIR`]) is a void's wrapping and is dropped. A piece
+//!   with no useful split is final.
 //!
 //! Clipping keeps the pieces of one atom disjoint and every surface point in one piece, so
 //! every mesh vertex is inside the union of the pieces.
+
+use std::collections::BTreeMap;
 
 use glam::Vec3;
 
 use super::convex::ConvexPiece;
 use super::hull::{convex_hull, HullError};
-use super::mass::piece_mass;
+use super::mass::{piece_mass, triangles_mass};
 use crate::geom::Aabb;
 
 /// The largest number of pieces a class is split into.
@@ -40,25 +48,35 @@ pub const HULLED_PER_AXIS: usize = 1;
 /// A split must shrink its piece's hull volume by at least this fraction.
 pub const MIN_GAIN: f32 = 1e-3;
 
+/// A side clipped off one atom enclosing less than this fraction of its hull is air, and
+/// dropped.
+pub const AIR: f32 = 1e-3;
+
 /// A triangle by its corners.
 pub type Triangle = [Vec3; 3];
 
-/// A closed triangle set with its hull.
+/// A closed triangle set with its hull and the volume it encloses.
 #[derive(Clone)]
 struct Atom {
     triangles: Vec<Triangle>,
     hull: ConvexPiece,
     centre: Vec3,
+    solid: f32,
+    /// Whether it is a side clipped off another atom.
+    clipped: bool,
 }
 
 impl Atom {
     fn new(triangles: Vec<Triangle>) -> Result<Self, HullError> {
         let hull = hull_of(&triangles)?;
         let centre = hull.bounds().center();
+        let solid = triangles_mass(&triangles).volume.max(0.0);
         Ok(Self {
             triangles,
             hull,
             centre,
+            solid,
+            clipped: false,
         })
     }
 }
@@ -69,6 +87,18 @@ struct Cell {
     hull: ConvexPiece,
     volume: f32,
     done: bool,
+}
+
+impl Cell {
+    /// The hull's volume not filled by the atoms.
+    fn excess(&self) -> f32 {
+        self.volume - self.atoms.iter().map(|a| a.solid).sum::<f32>()
+    }
+
+    /// Whether the hull is within [`EXCESS_BOUND`] of the atoms' volume.
+    fn is_tight(&self) -> bool {
+        self.excess() <= EXCESS_BOUND * (self.volume - self.excess()).max(0.0)
+    }
 }
 
 impl Cell {
@@ -140,14 +170,26 @@ pub fn decompose(parts: Vec<Vec<Triangle>>, volume: f32) -> Result<Decomposition
     while excess(&cells) > EXCESS_BOUND && cells.len() < MAX_PIECES {
         let Some(i) = (0..cells.len())
             .filter(|&i| !cells[i].done)
-            .max_by(|&a, &b| cells[a].volume.total_cmp(&cells[b].volume).then(b.cmp(&a)))
+            .max_by(|&a, &b| {
+                cells[a]
+                    .excess()
+                    .total_cmp(&cells[b].excess())
+                    .then(b.cmp(&a))
+            })
         else {
             break;
         };
         match best_split(&cells[i]) {
             Some((below, above)) => {
-                cells[i] = below;
-                cells.insert(i + 1, above);
+                // A side that encloses nothing is air wrapped in caps (a hollow's void): its
+                // surface is the neighbouring pieces' boundary, so it is dropped.
+                let kept: Vec<Cell> = [below, above]
+                    .into_iter()
+                    .filter(
+                        |c| !matches!(&c.atoms[..], [a] if a.clipped && a.solid <= AIR * c.volume),
+                    )
+                    .collect();
+                cells.splice(i..=i, kept);
             }
             None => cells[i].done = true,
         }
@@ -159,21 +201,32 @@ pub fn decompose(parts: Vec<Vec<Triangle>>, volume: f32) -> Result<Decomposition
     })
 }
 
-/// Up to [`CANDIDATES`] values spread evenly over the sorted, distinct `values`, strictly
-/// inside their range.
+/// Up to [`CANDIDATES`] planes strictly inside the range of `values` (vertex coordinates):
+/// half where the most vertices lie (faces in the plane: the inner faces of hollow shapes),
+/// half spread evenly over the distinct values.
 fn spread(mut values: Vec<f32>) -> Vec<f32> {
     values.sort_unstable_by(f32::total_cmp);
-    values.dedup_by(|a, b| (*a - *b).abs() <= 1e-6 * (1.0 + a.abs()));
-    if values.len() < 3 {
+    let mut distinct: Vec<(f32, usize)> = Vec::new();
+    for v in values {
+        match distinct.last_mut() {
+            Some((last, n)) if (v - *last).abs() <= 1e-6 * (1.0 + v.abs()) => *n += 1,
+            _ => distinct.push((v, 1)),
+        }
+    }
+    if distinct.len() < 3 {
         return Vec::new();
     }
-    let inner = &values[1..values.len() - 1];
+    let inner = &distinct[1..distinct.len() - 1];
     if inner.len() <= CANDIDATES {
-        return inner.to_vec();
+        return inner.iter().map(|d| d.0).collect();
     }
-    let mut picked: Vec<f32> = (0..CANDIDATES)
-        .map(|k| inner[(k * 2 + 1) * inner.len() / (CANDIDATES * 2)])
-        .collect();
+    let mut busiest = inner.to_vec();
+    busiest.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.total_cmp(&b.0)));
+    let half = CANDIDATES / 2;
+    let mut picked: Vec<f32> = busiest[..half].iter().map(|d| d.0).collect();
+    let rest = CANDIDATES - half;
+    picked.extend((0..rest).map(|k| inner[(k * 2 + 1) * inner.len() / (rest * 2)].0));
+    picked.sort_unstable_by(f32::total_cmp);
     picked.dedup();
     picked
 }
@@ -182,6 +235,11 @@ fn spread(mut values: Vec<f32>) -> Vec<f32> {
 fn best_split(cell: &Cell) -> Option<(Cell, Cell)> {
     let mut best: Option<(Cell, Cell)> = None;
     let mut best_volume = cell.volume * (1.0 - MIN_GAIN);
+    // A split that saves nothing may still peel a tight slab off a hollow piece (a panel off
+    // a bookcase's carcass): the largest such is kept for when nothing saves.
+    let mut peel: Option<(Cell, Cell)> = None;
+    let mut peel_volume = 0.0f32;
+    let loose = !cell.is_tight();
     let mut consider = |below: Vec<Atom>, above: Vec<Atom>| {
         if below.is_empty() || above.is_empty() {
             return;
@@ -189,9 +247,20 @@ fn best_split(cell: &Cell) -> Option<(Cell, Cell)> {
         let (Ok(b), Ok(a)) = (Cell::new(below), Cell::new(above)) else {
             return;
         };
-        if b.volume + a.volume < best_volume {
-            best_volume = b.volume + a.volume;
+        let total = b.volume + a.volume;
+        if total < best_volume {
+            best_volume = total;
             best = Some((b, a));
+        } else if loose && total <= cell.volume * (1.0 + MIN_GAIN) {
+            let tight = [&b, &a]
+                .iter()
+                .filter(|c| c.is_tight())
+                .map(|c| c.volume)
+                .fold(0.0, f32::max);
+            if tight > peel_volume && !(b.is_tight() && a.is_tight()) {
+                peel_volume = tight;
+                peel = Some((b, a));
+            }
         }
     };
     for axis in 0..3 {
@@ -199,9 +268,10 @@ fn best_split(cell: &Cell) -> Option<(Cell, Cell)> {
             let coords = atom.triangles.iter().flatten().map(|p| p[axis]).collect();
             for at in spread(coords) {
                 let (below, above) = clip(&atom.triangles, axis, at);
-                let (Ok(b), Ok(a)) = (Atom::new(below), Atom::new(above)) else {
+                let (Ok(mut b), Ok(mut a)) = (Atom::new(below), Atom::new(above)) else {
                     continue;
                 };
+                (b.clipped, a.clipped) = (true, true);
                 consider(vec![b], vec![a]);
             }
         } else {
@@ -243,38 +313,96 @@ fn best_split(cell: &Cell) -> Option<(Cell, Cell)> {
             }
         }
     }
-    best
+    best.or(peel)
 }
 
-/// The triangles clipped to each side of the plane `x[axis] = at` (below, above).
+/// The triangles clipped to each side of the plane `x[axis] = at` (below, above), each side
+/// closed again by a cap: a fan from a point of the cut to its oriented segments, so that a
+/// closed input gives closed halves (in the divergence-theorem sense) of the right volumes.
 #[must_use]
 pub fn clip(triangles: &[Triangle], axis: usize, at: f32) -> (Vec<Triangle>, Vec<Triangle>) {
     let (mut below, mut above) = (Vec::new(), Vec::new());
     for t in triangles {
         let side = t.map(|p| p[axis] - at);
-        if side.iter().all(|&s| s <= 0.0) {
+        if side.iter().all(|&s| s == 0.0) {
+            // In the plane: with the solid it faces away from.
+            let normal = (t[1] - t[0]).cross(t[2] - t[0]);
+            if normal[axis] > 0.0 {
+                below.push(*t);
+            } else {
+                above.push(*t);
+            }
+        } else if side.iter().all(|&s| s <= 0.0) {
             below.push(*t);
         } else if side.iter().all(|&s| s >= 0.0) {
             above.push(*t);
         } else {
-            fan(&clip_polygon(t, &side, -1.0), &mut below);
-            fan(&clip_polygon(t, &side, 1.0), &mut above);
+            fan(&clip_polygon(t, &side, -1.0, axis, at), &mut below);
+            fan(&clip_polygon(t, &side, 1.0, axis, at), &mut above);
         }
+    }
+    let cut_below = open_edges_on(&below, axis, at);
+    let cut_above = open_edges_on(&above, axis, at);
+    let count = cut_below.len() + cut_above.len();
+    if count > 0 {
+        let mut q = cut_below
+            .iter()
+            .chain(&cut_above)
+            .map(|&(u, v)| u + v)
+            .sum::<Vec3>()
+            / (2 * count) as f32;
+        q[axis] = at;
+        below.extend(cut_below.iter().map(|&(u, v)| [q, v, u]));
+        above.extend(cut_above.iter().map(|&(u, v)| [q, v, u]));
     }
     (below, above)
 }
 
-/// The part of triangle `t` where `sign · side ≥ 0` (Sutherland–Hodgman on one plane).
-fn clip_polygon(t: &Triangle, side: &[f32; 3], sign: f32) -> Vec<Vec3> {
+/// The directed edges on the plane `x[axis] = at` not matched by an opposite edge: where the
+/// clipped surface is open.
+fn open_edges_on(triangles: &[Triangle], axis: usize, at: f32) -> Vec<(Vec3, Vec3)> {
+    let key = |p: Vec3| p.to_array().map(|c| (c + 0.0).to_bits());
+    // Undirected edge (by its ends' bits) → (net direction count, lower end, upper end).
+    type Key = ([u32; 3], [u32; 3]);
+    let mut balance: BTreeMap<Key, (i32, Vec3, Vec3)> = BTreeMap::new();
+    for t in triangles {
+        for k in 0..3 {
+            let (u, v) = (t[k], t[(k + 1) % 3]);
+            if u[axis] != at || v[axis] != at || u == v {
+                continue;
+            }
+            let (ku, kv) = (key(u), key(v));
+            let (lo, hi, sign) = if ku < kv { (u, v, 1) } else { (v, u, -1) };
+            let entry = balance.entry((key(lo), key(hi))).or_insert((0, lo, hi));
+            entry.0 += sign;
+        }
+    }
+    let mut out = Vec::new();
+    for (n, lo, hi) in balance.into_values() {
+        let edge = if n > 0 { (lo, hi) } else { (hi, lo) };
+        out.extend(std::iter::repeat_n(edge, n.unsigned_abs() as usize));
+    }
+    out
+}
+
+/// The part of triangle `t` where `sign · side ≥ 0` (Sutherland–Hodgman on one plane); new
+/// points lie exactly on the plane.
+fn clip_polygon(t: &Triangle, side: &[f32; 3], sign: f32, axis: usize, at: f32) -> Vec<Vec3> {
     let mut out = Vec::with_capacity(4);
     for k in 0..3 {
         let (a, b) = (t[k], t[(k + 1) % 3]);
         let (sa, sb) = (side[k] * sign, side[(k + 1) % 3] * sign);
         if sa >= 0.0 {
+            let mut a = a;
+            if sa == 0.0 {
+                a[axis] = at;
+            }
             out.push(a);
         }
         if (sa > 0.0 && sb < 0.0) || (sa < 0.0 && sb > 0.0) {
-            out.push(a + (b - a) * (sa / (sa - sb)));
+            let mut p = a + (b - a) * (sa / (sa - sb));
+            p[axis] = at;
+            out.push(p);
         }
     }
     out
@@ -353,6 +481,46 @@ mod tests {
     }
 
     #[test]
+    fn clipped_halves_are_capped_to_their_volumes() {
+        let m = l_shape();
+        for (axis, at, below) in [(0, 0.5, 1.0), (1, 1.5, 2.5), (2, 0.25, 0.75), (0, 1.0, 2.0)] {
+            let (b, a) = clip(&triangles(&m), axis, at);
+            let (vb, va) = (triangles_mass(&b).volume, triangles_mass(&a).volume);
+            assert!((vb - below).abs() < 1e-5, "axis {axis} at {at}: below {vb}");
+            assert!(
+                (va - (3.0 - below)).abs() < 1e-5,
+                "axis {axis} at {at}: above {va}"
+            );
+        }
+    }
+
+    #[test]
+    fn a_hollow_box_is_peeled_into_its_walls() {
+        // A sealed crate: a 1 m cube with walls 0.1 thick round a void.
+        let mut m = MeshData::default();
+        let outer = Aabb::from_corners(Vec3::ZERO, Vec3::ONE);
+        let inner = Aabb::from_corners(Vec3::splat(0.1), Vec3::splat(0.9));
+        m.push_box(&outer, [1.0; 3]);
+        let mut hole = MeshData::default();
+        hole.push_box(&inner, [1.0; 3]);
+        // The cavity, inside-out, makes the solid the difference (divergence-wise).
+        for t in hole.indices.chunks_exact_mut(3) {
+            t.swap(1, 2);
+        }
+        m.append(&hole);
+        let volume = 1.0 - 0.8 * 0.8 * 0.8;
+        let d = decompose(vec![triangles(&m)], volume).unwrap();
+        assert!(
+            d.pieces.len() >= 3,
+            "{} pieces, excess {}",
+            d.pieces.len(),
+            d.excess
+        );
+        let vols: Vec<f32> = d.pieces.iter().map(|p| piece_mass(p).volume).collect();
+        assert!(d.excess <= EXCESS_BOUND, "excess {} {vols:?}", d.excess);
+    }
+
+    #[test]
     fn clipping_keeps_the_area() {
         let t = [
             Vec3::ZERO,
@@ -365,6 +533,7 @@ mod tests {
                 .sum()
         };
         let (below, above) = clip(&[t], 0, 0.5);
+        // The caps of an open triangle are degenerate (zero area): only its parts count.
         assert!((area(&below) + area(&above) - 2.0).abs() < 1e-5);
         assert!(below.iter().flatten().all(|p| p.x <= 0.5 + 1e-6));
         assert!(above.iter().flatten().all(|p| p.x >= 0.5 - 1e-6));

@@ -24,7 +24,7 @@ use std::collections::BTreeMap;
 use glam::Vec3;
 
 use super::convex::ConvexPiece;
-use super::decompose::{decompose, hull_of, Triangle};
+use super::decompose::{decompose, hull_of, Triangle, AIR};
 use super::mass::{
     box_mass, is_closed, mesh_mass, piece_mass, triangles_closed, triangles_mass, MassProperties,
 };
@@ -143,11 +143,16 @@ pub fn build(mesh: &MeshData, shape: Shape) -> (PolyObject, Option<Fallback>) {
             let solids: Vec<Vec<Triangle>> = parts
                 .into_iter()
                 .map(|part| {
-                    if triangles_closed(&part) && triangles_mass(&part).volume > 0.0 {
+                    let hull = hull_of(&part);
+                    // Closed and enclosing a fair share of its hull (a closed double-sided
+                    // sheet encloses nothing): a solid.
+                    let enough =
+                        |h: &ConvexPiece| triangles_mass(&part).volume > AIR * piece_mass(h).volume;
+                    if triangles_closed(&part) && hull.as_ref().is_ok_and(enough) {
                         return part;
                     }
                     open = true;
-                    match hull_of(&part) {
+                    match hull {
                         Ok(h) => hull_triangles(&h),
                         Err(_) => {
                             flat += 1;
