@@ -4,6 +4,11 @@
 //! collision detection can work on quickly — a union of convex pieces — and the mass
 //! properties that the simulation's forces act through. Both are built once at load, in the
 //! class's local coordinates, and carried by [`crate::database::Class`].
+//!
+//! [`convex`] is the piece type shared with the distance ([`gjk`]) and time-of-impact
+//! ([`advance`]) code; [`hull`] builds a piece from points; [`decompose`] splits a class into
+//! pieces; [`mass`] integrates volume, centre of mass and inertia; [`pieces`] puts them
+//! together per class (its polyobject) and decides the fallbacks.
 
 pub mod advance;
 pub mod convex;

@@ -8,7 +8,7 @@
 //! - a mesh is split into its parts — the connected components of its triangles once
 //!   coincident vertices are welded, which for an OBJ are its objects and groups as modelled
 //!   (the OBJ loader merges them into one mesh) — each part one piece if there are at most
-//!   [`MAX_PIECES`] of them, else the whole mesh one piece; then the approximate convex
+//!   [`MAX_PIECES`](super::decompose::MAX_PIECES) of them, else the whole mesh one piece; then the approximate convex
 //!   decomposition ([`super::decompose`]) splits pieces while the hull excess is too large.
 //!
 //! A part that is not closed (a cup's open shell, a lamp shade, a picture's canvas) does not
