@@ -4,9 +4,10 @@
 
 use std::path::Path;
 
-use walkedit_engine::database::{load_generated, load_text, Class};
+use walkedit_engine::database::{load_generated, load_text, Class, WorldDb};
 use walkedit_engine::generate::{generate, Preset};
 use walkedit_engine::physics::decompose::MAX_PIECES;
+use walkedit_engine::physics::mass::piece_mass;
 use walkedit_engine::progress::Silent;
 
 /// How far a mesh vertex may lie outside its class's pieces, relative to the class's size.
@@ -47,6 +48,20 @@ fn check_class(preset: Preset, c: &Class) {
     }
 }
 
+/// The piano, concave and of many parts, is split into several pieces far tighter than its box.
+fn check_piano(db: &WorldDb) {
+    let piano = db
+        .classes
+        .iter()
+        .find(|c| c.name == "piano")
+        .expect("the hall has a piano");
+    let pieces = &piano.physics.pieces;
+    assert!(pieces.len() >= 4, "{} pieces", pieces.len());
+    let hulls: f32 = pieces.iter().map(|p| piece_mass(p).volume).sum();
+    let boxed = piano.bounds.volume();
+    assert!(hulls < 0.6 * boxed, "pieces {hulls} vs box {boxed}");
+}
+
 #[test]
 fn every_generated_class_has_pieces_holding_its_mesh_and_a_mass() {
     for preset in Preset::ALL {
@@ -56,45 +71,9 @@ fn every_generated_class_has_pieces_holding_its_mesh_and_a_mass() {
         for c in &db.classes {
             check_class(preset, c);
         }
-    }
-}
-
-#[test]
-fn the_piano_gets_several_pieces_and_convex_classes_one() {
-    let (db, _) = load_generated(&generate(Preset::Hall, 1), &mut Silent).unwrap();
-    let class = |name: &str| {
-        db.classes
-            .iter()
-            .find(|c| c.name == name)
-            .unwrap_or_else(|| panic!("no class `{name}`"))
-    };
-    let piano = class("piano");
-    assert!(
-        piano.physics.pieces.len() >= 4,
-        "{}",
-        piano.physics.pieces.len()
-    );
-    // The union is far tighter than the piano's bounding box.
-    let hulls: f32 = piano
-        .physics
-        .pieces
-        .iter()
-        .map(|p| walkedit_engine::physics::mass::piece_mass(p).volume)
-        .sum();
-    assert!(
-        hulls < 0.6 * piano.bounds.volume(),
-        "{hulls} vs {}",
-        piano.bounds.volume()
-    );
-    // A box-shaped class: one piece, mass at its centre.
-    let (db, _) = load_generated(&generate(Preset::Stack, 1), &mut Silent).unwrap();
-    for c in db
-        .classes
-        .iter()
-        .filter(|c| c.physics.excess == 0.0 && c.physics.pieces.len() == 1)
-    {
-        let v = c.physics.mass.volume;
-        assert!(v <= c.bounds.volume() * (1.0 + 1e-4), "{}: {v}", c.name);
+        if preset == Preset::Hall {
+            check_piano(&db);
+        }
     }
 }
 
