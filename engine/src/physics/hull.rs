@@ -530,4 +530,31 @@ mod tests {
         let bad = [Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::new(0.0, 0.0, f32::NAN)];
         assert_eq!(convex_hull(&bad), Err(HullError::NonFinite));
     }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+
+        /// Points on a coarse grid (many duplicates, coplanar and collinear runs): a hull holds
+        /// them all and is a polyhedron, or the set is flat.
+        #[test]
+        fn grid_points_are_held_or_flat(
+            raw in proptest::collection::vec((0i32..4, 0i32..4, 0i32..4), 4..60),
+            scale in 0.01f32..100.0,
+        ) {
+            let points: Vec<Vec3> = raw
+                .iter()
+                .map(|&(x, y, z)| Vec3::new(x as f32, y as f32, z as f32) * scale)
+                .collect();
+            match convex_hull(&points) {
+                Ok(h) => {
+                    let (v, e, f) = (h.vertices.len(), h.edges.len(), h.faces.len());
+                    proptest::prop_assert_eq!(v as i64 - e as i64 + f as i64, 2);
+                    for p in &points {
+                        proptest::prop_assert!(h.outside_distance(*p) <= 1e-5 * scale.max(1.0) * 4.0);
+                    }
+                }
+                Err(e) => proptest::prop_assert_eq!(e, HullError::Degenerate),
+            }
+        }
+    }
 }

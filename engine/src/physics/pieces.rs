@@ -283,4 +283,33 @@ mod tests {
         assert!(o.mass.is_valid());
         assert!((o.bounds().size().z - MIN_THICKNESS).abs() < 1e-6);
     }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(32))]
+
+        /// Unions of boxes, touching or overlapping, concave or not: at most `MAX_PIECES`
+        /// pieces hold every vertex, and the mass is valid.
+        #[test]
+        fn box_unions_are_held_by_their_pieces(
+            boxes in proptest::collection::vec(
+                ((0i32..6, 0i32..6, 0i32..6), (1i32..4, 1i32..4, 1i32..4)),
+                1..6,
+            ),
+        ) {
+            let mut m = MeshData::default();
+            for ((x, y, z), (w, d, h)) in &boxes {
+                let lo = Vec3::new(*x as f32, *y as f32, *z as f32) * 0.25;
+                let size = Vec3::new(*w as f32, *d as f32, *h as f32) * 0.25;
+                m.push_box(&Aabb::from_corners(lo, lo + size), [1.0; 3]);
+            }
+            let (o, why) = build(&m, Shape::Mesh);
+            proptest::prop_assert_eq!(why, None);
+            proptest::prop_assert!(!o.pieces.is_empty());
+            proptest::prop_assert!(o.pieces.len() <= super::super::decompose::MAX_PIECES);
+            proptest::prop_assert!(o.mass.is_valid());
+            for p in &m.positions {
+                proptest::prop_assert!(o.outside_distance(*p) <= 1e-5, "{p}");
+            }
+        }
+    }
 }
