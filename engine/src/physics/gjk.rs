@@ -87,6 +87,10 @@ pub struct Closest {
     pub point_a: Vec3,
     /// The closest point on piece B (world coordinates).
     pub point_b: Vec3,
+    /// The unit direction from A to B of the closest points (computed in `f64` from the
+    /// final simplex, so it is accurate even when the points nearly coincide; zero when the
+    /// pieces intersect).
+    pub normal: Vec3,
     /// The feature of A that the closest point lies on.
     pub feature_a: Feature,
     /// The feature of B that the closest point lies on.
@@ -425,7 +429,14 @@ impl Simplex {
             witness.b[k] = self.ib[k];
         }
         witness.len = self.len as u8;
+        let v = point_a - point_b;
+        let normal = if intersecting || v.length_squared() == 0.0 {
+            Vec3::ZERO
+        } else {
+            (-v / v.length()).as_vec3()
+        };
         Closest {
+            normal,
             distance: if intersecting {
                 0.0
             } else {
