@@ -145,6 +145,13 @@ fn advance_with_radius(
         steps: 0,
         iterations: 0,
     };
+    let speed = motion.speed_bound(radius);
+    if !speed.is_finite() || !t_max.is_finite() || !motion.start.is_finite() {
+        // A motion that cannot be bounded is refused: the object stays where it is.
+        out.t = 0.0;
+        out.hit = true;
+        return out;
+    }
     let swept = Sphere {
         centre: motion.centre,
         radius,
@@ -157,7 +164,6 @@ fn advance_with_radius(
     ) {
         return out;
     }
-    let speed = motion.speed_bound(radius);
     let mut t = 0.0f32;
     while out.steps < MAX_STEPS {
         let c = distance(a, &motion.pose_at(t), b, pose_b, Some(&*warm));
@@ -318,6 +324,15 @@ mod tests {
         assert!(r.hit && r.t > 0.3 && r.t < 1.2, "{r:?}");
         let c = distance(&bar, &motion.pose_at(r.t), &unit_box(), &post, None);
         assert!(!c.intersecting && c.distance >= 1e-4 * 0.999, "{c:?}");
+    }
+
+    #[test]
+    fn unbounded_motion_is_refused() {
+        let b = unit_box();
+        let motion = RigidMotion::translation(Affine3A::IDENTITY, Vec3::new(f32::NAN, 0.0, 0.0));
+        let wall = Affine3A::from_translation(Vec3::new(1.5, 0.0, 0.0));
+        let r = advance(&b, &motion, &b, &wall, 1.0, 1e-3, &mut Witness::default());
+        assert_eq!((r.t, r.hit), (0.0, true));
     }
 
     #[test]

@@ -120,7 +120,14 @@ pub fn distance(
     let pb = Placed::new(b, pose_b);
     let mut iterations = 0;
     let mut simplex = Simplex::default();
-    if let Some(w) = warm.filter(|w| !w.is_empty()) {
+    // A witness of other pieces (an index out of range) is no warm start.
+    let valid = |w: &&Witness| {
+        !w.is_empty()
+            && w.pairs().all(|(ia, ib)| {
+                (ia as usize) < a.vertices.len().max(1) && (ib as usize) < b.vertices.len().max(1)
+            })
+    };
+    if let Some(w) = warm.filter(valid) {
         for (ia, ib) in w.pairs() {
             simplex.push(pa.vertex(ia), pb.vertex(ib), ia, ib);
         }
@@ -724,6 +731,28 @@ mod tests {
         let warm = distance(&b, &Affine3A::IDENTITY, &b, &rot, Some(&cold.witness));
         assert!(warm.iterations <= 1, "{warm:?}");
         assert!((warm.distance - cold.distance).abs() < 1e-6);
+    }
+
+    #[test]
+    fn bad_input_does_not_panic() {
+        let b = unit_box();
+        let empty = ConvexPiece {
+            vertices: Vec::new(),
+            faces: Vec::new(),
+            edges: Vec::new(),
+        };
+        let far = Affine3A::from_translation(Vec3::new(3.0, 0.0, 0.0));
+        let c = distance(&empty, &Affine3A::IDENTITY, &b, &far, None);
+        assert!((c.distance - 2.5).abs() < 1e-6, "{c:?}");
+        let nan = Affine3A::from_translation(Vec3::NAN);
+        let c = distance(&b, &nan, &b, &far, None);
+        assert!(c.iterations <= MAX_ITERATIONS);
+        // A witness of another, larger piece is ignored rather than trusted.
+        let mut stale = Witness::default();
+        stale.len = 1;
+        stale.a[0] = 100;
+        let c = distance(&b, &Affine3A::IDENTITY, &b, &far, Some(&stale));
+        assert!((c.distance - 2.0).abs() < 1e-6, "{c:?}");
     }
 
     #[test]
