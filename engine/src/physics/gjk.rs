@@ -748,9 +748,11 @@ mod tests {
         let c = distance(&b, &nan, &b, &far, None);
         assert!(c.iterations <= MAX_ITERATIONS);
         // A witness of another, larger piece is ignored rather than trusted.
-        let mut stale = Witness::default();
-        stale.len = 1;
-        stale.a[0] = 100;
+        let stale = Witness {
+            len: 1,
+            a: [100, 0, 0, 0],
+            b: [0; 4],
+        };
         let c = distance(&b, &Affine3A::IDENTITY, &b, &far, Some(&stale));
         assert!((c.distance - 2.0).abs() < 1e-6, "{c:?}");
     }
