@@ -18,7 +18,9 @@
 //!
 //! [`advance`] moves one piece against one static piece; [`advance_object`] moves an object
 //! of several pieces against another object of several pieces, the pairs sharing one shrinking
-//! `t_max` (a pair only needs to be searched up to the earliest hit found so far).
+//! `t_max` (a pair only needs to be searched up to the earliest hit found so far);
+//! [`advance_among`] does the same over all the objects the moving one is linked to, each link
+//! keeping its warm-start [`PairCache`].
 
 use glam::{Affine3A, Quat, Vec3};
 
@@ -262,6 +264,59 @@ pub fn advance_object(
     out
 }
 
+/// A static object that a moving object is linked to: its pieces, its pose and the link's
+/// warm-start cache.
+#[derive(Debug)]
+pub struct Obstacle<'a> {
+    /// The object's convex pieces (local coordinates).
+    pub pieces: &'a [ConvexPiece],
+    /// Its placement.
+    pub pose: Affine3A,
+    /// The link's witnesses, read and updated.
+    pub cache: &'a mut PairCache,
+}
+
+/// The first contact of a motion among several obstacles.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FirstContact {
+    /// The largest safe time found (`t_max` if no hit).
+    pub t: f32,
+    /// The obstacle and the pieces `(obstacle, of the moving object, of the obstacle)` that
+    /// stop the motion, if any.
+    pub hit: Option<(usize, usize, usize)>,
+    /// Distance queries made over all obstacles.
+    pub steps: u32,
+}
+
+/// Advances the object made of pieces `a` along `motion` among `obstacles` (its linked
+/// objects), keeping at least `epsilon` from each: the thesis's collision detector. Each
+/// obstacle is searched only up to the earliest contact found so far.
+#[must_use]
+pub fn advance_among(
+    a: &[ConvexPiece],
+    motion: &RigidMotion,
+    obstacles: &mut [Obstacle<'_>],
+    t_max: f32,
+    epsilon: f32,
+) -> FirstContact {
+    let mut out = FirstContact {
+        t: t_max.max(0.0),
+        hit: None,
+        steps: 0,
+    };
+    for (k, o) in obstacles.iter_mut().enumerate() {
+        let r = advance_object(a, motion, o.pieces, &o.pose, out.t, epsilon, o.cache);
+        out.steps += r.steps;
+        if let Some((i, j)) = r.hit {
+            if out.hit.is_none() || r.t < out.t {
+                out.t = r.t;
+                out.hit = Some((k, i, j));
+            }
+        }
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -333,6 +388,40 @@ mod tests {
         let wall = Affine3A::from_translation(Vec3::new(1.5, 0.0, 0.0));
         let r = advance(&b, &motion, &b, &wall, 1.0, 1e-3, &mut Witness::default());
         assert_eq!((r.t, r.hit), (0.0, true));
+    }
+
+    #[test]
+    fn among_obstacles_the_nearest_stops_the_motion() {
+        let b = unit_box();
+        let pieces = [b.clone()];
+        let motion = RigidMotion::translation(Affine3A::IDENTITY, Vec3::X);
+        let (mut c0, mut c1, mut c2) = (
+            PairCache::default(),
+            PairCache::default(),
+            PairCache::default(),
+        );
+        let mut obstacles = [
+            Obstacle {
+                pieces: &pieces,
+                pose: Affine3A::from_translation(Vec3::new(4.0, 0.0, 0.0)),
+                cache: &mut c0,
+            },
+            Obstacle {
+                pieces: &pieces,
+                pose: Affine3A::from_translation(Vec3::new(2.5, 0.3, 0.0)),
+                cache: &mut c1,
+            },
+            Obstacle {
+                pieces: &pieces,
+                pose: Affine3A::from_translation(Vec3::new(0.0, 5.0, 0.0)),
+                cache: &mut c2,
+            },
+        ];
+        let r = advance_among(&pieces, &motion, &mut obstacles, 10.0, 1e-3);
+        assert_eq!(r.hit, Some((1, 0, 0)));
+        assert!((r.t - (1.5 - 1e-3)).abs() < 2e-4, "{r:?}");
+        // The far obstacle is culled by its swept sphere: its link is never queried.
+        assert!(c2.witness(0, 0).is_none());
     }
 
     #[test]

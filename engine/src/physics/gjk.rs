@@ -173,6 +173,34 @@ pub fn distance(
     simplex.result(intersecting, iterations)
 }
 
+impl Feature {
+    /// The vertex indices of the feature.
+    #[must_use]
+    pub fn vertices(&self) -> &[u32] {
+        match self {
+            Self::Vertex(v) => std::slice::from_ref(v),
+            Self::Edge(e) => e,
+            Self::Face(f) => f,
+        }
+    }
+}
+
+/// The faces of `piece` holding every vertex of `feature`, in face order: a vertex's incident
+/// faces, an edge's two faces (one for a diagonal across a face), a triangle's face — the
+/// neighbourhood where contacts around the closest features are looked for (thesis §4.2.4).
+/// Empty for a piece without faces.
+pub fn faces_with<'a>(
+    piece: &'a ConvexPiece,
+    feature: &'a Feature,
+) -> impl Iterator<Item = usize> + 'a {
+    piece
+        .faces
+        .iter()
+        .enumerate()
+        .filter(|(_, f)| feature.vertices().iter().all(|v| f.vertices.contains(v)))
+        .map(|(i, _)| i)
+}
+
 /// The warm-start witnesses of a linked pair of objects: one per pair of their pieces (the
 /// thesis's n×m matrix of closest features).
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -731,6 +759,23 @@ mod tests {
         let warm = distance(&b, &Affine3A::IDENTITY, &b, &rot, Some(&cold.witness));
         assert!(warm.iterations <= 1, "{warm:?}");
         assert!((warm.distance - cold.distance).abs() < 1e-6);
+    }
+
+    #[test]
+    fn features_name_their_faces() {
+        let b = unit_box();
+        // Vertex 7 (+½, +½, +½) lies on the +x, +y and +z faces.
+        let corner: Vec<usize> = faces_with(&b, &Feature::Vertex(7)).collect();
+        assert_eq!(corner.len(), 3);
+        assert!(corner
+            .iter()
+            .all(|&f| b.faces[f].normal.dot(Vec3::ONE) > 0.0));
+        // The edge 6–7 (y = z = +½) between the +y and +z faces; the diagonal 4–7 on +z only.
+        assert_eq!(faces_with(&b, &Feature::Edge([6, 7])).count(), 2);
+        let diagonal: Vec<usize> = faces_with(&b, &Feature::Edge([4, 7])).collect();
+        assert_eq!(diagonal.len(), 1);
+        assert_eq!(b.faces[diagonal[0]].normal, Vec3::Z);
+        assert_eq!(faces_with(&b, &Feature::Face([4, 5, 7])).count(), 1);
     }
 
     #[test]
