@@ -515,3 +515,45 @@ fn object_advance_is_the_earliest_pair_advance() {
         assert!(d.closest.distance >= 0.99 * EPSILON, "{d:?}");
     }
 }
+
+#[test]
+fn successive_advancements_never_interpenetrate_and_leave_contact() {
+    let mut rng = Rng(15);
+    let (mut contacts, mut left_contact) = (0, 0);
+    for _ in 0..40 {
+        let c = random_cast(&mut rng);
+        let mut pose = c.pose_a;
+        let mut warm = Default::default();
+        let mut in_contact = false;
+        for _ in 0..25 {
+            // A drag: mostly towards B, sometimes away, with some spin.
+            let towards = (Vec3::from(c.pose_b.translation) - Vec3::from(pose.translation))
+                .normalize_or_zero();
+            let sign = if rng.unit() < 0.7 { 1.0 } else { -1.0 };
+            let motion = RigidMotion {
+                start: pose,
+                centre: pose.translation.into(),
+                linear: (towards * sign + rng.vec(0.7)) * rng.range(0.2, 1.5),
+                angular: rng.vec(1.0),
+            };
+            let r = advance(&c.a, &motion, &c.b, &c.pose_b, 1.0, EPSILON, &mut warm);
+            if in_contact && r.t > 1e-3 {
+                left_contact += 1;
+            }
+            pose = motion.pose_at(r.t);
+            let d = distance(&c.a, &pose, &c.b, &c.pose_b, None);
+            let lower = assert_certified(&d, &c.a, &pose, &c.b, &c.pose_b);
+            assert!(
+                !d.intersecting && lower > 0.5 * f64::from(EPSILON),
+                "{d:?} {r:?}"
+            );
+            in_contact = r.hit;
+            contacts += usize::from(r.hit);
+        }
+    }
+    println!("{contacts} contacts, {left_contact} moves away from a contact");
+    assert!(
+        contacts > 100 && left_contact > 20,
+        "{contacts} {left_contact}"
+    );
+}

@@ -9,7 +9,11 @@
 //! `t₁ + (d − ε) / (|v| + |ω| r)`. Stepping by exactly that bound — the thesis's second,
 //! "back up to ε" loop, run from the start — converges on the first time the distance reaches
 //! ε without ever passing it; the search stops when `d` is within [`CONTACT_SLACK`] of ε
-//! (the thesis's `ε + ε²`, which is below `f32` resolution at metre scale).
+//! (the thesis's `ε + ε²`, which is below `f32` resolution at metre scale) and the motion is
+//! not carrying the closest points apart. An object left in contact by one advancement (its
+//! distance between ε and ε(1 + slack), or a little less) may therefore still move away in the
+//! next: the thesis's collision detector jammed there, which its pseudo-static loop then had to
+//! work around with repulsion.
 //!
 //! Before stepping, the bounding sphere of the moving piece (centre the rotation centre,
 //! radius `r`) is swept along `v t_max` and tested against the obstacle's bounding sphere; a
@@ -167,22 +171,31 @@ fn advance_with_radius(
         return out;
     }
     let mut t = 0.0f32;
+    // The separation to keep: ε, or a hair less than the start's if it starts closer (an object
+    // left in contact by the last advancement may still move away).
+    let mut floor = epsilon;
     while out.steps < MAX_STEPS {
-        let c = distance(a, &motion.pose_at(t), b, pose_b, Some(&*warm));
+        let pose = motion.pose_at(t);
+        let c = distance(a, &pose, b, pose_b, Some(&*warm));
         out.steps += 1;
         out.iterations += c.iterations;
         *warm = c.witness;
         let d = if c.intersecting { 0.0 } else { c.distance };
         out.t = t;
         out.distance = d;
-        if d < epsilon + CONTACT_SLACK * epsilon {
+        if out.steps == 1 {
+            floor = epsilon.min(d * START_FLOOR);
+        }
+        if d > 0.0 && speed <= 0.0 {
+            // Nothing moves: the start is the whole motion.
+            out.t = t_max;
+            return out;
+        }
+        if d <= 0.0 || (d - floor <= CONTACT_SLACK * epsilon && !separating(&c, motion, t)) {
             out.hit = true;
             return out;
         }
-        if speed <= 0.0 {
-            break;
-        }
-        let step = (d - epsilon) / speed;
+        let step = (d - floor) / speed;
         if t + step >= t_max {
             // Safe up to t + step ≥ t_max: the whole motion is free.
             out.t = t_max;
@@ -197,6 +210,17 @@ fn advance_with_radius(
     }
     out.hit = out.t < t_max;
     out
+}
+
+/// The fraction of the start's distance kept when a motion starts closer than ε.
+const START_FLOOR: f32 = 0.999;
+
+/// Whether the motion at `t` moves the closest point of A away from B (B static): the first
+/// order change of the distance, `−n · (v + ω × (p_a − c(t)))`, is positive.
+fn separating(c: &super::gjk::Closest, motion: &RigidMotion, t: f32) -> bool {
+    let centre = motion.centre + motion.linear * t;
+    let velocity = motion.linear + motion.angular.cross(c.point_a - centre);
+    c.normal.dot(velocity) < 0.0
 }
 
 /// Whether sphere `moving`, swept along `sweep`, comes within `margin` of sphere `other`.
@@ -379,6 +403,28 @@ mod tests {
         assert!(r.hit && r.t > 0.3 && r.t < 1.2, "{r:?}");
         let c = distance(&bar, &motion.pose_at(r.t), &unit_box(), &post, None);
         assert!(!c.intersecting && c.distance >= 1e-4 * 0.999, "{c:?}");
+    }
+
+    #[test]
+    fn after_contact_the_object_moves_away_but_not_closer() {
+        let b = unit_box();
+        let wall = Affine3A::from_translation(Vec3::new(3.0, 0.0, 0.0));
+        let into = RigidMotion::translation(Affine3A::IDENTITY, Vec3::X);
+        let first = advance(&b, &into, &b, &wall, 5.0, 1e-3, &mut Witness::default());
+        assert!(first.hit);
+        let rest = into.pose_at(first.t);
+        // Pushing on: stays put.
+        let again = RigidMotion::translation(rest, Vec3::new(1.0, 0.2, 0.0));
+        let r = advance(&b, &again, &b, &wall, 1.0, 1e-3, &mut Witness::default());
+        assert!(r.hit && r.t < 1e-4, "{r:?}");
+        // Pulling back, or turning away: free.
+        let back = RigidMotion::translation(rest, Vec3::new(-1.0, 0.3, 0.0));
+        let r = advance(&b, &back, &b, &wall, 1.0, 1e-3, &mut Witness::default());
+        assert!(!r.hit && r.t == 1.0, "{r:?}");
+        // Standing still: the whole (empty) motion.
+        let still = RigidMotion::translation(rest, Vec3::ZERO);
+        let r = advance(&b, &still, &b, &wall, 1.0, 1e-3, &mut Witness::default());
+        assert!(!r.hit && r.t == 1.0, "{r:?}");
     }
 
     #[test]
