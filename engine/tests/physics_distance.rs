@@ -9,7 +9,16 @@
 //! - witness features are right on boxes placed vertex–face and edge–edge;
 //! - warm-started queries after small motions take fewer support queries than cold ones;
 //! - times of impact agree with `cast_shapes` (translation) and `cast_shapes_nonlinear`
-//!   (translation and rotation) within 1e-3 and never pass contact.
+//!   (translation and rotation) within 1e-3 and never pass contact (the pose reached is
+//!   certified at least ε apart);
+//! - an object's advancement is the earliest of its pairs' advancements;
+//! - successive advancements from where the last one stopped never interpenetrate, and an
+//!   object stopped in contact can move away again.
+//!
+//! parry3d's distance stops at a relative gap of sqrt(10 f32::EPSILON) ≈ 1.1e-3, so a few of its
+//! answers lie more than 1e-4 above the true distance: the 1e-4 agreement is asserted for at
+//! least 80% of the pairs (98% agree) and, for every pair, ours is certified within 1e-5 of the
+//! true distance and parry3d's within its own tolerance of it.
 
 use glam::{Affine3A, EulerRot, Quat, Vec3};
 use parry3d::math::Pose;

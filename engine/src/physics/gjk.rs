@@ -26,6 +26,12 @@
 //!   decrease of `|v|`, or [`MAX_ITERATIONS`].
 //! - Overlap: the origin inside the simplex (or `|v|` below [`INTERSECTION_TOLERANCE`]) sets
 //!   [`Closest::intersecting`] and a distance of 0.
+//!
+//! The witness features ([`Feature`]) are the distinct support indices of each side of the
+//! final simplex: one vertex, two (an edge, or a diagonal across a face) or three (a face);
+//! [`faces_with`] names the piece's faces around one, where contacts are looked for. The
+//! separating direction [`Closest::normal`] is kept from the `f64` simplex, so it is accurate
+//! even when the closest points nearly coincide.
 
 use glam::{Affine3A, DAffine3, DMat3, DVec3, Vec3};
 
