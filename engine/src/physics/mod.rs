@@ -7,4 +7,8 @@
 
 pub mod advance;
 pub mod convex;
+pub mod decompose;
 pub mod gjk;
+pub mod hull;
+pub mod mass;
+pub mod pieces;
