@@ -29,7 +29,9 @@ use parry3d::shape::ConvexPolyhedron;
 use walkedit_engine::geom::Aabb;
 use walkedit_engine::physics::advance::{advance, advance_object, RigidMotion, CONTACT_SLACK};
 use walkedit_engine::physics::convex::ConvexPiece;
-use walkedit_engine::physics::gjk::{distance, object_distance, Closest, Feature, PairCache};
+use walkedit_engine::physics::gjk::{
+    distance, faces_with, object_distance, Closest, Feature, PairCache,
+};
 
 /// SplitMix64: a small seeded generator, so every run checks the same pairs.
 struct Rng(u64);
@@ -564,5 +566,51 @@ fn successive_advancements_never_interpenetrate_and_leave_contact() {
     assert!(
         contacts > 100 && left_contact > 20,
         "{contacts} {left_contact}"
+    );
+}
+
+#[test]
+fn classes_of_a_loaded_scene_have_distances_features_and_impacts() {
+    let text = "box crate 1 1 1\n\
+                instance a crate\n\
+                instance b crate rotate z 45 translate 2.5 0 0\n";
+    let db = walkedit_engine::database::load_text(std::path::Path::new("crates.walk"), text)
+        .expect("the scene loads");
+    let by_name = |n: &str| db.instances.iter().find(|i| i.name == n).expect("instance");
+    let (a, b) = (by_name("a"), by_name("b"));
+    let (pieces_a, pieces_b) = (
+        &db.classes[a.class].physics.pieces,
+        &db.classes[b.class].physics.pieces,
+    );
+    let mut cache = PairCache::default();
+    let d = object_distance(pieces_a, &a.placement, pieces_b, &b.placement, &mut cache).unwrap();
+    // B turned 45° about Z points an edge (vertical, two corners) at A's +X face.
+    let expected = 2.5 - 0.5 * 2f32.sqrt() - 0.5;
+    assert!((d.closest.distance - expected).abs() < 1e-5, "{d:?}");
+    let piece_a = &pieces_a[d.piece_a];
+    let faces: Vec<usize> = faces_with(piece_a, &d.closest.feature_a).collect();
+    // The closest points are a vertical segment's worth (B's edge against A's face): any of
+    // them may be the witness, and A's feature is on its +X face.
+    assert!(
+        faces
+            .iter()
+            .any(|&f| piece_a.faces[f].normal.dot(Vec3::X) > 0.999),
+        "{d:?} {faces:?}"
+    );
+    // Pushed along +X, A stops ε short of B.
+    let motion = RigidMotion::translation(a.placement, Vec3::X);
+    let r = advance_object(
+        pieces_a,
+        &motion,
+        pieces_b,
+        &b.placement,
+        5.0,
+        EPSILON,
+        &mut cache,
+    );
+    assert!(r.hit.is_some(), "{r:?}");
+    assert!(
+        r.t <= expected - EPSILON + 1e-6 && r.t > expected - 2.0 * EPSILON,
+        "{r:?}"
     );
 }
