@@ -10,7 +10,8 @@
 //!   without changing it. While the button is held, `relocate` moves a fresh ADP from the grab
 //!   pose along the focal object's relocation manifold and `associate` runs its chain; the
 //!   group takes `motion × grab pose`. Nothing is re-associated before the release, so moving
-//!   the pointer back restores the grab pose exactly. The release takes the final pointer,
+//!   the pointer back restores the grab pose exactly (with `option.collision=on` the chain ends
+//!   with `solid`, so the object stops at other objects). The release takes the final pointer,
 //!   lets the group's gathering finish (so nothing resting on the group is left behind by a
 //!   quick release; see the `group` module), commits the poses and the focal object's new
 //!   links and closes one undo chunk.
@@ -192,6 +193,7 @@ struct Edit<'w> {
     view: ViewOptions,
     grouping: bool,
     scaling: bool,
+    collision: bool,
     drag: Drag,
     selection: Selection,
     links: LinkTable,
@@ -324,7 +326,11 @@ impl Edit<'_> {
         button: Button,
         pixel: [f32; 2],
     ) {
-        let behavior = self.behaviors.of(focal);
+        let mut behavior = self.behaviors.of(focal);
+        if self.collision && !behavior.associations.iter().any(|a| a == "solid") {
+            // Collision-checked dragging: the whole motion is checked last.
+            behavior.associations.push("solid".to_owned());
+        }
         if behavior.relocation == "scale" && !self.scaling {
             return self.say("scaling is off: turn it on in the options (option.scaling=on)");
         }
@@ -524,6 +530,7 @@ pub fn drag_system(world: &mut World) {
         view: *world.resource::<ViewOptions>(),
         grouping: settings.get("grouping") != Some("off"),
         scaling: settings.get("scaling") == Some("on"),
+        collision: settings.get("collision") == Some("on"),
         drag,
         selection,
         links,

@@ -1,9 +1,11 @@
 //! The built-in association procedures (thesis §3.2.3, §3.2.6, DESIGN §5): `pseudo-gravity`,
-//! `anti-gravity`, `on-wall`, `stop-at-wall` and `in-corner`.
+//! `anti-gravity`, `on-wall`, `stop-at-wall`, `in-corner` and `solid` (collision-checked
+//! dragging against other objects).
 
 mod gravity;
 mod in_corner;
 mod on_wall;
+mod solid;
 mod stop_at_wall;
 
 pub use gravity::{
@@ -14,6 +16,7 @@ pub use on_wall::{
     align_to_wall, facing_axis, fall_against, first_wall, horizontal, is_vertical, probe_walls,
     turn_flush, OnWall, WallHit, LOCAL_HORIZONTAL_AXES, MAX_SKIPS, MAX_WALL_TILT_DEG, WALL_REACH,
 };
+pub use solid::{Solid, CLEARANCE, TOUCHING};
 pub use stop_at_wall::{
     crossing, first_structure_hit, hidden_by_structure, stay_in_view, stop_on_path, StopAtWall,
     MAX_PUSHES, SIGHT_REFINEMENTS, SIGHT_SAMPLES,
@@ -28,5 +31,6 @@ pub fn register(registry: &mut Registry) -> Result<(), RegistryError> {
     registry.add_association(OnWall)?;
     registry.add_association(StopAtWall)?;
     registry.add_association(InCorner)?;
+    registry.add_association(Solid)?;
     Ok(())
 }
