@@ -38,7 +38,9 @@ use walkedit_systems::placement::place_objects;
 /// The association chain of the dragged desk: the chain. Where `stop-at-wall` and
 /// `on-wall` are not built in, measure `["pseudo-gravity", "anti-gravity", "offset-from-wall"]`
 /// instead (the plug-in is registered for it); `docs/benchmarks.md` gives both figures.
-const CHAIN: [&str; 3] = ["pseudo-gravity", "stop-at-wall", "on-wall"];
+const CHAIN: &[&str] = &["pseudo-gravity", "stop-at-wall", "on-wall"];
+/// The same chain with collision checking (`option.collision=on` appends `solid`).
+const COLLISION_CHAIN: &[&str] = &["pseudo-gravity", "stop-at-wall", "on-wall", "solid"];
 /// The relocation of the dragged desk.
 const RELOCATION: &str = "on-horizontal";
 /// Objects in the moving group, the desk included.
@@ -71,7 +73,7 @@ struct Frame {
 }
 
 impl Frame {
-    fn new() -> Self {
+    fn new(chain: &'static [&'static str]) -> Self {
         let (db, _) = load_generated(&generate(Preset::Hall, 1), &mut Silent).expect("hall loads");
         let mut registry = Registry::with_builtins();
         registry
@@ -80,7 +82,7 @@ impl Frame {
         registry
             .find_relocation(RELOCATION)
             .expect("the relocation is registered");
-        for name in CHAIN {
+        for name in chain {
             registry
                 .find_association(name)
                 .expect("every association of the chain is registered");
@@ -127,7 +129,7 @@ impl Frame {
 
         let behavior = Behavior {
             relocation: RELOCATION.to_owned(),
-            associations: CHAIN.iter().map(|s| (*s).to_owned()).collect(),
+            associations: chain.iter().map(|s| (*s).to_owned()).collect(),
         };
         let drag = Manipulation::begin(&db, desk, grab, group, behavior, DragMode::Translate);
         let visibility = Visibility::new(&db);
@@ -189,7 +191,7 @@ fn percentile(sorted: &[f64], p: f64) -> f64 {
 }
 
 /// Times [`TIMED_FRAMES`] frames one by one and prints their median, p99 and maximum.
-fn report(frame: &mut Frame) {
+fn report(frame: &mut Frame, chain: &[&str]) {
     for i in 0..SWEEP {
         frame.run(i);
     }
@@ -221,7 +223,7 @@ fn report(frame: &mut Frame) {
         frame.grab,
         frame.eye,
         frame.drag.group().len(),
-        CHAIN.join(" + "),
+        chain.join(" + "),
         percentile(&us, 0.5),
         percentile(&us, 0.99),
         us[us.len() - 1],
@@ -241,20 +243,24 @@ fn report(frame: &mut Frame) {
 }
 
 fn benches(c: &mut Criterion) {
-    let mut frame = Frame::new();
-    assert_eq!(frame.drag.group().len(), GROUP);
-    report(&mut frame);
-
     let mut group = c.benchmark_group("drag");
     group.measurement_time(Duration::from_secs(5));
     group.sample_size(50);
-    let mut i = 0;
-    group.bench_function("hall_frame", |b| {
-        b.iter(|| {
-            i += 1;
-            black_box(frame.run(i))
+    for (name, chain) in [
+        ("hall_frame", CHAIN),
+        ("hall_frame_collision", COLLISION_CHAIN),
+    ] {
+        let mut frame = Frame::new(chain);
+        assert_eq!(frame.drag.group().len(), GROUP);
+        report(&mut frame, chain);
+        let mut i = 0;
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                i += 1;
+                black_box(frame.run(i))
+            });
         });
-    });
+    }
     group.finish();
 }
 
