@@ -9,9 +9,9 @@
 
 use std::path::Path;
 
-use glam::{Affine3A, Vec2, Vec3};
+use glam::{Affine3A, Vec3};
 use walkedit_engine::database::{load_text, ProbeTarget, WorldDb};
-use walkedit_engine::geom::{Aabb, Ray};
+use walkedit_engine::geom::Aabb;
 use walkedit_systems::association::{
     target_name, Behavior, DragMode, Manipulation, PointerDrag, Probe, Registry,
 };
@@ -50,17 +50,7 @@ fn object(db: &WorldDb, name: &str) -> usize {
 }
 
 fn pointer_at(eye: Vec3, grab: Vec3, target: Vec3) -> PointerDrag {
-    PointerDrag {
-        pixel: Vec2::ZERO,
-        grab_pixel: Vec2::ZERO,
-        viewport: Vec2::new(960.0, 540.0),
-        eye,
-        forward: (grab - eye).normalize(),
-        ray: Ray::new(eye, (target - eye).normalize()),
-        grab_ray: Ray::new(eye, (grab - eye).normalize()),
-        mode: DragMode::Translate,
-        selection_point: grab,
-    }
+    PointerDrag::aimed(eye, grab, target)
 }
 
 /// A translate drag of one object under `on-horizontal` and `chain`.

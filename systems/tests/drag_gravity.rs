@@ -3,9 +3,8 @@
 
 use std::path::Path;
 
-use glam::{Vec2, Vec3};
+use glam::Vec3;
 use walkedit_engine::database::{load_text, ProbeTarget, WorldDb};
-use walkedit_engine::geom::Ray;
 use walkedit_systems::association::{
     target_name, Behavior, DragMode, Manipulation, PointerDrag, Registry,
 };
@@ -20,18 +19,7 @@ instance cup1 cup translate 5 5 0.75
 ";
 
 fn pointer_at(eye: Vec3, grab: Vec3, target: Vec3) -> PointerDrag {
-    let ray = Ray::new(eye, (target - eye).normalize());
-    PointerDrag {
-        pixel: Vec2::ZERO,
-        grab_pixel: Vec2::ZERO,
-        viewport: Vec2::new(960.0, 540.0),
-        eye,
-        forward: (grab - eye).normalize(),
-        ray,
-        grab_ray: Ray::new(eye, (grab - eye).normalize()),
-        mode: DragMode::Translate,
-        selection_point: grab,
-    }
+    PointerDrag::aimed(eye, grab, target)
 }
 
 fn names(db: &WorldDb, targets: &[ProbeTarget]) -> Vec<String> {

@@ -8,7 +8,7 @@ use std::path::Path;
 
 use glam::{Affine3A, Mat3A, Quat, Vec2, Vec3};
 use walkedit_engine::database::{load_text, WorldDb};
-use walkedit_engine::geom::{Aabb, Ray};
+use walkedit_engine::geom::Aabb;
 use walkedit_systems::association::{Behavior, DragMode, Manipulation, PointerDrag, Registry};
 use walkedit_systems::relocations::{RADIANS_PER_PIXEL, SCALE_PER_PIXEL};
 
@@ -70,17 +70,11 @@ fn behavior(relocation: &str) -> Behavior {
 
 /// A translate drag from `eye`, grasped at `grab`, with the cursor ray now through `target`.
 fn towards(eye: Vec3, grab: Vec3, target: Vec3) -> PointerDrag {
-    let grab_ray = Ray::new(eye, (grab - eye).normalize());
     PointerDrag {
         pixel: GRAB_PIXEL,
         grab_pixel: GRAB_PIXEL,
         viewport: Vec2::new(960.0, 540.0),
-        eye,
-        forward: grab_ray.direction,
-        ray: Ray::new(eye, (target - eye).normalize()),
-        grab_ray,
-        mode: DragMode::Translate,
-        selection_point: grab,
+        ..PointerDrag::aimed(eye, grab, target)
     }
 }
 

@@ -203,6 +203,17 @@ struct Edit<'w> {
 }
 
 impl Edit<'_> {
+    /// The moving group of the selection (see [`moving_group`]).
+    fn group(&mut self) -> Vec<usize> {
+        moving_group(
+            &self.job,
+            &mut self.links,
+            self.db,
+            &self.selection.objects,
+            self.grouping,
+        )
+    }
+
     fn say(&mut self, message: impl Into<String>) {
         self.notice.0 = Some(message.into());
     }
@@ -277,13 +288,7 @@ impl Edit<'_> {
             Ok(_) => return self.say(format!("{command}: nothing is selected")),
             Err(e) => return self.say(format!("{command}: {e}")),
         };
-        let group = moving_group(
-            &self.job,
-            &mut self.links,
-            self.db,
-            &self.selection.objects,
-            self.grouping,
-        );
+        let group = self.group();
         let chunk = moved_chunk(self.db, &self.links, command, &group, motion, None);
         self.commit(chunk);
         self.move_selection_point(motion);
@@ -337,13 +342,7 @@ impl Edit<'_> {
         let Some(grab_ray) = pixel_ray(&self.avatar.camera(), self.viewport, pixel) else {
             return;
         };
-        let group = moving_group(
-            &self.job,
-            &mut self.links,
-            self.db,
-            &self.selection.objects,
-            self.grouping,
-        );
+        let group = self.group();
         let manipulation = Manipulation::begin(self.db, focal, point, group, behavior, mode);
         self.drag.active = Some(Active {
             manipulation,
@@ -428,13 +427,7 @@ impl Edit<'_> {
         let Some(ray) = pixel_ray(&camera, self.viewport, pixel) else {
             return;
         };
-        let group = moving_group(
-            &self.job,
-            &mut self.links,
-            self.db,
-            &self.selection.objects,
-            self.grouping,
-        );
+        let group = self.group();
         let probe = Probe::new(self.db, camera.eye, &group);
         let chain = self.behaviors.of(focal).associations;
         let Some((motion, links)) = warp(self.db, self.registry, &chain, focal, &probe, &ray)

@@ -4,9 +4,8 @@
 
 use std::path::Path;
 
-use glam::{Vec2, Vec3};
+use glam::Vec3;
 use walkedit_engine::database::{load_text, ProbeTarget, WorldDb};
-use walkedit_engine::geom::Ray;
 use walkedit_plugin_offset_from_wall::{
     OffsetFromWall, OffsetFromWallPlugin, DEFAULT_DISTANCE, NAME, REACH,
 };
@@ -30,17 +29,7 @@ const WALL_FACE_Y: f32 = 7.9;
 const HALF_DEPTH: f32 = 0.25;
 
 fn pointer_at(eye: Vec3, grab: Vec3, target: Vec3) -> PointerDrag {
-    PointerDrag {
-        pixel: Vec2::ZERO,
-        grab_pixel: Vec2::ZERO,
-        viewport: Vec2::new(960.0, 540.0),
-        eye,
-        forward: (grab - eye).normalize(),
-        ray: Ray::new(eye, (target - eye).normalize()),
-        grab_ray: Ray::new(eye, (grab - eye).normalize()),
-        mode: DragMode::Translate,
-        selection_point: grab,
-    }
+    PointerDrag::aimed(eye, grab, target)
 }
 
 fn names(db: &WorldDb, targets: &[ProbeTarget]) -> Vec<String> {

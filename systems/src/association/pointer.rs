@@ -38,6 +38,25 @@ pub struct PointerDrag {
 }
 
 impl PointerDrag {
+    /// A translate drag without a screen (batch mode, scripts, tests): grasped through `grab`
+    /// and aimed through `target`, both seen from `eye`; the pixels are zero (no pointer
+    /// offset) and the viewport empty.
+    #[must_use]
+    pub fn aimed(eye: Vec3, grab: Vec3, target: Vec3) -> Self {
+        let grab_ray = Ray::new(eye, (grab - eye).normalize());
+        Self {
+            pixel: Vec2::ZERO,
+            grab_pixel: Vec2::ZERO,
+            viewport: Vec2::ZERO,
+            eye,
+            forward: grab_ray.direction,
+            ray: Ray::new(eye, (target - eye).normalize()),
+            grab_ray,
+            mode: DragMode::Translate,
+            selection_point: grab,
+        }
+    }
+
     /// The pointer's offset from where it grabbed, pixels (x right, y down).
     #[must_use]
     pub fn offset(&self) -> Vec2 {

@@ -9,10 +9,13 @@
 //! convex pieces of every placed object whose box meets the swept box, keeping at least
 //! [`CLEARANCE`]; the object takes the pose at the largest safe t. Objects it already touches
 //! at grab time (within [`TOUCHING`]: what it stands on, what it leans against) are left out, so
-//! it slides along them rather than jamming. Structure is left to `stop-at-wall`; a motion that
+//! it slides along them rather than jamming; what touched and the pairs' warm-start caches are
+//! kept in the scratch for the manipulation, so each pair's grab-time distance is computed once. Structure is left to `stop-at-wall`; a motion that
 //! changes the object's scale is not checked. Put `solid` last in a chain so it checks the
 //! whole motion; the editor appends it to every manipulated object's chain while
 //! `option.collision=on`.
+
+use std::collections::BTreeMap;
 
 use glam::{Affine3A, Vec3};
 use walkedit_engine::geom::Aabb;
@@ -25,6 +28,11 @@ use crate::association::{Adp, Association, Links, Probe, Scratch};
 pub const CLEARANCE: f32 = 1e-3;
 /// Objects within this distance at grab time count as touching and are not obstacles.
 pub const TOUCHING: f32 = 5e-3;
+
+/// Per manipulation, each object met: whether it touched the manipulated object at grab time,
+/// and the pair's warm-start cache.
+#[derive(Default)]
+struct Known(BTreeMap<usize, (bool, PairCache)>);
 
 /// The `solid` association.
 #[derive(Clone, Copy, Debug, Default)]
@@ -52,7 +60,7 @@ impl Association for Solid {
         "solid"
     }
 
-    fn associate(&self, adp: &mut Adp, probe: &Probe, _scratch: &mut Scratch) -> Links {
+    fn associate(&self, adp: &mut Adp, probe: &Probe, scratch: &mut Scratch) -> Links {
         let start = adp.initial_placement();
         let end = adp.placement();
         if start == end {
@@ -71,7 +79,10 @@ impl Association for Solid {
         let swept = local.transformed(&start).union(local.transformed(&end));
         let reach =
             Aabb::from_corners(swept.min - Vec3::splat(0.05), swept.max + Vec3::splat(0.05));
-        let mut candidates: Vec<(usize, PairCache)> = Vec::new();
+        // What each object met is to this manipulation: touching at grab time or not, and the
+        // warm-start cache of the pair, kept from frame to frame.
+        let known = scratch.get_or_insert_with(Known::default);
+        let mut in_way = Vec::new();
         for (i, other) in db.instances.iter().enumerate() {
             if probe.is_moving(i) || !other.bounds.overlaps(&reach, 0.0) {
                 continue;
@@ -83,20 +94,26 @@ impl Association for Solid {
             if !placed {
                 continue;
             }
-            let theirs = &db.classes[other.class].physics.pieces;
-            let mut cache = PairCache::new(pieces.len(), theirs.len());
-            let touching = object_distance(pieces, &start, theirs, &other.placement, &mut cache)
-                .is_none_or(|c| c.closest.distance < TOUCHING);
-            if !touching {
-                candidates.push((i, cache));
+            let (touching, _) = known.0.entry(i).or_insert_with(|| {
+                let theirs = &db.classes[other.class].physics.pieces;
+                let mut cache = PairCache::new(pieces.len(), theirs.len());
+                let touching =
+                    object_distance(pieces, &start, theirs, &other.placement, &mut cache)
+                        .is_none_or(|c| c.closest.distance < TOUCHING);
+                (touching, cache)
+            });
+            if !*touching {
+                in_way.push(i);
             }
         }
-        if candidates.is_empty() {
+        if in_way.is_empty() {
             return Links::none();
         }
-        let mut obstacles: Vec<Obstacle<'_>> = candidates
+        let mut obstacles: Vec<Obstacle<'_>> = known
+            .0
             .iter_mut()
-            .map(|(i, cache)| Obstacle {
+            .filter(|(i, _)| in_way.binary_search(i).is_ok())
+            .map(|(i, (_, cache))| Obstacle {
                 pieces: &db.classes[db.instances[*i].class].physics.pieces,
                 pose: db.instances[*i].placement,
                 cache,

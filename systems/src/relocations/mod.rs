@@ -15,7 +15,7 @@ pub use on_horizontal::{
 pub use on_surface::{
     grab_surface, surface_motion, turn_between, GrabSurface, OnSurface, SurfaceMotion,
 };
-pub use plane::{plane_offset, relocate_in_plane, PlaneXy, PlaneXz, PlaneYz};
+pub use plane::{plane_offset, relocate_in_plane, Plane, PLANE_XY, PLANE_XZ, PLANE_YZ};
 pub use scale::{bottom_centre, scale_factor, Scale, MAX_SCALE, MIN_SCALE, SCALE_PER_PIXEL};
 
 use crate::association::{Registry, RegistryError};
@@ -24,9 +24,9 @@ use crate::association::{Registry, RegistryError};
 pub fn register(registry: &mut Registry) -> Result<(), RegistryError> {
     registry.add_relocation(OnHorizontal)?;
     registry.add_relocation(OnSurface)?;
-    registry.add_relocation(PlaneXy)?;
-    registry.add_relocation(PlaneXz)?;
-    registry.add_relocation(PlaneYz)?;
+    registry.add_relocation(PLANE_XY)?;
+    registry.add_relocation(PLANE_XZ)?;
+    registry.add_relocation(PLANE_YZ)?;
     registry.add_relocation(CrystalBall)?;
     registry.add_relocation(Scale)?;
     Ok(())

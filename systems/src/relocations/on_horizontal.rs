@@ -9,7 +9,7 @@
 
 use glam::Vec3;
 
-use crate::association::{Adp, DragMode, PointerDrag, Probe, Relocation, Scratch};
+use crate::association::{Adp, PointerDrag, Probe, Relocation, Scratch};
 
 /// How far from the eye (metres) a relocation manifold point may lie.
 pub const MAX_REACH: f32 = 200.0;
@@ -71,9 +71,6 @@ impl Relocation for OnHorizontal {
         _probe: &Probe,
         scratch: &mut Scratch,
     ) {
-        match pointer.mode {
-            DragMode::Translate => translate_on_plane(pointer, adp, Vec3::Z, scratch),
-            DragMode::Rotate => rotate_by_pointer(pointer, adp, Vec3::Z),
-        }
+        super::relocate_in_plane(pointer, adp, Vec3::Z, scratch);
     }
 }

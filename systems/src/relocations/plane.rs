@@ -12,20 +12,36 @@
 
 use glam::Vec3;
 
-use super::{ray_plane, rotate_by_pointer};
+use super::{ray_plane, rotate_by_pointer, translate_on_plane};
 use crate::association::{Adp, DragMode, PointerDrag, Probe, Relocation, Scratch};
 
+/// A major-axis plane relocation: translation in the plane with `normal` fixed, rotation about
+/// `normal`.
+#[derive(Clone, Copy, Debug)]
+pub struct Plane {
+    /// The stable name.
+    pub name: &'static str,
+    /// The plane's normal: `Vec3::X`, `Y` or `Z`.
+    pub normal: Vec3,
+}
+
 /// The `plane-xy` relocation: translation with z fixed; rotation about Z.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct PlaneXy;
+pub const PLANE_XY: Plane = Plane {
+    name: "plane-xy",
+    normal: Vec3::Z,
+};
 
 /// The `plane-xz` relocation: translation with y fixed; rotation about Y.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct PlaneXz;
+pub const PLANE_XZ: Plane = Plane {
+    name: "plane-xz",
+    normal: Vec3::Y,
+};
 
 /// The `plane-yz` relocation: translation with x fixed; rotation about X.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct PlaneYz;
+pub const PLANE_YZ: Plane = Plane {
+    name: "plane-yz",
+    normal: Vec3::X,
+};
 
 /// The offset that brings the grab selection point to where the cursor ray meets the plane
 /// through it with major-axis `normal` (`Vec3::X`, `Y` or `Z`), its normal component zero;
@@ -49,26 +65,14 @@ pub fn relocate_in_plane(
     scratch: &mut Scratch,
 ) {
     match pointer.mode {
-        DragMode::Translate => {
-            let last = scratch.get_or_insert_with(|| Vec3::ZERO);
-            if let Some(offset) = plane_offset(pointer, normal) {
-                *last = offset;
-            }
-            if *last != Vec3::ZERO {
-                adp.translate(*last);
-            }
-        }
-        DragMode::Rotate => {
-            if pointer.offset().x != 0.0 {
-                rotate_by_pointer(pointer, adp, normal);
-            }
-        }
+        DragMode::Translate => translate_on_plane(pointer, adp, normal, scratch),
+        DragMode::Rotate => rotate_by_pointer(pointer, adp, normal),
     }
 }
 
-impl Relocation for PlaneXy {
+impl Relocation for Plane {
     fn name(&self) -> &'static str {
-        "plane-xy"
+        self.name
     }
 
     fn relocate(
@@ -78,38 +82,6 @@ impl Relocation for PlaneXy {
         _probe: &Probe,
         scratch: &mut Scratch,
     ) {
-        relocate_in_plane(pointer, adp, Vec3::Z, scratch);
-    }
-}
-
-impl Relocation for PlaneXz {
-    fn name(&self) -> &'static str {
-        "plane-xz"
-    }
-
-    fn relocate(
-        &self,
-        pointer: &PointerDrag,
-        adp: &mut Adp,
-        _probe: &Probe,
-        scratch: &mut Scratch,
-    ) {
-        relocate_in_plane(pointer, adp, Vec3::Y, scratch);
-    }
-}
-
-impl Relocation for PlaneYz {
-    fn name(&self) -> &'static str {
-        "plane-yz"
-    }
-
-    fn relocate(
-        &self,
-        pointer: &PointerDrag,
-        adp: &mut Adp,
-        _probe: &Probe,
-        scratch: &mut Scratch,
-    ) {
-        relocate_in_plane(pointer, adp, Vec3::X, scratch);
+        relocate_in_plane(pointer, adp, self.normal, scratch);
     }
 }
