@@ -126,6 +126,15 @@ impl<'a> Probe<'a> {
         self.db.cells.cell_at(point)
     }
 
+    /// Whether the object is in the world for probes: not stowed (disabled in the spatial
+    /// index). An object without an index entry counts as tangible.
+    #[must_use]
+    pub fn is_tangible(&self, object: usize) -> bool {
+        self.db.instances.get(object).is_some_and(|inst| {
+            inst.slot.and_then(|s| self.db.spatial.is_enabled(s)) != Some(false)
+        })
+    }
+
     /// The objects (not moving) whose bounds touch `cell`, ascending.
     #[must_use]
     pub fn objects_in_cell(&self, cell: CellId) -> Vec<usize> {
@@ -133,10 +142,8 @@ impl<'a> Probe<'a> {
             .instances
             .iter()
             .enumerate()
-            .filter(|(i, inst)| !self.is_moving(*i) && inst.cells.contains(&cell))
-            // A stowed object (disabled in the spatial index) is intangible.
-            .filter(|(_, inst)| {
-                inst.slot.and_then(|s| self.db.spatial.is_enabled(s)) != Some(false)
+            .filter(|(i, inst)| {
+                !self.is_moving(*i) && inst.cells.contains(&cell) && self.is_tangible(*i)
             })
             .map(|(i, _)| i)
             .collect()

@@ -84,14 +84,7 @@ impl Association for Solid {
         let known = scratch.get_or_insert_with(Known::default);
         let mut in_way = Vec::new();
         for (i, other) in db.instances.iter().enumerate() {
-            if probe.is_moving(i) || !other.bounds.overlaps(&reach, 0.0) {
-                continue;
-            }
-            let placed = other
-                .slot
-                .and_then(|slot| db.spatial.is_enabled(slot))
-                .unwrap_or(false);
-            if !placed {
+            if probe.is_moving(i) || !other.bounds.overlaps(&reach, 0.0) || !probe.is_tangible(i) {
                 continue;
             }
             let (touching, _) = known.0.entry(i).or_insert_with(|| {
