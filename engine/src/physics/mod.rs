@@ -8,12 +8,17 @@
 //! [`convex`] is the piece type shared with the distance ([`gjk`]) and time-of-impact
 //! ([`advance`]) code; [`hull`] builds a piece from points; [`decompose`] splits a class into
 //! pieces; [`mass`] integrates volume, centre of mass and inertia; [`pieces`] puts them
-//! together per class (its polyobject) and decides the fallbacks.
+//! together per class (its polyobject) and decides the fallbacks. [`contact`] finds the
+//! contact points around the closest features, [`pgs`] solves the frictionless contact forces
+//! and [`settle`] runs the pseudo-static simulation loop on them.
 
 pub mod advance;
+pub mod contact;
 pub mod convex;
 pub mod decompose;
 pub mod gjk;
 pub mod hull;
 pub mod mass;
+pub mod pgs;
 pub mod pieces;
+pub mod settle;

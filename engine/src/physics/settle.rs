@@ -1,0 +1,484 @@
+//! Pseudo-static simulation with contact forces and adaptive repulsion (thesis §4.2.5).
+//!
+//! No momentum: at each iteration the body's contacts with its obstacles are found
+//! ([`super::contact`]), the frictionless contact forces that balance the external forces as
+//! far as they can are solved ([`super::pgs`]), and the net force and torque give an
+//! acceleration. The body is then moved *along* that acceleration — a planned rigid motion
+//! (translation of the centre of mass and rotation about it) whose length grows with the
+//! acceleration, gravity alone giving [`SettleParams::step`] — as far as the collision
+//! detector allows ([`super::advance::advance_among`]), and the loop repeats at the new pose,
+//! which in general has new contacts. When the acceleration left is below
+//! [`SettleParams::rest_acceleration`] the body is balanced: it is at rest.
+//!
+//! The thesis found the loop jams on sliding contacts: a motion meant to be parallel to a
+//! surface comes out, by rounding, a hair towards it, the collision detector refuses it, the
+//! contacts do not change and the object stays in an unbalanced pose. Its remedy was a
+//! repulsive force at each contact, `k m / d²` for a user-set `k` and the gap `d`, which makes
+//! the contacts let go a little, and it proposed making `k` adaptive. That is done here: the
+//! repulsion is off while the body moves; when an unbalanced body cannot move, it is switched
+//! on at [`SettleParams::repulsion`] and doubled at every further jammed iteration (up to
+//! [`MAX_REPULSION_DOUBLINGS`]), and halved again after every move, so a resting body feels
+//! none and a jammed one is let go of as gently as it can be. A body that stays jammed with the
+//! largest repulsion is reported [`Outcome::Stuck`].
+//!
+//! When the body comes to rest floating above its support by more than ε (the contact
+//! distance is larger than the clearance kept), a last translation along gravity closes the
+//! gap.
+
+use glam::{Affine3A, DMat3, DVec3, Mat3, Vec3};
+
+use super::advance::{advance_among, Obstacle, RigidMotion};
+use super::contact::{object_contacts, Contact};
+use super::convex::ConvexPiece;
+use super::mass::MassProperties;
+use super::pgs::{solve, Inertia, Row};
+
+/// The most times the adaptive repulsion doubles before the body is reported stuck.
+pub const MAX_REPULSION_DOUBLINGS: u32 = 24;
+
+/// The figures of the simulation loop.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SettleParams {
+    /// Gravity (m/s²).
+    pub gravity: Vec3,
+    /// The clearance the collision detector keeps (ε, metres).
+    pub epsilon: f32,
+    /// Pairs of pieces nearer than this touch (metres).
+    pub contact_distance: f32,
+    /// The length of a step under gravity alone (metres): an acceleration `a` plans a
+    /// motion of `step · a / |g|`, capped at `step`.
+    pub step: f32,
+    /// The largest turn of one step (radians).
+    pub max_turn: f32,
+    /// The repulsion constant `k` the adaptive repulsion starts from (m³/s²): the push at a
+    /// contact with gap `d` is `k m / d²`.
+    pub repulsion: f32,
+    /// A body whose acceleration (at its farthest point) is below this is balanced (m/s²).
+    pub rest_acceleration: f32,
+    /// The most iterations one call makes.
+    pub max_iterations: u32,
+}
+
+impl Default for SettleParams {
+    fn default() -> Self {
+        Self {
+            gravity: Vec3::new(0.0, 0.0, -9.81),
+            epsilon: 1e-3,
+            contact_distance: 4e-3,
+            step: 0.05,
+            max_turn: 0.1,
+            repulsion: 1e-7,
+            rest_acceleration: 2e-2,
+            max_iterations: 2000,
+        }
+    }
+}
+
+/// A force pulling a point of the body towards a target: the rubber band of a drag (thesis
+/// §4.2.1, fig. 22).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pull {
+    /// The point pulled, in the body's local coordinates.
+    pub anchor: Vec3,
+    /// Where it is pulled to (world).
+    pub target: Vec3,
+    /// The acceleration per metre of stretch (1/s²).
+    pub stiffness: f32,
+    /// The largest acceleration the pull gives (m/s²).
+    pub max_acceleration: f32,
+}
+
+/// The body simulated: its pieces and mass properties (local) and its pose.
+#[derive(Clone, Copy, Debug)]
+pub struct Body<'a> {
+    /// The convex pieces, local coordinates.
+    pub pieces: &'a [ConvexPiece],
+    /// Volume (mass at density 1), centre of mass and inertia, local.
+    pub mass: &'a MassProperties,
+    /// The placement.
+    pub pose: Affine3A,
+}
+
+/// How a simulation ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Outcome {
+    /// Balanced: the contact forces cancel the external ones.
+    Rest,
+    /// Unbalanced and unable to move even with the largest repulsion.
+    Stuck,
+    /// Still moving when the iterations ran out.
+    Moving,
+}
+
+/// What a simulation did.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Settled {
+    /// The final pose.
+    pub pose: Affine3A,
+    /// How it ended.
+    pub outcome: Outcome,
+    /// Iterations made.
+    pub iterations: u32,
+    /// Iterations that found the body jammed (the repulsion then grew).
+    pub jammed: u32,
+    /// The repulsion constant in force at the end (0 when off).
+    pub repulsion: f32,
+    /// The contacts at the final pose.
+    pub contacts: Vec<Contact>,
+}
+
+/// The state of one body's simulation carried between calls (a drag runs a few iterations a
+/// frame): the pose and the adaptive repulsion.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SettleState {
+    /// The current pose.
+    pub pose: Affine3A,
+    /// The repulsion in force (0 when off).
+    pub repulsion: f32,
+    /// Consecutive jammed iterations.
+    pub doublings: u32,
+}
+
+impl SettleState {
+    /// A body at `pose` with no repulsion.
+    #[must_use]
+    pub fn at(pose: Affine3A) -> Self {
+        Self {
+            pose,
+            repulsion: 0.0,
+            doublings: 0,
+        }
+    }
+}
+
+/// One iteration's result.
+enum Step {
+    Balanced,
+    Moved,
+    Jammed,
+    Stuck,
+}
+
+/// The world inverse inertia and arm radius of `body` at `pose`.
+fn inertia_at(mass: &MassProperties, pose: &Affine3A) -> Inertia {
+    let r = Mat3::from(pose.matrix3).as_dmat3();
+    let local = mass.inertia.as_dmat3();
+    let world = r * local * r.transpose();
+    let inverse = if world.determinant().abs() > 1e-300 {
+        world.inverse()
+    } else {
+        DMat3::ZERO
+    };
+    Inertia {
+        mass: f64::from(mass.volume.max(1e-9)),
+        inverse_inertia: inverse,
+    }
+}
+
+/// The contacts of a body at `pose` against every obstacle.
+fn contacts_at(
+    pieces: &[ConvexPiece],
+    pose: &Affine3A,
+    obstacles: &mut [Obstacle<'_>],
+    contact_distance: f32,
+) -> Vec<Contact> {
+    let mut out = Vec::new();
+    for o in obstacles.iter_mut() {
+        object_contacts(
+            pieces,
+            pose,
+            o.pieces,
+            &o.pose,
+            o.cache,
+            contact_distance,
+            &mut out,
+        );
+    }
+    out
+}
+
+/// The farthest distance of a vertex from `centre`.
+fn radius(pieces: &[ConvexPiece], pose: &Affine3A, centre: Vec3) -> f32 {
+    pieces
+        .iter()
+        .flat_map(|p| p.vertices.iter())
+        .map(|&v| pose.transform_point3(v).distance(centre))
+        .fold(0.0, f32::max)
+        .max(1e-3)
+}
+
+/// One iteration of the loop from `state`.
+fn iterate(
+    pieces: &[ConvexPiece],
+    mass: &MassProperties,
+    state: &mut SettleState,
+    obstacles: &mut [Obstacle<'_>],
+    params: &SettleParams,
+    pull: Option<&Pull>,
+    contacts: &mut Vec<Contact>,
+) -> Step {
+    let pose = state.pose;
+    let centre = pose.transform_point3(mass.centre);
+    let body = inertia_at(mass, &pose);
+    let reach = radius(pieces, &pose, centre);
+    *contacts = contacts_at(pieces, &pose, obstacles, params.contact_distance);
+    let g = DVec3::from(params.gravity);
+    let mut force = g * body.mass;
+    let mut torque = DVec3::ZERO;
+    if let Some(p) = pull {
+        let at = pose.transform_point3(p.anchor);
+        let stretch = p.target - at;
+        let a = (stretch.length() * p.stiffness).min(p.max_acceleration);
+        let f = DVec3::from(stretch.normalize_or_zero() * a) * body.mass;
+        force += f;
+        torque += DVec3::from(at - centre).cross(f);
+    }
+    let rows: Vec<Row> = contacts
+        .iter()
+        .map(|c| Row {
+            arm: DVec3::from(c.point - centre),
+            normal: DVec3::from(c.normal),
+        })
+        .collect();
+    let tolerance = f64::from(params.rest_acceleration) * 1e-2;
+    let forces = solve(&rows, &body, force, torque, tolerance);
+    let (mut a, mut alpha) = body.acceleration(force + forces.force, torque + forces.torque);
+    let unbalanced = a.length() + alpha.length() * f64::from(reach);
+    if unbalanced < f64::from(params.rest_acceleration) {
+        return Step::Balanced;
+    }
+    if state.repulsion > 0.0 {
+        let mut push = DVec3::ZERO;
+        let mut twist = DVec3::ZERO;
+        for (c, row) in contacts.iter().zip(&rows) {
+            let d = f64::from(c.gap.max(params.epsilon * 0.5));
+            let f = row.normal * (f64::from(state.repulsion) * body.mass / (d * d));
+            push += f;
+            twist += row.arm.cross(f);
+        }
+        let (da, dalpha) = body.acceleration(push, twist);
+        a += da;
+        alpha += dalpha;
+    }
+    // The planned motion: `step` per |g| of acceleration, capped in length and turn.
+    let scale = f64::from(params.step) / g.length().max(1e-9);
+    let mut linear = a * scale;
+    let mut angular = alpha * scale;
+    let reach = f64::from(reach);
+    let length = linear.length().max(angular.length() * reach);
+    if length > f64::from(params.step) {
+        let k = f64::from(params.step) / length;
+        linear *= k;
+        angular *= k;
+    }
+    if angular.length() > f64::from(params.max_turn) {
+        let k = f64::from(params.max_turn) / angular.length();
+        linear *= k;
+        angular *= k;
+    }
+    let motion = RigidMotion {
+        start: pose,
+        centre,
+        linear: linear.as_vec3(),
+        angular: angular.as_vec3(),
+    };
+    let hit = advance_among(pieces, &motion, obstacles, 1.0, params.epsilon);
+    let moved = f64::from(hit.t) * (linear.length() + angular.length() * reach);
+    if moved > f64::from(params.epsilon) * 1e-3 {
+        state.pose = motion.pose_at(hit.t);
+        state.doublings = 0;
+        state.repulsion = if state.repulsion * 0.5 < params.repulsion {
+            0.0
+        } else {
+            state.repulsion * 0.5
+        };
+        return Step::Moved;
+    }
+    state.repulsion = if state.repulsion == 0.0 {
+        params.repulsion
+    } else {
+        state.repulsion * 2.0
+    };
+    state.doublings += 1;
+    if state.doublings > MAX_REPULSION_DOUBLINGS {
+        return Step::Stuck;
+    }
+    Step::Jammed
+}
+
+/// Runs at most `iterations` iterations of the pseudo-static loop on `state` (the body of
+/// `pieces` and `mass`) among `obstacles`, under gravity and the optional `pull`; stops early
+/// at rest or stuck. The drag form of the loop: the state carries over to the next call.
+pub fn run(
+    pieces: &[ConvexPiece],
+    mass: &MassProperties,
+    state: &mut SettleState,
+    obstacles: &mut [Obstacle<'_>],
+    params: &SettleParams,
+    pull: Option<&Pull>,
+    iterations: u32,
+) -> Settled {
+    let mut contacts = Vec::new();
+    let mut done = 0;
+    let mut jammed = 0;
+    let mut outcome = Outcome::Moving;
+    while done < iterations {
+        done += 1;
+        match iterate(pieces, mass, state, obstacles, params, pull, &mut contacts) {
+            Step::Balanced => {
+                outcome = Outcome::Rest;
+                break;
+            }
+            Step::Moved => {}
+            Step::Jammed => jammed += 1,
+            Step::Stuck => {
+                jammed += 1;
+                outcome = Outcome::Stuck;
+                break;
+            }
+        }
+    }
+    if outcome == Outcome::Rest {
+        close_gap(pieces, state, obstacles, params);
+        contacts = contacts_at(pieces, &state.pose, obstacles, params.contact_distance);
+    }
+    Settled {
+        pose: state.pose,
+        outcome,
+        iterations: done,
+        jammed,
+        repulsion: state.repulsion,
+        contacts,
+    }
+}
+
+/// Settles `body` among `obstacles` under gravity: the pseudo-static loop from its pose until
+/// it rests, sticks or `params.max_iterations` run out (the `simulate` command).
+pub fn settle(body: &Body<'_>, obstacles: &mut [Obstacle<'_>], params: &SettleParams) -> Settled {
+    let mut state = SettleState::at(body.pose);
+    run(
+        body.pieces,
+        body.mass,
+        &mut state,
+        obstacles,
+        params,
+        None,
+        params.max_iterations,
+    )
+}
+
+/// Moves a resting body along gravity until it is ε from what is below.
+fn close_gap(
+    pieces: &[ConvexPiece],
+    state: &mut SettleState,
+    obstacles: &mut [Obstacle<'_>],
+    params: &SettleParams,
+) {
+    let down = params.gravity.normalize_or_zero() * params.contact_distance;
+    if down == Vec3::ZERO {
+        return;
+    }
+    let motion = RigidMotion::translation(state.pose, down);
+    let hit = advance_among(pieces, &motion, obstacles, 1.0, params.epsilon);
+    if hit.hit.is_some() {
+        state.pose = motion.pose_at(hit.t);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geom::Aabb;
+    use crate::physics::gjk::{object_distance, PairCache};
+    use crate::physics::mass::pieces_mass;
+    use glam::Quat;
+
+    fn boxed(min: Vec3, max: Vec3) -> ConvexPiece {
+        ConvexPiece::from_box(&Aabb::from_corners(min, max))
+    }
+
+    /// The smallest distance of `pieces` at `pose` to every obstacle.
+    fn clearance(
+        pieces: &[ConvexPiece],
+        pose: &Affine3A,
+        world: &[(Vec<ConvexPiece>, Affine3A)],
+    ) -> f32 {
+        world
+            .iter()
+            .filter_map(|(p, at)| {
+                object_distance(pieces, pose, p, at, &mut PairCache::default()).map(|c| {
+                    if c.closest.intersecting {
+                        -1.0
+                    } else {
+                        c.closest.distance
+                    }
+                })
+            })
+            .fold(f32::INFINITY, f32::min)
+    }
+
+    fn simulate(
+        pieces: &[ConvexPiece],
+        pose: Affine3A,
+        world: &[(Vec<ConvexPiece>, Affine3A)],
+    ) -> Settled {
+        let mass = pieces_mass(pieces);
+        let mut caches: Vec<PairCache> = world.iter().map(|_| PairCache::default()).collect();
+        let mut obstacles: Vec<Obstacle<'_>> = world
+            .iter()
+            .zip(caches.iter_mut())
+            .map(|((p, at), cache)| Obstacle {
+                pieces: p,
+                pose: *at,
+                cache,
+            })
+            .collect();
+        settle(
+            &Body {
+                pieces,
+                mass: &mass,
+                pose,
+            },
+            &mut obstacles,
+            &SettleParams::default(),
+        )
+    }
+
+    fn floor() -> (Vec<ConvexPiece>, Affine3A) {
+        (
+            vec![boxed(Vec3::new(-5.0, -5.0, -0.2), Vec3::new(5.0, 5.0, 0.0))],
+            Affine3A::IDENTITY,
+        )
+    }
+
+    #[test]
+    fn a_box_dropped_onto_the_floor_rests_flat_on_it() {
+        let cube = [boxed(Vec3::splat(-0.2), Vec3::splat(0.2))];
+        let world = [floor()];
+        let start = Affine3A::from_translation(Vec3::new(0.0, 0.0, 1.0));
+        let out = simulate(&cube, start, &world);
+        assert_eq!(out.outcome, Outcome::Rest, "{out:?}");
+        let z = out.pose.translation.z;
+        assert!((z - 0.2).abs() < 2e-3, "{z}");
+        let gap = clearance(&cube, &out.pose, &world);
+        assert!((0.0..2e-3).contains(&gap), "{gap}");
+    }
+
+    #[test]
+    fn a_box_on_one_edge_falls_flat() {
+        // Tilted 25° on its edge: it tips over onto a face.
+        let cube = [boxed(Vec3::splat(-0.2), Vec3::splat(0.2))];
+        let world = [floor()];
+        let turn = Quat::from_rotation_y(25f32.to_radians());
+        let lowest = (turn * Vec3::new(-0.2, 0.0, -0.2))
+            .z
+            .min((turn * Vec3::new(0.2, 0.0, -0.2)).z);
+        let start = Affine3A::from_rotation_translation(turn, Vec3::new(0.0, 0.0, -lowest + 1e-3));
+        let out = simulate(&cube, start, &world);
+        assert_eq!(out.outcome, Outcome::Rest, "{out:?}");
+        let up = out.pose.transform_vector3(Vec3::Z);
+        let tilt = up.abs().max_element();
+        assert!(tilt > 0.9999, "a face is down: {up}");
+        assert!(clearance(&cube, &out.pose, &world) >= 0.0);
+    }
+}
