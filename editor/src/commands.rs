@@ -77,6 +77,11 @@ pub const COMMANDS: &[CommandInfo] = &[
         "move or turn the selection by numbers",
     ),
     command("edit.options", None, "open the options window"),
+    command(
+        "simulate",
+        None,
+        "let the focal object settle under gravity (its group riding on it)",
+    ),
     command("selection.clear", Some("Esc"), "clear the selection"),
     command("view.walk", None, "walk at eye height"),
     command("view.fly", None, "fly freely"),
@@ -212,6 +217,14 @@ pub const OPTIONS: &[OptionInfo] = &[
     OptionInfo {
         name: "collision",
         values: &["off", "on"],
+    },
+    OptionInfo {
+        name: "simulation",
+        values: &["off", "on"],
+    },
+    OptionInfo {
+        name: "repulsion",
+        values: &["1e-7", "0", "1e-8", "1e-6", "1e-5", "1e-4"],
     },
     OptionInfo {
         name: "scaling",

@@ -35,10 +35,13 @@ use glam::{Affine3A, Quat, Vec2, Vec3};
 use walkedit_ecs::{StateHash, StateHasher, World};
 use walkedit_engine::database::WorldDb;
 use walkedit_engine::geom::Ray;
+use walkedit_engine::physics::settle::{Outcome, SettleParams};
 use walkedit_engine::visibility::Visibility;
 use walkedit_systems::association::{
-    warp, Adp, BehaviorEdit, Behaviors, DragMode, Links, Manipulation, PointerDrag, Probe, Registry,
+    warp, Adp, Behavior, BehaviorEdit, Behaviors, DragMode, Links, Manipulation, PointerDrag,
+    Probe, Registry,
 };
+use walkedit_systems::associations::{simulate, Simulation};
 use walkedit_systems::grouping::GatherWorld;
 use walkedit_systems::placement::place_objects;
 
@@ -194,6 +197,8 @@ struct Edit<'w> {
     grouping: bool,
     scaling: bool,
     collision: bool,
+    simulation: bool,
+    repulsion: f32,
     drag: Drag,
     selection: Selection,
     links: LinkTable,
@@ -249,6 +254,8 @@ impl Edit<'_> {
             self.behavior_edit(edit);
         } else if let Some(arg) = command.strip_prefix("selection.offset=") {
             self.numeric(command, parse_offset(arg).map(Affine3A::from_translation));
+        } else if command == "simulate" {
+            self.simulate();
         } else if let Some(arg) = command.strip_prefix("selection.rotate=") {
             let motion = parse_rotation(arg).and_then(|q| {
                 let focal = self.selection.focal.ok_or("nothing is selected")?;
@@ -259,6 +266,51 @@ impl Edit<'_> {
             });
             self.numeric(command, motion);
         }
+    }
+
+    /// The simulation's parameters under the options.
+    fn settle_params(&self) -> SettleParams {
+        SettleParams {
+            repulsion: self.repulsion,
+            ..SettleParams::default()
+        }
+    }
+
+    /// `simulate`: the focal object settles from where it is, its group riding on it; one
+    /// gesture.
+    fn simulate(&mut self) {
+        if self.drag.active.is_some() {
+            return self.say("simulate: finish the drag first");
+        }
+        let Some(focal) = self.selection.focal else {
+            return self.say("simulate: nothing is selected");
+        };
+        let group = self.group();
+        let Some((settled, links)) = simulate(self.db, focal, &group, &self.settle_params()) else {
+            return;
+        };
+        let motion = settled.pose * self.db.instances[focal].placement.inverse();
+        let chunk = moved_chunk(
+            self.db,
+            &self.links,
+            "simulate",
+            &group,
+            motion,
+            Some((focal, links)),
+        );
+        self.commit(chunk);
+        self.move_selection_point(motion);
+        let name = &self.db.instances[focal].name;
+        self.say(match settled.outcome {
+            Outcome::Rest => format!("{name} settled in {} steps", settled.iterations),
+            Outcome::Stuck => format!(
+                "{name} is stuck after {} steps: raise the repulsion (option.repulsion)",
+                settled.iterations
+            ),
+            Outcome::Moving => {
+                format!("{name} was still moving after {} steps", settled.iterations)
+            }
+        });
     }
 
     fn behavior_edit(&mut self, edit: Result<BehaviorEdit, String>) {
@@ -332,7 +384,11 @@ impl Edit<'_> {
         pixel: [f32; 2],
     ) {
         let mut behavior = self.behaviors.of(focal);
-        if self.collision && !behavior.associations.iter().any(|a| a == "solid") {
+        let holds = |b: &Behavior, name: &str| b.associations.iter().any(|a| a == name);
+        if self.simulation && !holds(&behavior, "settle") {
+            // Simulation while held: the chain's result pulls the object, which settles.
+            behavior.associations.push("settle".to_owned());
+        } else if self.collision && !self.simulation && !holds(&behavior, "solid") {
             // Collision-checked dragging: the whole motion is checked last.
             behavior.associations.push("solid".to_owned());
         }
@@ -343,7 +399,10 @@ impl Edit<'_> {
             return;
         };
         let group = self.group();
-        let manipulation = Manipulation::begin(self.db, focal, point, group, behavior, mode);
+        let mut manipulation = Manipulation::begin(self.db, focal, point, group, behavior, mode);
+        if let Some(scratch) = manipulation.association_scratch_mut("settle") {
+            scratch.get_or_insert_with(|| Simulation::new(self.settle_params()));
+        }
         self.drag.active = Some(Active {
             manipulation,
             button,
@@ -524,6 +583,11 @@ pub fn drag_system(world: &mut World) {
         grouping: settings.get("grouping") != Some("off"),
         scaling: settings.get("scaling") == Some("on"),
         collision: settings.get("collision") == Some("on"),
+        simulation: settings.get("simulation") == Some("on"),
+        repulsion: settings
+            .get("repulsion")
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(SettleParams::default().repulsion),
         drag,
         selection,
         links,

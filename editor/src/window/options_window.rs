@@ -1,5 +1,6 @@
-//! The options window (Edit → Options, `edit.options`): every option of
-//! [`commands::OPTIONS`](crate::commands::OPTIONS) as a row of radio buttons, one per value,
+//! The options window (Edit → Options, `edit.options`): the collision-modelling test panel of
+//! the thesis's WKCM (§4.2.6: collision checking, simulation, the repulsion constant), every
+//! option of [`commands::OPTIONS`](crate::commands::OPTIONS) as a row of radio buttons, one per value,
 //! the current one marked (thesis §3.2.5: "this assumption may be asserted in the options menu
 //! of WALKEDIT"), and the view's display options as radio buttons and toggles.
 //!
@@ -44,6 +45,14 @@ const OPTION_HELP: &[(&str, &str)] = &[
     ("grouping", "objects resting on the selection move with it"),
     ("select_by", "pick objects by their faces or by their boxes"),
     ("collision", "stop moving objects at what they would hit"),
+    (
+        "simulation",
+        "while held, the object settles under gravity and contact forces and is pulled to the pointer",
+    ),
+    (
+        "repulsion",
+        "the repulsion constant k (m³/s²) that lets stuck sliding contacts go; raise it if objects stick, lower it if they bounce",
+    ),
     ("scaling", "allow the scaling relocation"),
     ("redo", "what a new edit does with the gestures undone"),
     (
@@ -114,9 +123,57 @@ pub fn toggle_is_on(view: &ViewOptions, command: &str) -> bool {
     }
 }
 
+/// The test panel of the thesis's WKCM (§4.2.6): collision checking and simulation on or off,
+/// the repulsion constant, and a button settling the selection now.
+fn draw_collision_panel(ui: &mut egui::Ui, settings: &Settings, clicked: &mut Vec<String>) {
+    ui.heading("Collision modelling");
+    ui.horizontal(|ui| {
+        for (name, label) in [
+            ("collision", "collision checking"),
+            ("simulation", "simulation"),
+        ] {
+            let mut on = settings.get(name) == Some("on");
+            let help = OPTION_HELP.iter().find(|(n, _)| *n == name);
+            if ui
+                .checkbox(&mut on, label)
+                .on_hover_text(help.map_or("", |(_, h)| *h))
+                .clicked()
+            {
+                clicked.push(option_command(name, if on { "on" } else { "off" }));
+            }
+        }
+    });
+    ui.horizontal(|ui| {
+        let current = settings.get("repulsion").unwrap_or_default();
+        let values = OPTIONS
+            .iter()
+            .find(|o| o.name == "repulsion")
+            .map_or(&[][..], |o| o.values);
+        egui::ComboBox::from_label("repulsion k (m³/s²)")
+            .selected_text(current)
+            .show_ui(ui, |ui| {
+                for value in values {
+                    if ui.selectable_label(*value == current, *value).clicked() && *value != current
+                    {
+                        clicked.push(option_command("repulsion", value));
+                    }
+                }
+            });
+        if ui
+            .button("settle now")
+            .on_hover_text("let the focal object settle under gravity (simulate)")
+            .clicked()
+        {
+            clicked.push("simulate".to_owned());
+        }
+    });
+    ui.separator();
+}
+
 /// Draws the options' rows into `ui`; returns the commands clicked.
 pub fn draw(ui: &mut egui::Ui, settings: &Settings, view: &ViewOptions) -> Vec<String> {
     let mut clicked = Vec::new();
+    draw_collision_panel(ui, settings, &mut clicked);
     // The list scrolls: with the gravity options it is taller than the room above the
     // dialogs that open below it.
     egui::ScrollArea::vertical()
@@ -252,6 +309,29 @@ mod tests {
         assert!(h.click("solid", 0, &mut paint).is_empty(), "already solid");
         assert_eq!(h.click("hint lines", 0, &mut paint), ["view.hint_lines"]);
         assert_eq!(h.click("minimap", 0, &mut paint), ["view.minimap"]);
+    }
+
+    #[test]
+    fn the_collision_panel_switches_checking_and_simulation_and_settles() {
+        let mut settings = Settings::default();
+        let mut view = ViewOptions::default();
+        let mut h = Harness::new();
+        run(&mut h, &settings, &view, None);
+        assert!(h.shows("Collision modelling") && h.shows("repulsion k (m³/s²)"));
+        let got = run(&mut h, &settings, &view, Some(("collision checking", 0)));
+        assert_eq!(got, ["option.collision=on"]);
+        let got = run(&mut h, &settings, &view, Some(("simulation", 0)));
+        assert_eq!(got, ["option.simulation=on"]);
+        for command in &got {
+            assert!(apply_option_command(&mut view, &mut settings, command));
+        }
+        assert_eq!(settings.get("simulation"), Some("on"));
+        // Checked now: clicking turns it off.
+        let got = run(&mut h, &settings, &view, Some(("simulation", 0)));
+        assert_eq!(got, ["option.simulation=off"]);
+        let got = run(&mut h, &settings, &view, Some(("settle now", 0)));
+        assert_eq!(got, ["simulate"]);
+        assert_eq!(check("simulate"), Ok(()));
     }
 
     #[test]

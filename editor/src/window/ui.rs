@@ -145,7 +145,10 @@ const MENUS: &[(&str, &[&str])] = &[
             "quit",
         ],
     ),
-    ("Edit", &["undo", "redo", "edit.transform", "edit.options"]),
+    (
+        "Edit",
+        &["undo", "redo", "edit.transform", "simulate", "edit.options"],
+    ),
     (
         "View",
         &[

@@ -123,8 +123,8 @@ pub struct Settled {
     pub jammed: u32,
     /// The repulsion constant in force at the end (0 when off).
     pub repulsion: f32,
-    /// The contacts at the final pose.
-    pub contacts: Vec<Contact>,
+    /// The contacts at the final pose, each with the index of its obstacle.
+    pub contacts: Vec<(usize, Contact)>,
 }
 
 /// The state of one body's simulation carried between calls (a drag runs a few iterations a
@@ -175,15 +175,17 @@ fn inertia_at(mass: &MassProperties, pose: &Affine3A) -> Inertia {
     }
 }
 
-/// The contacts of a body at `pose` against every obstacle.
+/// The contacts of a body at `pose` against every obstacle, each with its obstacle's index.
 fn contacts_at(
     pieces: &[ConvexPiece],
     pose: &Affine3A,
     obstacles: &mut [Obstacle<'_>],
     contact_distance: f32,
-) -> Vec<Contact> {
+) -> Vec<(usize, Contact)> {
     let mut out = Vec::new();
-    for o in obstacles.iter_mut() {
+    let mut found = Vec::new();
+    for (k, o) in obstacles.iter_mut().enumerate() {
+        found.clear();
         object_contacts(
             pieces,
             pose,
@@ -191,8 +193,9 @@ fn contacts_at(
             &o.pose,
             o.cache,
             contact_distance,
-            &mut out,
+            &mut found,
         );
+        out.extend(found.iter().map(|&c| (k, c)));
     }
     out
 }
@@ -215,7 +218,7 @@ fn iterate(
     obstacles: &mut [Obstacle<'_>],
     params: &SettleParams,
     pull: Option<&Pull>,
-    contacts: &mut Vec<Contact>,
+    contacts: &mut Vec<(usize, Contact)>,
 ) -> Step {
     let pose = state.pose;
     let centre = pose.transform_point3(mass.centre);
@@ -235,7 +238,7 @@ fn iterate(
     }
     let rows: Vec<Row> = contacts
         .iter()
-        .map(|c| Row {
+        .map(|(_, c)| Row {
             arm: DVec3::from(c.point - centre),
             normal: DVec3::from(c.normal),
         })
@@ -250,7 +253,7 @@ fn iterate(
     if state.repulsion > 0.0 {
         let mut push = DVec3::ZERO;
         let mut twist = DVec3::ZERO;
-        for (c, row) in contacts.iter().zip(&rows) {
+        for ((_, c), row) in contacts.iter().zip(&rows) {
             let d = f64::from(c.gap.max(params.epsilon * 0.5));
             let f = row.normal * (f64::from(state.repulsion) * body.mass / (d * d));
             push += f;

@@ -48,7 +48,7 @@ impl Manipulation {
         let association_scratch = behavior
             .associations
             .iter()
-            .map(|_| Scratch::default())
+            .map(|_| Scratch::live())
             .collect();
         Self {
             focal,
@@ -57,11 +57,18 @@ impl Manipulation {
             group,
             grab_poses,
             behavior,
-            relocation_scratch: Scratch::default(),
+            relocation_scratch: Scratch::live(),
             association_scratch,
             motion: Affine3A::IDENTITY,
             links: Links::none(),
         }
+    }
+
+    /// The scratch of the chain's first association called `name` (to seed it before the
+    /// first frame), if the chain holds one.
+    pub fn association_scratch_mut(&mut self, name: &str) -> Option<&mut Scratch> {
+        let at = self.behavior.associations.iter().position(|a| a == name)?;
+        self.association_scratch.get_mut(at)
     }
 
     /// The focal object.

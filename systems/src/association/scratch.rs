@@ -7,17 +7,34 @@ use std::any::Any;
 #[derive(Default)]
 pub struct Scratch {
     value: Option<Box<dyn Any + Send + Sync>>,
+    live: bool,
 }
 
 impl std::fmt::Debug for Scratch {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Scratch")
             .field("used", &self.value.is_some())
+            .field("live", &self.live)
             .finish()
     }
 }
 
 impl Scratch {
+    /// The scratch of a manipulation, kept from frame to frame (a query's is not live).
+    #[must_use]
+    pub fn live() -> Self {
+        Self {
+            value: None,
+            live: true,
+        }
+    }
+
+    /// Whether this is a manipulation's scratch rather than a one-off query's.
+    #[must_use]
+    pub fn is_live(&self) -> bool {
+        self.live
+    }
+
     /// The stored `T`, made with `make` on first use (or when a different type was stored).
     pub fn get_or_insert_with<T: Any + Send + Sync>(&mut self, make: impl FnOnce() -> T) -> &mut T {
         if !self.value.as_ref().is_some_and(|v| v.is::<T>()) {

@@ -1,10 +1,11 @@
 //! The built-in association procedures (thesis §3.2.3, §3.2.6, DESIGN §5): `pseudo-gravity`,
-//! `anti-gravity`, `on-wall`, `stop-at-wall`, `in-corner` and `solid` (collision-checked
-//! dragging against other objects).
+//! `anti-gravity`, `on-wall`, `stop-at-wall`, `in-corner`, `solid` (collision-checked
+//! dragging against other objects) and `settle` (the pseudo-static simulation while held).
 
 mod gravity;
 mod in_corner;
 mod on_wall;
+mod settle;
 mod solid;
 mod stop_at_wall;
 
@@ -15,6 +16,9 @@ pub use in_corner::{InCorner, MIN_CORNER_DEG};
 pub use on_wall::{
     align_to_wall, facing_axis, fall_against, first_wall, horizontal, is_vertical, probe_walls,
     turn_flush, OnWall, WallHit, LOCAL_HORIZONTAL_AXES, MAX_SKIPS, MAX_WALL_TILT_DEG, WALL_REACH,
+};
+pub use settle::{
+    simulate, Settle, Simulation, ITERATIONS_PER_FRAME, PULL_MAX_ACCELERATION, PULL_STIFFNESS,
 };
 pub use solid::{Solid, CLEARANCE, TOUCHING};
 pub use stop_at_wall::{
@@ -32,5 +36,6 @@ pub fn register(registry: &mut Registry) -> Result<(), RegistryError> {
     registry.add_association(StopAtWall)?;
     registry.add_association(InCorner)?;
     registry.add_association(Solid)?;
+    registry.add_association(Settle)?;
     Ok(())
 }
