@@ -30,6 +30,7 @@ use glam::{Affine3A, DMat3, DVec3, Mat3, Vec3};
 use super::advance::{advance_among, Obstacle, RigidMotion};
 use super::contact::{object_contacts, Contact};
 use super::convex::ConvexPiece;
+use super::gjk::object_distance;
 use super::mass::MassProperties;
 use super::pgs::{solve, Inertia, Row};
 
@@ -355,10 +356,49 @@ pub fn run(
     }
 }
 
-/// Settles `body` among `obstacles` under gravity: the pseudo-static loop from its pose until
-/// it rests, sticks or `params.max_iterations` run out (the `simulate` command).
+/// The most multiples of ε [`lift_clear`] tries.
+pub const MAX_LIFT: u32 = 8;
+
+/// The least distance from `pieces` at `pose` to the obstacles (0 when touching or
+/// overlapping, infinite with none near).
+fn clearance(pieces: &[ConvexPiece], pose: &Affine3A, obstacles: &mut [Obstacle<'_>]) -> f32 {
+    obstacles
+        .iter_mut()
+        .filter_map(|o| object_distance(pieces, pose, o.pieces, &o.pose, o.cache))
+        .map(|c| {
+            if c.closest.intersecting {
+                0.0
+            } else {
+                c.closest.distance
+            }
+        })
+        .fold(f32::INFINITY, f32::min)
+}
+
+/// `pose`, or the nearest pose above it (against gravity, in steps of ε) at least ε/2 clear of
+/// every obstacle. A body resting exactly on its support (as loaded: distance 0) touches it,
+/// where the distance query gives no separating direction and conservative advancement no
+/// room to move; the loop starts from a pose ε above. `pose` itself when no lift up to
+/// [`MAX_LIFT`] ε clears it (then the loop reports the body stuck).
+#[must_use]
+pub fn lift_clear(
+    pieces: &[ConvexPiece],
+    pose: Affine3A,
+    obstacles: &mut [Obstacle<'_>],
+    params: &SettleParams,
+) -> Affine3A {
+    let up = -params.gravity.normalize_or_zero();
+    (0..=MAX_LIFT)
+        .map(|k| Affine3A::from_translation(up * (params.epsilon * k as f32)) * pose)
+        .find(|p| clearance(pieces, p, obstacles) >= params.epsilon * 0.5)
+        .unwrap_or(pose)
+}
+
+/// Settles `body` among `obstacles` under gravity: the pseudo-static loop from its pose
+/// (lifted clear of a support it touches, [`lift_clear`]) until it rests, sticks or
+/// `params.max_iterations` run out (the `simulate` command).
 pub fn settle(body: &Body<'_>, obstacles: &mut [Obstacle<'_>], params: &SettleParams) -> Settled {
-    let mut state = SettleState::at(body.pose);
+    let mut state = SettleState::at(lift_clear(body.pieces, body.pose, obstacles, params));
     run(
         body.pieces,
         body.mass,
@@ -392,7 +432,7 @@ fn close_gap(
 mod tests {
     use super::*;
     use crate::geom::Aabb;
-    use crate::physics::gjk::{object_distance, PairCache};
+    use crate::physics::gjk::PairCache;
     use crate::physics::mass::pieces_mass;
     use glam::Quat;
 
@@ -401,7 +441,7 @@ mod tests {
     }
 
     /// The smallest distance of `pieces` at `pose` to every obstacle.
-    fn clearance(
+    fn gap_to(
         pieces: &[ConvexPiece],
         pose: &Affine3A,
         world: &[(Vec<ConvexPiece>, Affine3A)],
@@ -463,7 +503,7 @@ mod tests {
         assert_eq!(out.outcome, Outcome::Rest, "{out:?}");
         let z = out.pose.translation.z;
         assert!((z - 0.2).abs() < 2e-3, "{z}");
-        let gap = clearance(&cube, &out.pose, &world);
+        let gap = gap_to(&cube, &out.pose, &world);
         assert!((0.0..2e-3).contains(&gap), "{gap}");
     }
 
@@ -482,6 +522,47 @@ mod tests {
         let up = out.pose.transform_vector3(Vec3::Z);
         let tilt = up.abs().max_element();
         assert!(tilt > 0.9999, "a face is down: {up}");
-        assert!(clearance(&cube, &out.pose, &world) >= 0.0);
+        assert!(gap_to(&cube, &out.pose, &world) >= 0.0);
+    }
+}
+
+#[cfg(test)]
+mod lift_tests {
+    use super::*;
+    use crate::geom::Aabb;
+    use crate::physics::gjk::PairCache;
+    use crate::physics::mass::pieces_mass;
+
+    #[test]
+    fn a_box_standing_exactly_on_the_floor_is_lifted_clear_and_settles_back() {
+        let cube = [ConvexPiece::from_box(&Aabb::from_corners(
+            Vec3::new(-0.2, -0.2, 0.0),
+            Vec3::new(0.2, 0.2, 0.4),
+        ))];
+        let floor = [ConvexPiece::from_box(&Aabb::from_corners(
+            Vec3::new(-5.0, -5.0, -0.2),
+            Vec3::ZERO.with_x(5.0).with_y(5.0),
+        ))];
+        let mut cache = PairCache::default();
+        let mut obstacles = [Obstacle {
+            pieces: &floor,
+            pose: Affine3A::IDENTITY,
+            cache: &mut cache,
+        }];
+        let params = SettleParams::default();
+        let lifted = lift_clear(&cube, Affine3A::IDENTITY, &mut obstacles, &params);
+        assert!(
+            (lifted.translation.z - params.epsilon).abs() < 1e-6,
+            "{lifted:?}"
+        );
+        let mass = pieces_mass(&cube);
+        let body = Body {
+            pieces: &cube,
+            mass: &mass,
+            pose: Affine3A::IDENTITY,
+        };
+        let out = settle(&body, &mut obstacles, &params);
+        assert_eq!(out.outcome, Outcome::Rest, "{out:?}");
+        assert!(out.pose.translation.z > 0.0 && out.pose.translation.z < 2e-3);
     }
 }

@@ -29,7 +29,9 @@ use walkedit_engine::geom::Aabb;
 use walkedit_engine::physics::advance::Obstacle;
 use walkedit_engine::physics::convex::ConvexPiece;
 use walkedit_engine::physics::gjk::PairCache;
-use walkedit_engine::physics::settle::{run, Outcome, Pull, SettleParams, SettleState, Settled};
+use walkedit_engine::physics::settle::{
+    lift_clear, run, Outcome, Pull, SettleParams, SettleState, Settled,
+};
 
 use crate::association::{Adp, Association, Links, Probe, Scratch};
 
@@ -94,12 +96,14 @@ fn obstacles_near<'a>(
 }
 
 /// Runs `iterations` of the loop on `state` for `object` among what is near `reach`, with the
-/// links' caches in `caches`.
+/// links' caches in `caches`; a `fresh` state is first lifted clear of what it touches.
+#[allow(clippy::too_many_arguments)]
 fn step(
     db: &WorldDb,
     probe: &Probe<'_>,
     object: usize,
     state: &mut SettleState,
+    fresh: bool,
     caches: &mut BTreeMap<Key, PairCache>,
     params: &SettleParams,
     pull: Option<&Pull>,
@@ -129,6 +133,9 @@ fn step(
             pose: *pose,
             cache,
         });
+    }
+    if fresh {
+        state.pose = lift_clear(&physics.pieces, state.pose, &mut obstacles, params);
     }
     let settled = run(
         &physics.pieces,
@@ -179,6 +186,7 @@ impl Association for Settle {
         let grasp = start.inverse().transform_point3(adp.initial_point());
         let anchor = Vec3::new(grasp.x, grasp.y, mass.centre.z);
         let sim = scratch.get_or_insert_with(Simulation::default);
+        let fresh = sim.state.is_none();
         let mut state = sim.state.unwrap_or_else(|| SettleState::at(start));
         let pull = Pull {
             anchor,
@@ -192,6 +200,7 @@ impl Association for Settle {
             probe,
             object,
             &mut state,
+            fresh,
             &mut sim.caches,
             &params,
             Some(&pull),
@@ -228,6 +237,7 @@ pub fn simulate(
             &probe,
             object,
             &mut state,
+            done == 0,
             &mut caches,
             params,
             None,
