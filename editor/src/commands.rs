@@ -80,7 +80,7 @@ pub const COMMANDS: &[CommandInfo] = &[
     command(
         "simulate",
         None,
-        "let the focal object settle under gravity (its group riding on it)",
+        "let the selection settle under gravity (each object with its group riding on it)",
     ),
     command("selection.clear", Some("Esc"), "clear the selection"),
     command("view.walk", None, "walk at eye height"),

@@ -31,6 +31,8 @@
 //! release in one frame, or a release where the press was with no frame between, is a click:
 //! it moves nothing and commits nothing).
 
+use std::collections::BTreeMap;
+
 use glam::{Affine3A, Quat, Vec2, Vec3};
 use walkedit_ecs::{StateHash, StateHasher, World};
 use walkedit_engine::database::WorldDb;
@@ -164,7 +166,19 @@ fn moved_chunk(
     motion: Affine3A,
     focal: Option<(usize, Links)>,
 ) -> Chunk {
-    let edits = group
+    Chunk::transforms(label, group_edits(db, links, group, motion, focal))
+}
+
+/// The edits of moving `group` from where it is by `motion`, the focal object's links
+/// becoming `focal_links`.
+fn group_edits(
+    db: &WorldDb,
+    links: &LinkTable,
+    group: &[usize],
+    motion: Affine3A,
+    focal: Option<(usize, Links)>,
+) -> Vec<ObjectEdit> {
+    group
         .iter()
         .map(|&object| {
             let before = db.instances[object].placement;
@@ -181,8 +195,7 @@ fn moved_chunk(
                 links_after,
             }
         })
-        .collect();
-    Chunk::transforms(label, edits)
+        .collect()
 }
 
 /// Everything the drag system changes, taken out of the world for the frame.
@@ -276,41 +289,64 @@ impl Edit<'_> {
         }
     }
 
-    /// `simulate`: the focal object settles from where it is, its group riding on it; one
-    /// gesture.
+    /// `simulate`: each selected object settles from where it is, its group riding on it, in
+    /// selection order, each seeing where the ones before it came to rest; one gesture.
     fn simulate(&mut self) {
         if self.drag.active.is_some() {
             return self.say("simulate: finish the drag first");
         }
-        let Some(focal) = self.selection.focal else {
+        if self.selection.objects.is_empty() {
             return self.say("simulate: nothing is selected");
-        };
-        let group = self.group();
-        let Some((settled, links)) = simulate(self.db, focal, &group, &self.settle_params()) else {
-            return;
-        };
-        let motion = settled.pose * self.db.instances[focal].placement.inverse();
-        let chunk = moved_chunk(
-            self.db,
-            &self.links,
-            "simulate",
-            &group,
-            motion,
-            Some((focal, links)),
-        );
-        self.commit(chunk);
-        self.move_selection_point(motion);
-        let name = &self.db.instances[focal].name;
-        self.say(match settled.outcome {
-            Outcome::Rest => format!("{name} settled in {} steps", settled.iterations),
-            Outcome::Stuck => format!(
-                "{name} is stuck after {} steps: raise the repulsion (option.repulsion)",
-                settled.iterations
-            ),
-            Outcome::Moving => {
-                format!("{name} was still moving after {} steps", settled.iterations)
+        }
+        let params = self.settle_params();
+        let mut moved: BTreeMap<usize, Affine3A> = BTreeMap::new();
+        let mut edits = Vec::new();
+        let mut report = Vec::new();
+        for &object in &self.selection.objects.clone() {
+            if moved.contains_key(&object) {
+                // It rode on an object settled before it.
+                continue;
             }
-        });
+            let group: Vec<usize> = moving_group(
+                &self.job,
+                &mut self.links,
+                self.db,
+                &[object],
+                self.grouping,
+            )
+            .into_iter()
+            .filter(|m| !moved.contains_key(m))
+            .collect();
+            let Some((settled, links)) = simulate(self.db, object, &group, &moved, &params) else {
+                continue;
+            };
+            let motion = settled.pose * self.db.instances[object].placement.inverse();
+            let group_moves =
+                group_edits(self.db, &self.links, &group, motion, Some((object, links)));
+            for edit in &group_moves {
+                moved.insert(edit.object, edit.after);
+            }
+            edits.extend(group_moves);
+            let name = &self.db.instances[object].name;
+            report.push(match settled.outcome {
+                Outcome::Rest => format!("{name} settled in {} steps", settled.iterations),
+                Outcome::Stuck => format!(
+                    "{name} is stuck after {} steps (raise option.repulsion)",
+                    settled.iterations
+                ),
+                Outcome::Moving => {
+                    format!("{name} was still moving after {} steps", settled.iterations)
+                }
+            });
+        }
+        if let Some(focal) = self.selection.focal {
+            if let Some(after) = moved.get(&focal) {
+                let motion = *after * self.db.instances[focal].placement.inverse();
+                self.move_selection_point(motion);
+            }
+        }
+        self.commit(Chunk::transforms("simulate", edits));
+        self.say(report.join("; "));
     }
 
     fn behavior_edit(&mut self, edit: Result<BehaviorEdit, String>) {

@@ -161,7 +161,7 @@ fn draw_collision_panel(ui: &mut egui::Ui, settings: &Settings, clicked: &mut Ve
             });
         if ui
             .button("settle now")
-            .on_hover_text("let the focal object settle under gravity (simulate)")
+            .on_hover_text("let the selection settle under gravity (simulate)")
             .clicked()
         {
             clicked.push("simulate".to_owned());

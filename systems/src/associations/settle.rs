@@ -83,14 +83,19 @@ fn obstacles_near<'a>(
     db: &'a WorldDb,
     probe: &Probe<'_>,
     reach: &Aabb,
+    moved: &BTreeMap<usize, Affine3A>,
 ) -> Vec<(Key, &'a [ConvexPiece], Affine3A)> {
     let mut out = Vec::new();
     for (i, other) in db.instances.iter().enumerate() {
-        if probe.is_moving(i) || !other.bounds.overlaps(reach, 0.0) || !probe.is_tangible(i) {
+        let class = &db.classes[other.class];
+        let (pose, bounds) = match moved.get(&i) {
+            Some(p) => (*p, class.bounds.transformed(p)),
+            None => (other.placement, other.bounds),
+        };
+        if probe.is_moving(i) || !bounds.overlaps(reach, 0.0) || !probe.is_tangible(i) {
             continue;
         }
-        let pieces = db.classes[other.class].physics.pieces.as_slice();
-        out.push((Key::Object(i), pieces, other.placement));
+        out.push((Key::Object(i), class.physics.pieces.as_slice(), pose));
     }
     out
 }
@@ -104,6 +109,7 @@ fn step(
     object: usize,
     state: &mut SettleState,
     fresh: bool,
+    moved: &BTreeMap<usize, Affine3A>,
     caches: &mut BTreeMap<Key, PairCache>,
     params: &SettleParams,
     pull: Option<&Pull>,
@@ -118,7 +124,7 @@ fn step(
     if let Some(p) = pull {
         reach = reach.union(Aabb::from_corners(p.target, p.target));
     }
-    let near = obstacles_near(db, probe, &reach);
+    let near = obstacles_near(db, probe, &reach, moved);
     for (key, _, _) in &near {
         caches.entry(*key).or_default();
     }
@@ -201,6 +207,7 @@ impl Association for Settle {
             object,
             &mut state,
             fresh,
+            &BTreeMap::new(),
             &mut sim.caches,
             &params,
             Some(&pull),
@@ -216,13 +223,16 @@ impl Association for Settle {
 pub const ITERATIONS_PER_LOOK: u32 = 64;
 
 /// Settles `object` from where it is to rest under gravity among the tangible objects other
-/// than `moving` (the object's group) and the structure: the `simulate` command. Returns the
-/// result and what the object then rests on; `None` for an unknown object.
+/// than `moving` (the object's group, ascending) and the structure: the `simulate` command.
+/// Objects in `moved` stand at the poses given there instead of their placements (those an
+/// earlier object's settling of the same command moved). Returns the result and what the
+/// object then rests on; `None` for an unknown object.
 #[must_use]
 pub fn simulate(
     db: &WorldDb,
     object: usize,
     moving: &[usize],
+    moved: &BTreeMap<usize, Affine3A>,
     params: &SettleParams,
 ) -> Option<(Settled, Links)> {
     let instance = db.instances.get(object)?;
@@ -238,6 +248,7 @@ pub fn simulate(
             object,
             &mut state,
             done == 0,
+            moved,
             &mut caches,
             params,
             None,
