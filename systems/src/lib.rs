@@ -10,6 +10,7 @@
 pub mod association;
 pub mod associations;
 pub mod avatar;
+pub mod collide;
 pub mod grouping;
 pub mod placement;
 pub mod relocations;

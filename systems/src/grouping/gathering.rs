@@ -30,6 +30,14 @@
 //! whenever another member joins (it may stand on one not yet found, such as a cup on a book on
 //! the desk), and the cell is not marked searched, so the gathering after the release asks
 //! these objects again at rest.
+//!
+//! The gathering also reports where its search went, for the `collide` system's links (thesis
+//! §4.2.2: "a callback is registered with the object associations' grouping function to link
+//! every object touched by the grouping search to the selected object"): [`Gathering::met_cells`]
+//! lists, in order, each cell the search entered and each cell the group touches that an
+//! earlier gathering searched already (skipped under the one-reference assumption, yet still
+//! around the group); [`Gathering::runs`] counts the starts, so a reader can tell a new
+//! gathering from the one it followed. Recording them changes nothing the gathering does.
 
 use std::collections::VecDeque;
 
@@ -97,6 +105,8 @@ pub struct Gathering {
     explored: Vec<CellId>,
     ever_asked: Vec<bool>,
     queries: u64,
+    met: Vec<CellId>,
+    runs: u64,
 }
 
 fn flag(flags: &mut Vec<bool>, at: usize) -> &mut bool {
@@ -156,6 +166,8 @@ impl Gathering {
         self.asked = vec![false; db.instances.len()];
         self.queried.clear();
         self.explored.clear();
+        self.met.clear();
+        self.runs += 1;
         for m in self.members.clone() {
             self.queue_cells(db, m);
         }
@@ -172,6 +184,7 @@ impl Gathering {
         self.cells.clear();
         self.current = None;
         self.candidates.clear();
+        self.met.clear();
     }
 
     fn queue_cells(&mut self, db: &WorldDb, object: usize) {
@@ -185,6 +198,7 @@ impl Gathering {
             }
             *queued = true;
             if self.options.one_reference && self.searched.get(c.index()).copied() == Some(true) {
+                self.met.push(c);
                 continue;
             }
             self.cells.push_back(c);
@@ -334,6 +348,7 @@ impl Gathering {
                 break;
             };
             self.explored.push(c);
+            self.met.push(c);
             self.current = Some(c);
             self.current_clean = true;
             self.candidates = world
@@ -408,6 +423,19 @@ impl Gathering {
     #[must_use]
     pub fn explored_cells(&self) -> &[CellId] {
         &self.explored
+    }
+
+    /// The cells this gathering met, in order: each cell its search entered, and each cell
+    /// the group touches that an earlier gathering searched (see the module docs).
+    #[must_use]
+    pub fn met_cells(&self) -> &[CellId] {
+        &self.met
+    }
+
+    /// The number of gatherings started since load (a new one resets [`Self::met_cells`]).
+    #[must_use]
+    pub fn runs(&self) -> u64 {
+        self.runs
     }
 
     /// Whether a cell was marked searched under the one-reference assumption.

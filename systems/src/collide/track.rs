@@ -1,0 +1,218 @@
+//! [`collide_step`]: one frame of the `collide` system — link what the gathering met, unlink
+//! what drifted apart, and bring every moved link's closest features up to date (thesis
+//! §4.2.2).
+//!
+//! The step follows one gathering at a time ([`Gathering::runs`]). Of the cells the gathering
+//! met since the last frame ([`Gathering::met_cells`]) every object filed there
+//! (`Visibility::cell_instances`) that is not in the group and is tangible (not stowed) is
+//! linked to every member filed in the same cell; a member that joined since the last frame
+//! is linked to the objects of the met cells it lies in. Then a link is dropped unless exactly
+//! one of its objects is a member, both are tangible and they share a cell (as `sync_spatial`
+//! filed them after the last move). Last, every link whose objects stand elsewhere than at its
+//! last query — at the poses of this frame, `moving` where given, else where the database
+//! placed them — is queried again with its warm start (`object_distance` on the link's cache); the counters
+//! of the frame ([`CollideStats`]) say how many queries and GJK iterations that took.
+
+use glam::Affine3A;
+use walkedit_engine::building::CellId;
+use walkedit_engine::database::WorldDb;
+use walkedit_engine::visibility::Visibility;
+
+use walkedit_engine::physics::gjk::object_distance;
+
+use super::links::CollisionLinks;
+use crate::grouping::Gathering;
+
+/// What one frame of the collide step did.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct CollideStats {
+    /// Links made this frame.
+    pub linked: usize,
+    /// Links dropped this frame.
+    pub unlinked: usize,
+    /// Links queried this frame (object-to-object distances).
+    pub queries: usize,
+    /// GJK support queries of those distances, all pairs of pieces together.
+    pub iterations: u64,
+    /// Links held after the frame.
+    pub links: usize,
+}
+
+/// The collide system's state (a resource): the links and how far it followed the gathering.
+#[derive(Clone, Debug, Default)]
+pub struct Collide {
+    links: CollisionLinks,
+    run: Option<u64>,
+    cells_seen: usize,
+    met: Vec<bool>,
+    members: Vec<usize>,
+    last: CollideStats,
+}
+
+impl Collide {
+    /// No links yet.
+    #[must_use]
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The links.
+    #[must_use]
+    pub fn links(&self) -> &CollisionLinks {
+        &self.links
+    }
+
+    /// The links, for a caller that queries them itself (such as a collision-checked drag).
+    pub fn links_mut(&mut self) -> &mut CollisionLinks {
+        &mut self.links
+    }
+
+    /// What the latest step did.
+    #[must_use]
+    pub fn last(&self) -> CollideStats {
+        self.last
+    }
+
+    /// Whether the cell was met by the gathering followed.
+    fn is_met(&self, cell: CellId) -> bool {
+        self.met.get(cell.index()).copied().unwrap_or(false)
+    }
+}
+
+/// What the collide step reads: the world and the objects filed in each cell.
+#[derive(Clone, Copy)]
+pub struct CollideWorld<'a> {
+    /// The world database (placements, cells, classes' convex pieces).
+    pub db: &'a WorldDb,
+    /// The objects filed in each cell.
+    pub visibility: &'a Visibility,
+}
+
+/// Whether the object is in the world: it exists and is not stowed (disabled in the spatial
+/// index).
+fn tangible(db: &WorldDb, object: usize) -> bool {
+    db.instances
+        .get(object)
+        .is_some_and(|inst| inst.slot.and_then(|s| db.spatial.is_enabled(s)) != Some(false))
+}
+
+/// Whether two ascending cell lists share a cell.
+fn share_cell(a: &[CellId], b: &[CellId]) -> bool {
+    let (mut i, mut j) = (0, 0);
+    while i < a.len() && j < b.len() {
+        match a[i].cmp(&b[j]) {
+            std::cmp::Ordering::Less => i += 1,
+            std::cmp::Ordering::Greater => j += 1,
+            std::cmp::Ordering::Equal => return true,
+        }
+    }
+    false
+}
+
+/// Links each member filed in `cell` (or only `only`, when given) to each tangible non-member
+/// filed there; returns the links made.
+fn link_in_cell(
+    links: &mut CollisionLinks,
+    world: CollideWorld<'_>,
+    members: &[usize],
+    cell: CellId,
+    only: Option<usize>,
+) -> usize {
+    let filed = world.visibility.cell_instances(cell);
+    let is_member = |o: usize| members.binary_search(&o).is_ok();
+    let mut made = 0;
+    for &m in filed {
+        let m = m as usize;
+        if !is_member(m) || only.is_some_and(|x| x != m) || !tangible(world.db, m) {
+            continue;
+        }
+        for &o in filed {
+            let o = o as usize;
+            if !is_member(o) && tangible(world.db, o) && links.link(m, o) {
+                made += 1;
+            }
+        }
+    }
+    made
+}
+
+/// One frame of the collide system (see the module docs): follows `gathering`, whose members
+/// are the group, with the group's poses of this frame in `moving` (`(object, placement)`, the
+/// last entry of an object winning); returns the frame's counters.
+pub fn collide_step(
+    state: &mut Collide,
+    world: CollideWorld<'_>,
+    gathering: &Gathering,
+    moving: &[(usize, Affine3A)],
+) -> CollideStats {
+    let db = world.db;
+    let mut stats = CollideStats::default();
+    if state.run != Some(gathering.runs()) {
+        state.run = Some(gathering.runs());
+        state.cells_seen = 0;
+        state.met.clear();
+        state.members.clear();
+    }
+    let members = gathering.members();
+    let met = gathering.met_cells();
+    let fresh_cells = met.get(state.cells_seen..).unwrap_or(&[]);
+    for &c in fresh_cells {
+        let at = c.index();
+        if state.met.len() <= at {
+            state.met.resize(at + 1, false);
+        }
+        state.met[at] = true;
+        stats.linked += link_in_cell(&mut state.links, world, members, c, None);
+    }
+    state.cells_seen = met.len();
+    for &m in members {
+        if state.members.binary_search(&m).is_ok() {
+            continue;
+        }
+        let Some(instance) = db.instances.get(m) else {
+            continue;
+        };
+        for &c in &instance.cells {
+            if state.is_met(c) && !fresh_cells.contains(&c) {
+                stats.linked += link_in_cell(&mut state.links, world, members, c, Some(m));
+            }
+        }
+    }
+    state.members.clear();
+    state.members.extend_from_slice(members);
+
+    let is_member = |o: usize| members.binary_search(&o).is_ok();
+    stats.unlinked = state.links.retain(|a, b| {
+        is_member(a) != is_member(b)
+            && tangible(db, a)
+            && tangible(db, b)
+            && share_cell(&db.instances[a].cells, &db.instances[b].cells)
+    });
+
+    let mut poses: Vec<(usize, Affine3A)> = moving.to_vec();
+    poses.sort_by_key(|p| p.0);
+    let pose_of = |o: usize| {
+        let last = poses.partition_point(|p| p.0 <= o);
+        match last.checked_sub(1).map(|k| poses[k]) {
+            Some((x, pose)) if x == o => pose,
+            _ => db.instances[o].placement,
+        }
+    };
+    for ((a, b), link) in state.links.iter_mut() {
+        let poses = (pose_of(a), pose_of(b));
+        if link.poses == Some(poses) {
+            continue;
+        }
+        let pieces_a = &db.classes[db.instances[a].class].physics.pieces;
+        let pieces_b = &db.classes[db.instances[b].class].physics.pieces;
+        link.closest = object_distance(pieces_a, &poses.0, pieces_b, &poses.1, &mut link.cache);
+        link.poses = Some(poses);
+        if let Some(found) = link.closest {
+            stats.iterations += u64::from(found.iterations);
+        }
+        stats.queries += 1;
+    }
+    stats.links = state.links.len();
+    state.last = stats;
+    stats
+}
