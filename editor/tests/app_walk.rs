@@ -116,6 +116,7 @@ fn the_schedule_runs_its_systems_in_design_order() {
             "relocate",
             "associate",
             "group",
+            "collide",
             "sync_spatial",
             "visibility",
             "render"

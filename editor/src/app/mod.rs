@@ -28,6 +28,7 @@
 
 mod avatar;
 mod camera;
+mod collide;
 mod copies;
 mod drag;
 mod edit_log;
@@ -58,6 +59,7 @@ pub use camera::{
     apply_move, camera_system, capsule_motion, walk_motion, walk_step, Capsule, DEFAULT_EYE_HEIGHT,
     PROBE_SPACING, STEP_OVER, WALK_RADIUS,
 };
+pub use collide::collide_system;
 pub use copies::{append_copy, name_taken, CopyNames};
 pub use drag::{
     associate_system, check_edit_command, drag_system, relocate_system, sync_spatial_system, Drag,
@@ -188,6 +190,7 @@ impl App {
         world.insert_resource(Drag::default());
         world.insert_resource(LoadedClasses::default());
         world.insert_resource(GroupJob::default());
+        world.insert_resource(walkedit_systems::collide::Collide::new());
         world.insert_resource(EditLog::default());
         world.insert_resource(Notice::default());
         world.insert_resource(viewport);

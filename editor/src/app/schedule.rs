@@ -2,17 +2,19 @@
 //! what it reads and writes.
 //!
 //! Built now: 1 `input`, 2 `camera`, 3 `avatar_gravity`, 4 `pick`, 5 `drag` (then `knapsack`), 6 `relocate`,
-//! 7 `associate`, 9 `group`, 10 `sync_spatial`, 11 `visibility`, 12 `render`. The slots of the
-//! system still to come stays where DESIGN §3 puts it: `collide` between `associate` and
-//! `group`.
+//! 7 `associate`, 9 `group`, 8 `collide`, 10 `sync_spatial`, 11 `visibility`, 12 `render`.
+//! `collide` runs after `group` rather than before it as DESIGN §3 lists it, so that what the
+//! gathering met this frame is linked this frame.
 
 use walkedit_ecs::{Schedule, System};
 use walkedit_engine::database::WorldDb;
 use walkedit_engine::visibility::{Visibility, VisibilityStats, VisibleSet};
 use walkedit_systems::association::{Behaviors, Registry};
+use walkedit_systems::collide::Collide;
 
 use super::avatar::{Avatar, Viewport};
 use super::camera::camera_system;
+use super::collide::collide_system;
 use super::copies::CopyNames;
 use super::drag::{
     associate_system, drag_system, relocate_system, sync_spatial_system, Drag, Notice,
@@ -139,6 +141,15 @@ pub fn frame_schedule() -> Schedule {
                 .writes_resource::<LinkTable>()
                 .writes_resource::<Drag>()
                 .writes_resource::<Selection>(),
+        )
+        .with(
+            System::new("collide", collide_system)
+                .reads_resource::<WorldDb>()
+                .reads_resource::<Visibility>()
+                .reads_resource::<GroupJob>()
+                .reads_resource::<Drag>()
+                .reads_resource::<Settings>()
+                .writes_resource::<Collide>(),
         )
         .with(
             System::new("sync_spatial", sync_spatial_system)
