@@ -6,6 +6,12 @@
 //! - `desk/uncached_gathering`: the same desk with an empty cache: a whole
 //!   [`Gathering`] — start, then every step to the end — over the cells it touches, which also
 //!   hold 40 bins on the floor; the table and the gathering are made afresh (not measured).
+//! - `desk/collide_frame`: one frame of the `collide` step ([`collide_step`]) while the desk
+//!   and its 30 things move by a few millimetres (alternating between two offsets), every link
+//!   between the group and the bins of its room queried again from its warm start; the links
+//!   were made from the finished gathering before (not measured).
+//! - `desk/collide_idle`: the same step when nothing moved (the selection held still): the
+//!   links are checked, none is queried.
 //! - `hall/gather_all`: every link of the `hall` preset (seed 1) computed from scratch, each
 //!   object's chain asked once in query mode ([`gather_all`]).
 //!
@@ -17,11 +23,13 @@ use std::path::Path;
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
+use glam::{Affine3A, Vec3};
 use walkedit_engine::database::{load_generated, load_text, WorldDb};
 use walkedit_engine::generate::{generate, Preset};
 use walkedit_engine::progress::Silent;
 use walkedit_engine::visibility::Visibility;
 use walkedit_systems::association::{Behavior, Behaviors, Registry};
+use walkedit_systems::collide::{collide_step, Collide, CollideWorld};
 use walkedit_systems::grouping::{gather_all, GatherWorld, Gathering, GatheringOptions, LinkTable};
 
 /// Two rooms joined by a door; in the first a desk with 30 things on it and 40 bins around.
@@ -95,6 +103,45 @@ fn desk(c: &mut Criterion) {
             },
             BatchSize::SmallInput,
         );
+    });
+
+    let cw = CollideWorld {
+        db: &db,
+        visibility: &visibility,
+    };
+    let mut collide = Collide::new();
+    let cold = collide_step(&mut collide, cw, &gathering, &[]);
+    eprintln!("desk: {cold:?} at rest");
+    let moved = |by: Vec3| -> Vec<(usize, Affine3A)> {
+        gathering
+            .members()
+            .iter()
+            .map(|&m| {
+                (
+                    m,
+                    Affine3A::from_translation(by) * db.instances[m].placement,
+                )
+            })
+            .collect()
+    };
+    let offsets = [
+        moved(Vec3::new(0.002, 0.001, 0.0)),
+        moved(Vec3::new(0.004, 0.0, 0.0)),
+    ];
+    let warm = collide_step(&mut collide, cw, &gathering, &offsets[0]);
+    eprintln!("desk: {warm:?} after a small motion");
+    assert_eq!(warm.queries, cold.queries);
+    let mut k = 0;
+    group.bench_function("collide_frame", |b| {
+        b.iter(|| {
+            k += 1;
+            black_box(collide_step(&mut collide, cw, &gathering, &offsets[k % 2]))
+        });
+    });
+    let still = collide_step(&mut collide, cw, &gathering, &offsets[k % 2]);
+    assert_eq!(still.queries, 0);
+    group.bench_function("collide_idle", |b| {
+        b.iter(|| black_box(collide_step(&mut collide, cw, &gathering, &offsets[k % 2])));
     });
     group.finish();
 }

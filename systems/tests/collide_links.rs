@@ -176,6 +176,21 @@ fn the_objects_the_gathering_meets_are_linked_to_the_group_and_an_unexplored_cel
     f.select(&[table]);
     f.finish();
     assert_eq!(f.gathering.members(), [table, b2, b3]);
+    let mut touched: Vec<_> = f
+        .gathering
+        .members()
+        .iter()
+        .flat_map(|&m| f.db.instances[m].cells.clone())
+        .collect();
+    touched.sort_unstable();
+    touched.dedup();
+    assert_eq!(touched.len(), 3, "A, B and C");
+    let mut met = f.gathering.met_cells().to_vec();
+    met.sort_unstable();
+    assert_eq!(
+        met, touched,
+        "the search met each cell the group touches, once"
+    );
     let d = f.db.instances[b7].cells[0];
     assert!(
         !f.gathering.met_cells().contains(&d),

@@ -182,13 +182,6 @@ pub fn collide_step(
     state.members.extend_from_slice(members);
 
     let is_member = |o: usize| members.binary_search(&o).is_ok();
-    stats.unlinked = state.links.retain(|a, b| {
-        is_member(a) != is_member(b)
-            && tangible(db, a)
-            && tangible(db, b)
-            && share_cell(&db.instances[a].cells, &db.instances[b].cells)
-    });
-
     let mut poses: Vec<(usize, Affine3A)> = moving.to_vec();
     poses.sort_by_key(|p| p.0);
     let pose_of = |o: usize| {
@@ -198,7 +191,17 @@ pub fn collide_step(
             _ => db.instances[o].placement,
         }
     };
+    // One pass: drop what no longer qualifies, query what moved.
+    let mut gone = Vec::new();
     for ((a, b), link) in state.links.iter_mut() {
+        let keep = is_member(a) != is_member(b)
+            && tangible(db, a)
+            && tangible(db, b)
+            && share_cell(&db.instances[a].cells, &db.instances[b].cells);
+        if !keep {
+            gone.push((a, b));
+            continue;
+        }
         let poses = (pose_of(a), pose_of(b));
         if link.poses == Some(poses) {
             continue;
@@ -212,6 +215,10 @@ pub fn collide_step(
         }
         stats.queries += 1;
     }
+    for &(a, b) in &gone {
+        state.links.unlink(a, b);
+    }
+    stats.unlinked = gone.len();
     stats.links = state.links.len();
     state.last = stats;
     stats
