@@ -471,3 +471,36 @@ fn a_link_answers_in_the_callers_order_from_one_cache() {
     assert!(links.links_of(a).is_empty());
     assert!(links.cache_mut(a, b).is_none());
 }
+
+#[test]
+fn an_object_moved_or_stowed_while_the_group_holds_still_updates_only_its_own_links() {
+    let mut f = Fixture::new();
+    let (table, b1, b2, b4) = (
+        f.id("table"),
+        f.id("block1"),
+        f.id("block2"),
+        f.id("block4"),
+    );
+    f.select(&[table]);
+    f.finish();
+    f.collide(&[]);
+    let before = f.collide.links().distance(table, b4);
+
+    // Block 1 slides within room A: its two links are asked again, no other.
+    let nudged =
+        Affine3A::from_translation(Vec3::new(0.1, 0.0, 0.0)) * f.db.instances[b1].placement;
+    place_objects(&mut f.db, &mut f.visibility, [(b1, nudged)]);
+    let stats = f.collide(&[]);
+    assert_eq!((stats.queries, stats.unlinked), (2, 0), "{stats:?}");
+    assert_eq!(f.collide.links().distance(table, b4), before);
+    let link = f.collide.links().get(table, b1).expect("still linked");
+    assert_eq!(link.poses.map(|p| p.1), Some(nudged));
+
+    // Block 4 is stowed (disabled in the spatial index): it is intangible, so unlinked.
+    let slot = f.db.instances[b4].slot.expect("indexed");
+    f.db.spatial.set_enabled(slot, false).expect("a live slot");
+    let stats = f.collide(&[]);
+    assert_eq!((stats.queries, stats.unlinked), (0, 2), "{stats:?}");
+    assert!(f.collide.links().links_of(b4).is_empty());
+    assert!(f.collide.links().is_linked(b2, b1));
+}

@@ -136,6 +136,16 @@ impl CollisionLinks {
         self.links.get(&ordered(a, b).0)
     }
 
+    /// The link of `a` and `b` (either order), mutable, in the link's order `(low, high)`.
+    pub fn get_mut(&mut self, a: usize, b: usize) -> Option<&mut Link> {
+        self.links.get_mut(&ordered(a, b).0)
+    }
+
+    /// The objects that have a link, ascending.
+    pub fn objects(&self) -> impl Iterator<Item = usize> + '_ {
+        self.partners.keys().copied()
+    }
+
     /// The last distance found between `a` and `b`, if they are linked and were queried.
     #[must_use]
     pub fn distance(&self, a: usize, b: usize) -> Option<f32> {

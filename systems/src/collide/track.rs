@@ -10,8 +10,17 @@
 //! one of its objects is a member, both are tangible and they share a cell (as `sync_spatial`
 //! filed them after the last move). Last, every link whose objects stand elsewhere than at its
 //! last query — at the poses of this frame, `moving` where given, else where the database
-//! placed them — is queried again with its warm start (`object_distance` on the link's cache); the counters
-//! of the frame ([`CollideStats`]) say how many queries and GJK iterations that took.
+//! placed them — is queried again with its warm start (`object_distance` on the link's
+//! cache); the counters of the frame ([`CollideStats`]) say how many queries and GJK
+//! iterations that took.
+//!
+//! Which links are looked at: all of them when the group or the cells met changed or a member
+//! moved (a drag: nearly every link is due); otherwise only the links of the objects whose
+//! placement, class, presence or cells changed since the last step — each linked object is
+//! compared with what the step saw last — so a frame with the selection held still costs a
+//! glance at each linked object, and a frame without a selection nothing.
+
+use std::collections::BTreeMap;
 
 use glam::Affine3A;
 use walkedit_engine::building::CellId;
@@ -20,7 +29,7 @@ use walkedit_engine::visibility::Visibility;
 
 use walkedit_engine::physics::gjk::object_distance;
 
-use super::links::CollisionLinks;
+use super::links::{CollisionLinks, Link};
 use crate::grouping::Gathering;
 
 /// What one frame of the collide step did.
@@ -46,7 +55,17 @@ pub struct Collide {
     cells_seen: usize,
     met: Vec<bool>,
     members: Vec<usize>,
+    seen: BTreeMap<usize, Seen>,
     last: CollideStats,
+}
+
+/// What decides an object's links, as the latest step saw it.
+#[derive(Clone, Debug, PartialEq)]
+struct Seen {
+    pose: Affine3A,
+    class: usize,
+    tangible: bool,
+    cells: Vec<CellId>,
 }
 
 impl Collide {
@@ -147,7 +166,8 @@ pub fn collide_step(
 ) -> CollideStats {
     let db = world.db;
     let mut stats = CollideStats::default();
-    if state.run != Some(gathering.runs()) {
+    let restarted = state.run != Some(gathering.runs());
+    if restarted {
         state.run = Some(gathering.runs());
         state.cells_seen = 0;
         state.met.clear();
@@ -178,6 +198,8 @@ pub fn collide_step(
             }
         }
     }
+    let regroup =
+        restarted || !fresh_cells.is_empty() || stats.linked > 0 || state.members != members;
     state.members.clear();
     state.members.extend_from_slice(members);
 
@@ -191,20 +213,49 @@ pub fn collide_step(
             _ => db.instances[o].placement,
         }
     };
-    // One pass: drop what no longer qualifies, query what moved.
+    // The objects whose placement, class, presence or cells changed since the last step.
+    let mut changed = Vec::new();
+    for o in state.links.objects() {
+        let Some(instance) = db.instances.get(o) else {
+            changed.push(o);
+            continue;
+        };
+        let pose = pose_of(o);
+        let tangible = tangible(db, o);
+        let same = state.seen.get(&o).is_some_and(|s| {
+            s.pose == pose
+                && s.class == instance.class
+                && s.tangible == tangible
+                && s.cells == instance.cells
+        });
+        if !same {
+            changed.push(o);
+            state.seen.insert(
+                o,
+                Seen {
+                    pose,
+                    class: instance.class,
+                    tangible,
+                    cells: instance.cells.clone(),
+                },
+            );
+        }
+    }
+    // The links to look at: all after a change of the group or a move of one of its members
+    // (then nearly every link is due), else those of the changed objects.
     let mut gone = Vec::new();
-    for ((a, b), link) in state.links.iter_mut() {
+    let mut update = |(a, b): (usize, usize), link: &mut Link| {
         let keep = is_member(a) != is_member(b)
             && tangible(db, a)
             && tangible(db, b)
             && share_cell(&db.instances[a].cells, &db.instances[b].cells);
         if !keep {
             gone.push((a, b));
-            continue;
+            return;
         }
         let poses = (pose_of(a), pose_of(b));
         if link.poses == Some(poses) {
-            continue;
+            return;
         }
         let pieces_a = &db.classes[db.instances[a].class].physics.pieces;
         let pieces_b = &db.classes[db.instances[b].class].physics.pieces;
@@ -214,11 +265,36 @@ pub fn collide_step(
             stats.iterations += u64::from(found.iterations);
         }
         stats.queries += 1;
+    };
+    if regroup || changed.iter().any(|&o| is_member(o)) {
+        for (pair, link) in state.links.iter_mut() {
+            update(pair, link);
+        }
+    } else {
+        let mut pairs: Vec<(usize, usize)> = changed
+            .iter()
+            .flat_map(|&o| {
+                state
+                    .links
+                    .links_of(o)
+                    .iter()
+                    .map(move |&p| (o.min(p), o.max(p)))
+            })
+            .collect();
+        pairs.sort_unstable();
+        pairs.dedup();
+        for pair in pairs {
+            if let Some(link) = state.links.get_mut(pair.0, pair.1) {
+                update(pair, link);
+            }
+        }
     }
     for &(a, b) in &gone {
         state.links.unlink(a, b);
     }
     stats.unlinked = gone.len();
+    let links = &state.links;
+    state.seen.retain(|&o, _| !links.links_of(o).is_empty());
     stats.links = state.links.len();
     state.last = stats;
     stats
