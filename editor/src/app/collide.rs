@@ -154,8 +154,20 @@ instance east crate translate 6 2 0
             .expect("queried");
         assert!(d > 0.0 && d < 1.0, "{d}");
 
-        // Release, then shift-click on nothing: the selection clears and so do the links.
+        // Release: the table stays selected and linked; held still, nothing is asked.
         app.step(&[Event::Up(Button::Left, SHIFT)]);
+        app.step(&[]);
+        app.step(&[]);
+        assert_eq!(app.selection().objects, [table]);
+        assert_eq!(collide(&app).links().links_of(table), [west]);
+        assert_eq!(
+            collide(&app).last().queries,
+            0,
+            "{:?}",
+            collide(&app).last()
+        );
+
+        // Shift-click on nothing: the selection clears and so do the links.
         app.step(&[
             Event::PointerWorld(Vec3::new(3.0, 3.5, 2.99)),
             Event::Down(Button::Left, SHIFT),
