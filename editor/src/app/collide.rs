@@ -10,10 +10,11 @@
 //! `sync_spatial` filed after the last move, so a pair moved apart is unlinked one frame
 //! after the move.
 //!
-//! Collision is an option (`option.collision=on`, off by default, as for the `solid`
-//! association that a collision-checked drag appends): with it off the step forgets every link
-//! and does nothing else (turned on, it follows the running gathering from its start), and with it on but nothing selected there are no links either, so
-//! an idle frame costs nothing.
+//! Collision is an option (`option.collision=on` or `option.simulation=on`, both off by
+//! default, as for the `solid` and `settle` associations a drag then appends): with both off
+//! the step forgets every link and does nothing else (turned on, it follows the running
+//! gathering from its start), and with one on but nothing selected there are no links either,
+//! so an idle frame costs nothing.
 
 use walkedit_ecs::World;
 use walkedit_engine::database::WorldDb;
@@ -26,7 +27,8 @@ use super::options::Settings;
 
 /// The `collide` system (see the module docs).
 pub fn collide_system(world: &mut World) {
-    let on = world.resource::<Settings>().get("collision") == Some("on");
+    let settings = world.resource::<Settings>();
+    let on = settings.get("collision") == Some("on") || settings.get("simulation") == Some("on");
     world.resource_scope::<Collide, _>(|world, collide| {
         if !on {
             if !collide.links().is_empty() || collide.last() != CollideStats::default() {
