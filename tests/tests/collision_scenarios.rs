@@ -4,6 +4,7 @@
 //! what an object stands on does not stop it sliding.
 
 use glam::Vec3;
+use walkedit_systems::associations::DEPTH;
 use walkedit_tests::scenario::{
     assert_near, command, drag, frame, object, replay, scene, session, state,
 };
@@ -40,8 +41,12 @@ fn a_crate_pushed_at_another_stops_at_contact_with_collision_on() {
         &session(EYE, 90.0, -30.0, &push(true, &path)),
     ));
     let a = object(&checked, "crateA").position;
-    // crateB's west face is at x = 3.7; crateA is 0.6 wide: it stops just short of 3.4.
-    assert!(a.x <= 3.4 && a.x > 3.39, "stopped at contact: {a}");
+    // crateB's west face is at x = 3.7; crateA is 0.6 wide: it stops at 3.4, touching, at most
+    // the allowed depth in.
+    assert!(
+        a.x <= 3.4 + 2.0 * DEPTH && a.x > 3.399,
+        "stopped at contact: {a}"
+    );
     assert!((a.y - 3.0).abs() < 1e-4 && a.z.abs() < 1e-4, "{a}");
     assert_eq!(object(&checked, "crateA").rests_on, ["ground.slab0"]);
     assert_eq!(

@@ -188,6 +188,9 @@ pub fn load_scene(
         location: scene.located(at).to_string(),
         message: format!("the spatial index refused this geometry: {e}"),
     })?;
+    let convex_structure = stage(progress, &mut report.stages, "convex structure", |_| {
+        crate::physics::structure::ConvexStructure::build(&structure)
+    });
     Ok(WorldDb {
         scene,
         classes,
@@ -196,6 +199,7 @@ pub fn load_scene(
         platforms,
         cells,
         spatial,
+        convex_structure,
         warnings,
     })
 }

@@ -123,6 +123,8 @@ pub struct WorldDb {
     pub cells: CellGraph,
     /// Ray and point probes over objects, structure and elevator cars (ids: [`ProbeTarget`]).
     pub spatial: SpatialIndex,
+    /// The structure as convex pieces, for collision-checked motion.
+    pub convex_structure: crate::physics::structure::ConvexStructure,
     /// Non-fatal problems met while loading, as `file:line:column: reason`.
     pub warnings: Vec<String>,
 }

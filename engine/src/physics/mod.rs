@@ -17,3 +17,5 @@ pub mod gjk;
 pub mod hull;
 pub mod mass;
 pub mod pieces;
+pub mod structure;
+pub mod sweep;

@@ -6,7 +6,7 @@ use obvhs::{cwbvh::Traversal, ray::Ray as BvhRay};
 
 use super::class_bvh::{bvh_ray, Closest, NO_ROOT};
 use super::{Hit, InstanceSlot, SpatialIndex};
-use crate::geom::Ray;
+use crate::geom::{Aabb, Ray};
 
 /// The smallest ray parameter at which a hit counts (`obvhs` clamps `CwBvh` node entry to this,
 /// whatever the ray's `tmin`). For a unit direction it is a tenth of a millimetre.
@@ -149,5 +149,26 @@ impl SpatialIndex {
             .into_iter()
             .map(|(_, _, slot)| self.instances.handle(slot))
             .collect()
+    }
+
+    /// The ids of enabled instances whose world bounds meet `query` (boundary included),
+    /// ascending.
+    #[must_use]
+    pub fn overlapping(&self, query: &Aabb) -> Vec<u32> {
+        debug_assert!(self.is_up_to_date(), "probe before SpatialIndex::update");
+        let mut found = Vec::new();
+        if query.is_empty() {
+            return found;
+        }
+        self.top
+            .box_traverse(Vec3A::from(query.min), Vec3A::from(query.max), |slot| {
+                let inst = self.instances.at(slot);
+                if inst.enabled && inst.bounds.overlaps(query, 0.0) {
+                    found.push(inst.id);
+                }
+            });
+        found.sort_unstable();
+        found.dedup();
+        found
     }
 }

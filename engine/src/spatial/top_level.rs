@@ -145,6 +145,18 @@ impl Node4 {
         (enter, enter.cmple(leave).bitmask() & self.lanes)
     }
 
+    /// The mask of boxes that meet the box `[lo, hi]`.
+    #[inline(always)]
+    fn meeting(&self, lo: Vec3A, hi: Vec3A) -> u32 {
+        let meet = Vec4::from_array(self.min_x).cmple(Vec4::splat(hi.x))
+            & Vec4::from_array(self.max_x).cmpge(Vec4::splat(lo.x))
+            & Vec4::from_array(self.min_y).cmple(Vec4::splat(hi.y))
+            & Vec4::from_array(self.max_y).cmpge(Vec4::splat(lo.y))
+            & Vec4::from_array(self.min_z).cmple(Vec4::splat(hi.z))
+            & Vec4::from_array(self.max_z).cmpge(Vec4::splat(lo.z));
+        meet.bitmask() & self.lanes
+    }
+
     /// The mask of boxes that hold `p`.
     #[inline(always)]
     fn holding(&self, p: Vec3A) -> u32 {
@@ -597,6 +609,37 @@ impl TopLevel {
         }
         TRAVERSAL_STACK.set(stack);
         std::hint::black_box(touch);
+    }
+
+    /// Calls `leaf(slot index)` for every live leaf and pending entry whose box meets the box
+    /// `[lo, hi]`.
+    pub fn box_traverse(&self, lo: Vec3A, hi: Vec3A, mut leaf: impl FnMut(u32)) {
+        for (b, data) in &self.pending {
+            if b.min.cmple(hi).all() && b.max.cmpge(lo).all() {
+                leaf(data.slot);
+            }
+        }
+        if self.nodes.is_empty() {
+            return;
+        }
+        let mut stack = vec![0u32];
+        while let Some(index) = stack.pop() {
+            let node = &self.nodes[index as usize];
+            let mut mask = node.meeting(lo, hi);
+            while mask != 0 {
+                let lane = mask.trailing_zeros() as usize;
+                mask &= mask - 1;
+                let child = node.child[lane];
+                if child & LEAF_BIT != 0 {
+                    let slot = self.leaves[(child & !LEAF_BIT) as usize].slot;
+                    if slot != DEAD_SLOT {
+                        leaf(slot);
+                    }
+                } else {
+                    stack.push(child);
+                }
+            }
+        }
     }
 
     /// Calls `leaf(slot index)` for every live leaf and pending entry whose box holds `point`.

@@ -58,6 +58,12 @@ impl<'a> Probe<'a> {
         self.eye
     }
 
+    /// The moving group (ascending indices into `WorldDb::instances`).
+    #[must_use]
+    pub fn moving(&self) -> &'a [usize] {
+        self.moving
+    }
+
     /// Whether the object is one of the moving group.
     #[must_use]
     pub fn is_moving(&self, object: usize) -> bool {

@@ -16,7 +16,7 @@ pub use on_wall::{
     align_to_wall, facing_axis, fall_against, first_wall, horizontal, is_vertical, probe_walls,
     turn_flush, OnWall, WallHit, LOCAL_HORIZONTAL_AXES, MAX_SKIPS, MAX_WALL_TILT_DEG, WALL_REACH,
 };
-pub use solid::{Solid, CLEARANCE, TOUCHING};
+pub use solid::{Solid, DEPTH};
 pub use stop_at_wall::{
     crossing, first_structure_hit, hidden_by_structure, stay_in_view, stop_on_path, StopAtWall,
     MAX_PUSHES, SIGHT_REFINEMENTS, SIGHT_SAMPLES,
