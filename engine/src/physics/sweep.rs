@@ -37,6 +37,7 @@ use glam::{Affine3A, Mat3A, Quat, Vec3};
 
 use super::advance::RigidMotion;
 use super::convex::ConvexPiece;
+use super::gjk::distance;
 use crate::geom::Aabb;
 
 /// The penetration depth allowed by collision-checked motion (metres): above `f32` rounding
@@ -53,6 +54,9 @@ pub const MAX_SUBSTEPS: u32 = 64;
 pub struct PlacedPiece {
     /// The vertices, world coordinates.
     pub vertices: Vec<Vec3>,
+    /// The same vertices as a piece without faces, for distance queries (GJK needs only
+    /// support points).
+    pub points: ConvexPiece,
     /// The unit face normals, one per direction up to sign.
     pub normals: Vec<Vec3>,
     /// The unit edge directions, one per direction up to sign.
@@ -91,7 +95,7 @@ fn unique_directions(dirs: impl Iterator<Item = Vec3>) -> Vec<Vec3> {
     });
     let mut unique: Vec<Vec3> = Vec::with_capacity(out.len());
     for d in out {
-        if !unique.iter().any(|u| u.dot(d).abs() > 1.0 - 1e-9) {
+        if !unique.iter().any(|u| u.dot(d).abs() > 1.0 - 1e-6) {
             unique.push(d);
         }
     }
@@ -118,6 +122,7 @@ impl PlacedPiece {
         }));
         let bounds = Aabb::from_points(vertices.iter().copied());
         Self {
+            points: points_of(&vertices),
             vertices,
             normals,
             edges,
@@ -136,12 +141,45 @@ impl PlacedPiece {
             .collect();
         let bounds = Aabb::from_points(vertices.iter().copied());
         Self {
+            points: points_of(&vertices),
             vertices,
             normals: self.normals.iter().map(|&n| rotation * n).collect(),
             edges: self.edges.iter().map(|&e| rotation * e).collect(),
             bounds,
         }
     }
+}
+
+/// `vertices` as a piece without faces or edges.
+fn points_of(vertices: &[Vec3]) -> ConvexPiece {
+    ConvexPiece {
+        vertices: vertices.to_vec(),
+        faces: Vec::new(),
+        edges: Vec::new(),
+    }
+}
+
+/// Whether the volume `a` sweeps moving to the vertices `end` (the same vertices, moved) stays
+/// farther than `margin` from `b`: GJK on the hull of both ends, which holds every chord from
+/// a vertex's start to its end (the whole swept volume for a translation; for a rotation the
+/// arcs stray from their chords by at most the caller's `margin`).
+fn sweep_clear(a: &PlacedPiece, end: &[Vec3], margin: f32, b: &PlacedPiece) -> bool {
+    let mut vertices = Vec::with_capacity(a.vertices.len() + end.len());
+    vertices.extend_from_slice(&a.vertices);
+    vertices.extend_from_slice(end);
+    let swept = ConvexPiece {
+        vertices,
+        faces: Vec::new(),
+        edges: Vec::new(),
+    };
+    let c = distance(
+        &swept,
+        &Affine3A::IDENTITY,
+        &b.points,
+        &Affine3A::IDENTITY,
+        None,
+    );
+    !c.intersecting && c.distance > margin + DEPTH
 }
 
 /// The projection interval of `vertices` on `axis`.
@@ -167,8 +205,9 @@ pub struct Penetration {
 enum Axis {
     /// The overlap stays within the allowance over the whole sub-step.
     Apart,
-    /// The overlap exceeds the allowance over this open time interval (sub-step time).
-    Over(f32, f32),
+    /// The overlap exceeds the allowance over this open time interval (sub-step time); the
+    /// overlap grows at most at the last rate at its start.
+    Over(f32, f32, f32),
 }
 
 /// The times `τ ∈ (lo, hi)` at which the moving interval `[a0 + (s − k) τ, a1 + (s + k) τ]`
@@ -176,10 +215,12 @@ enum Axis {
 fn axis_interval(a: (f32, f32), b: (f32, f32), s: f32, k: f32, allow: f32) -> Axis {
     let mut lo = f32::NEG_INFINITY;
     let mut hi = f32::INFINITY;
+    let mut rate = 0.0;
     // a1 + (s + k) τ > b0 + allow.
     let (r1, g1) = (s + k, b.0 + allow - a.1);
     if r1 > 0.0 {
-        lo = lo.max(g1 / r1);
+        lo = g1 / r1;
+        rate = r1;
     } else if r1 < 0.0 {
         hi = hi.min(g1 / r1);
     } else if g1 >= 0.0 {
@@ -190,14 +231,17 @@ fn axis_interval(a: (f32, f32), b: (f32, f32), s: f32, k: f32, allow: f32) -> Ax
     if r2 > 0.0 {
         hi = hi.min(g2 / r2);
     } else if r2 < 0.0 {
-        lo = lo.max(g2 / r2);
+        if g2 / r2 > lo {
+            lo = g2 / r2;
+            rate = -r2;
+        }
     } else if g2 <= 0.0 {
         return Axis::Apart;
     }
     if lo >= hi {
         Axis::Apart
     } else {
-        Axis::Over(lo, hi)
+        Axis::Over(lo, hi, rate)
     }
 }
 
@@ -227,6 +271,7 @@ pub fn depth(a: &PlacedPiece, b: &PlacedPiece) -> f32 {
 /// Over one sub-step: `a` at the sub-step's start moving at `linear` (its rotation centre)
 /// and `angular` for `span`, its vertices within `radius` of the centre, against static `b`;
 /// the first sub-step time at which the pair overlaps by more than `allow`, or `None`.
+#[allow(clippy::too_many_arguments)]
 fn substep(
     a: &PlacedPiece,
     linear: Vec3,
@@ -235,9 +280,11 @@ fn substep(
     b: &PlacedPiece,
     span: f32,
     allow: f32,
+    end: Option<(&[Vec3], f32)>,
 ) -> Option<f32> {
     let mut lo = f32::NEG_INFINITY;
     let mut hi = f32::INFINITY;
+    let mut rate = 0.0f32;
     let mut check = |n: Vec3| -> bool {
         let pa = project(&a.vertices, n);
         let pb = project(&b.vertices, n);
@@ -245,8 +292,11 @@ fn substep(
         let k = n.cross(angular).length() * radius;
         match axis_interval(pa, pb, s, k, allow) {
             Axis::Apart => false,
-            Axis::Over(l, h) => {
-                lo = lo.max(l);
+            Axis::Over(l, h, r) => {
+                if l > lo {
+                    lo = l;
+                    rate = r;
+                }
                 hi = hi.min(h);
                 lo < hi && hi > 0.0 && lo < span
             }
@@ -254,6 +304,11 @@ fn substep(
     };
     for &n in b.normals.iter().chain(&a.normals) {
         if !check(n) {
+            return None;
+        }
+    }
+    if let Some((end, margin)) = end {
+        if sweep_clear(a, end, margin, b) {
             return None;
         }
     }
@@ -266,7 +321,14 @@ fn substep(
             }
         }
     }
-    Some(lo.max(0.0))
+    // Back off to where the overlap on the axis that decides the entry is at most half the
+    // allowance, so a pair left in contact starts its next motion within the allowance.
+    let back = if rate > 0.0 { 0.5 * allow / rate } else { 0.0 };
+    Some(if lo <= 0.0 {
+        lo
+    } else {
+        (lo - back).max(f32::MIN_POSITIVE)
+    })
 }
 
 /// The first time in `[0, t_max]` at which piece `a` (placed at `motion.start`, as
@@ -318,56 +380,55 @@ pub fn first_penetration(
         1
     };
     let span = t_max / steps as f32;
-    // The allowance: DEPTH, or the start's depth if the pair already overlaps more.
-    let mut first = substep(a, motion.linear, motion.angular, radius, b, span, DEPTH);
-    if first.is_some_and(|t| t <= 0.0) {
-        let allow = depth(a, b).max(DEPTH);
-        first = substep(a, motion.linear, motion.angular, radius, b, span, allow);
-        if first.is_none() && steps > 1 {
-            return rest(a, motion, radius, b, span, steps, allow, t_max);
-        }
-    } else if first.is_none() && steps > 1 {
-        return rest(a, motion, radius, b, span, steps, DEPTH, t_max);
-    }
-    match first {
-        Some(t) => Penetration {
-            t: t.min(t_max),
-            hit: true,
-        },
-        None => free,
-    }
-}
-
-/// The sub-steps after the first of a motion with rotation.
-#[allow(clippy::too_many_arguments)]
-fn rest(
-    a: &PlacedPiece,
-    motion: &RigidMotion,
-    radius: f32,
-    b: &PlacedPiece,
-    span: f32,
-    steps: u32,
-    allow: f32,
-    t_max: f32,
-) -> Penetration {
-    for k in 1..steps {
+    let mut here = a.clone();
+    let mut allow = DEPTH;
+    for k in 0..steps {
         let t0 = span * k as f32;
-        let here = a.moved(
+        let t1 = t0 + span;
+        let next = a.moved(
             motion.centre,
-            Quat::from_scaled_axis(motion.angular * t0),
-            motion.linear * t0,
+            Quat::from_scaled_axis(motion.angular * t1),
+            motion.linear * t1,
         );
-        if let Some(t) = substep(&here, motion.linear, motion.angular, radius, b, span, allow) {
-            return Penetration {
-                t: (t0 + t).min(t_max),
-                hit: true,
-            };
+        // How far an arc strays from its chord over the sub-step.
+        let stray = radius * (1.0 - (0.5 * motion.angular.length() * span).cos()).max(0.0);
+        let reach = here.bounds.union(next.bounds);
+        if reach.overlaps(&b.bounds, DEPTH - stray) {
+            let clear = Some((next.vertices.as_slice(), stray));
+            let mut found = substep(
+                &here,
+                motion.linear,
+                motion.angular,
+                radius,
+                b,
+                span,
+                allow,
+                clear,
+            );
+            if k == 0 && found.is_some_and(|t| t <= 0.0) {
+                // Deeper than DEPTH at the start: no deeper than it is.
+                allow = depth(a, b).max(DEPTH);
+                found = substep(
+                    &here,
+                    motion.linear,
+                    motion.angular,
+                    radius,
+                    b,
+                    span,
+                    allow,
+                    None,
+                );
+            }
+            if let Some(t) = found {
+                return Penetration {
+                    t: (t0 + t.max(0.0)).min(t_max),
+                    hit: true,
+                };
+            }
         }
+        here = next;
     }
-    Penetration {
-        t: t_max,
-        hit: false,
-    }
+    free
 }
 
 #[cfg(test)]
