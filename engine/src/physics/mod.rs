@@ -22,3 +22,5 @@ pub mod mass;
 pub mod pgs;
 pub mod pieces;
 pub mod settle;
+pub mod structure;
+pub mod sweep;

@@ -20,7 +20,7 @@ pub use on_wall::{
 pub use settle::{
     simulate, Settle, Simulation, ITERATIONS_PER_FRAME, PULL_MAX_ACCELERATION, PULL_STIFFNESS,
 };
-pub use solid::{Solid, CLEARANCE, TOUCHING};
+pub use solid::{Solid, DEPTH};
 pub use stop_at_wall::{
     crossing, first_structure_hit, hidden_by_structure, stay_in_view, stop_on_path, StopAtWall,
     MAX_PUSHES, SIGHT_REFINEMENTS, SIGHT_SAMPLES,
