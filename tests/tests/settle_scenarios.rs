@@ -9,6 +9,7 @@
 //! - `simulate` is one undoable gesture.
 
 use glam::{Quat, Vec3};
+use walkedit::session::state::StateDoc;
 use walkedit_tests::scenario::{
     command, down, frame, object, pointer, replay, scene, session, state, up,
 };
@@ -16,13 +17,33 @@ use walkedit_tests::scenario::{
 const ROOM: &str = "settle-room.walk";
 const EYE: Vec3 = Vec3::new(4.0, 0.4, 2.4);
 
-/// Shift-click on the world point `p` (selects the object there), then `simulate`.
-fn simulate_at(p: Vec3) -> Vec<String> {
+/// Alt-click on the world point `p`: selects the object there without grabbing it (a
+/// shift-press would start a drag, whose chain's gravity could already move it).
+fn select_at(p: Vec3) -> Vec<String> {
     vec![
-        frame(&[pointer(p), down("left", &["shift"])]),
+        frame(&[pointer(p), down("left", &["alt"])]),
         frame(&[up("left")]),
-        frame(&[command("simulate")]),
     ]
+}
+
+/// [`select_at`] `p`, then `simulate`.
+fn simulate_at(p: Vec3) -> Vec<String> {
+    let mut frames = select_at(p);
+    frames.push(frame(&[command("simulate")]));
+    frames
+}
+
+/// The state after selecting at `p` (nothing moves) and after simulating, from `eye`.
+fn before_and_after(yaw: f32, pitch: f32, p: Vec3) -> (StateDoc, StateDoc) {
+    let selected = state(&replay(
+        scene(ROOM),
+        &session(EYE, yaw, pitch, &select_at(p)),
+    ));
+    let simulated = state(&replay(
+        scene(ROOM),
+        &session(EYE, yaw, pitch, &simulate_at(p)),
+    ));
+    (selected, simulated)
 }
 
 /// The up axis of a rotation.
@@ -32,14 +53,13 @@ fn up_of(q: Quat) -> Vec3 {
 
 #[test]
 fn a_table_with_two_legs_in_the_air_falls_onto_all_four() {
-    let before = state(&replay(scene(ROOM), &session(EYE, 110.0, -30.0, &[])));
-    let tilted = up_of(object(&before, "table1").rotation);
-    assert!(tilted.z < 0.995, "tipped at the start: {tilted}");
-    let s = state(&replay(
-        scene(ROOM),
-        &session(EYE, 110.0, -30.0, &simulate_at(Vec3::new(2.3, 1.5, 0.77))),
-    ));
-    let table = object(&s, "table1");
+    let (before, after) = before_and_after(110.0, -30.0, Vec3::new(2.3, 1.5, 0.77));
+    let tilted = object(&before, "table1");
+    assert!(
+        up_of(tilted.rotation).z < 0.995,
+        "tipped when selected: {tilted:?}"
+    );
+    let table = object(&after, "table1");
     let up = up_of(table.rotation);
     assert!(up.z > 0.99995, "level on its four legs: {up}");
     assert!(
@@ -52,11 +72,10 @@ fn a_table_with_two_legs_in_the_air_falls_onto_all_four() {
 
 #[test]
 fn a_book_over_the_edge_of_a_table_falls_off_onto_the_floor() {
-    let s = state(&replay(
-        scene(ROOM),
-        &session(EYE, 80.0, -30.0, &simulate_at(Vec3::new(5.72, 1.5, 0.79))),
-    ));
-    let book = object(&s, "book1");
+    // Picked over the table top, so its selection point is over the table.
+    let (before, after) = before_and_after(80.0, -30.0, Vec3::new(5.58, 1.5, 0.79));
+    assert_eq!(object(&before, "book1").position, Vec3::new(5.7, 1.5, 0.75));
+    let book = object(&after, "book1");
     assert!(
         book.position.z < 0.3,
         "fell to the floor: {}",
@@ -68,11 +87,9 @@ fn a_book_over_the_edge_of_a_table_falls_off_onto_the_floor() {
 
 #[test]
 fn a_crate_dropped_onto_a_ramp_slides_down_onto_the_floor() {
-    let s = state(&replay(
-        scene(ROOM),
-        &session(EYE, 70.0, -20.0, &simulate_at(Vec3::new(6.5, 3.2, 1.5))),
-    ));
-    let crate_ = object(&s, "crate1");
+    let (before, after) = before_and_after(70.0, -20.0, Vec3::new(6.5, 3.2, 1.5));
+    assert_eq!(object(&before, "crate1").position, Vec3::new(6.5, 3.2, 1.2));
+    let crate_ = object(&after, "crate1");
     let up = up_of(crate_.rotation);
     assert!(up.abs().max_element() > 0.9998, "resting on a face: {up}");
     let corners = (0..8).map(|k| {
@@ -101,7 +118,7 @@ fn a_crate_dropped_onto_a_ramp_slides_down_onto_the_floor() {
 
 #[test]
 fn simulate_is_one_undoable_gesture() {
-    let mut frames = simulate_at(Vec3::new(5.72, 1.5, 0.79));
+    let mut frames = simulate_at(Vec3::new(5.58, 1.5, 0.79));
     frames.push(frame(&[command("undo")]));
     let s = state(&replay(scene(ROOM), &session(EYE, 80.0, -30.0, &frames)));
     let book = object(&s, "book1");
@@ -112,17 +129,24 @@ fn simulate_is_one_undoable_gesture() {
 fn fig22_a_desk_pulled_into_the_corner_ends_flush_against_both_walls() {
     // Grabbed by the middle of its top, pulled at the north wall, then into the north-west
     // corner, holding still at each target while the simulation runs.
-    let grab = Vec3::new(2.5, 4.9, 0.75);
-    let mut frames = vec![
-        frame(&[command("option.simulation=on")]),
-        frame(&[pointer(grab), down("left", &["shift"])]),
-    ];
-    let wall = Vec3::new(2.5, 6.6, 0.75);
-    let corner = Vec3::new(-0.5, 6.6, 0.75);
-    frames.extend((0..40).map(|_| frame(&[pointer(wall)])));
-    frames.extend((0..80).map(|_| frame(&[pointer(corner)])));
-    frames.push(frame(&[up("left")]));
-    let s = state(&replay(scene(ROOM), &session(EYE, 100.0, -15.0, &frames)));
+    let pull = |simulation: &str| {
+        let grab = Vec3::new(2.5, 4.9, 0.75);
+        let mut frames = vec![
+            frame(&[command(&format!("option.simulation={simulation}"))]),
+            frame(&[pointer(grab), down("left", &["shift"])]),
+        ];
+        let wall = Vec3::new(2.5, 6.6, 0.75);
+        let corner = Vec3::new(-0.5, 6.6, 0.75);
+        frames.extend((0..40).map(|_| frame(&[pointer(wall)])));
+        frames.extend((0..80).map(|_| frame(&[pointer(corner)])));
+        frames.push(frame(&[up("left")]));
+        state(&replay(scene(ROOM), &session(EYE, 100.0, -15.0, &frames)))
+    };
+    // Without the simulation the desk keeps its turn and goes where the pointer says.
+    let plain = pull("off");
+    let turned = object(&plain, "desk1").rotation * Vec3::X;
+    assert!(turned.y > 0.25, "still turned 15°: {turned}");
+    let s = pull("on");
     let desk = object(&s, "desk1");
     let along = desk.rotation * Vec3::X;
     assert!(along.y.abs() < 5e-3, "flush with the north wall: {along}");

@@ -32,7 +32,7 @@ use super::contact::{object_contacts, Contact};
 use super::convex::ConvexPiece;
 use super::gjk::object_distance;
 use super::mass::MassProperties;
-use super::pgs::{solve, Inertia, Row};
+use super::pgs::{solve, Forces, Inertia, Row};
 
 /// The most times the adaptive repulsion doubles before the body is reported stuck.
 pub const MAX_REPULSION_DOUBLINGS: u32 = 24;
@@ -126,6 +126,8 @@ pub struct Settled {
     pub repulsion: f32,
     /// The contacts at the final pose, each with the index of its obstacle.
     pub contacts: Vec<(usize, Contact)>,
+    /// The contact force magnitude at each of `contacts` (newtons per unit density).
+    pub forces: Vec<f64>,
 }
 
 /// The state of one body's simulation carried between calls (a drag runs a few iterations a
@@ -211,6 +213,52 @@ fn radius(pieces: &[ConvexPiece], pose: &Affine3A, centre: Vec3) -> f32 {
         .max(1e-3)
 }
 
+/// The external force and torque (about the centre of mass) on a body of `mass` at `pose`:
+/// gravity and the pull.
+fn external(
+    mass: &MassProperties,
+    pose: &Affine3A,
+    params: &SettleParams,
+    pull: Option<&Pull>,
+) -> (DVec3, DVec3) {
+    let m = f64::from(mass.volume.max(1e-9));
+    let centre = pose.transform_point3(mass.centre);
+    let mut force = DVec3::from(params.gravity) * m;
+    let mut torque = DVec3::ZERO;
+    if let Some(p) = pull {
+        let at = pose.transform_point3(p.anchor);
+        let stretch = p.target - at;
+        let a = (stretch.length() * p.stiffness).min(p.max_acceleration);
+        let f = DVec3::from(stretch.normalize_or_zero() * a) * m;
+        force += f;
+        torque += DVec3::from(at - centre).cross(f);
+    }
+    (force, torque)
+}
+
+/// The solver's rows of `contacts` and the contact forces balancing the external forces as
+/// far as they can.
+fn solve_contacts(
+    mass: &MassProperties,
+    pose: &Affine3A,
+    contacts: &[(usize, Contact)],
+    params: &SettleParams,
+    pull: Option<&Pull>,
+) -> (Vec<Row>, Forces) {
+    let centre = pose.transform_point3(mass.centre);
+    let rows: Vec<Row> = contacts
+        .iter()
+        .map(|(_, c)| Row {
+            arm: DVec3::from(c.point - centre),
+            normal: DVec3::from(c.normal),
+        })
+        .collect();
+    let (force, torque) = external(mass, pose, params, pull);
+    let tolerance = f64::from(params.rest_acceleration) * 1e-2;
+    let forces = solve(&rows, &inertia_at(mass, pose), force, torque, tolerance);
+    (rows, forces)
+}
+
 /// One iteration of the loop from `state`.
 fn iterate(
     pieces: &[ConvexPiece],
@@ -227,25 +275,8 @@ fn iterate(
     let reach = radius(pieces, &pose, centre);
     *contacts = contacts_at(pieces, &pose, obstacles, params.contact_distance);
     let g = DVec3::from(params.gravity);
-    let mut force = g * body.mass;
-    let mut torque = DVec3::ZERO;
-    if let Some(p) = pull {
-        let at = pose.transform_point3(p.anchor);
-        let stretch = p.target - at;
-        let a = (stretch.length() * p.stiffness).min(p.max_acceleration);
-        let f = DVec3::from(stretch.normalize_or_zero() * a) * body.mass;
-        force += f;
-        torque += DVec3::from(at - centre).cross(f);
-    }
-    let rows: Vec<Row> = contacts
-        .iter()
-        .map(|(_, c)| Row {
-            arm: DVec3::from(c.point - centre),
-            normal: DVec3::from(c.normal),
-        })
-        .collect();
-    let tolerance = f64::from(params.rest_acceleration) * 1e-2;
-    let forces = solve(&rows, &body, force, torque, tolerance);
+    let (rows, forces) = solve_contacts(mass, &pose, contacts, params, pull);
+    let (force, torque) = external(mass, &pose, params, pull);
     let (mut a, mut alpha) = body.acceleration(force + forces.force, torque + forces.torque);
     let unbalanced = a.length() + alpha.length() * f64::from(reach);
     if unbalanced < f64::from(params.rest_acceleration) {
@@ -344,8 +375,9 @@ pub fn run(
     }
     if outcome == Outcome::Rest {
         close_gap(pieces, state, obstacles, params);
-        contacts = contacts_at(pieces, &state.pose, obstacles, params.contact_distance);
     }
+    contacts = contacts_at(pieces, &state.pose, obstacles, params.contact_distance);
+    let (_, forces) = solve_contacts(mass, &state.pose, &contacts, params, pull);
     Settled {
         pose: state.pose,
         outcome,
@@ -353,6 +385,7 @@ pub fn run(
         jammed,
         repulsion: state.repulsion,
         contacts,
+        forces: forces.magnitudes,
     }
 }
 

@@ -41,12 +41,15 @@ pub const PULL_STIFFNESS: f32 = 4.0;
 pub const PULL_MAX_ACCELERATION: f32 = 4.0;
 /// Iterations of the simulation loop per frame of a drag.
 pub const ITERATIONS_PER_FRAME: u32 = 48;
-/// How far around the object's boxes obstacles are looked for in a frame (metres).
+/// The least distance around the object's box that obstacles are looked for (metres); a call
+/// of `n` iterations looks `n` steps around it.
 pub const REACH: f32 = 1.0;
 /// A contact whose normal's upward part exceeds this supports the body.
 pub const SUPPORT_NORMAL: f32 = 0.5;
+/// ... when it bears at least this share of the body's weight.
+pub const SUPPORT_SHARE: f64 = 0.01;
 
-/// The key of an obstacle's link: objects, then structure pieces.
+/// The key of an obstacle's link: objects, then structure pieces (`ConvexStructure` solids).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 enum Key {
     Object(usize),
@@ -77,26 +80,57 @@ impl Simulation {
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Settle;
 
-/// The obstacles near `reach` for a body that is not one of `moving`: tangible objects and
-/// structure pieces, as keys with their pieces and poses.
+/// The obstacles near `reach` for a body that is not one of `moving`: the tangible objects
+/// the spatial index finds there (those in `moved` at the poses given there) and the structure
+/// pieces, as keys (ascending: objects, then structure) with their pieces and poses.
 fn obstacles_near<'a>(
     db: &'a WorldDb,
     probe: &Probe<'_>,
     reach: &Aabb,
     moved: &BTreeMap<usize, Affine3A>,
 ) -> Vec<(Key, &'a [ConvexPiece], Affine3A)> {
-    let mut out = Vec::new();
-    for (i, other) in db.instances.iter().enumerate() {
-        let class = &db.classes[other.class];
-        let (pose, bounds) = match moved.get(&i) {
-            Some(p) => (*p, class.bounds.transformed(p)),
-            None => (other.placement, other.bounds),
-        };
-        if probe.is_moving(i) || !bounds.overlaps(reach, 0.0) || !probe.is_tangible(i) {
-            continue;
-        }
-        out.push((Key::Object(i), class.physics.pieces.as_slice(), pose));
-    }
+    let mut objects: Vec<(usize, Affine3A)> = db
+        .spatial
+        .overlapping(reach)
+        .into_iter()
+        .filter_map(|id| match ProbeTarget::from_id(id) {
+            ProbeTarget::Object(o) if !moved.contains_key(&o) => {
+                Some((o, db.instances[o].placement))
+            }
+            _ => None,
+        })
+        .collect();
+    objects.extend(
+        moved
+            .iter()
+            .filter(|(o, pose)| {
+                db.instances.get(**o).is_some_and(|i| {
+                    db.classes[i.class]
+                        .bounds
+                        .transformed(pose)
+                        .overlaps(reach, 0.0)
+                })
+            })
+            .map(|(o, pose)| (*o, *pose)),
+    );
+    objects.sort_by_key(|(o, _)| *o);
+    objects.dedup_by_key(|(o, _)| *o);
+    let mut out: Vec<(Key, &'a [ConvexPiece], Affine3A)> = objects
+        .into_iter()
+        .filter(|(o, _)| !probe.is_moving(*o) && probe.is_tangible(*o))
+        .map(|(o, pose)| {
+            let pieces = db.classes[db.instances[o].class].physics.pieces.as_slice();
+            (Key::Object(o), pieces, pose)
+        })
+        .collect();
+    let structure = &db.convex_structure;
+    out.extend(structure.meeting(reach, 0.0).into_iter().map(|s| {
+        (
+            Key::Structure(s),
+            std::slice::from_ref(&structure.solids[s].piece),
+            Affine3A::IDENTITY,
+        )
+    }));
     out
 }
 
@@ -119,11 +153,14 @@ fn step(
     let physics = &db.classes.get(instance.class)?.physics;
     let local = physics.bounds();
     let here = local.transformed(&state.pose);
-    let mut reach =
-        Aabb::from_corners(here.min - Vec3::splat(REACH), here.max + Vec3::splat(REACH));
-    if let Some(p) = pull {
-        reach = reach.union(Aabb::from_corners(p.target, p.target));
-    }
+    // No point of the body moves farther than twice `step` in an iteration (`step` of
+    // translation and `step` of turn at its farthest point): whatever it can meet in this call
+    // lies within that of where it is.
+    let margin = REACH.max(2.0 * iterations as f32 * params.step + params.contact_distance);
+    let reach = Aabb::from_corners(
+        here.min - Vec3::splat(margin),
+        here.max + Vec3::splat(margin),
+    );
     let near = obstacles_near(db, probe, &reach, moved);
     for (key, _, _) in &near {
         caches.entry(*key).or_default();
@@ -156,20 +193,31 @@ fn step(
 }
 
 /// The supports of a settled body: the obstacles (of `near`, in order) whose contacts push
-/// it up.
-fn supports(near: &[Key], settled: &Settled) -> Links {
+/// it up, bearing at least [`SUPPORT_SHARE`] of its `weight` (a contact within reach that
+/// bears no force, or only the solver's slack, is no support).
+fn supports(db: &WorldDb, near: &[Key], settled: &Settled, weight: f64) -> Links {
+    let structure = &db.convex_structure;
     let mut links = Links::none();
-    for (k, c) in &settled.contacts {
-        if c.normal.z > SUPPORT_NORMAL {
+    for ((k, c), f) in settled.contacts.iter().zip(&settled.forces) {
+        if c.normal.z > SUPPORT_NORMAL && *f > SUPPORT_SHARE * weight {
             let target = match near.get(*k) {
                 Some(Key::Object(i)) => ProbeTarget::Object(*i),
-                Some(Key::Structure(i)) => ProbeTarget::Structure(*i),
+                Some(Key::Structure(s)) => ProbeTarget::Structure(structure.solids[*s].owner),
                 None => continue,
             };
             links.merge(Links::on(target));
         }
     }
     links
+}
+
+/// The weight of `object` under `params`' gravity (density 1).
+fn weight(db: &WorldDb, object: usize, params: &SettleParams) -> f64 {
+    let volume = db
+        .instances
+        .get(object)
+        .map_or(0.0, |i| db.classes[i.class].physics.mass.volume);
+    f64::from(volume) * f64::from(params.gravity.length())
 }
 
 impl Association for Settle {
@@ -215,7 +263,9 @@ impl Association for Settle {
         );
         sim.state = Some(state);
         adp.apply(state.pose * target.inverse());
-        settled.map_or_else(Links::none, |(near, s)| supports(&near, &s))
+        settled.map_or_else(Links::none, |(near, s)| {
+            supports(db, &near, &s, weight(db, object, &params))
+        })
     }
 }
 
@@ -257,7 +307,7 @@ pub fn simulate(
         done += settled.iterations;
         settled.iterations = done;
         if settled.outcome != Outcome::Moving || done >= params.max_iterations {
-            let links = supports(&near, &settled);
+            let links = supports(db, &near, &settled, weight(db, object, params));
             return Some((settled, links));
         }
     }
