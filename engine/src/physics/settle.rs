@@ -33,6 +33,7 @@ use super::convex::ConvexPiece;
 use super::gjk::object_distance;
 use super::mass::MassProperties;
 use super::pgs::{solve, Forces, Inertia, Row};
+use crate::geom::Aabb;
 
 /// The most times the adaptive repulsion doubles before the body is reported stuck.
 pub const MAX_REPULSION_DOUBLINGS: u32 = 24;
@@ -203,6 +204,15 @@ fn contacts_at(
     out
 }
 
+/// The box around `pieces` placed at `pose`.
+fn bounds_of(pieces: &[ConvexPiece], pose: &Affine3A) -> Aabb {
+    pieces
+        .iter()
+        .map(|p| p.bounds().transformed(pose))
+        .reduce(|a, b| a.union(b))
+        .unwrap_or_else(|| Aabb::from_corners(pose.translation.into(), pose.translation.into()))
+}
+
 /// The farthest distance of a vertex from `centre`.
 fn radius(pieces: &[ConvexPiece], pose: &Affine3A, centre: Vec3) -> f32 {
     pieces
@@ -260,6 +270,7 @@ fn solve_contacts(
 }
 
 /// One iteration of the loop from `state`.
+#[allow(clippy::too_many_arguments)]
 fn iterate(
     pieces: &[ConvexPiece],
     mass: &MassProperties,
@@ -267,13 +278,41 @@ fn iterate(
     obstacles: &mut [Obstacle<'_>],
     params: &SettleParams,
     pull: Option<&Pull>,
+    boxes: &[Aabb],
     contacts: &mut Vec<(usize, Contact)>,
 ) -> Step {
     let pose = state.pose;
     let centre = pose.transform_point3(mass.centre);
     let body = inertia_at(mass, &pose);
     let reach = radius(pieces, &pose, centre);
+    // Only the obstacles within one step's reach can touch or stop the body this iteration.
+    let margin = 2.0 * params.step + params.contact_distance;
+    let here = bounds_of(pieces, &pose);
+    let within = Aabb::from_corners(
+        here.min - Vec3::splat(margin),
+        here.max + Vec3::splat(margin),
+    );
+    let (index, mut near): (Vec<usize>, Vec<Obstacle<'_>>) = obstacles
+        .iter_mut()
+        .zip(boxes)
+        .enumerate()
+        .filter(|(_, (_, b))| b.overlaps(&within, 0.0))
+        .map(|(k, (o, _))| {
+            (
+                k,
+                Obstacle {
+                    pieces: o.pieces,
+                    pose: o.pose,
+                    cache: &mut *o.cache,
+                },
+            )
+        })
+        .unzip();
+    let obstacles = near.as_mut_slice();
     *contacts = contacts_at(pieces, &pose, obstacles, params.contact_distance);
+    for (k, _) in contacts.iter_mut() {
+        *k = index[*k];
+    }
     let g = DVec3::from(params.gravity);
     let (rows, forces) = solve_contacts(mass, &pose, contacts, params, pull);
     let (force, torque) = external(mass, &pose, params, pull);
@@ -357,9 +396,22 @@ pub fn run(
     let mut done = 0;
     let mut jammed = 0;
     let mut outcome = Outcome::Moving;
+    let boxes: Vec<Aabb> = obstacles
+        .iter()
+        .map(|o| bounds_of(o.pieces, &o.pose))
+        .collect();
     while done < iterations {
         done += 1;
-        match iterate(pieces, mass, state, obstacles, params, pull, &mut contacts) {
+        match iterate(
+            pieces,
+            mass,
+            state,
+            obstacles,
+            params,
+            pull,
+            &boxes,
+            &mut contacts,
+        ) {
             Step::Balanced => {
                 outcome = Outcome::Rest;
                 break;
