@@ -35,6 +35,9 @@ use super::mass::MassProperties;
 use super::pgs::{solve, Forces, Inertia, Row};
 use crate::geom::Aabb;
 
+/// A body in contact that moves less than this share of its planned step is jammed.
+pub const MIN_PROGRESS: f64 = 0.01;
+
 /// The most times the adaptive repulsion doubles before the body is reported stuck.
 pub const MAX_REPULSION_DOUBLINGS: u32 = 24;
 
@@ -45,8 +48,12 @@ pub struct SettleParams {
     pub gravity: Vec3,
     /// The clearance the collision detector keeps (ε, metres).
     pub epsilon: f32,
-    /// Pairs of pieces nearer than this touch (metres).
+    /// Pairs of pieces nearer than this may touch (metres): their contact points are looked
+    /// for.
     pub contact_distance: f32,
+    /// Of an obstacle's contact points, those more than this farther apart than its nearest
+    /// are not touching (metres): a tilted face rests on its low side only.
+    pub contact_slop: f32,
     /// The length of a step under gravity alone (metres): an acceleration `a` plans a
     /// motion of `step · a / |g|`, capped at `step`.
     pub step: f32,
@@ -67,6 +74,7 @@ impl Default for SettleParams {
             gravity: Vec3::new(0.0, 0.0, -9.81),
             epsilon: 1e-3,
             contact_distance: 4e-3,
+            contact_slop: 5e-4,
             step: 0.05,
             max_turn: 0.1,
             repulsion: 1e-7,
@@ -179,12 +187,14 @@ fn inertia_at(mass: &MassProperties, pose: &Affine3A) -> Inertia {
     }
 }
 
-/// The contacts of a body at `pose` against every obstacle, each with its obstacle's index.
+/// The contacts of a body at `pose` against every obstacle, each with its obstacle's index:
+/// the points within `params.contact_distance`, less those more than `params.contact_slop`
+/// farther apart than the obstacle's nearest.
 fn contacts_at(
     pieces: &[ConvexPiece],
     pose: &Affine3A,
     obstacles: &mut [Obstacle<'_>],
-    contact_distance: f32,
+    params: &SettleParams,
 ) -> Vec<(usize, Contact)> {
     let mut out = Vec::new();
     let mut found = Vec::new();
@@ -196,10 +206,16 @@ fn contacts_at(
             o.pieces,
             &o.pose,
             o.cache,
-            contact_distance,
+            params.contact_distance,
             &mut found,
         );
-        out.extend(found.iter().map(|&c| (k, c)));
+        let nearest = found.iter().map(|c| c.gap).fold(f32::INFINITY, f32::min);
+        out.extend(
+            found
+                .iter()
+                .filter(|c| c.gap <= nearest + params.contact_slop)
+                .map(|&c| (k, c)),
+        );
     }
     out
 }
@@ -309,7 +325,7 @@ fn iterate(
         })
         .unzip();
     let obstacles = near.as_mut_slice();
-    *contacts = contacts_at(pieces, &pose, obstacles, params.contact_distance);
+    *contacts = contacts_at(pieces, &pose, obstacles, params);
     for (k, _) in contacts.iter_mut() {
         *k = index[*k];
     }
@@ -357,8 +373,16 @@ fn iterate(
         angular: angular.as_vec3(),
     };
     let hit = advance_among(pieces, &motion, obstacles, 1.0, params.epsilon);
-    let moved = f64::from(hit.t) * (linear.length() + angular.length() * reach);
-    if moved > f64::from(params.epsilon) * 1e-3 {
+    let planned = linear.length() + angular.length() * reach;
+    let moved = f64::from(hit.t) * planned;
+    // Stopped short by what it already touches (a creep of a hair per iteration is no
+    // progress); an approach stopped at first contact is a move.
+    let least = if contacts.is_empty() {
+        0.0
+    } else {
+        MIN_PROGRESS * planned
+    };
+    if moved > least.max(f64::from(params.epsilon) * 1e-3) {
         state.pose = motion.pose_at(hit.t);
         state.doublings = 0;
         state.repulsion = if state.repulsion * 0.5 < params.repulsion {
@@ -428,7 +452,7 @@ pub fn run(
     if outcome == Outcome::Rest {
         close_gap(pieces, state, obstacles, params);
     }
-    contacts = contacts_at(pieces, &state.pose, obstacles, params.contact_distance);
+    contacts = contacts_at(pieces, &state.pose, obstacles, params);
     let (_, forces) = solve_contacts(mass, &state.pose, &contacts, params, pull);
     Settled {
         pose: state.pose,

@@ -272,22 +272,23 @@ impl Association for Settle {
 /// Iterations between fresh looks for obstacles when settling an object to rest.
 pub const ITERATIONS_PER_LOOK: u32 = 64;
 
-/// Settles `object` from where it is to rest under gravity among the tangible objects other
-/// than `moving` (the object's group, ascending) and the structure: the `simulate` command.
-/// Objects in `moved` stand at the poses given there instead of their placements (those an
-/// earlier object's settling of the same command moved). Returns the result and what the
-/// object then rests on; `None` for an unknown object.
+/// Settles `object` from `start` to rest under gravity among the tangible objects other than
+/// `moving` (the object's group, ascending) and the structure: the `simulate` command (from
+/// where the object stands). Objects in `moved` stand at the poses given there instead of
+/// their placements (those an earlier object's settling of the same command moved). Returns
+/// the result and what the object then rests on; `None` for an unknown object.
 #[must_use]
 pub fn simulate(
     db: &WorldDb,
     object: usize,
+    start: Affine3A,
     moving: &[usize],
     moved: &BTreeMap<usize, Affine3A>,
     params: &SettleParams,
 ) -> Option<(Settled, Links)> {
     let instance = db.instances.get(object)?;
     let probe = Probe::new(db, instance.bounds.center(), moving);
-    let mut state = SettleState::at(instance.placement);
+    let mut state = SettleState::at(start);
     let mut caches = BTreeMap::new();
     let mut done = 0;
     loop {
