@@ -38,7 +38,10 @@ fn the_box_query_agrees_with_a_scan() {
         queries += 1;
         found_any += usize::from(!scan.is_empty());
     }
-    assert!(queries == 64 && found_any > 5, "{found_any} queries found objects");
+    assert!(
+        queries == 64 && found_any > 5,
+        "{found_any} queries found objects"
+    );
     // A disabled instance is not found.
     let first = db.instances[0].bounds;
     let slot = db.instances[0].slot.expect("indexed");

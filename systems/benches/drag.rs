@@ -14,6 +14,13 @@
 //! 3. [`place_objects`] of the group's [`GROUP`] poses: bounds, cells, visibility filing and
 //!    the spatial index's update.
 //!
+//! `hall_frame_collision` runs the same frame with `solid` last in the chain (what
+//! `option.collision=on` does): every one of the [`GROUP`] members is swept against the objects
+//! and the structure in its way, and the group stops at the first contact of any member (here
+//! mostly at once: a member stands against the wall the desk is pushed towards).
+//! `hall_frame_collision_desk` moves the group the editor would gather instead — the desk and
+//! what stands on it —: the desk slides along the floor until it meets its chair or a wall.
+//!
 //! Criterion reports the median; before it runs, [`report`] times [`TIMED_FRAMES`] frames one
 //! by one with [`Instant`] and prints their median, p99 and maximum, and the medians and p99 of
 //! the two halves (relocation + chain, placing the group).
@@ -72,8 +79,18 @@ struct Frame {
     across: Vec3,
 }
 
+/// Which objects move with the desk.
+#[derive(Clone, Copy, PartialEq)]
+enum Group {
+    /// The desk and the [`GROUP`] − 1 objects nearest to it.
+    Nearest,
+    /// The desk and what stands on it, directly or on something that does (bottom within 1 cm
+    /// of the top below, centre over it): the group the editor's gathering finds.
+    OnTheDesk,
+}
+
 impl Frame {
-    fn new(chain: &'static [&'static str]) -> Self {
+    fn new(chain: &'static [&'static str], grouping: Group) -> Self {
         let (db, _) = load_generated(&generate(Preset::Hall, 1), &mut Silent).expect("hall loads");
         let mut registry = Registry::with_builtins();
         registry
@@ -101,7 +118,34 @@ impl Frame {
             .map(|(i, o)| (o.bounds.center().distance_squared(centre), i))
             .collect();
         near.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        let mut group: Vec<usize> = near.iter().take(GROUP - 1).map(|&(_, i)| i).collect();
+        let mut group: Vec<usize> = match grouping {
+            Group::Nearest => near.iter().take(GROUP - 1).map(|&(_, i)| i).collect(),
+            Group::OnTheDesk => {
+                // What stands on the desk, and on what stands on it, and so on.
+                let stands_on = |i: usize, under: usize| {
+                    let (b, s) = (db.instances[i].bounds, db.instances[under].bounds);
+                    let c = b.center();
+                    (b.min.z - s.max.z).abs() < 0.01
+                        && c.x > s.min.x
+                        && c.x < s.max.x
+                        && c.y > s.min.y
+                        && c.y < s.max.y
+                };
+                let mut found = vec![desk];
+                let mut k = 0;
+                while k < found.len() {
+                    let under = found[k];
+                    for &(_, i) in &near {
+                        if !found.contains(&i) && stands_on(i, under) {
+                            found.push(i);
+                        }
+                    }
+                    k += 1;
+                }
+                found.retain(|&i| i != desk);
+                found
+            }
+        };
         group.push(desk);
         group.sort_unstable();
 
@@ -209,7 +253,7 @@ fn report(frame: &mut Frame, chain: &[&str]) {
         step_us.push(stepped.as_secs_f64() * 1e6);
         place_us.push((total - stepped).as_secs_f64() * 1e6);
         moved += m;
-        full += usize::from(m == GROUP);
+        full += usize::from(m == frame.drag.group().len());
     }
     for v in [&mut us, &mut step_us, &mut place_us] {
         v.sort_by(f64::total_cmp);
@@ -217,7 +261,7 @@ fn report(frame: &mut Frame, chain: &[&str]) {
     let desk = frame.drag.focal();
     println!(
         "drag frame on hall: desk {:?} grasped at {:.2}, seen from {:.2}, group of {} objects, chain {RELOCATION} + {}\n  \
-         {TIMED_FRAMES} frames: median {:.1} us, p99 {:.1} us, max {:.1} us; {:.1} objects moved a frame, all {GROUP} in {full} frames; links {:?}\n  \
+         {TIMED_FRAMES} frames: median {:.1} us, p99 {:.1} us, max {:.1} us; {:.1} objects moved a frame, all of them in {full} frames; links {:?}\n  \
          of which relocation + chain: median {:.1} us, p99 {:.1} us; placing the group: median {:.1} us, p99 {:.1} us",
         frame.db.instances[desk].name,
         frame.grab,
@@ -246,12 +290,19 @@ fn benches(c: &mut Criterion) {
     let mut group = c.benchmark_group("drag");
     group.measurement_time(Duration::from_secs(5));
     group.sample_size(50);
-    for (name, chain) in [
-        ("hall_frame", CHAIN),
-        ("hall_frame_collision", COLLISION_CHAIN),
+    for (name, chain, grouping) in [
+        ("hall_frame", CHAIN, Group::Nearest),
+        ("hall_frame_collision", COLLISION_CHAIN, Group::Nearest),
+        (
+            "hall_frame_collision_desk",
+            COLLISION_CHAIN,
+            Group::OnTheDesk,
+        ),
     ] {
-        let mut frame = Frame::new(chain);
-        assert_eq!(frame.drag.group().len(), GROUP);
+        let mut frame = Frame::new(chain, grouping);
+        if grouping == Group::Nearest {
+            assert_eq!(frame.drag.group().len(), GROUP);
+        }
         report(&mut frame, chain);
         let mut i = 0;
         group.bench_function(name, |b| {

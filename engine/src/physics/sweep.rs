@@ -302,13 +302,14 @@ fn substep(
             }
         }
     };
-    for &n in b.normals.iter().chain(&a.normals) {
-        if !check(n) {
+    // The swept hull's distance first: most pairs within reach are still apart.
+    if let Some((end, margin)) = end {
+        if sweep_clear(a, end, margin, b) {
             return None;
         }
     }
-    if let Some((end, margin)) = end {
-        if sweep_clear(a, end, margin, b) {
+    for &n in b.normals.iter().chain(&a.normals) {
+        if !check(n) {
             return None;
         }
     }
@@ -429,6 +430,155 @@ pub fn first_penetration(
         here = next;
     }
     free
+}
+
+/// One candidate separating axis of a pair and the two pieces' projections on it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Row {
+    axis: Vec3,
+    a: (f32, f32),
+    b: (f32, f32),
+}
+
+/// The candidate separating axes of a pair of placed pieces with both projections, for
+/// translations of the first piece from where it was placed: a translation by `v` only moves
+/// its projection on an axis `n` by `n · v`, so repeated queries of the same pair from the same
+/// start (every frame of a drag re-plans the motion from the grab pose) cost one dot product
+/// per axis instead of a projection of every vertex.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PairAxes {
+    rows: Vec<Row>,
+}
+
+impl PairAxes {
+    /// The axes of `a` and `b`: face normals of `b`, of `a`, then the edge cross products.
+    #[must_use]
+    pub fn new(a: &PlacedPiece, b: &PlacedPiece) -> Self {
+        let mut rows = Vec::new();
+        let mut push = |axis: Vec3| {
+            rows.push(Row {
+                axis,
+                a: project(&a.vertices, axis),
+                b: project(&b.vertices, axis),
+            });
+        };
+        for &n in b.normals.iter().chain(&a.normals) {
+            push(n);
+        }
+        for &ea in &a.edges {
+            for &eb in &b.edges {
+                if let Some(n) = ea.cross(eb).try_normalize() {
+                    push(n);
+                }
+            }
+        }
+        Self { rows }
+    }
+
+    /// The penetration depth at the start (as [`depth`]).
+    #[must_use]
+    pub fn depth(&self) -> f32 {
+        self.rows
+            .iter()
+            .map(|r| (r.a.1 - r.b.0).min(r.b.1 - r.a.0))
+            .fold(f32::INFINITY, f32::min)
+    }
+
+    /// The first time in `[0, t_max]` the first piece moving at `linear` and `angular` (its
+    /// vertices within `radius` of the rotation centre) overlaps the second by more than
+    /// `allow` (as [`substep`]), or `None`.
+    fn entry(
+        &self,
+        linear: Vec3,
+        angular: Vec3,
+        radius: f32,
+        t_max: f32,
+        allow: f32,
+    ) -> Option<f32> {
+        let mut lo = f32::NEG_INFINITY;
+        let mut hi = f32::INFINITY;
+        let mut rate = 0.0f32;
+        let turning = angular != Vec3::ZERO;
+        for r in &self.rows {
+            let k = if turning {
+                r.axis.cross(angular).length() * radius
+            } else {
+                0.0
+            };
+            match axis_interval(r.a, r.b, r.axis.dot(linear), k, allow) {
+                Axis::Apart => return None,
+                Axis::Over(l, h, k) => {
+                    if l > lo {
+                        lo = l;
+                        rate = k;
+                    }
+                    hi = hi.min(h);
+                    if !(lo < hi && hi > 0.0 && lo < t_max) {
+                        return None;
+                    }
+                }
+            }
+        }
+        let back = if rate > 0.0 { 0.5 * allow / rate } else { 0.0 };
+        Some(if lo <= 0.0 {
+            lo
+        } else {
+            (lo - back).max(f32::MIN_POSITIVE)
+        })
+    }
+}
+
+/// [`first_penetration`] for a pair queried again and again from the same start: a
+/// translation, or a motion turning by at most [`MAX_SUBSTEP_ANGLE`] (one sub-step), uses (and
+/// on first use builds) the pair's `axes`; a larger turn is passed on to
+/// [`first_penetration`].
+#[must_use]
+pub fn first_penetration_cached(
+    a: &PlacedPiece,
+    motion: &RigidMotion,
+    radius: f32,
+    b: &PlacedPiece,
+    t_max: f32,
+    axes: &mut Option<PairAxes>,
+) -> Penetration {
+    let t_max = t_max.max(0.0);
+    let angle = motion.angular.length() * t_max;
+    if !(angle <= MAX_SUBSTEP_ANGLE && motion.linear.is_finite() && t_max.is_finite()) {
+        return first_penetration(a, motion, radius, b, t_max);
+    }
+    let free = Penetration {
+        t: t_max,
+        hit: false,
+    };
+    let reach = if motion.angular == Vec3::ZERO {
+        let offset = motion.linear * t_max;
+        a.bounds.union(Aabb::from_corners(
+            a.bounds.min + offset,
+            a.bounds.max + offset,
+        ))
+    } else {
+        let (c0, c1) = (motion.centre, motion.centre + motion.linear * t_max);
+        Aabb::from_corners(
+            c0.min(c1) - Vec3::splat(radius),
+            c0.max(c1) + Vec3::splat(radius),
+        )
+    };
+    if t_max == 0.0 || !reach.overlaps(&b.bounds, DEPTH) {
+        return free;
+    }
+    let axes = axes.get_or_insert_with(|| PairAxes::new(a, b));
+    let (v, w) = (motion.linear, motion.angular);
+    let mut found = axes.entry(v, w, radius, t_max, DEPTH);
+    if found.is_some_and(|t| t <= 0.0) {
+        found = axes.entry(v, w, radius, t_max, axes.depth().max(DEPTH));
+    }
+    match found {
+        Some(t) => Penetration {
+            t: t.clamp(0.0, t_max),
+            hit: true,
+        },
+        None => free,
+    }
 }
 
 #[cfg(test)]
@@ -615,5 +765,42 @@ mod tests {
             }
         }
         assert!(hits > 20, "{hits} hits");
+    }
+
+    #[test]
+    fn cached_axes_give_the_same_answers() {
+        let block = cube(Vec3::new(1.0, 0.0, 0.5), Vec3::splat(0.5));
+        let crate_ = cube(Vec3::new(0.2, 0.0, 0.3), Vec3::splat(0.3));
+        let mut axes = None;
+        for v in [
+            Vec3::new(0.4, 0.1, 0.0),
+            Vec3::new(0.0, 2.0, 0.2),
+            Vec3::new(-0.5, 0.3, 0.0),
+            Vec3::new(3.0, 0.0, 0.5),
+        ] {
+            let m = translation(&crate_, v);
+            let cached = first_penetration_cached(&crate_, &m, 1.0, &block, 1.0, &mut axes);
+            let fresh = run(&crate_, &m, &block);
+            assert_eq!(cached.hit, fresh.hit, "{v}");
+            assert!(
+                (cached.t - fresh.t).abs() < 1e-6,
+                "{v}: {cached:?} {fresh:?}"
+            );
+        }
+        assert!(axes.is_some());
+        // A small turn: one sub-step, the same answer.
+        let bar = cube(Vec3::ZERO, Vec3::new(2.0, 0.1, 0.1));
+        let post = cube(Vec3::new(1.0, 0.12, 0.0), Vec3::splat(0.01));
+        let turn = RigidMotion {
+            start: Affine3A::IDENTITY,
+            centre: Vec3::ZERO,
+            linear: Vec3::ZERO,
+            angular: Vec3::new(0.0, 0.0, 0.04),
+        };
+        let mut axes = None;
+        let cached = first_penetration_cached(&bar, &turn, 2.01, &post, 1.0, &mut axes);
+        let fresh = first_penetration(&bar, &turn, 2.01, &post, 1.0);
+        assert!(cached.hit && fresh.hit, "{cached:?} {fresh:?}");
+        assert!((cached.t - fresh.t).abs() < 1e-5, "{cached:?} {fresh:?}");
     }
 }

@@ -33,6 +33,12 @@
 //! ([`walkedit_engine::physics::advance`]) would jam at every resting contact; the swept test
 //! needs no ε.
 //!
+//! Every frame re-plans the motion from the grab pose, so each pair of pieces starts from the
+//! same place frame after frame: for a translation the pair's candidate axes and both
+//! projections on them ([`PairAxes`]) are built when the pair first comes within reach and kept
+//! for the manipulation, and a frame costs one dot product per axis (the thesis keeps the
+//! closest features of every linked pair for the same reason, §4.2.2).
+//!
 //! A motion that changes the object's scale is not checked; elevator cars are not obstacles.
 //! `stop-at-wall` is independent of this. Put `solid` last in a chain so it checks the whole
 //! motion; the editor appends it to every manipulated object's chain while
@@ -45,7 +51,7 @@ use walkedit_engine::database::{ProbeTarget, WorldDb};
 use walkedit_engine::geom::Aabb;
 use walkedit_engine::physics::advance::RigidMotion;
 pub use walkedit_engine::physics::sweep::DEPTH;
-use walkedit_engine::physics::sweep::{first_penetration, PlacedPiece};
+use walkedit_engine::physics::sweep::{first_penetration_cached, PairAxes, PlacedPiece};
 
 use crate::association::{Adp, Association, Links, Probe, Scratch};
 
@@ -56,7 +62,12 @@ struct Known {
     members: BTreeMap<usize, Vec<PlacedPiece>>,
     objects: BTreeMap<usize, Vec<PlacedPiece>>,
     structure: BTreeMap<usize, PlacedPiece>,
+    axes: BTreeMap<PairKey, Option<PairAxes>>,
 }
+
+/// A pair of pieces: (member, its piece, obstacle kind — 0 object, 1 structure —, obstacle,
+/// its piece).
+type PairKey = (usize, usize, u8, usize, usize);
 
 /// The `solid` association.
 #[derive(Clone, Copy, Debug, Default)]
@@ -123,16 +134,17 @@ fn swept_box(piece: &PlacedPiece, motion: &RigidMotion, radius: f32, t: f32) -> 
 /// not moving (placed pieces cached in `objects`) or a structure piece (in `structure`).
 fn first_contact<'m>(
     probe: &Probe,
-    members: impl Iterator<Item = &'m Vec<PlacedPiece>>,
+    members: impl Iterator<Item = (usize, &'m Vec<PlacedPiece>)>,
     objects: &mut BTreeMap<usize, Vec<PlacedPiece>>,
     structure: &mut BTreeMap<usize, PlacedPiece>,
+    axes: &mut BTreeMap<PairKey, Option<PairAxes>>,
     motion: &RigidMotion,
     t_max: f32,
 ) -> f32 {
     let db = probe.db();
     let mut t = t_max;
-    for pieces in members {
-        for piece in pieces {
+    for (m, pieces) in members {
+        for (i, piece) in pieces.iter().enumerate() {
             if t <= 0.0 {
                 return 0.0;
             }
@@ -148,15 +160,17 @@ fn first_contact<'m>(
                 let theirs = objects
                     .entry(o)
                     .or_insert_with(|| placed(db, o, &db.instances[o].placement));
-                for b in theirs.iter() {
-                    t = first_penetration(piece, motion, r, b, t).t;
+                for (j, b) in theirs.iter().enumerate() {
+                    let pair = axes.entry((m, i, 0, o, j)).or_default();
+                    t = first_penetration_cached(piece, motion, r, b, t, pair).t;
                 }
             }
             for s in db.convex_structure.meeting(&reach, 0.0) {
                 let b = structure.entry(s).or_insert_with(|| {
                     PlacedPiece::new(&db.convex_structure.solids[s].piece, &Affine3A::IDENTITY)
                 });
-                t = first_penetration(piece, motion, r, b, t).t;
+                let pair = axes.entry((m, i, 1, s, 0)).or_default();
+                t = first_penetration_cached(piece, motion, r, b, t, pair).t;
             }
         }
     }
@@ -201,13 +215,14 @@ impl Association for Solid {
             members,
             objects,
             structure,
+            axes,
         } = known;
         // Members that left the group (none do today) are not checked.
         let moving = members
             .iter()
             .filter(|(m, _)| **m == focal || probe.is_moving(**m))
-            .map(|(_, p)| p);
-        let t = first_contact(probe, moving, objects, structure, &motion, 1.0);
+            .map(|(m, p)| (*m, p));
+        let t = first_contact(probe, moving, objects, structure, axes, &motion, 1.0);
         if t < 1.0 {
             let stop = motion.pose_at(t);
             adp.apply(stop * end.inverse());
