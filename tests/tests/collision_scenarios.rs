@@ -3,7 +3,8 @@
 //! at contact instead of passing through it; moving the pointer back restores the grab pose;
 //! what an object stands on does not stop it sliding; a crate leaning on a block is not pushed
 //! into it but slides along it; a wall stops a crate; the whole group is checked (a rod
-//! standing on a crate stops it under a shelf the crate alone would pass).
+//! standing on a crate stops it under a shelf the crate alone would pass); a crate goes through
+//! a door but not through the wall beside it.
 
 use glam::Vec3;
 use walkedit_systems::associations::DEPTH;
@@ -159,4 +160,30 @@ fn the_whole_group_is_checked() {
     );
     assert_near("the rod rode along", r, b + Vec3::new(0.0, 0.0, 0.6), 1e-4);
     assert_eq!(object(&s, "shelf").position, Vec3::new(4.0, 4.6, 1.0));
+}
+
+#[test]
+fn a_crate_goes_through_a_door_but_not_through_the_wall_beside_it() {
+    let through: Vec<Vec3> = [5.6, 6.0, 6.4, 6.8]
+        .iter()
+        .map(|&y| Vec3::new(3.0, y, 0.6))
+        .collect();
+    let s = checked_drag(Vec3::new(3.0, 5.2, 0.6), &through);
+    assert_near(
+        "through the door",
+        object(&s, "crateE").position,
+        Vec3::new(3.0, 6.8, 0.0),
+        1e-4,
+    );
+    let into: Vec<Vec3> = [5.6, 6.0, 6.4, 6.8]
+        .iter()
+        .map(|&y| Vec3::new(1.2, y, 0.6))
+        .collect();
+    let s = checked_drag(Vec3::new(1.2, 5.2, 0.6), &into);
+    // The north wall's room face is at y = 5.9: the crate stops with its face there.
+    let f = object(&s, "crateF").position;
+    assert!(
+        (f.y - 5.6).abs() <= 2.0 * DEPTH + 1e-5 && (f.x - 1.2).abs() < 1e-4,
+        "stopped at the wall: {f}"
+    );
 }
