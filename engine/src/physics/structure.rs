@@ -17,8 +17,9 @@
 //! bottom under a top (not closed) gives no prism there.
 //!
 //! [`ConvexStructure::meeting`] finds the prisms whose bounds meet a box through a uniform
-//! plan grid of [`GRID_CELL`] metres (each prism filed in the cells its bounds cover), so a
-//! query costs the cells the box covers, not a scan of the building.
+//! grid of [`GRID_CELL`] metres in plan and [`GRID_CELL_HEIGHT`] in height (each prism filed in
+//! the cells its bounds cover), so a query costs the cells the box covers, not a scan of the
+//! building, and the storeys above and below are not looked at.
 
 use std::collections::BTreeMap;
 
@@ -30,6 +31,8 @@ use crate::geom::Aabb;
 
 /// The plan size of a cell of the lookup grid (metres).
 pub const GRID_CELL: f32 = 2.0;
+/// The height of a cell of the lookup grid (metres, about a storey).
+pub const GRID_CELL_HEIGHT: f32 = 3.0;
 /// The most grid cells along one side; a larger building gets larger cells.
 const MAX_GRID_SIDE: usize = 1024;
 /// Triangles whose normal's vertical component is beyond this count as horizontal.
@@ -55,10 +58,10 @@ pub struct StructureSolid {
 pub struct ConvexStructure {
     /// The pieces, structure piece by structure piece in order.
     pub solids: Vec<StructureSolid>,
-    origin: Vec2,
-    cell: f32,
-    side: [usize; 2],
-    /// Per grid cell (row-major, x fastest), the pieces filed there, ascending.
+    origin: Vec3,
+    cell: Vec3,
+    side: [usize; 3],
+    /// Per grid cell (x fastest, then y, then z), the pieces filed there, ascending.
     cells: Vec<Vec<u32>>,
 }
 
@@ -207,25 +210,35 @@ impl ConvexStructure {
                 ..Self::default()
             };
         }
-        let origin = all.min.truncate();
-        let extent = (all.max - all.min).truncate();
-        let cell = GRID_CELL.max(extent.max_element() / MAX_GRID_SIDE as f32);
+        let origin = all.min;
+        let extent = all.max - all.min;
+        let plan = GRID_CELL.max(extent.x.max(extent.y) / MAX_GRID_SIDE as f32);
+        let cell = Vec3::new(
+            plan,
+            plan,
+            GRID_CELL_HEIGHT.max(extent.z / MAX_GRID_SIDE as f32),
+        );
+        let count = |e: f32, c: f32| ((e / c) as usize + 1).min(MAX_GRID_SIDE);
         let side = [
-            ((extent.x / cell) as usize + 1).min(MAX_GRID_SIDE),
-            ((extent.y / cell) as usize + 1).min(MAX_GRID_SIDE),
+            count(extent.x, cell.x),
+            count(extent.y, cell.y),
+            count(extent.z, cell.z),
         ];
         let mut grid = Self {
             solids: Vec::new(),
             origin,
             cell,
             side,
-            cells: vec![Vec::new(); side[0] * side[1]],
+            cells: vec![Vec::new(); side[0] * side[1] * side[2]],
         };
         for (i, s) in solids.iter().enumerate() {
-            let ([x0, y0], [x1, y1]) = grid.span(&s.bounds);
-            for y in y0..=y1 {
-                for x in x0..=x1 {
-                    grid.cells[y * side[0] + x].push(i as u32);
+            let (lo, hi) = grid.span(&s.bounds);
+            for z in lo[2]..=hi[2] {
+                for y in lo[1]..=hi[1] {
+                    for x in lo[0]..=hi[0] {
+                        let k = grid.index(x, y, z);
+                        grid.cells[k].push(i as u32);
+                    }
                 }
             }
         }
@@ -233,26 +246,29 @@ impl ConvexStructure {
         grid
     }
 
+    /// The index of grid cell `(x, y, z)`.
+    fn index(&self, x: usize, y: usize, z: usize) -> usize {
+        (z * self.side[1] + y) * self.side[0] + x
+    }
+
     /// The grid cells (inclusive ranges) a box covers, clamped to the grid.
-    fn span(&self, b: &Aabb) -> ([usize; 2], [usize; 2]) {
-        let at = |v: f32, o: f32, n: usize| -> usize {
-            let c = ((v - o) / self.cell).floor();
-            if c.is_nan() || c < 0.0 {
+    fn span(&self, b: &Aabb) -> ([usize; 3], [usize; 3]) {
+        let at = |v: f32, o: f32, c: f32, n: usize| -> usize {
+            let k = ((v - o) / c).floor();
+            if k.is_nan() || k < 0.0 {
                 0
             } else {
-                (c as usize).min(n - 1)
+                (k as usize).min(n - 1)
             }
         };
-        (
+        let corner = |p: Vec3| {
             [
-                at(b.min.x, self.origin.x, self.side[0]),
-                at(b.min.y, self.origin.y, self.side[1]),
-            ],
-            [
-                at(b.max.x, self.origin.x, self.side[0]),
-                at(b.max.y, self.origin.y, self.side[1]),
-            ],
-        )
+                at(p.x, self.origin.x, self.cell.x, self.side[0]),
+                at(p.y, self.origin.y, self.cell.y, self.side[1]),
+                at(p.z, self.origin.z, self.cell.z, self.side[2]),
+            ]
+        };
+        (corner(b.min), corner(b.max))
     }
 
     /// The pieces whose bounds meet `query` (within `margin` metres), ascending.
@@ -261,16 +277,18 @@ impl ConvexStructure {
         if self.cells.is_empty() || query.is_empty() {
             return Vec::new();
         }
-        let ([x0, y0], [x1, y1]) = self.span(query);
+        let (lo, hi) = self.span(query);
         let mut found: Vec<usize> = Vec::new();
-        for y in y0..=y1 {
-            for x in x0..=x1 {
-                found.extend(
-                    self.cells[y * self.side[0] + x]
-                        .iter()
-                        .map(|&i| i as usize)
-                        .filter(|&i| self.solids[i].bounds.overlaps(query, -margin)),
-                );
+        for z in lo[2]..=hi[2] {
+            for y in lo[1]..=hi[1] {
+                for x in lo[0]..=hi[0] {
+                    found.extend(
+                        self.cells[self.index(x, y, z)]
+                            .iter()
+                            .map(|&i| i as usize)
+                            .filter(|&i| self.solids[i].bounds.overlaps(query, -margin)),
+                    );
+                }
             }
         }
         found.sort_unstable();

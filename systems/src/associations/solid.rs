@@ -62,12 +62,12 @@ struct Known {
     members: BTreeMap<usize, Vec<PlacedPiece>>,
     objects: BTreeMap<usize, Vec<PlacedPiece>>,
     structure: BTreeMap<usize, PlacedPiece>,
-    axes: BTreeMap<PairKey, Option<PairAxes>>,
+    axes: BTreeMap<PairKey, Vec<Option<PairAxes>>>,
 }
 
-/// A pair of pieces: (member, its piece, obstacle kind — 0 object, 1 structure —, obstacle,
-/// its piece).
-type PairKey = (usize, usize, u8, usize, usize);
+/// A member and an obstacle: (member, obstacle kind — 0 object, 1 structure piece —, obstacle);
+/// its axes are kept per pair of their pieces, the member's piece major.
+type PairKey = (usize, u8, usize);
 
 /// The `solid` association.
 #[derive(Clone, Copy, Debug, Default)]
@@ -137,40 +137,48 @@ fn first_contact<'m>(
     members: impl Iterator<Item = (usize, &'m Vec<PlacedPiece>)>,
     objects: &mut BTreeMap<usize, Vec<PlacedPiece>>,
     structure: &mut BTreeMap<usize, PlacedPiece>,
-    axes: &mut BTreeMap<PairKey, Option<PairAxes>>,
+    axes: &mut BTreeMap<PairKey, Vec<Option<PairAxes>>>,
     motion: &RigidMotion,
     t_max: f32,
 ) -> f32 {
     let db = probe.db();
     let mut t = t_max;
     for (m, pieces) in members {
-        for (i, piece) in pieces.iter().enumerate() {
-            if t <= 0.0 {
-                return 0.0;
+        if t <= 0.0 {
+            return 0.0;
+        }
+        let radii: Vec<f32> = pieces.iter().map(|p| radius(p, motion.centre)).collect();
+        let reach = pieces.iter().zip(&radii).fold(Aabb::EMPTY, |b, (p, &r)| {
+            b.union(swept_box(p, motion, r, t))
+        });
+        for id in db.spatial.overlapping(&reach) {
+            let ProbeTarget::Object(o) = ProbeTarget::from_id(id) else {
+                continue;
+            };
+            if probe.is_moving(o) || !probe.is_tangible(o) {
+                continue;
             }
-            let r = radius(piece, motion.centre);
-            let reach = swept_box(piece, motion, r, t);
-            for id in db.spatial.overlapping(&reach) {
-                let ProbeTarget::Object(o) = ProbeTarget::from_id(id) else {
-                    continue;
-                };
-                if probe.is_moving(o) || !probe.is_tangible(o) {
-                    continue;
-                }
-                let theirs = objects
-                    .entry(o)
-                    .or_insert_with(|| placed(db, o, &db.instances[o].placement));
+            let theirs = objects
+                .entry(o)
+                .or_insert_with(|| placed(db, o, &db.instances[o].placement));
+            let n = theirs.len();
+            let pairs = axes.entry((m, 0, o)).or_default();
+            pairs.resize(pieces.len() * n, None);
+            for (i, piece) in pieces.iter().enumerate() {
                 for (j, b) in theirs.iter().enumerate() {
-                    let pair = axes.entry((m, i, 0, o, j)).or_default();
-                    t = first_penetration_cached(piece, motion, r, b, t, pair).t;
+                    let pair = &mut pairs[i * n + j];
+                    t = first_penetration_cached(piece, motion, radii[i], b, t, pair).t;
                 }
             }
-            for s in db.convex_structure.meeting(&reach, 0.0) {
-                let b = structure.entry(s).or_insert_with(|| {
-                    PlacedPiece::new(&db.convex_structure.solids[s].piece, &Affine3A::IDENTITY)
-                });
-                let pair = axes.entry((m, i, 1, s, 0)).or_default();
-                t = first_penetration_cached(piece, motion, r, b, t, pair).t;
+        }
+        for s in db.convex_structure.meeting(&reach, 0.0) {
+            let b = structure.entry(s).or_insert_with(|| {
+                PlacedPiece::new(&db.convex_structure.solids[s].piece, &Affine3A::IDENTITY)
+            });
+            let pairs = axes.entry((m, 1, s)).or_default();
+            pairs.resize(pieces.len(), None);
+            for (i, piece) in pieces.iter().enumerate() {
+                t = first_penetration_cached(piece, motion, radii[i], b, t, &mut pairs[i]).t;
             }
         }
     }
