@@ -30,8 +30,20 @@
 //!   hair deep by rounding) may not get deeper than it is: the allowance becomes its start
 //!   depth, so it can be pulled apart and slid, never pushed further in.
 //!
-//! The test early-exits on the first axis that keeps the pair apart over the whole motion, so a
-//! pair in resting contact costs a few projections.
+//! The motion stops a little before the entry: where the overlap on the axis that decides it
+//! is half the allowance, so a pair left in contact starts its next motion within the
+//! allowance (and the next push into it stops at once, at no extra cost).
+//!
+//! Cost: a pair whose boxes (swept, for a rotation those of the swept bounding sphere, per
+//! sub-step those of both ends) do not overlap costs nothing; then GJK on the hull of the
+//! moving piece's vertices at both ends of a sub-step (the swept volume of a translation; for a
+//! rotation the arcs stray from their chords by at most `r (1 − cos(θ/2))`, which the distance
+//! must exceed) clears most pairs within reach; the axes come last and early-exit on the first
+//! that keeps the pair apart, so a pair in resting contact costs a few projections. For a pair
+//! queried again and again from the same start — every frame of a drag re-plans the motion
+//! from the grab pose — [`PairAxes`] keeps the axes and both projections, and a translation
+//! (or a turn of one sub-step) costs one dot product per axis
+//! ([`first_penetration_cached`]).
 
 use glam::{Affine3A, Mat3A, Quat, Vec3};
 

@@ -16,7 +16,7 @@
 //! # What is in the way
 //! Per member, the box its pieces sweep (for a rotation, the box of the swept bounding sphere)
 //! is asked of the spatial index ([`walkedit_engine::spatial::SpatialIndex::overlapping`]) for
-//! the objects whose bounds meet it — not moving, not stowed — and of the structure's plan grid
+//! the objects whose bounds meet it — not moving, not stowed — and of the structure's grid
 //! ([`walkedit_engine::physics::structure::ConvexStructure::meeting`]) for the convex pieces
 //! of walls, slabs, stairs and shafts. The obstacles' placed pieces are built once per
 //! manipulation and kept in the scratch.
@@ -34,8 +34,8 @@
 //! needs no ε.
 //!
 //! Every frame re-plans the motion from the grab pose, so each pair of pieces starts from the
-//! same place frame after frame: for a translation the pair's candidate axes and both
-//! projections on them ([`PairAxes`]) are built when the pair first comes within reach and kept
+//! same place frame after frame: for a translation (or a small turn) the pair's candidate axes
+//! and both projections on them ([`PairAxes`]) are built when the pair first comes within reach and kept
 //! for the manipulation, and a frame costs one dot product per axis (the thesis keeps the
 //! closest features of every linked pair for the same reason, §4.2.2).
 //!
