@@ -35,9 +35,9 @@
 //!
 //! Every frame re-plans the motion from the grab pose, so each pair of pieces starts from the
 //! same place frame after frame: for a translation (or a small turn) the pair's candidate axes
-//! and both projections on them ([`PairAxes`]) are built when the pair first comes within reach and kept
-//! for the manipulation, and a frame costs one dot product per axis (the thesis keeps the
-//! closest features of every linked pair for the same reason, §4.2.2).
+//! and both projections on them ([`PairAxes`]) are built when the pair first comes within
+//! reach and kept for the manipulation, and a frame costs one dot product per axis (the thesis
+//! keeps the closest features of every linked pair for the same reason, §4.2.2).
 //!
 //! A motion that changes the object's scale is not checked; elevator cars are not obstacles.
 //! `stop-at-wall` is independent of this. Put `solid` last in a chain so it checks the whole
