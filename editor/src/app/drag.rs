@@ -317,7 +317,9 @@ impl Edit<'_> {
             .into_iter()
             .filter(|m| !moved.contains_key(m))
             .collect();
-            let Some((settled, links)) = simulate(self.db, object, &group, &moved, &params) else {
+            let start = self.db.instances[object].placement;
+            let Some((settled, links)) = simulate(self.db, object, start, &group, &moved, &params)
+            else {
                 continue;
             };
             let motion = settled.pose * self.db.instances[object].placement.inverse();
