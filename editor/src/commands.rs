@@ -219,14 +219,6 @@ pub const OPTIONS: &[OptionInfo] = &[
         values: &["off", "on"],
     },
     OptionInfo {
-        name: "simulation",
-        values: &["off", "on"],
-    },
-    OptionInfo {
-        name: "repulsion",
-        values: &["1e-7", "0", "1e-8", "1e-6", "1e-5", "1e-4"],
-    },
-    OptionInfo {
         name: "scaling",
         values: &["off", "on"],
     },
@@ -281,6 +273,14 @@ pub const OPTIONS: &[OptionInfo] = &[
     OptionInfo {
         name: "elevator_speed",
         values: &["1.5", "0.5", "1", "3"],
+    },
+    OptionInfo {
+        name: "simulation",
+        values: &["off", "on"],
+    },
+    OptionInfo {
+        name: "repulsion",
+        values: &["1e-7", "0", "1e-8", "1e-6", "1e-5", "1e-4"],
     },
 ];
 

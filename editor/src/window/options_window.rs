@@ -102,8 +102,9 @@ const OPTION_HELP: &[(&str, &str)] = &[
     ),
 ];
 
-/// The height of the scrolled list of options, points.
-const OPTIONS_HEIGHT: f32 = 200.0;
+/// The height of the scrolled list of options, points (the collision panel above it and the view
+/// choices below it keep the window above the dialogs that open under it).
+const OPTIONS_HEIGHT: f32 = 120.0;
 
 /// The command setting option `name` to `value`.
 #[must_use]
