@@ -61,11 +61,7 @@ fn simulate(world: &[Vec<ConvexPiece>], cube: &[ConvexPiece], start: Affine3A) -
     let mut obstacles: Vec<Obstacle<'_>> = world
         .iter()
         .zip(caches.iter_mut())
-        .map(|(pieces, cache)| Obstacle {
-            pieces,
-            pose: Affine3A::IDENTITY,
-            cache,
-        })
+        .map(|(pieces, cache)| Obstacle::new(pieces, Affine3A::IDENTITY, cache))
         .collect();
     let body = Body {
         pieces: cube,

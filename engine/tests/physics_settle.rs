@@ -84,11 +84,7 @@ impl World {
                 .0
                 .iter()
                 .zip(caches.iter_mut())
-                .map(|((p, at), cache)| Obstacle {
-                    pieces: p,
-                    pose: *at,
-                    cache,
-                })
+                .map(|((p, at), cache)| Obstacle::new(p, *at, cache))
                 .collect();
             let out = run(pieces, &mass, state, &mut obstacles, params, pull, 1);
             let gap = self.clearance(pieces, &out.pose);

@@ -20,6 +20,9 @@
 //! mostly at once: a member stands against the wall the desk is pushed towards).
 //! `hall_frame_collision_desk` moves the group the editor would gather instead — the desk and
 //! what stands on it —: the desk slides along the floor until it meets its chair or a wall.
+//! `hall_frame_simulation_desk` moves that group with `settle` last (what
+//! `option.simulation=on` does): the desk is pulled towards where the chain puts it and runs
+//! up to 48 iterations of the pseudo-static loop a frame among what is around it.
 //!
 //! Criterion reports the median; before it runs, [`report`] times [`TIMED_FRAMES`] frames one
 //! by one with [`Instant`] and prints their median, p99 and maximum, and the medians and p99 of
@@ -48,6 +51,8 @@ use walkedit_systems::placement::place_objects;
 const CHAIN: &[&str] = &["pseudo-gravity", "stop-at-wall", "on-wall"];
 /// The same chain with collision checking (`option.collision=on` appends `solid`).
 const COLLISION_CHAIN: &[&str] = &["pseudo-gravity", "stop-at-wall", "on-wall", "solid"];
+/// The same chain with the simulation (`option.simulation=on` appends `settle`).
+const SIMULATION_CHAIN: &[&str] = &["pseudo-gravity", "stop-at-wall", "on-wall", "settle"];
 /// The relocation of the dragged desk.
 const RELOCATION: &str = "on-horizontal";
 /// Objects in the moving group, the desk included.
@@ -296,6 +301,11 @@ fn benches(c: &mut Criterion) {
         (
             "hall_frame_collision_desk",
             COLLISION_CHAIN,
+            Group::OnTheDesk,
+        ),
+        (
+            "hall_frame_simulation_desk",
+            SIMULATION_CHAIN,
             Group::OnTheDesk,
         ),
     ] {

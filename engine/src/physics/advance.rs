@@ -30,6 +30,7 @@ use glam::{Affine3A, Quat, Vec3};
 
 use super::convex::ConvexPiece;
 use super::gjk::{distance, PairCache, Sphere, Witness};
+use crate::geom::Aabb;
 
 /// The default separation ε kept between objects: about a thousandth of an inch, as in the
 /// thesis's tests (metres).
@@ -298,6 +299,39 @@ pub struct Obstacle<'a> {
     pub pose: Affine3A,
     /// The link's witnesses, read and updated.
     pub cache: &'a mut PairCache,
+    /// The box around the placed pieces.
+    pub bounds: Aabb,
+}
+
+impl<'a> Obstacle<'a> {
+    /// The obstacle of `pieces` at `pose` linked by `cache`, its box computed from the pieces.
+    #[must_use]
+    pub fn new(pieces: &'a [ConvexPiece], pose: Affine3A, cache: &'a mut PairCache) -> Self {
+        let bounds = pieces
+            .iter()
+            .map(|p| p.bounds().transformed(&pose))
+            .reduce(|a, b| a.union(b))
+            .unwrap_or_else(|| {
+                Aabb::from_corners(pose.translation.into(), pose.translation.into())
+            });
+        Self::with_bounds(pieces, pose, bounds, cache)
+    }
+
+    /// The same with its box known (a placed object's bounds, a structure piece's).
+    #[must_use]
+    pub fn with_bounds(
+        pieces: &'a [ConvexPiece],
+        pose: Affine3A,
+        bounds: Aabb,
+        cache: &'a mut PairCache,
+    ) -> Self {
+        Self {
+            pieces,
+            pose,
+            cache,
+            bounds,
+        }
+    }
 }
 
 /// The first contact of a motion among several obstacles.
@@ -447,21 +481,21 @@ mod tests {
             PairCache::default(),
         );
         let mut obstacles = [
-            Obstacle {
-                pieces: &pieces,
-                pose: Affine3A::from_translation(Vec3::new(4.0, 0.0, 0.0)),
-                cache: &mut c0,
-            },
-            Obstacle {
-                pieces: &pieces,
-                pose: Affine3A::from_translation(Vec3::new(2.5, 0.3, 0.0)),
-                cache: &mut c1,
-            },
-            Obstacle {
-                pieces: &pieces,
-                pose: Affine3A::from_translation(Vec3::new(0.0, 5.0, 0.0)),
-                cache: &mut c2,
-            },
+            Obstacle::new(
+                &pieces,
+                Affine3A::from_translation(Vec3::new(4.0, 0.0, 0.0)),
+                &mut c0,
+            ),
+            Obstacle::new(
+                &pieces,
+                Affine3A::from_translation(Vec3::new(2.5, 0.3, 0.0)),
+                &mut c1,
+            ),
+            Obstacle::new(
+                &pieces,
+                Affine3A::from_translation(Vec3::new(0.0, 5.0, 0.0)),
+                &mut c2,
+            ),
         ];
         let r = advance_among(&pieces, &motion, &mut obstacles, 10.0, 1e-3);
         assert_eq!(r.hit, Some((1, 0, 0)));

@@ -18,6 +18,9 @@
 //! single contact is the closest points' midpoint with the closest points' normal.
 //!
 //! Normals point from the obstacle towards the body: the direction the contact pushes the body.
+//! All the contacts of a pair of pieces share the closest points' normal (the reference face's
+//! is within [`FACE_ALIGNMENT`] of it), so the forces act along the direction the collision
+//! detector measures the pair's distance in.
 
 use glam::{Affine3A, Vec3};
 
@@ -27,6 +30,16 @@ use super::gjk::{self, distance, Closest, PairCache};
 /// A face counts as facing the other piece when its normal is within this cosine of the
 /// separating direction (about 2.6°).
 pub const FACE_ALIGNMENT: f32 = 0.999;
+
+/// When two pieces touch, and which of their points do.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tolerance {
+    /// Pieces no farther apart than this touch (metres).
+    pub distance: f32,
+    /// Of touching pieces, the points no more than this farther apart than the closest ones
+    /// touch (metres).
+    pub slop: f32,
+}
 
 /// Two contacts closer than this (metres) are one.
 pub const MERGE_DISTANCE: f32 = 1e-4;
@@ -95,18 +108,15 @@ fn best_face(
         })
 }
 
-/// The face of `piece` most nearly opposite `normal` (the incident face).
-fn most_opposite(piece: &ConvexPiece, pose: &Affine3A, normal: Vec3) -> Option<usize> {
-    piece
-        .faces
-        .iter()
-        .enumerate()
-        .map(|(i, f)| (i, pose.transform_vector3(f.normal).dot(normal)))
-        .fold(None, |best: Option<(usize, f32)>, (i, c)| match best {
-            Some((_, b)) if b <= c => best,
-            _ => Some((i, c)),
-        })
-        .map(|(i, _)| i)
+/// The face of `piece` holding `feature` most nearly opposite `normal` (the incident face):
+/// on a rounded piece the most opposite face of all may lie away from the closest points.
+fn most_opposite(
+    piece: &ConvexPiece,
+    pose: &Affine3A,
+    feature: &gjk::Feature,
+    normal: Vec3,
+) -> Option<usize> {
+    best_face(piece, pose, feature, -normal).map(|(i, _)| i)
 }
 
 /// A polygon point and whether the clipping made it (an edge crossing) or it is a vertex.
@@ -131,19 +141,22 @@ fn clip(polygon: &[ClipPoint], side: Vec3, offset: f32) -> Vec<ClipPoint> {
 }
 
 /// Appends to `out` the contacts of `body` (a piece at `body_pose`) against `obstacle` (a piece
-/// at `obstacle_pose`) found around their closest features `closest` (body = A), keeping points
-/// no farther apart than `contact_distance`. Nothing when the pieces are farther apart or the
-/// query found them intersecting (no separating direction).
+/// at `obstacle_pose`) found around their closest features `closest` (body = A), when the
+/// pieces are no farther apart than `tolerance.distance`: the points no more than
+/// `tolerance.slop` farther apart than the closest ones (a face tilted on another touches along
+/// its low side only).
+/// Nothing when the pieces are farther apart or the query found them intersecting (no
+/// separating direction).
 pub fn piece_contacts(
     body: &ConvexPiece,
     body_pose: &Affine3A,
     obstacle: &ConvexPiece,
     obstacle_pose: &Affine3A,
     closest: &Closest,
-    contact_distance: f32,
+    tolerance: Tolerance,
     out: &mut Vec<Contact>,
 ) {
-    if closest.intersecting || closest.distance > contact_distance {
+    if closest.intersecting || closest.distance > tolerance.distance {
         return;
     }
     // From the body towards the obstacle.
@@ -157,35 +170,36 @@ pub fn piece_contacts(
     let align_obstacle = on_obstacle.map_or(-1.0, |(_, c)| c);
     let start = out.len();
     if align_body.max(align_obstacle) < FACE_ALIGNMENT {
-        push_merged(
-            out,
-            start,
-            Contact {
-                point: (closest.point_a + closest.point_b) * 0.5,
-                normal: -n,
-                gap: closest.distance,
-                kind: ContactKind::Point,
-            },
-        );
+        out.push(point_contact(closest));
         return;
     }
-    // The reference face is the better aligned one; `push` is the normal towards the body.
-    let (reference, incident, push) = if align_obstacle >= align_body {
+    // The reference face is the better aligned one. Every contact of the pair pushes along
+    // the closest points' normal, which the faces' normals are within `FACE_ALIGNMENT` of: the
+    // contact forces then hold off exactly the approach the collision detector measures, so a
+    // motion they allow is not refused for closing the distance (a slide along a faceted
+    // cylinder would be, with the facet's normal).
+    let push = -n;
+    let (reference, incident) = if align_obstacle >= align_body {
         let (face, _) = on_obstacle.expect("aligned");
         let reference = placed_face(obstacle, obstacle_pose, face);
-        let push = reference.normal;
-        let Some(inc) = most_opposite(body, body_pose, push) else {
+        let Some(inc) = most_opposite(body, body_pose, &closest.feature_a, reference.normal) else {
+            out.push(point_contact(closest));
             return;
         };
-        (reference, placed_face(body, body_pose, inc), push)
+        (reference, placed_face(body, body_pose, inc))
     } else {
         let (face, _) = on_body.expect("aligned");
         let reference = placed_face(body, body_pose, face);
-        let push = -reference.normal;
-        let Some(inc) = most_opposite(obstacle, obstacle_pose, reference.normal) else {
+        let Some(inc) = most_opposite(
+            obstacle,
+            obstacle_pose,
+            &closest.feature_b,
+            reference.normal,
+        ) else {
+            out.push(point_contact(closest));
             return;
         };
-        (reference, placed_face(obstacle, obstacle_pose, inc), push)
+        (reference, placed_face(obstacle, obstacle_pose, inc))
     };
     let rn = reference.normal;
     let plane = rn.dot(reference.points[0]);
@@ -205,7 +219,7 @@ pub fn piece_contacts(
     }
     for (p, made) in polygon {
         let gap = rn.dot(p) - plane;
-        if gap > contact_distance {
+        if gap > closest.distance + tolerance.slop {
             continue;
         }
         push_merged(
@@ -223,6 +237,21 @@ pub fn piece_contacts(
             },
         );
     }
+    if out.len() == start {
+        // Rounding left no clipped point near the reference face: the closest points are
+        // always a contact.
+        out.push(point_contact(closest));
+    }
+}
+
+/// The contact at the closest points, along their normal.
+fn point_contact(closest: &Closest) -> Contact {
+    Contact {
+        point: (closest.point_a + closest.point_b) * 0.5,
+        normal: -closest.normal,
+        gap: closest.distance,
+        kind: ContactKind::Point,
+    }
 }
 
 /// Pushes `c` unless a contact of this pair (from `start`) is already at its point.
@@ -237,7 +266,9 @@ fn push_merged(out: &mut Vec<Contact>, start: usize, c: Contact) {
 
 /// Appends to `out` the contacts between a body of pieces `body` at `body_pose` and an
 /// obstacle of pieces `obstacle` at `obstacle_pose`, over every pair of pieces closer than
-/// `contact_distance`, warm-starting each pair's distance from and updating `cache`. Returns
+/// `tolerance.distance` (their points within `tolerance.slop` of the pair's closest),
+/// warm-starting each
+/// pair's distance from and updating `cache`. Returns
 /// the smallest distance between the objects (infinite when either has no piece).
 pub fn object_contacts(
     body: &[ConvexPiece],
@@ -245,7 +276,7 @@ pub fn object_contacts(
     obstacle: &[ConvexPiece],
     obstacle_pose: &Affine3A,
     cache: &mut PairCache,
-    contact_distance: f32,
+    tolerance: Tolerance,
     out: &mut Vec<Contact>,
 ) -> f32 {
     cache.fit(body.len(), obstacle.len());
@@ -254,13 +285,13 @@ pub fn object_contacts(
         let ba = pa.bounds().transformed(body_pose);
         for (j, pb) in obstacle.iter().enumerate() {
             let bb = pb.bounds().transformed(obstacle_pose);
-            if !ba.overlaps(&bb, -contact_distance) {
+            if !ba.overlaps(&bb, -tolerance.distance) {
                 continue;
             }
             let c = distance(pa, body_pose, pb, obstacle_pose, cache.witness(i, j));
             cache.store(i, j, c.witness);
             nearest = nearest.min(c.distance);
-            piece_contacts(pa, body_pose, pb, obstacle_pose, &c, contact_distance, out);
+            piece_contacts(pa, body_pose, pb, obstacle_pose, &c, tolerance, out);
         }
     }
     nearest
@@ -271,6 +302,11 @@ mod tests {
     use super::*;
     use crate::geom::Aabb;
     use glam::Quat;
+
+    const NEAR: Tolerance = Tolerance {
+        distance: 5e-3,
+        slop: 5e-4,
+    };
 
     fn cube(half: f32) -> ConvexPiece {
         ConvexPiece::from_box(&Aabb::from_corners(Vec3::splat(-half), Vec3::splat(half)))
@@ -292,7 +328,7 @@ mod tests {
             obstacle,
             &Affine3A::IDENTITY,
             &c,
-            5e-3,
+            NEAR,
             &mut out,
         );
         out
@@ -360,7 +396,7 @@ mod tests {
         );
         let c = distance(&bar, &top, &bar, &ridge_pose, None);
         let mut out = Vec::new();
-        piece_contacts(&bar, &top, &bar, &ridge_pose, &c, 5e-3, &mut out);
+        piece_contacts(&bar, &top, &bar, &ridge_pose, &c, NEAR, &mut out);
         assert_eq!(out.len(), 1, "{out:?}");
         assert_eq!(out[0].kind, ContactKind::Point);
         assert!(out[0].normal.abs_diff_eq(Vec3::Z, 1e-3), "{out:?}");
@@ -402,7 +438,7 @@ mod tests {
             &[floor()],
             &Affine3A::IDENTITY,
             &mut cache,
-            5e-3,
+            NEAR,
             &mut out,
         );
         assert!((d - 1e-3).abs() < 1e-5);

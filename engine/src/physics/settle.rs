@@ -14,7 +14,9 @@
 //! surface comes out, by rounding, a hair towards it, the collision detector refuses it, the
 //! contacts do not change and the object stays in an unbalanced pose. Its remedy was a
 //! repulsive force at each contact, `k m / d²` for a user-set `k` and the gap `d`, which makes
-//! the contacts let go a little, and it proposed making `k` adaptive. That is done here: the
+//! the contacts let go a little, and it proposed making `k` adaptive. Here the contacts'
+//! repulsive forces act through the centre of mass — slack, not a turn that would drive a
+//! corner into the support. That is done here: the
 //! repulsion is off while the body moves; when an unbalanced body cannot move, it is switched
 //! on at [`SettleParams::repulsion`] and doubled at every further jammed iteration (up to
 //! [`MAX_REPULSION_DOUBLINGS`]), and halved again after every move, so a resting body feels
@@ -28,7 +30,7 @@
 use glam::{Affine3A, DMat3, DVec3, Mat3, Vec3};
 
 use super::advance::{advance_among, Obstacle, RigidMotion};
-use super::contact::{object_contacts, Contact};
+use super::contact::{object_contacts, Contact, Tolerance};
 use super::convex::ConvexPiece;
 use super::gjk::object_distance;
 use super::mass::MassProperties;
@@ -48,11 +50,12 @@ pub struct SettleParams {
     pub gravity: Vec3,
     /// The clearance the collision detector keeps (ε, metres).
     pub epsilon: f32,
-    /// Pairs of pieces nearer than this may touch (metres): their contact points are looked
-    /// for.
+    /// Pairs of pieces nearer than this touch (metres): a little over ε(1 + `CONTACT_SLACK`),
+    /// where the collision detector stops a motion and refuses one that closes the distance,
+    /// so every pair that can refuse a motion bears contact forces, and no other does.
     pub contact_distance: f32,
-    /// Of an obstacle's contact points, those more than this farther apart than its nearest
-    /// are not touching (metres): a tilted face rests on its low side only.
+    /// Of a touching pair's contact points, those more than this farther apart than its
+    /// closest are not touching (metres): a tilted face rests on its low side only.
     pub contact_slop: f32,
     /// The length of a step under gravity alone (metres): an acceleration `a` plans a
     /// motion of `step · a / |g|`, capped at `step`.
@@ -73,7 +76,7 @@ impl Default for SettleParams {
         Self {
             gravity: Vec3::new(0.0, 0.0, -9.81),
             epsilon: 1e-3,
-            contact_distance: 4e-3,
+            contact_distance: 1.25e-3,
             contact_slop: 5e-4,
             step: 0.05,
             max_turn: 0.1,
@@ -188,8 +191,8 @@ fn inertia_at(mass: &MassProperties, pose: &Affine3A) -> Inertia {
 }
 
 /// The contacts of a body at `pose` against every obstacle, each with its obstacle's index:
-/// the points within `params.contact_distance`, less those more than `params.contact_slop`
-/// farther apart than the obstacle's nearest.
+/// those of the pairs of pieces within `params.contact_distance`, less their points more than
+/// `params.contact_slop` farther apart than the pair's closest.
 fn contacts_at(
     pieces: &[ConvexPiece],
     pose: &Affine3A,
@@ -206,18 +209,43 @@ fn contacts_at(
             o.pieces,
             &o.pose,
             o.cache,
-            params.contact_distance,
+            Tolerance {
+                distance: params.contact_distance,
+                slop: params.contact_slop,
+            },
             &mut found,
         );
-        let nearest = found.iter().map(|c| c.gap).fold(f32::INFINITY, f32::min);
-        out.extend(
-            found
-                .iter()
-                .filter(|c| c.gap <= nearest + params.contact_slop)
-                .map(|&c| (k, c)),
-        );
+        out.extend(found.iter().map(|&c| (k, c)));
     }
     out
+}
+
+/// The obstacles whose boxes (`boxes`, one per obstacle) lie within `margin` of the body of
+/// `pieces` at `pose`, reborrowed, with their indices among `obstacles`.
+fn near<'o>(
+    obstacles: &'o mut [Obstacle<'_>],
+    boxes: &[Aabb],
+    pieces: &[ConvexPiece],
+    pose: &Affine3A,
+    margin: f32,
+) -> (Vec<usize>, Vec<Obstacle<'o>>) {
+    let here = bounds_of(pieces, pose);
+    let within = Aabb::from_corners(
+        here.min - Vec3::splat(margin),
+        here.max + Vec3::splat(margin),
+    );
+    obstacles
+        .iter_mut()
+        .zip(boxes)
+        .enumerate()
+        .filter(|(_, (_, b))| b.overlaps(&within, 0.0))
+        .map(|(k, (o, _))| {
+            (
+                k,
+                Obstacle::with_bounds(o.pieces, o.pose, o.bounds, &mut *o.cache),
+            )
+        })
+        .unzip()
 }
 
 /// The box around `pieces` placed at `pose`.
@@ -303,27 +331,7 @@ fn iterate(
     let reach = radius(pieces, &pose, centre);
     // Only the obstacles within one step's reach can touch or stop the body this iteration.
     let margin = 2.0 * params.step + params.contact_distance;
-    let here = bounds_of(pieces, &pose);
-    let within = Aabb::from_corners(
-        here.min - Vec3::splat(margin),
-        here.max + Vec3::splat(margin),
-    );
-    let (index, mut near): (Vec<usize>, Vec<Obstacle<'_>>) = obstacles
-        .iter_mut()
-        .zip(boxes)
-        .enumerate()
-        .filter(|(_, (_, b))| b.overlaps(&within, 0.0))
-        .map(|(k, (o, _))| {
-            (
-                k,
-                Obstacle {
-                    pieces: o.pieces,
-                    pose: o.pose,
-                    cache: &mut *o.cache,
-                },
-            )
-        })
-        .unzip();
+    let (index, mut near) = near(obstacles, boxes, pieces, &pose, margin);
     let obstacles = near.as_mut_slice();
     *contacts = contacts_at(pieces, &pose, obstacles, params);
     for (k, _) in contacts.iter_mut() {
@@ -332,23 +340,23 @@ fn iterate(
     let g = DVec3::from(params.gravity);
     let (rows, forces) = solve_contacts(mass, &pose, contacts, params, pull);
     let (force, torque) = external(mass, &pose, params, pull);
-    let (mut a, mut alpha) = body.acceleration(force + forces.force, torque + forces.torque);
+    let (mut a, alpha) = body.acceleration(force + forces.force, torque + forces.torque);
     let unbalanced = a.length() + alpha.length() * f64::from(reach);
     if unbalanced < f64::from(params.rest_acceleration) {
         return Step::Balanced;
     }
     if state.repulsion > 0.0 {
-        let mut push = DVec3::ZERO;
-        let mut twist = DVec3::ZERO;
-        for ((_, c), row) in contacts.iter().zip(&rows) {
-            let d = f64::from(c.gap.max(params.epsilon * 0.5));
-            let f = row.normal * (f64::from(state.repulsion) * body.mass / (d * d));
-            push += f;
-            twist += row.arm.cross(f);
-        }
-        let (da, dalpha) = body.acceleration(push, twist);
-        a += da;
-        alpha += dalpha;
+        // Through the centre of mass: the push gives the collision detector slack without
+        // turning the body (a turn would drive a corner into what it rests on).
+        let push: DVec3 = contacts
+            .iter()
+            .zip(&rows)
+            .map(|((_, c), row)| {
+                let d = f64::from(c.gap.max(params.epsilon * 0.5));
+                row.normal * (f64::from(state.repulsion) * body.mass / (d * d))
+            })
+            .sum();
+        a += push / body.mass;
     }
     // The planned motion: `step` per |g| of acceleration, capped in length and turn.
     let scale = f64::from(params.step) / g.length().max(1e-9);
@@ -420,10 +428,13 @@ pub fn run(
     let mut done = 0;
     let mut jammed = 0;
     let mut outcome = Outcome::Moving;
-    let boxes: Vec<Aabb> = obstacles
-        .iter()
-        .map(|o| bounds_of(o.pieces, &o.pose))
-        .collect();
+    let boxes: Vec<Aabb> = obstacles.iter().map(|o| o.bounds).collect();
+    if state.doublings > MAX_REPULSION_DOUBLINGS {
+        // Stuck in the last call: the pull may have changed since; try again from no
+        // repulsion.
+        state.doublings = 0;
+        state.repulsion = 0.0;
+    }
     while done < iterations {
         done += 1;
         match iterate(
@@ -452,7 +463,17 @@ pub fn run(
     if outcome == Outcome::Rest {
         close_gap(pieces, state, obstacles, params);
     }
-    contacts = contacts_at(pieces, &state.pose, obstacles, params);
+    let (index, mut touching) = near(
+        obstacles,
+        &boxes,
+        pieces,
+        &state.pose,
+        params.contact_distance,
+    );
+    contacts = contacts_at(pieces, &state.pose, &mut touching, params);
+    for (k, _) in contacts.iter_mut() {
+        *k = index[*k];
+    }
     let (_, forces) = solve_contacts(mass, &state.pose, &contacts, params, pull);
     Settled {
         pose: state.pose,
@@ -465,7 +486,7 @@ pub fn run(
     }
 }
 
-/// The most multiples of ε [`lift_clear`] tries.
+/// The largest multiple of ε [`lift_clear`] moves a body by (a power of two).
 pub const MAX_LIFT: u32 = 8;
 
 /// The least distance from `pieces` at `pose` to the obstacles (0 when touching or
@@ -484,11 +505,12 @@ fn clearance(pieces: &[ConvexPiece], pose: &Affine3A, obstacles: &mut [Obstacle<
         .fold(f32::INFINITY, f32::min)
 }
 
-/// `pose`, or the nearest pose above it (against gravity, in steps of ε) at least ε/2 clear of
-/// every obstacle. A body resting exactly on its support (as loaded: distance 0) touches it,
-/// where the distance query gives no separating direction and conservative advancement no
-/// room to move; the loop starts from a pose ε above. `pose` itself when no lift up to
-/// [`MAX_LIFT`] ε clears it (then the loop reports the body stuck).
+/// `pose`, or the nearest pose off it — by ε, 2ε, 4ε or 8ε ([`MAX_LIFT`]), straight up
+/// (against gravity) first, then up and sideways, then sideways — at least ε/2 clear of every
+/// obstacle. A body resting exactly on its support, or standing against a wall (as loaded:
+/// distance 0), touches it, where the distance query gives no separating direction and
+/// conservative advancement no room to move; the loop starts from a pose just clear of it.
+/// `pose` itself when nothing near clears it (then the loop reports the body stuck).
 #[must_use]
 pub fn lift_clear(
     pieces: &[ConvexPiece],
@@ -496,10 +518,34 @@ pub fn lift_clear(
     obstacles: &mut [Obstacle<'_>],
     params: &SettleParams,
 ) -> Affine3A {
+    let clear = |p: &Affine3A, obstacles: &mut [Obstacle<'_>]| {
+        clearance(pieces, p, obstacles) >= params.epsilon * 0.5
+    };
+    if clear(&pose, obstacles) {
+        return pose;
+    }
     let up = -params.gravity.normalize_or_zero();
-    (0..=MAX_LIFT)
-        .map(|k| Affine3A::from_translation(up * (params.epsilon * k as f32)) * pose)
-        .find(|p| clearance(pieces, p, obstacles) >= params.epsilon * 0.5)
+    let (h1, h2) = up.any_orthonormal_pair();
+    let mut directions = vec![up];
+    for lift in [1.0, 0.0] {
+        for (a, b) in [
+            (1.0, 0.0),
+            (-1.0, 0.0),
+            (0.0, 1.0),
+            (0.0, -1.0),
+            (1.0, 1.0),
+            (1.0, -1.0),
+            (-1.0, 1.0),
+            (-1.0, -1.0),
+        ] {
+            directions.push((up * lift + h1 * a + h2 * b).normalize());
+        }
+    }
+    (0..=MAX_LIFT.ilog2())
+        .map(|k| params.epsilon * (1u32 << k) as f32)
+        .flat_map(|d| directions.iter().map(move |&dir| dir * d))
+        .map(|offset| Affine3A::from_translation(offset) * pose)
+        .find(|p| clear(p, obstacles))
         .unwrap_or(pose)
 }
 
@@ -579,11 +625,7 @@ mod tests {
         let mut obstacles: Vec<Obstacle<'_>> = world
             .iter()
             .zip(caches.iter_mut())
-            .map(|((p, at), cache)| Obstacle {
-                pieces: p,
-                pose: *at,
-                cache,
-            })
+            .map(|((p, at), cache)| Obstacle::new(p, *at, cache))
             .collect();
         settle(
             &Body {
@@ -653,11 +695,7 @@ mod lift_tests {
             Vec3::ZERO.with_x(5.0).with_y(5.0),
         ))];
         let mut cache = PairCache::default();
-        let mut obstacles = [Obstacle {
-            pieces: &floor,
-            pose: Affine3A::IDENTITY,
-            cache: &mut cache,
-        }];
+        let mut obstacles = [Obstacle::new(&floor, Affine3A::IDENTITY, &mut cache)];
         let params = SettleParams::default();
         let lifted = lift_clear(&cube, Affine3A::IDENTITY, &mut obstacles, &params);
         assert!(
@@ -673,5 +711,36 @@ mod lift_tests {
         let out = settle(&body, &mut obstacles, &params);
         assert_eq!(out.outcome, Outcome::Rest, "{out:?}");
         assert!(out.pose.translation.z > 0.0 && out.pose.translation.z < 2e-3);
+    }
+
+    #[test]
+    fn a_box_standing_against_a_wall_is_moved_off_it_too() {
+        let cube = [ConvexPiece::from_box(&Aabb::from_corners(
+            Vec3::new(-0.2, -0.2, 0.0),
+            Vec3::new(0.2, 0.2, 0.4),
+        ))];
+        let floor = [ConvexPiece::from_box(&Aabb::from_corners(
+            Vec3::new(-5.0, -5.0, -0.2),
+            Vec3::new(5.0, 5.0, 0.0),
+        ))];
+        // The wall's face at x = 0.2 and its top above the box: lifting alone cannot clear it.
+        let wall = [ConvexPiece::from_box(&Aabb::from_corners(
+            Vec3::new(0.2, -5.0, 0.0),
+            Vec3::new(0.4, 5.0, 3.0),
+        ))];
+        let (mut c0, mut c1) = (PairCache::default(), PairCache::default());
+        let mut obstacles = [
+            Obstacle::new(&floor, Affine3A::IDENTITY, &mut c0),
+            Obstacle::new(&wall, Affine3A::IDENTITY, &mut c1),
+        ];
+        let params = SettleParams::default();
+        let lifted = lift_clear(&cube, Affine3A::IDENTITY, &mut obstacles, &params);
+        let moved = Vec3::from(lifted.translation);
+        assert!(
+            moved.x < 0.0 && moved.z > 0.0,
+            "up and away from the wall: {moved}"
+        );
+        assert!(moved.length() <= 2.0 * params.epsilon + 1e-6, "{moved}");
+        assert!(clearance(&cube, &lifted, &mut obstacles) >= params.epsilon * 0.5);
     }
 }

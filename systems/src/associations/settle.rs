@@ -88,7 +88,7 @@ fn obstacles_near<'a>(
     probe: &Probe<'_>,
     reach: &Aabb,
     moved: &BTreeMap<usize, Affine3A>,
-) -> Vec<(Key, &'a [ConvexPiece], Affine3A)> {
+) -> Vec<(Key, &'a [ConvexPiece], Affine3A, Aabb)> {
     let mut objects: Vec<(usize, Affine3A)> = db
         .spatial
         .overlapping(reach)
@@ -115,29 +115,33 @@ fn obstacles_near<'a>(
     );
     objects.sort_by_key(|(o, _)| *o);
     objects.dedup_by_key(|(o, _)| *o);
-    let mut out: Vec<(Key, &'a [ConvexPiece], Affine3A)> = objects
+    let mut out: Vec<(Key, &'a [ConvexPiece], Affine3A, Aabb)> = objects
         .into_iter()
         .filter(|(o, _)| !probe.is_moving(*o) && probe.is_tangible(*o))
         .map(|(o, pose)| {
-            let pieces = db.classes[db.instances[o].class].physics.pieces.as_slice();
-            (Key::Object(o), pieces, pose)
+            let physics = &db.classes[db.instances[o].class].physics;
+            let bounds = physics.bounds().transformed(&pose);
+            (Key::Object(o), physics.pieces.as_slice(), pose, bounds)
         })
         .collect();
     let structure = &db.convex_structure;
     out.extend(structure.meeting(reach, 0.0).into_iter().map(|s| {
+        let solid = &structure.solids[s];
         (
             Key::Structure(s),
-            std::slice::from_ref(&structure.solids[s].piece),
+            std::slice::from_ref(&solid.piece),
             Affine3A::IDENTITY,
+            solid.bounds,
         )
     }));
     out
 }
 
-/// Runs `iterations` of the loop on `state` for `object` among what is near `reach`, with the
-/// links' caches in `caches`; a `fresh` state is first lifted clear of what it touches.
+/// Runs at most `iterations` of the loop on `state` for `object` among what it can reach in
+/// them, with the links' caches in `caches`; a `fresh` state is first lifted clear of what it
+/// touches.
 #[allow(clippy::too_many_arguments)]
-fn step(
+fn chunk(
     db: &WorldDb,
     probe: &Probe<'_>,
     object: usize,
@@ -162,20 +166,16 @@ fn step(
         here.max + Vec3::splat(margin),
     );
     let near = obstacles_near(db, probe, &reach, moved);
-    for (key, _, _) in &near {
+    for (key, _, _, _) in &near {
         caches.entry(*key).or_default();
     }
     let mut obstacles: Vec<Obstacle<'_>> = Vec::with_capacity(near.len());
     let mut slots: Vec<(&Key, &mut PairCache)> = caches
         .iter_mut()
-        .filter(|(k, _)| near.binary_search_by(|(n, _, _)| n.cmp(k)).is_ok())
+        .filter(|(k, _)| near.binary_search_by(|(n, _, _, _)| n.cmp(k)).is_ok())
         .collect();
-    for ((_, pieces, pose), (_, cache)) in near.iter().zip(slots.iter_mut()) {
-        obstacles.push(Obstacle {
-            pieces,
-            pose: *pose,
-            cache,
-        });
+    for ((_, pieces, pose, bounds), (_, cache)) in near.iter().zip(slots.iter_mut()) {
+        obstacles.push(Obstacle::with_bounds(pieces, *pose, *bounds, cache));
     }
     if fresh {
         state.pose = lift_clear(&physics.pieces, state.pose, &mut obstacles, params);
@@ -189,7 +189,41 @@ fn step(
         pull,
         iterations,
     );
-    Some((near.iter().map(|(k, _, _)| *k).collect(), settled))
+    Some((near.iter().map(|(k, _, _, _)| *k).collect(), settled))
+}
+
+/// Runs at most `iterations` of the loop on `state` for `object`, [`ITERATIONS_PER_LOOK`] at a
+/// time, each batch among the obstacles it can reach, until the body rests or sticks; the
+/// obstacles of the last batch (as keys) and the result.
+#[allow(clippy::too_many_arguments)]
+fn step(
+    db: &WorldDb,
+    probe: &Probe<'_>,
+    object: usize,
+    state: &mut SettleState,
+    fresh: bool,
+    moved: &BTreeMap<usize, Affine3A>,
+    caches: &mut BTreeMap<Key, PairCache>,
+    params: &SettleParams,
+    pull: Option<&Pull>,
+    iterations: u32,
+) -> Option<(Vec<Key>, Settled)> {
+    let (mut done, mut jammed) = (0, 0);
+    let mut fresh = fresh;
+    loop {
+        let batch = ITERATIONS_PER_LOOK.min(iterations - done);
+        let (near, mut settled) = chunk(
+            db, probe, object, state, fresh, moved, caches, params, pull, batch,
+        )?;
+        fresh = false;
+        done += settled.iterations;
+        jammed += settled.jammed;
+        if settled.outcome != Outcome::Moving || done >= iterations || settled.iterations == 0 {
+            settled.iterations = done;
+            settled.jammed = jammed;
+            return Some((near, settled));
+        }
+    }
 }
 
 /// The supports of a settled body: the obstacles (of `near`, in order) whose contacts push
@@ -269,8 +303,8 @@ impl Association for Settle {
     }
 }
 
-/// Iterations between fresh looks for obstacles when settling an object to rest.
-pub const ITERATIONS_PER_LOOK: u32 = 64;
+/// Iterations between fresh looks for the obstacles in reach.
+pub const ITERATIONS_PER_LOOK: u32 = 8;
 
 /// Settles `object` from `start` to rest under gravity among the tangible objects other than
 /// `moving` (the object's group, ascending) and the structure: the `simulate` command (from
@@ -290,26 +324,18 @@ pub fn simulate(
     let probe = Probe::new(db, instance.bounds.center(), moving);
     let mut state = SettleState::at(start);
     let mut caches = BTreeMap::new();
-    let mut done = 0;
-    loop {
-        let chunk = ITERATIONS_PER_LOOK.min(params.max_iterations - done);
-        let (near, mut settled) = step(
-            db,
-            &probe,
-            object,
-            &mut state,
-            done == 0,
-            moved,
-            &mut caches,
-            params,
-            None,
-            chunk,
-        )?;
-        done += settled.iterations;
-        settled.iterations = done;
-        if settled.outcome != Outcome::Moving || done >= params.max_iterations {
-            let links = supports(db, &near, &settled, weight(db, object, params));
-            return Some((settled, links));
-        }
-    }
+    let (near, settled) = step(
+        db,
+        &probe,
+        object,
+        &mut state,
+        true,
+        moved,
+        &mut caches,
+        params,
+        None,
+        params.max_iterations,
+    )?;
+    let links = supports(db, &near, &settled, weight(db, object, params));
+    Some((settled, links))
 }
