@@ -50,9 +50,10 @@ pub struct SettleParams {
     pub gravity: Vec3,
     /// The clearance the collision detector keeps (ε, metres).
     pub epsilon: f32,
-    /// Pairs of pieces nearer than this touch (metres): a little over ε(1 + `CONTACT_SLACK`),
-    /// where the collision detector stops a motion and refuses one that closes the distance,
-    /// so every pair that can refuse a motion bears contact forces, and no other does.
+    /// Pairs of pieces nearer than this touch (metres): more than ε(1 + `CONTACT_SLACK`), where
+    /// the collision detector stops a motion and refuses one that closes the distance, so
+    /// every pair that can refuse a motion bears contact forces; a few ε, so a body the
+    /// repulsion has just let go of keeps its contacts while it slides.
     pub contact_distance: f32,
     /// Of a touching pair's contact points, those more than this farther apart than its
     /// closest are not touching (metres): a tilted face rests on its low side only.
@@ -76,7 +77,7 @@ impl Default for SettleParams {
         Self {
             gravity: Vec3::new(0.0, 0.0, -9.81),
             epsilon: 1e-3,
-            contact_distance: 1.25e-3,
+            contact_distance: 4e-3,
             contact_slop: 5e-4,
             step: 0.05,
             max_turn: 0.1,
