@@ -15,42 +15,19 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use glam::{Affine3A, Quat, Vec3};
-use walkedit_engine::geom::Aabb;
+use glam::Affine3A;
 use walkedit_engine::physics::advance::Obstacle;
 use walkedit_engine::physics::convex::ConvexPiece;
 use walkedit_engine::physics::gjk::PairCache;
-use walkedit_engine::physics::hull::convex_hull;
 use walkedit_engine::physics::mass::pieces_mass;
 use walkedit_engine::physics::settle::{settle, Body, Outcome, SettleParams, Settled};
 
+#[path = "../tests/support/incline.rs"]
+mod support;
+
 /// The floor and the ramp, and the box with its starting pose on the slope.
 fn scene() -> (Vec<Vec<ConvexPiece>>, Vec<ConvexPiece>, Affine3A) {
-    let floor = ConvexPiece::from_box(&Aabb::from_corners(
-        Vec3::new(-3.0, -3.0, -0.2),
-        Vec3::new(3.0, 3.0, 0.0),
-    ));
-    let (length, height) = (2.0, 0.9);
-    let ramp = convex_hull(&[
-        Vec3::new(0.0, -1.0, 0.0),
-        Vec3::new(0.0, 1.0, 0.0),
-        Vec3::new(length, -1.0, 0.0),
-        Vec3::new(length, 1.0, 0.0),
-        Vec3::new(0.0, -1.0, height),
-        Vec3::new(0.0, 1.0, height),
-    ])
-    .expect("a wedge");
-    let cube = vec![ConvexPiece::from_box(&Aabb::from_corners(
-        Vec3::splat(-0.15),
-        Vec3::splat(0.15),
-    ))];
-    let slope = f32::atan2(height, length);
-    let normal = Vec3::new(slope.sin(), 0.0, slope.cos());
-    let on = Vec3::new(0.5, 0.0, height * (1.0 - 0.5 / length));
-    let start = Affine3A::from_rotation_translation(
-        Quat::from_rotation_y(slope),
-        on + normal * (0.15 + 1e-3),
-    );
+    let (floor, ramp, cube, start) = support::incline();
     (vec![vec![floor], vec![ramp]], cube, start)
 }
 

@@ -7,7 +7,10 @@
 //! - a desk pulled by its centre towards a wall turns flush against it where its corner hits
 //!   and, pulled on into the corner, slides along the wall until it is flush against both
 //!   walls (fig. 22);
-//! - a box resting on the floor is balanced at once and does not move;
+//! - a box resting on the floor is balanced at once and does not move; one dropped onto it comes
+//!   to rest flat, one tipped on an edge falls onto a face;
+//! - a box standing exactly on the floor (distance 0, as loaded) or against a wall is first
+//!   moved just clear of them (`lift_clear`);
 //! - with the repulsion off, the sliding box jams on the incline (thesis §4.2.5): the adaptive
 //!   repulsion is what lets it go.
 
@@ -16,9 +19,10 @@ use walkedit_engine::geom::Aabb;
 use walkedit_engine::physics::advance::Obstacle;
 use walkedit_engine::physics::convex::ConvexPiece;
 use walkedit_engine::physics::gjk::{object_distance, PairCache};
-use walkedit_engine::physics::hull::convex_hull;
 use walkedit_engine::physics::mass::pieces_mass;
-use walkedit_engine::physics::settle::{run, Outcome, Pull, SettleParams, SettleState, Settled};
+use walkedit_engine::physics::settle::{
+    lift_clear, run, Outcome, Pull, SettleParams, SettleState, Settled,
+};
 
 fn boxed(min: Vec3, max: Vec3) -> ConvexPiece {
     ConvexPiece::from_box(&Aabb::from_corners(min, max))
@@ -165,30 +169,17 @@ fn a_table_with_two_legs_in_the_air_falls_to_rest_on_four() {
     }
 }
 
-/// A floor with a ramp 2 m long rising to 0.9 m at x = 0, a 30 cm cube resting on the slope
-/// half a metre from the top, and the ramp's length.
+#[path = "support/incline.rs"]
+mod support;
+
+/// The incline as a world, the cube, its start pose and the ramp's length.
 fn incline() -> (World, Vec<ConvexPiece>, Affine3A, f32) {
-    let mut world = World::with_floor();
-    let (length, height) = (2.0, 0.9);
-    let ramp = convex_hull(&[
-        Vec3::new(0.0, -1.0, 0.0),
-        Vec3::new(0.0, 1.0, 0.0),
-        Vec3::new(length, -1.0, 0.0),
-        Vec3::new(length, 1.0, 0.0),
-        Vec3::new(0.0, -1.0, height),
-        Vec3::new(0.0, 1.0, height),
-    ])
-    .expect("a wedge");
-    world.add(ramp);
-    let cube = vec![boxed(Vec3::splat(-0.15), Vec3::splat(0.15))];
-    let slope = f32::atan2(height, length);
-    let normal = Vec3::new(slope.sin(), 0.0, slope.cos());
-    let on = Vec3::new(0.5, 0.0, height * (1.0 - 0.5 / length));
-    let start = Affine3A::from_rotation_translation(
-        Quat::from_rotation_y(slope),
-        on + normal * (0.15 + 1e-3),
-    );
-    (world, cube, start, length)
+    let (floor, ramp, cube, start) = support::incline();
+    let world = World(vec![
+        (vec![floor], Affine3A::IDENTITY),
+        (vec![ramp], Affine3A::IDENTITY),
+    ]);
+    (world, cube, start, support::LENGTH)
 }
 
 #[test]
@@ -312,4 +303,82 @@ fn fig22_a_desk_pulled_into_a_corner_ends_flush_against_both_walls() {
         "against the side wall: {b:?}"
     );
     assert!(b.min.z < 4e-3, "still on the floor: {b:?}");
+}
+
+/// A 40 cm cube standing on the floor at the origin (its bottom at z = 0).
+fn standing_cube() -> Vec<ConvexPiece> {
+    vec![boxed(Vec3::new(-0.2, -0.2, 0.0), Vec3::new(0.2, 0.2, 0.4))]
+}
+
+#[test]
+fn a_box_dropped_onto_the_floor_rests_flat_on_it() {
+    let world = World::with_floor();
+    let cube = standing_cube();
+    let mut state = SettleState::at(Affine3A::from_translation(Vec3::new(0.0, 0.0, 0.8)));
+    let out = world.simulate(&cube, &mut state, None, 200);
+    assert_eq!(out.outcome, Outcome::Rest, "{out:?}");
+    let gap = world.clearance(&cube, &out.pose);
+    assert!((5e-4..2e-3).contains(&gap), "{gap}");
+    assert!(up_of(&out.pose).z > 0.99999);
+}
+
+#[test]
+fn a_box_on_one_edge_falls_flat() {
+    // Tilted 25° on its edge at x = 0.2: it tips over onto a face.
+    let world = World::with_floor();
+    let cube = standing_cube();
+    let pivot = Vec3::new(0.2, 0.0, 0.0);
+    let start = Affine3A::from_translation(pivot + Vec3::new(0.0, 0.0, 1e-3))
+        * Affine3A::from_quat(Quat::from_rotation_y(25f32.to_radians()))
+        * Affine3A::from_translation(-pivot);
+    let mut state = SettleState::at(start);
+    let out = world.simulate(&cube, &mut state, None, 600);
+    assert_eq!(out.outcome, Outcome::Rest, "{out:?}");
+    assert!(
+        up_of(&out.pose).abs().max_element() > 0.9999,
+        "a face is down"
+    );
+}
+
+/// The world's obstacles over fresh caches, for `lift_clear`.
+fn lifted(world: &World, pieces: &[ConvexPiece], pose: Affine3A) -> Affine3A {
+    let mut caches: Vec<PairCache> = world.0.iter().map(|_| PairCache::default()).collect();
+    let mut obstacles: Vec<Obstacle<'_>> = world
+        .0
+        .iter()
+        .zip(caches.iter_mut())
+        .map(|((p, at), cache)| Obstacle::new(p, *at, cache))
+        .collect();
+    lift_clear(pieces, pose, &mut obstacles, &SettleParams::default())
+}
+
+#[test]
+fn a_box_standing_exactly_on_the_floor_is_lifted_clear_and_settles_back() {
+    let world = World::with_floor();
+    let cube = standing_cube();
+    let epsilon = SettleParams::default().epsilon;
+    let up = lifted(&world, &cube, Affine3A::IDENTITY);
+    assert!((up.translation.z - epsilon).abs() < 1e-6, "{up:?}");
+    assert!((up.translation.x, up.translation.y) == (0.0, 0.0));
+    let mut state = SettleState::at(up);
+    let out = world.simulate(&cube, &mut state, None, 10);
+    assert_eq!(out.outcome, Outcome::Rest, "{out:?}");
+    assert!(out.pose.translation.z > 0.0 && out.pose.translation.z < 2e-3);
+}
+
+#[test]
+fn a_box_standing_against_a_wall_is_moved_off_it_too() {
+    let mut world = World::with_floor();
+    // The wall's face at x = 0.2 and its top above the box: lifting alone cannot clear it.
+    world.add(boxed(Vec3::new(0.2, -5.0, 0.0), Vec3::new(0.4, 5.0, 3.0)));
+    let cube = standing_cube();
+    let epsilon = SettleParams::default().epsilon;
+    let off = lifted(&world, &cube, Affine3A::IDENTITY);
+    let moved = Vec3::from(off.translation);
+    assert!(
+        moved.x < 0.0 && moved.z > 0.0,
+        "up and away from the wall: {moved}"
+    );
+    assert!(moved.length() <= 2.0 * epsilon + 1e-6, "{moved}");
+    assert!(world.clearance(&cube, &off) >= epsilon * 0.5);
 }

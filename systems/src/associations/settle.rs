@@ -137,22 +137,36 @@ fn obstacles_near<'a>(
     out
 }
 
+/// What the simulation of one object reads: the world and its probe, the object, where
+/// objects an earlier settling of the same command moved stand now, the parameters, the pull.
+#[derive(Clone, Copy)]
+struct RunOf<'a> {
+    db: &'a WorldDb,
+    probe: &'a Probe<'a>,
+    object: usize,
+    moved: &'a BTreeMap<usize, Affine3A>,
+    params: &'a SettleParams,
+    pull: Option<&'a Pull>,
+}
+
 /// Runs at most `iterations` of the loop on `state` for `object` among what it can reach in
 /// them, with the links' caches in `caches`; a `fresh` state is first lifted clear of what it
 /// touches.
-#[allow(clippy::too_many_arguments)]
 fn chunk(
-    db: &WorldDb,
-    probe: &Probe<'_>,
-    object: usize,
+    run_of: &RunOf<'_>,
     state: &mut SettleState,
     fresh: bool,
-    moved: &BTreeMap<usize, Affine3A>,
     caches: &mut BTreeMap<Key, PairCache>,
-    params: &SettleParams,
-    pull: Option<&Pull>,
     iterations: u32,
 ) -> Option<(Vec<Key>, Settled)> {
+    let RunOf {
+        db,
+        probe,
+        object,
+        moved,
+        params,
+        pull,
+    } = *run_of;
     let instance = db.instances.get(object)?;
     let physics = &db.classes.get(instance.class)?.physics;
     let local = physics.bounds();
@@ -195,26 +209,18 @@ fn chunk(
 /// Runs at most `iterations` of the loop on `state` for `object`, [`ITERATIONS_PER_LOOK`] at a
 /// time, each batch among the obstacles it can reach, until the body rests or sticks; the
 /// obstacles of the last batch (as keys) and the result.
-#[allow(clippy::too_many_arguments)]
 fn step(
-    db: &WorldDb,
-    probe: &Probe<'_>,
-    object: usize,
+    run_of: &RunOf<'_>,
     state: &mut SettleState,
     fresh: bool,
-    moved: &BTreeMap<usize, Affine3A>,
     caches: &mut BTreeMap<Key, PairCache>,
-    params: &SettleParams,
-    pull: Option<&Pull>,
     iterations: u32,
 ) -> Option<(Vec<Key>, Settled)> {
     let (mut done, mut jammed) = (0, 0);
     let mut fresh = fresh;
     loop {
         let batch = ITERATIONS_PER_LOOK.min(iterations - done);
-        let (near, mut settled) = chunk(
-            db, probe, object, state, fresh, moved, caches, params, pull, batch,
-        )?;
+        let (near, mut settled) = chunk(run_of, state, fresh, caches, batch)?;
         fresh = false;
         done += settled.iterations;
         jammed += settled.jammed;
@@ -283,16 +289,20 @@ impl Association for Settle {
             max_acceleration: PULL_MAX_ACCELERATION,
         };
         let params = sim.params;
-        let settled = step(
+        let none_moved = BTreeMap::new();
+        let run_of = RunOf {
             db,
             probe,
             object,
+            moved: &none_moved,
+            params: &params,
+            pull: Some(&pull),
+        };
+        let settled = step(
+            &run_of,
             &mut state,
             fresh,
-            &BTreeMap::new(),
             &mut sim.caches,
-            &params,
-            Some(&pull),
             ITERATIONS_PER_FRAME,
         );
         sim.state = Some(state);
@@ -324,16 +334,19 @@ pub fn simulate(
     let probe = Probe::new(db, instance.bounds.center(), moving);
     let mut state = SettleState::at(start);
     let mut caches = BTreeMap::new();
-    let (near, settled) = step(
+    let run_of = RunOf {
         db,
-        &probe,
+        probe: &probe,
         object,
+        moved,
+        params,
+        pull: None,
+    };
+    let (near, settled) = step(
+        &run_of,
         &mut state,
         true,
-        moved,
         &mut caches,
-        params,
-        None,
         params.max_iterations,
     )?;
     let links = supports(db, &near, &settled, weight(db, object, params));
