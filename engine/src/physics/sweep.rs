@@ -52,6 +52,86 @@ use super::convex::ConvexPiece;
 use super::gjk::distance;
 use crate::geom::Aabb;
 
+/// Calls `visit` with each candidate separating axis of `a` against `b` — the face normals of
+/// both (`b`'s first when `b_normals_first`), then every non-degenerate cross product of an edge
+/// of `a` with an edge of `b` — until it returns false; whether it never did.
+fn each_axis(
+    a: &PlacedPiece,
+    b: &PlacedPiece,
+    b_normals_first: bool,
+    mut visit: impl FnMut(Vec3) -> bool,
+) -> bool {
+    let (first, second) = if b_normals_first {
+        (&b.normals, &a.normals)
+    } else {
+        (&a.normals, &b.normals)
+    };
+    for &n in first.iter().chain(second) {
+        if !visit(n) {
+            return false;
+        }
+    }
+    for &ea in &a.edges {
+        for &eb in &b.edges {
+            if let Some(n) = ea.cross(eb).try_normalize() {
+                if !visit(n) {
+                    return false;
+                }
+            }
+        }
+    }
+    true
+}
+
+/// The open interval of sub-step times over which every axis seen so far overlaps by more than
+/// the allowance, and the overlap rate on the axis that decides its start.
+struct Entry {
+    lo: f32,
+    hi: f32,
+    rate: f32,
+}
+
+impl Entry {
+    /// Nothing seen yet: all time.
+    fn new() -> Self {
+        Self {
+            lo: f32::NEG_INFINITY,
+            hi: f32::INFINITY,
+            rate: 0.0,
+        }
+    }
+
+    /// Narrows the interval by one axis's; false once no overlap within `(0, t_max)` is left.
+    fn admit(&mut self, axis: Axis, t_max: f32) -> bool {
+        match axis {
+            Axis::Apart => false,
+            Axis::Over(l, h, r) => {
+                if l > self.lo {
+                    self.lo = l;
+                    self.rate = r;
+                }
+                self.hi = self.hi.min(h);
+                self.lo < self.hi && self.hi > 0.0 && self.lo < t_max
+            }
+        }
+    }
+
+    /// The entry time, backed off to where the overlap on the deciding axis is at most half the
+    /// allowance, so a pair left in contact starts its next motion within the allowance.
+    fn time(&self, allow: f32) -> f32 {
+        let back = if self.rate > 0.0 {
+            0.5 * allow / self.rate
+        } else {
+            0.0
+        };
+        if self.lo <= 0.0 {
+            self.lo
+        } else {
+            (self.lo - back).max(f32::MIN_POSITIVE)
+        }
+    }
+}
+
 /// The penetration depth allowed by collision-checked motion (metres): above `f32` rounding
 /// of coordinates at building scale, far below anything visible.
 pub const DEPTH: f32 = 4e-6;
@@ -262,21 +342,12 @@ fn axis_interval(a: (f32, f32), b: (f32, f32), s: f32, k: f32, allow: f32) -> Ax
 #[must_use]
 pub fn depth(a: &PlacedPiece, b: &PlacedPiece) -> f32 {
     let mut best = f32::INFINITY;
-    let mut axis = |n: Vec3| {
+    each_axis(a, b, false, |n| {
         let (a0, a1) = project(&a.vertices, n);
         let (b0, b1) = project(&b.vertices, n);
         best = best.min((a1 - b0).min(b1 - a0));
-    };
-    for &n in a.normals.iter().chain(&b.normals) {
-        axis(n);
-    }
-    for &ea in &a.edges {
-        for &eb in &b.edges {
-            if let Some(n) = ea.cross(eb).try_normalize() {
-                axis(n);
-            }
-        }
-    }
+        true
+    });
     best
 }
 
@@ -294,54 +365,21 @@ fn substep(
     allow: f32,
     end: Option<(&[Vec3], f32)>,
 ) -> Option<f32> {
-    let mut lo = f32::NEG_INFINITY;
-    let mut hi = f32::INFINITY;
-    let mut rate = 0.0f32;
-    let mut check = |n: Vec3| -> bool {
-        let pa = project(&a.vertices, n);
-        let pb = project(&b.vertices, n);
-        let s = n.dot(linear);
-        let k = n.cross(angular).length() * radius;
-        match axis_interval(pa, pb, s, k, allow) {
-            Axis::Apart => false,
-            Axis::Over(l, h, r) => {
-                if l > lo {
-                    lo = l;
-                    rate = r;
-                }
-                hi = hi.min(h);
-                lo < hi && hi > 0.0 && lo < span
-            }
-        }
-    };
     // The swept hull's distance first: most pairs within reach are still apart.
     if let Some((end, margin)) = end {
         if sweep_clear(a, end, margin, b) {
             return None;
         }
     }
-    for &n in b.normals.iter().chain(&a.normals) {
-        if !check(n) {
-            return None;
-        }
-    }
-    for &ea in &a.edges {
-        for &eb in &b.edges {
-            if let Some(n) = ea.cross(eb).try_normalize() {
-                if !check(n) {
-                    return None;
-                }
-            }
-        }
-    }
-    // Back off to where the overlap on the axis that decides the entry is at most half the
-    // allowance, so a pair left in contact starts its next motion within the allowance.
-    let back = if rate > 0.0 { 0.5 * allow / rate } else { 0.0 };
-    Some(if lo <= 0.0 {
-        lo
-    } else {
-        (lo - back).max(f32::MIN_POSITIVE)
-    })
+    let mut entry = Entry::new();
+    let overlapping = each_axis(a, b, true, |n| {
+        let pa = project(&a.vertices, n);
+        let pb = project(&b.vertices, n);
+        let s = n.dot(linear);
+        let k = n.cross(angular).length() * radius;
+        entry.admit(axis_interval(pa, pb, s, k, allow), span)
+    });
+    overlapping.then(|| entry.time(allow))
 }
 
 /// The first time in `[0, t_max]` at which piece `a` (placed at `motion.start`, as
@@ -467,23 +505,14 @@ impl PairAxes {
     #[must_use]
     pub fn new(a: &PlacedPiece, b: &PlacedPiece) -> Self {
         let mut rows = Vec::new();
-        let mut push = |axis: Vec3| {
+        each_axis(a, b, true, |axis| {
             rows.push(Row {
                 axis,
                 a: project(&a.vertices, axis),
                 b: project(&b.vertices, axis),
             });
-        };
-        for &n in b.normals.iter().chain(&a.normals) {
-            push(n);
-        }
-        for &ea in &a.edges {
-            for &eb in &b.edges {
-                if let Some(n) = ea.cross(eb).try_normalize() {
-                    push(n);
-                }
-            }
-        }
+            true
+        });
         Self { rows }
     }
 
@@ -507,9 +536,7 @@ impl PairAxes {
         t_max: f32,
         allow: f32,
     ) -> Option<f32> {
-        let mut lo = f32::NEG_INFINITY;
-        let mut hi = f32::INFINITY;
-        let mut rate = 0.0f32;
+        let mut entry = Entry::new();
         let turning = angular != Vec3::ZERO;
         for r in &self.rows {
             let k = if turning {
@@ -517,26 +544,11 @@ impl PairAxes {
             } else {
                 0.0
             };
-            match axis_interval(r.a, r.b, r.axis.dot(linear), k, allow) {
-                Axis::Apart => return None,
-                Axis::Over(l, h, k) => {
-                    if l > lo {
-                        lo = l;
-                        rate = k;
-                    }
-                    hi = hi.min(h);
-                    if !(lo < hi && hi > 0.0 && lo < t_max) {
-                        return None;
-                    }
-                }
+            if !entry.admit(axis_interval(r.a, r.b, r.axis.dot(linear), k, allow), t_max) {
+                return None;
             }
         }
-        let back = if rate > 0.0 { 0.5 * allow / rate } else { 0.0 };
-        Some(if lo <= 0.0 {
-            lo
-        } else {
-            (lo - back).max(f32::MIN_POSITIVE)
-        })
+        Some(entry.time(allow))
     }
 }
 
