@@ -15,6 +15,13 @@
 //! next: the thesis's collision detector jammed there, which its pseudo-static loop then had to
 //! work around with repulsion.
 //!
+//! The bound is sharpened along the closest points' normal `n`: the pieces are convex, so the
+//! distance is at least their gap along `n`, and no point of the moving piece closes that gap
+//! faster than `v·n + |ω| r`. Each step is `(d − ε) / (v·n + |ω| r)` (never shorter than the
+//! thesis's), and a motion for which that rate is not positive — passing by, or moving away —
+//! is free at once instead of crawling along at the thesis's rate, which a slide a millimetre
+//! over a floor would otherwise make thousands of steps.
+//!
 //! Before stepping, the bounding sphere of the moving piece (centre the rotation centre,
 //! radius `r`) is swept along `v t_max` and tested against the obstacle's bounding sphere; a
 //! pair that cannot meet costs no distance query at all. Every distance query is warm-started
@@ -196,7 +203,19 @@ fn advance_with_radius(
             out.hit = true;
             return out;
         }
-        let step = (d - floor) / speed;
+        // The gap along the closest points' normal bounds the distance from below, and no
+        // point of the piece approaches along it faster than v·n + |ω| r: a motion passing
+        // by, or moving away, takes one step instead of crawling at (d − ε)/(|v| + |ω| r).
+        let approach = if c.normal.length_squared() > 0.25 {
+            c.normal.dot(motion.linear) + motion.angular.length() * radius
+        } else {
+            speed
+        };
+        if approach <= 0.0 {
+            out.t = t_max;
+            return out;
+        }
+        let step = (d - floor) / approach.min(speed);
         if t + step >= t_max {
             // Safe up to t + step ≥ t_max: the whole motion is free.
             out.t = t_max;

@@ -25,6 +25,7 @@
 use glam::{Affine3A, Vec3};
 
 use super::convex::ConvexPiece;
+use crate::geom::Aabb;
 use super::gjk::{self, distance, Closest, PairCache};
 
 /// A face counts as facing the other piece when its normal is within this cosine of the
@@ -281,11 +282,14 @@ pub fn object_contacts(
 ) -> f32 {
     cache.fit(body.len(), obstacle.len());
     let mut nearest = f32::INFINITY;
+    let theirs: Vec<Aabb> = obstacle
+        .iter()
+        .map(|p| p.bounds().transformed(obstacle_pose))
+        .collect();
     for (i, pa) in body.iter().enumerate() {
         let ba = pa.bounds().transformed(body_pose);
         for (j, pb) in obstacle.iter().enumerate() {
-            let bb = pb.bounds().transformed(obstacle_pose);
-            if !ba.overlaps(&bb, -tolerance.distance) {
+            if !ba.overlaps(&theirs[j], -tolerance.distance) {
                 continue;
             }
             let c = distance(pa, body_pose, pb, obstacle_pose, cache.witness(i, j));

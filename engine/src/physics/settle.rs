@@ -202,7 +202,11 @@ fn contacts_at(
 ) -> Vec<(usize, Contact)> {
     let mut out = Vec::new();
     let mut found = Vec::new();
+    let here = bounds_of(pieces, pose);
     for (k, o) in obstacles.iter_mut().enumerate() {
+        if !here.overlaps(&o.bounds, -params.contact_distance) {
+            continue;
+        }
         found.clear();
         object_contacts(
             pieces,
