@@ -481,6 +481,41 @@ mod tests {
     }
 
     #[test]
+    fn a_slide_just_over_a_floor_is_free_in_one_step() {
+        // 1.5 mm over a floor, sliding 2 m along it: the gap along the normal never closes.
+        let b = unit_box();
+        let floor = ConvexPiece::from_box(&Aabb::from_corners(
+            Vec3::new(-5.0, -5.0, -1.0),
+            Vec3::new(5.0, 5.0, -0.5 - 1.5e-3),
+        ));
+        let slide = RigidMotion::translation(Affine3A::IDENTITY, Vec3::new(2.0, 0.0, 0.0));
+        let r = advance(
+            &b,
+            &slide,
+            &floor,
+            &Affine3A::IDENTITY,
+            1.0,
+            1e-3,
+            &mut Witness::default(),
+        );
+        assert!(!r.hit && r.t == 1.0 && r.steps == 1, "{r:?}");
+        // Sinking a little as it slides: stopped at ε, in a few steps, not thousands.
+        let sink = RigidMotion::translation(Affine3A::IDENTITY, Vec3::new(2.0, 0.0, -0.01));
+        let r = advance(
+            &b,
+            &sink,
+            &floor,
+            &Affine3A::IDENTITY,
+            1.0,
+            1e-3,
+            &mut Witness::default(),
+        );
+        assert!(r.hit && r.steps < 10, "{r:?}");
+        let at = distance(&b, &sink.pose_at(r.t), &floor, &Affine3A::IDENTITY, None);
+        assert!(at.distance >= 1e-3 * 0.999, "{at:?}");
+    }
+
+    #[test]
     fn unbounded_motion_is_refused() {
         let b = unit_box();
         let motion = RigidMotion::translation(Affine3A::IDENTITY, Vec3::new(f32::NAN, 0.0, 0.0));

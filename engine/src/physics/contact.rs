@@ -25,8 +25,8 @@
 use glam::{Affine3A, Vec3};
 
 use super::convex::ConvexPiece;
-use crate::geom::Aabb;
 use super::gjk::{self, distance, Closest, PairCache};
+use crate::geom::Aabb;
 
 /// A face counts as facing the other piece when its normal is within this cosine of the
 /// separating direction (about 2.6°).
