@@ -512,10 +512,11 @@ fn clearance(pieces: &[ConvexPiece], pose: &Affine3A, obstacles: &mut [Obstacle<
 
 /// `pose`, or the nearest pose off it — by ε, 2ε, 4ε or 8ε ([`MAX_LIFT`]), straight up
 /// (against gravity) first, then up and sideways, then sideways — at least ε/2 clear of every
-/// obstacle. A body resting exactly on its support, or standing against a wall (as loaded:
-/// distance 0), touches it, where the distance query gives no separating direction and
-/// conservative advancement no room to move; the loop starts from a pose just clear of it.
-/// `pose` itself when nothing near clears it (then the loop reports the body stuck).
+/// obstacle; failing that, the first of those poses clear of the most (what it overlaps more
+/// deeply is then left out of the simulation, [`overlapping`]). A body resting exactly on its
+/// support, or standing against a wall (as loaded: distance 0), touches it, where the distance
+/// query gives no separating direction and conservative advancement no room to move; the loop
+/// starts from a pose just clear of it.
 #[must_use]
 pub fn lift_clear(
     pieces: &[ConvexPiece],
@@ -523,12 +524,6 @@ pub fn lift_clear(
     obstacles: &mut [Obstacle<'_>],
     params: &SettleParams,
 ) -> Affine3A {
-    let clear = |p: &Affine3A, obstacles: &mut [Obstacle<'_>]| {
-        clearance(pieces, p, obstacles) >= params.epsilon * 0.5
-    };
-    if clear(&pose, obstacles) {
-        return pose;
-    }
     let up = -params.gravity.normalize_or_zero();
     let (h1, h2) = up.any_orthonormal_pair();
     let mut directions = vec![up];
@@ -546,12 +541,24 @@ pub fn lift_clear(
             directions.push((up * lift + h1 * a + h2 * b).normalize());
         }
     }
-    (0..=MAX_LIFT.ilog2())
-        .map(|k| params.epsilon * (1u32 << k) as f32)
-        .flat_map(|d| directions.iter().map(move |&dir| dir * d))
-        .map(|offset| Affine3A::from_translation(offset) * pose)
-        .find(|p| clear(p, obstacles))
-        .unwrap_or(pose)
+    let candidates = std::iter::once(Vec3::ZERO).chain(
+        (0..=MAX_LIFT.ilog2())
+            .map(|k| params.epsilon * (1u32 << k) as f32)
+            .flat_map(|d| directions.iter().map(move |&dir| dir * d)),
+    );
+    // The first pose clear of everything; else the first clear of the most.
+    let mut best: Option<(usize, Affine3A)> = None;
+    for offset in candidates {
+        let p = Affine3A::from_translation(offset) * pose;
+        let blocked = overlapping(pieces, &p, obstacles, params).len();
+        if blocked == 0 {
+            return p;
+        }
+        if best.is_none_or(|(fewest, _)| blocked < fewest) {
+            best = Some((blocked, p));
+        }
+    }
+    best.map_or(pose, |(_, p)| p)
 }
 
 /// Settles `body` among `obstacles` under gravity: the pseudo-static loop from its pose
@@ -559,15 +566,45 @@ pub fn lift_clear(
 /// `params.max_iterations` run out (the `simulate` command).
 pub fn settle(body: &Body<'_>, obstacles: &mut [Obstacle<'_>], params: &SettleParams) -> Settled {
     let mut state = SettleState::at(lift_clear(body.pieces, body.pose, obstacles, params));
+    let inside = overlapping(body.pieces, &state.pose, obstacles, params);
+    let mut clear: Vec<Obstacle<'_>> = obstacles
+        .iter_mut()
+        .enumerate()
+        .filter(|(k, _)| inside.binary_search(k).is_err())
+        .map(|(_, o)| Obstacle::with_bounds(o.pieces, o.pose, o.bounds, &mut *o.cache))
+        .collect();
     run(
         body.pieces,
         body.mass,
         &mut state,
-        obstacles,
+        &mut clear,
         params,
         None,
         params.max_iterations,
     )
+}
+
+/// The obstacles (indices, ascending) that `pieces` at `pose` is not ε/2 clear of. Those it
+/// overlaps cannot be advanced against — no motion gets clear of them without passing through
+/// — so a simulation starting there leaves them out (a chair under a desk whose convex pieces
+/// fill the knee hole).
+#[must_use]
+pub fn overlapping(
+    pieces: &[ConvexPiece],
+    pose: &Affine3A,
+    obstacles: &mut [Obstacle<'_>],
+    params: &SettleParams,
+) -> Vec<usize> {
+    let here = bounds_of(pieces, pose);
+    let mut out = Vec::new();
+    for (k, o) in obstacles.iter_mut().enumerate() {
+        if here.overlaps(&o.bounds, -params.epsilon)
+            && clearance(pieces, pose, std::slice::from_mut(o)) < params.epsilon * 0.5
+        {
+            out.push(k);
+        }
+    }
+    out
 }
 
 /// Moves a resting body along gravity until it is ε from what is below.

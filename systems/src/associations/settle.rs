@@ -17,11 +17,14 @@
 //! taken back to the grab pixel does not restore the grab pose.
 //!
 //! The obstacles are every tangible object and structure piece whose box meets the reach of
-//! this frame's motion, each link keeping its warm-start cache in the scratch. Only a
+//! this frame's motion, each link keeping its warm-start cache in the scratch. The body first
+//! moves just clear of what it touches (`lift_clear`: it stands on its floor at distance 0, as
+//! loaded); what it starts inside — a chair tucked under a desk whose convex pieces fill the
+//! knee hole — cannot be advanced against and is left out of the simulation. Only a
 //! manipulation's own (live) scratch runs the loop: a gathering's one-off query of an object
 //! whose chain holds `settle` leaves it where it is.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 
 use glam::{Affine3A, Vec3};
 use walkedit_engine::database::{ProbeTarget, WorldDb};
@@ -30,7 +33,7 @@ use walkedit_engine::physics::advance::Obstacle;
 use walkedit_engine::physics::convex::ConvexPiece;
 use walkedit_engine::physics::gjk::PairCache;
 use walkedit_engine::physics::settle::{
-    lift_clear, run, Outcome, Pull, SettleParams, SettleState, Settled,
+    lift_clear, overlapping, run, Outcome, Pull, SettleParams, SettleState, Settled,
 };
 
 use crate::association::{Adp, Association, Links, Probe, Scratch};
@@ -62,7 +65,33 @@ pub struct Simulation {
     /// The loop's parameters (the editor sets the repulsion from `option.repulsion`).
     pub params: SettleParams,
     state: Option<SettleState>,
+    memory: Memory,
+}
+
+/// What a simulation keeps about its obstacles: each link's warm-start cache, and the
+/// obstacles the body started inside (left out).
+#[derive(Debug, Default)]
+struct Memory {
     caches: BTreeMap<Key, PairCache>,
+    inside: BTreeSet<Key>,
+}
+
+/// The obstacles of `near` (ascending keys) linked through their caches in `caches`.
+fn link<'a>(
+    near: &[(Key, &'a [ConvexPiece], Affine3A, Aabb)],
+    caches: &'a mut BTreeMap<Key, PairCache>,
+) -> Vec<Obstacle<'a>> {
+    for (key, _, _, _) in near {
+        caches.entry(*key).or_default();
+    }
+    caches
+        .iter_mut()
+        .filter(|(k, _)| near.binary_search_by(|(n, _, _, _)| n.cmp(k)).is_ok())
+        .zip(near)
+        .map(|((_, cache), (_, pieces, pose, bounds))| {
+            Obstacle::with_bounds(pieces, *pose, *bounds, cache)
+        })
+        .collect()
 }
 
 impl Simulation {
@@ -156,7 +185,7 @@ fn chunk(
     run_of: &RunOf<'_>,
     state: &mut SettleState,
     fresh: bool,
-    caches: &mut BTreeMap<Key, PairCache>,
+    memory: &mut Memory,
     iterations: u32,
 ) -> Option<(Vec<Key>, Settled)> {
     let RunOf {
@@ -179,21 +208,16 @@ fn chunk(
         here.min - Vec3::splat(margin),
         here.max + Vec3::splat(margin),
     );
-    let near = obstacles_near(db, probe, &reach, moved);
-    for (key, _, _, _) in &near {
-        caches.entry(*key).or_default();
-    }
-    let mut obstacles: Vec<Obstacle<'_>> = Vec::with_capacity(near.len());
-    let mut slots: Vec<(&Key, &mut PairCache)> = caches
-        .iter_mut()
-        .filter(|(k, _)| near.binary_search_by(|(n, _, _, _)| n.cmp(k)).is_ok())
-        .collect();
-    for ((_, pieces, pose, bounds), (_, cache)) in near.iter().zip(slots.iter_mut()) {
-        obstacles.push(Obstacle::with_bounds(pieces, *pose, *bounds, cache));
-    }
+    let mut near = obstacles_near(db, probe, &reach, moved);
     if fresh {
+        // Clear of what it touches; what it starts inside is left out of this simulation.
+        let mut obstacles = link(&near, &mut memory.caches);
         state.pose = lift_clear(&physics.pieces, state.pose, &mut obstacles, params);
+        let inside = overlapping(&physics.pieces, &state.pose, &mut obstacles, params);
+        memory.inside.extend(inside.iter().map(|&k| near[k].0));
     }
+    near.retain(|(key, _, _, _)| !memory.inside.contains(key));
+    let mut obstacles = link(&near, &mut memory.caches);
     let settled = run(
         &physics.pieces,
         &physics.mass,
@@ -213,14 +237,14 @@ fn step(
     run_of: &RunOf<'_>,
     state: &mut SettleState,
     fresh: bool,
-    caches: &mut BTreeMap<Key, PairCache>,
+    memory: &mut Memory,
     iterations: u32,
 ) -> Option<(Vec<Key>, Settled)> {
     let (mut done, mut jammed) = (0, 0);
     let mut fresh = fresh;
     loop {
         let batch = ITERATIONS_PER_LOOK.min(iterations - done);
-        let (near, mut settled) = chunk(run_of, state, fresh, caches, batch)?;
+        let (near, mut settled) = chunk(run_of, state, fresh, memory, batch)?;
         fresh = false;
         done += settled.iterations;
         jammed += settled.jammed;
@@ -302,7 +326,7 @@ impl Association for Settle {
             &run_of,
             &mut state,
             fresh,
-            &mut sim.caches,
+            &mut sim.memory,
             ITERATIONS_PER_FRAME,
         );
         sim.state = Some(state);
@@ -333,7 +357,7 @@ pub fn simulate(
     let instance = db.instances.get(object)?;
     let probe = Probe::new(db, instance.bounds.center(), moving);
     let mut state = SettleState::at(start);
-    let mut caches = BTreeMap::new();
+    let mut memory = Memory::default();
     let run_of = RunOf {
         db,
         probe: &probe,
@@ -346,7 +370,7 @@ pub fn simulate(
         &run_of,
         &mut state,
         true,
-        &mut caches,
+        &mut memory,
         params.max_iterations,
     )?;
     let links = supports(db, &near, &settled, weight(db, object, params));
