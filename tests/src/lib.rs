@@ -1,5 +1,6 @@
 //! walkedit-tests: integration tests of the whole program (scenario replays, golden frames,
 //! round trips). Shared helpers for the tests in `tests/tests/` live here.
 
+pub mod blockworld;
 pub mod golden;
 pub mod scenario;

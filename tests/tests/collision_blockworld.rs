@@ -7,188 +7,22 @@
 //! button to turn), a pointer path of a few frames to random floor points, release. After every
 //! drag every pair of objects whose boxes overlap, and every object with every structure piece
 //! its box meets, must not interpenetrate: GJK reports them apart, or their penetration depth
-//! (the smallest overlap over their separating axes) is at most [`TOLERANCE`].
+//! (the smallest overlap over their separating axes) is at most `blockworld::TOLERANCE`.
 //!
 //! The same drags with `option.collision=off` do interpenetrate (checked on a shorter run), so
 //! the test fails if `solid` leaves the chain.
 
-use glam::{Affine3A, Vec3};
-use walkedit::app::App;
-use walkedit::input::{Button, CameraMode, CameraPose, Event, Mods};
-use walkedit_engine::database::{load_generated, WorldDb};
-use walkedit_engine::generate::{generate, Preset};
 use walkedit_engine::geom::Aabb;
-use walkedit_engine::physics::gjk::{object_distance, PairCache};
-use walkedit_engine::physics::sweep::{depth, PlacedPiece};
-use walkedit_engine::progress::Silent;
+use walkedit_tests::blockworld::{app, changed, interpenetrating, moved, poses, random_drag, Rng};
 
-/// The deepest interpenetration accepted (metres).
-const TOLERANCE: f32 = 1e-5;
 /// Drags of the main run.
 const DRAGS: usize = 10_000;
 /// Drags of the run without collision checking.
 const UNCHECKED_DRAGS: usize = 300;
 
-/// A small seeded generator (64-bit linear congruential, high bits).
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f32 {
-        self.0 = self
-            .0
-            .wrapping_mul(6_364_136_223_846_793_005)
-            .wrapping_add(1_442_695_040_888_963_407);
-        ((self.0 >> 40) as f32) / (1u64 << 24) as f32
-    }
-
-    fn below(&mut self, n: usize) -> usize {
-        ((self.next() * n as f32) as usize).min(n.saturating_sub(1))
-    }
-}
-
-fn app(collision: bool) -> App {
-    let (db, _) =
-        load_generated(&generate(Preset::Blockworld, 1), &mut Silent).expect("blockworld loads");
-    let camera = CameraPose {
-        eye: Vec3::new(5.0, 5.0, 14.0),
-        yaw_deg: 90.0,
-        pitch_deg: -89.5,
-        fov_y_deg: 60.0,
-        mode: CameraMode::Fly,
-    };
-    let mut app = App::builder(db, (960, 540), camera)
-        .bundled_plugins()
-        .build()
-        .expect("the app builds");
-    let option = if collision {
-        "option.collision=on"
-    } else {
-        "option.collision=off"
-    };
-    app.step(&[Event::Command(option.to_owned())]);
-    app
-}
-
-fn shift() -> Mods {
-    Mods {
-        shift: true,
-        ..Mods::default()
-    }
-}
-
-/// One random drag (see the module docs).
-fn random_drag(app: &mut App, rng: &mut Rng) {
-    let db = app.db();
-    let object = rng.below(db.instances.len());
-    let b = db.instances[object].bounds;
-    let grab = Vec3::new(b.center().x, b.center().y, b.max.z);
-    let button = if rng.next() < 0.2 {
-        Button::Middle
-    } else {
-        Button::Left
-    };
-    app.step(&[Event::PointerWorld(grab), Event::Down(button, shift())]);
-    let frames = 1 + rng.below(4);
-    let mut at = grab;
-    for _ in 0..frames {
-        at.x = (at.x + (rng.next() - 0.5) * 3.0).clamp(0.3, 9.7);
-        at.y = (at.y + (rng.next() - 0.5) * 3.0).clamp(0.3, 9.7);
-        app.step(&[Event::PointerWorld(at)]);
-    }
-    app.step(&[Event::Up(button, Mods::default())]);
-}
-
-/// The placed pieces of every object.
-fn placed(db: &WorldDb) -> Vec<Vec<PlacedPiece>> {
-    db.instances
-        .iter()
-        .map(|o| {
-            db.classes[o.class]
-                .physics
-                .pieces
-                .iter()
-                .map(|p| PlacedPiece::new(p, &o.placement))
-                .collect()
-        })
-        .collect()
-}
-
-/// The pairs with an object of `changed` (all when `None`) that interpenetrate deeper than
-/// [`TOLERANCE`], named, with their depth.
-fn interpenetrating(db: &WorldDb, changed: Option<&[bool]>) -> Vec<(String, String, f32)> {
-    let pieces = placed(db);
-    let changed = |i: usize| changed.is_none_or(|c| c[i]);
-    let mut found = Vec::new();
-    let deepest = |a: &[PlacedPiece], b: &[PlacedPiece]| {
-        a.iter()
-            .flat_map(|pa| b.iter().map(move |pb| depth(pa, pb)))
-            .fold(f32::NEG_INFINITY, f32::max)
-    };
-    for i in 0..db.instances.len() {
-        let (a, pa) = (&db.instances[i], &pieces[i]);
-        for (j, (b, pb)) in db.instances.iter().zip(&pieces).enumerate().skip(i + 1) {
-            if !(changed(i) || changed(j)) || !a.bounds.overlaps(&b.bounds, 0.0) {
-                continue;
-            }
-            let mut cache = PairCache::default();
-            let apart = object_distance(
-                &db.classes[a.class].physics.pieces,
-                &a.placement,
-                &db.classes[b.class].physics.pieces,
-                &b.placement,
-                &mut cache,
-            )
-            .is_some_and(|c| !c.closest.intersecting);
-            if apart {
-                continue;
-            }
-            let d = deepest(pa, pb);
-            if d > TOLERANCE {
-                found.push((a.name.clone(), b.name.clone(), d));
-            }
-        }
-        if !changed(i) {
-            continue;
-        }
-        for s in db.convex_structure.meeting(&a.bounds, 0.0) {
-            let solid = &db.convex_structure.solids[s];
-            let sp = PlacedPiece::new(&solid.piece, &Affine3A::IDENTITY);
-            let d = deepest(pa, std::slice::from_ref(&sp));
-            if d > TOLERANCE {
-                let owner = &db.structure.pieces[solid.owner].name;
-                found.push((a.name.clone(), owner.clone(), d));
-            }
-        }
-    }
-    found
-}
-
-/// The placements of every object.
-fn poses(db: &WorldDb) -> Vec<Affine3A> {
-    db.instances.iter().map(|o| o.placement).collect()
-}
-
-/// Which objects stand elsewhere than in `before`.
-fn changed(before: &[Affine3A], db: &WorldDb) -> Vec<bool> {
-    before
-        .iter()
-        .zip(&db.instances)
-        .map(|(b, o)| *b != o.placement)
-        .collect()
-}
-
-/// How many objects moved from their start, in total over the run.
-fn moved(before: &[Aabb], db: &WorldDb) -> usize {
-    before
-        .iter()
-        .zip(&db.instances)
-        .filter(|(b, o)| (b.center() - o.bounds.center()).length() > 1e-3)
-        .count()
-}
-
 #[test]
 fn ten_thousand_collision_checked_drags_never_interpenetrate() {
-    let mut app = app(true);
+    let mut app = app("option.collision=on");
     let start = interpenetrating(app.db(), None);
     assert!(
         start.is_empty(),
@@ -218,7 +52,7 @@ fn ten_thousand_collision_checked_drags_never_interpenetrate() {
 
 #[test]
 fn without_collision_checking_the_same_drags_interpenetrate() {
-    let mut app = app(false);
+    let mut app = app("option.collision=off");
     let mut rng = Rng(0x5eed_b10c);
     let mut bad = 0;
     for _ in 0..UNCHECKED_DRAGS {

@@ -6,7 +6,7 @@
 //! representation — vertices, polygon faces with outward unit normals and plane offsets, and
 //! edges — so that both support-function queries (GJK) and feature-based queries can use it.
 
-use glam::Vec3;
+use glam::{Affine3A, Mat3, Vec3};
 
 use crate::geom::Aabb;
 
@@ -48,6 +48,45 @@ impl ConvexPiece {
             }
         }
         best
+    }
+
+    /// The piece mapped by `m` (any invertible affine map: normals by its inverse transpose,
+    /// offsets recomputed; a map that mirrors reverses the faces' winding so they stay
+    /// counter-clockwise from outside).
+    #[must_use]
+    pub fn transformed(&self, m: &Affine3A) -> Self {
+        let vertices: Vec<Vec3> = self
+            .vertices
+            .iter()
+            .map(|&v| m.transform_point3(v))
+            .collect();
+        let linear = Mat3::from(m.matrix3);
+        let normal_map = linear.inverse().transpose();
+        let mirrored = linear.determinant() < 0.0;
+        let faces = self
+            .faces
+            .iter()
+            .map(|f| {
+                let normal = (normal_map * f.normal).normalize_or_zero();
+                let mut polygon = f.vertices.clone();
+                if mirrored {
+                    polygon.reverse();
+                }
+                let offset = polygon
+                    .first()
+                    .map_or(0.0, |&v| normal.dot(vertices[v as usize]));
+                ConvexFace {
+                    vertices: polygon,
+                    normal,
+                    offset,
+                }
+            })
+            .collect();
+        Self {
+            vertices,
+            faces,
+            edges: self.edges.clone(),
+        }
     }
 
     /// The bounding box of the vertices.
@@ -137,5 +176,25 @@ mod tests {
         assert!(p.outside_distance(b.center()) < 0.0);
         assert_eq!(p.support(Vec3::new(1.0, 1.0, 1.0)).1, b.max);
         assert_eq!(p.bounds(), b);
+    }
+
+    #[test]
+    fn a_mapped_piece_keeps_outward_normals_and_its_winding() {
+        let p = ConvexPiece::from_box(&Aabb::from_corners(Vec3::ZERO, Vec3::new(1.0, 2.0, 3.0)));
+        let turned = Affine3A::from_scale_rotation_translation(
+            Vec3::new(2.0, 1.0, -1.0),
+            glam::Quat::from_rotation_z(0.7),
+            Vec3::new(4.0, -1.0, 2.0),
+        );
+        let q = p.transformed(&turned);
+        let centre = turned.transform_point3(Vec3::new(0.5, 1.0, 1.5));
+        for f in &q.faces {
+            let [a, b, c] = [0, 1, 2].map(|k| q.vertices[f.vertices[k] as usize]);
+            assert!((b - a).cross(c - a).dot(f.normal) > 0.0, "winding");
+            assert!(f.normal.dot(centre) < f.offset, "outward");
+            for &v in &f.vertices {
+                assert!((f.normal.dot(q.vertices[v as usize]) - f.offset).abs() < 1e-4);
+            }
+        }
     }
 }

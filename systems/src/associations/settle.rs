@@ -16,6 +16,10 @@
 //! path of the pointer, not only on where it is: unlike the other procedures, a simulated drag
 //! taken back to the grab pixel does not restore the grab pose.
 //!
+//! The body simulated is the object and what rides on it (its group) as one rigid compound:
+//! dependents travel with the object (implicit grouping) and add their weight, and they are
+//! kept out of what they would otherwise be carried into.
+//!
 //! The obstacles are every tangible object and structure piece whose box meets the reach of
 //! this frame's motion, each link keeping its warm-start cache in the scratch. The body first
 //! moves just clear of what it touches (`lift_clear`: it stands on its floor at distance 0, as
@@ -32,6 +36,7 @@ use walkedit_engine::geom::Aabb;
 use walkedit_engine::physics::advance::Obstacle;
 use walkedit_engine::physics::convex::ConvexPiece;
 use walkedit_engine::physics::gjk::PairCache;
+use walkedit_engine::physics::mass::{pieces_mass, MassProperties};
 use walkedit_engine::physics::settle::{
     lift_clear, overlapping, run, Outcome, Pull, SettleParams, SettleState, Settled,
 };
@@ -68,12 +73,56 @@ pub struct Simulation {
     memory: Memory,
 }
 
-/// What a simulation keeps about its obstacles: each link's warm-start cache, and the
-/// obstacles the body started inside (left out).
+/// What a simulation keeps: the body, each link's warm-start cache, and the obstacles the
+/// body started inside (left out).
 #[derive(Debug, Default)]
 struct Memory {
+    body: Option<Compound>,
     caches: BTreeMap<Key, PairCache>,
     inside: BTreeSet<Key>,
+}
+
+/// The simulated body: the object and what rides on it (its group), as one rigid set of convex
+/// pieces in the object's local coordinates, with their mass properties and box.
+#[derive(Debug)]
+struct Compound {
+    pieces: Vec<ConvexPiece>,
+    mass: MassProperties,
+    bounds: Aabb,
+}
+
+impl Compound {
+    /// `object` at `pose` carrying the other objects of `group` where they stand.
+    fn of(db: &WorldDb, object: usize, pose: Affine3A, group: &[usize]) -> Self {
+        let own = &db.classes[db.instances[object].class].physics;
+        let into_local = pose.inverse();
+        let riders: Vec<ConvexPiece> = group
+            .iter()
+            .filter(|&&m| m != object)
+            .filter_map(|&m| db.instances.get(m))
+            .flat_map(|rider| {
+                let frame = into_local * rider.placement;
+                db.classes[rider.class]
+                    .physics
+                    .pieces
+                    .iter()
+                    .map(move |p| p.transformed(&frame))
+            })
+            .collect();
+        let (pieces, mass) = if riders.is_empty() {
+            (own.pieces.clone(), own.mass)
+        } else {
+            let all: Vec<ConvexPiece> = own.pieces.iter().cloned().chain(riders).collect();
+            let mass = pieces_mass(&all);
+            (all, mass)
+        };
+        let bounds = pieces.iter().fold(Aabb::EMPTY, |b, p| b.union(p.bounds()));
+        Self {
+            pieces,
+            mass,
+            bounds,
+        }
+    }
 }
 
 /// The obstacles of `near` (ascending keys) linked through their caches in `caches`.
@@ -197,9 +246,11 @@ fn chunk(
         pull,
     } = *run_of;
     let instance = db.instances.get(object)?;
-    let physics = &db.classes.get(instance.class)?.physics;
-    let local = physics.bounds();
-    let here = local.transformed(&state.pose);
+    db.classes.get(instance.class)?;
+    let body = memory
+        .body
+        .get_or_insert_with(|| Compound::of(db, object, state.pose, probe.moving()));
+    let here = body.bounds.transformed(&state.pose);
     // No point of the body moves farther than twice `step` in an iteration (`step` of
     // translation and `step` of turn at its farthest point): whatever it can meet in this call
     // lies within that of where it is.
@@ -212,15 +263,15 @@ fn chunk(
     if fresh {
         // Clear of what it touches; what it starts inside is left out of this simulation.
         let mut obstacles = link(&near, &mut memory.caches);
-        state.pose = lift_clear(&physics.pieces, state.pose, &mut obstacles, params);
-        let inside = overlapping(&physics.pieces, &state.pose, &mut obstacles, params);
+        state.pose = lift_clear(&body.pieces, state.pose, &mut obstacles, params);
+        let inside = overlapping(&body.pieces, &state.pose, &mut obstacles, params);
         memory.inside.extend(inside.iter().map(|&k| near[k].0));
     }
     near.retain(|(key, _, _, _)| !memory.inside.contains(key));
     let mut obstacles = link(&near, &mut memory.caches);
     let settled = run(
-        &physics.pieces,
-        &physics.mass,
+        &body.pieces,
+        &body.mass,
         state,
         &mut obstacles,
         params,
