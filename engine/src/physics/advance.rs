@@ -170,12 +170,17 @@ fn advance_with_radius(
         centre: motion.centre,
         radius,
     };
-    if !sweep_meets(
-        &swept,
-        motion.linear * t_max,
-        &Sphere::of(b, pose_b),
-        epsilon,
-    ) {
+    let other = Sphere::of(b, pose_b);
+    if !sweep_meets(&swept, motion.linear * t_max, &other, epsilon) {
+        return out;
+    }
+    // The piece's own sphere: none of its points moves faster than |v| + |ω|(|p − c| + r),
+    // which culls the far pieces of an object turning about a centre outside them.
+    let own = Sphere::of(a, &motion.start);
+    let reach = (motion.linear.length()
+        + motion.angular.length() * (own.centre.distance(motion.centre) + own.radius))
+        * t_max;
+    if own.gap(&other) > reach + epsilon {
         return out;
     }
     let mut t = 0.0f32;
