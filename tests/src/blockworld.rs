@@ -182,3 +182,29 @@ pub fn moved(before: &[Aabb], db: &WorldDb) -> usize {
         .filter(|(b, o)| (b.center() - o.bounds.center()).length() > 1e-3)
         .count()
 }
+
+/// Runs `drags` random drags on `app` from `rng`, asserting after each that nothing that moved
+/// interpenetrates anything (pairs that did not move were checked after an earlier drag), and
+/// at the end that more than half of the drags moved something and that nothing at all
+/// interpenetrates.
+pub fn drags_never_interpenetrate(app: &mut App, rng: &mut Rng, drags: usize) {
+    let start = interpenetrating(app.db(), None);
+    assert!(
+        start.is_empty(),
+        "blockworld starts interpenetrating: {start:?}"
+    );
+    let mut moving_drags = 0;
+    for drag in 0..drags {
+        let before = poses(app.db());
+        random_drag(app, rng);
+        let changed = changed(&before, app.db());
+        moving_drags += usize::from(changed.contains(&true));
+        let bad = interpenetrating(app.db(), Some(&changed));
+        assert!(bad.is_empty(), "after drag {drag}: {bad:?}");
+    }
+    assert!(
+        moving_drags * 2 > drags,
+        "only {moving_drags} drags moved anything"
+    );
+    assert!(interpenetrating(app.db(), None).is_empty());
+}

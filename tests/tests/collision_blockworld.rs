@@ -13,7 +13,9 @@
 //! the test fails if `solid` leaves the chain.
 
 use walkedit_engine::geom::Aabb;
-use walkedit_tests::blockworld::{app, changed, interpenetrating, moved, poses, random_drag, Rng};
+use walkedit_tests::blockworld::{
+    app, drags_never_interpenetrate, interpenetrating, moved, random_drag, Rng,
+};
 
 /// Drags of the main run.
 const DRAGS: usize = 10_000;
@@ -23,28 +25,8 @@ const UNCHECKED_DRAGS: usize = 300;
 #[test]
 fn ten_thousand_collision_checked_drags_never_interpenetrate() {
     let mut app = app("option.collision=on");
-    let start = interpenetrating(app.db(), None);
-    assert!(
-        start.is_empty(),
-        "blockworld starts interpenetrating: {start:?}"
-    );
     let before: Vec<Aabb> = app.db().instances.iter().map(|o| o.bounds).collect();
-    let mut rng = Rng(0x5eed_b10c);
-    let mut moving_drags = 0;
-    for drag in 0..DRAGS {
-        // Pairs of objects that did not move were checked after an earlier drag.
-        let poses = poses(app.db());
-        random_drag(&mut app, &mut rng);
-        let changed = changed(&poses, app.db());
-        moving_drags += usize::from(changed.contains(&true));
-        let bad = interpenetrating(app.db(), Some(&changed));
-        assert!(bad.is_empty(), "after drag {drag}: {bad:?}");
-    }
-    assert!(
-        moving_drags * 2 > DRAGS,
-        "only {moving_drags} drags moved anything"
-    );
-    assert!(interpenetrating(app.db(), None).is_empty());
+    drags_never_interpenetrate(&mut app, &mut Rng(0x5eed_b10c), DRAGS);
     // The drags did move things: most objects are somewhere else now.
     let n = app.db().instances.len();
     assert!(moved(&before, app.db()) * 2 > n, "too few objects moved");

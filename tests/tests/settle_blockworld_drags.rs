@@ -4,7 +4,7 @@
 //! other blocks, and after every drag nothing interpenetrates (`blockworld::interpenetrating`,
 //! as for the collision-checked drags), and most drags moved something.
 
-use walkedit_tests::blockworld::{app, changed, interpenetrating, poses, random_drag, Rng};
+use walkedit_tests::blockworld::{app, drags_never_interpenetrate, Rng};
 
 /// Drags of the run.
 const DRAGS: usize = 1_000;
@@ -12,20 +12,5 @@ const DRAGS: usize = 1_000;
 #[test]
 fn simulated_drags_never_interpenetrate() {
     let mut app = app("option.simulation=on");
-    assert!(interpenetrating(app.db(), None).is_empty());
-    let mut rng = Rng(0x005e_771e);
-    let mut moving_drags = 0;
-    for drag in 0..DRAGS {
-        let before = poses(app.db());
-        random_drag(&mut app, &mut rng);
-        let changed = changed(&before, app.db());
-        moving_drags += usize::from(changed.contains(&true));
-        let bad = interpenetrating(app.db(), Some(&changed));
-        assert!(bad.is_empty(), "after drag {drag}: {bad:?}");
-    }
-    assert!(
-        moving_drags * 2 > DRAGS,
-        "only {moving_drags} drags moved anything"
-    );
-    assert!(interpenetrating(app.db(), None).is_empty());
+    drags_never_interpenetrate(&mut app, &mut Rng(0x005e_771e), DRAGS);
 }
