@@ -21,6 +21,7 @@
 
 use std::hint::black_box;
 use std::time::Duration;
+use walkedit_engine::generate::rng::Rng;
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use glam::{Affine3A, Quat, Vec3};
@@ -34,40 +35,6 @@ const PAIRS: usize = 32;
 /// Poses on each pair's path.
 const STEPS: usize = 64;
 
-/// SplitMix64: a small seeded generator, so every run measures the same pairs.
-struct Rng(u64);
-
-impl Rng {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    fn unit(&mut self) -> f32 {
-        (self.next_u64() >> 40) as f32 / (1u64 << 24) as f32
-    }
-    fn range(&mut self, lo: f32, hi: f32) -> f32 {
-        lo + (hi - lo) * self.unit()
-    }
-    fn vec(&mut self, r: f32) -> Vec3 {
-        Vec3::new(self.range(-r, r), self.range(-r, r), self.range(-r, r))
-    }
-    fn direction(&mut self) -> Vec3 {
-        loop {
-            let v = self.vec(1.0);
-            let l = v.length_squared();
-            if l > 1e-4 && l <= 1.0 {
-                return v / l.sqrt();
-            }
-        }
-    }
-    fn rotation(&mut self) -> Quat {
-        Quat::from_scaled_axis(self.direction() * self.range(0.0, std::f32::consts::PI))
-    }
-}
-
 /// One linked pair: both pieces in both libraries, B's pose and A's path.
 struct Pair {
     hull_a: ConvexPolyhedron,
@@ -79,24 +46,12 @@ struct Pair {
     path: Vec<(Affine3A, Pose)>,
 }
 
+#[path = "../tests/support/random_hull.rs"]
+mod support;
+
+/// A random hull of 12–40 points, 0.2–1 m across.
 fn hull(rng: &mut Rng) -> (ConvexPolyhedron, ConvexPiece) {
-    loop {
-        let n = 12 + (rng.next_u64() % 29) as usize;
-        let size = Vec3::new(
-            rng.range(0.1, 0.5),
-            rng.range(0.1, 0.5),
-            rng.range(0.1, 0.5),
-        );
-        let points: Vec<Vec3> = (0..n).map(|_| rng.vec(1.0) * size).collect();
-        if let Some(h) = ConvexPolyhedron::from_convex_hull(&points) {
-            let piece = ConvexPiece {
-                vertices: h.points().to_vec(),
-                faces: Vec::new(),
-                edges: Vec::new(),
-            };
-            return (h, piece);
-        }
-    }
+    support::random_hull(rng, 12..=40, (0.1, 0.5))
 }
 
 fn parry_pose(p: &Affine3A) -> Pose {
@@ -104,7 +59,7 @@ fn parry_pose(p: &Affine3A) -> Pose {
 }
 
 fn pairs() -> Vec<Pair> {
-    let mut rng = Rng(2026);
+    let mut rng = Rng::new(2026);
     let mut out = Vec::new();
     while out.len() < PAIRS {
         let (hull_a, a) = hull(&mut rng);
@@ -130,7 +85,7 @@ fn pairs() -> Vec<Pair> {
         for _ in 0..STEPS {
             let p = Affine3A::from_rotation_translation(q, t);
             path.push((p, parry_pose(&p)));
-            heading = (heading + rng.vec(0.2)).normalize();
+            heading = (heading + rng.in_cube(0.2)).normalize();
             t += heading * 0.002;
             q = Quat::from_scaled_axis(spin * 0.005) * q;
         }

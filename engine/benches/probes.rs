@@ -26,6 +26,7 @@
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};
+use walkedit_engine::generate::rng::Rng;
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use glam::{Affine3A, Quat, Vec2, Vec3};
@@ -46,38 +47,6 @@ use walkedit_engine::spatial::{exclude_none, InstanceSlot, SpatialIndex, UpdateK
 const RAYS: usize = 10_000;
 /// Rays also checked against brute force before measuring.
 const BRUTE_FORCE_RAYS: usize = 100;
-
-/// SplitMix64: a small seeded generator, so every run builds the same scene and rays.
-struct Rng(u64);
-
-impl Rng {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    fn unit(&mut self) -> f32 {
-        (self.next_u64() >> 40) as f32 / (1u64 << 24) as f32
-    }
-    fn range(&mut self, lo: f32, hi: f32) -> f32 {
-        lo + (hi - lo) * self.unit()
-    }
-    fn direction(&mut self) -> Vec3 {
-        loop {
-            let v = Vec3::new(
-                self.range(-1.0, 1.0),
-                self.range(-1.0, 1.0),
-                self.range(-1.0, 1.0),
-            );
-            let l = v.length_squared();
-            if l > 1e-4 && l <= 1.0 {
-                return v / l.sqrt();
-            }
-        }
-    }
-}
 
 // ----- the scene: the hall building ---------------------------------------------------------
 
@@ -118,7 +87,7 @@ type RayRegion = ([Vec2; 3], f32);
 
 /// [`RAYS`] rays from random points of the rooms, 0.5–2 m above the floor, in random directions.
 fn bench_rays(regions: &[RayRegion]) -> Vec<Ray> {
-    let mut rng = Rng(0x4A11_0002);
+    let mut rng = Rng::new(0x4A11_0002);
     (0..RAYS)
         .map(|_| {
             let ([a, b, c], floor) = regions[(rng.next_u64() % regions.len() as u64) as usize];

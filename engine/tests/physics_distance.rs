@@ -26,6 +26,7 @@ use parry3d::query::{
     cast_shapes, cast_shapes_nonlinear, intersection_test, NonlinearRigidMotion, ShapeCastOptions,
 };
 use parry3d::shape::ConvexPolyhedron;
+use walkedit_engine::generate::rng::Rng;
 use walkedit_engine::geom::Aabb;
 use walkedit_engine::physics::advance::{advance, advance_object, RigidMotion, CONTACT_SLACK};
 use walkedit_engine::physics::convex::ConvexPiece;
@@ -33,59 +34,12 @@ use walkedit_engine::physics::gjk::{
     distance, faces_with, object_distance, Closest, Feature, PairCache,
 };
 
-/// SplitMix64: a small seeded generator, so every run checks the same pairs.
-struct Rng(u64);
+#[path = "support/random_hull.rs"]
+mod support;
 
-impl Rng {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    fn unit(&mut self) -> f32 {
-        (self.next_u64() >> 40) as f32 / (1u64 << 24) as f32
-    }
-    fn range(&mut self, lo: f32, hi: f32) -> f32 {
-        lo + (hi - lo) * self.unit()
-    }
-    fn vec(&mut self, r: f32) -> Vec3 {
-        Vec3::new(self.range(-r, r), self.range(-r, r), self.range(-r, r))
-    }
-    fn direction(&mut self) -> Vec3 {
-        loop {
-            let v = self.vec(1.0);
-            let l = v.length_squared();
-            if l > 1e-4 && l <= 1.0 {
-                return v / l.sqrt();
-            }
-        }
-    }
-    fn rotation(&mut self) -> Quat {
-        Quat::from_scaled_axis(self.direction() * self.range(0.0, std::f32::consts::PI))
-    }
-}
-
-/// A random convex hull: parry3d's polyhedron and the same vertices as a piece.
+/// A random convex hull of 6–35 points, 0.2–2 m across: parry3d's polyhedron and the piece.
 fn random_hull(rng: &mut Rng) -> (ConvexPolyhedron, ConvexPiece) {
-    loop {
-        let n = 6 + (rng.next_u64() % 30) as usize;
-        let size = Vec3::new(
-            rng.range(0.1, 1.0),
-            rng.range(0.1, 1.0),
-            rng.range(0.1, 1.0),
-        );
-        let points: Vec<Vec3> = (0..n).map(|_| rng.vec(1.0) * size).collect();
-        if let Some(hull) = ConvexPolyhedron::from_convex_hull(&points) {
-            let piece = ConvexPiece {
-                vertices: hull.points().to_vec(),
-                faces: Vec::new(),
-                edges: Vec::new(),
-            };
-            return (hull, piece);
-        }
-    }
+    support::random_hull(rng, 6..=35, (0.1, 1.0))
 }
 
 fn placement(rotation: Quat, translation: Vec3) -> (Affine3A, Pose) {
@@ -140,12 +94,12 @@ fn assert_certified(
 
 #[test]
 fn distances_agree_with_parry3d_on_random_convex_pairs() {
-    let mut rng = Rng(10);
+    let mut rng = Rng::new(10);
     let (mut separated, mut overlapping, mut within_1e4) = (0, 0, 0);
     for k in 0..400 {
         let (hull_a, a) = random_hull(&mut rng);
         let (hull_b, b) = random_hull(&mut rng);
-        let (pose_a, parry_a) = placement(rng.rotation(), rng.vec(0.5));
+        let (pose_a, parry_a) = placement(rng.rotation(), rng.in_cube(0.5));
         let offset = rng.direction() * rng.range(0.0, 2.5);
         let (pose_b, parry_b) = placement(rng.rotation(), Vec3::from(pose_a.translation) + offset);
         let ours = distance(&a, &pose_a, &b, &pose_b, None);
@@ -251,7 +205,7 @@ fn witness_features_vertex_face_and_edge_edge() {
 
 #[test]
 fn warm_start_after_small_motions_takes_fewer_iterations() {
-    let mut rng = Rng(11);
+    let mut rng = Rng::new(11);
     let (mut cold_total, mut warm_total, mut queries) = (0u32, 0u32, 0u32);
     for _ in 0..100 {
         let (_, a) = random_hull(&mut rng);
@@ -331,7 +285,7 @@ fn random_cast(rng: &mut Rng) -> Cast {
             continue;
         }
         let towards = Vec3::from(pose_b.translation).normalize();
-        let velocity = (towards + rng.vec(0.4)).normalize() * rng.range(0.5, 2.0);
+        let velocity = (towards + rng.in_cube(0.4)).normalize() * rng.range(0.5, 2.0);
         return Cast {
             hull_a,
             a,
@@ -394,7 +348,7 @@ fn check_toi(
 
 #[test]
 fn linear_times_of_impact_agree_with_parry3d_cast_shapes() {
-    let mut rng = Rng(12);
+    let mut rng = Rng::new(12);
     let (mut hits, mut worst) = (0, 0.0f32);
     for k in 0..150 {
         let c = random_cast(&mut rng);
@@ -434,11 +388,11 @@ fn linear_times_of_impact_agree_with_parry3d_cast_shapes() {
 
 #[test]
 fn rotating_times_of_impact_agree_with_parry3d_cast_shapes_nonlinear() {
-    let mut rng = Rng(13);
+    let mut rng = Rng::new(13);
     let (mut hits, mut worst) = (0, 0.0f32);
     for k in 0..100 {
         let c = random_cast(&mut rng);
-        let local_centre = rng.vec(0.2);
+        let local_centre = rng.in_cube(0.2);
         let angular = rng.direction() * rng.range(0.5, 3.0);
         let motion = RigidMotion {
             start: c.pose_a,
@@ -470,7 +424,7 @@ fn rotating_times_of_impact_agree_with_parry3d_cast_shapes_nonlinear() {
 
 #[test]
 fn object_advance_is_the_earliest_pair_advance() {
-    let mut rng = Rng(14);
+    let mut rng = Rng::new(14);
     for _ in 0..30 {
         let pieces_a: Vec<ConvexPiece> = (0..3).map(|_| random_hull(&mut rng).1).collect();
         let pieces_b: Vec<ConvexPiece> = (0..2).map(|_| random_hull(&mut rng).1).collect();
@@ -481,8 +435,8 @@ fn object_advance_is_the_earliest_pair_advance() {
         let motion = RigidMotion {
             start: pose_a,
             centre: Vec3::ZERO,
-            linear: towards + rng.vec(0.3),
-            angular: rng.vec(1.0),
+            linear: towards + rng.in_cube(0.3),
+            angular: rng.in_cube(1.0),
         };
         let mut cache = PairCache::default();
         let whole = advance_object(
@@ -529,7 +483,7 @@ fn object_advance_is_the_earliest_pair_advance() {
 
 #[test]
 fn successive_advancements_never_interpenetrate_and_leave_contact() {
-    let mut rng = Rng(15);
+    let mut rng = Rng::new(15);
     let (mut contacts, mut left_contact) = (0, 0);
     for _ in 0..40 {
         let c = random_cast(&mut rng);
@@ -544,8 +498,8 @@ fn successive_advancements_never_interpenetrate_and_leave_contact() {
             let motion = RigidMotion {
                 start: pose,
                 centre: pose.translation.into(),
-                linear: (towards * sign + rng.vec(0.7)) * rng.range(0.2, 1.5),
-                angular: rng.vec(1.0),
+                linear: (towards * sign + rng.in_cube(0.7)) * rng.range(0.2, 1.5),
+                angular: rng.in_cube(1.0),
             };
             let r = advance(&c.a, &motion, &c.b, &c.pose_b, 1.0, EPSILON, &mut warm);
             if in_contact && r.t > 1e-3 {

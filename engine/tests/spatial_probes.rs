@@ -4,6 +4,7 @@
 //! removals and additions.
 
 use glam::{Affine3A, Quat, Vec3};
+use walkedit_engine::generate::rng::Rng;
 use walkedit_engine::geom::{Aabb, Ray};
 use walkedit_engine::mesh::MeshData;
 use walkedit_engine::spatial::reference::{
@@ -13,24 +14,17 @@ use walkedit_engine::spatial::{
     exclude_none, ClassId, Hit, InstanceSlot, SpatialIndex, UpdateKind,
 };
 
-/// SplitMix64: a small seeded generator, so every run sees the same scene.
-struct Rng(u64);
+/// What these tests draw beyond the generator's own numbers.
+trait Draws {
+    /// A vector with each coordinate uniformly between `lo`'s and `hi`'s.
+    fn vec(&mut self, lo: Vec3, hi: Vec3) -> Vec3;
+    /// An integer uniformly below `n`.
+    fn below(&mut self, n: u64) -> u64;
+    /// A rotation uniformly over all rotations (rejection from the 4-cube).
+    fn uniform_rotation(&mut self) -> Quat;
+}
 
-impl Rng {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    /// Uniform in `[lo, hi)`.
-    fn range(&mut self, lo: f32, hi: f32) -> f32 {
-        lo + (hi - lo) * ((self.next_u64() >> 40) as f32 / (1u64 << 24) as f32)
-    }
-    fn below(&mut self, n: u64) -> u64 {
-        self.next_u64() % n
-    }
+impl Draws for Rng {
     fn vec(&mut self, lo: Vec3, hi: Vec3) -> Vec3 {
         Vec3::new(
             self.range(lo.x, hi.x),
@@ -38,16 +32,10 @@ impl Rng {
             self.range(lo.z, hi.z),
         )
     }
-    fn unit_vec(&mut self) -> Vec3 {
-        loop {
-            let v = self.vec(Vec3::splat(-1.0), Vec3::splat(1.0));
-            let l = v.length_squared();
-            if l > 1e-4 && l <= 1.0 {
-                return v / l.sqrt();
-            }
-        }
+    fn below(&mut self, n: u64) -> u64 {
+        self.next_u64() % n
     }
-    fn rotation(&mut self) -> Quat {
+    fn uniform_rotation(&mut self) -> Quat {
         loop {
             let q = Quat::from_xyzw(
                 self.range(-1.0, 1.0),
@@ -108,9 +96,10 @@ fn random_placement(rng: &mut Rng, region: (Vec3, Vec3)) -> Affine3A {
             _ => scale.z = -scale.z,
         }
     }
-    let outer = Affine3A::from_rotation_translation(rng.rotation(), rng.vec(region.0, region.1));
+    let outer =
+        Affine3A::from_rotation_translation(rng.uniform_rotation(), rng.vec(region.0, region.1));
     let inner = if rng.below(3) == 0 {
-        Affine3A::from_quat(rng.rotation())
+        Affine3A::from_quat(rng.uniform_rotation())
     } else {
         Affine3A::IDENTITY
     };
@@ -181,7 +170,7 @@ fn add_random(scene: &mut Scene, rng: &mut Rng) {
 fn random_ray(rng: &mut Rng, region: (Vec3, Vec3)) -> (Ray, f32) {
     let origin = rng.vec(region.0 - Vec3::splat(1.0), region.1 + Vec3::splat(1.0));
     // Unnormalised on purpose: t is in units of the direction.
-    let direction = rng.unit_vec() * rng.range(0.25, 3.0);
+    let direction = rng.direction() * rng.range(0.25, 3.0);
     let t_max = if rng.below(4) == 0 {
         rng.range(0.5, 6.0)
     } else {
@@ -247,7 +236,7 @@ fn check_rays(index: &SpatialIndex, rng: &mut Rng, region: (Vec3, Vec3), count: 
 
 #[test]
 fn first_hit_matches_brute_force() {
-    let mut rng = Rng(0x5EED_0001);
+    let mut rng = Rng::new(0x5EED_0001);
     let scene = build_scene(&mut rng);
     let hits = check_rays(&scene.index, &mut rng, scene.region, 2000);
     // The check means something only if many rays hit.
@@ -256,7 +245,7 @@ fn first_hit_matches_brute_force() {
 
 #[test]
 fn probes_match_brute_force_after_moves_removals_and_additions() {
-    let mut rng = Rng(0x5EED_0002);
+    let mut rng = Rng::new(0x5EED_0002);
     let mut scene = build_scene(&mut rng);
     for _ in 0..50 {
         let slot = scene.slots[1 + rng.below(scene.slots.len() as u64 - 1) as usize];
@@ -351,7 +340,7 @@ fn check_containing(scene: &Scene, rng: &mut Rng, count: usize) -> usize {
 
 #[test]
 fn containing_matches_brute_force_in_order() {
-    let mut rng = Rng(0x5EED_0003);
+    let mut rng = Rng::new(0x5EED_0003);
     let scene = build_scene(&mut rng);
     let several = check_containing(&scene, &mut rng, 1000);
     assert!(several > 50, "only {several} points in two or more bounds");
@@ -359,7 +348,7 @@ fn containing_matches_brute_force_in_order() {
 
 #[test]
 fn visible_matches_brute_force() {
-    let mut rng = Rng(0x5EED_0004);
+    let mut rng = Rng::new(0x5EED_0004);
     let scene = build_scene(&mut rng);
     let exclude = |id: u32| excluded(id);
     let mut blocked = 0;

@@ -3,6 +3,7 @@
 //! `hall` a small fraction of frustum culling's triangles along the scripted walk.
 
 use std::sync::OnceLock;
+use walkedit_engine::generate::rng::Rng;
 
 use glam::{Vec2, Vec4};
 use walkedit_engine::database::{load_generated, ProbeTarget, WorldDb};
@@ -28,36 +29,17 @@ fn hall() -> &'static WorldDb {
     HALL.get_or_init(|| load(Preset::Hall))
 }
 
-/// SplitMix64: seeded, so every run tests the same eyes.
-struct Rng(u64);
-
-impl Rng {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    fn unit(&mut self) -> f32 {
-        (self.next_u64() >> 40) as f32 / (1u64 << 24) as f32
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next_u64() % n as u64) as usize
-    }
-}
-
 /// `n` random cameras in random room cells of `db`: a random point of a random plan triangle,
 /// 0.3–2.6 m above the floor, random yaw, pitch within ±45°.
 fn random_cameras(db: &WorldDb, n: usize, seed: u64) -> Vec<Camera> {
     let rooms: Vec<usize> = (0..db.cells.cells.len())
         .filter(|&c| !db.cells.cells[c].outdoors && !db.cells.cells[c].triangles.is_empty())
         .collect();
-    let mut rng = Rng(seed);
+    let mut rng = Rng::new(seed);
     (0..n)
         .map(|_| {
-            let cell = &db.cells.cells[rooms[rng.below(rooms.len())]];
-            let t = cell.triangles[rng.below(cell.triangles.len())];
+            let cell = &db.cells.cells[rooms[rng.index(rooms.len())]];
+            let t = cell.triangles[rng.index(cell.triangles.len())];
             let (mut u, mut v) = (rng.unit(), rng.unit());
             if u + v > 1.0 {
                 (u, v) = (1.0 - u, 1.0 - v);

@@ -5,6 +5,7 @@
 //! than it started, clear of every other object and of the floor, and resting on something.
 
 use std::collections::BTreeMap;
+use walkedit_engine::generate::rng::Rng;
 
 use glam::{Affine3A, Quat, Vec3};
 use walkedit_engine::database::{load_generated, WorldDb};
@@ -14,23 +15,6 @@ use walkedit_engine::physics::gjk::{object_distance, PairCache};
 use walkedit_engine::physics::settle::{Outcome, SettleParams};
 use walkedit_engine::progress::Silent;
 use walkedit_systems::associations::simulate;
-
-/// A small seeded generator (SplitMix64).
-struct Rng(u64);
-
-impl Rng {
-    fn unit(&mut self) -> f32 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 40) as f32 / (1u64 << 24) as f32
-    }
-
-    fn range(&mut self, lo: f32, hi: f32) -> f32 {
-        lo + (hi - lo) * self.unit()
-    }
-}
 
 /// The least distance from `object` at `pose` to every other object and to the structure
 /// (negative when they intersect).
@@ -67,7 +51,7 @@ fn every_block_lifted_and_tipped_settles_clear_of_everything() {
     let (db, _) =
         load_generated(&generate(Preset::Blockworld, 1), &mut Silent).expect("blockworld loads");
     let params = SettleParams::default();
-    let mut rng = Rng(10);
+    let mut rng = Rng::new(10);
     let mut settled = 0;
     for object in 0..db.instances.len() {
         let instance = &db.instances[object];

@@ -1,8 +1,11 @@
-//! The generator's own seeded random numbers: SplitMix64 (Steele, Lea and Flood 2014).
+//! The project's seeded random numbers — the generator's, and the random cases of the tests and
+//! benchmarks: SplitMix64 (Steele, Lea and Flood 2014).
 //!
 //! Small, fast and fully determined by its 64-bit state, so a preset generated from the same
 //! seed is the same on every machine. Floats are made from the top bits, never from platform
 //! maths, and ranges are half-open unless named otherwise.
+
+use glam::{Quat, Vec3};
 
 /// A SplitMix64 generator.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -61,6 +64,27 @@ impl Rng {
     /// True with probability `p`.
     pub fn chance(&mut self, p: f32) -> bool {
         self.unit() < p
+    }
+
+    /// A vector with each coordinate uniformly in `[-r, r)`.
+    pub fn in_cube(&mut self, r: f32) -> Vec3 {
+        Vec3::new(self.range(-r, r), self.range(-r, r), self.range(-r, r))
+    }
+
+    /// A unit vector uniformly over the sphere (rejection from the cube).
+    pub fn direction(&mut self) -> Vec3 {
+        loop {
+            let v = self.in_cube(1.0);
+            let l = v.length_squared();
+            if l > 1e-4 && l <= 1.0 {
+                return v / l.sqrt();
+            }
+        }
+    }
+
+    /// A rotation about a random axis by an angle uniformly in `[0, π)`.
+    pub fn rotation(&mut self) -> Quat {
+        Quat::from_scaled_axis(self.direction() * self.range(0.0, std::f32::consts::PI))
     }
 
     /// Shuffles `items` in place (Fisher–Yates).
