@@ -35,7 +35,7 @@
 
 use glam::{Affine3A, Quat, Vec3};
 
-use super::convex::ConvexPiece;
+use super::convex::{placed_bounds, ConvexPiece};
 use super::gjk::{distance, PairCache, Sphere, Witness};
 use crate::geom::Aabb;
 
@@ -331,13 +331,7 @@ impl<'a> Obstacle<'a> {
     /// The obstacle of `pieces` at `pose` linked by `cache`, its box computed from the pieces.
     #[must_use]
     pub fn new(pieces: &'a [ConvexPiece], pose: Affine3A, cache: &'a mut PairCache) -> Self {
-        let bounds = pieces
-            .iter()
-            .map(|p| p.bounds().transformed(&pose))
-            .reduce(|a, b| a.union(b))
-            .unwrap_or_else(|| {
-                Aabb::from_corners(pose.translation.into(), pose.translation.into())
-            });
+        let bounds = placed_bounds(pieces, &pose);
         Self::with_bounds(pieces, pose, bounds, cache)
     }
 

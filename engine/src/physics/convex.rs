@@ -134,6 +134,16 @@ impl ConvexPiece {
     }
 }
 
+/// The box around `pieces` placed at `pose` (the point at the pose's origin for no piece).
+#[must_use]
+pub fn placed_bounds(pieces: &[ConvexPiece], pose: &Affine3A) -> Aabb {
+    pieces
+        .iter()
+        .map(|p| p.bounds().transformed(pose))
+        .reduce(|a, b| a.union(b))
+        .unwrap_or_else(|| Aabb::from_corners(pose.translation.into(), pose.translation.into()))
+}
+
 /// The unique edges of a set of polygon faces, the smaller index first, sorted.
 #[must_use]
 pub fn edges_of(faces: &[ConvexFace]) -> Vec<[u32; 2]> {

@@ -31,7 +31,7 @@ use glam::{Affine3A, DMat3, DVec3, Mat3, Vec3};
 
 use super::advance::{advance_among, Obstacle, RigidMotion};
 use super::contact::{object_contacts, Contact, Tolerance};
-use super::convex::ConvexPiece;
+use super::convex::{placed_bounds, ConvexPiece};
 use super::gjk::object_distance;
 use super::mass::MassProperties;
 use super::pgs::{solve, Forces, Inertia, Row};
@@ -191,18 +191,19 @@ fn inertia_at(mass: &MassProperties, pose: &Affine3A) -> Inertia {
     }
 }
 
-/// The contacts of a body at `pose` against every obstacle, each with its obstacle's index:
+/// The contacts of a body at `pose` (its box `here`) against every obstacle, each with its
+/// obstacle's index:
 /// those of the pairs of pieces within `params.contact_distance`, less their points more than
 /// `params.contact_slop` farther apart than the pair's closest.
 fn contacts_at(
     pieces: &[ConvexPiece],
     pose: &Affine3A,
+    here: &Aabb,
     obstacles: &mut [Obstacle<'_>],
     params: &SettleParams,
 ) -> Vec<(usize, Contact)> {
     let mut out = Vec::new();
     let mut found = Vec::new();
-    let here = bounds_of(pieces, pose);
     for (k, o) in obstacles.iter_mut().enumerate() {
         if !here.overlaps(&o.bounds, -params.contact_distance) {
             continue;
@@ -225,41 +226,28 @@ fn contacts_at(
     out
 }
 
-/// The obstacles whose boxes (`boxes`, one per obstacle) lie within `margin` of the body of
-/// `pieces` at `pose`, reborrowed, with their indices among `obstacles`.
+/// The obstacles whose boxes lie within `margin` of the body's box `here`, reborrowed, with
+/// their indices among `obstacles`.
 fn near<'o>(
     obstacles: &'o mut [Obstacle<'_>],
-    boxes: &[Aabb],
-    pieces: &[ConvexPiece],
-    pose: &Affine3A,
+    here: &Aabb,
     margin: f32,
 ) -> (Vec<usize>, Vec<Obstacle<'o>>) {
-    let here = bounds_of(pieces, pose);
     let within = Aabb::from_corners(
         here.min - Vec3::splat(margin),
         here.max + Vec3::splat(margin),
     );
     obstacles
         .iter_mut()
-        .zip(boxes)
         .enumerate()
-        .filter(|(_, (_, b))| b.overlaps(&within, 0.0))
-        .map(|(k, (o, _))| {
+        .filter(|(_, o)| o.bounds.overlaps(&within, 0.0))
+        .map(|(k, o)| {
             (
                 k,
                 Obstacle::with_bounds(o.pieces, o.pose, o.bounds, &mut *o.cache),
             )
         })
         .unzip()
-}
-
-/// The box around `pieces` placed at `pose`.
-fn bounds_of(pieces: &[ConvexPiece], pose: &Affine3A) -> Aabb {
-    pieces
-        .iter()
-        .map(|p| p.bounds().transformed(pose))
-        .reduce(|a, b| a.union(b))
-        .unwrap_or_else(|| Aabb::from_corners(pose.translation.into(), pose.translation.into()))
 }
 
 /// The farthest distance of a vertex from `centre`.
@@ -319,7 +307,6 @@ fn solve_contacts(
 }
 
 /// One iteration of the loop from `state`.
-#[allow(clippy::too_many_arguments)]
 fn iterate(
     pieces: &[ConvexPiece],
     mass: &MassProperties,
@@ -327,7 +314,6 @@ fn iterate(
     obstacles: &mut [Obstacle<'_>],
     params: &SettleParams,
     pull: Option<&Pull>,
-    boxes: &[Aabb],
     contacts: &mut Vec<(usize, Contact)>,
 ) -> Step {
     let pose = state.pose;
@@ -336,9 +322,10 @@ fn iterate(
     let reach = radius(pieces, &pose, centre);
     // Only the obstacles within one step's reach can touch or stop the body this iteration.
     let margin = 2.0 * params.step + params.contact_distance;
-    let (index, mut near) = near(obstacles, boxes, pieces, &pose, margin);
+    let here = placed_bounds(pieces, &pose);
+    let (index, mut near) = near(obstacles, &here, margin);
     let obstacles = near.as_mut_slice();
-    *contacts = contacts_at(pieces, &pose, obstacles, params);
+    *contacts = contacts_at(pieces, &pose, &here, obstacles, params);
     for (k, _) in contacts.iter_mut() {
         *k = index[*k];
     }
@@ -433,7 +420,6 @@ pub fn run(
     let mut done = 0;
     let mut jammed = 0;
     let mut outcome = Outcome::Moving;
-    let boxes: Vec<Aabb> = obstacles.iter().map(|o| o.bounds).collect();
     if state.doublings > MAX_REPULSION_DOUBLINGS {
         // Stuck in the last call: the pull may have changed since; try again from no
         // repulsion.
@@ -442,16 +428,7 @@ pub fn run(
     }
     while done < iterations {
         done += 1;
-        match iterate(
-            pieces,
-            mass,
-            state,
-            obstacles,
-            params,
-            pull,
-            &boxes,
-            &mut contacts,
-        ) {
+        match iterate(pieces, mass, state, obstacles, params, pull, &mut contacts) {
             Step::Balanced => {
                 outcome = Outcome::Rest;
                 break;
@@ -468,14 +445,9 @@ pub fn run(
     if outcome == Outcome::Rest {
         close_gap(pieces, state, obstacles, params);
     }
-    let (index, mut touching) = near(
-        obstacles,
-        &boxes,
-        pieces,
-        &state.pose,
-        params.contact_distance,
-    );
-    contacts = contacts_at(pieces, &state.pose, &mut touching, params);
+    let here = placed_bounds(pieces, &state.pose);
+    let (index, mut touching) = near(obstacles, &here, params.contact_distance);
+    contacts = contacts_at(pieces, &state.pose, &here, &mut touching, params);
     for (k, _) in contacts.iter_mut() {
         *k = index[*k];
     }
@@ -595,7 +567,7 @@ pub fn overlapping(
     obstacles: &mut [Obstacle<'_>],
     params: &SettleParams,
 ) -> Vec<usize> {
-    let here = bounds_of(pieces, pose);
+    let here = placed_bounds(pieces, pose);
     let mut out = Vec::new();
     for (k, o) in obstacles.iter_mut().enumerate() {
         if here.overlaps(&o.bounds, -params.epsilon)
