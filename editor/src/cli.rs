@@ -178,7 +178,7 @@ pub fn run(args: &[String]) -> ExitCode {
                 (None, Some(preset)) => crate::render::Source::Preset(preset, seed),
                 (None, None) => unreachable!("clap requires a scene or a preset"),
             };
-            let camera = walkedit_engine::render::Camera {
+            let camera = walkedit_engine::view::Camera {
                 eye: eye.into(),
                 yaw_deg: yaw,
                 pitch_deg: pitch,

@@ -8,8 +8,6 @@
 pub mod app;
 pub mod atomic_write;
 pub mod cli;
-pub mod commands;
-pub mod input;
 pub mod progress_bar;
 pub mod render;
 pub mod replay;
@@ -18,6 +16,8 @@ pub mod script;
 pub mod session;
 pub mod stats;
 pub mod window;
+
+pub use walkedit_systems::frame::{commands, events as input};
 
 use std::fmt::Write as _;
 

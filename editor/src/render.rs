@@ -14,10 +14,8 @@ use std::time::{Duration, Instant};
 use walkedit_engine::database::{load_generated, load_path};
 use walkedit_engine::generate::{generate, Preset};
 use walkedit_engine::progress::Silent;
-use walkedit_engine::render::{
-    push_visibility_debug, write_png, Camera, FrameInput, GpuContext, OffscreenRenderer,
-    OverlayLines, RenderError,
-};
+use walkedit_engine::render::{write_png, GpuContext, OffscreenRenderer, RenderError};
+use walkedit_engine::view::{push_visibility_debug, Camera, FrameInput, OverlayLines};
 use walkedit_engine::visibility::{Visibility, VisibleSet};
 
 /// What `render` loads.

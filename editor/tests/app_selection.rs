@@ -8,7 +8,7 @@ use app_support::{app_in_room, centre, click_at, object, pose, ALT, SHIFT, VIEWP
 use glam::Vec3;
 use walkedit::app::{App, Selection};
 use walkedit::input::{Button, CameraMode, Event, Mods};
-use walkedit_engine::render::{HOVER_COLOR, SELECTION_COLOR};
+use walkedit_engine::view::{HOVER_COLOR, SELECTION_COLOR};
 
 #[test]
 fn shift_click_selects_the_object_under_the_pointer_with_focal_and_point() {
@@ -176,7 +176,7 @@ fn display_commands_reach_the_packet() {
     assert_eq!(input.overlays.unwrap().world.vertices.len(), plain + 6);
     assert_eq!(
         input.selection_display,
-        walkedit_engine::render::SelectionDisplay::Transparent
+        walkedit_engine::view::SelectionDisplay::Transparent
     );
     app.step(&[Event::Command("view.portals".into())]);
     let with_portals = app.frame_input().overlays.unwrap().world.vertices.len();

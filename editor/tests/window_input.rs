@@ -11,7 +11,7 @@ use walkedit::app::{world_to_pixel, Viewport};
 use walkedit::window::{start::start_pose, START_SIZE};
 use walkedit_engine::database::load_path;
 use walkedit_engine::progress::Silent;
-use walkedit_engine::render::Camera;
+use walkedit_engine::view::Camera;
 
 const SCENE: &str = "\
 storey ground 0 3

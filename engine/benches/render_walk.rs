@@ -18,7 +18,8 @@ use std::time::Instant;
 use walkedit_engine::database::load_generated;
 use walkedit_engine::generate::{generate, Preset};
 use walkedit_engine::progress::Silent;
-use walkedit_engine::render::{FrameInput, GpuContext, OffscreenRenderer};
+use walkedit_engine::render::{GpuContext, OffscreenRenderer};
+use walkedit_engine::view::FrameInput;
 use walkedit_engine::visibility::{walk_path, Visibility, VisibleSet};
 
 /// Cameras along the walk.

@@ -21,7 +21,7 @@ use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use walkedit_engine::database::{load_generated, WorldDb};
 use walkedit_engine::generate::{generate, Preset};
 use walkedit_engine::progress::Silent;
-use walkedit_engine::render::Camera;
+use walkedit_engine::view::Camera;
 use walkedit_engine::visibility::{walk_path, Visibility, VisibleSet};
 
 /// Cameras along the walk.

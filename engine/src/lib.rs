@@ -15,6 +15,7 @@ pub mod physics;
 pub mod progress;
 pub mod scene;
 pub mod spatial;
+pub mod view;
 pub mod visibility;
 
 // The Vulkan wrapper: the one module allowed to call `ash` (raw Vulkan is `unsafe` FFI). Every

@@ -6,7 +6,8 @@
 use walkedit_engine::database::load_generated;
 use walkedit_engine::generate::{generate, Preset};
 use walkedit_engine::progress::Silent;
-use walkedit_engine::render::{Camera, FrameInput, GpuContext, OffscreenRenderer, RenderError};
+use walkedit_engine::render::{GpuContext, OffscreenRenderer, RenderError};
+use walkedit_engine::view::{Camera, FrameInput};
 
 #[test]
 fn the_car_is_drawn_at_its_height_and_culled_when_out_of_view() {

@@ -11,10 +11,8 @@ mod render_support;
 use glam::Vec3;
 use render_support::{check_validation, context, room, save, whiteboard};
 use walkedit_engine::database::WorldDb;
-use walkedit_engine::render::{
-    render_offscreen, Camera, FrameInput, GpuContext, Image, OffscreenRenderer, SelectionDisplay,
-    TRANSPARENT_ALPHA,
-};
+use walkedit_engine::render::{render_offscreen, GpuContext, Image, OffscreenRenderer};
+use walkedit_engine::view::{Camera, FrameInput, SelectionDisplay, TRANSPARENT_ALPHA};
 
 /// Frame size of the tests: small, so debug builds stay quick.
 const W: u32 = 160;

@@ -11,9 +11,10 @@ mod render_support;
 use glam::{Vec2, Vec3};
 use render_support::{check_validation, context, room, save, whiteboard};
 use walkedit_engine::geom::Aabb;
-use walkedit_engine::render::{
-    octahedron_radius, overlays_for, Camera, Image, OffscreenRenderer, OverlayLines,
-    OverlayOptions, BOX_MARGIN, HINT_X_COLOR, HINT_Z_COLOR, PORTAL_RECT_COLOR,
+use walkedit_engine::render::{Image, OffscreenRenderer};
+use walkedit_engine::view::{
+    octahedron_radius, overlays_for, Camera, OverlayLines, OverlayOptions, BOX_MARGIN,
+    HINT_X_COLOR, HINT_Z_COLOR, PORTAL_RECT_COLOR,
 };
 
 /// Frame size of the tests: small, so debug builds stay quick, large enough for clear lines.
@@ -69,7 +70,7 @@ fn segment_distance(p: Vec2, a: Vec2, b: Vec2) -> f32 {
 /// The projected segments of a world-space line list (all in front of the eye here).
 fn projected_segments(
     camera: &Camera,
-    vertices: &[walkedit_engine::render::LineVertex],
+    vertices: &[walkedit_engine::view::LineVertex],
 ) -> Vec<(Vec2, Vec2)> {
     vertices
         .chunks_exact(2)
@@ -102,7 +103,7 @@ fn check_box_frame(
     camera: &Camera,
     plain: &Image,
     with: &Image,
-    vertices: &[walkedit_engine::render::LineVertex],
+    vertices: &[walkedit_engine::view::LineVertex],
     colour: [u8; 4],
 ) -> usize {
     let segments = projected_segments(camera, vertices);

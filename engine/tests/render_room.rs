@@ -13,8 +13,9 @@ use walkedit_engine::database::WorldDb;
 use walkedit_engine::geom::{ray_triangle, Aabb, Ray};
 use walkedit_engine::mesh::MeshData;
 use walkedit_engine::render::{
-    key_light_direction, render_offscreen, Camera, OffscreenRenderer, RenderError, CLEAR_COLOR,
+    key_light_direction, render_offscreen, OffscreenRenderer, RenderError, CLEAR_COLOR,
 };
+use walkedit_engine::view::Camera;
 
 /// Frame size of the tests: small, so debug builds stay quick.
 const W: u32 = 160;

@@ -16,10 +16,10 @@ use walkedit_engine::database::{load_generated, WorldDb};
 use walkedit_engine::generate::{generate, Preset};
 use walkedit_engine::progress::Silent;
 use walkedit_engine::render::{
-    clear_and_read_back, overlays_for, validation_layer_available, Camera, EguiFrame, FrameInput,
-    FrameStatus, GpuContext, GpuOptions, Image, OffscreenRenderer, OverlayOptions, PresentMode,
-    WindowRenderer,
+    clear_and_read_back, validation_layer_available, EguiFrame, FrameStatus, GpuContext,
+    GpuOptions, Image, OffscreenRenderer, PresentMode, WindowRenderer,
 };
+use walkedit_engine::view::{overlays_for, Camera, FrameInput, OverlayOptions};
 use winit::application::ApplicationHandler;
 use winit::dpi::PhysicalSize;
 use winit::event::WindowEvent;
@@ -163,7 +163,7 @@ impl<'c> Harness<'c> {
     }
 
     /// The frame's input: the hovered object lighter, its hover box as an overlay line.
-    fn overlays(&self, height: u32) -> walkedit_engine::render::OverlayLines {
+    fn overlays(&self, height: u32) -> walkedit_engine::view::OverlayLines {
         let options = OverlayOptions::new(self.camera.eye, self.camera.fov_y_deg, height);
         overlays_for(&self.db, Some(self.hovered), &[], None, &options)
     }

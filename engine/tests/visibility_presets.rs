@@ -10,8 +10,8 @@ use walkedit_engine::database::{load_generated, ProbeTarget, WorldDb};
 use walkedit_engine::generate::{generate, Preset};
 use walkedit_engine::geom::Ray;
 use walkedit_engine::progress::Silent;
-use walkedit_engine::render::Camera;
 use walkedit_engine::spatial::exclude_none;
+use walkedit_engine::view::Camera;
 use walkedit_engine::visibility::{walk_path, Fallback, Visibility, VisibleSet};
 
 const ASPECT: f32 = 16.0 / 9.0;

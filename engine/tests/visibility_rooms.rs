@@ -7,8 +7,8 @@ use std::path::Path;
 use glam::Vec3;
 use walkedit_engine::database::{load_scene, LoadReport, WorldDb};
 use walkedit_engine::progress::Silent;
-use walkedit_engine::render::Camera;
 use walkedit_engine::scene::load_scene_with;
+use walkedit_engine::view::Camera;
 use walkedit_engine::visibility::{Fallback, Visibility, VisibleSet};
 
 const ASPECT: f32 = 16.0 / 9.0;

@@ -13,6 +13,7 @@ pub mod association;
 pub mod associations;
 pub mod avatar;
 pub mod collide;
+pub mod frame;
 pub mod grouping;
 pub mod placement;
 pub mod relocations;

@@ -14,9 +14,10 @@ use glam::Vec3;
 use walkedit_engine::database::{load_generated, WorldDb};
 use walkedit_engine::generate::{generate, Preset};
 use walkedit_engine::progress::Silent;
-use walkedit_engine::render::{
-    overlays_for, push_visibility_debug, Camera, EguiFrame, FrameInput, GpuContext, Image,
-    OffscreenEgui, OffscreenRenderer, OverlayLines, OverlayOptions, SelectionDisplay,
+use walkedit_engine::render::{EguiFrame, GpuContext, Image, OffscreenEgui, OffscreenRenderer};
+use walkedit_engine::view::{
+    overlays_for, push_visibility_debug, Camera, FrameInput, OverlayLines, OverlayOptions,
+    SelectionDisplay,
 };
 use walkedit_engine::visibility::{Visibility, VisibleSet};
 use walkedit_tests::golden::{assert_golden, Outcome};

@@ -1,6 +1,8 @@
-//! The editor's app core: the ECS world and the per-frame schedule (DESIGN §3), driven by a
-//! window or by a recorded session through the same [`App::step`] — one code path, fixed
-//! 1/64 s frames ([`FRAME_SECONDS`]).
+//! The editor's app core: the ECS world running the frame schedule of `walkedit-systems`
+//! (DESIGN §3, [`walkedit_systems::frame`]), driven by a window or by a recorded session
+//! through the same [`App::step`] — one code path, fixed 1/64 s frames ([`FRAME_SECONDS`]).
+//! The systems and their resources live in `walkedit-systems` and are re-exported here; this
+//! module assembles the world, adds the bundled plug-ins and redoes edit scripts.
 //!
 //! # Design
 //! [`App`] owns a [`World`] whose resources are the whole editor state: the [`WorldDb`] (one
@@ -26,73 +28,18 @@
 //! the hover, the options and every object's name, class and placement, the same on every run
 //! for the same events.
 
-mod avatar;
-mod camera;
-mod collide;
-mod copies;
-mod drag;
-mod edit_log;
-mod gravity;
-mod group;
-mod input_frame;
-mod knapsack;
-mod knapsack_load;
-mod links;
-mod options;
-mod packet;
-mod pick;
-mod projection;
-mod schedule;
 mod scripting;
-mod selection;
-mod stowed;
-mod visible;
 
 use walkedit_ecs::{Schedule, StateHasher, World};
 use walkedit_engine::database::WorldDb;
-use walkedit_engine::render::{Camera, FrameInput};
+use walkedit_engine::view::{Camera, FrameInput};
 use walkedit_engine::visibility::{Visibility, VisibilityStats, VisibleSet};
 use walkedit_systems::association::{Behaviors, Plugin, Registry, RegistryError};
 
-pub use avatar::{camera_of, clamped, Avatar, Viewport, MAX_PITCH_DEG};
-pub use camera::{
-    apply_move, camera_system, capsule_motion, walk_motion, walk_step, Capsule, DEFAULT_EYE_HEIGHT,
-    PROBE_SPACING, STEP_OVER, WALK_RADIUS,
-};
-pub use collide::collide_system;
-pub use copies::{append_copy, name_taken, CopyNames};
-pub use drag::{
-    associate_system, check_edit_command, drag_system, relocate_system, sync_spatial_system, Drag,
-    Notice,
-};
-pub use edit_log::{
-    apply_chunk, apply_operation, commit, redo, undo, Chunk, EditLog, ObjectEdit, Operation,
-};
-pub use gravity::{
-    avatar_gravity_system, car_under, check_elevator_command, floor_below, gravity_params,
-    toe_hold_below, Elevators, Gravity, DEFAULT_ELEVATOR_SPEED, FLOOR_RANGE,
-};
-pub use group::{finish_before_release, group_system, moving_group, GroupJob};
-pub use input_frame::{
-    fold_events, input_system, key_walk, Click, InputFrame, ModeChange, Move, KEY_WALK_SPEED,
-};
-pub use knapsack::{check_knapsack_command, knapsack_system, Item, Knapsack};
-pub use knapsack_load::{load_into_knapsack, LoadedClasses};
-pub use links::LinkTable;
-pub use options::{apply_option_command, SelectBy, Settings, ViewOptions};
-pub use packet::{fill_packet, render_system, FramePacket};
-pub use pick::{pick, pick_at, pick_system, Picked};
-pub use projection::{pixel_ray, world_to_pixel};
-pub use schedule::frame_schedule;
 pub use scripting::{redo_script, script_from, script_of};
-pub use selection::{Hover, Selection};
-pub use stowed::{set_presence, Presence, Stowed};
-pub use visible::visibility_system;
+pub use walkedit_systems::frame::*;
 
 use crate::input::{CameraPose, Event};
-
-/// The length of one frame in seconds: the fixed step of every simulation.
-pub const FRAME_SECONDS: f32 = 1.0 / 64.0;
 
 /// The editor: its world, its schedule and the frame count.
 pub struct App {

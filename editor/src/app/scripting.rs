@@ -18,11 +18,11 @@ use walkedit_ecs::World;
 use walkedit_engine::database::WorldDb;
 use walkedit_systems::association::Links;
 
-use super::edit_log::{apply_operation, Chunk, EditLog, ObjectEdit, Operation};
-use super::links::LinkTable;
-use super::stowed::{Presence, Stowed};
 use crate::script::{Script, ScriptOp};
 use crate::session::SessionError;
+use walkedit_systems::frame::{
+    apply_operation, Chunk, EditLog, LinkTable, ObjectEdit, Operation, Presence, Stowed,
+};
 
 /// The log's chunks done, as a script.
 #[must_use]

@@ -11,7 +11,7 @@
 //! which the window sends to the app like any menu item. The next frame shows the new value
 //! because the app changed it, so the window never disagrees with a replayed session.
 
-use walkedit_engine::render::SelectionDisplay;
+use walkedit_engine::view::SelectionDisplay;
 
 use crate::app::{Settings, ViewOptions};
 use crate::commands::OPTIONS;

@@ -34,7 +34,7 @@
 //! and its CPU and GPU milliseconds. The smoke test [`clear_and_read_back`] clears an image
 //! and reads it back, without shaders.
 //!
-//! Overlays. [`OverlayLines`] collects the lines drawn over a frame (hover and selection
+//! Overlays. [`crate::view::OverlayLines`] collects the lines drawn over a frame (hover and selection
 //! boxes, the selection-point octahedron, hint lines, the portal debug view) on the CPU;
 //! [`overlays_for`] builds the editor's standard set. A line pipeline draws them after the
 //! meshes, in the same pass ([`OffscreenRenderer::render_with_overlays`]).
@@ -44,7 +44,8 @@
 //! use walkedit_engine::database::load_generated;
 //! use walkedit_engine::generate::{generate, Preset};
 //! use walkedit_engine::progress::Silent;
-//! use walkedit_engine::render::{write_png, Camera, GpuContext, OffscreenRenderer};
+//! use walkedit_engine::render::{write_png, GpuContext, OffscreenRenderer};
+//! use walkedit_engine::view::Camera;
 //!
 //! let (db, _) = load_generated(&generate(Preset::Room, 1), &mut Silent).unwrap();
 //! let ctx = GpuContext::from_env()?;
@@ -81,19 +82,16 @@
 //! ```
 
 mod batches;
-mod camera;
 mod context;
 mod deletion;
 mod device;
 mod egui_pass;
 mod error;
 mod frames;
-mod frustum;
 mod guard;
 mod image;
 mod instance;
 mod offscreen;
-mod overlay;
 mod overlay_pipeline;
 mod pipeline;
 mod resource;
@@ -106,22 +104,13 @@ mod swapchain;
 mod validation;
 mod window;
 
-pub use batches::{FrameInput, SelectionDisplay, TRANSPARENT_ALPHA};
-pub use camera::{Camera, NEAR_PLANE};
 pub use context::{GpuContext, GpuOptions};
 pub use egui_pass::{render_egui_offscreen, EguiFrame, OffscreenEgui, EGUI_CLEAR_COLOR};
 pub use error::{RenderError, INSTALL_HINT};
-pub use frustum::Frustum;
 pub use image::{read_png, write_png, Image};
 pub use instance::{describe_devices, validation_layer_available};
 pub use offscreen::{
     key_light_direction, render_offscreen, FrameStats, OffscreenRenderer, CLEAR_COLOR,
-};
-pub use overlay::{
-    octahedron_radius, overlays_for, push_visibility_debug, LineSet, LineVertex, OverlayLines,
-    OverlayOptions, PortalDebug, BOX_MARGIN, CELL_COLOR, CELL_OUTLINE_LIFT, HINT_X_COLOR,
-    HINT_Y_COLOR, HINT_Z_COLOR, HOVER_COLOR, LINE_VERTEX_FLOATS, PORTAL_COLOR, PORTAL_RECT_COLOR,
-    SEE_THROUGH_ALPHA, SELECTION_COLOR,
 };
 pub use pipeline::InstanceFlags;
 pub use smoke::clear_and_read_back;

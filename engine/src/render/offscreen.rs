@@ -27,14 +27,11 @@ use ash::vk;
 use glam::Vec3;
 use gpu_allocator::MemoryLocation;
 
-use super::batches::{count, frame_batches, FrameInput, MeshTable};
-use super::camera::Camera;
+use super::batches::{count, frame_batches, MeshTable};
 use super::context::GpuContext;
 use super::error::RenderError;
 use super::frames::{FramesInFlight, FRAMES_IN_FLIGHT};
-use super::frustum::Frustum;
 use super::image::Image;
-use super::overlay::OverlayLines;
 use super::overlay_pipeline::OverlayRenderer;
 use super::pipeline::{MeshPipelines, PushConstants, COLOR_FORMAT, DEPTH_FORMAT, VERTEX_FLOATS};
 use super::resource::{
@@ -46,6 +43,10 @@ use super::scene::{
 use crate::database::WorldDb;
 use crate::geom::Aabb;
 use crate::mesh::MeshData;
+use crate::view::Camera;
+use crate::view::FrameInput;
+use crate::view::Frustum;
+use crate::view::OverlayLines;
 
 /// The colour of pixels where nothing is drawn (RGBA8, as stored in the image).
 pub const CLEAR_COLOR: [u8; 4] = [150, 170, 195, 255];

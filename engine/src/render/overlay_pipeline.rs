@@ -31,10 +31,10 @@ use gpu_allocator::MemoryLocation;
 use super::context::GpuContext;
 use super::error::{RenderError, VkResultExt};
 use super::guard::Owned;
-use super::overlay::{LineVertex, OverlayLines, LINE_VERTEX_FLOATS, SEE_THROUGH_ALPHA};
 use super::pipeline::{create_pipeline, PipelineDesc};
 use super::resource::HostBuffer;
 use super::shaders;
+use crate::view::{LineVertex, OverlayLines, LINE_VERTEX_FLOATS, SEE_THROUGH_ALPHA};
 
 /// Size of [`LinePushConstants`] in bytes.
 pub(crate) const LINE_PUSH_CONSTANT_BYTES: u32 = 80;

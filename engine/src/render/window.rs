@@ -49,8 +49,6 @@ use ash::vk;
 use egui::TextureId;
 use gpu_allocator::MemoryLocation;
 
-use super::batches::FrameInput;
-use super::camera::Camera;
 use super::context::GpuContext;
 use super::egui_pass::{EguiFrame, EguiPass};
 use super::error::{RenderError, VkResultExt};
@@ -64,6 +62,8 @@ use super::scene::{begin_cleared_pass, to_attachment_barriers, AttachmentTarget,
 use super::surface::{PresentTarget, Surface};
 use super::swapchain::{choose_format, Acquired, PresentMode, Swapchain};
 use crate::database::WorldDb;
+use crate::view::Camera;
+use crate::view::FrameInput;
 
 /// Frames recorded and submitted before the CPU waits for the oldest (DESIGN §8).
 pub const FRAMES_IN_FLIGHT: usize = 2;

@@ -6,7 +6,7 @@ use glam::Vec3;
 use crate::building::{CellGraph, CellId};
 use crate::database::{Instance, WorldDb};
 use crate::geom::Aabb;
-use crate::render::NEAR_PLANE;
+use crate::view::NEAR_PLANE;
 
 /// How close (in metres, to a portal's box) the eye must be for the portal to pass the whole
 /// current rectangle: a little more than the reach of the near plane's corners (its half

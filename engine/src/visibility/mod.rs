@@ -21,7 +21,7 @@
 //! use walkedit_engine::database::load_generated;
 //! use walkedit_engine::generate::{generate, Preset};
 //! use walkedit_engine::progress::Silent;
-//! use walkedit_engine::render::Camera;
+//! use walkedit_engine::view::Camera;
 //! use walkedit_engine::visibility::{Visibility, VisibleSet};
 //!
 //! let (db, _) = load_generated(&generate(Preset::Room, 1), &mut Silent).unwrap();

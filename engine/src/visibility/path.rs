@@ -22,7 +22,7 @@ use glam::{Vec2, Vec3};
 use crate::building::{CellGraph, CellId, PortalId, PortalKind};
 use crate::database::{ProbeTarget, WorldDb};
 use crate::geom::Ray;
-use crate::render::Camera;
+use crate::view::Camera;
 
 /// Height of the eye above the floor, in metres.
 pub const EYE_HEIGHT: f32 = 1.6;

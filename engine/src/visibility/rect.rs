@@ -193,7 +193,7 @@ pub fn project_aabb(view_proj: &Mat4, bounds: &Aabb, w_min: f32) -> ScreenRect {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::render::{Camera, NEAR_PLANE};
+    use crate::view::{Camera, NEAR_PLANE};
 
     fn vp() -> Mat4 {
         Camera::new(Vec3::ZERO, 0.0, 0.0).view_projection(1.0)

@@ -52,7 +52,7 @@ use glam::{Mat4, Vec3};
 use crate::building::{CellId, PortalId};
 use crate::database::{ProbeTarget, WorldDb};
 use crate::geom::{Aabb, Ray};
-use crate::render::{Camera, Frustum, NEAR_PLANE};
+use crate::view::{Camera, Frustum, NEAR_PLANE};
 
 use super::index::Visibility;
 use super::rect::{project_aabb, project_polygon, ScreenRect, PORTAL_W_MIN, RECT_MARGIN};

@@ -20,12 +20,12 @@
 //! [`place_objects`], stows and restores through [`set_presence`], copies through
 //! [`append_copy`].
 
+use crate::association::Links;
+use crate::placement::place_objects;
 use glam::Affine3A;
 use walkedit_ecs::{StateHash, StateHasher, World};
 use walkedit_engine::database::WorldDb;
 use walkedit_engine::visibility::Visibility;
-use walkedit_systems::association::Links;
-use walkedit_systems::placement::place_objects;
 
 use super::copies::append_copy;
 use super::knapsack::Knapsack;

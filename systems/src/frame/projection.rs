@@ -3,7 +3,7 @@
 
 use glam::{Vec3, Vec4};
 use walkedit_engine::geom::Ray;
-use walkedit_engine::render::Camera;
+use walkedit_engine::view::Camera;
 
 use super::avatar::Viewport;
 

@@ -8,11 +8,11 @@
 //! from [`CopyNames`], the world's seeded generator: seeded from the scene's object names, so
 //! the same scene and the same session give the same names on every replay.
 
+use crate::association::{Behaviors, Links};
 use glam::Affine3A;
 use walkedit_ecs::{StateHash, StateHasher, World};
 use walkedit_engine::database::{ProbeTarget, WorldDb};
 use walkedit_engine::visibility::Visibility;
-use walkedit_systems::association::{Behaviors, Links};
 
 use super::links::LinkTable;
 use super::stowed::{Presence, Stowed};

@@ -296,13 +296,13 @@ pub fn check(name: &str) -> Result<(), String> {
     if find(name).is_some() {
         return Ok(());
     }
-    if let Some(checked) = crate::app::check_knapsack_command(name) {
+    if let Some(checked) = super::check_knapsack_command(name) {
         return checked.map_err(|e| format!("command {name:?}: {e}"));
     }
-    if let Some(checked) = crate::app::check_edit_command(name) {
+    if let Some(checked) = super::check_edit_command(name) {
         return checked.map_err(|e| format!("command {name:?}: {e}"));
     }
-    if let Some(checked) = crate::app::check_elevator_command(name) {
+    if let Some(checked) = super::check_elevator_command(name) {
         return checked.map_err(|e| format!("command {name:?}: {e}"));
     }
     if let Some(setting) = name.strip_prefix("option.") {

@@ -2,9 +2,9 @@
 //! size of the picture it looks through.
 
 use walkedit_ecs::{StateHash, StateHasher};
-use walkedit_engine::render::Camera;
+use walkedit_engine::view::Camera;
 
-use crate::input::{CameraMode, CameraPose};
+use super::events::{CameraMode, CameraPose};
 
 /// The largest pitch up or down, in degrees.
 pub const MAX_PITCH_DEG: f32 = 89.0;

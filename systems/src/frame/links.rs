@@ -1,5 +1,5 @@
 //! [`LinkTable`]: every object's association links and dependents (DESIGN §4 `Links`; thesis
-//! §3.2.3, §3.2.5), the association cache. It lives in `walkedit_systems::grouping`, beside
+//! §3.2.3, §3.2.5), the association cache. It lives in `crate::grouping`, beside
 //! the gathering that fills it; the editor keeps it as a resource.
 
-pub use walkedit_systems::grouping::LinkTable;
+pub use crate::grouping::LinkTable;

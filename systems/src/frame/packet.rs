@@ -8,7 +8,7 @@
 
 use walkedit_ecs::World;
 use walkedit_engine::database::WorldDb;
-use walkedit_engine::render::{
+use walkedit_engine::view::{
     overlays_for, push_visibility_debug, Camera, FrameInput, OverlayLines, OverlayOptions,
     SelectionDisplay,
 };

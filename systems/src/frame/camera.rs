@@ -23,11 +23,11 @@ use walkedit_engine::geom::Ray;
 use walkedit_engine::spatial::exclude_none;
 
 use super::avatar::{clamped, Avatar};
+use super::events::{CameraMode, CameraPose};
 use super::gravity::Gravity;
 use super::input_frame::{InputFrame, ModeChange, Move};
 use super::options::Settings;
 use super::FRAME_SECONDS;
-use crate::input::{CameraMode, CameraPose};
 
 /// How close, in metres, the walking eye comes to a wall or an object.
 pub const WALK_RADIUS: f32 = 0.25;

@@ -20,11 +20,11 @@ use walkedit_engine::geom::Ray;
 use walkedit_engine::spatial::exclude_none;
 
 use super::avatar::{Avatar, Viewport};
+use super::events::Button;
 use super::input_frame::InputFrame;
 use super::options::{apply_option_command, SelectBy, Settings, ViewOptions};
 use super::projection::pixel_ray;
 use super::selection::{Hover, Selection};
-use crate::input::Button;
 
 /// What a pick found: the object and the point on it.
 #[derive(Clone, Copy, Debug, PartialEq)]

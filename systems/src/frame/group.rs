@@ -20,23 +20,23 @@
 //! gathering: the selection moves alone. `option.one_reference=off` drops the thesis's "one
 //! reference, no insertion" assumption: every gathering searches its cells afresh.
 
+use crate::association::{Behaviors, Manipulation, Registry};
+use crate::grouping::{
+    GatherWorld, Gathering, GatheringOptions, LinkTable, DEFAULT_STEPS_PER_FRAME,
+};
 use glam::Affine3A;
 use walkedit_ecs::{StateHash, StateHasher, World};
 use walkedit_engine::database::WorldDb;
 use walkedit_engine::visibility::Visibility;
-use walkedit_systems::association::{Behaviors, Manipulation, Registry};
-use walkedit_systems::grouping::{
-    GatherWorld, Gathering, GatheringOptions, LinkTable, DEFAULT_STEPS_PER_FRAME,
-};
 
 use super::avatar::{Avatar, Viewport};
 use super::drag::Drag;
 use super::edit_log::EditLog;
+use super::events::Button;
 use super::input_frame::InputFrame;
 use super::options::{Settings, ViewOptions};
 use super::pick::pick_at;
 use super::selection::Selection;
-use crate::input::Button;
 
 /// The gathering of the selection's group and what it was started for (resource).
 #[derive(Clone, Debug, Default)]

@@ -6,11 +6,11 @@
 //! `collide` runs after `group` rather than before it as DESIGN §3 lists it, so that what the
 //! gathering met this frame is linked this frame.
 
+use crate::association::{Behaviors, Registry};
+use crate::collide::Collide;
 use walkedit_ecs::{Schedule, System};
 use walkedit_engine::database::WorldDb;
 use walkedit_engine::visibility::{Visibility, VisibilityStats, VisibleSet};
-use walkedit_systems::association::{Behaviors, Registry};
-use walkedit_systems::collide::Collide;
 
 use super::avatar::{Avatar, Viewport};
 use super::camera::camera_system;
@@ -20,6 +20,7 @@ use super::drag::{
     associate_system, drag_system, relocate_system, sync_spatial_system, Drag, Notice,
 };
 use super::edit_log::EditLog;
+use super::events::Event;
 use super::gravity::{avatar_gravity_system, Elevators, Gravity};
 use super::group::{group_system, GroupJob};
 use super::input_frame::{input_system, InputFrame};
@@ -32,7 +33,6 @@ use super::pick::pick_system;
 use super::selection::{Hover, Selection};
 use super::stowed::Stowed;
 use super::visible::visibility_system;
-use crate::input::Event;
 
 /// The systems of one frame, in order.
 #[must_use]

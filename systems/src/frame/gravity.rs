@@ -2,7 +2,7 @@
 //! height over the floors, lets it fall and land, climbs stairs and rides elevators.
 //!
 //! # Design
-//! The model itself is `walkedit_systems::avatar` (plain functions over explicit state); this
+//! The model itself is `crate::avatar` (plain functions over explicit state); this
 //! system casts its rays and keeps its state in two resources:
 //!
 //! - [`Gravity`]: the avatar's [`GravityState`] (set eye height, vertical velocity) and what
@@ -23,19 +23,19 @@
 //! [`gravity_step`] turns into the new eye height. In fly mode gravity is off and the
 //! velocity is dropped. Every parameter is an option ([`gravity_params`]).
 
+use crate::avatar::{gravity_step, ElevatorCar, GravityParams, GravityState, Phase};
 use glam::{Affine3A, Vec3};
 use walkedit_ecs::{StateHash, StateHasher, World};
 use walkedit_engine::database::{ProbeTarget, WorldDb};
 use walkedit_engine::geom::Ray;
 use walkedit_engine::spatial::exclude_none;
-use walkedit_systems::avatar::{gravity_step, ElevatorCar, GravityParams, GravityState, Phase};
 
 use super::avatar::Avatar;
 use super::camera::DEFAULT_EYE_HEIGHT;
+use super::events::CameraMode;
 use super::input_frame::{InputFrame, Move};
 use super::options::Settings;
 use super::FRAME_SECONDS;
-use crate::input::CameraMode;
 
 /// How far down the eye-height rays look, metres.
 pub const FLOOR_RANGE: f32 = 1000.0;
@@ -314,7 +314,7 @@ pub fn avatar_gravity_system(world: &mut World) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::app::camera::Capsule;
+    use crate::frame::camera::Capsule;
 
     #[test]
     fn the_options_give_the_parameters() {

@@ -29,12 +29,12 @@
 //! `drag`, so in one frame the drag system's commands come first; it first applies what the
 //! drag system left pending, so the two compose.
 
+use crate::association::{warp, Behaviors, Links, Probe, Registry};
+use crate::placement::place_objects;
 use glam::Affine3A;
 use walkedit_ecs::{StateHash, StateHasher, World};
 use walkedit_engine::database::{ProbeTarget, WorldDb};
 use walkedit_engine::visibility::Visibility;
-use walkedit_systems::association::{warp, Behaviors, Links, Probe, Registry};
-use walkedit_systems::placement::place_objects;
 
 use super::avatar::{Avatar, Viewport};
 use super::copies::{name_taken, CopyNames};

@@ -33,22 +33,23 @@
 
 use std::collections::BTreeMap;
 
+use crate::association::{
+    warp, Adp, Behavior, BehaviorEdit, Behaviors, DragMode, Links, Manipulation, PointerDrag,
+    Probe, Registry,
+};
+use crate::associations::{simulate, Simulation};
+use crate::grouping::GatherWorld;
+use crate::placement::place_objects;
 use glam::{Affine3A, Quat, Vec2, Vec3};
 use walkedit_ecs::{StateHash, StateHasher, World};
 use walkedit_engine::database::WorldDb;
 use walkedit_engine::geom::Ray;
 use walkedit_engine::physics::settle::{Outcome, SettleParams};
 use walkedit_engine::visibility::Visibility;
-use walkedit_systems::association::{
-    warp, Adp, Behavior, BehaviorEdit, Behaviors, DragMode, Links, Manipulation, PointerDrag,
-    Probe, Registry,
-};
-use walkedit_systems::associations::{simulate, Simulation};
-use walkedit_systems::grouping::GatherWorld;
-use walkedit_systems::placement::place_objects;
 
 use super::avatar::{Avatar, Viewport};
 use super::edit_log::{Chunk, EditLog, ObjectEdit};
+use super::events::Button;
 use super::group::{finish_before_release, moving_group, GroupJob};
 use super::input_frame::{Click, InputFrame};
 use super::links::LinkTable;
@@ -56,7 +57,6 @@ use super::options::{Settings, ViewOptions};
 use super::pick::pick_at;
 use super::projection::pixel_ray;
 use super::selection::Selection;
-use crate::input::Button;
 
 /// What the last gesture or command could not do, for the status line (resource).
 #[derive(Clone, Debug, Default, PartialEq, Eq)]

@@ -18,8 +18,8 @@
 use walkedit_ecs::{StateHash, StateHasher, World};
 
 use super::avatar::{camera_of, Avatar, Viewport};
+use super::events::{Button, CameraMode, CameraPose, Event, Mods};
 use super::projection::world_to_pixel;
-use crate::input::{Button, CameraMode, CameraPose, Event, Mods};
 
 /// The walking speed of the W/A/S/D and arrow keys, metres per second.
 pub const KEY_WALK_SPEED: f32 = 1.4;

@@ -14,13 +14,13 @@
 
 use std::path::{Path, PathBuf};
 
+use crate::association::{Behavior, Behaviors, Links, Registry};
 use walkedit_ecs::World;
 use walkedit_engine::database::{load_path, load_text, Instance, ProbeTarget, WorldDb};
 use walkedit_engine::progress::Silent;
 use walkedit_engine::scene::write::{behavior_line, class_line};
 use walkedit_engine::scene::writeback::NewClass;
 use walkedit_engine::scene::{ClassSource, FileId, SourcePos};
-use walkedit_systems::association::{Behavior, Behaviors, Links, Registry};
 
 use super::copies::{name_taken, CopyNames};
 use super::edit_log::{Chunk, Operation};

@@ -1,11 +1,11 @@
 //! [`ViewOptions`] (how the selection and the helpers are shown, how objects are picked) and
-//! [`Settings`] (the `option.<name>=<value>` values of [`crate::commands::OPTIONS`]), and the
+//! [`Settings`] (the `option.<name>=<value>` values of [`super::commands::OPTIONS`]), and the
 //! commands that change them.
 
 use walkedit_ecs::{StateHash, StateHasher};
-use walkedit_engine::render::SelectionDisplay;
+use walkedit_engine::view::SelectionDisplay;
 
-use crate::commands::OPTIONS;
+use super::commands::OPTIONS;
 
 /// How the pointer picks objects (thesis §2.3.3).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]

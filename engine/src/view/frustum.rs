@@ -48,7 +48,7 @@ mod tests {
     use glam::Vec3;
 
     use super::*;
-    use crate::render::Camera;
+    use crate::view::Camera;
 
     fn cube(centre: Vec3, half: f32) -> Aabb {
         Aabb::from_corners(centre - Vec3::splat(half), centre + Vec3::splat(half))

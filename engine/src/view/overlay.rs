@@ -713,7 +713,7 @@ mod tests {
         use crate::database::load_generated;
         use crate::generate::{generate, Preset};
         use crate::progress::Silent;
-        use crate::render::Camera;
+        use crate::view::Camera;
         use crate::visibility::{Visibility, VisibleSet};
 
         let (db, _) = load_generated(&generate(Preset::Room, 1), &mut Silent).unwrap();

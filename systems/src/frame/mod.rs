@@ -1,0 +1,79 @@
+//! The systems of one frame (DESIGN §3) and the resources they share: each a plain
+//! `fn(&mut World)` declaring what it reads and writes, in the fixed order of
+//! [`frame_schedule`], at [`FRAME_SECONDS`] a step.
+//!
+//! # Design
+//! `input` folds the frame's [`events::Event`]s into the [`InputFrame`] (commands are checked
+//! against [`commands`]); `camera` walks or flies the [`Avatar`] (no walking through walls);
+//! `avatar_gravity` keeps the walking eye over the floors and moves the elevator cars
+//! ([`Gravity`], [`Elevators`], thesis §4.1); `pick` keeps the [`Hover`] and the
+//! [`Selection`] as thesis §2.3.1 describes and applies the view commands; `drag` and
+//! `knapsack` edit (every edit a chunk of the [`EditLog`], thesis §3.3; `knapsack` also undoes
+//! and redoes); `relocate` and `associate` move the manipulation's ADP; `group` steps the
+//! gathering; `collide` keeps the collision links; `sync_spatial` files moved objects in the
+//! spatial index and the cells; `visibility` finds the visible set; and `render` fills the
+//! [`FramePacket`] that the editor lends the renderer. The program (`walkedit`) owns the world
+//! and runs this schedule; it never calls the spatial index, the probes or physics itself.
+//!
+//! Determinism: nothing here reads a clock or a hash-map order.
+
+pub mod commands;
+pub mod events;
+
+mod avatar;
+mod camera;
+mod collide;
+mod copies;
+mod drag;
+mod edit_log;
+mod gravity;
+mod group;
+mod input_frame;
+mod knapsack;
+mod knapsack_load;
+mod links;
+mod options;
+mod packet;
+mod pick;
+mod projection;
+mod schedule;
+mod selection;
+mod stowed;
+mod visible;
+
+pub use avatar::{camera_of, clamped, Avatar, Viewport, MAX_PITCH_DEG};
+pub use camera::{
+    apply_move, camera_system, capsule_motion, walk_motion, walk_step, Capsule, DEFAULT_EYE_HEIGHT,
+    PROBE_SPACING, STEP_OVER, WALK_RADIUS,
+};
+pub use collide::collide_system;
+pub use copies::{append_copy, name_taken, CopyNames};
+pub use drag::{
+    associate_system, check_edit_command, drag_system, relocate_system, sync_spatial_system, Drag,
+    Notice,
+};
+pub use edit_log::{
+    apply_chunk, apply_operation, commit, redo, undo, Chunk, EditLog, ObjectEdit, Operation,
+};
+pub use gravity::{
+    avatar_gravity_system, car_under, check_elevator_command, floor_below, gravity_params,
+    toe_hold_below, Elevators, Gravity, DEFAULT_ELEVATOR_SPEED, FLOOR_RANGE,
+};
+pub use group::{finish_before_release, group_system, moving_group, GroupJob};
+pub use input_frame::{
+    fold_events, input_system, key_walk, Click, InputFrame, ModeChange, Move, KEY_WALK_SPEED,
+};
+pub use knapsack::{check_knapsack_command, knapsack_system, Item, Knapsack};
+pub use knapsack_load::{load_into_knapsack, LoadedClasses};
+pub use links::LinkTable;
+pub use options::{apply_option_command, SelectBy, Settings, ViewOptions};
+pub use packet::{fill_packet, render_system, FramePacket};
+pub use pick::{pick, pick_at, pick_system, Picked};
+pub use projection::{pixel_ray, world_to_pixel};
+pub use schedule::frame_schedule;
+pub use selection::{Hover, Selection};
+pub use stowed::{set_presence, Presence, Stowed};
+pub use visible::visibility_system;
+
+/// The length of one frame in seconds: the fixed step of every simulation.
+pub const FRAME_SECONDS: f32 = 1.0 / 64.0;
