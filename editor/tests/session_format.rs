@@ -409,6 +409,10 @@ fn the_format_document_lists_every_command_option_and_key_and_its_examples_parse
             let setting = format!("option.{}={v}", o.name);
             assert!(doc.contains(&setting), "docs lack {setting}");
         }
+        if o.number.is_some() {
+            let takes = format!("| `{}` | {} (", o.name, o.takes());
+            assert!(doc.contains(&takes), "docs lack the range {takes}");
+        }
     }
     for k in KEYS {
         assert!(doc.contains(&format!("`{k}`")), "docs lack key {k}");

@@ -14,7 +14,7 @@
 use walkedit_engine::view::SelectionDisplay;
 
 use crate::app::{Settings, ViewOptions};
-use crate::commands::OPTIONS;
+use crate::commands::{NumberRange, OPTIONS};
 
 /// Each selection display: its `view.*` command and its label.
 pub const DISPLAYS: &[(SelectionDisplay, &str, &str)] = &[
@@ -133,7 +133,7 @@ fn draw_collision_panel(ui: &mut egui::Ui, settings: &Settings, clicked: &mut Ve
             ("collision", "collision checking"),
             ("simulation", "simulation"),
         ] {
-            let mut on = settings.get(name) == Some("on");
+            let mut on = settings.text(name).as_deref() == Some("on");
             let help = OPTION_HELP.iter().find(|(n, _)| *n == name);
             if ui
                 .checkbox(&mut on, label)
@@ -145,7 +145,7 @@ fn draw_collision_panel(ui: &mut egui::Ui, settings: &Settings, clicked: &mut Ve
         }
     });
     ui.horizontal(|ui| {
-        let current = settings.get("repulsion").unwrap_or_default();
+        let current = settings.text("repulsion").unwrap_or_default();
         let values = OPTIONS
             .iter()
             .find(|o| o.name == "repulsion")
@@ -154,8 +154,8 @@ fn draw_collision_panel(ui: &mut egui::Ui, settings: &Settings, clicked: &mut Ve
             .selected_text(current)
             .show_ui(ui, |ui| {
                 for value in values {
-                    if ui.selectable_label(*value == current, *value).clicked() && *value != current
-                    {
+                    let chosen = settings.holds("repulsion", value);
+                    if ui.selectable_label(chosen, *value).clicked() && !chosen {
                         clicked.push(option_command("repulsion", value));
                     }
                 }
@@ -171,6 +171,35 @@ fn draw_collision_panel(ui: &mut egui::Ui, settings: &Settings, clicked: &mut Ve
     ui.separator();
 }
 
+/// A number option's field: any value in its range, sent as an option command when changed.
+fn number_field(
+    ui: &mut egui::Ui,
+    settings: &Settings,
+    name: &str,
+    range: NumberRange,
+    clicked: &mut Vec<String>,
+) {
+    let Some(mut value) = settings
+        .text(name)
+        .and_then(|text| text.parse::<f64>().ok())
+    else {
+        return;
+    };
+    let before = value;
+    let speed = (range.max - range.min) / 500.0;
+    let field = egui::DragValue::new(&mut value)
+        .range(range.min..=range.max)
+        .speed(speed);
+    let field = if range.whole {
+        field.fixed_decimals(0)
+    } else {
+        field
+    };
+    if ui.add(field).changed() && value != before {
+        clicked.push(option_command(name, &value.to_string()));
+    }
+}
+
 /// Draws the options' rows into `ui`; returns the commands clicked.
 pub fn draw(ui: &mut egui::Ui, settings: &Settings, view: &ViewOptions) -> Vec<String> {
     let mut clicked = Vec::new();
@@ -183,16 +212,18 @@ pub fn draw(ui: &mut egui::Ui, settings: &Settings, view: &ViewOptions) -> Vec<S
         .show(ui, |ui| {
             egui::Grid::new("options").striped(true).show(ui, |ui| {
                 for option in OPTIONS {
-                    let current = settings.get(option.name).unwrap_or(option.values[0]);
                     let help = OPTION_HELP.iter().find(|(n, _)| *n == option.name);
                     ui.label(option.name)
                         .on_hover_text(help.map_or("", |(_, h)| *h));
                     ui.horizontal(|ui| {
                         for value in option.values {
-                            let chosen = *value == current;
+                            let chosen = settings.holds(option.name, value);
                             if ui.radio(chosen, *value).clicked() && !chosen {
                                 clicked.push(option_command(option.name, value));
                             }
+                        }
+                        if let Some(range) = option.number {
+                            number_field(ui, settings, option.name, range, &mut clicked);
                         }
                     });
                     ui.end_row();
@@ -286,7 +317,7 @@ mod tests {
         for command in &got {
             assert!(apply_option_command(&mut view, &mut settings, command));
         }
-        assert_eq!(settings.get("select_by"), Some("boxes"));
+        assert_eq!(settings.text("select_by").as_deref(), Some("boxes"));
         // Now "faces" is the one to click, and "boxes" returns nothing.
         assert!(run(&mut h, &settings, &view, Some(("boxes", 0))).is_empty());
         let got = run(&mut h, &settings, &view, Some(("faces", 0)));
@@ -326,7 +357,7 @@ mod tests {
         for command in &got {
             assert!(apply_option_command(&mut view, &mut settings, command));
         }
-        assert_eq!(settings.get("simulation"), Some("on"));
+        assert!(settings.simulation);
         // Checked now: clicking turns it off.
         let got = run(&mut h, &settings, &view, Some(("simulation", 0)));
         assert_eq!(got, ["option.simulation=off"]);

@@ -23,10 +23,11 @@ use walkedit_engine::geom::Ray;
 use walkedit_engine::spatial::exclude_none;
 
 use super::avatar::{clamped, Avatar};
+use super::command::ModeChange;
 use super::events::{CameraMode, CameraPose};
 use super::gravity::Gravity;
-use super::input_frame::{InputFrame, ModeChange, Move};
-use super::options::Settings;
+use super::input_frame::{InputFrame, Move};
+use super::settings::Settings;
 use super::FRAME_SECONDS;
 
 /// How close, in metres, the walking eye comes to a wall or an object.
@@ -65,22 +66,15 @@ impl Capsule {
     /// avatar whose set eye height is `eye_height`; `None` when walking collision is off.
     #[must_use]
     pub fn from_settings(settings: &Settings, eye_height: Option<f32>) -> Option<Self> {
-        if settings.get("walk_collision") == Some("off") {
+        if !settings.walk_collision {
             return None;
         }
-        let number = |name: &str, default: f32| {
-            settings
-                .get(name)
-                .and_then(|v| v.parse::<f32>().ok())
-                .filter(|v| v.is_finite() && *v >= 0.0)
-                .unwrap_or(default)
-        };
         Some(Self {
-            radius: number("capsule_radius", WALK_RADIUS),
+            radius: settings.capsule_radius,
             eye_height: eye_height
                 .filter(|h| h.is_finite() && *h > 0.0)
                 .unwrap_or(DEFAULT_EYE_HEIGHT),
-            step_over: number("step_over", STEP_OVER),
+            step_over: settings.step_over,
         })
     }
 

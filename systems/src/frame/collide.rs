@@ -23,12 +23,12 @@ use walkedit_engine::visibility::Visibility;
 
 use super::drag::Drag;
 use super::group::GroupJob;
-use super::options::Settings;
+use super::settings::Settings;
 
 /// The `collide` system (see the module docs).
 pub fn collide_system(world: &mut World) {
     let settings = world.resource::<Settings>();
-    let on = settings.get("collision") == Some("on") || settings.get("simulation") == Some("on");
+    let on = settings.collision || settings.simulation;
     world.resource_scope::<Collide, _>(|world, collide| {
         if !on {
             if !collide.links().is_empty() || collide.last() != CollideStats::default() {

@@ -2,9 +2,12 @@
 //! and sessions name them in `command` events. A session naming a command that is not listed
 //! here fails at load, before any frame runs.
 //!
-//! Options are set with `option.<name>=<value>`, for the names and values of [`OPTIONS`].
+//! Options are set with `option.<name>=<value>`, for the names of [`OPTIONS`]: a choice takes
+//! its listed values, a number any value in its [`NumberRange`] (the listed ones are presets).
 //! Commands with an argument ([`EDIT_COMMANDS`]) move the selection by numbers or change its
 //! behaviour.
+
+use super::settings::SettingError;
 
 /// A command: its stable name, the shortcut users expect (if any) and what it does.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -195,13 +198,87 @@ pub const EDIT_COMMANDS: &[(&str, &str)] = &[
     ),
 ];
 
-/// An option: its name and the values it takes (the first is the default).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// An option: its name, the values the UI offers (the first is the default) and, for a
+/// number, the range of values it takes.
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct OptionInfo {
     /// The name in `option.<name>=<value>`.
     pub name: &'static str,
-    /// The values it takes; the first is the default.
+    /// The presets; the first is the default. A choice takes exactly these; a number takes
+    /// these words and any number in its range.
     pub values: &'static [&'static str],
+    /// For a number option, the values it takes.
+    pub number: Option<NumberRange>,
+}
+
+/// The values a number option takes: finite numbers from `min` to `max`, whole ones only
+/// when `whole`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NumberRange {
+    /// The least value.
+    pub min: f64,
+    /// The greatest value.
+    pub max: f64,
+    /// Only whole numbers.
+    pub whole: bool,
+}
+
+impl OptionInfo {
+    /// What the option takes, in words (for messages and the help).
+    #[must_use]
+    pub fn takes(&self) -> String {
+        let words: Vec<&str> = self
+            .values
+            .iter()
+            .copied()
+            .filter(|v| v.parse::<f64>().is_err())
+            .collect();
+        match self.number {
+            None => self.values.join(" or "),
+            Some(range) => {
+                let kind = if range.whole {
+                    "a whole number"
+                } else {
+                    "a number"
+                };
+                let number = format!("{kind} from {} to {}", range.min, range.max);
+                if words.is_empty() {
+                    number
+                } else {
+                    format!("{} or {number}", words.join(" or "))
+                }
+            }
+        }
+    }
+
+    /// Checks `value` for this option: its number for a number option given as one, else
+    /// `None`; refused with what the option takes.
+    pub fn check(&self, value: &str) -> Result<Option<f64>, SettingError> {
+        let refuse = || SettingError::Value {
+            name: self.name,
+            takes: self.takes(),
+            value: value.to_owned(),
+        };
+        match self.number {
+            None => self
+                .values
+                .contains(&value)
+                .then_some(None)
+                .ok_or_else(refuse),
+            Some(range) => match value.parse::<f64>() {
+                Ok(n)
+                    if n.is_finite()
+                        && (range.min..=range.max).contains(&n)
+                        && (!range.whole || n.fract() == 0.0) =>
+                {
+                    Ok(Some(n))
+                }
+                Ok(_) => Err(refuse()),
+                Err(_) if self.values.contains(&value) => Ok(None),
+                Err(_) => Err(refuse()),
+            },
+        }
+    }
 }
 
 /// Every option.
@@ -209,78 +286,141 @@ pub const OPTIONS: &[OptionInfo] = &[
     OptionInfo {
         name: "grouping",
         values: &["on", "off"],
+        number: None,
     },
     OptionInfo {
         name: "select_by",
         values: &["faces", "boxes"],
+        number: None,
     },
     OptionInfo {
         name: "collision",
         values: &["off", "on"],
+        number: None,
     },
     OptionInfo {
         name: "scaling",
         values: &["off", "on"],
+        number: None,
     },
     OptionInfo {
         name: "redo",
         values: &["drop", "insert"],
+        number: None,
     },
     OptionInfo {
         name: "one_reference",
         values: &["on", "off"],
+        number: None,
     },
     OptionInfo {
         name: "grouping_steps",
         values: &["16", "1", "2", "4", "8", "32", "64", "256"],
+        number: Some(NumberRange {
+            min: 1.0,
+            max: 4096.0,
+            whole: true,
+        }),
     },
     OptionInfo {
         name: "eye_height",
         values: &["initial", "1.6", "1.5", "1.7", "1.8", "1.2"],
+        number: Some(NumberRange {
+            min: 0.3,
+            max: 3.0,
+            whole: false,
+        }),
     },
     OptionInfo {
         name: "rise",
         values: &["75", "25", "50", "90", "100"],
+        number: Some(NumberRange {
+            min: 0.0,
+            max: 100.0,
+            whole: false,
+        }),
     },
     OptionInfo {
         name: "fall_acceleration",
         values: &["9.8", "2.5", "4.9", "19.6"],
+        number: Some(NumberRange {
+            min: 0.1,
+            max: 100.0,
+            whole: false,
+        }),
     },
     OptionInfo {
         name: "landing_damping",
         values: &["4.5", "0", "1", "2", "3", "6", "9"],
+        number: Some(NumberRange {
+            min: 0.0,
+            max: 50.0,
+            whole: false,
+        }),
     },
     OptionInfo {
         name: "small_step",
         values: &["50", "0", "25", "75"],
+        number: Some(NumberRange {
+            min: 0.0,
+            max: 100.0,
+            whole: false,
+        }),
     },
     OptionInfo {
         name: "toe_hold",
         values: &["20", "0", "10", "30"],
+        number: Some(NumberRange {
+            min: 0.0,
+            max: 100.0,
+            whole: false,
+        }),
     },
     OptionInfo {
         name: "walk_collision",
         values: &["on", "off"],
+        number: None,
     },
     OptionInfo {
         name: "capsule_radius",
         values: &["0.25", "0.15", "0.35"],
+        number: Some(NumberRange {
+            min: 0.05,
+            max: 1.0,
+            whole: false,
+        }),
     },
     OptionInfo {
         name: "step_over",
         values: &["0.35", "0.2", "0.5"],
+        number: Some(NumberRange {
+            min: 0.0,
+            max: 1.5,
+            whole: false,
+        }),
     },
     OptionInfo {
         name: "elevator_speed",
         values: &["1.5", "0.5", "1", "3"],
+        number: Some(NumberRange {
+            min: 0.1,
+            max: 20.0,
+            whole: false,
+        }),
     },
     OptionInfo {
         name: "simulation",
         values: &["off", "on"],
+        number: None,
     },
     OptionInfo {
         name: "repulsion",
         values: &["1e-7", "0", "1e-8", "1e-6", "1e-5", "1e-4"],
+        number: Some(NumberRange {
+            min: 0.0,
+            max: 1e-3,
+            whole: false,
+        }),
     },
 ];
 
@@ -293,40 +433,9 @@ pub fn find(name: &str) -> Option<&'static CommandInfo> {
 /// Checks a `command` event's name: a listed command, or `option.<name>=<value>` with a known
 /// option and one of its values. The error says what is known.
 pub fn check(name: &str) -> Result<(), String> {
-    if find(name).is_some() {
-        return Ok(());
-    }
-    if let Some(checked) = super::check_knapsack_command(name) {
-        return checked.map_err(|e| format!("command {name:?}: {e}"));
-    }
-    if let Some(checked) = super::check_edit_command(name) {
-        return checked.map_err(|e| format!("command {name:?}: {e}"));
-    }
-    if let Some(checked) = super::check_elevator_command(name) {
-        return checked.map_err(|e| format!("command {name:?}: {e}"));
-    }
-    if let Some(setting) = name.strip_prefix("option.") {
-        let Some((option, value)) = setting.split_once('=') else {
-            return Err(format!("{name:?} is not option.<name>=<value>"));
-        };
-        let Some(info) = OPTIONS.iter().find(|o| o.name == option) else {
-            let known: Vec<&str> = OPTIONS.iter().map(|o| o.name).collect();
-            return Err(format!(
-                "unknown option {option:?} (options: {})",
-                known.join(", ")
-            ));
-        };
-        if !info.values.contains(&value) {
-            return Err(format!(
-                "option {option:?} takes {}, not {value:?}",
-                info.values.join(" or ")
-            ));
-        }
-        return Ok(());
-    }
-    Err(format!(
-        "unknown command {name:?} (see `walkedit --help` and docs/session-format.md for the list)"
-    ))
+    super::command::Command::parse(name)
+        .map(|_| ())
+        .map_err(|e| e.to_string())
 }
 
 #[cfg(test)]

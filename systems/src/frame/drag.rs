@@ -27,9 +27,11 @@
 //!   the next command or button press. `undo`, `redo` and the knapsack's commands are the
 //!   `knapsack` system's (`knapsack.rs`), which runs next.
 //!
-//! In a frame the commands come first, then the presses, then the releases (a press and
-//! release in one frame, or a release where the press was with no frame between, is a click:
-//! it moves nothing and commits nothing).
+//! In a frame the commands come first, then the presses, then the releases. A press is not
+//! stepped until the pointer or the eye leaves where it grabbed: a release before that (in the
+//! same frame, or after frames held still) is a click, which moves nothing and commits nothing
+//! — the chain does not run on the press frame, so a click on a book over a table's edge
+//! leaves it where it is.
 
 use std::collections::BTreeMap;
 
@@ -40,7 +42,7 @@ use crate::association::{
 use crate::associations::{simulate, Simulation};
 use crate::grouping::GatherWorld;
 use crate::placement::place_objects;
-use glam::{Affine3A, Quat, Vec2, Vec3};
+use glam::{Affine3A, Vec2, Vec3};
 use walkedit_ecs::{StateHash, StateHasher, World};
 use walkedit_engine::database::WorldDb;
 use walkedit_engine::geom::Ray;
@@ -48,15 +50,17 @@ use walkedit_engine::physics::settle::{Outcome, SettleParams};
 use walkedit_engine::visibility::Visibility;
 
 use super::avatar::{Avatar, Viewport};
+use super::command::{rotation, Command};
 use super::edit_log::{Chunk, EditLog, ObjectEdit};
 use super::events::Button;
 use super::group::{finish_before_release, moving_group, GroupJob};
 use super::input_frame::{Click, InputFrame};
 use super::links::LinkTable;
-use super::options::{Settings, ViewOptions};
+use super::options::ViewOptions;
 use super::pick::pick_at;
 use super::projection::pixel_ray;
 use super::selection::Selection;
+use super::settings::{RedoMode, Settings};
 
 /// What the last gesture or command could not do, for the status line (resource).
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
@@ -79,6 +83,8 @@ struct Active {
     grab_pixel: Vec2,
     grab_ray: Ray,
     links_before: Links,
+    /// The pointer or the eye has left the grab: the gesture is a drag, not a click.
+    moved: bool,
     stepped: bool,
 }
 
@@ -262,22 +268,26 @@ impl Edit<'_> {
         }
     }
 
-    fn command(&mut self, command: &str) {
-        if let Some(edit) = BehaviorEdit::parse(command) {
-            self.behavior_edit(edit);
-        } else if let Some(arg) = command.strip_prefix("selection.offset=") {
-            self.numeric(command, parse_offset(arg).map(Affine3A::from_translation));
-        } else if command == "simulate" {
-            self.simulate();
-        } else if let Some(arg) = command.strip_prefix("selection.rotate=") {
-            let motion = parse_rotation(arg).and_then(|q| {
-                let focal = self.selection.focal.ok_or("nothing is selected")?;
-                let c = self.db.instances[focal].bounds.center();
-                Ok(Affine3A::from_translation(c)
-                    * Affine3A::from_quat(q)
-                    * Affine3A::from_translation(-c))
-            });
-            self.numeric(command, motion);
+    fn command(&mut self, command: &Command) {
+        match command {
+            Command::Behavior(edit) => self.behavior_edit(edit),
+            Command::Offset(offset) => {
+                self.numeric(command, Ok(Affine3A::from_translation(*offset)));
+            }
+            Command::Simulate => self.simulate(),
+            &Command::Rotate { axis, degrees } => {
+                let motion = match self.selection.focal {
+                    Some(focal) => {
+                        let c = self.db.instances[focal].bounds.center();
+                        Ok(Affine3A::from_translation(c)
+                            * Affine3A::from_quat(rotation(axis, degrees))
+                            * Affine3A::from_translation(-c))
+                    }
+                    None => Err("nothing is selected".to_owned()),
+                };
+                self.numeric(command, motion);
+            }
+            _ => {}
         }
     }
 
@@ -351,11 +361,7 @@ impl Edit<'_> {
         self.say(report.join("; "));
     }
 
-    fn behavior_edit(&mut self, edit: Result<BehaviorEdit, String>) {
-        let edit = match edit {
-            Ok(edit) => edit,
-            Err(e) => return self.say(e),
-        };
+    fn behavior_edit(&mut self, edit: &BehaviorEdit) {
         if self.selection.objects.is_empty() {
             return self.say("behaviour: nothing is selected");
         }
@@ -369,7 +375,7 @@ impl Edit<'_> {
         }
     }
 
-    fn numeric(&mut self, command: &str, motion: Result<Affine3A, String>) {
+    fn numeric(&mut self, command: &Command, motion: Result<Affine3A, String>) {
         if self.drag.active.is_some() {
             return self.say(format!("{command}: finish the drag first"));
         }
@@ -379,7 +385,8 @@ impl Edit<'_> {
             Err(e) => return self.say(format!("{command}: {e}")),
         };
         let group = self.group();
-        let chunk = moved_chunk(self.db, &self.links, command, &group, motion, None);
+        let label = command.to_string();
+        let chunk = moved_chunk(self.db, &self.links, &label, &group, motion, None);
         self.commit(chunk);
         self.move_selection_point(motion);
     }
@@ -447,6 +454,7 @@ impl Edit<'_> {
             grab_pixel: Vec2::from(pixel),
             grab_ray,
             links_before: self.links.of(focal).clone(),
+            moved: false,
             stepped: false,
         });
     }
@@ -456,7 +464,8 @@ impl Edit<'_> {
             return;
         };
         let mut active = active;
-        let moved = active.stepped
+        let moved = active.moved
+            || active.stepped
             || click
                 .pointer
                 .is_some_and(|p| Vec2::from(p) != active.grab_pixel);
@@ -544,49 +553,6 @@ impl Edit<'_> {
     }
 }
 
-/// `<dx>,<dy>,<dz>` in metres.
-fn parse_offset(arg: &str) -> Result<Vec3, String> {
-    let parts: Vec<&str> = arg.split(',').map(str::trim).collect();
-    let numbers: Result<Vec<f32>, _> = parts.iter().map(|p| p.parse::<f32>()).collect();
-    match numbers {
-        Ok(v) if v.len() == 3 && v.iter().all(|x| x.is_finite()) => Ok(Vec3::new(v[0], v[1], v[2])),
-        _ => Err(format!("{arg:?} is not <dx>,<dy>,<dz> in metres")),
-    }
-}
-
-/// `<x|y|z>,<degrees>`.
-fn parse_rotation(arg: &str) -> Result<Quat, String> {
-    let bad = || format!("{arg:?} is not <x|y|z>,<degrees>");
-    let (axis, degrees) = arg.split_once(',').ok_or_else(bad)?;
-    let degrees: f32 = degrees.trim().parse().map_err(|_| bad())?;
-    if !degrees.is_finite() {
-        return Err(bad());
-    }
-    let axis = match axis.trim() {
-        "x" => Vec3::X,
-        "y" => Vec3::Y,
-        "z" => Vec3::Z,
-        _ => return Err(bad()),
-    };
-    Ok(Quat::from_axis_angle(axis, degrees.to_radians()))
-}
-
-/// Whether a command is one the drag system takes, and its argument is well formed; `None`
-/// when the command is not one of them. Sessions check this at load.
-#[must_use]
-pub fn check_edit_command(command: &str) -> Option<Result<(), String>> {
-    if let Some(edit) = BehaviorEdit::parse(command) {
-        return Some(edit.map(|_| ()));
-    }
-    if let Some(arg) = command.strip_prefix("selection.offset=") {
-        return Some(parse_offset(arg).map(|_| ()));
-    }
-    if let Some(arg) = command.strip_prefix("selection.rotate=") {
-        return Some(parse_rotation(arg).map(|_| ()));
-    }
-    None
-}
-
 /// Takes the drag system's state out of `world` for a frame.
 fn take_edit(world: &mut World) -> (Drag, Selection, LinkTable, EditLog, Behaviors, Notice) {
     (
@@ -604,7 +570,7 @@ fn take_edit(world: &mut World) -> (Drag, Selection, LinkTable, EditLog, Behavio
 pub fn drag_system(world: &mut World) {
     let frame = world.resource::<InputFrame>().clone();
     let (mut drag, selection, links, mut log, behaviors, notice) = take_edit(world);
-    log.keep_redo = world.resource::<Settings>().get("redo") == Some("insert");
+    log.keep_redo = world.resource::<Settings>().redo == RedoMode::Insert;
     let job = std::mem::take(world.resource_mut::<GroupJob>());
     drag.pending.clear();
     drag.pointer = None;
@@ -618,14 +584,11 @@ pub fn drag_system(world: &mut World) {
         avatar: *world.resource::<Avatar>(),
         viewport: *world.resource::<Viewport>(),
         view: *world.resource::<ViewOptions>(),
-        grouping: settings.get("grouping") != Some("off"),
-        scaling: settings.get("scaling") == Some("on"),
-        collision: settings.get("collision") == Some("on"),
-        simulation: settings.get("simulation") == Some("on"),
-        repulsion: settings
-            .get("repulsion")
-            .and_then(|v| v.parse().ok())
-            .unwrap_or(SettleParams::default().repulsion),
+        grouping: settings.grouping,
+        scaling: settings.scaling,
+        collision: settings.collision,
+        simulation: settings.simulation,
+        repulsion: settings.repulsion,
         drag,
         selection,
         links,
@@ -637,6 +600,9 @@ pub fn drag_system(world: &mut World) {
         // A new gesture or command: the last one's notice has been seen.
         edit.notice.0 = None;
     }
+    if let Some(refused) = frame.refused.last() {
+        edit.say(refused.clone());
+    }
     for command in &frame.commands {
         edit.command(command);
     }
@@ -646,9 +612,17 @@ pub fn drag_system(world: &mut World) {
     for click in &frame.released {
         edit.release(click);
     }
-    if let Some(active) = &edit.drag.active {
+    if let Some(active) = &mut edit.drag.active {
         if let Some(pixel) = frame.pointer {
-            edit.drag.pointer = pointer_drag(active, &edit.avatar, edit.viewport, pixel);
+            let pointer = pointer_drag(active, &edit.avatar, edit.viewport, pixel);
+            // Until the pointer (or the eye) leaves the grab, the gesture may still be a
+            // click: nothing is stepped, so a click moves nothing and commits nothing.
+            active.moved |= pointer
+                .as_ref()
+                .is_some_and(|p| p.pixel != active.grab_pixel || p.ray != active.grab_ray);
+            if active.moved {
+                edit.drag.pointer = pointer;
+            }
         }
     }
     let Edit {

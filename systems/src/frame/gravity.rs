@@ -32,9 +32,10 @@ use walkedit_engine::spatial::exclude_none;
 
 use super::avatar::Avatar;
 use super::camera::DEFAULT_EYE_HEIGHT;
+use super::command::Command;
 use super::events::CameraMode;
 use super::input_frame::{InputFrame, Move};
-use super::options::Settings;
+use super::settings::Settings;
 use super::FRAME_SECONDS;
 
 /// How far down the eye-height rays look, metres.
@@ -105,24 +106,17 @@ impl StateHash for Elevators {
 /// The speed of a car without `option.elevator_speed`, metres per second.
 pub const DEFAULT_ELEVATOR_SPEED: f32 = 1.5;
 
-/// A number option's value, if set and a number.
-fn number(settings: &Settings, name: &str) -> Option<f32> {
-    settings.get(name).and_then(|v| v.parse::<f32>().ok())
-}
-
 /// The gravity parameters of the options (`eye_height`, `rise`, `fall_acceleration`,
 /// `landing_damping`, `small_step`, `toe_hold`; percentages as fractions).
 #[must_use]
 pub fn gravity_params(settings: &Settings) -> GravityParams {
-    let d = GravityParams::default();
-    let percent = |name: &str, default: f32| number(settings, name).map_or(default, |p| p / 100.0);
     GravityParams {
-        eye_height: number(settings, "eye_height"),
-        rise_fraction: percent("rise", d.rise_fraction),
-        fall_acceleration: number(settings, "fall_acceleration").unwrap_or(d.fall_acceleration),
-        landing_damping: number(settings, "landing_damping").unwrap_or(d.landing_damping),
-        small_step_fraction: percent("small_step", d.small_step_fraction),
-        toe_hold_fraction: percent("toe_hold", d.toe_hold_fraction),
+        eye_height: settings.eye_height,
+        rise_fraction: settings.rise / 100.0,
+        fall_acceleration: settings.fall_acceleration,
+        landing_damping: settings.landing_damping,
+        small_step_fraction: settings.small_step / 100.0,
+        toe_hold_fraction: settings.toe_hold / 100.0,
     }
     .sanitized()
 }
@@ -188,32 +182,17 @@ fn nearest_car(db: &WorldDb, eye: Vec3) -> Option<usize> {
     best.map(|(i, _)| i)
 }
 
-/// Checks an elevator command: `Some(Ok)` for `elevator.call=<stop index>`, `Some(Err)` for
-/// a malformed one, `None` when it is not an elevator command with an argument.
-#[must_use]
-pub fn check_elevator_command(command: &str) -> Option<Result<(), String>> {
-    let arg = command.strip_prefix("elevator.call=")?;
-    Some(
-        arg.parse::<usize>()
-            .map(|_| ())
-            .map_err(|_| format!("elevator.call takes a stop index (0, 1, …), not {arg:?}")),
-    )
-}
-
 /// Applies this frame's elevator commands for an avatar at `eye`.
-fn elevator_commands(db: &WorldDb, elevators: &mut Elevators, commands: &[String], eye: Vec3) {
+fn elevator_commands(db: &WorldDb, elevators: &mut Elevators, commands: &[Command], eye: Vec3) {
     for command in commands {
-        if command == "elevator.ride" {
+        if *command == Command::ElevatorRide {
             if let Some(i) = car_under(db, elevators, eye) {
                 if let (Some(car), Some(p)) = (elevators.cars.get_mut(i), db.platforms.get(i)) {
                     let next = car.next_stop(&p.stops);
                     car.call(&p.stops, next);
                 }
             }
-        } else if let Some(arg) = command.strip_prefix("elevator.call=") {
-            let Ok(stop) = arg.parse::<usize>() else {
-                continue;
-            };
+        } else if let Command::ElevatorCall(stop) = *command {
             let Some(i) = car_under(db, elevators, eye).or_else(|| nearest_car(db, eye)) else {
                 continue;
             };
@@ -258,7 +237,7 @@ pub fn avatar_gravity_system(world: &mut World) {
     let commands = frame.commands.clone();
     let settings = world.resource::<Settings>();
     let params = gravity_params(settings);
-    let speed = number(settings, "elevator_speed")
+    let speed = Some(settings.elevator_speed)
         .filter(|s| s.is_finite() && *s > 0.0)
         .unwrap_or(DEFAULT_ELEVATOR_SPEED);
     let mut pose = world.resource::<Avatar>().pose;
@@ -328,7 +307,7 @@ mod tests {
             "small_step=25",
             "toe_hold=0",
         ] {
-            assert!(settings.set(setting), "{setting}");
+            settings.apply(setting).expect(setting);
         }
         let p = gravity_params(&settings);
         assert_eq!(p.eye_height, Some(1.7));
@@ -339,17 +318,17 @@ mod tests {
         assert_eq!(p.toe_hold_fraction, 0.0);
         let body = Capsule::from_settings(&settings, Some(1.7)).expect("collision on");
         assert_eq!(body.radius, 0.25);
-        assert!(settings.set("walk_collision=off"));
+        settings.apply("walk_collision=off").unwrap();
         assert_eq!(Capsule::from_settings(&settings, Some(1.7)), None);
     }
 
     #[test]
     fn elevator_commands_are_checked() {
-        assert_eq!(check_elevator_command("elevator.call=1"), Some(Ok(())));
-        assert!(matches!(
-            check_elevator_command("elevator.call=-1"),
-            Some(Err(_))
-        ));
-        assert_eq!(check_elevator_command("elevator.ride"), None);
+        assert_eq!(
+            Command::parse("elevator.call=1"),
+            Ok(Command::ElevatorCall(1))
+        );
+        assert!(Command::parse("elevator.call=-1").is_err());
+        assert_eq!(Command::parse("elevator.ride"), Ok(Command::ElevatorRide));
     }
 }

@@ -21,9 +21,7 @@
 //! reference, no insertion" assumption: every gathering searches its cells afresh.
 
 use crate::association::{Behaviors, Manipulation, Registry};
-use crate::grouping::{
-    GatherWorld, Gathering, GatheringOptions, LinkTable, DEFAULT_STEPS_PER_FRAME,
-};
+use crate::grouping::{GatherWorld, Gathering, GatheringOptions, LinkTable};
 use glam::Affine3A;
 use walkedit_ecs::{StateHash, StateHasher, World};
 use walkedit_engine::database::WorldDb;
@@ -34,9 +32,10 @@ use super::drag::Drag;
 use super::edit_log::EditLog;
 use super::events::Button;
 use super::input_frame::InputFrame;
-use super::options::{Settings, ViewOptions};
+use super::options::ViewOptions;
 use super::pick::pick_at;
 use super::selection::Selection;
+use super::settings::Settings;
 
 /// The gathering of the selection's group and what it was started for (resource).
 #[derive(Clone, Debug, Default)]
@@ -131,11 +130,8 @@ pub fn finish_before_release(
 /// The options the settings give.
 fn options_of(settings: &Settings) -> GatheringOptions {
     GatheringOptions {
-        one_reference: settings.get("one_reference") != Some("off"),
-        steps_per_frame: settings
-            .get("grouping_steps")
-            .and_then(|s| s.parse().ok())
-            .unwrap_or(DEFAULT_STEPS_PER_FRAME),
+        one_reference: settings.one_reference,
+        steps_per_frame: settings.grouping_steps,
     }
 }
 
@@ -177,7 +173,7 @@ pub fn group_system(world: &mut World) {
     let mut drag = std::mem::take(world.resource_mut::<Drag>());
     let mut selection = std::mem::take(world.resource_mut::<Selection>());
     let settings = world.resource::<Settings>();
-    let grouping = settings.get("grouping") != Some("off");
+    let grouping = settings.grouping;
     let options = options_of(settings);
     let by_hand = grouping && manual_grouping(world, &mut job, &mut selection);
     let log = world.resource::<EditLog>();

@@ -18,7 +18,8 @@
 use walkedit_ecs::{StateHash, StateHasher, World};
 
 use super::avatar::{camera_of, Avatar, Viewport};
-use super::events::{Button, CameraMode, CameraPose, Event, Mods};
+use super::command::{Command, ModeChange};
+use super::events::{Button, CameraPose, Event, Mods};
 use super::projection::world_to_pixel;
 
 /// The walking speed of the W/A/S/D and arrow keys, metres per second.
@@ -33,15 +34,6 @@ pub struct Click {
     pub mods: Mods,
     /// The pointer pixel at the time, if the pointer was ever placed.
     pub pointer: Option<[f32; 2]>,
-}
-
-/// A change of walk/fly mode asked for by a command.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ModeChange {
-    /// `view.walk` or `view.fly`.
-    Set(CameraMode),
-    /// `view.toggle_mode`.
-    Toggle,
 }
 
 /// One thing the camera system applies to the avatar, in event order.
@@ -83,8 +75,10 @@ pub struct InputFrame {
     pub keys: Vec<(String, Mods)>,
     /// Camera moves of this frame, in order.
     pub moves: Vec<Move>,
-    /// UI commands of this frame, in order.
-    pub commands: Vec<String>,
+    /// UI commands of this frame, in order, parsed.
+    pub commands: Vec<Command>,
+    /// The commands of this frame refused at input, with why (for the status line).
+    pub refused: Vec<String>,
 }
 
 impl InputFrame {
@@ -141,6 +135,7 @@ pub fn fold_events(
     frame.keys.clear();
     frame.moves.clear();
     frame.commands.clear();
+    frame.refused.clear();
     for event in events {
         match event {
             Event::Pointer(pixel) => {
@@ -197,19 +192,15 @@ pub fn fold_events(
                 turn_deg: *turn_deg,
                 pitch_deg: *pitch_deg,
             }),
-            Event::Command(name) => {
-                match name.as_str() {
-                    "view.walk" => frame
-                        .moves
-                        .push(Move::Mode(ModeChange::Set(CameraMode::Walk))),
-                    "view.fly" => frame
-                        .moves
-                        .push(Move::Mode(ModeChange::Set(CameraMode::Fly))),
-                    "view.toggle_mode" => frame.moves.push(Move::Mode(ModeChange::Toggle)),
-                    _ => {}
+            Event::Command(name) => match Command::parse(name) {
+                Ok(command) => {
+                    if let Command::Mode(change) = command {
+                        frame.moves.push(Move::Mode(change));
+                    }
+                    frame.commands.push(command);
                 }
-                frame.commands.push(name.clone());
-            }
+                Err(e) => frame.refused.push(e.to_string()),
+            },
         }
     }
 }

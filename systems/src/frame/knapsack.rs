@@ -37,6 +37,7 @@ use walkedit_engine::database::{ProbeTarget, WorldDb};
 use walkedit_engine::visibility::Visibility;
 
 use super::avatar::{Avatar, Viewport};
+use super::command::{check_name, Command, KnapsackCommand};
 use super::copies::{name_taken, CopyNames};
 use super::drag::{Drag, Notice};
 use super::edit_log::{self, Chunk, EditLog, ObjectEdit, Operation};
@@ -44,9 +45,9 @@ use super::group::{moving_group, GroupJob};
 use super::input_frame::InputFrame;
 use super::knapsack_load::load_into_knapsack;
 use super::links::LinkTable;
-use super::options::Settings;
 use super::projection::pixel_ray;
 use super::selection::Selection;
+use super::settings::{RedoMode, Settings};
 use super::stowed::Stowed;
 
 /// One item of the knapsack: a focal object and its group.
@@ -89,41 +90,6 @@ impl StateHash for Knapsack {
     }
 }
 
-/// Whether `command` is a knapsack command with an argument and the argument is well formed;
-/// `None` when it is not one of them. Sessions check this at load.
-#[must_use]
-pub fn check_knapsack_command(command: &str) -> Option<Result<(), String>> {
-    if let Some(name) = command.strip_prefix("knapsack.rename=") {
-        return Some(check_name(name));
-    }
-    if let Some(index) = command.strip_prefix("knapsack.select=") {
-        return Some(
-            index
-                .trim()
-                .parse::<usize>()
-                .map(|_| ())
-                .map_err(|_| format!("{index:?} is not an item number")),
-        );
-    }
-    if let Some(path) = command.strip_prefix("knapsack.load=") {
-        return Some(if path.trim().is_empty() {
-            Err("knapsack.load needs a path".to_owned())
-        } else {
-            Ok(())
-        });
-    }
-    None
-}
-
-/// A new object name: not empty, no white space or `#`.
-fn check_name(name: &str) -> Result<(), String> {
-    if name.is_empty() || name.chars().any(|c| c.is_whitespace() || c == '#') {
-        Err(format!("{name:?} is not an object name"))
-    } else {
-        Ok(())
-    }
-}
-
 /// Only the links of `links` to objects of `group` (`map` renames them), the structure and
 /// everything else outside dropped: what a stowed object keeps.
 fn links_inside(links: &Links, group: &[usize], map: &dyn Fn(usize) -> usize) -> Links {
@@ -142,17 +108,17 @@ fn links_inside(links: &Links, group: &[usize], map: &dyn Fn(usize) -> usize) ->
 }
 
 /// The knapsack system's view of the world for one command.
-struct Command<'w> {
+struct Run<'w> {
     world: &'w mut World,
 }
 
-impl Command<'_> {
+impl Run<'_> {
     fn say(&mut self, message: impl Into<String>) {
         self.world.resource_mut::<Notice>().0 = Some(message.into());
     }
 
     fn grouping(&self) -> bool {
-        self.world.resource::<Settings>().get("grouping") != Some("off")
+        self.world.resource::<Settings>().grouping
     }
 
     /// The selection's moving group (placed objects only) and its focal object.
@@ -180,47 +146,46 @@ impl Command<'_> {
         Some((focal, group))
     }
 
-    fn run(&mut self, command: &str) {
+    fn run(&mut self, command: &Command) {
         let busy = self.world.resource::<Drag>().is_active();
-        let ours =
-            matches!(command, "undo" | "redo" | "delete") || command.starts_with("knapsack.");
+        let ours = match command {
+            Command::Undo | Command::Redo | Command::Delete | Command::Knapsack(_) => true,
+            Command::Program(name) => name.starts_with("knapsack."),
+            _ => false,
+        };
         if !ours {
             return;
         }
+        let label = command.to_string();
         if busy {
-            return self.say(format!("{command}: finish the drag first"));
+            return self.say(format!("{label}: finish the drag first"));
         }
         match command {
-            "undo" => {
+            Command::Undo => {
                 if !edit_log::undo(self.world) {
                     self.say("nothing to undo");
                 }
             }
-            "redo" => {
+            Command::Redo => {
                 if !edit_log::redo(self.world) {
                     self.say("nothing to redo");
                 }
             }
-            "delete" => self.stow(command, false),
-            "knapsack.cut" => self.stow(command, true),
-            "knapsack.copy" => self.copy_in(),
-            "knapsack.paste" => self.paste(false),
-            "knapsack.paste_copy" => self.paste(true),
-            "knapsack.delete" => self.drop_item(),
-            _ => {
-                if let Some(name) = command.strip_prefix("knapsack.rename=") {
-                    self.rename(name);
-                } else if let Some(index) = command.strip_prefix("knapsack.select=") {
-                    self.select(index);
-                } else if let Some(path) = command.strip_prefix("knapsack.load=") {
-                    match load_into_knapsack(self.world, path) {
-                        Ok(chunk) => edit_log::commit(self.world, chunk),
-                        Err(e) => self.say(format!("knapsack.load: {e}")),
-                    }
-                } else {
-                    self.say(format!("{command}: takes an argument ({command}=…)"));
-                }
-            }
+            Command::Delete => self.stow(&label, false),
+            Command::Knapsack(k) => match k {
+                KnapsackCommand::Cut => self.stow(&label, true),
+                KnapsackCommand::Copy => self.copy_in(),
+                KnapsackCommand::Paste => self.paste(false),
+                KnapsackCommand::PasteCopy => self.paste(true),
+                KnapsackCommand::Delete => self.drop_item(),
+                KnapsackCommand::Rename(name) => self.rename(name),
+                KnapsackCommand::Select(index) => self.select(*index),
+                KnapsackCommand::Load(path) => match load_into_knapsack(self.world, path) {
+                    Ok(chunk) => edit_log::commit(self.world, chunk),
+                    Err(e) => self.say(format!("knapsack.load: {e}")),
+                },
+            },
+            _ => self.say(format!("{label}: takes an argument ({label}=…)")),
         }
     }
 
@@ -475,12 +440,12 @@ impl Command<'_> {
     }
 
     /// `knapsack.select=<index>`.
-    fn select(&mut self, index: &str) {
+    fn select(&mut self, index: usize) {
         let count = self.world.resource::<Knapsack>().items.len();
-        match index.trim().parse::<usize>() {
-            Ok(i) if i < count => self.world.resource_mut::<Knapsack>().selected = Some(i),
+        match index {
+            i if i < count => self.world.resource_mut::<Knapsack>().selected = Some(i),
             _ => self.say(format!(
-                "knapsack.select: {index:?} is not an item (the knapsack holds {count})"
+                "knapsack.select: {index} is not an item (the knapsack holds {count})"
             )),
         }
     }
@@ -489,7 +454,7 @@ impl Command<'_> {
 /// The `knapsack` system: `delete`, `undo`, `redo` and the `knapsack.*` commands; see the
 /// module docs.
 pub fn knapsack_system(world: &mut World) {
-    let insert = world.resource::<Settings>().get("redo") == Some("insert");
+    let insert = world.resource::<Settings>().redo == RedoMode::Insert;
     world.resource_mut::<EditLog>().keep_redo = insert;
     let commands = world.resource::<InputFrame>().commands.clone();
     if commands.is_empty() {
@@ -502,8 +467,8 @@ pub fn knapsack_system(world: &mut World) {
             place_objects(world.resource_mut::<WorldDb>(), visibility, pending);
         });
     }
-    let mut command = Command { world };
-    for name in &commands {
-        command.run(name);
+    let mut run = Run { world };
+    for command in &commands {
+        run.run(command);
     }
 }

@@ -23,6 +23,7 @@ pub mod events;
 mod avatar;
 mod camera;
 mod collide;
+mod command;
 mod copies;
 mod drag;
 mod edit_log;
@@ -38,6 +39,7 @@ mod pick;
 mod projection;
 mod schedule;
 mod selection;
+mod settings;
 mod stowed;
 mod visible;
 
@@ -47,31 +49,32 @@ pub use camera::{
     PROBE_SPACING, STEP_OVER, WALK_RADIUS,
 };
 pub use collide::collide_system;
-pub use copies::{append_copy, name_taken, CopyNames};
-pub use drag::{
-    associate_system, check_edit_command, drag_system, relocate_system, sync_spatial_system, Drag,
-    Notice,
+pub use command::{
+    check_name, rotation, Command, CommandError, KnapsackCommand, ModeChange, ViewCommand,
 };
+pub use copies::{append_copy, name_taken, CopyNames};
+pub use drag::{associate_system, drag_system, relocate_system, sync_spatial_system, Drag, Notice};
 pub use edit_log::{
     apply_chunk, apply_operation, commit, redo, undo, Chunk, EditLog, ObjectEdit, Operation,
 };
 pub use gravity::{
-    avatar_gravity_system, car_under, check_elevator_command, floor_below, gravity_params,
-    toe_hold_below, Elevators, Gravity, DEFAULT_ELEVATOR_SPEED, FLOOR_RANGE,
+    avatar_gravity_system, car_under, floor_below, gravity_params, toe_hold_below, Elevators,
+    Gravity, DEFAULT_ELEVATOR_SPEED, FLOOR_RANGE,
 };
 pub use group::{finish_before_release, group_system, moving_group, GroupJob};
 pub use input_frame::{
-    fold_events, input_system, key_walk, Click, InputFrame, ModeChange, Move, KEY_WALK_SPEED,
+    fold_events, input_system, key_walk, Click, InputFrame, Move, KEY_WALK_SPEED,
 };
-pub use knapsack::{check_knapsack_command, knapsack_system, Item, Knapsack};
+pub use knapsack::{knapsack_system, Item, Knapsack};
 pub use knapsack_load::{load_into_knapsack, LoadedClasses};
 pub use links::LinkTable;
-pub use options::{apply_option_command, SelectBy, Settings, ViewOptions};
+pub use options::{apply_option_command, apply_view_command, ViewOptions};
 pub use packet::{fill_packet, render_system, FramePacket};
 pub use pick::{pick, pick_at, pick_system, Picked};
 pub use projection::{pixel_ray, world_to_pixel};
 pub use schedule::frame_schedule;
 pub use selection::{Hover, Selection};
+pub use settings::{check_setting, RedoMode, SelectBy, SettingError, Settings};
 pub use stowed::{set_presence, Presence, Stowed};
 pub use visible::visibility_system;
 

@@ -1,21 +1,11 @@
-//! [`ViewOptions`] (how the selection and the helpers are shown, how objects are picked) and
-//! [`Settings`] (the `option.<name>=<value>` values of [`super::commands::OPTIONS`]), and the
-//! commands that change them.
+//! [`ViewOptions`] (how the selection and the helpers are shown, how objects are picked), and
+//! the view and option commands that change them and the [`Settings`].
 
 use walkedit_ecs::{StateHash, StateHasher};
 use walkedit_engine::view::SelectionDisplay;
 
-use super::commands::OPTIONS;
-
-/// How the pointer picks objects (thesis §2.3.3).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum SelectBy {
-    /// The first face the ray meets (the default).
-    #[default]
-    Faces,
-    /// The nearest object whose world box the ray enters (faster, and catches thin objects).
-    Boxes,
-}
+use super::command::{Command, ViewCommand};
+use super::settings::{SelectBy, Settings};
 
 /// The view's display options (resource).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -51,93 +41,46 @@ impl StateHash for ViewOptions {
     }
 }
 
-/// The value of every option of [`OPTIONS`], in its order (resource); each starts at its
-/// default (the first value listed).
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct Settings {
-    /// One value per entry of [`OPTIONS`].
-    pub values: Vec<&'static str>,
-}
-
-impl Default for Settings {
-    fn default() -> Self {
-        Self {
-            values: OPTIONS.iter().map(|o| o.values[0]).collect(),
-        }
-    }
-}
-
-impl Settings {
-    /// The value of option `name`, if it is one.
-    #[must_use]
-    pub fn get(&self, name: &str) -> Option<&'static str> {
-        let at = OPTIONS.iter().position(|o| o.name == name)?;
-        self.values.get(at).copied()
-    }
-
-    /// Sets `option.<name>=<value>` from its setting text `name=value`; false when the option
-    /// or the value is unknown (nothing changes).
-    pub fn set(&mut self, setting: &str) -> bool {
-        let Some((name, value)) = setting.split_once('=') else {
-            return false;
-        };
-        let Some(at) = OPTIONS.iter().position(|o| o.name == name) else {
-            return false;
-        };
-        let Some(known) = OPTIONS[at].values.iter().find(|v| **v == value) else {
-            return false;
-        };
-        match self.values.get_mut(at) {
-            Some(slot) => {
-                *slot = known;
-                true
-            }
-            None => false,
-        }
-    }
-}
-
-impl StateHash for Settings {
-    fn state_hash(&self, hasher: &mut StateHasher) {
-        hasher.add(&self.values.len());
-        for value in &self.values {
-            hasher.add(*value);
-        }
-    }
-}
-
 /// Applies a view or option command to `view` and `settings`; false when `command` is neither.
+pub fn apply_view_command(
+    view: &mut ViewOptions,
+    settings: &mut Settings,
+    command: &Command,
+) -> bool {
+    match command {
+        Command::View(v) => match v {
+            ViewCommand::SelectionSolid => view.selection_display = SelectionDisplay::Solid,
+            ViewCommand::SelectionTransparent => {
+                view.selection_display = SelectionDisplay::Transparent;
+            }
+            ViewCommand::SelectionWireframe => {
+                view.selection_display = SelectionDisplay::Wireframe;
+            }
+            ViewCommand::SelectionBox => view.selection_display = SelectionDisplay::Box,
+            ViewCommand::HintLines => view.hint_lines = !view.hint_lines,
+            ViewCommand::Portals => view.portals = !view.portals,
+            ViewCommand::Minimap => view.minimap = !view.minimap,
+            ViewCommand::Stats => view.stats = !view.stats,
+        },
+        Command::Option { name, value } => {
+            if settings.set(name, value).is_err() {
+                return false;
+            }
+            view.select_by = settings.select_by;
+        }
+        _ => return false,
+    }
+    true
+}
+
+/// [`apply_view_command`] for a command's text; false when it is not a view or option
+/// command, or is refused.
 pub fn apply_option_command(
     view: &mut ViewOptions,
     settings: &mut Settings,
     command: &str,
 ) -> bool {
-    match command {
-        "view.selection_solid" => view.selection_display = SelectionDisplay::Solid,
-        "view.selection_transparent" => view.selection_display = SelectionDisplay::Transparent,
-        "view.selection_wireframe" => view.selection_display = SelectionDisplay::Wireframe,
-        "view.selection_box" => view.selection_display = SelectionDisplay::Box,
-        "view.hint_lines" => view.hint_lines = !view.hint_lines,
-        "view.portals" => view.portals = !view.portals,
-        "view.minimap" => view.minimap = !view.minimap,
-        "view.stats" => view.stats = !view.stats,
-        _ => {
-            let Some(setting) = command.strip_prefix("option.") else {
-                return false;
-            };
-            if !settings.set(setting) {
-                return false;
-            }
-            if let Some(by) = settings.get("select_by") {
-                view.select_by = if by == "boxes" {
-                    SelectBy::Boxes
-                } else {
-                    SelectBy::Faces
-                };
-            }
-        }
-    }
-    true
+    Command::parse(command).is_ok_and(|c| apply_view_command(view, settings, &c))
 }
 
 #[cfg(test)]
@@ -148,7 +91,7 @@ mod tests {
     fn commands_change_the_options() {
         let mut view = ViewOptions::default();
         let mut settings = Settings::default();
-        assert_eq!(settings.get("grouping"), Some("on"));
+        assert!(settings.grouping);
         assert!(apply_option_command(
             &mut view,
             &mut settings,
@@ -160,7 +103,7 @@ mod tests {
             &mut settings,
             "option.grouping=off"
         ));
-        assert_eq!(settings.get("grouping"), Some("off"));
+        assert!(!settings.grouping);
         assert!(!apply_option_command(
             &mut view,
             &mut settings,

@@ -20,11 +20,13 @@ use walkedit_engine::geom::Ray;
 use walkedit_engine::spatial::exclude_none;
 
 use super::avatar::{Avatar, Viewport};
+use super::command::Command;
 use super::events::Button;
 use super::input_frame::InputFrame;
-use super::options::{apply_option_command, SelectBy, Settings, ViewOptions};
+use super::options::{apply_view_command, ViewOptions};
 use super::projection::pixel_ray;
 use super::selection::{Hover, Selection};
+use super::settings::{SelectBy, Settings};
 
 /// What a pick found: the object and the point on it.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -95,10 +97,10 @@ pub fn pick_system(world: &mut World) {
     let mut view = *world.resource::<ViewOptions>();
     let mut settings = world.resource::<Settings>().clone();
     for command in &frame.commands {
-        if command == "selection.clear" {
+        if *command == Command::ClearSelection {
             selection.clear();
         } else {
-            apply_option_command(&mut view, &mut settings, command);
+            apply_view_command(&mut view, &mut settings, command);
         }
     }
     let db = world.resource::<WorldDb>();

@@ -27,10 +27,11 @@ use super::input_frame::{input_system, InputFrame};
 use super::knapsack::{knapsack_system, Knapsack};
 use super::knapsack_load::LoadedClasses;
 use super::links::LinkTable;
-use super::options::{Settings, ViewOptions};
+use super::options::ViewOptions;
 use super::packet::{render_system, FramePacket};
 use super::pick::pick_system;
 use super::selection::{Hover, Selection};
+use super::settings::Settings;
 use super::stowed::Stowed;
 use super::visible::visibility_system;
 

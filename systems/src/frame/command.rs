@@ -1,0 +1,385 @@
+//! [`Command`]: a UI command, parsed once at `input` from its stable name (DESIGN §3, §13).
+//!
+//! # Design
+//! Menus, shortcuts and sessions send commands as text (`undo`, `selection.offset=1,0,0`,
+//! `option.grouping=off`; the names are listed in [`super::commands`]). The `input` system
+//! parses each into a [`Command`] — arguments checked and turned into numbers, option values
+//! into checked settings — so the systems match on variants and never on strings: a typo is
+//! refused at input with a message naming it ([`CommandError`]), and a system cannot miss a
+//! command by spelling it differently. [`Command`] prints back as its stable text, which
+//! chunk labels and messages use.
+
+use std::fmt;
+
+use glam::{Quat, Vec3};
+
+use super::commands::{find, OPTIONS};
+use super::events::CameraMode;
+use super::settings::{check_setting, SettingError};
+use walkedit_engine::scene::Axis;
+
+use crate::association::BehaviorEdit;
+
+/// A change of walk/fly mode asked for by a command.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ModeChange {
+    /// `view.walk` or `view.fly`.
+    Set(CameraMode),
+    /// `view.toggle_mode`.
+    Toggle,
+}
+
+/// A view command: how the selection is shown, or a helper toggled.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ViewCommand {
+    /// `view.selection_solid`.
+    SelectionSolid,
+    /// `view.selection_transparent`.
+    SelectionTransparent,
+    /// `view.selection_wireframe`.
+    SelectionWireframe,
+    /// `view.selection_box`.
+    SelectionBox,
+    /// `view.hint_lines`.
+    HintLines,
+    /// `view.portals`.
+    Portals,
+    /// `view.minimap`.
+    Minimap,
+    /// `view.stats`.
+    Stats,
+}
+
+/// What the knapsack does (thesis §3.4).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum KnapsackCommand {
+    /// `knapsack.cut`: the selection into the knapsack.
+    Cut,
+    /// `knapsack.copy`: a copy of the selection into the knapsack.
+    Copy,
+    /// `knapsack.paste`: the item out at the cursor.
+    Paste,
+    /// `knapsack.paste_copy`: a copy of the item out at the cursor.
+    PasteCopy,
+    /// `knapsack.delete`: the item thrown away.
+    Delete,
+    /// `knapsack.rename=<name>`.
+    Rename(String),
+    /// `knapsack.select=<index>`.
+    Select(usize),
+    /// `knapsack.load=<path>`.
+    Load(String),
+}
+
+/// A UI command, checked (see the module docs).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Command {
+    /// A command the program itself carries out (files, windows, dialogs, help, quit, and
+    /// `knapsack.rename` or `knapsack.load` without an argument, which open their dialogs):
+    /// its stable name.
+    Program(&'static str),
+    /// `undo`.
+    Undo,
+    /// `redo`.
+    Redo,
+    /// `delete`: the selection is deleted (undoably).
+    Delete,
+    /// `simulate`: the selection settles under gravity.
+    Simulate,
+    /// `selection.clear`.
+    ClearSelection,
+    /// `view.walk`, `view.fly` or `view.toggle_mode`.
+    Mode(ModeChange),
+    /// A view command.
+    View(ViewCommand),
+    /// `elevator.ride`: the car under the avatar to its next stop.
+    ElevatorRide,
+    /// `elevator.call=<stop>`.
+    ElevatorCall(usize),
+    /// `option.<name>=<value>`, the value checked against the option.
+    Option {
+        /// The option.
+        name: &'static str,
+        /// Its new value, as given.
+        value: String,
+    },
+    /// `selection.offset=<dx>,<dy>,<dz>` in metres.
+    Offset(Vec3),
+    /// `selection.rotate=<x|y|z>,<degrees>`.
+    Rotate {
+        /// The axis.
+        axis: Axis,
+        /// The angle, degrees.
+        degrees: f32,
+    },
+    /// `behavior.relocation|add|remove|move=…`.
+    Behavior(BehaviorEdit),
+    /// A knapsack command.
+    Knapsack(KnapsackCommand),
+}
+
+/// Why a command was refused.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum CommandError {
+    /// No command has that name.
+    #[error(
+        "unknown command {0:?} (see `walkedit --help` and docs/session-format.md for the list)"
+    )]
+    Unknown(String),
+    /// A known command with a bad argument.
+    #[error("command {command:?}: {problem}")]
+    Argument {
+        /// The command as given.
+        command: String,
+        /// What is wrong with it.
+        problem: String,
+    },
+    /// A bad option setting.
+    #[error(transparent)]
+    Setting(#[from] SettingError),
+}
+
+/// The commands without an argument that a frame system carries out.
+const PLAIN: &[(&str, Command)] = &[
+    ("undo", Command::Undo),
+    ("redo", Command::Redo),
+    ("delete", Command::Delete),
+    ("simulate", Command::Simulate),
+    ("selection.clear", Command::ClearSelection),
+    (
+        "view.walk",
+        Command::Mode(ModeChange::Set(CameraMode::Walk)),
+    ),
+    ("view.fly", Command::Mode(ModeChange::Set(CameraMode::Fly))),
+    ("view.toggle_mode", Command::Mode(ModeChange::Toggle)),
+    ("elevator.ride", Command::ElevatorRide),
+    (
+        "view.selection_solid",
+        Command::View(ViewCommand::SelectionSolid),
+    ),
+    (
+        "view.selection_transparent",
+        Command::View(ViewCommand::SelectionTransparent),
+    ),
+    (
+        "view.selection_wireframe",
+        Command::View(ViewCommand::SelectionWireframe),
+    ),
+    (
+        "view.selection_box",
+        Command::View(ViewCommand::SelectionBox),
+    ),
+    ("view.hint_lines", Command::View(ViewCommand::HintLines)),
+    ("view.portals", Command::View(ViewCommand::Portals)),
+    ("view.minimap", Command::View(ViewCommand::Minimap)),
+    ("view.stats", Command::View(ViewCommand::Stats)),
+    ("knapsack.cut", Command::Knapsack(KnapsackCommand::Cut)),
+    ("knapsack.copy", Command::Knapsack(KnapsackCommand::Copy)),
+    ("knapsack.paste", Command::Knapsack(KnapsackCommand::Paste)),
+    (
+        "knapsack.paste_copy",
+        Command::Knapsack(KnapsackCommand::PasteCopy),
+    ),
+    (
+        "knapsack.delete",
+        Command::Knapsack(KnapsackCommand::Delete),
+    ),
+];
+
+impl Command {
+    /// Parses a command's stable text; refused, naming it, when it is not a command or its
+    /// argument is bad.
+    pub fn parse(text: &str) -> Result<Self, CommandError> {
+        if let Some((_, command)) = PLAIN.iter().find(|(name, _)| *name == text) {
+            return Ok(command.clone());
+        }
+        let argument = |problem: String| CommandError::Argument {
+            command: text.to_owned(),
+            problem,
+        };
+        if let Some(setting) = text.strip_prefix("option.") {
+            check_setting(setting)?;
+            let (name, value) = setting.split_once('=').unwrap_or((setting, ""));
+            let name = OPTIONS
+                .iter()
+                .find(|o| o.name == name)
+                .map(|o| o.name)
+                .unwrap_or_default();
+            return Ok(Self::Option {
+                name,
+                value: value.to_owned(),
+            });
+        }
+        if let Some(edit) = BehaviorEdit::parse(text) {
+            return edit.map(Self::Behavior).map_err(argument);
+        }
+        if let Some((verb, arg)) = text.split_once('=') {
+            return match verb {
+                "selection.offset" => parse_offset(arg).map(Self::Offset),
+                "selection.rotate" => {
+                    parse_rotation(arg).map(|(axis, degrees)| Self::Rotate { axis, degrees })
+                }
+                "elevator.call" => arg.trim().parse().map(Self::ElevatorCall).map_err(|_| {
+                    format!("elevator.call takes a stop index (0, 1, …), not {arg:?}")
+                }),
+                "knapsack.rename" => {
+                    check_name(arg).map(|()| Self::Knapsack(KnapsackCommand::Rename(arg.into())))
+                }
+                "knapsack.select" => arg
+                    .trim()
+                    .parse()
+                    .map(|i| Self::Knapsack(KnapsackCommand::Select(i)))
+                    .map_err(|_| format!("{arg:?} is not an item number")),
+                "knapsack.load" if arg.trim().is_empty() => {
+                    Err("knapsack.load needs a path".to_owned())
+                }
+                "knapsack.load" => Ok(Self::Knapsack(KnapsackCommand::Load(arg.to_owned()))),
+                _ => return Err(CommandError::Unknown(text.to_owned())),
+            }
+            .map_err(argument);
+        }
+        match find(text) {
+            // `knapsack.rename` and `knapsack.load` without an argument are the menu items
+            // that open their dialogs: the program's.
+            Some(info) => Ok(Self::Program(info.name)),
+            None => Err(CommandError::Unknown(text.to_owned())),
+        }
+    }
+
+    /// Whether the program itself carries it out (no frame system acts on it).
+    #[must_use]
+    pub fn is_program(&self) -> bool {
+        matches!(self, Self::Program(_))
+    }
+}
+
+impl fmt::Display for Command {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if let Some((name, _)) = PLAIN.iter().find(|(_, c)| c == self) {
+            return f.write_str(name);
+        }
+        match self {
+            Self::Program(name) => f.write_str(name),
+            Self::ElevatorCall(stop) => write!(f, "elevator.call={stop}"),
+            Self::Option { name, value } => write!(f, "option.{name}={value}"),
+            Self::Offset(v) => write!(f, "selection.offset={},{},{}", v.x, v.y, v.z),
+            Self::Rotate { axis, degrees } => {
+                write!(f, "selection.rotate={},{degrees}", letter(*axis))
+            }
+            Self::Behavior(BehaviorEdit::SetRelocation(name)) => {
+                write!(f, "behavior.relocation={name}")
+            }
+            Self::Behavior(BehaviorEdit::Add(name)) => write!(f, "behavior.add={name}"),
+            Self::Behavior(BehaviorEdit::Remove(name)) => write!(f, "behavior.remove={name}"),
+            Self::Behavior(BehaviorEdit::Move { name, to }) => {
+                write!(f, "behavior.move={name},{to}")
+            }
+            Self::Knapsack(KnapsackCommand::Rename(name)) => write!(f, "knapsack.rename={name}"),
+            Self::Knapsack(KnapsackCommand::Select(i)) => write!(f, "knapsack.select={i}"),
+            Self::Knapsack(KnapsackCommand::Load(path)) => write!(f, "knapsack.load={path}"),
+            // Every other variant is in PLAIN.
+            other => write!(f, "{other:?}"),
+        }
+    }
+}
+
+/// `<dx>,<dy>,<dz>` in metres.
+fn parse_offset(arg: &str) -> Result<Vec3, String> {
+    let parts: Vec<&str> = arg.split(',').map(str::trim).collect();
+    let numbers: Result<Vec<f32>, _> = parts.iter().map(|p| p.parse::<f32>()).collect();
+    match numbers {
+        Ok(v) if v.len() == 3 && v.iter().all(|x| x.is_finite()) => Ok(Vec3::new(v[0], v[1], v[2])),
+        _ => Err(format!("{arg:?} is not <dx>,<dy>,<dz> in metres")),
+    }
+}
+
+/// `<x|y|z>,<degrees>`.
+fn parse_rotation(arg: &str) -> Result<(Axis, f32), String> {
+    let bad = || format!("{arg:?} is not <x|y|z>,<degrees>");
+    let (axis, degrees) = arg.split_once(',').ok_or_else(bad)?;
+    let degrees: f32 = degrees.trim().parse().map_err(|_| bad())?;
+    if !degrees.is_finite() {
+        return Err(bad());
+    }
+    let axis = match axis.trim() {
+        "x" => Axis::X,
+        "y" => Axis::Y,
+        "z" => Axis::Z,
+        _ => return Err(bad()),
+    };
+    Ok((axis, degrees))
+}
+
+/// An axis's letter.
+fn letter(axis: Axis) -> char {
+    match axis {
+        Axis::X => 'x',
+        Axis::Y => 'y',
+        Axis::Z => 'z',
+    }
+}
+
+/// The turn of a `selection.rotate` command.
+#[must_use]
+pub fn rotation(axis: Axis, degrees: f32) -> Quat {
+    Quat::from_axis_angle(axis.unit(), degrees.to_radians())
+}
+
+/// A new object name: not empty, no white space or `#`.
+pub fn check_name(name: &str) -> Result<(), String> {
+    if name.is_empty() || name.chars().any(|c| c.is_whitespace() || c == '#') {
+        Err(format!("{name:?} is not an object name"))
+    } else {
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::frame::commands::COMMANDS;
+
+    #[test]
+    fn every_listed_command_parses_and_prints_back() {
+        for info in COMMANDS {
+            let command = Command::parse(info.name).unwrap_or_else(|e| panic!("{e}"));
+            assert_eq!(command.to_string(), info.name);
+        }
+        for text in [
+            "selection.offset=1,0,-0.5",
+            "selection.rotate=z,45",
+            "behavior.move=on-wall,1",
+            "knapsack.rename=desk2",
+            "knapsack.select=0",
+            "knapsack.load=models/chair.obj",
+            "elevator.call=2",
+            "option.eye_height=1.63",
+        ] {
+            assert_eq!(Command::parse(text).unwrap().to_string(), text);
+        }
+    }
+
+    #[test]
+    fn bad_commands_are_refused_naming_them() {
+        assert_eq!(Command::parse("undo"), Ok(Command::Undo));
+        assert_eq!(
+            Command::parse("selection.offset=1,2,3"),
+            Ok(Command::Offset(Vec3::new(1.0, 2.0, 3.0)))
+        );
+        for (text, says) in [
+            ("undoo", "unknown command \"undoo\""),
+            ("selection.offset=1,0", "<dx>,<dy>,<dz>"),
+            ("selection.rotate=w,45", "<x|y|z>,<degrees>"),
+            ("knapsack.rename=two words", "not an object name"),
+            ("knapsack.select=first", "not an item number"),
+            ("elevator.call=up", "stop index"),
+            ("option.grouping=maybe", "on or off"),
+            ("option.colour=red", "unknown option"),
+            ("option.grouping", "<name>=<value>"),
+            ("frobnicate=1", "unknown command"),
+        ] {
+            let e = Command::parse(text).unwrap_err().to_string();
+            assert!(e.contains(says), "{text}: {e}");
+        }
+    }
+}
