@@ -93,6 +93,17 @@ struct Declared {
     write: bool,
 }
 
+/// One resource a system declares: its type, its full type name, and whether it is written.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ResourceDeclaration {
+    /// The resource's type.
+    pub type_id: TypeId,
+    /// The resource's full type name ([`short_name`] shortens it).
+    pub name: &'static str,
+    /// Whether the system writes it (else it only reads it).
+    pub write: bool,
+}
+
 /// What a system declares it reads and writes, by type.
 #[derive(Clone, Default, Debug)]
 pub struct SystemAccess {
@@ -121,6 +132,15 @@ impl SystemAccess {
     /// Declares a write of resource `R`.
     pub fn write_resource<R: 'static>(&mut self) {
         self.resources.push(declared::<R>(None, true));
+    }
+
+    /// The resources declared, in declaration order (a resource declared twice appears twice).
+    pub fn resources(&self) -> impl Iterator<Item = ResourceDeclaration> + '_ {
+        self.resources.iter().map(|d| ResourceDeclaration {
+            type_id: d.type_id,
+            name: d.name,
+            write: d.write,
+        })
     }
 
     /// Short names of the components and resources read (not written), in declaration order;

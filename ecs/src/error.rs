@@ -30,3 +30,35 @@ impl fmt::Display for EcsError {
 }
 
 impl std::error::Error for EcsError {}
+
+/// What went wrong while changing a schedule's list of systems.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum ScheduleError {
+    /// The schedule already has a system with this name.
+    DuplicateSystem(&'static str),
+    /// No system of the schedule has this name (an insertion point that does not exist).
+    UnknownSystem {
+        /// The name asked for.
+        name: String,
+        /// The schedule's systems, in order, comma separated.
+        known: String,
+    },
+}
+
+impl fmt::Display for ScheduleError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::DuplicateSystem(name) => {
+                write!(f, "the schedule already has a system named `{name}`")
+            }
+            Self::UnknownSystem { name, known } => {
+                write!(
+                    f,
+                    "the schedule has no system named `{name}` (systems: {known})"
+                )
+            }
+        }
+    }
+}
+
+impl std::error::Error for ScheduleError {}

@@ -41,7 +41,7 @@ mod resources;
 mod schedule;
 mod world;
 
-pub use access::{Access, SystemAccess};
+pub use access::{Access, ResourceDeclaration, SystemAccess};
 pub use archetype::Archetype;
 pub use bundle::Bundle;
 pub use column::Column;
@@ -49,7 +49,7 @@ pub use commands::CommandBuffer;
 pub use component::{Component, ComponentId, ComponentSet, Components};
 pub use entity::Entity;
 pub use entity_refs::EntityRefs;
-pub use error::EcsError;
+pub use error::{EcsError, ScheduleError};
 pub use events::Events;
 pub use fetch::{Fetch, ReadOnlyFetch};
 pub use filter::{Filter, With, Without};

@@ -45,6 +45,11 @@ impl Resources {
         })
     }
 
+    /// Whether a resource of the type with this id is present.
+    pub fn contains_id(&self, type_id: TypeId) -> bool {
+        self.map.contains_key(&type_id)
+    }
+
     /// Whether the resource is present.
     pub fn contains<R: Resource>(&self) -> bool {
         self.map.contains_key(&TypeId::of::<R>())

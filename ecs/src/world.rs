@@ -373,6 +373,13 @@ impl World {
         self.resources.contains::<R>()
     }
 
+    /// Whether a resource of the type with this id is present (for checking a system's
+    /// declared access, [`crate::SystemAccess::resources`], before it runs).
+    #[must_use]
+    pub fn contains_resource_id(&self, type_id: std::any::TypeId) -> bool {
+        self.resources.contains_id(type_id)
+    }
+
     /// The resource, if present.
     #[must_use]
     pub fn get_resource<R: Resource>(&self) -> Option<&R> {
