@@ -7,7 +7,8 @@
 //! selection; [`collide`] keeps the links between the moving group and the objects around it
 //! that it may collide with, and their closest features. A plug-in crate depends on this
 //! crate alone, implements [`association::Relocation`] or [`association::Association`], and
-//! registers them through [`association::Plugin`].
+//! registers them through [`association::Plugin`]; [`plugin`] adds a plug-in's own per-frame
+//! systems at named points of the frame schedule.
 
 pub mod association;
 pub mod associations;
@@ -16,4 +17,5 @@ pub mod collide;
 pub mod frame;
 pub mod grouping;
 pub mod placement;
+pub mod plugin;
 pub mod relocations;

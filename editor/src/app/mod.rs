@@ -35,6 +35,7 @@ use walkedit_engine::database::WorldDb;
 use walkedit_engine::view::{Camera, FrameInput};
 use walkedit_engine::visibility::{Visibility, VisibilityStats, VisibleSet};
 use walkedit_systems::association::{Behaviors, Plugin, Registry, RegistryError};
+use walkedit_systems::plugin::PluginSystems;
 
 pub use scripting::{redo_script, script_from, script_of};
 pub use walkedit_systems::frame::*;
@@ -54,12 +55,17 @@ pub struct AppBuilder {
     viewport: (u32, u32),
     camera: CameraPose,
     registry: Registry,
+    plugin_systems: Vec<PluginSystems>,
 }
 
 impl AppBuilder {
-    /// Registers a plug-in's procedures.
+    /// Registers a plug-in's procedures and collects its systems (installed, and checked, by
+    /// [`AppBuilder::build`]).
     pub fn plugin(mut self, plugin: &dyn Plugin) -> Result<Self, RegistryError> {
         self.registry.add_plugin(plugin)?;
+        let mut systems = PluginSystems::new(plugin.name());
+        plugin.systems(&mut systems);
+        self.plugin_systems.push(systems);
         Ok(self)
     }
 
@@ -78,16 +84,23 @@ impl AppBuilder {
     }
 
     /// The app; a `behave` line naming an unregistered procedure is an error naming its file,
-    /// line and column.
+    /// line and column, and a plug-in system that cannot go in (unknown insertion point, name
+    /// taken, a reserved or missing resource, [`install_plugin`]) one naming the plug-in, the
+    /// system and the problem.
     pub fn build(self) -> Result<App, String> {
         let behaviors = Behaviors::from_db(&self.db, &self.registry)?;
-        Ok(App::assemble(
+        let mut app = App::assemble(
             self.db,
             self.viewport,
             self.camera,
             self.registry,
             behaviors,
-        ))
+        );
+        for systems in self.plugin_systems {
+            install_plugin(&mut app.schedule, &mut app.world, systems)
+                .map_err(|e| e.to_string())?;
+        }
+        Ok(app)
     }
 }
 
@@ -101,6 +114,7 @@ impl App {
             viewport,
             camera,
             registry: Registry::with_builtins(),
+            plugin_systems: Vec::new(),
         }
     }
 
@@ -140,6 +154,8 @@ impl App {
         world.insert_resource(walkedit_systems::collide::Collide::new());
         world.insert_resource(EditLog::default());
         world.insert_resource(Notice::default());
+        world.insert_resource(PlacementEpoch::default());
+        world.insert_resource(Warnings::default());
         world.insert_resource(viewport);
         world.insert_resource(avatar);
         world.insert_resource(InputFrame::default());
@@ -329,6 +345,12 @@ impl App {
     #[must_use]
     pub fn knapsack(&self) -> &Knapsack {
         self.world.resource::<Knapsack>()
+    }
+
+    /// What the checks (plug-ins' systems) found wrong, sorted by object.
+    #[must_use]
+    pub fn warnings(&self) -> &Warnings {
+        self.world.resource::<Warnings>()
     }
 
     /// What the last gesture could not do, if anything.

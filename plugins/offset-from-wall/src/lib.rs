@@ -35,11 +35,19 @@
 //! that it keeps its distance from can lie in another cell than the object itself (across a
 //! cell boundary of the coarse grid, or on the far side of a portal). A gathering that starts
 //! from the reference and looks only in the reference's cells does not find the object.
+//!
+//! # A system of its own
+//! The plug-in also adds a per-frame system, [`door_clearance`]: after `sync_spatial` it warns
+//! about objects standing in a door's clear way (the opening's width, 0.9 m deep on either
+//! side of the wall), recomputing only when something moved.
+
+pub mod door_clearance;
 
 use glam::Vec3;
 use walkedit_systems::association::{
     Adp, Association, Links, Plugin, Probe, ProbeHit, Registry, RegistryError, Scratch,
 };
+use walkedit_systems::plugin::PluginSystems;
 
 /// The association's stable name (scene `behave` lines, sessions, the behaviour panel).
 pub const NAME: &str = "offset-from-wall";
@@ -176,7 +184,8 @@ impl Association for OffsetFromWall {
     }
 }
 
-/// The plug-in: registers [`OffsetFromWall::default`] as `offset-from-wall`.
+/// The plug-in: registers [`OffsetFromWall::default`] as `offset-from-wall`, and adds the
+/// [`door_clearance`] system after `sync_spatial`.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct OffsetFromWallPlugin;
 
@@ -187,6 +196,12 @@ impl Plugin for OffsetFromWallPlugin {
 
     fn register(&self, registry: &mut Registry) -> Result<(), RegistryError> {
         registry.add_association(OffsetFromWall::default())
+    }
+
+    fn systems(&self, systems: &mut PluginSystems) {
+        systems
+            .insert_resource(door_clearance::DoorClearance::default())
+            .after("sync_spatial", door_clearance::door_clearance());
     }
 }
 

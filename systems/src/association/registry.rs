@@ -1,11 +1,13 @@
 //! The [`Registry`]: relocation and association procedures by stable name (thesis §3.2.7).
 //! The built-in procedures are registered by [`Registry::with_builtins`]; a plug-in crate adds
-//! its own through [`Plugin::register`] on the app builder. Procedures keep their registration
+//! its own through [`Plugin::register`] on the app builder (and its own systems through
+//! [`Plugin::systems`]). Procedures keep their registration
 //! order, which is the order menus list them in.
 
 use std::sync::Arc;
 
 use super::{Association, Relocation};
+use crate::plugin::PluginSystems;
 
 /// A registry problem: a name taken twice, or a name nobody registered.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
@@ -31,12 +33,18 @@ pub enum RegistryError {
     },
 }
 
-/// A crate that adds procedures to the editor.
+/// A crate that adds procedures, and per-frame systems, to the editor.
 pub trait Plugin {
     /// The plug-in's name (for messages).
     fn name(&self) -> &'static str;
     /// Registers the plug-in's procedures.
     fn register(&self, registry: &mut Registry) -> Result<(), RegistryError>;
+    /// Adds the plug-in's per-frame systems at named points of the frame schedule, and the
+    /// resources they need (none by default); the host checks them at start-up
+    /// ([`crate::frame::install_plugin`]).
+    fn systems(&self, systems: &mut PluginSystems) {
+        let _ = systems;
+    }
 }
 
 /// Relocations and associations by stable name.

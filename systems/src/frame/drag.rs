@@ -55,6 +55,7 @@ use super::input_frame::{Click, InputFrame};
 use super::links::LinkTable;
 use super::options::{Settings, ViewOptions};
 use super::pick::pick_at;
+use super::placement_epoch::PlacementEpoch;
 use super::projection::pixel_ray;
 use super::selection::Selection;
 
@@ -709,7 +710,10 @@ pub fn sync_spatial_system(world: &mut World) {
     if pending.is_empty() {
         return;
     }
-    world.resource_scope(|world, visibility: &mut Visibility| {
-        place_objects(world.resource_mut::<WorldDb>(), visibility, pending);
+    let moved = world.resource_scope(|world, visibility: &mut Visibility| {
+        place_objects(world.resource_mut::<WorldDb>(), visibility, pending)
     });
+    if moved > 0 {
+        world.resource_mut::<PlacementEpoch>().bump();
+    }
 }

@@ -30,6 +30,7 @@ use walkedit_engine::visibility::Visibility;
 use super::copies::append_copy;
 use super::knapsack::Knapsack;
 use super::links::LinkTable;
+use super::placement_epoch::PlacementEpoch;
 use super::selection::Selection;
 use super::stowed::{set_presence, Presence, Stowed};
 
@@ -217,8 +218,11 @@ impl StateHash for EditLog {
     }
 }
 
-/// Does one node (`undo`: undoes it) on the world.
+/// Does one node (`undo`: undoes it) on the world; the [`PlacementEpoch`] goes up.
 pub fn apply_operation(world: &mut World, op: &Operation, undo: bool) {
+    if let Some(epoch) = world.get_resource_mut::<PlacementEpoch>() {
+        epoch.bump();
+    }
     match op {
         Operation::Transform(e) => {
             let (pose, links) = if undo {

@@ -45,6 +45,7 @@ use super::input_frame::InputFrame;
 use super::knapsack_load::load_into_knapsack;
 use super::links::LinkTable;
 use super::options::Settings;
+use super::placement_epoch::PlacementEpoch;
 use super::projection::pixel_ray;
 use super::selection::Selection;
 use super::stowed::Stowed;
@@ -498,9 +499,12 @@ pub fn knapsack_system(world: &mut World) {
     // What the drag system moved this frame lands first, so the log's befores are current.
     let pending = std::mem::take(&mut world.resource_mut::<Drag>().pending);
     if !pending.is_empty() {
-        world.resource_scope(|world, visibility: &mut Visibility| {
-            place_objects(world.resource_mut::<WorldDb>(), visibility, pending);
+        let moved = world.resource_scope(|world, visibility: &mut Visibility| {
+            place_objects(world.resource_mut::<WorldDb>(), visibility, pending)
         });
+        if moved > 0 {
+            world.resource_mut::<PlacementEpoch>().bump();
+        }
     }
     let mut command = Command { world };
     for name in &commands {

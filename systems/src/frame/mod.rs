@@ -12,7 +12,9 @@
 //! and redoes); `relocate` and `associate` move the manipulation's ADP; `group` steps the
 //! gathering; `collide` keeps the collision links; `sync_spatial` files moved objects in the
 //! spatial index and the cells; `visibility` finds the visible set; and `render` fills the
-//! [`FramePacket`] that the editor lends the renderer. The program (`walkedit`) owns the world
+//! [`FramePacket`] that the editor lends the renderer. Whenever objects moved the
+//! [`PlacementEpoch`] goes up, so checks derived from the placements (plug-ins' systems, which
+//! report into [`Warnings`]) recompute only then. The program (`walkedit`) owns the world
 //! and runs this schedule; it never calls the spatial index, the probes or physics itself.
 //!
 //! Determinism: nothing here reads a clock or a hash-map order.
@@ -29,17 +31,20 @@ mod edit_log;
 mod gravity;
 mod group;
 mod input_frame;
+mod install;
 mod knapsack;
 mod knapsack_load;
 mod links;
 mod options;
 mod packet;
 mod pick;
+mod placement_epoch;
 mod projection;
 mod schedule;
 mod selection;
 mod stowed;
 mod visible;
+mod warnings;
 
 pub use avatar::{camera_of, clamped, Avatar, Viewport, MAX_PITCH_DEG};
 pub use camera::{
@@ -63,17 +68,20 @@ pub use group::{finish_before_release, group_system, moving_group, GroupJob};
 pub use input_frame::{
     fold_events, input_system, key_walk, Click, InputFrame, ModeChange, Move, KEY_WALK_SPEED,
 };
+pub use install::{install_plugin, reserved_resources};
 pub use knapsack::{check_knapsack_command, knapsack_system, Item, Knapsack};
 pub use knapsack_load::{load_into_knapsack, LoadedClasses};
 pub use links::LinkTable;
 pub use options::{apply_option_command, SelectBy, Settings, ViewOptions};
 pub use packet::{fill_packet, render_system, FramePacket};
 pub use pick::{pick, pick_at, pick_system, Picked};
+pub use placement_epoch::PlacementEpoch;
 pub use projection::{pixel_ray, world_to_pixel};
 pub use schedule::frame_schedule;
 pub use selection::{Hover, Selection};
 pub use stowed::{set_presence, Presence, Stowed};
 pub use visible::visibility_system;
+pub use warnings::{Warning, Warnings};
 
 /// The length of one frame in seconds: the fixed step of every simulation.
 pub const FRAME_SECONDS: f32 = 1.0 / 64.0;

@@ -30,6 +30,7 @@ use super::links::LinkTable;
 use super::options::{Settings, ViewOptions};
 use super::packet::{render_system, FramePacket};
 use super::pick::pick_system;
+use super::placement_epoch::PlacementEpoch;
 use super::selection::{Hover, Selection};
 use super::stowed::Stowed;
 use super::visible::visibility_system;
@@ -110,7 +111,8 @@ pub fn frame_schedule() -> Schedule {
                 .writes_resource::<Stowed>()
                 .writes_resource::<Knapsack>()
                 .writes_resource::<CopyNames>()
-                .writes_resource::<Notice>(),
+                .writes_resource::<Notice>()
+                .writes_resource::<PlacementEpoch>(),
         )
         .with(
             System::new("relocate", relocate_system)
@@ -155,7 +157,8 @@ pub fn frame_schedule() -> Schedule {
             System::new("sync_spatial", sync_spatial_system)
                 .writes_resource::<Drag>()
                 .writes_resource::<WorldDb>()
-                .writes_resource::<Visibility>(),
+                .writes_resource::<Visibility>()
+                .writes_resource::<PlacementEpoch>(),
         )
         .with(
             System::new("visibility", visibility_system)
