@@ -22,7 +22,7 @@ use walkedit_engine::render::{write_png, GpuContext, OffscreenRenderer};
 use crate::app::App;
 use crate::atomic_write::refuse_input;
 use crate::session::hashes::{self, FrameHash};
-use crate::session::state::{state_hash_stowed, state_stowed, AvatarState, StateDoc};
+use crate::session::state::{state_hash_stowed, state_stowed, AvatarState, StateDoc, WarningState};
 use crate::session::Session;
 
 /// What `replay` loads.
@@ -60,18 +60,28 @@ fn avatar_of(app: &App) -> AvatarState {
     }
 }
 
-/// The state after `app`'s last frame.
+/// The state after `app`'s last frame, with the checks' warnings.
 #[must_use]
 pub fn state_now(app: &App) -> StateDoc {
     let (db, links, stowed) = (app.db(), app.links(), app.stowed());
-    state_stowed(
+    let mut doc = state_stowed(
         db,
         app.frame_number(),
         avatar_of(app),
         &app.selection().objects,
         &|object| links.names(db, object),
         &|object| stowed.exists(object).then(|| stowed.is_stowed(object)),
-    )
+    );
+    doc.warnings = app
+        .warnings()
+        .all()
+        .iter()
+        .map(|w| WarningState {
+            object: w.object.clone(),
+            message: w.message.clone(),
+        })
+        .collect();
+    doc
 }
 
 /// The hash of [`state_now`] without building the document (after every frame).

@@ -9,8 +9,12 @@
 //! it empty); `stowed` from the app's stowed table ([`state_stowed`]), which also leaves out
 //! undone copies (they are not part of the scene).
 //!
-//! The `hash` is FNV-1a 64 over a byte stream of everything in the document except `frame` and
-//! `hash` themselves (see [`StateHasher`] and `docs/session-format.md`), so equal states hash
+//! `warnings` (what the checks of plug-ins found, sorted by object) are written after the
+//! selection; the app fills them ([`crate::replay::state_now`]), the builders here leave them
+//! empty, and an older document without them reads as having none.
+//!
+//! The `hash` is FNV-1a 64 over a byte stream of everything in the document except `frame`,
+//! `hash` and `warnings` (which follow from the placements) (see [`StateHasher`] and `docs/session-format.md`), so equal states hash
 //! equally on every machine, and a state read back from its JSON hashes to the same value.
 
 use glam::{Affine3A, Quat, Vec3};
@@ -35,6 +39,17 @@ pub struct StateDoc {
     pub avatar: AvatarState,
     /// The names of the selected objects, in selection order.
     pub selection: Vec<String>,
+    /// What the checks found, sorted by object, then message (not hashed).
+    pub warnings: Vec<WarningState>,
+}
+
+/// One warning as the state writes it.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct WarningState {
+    /// The object's name.
+    pub object: String,
+    /// What is wrong.
+    pub message: String,
 }
 
 /// One object's state.
@@ -245,6 +260,7 @@ pub fn state_stowed(
         objects,
         avatar,
         selection,
+        warnings: Vec::new(),
     };
     doc.hash = doc.compute_hash();
     doc
@@ -396,7 +412,20 @@ impl StateDoc {
         push_str(&mut out, self.avatar.mode.name());
         out.push_str(" },\n  \"selection\": ");
         push_strings(&mut out, &self.selection);
-        out.push_str("\n}\n");
+        out.push_str(",\n  \"warnings\": [");
+        for (i, w) in self.warnings.iter().enumerate() {
+            out.push_str(if i == 0 { "\n    " } else { ",\n    " });
+            out.push_str("{ \"object\": ");
+            push_str(&mut out, &w.object);
+            out.push_str(", \"message\": ");
+            push_str(&mut out, &w.message);
+            out.push_str(" }");
+        }
+        out.push_str(if self.warnings.is_empty() {
+            "]\n}\n"
+        } else {
+            "\n  ]\n}\n"
+        });
         out
     }
 
@@ -418,7 +447,14 @@ fn read(text: &str) -> Result<StateDoc, Spot> {
     let top = Fields::of(
         &root,
         what,
-        &["frame", "hash", "objects", "avatar", "selection"],
+        &[
+            "frame",
+            "hash",
+            "objects",
+            "avatar",
+            "selection",
+            "warnings",
+        ],
     )?;
     let frame = u64_of(top.require("frame", what)?, "frame", u64::MAX)?;
     let hash_node = top.require("hash", what)?;
@@ -447,12 +483,29 @@ fn read(text: &str) -> Result<StateDoc, Spot> {
         mode: super::read::mode(avatar_fields.require("mode", "avatar")?)?,
     };
     let selection = strings_of(top.require("selection", what)?, "selection")?;
+    let warnings = match top.get("warnings") {
+        None => Vec::new(),
+        Some(node) => array_of(node, "warnings")?
+            .iter()
+            .map(warning)
+            .collect::<Result<_, _>>()?,
+    };
     Ok(StateDoc {
         frame,
         hash,
         objects,
         avatar,
         selection,
+        warnings,
+    })
+}
+
+fn warning(node: &Node<'_>) -> Result<WarningState, Spot> {
+    let what = "a warning";
+    let f = Fields::of(node, what, &["object", "message"])?;
+    Ok(WarningState {
+        object: str_of(f.require("object", what)?, "object")?.to_string(),
+        message: str_of(f.require("message", what)?, "message")?.to_string(),
     })
 }
 
@@ -519,6 +572,10 @@ mod tests {
                 mode: CameraMode::Fly,
             },
             selection: vec!["desk1".into()],
+            warnings: vec![WarningState {
+                object: "desk1".into(),
+                message: "stands in the clear way of door ground.door0".into(),
+            }],
         };
         doc.hash = doc.compute_hash();
         doc
@@ -567,6 +624,26 @@ mod tests {
         let mut renamed = doc.clone();
         renamed.selection.clear();
         assert_ne!(renamed.compute_hash(), doc.hash);
+        let mut unwarned = doc.clone();
+        unwarned.warnings.clear();
+        assert_eq!(unwarned.compute_hash(), doc.hash, "warnings are not hashed");
+    }
+
+    #[test]
+    fn warnings_are_written_last_and_may_be_missing() {
+        let doc = sample();
+        let text = doc.to_json();
+        assert!(
+            text.ends_with(
+                "\"warnings\": [\n    { \"object\": \"desk1\", \"message\": \"stands in the clear way of door ground.door0\" }\n  ]\n}\n"
+            ),
+            "{text}"
+        );
+        let mut none = doc.clone();
+        none.warnings.clear();
+        assert!(none.to_json().ends_with("\"warnings\": []\n}\n"));
+        let old = none.to_json().replace(",\n  \"warnings\": []", "");
+        assert_eq!(StateDoc::parse(&old, "old.json").unwrap(), none);
     }
 
     #[test]
