@@ -81,6 +81,18 @@ pub enum Command {
         #[arg(long)]
         hashes: Option<PathBuf>,
     },
+    /// Print the frame schedule as a table: every system in order, what it reads and writes,
+    /// and which plug-in added it.
+    Schedule {
+        /// The scene file (the embedded default building when neither it nor --preset is given).
+        scene: Option<PathBuf>,
+        /// Generate this preset in memory and use it instead of a file.
+        #[arg(long, conflicts_with = "scene")]
+        preset: Option<Preset>,
+        /// The seed for --preset.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+    },
     /// Render one view of a scene offscreen into a PNG; times go to stderr.
     Render {
         /// The scene file (or use --preset for a generated building in memory).
@@ -158,6 +170,18 @@ pub fn run(args: &[String]) -> ExitCode {
                 (None, None) => unreachable!("clap requires a scene or a preset"),
             };
             crate::stats::run(&source, json)
+        }
+        Some(Command::Schedule {
+            scene,
+            preset,
+            seed,
+        }) => {
+            let source = match (scene, preset) {
+                (Some(path), _) => crate::schedule::Source::File(path),
+                (None, Some(preset)) => crate::schedule::Source::Preset(preset, seed),
+                (None, None) => crate::schedule::Source::Preset(Preset::Hall, 1),
+            };
+            crate::schedule::run(&source)
         }
         Some(Command::Render {
             scene,

@@ -12,6 +12,7 @@ pub mod progress_bar;
 pub mod render;
 pub mod replay;
 pub mod save;
+pub mod schedule;
 pub mod script;
 pub mod session;
 pub mod stats;
