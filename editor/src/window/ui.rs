@@ -9,7 +9,7 @@
 //! the window sends them to the app as `Event::Command`s like any shortcut, so whatever the UI
 //! does a session can replay, and every string it returns passes [`crate::commands::check`].
 //! [`UiState`] holds what the window copies from the app each frame (the status line, the
-//! notice, the settings, the focal object's behaviour) and what is the UI's own between frames
+//! notice, the checks' warnings, the settings, the focal object's behaviour) and what is the UI's own between frames
 //! (which windows are open, what is typed into the dialog).
 
 use super::behavior_panel::{self, BehaviorView};
@@ -29,6 +29,8 @@ pub struct UiState {
     pub message: String,
     /// What the app's last gesture or command could not do (`App::notice`).
     pub notice: Option<String>,
+    /// What the checks found (`App::warnings`), each `object: message`, sorted.
+    pub warnings: Vec<String>,
     /// Whether the help overlay is open.
     pub help: bool,
     /// Whether the options window is open.
@@ -65,6 +67,12 @@ impl UiState {
     pub fn refresh(&mut self, app: &App) {
         self.minimap = app.options().minimap.then(|| MinimapView::of(app));
         self.notice = app.notice().map(str::to_owned);
+        self.warnings = app
+            .warnings()
+            .all()
+            .iter()
+            .map(|w| format!("{}: {}", w.object, w.message))
+            .collect();
         self.settings.clone_from(app.settings());
         self.view = *app.options();
         self.selection = TransformView::of(app);
@@ -170,6 +178,17 @@ const MENUS: &[(&str, &[&str])] = &[
     ),
 ];
 
+/// The status line's words for the checks' warnings: the first, and how many more (all of
+/// them on hover); `None` when there are none.
+#[must_use]
+pub fn warnings_status(warnings: &[String]) -> Option<String> {
+    let first = warnings.first()?;
+    Some(match warnings.len() {
+        1 => format!("⚠ {first}"),
+        n => format!("⚠ {first} (+{} more)", n - 1),
+    })
+}
+
 /// The status line's words for a drag of `focal` with a moving group of `group` objects (the
 /// focal object among them).
 #[must_use]
@@ -204,6 +223,11 @@ pub fn draw(ui: &mut egui::Ui, state: &mut UiState) -> Vec<String> {
             if let Some(notice) = &state.notice {
                 ui.separator();
                 ui.colored_label(ui.visuals().warn_fg_color, notice);
+            }
+            if let Some(line) = warnings_status(&state.warnings) {
+                ui.separator();
+                ui.colored_label(ui.visuals().warn_fg_color, line)
+                    .on_hover_text(state.warnings.join("\n"));
             }
             if !state.message.is_empty() {
                 ui.separator();
@@ -500,6 +524,28 @@ mod tests {
         h.settle(&mut paint);
         assert!(h.shows("moving table1 (+2 in its group)"));
         assert!(h.shows("nothing to undo"));
+    }
+
+    #[test]
+    fn the_status_line_shows_the_warnings() {
+        assert_eq!(warnings_status(&[]), None);
+        let warnings = vec![
+            "desk: stands in the clear way of door ground.door0".to_owned(),
+            "shelf: stands in the clear way of door ground.door1".to_owned(),
+        ];
+        assert_eq!(
+            warnings_status(&warnings[..1]).as_deref(),
+            Some("⚠ desk: stands in the clear way of door ground.door0")
+        );
+        let mut state = UiState {
+            status: "under cursor: nothing".to_owned(),
+            warnings,
+            ..UiState::default()
+        };
+        let mut h = Harness::new();
+        let mut paint = |ui: &mut egui::Ui| draw(ui, &mut state);
+        h.settle(&mut paint);
+        assert!(h.shows("⚠ desk: stands in the clear way of door ground.door0 (+1 more)"));
     }
 
     #[test]
