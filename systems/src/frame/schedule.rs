@@ -30,6 +30,7 @@ use super::links::LinkTable;
 use super::options::ViewOptions;
 use super::packet::{render_system, FramePacket};
 use super::pick::pick_system;
+use super::placement_epoch::PlacementEpoch;
 use super::selection::{Hover, Selection};
 use super::settings::Settings;
 use super::stowed::Stowed;
@@ -111,7 +112,8 @@ pub fn frame_schedule() -> Schedule {
                 .writes_resource::<Stowed>()
                 .writes_resource::<Knapsack>()
                 .writes_resource::<CopyNames>()
-                .writes_resource::<Notice>(),
+                .writes_resource::<Notice>()
+                .writes_resource::<PlacementEpoch>(),
         )
         .with(
             System::new("relocate", relocate_system)
@@ -156,7 +158,8 @@ pub fn frame_schedule() -> Schedule {
             System::new("sync_spatial", sync_spatial_system)
                 .writes_resource::<Drag>()
                 .writes_resource::<WorldDb>()
-                .writes_resource::<Visibility>(),
+                .writes_resource::<Visibility>()
+                .writes_resource::<PlacementEpoch>(),
         )
         .with(
             System::new("visibility", visibility_system)
