@@ -3,16 +3,52 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use walkedit_engine::database::{load_generated, load_path, Counts, LoadReport};
+use walkedit_ecs::World;
+use walkedit_engine::database::{load_generated, load_path, Counts, LoadReport, WorldDb};
 use walkedit_engine::generate::{generate, Preset};
 use walkedit_engine::progress::stage;
 
+use walkedit_systems::frame::spawn_entities;
+
 use crate::progress_bar::ProgressBar;
 
-/// The report as JSON: `{"counts": {...}, "stages": [{"name", "seconds"}], "total_seconds"}`.
+/// The world's entities once the database is loaded: how many, in how many archetypes.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct EntityCounts {
+    /// Every object, structure piece, opening, elevator car and the avatar.
+    pub entities: usize,
+    /// The archetypes (sets of component types) they fall into.
+    pub archetypes: usize,
+}
+
+/// Spawns the entities of `db` in a world of their own, as the app does (the `entities`
+/// stage of the report); gives the database back with the counts.
+pub fn spawn_counted(db: WorldDb) -> (WorldDb, EntityCounts) {
+    let mut world = World::new();
+    world.insert_resource(db);
+    spawn_entities(&mut world);
+    let counts = EntityCounts {
+        entities: world.len(),
+        archetypes: world.archetype_count(),
+    };
+    let db = world
+        .remove_resource::<WorldDb>()
+        .expect("the database was inserted above");
+    (db, counts)
+}
+
+/// The report as JSON: `{"counts": {...}, "entities", "archetypes", "stages": [{"name",
+/// "seconds"}], "total_seconds"}`.
 #[must_use]
-pub fn to_json(counts: &Counts, report: &LoadReport, warnings: usize) -> serde_json::Value {
+pub fn to_json(
+    counts: &Counts,
+    entities: EntityCounts,
+    report: &LoadReport,
+    warnings: usize,
+) -> serde_json::Value {
     serde_json::json!({
+        "entities": entities.entities,
+        "archetypes": entities.archetypes,
         "counts": {
             "objects": counts.objects,
             "classes": counts.classes,
@@ -59,19 +95,22 @@ pub fn run(source: &Source, json: bool) -> ExitCode {
             })
         }
     };
-    let (db, report) = match loaded {
+    let (db, mut report) = match loaded {
         Ok(loaded) => loaded,
         Err(e) => {
             eprintln!("walkedit: {e}");
             return ExitCode::from(2);
         }
     };
+    let (db, entities) = stage(&mut bar, &mut report.stages, "entities", |_| {
+        spawn_counted(db)
+    });
     for w in &db.warnings {
         eprintln!("warning: {w}");
     }
     let counts = db.counts();
     if json {
-        println!("{}", to_json(&counts, &report, db.warnings.len()));
+        println!("{}", to_json(&counts, entities, &report, db.warnings.len()));
     } else {
         println!("objects    {:>10}", counts.objects);
         println!("classes    {:>10}", counts.classes);
@@ -84,6 +123,10 @@ pub fn run(source: &Source, json: bool) -> ExitCode {
         println!("storeys    {:>10}", counts.storeys);
         println!("cells      {:>10}", counts.cells);
         println!("portals    {:>10}", counts.portals);
+        println!(
+            "entities   {:>10}  ({} archetypes)",
+            entities.entities, entities.archetypes
+        );
         for s in &report.stages {
             println!("{:<24} {:>8.3} s", s.name, s.elapsed.as_secs_f64());
         }

@@ -122,3 +122,27 @@ fn a_missing_obj_file_is_an_error_at_its_mesh_statement() {
     assert!(stderr.contains("chair.obj"), "{stderr}");
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+#[test]
+fn stats_counts_the_entities_of_the_default_building() {
+    let out = walkedit(&["stats", "--preset", "hall", "--json"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON report");
+    let objects = report["counts"]["objects"].as_u64().unwrap();
+    let entities = report["entities"].as_u64().unwrap();
+    // One entity per object and per structure piece at least.
+    assert!(entities >= 17_400, "{entities} entities");
+    assert!(entities > objects, "{entities} entities, {objects} objects");
+    assert!(report["archetypes"].as_u64().unwrap() >= 4, "{report}");
+    let stages: Vec<&str> = report["stages"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["name"].as_str().unwrap())
+        .collect();
+    assert!(stages.contains(&"entities"), "{stages:?}");
+}

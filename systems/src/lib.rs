@@ -14,6 +14,7 @@ pub mod association;
 pub mod associations;
 pub mod avatar;
 pub mod collide;
+pub mod components;
 pub mod frame;
 pub mod grouping;
 pub mod placement;

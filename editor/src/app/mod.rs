@@ -5,8 +5,11 @@
 //! module assembles the world, adds the bundled plug-ins and redoes edit scripts.
 //!
 //! # Design
-//! [`App`] owns a [`World`] whose resources are the whole editor state: the [`WorldDb`] (one
-//! resource; its instances are not copied into entities yet), the [`Visibility`] index, the
+//! [`App`] owns a [`World`] whose entities are the objects, structure pieces, openings,
+//! elevator cars and the avatar ([`spawn_entities`]) and whose resources are the rest of the
+//! editor state: the [`WorldDb`] (the objects' table, which the spatial index, the visibility
+//! index and the renderer still address them by; every placement reaches it and the
+//! entities through the [`PendingPlacements`] queue), the [`Visibility`] index, the
 //! [`Avatar`] and [`Viewport`], the frame's [`InputFrame`], the [`Selection`], the [`Hover`],
 //! the [`ViewOptions`] and [`Settings`], the [`VisibleSet`] with its [`VisibilityStats`], the
 //! [`FramePacket`], and the editing state: the operation log ([`EditLog`], thesis §3.3), where
@@ -149,6 +152,7 @@ impl App {
         world.insert_resource(registry);
         world.insert_resource(behaviors);
         world.insert_resource(Drag::default());
+        world.insert_resource(PendingPlacements::default());
         world.insert_resource(LoadedClasses::default());
         world.insert_resource(GroupJob::default());
         world.insert_resource(walkedit_systems::collide::Collide::new());
@@ -166,6 +170,7 @@ impl App {
         world.insert_resource(VisibleSet::new());
         world.insert_resource(VisibilityStats::default());
         world.insert_resource(FramePacket::new(avatar.camera(), viewport));
+        spawn_entities(&mut world);
         world.add_event::<Event>();
         world.hash_resource::<Avatar>();
         world.hash_resource::<Gravity>();
@@ -183,6 +188,8 @@ impl App {
         world.hash_resource::<Knapsack>();
         world.hash_resource::<CopyNames>();
         world.hash_resource::<Notice>();
+        world.hash_resource::<PendingPlacements>();
+        world.hash_resource::<ObjectEntities>();
         Self {
             world,
             schedule: frame_schedule(),

@@ -21,9 +21,9 @@ use walkedit_ecs::World;
 use walkedit_engine::database::WorldDb;
 use walkedit_engine::visibility::Visibility;
 
-use super::drag::Drag;
 use super::group::GroupJob;
 use super::settings::Settings;
+use super::sync_spatial::PendingPlacements;
 
 /// The `collide` system (see the module docs).
 pub fn collide_system(world: &mut World) {
@@ -41,6 +41,11 @@ pub fn collide_system(world: &mut World) {
             visibility: world.resource::<Visibility>(),
         };
         let gathering = world.resource::<GroupJob>().gathering();
-        collide_step(collide, cw, gathering, &world.resource::<Drag>().pending);
+        collide_step(
+            collide,
+            cw,
+            gathering,
+            world.resource::<PendingPlacements>().as_slice(),
+        );
     });
 }

@@ -14,6 +14,7 @@ use walkedit_ecs::{StateHash, StateHasher, World};
 use walkedit_engine::database::{ProbeTarget, WorldDb};
 use walkedit_engine::visibility::Visibility;
 
+use super::entities::spawn_new_objects;
 use super::links::LinkTable;
 use super::stowed::{Presence, Stowed};
 
@@ -123,6 +124,7 @@ pub fn append_copy(
     }
     behaviors.0[object] = behavior;
     world.resource_mut::<Stowed>().set(object, Presence::Placed);
+    spawn_new_objects(world);
     Some(object)
 }
 

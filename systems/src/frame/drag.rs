@@ -41,7 +41,6 @@ use crate::association::{
 };
 use crate::associations::{simulate, Simulation};
 use crate::grouping::GatherWorld;
-use crate::placement::place_objects;
 use glam::{Affine3A, Vec2, Vec3};
 use walkedit_ecs::{StateHash, StateHasher, World};
 use walkedit_engine::database::WorldDb;
@@ -58,10 +57,10 @@ use super::input_frame::{Click, InputFrame};
 use super::links::LinkTable;
 use super::options::ViewOptions;
 use super::pick::pick_at;
-use super::placement_epoch::PlacementEpoch;
 use super::projection::pixel_ray;
 use super::selection::Selection;
 use super::settings::{RedoMode, Settings};
+use super::sync_spatial::PendingPlacements;
 
 /// What the last gesture or command could not do, for the status line (resource).
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
@@ -73,8 +72,6 @@ pub struct Drag {
     active: Option<Active>,
     pointer: Option<PointerDrag>,
     adp: Option<Adp>,
-    /// Placements for `sync_spatial` to apply this frame.
-    pub pending: Vec<(usize, Affine3A)>,
 }
 
 #[derive(Debug)]
@@ -103,18 +100,14 @@ impl Drag {
     }
 
     /// Adds `object`, standing at `pose`, to the manipulation in progress (a late member found
-    /// by grouping): it jumps to the cumulative motion at once. False without a manipulation,
-    /// or when it is a member already.
-    pub fn join(&mut self, object: usize, pose: Affine3A) -> bool {
-        let Some(active) = &mut self.active else {
-            return false;
-        };
-        if !active.manipulation.join(object, pose) {
-            return false;
-        }
-        self.pending
-            .push((object, active.manipulation.motion() * pose));
-        true
+    /// by grouping): it jumps to the cumulative motion at once, the placement returned for the
+    /// queue. `None` without a manipulation, or when it is a member already.
+    pub fn join(&mut self, object: usize, pose: Affine3A) -> Option<Affine3A> {
+        let active = self.active.as_mut()?;
+        active
+            .manipulation
+            .join(object, pose)
+            .then(|| active.manipulation.motion() * pose)
     }
 }
 
@@ -225,6 +218,8 @@ struct Edit<'w> {
     log: EditLog,
     behaviors: Behaviors,
     notice: Notice,
+    /// The placements this frame's gestures queue.
+    pending: PendingPlacements,
 }
 
 impl Edit<'_> {
@@ -251,7 +246,7 @@ impl Edit<'_> {
             } else {
                 (e.after, &e.links_after)
             };
-            self.drag.pending.push((e.object, pose));
+            self.pending.push(e.object, pose);
             self.links.set(e.object, links.clone());
         }
     }
@@ -573,7 +568,6 @@ pub fn drag_system(world: &mut World) {
     let (mut drag, selection, links, mut log, behaviors, notice) = take_edit(world);
     log.keep_redo = world.resource::<Settings>().redo == RedoMode::Insert;
     let job = std::mem::take(world.resource_mut::<GroupJob>());
-    drag.pending.clear();
     drag.pointer = None;
     drag.adp = None;
     let settings = world.resource::<Settings>();
@@ -596,6 +590,7 @@ pub fn drag_system(world: &mut World) {
         log,
         behaviors,
         notice,
+        pending: PendingPlacements::default(),
     };
     if !frame.commands.is_empty() || !frame.pressed.is_empty() {
         // A new gesture or command: the last one's notice has been seen.
@@ -634,8 +629,12 @@ pub fn drag_system(world: &mut World) {
         behaviors,
         notice,
         job,
+        pending,
         ..
     } = edit;
+    world
+        .resource_mut::<PendingPlacements>()
+        .extend(pending.as_slice().iter().copied());
     *world.resource_mut::<GroupJob>() = job;
     *world.resource_mut::<Drag>() = drag;
     *world.resource_mut::<Selection>() = selection;
@@ -671,23 +670,10 @@ pub fn associate_system(world: &mut World) {
             .manipulation
             .associate(db, registry, adp, pointer.eye);
         let point = motion.transform_point3(active.manipulation.point());
-        drag.pending.extend(active.manipulation.poses());
+        world
+            .resource_mut::<PendingPlacements>()
+            .extend(active.manipulation.poses());
         world.resource_mut::<Selection>().regrasp(point);
     }
     *world.resource_mut::<Drag>() = drag;
-}
-
-/// The `sync_spatial` system: the pending placements applied to the database, the spatial
-/// index and the visibility index.
-pub fn sync_spatial_system(world: &mut World) {
-    let pending = std::mem::take(&mut world.resource_mut::<Drag>().pending);
-    if pending.is_empty() {
-        return;
-    }
-    let moved = world.resource_scope(|world, visibility: &mut Visibility| {
-        place_objects(world.resource_mut::<WorldDb>(), visibility, pending)
-    });
-    if moved > 0 {
-        world.resource_mut::<PlacementEpoch>().bump();
-    }
 }

@@ -21,18 +21,19 @@
 //! [`append_copy`].
 
 use crate::association::Links;
-use crate::placement::place_objects;
 use glam::Affine3A;
 use walkedit_ecs::{StateHash, StateHasher, World};
 use walkedit_engine::database::WorldDb;
 use walkedit_engine::visibility::Visibility;
 
 use super::copies::append_copy;
+use super::entities::sync_name;
 use super::knapsack::Knapsack;
 use super::links::LinkTable;
 use super::placement_epoch::PlacementEpoch;
 use super::selection::Selection;
 use super::stowed::{set_presence, Presence, Stowed};
+use super::sync_spatial::{apply_pending, queue};
 
 /// One object's move in a chunk: a transform node.
 #[derive(Clone, Debug, PartialEq)]
@@ -230,17 +231,12 @@ pub fn apply_operation(world: &mut World, op: &Operation, undo: bool) {
             } else {
                 (e.after, &e.links_after)
             };
-            world.resource_scope(|world, visibility: &mut Visibility| {
-                place_objects(
-                    world.resource_mut::<WorldDb>(),
-                    visibility,
-                    [(e.object, pose)],
-                );
-                // A stowed object moved stays out of the visible sets.
-                if !world.resource::<Stowed>().is_placed(e.object) {
-                    visibility.remove_instance(e.object);
-                }
-            });
+            queue(world, e.object, pose);
+            apply_pending(world);
+            // A stowed object moved stays out of the visible sets.
+            if !world.resource::<Stowed>().is_placed(e.object) {
+                world.resource_mut::<Visibility>().remove_instance(e.object);
+            }
             world
                 .resource_mut::<LinkTable>()
                 .set(e.object, links.clone());
@@ -302,6 +298,7 @@ pub fn apply_operation(world: &mut World, op: &Operation, undo: bool) {
             if let Some(instance) = world.resource_mut::<WorldDb>().instances.get_mut(*object) {
                 instance.name.clone_from(name);
             }
+            sync_name(world, *object);
         }
     }
 }

@@ -36,6 +36,7 @@ use super::options::ViewOptions;
 use super::pick::pick_at;
 use super::selection::Selection;
 use super::settings::Settings;
+use super::sync_spatial::PendingPlacements;
 
 /// The gathering of the selection's group and what it was started for (resource).
 #[derive(Clone, Debug, Default)]
@@ -172,6 +173,7 @@ pub fn group_system(world: &mut World) {
     let mut links = std::mem::take(world.resource_mut::<LinkTable>());
     let mut drag = std::mem::take(world.resource_mut::<Drag>());
     let mut selection = std::mem::take(world.resource_mut::<Selection>());
+    let mut joined = Vec::new();
     let settings = world.resource::<Settings>();
     let grouping = settings.grouping;
     let options = options_of(settings);
@@ -221,7 +223,9 @@ pub fn group_system(world: &mut World) {
                     continue;
                 }
                 if let Some(instance) = gather.db.instances.get(m) {
-                    drag.join(m, instance.placement);
+                    if let Some(placement) = drag.join(m, instance.placement) {
+                        joined.push((m, placement));
+                    }
                 }
             }
         }
@@ -234,4 +238,5 @@ pub fn group_system(world: &mut World) {
     *world.resource_mut::<LinkTable>() = links;
     *world.resource_mut::<Drag>() = drag;
     *world.resource_mut::<Selection>() = selection;
+    world.resource_mut::<PendingPlacements>().extend(joined);
 }

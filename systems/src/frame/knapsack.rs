@@ -30,11 +30,9 @@
 //! drag system left pending, so the two compose.
 
 use crate::association::{warp, Behaviors, Links, Probe, Registry};
-use crate::placement::place_objects;
 use glam::Affine3A;
 use walkedit_ecs::{StateHash, StateHasher, World};
 use walkedit_engine::database::{ProbeTarget, WorldDb};
-use walkedit_engine::visibility::Visibility;
 
 use super::avatar::{Avatar, Viewport};
 use super::command::{check_name, Command, KnapsackCommand};
@@ -45,11 +43,11 @@ use super::group::{moving_group, GroupJob};
 use super::input_frame::InputFrame;
 use super::knapsack_load::load_into_knapsack;
 use super::links::LinkTable;
-use super::placement_epoch::PlacementEpoch;
 use super::projection::pixel_ray;
 use super::selection::Selection;
 use super::settings::{RedoMode, Settings};
 use super::stowed::Stowed;
+use super::sync_spatial::apply_pending;
 
 /// One item of the knapsack: a focal object and its group.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
@@ -462,15 +460,7 @@ pub fn knapsack_system(world: &mut World) {
         return;
     }
     // What the drag system moved this frame lands first, so the log's befores are current.
-    let pending = std::mem::take(&mut world.resource_mut::<Drag>().pending);
-    if !pending.is_empty() {
-        let moved = world.resource_scope(|world, visibility: &mut Visibility| {
-            place_objects(world.resource_mut::<WorldDb>(), visibility, pending)
-        });
-        if moved > 0 {
-            world.resource_mut::<PlacementEpoch>().bump();
-        }
-    }
+    apply_pending(world);
     let mut run = Run { world };
     for command in &commands {
         run.run(command);

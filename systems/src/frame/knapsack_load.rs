@@ -24,6 +24,7 @@ use walkedit_engine::scene::{ClassSource, FileId, SourcePos};
 
 use super::copies::{name_taken, CopyNames};
 use super::edit_log::{Chunk, Operation};
+use super::entities::spawn_new_objects;
 use super::knapsack::{Item, Knapsack};
 use super::links::LinkTable;
 use super::stowed::{Presence, Stowed};
@@ -239,6 +240,7 @@ pub fn load_into_knapsack(world: &mut World, path: &str) -> Result<Chunk, String
         table.0[*object] = behavior.clone();
         world.resource_mut::<Stowed>().set(*object, Presence::Gone);
     }
+    spawn_new_objects(world);
     let knapsack = world.resource::<Knapsack>().clone();
     let mut after = knapsack.clone();
     after.items.extend(objects.iter().map(|&(object, _)| Item {

@@ -17,6 +17,11 @@
 //! report into [`Warnings`]) recompute only then. The program (`walkedit`) owns the world
 //! and runs this schedule; it never calls the spatial index, the probes or physics itself.
 //!
+//! Entities: every object, structure piece, opening, elevator car and the avatar is an entity
+//! (`entities.rs`, components in [`crate::components`]). Every change of an object's placement
+//! is queued on [`PendingPlacements`] and applied by `sync_spatial` ([`apply_pending`]), which
+//! writes the database, the spatial and visibility indexes and the entity's components.
+//!
 //! Determinism: nothing here reads a clock or a hash-map order.
 
 pub mod commands;
@@ -29,6 +34,7 @@ mod command;
 mod copies;
 mod drag;
 mod edit_log;
+mod entities;
 mod gravity;
 mod group;
 mod input_frame;
@@ -45,6 +51,7 @@ mod schedule;
 mod selection;
 mod settings;
 mod stowed;
+mod sync_spatial;
 mod visible;
 mod warnings;
 
@@ -58,9 +65,12 @@ pub use command::{
     check_name, rotation, Command, CommandError, KnapsackCommand, ModeChange, ViewCommand,
 };
 pub use copies::{append_copy, name_taken, CopyNames};
-pub use drag::{associate_system, drag_system, relocate_system, sync_spatial_system, Drag, Notice};
+pub use drag::{associate_system, drag_system, relocate_system, Drag, Notice};
 pub use edit_log::{
     apply_chunk, apply_operation, commit, redo, undo, Chunk, EditLog, ObjectEdit, Operation,
+};
+pub use entities::{
+    spawn_entities, spawn_new_objects, sync_name, sync_object, ObjectEntities, LOCAL_USER,
 };
 pub use gravity::{
     avatar_gravity_system, car_under, floor_below, gravity_params, toe_hold_below, Elevators,
@@ -83,6 +93,7 @@ pub use schedule::frame_schedule;
 pub use selection::{Hover, Selection};
 pub use settings::{check_setting, RedoMode, SelectBy, SettingError, Settings};
 pub use stowed::{set_presence, Presence, Stowed};
+pub use sync_spatial::{apply_pending, queue, sync_spatial_system, PendingPlacements};
 pub use visible::visibility_system;
 pub use warnings::{Warning, Warnings};
 

@@ -9,6 +9,8 @@
 use crate::association::{Behaviors, Registry};
 use crate::collide::Collide;
 use walkedit_ecs::{Schedule, System};
+
+use crate::components::{CellSpan, Name, Transform, WorldBounds};
 use walkedit_engine::database::WorldDb;
 use walkedit_engine::visibility::{Visibility, VisibilityStats, VisibleSet};
 
@@ -16,10 +18,9 @@ use super::avatar::{Avatar, Viewport};
 use super::camera::camera_system;
 use super::collide::collide_system;
 use super::copies::CopyNames;
-use super::drag::{
-    associate_system, drag_system, relocate_system, sync_spatial_system, Drag, Notice,
-};
+use super::drag::{associate_system, drag_system, relocate_system, Drag, Notice};
 use super::edit_log::EditLog;
+use super::entities::ObjectEntities;
 use super::events::Event;
 use super::gravity::{avatar_gravity_system, Elevators, Gravity};
 use super::group::{group_system, GroupJob};
@@ -34,6 +35,7 @@ use super::placement_epoch::PlacementEpoch;
 use super::selection::{Hover, Selection};
 use super::settings::Settings;
 use super::stowed::Stowed;
+use super::sync_spatial::{sync_spatial_system, PendingPlacements};
 use super::visible::visibility_system;
 
 /// The systems of one frame, in order.
@@ -87,6 +89,7 @@ pub fn frame_schedule() -> Schedule {
                 .reads_resource::<Visibility>()
                 .writes_resource::<GroupJob>()
                 .writes_resource::<Drag>()
+                .writes_resource::<PendingPlacements>()
                 .writes_resource::<Selection>()
                 .writes_resource::<LinkTable>()
                 .writes_resource::<EditLog>()
@@ -103,6 +106,12 @@ pub fn frame_schedule() -> Schedule {
                 .reads_resource::<Settings>()
                 .writes_resource::<LoadedClasses>()
                 .writes_resource::<Drag>()
+                .writes_resource::<PendingPlacements>()
+                .writes_resource::<ObjectEntities>()
+                .writes::<Transform>()
+                .writes::<WorldBounds>()
+                .writes::<CellSpan>()
+                .writes::<Name>()
                 .writes_resource::<WorldDb>()
                 .writes_resource::<Visibility>()
                 .writes_resource::<Selection>()
@@ -126,6 +135,7 @@ pub fn frame_schedule() -> Schedule {
                 .reads_resource::<WorldDb>()
                 .reads_resource::<Registry>()
                 .writes_resource::<Drag>()
+                .writes_resource::<PendingPlacements>()
                 .writes_resource::<Selection>(),
         )
         .with(
@@ -143,6 +153,7 @@ pub fn frame_schedule() -> Schedule {
                 .writes_resource::<GroupJob>()
                 .writes_resource::<LinkTable>()
                 .writes_resource::<Drag>()
+                .writes_resource::<PendingPlacements>()
                 .writes_resource::<Selection>(),
         )
         .with(
@@ -150,13 +161,17 @@ pub fn frame_schedule() -> Schedule {
                 .reads_resource::<WorldDb>()
                 .reads_resource::<Visibility>()
                 .reads_resource::<GroupJob>()
-                .reads_resource::<Drag>()
+                .reads_resource::<PendingPlacements>()
                 .reads_resource::<Settings>()
                 .writes_resource::<Collide>(),
         )
         .with(
             System::new("sync_spatial", sync_spatial_system)
-                .writes_resource::<Drag>()
+                .writes_resource::<PendingPlacements>()
+                .reads_resource::<ObjectEntities>()
+                .writes::<Transform>()
+                .writes::<WorldBounds>()
+                .writes::<CellSpan>()
                 .writes_resource::<WorldDb>()
                 .writes_resource::<Visibility>()
                 .writes_resource::<PlacementEpoch>(),

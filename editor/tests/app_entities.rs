@@ -1,0 +1,133 @@
+//! Objects, structure and the avatar are entities: the app spawns them from the database, and
+//! every placement change — a drag, undo and redo, a pasted copy — reaches the object's
+//! entity through the one placement queue that `sync_spatial` drains.
+
+use std::path::Path;
+
+use glam::Vec3;
+use walkedit::app::{App, ObjectEntities, PendingPlacements};
+use walkedit::input::{Button, CameraMode, CameraPose, Event, Mods};
+use walkedit_engine::database::load_text;
+use walkedit_systems::components::{
+    Name, Structure, StructureKind, Transform, UserAvatar, WorldBounds,
+};
+
+const SCENE: &str = "\
+storey ground 0 3
+wall 0 0 6 0
+wall 6 0 6 4
+wall 6 4 0 4
+wall 0 4 0 0
+door 0 1 0 2
+slab 0 0 6 4
+box table 1.2 0.8 0.75
+box crate 0.4 0.4 0.4
+instance table table translate 3 2 0
+instance crate crate translate 1 1 0
+";
+
+const SHIFT: Mods = Mods {
+    shift: true,
+    ..Mods::NONE
+};
+
+fn app() -> App {
+    let db = load_text(Path::new("room.walk"), SCENE).expect("scene loads");
+    let camera = CameraPose {
+        eye: Vec3::new(3.0, 0.3, 1.8),
+        yaw_deg: 90.0,
+        pitch_deg: -30.0,
+        fov_y_deg: 60.0,
+        mode: CameraMode::Fly,
+    };
+    App::new(db, (640, 480), camera)
+}
+
+/// The entity of object `index` agrees with the database: name, placement and bounds.
+fn assert_in_step(app: &App, index: usize) {
+    let world = app.world();
+    let entity = world
+        .resource::<ObjectEntities>()
+        .of(index)
+        .expect("an entity");
+    let instance = &app.db().instances[index];
+    assert_eq!(world.get::<Name>(entity).unwrap().0, instance.name);
+    assert_eq!(
+        world.get::<Transform>(entity).unwrap().0,
+        instance.placement
+    );
+    assert_eq!(world.get::<WorldBounds>(entity).unwrap().0, instance.bounds);
+}
+
+fn table_x(app: &App) -> f32 {
+    app.db().instances[0].placement.translation.x
+}
+
+#[test]
+fn the_world_has_an_entity_for_every_object_piece_opening_and_the_avatar() {
+    let app = app();
+    let world = app.world();
+    let db = app.db();
+    assert_eq!(world.resource::<ObjectEntities>().len(), db.instances.len());
+    let mut pieces = 0;
+    let mut doors = Vec::new();
+    let mut avatars = 0;
+    for entity in world.entities() {
+        if let Some(s) = world.get::<Structure>(entity) {
+            match s.kind {
+                StructureKind::Piece(_) => pieces += 1,
+                StructureKind::Door => doors.push(world.get::<Name>(entity).unwrap().0.clone()),
+                StructureKind::Window => {}
+            }
+        }
+        avatars += usize::from(world.has::<UserAvatar>(entity));
+    }
+    assert_eq!(pieces, db.structure.pieces.len());
+    assert_eq!(doors, ["ground.door0"]);
+    assert_eq!(avatars, 1);
+    assert!(world.len() >= db.instances.len() + db.structure.pieces.len() + 2);
+    for index in 0..db.instances.len() {
+        assert_in_step(&app, index);
+    }
+}
+
+#[test]
+fn drags_undo_redo_and_copies_reach_the_entities_through_the_queue() {
+    let mut app = app();
+    let start = table_x(&app);
+    let top = Vec3::new(3.0, 2.0, 0.75);
+    app.step(&[Event::PointerWorld(top), Event::Down(Button::Left, SHIFT)]);
+    for i in 1..=5 {
+        app.step(&[Event::PointerWorld(
+            top + Vec3::new(0.1 * i as f32, 0.0, 0.0),
+        )]);
+        assert!(
+            app.world().resource::<PendingPlacements>().is_empty(),
+            "sync_spatial drained the frame's placements"
+        );
+        assert_in_step(&app, 0);
+    }
+    app.step(&[Event::Up(Button::Left, SHIFT)]);
+    let moved = table_x(&app);
+    assert!(moved > start + 0.3, "the table moved: {start} → {moved}");
+    assert_in_step(&app, 0);
+
+    app.step(&[Event::Command("undo".into())]);
+    assert_eq!(table_x(&app), start);
+    assert_in_step(&app, 0);
+    app.step(&[Event::Command("redo".into())]);
+    assert_eq!(table_x(&app), moved);
+    assert_in_step(&app, 0);
+
+    // A copy made through the knapsack gets an entity of its own.
+    let before = app.db().instances.len();
+    app.step(&[Event::Command("knapsack.copy".into())]);
+    app.step(&[Event::PointerWorld(Vec3::new(1.5, 3.0, 0.0))]);
+    app.step(&[Event::Command("knapsack.paste".into())]);
+    let after = app.db().instances.len();
+    assert!(after > before, "the copy is a new object");
+    assert_eq!(app.world().resource::<ObjectEntities>().len(), after);
+    for index in 0..after {
+        assert_in_step(&app, index);
+    }
+}

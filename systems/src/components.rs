@@ -1,0 +1,70 @@
+//! The components of WalkEdit's entities (DESIGN §4): every object instance, structure piece,
+//! opening, elevator car and the user's avatar is an entity of the world.
+//!
+//! # Design
+//! An entity carries the plain data a system reads about one thing: its [`Name`], where it is
+//! ([`Transform`], [`WorldBounds`], [`CellSpan`]) and what it is ([`ClassRef`] for an object,
+//! [`Structure`] for a wall, slab, stairs, door or window, [`Platform`] for an elevator car,
+//! [`UserAvatar`] for the avatar). Objects also carry their [`ObjectIndex`], their place in
+//! the world database's instance table, which the spatial index, the visibility index and the
+//! renderer still address them by; `sync_spatial` is the one writer of an object's placement
+//! and keeps the components and the table in step (`frame/entities.rs`).
+
+use glam::Affine3A;
+use walkedit_engine::building::{CellId, PieceKind};
+use walkedit_engine::geom::Aabb;
+
+/// The unique name of the thing (on disk and in the state JSON).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Name(pub String);
+
+/// Where an object stands: its placement in the world.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Transform(pub Affine3A);
+
+/// The class an object instantiates (an index into the world database's classes).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ClassRef(pub usize);
+
+/// The object's index in the world database's instance table.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub struct ObjectIndex(pub usize);
+
+/// The world-space bounds.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WorldBounds(pub Aabb);
+
+/// The cells the bounds touch.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct CellSpan(pub Vec<CellId>);
+
+/// What a piece of structure is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StructureKind {
+    /// A wall, slab, ceiling, stairs or shaft: a piece of the structure mesh.
+    Piece(PieceKind),
+    /// A door opening cut into a wall.
+    Door,
+    /// A window opening cut into a wall.
+    Window,
+}
+
+/// A piece of structure: its kind and storey (an index into the storeys).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Structure {
+    /// What it is.
+    pub kind: StructureKind,
+    /// The storey it belongs to.
+    pub storey: usize,
+}
+
+/// An elevator car: its index in the world database's platforms.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Platform(pub usize);
+
+/// The avatar of a user walking the building.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct UserAvatar {
+    /// Who walks it (`local` for the user at this workstation).
+    pub user: String,
+}

@@ -1,0 +1,196 @@
+//! The world's entities (DESIGN §4): one per object instance, structure piece, door and window
+//! opening, elevator car, and the local user's avatar, spawned from the world database when
+//! the app is assembled ([`spawn_entities`]).
+//!
+//! # Design
+//! [`ObjectEntities`] names the entity of each object by its index in the instance table, the
+//! index the spatial index, the visibility index and the renderer address objects by. The
+//! components of an object ([`Transform`], [`WorldBounds`], [`CellSpan`], [`Name`]) are written
+//! in one place each: placements by `sync_spatial` draining the placement queue
+//! ([`super::sync_spatial`]), names by the log's rename node, and the entities of objects made
+//! during a session (copies, loads) by [`spawn_new_objects`] as they are made.
+
+use walkedit_ecs::{Entity, StateHash, StateHasher, World};
+use walkedit_engine::building::plan::OpeningKind;
+use walkedit_engine::database::WorldDb;
+
+use crate::components::{
+    CellSpan, ClassRef, Name, ObjectIndex, Platform, Structure, StructureKind, Transform,
+    UserAvatar, WorldBounds,
+};
+
+/// The user name of the avatar at this workstation.
+pub const LOCAL_USER: &str = "local";
+
+/// The entity of every object, by its index in the world database's instance table
+/// (resource).
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct ObjectEntities(Vec<Entity>);
+
+impl ObjectEntities {
+    /// The entity of object `index`.
+    #[must_use]
+    pub fn of(&self, index: usize) -> Option<Entity> {
+        self.0.get(index).copied()
+    }
+
+    /// How many objects have an entity.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.0.len()
+    }
+
+    /// Whether no object has one.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+}
+
+impl StateHash for ObjectEntities {
+    fn state_hash(&self, hasher: &mut StateHasher) {
+        hasher.add(&self.0.len());
+    }
+}
+
+/// The bundle of an object's entity, from its row of the instance table.
+fn object_bundle(
+    db: &WorldDb,
+    index: usize,
+) -> (
+    ObjectIndex,
+    Name,
+    ClassRef,
+    Transform,
+    WorldBounds,
+    CellSpan,
+) {
+    let instance = &db.instances[index];
+    (
+        ObjectIndex(index),
+        Name(instance.name.clone()),
+        ClassRef(instance.class),
+        Transform(instance.placement),
+        WorldBounds(instance.bounds),
+        CellSpan(instance.cells.clone()),
+    )
+}
+
+/// Spawns the entities of the world database in `world` (objects, structure pieces,
+/// openings, elevator cars, the avatar) and inserts [`ObjectEntities`].
+pub fn spawn_entities(world: &mut World) {
+    let db = world.resource::<WorldDb>();
+    let objects: Vec<_> = (0..db.instances.len())
+        .map(|i| object_bundle(db, i))
+        .collect();
+    let pieces: Vec<_> = db
+        .structure
+        .pieces
+        .iter()
+        .map(|p| {
+            (
+                Name(p.name.clone()),
+                Structure {
+                    kind: StructureKind::Piece(p.kind),
+                    storey: p.storey,
+                },
+                WorldBounds(p.mesh.bounds()),
+            )
+        })
+        .collect();
+    let mut openings = Vec::new();
+    for (storey, plan) in db.scene.ast.storeys.iter().enumerate() {
+        let (mut doors, mut windows) = (0, 0);
+        for opening in &plan.openings {
+            let (kind, word, count) = match opening.kind {
+                OpeningKind::Door { .. } => (StructureKind::Door, "door", &mut doors),
+                OpeningKind::Window { .. } => (StructureKind::Window, "window", &mut windows),
+            };
+            openings.push((
+                Name(format!("{}.{word}{count}", plan.name)),
+                Structure { kind, storey },
+            ));
+            *count += 1;
+        }
+    }
+    let platforms: Vec<_> = db
+        .platforms
+        .iter()
+        .enumerate()
+        .map(|(i, p)| (Name(p.name.clone()), Platform(i)))
+        .collect();
+    let objects = world.spawn_batch(objects);
+    world.spawn_batch(pieces);
+    world.spawn_batch(openings);
+    world.spawn_batch(platforms);
+    world.spawn((
+        Name(LOCAL_USER.to_owned()),
+        UserAvatar {
+            user: LOCAL_USER.to_owned(),
+        },
+    ));
+    world.insert_resource(ObjectEntities(objects));
+}
+
+/// Spawns the entities of the objects added to the instance table since the last spawn
+/// (copies, loads); returns how many.
+pub fn spawn_new_objects(world: &mut World) -> usize {
+    let Some(known) = world
+        .get_resource::<ObjectEntities>()
+        .map(ObjectEntities::len)
+    else {
+        return 0;
+    };
+    let db = world.resource::<WorldDb>();
+    let bundles: Vec<_> = (known..db.instances.len())
+        .map(|i| object_bundle(db, i))
+        .collect();
+    let spawned = world.spawn_batch(bundles);
+    let count = spawned.len();
+    world.resource_mut::<ObjectEntities>().0.extend(spawned);
+    count
+}
+
+/// The entity of object `index`, if the world has entities.
+fn entity_of(world: &World, index: usize) -> Option<Entity> {
+    world.get_resource::<ObjectEntities>()?.of(index)
+}
+
+/// Writes object `index`'s placement, bounds and cells from the instance table into its
+/// entity (what `sync_spatial` does for every object it moves).
+pub fn sync_object(world: &mut World, index: usize) {
+    let Some(entity) = entity_of(world, index) else {
+        return;
+    };
+    let Some(instance) = world.resource::<WorldDb>().instances.get(index) else {
+        return;
+    };
+    let (placement, bounds, cells) = (instance.placement, instance.bounds, instance.cells.clone());
+    if let Some(t) = world.get_mut::<Transform>(entity) {
+        t.0 = placement;
+    }
+    if let Some(b) = world.get_mut::<WorldBounds>(entity) {
+        b.0 = bounds;
+    }
+    if let Some(c) = world.get_mut::<CellSpan>(entity) {
+        c.0 = cells;
+    }
+}
+
+/// Writes object `index`'s name from the instance table into its entity.
+pub fn sync_name(world: &mut World, index: usize) {
+    let Some(entity) = entity_of(world, index) else {
+        return;
+    };
+    let Some(name) = world
+        .resource::<WorldDb>()
+        .instances
+        .get(index)
+        .map(|i| i.name.clone())
+    else {
+        return;
+    };
+    if let Some(n) = world.get_mut::<Name>(entity) {
+        n.0 = name;
+    }
+}

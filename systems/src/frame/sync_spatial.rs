@@ -1,0 +1,101 @@
+//! One way to move an object (DESIGN §3): every change of an object's placement — a drag, a
+//! late member joining it, a warp or numeric move, undo and redo, the knapsack, copies,
+//! scripts — is pushed onto the [`PendingPlacements`] queue, and only [`apply_pending`], the
+//! body of the `sync_spatial` system, drains it.
+//!
+//! # Design
+//! Draining writes the placement into the world database's instance table, the object's world
+//! bounds and cells, its entry in the spatial index and its filing in the visibility index
+//! ([`crate::placement::place_objects`]), then the object entity's components
+//! ([`super::entities::sync_object`]), and counts a move on the [`PlacementEpoch`]. The
+//! `sync_spatial` system drains what the frame's manipulation queued; the log's transform node
+//! and the knapsack, which must see the placements they just made before their next step, drain
+//! at once through the same function (an apply point, like the ECS's command apply points).
+
+use glam::Affine3A;
+use walkedit_ecs::{StateHash, StateHasher, World};
+use walkedit_engine::database::WorldDb;
+use walkedit_engine::visibility::Visibility;
+
+use super::entities::sync_object;
+use super::placement_epoch::PlacementEpoch;
+use crate::placement::place_objects;
+
+/// The placements waiting to be applied, in the order given (resource).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PendingPlacements(Vec<(usize, Affine3A)>);
+
+/// Queues `object` to stand at `placement` in `world` (making the queue if the world has
+/// none yet, as a hand-built test world may not).
+pub fn queue(world: &mut World, object: usize, placement: Affine3A) {
+    if !world.contains_resource::<PendingPlacements>() {
+        world.insert_resource(PendingPlacements::default());
+    }
+    world
+        .resource_mut::<PendingPlacements>()
+        .push(object, placement);
+}
+
+impl PendingPlacements {
+    /// Queues object `object` to stand at `placement`.
+    pub fn push(&mut self, object: usize, placement: Affine3A) {
+        self.0.push((object, placement));
+    }
+
+    /// Queues each `(object, placement)`.
+    pub fn extend(&mut self, poses: impl IntoIterator<Item = (usize, Affine3A)>) {
+        self.0.extend(poses);
+    }
+
+    /// What waits, in order.
+    #[must_use]
+    pub fn as_slice(&self) -> &[(usize, Affine3A)] {
+        &self.0
+    }
+
+    /// Whether nothing waits.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+}
+
+impl StateHash for PendingPlacements {
+    fn state_hash(&self, hasher: &mut StateHasher) {
+        hasher.add(&self.0.len());
+        for (object, placement) in &self.0 {
+            hasher.add(object);
+            hasher.add(&placement.to_cols_array());
+        }
+    }
+}
+
+/// Drains the queue: applies every placement (see the module docs); returns how many objects
+/// moved (none in a world without the queue).
+pub fn apply_pending(world: &mut World) -> usize {
+    let Some(queue) = world.get_resource_mut::<PendingPlacements>() else {
+        return 0;
+    };
+    let pending = std::mem::take(&mut queue.0);
+    if pending.is_empty() {
+        return 0;
+    }
+    let objects: Vec<usize> = pending.iter().map(|(o, _)| *o).collect();
+    let moved = world.resource_scope(|world, visibility: &mut Visibility| {
+        place_objects(world.resource_mut::<WorldDb>(), visibility, pending)
+    });
+    for object in objects {
+        sync_object(world, object);
+    }
+    if moved > 0 {
+        if let Some(epoch) = world.get_resource_mut::<PlacementEpoch>() {
+            epoch.bump();
+        }
+    }
+    moved
+}
+
+/// The `sync_spatial` system: the frame's queued placements applied (see the module docs).
+pub fn sync_spatial_system(world: &mut World) {
+    apply_pending(world);
+}
