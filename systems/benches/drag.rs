@@ -11,8 +11,9 @@
 //!    going round an ellipse across its front in [`SWEEP`] steps (frame `i` uses step
 //!    `i mod SWEEP`, so every run sees the same rays and every frame moves the whole group);
 //! 2. [`Manipulation::step`]: the relocation and the chain from the grab pose;
-//! 3. [`place_objects`] of the group's [`GROUP`] poses: bounds, cells, visibility filing and
-//!    the spatial index's update.
+//! 3. the group's [`GROUP`] poses queued and applied as `sync_spatial` applies them
+//!    ([`apply_pending`]): bounds, cells, visibility filing, the spatial index's update and
+//!    the objects' entity components.
 //!
 //! `hall_frame_collision` runs the same frame with `solid` last in the chain (what
 //! `option.collision=on` does): every one of the [`GROUP`] members is swept against the objects
@@ -36,6 +37,7 @@ use std::time::{Duration, Instant};
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use glam::{Vec2, Vec3};
+use walkedit_ecs::World;
 use walkedit_engine::database::{load_generated, WorldDb};
 use walkedit_engine::generate::{generate, Preset};
 use walkedit_engine::geom::Ray;
@@ -43,7 +45,7 @@ use walkedit_engine::progress::Silent;
 use walkedit_engine::visibility::Visibility;
 use walkedit_plugin_offset_from_wall::OffsetFromWallPlugin;
 use walkedit_systems::association::{Behavior, DragMode, Manipulation, PointerDrag, Registry};
-use walkedit_systems::placement::place_objects;
+use walkedit_systems::frame::{apply_pending, spawn_entities, PendingPlacements, PlacementEpoch};
 
 /// The association chain of the dragged desk: the issue's chain. Where `stop-at-wall` and
 /// `on-wall` are not built in, measure `["pseudo-gravity", "anti-gravity", "offset-from-wall"]`
@@ -72,8 +74,9 @@ const VIEWPORT: Vec2 = Vec2::new(1280.0, 720.0);
 
 /// Everything one drag frame needs.
 struct Frame {
-    db: WorldDb,
-    visibility: Visibility,
+    /// The database, the visibility index, the placement queue and the objects' entities, as
+    /// the app holds them.
+    world: World,
     registry: Registry,
     drag: Manipulation,
     eye: Vec3,
@@ -181,10 +184,14 @@ impl Frame {
             associations: chain.iter().map(|s| (*s).to_owned()).collect(),
         };
         let drag = Manipulation::begin(&db, desk, grab, group, behavior, DragMode::Translate);
-        let visibility = Visibility::new(&db);
+        let mut world = World::new();
+        world.insert_resource(Visibility::new(&db));
+        world.insert_resource(db);
+        world.insert_resource(PendingPlacements::default());
+        world.insert_resource(PlacementEpoch::default());
+        spawn_entities(&mut world);
         Self {
-            db,
-            visibility,
+            world,
             registry,
             drag,
             eye,
@@ -225,12 +232,22 @@ impl Frame {
     /// The relocation and the chain of frame `i`.
     fn step(&mut self, i: usize) {
         let pointer = self.pointer(i);
-        self.drag.step(&self.db, &self.registry, &pointer);
+        self.drag
+            .step(self.world.resource::<WorldDb>(), &self.registry, &pointer);
     }
 
-    /// The group placed where the latest step put it; returns how many objects moved.
+    /// The group placed where the latest step put it, through the placement queue as
+    /// `sync_spatial` drains it (database, indexes, entities); returns how many objects moved.
     fn place(&mut self) -> usize {
-        place_objects(&mut self.db, &mut self.visibility, self.drag.poses())
+        self.world
+            .resource_mut::<PendingPlacements>()
+            .extend(self.drag.poses());
+        apply_pending(&mut self.world)
+    }
+
+    /// The world database.
+    fn db(&self) -> &WorldDb {
+        self.world.resource::<WorldDb>()
     }
 }
 
@@ -268,7 +285,7 @@ fn report(frame: &mut Frame, chain: &[&str]) {
         "drag frame on hall: desk {:?} grasped at {:.2}, seen from {:.2}, group of {} objects, chain {RELOCATION} + {}\n  \
          {TIMED_FRAMES} frames: median {:.1} us, p99 {:.1} us, max {:.1} us; {:.1} objects moved a frame, all of them in {full} frames; links {:?}\n  \
          of which relocation + chain: median {:.1} us, p99 {:.1} us; placing the group: median {:.1} us, p99 {:.1} us",
-        frame.db.instances[desk].name,
+        frame.db().instances[desk].name,
         frame.grab,
         frame.eye,
         frame.drag.group().len(),
@@ -282,7 +299,7 @@ fn report(frame: &mut Frame, chain: &[&str]) {
             .links()
             .rests_on
             .iter()
-            .map(|t| walkedit_systems::association::target_name(&frame.db, *t))
+            .map(|t| walkedit_systems::association::target_name(frame.db(), *t))
             .collect::<Vec<_>>(),
         percentile(&step_us, 0.5),
         percentile(&step_us, 0.99),
