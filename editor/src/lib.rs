@@ -18,7 +18,14 @@ pub mod session;
 pub mod stats;
 pub mod window;
 
-pub use walkedit_systems::frame::{commands, events as input};
+pub use walkedit_systems::frame::events as input;
+
+/// The command catalogue (`walkedit_systems::frame::commands`) and the check sessions make of
+/// a command's name.
+pub mod commands {
+    pub use walkedit_systems::frame::check_command as check;
+    pub use walkedit_systems::frame::commands::*;
+}
 
 use std::fmt::Write as _;
 

@@ -13,6 +13,7 @@
 pub mod association;
 pub mod associations;
 pub mod avatar;
+mod builtins;
 pub mod collide;
 pub mod components;
 pub mod frame;

@@ -70,16 +70,6 @@ impl Registry {
         Self::default()
     }
 
-    /// A registry with every built-in procedure (DESIGN §5).
-    #[must_use]
-    pub fn with_builtins() -> Self {
-        let mut registry = Self::empty();
-        crate::relocations::register(&mut registry).expect("built-in relocation names are unique");
-        crate::associations::register(&mut registry)
-            .expect("built-in association names are unique");
-        registry
-    }
-
     /// Adds a relocation procedure under its name.
     pub fn add_relocation(&mut self, procedure: impl Relocation) -> Result<(), RegistryError> {
         if self.relocation(procedure.name()).is_some() {

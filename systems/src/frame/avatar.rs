@@ -6,6 +6,9 @@ use walkedit_engine::view::Camera;
 
 use super::events::{CameraMode, CameraPose};
 
+/// The eye height the walking capsule and gravity assume before one is measured, metres.
+pub const DEFAULT_EYE_HEIGHT: f32 = 1.6;
+
 /// The largest pitch up or down, in degrees.
 pub const MAX_PITCH_DEG: f32 = 89.0;
 

@@ -22,7 +22,7 @@ use walkedit_engine::database::WorldDb;
 use walkedit_engine::geom::Ray;
 use walkedit_engine::spatial::exclude_none;
 
-use super::avatar::{clamped, Avatar};
+use super::avatar::{clamped, Avatar, DEFAULT_EYE_HEIGHT};
 use super::command::ModeChange;
 use super::events::{CameraMode, CameraPose};
 use super::gravity::Gravity;
@@ -35,9 +35,6 @@ pub const WALK_RADIUS: f32 = 0.25;
 
 /// How far above the feet the walking capsule begins, metres: lower things are walked onto.
 pub const STEP_OVER: f32 = 0.35;
-
-/// The eye height the capsule assumes before gravity has measured one, metres.
-pub const DEFAULT_EYE_HEIGHT: f32 = 1.6;
 
 /// Slides tried per step: the first contact and up to two more surfaces (a corner).
 const SLIDES: usize = 3;

@@ -310,6 +310,13 @@ fn parse_rotation(arg: &str) -> Result<(Axis, f32), String> {
     Ok((axis, degrees))
 }
 
+/// Checks a `command` event's name: a listed command (with a well-formed argument), or
+/// `option.<name>=<value>` with a known option and a value it takes. The error says what is
+/// known. Sessions check their commands with it at load.
+pub fn check_command(name: &str) -> Result<(), String> {
+    Command::parse(name).map(|_| ()).map_err(|e| e.to_string())
+}
+
 /// An axis's letter.
 fn letter(axis: Axis) -> char {
     match axis {
@@ -381,5 +388,43 @@ mod tests {
             let e = Command::parse(text).unwrap_err().to_string();
             assert!(e.contains(says), "{text}: {e}");
         }
+    }
+
+    #[test]
+    fn names_are_unique_and_checked() {
+        let mut names: Vec<&str> = COMMANDS.iter().map(|c| c.name).collect();
+        names.sort_unstable();
+        let before = names.len();
+        names.dedup();
+        assert_eq!(names.len(), before, "a command name is listed twice");
+        assert!(check_command("undo").is_ok());
+        assert!(check_command("knapsack.paste").is_ok());
+        assert!(check_command("option.grouping=off").is_ok());
+        assert!(check_command("option.grouping=maybe")
+            .unwrap_err()
+            .contains("on or off"));
+        assert!(check_command("option.colour=red")
+            .unwrap_err()
+            .contains("unknown option"));
+        assert!(check_command("option.grouping")
+            .unwrap_err()
+            .contains("<name>=<value>"));
+        assert!(check_command("undoo")
+            .unwrap_err()
+            .contains("unknown command"));
+        assert!(check_command("selection.offset=1,0,-0.5").is_ok());
+        assert!(check_command("selection.offset=1,0").is_err());
+        assert!(check_command("selection.rotate=z,45").is_ok());
+        assert!(check_command("selection.rotate=w,45").is_err());
+        assert!(check_command("behavior.add=on-wall").is_ok());
+        assert!(check_command("behavior.move=on-wall,one").is_err());
+        assert!(check_command("knapsack.rename=desk2").is_ok());
+        assert!(check_command("knapsack.rename=two words").is_err());
+        assert!(check_command("knapsack.select=0").is_ok());
+        assert!(check_command("knapsack.select=first").is_err());
+        assert!(check_command("elevator.call=1").is_ok());
+        assert!(check_command("elevator.call=up").is_err());
+        assert!(check_command("elevator.ride").is_ok());
+        assert!(check_command("option.eye_height=1.7").is_ok());
     }
 }

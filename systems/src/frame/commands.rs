@@ -7,8 +7,6 @@
 //! Commands with an argument ([`EDIT_COMMANDS`]) move the selection by numbers or change its
 //! behaviour.
 
-use super::settings::SettingError;
-
 /// A command: its stable name, the shortcut users expect (if any) and what it does.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct CommandInfo {
@@ -251,34 +249,34 @@ impl OptionInfo {
         }
     }
 
-    /// Checks `value` for this option: its number for a number option given as one, else
-    /// `None`; refused with what the option takes.
-    pub fn check(&self, value: &str) -> Result<Option<f64>, SettingError> {
-        let refuse = || SettingError::Value {
-            name: self.name,
-            takes: self.takes(),
-            value: value.to_owned(),
-        };
+    /// What `value` is for this option, if it takes it: one of its words, or a finite number
+    /// in its range.
+    #[must_use]
+    pub fn accepts(&self, value: &str) -> Option<OptionValue> {
         match self.number {
-            None => self
-                .values
-                .contains(&value)
-                .then_some(None)
-                .ok_or_else(refuse),
+            None => self.values.contains(&value).then_some(OptionValue::Word),
             Some(range) => match value.parse::<f64>() {
                 Ok(n)
                     if n.is_finite()
                         && (range.min..=range.max).contains(&n)
                         && (!range.whole || n.fract() == 0.0) =>
                 {
-                    Ok(Some(n))
+                    Some(OptionValue::Number(n))
                 }
-                Ok(_) => Err(refuse()),
-                Err(_) if self.values.contains(&value) => Ok(None),
-                Err(_) => Err(refuse()),
+                Ok(_) => None,
+                Err(_) => self.values.contains(&value).then_some(OptionValue::Word),
             },
         }
     }
+}
+
+/// A value an option takes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum OptionValue {
+    /// One of its words (`on`, `faces`, `initial`, …).
+    Word,
+    /// A number in its range.
+    Number(f64),
 }
 
 /// Every option.
@@ -428,53 +426,4 @@ pub const OPTIONS: &[OptionInfo] = &[
 #[must_use]
 pub fn find(name: &str) -> Option<&'static CommandInfo> {
     COMMANDS.iter().find(|c| c.name == name)
-}
-
-/// Checks a `command` event's name: a listed command, or `option.<name>=<value>` with a known
-/// option and one of its values. The error says what is known.
-pub fn check(name: &str) -> Result<(), String> {
-    super::command::Command::parse(name)
-        .map(|_| ())
-        .map_err(|e| e.to_string())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn names_are_unique_and_checked() {
-        let mut names: Vec<&str> = COMMANDS.iter().map(|c| c.name).collect();
-        names.sort_unstable();
-        let before = names.len();
-        names.dedup();
-        assert_eq!(names.len(), before, "a command name is listed twice");
-        assert!(check("undo").is_ok());
-        assert!(check("knapsack.paste").is_ok());
-        assert!(check("option.grouping=off").is_ok());
-        assert!(check("option.grouping=maybe")
-            .unwrap_err()
-            .contains("on or off"));
-        assert!(check("option.colour=red")
-            .unwrap_err()
-            .contains("unknown option"));
-        assert!(check("option.grouping")
-            .unwrap_err()
-            .contains("<name>=<value>"));
-        assert!(check("undoo").unwrap_err().contains("unknown command"));
-        assert!(check("selection.offset=1,0,-0.5").is_ok());
-        assert!(check("selection.offset=1,0").is_err());
-        assert!(check("selection.rotate=z,45").is_ok());
-        assert!(check("selection.rotate=w,45").is_err());
-        assert!(check("behavior.add=on-wall").is_ok());
-        assert!(check("behavior.move=on-wall,one").is_err());
-        assert!(check("knapsack.rename=desk2").is_ok());
-        assert!(check("knapsack.rename=two words").is_err());
-        assert!(check("knapsack.select=0").is_ok());
-        assert!(check("knapsack.select=first").is_err());
-        assert!(check("elevator.call=1").is_ok());
-        assert!(check("elevator.call=up").is_err());
-        assert!(check("elevator.ride").is_ok());
-        assert!(check("option.eye_height=1.7").is_ok());
-    }
 }

@@ -36,15 +36,13 @@
 use std::collections::BTreeMap;
 
 use crate::association::{
-    warp, Adp, Behavior, BehaviorEdit, Behaviors, DragMode, Links, Manipulation, PointerDrag,
-    Probe, Registry,
+    warp, Behavior, BehaviorEdit, Behaviors, DragMode, Links, Manipulation, Probe, Registry,
 };
 use crate::associations::{simulate, Simulation};
 use crate::grouping::GatherWorld;
 use glam::{Affine3A, Vec2, Vec3};
-use walkedit_ecs::{StateHash, StateHasher, World};
+use walkedit_ecs::World;
 use walkedit_engine::database::WorldDb;
-use walkedit_engine::geom::Ray;
 use walkedit_engine::physics::settle::{Outcome, SettleParams};
 use walkedit_engine::visibility::Visibility;
 
@@ -55,106 +53,12 @@ use super::events::Button;
 use super::group::{finish_before_release, moving_group, GroupJob};
 use super::input_frame::{Click, InputFrame};
 use super::links::LinkTable;
-use super::options::ViewOptions;
-use super::pick::pick_at;
+use super::manipulation::{pointer_drag, Active, Drag};
+use super::notice::Notice;
 use super::projection::pixel_ray;
 use super::selection::Selection;
 use super::settings::{RedoMode, Settings};
 use super::sync_spatial::PendingPlacements;
-
-/// What the last gesture or command could not do, for the status line (resource).
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
-pub struct Notice(pub Option<String>);
-
-/// The manipulation in progress and this frame's moves (resource).
-#[derive(Debug, Default)]
-pub struct Drag {
-    active: Option<Active>,
-    pointer: Option<PointerDrag>,
-    adp: Option<Adp>,
-}
-
-#[derive(Debug)]
-struct Active {
-    manipulation: Manipulation,
-    button: Button,
-    grab_pixel: Vec2,
-    grab_ray: Ray,
-    links_before: Links,
-    /// The pointer or the eye has left the grab: the gesture is a drag, not a click.
-    moved: bool,
-    stepped: bool,
-}
-
-impl Drag {
-    /// The manipulation in progress, if any.
-    #[must_use]
-    pub fn manipulation(&self) -> Option<&Manipulation> {
-        self.active.as_ref().map(|a| &a.manipulation)
-    }
-
-    /// Whether a manipulation is in progress.
-    #[must_use]
-    pub fn is_active(&self) -> bool {
-        self.active.is_some()
-    }
-
-    /// Adds `object`, standing at `pose`, to the manipulation in progress (a late member found
-    /// by grouping): it jumps to the cumulative motion at once, the placement returned for the
-    /// queue. `None` without a manipulation, or when it is a member already.
-    pub fn join(&mut self, object: usize, pose: Affine3A) -> Option<Affine3A> {
-        let active = self.active.as_mut()?;
-        active
-            .manipulation
-            .join(object, pose)
-            .then(|| active.manipulation.motion() * pose)
-    }
-}
-
-impl StateHash for Drag {
-    fn state_hash(&self, hasher: &mut StateHasher) {
-        match &self.active {
-            None => hasher.add(&0u8),
-            Some(a) => {
-                let m = &a.manipulation;
-                hasher.add(&1u8);
-                hasher.add(&m.focal());
-                hasher.add(m.group());
-                hasher.add(&m.point().to_array());
-                hasher.add(&m.motion().to_cols_array());
-                hasher.add(&a.grab_pixel.to_array());
-            }
-        }
-    }
-}
-
-impl StateHash for Notice {
-    fn state_hash(&self, hasher: &mut StateHasher) {
-        hasher.add(&self.0);
-    }
-}
-
-/// The pointer of a drag frame at `pixel`.
-fn pointer_drag(
-    active: &Active,
-    avatar: &Avatar,
-    viewport: Viewport,
-    pixel: [f32; 2],
-) -> Option<PointerDrag> {
-    let camera = avatar.camera();
-    let ray = pixel_ray(&camera, viewport, pixel)?;
-    Some(PointerDrag {
-        pixel: Vec2::from(pixel),
-        grab_pixel: active.grab_pixel,
-        viewport: Vec2::new(viewport.width as f32, viewport.height as f32),
-        eye: camera.eye,
-        forward: camera.forward(),
-        ray,
-        grab_ray: active.grab_ray,
-        mode: active.manipulation.mode(),
-        selection_point: active.manipulation.point(),
-    })
-}
 
 /// The chunk of moving `group` from where it is by `motion`, the focal object's links
 /// becoming `focal_links`.
@@ -206,7 +110,6 @@ struct Edit<'w> {
     visibility: &'w Visibility,
     avatar: Avatar,
     viewport: Viewport,
-    view: ViewOptions,
     grouping: bool,
     scaling: bool,
     collision: bool,
@@ -399,14 +302,7 @@ impl Edit<'_> {
         let Some(pixel) = click.pointer else {
             return;
         };
-        let picked = pick_at(
-            self.db,
-            &self.avatar,
-            self.viewport,
-            Some(pixel),
-            self.view.select_by,
-        );
-        match picked {
+        match click.hit {
             Some(p) if self.selection.contains(p.object) => {
                 self.selection.focus(p.object, p.point);
                 self.begin(p.object, p.point, mode, click.button, pixel);
@@ -578,7 +474,6 @@ pub fn drag_system(world: &mut World) {
         visibility: world.resource::<Visibility>(),
         avatar: *world.resource::<Avatar>(),
         viewport: *world.resource::<Viewport>(),
-        view: *world.resource::<ViewOptions>(),
         grouping: settings.grouping,
         scaling: settings.scaling,
         collision: settings.collision,

@@ -30,8 +30,7 @@ use walkedit_engine::database::{ProbeTarget, WorldDb};
 use walkedit_engine::geom::Ray;
 use walkedit_engine::spatial::exclude_none;
 
-use super::avatar::Avatar;
-use super::camera::DEFAULT_EYE_HEIGHT;
+use super::avatar::{Avatar, DEFAULT_EYE_HEIGHT};
 use super::command::Command;
 use super::events::CameraMode;
 use super::input_frame::{InputFrame, Move};

@@ -27,13 +27,10 @@ use walkedit_ecs::{StateHash, StateHasher, World};
 use walkedit_engine::database::WorldDb;
 use walkedit_engine::visibility::Visibility;
 
-use super::avatar::{Avatar, Viewport};
-use super::drag::Drag;
 use super::edit_log::EditLog;
 use super::events::Button;
 use super::input_frame::InputFrame;
-use super::options::ViewOptions;
-use super::pick::pick_at;
+use super::manipulation::Drag;
 use super::selection::Selection;
 use super::settings::Settings;
 use super::sync_spatial::PendingPlacements;
@@ -141,15 +138,11 @@ fn options_of(settings: &Settings) -> GatheringOptions {
 fn manual_grouping(world: &World, job: &mut GroupJob, selection: &mut Selection) -> bool {
     let before = job.excluded.clone();
     let frame = world.resource::<InputFrame>();
-    let db = world.resource::<WorldDb>();
-    let avatar = *world.resource::<Avatar>();
-    let viewport = *world.resource::<Viewport>();
-    let by = world.resource::<ViewOptions>().select_by;
     for click in &frame.pressed {
         if click.button != Button::Left || !click.mods.alt || click.mods.shift {
             continue;
         }
-        let Some(p) = pick_at(db, &avatar, viewport, click.pointer, by) else {
+        let Some(p) = click.hit else {
             continue;
         };
         let implicit = job.gathering.members().binary_search(&p.object).is_ok()

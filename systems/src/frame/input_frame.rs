@@ -20,6 +20,7 @@ use walkedit_ecs::{StateHash, StateHasher, World};
 use super::avatar::{camera_of, Avatar, Viewport};
 use super::command::{Command, ModeChange};
 use super::events::{Button, CameraPose, Event, Mods};
+use super::picked::Picked;
 use super::projection::world_to_pixel;
 
 /// The walking speed of the W/A/S/D and arrow keys, metres per second.
@@ -34,6 +35,8 @@ pub struct Click {
     pub mods: Mods,
     /// The pointer pixel at the time, if the pointer was ever placed.
     pub pointer: Option<[f32; 2]>,
+    /// For a press, what it picked (filled by the `pick` system, once per press).
+    pub hit: Option<Picked>,
 }
 
 /// One thing the camera system applies to the avatar, in event order.
@@ -156,6 +159,7 @@ pub fn fold_events(
                     button: *button,
                     mods: *mods,
                     pointer: frame.pointer,
+                    hit: None,
                 };
                 if down {
                     frame.pressed.push(click);

@@ -40,11 +40,15 @@ mod group;
 mod input_frame;
 mod install;
 mod knapsack;
+mod knapsack_commands;
 mod knapsack_load;
 mod links;
+mod manipulation;
+mod notice;
 mod options;
 mod packet;
 mod pick;
+mod picked;
 mod placement_epoch;
 mod projection;
 mod schedule;
@@ -55,17 +59,18 @@ mod sync_spatial;
 mod visible;
 mod warnings;
 
-pub use avatar::{camera_of, clamped, Avatar, Viewport, MAX_PITCH_DEG};
+pub use avatar::{camera_of, clamped, Avatar, Viewport, DEFAULT_EYE_HEIGHT, MAX_PITCH_DEG};
 pub use camera::{
-    apply_move, camera_system, capsule_motion, walk_motion, walk_step, Capsule, DEFAULT_EYE_HEIGHT,
-    PROBE_SPACING, STEP_OVER, WALK_RADIUS,
+    apply_move, camera_system, capsule_motion, walk_motion, walk_step, Capsule, PROBE_SPACING,
+    STEP_OVER, WALK_RADIUS,
 };
 pub use collide::collide_system;
 pub use command::{
-    check_name, rotation, Command, CommandError, KnapsackCommand, ModeChange, ViewCommand,
+    check_command, check_name, rotation, Command, CommandError, KnapsackCommand, ModeChange,
+    ViewCommand,
 };
 pub use copies::{append_copy, name_taken, CopyNames};
-pub use drag::{associate_system, drag_system, relocate_system, Drag, Notice};
+pub use drag::{associate_system, drag_system, relocate_system};
 pub use edit_log::{
     apply_chunk, apply_operation, commit, redo, undo, Chunk, EditLog, ObjectEdit, Operation,
 };
@@ -81,12 +86,16 @@ pub use input_frame::{
     fold_events, input_system, key_walk, Click, InputFrame, Move, KEY_WALK_SPEED,
 };
 pub use install::{install_plugin, reserved_resources};
-pub use knapsack::{knapsack_system, Item, Knapsack};
+pub use knapsack::{Item, Knapsack};
+pub use knapsack_commands::knapsack_system;
 pub use knapsack_load::{load_into_knapsack, LoadedClasses};
 pub use links::LinkTable;
+pub use manipulation::Drag;
+pub use notice::Notice;
 pub use options::{apply_option_command, apply_view_command, ViewOptions};
 pub use packet::{fill_packet, render_system, FramePacket};
-pub use pick::{pick, pick_at, pick_system, Picked};
+pub use pick::{pick, pick_at, pick_system};
+pub use picked::Picked;
 pub use placement_epoch::PlacementEpoch;
 pub use projection::{pixel_ray, world_to_pixel};
 pub use schedule::frame_schedule;

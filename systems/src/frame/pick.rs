@@ -13,7 +13,6 @@
 //! selection. Alt-click toggles the object (the last clicked is focal); on nothing it does
 //! nothing. Shift wins when both are held. Last, the hover is picked at the final pointer.
 
-use glam::Vec3;
 use walkedit_ecs::World;
 use walkedit_engine::database::{ProbeTarget, WorldDb};
 use walkedit_engine::geom::Ray;
@@ -24,18 +23,10 @@ use super::command::Command;
 use super::events::Button;
 use super::input_frame::InputFrame;
 use super::options::{apply_view_command, ViewOptions};
+use super::picked::Picked;
 use super::projection::pixel_ray;
 use super::selection::{Hover, Selection};
 use super::settings::{SelectBy, Settings};
-
-/// What a pick found: the object and the point on it.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Picked {
-    /// Index into `WorldDb::instances`.
-    pub object: usize,
-    /// Where the ray met it (its face, or its box when picking by boxes).
-    pub point: Vec3,
-}
 
 /// The object `ray` picks (see the module docs), if any.
 #[must_use]
@@ -106,7 +97,12 @@ pub fn pick_system(world: &mut World) {
     let db = world.resource::<WorldDb>();
     let avatar = *world.resource::<Avatar>();
     let viewport = *world.resource::<Viewport>();
-    for click in &frame.pressed {
+    // Each press is picked once, here; `drag` and `group` read the hit off the click.
+    let mut pressed = frame.pressed.clone();
+    for click in &mut pressed {
+        click.hit = pick_at(db, &avatar, viewport, click.pointer, view.select_by);
+    }
+    for click in &pressed {
         let selects = match click.button {
             Button::Left => click.mods.shift || click.mods.alt,
             Button::Middle => click.mods.shift,
@@ -115,8 +111,7 @@ pub fn pick_system(world: &mut World) {
         if !selects {
             continue;
         }
-        let picked = pick_at(db, &avatar, viewport, click.pointer, view.select_by);
-        match (click.mods.shift, picked) {
+        match (click.mods.shift, click.hit) {
             (true, Some(p)) => selection.select_only(p.object, p.point),
             (true, None) => selection.clear(),
             (false, Some(p)) => selection.toggle(p.object, p.point),
@@ -130,4 +125,5 @@ pub fn pick_system(world: &mut World) {
     *world.resource_mut::<ViewOptions>() = view;
     *world.resource_mut::<Settings>() = settings;
     *world.resource_mut::<Hover>() = hover;
+    world.resource_mut::<InputFrame>().pressed = pressed;
 }

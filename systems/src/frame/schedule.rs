@@ -18,16 +18,19 @@ use super::avatar::{Avatar, Viewport};
 use super::camera::camera_system;
 use super::collide::collide_system;
 use super::copies::CopyNames;
-use super::drag::{associate_system, drag_system, relocate_system, Drag, Notice};
+use super::drag::{associate_system, drag_system, relocate_system};
 use super::edit_log::EditLog;
 use super::entities::ObjectEntities;
 use super::events::Event;
 use super::gravity::{avatar_gravity_system, Elevators, Gravity};
 use super::group::{group_system, GroupJob};
 use super::input_frame::{input_system, InputFrame};
-use super::knapsack::{knapsack_system, Knapsack};
+use super::knapsack::Knapsack;
+use super::knapsack_commands::knapsack_system;
 use super::knapsack_load::LoadedClasses;
 use super::links::LinkTable;
+use super::manipulation::Drag;
+use super::notice::Notice;
 use super::options::ViewOptions;
 use super::packet::{render_system, FramePacket};
 use super::pick::pick_system;
@@ -68,7 +71,7 @@ pub fn frame_schedule() -> Schedule {
         )
         .with(
             System::new("pick", pick_system)
-                .reads_resource::<InputFrame>()
+                .writes_resource::<InputFrame>()
                 .reads_resource::<WorldDb>()
                 .reads_resource::<Avatar>()
                 .reads_resource::<Viewport>()
@@ -84,7 +87,6 @@ pub fn frame_schedule() -> Schedule {
                 .reads_resource::<Registry>()
                 .reads_resource::<Avatar>()
                 .reads_resource::<Viewport>()
-                .reads_resource::<ViewOptions>()
                 .reads_resource::<Settings>()
                 .reads_resource::<Visibility>()
                 .writes_resource::<GroupJob>()
@@ -145,9 +147,6 @@ pub fn frame_schedule() -> Schedule {
                 .reads_resource::<Registry>()
                 .reads_resource::<Behaviors>()
                 .reads_resource::<Visibility>()
-                .reads_resource::<Avatar>()
-                .reads_resource::<Viewport>()
-                .reads_resource::<ViewOptions>()
                 .reads_resource::<Settings>()
                 .reads_resource::<EditLog>()
                 .writes_resource::<GroupJob>()

@@ -13,7 +13,7 @@
 
 use walkedit_ecs::{StateHash, StateHasher};
 
-use super::commands::{OptionInfo, OPTIONS};
+use super::commands::{OptionInfo, OptionValue, OPTIONS};
 
 /// How the pointer picks objects (thesis §2.3.3).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -163,7 +163,17 @@ impl Settings {
     /// nothing, when the option is unknown or does not take the value.
     pub fn set(&mut self, name: &str, value: &str) -> Result<(), SettingError> {
         let info = find_option(name)?;
-        let number = info.check(value)?;
+        let number = match info.accepts(value) {
+            Some(OptionValue::Number(n)) => Some(n),
+            Some(OptionValue::Word) => None,
+            None => {
+                return Err(SettingError::Value {
+                    name: info.name,
+                    takes: info.takes(),
+                    value: value.to_owned(),
+                })
+            }
+        };
         let on = value == "on";
         let n = number.unwrap_or(0.0) as f32;
         match info.name {

@@ -1,0 +1,423 @@
+//! The `knapsack` system (thesis §3.4): every command that stows, copies, pastes or renames
+//! objects through the [`Knapsack`], with `undo` and `redo` of the operation log (thesis §3.3).
+//!
+//! # Commands
+//! - `delete` (Del): stows the selection and its group for good (one chunk).
+//! - `knapsack.cut` (Ctrl+X): stows the selection and its group as one new item.
+//! - `knapsack.copy` (Ctrl+C): copies of the selection and its group (links inside the group
+//!   go copy to copy) go into the knapsack as one new item; the originals stay.
+//! - `knapsack.paste` (Ctrl+V): the selected item (or the last) leaves the knapsack: restored,
+//!   and warped like a ctrl+click warp — its focal object's bounds against the surface under
+//!   the pointer (the viewport centre without one), then its chain — the group following the
+//!   same motion. The pasted focal object becomes the selection.
+//! - `knapsack.paste_copy`: the same with a copy of the item; the item stays.
+//! - `knapsack.rename=<name>`: renames the item's focal object; a taken name is refused.
+//! - `knapsack.delete`: the item leaves the list; its objects stay stowed for good.
+//! - `knapsack.load=<path>`: objects from an OBJ or `.walk` file become new stowed objects,
+//!   one item each ([`super::knapsack_load`]).
+//! - `knapsack.select=<index>`: picks the item the other commands act on (not logged).
+//! - `undo`, `redo`: one chunk of the log each.
+//!
+//! Every command but `knapsack.select` closes one chunk in the log. The system runs right after
+//! `drag`, so in one frame the drag system's commands come first; it first applies what the
+//! drag system left pending, so the two compose.
+
+use crate::association::{warp, Behaviors, Links, Probe, Registry};
+use glam::Affine3A;
+use walkedit_ecs::World;
+use walkedit_engine::database::{ProbeTarget, WorldDb};
+
+use super::avatar::{Avatar, Viewport};
+use super::command::{check_name, Command, KnapsackCommand};
+use super::copies::{name_taken, CopyNames};
+use super::edit_log::{self, Chunk, EditLog, ObjectEdit, Operation};
+use super::group::{moving_group, GroupJob};
+use super::input_frame::InputFrame;
+use super::knapsack::{Item, Knapsack};
+use super::knapsack_load::load_into_knapsack;
+use super::links::LinkTable;
+use super::manipulation::Drag;
+use super::notice::Notice;
+use super::projection::pixel_ray;
+use super::selection::Selection;
+use super::settings::{RedoMode, Settings};
+use super::stowed::Stowed;
+use super::sync_spatial::apply_pending;
+
+/// Only the links of `links` to objects of `group` (`map` renames them), the structure and
+/// everything else outside dropped: what a stowed object keeps.
+fn links_inside(links: &Links, group: &[usize], map: &dyn Fn(usize) -> usize) -> Links {
+    Links {
+        rests_on: links
+            .rests_on
+            .iter()
+            .filter_map(|t| match t {
+                ProbeTarget::Object(o) if group.binary_search(o).is_ok() => {
+                    Some(ProbeTarget::Object(map(*o)))
+                }
+                _ => None,
+            })
+            .collect(),
+    }
+}
+
+/// The knapsack system's view of the world for one command.
+struct Run<'w> {
+    world: &'w mut World,
+}
+
+impl Run<'_> {
+    fn say(&mut self, message: impl Into<String>) {
+        self.world.resource_mut::<Notice>().0 = Some(message.into());
+    }
+
+    fn grouping(&self) -> bool {
+        self.world.resource::<Settings>().grouping
+    }
+
+    /// The selection's moving group (placed objects only) and its focal object.
+    fn selected_group(&mut self) -> Option<(usize, Vec<usize>)> {
+        let selection = self.world.resource::<Selection>();
+        let stowed = self.world.resource::<Stowed>();
+        let objects: Vec<usize> = selection
+            .objects
+            .iter()
+            .copied()
+            .filter(|&o| stowed.is_placed(o))
+            .collect();
+        let focal = selection
+            .focal
+            .filter(|f| objects.contains(f))
+            .or_else(|| objects.first().copied())?;
+        let grouping = self.grouping();
+        let world = &mut *self.world;
+        let group = world.resource_scope(|world, links: &mut LinkTable| {
+            let job = world.resource::<GroupJob>();
+            moving_group(job, links, world.resource::<WorldDb>(), &objects, grouping)
+        });
+        let stowed = self.world.resource::<Stowed>();
+        let group = group.into_iter().filter(|&o| stowed.is_placed(o)).collect();
+        Some((focal, group))
+    }
+
+    fn run(&mut self, command: &Command) {
+        let busy = self.world.resource::<Drag>().is_active();
+        let ours = match command {
+            Command::Undo | Command::Redo | Command::Delete | Command::Knapsack(_) => true,
+            Command::Program(name) => name.starts_with("knapsack."),
+            _ => false,
+        };
+        if !ours {
+            return;
+        }
+        let label = command.to_string();
+        if busy {
+            return self.say(format!("{label}: finish the drag first"));
+        }
+        match command {
+            Command::Undo => {
+                if !edit_log::undo(self.world) {
+                    self.say("nothing to undo");
+                }
+            }
+            Command::Redo => {
+                if !edit_log::redo(self.world) {
+                    self.say("nothing to redo");
+                }
+            }
+            Command::Delete => self.stow(&label, false),
+            Command::Knapsack(k) => match k {
+                KnapsackCommand::Cut => self.stow(&label, true),
+                KnapsackCommand::Copy => self.copy_in(),
+                KnapsackCommand::Paste => self.paste(false),
+                KnapsackCommand::PasteCopy => self.paste(true),
+                KnapsackCommand::Delete => self.drop_item(),
+                KnapsackCommand::Rename(name) => self.rename(name),
+                KnapsackCommand::Select(index) => self.select(*index),
+                KnapsackCommand::Load(path) => match load_into_knapsack(self.world, path) {
+                    Ok(chunk) => edit_log::commit(self.world, chunk),
+                    Err(e) => self.say(format!("knapsack.load: {e}")),
+                },
+            },
+            _ => self.say(format!("{label}: takes an argument ({label}=…)")),
+        }
+    }
+
+    /// `delete` (`into_knapsack` false) and `knapsack.cut`.
+    fn stow(&mut self, command: &str, into_knapsack: bool) {
+        let Some((focal, group)) = self.selected_group() else {
+            return self.say(format!("{command}: nothing is selected"));
+        };
+        let links = self.world.resource::<LinkTable>();
+        let ops = group
+            .iter()
+            .map(|&object| {
+                let links_before = links.of(object).clone();
+                Operation::Delete {
+                    object,
+                    links_after: links_inside(&links_before, &group, &|o| o),
+                    links_before,
+                }
+            })
+            .collect();
+        let selection = self.world.resource::<Selection>().clone();
+        let knapsack = self.world.resource::<Knapsack>().clone();
+        let mut after = knapsack.clone();
+        if into_knapsack {
+            after.items.push(Item { focal, group });
+            after.selected = None;
+        }
+        edit_log::commit(
+            self.world,
+            Chunk {
+                label: command.to_owned(),
+                ops,
+                selection: Some((selection, Selection::default())),
+                knapsack: into_knapsack.then_some((knapsack, after)),
+            },
+        );
+    }
+
+    /// The copy nodes of `group` (new objects appended after the last), the copies' indices
+    /// in the same order, and the copy of `focal`.
+    fn copies_of(&mut self, focal: usize, group: &[usize]) -> (Vec<Operation>, Vec<usize>, usize) {
+        let first = self.world.resource::<WorldDb>().instances.len();
+        let index_of = |o: usize| first + group.binary_search(&o).unwrap_or(0);
+        let mut names = *self.world.resource::<CopyNames>();
+        let mut ops = Vec::with_capacity(group.len());
+        let mut taken: Vec<String> = Vec::new();
+        for (k, &source) in group.iter().enumerate() {
+            let db = self.world.resource::<WorldDb>();
+            let instance = &db.instances[source];
+            let name = loop {
+                let name = names.name_for(db, &instance.name);
+                if !taken.contains(&name) {
+                    break name;
+                }
+            };
+            taken.push(name.clone());
+            let links = links_inside(
+                self.world.resource::<LinkTable>().of(source),
+                group,
+                &index_of,
+            );
+            ops.push(Operation::Copy {
+                source,
+                object: first + k,
+                name,
+                placement: instance.placement,
+                links,
+            });
+        }
+        *self.world.resource_mut::<CopyNames>() = names;
+        let copies = (first..first + group.len()).collect();
+        (ops, copies, index_of(focal))
+    }
+
+    /// `knapsack.copy`.
+    fn copy_in(&mut self) {
+        let Some((focal, group)) = self.selected_group() else {
+            return self.say("knapsack.copy: nothing is selected");
+        };
+        let (mut ops, copies, focal_copy) = self.copies_of(focal, &group);
+        let stows: Vec<Operation> = ops
+            .iter()
+            .map(|op| match op {
+                Operation::Copy { object, links, .. } => Operation::Delete {
+                    object: *object,
+                    links_before: links.clone(),
+                    links_after: links.clone(),
+                },
+                other => other.clone(),
+            })
+            .collect();
+        ops.extend(stows);
+        let knapsack = self.world.resource::<Knapsack>().clone();
+        let mut after = knapsack.clone();
+        after.items.push(Item {
+            focal: focal_copy,
+            group: copies,
+        });
+        after.selected = None;
+        edit_log::commit(
+            self.world,
+            Chunk {
+                label: "knapsack.copy".to_owned(),
+                ops,
+                selection: None,
+                knapsack: Some((knapsack, after)),
+            },
+        );
+    }
+
+    /// The warp of `focal` (its group `moving` blind to the probes) to the surface under the
+    /// pointer, then its chain: the motion and the focal object's new links.
+    fn warp(&self, focal: usize, moving: &[usize]) -> Result<(Affine3A, Links), String> {
+        let db = self.world.resource::<WorldDb>();
+        let avatar = self.world.resource::<Avatar>();
+        let viewport = *self.world.resource::<Viewport>();
+        let pixel = self
+            .world
+            .resource::<InputFrame>()
+            .pointer
+            .unwrap_or([viewport.width as f32 / 2.0, viewport.height as f32 / 2.0]);
+        let camera = avatar.camera();
+        let ray = pixel_ray(&camera, viewport, pixel).ok_or("the pointer is off the view")?;
+        let probe = Probe::new(db, camera.eye, moving);
+        let chain = self.world.resource::<Behaviors>().of(focal).associations;
+        let registry = self.world.resource::<Registry>();
+        warp(db, registry, &chain, focal, &probe, &ray)
+            .ok_or_else(|| "nothing under the cursor".to_owned())
+    }
+
+    /// `knapsack.paste` (`copy` false) and `knapsack.paste_copy`.
+    fn paste(&mut self, copy: bool) {
+        let label = if copy {
+            "knapsack.paste_copy"
+        } else {
+            "knapsack.paste"
+        };
+        let knapsack = self.world.resource::<Knapsack>().clone();
+        let Some(at) = knapsack.current() else {
+            return self.say(format!("{label}: the knapsack is empty"));
+        };
+        let item = knapsack.items[at].clone();
+        let (motion, focal_links) = match self.warp(item.focal, &item.group) {
+            Ok(warp) => warp,
+            Err(e) => return self.say(format!("{label}: {e}")),
+        };
+        let (mut ops, objects, focal) = if copy {
+            let (ops, copies, focal) = self.copies_of(item.focal, &item.group);
+            (ops, copies, focal)
+        } else {
+            let ops = item
+                .group
+                .iter()
+                .map(|&object| Operation::Restore { object })
+                .collect();
+            (ops, item.group.clone(), item.focal)
+        };
+        let db = self.world.resource::<WorldDb>();
+        let links = self.world.resource::<LinkTable>();
+        for (&object, &source) in objects.iter().zip(&item.group) {
+            let before = db.instances[source].placement;
+            let links_before = if copy {
+                match ops.iter().find(|op| op.object() == object) {
+                    Some(Operation::Copy { links, .. }) => links.clone(),
+                    _ => Links::none(),
+                }
+            } else {
+                links.of(object).clone()
+            };
+            let links_after = if object == focal {
+                focal_links.clone()
+            } else {
+                links_before.clone()
+            };
+            ops.push(Operation::Transform(ObjectEdit {
+                object,
+                before,
+                after: motion * before,
+                links_before,
+                links_after,
+            }));
+        }
+        let center = db.instances[item.focal].bounds.center();
+        let mut selection = Selection::default();
+        selection.select_only(focal, motion.transform_point3(center));
+        let mut after = knapsack.clone();
+        if !copy {
+            after.items.remove(at);
+            after.selected = None;
+        }
+        let before_selection = self.world.resource::<Selection>().clone();
+        edit_log::commit(
+            self.world,
+            Chunk {
+                label: label.to_owned(),
+                ops,
+                selection: Some((before_selection, selection)),
+                knapsack: (!copy).then_some((knapsack, after)),
+            },
+        );
+    }
+
+    /// `knapsack.rename=<name>`.
+    fn rename(&mut self, name: &str) {
+        if let Err(e) = check_name(name) {
+            return self.say(format!("knapsack.rename: {e}"));
+        }
+        let knapsack = self.world.resource::<Knapsack>();
+        let Some(at) = knapsack.current() else {
+            return self.say("knapsack.rename: the knapsack is empty");
+        };
+        let object = knapsack.items[at].focal;
+        let db = self.world.resource::<WorldDb>();
+        let from = db.instances[object].name.clone();
+        if from == name {
+            return;
+        }
+        if name_taken(db, name) {
+            return self.say(format!("knapsack.rename: the name {name:?} is taken"));
+        }
+        edit_log::commit(
+            self.world,
+            Chunk {
+                label: "knapsack.rename".to_owned(),
+                ops: vec![Operation::Rename {
+                    object,
+                    from,
+                    to: name.to_owned(),
+                }],
+                ..Chunk::default()
+            },
+        );
+    }
+
+    /// `knapsack.delete`.
+    fn drop_item(&mut self) {
+        let knapsack = self.world.resource::<Knapsack>().clone();
+        let Some(at) = knapsack.current() else {
+            return self.say("knapsack.delete: the knapsack is empty");
+        };
+        let mut after = knapsack.clone();
+        after.items.remove(at);
+        after.selected = None;
+        edit_log::commit(
+            self.world,
+            Chunk {
+                label: "knapsack.delete".to_owned(),
+                knapsack: Some((knapsack, after)),
+                ..Chunk::default()
+            },
+        );
+    }
+
+    /// `knapsack.select=<index>`.
+    fn select(&mut self, index: usize) {
+        let count = self.world.resource::<Knapsack>().items.len();
+        match index {
+            i if i < count => self.world.resource_mut::<Knapsack>().selected = Some(i),
+            _ => self.say(format!(
+                "knapsack.select: {index} is not an item (the knapsack holds {count})"
+            )),
+        }
+    }
+}
+
+/// The `knapsack` system: `delete`, `undo`, `redo` and the `knapsack.*` commands; see the
+/// module docs.
+pub fn knapsack_system(world: &mut World) {
+    let insert = world.resource::<Settings>().redo == RedoMode::Insert;
+    world.resource_mut::<EditLog>().keep_redo = insert;
+    let commands = world.resource::<InputFrame>().commands.clone();
+    if commands.is_empty() {
+        return;
+    }
+    // What the drag system moved this frame lands first, so the log's befores are current.
+    apply_pending(world);
+    let mut run = Run { world };
+    for command in &commands {
+        run.run(command);
+    }
+}

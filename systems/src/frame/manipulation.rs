@@ -1,0 +1,106 @@
+//! [`Drag`]: the manipulation in progress (resource), its own resource so that the systems of a
+//! drag — `drag` begins and releases it, `relocate` and `associate` step it, `group` adds the
+//! late members the gathering finds — share it without importing one another.
+
+use glam::{Affine3A, Vec2};
+use walkedit_ecs::{StateHash, StateHasher};
+use walkedit_engine::geom::Ray;
+
+use super::avatar::{Avatar, Viewport};
+use super::events::Button;
+use super::projection::pixel_ray;
+use crate::association::{Adp, Links, Manipulation, PointerDrag};
+
+/// The manipulation in progress and this frame's moves (resource).
+#[derive(Debug, Default)]
+pub struct Drag {
+    /// The manipulation, while a button holds one.
+    pub(super) active: Option<Active>,
+    /// This frame's pointer, once the pointer or the eye has left the grab.
+    pub(super) pointer: Option<PointerDrag>,
+    /// The packet `relocate` made this frame, for `associate`.
+    pub(super) adp: Option<Adp>,
+}
+
+/// A manipulation in progress: what it moves and where it was grabbed.
+#[derive(Debug)]
+pub(super) struct Active {
+    /// The focal object, its group and its chain from the grab pose.
+    pub(super) manipulation: Manipulation,
+    /// The button that holds it.
+    pub(super) button: Button,
+    /// Where the pointer grabbed.
+    pub(super) grab_pixel: Vec2,
+    /// The eye's ray through the grab.
+    pub(super) grab_ray: Ray,
+    /// The focal object's links at the grab.
+    pub(super) links_before: Links,
+    /// The pointer or the eye has left the grab: the gesture is a drag, not a click.
+    pub(super) moved: bool,
+    /// The chain has run at least once.
+    pub(super) stepped: bool,
+}
+
+impl Drag {
+    /// The manipulation in progress, if any.
+    #[must_use]
+    pub fn manipulation(&self) -> Option<&Manipulation> {
+        self.active.as_ref().map(|a| &a.manipulation)
+    }
+
+    /// Whether a manipulation is in progress.
+    #[must_use]
+    pub fn is_active(&self) -> bool {
+        self.active.is_some()
+    }
+
+    /// Adds `object`, standing at `pose`, to the manipulation in progress (a late member found
+    /// by grouping): it jumps to the cumulative motion at once, the placement returned for the
+    /// queue. `None` without a manipulation, or when it is a member already.
+    pub fn join(&mut self, object: usize, pose: Affine3A) -> Option<Affine3A> {
+        let active = self.active.as_mut()?;
+        active
+            .manipulation
+            .join(object, pose)
+            .then(|| active.manipulation.motion() * pose)
+    }
+}
+
+impl StateHash for Drag {
+    fn state_hash(&self, hasher: &mut StateHasher) {
+        match &self.active {
+            None => hasher.add(&0u8),
+            Some(a) => {
+                let m = &a.manipulation;
+                hasher.add(&1u8);
+                hasher.add(&m.focal());
+                hasher.add(m.group());
+                hasher.add(&m.point().to_array());
+                hasher.add(&m.motion().to_cols_array());
+                hasher.add(&a.grab_pixel.to_array());
+            }
+        }
+    }
+}
+
+/// The pointer of a drag frame at `pixel`.
+pub(super) fn pointer_drag(
+    active: &Active,
+    avatar: &Avatar,
+    viewport: Viewport,
+    pixel: [f32; 2],
+) -> Option<PointerDrag> {
+    let camera = avatar.camera();
+    let ray = pixel_ray(&camera, viewport, pixel)?;
+    Some(PointerDrag {
+        pixel: Vec2::from(pixel),
+        grab_pixel: active.grab_pixel,
+        viewport: Vec2::new(viewport.width as f32, viewport.height as f32),
+        eye: camera.eye,
+        forward: camera.forward(),
+        ray,
+        grab_ray: active.grab_ray,
+        mode: active.manipulation.mode(),
+        selection_point: active.manipulation.point(),
+    })
+}
