@@ -34,6 +34,14 @@
 //! is half the allowance, so a pair left in contact starts its next motion within the
 //! allowance (and the next push into it stops at once, at no extra cost).
 //!
+//! The rule holds for the motion as modelled here (each vertex at `c + v t + R (x − c)`); the
+//! pose a caller commits is composed in `f32` and can come out a few ulps (micrometres at
+//! building scale) deeper. A pair whose start depth becomes its allowance would then start the
+//! next motion deeper, and its allowance would creep from motion to motion; so a caller places
+//! a stop at the start as the start pose itself and checks the poses it commits against
+//! [`allowance`] of the start depth, measured as the next motion will measure it (the `solid`
+//! association does both).
+//!
 //! Cost: a pair whose boxes (swept, for a rotation those of the swept bounding sphere, per
 //! sub-step those of both ends) do not overlap costs nothing; then GJK on the hull of the
 //! moving piece's vertices at both ends of a sub-step (the swept volume of a translation; for a
@@ -135,6 +143,12 @@ impl Entry {
 /// The penetration depth allowed by collision-checked motion (metres): above `f32` rounding
 /// of coordinates at building scale, far below anything visible.
 pub const DEPTH: f32 = 4e-6;
+/// The deepest a pair that overlaps by `start_depth` at the start of a motion may overlap
+/// during it: [`DEPTH`], or its start depth when that is more (never deeper than it is).
+#[must_use]
+pub fn allowance(start_depth: f32) -> f32 {
+    start_depth.max(DEPTH)
+}
 /// The largest rotation (radians) of one sub-step of a motion with rotation.
 pub const MAX_SUBSTEP_ANGLE: f32 = 0.05;
 /// The most sub-steps a motion is cut into.
@@ -458,7 +472,7 @@ pub fn first_penetration(
             );
             if k == 0 && found.is_some_and(|t| t <= 0.0) {
                 // Deeper than DEPTH at the start: no deeper than it is.
-                allow = depth(a, b).max(DEPTH);
+                allow = allowance(depth(a, b));
                 found = substep(
                     &here,
                     motion.linear,
@@ -594,7 +608,7 @@ pub fn first_penetration_cached(
     let (v, w) = (motion.linear, motion.angular);
     let mut found = axes.entry(v, w, radius, t_max, DEPTH);
     if found.is_some_and(|t| t <= 0.0) {
-        found = axes.entry(v, w, radius, t_max, axes.depth().max(DEPTH));
+        found = axes.entry(v, w, radius, t_max, allowance(axes.depth()));
     }
     match found {
         Some(t) => Penetration {

@@ -91,10 +91,15 @@ impl Adp {
         &self.cells
     }
 
-    /// The motion from the grab pose to now: `placement = motion * initial_placement`.
+    /// The motion from the grab pose to now: `placement = motion * initial_placement` (exactly
+    /// the identity while the object is at its grab pose, so its group stays where it was).
     #[must_use]
     pub fn motion(&self) -> Affine3A {
-        self.current * self.initial.inverse()
+        if self.current == self.initial {
+            Affine3A::IDENTITY
+        } else {
+            self.current * self.initial.inverse()
+        }
     }
 
     /// A local axis of the object (`Vec3::X`, `-Vec3::Z`, …) in world space now, unit length.
@@ -132,6 +137,12 @@ impl Adp {
     pub fn apply(&mut self, m: Affine3A) {
         self.current = m * self.current;
         self.point = m.transform_point3(self.point);
+    }
+
+    /// Moves the object to exactly `pose` (no composed rounding), its selection point with it.
+    pub fn place(&mut self, pose: Affine3A) {
+        self.point = (pose * self.current.inverse()).transform_point3(self.point);
+        self.current = pose;
     }
 
     /// Back to the grab pose.

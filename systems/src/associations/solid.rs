@@ -33,6 +33,13 @@
 //! ([`walkedit_engine::physics::advance`]) would jam at every resting contact; the swept test
 //! needs no ε.
 //!
+//! The depth of a pair never grows from drag to drag: a stop at the start is the grab pose
+//! itself (the motion exactly the identity), a later stop is placed as the sweep's pose, and
+//! the poses the manipulation will commit (`motion × grab`, composed in `f32`) are measured
+//! against each obstacle met; if rounding left any pair deeper than its allowance
+//! ([`walkedit_engine::physics::sweep::allowance`] of its depth at grab) the group stays at its
+//! grab poses this frame.
+//!
 //! Every frame re-plans the motion from the grab pose, so each pair of pieces starts from the
 //! same place frame after frame: for a translation (or a small turn) the pair's candidate axes
 //! and both projections on them ([`PairAxes`]) are built when the pair first comes within
@@ -51,15 +58,33 @@ use walkedit_engine::database::{ProbeTarget, WorldDb};
 use walkedit_engine::geom::Aabb;
 use walkedit_engine::physics::advance::RigidMotion;
 pub use walkedit_engine::physics::sweep::DEPTH;
-use walkedit_engine::physics::sweep::{first_penetration_cached, PairAxes, PlacedPiece};
+use walkedit_engine::physics::sweep::{
+    allowance, depth, first_penetration_cached, PairAxes, PlacedPiece,
+};
 
 use crate::association::{Adp, Association, Links, Probe, Scratch};
 
-/// Per manipulation: the placed pieces of each group member at its grab pose and of each
+/// A member of the moving group: its grab pose and its placed pieces there.
+struct Member {
+    grab: Affine3A,
+    pieces: Vec<PlacedPiece>,
+}
+
+impl Member {
+    /// Instance `object` of `db` grabbed at `grab`.
+    fn new(db: &WorldDb, object: usize, grab: Affine3A) -> Self {
+        Self {
+            grab,
+            pieces: placed(db, object, &grab),
+        }
+    }
+}
+
+/// Per manipulation: each group member at its grab pose and the placed pieces of each
 /// obstacle met (objects and structure pieces), built once.
 #[derive(Default)]
 struct Known {
-    members: BTreeMap<usize, Vec<PlacedPiece>>,
+    members: BTreeMap<usize, Member>,
     objects: BTreeMap<usize, Vec<PlacedPiece>>,
     structure: BTreeMap<usize, PlacedPiece>,
     axes: BTreeMap<PairKey, Vec<Option<PairAxes>>>,
@@ -185,6 +210,43 @@ fn first_contact<'m>(
     t
 }
 
+/// Whether every member of the group, at `motion × grab` (its pose as the manipulation commits
+/// it), overlaps each obstacle met (`objects`, `structure`) by at most the [`allowance`] of
+/// their overlap at grab — measured as the next motion will measure its start.
+fn committed_within_allowance<'m>(
+    probe: &Probe,
+    members: impl Iterator<Item = (&'m usize, &'m Member)>,
+    objects: &BTreeMap<usize, Vec<PlacedPiece>>,
+    structure: &BTreeMap<usize, PlacedPiece>,
+    motion: Affine3A,
+) -> bool {
+    let db = probe.db();
+    let obstacles: Vec<&PlacedPiece> = objects
+        .iter()
+        .filter(|(o, _)| !probe.is_moving(**o) && probe.is_tangible(**o))
+        .flat_map(|(_, pieces)| pieces)
+        .chain(structure.values())
+        .collect();
+    for (&m, member) in members {
+        let pose = motion * member.grab;
+        let local = &db.classes[db.instances[m].class].physics.pieces;
+        for (grabbed, piece) in member.pieces.iter().zip(local) {
+            let reach = grabbed.bounds.transformed(&motion);
+            let mut end = None;
+            for b in obstacles
+                .iter()
+                .filter(|b| reach.overlaps(&b.bounds, DEPTH))
+            {
+                let end = end.get_or_insert_with(|| PlacedPiece::new(piece, &pose));
+                if depth(end, b) > allowance(depth(grabbed, b)) {
+                    return false;
+                }
+            }
+        }
+    }
+    true
+}
+
 impl Association for Solid {
     fn name(&self) -> &'static str {
         "solid"
@@ -210,13 +272,13 @@ impl Association for Solid {
         known
             .members
             .entry(focal)
-            .or_insert_with(|| placed(db, focal, &start));
+            .or_insert_with(|| Member::new(db, focal, start));
         for &m in probe.moving() {
             if m < db.instances.len() {
                 known
                     .members
                     .entry(m)
-                    .or_insert_with(|| placed(db, m, &db.instances[m].placement));
+                    .or_insert_with(|| Member::new(db, m, db.instances[m].placement));
             }
         }
         let Known {
@@ -226,15 +288,140 @@ impl Association for Solid {
             axes,
         } = known;
         // Members that left the group (none do today) are not checked.
-        let moving = members
-            .iter()
-            .filter(|(m, _)| **m == focal || probe.is_moving(**m))
-            .map(|(m, p)| (*m, p));
-        let t = first_contact(probe, moving, objects, structure, axes, &motion, 1.0);
-        if t < 1.0 {
-            let stop = motion.pose_at(t);
-            adp.apply(stop * end.inverse());
+        let moving = || {
+            members
+                .iter()
+                .filter(|(m, _)| **m == focal || probe.is_moving(**m))
+        };
+        let swept = moving().map(|(m, member)| (*m, &member.pieces));
+        let t = first_contact(probe, swept, objects, structure, axes, &motion, 1.0);
+        // The stop is placed exactly (a stop at the start is the grab pose itself), and the
+        // poses the manipulation will commit are checked as they are: f32 rounding of
+        // `motion × grab` must not leave a pair deeper than the sweep allowed.
+        if t <= 0.0 {
+            adp.reset();
+        } else if t < 1.0 {
+            adp.place(motion.pose_at(t));
+        }
+        if adp.placement() != start
+            && !committed_within_allowance(probe, moving(), objects, structure, adp.motion())
+        {
+            adp.reset();
         }
         Links::none()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::path::Path;
+
+    use glam::{Affine3A, Quat, Vec3};
+    use walkedit_engine::database::{load_text, WorldDb};
+    use walkedit_engine::generate::rng::Rng;
+    use walkedit_engine::physics::sweep::depth;
+    use walkedit_engine::visibility::Visibility;
+
+    use super::{placed, DEPTH};
+    use crate::association::{Behavior, DragMode, Manipulation, PointerDrag, Registry};
+    use crate::placement::place_objects;
+
+    /// A plank and a crate far from the origin (where `f32` rounds coordinates to about a
+    /// micrometre), both turned by the same odd angle.
+    const SCENE: &str = "\
+storey ground 0 3
+slab 0 0 12 12
+box plank 1.2 0.3 0.4
+box crate 0.4 0.4 0.4
+instance plank1 plank rotate z 73 translate 8.6 3.9 0
+instance crate1 crate rotate z 73 translate 2 2 0
+";
+
+    /// The deepest overlap of a piece of `a` with a piece of `b` where they stand.
+    fn pair_depth(db: &WorldDb, a: usize, b: usize) -> f32 {
+        let (pa, pb) = (
+            placed(db, a, &db.instances[a].placement),
+            placed(db, b, &db.instances[b].placement),
+        );
+        pa.iter()
+            .flat_map(|x| pb.iter().map(move |y| depth(x, y)))
+            .fold(f32::NEG_INFINITY, f32::max)
+    }
+
+    #[test]
+    fn a_pair_deeper_than_the_allowance_never_ends_a_drag_deeper() {
+        let mut db = load_text(Path::new("depth.walk"), SCENE).expect("scene loads");
+        let mut visibility = Visibility::new(&db);
+        let (plank, crate_) = (1, 0);
+        let plank = db
+            .instances
+            .iter()
+            .position(|o| o.name == "plank1")
+            .unwrap_or(plank);
+        let crate_ = db
+            .instances
+            .iter()
+            .position(|o| o.name == "crate1")
+            .unwrap_or(crate_);
+        // The crate against the plank's east end, 3 allowances deep along the plank.
+        let turn = Quat::from_rotation_z(73f32.to_radians());
+        let along = turn * Vec3::X;
+        let across = turn * Vec3::Y;
+        let start = db.instances[plank].placement
+            * Affine3A::from_translation(Vec3::new(0.8 - 3.0 * DEPTH, 0.05, 0.0));
+        place_objects(&mut db, &mut visibility, [(crate_, start)]);
+        let first = pair_depth(&db, crate_, plank);
+        assert!(first > 2.0 * DEPTH, "{first}");
+        let registry = Registry::with_builtins();
+        let behavior = Behavior {
+            relocation: "on-horizontal".into(),
+            associations: vec!["solid".into()],
+        };
+        let mut rng = Rng::new(0xdee9);
+        let (mut slid_deep, mut stayed_deep) = (0, 0);
+        for drag in 0..300 {
+            let before = db.instances[crate_].placement;
+            let d0 = pair_depth(&db, crate_, plank);
+            let grab = before.transform_point3(Vec3::new(0.0, 0.0, 0.4));
+            let eye = grab + Vec3::new(0.0, 0.0, 3.0);
+            // Where the crate is across the plank's end; slides keep it on the end face.
+            let off = (db.instances[crate_].bounds.center() - db.instances[plank].bounds.center())
+                .dot(across);
+            let mut manipulation = Manipulation::begin(
+                &db,
+                crate_,
+                grab,
+                vec![crate_],
+                behavior.clone(),
+                DragMode::Translate,
+            );
+            // Pushed into the plank, slid along its end, now and then pulled a hair away.
+            for _ in 0..3 {
+                let push = -along * rng.range(0.0, 0.3) * f32::from(rng.chance(0.5));
+                let slide = across * (rng.range(-0.1, 0.1) - off);
+                let away = along * rng.range(0.0, DEPTH) * f32::from(rng.chance(0.01));
+                let target = grab + push + slide + away;
+                manipulation.step(&db, &registry, &PointerDrag::aimed(eye, grab, target));
+            }
+            let (poses, _) = manipulation.release();
+            place_objects(&mut db, &mut visibility, poses);
+            let d1 = pair_depth(&db, crate_, plank);
+            if d0 > DEPTH {
+                if db.instances[crate_].placement == before {
+                    stayed_deep += 1;
+                } else {
+                    slid_deep += 1;
+                }
+            }
+            assert!(d1 <= d0.max(DEPTH), "drag {drag}: {d0:e} -> {d1:e}");
+            assert!(d1 <= first, "drag {drag}: {first:e} -> {d1:e}");
+        }
+        eprintln!("deep: slid {slid_deep}, stayed {stayed_deep}");
+        // Still deep at the end: the pair was pushed and slid deep all along.
+        assert!(pair_depth(&db, crate_, plank) > DEPTH);
+        assert!(
+            slid_deep >= 5 && stayed_deep >= 5,
+            "deep: slid {slid_deep}, stayed {stayed_deep}"
+        );
     }
 }
