@@ -13,6 +13,7 @@ use glam::{Affine3A, Vec3};
 use walkedit::app::App;
 use walkedit::input::{Button, CameraMode, CameraPose, Event, Mods};
 use walkedit_engine::database::{load_generated, WorldDb};
+use walkedit_engine::generate::rng::Rng;
 use walkedit_engine::generate::{generate, Preset};
 use walkedit_engine::geom::Aabb;
 use walkedit_engine::physics::gjk::{object_distance, PairCache};
@@ -21,25 +22,6 @@ use walkedit_engine::progress::Silent;
 
 /// The deepest interpenetration accepted (metres).
 pub const TOLERANCE: f32 = 1e-5;
-
-/// A small seeded generator (64-bit linear congruential, high bits).
-pub struct Rng(pub u64);
-
-impl Rng {
-    /// A number in [0, 1).
-    pub fn unit(&mut self) -> f32 {
-        self.0 = self
-            .0
-            .wrapping_mul(6_364_136_223_846_793_005)
-            .wrapping_add(1_442_695_040_888_963_407);
-        ((self.0 >> 40) as f32) / (1u64 << 24) as f32
-    }
-
-    /// An index below `n`.
-    pub fn below(&mut self, n: usize) -> usize {
-        ((self.unit() * n as f32) as usize).min(n.saturating_sub(1))
-    }
-}
 
 /// The app on `blockworld` (seed 1) seen from above, with `option` (`option.<name>=<value>`) set.
 #[must_use]
@@ -72,7 +54,7 @@ fn shift() -> Mods {
 /// One random drag (see the module docs).
 pub fn random_drag(app: &mut App, rng: &mut Rng) {
     let db = app.db();
-    let object = rng.below(db.instances.len());
+    let object = rng.index(db.instances.len());
     let b = db.instances[object].bounds;
     let grab = Vec3::new(b.center().x, b.center().y, b.max.z);
     let button = if rng.unit() < 0.2 {
@@ -81,7 +63,7 @@ pub fn random_drag(app: &mut App, rng: &mut Rng) {
         Button::Left
     };
     app.step(&[Event::PointerWorld(grab), Event::Down(button, shift())]);
-    let frames = 1 + rng.below(4);
+    let frames = 1 + rng.index(4);
     let mut at = grab;
     for _ in 0..frames {
         at.x = (at.x + (rng.unit() - 0.5) * 3.0).clamp(0.3, 9.7);

@@ -12,9 +12,10 @@
 //! The same drags with `option.collision=off` do interpenetrate (checked on a shorter run), so
 //! the test fails if `solid` leaves the chain.
 
+use walkedit_engine::generate::rng::Rng;
 use walkedit_engine::geom::Aabb;
 use walkedit_tests::blockworld::{
-    app, drags_never_interpenetrate, interpenetrating, moved, random_drag, Rng,
+    app, drags_never_interpenetrate, interpenetrating, moved, random_drag,
 };
 
 /// Drags of the main run.
@@ -26,7 +27,7 @@ const UNCHECKED_DRAGS: usize = 300;
 fn ten_thousand_collision_checked_drags_never_interpenetrate() {
     let mut app = app("option.collision=on");
     let before: Vec<Aabb> = app.db().instances.iter().map(|o| o.bounds).collect();
-    drags_never_interpenetrate(&mut app, &mut Rng(0x5eed_b10c), DRAGS);
+    drags_never_interpenetrate(&mut app, &mut Rng::new(0x5eed_b10c), DRAGS);
     // The drags did move things: most objects are somewhere else now.
     let n = app.db().instances.len();
     assert!(moved(&before, app.db()) * 2 > n, "too few objects moved");
@@ -35,7 +36,7 @@ fn ten_thousand_collision_checked_drags_never_interpenetrate() {
 #[test]
 fn without_collision_checking_the_same_drags_interpenetrate() {
     let mut app = app("option.collision=off");
-    let mut rng = Rng(0x5eed_b10c);
+    let mut rng = Rng::new(0x5eed_b10c);
     let mut bad = 0;
     for _ in 0..UNCHECKED_DRAGS {
         random_drag(&mut app, &mut rng);

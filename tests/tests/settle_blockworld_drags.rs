@@ -4,7 +4,8 @@
 //! other blocks, and after every drag nothing interpenetrates (`blockworld::interpenetrating`,
 //! as for the collision-checked drags), and most drags moved something.
 
-use walkedit_tests::blockworld::{app, drags_never_interpenetrate, Rng};
+use walkedit_engine::generate::rng::Rng;
+use walkedit_tests::blockworld::{app, drags_never_interpenetrate};
 
 /// Drags of the run.
 const DRAGS: usize = 1_000;
@@ -12,5 +13,5 @@ const DRAGS: usize = 1_000;
 #[test]
 fn simulated_drags_never_interpenetrate() {
     let mut app = app("option.simulation=on");
-    drags_never_interpenetrate(&mut app, &mut Rng(0x005e_771e), DRAGS);
+    drags_never_interpenetrate(&mut app, &mut Rng::new(0x005e_771e), DRAGS);
 }
