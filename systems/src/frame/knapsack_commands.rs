@@ -1,5 +1,6 @@
 //! The `knapsack` system (thesis §3.4): every command that stows, copies, pastes or renames
-//! objects through the [`Knapsack`], with `undo` and `redo` of the operation log (thesis §3.3).
+//! objects through the [`Knapsack`], and `delete` (`undo` and `redo` are the `undo` system's,
+//! [`super::undo`], which runs just before).
 //!
 //! # Commands
 //! - `delete` (Del): stows the selection and its group for good (one chunk).
@@ -16,7 +17,6 @@
 //! - `knapsack.load=<path>`: objects from an OBJ or `.walk` file become new stowed objects,
 //!   one item each ([`super::knapsack_load`]).
 //! - `knapsack.select=<index>`: picks the item the other commands act on (not logged).
-//! - `undo`, `redo`: one chunk of the log each.
 //!
 //! Every command but `knapsack.select` closes one chunk in the log. The system runs right after
 //! `drag`, so in one frame the drag system's commands come first; it first applies what the
@@ -103,7 +103,7 @@ impl Run<'_> {
     fn run(&mut self, command: &Command) {
         let busy = self.world.resource::<Drag>().is_active();
         let ours = match command {
-            Command::Undo | Command::Redo | Command::Delete | Command::Knapsack(_) => true,
+            Command::Delete | Command::Knapsack(_) => true,
             Command::Program(name) => name.starts_with("knapsack."),
             _ => false,
         };
@@ -115,16 +115,6 @@ impl Run<'_> {
             return self.say(format!("{label}: finish the drag first"));
         }
         match command {
-            Command::Undo => {
-                if !edit_log::undo(self.world) {
-                    self.say("nothing to undo");
-                }
-            }
-            Command::Redo => {
-                if !edit_log::redo(self.world) {
-                    self.say("nothing to redo");
-                }
-            }
             Command::Delete => self.stow(&label, false),
             Command::Knapsack(k) => match k {
                 KnapsackCommand::Cut => self.stow(&label, true),

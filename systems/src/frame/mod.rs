@@ -56,6 +56,7 @@ mod selection;
 mod settings;
 mod stowed;
 mod sync_spatial;
+mod undo;
 mod visible;
 mod warnings;
 
@@ -103,6 +104,7 @@ pub use selection::{Hover, Selection};
 pub use settings::{check_setting, RedoMode, SelectBy, SettingError, Settings};
 pub use stowed::{set_presence, Presence, Stowed};
 pub use sync_spatial::{apply_pending, queue, sync_spatial_system, PendingPlacements};
+pub use undo::undo_system;
 pub use visible::visibility_system;
 pub use warnings::{Warning, Warnings};
 

@@ -39,6 +39,7 @@ use super::selection::{Hover, Selection};
 use super::settings::Settings;
 use super::stowed::Stowed;
 use super::sync_spatial::{sync_spatial_system, PendingPlacements};
+use super::undo::undo_system;
 use super::visible::visibility_system;
 
 /// The systems of one frame, in order.
@@ -97,6 +98,29 @@ pub fn frame_schedule() -> Schedule {
                 .writes_resource::<EditLog>()
                 .writes_resource::<Behaviors>()
                 .writes_resource::<Notice>(),
+        )
+        .with(
+            System::new("undo", undo_system)
+                .reads_resource::<InputFrame>()
+                .reads_resource::<Settings>()
+                .reads_resource::<Drag>()
+                .writes_resource::<PendingPlacements>()
+                .writes_resource::<ObjectEntities>()
+                .writes::<Transform>()
+                .writes::<WorldBounds>()
+                .writes::<CellSpan>()
+                .writes::<Name>()
+                .writes_resource::<WorldDb>()
+                .writes_resource::<Visibility>()
+                .writes_resource::<Selection>()
+                .writes_resource::<LinkTable>()
+                .writes_resource::<Behaviors>()
+                .writes_resource::<EditLog>()
+                .writes_resource::<Stowed>()
+                .writes_resource::<Knapsack>()
+                .writes_resource::<CopyNames>()
+                .writes_resource::<Notice>()
+                .writes_resource::<PlacementEpoch>(),
         )
         .with(
             System::new("knapsack", knapsack_system)
