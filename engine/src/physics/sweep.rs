@@ -365,6 +365,18 @@ pub fn depth(a: &PlacedPiece, b: &PlacedPiece) -> f32 {
     best
 }
 
+/// Whether `a` and `b` interpenetrate deeper than `limit` (exactly `depth(a, b) > limit`),
+/// stopping at the first candidate axis on which they overlap by `limit` or less — for a pair
+/// that is apart or shallow, usually one of the first few.
+#[must_use]
+pub fn deeper_than(a: &PlacedPiece, b: &PlacedPiece, limit: f32) -> bool {
+    each_axis(a, b, false, |n| {
+        let (a0, a1) = project(&a.vertices, n);
+        let (b0, b1) = project(&b.vertices, n);
+        (a1 - b0).min(b1 - a0) > limit
+    })
+}
+
 /// Over one sub-step: `a` at the sub-step's start moving at `linear` (its rotation centre)
 /// and `angular` for `span`, its vertices within `radius` of the centre, against static `b`;
 /// the first sub-step time at which the pair overlaps by more than `allow`, or `None`.

@@ -59,7 +59,7 @@ use walkedit_engine::geom::Aabb;
 use walkedit_engine::physics::advance::RigidMotion;
 pub use walkedit_engine::physics::sweep::DEPTH;
 use walkedit_engine::physics::sweep::{
-    allowance, depth, first_penetration_cached, PairAxes, PlacedPiece,
+    allowance, deeper_than, depth, first_penetration_cached, PairAxes, PlacedPiece,
 };
 
 use crate::association::{Adp, Association, Links, Probe, Scratch};
@@ -238,7 +238,9 @@ fn committed_within_allowance<'m>(
                 .filter(|b| reach.overlaps(&b.bounds, DEPTH))
             {
                 let end = end.get_or_insert_with(|| PlacedPiece::new(piece, &pose));
-                if depth(end, b) > allowance(depth(grabbed, b)) {
+                // Every allowance is at least DEPTH: only a pair deeper than that needs its
+                // grab depth.
+                if deeper_than(end, b, DEPTH) && deeper_than(end, b, allowance(depth(grabbed, b))) {
                     return false;
                 }
             }

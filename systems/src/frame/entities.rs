@@ -156,8 +156,41 @@ fn entity_of(world: &World, index: usize) -> Option<Entity> {
     world.get_resource::<ObjectEntities>()?.of(index)
 }
 
+/// Writes the placement, bounds and cells of each object of `objects` from the instance table
+/// into its entity (what `sync_spatial` does for the objects it moved): the look-ups of the
+/// table and the entities are made once, and the cells are copied only when they changed.
+pub fn sync_objects(world: &mut World, objects: &[usize]) {
+    let Some(entities) = world.get_resource::<ObjectEntities>() else {
+        return;
+    };
+    let db = world.resource::<WorldDb>();
+    let updates: Vec<_> = objects
+        .iter()
+        .filter_map(|&index| {
+            let entity = entities.of(index)?;
+            let instance = db.instances.get(index)?;
+            let cells = world
+                .get::<CellSpan>(entity)
+                .is_none_or(|c| c.0 != instance.cells)
+                .then(|| instance.cells.clone());
+            Some((entity, instance.placement, instance.bounds, cells))
+        })
+        .collect();
+    for (entity, placement, bounds, cells) in updates {
+        if let Some(t) = world.get_mut::<Transform>(entity) {
+            t.0 = placement;
+        }
+        if let Some(b) = world.get_mut::<WorldBounds>(entity) {
+            b.0 = bounds;
+        }
+        if let (Some(cells), Some(c)) = (cells, world.get_mut::<CellSpan>(entity)) {
+            c.0 = cells;
+        }
+    }
+}
+
 /// Writes object `index`'s placement, bounds and cells from the instance table into its
-/// entity (what `sync_spatial` does for every object it moves).
+/// entity.
 pub fn sync_object(world: &mut World, index: usize) {
     let Some(entity) = entity_of(world, index) else {
         return;

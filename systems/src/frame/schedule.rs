@@ -1,8 +1,9 @@
 //! The editor's frame schedule (DESIGN §3): the systems in their fixed order, each declaring
 //! what it reads and writes.
 //!
-//! Built now: 1 `input`, 2 `camera`, 3 `avatar_gravity`, 4 `pick`, 5 `drag` (then `knapsack`), 6 `relocate`,
-//! 7 `associate`, 9 `group`, 8 `collide`, 10 `sync_spatial`, 11 `visibility`, 12 `render`.
+//! Built now: 1 `input`, 2 `camera`, 3 `avatar_gravity`, 4 `pick`, 5 `drag` (then `undo` and
+//! `knapsack`), 6 `relocate`, 7 `associate`, 9 `group`, 8 `collide`, 10 `sync_spatial`,
+//! 11 `visibility`, 12 `render`.
 //! `collide` runs after `group` rather than before it as DESIGN §3 lists it, so that what the
 //! gathering met this frame is linked this frame.
 

@@ -7,7 +7,7 @@
 //! Draining writes the placement into the world database's instance table, the object's world
 //! bounds and cells, its entry in the spatial index and its filing in the visibility index
 //! ([`crate::placement::place_objects`]), then the object entity's components
-//! ([`super::entities::sync_object`]), and counts a move on the [`PlacementEpoch`]. The
+//! ([`super::entities::sync_objects`]), and counts a move on the [`PlacementEpoch`]. The
 //! `sync_spatial` system drains what the frame's manipulation queued; the log's transform node
 //! and the knapsack, which must see the placements they just made before their next step, drain
 //! at once through the same function (an apply point, like the ECS's command apply points).
@@ -17,7 +17,7 @@ use walkedit_ecs::{StateHash, StateHasher, World};
 use walkedit_engine::database::WorldDb;
 use walkedit_engine::visibility::Visibility;
 
-use super::entities::sync_object;
+use super::entities::sync_objects;
 use super::placement_epoch::PlacementEpoch;
 use crate::placement::place_objects;
 
@@ -84,9 +84,7 @@ pub fn apply_pending(world: &mut World) -> usize {
     let moved = world.resource_scope(|world, visibility: &mut Visibility| {
         place_objects(world.resource_mut::<WorldDb>(), visibility, pending)
     });
-    for object in objects {
-        sync_object(world, object);
-    }
+    sync_objects(world, &objects);
     if moved > 0 {
         if let Some(epoch) = world.get_resource_mut::<PlacementEpoch>() {
             epoch.bump();
