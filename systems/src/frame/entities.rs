@@ -163,30 +163,27 @@ pub fn sync_objects(world: &mut World, objects: &[usize]) {
     let Some(entities) = world.get_resource::<ObjectEntities>() else {
         return;
     };
-    let db = world.resource::<WorldDb>();
-    let updates: Vec<_> = objects
+    let entities: Vec<(usize, Entity)> = objects
         .iter()
-        .filter_map(|&index| {
-            let entity = entities.of(index)?;
-            let instance = db.instances.get(index)?;
-            let cells = world
-                .get::<CellSpan>(entity)
-                .is_none_or(|c| c.0 != instance.cells)
-                .then(|| instance.cells.clone());
-            Some((entity, instance.placement, instance.bounds, cells))
-        })
+        .filter_map(|&index| Some((index, entities.of(index)?)))
         .collect();
-    for (entity, placement, bounds, cells) in updates {
-        if let Some(t) = world.get_mut::<Transform>(entity) {
-            t.0 = placement;
+    world.resource_scope(|world, db: &mut WorldDb| {
+        for (index, entity) in entities {
+            let Some(instance) = db.instances.get(index) else {
+                continue;
+            };
+            let Some((t, b, c)) =
+                world.query_one::<(&mut Transform, &mut WorldBounds, &mut CellSpan)>(entity)
+            else {
+                continue;
+            };
+            t.0 = instance.placement;
+            b.0 = instance.bounds;
+            if c.0 != instance.cells {
+                c.0.clone_from(&instance.cells);
+            }
         }
-        if let Some(b) = world.get_mut::<WorldBounds>(entity) {
-            b.0 = bounds;
-        }
-        if let (Some(cells), Some(c)) = (cells, world.get_mut::<CellSpan>(entity)) {
-            c.0 = cells;
-        }
-    }
+    });
 }
 
 /// Writes object `index`'s placement, bounds and cells from the instance table into its
