@@ -212,7 +212,9 @@ fn first_contact<'m>(
 
 /// Whether every member of the group, at `motion × grab` (its pose as the manipulation commits
 /// it), overlaps each obstacle met (`objects`, `structure`) by at most the [`allowance`] of
-/// their overlap at grab — measured as the next motion will measure its start.
+/// their overlap at grab — measured as the next motion will measure its start. Each member
+/// asks the spatial index and the structure grid for what its committed pieces' box meets, as
+/// the sweep does; an obstacle the sweep never met cannot be reached.
 fn committed_within_allowance<'m>(
     probe: &Probe,
     members: impl Iterator<Item = (&'m usize, &'m Member)>,
@@ -221,22 +223,37 @@ fn committed_within_allowance<'m>(
     motion: Affine3A,
 ) -> bool {
     let db = probe.db();
-    let obstacles: Vec<&PlacedPiece> = objects
-        .iter()
-        .filter(|(o, _)| !probe.is_moving(**o) && probe.is_tangible(**o))
-        .flat_map(|(_, pieces)| pieces)
-        .chain(structure.values())
-        .collect();
     for (&m, member) in members {
         let pose = motion * member.grab;
         let local = &db.classes[db.instances[m].class].physics.pieces;
-        for (grabbed, piece) in member.pieces.iter().zip(local) {
-            let reach = grabbed.bounds.transformed(&motion);
+        let reaches: Vec<Aabb> = member
+            .pieces
+            .iter()
+            .map(|p| p.bounds.transformed(&motion))
+            .collect();
+        let reach = reaches.iter().fold(Aabb::EMPTY, |b, r| b.union(*r));
+        let mut near: Vec<&PlacedPiece> = Vec::new();
+        for id in db.spatial.overlapping(&reach) {
+            let ProbeTarget::Object(o) = ProbeTarget::from_id(id) else {
+                continue;
+            };
+            if probe.is_moving(o) || !probe.is_tangible(o) {
+                continue;
+            }
+            near.extend(objects.get(&o).into_iter().flatten());
+        }
+        near.extend(
+            db.convex_structure
+                .meeting(&reach, 0.0)
+                .into_iter()
+                .filter_map(|s| structure.get(&s)),
+        );
+        if near.is_empty() {
+            continue;
+        }
+        for ((grabbed, piece), reach) in member.pieces.iter().zip(local).zip(&reaches) {
             let mut end = None;
-            for b in obstacles
-                .iter()
-                .filter(|b| reach.overlaps(&b.bounds, DEPTH))
-            {
+            for b in near.iter().filter(|b| reach.overlaps(&b.bounds, DEPTH)) {
                 let end = end.get_or_insert_with(|| PlacedPiece::new(piece, &pose));
                 // Every allowance is at least DEPTH: only a pair deeper than that needs its
                 // grab depth.
