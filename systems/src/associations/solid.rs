@@ -88,6 +88,10 @@ struct Known {
     objects: BTreeMap<usize, Vec<PlacedPiece>>,
     structure: BTreeMap<usize, PlacedPiece>,
     axes: BTreeMap<PairKey, Vec<Option<PairAxes>>>,
+    /// The last committed motion checked, with how many members moved, and the verdict: the
+    /// same group held at the same stop frame after frame is not measured again (nothing else
+    /// moves during a manipulation).
+    checked: Option<(Affine3A, usize, bool)>,
 }
 
 /// A member and an obstacle: (member, obstacle kind — 0 object, 1 structure piece —, obstacle);
@@ -305,6 +309,7 @@ impl Association for Solid {
             objects,
             structure,
             axes,
+            checked,
         } = known;
         // Members that left the group (none do today) are not checked.
         let moving = || {
@@ -322,10 +327,17 @@ impl Association for Solid {
         } else if t < 1.0 {
             adp.place(motion.pose_at(t));
         }
-        if adp.placement() != start
-            && !committed_within_allowance(probe, moving(), objects, structure, adp.motion())
-        {
-            adp.reset();
+        if adp.placement() != start {
+            let committed = adp.motion();
+            let count = moving().count();
+            let within = match *checked {
+                Some((motion, n, within)) if motion == committed && n == count => within,
+                _ => committed_within_allowance(probe, moving(), objects, structure, committed),
+            };
+            *checked = Some((committed, count, within));
+            if !within {
+                adp.reset();
+            }
         }
         Links::none()
     }

@@ -80,7 +80,13 @@ pub fn apply_pending(world: &mut World) -> usize {
     if pending.is_empty() {
         return 0;
     }
-    let objects: Vec<usize> = pending.iter().map(|(o, _)| *o).collect();
+    // Only the objects whose placement changes have entities to write.
+    let db = world.resource::<WorldDb>();
+    let objects: Vec<usize> = pending
+        .iter()
+        .filter(|(o, p)| db.instances.get(*o).is_some_and(|i| i.placement != *p))
+        .map(|(o, _)| *o)
+        .collect();
     let moved = world.resource_scope(|world, visibility: &mut Visibility| {
         place_objects(world.resource_mut::<WorldDb>(), visibility, pending)
     });
