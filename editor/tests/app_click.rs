@@ -1,12 +1,13 @@
 //! A shift-click without motion commits nothing: the press frame does not run the chain, so a
 //! book lying over a table's edge stays where it is; a drag that does move it still drops it.
 
-use std::path::Path;
+mod app_support;
+
+use app_support::{app_on, fly, SHIFT};
 
 use glam::Vec3;
 use walkedit::app::App;
-use walkedit::input::{Button, CameraMode, CameraPose, Event, Mods};
-use walkedit_engine::database::load_text;
+use walkedit::input::{Button, Event};
 
 /// A room with a table and a book lying half over the table's east edge.
 const SCENE: &str = "\
@@ -23,24 +24,15 @@ instance table table translate 3 2 0
 instance book book translate 3.7 2 0.75
 ";
 
-const SHIFT: Mods = Mods {
-    shift: true,
-    ..Mods::NONE
-};
-
 /// The book's top, beyond the table's edge.
 const BOOK_TOP: Vec3 = Vec3::new(3.75, 2.0, 0.79);
 
 fn app() -> App {
-    let db = load_text(Path::new("book.walk"), SCENE).expect("scene loads");
-    let camera = CameraPose {
-        eye: Vec3::new(3.75, 0.5, 1.6),
-        yaw_deg: 90.0,
-        pitch_deg: -30.0,
-        fov_y_deg: 60.0,
-        mode: CameraMode::Fly,
-    };
-    App::new(db, (640, 480), camera)
+    app_on(
+        "book.walk",
+        SCENE,
+        fly(Vec3::new(3.75, 0.5, 1.6), 90.0, -30.0),
+    )
 }
 
 fn book(app: &App) -> Vec3 {

@@ -1,12 +1,13 @@
 //! The `collide` system in the app: a drag with collision checking on links the moving group
 //! to the objects of its cells and queries them warm; with it off nothing is linked.
-use std::path::Path;
+mod app_support;
+
+use app_support::{app_on, fly, SHIFT};
 
 use glam::Vec3;
-use walkedit_engine::database::load_text;
 
 use walkedit::app::App;
-use walkedit::input::{Button, CameraMode, CameraPose, Event, Mods};
+use walkedit::input::{Button, Event};
 use walkedit_systems::collide::{Collide, CollideStats};
 
 /// Two rooms joined by a door: the table and a crate in the west room, a crate in the
@@ -27,21 +28,12 @@ instance west crate translate 1 3.2 0
 instance east crate translate 6 2 0
 ";
 
-const SHIFT: Mods = Mods {
-    shift: true,
-    ..Mods::NONE
-};
-
 fn app() -> App {
-    let db = load_text(Path::new("two-rooms.walk"), SCENE).expect("scene loads");
-    let camera = CameraPose {
-        eye: Vec3::new(0.5, 2.0, 1.8),
-        yaw_deg: 0.0,
-        pitch_deg: -30.0,
-        fov_y_deg: 60.0,
-        mode: CameraMode::Fly,
-    };
-    App::new(db, (640, 480), camera)
+    app_on(
+        "two-rooms.walk",
+        SCENE,
+        fly(Vec3::new(0.5, 2.0, 1.8), 0.0, -30.0),
+    )
 }
 
 fn collide(app: &App) -> &Collide {

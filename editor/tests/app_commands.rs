@@ -1,24 +1,21 @@
 //! Commands are parsed once, at input: a bad one is refused with a message naming it (shown as
 //! the notice) and changes nothing; a number option takes any value in its range.
 
-use std::path::Path;
+mod app_support;
+
+use app_support::{app_on, fly};
 
 use glam::Vec3;
 use walkedit::app::App;
-use walkedit::input::{CameraMode, CameraPose, Event};
-use walkedit_engine::database::load_text;
+use walkedit::input::Event;
 
 fn app() -> App {
     let scene = "storey ground 0 3\nslab 0 0 4 4\nbox crate 0.4 0.4 0.4\ninstance crate crate translate 2 2 0\n";
-    let db = load_text(Path::new("crate.walk"), scene).expect("scene loads");
-    let camera = CameraPose {
-        eye: Vec3::new(1.0, 1.0, 1.6),
-        yaw_deg: 45.0,
-        pitch_deg: -20.0,
-        fov_y_deg: 60.0,
-        mode: CameraMode::Fly,
-    };
-    App::new(db, (320, 240), camera)
+    app_on(
+        "crate.walk",
+        scene,
+        fly(Vec3::new(1.0, 1.0, 1.6), 45.0, -20.0),
+    )
 }
 
 #[test]

@@ -1,13 +1,14 @@
 //! The `door-clearance` system of the bundled plug-in in the app: dragging a desk into a
 //! doorway warns about it, dragging it out (or undoing the move) clears the warning, and the
 //! state lists what is current.
-use std::path::Path;
+mod app_support;
+
+use app_support::{fly, scene, SHIFT};
 
 use glam::Vec3;
-use walkedit_engine::database::load_text;
 
 use walkedit::app::App;
-use walkedit::input::{Button, CameraMode, CameraPose, Event, Mods};
+use walkedit::input::{Button, Event};
 use walkedit::replay::state_now;
 
 /// Two rooms joined by a door (x = 4, y 1..2) and a desk in the west room.
@@ -24,11 +25,6 @@ box desk 1.2 0.6 0.75
 instance desk desk translate 2 2.8 0
 ";
 
-const SHIFT: Mods = Mods {
-    shift: true,
-    ..Mods::NONE
-};
-
 /// Where the pointer grabs the desk top.
 const GRAB: Vec3 = Vec3::new(2.0, 2.8, 0.75);
 /// Where it takes the grab point to put the desk in front of the door (x 2.6..3.8, y 1.2..1.8:
@@ -38,18 +34,14 @@ const DOORWAY: Vec3 = Vec3::new(3.2, 1.5, 0.75);
 const IN_THE_WAY: &str = "stands in the clear way of door ground.door0";
 
 fn app() -> App {
-    let db = load_text(Path::new("two-rooms.walk"), SCENE).expect("scene loads");
-    let camera = CameraPose {
-        eye: Vec3::new(0.5, 2.0, 1.8),
-        yaw_deg: 0.0,
-        pitch_deg: -30.0,
-        fov_y_deg: 60.0,
-        mode: CameraMode::Fly,
-    };
-    App::builder(db, (640, 480), camera)
-        .bundled_plugins()
-        .build()
-        .expect("the app builds with the bundled plug-ins")
+    App::builder(
+        scene("two-rooms.walk", SCENE),
+        (640, 480),
+        fly(Vec3::new(0.5, 2.0, 1.8), 0.0, -30.0),
+    )
+    .bundled_plugins()
+    .build()
+    .expect("the app builds with the bundled plug-ins")
 }
 
 fn warnings(app: &App) -> Vec<(String, String)> {

@@ -2,12 +2,13 @@
 //! every placement change — a drag, undo and redo, a pasted copy — reaches the object's
 //! entity through the one placement queue that `sync_spatial` drains.
 
-use std::path::Path;
+mod app_support;
+
+use app_support::{app_on, fly, SHIFT};
 
 use glam::Vec3;
 use walkedit::app::{App, ObjectEntities, PendingPlacements};
-use walkedit::input::{Button, CameraMode, CameraPose, Event, Mods};
-use walkedit_engine::database::load_text;
+use walkedit::input::{Button, Event};
 use walkedit_systems::components::{
     Name, Structure, StructureKind, Transform, UserAvatar, WorldBounds,
 };
@@ -26,21 +27,12 @@ instance table table translate 3 2 0
 instance crate crate translate 1 1 0
 ";
 
-const SHIFT: Mods = Mods {
-    shift: true,
-    ..Mods::NONE
-};
-
 fn app() -> App {
-    let db = load_text(Path::new("room.walk"), SCENE).expect("scene loads");
-    let camera = CameraPose {
-        eye: Vec3::new(3.0, 0.3, 1.8),
-        yaw_deg: 90.0,
-        pitch_deg: -30.0,
-        fov_y_deg: 60.0,
-        mode: CameraMode::Fly,
-    };
-    App::new(db, (640, 480), camera)
+    app_on(
+        "room.walk",
+        SCENE,
+        fly(Vec3::new(3.0, 0.3, 1.8), 90.0, -30.0),
+    )
 }
 
 /// The entity of object `index` agrees with the database: name, placement and bounds.

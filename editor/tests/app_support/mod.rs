@@ -4,7 +4,7 @@
 use glam::Vec3;
 use walkedit::app::App;
 use walkedit::input::{Button, CameraMode, CameraPose, Event, Mods};
-use walkedit_engine::database::{load_generated, WorldDb};
+use walkedit_engine::database::{load_generated, load_text, WorldDb};
 use walkedit_engine::generate::{generate, Preset};
 use walkedit_engine::progress::Silent;
 
@@ -27,6 +27,21 @@ pub fn pose(eye: Vec3, yaw_deg: f32, pitch_deg: f32, mode: CameraMode) -> Camera
         fov_y_deg: 60.0,
         mode,
     }
+}
+
+/// A scene given as text, as if read from `file`.
+pub fn scene(file: &str, text: &str) -> WorldDb {
+    load_text(std::path::Path::new(file), text).expect("the scene loads")
+}
+
+/// A flying pose at `eye` looking along `yaw_deg`, `pitch_deg`.
+pub fn fly(eye: Vec3, yaw_deg: f32, pitch_deg: f32) -> CameraPose {
+    pose(eye, yaw_deg, pitch_deg, CameraMode::Fly)
+}
+
+/// The app on a scene given as text, seen at 640×480 from a flying `camera`.
+pub fn app_on(file: &str, text: &str, camera: CameraPose) -> App {
+    App::new(scene(file, text), (640, 480), camera)
 }
 
 /// The app on the room, in the office's north-west part looking north at the desk.

@@ -158,6 +158,19 @@ fn swept_box(piece: &PlacedPiece, motion: &RigidMotion, radius: f32, t: f32) -> 
     }
 }
 
+/// The objects whose boxes meet `reach` that the group may hit: tangible and not moving.
+fn obstacles_meeting<'p>(probe: &'p Probe, reach: &Aabb) -> impl Iterator<Item = usize> + 'p {
+    probe
+        .db()
+        .spatial
+        .overlapping(reach)
+        .into_iter()
+        .filter_map(|id| match ProbeTarget::from_id(id) {
+            ProbeTarget::Object(o) if !probe.is_moving(o) && probe.is_tangible(o) => Some(o),
+            _ => None,
+        })
+}
+
 /// The first time in `[0, t_max]` at which a member of the group, each moving along `motion`
 /// from its grab pose (`members`, its placed pieces), enters an obstacle: an object that is
 /// not moving (placed pieces cached in `objects`) or a structure piece (in `structure`).
@@ -180,13 +193,7 @@ fn first_contact<'m>(
         let reach = pieces.iter().zip(&radii).fold(Aabb::EMPTY, |b, (p, &r)| {
             b.union(swept_box(p, motion, r, t))
         });
-        for id in db.spatial.overlapping(&reach) {
-            let ProbeTarget::Object(o) = ProbeTarget::from_id(id) else {
-                continue;
-            };
-            if probe.is_moving(o) || !probe.is_tangible(o) {
-                continue;
-            }
+        for o in obstacles_meeting(probe, &reach) {
             let theirs = objects
                 .entry(o)
                 .or_insert_with(|| placed(db, o, &db.instances[o].placement));
@@ -237,13 +244,7 @@ fn committed_within_allowance<'m>(
             .collect();
         let reach = reaches.iter().fold(Aabb::EMPTY, |b, r| b.union(*r));
         let mut near: Vec<&PlacedPiece> = Vec::new();
-        for id in db.spatial.overlapping(&reach) {
-            let ProbeTarget::Object(o) = ProbeTarget::from_id(id) else {
-                continue;
-            };
-            if probe.is_moving(o) || !probe.is_tangible(o) {
-                continue;
-            }
+        for o in obstacles_meeting(probe, &reach) {
             near.extend(objects.get(&o).into_iter().flatten());
         }
         near.extend(

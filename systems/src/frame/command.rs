@@ -245,12 +245,6 @@ impl Command {
             None => Err(CommandError::Unknown(text.to_owned())),
         }
     }
-
-    /// Whether the program itself carries it out (no frame system acts on it).
-    #[must_use]
-    pub fn is_program(&self) -> bool {
-        matches!(self, Self::Program(_))
-    }
 }
 
 impl fmt::Display for Command {

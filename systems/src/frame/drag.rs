@@ -122,7 +122,7 @@ struct Edit<'w> {
     behaviors: Behaviors,
     notice: Notice,
     /// The placements this frame's gestures queue.
-    pending: PendingPlacements,
+    pending: Vec<(usize, Affine3A)>,
 }
 
 impl Edit<'_> {
@@ -149,7 +149,7 @@ impl Edit<'_> {
             } else {
                 (e.after, &e.links_after)
             };
-            self.pending.push(e.object, pose);
+            self.pending.push((e.object, pose));
             self.links.set(e.object, links.clone());
         }
     }
@@ -485,7 +485,7 @@ pub fn drag_system(world: &mut World) {
         log,
         behaviors,
         notice,
-        pending: PendingPlacements::default(),
+        pending: Vec::new(),
     };
     if !frame.commands.is_empty() || !frame.pressed.is_empty() {
         // A new gesture or command: the last one's notice has been seen.
@@ -527,9 +527,7 @@ pub fn drag_system(world: &mut World) {
         pending,
         ..
     } = edit;
-    world
-        .resource_mut::<PendingPlacements>()
-        .extend(pending.as_slice().iter().copied());
+    world.resource_mut::<PendingPlacements>().extend(pending);
     *world.resource_mut::<GroupJob>() = job;
     *world.resource_mut::<Drag>() = drag;
     *world.resource_mut::<Selection>() = selection;

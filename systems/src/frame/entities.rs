@@ -186,27 +186,6 @@ pub fn sync_objects(world: &mut World, objects: &[usize]) {
     });
 }
 
-/// Writes object `index`'s placement, bounds and cells from the instance table into its
-/// entity.
-pub fn sync_object(world: &mut World, index: usize) {
-    let Some(entity) = entity_of(world, index) else {
-        return;
-    };
-    let Some(instance) = world.resource::<WorldDb>().instances.get(index) else {
-        return;
-    };
-    let (placement, bounds, cells) = (instance.placement, instance.bounds, instance.cells.clone());
-    if let Some(t) = world.get_mut::<Transform>(entity) {
-        t.0 = placement;
-    }
-    if let Some(b) = world.get_mut::<WorldBounds>(entity) {
-        b.0 = bounds;
-    }
-    if let Some(c) = world.get_mut::<CellSpan>(entity) {
-        c.0 = cells;
-    }
-}
-
 /// Writes object `index`'s name from the instance table into its entity.
 pub fn sync_name(world: &mut World, index: usize) {
     let Some(entity) = entity_of(world, index) else {

@@ -76,8 +76,7 @@ pub use edit_log::{
     apply_chunk, apply_operation, commit, redo, undo, Chunk, EditLog, ObjectEdit, Operation,
 };
 pub use entities::{
-    spawn_entities, spawn_new_objects, sync_name, sync_object, sync_objects, ObjectEntities,
-    LOCAL_USER,
+    spawn_entities, spawn_new_objects, sync_name, sync_objects, ObjectEntities, LOCAL_USER,
 };
 pub use gravity::{
     avatar_gravity_system, car_under, floor_below, gravity_params, toe_hold_below, Elevators,

@@ -43,6 +43,30 @@ use super::sync_spatial::{sync_spatial_system, PendingPlacements};
 use super::undo::undo_system;
 use super::visible::visibility_system;
 
+/// The access of a system that applies nodes of the operation log (undo, redo, the knapsack):
+/// placements through the queue and its apply point, the objects' entities, presence, links,
+/// behaviours, copies, the selection and the knapsack the chunks carry.
+fn applies_the_log(system: System) -> System {
+    system
+        .writes_resource::<PendingPlacements>()
+        .writes_resource::<ObjectEntities>()
+        .writes::<Transform>()
+        .writes::<WorldBounds>()
+        .writes::<CellSpan>()
+        .writes::<Name>()
+        .writes_resource::<WorldDb>()
+        .writes_resource::<Visibility>()
+        .writes_resource::<Selection>()
+        .writes_resource::<LinkTable>()
+        .writes_resource::<Behaviors>()
+        .writes_resource::<EditLog>()
+        .writes_resource::<Stowed>()
+        .writes_resource::<Knapsack>()
+        .writes_resource::<CopyNames>()
+        .writes_resource::<Notice>()
+        .writes_resource::<PlacementEpoch>()
+}
+
 /// The systems of one frame, in order.
 #[must_use]
 pub fn frame_schedule() -> Schedule {
@@ -101,30 +125,12 @@ pub fn frame_schedule() -> Schedule {
                 .writes_resource::<Notice>(),
         )
         .with(
-            System::new("undo", undo_system)
+            applies_the_log(System::new("undo", undo_system))
                 .reads_resource::<InputFrame>()
-                .reads_resource::<Settings>()
-                .reads_resource::<Drag>()
-                .writes_resource::<PendingPlacements>()
-                .writes_resource::<ObjectEntities>()
-                .writes::<Transform>()
-                .writes::<WorldBounds>()
-                .writes::<CellSpan>()
-                .writes::<Name>()
-                .writes_resource::<WorldDb>()
-                .writes_resource::<Visibility>()
-                .writes_resource::<Selection>()
-                .writes_resource::<LinkTable>()
-                .writes_resource::<Behaviors>()
-                .writes_resource::<EditLog>()
-                .writes_resource::<Stowed>()
-                .writes_resource::<Knapsack>()
-                .writes_resource::<CopyNames>()
-                .writes_resource::<Notice>()
-                .writes_resource::<PlacementEpoch>(),
+                .reads_resource::<Drag>(),
         )
         .with(
-            System::new("knapsack", knapsack_system)
+            applies_the_log(System::new("knapsack", knapsack_system))
                 .reads_resource::<InputFrame>()
                 .reads_resource::<GroupJob>()
                 .reads_resource::<Registry>()
@@ -132,24 +138,7 @@ pub fn frame_schedule() -> Schedule {
                 .reads_resource::<Viewport>()
                 .reads_resource::<Settings>()
                 .writes_resource::<LoadedClasses>()
-                .writes_resource::<Drag>()
-                .writes_resource::<PendingPlacements>()
-                .writes_resource::<ObjectEntities>()
-                .writes::<Transform>()
-                .writes::<WorldBounds>()
-                .writes::<CellSpan>()
-                .writes::<Name>()
-                .writes_resource::<WorldDb>()
-                .writes_resource::<Visibility>()
-                .writes_resource::<Selection>()
-                .writes_resource::<LinkTable>()
-                .writes_resource::<Behaviors>()
-                .writes_resource::<EditLog>()
-                .writes_resource::<Stowed>()
-                .writes_resource::<Knapsack>()
-                .writes_resource::<CopyNames>()
-                .writes_resource::<Notice>()
-                .writes_resource::<PlacementEpoch>(),
+                .writes_resource::<Drag>(),
         )
         .with(
             System::new("relocate", relocate_system)

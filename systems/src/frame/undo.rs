@@ -8,17 +8,14 @@
 use walkedit_ecs::World;
 
 use super::command::Command;
-use super::edit_log::{self, EditLog};
+use super::edit_log;
 use super::input_frame::InputFrame;
 use super::manipulation::Drag;
 use super::notice::Notice;
-use super::settings::{RedoMode, Settings};
 use super::sync_spatial::apply_pending;
 
 /// The `undo` system (see the module docs).
 pub fn undo_system(world: &mut World) {
-    let insert = world.resource::<Settings>().redo == RedoMode::Insert;
-    world.resource_mut::<EditLog>().keep_redo = insert;
     let commands: Vec<Command> = world
         .resource::<InputFrame>()
         .commands
