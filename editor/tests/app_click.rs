@@ -3,20 +3,14 @@
 
 mod app_support;
 
-use app_support::{app_on, fly, SHIFT};
+use app_support::{app_on, fly, walled_room, SHIFT};
 
 use glam::Vec3;
 use walkedit::app::App;
 use walkedit::input::{Button, Event};
 
-/// A room with a table and a book lying half over the table's east edge.
-const SCENE: &str = "\
-storey ground 0 3
-wall 0 0 6 0
-wall 6 0 6 4
-wall 6 4 0 4
-wall 0 4 0 0
-slab 0 0 6 4
+/// The walled room holds a table and a book lying half over the table's east edge.
+const REST: &str = "\
 box table 1.2 0.8 0.75
 box book 0.3 0.2 0.04
 behave book on-horizontal pseudo-gravity
@@ -30,7 +24,7 @@ const BOOK_TOP: Vec3 = Vec3::new(3.75, 2.0, 0.79);
 fn app() -> App {
     app_on(
         "book.walk",
-        SCENE,
+        &walled_room(REST),
         fly(Vec3::new(3.75, 0.5, 1.6), 90.0, -30.0),
     )
 }

@@ -4,7 +4,7 @@
 
 mod app_support;
 
-use app_support::{app_on, fly, SHIFT};
+use app_support::{app_on, fly, walled_room, SHIFT};
 
 use glam::Vec3;
 use walkedit::app::{App, ObjectEntities, PendingPlacements};
@@ -13,14 +13,9 @@ use walkedit_systems::components::{
     Name, Structure, StructureKind, Transform, UserAvatar, WorldBounds,
 };
 
-const SCENE: &str = "\
-storey ground 0 3
-wall 0 0 6 0
-wall 6 0 6 4
-wall 6 4 0 4
-wall 0 4 0 0
+/// What stands in the walled room.
+const REST: &str = "\
 door 0 1 0 2
-slab 0 0 6 4
 box table 1.2 0.8 0.75
 box crate 0.4 0.4 0.4
 instance table table translate 3 2 0
@@ -30,7 +25,7 @@ instance crate crate translate 1 1 0
 fn app() -> App {
     app_on(
         "room.walk",
-        SCENE,
+        &walled_room(REST),
         fly(Vec3::new(3.0, 0.3, 1.8), 90.0, -30.0),
     )
 }

@@ -155,7 +155,7 @@ impl App {
         world.insert_resource(PendingPlacements::default());
         world.insert_resource(LoadedClasses::default());
         world.insert_resource(GroupJob::default());
-        world.insert_resource(walkedit_systems::collide::Collide::new());
+        world.insert_resource(Joiners::default());
         world.insert_resource(EditLog::default());
         world.insert_resource(Notice::default());
         world.insert_resource(PlacementEpoch::default());

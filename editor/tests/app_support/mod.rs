@@ -34,6 +34,16 @@ pub fn scene(file: &str, text: &str) -> WorldDb {
     load_text(std::path::Path::new(file), text).expect("the scene loads")
 }
 
+/// A 6 × 4 m room of one storey, 3 m high, walled and floored, followed by `rest` (more scene
+/// lines).
+pub fn walled_room(rest: &str) -> String {
+    format!(
+        "storey ground 0 3\n\
+         wall 0 0 6 0\nwall 6 0 6 4\nwall 6 4 0 4\nwall 0 4 0 0\n\
+         slab 0 0 6 4\n{rest}"
+    )
+}
+
 /// A flying pose at `eye` looking along `yaw_deg`, `pitch_deg`.
 pub fn fly(eye: Vec3, yaw_deg: f32, pitch_deg: f32) -> CameraPose {
     pose(eye, yaw_deg, pitch_deg, CameraMode::Fly)

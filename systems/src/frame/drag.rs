@@ -1,5 +1,5 @@
-//! The manipulation systems (DESIGN §3 steps 5–7 and 10; thesis §2.3.1, §3.2.2–3.2.6):
-//! `drag`, `relocate`, `associate` and `sync_spatial`.
+//! The manipulation systems (DESIGN §3 steps 5–7; thesis §2.3.1, §3.2.2–3.2.6): `drag`,
+//! `relocate` and `associate`.
 //!
 //! # Gestures
 //! - **Drag**: a left (translate) or middle (rotate) press with shift or ctrl on a *selected*
@@ -11,10 +11,11 @@
 //!   pose along the focal object's relocation manifold and `associate` runs its chain; the
 //!   group takes `motion × grab pose`. Nothing is re-associated before the release, so moving
 //!   the pointer back restores the grab pose exactly (with `option.collision=on` the chain ends
-//!   with `solid`, so the object stops at other objects). The release takes the final pointer,
-//!   lets the group's gathering finish (so nothing resting on the group is left behind by a
-//!   quick release; see the `group` module), commits the poses and the focal object's new
-//!   links and closes one undo chunk.
+//!   with `solid`, so the object stops at other objects). The release is an event of the
+//!   frame: `drag` marks it with the final pointer, `relocate` and `associate` step it like any
+//!   frame, `group` lets the gathering finish and publishes what it found (so nothing resting
+//!   on the group is left behind by a quick release), and `commit` (`commit.rs`) commits the
+//!   poses and the focal object's new links as one undo chunk.
 //! - **Warp**: a ctrl+left click on anything but the selection moves the focal object and its
 //!   group so the focal object's bounds rest against the surface under the cursor (centred
 //!   on the point hit, out along its normal), then runs the focal object's chain from there
@@ -24,8 +25,8 @@
 //!   group exactly, without associations; `behavior.relocation|add|remove|move=…` change the
 //!   behaviour of every selected object ([`BehaviorEdit`]). Whatever cannot be done (an
 //!   unknown procedure, nothing under the cursor) is said in the [`Notice`], which lasts until
-//!   the next command or button press. `undo`, `redo` and the knapsack's commands are the
-//!   `knapsack` system's (`knapsack.rs`), which runs next.
+//!   the next command or button press. `undo` and `redo` are the `undo` system's, the
+//!   knapsack's commands the `knapsack` system's; both run after `commit`.
 //!
 //! In a frame the commands come first, then the presses, then the releases. A press is not
 //! stepped until the pointer or the eye leaves where it grabbed: a release before that (in the
@@ -39,18 +40,16 @@ use crate::association::{
     warp, Behavior, BehaviorEdit, Behaviors, DragMode, Links, Manipulation, Probe, Registry,
 };
 use crate::associations::{simulate, Simulation};
-use crate::grouping::GatherWorld;
 use glam::{Affine3A, Vec2, Vec3};
 use walkedit_ecs::World;
 use walkedit_engine::database::WorldDb;
 use walkedit_engine::physics::settle::{Outcome, SettleParams};
-use walkedit_engine::visibility::Visibility;
 
 use super::avatar::{Avatar, Viewport};
 use super::command::{rotation, Command};
 use super::edit_log::{Chunk, EditLog, ObjectEdit};
 use super::events::Button;
-use super::group::{finish_before_release, moving_group, GroupJob};
+use super::group::{moving_group, GroupJob};
 use super::input_frame::{Click, InputFrame};
 use super::links::LinkTable;
 use super::manipulation::{pointer_drag, Active, Drag};
@@ -106,8 +105,7 @@ fn group_edits(
 struct Edit<'w> {
     db: &'w WorldDb,
     registry: &'w Registry,
-    job: GroupJob,
-    visibility: &'w Visibility,
+    job: &'w GroupJob,
     avatar: Avatar,
     viewport: Viewport,
     grouping: bool,
@@ -129,7 +127,7 @@ impl Edit<'_> {
     /// The moving group of the selection (see [`moving_group`]).
     fn group(&mut self) -> Vec<usize> {
         moving_group(
-            &self.job,
+            self.job,
             &mut self.links,
             self.db,
             &self.selection.objects,
@@ -216,16 +214,11 @@ impl Edit<'_> {
                 // It rode on an object settled before it.
                 continue;
             }
-            let group: Vec<usize> = moving_group(
-                &self.job,
-                &mut self.links,
-                self.db,
-                &[object],
-                self.grouping,
-            )
-            .into_iter()
-            .filter(|m| !moved.contains_key(m))
-            .collect();
+            let group: Vec<usize> =
+                moving_group(self.job, &mut self.links, self.db, &[object], self.grouping)
+                    .into_iter()
+                    .filter(|m| !moved.contains_key(m))
+                    .collect();
             let start = self.db.instances[object].placement;
             let Some((settled, links)) = simulate(self.db, object, start, &group, &moved, &params)
             else {
@@ -351,11 +344,21 @@ impl Edit<'_> {
         });
     }
 
+    /// The release of the held button: a click (the pointer never left the grab) ends the
+    /// manipulation with nothing to commit; a drag is marked released, its last pointer this
+    /// frame's, so `relocate` and `associate` step it as any frame and `commit` closes it.
     fn release(&mut self, click: &Click) {
-        let Some(active) = self.drag.active.take_if(|a| a.button == click.button) else {
+        if self.drag.releasing {
+            return;
+        }
+        let Some(active) = self
+            .drag
+            .active
+            .as_ref()
+            .filter(|a| a.button == click.button)
+        else {
             return;
         };
-        let mut active = active;
         let moved = active.moved
             || active.stepped
             || click
@@ -363,58 +366,13 @@ impl Edit<'_> {
                 .is_some_and(|p| Vec2::from(p) != active.grab_pixel);
         if !moved {
             // A click: nothing moved, nothing to commit.
+            self.drag.active = None;
             return;
         }
-        if let Some(pointer) = click
+        self.drag.pointer = click
             .pointer
-            .and_then(|p| pointer_drag(&active, &self.avatar, self.viewport, p))
-        {
-            active.manipulation.step(self.db, self.registry, &pointer);
-        }
-        let world = GatherWorld {
-            db: self.db,
-            registry: self.registry,
-            behaviors: &self.behaviors,
-            visibility: self.visibility,
-        };
-        if self.grouping {
-            finish_before_release(
-                &mut self.job,
-                world,
-                &mut self.links,
-                &mut active.manipulation,
-            );
-        }
-        let focal = active.manipulation.focal();
-        let motion = active.manipulation.motion();
-        let grab_point = active.manipulation.point();
-        let grab: Vec<(usize, Affine3A)> = active.manipulation.grab_poses().collect();
-        let (poses, links) = active.manipulation.release();
-        let edits = grab
-            .iter()
-            .zip(&poses)
-            .map(|(&(object, before), &(_, after))| {
-                let links_before = if object == focal {
-                    active.links_before.clone()
-                } else {
-                    self.links.of(object).clone()
-                };
-                let links_after = if object == focal {
-                    links.clone()
-                } else {
-                    links_before.clone()
-                };
-                ObjectEdit {
-                    object,
-                    before,
-                    after,
-                    links_before,
-                    links_after,
-                }
-            })
-            .collect();
-        self.commit(Chunk::transforms("drag", edits));
-        self.selection.regrasp(motion.transform_point3(grab_point));
+            .and_then(|p| pointer_drag(active, &self.avatar, self.viewport, p));
+        self.drag.releasing = true;
     }
 
     fn warp(&mut self, pixel: [f32; 2]) {
@@ -463,15 +421,13 @@ pub fn drag_system(world: &mut World) {
     let frame = world.resource::<InputFrame>().clone();
     let (mut drag, selection, links, mut log, behaviors, notice) = take_edit(world);
     log.keep_redo = world.resource::<Settings>().redo == RedoMode::Insert;
-    let job = std::mem::take(world.resource_mut::<GroupJob>());
     drag.pointer = None;
     drag.adp = None;
     let settings = world.resource::<Settings>();
     let mut edit = Edit {
         db: world.resource::<WorldDb>(),
         registry: world.resource::<Registry>(),
-        job,
-        visibility: world.resource::<Visibility>(),
+        job: world.resource::<GroupJob>(),
         avatar: *world.resource::<Avatar>(),
         viewport: *world.resource::<Viewport>(),
         grouping: settings.grouping,
@@ -503,7 +459,7 @@ pub fn drag_system(world: &mut World) {
     for click in &frame.released {
         edit.release(click);
     }
-    if let Some(active) = &mut edit.drag.active {
+    if let Some(active) = edit.drag.active.as_mut().filter(|_| !edit.drag.releasing) {
         if let Some(pixel) = frame.pointer {
             let pointer = pointer_drag(active, &edit.avatar, edit.viewport, pixel);
             // Until the pointer (or the eye) leaves the grab, the gesture may still be a
@@ -523,12 +479,10 @@ pub fn drag_system(world: &mut World) {
         log,
         behaviors,
         notice,
-        job,
         pending,
         ..
     } = edit;
     world.resource_mut::<PendingPlacements>().extend(pending);
-    *world.resource_mut::<GroupJob>() = job;
     *world.resource_mut::<Drag>() = drag;
     *world.resource_mut::<Selection>() = selection;
     *world.resource_mut::<LinkTable>() = links;

@@ -50,6 +50,32 @@ pub struct ObjectEdit {
     pub links_after: Links,
 }
 
+impl ObjectEdit {
+    /// A member of a moved group: `object` from `before` to `after`, its links staying
+    /// `links_before` unless it is the gesture's focal object, whose links become
+    /// `focal_links`.
+    #[must_use]
+    pub fn member(
+        object: usize,
+        (before, after): (Affine3A, Affine3A),
+        links_before: Links,
+        (focal, focal_links): (usize, &Links),
+    ) -> Self {
+        let links_after = if object == focal {
+            focal_links.clone()
+        } else {
+            links_before.clone()
+        };
+        Self {
+            object,
+            before,
+            after,
+            links_before,
+            links_after,
+        }
+    }
+}
+
 /// One node of the log: an operation on one object that can do and undo itself.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Operation {

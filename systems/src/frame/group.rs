@@ -1,5 +1,5 @@
 //! The `group` system (DESIGN §3 step 9, §6; thesis §3.2.5): steps the dynamic gathering of the
-//! selection's group and lets the objects it finds join a drag in progress.
+//! selection's group and publishes the objects it finds for a drag in progress.
 //!
 //! # Design
 //! [`GroupJob`] (resource) holds the [`Gathering`] and what starts it again: a gathering starts
@@ -8,10 +8,10 @@
 //! the middle of a drag. Each frame it makes at most `option.grouping_steps` queries
 //! (deterministic). During a drag the objects still to be asked are asked where they would be
 //! had they moved with the group (the motion already applied), and each member found that the
-//! manipulation lacks joins it at the pose it stands at: it takes `motion × that pose` at
-//! once, and the release's undo chunk keeps that pose as its before. A release first lets the
-//! gathering run to its end ([`finish_before_release`]), so a quick drag leaves nothing
-//! behind.
+//! manipulation lacks is published in [`Joiners`] with the pose it stands at; the `commit`
+//! system joins it (it takes `motion × that pose` at once, and the release's undo chunk keeps
+//! that pose as its before). The system reads the manipulation and never changes it. On a
+//! release frame the gathering runs to its end first, so a quick drag leaves nothing behind.
 //!
 //! Alt-click (thesis §3.2.5, "grouping manually"): on an object of the group that is not
 //! selected, it takes the object — and whatever rests only on it — out of the group; on any
@@ -20,7 +20,7 @@
 //! gathering: the selection moves alone. `option.one_reference=off` drops the thesis's "one
 //! reference, no insertion" assumption: every gathering searches its cells afresh.
 
-use crate::association::{Behaviors, Manipulation, Registry};
+use crate::association::{Behaviors, Registry};
 use crate::grouping::{GatherWorld, Gathering, GatheringOptions, LinkTable};
 use glam::Affine3A;
 use walkedit_ecs::{StateHash, StateHasher, World};
@@ -33,7 +33,6 @@ use super::input_frame::InputFrame;
 use super::manipulation::Drag;
 use super::selection::Selection;
 use super::settings::Settings;
-use super::sync_spatial::PendingPlacements;
 
 /// The gathering of the selection's group and what it was started for (resource).
 #[derive(Clone, Debug, Default)]
@@ -101,29 +100,10 @@ pub fn moving_group(
     group
 }
 
-/// Runs the gathering of a drag about to be released to its end and joins every member found
-/// to `manipulation`, so the release commits them with the group (they take the drag's final
-/// motion; their befores are where they stood). Nothing happens outside a drag the gathering
-/// has followed.
-pub fn finish_before_release(
-    job: &mut GroupJob,
-    world: GatherWorld<'_>,
-    links: &mut LinkTable,
-    manipulation: &mut Manipulation,
-) {
-    if !job.dragging || job.seeds.is_empty() {
-        return;
-    }
-    let frame = job.applied.unwrap_or(Affine3A::IDENTITY);
-    job.gathering.step(world, links, frame, usize::MAX);
-    for &m in job.gathering.members() {
-        if job.excluded.binary_search(&m).is_err() {
-            if let Some(instance) = world.db.instances.get(m) {
-                manipulation.join(m, instance.placement);
-            }
-        }
-    }
-}
+/// The late members of the manipulation in progress that this frame's gathering found, each
+/// with the pose it stands at (resource, published by `group` for `commit`).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Joiners(pub Vec<(usize, Affine3A)>);
 
 /// The options the settings give.
 fn options_of(settings: &Settings) -> GatheringOptions {
@@ -164,7 +144,6 @@ fn manual_grouping(world: &World, job: &mut GroupJob, selection: &mut Selection)
 pub fn group_system(world: &mut World) {
     let mut job = std::mem::take(world.resource_mut::<GroupJob>());
     let mut links = std::mem::take(world.resource_mut::<LinkTable>());
-    let mut drag = std::mem::take(world.resource_mut::<Drag>());
     let mut selection = std::mem::take(world.resource_mut::<Selection>());
     let mut joined = Vec::new();
     let settings = world.resource::<Settings>();
@@ -179,6 +158,7 @@ pub fn group_system(world: &mut World) {
         behaviors: world.resource::<Behaviors>(),
         visibility: world.resource::<Visibility>(),
     };
+    let drag = world.resource::<Drag>();
     let dragging = drag.is_active();
     let mid_drag = dragging && job.dragging;
     let seeds = sorted(&selection.objects);
@@ -203,33 +183,36 @@ pub fn group_system(world: &mut World) {
         job.options = Some(options);
     }
     job.edit_mark = edit_mark;
-    if !dragging {
-        job.applied = None;
-    }
     if grouping && !job.seeds.is_empty() {
         let frame = job.applied.unwrap_or(Affine3A::IDENTITY);
-        job.gathering
-            .step(gather, &mut links, frame, options.steps_per_frame);
-        if dragging {
-            for &m in job.gathering.members() {
-                if job.excluded.binary_search(&m).is_ok() {
+        // A release lets the gathering that followed the drag run to its end, so a quick
+        // release leaves nothing resting on the group behind.
+        let steps = if drag.is_releasing() && mid_drag {
+            usize::MAX
+        } else {
+            options.steps_per_frame
+        };
+        job.gathering.step(gather, &mut links, frame, steps);
+        if let Some(m) = drag
+            .manipulation()
+            .filter(|_| mid_drag || !drag.is_releasing())
+        {
+            for &o in job.gathering.members() {
+                if job.excluded.binary_search(&o).is_ok() || m.group().binary_search(&o).is_ok() {
                     continue;
                 }
-                if let Some(instance) = gather.db.instances.get(m) {
-                    if let Some(placement) = drag.join(m, instance.placement) {
-                        joined.push((m, placement));
-                    }
+                if let Some(instance) = gather.db.instances.get(o) {
+                    joined.push((o, instance.placement));
                 }
             }
         }
     }
-    if let Some(m) = drag.manipulation() {
-        job.applied = Some(m.motion());
-    }
-    job.dragging = dragging;
+    // A released drag is over once `commit` has closed it: the next gesture starts afresh.
+    let follows = dragging && !drag.is_releasing();
+    job.applied = drag.manipulation().filter(|_| follows).map(|m| m.motion());
+    job.dragging = follows;
     *world.resource_mut::<GroupJob>() = job;
     *world.resource_mut::<LinkTable>() = links;
-    *world.resource_mut::<Drag>() = drag;
     *world.resource_mut::<Selection>() = selection;
-    world.resource_mut::<PendingPlacements>().extend(joined);
+    world.resource_mut::<Joiners>().0 = joined;
 }

@@ -299,18 +299,12 @@ impl Run<'_> {
             } else {
                 links.of(object).clone()
             };
-            let links_after = if object == focal {
-                focal_links.clone()
-            } else {
-                links_before.clone()
-            };
-            ops.push(Operation::Transform(ObjectEdit {
+            ops.push(Operation::Transform(ObjectEdit::member(
                 object,
-                before,
-                after: motion * before,
+                (before, motion * before),
                 links_before,
-                links_after,
-            }));
+                (focal, &focal_links),
+            )));
         }
         let center = db.instances[item.focal].bounds.center();
         let mut selection = Selection::default();

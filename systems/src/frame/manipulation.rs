@@ -1,8 +1,10 @@
 //! [`Drag`]: the manipulation in progress (resource), its own resource so that the systems of a
-//! drag — `drag` begins and releases it, `relocate` and `associate` step it, `group` adds the
-//! late members the gathering finds — share it without importing one another.
+//! drag share it without importing one another, in one direction through a frame: `drag`
+//! begins it and marks its release, `relocate` and `associate` step it (the release frame like
+//! any other), `group` reads it and publishes the late members its gathering finds, and
+//! `commit` joins them and, on a release, closes the undo chunk.
 
-use glam::{Affine3A, Vec2};
+use glam::Vec2;
 use walkedit_ecs::{StateHash, StateHasher};
 use walkedit_engine::geom::Ray;
 
@@ -20,6 +22,9 @@ pub struct Drag {
     pub(super) pointer: Option<PointerDrag>,
     /// The packet `relocate` made this frame, for `associate`.
     pub(super) adp: Option<Adp>,
+    /// The release event of this frame: the button holding the manipulation came up after
+    /// the pointer left the grab, so `commit` closes it once the frame has stepped it.
+    pub(super) releasing: bool,
 }
 
 /// A manipulation in progress: what it moves and where it was grabbed.
@@ -54,15 +59,10 @@ impl Drag {
         self.active.is_some()
     }
 
-    /// Adds `object`, standing at `pose`, to the manipulation in progress (a late member found
-    /// by grouping): it jumps to the cumulative motion at once, the placement returned for the
-    /// queue. `None` without a manipulation, or when it is a member already.
-    pub fn join(&mut self, object: usize, pose: Affine3A) -> Option<Affine3A> {
-        let active = self.active.as_mut()?;
-        active
-            .manipulation
-            .join(object, pose)
-            .then(|| active.manipulation.motion() * pose)
+    /// Whether the manipulation in progress is released this frame.
+    #[must_use]
+    pub fn is_releasing(&self) -> bool {
+        self.releasing && self.active.is_some()
     }
 }
 

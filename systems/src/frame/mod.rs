@@ -7,10 +7,11 @@
 //! against [`commands`]); `camera` walks or flies the [`Avatar`] (no walking through walls);
 //! `avatar_gravity` keeps the walking eye over the floors and moves the elevator cars
 //! ([`Gravity`], [`Elevators`], thesis §4.1); `pick` keeps the [`Hover`] and the
-//! [`Selection`] as thesis §2.3.1 describes and applies the view commands; `drag` and
-//! `knapsack` edit (every edit a chunk of the [`EditLog`], thesis §3.3; `knapsack` also undoes
-//! and redoes); `relocate` and `associate` move the manipulation's ADP; `group` steps the
-//! gathering; `collide` keeps the collision links; `sync_spatial` files moved objects in the
+//! [`Selection`] as thesis §2.3.1 describes and applies the view commands; `drag` begins
+//! and releases manipulations; `relocate` and `associate` move the manipulation's ADP; `group`
+//! steps the gathering and publishes late members; `commit` joins them and closes a released
+//! drag; `undo` and `knapsack` edit through the [`EditLog`] (every edit a chunk, thesis
+//! §3.3); `sync_spatial` files moved objects in the
 //! spatial index and the cells; `visibility` finds the visible set; and `render` fills the
 //! [`FramePacket`] that the editor lends the renderer. Whenever objects moved the
 //! [`PlacementEpoch`] goes up, so checks derived from the placements (plug-ins' systems, which
@@ -29,8 +30,8 @@ pub mod events;
 
 mod avatar;
 mod camera;
-mod collide;
 mod command;
+mod commit;
 mod copies;
 mod drag;
 mod edit_log;
@@ -65,11 +66,11 @@ pub use camera::{
     apply_move, camera_system, capsule_motion, walk_motion, walk_step, Capsule, PROBE_SPACING,
     STEP_OVER, WALK_RADIUS,
 };
-pub use collide::collide_system;
 pub use command::{
     check_command, check_name, rotation, Command, CommandError, KnapsackCommand, ModeChange,
     ViewCommand,
 };
+pub use commit::commit_system;
 pub use copies::{append_copy, name_taken, CopyNames};
 pub use drag::{associate_system, drag_system, relocate_system};
 pub use edit_log::{
@@ -82,7 +83,7 @@ pub use gravity::{
     avatar_gravity_system, car_under, floor_below, gravity_params, toe_hold_below, Elevators,
     Gravity, DEFAULT_ELEVATOR_SPEED, FLOOR_RANGE,
 };
-pub use group::{finish_before_release, group_system, moving_group, GroupJob};
+pub use group::{group_system, moving_group, GroupJob, Joiners};
 pub use input_frame::{
     fold_events, input_system, key_walk, Click, InputFrame, Move, KEY_WALK_SPEED,
 };

@@ -1,14 +1,20 @@
 //! The editor's frame schedule (DESIGN §3): the systems in their fixed order, each declaring
 //! what it reads and writes.
 //!
-//! Built now: 1 `input`, 2 `camera`, 3 `avatar_gravity`, 4 `pick`, 5 `drag` (then `undo` and
-//! `knapsack`), 6 `relocate`, 7 `associate`, 9 `group`, 8 `collide`, 10 `sync_spatial`,
+//! Built now: 1 `input`, 2 `camera`, 3 `avatar_gravity`, 4 `pick`, 5 `drag`, 6 `relocate`,
+//! 7 `associate`, 9 `group`, then `commit`, `undo` and `knapsack`, 10 `sync_spatial`,
 //! 11 `visibility`, 12 `render`.
-//! `collide` runs after `group` rather than before it as DESIGN §3 lists it, so that what the
-//! gathering met this frame is linked this frame.
+//!
+//! Two departures from DESIGN §3's table. `commit` joins the late members `group` published
+//! and closes a released drag, after `group` so that data flows one way (the release is an
+//! event the frame's systems handle in order); `undo` and `knapsack` run after it, so an
+//! `undo` in the frame of a release undoes that drag. There is no `collide` step: collision is
+//! the `solid` and `settle` associations a drag appends under `option.collision` and
+//! `option.simulation`, which keep their own warm starts, and the collision-link model
+//! (`crate::collide`) that a per-frame step would keep is read by no system, so it is not
+//! scheduled.
 
 use crate::association::{Behaviors, Registry};
-use crate::collide::Collide;
 use walkedit_ecs::{Schedule, System};
 
 use crate::components::{CellSpan, Name, Transform, WorldBounds};
@@ -17,14 +23,14 @@ use walkedit_engine::visibility::{Visibility, VisibilityStats, VisibleSet};
 
 use super::avatar::{Avatar, Viewport};
 use super::camera::camera_system;
-use super::collide::collide_system;
+use super::commit::commit_system;
 use super::copies::CopyNames;
 use super::drag::{associate_system, drag_system, relocate_system};
 use super::edit_log::EditLog;
 use super::entities::ObjectEntities;
 use super::events::Event;
 use super::gravity::{avatar_gravity_system, Elevators, Gravity};
-use super::group::{group_system, GroupJob};
+use super::group::{group_system, GroupJob, Joiners};
 use super::input_frame::{input_system, InputFrame};
 use super::knapsack::Knapsack;
 use super::knapsack_commands::knapsack_system;
@@ -114,8 +120,7 @@ pub fn frame_schedule() -> Schedule {
                 .reads_resource::<Avatar>()
                 .reads_resource::<Viewport>()
                 .reads_resource::<Settings>()
-                .reads_resource::<Visibility>()
-                .writes_resource::<GroupJob>()
+                .reads_resource::<GroupJob>()
                 .writes_resource::<Drag>()
                 .writes_resource::<PendingPlacements>()
                 .writes_resource::<Selection>()
@@ -123,22 +128,6 @@ pub fn frame_schedule() -> Schedule {
                 .writes_resource::<EditLog>()
                 .writes_resource::<Behaviors>()
                 .writes_resource::<Notice>(),
-        )
-        .with(
-            applies_the_log(System::new("undo", undo_system))
-                .reads_resource::<InputFrame>()
-                .reads_resource::<Drag>(),
-        )
-        .with(
-            applies_the_log(System::new("knapsack", knapsack_system))
-                .reads_resource::<InputFrame>()
-                .reads_resource::<GroupJob>()
-                .reads_resource::<Registry>()
-                .reads_resource::<Avatar>()
-                .reads_resource::<Viewport>()
-                .reads_resource::<Settings>()
-                .writes_resource::<LoadedClasses>()
-                .writes_resource::<Drag>(),
         )
         .with(
             System::new("relocate", relocate_system)
@@ -163,20 +152,36 @@ pub fn frame_schedule() -> Schedule {
                 .reads_resource::<Visibility>()
                 .reads_resource::<Settings>()
                 .reads_resource::<EditLog>()
+                .reads_resource::<Drag>()
                 .writes_resource::<GroupJob>()
                 .writes_resource::<LinkTable>()
-                .writes_resource::<Drag>()
-                .writes_resource::<PendingPlacements>()
+                .writes_resource::<Joiners>()
                 .writes_resource::<Selection>(),
         )
         .with(
-            System::new("collide", collide_system)
-                .reads_resource::<WorldDb>()
-                .reads_resource::<Visibility>()
+            System::new("commit", commit_system)
+                .writes_resource::<Joiners>()
+                .writes_resource::<Drag>()
+                .writes_resource::<LinkTable>()
+                .writes_resource::<EditLog>()
+                .writes_resource::<Selection>()
+                .writes_resource::<PendingPlacements>(),
+        )
+        .with(
+            applies_the_log(System::new("undo", undo_system))
+                .reads_resource::<InputFrame>()
+                .reads_resource::<Drag>(),
+        )
+        .with(
+            applies_the_log(System::new("knapsack", knapsack_system))
+                .reads_resource::<InputFrame>()
                 .reads_resource::<GroupJob>()
-                .reads_resource::<PendingPlacements>()
+                .reads_resource::<Registry>()
+                .reads_resource::<Avatar>()
+                .reads_resource::<Viewport>()
                 .reads_resource::<Settings>()
-                .writes_resource::<Collide>(),
+                .writes_resource::<LoadedClasses>()
+                .writes_resource::<Drag>(),
         )
         .with(
             System::new("sync_spatial", sync_spatial_system)

@@ -1,0 +1,79 @@
+//! The `commit` system (DESIGN §3, after `group`): folds what the frame found into the
+//! manipulation in progress and, on a release, closes it as one undo chunk.
+//!
+//! # Design
+//! Data flows one way through a drag frame: `drag` marks the release, `relocate` and
+//! `associate` step the manipulation, `group` publishes the late members its gathering found
+//! ([`Joiners`]), and this system — the only one after `drag` that changes the manipulation's
+//! membership — joins them: each takes `motion × the pose it stands at` at once (queued), and
+//! that pose is its before in the chunk. On a release it then commits every member's grab
+//! and final pose, and the focal object's links before the grab and from the last chain, and
+//! the selection point follows the motion. Like every placement, the poses go through the
+//! [`PendingPlacements`] queue that `sync_spatial` drains.
+
+use glam::Affine3A;
+use walkedit_ecs::World;
+
+use super::edit_log::{Chunk, EditLog, ObjectEdit};
+use super::group::Joiners;
+use super::links::LinkTable;
+use super::manipulation::{Active, Drag};
+use super::selection::Selection;
+use super::sync_spatial::PendingPlacements;
+
+/// The chunk of a released manipulation: each member from its grab pose to its final pose;
+/// only the focal object's links change.
+fn release_chunk(active: Active, links: &LinkTable) -> (Chunk, Affine3A, glam::Vec3) {
+    let focal = active.manipulation.focal();
+    let motion = active.manipulation.motion();
+    let grab_point = active.manipulation.point();
+    let grab: Vec<(usize, Affine3A)> = active.manipulation.grab_poses().collect();
+    let (poses, focal_links) = active.manipulation.release();
+    let edits = grab
+        .iter()
+        .zip(&poses)
+        .map(|(&(object, before), &(_, after))| {
+            let links_before = if object == focal {
+                active.links_before.clone()
+            } else {
+                links.of(object).clone()
+            };
+            ObjectEdit::member(object, (before, after), links_before, (focal, &focal_links))
+        })
+        .collect();
+    (Chunk::transforms("drag", edits), motion, grab_point)
+}
+
+/// The `commit` system (see the module docs).
+pub fn commit_system(world: &mut World) {
+    let joiners = std::mem::take(&mut world.resource_mut::<Joiners>().0);
+    let drag = world.resource_mut::<Drag>();
+    let releasing = std::mem::take(&mut drag.releasing);
+    let Some(active) = drag.active.as_mut() else {
+        return;
+    };
+    let mut pending = Vec::new();
+    for (object, pose) in joiners {
+        if active.manipulation.join(object, pose) {
+            pending.push((object, active.manipulation.motion() * pose));
+        }
+    }
+    if releasing {
+        let Some(active) = drag.active.take() else {
+            return;
+        };
+        let (chunk, motion, grab_point) = release_chunk(active, world.resource::<LinkTable>());
+        for e in chunk.transform_edits() {
+            pending.push((e.object, e.after));
+        }
+        let links = world.resource_mut::<LinkTable>();
+        for e in chunk.transform_edits() {
+            links.set(e.object, e.links_after.clone());
+        }
+        world.resource_mut::<EditLog>().push(chunk);
+        world
+            .resource_mut::<Selection>()
+            .regrasp(motion.transform_point3(grab_point));
+    }
+    world.resource_mut::<PendingPlacements>().extend(pending);
+}
