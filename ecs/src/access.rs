@@ -93,12 +93,13 @@ struct Declared {
     write: bool,
 }
 
-/// One resource a system declares: its type, its full type name, and whether it is written.
+/// One component or resource a system declares: its type, its full type name, and whether it
+/// is written.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct ResourceDeclaration {
-    /// The resource's type.
+pub struct Declaration {
+    /// The component's or resource's type.
     pub type_id: TypeId,
-    /// The resource's full type name ([`short_name`] shortens it).
+    /// Its full type name ([`short_name`] shortens it).
     pub name: &'static str,
     /// Whether the system writes it (else it only reads it).
     pub write: bool,
@@ -135,12 +136,13 @@ impl SystemAccess {
     }
 
     /// The resources declared, in declaration order (a resource declared twice appears twice).
-    pub fn resources(&self) -> impl Iterator<Item = ResourceDeclaration> + '_ {
-        self.resources.iter().map(|d| ResourceDeclaration {
-            type_id: d.type_id,
-            name: d.name,
-            write: d.write,
-        })
+    pub fn resources(&self) -> impl Iterator<Item = Declaration> + '_ {
+        self.resources.iter().map(Declared::public)
+    }
+
+    /// The components declared, in declaration order.
+    pub fn components(&self) -> impl Iterator<Item = Declaration> + '_ {
+        self.components.iter().map(Declared::public)
     }
 
     /// Short names of the components and resources read (not written), in declaration order;
@@ -187,6 +189,16 @@ impl SystemAccess {
             }
         }
         active
+    }
+}
+
+impl Declared {
+    fn public(&self) -> Declaration {
+        Declaration {
+            type_id: self.type_id,
+            name: self.name,
+            write: self.write,
+        }
     }
 }
 

@@ -41,7 +41,7 @@ mod resources;
 mod schedule;
 mod world;
 
-pub use access::{Access, ResourceDeclaration, SystemAccess};
+pub use access::{Access, Declaration, SystemAccess};
 pub use archetype::Archetype;
 pub use bundle::Bundle;
 pub use column::Column;

@@ -142,7 +142,6 @@ impl App {
         let viewport = Viewport::new(viewport.0, viewport.1);
         let avatar = Avatar::new(camera);
         world.insert_resource(LinkTable::new(db.instances.len()));
-        world.insert_resource(Stowed::new(db.instances.len()));
         world.insert_resource(CopyNames::for_scene(&db));
         world.insert_resource(Knapsack::default());
         world.insert_resource(Visibility::new(&db));
@@ -184,7 +183,7 @@ impl App {
         world.hash_resource::<Drag>();
         world.hash_resource::<GroupJob>();
         world.hash_resource::<EditLog>();
-        world.hash_resource::<Stowed>();
+        world.hash_component::<Stowed>();
         world.hash_resource::<Knapsack>();
         world.hash_resource::<CopyNames>();
         world.hash_resource::<Notice>();
@@ -344,8 +343,8 @@ impl App {
 
     /// Where every object is: placed, stowed or gone (an undone copy).
     #[must_use]
-    pub fn stowed(&self) -> &Stowed {
-        self.world.resource::<Stowed>()
+    pub fn stowed(&self) -> Presences<'_> {
+        Presences::of_world(&self.world)
     }
 
     /// The knapsack.

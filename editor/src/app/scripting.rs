@@ -21,7 +21,7 @@ use walkedit_systems::association::Links;
 use crate::script::{Script, ScriptOp};
 use crate::session::SessionError;
 use walkedit_systems::frame::{
-    apply_operation, Chunk, EditLog, LinkTable, ObjectEdit, Operation, Presence, Stowed,
+    apply_operation, Chunk, EditLog, LinkTable, ObjectEdit, Operation, Presence, Presences,
 };
 
 /// The log's chunks done, as a script.
@@ -125,7 +125,7 @@ enum Seen {
 /// with its line (`lines[i]` is the line of `script.ops[i]`).
 fn check(world: &World, script: &Script, lines: &[u32], file: &str) -> Result<(), SessionError> {
     let db = world.resource::<WorldDb>();
-    let stowed = world.resource::<Stowed>();
+    let stowed = Presences::of_world(world);
     let mut objects: BTreeMap<String, Seen> = BTreeMap::new();
     for (i, instance) in db.instances.iter().enumerate() {
         match stowed.of(i) {
@@ -184,7 +184,7 @@ fn check(world: &World, script: &Script, lines: &[u32], file: &str) -> Result<()
 
 /// The index of the live (not gone) object called `name`.
 fn find(world: &World, name: &str) -> Option<usize> {
-    let stowed = world.resource::<Stowed>();
+    let stowed = Presences::of_world(world);
     world
         .resource::<WorldDb>()
         .instances

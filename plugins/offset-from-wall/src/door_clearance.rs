@@ -23,7 +23,7 @@ use walkedit_ecs::{System, World};
 use walkedit_engine::building::plan::{OpeningKind, Storey, DEFAULT_WALL_THICKNESS};
 use walkedit_engine::database::WorldDb;
 use walkedit_engine::geom::Aabb;
-use walkedit_systems::frame::{PlacementEpoch, Stowed, Warnings};
+use walkedit_systems::frame::{ObjectEntities, PlacementEpoch, Presences, Stowed, Warnings};
 
 /// The system's (and the check's) name.
 pub const CHECK: &str = "door_clearance";
@@ -127,7 +127,7 @@ pub fn clear_ways(db: &WorldDb) -> Vec<ClearWay> {
 /// The warnings for `db` as it stands: `(object, message)` for each placed object in each
 /// door's clear way, sorted by object, then message.
 #[must_use]
-pub fn door_warnings(db: &WorldDb, stowed: &Stowed) -> Vec<(String, String)> {
+pub fn door_warnings(db: &WorldDb, stowed: Presences<'_>) -> Vec<(String, String)> {
     let ways = clear_ways(db);
     let mut found = Vec::new();
     for (index, instance) in db.instances.iter().enumerate() {
@@ -162,7 +162,7 @@ pub fn door_clearance_system(world: &mut World) {
     if !epoch.changed_since(world.resource::<DoorClearance>().seen) {
         return;
     }
-    let found = door_warnings(world.resource::<WorldDb>(), world.resource::<Stowed>());
+    let found = door_warnings(world.resource::<WorldDb>(), Presences::of_world(world));
     world.resource_mut::<Warnings>().replace(CHECK, found);
     world.resource_mut::<DoorClearance>().seen = Some(epoch.get());
 }
@@ -173,7 +173,8 @@ pub fn door_clearance() -> System {
     System::new(CHECK, door_clearance_system)
         .reads_resource::<PlacementEpoch>()
         .reads_resource::<WorldDb>()
-        .reads_resource::<Stowed>()
+        .reads::<Stowed>()
+        .reads_resource::<ObjectEntities>()
         .writes_resource::<DoorClearance>()
         .writes_resource::<Warnings>()
 }

@@ -16,7 +16,6 @@ use walkedit_engine::visibility::Visibility;
 
 use super::entities::spawn_new_objects;
 use super::links::LinkTable;
-use super::stowed::{Presence, Stowed};
 
 /// Letters of a copy's suffix.
 const SUFFIX_LETTERS: &[u8] = b"abcdefghijklmnopqrstuvwxyz0123456789";
@@ -123,7 +122,6 @@ pub fn append_copy(
         behaviors.0.resize(object + 1, behavior.clone());
     }
     behaviors.0[object] = behavior;
-    world.resource_mut::<Stowed>().set(object, Presence::Placed);
     spawn_new_objects(world);
     Some(object)
 }

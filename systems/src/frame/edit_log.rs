@@ -32,7 +32,7 @@ use super::knapsack::Knapsack;
 use super::links::LinkTable;
 use super::placement_epoch::PlacementEpoch;
 use super::selection::Selection;
-use super::stowed::{set_presence, Presence, Stowed};
+use super::stowed::{set_presence, Presence, Presences};
 use super::sync_spatial::{apply_pending, queue};
 
 /// One object's move in a chunk: a transform node.
@@ -260,7 +260,7 @@ pub fn apply_operation(world: &mut World, op: &Operation, undo: bool) {
             queue(world, e.object, pose);
             apply_pending(world);
             // A stowed object moved stays out of the visible sets.
-            if !world.resource::<Stowed>().is_placed(e.object) {
+            if !Presences::of_world(world).is_placed(e.object) {
                 world.resource_mut::<Visibility>().remove_instance(e.object);
             }
             world

@@ -152,7 +152,8 @@ pub fn spawn_new_objects(world: &mut World) -> usize {
 }
 
 /// The entity of object `index`, if the world has entities.
-fn entity_of(world: &World, index: usize) -> Option<Entity> {
+#[must_use]
+pub fn object_entity(world: &World, index: usize) -> Option<Entity> {
     world.get_resource::<ObjectEntities>()?.of(index)
 }
 
@@ -188,7 +189,7 @@ pub fn sync_objects(world: &mut World, objects: &[usize]) {
 
 /// Writes object `index`'s name from the instance table into its entity.
 pub fn sync_name(world: &mut World, index: usize) {
-    let Some(entity) = entity_of(world, index) else {
+    let Some(entity) = object_entity(world, index) else {
         return;
     };
     let Some(name) = world

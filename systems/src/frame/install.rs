@@ -4,7 +4,7 @@
 use std::any::TypeId;
 
 use walkedit_ecs::access::short_name;
-use walkedit_ecs::{Schedule, ScheduleError, System, World};
+use walkedit_ecs::{Declaration, Schedule, ScheduleError, System, World};
 use walkedit_engine::database::WorldDb;
 use walkedit_engine::visibility::Visibility;
 
@@ -14,18 +14,30 @@ use super::edit_log::EditLog;
 use super::links::LinkTable;
 use super::placement_epoch::PlacementEpoch;
 use super::stowed::Stowed;
+use crate::components::{CellSpan, Transform, WorldBounds};
 
 /// The resources a plug-in system may read but never write, with their short names: where
 /// objects are and what they rest on, which change only through the core systems.
 #[must_use]
-pub fn reserved_resources() -> [(TypeId, &'static str); 6] {
+pub fn reserved_resources() -> [(TypeId, &'static str); 5] {
     [
         (TypeId::of::<WorldDb>(), "WorldDb"),
         (TypeId::of::<Visibility>(), "Visibility"),
-        (TypeId::of::<Stowed>(), "Stowed"),
         (TypeId::of::<LinkTable>(), "LinkTable"),
         (TypeId::of::<EditLog>(), "EditLog"),
         (TypeId::of::<PlacementEpoch>(), "PlacementEpoch"),
+    ]
+}
+
+/// The components a plug-in system may read but never write, with their short names: an
+/// object's placement and presence, which change only through the placement queue and the log.
+#[must_use]
+pub fn reserved_components() -> [(TypeId, &'static str); 4] {
+    [
+        (TypeId::of::<Transform>(), "Transform"),
+        (TypeId::of::<WorldBounds>(), "WorldBounds"),
+        (TypeId::of::<CellSpan>(), "CellSpan"),
+        (TypeId::of::<Stowed>(), "Stowed"),
     ]
 }
 
@@ -63,19 +75,28 @@ pub fn install_plugin(
     Ok(())
 }
 
-/// Refuses a write of a [`reserved_resources`] resource and a resource the world does not hold.
+/// Refuses a write of a [`reserved_resources`] resource or a [`reserved_components`]
+/// component, and a resource the world does not hold.
 fn check_access(plugin: &'static str, system: &System, world: &World) -> Result<(), PluginError> {
-    let reserved = reserved_resources();
-    for declared in system.access().resources() {
-        if declared.write {
-            if let Some((_, resource)) = reserved.iter().find(|(id, _)| *id == declared.type_id) {
-                return Err(PluginError::ReservedResource {
-                    plugin,
-                    system: system.name(),
-                    resource: (*resource).to_owned(),
-                });
-            }
-        }
+    let resources = reserved_resources();
+    let components = reserved_components();
+    let writes = |declared: &[Declaration], reserved: &[(TypeId, &'static str)]| {
+        declared
+            .iter()
+            .filter(|d| d.write)
+            .find_map(|d| reserved.iter().find(|(id, _)| *id == d.type_id))
+            .map(|(_, name)| PluginError::ReservedResource {
+                plugin,
+                system: system.name(),
+                resource: (*name).to_owned(),
+            })
+    };
+    let declared: Vec<Declaration> = system.access().resources().collect();
+    let own: Vec<Declaration> = system.access().components().collect();
+    if let Some(e) = writes(&declared, &resources).or_else(|| writes(&own, &components)) {
+        return Err(e);
+    }
+    for declared in declared {
         if !world.contains_resource_id(declared.type_id) {
             return Err(PluginError::MissingResource {
                 plugin,

@@ -41,7 +41,7 @@ use super::notice::Notice;
 use super::projection::pixel_ray;
 use super::selection::Selection;
 use super::settings::{RedoMode, Settings};
-use super::stowed::Stowed;
+use super::stowed::Presences;
 use super::sync_spatial::apply_pending;
 
 /// Only the links of `links` to objects of `group` (`map` renames them), the structure and
@@ -78,7 +78,7 @@ impl Run<'_> {
     /// The selection's moving group (placed objects only) and its focal object.
     fn selected_group(&mut self) -> Option<(usize, Vec<usize>)> {
         let selection = self.world.resource::<Selection>();
-        let stowed = self.world.resource::<Stowed>();
+        let stowed = Presences::of_world(self.world);
         let objects: Vec<usize> = selection
             .objects
             .iter()
@@ -95,7 +95,7 @@ impl Run<'_> {
             let job = world.resource::<GroupJob>();
             moving_group(job, links, world.resource::<WorldDb>(), &objects, grouping)
         });
-        let stowed = self.world.resource::<Stowed>();
+        let stowed = Presences::of_world(self.world);
         let group = group.into_iter().filter(|&o| stowed.is_placed(o)).collect();
         Some((focal, group))
     }

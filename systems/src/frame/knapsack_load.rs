@@ -27,7 +27,7 @@ use super::edit_log::{Chunk, Operation};
 use super::entities::spawn_new_objects;
 use super::knapsack::{Item, Knapsack};
 use super::links::LinkTable;
-use super::stowed::{Presence, Stowed};
+use super::stowed::{mark_presence, Presence};
 
 /// Where a loaded object's statement is: none (line 0), until writeback gives it one.
 const NO_STATEMENT: SourcePos = SourcePos {
@@ -238,9 +238,11 @@ pub fn load_into_knapsack(world: &mut World, path: &str) -> Result<Chunk, String
             table.0.resize(*object + 1, Behavior::default());
         }
         table.0[*object] = behavior.clone();
-        world.resource_mut::<Stowed>().set(*object, Presence::Gone);
     }
     spawn_new_objects(world);
+    for (object, _) in &objects {
+        mark_presence(world, *object, Presence::Gone);
+    }
     let knapsack = world.resource::<Knapsack>().clone();
     let mut after = knapsack.clone();
     after.items.extend(objects.iter().map(|&(object, _)| Item {

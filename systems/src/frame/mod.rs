@@ -103,7 +103,7 @@ pub use projection::{pixel_ray, world_to_pixel};
 pub use schedule::frame_schedule;
 pub use selection::{Hover, Selection};
 pub use settings::{check_setting, RedoMode, SelectBy, SettingError, Settings};
-pub use stowed::{set_presence, Presence, Stowed};
+pub use stowed::{mark_presence, set_presence, Presence, Presences, Stowed};
 pub use sync_spatial::{apply_pending, queue, sync_spatial_system, PendingPlacements};
 pub use undo::undo_system;
 pub use visible::visibility_system;

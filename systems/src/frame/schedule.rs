@@ -66,7 +66,7 @@ fn applies_the_log(system: System) -> System {
         .writes_resource::<LinkTable>()
         .writes_resource::<Behaviors>()
         .writes_resource::<EditLog>()
-        .writes_resource::<Stowed>()
+        .writes::<Stowed>()
         .writes_resource::<Knapsack>()
         .writes_resource::<CopyNames>()
         .writes_resource::<Notice>()

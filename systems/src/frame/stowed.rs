@@ -1,16 +1,20 @@
-//! [`Stowed`]: whether each object is in the world, stowed, or gone (thesis §3.3, §3.4.2).
+//! [`Stowed`]: the component of an object out of the world — stowed or gone (thesis §3.3,
+//! §3.4.2) — and [`Presences`], where each object is.
 //!
 //! Deleting or cutting an object never removes it from `WorldDb::instances` during a session
-//! (indices stay stable, so the log's nodes and every per-object table keep meaning the same
-//! object): it is *stowed* — tagged invisible (taken out of the visibility index, so it is in
-//! no visible set and not drawn) and intangible (disabled in the spatial index, so no probe,
-//! pick or association sees it). Undo restores it. An undone copy is *gone*: stowed the same
-//! way and, besides, not part of the scene (the state document leaves it out) until a redo
-//! brings it back.
+//! (indices stay stable, so the log's nodes keep meaning the same object): its entity gets the
+//! [`Stowed`] component — tagged invisible (taken out of the visibility index, so it is in no
+//! visible set and not drawn) and intangible (disabled in the spatial index, so no probe, pick
+//! or association sees it). Undo takes the component off again. An undone copy is *gone*:
+//! stowed the same way and, besides, not part of the scene (the state document leaves it out)
+//! until a redo brings it back. An object in the world has no [`Stowed`] component. At the end
+//! of a session the objects still stowed are despawned ([`super::despawn_stowed`]).
 
 use walkedit_ecs::{StateHash, StateHasher, World};
 use walkedit_engine::database::WorldDb;
 use walkedit_engine::visibility::Visibility;
+
+use super::entities::object_entity;
 
 /// Where an object is.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -24,21 +28,35 @@ pub enum Presence {
     Gone,
 }
 
-/// Each object's [`Presence`] (resource), indexed like `WorldDb::instances`.
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
-pub struct Stowed(pub Vec<Presence>);
+/// An object out of the world (component): stowed or gone, never placed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Stowed(pub Presence);
 
-impl Stowed {
-    /// Every one of `objects` objects placed.
+impl StateHash for Stowed {
+    fn state_hash(&self, hasher: &mut StateHasher) {
+        hasher.add(&(self.0 as u8));
+    }
+}
+
+/// Where each object is, read from the [`Stowed`] components of the world's object entities.
+#[derive(Clone, Copy)]
+pub struct Presences<'w> {
+    world: &'w World,
+}
+
+impl<'w> Presences<'w> {
+    /// The presences of `world`'s objects.
     #[must_use]
-    pub fn new(objects: usize) -> Self {
-        Self(vec![Presence::Placed; objects])
+    pub fn of_world(world: &'w World) -> Self {
+        Self { world }
     }
 
-    /// Where `object` is (placed for an unknown index).
+    /// Where `object` is (placed for an object without an entity).
     #[must_use]
     pub fn of(&self, object: usize) -> Presence {
-        self.0.get(object).copied().unwrap_or_default()
+        object_entity(self.world, object)
+            .and_then(|e| self.world.get::<Stowed>(e))
+            .map_or(Presence::Placed, |s| s.0)
     }
 
     /// Whether `object` is in the world.
@@ -58,26 +76,34 @@ impl Stowed {
     pub fn exists(&self, object: usize) -> bool {
         self.of(object) != Presence::Gone
     }
-
-    /// Sets where `object` is (the table grows as needed).
-    pub fn set(&mut self, object: usize, presence: Presence) {
-        if self.0.len() <= object {
-            self.0.resize(object + 1, Presence::Placed);
-        }
-        self.0[object] = presence;
-    }
 }
 
-impl StateHash for Stowed {
-    fn state_hash(&self, hasher: &mut StateHasher) {
-        let bytes: Vec<u8> = self.0.iter().map(|p| *p as u8).collect();
-        hasher.add(&bytes);
-    }
+/// Sets where `object` is on its entity alone: the [`Stowed`] component put on, changed or
+/// taken off (the indexes are left as they are; see [`set_presence`]).
+pub fn mark_presence(world: &mut World, object: usize, presence: Presence) {
+    let Some(entity) = object_entity(world, object) else {
+        return;
+    };
+    let result = match presence {
+        Presence::Placed if world.has::<Stowed>(entity) => {
+            world.remove_one::<Stowed>(entity).map(|_| ())
+        }
+        Presence::Placed => Ok(()),
+        out => match world.get_mut::<Stowed>(entity) {
+            Some(s) => {
+                s.0 = out;
+                Ok(())
+            }
+            None => world.insert_one(entity, Stowed(out)),
+        },
+    };
+    // The entity is the object's own and alive: neither can be refused.
+    debug_assert!(result.is_ok(), "the object's entity is alive");
 }
 
 /// Puts `object` in the world or takes it out: its spatial entry enabled or disabled (the
-/// index brought up to date), its visibility filing added or removed, its [`Stowed`] entry
-/// set. An unknown object is ignored.
+/// index brought up to date), its visibility filing added or removed, its [`Stowed`]
+/// component set ([`mark_presence`]). An unknown object is ignored.
 pub fn set_presence(world: &mut World, object: usize, presence: Presence) {
     if object >= world.resource::<WorldDb>().instances.len() {
         return;
@@ -96,5 +122,5 @@ pub fn set_presence(world: &mut World, object: usize, presence: Presence) {
             visibility.remove_instance(object);
         }
     });
-    world.resource_mut::<Stowed>().set(object, presence);
+    mark_presence(world, object, presence);
 }

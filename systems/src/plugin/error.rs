@@ -28,7 +28,7 @@ pub enum PluginError {
         /// Its system.
         system: &'static str,
     },
-    /// The system writes a resource only the core systems may write.
+    /// The system writes a resource or component only the core systems may write.
     #[error("plug-in `{plugin}`: system `{system}`: writes `{resource}`, which only the core systems write (a plug-in may read it; placements go through the drag's pending placements)")]
     ReservedResource {
         /// The plug-in.
