@@ -7,8 +7,9 @@ mod app_support;
 use app_support::{app_on, fly, walled_room, SHIFT};
 
 use glam::Vec3;
-use walkedit::app::{App, ObjectEntities, PendingPlacements};
+use walkedit::app::{App, ObjectEntities, PendingPlacements, Stowed};
 use walkedit::input::{Button, Event};
+use walkedit_systems::association::Behavior;
 use walkedit_systems::components::{
     Name, Structure, StructureKind, Transform, UserAvatar, WorldBounds,
 };
@@ -116,5 +117,56 @@ fn drags_undo_redo_and_copies_reach_the_entities_through_the_queue() {
     assert_eq!(app.world().resource::<ObjectEntities>().len(), after);
     for index in 0..after {
         assert_in_step(&app, index);
+    }
+}
+
+/// Whether object `index`'s entity carries component `T`.
+fn has<T: walkedit_ecs::Component>(app: &App, index: usize) -> bool {
+    let entity = app.world().resource::<ObjectEntities>().of(index).unwrap();
+    app.world().has::<T>(entity)
+}
+
+#[test]
+fn a_behaviour_edit_and_a_deletion_are_components_of_the_object() {
+    let mut app = app();
+    let top = Vec3::new(3.0, 2.0, 0.75);
+    app.step(&[Event::PointerWorld(top), Event::Down(Button::Left, SHIFT)]);
+    app.step(&[Event::Up(Button::Left, SHIFT)]);
+    assert_eq!(app.selection().objects, [0], "the table is selected");
+    assert!(!has::<Behavior>(&app, 0), "the table behaves as its class");
+    app.step(&[Event::Command("behavior.add=anti-gravity".into())]);
+    assert!(has::<Behavior>(&app, 0), "the edit is the table's own");
+    assert!(!has::<Behavior>(&app, 1), "the crate keeps its class's");
+    assert!(app
+        .behaviors()
+        .of(0)
+        .associations
+        .contains(&"anti-gravity".to_owned()));
+    assert!(!app
+        .behaviors()
+        .of(1)
+        .associations
+        .contains(&"anti-gravity".to_owned()));
+
+    // A copy takes its source's own behaviour.
+    app.step(&[Event::Command("knapsack.copy".into())]);
+    app.step(&[Event::PointerWorld(Vec3::new(1.5, 3.0, 0.0))]);
+    app.step(&[Event::Command("knapsack.paste".into())]);
+    let copy = app.db().instances.len() - 1;
+    assert_eq!(app.behaviors().of(copy), app.behaviors().of(0));
+
+    // Deleting puts `Stowed` on the entity; undo takes it off.
+    app.step(&[Event::Command("delete".into())]);
+    let stowed: Vec<usize> = (0..app.db().instances.len())
+        .filter(|&i| has::<Stowed>(&app, i))
+        .collect();
+    assert!(!stowed.is_empty(), "the selection was deleted");
+    for &i in &stowed {
+        assert!(app.stowed().is_stowed(i));
+    }
+    app.step(&[Event::Command("undo".into())]);
+    for &i in &stowed {
+        assert!(!has::<Stowed>(&app, i), "undo put {i} back");
+        assert!(app.stowed().is_placed(i));
     }
 }

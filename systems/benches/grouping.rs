@@ -28,7 +28,7 @@ use walkedit_engine::database::{load_generated, load_text, WorldDb};
 use walkedit_engine::generate::{generate, Preset};
 use walkedit_engine::progress::Silent;
 use walkedit_engine::visibility::Visibility;
-use walkedit_systems::association::{Behavior, Behaviors, Registry};
+use walkedit_systems::association::{Behavior, ClassBehaviors, Registry};
 use walkedit_systems::collide::{collide_step, Collide, CollideWorld};
 use walkedit_systems::grouping::{gather_all, GatherWorld, Gathering, GatheringOptions, LinkTable};
 
@@ -59,9 +59,9 @@ fn desk_scene() -> String {
 
 /// Every object's behaviour from its class, or the default where a `behave` line names a
 /// procedure this crate does not register.
-fn behaviors(db: &WorldDb, registry: &Registry) -> Behaviors {
-    Behaviors::from_db(db, registry)
-        .unwrap_or_else(|_| Behaviors(vec![Behavior::default(); db.instances.len()]))
+fn behaviors(db: &WorldDb, registry: &Registry) -> ClassBehaviors {
+    ClassBehaviors::from_db(db, registry)
+        .unwrap_or_else(|_| ClassBehaviors(vec![Behavior::default(); db.classes.len()]))
 }
 
 fn desk(c: &mut Criterion) {

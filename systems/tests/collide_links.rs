@@ -15,7 +15,7 @@ use glam::{Affine3A, Vec3};
 use walkedit_engine::database::{load_text, WorldDb};
 use walkedit_engine::physics::gjk::{object_distance, PairCache};
 use walkedit_engine::visibility::Visibility;
-use walkedit_systems::association::{Behaviors, Registry};
+use walkedit_systems::association::{ClassBehaviors, Registry};
 use walkedit_systems::collide::{
     collide_step, Collide, CollideStats, CollideWorld, CollisionLinks,
 };
@@ -52,7 +52,7 @@ instance block7 block translate 9 3 0
 struct Fixture {
     db: WorldDb,
     registry: Registry,
-    behaviors: Behaviors,
+    behaviors: ClassBehaviors,
     visibility: Visibility,
     table: LinkTable,
     gathering: Gathering,
@@ -63,7 +63,7 @@ impl Fixture {
     fn new() -> Self {
         let db = load_text(Path::new("grouping-cells.walk"), SCENE).expect("scene loads");
         let registry = Registry::with_builtins();
-        let behaviors = Behaviors::from_db(&db, &registry).expect("behaviours");
+        let behaviors = ClassBehaviors::from_db(&db, &registry).expect("behaviours");
         let visibility = Visibility::new(&db);
         let table = LinkTable::new(db.instances.len());
         Self {

@@ -9,7 +9,8 @@ use std::path::Path;
 use glam::{Affine3A, Vec3};
 use walkedit_engine::database::{load_text, WorldDb};
 use walkedit_systems::association::{
-    target_name, Behavior, Behaviors, DragMode, Manipulation, PointerDrag, Registry,
+    target_name, Behavior, BehaviorOf, ClassBehaviors, DragMode, Manipulation, PointerDrag,
+    Registry,
 };
 use walkedit_systems::grouping::query_links;
 
@@ -87,8 +88,8 @@ fn pulled_at_a_wall_an_object_stops_flush_against_it() {
 fn a_query_of_an_object_whose_chain_holds_settle_simulates_nothing() {
     let db = scene(Vec3::new(3.0, 3.0, 1.0));
     let registry = Registry::with_builtins();
-    let behaviors = Behaviors::from_db(&db, &registry).expect("behaviours");
-    assert_eq!(behaviors.of(0).associations, ["settle"]);
+    let behaviors = ClassBehaviors::from_db(&db, &registry).expect("behaviours");
+    assert_eq!(behaviors.behavior_of(&db, 0).associations, ["settle"]);
     // In a manipulation the crate in the air falls onto the slab and rests on it; asked by the
     // gathering where it rests, it is where it stands: on nothing.
     let links = query_links(&db, &registry, &behaviors, 0, Affine3A::IDENTITY, &[]);

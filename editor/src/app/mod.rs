@@ -37,7 +37,7 @@ use walkedit_ecs::{Schedule, StateHasher, World};
 use walkedit_engine::database::WorldDb;
 use walkedit_engine::view::{Camera, FrameInput};
 use walkedit_engine::visibility::{Visibility, VisibilityStats, VisibleSet};
-use walkedit_systems::association::{Behaviors, Plugin, Registry, RegistryError};
+use walkedit_systems::association::{ClassBehaviors, Plugin, Registry, RegistryError};
 use walkedit_systems::plugin::PluginSystems;
 
 pub use scripting::{redo_script, script_from, script_of};
@@ -91,7 +91,7 @@ impl AppBuilder {
     /// taken, a reserved or missing resource, [`install_plugin`]) one naming the plug-in, the
     /// system and the problem.
     pub fn build(self) -> Result<App, String> {
-        let behaviors = Behaviors::from_db(&self.db, &self.registry)?;
+        let behaviors = ClassBehaviors::from_db(&self.db, &self.registry)?;
         let mut app = App::assemble(
             self.db,
             self.viewport,
@@ -126,8 +126,8 @@ impl App {
     #[must_use]
     pub fn new(db: WorldDb, viewport: (u32, u32), camera: CameraPose) -> Self {
         let registry = Registry::with_builtins();
-        let behaviors = Behaviors::from_db(&db, &registry)
-            .unwrap_or_else(|_| Behaviors(vec![Default::default(); db.instances.len()]));
+        let behaviors = ClassBehaviors::from_db(&db, &registry)
+            .unwrap_or_else(|_| ClassBehaviors(vec![Default::default(); db.classes.len()]));
         Self::assemble(db, viewport, camera, registry, behaviors)
     }
 
@@ -136,7 +136,7 @@ impl App {
         viewport: (u32, u32),
         camera: CameraPose,
         registry: Registry,
-        behaviors: Behaviors,
+        behaviors: ClassBehaviors,
     ) -> Self {
         let mut world = World::new();
         let viewport = Viewport::new(viewport.0, viewport.1);
@@ -319,8 +319,8 @@ impl App {
 
     /// Every object's behaviour.
     #[must_use]
-    pub fn behaviors(&self) -> &Behaviors {
-        self.world.resource::<Behaviors>()
+    pub fn behaviors(&self) -> ObjectBehaviors<'_> {
+        ObjectBehaviors::of_world(&self.world)
     }
 
     /// The procedures registered.

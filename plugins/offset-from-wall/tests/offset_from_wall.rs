@@ -10,7 +10,8 @@ use walkedit_plugin_offset_from_wall::{
     OffsetFromWall, OffsetFromWallPlugin, DEFAULT_DISTANCE, NAME, REACH,
 };
 use walkedit_systems::association::{
-    target_name, Behavior, Behaviors, DragMode, Manipulation, PointerDrag, Registry, RegistryError,
+    target_name, Behavior, BehaviorOf, ClassBehaviors, DragMode, Manipulation, PointerDrag,
+    Registry, RegistryError,
 };
 
 /// A floor, one wall along y = 8 (0.2 thick: its face towards the room at y = 7.9) and a
@@ -72,12 +73,12 @@ fn the_plugin_registers_its_association_once() {
 fn a_behave_line_may_name_it_once_the_plugin_is_registered() {
     let scene = format!("{SCENE}behave chair on-horizontal pseudo-gravity offset-from-wall\n");
     let db = load_text(Path::new("behave.walk"), &scene).expect("scene loads");
-    let behaviors = Behaviors::from_db(&db, &registry()).expect("every name is registered");
+    let behaviors = ClassBehaviors::from_db(&db, &registry()).expect("every name is registered");
     assert_eq!(
-        behaviors.of(0).associations,
+        behaviors.behavior_of(&db, 0).associations,
         ["pseudo-gravity", "offset-from-wall"]
     );
-    let err = Behaviors::from_db(&db, &Registry::with_builtins()).unwrap_err();
+    let err = ClassBehaviors::from_db(&db, &Registry::with_builtins()).unwrap_err();
     assert!(
         err.starts_with("behave.walk:6:") && err.contains("unknown association `offset-from-wall`"),
         "{err}"

@@ -1,6 +1,11 @@
-//! [`Behavior`]: an object's relocation and ordered association chain (thesis §3.2.1), and the
-//! per-object table [`Behaviors`] — class defaults from `behave` lines, changed per instance at
-//! run time by the behaviour panel or a session command ([`BehaviorEdit`]).
+//! [`Behavior`]: an object's relocation and ordered association chain (thesis §3.2.1);
+//! [`ClassBehaviors`], the class defaults from `behave` lines; and [`BehaviorOf`], how the
+//! models ask for an object's behaviour.
+//!
+//! In the app a [`Behavior`] is also a component: an instance that overrides its class's
+//! behaviour (changed at run time by the behaviour panel or a session command,
+//! [`BehaviorEdit`]) carries one on its entity, and every other object behaves as its class
+//! (`crate::frame::ObjectBehaviors`).
 
 use walkedit_engine::database::WorldDb;
 
@@ -113,13 +118,20 @@ impl BehaviorEdit {
     }
 }
 
-/// Every object's behaviour (resource), indexed like `WorldDb::instances`.
+/// The behaviour of each object class (resource), indexed like `WorldDb::classes`: its
+/// `behave` line, or [`Behavior::default`].
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
-pub struct Behaviors(pub Vec<Behavior>);
+pub struct ClassBehaviors(pub Vec<Behavior>);
 
-impl Behaviors {
-    /// Each object gets its class's `behave` line, or [`Behavior::default`]; a `behave` line
-    /// naming an unregistered procedure is an error naming its file, line and column.
+/// Where the models get an object's behaviour.
+pub trait BehaviorOf {
+    /// The behaviour of `object` (an index into `db.instances`).
+    fn behavior_of(&self, db: &WorldDb, object: usize) -> Behavior;
+}
+
+impl ClassBehaviors {
+    /// Each class gets its `behave` line, or [`Behavior::default`]; a `behave` line naming an
+    /// unregistered procedure is an error naming its file, line and column.
     pub fn from_db(db: &WorldDb, registry: &Registry) -> Result<Self, String> {
         let mut per_class = Vec::with_capacity(db.classes.len());
         for class in &db.classes {
@@ -137,18 +149,22 @@ impl Behaviors {
             };
             per_class.push(behavior);
         }
-        Ok(Self(
-            db.instances
-                .iter()
-                .map(|i| per_class[i.class].clone())
-                .collect(),
-        ))
+        Ok(Self(per_class))
     }
 
-    /// The behaviour of `object` (the default for an index out of range).
+    /// The behaviour of `class` (the default for an index out of range).
     #[must_use]
-    pub fn of(&self, object: usize) -> Behavior {
-        self.0.get(object).cloned().unwrap_or_default()
+    pub fn of_class(&self, class: usize) -> Behavior {
+        self.0.get(class).cloned().unwrap_or_default()
+    }
+}
+
+impl BehaviorOf for ClassBehaviors {
+    fn behavior_of(&self, db: &WorldDb, object: usize) -> Behavior {
+        db.instances
+            .get(object)
+            .map(|i| self.of_class(i.class))
+            .unwrap_or_default()
     }
 }
 

@@ -25,7 +25,9 @@ mod scratch;
 mod warp;
 
 pub use adp::Adp;
-pub use behavior::{Behavior, BehaviorEdit, Behaviors, DEFAULT_ASSOCIATIONS, DEFAULT_RELOCATION};
+pub use behavior::{
+    Behavior, BehaviorEdit, BehaviorOf, ClassBehaviors, DEFAULT_ASSOCIATIONS, DEFAULT_RELOCATION,
+};
 pub use links::Links;
 pub use manipulation::{run_chain, Manipulation};
 pub use pointer::{DragMode, PointerDrag};

@@ -8,12 +8,13 @@
 //! from [`CopyNames`], the world's seeded generator: seeded from the scene's object names, so
 //! the same scene and the same session give the same names on every replay.
 
-use crate::association::{Behaviors, Links};
+use crate::association::Links;
 use glam::Affine3A;
 use walkedit_ecs::{StateHash, StateHasher, World};
 use walkedit_engine::database::{ProbeTarget, WorldDb};
 use walkedit_engine::visibility::Visibility;
 
+use super::behaviors::{set_behavior, ObjectBehaviors};
 use super::entities::spawn_new_objects;
 use super::links::LinkTable;
 
@@ -116,13 +117,10 @@ pub fn append_copy(
         Some(object)
     })?;
     world.resource_mut::<LinkTable>().set(object, links);
-    let behaviors = world.resource_mut::<Behaviors>();
-    let behavior = behaviors.0.get(source).cloned().unwrap_or_default();
-    if behaviors.0.len() <= object {
-        behaviors.0.resize(object + 1, behavior.clone());
-    }
-    behaviors.0[object] = behavior;
     spawn_new_objects(world);
+    if let Some(own) = ObjectBehaviors::of_world(world).own(source).cloned() {
+        set_behavior(world, object, own);
+    }
     Some(object)
 }
 

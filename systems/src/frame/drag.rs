@@ -37,7 +37,7 @@
 use std::collections::BTreeMap;
 
 use crate::association::{
-    warp, Behavior, BehaviorEdit, Behaviors, DragMode, Links, Manipulation, Probe, Registry,
+    warp, Behavior, BehaviorEdit, DragMode, Links, Manipulation, Probe, Registry,
 };
 use crate::associations::{simulate, Simulation};
 use glam::{Affine3A, Vec2, Vec3};
@@ -46,6 +46,7 @@ use walkedit_engine::database::WorldDb;
 use walkedit_engine::physics::settle::{Outcome, SettleParams};
 
 use super::avatar::{Avatar, Viewport};
+use super::behaviors::{set_behavior, ObjectBehaviors};
 use super::command::{rotation, Command};
 use super::edit_log::{Chunk, EditLog, ObjectEdit};
 use super::events::Button;
@@ -117,7 +118,9 @@ struct Edit<'w> {
     selection: Selection,
     links: LinkTable,
     log: EditLog,
-    behaviors: Behaviors,
+    behaviors: ObjectBehaviors<'w>,
+    /// The behaviours this frame's commands changed, written to the entities after the frame.
+    edited: BTreeMap<usize, Behavior>,
     notice: Notice,
     /// The placements this frame's gestures queue.
     pending: Vec<(usize, Affine3A)>,
@@ -133,6 +136,14 @@ impl Edit<'_> {
             &self.selection.objects,
             self.grouping,
         )
+    }
+
+    /// The behaviour of `object`, with this frame's edits.
+    fn behavior(&self, object: usize) -> Behavior {
+        match self.edited.get(&object) {
+            Some(b) => b.clone(),
+            None => self.behaviors.of(object),
+        }
     }
 
     fn say(&mut self, message: impl Into<String>) {
@@ -258,12 +269,11 @@ impl Edit<'_> {
             return self.say("behaviour: nothing is selected");
         }
         for &object in &self.selection.objects.clone() {
-            let Some(behavior) = self.behaviors.0.get_mut(object) else {
-                continue;
-            };
-            if let Err(e) = edit.apply(behavior, self.registry) {
+            let mut behavior = self.behavior(object);
+            if let Err(e) = edit.apply(&mut behavior, self.registry) {
                 return self.say(e.to_string());
             }
+            self.edited.insert(object, behavior);
         }
     }
 
@@ -313,7 +323,7 @@ impl Edit<'_> {
         button: Button,
         pixel: [f32; 2],
     ) {
-        let mut behavior = self.behaviors.of(focal);
+        let mut behavior = self.behavior(focal);
         let holds = |b: &Behavior, name: &str| b.associations.iter().any(|a| a == name);
         if self.simulation && !holds(&behavior, "settle") {
             // Simulation while held: the chain's result pulls the object, which settles.
@@ -385,7 +395,7 @@ impl Edit<'_> {
         };
         let group = self.group();
         let probe = Probe::new(self.db, camera.eye, &group);
-        let chain = self.behaviors.of(focal).associations;
+        let chain = self.behavior(focal).associations;
         let Some((motion, links)) = warp(self.db, self.registry, &chain, focal, &probe, &ray)
         else {
             return self.say("warp: nothing under the cursor");
@@ -404,13 +414,12 @@ impl Edit<'_> {
 }
 
 /// Takes the drag system's state out of `world` for a frame.
-fn take_edit(world: &mut World) -> (Drag, Selection, LinkTable, EditLog, Behaviors, Notice) {
+fn take_edit(world: &mut World) -> (Drag, Selection, LinkTable, EditLog, Notice) {
     (
         std::mem::take(world.resource_mut::<Drag>()),
         std::mem::take(world.resource_mut::<Selection>()),
         std::mem::take(world.resource_mut::<LinkTable>()),
         std::mem::take(world.resource_mut::<EditLog>()),
-        std::mem::take(world.resource_mut::<Behaviors>()),
         std::mem::take(world.resource_mut::<Notice>()),
     )
 }
@@ -419,7 +428,7 @@ fn take_edit(world: &mut World) -> (Drag, Selection, LinkTable, EditLog, Behavio
 /// docs.
 pub fn drag_system(world: &mut World) {
     let frame = world.resource::<InputFrame>().clone();
-    let (mut drag, selection, links, mut log, behaviors, notice) = take_edit(world);
+    let (mut drag, selection, links, mut log, notice) = take_edit(world);
     log.keep_redo = world.resource::<Settings>().redo == RedoMode::Insert;
     drag.pointer = None;
     drag.adp = None;
@@ -439,7 +448,8 @@ pub fn drag_system(world: &mut World) {
         selection,
         links,
         log,
-        behaviors,
+        behaviors: ObjectBehaviors::of_world(world),
+        edited: BTreeMap::new(),
         notice,
         pending: Vec::new(),
     };
@@ -477,7 +487,7 @@ pub fn drag_system(world: &mut World) {
         selection,
         links,
         log,
-        behaviors,
+        edited,
         notice,
         pending,
         ..
@@ -487,7 +497,9 @@ pub fn drag_system(world: &mut World) {
     *world.resource_mut::<Selection>() = selection;
     *world.resource_mut::<LinkTable>() = links;
     *world.resource_mut::<EditLog>() = log;
-    *world.resource_mut::<Behaviors>() = behaviors;
+    for (object, behavior) in edited {
+        set_behavior(world, object, behavior);
+    }
     *world.resource_mut::<Notice>() = notice;
 }
 

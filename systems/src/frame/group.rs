@@ -20,13 +20,14 @@
 //! gathering: the selection moves alone. `option.one_reference=off` drops the thesis's "one
 //! reference, no insertion" assumption: every gathering searches its cells afresh.
 
-use crate::association::{Behaviors, Registry};
+use crate::association::Registry;
 use crate::grouping::{GatherWorld, Gathering, GatheringOptions, LinkTable};
 use glam::Affine3A;
 use walkedit_ecs::{StateHash, StateHasher, World};
 use walkedit_engine::database::WorldDb;
 use walkedit_engine::visibility::Visibility;
 
+use super::behaviors::ObjectBehaviors;
 use super::edit_log::EditLog;
 use super::events::Button;
 use super::input_frame::InputFrame;
@@ -152,10 +153,11 @@ pub fn group_system(world: &mut World) {
     let by_hand = grouping && manual_grouping(world, &mut job, &mut selection);
     let log = world.resource::<EditLog>();
     let edit_mark = (log.done.len(), log.undone.len());
+    let behaviors = ObjectBehaviors::of_world(world);
     let gather = GatherWorld {
         db: world.resource::<WorldDb>(),
         registry: world.resource::<Registry>(),
-        behaviors: world.resource::<Behaviors>(),
+        behaviors: &behaviors,
         visibility: world.resource::<Visibility>(),
     };
     let drag = world.resource::<Drag>();

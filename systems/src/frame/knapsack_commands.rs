@@ -22,12 +22,13 @@
 //! `drag`, so in one frame the drag system's commands come first; it first applies what the
 //! drag system left pending, so the two compose.
 
-use crate::association::{warp, Behaviors, Links, Probe, Registry};
+use crate::association::{warp, Links, Probe, Registry};
 use glam::Affine3A;
 use walkedit_ecs::World;
 use walkedit_engine::database::{ProbeTarget, WorldDb};
 
 use super::avatar::{Avatar, Viewport};
+use super::behaviors::ObjectBehaviors;
 use super::command::{check_name, Command, KnapsackCommand};
 use super::copies::{name_taken, CopyNames};
 use super::edit_log::{self, Chunk, EditLog, ObjectEdit, Operation};
@@ -254,7 +255,7 @@ impl Run<'_> {
         let camera = avatar.camera();
         let ray = pixel_ray(&camera, viewport, pixel).ok_or("the pointer is off the view")?;
         let probe = Probe::new(db, camera.eye, moving);
-        let chain = self.world.resource::<Behaviors>().of(focal).associations;
+        let chain = ObjectBehaviors::of_world(self.world).of(focal).associations;
         let registry = self.world.resource::<Registry>();
         warp(db, registry, &chain, focal, &probe, &ray)
             .ok_or_else(|| "nothing under the cursor".to_owned())

@@ -14,7 +14,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::association::{Behavior, Behaviors, Links, Registry};
+use crate::association::{Behavior, Links, Registry};
 use walkedit_ecs::World;
 use walkedit_engine::database::{load_path, load_text, Instance, ProbeTarget, WorldDb};
 use walkedit_engine::progress::Silent;
@@ -22,6 +22,7 @@ use walkedit_engine::scene::write::{behavior_line, class_line};
 use walkedit_engine::scene::writeback::NewClass;
 use walkedit_engine::scene::{ClassSource, FileId, SourcePos};
 
+use super::behaviors::set_behavior;
 use super::copies::{name_taken, CopyNames};
 use super::edit_log::{Chunk, Operation};
 use super::entities::spawn_new_objects;
@@ -229,19 +230,16 @@ pub fn load_into_knapsack(world: &mut World, path: &str) -> Result<Chunk, String
     db.spatial.update();
     *world.resource_mut::<CopyNames>() = names;
     world.resource_mut::<LoadedClasses>().0.extend(declarations);
-    for (object, behavior) in &objects {
+    for (object, _) in &objects {
         world
             .resource_mut::<LinkTable>()
             .set(*object, Links::none());
-        let table = world.resource_mut::<Behaviors>();
-        if table.0.len() <= *object {
-            table.0.resize(*object + 1, Behavior::default());
-        }
-        table.0[*object] = behavior.clone();
     }
     spawn_new_objects(world);
-    for (object, _) in &objects {
+    for (object, behavior) in &objects {
         mark_presence(world, *object, Presence::Gone);
+        // The loaded class's `behave` line, as the object's own behaviour.
+        set_behavior(world, *object, behavior.clone());
     }
     let knapsack = world.resource::<Knapsack>().clone();
     let mut after = knapsack.clone();

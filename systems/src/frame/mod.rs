@@ -29,6 +29,7 @@ pub mod commands;
 pub mod events;
 
 mod avatar;
+mod behaviors;
 mod camera;
 mod command;
 mod commit;
@@ -62,6 +63,7 @@ mod visible;
 mod warnings;
 
 pub use avatar::{camera_of, clamped, Avatar, Viewport, DEFAULT_EYE_HEIGHT, MAX_PITCH_DEG};
+pub use behaviors::{set_behavior, ObjectBehaviors};
 pub use camera::{
     apply_move, camera_system, capsule_motion, walk_motion, walk_step, Capsule, PROBE_SPACING,
     STEP_OVER, WALK_RADIUS,

@@ -14,7 +14,7 @@
 //! (`crate::collide`) that a per-frame step would keep is read by no system, so it is not
 //! scheduled.
 
-use crate::association::{Behaviors, Registry};
+use crate::association::{Behavior, ClassBehaviors, Registry};
 use walkedit_ecs::{Schedule, System};
 
 use crate::components::{CellSpan, Name, Transform, WorldBounds};
@@ -64,7 +64,8 @@ fn applies_the_log(system: System) -> System {
         .writes_resource::<Visibility>()
         .writes_resource::<Selection>()
         .writes_resource::<LinkTable>()
-        .writes_resource::<Behaviors>()
+        .writes::<Behavior>()
+        .reads_resource::<ClassBehaviors>()
         .writes_resource::<EditLog>()
         .writes::<Stowed>()
         .writes_resource::<Knapsack>()
@@ -126,7 +127,9 @@ pub fn frame_schedule() -> Schedule {
                 .writes_resource::<Selection>()
                 .writes_resource::<LinkTable>()
                 .writes_resource::<EditLog>()
-                .writes_resource::<Behaviors>()
+                .writes::<Behavior>()
+                .reads_resource::<ClassBehaviors>()
+                .reads_resource::<ObjectEntities>()
                 .writes_resource::<Notice>(),
         )
         .with(
@@ -148,7 +151,9 @@ pub fn frame_schedule() -> Schedule {
                 .reads_resource::<InputFrame>()
                 .reads_resource::<WorldDb>()
                 .reads_resource::<Registry>()
-                .reads_resource::<Behaviors>()
+                .reads::<Behavior>()
+                .reads_resource::<ClassBehaviors>()
+                .reads_resource::<ObjectEntities>()
                 .reads_resource::<Visibility>()
                 .reads_resource::<Settings>()
                 .reads_resource::<EditLog>()

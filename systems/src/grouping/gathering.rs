@@ -47,7 +47,7 @@ use walkedit_engine::database::{ProbeTarget, WorldDb};
 use walkedit_engine::visibility::Visibility;
 
 use super::{breaks_loop, query_links, LinkTable};
-use crate::association::{Behaviors, Links, Registry};
+use crate::association::{BehaviorOf, Links, Registry};
 
 /// How a gathering runs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -78,7 +78,7 @@ pub struct GatherWorld<'a> {
     /// The procedures.
     pub registry: &'a Registry,
     /// Every object's behaviour.
-    pub behaviors: &'a Behaviors,
+    pub behaviors: &'a dyn BehaviorOf,
     /// The objects filed in each cell.
     pub visibility: &'a Visibility,
 }
@@ -470,6 +470,7 @@ mod tests {
     use walkedit_engine::database::load_text;
 
     use super::*;
+    use crate::association::ClassBehaviors;
 
     const SCENE: &str = "\
 storey ground 0 3
@@ -486,7 +487,7 @@ instance cupB cup translate 5.2 5 1.05
     struct Fixture {
         db: WorldDb,
         registry: Registry,
-        behaviors: Behaviors,
+        behaviors: ClassBehaviors,
         visibility: Visibility,
     }
 
@@ -494,7 +495,7 @@ instance cupB cup translate 5.2 5 1.05
         fn new() -> Self {
             let db = load_text(Path::new("fig6.walk"), SCENE).expect("scene loads");
             let registry = Registry::with_builtins();
-            let behaviors = Behaviors::from_db(&db, &registry).expect("behaviours");
+            let behaviors = ClassBehaviors::from_db(&db, &registry).expect("behaviours");
             let visibility = Visibility::new(&db);
             Self {
                 db,

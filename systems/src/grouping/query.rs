@@ -13,7 +13,7 @@
 use glam::Affine3A;
 use walkedit_engine::database::WorldDb;
 
-use crate::association::{run_chain, Adp, Behavior, Behaviors, Links, Probe, Registry};
+use crate::association::{run_chain, Adp, BehaviorOf, Links, Probe, Registry};
 
 /// The links `object`'s chain finds with the object placed at `frame × its pose` (identity:
 /// where it stands), its probe blind to the object and to the objects of `also_blind` (any
@@ -22,7 +22,7 @@ use crate::association::{run_chain, Adp, Behavior, Behaviors, Links, Probe, Regi
 pub fn query_links(
     db: &WorldDb,
     registry: &Registry,
-    behaviors: &Behaviors,
+    behaviors: &dyn BehaviorOf,
     object: usize,
     frame: Affine3A,
     also_blind: &[usize],
@@ -51,13 +51,12 @@ pub fn query_links(
         blind.dedup();
     }
     let probe = Probe::new(db, point, if blind.is_empty() { &alone } else { &blind });
-    let fallback;
-    let chain: &[String] = match behaviors.0.get(object) {
-        Some(b) => &b.associations,
-        None => {
-            fallback = Behavior::default();
-            &fallback.associations
-        }
-    };
-    run_chain(registry, chain, &mut adp, &probe, &mut Vec::new())
+    let behavior = behaviors.behavior_of(db, object);
+    run_chain(
+        registry,
+        &behavior.associations,
+        &mut adp,
+        &probe,
+        &mut Vec::new(),
+    )
 }
