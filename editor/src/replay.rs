@@ -219,6 +219,8 @@ pub fn run(replay: &Replay) -> ExitCode {
         app.frame_number(),
         state.hash
     );
+    // The state names what was stowed; then the session ends and destroys it.
+    app.end_session();
     ExitCode::SUCCESS
 }
 

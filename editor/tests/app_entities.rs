@@ -170,3 +170,40 @@ fn a_behaviour_edit_and_a_deletion_are_components_of_the_object() {
         assert!(app.stowed().is_placed(i));
     }
 }
+
+#[test]
+fn the_end_of_a_session_despawns_what_is_still_deleted_and_empties_the_log() {
+    let mut app = app();
+    let top = Vec3::new(3.0, 2.0, 0.75);
+    app.step(&[Event::PointerWorld(top), Event::Down(Button::Left, SHIFT)]);
+    app.step(&[Event::Up(Button::Left, SHIFT)]);
+    app.step(&[Event::Command("delete".into())]);
+    assert!(
+        app.stowed().is_stowed(0),
+        "the table is deleted, still undoable"
+    );
+    let entity = app.world().resource::<ObjectEntities>().of(0).unwrap();
+    let crate_entity = app.world().resource::<ObjectEntities>().of(1).unwrap();
+    let entities = app.world().len();
+
+    assert_eq!(
+        app.end_session(),
+        [0],
+        "only the table was out of the world"
+    );
+    assert!(
+        !app.world().contains(entity),
+        "the table's entity is despawned"
+    );
+    assert!(app.world().contains(crate_entity), "the crate's is not");
+    assert_eq!(app.world().len(), entities - 1);
+    assert!(!app.stowed().exists(0), "the table is gone from the scene");
+    assert!(app.stowed().is_placed(1));
+    assert!(app.edit_log().done.is_empty() && app.edit_log().undone.is_empty());
+    assert!(app.links().dependents(0).is_empty() && app.links().of(0).is_empty());
+
+    // The session goes on without it: undo has nothing to bring back.
+    app.step(&[Event::Command("undo".into())]);
+    assert!(!app.stowed().exists(0));
+    assert!(app.world().is_consistent());
+}

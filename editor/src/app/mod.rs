@@ -335,6 +335,12 @@ impl App {
         self.world.resource::<Drag>()
     }
 
+    /// Ends the editing session: the undo log and the knapsack are emptied and every object
+    /// still deleted or in the knapsack is despawned ([`end_session`]); returns those objects.
+    pub fn end_session(&mut self) -> Vec<usize> {
+        end_session(&mut self.world)
+    }
+
     /// The operation log.
     #[must_use]
     pub fn edit_log(&self) -> &EditLog {

@@ -592,6 +592,10 @@ impl<'c> Editor<'c> {
             app.frame_number(),
             crate::replay::state_hash_now(app)
         );
+        if let Some(app) = self.app.as_mut() {
+            // What is still deleted or in the knapsack is destroyed with the session.
+            app.end_session();
+        }
         ExitCode::SUCCESS
     }
 }

@@ -36,6 +36,7 @@ mod commit;
 mod copies;
 mod drag;
 mod edit_log;
+mod end_session;
 mod entities;
 mod gravity;
 mod group;
@@ -78,6 +79,7 @@ pub use drag::{associate_system, drag_system, relocate_system};
 pub use edit_log::{
     apply_chunk, apply_operation, commit, redo, undo, Chunk, EditLog, ObjectEdit, Operation,
 };
+pub use end_session::end_session;
 pub use entities::{
     spawn_entities, spawn_new_objects, sync_name, sync_objects, ObjectEntities, LOCAL_USER,
 };

@@ -8,7 +8,7 @@
 //! or association sees it). Undo takes the component off again. An undone copy is *gone*:
 //! stowed the same way and, besides, not part of the scene (the state document leaves it out)
 //! until a redo brings it back. An object in the world has no [`Stowed`] component. At the end
-//! of a session the objects still stowed are despawned ([`super::despawn_stowed`]).
+//! of a session the objects still stowed are despawned ([`super::end_session`]).
 
 use walkedit_ecs::{StateHash, StateHasher, World};
 use walkedit_engine::database::WorldDb;
@@ -51,12 +51,18 @@ impl<'w> Presences<'w> {
         Self { world }
     }
 
-    /// Where `object` is (placed for an object without an entity).
+    /// Where `object` is: placed for an object without an entity (a world without them),
+    /// gone for one whose entity was despawned at the end of a session.
     #[must_use]
     pub fn of(&self, object: usize) -> Presence {
-        object_entity(self.world, object)
-            .and_then(|e| self.world.get::<Stowed>(e))
-            .map_or(Presence::Placed, |s| s.0)
+        match object_entity(self.world, object) {
+            None => Presence::Placed,
+            Some(e) if !self.world.contains(e) => Presence::Gone,
+            Some(e) => self
+                .world
+                .get::<Stowed>(e)
+                .map_or(Presence::Placed, |s| s.0),
+        }
     }
 
     /// Whether `object` is in the world.
