@@ -247,6 +247,48 @@ impl World {
         Some(unsafe { Q::get(ptr, location.row as usize) })
     }
 
+    /// Calls `f` with the position in `entities` and the items `Q` fetches of each entity
+    /// there that is alive and matches, in order, skipping the others — what
+    /// [`World::query_one`] gives one entity at a time, with one cache look-up and access check
+    /// for all of them and the columns found once per archetype met.
+    ///
+    /// Panics as [`World::query`] does.
+    pub fn query_each<Q: Fetch>(
+        &mut self,
+        entities: &[Entity],
+        mut f: impl FnMut(usize, Q::Item<'_>),
+    ) {
+        let locations: Vec<_> = entities.iter().map(|&e| self.location(e)).collect();
+        let (components, archetypes, queries, active) = self.query_parts();
+        let (_, access, state) = queries.entry::<Q, ()>(components, archetypes);
+        if let Some(active) = active {
+            active.check_query(access, type_name::<Q>(), components);
+        }
+        let mut current: Option<(u32, Q::Ptr)> = None;
+        for (at, location) in locations.into_iter().enumerate() {
+            let Some(location) = location else {
+                continue;
+            };
+            let ptr = match current {
+                Some((archetype, ptr)) if archetype == location.archetype => ptr,
+                _ => {
+                    let archetype = &mut archetypes[location.archetype as usize];
+                    if !access.matches(archetype.set()) {
+                        continue;
+                    }
+                    let ptr = Q::base(Q::columns(state, archetype), archetype);
+                    current = Some((location.archetype, ptr));
+                    ptr
+                }
+            };
+            // SAFETY: `ptr` comes from this entity's archetype, borrowed through `&mut self` for
+            // the whole call and not resized during it (`f` cannot reach the world); the row is
+            // the entity's row, in bounds; each item is handed to `f` and dropped before the
+            // next is made, so no two live items alias a row even when an entity repeats.
+            f(at, unsafe { Q::get(ptr, location.row as usize) });
+        }
+    }
+
     /// Iterates a read-only query over a shared world.
     pub fn query_ref<Q: ReadOnlyFetch>(&self) -> QueryIter<'_, Q, Shared> {
         self.query_ref_filtered::<Q, ()>()

@@ -275,3 +275,30 @@ fn zero_sized_and_dropping_components() {
     drop(world);
     assert_eq!(drops.load(Ordering::SeqCst), 6);
 }
+
+#[test]
+fn query_each_visits_the_listed_entities_in_order_and_skips_the_rest() {
+    let mut world = World::new();
+    let a = world.spawn((Pos(1.0, 0.0), Vel(1.0, 0.0)));
+    let b = world.spawn((Pos(2.0, 0.0),));
+    let c = world.spawn((Pos(3.0, 0.0), Vel(3.0, 0.0), Tag));
+    let d = world.spawn((Pos(4.0, 0.0), Vel(4.0, 0.0)));
+    let dead = world.spawn((Pos(5.0, 0.0), Vel(5.0, 0.0)));
+    world.despawn(dead).unwrap();
+    let mut seen = Vec::new();
+    // Three archetypes, one without `Vel`, a dead handle and a repeat.
+    world.query_each::<(&mut Pos, &Vel)>(&[c, b, dead, a, d, c], |at, (p, v)| {
+        p.0 += v.0;
+        seen.push(at);
+    });
+    assert_eq!(
+        seen,
+        [0, 3, 4, 5],
+        "b lacks Vel, the dead handle is skipped"
+    );
+    assert_eq!(world.get::<Pos>(a), Some(&Pos(2.0, 0.0)));
+    assert_eq!(world.get::<Pos>(b), Some(&Pos(2.0, 0.0)), "b untouched");
+    assert_eq!(world.get::<Pos>(c), Some(&Pos(9.0, 0.0)), "c twice");
+    assert_eq!(world.get::<Pos>(d), Some(&Pos(8.0, 0.0)));
+    assert!(world.is_consistent());
+}

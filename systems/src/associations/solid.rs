@@ -171,9 +171,19 @@ fn obstacles_meeting<'p>(probe: &'p Probe, reach: &Aabb) -> impl Iterator<Item =
         })
 }
 
+/// What one member's sweep met: the obstacle objects and the structure pieces whose boxes
+/// meet its swept box.
+#[derive(Debug, Default)]
+struct Met {
+    member: usize,
+    objects: Vec<usize>,
+    structure: Vec<usize>,
+}
+
 /// The first time in `[0, t_max]` at which a member of the group, each moving along `motion`
 /// from its grab pose (`members`, its placed pieces), enters an obstacle: an object that is
-/// not moving (placed pieces cached in `objects`) or a structure piece (in `structure`).
+/// not moving (placed pieces cached in `objects`) or a structure piece (in `structure`); with
+/// what each member's swept box met, in the order swept.
 fn first_contact<'m>(
     probe: &Probe,
     members: impl Iterator<Item = (usize, &'m Vec<PlacedPiece>)>,
@@ -182,18 +192,24 @@ fn first_contact<'m>(
     axes: &mut BTreeMap<PairKey, Vec<Option<PairAxes>>>,
     motion: &RigidMotion,
     t_max: f32,
-) -> f32 {
+) -> (f32, Vec<Met>) {
     let db = probe.db();
     let mut t = t_max;
+    let mut met = Vec::new();
     for (m, pieces) in members {
         if t <= 0.0 {
-            return 0.0;
+            return (0.0, met);
         }
         let radii: Vec<f32> = pieces.iter().map(|p| radius(p, motion.centre)).collect();
         let reach = pieces.iter().zip(&radii).fold(Aabb::EMPTY, |b, (p, &r)| {
             b.union(swept_box(p, motion, r, t))
         });
+        let mut found = Met {
+            member: m,
+            ..Met::default()
+        };
         for o in obstacles_meeting(probe, &reach) {
+            found.objects.push(o);
             let theirs = objects
                 .entry(o)
                 .or_insert_with(|| placed(db, o, &db.instances[o].placement));
@@ -208,6 +224,7 @@ fn first_contact<'m>(
             }
         }
         for s in db.convex_structure.meeting(&reach, 0.0) {
+            found.structure.push(s);
             let b = structure.entry(s).or_insert_with(|| {
                 PlacedPiece::new(&db.convex_structure.solids[s].piece, &Affine3A::IDENTITY)
             });
@@ -217,24 +234,33 @@ fn first_contact<'m>(
                 t = first_penetration_cached(piece, motion, radii[i], b, t, &mut pairs[i]).t;
             }
         }
+        met.push(found);
     }
-    t
+    (t, met)
 }
 
 /// Whether every member of the group, at `motion × grab` (its pose as the manipulation commits
 /// it), overlaps each obstacle met (`objects`, `structure`) by at most the [`allowance`] of
-/// their overlap at grab — measured as the next motion will measure its start. Each member
-/// asks the spatial index and the structure grid for what its committed pieces' box meets, as
-/// the sweep does; an obstacle the sweep never met cannot be reached.
+/// their overlap at grab — measured as the next motion will measure its start. The candidates
+/// of each member are what its sweep met this frame (`met`): its committed pose lies inside
+/// its swept box, so an obstacle the sweep never met cannot be reached, and no index is asked
+/// again. A member the sweep did not reach is not committed (the motion stopped before it).
 fn committed_within_allowance<'m>(
     probe: &Probe,
     members: impl Iterator<Item = (&'m usize, &'m Member)>,
     objects: &BTreeMap<usize, Vec<PlacedPiece>>,
     structure: &BTreeMap<usize, PlacedPiece>,
+    met: &[Met],
     motion: Affine3A,
 ) -> bool {
     let db = probe.db();
     for (&m, member) in members {
+        let Some(found) = met.iter().find(|f| f.member == m) else {
+            continue;
+        };
+        if found.objects.is_empty() && found.structure.is_empty() {
+            continue;
+        }
         let pose = motion * member.grab;
         let local = &db.classes[db.instances[m].class].physics.pieces;
         let reaches: Vec<Aabb> = member
@@ -243,16 +269,14 @@ fn committed_within_allowance<'m>(
             .map(|p| p.bounds.transformed(&motion))
             .collect();
         let reach = reaches.iter().fold(Aabb::EMPTY, |b, r| b.union(*r));
-        let mut near: Vec<&PlacedPiece> = Vec::new();
-        for o in obstacles_meeting(probe, &reach) {
-            near.extend(objects.get(&o).into_iter().flatten());
-        }
-        near.extend(
-            db.convex_structure
-                .meeting(&reach, 0.0)
-                .into_iter()
-                .filter_map(|s| structure.get(&s)),
-        );
+        let near: Vec<&PlacedPiece> = found
+            .objects
+            .iter()
+            .filter_map(|o| objects.get(o))
+            .flatten()
+            .chain(found.structure.iter().filter_map(|s| structure.get(s)))
+            .filter(|b| reach.overlaps(&b.bounds, DEPTH))
+            .collect();
         if near.is_empty() {
             continue;
         }
@@ -319,7 +343,7 @@ impl Association for Solid {
                 .filter(|(m, _)| **m == focal || probe.is_moving(**m))
         };
         let swept = moving().map(|(m, member)| (*m, &member.pieces));
-        let t = first_contact(probe, swept, objects, structure, axes, &motion, 1.0);
+        let (t, met) = first_contact(probe, swept, objects, structure, axes, &motion, 1.0);
         // The stop is placed exactly (a stop at the start is the grab pose itself), and the
         // poses the manipulation will commit are checked as they are: f32 rounding of
         // `motion × grab` must not leave a pair deeper than the sweep allowed.
@@ -333,7 +357,9 @@ impl Association for Solid {
             let count = moving().count();
             let within = match *checked {
                 Some((motion, n, within)) if motion == committed && n == count => within,
-                _ => committed_within_allowance(probe, moving(), objects, structure, committed),
+                _ => {
+                    committed_within_allowance(probe, moving(), objects, structure, &met, committed)
+                }
             };
             *checked = Some((committed, count, within));
             if !within {

@@ -158,32 +158,30 @@ pub fn object_entity(world: &World, index: usize) -> Option<Entity> {
 }
 
 /// Writes the placement, bounds and cells of each object of `objects` from the instance table
-/// into its entity (what `sync_spatial` does for the objects it moved): the look-ups of the
-/// table and the entities are made once, and the cells are copied only when they changed.
+/// into its entity (what `sync_spatial` does for the objects it moved): one query over all of
+/// them ([`World::query_each`]), and the cells copied only when they changed.
 pub fn sync_objects(world: &mut World, objects: &[usize]) {
     let Some(entities) = world.get_resource::<ObjectEntities>() else {
         return;
     };
-    let entities: Vec<(usize, Entity)> = objects
+    let (indices, handles): (Vec<usize>, Vec<Entity>) = objects
         .iter()
         .filter_map(|&index| Some((index, entities.of(index)?)))
-        .collect();
+        .unzip();
     world.resource_scope(|world, db: &mut WorldDb| {
-        for (index, entity) in entities {
-            let Some(instance) = db.instances.get(index) else {
-                continue;
-            };
-            let Some((t, b, c)) =
-                world.query_one::<(&mut Transform, &mut WorldBounds, &mut CellSpan)>(entity)
-            else {
-                continue;
-            };
-            t.0 = instance.placement;
-            b.0 = instance.bounds;
-            if c.0 != instance.cells {
-                c.0.clone_from(&instance.cells);
-            }
-        }
+        world.query_each::<(&mut Transform, &mut WorldBounds, &mut CellSpan)>(
+            &handles,
+            |at, (t, b, c)| {
+                let Some(instance) = db.instances.get(indices[at]) else {
+                    return;
+                };
+                t.0 = instance.placement;
+                b.0 = instance.bounds;
+                if c.0 != instance.cells {
+                    c.0.clone_from(&instance.cells);
+                }
+            },
+        );
     });
 }
 
