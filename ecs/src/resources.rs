@@ -29,6 +29,17 @@ impl Resources {
             .map(|old| *old.downcast::<R>().expect("resource keyed by its own type"))
     }
 
+    /// Takes the resource out still in its box (no copy of the value, no allocation), for
+    /// [`Self::put_boxed`] to put back.
+    pub fn take_boxed<R: Resource>(&mut self) -> Option<Box<dyn Any + Send + Sync>> {
+        self.map.remove(&TypeId::of::<R>())
+    }
+
+    /// Puts back a box [`Self::take_boxed`] took out.
+    pub fn put_boxed<R: Resource>(&mut self, boxed: Box<dyn Any + Send + Sync>) {
+        self.map.insert(TypeId::of::<R>(), boxed);
+    }
+
     /// The resource, if present.
     pub fn get<R: Resource>(&self) -> Option<&R> {
         self.map.get(&TypeId::of::<R>()).map(|r| {

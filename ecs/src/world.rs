@@ -409,12 +409,20 @@ impl World {
     /// Runs `f` with the resource taken out of the world, so `f` may use the world freely.
     ///
     /// Panics when the resource is missing.
+    ///
+    /// The value stays in its box while it is out (nothing is copied or allocated), so a scope
+    /// costs two map operations whatever the resource's size.
     pub fn resource_scope<R: Resource, T>(&mut self, f: impl FnOnce(&mut World, &mut R) -> T) -> T {
-        let mut value = self
-            .remove_resource::<R>()
+        self.check_resource::<R>(true);
+        let mut boxed = self
+            .resources
+            .take_boxed::<R>()
             .unwrap_or_else(|| missing_resource::<R>());
-        let result = f(self, &mut value);
-        self.resources.insert(value);
+        let value = boxed
+            .downcast_mut::<R>()
+            .expect("resource keyed by its own type");
+        let result = f(self, value);
+        self.resources.put_boxed::<R>(boxed);
         result
     }
 
