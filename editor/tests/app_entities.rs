@@ -200,10 +200,36 @@ fn the_end_of_a_session_despawns_what_is_still_deleted_and_empties_the_log() {
     assert!(!app.stowed().exists(0), "the table is gone from the scene");
     assert!(app.stowed().is_placed(1));
     assert!(app.edit_log().done.is_empty() && app.edit_log().undone.is_empty());
+    assert!(app.knapsack().items.is_empty(), "the knapsack ends too");
     assert!(app.links().dependents(0).is_empty() && app.links().of(0).is_empty());
 
     // The session goes on without it: undo has nothing to bring back.
     app.step(&[Event::Command("undo".into())]);
     assert!(!app.stowed().exists(0));
     assert!(app.world().is_consistent());
+}
+
+#[test]
+fn a_knapsack_item_names_its_objects_by_entity() {
+    let mut app = app();
+    let top = Vec3::new(3.0, 2.0, 0.75);
+    app.step(&[Event::PointerWorld(top), Event::Down(Button::Left, SHIFT)]);
+    app.step(&[Event::Up(Button::Left, SHIFT)]);
+    app.step(&[Event::Command("knapsack.cut".into())]);
+    let entities = app.world().resource::<ObjectEntities>();
+    let table = entities.of(0).unwrap();
+    let item = app.knapsack().items[0].clone();
+    assert_eq!(item.focal, table, "the item holds the table's handle");
+    assert_eq!(item.objects(app.world()), Some((0, vec![0])));
+    // A copy's item names the copy's own, new entity.
+    app.step(&[Event::Command("knapsack.paste".into())]);
+    app.step(&[Event::Command("knapsack.copy".into())]);
+    let copy = app.knapsack().items[0].clone();
+    let (index, _) = copy.objects(app.world()).expect("the copy is alive");
+    assert_eq!(index, app.db().instances.len() - 1);
+    assert_ne!(copy.focal, table);
+    assert!(
+        app.stowed().is_stowed(index),
+        "the copy waits in the knapsack"
+    );
 }

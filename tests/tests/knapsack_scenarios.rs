@@ -158,8 +158,11 @@ fn undoing_a_paste_puts_the_item_back_in_the_knapsack() {
     let app = replay(scene(ROOM), &session(TABLE_EYE, 90.0, -25.0, &frames));
     let s = state(&app);
     assert_eq!(app.knapsack().items.len(), 1);
-    assert_eq!(app.knapsack().items[0].focal, 0);
-    assert_eq!(app.knapsack().items[0].group, [0, 1, 2]);
+    assert_eq!(
+        app.knapsack().items[0].objects(app.world()),
+        Some((0, vec![0, 1, 2])),
+        "the item names the desk and what rests on it"
+    );
     assert!(object(&s, "table1").stowed && object(&s, "cup1").stowed);
     // Redo pastes it again, exactly.
     frames.push(frame(&[command("redo")]));

@@ -35,9 +35,9 @@ impl KnapsackView {
                 .items
                 .iter()
                 .map(|item| {
-                    let name = db
-                        .instances
-                        .get(item.focal)
+                    let name = item
+                        .objects(app.world())
+                        .and_then(|(focal, _)| db.instances.get(focal))
                         .map_or_else(String::new, |i| i.name.clone());
                     (name, item.group.len())
                 })

@@ -18,9 +18,9 @@
 //!   one item each ([`super::knapsack_load`]).
 //! - `knapsack.select=<index>`: picks the item the other commands act on (not logged).
 //!
-//! Every command but `knapsack.select` closes one chunk in the log. The system runs right after
-//! `drag`, so in one frame the drag system's commands come first; it first applies what the
-//! drag system left pending, so the two compose.
+//! Every command but `knapsack.select` closes one chunk in the log. The system runs after
+//! `commit` and `undo`, so in one frame the drag system's commands and a drag's release come
+//! first; it first applies what they left pending, so the two compose.
 
 use crate::association::{warp, Links, Probe, Registry};
 use glam::Affine3A;
@@ -155,7 +155,9 @@ impl Run<'_> {
         let knapsack = self.world.resource::<Knapsack>().clone();
         let mut after = knapsack.clone();
         if into_knapsack {
-            after.items.push(Item { focal, group });
+            after
+                .items
+                .extend(Item::of_objects(self.world, focal, &group));
             after.selected = None;
         }
         edit_log::commit(
@@ -224,21 +226,22 @@ impl Run<'_> {
             .collect();
         ops.extend(stows);
         let knapsack = self.world.resource::<Knapsack>().clone();
+        let mut chunk = Chunk {
+            label: "knapsack.copy".to_owned(),
+            ops,
+            selection: None,
+            knapsack: None,
+        };
+        // The copies' entities are spawned as their nodes are done: the item names them after.
+        edit_log::apply_chunk(self.world, &chunk, false);
         let mut after = knapsack.clone();
-        after.items.push(Item {
-            focal: focal_copy,
-            group: copies,
-        });
+        after
+            .items
+            .extend(Item::of_objects(self.world, focal_copy, &copies));
         after.selected = None;
-        edit_log::commit(
-            self.world,
-            Chunk {
-                label: "knapsack.copy".to_owned(),
-                ops,
-                selection: None,
-                knapsack: Some((knapsack, after)),
-            },
-        );
+        self.world.resource_mut::<Knapsack>().clone_from(&after);
+        chunk.knapsack = Some((knapsack, after));
+        self.world.resource_mut::<EditLog>().push(chunk);
     }
 
     /// The warp of `focal` (its group `moving` blind to the probes) to the surface under the
@@ -272,25 +275,26 @@ impl Run<'_> {
         let Some(at) = knapsack.current() else {
             return self.say(format!("{label}: the knapsack is empty"));
         };
-        let item = knapsack.items[at].clone();
-        let (motion, focal_links) = match self.warp(item.focal, &item.group) {
+        let Some((item_focal, item_group)) = knapsack.items[at].objects(self.world) else {
+            return self.say(format!("{label}: the item's objects are gone"));
+        };
+        let (motion, focal_links) = match self.warp(item_focal, &item_group) {
             Ok(warp) => warp,
             Err(e) => return self.say(format!("{label}: {e}")),
         };
         let (mut ops, objects, focal) = if copy {
-            let (ops, copies, focal) = self.copies_of(item.focal, &item.group);
+            let (ops, copies, focal) = self.copies_of(item_focal, &item_group);
             (ops, copies, focal)
         } else {
-            let ops = item
-                .group
+            let ops = item_group
                 .iter()
                 .map(|&object| Operation::Restore { object })
                 .collect();
-            (ops, item.group.clone(), item.focal)
+            (ops, item_group.clone(), item_focal)
         };
         let db = self.world.resource::<WorldDb>();
         let links = self.world.resource::<LinkTable>();
-        for (&object, &source) in objects.iter().zip(&item.group) {
+        for (&object, &source) in objects.iter().zip(&item_group) {
             let before = db.instances[source].placement;
             let links_before = if copy {
                 match ops.iter().find(|op| op.object() == object) {
@@ -307,7 +311,7 @@ impl Run<'_> {
                 (focal, &focal_links),
             )));
         }
-        let center = db.instances[item.focal].bounds.center();
+        let center = db.instances[item_focal].bounds.center();
         let mut selection = Selection::default();
         selection.select_only(focal, motion.transform_point3(center));
         let mut after = knapsack.clone();
@@ -336,7 +340,9 @@ impl Run<'_> {
         let Some(at) = knapsack.current() else {
             return self.say("knapsack.rename: the knapsack is empty");
         };
-        let object = knapsack.items[at].focal;
+        let Some((object, _)) = knapsack.items[at].objects(self.world) else {
+            return self.say("knapsack.rename: the item's objects are gone");
+        };
         let db = self.world.resource::<WorldDb>();
         let from = db.instances[object].name.clone();
         if from == name {

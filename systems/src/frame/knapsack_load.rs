@@ -243,10 +243,11 @@ pub fn load_into_knapsack(world: &mut World, path: &str) -> Result<Chunk, String
     }
     let knapsack = world.resource::<Knapsack>().clone();
     let mut after = knapsack.clone();
-    after.items.extend(objects.iter().map(|&(object, _)| Item {
-        focal: object,
-        group: vec![object],
-    }));
+    after.items.extend(
+        objects
+            .iter()
+            .filter_map(|&(object, _)| Item::of_objects(world, object, &[object])),
+    );
     after.selected = None;
     Ok(Chunk {
         label: "knapsack.load".to_owned(),

@@ -17,7 +17,7 @@
 use crate::association::{Behavior, ClassBehaviors, Registry};
 use walkedit_ecs::{Schedule, System};
 
-use crate::components::{CellSpan, Name, Transform, WorldBounds};
+use crate::components::{CellSpan, Name, ObjectIndex, Transform, WorldBounds};
 use walkedit_engine::database::WorldDb;
 use walkedit_engine::visibility::{Visibility, VisibilityStats, VisibleSet};
 
@@ -56,6 +56,7 @@ fn applies_the_log(system: System) -> System {
     system
         .writes_resource::<PendingPlacements>()
         .writes_resource::<ObjectEntities>()
+        .reads::<ObjectIndex>()
         .writes::<Transform>()
         .writes::<WorldBounds>()
         .writes::<CellSpan>()
