@@ -120,6 +120,13 @@ fn drags_undo_redo_and_copies_reach_the_entities_through_the_queue() {
     }
 }
 
+/// Shift-clicks the table's top: the table alone is selected.
+fn select_table(app: &mut App) {
+    let top = Vec3::new(3.0, 2.0, 0.75);
+    app.step(&[Event::PointerWorld(top), Event::Down(Button::Left, SHIFT)]);
+    app.step(&[Event::Up(Button::Left, SHIFT)]);
+}
+
 /// Whether object `index`'s entity carries component `T`.
 fn has<T: walkedit_ecs::Component>(app: &App, index: usize) -> bool {
     let entity = app.world().resource::<ObjectEntities>().of(index).unwrap();
@@ -129,9 +136,7 @@ fn has<T: walkedit_ecs::Component>(app: &App, index: usize) -> bool {
 #[test]
 fn a_behaviour_edit_and_a_deletion_are_components_of_the_object() {
     let mut app = app();
-    let top = Vec3::new(3.0, 2.0, 0.75);
-    app.step(&[Event::PointerWorld(top), Event::Down(Button::Left, SHIFT)]);
-    app.step(&[Event::Up(Button::Left, SHIFT)]);
+    select_table(&mut app);
     assert_eq!(app.selection().objects, [0], "the table is selected");
     assert!(!has::<Behavior>(&app, 0), "the table behaves as its class");
     app.step(&[Event::Command("behavior.add=anti-gravity".into())]);
@@ -174,9 +179,7 @@ fn a_behaviour_edit_and_a_deletion_are_components_of_the_object() {
 #[test]
 fn the_end_of_a_session_despawns_what_is_still_deleted_and_empties_the_log() {
     let mut app = app();
-    let top = Vec3::new(3.0, 2.0, 0.75);
-    app.step(&[Event::PointerWorld(top), Event::Down(Button::Left, SHIFT)]);
-    app.step(&[Event::Up(Button::Left, SHIFT)]);
+    select_table(&mut app);
     app.step(&[Event::Command("delete".into())]);
     assert!(
         app.stowed().is_stowed(0),
@@ -212,9 +215,7 @@ fn the_end_of_a_session_despawns_what_is_still_deleted_and_empties_the_log() {
 #[test]
 fn a_knapsack_item_names_its_objects_by_entity() {
     let mut app = app();
-    let top = Vec3::new(3.0, 2.0, 0.75);
-    app.step(&[Event::PointerWorld(top), Event::Down(Button::Left, SHIFT)]);
-    app.step(&[Event::Up(Button::Left, SHIFT)]);
+    select_table(&mut app);
     app.step(&[Event::Command("knapsack.cut".into())]);
     let entities = app.world().resource::<ObjectEntities>();
     let table = entities.of(0).unwrap();

@@ -21,6 +21,16 @@ fn walkedit(args: &[&str]) -> std::process::Output {
         .expect("running walkedit")
 }
 
+/// The names of the report's load stages, in order.
+fn stage_names(report: &serde_json::Value) -> Vec<&str> {
+    report["stages"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["name"].as_str().unwrap())
+        .collect()
+}
+
 #[test]
 fn stats_counts_objects_classes_and_triangles() {
     let dir = scene_dir(
@@ -43,12 +53,7 @@ fn stats_counts_objects_classes_and_triangles() {
     assert_eq!(report["counts"]["object_triangles"], 2 * 12 + 32);
     // No floor plan: the scene gets a grid of cells.
     assert!(report["counts"]["cells"].as_u64().unwrap() >= 1, "{report}");
-    let stages: Vec<&str> = report["stages"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|s| s["name"].as_str().unwrap())
-        .collect();
+    let stages = stage_names(&report);
     assert!(
         stages.contains(&"parse scene") && stages.contains(&"classes"),
         "{stages:?}"
@@ -138,11 +143,6 @@ fn stats_counts_the_entities_of_the_default_building() {
     assert!(entities >= 17_400, "{entities} entities");
     assert!(entities > objects, "{entities} entities, {objects} objects");
     assert!(report["archetypes"].as_u64().unwrap() >= 4, "{report}");
-    let stages: Vec<&str> = report["stages"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|s| s["name"].as_str().unwrap())
-        .collect();
+    let stages = stage_names(&report);
     assert!(stages.contains(&"entities"), "{stages:?}");
 }

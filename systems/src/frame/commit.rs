@@ -38,7 +38,12 @@ fn release_chunk(active: Active, links: &LinkTable) -> (Chunk, Affine3A, glam::V
             } else {
                 links.of(object).clone()
             };
-            ObjectEdit::member(object, (before, after), links_before, (focal, &focal_links))
+            ObjectEdit::member(
+                object,
+                (before, after),
+                links_before,
+                Some((focal, &focal_links)),
+            )
         })
         .collect();
     (Chunk::transforms("drag", edits), motion, grab_point)

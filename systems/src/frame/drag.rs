@@ -87,17 +87,12 @@ fn group_edits(
         .map(|&object| {
             let before = db.instances[object].placement;
             let links_before = links.of(object).clone();
-            let links_after = match &focal {
-                Some((f, l)) if *f == object => l.clone(),
-                _ => links_before.clone(),
-            };
-            ObjectEdit {
+            ObjectEdit::member(
                 object,
-                before,
-                after: motion * before,
+                (before, motion * before),
                 links_before,
-                links_after,
-            }
+                focal.as_ref().map(|(f, l)| (*f, l)),
+            )
         })
         .collect()
 }

@@ -52,19 +52,17 @@ pub struct ObjectEdit {
 
 impl ObjectEdit {
     /// A member of a moved group: `object` from `before` to `after`, its links staying
-    /// `links_before` unless it is the gesture's focal object, whose links become
-    /// `focal_links`.
+    /// `links_before` unless it is the gesture's focal object (`focal`, with its new links).
     #[must_use]
     pub fn member(
         object: usize,
         (before, after): (Affine3A, Affine3A),
         links_before: Links,
-        (focal, focal_links): (usize, &Links),
+        focal: Option<(usize, &Links)>,
     ) -> Self {
-        let links_after = if object == focal {
-            focal_links.clone()
-        } else {
-            links_before.clone()
+        let links_after = match focal {
+            Some((f, links)) if f == object => links.clone(),
+            _ => links_before.clone(),
         };
         Self {
             object,

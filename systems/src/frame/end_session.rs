@@ -38,8 +38,6 @@ pub fn end_session(world: &mut World) -> Vec<usize> {
         }
         links.set(object, Links::none());
     }
-    // The session's gestures end with it: nothing is left to undo into a despawned object.
-    links.take_dropped();
     *world.resource_mut::<EditLog>() = EditLog {
         keep_redo: world.resource::<EditLog>().keep_redo,
         ..EditLog::default()

@@ -308,7 +308,7 @@ impl Run<'_> {
                 object,
                 (before, motion * before),
                 links_before,
-                (focal, &focal_links),
+                Some((focal, &focal_links)),
             )));
         }
         let center = db.instances[item_focal].bounds.center();

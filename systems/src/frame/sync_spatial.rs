@@ -47,12 +47,6 @@ impl PendingPlacements {
         self.0.extend(poses);
     }
 
-    /// What waits, in order.
-    #[must_use]
-    pub fn as_slice(&self) -> &[(usize, Affine3A)] {
-        &self.0
-    }
-
     /// Whether nothing waits.
     #[must_use]
     pub fn is_empty(&self) -> bool {
