@@ -217,7 +217,7 @@ impl World {
     ///
     /// Panics as [`World::query`] does.
     pub fn query_filtered<Q: Fetch, F: Filter>(&mut self) -> QueryIter<'_, Q> {
-        let (components, archetypes, queries, active) = self.query_parts();
+        let (components, archetypes, queries, active, _) = self.query_parts();
         let (matched, access, _) = queries.entry::<Q, F>(components, archetypes);
         if let Some(active) = active {
             active.check_query(access, type_name::<Q>(), components);
@@ -231,7 +231,7 @@ impl World {
     /// Panics as [`World::query`] does.
     pub fn query_one<Q: Fetch>(&mut self, entity: Entity) -> Option<Q::Item<'_>> {
         let location = self.location(entity)?;
-        let (components, archetypes, queries, active) = self.query_parts();
+        let (components, archetypes, queries, active, _) = self.query_parts();
         let (_, access, state) = queries.entry::<Q, ()>(components, archetypes);
         if let Some(active) = active {
             active.check_query(access, type_name::<Q>(), components);
@@ -258,15 +258,14 @@ impl World {
         entities: &[Entity],
         mut f: impl FnMut(usize, Q::Item<'_>),
     ) {
-        let locations: Vec<_> = entities.iter().map(|&e| self.location(e)).collect();
-        let (components, archetypes, queries, active) = self.query_parts();
+        let (components, archetypes, queries, active, table) = self.query_parts();
         let (_, access, state) = queries.entry::<Q, ()>(components, archetypes);
         if let Some(active) = active {
             active.check_query(access, type_name::<Q>(), components);
         }
         let mut current: Option<(u32, Q::Ptr)> = None;
-        for (at, location) in locations.into_iter().enumerate() {
-            let Some(location) = location else {
+        for (at, &entity) in entities.iter().enumerate() {
+            let Some(location) = table.location(entity) else {
                 continue;
             };
             let ptr = match current {

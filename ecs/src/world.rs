@@ -556,6 +556,8 @@ impl World {
         self.entities.location(entity)
     }
 
+    /// The parts a query borrows apart: component table, archetypes, query cache, the running
+    /// system's access and the entity table (for queries that look entities up as they go).
     pub(crate) fn query_parts(
         &mut self,
     ) -> (
@@ -563,12 +565,14 @@ impl World {
         &mut Vec<Archetype>,
         &mut QueryCache,
         Option<&ActiveAccess>,
+        &Entities,
     ) {
         (
             &mut self.components,
             &mut self.archetypes,
             &mut self.queries,
             self.active.as_ref(),
+            &self.entities,
         )
     }
 

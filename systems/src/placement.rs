@@ -15,6 +15,7 @@ pub fn place_objects(
     poses: impl IntoIterator<Item = (usize, Affine3A)>,
 ) -> usize {
     let mut moved = 0;
+    let mut cells = Vec::new();
     for (object, placement) in poses {
         let Some(instance) = db.instances.get(object) else {
             continue;
@@ -28,12 +29,12 @@ pub fn place_objects(
             }
         }
         let bounds = db.classes[instance.class].bounds.transformed(&placement);
-        let cells = db.cells.cells_touching(&bounds);
+        db.cells.cells_touching_into(&bounds, &mut cells);
         let instance = &mut db.instances[object];
         instance.placement = placement;
         instance.bounds = bounds;
         if instance.cells != cells {
-            instance.cells = cells;
+            std::mem::swap(&mut instance.cells, &mut cells);
             visibility.update_instance(object, instance);
         }
         moved += 1;

@@ -162,18 +162,24 @@ impl CellGraph {
     /// exactly on a storey's top is not in that storey), ascending ids.
     #[must_use]
     pub fn cells_touching(&self, b: &Aabb) -> Vec<CellId> {
-        if b.is_empty() || b.min.is_nan() || b.max.is_nan() {
-            return Vec::new();
-        }
         let mut out = Vec::new();
+        self.cells_touching_into(b, &mut out);
+        out
+    }
+
+    /// [`Self::cells_touching`] into `out` (cleared first), for callers that keep the buffer.
+    pub fn cells_touching_into(&self, b: &Aabb, out: &mut Vec<CellId>) {
+        out.clear();
+        if b.is_empty() || b.min.is_nan() || b.max.is_nan() {
+            return;
+        }
         for l in &self.layers {
             if b.min.z < l.z1 && b.max.z >= l.z0 {
-                l.touching(b.min.truncate(), b.max.truncate(), &mut out);
+                l.touching(b.min.truncate(), b.max.truncate(), out);
             }
         }
         out.sort_unstable();
         out.dedup();
-        out
     }
 
     /// The portals of cell `c` and the cells beyond them, by ascending portal id.

@@ -161,16 +161,30 @@ pub fn object_entity(world: &World, index: usize) -> Option<Entity> {
 /// into its entity (what `sync_spatial` does for the objects it moved): one query over all of
 /// them ([`World::query_each`]), and the cells copied only when they changed.
 pub fn sync_objects(world: &mut World, objects: &[usize]) {
+    sync_objects_with(world, objects, &mut (Vec::new(), Vec::new()));
+}
+
+/// [`sync_objects`] with buffers kept by the caller for the objects that have entities and
+/// those entities, so a caller that syncs every frame allocates nothing.
+pub(crate) fn sync_objects_with(
+    world: &mut World,
+    objects: &[usize],
+    (indices, handles): &mut (Vec<usize>, Vec<Entity>),
+) {
     let Some(entities) = world.get_resource::<ObjectEntities>() else {
         return;
     };
-    let (indices, handles): (Vec<usize>, Vec<Entity>) = objects
-        .iter()
-        .filter_map(|&index| Some((index, entities.of(index)?)))
-        .unzip();
+    indices.clear();
+    handles.clear();
+    for &index in objects {
+        if let Some(entity) = entities.of(index) {
+            indices.push(index);
+            handles.push(entity);
+        }
+    }
     world.resource_scope(|world, db: &mut WorldDb| {
         world.query_each::<(&mut Transform, &mut WorldBounds, &mut CellSpan)>(
-            &handles,
+            handles,
             |at, (t, b, c)| {
                 let Some(instance) = db.instances.get(indices[at]) else {
                     return;

@@ -13,17 +13,31 @@
 //! at once through the same function (an apply point, like the ECS's command apply points).
 
 use glam::Affine3A;
-use walkedit_ecs::{StateHash, StateHasher, World};
+use walkedit_ecs::{Entity, StateHash, StateHasher, World};
 use walkedit_engine::database::WorldDb;
 use walkedit_engine::visibility::Visibility;
 
-use super::entities::sync_objects;
+use super::entities::sync_objects_with;
 use super::placement_epoch::PlacementEpoch;
 use crate::placement::place_objects;
 
 /// The placements waiting to be applied, in the order given (resource).
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct PendingPlacements(Vec<(usize, Affine3A)>);
+///
+/// Draining keeps its buffers between frames (the queue it swaps out, the objects whose
+/// placement changes and their entities), so a drag frame allocates nothing to place its group.
+#[derive(Clone, Debug, Default)]
+pub struct PendingPlacements {
+    queue: Vec<(usize, Affine3A)>,
+    draining: Vec<(usize, Affine3A)>,
+    changed: Vec<usize>,
+    synced: (Vec<usize>, Vec<Entity>),
+}
+
+impl PartialEq for PendingPlacements {
+    fn eq(&self, other: &Self) -> bool {
+        self.queue == other.queue
+    }
+}
 
 /// Queues `object` to stand at `placement` in `world` (making the queue if the world has
 /// none yet, as a hand-built test world may not).
@@ -39,25 +53,25 @@ pub fn queue(world: &mut World, object: usize, placement: Affine3A) {
 impl PendingPlacements {
     /// Queues object `object` to stand at `placement`.
     pub fn push(&mut self, object: usize, placement: Affine3A) {
-        self.0.push((object, placement));
+        self.queue.push((object, placement));
     }
 
     /// Queues each `(object, placement)`.
     pub fn extend(&mut self, poses: impl IntoIterator<Item = (usize, Affine3A)>) {
-        self.0.extend(poses);
+        self.queue.extend(poses);
     }
 
     /// Whether nothing waits.
     #[must_use]
     pub fn is_empty(&self) -> bool {
-        self.0.is_empty()
+        self.queue.is_empty()
     }
 }
 
 impl StateHash for PendingPlacements {
     fn state_hash(&self, hasher: &mut StateHasher) {
-        hasher.add(&self.0.len());
-        for (object, placement) in &self.0 {
+        hasher.add(&self.queue.len());
+        for (object, placement) in &self.queue {
             hasher.add(object);
             hasher.add(&placement.to_cols_array());
         }
@@ -70,21 +84,33 @@ pub fn apply_pending(world: &mut World) -> usize {
     let Some(queue) = world.get_resource_mut::<PendingPlacements>() else {
         return 0;
     };
-    let pending = std::mem::take(&mut queue.0);
-    if pending.is_empty() {
+    if queue.queue.is_empty() {
         return 0;
     }
+    let mut pending = std::mem::take(queue);
+    std::mem::swap(&mut pending.queue, &mut pending.draining);
     // Only the objects whose placement changes have entities to write.
     let db = world.resource::<WorldDb>();
-    let objects: Vec<usize> = pending
-        .iter()
-        .filter(|(o, p)| db.instances.get(*o).is_some_and(|i| i.placement != *p))
-        .map(|(o, _)| *o)
-        .collect();
+    pending.changed.clear();
+    pending.changed.extend(
+        pending
+            .draining
+            .iter()
+            .filter(|(o, p)| db.instances.get(*o).is_some_and(|i| i.placement != *p))
+            .map(|(o, _)| *o),
+    );
     let moved = world.resource_scope(|world, visibility: &mut Visibility| {
-        place_objects(world.resource_mut::<WorldDb>(), visibility, pending)
+        place_objects(
+            world.resource_mut::<WorldDb>(),
+            visibility,
+            pending.draining.drain(..),
+        )
     });
-    sync_objects(world, &objects);
+    sync_objects_with(world, &pending.changed, &mut pending.synced);
+    // Placements queued while draining (none today) stay queued behind the kept buffers.
+    let queue = world.resource_mut::<PendingPlacements>();
+    pending.queue.append(&mut queue.queue);
+    *queue = pending;
     if moved > 0 {
         if let Some(epoch) = world.get_resource_mut::<PlacementEpoch>() {
             epoch.bump();
