@@ -12,6 +12,7 @@
 //! ([`System::added_by`], e.g. the plug-in that added it), which the table shows.
 
 use std::fmt;
+use std::sync::Arc;
 
 use crate::access::{ActiveAccess, SystemAccess};
 use crate::component::Component;
@@ -20,8 +21,9 @@ use crate::events::Events;
 use crate::resources::Resource;
 use crate::world::World;
 
-/// A system: a plain function over the world.
-pub type SystemFn = fn(&mut World);
+/// A system: a function over the world — a plain `fn`, or a closure holding what it needs (a
+/// run-time plug-in's script function).
+pub type SystemFn = Arc<dyn Fn(&mut World) + Send + Sync>;
 
 /// A named system with its declared access.
 #[derive(Clone)]
@@ -35,10 +37,10 @@ pub struct System {
 impl System {
     /// A system named `name` running `run`, declaring no access yet.
     #[must_use]
-    pub fn new(name: &'static str, run: SystemFn) -> Self {
+    pub fn new(name: &'static str, run: impl Fn(&mut World) + Send + Sync + 'static) -> Self {
         Self {
             name,
-            run,
+            run: Arc::new(run),
             access: SystemAccess::default(),
             origin: None,
         }

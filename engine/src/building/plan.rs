@@ -36,6 +36,26 @@ pub struct Storey {
     pub at: SourcePos,
 }
 
+/// How near an opening's ends must lie to a wall's centre line for it to be that wall's.
+const ON_WALL: f32 = 1e-3;
+
+impl Storey {
+    /// The thickness of the wall whose centre line holds both ends of the opening `a`–`b`
+    /// (the first such wall; [`DEFAULT_WALL_THICKNESS`] when none does).
+    #[must_use]
+    pub fn host_thickness(&self, a: Vec2, b: Vec2) -> f32 {
+        let on = |p: Vec2, wa: Vec2, wb: Vec2| {
+            let d = wb - wa;
+            let t = ((p - wa).dot(d) / d.length_squared().max(f32::MIN_POSITIVE)).clamp(0.0, 1.0);
+            (wa + d * t - p).length() <= ON_WALL
+        };
+        self.walls
+            .iter()
+            .find(|w| on(a, w.a, w.b) && on(b, w.a, w.b))
+            .map_or(DEFAULT_WALL_THICKNESS, |w| w.thickness)
+    }
+}
+
 /// An axis-aligned rectangle in plan.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Rect {

@@ -20,7 +20,7 @@
 
 use glam::Vec2;
 use walkedit_ecs::{System, World};
-use walkedit_engine::building::plan::{OpeningKind, Storey, DEFAULT_WALL_THICKNESS};
+use walkedit_engine::building::plan::OpeningKind;
 use walkedit_engine::database::WorldDb;
 use walkedit_engine::geom::Aabb;
 use walkedit_systems::frame::{ObjectEntities, PlacementEpoch, Presences, Stowed, Warnings};
@@ -31,8 +31,6 @@ pub const CHECK: &str = "door_clearance";
 pub const CLEAR_DEPTH: f32 = 0.9;
 /// How far bounds must reach into the clear way to count, metres (touching is not standing in).
 const OVERLAP: f32 = 1e-4;
-/// How near an opening's ends must lie to a wall's centre line for it to be that wall's.
-const ON_WALL: f32 = 1e-3;
 
 /// One door's clear way.
 #[derive(Clone, Debug, PartialEq)]
@@ -82,20 +80,6 @@ impl ClearWay {
     }
 }
 
-/// The thickness of the wall the opening `a`–`b` lies in (the default when none holds it).
-fn host_thickness(storey: &Storey, a: Vec2, b: Vec2) -> f32 {
-    let on = |p: Vec2, wa: Vec2, wb: Vec2| {
-        let d = wb - wa;
-        let t = ((p - wa).dot(d) / d.length_squared().max(f32::MIN_POSITIVE)).clamp(0.0, 1.0);
-        (wa + d * t - p).length() <= ON_WALL
-    };
-    storey
-        .walls
-        .iter()
-        .find(|w| on(a, w.a, w.b) && on(b, w.a, w.b))
-        .map_or(DEFAULT_WALL_THICKNESS, |w| w.thickness)
-}
-
 /// Every door's clear way, storey by storey, doors in statement order.
 #[must_use]
 pub fn clear_ways(db: &WorldDb) -> Vec<ClearWay> {
@@ -115,7 +99,7 @@ pub fn clear_ways(db: &WorldDb) -> Vec<ClearWay> {
                 along,
                 across: along.perp(),
                 half_width: 0.5 * (opening.b - opening.a).length(),
-                half_depth: 0.5 * host_thickness(storey, opening.a, opening.b) + CLEAR_DEPTH,
+                half_depth: 0.5 * storey.host_thickness(opening.a, opening.b) + CLEAR_DEPTH,
                 floor: storey.z,
                 head: storey.z + head,
             });
