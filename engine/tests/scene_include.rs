@@ -267,3 +267,42 @@ fn instances_may_come_before_their_class() {
     let scene = load_scene_with(Path::new("/m/main.walk"), &mut read).unwrap();
     assert_eq!(scene.ast.instances[0].class, "c");
 }
+
+#[test]
+fn plugin_paths_resolve_against_their_file_and_may_not_leave_the_root_folder() {
+    let files = |text: &'static str| {
+        move |p: &Path| -> io::Result<String> {
+            if p.ends_with("main.walk") {
+                Ok("include \"rooms/a.walk\"\nplugin \"grid-snap.luau\"\n".into())
+            } else if p.ends_with("a.walk") {
+                Ok(text.into())
+            } else {
+                Err(io::ErrorKind::NotFound.into())
+            }
+        }
+    };
+    let scene = load_scene_with(
+        Path::new("/m/main.walk"),
+        &mut files("plugin \"../plugins/door-clearance.luau\"\n"),
+    )
+    .expect("both paths stay inside /m");
+    let paths: Vec<_> = scene.ast.plugins.iter().map(|p| p.path.clone()).collect();
+    assert_eq!(
+        paths,
+        [
+            PathBuf::from("/m/grid-snap.luau"),
+            PathBuf::from("/m/plugins/door-clearance.luau"),
+        ]
+    );
+    let err = load_scene_with(
+        Path::new("/m/main.walk"),
+        &mut files("\n  plugin \"../../elsewhere/evil.luau\"\n"),
+    )
+    .expect_err("leaves the root folder");
+    let text = err.to_string();
+    assert!(text.starts_with("rooms/a.walk:2:3:"), "{text}");
+    assert!(text.contains("leaves the scene's root folder"), "{text}");
+    let err = load_scene_with(Path::new("/m/main.walk"), &mut files("plugin \"x.lua\"\n"))
+        .expect_err("not a .luau file");
+    assert!(err.to_string().contains("a plug-in is a `.luau` file"), "{err}");
+}

@@ -10,7 +10,7 @@ use walkedit_engine::building::plan::{
 use walkedit_engine::scene::parse::{NameKind, NameSite};
 use walkedit_engine::scene::{
     parse_file, Axis, BehaviorDef, ClassDef, ClassSource, FileId, InstanceDef, ParsedFile,
-    SceneAst, SourcePos, TransformOp, UpAxis,
+    PluginDef, SceneAst, SourcePos, TransformOp, UpAxis,
 };
 
 fn parse(text: &str) -> ParsedFile {
@@ -57,12 +57,17 @@ behave chair on-horizontal pseudo-gravity stop-at-wall
 behave lamp on-surface
 instance chair1 chair
 instance desk:1 desk-3.12 translate 1 2 0 rotate z 90 rotate x -5 scale 2 scale 1 2 3 mirror y translate 0 0 0.5
+plugin "plugins/grid snap.luau"
 "#;
 
 #[test]
 fn every_statement_parses_into_the_expected_ast() {
     let parsed = parse(EVERY_STATEMENT);
     let expected = SceneAst {
+        plugins: vec![PluginDef {
+            path: "plugins/grid snap.luau".into(),
+            at: at(25, 1),
+        }],
         storeys: vec![
             Storey {
                 name: "ground".into(),

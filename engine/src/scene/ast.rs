@@ -139,9 +139,20 @@ pub struct SceneWarning {
     pub message: String,
 }
 
+/// A `plugin` statement: a run-time plug-in file (Luau) the scene needs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PluginDef {
+    /// The file, resolved against the declaring file's folder (inside the root folder).
+    pub path: PathBuf,
+    /// Where the statement is.
+    pub at: SourcePos,
+}
+
 /// A scene: every statement of the root file and its includes.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct SceneAst {
+    /// Run-time plug-ins, in the order the files were read.
+    pub plugins: Vec<PluginDef>,
     /// Storeys in the order declared.
     pub storeys: Vec<Storey>,
     /// Classes in the order declared.

@@ -19,7 +19,7 @@ use std::path::{Component, Path, PathBuf};
 use crate::scene::check::check_scene;
 use crate::scene::parse::{parse_file, IncludeDef, NameSite, ParsedFile};
 use crate::scene::{
-    ClassSource, FileId, Located, Scene, SceneAst, SceneError, SourceFile, SourcePos,
+    ClassSource, FileId, Located, PluginDef, Scene, SceneAst, SceneError, SourceFile, SourcePos,
 };
 
 /// How deep includes may nest below the root file.
@@ -174,6 +174,10 @@ impl<'r> Loader<'r> {
                 *path = normalize(&dir.join(&*path));
             }
         }
+        for plugin in std::mem::take(&mut ast.plugins) {
+            let path = self.plugin_path(&dir, &plugin)?;
+            self.ast.plugins.push(PluginDef { path, ..plugin });
+        }
 
         self.stack.push(id);
         let mut storeys = ast.storeys.into_iter();
@@ -226,6 +230,32 @@ impl<'r> Loader<'r> {
         self.names.extend(names);
         self.stack.pop();
         Ok(())
+    }
+
+    /// The file of a `plugin` statement in `dir`: inside the root folder (through links, on
+    /// disk), or an error at the statement.
+    fn plugin_path(&self, dir: &Path, plugin: &PluginDef) -> Result<PathBuf, SceneError> {
+        let leaves = |this: &Self, path: &Path, how: &str| {
+            SceneError::at(
+                &this.files,
+                plugin.at,
+                format!(
+                    "plug-in `{}` leaves the scene's root folder{how}",
+                    this.display(path)
+                ),
+            )
+        };
+        let target = normalize(&dir.join(&plugin.path));
+        if !target.starts_with(&self.root_dir) {
+            return Err(leaves(self, &target, ""));
+        }
+        if let (Resolve::Canonical, Ok(resolved)) = (self.resolve, std::fs::canonicalize(&target)) {
+            if !resolved.starts_with(&self.root_dir) {
+                return Err(leaves(self, &resolved, " (through a link)"));
+            }
+            return Ok(resolved);
+        }
+        Ok(target)
     }
 
     /// The include chain from the root file through `at` to `target`.

@@ -22,8 +22,8 @@ use crate::building::plan::{
 use crate::scene::error::shown;
 use crate::scene::lexer::{tokenize, Token, TokenKind};
 use crate::scene::{
-    Axis, BehaviorDef, ClassDef, ClassSource, FileId, InstanceDef, SceneAst, SceneError, SourcePos,
-    TransformOp, UpAxis,
+    Axis, BehaviorDef, ClassDef, ClassSource, FileId, InstanceDef, PluginDef, SceneAst, SceneError,
+    SourcePos, TransformOp, UpAxis,
 };
 
 /// The default number of sides of a `cylinder`.
@@ -37,7 +37,7 @@ pub const MAX_ELEVATOR_STOPS: usize = 256;
 
 /// Every statement keyword, for messages.
 const STATEMENTS: &str =
-    "include, storey, wall, door, window, slab, hole, stairs, elevator, mesh, box, cylinder, wedge, behave, instance";
+    "include, plugin, storey, wall, door, window, slab, hole, stairs, elevator, mesh, box, cylinder, wedge, behave, instance";
 
 /// What a name in the source declares or refers to.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
@@ -179,6 +179,7 @@ impl FileParser {
         };
         match keyword {
             "include" => self.include(&mut args, at),
+            "plugin" => self.plugin(&mut args, at),
             "storey" => self.storey(&mut args, at),
             "wall" | "door" | "window" | "slab" | "hole" | "stairs" | "elevator" => {
                 self.plan(&mut args, at)
@@ -224,6 +225,22 @@ impl FileParser {
         }
         let before = self.counts();
         self.out.includes.push(IncludeDef { path, at, before });
+        Ok(())
+    }
+
+    fn plugin(&mut self, args: &mut Args, at: SourcePos) -> LineResult<()> {
+        let (path, column) = args.quoted("the plug-in file")?;
+        args.finish()?;
+        if !path.ends_with(".luau") {
+            return fail(
+                column,
+                format!("a plug-in is a `.luau` file, not `{}`", shown(&path)),
+            );
+        }
+        self.out.ast.plugins.push(PluginDef {
+            path: PathBuf::from(path),
+            at,
+        });
         Ok(())
     }
 
