@@ -22,6 +22,9 @@ pub struct Cli {
     /// `walkedit replay SCENE FILE`).
     #[arg(long, value_name = "FILE")]
     pub record: Option<PathBuf>,
+    /// Load this run-time plug-in (a `.luau` file) besides the scene's own; may be repeated.
+    #[arg(long = "plugin", value_name = "FILE")]
+    pub plugins: Vec<PathBuf>,
     /// A subcommand instead of opening the window.
     #[command(subcommand)]
     pub command: Option<Command>,
@@ -71,6 +74,9 @@ pub enum Command {
         /// Write the state after the last frame to this JSON file.
         #[arg(long)]
         state: Option<PathBuf>,
+        /// Load this run-time plug-in (a `.luau` file) besides the scene's own; may be repeated.
+        #[arg(long = "plugin", value_name = "FILE")]
+        plugins: Vec<PathBuf>,
         /// Write frames as PNGs into this folder (frame-NNNNNN.png).
         #[arg(long)]
         frames: Option<PathBuf>,
@@ -150,9 +156,12 @@ pub fn run(args: &[String]) -> ExitCode {
             };
         }
     };
-    if cli.command.is_some() && (cli.exit_after.is_some() || cli.record.is_some()) {
+    if cli.command.is_some()
+        && (cli.exit_after.is_some() || cli.record.is_some() || !cli.plugins.is_empty())
+    {
         eprintln!(
-            "walkedit: --exit-after and --record are options of the window, not of a subcommand"
+            "walkedit: --exit-after, --record and --plugin before a subcommand are options of the \
+             window (replay takes its own --plugin)"
         );
         return ExitCode::from(2);
     }
@@ -223,6 +232,7 @@ pub fn run(args: &[String]) -> ExitCode {
             preset,
             seed,
             state,
+            plugins,
             frames,
             every,
             hashes,
@@ -245,6 +255,7 @@ pub fn run(args: &[String]) -> ExitCode {
                 scene,
                 session: session.clone(),
                 state,
+                plugins,
                 frames,
                 every,
                 hashes,
@@ -254,6 +265,7 @@ pub fn run(args: &[String]) -> ExitCode {
             scene: cli.scene,
             exit_after: cli.exit_after,
             record: cli.record,
+            plugins: cli.plugins,
         }),
     }
 }

@@ -43,6 +43,8 @@ pub struct Replay {
     pub session: PathBuf,
     /// Where to write the state after the last frame.
     pub state: Option<PathBuf>,
+    /// Run-time plug-ins to load besides the scene's own `plugin` statements.
+    pub plugins: Vec<PathBuf>,
     /// Where to write frames as PNGs.
     pub frames: Option<PathBuf>,
     /// Write every this many frames (frames 1, 1 + N, 1 + 2N, ...).
@@ -139,9 +141,11 @@ pub fn run(replay: &Replay) -> ExitCode {
         Some(Err(e)) => return fail(1, &e),
     };
     let (width, height) = session.viewport;
+    let files = crate::app::plugin_files(&db, &replay.plugins, &[]);
     let mut app = match App::builder(db, session.viewport, session.camera)
         .bundled_plugins()
-        .build()
+        .script_plugins(&files)
+        .and_then(crate::app::AppBuilder::build)
     {
         Ok(app) => app,
         Err(e) => return fail(2, &e),

@@ -31,6 +31,7 @@
 //! the hover, the options and every object's name, class and placement, the same on every run
 //! for the same events.
 
+mod plugins;
 mod scripting;
 
 use walkedit_ecs::{Schedule, StateHasher, World};
@@ -40,6 +41,7 @@ use walkedit_engine::visibility::{Visibility, VisibilityStats, VisibleSet};
 use walkedit_systems::association::{ClassBehaviors, Plugin, Registry, RegistryError};
 use walkedit_systems::plugin::PluginSystems;
 
+pub use plugins::{plugin_files, plugins_in, user_plugin_dir, LoadedPlugin, ScriptPlugins};
 pub use scripting::{redo_script, script_from, script_of};
 pub use walkedit_systems::frame::*;
 
@@ -59,6 +61,8 @@ pub struct AppBuilder {
     camera: CameraPose,
     registry: Registry,
     plugin_systems: Vec<PluginSystems>,
+    origins: plugins::Origins,
+    scripts: ScriptPlugins,
 }
 
 impl AppBuilder {
@@ -66,6 +70,8 @@ impl AppBuilder {
     /// [`AppBuilder::build`]).
     pub fn plugin(mut self, plugin: &dyn Plugin) -> Result<Self, RegistryError> {
         self.registry.add_plugin(plugin)?;
+        self.origins
+            .note(&self.registry, &plugins::rust_origin(plugin));
         let mut systems = PluginSystems::new(plugin.name());
         plugin.systems(&mut systems);
         self.plugin_systems.push(systems);
@@ -78,6 +84,12 @@ impl AppBuilder {
     pub fn bundled_plugins(self) -> Self {
         self.plugin(&walkedit_plugin_offset_from_wall::OffsetFromWallPlugin)
             .expect("the bundled plug-ins' names differ from the built-ins'")
+    }
+
+    /// The database the app will run on.
+    #[must_use]
+    pub fn db(&self) -> &WorldDb {
+        &self.db
     }
 
     /// The registry so far (the built-ins and the plug-ins added).
@@ -99,6 +111,7 @@ impl AppBuilder {
             self.registry,
             behaviors,
         );
+        app.world.insert_resource(self.scripts);
         for systems in self.plugin_systems {
             install_plugin(&mut app.schedule, &mut app.world, systems)
                 .map_err(|e| e.to_string())?;
@@ -112,12 +125,17 @@ impl App {
     /// at `camera`, with the built-in procedures.
     #[must_use]
     pub fn builder(db: WorldDb, viewport: (u32, u32), camera: CameraPose) -> AppBuilder {
+        let registry = Registry::with_builtins();
+        let mut origins = plugins::Origins::default();
+        origins.note(&registry, "the built-in procedures");
         AppBuilder {
             db,
             viewport,
             camera,
-            registry: Registry::with_builtins(),
+            registry,
             plugin_systems: Vec::new(),
+            origins,
+            scripts: ScriptPlugins::default(),
         }
     }
 
@@ -159,6 +177,7 @@ impl App {
         world.insert_resource(Notice::default());
         world.insert_resource(PlacementEpoch::default());
         world.insert_resource(Warnings::default());
+        world.insert_resource(ScriptPlugins::default());
         world.insert_resource(viewport);
         world.insert_resource(avatar);
         world.insert_resource(InputFrame::default());
@@ -321,6 +340,12 @@ impl App {
     #[must_use]
     pub fn behaviors(&self) -> ObjectBehaviors<'_> {
         ObjectBehaviors::of_world(&self.world)
+    }
+
+    /// The run-time plug-ins loaded, with their records of errors.
+    #[must_use]
+    pub fn script_plugins(&self) -> &ScriptPlugins {
+        self.world.resource::<ScriptPlugins>()
     }
 
     /// The procedures registered.

@@ -74,6 +74,8 @@ pub struct Options {
     pub exit_after: Option<u64>,
     /// Record every frame's events into this session file (saved on exit).
     pub record: Option<PathBuf>,
+    /// Run-time plug-ins to load besides the scene's own and the user's plug-in folder's.
+    pub plugins: Vec<PathBuf>,
 }
 
 /// Commands the window itself carries out (besides sending them to the app).
@@ -196,6 +198,8 @@ struct Editor<'c> {
     exit_after: Option<u64>,
     /// Whether to record a session.
     record: bool,
+    /// The `--plugin` files.
+    plugins: Vec<PathBuf>,
     // Drop order: the scene renderer, the window renderer, egui's state, the window.
     scene: Option<OffscreenRenderer<'c>>,
     renderer: Option<WindowRenderer<'c>>,
@@ -234,6 +238,7 @@ impl<'c> Editor<'c> {
             session: None,
             exit_after: options.exit_after,
             record: options.record.is_some(),
+            plugins: options.plugins.clone(),
             scene: None,
             renderer: None,
             egui_state: None,
@@ -268,8 +273,13 @@ impl<'c> Editor<'c> {
         let inner = window.inner_size();
         let viewport = (inner.width.max(1), inner.height.max(1));
         let db = self.db.take().ok_or("the scene was already taken")?;
+        let user = crate::app::user_plugin_dir()
+            .map(|dir| crate::app::plugins_in(&dir))
+            .unwrap_or_default();
+        let files = crate::app::plugin_files(&db, &self.plugins, &user);
         let app = App::builder(db, viewport, self.start)
             .bundled_plugins()
+            .script_plugins(&files)?
             .build()?;
         self.scene = Some(
             OffscreenRenderer::new(self.ctx, app.db())

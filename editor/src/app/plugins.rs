@@ -1,0 +1,150 @@
+//! Run-time plug-ins in the app (DESIGN §5; `docs/plugins.md`): where `.luau` plug-ins come
+//! from and how they join the builder beside the Rust ones.
+//!
+//! # Design
+//! A window or replay loads, in this order: the scene's `plugin` statements (in the order its
+//! files were read), the `--plugin FILE` options, and — the window only, so that a replay does
+//! not depend on the machine it runs on — every `*.luau` file of the user's plug-in folder
+//! (`$XDG_CONFIG_HOME/walkedit/plugins`, else `~/.config/walkedit/plugins`), sorted by name.
+//! A file named twice is loaded once. Each plug-in's `math.random` is seeded from the scene's
+//! generator ([`CopyNames::for_scene`]) and the plug-in's place in that order, so a replay
+//! with plug-ins draws the same numbers on every run.
+//!
+//! A procedure name that is already registered — built in, by a Rust plug-in or by an earlier
+//! file — is a load error naming both. What was loaded, with each plug-in's record of errors,
+//! is kept in the [`ScriptPlugins`] resource for the Plug-ins panel.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use walkedit_engine::database::WorldDb;
+use walkedit_script::{LoadOptions, ScriptHost, ScriptPlugin};
+use walkedit_systems::association::{Plugin, Registry};
+
+use super::{AppBuilder, CopyNames};
+
+/// One loaded run-time plug-in, as the Plug-ins panel lists it.
+#[derive(Clone, Debug)]
+pub struct LoadedPlugin {
+    /// Its file.
+    pub file: PathBuf,
+    /// Its relocations and associations.
+    pub procedures: Vec<&'static str>,
+    /// Its systems.
+    pub systems: Vec<&'static str>,
+    /// Its state, with the last error.
+    pub host: Arc<ScriptHost>,
+}
+
+/// The run-time plug-ins loaded (resource), in load order.
+#[derive(Clone, Debug, Default)]
+pub struct ScriptPlugins(pub Vec<LoadedPlugin>);
+
+/// The user's plug-in folder: `$XDG_CONFIG_HOME/walkedit/plugins`, else
+/// `$HOME/.config/walkedit/plugins`.
+#[must_use]
+pub fn user_plugin_dir() -> Option<PathBuf> {
+    let config = std::env::var_os("XDG_CONFIG_HOME")
+        .filter(|v| !v.is_empty())
+        .map(PathBuf::from)
+        .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".config")))?;
+    Some(config.join("walkedit").join("plugins"))
+}
+
+/// The `*.luau` files of `dir`, sorted (none when it does not exist).
+#[must_use]
+pub fn plugins_in(dir: &Path) -> Vec<PathBuf> {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Vec::new();
+    };
+    let mut files: Vec<PathBuf> = entries
+        .filter_map(Result::ok)
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "luau") && p.is_file())
+        .collect();
+    files.sort();
+    files
+}
+
+/// The plug-in files for `db`: its `plugin` statements, then `extra`, then `user` (each file
+/// once, first place kept).
+#[must_use]
+pub fn plugin_files(db: &WorldDb, extra: &[PathBuf], user: &[PathBuf]) -> Vec<PathBuf> {
+    let mut files: Vec<PathBuf> = Vec::new();
+    let scene = db.scene.ast.plugins.iter().map(|p| p.path.clone());
+    for file in scene.chain(extra.iter().cloned()).chain(user.iter().cloned()) {
+        let key = std::fs::canonicalize(&file).unwrap_or_else(|_| file.clone());
+        let known = files
+            .iter()
+            .any(|f| std::fs::canonicalize(f).unwrap_or_else(|_| f.clone()) == key);
+        if !known {
+            files.push(file);
+        }
+    }
+    files
+}
+
+/// Who registered each procedure so far: `the built-in procedures`, `plug-in NAME` or a file.
+#[derive(Clone, Debug, Default)]
+pub(super) struct Origins(BTreeMap<&'static str, String>);
+
+impl Origins {
+    /// Notes every procedure of `registry` not yet known as registered by `origin`.
+    pub(super) fn note(&mut self, registry: &Registry, origin: &str) {
+        for name in registry
+            .relocation_names()
+            .into_iter()
+            .chain(registry.association_names())
+        {
+            self.0.entry(name).or_insert_with(|| origin.to_owned());
+        }
+    }
+
+    /// Who registered `name`, if anyone.
+    fn of(&self, name: &str) -> Option<&str> {
+        self.0.get(name).map(String::as_str)
+    }
+}
+
+impl AppBuilder {
+    /// Loads each run-time plug-in of `files` and adds it like a Rust plug-in; a file that does
+    /// not load, or a procedure name already registered, is an error naming the file (and the
+    /// other registrant).
+    pub fn script_plugins(mut self, files: &[PathBuf]) -> Result<Self, String> {
+        let mut seeds = CopyNames::for_scene(&self.db);
+        for file in files {
+            let options = LoadOptions {
+                seed: seeds.next_u64(),
+                ..LoadOptions::default()
+            };
+            let plugin = ScriptPlugin::load(file, options).map_err(|e| e.to_string())?;
+            for name in plugin.procedures() {
+                if let Some(other) = self.origins.of(name) {
+                    return Err(format!(
+                        "{}: the procedure `{name}` is already registered by {other}",
+                        file.display()
+                    ));
+                }
+            }
+            let loaded = LoadedPlugin {
+                file: file.clone(),
+                procedures: plugin.procedures(),
+                systems: plugin.system_names(),
+                host: Arc::clone(plugin.host()),
+            };
+            let origin = file.display().to_string();
+            self = self
+                .plugin(&plugin)
+                .map_err(|e| format!("{}: {e}", file.display()))?;
+            self.origins.note(&self.registry, &origin);
+            self.scripts.0.push(loaded);
+        }
+        Ok(self)
+    }
+}
+
+/// The name a Rust plug-in's procedures are noted under.
+pub(super) fn rust_origin(plugin: &dyn Plugin) -> String {
+    format!("the plug-in {}", plugin.name())
+}
