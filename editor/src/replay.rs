@@ -141,10 +141,9 @@ pub fn run(replay: &Replay) -> ExitCode {
         Some(Err(e)) => return fail(1, &e),
     };
     let (width, height) = session.viewport;
-    let files = crate::app::plugin_files(&db, &replay.plugins, &[]);
     let mut app = match App::builder(db, session.viewport, session.camera)
         .bundled_plugins()
-        .script_plugins(&files)
+        .scene_plugins(&replay.plugins)
         .and_then(crate::app::AppBuilder::build)
     {
         Ok(app) => app,

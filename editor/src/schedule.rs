@@ -39,10 +39,9 @@ pub fn table(source: &Source) -> Result<String, String> {
         fov_y_deg: 60.0,
         mode: CameraMode::Fly,
     };
-    let files = crate::app::plugin_files(&db, &[], &[]);
     let app = App::builder(db, (960, 540), camera)
         .bundled_plugins()
-        .script_plugins(&files)?
+        .scene_plugins(&[])?
         .build()?;
     Ok(app.schedule().to_string())
 }

@@ -304,5 +304,8 @@ fn plugin_paths_resolve_against_their_file_and_may_not_leave_the_root_folder() {
     assert!(text.contains("leaves the scene's root folder"), "{text}");
     let err = load_scene_with(Path::new("/m/main.walk"), &mut files("plugin \"x.lua\"\n"))
         .expect_err("not a .luau file");
-    assert!(err.to_string().contains("a plug-in is a `.luau` file"), "{err}");
+    assert!(
+        err.to_string().contains("a plug-in is a `.luau` file"),
+        "{err}"
+    );
 }

@@ -87,7 +87,8 @@ pub fn replay(db: WorldDb, json: &str) -> App {
         .unwrap_or_else(|e| panic!("the scenario's session: {e}\n{json}"));
     let mut app = App::builder(db, session.viewport, session.camera)
         .bundled_plugins()
-        .build()
+        .scene_plugins(&[])
+        .and_then(walkedit::app::AppBuilder::build)
         .unwrap_or_else(|e| panic!("the scenario's scene: {e}"));
     for events in session.frames_expanded() {
         app.step(events);

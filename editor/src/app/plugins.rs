@@ -73,7 +73,10 @@ pub fn plugins_in(dir: &Path) -> Vec<PathBuf> {
 pub fn plugin_files(db: &WorldDb, extra: &[PathBuf], user: &[PathBuf]) -> Vec<PathBuf> {
     let mut files: Vec<PathBuf> = Vec::new();
     let scene = db.scene.ast.plugins.iter().map(|p| p.path.clone());
-    for file in scene.chain(extra.iter().cloned()).chain(user.iter().cloned()) {
+    for file in scene
+        .chain(extra.iter().cloned())
+        .chain(user.iter().cloned())
+    {
         let key = std::fs::canonicalize(&file).unwrap_or_else(|_| file.clone());
         let known = files
             .iter()
@@ -108,6 +111,13 @@ impl Origins {
 }
 
 impl AppBuilder {
+    /// Loads the scene's `plugin` statements' files, then `extra` ([`plugin_files`]), through
+    /// [`Self::script_plugins`].
+    pub fn scene_plugins(self, extra: &[PathBuf]) -> Result<Self, String> {
+        let files = plugin_files(&self.db, extra, &[]);
+        self.script_plugins(&files)
+    }
+
     /// Loads each run-time plug-in of `files` and adds it like a Rust plug-in; a file that does
     /// not load, or a procedure name already registered, is an error naming the file (and the
     /// other registrant).
