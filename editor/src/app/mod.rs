@@ -68,10 +68,15 @@ pub struct AppBuilder {
 impl AppBuilder {
     /// Registers a plug-in's procedures and collects its systems (installed, and checked, by
     /// [`AppBuilder::build`]).
-    pub fn plugin(mut self, plugin: &dyn Plugin) -> Result<Self, RegistryError> {
+    pub fn plugin(self, plugin: &dyn Plugin) -> Result<Self, RegistryError> {
+        let origin = plugins::rust_origin(plugin);
+        self.add_plugin(plugin, &origin)
+    }
+
+    /// [`Self::plugin`], noting its procedures as registered by `origin`.
+    fn add_plugin(mut self, plugin: &dyn Plugin, origin: &str) -> Result<Self, RegistryError> {
         self.registry.add_plugin(plugin)?;
-        self.origins
-            .note(&self.registry, &plugins::rust_origin(plugin));
+        self.origins.note(&self.registry, origin);
         let mut systems = PluginSystems::new(plugin.name());
         plugin.systems(&mut systems);
         self.plugin_systems.push(systems);

@@ -145,9 +145,8 @@ impl AppBuilder {
             };
             let origin = file.display().to_string();
             self = self
-                .plugin(&plugin)
+                .add_plugin(&plugin, &origin)
                 .map_err(|e| format!("{}: {e}", file.display()))?;
-            self.origins.note(&self.registry, &origin);
             self.scripts.0.push(loaded);
         }
         Ok(self)
