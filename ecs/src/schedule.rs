@@ -167,6 +167,17 @@ impl Schedule {
         self.insert_at(at, system)
     }
 
+    /// Takes the system named `name` out of the schedule (a plug-in being reloaded); `None`
+    /// when there is none.
+    pub fn remove(&mut self, name: &str) -> Option<System> {
+        let at = self.step_of(name).ok()?;
+        self.resolved = None;
+        match self.steps.remove(at) {
+            Step::Run(system) => Some(system),
+            Step::ApplyCommands => None,
+        }
+    }
+
     /// Whether the schedule has a system named `name`.
     #[must_use]
     pub fn contains(&self, name: &str) -> bool {

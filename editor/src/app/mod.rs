@@ -41,7 +41,7 @@ use walkedit_engine::visibility::{Visibility, VisibilityStats, VisibleSet};
 use walkedit_systems::association::{ClassBehaviors, Plugin, Registry, RegistryError};
 use walkedit_systems::plugin::PluginSystems;
 
-pub use plugins::{plugin_files, plugins_in, user_plugin_dir, LoadedPlugin, ScriptPlugins};
+pub use plugins::{plugin_files, plugins_in, user_plugin_dir, LoadedPlugin, Reload, ScriptPlugins};
 pub use scripting::{redo_script, script_from, script_of};
 pub use walkedit_systems::frame::*;
 

@@ -13,16 +13,26 @@
 //! A procedure name that is already registered — built in, by a Rust plug-in or by an earlier
 //! file — is a load error naming both. What was loaded, with each plug-in's record of errors,
 //! is kept in the [`ScriptPlugins`] resource for the Plug-ins panel.
+//!
+//! **Hot reload** ([`App::reload_changed_plugins`], which the window calls twice a second): a
+//! plug-in whose file changed on disk since it was loaded is loaded again, with the same seed,
+//! and replaces its old version — its procedures in the registry, its systems at their points
+//! of the schedule — all at once, or not at all: a reload that fails (the new file does not
+//! load, a name clashes, a system cannot go in) keeps the old version running and keeps why in
+//! [`LoadedPlugin::reload_error`]. A manipulation in progress is never cut: the reload waits
+//! until the button comes up, so the drag ends cleanly with the version it began with.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
+use std::time::SystemTime;
 
 use walkedit_engine::database::WorldDb;
 use walkedit_script::{LoadOptions, ScriptHost, ScriptPlugin};
 use walkedit_systems::association::{Plugin, Registry};
+use walkedit_systems::plugin::PluginSystems;
 
-use super::{AppBuilder, CopyNames};
+use super::{install_plugin, App, AppBuilder, CopyNames, Drag};
 
 /// One loaded run-time plug-in, as the Plug-ins panel lists it.
 #[derive(Clone, Debug)]
@@ -35,6 +45,26 @@ pub struct LoadedPlugin {
     pub systems: Vec<&'static str>,
     /// Its state, with the last error.
     pub host: Arc<ScriptHost>,
+    /// The seed of its `math.random`.
+    pub seed: u64,
+    /// When its file was last modified, as last loaded or tried.
+    pub modified: Option<SystemTime>,
+    /// Why the last reload failed (the old version still runs), if it did.
+    pub reload_error: Option<String>,
+}
+
+/// What a reload did to one plug-in.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Reload {
+    /// The new version runs.
+    Reloaded(PathBuf),
+    /// The old version still runs; why the new one did not load.
+    Failed(PathBuf, String),
+}
+
+/// When `file` was last modified, if it can be read.
+fn modified(file: &Path) -> Option<SystemTime> {
+    std::fs::metadata(file).and_then(|m| m.modified()).ok()
 }
 
 /// The run-time plug-ins loaded (resource), in load order.
@@ -128,6 +158,7 @@ impl AppBuilder {
                 seed: seeds.next_u64(),
                 ..LoadOptions::default()
             };
+            let stamp = modified(file);
             let plugin = ScriptPlugin::load(file, options).map_err(|e| e.to_string())?;
             for name in plugin.procedures() {
                 if let Some(other) = self.origins.of(name) {
@@ -142,6 +173,9 @@ impl AppBuilder {
                 procedures: plugin.procedures(),
                 systems: plugin.system_names(),
                 host: Arc::clone(plugin.host()),
+                seed: options.seed,
+                modified: stamp,
+                reload_error: None,
             };
             let origin = file.display().to_string();
             self = self
@@ -156,4 +190,72 @@ impl AppBuilder {
 /// The name a Rust plug-in's procedures are noted under.
 pub(super) fn rust_origin(plugin: &dyn Plugin) -> String {
     format!("the plug-in {}", plugin.name())
+}
+
+impl App {
+    /// Loads again every run-time plug-in whose file changed since it was loaded (see the
+    /// module docs); what happened to each. Nothing happens while a manipulation is held.
+    pub fn reload_changed_plugins(&mut self) -> Vec<Reload> {
+        if self.world.resource::<Drag>().is_active() {
+            return Vec::new();
+        }
+        let mut done = Vec::new();
+        for at in 0..self.script_plugins().0.len() {
+            let file = self.script_plugins().0[at].file.clone();
+            let stamp = modified(&file);
+            if stamp == self.script_plugins().0[at].modified {
+                continue;
+            }
+            self.world.resource_mut::<ScriptPlugins>().0[at].modified = stamp;
+            let result = self.reload_plugin(at);
+            let entry = &mut self.world.resource_mut::<ScriptPlugins>().0[at];
+            match result {
+                Ok(()) => {
+                    entry.reload_error = None;
+                    eprintln!("walkedit: reloaded the plug-in {}", file.display());
+                    done.push(Reload::Reloaded(file));
+                }
+                Err(why) => {
+                    eprintln!(
+                        "walkedit: the plug-in {} was not reloaded: {why}",
+                        file.display()
+                    );
+                    entry.reload_error = Some(why.clone());
+                    done.push(Reload::Failed(file, why));
+                }
+            }
+        }
+        done
+    }
+
+    /// Replaces plug-in `at` by its file's new version, or changes nothing.
+    fn reload_plugin(&mut self, at: usize) -> Result<(), String> {
+        let old = self.script_plugins().0[at].clone();
+        let options = LoadOptions {
+            seed: old.seed,
+            ..LoadOptions::default()
+        };
+        let plugin = ScriptPlugin::load(&old.file, options).map_err(|e| e.to_string())?;
+        let mut registry = self.world.resource::<Registry>().clone();
+        for name in &old.procedures {
+            registry.remove(name);
+        }
+        registry
+            .add_plugin(&plugin)
+            .map_err(|e| format!("{e} (by another plug-in or built in)"))?;
+        let mut schedule = self.schedule.clone();
+        for name in &old.systems {
+            schedule.remove(name);
+        }
+        let mut systems = PluginSystems::new(walkedit_systems::association::Plugin::name(&plugin));
+        walkedit_systems::association::Plugin::systems(&plugin, &mut systems);
+        install_plugin(&mut schedule, &mut self.world, systems).map_err(|e| e.to_string())?;
+        *self.world.resource_mut::<Registry>() = registry;
+        self.schedule = schedule;
+        let entry = &mut self.world.resource_mut::<ScriptPlugins>().0[at];
+        entry.procedures = plugin.procedures();
+        entry.systems = plugin.system_names();
+        entry.host = Arc::clone(plugin.host());
+        Ok(())
+    }
 }

@@ -88,6 +88,15 @@ impl Registry {
         Ok(())
     }
 
+    /// Takes the relocation and the association called `name` out (a plug-in being reloaded);
+    /// whether there was one.
+    pub fn remove(&mut self, name: &str) -> bool {
+        let before = self.relocations.len() + self.associations.len();
+        self.relocations.retain(|r| r.name() != name);
+        self.associations.retain(|a| a.name() != name);
+        before != self.relocations.len() + self.associations.len()
+    }
+
     /// Registers a plug-in's procedures.
     pub fn add_plugin(&mut self, plugin: &dyn Plugin) -> Result<(), RegistryError> {
         plugin.register(self)
