@@ -28,6 +28,7 @@ pub mod keys;
 pub mod knapsack_panel;
 pub mod minimap;
 pub mod options_window;
+pub mod plugins_panel;
 pub mod start;
 pub mod transform_dialog;
 pub mod ui;
@@ -76,6 +77,27 @@ pub struct Options {
     pub record: Option<PathBuf>,
     /// Run-time plug-ins to load besides the scene's own and the user's plug-in folder's.
     pub plugins: Vec<PathBuf>,
+}
+
+/// How many app frames pass between two looks at the run-time plug-ins' files (half a second).
+const RELOAD_EVERY: u64 = 32;
+
+/// The message line for what a look at the plug-ins' files did (`None`: nothing changed).
+fn reload_message(reloads: &[crate::app::Reload]) -> Option<String> {
+    use crate::app::Reload;
+    let texts: Vec<String> = reloads
+        .iter()
+        .map(|r| match r {
+            Reload::Reloaded(file) => format!("reloaded {}", file.display()),
+            Reload::Failed(file, why) => {
+                format!(
+                    "{} not reloaded (the old version runs): {why}",
+                    file.display()
+                )
+            }
+        })
+        .collect();
+    (!texts.is_empty()).then(|| texts.join("; "))
 }
 
 /// Commands the window itself carries out (besides sending them to the app).
@@ -445,6 +467,11 @@ impl<'c> Editor<'c> {
             app.step(&events);
             if let Some(session) = self.session.as_mut() {
                 session.push_frame(events);
+            }
+            if app.frame_number() % RELOAD_EVERY == 0 {
+                if let Some(message) = reload_message(&app.reload_changed_plugins()) {
+                    self.ui.message = message;
+                }
             }
             if self.exit_after.is_some_and(|n| app.frame_number() >= n) {
                 return true;

@@ -1,7 +1,7 @@
 //! The window's egui UI: the menu bar, the status line, the help overlay (F1), the options
 //! window ([`options_window`]), the numeric offset/rotation dialog ([`transform_dialog`]),
-//! the behaviour panel ([`behavior_panel`]), the knapsack panel ([`knapsack_panel`]) and the
-//! minimap.
+//! the behaviour panel ([`behavior_panel`]), the knapsack panel ([`knapsack_panel`]), the
+//! plug-ins panel ([`plugins_panel`]) and the minimap.
 //!
 //! # Design
 //! The UI only shows state and returns the commands clicked, by their stable names and with
@@ -16,6 +16,7 @@ use super::behavior_panel::{self, BehaviorView};
 use super::knapsack_panel::{self, KnapsackView};
 use super::minimap::{self, MinimapView};
 use super::options_window;
+use super::plugins_panel::{self, PluginsView};
 use super::transform_dialog::{self, TransformInput, TransformView};
 use crate::app::{App, Settings, ViewOptions};
 use crate::commands::{COMMANDS, EDIT_COMMANDS};
@@ -57,6 +58,10 @@ pub struct UiState {
     pub knapsack_view: KnapsackView,
     /// What is typed into the knapsack panel's rename field.
     pub knapsack_rename: String,
+    /// Whether the plug-ins panel is shown.
+    pub plugins: bool,
+    /// The run-time plug-ins as the panel shows them.
+    pub plugins_view: PluginsView,
     /// An unfinished session's journal waiting to be recovered or discarded: what to say.
     pub recovery: Option<String>,
 }
@@ -84,10 +89,14 @@ impl UiState {
         if self.knapsack {
             self.knapsack_view = KnapsackView::of(app);
         }
+        if self.plugins {
+            self.plugins_view = PluginsView::of(app);
+        }
     }
 
     /// Opens or closes the window `command` stands for (`help`, `edit.options`,
-    /// `edit.transform`, `view.behavior`, `view.knapsack`); false for any other command.
+    /// `edit.transform`, `view.behavior`, `view.knapsack`, `view.plugins`); false for any other
+    /// command.
     pub fn window_command(&mut self, command: &str) -> bool {
         match command {
             "help" => self.help = !self.help,
@@ -95,6 +104,7 @@ impl UiState {
             "edit.transform" => self.transform = true,
             "view.behavior" => self.behavior = !self.behavior,
             "view.knapsack" => self.knapsack = !self.knapsack,
+            "view.plugins" => self.plugins = !self.plugins,
             _ => return false,
         }
         true
@@ -173,6 +183,7 @@ const MENUS: &[(&str, &[&str])] = &[
             "view.stats",
             "view.behavior",
             "view.knapsack",
+            "view.plugins",
             "help",
         ],
     ),
@@ -341,6 +352,14 @@ pub fn draw(ui: &mut egui::Ui, state: &mut UiState) -> Vec<String> {
                     &mut state.knapsack_rename,
                 ));
             });
+    }
+    if state.plugins {
+        egui::Window::new("Plug-ins")
+            .id(egui::Id::new("plugins"))
+            .default_pos([340.0, 420.0])
+            .resizable(false)
+            .open(&mut state.plugins)
+            .show(&ctx, |ui| plugins_panel::draw(ui, &state.plugins_view));
     }
     clicked
 }

@@ -122,6 +122,11 @@ pub const COMMANDS: &[CommandInfo] = &[
     command("view.portals", None, "show or hide the portal debug view"),
     command("view.behavior", None, "show or hide the behaviour panel"),
     command("view.knapsack", None, "show or hide the knapsack panel"),
+    command(
+        "view.plugins",
+        None,
+        "show or hide the plug-ins panel (run-time plug-ins, their procedures and errors)",
+    ),
     command("help", Some("F1"), "show every mouse and key binding"),
     command(
         "knapsack.cut",
