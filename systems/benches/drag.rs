@@ -25,6 +25,11 @@
 //! `option.simulation=on` does): the desk is pulled towards where the chain puts it and runs
 //! up to 48 iterations of the pseudo-static loop a frame among what is around it.
 //!
+//! `hall_frame_offset_rust` and `hall_frame_offset_luau` move the [`GROUP`] objects under
+//! `on-horizontal` + `pseudo-gravity` + the example plug-in's `offset-from-wall`: the Rust
+//! association, then its Luau port (`plugins/offset-from-wall.luau`, run-time plug-in issue),
+//! in the same run.
+//!
 //! Criterion reports the median; before it runs, [`report`] times [`TIMED_FRAMES`] frames one
 //! by one with [`Instant`] and prints their median, p99 and maximum, and the medians and p99 of
 //! the two halves (relocation + chain, placing the group).
@@ -55,6 +60,10 @@ const CHAIN: &[&str] = &["pseudo-gravity", "stop-at-wall", "on-wall"];
 const COLLISION_CHAIN: &[&str] = &["pseudo-gravity", "stop-at-wall", "on-wall", "solid"];
 /// The same chain with the simulation (`option.simulation=on` appends `settle`).
 const SIMULATION_CHAIN: &[&str] = &["pseudo-gravity", "stop-at-wall", "on-wall", "settle"];
+/// The chain with the Rust `offset-from-wall`.
+const OFFSET_RUST_CHAIN: &[&str] = &["pseudo-gravity", "offset-from-wall"];
+/// The chain with its Luau port.
+const OFFSET_LUAU_CHAIN: &[&str] = &["pseudo-gravity", "offset-from-wall-luau"];
 /// The relocation of the dragged desk.
 const RELOCATION: &str = "on-horizontal";
 /// Objects in the moving group, the desk included.
@@ -104,6 +113,12 @@ impl Frame {
         registry
             .add_plugin(&OffsetFromWallPlugin)
             .expect("the plug-in registers");
+        let luau = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../plugins/offset-from-wall.luau");
+        let luau =
+            walkedit_script::ScriptPlugin::load(&luau, walkedit_script::LoadOptions::default())
+                .expect("the Luau port loads");
+        registry.add_plugin(&luau).expect("the Luau port registers");
         registry
             .find_relocation(RELOCATION)
             .expect("the relocation is registered");
@@ -325,6 +340,8 @@ fn benches(c: &mut Criterion) {
             SIMULATION_CHAIN,
             Group::OnTheDesk,
         ),
+        ("hall_frame_offset_rust", OFFSET_RUST_CHAIN, Group::Nearest),
+        ("hall_frame_offset_luau", OFFSET_LUAU_CHAIN, Group::Nearest),
     ] {
         let mut frame = Frame::new(chain, grouping);
         if grouping == Group::Nearest {
