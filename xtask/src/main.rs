@@ -2,7 +2,8 @@
 //!
 //! Each command first sets the machine up, so the README's two commands work on a fresh
 //! Debian machine: it installs the system packages WalkEdit needs when they are missing (the
-//! Vulkan loader, Mesa's lavapipe driver, the validation layer and Xvfb), points
+//! Vulkan loader, Mesa's lavapipe driver, the validation layer, Xvfb and xdotool, and a C++
+//! compiler for the Luau interpreter of the run-time plug-ins), points
 //! `XDG_RUNTIME_DIR` and `MESA_SHADER_CACHE_DIR` into `target/`, and, for the tests, starts a
 //! private Xvfb display when there is none. Then it hands over to cargo.
 
@@ -10,8 +11,10 @@ use std::env;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, ExitCode, Stdio};
 
-/// Debian packages the program and its tests need at run time.
+/// Debian packages the program and its tests need: at run time, and `g++` to build Luau's C++
+/// sources (the run-time plug-ins' interpreter, compiled by `mlua`'s `vendored` feature).
 const PACKAGES: &[&str] = &[
+    "g++",
     "libvulkan1",
     "mesa-vulkan-drivers",
     "vulkan-validationlayers",
