@@ -162,3 +162,71 @@ fn a_replay_with_plugins_ends_with_the_same_hash_every_time() {
     assert_eq!(hashes[0], hashes[1]);
     assert_eq!(hashes[1], hashes[2]);
 }
+
+#[test]
+fn a_plugin_failing_mid_drag_is_skipped_and_the_replay_goes_on() {
+    let dir = std::env::temp_dir().join(format!("walkedit-fragile-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    // `fragile` lifts the stool 1 m until it has been pushed east of x = 2, then raises.
+    std::fs::write(
+        dir.join("fragile.luau"),
+        "walkedit.association('fragile', function(adp)\n  adp:translate(vector.create(0, 0, 1))\n  \
+         if adp.placement.position.x > 2 then error('pushed too far') end\nend)\n",
+    )
+    .unwrap();
+    let scene = std::fs::read_to_string(
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../plugins/examples.walk"),
+    )
+    .unwrap()
+    .lines()
+    .filter(|l| !l.starts_with("plugin "))
+    .collect::<Vec<_>>()
+    .join("\n")
+    .replace(
+        "behave stool on-horizontal grid-snap pseudo-gravity",
+        "behave stool on-horizontal fragile",
+    )
+    .replace(" offset-from-wall-luau", "");
+    std::fs::write(dir.join("room.walk"), scene + "\nplugin \"fragile.luau\"\n").unwrap();
+    let db = load_path(&dir.join("room.walk"), &mut Silent).unwrap().0;
+    let grab = Vec3::new(1.03, 1.07, 0.6);
+    let mut frames = drag(
+        "left",
+        &["shift"],
+        grab,
+        &[
+            Vec3::new(1.5, 1.2, 0.6),
+            Vec3::new(2.5, 1.2, 0.6),
+            Vec3::new(1.8, 1.2, 0.6),
+        ],
+    );
+    // A second drag tries the procedure again.
+    frames.extend(drag(
+        "left",
+        &["shift"],
+        Vec3::new(1.8, 1.2, 0.6),
+        &[Vec3::new(1.6, 1.5, 0.6)],
+    ));
+    let app = replay(db, &session(eye(), 0.0, -30.0, &frames));
+    let s = state(&app);
+    let stool = object(&s, "stool1");
+    assert!(
+        (stool.position.z - 1.0).abs() < 1e-3,
+        "lifted again by the second drag: {}",
+        stool.position
+    );
+    let status = app.script_plugins().0[0].host.status();
+    assert_eq!(
+        status.failures, 1,
+        "failed once, then skipped for the rest of that drag"
+    );
+    assert!(
+        status
+            .last_error
+            .unwrap()
+            .starts_with("fragile.luau:3: pushed too far"),
+        "the error names the file and line"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -259,3 +259,34 @@ impl App {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use walkedit_engine::database::load_text;
+
+    use super::*;
+
+    #[test]
+    fn the_user_folder_gives_its_luau_files_sorted_and_each_file_is_loaded_once() {
+        let dir =
+            std::env::temp_dir().join(format!("walkedit-user-plugins-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(dir.join("sub.luau")).unwrap();
+        for name in ["b.luau", "a.luau", "notes.txt", "c.lua"] {
+            std::fs::write(dir.join(name), "").unwrap();
+        }
+        let found = plugins_in(&dir);
+        assert_eq!(found, [dir.join("a.luau"), dir.join("b.luau")]);
+        assert!(plugins_in(&dir.join("missing")).is_empty());
+
+        let scene = "plugin \"b.luau\"\nbox x 1 1 1\n";
+        let db = load_text(&dir.join("scene.walk"), scene).unwrap();
+        let files = plugin_files(&db, &[dir.join("a.luau"), dir.join("b.luau")], &found);
+        assert_eq!(
+            files,
+            [dir.join("b.luau"), dir.join("a.luau")],
+            "scene first, then once each"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
