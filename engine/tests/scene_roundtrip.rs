@@ -8,10 +8,12 @@ use proptest::prelude::*;
 use walkedit_engine::building::plan::{
     Direction, Elevator, Opening, OpeningKind, Rect, Stairs, Storey, Wall,
 };
-use walkedit_engine::scene::write::{behavior_line, class_line, instance_line, storey_block};
+use walkedit_engine::scene::write::{
+    behavior_line, class_line, instance_line, plugin_line, storey_block,
+};
 use walkedit_engine::scene::{
-    parse_file, Axis, BehaviorDef, ClassDef, ClassSource, FileId, InstanceDef, SceneAst, SourcePos,
-    TransformOp, UpAxis,
+    parse_file, Axis, BehaviorDef, ClassDef, ClassSource, FileId, InstanceDef, PluginDef, SceneAst,
+    SourcePos, TransformOp, UpAxis,
 };
 
 const NOWHERE: SourcePos = SourcePos {
@@ -23,6 +25,10 @@ const NOWHERE: SourcePos = SourcePos {
 /// The scene's text, in the order `number_lines` assumes.
 fn write(ast: &SceneAst) -> String {
     let mut text = String::from("# written by the round-trip test\n");
+    for p in &ast.plugins {
+        text.push_str(&plugin_line(&p.path.to_string_lossy()));
+        text.push('\n');
+    }
     for s in &ast.storeys {
         text.push_str(&storey_block(s));
     }
@@ -52,6 +58,7 @@ fn number_lines(ast: &mut SceneAst) {
             column: 1,
         }
     };
+    ast.plugins.iter_mut().for_each(|p| p.at = next());
     for s in &mut ast.storeys {
         s.at = next();
         s.walls.iter_mut().for_each(|w| w.at = next());
@@ -166,6 +173,10 @@ fn a_varied_scene_round_trips() {
         at: NOWHERE,
     };
     let ast = SceneAst {
+        plugins: vec![PluginDef {
+            path: PathBuf::from(r#"plug-ins/my "best" snap\v2.luau"#),
+            at: NOWHERE,
+        }],
         storeys: vec![ground, upper, storey("empty", 100.0)],
         classes: vec![
             class(
@@ -436,6 +447,7 @@ fn scene() -> impl Strategy<Value = SceneAst> {
         prop::collection::vec(instance(), 0..5),
     )
         .prop_map(|(storeys, classes, behaviors, instances)| SceneAst {
+            plugins: vec![],
             storeys,
             classes,
             behaviors,

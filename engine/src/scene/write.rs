@@ -55,6 +55,12 @@ pub fn include_line(path: &str) -> String {
     format!("include {}", quoted(path))
 }
 
+/// `plugin "<path>"` (the path relative to the declaring file's folder, `/` separators).
+#[must_use]
+pub fn plugin_line(path: &str) -> String {
+    format!("plugin {}", quoted(path))
+}
+
 /// `storey <name> <z> <height>`.
 #[must_use]
 pub fn storey_line(s: &Storey) -> String {
