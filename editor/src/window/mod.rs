@@ -100,6 +100,22 @@ fn reload_message(reloads: &[crate::app::Reload]) -> Option<String> {
     (!texts.is_empty()).then(|| texts.join("; "))
 }
 
+/// The last error of a plug-in whose calls failed since `seen` (each plug-in's failures when
+/// last looked, updated), if one did.
+fn new_plugin_error(app: &App, seen: &mut Vec<u64>) -> Option<String> {
+    let plugins = &app.script_plugins().0;
+    seen.resize(plugins.len(), 0);
+    let mut newest = None;
+    for (plugin, seen) in plugins.iter().zip(seen.iter_mut()) {
+        let status = plugin.host.status();
+        if status.failures > *seen {
+            *seen = status.failures;
+            newest = status.last_error.or(newest);
+        }
+    }
+    newest
+}
+
 /// Commands the window itself carries out (besides sending them to the app).
 const WINDOW_COMMANDS: &[&str] = &[
     "quit",
@@ -222,6 +238,8 @@ struct Editor<'c> {
     record: bool,
     /// The `--plugin` files.
     plugins: Vec<PathBuf>,
+    /// How many calls of each plug-in had failed when the message line last looked.
+    plugin_failures: Vec<u64>,
     // Drop order: the scene renderer, the window renderer, egui's state, the window.
     scene: Option<OffscreenRenderer<'c>>,
     renderer: Option<WindowRenderer<'c>>,
@@ -261,6 +279,7 @@ impl<'c> Editor<'c> {
             exit_after: options.exit_after,
             record: options.record.is_some(),
             plugins: options.plugins.clone(),
+            plugin_failures: Vec::new(),
             scene: None,
             renderer: None,
             egui_state: None,
@@ -472,6 +491,9 @@ impl<'c> Editor<'c> {
                 if let Some(message) = reload_message(&app.reload_changed_plugins()) {
                     self.ui.message = message;
                 }
+            }
+            if let Some(error) = new_plugin_error(app, &mut self.plugin_failures) {
+                self.ui.message = format!("plug-in error (skipped): {error}");
             }
             if self.exit_after.is_some_and(|n| app.frame_number() >= n) {
                 return true;
