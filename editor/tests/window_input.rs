@@ -46,23 +46,24 @@ fn pause(ms: u64) {
     std::thread::sleep(Duration::from_millis(ms));
 }
 
-#[test]
-fn shift_click_del_and_ctrl_s_through_the_window_write_the_deletion_back() {
-    let _turn = X_INPUT
-        .lock()
-        .unwrap_or_else(std::sync::PoisonError::into_inner);
+/// A fresh folder holding `room.walk` with `text`, once the display is known to be there;
+/// the folder and the scene's path.
+fn scene_folder(tag: &str, text: &str) -> (std::path::PathBuf, std::path::PathBuf) {
     assert!(
         std::env::var_os("DISPLAY").is_some_and(|d| !d.is_empty()),
         "DISPLAY is not set: the window needs an X server; run `cargo xtask test` or under Xvfb"
     );
-    let dir = std::env::temp_dir().join(format!("walkedit-window-input-{}", std::process::id()));
+    let dir = std::env::temp_dir().join(format!("walkedit-window-{tag}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     let scene = dir.join("room.walk");
-    std::fs::write(&scene, SCENE).unwrap();
-    // Where crate1's top appears from the window's start pose.
-    let db = load_path(&scene, &mut Silent).unwrap().0;
-    let pose = start_pose(&db);
+    std::fs::write(&scene, text).unwrap();
+    (dir, scene)
+}
+
+/// The pixel of the start view of `db` where `p` appears, checked to lie well inside it.
+fn start_pixel(db: &walkedit_engine::database::WorldDb, p: Vec3) -> (f32, f32) {
+    let pose = start_pose(db);
     let camera = Camera {
         eye: pose.eye,
         yaw_deg: pose.yaw_deg,
@@ -70,36 +71,26 @@ fn shift_click_del_and_ctrl_s_through_the_window_write_the_deletion_back() {
         fov_y_deg: pose.fov_y_deg,
     };
     let viewport = Viewport::new(START_SIZE.0, START_SIZE.1);
-    let target = db.instances[0].bounds.center();
-    let [x, y] = world_to_pixel(&camera, viewport, Vec3::new(target.x, target.y, target.z))
-        .unwrap_or_else(|| panic!("crate1 is not in front of the start pose {pose:?}"));
+    let [x, y] = world_to_pixel(&camera, viewport, p)
+        .unwrap_or_else(|| panic!("{p} is not in front of the start pose {pose:?}"));
     assert!(
         x > 50.0 && x < START_SIZE.0 as f32 - 50.0 && y > 60.0 && y < START_SIZE.1 as f32 - 60.0,
-        "crate1 at ({x}, {y}) is not well inside the start view from {pose:?}"
+        "{p} at ({x}, {y}) is not well inside the start view from {pose:?}"
     );
-    let mut child = Command::new(env!("CARGO_BIN_EXE_walkedit"))
-        .arg(&scene)
-        .args(["--exit-after", "640"])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("walkedit starts");
+    (x, y)
+}
+
+/// The editor's window, found and focused once it shows.
+fn focused_window() -> String {
     let window = xdotool(&["search", "--sync", "--onlyvisible", "--name", "^WalkEdit$"]);
     let window = window.lines().next().unwrap_or_default().to_owned();
     xdotool(&["windowfocus", "--sync", &window]);
     pause(1500);
-    let (x, y) = (format!("{}", x.round()), format!("{}", y.round()));
-    xdotool(&["mousemove", "--window", &window, &x, &y]);
-    pause(300);
-    xdotool(&["keydown", "shift"]);
-    pause(200);
-    xdotool(&["click", "1"]);
-    pause(200);
-    xdotool(&["keyup", "shift"]);
-    pause(500);
-    xdotool(&["key", "Delete"]);
-    pause(500);
-    xdotool(&["key", "ctrl+s"]);
+    window
+}
+
+/// Waits (at most two minutes) for the editor to quit; its exit status and stderr.
+fn wait_for_exit(mut child: std::process::Child) -> (std::process::ExitStatus, String) {
     let started = Instant::now();
     let status = loop {
         if let Some(status) = child.try_wait().unwrap() {
@@ -112,7 +103,40 @@ fn shift_click_del_and_ctrl_s_through_the_window_write_the_deletion_back() {
         pause(200);
     };
     let out = child.wait_with_output().unwrap();
-    let stderr = String::from_utf8_lossy(&out.stderr);
+    (status, String::from_utf8_lossy(&out.stderr).into_owned())
+}
+
+#[test]
+fn shift_click_del_and_ctrl_s_through_the_window_write_the_deletion_back() {
+    let _turn = X_INPUT
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    let (dir, scene) = scene_folder("input", SCENE);
+    // Where crate1's top appears from the window's start pose.
+    let db = load_path(&scene, &mut Silent).unwrap().0;
+    let target = db.instances[0].bounds.center();
+    let (x, y) = start_pixel(&db, target);
+    let child = Command::new(env!("CARGO_BIN_EXE_walkedit"))
+        .arg(&scene)
+        .args(["--exit-after", "640"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("walkedit starts");
+    let window = focused_window();
+    let (x, y) = (format!("{}", x.round()), format!("{}", y.round()));
+    xdotool(&["mousemove", "--window", &window, &x, &y]);
+    pause(300);
+    xdotool(&["keydown", "shift"]);
+    pause(200);
+    xdotool(&["click", "1"]);
+    pause(200);
+    xdotool(&["keyup", "shift"]);
+    pause(500);
+    xdotool(&["key", "Delete"]);
+    pause(500);
+    xdotool(&["key", "ctrl+s"]);
+    let (status, stderr) = wait_for_exit(child);
     assert!(status.success(), "{stderr}");
     let text = std::fs::read_to_string(&scene).unwrap();
     assert!(
@@ -175,52 +199,21 @@ fn a_plugin_changed_on_disk_is_reloaded_and_the_next_drag_uses_it() {
     let _turn = X_INPUT
         .lock()
         .unwrap_or_else(std::sync::PoisonError::into_inner);
-    assert!(
-        std::env::var_os("DISPLAY").is_some_and(|d| !d.is_empty()),
-        "DISPLAY is not set: the window needs an X server; run `cargo xtask test` or under Xvfb"
-    );
-    let dir = std::env::temp_dir().join(format!("walkedit-window-reload-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    let scene = dir.join("room.walk");
-    std::fs::write(&scene, PIN_SCENE).unwrap();
+    let (dir, scene) = scene_folder("reload", PIN_SCENE);
     let plugin = dir.join("pin.luau");
     std::fs::write(&plugin, pin(6.0)).unwrap();
     let db = load_path(&scene, &mut Silent).unwrap().0;
-    let pose = start_pose(&db);
-    let camera = Camera {
-        eye: pose.eye,
-        yaw_deg: pose.yaw_deg,
-        pitch_deg: pose.pitch_deg,
-        fov_y_deg: pose.fov_y_deg,
-    };
-    let viewport = Viewport::new(START_SIZE.0, START_SIZE.1);
-    let pixel = |p: Vec3| {
-        let [x, y] = world_to_pixel(&camera, viewport, p)
-            .unwrap_or_else(|| panic!("{p} is not in front of the start pose {pose:?}"));
-        assert!(
-            x > 50.0
-                && x < START_SIZE.0 as f32 - 50.0
-                && y > 60.0
-                && y < START_SIZE.1 as f32 - 60.0,
-            "{p} at ({x}, {y}) is not well inside the start view from {pose:?}"
-        );
-        (x, y)
-    };
     // The crate's top, where it starts and where version 1 pins it.
-    let first = pixel(Vec3::new(6.5, 4.0, 1.0));
-    let second = pixel(Vec3::new(6.0, 4.0, 1.0));
-    let mut child = Command::new(env!("CARGO_BIN_EXE_walkedit"))
+    let first = start_pixel(&db, Vec3::new(6.5, 4.0, 1.0));
+    let second = start_pixel(&db, Vec3::new(6.0, 4.0, 1.0));
+    let child = Command::new(env!("CARGO_BIN_EXE_walkedit"))
         .arg(&scene)
         .args(["--plugin", plugin.to_str().unwrap(), "--exit-after", "1100"])
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
         .expect("walkedit starts");
-    let window = xdotool(&["search", "--sync", "--onlyvisible", "--name", "^WalkEdit$"]);
-    let window = window.lines().next().unwrap_or_default().to_owned();
-    xdotool(&["windowfocus", "--sync", &window]);
-    pause(1500);
+    let window = focused_window();
     shift_drag(&window, first.0, first.1);
     // Version 2, with a later modification time.
     std::fs::write(&plugin, pin(7.0)).unwrap();
@@ -233,19 +226,7 @@ fn a_plugin_changed_on_disk_is_reloaded_and_the_next_drag_uses_it() {
     pause(1500);
     shift_drag(&window, second.0, second.1);
     xdotool(&["key", "ctrl+s"]);
-    let started = Instant::now();
-    let status = loop {
-        if let Some(status) = child.try_wait().unwrap() {
-            break status;
-        }
-        assert!(
-            started.elapsed() < Duration::from_secs(120),
-            "the window did not quit"
-        );
-        pause(200);
-    };
-    let out = child.wait_with_output().unwrap();
-    let stderr = String::from_utf8_lossy(&out.stderr);
+    let (status, stderr) = wait_for_exit(child);
     assert!(status.success(), "{stderr}");
     assert!(stderr.contains("reloaded the plug-in"), "{stderr}");
     let text = std::fs::read_to_string(&scene).unwrap();

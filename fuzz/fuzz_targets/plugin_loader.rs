@@ -9,7 +9,6 @@
 #![no_main]
 
 use std::path::Path;
-use std::sync::OnceLock;
 use std::time::Duration;
 
 use glam::Vec3;
@@ -23,9 +22,8 @@ const SCENE: &str = "storey g 0 3\nwall 0 0 6 0\nwall 6 0 6 6\nwall 6 6 0 6\nwal
                      slab 0 0 6 6\nbox crate 0.5 0.5 0.5\nbox table 1 1 0.75\n\
                      instance t table translate 2 3 0\ninstance a crate translate 3 3 0\n";
 
-fn db() -> &'static WorldDb {
-    static DB: OnceLock<WorldDb> = OnceLock::new();
-    DB.get_or_init(|| load_text(Path::new("fuzz.walk"), SCENE).expect("the fuzz scene loads"))
+fn db() -> WorldDb {
+    load_text(Path::new("fuzz.walk"), SCENE).expect("the fuzz scene loads")
 }
 
 fn options() -> LoadOptions {
@@ -50,7 +48,7 @@ fuzz_target!(|data: &[u8]| {
         }
     };
     let procedures = plugin.procedures();
-    let db = db().clone();
+    let db = db();
     let pose = CameraPose {
         eye: Vec3::new(3.0, 0.5, 1.6),
         yaw_deg: 90.0,

@@ -21,7 +21,7 @@ use walkedit_systems::plugin::{PluginSystems, Point};
 use crate::error::ScriptError;
 use crate::host::{intern, ScriptHost};
 use crate::limits::{Budget, Limits};
-use crate::procedures::{ScriptAssociation, ScriptRelocation};
+use crate::procedures::{ScriptAssociation, ScriptProcedure, ScriptRelocation};
 use crate::system::{Access, ScriptSystem};
 use crate::values::add_constructors;
 
@@ -43,11 +43,14 @@ impl Default for LoadOptions {
     }
 }
 
+/// Procedures as registered: each name with its function.
+type Procedures = Vec<(&'static str, Function)>;
+
 /// What a script registered, in order.
 #[derive(Default)]
 struct Registered {
-    relocations: Vec<(&'static str, Function)>,
-    associations: Vec<(&'static str, Function)>,
+    relocations: Procedures,
+    associations: Procedures,
     systems: Vec<(&'static str, Point, Access, Function)>,
     error: Option<(usize, String)>,
 }
@@ -69,6 +72,16 @@ impl std::fmt::Debug for ScriptPlugin {
             .field("systems", &self.system_names())
             .finish()
     }
+}
+
+/// The relocations registered so far.
+fn relocations(r: &mut Registered) -> &mut Procedures {
+    &mut r.relocations
+}
+
+/// The associations registered so far.
+fn associations(r: &mut Registered) -> &mut Procedures {
+    &mut r.associations
 }
 
 /// The line of the script that called into the host (level 1: the caller of the function).
@@ -130,58 +143,29 @@ fn install_api(lua: &Lua, registered: &Arc<Mutex<Registered>>) -> mlua::Result<(
     crate::adp::register(lua)?;
     let walkedit = lua.create_table()?;
     add_constructors(lua, &walkedit)?;
-    let r = Arc::clone(registered);
-    walkedit.set(
-        "relocation",
-        lua.create_function(move |lua, (name, f): (String, Option<Function>)| {
-            let Some(f) = f else {
-                return Err(refuse(
-                    lua,
-                    &r,
-                    format!("relocation `{name}` has no function"),
-                ));
-            };
-            let taken: Vec<_> = r
-                .lock()
-                .unwrap_or_else(PoisonError::into_inner)
-                .relocations
-                .iter()
-                .map(|(n, _)| *n)
-                .collect();
-            let name = check_name(&name, &taken).map_err(|m| refuse(lua, &r, m))?;
-            r.lock()
-                .unwrap_or_else(PoisonError::into_inner)
-                .relocations
-                .push((name, f));
-            Ok(())
-        })?,
-    )?;
-    let r = Arc::clone(registered);
-    walkedit.set(
-        "association",
-        lua.create_function(move |lua, (name, f): (String, Option<Function>)| {
-            let Some(f) = f else {
-                return Err(refuse(
-                    lua,
-                    &r,
-                    format!("association `{name}` has no function"),
-                ));
-            };
-            let taken: Vec<_> = r
-                .lock()
-                .unwrap_or_else(PoisonError::into_inner)
-                .associations
-                .iter()
-                .map(|(n, _)| *n)
-                .collect();
-            let name = check_name(&name, &taken).map_err(|m| refuse(lua, &r, m))?;
-            r.lock()
-                .unwrap_or_else(PoisonError::into_inner)
-                .associations
-                .push((name, f));
-            Ok(())
-        })?,
-    )?;
+    for (kind, list) in [
+        (
+            "relocation",
+            relocations as fn(&mut Registered) -> &mut Procedures,
+        ),
+        ("association", associations),
+    ] {
+        let r = Arc::clone(registered);
+        walkedit.set(
+            kind,
+            lua.create_function(move |lua, (name, f): (String, Option<Function>)| {
+                let Some(f) = f else {
+                    return Err(refuse(lua, &r, format!("{kind} `{name}` has no function")));
+                };
+                let mut guard = r.lock().unwrap_or_else(PoisonError::into_inner);
+                let taken: Vec<_> = list(&mut guard).iter().map(|(n, _)| *n).collect();
+                drop(guard);
+                let name = check_name(&name, &taken).map_err(|m| refuse(lua, &r, m))?;
+                list(&mut r.lock().unwrap_or_else(PoisonError::into_inner)).push((name, f));
+                Ok(())
+            })?,
+        )?;
+    }
     let r = Arc::clone(registered);
     walkedit.set(
         "system",
@@ -297,12 +281,12 @@ impl ScriptPlugin {
             relocations: r
                 .relocations
                 .drain(..)
-                .map(|(n, f)| ScriptRelocation::new(n, f, Arc::clone(&host)))
+                .map(|(n, f)| ScriptRelocation(ScriptProcedure::new(n, f, Arc::clone(&host))))
                 .collect(),
             associations: r
                 .associations
                 .drain(..)
-                .map(|(n, f)| ScriptAssociation::new(n, f, Arc::clone(&host)))
+                .map(|(n, f)| ScriptAssociation(ScriptProcedure::new(n, f, Arc::clone(&host))))
                 .collect(),
             systems: r
                 .systems

@@ -69,16 +69,16 @@ fn guarded<R>(
     }
 }
 
-/// A relocation written in Luau: `function(pointer, adp, probe, scratch)`.
+/// A procedure of a plug-in: its name, its function and the state it runs in.
 #[derive(Clone)]
-pub struct ScriptRelocation {
+pub struct ScriptProcedure {
     name: &'static str,
     function: Function,
     host: Arc<ScriptHost>,
 }
 
-impl ScriptRelocation {
-    /// The relocation `name`, calling `function` of `host`.
+impl ScriptProcedure {
+    /// The procedure `name`, calling `function` of `host`.
     #[must_use]
     pub fn new(name: &'static str, function: Function, host: Arc<ScriptHost>) -> Self {
         Self {
@@ -88,6 +88,10 @@ impl ScriptRelocation {
         }
     }
 }
+
+/// A relocation written in Luau: `function(pointer, adp, probe, scratch)`.
+#[derive(Clone)]
+pub struct ScriptRelocation(pub ScriptProcedure);
 
 /// The pointer as a table (see `docs/plugins.md`).
 fn pointer_table(lua: &Lua, pointer: &PointerDrag) -> mlua::Result<Table> {
@@ -115,16 +119,17 @@ fn pointer_table(lua: &Lua, pointer: &PointerDrag) -> mlua::Result<Table> {
 
 impl Relocation for ScriptRelocation {
     fn name(&self) -> &'static str {
-        self.name
+        self.0.name
     }
 
     fn relocate(&self, pointer: &PointerDrag, adp: &mut Adp, probe: &Probe, scratch: &mut Scratch) {
-        guarded(&self.host, adp, scratch, |lua, adp, table| {
+        let this = &self.0;
+        guarded(&this.host, adp, scratch, |lua, adp, table| {
             let pointer = pointer_table(lua, pointer)?;
             lua.scope(|scope| {
                 let adp = scope.create_any_userdata_ref_mut(adp)?;
                 let probe = scope.create_userdata(ProbeView(probe))?;
-                self.function.call::<()>((pointer, adp, probe, table))
+                this.function.call::<()>((pointer, adp, probe, table))
             })
         });
     }
@@ -132,23 +137,7 @@ impl Relocation for ScriptRelocation {
 
 /// An association written in Luau: `function(adp, probe, scratch) … return links end`.
 #[derive(Clone)]
-pub struct ScriptAssociation {
-    name: &'static str,
-    function: Function,
-    host: Arc<ScriptHost>,
-}
-
-impl ScriptAssociation {
-    /// The association `name`, calling `function` of `host`.
-    #[must_use]
-    pub fn new(name: &'static str, function: Function, host: Arc<ScriptHost>) -> Self {
-        Self {
-            name,
-            function,
-            host,
-        }
-    }
-}
+pub struct ScriptAssociation(pub ScriptProcedure);
 
 /// Whether `target` names something in `db`.
 fn exists(db: &WorldDb, target: ProbeTarget) -> bool {
@@ -196,17 +185,18 @@ pub fn links_from(db: &WorldDb, name: &str, value: Value) -> mlua::Result<Links>
 
 impl Association for ScriptAssociation {
     fn name(&self) -> &'static str {
-        self.name
+        self.0.name
     }
 
     fn associate(&self, adp: &mut Adp, probe: &Probe, scratch: &mut Scratch) -> Links {
-        guarded(&self.host, adp, scratch, |lua, adp, table| {
+        let this = &self.0;
+        guarded(&this.host, adp, scratch, |lua, adp, table| {
             let value = lua.scope(|scope| {
                 let adp = scope.create_any_userdata_ref_mut(adp)?;
                 let probe = scope.create_userdata(ProbeView(probe))?;
-                self.function.call::<Value>((adp, probe, table))
+                this.function.call::<Value>((adp, probe, table))
             })?;
-            links_from(probe.db(), self.name, value)
+            links_from(probe.db(), this.name, value)
         })
         .unwrap_or_default()
     }
