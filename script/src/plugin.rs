@@ -206,13 +206,20 @@ fn install_api(lua: &Lua, registered: &Arc<Mutex<Registered>>) -> mlua::Result<(
 /// docs), and the message without its position.
 fn position(message: &str, label: &str, source: &str) -> (usize, usize, String) {
     let first = message.lines().next().unwrap_or(message);
+    // Without a line of its own (a binary chunk refused, say) the error is at the start.
+    let at_start = |text: &str| {
+        let text = text
+            .strip_prefix(label)
+            .map_or(text, |t| t.trim_start_matches(": "));
+        (1, 1, text.to_owned())
+    };
     let Some(rest) = first.find(label).map(|at| &first[at + label.len()..]) else {
-        return (0, 0, first.to_owned());
+        return at_start(first);
     };
     let mut parts = rest.splitn(3, ':');
     let (_, line, text) = (parts.next(), parts.next(), parts.next());
     let Some(line) = line.and_then(|l| l.trim().parse::<usize>().ok()) else {
-        return (0, 0, first.to_owned());
+        return at_start(first);
     };
     let text = text.unwrap_or("").trim().to_owned();
     let source_line = source.lines().nth(line.saturating_sub(1)).unwrap_or("");
@@ -259,7 +266,13 @@ impl ScriptPlugin {
         })
         .map_err(|e| ScriptError::file(path, format!("cannot make the plug-in's state: {e}")))?;
         budget.start();
-        let run = lua.load(source).set_name(format!("@{label}")).exec();
+        // Always as text: Luau runs precompiled bytecode without checking it, so a file that
+        // looks like bytecode must never be taken for it.
+        let run = lua
+            .load(source)
+            .set_name(format!("@{label}"))
+            .set_mode(mlua::chunk::ChunkMode::Text)
+            .exec();
         let mut r = std::mem::take(&mut *registered.lock().unwrap_or_else(PoisonError::into_inner));
         if let Some((line, message)) = r.error.take() {
             return Err(error_at(line, 1, message));

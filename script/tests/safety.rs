@@ -217,3 +217,13 @@ fn a_wrong_return_value_is_an_error_of_the_call() {
     let error = plugin.host().status().last_error.expect("recorded");
     assert!(error.contains("names nothing"), "{error}");
 }
+
+#[test]
+fn a_file_that_looks_like_bytecode_is_read_as_text_and_refused() {
+    // The first bytes of Luau bytecode (a version byte, then counts): run as bytecode they
+    // would crash the interpreter, which does not check bytecode.
+    let err = support::from_source("compiled.luau", "\u{3}\u{0}\u{0}\u{0}")
+        .expect_err("not a Luau source");
+    assert_eq!(err.line, 1, "{err}");
+    assert!(err.to_string().starts_with("compiled.luau:1:"), "{err}");
+}
