@@ -39,7 +39,11 @@ fn options() -> LoadOptions {
 
 fuzz_target!(|data: &[u8]| {
     let source = String::from_utf8_lossy(data);
-    let plugin = match ScriptPlugin::from_source(Path::new("fuzz.luau"), &source, options()) {
+    let plugin = match ScriptPlugin::from_source(
+        Path::new("/walkedit-fuzz-none/fuzz.luau"),
+        &source,
+        options(),
+    ) {
         Ok(plugin) => plugin,
         Err(e) => {
             let lines = source.split('\n').count();

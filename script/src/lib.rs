@@ -18,6 +18,7 @@ pub mod limits;
 pub mod plugin;
 pub mod probe;
 pub mod procedures;
+pub mod require;
 pub mod sandbox;
 pub mod system;
 pub mod values;

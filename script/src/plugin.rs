@@ -11,7 +11,7 @@
 //! reports a syntax error's line; its column is that of the token the message quotes
 //! ("got 'end'") on that line, else the line's first character.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex, PoisonError};
 
 use mlua::{Function, Lua, Table, Value};
@@ -261,8 +261,15 @@ impl ScriptPlugin {
             column,
             message,
         };
+        let folder = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        let folder = if folder.as_os_str().is_empty() {
+            PathBuf::from(".")
+        } else {
+            folder
+        };
         let lua = crate::sandbox::sandboxed(options.limits, &budget, options.seed, |lua| {
-            install_api(lua, &registered)
+            install_api(lua, &registered)?;
+            crate::require::install(lua, folder)
         })
         .map_err(|e| ScriptError::file(path, format!("cannot make the plug-in's state: {e}")))?;
         budget.start();

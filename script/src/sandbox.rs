@@ -6,7 +6,9 @@
 //! `debug` hooks), then, before Luau's sandbox mode freezes the built-in tables:
 //!
 //! - `os`, `debug`, `loadstring`, `require`, `getfenv`, `setfenv` and `collectgarbage` are
-//!   removed: a plug-in reads no files, no clock and no other code than its own;
+//!   removed: a plug-in reads no files, no clock and no other code than its own (the host
+//!   puts back a `require` of its own that reads only the plug-in's folder,
+//!   [`crate::require`]);
 //! - `math.random` is seeded from the plug-in's seed (the world's generator), so a replay
 //!   with plug-ins is deterministic;
 //! - the memory cap and the interrupt budget ([`crate::Limits`]) are set.

@@ -64,7 +64,6 @@ fn io_os_and_foreign_code_are_absent_to_a_plugin() {
     for (what, source) in [
         ("io.open", "io.open('/etc/passwd')"),
         ("os.execute", "os.execute('true')"),
-        ("require", "require('x')"),
         ("loadstring", "loadstring('return 1')()"),
         ("os.clock", "local t = os.clock()"),
     ] {
@@ -226,4 +225,45 @@ fn a_file_that_looks_like_bytecode_is_read_as_text_and_refused() {
         .expect_err("not a Luau source");
     assert_eq!(err.line, 1, "{err}");
     assert!(err.to_string().starts_with("compiled.luau:1:"), "{err}");
+}
+
+#[test]
+fn require_reads_modules_from_the_plugins_own_folder_only() {
+    let dir = std::env::temp_dir().join(format!("walkedit-require-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(dir.join("plugin/shapes")).unwrap();
+    std::fs::write(
+        dir.join("plugin/shapes/lift.luau"),
+        "local M = {}\nfunction M.height() return 1.5 end\nreturn M\n",
+    )
+    .unwrap();
+    std::fs::write(dir.join("secret.luau"), "return 'outside'\n").unwrap();
+    std::os::unix::fs::symlink(dir.join("secret.luau"), dir.join("plugin/link.luau")).unwrap();
+    let file = dir.join("plugin/main.luau");
+    let load = |source: &str| {
+        std::fs::write(&file, source).unwrap();
+        ScriptPlugin::load(&file, LoadOptions::default())
+    };
+    let plugin = load(
+        "local lift = require('shapes/lift')\nassert(require('shapes/lift') == lift)\n\
+         walkedit.association('lift', function(adp)\n  \
+         adp:translate(vector.create(0, 0, lift.height()))\nend)\n",
+    )
+    .expect("a module beside the plug-in loads");
+    assert_eq!(plugin.procedures(), ["lift"]);
+    for (name, expected) in [
+        ("../secret", "not a module name"),
+        ("/etc/passwd", "not a module name"),
+        ("link", "leaves the plug-in's folder"),
+        ("missing", "no module `missing`"),
+    ] {
+        let err = load(&format!("require('{name}')\n")).expect_err(name);
+        assert!(err.message.contains(expected), "{name}: {err}");
+        assert_eq!(err.line, 1, "{name}: {err}");
+    }
+    std::fs::write(dir.join("plugin/a.luau"), "return require('b')\n").unwrap();
+    std::fs::write(dir.join("plugin/b.luau"), "return require('a')\n").unwrap();
+    let err = load("require('a')\n").expect_err("a cycle");
+    assert!(err.to_string().contains("requires itself"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
 }
