@@ -10,19 +10,16 @@
 //! state collects its garbage, so the next call does not start near the cap.
 
 use std::collections::BTreeSet;
-use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex, PoisonError};
 
 use mlua::Lua;
 
-use crate::limits::{Budget, Limits};
+use crate::limits::Budget;
 
 /// One loaded plug-in's state.
 pub struct ScriptHost {
     lua: Lua,
-    file: PathBuf,
     label: String,
-    limits: Limits,
     budget: Arc<Budget>,
     status: Mutex<Status>,
 }
@@ -30,8 +27,7 @@ pub struct ScriptHost {
 impl std::fmt::Debug for ScriptHost {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("ScriptHost")
-            .field("file", &self.file)
-            .field("limits", &self.limits)
+            .field("label", &self.label)
             .finish_non_exhaustive()
     }
 }
@@ -46,35 +42,24 @@ pub struct Status {
 }
 
 impl ScriptHost {
-    /// A host for `lua`, loaded from `file` (named `label` in messages).
+    /// A host for `lua`, whose calls run within `budget`; messages name the file `label`.
     #[must_use]
-    pub fn new(lua: Lua, file: &Path, label: String, limits: Limits, budget: Arc<Budget>) -> Self {
+    pub fn new(lua: Lua, label: String, budget: Arc<Budget>) -> Self {
         Self {
             lua,
-            file: file.to_path_buf(),
             label,
-            limits,
             budget,
             status: Mutex::new(Status::default()),
         }
     }
 
-    /// The plug-in's file.
+    /// How many calls failed since the plug-in was loaded (without copying the last error).
     #[must_use]
-    pub fn file(&self) -> &Path {
-        &self.file
-    }
-
-    /// The name its messages give the file.
-    #[must_use]
-    pub fn label(&self) -> &str {
-        &self.label
-    }
-
-    /// The limits each call runs under.
-    #[must_use]
-    pub fn limits(&self) -> Limits {
-        self.limits
+    pub fn failures(&self) -> u64 {
+        self.status
+            .lock()
+            .unwrap_or_else(PoisonError::into_inner)
+            .failures
     }
 
     /// The last error and the failure count.
@@ -96,7 +81,7 @@ impl ScriptHost {
                 if matches!(root(&e), mlua::Error::MemoryError(_)) {
                     let _ = self.lua.gc_collect();
                 }
-                let line = self.describe(&e);
+                let line = describe_error(&e, &self.label);
                 self.record(&line);
                 Err(line)
             }
@@ -112,12 +97,6 @@ impl ScriptHost {
             status.last_error = Some(line.to_owned());
         }
     }
-
-    /// The error as one line starting with the plug-in's file (and line, where Luau gave one).
-    #[must_use]
-    pub fn describe(&self, e: &mlua::Error) -> String {
-        describe_error(e, &self.label)
-    }
 }
 
 /// The innermost error of a chain of callback errors.
@@ -129,7 +108,8 @@ fn root(e: &mlua::Error) -> &mlua::Error {
     }
 }
 
-/// `e` as one line starting with `label` (see [`ScriptHost::describe`]).
+/// `e` as one line starting with `label`, the plug-in's file (and its line, where Luau gave
+/// one).
 #[must_use]
 pub fn describe_error(e: &mlua::Error, label: &str) -> String {
     let text = match root(e) {

@@ -99,14 +99,14 @@ fn refuse(lua: &Lua, registered: &Mutex<Registered>, message: String) -> mlua::E
     mlua::Error::runtime(message)
 }
 
-/// Checks a procedure or system name: non-empty, no spaces, not taken in this file.
-fn check_name(name: &str, taken: &[&'static str]) -> Result<&'static str, String> {
+/// Checks a procedure or system name: non-empty, no spaces, not `taken` in this file.
+fn check_name(name: &str, taken: bool) -> Result<&'static str, String> {
     if name.is_empty() || name.chars().any(char::is_whitespace) {
         return Err(format!(
             "a name must be a word without spaces, not `{name}`"
         ));
     }
-    if taken.contains(&name) {
+    if taken {
         return Err(format!("`{name}` is registered twice in this file"));
     }
     Ok(intern(name))
@@ -157,10 +157,10 @@ fn install_api(lua: &Lua, registered: &Arc<Mutex<Registered>>) -> mlua::Result<(
                 let Some(f) = f else {
                     return Err(refuse(lua, &r, format!("{kind} `{name}` has no function")));
                 };
-                let mut guard = r.lock().unwrap_or_else(PoisonError::into_inner);
-                let taken: Vec<_> = list(&mut guard).iter().map(|(n, _)| *n).collect();
-                drop(guard);
-                let name = check_name(&name, &taken).map_err(|m| refuse(lua, &r, m))?;
+                let taken = list(&mut r.lock().unwrap_or_else(PoisonError::into_inner))
+                    .iter()
+                    .any(|(n, _)| *n == name);
+                let name = check_name(&name, taken).map_err(|m| refuse(lua, &r, m))?;
                 list(&mut r.lock().unwrap_or_else(PoisonError::into_inner)).push((name, f));
                 Ok(())
             })?,
@@ -178,14 +178,13 @@ fn install_api(lua: &Lua, registered: &Arc<Mutex<Registered>>) -> mlua::Result<(
                         format!("system `{name}` needs an options table and a function"),
                     ));
                 };
-                let taken: Vec<_> = r
+                let taken = r
                     .lock()
                     .unwrap_or_else(PoisonError::into_inner)
                     .systems
                     .iter()
-                    .map(|s| s.0)
-                    .collect();
-                let name = check_name(&name, &taken).map_err(|m| refuse(lua, &r, m))?;
+                    .any(|s| s.0 == name);
+                let name = check_name(&name, taken).map_err(|m| refuse(lua, &r, m))?;
                 let at = point(&options).map_err(|m| refuse(lua, &r, m))?;
                 let access = words(&options, "reads")
                     .and_then(|reads| Ok((reads, words(&options, "writes")?)))
@@ -289,13 +288,7 @@ impl ScriptPlugin {
             let (line, column, message) = position(&text, &label, source);
             return Err(error_at(line, column, message));
         }
-        let host = Arc::new(ScriptHost::new(
-            lua,
-            path,
-            label.clone(),
-            options.limits,
-            budget,
-        ));
+        let host = Arc::new(ScriptHost::new(lua, label.clone(), budget));
         Ok(Self {
             name: intern(&label),
             relocations: r

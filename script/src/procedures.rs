@@ -63,7 +63,7 @@ fn guarded<R>(
         Ok(r) => Some(r),
         Err(_) => {
             *adp = before;
-            scratch.get_or_insert_with(ScriptScratch::default).failed = true;
+            state.failed = true;
             None
         }
     }

@@ -102,16 +102,15 @@ pub fn plugins_in(dir: &Path) -> Vec<PathBuf> {
 #[must_use]
 pub fn plugin_files(db: &WorldDb, extra: &[PathBuf], user: &[PathBuf]) -> Vec<PathBuf> {
     let mut files: Vec<PathBuf> = Vec::new();
+    let mut keys: Vec<PathBuf> = Vec::new();
     let scene = db.scene.ast.plugins.iter().map(|p| p.path.clone());
     for file in scene
         .chain(extra.iter().cloned())
         .chain(user.iter().cloned())
     {
         let key = std::fs::canonicalize(&file).unwrap_or_else(|_| file.clone());
-        let known = files
-            .iter()
-            .any(|f| std::fs::canonicalize(f).unwrap_or_else(|_| f.clone()) == key);
-        if !known {
+        if !keys.contains(&key) {
+            keys.push(key);
             files.push(file);
         }
     }

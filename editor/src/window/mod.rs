@@ -107,8 +107,8 @@ fn new_plugin_error(app: &App, seen: &mut Vec<u64>) -> Option<String> {
     seen.resize(plugins.len(), 0);
     let mut newest = None;
     for (plugin, seen) in plugins.iter().zip(seen.iter_mut()) {
-        let status = plugin.host.status();
-        if status.failures > *seen {
+        if plugin.host.failures() > *seen {
+            let status = plugin.host.status();
             *seen = status.failures;
             newest = status.last_error.or(newest);
         }
