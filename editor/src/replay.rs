@@ -71,7 +71,7 @@ pub fn state_now(app: &App) -> StateDoc {
         app.frame_number(),
         avatar_of(app),
         &app.selection().objects,
-        &|object| links.names(db, object),
+        &|object| links.names(object),
         &|object| stowed.exists(object).then(|| stowed.is_stowed(object)),
     );
     doc.warnings = app
@@ -94,7 +94,7 @@ pub fn state_hash_now(app: &App) -> u64 {
         db,
         avatar_of(app),
         &app.selection().objects,
-        &|object| links.names(db, object),
+        &|object| links.names(object),
         &|object| stowed.exists(object).then(|| stowed.is_stowed(object)),
     )
 }

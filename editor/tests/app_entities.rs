@@ -11,7 +11,7 @@ use walkedit::app::{App, ObjectEntities, PendingPlacements, Stowed};
 use walkedit::input::{Button, Event};
 use walkedit_systems::association::Behavior;
 use walkedit_systems::components::{
-    Name, Structure, StructureKind, Transform, UserAvatar, WorldBounds,
+    CachedLinks, Name, Structure, StructureKind, Transform, UserAvatar, WorldBounds,
 };
 
 /// What stands in the walled room.
@@ -204,7 +204,11 @@ fn the_end_of_a_session_despawns_what_is_still_deleted_and_empties_the_log() {
     assert!(app.stowed().is_placed(1));
     assert!(app.edit_log().done.is_empty() && app.edit_log().undone.is_empty());
     assert!(app.knapsack().items.is_empty(), "the knapsack ends too");
-    assert!(app.links().dependents(0).is_empty() && app.links().of(0).is_empty());
+    assert!(app.links().dependents(0).next().is_none() && app.links().of(0).rests_on.is_empty());
+    assert!(
+        app.world().stale_refs::<CachedLinks>().is_empty(),
+        "no link names the despawned table"
+    );
 
     // The session goes on without it: undo has nothing to bring back.
     app.step(&[Event::Command("undo".into())]);

@@ -2,7 +2,7 @@
 //! `docs/benchmarks.md`.
 //!
 //! - `desk/cached_closure`: the group of a desk carrying 30 things (20 cups on it, 5 books on
-//!   it with a cup on each), all links cached: [`LinkTable::closure`] from the desk.
+//!   it with a cup on each), all links cached: [`LinkCache::closure`] from the desk.
 //! - `desk/uncached_gathering`: the same desk with an empty cache: a whole
 //!   [`Gathering`] — start, then every step to the end — over the cells it touches, which also
 //!   hold 40 bins on the floor; the table and the gathering are made afresh (not measured).
@@ -24,13 +24,15 @@ use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
 use glam::{Affine3A, Vec3};
+use walkedit_ecs::World;
 use walkedit_engine::database::{load_generated, load_text, WorldDb};
 use walkedit_engine::generate::{generate, Preset};
 use walkedit_engine::progress::Silent;
 use walkedit_engine::visibility::Visibility;
 use walkedit_systems::association::{Behavior, ClassBehaviors, Registry};
 use walkedit_systems::collide::{collide_step, Collide, CollideWorld};
-use walkedit_systems::grouping::{gather_all, GatherWorld, Gathering, GatheringOptions, LinkTable};
+use walkedit_systems::frame::spawn_entities;
+use walkedit_systems::grouping::{gather_all, GatherWorld, Gathering, GatheringOptions, LinkCache};
 
 /// Two rooms joined by a door; in the first a desk with 30 things on it and 40 bins around.
 fn desk_scene() -> String {
@@ -64,38 +66,56 @@ fn behaviors(db: &WorldDb, registry: &Registry) -> ClassBehaviors {
         .unwrap_or_else(|_| ClassBehaviors(vec![Behavior::default(); db.classes.len()]))
 }
 
+/// A world holding `db` and its entities, whose components hold the links.
+fn world_of(db: WorldDb) -> World {
+    let mut world = World::new();
+    world.insert_resource(db);
+    spawn_entities(&mut world);
+    world
+}
+
 fn desk(c: &mut Criterion) {
-    let db = load_text(Path::new("desk.walk"), &desk_scene()).expect("the desk scene loads");
+    let load = || load_text(Path::new("desk.walk"), &desk_scene()).expect("the desk scene loads");
+    let mut ecs = world_of(load());
+    let bare = world_of(load());
     let registry = Registry::with_builtins();
-    let behaviors = behaviors(&db, &registry);
-    let visibility = Visibility::new(&db);
+    let db = ecs.resource::<WorldDb>();
+    let behaviors = behaviors(db, &registry);
+    let visibility = Visibility::new(db);
+    let desk = 0;
+    // One gathering from the desk fills the cache; its links are written into the components.
+    let mut gathering = Gathering::new();
+    let writes = {
+        let world = GatherWorld {
+            db,
+            registry: &registry,
+            behaviors: &behaviors,
+            visibility: &visibility,
+        };
+        let mut links = LinkCache::new(&ecs);
+        gathering.start(world, &mut links, &[desk], &[], GatheringOptions::default());
+        gathering.finish(world, &mut links);
+        links.finish()
+    };
+    writes.apply(&mut ecs);
+    let db = ecs.resource::<WorldDb>();
     let world = GatherWorld {
-        db: &db,
+        db,
         registry: &registry,
         behaviors: &behaviors,
         visibility: &visibility,
     };
-    let desk = 0;
-    let mut cached = LinkTable::new(db.instances.len());
-    let mut gathering = Gathering::new();
-    gathering.start(
-        world,
-        &mut cached,
-        &[desk],
-        &[],
-        GatheringOptions::default(),
-    );
-    gathering.finish(world, &mut cached);
     assert_eq!(gathering.members().len(), 31, "the desk and its 30 things");
-    assert_eq!(cached.closure(&db, &[desk], &[]).len(), 31);
+    let mut cached = LinkCache::new(&ecs);
+    assert_eq!(cached.closure(db, &[desk], &[]).len(), 31);
 
     let mut group = c.benchmark_group("desk");
     group.bench_function("cached_closure", |b| {
-        b.iter(|| black_box(cached.closure(&db, black_box(&[desk]), &[])));
+        b.iter(|| black_box(cached.closure(db, black_box(&[desk]), &[])));
     });
     group.bench_function("uncached_gathering", |b| {
         b.iter_batched(
-            || (LinkTable::new(db.instances.len()), Gathering::new()),
+            || (LinkCache::new(&bare), Gathering::new()),
             |(mut links, mut gathering)| {
                 gathering.start(world, &mut links, &[desk], &[], GatheringOptions::default());
                 gathering.finish(world, &mut links);
@@ -106,7 +126,7 @@ fn desk(c: &mut Criterion) {
     });
 
     let cw = CollideWorld {
-        db: &db,
+        db,
         visibility: &visibility,
     };
     let mut collide = Collide::new();
@@ -149,18 +169,22 @@ fn desk(c: &mut Criterion) {
 fn hall(c: &mut Criterion) {
     let generated = generate(Preset::Hall, 1);
     let (db, _) = load_generated(&generated, &mut Silent).expect("hall loads");
+    let ecs = world_of(db);
+    let db = ecs.resource::<WorldDb>();
     let registry = Registry::with_builtins();
-    let behaviors = behaviors(&db, &registry);
-    let visibility = Visibility::new(&db);
+    let behaviors = behaviors(db, &registry);
+    let visibility = Visibility::new(db);
     let world = GatherWorld {
-        db: &db,
+        db,
         registry: &registry,
         behaviors: &behaviors,
         visibility: &visibility,
     };
-    let mut links = LinkTable::new(db.instances.len());
+    let mut links = LinkCache::new(&ecs);
     let asked = gather_all(world, &mut links);
-    let linked = (0..asked).filter(|&o| !links.of(o).is_empty()).count();
+    let linked = (0..asked)
+        .filter(|&o| !links.rests_on(o).is_empty())
+        .count();
     eprintln!("hall: {asked} objects asked, {linked} rest on something");
     assert!(
         linked * 10 >= asked * 9,
@@ -171,7 +195,7 @@ fn hall(c: &mut Criterion) {
     group.measurement_time(Duration::from_secs(10));
     group.bench_function("gather_all", |b| {
         b.iter_batched(
-            || LinkTable::new(db.instances.len()),
+            || LinkCache::new(&ecs),
             |mut links| black_box(gather_all(world, &mut links)),
             BatchSize::LargeInput,
         );

@@ -7,10 +7,12 @@
 //! [`Structure`] for a wall, slab, stairs, door or window, [`Platform`] for an elevator car,
 //! [`UserAvatar`] for the avatar). Objects also carry their [`ObjectIndex`], their place in
 //! the world database's instance table, which the spatial index, the visibility index and the
-//! renderer still address them by; `sync_spatial` is the one writer of an object's placement
-//! and keeps the components and the table in step (`frame/entities.rs`).
+//! renderer still address them by, and their [`CachedLinks`], the association cache, whose
+//! links name other entities by handle; `sync_spatial` is the one writer of an object's
+//! placement and keeps the components and the table in step (`frame/entities.rs`).
 
 use glam::Affine3A;
+use walkedit_ecs::{Entity, EntityRefs, StateHash, StateHasher};
 use walkedit_engine::building::{CellId, PieceKind};
 use walkedit_engine::geom::Aabb;
 
@@ -58,6 +60,10 @@ pub struct Structure {
     pub storey: usize,
 }
 
+/// A structure piece's index in the world database's structure pieces.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub struct PieceIndex(pub usize);
+
 /// An elevator car: its index in the world database's platforms.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Platform(pub usize);
@@ -67,4 +73,32 @@ pub struct Platform(pub usize);
 pub struct UserAvatar {
     /// Who walks it (`local` for the user at this workstation).
     pub user: String,
+}
+
+/// An object's association cache (DESIGN §4 `Links`; thesis §3.2.5): what it rests on and who
+/// rests on it, by entity, so a link to something despawned never resolves.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct CachedLinks {
+    /// Its references (objects, structure pieces, cars), in the order found, without repeats.
+    pub rests_on: Vec<Entity>,
+    /// The objects whose references name it, in handle order.
+    pub dependents: Vec<Entity>,
+    /// Whether its references were computed (by a chain or a query) since load.
+    pub known: bool,
+}
+
+impl EntityRefs for CachedLinks {
+    fn for_each_ref(&self, f: &mut dyn FnMut(Entity)) {
+        self.rests_on
+            .iter()
+            .chain(&self.dependents)
+            .for_each(|&e| f(e));
+    }
+}
+
+impl StateHash for CachedLinks {
+    fn state_hash(&self, hasher: &mut StateHasher) {
+        hasher.add(self.rests_on.as_slice());
+        hasher.add(&self.known);
+    }
 }

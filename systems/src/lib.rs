@@ -16,6 +16,7 @@ pub mod avatar;
 mod builtins;
 pub mod collide;
 pub mod components;
+pub mod entity_index;
 pub mod frame;
 pub mod grouping;
 pub mod placement;

@@ -12,6 +12,7 @@
 use std::path::Path;
 
 use glam::{Affine3A, Vec3};
+use walkedit_ecs::World;
 use walkedit_engine::database::{load_text, WorldDb};
 use walkedit_engine::physics::gjk::{object_distance, PairCache};
 use walkedit_engine::visibility::Visibility;
@@ -19,7 +20,8 @@ use walkedit_systems::association::{ClassBehaviors, Registry};
 use walkedit_systems::collide::{
     collide_step, Collide, CollideStats, CollideWorld, CollisionLinks,
 };
-use walkedit_systems::grouping::{GatherWorld, Gathering, GatheringOptions, LinkTable};
+use walkedit_systems::frame::spawn_entities;
+use walkedit_systems::grouping::{GatherWorld, Gathering, GatheringOptions, LinkCache};
 use walkedit_systems::placement::place_objects;
 
 const SCENE: &str = "\
@@ -54,7 +56,8 @@ struct Fixture {
     registry: Registry,
     behaviors: ClassBehaviors,
     visibility: Visibility,
-    table: LinkTable,
+    /// The scene's entities, whose components hold the association cache.
+    links: World,
     gathering: Gathering,
     collide: Collide,
 }
@@ -65,13 +68,15 @@ impl Fixture {
         let registry = Registry::with_builtins();
         let behaviors = ClassBehaviors::from_db(&db, &registry).expect("behaviours");
         let visibility = Visibility::new(&db);
-        let table = LinkTable::new(db.instances.len());
+        let mut links = World::new();
+        links.insert_resource(load_text(Path::new("grouping-cells.walk"), SCENE).expect("loads"));
+        spawn_entities(&mut links);
         Self {
             db,
             registry,
             behaviors,
             visibility,
-            table,
+            links,
             gathering: Gathering::new(),
             collide: Collide::new(),
         }
@@ -93,13 +98,11 @@ impl Fixture {
             behaviors: &self.behaviors,
             visibility: &self.visibility,
         };
-        self.gathering.start(
-            world,
-            &mut self.table,
-            seeds,
-            &[],
-            GatheringOptions::default(),
-        );
+        let mut links = LinkCache::new(&self.links);
+        self.gathering
+            .start(world, &mut links, seeds, &[], GatheringOptions::default());
+        let writes = links.finish();
+        writes.apply(&mut self.links);
     }
 
     /// Runs the gathering to its end.
@@ -110,7 +113,10 @@ impl Fixture {
             behaviors: &self.behaviors,
             visibility: &self.visibility,
         };
-        self.gathering.finish(world, &mut self.table);
+        let mut links = LinkCache::new(&self.links);
+        self.gathering.finish(world, &mut links);
+        let writes = links.finish();
+        writes.apply(&mut self.links);
     }
 
     /// Makes at most `steps` gathering queries.
@@ -121,8 +127,11 @@ impl Fixture {
             behaviors: &self.behaviors,
             visibility: &self.visibility,
         };
+        let mut links = LinkCache::new(&self.links);
         self.gathering
-            .step(world, &mut self.table, Affine3A::IDENTITY, steps);
+            .step(world, &mut links, Affine3A::IDENTITY, steps);
+        let writes = links.finish();
+        writes.apply(&mut self.links);
     }
 
     /// One frame of the collide step with the group's poses of this frame.

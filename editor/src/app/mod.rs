@@ -39,6 +39,7 @@ use walkedit_engine::database::WorldDb;
 use walkedit_engine::view::{Camera, FrameInput};
 use walkedit_engine::visibility::{Visibility, VisibilityStats, VisibleSet};
 use walkedit_systems::association::{ClassBehaviors, Plugin, Registry, RegistryError};
+use walkedit_systems::components::CachedLinks;
 use walkedit_systems::plugin::PluginSystems;
 
 pub use plugins::{plugin_files, plugins_in, user_plugin_dir, LoadedPlugin, Reload, ScriptPlugins};
@@ -164,7 +165,7 @@ impl App {
         let mut world = World::new();
         let viewport = Viewport::new(viewport.0, viewport.1);
         let avatar = Avatar::new(camera);
-        world.insert_resource(LinkTable::new(db.instances.len()));
+        world.insert_resource(DroppedLinks::default());
         world.insert_resource(CopyNames::for_scene(&db));
         world.insert_resource(Knapsack::default());
         world.insert_resource(Visibility::new(&db));
@@ -203,7 +204,7 @@ impl App {
         world.hash_resource::<Hover>();
         world.hash_resource::<ViewOptions>();
         world.hash_resource::<Settings>();
-        world.hash_resource::<LinkTable>();
+        world.hash_component::<CachedLinks>();
         world.hash_resource::<Drag>();
         world.hash_resource::<GroupJob>();
         world.hash_resource::<EditLog>();
@@ -335,10 +336,10 @@ impl App {
         self.world.resource::<Settings>()
     }
 
-    /// Every object's links.
+    /// Every object's links: a view of the association cache.
     #[must_use]
-    pub fn links(&self) -> &LinkTable {
-        self.world.resource::<LinkTable>()
+    pub fn links(&self) -> LinkCache<'_> {
+        LinkCache::new(&self.world)
     }
 
     /// Every object's behaviour.

@@ -21,7 +21,7 @@ use walkedit_systems::association::Links;
 use crate::script::{Script, ScriptOp};
 use crate::session::SessionError;
 use walkedit_systems::frame::{
-    apply_operation, Chunk, EditLog, LinkTable, ObjectEdit, Operation, Presence, Presences,
+    apply_operation, Chunk, EditLog, LinkCache, ObjectEdit, Operation, Presence, Presences,
 };
 
 /// The log's chunks done, as a script.
@@ -196,11 +196,11 @@ fn find(world: &World, name: &str) -> Option<usize> {
 /// The log node a script operation stands for, at this point of the world.
 fn operation(world: &World, op: &ScriptOp) -> Option<Operation> {
     let db = world.resource::<WorldDb>();
-    let links = world.resource::<LinkTable>();
+    let links = LinkCache::new(world);
     Some(match op {
         ScriptOp::Move { name, placement } => {
             let object = find(world, name)?;
-            let current = links.of(object).clone();
+            let current = links.links(object);
             Operation::Transform(ObjectEdit {
                 object,
                 before: db.instances[object].placement,
@@ -223,7 +223,7 @@ fn operation(world: &World, op: &ScriptOp) -> Option<Operation> {
             let object = find(world, name)?;
             Operation::Delete {
                 object,
-                links_before: links.of(object).clone(),
+                links_before: links.links(object),
                 links_after: Links::none(),
             }
         }

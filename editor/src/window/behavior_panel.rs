@@ -59,7 +59,7 @@ impl BehaviorView {
             associations: registry.association_names(),
             rests_on: app
                 .links()
-                .names(db, focal)
+                .names(focal)
                 .into_iter()
                 .map(str::to_owned)
                 .collect(),

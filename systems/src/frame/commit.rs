@@ -16,14 +16,14 @@ use walkedit_ecs::World;
 
 use super::edit_log::{Chunk, EditLog, ObjectEdit};
 use super::group::Joiners;
-use super::links::LinkTable;
+use super::links::{with_links, LinkCache};
 use super::manipulation::{Active, Drag};
 use super::selection::Selection;
 use super::sync_spatial::PendingPlacements;
 
 /// The chunk of a released manipulation: each member from its grab pose to its final pose;
 /// only the focal object's links change.
-fn release_chunk(active: Active, links: &LinkTable) -> (Chunk, Affine3A, glam::Vec3) {
+fn release_chunk(active: Active, links: &LinkCache<'_>) -> (Chunk, Affine3A, glam::Vec3) {
     let focal = active.manipulation.focal();
     let motion = active.manipulation.motion();
     let grab_point = active.manipulation.point();
@@ -36,7 +36,7 @@ fn release_chunk(active: Active, links: &LinkTable) -> (Chunk, Affine3A, glam::V
             let links_before = if object == focal {
                 active.links_before.clone()
             } else {
-                links.of(object).clone()
+                links.links(object)
             };
             ObjectEdit::member(
                 object,
@@ -67,14 +67,15 @@ pub fn commit_system(world: &mut World) {
         let Some(active) = drag.active.take() else {
             return;
         };
-        let (chunk, motion, grab_point) = release_chunk(active, world.resource::<LinkTable>());
+        let (chunk, motion, grab_point) = release_chunk(active, &LinkCache::new(world));
         for e in chunk.transform_edits() {
             pending.push((e.object, e.after));
         }
-        let links = world.resource_mut::<LinkTable>();
-        for e in chunk.transform_edits() {
-            links.set(e.object, e.links_after.clone());
-        }
+        with_links(world, |links| {
+            for e in chunk.transform_edits() {
+                links.set_links(e.object, &e.links_after);
+            }
+        });
         world.resource_mut::<EditLog>().push(chunk);
         world
             .resource_mut::<Selection>()

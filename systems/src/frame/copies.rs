@@ -1,6 +1,6 @@
 //! Copies (thesis §3.4.1–3.4.2): a copy is a new instance appended to `WorldDb::instances` —
 //! same class, a given placement — filed in the spatial index and the visibility index and
-//! given a row in every per-object table ([`LinkTable`], [`Behaviors`], [`Stowed`]).
+//! given its entity, with the links and the behaviour of its own the copy carries.
 //!
 //! Its name is the source's name, `_`, and a random suffix: the thesis's answer to the naming
 //! problem (no counters to rebuild when a script from another session is loaded; a large
@@ -16,7 +16,7 @@ use walkedit_engine::visibility::Visibility;
 
 use super::behaviors::{set_behavior, ObjectBehaviors};
 use super::entities::spawn_new_objects;
-use super::links::LinkTable;
+use super::links::with_links;
 
 /// Letters of a copy's suffix.
 const SUFFIX_LETTERS: &[u8] = b"abcdefghijklmnopqrstuvwxyz0123456789";
@@ -116,8 +116,8 @@ pub fn append_copy(
         db.instances.push(instance);
         Some(object)
     })?;
-    world.resource_mut::<LinkTable>().set(object, links);
     spawn_new_objects(world);
+    with_links(world, |c| c.set_links(object, &links));
     if let Some(own) = ObjectBehaviors::of_world(world).own(source).cloned() {
         set_behavior(world, object, own);
     }

@@ -52,7 +52,7 @@ use super::edit_log::{Chunk, EditLog, ObjectEdit};
 use super::events::Button;
 use super::group::{moving_group, GroupJob};
 use super::input_frame::{Click, InputFrame};
-use super::links::LinkTable;
+use super::links::LinkCache;
 use super::manipulation::{pointer_drag, Active, Drag};
 use super::notice::Notice;
 use super::projection::pixel_ray;
@@ -64,7 +64,7 @@ use super::sync_spatial::PendingPlacements;
 /// becoming `focal_links`.
 fn moved_chunk(
     db: &WorldDb,
-    links: &LinkTable,
+    links: &LinkCache<'_>,
     label: &str,
     group: &[usize],
     motion: Affine3A,
@@ -77,7 +77,7 @@ fn moved_chunk(
 /// becoming `focal_links`.
 fn group_edits(
     db: &WorldDb,
-    links: &LinkTable,
+    links: &LinkCache<'_>,
     group: &[usize],
     motion: Affine3A,
     focal: Option<(usize, Links)>,
@@ -86,7 +86,7 @@ fn group_edits(
         .iter()
         .map(|&object| {
             let before = db.instances[object].placement;
-            let links_before = links.of(object).clone();
+            let links_before = links.links(object);
             ObjectEdit::member(
                 object,
                 (before, motion * before),
@@ -111,7 +111,7 @@ struct Edit<'w> {
     repulsion: f32,
     drag: Drag,
     selection: Selection,
-    links: LinkTable,
+    links: LinkCache<'w>,
     log: EditLog,
     behaviors: ObjectBehaviors<'w>,
     /// The behaviours this frame's commands changed, written to the entities after the frame.
@@ -154,7 +154,7 @@ impl Edit<'_> {
                 (e.after, &e.links_after)
             };
             self.pending.push((e.object, pose));
-            self.links.set(e.object, links.clone());
+            self.links.set_links(e.object, links);
         }
     }
 
@@ -343,7 +343,7 @@ impl Edit<'_> {
             button,
             grab_pixel: Vec2::from(pixel),
             grab_ray,
-            links_before: self.links.of(focal).clone(),
+            links_before: self.links.links(focal),
             moved: false,
             stepped: false,
         });
@@ -409,11 +409,10 @@ impl Edit<'_> {
 }
 
 /// Takes the drag system's state out of `world` for a frame.
-fn take_edit(world: &mut World) -> (Drag, Selection, LinkTable, EditLog, Notice) {
+fn take_edit(world: &mut World) -> (Drag, Selection, EditLog, Notice) {
     (
         std::mem::take(world.resource_mut::<Drag>()),
         std::mem::take(world.resource_mut::<Selection>()),
-        std::mem::take(world.resource_mut::<LinkTable>()),
         std::mem::take(world.resource_mut::<EditLog>()),
         std::mem::take(world.resource_mut::<Notice>()),
     )
@@ -423,7 +422,7 @@ fn take_edit(world: &mut World) -> (Drag, Selection, LinkTable, EditLog, Notice)
 /// docs.
 pub fn drag_system(world: &mut World) {
     let frame = world.resource::<InputFrame>().clone();
-    let (mut drag, selection, links, mut log, notice) = take_edit(world);
+    let (mut drag, selection, mut log, notice) = take_edit(world);
     log.keep_redo = world.resource::<Settings>().redo == RedoMode::Insert;
     drag.pointer = None;
     drag.adp = None;
@@ -441,7 +440,7 @@ pub fn drag_system(world: &mut World) {
         repulsion: settings.repulsion,
         drag,
         selection,
-        links,
+        links: LinkCache::new(world),
         log,
         behaviors: ObjectBehaviors::of_world(world),
         edited: BTreeMap::new(),
@@ -487,10 +486,11 @@ pub fn drag_system(world: &mut World) {
         pending,
         ..
     } = edit;
+    let links = links.finish();
+    links.apply(world);
     world.resource_mut::<PendingPlacements>().extend(pending);
     *world.resource_mut::<Drag>() = drag;
     *world.resource_mut::<Selection>() = selection;
-    *world.resource_mut::<LinkTable>() = links;
     *world.resource_mut::<EditLog>() = log;
     for (object, behavior) in edited {
         set_behavior(world, object, behavior);

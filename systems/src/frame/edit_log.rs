@@ -29,7 +29,7 @@ use walkedit_engine::visibility::Visibility;
 use super::copies::append_copy;
 use super::entities::sync_name;
 use super::knapsack::Knapsack;
-use super::links::LinkTable;
+use super::links::with_links;
 use super::placement_epoch::PlacementEpoch;
 use super::selection::Selection;
 use super::stowed::{set_presence, Presence, Presences};
@@ -261,9 +261,7 @@ pub fn apply_operation(world: &mut World, op: &Operation, undo: bool) {
             if !Presences::of_world(world).is_placed(e.object) {
                 world.resource_mut::<Visibility>().remove_instance(e.object);
             }
-            world
-                .resource_mut::<LinkTable>()
-                .set(e.object, links.clone());
+            with_links(world, |c| c.set_links(e.object, links));
         }
         Operation::Copy {
             source,
@@ -274,16 +272,12 @@ pub fn apply_operation(world: &mut World, op: &Operation, undo: bool) {
         } => {
             if undo {
                 set_presence(world, *object, Presence::Gone);
-                world
-                    .resource_mut::<LinkTable>()
-                    .set(*object, Links::none());
+                with_links(world, |c| c.set(*object, Vec::new()));
             } else if *object >= world.resource::<WorldDb>().instances.len() {
                 append_copy(world, *source, name, *placement, links.clone());
             } else {
                 set_presence(world, *object, Presence::Placed);
-                world
-                    .resource_mut::<LinkTable>()
-                    .set(*object, links.clone());
+                with_links(world, |c| c.set_links(*object, links));
             }
         }
         Operation::Delete {
@@ -297,9 +291,7 @@ pub fn apply_operation(world: &mut World, op: &Operation, undo: bool) {
                 (Presence::Stowed, links_after)
             };
             set_presence(world, *object, presence);
-            world
-                .resource_mut::<LinkTable>()
-                .set(*object, links.clone());
+            with_links(world, |c| c.set_links(*object, links));
         }
         Operation::Restore { object } => {
             let presence = if undo {
@@ -338,6 +330,15 @@ pub fn apply_chunk(world: &mut World, chunk: &Chunk, undo: bool) {
         for op in &chunk.ops {
             apply_operation(world, op, false);
         }
+        // A copy may rest on a copy made after it in the same chunk: its links are set again
+        // once every copy has its entity.
+        with_links(world, |c| {
+            for op in &chunk.ops {
+                if let Operation::Copy { object, links, .. } = op {
+                    c.set_links(*object, links);
+                }
+            }
+        });
     }
     if let Some((before, after)) = &chunk.selection {
         *world.resource_mut::<Selection>() = if undo { before } else { after }.clone();

@@ -12,14 +12,12 @@
 //! keep meaning what they meant.
 
 use walkedit_ecs::{Entity, World};
-use walkedit_engine::database::ProbeTarget;
 
-use crate::association::Links;
 use crate::components::ObjectIndex;
 
 use super::edit_log::EditLog;
 use super::knapsack::Knapsack;
-use super::links::LinkTable;
+use super::links::with_links;
 use super::selection::Selection;
 use super::stowed::Stowed;
 
@@ -31,13 +29,11 @@ pub fn end_session(world: &mut World) -> Vec<usize> {
         .map(|(e, i, _)| (i.0, e))
         .collect();
     out.sort_unstable_by_key(|&(i, _)| i);
-    let links = world.resource_mut::<LinkTable>();
-    for &(object, _) in &out {
-        for dependent in links.dependents(object).to_vec() {
-            links.drop_reference(dependent, ProbeTarget::Object(object));
+    with_links(world, |links| {
+        for &(object, _) in &out {
+            links.unlink(object);
         }
-        links.set(object, Links::none());
-    }
+    });
     *world.resource_mut::<EditLog>() = EditLog {
         keep_redo: world.resource::<EditLog>().keep_redo,
         ..EditLog::default()

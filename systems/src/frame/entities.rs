@@ -4,54 +4,27 @@
 //!
 //! # Design
 //! [`ObjectEntities`] names the entity of each object by its index in the instance table, the
-//! index the spatial index, the visibility index and the renderer address objects by. The
-//! components of an object ([`Transform`], [`WorldBounds`], [`CellSpan`], [`Name`]) are written
-//! in one place each: placements by `sync_spatial` draining the placement queue
-//! ([`super::sync_spatial`]), names by the log's rename node, and the entities of objects made
-//! during a session (copies, loads) by [`spawn_new_objects`] as they are made.
+//! index the spatial index, the visibility index and the renderer address objects by (and of
+//! each structure piece and car by theirs). Every object entity carries its [`CachedLinks`],
+//! the association cache, from the start, so recording links never moves it between
+//! archetypes. The components of an object ([`Transform`], [`WorldBounds`], [`CellSpan`],
+//! [`Name`]) are written in one place each: placements by `sync_spatial` draining the placement
+//! queue ([`super::sync_spatial`]), names by the log's rename node, and the entities of objects
+//! made during a session (copies, loads) by [`spawn_new_objects`] as they are made.
 
-use walkedit_ecs::{Entity, StateHash, StateHasher, World};
+use walkedit_ecs::{Entity, World};
 use walkedit_engine::building::plan::OpeningKind;
 use walkedit_engine::database::WorldDb;
 
+pub use crate::entity_index::ObjectEntities;
+
 use crate::components::{
-    CellSpan, ClassRef, Name, ObjectIndex, Platform, Structure, StructureKind, Transform,
-    UserAvatar, WorldBounds,
+    CachedLinks, CellSpan, ClassRef, Name, ObjectIndex, PieceIndex, Platform, Structure,
+    StructureKind, Transform, UserAvatar, WorldBounds,
 };
 
 /// The user name of the avatar at this workstation.
 pub const LOCAL_USER: &str = "local";
-
-/// The entity of every object, by its index in the world database's instance table
-/// (resource).
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
-pub struct ObjectEntities(Vec<Entity>);
-
-impl ObjectEntities {
-    /// The entity of object `index`.
-    #[must_use]
-    pub fn of(&self, index: usize) -> Option<Entity> {
-        self.0.get(index).copied()
-    }
-
-    /// How many objects have an entity.
-    #[must_use]
-    pub fn len(&self) -> usize {
-        self.0.len()
-    }
-
-    /// Whether no object has one.
-    #[must_use]
-    pub fn is_empty(&self) -> bool {
-        self.0.is_empty()
-    }
-}
-
-impl StateHash for ObjectEntities {
-    fn state_hash(&self, hasher: &mut StateHasher) {
-        hasher.add(&self.0.len());
-    }
-}
 
 /// The bundle of an object's entity, from its row of the instance table.
 fn object_bundle(
@@ -64,6 +37,7 @@ fn object_bundle(
     Transform,
     WorldBounds,
     CellSpan,
+    CachedLinks,
 ) {
     let instance = &db.instances[index];
     (
@@ -73,6 +47,7 @@ fn object_bundle(
         Transform(instance.placement),
         WorldBounds(instance.bounds),
         CellSpan(instance.cells.clone()),
+        CachedLinks::default(),
     )
 }
 
@@ -87,8 +62,10 @@ pub fn spawn_entities(world: &mut World) {
         .structure
         .pieces
         .iter()
-        .map(|p| {
+        .enumerate()
+        .map(|(i, p)| {
             (
+                PieceIndex(i),
                 Name(p.name.clone()),
                 Structure {
                     kind: StructureKind::Piece(p.kind),
@@ -120,16 +97,16 @@ pub fn spawn_entities(world: &mut World) {
         .map(|(i, p)| (Name(p.name.clone()), Platform(i)))
         .collect();
     let objects = world.spawn_batch(objects);
-    world.spawn_batch(pieces);
+    let pieces = world.spawn_batch(pieces);
     world.spawn_batch(openings);
-    world.spawn_batch(platforms);
+    let platforms = world.spawn_batch(platforms);
     world.spawn((
         Name(LOCAL_USER.to_owned()),
         UserAvatar {
             user: LOCAL_USER.to_owned(),
         },
     ));
-    world.insert_resource(ObjectEntities(objects));
+    world.insert_resource(ObjectEntities::new(objects, pieces, platforms));
 }
 
 /// Spawns the entities of the objects added to the instance table since the last spawn
@@ -147,7 +124,9 @@ pub fn spawn_new_objects(world: &mut World) -> usize {
         .collect();
     let spawned = world.spawn_batch(bundles);
     let count = spawned.len();
-    world.resource_mut::<ObjectEntities>().0.extend(spawned);
+    world
+        .resource_mut::<ObjectEntities>()
+        .extend_objects(spawned);
     count
 }
 

@@ -21,7 +21,7 @@
 //! reference, no insertion" assumption: every gathering searches its cells afresh.
 
 use crate::association::Registry;
-use crate::grouping::{GatherWorld, Gathering, GatheringOptions, LinkTable};
+use crate::grouping::{GatherWorld, Gathering, GatheringOptions, LinkCache};
 use glam::Affine3A;
 use walkedit_ecs::{StateHash, StateHasher, World};
 use walkedit_engine::database::WorldDb;
@@ -81,7 +81,7 @@ fn sorted(objects: &[usize]) -> Vec<usize> {
 /// gathering of this selection found; the selection alone with grouping off. Ascending.
 pub fn moving_group(
     job: &GroupJob,
-    links: &mut LinkTable,
+    links: &mut LinkCache<'_>,
     db: &WorldDb,
     selection: &[usize],
     grouping: bool,
@@ -144,7 +144,6 @@ fn manual_grouping(world: &World, job: &mut GroupJob, selection: &mut Selection)
 /// The `group` system (see the module docs).
 pub fn group_system(world: &mut World) {
     let mut job = std::mem::take(world.resource_mut::<GroupJob>());
-    let mut links = std::mem::take(world.resource_mut::<LinkTable>());
     let mut selection = std::mem::take(world.resource_mut::<Selection>());
     let mut joined = Vec::new();
     let settings = world.resource::<Settings>();
@@ -154,6 +153,7 @@ pub fn group_system(world: &mut World) {
     let log = world.resource::<EditLog>();
     let edit_mark = (log.done.len(), log.undone.len());
     let behaviors = ObjectBehaviors::of_world(world);
+    let mut links = LinkCache::new(world);
     let gather = GatherWorld {
         db: world.resource::<WorldDb>(),
         registry: world.resource::<Registry>(),
@@ -213,8 +213,9 @@ pub fn group_system(world: &mut World) {
     let follows = dragging && !drag.is_releasing();
     job.applied = drag.manipulation().filter(|_| follows).map(|m| m.motion());
     job.dragging = follows;
+    let links = links.finish();
+    links.apply(world);
     *world.resource_mut::<GroupJob>() = job;
-    *world.resource_mut::<LinkTable>() = links;
     *world.resource_mut::<Selection>() = selection;
     world.resource_mut::<Joiners>().0 = joined;
 }

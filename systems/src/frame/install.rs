@@ -11,10 +11,10 @@ use walkedit_engine::visibility::Visibility;
 use crate::plugin::{PluginError, PluginSystems, Point};
 
 use super::edit_log::EditLog;
-use super::links::LinkTable;
+use super::links::DroppedLinks;
 use super::placement_epoch::PlacementEpoch;
 use super::stowed::Stowed;
-use crate::components::{CellSpan, Transform, WorldBounds};
+use crate::components::{CachedLinks, CellSpan, Transform, WorldBounds};
 
 /// The resources a plug-in system may read but never write, with their short names: where
 /// objects are and what they rest on, which change only through the core systems.
@@ -23,7 +23,7 @@ pub fn reserved_resources() -> [(TypeId, &'static str); 5] {
     [
         (TypeId::of::<WorldDb>(), "WorldDb"),
         (TypeId::of::<Visibility>(), "Visibility"),
-        (TypeId::of::<LinkTable>(), "LinkTable"),
+        (TypeId::of::<DroppedLinks>(), "DroppedLinks"),
         (TypeId::of::<EditLog>(), "EditLog"),
         (TypeId::of::<PlacementEpoch>(), "PlacementEpoch"),
     ]
@@ -32,8 +32,9 @@ pub fn reserved_resources() -> [(TypeId, &'static str); 5] {
 /// The components a plug-in system may read but never write, with their short names: an
 /// object's placement and presence, which change only through the placement queue and the log.
 #[must_use]
-pub fn reserved_components() -> [(TypeId, &'static str); 4] {
+pub fn reserved_components() -> [(TypeId, &'static str); 5] {
     [
+        (TypeId::of::<CachedLinks>(), "CachedLinks"),
         (TypeId::of::<Transform>(), "Transform"),
         (TypeId::of::<WorldBounds>(), "WorldBounds"),
         (TypeId::of::<CellSpan>(), "CellSpan"),

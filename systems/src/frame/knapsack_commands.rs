@@ -36,7 +36,7 @@ use super::group::{moving_group, GroupJob};
 use super::input_frame::InputFrame;
 use super::knapsack::{Item, Knapsack};
 use super::knapsack_load::load_into_knapsack;
-use super::links::LinkTable;
+use super::links::LinkCache;
 use super::manipulation::Drag;
 use super::notice::Notice;
 use super::projection::pixel_ray;
@@ -92,10 +92,15 @@ impl Run<'_> {
             .or_else(|| objects.first().copied())?;
         let grouping = self.grouping();
         let world = &mut *self.world;
-        let group = world.resource_scope(|world, links: &mut LinkTable| {
-            let job = world.resource::<GroupJob>();
-            moving_group(job, links, world.resource::<WorldDb>(), &objects, grouping)
-        });
+        let mut links = LinkCache::new(world);
+        let group = moving_group(
+            world.resource::<GroupJob>(),
+            &mut links,
+            world.resource::<WorldDb>(),
+            &objects,
+            grouping,
+        );
+        links.finish().apply(world);
         let stowed = Presences::of_world(self.world);
         let group = group.into_iter().filter(|&o| stowed.is_placed(o)).collect();
         Some((focal, group))
@@ -139,11 +144,11 @@ impl Run<'_> {
         let Some((focal, group)) = self.selected_group() else {
             return self.say(format!("{command}: nothing is selected"));
         };
-        let links = self.world.resource::<LinkTable>();
+        let links = LinkCache::new(self.world);
         let ops = group
             .iter()
             .map(|&object| {
-                let links_before = links.of(object).clone();
+                let links_before = links.links(object);
                 Operation::Delete {
                     object,
                     links_after: links_inside(&links_before, &group, &|o| o),
@@ -189,11 +194,7 @@ impl Run<'_> {
                 }
             };
             taken.push(name.clone());
-            let links = links_inside(
-                self.world.resource::<LinkTable>().of(source),
-                group,
-                &index_of,
-            );
+            let links = links_inside(&LinkCache::new(self.world).links(source), group, &index_of);
             ops.push(Operation::Copy {
                 source,
                 object: first + k,
@@ -293,7 +294,7 @@ impl Run<'_> {
             (ops, item_group.clone(), item_focal)
         };
         let db = self.world.resource::<WorldDb>();
-        let links = self.world.resource::<LinkTable>();
+        let links = LinkCache::new(self.world);
         for (&object, &source) in objects.iter().zip(&item_group) {
             let before = db.instances[source].placement;
             let links_before = if copy {
@@ -302,7 +303,7 @@ impl Run<'_> {
                     _ => Links::none(),
                 }
             } else {
-                links.of(object).clone()
+                links.links(object)
             };
             ops.push(Operation::Transform(ObjectEdit::member(
                 object,

@@ -14,7 +14,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::association::{Behavior, Links, Registry};
+use crate::association::{Behavior, Registry};
 use walkedit_ecs::World;
 use walkedit_engine::database::{load_path, load_text, Instance, ProbeTarget, WorldDb};
 use walkedit_engine::progress::Silent;
@@ -27,7 +27,6 @@ use super::copies::{name_taken, CopyNames};
 use super::edit_log::{Chunk, Operation};
 use super::entities::spawn_new_objects;
 use super::knapsack::{Item, Knapsack};
-use super::links::LinkTable;
 use super::stowed::{mark_presence, Presence};
 
 /// Where a loaded object's statement is: none (line 0), until writeback gives it one.
@@ -230,11 +229,6 @@ pub fn load_into_knapsack(world: &mut World, path: &str) -> Result<Chunk, String
     db.spatial.update();
     *world.resource_mut::<CopyNames>() = names;
     world.resource_mut::<LoadedClasses>().0.extend(declarations);
-    for (object, _) in &objects {
-        world
-            .resource_mut::<LinkTable>()
-            .set(*object, Links::none());
-    }
     spawn_new_objects(world);
     for (object, behavior) in &objects {
         mark_presence(world, *object, Presence::Gone);

@@ -95,7 +95,7 @@ pub use install::{install_plugin, reserved_resources};
 pub use knapsack::{Item, Knapsack};
 pub use knapsack_commands::knapsack_system;
 pub use knapsack_load::{load_into_knapsack, LoadedClasses};
-pub use links::LinkTable;
+pub use links::{with_links, DroppedLinks, LinkCache, LinkWrites};
 pub use manipulation::Drag;
 pub use notice::Notice;
 pub use options::{apply_option_command, apply_view_command, ViewOptions};

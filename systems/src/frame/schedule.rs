@@ -17,7 +17,9 @@
 use crate::association::{Behavior, ClassBehaviors, Registry};
 use walkedit_ecs::{Schedule, System};
 
-use crate::components::{CellSpan, Name, ObjectIndex, Transform, WorldBounds};
+use crate::components::{
+    CachedLinks, CellSpan, Name, ObjectIndex, PieceIndex, Platform, Transform, WorldBounds,
+};
 use walkedit_engine::database::WorldDb;
 use walkedit_engine::visibility::{Visibility, VisibilityStats, VisibleSet};
 
@@ -35,7 +37,7 @@ use super::input_frame::{input_system, InputFrame};
 use super::knapsack::Knapsack;
 use super::knapsack_commands::knapsack_system;
 use super::knapsack_load::LoadedClasses;
-use super::links::LinkTable;
+use super::links::DroppedLinks;
 use super::manipulation::Drag;
 use super::notice::Notice;
 use super::options::ViewOptions;
@@ -49,11 +51,24 @@ use super::sync_spatial::{sync_spatial_system, PendingPlacements};
 use super::undo::undo_system;
 use super::visible::visibility_system;
 
+/// The access of a system that reads and writes the association cache through a
+/// [`LinkCache`](super::links::LinkCache): the objects' links, what lost one, and what each
+/// linked entity is.
+fn uses_links(system: System) -> System {
+    system
+        .writes::<CachedLinks>()
+        .writes_resource::<DroppedLinks>()
+        .reads_resource::<ObjectEntities>()
+        .reads::<ObjectIndex>()
+        .reads::<PieceIndex>()
+        .reads::<Platform>()
+}
+
 /// The access of a system that applies nodes of the operation log (undo, redo, the knapsack):
 /// placements through the queue and its apply point, the objects' entities, presence, links,
 /// behaviours, copies, the selection and the knapsack the chunks carry.
 fn applies_the_log(system: System) -> System {
-    system
+    uses_links(system)
         .writes_resource::<PendingPlacements>()
         .writes_resource::<ObjectEntities>()
         .reads::<ObjectIndex>()
@@ -64,7 +79,6 @@ fn applies_the_log(system: System) -> System {
         .writes_resource::<WorldDb>()
         .writes_resource::<Visibility>()
         .writes_resource::<Selection>()
-        .writes_resource::<LinkTable>()
         .writes::<Behavior>()
         .reads_resource::<ClassBehaviors>()
         .writes_resource::<EditLog>()
@@ -115,7 +129,7 @@ pub fn frame_schedule() -> Schedule {
                 .writes_resource::<Settings>(),
         )
         .with(
-            System::new("drag", drag_system)
+            uses_links(System::new("drag", drag_system))
                 .reads_resource::<InputFrame>()
                 .reads_resource::<WorldDb>()
                 .reads_resource::<Registry>()
@@ -126,7 +140,6 @@ pub fn frame_schedule() -> Schedule {
                 .writes_resource::<Drag>()
                 .writes_resource::<PendingPlacements>()
                 .writes_resource::<Selection>()
-                .writes_resource::<LinkTable>()
                 .writes_resource::<EditLog>()
                 .writes::<Behavior>()
                 .reads_resource::<ClassBehaviors>()
@@ -148,7 +161,7 @@ pub fn frame_schedule() -> Schedule {
                 .writes_resource::<Selection>(),
         )
         .with(
-            System::new("group", group_system)
+            uses_links(System::new("group", group_system))
                 .reads_resource::<InputFrame>()
                 .reads_resource::<WorldDb>()
                 .reads_resource::<Registry>()
@@ -160,15 +173,13 @@ pub fn frame_schedule() -> Schedule {
                 .reads_resource::<EditLog>()
                 .reads_resource::<Drag>()
                 .writes_resource::<GroupJob>()
-                .writes_resource::<LinkTable>()
                 .writes_resource::<Joiners>()
                 .writes_resource::<Selection>(),
         )
         .with(
-            System::new("commit", commit_system)
+            uses_links(System::new("commit", commit_system))
                 .writes_resource::<Joiners>()
                 .writes_resource::<Drag>()
-                .writes_resource::<LinkTable>()
                 .writes_resource::<EditLog>()
                 .writes_resource::<Selection>()
                 .writes_resource::<PendingPlacements>(),

@@ -1,7 +1,7 @@
 //! [`Gathering`]: the dynamic gathering job (thesis §3.2.5 "Dynamic Gathering", fig. 17).
 //!
 //! A gathering is seeded with the selection. [`Gathering::start`] returns at once with the
-//! cached closure of the seeds ([`LinkTable::closure`]: the likely candidates, the objects
+//! cached closure of the seeds ([`LinkCache::closure`]: the likely candidates, the objects
 //! known to rest on the group, are taken first) and queues the cells the group touches. Each
 //! [`Gathering::step`] then asks at most a given number of objects — one *step* is one
 //! object's query ([`query_links`]), never a time budget, so replays are deterministic:
@@ -46,7 +46,7 @@ use walkedit_engine::building::CellId;
 use walkedit_engine::database::{ProbeTarget, WorldDb};
 use walkedit_engine::visibility::Visibility;
 
-use super::{breaks_loop, query_links, LinkTable};
+use super::{breaks_loop, query_links, LinkCache};
 use crate::association::{BehaviorOf, Links, Registry};
 
 /// How a gathering runs.
@@ -128,7 +128,7 @@ impl Gathering {
     pub fn start(
         &mut self,
         world: GatherWorld<'_>,
-        links: &mut LinkTable,
+        links: &mut LinkCache<'_>,
         seeds: &[usize],
         excluded: &[usize],
         options: GatheringOptions,
@@ -208,7 +208,7 @@ impl Gathering {
     /// Adds `object` and its cached closure to the members; queues their cells. During a drag
     /// (`moving`) the new members are blind spots until they move, and every object deferred
     /// so far is asked again.
-    fn join(&mut self, db: &WorldDb, links: &mut LinkTable, object: usize, moving: bool) {
+    fn join(&mut self, db: &WorldDb, links: &mut LinkCache<'_>, object: usize, moving: bool) {
         for n in links.closure(db, &[object], &self.excluded) {
             if let Err(at) = self.members.binary_search(&n) {
                 self.members.insert(at, n);
@@ -248,7 +248,7 @@ impl Gathering {
     fn ask(
         &mut self,
         world: GatherWorld<'_>,
-        links: &mut LinkTable,
+        links: &mut LinkCache<'_>,
         object: usize,
         frame: Affine3A,
     ) {
@@ -295,7 +295,7 @@ impl Gathering {
     pub fn step(
         &mut self,
         world: GatherWorld<'_>,
-        links: &mut LinkTable,
+        links: &mut LinkCache<'_>,
         frame: Affine3A,
         steps: usize,
     ) -> usize {
@@ -363,7 +363,7 @@ impl Gathering {
     }
 
     /// Runs the gathering to its end (no step limit); returns the number of queries made.
-    pub fn finish(&mut self, world: GatherWorld<'_>, links: &mut LinkTable) -> usize {
+    pub fn finish(&mut self, world: GatherWorld<'_>, links: &mut LinkCache<'_>) -> usize {
         self.step(world, links, Affine3A::IDENTITY, usize::MAX)
     }
 
@@ -447,7 +447,7 @@ impl Gathering {
 
 /// Every object's links computed from scratch: each object asked once, in index order, its
 /// answer recorded (with loop breaking); returns the number of objects asked.
-pub fn gather_all(world: GatherWorld<'_>, links: &mut LinkTable) -> usize {
+pub fn gather_all(world: GatherWorld<'_>, links: &mut LinkCache<'_>) -> usize {
     let n = world.db.instances.len();
     for object in 0..n {
         let found = query_links(
@@ -469,6 +469,8 @@ mod tests {
 
     use walkedit_engine::database::load_text;
 
+    use walkedit_ecs::World;
+
     use super::*;
     use crate::association::ClassBehaviors;
 
@@ -485,7 +487,7 @@ instance cupB cup translate 5.2 5 1.05
 ";
 
     struct Fixture {
-        db: WorldDb,
+        ecs: World,
         registry: Registry,
         behaviors: ClassBehaviors,
         visibility: Visibility,
@@ -498,7 +500,7 @@ instance cupB cup translate 5.2 5 1.05
             let behaviors = ClassBehaviors::from_db(&db, &registry).expect("behaviours");
             let visibility = Visibility::new(&db);
             Self {
-                db,
+                ecs: super::super::link_cache::world_of(db),
                 registry,
                 behaviors,
                 visibility,
@@ -507,7 +509,7 @@ instance cupB cup translate 5.2 5 1.05
 
         fn world(&self) -> GatherWorld<'_> {
             GatherWorld {
-                db: &self.db,
+                db: self.ecs.resource::<WorldDb>(),
                 registry: &self.registry,
                 behaviors: &self.behaviors,
                 visibility: &self.visibility,
@@ -518,7 +520,7 @@ instance cupB cup translate 5.2 5 1.05
     #[test]
     fn a_step_asks_at_most_its_budget_and_small_steps_find_the_same_group() {
         let f = Fixture::new();
-        let mut links = LinkTable::new(4);
+        let mut links = LinkCache::new(&f.ecs);
         let mut g = Gathering::new();
         g.start(
             f.world(),
@@ -537,7 +539,7 @@ instance cupB cup translate 5.2 5 1.05
         assert_eq!(g.queried(), [0, 1, 2, 3]);
         assert!(frames >= 4);
 
-        let mut all_at_once = LinkTable::new(4);
+        let mut all_at_once = LinkCache::new(&f.ecs);
         let mut h = Gathering::new();
         h.start(
             f.world(),
@@ -548,13 +550,15 @@ instance cupB cup translate 5.2 5 1.05
         );
         h.finish(f.world(), &mut all_at_once);
         assert_eq!(h.members(), g.members());
-        assert_eq!(all_at_once, links);
+        for o in 0..4 {
+            assert_eq!(all_at_once.of(o), links.of(o));
+        }
     }
 
     #[test]
     fn an_interrupted_gathering_leaves_its_work_in_the_cache_for_the_next() {
         let f = Fixture::new();
-        let mut links = LinkTable::new(4);
+        let mut links = LinkCache::new(&f.ecs);
         let mut g = Gathering::new();
         g.start(
             f.world(),
@@ -611,7 +615,7 @@ instance cupB cup translate 5.2 5 1.05
     #[test]
     fn excluded_objects_and_what_rests_only_on_them_stay_out() {
         let f = Fixture::new();
-        let mut links = LinkTable::new(4);
+        let mut links = LinkCache::new(&f.ecs);
         let mut g = Gathering::new();
         g.start(
             f.world(),

@@ -9,7 +9,7 @@
 
 use walkedit_engine::database::WorldDb;
 
-use super::LinkTable;
+use super::LinkCache;
 
 /// The order "larger than" of loop breaking: bounds volume (equal within 0.01 %, as world
 /// bounds of equal classes placed apart differ in their last bits), then index.
@@ -27,7 +27,12 @@ pub fn larger(db: &WorldDb, a: usize, b: usize) -> bool {
 /// Whether the link `dependent → reference` closes a loop from a larger object to a smaller
 /// one through the cached links, and so is to be dropped.
 #[must_use]
-pub fn breaks_loop(db: &WorldDb, links: &LinkTable, dependent: usize, reference: usize) -> bool {
+pub fn breaks_loop(
+    db: &WorldDb,
+    links: &LinkCache<'_>,
+    dependent: usize,
+    reference: usize,
+) -> bool {
     larger(db, dependent, reference) && links.depends_on(reference, dependent)
 }
 
@@ -42,31 +47,33 @@ mod tests {
 
     #[test]
     fn a_loop_breaks_at_the_larger_objects_link_whichever_was_found_first() {
-        let db = load_text(
+        let db0 = load_text(
             Path::new("loop.walk"),
             "storey ground 0 3\nslab 0 0 10 10\nbox big 1 1 1\nbox small 0.2 0.2 0.2\n\
              instance a big translate 2 2 0\ninstance b small translate 2 2 1\n\
              instance c small translate 6 6 0\n",
         )
         .expect("scene loads");
-        assert!(larger(&db, 0, 1));
-        assert!(larger(&db, 2, 1), "equal volumes: the higher index");
+        let world = super::super::link_cache::world_of(db0);
+        let db = world.resource::<WorldDb>();
+        assert!(larger(db, 0, 1));
+        assert!(larger(db, 2, 1), "equal volumes: the higher index");
         for first_small in [true, false] {
-            let mut links = LinkTable::new(3);
+            let mut links = LinkCache::new(&world);
             let small_on_big = Links::on(ProbeTarget::Object(0));
             let big_on_small = Links::on(ProbeTarget::Object(1));
             if first_small {
-                links.record(&db, 1, small_on_big.clone());
-                assert!(links.record(&db, 0, big_on_small).is_empty());
+                links.record(db, 1, small_on_big.clone());
+                assert!(links.record(db, 0, big_on_small).is_empty());
             } else {
-                links.record(&db, 0, big_on_small);
-                assert_eq!(links.record(&db, 1, small_on_big.clone()), small_on_big);
-                assert!(!links.admit(&db, 0, 1), "dropped when met");
+                links.record(db, 0, big_on_small);
+                assert_eq!(links.record(db, 1, small_on_big.clone()), small_on_big);
+                assert!(!links.admit(db, 0, 1), "dropped when met");
             }
-            assert_eq!(links.of(1), &small_on_big);
-            assert!(links.of(0).is_empty());
-            assert_eq!(links.closure(&db, &[0], &[]), [0, 1]);
-            assert_eq!(links.closure(&db, &[1], &[]), [1]);
+            assert_eq!(links.rests_on(1), links.entities_of(&small_on_big));
+            assert!(links.rests_on(0).is_empty());
+            assert_eq!(links.closure(db, &[0], &[]), [0, 1]);
+            assert_eq!(links.closure(db, &[1], &[]), [1]);
         }
     }
 }

@@ -2,9 +2,10 @@
 //! with the selection.
 //!
 //! # Design
-//! Links point from a dependent to its reference (cup → table). The [`LinkTable`] is the
-//! association cache, the thesis's parent/child/sibling pointers: every object's references
-//! and the reverse lists of its dependents, filled whenever an association chain runs — on
+//! Links point from a dependent to its reference (cup → table). The association cache, the
+//! thesis's parent/child/sibling pointers, is each object entity's `CachedLinks` component,
+//! read and written through a [`LinkCache`]: every object's references and the reverse lists
+//! of its dependents, by entity, filled whenever an association chain runs — on
 //! release of a drag, on a warp, and for every object a gathering asks ([`query_links`], the
 //! chain in query mode at the object's pose). Moving the table moves what rests on it,
 //! transitively, but never what it rests on (fig. 16).
@@ -19,7 +20,7 @@
 //! objects and a fixture under a table do not lock each other.
 
 mod gathering;
-mod link_table;
+mod link_cache;
 mod loops;
 mod query;
 mod stale;
@@ -27,7 +28,7 @@ mod stale;
 pub use gathering::{
     gather_all, GatherWorld, Gathering, GatheringOptions, DEFAULT_STEPS_PER_FRAME,
 };
-pub use link_table::LinkTable;
+pub use link_cache::{with_links, DroppedLinks, LinkCache, LinkWrites};
 pub use loops::{breaks_loop, larger};
 pub use query::query_links;
 pub use stale::{is_stale, CONTACT};

@@ -14,7 +14,7 @@
 //!   plug-ins installed before);
 //! - the system's name is taken (by a core system or another plug-in's);
 //! - the system writes a reserved resource ([`crate::frame::reserved_resources`]): where objects are and what they rest on
-//!   (`WorldDb`, `Visibility`, `Stowed`, `LinkTable`, `EditLog`, `PlacementEpoch`) change only
+//!   (`WorldDb`, `Visibility`, `Stowed`, `CachedLinks`, `DroppedLinks`, `EditLog`, `PlacementEpoch`) change only
 //!   through the core systems — placements go through the drag's pending queue that
 //!   `sync_spatial` drains;
 //! - the system declares (reads or writes) a resource the world does not hold at start-up;

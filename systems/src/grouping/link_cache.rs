@@ -1,0 +1,491 @@
+//! [`LinkCache`]: the association cache (DESIGN §4 `Links`, §6; thesis §3.2.5 "Caching
+//! Associations") — for every object, what it rests on (its references, the thesis's parent
+//! pointer) and, kept beside it, who rests on it (its dependents, the thesis's child and sibling
+//! pointers), so the cached part of a group closes in time proportional to the group.
+//!
+//! # Design
+//! The links live in each object entity's [`CachedLinks`] component and name their targets by
+//! [`Entity`] — objects, structure pieces and elevator cars alike — so a link to an object
+//! despawned at the end of a session never resolves to what is spawned into its slot later,
+//! and `World::stale_refs` finds it. A [`LinkCache`] is one system's view of them. It reads the
+//! components of a world it borrows shared, beside the database, the registry and the
+//! behaviours a gathering reads from the same world, and it keeps what the system changes in
+//! an overlay that it reads first. [`LinkWrites::apply`] writes the overlay into the components
+//! when the system is done; [`with_links`] does all three for a system that holds the world
+//! mutably. Objects are still named at this edge by their row of the instance table, as the
+//! probes and the gathering name them.
+//!
+//! Links are set whenever an association chain runs for an object: on the release of a drag,
+//! on a warp, and for every object a gathering query touches. A link is only trusted when it is
+//! met again: [`LinkCache::admit`] drops a link whose reference moved away without its
+//! dependent or was stowed or deleted ([`super::is_stale`]), and a link that closes a loop from
+//! a larger object to a smaller one ([`super::breaks_loop`], thesis §3.2.4).
+
+use std::collections::BTreeMap;
+
+use walkedit_ecs::{Entity, World};
+use walkedit_engine::database::{ProbeTarget, WorldDb};
+
+use super::{breaks_loop, is_stale};
+use crate::association::Links;
+use crate::components::{CachedLinks, Name, ObjectIndex, PieceIndex, Platform};
+use crate::entity_index::ObjectEntities;
+
+/// The objects that lost a reference since a gathering last asked them (resource): the next
+/// gathering asks them again, in the order they lost it.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct DroppedLinks(pub Vec<usize>);
+
+/// The links of an entity without any.
+static NONE: CachedLinks = CachedLinks {
+    rests_on: Vec::new(),
+    dependents: Vec::new(),
+    known: false,
+};
+
+/// A system's view of the association cache (see the module docs).
+pub struct LinkCache<'w> {
+    world: &'w World,
+    entities: Option<&'w ObjectEntities>,
+    written: BTreeMap<Entity, CachedLinks>,
+    dropped: Vec<usize>,
+}
+
+/// What a [`LinkCache`] changed, to be written into the world.
+#[derive(Debug, Default)]
+#[must_use = "the changes take effect only when applied"]
+pub struct LinkWrites {
+    written: BTreeMap<Entity, CachedLinks>,
+    dropped: Vec<usize>,
+}
+
+impl LinkWrites {
+    /// Writes the changed links into their entities' components and keeps the objects that
+    /// lost a reference for the next gathering.
+    pub fn apply(self, world: &mut World) {
+        for (entity, links) in self.written {
+            if let Some(c) = world.get_mut::<CachedLinks>(entity) {
+                *c = links;
+            }
+        }
+        match world.get_resource_mut::<DroppedLinks>() {
+            Some(d) => d.0 = self.dropped,
+            None => {
+                world.insert_resource(DroppedLinks(self.dropped));
+            }
+        }
+    }
+}
+
+/// Runs `f` on a view of `world`'s association cache and writes what it changed.
+pub fn with_links<T>(world: &mut World, f: impl FnOnce(&mut LinkCache<'_>) -> T) -> T {
+    let mut cache = LinkCache::new(world);
+    let out = f(&mut cache);
+    cache.finish().apply(world);
+    out
+}
+
+impl<'w> LinkCache<'w> {
+    /// A view of the links of `world`'s object entities; nothing changed yet.
+    #[must_use]
+    pub fn new(world: &'w World) -> Self {
+        Self {
+            world,
+            entities: world.get_resource::<ObjectEntities>(),
+            written: BTreeMap::new(),
+            dropped: world
+                .get_resource::<DroppedLinks>()
+                .map_or_else(Vec::new, |d| d.0.clone()),
+        }
+    }
+
+    /// What this view changed, for [`LinkWrites::apply`].
+    pub fn finish(self) -> LinkWrites {
+        LinkWrites {
+            written: self.written,
+            dropped: self.dropped,
+        }
+    }
+
+    /// The entity of object `object`.
+    #[must_use]
+    pub fn entity(&self, object: usize) -> Option<Entity> {
+        self.entities?.of(object)
+    }
+
+    /// The entity of what a probe hit.
+    #[must_use]
+    pub fn target(&self, target: ProbeTarget) -> Option<Entity> {
+        self.entities?.of_target(target)
+    }
+
+    /// The object an entity is (none for structure, cars and despawned objects).
+    #[must_use]
+    pub fn object(&self, entity: Entity) -> Option<usize> {
+        self.world.get::<ObjectIndex>(entity).map(|i| i.0)
+    }
+
+    /// What an entity is as a probe names it: an object, a structure piece or a car.
+    #[must_use]
+    pub fn target_of(&self, entity: Entity) -> Option<ProbeTarget> {
+        let w = self.world;
+        w.get::<ObjectIndex>(entity)
+            .map(|i| ProbeTarget::Object(i.0))
+            .or_else(|| {
+                w.get::<PieceIndex>(entity)
+                    .map(|i| ProbeTarget::Structure(i.0))
+            })
+            .or_else(|| {
+                w.get::<Platform>(entity)
+                    .map(|i| ProbeTarget::Platform(i.0))
+            })
+    }
+
+    fn entry(&self, entity: Entity) -> &CachedLinks {
+        self.written
+            .get(&entity)
+            .or_else(|| self.world.get::<CachedLinks>(entity))
+            .unwrap_or(&NONE)
+    }
+
+    fn entry_mut(&mut self, entity: Entity) -> &mut CachedLinks {
+        let world = self.world;
+        self.written.entry(entity).or_insert_with(|| {
+            world
+                .get::<CachedLinks>(entity)
+                .cloned()
+                .unwrap_or_default()
+        })
+    }
+
+    /// The links of `object` (none for an unknown index).
+    #[must_use]
+    pub fn of(&self, object: usize) -> &CachedLinks {
+        self.entity(object).map_or(&NONE, |e| self.entry(e))
+    }
+
+    /// What `object` rests on, by entity.
+    #[must_use]
+    pub fn rests_on(&self, object: usize) -> &[Entity] {
+        &self.of(object).rests_on
+    }
+
+    /// What `object` rests on as a probe names it (the form the undo log keeps): a despawned
+    /// reference is left out.
+    #[must_use]
+    pub fn links(&self, object: usize) -> Links {
+        Links {
+            rests_on: self
+                .rests_on(object)
+                .iter()
+                .filter_map(|&e| self.target_of(e))
+                .collect(),
+        }
+    }
+
+    /// Replaces the references of `object` by what `links` name ([`Self::set`]).
+    pub fn set_links(&mut self, object: usize, links: &Links) {
+        let rests_on = self.entities_of(links);
+        self.set(object, rests_on);
+    }
+
+    /// Whether the links of `object` were computed (by a chain or a query) since load.
+    #[must_use]
+    pub fn is_known(&self, object: usize) -> bool {
+        self.of(object).known
+    }
+
+    /// The objects whose links name `object`, in handle order.
+    pub fn dependents(&self, object: usize) -> impl Iterator<Item = usize> + '_ {
+        self.of(object)
+            .dependents
+            .iter()
+            .filter_map(|&e| self.object(e))
+    }
+
+    /// The entities a chain's links name, in order, without repeats (a target without an
+    /// entity is left out).
+    #[must_use]
+    pub fn entities_of(&self, links: &Links) -> Vec<Entity> {
+        let mut out = Vec::with_capacity(links.rests_on.len());
+        for e in links.rests_on.iter().filter_map(|&t| self.target(t)) {
+            if !out.contains(&e) {
+                out.push(e);
+            }
+        }
+        out
+    }
+
+    /// Replaces the references of `object` (now known, unless they are the same as before: an
+    /// undo chunk puts back the links of every object it moved, computed or not) and keeps the
+    /// dependents in step.
+    pub fn set(&mut self, object: usize, rests_on: Vec<Entity>) {
+        let Some(me) = self.entity(object) else {
+            return;
+        };
+        if self.entry(me).rests_on == rests_on {
+            return;
+        }
+        let old = std::mem::take(&mut self.entry_mut(me).rests_on);
+        for r in old {
+            if self.world.has::<CachedLinks>(r) {
+                let d = &mut self.entry_mut(r).dependents;
+                if let Ok(at) = d.binary_search(&me) {
+                    d.remove(at);
+                }
+            }
+        }
+        for &r in &rests_on {
+            if self.world.has::<CachedLinks>(r) {
+                let d = &mut self.entry_mut(r).dependents;
+                if let Err(at) = d.binary_search(&me) {
+                    d.insert(at, me);
+                }
+            }
+        }
+        let links = self.entry_mut(me);
+        links.rests_on = rests_on;
+        links.known = true;
+    }
+
+    /// Takes `target` out of the references of `object`; an object left with no reference
+    /// becomes unknown again, and the object is noted for the next gathering to ask its chain.
+    pub fn drop_reference(&mut self, object: usize, target: Entity) {
+        let mut rests_on = self.rests_on(object).to_vec();
+        rests_on.retain(|&t| t != target);
+        let empty = rests_on.is_empty();
+        self.set(object, rests_on);
+        if empty {
+            if let Some(me) = self.entity(object) {
+                self.entry_mut(me).known = false;
+            }
+        }
+        if !self.dropped.contains(&object) {
+            self.dropped.push(object);
+        }
+    }
+
+    /// Forgets everything `object` rests on and everything resting on it (an object leaving
+    /// for good): its dependents lose the reference and are noted for the next gathering.
+    pub fn unlink(&mut self, object: usize) {
+        let Some(me) = self.entity(object) else {
+            return;
+        };
+        for dependent in self.dependents(object).collect::<Vec<_>>() {
+            self.drop_reference(dependent, me);
+        }
+        self.set(object, Vec::new());
+    }
+
+    /// The objects that lost a reference by [`Self::drop_reference`] since the last call, in
+    /// the order they lost it: a gathering asks them again.
+    pub fn take_dropped(&mut self) -> Vec<usize> {
+        std::mem::take(&mut self.dropped)
+    }
+
+    /// The objects `object` rests on (its references that are objects).
+    fn object_references(&self, object: usize) -> impl Iterator<Item = usize> + '_ {
+        self.rests_on(object).iter().filter_map(|&e| self.object(e))
+    }
+
+    /// Whether `dependent` (transitively) rests on `reference` through cached links.
+    #[must_use]
+    pub fn depends_on(&self, dependent: usize, reference: usize) -> bool {
+        let mut seen = vec![dependent];
+        let mut stack = vec![dependent];
+        while let Some(x) = stack.pop() {
+            for r in self.object_references(x) {
+                if r == reference {
+                    return true;
+                }
+                if !seen.contains(&r) {
+                    seen.push(r);
+                    stack.push(r);
+                }
+            }
+        }
+        false
+    }
+
+    /// Whether the cached link `dependent → reference` holds when met: it is dropped (and
+    /// false returned) when it is stale or closes a loop from a larger object to a smaller.
+    pub fn admit(&mut self, db: &WorldDb, dependent: usize, reference: usize) -> bool {
+        if is_stale(db, dependent, reference) || breaks_loop(db, self, dependent, reference) {
+            if let Some(r) = self.entity(reference) {
+                self.drop_reference(dependent, r);
+            }
+            return false;
+        }
+        true
+    }
+
+    /// Records links a chain just computed for `object`, first dropping the references that
+    /// would close a loop from a larger object to a smaller one; returns what was kept.
+    pub fn record(&mut self, db: &WorldDb, object: usize, mut links: Links) -> Links {
+        links.rests_on.retain(|t| match t {
+            ProbeTarget::Object(r) => *r != object && !breaks_loop(db, self, object, *r),
+            _ => true,
+        });
+        let rests_on = self.entities_of(&links);
+        self.set(object, rests_on);
+        if let Some(me) = self.entity(object) {
+            self.entry_mut(me).known = true;
+        }
+        links
+    }
+
+    /// The cached closure of `seeds` (thesis §3.2.5): the seeds and every object resting on
+    /// one of the closure through admitted cached links, skipping `excluded` objects and what
+    /// rests only on them; ascending. Stale and loop-closing links met on the way are dropped.
+    pub fn closure(&mut self, db: &WorldDb, seeds: &[usize], excluded: &[usize]) -> Vec<usize> {
+        let mut group: Vec<usize> = seeds.to_vec();
+        group.sort_unstable();
+        group.dedup();
+        let mut stack = group.clone();
+        let mut dependents = Vec::new();
+        while let Some(m) = stack.pop() {
+            dependents.clear();
+            dependents.extend(self.dependents(m));
+            for &d in &dependents {
+                if group.binary_search(&d).is_ok() || excluded.contains(&d) {
+                    continue;
+                }
+                if self.admit(db, d, m) {
+                    let at = group.binary_search(&d).unwrap_err();
+                    group.insert(at, d);
+                    stack.push(d);
+                }
+            }
+        }
+        group
+    }
+
+    /// The moving group of `selection` from the cache alone, no checks: the selected objects
+    /// and, when `grouping` is on, every object resting on one of them (transitively); ascending.
+    #[must_use]
+    pub fn group_of(&self, selection: &[usize], grouping: bool) -> Vec<usize> {
+        let mut group: Vec<usize> = selection.to_vec();
+        group.sort_unstable();
+        group.dedup();
+        if !grouping {
+            return group;
+        }
+        let mut stack = group.clone();
+        while let Some(m) = stack.pop() {
+            for d in self.dependents(m) {
+                if let Err(at) = group.binary_search(&d) {
+                    group.insert(at, d);
+                    stack.push(d);
+                }
+            }
+        }
+        group
+    }
+
+    /// The names `object` rests on, as the state writes them (a despawned reference has none).
+    #[must_use]
+    pub fn names(&self, object: usize) -> Vec<&'w str> {
+        let world = self.world;
+        self.rests_on(object)
+            .iter()
+            .filter_map(|&e| world.get::<Name>(e).map(|n| n.0.as_str()))
+            .collect()
+    }
+}
+
+/// A world holding `db` and its entities, for the grouping's tests.
+#[cfg(test)]
+pub(crate) fn world_of(db: WorldDb) -> World {
+    let mut world = World::new();
+    world.insert_resource(db);
+    crate::frame::spawn_entities(&mut world);
+    world
+}
+
+#[cfg(test)]
+mod tests {
+    use std::path::Path;
+
+    use walkedit_engine::database::load_text;
+
+    use super::*;
+
+    #[test]
+    fn dependents_follow_the_links_and_the_group_is_their_closure() {
+        let db = load_text(
+            Path::new("links.walk"),
+            "storey ground 0 3\nslab 0 0 10 10\nbox b 1 1 1\n\
+             instance o0 b translate 1 1 0\ninstance o1 b translate 3 1 0\n\
+             instance o2 b translate 5 1 0\ninstance o3 b translate 7 1 0\n\
+             instance o4 b translate 9 1 0\n",
+        )
+        .expect("scene loads");
+        let mut world = world_of(db);
+        let writes = {
+            let mut links = LinkCache::new(&world);
+            let on = |l: &LinkCache<'_>, t| vec![l.target(t).expect("an entity")];
+            let (o0, o1, o3) = (
+                ProbeTarget::Object(0),
+                ProbeTarget::Object(1),
+                ProbeTarget::Object(3),
+            );
+            let r = on(&links, o0);
+            links.set(1, r);
+            let r = on(&links, o1);
+            links.set(2, r);
+            let r = on(&links, ProbeTarget::Structure(0));
+            links.set(3, r);
+            assert_eq!(links.dependents(0).collect::<Vec<_>>(), [1]);
+            assert_eq!(links.group_of(&[0], true), vec![0, 1, 2]);
+            assert_eq!(links.group_of(&[0], false), vec![0]);
+            assert_eq!(links.group_of(&[3, 1], true), vec![1, 2, 3]);
+            assert!(links.depends_on(2, 0));
+            assert!(!links.depends_on(0, 2));
+            let r = on(&links, o3);
+            links.set(2, r);
+            assert_eq!(links.dependents(1).count(), 0);
+            assert_eq!(links.dependents(3).collect::<Vec<_>>(), [2]);
+            let three = links.entity(3).expect("an entity");
+            links.drop_reference(2, three);
+            assert!(!links.is_known(2));
+            assert!(links.is_known(1));
+            assert_eq!(links.dependents(3).count(), 0);
+            assert_eq!(links.take_dropped(), [2]);
+            links.finish()
+        };
+        writes.apply(&mut world);
+        let links = LinkCache::new(&world);
+        assert_eq!(
+            links.group_of(&[0], true),
+            vec![0, 1],
+            "written into the components"
+        );
+        assert_eq!(links.names(3), ["ground.slab0"]);
+        assert!(world.stale_refs::<CachedLinks>().is_empty());
+    }
+
+    #[test]
+    fn a_link_to_a_despawned_object_is_stale_and_never_resolves() {
+        let db = load_text(
+            Path::new("links.walk"),
+            "storey ground 0 3\nslab 0 0 10 10\nbox b 1 1 1\n\
+             instance table b translate 1 1 0\ninstance cup b translate 1 1 1\n",
+        )
+        .expect("scene loads");
+        let mut world = world_of(db);
+        let table = with_links(&mut world, |links| {
+            let table = links.entity(0).expect("an entity");
+            links.set(1, vec![table]);
+            table
+        });
+        world.despawn(table).expect("the table is alive");
+        let cup = LinkCache::new(&world).entity(1).expect("an entity");
+        assert_eq!(world.stale_refs::<CachedLinks>(), [(cup, table)]);
+        let links = LinkCache::new(&world);
+        assert!(
+            links.names(1).is_empty(),
+            "a despawned reference has no name"
+        );
+        assert_eq!(links.object_references(1).count(), 0);
+    }
+}
