@@ -39,6 +39,7 @@ mod hash;
 pub mod query;
 mod resources;
 mod schedule;
+mod view;
 mod world;
 
 pub use access::{Access, Declaration, SystemAccess};
@@ -57,4 +58,5 @@ pub use hash::{StateHash, StateHasher};
 pub use query::QueryIter;
 pub use resources::Resource;
 pub use schedule::{Schedule, System, SystemFn};
+pub use view::View;
 pub use world::World;

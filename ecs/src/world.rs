@@ -556,6 +556,11 @@ impl World {
         self.entities.location(entity)
     }
 
+    /// The archetype at `index` of the table.
+    pub(crate) fn archetype(&self, index: u32) -> &Archetype {
+        &self.archetypes[index as usize]
+    }
+
     /// The parts a query borrows apart: component table, archetypes, query cache, the running
     /// system's access and the entity table (for queries that look entities up as they go).
     pub(crate) fn query_parts(

@@ -23,7 +23,7 @@
 
 use std::collections::BTreeMap;
 
-use walkedit_ecs::{Entity, World};
+use walkedit_ecs::{Entity, View, World};
 use walkedit_engine::database::{ProbeTarget, WorldDb};
 
 use super::{breaks_loop, is_stale};
@@ -46,6 +46,8 @@ static NONE: CachedLinks = CachedLinks {
 /// A system's view of the association cache (see the module docs).
 pub struct LinkCache<'w> {
     world: &'w World,
+    links: View<'w, CachedLinks>,
+    indices: View<'w, ObjectIndex>,
     entities: Option<&'w ObjectEntities>,
     written: BTreeMap<Entity, CachedLinks>,
     dropped: Vec<usize>,
@@ -91,6 +93,8 @@ impl<'w> LinkCache<'w> {
     pub fn new(world: &'w World) -> Self {
         Self {
             world,
+            links: world.view(),
+            indices: world.view(),
             entities: world.get_resource::<ObjectEntities>(),
             written: BTreeMap::new(),
             dropped: world
@@ -122,15 +126,15 @@ impl<'w> LinkCache<'w> {
     /// The object an entity is (none for structure, cars and despawned objects).
     #[must_use]
     pub fn object(&self, entity: Entity) -> Option<usize> {
-        self.world.get::<ObjectIndex>(entity).map(|i| i.0)
+        self.indices.get(entity).map(|i| i.0)
     }
 
     /// What an entity is as a probe names it: an object, a structure piece or a car.
     #[must_use]
     pub fn target_of(&self, entity: Entity) -> Option<ProbeTarget> {
         let w = self.world;
-        w.get::<ObjectIndex>(entity)
-            .map(|i| ProbeTarget::Object(i.0))
+        self.object(entity)
+            .map(ProbeTarget::Object)
             .or_else(|| {
                 w.get::<PieceIndex>(entity)
                     .map(|i| ProbeTarget::Structure(i.0))
@@ -144,7 +148,7 @@ impl<'w> LinkCache<'w> {
     fn entry(&self, entity: Entity) -> &CachedLinks {
         self.written
             .get(&entity)
-            .or_else(|| self.world.get::<CachedLinks>(entity))
+            .or_else(|| self.links.get(entity))
             .unwrap_or(&NONE)
     }
 
@@ -196,7 +200,7 @@ impl<'w> LinkCache<'w> {
     }
 
     /// The objects whose links name `object`, in handle order.
-    pub fn dependents(&self, object: usize) -> impl Iterator<Item = usize> + '_ {
+    pub fn dependents(&self, object: usize) -> impl Iterator<Item = usize> + use<'_, 'w> {
         self.of(object)
             .dependents
             .iter()
@@ -228,7 +232,7 @@ impl<'w> LinkCache<'w> {
         }
         let old = std::mem::take(&mut self.entry_mut(me).rests_on);
         for r in old {
-            if self.world.has::<CachedLinks>(r) {
+            if self.links.get(r).is_some() {
                 let d = &mut self.entry_mut(r).dependents;
                 if let Ok(at) = d.binary_search(&me) {
                     d.remove(at);
@@ -236,7 +240,7 @@ impl<'w> LinkCache<'w> {
             }
         }
         for &r in &rests_on {
-            if self.world.has::<CachedLinks>(r) {
+            if self.links.get(r).is_some() {
                 let d = &mut self.entry_mut(r).dependents;
                 if let Err(at) = d.binary_search(&me) {
                     d.insert(at, me);
@@ -284,7 +288,7 @@ impl<'w> LinkCache<'w> {
     }
 
     /// The objects `object` rests on (its references that are objects).
-    fn object_references(&self, object: usize) -> impl Iterator<Item = usize> + '_ {
+    fn object_references(&self, object: usize) -> impl Iterator<Item = usize> + use<'_, 'w> {
         self.rests_on(object).iter().filter_map(|&e| self.object(e))
     }
 
