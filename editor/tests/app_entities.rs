@@ -4,14 +4,15 @@
 
 mod app_support;
 
-use app_support::{app_on, fly, walled_room, SHIFT};
+use app_support::{app_on, fly, walled_room, ALT, SHIFT};
 
 use glam::Vec3;
 use walkedit::app::{App, ObjectEntities, PendingPlacements, Stowed};
 use walkedit::input::{Button, Event};
 use walkedit_systems::association::Behavior;
 use walkedit_systems::components::{
-    CachedLinks, Name, Structure, StructureKind, Transform, UserAvatar, WorldBounds,
+    CachedLinks, Focal, Name, Selected, Structure, StructureKind, Transform, UserAvatar,
+    WorldBounds,
 };
 
 /// What stands in the walled room.
@@ -131,6 +132,57 @@ fn select_table(app: &mut App) {
 fn has<T: walkedit_ecs::Component>(app: &App, index: usize) -> bool {
     let entity = app.world().resource::<ObjectEntities>().of(index).unwrap();
     app.world().has::<T>(entity)
+}
+
+/// The objects whose entities are marked `T`, ascending.
+fn marked<T: walkedit_ecs::Component>(app: &App) -> Vec<usize> {
+    (0..app.db().instances.len())
+        .filter(|&i| has::<T>(app, i))
+        .collect()
+}
+
+#[test]
+fn the_selected_and_focal_markers_follow_the_selection() {
+    let mut app = app();
+    assert!(marked::<Selected>(&app).is_empty() && marked::<Focal>(&app).is_empty());
+    select_table(&mut app);
+    assert_eq!(
+        (marked::<Selected>(&app), marked::<Focal>(&app)),
+        (vec![0], vec![0])
+    );
+
+    // Alt-click on the crate adds it: both are selected, the crate is focal.
+    let crate_top = Vec3::new(1.0, 1.0, 0.4);
+    app.step(&[
+        Event::PointerWorld(crate_top),
+        Event::Down(Button::Left, ALT),
+    ]);
+    app.step(&[Event::Up(Button::Left, ALT)]);
+    assert_eq!(app.selection().objects, [0, 1], "the crate joined");
+    assert_eq!(marked::<Selected>(&app), [0, 1]);
+    assert_eq!(
+        marked::<Focal>(&app),
+        [1],
+        "the focal marker moved to the crate"
+    );
+    let world = app.world();
+    assert_eq!(
+        world.query_ref::<&Selected>().count(),
+        2,
+        "no other entity is marked"
+    );
+
+    // Deleting clears the selection and its markers; undo brings both back.
+    app.step(&[Event::Command("delete".into())]);
+    assert!(app.selection().objects.is_empty());
+    assert!(marked::<Selected>(&app).is_empty() && marked::<Focal>(&app).is_empty());
+    app.step(&[Event::Command("undo".into())]);
+    assert_eq!(app.selection().objects, [0, 1]);
+    assert_eq!(
+        (marked::<Selected>(&app), marked::<Focal>(&app)),
+        (vec![0, 1], vec![1])
+    );
+    assert!(app.world().is_consistent());
 }
 
 #[test]

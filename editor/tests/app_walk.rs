@@ -119,6 +119,7 @@ fn the_schedule_runs_its_systems_in_design_order() {
             "undo",
             "knapsack",
             "sync_spatial",
+            "mark_selection",
             "visibility",
             "render"
         ]

@@ -5,7 +5,8 @@
 //! An entity carries the plain data a system reads about one thing: its [`Name`], where it is
 //! ([`Transform`], [`WorldBounds`], [`CellSpan`]) and what it is ([`ClassRef`] for an object,
 //! [`Structure`] for a wall, slab, stairs, door or window, [`Platform`] for an elevator car,
-//! [`UserAvatar`] for the avatar). Objects also carry their [`ObjectIndex`], their place in
+//! [`UserAvatar`] for the avatar), and the [`Selected`] and [`Focal`] markers while it is
+//! selected. Objects also carry their [`ObjectIndex`], their place in
 //! the world database's instance table, which the spatial index, the visibility index and the
 //! renderer still address them by, and their [`CachedLinks`], the association cache, whose
 //! links name other entities by handle; `sync_spatial` is the one writer of an object's
@@ -74,6 +75,14 @@ pub struct UserAvatar {
     /// Who walks it (`local` for the user at this workstation).
     pub user: String,
 }
+
+/// Marks a selected object; kept in step with the selection by the `mark_selection` system.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Selected;
+
+/// Marks the focal object, the selected object last clicked (also [`Selected`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Focal;
 
 /// An object's association cache (DESIGN §4 `Links`; thesis §3.2.5): what it rests on and who
 /// rests on it, by entity, so a link to something despawned never resolves.

@@ -188,6 +188,7 @@ impl App {
         world.insert_resource(avatar);
         world.insert_resource(InputFrame::default());
         world.insert_resource(Selection::default());
+        world.insert_resource(MarkedSelection::default());
         world.insert_resource(Hover::default());
         world.insert_resource(ViewOptions::default());
         world.insert_resource(Settings::default());

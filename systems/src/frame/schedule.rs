@@ -18,7 +18,8 @@ use crate::association::{Behavior, ClassBehaviors, Registry};
 use walkedit_ecs::{Schedule, System};
 
 use crate::components::{
-    CachedLinks, CellSpan, Name, ObjectIndex, PieceIndex, Platform, Transform, WorldBounds,
+    CachedLinks, CellSpan, Focal, Name, ObjectIndex, PieceIndex, Platform, Selected, Transform,
+    WorldBounds,
 };
 use walkedit_engine::database::WorldDb;
 use walkedit_engine::visibility::{Visibility, VisibilityStats, VisibleSet};
@@ -45,6 +46,7 @@ use super::packet::{render_system, FramePacket};
 use super::pick::pick_system;
 use super::placement_epoch::PlacementEpoch;
 use super::selection::{Hover, Selection};
+use super::selection_markers::{mark_selection_system, MarkedSelection};
 use super::settings::Settings;
 use super::stowed::Stowed;
 use super::sync_spatial::{sync_spatial_system, PendingPlacements};
@@ -210,6 +212,14 @@ pub fn frame_schedule() -> Schedule {
                 .writes_resource::<WorldDb>()
                 .writes_resource::<Visibility>()
                 .writes_resource::<PlacementEpoch>(),
+        )
+        .with(
+            System::new("mark_selection", mark_selection_system)
+                .reads_resource::<Selection>()
+                .reads_resource::<ObjectEntities>()
+                .writes_resource::<MarkedSelection>()
+                .writes::<Selected>()
+                .writes::<Focal>(),
         )
         .with(
             System::new("visibility", visibility_system)
