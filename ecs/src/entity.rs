@@ -131,6 +131,7 @@ impl Entities {
     }
 
     /// The location of a live entity.
+    #[inline]
     pub fn location(&self, entity: Entity) -> Option<Location> {
         let slot = self.slots.get(entity.index as usize)?;
         (slot.generation == entity.generation)

@@ -178,6 +178,7 @@ impl World {
 
     /// Whether `entity` is alive. A handle whose slot was reused is not.
     #[must_use]
+    #[inline]
     pub fn contains(&self, entity: Entity) -> bool {
         self.entities.contains(entity)
     }
@@ -552,11 +553,13 @@ impl World {
 
     // ----- crate internals ------------------------------------------------------------------
 
+    #[inline]
     pub(crate) fn location(&self, entity: Entity) -> Option<Location> {
         self.entities.location(entity)
     }
 
     /// The archetype at `index` of the table.
+    #[inline]
     pub(crate) fn archetype(&self, index: u32) -> &Archetype {
         &self.archetypes[index as usize]
     }

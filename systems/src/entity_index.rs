@@ -16,6 +16,8 @@ use walkedit_engine::database::ProbeTarget;
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct ObjectEntities {
     objects: Vec<Entity>,
+    /// The row of each object by its entity's slot index (`u32::MAX` for none).
+    rows: Vec<u32>,
     pieces: Vec<Entity>,
     platforms: Vec<Entity>,
 }
@@ -24,11 +26,14 @@ impl ObjectEntities {
     /// The entities of the objects, the structure pieces and the cars, each in index order.
     #[must_use]
     pub fn new(objects: Vec<Entity>, pieces: Vec<Entity>, platforms: Vec<Entity>) -> Self {
-        Self {
-            objects,
+        let mut entities = Self {
+            objects: Vec::new(),
+            rows: Vec::new(),
             pieces,
             platforms,
-        }
+        };
+        entities.extend_objects(objects);
+        entities
     }
 
     /// The entity of object `index`.
@@ -60,9 +65,24 @@ impl ObjectEntities {
         self.objects.is_empty()
     }
 
+    /// The row of the object whose entity `entity` was (whether it is still alive is the
+    /// world's to say).
+    #[must_use]
+    pub fn row_of(&self, entity: Entity) -> Option<usize> {
+        let row = *self.rows.get(entity.index() as usize)? as usize;
+        (self.objects.get(row) == Some(&entity)).then_some(row)
+    }
+
     /// Adds the entities of objects appended to the instance table (copies, loads).
     pub fn extend_objects(&mut self, spawned: impl IntoIterator<Item = Entity>) {
-        self.objects.extend(spawned);
+        for entity in spawned {
+            let slot = entity.index() as usize;
+            if self.rows.len() <= slot {
+                self.rows.resize(slot + 1, u32::MAX);
+            }
+            self.rows[slot] = u32::try_from(self.objects.len()).unwrap_or(u32::MAX);
+            self.objects.push(entity);
+        }
     }
 }
 

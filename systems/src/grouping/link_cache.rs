@@ -28,7 +28,7 @@ use walkedit_engine::database::{ProbeTarget, WorldDb};
 
 use super::{breaks_loop, is_stale};
 use crate::association::Links;
-use crate::components::{CachedLinks, Name, ObjectIndex, PieceIndex, Platform};
+use crate::components::{CachedLinks, Name, PieceIndex, Platform};
 use crate::entity_index::ObjectEntities;
 
 /// The objects that lost a reference since a gathering last asked them (resource): the next
@@ -47,7 +47,6 @@ static NONE: CachedLinks = CachedLinks {
 pub struct LinkCache<'w> {
     world: &'w World,
     links: View<'w, CachedLinks>,
-    indices: View<'w, ObjectIndex>,
     entities: Option<&'w ObjectEntities>,
     written: BTreeMap<Entity, CachedLinks>,
     dropped: Vec<usize>,
@@ -94,7 +93,6 @@ impl<'w> LinkCache<'w> {
         Self {
             world,
             links: world.view(),
-            indices: world.view(),
             entities: world.get_resource::<ObjectEntities>(),
             written: BTreeMap::new(),
             dropped: world
@@ -126,7 +124,8 @@ impl<'w> LinkCache<'w> {
     /// The object an entity is (none for structure, cars and despawned objects).
     #[must_use]
     pub fn object(&self, entity: Entity) -> Option<usize> {
-        self.indices.get(entity).map(|i| i.0)
+        let row = self.entities?.row_of(entity)?;
+        self.world.contains(entity).then_some(row)
     }
 
     /// What an entity is as a probe names it: an object, a structure piece or a car.
@@ -349,7 +348,13 @@ impl<'w> LinkCache<'w> {
         let mut dependents = Vec::new();
         while let Some(m) = stack.pop() {
             dependents.clear();
-            dependents.extend(self.dependents(m));
+            let of_m = &self.of(m).dependents;
+            dependents.reserve(of_m.len());
+            for &e in of_m {
+                if let Some(d) = self.object(e) {
+                    dependents.push(d);
+                }
+            }
             for &d in &dependents {
                 if group.binary_search(&d).is_ok() || excluded.contains(&d) {
                     continue;
