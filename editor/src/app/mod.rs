@@ -412,7 +412,7 @@ impl App {
     /// The operation log as an edit script (`file.write_script`).
     #[must_use]
     pub fn script(&self) -> crate::script::Script {
-        script_of(self.db(), self.edit_log())
+        script_of(&self.world, self.edit_log())
     }
 
     /// Redoes an edit script read from `file` onto the world (`file.load_script`): refused

@@ -14,33 +14,42 @@
 
 use std::collections::BTreeMap;
 
-use walkedit_ecs::World;
+use walkedit_ecs::{Entity, World};
 use walkedit_engine::database::WorldDb;
 use walkedit_systems::association::Links;
 
 use crate::script::{Script, ScriptOp};
 use crate::session::SessionError;
+use walkedit_systems::components::ObjectIndex;
 use walkedit_systems::frame::{
-    apply_operation, Chunk, EditLog, LinkCache, ObjectEdit, Operation, Presence, Presences,
+    apply_operation, object_entity, Chunk, EditLog, LinkCache, ObjectEdit, Operation, Presence,
+    Presences,
 };
 
 /// The log's chunks done, as a script.
 #[must_use]
-pub fn script_of(db: &WorldDb, log: &EditLog) -> Script {
-    script_from(db, log, 0)
+pub fn script_of(world: &World, log: &EditLog) -> Script {
+    script_from(world, log, 0)
+}
+
+/// The row of the instance table `entity` is.
+fn index_of(world: &World, entity: Entity) -> Option<usize> {
+    world.get::<ObjectIndex>(entity).map(|i| i.0)
 }
 
 /// The log's chunks done from chunk `first` on, as a script (what a journal holds after a
-/// save: the gestures since).
+/// save: the gestures since). The log names objects by entity; `world` gives each its row.
 #[must_use]
-pub fn script_from(db: &WorldDb, log: &EditLog, first: usize) -> Script {
+pub fn script_from(world: &World, log: &EditLog, first: usize) -> Script {
+    let db = world.resource::<WorldDb>();
     let done = log.done.get(first..).unwrap_or(&[]);
     let mut names: Vec<String> = db.instances.iter().map(|i| i.name.clone()).collect();
     let mut loaded = vec![false; names.len()];
+    let row = |e: Entity| index_of(world, e).unwrap_or(usize::MAX);
     for chunk in &log.done {
         for op in &chunk.ops {
             if let Operation::Load { object } = op {
-                if let Some(l) = loaded.get_mut(*object) {
+                if let Some(l) = loaded.get_mut(row(*object)) {
                     *l = true;
                 }
             }
@@ -48,7 +57,7 @@ pub fn script_from(db: &WorldDb, log: &EditLog, first: usize) -> Script {
     }
     for op in done.iter().rev().flat_map(|c| c.ops.iter().rev()) {
         if let Operation::Rename { object, from, .. } = op {
-            if let Some(n) = names.get_mut(*object) {
+            if let Some(n) = names.get_mut(row(*object)) {
                 n.clone_from(from);
             }
         }
@@ -57,10 +66,10 @@ pub fn script_from(db: &WorldDb, log: &EditLog, first: usize) -> Script {
     for chunk in done {
         let before = ops.len();
         for op in &chunk.ops {
-            if loaded.get(op.object()).copied().unwrap_or(false) {
+            if loaded.get(row(op.object())).copied().unwrap_or(false) {
                 continue;
             }
-            let name = |i: usize, names: &[String]| names.get(i).cloned().unwrap_or_default();
+            let name = |e: Entity, names: &[String]| names.get(row(e)).cloned().unwrap_or_default();
             match op {
                 Operation::Transform(e) => {
                     if e.before != e.after {
@@ -77,7 +86,7 @@ pub fn script_from(db: &WorldDb, log: &EditLog, first: usize) -> Script {
                     placement,
                     ..
                 } => {
-                    if let Some(n) = names.get_mut(*object) {
+                    if let Some(n) = names.get_mut(row(*object)) {
                         n.clone_from(copy);
                     }
                     ops.push(ScriptOp::Copy {
@@ -101,7 +110,7 @@ pub fn script_from(db: &WorldDb, log: &EditLog, first: usize) -> Script {
                         from: from.clone(),
                         to: to.clone(),
                     });
-                    if let Some(n) = names.get_mut(*object) {
+                    if let Some(n) = names.get_mut(row(*object)) {
                         n.clone_from(to);
                     }
                 }
@@ -182,60 +191,63 @@ fn check(world: &World, script: &Script, lines: &[u32], file: &str) -> Result<()
     Ok(())
 }
 
-/// The index of the live (not gone) object called `name`.
-fn find(world: &World, name: &str) -> Option<usize> {
+/// The index and entity of the live (not gone) object called `name`.
+fn find(world: &World, name: &str) -> Option<(usize, Entity)> {
     let stowed = Presences::of_world(world);
-    world
+    let index = world
         .resource::<WorldDb>()
         .instances
         .iter()
         .enumerate()
-        .position(|(i, inst)| inst.name == name && stowed.exists(i))
+        .position(|(i, inst)| inst.name == name && stowed.exists(i))?;
+    Some((index, object_entity(world, index)?))
 }
 
-/// The log node a script operation stands for, at this point of the world.
-fn operation(world: &World, op: &ScriptOp) -> Option<Operation> {
+/// The log node a script operation stands for, at this point of the world (a copy's entity is
+/// spawned bare for its node).
+fn operation(world: &mut World, op: &ScriptOp) -> Option<Operation> {
+    if let ScriptOp::Copy { source, name } = op {
+        let (index, source) = find(world, source)?;
+        let placement = world.resource::<WorldDb>().instances[index].placement;
+        return Some(Operation::Copy {
+            source,
+            object: world.spawn(()),
+            name: name.clone(),
+            placement,
+            links: Links::none(),
+        });
+    }
     let db = world.resource::<WorldDb>();
     let links = LinkCache::new(world);
     Some(match op {
         ScriptOp::Move { name, placement } => {
-            let object = find(world, name)?;
-            let current = links.links(object);
+            let (index, object) = find(world, name)?;
+            let current = links.links(index);
             Operation::Transform(ObjectEdit {
                 object,
-                before: db.instances[object].placement,
+                before: db.instances[index].placement,
                 after: *placement,
                 links_before: current.clone(),
                 links_after: current,
             })
         }
-        ScriptOp::Copy { source, name } => {
-            let source = find(world, source)?;
-            Operation::Copy {
-                source,
-                object: db.instances.len(),
-                name: name.clone(),
-                placement: db.instances[source].placement,
-                links: Links::none(),
-            }
-        }
         ScriptOp::Delete { name } => {
-            let object = find(world, name)?;
+            let (index, object) = find(world, name)?;
             Operation::Delete {
                 object,
-                links_before: links.links(object),
+                links_before: links.links(index),
                 links_after: Links::none(),
             }
         }
         ScriptOp::Restore { name } => Operation::Restore {
-            object: find(world, name)?,
+            object: find(world, name)?.1,
         },
         ScriptOp::Rename { from, to } => Operation::Rename {
-            object: find(world, from)?,
+            object: find(world, from)?.1,
             from: from.clone(),
             to: to.clone(),
         },
-        ScriptOp::Chunk => return None,
+        ScriptOp::Copy { .. } | ScriptOp::Chunk => return None,
     })
 }
 

@@ -110,7 +110,7 @@ impl Journal {
             return Ok(());
         }
         self.seen = seen;
-        let script = script_from(app.db(), log, self.saved.min(log.done.len()));
+        let script = script_from(app.world(), log, self.saved.min(log.done.len()));
         if script.ops.is_empty() {
             return self.remove();
         }

@@ -22,31 +22,35 @@ use super::selection::Selection;
 use super::sync_spatial::PendingPlacements;
 
 /// The chunk of a released manipulation: each member from its grab pose to its final pose;
-/// only the focal object's links change.
-fn release_chunk(active: Active, links: &LinkCache<'_>) -> (Chunk, Affine3A, glam::Vec3) {
+/// only the focal object's links change. With it, each member's final pose by index.
+fn release_chunk(
+    active: Active,
+    links: &LinkCache<'_>,
+) -> (Chunk, Vec<(usize, Affine3A)>, Affine3A, glam::Vec3) {
     let focal = active.manipulation.focal();
     let motion = active.manipulation.motion();
     let grab_point = active.manipulation.point();
     let grab: Vec<(usize, Affine3A)> = active.manipulation.grab_poses().collect();
     let (poses, focal_links) = active.manipulation.release();
+    let focal_entity = links.entity(focal);
     let edits = grab
         .iter()
         .zip(&poses)
-        .map(|(&(object, before), &(_, after))| {
+        .filter_map(|(&(object, before), &(_, after))| {
             let links_before = if object == focal {
                 active.links_before.clone()
             } else {
                 links.links(object)
             };
-            ObjectEdit::member(
-                object,
+            Some(ObjectEdit::member(
+                links.entity(object)?,
                 (before, after),
                 links_before,
-                Some((focal, &focal_links)),
-            )
+                focal_entity.map(|f| (f, &focal_links)),
+            ))
         })
         .collect();
-    (Chunk::transforms("drag", edits), motion, grab_point)
+    (Chunk::transforms("drag", edits), poses, motion, grab_point)
 }
 
 /// The `commit` system (see the module docs).
@@ -67,15 +71,13 @@ pub fn commit_system(world: &mut World) {
         let Some(active) = drag.active.take() else {
             return;
         };
-        let (chunk, motion, grab_point) = release_chunk(active, &LinkCache::new(world));
-        for e in chunk.transform_edits() {
-            pending.push((e.object, e.after));
-        }
+        let (chunk, poses, motion, grab_point) = release_chunk(active, &LinkCache::new(world));
         with_links(world, |links| {
-            for e in chunk.transform_edits() {
-                links.set_links(e.object, &e.links_after);
+            for (e, &(object, _)) in chunk.transform_edits().zip(&poses) {
+                links.set_links(object, &e.links_after);
             }
         });
+        pending.extend(poses);
         world.resource_mut::<EditLog>().push(chunk);
         world
             .resource_mut::<Selection>()

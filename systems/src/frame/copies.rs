@@ -10,12 +10,12 @@
 
 use crate::association::Links;
 use glam::Affine3A;
-use walkedit_ecs::{StateHash, StateHasher, World};
+use walkedit_ecs::{Entity, StateHash, StateHasher, World};
 use walkedit_engine::database::{ProbeTarget, WorldDb};
 use walkedit_engine::visibility::Visibility;
 
 use super::behaviors::{set_behavior, ObjectBehaviors};
-use super::entities::spawn_new_objects;
+use super::entities::{give_entity, spawn_new_objects};
 use super::links::with_links;
 
 /// Letters of a copy's suffix.
@@ -88,11 +88,12 @@ pub fn name_taken(db: &WorldDb, name: &str) -> bool {
 }
 
 /// Appends a copy of `source` called `name` at `placement` resting on `links`, placed in the
-/// world, and returns its index (`None` for an unknown source or a placement the spatial index
-/// refuses).
+/// world, its entity `entity` (spawned bare when the copy's log node was made), and returns its
+/// index (`None` for an unknown source or a placement the spatial index refuses).
 pub fn append_copy(
     world: &mut World,
     source: usize,
+    entity: Entity,
     name: &str,
     placement: Affine3A,
     links: Links,
@@ -116,7 +117,9 @@ pub fn append_copy(
         db.instances.push(instance);
         Some(object)
     })?;
-    spawn_new_objects(world);
+    if !give_entity(world, object, entity) {
+        spawn_new_objects(world);
+    }
     with_links(world, |c| c.set_links(object, &links));
     if let Some(own) = ObjectBehaviors::of_world(world).own(source).cloned() {
         set_behavior(world, object, own);

@@ -82,17 +82,20 @@ fn group_edits(
     motion: Affine3A,
     focal: Option<(usize, Links)>,
 ) -> Vec<ObjectEdit> {
+    let focal = focal
+        .as_ref()
+        .and_then(|(f, l)| Some((links.entity(*f)?, l)));
     group
         .iter()
-        .map(|&object| {
+        .filter_map(|&object| {
             let before = db.instances[object].placement;
             let links_before = links.links(object);
-            ObjectEdit::member(
-                object,
+            Some(ObjectEdit::member(
+                links.entity(object)?,
                 (before, motion * before),
                 links_before,
-                focal.as_ref().map(|(f, l)| (*f, l)),
-            )
+                focal,
+            ))
         })
         .collect()
 }
@@ -153,8 +156,11 @@ impl Edit<'_> {
             } else {
                 (e.after, &e.links_after)
             };
-            self.pending.push((e.object, pose));
-            self.links.set_links(e.object, links);
+            let Some(object) = self.links.object(e.object) else {
+                continue;
+            };
+            self.pending.push((object, pose));
+            self.links.set_links(object, links);
         }
     }
 
@@ -234,7 +240,9 @@ impl Edit<'_> {
             let group_moves =
                 group_edits(self.db, &self.links, &group, motion, Some((object, links)));
             for edit in &group_moves {
-                moved.insert(edit.object, edit.after);
+                if let Some(m) = self.links.object(edit.object) {
+                    moved.insert(m, edit.after);
+                }
             }
             edits.extend(group_moves);
             let name = &self.db.instances[object].name;

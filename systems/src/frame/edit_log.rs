@@ -22,7 +22,7 @@
 
 use crate::association::Links;
 use glam::Affine3A;
-use walkedit_ecs::{StateHash, StateHasher, World};
+use walkedit_ecs::{Entity, StateHash, StateHasher, World};
 use walkedit_engine::database::WorldDb;
 use walkedit_engine::visibility::Visibility;
 
@@ -34,12 +34,13 @@ use super::placement_epoch::PlacementEpoch;
 use super::selection::Selection;
 use super::stowed::{set_presence, Presence, Presences};
 use super::sync_spatial::{apply_pending, queue};
+use crate::components::ObjectIndex;
 
 /// One object's move in a chunk: a transform node.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ObjectEdit {
-    /// Index into `WorldDb::instances`.
-    pub object: usize,
+    /// The object's entity.
+    pub object: Entity,
     /// Placement before.
     pub before: Affine3A,
     /// Placement after.
@@ -55,10 +56,10 @@ impl ObjectEdit {
     /// `links_before` unless it is the gesture's focal object (`focal`, with its new links).
     #[must_use]
     pub fn member(
-        object: usize,
+        object: Entity,
         (before, after): (Affine3A, Affine3A),
         links_before: Links,
-        focal: Option<(usize, &Links)>,
+        focal: Option<(Entity, &Links)>,
     ) -> Self {
         let links_after = match focal {
             Some((f, links)) if f == object => links.clone(),
@@ -79,13 +80,14 @@ impl ObjectEdit {
 pub enum Operation {
     /// The object moved (and its links changed).
     Transform(ObjectEdit),
-    /// `object` (its index, appended to `WorldDb::instances` when first done) was made as a
-    /// copy of `source`, called `name`, placed at `placement`, resting on `links`.
+    /// `object` (an entity spawned bare when the node is made, given its components and its
+    /// row of `WorldDb::instances` when first done) was made as a copy of `source`, called
+    /// `name`, placed at `placement`, resting on `links`.
     Copy {
         /// The object copied.
-        source: usize,
-        /// The new object's index.
-        object: usize,
+        source: Entity,
+        /// The new object's entity.
+        object: Entity,
         /// The new object's name.
         name: String,
         /// The new object's placement.
@@ -97,7 +99,7 @@ pub enum Operation {
     /// `links_after` (only those inside what was stowed with it).
     Delete {
         /// The object.
-        object: usize,
+        object: Entity,
         /// Links before.
         links_before: Links,
         /// Links after.
@@ -106,18 +108,18 @@ pub enum Operation {
     /// The stowed object came back into the world (a paste).
     Restore {
         /// The object.
-        object: usize,
+        object: Entity,
     },
     /// The object was loaded from a file into the knapsack (`knapsack.load`): stowed when
     /// done, gone (not part of the scene) when undone.
     Load {
         /// The object.
-        object: usize,
+        object: Entity,
     },
     /// The object was renamed.
     Rename {
         /// The object.
-        object: usize,
+        object: Entity,
         /// Its name before.
         from: String,
         /// Its name after.
@@ -128,7 +130,7 @@ pub enum Operation {
 impl Operation {
     /// The object the node operates on.
     #[must_use]
-    pub fn object(&self) -> usize {
+    pub fn object(&self) -> Entity {
         match self {
             Self::Transform(e) => e.object,
             Self::Copy { object, .. }
@@ -243,11 +245,47 @@ impl StateHash for EditLog {
     }
 }
 
-/// Does one node (`undo`: undoes it) on the world; the [`PlacementEpoch`] goes up.
+/// The row of the instance table `entity` is (none for a copy not yet done, or a despawned
+/// object).
+fn index_of(world: &World, entity: Entity) -> Option<usize> {
+    world.get::<ObjectIndex>(entity).map(|i| i.0)
+}
+
+/// Does one node (`undo`: undoes it) on the world; the [`PlacementEpoch`] goes up. A node
+/// naming an entity that is not an object (despawned) does nothing.
 pub fn apply_operation(world: &mut World, op: &Operation, undo: bool) {
     if let Some(epoch) = world.get_resource_mut::<PlacementEpoch>() {
         epoch.bump();
     }
+    if let Operation::Copy {
+        source,
+        object,
+        name,
+        placement,
+        links,
+    } = op
+    {
+        match (index_of(world, *object), undo) {
+            (None, false) => {
+                if let Some(source) = index_of(world, *source) {
+                    append_copy(world, source, *object, name, *placement, links.clone());
+                }
+            }
+            (None, true) => {}
+            (Some(object), true) => {
+                set_presence(world, object, Presence::Gone);
+                with_links(world, |c| c.set(object, Vec::new()));
+            }
+            (Some(object), false) => {
+                set_presence(world, object, Presence::Placed);
+                with_links(world, |c| c.set_links(object, links));
+            }
+        }
+        return;
+    }
+    let Some(object) = index_of(world, op.object()) else {
+        return;
+    };
     match op {
         Operation::Transform(e) => {
             let (pose, links) = if undo {
@@ -255,66 +293,50 @@ pub fn apply_operation(world: &mut World, op: &Operation, undo: bool) {
             } else {
                 (e.after, &e.links_after)
             };
-            queue(world, e.object, pose);
+            queue(world, object, pose);
             apply_pending(world);
             // A stowed object moved stays out of the visible sets.
-            if !Presences::of_world(world).is_placed(e.object) {
-                world.resource_mut::<Visibility>().remove_instance(e.object);
+            if !Presences::of_world(world).is_placed(object) {
+                world.resource_mut::<Visibility>().remove_instance(object);
             }
-            with_links(world, |c| c.set_links(e.object, links));
+            with_links(world, |c| c.set_links(object, links));
         }
-        Operation::Copy {
-            source,
-            object,
-            name,
-            placement,
-            links,
-        } => {
-            if undo {
-                set_presence(world, *object, Presence::Gone);
-                with_links(world, |c| c.set(*object, Vec::new()));
-            } else if *object >= world.resource::<WorldDb>().instances.len() {
-                append_copy(world, *source, name, *placement, links.clone());
-            } else {
-                set_presence(world, *object, Presence::Placed);
-                with_links(world, |c| c.set_links(*object, links));
-            }
-        }
+        Operation::Copy { .. } => {}
         Operation::Delete {
-            object,
             links_before,
             links_after,
+            ..
         } => {
             let (presence, links) = if undo {
                 (Presence::Placed, links_before)
             } else {
                 (Presence::Stowed, links_after)
             };
-            set_presence(world, *object, presence);
-            with_links(world, |c| c.set_links(*object, links));
+            set_presence(world, object, presence);
+            with_links(world, |c| c.set_links(object, links));
         }
-        Operation::Restore { object } => {
+        Operation::Restore { .. } => {
             let presence = if undo {
                 Presence::Stowed
             } else {
                 Presence::Placed
             };
-            set_presence(world, *object, presence);
+            set_presence(world, object, presence);
         }
-        Operation::Load { object } => {
+        Operation::Load { .. } => {
             let presence = if undo {
                 Presence::Gone
             } else {
                 Presence::Stowed
             };
-            set_presence(world, *object, presence);
+            set_presence(world, object, presence);
         }
-        Operation::Rename { object, from, to } => {
+        Operation::Rename { from, to, .. } => {
             let name = if undo { from } else { to };
-            if let Some(instance) = world.resource_mut::<WorldDb>().instances.get_mut(*object) {
+            if let Some(instance) = world.resource_mut::<WorldDb>().instances.get_mut(object) {
                 instance.name.clone_from(name);
             }
-            sync_name(world, *object);
+            sync_name(world, object);
         }
     }
 }
@@ -332,11 +354,17 @@ pub fn apply_chunk(world: &mut World, chunk: &Chunk, undo: bool) {
         }
         // A copy may rest on a copy made after it in the same chunk: its links are set again
         // once every copy has its entity.
+        let copies: Vec<(usize, &Links)> = chunk
+            .ops
+            .iter()
+            .filter_map(|op| match op {
+                Operation::Copy { object, links, .. } => Some((index_of(world, *object)?, links)),
+                _ => None,
+            })
+            .collect();
         with_links(world, |c| {
-            for op in &chunk.ops {
-                if let Operation::Copy { object, links, .. } = op {
-                    c.set_links(*object, links);
-                }
+            for (object, links) in copies {
+                c.set_links(object, links);
             }
         });
     }

@@ -130,6 +130,30 @@ pub fn spawn_new_objects(world: &mut World) -> usize {
     count
 }
 
+/// Gives object `index`, the next row of the instance table without an entity, the entity
+/// `entity` spawned bare for it (a copy's, made when its log node was); false, and nothing
+/// done, when `index` is not that row or `entity` is not alive.
+pub fn give_entity(world: &mut World, index: usize, entity: Entity) -> bool {
+    let Some(known) = world
+        .get_resource::<ObjectEntities>()
+        .map(ObjectEntities::len)
+    else {
+        return false;
+    };
+    let db = world.resource::<WorldDb>();
+    if known != index || index >= db.instances.len() {
+        return false;
+    }
+    let bundle = object_bundle(db, index);
+    if world.insert(entity, bundle).is_err() {
+        return false;
+    }
+    world
+        .resource_mut::<ObjectEntities>()
+        .extend_objects([entity]);
+    true
+}
+
 /// The entity of object `index`, if the world has entities.
 #[must_use]
 pub fn object_entity(world: &World, index: usize) -> Option<Entity> {

@@ -24,7 +24,7 @@
 
 use crate::association::{warp, Links, Probe, Registry};
 use glam::Affine3A;
-use walkedit_ecs::World;
+use walkedit_ecs::{Entity, World};
 use walkedit_engine::database::{ProbeTarget, WorldDb};
 
 use super::avatar::{Avatar, Viewport};
@@ -147,13 +147,13 @@ impl Run<'_> {
         let links = LinkCache::new(self.world);
         let ops = group
             .iter()
-            .map(|&object| {
+            .filter_map(|&object| {
                 let links_before = links.links(object);
-                Operation::Delete {
-                    object,
+                Some(Operation::Delete {
+                    object: links.entity(object)?,
                     links_after: links_inside(&links_before, &group, &|o| o),
                     links_before,
-                }
+                })
             })
             .collect();
         let selection = self.world.resource::<Selection>().clone();
@@ -176,17 +176,30 @@ impl Run<'_> {
         );
     }
 
-    /// The copy nodes of `group` (new objects appended after the last), the copies' indices
-    /// in the same order, and the copy of `focal`.
-    fn copies_of(&mut self, focal: usize, group: &[usize]) -> (Vec<Operation>, Vec<usize>, usize) {
+    /// The copy nodes of `group` (new objects appended after the last, each with an entity
+    /// spawned bare for it now, so the nodes can name it before it exists), the copies' indices
+    /// and entities in the same order, and the copy of `focal`.
+    fn copies_of(
+        &mut self,
+        focal: usize,
+        group: &[usize],
+    ) -> (Vec<Operation>, Vec<(usize, Entity)>, usize) {
         let first = self.world.resource::<WorldDb>().instances.len();
         let index_of = |o: usize| first + group.binary_search(&o).unwrap_or(0);
         let mut names = *self.world.resource::<CopyNames>();
         let mut ops = Vec::with_capacity(group.len());
+        let mut copies = Vec::with_capacity(group.len());
         let mut taken: Vec<String> = Vec::new();
         for (k, &source) in group.iter().enumerate() {
+            let links = LinkCache::new(self.world);
+            let Some(source_entity) = links.entity(source) else {
+                // Every object has its entity: a source without one copies nothing.
+                return (Vec::new(), Vec::new(), focal);
+            };
+            let links = links_inside(&links.links(source), group, &index_of);
             let db = self.world.resource::<WorldDb>();
             let instance = &db.instances[source];
+            let placement = instance.placement;
             let name = loop {
                 let name = names.name_for(db, &instance.name);
                 if !taken.contains(&name) {
@@ -194,17 +207,17 @@ impl Run<'_> {
                 }
             };
             taken.push(name.clone());
-            let links = links_inside(&LinkCache::new(self.world).links(source), group, &index_of);
+            let object = self.world.spawn(());
+            copies.push((first + k, object));
             ops.push(Operation::Copy {
-                source,
-                object: first + k,
+                source: source_entity,
+                object,
                 name,
-                placement: instance.placement,
+                placement,
                 links,
             });
         }
         *self.world.resource_mut::<CopyNames>() = names;
-        let copies = (first..first + group.len()).collect();
         (ops, copies, index_of(focal))
     }
 
@@ -236,9 +249,11 @@ impl Run<'_> {
         // The copies' entities are spawned as their nodes are done: the item names them after.
         edit_log::apply_chunk(self.world, &chunk, false);
         let mut after = knapsack.clone();
-        after
-            .items
-            .extend(Item::of_objects(self.world, focal_copy, &copies));
+        after.items.extend(Item::of_objects(
+            self.world,
+            focal_copy,
+            &copies.iter().map(|&(i, _)| i).collect::<Vec<_>>(),
+        ));
         after.selected = None;
         self.world.resource_mut::<Knapsack>().clone_from(&after);
         chunk.knapsack = Some((knapsack, after));
@@ -283,22 +298,29 @@ impl Run<'_> {
             Ok(warp) => warp,
             Err(e) => return self.say(format!("{label}: {e}")),
         };
-        let (mut ops, objects, focal) = if copy {
-            let (ops, copies, focal) = self.copies_of(item_focal, &item_group);
-            (ops, copies, focal)
-        } else {
-            let ops = item_group
-                .iter()
-                .map(|&object| Operation::Restore { object })
-                .collect();
-            (ops, item_group.clone(), item_focal)
-        };
-        let db = self.world.resource::<WorldDb>();
         let links = LinkCache::new(self.world);
-        for (&object, &source) in objects.iter().zip(&item_group) {
+        let (mut ops, objects, focal) = if copy {
+            self.copies_of(item_focal, &item_group)
+        } else {
+            let objects: Vec<(usize, Entity)> = item_group
+                .iter()
+                .filter_map(|&o| Some((o, links.entity(o)?)))
+                .collect();
+            let ops = objects
+                .iter()
+                .map(|&(_, object)| Operation::Restore { object })
+                .collect();
+            (ops, objects, item_focal)
+        };
+        let links = LinkCache::new(self.world);
+        let db = self.world.resource::<WorldDb>();
+        let Some(focal_entity) = objects.iter().find(|&&(i, _)| i == focal).map(|&(_, e)| e) else {
+            return self.say(format!("{label}: the item's objects are gone"));
+        };
+        for (&(object, entity), &source) in objects.iter().zip(&item_group) {
             let before = db.instances[source].placement;
             let links_before = if copy {
-                match ops.iter().find(|op| op.object() == object) {
+                match ops.iter().find(|op| op.object() == entity) {
                     Some(Operation::Copy { links, .. }) => links.clone(),
                     _ => Links::none(),
                 }
@@ -306,10 +328,10 @@ impl Run<'_> {
                 links.links(object)
             };
             ops.push(Operation::Transform(ObjectEdit::member(
-                object,
+                entity,
                 (before, motion * before),
                 links_before,
-                Some((focal, &focal_links)),
+                Some((focal_entity, &focal_links)),
             )));
         }
         let center = db.instances[item_focal].bounds.center();
@@ -344,6 +366,9 @@ impl Run<'_> {
         let Some((object, _)) = knapsack.items[at].objects(self.world) else {
             return self.say("knapsack.rename: the item's objects are gone");
         };
+        let Some(entity) = LinkCache::new(self.world).entity(object) else {
+            return self.say("knapsack.rename: the item's objects are gone");
+        };
         let db = self.world.resource::<WorldDb>();
         let from = db.instances[object].name.clone();
         if from == name {
@@ -357,7 +382,7 @@ impl Run<'_> {
             Chunk {
                 label: "knapsack.rename".to_owned(),
                 ops: vec![Operation::Rename {
-                    object,
+                    object: entity,
                     from,
                     to: name.to_owned(),
                 }],

@@ -25,7 +25,7 @@ use walkedit_engine::scene::{ClassSource, FileId, SourcePos};
 use super::behaviors::set_behavior;
 use super::copies::{name_taken, CopyNames};
 use super::edit_log::{Chunk, Operation};
-use super::entities::spawn_new_objects;
+use super::entities::{object_entity, spawn_new_objects};
 use super::knapsack::{Item, Knapsack};
 use super::stowed::{mark_presence, Presence};
 
@@ -247,7 +247,11 @@ pub fn load_into_knapsack(world: &mut World, path: &str) -> Result<Chunk, String
         label: "knapsack.load".to_owned(),
         ops: objects
             .iter()
-            .map(|&(object, _)| Operation::Load { object })
+            .filter_map(|&(object, _)| {
+                Some(Operation::Load {
+                    object: object_entity(world, object)?,
+                })
+            })
             .collect(),
         selection: None,
         knapsack: Some((knapsack, after)),

@@ -18,8 +18,8 @@ use crate::association::{Behavior, ClassBehaviors, Registry};
 use walkedit_ecs::{Schedule, System};
 
 use crate::components::{
-    CachedLinks, CellSpan, Focal, Name, ObjectIndex, PieceIndex, Platform, Selected, Transform,
-    WorldBounds,
+    CachedLinks, CellSpan, ClassRef, Focal, Name, ObjectIndex, PieceIndex, Platform, Selected,
+    Transform, WorldBounds,
 };
 use walkedit_engine::database::WorldDb;
 use walkedit_engine::visibility::{Visibility, VisibilityStats, VisibleSet};
@@ -73,7 +73,8 @@ fn applies_the_log(system: System) -> System {
     uses_links(system)
         .writes_resource::<PendingPlacements>()
         .writes_resource::<ObjectEntities>()
-        .reads::<ObjectIndex>()
+        .writes::<ObjectIndex>()
+        .writes::<ClassRef>()
         .writes::<Transform>()
         .writes::<WorldBounds>()
         .writes::<CellSpan>()
