@@ -13,7 +13,7 @@
 
 use walkedit_ecs::{Entity, World};
 
-use crate::components::ObjectIndex;
+use crate::components::{CachedLinks, ObjectIndex};
 
 use super::edit_log::EditLog;
 use super::knapsack::Knapsack;
@@ -52,5 +52,9 @@ pub fn end_session(world: &mut World) -> Vec<usize> {
         // The entity was just found alive.
         let _ = world.despawn(entity);
     }
+    debug_assert!(
+        world.stale_refs::<CachedLinks>().is_empty(),
+        "a link names a despawned object"
+    );
     objects
 }

@@ -13,7 +13,9 @@
 //! an overlay that it reads first. [`LinkWrites::apply`] writes the overlay into the components
 //! when the system is done; [`with_links`] does all three for a system that holds the world
 //! mutably. Objects are still named at this edge by their row of the instance table, as the
-//! probes and the gathering name them.
+//! probes and the gathering name them. The look-ups go through a `World::view` of the links and
+//! the reverse row table of [`ObjectEntities`], so a cached closure costs about what it did
+//! over plain vectors (7 % more instructions, `docs/benchmarks.md`).
 //!
 //! Links are set whenever an association chain runs for an object: on the release of a drag,
 //! on a warp, and for every object a gathering query touches. A link is only trusted when it is
