@@ -20,21 +20,15 @@ use walkedit_systems::association::Links;
 
 use crate::script::{Script, ScriptOp};
 use crate::session::SessionError;
-use walkedit_systems::components::ObjectIndex;
 use walkedit_systems::frame::{
-    apply_operation, object_entity, Chunk, EditLog, LinkCache, ObjectEdit, Operation, Presence,
-    Presences,
+    apply_operation, object_entity, object_row, Chunk, EditLog, LinkCache, ObjectEdit, Operation,
+    Presence, Presences,
 };
 
 /// The log's chunks done, as a script.
 #[must_use]
 pub fn script_of(world: &World, log: &EditLog) -> Script {
     script_from(world, log, 0)
-}
-
-/// The row of the instance table `entity` is.
-fn index_of(world: &World, entity: Entity) -> Option<usize> {
-    world.get::<ObjectIndex>(entity).map(|i| i.0)
 }
 
 /// The log's chunks done from chunk `first` on, as a script (what a journal holds after a
@@ -45,7 +39,7 @@ pub fn script_from(world: &World, log: &EditLog, first: usize) -> Script {
     let done = log.done.get(first..).unwrap_or(&[]);
     let mut names: Vec<String> = db.instances.iter().map(|i| i.name.clone()).collect();
     let mut loaded = vec![false; names.len()];
-    let row = |e: Entity| index_of(world, e).unwrap_or(usize::MAX);
+    let row = |e: Entity| object_row(world, e).unwrap_or(usize::MAX);
     for chunk in &log.done {
         for op in &chunk.ops {
             if let Operation::Load { object } = op {

@@ -27,14 +27,13 @@ use walkedit_engine::database::WorldDb;
 use walkedit_engine::visibility::Visibility;
 
 use super::copies::append_copy;
-use super::entities::sync_name;
+use super::entities::{object_row, sync_name};
 use super::knapsack::Knapsack;
 use super::links::with_links;
 use super::placement_epoch::PlacementEpoch;
 use super::selection::Selection;
 use super::stowed::{set_presence, Presence, Presences};
 use super::sync_spatial::{apply_pending, queue};
-use crate::components::ObjectIndex;
 
 /// One object's move in a chunk: a transform node.
 #[derive(Clone, Debug, PartialEq)]
@@ -245,12 +244,6 @@ impl StateHash for EditLog {
     }
 }
 
-/// The row of the instance table `entity` is (none for a copy not yet done, or a despawned
-/// object).
-fn index_of(world: &World, entity: Entity) -> Option<usize> {
-    world.get::<ObjectIndex>(entity).map(|i| i.0)
-}
-
 /// Does one node (`undo`: undoes it) on the world; the [`PlacementEpoch`] goes up. A node
 /// naming an entity that is not an object (despawned) does nothing.
 pub fn apply_operation(world: &mut World, op: &Operation, undo: bool) {
@@ -265,9 +258,9 @@ pub fn apply_operation(world: &mut World, op: &Operation, undo: bool) {
         links,
     } = op
     {
-        match (index_of(world, *object), undo) {
+        match (object_row(world, *object), undo) {
             (None, false) => {
-                if let Some(source) = index_of(world, *source) {
+                if let Some(source) = object_row(world, *source) {
                     append_copy(world, source, *object, name, *placement, links.clone());
                 }
             }
@@ -283,7 +276,7 @@ pub fn apply_operation(world: &mut World, op: &Operation, undo: bool) {
         }
         return;
     }
-    let Some(object) = index_of(world, op.object()) else {
+    let Some(object) = object_row(world, op.object()) else {
         return;
     };
     match op {
@@ -358,15 +351,17 @@ pub fn apply_chunk(world: &mut World, chunk: &Chunk, undo: bool) {
             .ops
             .iter()
             .filter_map(|op| match op {
-                Operation::Copy { object, links, .. } => Some((index_of(world, *object)?, links)),
+                Operation::Copy { object, links, .. } => Some((object_row(world, *object)?, links)),
                 _ => None,
             })
             .collect();
-        with_links(world, |c| {
-            for (object, links) in copies {
-                c.set_links(object, links);
-            }
-        });
+        if !copies.is_empty() {
+            with_links(world, |c| {
+                for (object, links) in copies {
+                    c.set_links(object, links);
+                }
+            });
+        }
     }
     if let Some((before, after)) = &chunk.selection {
         *world.resource_mut::<Selection>() = if undo { before } else { after }.clone();

@@ -154,6 +154,13 @@ pub fn give_entity(world: &mut World, index: usize, entity: Entity) -> bool {
     true
 }
 
+/// The row of the instance table that `entity` is (none for a copy's entity not yet given its
+/// row, or a despawned object).
+#[must_use]
+pub fn object_row(world: &World, entity: Entity) -> Option<usize> {
+    world.get::<ObjectIndex>(entity).map(|i| i.0)
+}
+
 /// The entity of object `index`, if the world has entities.
 #[must_use]
 pub fn object_entity(world: &World, index: usize) -> Option<Entity> {

@@ -190,13 +190,22 @@ impl Run<'_> {
         let mut ops = Vec::with_capacity(group.len());
         let mut copies = Vec::with_capacity(group.len());
         let mut taken: Vec<String> = Vec::new();
-        for (k, &source) in group.iter().enumerate() {
-            let links = LinkCache::new(self.world);
-            let Some(source_entity) = links.entity(source) else {
-                // Every object has its entity: a source without one copies nothing.
-                return (Vec::new(), Vec::new(), focal);
-            };
-            let links = links_inside(&links.links(source), group, &index_of);
+        let links = LinkCache::new(self.world);
+        let sources: Option<Vec<(usize, Entity, Links)>> = group
+            .iter()
+            .map(|&s| {
+                Some((
+                    s,
+                    links.entity(s)?,
+                    links_inside(&links.links(s), group, &index_of),
+                ))
+            })
+            .collect();
+        // Every object has its entity: a source without one copies nothing.
+        let Some(sources) = sources else {
+            return (Vec::new(), Vec::new(), focal);
+        };
+        for (k, (source, source_entity, links)) in sources.into_iter().enumerate() {
             let db = self.world.resource::<WorldDb>();
             let instance = &db.instances[source];
             let placement = instance.placement;
@@ -298,10 +307,10 @@ impl Run<'_> {
             Ok(warp) => warp,
             Err(e) => return self.say(format!("{label}: {e}")),
         };
-        let links = LinkCache::new(self.world);
         let (mut ops, objects, focal) = if copy {
             self.copies_of(item_focal, &item_group)
         } else {
+            let links = LinkCache::new(self.world);
             let objects: Vec<(usize, Entity)> = item_group
                 .iter()
                 .filter_map(|&o| Some((o, links.entity(o)?)))

@@ -82,8 +82,8 @@ pub use edit_log::{
 };
 pub use end_session::end_session;
 pub use entities::{
-    give_entity, object_entity, spawn_entities, spawn_new_objects, sync_name, sync_objects,
-    ObjectEntities, LOCAL_USER,
+    give_entity, object_entity, object_row, spawn_entities, spawn_new_objects, sync_name,
+    sync_objects, ObjectEntities, LOCAL_USER,
 };
 pub use gravity::{
     avatar_gravity_system, car_under, floor_below, gravity_params, toe_hold_below, Elevators,

@@ -38,18 +38,6 @@ impl MarkedSelection {
     }
 }
 
-/// Whether the marks already say what `selection` says.
-fn up_to_date(world: &World, entities: &ObjectEntities, selection: &Selection) -> bool {
-    let marked = world.resource::<MarkedSelection>();
-    let alive = |o: &usize| entities.of(*o).filter(|&e| world.contains(e));
-    marked.focal == selection.focal.as_ref().and_then(alive)
-        && marked
-            .objects
-            .iter()
-            .copied()
-            .eq(selection.objects.iter().filter_map(alive))
-}
-
 /// The `mark_selection` system (see the module docs).
 pub fn mark_selection_system(world: &mut World) {
     if !world.contains_resource::<MarkedSelection>() {
@@ -61,12 +49,19 @@ pub fn mark_selection_system(world: &mut World) {
     ) else {
         return;
     };
-    if up_to_date(world, entities, selection) {
+    let live = |o: &usize| entities.of(*o).filter(|&e| world.contains(e));
+    let marked = world.resource::<MarkedSelection>();
+    let focal = selection.focal.as_ref().and_then(live);
+    if marked.focal == focal
+        && marked
+            .objects
+            .iter()
+            .copied()
+            .eq(selection.objects.iter().filter_map(live))
+    {
         return;
     }
-    let alive = |o: &usize| entities.of(*o).filter(|&e| world.contains(e));
-    let objects: Vec<Entity> = selection.objects.iter().filter_map(alive).collect();
-    let focal = selection.focal.as_ref().and_then(alive);
+    let objects: Vec<Entity> = selection.objects.iter().filter_map(live).collect();
     let old = std::mem::take(world.resource_mut::<MarkedSelection>());
     // The entities were just found alive, and the stale ones are skipped: nothing below can
     // be refused.
