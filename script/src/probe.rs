@@ -15,6 +15,7 @@
 //! Like every probe, it never sees the moving group nor stowed objects.
 
 use mlua::{Lua, Table, UserData, UserDataFields, UserDataMethods};
+use walkedit_ecs::Entity;
 use walkedit_engine::building::structure::PieceKind;
 use walkedit_engine::building::CellId;
 use walkedit_engine::database::ProbeTarget;
@@ -38,12 +39,16 @@ pub fn kind_name(kind: PieceKind) -> &'static str {
     }
 }
 
-/// Fills `target`, `name` and `object` or `structure` of `t` for `target`.
-fn describe(probe: &Probe, t: &Table, target: ProbeTarget) -> mlua::Result<()> {
+/// Fills `target` (the thing's id in the spatial index, which scripts return as links),
+/// `name` and `object` or `structure` of `t` for `entity`.
+fn describe(probe: &Probe, t: &Table, entity: Entity) -> mlua::Result<()> {
+    let Some(target) = probe.entities().target_of(entity) else {
+        return Ok(());
+    };
     t.raw_set("target", target.id())?;
-    t.raw_set("name", probe.name(target))?;
+    t.raw_set("name", probe.name(entity))?;
     match target {
-        ProbeTarget::Object(_) => t.raw_set("object", probe.name(target)),
+        ProbeTarget::Object(_) => t.raw_set("object", probe.name(entity)),
         ProbeTarget::Structure(i) => {
             let kind = probe.db().structure.pieces.get(i).map(|p| p.kind);
             t.raw_set("structure", kind.map_or("wall", kind_name))
@@ -52,12 +57,7 @@ fn describe(probe: &Probe, t: &Table, target: ProbeTarget) -> mlua::Result<()> {
     }
 }
 
-fn target_table(
-    lua: &Lua,
-    probe: &Probe,
-    target: ProbeTarget,
-    bounds: &Aabb,
-) -> mlua::Result<Table> {
+fn target_table(lua: &Lua, probe: &Probe, target: Entity, bounds: &Aabb) -> mlua::Result<Table> {
     let t = lua.create_table_with_capacity(0, 5)?;
     describe(probe, &t, target)?;
     t.raw_set("bounds", bounds_table(lua, bounds)?)?;
@@ -92,11 +92,10 @@ impl UserData for ProbeView<'_> {
                 .collect::<mlua::Result<Vec<Table>>>()
         });
         methods.add_method("in_cell", |_, p, cell: u32| {
-            let db = p.0.db();
             Ok(p.0
                 .objects_in_cell(CellId(cell))
                 .into_iter()
-                .filter_map(|o| db.instances.get(o).map(|i| i.name.clone()))
+                .map(|o| p.0.name(o).to_owned())
                 .collect::<Vec<String>>())
         });
         methods.add_method("cell_at", |_, p, point: mlua::Vector| {

@@ -14,10 +14,11 @@
 use std::sync::Arc;
 
 use mlua::{Function, Lua, Table, Value};
-use walkedit_engine::database::{ProbeTarget, WorldDb};
+use walkedit_engine::database::ProbeTarget;
 use walkedit_systems::association::{
     Adp, Association, DragMode, Links, PointerDrag, Probe, Relocation, Scratch,
 };
+use walkedit_systems::entity_index::ObjectEntities;
 
 use crate::host::ScriptHost;
 use crate::probe::ProbeView;
@@ -139,18 +140,9 @@ impl Relocation for ScriptRelocation {
 #[derive(Clone)]
 pub struct ScriptAssociation(pub ScriptProcedure);
 
-/// Whether `target` names something in `db`.
-fn exists(db: &WorldDb, target: ProbeTarget) -> bool {
-    match target {
-        ProbeTarget::Object(i) => i < db.instances.len(),
-        ProbeTarget::Structure(i) => i < db.structure.pieces.len(),
-        ProbeTarget::Platform(i) => i < db.platforms.len(),
-    }
-}
-
 /// The links an association returned: `nil`, or a list of targets — hit tables (their
-/// `target`) or the ids themselves.
-pub fn links_from(db: &WorldDb, name: &str, value: Value) -> mlua::Result<Links> {
+/// `target`) or the ids themselves — each turned into the entity it names in `entities`.
+pub fn links_from(entities: &ObjectEntities, name: &str, value: Value) -> mlua::Result<Links> {
     let wrong = |what: &str| {
         mlua::Error::runtime(format!(
             "association `{name}` returned {what}; expected nil or a list of probe targets \
@@ -176,7 +168,7 @@ pub fn links_from(db: &WorldDb, name: &str, value: Value) -> mlua::Result<Links>
         };
         let target = (id.fract() == 0.0 && (0.0..=f64::from(u32::MAX)).contains(&id))
             .then(|| ProbeTarget::from_id(id as u32))
-            .filter(|t| exists(db, *t))
+            .and_then(|t| entities.of_target(t))
             .ok_or_else(|| wrong(&format!("the id {id}, which names nothing")))?;
         links.merge(Links::on(target));
     }
@@ -196,7 +188,7 @@ impl Association for ScriptAssociation {
                 let probe = scope.create_userdata(ProbeView(probe))?;
                 this.function.call::<Value>((adp, probe, table))
             })?;
-            links_from(probe.db(), this.name, value)
+            links_from(probe.entities(), this.name, value)
         })
         .unwrap_or_default()
     }

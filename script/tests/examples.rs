@@ -7,11 +7,13 @@ mod support;
 use std::path::Path;
 
 use glam::{Affine3A, EulerRot, Quat, Vec3};
+use walkedit_ecs::{Entity, World};
 use walkedit_engine::database::{load_text, WorldDb};
 use walkedit_plugin_offset_from_wall::OffsetFromWallPlugin;
 use walkedit_systems::association::{
-    target_name, Behavior, DragMode, Manipulation, PointerDrag, Registry,
+    name_of, Behavior, DragMode, Manipulation, PointerDrag, Registry,
 };
+use walkedit_systems::entity_index::ObjectEntities;
 
 /// A floor, a straight wall along y = 8, an oblique wall 30° off the X axis, and two chairs:
 /// one square to the room, one turned 30°.
@@ -68,6 +70,7 @@ fn targets(grab: Vec3) -> Vec<Vec3> {
 #[test]
 fn the_luau_offset_from_wall_gives_the_rust_poses_and_links_on_the_same_drags() {
     let db = load_text(Path::new("walls.walk"), SCENE).expect("scene loads");
+    let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
     let registry = registry();
     let eye_offset = Vec3::new(0.0, -1.2, 1.6);
     let mut compared = 0;
@@ -77,38 +80,41 @@ fn the_luau_offset_from_wall_gives_the_rust_poses_and_links_on_the_same_drags() 
         let centre = db.instances[chair].bounds.center();
         let grab = Vec3::new(centre.x, centre.y - 0.25, 0.45);
         let eye = grab + eye_offset;
-        let mut rust = Manipulation::begin(
+        let mut rust = Manipulation::alone(
             &db,
-            chair,
+            &entities,
+            entities.of(chair).expect("an entity"),
             grab,
-            vec![chair],
             behavior("offset-from-wall"),
             DragMode::Translate,
-        );
-        let mut luau = Manipulation::begin(
+        )
+        .expect("a manipulation");
+        let mut luau = Manipulation::alone(
             &db,
-            chair,
+            &entities,
+            entities.of(chair).expect("an entity"),
             grab,
-            vec![chair],
             behavior("offset-from-wall-luau"),
             DragMode::Translate,
-        );
-        let mut plain = Manipulation::begin(
+        )
+        .expect("a manipulation");
+        let mut plain = Manipulation::alone(
             &db,
-            chair,
+            &entities,
+            entities.of(chair).expect("an entity"),
             grab,
-            vec![chair],
             Behavior {
                 relocation: "on-horizontal".into(),
                 associations: vec!["pseudo-gravity".into()],
             },
             DragMode::Translate,
-        );
+        )
+        .expect("a manipulation");
         for target in targets(grab) {
             let pointer = PointerDrag::aimed(eye, grab, target);
-            rust.step(&db, &registry, &pointer);
-            luau.step(&db, &registry, &pointer);
-            plain.step(&db, &registry, &pointer);
+            rust.step(&db, &entities, &registry, &pointer);
+            luau.step(&db, &entities, &registry, &pointer);
+            plain.step(&db, &entities, &registry, &pointer);
             let (_, r) = rust.poses().next().expect("pose");
             let (_, l) = luau.poses().next().expect("pose");
             let (_, p) = plain.poses().next().expect("pose");
@@ -117,7 +123,7 @@ fn the_luau_offset_from_wall_gives_the_rust_poses_and_links_on_the_same_drags() 
                 m.links()
                     .rests_on
                     .iter()
-                    .map(|t| target_name(&db, *t).to_owned())
+                    .map(|t| name_of(&db, &entities, *t).to_owned())
                     .collect()
             };
             assert_eq!(names(&rust), names(&luau), "{name} towards {target}");
@@ -138,6 +144,7 @@ fn the_luau_offset_from_wall_gives_the_rust_poses_and_links_on_the_same_drags() 
 #[test]
 fn grid_snap_keeps_a_dragged_chair_on_a_ten_centimetre_grid_turned_by_fifteen_degrees() {
     let db = load_text(Path::new("walls.walk"), SCENE).expect("scene loads");
+    let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
     let registry = registry();
     let chair = index(&db, "chair2");
     let grab = Vec3::new(14.0, 4.75, 0.45);
@@ -145,12 +152,25 @@ fn grid_snap_keeps_a_dragged_chair_on_a_ten_centimetre_grid_turned_by_fifteen_de
         relocation: "on-horizontal".into(),
         associations: vec!["grid-snap".into(), "pseudo-gravity".into()],
     };
-    let mut drag = Manipulation::begin(&db, chair, grab, vec![chair], snap, DragMode::Translate);
+    let mut drag = Manipulation::alone(
+        &db,
+        &entities,
+        entities.of(chair).expect("an entity"),
+        grab,
+        snap,
+        DragMode::Translate,
+    )
+    .expect("a manipulation");
     let eye = Vec3::new(14.0, 3.6, 1.6);
     for step in 0..25 {
         let target = grab + Vec3::new(0.037 * step as f32, 0.053 * step as f32, 0.0);
-        drag.step(&db, &registry, &PointerDrag::aimed(eye, grab, target));
-        let (_, pose): (usize, Affine3A) = drag.poses().next().expect("pose");
+        drag.step(
+            &db,
+            &entities,
+            &registry,
+            &PointerDrag::aimed(eye, grab, target),
+        );
+        let (_, pose): (Entity, Affine3A) = drag.poses().next().expect("pose");
         let (_, rotation, position) = pose.to_scale_rotation_translation();
         for c in [position.x, position.y] {
             let cells = c / 0.1;

@@ -8,9 +8,11 @@ mod support;
 use std::path::Path;
 
 use glam::Vec3;
+use walkedit_ecs::World;
 use walkedit_engine::database::load_text;
 use walkedit_script::{Limits, LoadOptions, ScriptPlugin};
 use walkedit_systems::association::{Behavior, DragMode, Manipulation, PointerDrag, Registry};
+use walkedit_systems::entity_index::ObjectEntities;
 
 const ROOM: &str = "\
 storey ground 0 3
@@ -88,6 +90,7 @@ end)
 #[test]
 fn a_procedure_that_fails_mid_drag_is_skipped_for_the_rest_of_the_manipulation() {
     let db = load_text(Path::new("room.walk"), ROOM).expect("scene");
+    let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
     let plugin = support::from_source("fragile.luau", FRAGILE).expect("loads");
     let mut registry = Registry::with_builtins();
     registry.add_plugin(&plugin).expect("registers");
@@ -99,13 +102,17 @@ fn a_procedure_that_fails_mid_drag_is_skipped_for_the_rest_of_the_manipulation()
     let eye = Vec3::new(5.0, 1.0, 1.6);
     let at = |x: f32| PointerDrag::aimed(eye, grab, Vec3::new(x, 4.75, 0.45));
     let height = |m: &Manipulation| m.poses().next().expect("pose").1.translation.z;
-    let mut drag =
-        Manipulation::begin(&db, 0, grab, vec![0], behavior.clone(), DragMode::Translate);
-    drag.step(&db, &registry, &at(5.5));
+    let object = entities.of(0).expect("an entity");
+    let begin = |behavior| {
+        Manipulation::alone(&db, &entities, object, grab, behavior, DragMode::Translate)
+            .expect("a manipulation")
+    };
+    let mut drag = begin(behavior.clone());
+    drag.step(&db, &entities, &registry, &at(5.5));
     assert!((height(&drag) - 1.0).abs() < 1e-5, "ran: lifted");
-    drag.step(&db, &registry, &at(6.5));
+    drag.step(&db, &entities, &registry, &at(6.5));
     assert!(height(&drag).abs() < 1e-5, "failed: as if not in the chain");
-    drag.step(&db, &registry, &at(5.5));
+    drag.step(&db, &entities, &registry, &at(5.5));
     assert!(
         height(&drag).abs() < 1e-5,
         "skipped for the rest of the manipulation"
@@ -119,8 +126,8 @@ fn a_procedure_that_fails_mid_drag_is_skipped_for_the_rest_of_the_manipulation()
     );
     let _ = drag.release();
 
-    let mut next = Manipulation::begin(&db, 0, grab, vec![0], behavior, DragMode::Translate);
-    next.step(&db, &registry, &at(5.5));
+    let mut next = begin(behavior);
+    next.step(&db, &entities, &registry, &at(5.5));
     assert!(
         (height(&next) - 1.0).abs() < 1e-5,
         "the next manipulation tries it again"
@@ -129,6 +136,8 @@ fn a_procedure_that_fails_mid_drag_is_skipped_for_the_rest_of_the_manipulation()
 
 fn one_call(source: &str, limits: Limits) -> (ScriptPlugin, Vec3) {
     let db = load_text(Path::new("room.walk"), ROOM).expect("scene");
+    let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
+    let object = entities.of(0).expect("an entity");
     let plugin = ScriptPlugin::from_source(
         Path::new("greedy.luau"),
         source,
@@ -145,9 +154,11 @@ fn one_call(source: &str, limits: Limits) -> (ScriptPlugin, Vec3) {
         associations: vec!["greedy".into()],
     };
     let grab = Vec3::new(5.0, 4.75, 0.45);
-    let mut drag = Manipulation::begin(&db, 0, grab, vec![0], behavior, DragMode::Translate);
+    let mut drag = Manipulation::alone(&db, &entities, object, grab, behavior, DragMode::Translate)
+        .expect("a manipulation");
     drag.step(
         &db,
+        &entities,
         &registry,
         &PointerDrag::aimed(Vec3::new(5.0, 1.0, 1.6), grab, Vec3::new(5.5, 4.75, 0.45)),
     );

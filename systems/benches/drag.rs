@@ -50,6 +50,7 @@ use walkedit_engine::progress::Silent;
 use walkedit_engine::visibility::Visibility;
 use walkedit_plugin_offset_from_wall::OffsetFromWallPlugin;
 use walkedit_systems::association::{Behavior, DragMode, Manipulation, PointerDrag, Registry};
+use walkedit_systems::entity_index::ObjectEntities;
 use walkedit_systems::frame::{apply_pending, spawn_entities, PendingPlacements, PlacementEpoch};
 
 /// The association chain of the dragged desk: the issue's chain. Where `stop-at-wall` and
@@ -198,13 +199,23 @@ impl Frame {
             relocation: RELOCATION.to_owned(),
             associations: chain.iter().map(|s| (*s).to_owned()).collect(),
         };
-        let drag = Manipulation::begin(&db, desk, grab, group, behavior, DragMode::Translate);
         let mut world = World::new();
         world.insert_resource(Visibility::new(&db));
         world.insert_resource(db);
         world.insert_resource(PendingPlacements::default());
         world.insert_resource(PlacementEpoch::default());
         spawn_entities(&mut world);
+        let entities = world.resource::<ObjectEntities>();
+        let drag = Manipulation::begin(
+            world.resource::<WorldDb>(),
+            entities,
+            entities.of(desk).expect("an entity"),
+            grab,
+            entities.of_rows(&group),
+            behavior,
+            DragMode::Translate,
+        )
+        .expect("a manipulation");
         Self {
             world,
             registry,
@@ -247,16 +258,20 @@ impl Frame {
     /// The relocation and the chain of frame `i`.
     fn step(&mut self, i: usize) {
         let pointer = self.pointer(i);
-        self.drag
-            .step(self.world.resource::<WorldDb>(), &self.registry, &pointer);
+        self.drag.step(
+            self.world.resource::<WorldDb>(),
+            self.world.resource::<ObjectEntities>(),
+            &self.registry,
+            &pointer,
+        );
     }
 
     /// The group placed where the latest step put it, through the placement queue as
     /// `sync_spatial` drains it (database, indexes, entities); returns how many objects moved.
     fn place(&mut self) -> usize {
-        self.world
-            .resource_mut::<PendingPlacements>()
-            .extend(self.drag.poses());
+        let entities = self.world.resource::<ObjectEntities>();
+        let poses: Vec<_> = entities.rows_of(self.drag.poses()).collect();
+        self.world.resource_mut::<PendingPlacements>().extend(poses);
         apply_pending(&mut self.world)
     }
 
@@ -295,7 +310,8 @@ fn report(frame: &mut Frame, chain: &[&str]) {
     for v in [&mut us, &mut step_us, &mut place_us] {
         v.sort_by(f64::total_cmp);
     }
-    let desk = frame.drag.focal();
+    let entities = frame.world.resource::<ObjectEntities>();
+    let desk = entities.row_of(frame.drag.focal()).expect("the desk's row");
     println!(
         "drag frame on hall: desk {:?} grasped at {:.2}, seen from {:.2}, group of {} objects, chain {RELOCATION} + {}\n  \
          {TIMED_FRAMES} frames: median {:.1} us, p99 {:.1} us, max {:.1} us; {:.1} objects moved a frame, all of them in {full} frames; links {:?}\n  \
@@ -314,7 +330,7 @@ fn report(frame: &mut Frame, chain: &[&str]) {
             .links()
             .rests_on
             .iter()
-            .map(|t| walkedit_systems::association::target_name(frame.db(), *t))
+            .map(|t| walkedit_systems::association::name_of(frame.db(), entities, *t))
             .collect::<Vec<_>>(),
         percentile(&step_us, 0.5),
         percentile(&step_us, 0.99),

@@ -31,6 +31,7 @@ use walkedit_engine::progress::Silent;
 use walkedit_engine::visibility::Visibility;
 use walkedit_systems::association::{Behavior, ClassBehaviors, Registry};
 use walkedit_systems::collide::{collide_step, Collide, CollideWorld};
+use walkedit_systems::entity_index::ObjectEntities;
 use walkedit_systems::frame::spawn_entities;
 use walkedit_systems::grouping::{gather_all, GatherWorld, Gathering, GatheringOptions, LinkCache};
 
@@ -88,6 +89,7 @@ fn desk(c: &mut Criterion) {
     let writes = {
         let world = GatherWorld {
             db,
+            entities: ecs.resource::<ObjectEntities>(),
             registry: &registry,
             behaviors: &behaviors,
             visibility: &visibility,
@@ -101,6 +103,7 @@ fn desk(c: &mut Criterion) {
     let db = ecs.resource::<WorldDb>();
     let world = GatherWorld {
         db,
+        entities: ecs.resource::<ObjectEntities>(),
         registry: &registry,
         behaviors: &behaviors,
         visibility: &visibility,
@@ -176,6 +179,7 @@ fn hall(c: &mut Criterion) {
     let visibility = Visibility::new(db);
     let world = GatherWorld {
         db,
+        entities: ecs.resource::<ObjectEntities>(),
         registry: &registry,
         behaviors: &behaviors,
         visibility: &visibility,

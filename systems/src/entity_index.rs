@@ -1,49 +1,80 @@
-//! [`ObjectEntities`]: the entity of each thing the world database addresses by index.
+//! [`ObjectEntities`]: the entity of each thing the world database addresses by index, and the
+//! index of each such entity.
 //!
 //! # Design
-//! The spatial index, the visibility index, the probes and the renderer still address objects
-//! by their row of `WorldDb::instances`, structure pieces by their row of the structure's
-//! pieces and elevator cars by their row of the platforms, which is how a probe names what it
-//! hit ([`ProbeTarget`]). Components that name other entities (the association cache's links)
-//! hold [`Entity`] handles instead; this resource turns a probe's target into its entity. It
-//! lives outside `frame` and `grouping` so both can read it without importing each other.
+//! The spatial index, the visibility index and the renderer address objects by their row of
+//! `WorldDb::instances`, structure pieces by their row of the structure's pieces and elevator
+//! cars by their row of the platforms; the spatial index reports a hit as that address
+//! ([`ProbeTarget`]). Everything above it — probes, the ADP, links, the gathering, the undo
+//! log — names things by [`Entity`]; this resource turns an address into its entity
+//! ([`of_target`](ObjectEntities::of_target), one array read) and an entity back into its
+//! address ([`target_of`](ObjectEntities::target_of), one array read by the entity's slot,
+//! checked against the handle). It lives outside `frame`, `grouping` and `association` so all
+//! can read it without importing each other.
 
-use walkedit_ecs::{Entity, StateHash, StateHasher};
-use walkedit_engine::database::ProbeTarget;
+use walkedit_ecs::{Entity, StateHash, StateHasher, World};
+use walkedit_engine::database::{ProbeTarget, WorldDb};
+
+/// No address (a reverse-table slot of an entity that is not an object, piece or car).
+const NONE: u32 = u32::MAX;
 
 /// The entity of every object, structure piece and elevator car, by the index the world
-/// database gives it (resource).
+/// database gives it, and back (resource).
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct ObjectEntities {
     objects: Vec<Entity>,
-    /// The row of each object by its entity's slot index (`u32::MAX` for none).
-    rows: Vec<u32>,
     pieces: Vec<Entity>,
     platforms: Vec<Entity>,
+    /// The spatial-index id ([`ProbeTarget::id`]) of each entity by its slot index.
+    ids: Vec<u32>,
 }
 
 impl ObjectEntities {
     /// The entities of the objects, the structure pieces and the cars, each in index order.
     #[must_use]
     pub fn new(objects: Vec<Entity>, pieces: Vec<Entity>, platforms: Vec<Entity>) -> Self {
-        let mut entities = Self {
-            objects: Vec::new(),
-            rows: Vec::new(),
-            pieces,
-            platforms,
-        };
+        let mut entities = Self::default();
+        for (i, &e) in pieces.iter().enumerate() {
+            entities.set_id(e, ProbeTarget::Structure(i));
+        }
+        for (i, &e) in platforms.iter().enumerate() {
+            entities.set_id(e, ProbeTarget::Platform(i));
+        }
+        entities.pieces = pieces;
+        entities.platforms = platforms;
         entities.extend_objects(objects);
         entities
     }
 
+    /// Bare entities spawned in `world` for every object, piece and car of `db` (for models
+    /// driven without the app's components: tests, benchmarks, tools).
+    #[must_use]
+    pub fn spawn_bare(world: &mut World, db: &WorldDb) -> Self {
+        let mut bare = |n: usize| (0..n).map(|_| world.spawn(())).collect::<Vec<_>>();
+        let objects = bare(db.instances.len());
+        let pieces = bare(db.structure.pieces.len());
+        let platforms = bare(db.platforms.len());
+        Self::new(objects, pieces, platforms)
+    }
+
+    fn set_id(&mut self, entity: Entity, target: ProbeTarget) {
+        let slot = entity.index() as usize;
+        if self.ids.len() <= slot {
+            self.ids.resize(slot + 1, NONE);
+        }
+        self.ids[slot] = target.id();
+    }
+
     /// The entity of object `index`.
     #[must_use]
+    #[inline]
     pub fn of(&self, index: usize) -> Option<Entity> {
         self.objects.get(index).copied()
     }
 
     /// The entity of what a probe hit.
     #[must_use]
+    #[inline]
     pub fn of_target(&self, target: ProbeTarget) -> Option<Entity> {
         match target {
             ProbeTarget::Object(i) => self.objects.get(i),
@@ -51,6 +82,26 @@ impl ObjectEntities {
             ProbeTarget::Platform(i) => self.platforms.get(i),
         }
         .copied()
+    }
+
+    /// The entity of the thing with spatial-index id `id`.
+    #[must_use]
+    #[inline]
+    pub fn of_id(&self, id: u32) -> Option<Entity> {
+        self.of_target(ProbeTarget::from_id(id))
+    }
+
+    /// The address of the object, piece or car whose entity `entity` was (whether it is still
+    /// alive is the world's to say).
+    #[must_use]
+    #[inline]
+    pub fn target_of(&self, entity: Entity) -> Option<ProbeTarget> {
+        let id = *self.ids.get(entity.index() as usize)?;
+        if id == NONE {
+            return None;
+        }
+        let target = ProbeTarget::from_id(id);
+        (self.of_target(target) == Some(entity)).then_some(target)
     }
 
     /// How many objects have an entity.
@@ -65,22 +116,40 @@ impl ObjectEntities {
         self.objects.is_empty()
     }
 
-    /// The row of the object whose entity `entity` was (whether it is still alive is the
-    /// world's to say).
+    /// The row of the object whose entity `entity` was (none for a piece, a car or anything
+    /// else).
     #[must_use]
+    #[inline]
     pub fn row_of(&self, entity: Entity) -> Option<usize> {
-        let row = *self.rows.get(entity.index() as usize)? as usize;
-        (self.objects.get(row) == Some(&entity)).then_some(row)
+        match self.target_of(entity)? {
+            ProbeTarget::Object(row) => Some(row),
+            _ => None,
+        }
+    }
+
+    /// The entities of the objects in `rows`, ascending (a row without one is left out).
+    #[must_use]
+    pub fn of_rows(&self, rows: &[usize]) -> Vec<Entity> {
+        let mut out: Vec<Entity> = rows.iter().filter_map(|&r| self.of(r)).collect();
+        out.sort_unstable();
+        out.dedup();
+        out
+    }
+
+    /// Each `(object, pose)` by its row (an entity that is no object is left out).
+    pub fn rows_of<'a, T: 'a>(
+        &'a self,
+        items: impl IntoIterator<Item = (Entity, T)> + 'a,
+    ) -> impl Iterator<Item = (usize, T)> + 'a {
+        items
+            .into_iter()
+            .filter_map(|(e, t)| Some((self.row_of(e)?, t)))
     }
 
     /// Adds the entities of objects appended to the instance table (copies, loads).
     pub fn extend_objects(&mut self, spawned: impl IntoIterator<Item = Entity>) {
         for entity in spawned {
-            let slot = entity.index() as usize;
-            if self.rows.len() <= slot {
-                self.rows.resize(slot + 1, u32::MAX);
-            }
-            self.rows[slot] = u32::try_from(self.objects.len()).unwrap_or(u32::MAX);
+            self.set_id(entity, ProbeTarget::Object(self.objects.len()));
             self.objects.push(entity);
         }
     }

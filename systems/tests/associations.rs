@@ -10,11 +10,13 @@
 use std::path::Path;
 
 use glam::{Affine3A, Vec3};
-use walkedit_engine::database::{load_text, ProbeTarget, WorldDb};
+use walkedit_ecs::{Entity, World};
+use walkedit_engine::database::{load_text, WorldDb};
 use walkedit_engine::geom::Aabb;
 use walkedit_systems::association::{
-    target_name, Behavior, DragMode, Manipulation, PointerDrag, Probe, Registry,
+    name_of, Behavior, DragMode, Manipulation, PointerDrag, Probe, Registry, TargetKind,
 };
+use walkedit_systems::entity_index::ObjectEntities;
 
 const ROOM: &str = "\
 storey ground 0 3
@@ -56,6 +58,7 @@ fn pointer_at(eye: Vec3, grab: Vec3, target: Vec3) -> PointerDrag {
 /// A translate drag of one object under `on-horizontal` and `chain`.
 struct Drag<'a> {
     db: &'a WorldDb,
+    entities: ObjectEntities,
     registry: Registry,
     manipulation: Manipulation,
     object: usize,
@@ -72,16 +75,19 @@ impl<'a> Drag<'a> {
         };
         let registry = Registry::with_builtins();
         behavior.check(&registry).expect("registered procedures");
-        let manipulation = Manipulation::begin(
+        let entities = ObjectEntities::spawn_bare(&mut World::new(), db);
+        let manipulation = Manipulation::alone(
             db,
-            object,
+            &entities,
+            entities.of(object).expect("an entity"),
             grab,
-            vec![object],
             behavior,
             DragMode::Translate,
-        );
+        )
+        .expect("a manipulation");
         Self {
             db,
+            entities,
             registry,
             manipulation,
             object,
@@ -94,6 +100,7 @@ impl<'a> Drag<'a> {
     fn to(&mut self, target: Vec3) -> Affine3A {
         self.manipulation.step(
             self.db,
+            &self.entities,
             &self.registry,
             &pointer_at(self.eye, self.grab, target),
         );
@@ -113,14 +120,14 @@ impl<'a> Drag<'a> {
 
     /// The names the latest frame's links rest on.
     fn links(&self) -> Vec<String> {
-        names(self.db, &self.manipulation.links().rests_on)
+        names(self.db, &self.entities, &self.manipulation.links().rests_on)
     }
 }
 
-fn names(db: &WorldDb, targets: &[ProbeTarget]) -> Vec<String> {
+fn names(db: &WorldDb, entities: &ObjectEntities, targets: &[Entity]) -> Vec<String> {
     targets
         .iter()
-        .map(|t| target_name(db, *t).to_owned())
+        .map(|t| name_of(db, entities, *t).to_owned())
         .collect()
 }
 
@@ -301,6 +308,7 @@ fn stop_at_wall_keeps_the_selection_point_in_view() {
     // A free-standing wall (x 2..4 on y = 3) between the eye and a crate beside its end; the
     // crate is dragged west, behind it, along a path that crosses no wall.
     let db = scene("wall 2 3 4 3\ninstance crate1 crate translate 4.8 4 0\n");
+    let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
     let crate1 = object(&db, "crate1");
     let grab = Vec3::new(4.8, 4.0, 0.4);
     let eye = Vec3::new(3.0, 1.0, 1.6);
@@ -315,10 +323,11 @@ fn stop_at_wall_keeps_the_selection_point_in_view() {
         "stopped at the edge of the view: {s}"
     );
     assert!(close(s.y, 4.0) && close(s.z, 0.4), "{s}");
-    let probe = Probe::new(&db, eye, std::slice::from_ref(&crate1));
+    let crate1 = entities.of(crate1).expect("an entity");
+    let probe = Probe::new(&db, &entities, eye, std::slice::from_ref(&crate1));
     let seen = probe.first_hit(eye, s - eye, (s - eye).length() - 1e-3);
     assert!(
-        !matches!(seen.map(|h| h.target), Some(ProbeTarget::Structure(_))),
+        seen.is_none_or(|h| h.kind != TargetKind::Structure),
         "{seen:?}"
     );
     // Without stop-at-wall it goes behind the stub.

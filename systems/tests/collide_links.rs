@@ -20,6 +20,7 @@ use walkedit_systems::association::{ClassBehaviors, Registry};
 use walkedit_systems::collide::{
     collide_step, Collide, CollideStats, CollideWorld, CollisionLinks,
 };
+use walkedit_systems::entity_index::ObjectEntities;
 use walkedit_systems::frame::spawn_entities;
 use walkedit_systems::grouping::{GatherWorld, Gathering, GatheringOptions, LinkCache};
 use walkedit_systems::placement::place_objects;
@@ -94,6 +95,7 @@ impl Fixture {
     fn select(&mut self, seeds: &[usize]) {
         let world = GatherWorld {
             db: &self.db,
+            entities: self.links.resource::<ObjectEntities>(),
             registry: &self.registry,
             behaviors: &self.behaviors,
             visibility: &self.visibility,
@@ -109,6 +111,7 @@ impl Fixture {
     fn finish(&mut self) {
         let world = GatherWorld {
             db: &self.db,
+            entities: self.links.resource::<ObjectEntities>(),
             registry: &self.registry,
             behaviors: &self.behaviors,
             visibility: &self.visibility,
@@ -123,6 +126,7 @@ impl Fixture {
     fn step_gathering(&mut self, steps: usize) {
         let world = GatherWorld {
             db: &self.db,
+            entities: self.links.resource::<ObjectEntities>(),
             registry: &self.registry,
             behaviors: &self.behaviors,
             visibility: &self.visibility,

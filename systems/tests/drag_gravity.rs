@@ -4,10 +4,12 @@
 use std::path::Path;
 
 use glam::Vec3;
-use walkedit_engine::database::{load_text, ProbeTarget, WorldDb};
+use walkedit_ecs::{Entity, World};
+use walkedit_engine::database::{load_text, WorldDb};
 use walkedit_systems::association::{
-    target_name, Behavior, DragMode, Manipulation, PointerDrag, Registry,
+    name_of, Behavior, DragMode, Manipulation, PointerDrag, Registry,
 };
+use walkedit_systems::entity_index::ObjectEntities;
 
 const SCENE: &str = "\
 storey ground 0 3
@@ -22,47 +24,61 @@ fn pointer_at(eye: Vec3, grab: Vec3, target: Vec3) -> PointerDrag {
     PointerDrag::aimed(eye, grab, target)
 }
 
-fn names(db: &WorldDb, targets: &[ProbeTarget]) -> Vec<String> {
+fn names(db: &WorldDb, entities: &ObjectEntities, targets: &[Entity]) -> Vec<String> {
     targets
         .iter()
-        .map(|t| target_name(db, *t).to_owned())
+        .map(|t| name_of(db, entities, *t).to_owned())
         .collect()
 }
 
 #[test]
 fn a_cup_dragged_off_the_table_falls_to_the_floor_and_comes_back() {
     let db = load_text(Path::new("cup.walk"), SCENE).expect("scene loads");
+    let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
     let registry = Registry::with_builtins();
     let cup = db.instances.iter().position(|i| i.name == "cup1").unwrap();
     let grab = Vec3::new(5.0, 5.0, 0.85);
     let eye = Vec3::new(5.0, 2.0, 1.6);
     let behavior = Behavior::default();
-    let mut drag = Manipulation::begin(&db, cup, grab, vec![cup], behavior, DragMode::Translate);
+    let mut drag = Manipulation::alone(
+        &db,
+        &entities,
+        entities.of(cup).expect("an entity"),
+        grab,
+        behavior,
+        DragMode::Translate,
+    )
+    .expect("a manipulation");
     // Along the table top: stays at the top's height.
     drag.step(
         &db,
+        &entities,
         &registry,
         &pointer_at(eye, grab, Vec3::new(5.2, 4.8, 0.85)),
     );
     let (_, pose) = drag.poses().next().unwrap();
     let p = Vec3::from(pose.translation);
     assert!((p - Vec3::new(5.2, 4.8, 0.75)).length() < 1e-4, "{p}");
-    assert_eq!(names(&db, &drag.links().rests_on), ["table1"]);
+    assert_eq!(names(&db, &entities, &drag.links().rests_on), ["table1"]);
     // Off the edge (the table spans y 4.6..5.4): it drops to the floor.
     drag.step(
         &db,
+        &entities,
         &registry,
         &pointer_at(eye, grab, Vec3::new(5.0, 4.0, 0.85)),
     );
     let (_, pose) = drag.poses().next().unwrap();
     let p = Vec3::from(pose.translation);
     assert!((p - Vec3::new(5.0, 4.0, 0.0)).length() < 1e-4, "{p}");
-    assert_eq!(names(&db, &drag.links().rests_on), ["ground.slab0"]);
+    assert_eq!(
+        names(&db, &entities, &drag.links().rests_on),
+        ["ground.slab0"]
+    );
     // Back where it started: the grab pose exactly.
-    drag.step(&db, &registry, &pointer_at(eye, grab, grab));
+    drag.step(&db, &entities, &registry, &pointer_at(eye, grab, grab));
     let (_, pose) = drag.poses().next().unwrap();
     assert_eq!(pose, db.instances[cup].placement);
     let (poses, links) = drag.release();
     assert_eq!(poses.len(), 1);
-    assert_eq!(names(&db, &links.rests_on), ["table1"]);
+    assert_eq!(names(&db, &entities, &links.rests_on), ["table1"]);
 }

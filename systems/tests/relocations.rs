@@ -7,9 +7,11 @@ use std::f32::consts::FRAC_PI_2;
 use std::path::Path;
 
 use glam::{Affine3A, Mat3A, Quat, Vec2, Vec3};
+use walkedit_ecs::World;
 use walkedit_engine::database::{load_text, WorldDb};
 use walkedit_engine::geom::Aabb;
 use walkedit_systems::association::{Behavior, DragMode, Manipulation, PointerDrag, Registry};
+use walkedit_systems::entity_index::ObjectEntities;
 use walkedit_systems::relocations::{RADIANS_PER_PIXEL, SCALE_PER_PIXEL};
 
 /// A wall along y = 0 (its south face at y = −0.1) turning north at x = 5: seen from the
@@ -121,21 +123,23 @@ fn near(a: Vec3, b: Vec3) -> bool {
 #[test]
 fn fig9_picture_slides_along_a_wall_at_the_same_distance_and_unrotated() {
     let db = load("outside.walk", OUTSIDE_CORNER);
+    let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
     let registry = Registry::with_builtins();
     let pic = object(&db, "pic1");
     let eye = Vec3::new(7.0, -4.0, 1.4);
-    let mut drag = Manipulation::begin(
+    let mut drag = Manipulation::alone(
         &db,
-        pic,
+        &entities,
+        entities.of(pic).expect("an entity"),
         PICTURE_GRAB,
-        vec![pic],
         behavior("on-surface"),
         DragMode::Translate,
-    );
+    )
+    .expect("a manipulation");
     let grab = db.instances[pic].placement;
     for target in [Vec3::new(3.5, -0.1, 1.4), Vec3::new(1.0, -0.1, 1.9)] {
         let pointer = towards(eye, PICTURE_GRAB, target);
-        drag.step(&db, &registry, &pointer);
+        drag.step(&db, &entities, &registry, &pointer);
         let now = pose(&drag);
         assert_eq!(now.matrix3, grab.matrix3, "no turn on the same wall");
         let s = (now * grab.inverse()).transform_point3(PICTURE_GRAB);
@@ -156,21 +160,23 @@ fn fig9_picture_slides_along_a_wall_at_the_same_distance_and_unrotated() {
 #[test]
 fn fig5_picture_turns_round_an_outside_wall_corner() {
     let db = load("outside.walk", OUTSIDE_CORNER);
+    let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
     let registry = Registry::with_builtins();
     let pic = object(&db, "pic1");
     let eye = Vec3::new(7.0, -4.0, 1.4);
     let grab = db.instances[pic].placement;
-    let mut drag = Manipulation::begin(
+    let mut drag = Manipulation::alone(
         &db,
-        pic,
+        &entities,
+        entities.of(pic).expect("an entity"),
         PICTURE_GRAB,
-        vec![pic],
         behavior("on-surface"),
         DragMode::Translate,
-    );
+    )
+    .expect("a manipulation");
     // Onto the east face (x = 5.1) of the wall going north.
     let pointer = towards(eye, PICTURE_GRAB, Vec3::new(5.1, 1.5, 1.4));
-    drag.step(&db, &registry, &pointer);
+    drag.step(&db, &entities, &registry, &pointer);
     let now = pose(&drag);
     let quarter = Mat3A::from_quat(Quat::from_rotation_z(FRAC_PI_2));
     assert!(turn(&db, pic, now).abs_diff_eq(quarter, 1e-5), "{now:?}");
@@ -199,7 +205,12 @@ fn fig5_picture_turns_round_an_outside_wall_corner() {
         } else {
             (Vec3::new(5.1, 6.0 * (t - 0.5), 1.4), true)
         };
-        drag.step(&db, &registry, &towards(eye, PICTURE_GRAB, target));
+        drag.step(
+            &db,
+            &entities,
+            &registry,
+            &towards(eye, PICTURE_GRAB, target),
+        );
         let b = bounds(&db, pic, pose(&drag));
         let back = if turned { b.min.x - 5.1 } else { b.max.y + 0.1 };
         assert!(
@@ -207,40 +218,48 @@ fn fig5_picture_turns_round_an_outside_wall_corner() {
             "at {target}: the back is {back} off the wall"
         );
     }
-    drag.step(&db, &registry, &pointer);
+    drag.step(&db, &entities, &registry, &pointer);
     assert_eq!(pose(&drag), now, "the same pointer gives the same pose");
     // Nothing under the cursor (out of the room into the open): the last motion stays.
     drag.step(
         &db,
+        &entities,
         &registry,
         &towards(eye, PICTURE_GRAB, Vec3::new(7.0, -10.0, 1.4)),
     );
     assert_eq!(pose(&drag), now);
     // Back to the grab ray: the grab pose exactly.
-    drag.step(&db, &registry, &towards(eye, PICTURE_GRAB, PICTURE_GRAB));
+    drag.step(
+        &db,
+        &entities,
+        &registry,
+        &towards(eye, PICTURE_GRAB, PICTURE_GRAB),
+    );
     assert_eq!(pose(&drag), grab);
     let (poses, _) = drag.release();
-    assert_eq!(poses, [(pic, grab)]);
+    assert_eq!(poses, [(entities.of(pic).expect("an entity"), grab)]);
 }
 
 #[test]
 fn fig8_picture_turns_into_an_inside_wall_corner() {
     let db = load("inside.walk", INSIDE_CORNER);
+    let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
     let registry = Registry::with_builtins();
     let pic = object(&db, "pic1");
     let eye = Vec3::new(2.5, -4.0, 1.4);
     let grab = db.instances[pic].placement;
-    let mut drag = Manipulation::begin(
+    let mut drag = Manipulation::alone(
         &db,
-        pic,
+        &entities,
+        entities.of(pic).expect("an entity"),
         PICTURE_GRAB,
-        vec![pic],
         behavior("on-surface"),
         DragMode::Translate,
-    );
+    )
+    .expect("a manipulation");
     // Onto the west face (x = 4.9) of the wall going south.
     let pointer = towards(eye, PICTURE_GRAB, Vec3::new(4.9, -1.5, 1.4));
-    drag.step(&db, &registry, &pointer);
+    drag.step(&db, &entities, &registry, &pointer);
     let now = pose(&drag);
     let quarter = Mat3A::from_quat(Quat::from_rotation_z(-FRAC_PI_2));
     assert!(turn(&db, pic, now).abs_diff_eq(quarter, 1e-5), "{now:?}");
@@ -264,29 +283,37 @@ fn fig8_picture_turns_into_an_inside_wall_corner() {
         off_ray(&pointer, s) < 1e-4,
         "the selection point follows the cursor"
     );
-    drag.step(&db, &registry, &towards(eye, PICTURE_GRAB, PICTURE_GRAB));
+    drag.step(
+        &db,
+        &entities,
+        &registry,
+        &towards(eye, PICTURE_GRAB, PICTURE_GRAB),
+    );
     assert_eq!(pose(&drag), grab);
 }
 
 #[test]
 fn on_surface_rotate_spins_the_picture_on_its_wall() {
     let db = load("outside.walk", OUTSIDE_CORNER);
+    let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
     let registry = Registry::with_builtins();
     let pic = object(&db, "pic1");
     let eye = Vec3::new(7.0, -4.0, 1.4);
     let grab = db.instances[pic].placement;
     let centre = bounds(&db, pic, grab).center();
-    let mut drag = Manipulation::begin(
+    let mut drag = Manipulation::alone(
         &db,
-        pic,
+        &entities,
+        entities.of(pic).expect("an entity"),
         PICTURE_GRAB,
-        vec![pic],
         behavior("on-surface"),
         DragMode::Rotate,
-    );
+    )
+    .expect("a manipulation");
     let offset = Vec2::new(100.0, 0.0);
     drag.step(
         &db,
+        &entities,
         &registry,
         &by_pixels(eye, PICTURE_GRAB, offset, DragMode::Rotate),
     );
@@ -297,6 +324,7 @@ fn on_surface_rotate_spins_the_picture_on_its_wall() {
     assert!(near(bounds(&db, pic, now).center(), centre));
     drag.step(
         &db,
+        &entities,
         &registry,
         &by_pixels(eye, PICTURE_GRAB, Vec2::ZERO, DragMode::Rotate),
     );
@@ -306,6 +334,7 @@ fn on_surface_rotate_spins_the_picture_on_its_wall() {
 #[test]
 fn fig3_major_axis_planes_keep_their_third_coordinate() {
     let db = load("crate.walk", CRATE);
+    let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
     let registry = Registry::with_builtins();
     let crate1 = object(&db, "crate1");
     let grab = db.instances[crate1].placement;
@@ -334,15 +363,16 @@ fn fig3_major_axis_planes_keep_their_third_coordinate() {
             Vec3::new(4.75, 5.5, 0.6),
         ),
     ] {
-        let mut drag = Manipulation::begin(
+        let mut drag = Manipulation::alone(
             &db,
-            crate1,
+            &entities,
+            entities.of(crate1).expect("an entity"),
             point,
-            vec![crate1],
             behavior(name),
             DragMode::Translate,
-        );
-        drag.step(&db, &registry, &towards(eye, point, target));
+        )
+        .expect("a manipulation");
+        drag.step(&db, &entities, &registry, &towards(eye, point, target));
         let now = pose(&drag);
         assert_eq!(now.matrix3, grab.matrix3, "{name} only translates");
         assert_eq!(
@@ -355,22 +385,24 @@ fn fig3_major_axis_planes_keep_their_third_coordinate() {
             near(s, target),
             "{name}: the selection point at {s}, not {target}"
         );
-        drag.step(&db, &registry, &towards(eye, point, point));
+        drag.step(&db, &entities, &registry, &towards(eye, point, point));
         assert_eq!(pose(&drag), grab, "{name} back at the grab pose");
     }
     // Rotate: about the plane normal through the bounds centre.
     let centre = bounds(&db, crate1, grab).center();
-    let mut drag = Manipulation::begin(
+    let mut drag = Manipulation::alone(
         &db,
-        crate1,
+        &entities,
+        entities.of(crate1).expect("an entity"),
         CRATE_GRAB,
-        vec![crate1],
         behavior("plane-yz"),
         DragMode::Rotate,
-    );
+    )
+    .expect("a manipulation");
     let offset = Vec2::new(50.0, 0.0);
     drag.step(
         &db,
+        &entities,
         &registry,
         &by_pixels(CRATE_EYE, CRATE_GRAB, offset, DragMode::Rotate),
     );
@@ -383,21 +415,24 @@ fn fig3_major_axis_planes_keep_their_third_coordinate() {
 #[test]
 fn fig2_crystal_ball_turns_about_the_view_axes_through_the_centre() {
     let db = load("crate.walk", CRATE);
+    let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
     let registry = Registry::with_builtins();
     let crate1 = object(&db, "crate1");
     let grab = db.instances[crate1].placement;
     let centre = bounds(&db, crate1, grab).center();
-    let mut drag = Manipulation::begin(
+    let mut drag = Manipulation::alone(
         &db,
-        crate1,
+        &entities,
+        entities.of(crate1).expect("an entity"),
         CRATE_GRAB,
-        vec![crate1],
         behavior("crystal-ball"),
         DragMode::Translate,
-    );
+    )
+    .expect("a manipulation");
     let step = |drag: &mut Manipulation, offset: Vec2, mode: DragMode| {
         drag.step(
             &db,
+            &entities,
             &registry,
             &by_pixels(CRATE_EYE, CRATE_GRAB, offset, mode),
         );
@@ -438,20 +473,23 @@ fn fig2_crystal_ball_turns_about_the_view_axes_through_the_centre() {
 #[test]
 fn fig2_scale_grows_about_the_bottom_centre() {
     let db = load("crate.walk", CRATE);
+    let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
     let registry = Registry::with_builtins();
     let crate1 = object(&db, "crate1");
     let grab = db.instances[crate1].placement;
-    let mut drag = Manipulation::begin(
+    let mut drag = Manipulation::alone(
         &db,
-        crate1,
+        &entities,
+        entities.of(crate1).expect("an entity"),
         CRATE_GRAB,
-        vec![crate1],
         behavior("scale"),
         DragMode::Translate,
-    );
+    )
+    .expect("a manipulation");
     let mut step = |dy: f32| {
         drag.step(
             &db,
+            &entities,
             &registry,
             &by_pixels(
                 CRATE_EYE,
@@ -483,6 +521,7 @@ fn fig2_scale_grows_about_the_bottom_centre() {
 #[test]
 fn every_relocation_returns_to_the_grab_pose_with_the_pointer() {
     let db = load("crate.walk", CRATE);
+    let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
     let registry = Registry::with_builtins();
     let crate1 = object(&db, "crate1");
     let grab = db.instances[crate1].placement;
@@ -498,8 +537,15 @@ fn every_relocation_returns_to_the_grab_pose_with_the_pointer() {
         "scale",
     ] {
         for mode in [DragMode::Translate, DragMode::Rotate] {
-            let mut drag =
-                Manipulation::begin(&db, crate1, CRATE_GRAB, vec![crate1], behavior(name), mode);
+            let mut drag = Manipulation::alone(
+                &db,
+                &entities,
+                entities.of(crate1).expect("an entity"),
+                CRATE_GRAB,
+                behavior(name),
+                mode,
+            )
+            .expect("a manipulation");
             for (k, target) in [
                 Vec3::new(6.0, 6.0, 0.0),
                 Vec3::new(4.0, 9.9, 1.0),
@@ -511,12 +557,12 @@ fn every_relocation_returns_to_the_grab_pose_with_the_pointer() {
                 let mut pointer = towards(eye, CRATE_GRAB, target);
                 pointer.mode = mode;
                 pointer.pixel += Vec2::new(37.0, -23.0) * (k as f32 + 1.0);
-                drag.step(&db, &registry, &pointer);
+                drag.step(&db, &entities, &registry, &pointer);
                 assert_ne!(pose(&drag), grab, "{name} {mode:?} moved to {target}");
             }
             let mut back = towards(eye, CRATE_GRAB, CRATE_GRAB);
             back.mode = mode;
-            drag.step(&db, &registry, &back);
+            drag.step(&db, &entities, &registry, &back);
             assert_eq!(pose(&drag), grab, "{name} {mode:?} back at the grab pose");
         }
     }

@@ -5,7 +5,9 @@
 //! than it started, clear of every other object and of the floor, and resting on something.
 
 use std::collections::BTreeMap;
+use walkedit_ecs::World;
 use walkedit_engine::generate::rng::Rng;
+use walkedit_systems::entity_index::ObjectEntities;
 
 use glam::{Affine3A, Quat, Vec3};
 use walkedit_engine::database::{load_generated, WorldDb};
@@ -51,6 +53,7 @@ fn every_block_lifted_and_tipped_settles_clear_of_everything() {
     let (db, _) =
         load_generated(&generate(Preset::Blockworld, 1), &mut Silent).expect("blockworld loads");
     let params = SettleParams::default();
+    let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
     let mut rng = Rng::new(10);
     let mut settled = 0;
     for object in 0..db.instances.len() {
@@ -67,8 +70,17 @@ fn every_block_lifted_and_tipped_settles_clear_of_everything() {
             // Something stands on it or beside it: this pose would enter it.
             continue;
         }
-        let (out, links) = simulate(&db, object, start, &[object], &BTreeMap::new(), &params)
-            .expect("a known object");
+        let entity = entities.of(object).expect("an entity");
+        let (out, links) = simulate(
+            &db,
+            &entities,
+            entity,
+            start,
+            &[entity],
+            &BTreeMap::new(),
+            &params,
+        )
+        .expect("a known object");
         let name = &instance.name;
         assert_eq!(out.outcome, Outcome::Rest, "{name}: {out:?}");
         let gap = clearance(&db, object, &out.pose);

@@ -7,11 +7,12 @@
 use std::path::Path;
 
 use glam::{Affine3A, Vec3};
+use walkedit_ecs::World;
 use walkedit_engine::database::{load_text, WorldDb};
 use walkedit_systems::association::{
-    target_name, Behavior, BehaviorOf, ClassBehaviors, DragMode, Manipulation, PointerDrag,
-    Registry,
+    name_of, Behavior, BehaviorOf, ClassBehaviors, DragMode, Manipulation, PointerDrag, Registry,
 };
+use walkedit_systems::entity_index::ObjectEntities;
 use walkedit_systems::grouping::query_links;
 
 const ROOM: &str = "\
@@ -36,23 +37,37 @@ fn scene(crate_at: Vec3) -> WorldDb {
 /// Holds the crate grasped at `grab` for `frames` frames, the pointer's ray through `target`;
 /// its pose and the names it rests on after the last.
 fn hold(db: &WorldDb, grab: Vec3, target: Vec3, frames: usize) -> (Affine3A, Vec<String>) {
+    let entities = ObjectEntities::spawn_bare(&mut World::new(), db);
     let registry = Registry::with_builtins();
     let behavior = Behavior {
         relocation: "on-horizontal".into(),
         associations: vec!["settle".into()],
     };
-    let mut m = Manipulation::begin(db, 0, grab, vec![0], behavior, DragMode::Translate);
+    let mut m = Manipulation::alone(
+        db,
+        &entities,
+        entities.of(0).expect("an entity"),
+        grab,
+        behavior,
+        DragMode::Translate,
+    )
+    .expect("a manipulation");
     let eye = Vec3::new(3.0, 1.0, 1.6);
     let mut pose = db.instances[0].placement;
     for _ in 0..frames {
-        m.step(db, &registry, &PointerDrag::aimed(eye, grab, target));
+        m.step(
+            db,
+            &entities,
+            &registry,
+            &PointerDrag::aimed(eye, grab, target),
+        );
         pose = m.poses().next().expect("the crate").1;
     }
     let names = m
         .links()
         .rests_on
         .iter()
-        .map(|t| target_name(db, *t).to_owned())
+        .map(|t| name_of(db, &entities, *t).to_owned())
         .collect();
     (pose, names)
 }
@@ -87,12 +102,22 @@ fn pulled_at_a_wall_an_object_stops_flush_against_it() {
 #[test]
 fn a_query_of_an_object_whose_chain_holds_settle_simulates_nothing() {
     let db = scene(Vec3::new(3.0, 3.0, 1.0));
+    let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
     let registry = Registry::with_builtins();
     let behaviors = ClassBehaviors::from_db(&db, &registry).expect("behaviours");
     assert_eq!(behaviors.behavior_of(&db, 0).associations, ["settle"]);
     // In a manipulation the crate in the air falls onto the slab and rests on it; asked by the
     // gathering where it rests, it is where it stands: on nothing.
-    let links = query_links(&db, &registry, &behaviors, 0, Affine3A::IDENTITY, &[]);
+    let crate1 = entities.of(0).expect("an entity");
+    let links = query_links(
+        &db,
+        &entities,
+        &registry,
+        &behaviors,
+        crate1,
+        Affine3A::IDENTITY,
+        &[],
+    );
     assert!(links.rests_on.is_empty(), "{:?}", links.rests_on);
     let grab = Vec3::new(3.0, 3.0, 1.4);
     let (_, rests_on) = hold(&db, grab, grab, 20);

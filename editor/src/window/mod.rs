@@ -49,6 +49,7 @@ use walkedit_engine::render::{
     PresentMode, WindowRenderer,
 };
 use walkedit_engine::visibility::VisibilityStats;
+use walkedit_systems::components::Name;
 use winit::application::ApplicationHandler;
 use winit::dpi::PhysicalSize;
 use winit::event::{ElementState, MouseButton, WindowEvent};
@@ -537,7 +538,11 @@ impl<'c> Editor<'c> {
         };
         let vis = app.world().resource::<VisibilityStats>();
         let drag = app.drag().manipulation().map_or(String::new(), |m| {
-            format!("{} | ", ui::drag_status(name(m.focal()), m.group().len()))
+            let focal = app
+                .world()
+                .get::<Name>(m.focal())
+                .map_or("?", |n| n.0.as_str());
+            format!("{} | ", ui::drag_status(focal, m.group().len()))
         });
         format!(
             "{drag}under cursor: {hover} | selected: {selected} | {} | {fps:.0} fps | visible: {} \

@@ -5,14 +5,16 @@
 use std::path::Path;
 
 use glam::Vec3;
-use walkedit_engine::database::{load_text, ProbeTarget, WorldDb};
+use walkedit_ecs::{Entity, World};
+use walkedit_engine::database::{load_text, WorldDb};
 use walkedit_plugin_offset_from_wall::{
     OffsetFromWall, OffsetFromWallPlugin, DEFAULT_DISTANCE, NAME, REACH,
 };
 use walkedit_systems::association::{
-    target_name, Behavior, BehaviorOf, ClassBehaviors, DragMode, Manipulation, PointerDrag,
-    Registry, RegistryError,
+    name_of, Behavior, BehaviorOf, ClassBehaviors, DragMode, Manipulation, PointerDrag, Registry,
+    RegistryError,
 };
+use walkedit_systems::entity_index::ObjectEntities;
 
 /// A floor, one wall along y = 8 (0.2 thick: its face towards the room at y = 7.9) and a
 /// chair of 0.5 × 0.5 × 0.9 standing at (5, 5).
@@ -33,10 +35,10 @@ fn pointer_at(eye: Vec3, grab: Vec3, target: Vec3) -> PointerDrag {
     PointerDrag::aimed(eye, grab, target)
 }
 
-fn names(db: &WorldDb, targets: &[ProbeTarget]) -> Vec<String> {
+fn names(db: &WorldDb, entities: &ObjectEntities, targets: &[Entity]) -> Vec<String> {
     targets
         .iter()
-        .map(|t| target_name(db, *t).to_owned())
+        .map(|t| name_of(db, entities, *t).to_owned())
         .collect()
 }
 
@@ -46,6 +48,19 @@ fn registry() -> Registry {
         .add_plugin(&OffsetFromWallPlugin)
         .expect("the plug-in registers once");
     registry
+}
+
+/// A translate drag of object `row` alone, grasped at `grab`.
+fn translate(
+    db: &WorldDb,
+    entities: &ObjectEntities,
+    row: usize,
+    grab: Vec3,
+    behavior: Behavior,
+) -> Manipulation {
+    let object = entities.of(row).expect("an entity");
+    Manipulation::alone(db, entities, object, grab, behavior, DragMode::Translate)
+        .expect("a manipulation")
 }
 
 #[test]
@@ -88,6 +103,7 @@ fn a_behave_line_may_name_it_once_the_plugin_is_registered() {
 #[test]
 fn a_chair_dragged_to_the_wall_stops_half_a_metre_out_and_follows_the_pointer_beyond_reach() {
     let db = load_text(Path::new("chair.walk"), SCENE).expect("scene loads");
+    let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
     let registry = registry();
     let chair = db
         .instances
@@ -101,8 +117,7 @@ fn a_chair_dragged_to_the_wall_stops_half_a_metre_out_and_follows_the_pointer_be
         relocation: "on-horizontal".into(),
         associations: vec!["pseudo-gravity".into(), NAME.into()],
     };
-    let mut drag =
-        Manipulation::begin(&db, chair, grab, vec![chair], behavior, DragMode::Translate);
+    let mut drag = translate(&db, &entities, chair, grab, behavior);
     let bounds = db.classes[db.instances[chair].class].bounds;
 
     // Pushed into the wall (its back would be 0.1 m inside it), and left 1.4 m short of it:
@@ -110,6 +125,7 @@ fn a_chair_dragged_to_the_wall_stops_half_a_metre_out_and_follows_the_pointer_be
     for front_y in [7.5, 6.0] {
         drag.step(
             &db,
+            &entities,
             &registry,
             &pointer_at(eye, grab, Vec3::new(5.3, front_y, grab.z)),
         );
@@ -131,7 +147,7 @@ fn a_chair_dragged_to_the_wall_stops_half_a_metre_out_and_follows_the_pointer_be
             "not turned"
         );
         assert_eq!(
-            names(&db, &drag.links().rests_on),
+            names(&db, &entities, &drag.links().rests_on),
             ["ground.slab0", "ground.wall0"]
         );
     }
@@ -139,18 +155,27 @@ fn a_chair_dragged_to_the_wall_stops_half_a_metre_out_and_follows_the_pointer_be
     // Out of reach (the wall is more than REACH beyond the selection point): the chair follows
     // the pointer and keeps its distance from nothing.
     let far = Vec3::new(4.0, WALL_FACE_Y - REACH - 0.5, grab.z);
-    drag.step(&db, &registry, &pointer_at(eye, grab, far));
+    drag.step(&db, &entities, &registry, &pointer_at(eye, grab, far));
     let (_, pose) = drag.poses().next().unwrap();
     let p = Vec3::from(pose.translation);
     let expected = Vec3::new(far.x, far.y + HALF_DEPTH, 0.0);
     assert!((p - expected).length() < 1e-4, "{p} vs {expected}");
-    assert_eq!(names(&db, &drag.links().rests_on), ["ground.slab0"]);
+    assert_eq!(
+        names(&db, &entities, &drag.links().rests_on),
+        ["ground.slab0"]
+    );
 
     // Back to the grab point: the grab pose exactly (no hysteresis).
-    drag.step(&db, &registry, &pointer_at(eye, grab, grab));
+    drag.step(&db, &entities, &registry, &pointer_at(eye, grab, grab));
     let (poses, links) = drag.release();
-    assert_eq!(poses, [(chair, db.instances[chair].placement)]);
-    assert_eq!(names(&db, &links.rests_on), ["ground.slab0"]);
+    assert_eq!(
+        poses,
+        [(
+            entities.of(chair).expect("an entity"),
+            db.instances[chair].placement
+        )]
+    );
+    assert_eq!(names(&db, &entities, &links.rests_on), ["ground.slab0"]);
 }
 
 #[test]
@@ -166,6 +191,7 @@ box chair 0.5 0.5 0.9
 instance chair1 chair rotate z 30 translate 6 9 0
 ";
     let db = load_text(Path::new("turned.walk"), scene).expect("scene loads");
+    let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
     let registry = registry();
     let chair = db
         .instances
@@ -179,11 +205,13 @@ instance chair1 chair rotate z 30 translate 6 9 0
         relocation: "on-horizontal".into(),
         associations: vec![NAME.into()],
     };
-    let mut drag =
-        Manipulation::begin(&db, chair, grab, vec![chair], behavior, DragMode::Translate);
-    drag.step(&db, &registry, &pointer_at(eye, grab, grab));
+    let mut drag = translate(&db, &entities, chair, grab, behavior);
+    drag.step(&db, &entities, &registry, &pointer_at(eye, grab, grab));
     let (_, pose) = drag.poses().next().unwrap();
-    assert_eq!(names(&db, &drag.links().rests_on), ["ground.wall0"]);
+    assert_eq!(
+        names(&db, &entities, &drag.links().rests_on),
+        ["ground.wall0"]
+    );
     // The wall's inward normal (towards the chair, below the wall line) and its face.
     let along = Vec3::new(10.0, 5.773503, 0.0).normalize();
     let normal = Vec3::new(along.y, -along.x, 0.0);

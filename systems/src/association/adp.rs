@@ -6,13 +6,14 @@
 //! frame's pointer — moving the pointer back restores the grab pose exactly (thesis §3.2.6).
 
 use glam::{Affine3A, Quat, Vec3};
+use walkedit_ecs::Entity;
 use walkedit_engine::building::CellId;
 use walkedit_engine::geom::Aabb;
 
 /// The association data packet: initial and current pose of an object and its selection point.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Adp {
-    object: usize,
+    object: Entity,
     initial: Affine3A,
     current: Affine3A,
     initial_point: Vec3,
@@ -22,11 +23,11 @@ pub struct Adp {
 }
 
 impl Adp {
-    /// A packet for `object` (index into `WorldDb::instances`) at `placement`, its class's
+    /// A packet for `object` at `placement`, its class's
     /// `local_bounds`, grasped at `point`, in `cells`.
     #[must_use]
     pub fn new(
-        object: usize,
+        object: Entity,
         placement: Affine3A,
         local_bounds: Aabb,
         point: Vec3,
@@ -45,7 +46,7 @@ impl Adp {
 
     /// The object this packet moves.
     #[must_use]
-    pub fn object(&self) -> usize {
+    pub fn object(&self) -> Entity {
         self.object
     }
 
@@ -163,7 +164,14 @@ mod tests {
     #[test]
     fn motions_compose_and_move_the_selection_point_with_the_object() {
         let start = Affine3A::from_translation(Vec3::new(1.0, 0.0, 0.0));
-        let mut adp = Adp::new(0, start, unit_box(), Vec3::new(1.0, 0.5, 0.5), Vec::new());
+        let object = walkedit_ecs::World::new().spawn(());
+        let mut adp = Adp::new(
+            object,
+            start,
+            unit_box(),
+            Vec3::new(1.0, 0.5, 0.5),
+            Vec::new(),
+        );
         adp.translate(Vec3::new(0.0, 2.0, 0.0));
         adp.rotate_about(
             Vec3::new(1.0, 2.0, 0.0),

@@ -1,13 +1,13 @@
 //! [`Links`]: the association cache (thesis §3.2.3, §3.2.5) — what an object rests on (its
 //! references). Dependents are the reverse: the objects whose links name it.
 
-use walkedit_engine::database::ProbeTarget;
+use walkedit_ecs::Entity;
 
 /// The references an association found: the objects or structure the object rests on.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Links {
     /// References, in the order found, without repeats.
-    pub rests_on: Vec<ProbeTarget>,
+    pub rests_on: Vec<Entity>,
 }
 
 impl Links {
@@ -19,7 +19,7 @@ impl Links {
 
     /// One reference.
     #[must_use]
-    pub fn on(target: ProbeTarget) -> Self {
+    pub fn on(target: Entity) -> Self {
         Self {
             rests_on: vec![target],
         }

@@ -9,17 +9,22 @@
 //! the same poses (no hysteresis); nothing is re-associated until [`Manipulation::release`].
 
 use glam::{Affine3A, Vec3};
+use walkedit_ecs::Entity;
 use walkedit_engine::database::WorldDb;
+
+use crate::entity_index::ObjectEntities;
 
 use super::{Adp, Behavior, DragMode, Links, PointerDrag, Probe, Registry, Scratch};
 
 /// One manipulation of the focal object and its group.
 #[derive(Debug)]
 pub struct Manipulation {
-    focal: usize,
+    focal: Entity,
+    /// The focal object's row of the instance table.
+    focal_row: usize,
     mode: DragMode,
     point: Vec3,
-    group: Vec<usize>,
+    group: Vec<Entity>,
     grab_poses: Vec<Affine3A>,
     behavior: Behavior,
     relocation_scratch: Scratch,
@@ -30,28 +35,34 @@ pub struct Manipulation {
 
 impl Manipulation {
     /// A manipulation of `focal`, grasped at `point`, moving `group` (ascending; it must hold
-    /// `focal`) under `behavior`.
+    /// `focal`) under `behavior`; `None` when an object of the group has no row in `db`.
     #[must_use]
     pub fn begin(
         db: &WorldDb,
-        focal: usize,
+        entities: &ObjectEntities,
+        focal: Entity,
         point: Vec3,
-        group: Vec<usize>,
+        group: Vec<Entity>,
         behavior: Behavior,
         mode: DragMode,
-    ) -> Self {
+    ) -> Option<Self> {
         debug_assert!(
             group.binary_search(&focal).is_ok(),
             "the group holds the focal object"
         );
-        let grab_poses = group.iter().map(|&o| db.instances[o].placement).collect();
+        let focal_row = entities.row_of(focal)?;
+        let grab_poses = group
+            .iter()
+            .map(|&o| Some(db.instances.get(entities.row_of(o)?)?.placement))
+            .collect::<Option<_>>()?;
         let association_scratch = behavior
             .associations
             .iter()
             .map(|_| Scratch::live())
             .collect();
-        Self {
+        Some(Self {
             focal,
+            focal_row,
             mode,
             point,
             group,
@@ -61,7 +72,20 @@ impl Manipulation {
             association_scratch,
             motion: Affine3A::IDENTITY,
             links: Links::none(),
-        }
+        })
+    }
+
+    /// A manipulation of `focal` alone (a group of one): [`begin`](Self::begin).
+    #[must_use]
+    pub fn alone(
+        db: &WorldDb,
+        entities: &ObjectEntities,
+        focal: Entity,
+        point: Vec3,
+        behavior: Behavior,
+        mode: DragMode,
+    ) -> Option<Self> {
+        Self::begin(db, entities, focal, point, vec![focal], behavior, mode)
     }
 
     /// The scratch of the chain's first association called `name` (to seed it before the
@@ -73,7 +97,7 @@ impl Manipulation {
 
     /// The focal object.
     #[must_use]
-    pub fn focal(&self) -> usize {
+    pub fn focal(&self) -> Entity {
         self.focal
     }
 
@@ -91,7 +115,7 @@ impl Manipulation {
 
     /// The moving group, ascending (holds the focal object).
     #[must_use]
-    pub fn group(&self) -> &[usize] {
+    pub fn group(&self) -> &[Entity] {
         &self.group
     }
 
@@ -114,7 +138,7 @@ impl Manipulation {
     }
 
     /// Each group member with its pose under the latest motion.
-    pub fn poses(&self) -> impl Iterator<Item = (usize, Affine3A)> + '_ {
+    pub fn poses(&self) -> impl Iterator<Item = (Entity, Affine3A)> + '_ {
         self.group
             .iter()
             .zip(&self.grab_poses)
@@ -122,7 +146,7 @@ impl Manipulation {
     }
 
     /// Each group member with its grab pose.
-    pub fn grab_poses(&self) -> impl Iterator<Item = (usize, Affine3A)> + '_ {
+    pub fn grab_poses(&self) -> impl Iterator<Item = (Entity, Affine3A)> + '_ {
         self.group
             .iter()
             .copied()
@@ -132,7 +156,7 @@ impl Manipulation {
     /// Adds `object` to the moving group at `pose` (where it stood when it joined, its grab
     /// pose from now on): a late member found by grouping takes `motion × pose`, jumping to the
     /// cumulative motion so far. False (nothing changes) when it is a member already.
-    pub fn join(&mut self, object: usize, pose: Affine3A) -> bool {
+    pub fn join(&mut self, object: Entity, pose: Affine3A) -> bool {
         match self.group.binary_search(&object) {
             Ok(_) => false,
             Err(at) => {
@@ -146,7 +170,7 @@ impl Manipulation {
     /// The packet at the focal object's grab pose.
     #[must_use]
     pub fn grab_adp(&self, db: &WorldDb) -> Adp {
-        let instance = &db.instances[self.focal];
+        let instance = &db.instances[self.focal_row];
         let placement = self.grab_poses[self.group.binary_search(&self.focal).unwrap_or(0)];
         Adp::new(
             self.focal,
@@ -159,16 +183,28 @@ impl Manipulation {
 
     /// One drag frame: [`relocate`](Self::relocate) then [`associate`](Self::associate);
     /// returns the motion (also kept, with the links).
-    pub fn step(&mut self, db: &WorldDb, registry: &Registry, pointer: &PointerDrag) -> Affine3A {
-        let adp = self.relocate(db, registry, pointer);
-        self.associate(db, registry, adp, pointer.eye)
+    pub fn step(
+        &mut self,
+        db: &WorldDb,
+        entities: &ObjectEntities,
+        registry: &Registry,
+        pointer: &PointerDrag,
+    ) -> Affine3A {
+        let adp = self.relocate(db, entities, registry, pointer);
+        self.associate(db, entities, registry, adp, pointer.eye)
     }
 
     /// The relocation phase: a packet at the grab pose moved where `pointer` puts it on the
     /// focal object's relocation manifold (unchanged if the relocation is not registered).
-    pub fn relocate(&mut self, db: &WorldDb, registry: &Registry, pointer: &PointerDrag) -> Adp {
+    pub fn relocate(
+        &mut self,
+        db: &WorldDb,
+        entities: &ObjectEntities,
+        registry: &Registry,
+        pointer: &PointerDrag,
+    ) -> Adp {
         let mut adp = self.grab_adp(db);
-        let probe = Probe::new(db, pointer.eye, &self.group);
+        let probe = Probe::new(db, entities, pointer.eye, &self.group);
         if let Some(relocation) = registry.relocation(&self.behavior.relocation) {
             relocation.relocate(pointer, &mut adp, &probe, &mut self.relocation_scratch);
         }
@@ -180,11 +216,12 @@ impl Manipulation {
     pub fn associate(
         &mut self,
         db: &WorldDb,
+        entities: &ObjectEntities,
         registry: &Registry,
         mut adp: Adp,
         eye: Vec3,
     ) -> Affine3A {
-        let probe = Probe::new(db, eye, &self.group);
+        let probe = Probe::new(db, entities, eye, &self.group);
         self.links = run_chain(
             registry,
             &self.behavior.associations,
@@ -198,7 +235,7 @@ impl Manipulation {
 
     /// Ends the manipulation: the final poses of the group and the focal object's new links.
     #[must_use]
-    pub fn release(self) -> (Vec<(usize, Affine3A)>, Links) {
+    pub fn release(self) -> (Vec<(Entity, Affine3A)>, Links) {
         let poses = self.poses().collect();
         (poses, self.links)
     }

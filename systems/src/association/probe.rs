@@ -7,15 +7,43 @@
 //! find itself under itself and its own surface never hides its selection point.
 
 use glam::Vec3;
+use walkedit_ecs::Entity;
 use walkedit_engine::building::CellId;
-use walkedit_engine::database::{ProbeTarget, WorldDb};
+use walkedit_engine::database::{Instance, ProbeTarget, WorldDb};
 use walkedit_engine::geom::{Aabb, Ray};
+
+use crate::entity_index::ObjectEntities;
+
+/// What kind of thing a probe met.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TargetKind {
+    /// An object instance.
+    Object,
+    /// A structure piece (wall, slab, ceiling, stairs, shaft).
+    Structure,
+    /// An elevator car.
+    Platform,
+}
+
+impl TargetKind {
+    /// The kind of a database address.
+    #[must_use]
+    pub fn of(target: ProbeTarget) -> Self {
+        match target {
+            ProbeTarget::Object(_) => Self::Object,
+            ProbeTarget::Structure(_) => Self::Structure,
+            ProbeTarget::Platform(_) => Self::Platform,
+        }
+    }
+}
 
 /// The first surface a probe ray meets.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ProbeHit {
     /// What was hit: an object, a structure piece or an elevator car.
-    pub target: ProbeTarget,
+    pub target: Entity,
+    /// Which of the three it is.
+    pub kind: TargetKind,
     /// Distance along the (unit) ray direction.
     pub distance: f32,
     /// The point hit.
@@ -30,20 +58,31 @@ pub struct ProbeHit {
 #[derive(Clone, Copy)]
 pub struct Probe<'a> {
     db: &'a WorldDb,
+    entities: &'a ObjectEntities,
     eye: Vec3,
-    moving: &'a [usize],
+    moving: &'a [Entity],
 }
 
 impl<'a> Probe<'a> {
-    /// Probes of `db` from `eye`, blind to the objects in `moving` (ascending indices into
-    /// `WorldDb::instances`).
+    /// Probes of `db` (whose things have the entities `entities`) from `eye`, blind to the
+    /// objects in `moving` (ascending).
     #[must_use]
-    pub fn new(db: &'a WorldDb, eye: Vec3, moving: &'a [usize]) -> Self {
+    pub fn new(
+        db: &'a WorldDb,
+        entities: &'a ObjectEntities,
+        eye: Vec3,
+        moving: &'a [Entity],
+    ) -> Self {
         debug_assert!(
             moving.windows(2).all(|w| w[0] < w[1]),
             "moving is ascending"
         );
-        Self { db, eye, moving }
+        Self {
+            db,
+            entities,
+            eye,
+            moving,
+        }
     }
 
     /// The world database.
@@ -52,26 +91,67 @@ impl<'a> Probe<'a> {
         self.db
     }
 
+    /// The entity of each thing the database addresses, and back.
+    #[must_use]
+    pub fn entities(&self) -> &'a ObjectEntities {
+        self.entities
+    }
+
     /// The eye the view (and [`visible`](Self::visible)) is from.
     #[must_use]
     pub fn eye(&self) -> Vec3 {
         self.eye
     }
 
-    /// The moving group (ascending indices into `WorldDb::instances`).
+    /// The moving group, ascending.
     #[must_use]
-    pub fn moving(&self) -> &'a [usize] {
+    pub fn moving(&self) -> &'a [Entity] {
         self.moving
     }
 
     /// Whether the object is one of the moving group.
     #[must_use]
-    pub fn is_moving(&self, object: usize) -> bool {
+    #[inline]
+    pub fn is_moving(&self, object: Entity) -> bool {
         self.moving.binary_search(&object).is_ok()
     }
 
+    /// Whether the object in row `row` of the instance table is one of the moving group.
+    #[must_use]
+    #[inline]
+    pub fn is_moving_row(&self, row: usize) -> bool {
+        self.entities.of(row).is_some_and(|e| self.is_moving(e))
+    }
+
+    /// The instance-table row of object `object` (none for anything else).
+    #[must_use]
+    #[inline]
+    pub fn row(&self, object: Entity) -> Option<usize> {
+        self.entities.row_of(object)
+    }
+
+    /// The instance of object `object`.
+    #[must_use]
+    pub fn instance(&self, object: Entity) -> Option<&'a Instance> {
+        self.db.instances.get(self.row(object)?)
+    }
+
+    /// The entity of the object in row `row` of the instance table.
+    #[must_use]
+    #[inline]
+    pub fn object(&self, row: usize) -> Option<Entity> {
+        self.entities.of(row)
+    }
+
+    /// Ids without an entity and the moving group are passed through.
     fn excluded(&self, id: u32) -> bool {
-        matches!(ProbeTarget::from_id(id), ProbeTarget::Object(o) if self.is_moving(o))
+        self.entities.of_id(id).is_none_or(|e| self.is_moving(e))
+    }
+
+    /// The entity and kind of a spatial-index id.
+    fn resolve(&self, id: u32) -> Option<(Entity, TargetKind)> {
+        let target = ProbeTarget::from_id(id);
+        Some((self.entities.of_target(target)?, TargetKind::of(target)))
     }
 
     /// The first surface met from `origin` along `direction` within `max_distance` metres.
@@ -83,8 +163,10 @@ impl<'a> Probe<'a> {
             .db
             .spatial
             .first_hit(&ray, max_distance, &|id| self.excluded(id))?;
+        let (target, kind) = self.resolve(hit.id)?;
         Some(ProbeHit {
-            target: ProbeTarget::from_id(hit.id),
+            target,
+            kind,
             distance: hit.t,
             point: hit.point,
             normal: hit.normal,
@@ -101,19 +183,18 @@ impl<'a> Probe<'a> {
     /// Everything (objects, structure, cars) whose world bounds hold `point`, smallest bounds
     /// first, with those bounds.
     #[must_use]
-    pub fn containing(&self, point: Vec3) -> Vec<(ProbeTarget, Aabb)> {
+    pub fn containing(&self, point: Vec3) -> Vec<(Entity, Aabb)> {
         self.db
             .spatial
             .containing_slots(point)
             .into_iter()
             .filter_map(|slot| {
                 let id = self.db.spatial.id(slot)?;
-                (!self.excluded(id)).then(|| {
-                    (
-                        ProbeTarget::from_id(id),
-                        self.db.spatial.bounds(slot).unwrap_or(Aabb::EMPTY),
-                    )
-                })
+                if self.excluded(id) {
+                    return None;
+                }
+                let (entity, _) = self.resolve(id)?;
+                Some((entity, self.db.spatial.bounds(slot).unwrap_or(Aabb::EMPTY)))
             })
             .collect()
     }
@@ -133,36 +214,52 @@ impl<'a> Probe<'a> {
     }
 
     /// Whether the object is in the world for probes: not stowed (disabled in the spatial
-    /// index). An object without an index entry counts as tangible.
+    /// index). An object without an index entry counts as tangible; anything that is not an
+    /// object does not.
     #[must_use]
-    pub fn is_tangible(&self, object: usize) -> bool {
-        self.db.instances.get(object).is_some_and(|inst| {
+    pub fn is_tangible(&self, object: Entity) -> bool {
+        self.row(object)
+            .is_some_and(|row| self.is_tangible_row(row))
+    }
+
+    /// [`is_tangible`](Self::is_tangible) by instance-table row.
+    #[must_use]
+    pub fn is_tangible_row(&self, row: usize) -> bool {
+        self.db.instances.get(row).is_some_and(|inst| {
             inst.slot.and_then(|s| self.db.spatial.is_enabled(s)) != Some(false)
         })
     }
 
-    /// The objects (not moving) whose bounds touch `cell`, ascending.
+    /// The objects (not moving) whose bounds touch `cell`, in instance-table order.
     #[must_use]
-    pub fn objects_in_cell(&self, cell: CellId) -> Vec<usize> {
+    pub fn objects_in_cell(&self, cell: CellId) -> Vec<Entity> {
         self.db
             .instances
             .iter()
             .enumerate()
-            .filter(|(i, inst)| {
-                !self.is_moving(*i) && inst.cells.contains(&cell) && self.is_tangible(*i)
-            })
-            .map(|(i, _)| i)
+            .filter(|(_, inst)| inst.cells.contains(&cell))
+            .filter_map(|(i, _)| Some(i).zip(self.object(i)))
+            .filter(|&(i, e)| !self.is_moving(e) && self.is_tangible_row(i))
+            .map(|(_, e)| e)
             .collect()
     }
 
-    /// The name of a target, as `rests_on` writes it.
+    /// The name of a thing, as `rests_on` writes it (empty for an unknown entity).
     #[must_use]
-    pub fn name(&self, target: ProbeTarget) -> &'a str {
-        target_name(self.db, target)
+    pub fn name(&self, target: Entity) -> &'a str {
+        name_of(self.db, self.entities, target)
     }
 }
 
-/// The name of a probe target: the instance, structure piece or elevator car's name.
+/// The name of the object, structure piece or elevator car `entity` (empty if it is none).
+#[must_use]
+pub fn name_of<'a>(db: &'a WorldDb, entities: &ObjectEntities, entity: Entity) -> &'a str {
+    entities
+        .target_of(entity)
+        .map_or("", |target| target_name(db, target))
+}
+
+/// The name of a database address: the instance, structure piece or elevator car's name.
 #[must_use]
 pub fn target_name(db: &WorldDb, target: ProbeTarget) -> &str {
     match target {

@@ -4,7 +4,7 @@
 //! selection point. Ctrl-click and the knapsack's paste both warp.
 
 use glam::Affine3A;
-use walkedit_engine::database::WorldDb;
+use walkedit_ecs::Entity;
 use walkedit_engine::geom::Ray;
 
 use super::{run_chain, Adp, Links, Probe, Registry};
@@ -16,15 +16,14 @@ const CLEARANCE: f32 = 1e-3;
 /// and the links its `chain` then finds; `None` when the ray meets nothing.
 #[must_use]
 pub fn warp(
-    db: &WorldDb,
     registry: &Registry,
     chain: &[String],
-    focal: usize,
+    focal: Entity,
     probe: &Probe,
     ray: &Ray,
 ) -> Option<(Affine3A, Links)> {
     let hit = probe.under_cursor(ray)?;
-    let instance = db.instances.get(focal)?;
+    let instance = probe.instance(focal)?;
     let bounds = instance.bounds;
     let size = bounds.size();
     let n = hit.normal;
@@ -33,7 +32,7 @@ pub fn warp(
     let mut adp = Adp::new(
         focal,
         instance.placement,
-        db.classes[instance.class].bounds,
+        probe.db().classes[instance.class].bounds,
         bounds.center(),
         instance.cells.clone(),
     );

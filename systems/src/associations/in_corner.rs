@@ -73,7 +73,8 @@ mod tests {
     fn the_facing_axis_is_the_one_pointing_into_the_wall() {
         let bounds = Aabb::from_corners(Vec3::new(-0.5, -0.5, 0.0), Vec3::new(0.5, 0.5, 1.0));
         let turned = Affine3A::from_rotation_z(std::f32::consts::PI);
-        let adp = Adp::new(0, turned, bounds, Vec3::ZERO, Vec::new());
+        let object = walkedit_ecs::World::new().spawn(());
+        let adp = Adp::new(object, turned, bounds, Vec3::ZERO, Vec::new());
         // A wall to the east faces west; the turned object's local −X points east.
         assert_eq!(facing_axis(&adp, Vec3::NEG_X), Some(Vec3::NEG_X));
         assert_eq!(facing_axis(&adp, Vec3::Y), Some(Vec3::Y));

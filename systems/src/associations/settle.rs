@@ -31,6 +31,7 @@
 use std::collections::{BTreeMap, BTreeSet};
 
 use glam::{Affine3A, Vec3};
+use walkedit_ecs::Entity;
 use walkedit_engine::database::{ProbeTarget, WorldDb};
 use walkedit_engine::geom::Aabb;
 use walkedit_engine::physics::advance::Obstacle;
@@ -42,6 +43,7 @@ use walkedit_engine::physics::settle::{
 };
 
 use crate::association::{Adp, Association, Links, Probe, Scratch};
+use crate::entity_index::ObjectEntities;
 
 /// The pull's acceleration per metre between the grasped point and its target (1/s²).
 pub const PULL_STIFFNESS: f32 = 4.0;
@@ -93,13 +95,16 @@ struct Compound {
 
 impl Compound {
     /// `object` at `pose` carrying the other objects of `group` where they stand.
-    fn of(db: &WorldDb, object: usize, pose: Affine3A, group: &[usize]) -> Self {
+    fn of(probe: &Probe, object: usize, pose: Affine3A) -> Self {
+        let db = probe.db();
         let own = &db.classes[db.instances[object].class].physics;
         let into_local = pose.inverse();
-        let riders: Vec<ConvexPiece> = group
+        let riders: Vec<ConvexPiece> = probe
+            .moving()
             .iter()
-            .filter(|&&m| m != object)
-            .filter_map(|&m| db.instances.get(m))
+            .filter_map(|&m| probe.row(m))
+            .filter(|&m| m != object)
+            .filter_map(|m| db.instances.get(m))
             .flat_map(|rider| {
                 let frame = into_local * rider.placement;
                 db.classes[rider.class]
@@ -195,7 +200,7 @@ fn obstacles_near<'a>(
     objects.dedup_by_key(|(o, _)| *o);
     let mut out: Vec<(Key, &'a [ConvexPiece], Affine3A, Aabb)> = objects
         .into_iter()
-        .filter(|(o, _)| !probe.is_moving(*o) && probe.is_tangible(*o))
+        .filter(|(o, _)| !probe.is_moving_row(*o) && probe.is_tangible_row(*o))
         .map(|(o, pose)| {
             let physics = &db.classes[db.instances[o].class].physics;
             let bounds = physics.bounds().transformed(&pose);
@@ -249,7 +254,7 @@ fn chunk(
     db.classes.get(instance.class)?;
     let body = memory
         .body
-        .get_or_insert_with(|| Compound::of(db, object, state.pose, probe.moving()));
+        .get_or_insert_with(|| Compound::of(probe, object, state.pose));
     let here = body.bounds.transformed(&state.pose);
     // No point of the body moves farther than twice `step` in an iteration (`step` of
     // translation and `step` of turn at its farthest point): whatever it can meet in this call
@@ -310,8 +315,8 @@ fn step(
 /// The supports of a settled body: the obstacles (of `near`, in order) whose contacts push
 /// it up, bearing at least [`SUPPORT_SHARE`] of its `weight` (a contact within reach that
 /// bears no force, or only the solver's slack, is no support).
-fn supports(db: &WorldDb, near: &[Key], settled: &Settled, weight: f64) -> Links {
-    let structure = &db.convex_structure;
+fn supports(probe: &Probe, near: &[Key], settled: &Settled, weight: f64) -> Links {
+    let structure = &probe.db().convex_structure;
     let mut links = Links::none();
     for ((k, c), f) in settled.contacts.iter().zip(&settled.forces) {
         if c.normal.z > SUPPORT_NORMAL && *f > SUPPORT_SHARE * weight {
@@ -320,7 +325,9 @@ fn supports(db: &WorldDb, near: &[Key], settled: &Settled, weight: f64) -> Links
                 Some(Key::Structure(s)) => ProbeTarget::Structure(structure.solids[*s].owner),
                 None => continue,
             };
-            links.merge(Links::on(target));
+            if let Some(entity) = probe.entities().of_target(target) {
+                links.merge(Links::on(entity));
+            }
         }
     }
     links
@@ -345,7 +352,9 @@ impl Association for Settle {
             return Links::none();
         }
         let db = probe.db();
-        let object = adp.object();
+        let Some(object) = probe.row(adp.object()) else {
+            return Links::none();
+        };
         let Some(instance) = db.instances.get(object) else {
             return Links::none();
         };
@@ -383,7 +392,7 @@ impl Association for Settle {
         sim.state = Some(state);
         adp.apply(state.pose * target.inverse());
         settled.map_or_else(Links::none, |(near, s)| {
-            supports(db, &near, &s, weight(db, object, &params))
+            supports(probe, &near, &s, weight(db, object, &params))
         })
     }
 }
@@ -393,20 +402,24 @@ pub const ITERATIONS_PER_LOOK: u32 = 8;
 
 /// Settles `object` from `start` to rest under gravity among the tangible objects other than
 /// `moving` (the object's group, ascending) and the structure: the `simulate` command (from
-/// where the object stands). Objects in `moved` stand at the poses given there instead of
-/// their placements (those an earlier object's settling of the same command moved). Returns
-/// the result and what the object then rests on; `None` for an unknown object.
+/// where the object stands). Objects in `moved` (by instance-table row) stand at the poses
+/// given there instead of their placements (those an earlier object's settling of the same
+/// command moved). Returns the result and what the object then rests on; `None` for an
+/// unknown object.
 #[must_use]
 pub fn simulate(
     db: &WorldDb,
-    object: usize,
+    entities: &ObjectEntities,
+    object: Entity,
     start: Affine3A,
-    moving: &[usize],
+    moving: &[Entity],
     moved: &BTreeMap<usize, Affine3A>,
     params: &SettleParams,
 ) -> Option<(Settled, Links)> {
-    let instance = db.instances.get(object)?;
-    let probe = Probe::new(db, instance.bounds.center(), moving);
+    let row = entities.row_of(object)?;
+    let instance = db.instances.get(row)?;
+    let probe = Probe::new(db, entities, instance.bounds.center(), moving);
+    let object = row;
     let mut state = SettleState::at(start);
     let mut memory = Memory::default();
     let run_of = RunOf {
@@ -424,6 +437,6 @@ pub fn simulate(
         &mut memory,
         params.max_iterations,
     )?;
-    let links = supports(db, &near, &settled, weight(db, object, params));
+    let links = supports(&probe, &near, &settled, weight(db, object, params));
     Some((settled, links))
 }

@@ -166,7 +166,9 @@ fn obstacles_meeting<'p>(probe: &'p Probe, reach: &Aabb) -> impl Iterator<Item =
         .overlapping(reach)
         .into_iter()
         .filter_map(|id| match ProbeTarget::from_id(id) {
-            ProbeTarget::Object(o) if !probe.is_moving(o) && probe.is_tangible(o) => Some(o),
+            ProbeTarget::Object(o) if !probe.is_moving_row(o) && probe.is_tangible_row(o) => {
+                Some(o)
+            }
             _ => None,
         })
 }
@@ -307,10 +309,9 @@ impl Association for Solid {
             return Links::none();
         }
         let db = probe.db();
-        let focal = adp.object();
-        if focal >= db.instances.len() {
+        let Some(focal) = probe.row(adp.object()) else {
             return Links::none();
-        }
+        };
         let local = adp.local_bounds();
         let c0 = start.transform_point3(local.center());
         let Some(motion) = rigid_motion(start, end, c0) else {
@@ -321,7 +322,7 @@ impl Association for Solid {
             .members
             .entry(focal)
             .or_insert_with(|| Member::new(db, focal, start));
-        for &m in probe.moving() {
+        for m in probe.moving().iter().filter_map(|&e| probe.row(e)) {
             if m < db.instances.len() {
                 known
                     .members
@@ -340,7 +341,7 @@ impl Association for Solid {
         let moving = || {
             members
                 .iter()
-                .filter(|(m, _)| **m == focal || probe.is_moving(**m))
+                .filter(|(m, _)| **m == focal || probe.is_moving_row(**m))
         };
         let swept = moving().map(|(m, member)| (*m, &member.pieces));
         let (t, met) = first_contact(probe, swept, objects, structure, axes, &motion, 1.0);
@@ -382,6 +383,7 @@ mod tests {
 
     use super::{placed, DEPTH};
     use crate::association::{Behavior, DragMode, Manipulation, PointerDrag, Registry};
+    use crate::entity_index::ObjectEntities;
     use crate::placement::place_objects;
 
     /// A plank and a crate far from the origin (where `f32` rounds coordinates to about a
@@ -410,6 +412,7 @@ instance crate1 crate rotate z 73 translate 2 2 0
     fn a_pair_deeper_than_the_allowance_never_ends_a_drag_deeper() {
         let mut db = load_text(Path::new("depth.walk"), SCENE).expect("scene loads");
         let mut visibility = Visibility::new(&db);
+        let entities = ObjectEntities::spawn_bare(&mut walkedit_ecs::World::new(), &db);
         let (plank, crate_) = (1, 0);
         let plank = db
             .instances
@@ -445,23 +448,30 @@ instance crate1 crate rotate z 73 translate 2 2 0
             // Where the crate is across the plank's end; slides keep it on the end face.
             let off = (db.instances[crate_].bounds.center() - db.instances[plank].bounds.center())
                 .dot(across);
-            let mut manipulation = Manipulation::begin(
+            let mut manipulation = Manipulation::alone(
                 &db,
-                crate_,
+                &entities,
+                entities.of(crate_).expect("an entity"),
                 grab,
-                vec![crate_],
                 behavior.clone(),
                 DragMode::Translate,
-            );
+            )
+            .expect("a manipulation");
             // Pushed into the plank, slid along its end, now and then pulled a hair away.
             for _ in 0..3 {
                 let push = -along * rng.range(0.0, 0.3) * f32::from(rng.chance(0.5));
                 let slide = across * (rng.range(-0.1, 0.1) - off);
                 let away = along * rng.range(0.0, DEPTH) * f32::from(rng.chance(0.01));
                 let target = grab + push + slide + away;
-                manipulation.step(&db, &registry, &PointerDrag::aimed(eye, grab, target));
+                manipulation.step(
+                    &db,
+                    &entities,
+                    &registry,
+                    &PointerDrag::aimed(eye, grab, target),
+                );
             }
             let (poses, _) = manipulation.release();
+            let poses: Vec<_> = entities.rows_of(poses).collect();
             place_objects(&mut db, &mut visibility, poses);
             let d1 = pair_depth(&db, crate_, plank);
             if d0 > DEPTH {

@@ -35,10 +35,9 @@
 //! already probed from inside the wall and may have linked the object to it.
 
 use glam::Vec3;
-use walkedit_engine::database::ProbeTarget;
 
 use super::gravity::extreme;
-use crate::association::{Adp, Association, Links, Probe, ProbeHit, Scratch};
+use crate::association::{Adp, Association, Links, Probe, ProbeHit, Scratch, TargetKind};
 
 /// The most structure faces the path check pushes the object out of.
 pub const MAX_PUSHES: usize = 4;
@@ -85,7 +84,7 @@ pub fn first_structure_hit(
             distance: travelled + hit.distance,
             ..hit
         };
-        if matches!(hit.target, ProbeTarget::Structure(_)) && accept(&hit) {
+        if hit.kind == TargetKind::Structure && accept(&hit) {
             return Some(hit);
         }
         travelled = hit.distance + PASS;
@@ -170,19 +169,22 @@ impl Association for StopAtWall {
 #[cfg(test)]
 mod tests {
     use glam::{Affine3A, Vec3};
-    use walkedit_engine::database::ProbeTarget;
+    use walkedit_ecs::World;
     use walkedit_engine::geom::Aabb;
 
     use super::crossing;
-    use crate::association::{Adp, ProbeHit};
+    use crate::association::{Adp, ProbeHit, TargetKind};
 
     #[test]
     fn crossing_is_how_far_the_bounds_reach_behind_the_plane() {
         let bounds = Aabb::from_corners(Vec3::new(-0.5, -0.25, 0.0), Vec3::new(0.5, 0.25, 1.0));
         let at = Affine3A::from_translation(Vec3::new(0.0, 5.8, 0.0));
-        let adp = Adp::new(0, at, bounds, Vec3::ZERO, Vec::new());
+        let mut world = World::new();
+        let (object, wall) = (world.spawn(()), world.spawn(()));
+        let adp = Adp::new(object, at, bounds, Vec3::ZERO, Vec::new());
         let wall = |y: f32| ProbeHit {
-            target: ProbeTarget::Structure(0),
+            target: wall,
+            kind: TargetKind::Structure,
             distance: 1.0,
             point: Vec3::new(3.0, y, 1.0),
             normal: Vec3::NEG_Y,

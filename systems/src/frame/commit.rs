@@ -12,7 +12,9 @@
 //! [`PendingPlacements`] queue that `sync_spatial` drains.
 
 use glam::Affine3A;
-use walkedit_ecs::World;
+use walkedit_ecs::{Entity, World};
+
+use crate::entity_index::ObjectEntities;
 
 use super::edit_log::{Chunk, EditLog, ObjectEdit};
 use super::group::Joiners;
@@ -22,7 +24,7 @@ use super::selection::Selection;
 use super::sync_spatial::PendingPlacements;
 
 /// The chunk of a released manipulation: each member from its grab pose to its final pose;
-/// only the focal object's links change. With it, each member's final pose by index.
+/// only the focal object's links change. With it, each member's final pose by instance row.
 fn release_chunk(
     active: Active,
     links: &LinkCache<'_>,
@@ -30,27 +32,29 @@ fn release_chunk(
     let focal = active.manipulation.focal();
     let motion = active.manipulation.motion();
     let grab_point = active.manipulation.point();
-    let grab: Vec<(usize, Affine3A)> = active.manipulation.grab_poses().collect();
+    let grab: Vec<(Entity, Affine3A)> = active.manipulation.grab_poses().collect();
     let (poses, focal_links) = active.manipulation.release();
-    let focal_entity = links.entity(focal);
+    let mut rows = Vec::with_capacity(poses.len());
     let edits = grab
         .iter()
         .zip(&poses)
         .filter_map(|(&(object, before), &(_, after))| {
+            let row = links.object(object)?;
             let links_before = if object == focal {
                 active.links_before.clone()
             } else {
-                links.links(object)
+                links.links(row)
             };
+            rows.push((row, after));
             Some(ObjectEdit::member(
-                links.entity(object)?,
+                object,
                 (before, after),
                 links_before,
-                focal_entity.map(|f| (f, &focal_links)),
+                Some((focal, &focal_links)),
             ))
         })
         .collect();
-    (Chunk::transforms("drag", edits), poses, motion, grab_point)
+    (Chunk::transforms("drag", edits), rows, motion, grab_point)
 }
 
 /// The `commit` system (see the module docs).
@@ -61,14 +65,19 @@ pub fn commit_system(world: &mut World) {
     let Some(active) = drag.active.as_mut() else {
         return;
     };
-    let mut pending = Vec::new();
+    let mut joined = Vec::new();
     for (object, pose) in joiners {
         if active.manipulation.join(object, pose) {
-            pending.push((object, active.manipulation.motion() * pose));
+            joined.push((object, active.manipulation.motion() * pose));
         }
     }
+    let entities = world.resource::<ObjectEntities>();
+    let mut pending: Vec<(usize, Affine3A)> = joined
+        .into_iter()
+        .filter_map(|(object, pose)| Some((entities.row_of(object)?, pose)))
+        .collect();
     if releasing {
-        let Some(active) = drag.active.take() else {
+        let Some(active) = world.resource_mut::<Drag>().active.take() else {
             return;
         };
         let (chunk, poses, motion, grab_point) = release_chunk(active, &LinkCache::new(world));

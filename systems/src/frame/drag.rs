@@ -45,6 +45,8 @@ use walkedit_ecs::World;
 use walkedit_engine::database::WorldDb;
 use walkedit_engine::physics::settle::{Outcome, SettleParams};
 
+use crate::entity_index::ObjectEntities;
+
 use super::avatar::{Avatar, Viewport};
 use super::behaviors::{set_behavior, ObjectBehaviors};
 use super::command::{rotation, Command};
@@ -103,6 +105,7 @@ fn group_edits(
 /// Everything the drag system changes, taken out of the world for the frame.
 struct Edit<'w> {
     db: &'w WorldDb,
+    entities: &'w ObjectEntities,
     registry: &'w Registry,
     job: &'w GroupJob,
     avatar: Avatar,
@@ -232,8 +235,19 @@ impl Edit<'_> {
                     .filter(|m| !moved.contains_key(m))
                     .collect();
             let start = self.db.instances[object].placement;
-            let Some((settled, links)) = simulate(self.db, object, start, &group, &moved, &params)
+            let (Some(entity), moving) = (self.entities.of(object), self.entities.of_rows(&group))
             else {
+                continue;
+            };
+            let Some((settled, links)) = simulate(
+                self.db,
+                self.entities,
+                entity,
+                start,
+                &moving,
+                &moved,
+                &params,
+            ) else {
                 continue;
             };
             let motion = settled.pose * self.db.instances[object].placement.inverse();
@@ -341,8 +355,15 @@ impl Edit<'_> {
         let Some(grab_ray) = pixel_ray(&self.avatar.camera(), self.viewport, pixel) else {
             return;
         };
-        let group = self.group();
-        let mut manipulation = Manipulation::begin(self.db, focal, point, group, behavior, mode);
+        let group = self.entities.of_rows(&self.group());
+        let Some(entity) = self.entities.of(focal) else {
+            return;
+        };
+        let Some(mut manipulation) =
+            Manipulation::begin(self.db, self.entities, entity, point, group, behavior, mode)
+        else {
+            return;
+        };
         if let Some(scratch) = manipulation.association_scratch_mut("settle") {
             scratch.get_or_insert_with(|| Simulation::new(self.settle_params()));
         }
@@ -397,10 +418,13 @@ impl Edit<'_> {
             return;
         };
         let group = self.group();
-        let probe = Probe::new(self.db, camera.eye, &group);
+        let moving = self.entities.of_rows(&group);
+        let Some(entity) = self.entities.of(focal) else {
+            return;
+        };
+        let probe = Probe::new(self.db, self.entities, camera.eye, &moving);
         let chain = self.behavior(focal).associations;
-        let Some((motion, links)) = warp(self.db, self.registry, &chain, focal, &probe, &ray)
-        else {
+        let Some((motion, links)) = warp(self.registry, &chain, entity, &probe, &ray) else {
             return self.say("warp: nothing under the cursor");
         };
         let chunk = moved_chunk(
@@ -437,6 +461,7 @@ pub fn drag_system(world: &mut World) {
     let settings = world.resource::<Settings>();
     let mut edit = Edit {
         db: world.resource::<WorldDb>(),
+        entities: world.resource::<ObjectEntities>(),
         registry: world.resource::<Registry>(),
         job: world.resource::<GroupJob>(),
         avatar: *world.resource::<Avatar>(),
@@ -512,8 +537,13 @@ pub fn relocate_system(world: &mut World) {
     let mut drag = std::mem::take(world.resource_mut::<Drag>());
     if let (Some(active), Some(pointer)) = (&mut drag.active, drag.pointer) {
         let db = world.resource::<WorldDb>();
+        let entities = world.resource::<ObjectEntities>();
         let registry = world.resource::<Registry>();
-        drag.adp = Some(active.manipulation.relocate(db, registry, &pointer));
+        drag.adp = Some(
+            active
+                .manipulation
+                .relocate(db, entities, registry, &pointer),
+        );
         active.stepped = true;
     }
     *world.resource_mut::<Drag>() = drag;
@@ -527,14 +557,14 @@ pub fn associate_system(world: &mut World) {
         (&mut drag.active, drag.adp.take(), drag.pointer)
     {
         let db = world.resource::<WorldDb>();
+        let entities = world.resource::<ObjectEntities>();
         let registry = world.resource::<Registry>();
         let motion = active
             .manipulation
-            .associate(db, registry, adp, pointer.eye);
+            .associate(db, entities, registry, adp, pointer.eye);
         let point = motion.transform_point3(active.manipulation.point());
-        world
-            .resource_mut::<PendingPlacements>()
-            .extend(active.manipulation.poses());
+        let poses: Vec<_> = entities.rows_of(active.manipulation.poses()).collect();
+        world.resource_mut::<PendingPlacements>().extend(poses);
         world.resource_mut::<Selection>().regrasp(point);
     }
     *world.resource_mut::<Drag>() = drag;

@@ -21,9 +21,10 @@
 //! reference, no insertion" assumption: every gathering searches its cells afresh.
 
 use crate::association::Registry;
+use crate::entity_index::ObjectEntities;
 use crate::grouping::{GatherWorld, Gathering, GatheringOptions, LinkCache};
 use glam::Affine3A;
-use walkedit_ecs::{StateHash, StateHasher, World};
+use walkedit_ecs::{Entity, StateHash, StateHasher, World};
 use walkedit_engine::database::WorldDb;
 use walkedit_engine::visibility::Visibility;
 
@@ -104,7 +105,7 @@ pub fn moving_group(
 /// The late members of the manipulation in progress that this frame's gathering found, each
 /// with the pose it stands at (resource, published by `group` for `commit`).
 #[derive(Clone, Debug, Default, PartialEq)]
-pub struct Joiners(pub Vec<(usize, Affine3A)>);
+pub struct Joiners(pub Vec<(Entity, Affine3A)>);
 
 /// The options the settings give.
 fn options_of(settings: &Settings) -> GatheringOptions {
@@ -156,6 +157,7 @@ pub fn group_system(world: &mut World) {
     let mut links = LinkCache::new(world);
     let gather = GatherWorld {
         db: world.resource::<WorldDb>(),
+        entities: world.resource::<ObjectEntities>(),
         registry: world.resource::<Registry>(),
         behaviors: &behaviors,
         visibility: world.resource::<Visibility>(),
@@ -200,11 +202,16 @@ pub fn group_system(world: &mut World) {
             .filter(|_| mid_drag || !drag.is_releasing())
         {
             for &o in job.gathering.members() {
-                if job.excluded.binary_search(&o).is_ok() || m.group().binary_search(&o).is_ok() {
+                let Some(entity) = gather.entities.of(o) else {
+                    continue;
+                };
+                if job.excluded.binary_search(&o).is_ok()
+                    || m.group().binary_search(&entity).is_ok()
+                {
                     continue;
                 }
                 if let Some(instance) = gather.db.instances.get(o) {
-                    joined.push((o, instance.placement));
+                    joined.push((entity, instance.placement));
                 }
             }
         }

@@ -25,7 +25,9 @@
 use crate::association::{warp, Links, Probe, Registry};
 use glam::Affine3A;
 use walkedit_ecs::{Entity, World};
-use walkedit_engine::database::{ProbeTarget, WorldDb};
+use walkedit_engine::database::WorldDb;
+
+use crate::entity_index::ObjectEntities;
 
 use super::avatar::{Avatar, Viewport};
 use super::behaviors::ObjectBehaviors;
@@ -45,19 +47,15 @@ use super::settings::{RedoMode, Settings};
 use super::stowed::Presences;
 use super::sync_spatial::apply_pending;
 
-/// Only the links of `links` to objects of `group` (`map` renames them), the structure and
-/// everything else outside dropped: what a stowed object keeps.
-fn links_inside(links: &Links, group: &[usize], map: &dyn Fn(usize) -> usize) -> Links {
+/// Only the links of `links` to objects of `group` (ascending; `map` renames them), the
+/// structure and everything else outside dropped: what a stowed object keeps.
+fn links_inside(links: &Links, group: &[Entity], map: &dyn Fn(Entity) -> Entity) -> Links {
     Links {
         rests_on: links
             .rests_on
             .iter()
-            .filter_map(|t| match t {
-                ProbeTarget::Object(o) if group.binary_search(o).is_ok() => {
-                    Some(ProbeTarget::Object(map(*o)))
-                }
-                _ => None,
-            })
+            .filter(|t| group.binary_search(t).is_ok())
+            .map(|&t| map(t))
             .collect(),
     }
 }
@@ -145,13 +143,14 @@ impl Run<'_> {
             return self.say(format!("{command}: nothing is selected"));
         };
         let links = LinkCache::new(self.world);
+        let members = self.world.resource::<ObjectEntities>().of_rows(&group);
         let ops = group
             .iter()
             .filter_map(|&object| {
                 let links_before = links.links(object);
                 Some(Operation::Delete {
                     object: links.entity(object)?,
-                    links_after: links_inside(&links_before, &group, &|o| o),
+                    links_after: links_inside(&links_before, &members, &|o| o),
                     links_before,
                 })
             })
@@ -186,26 +185,32 @@ impl Run<'_> {
     ) -> (Vec<Operation>, Vec<(usize, Entity)>, usize) {
         let first = self.world.resource::<WorldDb>().instances.len();
         let index_of = |o: usize| first + group.binary_search(&o).unwrap_or(0);
+        let entities = self.world.resource::<ObjectEntities>();
+        let source_entities: Option<Vec<Entity>> = group.iter().map(|&s| entities.of(s)).collect();
+        // Every object has its entity: a source without one copies nothing.
+        let Some(source_entities) = source_entities else {
+            return (Vec::new(), Vec::new(), focal);
+        };
+        let copy_entities: Vec<Entity> = group.iter().map(|_| self.world.spawn(())).collect();
         let mut names = *self.world.resource::<CopyNames>();
         let mut ops = Vec::with_capacity(group.len());
         let mut copies = Vec::with_capacity(group.len());
         let mut taken: Vec<String> = Vec::new();
         let links = LinkCache::new(self.world);
-        let sources: Option<Vec<(usize, Entity, Links)>> = group
-            .iter()
-            .map(|&s| {
-                Some((
-                    s,
-                    links.entity(s)?,
-                    links_inside(&links.links(s), group, &index_of),
-                ))
-            })
-            .collect();
-        // Every object has its entity: a source without one copies nothing.
-        let Some(sources) = sources else {
-            return (Vec::new(), Vec::new(), focal);
+        let mut sorted = source_entities.clone();
+        sorted.sort_unstable();
+        let copy_of = |e: Entity| {
+            let at = source_entities.iter().position(|&s| s == e).unwrap_or(0);
+            copy_entities[at]
         };
-        for (k, (source, source_entity, links)) in sources.into_iter().enumerate() {
+        let sources: Vec<(usize, Entity, Links)> = group
+            .iter()
+            .zip(&source_entities)
+            .map(|(&s, &e)| (s, e, links_inside(&links.links(s), &sorted, &copy_of)))
+            .collect();
+        for (k, ((source, source_entity, links), &object)) in
+            sources.into_iter().zip(&copy_entities).enumerate()
+        {
             let db = self.world.resource::<WorldDb>();
             let instance = &db.instances[source];
             let placement = instance.placement;
@@ -216,7 +221,6 @@ impl Run<'_> {
                 }
             };
             taken.push(name.clone());
-            let object = self.world.spawn(());
             copies.push((first + k, object));
             ops.push(Operation::Copy {
                 source: source_entity,
@@ -282,10 +286,13 @@ impl Run<'_> {
             .unwrap_or([viewport.width as f32 / 2.0, viewport.height as f32 / 2.0]);
         let camera = avatar.camera();
         let ray = pixel_ray(&camera, viewport, pixel).ok_or("the pointer is off the view")?;
-        let probe = Probe::new(db, camera.eye, moving);
+        let entities = self.world.resource::<ObjectEntities>();
+        let moving = entities.of_rows(moving);
+        let entity = entities.of(focal).ok_or("the object has no entity")?;
+        let probe = Probe::new(db, entities, camera.eye, &moving);
         let chain = ObjectBehaviors::of_world(self.world).of(focal).associations;
         let registry = self.world.resource::<Registry>();
-        warp(db, registry, &chain, focal, &probe, &ray)
+        warp(registry, &chain, entity, &probe, &ray)
             .ok_or_else(|| "nothing under the cursor".to_owned())
     }
 

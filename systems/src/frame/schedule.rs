@@ -152,12 +152,14 @@ pub fn frame_schedule() -> Schedule {
         .with(
             System::new("relocate", relocate_system)
                 .reads_resource::<WorldDb>()
+                .reads_resource::<ObjectEntities>()
                 .reads_resource::<Registry>()
                 .writes_resource::<Drag>(),
         )
         .with(
             System::new("associate", associate_system)
                 .reads_resource::<WorldDb>()
+                .reads_resource::<ObjectEntities>()
                 .reads_resource::<Registry>()
                 .writes_resource::<Drag>()
                 .writes_resource::<PendingPlacements>()

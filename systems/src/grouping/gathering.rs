@@ -42,12 +42,14 @@
 use std::collections::VecDeque;
 
 use glam::Affine3A;
+use walkedit_ecs::Entity;
 use walkedit_engine::building::CellId;
-use walkedit_engine::database::{ProbeTarget, WorldDb};
+use walkedit_engine::database::WorldDb;
 use walkedit_engine::visibility::Visibility;
 
 use super::{breaks_loop, query_links, LinkCache};
 use crate::association::{BehaviorOf, Links, Registry};
+use crate::entity_index::ObjectEntities;
 
 /// How a gathering runs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -75,6 +77,8 @@ impl Default for GatheringOptions {
 pub struct GatherWorld<'a> {
     /// The world database.
     pub db: &'a WorldDb,
+    /// The entity of each object, structure piece and car of the database.
+    pub entities: &'a ObjectEntities,
     /// The procedures.
     pub registry: &'a Registry,
     /// Every object's behaviour.
@@ -232,12 +236,12 @@ impl Gathering {
         self.members.binary_search(&object).is_ok()
     }
 
-    /// Whether `links` name a member.
-    fn on_member(&self, links: &Links) -> bool {
-        links
+    /// Whether `found` names a member.
+    fn on_member(&self, links: &LinkCache<'_>, found: &Links) -> bool {
+        found
             .rests_on
             .iter()
-            .any(|t| matches!(t, ProbeTarget::Object(r) if self.members.binary_search(r).is_ok()))
+            .any(|&t| links.object(t).is_some_and(|r| self.is_member(r)))
     }
 
     /// Asks `object` what it rests on (at `frame ×` its pose) and joins it when it rests on a
@@ -254,29 +258,38 @@ impl Gathering {
     ) {
         let moving = !frame.abs_diff_eq(Affine3A::IDENTITY, 1e-6);
         let db = world.db;
-        let found = query_links(
-            db,
-            world.registry,
-            world.behaviors,
-            object,
-            frame,
-            &self.fresh,
-        );
+        let fresh: Vec<Entity> = self
+            .fresh
+            .iter()
+            .filter_map(|&f| world.entities.of(f))
+            .collect();
+        let found = match world.entities.of(object) {
+            Some(entity) => query_links(
+                db,
+                world.entities,
+                world.registry,
+                world.behaviors,
+                entity,
+                frame,
+                &fresh,
+            ),
+            None => Links::none(),
+        };
         *flag(&mut self.asked, object) = true;
         *flag(&mut self.ever_asked, object) = true;
         self.queried.push(object);
         self.queries += 1;
-        let joins = |g: &Self, kept: &Links| {
-            !g.is_member(object) && !g.excluded.contains(&object) && g.on_member(kept)
+        let joins = |g: &Self, links: &LinkCache<'_>, kept: &Links| {
+            !g.is_member(object) && !g.excluded.contains(&object) && g.on_member(links, kept)
         };
         if moving {
             self.current_clean = false;
             let mut kept = found;
-            kept.rests_on.retain(|t| match t {
-                ProbeTarget::Object(r) => *r != object && !breaks_loop(db, links, object, *r),
-                _ => true,
+            kept.rests_on.retain(|&t| match links.object(t) {
+                Some(r) => r != object && !breaks_loop(db, links, object, r),
+                None => true,
             });
-            if joins(self, &kept) {
+            if joins(self, links, &kept) {
                 self.join(db, links, object, true);
             } else if !self.is_member(object) {
                 self.deferred.push(object);
@@ -284,7 +297,7 @@ impl Gathering {
             return;
         }
         let kept = links.record(db, object, found);
-        if joins(self, &kept) {
+        if joins(self, links, &kept) {
             self.join(db, links, object, false);
         }
     }
@@ -450,11 +463,15 @@ impl Gathering {
 pub fn gather_all(world: GatherWorld<'_>, links: &mut LinkCache<'_>) -> usize {
     let n = world.db.instances.len();
     for object in 0..n {
+        let Some(entity) = world.entities.of(object) else {
+            continue;
+        };
         let found = query_links(
             world.db,
+            world.entities,
             world.registry,
             world.behaviors,
-            object,
+            entity,
             Affine3A::IDENTITY,
             &[],
         );
@@ -510,6 +527,7 @@ instance cupB cup translate 5.2 5 1.05
         fn world(&self) -> GatherWorld<'_> {
             GatherWorld {
                 db: self.ecs.resource::<WorldDb>(),
+                entities: self.ecs.resource::<ObjectEntities>(),
                 registry: &self.registry,
                 behaviors: &self.behaviors,
                 visibility: &self.visibility,

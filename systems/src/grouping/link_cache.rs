@@ -175,7 +175,7 @@ impl<'w> LinkCache<'w> {
         &self.of(object).rests_on
     }
 
-    /// What `object` rests on as a probe names it (the form the undo log keeps): a despawned
+    /// What `object` rests on in the form the chains and the undo log keep: a despawned
     /// reference is left out.
     #[must_use]
     pub fn links(&self, object: usize) -> Links {
@@ -183,7 +183,8 @@ impl<'w> LinkCache<'w> {
             rests_on: self
                 .rests_on(object)
                 .iter()
-                .filter_map(|&e| self.target_of(e))
+                .copied()
+                .filter(|&e| self.target_of(e).is_some())
                 .collect(),
         }
     }
@@ -208,12 +209,16 @@ impl<'w> LinkCache<'w> {
             .filter_map(|&e| self.object(e))
     }
 
-    /// The entities a chain's links name, in order, without repeats (a target without an
-    /// entity is left out).
+    /// The entities a chain's links name, in order, without repeats (one that is no object
+    /// with a row, structure piece or car — despawned, or a copy not made yet — is left out).
     #[must_use]
     pub fn entities_of(&self, links: &Links) -> Vec<Entity> {
         let mut out = Vec::with_capacity(links.rests_on.len());
-        for e in links.rests_on.iter().filter_map(|&t| self.target(t)) {
+        for &e in links
+            .rests_on
+            .iter()
+            .filter(|&&e| self.target_of(e).is_some())
+        {
             if !out.contains(&e) {
                 out.push(e);
             }
@@ -327,9 +332,9 @@ impl<'w> LinkCache<'w> {
     /// Records links a chain just computed for `object`, first dropping the references that
     /// would close a loop from a larger object to a smaller one; returns what was kept.
     pub fn record(&mut self, db: &WorldDb, object: usize, mut links: Links) -> Links {
-        links.rests_on.retain(|t| match t {
-            ProbeTarget::Object(r) => *r != object && !breaks_loop(db, self, object, *r),
-            _ => true,
+        links.rests_on.retain(|&t| match self.object(t) {
+            Some(r) => r != object && !breaks_loop(db, self, object, r),
+            None => true,
         });
         let rests_on = self.entities_of(&links);
         self.set(object, rests_on);

@@ -40,7 +40,7 @@ pub fn breaks_loop(
 mod tests {
     use std::path::Path;
 
-    use walkedit_engine::database::{load_text, ProbeTarget};
+    use walkedit_engine::database::load_text;
 
     use super::*;
     use crate::association::Links;
@@ -60,8 +60,9 @@ mod tests {
         assert!(larger(db, 2, 1), "equal volumes: the higher index");
         for first_small in [true, false] {
             let mut links = LinkCache::new(&world);
-            let small_on_big = Links::on(ProbeTarget::Object(0));
-            let big_on_small = Links::on(ProbeTarget::Object(1));
+            let entity = |i| links.entity(i).expect("an entity");
+            let small_on_big = Links::on(entity(0));
+            let big_on_small = Links::on(entity(1));
             if first_small {
                 links.record(db, 1, small_on_big.clone());
                 assert!(links.record(db, 0, big_on_small).is_empty());

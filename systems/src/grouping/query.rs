@@ -11,23 +11,29 @@
 //! (`frame × pose`), so its relation to the group is the one it had at grab time.
 
 use glam::Affine3A;
+use walkedit_ecs::Entity;
 use walkedit_engine::database::WorldDb;
 
 use crate::association::{run_chain, Adp, BehaviorOf, Links, Probe, Registry};
+use crate::entity_index::ObjectEntities;
 
 /// The links `object`'s chain finds with the object placed at `frame × its pose` (identity:
 /// where it stands), its probe blind to the object and to the objects of `also_blind` (any
-/// order); none for an unknown index.
+/// order); none for an entity that is no object of `db`.
 #[must_use]
 pub fn query_links(
     db: &WorldDb,
+    entities: &ObjectEntities,
     registry: &Registry,
     behaviors: &dyn BehaviorOf,
-    object: usize,
+    object: Entity,
     frame: Affine3A,
-    also_blind: &[usize],
+    also_blind: &[Entity],
 ) -> Links {
-    let Some(instance) = db.instances.get(object) else {
+    let Some(row) = entities.row_of(object) else {
+        return Links::none();
+    };
+    let Some(instance) = db.instances.get(row) else {
         return Links::none();
     };
     let Some(class) = db.classes.get(instance.class) else {
@@ -50,8 +56,9 @@ pub fn query_links(
         blind.sort_unstable();
         blind.dedup();
     }
-    let probe = Probe::new(db, point, if blind.is_empty() { &alone } else { &blind });
-    let behavior = behaviors.behavior_of(db, object);
+    let moving: &[Entity] = if blind.is_empty() { &alone } else { &blind };
+    let probe = Probe::new(db, entities, point, moving);
+    let behavior = behaviors.behavior_of(db, row);
     run_chain(
         registry,
         &behavior.associations,
