@@ -52,6 +52,7 @@ use walkedit_plugin_offset_from_wall::OffsetFromWallPlugin;
 use walkedit_systems::association::{Behavior, DragMode, Manipulation, PointerDrag, Registry};
 use walkedit_systems::entity_index::ObjectEntities;
 use walkedit_systems::frame::{apply_pending, spawn_entities, PendingPlacements, PlacementEpoch};
+use walkedit_systems::objects::Objects;
 
 /// The association chain of the dragged desk: the chain. Where `stop-at-wall` and
 /// `on-wall` are not built in, measure `["pseudo-gravity", "anti-gravity", "offset-from-wall"]`
@@ -205,10 +206,10 @@ impl Frame {
         world.insert_resource(PendingPlacements::default());
         world.insert_resource(PlacementEpoch::default());
         spawn_entities(&mut world);
-        let entities = world.resource::<ObjectEntities>();
+        let objects = Objects::of_world(&world);
+        let entities = objects.entities();
         let drag = Manipulation::begin(
-            world.resource::<WorldDb>(),
-            entities,
+            objects,
             entities.of(desk).expect("an entity"),
             grab,
             entities.of_rows(&group),
@@ -258,12 +259,8 @@ impl Frame {
     /// The relocation and the chain of frame `i`.
     fn step(&mut self, i: usize) {
         let pointer = self.pointer(i);
-        self.drag.step(
-            self.world.resource::<WorldDb>(),
-            self.world.resource::<ObjectEntities>(),
-            &self.registry,
-            &pointer,
-        );
+        self.drag
+            .step(Objects::of_world(&self.world), &self.registry, &pointer);
     }
 
     /// The group placed where the latest step put it, through the placement queue as
@@ -330,7 +327,7 @@ fn report(frame: &mut Frame, chain: &[&str]) {
             .links()
             .rests_on
             .iter()
-            .map(|t| walkedit_systems::association::name_of(frame.db(), entities, *t))
+            .map(|t| Objects::new(frame.db(), entities).name(*t))
             .collect::<Vec<_>>(),
         percentile(&step_us, 0.5),
         percentile(&step_us, 0.99),

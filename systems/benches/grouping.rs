@@ -34,6 +34,7 @@ use walkedit_systems::collide::{collide_step, Collide, CollideWorld};
 use walkedit_systems::entity_index::ObjectEntities;
 use walkedit_systems::frame::spawn_entities;
 use walkedit_systems::grouping::{gather_all, GatherWorld, Gathering, GatheringOptions, LinkCache};
+use walkedit_systems::objects::Objects;
 
 /// Two rooms joined by a door; in the first a desk with 30 things on it and 40 bins around.
 fn desk_scene() -> String {
@@ -88,8 +89,7 @@ fn desk(c: &mut Criterion) {
     let mut gathering = Gathering::new();
     let writes = {
         let world = GatherWorld {
-            db,
-            entities: ecs.resource::<ObjectEntities>(),
+            objects: Objects::new(db, ecs.resource::<ObjectEntities>()),
             registry: &registry,
             behaviors: &behaviors,
             visibility: &visibility,
@@ -102,8 +102,7 @@ fn desk(c: &mut Criterion) {
     writes.apply(&mut ecs);
     let db = ecs.resource::<WorldDb>();
     let world = GatherWorld {
-        db,
-        entities: ecs.resource::<ObjectEntities>(),
+        objects: Objects::new(db, ecs.resource::<ObjectEntities>()),
         registry: &registry,
         behaviors: &behaviors,
         visibility: &visibility,
@@ -178,8 +177,7 @@ fn hall(c: &mut Criterion) {
     let behaviors = behaviors(db, &registry);
     let visibility = Visibility::new(db);
     let world = GatherWorld {
-        db,
-        entities: ecs.resource::<ObjectEntities>(),
+        objects: Objects::new(db, ecs.resource::<ObjectEntities>()),
         registry: &registry,
         behaviors: &behaviors,
         visibility: &visibility,

@@ -19,6 +19,7 @@ pub mod components;
 pub mod entity_index;
 pub mod frame;
 pub mod grouping;
+pub mod objects;
 pub mod placement;
 pub mod plugin;
 pub mod relocations;

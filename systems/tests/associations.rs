@@ -14,9 +14,10 @@ use walkedit_ecs::{Entity, World};
 use walkedit_engine::database::{load_text, WorldDb};
 use walkedit_engine::geom::Aabb;
 use walkedit_systems::association::{
-    name_of, Behavior, DragMode, Manipulation, PointerDrag, Probe, Registry, TargetKind,
+    Behavior, DragMode, Manipulation, PointerDrag, Probe, Registry, TargetKind,
 };
 use walkedit_systems::entity_index::ObjectEntities;
+use walkedit_systems::objects::Objects;
 
 const ROOM: &str = "\
 storey ground 0 3
@@ -76,9 +77,9 @@ impl<'a> Drag<'a> {
         let registry = Registry::with_builtins();
         behavior.check(&registry).expect("registered procedures");
         let entities = ObjectEntities::spawn_bare(&mut World::new(), db);
+        let objects = Objects::new(db, &entities);
         let manipulation = Manipulation::alone(
-            db,
-            &entities,
+            objects,
             entities.of(object).expect("an entity"),
             grab,
             behavior,
@@ -99,8 +100,7 @@ impl<'a> Drag<'a> {
     /// Moves the pointer so its ray passes through `target`; the object's pose after the frame.
     fn to(&mut self, target: Vec3) -> Affine3A {
         self.manipulation.step(
-            self.db,
-            &self.entities,
+            Objects::new(self.db, &self.entities),
             &self.registry,
             &pointer_at(self.eye, self.grab, target),
         );
@@ -120,14 +120,17 @@ impl<'a> Drag<'a> {
 
     /// The names the latest frame's links rest on.
     fn links(&self) -> Vec<String> {
-        names(self.db, &self.entities, &self.manipulation.links().rests_on)
+        names(
+            Objects::new(self.db, &self.entities),
+            &self.manipulation.links().rests_on,
+        )
     }
 }
 
-fn names(db: &WorldDb, entities: &ObjectEntities, targets: &[Entity]) -> Vec<String> {
+fn names(objects: Objects<'_>, targets: &[Entity]) -> Vec<String> {
     targets
         .iter()
-        .map(|t| name_of(db, entities, *t).to_owned())
+        .map(|t| objects.name(*t).to_owned())
         .collect()
 }
 
@@ -309,6 +312,7 @@ fn stop_at_wall_keeps_the_selection_point_in_view() {
     // crate is dragged west, behind it, along a path that crosses no wall.
     let db = scene("wall 2 3 4 3\ninstance crate1 crate translate 4.8 4 0\n");
     let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
+    let objects = Objects::new(&db, &entities);
     let crate1 = object(&db, "crate1");
     let grab = Vec3::new(4.8, 4.0, 0.4);
     let eye = Vec3::new(3.0, 1.0, 1.6);
@@ -324,7 +328,7 @@ fn stop_at_wall_keeps_the_selection_point_in_view() {
     );
     assert!(close(s.y, 4.0) && close(s.z, 0.4), "{s}");
     let crate1 = entities.of(crate1).expect("an entity");
-    let probe = Probe::new(&db, &entities, eye, std::slice::from_ref(&crate1));
+    let probe = Probe::new(objects, eye, std::slice::from_ref(&crate1));
     let seen = probe.first_hit(eye, s - eye, (s - eye).length() - 1e-3);
     assert!(
         seen.is_none_or(|h| h.kind != TargetKind::Structure),

@@ -23,6 +23,7 @@ use walkedit_systems::collide::{
 use walkedit_systems::entity_index::ObjectEntities;
 use walkedit_systems::frame::spawn_entities;
 use walkedit_systems::grouping::{GatherWorld, Gathering, GatheringOptions, LinkCache};
+use walkedit_systems::objects::Objects;
 use walkedit_systems::placement::place_objects;
 
 const SCENE: &str = "\
@@ -94,8 +95,7 @@ impl Fixture {
     /// Starts a gathering of `seeds`.
     fn select(&mut self, seeds: &[usize]) {
         let world = GatherWorld {
-            db: &self.db,
-            entities: self.links.resource::<ObjectEntities>(),
+            objects: Objects::new(&self.db, self.links.resource::<ObjectEntities>()),
             registry: &self.registry,
             behaviors: &self.behaviors,
             visibility: &self.visibility,
@@ -110,8 +110,7 @@ impl Fixture {
     /// Runs the gathering to its end.
     fn finish(&mut self) {
         let world = GatherWorld {
-            db: &self.db,
-            entities: self.links.resource::<ObjectEntities>(),
+            objects: Objects::new(&self.db, self.links.resource::<ObjectEntities>()),
             registry: &self.registry,
             behaviors: &self.behaviors,
             visibility: &self.visibility,
@@ -125,8 +124,7 @@ impl Fixture {
     /// Makes at most `steps` gathering queries.
     fn step_gathering(&mut self, steps: usize) {
         let world = GatherWorld {
-            db: &self.db,
-            entities: self.links.resource::<ObjectEntities>(),
+            objects: Objects::new(&self.db, self.links.resource::<ObjectEntities>()),
             registry: &self.registry,
             behaviors: &self.behaviors,
             visibility: &self.visibility,

@@ -12,6 +12,7 @@ use walkedit_engine::database::{load_text, WorldDb};
 use walkedit_engine::geom::Aabb;
 use walkedit_systems::association::{Behavior, DragMode, Manipulation, PointerDrag, Registry};
 use walkedit_systems::entity_index::ObjectEntities;
+use walkedit_systems::objects::Objects;
 use walkedit_systems::relocations::{RADIANS_PER_PIXEL, SCALE_PER_PIXEL};
 
 /// A wall along y = 0 (its south face at y = −0.1) turning north at x = 5: seen from the
@@ -124,12 +125,12 @@ fn near(a: Vec3, b: Vec3) -> bool {
 fn fig9_picture_slides_along_a_wall_at_the_same_distance_and_unrotated() {
     let db = load("outside.walk", OUTSIDE_CORNER);
     let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
+    let objects = Objects::new(&db, &entities);
     let registry = Registry::with_builtins();
     let pic = object(&db, "pic1");
     let eye = Vec3::new(7.0, -4.0, 1.4);
     let mut drag = Manipulation::alone(
-        &db,
-        &entities,
+        objects,
         entities.of(pic).expect("an entity"),
         PICTURE_GRAB,
         behavior("on-surface"),
@@ -139,7 +140,7 @@ fn fig9_picture_slides_along_a_wall_at_the_same_distance_and_unrotated() {
     let grab = db.instances[pic].placement;
     for target in [Vec3::new(3.5, -0.1, 1.4), Vec3::new(1.0, -0.1, 1.9)] {
         let pointer = towards(eye, PICTURE_GRAB, target);
-        drag.step(&db, &entities, &registry, &pointer);
+        drag.step(objects, &registry, &pointer);
         let now = pose(&drag);
         assert_eq!(now.matrix3, grab.matrix3, "no turn on the same wall");
         let s = (now * grab.inverse()).transform_point3(PICTURE_GRAB);
@@ -161,13 +162,13 @@ fn fig9_picture_slides_along_a_wall_at_the_same_distance_and_unrotated() {
 fn fig5_picture_turns_round_an_outside_wall_corner() {
     let db = load("outside.walk", OUTSIDE_CORNER);
     let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
+    let objects = Objects::new(&db, &entities);
     let registry = Registry::with_builtins();
     let pic = object(&db, "pic1");
     let eye = Vec3::new(7.0, -4.0, 1.4);
     let grab = db.instances[pic].placement;
     let mut drag = Manipulation::alone(
-        &db,
-        &entities,
+        objects,
         entities.of(pic).expect("an entity"),
         PICTURE_GRAB,
         behavior("on-surface"),
@@ -176,7 +177,7 @@ fn fig5_picture_turns_round_an_outside_wall_corner() {
     .expect("a manipulation");
     // Onto the east face (x = 5.1) of the wall going north.
     let pointer = towards(eye, PICTURE_GRAB, Vec3::new(5.1, 1.5, 1.4));
-    drag.step(&db, &entities, &registry, &pointer);
+    drag.step(objects, &registry, &pointer);
     let now = pose(&drag);
     let quarter = Mat3A::from_quat(Quat::from_rotation_z(FRAC_PI_2));
     assert!(turn(&db, pic, now).abs_diff_eq(quarter, 1e-5), "{now:?}");
@@ -205,12 +206,7 @@ fn fig5_picture_turns_round_an_outside_wall_corner() {
         } else {
             (Vec3::new(5.1, 6.0 * (t - 0.5), 1.4), true)
         };
-        drag.step(
-            &db,
-            &entities,
-            &registry,
-            &towards(eye, PICTURE_GRAB, target),
-        );
+        drag.step(objects, &registry, &towards(eye, PICTURE_GRAB, target));
         let b = bounds(&db, pic, pose(&drag));
         let back = if turned { b.min.x - 5.1 } else { b.max.y + 0.1 };
         assert!(
@@ -218,20 +214,18 @@ fn fig5_picture_turns_round_an_outside_wall_corner() {
             "at {target}: the back is {back} off the wall"
         );
     }
-    drag.step(&db, &entities, &registry, &pointer);
+    drag.step(objects, &registry, &pointer);
     assert_eq!(pose(&drag), now, "the same pointer gives the same pose");
     // Nothing under the cursor (out of the room into the open): the last motion stays.
     drag.step(
-        &db,
-        &entities,
+        objects,
         &registry,
         &towards(eye, PICTURE_GRAB, Vec3::new(7.0, -10.0, 1.4)),
     );
     assert_eq!(pose(&drag), now);
     // Back to the grab ray: the grab pose exactly.
     drag.step(
-        &db,
-        &entities,
+        objects,
         &registry,
         &towards(eye, PICTURE_GRAB, PICTURE_GRAB),
     );
@@ -244,13 +238,13 @@ fn fig5_picture_turns_round_an_outside_wall_corner() {
 fn fig8_picture_turns_into_an_inside_wall_corner() {
     let db = load("inside.walk", INSIDE_CORNER);
     let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
+    let objects = Objects::new(&db, &entities);
     let registry = Registry::with_builtins();
     let pic = object(&db, "pic1");
     let eye = Vec3::new(2.5, -4.0, 1.4);
     let grab = db.instances[pic].placement;
     let mut drag = Manipulation::alone(
-        &db,
-        &entities,
+        objects,
         entities.of(pic).expect("an entity"),
         PICTURE_GRAB,
         behavior("on-surface"),
@@ -259,7 +253,7 @@ fn fig8_picture_turns_into_an_inside_wall_corner() {
     .expect("a manipulation");
     // Onto the west face (x = 4.9) of the wall going south.
     let pointer = towards(eye, PICTURE_GRAB, Vec3::new(4.9, -1.5, 1.4));
-    drag.step(&db, &entities, &registry, &pointer);
+    drag.step(objects, &registry, &pointer);
     let now = pose(&drag);
     let quarter = Mat3A::from_quat(Quat::from_rotation_z(-FRAC_PI_2));
     assert!(turn(&db, pic, now).abs_diff_eq(quarter, 1e-5), "{now:?}");
@@ -284,8 +278,7 @@ fn fig8_picture_turns_into_an_inside_wall_corner() {
         "the selection point follows the cursor"
     );
     drag.step(
-        &db,
-        &entities,
+        objects,
         &registry,
         &towards(eye, PICTURE_GRAB, PICTURE_GRAB),
     );
@@ -296,14 +289,14 @@ fn fig8_picture_turns_into_an_inside_wall_corner() {
 fn on_surface_rotate_spins_the_picture_on_its_wall() {
     let db = load("outside.walk", OUTSIDE_CORNER);
     let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
+    let objects = Objects::new(&db, &entities);
     let registry = Registry::with_builtins();
     let pic = object(&db, "pic1");
     let eye = Vec3::new(7.0, -4.0, 1.4);
     let grab = db.instances[pic].placement;
     let centre = bounds(&db, pic, grab).center();
     let mut drag = Manipulation::alone(
-        &db,
-        &entities,
+        objects,
         entities.of(pic).expect("an entity"),
         PICTURE_GRAB,
         behavior("on-surface"),
@@ -312,8 +305,7 @@ fn on_surface_rotate_spins_the_picture_on_its_wall() {
     .expect("a manipulation");
     let offset = Vec2::new(100.0, 0.0);
     drag.step(
-        &db,
-        &entities,
+        objects,
         &registry,
         &by_pixels(eye, PICTURE_GRAB, offset, DragMode::Rotate),
     );
@@ -323,8 +315,7 @@ fn on_surface_rotate_spins_the_picture_on_its_wall() {
     assert!(turn(&db, pic, now).abs_diff_eq(spin, 1e-5), "{now:?}");
     assert!(near(bounds(&db, pic, now).center(), centre));
     drag.step(
-        &db,
-        &entities,
+        objects,
         &registry,
         &by_pixels(eye, PICTURE_GRAB, Vec2::ZERO, DragMode::Rotate),
     );
@@ -335,6 +326,7 @@ fn on_surface_rotate_spins_the_picture_on_its_wall() {
 fn fig3_major_axis_planes_keep_their_third_coordinate() {
     let db = load("crate.walk", CRATE);
     let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
+    let objects = Objects::new(&db, &entities);
     let registry = Registry::with_builtins();
     let crate1 = object(&db, "crate1");
     let grab = db.instances[crate1].placement;
@@ -364,15 +356,14 @@ fn fig3_major_axis_planes_keep_their_third_coordinate() {
         ),
     ] {
         let mut drag = Manipulation::alone(
-            &db,
-            &entities,
+            objects,
             entities.of(crate1).expect("an entity"),
             point,
             behavior(name),
             DragMode::Translate,
         )
         .expect("a manipulation");
-        drag.step(&db, &entities, &registry, &towards(eye, point, target));
+        drag.step(objects, &registry, &towards(eye, point, target));
         let now = pose(&drag);
         assert_eq!(now.matrix3, grab.matrix3, "{name} only translates");
         assert_eq!(
@@ -385,14 +376,13 @@ fn fig3_major_axis_planes_keep_their_third_coordinate() {
             near(s, target),
             "{name}: the selection point at {s}, not {target}"
         );
-        drag.step(&db, &entities, &registry, &towards(eye, point, point));
+        drag.step(objects, &registry, &towards(eye, point, point));
         assert_eq!(pose(&drag), grab, "{name} back at the grab pose");
     }
     // Rotate: about the plane normal through the bounds centre.
     let centre = bounds(&db, crate1, grab).center();
     let mut drag = Manipulation::alone(
-        &db,
-        &entities,
+        objects,
         entities.of(crate1).expect("an entity"),
         CRATE_GRAB,
         behavior("plane-yz"),
@@ -401,8 +391,7 @@ fn fig3_major_axis_planes_keep_their_third_coordinate() {
     .expect("a manipulation");
     let offset = Vec2::new(50.0, 0.0);
     drag.step(
-        &db,
-        &entities,
+        objects,
         &registry,
         &by_pixels(CRATE_EYE, CRATE_GRAB, offset, DragMode::Rotate),
     );
@@ -416,13 +405,13 @@ fn fig3_major_axis_planes_keep_their_third_coordinate() {
 fn fig2_crystal_ball_turns_about_the_view_axes_through_the_centre() {
     let db = load("crate.walk", CRATE);
     let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
+    let objects = Objects::new(&db, &entities);
     let registry = Registry::with_builtins();
     let crate1 = object(&db, "crate1");
     let grab = db.instances[crate1].placement;
     let centre = bounds(&db, crate1, grab).center();
     let mut drag = Manipulation::alone(
-        &db,
-        &entities,
+        objects,
         entities.of(crate1).expect("an entity"),
         CRATE_GRAB,
         behavior("crystal-ball"),
@@ -431,8 +420,7 @@ fn fig2_crystal_ball_turns_about_the_view_axes_through_the_centre() {
     .expect("a manipulation");
     let step = |drag: &mut Manipulation, offset: Vec2, mode: DragMode| {
         drag.step(
-            &db,
-            &entities,
+            objects,
             &registry,
             &by_pixels(CRATE_EYE, CRATE_GRAB, offset, mode),
         );
@@ -474,12 +462,12 @@ fn fig2_crystal_ball_turns_about_the_view_axes_through_the_centre() {
 fn fig2_scale_grows_about_the_bottom_centre() {
     let db = load("crate.walk", CRATE);
     let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
+    let objects = Objects::new(&db, &entities);
     let registry = Registry::with_builtins();
     let crate1 = object(&db, "crate1");
     let grab = db.instances[crate1].placement;
     let mut drag = Manipulation::alone(
-        &db,
-        &entities,
+        objects,
         entities.of(crate1).expect("an entity"),
         CRATE_GRAB,
         behavior("scale"),
@@ -488,8 +476,7 @@ fn fig2_scale_grows_about_the_bottom_centre() {
     .expect("a manipulation");
     let mut step = |dy: f32| {
         drag.step(
-            &db,
-            &entities,
+            objects,
             &registry,
             &by_pixels(
                 CRATE_EYE,
@@ -522,6 +509,7 @@ fn fig2_scale_grows_about_the_bottom_centre() {
 fn every_relocation_returns_to_the_grab_pose_with_the_pointer() {
     let db = load("crate.walk", CRATE);
     let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
+    let objects = Objects::new(&db, &entities);
     let registry = Registry::with_builtins();
     let crate1 = object(&db, "crate1");
     let grab = db.instances[crate1].placement;
@@ -538,8 +526,7 @@ fn every_relocation_returns_to_the_grab_pose_with_the_pointer() {
     ] {
         for mode in [DragMode::Translate, DragMode::Rotate] {
             let mut drag = Manipulation::alone(
-                &db,
-                &entities,
+                objects,
                 entities.of(crate1).expect("an entity"),
                 CRATE_GRAB,
                 behavior(name),
@@ -557,12 +544,12 @@ fn every_relocation_returns_to_the_grab_pose_with_the_pointer() {
                 let mut pointer = towards(eye, CRATE_GRAB, target);
                 pointer.mode = mode;
                 pointer.pixel += Vec2::new(37.0, -23.0) * (k as f32 + 1.0);
-                drag.step(&db, &entities, &registry, &pointer);
+                drag.step(objects, &registry, &pointer);
                 assert_ne!(pose(&drag), grab, "{name} {mode:?} moved to {target}");
             }
             let mut back = towards(eye, CRATE_GRAB, CRATE_GRAB);
             back.mode = mode;
-            drag.step(&db, &entities, &registry, &back);
+            drag.step(objects, &registry, &back);
             assert_eq!(pose(&drag), grab, "{name} {mode:?} back at the grab pose");
         }
     }

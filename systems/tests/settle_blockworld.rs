@@ -8,6 +8,7 @@ use std::collections::BTreeMap;
 use walkedit_ecs::World;
 use walkedit_engine::generate::rng::Rng;
 use walkedit_systems::entity_index::ObjectEntities;
+use walkedit_systems::objects::Objects;
 
 use glam::{Affine3A, Quat, Vec3};
 use walkedit_engine::database::{load_generated, WorldDb};
@@ -54,6 +55,7 @@ fn every_block_lifted_and_tipped_settles_clear_of_everything() {
         load_generated(&generate(Preset::Blockworld, 1), &mut Silent).expect("blockworld loads");
     let params = SettleParams::default();
     let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
+    let objects = Objects::new(&db, &entities);
     let mut rng = Rng::new(10);
     let mut settled = 0;
     for object in 0..db.instances.len() {
@@ -71,16 +73,8 @@ fn every_block_lifted_and_tipped_settles_clear_of_everything() {
             continue;
         }
         let entity = entities.of(object).expect("an entity");
-        let (out, links) = simulate(
-            &db,
-            &entities,
-            entity,
-            start,
-            &[entity],
-            &BTreeMap::new(),
-            &params,
-        )
-        .expect("a known object");
+        let (out, links) = simulate(objects, entity, start, &[entity], &BTreeMap::new(), &params)
+            .expect("a known object");
         let name = &instance.name;
         assert_eq!(out.outcome, Outcome::Rest, "{name}: {out:?}");
         let gap = clearance(&db, object, &out.pose);

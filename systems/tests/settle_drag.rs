@@ -10,10 +10,11 @@ use glam::{Affine3A, Vec3};
 use walkedit_ecs::World;
 use walkedit_engine::database::{load_text, WorldDb};
 use walkedit_systems::association::{
-    name_of, Behavior, BehaviorOf, ClassBehaviors, DragMode, Manipulation, PointerDrag, Registry,
+    Behavior, BehaviorOf, ClassBehaviors, DragMode, Manipulation, PointerDrag, Registry,
 };
 use walkedit_systems::entity_index::ObjectEntities;
 use walkedit_systems::grouping::query_links;
+use walkedit_systems::objects::Objects;
 
 const ROOM: &str = "\
 storey ground 0 3
@@ -38,14 +39,14 @@ fn scene(crate_at: Vec3) -> WorldDb {
 /// its pose and the names it rests on after the last.
 fn hold(db: &WorldDb, grab: Vec3, target: Vec3, frames: usize) -> (Affine3A, Vec<String>) {
     let entities = ObjectEntities::spawn_bare(&mut World::new(), db);
+    let objects = Objects::new(db, &entities);
     let registry = Registry::with_builtins();
     let behavior = Behavior {
         relocation: "on-horizontal".into(),
         associations: vec!["settle".into()],
     };
     let mut m = Manipulation::alone(
-        db,
-        &entities,
+        objects,
         entities.of(0).expect("an entity"),
         grab,
         behavior,
@@ -55,19 +56,14 @@ fn hold(db: &WorldDb, grab: Vec3, target: Vec3, frames: usize) -> (Affine3A, Vec
     let eye = Vec3::new(3.0, 1.0, 1.6);
     let mut pose = db.instances[0].placement;
     for _ in 0..frames {
-        m.step(
-            db,
-            &entities,
-            &registry,
-            &PointerDrag::aimed(eye, grab, target),
-        );
+        m.step(objects, &registry, &PointerDrag::aimed(eye, grab, target));
         pose = m.poses().next().expect("the crate").1;
     }
     let names = m
         .links()
         .rests_on
         .iter()
-        .map(|t| name_of(db, &entities, *t).to_owned())
+        .map(|t| objects.name(*t).to_owned())
         .collect();
     (pose, names)
 }
@@ -103,6 +99,7 @@ fn pulled_at_a_wall_an_object_stops_flush_against_it() {
 fn a_query_of_an_object_whose_chain_holds_settle_simulates_nothing() {
     let db = scene(Vec3::new(3.0, 3.0, 1.0));
     let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
+    let objects = Objects::new(&db, &entities);
     let registry = Registry::with_builtins();
     let behaviors = ClassBehaviors::from_db(&db, &registry).expect("behaviours");
     assert_eq!(behaviors.behavior_of(&db, 0).associations, ["settle"]);
@@ -110,8 +107,7 @@ fn a_query_of_an_object_whose_chain_holds_settle_simulates_nothing() {
     // gathering where it rests, it is where it stands: on nothing.
     let crate1 = entities.of(0).expect("an entity");
     let links = query_links(
-        &db,
-        &entities,
+        objects,
         &registry,
         &behaviors,
         crate1,

@@ -11,10 +11,11 @@ use walkedit_plugin_offset_from_wall::{
     OffsetFromWall, OffsetFromWallPlugin, DEFAULT_DISTANCE, NAME, REACH,
 };
 use walkedit_systems::association::{
-    name_of, Behavior, BehaviorOf, ClassBehaviors, DragMode, Manipulation, PointerDrag, Registry,
+    Behavior, BehaviorOf, ClassBehaviors, DragMode, Manipulation, PointerDrag, Registry,
     RegistryError,
 };
 use walkedit_systems::entity_index::ObjectEntities;
+use walkedit_systems::objects::Objects;
 
 /// A floor, one wall along y = 8 (0.2 thick: its face towards the room at y = 7.9) and a
 /// chair of 0.5 × 0.5 × 0.9 standing at (5, 5).
@@ -35,10 +36,10 @@ fn pointer_at(eye: Vec3, grab: Vec3, target: Vec3) -> PointerDrag {
     PointerDrag::aimed(eye, grab, target)
 }
 
-fn names(db: &WorldDb, entities: &ObjectEntities, targets: &[Entity]) -> Vec<String> {
+fn names(objects: Objects<'_>, targets: &[Entity]) -> Vec<String> {
     targets
         .iter()
-        .map(|t| name_of(db, entities, *t).to_owned())
+        .map(|t| objects.name(*t).to_owned())
         .collect()
 }
 
@@ -51,15 +52,9 @@ fn registry() -> Registry {
 }
 
 /// A translate drag of object `row` alone, grasped at `grab`.
-fn translate(
-    db: &WorldDb,
-    entities: &ObjectEntities,
-    row: usize,
-    grab: Vec3,
-    behavior: Behavior,
-) -> Manipulation {
-    let object = entities.of(row).expect("an entity");
-    Manipulation::alone(db, entities, object, grab, behavior, DragMode::Translate)
+fn translate(objects: Objects<'_>, row: usize, grab: Vec3, behavior: Behavior) -> Manipulation {
+    let object = objects.entity(row).expect("an entity");
+    Manipulation::alone(objects, object, grab, behavior, DragMode::Translate)
         .expect("a manipulation")
 }
 
@@ -104,6 +99,7 @@ fn a_behave_line_may_name_it_once_the_plugin_is_registered() {
 fn a_chair_dragged_to_the_wall_stops_half_a_metre_out_and_follows_the_pointer_beyond_reach() {
     let db = load_text(Path::new("chair.walk"), SCENE).expect("scene loads");
     let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
+    let objects = Objects::new(&db, &entities);
     let registry = registry();
     let chair = db
         .instances
@@ -117,15 +113,14 @@ fn a_chair_dragged_to_the_wall_stops_half_a_metre_out_and_follows_the_pointer_be
         relocation: "on-horizontal".into(),
         associations: vec!["pseudo-gravity".into(), NAME.into()],
     };
-    let mut drag = translate(&db, &entities, chair, grab, behavior);
+    let mut drag = translate(objects, chair, grab, behavior);
     let bounds = db.classes[db.instances[chair].class].bounds;
 
     // Pushed into the wall (its back would be 0.1 m inside it), and left 1.4 m short of it:
     // both end with the back exactly 0.5 m out from the wall's face, on the floor.
     for front_y in [7.5, 6.0] {
         drag.step(
-            &db,
-            &entities,
+            objects,
             &registry,
             &pointer_at(eye, grab, Vec3::new(5.3, front_y, grab.z)),
         );
@@ -147,7 +142,7 @@ fn a_chair_dragged_to_the_wall_stops_half_a_metre_out_and_follows_the_pointer_be
             "not turned"
         );
         assert_eq!(
-            names(&db, &entities, &drag.links().rests_on),
+            names(objects, &drag.links().rests_on),
             ["ground.slab0", "ground.wall0"]
         );
     }
@@ -155,18 +150,15 @@ fn a_chair_dragged_to_the_wall_stops_half_a_metre_out_and_follows_the_pointer_be
     // Out of reach (the wall is more than REACH beyond the selection point): the chair follows
     // the pointer and keeps its distance from nothing.
     let far = Vec3::new(4.0, WALL_FACE_Y - REACH - 0.5, grab.z);
-    drag.step(&db, &entities, &registry, &pointer_at(eye, grab, far));
+    drag.step(objects, &registry, &pointer_at(eye, grab, far));
     let (_, pose) = drag.poses().next().unwrap();
     let p = Vec3::from(pose.translation);
     let expected = Vec3::new(far.x, far.y + HALF_DEPTH, 0.0);
     assert!((p - expected).length() < 1e-4, "{p} vs {expected}");
-    assert_eq!(
-        names(&db, &entities, &drag.links().rests_on),
-        ["ground.slab0"]
-    );
+    assert_eq!(names(objects, &drag.links().rests_on), ["ground.slab0"]);
 
     // Back to the grab point: the grab pose exactly (no hysteresis).
-    drag.step(&db, &entities, &registry, &pointer_at(eye, grab, grab));
+    drag.step(objects, &registry, &pointer_at(eye, grab, grab));
     let (poses, links) = drag.release();
     assert_eq!(
         poses,
@@ -175,7 +167,7 @@ fn a_chair_dragged_to_the_wall_stops_half_a_metre_out_and_follows_the_pointer_be
             db.instances[chair].placement
         )]
     );
-    assert_eq!(names(&db, &entities, &links.rests_on), ["ground.slab0"]);
+    assert_eq!(names(objects, &links.rests_on), ["ground.slab0"]);
 }
 
 #[test]
@@ -192,6 +184,7 @@ instance chair1 chair rotate z 30 translate 6 9 0
 ";
     let db = load_text(Path::new("turned.walk"), scene).expect("scene loads");
     let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
+    let objects = Objects::new(&db, &entities);
     let registry = registry();
     let chair = db
         .instances
@@ -205,13 +198,10 @@ instance chair1 chair rotate z 30 translate 6 9 0
         relocation: "on-horizontal".into(),
         associations: vec![NAME.into()],
     };
-    let mut drag = translate(&db, &entities, chair, grab, behavior);
-    drag.step(&db, &entities, &registry, &pointer_at(eye, grab, grab));
+    let mut drag = translate(objects, chair, grab, behavior);
+    drag.step(objects, &registry, &pointer_at(eye, grab, grab));
     let (_, pose) = drag.poses().next().unwrap();
-    assert_eq!(
-        names(&db, &entities, &drag.links().rests_on),
-        ["ground.wall0"]
-    );
+    assert_eq!(names(objects, &drag.links().rests_on), ["ground.wall0"]);
     // The wall's inward normal (towards the chair, below the wall line) and its face.
     let along = Vec3::new(10.0, 5.773503, 0.0).normalize();
     let normal = Vec3::new(along.y, -along.x, 0.0);

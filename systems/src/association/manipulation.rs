@@ -10,9 +10,9 @@
 
 use glam::{Affine3A, Vec3};
 use walkedit_ecs::Entity;
-use walkedit_engine::database::WorldDb;
+use walkedit_engine::geom::Aabb;
 
-use crate::entity_index::ObjectEntities;
+use crate::objects::Objects;
 
 use super::{Adp, Behavior, DragMode, Links, PointerDrag, Probe, Registry, Scratch};
 
@@ -20,8 +20,6 @@ use super::{Adp, Behavior, DragMode, Links, PointerDrag, Probe, Registry, Scratc
 #[derive(Debug)]
 pub struct Manipulation {
     focal: Entity,
-    /// The focal object's row of the instance table.
-    focal_row: usize,
     mode: DragMode,
     point: Vec3,
     group: Vec<Entity>,
@@ -35,11 +33,10 @@ pub struct Manipulation {
 
 impl Manipulation {
     /// A manipulation of `focal`, grasped at `point`, moving `group` (ascending; it must hold
-    /// `focal`) under `behavior`; `None` when an object of the group has no row in `db`.
+    /// `focal`) under `behavior`; `None` when an entity of the group is no object.
     #[must_use]
     pub fn begin(
-        db: &WorldDb,
-        entities: &ObjectEntities,
+        objects: Objects<'_>,
         focal: Entity,
         point: Vec3,
         group: Vec<Entity>,
@@ -50,10 +47,9 @@ impl Manipulation {
             group.binary_search(&focal).is_ok(),
             "the group holds the focal object"
         );
-        let focal_row = entities.row_of(focal)?;
         let grab_poses = group
             .iter()
-            .map(|&o| Some(db.instances.get(entities.row_of(o)?)?.placement))
+            .map(|&o| objects.placement(o))
             .collect::<Option<_>>()?;
         let association_scratch = behavior
             .associations
@@ -62,7 +58,6 @@ impl Manipulation {
             .collect();
         Some(Self {
             focal,
-            focal_row,
             mode,
             point,
             group,
@@ -78,14 +73,13 @@ impl Manipulation {
     /// A manipulation of `focal` alone (a group of one): [`begin`](Self::begin).
     #[must_use]
     pub fn alone(
-        db: &WorldDb,
-        entities: &ObjectEntities,
+        objects: Objects<'_>,
         focal: Entity,
         point: Vec3,
         behavior: Behavior,
         mode: DragMode,
     ) -> Option<Self> {
-        Self::begin(db, entities, focal, point, vec![focal], behavior, mode)
+        Self::begin(objects, focal, point, vec![focal], behavior, mode)
     }
 
     /// The scratch of the chain's first association called `name` (to seed it before the
@@ -169,15 +163,14 @@ impl Manipulation {
 
     /// The packet at the focal object's grab pose.
     #[must_use]
-    pub fn grab_adp(&self, db: &WorldDb) -> Adp {
-        let instance = &db.instances[self.focal_row];
+    pub fn grab_adp(&self, objects: Objects<'_>) -> Adp {
         let placement = self.grab_poses[self.group.binary_search(&self.focal).unwrap_or(0)];
         Adp::new(
             self.focal,
             placement,
-            db.classes[instance.class].bounds,
+            objects.class(self.focal).map_or(Aabb::EMPTY, |c| c.bounds),
             self.point,
-            instance.cells.clone(),
+            objects.cells(self.focal).to_vec(),
         )
     }
 
@@ -185,26 +178,24 @@ impl Manipulation {
     /// returns the motion (also kept, with the links).
     pub fn step(
         &mut self,
-        db: &WorldDb,
-        entities: &ObjectEntities,
+        objects: Objects<'_>,
         registry: &Registry,
         pointer: &PointerDrag,
     ) -> Affine3A {
-        let adp = self.relocate(db, entities, registry, pointer);
-        self.associate(db, entities, registry, adp, pointer.eye)
+        let adp = self.relocate(objects, registry, pointer);
+        self.associate(objects, registry, adp, pointer.eye)
     }
 
     /// The relocation phase: a packet at the grab pose moved where `pointer` puts it on the
     /// focal object's relocation manifold (unchanged if the relocation is not registered).
     pub fn relocate(
         &mut self,
-        db: &WorldDb,
-        entities: &ObjectEntities,
+        objects: Objects<'_>,
         registry: &Registry,
         pointer: &PointerDrag,
     ) -> Adp {
-        let mut adp = self.grab_adp(db);
-        let probe = Probe::new(db, entities, pointer.eye, &self.group);
+        let mut adp = self.grab_adp(objects);
+        let probe = Probe::new(objects, pointer.eye, &self.group);
         if let Some(relocation) = registry.relocation(&self.behavior.relocation) {
             relocation.relocate(pointer, &mut adp, &probe, &mut self.relocation_scratch);
         }
@@ -215,13 +206,12 @@ impl Manipulation {
     /// keeps and returns the final motion, keeps the links.
     pub fn associate(
         &mut self,
-        db: &WorldDb,
-        entities: &ObjectEntities,
+        objects: Objects<'_>,
         registry: &Registry,
         mut adp: Adp,
         eye: Vec3,
     ) -> Affine3A {
-        let probe = Probe::new(db, entities, eye, &self.group);
+        let probe = Probe::new(objects, eye, &self.group);
         self.links = run_chain(
             registry,
             &self.behavior.associations,

@@ -31,7 +31,7 @@ pub use behavior::{
 pub use links::Links;
 pub use manipulation::{run_chain, Manipulation};
 pub use pointer::{DragMode, PointerDrag};
-pub use probe::{name_of, target_name, Probe, ProbeHit, TargetKind};
+pub use probe::{Probe, ProbeHit, TargetKind};
 pub use procedure::{Association, Relocation};
 pub use registry::{Plugin, Registry, RegistryError};
 pub use scratch::Scratch;

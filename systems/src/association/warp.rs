@@ -23,18 +23,18 @@ pub fn warp(
     ray: &Ray,
 ) -> Option<(Affine3A, Links)> {
     let hit = probe.under_cursor(ray)?;
-    let instance = probe.instance(focal)?;
-    let bounds = instance.bounds;
+    let objects = probe.objects();
+    let bounds = objects.bounds(focal)?;
     let size = bounds.size();
     let n = hit.normal;
     let out = 0.5 * (n.x.abs() * size.x + n.y.abs() * size.y + n.z.abs() * size.z);
     let target = hit.point + n * (out + CLEARANCE);
     let mut adp = Adp::new(
         focal,
-        instance.placement,
-        probe.db().classes[instance.class].bounds,
+        objects.placement(focal)?,
+        objects.class(focal)?.bounds,
         bounds.center(),
-        instance.cells.clone(),
+        objects.cells(focal).to_vec(),
     );
     adp.translate(target - bounds.center());
     let links = run_chain(registry, chain, &mut adp, probe, &mut Vec::new());

@@ -43,7 +43,7 @@ use walkedit_engine::physics::settle::{
 };
 
 use crate::association::{Adp, Association, Links, Probe, Scratch};
-use crate::entity_index::ObjectEntities;
+use crate::objects::Objects;
 
 /// The pull's acceleration per metre between the grasped point and its target (1/s²).
 pub const PULL_STIFFNESS: f32 = 4.0;
@@ -62,7 +62,7 @@ pub const SUPPORT_SHARE: f64 = 0.01;
 /// The key of an obstacle's link: objects, then structure pieces (`ConvexStructure` solids).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 enum Key {
-    Object(usize),
+    Object(Entity),
     Structure(usize),
 }
 
@@ -95,19 +95,18 @@ struct Compound {
 
 impl Compound {
     /// `object` at `pose` carrying the other objects of `group` where they stand.
-    fn of(probe: &Probe, object: usize, pose: Affine3A) -> Self {
-        let db = probe.db();
-        let own = &db.classes[db.instances[object].class].physics;
+    fn of(probe: &Probe, object: Entity, pose: Affine3A) -> Option<Self> {
+        let objects = probe.objects();
+        let own = &objects.class(object)?.physics;
         let into_local = pose.inverse();
         let riders: Vec<ConvexPiece> = probe
             .moving()
             .iter()
-            .filter_map(|&m| probe.row(m))
-            .filter(|&m| m != object)
-            .filter_map(|m| db.instances.get(m))
-            .flat_map(|rider| {
-                let frame = into_local * rider.placement;
-                db.classes[rider.class]
+            .filter(|&&m| m != object)
+            .filter_map(|&m| Some((objects.placement(m)?, objects.class(m)?)))
+            .flat_map(|(placement, class)| {
+                let frame = into_local * placement;
+                class
                     .physics
                     .pieces
                     .iter()
@@ -122,11 +121,11 @@ impl Compound {
             (all, mass)
         };
         let bounds = pieces.iter().fold(Aabb::EMPTY, |b, p| b.union(p.bounds()));
-        Self {
+        Some(Self {
             pieces,
             mass,
             bounds,
-        }
+        })
     }
 }
 
@@ -170,29 +169,27 @@ fn obstacles_near<'a>(
     db: &'a WorldDb,
     probe: &Probe<'_>,
     reach: &Aabb,
-    moved: &BTreeMap<usize, Affine3A>,
+    moved: &BTreeMap<Entity, Affine3A>,
 ) -> Vec<(Key, &'a [ConvexPiece], Affine3A, Aabb)> {
-    let mut objects: Vec<(usize, Affine3A)> = db
+    let all = probe.objects();
+    let entities = all.entities();
+    let mut objects: Vec<(Entity, Affine3A)> = db
         .spatial
         .overlapping(reach)
         .into_iter()
         .filter_map(|id| match ProbeTarget::from_id(id) {
-            ProbeTarget::Object(o) if !moved.contains_key(&o) => {
-                Some((o, db.instances[o].placement))
-            }
+            ProbeTarget::Object(o) => entities.of(o),
             _ => None,
         })
+        .filter(|o| !moved.contains_key(o))
+        .filter_map(|o| Some((o, all.placement(o)?)))
         .collect();
     objects.extend(
         moved
             .iter()
             .filter(|(o, pose)| {
-                db.instances.get(**o).is_some_and(|i| {
-                    db.classes[i.class]
-                        .bounds
-                        .transformed(pose)
-                        .overlaps(reach, 0.0)
-                })
+                all.class(**o)
+                    .is_some_and(|c| c.bounds.transformed(pose).overlaps(reach, 0.0))
             })
             .map(|(o, pose)| (*o, *pose)),
     );
@@ -200,11 +197,11 @@ fn obstacles_near<'a>(
     objects.dedup_by_key(|(o, _)| *o);
     let mut out: Vec<(Key, &'a [ConvexPiece], Affine3A, Aabb)> = objects
         .into_iter()
-        .filter(|(o, _)| !probe.is_moving_row(*o) && probe.is_tangible_row(*o))
-        .map(|(o, pose)| {
-            let physics = &db.classes[db.instances[o].class].physics;
+        .filter(|(o, _)| !probe.is_moving(*o) && probe.is_tangible(*o))
+        .filter_map(|(o, pose)| {
+            let physics = &db.classes[all.class_index(o)?].physics;
             let bounds = physics.bounds().transformed(&pose);
-            (Key::Object(o), physics.pieces.as_slice(), pose, bounds)
+            Some((Key::Object(o), physics.pieces.as_slice(), pose, bounds))
         })
         .collect();
     let structure = &db.convex_structure;
@@ -226,8 +223,8 @@ fn obstacles_near<'a>(
 struct RunOf<'a> {
     db: &'a WorldDb,
     probe: &'a Probe<'a>,
-    object: usize,
-    moved: &'a BTreeMap<usize, Affine3A>,
+    object: Entity,
+    moved: &'a BTreeMap<Entity, Affine3A>,
     params: &'a SettleParams,
     pull: Option<&'a Pull>,
 }
@@ -250,11 +247,10 @@ fn chunk(
         params,
         pull,
     } = *run_of;
-    let instance = db.instances.get(object)?;
-    db.classes.get(instance.class)?;
-    let body = memory
-        .body
-        .get_or_insert_with(|| Compound::of(probe, object, state.pose));
+    if memory.body.is_none() {
+        memory.body = Some(Compound::of(probe, object, state.pose)?);
+    }
+    let body = memory.body.as_ref()?;
     let here = body.bounds.transformed(&state.pose);
     // No point of the body moves farther than twice `step` in an iteration (`step` of
     // translation and `step` of turn at its farthest point): whatever it can meet in this call
@@ -321,11 +317,13 @@ fn supports(probe: &Probe, near: &[Key], settled: &Settled, weight: f64) -> Link
     for ((k, c), f) in settled.contacts.iter().zip(&settled.forces) {
         if c.normal.z > SUPPORT_NORMAL && *f > SUPPORT_SHARE * weight {
             let target = match near.get(*k) {
-                Some(Key::Object(i)) => ProbeTarget::Object(*i),
-                Some(Key::Structure(s)) => ProbeTarget::Structure(structure.solids[*s].owner),
+                Some(Key::Object(o)) => Some(*o),
+                Some(Key::Structure(s)) => probe
+                    .entities()
+                    .of_target(ProbeTarget::Structure(structure.solids[*s].owner)),
                 None => continue,
             };
-            if let Some(entity) = probe.entities().of_target(target) {
+            if let Some(entity) = target {
                 links.merge(Links::on(entity));
             }
         }
@@ -334,11 +332,8 @@ fn supports(probe: &Probe, near: &[Key], settled: &Settled, weight: f64) -> Link
 }
 
 /// The weight of `object` under `params`' gravity (density 1).
-fn weight(db: &WorldDb, object: usize, params: &SettleParams) -> f64 {
-    let volume = db
-        .instances
-        .get(object)
-        .map_or(0.0, |i| db.classes[i.class].physics.mass.volume);
+fn weight(objects: Objects<'_>, object: Entity, params: &SettleParams) -> f64 {
+    let volume = objects.class(object).map_or(0.0, |c| c.physics.mass.volume);
     f64::from(volume) * f64::from(params.gravity.length())
 }
 
@@ -352,13 +347,11 @@ impl Association for Settle {
             return Links::none();
         }
         let db = probe.db();
-        let Some(object) = probe.row(adp.object()) else {
+        let object = adp.object();
+        let Some(class) = probe.objects().class(object) else {
             return Links::none();
         };
-        let Some(instance) = db.instances.get(object) else {
-            return Links::none();
-        };
-        let mass = db.classes[instance.class].physics.mass;
+        let mass = class.physics.mass;
         let start = adp.initial_placement();
         let target = adp.placement();
         let grasp = start.inverse().transform_point3(adp.initial_point());
@@ -392,7 +385,7 @@ impl Association for Settle {
         sim.state = Some(state);
         adp.apply(state.pose * target.inverse());
         settled.map_or_else(Links::none, |(near, s)| {
-            supports(probe, &near, &s, weight(db, object, &params))
+            supports(probe, &near, &s, weight(probe.objects(), object, &params))
         })
     }
 }
@@ -402,24 +395,20 @@ pub const ITERATIONS_PER_LOOK: u32 = 8;
 
 /// Settles `object` from `start` to rest under gravity among the tangible objects other than
 /// `moving` (the object's group, ascending) and the structure: the `simulate` command (from
-/// where the object stands). Objects in `moved` (by instance-table row) stand at the poses
-/// given there instead of their placements (those an earlier object's settling of the same
-/// command moved). Returns the result and what the object then rests on; `None` for an
-/// unknown object.
+/// where the object stands). Objects in `moved` stand at the poses given there instead of
+/// their placements (those an earlier object's settling of the same command moved). Returns
+/// the result and what the object then rests on; `None` for an unknown object.
 #[must_use]
 pub fn simulate(
-    db: &WorldDb,
-    entities: &ObjectEntities,
+    objects: Objects<'_>,
     object: Entity,
     start: Affine3A,
     moving: &[Entity],
-    moved: &BTreeMap<usize, Affine3A>,
+    moved: &BTreeMap<Entity, Affine3A>,
     params: &SettleParams,
 ) -> Option<(Settled, Links)> {
-    let row = entities.row_of(object)?;
-    let instance = db.instances.get(row)?;
-    let probe = Probe::new(db, entities, instance.bounds.center(), moving);
-    let object = row;
+    let db = objects.db();
+    let probe = Probe::new(objects, objects.bounds(object)?.center(), moving);
     let mut state = SettleState::at(start);
     let mut memory = Memory::default();
     let run_of = RunOf {
@@ -437,6 +426,6 @@ pub fn simulate(
         &mut memory,
         params.max_iterations,
     )?;
-    let links = supports(&probe, &near, &settled, weight(db, object, params));
+    let links = supports(&probe, &near, &settled, weight(objects, object, params));
     Some((settled, links))
 }

@@ -54,7 +54,8 @@
 use std::collections::BTreeMap;
 
 use glam::{Affine3A, Vec3};
-use walkedit_engine::database::{ProbeTarget, WorldDb};
+use walkedit_ecs::Entity;
+use walkedit_engine::database::ProbeTarget;
 use walkedit_engine::geom::Aabb;
 use walkedit_engine::physics::advance::RigidMotion;
 pub use walkedit_engine::physics::sweep::DEPTH;
@@ -63,6 +64,7 @@ use walkedit_engine::physics::sweep::{
 };
 
 use crate::association::{Adp, Association, Links, Probe, Scratch};
+use crate::objects::Objects;
 
 /// A member of the moving group: its grab pose and its placed pieces there.
 struct Member {
@@ -71,11 +73,11 @@ struct Member {
 }
 
 impl Member {
-    /// Instance `object` of `db` grabbed at `grab`.
-    fn new(db: &WorldDb, object: usize, grab: Affine3A) -> Self {
+    /// Object `object` grabbed at `grab`.
+    fn new(objects: Objects<'_>, object: Entity, grab: Affine3A) -> Self {
         Self {
             grab,
-            pieces: placed(db, object, &grab),
+            pieces: placed(objects, object, &grab),
         }
     }
 }
@@ -84,8 +86,8 @@ impl Member {
 /// obstacle met (objects and structure pieces), built once.
 #[derive(Default)]
 struct Known {
-    members: BTreeMap<usize, Member>,
-    objects: BTreeMap<usize, Vec<PlacedPiece>>,
+    members: BTreeMap<Entity, Member>,
+    objects: BTreeMap<Entity, Vec<PlacedPiece>>,
     structure: BTreeMap<usize, PlacedPiece>,
     axes: BTreeMap<PairKey, Vec<Option<PairAxes>>>,
     /// The last committed motion checked, with how many members moved, and the verdict: the
@@ -94,9 +96,16 @@ struct Known {
     checked: Option<(Affine3A, usize, bool)>,
 }
 
-/// A member and an obstacle: (member, obstacle kind — 0 object, 1 structure piece —, obstacle);
-/// its axes are kept per pair of their pieces, the member's piece major.
-type PairKey = (usize, u8, usize);
+/// What a member's sweep meets: an object or a structure piece (by its convex solid).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+enum Obstacle {
+    Object(Entity),
+    Structure(usize),
+}
+
+/// A member and an obstacle; its axes are kept per pair of their pieces, the member's piece
+/// major.
+type PairKey = (Entity, Obstacle);
 
 /// The `solid` association.
 #[derive(Clone, Copy, Debug, Default)]
@@ -119,10 +128,10 @@ fn rigid_motion(start: Affine3A, end: Affine3A, c0: Vec3) -> Option<RigidMotion>
     })
 }
 
-/// The placed pieces of instance `object` at `pose`.
-fn placed(db: &WorldDb, object: usize, pose: &Affine3A) -> Vec<PlacedPiece> {
-    db.instances.get(object).map_or_else(Vec::new, |inst| {
-        db.classes[inst.class]
+/// The placed pieces of object `object` at `pose`.
+fn placed(objects: Objects<'_>, object: Entity, pose: &Affine3A) -> Vec<PlacedPiece> {
+    objects.class(object).map_or_else(Vec::new, |class| {
+        class
             .physics
             .pieces
             .iter()
@@ -159,26 +168,26 @@ fn swept_box(piece: &PlacedPiece, motion: &RigidMotion, radius: f32, t: f32) -> 
 }
 
 /// The objects whose boxes meet `reach` that the group may hit: tangible and not moving.
-fn obstacles_meeting<'p>(probe: &'p Probe, reach: &Aabb) -> impl Iterator<Item = usize> + 'p {
+fn obstacles_meeting<'p>(probe: &'p Probe, reach: &Aabb) -> impl Iterator<Item = Entity> + 'p {
+    let entities = probe.entities();
     probe
         .db()
         .spatial
         .overlapping(reach)
         .into_iter()
-        .filter_map(|id| match ProbeTarget::from_id(id) {
-            ProbeTarget::Object(o) if !probe.is_moving_row(o) && probe.is_tangible_row(o) => {
-                Some(o)
-            }
+        .filter_map(move |id| match ProbeTarget::from_id(id) {
+            ProbeTarget::Object(o) => entities.of(o),
             _ => None,
         })
+        .filter(|&o| !probe.is_moving(o) && probe.is_tangible(o))
 }
 
 /// What one member's sweep met: the obstacle objects and the structure pieces whose boxes
 /// meet its swept box.
 #[derive(Debug, Default)]
 struct Met {
-    member: usize,
-    objects: Vec<usize>,
+    member: Option<Entity>,
+    objects: Vec<Entity>,
     structure: Vec<usize>,
 }
 
@@ -188,14 +197,15 @@ struct Met {
 /// what each member's swept box met, in the order swept.
 fn first_contact<'m>(
     probe: &Probe,
-    members: impl Iterator<Item = (usize, &'m Vec<PlacedPiece>)>,
-    objects: &mut BTreeMap<usize, Vec<PlacedPiece>>,
+    members: impl Iterator<Item = (Entity, &'m Vec<PlacedPiece>)>,
+    objects: &mut BTreeMap<Entity, Vec<PlacedPiece>>,
     structure: &mut BTreeMap<usize, PlacedPiece>,
     axes: &mut BTreeMap<PairKey, Vec<Option<PairAxes>>>,
     motion: &RigidMotion,
     t_max: f32,
 ) -> (f32, Vec<Met>) {
     let db = probe.db();
+    let all = probe.objects();
     let mut t = t_max;
     let mut met = Vec::new();
     for (m, pieces) in members {
@@ -207,16 +217,17 @@ fn first_contact<'m>(
             b.union(swept_box(p, motion, r, t))
         });
         let mut found = Met {
-            member: m,
+            member: Some(m),
             ..Met::default()
         };
         for o in obstacles_meeting(probe, &reach) {
             found.objects.push(o);
-            let theirs = objects
-                .entry(o)
-                .or_insert_with(|| placed(db, o, &db.instances[o].placement));
+            let theirs = objects.entry(o).or_insert_with(|| {
+                all.placement(o)
+                    .map_or_else(Vec::new, |pose| placed(all, o, &pose))
+            });
             let n = theirs.len();
-            let pairs = axes.entry((m, 0, o)).or_default();
+            let pairs = axes.entry((m, Obstacle::Object(o))).or_default();
             pairs.resize(pieces.len() * n, None);
             for (i, piece) in pieces.iter().enumerate() {
                 for (j, b) in theirs.iter().enumerate() {
@@ -230,7 +241,7 @@ fn first_contact<'m>(
             let b = structure.entry(s).or_insert_with(|| {
                 PlacedPiece::new(&db.convex_structure.solids[s].piece, &Affine3A::IDENTITY)
             });
-            let pairs = axes.entry((m, 1, s)).or_default();
+            let pairs = axes.entry((m, Obstacle::Structure(s))).or_default();
             pairs.resize(pieces.len(), None);
             for (i, piece) in pieces.iter().enumerate() {
                 t = first_penetration_cached(piece, motion, radii[i], b, t, &mut pairs[i]).t;
@@ -249,22 +260,25 @@ fn first_contact<'m>(
 /// again. A member the sweep did not reach is not committed (the motion stopped before it).
 fn committed_within_allowance<'m>(
     probe: &Probe,
-    members: impl Iterator<Item = (&'m usize, &'m Member)>,
-    objects: &BTreeMap<usize, Vec<PlacedPiece>>,
+    members: impl Iterator<Item = (&'m Entity, &'m Member)>,
+    objects: &BTreeMap<Entity, Vec<PlacedPiece>>,
     structure: &BTreeMap<usize, PlacedPiece>,
     met: &[Met],
     motion: Affine3A,
 ) -> bool {
-    let db = probe.db();
+    let all = probe.objects();
     for (&m, member) in members {
-        let Some(found) = met.iter().find(|f| f.member == m) else {
+        let Some(found) = met.iter().find(|f| f.member == Some(m)) else {
             continue;
         };
         if found.objects.is_empty() && found.structure.is_empty() {
             continue;
         }
         let pose = motion * member.grab;
-        let local = &db.classes[db.instances[m].class].physics.pieces;
+        let Some(class) = all.class(m) else {
+            continue;
+        };
+        let local = &class.physics.pieces;
         let reaches: Vec<Aabb> = member
             .pieces
             .iter()
@@ -308,10 +322,11 @@ impl Association for Solid {
         if start == end {
             return Links::none();
         }
-        let db = probe.db();
-        let Some(focal) = probe.row(adp.object()) else {
+        let objects = probe.objects();
+        let focal = adp.object();
+        if objects.class(focal).is_none() {
             return Links::none();
-        };
+        }
         let local = adp.local_bounds();
         let c0 = start.transform_point3(local.center());
         let Some(motion) = rigid_motion(start, end, c0) else {
@@ -321,13 +336,13 @@ impl Association for Solid {
         known
             .members
             .entry(focal)
-            .or_insert_with(|| Member::new(db, focal, start));
-        for m in probe.moving().iter().filter_map(|&e| probe.row(e)) {
-            if m < db.instances.len() {
+            .or_insert_with(|| Member::new(objects, focal, start));
+        for &m in probe.moving() {
+            if let Some(pose) = objects.placement(m) {
                 known
                     .members
                     .entry(m)
-                    .or_insert_with(|| Member::new(db, m, db.instances[m].placement));
+                    .or_insert_with(|| Member::new(objects, m, pose));
             }
         }
         let Known {
@@ -341,7 +356,7 @@ impl Association for Solid {
         let moving = || {
             members
                 .iter()
-                .filter(|(m, _)| **m == focal || probe.is_moving_row(**m))
+                .filter(|(m, _)| **m == focal || probe.is_moving(**m))
         };
         let swept = moving().map(|(m, member)| (*m, &member.pieces));
         let (t, met) = first_contact(probe, swept, objects, structure, axes, &motion, 1.0);
@@ -384,6 +399,7 @@ mod tests {
     use super::{placed, DEPTH};
     use crate::association::{Behavior, DragMode, Manipulation, PointerDrag, Registry};
     use crate::entity_index::ObjectEntities;
+    use crate::objects::Objects;
     use crate::placement::place_objects;
 
     /// A plank and a crate far from the origin (where `f32` rounds coordinates to about a
@@ -398,11 +414,13 @@ instance crate1 crate rotate z 73 translate 2 2 0
 ";
 
     /// The deepest overlap of a piece of `a` with a piece of `b` where they stand.
-    fn pair_depth(db: &WorldDb, a: usize, b: usize) -> f32 {
-        let (pa, pb) = (
-            placed(db, a, &db.instances[a].placement),
-            placed(db, b, &db.instances[b].placement),
-        );
+    fn pair_depth(db: &WorldDb, entities: &ObjectEntities, a: usize, b: usize) -> f32 {
+        let objects = Objects::new(db, entities);
+        let piece = |o| {
+            let e = entities.of(o).expect("an entity");
+            placed(objects, e, &db.instances[o].placement)
+        };
+        let (pa, pb) = (piece(a), piece(b));
         pa.iter()
             .flat_map(|x| pb.iter().map(move |y| depth(x, y)))
             .fold(f32::NEG_INFINITY, f32::max)
@@ -431,7 +449,7 @@ instance crate1 crate rotate z 73 translate 2 2 0
         let start = db.instances[plank].placement
             * Affine3A::from_translation(Vec3::new(0.8 - 3.0 * DEPTH, 0.05, 0.0));
         place_objects(&mut db, &mut visibility, [(crate_, start)]);
-        let first = pair_depth(&db, crate_, plank);
+        let first = pair_depth(&db, &entities, crate_, plank);
         assert!(first > 2.0 * DEPTH, "{first}");
         let registry = Registry::with_builtins();
         let behavior = Behavior {
@@ -442,15 +460,15 @@ instance crate1 crate rotate z 73 translate 2 2 0
         let (mut slid_deep, mut stayed_deep) = (0, 0);
         for drag in 0..300 {
             let before = db.instances[crate_].placement;
-            let d0 = pair_depth(&db, crate_, plank);
+            let d0 = pair_depth(&db, &entities, crate_, plank);
             let grab = before.transform_point3(Vec3::new(0.0, 0.0, 0.4));
             let eye = grab + Vec3::new(0.0, 0.0, 3.0);
             // Where the crate is across the plank's end; slides keep it on the end face.
             let off = (db.instances[crate_].bounds.center() - db.instances[plank].bounds.center())
                 .dot(across);
+            let objects = Objects::new(&db, &entities);
             let mut manipulation = Manipulation::alone(
-                &db,
-                &entities,
+                objects,
                 entities.of(crate_).expect("an entity"),
                 grab,
                 behavior.clone(),
@@ -463,17 +481,12 @@ instance crate1 crate rotate z 73 translate 2 2 0
                 let slide = across * (rng.range(-0.1, 0.1) - off);
                 let away = along * rng.range(0.0, DEPTH) * f32::from(rng.chance(0.01));
                 let target = grab + push + slide + away;
-                manipulation.step(
-                    &db,
-                    &entities,
-                    &registry,
-                    &PointerDrag::aimed(eye, grab, target),
-                );
+                manipulation.step(objects, &registry, &PointerDrag::aimed(eye, grab, target));
             }
             let (poses, _) = manipulation.release();
             let poses: Vec<_> = entities.rows_of(poses).collect();
             place_objects(&mut db, &mut visibility, poses);
-            let d1 = pair_depth(&db, crate_, plank);
+            let d1 = pair_depth(&db, &entities, crate_, plank);
             if d0 > DEPTH {
                 if db.instances[crate_].placement == before {
                     stayed_deep += 1;
@@ -486,7 +499,7 @@ instance crate1 crate rotate z 73 translate 2 2 0
         }
         eprintln!("deep: slid {slid_deep}, stayed {stayed_deep}");
         // Still deep at the end: the pair was pushed and slid deep all along.
-        assert!(pair_depth(&db, crate_, plank) > DEPTH);
+        assert!(pair_depth(&db, &entities, crate_, plank) > DEPTH);
         assert!(
             slid_deep >= 5 && stayed_deep >= 5,
             "deep: slid {slid_deep}, stayed {stayed_deep}"

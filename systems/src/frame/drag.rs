@@ -41,11 +41,12 @@ use crate::association::{
 };
 use crate::associations::{simulate, Simulation};
 use glam::{Affine3A, Vec2, Vec3};
-use walkedit_ecs::World;
+use walkedit_ecs::{Entity, World};
 use walkedit_engine::database::WorldDb;
 use walkedit_engine::physics::settle::{Outcome, SettleParams};
 
 use crate::entity_index::ObjectEntities;
+use crate::objects::Objects;
 
 use super::avatar::{Avatar, Viewport};
 use super::behaviors::{set_behavior, ObjectBehaviors};
@@ -221,42 +222,37 @@ impl Edit<'_> {
             return self.say("simulate: nothing is selected");
         }
         let params = self.settle_params();
-        let mut moved: BTreeMap<usize, Affine3A> = BTreeMap::new();
+        let mut moved: BTreeMap<Entity, Affine3A> = BTreeMap::new();
         let mut edits = Vec::new();
         let mut report = Vec::new();
+        let entities = self.entities;
+        let rode = |moved: &BTreeMap<Entity, Affine3A>, o: usize| {
+            entities.of(o).is_some_and(|e| moved.contains_key(&e))
+        };
         for &object in &self.selection.objects.clone() {
-            if moved.contains_key(&object) {
+            if rode(&moved, object) {
                 // It rode on an object settled before it.
                 continue;
             }
             let group: Vec<usize> =
                 moving_group(self.job, &mut self.links, self.db, &[object], self.grouping)
                     .into_iter()
-                    .filter(|m| !moved.contains_key(m))
+                    .filter(|&m| !rode(&moved, m))
                     .collect();
             let start = self.db.instances[object].placement;
-            let (Some(entity), moving) = (self.entities.of(object), self.entities.of_rows(&group))
-            else {
+            let (Some(entity), moving) = (entities.of(object), entities.of_rows(&group)) else {
                 continue;
             };
-            let Some((settled, links)) = simulate(
-                self.db,
-                self.entities,
-                entity,
-                start,
-                &moving,
-                &moved,
-                &params,
-            ) else {
+            let objects = Objects::new(self.db, entities);
+            let Some((settled, links)) = simulate(objects, entity, start, &moving, &moved, &params)
+            else {
                 continue;
             };
             let motion = settled.pose * self.db.instances[object].placement.inverse();
             let group_moves =
                 group_edits(self.db, &self.links, &group, motion, Some((object, links)));
             for edit in &group_moves {
-                if let Some(m) = self.links.object(edit.object) {
-                    moved.insert(m, edit.after);
-                }
+                moved.insert(edit.object, edit.after);
             }
             edits.extend(group_moves);
             let name = &self.db.instances[object].name;
@@ -272,7 +268,7 @@ impl Edit<'_> {
             });
         }
         if let Some(focal) = self.selection.focal {
-            if let Some(after) = moved.get(&focal) {
+            if let Some(after) = entities.of(focal).and_then(|e| moved.get(&e)) {
                 let motion = *after * self.db.instances[focal].placement.inverse();
                 self.move_selection_point(motion);
             }
@@ -359,8 +355,9 @@ impl Edit<'_> {
         let Some(entity) = self.entities.of(focal) else {
             return;
         };
+        let objects = Objects::new(self.db, self.entities);
         let Some(mut manipulation) =
-            Manipulation::begin(self.db, self.entities, entity, point, group, behavior, mode)
+            Manipulation::begin(objects, entity, point, group, behavior, mode)
         else {
             return;
         };
@@ -422,7 +419,7 @@ impl Edit<'_> {
         let Some(entity) = self.entities.of(focal) else {
             return;
         };
-        let probe = Probe::new(self.db, self.entities, camera.eye, &moving);
+        let probe = Probe::new(Objects::new(self.db, self.entities), camera.eye, &moving);
         let chain = self.behavior(focal).associations;
         let Some((motion, links)) = warp(self.registry, &chain, entity, &probe, &ray) else {
             return self.say("warp: nothing under the cursor");
@@ -536,14 +533,9 @@ pub fn drag_system(world: &mut World) {
 pub fn relocate_system(world: &mut World) {
     let mut drag = std::mem::take(world.resource_mut::<Drag>());
     if let (Some(active), Some(pointer)) = (&mut drag.active, drag.pointer) {
-        let db = world.resource::<WorldDb>();
-        let entities = world.resource::<ObjectEntities>();
+        let objects = Objects::of_world(world);
         let registry = world.resource::<Registry>();
-        drag.adp = Some(
-            active
-                .manipulation
-                .relocate(db, entities, registry, &pointer),
-        );
+        drag.adp = Some(active.manipulation.relocate(objects, registry, &pointer));
         active.stepped = true;
     }
     *world.resource_mut::<Drag>() = drag;
@@ -556,12 +548,12 @@ pub fn associate_system(world: &mut World) {
     if let (Some(active), Some(adp), Some(pointer)) =
         (&mut drag.active, drag.adp.take(), drag.pointer)
     {
-        let db = world.resource::<WorldDb>();
-        let entities = world.resource::<ObjectEntities>();
+        let objects = Objects::of_world(world);
+        let entities = objects.entities();
         let registry = world.resource::<Registry>();
         let motion = active
             .manipulation
-            .associate(db, entities, registry, adp, pointer.eye);
+            .associate(objects, registry, adp, pointer.eye);
         let point = motion.transform_point3(active.manipulation.point());
         let poses: Vec<_> = entities.rows_of(active.manipulation.poses()).collect();
         world.resource_mut::<PendingPlacements>().extend(poses);

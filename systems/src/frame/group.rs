@@ -21,8 +21,8 @@
 //! reference, no insertion" assumption: every gathering searches its cells afresh.
 
 use crate::association::Registry;
-use crate::entity_index::ObjectEntities;
 use crate::grouping::{GatherWorld, Gathering, GatheringOptions, LinkCache};
+use crate::objects::Objects;
 use glam::Affine3A;
 use walkedit_ecs::{Entity, StateHash, StateHasher, World};
 use walkedit_engine::database::WorldDb;
@@ -156,8 +156,7 @@ pub fn group_system(world: &mut World) {
     let behaviors = ObjectBehaviors::of_world(world);
     let mut links = LinkCache::new(world);
     let gather = GatherWorld {
-        db: world.resource::<WorldDb>(),
-        entities: world.resource::<ObjectEntities>(),
+        objects: Objects::of_world(world),
         registry: world.resource::<Registry>(),
         behaviors: &behaviors,
         visibility: world.resource::<Visibility>(),
@@ -202,7 +201,7 @@ pub fn group_system(world: &mut World) {
             .filter(|_| mid_drag || !drag.is_releasing())
         {
             for &o in job.gathering.members() {
-                let Some(entity) = gather.entities.of(o) else {
+                let Some(entity) = gather.objects.entities().of(o) else {
                     continue;
                 };
                 if job.excluded.binary_search(&o).is_ok()
@@ -210,7 +209,7 @@ pub fn group_system(world: &mut World) {
                 {
                     continue;
                 }
-                if let Some(instance) = gather.db.instances.get(o) {
+                if let Some(instance) = gather.objects.db().instances.get(o) {
                     joined.push((entity, instance.placement));
                 }
             }

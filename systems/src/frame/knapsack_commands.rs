@@ -28,6 +28,7 @@ use walkedit_ecs::{Entity, World};
 use walkedit_engine::database::WorldDb;
 
 use crate::entity_index::ObjectEntities;
+use crate::objects::Objects;
 
 use super::avatar::{Avatar, Viewport};
 use super::behaviors::ObjectBehaviors;
@@ -289,7 +290,7 @@ impl Run<'_> {
         let entities = self.world.resource::<ObjectEntities>();
         let moving = entities.of_rows(moving);
         let entity = entities.of(focal).ok_or("the object has no entity")?;
-        let probe = Probe::new(db, entities, camera.eye, &moving);
+        let probe = Probe::new(Objects::new(db, entities), camera.eye, &moving);
         let chain = ObjectBehaviors::of_world(self.world).of(focal).associations;
         let registry = self.world.resource::<Registry>();
         warp(registry, &chain, entity, &probe, &ray)

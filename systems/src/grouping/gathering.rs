@@ -49,7 +49,7 @@ use walkedit_engine::visibility::Visibility;
 
 use super::{breaks_loop, query_links, LinkCache};
 use crate::association::{BehaviorOf, Links, Registry};
-use crate::entity_index::ObjectEntities;
+use crate::objects::Objects;
 
 /// How a gathering runs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -75,10 +75,8 @@ impl Default for GatheringOptions {
 /// What a gathering reads: the world, the procedures and behaviours, the objects per cell.
 #[derive(Clone, Copy)]
 pub struct GatherWorld<'a> {
-    /// The world database.
-    pub db: &'a WorldDb,
-    /// The entity of each object, structure piece and car of the database.
-    pub entities: &'a ObjectEntities,
+    /// The objects and the world database.
+    pub objects: Objects<'a>,
     /// The procedures.
     pub registry: &'a Registry,
     /// Every object's behaviour.
@@ -137,7 +135,7 @@ impl Gathering {
         excluded: &[usize],
         options: GatheringOptions,
     ) {
-        let db = world.db;
+        let db = world.objects.db();
         let mut seeds: Vec<usize> = seeds
             .iter()
             .copied()
@@ -257,16 +255,15 @@ impl Gathering {
         frame: Affine3A,
     ) {
         let moving = !frame.abs_diff_eq(Affine3A::IDENTITY, 1e-6);
-        let db = world.db;
+        let db = world.objects.db();
         let fresh: Vec<Entity> = self
             .fresh
             .iter()
-            .filter_map(|&f| world.entities.of(f))
+            .filter_map(|&f| world.objects.entities().of(f))
             .collect();
-        let found = match world.entities.of(object) {
+        let found = match world.objects.entities().of(object) {
             Some(entity) => query_links(
-                db,
-                world.entities,
+                world.objects,
                 world.registry,
                 world.behaviors,
                 entity,
@@ -315,7 +312,8 @@ impl Gathering {
         let moving = !frame.abs_diff_eq(Affine3A::IDENTITY, 1e-6);
         self.fresh.clear();
         for object in links.take_dropped() {
-            if object < world.db.instances.len() && !self.unknown_seeds.contains(&object) {
+            if object < world.objects.db().instances.len() && !self.unknown_seeds.contains(&object)
+            {
                 if let Some(asked) = self.asked.get_mut(object) {
                     *asked = false;
                 }
@@ -461,21 +459,20 @@ impl Gathering {
 /// Every object's links computed from scratch: each object asked once, in index order, its
 /// answer recorded (with loop breaking); returns the number of objects asked.
 pub fn gather_all(world: GatherWorld<'_>, links: &mut LinkCache<'_>) -> usize {
-    let n = world.db.instances.len();
+    let n = world.objects.db().instances.len();
     for object in 0..n {
-        let Some(entity) = world.entities.of(object) else {
+        let Some(entity) = world.objects.entities().of(object) else {
             continue;
         };
         let found = query_links(
-            world.db,
-            world.entities,
+            world.objects,
             world.registry,
             world.behaviors,
             entity,
             Affine3A::IDENTITY,
             &[],
         );
-        links.record(world.db, object, found);
+        links.record(world.objects.db(), object, found);
     }
     n
 }
@@ -526,8 +523,7 @@ instance cupB cup translate 5.2 5 1.05
 
         fn world(&self) -> GatherWorld<'_> {
             GatherWorld {
-                db: self.ecs.resource::<WorldDb>(),
-                entities: self.ecs.resource::<ObjectEntities>(),
+                objects: Objects::of_world(&self.ecs),
                 registry: &self.registry,
                 behaviors: &self.behaviors,
                 visibility: &self.visibility,

@@ -12,41 +12,37 @@
 
 use glam::Affine3A;
 use walkedit_ecs::Entity;
-use walkedit_engine::database::WorldDb;
 
 use crate::association::{run_chain, Adp, BehaviorOf, Links, Probe, Registry};
-use crate::entity_index::ObjectEntities;
+use crate::objects::Objects;
 
 /// The links `object`'s chain finds with the object placed at `frame × its pose` (identity:
 /// where it stands), its probe blind to the object and to the objects of `also_blind` (any
 /// order); none for an entity that is no object of `db`.
 #[must_use]
 pub fn query_links(
-    db: &WorldDb,
-    entities: &ObjectEntities,
+    objects: Objects<'_>,
     registry: &Registry,
     behaviors: &dyn BehaviorOf,
     object: Entity,
     frame: Affine3A,
     also_blind: &[Entity],
 ) -> Links {
-    let Some(row) = entities.row_of(object) else {
+    let (Some(row), Some(placement), Some(class)) = (
+        objects.row(object),
+        objects.placement(object),
+        objects.class(object),
+    ) else {
         return Links::none();
     };
-    let Some(instance) = db.instances.get(row) else {
-        return Links::none();
-    };
-    let Some(class) = db.classes.get(instance.class) else {
-        return Links::none();
-    };
-    let placement = frame * instance.placement;
+    let placement = frame * placement;
     let point = class.bounds.transformed(&placement).center();
     let mut adp = Adp::new(
         object,
         placement,
         class.bounds,
         point,
-        instance.cells.clone(),
+        objects.cells(object).to_vec(),
     );
     let alone = [object];
     let mut blind = Vec::new();
@@ -57,8 +53,8 @@ pub fn query_links(
         blind.dedup();
     }
     let moving: &[Entity] = if blind.is_empty() { &alone } else { &blind };
-    let probe = Probe::new(db, entities, point, moving);
-    let behavior = behaviors.behavior_of(db, row);
+    let probe = Probe::new(objects, point, moving);
+    let behavior = behaviors.behavior_of(objects.db(), row);
     run_chain(
         registry,
         &behavior.associations,
