@@ -39,6 +39,10 @@ mod hash;
 pub mod query;
 mod resources;
 mod schedule;
+// Opted into unsafe: a view keeps the column of the last archetype it met as a raw slice, so
+// that it stays covariant in the world's lifetime; the shared borrow of the world it holds
+// keeps that column in place and unchanged.
+#[allow(unsafe_code)]
 mod view;
 mod world;
 

@@ -7,23 +7,31 @@
 //! is made, and keeps the column of the last archetype it met: entities of one kind (the
 //! objects of a building) share one or two archetypes, so a run of look-ups over them costs the
 //! entity's location and one comparison each. It borrows the world shared, like any reader.
+//!
+//! The column is kept as a raw slice (pointer and length) rather than a `&'w [T]` inside the
+//! `Cell`, which would make the view invariant in `'w`: a view, and any reader struct holding
+//! views, can then be borrowed for less than the world's lifetime like any shared reference.
 
 use std::cell::Cell;
+use std::marker::PhantomData;
 
 use crate::column::typed;
 use crate::component::{Component, ComponentId};
 use crate::entity::Entity;
 use crate::world::World;
 
-/// An archetype's index and its column of `T` (none when it has no `T`).
-type Met<'w, T> = (u32, Option<&'w [T]>);
+/// An archetype's index and its column of `T` as pointer and length (none when it has no
+/// `T`).
+type Met<T> = (u32, Option<(*const T, usize)>);
 
 /// Repeated shared look-ups of `T` by entity (see the module docs).
 pub struct View<'w, T: Component> {
     world: &'w World,
     id: Option<ComponentId>,
     /// The last archetype met.
-    last: Cell<Option<Met<'w, T>>>,
+    last: Cell<Option<Met<T>>>,
+    /// The view reads `T`s of the world for `'w`.
+    _reads: PhantomData<&'w [T]>,
 }
 
 impl<'w, T: Component> View<'w, T> {
@@ -36,6 +44,7 @@ impl<'w, T: Component> View<'w, T> {
             world,
             id,
             last: Cell::new(None),
+            _reads: PhantomData,
         }
     }
 
@@ -45,18 +54,28 @@ impl<'w, T: Component> View<'w, T> {
     pub fn get(&self, entity: Entity) -> Option<&'w T> {
         let id = self.id?;
         let location = self.world.location(entity)?;
-        let column = match self.last.get() {
-            Some((archetype, column)) if archetype == location.archetype => column,
+        let column: &'w [T] = match self.last.get() {
+            Some((archetype, column)) if archetype == location.archetype => {
+                let (ptr, len) = column?;
+                // SAFETY: `ptr` and `len` were taken from a live `&'w [T]` column of this
+                // world's archetype `archetype` below; the view holds the world borrowed
+                // shared for `'w`, so no archetype or column can be moved, grown or written
+                // while the view exists, and the slice is the one that was borrowed.
+                unsafe { std::slice::from_raw_parts(ptr, len) }
+            }
             _ => {
                 let archetype = self.world.archetype(location.archetype);
-                let column = archetype
+                let column: Option<&'w [T]> = archetype
                     .column_index(id)
                     .map(|c| typed::<T>(archetype.column(c)).as_slice());
-                self.last.set(Some((location.archetype, column)));
-                column
+                self.last.set(Some((
+                    location.archetype,
+                    column.map(|c| (c.as_ptr(), c.len())),
+                )));
+                column?
             }
         };
-        column?.get(location.row as usize)
+        column.get(location.row as usize)
     }
 }
 

@@ -7,11 +7,11 @@ mod support;
 use std::path::Path;
 
 use glam::{Affine3A, EulerRot, Quat, Vec3};
-use walkedit_ecs::{Entity, World};
+use walkedit_ecs::Entity;
 use walkedit_engine::database::{load_text, WorldDb};
 use walkedit_plugin_offset_from_wall::OffsetFromWallPlugin;
 use walkedit_systems::association::{Behavior, DragMode, Manipulation, PointerDrag, Registry};
-use walkedit_systems::entity_index::ObjectEntities;
+use walkedit_systems::frame::world_of;
 use walkedit_systems::objects::Objects;
 
 /// A floor, a straight wall along y = 8, an oblique wall 30° off the X axis, and two chairs:
@@ -69,19 +69,21 @@ fn targets(grab: Vec3) -> Vec<Vec3> {
 #[test]
 fn the_luau_offset_from_wall_gives_the_rust_poses_and_links_on_the_same_drags() {
     let db = load_text(Path::new("walls.walk"), SCENE).expect("scene loads");
-    let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
-    let objects = Objects::new(&db, &entities);
+    let world = world_of(db);
+    let db = world.resource::<WorldDb>();
+    let objects = Objects::of_world(&world);
+    let entities = objects.entities();
     let registry = registry();
     let eye_offset = Vec3::new(0.0, -1.2, 1.6);
     let mut compared = 0;
     let mut moved_by_the_wall = 0;
     for name in ["chair1", "chair2"] {
-        let chair = index(&db, name);
+        let chair = index(db, name);
         let centre = db.instances[chair].bounds.center();
         let grab = Vec3::new(centre.x, centre.y - 0.25, 0.45);
         let eye = grab + eye_offset;
         let mut rust = Manipulation::alone(
-            objects,
+            &objects,
             entities.of(chair).expect("an entity"),
             grab,
             behavior("offset-from-wall"),
@@ -89,7 +91,7 @@ fn the_luau_offset_from_wall_gives_the_rust_poses_and_links_on_the_same_drags() 
         )
         .expect("a manipulation");
         let mut luau = Manipulation::alone(
-            objects,
+            &objects,
             entities.of(chair).expect("an entity"),
             grab,
             behavior("offset-from-wall-luau"),
@@ -97,7 +99,7 @@ fn the_luau_offset_from_wall_gives_the_rust_poses_and_links_on_the_same_drags() 
         )
         .expect("a manipulation");
         let mut plain = Manipulation::alone(
-            objects,
+            &objects,
             entities.of(chair).expect("an entity"),
             grab,
             Behavior {
@@ -109,9 +111,9 @@ fn the_luau_offset_from_wall_gives_the_rust_poses_and_links_on_the_same_drags() 
         .expect("a manipulation");
         for target in targets(grab) {
             let pointer = PointerDrag::aimed(eye, grab, target);
-            rust.step(objects, &registry, &pointer);
-            luau.step(objects, &registry, &pointer);
-            plain.step(objects, &registry, &pointer);
+            rust.step(&objects, &registry, &pointer);
+            luau.step(&objects, &registry, &pointer);
+            plain.step(&objects, &registry, &pointer);
             let (_, r) = rust.poses().next().expect("pose");
             let (_, l) = luau.poses().next().expect("pose");
             let (_, p) = plain.poses().next().expect("pose");
@@ -141,17 +143,19 @@ fn the_luau_offset_from_wall_gives_the_rust_poses_and_links_on_the_same_drags() 
 #[test]
 fn grid_snap_keeps_a_dragged_chair_on_a_ten_centimetre_grid_turned_by_fifteen_degrees() {
     let db = load_text(Path::new("walls.walk"), SCENE).expect("scene loads");
-    let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
-    let objects = Objects::new(&db, &entities);
+    let world = world_of(db);
+    let db = world.resource::<WorldDb>();
+    let objects = Objects::of_world(&world);
+    let entities = objects.entities();
     let registry = registry();
-    let chair = index(&db, "chair2");
+    let chair = index(db, "chair2");
     let grab = Vec3::new(14.0, 4.75, 0.45);
     let snap = Behavior {
         relocation: "on-horizontal".into(),
         associations: vec!["grid-snap".into(), "pseudo-gravity".into()],
     };
     let mut drag = Manipulation::alone(
-        objects,
+        &objects,
         entities.of(chair).expect("an entity"),
         grab,
         snap,
@@ -161,7 +165,7 @@ fn grid_snap_keeps_a_dragged_chair_on_a_ten_centimetre_grid_turned_by_fifteen_de
     let eye = Vec3::new(14.0, 3.6, 1.6);
     for step in 0..25 {
         let target = grab + Vec3::new(0.037 * step as f32, 0.053 * step as f32, 0.0);
-        drag.step(objects, &registry, &PointerDrag::aimed(eye, grab, target));
+        drag.step(&objects, &registry, &PointerDrag::aimed(eye, grab, target));
         let (_, pose): (Entity, Affine3A) = drag.poses().next().expect("pose");
         let (_, rotation, position) = pose.to_scale_rotation_translation();
         for c in [position.x, position.y] {

@@ -8,11 +8,10 @@ mod support;
 use std::path::Path;
 
 use glam::Vec3;
-use walkedit_ecs::World;
 use walkedit_engine::database::load_text;
 use walkedit_script::{Limits, LoadOptions, ScriptPlugin};
 use walkedit_systems::association::{Behavior, DragMode, Manipulation, PointerDrag, Registry};
-use walkedit_systems::entity_index::ObjectEntities;
+use walkedit_systems::frame::world_of;
 use walkedit_systems::objects::Objects;
 
 const ROOM: &str = "\
@@ -91,8 +90,9 @@ end)
 #[test]
 fn a_procedure_that_fails_mid_drag_is_skipped_for_the_rest_of_the_manipulation() {
     let db = load_text(Path::new("room.walk"), ROOM).expect("scene");
-    let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
-    let objects = Objects::new(&db, &entities);
+    let world = world_of(db);
+    let objects = Objects::of_world(&world);
+    let entities = objects.entities();
     let plugin = support::from_source("fragile.luau", FRAGILE).expect("loads");
     let mut registry = Registry::with_builtins();
     registry.add_plugin(&plugin).expect("registers");
@@ -106,15 +106,15 @@ fn a_procedure_that_fails_mid_drag_is_skipped_for_the_rest_of_the_manipulation()
     let height = |m: &Manipulation| m.poses().next().expect("pose").1.translation.z;
     let object = entities.of(0).expect("an entity");
     let begin = |behavior| {
-        Manipulation::alone(objects, object, grab, behavior, DragMode::Translate)
+        Manipulation::alone(&objects, object, grab, behavior, DragMode::Translate)
             .expect("a manipulation")
     };
     let mut drag = begin(behavior.clone());
-    drag.step(objects, &registry, &at(5.5));
+    drag.step(&objects, &registry, &at(5.5));
     assert!((height(&drag) - 1.0).abs() < 1e-5, "ran: lifted");
-    drag.step(objects, &registry, &at(6.5));
+    drag.step(&objects, &registry, &at(6.5));
     assert!(height(&drag).abs() < 1e-5, "failed: as if not in the chain");
-    drag.step(objects, &registry, &at(5.5));
+    drag.step(&objects, &registry, &at(5.5));
     assert!(
         height(&drag).abs() < 1e-5,
         "skipped for the rest of the manipulation"
@@ -129,7 +129,7 @@ fn a_procedure_that_fails_mid_drag_is_skipped_for_the_rest_of_the_manipulation()
     let _ = drag.release();
 
     let mut next = begin(behavior);
-    next.step(objects, &registry, &at(5.5));
+    next.step(&objects, &registry, &at(5.5));
     assert!(
         (height(&next) - 1.0).abs() < 1e-5,
         "the next manipulation tries it again"
@@ -138,8 +138,9 @@ fn a_procedure_that_fails_mid_drag_is_skipped_for_the_rest_of_the_manipulation()
 
 fn one_call(source: &str, limits: Limits) -> (ScriptPlugin, Vec3) {
     let db = load_text(Path::new("room.walk"), ROOM).expect("scene");
-    let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
-    let objects = Objects::new(&db, &entities);
+    let world = world_of(db);
+    let objects = Objects::of_world(&world);
+    let entities = objects.entities();
     let object = entities.of(0).expect("an entity");
     let plugin = ScriptPlugin::from_source(
         Path::new("greedy.luau"),
@@ -157,10 +158,10 @@ fn one_call(source: &str, limits: Limits) -> (ScriptPlugin, Vec3) {
         associations: vec!["greedy".into()],
     };
     let grab = Vec3::new(5.0, 4.75, 0.45);
-    let mut drag = Manipulation::alone(objects, object, grab, behavior, DragMode::Translate)
+    let mut drag = Manipulation::alone(&objects, object, grab, behavior, DragMode::Translate)
         .expect("a manipulation");
     drag.step(
-        objects,
+        &objects,
         &registry,
         &PointerDrag::aimed(Vec3::new(5.0, 1.0, 1.6), grab, Vec3::new(5.5, 4.75, 0.45)),
     );

@@ -209,7 +209,7 @@ impl Frame {
         let objects = Objects::of_world(&world);
         let entities = objects.entities();
         let drag = Manipulation::begin(
-            objects,
+            &objects,
             entities.of(desk).expect("an entity"),
             grab,
             entities.of_rows(&group),
@@ -260,7 +260,7 @@ impl Frame {
     fn step(&mut self, i: usize) {
         let pointer = self.pointer(i);
         self.drag
-            .step(Objects::of_world(&self.world), &self.registry, &pointer);
+            .step(&Objects::of_world(&self.world), &self.registry, &pointer);
     }
 
     /// The group placed where the latest step put it, through the placement queue as
@@ -327,7 +327,7 @@ fn report(frame: &mut Frame, chain: &[&str]) {
             .links()
             .rests_on
             .iter()
-            .map(|t| Objects::new(frame.db(), entities).name(*t))
+            .map(|t| Objects::of_world(&frame.world).name(*t))
             .collect::<Vec<_>>(),
         percentile(&step_us, 0.5),
         percentile(&step_us, 0.99),

@@ -24,15 +24,13 @@ use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
 use glam::{Affine3A, Vec3};
-use walkedit_ecs::World;
 use walkedit_engine::database::{load_generated, load_text, WorldDb};
 use walkedit_engine::generate::{generate, Preset};
 use walkedit_engine::progress::Silent;
 use walkedit_engine::visibility::Visibility;
 use walkedit_systems::association::{Behavior, ClassBehaviors, Registry};
 use walkedit_systems::collide::{collide_step, Collide, CollideWorld};
-use walkedit_systems::entity_index::ObjectEntities;
-use walkedit_systems::frame::spawn_entities;
+use walkedit_systems::frame::world_of;
 use walkedit_systems::grouping::{gather_all, GatherWorld, Gathering, GatheringOptions, LinkCache};
 use walkedit_systems::objects::Objects;
 
@@ -69,13 +67,6 @@ fn behaviors(db: &WorldDb, registry: &Registry) -> ClassBehaviors {
 }
 
 /// A world holding `db` and its entities, whose components hold the links.
-fn world_of(db: WorldDb) -> World {
-    let mut world = World::new();
-    world.insert_resource(db);
-    spawn_entities(&mut world);
-    world
-}
-
 fn desk(c: &mut Criterion) {
     let load = || load_text(Path::new("desk.walk"), &desk_scene()).expect("the desk scene loads");
     let mut ecs = world_of(load());
@@ -88,8 +79,9 @@ fn desk(c: &mut Criterion) {
     // One gathering from the desk fills the cache; its links are written into the components.
     let mut gathering = Gathering::new();
     let writes = {
+        let objects = Objects::of_world(&ecs);
         let world = GatherWorld {
-            objects: Objects::new(db, ecs.resource::<ObjectEntities>()),
+            objects: &objects,
             registry: &registry,
             behaviors: &behaviors,
             visibility: &visibility,
@@ -101,8 +93,9 @@ fn desk(c: &mut Criterion) {
     };
     writes.apply(&mut ecs);
     let db = ecs.resource::<WorldDb>();
+    let objects = Objects::of_world(&ecs);
     let world = GatherWorld {
-        objects: Objects::new(db, ecs.resource::<ObjectEntities>()),
+        objects: &objects,
         registry: &registry,
         behaviors: &behaviors,
         visibility: &visibility,
@@ -176,8 +169,9 @@ fn hall(c: &mut Criterion) {
     let registry = Registry::with_builtins();
     let behaviors = behaviors(db, &registry);
     let visibility = Visibility::new(db);
+    let objects = Objects::of_world(&ecs);
     let world = GatherWorld {
-        objects: Objects::new(db, ecs.resource::<ObjectEntities>()),
+        objects: &objects,
         registry: &registry,
         behaviors: &behaviors,
         visibility: &visibility,

@@ -111,3 +111,25 @@ impl StateHash for CachedLinks {
         hasher.add(&self.known);
     }
 }
+
+/// Where an object is.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Presence {
+    /// In the world: visible and tangible.
+    #[default]
+    Placed,
+    /// Deleted or in the knapsack: invisible and intangible, kept until the session ends.
+    Stowed,
+    /// An undone copy: invisible, intangible and not part of the scene.
+    Gone,
+}
+
+/// An object out of the world (component): stowed or gone, never placed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Stowed(pub Presence);
+
+impl StateHash for Stowed {
+    fn state_hash(&self, hasher: &mut StateHasher) {
+        hasher.add(&(self.0 as u8));
+    }
+}

@@ -11,18 +11,24 @@
 //! object's data is kept is this module's business alone.
 
 use glam::Affine3A;
-use walkedit_ecs::{Entity, World};
+use walkedit_ecs::{Entity, View, World};
 use walkedit_engine::building::CellId;
-use walkedit_engine::database::{Class, Instance, ProbeTarget, WorldDb};
+use walkedit_engine::database::{Class, WorldDb};
 use walkedit_engine::geom::Aabb;
 
+use crate::components::{CellSpan, ClassRef, Name, Stowed, Transform, WorldBounds};
 use crate::entity_index::ObjectEntities;
 
 /// Read-only access to the things of the world by entity, and to the shared tables.
-#[derive(Clone, Copy)]
 pub struct Objects<'w> {
     db: &'w WorldDb,
     entities: &'w ObjectEntities,
+    transforms: View<'w, Transform>,
+    classes: View<'w, ClassRef>,
+    bounds: View<'w, WorldBounds>,
+    cells: View<'w, CellSpan>,
+    names: View<'w, Name>,
+    stowed: View<'w, Stowed>,
 }
 
 impl std::fmt::Debug for Objects<'_> {
@@ -34,16 +40,21 @@ impl std::fmt::Debug for Objects<'_> {
 }
 
 impl<'w> Objects<'w> {
-    /// The objects of `db`, whose things have the entities `entities`.
-    #[must_use]
-    pub fn new(db: &'w WorldDb, entities: &'w ObjectEntities) -> Self {
-        Self { db, entities }
-    }
-
-    /// The objects of `world` (its [`WorldDb`] and [`ObjectEntities`] resources).
+    /// The objects of `world`: its [`WorldDb`] and [`ObjectEntities`] resources and the
+    /// components of its entities (a system that makes one reads them all:
+    /// `frame::schedule`'s `reads_objects`).
     #[must_use]
     pub fn of_world(world: &'w World) -> Self {
-        Self::new(world.resource(), world.resource())
+        Self {
+            db: world.resource(),
+            entities: world.resource(),
+            transforms: world.view(),
+            classes: world.view(),
+            bounds: world.view(),
+            cells: world.view(),
+            names: world.view(),
+            stowed: world.view(),
+        }
     }
 
     /// The world database: classes, structure, cells, the spatial index.
@@ -73,23 +84,18 @@ impl<'w> Objects<'w> {
         self.entities.of(row)
     }
 
-    #[inline]
-    fn record(&self, object: Entity) -> Option<&'w Instance> {
-        self.db.instances.get(self.row(object)?)
-    }
-
     /// Where object `object` stands.
     #[must_use]
     #[inline]
     pub fn placement(&self, object: Entity) -> Option<Affine3A> {
-        self.record(object).map(|i| i.placement)
+        self.transforms.get(object).map(|t| t.0)
     }
 
     /// The index of object `object`'s class.
     #[must_use]
     #[inline]
     pub fn class_index(&self, object: Entity) -> Option<usize> {
-        self.record(object).map(|i| i.class)
+        self.classes.get(object).map(|c| c.0)
     }
 
     /// Object `object`'s class.
@@ -103,32 +109,29 @@ impl<'w> Objects<'w> {
     #[must_use]
     #[inline]
     pub fn bounds(&self, object: Entity) -> Option<Aabb> {
-        self.record(object).map(|i| i.bounds)
+        self.bounds.get(object).map(|b| b.0)
     }
 
     /// The cells object `object`'s bounds touch, ascending (none for an unknown object).
     #[must_use]
     #[inline]
     pub fn cells(&self, object: Entity) -> &'w [CellId] {
-        self.record(object).map_or(&[], |i| i.cells.as_slice())
+        self.cells.get(object).map_or(&[], |c| c.0.as_slice())
     }
 
-    /// Whether object `object` is in the world for probes: not stowed (disabled in the
-    /// spatial index). An object without an index entry counts as tangible; anything that is
-    /// not an object does not.
+    /// Whether object `object` is in the world for probes: an object that is not stowed
+    /// (the knapsack and deletion also disable it in the spatial index). Anything that is not
+    /// an object is not.
     #[must_use]
+    #[inline]
     pub fn is_tangible(&self, object: Entity) -> bool {
-        self.record(object).is_some_and(|inst| {
-            inst.slot.and_then(|s| self.db.spatial.is_enabled(s)) != Some(false)
-        })
+        self.classes.get(object).is_some() && self.stowed.get(object).is_none()
     }
 
     /// The name of the object, structure piece or elevator car `thing` (empty if it is none).
     #[must_use]
     pub fn name(&self, thing: Entity) -> &'w str {
-        self.entities
-            .target_of(thing)
-            .map_or("", |target| target_name(self.db, target))
+        self.names.get(thing).map_or("", |n| n.0.as_str())
     }
 
     /// How many objects there are.
@@ -147,15 +150,5 @@ impl<'w> Objects<'w> {
     pub fn iter(&self) -> impl Iterator<Item = Entity> + 'w {
         let entities = self.entities;
         (0..entities.len()).filter_map(move |row| entities.of(row))
-    }
-}
-
-/// The name of a database address: the instance, structure piece or elevator car's name.
-#[must_use]
-pub fn target_name(db: &WorldDb, target: ProbeTarget) -> &str {
-    match target {
-        ProbeTarget::Object(i) => db.instances.get(i).map_or("", |o| o.name.as_str()),
-        ProbeTarget::Structure(i) => db.structure.pieces.get(i).map_or("", |p| p.name.as_str()),
-        ProbeTarget::Platform(i) => db.platforms.get(i).map_or("", |p| p.name.as_str()),
     }
 }

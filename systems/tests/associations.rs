@@ -16,7 +16,7 @@ use walkedit_engine::geom::Aabb;
 use walkedit_systems::association::{
     Behavior, DragMode, Manipulation, PointerDrag, Probe, Registry, TargetKind,
 };
-use walkedit_systems::entity_index::ObjectEntities;
+use walkedit_systems::frame::world_of;
 use walkedit_systems::objects::Objects;
 
 const ROOM: &str = "\
@@ -56,10 +56,13 @@ fn pointer_at(eye: Vec3, grab: Vec3, target: Vec3) -> PointerDrag {
     PointerDrag::aimed(eye, grab, target)
 }
 
+/// The chain of a wall object.
+const ON_WALL: [&str; 2] = ["on-wall", "pseudo-gravity"];
+
 /// A translate drag of one object under `on-horizontal` and `chain`.
 struct Drag<'a> {
     db: &'a WorldDb,
-    entities: ObjectEntities,
+    objects: Objects<'a>,
     registry: Registry,
     manipulation: Manipulation,
     object: usize,
@@ -68,7 +71,8 @@ struct Drag<'a> {
 }
 
 impl<'a> Drag<'a> {
-    fn begin(db: &'a WorldDb, name: &str, grab: Vec3, eye: Vec3, chain: &[&str]) -> Self {
+    fn begin(world: &'a World, name: &str, grab: Vec3, eye: Vec3, chain: &[&str]) -> Self {
+        let db = world.resource::<WorldDb>();
         let object = object(db, name);
         let behavior = Behavior {
             relocation: "on-horizontal".into(),
@@ -76,19 +80,14 @@ impl<'a> Drag<'a> {
         };
         let registry = Registry::with_builtins();
         behavior.check(&registry).expect("registered procedures");
-        let entities = ObjectEntities::spawn_bare(&mut World::new(), db);
-        let objects = Objects::new(db, &entities);
-        let manipulation = Manipulation::alone(
-            objects,
-            entities.of(object).expect("an entity"),
-            grab,
-            behavior,
-            DragMode::Translate,
-        )
-        .expect("a manipulation");
+        let objects = Objects::of_world(world);
+        let focal = objects.entity(object).expect("an entity");
+        let manipulation =
+            Manipulation::alone(&objects, focal, grab, behavior, DragMode::Translate)
+                .expect("a manipulation");
         Self {
             db,
-            entities,
+            objects,
             registry,
             manipulation,
             object,
@@ -100,7 +99,7 @@ impl<'a> Drag<'a> {
     /// Moves the pointer so its ray passes through `target`; the object's pose after the frame.
     fn to(&mut self, target: Vec3) -> Affine3A {
         self.manipulation.step(
-            Objects::new(self.db, &self.entities),
+            &self.objects,
             &self.registry,
             &pointer_at(self.eye, self.grab, target),
         );
@@ -120,14 +119,11 @@ impl<'a> Drag<'a> {
 
     /// The names the latest frame's links rest on.
     fn links(&self) -> Vec<String> {
-        names(
-            Objects::new(self.db, &self.entities),
-            &self.manipulation.links().rests_on,
-        )
+        names(&self.objects, &self.manipulation.links().rests_on)
     }
 }
 
-fn names(objects: Objects<'_>, targets: &[Entity]) -> Vec<String> {
+fn names(objects: &Objects<'_>, targets: &[Entity]) -> Vec<String> {
     targets
         .iter()
         .map(|t| objects.name(*t).to_owned())
@@ -154,10 +150,13 @@ fn the_wall_associations_are_registered() {
 #[test]
 fn fig14_bookcase_stays_on_the_wall_and_the_floor() {
     // Flush against the north wall, its back (local −Y) turned to +Y; grabbed on its front.
-    let db = scene("instance bookcase1 bookcase rotate z 180 translate 3 5.75 0\n");
+    let world = world_of(scene(
+        "instance bookcase1 bookcase rotate z 180 translate 3 5.75 0\n",
+    ));
+    let db = world.resource::<WorldDb>();
     let grab = Vec3::new(3.0, 5.6, 1.0);
     let eye = Vec3::new(3.0, 1.0, 1.6);
-    let mut drag = Drag::begin(&db, "bookcase1", grab, eye, &["on-wall", "pseudo-gravity"]);
+    let mut drag = Drag::begin(&world, "bookcase1", grab, eye, &ON_WALL);
     // Along the wall and half a metre away from it: it slides along, still flush.
     for target in [
         Vec3::new(2.5, 5.6, 1.0),
@@ -191,11 +190,14 @@ fn fig14_bookcase_stays_on_the_wall_and_the_floor() {
 #[test]
 fn fig11_a_turned_bookcase_turns_its_back_flush_to_the_wall() {
     // 10° off square, 0.3 m out from the wall.
-    let db = scene("instance bookcase1 bookcase rotate z 190 translate 3 5.4 0\n");
-    let placement = db.instances[object(&db, "bookcase1")].placement;
+    let world = world_of(scene(
+        "instance bookcase1 bookcase rotate z 190 translate 3 5.4 0\n",
+    ));
+    let db = world.resource::<WorldDb>();
+    let placement = db.instances[object(db, "bookcase1")].placement;
     let grab = placement.transform_point3(Vec3::new(0.0, 0.15, 1.0));
     let eye = Vec3::new(3.0, 1.0, 1.6);
-    let mut drag = Drag::begin(&db, "bookcase1", grab, eye, &["on-wall", "pseudo-gravity"]);
+    let mut drag = Drag::begin(&world, "bookcase1", grab, eye, &ON_WALL);
     let target = grab + Vec3::new(0.3, 0.1, 0.0);
     let pose = drag.to(target);
     assert!(
@@ -216,11 +218,14 @@ fn fig11_a_turned_bookcase_turns_its_back_flush_to_the_wall() {
 
 #[test]
 fn on_wall_with_no_wall_in_reach_leaves_the_object_where_it_is() {
-    let db = scene("instance bookcase1 bookcase rotate z 190 translate 3 3 0\n");
-    let placement = db.instances[object(&db, "bookcase1")].placement;
+    let world = world_of(scene(
+        "instance bookcase1 bookcase rotate z 190 translate 3 3 0\n",
+    ));
+    let db = world.resource::<WorldDb>();
+    let placement = db.instances[object(db, "bookcase1")].placement;
     let grab = placement.transform_point3(Vec3::new(0.0, 0.15, 1.0));
     let mut drag = Drag::begin(
-        &db,
+        &world,
         "bookcase1",
         grab,
         Vec3::new(3.0, 1.0, 1.6),
@@ -241,18 +246,18 @@ fn fig15_the_chain_order_decides_where_the_crate_ends() {
 instance crate1 crate rotate z 180 translate 3 4.5 1.5
 instance lowcab1 lowcabinet rotate z 180 translate 3 5.45 0
 ";
-    let db = scene(extra);
+    let world = world_of(scene(extra));
     let grab = Vec3::new(3.0, 4.3, 1.7);
     let eye = Vec3::new(3.0, 1.0, 1.6);
     let target = Vec3::new(3.0, 4.6, 1.7);
     let run = |chain: &[&str]| {
-        let mut drag = Drag::begin(&db, "crate1", grab, eye, chain);
+        let mut drag = Drag::begin(&world, "crate1", grab, eye, chain);
         let pose = drag.to(target);
         (drag.bounds(pose), drag.links())
     };
     // On-wall first: at the held height the wall is the closest vertical surface; flush
     // against it the crate is over the cabinet, and falls onto its top.
-    let (b, links) = run(&["on-wall", "pseudo-gravity"]);
+    let (b, links) = run(&ON_WALL);
     assert!(close(b.max.y, NORTH) && close(b.min.z, 1.0), "{b:?}");
     assert_eq!(links, ["ground.wall2", "lowcab1"]);
     // Gravity first: it falls to the floor, where the cabinet's front is the closest wall.
@@ -267,11 +272,12 @@ instance lowcab1 lowcabinet rotate z 180 translate 3 5.45 0
 
 #[test]
 fn stop_at_wall_furniture_pushed_past_a_wall_stops_against_it() {
-    let db = scene("instance desk1 desk translate 3 4 0\n");
+    let world = world_of(scene("instance desk1 desk translate 3 4 0\n"));
+    let db = world.resource::<WorldDb>();
     let grab = Vec3::new(3.0, 4.0, 0.75);
     let eye = Vec3::new(3.0, 1.0, 1.6);
     let chain = ["stop-at-wall", "pseudo-gravity"];
-    let mut drag = Drag::begin(&db, "desk1", grab, eye, &chain);
+    let mut drag = Drag::begin(&world, "desk1", grab, eye, &chain);
     // Straight at the north wall, through it, and wholly past it (y 7.7..8.3).
     for y in [4.5, 5.0, 5.5, 5.6, 5.8, 6.0, 6.5, 7.0, 8.0] {
         let pose = drag.to(Vec3::new(3.0, y, 0.75));
@@ -301,7 +307,7 @@ fn stop_at_wall_furniture_pushed_past_a_wall_stops_against_it() {
     // Back to the grab: exactly the grab pose.
     assert_eq!(drag.to(grab), db.instances[drag.object].placement);
     // Without stop-at-wall the same drag goes through.
-    let mut free = Drag::begin(&db, "desk1", grab, eye, &chain[1..]);
+    let mut free = Drag::begin(&world, "desk1", grab, eye, &chain[1..]);
     let pose = free.to(Vec3::new(3.0, 7.0, 0.75));
     assert!(free.bounds(pose).max.y > 7.0);
 }
@@ -310,15 +316,18 @@ fn stop_at_wall_furniture_pushed_past_a_wall_stops_against_it() {
 fn stop_at_wall_keeps_the_selection_point_in_view() {
     // A free-standing wall (x 2..4 on y = 3) between the eye and a crate beside its end; the
     // crate is dragged west, behind it, along a path that crosses no wall.
-    let db = scene("wall 2 3 4 3\ninstance crate1 crate translate 4.8 4 0\n");
-    let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
-    let objects = Objects::new(&db, &entities);
-    let crate1 = object(&db, "crate1");
+    let world = world_of(scene(
+        "wall 2 3 4 3\ninstance crate1 crate translate 4.8 4 0\n",
+    ));
+    let db = world.resource::<WorldDb>();
+    let objects = Objects::of_world(&world);
+    let entities = objects.entities();
+    let crate1 = object(db, "crate1");
     let grab = Vec3::new(4.8, 4.0, 0.4);
     let eye = Vec3::new(3.0, 1.0, 1.6);
     let chain = ["stop-at-wall", "pseudo-gravity"];
     let target = Vec3::new(4.0, 4.0, 0.4);
-    let mut drag = Drag::begin(&db, "crate1", grab, eye, &chain);
+    let mut drag = Drag::begin(&world, "crate1", grab, eye, &chain);
     drag.to(target);
     let s = drag.point();
     // The sight line past the stub's end (x ≥ 4 at y 2.9) needs s.x > 3 + 3/1.9 ≈ 4.58.
@@ -328,14 +337,14 @@ fn stop_at_wall_keeps_the_selection_point_in_view() {
     );
     assert!(close(s.y, 4.0) && close(s.z, 0.4), "{s}");
     let crate1 = entities.of(crate1).expect("an entity");
-    let probe = Probe::new(objects, eye, std::slice::from_ref(&crate1));
+    let probe = Probe::new(&objects, eye, std::slice::from_ref(&crate1));
     let seen = probe.first_hit(eye, s - eye, (s - eye).length() - 1e-3);
     assert!(
         seen.is_none_or(|h| h.kind != TargetKind::Structure),
         "{seen:?}"
     );
     // Without stop-at-wall it goes behind the stub.
-    let mut free = Drag::begin(&db, "crate1", grab, eye, &chain[1..]);
+    let mut free = Drag::begin(&world, "crate1", grab, eye, &chain[1..]);
     free.to(target);
     assert!(close(free.point().x, 4.0));
 }
@@ -343,11 +352,20 @@ fn stop_at_wall_keeps_the_selection_point_in_view() {
 #[test]
 fn in_corner_a_cabinet_pushed_into_a_corner_touches_both_walls() {
     // 15° off square near the north-east corner, back (−Y) roughly north.
-    let db = scene("instance cabinet1 cabinet rotate z 195 translate 5.2 5.2 0\n");
-    let placement = db.instances[object(&db, "cabinet1")].placement;
+    let world = world_of(scene(
+        "instance cabinet1 cabinet rotate z 195 translate 5.2 5.2 0\n",
+    ));
+    let db = world.resource::<WorldDb>();
+    let placement = db.instances[object(db, "cabinet1")].placement;
     let grab = placement.transform_point3(Vec3::new(0.0, 0.25, 0.5));
     let eye = Vec3::new(3.0, 1.0, 1.6);
-    let mut drag = Drag::begin(&db, "cabinet1", grab, eye, &["in-corner", "pseudo-gravity"]);
+    let mut drag = Drag::begin(
+        &world,
+        "cabinet1",
+        grab,
+        eye,
+        &["in-corner", "pseudo-gravity"],
+    );
     let pose = drag.to(grab + Vec3::new(0.1, 0.15, 0.0));
     let b = drag.bounds(pose);
     assert!(
@@ -363,7 +381,7 @@ fn in_corner_a_cabinet_pushed_into_a_corner_touches_both_walls() {
     links.sort();
     assert_eq!(links, ["ground.slab0", "ground.wall1", "ground.wall2"]);
     // On-wall alone finds only the closest wall.
-    let mut one = Drag::begin(&db, "cabinet1", grab, eye, &["on-wall", "pseudo-gravity"]);
+    let mut one = Drag::begin(&world, "cabinet1", grab, eye, &ON_WALL);
     let pose = one.to(grab + Vec3::new(0.1, 0.15, 0.0));
     let b = one.bounds(pose);
     assert!(!(close(b.max.x, EAST) && close(b.max.y, NORTH)), "{b:?}");
@@ -371,13 +389,16 @@ fn in_corner_a_cabinet_pushed_into_a_corner_touches_both_walls() {
 
 #[test]
 fn in_corner_with_one_wall_in_reach_is_on_wall() {
-    let db = scene("instance bookcase1 bookcase rotate z 190 translate 3 5.4 0\n");
-    let placement = db.instances[object(&db, "bookcase1")].placement;
+    let world = world_of(scene(
+        "instance bookcase1 bookcase rotate z 190 translate 3 5.4 0\n",
+    ));
+    let db = world.resource::<WorldDb>();
+    let placement = db.instances[object(db, "bookcase1")].placement;
     let grab = placement.transform_point3(Vec3::new(0.0, 0.15, 1.0));
     let eye = Vec3::new(3.0, 1.0, 1.6);
     let target = grab + Vec3::new(0.3, 0.1, 0.0);
-    let mut corner = Drag::begin(&db, "bookcase1", grab, eye, &["in-corner"]);
-    let mut wall = Drag::begin(&db, "bookcase1", grab, eye, &["on-wall"]);
+    let mut corner = Drag::begin(&world, "bookcase1", grab, eye, &["in-corner"]);
+    let mut wall = Drag::begin(&world, "bookcase1", grab, eye, &["on-wall"]);
     let (a, b) = (corner.to(target), wall.to(target));
     assert!(a.abs_diff_eq(b, 1e-6), "{a:?} vs {b:?}");
     assert_eq!(corner.links(), ["ground.wall2"]);
@@ -390,11 +411,11 @@ fn anti_gravity_keeps_a_ceiling_light_on_the_ceiling() {
 instance light1 light translate 3 3 2.7
 instance light2 light translate 4 2 2.4
 ";
-    let db = scene(extra);
+    let world = world_of(scene(extra));
     let eye = Vec3::new(3.0, 1.0, 1.6);
     // On the ceiling, dragged across it.
     let grab = Vec3::new(3.0, 3.0, 2.7);
-    let mut drag = Drag::begin(&db, "light1", grab, eye, &["anti-gravity"]);
+    let mut drag = Drag::begin(&world, "light1", grab, eye, &["anti-gravity"]);
     for target in [Vec3::new(3.5, 3.5, 2.7), Vec3::new(2.0, 4.0, 2.7)] {
         let pose = drag.to(target);
         let b = drag.bounds(pose);
@@ -404,7 +425,7 @@ instance light2 light translate 4 2 2.4
     }
     // Hanging below the ceiling: dragged, it rises to it.
     let grab = Vec3::new(4.0, 2.0, 2.4);
-    let mut drag = Drag::begin(&db, "light2", grab, eye, &["anti-gravity"]);
+    let mut drag = Drag::begin(&world, "light2", grab, eye, &["anti-gravity"]);
     let pose = drag.to(Vec3::new(4.5, 2.5, 2.4));
     assert!(close(drag.bounds(pose).max.z, CEILING));
     assert_eq!(drag.links(), ["ground.ceiling"]);

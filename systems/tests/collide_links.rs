@@ -20,8 +20,7 @@ use walkedit_systems::association::{ClassBehaviors, Registry};
 use walkedit_systems::collide::{
     collide_step, Collide, CollideStats, CollideWorld, CollisionLinks,
 };
-use walkedit_systems::entity_index::ObjectEntities;
-use walkedit_systems::frame::spawn_entities;
+use walkedit_systems::frame::{spawn_entities, sync_objects};
 use walkedit_systems::grouping::{GatherWorld, Gathering, GatheringOptions, LinkCache};
 use walkedit_systems::objects::Objects;
 use walkedit_systems::placement::place_objects;
@@ -94,8 +93,9 @@ impl Fixture {
 
     /// Starts a gathering of `seeds`.
     fn select(&mut self, seeds: &[usize]) {
+        let objects = Objects::of_world(&self.links);
         let world = GatherWorld {
-            objects: Objects::new(&self.db, self.links.resource::<ObjectEntities>()),
+            objects: &objects,
             registry: &self.registry,
             behaviors: &self.behaviors,
             visibility: &self.visibility,
@@ -109,8 +109,9 @@ impl Fixture {
 
     /// Runs the gathering to its end.
     fn finish(&mut self) {
+        let objects = Objects::of_world(&self.links);
         let world = GatherWorld {
-            objects: Objects::new(&self.db, self.links.resource::<ObjectEntities>()),
+            objects: &objects,
             registry: &self.registry,
             behaviors: &self.behaviors,
             visibility: &self.visibility,
@@ -123,8 +124,9 @@ impl Fixture {
 
     /// Makes at most `steps` gathering queries.
     fn step_gathering(&mut self, steps: usize) {
+        let objects = Objects::of_world(&self.links);
         let world = GatherWorld {
-            objects: Objects::new(&self.db, self.links.resource::<ObjectEntities>()),
+            objects: &objects,
             registry: &self.registry,
             behaviors: &self.behaviors,
             visibility: &self.visibility,
@@ -134,6 +136,19 @@ impl Fixture {
             .step(world, &mut links, Affine3A::IDENTITY, steps);
         let writes = links.finish();
         writes.apply(&mut self.links);
+    }
+
+    /// Moves `object` to `pose`, in the collide model's database and in the gathering's world
+    /// (its database and the entity's components); how many objects moved.
+    fn place(&mut self, object: usize, pose: Affine3A) -> usize {
+        let mut visibility = Visibility::new(self.links.resource::<WorldDb>());
+        place_objects(
+            self.links.resource_mut::<WorldDb>(),
+            &mut visibility,
+            [(object, pose)],
+        );
+        sync_objects(&mut self.links, &[object]);
+        place_objects(&mut self.db, &mut self.visibility, [(object, pose)])
     }
 
     /// One frame of the collide step with the group's poses of this frame.
@@ -312,7 +327,7 @@ fn a_pair_is_unlinked_once_its_objects_share_no_cell() {
 
     // Block 1 is carried to room D.
     let to_d = Affine3A::from_translation(Vec3::new(9.0, 2.5, 0.0));
-    assert_eq!(place_objects(&mut f.db, &mut f.visibility, [(b1, to_d)]), 1);
+    assert_eq!(f.place(b1, to_d), 1);
     let stats = f.collide(&[]);
     assert_eq!(stats.unlinked, 2);
     assert!(!f.collide.links().is_linked(table, b1));
@@ -500,7 +515,7 @@ fn an_object_moved_or_stowed_while_the_group_holds_still_updates_only_its_own_li
     // Block 1 slides within room A: its two links are asked again, no other.
     let nudged =
         Affine3A::from_translation(Vec3::new(0.1, 0.0, 0.0)) * f.db.instances[b1].placement;
-    place_objects(&mut f.db, &mut f.visibility, [(b1, nudged)]);
+    f.place(b1, nudged);
     let stats = f.collide(&[]);
     assert_eq!((stats.queries, stats.unlinked), (2, 0), "{stats:?}");
     assert_eq!(f.collide.links().distance(table, b4), before);

@@ -7,11 +7,10 @@ use std::f32::consts::FRAC_PI_2;
 use std::path::Path;
 
 use glam::{Affine3A, Mat3A, Quat, Vec2, Vec3};
-use walkedit_ecs::World;
 use walkedit_engine::database::{load_text, WorldDb};
 use walkedit_engine::geom::Aabb;
 use walkedit_systems::association::{Behavior, DragMode, Manipulation, PointerDrag, Registry};
-use walkedit_systems::entity_index::ObjectEntities;
+use walkedit_systems::frame::world_of;
 use walkedit_systems::objects::Objects;
 use walkedit_systems::relocations::{RADIANS_PER_PIXEL, SCALE_PER_PIXEL};
 
@@ -124,13 +123,15 @@ fn near(a: Vec3, b: Vec3) -> bool {
 #[test]
 fn fig9_picture_slides_along_a_wall_at_the_same_distance_and_unrotated() {
     let db = load("outside.walk", OUTSIDE_CORNER);
-    let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
-    let objects = Objects::new(&db, &entities);
+    let world = world_of(db);
+    let db = world.resource::<WorldDb>();
+    let objects = Objects::of_world(&world);
+    let entities = objects.entities();
     let registry = Registry::with_builtins();
-    let pic = object(&db, "pic1");
+    let pic = object(db, "pic1");
     let eye = Vec3::new(7.0, -4.0, 1.4);
     let mut drag = Manipulation::alone(
-        objects,
+        &objects,
         entities.of(pic).expect("an entity"),
         PICTURE_GRAB,
         behavior("on-surface"),
@@ -140,7 +141,7 @@ fn fig9_picture_slides_along_a_wall_at_the_same_distance_and_unrotated() {
     let grab = db.instances[pic].placement;
     for target in [Vec3::new(3.5, -0.1, 1.4), Vec3::new(1.0, -0.1, 1.9)] {
         let pointer = towards(eye, PICTURE_GRAB, target);
-        drag.step(objects, &registry, &pointer);
+        drag.step(&objects, &registry, &pointer);
         let now = pose(&drag);
         assert_eq!(now.matrix3, grab.matrix3, "no turn on the same wall");
         let s = (now * grab.inverse()).transform_point3(PICTURE_GRAB);
@@ -149,7 +150,7 @@ fn fig9_picture_slides_along_a_wall_at_the_same_distance_and_unrotated() {
             "the selection point follows the cursor"
         );
         assert!((s.y + 0.14).abs() < 1e-5, "{s}");
-        let b = bounds(&db, pic, now);
+        let b = bounds(db, pic, now);
         assert!(
             (b.max.y + 0.1).abs() < 1e-5,
             "still flush: back at {}",
@@ -161,14 +162,16 @@ fn fig9_picture_slides_along_a_wall_at_the_same_distance_and_unrotated() {
 #[test]
 fn fig5_picture_turns_round_an_outside_wall_corner() {
     let db = load("outside.walk", OUTSIDE_CORNER);
-    let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
-    let objects = Objects::new(&db, &entities);
+    let world = world_of(db);
+    let db = world.resource::<WorldDb>();
+    let objects = Objects::of_world(&world);
+    let entities = objects.entities();
     let registry = Registry::with_builtins();
-    let pic = object(&db, "pic1");
+    let pic = object(db, "pic1");
     let eye = Vec3::new(7.0, -4.0, 1.4);
     let grab = db.instances[pic].placement;
     let mut drag = Manipulation::alone(
-        objects,
+        &objects,
         entities.of(pic).expect("an entity"),
         PICTURE_GRAB,
         behavior("on-surface"),
@@ -177,15 +180,15 @@ fn fig5_picture_turns_round_an_outside_wall_corner() {
     .expect("a manipulation");
     // Onto the east face (x = 5.1) of the wall going north.
     let pointer = towards(eye, PICTURE_GRAB, Vec3::new(5.1, 1.5, 1.4));
-    drag.step(objects, &registry, &pointer);
+    drag.step(&objects, &registry, &pointer);
     let now = pose(&drag);
     let quarter = Mat3A::from_quat(Quat::from_rotation_z(FRAC_PI_2));
-    assert!(turn(&db, pic, now).abs_diff_eq(quarter, 1e-5), "{now:?}");
+    assert!(turn(db, pic, now).abs_diff_eq(quarter, 1e-5), "{now:?}");
     assert!(
         near(now.transform_vector3(Vec3::NEG_Y), Vec3::NEG_X),
         "back to the new wall"
     );
-    let b = bounds(&db, pic, now);
+    let b = bounds(db, pic, now);
     assert!(
         (b.min.x - 5.1).abs() < 1e-4,
         "flush: back at x = {}",
@@ -206,26 +209,26 @@ fn fig5_picture_turns_round_an_outside_wall_corner() {
         } else {
             (Vec3::new(5.1, 6.0 * (t - 0.5), 1.4), true)
         };
-        drag.step(objects, &registry, &towards(eye, PICTURE_GRAB, target));
-        let b = bounds(&db, pic, pose(&drag));
+        drag.step(&objects, &registry, &towards(eye, PICTURE_GRAB, target));
+        let b = bounds(db, pic, pose(&drag));
         let back = if turned { b.min.x - 5.1 } else { b.max.y + 0.1 };
         assert!(
             back.abs() < 1e-4,
             "at {target}: the back is {back} off the wall"
         );
     }
-    drag.step(objects, &registry, &pointer);
+    drag.step(&objects, &registry, &pointer);
     assert_eq!(pose(&drag), now, "the same pointer gives the same pose");
     // Nothing under the cursor (out of the room into the open): the last motion stays.
     drag.step(
-        objects,
+        &objects,
         &registry,
         &towards(eye, PICTURE_GRAB, Vec3::new(7.0, -10.0, 1.4)),
     );
     assert_eq!(pose(&drag), now);
     // Back to the grab ray: the grab pose exactly.
     drag.step(
-        objects,
+        &objects,
         &registry,
         &towards(eye, PICTURE_GRAB, PICTURE_GRAB),
     );
@@ -237,14 +240,16 @@ fn fig5_picture_turns_round_an_outside_wall_corner() {
 #[test]
 fn fig8_picture_turns_into_an_inside_wall_corner() {
     let db = load("inside.walk", INSIDE_CORNER);
-    let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
-    let objects = Objects::new(&db, &entities);
+    let world = world_of(db);
+    let db = world.resource::<WorldDb>();
+    let objects = Objects::of_world(&world);
+    let entities = objects.entities();
     let registry = Registry::with_builtins();
-    let pic = object(&db, "pic1");
+    let pic = object(db, "pic1");
     let eye = Vec3::new(2.5, -4.0, 1.4);
     let grab = db.instances[pic].placement;
     let mut drag = Manipulation::alone(
-        objects,
+        &objects,
         entities.of(pic).expect("an entity"),
         PICTURE_GRAB,
         behavior("on-surface"),
@@ -253,15 +258,15 @@ fn fig8_picture_turns_into_an_inside_wall_corner() {
     .expect("a manipulation");
     // Onto the west face (x = 4.9) of the wall going south.
     let pointer = towards(eye, PICTURE_GRAB, Vec3::new(4.9, -1.5, 1.4));
-    drag.step(objects, &registry, &pointer);
+    drag.step(&objects, &registry, &pointer);
     let now = pose(&drag);
     let quarter = Mat3A::from_quat(Quat::from_rotation_z(-FRAC_PI_2));
-    assert!(turn(&db, pic, now).abs_diff_eq(quarter, 1e-5), "{now:?}");
+    assert!(turn(db, pic, now).abs_diff_eq(quarter, 1e-5), "{now:?}");
     assert!(
         near(now.transform_vector3(Vec3::NEG_Y), Vec3::X),
         "back to the new wall"
     );
-    let b = bounds(&db, pic, now);
+    let b = bounds(db, pic, now);
     assert!(
         (b.max.x - 4.9).abs() < 1e-4,
         "flush: back at x = {}",
@@ -278,7 +283,7 @@ fn fig8_picture_turns_into_an_inside_wall_corner() {
         "the selection point follows the cursor"
     );
     drag.step(
-        objects,
+        &objects,
         &registry,
         &towards(eye, PICTURE_GRAB, PICTURE_GRAB),
     );
@@ -288,15 +293,17 @@ fn fig8_picture_turns_into_an_inside_wall_corner() {
 #[test]
 fn on_surface_rotate_spins_the_picture_on_its_wall() {
     let db = load("outside.walk", OUTSIDE_CORNER);
-    let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
-    let objects = Objects::new(&db, &entities);
+    let world = world_of(db);
+    let db = world.resource::<WorldDb>();
+    let objects = Objects::of_world(&world);
+    let entities = objects.entities();
     let registry = Registry::with_builtins();
-    let pic = object(&db, "pic1");
+    let pic = object(db, "pic1");
     let eye = Vec3::new(7.0, -4.0, 1.4);
     let grab = db.instances[pic].placement;
-    let centre = bounds(&db, pic, grab).center();
+    let centre = bounds(db, pic, grab).center();
     let mut drag = Manipulation::alone(
-        objects,
+        &objects,
         entities.of(pic).expect("an entity"),
         PICTURE_GRAB,
         behavior("on-surface"),
@@ -305,17 +312,17 @@ fn on_surface_rotate_spins_the_picture_on_its_wall() {
     .expect("a manipulation");
     let offset = Vec2::new(100.0, 0.0);
     drag.step(
-        objects,
+        &objects,
         &registry,
         &by_pixels(eye, PICTURE_GRAB, offset, DragMode::Rotate),
     );
     let now = pose(&drag);
     // About the wall's normal (towards the eye, −Y), rightwards clockwise as seen.
     let spin = Mat3A::from_axis_angle(Vec3::NEG_Y, -offset.x * RADIANS_PER_PIXEL);
-    assert!(turn(&db, pic, now).abs_diff_eq(spin, 1e-5), "{now:?}");
-    assert!(near(bounds(&db, pic, now).center(), centre));
+    assert!(turn(db, pic, now).abs_diff_eq(spin, 1e-5), "{now:?}");
+    assert!(near(bounds(db, pic, now).center(), centre));
     drag.step(
-        objects,
+        &objects,
         &registry,
         &by_pixels(eye, PICTURE_GRAB, Vec2::ZERO, DragMode::Rotate),
     );
@@ -325,10 +332,12 @@ fn on_surface_rotate_spins_the_picture_on_its_wall() {
 #[test]
 fn fig3_major_axis_planes_keep_their_third_coordinate() {
     let db = load("crate.walk", CRATE);
-    let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
-    let objects = Objects::new(&db, &entities);
+    let world = world_of(db);
+    let db = world.resource::<WorldDb>();
+    let objects = Objects::of_world(&world);
+    let entities = objects.entities();
     let registry = Registry::with_builtins();
-    let crate1 = object(&db, "crate1");
+    let crate1 = object(db, "crate1");
     let grab = db.instances[crate1].placement;
     let west_eye = Vec3::new(2.0, 5.0, 1.6);
     let west_grab = Vec3::new(4.75, 5.0, 0.3);
@@ -356,14 +365,14 @@ fn fig3_major_axis_planes_keep_their_third_coordinate() {
         ),
     ] {
         let mut drag = Manipulation::alone(
-            objects,
+            &objects,
             entities.of(crate1).expect("an entity"),
             point,
             behavior(name),
             DragMode::Translate,
         )
         .expect("a manipulation");
-        drag.step(objects, &registry, &towards(eye, point, target));
+        drag.step(&objects, &registry, &towards(eye, point, target));
         let now = pose(&drag);
         assert_eq!(now.matrix3, grab.matrix3, "{name} only translates");
         assert_eq!(
@@ -376,13 +385,13 @@ fn fig3_major_axis_planes_keep_their_third_coordinate() {
             near(s, target),
             "{name}: the selection point at {s}, not {target}"
         );
-        drag.step(objects, &registry, &towards(eye, point, point));
+        drag.step(&objects, &registry, &towards(eye, point, point));
         assert_eq!(pose(&drag), grab, "{name} back at the grab pose");
     }
     // Rotate: about the plane normal through the bounds centre.
-    let centre = bounds(&db, crate1, grab).center();
+    let centre = bounds(db, crate1, grab).center();
     let mut drag = Manipulation::alone(
-        objects,
+        &objects,
         entities.of(crate1).expect("an entity"),
         CRATE_GRAB,
         behavior("plane-yz"),
@@ -391,27 +400,29 @@ fn fig3_major_axis_planes_keep_their_third_coordinate() {
     .expect("a manipulation");
     let offset = Vec2::new(50.0, 0.0);
     drag.step(
-        objects,
+        &objects,
         &registry,
         &by_pixels(CRATE_EYE, CRATE_GRAB, offset, DragMode::Rotate),
     );
     let now = pose(&drag);
     let spin = Mat3A::from_axis_angle(Vec3::X, -offset.x * RADIANS_PER_PIXEL);
-    assert!(turn(&db, crate1, now).abs_diff_eq(spin, 1e-5), "{now:?}");
-    assert!(near(bounds(&db, crate1, now).center(), centre));
+    assert!(turn(db, crate1, now).abs_diff_eq(spin, 1e-5), "{now:?}");
+    assert!(near(bounds(db, crate1, now).center(), centre));
 }
 
 #[test]
 fn fig2_crystal_ball_turns_about_the_view_axes_through_the_centre() {
     let db = load("crate.walk", CRATE);
-    let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
-    let objects = Objects::new(&db, &entities);
+    let world = world_of(db);
+    let db = world.resource::<WorldDb>();
+    let objects = Objects::of_world(&world);
+    let entities = objects.entities();
     let registry = Registry::with_builtins();
-    let crate1 = object(&db, "crate1");
+    let crate1 = object(db, "crate1");
     let grab = db.instances[crate1].placement;
-    let centre = bounds(&db, crate1, grab).center();
+    let centre = bounds(db, crate1, grab).center();
     let mut drag = Manipulation::alone(
-        objects,
+        &objects,
         entities.of(crate1).expect("an entity"),
         CRATE_GRAB,
         behavior("crystal-ball"),
@@ -420,7 +431,7 @@ fn fig2_crystal_ball_turns_about_the_view_axes_through_the_centre() {
     .expect("a manipulation");
     let step = |drag: &mut Manipulation, offset: Vec2, mode: DragMode| {
         drag.step(
-            objects,
+            &objects,
             &registry,
             &by_pixels(CRATE_EYE, CRATE_GRAB, offset, mode),
         );
@@ -434,11 +445,8 @@ fn fig2_crystal_ball_turns_about_the_view_axes_through_the_centre() {
     assert!(up.y > 0.1, "{up}");
     let now = step(&mut drag, Vec2::new(100.0, 0.0), DragMode::Translate);
     let about_up = Mat3A::from_axis_angle(up, 100.0 * RADIANS_PER_PIXEL);
-    assert!(
-        turn(&db, crate1, now).abs_diff_eq(about_up, 1e-5),
-        "{now:?}"
-    );
-    assert!(near(bounds(&db, crate1, now).center(), centre));
+    assert!(turn(db, crate1, now).abs_diff_eq(about_up, 1e-5), "{now:?}");
+    assert!(near(bounds(db, crate1, now).center(), centre));
     // The front of the ball (towards the eye) went right.
     let front = centre - forward * 0.25;
     let moved = (now * grab.inverse()).transform_point3(front);
@@ -447,27 +455,29 @@ fn fig2_crystal_ball_turns_about_the_view_axes_through_the_centre() {
     let now = step(&mut drag, Vec2::new(0.0, -100.0), DragMode::Translate);
     let about_left = Mat3A::from_axis_angle(-right, 100.0 * RADIANS_PER_PIXEL);
     assert!(
-        turn(&db, crate1, now).abs_diff_eq(about_left, 1e-5),
+        turn(db, crate1, now).abs_diff_eq(about_left, 1e-5),
         "{now:?}"
     );
     // The middle button spins about the view axis, rightwards clockwise as seen.
     let now = step(&mut drag, Vec2::new(100.0, 0.0), DragMode::Rotate);
     let spin = Mat3A::from_axis_angle(forward, 100.0 * RADIANS_PER_PIXEL);
-    assert!(turn(&db, crate1, now).abs_diff_eq(spin, 1e-5), "{now:?}");
-    assert!(near(bounds(&db, crate1, now).center(), centre));
+    assert!(turn(db, crate1, now).abs_diff_eq(spin, 1e-5), "{now:?}");
+    assert!(near(bounds(db, crate1, now).center(), centre));
     assert_eq!(step(&mut drag, Vec2::ZERO, DragMode::Rotate), grab);
 }
 
 #[test]
 fn fig2_scale_grows_about_the_bottom_centre() {
     let db = load("crate.walk", CRATE);
-    let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
-    let objects = Objects::new(&db, &entities);
+    let world = world_of(db);
+    let db = world.resource::<WorldDb>();
+    let objects = Objects::of_world(&world);
+    let entities = objects.entities();
     let registry = Registry::with_builtins();
-    let crate1 = object(&db, "crate1");
+    let crate1 = object(db, "crate1");
     let grab = db.instances[crate1].placement;
     let mut drag = Manipulation::alone(
-        objects,
+        &objects,
         entities.of(crate1).expect("an entity"),
         CRATE_GRAB,
         behavior("scale"),
@@ -476,7 +486,7 @@ fn fig2_scale_grows_about_the_bottom_centre() {
     .expect("a manipulation");
     let mut step = |dy: f32| {
         drag.step(
-            objects,
+            &objects,
             &registry,
             &by_pixels(
                 CRATE_EYE,
@@ -492,15 +502,15 @@ fn fig2_scale_grows_about_the_bottom_centre() {
     assert!(now
         .matrix3
         .abs_diff_eq(grab.matrix3 * Mat3A::from_diagonal(Vec3::splat(2.0)), 1e-4));
-    let b = bounds(&db, crate1, now);
+    let b = bounds(db, crate1, now);
     assert!(near(b.min, Vec3::new(4.5, 4.5, 0.0)), "{b:?}");
     assert!(near(b.max, Vec3::new(5.5, 5.5, 1.0)), "{b:?}");
     // Dragging down shrinks, still standing on the floor at the same spot.
-    let b = bounds(&db, crate1, step(-double));
+    let b = bounds(db, crate1, step(-double));
     assert!(near(b.min, Vec3::new(4.875, 4.875, 0.0)), "{b:?}");
     assert!(near(b.max, Vec3::new(5.125, 5.125, 0.25)), "{b:?}");
     // A very long drag stops at twenty times the size.
-    let b = bounds(&db, crate1, step(-1.0e5));
+    let b = bounds(db, crate1, step(-1.0e5));
     assert!((b.size().z - 10.0).abs() < 1e-3, "{b:?}");
     assert_eq!(step(0.0), grab);
 }
@@ -508,10 +518,12 @@ fn fig2_scale_grows_about_the_bottom_centre() {
 #[test]
 fn every_relocation_returns_to_the_grab_pose_with_the_pointer() {
     let db = load("crate.walk", CRATE);
-    let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
-    let objects = Objects::new(&db, &entities);
+    let world = world_of(db);
+    let db = world.resource::<WorldDb>();
+    let objects = Objects::of_world(&world);
+    let entities = objects.entities();
     let registry = Registry::with_builtins();
-    let crate1 = object(&db, "crate1");
+    let crate1 = object(db, "crate1");
     let grab = db.instances[crate1].placement;
     // Off to one side, so that no major-axis plane through the grab point holds the eye.
     let eye = Vec3::new(3.0, 1.0, 1.6);
@@ -526,7 +538,7 @@ fn every_relocation_returns_to_the_grab_pose_with_the_pointer() {
     ] {
         for mode in [DragMode::Translate, DragMode::Rotate] {
             let mut drag = Manipulation::alone(
-                objects,
+                &objects,
                 entities.of(crate1).expect("an entity"),
                 CRATE_GRAB,
                 behavior(name),
@@ -544,12 +556,12 @@ fn every_relocation_returns_to_the_grab_pose_with_the_pointer() {
                 let mut pointer = towards(eye, CRATE_GRAB, target);
                 pointer.mode = mode;
                 pointer.pixel += Vec2::new(37.0, -23.0) * (k as f32 + 1.0);
-                drag.step(objects, &registry, &pointer);
+                drag.step(&objects, &registry, &pointer);
                 assert_ne!(pose(&drag), grab, "{name} {mode:?} moved to {target}");
             }
             let mut back = towards(eye, CRATE_GRAB, CRATE_GRAB);
             back.mode = mode;
-            drag.step(objects, &registry, &back);
+            drag.step(&objects, &registry, &back);
             assert_eq!(pose(&drag), grab, "{name} {mode:?} back at the grab pose");
         }
     }

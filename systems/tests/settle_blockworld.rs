@@ -5,9 +5,8 @@
 //! than it started, clear of every other object and of the floor, and resting on something.
 
 use std::collections::BTreeMap;
-use walkedit_ecs::World;
 use walkedit_engine::generate::rng::Rng;
-use walkedit_systems::entity_index::ObjectEntities;
+use walkedit_systems::frame::world_of;
 use walkedit_systems::objects::Objects;
 
 use glam::{Affine3A, Quat, Vec3};
@@ -54,8 +53,10 @@ fn every_block_lifted_and_tipped_settles_clear_of_everything() {
     let (db, _) =
         load_generated(&generate(Preset::Blockworld, 1), &mut Silent).expect("blockworld loads");
     let params = SettleParams::default();
-    let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
-    let objects = Objects::new(&db, &entities);
+    let world = world_of(db);
+    let db = world.resource::<WorldDb>();
+    let objects = Objects::of_world(&world);
+    let entities = objects.entities();
     let mut rng = Rng::new(10);
     let mut settled = 0;
     for object in 0..db.instances.len() {
@@ -68,16 +69,23 @@ fn every_block_lifted_and_tipped_settles_clear_of_everything() {
             * Affine3A::from_quat(tip)
             * Affine3A::from_translation(-centre)
             * instance.placement;
-        if clearance(&db, object, &start) < 2.0 * params.epsilon {
+        if clearance(db, object, &start) < 2.0 * params.epsilon {
             // Something stands on it or beside it: this pose would enter it.
             continue;
         }
         let entity = entities.of(object).expect("an entity");
-        let (out, links) = simulate(objects, entity, start, &[entity], &BTreeMap::new(), &params)
-            .expect("a known object");
+        let (out, links) = simulate(
+            &objects,
+            entity,
+            start,
+            &[entity],
+            &BTreeMap::new(),
+            &params,
+        )
+        .expect("a known object");
         let name = &instance.name;
         assert_eq!(out.outcome, Outcome::Rest, "{name}: {out:?}");
-        let gap = clearance(&db, object, &out.pose);
+        let gap = clearance(db, object, &out.pose);
         assert!(
             gap >= params.epsilon * 0.5,
             "{name} ends {gap} from the rest"

@@ -7,12 +7,11 @@
 use std::path::Path;
 
 use glam::{Affine3A, Vec3};
-use walkedit_ecs::World;
 use walkedit_engine::database::{load_text, WorldDb};
 use walkedit_systems::association::{
     Behavior, BehaviorOf, ClassBehaviors, DragMode, Manipulation, PointerDrag, Registry,
 };
-use walkedit_systems::entity_index::ObjectEntities;
+use walkedit_systems::frame::world_of;
 use walkedit_systems::grouping::query_links;
 use walkedit_systems::objects::Objects;
 
@@ -37,16 +36,18 @@ fn scene(crate_at: Vec3) -> WorldDb {
 
 /// Holds the crate grasped at `grab` for `frames` frames, the pointer's ray through `target`;
 /// its pose and the names it rests on after the last.
-fn hold(db: &WorldDb, grab: Vec3, target: Vec3, frames: usize) -> (Affine3A, Vec<String>) {
-    let entities = ObjectEntities::spawn_bare(&mut World::new(), db);
-    let objects = Objects::new(db, &entities);
+fn hold(crate_at: Vec3, grab: Vec3, target: Vec3, frames: usize) -> (Affine3A, Vec<String>) {
+    let world = world_of(scene(crate_at));
+    let db = world.resource::<WorldDb>();
+    let objects = Objects::of_world(&world);
+    let entities = objects.entities();
     let registry = Registry::with_builtins();
     let behavior = Behavior {
         relocation: "on-horizontal".into(),
         associations: vec!["settle".into()],
     };
     let mut m = Manipulation::alone(
-        objects,
+        &objects,
         entities.of(0).expect("an entity"),
         grab,
         behavior,
@@ -56,7 +57,7 @@ fn hold(db: &WorldDb, grab: Vec3, target: Vec3, frames: usize) -> (Affine3A, Vec
     let eye = Vec3::new(3.0, 1.0, 1.6);
     let mut pose = db.instances[0].placement;
     for _ in 0..frames {
-        m.step(objects, &registry, &PointerDrag::aimed(eye, grab, target));
+        m.step(&objects, &registry, &PointerDrag::aimed(eye, grab, target));
         pose = m.poses().next().expect("the crate").1;
     }
     let names = m
@@ -70,9 +71,8 @@ fn hold(db: &WorldDb, grab: Vec3, target: Vec3, frames: usize) -> (Affine3A, Vec
 
 #[test]
 fn held_still_in_the_air_an_object_falls_to_the_floor() {
-    let db = scene(Vec3::new(3.0, 3.0, 1.0));
     let grab = Vec3::new(3.0, 3.0, 1.4);
-    let (pose, rests_on) = hold(&db, grab, grab, 20);
+    let (pose, rests_on) = hold(Vec3::new(3.0, 3.0, 1.0), grab, grab, 20);
     let z = pose.translation.z;
     assert!((0.0..4e-3).contains(&z), "on the floor: {z}");
     assert!(pose.transform_vector3(Vec3::Z).z > 0.9999, "upright");
@@ -84,7 +84,7 @@ fn pulled_at_a_wall_an_object_stops_flush_against_it() {
     // Standing exactly on the floor, as loaded.
     let db = scene(Vec3::new(3.0, 3.0, 0.0));
     let grab = Vec3::new(3.0, 3.0, 0.4);
-    let (pose, rests_on) = hold(&db, grab, Vec3::new(3.0, 7.0, 0.4), 60);
+    let (pose, rests_on) = hold(Vec3::new(3.0, 3.0, 0.0), grab, Vec3::new(3.0, 7.0, 0.4), 60);
     let b = db.classes[0].bounds.transformed(&pose);
     assert!(b.max.y < 5.9 && b.max.y > 5.9 - 4e-3, "flush: {b:?}");
     assert!(b.min.z >= 0.0 && b.min.z < 4e-3, "on the floor: {b:?}");
@@ -98,16 +98,18 @@ fn pulled_at_a_wall_an_object_stops_flush_against_it() {
 #[test]
 fn a_query_of_an_object_whose_chain_holds_settle_simulates_nothing() {
     let db = scene(Vec3::new(3.0, 3.0, 1.0));
-    let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
-    let objects = Objects::new(&db, &entities);
+    let world = world_of(db);
+    let db = world.resource::<WorldDb>();
+    let objects = Objects::of_world(&world);
+    let entities = objects.entities();
     let registry = Registry::with_builtins();
-    let behaviors = ClassBehaviors::from_db(&db, &registry).expect("behaviours");
-    assert_eq!(behaviors.behavior_of(&db, 0).associations, ["settle"]);
+    let behaviors = ClassBehaviors::from_db(db, &registry).expect("behaviours");
+    assert_eq!(behaviors.behavior_of(db, 0).associations, ["settle"]);
     // In a manipulation the crate in the air falls onto the slab and rests on it; asked by the
     // gathering where it rests, it is where it stands: on nothing.
     let crate1 = entities.of(0).expect("an entity");
     let links = query_links(
-        objects,
+        &objects,
         &registry,
         &behaviors,
         crate1,
@@ -116,6 +118,6 @@ fn a_query_of_an_object_whose_chain_holds_settle_simulates_nothing() {
     );
     assert!(links.rests_on.is_empty(), "{:?}", links.rests_on);
     let grab = Vec3::new(3.0, 3.0, 1.4);
-    let (_, rests_on) = hold(&db, grab, grab, 20);
+    let (_, rests_on) = hold(Vec3::new(3.0, 3.0, 1.0), grab, grab, 20);
     assert_eq!(rests_on, ["ground.slab0"]);
 }

@@ -5,7 +5,7 @@
 use std::path::Path;
 
 use glam::Vec3;
-use walkedit_ecs::{Entity, World};
+use walkedit_ecs::Entity;
 use walkedit_engine::database::{load_text, WorldDb};
 use walkedit_plugin_offset_from_wall::{
     OffsetFromWall, OffsetFromWallPlugin, DEFAULT_DISTANCE, NAME, REACH,
@@ -14,7 +14,7 @@ use walkedit_systems::association::{
     Behavior, BehaviorOf, ClassBehaviors, DragMode, Manipulation, PointerDrag, Registry,
     RegistryError,
 };
-use walkedit_systems::entity_index::ObjectEntities;
+use walkedit_systems::frame::world_of;
 use walkedit_systems::objects::Objects;
 
 /// A floor, one wall along y = 8 (0.2 thick: its face towards the room at y = 7.9) and a
@@ -36,7 +36,7 @@ fn pointer_at(eye: Vec3, grab: Vec3, target: Vec3) -> PointerDrag {
     PointerDrag::aimed(eye, grab, target)
 }
 
-fn names(objects: Objects<'_>, targets: &[Entity]) -> Vec<String> {
+fn names(objects: &Objects<'_>, targets: &[Entity]) -> Vec<String> {
     targets
         .iter()
         .map(|t| objects.name(*t).to_owned())
@@ -52,7 +52,7 @@ fn registry() -> Registry {
 }
 
 /// A translate drag of object `row` alone, grasped at `grab`.
-fn translate(objects: Objects<'_>, row: usize, grab: Vec3, behavior: Behavior) -> Manipulation {
+fn translate(objects: &Objects<'_>, row: usize, grab: Vec3, behavior: Behavior) -> Manipulation {
     let object = objects.entity(row).expect("an entity");
     Manipulation::alone(objects, object, grab, behavior, DragMode::Translate)
         .expect("a manipulation")
@@ -98,8 +98,10 @@ fn a_behave_line_may_name_it_once_the_plugin_is_registered() {
 #[test]
 fn a_chair_dragged_to_the_wall_stops_half_a_metre_out_and_follows_the_pointer_beyond_reach() {
     let db = load_text(Path::new("chair.walk"), SCENE).expect("scene loads");
-    let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
-    let objects = Objects::new(&db, &entities);
+    let world = world_of(db);
+    let db = world.resource::<WorldDb>();
+    let objects = Objects::of_world(&world);
+    let entities = objects.entities();
     let registry = registry();
     let chair = db
         .instances
@@ -113,14 +115,14 @@ fn a_chair_dragged_to_the_wall_stops_half_a_metre_out_and_follows_the_pointer_be
         relocation: "on-horizontal".into(),
         associations: vec!["pseudo-gravity".into(), NAME.into()],
     };
-    let mut drag = translate(objects, chair, grab, behavior);
+    let mut drag = translate(&objects, chair, grab, behavior);
     let bounds = db.classes[db.instances[chair].class].bounds;
 
     // Pushed into the wall (its back would be 0.1 m inside it), and left 1.4 m short of it:
     // both end with the back exactly 0.5 m out from the wall's face, on the floor.
     for front_y in [7.5, 6.0] {
         drag.step(
-            objects,
+            &objects,
             &registry,
             &pointer_at(eye, grab, Vec3::new(5.3, front_y, grab.z)),
         );
@@ -142,7 +144,7 @@ fn a_chair_dragged_to_the_wall_stops_half_a_metre_out_and_follows_the_pointer_be
             "not turned"
         );
         assert_eq!(
-            names(objects, &drag.links().rests_on),
+            names(&objects, &drag.links().rests_on),
             ["ground.slab0", "ground.wall0"]
         );
     }
@@ -150,15 +152,15 @@ fn a_chair_dragged_to_the_wall_stops_half_a_metre_out_and_follows_the_pointer_be
     // Out of reach (the wall is more than REACH beyond the selection point): the chair follows
     // the pointer and keeps its distance from nothing.
     let far = Vec3::new(4.0, WALL_FACE_Y - REACH - 0.5, grab.z);
-    drag.step(objects, &registry, &pointer_at(eye, grab, far));
+    drag.step(&objects, &registry, &pointer_at(eye, grab, far));
     let (_, pose) = drag.poses().next().unwrap();
     let p = Vec3::from(pose.translation);
     let expected = Vec3::new(far.x, far.y + HALF_DEPTH, 0.0);
     assert!((p - expected).length() < 1e-4, "{p} vs {expected}");
-    assert_eq!(names(objects, &drag.links().rests_on), ["ground.slab0"]);
+    assert_eq!(names(&objects, &drag.links().rests_on), ["ground.slab0"]);
 
     // Back to the grab point: the grab pose exactly (no hysteresis).
-    drag.step(objects, &registry, &pointer_at(eye, grab, grab));
+    drag.step(&objects, &registry, &pointer_at(eye, grab, grab));
     let (poses, links) = drag.release();
     assert_eq!(
         poses,
@@ -167,7 +169,7 @@ fn a_chair_dragged_to_the_wall_stops_half_a_metre_out_and_follows_the_pointer_be
             db.instances[chair].placement
         )]
     );
-    assert_eq!(names(objects, &links.rests_on), ["ground.slab0"]);
+    assert_eq!(names(&objects, &links.rests_on), ["ground.slab0"]);
 }
 
 #[test]
@@ -183,8 +185,9 @@ box chair 0.5 0.5 0.9
 instance chair1 chair rotate z 30 translate 6 9 0
 ";
     let db = load_text(Path::new("turned.walk"), scene).expect("scene loads");
-    let entities = ObjectEntities::spawn_bare(&mut World::new(), &db);
-    let objects = Objects::new(&db, &entities);
+    let world = world_of(db);
+    let db = world.resource::<WorldDb>();
+    let objects = Objects::of_world(&world);
     let registry = registry();
     let chair = db
         .instances
@@ -198,15 +201,15 @@ instance chair1 chair rotate z 30 translate 6 9 0
         relocation: "on-horizontal".into(),
         associations: vec![NAME.into()],
     };
-    let mut drag = translate(objects, chair, grab, behavior);
-    drag.step(objects, &registry, &pointer_at(eye, grab, grab));
+    let mut drag = translate(&objects, chair, grab, behavior);
+    drag.step(&objects, &registry, &pointer_at(eye, grab, grab));
     let (_, pose) = drag.poses().next().unwrap();
-    assert_eq!(names(objects, &drag.links().rests_on), ["ground.wall0"]);
+    assert_eq!(names(&objects, &drag.links().rests_on), ["ground.wall0"]);
     // The wall's inward normal (towards the chair, below the wall line) and its face.
     let along = Vec3::new(10.0, 5.773503, 0.0).normalize();
     let normal = Vec3::new(along.y, -along.x, 0.0);
     let face = Vec3::new(2.0, 8.0, 0.0) + normal * 0.1;
-    let nearest = bounds_gap(&db, chair, pose, face, normal);
+    let nearest = bounds_gap(db, chair, pose, face, normal);
     assert!(
         (nearest - DEFAULT_DISTANCE).abs() < 1e-3,
         "the world bounds keep {nearest} m from the wall"

@@ -36,7 +36,7 @@ impl Manipulation {
     /// `focal`) under `behavior`; `None` when an entity of the group is no object.
     #[must_use]
     pub fn begin(
-        objects: Objects<'_>,
+        objects: &Objects<'_>,
         focal: Entity,
         point: Vec3,
         group: Vec<Entity>,
@@ -73,7 +73,7 @@ impl Manipulation {
     /// A manipulation of `focal` alone (a group of one): [`begin`](Self::begin).
     #[must_use]
     pub fn alone(
-        objects: Objects<'_>,
+        objects: &Objects<'_>,
         focal: Entity,
         point: Vec3,
         behavior: Behavior,
@@ -163,7 +163,7 @@ impl Manipulation {
 
     /// The packet at the focal object's grab pose.
     #[must_use]
-    pub fn grab_adp(&self, objects: Objects<'_>) -> Adp {
+    pub fn grab_adp(&self, objects: &Objects<'_>) -> Adp {
         let placement = self.grab_poses[self.group.binary_search(&self.focal).unwrap_or(0)];
         Adp::new(
             self.focal,
@@ -178,7 +178,7 @@ impl Manipulation {
     /// returns the motion (also kept, with the links).
     pub fn step(
         &mut self,
-        objects: Objects<'_>,
+        objects: &Objects<'_>,
         registry: &Registry,
         pointer: &PointerDrag,
     ) -> Affine3A {
@@ -190,7 +190,7 @@ impl Manipulation {
     /// focal object's relocation manifold (unchanged if the relocation is not registered).
     pub fn relocate(
         &mut self,
-        objects: Objects<'_>,
+        objects: &Objects<'_>,
         registry: &Registry,
         pointer: &PointerDrag,
     ) -> Adp {
@@ -206,7 +206,7 @@ impl Manipulation {
     /// keeps and returns the final motion, keeps the links.
     pub fn associate(
         &mut self,
-        objects: Objects<'_>,
+        objects: &Objects<'_>,
         registry: &Registry,
         mut adp: Adp,
         eye: Vec3,

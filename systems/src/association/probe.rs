@@ -58,7 +58,7 @@ pub struct ProbeHit {
 /// Read-only queries on the world for one manipulation frame.
 #[derive(Clone, Copy)]
 pub struct Probe<'a> {
-    objects: Objects<'a>,
+    objects: &'a Objects<'a>,
     eye: Vec3,
     moving: &'a [Entity],
 }
@@ -66,7 +66,7 @@ pub struct Probe<'a> {
 impl<'a> Probe<'a> {
     /// Probes of `objects` from `eye`, blind to the objects in `moving` (ascending).
     #[must_use]
-    pub fn new(objects: Objects<'a>, eye: Vec3, moving: &'a [Entity]) -> Self {
+    pub fn new(objects: &'a Objects<'a>, eye: Vec3, moving: &'a [Entity]) -> Self {
         debug_assert!(
             moving.windows(2).all(|w| w[0] < w[1]),
             "moving is ascending"
@@ -80,7 +80,7 @@ impl<'a> Probe<'a> {
 
     /// What the probe reads the objects from.
     #[must_use]
-    pub fn objects(&self) -> Objects<'a> {
+    pub fn objects(&self) -> &'a Objects<'a> {
         self.objects
     }
 

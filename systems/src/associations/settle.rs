@@ -332,7 +332,7 @@ fn supports(probe: &Probe, near: &[Key], settled: &Settled, weight: f64) -> Link
 }
 
 /// The weight of `object` under `params`' gravity (density 1).
-fn weight(objects: Objects<'_>, object: Entity, params: &SettleParams) -> f64 {
+fn weight(objects: &Objects<'_>, object: Entity, params: &SettleParams) -> f64 {
     let volume = objects.class(object).map_or(0.0, |c| c.physics.mass.volume);
     f64::from(volume) * f64::from(params.gravity.length())
 }
@@ -400,7 +400,7 @@ pub const ITERATIONS_PER_LOOK: u32 = 8;
 /// the result and what the object then rests on; `None` for an unknown object.
 #[must_use]
 pub fn simulate(
-    objects: Objects<'_>,
+    objects: &Objects<'_>,
     object: Entity,
     start: Affine3A,
     moving: &[Entity],

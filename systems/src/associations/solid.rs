@@ -74,7 +74,7 @@ struct Member {
 
 impl Member {
     /// Object `object` grabbed at `grab`.
-    fn new(objects: Objects<'_>, object: Entity, grab: Affine3A) -> Self {
+    fn new(objects: &Objects<'_>, object: Entity, grab: Affine3A) -> Self {
         Self {
             grab,
             pieces: placed(objects, object, &grab),
@@ -129,7 +129,7 @@ fn rigid_motion(start: Affine3A, end: Affine3A, c0: Vec3) -> Option<RigidMotion>
 }
 
 /// The placed pieces of object `object` at `pose`.
-fn placed(objects: Objects<'_>, object: Entity, pose: &Affine3A) -> Vec<PlacedPiece> {
+fn placed(objects: &Objects<'_>, object: Entity, pose: &Affine3A) -> Vec<PlacedPiece> {
     objects.class(object).map_or_else(Vec::new, |class| {
         class
             .physics
@@ -398,9 +398,10 @@ mod tests {
 
     use super::{placed, DEPTH};
     use crate::association::{Behavior, DragMode, Manipulation, PointerDrag, Registry};
-    use crate::entity_index::ObjectEntities;
+    use crate::frame::{sync_objects, world_of};
     use crate::objects::Objects;
     use crate::placement::place_objects;
+    use walkedit_ecs::World;
 
     /// A plank and a crate far from the origin (where `f32` rounds coordinates to about a
     /// micrometre), both turned by the same odd angle.
@@ -414,11 +415,11 @@ instance crate1 crate rotate z 73 translate 2 2 0
 ";
 
     /// The deepest overlap of a piece of `a` with a piece of `b` where they stand.
-    fn pair_depth(db: &WorldDb, entities: &ObjectEntities, a: usize, b: usize) -> f32 {
-        let objects = Objects::new(db, entities);
+    fn pair_depth(world: &World, a: usize, b: usize) -> f32 {
+        let objects = Objects::of_world(world);
         let piece = |o| {
-            let e = entities.of(o).expect("an entity");
-            placed(objects, e, &db.instances[o].placement)
+            let e = objects.entity(o).expect("an entity");
+            placed(&objects, e, &objects.placement(e).expect("placed"))
         };
         let (pa, pb) = (piece(a), piece(b));
         pa.iter()
@@ -426,30 +427,28 @@ instance crate1 crate rotate z 73 translate 2 2 0
             .fold(f32::NEG_INFINITY, f32::max)
     }
 
+    /// Places objects as `sync_spatial` does: the database, its indexes and the entities.
+    fn place(world: &mut World, visibility: &mut Visibility, poses: Vec<(usize, Affine3A)>) {
+        let rows: Vec<usize> = poses.iter().map(|&(o, _)| o).collect();
+        place_objects(world.resource_mut::<WorldDb>(), visibility, poses);
+        sync_objects(world, &rows);
+    }
+
     #[test]
     fn a_pair_deeper_than_the_allowance_never_ends_a_drag_deeper() {
-        let mut db = load_text(Path::new("depth.walk"), SCENE).expect("scene loads");
-        let mut visibility = Visibility::new(&db);
-        let entities = ObjectEntities::spawn_bare(&mut walkedit_ecs::World::new(), &db);
-        let (plank, crate_) = (1, 0);
-        let plank = db
-            .instances
-            .iter()
-            .position(|o| o.name == "plank1")
-            .unwrap_or(plank);
-        let crate_ = db
-            .instances
-            .iter()
-            .position(|o| o.name == "crate1")
-            .unwrap_or(crate_);
+        let mut world = world_of(load_text(Path::new("depth.walk"), SCENE).expect("scene loads"));
+        let mut visibility = Visibility::new(world.resource::<WorldDb>());
+        let db = world.resource::<WorldDb>();
+        let row = |name: &str| db.instances.iter().position(|o| o.name == name);
+        let (plank, crate_) = (row("plank1").unwrap_or(1), row("crate1").unwrap_or(0));
         // The crate against the plank's east end, 3 allowances deep along the plank.
         let turn = Quat::from_rotation_z(73f32.to_radians());
         let along = turn * Vec3::X;
         let across = turn * Vec3::Y;
         let start = db.instances[plank].placement
             * Affine3A::from_translation(Vec3::new(0.8 - 3.0 * DEPTH, 0.05, 0.0));
-        place_objects(&mut db, &mut visibility, [(crate_, start)]);
-        let first = pair_depth(&db, &entities, crate_, plank);
+        place(&mut world, &mut visibility, vec![(crate_, start)]);
+        let first = pair_depth(&world, crate_, plank);
         assert!(first > 2.0 * DEPTH, "{first}");
         let registry = Registry::with_builtins();
         let behavior = Behavior {
@@ -459,17 +458,18 @@ instance crate1 crate rotate z 73 translate 2 2 0
         let mut rng = Rng::new(0xdee9);
         let (mut slid_deep, mut stayed_deep) = (0, 0);
         for drag in 0..300 {
+            let db = world.resource::<WorldDb>();
             let before = db.instances[crate_].placement;
-            let d0 = pair_depth(&db, &entities, crate_, plank);
+            let d0 = pair_depth(&world, crate_, plank);
             let grab = before.transform_point3(Vec3::new(0.0, 0.0, 0.4));
             let eye = grab + Vec3::new(0.0, 0.0, 3.0);
             // Where the crate is across the plank's end; slides keep it on the end face.
             let off = (db.instances[crate_].bounds.center() - db.instances[plank].bounds.center())
                 .dot(across);
-            let objects = Objects::new(&db, &entities);
+            let objects = Objects::of_world(&world);
             let mut manipulation = Manipulation::alone(
-                objects,
-                entities.of(crate_).expect("an entity"),
+                &objects,
+                objects.entity(crate_).expect("an entity"),
                 grab,
                 behavior.clone(),
                 DragMode::Translate,
@@ -481,14 +481,14 @@ instance crate1 crate rotate z 73 translate 2 2 0
                 let slide = across * (rng.range(-0.1, 0.1) - off);
                 let away = along * rng.range(0.0, DEPTH) * f32::from(rng.chance(0.01));
                 let target = grab + push + slide + away;
-                manipulation.step(objects, &registry, &PointerDrag::aimed(eye, grab, target));
+                manipulation.step(&objects, &registry, &PointerDrag::aimed(eye, grab, target));
             }
             let (poses, _) = manipulation.release();
-            let poses: Vec<_> = entities.rows_of(poses).collect();
-            place_objects(&mut db, &mut visibility, poses);
-            let d1 = pair_depth(&db, &entities, crate_, plank);
+            let poses: Vec<_> = objects.entities().rows_of(poses).collect();
+            place(&mut world, &mut visibility, poses);
+            let d1 = pair_depth(&world, crate_, plank);
             if d0 > DEPTH {
-                if db.instances[crate_].placement == before {
+                if world.resource::<WorldDb>().instances[crate_].placement == before {
                     stayed_deep += 1;
                 } else {
                     slid_deep += 1;
@@ -499,7 +499,7 @@ instance crate1 crate rotate z 73 translate 2 2 0
         }
         eprintln!("deep: slid {slid_deep}, stayed {stayed_deep}");
         // Still deep at the end: the pair was pushed and slid deep all along.
-        assert!(pair_depth(&db, &entities, crate_, plank) > DEPTH);
+        assert!(pair_depth(&world, crate_, plank) > DEPTH);
         assert!(
             slid_deep >= 5 && stayed_deep >= 5,
             "deep: slid {slid_deep}, stayed {stayed_deep}"

@@ -107,6 +107,7 @@ fn group_edits(
 struct Edit<'w> {
     db: &'w WorldDb,
     entities: &'w ObjectEntities,
+    objects: Objects<'w>,
     registry: &'w Registry,
     job: &'w GroupJob,
     avatar: Avatar,
@@ -243,8 +244,8 @@ impl Edit<'_> {
             let (Some(entity), moving) = (entities.of(object), entities.of_rows(&group)) else {
                 continue;
             };
-            let objects = Objects::new(self.db, entities);
-            let Some((settled, links)) = simulate(objects, entity, start, &moving, &moved, &params)
+            let Some((settled, links)) =
+                simulate(&self.objects, entity, start, &moving, &moved, &params)
             else {
                 continue;
             };
@@ -355,9 +356,8 @@ impl Edit<'_> {
         let Some(entity) = self.entities.of(focal) else {
             return;
         };
-        let objects = Objects::new(self.db, self.entities);
         let Some(mut manipulation) =
-            Manipulation::begin(objects, entity, point, group, behavior, mode)
+            Manipulation::begin(&self.objects, entity, point, group, behavior, mode)
         else {
             return;
         };
@@ -419,7 +419,7 @@ impl Edit<'_> {
         let Some(entity) = self.entities.of(focal) else {
             return;
         };
-        let probe = Probe::new(Objects::new(self.db, self.entities), camera.eye, &moving);
+        let probe = Probe::new(&self.objects, camera.eye, &moving);
         let chain = self.behavior(focal).associations;
         let Some((motion, links)) = warp(self.registry, &chain, entity, &probe, &ray) else {
             return self.say("warp: nothing under the cursor");
@@ -459,6 +459,7 @@ pub fn drag_system(world: &mut World) {
     let mut edit = Edit {
         db: world.resource::<WorldDb>(),
         entities: world.resource::<ObjectEntities>(),
+        objects: Objects::of_world(world),
         registry: world.resource::<Registry>(),
         job: world.resource::<GroupJob>(),
         avatar: *world.resource::<Avatar>(),
@@ -535,7 +536,7 @@ pub fn relocate_system(world: &mut World) {
     if let (Some(active), Some(pointer)) = (&mut drag.active, drag.pointer) {
         let objects = Objects::of_world(world);
         let registry = world.resource::<Registry>();
-        drag.adp = Some(active.manipulation.relocate(objects, registry, &pointer));
+        drag.adp = Some(active.manipulation.relocate(&objects, registry, &pointer));
         active.stepped = true;
     }
     *world.resource_mut::<Drag>() = drag;
@@ -553,7 +554,7 @@ pub fn associate_system(world: &mut World) {
         let registry = world.resource::<Registry>();
         let motion = active
             .manipulation
-            .associate(objects, registry, adp, pointer.eye);
+            .associate(&objects, registry, adp, pointer.eye);
         let point = motion.transform_point3(active.manipulation.point());
         let poses: Vec<_> = entities.rows_of(active.manipulation.poses()).collect();
         world.resource_mut::<PendingPlacements>().extend(poses);

@@ -109,6 +109,16 @@ pub fn spawn_entities(world: &mut World) {
     world.insert_resource(ObjectEntities::new(objects, pieces, platforms));
 }
 
+/// A world holding `db` and the entities spawned from it (for models driven without the
+/// app's schedule: tests, benchmarks, tools).
+#[must_use]
+pub fn world_of(db: WorldDb) -> World {
+    let mut world = World::new();
+    world.insert_resource(db);
+    spawn_entities(&mut world);
+    world
+}
+
 /// Spawns the entities of the objects added to the instance table since the last spawn
 /// (copies, loads); returns how many.
 pub fn spawn_new_objects(world: &mut World) -> usize {

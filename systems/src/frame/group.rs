@@ -155,8 +155,9 @@ pub fn group_system(world: &mut World) {
     let edit_mark = (log.done.len(), log.undone.len());
     let behaviors = ObjectBehaviors::of_world(world);
     let mut links = LinkCache::new(world);
+    let objects = Objects::of_world(world);
     let gather = GatherWorld {
-        objects: Objects::of_world(world),
+        objects: &objects,
         registry: world.resource::<Registry>(),
         behaviors: &behaviors,
         visibility: world.resource::<Visibility>(),

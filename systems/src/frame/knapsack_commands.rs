@@ -277,7 +277,6 @@ impl Run<'_> {
     /// The warp of `focal` (its group `moving` blind to the probes) to the surface under the
     /// pointer, then its chain: the motion and the focal object's new links.
     fn warp(&self, focal: usize, moving: &[usize]) -> Result<(Affine3A, Links), String> {
-        let db = self.world.resource::<WorldDb>();
         let avatar = self.world.resource::<Avatar>();
         let viewport = *self.world.resource::<Viewport>();
         let pixel = self
@@ -290,7 +289,8 @@ impl Run<'_> {
         let entities = self.world.resource::<ObjectEntities>();
         let moving = entities.of_rows(moving);
         let entity = entities.of(focal).ok_or("the object has no entity")?;
-        let probe = Probe::new(Objects::new(db, entities), camera.eye, &moving);
+        let objects = Objects::of_world(self.world);
+        let probe = Probe::new(&objects, camera.eye, &moving);
         let chain = ObjectBehaviors::of_world(self.world).of(focal).associations;
         let registry = self.world.resource::<Registry>();
         warp(registry, &chain, entity, &probe, &ray)

@@ -83,7 +83,7 @@ pub use edit_log::{
 pub use end_session::end_session;
 pub use entities::{
     give_entity, object_entity, object_row, spawn_entities, spawn_new_objects, sync_name,
-    sync_objects, ObjectEntities, LOCAL_USER,
+    sync_objects, world_of, ObjectEntities, LOCAL_USER,
 };
 pub use gravity::{
     avatar_gravity_system, car_under, floor_below, gravity_params, toe_hold_below, Elevators,

@@ -66,6 +66,20 @@ fn uses_links(system: System) -> System {
         .reads::<Platform>()
 }
 
+/// The access of a system that reads the objects through [`Objects`]: the database, the
+/// entity map and the components it reads.
+fn reads_objects(system: System) -> System {
+    system
+        .reads_resource::<WorldDb>()
+        .reads_resource::<ObjectEntities>()
+        .reads::<Transform>()
+        .reads::<ClassRef>()
+        .reads::<WorldBounds>()
+        .reads::<CellSpan>()
+        .reads::<Name>()
+        .reads::<Stowed>()
+}
+
 /// The access of a system that applies nodes of the operation log (undo, redo, the knapsack):
 /// placements through the queue and its apply point, the objects' entities, presence, links,
 /// behaviours, copies, the selection and the knapsack the chunks carry.
@@ -132,7 +146,7 @@ pub fn frame_schedule() -> Schedule {
                 .writes_resource::<Settings>(),
         )
         .with(
-            uses_links(System::new("drag", drag_system))
+            reads_objects(uses_links(System::new("drag", drag_system)))
                 .reads_resource::<InputFrame>()
                 .reads_resource::<WorldDb>()
                 .reads_resource::<Registry>()
@@ -150,14 +164,14 @@ pub fn frame_schedule() -> Schedule {
                 .writes_resource::<Notice>(),
         )
         .with(
-            System::new("relocate", relocate_system)
+            reads_objects(System::new("relocate", relocate_system))
                 .reads_resource::<WorldDb>()
                 .reads_resource::<ObjectEntities>()
                 .reads_resource::<Registry>()
                 .writes_resource::<Drag>(),
         )
         .with(
-            System::new("associate", associate_system)
+            reads_objects(System::new("associate", associate_system))
                 .reads_resource::<WorldDb>()
                 .reads_resource::<ObjectEntities>()
                 .reads_resource::<Registry>()
@@ -166,7 +180,7 @@ pub fn frame_schedule() -> Schedule {
                 .writes_resource::<Selection>(),
         )
         .with(
-            uses_links(System::new("group", group_system))
+            reads_objects(uses_links(System::new("group", group_system)))
                 .reads_resource::<InputFrame>()
                 .reads_resource::<WorldDb>()
                 .reads_resource::<Registry>()
@@ -195,7 +209,7 @@ pub fn frame_schedule() -> Schedule {
                 .reads_resource::<Drag>(),
         )
         .with(
-            applies_the_log(System::new("knapsack", knapsack_system))
+            reads_objects(applies_the_log(System::new("knapsack", knapsack_system)))
                 .reads_resource::<InputFrame>()
                 .reads_resource::<GroupJob>()
                 .reads_resource::<Registry>()

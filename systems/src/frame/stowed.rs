@@ -10,33 +10,12 @@
 //! until a redo brings it back. An object in the world has no [`Stowed`] component. At the end
 //! of a session the objects still stowed are despawned ([`super::end_session`]).
 
-use walkedit_ecs::{StateHash, StateHasher, World};
+use walkedit_ecs::World;
 use walkedit_engine::database::WorldDb;
 use walkedit_engine::visibility::Visibility;
 
 use super::entities::object_entity;
-
-/// Where an object is.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum Presence {
-    /// In the world: visible and tangible.
-    #[default]
-    Placed,
-    /// Deleted or in the knapsack: invisible and intangible, kept until the session ends.
-    Stowed,
-    /// An undone copy: invisible, intangible and not part of the scene.
-    Gone,
-}
-
-/// An object out of the world (component): stowed or gone, never placed.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Stowed(pub Presence);
-
-impl StateHash for Stowed {
-    fn state_hash(&self, hasher: &mut StateHasher) {
-        hasher.add(&(self.0 as u8));
-    }
-}
+pub use crate::components::{Presence, Stowed};
 
 /// Where each object is, read from the [`Stowed`] components of the world's object entities.
 #[derive(Clone, Copy)]

@@ -76,7 +76,7 @@ impl Default for GatheringOptions {
 #[derive(Clone, Copy)]
 pub struct GatherWorld<'a> {
     /// The objects and the world database.
-    pub objects: Objects<'a>,
+    pub objects: &'a Objects<'a>,
     /// The procedures.
     pub registry: &'a Registry,
     /// Every object's behaviour.
@@ -514,16 +514,16 @@ instance cupB cup translate 5.2 5 1.05
             let behaviors = ClassBehaviors::from_db(&db, &registry).expect("behaviours");
             let visibility = Visibility::new(&db);
             Self {
-                ecs: super::super::link_cache::world_of(db),
+                ecs: crate::frame::world_of(db),
                 registry,
                 behaviors,
                 visibility,
             }
         }
 
-        fn world(&self) -> GatherWorld<'_> {
+        fn world<'a>(&'a self, objects: &'a Objects<'a>) -> GatherWorld<'a> {
             GatherWorld {
-                objects: Objects::of_world(&self.ecs),
+                objects,
                 registry: &self.registry,
                 behaviors: &self.behaviors,
                 visibility: &self.visibility,
@@ -534,10 +534,11 @@ instance cupB cup translate 5.2 5 1.05
     #[test]
     fn a_step_asks_at_most_its_budget_and_small_steps_find_the_same_group() {
         let f = Fixture::new();
+        let objects = Objects::of_world(&f.ecs);
         let mut links = LinkCache::new(&f.ecs);
         let mut g = Gathering::new();
         g.start(
-            f.world(),
+            f.world(&objects),
             &mut links,
             &[0],
             &[],
@@ -546,7 +547,7 @@ instance cupB cup translate 5.2 5 1.05
         assert_eq!(g.members(), [0], "nothing is cached at load");
         let mut frames = 0;
         while !g.is_done() {
-            assert!(g.step(f.world(), &mut links, Affine3A::IDENTITY, 1) <= 1);
+            assert!(g.step(f.world(&objects), &mut links, Affine3A::IDENTITY, 1) <= 1);
             frames += 1;
         }
         assert_eq!(g.members(), [0, 2, 3], "box C and cup B, not cup A");
@@ -556,13 +557,13 @@ instance cupB cup translate 5.2 5 1.05
         let mut all_at_once = LinkCache::new(&f.ecs);
         let mut h = Gathering::new();
         h.start(
-            f.world(),
+            f.world(&objects),
             &mut all_at_once,
             &[0],
             &[],
             GatheringOptions::default(),
         );
-        h.finish(f.world(), &mut all_at_once);
+        h.finish(f.world(&objects), &mut all_at_once);
         assert_eq!(h.members(), g.members());
         for o in 0..4 {
             assert_eq!(all_at_once.of(o), links.of(o));
@@ -572,34 +573,35 @@ instance cupB cup translate 5.2 5 1.05
     #[test]
     fn an_interrupted_gathering_leaves_its_work_in_the_cache_for_the_next() {
         let f = Fixture::new();
+        let objects = Objects::of_world(&f.ecs);
         let mut links = LinkCache::new(&f.ecs);
         let mut g = Gathering::new();
         g.start(
-            f.world(),
+            f.world(&objects),
             &mut links,
             &[0],
             &[],
             GatheringOptions::default(),
         );
-        g.step(f.world(), &mut links, Affine3A::IDENTITY, 3); // table, cup A, box C
+        g.step(f.world(&objects), &mut links, Affine3A::IDENTITY, 3); // table, cup A, box C
         assert_eq!(g.members(), [0, 2]);
         // A new selection (cup A) interrupts; then the table is selected again.
         g.start(
-            f.world(),
+            f.world(&objects),
             &mut links,
             &[1],
             &[],
             GatheringOptions::default(),
         );
         g.start(
-            f.world(),
+            f.world(&objects),
             &mut links,
             &[0],
             &[],
             GatheringOptions::default(),
         );
         assert_eq!(g.members(), [0, 2], "box C at once, from the cache");
-        g.finish(f.world(), &mut links);
+        g.finish(f.world(&objects), &mut links);
         assert_eq!(g.members(), [0, 2, 3]);
         assert_eq!(g.queried(), [3], "only cup B was left to ask");
         assert_eq!(g.queries(), 4);
@@ -607,21 +609,21 @@ instance cupB cup translate 5.2 5 1.05
         // With the cell searched once, a later gathering asks nobody; without the assumption
         // it searches the cell again, asking what the cache does not already hold as a member.
         g.start(
-            f.world(),
+            f.world(&objects),
             &mut links,
             &[0],
             &[],
             GatheringOptions::default(),
         );
-        g.finish(f.world(), &mut links);
+        g.finish(f.world(&objects), &mut links);
         assert!(g.queried().is_empty());
         assert_eq!(g.members(), [0, 2, 3]);
         let off = GatheringOptions {
             one_reference: false,
             ..GatheringOptions::default()
         };
-        g.start(f.world(), &mut links, &[0], &[], off);
-        g.finish(f.world(), &mut links);
+        g.start(f.world(&objects), &mut links, &[0], &[], off);
+        g.finish(f.world(&objects), &mut links);
         assert_eq!(g.queried(), [1]);
         assert_eq!(g.members(), [0, 2, 3]);
     }
@@ -629,16 +631,17 @@ instance cupB cup translate 5.2 5 1.05
     #[test]
     fn excluded_objects_and_what_rests_only_on_them_stay_out() {
         let f = Fixture::new();
+        let objects = Objects::of_world(&f.ecs);
         let mut links = LinkCache::new(&f.ecs);
         let mut g = Gathering::new();
         g.start(
-            f.world(),
+            f.world(&objects),
             &mut links,
             &[0],
             &[2],
             GatheringOptions::default(),
         );
-        g.finish(f.world(), &mut links);
+        g.finish(f.world(&objects), &mut links);
         assert_eq!(g.members(), [0]);
         assert_eq!(g.excluded(), [2]);
     }

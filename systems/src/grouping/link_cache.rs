@@ -409,15 +409,6 @@ impl<'w> LinkCache<'w> {
     }
 }
 
-/// A world holding `db` and its entities, for the grouping's tests.
-#[cfg(test)]
-pub(crate) fn world_of(db: WorldDb) -> World {
-    let mut world = World::new();
-    world.insert_resource(db);
-    crate::frame::spawn_entities(&mut world);
-    world
-}
-
 #[cfg(test)]
 mod tests {
     use std::path::Path;
@@ -425,6 +416,7 @@ mod tests {
     use walkedit_engine::database::load_text;
 
     use super::*;
+    use crate::frame::world_of;
 
     #[test]
     fn dependents_follow_the_links_and_the_group_is_their_closure() {

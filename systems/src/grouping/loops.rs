@@ -54,7 +54,7 @@ mod tests {
              instance c small translate 6 6 0\n",
         )
         .expect("scene loads");
-        let world = super::super::link_cache::world_of(db0);
+        let world = crate::frame::world_of(db0);
         let db = world.resource::<WorldDb>();
         assert!(larger(db, 0, 1));
         assert!(larger(db, 2, 1), "equal volumes: the higher index");

@@ -21,7 +21,7 @@ use crate::objects::Objects;
 /// order); none for an entity that is no object of `db`.
 #[must_use]
 pub fn query_links(
-    objects: Objects<'_>,
+    objects: &Objects<'_>,
     registry: &Registry,
     behaviors: &dyn BehaviorOf,
     object: Entity,
