@@ -71,7 +71,11 @@ pub fn state_now(app: &App) -> StateDoc {
         app.frame_number(),
         avatar_of(app),
         &app.selection().objects,
-        &|object| links.names(object),
+        &|object| {
+            links
+                .entity(object)
+                .map_or_else(Vec::new, |e| links.names(e))
+        },
         &|object| stowed.exists(object).then(|| stowed.is_stowed(object)),
     );
     doc.warnings = app
@@ -94,7 +98,11 @@ pub fn state_hash_now(app: &App) -> u64 {
         db,
         avatar_of(app),
         &app.selection().objects,
-        &|object| links.names(object),
+        &|object| {
+            links
+                .entity(object)
+                .map_or_else(Vec::new, |e| links.names(e))
+        },
         &|object| stowed.exists(object).then(|| stowed.is_stowed(object)),
     )
 }

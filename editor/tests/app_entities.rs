@@ -256,7 +256,10 @@ fn the_end_of_a_session_despawns_what_is_still_deleted_and_empties_the_log() {
     assert!(app.stowed().is_placed(1));
     assert!(app.edit_log().done.is_empty() && app.edit_log().undone.is_empty());
     assert!(app.knapsack().items.is_empty(), "the knapsack ends too");
-    assert!(app.links().dependents(0).next().is_none() && app.links().of(0).rests_on.is_empty());
+    assert!(
+        app.links().dependents(entity).next().is_none()
+            && app.links().of(entity).rests_on.is_empty()
+    );
     assert!(
         app.world().stale_refs::<CachedLinks>().is_empty(),
         "no link names the despawned table"

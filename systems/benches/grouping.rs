@@ -75,7 +75,9 @@ fn desk(c: &mut Criterion) {
     let db = ecs.resource::<WorldDb>();
     let behaviors = behaviors(db, &registry);
     let visibility = Visibility::new(db);
-    let desk = 0;
+    let desk = Objects::of_world(&ecs)
+        .entity(0)
+        .expect("the desk's entity");
     // One gathering from the desk fills the cache; its links are written into the components.
     let mut gathering = Gathering::new();
     let writes = {
@@ -102,11 +104,11 @@ fn desk(c: &mut Criterion) {
     };
     assert_eq!(gathering.members().len(), 31, "the desk and its 30 things");
     let mut cached = LinkCache::new(&ecs);
-    assert_eq!(cached.closure(db, &[desk], &[]).len(), 31);
+    assert_eq!(cached.closure(&[desk], &[]).len(), 31);
 
     let mut group = c.benchmark_group("desk");
     group.bench_function("cached_closure", |b| {
-        b.iter(|| black_box(cached.closure(db, black_box(&[desk]), &[])));
+        b.iter(|| black_box(cached.closure(black_box(&[desk]), &[])));
     });
     group.bench_function("uncached_gathering", |b| {
         b.iter_batched(
@@ -122,16 +124,19 @@ fn desk(c: &mut Criterion) {
 
     let cw = CollideWorld {
         db,
+        entities: objects.entities(),
         visibility: &visibility,
     };
     let mut collide = Collide::new();
     let cold = collide_step(&mut collide, cw, &gathering, &[]);
     eprintln!("desk: {cold:?} at rest");
     let moved = |by: Vec3| -> Vec<(usize, Affine3A)> {
+        let entities = objects.entities();
         gathering
             .members()
             .iter()
-            .map(|&m| {
+            .filter_map(|&m| entities.row_of(m))
+            .map(|m| {
                 (
                     m,
                     Affine3A::from_translation(by) * db.instances[m].placement,
@@ -178,7 +183,8 @@ fn hall(c: &mut Criterion) {
     };
     let mut links = LinkCache::new(&ecs);
     let asked = gather_all(world, &mut links);
-    let linked = (0..asked)
+    let linked = objects
+        .iter()
         .filter(|&o| !links.rests_on(o).is_empty())
         .count();
     eprintln!("hall: {asked} objects asked, {linked} rest on something");

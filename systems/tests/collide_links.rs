@@ -101,8 +101,9 @@ impl Fixture {
             visibility: &self.visibility,
         };
         let mut links = LinkCache::new(&self.links);
+        let seeds = objects.entities().of_rows(seeds);
         self.gathering
-            .start(world, &mut links, seeds, &[], GatheringOptions::default());
+            .start(world, &mut links, &seeds, &[], GatheringOptions::default());
         let writes = links.finish();
         writes.apply(&mut self.links);
     }
@@ -155,17 +156,32 @@ impl Fixture {
     fn collide(&mut self, moving: &[(usize, Affine3A)]) -> CollideStats {
         let world = CollideWorld {
             db: &self.db,
+            entities: self.links.resource(),
             visibility: &self.visibility,
         };
         collide_step(&mut self.collide, world, &self.gathering, moving)
     }
 
-    /// The group's poses moved by `by`.
-    fn group_moved(&self, by: Vec3) -> Vec<(usize, Affine3A)> {
-        self.gathering
+    /// The gathering's members by instance row, ascending.
+    fn members(&self) -> Vec<usize> {
+        let entities = self
+            .links
+            .resource::<walkedit_systems::entity_index::ObjectEntities>();
+        let mut rows: Vec<usize> = self
+            .gathering
             .members()
             .iter()
-            .map(|&m| {
+            .filter_map(|&e| entities.row_of(e))
+            .collect();
+        rows.sort_unstable();
+        rows
+    }
+
+    /// The group's poses moved by `by`.
+    fn group_moved(&self, by: Vec3) -> Vec<(usize, Affine3A)> {
+        self.members()
+            .into_iter()
+            .map(|m| {
                 (
                     m,
                     Affine3A::from_translation(by) * self.db.instances[m].placement,
@@ -201,9 +217,8 @@ fn the_objects_the_gathering_meets_are_linked_to_the_group_and_an_unexplored_cel
     );
     f.select(&[table]);
     f.finish();
-    assert_eq!(f.gathering.members(), [table, b2, b3]);
+    assert_eq!(f.members(), [table, b2, b3]);
     let mut touched: Vec<_> = f
-        .gathering
         .members()
         .iter()
         .flat_map(|&m| f.db.instances[m].cells.clone())
@@ -439,7 +454,7 @@ fn a_new_selection_drops_the_old_links_and_links_its_own() {
     f.collide(&[]);
     f.select(&[b5]);
     f.finish();
-    assert_eq!(f.gathering.members(), [b5]);
+    assert_eq!(f.members(), [b5]);
     let stats = f.collide(&[]);
     assert!(stats.unlinked > 0);
     for ((a, b), _) in f.collide.links().iter() {

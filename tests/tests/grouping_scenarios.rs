@@ -4,6 +4,8 @@
 
 use glam::Vec3;
 use walkedit::app::{App, GroupJob};
+use walkedit_ecs::Entity;
+use walkedit_systems::entity_index::ObjectEntities;
 use walkedit_tests::scenario::{
     assert_near, command, down, drag, frame, object, pointer, replay, scene, session, state, up,
 };
@@ -43,6 +45,14 @@ fn index(app: &App, name: &str) -> usize {
         .iter()
         .position(|i| i.name == name)
         .unwrap_or_else(|| panic!("no object {name}"))
+}
+
+/// The entity of object `name`.
+fn entity(app: &App, name: &str) -> Entity {
+    app.world()
+        .resource::<ObjectEntities>()
+        .of(index(app, name))
+        .unwrap_or_else(|| panic!("no entity for {name}"))
 }
 
 fn job(app: &App) -> &GroupJob {
@@ -177,17 +187,17 @@ fn fig17_the_cell_search_reaches_block_3_through_block_2_and_never_checks_cell_d
     assert_eq!(gathering.explored_cells(), [a, b, c], "A, then B, then C");
     for name in ["block1", "block2", "block3", "block4", "block5", "block6"] {
         assert!(
-            gathering.ever_queried(index(&selected, name)),
+            gathering.ever_queried(entity(&selected, name)),
             "{name} was asked"
         );
     }
     assert!(
-        !gathering.ever_queried(index(&selected, "block7")),
+        !gathering.ever_queried(entity(&selected, "block7")),
         "the objects of cell D are never asked"
     );
-    let members: Vec<usize> = ["table", "block2", "block3"]
+    let members: Vec<Entity> = ["table", "block2", "block3"]
         .iter()
-        .map(|n| index(&selected, n))
+        .map(|n| entity(&selected, n))
         .collect();
     assert_eq!(gathering.members(), members);
 
@@ -532,7 +542,7 @@ fn alt_click_takes_a_member_and_what_rests_on_it_out_of_the_group() {
     frames.push(frame(&[command("selection.offset=0,0.5,0")]));
     let app = replay(scene(ROOM), &session(TABLE_EYE, 90.0, -25.0, &frames));
     assert_eq!(app.selection().objects, [index(&app, "tableT")]);
-    assert_eq!(job(&app).excluded(), [index(&app, "boxC")]);
+    assert_eq!(job(&app).excluded(), [entity(&app, "boxC")]);
     assert_near(
         "the table",
         position(&app, "tableT"),

@@ -216,7 +216,7 @@ fn operation(world: &mut World, op: &ScriptOp) -> Option<Operation> {
     Some(match op {
         ScriptOp::Move { name, placement } => {
             let (index, object) = find(world, name)?;
-            let current = links.links(index);
+            let current = links.links(object);
             Operation::Transform(ObjectEdit {
                 object,
                 before: db.instances[index].placement,
@@ -226,10 +226,10 @@ fn operation(world: &mut World, op: &ScriptOp) -> Option<Operation> {
             })
         }
         ScriptOp::Delete { name } => {
-            let (index, object) = find(world, name)?;
+            let (_, object) = find(world, name)?;
             Operation::Delete {
                 object,
-                links_before: links.links(index),
+                links_before: links.links(object),
                 links_after: Links::none(),
             }
         }

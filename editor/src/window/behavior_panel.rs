@@ -57,12 +57,15 @@ impl BehaviorView {
             chain: behavior.associations,
             relocations: registry.relocation_names(),
             associations: registry.association_names(),
-            rests_on: app
-                .links()
-                .names(focal)
-                .into_iter()
-                .map(str::to_owned)
-                .collect(),
+            rests_on: {
+                let links = app.links();
+                links
+                    .entity(focal)
+                    .map_or_else(Vec::new, |e| links.names(e))
+                    .into_iter()
+                    .map(str::to_owned)
+                    .collect()
+            },
             selected: selection.objects.len(),
         })
     }

@@ -30,6 +30,7 @@ use walkedit_engine::visibility::Visibility;
 use walkedit_engine::physics::gjk::object_distance;
 
 use super::links::{CollisionLinks, Link};
+use crate::entity_index::ObjectEntities;
 use crate::grouping::Gathering;
 
 /// What one frame of the collide step did.
@@ -103,6 +104,8 @@ impl Collide {
 pub struct CollideWorld<'a> {
     /// The world database (placements, cells, classes' convex pieces).
     pub db: &'a WorldDb,
+    /// The entity of each object (the gathering names its members by entity).
+    pub entities: &'a ObjectEntities,
     /// The objects filed in each cell.
     pub visibility: &'a Visibility,
 }
@@ -173,7 +176,13 @@ pub fn collide_step(
         state.met.clear();
         state.members.clear();
     }
-    let members = gathering.members();
+    let mut members: Vec<usize> = gathering
+        .members()
+        .iter()
+        .filter_map(|&e| world.entities.row_of(e))
+        .collect();
+    members.sort_unstable();
+    let members = members.as_slice();
     let met = gathering.met_cells();
     let fresh_cells = met.get(state.cells_seen..).unwrap_or(&[]);
     for &c in fresh_cells {

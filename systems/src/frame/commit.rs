@@ -43,7 +43,7 @@ fn release_chunk(
             let links_before = if object == focal {
                 active.links_before.clone()
             } else {
-                links.links(row)
+                links.links(object)
             };
             rows.push((row, after));
             Some(ObjectEdit::member(
@@ -82,8 +82,8 @@ pub fn commit_system(world: &mut World) {
         };
         let (chunk, poses, motion, grab_point) = release_chunk(active, &LinkCache::new(world));
         with_links(world, |links| {
-            for (e, &(object, _)) in chunk.transform_edits().zip(&poses) {
-                links.set_links(object, &e.links_after);
+            for e in chunk.transform_edits() {
+                links.set_links(e.object, &e.links_after);
             }
         });
         pending.extend(poses);

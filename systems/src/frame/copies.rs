@@ -120,7 +120,7 @@ pub fn append_copy(
     if !give_entity(world, object, entity) {
         spawn_new_objects(world);
     }
-    with_links(world, |c| c.set_links(object, &links));
+    with_links(world, |c| c.set_links(entity, &links));
     if let Some(own) = ObjectBehaviors::of_world(world).own(source).cloned() {
         set_behavior(world, object, own);
     }

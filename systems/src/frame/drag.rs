@@ -92,9 +92,10 @@ fn group_edits(
         .iter()
         .filter_map(|&object| {
             let before = db.instances[object].placement;
-            let links_before = links.links(object);
+            let entity = links.entity(object)?;
+            let links_before = links.links(entity);
             Some(ObjectEdit::member(
-                links.entity(object)?,
+                entity,
                 (before, motion * before),
                 links_before,
                 focal,
@@ -135,7 +136,6 @@ impl Edit<'_> {
         moving_group(
             self.job,
             &mut self.links,
-            self.db,
             &self.selection.objects,
             self.grouping,
         )
@@ -165,7 +165,7 @@ impl Edit<'_> {
                 continue;
             };
             self.pending.push((object, pose));
-            self.links.set_links(object, links);
+            self.links.set_links(e.object, links);
         }
     }
 
@@ -236,7 +236,7 @@ impl Edit<'_> {
                 continue;
             }
             let group: Vec<usize> =
-                moving_group(self.job, &mut self.links, self.db, &[object], self.grouping)
+                moving_group(self.job, &mut self.links, &[object], self.grouping)
                     .into_iter()
                     .filter(|&m| !rode(&moved, m))
                     .collect();
@@ -369,7 +369,7 @@ impl Edit<'_> {
             button,
             grab_pixel: Vec2::from(pixel),
             grab_ray,
-            links_before: self.links.links(focal),
+            links_before: self.links.links(entity),
             moved: false,
             stepped: false,
         });

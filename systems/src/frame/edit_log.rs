@@ -265,18 +265,19 @@ pub fn apply_operation(world: &mut World, op: &Operation, undo: bool) {
                 }
             }
             (None, true) => {}
-            (Some(object), true) => {
-                set_presence(world, object, Presence::Gone);
-                with_links(world, |c| c.set(object, Vec::new()));
+            (Some(row), true) => {
+                set_presence(world, row, Presence::Gone);
+                with_links(world, |c| c.set(*object, Vec::new()));
             }
-            (Some(object), false) => {
-                set_presence(world, object, Presence::Placed);
-                with_links(world, |c| c.set_links(object, links));
+            (Some(row), false) => {
+                set_presence(world, row, Presence::Placed);
+                with_links(world, |c| c.set_links(*object, links));
             }
         }
         return;
     }
-    let Some(object) = object_row(world, op.object()) else {
+    let entity = op.object();
+    let Some(object) = object_row(world, entity) else {
         return;
     };
     match op {
@@ -292,7 +293,7 @@ pub fn apply_operation(world: &mut World, op: &Operation, undo: bool) {
             if !Presences::of_world(world).is_placed(object) {
                 world.resource_mut::<Visibility>().remove_instance(object);
             }
-            with_links(world, |c| c.set_links(object, links));
+            with_links(world, |c| c.set_links(entity, links));
         }
         Operation::Copy { .. } => {}
         Operation::Delete {
@@ -306,7 +307,7 @@ pub fn apply_operation(world: &mut World, op: &Operation, undo: bool) {
                 (Presence::Stowed, links_after)
             };
             set_presence(world, object, presence);
-            with_links(world, |c| c.set_links(object, links));
+            with_links(world, |c| c.set_links(entity, links));
         }
         Operation::Restore { .. } => {
             let presence = if undo {
@@ -347,11 +348,13 @@ pub fn apply_chunk(world: &mut World, chunk: &Chunk, undo: bool) {
         }
         // A copy may rest on a copy made after it in the same chunk: its links are set again
         // once every copy has its entity.
-        let copies: Vec<(usize, &Links)> = chunk
+        let copies: Vec<(Entity, &Links)> = chunk
             .ops
             .iter()
             .filter_map(|op| match op {
-                Operation::Copy { object, links, .. } => Some((object_row(world, *object)?, links)),
+                Operation::Copy { object, links, .. } => {
+                    object_row(world, *object).map(|_| (*object, links))
+                }
                 _ => None,
             })
             .collect();

@@ -30,8 +30,8 @@ pub fn end_session(world: &mut World) -> Vec<usize> {
         .collect();
     out.sort_unstable_by_key(|&(i, _)| i);
     with_links(world, |links| {
-        for &(object, _) in &out {
-            links.unlink(object);
+        for &(_, entity) in &out {
+            links.unlink(entity);
         }
     });
     *world.resource_mut::<EditLog>() = EditLog {

@@ -21,11 +21,11 @@
 //! reference, no insertion" assumption: every gathering searches its cells afresh.
 
 use crate::association::Registry;
+use crate::entity_index::ObjectEntities;
 use crate::grouping::{GatherWorld, Gathering, GatheringOptions, LinkCache};
 use crate::objects::Objects;
 use glam::Affine3A;
 use walkedit_ecs::{Entity, StateHash, StateHasher, World};
-use walkedit_engine::database::WorldDb;
 use walkedit_engine::visibility::Visibility;
 
 use super::behaviors::ObjectBehaviors;
@@ -40,8 +40,8 @@ use super::settings::Settings;
 #[derive(Clone, Debug, Default)]
 pub struct GroupJob {
     gathering: Gathering,
-    seeds: Vec<usize>,
-    excluded: Vec<usize>,
+    seeds: Vec<Entity>,
+    excluded: Vec<Entity>,
     edit_mark: (usize, usize),
     options: Option<GatheringOptions>,
     dragging: bool,
@@ -57,7 +57,7 @@ impl GroupJob {
 
     /// The objects taken out of the group by alt-click, ascending.
     #[must_use]
-    pub fn excluded(&self) -> &[usize] {
+    pub fn excluded(&self) -> &[Entity] {
         &self.excluded
     }
 }
@@ -70,36 +70,37 @@ impl StateHash for GroupJob {
     }
 }
 
-fn sorted(objects: &[usize]) -> Vec<usize> {
-    let mut v = objects.to_vec();
-    v.sort_unstable();
-    v.dedup();
-    v
+/// The entities of the objects in rows `objects`, ascending, without repeats.
+fn sorted(objects: &Objects<'_>, rows: &[usize]) -> Vec<Entity> {
+    objects.entities().of_rows(rows)
 }
 
 /// The group that moves with `selection` now: with grouping on, its cached closure (stale and
 /// loop-closing links dropped), without the objects taken out by hand, plus what the running
-/// gathering of this selection found; the selection alone with grouping off. Ascending.
+/// gathering of this selection found; the selection alone with grouping off. By instance
+/// row, ascending.
 pub fn moving_group(
     job: &GroupJob,
     links: &mut LinkCache<'_>,
-    db: &WorldDb,
     selection: &[usize],
     grouping: bool,
 ) -> Vec<usize> {
-    let seeds = sorted(selection);
-    if !grouping {
-        return seeds;
-    }
-    let mut group = links.closure(db, &seeds, &job.excluded);
-    if job.seeds == seeds {
+    let seeds = sorted(links.objects(), selection);
+    let mut group = if grouping {
+        links.closure(&seeds, &job.excluded)
+    } else {
+        seeds.clone()
+    };
+    if grouping && job.seeds == seeds {
         for &m in job.gathering.members() {
             if let Err(at) = group.binary_search(&m) {
                 group.insert(at, m);
             }
         }
     }
-    group
+    let mut rows: Vec<usize> = group.iter().filter_map(|&e| links.object(e)).collect();
+    rows.sort_unstable();
+    rows
 }
 
 /// The late members of the manipulation in progress that this frame's gathering found, each
@@ -120,22 +121,23 @@ fn options_of(settings: &Settings) -> GatheringOptions {
 fn manual_grouping(world: &World, job: &mut GroupJob, selection: &mut Selection) -> bool {
     let before = job.excluded.clone();
     let frame = world.resource::<InputFrame>();
+    let entities = world.resource::<ObjectEntities>();
     for click in &frame.pressed {
         if click.button != Button::Left || !click.mods.alt || click.mods.shift {
             continue;
         }
-        let Some(p) = click.hit else {
+        let Some((p, e)) = click.hit.and_then(|p| Some((p, entities.of(p.object)?))) else {
             continue;
         };
-        let implicit = job.gathering.members().binary_search(&p.object).is_ok()
-            && job.seeds.binary_search(&p.object).is_err();
+        let implicit = job.gathering.members().binary_search(&e).is_ok()
+            && job.seeds.binary_search(&e).is_err();
         if implicit && selection.contains(p.object) {
             // `pick` toggled it into the selection: the gesture means "not in the group".
             selection.toggle(p.object, p.point);
-            if let Err(at) = job.excluded.binary_search(&p.object) {
-                job.excluded.insert(at, p.object);
+            if let Err(at) = job.excluded.binary_search(&e) {
+                job.excluded.insert(at, e);
             }
-        } else if let Ok(at) = job.excluded.binary_search(&p.object) {
+        } else if let Ok(at) = job.excluded.binary_search(&e) {
             job.excluded.remove(at);
         }
     }
@@ -165,7 +167,7 @@ pub fn group_system(world: &mut World) {
     let drag = world.resource::<Drag>();
     let dragging = drag.is_active();
     let mid_drag = dragging && job.dragging;
-    let seeds = sorted(&selection.objects);
+    let seeds = sorted(&objects, &selection.objects);
     if !grouping || seeds.is_empty() {
         job.gathering.stop();
         job.seeds.clear();
@@ -202,16 +204,11 @@ pub fn group_system(world: &mut World) {
             .filter(|_| mid_drag || !drag.is_releasing())
         {
             for &o in job.gathering.members() {
-                let Some(entity) = gather.objects.entities().of(o) else {
-                    continue;
-                };
-                if job.excluded.binary_search(&o).is_ok()
-                    || m.group().binary_search(&entity).is_ok()
-                {
+                if job.excluded.binary_search(&o).is_ok() || m.group().binary_search(&o).is_ok() {
                     continue;
                 }
-                if let Some(instance) = gather.objects.db().instances.get(o) {
-                    joined.push((entity, instance.placement));
+                if let Some(placement) = gather.objects.placement(o) {
+                    joined.push((o, placement));
                 }
             }
         }

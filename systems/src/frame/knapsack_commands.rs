@@ -92,13 +92,7 @@ impl Run<'_> {
         let grouping = self.grouping();
         let world = &mut *self.world;
         let mut links = LinkCache::new(world);
-        let group = moving_group(
-            world.resource::<GroupJob>(),
-            &mut links,
-            world.resource::<WorldDb>(),
-            &objects,
-            grouping,
-        );
+        let group = moving_group(world.resource::<GroupJob>(), &mut links, &objects, grouping);
         links.finish().apply(world);
         let stowed = Presences::of_world(self.world);
         let group = group.into_iter().filter(|&o| stowed.is_placed(o)).collect();
@@ -148,9 +142,10 @@ impl Run<'_> {
         let ops = group
             .iter()
             .filter_map(|&object| {
+                let object = links.entity(object)?;
                 let links_before = links.links(object);
                 Some(Operation::Delete {
-                    object: links.entity(object)?,
+                    object,
                     links_after: links_inside(&links_before, &members, &|o| o),
                     links_before,
                 })
@@ -207,7 +202,7 @@ impl Run<'_> {
         let sources: Vec<(usize, Entity, Links)> = group
             .iter()
             .zip(&source_entities)
-            .map(|(&s, &e)| (s, e, links_inside(&links.links(s), &sorted, &copy_of)))
+            .map(|(&s, &e)| (s, e, links_inside(&links.links(e), &sorted, &copy_of)))
             .collect();
         for (k, ((source, source_entity, links), &object)) in
             sources.into_iter().zip(&copy_entities).enumerate()
@@ -334,7 +329,7 @@ impl Run<'_> {
         let Some(focal_entity) = objects.iter().find(|&&(i, _)| i == focal).map(|&(_, e)| e) else {
             return self.say(format!("{label}: the item's objects are gone"));
         };
-        for (&(object, entity), &source) in objects.iter().zip(&item_group) {
+        for (&(_, entity), &source) in objects.iter().zip(&item_group) {
             let before = db.instances[source].placement;
             let links_before = if copy {
                 match ops.iter().find(|op| op.object() == entity) {
@@ -342,7 +337,7 @@ impl Run<'_> {
                     _ => Links::none(),
                 }
             } else {
-                links.links(object)
+                links.links(entity)
             };
             ops.push(Operation::Transform(ObjectEdit::member(
                 entity,

@@ -57,7 +57,7 @@ use super::visible::visibility_system;
 /// [`LinkCache`](super::links::LinkCache): the objects' links, what lost one, and what each
 /// linked entity is.
 fn uses_links(system: System) -> System {
-    system
+    reads_objects(system)
         .writes::<CachedLinks>()
         .writes_resource::<DroppedLinks>()
         .reads_resource::<ObjectEntities>()
@@ -146,7 +146,7 @@ pub fn frame_schedule() -> Schedule {
                 .writes_resource::<Settings>(),
         )
         .with(
-            reads_objects(uses_links(System::new("drag", drag_system)))
+            uses_links(System::new("drag", drag_system))
                 .reads_resource::<InputFrame>()
                 .reads_resource::<WorldDb>()
                 .reads_resource::<Registry>()
@@ -180,7 +180,7 @@ pub fn frame_schedule() -> Schedule {
                 .writes_resource::<Selection>(),
         )
         .with(
-            reads_objects(uses_links(System::new("group", group_system)))
+            uses_links(System::new("group", group_system))
                 .reads_resource::<InputFrame>()
                 .reads_resource::<WorldDb>()
                 .reads_resource::<Registry>()
@@ -209,7 +209,7 @@ pub fn frame_schedule() -> Schedule {
                 .reads_resource::<Drag>(),
         )
         .with(
-            reads_objects(applies_the_log(System::new("knapsack", knapsack_system)))
+            applies_the_log(System::new("knapsack", knapsack_system))
                 .reads_resource::<InputFrame>()
                 .reads_resource::<GroupJob>()
                 .reads_resource::<Registry>()

@@ -44,7 +44,6 @@ use std::collections::VecDeque;
 use glam::Affine3A;
 use walkedit_ecs::Entity;
 use walkedit_engine::building::CellId;
-use walkedit_engine::database::WorldDb;
 use walkedit_engine::visibility::Visibility;
 
 use super::{breaks_loop, query_links, LinkCache};
@@ -89,22 +88,24 @@ pub struct GatherWorld<'a> {
 #[derive(Clone, Debug, Default)]
 pub struct Gathering {
     options: GatheringOptions,
-    seeds: Vec<usize>,
-    excluded: Vec<usize>,
-    members: Vec<usize>,
-    unknown_seeds: VecDeque<usize>,
-    deferred: Vec<usize>,
-    retry: VecDeque<usize>,
-    fresh: Vec<usize>,
+    seeds: Vec<Entity>,
+    excluded: Vec<Entity>,
+    members: Vec<Entity>,
+    unknown_seeds: VecDeque<Entity>,
+    deferred: Vec<Entity>,
+    retry: VecDeque<Entity>,
+    fresh: Vec<Entity>,
     cells: VecDeque<CellId>,
     queued: Vec<bool>,
     searched: Vec<bool>,
     current: Option<CellId>,
     current_clean: bool,
-    candidates: Vec<usize>,
+    candidates: Vec<Entity>,
+    /// Whether each object (by entity slot) was asked in this run.
     asked: Vec<bool>,
-    queried: Vec<usize>,
+    queried: Vec<Entity>,
     explored: Vec<CellId>,
+    /// Whether each object (by entity slot) was ever asked since load.
     ever_asked: Vec<bool>,
     queries: u64,
     met: Vec<CellId>,
@@ -116,6 +117,11 @@ fn flag(flags: &mut Vec<bool>, at: usize) -> &mut bool {
         flags.resize(at + 1, false);
     }
     &mut flags[at]
+}
+
+/// The flag of `object` in `flags` (by entity slot), false if never set.
+fn is_set(flags: &[bool], object: Entity) -> bool {
+    flags.get(object.index() as usize).copied().unwrap_or(false)
 }
 
 impl Gathering {
@@ -131,15 +137,15 @@ impl Gathering {
         &mut self,
         world: GatherWorld<'_>,
         links: &mut LinkCache<'_>,
-        seeds: &[usize],
-        excluded: &[usize],
+        seeds: &[Entity],
+        excluded: &[Entity],
         options: GatheringOptions,
     ) {
-        let db = world.objects.db();
-        let mut seeds: Vec<usize> = seeds
+        let objects = world.objects;
+        let mut seeds: Vec<Entity> = seeds
             .iter()
             .copied()
-            .filter(|&s| s < db.instances.len())
+            .filter(|&s| objects.class(s).is_some())
             .collect();
         seeds.sort_unstable();
         seeds.dedup();
@@ -150,7 +156,7 @@ impl Gathering {
             self.searched.clear();
         }
         self.options = options;
-        self.members = links.closure(db, &seeds, &excluded);
+        self.members = links.closure(&seeds, &excluded);
         self.unknown_seeds = seeds
             .iter()
             .copied()
@@ -162,16 +168,16 @@ impl Gathering {
         self.retry.clear();
         self.fresh.clear();
         self.cells.clear();
-        self.queued = vec![false; db.cells.cells.len()];
+        self.queued = vec![false; objects.db().cells.cells.len()];
         self.current = None;
         self.candidates.clear();
-        self.asked = vec![false; db.instances.len()];
+        self.asked.clear();
         self.queried.clear();
         self.explored.clear();
         self.met.clear();
         self.runs += 1;
         for m in self.members.clone() {
-            self.queue_cells(db, m);
+            self.queue_cells(objects, m);
         }
     }
 
@@ -189,11 +195,8 @@ impl Gathering {
         self.met.clear();
     }
 
-    fn queue_cells(&mut self, db: &WorldDb, object: usize) {
-        let Some(instance) = db.instances.get(object) else {
-            return;
-        };
-        for &c in &instance.cells {
+    fn queue_cells(&mut self, objects: &Objects<'_>, object: Entity) {
+        for &c in objects.cells(object) {
             let queued = flag(&mut self.queued, c.index());
             if *queued {
                 continue;
@@ -210,11 +213,17 @@ impl Gathering {
     /// Adds `object` and its cached closure to the members; queues their cells. During a drag
     /// (`moving`) the new members are blind spots until they move, and every object deferred
     /// so far is asked again.
-    fn join(&mut self, db: &WorldDb, links: &mut LinkCache<'_>, object: usize, moving: bool) {
-        for n in links.closure(db, &[object], &self.excluded) {
+    fn join(
+        &mut self,
+        objects: &Objects<'_>,
+        links: &mut LinkCache<'_>,
+        object: Entity,
+        moving: bool,
+    ) {
+        for n in links.closure(&[object], &self.excluded) {
             if let Err(at) = self.members.binary_search(&n) {
                 self.members.insert(at, n);
-                self.queue_cells(db, n);
+                self.queue_cells(objects, n);
                 if moving {
                     self.fresh.push(n);
                 }
@@ -222,7 +231,7 @@ impl Gathering {
         }
         if moving {
             for d in std::mem::take(&mut self.deferred) {
-                if let Some(asked) = self.asked.get_mut(d) {
+                if let Some(asked) = self.asked.get_mut(d.index() as usize) {
                     *asked = false;
                 }
                 self.retry.push_back(d);
@@ -230,16 +239,13 @@ impl Gathering {
         }
     }
 
-    fn is_member(&self, object: usize) -> bool {
+    fn is_member(&self, object: Entity) -> bool {
         self.members.binary_search(&object).is_ok()
     }
 
     /// Whether `found` names a member.
-    fn on_member(&self, links: &LinkCache<'_>, found: &Links) -> bool {
-        found
-            .rests_on
-            .iter()
-            .any(|&t| links.object(t).is_some_and(|r| self.is_member(r)))
+    fn on_member(&self, found: &Links) -> bool {
+        found.rests_on.iter().any(|&t| self.is_member(t))
     }
 
     /// Asks `object` what it rests on (at `frame ×` its pose) and joins it when it rests on a
@@ -251,51 +257,41 @@ impl Gathering {
         &mut self,
         world: GatherWorld<'_>,
         links: &mut LinkCache<'_>,
-        object: usize,
+        object: Entity,
         frame: Affine3A,
     ) {
         let moving = !frame.abs_diff_eq(Affine3A::IDENTITY, 1e-6);
-        let db = world.objects.db();
-        let fresh: Vec<Entity> = self
-            .fresh
-            .iter()
-            .filter_map(|&f| world.objects.entities().of(f))
-            .collect();
-        let found = match world.objects.entities().of(object) {
-            Some(entity) => query_links(
-                world.objects,
-                world.registry,
-                world.behaviors,
-                entity,
-                frame,
-                &fresh,
-            ),
-            None => Links::none(),
-        };
-        *flag(&mut self.asked, object) = true;
-        *flag(&mut self.ever_asked, object) = true;
+        let found = query_links(
+            world.objects,
+            world.registry,
+            world.behaviors,
+            object,
+            frame,
+            &self.fresh,
+        );
+        *flag(&mut self.asked, object.index() as usize) = true;
+        *flag(&mut self.ever_asked, object.index() as usize) = true;
         self.queried.push(object);
         self.queries += 1;
-        let joins = |g: &Self, links: &LinkCache<'_>, kept: &Links| {
-            !g.is_member(object) && !g.excluded.contains(&object) && g.on_member(links, kept)
+        let joins = |g: &Self, kept: &Links| {
+            !g.is_member(object) && !g.excluded.contains(&object) && g.on_member(kept)
         };
         if moving {
             self.current_clean = false;
             let mut kept = found;
-            kept.rests_on.retain(|&t| match links.object(t) {
-                Some(r) => r != object && !breaks_loop(db, links, object, r),
-                None => true,
+            kept.rests_on.retain(|&t| {
+                links.object(t).is_none() || (t != object && !breaks_loop(links, object, t))
             });
-            if joins(self, links, &kept) {
-                self.join(db, links, object, true);
+            if joins(self, &kept) {
+                self.join(world.objects, links, object, true);
             } else if !self.is_member(object) {
                 self.deferred.push(object);
             }
             return;
         }
-        let kept = links.record(db, object, found);
-        if joins(self, links, &kept) {
-            self.join(db, links, object, false);
+        let kept = links.record(object, found);
+        if joins(self, &kept) {
+            self.join(world.objects, links, object, false);
         }
     }
 
@@ -312,9 +308,8 @@ impl Gathering {
         let moving = !frame.abs_diff_eq(Affine3A::IDENTITY, 1e-6);
         self.fresh.clear();
         for object in links.take_dropped() {
-            if object < world.objects.db().instances.len() && !self.unknown_seeds.contains(&object)
-            {
-                if let Some(asked) = self.asked.get_mut(object) {
+            if world.objects.class(object).is_some() && !self.unknown_seeds.contains(&object) {
+                if let Some(asked) = self.asked.get_mut(object.index() as usize) {
                     *asked = false;
                 }
                 self.unknown_seeds.push_back(object);
@@ -323,7 +318,7 @@ impl Gathering {
         let mut made = 0;
         while made < steps {
             if let Some(seed) = self.unknown_seeds.pop_front() {
-                let asked = self.asked.get(seed).copied().unwrap_or(false);
+                let asked = is_set(&self.asked, seed);
                 if !moving && !asked && (!links.is_known(seed) || !self.is_member(seed)) {
                     self.ask(world, links, seed, frame);
                     made += 1;
@@ -331,14 +326,14 @@ impl Gathering {
                 continue;
             }
             if let Some(object) = self.retry.pop_front() {
-                if !self.asked.get(object).copied().unwrap_or(false) && !self.is_member(object) {
+                if !is_set(&self.asked, object) && !self.is_member(object) {
                     self.ask(world, links, object, frame);
                     made += 1;
                 }
                 continue;
             }
             if let Some(object) = self.candidates.pop() {
-                let asked = self.asked.get(object).copied().unwrap_or(false);
+                let asked = is_set(&self.asked, object);
                 let member = self.is_member(object);
                 let skip = asked
                     || self.excluded.contains(&object)
@@ -362,12 +357,13 @@ impl Gathering {
             self.met.push(c);
             self.current = Some(c);
             self.current_clean = true;
+            let objects = world.objects;
             self.candidates = world
                 .visibility
                 .cell_instances(c)
                 .iter()
                 .rev()
-                .map(|&i| i as usize)
+                .filter_map(|&i| objects.entity(i as usize))
                 .collect();
         }
         made
@@ -396,32 +392,32 @@ impl Gathering {
 
     /// The seeds, ascending.
     #[must_use]
-    pub fn seeds(&self) -> &[usize] {
+    pub fn seeds(&self) -> &[Entity] {
         &self.seeds
     }
 
     /// The objects left out by hand, ascending.
     #[must_use]
-    pub fn excluded(&self) -> &[usize] {
+    pub fn excluded(&self) -> &[Entity] {
         &self.excluded
     }
 
     /// The group found so far (the seeds included), ascending.
     #[must_use]
-    pub fn members(&self) -> &[usize] {
+    pub fn members(&self) -> &[Entity] {
         &self.members
     }
 
     /// The objects asked in this gathering, in order.
     #[must_use]
-    pub fn queried(&self) -> &[usize] {
+    pub fn queried(&self) -> &[Entity] {
         &self.queried
     }
 
     /// Whether `object` was ever asked by any gathering since load.
     #[must_use]
-    pub fn ever_queried(&self, object: usize) -> bool {
-        self.ever_asked.get(object).copied().unwrap_or(false)
+    pub fn ever_queried(&self, object: Entity) -> bool {
+        is_set(&self.ever_asked, object)
     }
 
     /// The number of queries of all gatherings since load.
@@ -456,23 +452,21 @@ impl Gathering {
     }
 }
 
-/// Every object's links computed from scratch: each object asked once, in index order, its
+/// Every object's links computed from scratch: each object asked once, in address order, its
 /// answer recorded (with loop breaking); returns the number of objects asked.
 pub fn gather_all(world: GatherWorld<'_>, links: &mut LinkCache<'_>) -> usize {
-    let n = world.objects.db().instances.len();
-    for object in 0..n {
-        let Some(entity) = world.objects.entities().of(object) else {
-            continue;
-        };
+    let mut n = 0;
+    for object in world.objects.iter() {
         let found = query_links(
             world.objects,
             world.registry,
             world.behaviors,
-            entity,
+            object,
             Affine3A::IDENTITY,
             &[],
         );
-        links.record(world.objects.db(), object, found);
+        links.record(object, found);
+        n += 1;
     }
     n
 }
@@ -535,23 +529,24 @@ instance cupB cup translate 5.2 5 1.05
     fn a_step_asks_at_most_its_budget_and_small_steps_find_the_same_group() {
         let f = Fixture::new();
         let objects = Objects::of_world(&f.ecs);
+        let e = |rows: &[usize]| objects.entities().of_rows(rows);
         let mut links = LinkCache::new(&f.ecs);
         let mut g = Gathering::new();
         g.start(
             f.world(&objects),
             &mut links,
-            &[0],
+            &e(&[0]),
             &[],
             GatheringOptions::default(),
         );
-        assert_eq!(g.members(), [0], "nothing is cached at load");
+        assert_eq!(g.members(), e(&[0]), "nothing is cached at load");
         let mut frames = 0;
         while !g.is_done() {
             assert!(g.step(f.world(&objects), &mut links, Affine3A::IDENTITY, 1) <= 1);
             frames += 1;
         }
-        assert_eq!(g.members(), [0, 2, 3], "box C and cup B, not cup A");
-        assert_eq!(g.queried(), [0, 1, 2, 3]);
+        assert_eq!(g.members(), e(&[0, 2, 3]), "box C and cup B, not cup A");
+        assert_eq!(g.queried(), e(&[0, 1, 2, 3]));
         assert!(frames >= 4);
 
         let mut all_at_once = LinkCache::new(&f.ecs);
@@ -559,13 +554,13 @@ instance cupB cup translate 5.2 5 1.05
         h.start(
             f.world(&objects),
             &mut all_at_once,
-            &[0],
+            &e(&[0]),
             &[],
             GatheringOptions::default(),
         );
         h.finish(f.world(&objects), &mut all_at_once);
         assert_eq!(h.members(), g.members());
-        for o in 0..4 {
+        for o in e(&[0, 1, 2, 3]) {
             assert_eq!(all_at_once.of(o), links.of(o));
         }
     }
@@ -574,36 +569,37 @@ instance cupB cup translate 5.2 5 1.05
     fn an_interrupted_gathering_leaves_its_work_in_the_cache_for_the_next() {
         let f = Fixture::new();
         let objects = Objects::of_world(&f.ecs);
+        let e = |rows: &[usize]| objects.entities().of_rows(rows);
         let mut links = LinkCache::new(&f.ecs);
         let mut g = Gathering::new();
         g.start(
             f.world(&objects),
             &mut links,
-            &[0],
+            &e(&[0]),
             &[],
             GatheringOptions::default(),
         );
         g.step(f.world(&objects), &mut links, Affine3A::IDENTITY, 3); // table, cup A, box C
-        assert_eq!(g.members(), [0, 2]);
+        assert_eq!(g.members(), e(&[0, 2]));
         // A new selection (cup A) interrupts; then the table is selected again.
         g.start(
             f.world(&objects),
             &mut links,
-            &[1],
+            &e(&[1]),
             &[],
             GatheringOptions::default(),
         );
         g.start(
             f.world(&objects),
             &mut links,
-            &[0],
+            &e(&[0]),
             &[],
             GatheringOptions::default(),
         );
-        assert_eq!(g.members(), [0, 2], "box C at once, from the cache");
+        assert_eq!(g.members(), e(&[0, 2]), "box C at once, from the cache");
         g.finish(f.world(&objects), &mut links);
-        assert_eq!(g.members(), [0, 2, 3]);
-        assert_eq!(g.queried(), [3], "only cup B was left to ask");
+        assert_eq!(g.members(), e(&[0, 2, 3]));
+        assert_eq!(g.queried(), e(&[3]), "only cup B was left to ask");
         assert_eq!(g.queries(), 4);
 
         // With the cell searched once, a later gathering asks nobody; without the assumption
@@ -611,38 +607,39 @@ instance cupB cup translate 5.2 5 1.05
         g.start(
             f.world(&objects),
             &mut links,
-            &[0],
+            &e(&[0]),
             &[],
             GatheringOptions::default(),
         );
         g.finish(f.world(&objects), &mut links);
         assert!(g.queried().is_empty());
-        assert_eq!(g.members(), [0, 2, 3]);
+        assert_eq!(g.members(), e(&[0, 2, 3]));
         let off = GatheringOptions {
             one_reference: false,
             ..GatheringOptions::default()
         };
-        g.start(f.world(&objects), &mut links, &[0], &[], off);
+        g.start(f.world(&objects), &mut links, &e(&[0]), &[], off);
         g.finish(f.world(&objects), &mut links);
-        assert_eq!(g.queried(), [1]);
-        assert_eq!(g.members(), [0, 2, 3]);
+        assert_eq!(g.queried(), e(&[1]));
+        assert_eq!(g.members(), e(&[0, 2, 3]));
     }
 
     #[test]
     fn excluded_objects_and_what_rests_only_on_them_stay_out() {
         let f = Fixture::new();
         let objects = Objects::of_world(&f.ecs);
+        let e = |rows: &[usize]| objects.entities().of_rows(rows);
         let mut links = LinkCache::new(&f.ecs);
         let mut g = Gathering::new();
         g.start(
             f.world(&objects),
             &mut links,
-            &[0],
-            &[2],
+            &e(&[0]),
+            &e(&[2]),
             GatheringOptions::default(),
         );
         g.finish(f.world(&objects), &mut links);
-        assert_eq!(g.members(), [0]);
-        assert_eq!(g.excluded(), [2]);
+        assert_eq!(g.members(), e(&[0]));
+        assert_eq!(g.excluded(), e(&[2]));
     }
 }

@@ -12,10 +12,9 @@
 //! behaviours a gathering reads from the same world, and it keeps what the system changes in
 //! an overlay that it reads first. [`LinkWrites::apply`] writes the overlay into the components
 //! when the system is done; [`with_links`] does all three for a system that holds the world
-//! mutably. Objects are still named at this edge by their row of the instance table, as the
-//! probes and the gathering name them. The look-ups go through a `World::view` of the links and
-//! the reverse row table of [`ObjectEntities`], so a cached closure costs about what it did
-//! over plain vectors (7 % more instructions, `docs/benchmarks.md`).
+//! mutably. Objects are named by [`Entity`] here too; the stale and loop checks read the
+//! objects' bounds and presence through [`Objects`], and the look-ups go through `World::view`s,
+//! so a cached closure costs about what it did over plain vectors (`docs/benchmarks.md`).
 //!
 //! Links are set whenever an association chain runs for an object: on the release of a drag,
 //! on a warp, and for every object a gathering query touches. A link is only trusted when it is
@@ -26,17 +25,17 @@
 use std::collections::BTreeMap;
 
 use walkedit_ecs::{Entity, View, World};
-use walkedit_engine::database::{ProbeTarget, WorldDb};
+use walkedit_engine::database::ProbeTarget;
 
 use super::{breaks_loop, is_stale};
 use crate::association::Links;
-use crate::components::{CachedLinks, Name, PieceIndex, Platform};
-use crate::entity_index::ObjectEntities;
+use crate::components::{CachedLinks, PieceIndex, Platform};
+use crate::objects::Objects;
 
 /// The objects that lost a reference since a gathering last asked them (resource): the next
 /// gathering asks them again, in the order they lost it.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
-pub struct DroppedLinks(pub Vec<usize>);
+pub struct DroppedLinks(pub Vec<Entity>);
 
 /// The links of an entity without any.
 static NONE: CachedLinks = CachedLinks {
@@ -48,10 +47,10 @@ static NONE: CachedLinks = CachedLinks {
 /// A system's view of the association cache (see the module docs).
 pub struct LinkCache<'w> {
     world: &'w World,
+    objects: Objects<'w>,
     links: View<'w, CachedLinks>,
-    entities: Option<&'w ObjectEntities>,
     written: BTreeMap<Entity, CachedLinks>,
-    dropped: Vec<usize>,
+    dropped: Vec<Entity>,
 }
 
 /// What a [`LinkCache`] changed, to be written into the world.
@@ -59,7 +58,7 @@ pub struct LinkCache<'w> {
 #[must_use = "the changes take effect only when applied"]
 pub struct LinkWrites {
     written: BTreeMap<Entity, CachedLinks>,
-    dropped: Vec<usize>,
+    dropped: Vec<Entity>,
 }
 
 impl LinkWrites {
@@ -94,8 +93,8 @@ impl<'w> LinkCache<'w> {
     pub fn new(world: &'w World) -> Self {
         Self {
             world,
+            objects: Objects::of_world(world),
             links: world.view(),
-            entities: world.get_resource::<ObjectEntities>(),
             written: BTreeMap::new(),
             dropped: world
                 .get_resource::<DroppedLinks>()
@@ -111,23 +110,37 @@ impl<'w> LinkCache<'w> {
         }
     }
 
-    /// The entity of object `object`.
+    /// The objects the links name, read from the same world.
     #[must_use]
-    pub fn entity(&self, object: usize) -> Option<Entity> {
-        self.entities?.of(object)
+    pub fn objects(&self) -> &Objects<'w> {
+        &self.objects
+    }
+
+    /// The entity of the object at instance row `row`.
+    #[must_use]
+    pub fn entity(&self, row: usize) -> Option<Entity> {
+        self.objects.entity(row)
     }
 
     /// The entity of what a probe hit.
     #[must_use]
     pub fn target(&self, target: ProbeTarget) -> Option<Entity> {
-        self.entities?.of_target(target)
+        self.objects.entities().of_target(target)
     }
 
-    /// The object an entity is (none for structure, cars and despawned objects).
+    /// The instance row of the object an entity is (none for structure, cars and despawned
+    /// objects).
     #[must_use]
+    #[inline]
     pub fn object(&self, entity: Entity) -> Option<usize> {
-        let row = self.entities?.row_of(entity)?;
+        let row = self.objects.row(entity)?;
         self.world.contains(entity).then_some(row)
+    }
+
+    /// Whether `entity` is an object alive in the world.
+    #[inline]
+    fn is_object(&self, entity: Entity) -> bool {
+        self.object(entity).is_some()
     }
 
     /// What an entity is as a probe names it: an object, a structure piece or a car.
@@ -163,22 +176,22 @@ impl<'w> LinkCache<'w> {
         })
     }
 
-    /// The links of `object` (none for an unknown index).
+    /// The links of `object` (none for an entity without any).
     #[must_use]
-    pub fn of(&self, object: usize) -> &CachedLinks {
-        self.entity(object).map_or(&NONE, |e| self.entry(e))
+    pub fn of(&self, object: Entity) -> &CachedLinks {
+        self.entry(object)
     }
 
-    /// What `object` rests on, by entity.
+    /// What `object` rests on.
     #[must_use]
-    pub fn rests_on(&self, object: usize) -> &[Entity] {
+    pub fn rests_on(&self, object: Entity) -> &[Entity] {
         &self.of(object).rests_on
     }
 
     /// What `object` rests on in the form the chains and the undo log keep: a despawned
     /// reference is left out.
     #[must_use]
-    pub fn links(&self, object: usize) -> Links {
+    pub fn links(&self, object: Entity) -> Links {
         Links {
             rests_on: self
                 .rests_on(object)
@@ -190,23 +203,24 @@ impl<'w> LinkCache<'w> {
     }
 
     /// Replaces the references of `object` by what `links` name ([`Self::set`]).
-    pub fn set_links(&mut self, object: usize, links: &Links) {
+    pub fn set_links(&mut self, object: Entity, links: &Links) {
         let rests_on = self.entities_of(links);
         self.set(object, rests_on);
     }
 
     /// Whether the links of `object` were computed (by a chain or a query) since load.
     #[must_use]
-    pub fn is_known(&self, object: usize) -> bool {
+    pub fn is_known(&self, object: Entity) -> bool {
         self.of(object).known
     }
 
-    /// The objects whose links name `object`, in handle order.
-    pub fn dependents(&self, object: usize) -> impl Iterator<Item = usize> + use<'_, 'w> {
+    /// The objects whose links name `object`, in handle order (despawned ones left out).
+    pub fn dependents(&self, object: Entity) -> impl Iterator<Item = Entity> + use<'_, 'w> {
         self.of(object)
             .dependents
             .iter()
-            .filter_map(|&e| self.object(e))
+            .copied()
+            .filter(|&e| self.is_object(e))
     }
 
     /// The entities a chain's links name, in order, without repeats (one that is no object
@@ -228,11 +242,12 @@ impl<'w> LinkCache<'w> {
 
     /// Replaces the references of `object` (now known, unless they are the same as before: an
     /// undo chunk puts back the links of every object it moved, computed or not) and keeps the
-    /// dependents in step.
-    pub fn set(&mut self, object: usize, rests_on: Vec<Entity>) {
-        let Some(me) = self.entity(object) else {
+    /// dependents in step. Nothing happens for an entity that is no object.
+    pub fn set(&mut self, object: Entity, rests_on: Vec<Entity>) {
+        if !self.is_object(object) {
             return;
-        };
+        }
+        let me = object;
         if self.entry(me).rests_on == rests_on {
             return;
         }
@@ -260,15 +275,13 @@ impl<'w> LinkCache<'w> {
 
     /// Takes `target` out of the references of `object`; an object left with no reference
     /// becomes unknown again, and the object is noted for the next gathering to ask its chain.
-    pub fn drop_reference(&mut self, object: usize, target: Entity) {
+    pub fn drop_reference(&mut self, object: Entity, target: Entity) {
         let mut rests_on = self.rests_on(object).to_vec();
         rests_on.retain(|&t| t != target);
         let empty = rests_on.is_empty();
         self.set(object, rests_on);
-        if empty {
-            if let Some(me) = self.entity(object) {
-                self.entry_mut(me).known = false;
-            }
+        if empty && self.is_object(object) {
+            self.entry_mut(object).known = false;
         }
         if !self.dropped.contains(&object) {
             self.dropped.push(object);
@@ -277,30 +290,33 @@ impl<'w> LinkCache<'w> {
 
     /// Forgets everything `object` rests on and everything resting on it (an object leaving
     /// for good): its dependents lose the reference and are noted for the next gathering.
-    pub fn unlink(&mut self, object: usize) {
-        let Some(me) = self.entity(object) else {
+    pub fn unlink(&mut self, object: Entity) {
+        if !self.is_object(object) {
             return;
-        };
+        }
         for dependent in self.dependents(object).collect::<Vec<_>>() {
-            self.drop_reference(dependent, me);
+            self.drop_reference(dependent, object);
         }
         self.set(object, Vec::new());
     }
 
     /// The objects that lost a reference by [`Self::drop_reference`] since the last call, in
     /// the order they lost it: a gathering asks them again.
-    pub fn take_dropped(&mut self) -> Vec<usize> {
+    pub fn take_dropped(&mut self) -> Vec<Entity> {
         std::mem::take(&mut self.dropped)
     }
 
     /// The objects `object` rests on (its references that are objects).
-    fn object_references(&self, object: usize) -> impl Iterator<Item = usize> + use<'_, 'w> {
-        self.rests_on(object).iter().filter_map(|&e| self.object(e))
+    fn object_references(&self, object: Entity) -> impl Iterator<Item = Entity> + use<'_, 'w> {
+        self.rests_on(object)
+            .iter()
+            .copied()
+            .filter(|&e| self.is_object(e))
     }
 
     /// Whether `dependent` (transitively) rests on `reference` through cached links.
     #[must_use]
-    pub fn depends_on(&self, dependent: usize, reference: usize) -> bool {
+    pub fn depends_on(&self, dependent: Entity, reference: Entity) -> bool {
         let mut seen = vec![dependent];
         let mut stack = vec![dependent];
         while let Some(x) = stack.pop() {
@@ -319,11 +335,10 @@ impl<'w> LinkCache<'w> {
 
     /// Whether the cached link `dependent → reference` holds when met: it is dropped (and
     /// false returned) when it is stale or closes a loop from a larger object to a smaller.
-    pub fn admit(&mut self, db: &WorldDb, dependent: usize, reference: usize) -> bool {
-        if is_stale(db, dependent, reference) || breaks_loop(db, self, dependent, reference) {
-            if let Some(r) = self.entity(reference) {
-                self.drop_reference(dependent, r);
-            }
+    pub fn admit(&mut self, dependent: Entity, reference: Entity) -> bool {
+        if is_stale(&self.objects, dependent, reference) || breaks_loop(self, dependent, reference)
+        {
+            self.drop_reference(dependent, reference);
             return false;
         }
         true
@@ -331,15 +346,14 @@ impl<'w> LinkCache<'w> {
 
     /// Records links a chain just computed for `object`, first dropping the references that
     /// would close a loop from a larger object to a smaller one; returns what was kept.
-    pub fn record(&mut self, db: &WorldDb, object: usize, mut links: Links) -> Links {
-        links.rests_on.retain(|&t| match self.object(t) {
-            Some(r) => r != object && !breaks_loop(db, self, object, r),
-            None => true,
-        });
+    pub fn record(&mut self, object: Entity, mut links: Links) -> Links {
+        links
+            .rests_on
+            .retain(|&t| !self.is_object(t) || (t != object && !breaks_loop(self, object, t)));
         let rests_on = self.entities_of(&links);
         self.set(object, rests_on);
-        if let Some(me) = self.entity(object) {
-            self.entry_mut(me).known = true;
+        if self.is_object(object) {
+            self.entry_mut(object).known = true;
         }
         links
     }
@@ -347,26 +361,20 @@ impl<'w> LinkCache<'w> {
     /// The cached closure of `seeds` (thesis §3.2.5): the seeds and every object resting on
     /// one of the closure through admitted cached links, skipping `excluded` objects and what
     /// rests only on them; ascending. Stale and loop-closing links met on the way are dropped.
-    pub fn closure(&mut self, db: &WorldDb, seeds: &[usize], excluded: &[usize]) -> Vec<usize> {
-        let mut group: Vec<usize> = seeds.to_vec();
+    pub fn closure(&mut self, seeds: &[Entity], excluded: &[Entity]) -> Vec<Entity> {
+        let mut group: Vec<Entity> = seeds.to_vec();
         group.sort_unstable();
         group.dedup();
         let mut stack = group.clone();
         let mut dependents = Vec::new();
         while let Some(m) = stack.pop() {
             dependents.clear();
-            let of_m = &self.of(m).dependents;
-            dependents.reserve(of_m.len());
-            for &e in of_m {
-                if let Some(d) = self.object(e) {
-                    dependents.push(d);
-                }
-            }
+            dependents.extend(self.dependents(m));
             for &d in &dependents {
                 if group.binary_search(&d).is_ok() || excluded.contains(&d) {
                     continue;
                 }
-                if self.admit(db, d, m) {
+                if self.admit(d, m) {
                     let at = group.binary_search(&d).unwrap_err();
                     group.insert(at, d);
                     stack.push(d);
@@ -379,8 +387,8 @@ impl<'w> LinkCache<'w> {
     /// The moving group of `selection` from the cache alone, no checks: the selected objects
     /// and, when `grouping` is on, every object resting on one of them (transitively); ascending.
     #[must_use]
-    pub fn group_of(&self, selection: &[usize], grouping: bool) -> Vec<usize> {
-        let mut group: Vec<usize> = selection.to_vec();
+    pub fn group_of(&self, selection: &[Entity], grouping: bool) -> Vec<Entity> {
+        let mut group: Vec<Entity> = selection.to_vec();
         group.sort_unstable();
         group.dedup();
         if !grouping {
@@ -400,11 +408,12 @@ impl<'w> LinkCache<'w> {
 
     /// The names `object` rests on, as the state writes them (a despawned reference has none).
     #[must_use]
-    pub fn names(&self, object: usize) -> Vec<&'w str> {
-        let world = self.world;
+    pub fn names(&self, object: Entity) -> Vec<&'w str> {
         self.rests_on(object)
             .iter()
-            .filter_map(|&e| world.get::<Name>(e).map(|n| n.0.as_str()))
+            .filter(|&&e| self.world.contains(e))
+            .map(|&e| self.objects.name(e))
+            .filter(|n| !n.is_empty())
             .collect()
     }
 }
@@ -429,46 +438,42 @@ mod tests {
         )
         .expect("scene loads");
         let mut world = world_of(db);
+        let o = {
+            let links = LinkCache::new(&world);
+            [0, 1, 2, 3].map(|i| links.entity(i).expect("an entity"))
+        };
         let writes = {
             let mut links = LinkCache::new(&world);
-            let on = |l: &LinkCache<'_>, t| vec![l.target(t).expect("an entity")];
-            let (o0, o1, o3) = (
-                ProbeTarget::Object(0),
-                ProbeTarget::Object(1),
-                ProbeTarget::Object(3),
-            );
-            let r = on(&links, o0);
-            links.set(1, r);
-            let r = on(&links, o1);
-            links.set(2, r);
-            let r = on(&links, ProbeTarget::Structure(0));
-            links.set(3, r);
-            assert_eq!(links.dependents(0).collect::<Vec<_>>(), [1]);
-            assert_eq!(links.group_of(&[0], true), vec![0, 1, 2]);
-            assert_eq!(links.group_of(&[0], false), vec![0]);
-            assert_eq!(links.group_of(&[3, 1], true), vec![1, 2, 3]);
-            assert!(links.depends_on(2, 0));
-            assert!(!links.depends_on(0, 2));
-            let r = on(&links, o3);
-            links.set(2, r);
-            assert_eq!(links.dependents(1).count(), 0);
-            assert_eq!(links.dependents(3).collect::<Vec<_>>(), [2]);
-            let three = links.entity(3).expect("an entity");
-            links.drop_reference(2, three);
-            assert!(!links.is_known(2));
-            assert!(links.is_known(1));
-            assert_eq!(links.dependents(3).count(), 0);
-            assert_eq!(links.take_dropped(), [2]);
+            let slab = links
+                .target(ProbeTarget::Structure(0))
+                .expect("the slab's entity");
+            links.set(o[1], vec![o[0]]);
+            links.set(o[2], vec![o[1]]);
+            links.set(o[3], vec![slab]);
+            assert_eq!(links.dependents(o[0]).collect::<Vec<_>>(), [o[1]]);
+            assert_eq!(links.group_of(&[o[0]], true), [o[0], o[1], o[2]]);
+            assert_eq!(links.group_of(&[o[0]], false), [o[0]]);
+            assert_eq!(links.group_of(&[o[3], o[1]], true), [o[1], o[2], o[3]]);
+            assert!(links.depends_on(o[2], o[0]));
+            assert!(!links.depends_on(o[0], o[2]));
+            links.set(o[2], vec![o[3]]);
+            assert_eq!(links.dependents(o[1]).count(), 0);
+            assert_eq!(links.dependents(o[3]).collect::<Vec<_>>(), [o[2]]);
+            links.drop_reference(o[2], o[3]);
+            assert!(!links.is_known(o[2]));
+            assert!(links.is_known(o[1]));
+            assert_eq!(links.dependents(o[3]).count(), 0);
+            assert_eq!(links.take_dropped(), [o[2]]);
             links.finish()
         };
         writes.apply(&mut world);
         let links = LinkCache::new(&world);
         assert_eq!(
-            links.group_of(&[0], true),
-            vec![0, 1],
+            links.group_of(&[o[0]], true),
+            [o[0], o[1]],
             "written into the components"
         );
-        assert_eq!(links.names(3), ["ground.slab0"]);
+        assert_eq!(links.names(o[3]), ["ground.slab0"]);
         assert!(world.stale_refs::<CachedLinks>().is_empty());
     }
 
@@ -481,19 +486,19 @@ mod tests {
         )
         .expect("scene loads");
         let mut world = world_of(db);
-        let table = with_links(&mut world, |links| {
+        let (table, cup) = with_links(&mut world, |links| {
             let table = links.entity(0).expect("an entity");
-            links.set(1, vec![table]);
-            table
+            let cup = links.entity(1).expect("an entity");
+            links.set(cup, vec![table]);
+            (table, cup)
         });
         world.despawn(table).expect("the table is alive");
-        let cup = LinkCache::new(&world).entity(1).expect("an entity");
         assert_eq!(world.stale_refs::<CachedLinks>(), [(cup, table)]);
         let links = LinkCache::new(&world);
         assert!(
-            links.names(1).is_empty(),
+            links.names(cup).is_empty(),
             "a despawned reference has no name"
         );
-        assert_eq!(links.object_references(1).count(), 0);
+        assert_eq!(links.object_references(cup).count(), 0);
     }
 }

@@ -7,15 +7,17 @@
 //! choice is the same whichever link was found first; every loop has a link from a larger
 //! object to a smaller one, so every loop is broken when met.
 
-use walkedit_engine::database::WorldDb;
+use walkedit_ecs::Entity;
 
 use super::LinkCache;
+use crate::objects::Objects;
 
 /// The order "larger than" of loop breaking: bounds volume (equal within 0.01 %, as world
-/// bounds of equal classes placed apart differ in their last bits), then index.
+/// bounds of equal classes placed apart differ in their last bits), then entity (the later
+/// spawned).
 #[must_use]
-pub fn larger(db: &WorldDb, a: usize, b: usize) -> bool {
-    let volume = |o: usize| db.instances.get(o).map_or(0.0, |i| i.bounds.volume());
+pub fn larger(objects: &Objects<'_>, a: Entity, b: Entity) -> bool {
+    let volume = |o: Entity| objects.bounds(o).map_or(0.0, |b| b.volume());
     let (va, vb) = (volume(a), volume(b));
     if (va - vb).abs() <= 1e-4 * va.max(vb) {
         a > b
@@ -27,13 +29,8 @@ pub fn larger(db: &WorldDb, a: usize, b: usize) -> bool {
 /// Whether the link `dependent → reference` closes a loop from a larger object to a smaller
 /// one through the cached links, and so is to be dropped.
 #[must_use]
-pub fn breaks_loop(
-    db: &WorldDb,
-    links: &LinkCache<'_>,
-    dependent: usize,
-    reference: usize,
-) -> bool {
-    larger(db, dependent, reference) && links.depends_on(reference, dependent)
+pub fn breaks_loop(links: &LinkCache<'_>, dependent: Entity, reference: Entity) -> bool {
+    larger(links.objects(), dependent, reference) && links.depends_on(reference, dependent)
 }
 
 #[cfg(test)]
@@ -55,26 +52,26 @@ mod tests {
         )
         .expect("scene loads");
         let world = crate::frame::world_of(db0);
-        let db = world.resource::<WorldDb>();
-        assert!(larger(db, 0, 1));
-        assert!(larger(db, 2, 1), "equal volumes: the higher index");
+        let objects = Objects::of_world(&world);
+        let [a, b, c] = [0, 1, 2].map(|i| objects.entity(i).expect("an entity"));
+        assert!(larger(&objects, a, b));
+        assert!(larger(&objects, c, b), "equal volumes: the later entity");
         for first_small in [true, false] {
             let mut links = LinkCache::new(&world);
-            let entity = |i| links.entity(i).expect("an entity");
-            let small_on_big = Links::on(entity(0));
-            let big_on_small = Links::on(entity(1));
+            let small_on_big = Links::on(a);
+            let big_on_small = Links::on(b);
             if first_small {
-                links.record(db, 1, small_on_big.clone());
-                assert!(links.record(db, 0, big_on_small).is_empty());
+                links.record(b, small_on_big.clone());
+                assert!(links.record(a, big_on_small).is_empty());
             } else {
-                links.record(db, 0, big_on_small);
-                assert_eq!(links.record(db, 1, small_on_big.clone()), small_on_big);
-                assert!(!links.admit(db, 0, 1), "dropped when met");
+                links.record(a, big_on_small);
+                assert_eq!(links.record(b, small_on_big.clone()), small_on_big);
+                assert!(!links.admit(a, b), "dropped when met");
             }
-            assert_eq!(links.rests_on(1), links.entities_of(&small_on_big));
-            assert!(links.rests_on(0).is_empty());
-            assert_eq!(links.closure(db, &[0], &[]), [0, 1]);
-            assert_eq!(links.closure(db, &[1], &[]), [1]);
+            assert_eq!(links.rests_on(b), links.entities_of(&small_on_big));
+            assert!(links.rests_on(a).is_empty());
+            assert_eq!(links.closure(&[a], &[]), [a, b]);
+            assert_eq!(links.closure(&[b], &[]), [b]);
         }
     }
 }

@@ -4,21 +4,21 @@
 //! longer touch. Every built-in association brings an object into contact with what it rests
 //! on, so touching bounds are the test; a link found stale is dropped when met.
 
-use walkedit_engine::database::WorldDb;
+use walkedit_ecs::Entity;
+
+use crate::objects::Objects;
 
 /// How far apart (metres) the bounds of a dependent and its reference may be and still touch.
 pub const CONTACT: f32 = 0.01;
 
-/// Whether the cached link `dependent → reference` (both objects) no longer holds.
+/// Whether the cached link `dependent → reference` (both objects) no longer holds: either is
+/// no object, the reference is stowed, or their bounds no longer touch.
 #[must_use]
-pub fn is_stale(db: &WorldDb, dependent: usize, reference: usize) -> bool {
-    let (Some(d), Some(r)) = (db.instances.get(dependent), db.instances.get(reference)) else {
+pub fn is_stale(objects: &Objects<'_>, dependent: Entity, reference: Entity) -> bool {
+    let (Some(d), Some(r)) = (objects.bounds(dependent), objects.bounds(reference)) else {
         return true;
     };
-    let stowed = r
-        .slot
-        .is_some_and(|slot| db.spatial.is_enabled(slot) != Some(true));
-    stowed || !d.bounds.overlaps(&r.bounds, -CONTACT)
+    !objects.is_tangible(reference) || !d.overlaps(&r, -CONTACT)
 }
 
 #[cfg(test)]
@@ -26,38 +26,71 @@ mod tests {
     use std::path::Path;
 
     use glam::{Affine3A, Vec3};
-    use walkedit_engine::database::load_text;
+    use walkedit_engine::database::{load_text, WorldDb};
     use walkedit_engine::visibility::Visibility;
 
     use super::*;
+    use crate::components::{Presence, Stowed};
+    use crate::frame::{sync_objects, world_of};
     use crate::placement::place_objects;
 
     #[test]
     fn a_link_is_stale_once_its_reference_moved_away_or_was_stowed() {
-        let mut db = load_text(
-            Path::new("stale.walk"),
-            "storey ground 0 3\nslab 0 0 10 10\nbox table 1.2 0.8 0.75\nbox cup 0.08 0.08 0.1\n\
-             instance table1 table translate 5 5 0\ninstance cup1 cup translate 5 5 0.75\n",
-        )
-        .expect("scene loads");
-        let mut visibility = Visibility::new(&db);
-        assert!(!is_stale(&db, 1, 0), "the cup stands on the table");
-        assert!(is_stale(&db, 1, 7), "no such reference");
-        let table = db.instances[0].placement;
-        let nudged = Affine3A::from_translation(Vec3::new(0.5, 0.0, 0.0)) * table;
-        place_objects(&mut db, &mut visibility, [(0, nudged)]);
+        let mut world = world_of(
+            load_text(
+                Path::new("stale.walk"),
+                "storey ground 0 3\nslab 0 0 10 10\nbox table 1.2 0.8 0.75\nbox cup 0.08 0.08 0.1\n\
+                 instance table1 table translate 5 5 0\ninstance cup1 cup translate 5 5 0.75\n",
+            )
+            .expect("scene loads"),
+        );
+        let mut visibility = Visibility::new(world.resource::<WorldDb>());
+        let (table, cup) = {
+            let objects = Objects::of_world(&world);
+            (
+                objects.entity(0).expect("table"),
+                objects.entity(1).expect("cup"),
+            )
+        };
+        let stale = |world: &walkedit_ecs::World| is_stale(&Objects::of_world(world), cup, table);
+        assert!(!stale(&world), "the cup stands on the table");
         assert!(
-            !is_stale(&db, 1, 0),
+            is_stale(
+                &Objects::of_world(&world),
+                cup,
+                world
+                    .resource::<crate::entity_index::ObjectEntities>()
+                    .of_target(walkedit_engine::database::ProbeTarget::Structure(0))
+                    .expect("a slab")
+            ),
+            "no object to rest on"
+        );
+        let mut place = |world: &mut walkedit_ecs::World, pose| {
+            place_objects(
+                world.resource_mut::<WorldDb>(),
+                &mut visibility,
+                [(0, pose)],
+            );
+            sync_objects(world, &[0]);
+        };
+        let at = world.resource::<WorldDb>().instances[0].placement;
+        place(
+            &mut world,
+            Affine3A::from_translation(Vec3::new(0.5, 0.0, 0.0)) * at,
+        );
+        assert!(
+            !stale(&world),
             "the table moved under the cup: still touching"
         );
-        let away = Affine3A::from_translation(Vec3::new(3.0, 0.0, 0.0)) * table;
-        place_objects(&mut db, &mut visibility, [(0, away)]);
-        assert!(is_stale(&db, 1, 0), "the table moved away without the cup");
-        place_objects(&mut db, &mut visibility, [(0, table)]);
-        let slot = db.instances[0]
-            .slot
-            .expect("the table is in the spatial index");
-        db.spatial.set_enabled(slot, false).expect("slot exists");
-        assert!(is_stale(&db, 1, 0), "the table was stowed");
+        place(
+            &mut world,
+            Affine3A::from_translation(Vec3::new(3.0, 0.0, 0.0)) * at,
+        );
+        assert!(stale(&world), "the table moved away without the cup");
+        place(&mut world, at);
+        world
+            .insert_one(table, Stowed(Presence::Stowed))
+            .expect("the table is alive");
+        assert!(stale(&world), "the table was stowed");
     }
 }
