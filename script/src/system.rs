@@ -101,7 +101,9 @@ impl Access {
             system = system.writes_resource::<Warnings>();
         }
         if self.placements {
-            system = system.writes_resource::<PendingPlacements>();
+            system = system
+                .writes_resource::<PendingPlacements>()
+                .reads_resource::<ObjectEntities>();
         }
         system
     }
@@ -324,8 +326,11 @@ impl UserData for WorldView<'_> {
                 if !position.is_finite() || !rotation.is_finite() {
                     return Err(mlua::Error::runtime("a placement must be finite"));
                 }
+                let Some(object) = view.world.resource::<ObjectEntities>().of(index) else {
+                    return Err(mlua::Error::runtime(format!("`{name}` has no entity")));
+                };
                 view.world.resource_mut::<PendingPlacements>().push(
-                    index,
+                    object,
                     Affine3A::from_scale_rotation_translation(scale, rotation, position),
                 );
                 Ok(())

@@ -266,8 +266,7 @@ impl Frame {
     /// The group placed where the latest step put it, through the placement queue as
     /// `sync_spatial` drains it (database, indexes, entities); returns how many objects moved.
     fn place(&mut self) -> usize {
-        let entities = self.world.resource::<ObjectEntities>();
-        let poses: Vec<_> = entities.rows_of(self.drag.poses()).collect();
+        let poses: Vec<_> = self.drag.poses().collect();
         self.world.resource_mut::<PendingPlacements>().extend(poses);
         apply_pending(&mut self.world)
     }

@@ -14,8 +14,6 @@
 use glam::Affine3A;
 use walkedit_ecs::{Entity, World};
 
-use crate::entity_index::ObjectEntities;
-
 use super::edit_log::{Chunk, EditLog, ObjectEdit};
 use super::group::Joiners;
 use super::links::{with_links, LinkCache};
@@ -24,28 +22,26 @@ use super::selection::Selection;
 use super::sync_spatial::PendingPlacements;
 
 /// The chunk of a released manipulation: each member from its grab pose to its final pose;
-/// only the focal object's links change. With it, each member's final pose by instance row.
+/// only the focal object's links change. With it, each member's final pose.
 fn release_chunk(
     active: Active,
     links: &LinkCache<'_>,
-) -> (Chunk, Vec<(usize, Affine3A)>, Affine3A, glam::Vec3) {
+) -> (Chunk, Vec<(Entity, Affine3A)>, Affine3A, glam::Vec3) {
     let focal = active.manipulation.focal();
     let motion = active.manipulation.motion();
     let grab_point = active.manipulation.point();
     let grab: Vec<(Entity, Affine3A)> = active.manipulation.grab_poses().collect();
     let (poses, focal_links) = active.manipulation.release();
-    let mut rows = Vec::with_capacity(poses.len());
     let edits = grab
         .iter()
         .zip(&poses)
         .filter_map(|(&(object, before), &(_, after))| {
-            let row = links.object(object)?;
+            links.object(object)?;
             let links_before = if object == focal {
                 active.links_before.clone()
             } else {
                 links.links(object)
             };
-            rows.push((row, after));
             Some(ObjectEdit::member(
                 object,
                 (before, after),
@@ -54,7 +50,7 @@ fn release_chunk(
             ))
         })
         .collect();
-    (Chunk::transforms("drag", edits), rows, motion, grab_point)
+    (Chunk::transforms("drag", edits), poses, motion, grab_point)
 }
 
 /// The `commit` system (see the module docs).
@@ -71,11 +67,7 @@ pub fn commit_system(world: &mut World) {
             joined.push((object, active.manipulation.motion() * pose));
         }
     }
-    let entities = world.resource::<ObjectEntities>();
-    let mut pending: Vec<(usize, Affine3A)> = joined
-        .into_iter()
-        .filter_map(|(object, pose)| Some((entities.row_of(object)?, pose)))
-        .collect();
+    let mut pending = joined;
     if releasing {
         let Some(active) = world.resource_mut::<Drag>().active.take() else {
             return;

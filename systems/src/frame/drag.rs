@@ -127,7 +127,7 @@ struct Edit<'w> {
     edited: BTreeMap<usize, Behavior>,
     notice: Notice,
     /// The placements this frame's gestures queue.
-    pending: Vec<(usize, Affine3A)>,
+    pending: Vec<(Entity, Affine3A)>,
 }
 
 impl Edit<'_> {
@@ -161,10 +161,10 @@ impl Edit<'_> {
             } else {
                 (e.after, &e.links_after)
             };
-            let Some(object) = self.links.object(e.object) else {
+            if self.links.object(e.object).is_none() {
                 continue;
-            };
-            self.pending.push((object, pose));
+            }
+            self.pending.push((e.object, pose));
             self.links.set_links(e.object, links);
         }
     }
@@ -550,13 +550,12 @@ pub fn associate_system(world: &mut World) {
         (&mut drag.active, drag.adp.take(), drag.pointer)
     {
         let objects = Objects::of_world(world);
-        let entities = objects.entities();
         let registry = world.resource::<Registry>();
         let motion = active
             .manipulation
             .associate(&objects, registry, adp, pointer.eye);
         let point = motion.transform_point3(active.manipulation.point());
-        let poses: Vec<_> = entities.rows_of(active.manipulation.poses()).collect();
+        let poses: Vec<_> = active.manipulation.poses().collect();
         world.resource_mut::<PendingPlacements>().extend(poses);
         world.resource_mut::<Selection>().regrasp(point);
     }

@@ -287,7 +287,7 @@ pub fn apply_operation(world: &mut World, op: &Operation, undo: bool) {
             } else {
                 (e.after, &e.links_after)
             };
-            queue(world, object, pose);
+            queue(world, entity, pose);
             apply_pending(world);
             // A stowed object moved stays out of the visible sets.
             if !Presences::of_world(world).is_placed(object) {

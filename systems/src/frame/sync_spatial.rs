@@ -1,7 +1,7 @@
 //! One way to move an object (DESIGN §3): every change of an object's placement — a drag, a
 //! late member joining it, a warp or numeric move, undo and redo, the knapsack, copies,
-//! scripts — is pushed onto the [`PendingPlacements`] queue, and only [`apply_pending`], the
-//! body of the `sync_spatial` system, drains it.
+//! scripts — is pushed onto the [`PendingPlacements`] queue, naming the object by its
+//! [`Entity`], and only [`apply_pending`], the body of the `sync_spatial` system, drains it.
 //!
 //! # Design
 //! Draining writes the placement into the world database's instance table, the object's world
@@ -17,7 +17,7 @@ use walkedit_ecs::{Entity, StateHash, StateHasher, World};
 use walkedit_engine::database::WorldDb;
 use walkedit_engine::visibility::Visibility;
 
-use super::entities::sync_objects_with;
+use super::entities::{sync_objects_with, ObjectEntities};
 use super::placement_epoch::PlacementEpoch;
 use crate::placement::place_objects;
 
@@ -27,8 +27,10 @@ use crate::placement::place_objects;
 /// placement changes and their entities), so a drag frame allocates nothing to place its group.
 #[derive(Clone, Debug, Default)]
 pub struct PendingPlacements {
-    queue: Vec<(usize, Affine3A)>,
-    draining: Vec<(usize, Affine3A)>,
+    queue: Vec<(Entity, Affine3A)>,
+    draining: Vec<(Entity, Affine3A)>,
+    /// The draining placements by instance row (an entity that is no object left out).
+    rows: Vec<(usize, Affine3A)>,
     changed: Vec<usize>,
     synced: (Vec<usize>, Vec<Entity>),
 }
@@ -41,7 +43,7 @@ impl PartialEq for PendingPlacements {
 
 /// Queues `object` to stand at `placement` in `world` (making the queue if the world has
 /// none yet, as a hand-built test world may not).
-pub fn queue(world: &mut World, object: usize, placement: Affine3A) {
+pub fn queue(world: &mut World, object: Entity, placement: Affine3A) {
     if !world.contains_resource::<PendingPlacements>() {
         world.insert_resource(PendingPlacements::default());
     }
@@ -52,12 +54,12 @@ pub fn queue(world: &mut World, object: usize, placement: Affine3A) {
 
 impl PendingPlacements {
     /// Queues object `object` to stand at `placement`.
-    pub fn push(&mut self, object: usize, placement: Affine3A) {
+    pub fn push(&mut self, object: Entity, placement: Affine3A) {
         self.queue.push((object, placement));
     }
 
     /// Queues each `(object, placement)`.
-    pub fn extend(&mut self, poses: impl IntoIterator<Item = (usize, Affine3A)>) {
+    pub fn extend(&mut self, poses: impl IntoIterator<Item = (Entity, Affine3A)>) {
         self.queue.extend(poses);
     }
 
@@ -89,12 +91,24 @@ pub fn apply_pending(world: &mut World) -> usize {
     }
     let mut pending = std::mem::take(queue);
     std::mem::swap(&mut pending.queue, &mut pending.draining);
+    let Some(entities) = world.get_resource::<ObjectEntities>() else {
+        pending.draining.clear();
+        *world.resource_mut::<PendingPlacements>() = pending;
+        return 0;
+    };
+    pending.rows.clear();
+    pending.rows.extend(
+        pending
+            .draining
+            .drain(..)
+            .filter_map(|(e, p)| Some((entities.row_of(e)?, p))),
+    );
     // Only the objects whose placement changes have entities to write.
     let db = world.resource::<WorldDb>();
     pending.changed.clear();
     pending.changed.extend(
         pending
-            .draining
+            .rows
             .iter()
             .filter(|(o, p)| db.instances.get(*o).is_some_and(|i| i.placement != *p))
             .map(|(o, _)| *o),
@@ -103,7 +117,7 @@ pub fn apply_pending(world: &mut World) -> usize {
         place_objects(
             world.resource_mut::<WorldDb>(),
             visibility,
-            pending.draining.drain(..),
+            pending.rows.drain(..),
         )
     });
     sync_objects_with(world, &pending.changed, &mut pending.synced);
