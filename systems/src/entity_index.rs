@@ -12,8 +12,8 @@
 //! checked against the handle). It lives outside `frame`, `grouping` and `association` so all
 //! can read it without importing each other.
 
-use walkedit_ecs::{Entity, StateHash, StateHasher, World};
-use walkedit_engine::database::{ProbeTarget, WorldDb};
+use walkedit_ecs::{Entity, StateHash, StateHasher};
+use walkedit_engine::database::ProbeTarget;
 
 /// No address (a reverse-table slot of an entity that is not an object, piece or car).
 const NONE: u32 = u32::MAX;
@@ -44,17 +44,6 @@ impl ObjectEntities {
         entities.platforms = platforms;
         entities.extend_objects(objects);
         entities
-    }
-
-    /// Bare entities spawned in `world` for every object, piece and car of `db` (for models
-    /// driven without the app's components: tests, benchmarks, tools).
-    #[must_use]
-    pub fn spawn_bare(world: &mut World, db: &WorldDb) -> Self {
-        let mut bare = |n: usize| (0..n).map(|_| world.spawn(())).collect::<Vec<_>>();
-        let objects = bare(db.instances.len());
-        let pieces = bare(db.structure.pieces.len());
-        let platforms = bare(db.platforms.len());
-        Self::new(objects, pieces, platforms)
     }
 
     fn set_id(&mut self, entity: Entity, target: ProbeTarget) {
