@@ -50,7 +50,7 @@ impl<'w, T: Component> View<'w, T> {
 
     /// The `T` of `entity`, if it is alive and has one.
     #[must_use]
-    #[inline]
+    #[inline(always)]
     pub fn get(&self, entity: Entity) -> Option<&'w T> {
         let id = self.id?;
         let location = self.world.location(entity)?;

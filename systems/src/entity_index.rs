@@ -110,8 +110,10 @@ impl ObjectEntities {
     #[must_use]
     #[inline]
     pub fn row_of(&self, entity: Entity) -> Option<usize> {
-        match self.target_of(entity)? {
-            ProbeTarget::Object(row) => Some(row),
+        // An object's id is its row; a piece's, a car's and no address have kind bits set.
+        let id = *self.ids.get(entity.index() as usize)?;
+        match ProbeTarget::from_id(id) {
+            ProbeTarget::Object(row) if self.objects.get(row) == Some(&entity) => Some(row),
             _ => None,
         }
     }

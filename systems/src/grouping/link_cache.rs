@@ -27,7 +27,7 @@ use std::collections::BTreeMap;
 use walkedit_ecs::{Entity, View, World};
 use walkedit_engine::database::ProbeTarget;
 
-use super::{breaks_loop, is_stale};
+use super::{breaks_loop, is_stale, is_stale_at, larger_by_volume, Reference};
 use crate::association::Links;
 use crate::components::{CachedLinks, PieceIndex, Platform};
 use crate::objects::Objects;
@@ -369,16 +369,31 @@ impl<'w> LinkCache<'w> {
         let mut dependents = Vec::new();
         while let Some(m) = stack.pop() {
             dependents.clear();
-            dependents.extend(self.dependents(m));
+            let of_m = &self.of(m).dependents;
+            dependents.reserve(of_m.len());
+            for &e in of_m {
+                if self.is_object(e) {
+                    dependents.push(e);
+                }
+            }
+            // What the checks read of `m`, once for all its dependents.
+            let reference = Reference::of(&self.objects, m);
+            let m_volume = reference.bounds.map_or(0.0, |b| b.volume());
             for &d in &dependents {
                 if group.binary_search(&d).is_ok() || excluded.contains(&d) {
                     continue;
                 }
-                if self.admit(d, m) {
-                    let at = group.binary_search(&d).unwrap_err();
-                    group.insert(at, d);
-                    stack.push(d);
+                let bounds = self.objects.bounds(d);
+                let volume = bounds.map_or(0.0, |b| b.volume());
+                if is_stale_at(bounds, &reference)
+                    || (larger_by_volume((d, volume), (m, m_volume)) && self.depends_on(m, d))
+                {
+                    self.drop_reference(d, m);
+                    continue;
                 }
+                let at = group.binary_search(&d).unwrap_err();
+                group.insert(at, d);
+                stack.push(d);
             }
         }
         group

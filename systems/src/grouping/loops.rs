@@ -18,7 +18,13 @@ use crate::objects::Objects;
 #[must_use]
 pub fn larger(objects: &Objects<'_>, a: Entity, b: Entity) -> bool {
     let volume = |o: Entity| objects.bounds(o).map_or(0.0, |b| b.volume());
-    let (va, vb) = (volume(a), volume(b));
+    larger_by_volume((a, volume(a)), (b, volume(b)))
+}
+
+/// [`larger`] of `a` and `b` given with their bounds volumes.
+#[must_use]
+#[inline]
+pub fn larger_by_volume((a, va): (Entity, f32), (b, vb): (Entity, f32)) -> bool {
     if (va - vb).abs() <= 1e-4 * va.max(vb) {
         a > b
     } else {

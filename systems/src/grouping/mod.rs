@@ -29,6 +29,6 @@ pub use gathering::{
     gather_all, GatherWorld, Gathering, GatheringOptions, DEFAULT_STEPS_PER_FRAME,
 };
 pub use link_cache::{with_links, DroppedLinks, LinkCache, LinkWrites};
-pub use loops::{breaks_loop, larger};
+pub use loops::{breaks_loop, larger, larger_by_volume};
 pub use query::query_links;
-pub use stale::{is_stale, CONTACT};
+pub use stale::{is_stale, is_stale_at, Reference, CONTACT};

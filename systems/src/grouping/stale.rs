@@ -5,6 +5,7 @@
 //! on, so touching bounds are the test; a link found stale is dropped when met.
 
 use walkedit_ecs::Entity;
+use walkedit_engine::geom::Aabb;
 
 use crate::objects::Objects;
 
@@ -15,10 +16,41 @@ pub const CONTACT: f32 = 0.01;
 /// no object, the reference is stowed, or their bounds no longer touch.
 #[must_use]
 pub fn is_stale(objects: &Objects<'_>, dependent: Entity, reference: Entity) -> bool {
-    let (Some(d), Some(r)) = (objects.bounds(dependent), objects.bounds(reference)) else {
-        return true;
-    };
-    !objects.is_tangible(reference) || !d.overlaps(&r, -CONTACT)
+    is_stale_at(
+        objects.bounds(dependent),
+        &Reference::of(objects, reference),
+    )
+}
+
+/// What the stale check reads of a reference, read once for all its dependents.
+#[derive(Clone, Copy, Debug)]
+pub struct Reference {
+    /// Its world bounds, when it is a tangible object (none when it is stowed or no object).
+    pub bounds: Option<Aabb>,
+}
+
+impl Reference {
+    /// The reference `reference` as the stale check sees it.
+    #[must_use]
+    #[inline]
+    pub fn of(objects: &Objects<'_>, reference: Entity) -> Self {
+        Self {
+            bounds: objects
+                .bounds(reference)
+                .filter(|_| objects.is_tangible(reference)),
+        }
+    }
+}
+
+/// [`is_stale`] for a dependent with world bounds `dependent` (none: no object) and a
+/// reference read as `reference`.
+#[must_use]
+#[inline]
+pub fn is_stale_at(dependent: Option<Aabb>, reference: &Reference) -> bool {
+    match (dependent, reference.bounds) {
+        (Some(d), Some(r)) => !d.overlaps(&r, -CONTACT),
+        _ => true,
+    }
 }
 
 #[cfg(test)]
