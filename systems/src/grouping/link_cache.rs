@@ -376,11 +376,17 @@ impl<'w> LinkCache<'w> {
                     dependents.push(e);
                 }
             }
+            if dependents.is_empty() {
+                continue;
+            }
             // What the checks read of `m`, once for all its dependents.
             let reference = Reference::of(&self.objects, m);
             let m_volume = reference.bounds.map_or(0.0, |b| b.volume());
             for &d in &dependents {
-                if group.binary_search(&d).is_ok() || excluded.contains(&d) {
+                let Err(at) = group.binary_search(&d) else {
+                    continue;
+                };
+                if excluded.contains(&d) {
                     continue;
                 }
                 let bounds = self.objects.bounds(d);
@@ -391,7 +397,6 @@ impl<'w> LinkCache<'w> {
                     self.drop_reference(d, m);
                     continue;
                 }
-                let at = group.binary_search(&d).unwrap_err();
                 group.insert(at, d);
                 stack.push(d);
             }
