@@ -51,6 +51,7 @@
 //! motion; the editor appends it to every manipulated object's chain while
 //! `option.collision=on`.
 
+use std::collections::btree_map::Entry;
 use std::collections::BTreeMap;
 
 use glam::{Affine3A, Vec3};
@@ -69,6 +70,8 @@ use crate::objects::Objects;
 /// A member of the moving group: its grab pose and its placed pieces there.
 struct Member {
     grab: Affine3A,
+    /// Its class (an index into the database's classes), for its local pieces.
+    class: Option<usize>,
     pieces: Vec<PlacedPiece>,
 }
 
@@ -77,6 +80,7 @@ impl Member {
     fn new(objects: &Objects<'_>, object: Entity, grab: Affine3A) -> Self {
         Self {
             grab,
+            class: objects.class_index(object),
             pieces: placed(objects, object, &grab),
         }
     }
@@ -167,7 +171,8 @@ fn swept_box(piece: &PlacedPiece, motion: &RigidMotion, radius: f32, t: f32) -> 
     }
 }
 
-/// The objects whose boxes meet `reach` that the group may hit: tangible and not moving.
+/// The objects whose boxes meet `reach` that the group may hit: tangible (the spatial index
+/// reports only enabled instances, and a stowed object is disabled there) and not moving.
 fn obstacles_meeting<'p>(probe: &'p Probe, reach: &Aabb) -> impl Iterator<Item = Entity> + 'p {
     let entities = probe.entities();
     probe
@@ -179,7 +184,7 @@ fn obstacles_meeting<'p>(probe: &'p Probe, reach: &Aabb) -> impl Iterator<Item =
             ProbeTarget::Object(o) => entities.of(o),
             _ => None,
         })
-        .filter(|&o| !probe.is_moving(o) && probe.is_tangible(o))
+        .filter(|&o| !probe.is_moving(o))
 }
 
 /// What one member's sweep met: the obstacle objects and the structure pieces whose boxes
@@ -266,7 +271,7 @@ fn committed_within_allowance<'m>(
     met: &[Met],
     motion: Affine3A,
 ) -> bool {
-    let all = probe.objects();
+    let db = probe.db();
     for (&m, member) in members {
         let Some(found) = met.iter().find(|f| f.member == Some(m)) else {
             continue;
@@ -275,7 +280,7 @@ fn committed_within_allowance<'m>(
             continue;
         }
         let pose = motion * member.grab;
-        let Some(class) = all.class(m) else {
+        let Some(class) = member.class.and_then(|c| db.classes.get(c)) else {
             continue;
         };
         let local = &class.physics.pieces;
@@ -338,11 +343,10 @@ impl Association for Solid {
             .entry(focal)
             .or_insert_with(|| Member::new(objects, focal, start));
         for &m in probe.moving() {
-            if let Some(pose) = objects.placement(m) {
-                known
-                    .members
-                    .entry(m)
-                    .or_insert_with(|| Member::new(objects, m, pose));
+            if let Entry::Vacant(member) = known.members.entry(m) {
+                if let Some(pose) = objects.placement(m) {
+                    member.insert(Member::new(objects, m, pose));
+                }
             }
         }
         let Known {
