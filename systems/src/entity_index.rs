@@ -73,13 +73,6 @@ impl ObjectEntities {
         .copied()
     }
 
-    /// The entity of the thing with spatial-index id `id`.
-    #[must_use]
-    #[inline]
-    pub fn of_id(&self, id: u32) -> Option<Entity> {
-        self.of_target(ProbeTarget::from_id(id))
-    }
-
     /// The address of the object, piece or car whose entity `entity` was (whether it is still
     /// alive is the world's to say).
     #[must_use]
@@ -125,16 +118,6 @@ impl ObjectEntities {
         out.sort_unstable();
         out.dedup();
         out
-    }
-
-    /// Each `(object, pose)` by its row (an entity that is no object is left out).
-    pub fn rows_of<'a, T: 'a>(
-        &'a self,
-        items: impl IntoIterator<Item = (Entity, T)> + 'a,
-    ) -> impl Iterator<Item = (usize, T)> + 'a {
-        items
-            .into_iter()
-            .filter_map(|(e, t)| Some((self.row_of(e)?, t)))
     }
 
     /// Adds the entities of objects appended to the instance table (copies, loads).

@@ -115,9 +115,13 @@ impl<'a> Probe<'a> {
         self.moving.binary_search(&object).is_ok()
     }
 
-    /// Ids without an entity and the moving group are passed through.
+    /// The moving group and objects without an entity are passed through (structure and cars
+    /// never move with the group).
     fn excluded(&self, id: u32) -> bool {
-        self.entities().of_id(id).is_none_or(|e| self.is_moving(e))
+        match ProbeTarget::from_id(id) {
+            ProbeTarget::Object(o) => self.entities().of(o).is_none_or(|e| self.is_moving(e)),
+            _ => false,
+        }
     }
 
     /// The entity and kind of a spatial-index id.

@@ -488,7 +488,11 @@ instance crate1 crate rotate z 73 translate 2 2 0
                 manipulation.step(&objects, &registry, &PointerDrag::aimed(eye, grab, target));
             }
             let (poses, _) = manipulation.release();
-            let poses: Vec<_> = objects.entities().rows_of(poses).collect();
+            let entities = objects.entities();
+            let poses: Vec<_> = poses
+                .into_iter()
+                .filter_map(|(e, pose)| Some((entities.row_of(e)?, pose)))
+                .collect();
             place(&mut world, &mut visibility, poses);
             let d1 = pair_depth(&world, crate_, plank);
             if d0 > DEPTH {

@@ -45,7 +45,6 @@ use walkedit_ecs::{Entity, World};
 use walkedit_engine::database::WorldDb;
 use walkedit_engine::physics::settle::{Outcome, SettleParams};
 
-use crate::entity_index::ObjectEntities;
 use crate::objects::Objects;
 
 use super::avatar::{Avatar, Viewport};
@@ -107,7 +106,6 @@ fn group_edits(
 /// Everything the drag system changes, taken out of the world for the frame.
 struct Edit<'w> {
     db: &'w WorldDb,
-    entities: &'w ObjectEntities,
     objects: Objects<'w>,
     registry: &'w Registry,
     job: &'w GroupJob,
@@ -226,7 +224,7 @@ impl Edit<'_> {
         let mut moved: BTreeMap<Entity, Affine3A> = BTreeMap::new();
         let mut edits = Vec::new();
         let mut report = Vec::new();
-        let entities = self.entities;
+        let entities = self.objects.entities();
         let rode = |moved: &BTreeMap<Entity, Affine3A>, o: usize| {
             entities.of(o).is_some_and(|e| moved.contains_key(&e))
         };
@@ -352,8 +350,8 @@ impl Edit<'_> {
         let Some(grab_ray) = pixel_ray(&self.avatar.camera(), self.viewport, pixel) else {
             return;
         };
-        let group = self.entities.of_rows(&self.group());
-        let Some(entity) = self.entities.of(focal) else {
+        let group = self.objects.entities().of_rows(&self.group());
+        let Some(entity) = self.objects.entities().of(focal) else {
             return;
         };
         let Some(mut manipulation) =
@@ -415,8 +413,8 @@ impl Edit<'_> {
             return;
         };
         let group = self.group();
-        let moving = self.entities.of_rows(&group);
-        let Some(entity) = self.entities.of(focal) else {
+        let moving = self.objects.entities().of_rows(&group);
+        let Some(entity) = self.objects.entities().of(focal) else {
             return;
         };
         let probe = Probe::new(&self.objects, camera.eye, &moving);
@@ -458,7 +456,6 @@ pub fn drag_system(world: &mut World) {
     let settings = world.resource::<Settings>();
     let mut edit = Edit {
         db: world.resource::<WorldDb>(),
-        entities: world.resource::<ObjectEntities>(),
         objects: Objects::of_world(world),
         registry: world.resource::<Registry>(),
         job: world.resource::<GroupJob>(),

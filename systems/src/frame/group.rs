@@ -70,11 +70,6 @@ impl StateHash for GroupJob {
     }
 }
 
-/// The entities of the objects in rows `objects`, ascending, without repeats.
-fn sorted(objects: &Objects<'_>, rows: &[usize]) -> Vec<Entity> {
-    objects.entities().of_rows(rows)
-}
-
 /// The group that moves with `selection` now: with grouping on, its cached closure (stale and
 /// loop-closing links dropped), without the objects taken out by hand, plus what the running
 /// gathering of this selection found; the selection alone with grouping off. By instance
@@ -85,7 +80,7 @@ pub fn moving_group(
     selection: &[usize],
     grouping: bool,
 ) -> Vec<usize> {
-    let seeds = sorted(links.objects(), selection);
+    let seeds = links.objects().entities().of_rows(selection);
     let mut group = if grouping {
         links.closure(&seeds, &job.excluded)
     } else {
@@ -167,7 +162,7 @@ pub fn group_system(world: &mut World) {
     let drag = world.resource::<Drag>();
     let dragging = drag.is_active();
     let mid_drag = dragging && job.dragging;
-    let seeds = sorted(&objects, &selection.objects);
+    let seeds = objects.entities().of_rows(&selection.objects);
     if !grouping || seeds.is_empty() {
         job.gathering.stop();
         job.seeds.clear();

@@ -18,8 +18,7 @@ use crate::association::{Behavior, ClassBehaviors, Registry};
 use walkedit_ecs::{Schedule, System};
 
 use crate::components::{
-    CachedLinks, CellSpan, ClassRef, Focal, Name, ObjectIndex, PieceIndex, Platform, Selected,
-    Transform, WorldBounds,
+    CachedLinks, CellSpan, ClassRef, Focal, Name, ObjectIndex, Selected, Transform, WorldBounds,
 };
 use walkedit_engine::database::WorldDb;
 use walkedit_engine::visibility::{Visibility, VisibilityStats, VisibleSet};
@@ -60,10 +59,7 @@ fn uses_links(system: System) -> System {
     reads_objects(system)
         .writes::<CachedLinks>()
         .writes_resource::<DroppedLinks>()
-        .reads_resource::<ObjectEntities>()
         .reads::<ObjectIndex>()
-        .reads::<PieceIndex>()
-        .reads::<Platform>()
 }
 
 /// The access of a system that reads the objects through [`Objects`]: the database, the

@@ -29,7 +29,7 @@ use walkedit_engine::database::ProbeTarget;
 
 use super::{breaks_loop, is_stale, is_stale_at, larger_by_volume, Reference};
 use crate::association::Links;
-use crate::components::{CachedLinks, PieceIndex, Platform};
+use crate::components::CachedLinks;
 use crate::objects::Objects;
 
 /// The objects that lost a reference since a gathering last asked them (resource): the next
@@ -146,17 +146,8 @@ impl<'w> LinkCache<'w> {
     /// What an entity is as a probe names it: an object, a structure piece or a car.
     #[must_use]
     pub fn target_of(&self, entity: Entity) -> Option<ProbeTarget> {
-        let w = self.world;
-        self.object(entity)
-            .map(ProbeTarget::Object)
-            .or_else(|| {
-                w.get::<PieceIndex>(entity)
-                    .map(|i| ProbeTarget::Structure(i.0))
-            })
-            .or_else(|| {
-                w.get::<Platform>(entity)
-                    .map(|i| ProbeTarget::Platform(i.0))
-            })
+        let target = self.objects.entities().target_of(entity)?;
+        self.world.contains(entity).then_some(target)
     }
 
     fn entry(&self, entity: Entity) -> &CachedLinks {

@@ -58,7 +58,8 @@ mod tests {
     use std::path::Path;
 
     use glam::{Affine3A, Vec3};
-    use walkedit_engine::database::{load_text, WorldDb};
+    use walkedit_ecs::World;
+    use walkedit_engine::database::{load_text, ProbeTarget, WorldDb};
     use walkedit_engine::visibility::Visibility;
 
     use super::*;
@@ -77,27 +78,20 @@ mod tests {
             .expect("scene loads"),
         );
         let mut visibility = Visibility::new(world.resource::<WorldDb>());
-        let (table, cup) = {
+        let (table, cup, slab) = {
             let objects = Objects::of_world(&world);
+            let slab = objects.entities().of_target(ProbeTarget::Structure(0));
             (
                 objects.entity(0).expect("table"),
                 objects.entity(1).expect("cup"),
+                slab.expect("the slab's entity"),
             )
         };
-        let stale = |world: &walkedit_ecs::World| is_stale(&Objects::of_world(world), cup, table);
+        let stale = |world: &World| is_stale(&Objects::of_world(world), cup, table);
         assert!(!stale(&world), "the cup stands on the table");
-        assert!(
-            is_stale(
-                &Objects::of_world(&world),
-                cup,
-                world
-                    .resource::<crate::entity_index::ObjectEntities>()
-                    .of_target(walkedit_engine::database::ProbeTarget::Structure(0))
-                    .expect("a slab")
-            ),
-            "no object to rest on"
-        );
-        let mut place = |world: &mut walkedit_ecs::World, pose| {
+        let objects = Objects::of_world(&world);
+        assert!(is_stale(&objects, cup, slab), "no object to rest on");
+        let mut place = |world: &mut World, pose| {
             place_objects(
                 world.resource_mut::<WorldDb>(),
                 &mut visibility,
