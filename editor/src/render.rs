@@ -113,7 +113,7 @@ pub fn run(source: &Source, view: &View) -> ExitCode {
             return ExitCode::from(if bad_input { 2 } else { 1 });
         }
     };
-    let visibility = Visibility::new(&db);
+    let visibility = Visibility::new(&db, &db.instances);
     let setup = setup_started.elapsed();
     let (width, height) = view.size;
     let aspect = width as f32 / height as f32;
@@ -140,7 +140,7 @@ pub fn run(source: &Source, view: &View) -> ExitCode {
             ..FrameInput::default()
         };
         seen = Some(stats);
-        match renderer.render_frame(&db, &view.camera, width, height, &input) {
+        match renderer.render_frame(&db, &db.instances, &view.camera, width, height, &input) {
             Ok(frame) => image = Some(frame),
             Err(e) => {
                 eprintln!("walkedit: {e}");

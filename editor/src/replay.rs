@@ -24,6 +24,7 @@ use crate::atomic_write::refuse_input;
 use crate::session::hashes::{self, FrameHash};
 use crate::session::state::{state_hash_stowed, state_stowed, AvatarState, StateDoc, WarningState};
 use crate::session::Session;
+use walkedit_systems::objects::placed_instances;
 
 /// What `replay` loads.
 #[derive(Clone, Debug)]
@@ -65,9 +66,9 @@ fn avatar_of(app: &App) -> AvatarState {
 /// The state after `app`'s last frame, with the checks' warnings.
 #[must_use]
 pub fn state_now(app: &App) -> StateDoc {
-    let (db, links, stowed) = (app.db(), app.links(), app.stowed());
+    let (objects, links, stowed) = (app.objects(), app.links(), app.stowed());
     let mut doc = state_stowed(
-        db,
+        &objects,
         app.frame_number(),
         avatar_of(app),
         &app.selection().objects,
@@ -93,9 +94,9 @@ pub fn state_now(app: &App) -> StateDoc {
 /// The hash of [`state_now`] without building the document (after every frame).
 #[must_use]
 pub fn state_hash_now(app: &App) -> u64 {
-    let (db, links, stowed) = (app.db(), app.links(), app.stowed());
+    let (objects, links, stowed) = (app.objects(), app.links(), app.stowed());
     state_hash_stowed(
-        db,
+        &objects,
         avatar_of(app),
         &app.selection().objects,
         &|object| {
@@ -173,12 +174,11 @@ pub fn run(replay: &Replay) -> ExitCode {
             .any(|e| matches!(e, crate::input::Event::Command(c) if c == "save"))
         {
             // `save` writes the edits back into the scene's files, as Ctrl+S does.
-            let stowed = app.stowed();
             saver
                 .options
                 .new_classes
                 .clone_from(&app.loaded_classes().0);
-            match saver.save(app.db(), &|i| !stowed.is_placed(i)) {
+            match saver.save(app.db(), &placed_instances(app.world())) {
                 Ok(line) => eprintln!("walkedit: frame {}: {line}", app.frame_number()),
                 Err(line) => eprintln!("walkedit: frame {}: save: {line}", app.frame_number()),
             }
@@ -198,6 +198,7 @@ pub fn run(replay: &Replay) -> ExitCode {
                 }
                 let image = match renderer.render_frame(
                     app.db(),
+                    &app.objects(),
                     &app.camera(),
                     width,
                     height,

@@ -1,14 +1,15 @@
 //! Saving: the edited database written back into its scene files (thesis §3.6.3).
 //!
-//! [`changes_of`] condenses the database into one modification per object, by comparing each
-//! instance with the `instance` statement it was loaded from (`Instance::at`): an instance
+//! [`changes_of`] condenses the objects in the world into one modification per object, by
+//! comparing each with the `instance` statement it was loaded from (`Instance::at`): an instance
 //! whose name or placement differs from its statement's was moved or renamed; several
 //! instances naming the same statement are copies of that object (written as one line each in
 //! its place, in instance order, so the original's line comes first); a statement no live
 //! instance names any more was deleted; an instance whose position names no statement is new
-//! (appended to the root file). Deleted objects stay in the database while they can be
-//! undone, so whether an instance counts as deleted is the caller's to say (`is_deleted`,
-//! e.g. the operation log's stowed flag). Unchanged objects give no modification.
+//! (appended to the root file). Deleted objects stay in the world, stowed, while they can be
+//! undone, so the caller passes only the objects in the world
+//! ([`placed_instances`](walkedit_systems::objects::placed_instances)). Unchanged objects give
+//! no modification.
 //!
 //! [`save`] writes the modifications back with [`write_back`], which edits the texts the
 //! scene was loaded with: every save rewrites the files from that same base, so the caller
@@ -22,17 +23,16 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use walkedit_engine::database::{WorldDb, EMBEDDED_ROOT};
+use walkedit_engine::database::{Instance, WorldDb, EMBEDDED_ROOT};
 use walkedit_engine::scene::writeback::{
     write_back, InstanceChange, InstanceCopy, WritebackError, WritebackOptions, WritebackReport,
 };
 use walkedit_engine::scene::SourcePos;
 
-/// One modification per changed object of `db` (see the module docs); `is_deleted(i)` says
-/// whether instance `i` of `db.instances` was deleted. Statement order, then new objects in
-/// instance order.
+/// One modification per changed object of `db`'s scene, whose objects in the world are `live`
+/// (see the module docs). Statement order, then new objects in the order of `live`.
 #[must_use]
-pub fn changes_of(db: &WorldDb, is_deleted: &dyn Fn(usize) -> bool) -> Vec<InstanceChange> {
+pub fn changes_of(db: &WorldDb, live: &[Instance]) -> Vec<InstanceChange> {
     let mut copies: BTreeMap<SourcePos, Vec<usize>> = db
         .scene
         .ast
@@ -41,17 +41,14 @@ pub fn changes_of(db: &WorldDb, is_deleted: &dyn Fn(usize) -> bool) -> Vec<Insta
         .map(|d| (d.at, Vec::new()))
         .collect();
     let mut new = Vec::new();
-    for (i, instance) in db.instances.iter().enumerate() {
-        if is_deleted(i) {
-            continue;
-        }
+    for (i, instance) in live.iter().enumerate() {
         match copies.get_mut(&instance.at) {
             Some(list) => list.push(i),
             None => new.push(i),
         }
     }
     let copy = |i: usize| {
-        let instance = &db.instances[i];
+        let instance = &live[i];
         InstanceCopy {
             name: instance.name.clone(),
             class: db
@@ -65,7 +62,7 @@ pub fn changes_of(db: &WorldDb, is_deleted: &dyn Fn(usize) -> bool) -> Vec<Insta
     for def in &db.scene.ast.instances {
         let list = copies.get(&def.at).map_or(&[][..], Vec::as_slice);
         if let [only] = list {
-            let instance = &db.instances[*only];
+            let instance = &live[*only];
             if instance.name == def.name && instance.placement == def.placement() {
                 continue;
             }
@@ -104,20 +101,21 @@ impl std::fmt::Display for Failed {
 const EMBEDDED_HINT: &str = "save: the built-in building has no scene files; write it out with \
      `walkedit generate --preset hall --out DIR` and open DIR/hall.walk";
 
-/// Writes the edits of `db` back into its scene files (`is_deleted` as for [`changes_of`]).
+/// Writes the edits of `db`'s scene, whose objects in the world are `live`, back into its scene
+/// files (see [`changes_of`]).
 ///
 /// # Errors
 /// The scene is the built-in building (no files), or [`write_back`] failed; the message
 /// names the file.
 pub fn save(
     db: &WorldDb,
-    is_deleted: &dyn Fn(usize) -> bool,
+    live: &[Instance],
     options: &WritebackOptions,
 ) -> Result<WritebackReport, Failed> {
     if db.scene.root_dir.starts_with(Path::new(EMBEDDED_ROOT)) {
         return Err(Failed::Embedded);
     }
-    write_back(&db.scene, &changes_of(db, is_deleted), options).map_err(Failed::Writeback)
+    write_back(&db.scene, &changes_of(db, live), options).map_err(Failed::Writeback)
 }
 
 /// What a save did, for the status line.
@@ -148,12 +146,8 @@ impl Saver {
     ///
     /// # Errors
     /// As [`save`].
-    pub fn save(
-        &mut self,
-        db: &WorldDb,
-        is_deleted: &dyn Fn(usize) -> bool,
-    ) -> Result<String, String> {
-        match save(db, is_deleted, &self.options) {
+    pub fn save(&mut self, db: &WorldDb, live: &[Instance]) -> Result<String, String> {
+        match save(db, live, &self.options) {
             Ok(report) => {
                 let line = report_line(&report);
                 self.options.written_before.extend(report.texts);
@@ -183,13 +177,14 @@ instance b desk
 instance c desk rotate z 90
 ";
 
-    fn db() -> WorldDb {
+    fn db() -> walkedit_engine::database::Loaded {
         load_text(Path::new("/nowhere/changes.walk"), SCENE).expect("the scene loads")
     }
 
     #[test]
     fn an_unedited_database_has_no_changes() {
-        assert!(changes_of(&db(), &|_| false).is_empty());
+        let db = db();
+        assert!(changes_of(&db, &db.instances).is_empty());
     }
 
     #[test]
@@ -205,8 +200,13 @@ instance c desk rotate z 90
         visitor.name = "visitor".into();
         visitor.at.line = 99;
         db.instances.push(visitor);
-        let deleted = |i: usize| i == 2;
-        let changes = changes_of(&db, &deleted);
+        let without = |deleted: &[usize]| -> Vec<Instance> {
+            let live = db.instances.iter().enumerate();
+            live.filter(|(i, _)| !deleted.contains(i))
+                .map(|(_, o)| o.clone())
+                .collect()
+        };
+        let changes = changes_of(&db, &without(&[2]));
         assert_eq!(changes.len(), 4, "{changes:#?}");
         let at = |i: usize| db.scene.ast.instances[i].at;
         assert_eq!(changes[0].statement, Some(at(0)));
@@ -222,7 +222,7 @@ instance c desk rotate z 90
         assert_eq!(changes[3].copies[0].class, "desk");
 
         // Deleting the copy too leaves the statement with no copy: deleted.
-        let changes = changes_of(&db, &|i| i == 2 || i == 3);
+        let changes = changes_of(&db, &without(&[2, 3]));
         assert!(changes[2].copies.is_empty());
     }
 
@@ -235,9 +235,9 @@ instance c desk rotate z 90
             &mut walkedit_engine::progress::Silent,
         )
         .expect("the room loads");
-        let e = save(&db, &|_| false, &WritebackOptions::default()).unwrap_err();
+        let e = save(&db, &db.instances, &WritebackOptions::default()).unwrap_err();
         assert!(e.to_string().contains("walkedit generate"), "{e}");
-        assert!(Saver::default().save(&db, &|_| false).is_err());
+        assert!(Saver::default().save(&db, &db.instances).is_err());
     }
 
     #[test]
@@ -252,15 +252,15 @@ instance c desk rotate z 90
                 .unwrap();
         let mut saver = Saver::default();
         db.instances[1].placement = Affine3A::from_translation(Vec3::new(0.0, 3.0, 0.0));
-        let line = saver.save(&db, &|_| false).unwrap();
+        let line = saver.save(&db, &db.instances).unwrap();
         assert!(
             line.starts_with("saved: 1 file(s) written; 1 statement(s) replaced"),
             "{line}"
         );
         db.instances[2].name = "c2".into();
-        let line = saver.save(&db, &|_| false).unwrap();
+        let line = saver.save(&db, &db.instances).unwrap();
         assert!(line.contains("2 statement(s) replaced"), "{line}");
-        let line = saver.save(&db, &|_| false).unwrap();
+        let line = saver.save(&db, &db.instances).unwrap();
         assert!(line.contains("nothing to write"), "{line}");
         let text = std::fs::read_to_string(&root).unwrap();
         assert_eq!(

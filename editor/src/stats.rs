@@ -4,7 +4,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use walkedit_ecs::World;
-use walkedit_engine::database::{load_generated, load_path, Counts, LoadReport, WorldDb};
+use walkedit_engine::database::{load_generated, load_path, Counts, LoadReport, Loaded, WorldDb};
 use walkedit_engine::generate::{generate, Preset};
 use walkedit_engine::progress::stage;
 
@@ -21,12 +21,13 @@ pub struct EntityCounts {
     pub archetypes: usize,
 }
 
-/// Spawns the entities of `db` in a world of their own, as the app does (the `entities`
-/// stage of the report); gives the database back with the counts.
-pub fn spawn_counted(db: WorldDb) -> (WorldDb, EntityCounts) {
+/// Spawns the entities of `loaded` in a world of their own, as the app does (the `entities`
+/// stage of the report); gives the scene back with the counts.
+pub fn spawn_counted(loaded: Loaded) -> (Loaded, EntityCounts) {
+    let Loaded { db, instances } = loaded;
     let mut world = World::new();
     world.insert_resource(db);
-    spawn_entities(&mut world);
+    spawn_entities(&mut world, instances.clone());
     let counts = EntityCounts {
         entities: world.len(),
         archetypes: world.archetype_count(),
@@ -34,7 +35,7 @@ pub fn spawn_counted(db: WorldDb) -> (WorldDb, EntityCounts) {
     let db = world
         .remove_resource::<WorldDb>()
         .expect("the database was inserted above");
-    (db, counts)
+    (Loaded { db, instances }, counts)
 }
 
 /// The report as JSON: `{"counts": {...}, "entities", "archetypes", "stages": [{"name",

@@ -30,12 +30,8 @@ fn app() -> App {
 }
 
 fn book(app: &App) -> Vec3 {
-    let db = app.db();
-    let book = db
-        .instances
-        .iter()
-        .find(|i| i.name == "book")
-        .expect("the book");
+    let book = app.object_row("book").expect("the book");
+    let book = app.object_record(book).expect("the book");
     book.placement.translation.into()
 }
 

@@ -66,7 +66,11 @@ fn drag(app: &mut App, path: &[Vec3]) {
 }
 
 fn desk_position(app: &App) -> Vec3 {
-    app.db().instances[0].placement.translation.into()
+    app.object_record(0)
+        .expect("an object")
+        .placement
+        .translation
+        .into()
 }
 
 #[test]

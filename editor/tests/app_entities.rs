@@ -9,10 +9,11 @@ use app_support::{app_on, fly, walled_room, ALT, SHIFT};
 use glam::Vec3;
 use walkedit::app::{App, ObjectEntities, PendingPlacements, Stowed};
 use walkedit::input::{Button, Event};
+use walkedit_engine::visibility::Visibility;
 use walkedit_systems::association::Behavior;
 use walkedit_systems::components::{
-    CachedLinks, Focal, Name, Selected, Structure, StructureKind, Transform, UserAvatar,
-    WorldBounds,
+    CachedLinks, CellSpan, Focal, Name, Selected, SpatialSlot, Structure, StructureKind, Transform,
+    UserAvatar, WorldBounds,
 };
 
 /// What stands in the walled room.
@@ -32,24 +33,43 @@ fn app() -> App {
     )
 }
 
-/// The entity of object `index` agrees with the database: name, placement and bounds.
+/// The indexes agree with the entity of object `index`: the spatial index has its placement
+/// and world bounds, and the visibility index its bounds once it is filed.
 fn assert_in_step(app: &App, index: usize) {
     let world = app.world();
     let entity = world
         .resource::<ObjectEntities>()
         .of(index)
         .expect("an entity");
-    let instance = &app.db().instances[index];
-    assert_eq!(world.get::<Name>(entity).unwrap().0, instance.name);
-    assert_eq!(
-        world.get::<Transform>(entity).unwrap().0,
-        instance.placement
+    let slot = world.get::<SpatialSlot>(entity).expect("a spatial entry").0;
+    let placement = world.get::<Transform>(entity).unwrap().0;
+    let bounds = world.get::<WorldBounds>(entity).unwrap().0;
+    assert_eq!(app.db().spatial.placement(slot), Some(placement));
+    let indexed = app.db().spatial.bounds(slot).expect("indexed");
+    assert!(
+        (indexed.min - bounds.min).abs().max_element() < 1e-4,
+        "{indexed:?} {bounds:?}"
     );
-    assert_eq!(world.get::<WorldBounds>(entity).unwrap().0, instance.bounds);
+    assert!(
+        (indexed.max - bounds.max).abs().max_element() < 1e-4,
+        "{indexed:?} {bounds:?}"
+    );
+    let visibility = world.resource::<Visibility>();
+    if visibility.instance_cells(index).is_some() {
+        assert_eq!(visibility.instance_bounds(index), Some(bounds));
+        assert_eq!(
+            visibility.instance_cells(index),
+            Some(world.get::<CellSpan>(entity).unwrap().0.as_slice())
+        );
+    }
 }
 
 fn table_x(app: &App) -> f32 {
-    app.db().instances[0].placement.translation.x
+    app.object_record(0)
+        .expect("an object")
+        .placement
+        .translation
+        .x
 }
 
 #[test]
@@ -57,7 +77,10 @@ fn the_world_has_an_entity_for_every_object_piece_opening_and_the_avatar() {
     let app = app();
     let world = app.world();
     let db = app.db();
-    assert_eq!(world.resource::<ObjectEntities>().len(), db.instances.len());
+    assert_eq!(
+        world.resource::<ObjectEntities>().len(),
+        db.scene.ast.instances.len()
+    );
     let mut pieces = 0;
     let mut doors = Vec::new();
     let mut avatars = 0;
@@ -74,8 +97,9 @@ fn the_world_has_an_entity_for_every_object_piece_opening_and_the_avatar() {
     assert_eq!(pieces, db.structure.pieces.len());
     assert_eq!(doors, ["ground.door0"]);
     assert_eq!(avatars, 1);
-    assert!(world.len() >= db.instances.len() + db.structure.pieces.len() + 2);
-    for index in 0..db.instances.len() {
+    let objects = db.scene.ast.instances.len();
+    assert!(world.len() >= objects + db.structure.pieces.len() + 2);
+    for index in 0..objects {
         assert_in_step(&app, index);
     }
 }
@@ -109,11 +133,11 @@ fn drags_undo_redo_and_copies_reach_the_entities_through_the_queue() {
     assert_in_step(&app, 0);
 
     // A copy made through the knapsack gets an entity of its own.
-    let before = app.db().instances.len();
+    let before = app.objects().len();
     app.step(&[Event::Command("knapsack.copy".into())]);
     app.step(&[Event::PointerWorld(Vec3::new(1.5, 3.0, 0.0))]);
     app.step(&[Event::Command("knapsack.paste".into())]);
-    let after = app.db().instances.len();
+    let after = app.objects().len();
     assert!(after > before, "the copy is a new object");
     assert_eq!(app.world().resource::<ObjectEntities>().len(), after);
     for index in 0..after {
@@ -136,7 +160,7 @@ fn has<T: walkedit_ecs::Component>(app: &App, index: usize) -> bool {
 
 /// The objects whose entities are marked `T`, ascending.
 fn marked<T: walkedit_ecs::Component>(app: &App) -> Vec<usize> {
-    (0..app.db().instances.len())
+    (0..app.objects().len())
         .filter(|&i| has::<T>(app, i))
         .collect()
 }
@@ -209,12 +233,12 @@ fn a_behaviour_edit_and_a_deletion_are_components_of_the_object() {
     app.step(&[Event::Command("knapsack.copy".into())]);
     app.step(&[Event::PointerWorld(Vec3::new(1.5, 3.0, 0.0))]);
     app.step(&[Event::Command("knapsack.paste".into())]);
-    let copy = app.db().instances.len() - 1;
+    let copy = app.objects().len() - 1;
     assert_eq!(app.behaviors().of(copy), app.behaviors().of(0));
 
     // Deleting puts `Stowed` on the entity; undo takes it off.
     app.step(&[Event::Command("delete".into())]);
-    let stowed: Vec<usize> = (0..app.db().instances.len())
+    let stowed: Vec<usize> = (0..app.objects().len())
         .filter(|&i| has::<Stowed>(&app, i))
         .collect();
     assert!(!stowed.is_empty(), "the selection was deleted");
@@ -286,7 +310,7 @@ fn a_knapsack_item_names_its_objects_by_entity() {
     app.step(&[Event::Command("knapsack.copy".into())]);
     let copy = app.knapsack().items[0].clone();
     let (index, _) = copy.objects(app.world()).expect("the copy is alive");
-    assert_eq!(index, app.db().instances.len() - 1);
+    assert_eq!(index, app.objects().len() - 1);
     assert_ne!(copy.focal, table);
     assert!(
         app.stowed().is_stowed(index),

@@ -57,7 +57,7 @@ fn setup(name: &str) -> (PathBuf, App) {
 }
 
 fn grab_and_move(app: &mut App) {
-    let top = app.db().instances[0].bounds.center() + Vec3::new(0.0, 0.0, 0.25);
+    let top = app.object_record(0).expect("an object").bounds.center() + Vec3::new(0.0, 0.0, 0.25);
     app.step(&[Event::PointerWorld(top), Event::Down(Button::Left, SHIFT)]);
     app.step(&[Event::PointerWorld(top + Vec3::new(0.3, 0.2, 0.0))]);
 }
@@ -67,7 +67,11 @@ fn release(app: &mut App) {
 }
 
 fn x(app: &App) -> f32 {
-    app.db().instances[0].placement.translation.x
+    app.object_record(0)
+        .expect("an object")
+        .placement
+        .translation
+        .x
 }
 
 fn version(app: &App) -> Vec<String> {

@@ -32,8 +32,8 @@ fn app() -> App {
 }
 
 fn at(app: &App, name: &str) -> Vec3 {
-    let db = app.db();
-    let i = db.instances.iter().find(|i| i.name == name).expect(name);
+    let row = app.object_row(name).expect(name);
+    let i = app.object_record(row).expect(name);
     i.placement.translation.into()
 }
 

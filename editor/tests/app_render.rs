@@ -25,10 +25,24 @@ fn the_packet_of_a_selection_draws_validation_clean() {
     assert!(!app.frame_input().visible_instances.unwrap().is_empty());
     let mut renderer = OffscreenRenderer::new(&ctx, app.db()).expect("a renderer");
     let plain = renderer
-        .render_frame(app.db(), &app.camera(), w, h, &app.frame_input())
+        .render_frame(
+            app.db(),
+            &app.objects(),
+            &app.camera(),
+            w,
+            h,
+            &app.frame_input(),
+        )
         .expect("the plain frame");
     let again = renderer
-        .render_frame(app.db(), &app.camera(), w, h, &app.frame_input())
+        .render_frame(
+            app.db(),
+            &app.objects(),
+            &app.camera(),
+            w,
+            h,
+            &app.frame_input(),
+        )
         .expect("the plain frame again");
     assert_eq!(
         plain.pixels, again.pixels,
@@ -39,7 +53,14 @@ fn the_packet_of_a_selection_draws_validation_clean() {
     app.step(&[Event::Command("view.selection_transparent".into())]);
     assert_eq!(app.frame_input().selected, &[chair as u32]);
     let selected = renderer
-        .render_frame(app.db(), &app.camera(), w, h, &app.frame_input())
+        .render_frame(
+            app.db(),
+            &app.objects(),
+            &app.camera(),
+            w,
+            h,
+            &app.frame_input(),
+        )
         .expect("the frame with the selection");
     let changed = plain
         .pixels

@@ -20,7 +20,7 @@ fn shift_click_selects_the_object_under_the_pointer_with_focal_and_point() {
     assert_eq!(selection.objects, vec![chair]);
     assert_eq!(selection.focal, Some(chair));
     let point = selection.point.expect("a selection point");
-    let bounds = app.db().instances[chair].bounds;
+    let bounds = app.object_record(chair).expect("an object").bounds;
     let grown = walkedit_engine::geom::Aabb::from_corners(
         bounds.min - Vec3::splat(1e-3),
         bounds.max + Vec3::splat(1e-3),
@@ -154,7 +154,7 @@ fn selection_by_boxes_picks_an_object_whose_box_the_ray_enters_between_its_faces
     app.step(&click_at(under, SHIFT));
     assert_eq!(app.selection().objects, vec![desk]);
     let point = app.selection().point.unwrap();
-    let bounds = app.db().instances[desk].bounds;
+    let bounds = app.object_record(desk).expect("an object").bounds;
     assert!(
         (point.y - bounds.min.y).abs() < 1e-3,
         "enters the box's south face: {point}"
@@ -186,7 +186,7 @@ fn display_commands_reach_the_packet() {
 #[test]
 fn unknown_object_indices_never_panic() {
     let mut app = app_in_room();
-    let count = app.db().instances.len();
+    let count = app.objects().len();
     *app.world_mut().resource_mut::<Selection>() = Selection {
         objects: vec![count + 5, usize::MAX],
         focal: Some(usize::MAX),

@@ -50,7 +50,14 @@ fn a_cut_object_leaves_the_frame_and_a_loaded_obj_is_drawn_where_it_is_pasted() 
     let draw = |app: &App, renderer: &mut OffscreenRenderer| {
         renderer.learn_classes(app.db()).expect("the new classes");
         renderer
-            .render_frame(app.db(), &app.camera(), w, h, &app.frame_input())
+            .render_frame(
+                app.db(),
+                &app.objects(),
+                &app.camera(),
+                w,
+                h,
+                &app.frame_input(),
+            )
             .expect("a frame")
     };
     let plain = draw(&app, &mut renderer);

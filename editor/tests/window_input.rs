@@ -62,7 +62,7 @@ fn scene_folder(tag: &str, text: &str) -> (std::path::PathBuf, std::path::PathBu
 }
 
 /// The pixel of the start view of `db` where `p` appears, checked to lie well inside it.
-fn start_pixel(db: &walkedit_engine::database::WorldDb, p: Vec3) -> (f32, f32) {
+fn start_pixel(db: &walkedit_engine::database::Loaded, p: Vec3) -> (f32, f32) {
     let pose = start_pose(db);
     let camera = Camera {
         eye: pose.eye,

@@ -93,7 +93,7 @@ fn main() {
     let (db, _) = load_generated(&generate(Preset::Hall, 1), &mut Silent).expect("hall loads");
     let ctx = GpuContext::from_env().unwrap_or_else(|e| panic!("cannot set up Vulkan: {e}"));
     let mut renderer = OffscreenRenderer::new(&ctx, &db).expect("renderer");
-    let visibility = Visibility::new(&db);
+    let visibility = Visibility::new(&db, &db.instances);
     let path = walk_path(&db, STOREY, FRAMES);
     assert_eq!(path.len(), FRAMES, "the walk has {} cameras", path.len());
     let aspect = SIZE.0 as f32 / SIZE.1 as f32;
@@ -105,7 +105,10 @@ fn main() {
     for camera in &path {
         visibility.compute(&db, camera, aspect, &mut set);
         visibility.compute_frustum_only(&db, camera, aspect, &mut frustum_set);
-        let (p, f) = (set.triangles(&db) as f64, frustum_set.triangles(&db) as f64);
+        let (p, f) = (
+            set.triangles(&db, &db.instances) as f64,
+            frustum_set.triangles(&db, &db.instances) as f64,
+        );
         ratios.push(p / f.max(1.0));
         frustum_triangles.push(f);
     }
@@ -126,7 +129,7 @@ fn main() {
                 ..FrameInput::default()
             };
             renderer
-                .submit_frame(&db, camera, SIZE.0, SIZE.1, &input)
+                .submit_frame(&db, &db.instances, camera, SIZE.0, SIZE.1, &input)
                 .unwrap_or_else(|e| panic!("frame {number}: {e}"));
             let now = Instant::now();
             // The first two frames fill the pipeline.

@@ -18,7 +18,7 @@ use std::hint::black_box;
 use std::time::{Duration, Instant};
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use walkedit_engine::database::{load_generated, WorldDb};
+use walkedit_engine::database::{load_generated, Loaded};
 use walkedit_engine::generate::{generate, Preset};
 use walkedit_engine::progress::Silent;
 use walkedit_engine::view::Camera;
@@ -44,7 +44,7 @@ fn percentile(mut v: Vec<f64>, p: f64) -> f64 {
 }
 
 /// Times each frame of the walk once and prints the figures.
-fn report(db: &WorldDb, vis: &Visibility, path: &[Camera]) {
+fn report(db: &Loaded, vis: &Visibility, path: &[Camera]) {
     let (mut portal, mut frustum) = (VisibleSet::new(), VisibleSet::new());
     // Warm the caches and the scratch storage.
     for camera in path.iter().take(50) {
@@ -61,7 +61,10 @@ fn report(db: &WorldDb, vis: &Visibility, path: &[Camera]) {
         let t = Instant::now();
         vis.compute_frustum_only(db, camera, ASPECT, &mut frustum);
         frustum_us.push(t.elapsed().as_secs_f64() * 1e6);
-        let (p, f) = (portal.triangles(db) as f64, frustum.triangles(db) as f64);
+        let (p, f) = (
+            portal.triangles(db, &db.instances) as f64,
+            frustum.triangles(db, &db.instances) as f64,
+        );
         ratios.push(p / f.max(1.0));
         portal_tris.push(p);
         frustum_tris.push(f);
@@ -88,7 +91,7 @@ fn report(db: &WorldDb, vis: &Visibility, path: &[Camera]) {
 
 fn benches(c: &mut Criterion) {
     let (db, _) = load_generated(&generate(Preset::Hall, 1), &mut Silent).expect("hall loads");
-    let vis = Visibility::new(&db);
+    let vis = Visibility::new(&db, &db.instances);
     let path = walk_path(&db, STOREY, FRAMES);
     assert_eq!(path.len(), FRAMES);
     report(&db, &vis, &path);

@@ -29,7 +29,7 @@ use std::time::{Duration, Instant};
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use glam::{Affine3A, Vec3};
-use walkedit_engine::database::{load_path, WorldDb};
+use walkedit_engine::database::{load_path, Loaded};
 use walkedit_engine::generate::{generate, Preset};
 use walkedit_engine::progress::Silent;
 use walkedit_engine::scene::consolidate::placements_match;
@@ -71,7 +71,7 @@ impl SceneFiles for Memory {
 const MOVED: usize = 1_000;
 
 /// The scene on disk and loaded.
-fn setup() -> (PathBuf, WorldDb) {
+fn setup() -> (PathBuf, Loaded) {
     let dir = std::env::temp_dir().join(format!("walkedit-bench-writeback-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     let root = generate(Preset::Hall, 1)
@@ -82,7 +82,7 @@ fn setup() -> (PathBuf, WorldDb) {
 }
 
 /// The changes moving the picked instances; `step` picks one of two sets of placements.
-fn changes(db: &WorldDb, step: f32) -> Vec<InstanceChange> {
+fn changes(db: &Loaded, step: f32) -> Vec<InstanceChange> {
     let n = db.instances.len();
     (0..MOVED)
         .map(|k| {

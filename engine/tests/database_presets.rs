@@ -1,11 +1,11 @@
 //! Every generated preset loads through the whole pipeline (parse, classes, structure, cells)
 //! and keeps its invariants: objects inside cells, every room reachable through portals.
 
-use walkedit_engine::database::{load_generated, WorldDb};
+use walkedit_engine::database::{load_generated, Loaded};
 use walkedit_engine::generate::{generate, Preset};
 use walkedit_engine::progress::Silent;
 
-fn load(preset: Preset, seed: u64) -> WorldDb {
+fn load(preset: Preset, seed: u64) -> Loaded {
     let generated = generate(preset, seed);
     let (db, _) = load_generated(&generated, &mut Silent)
         .unwrap_or_else(|e| panic!("{preset} does not load: {e}"));
@@ -14,7 +14,7 @@ fn load(preset: Preset, seed: u64) -> WorldDb {
     db
 }
 
-fn check_rooms_and_cells(preset: Preset, db: &WorldDb) {
+fn check_rooms_and_cells(preset: Preset, db: &Loaded) {
     let cells = &db.cells;
     // Rooms: indoor cells of storeys with walls (a roof slab on its own is not a room).
     let storeys = &db.scene.ast.storeys;
@@ -40,7 +40,7 @@ fn check_rooms_and_cells(preset: Preset, db: &WorldDb) {
     check_objects(preset, db);
 }
 
-fn check_objects(preset: Preset, db: &WorldDb) {
+fn check_objects(preset: Preset, db: &Loaded) {
     let cells = &db.cells;
     for instance in &db.instances {
         assert!(

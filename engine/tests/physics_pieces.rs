@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use walkedit_engine::database::{load_generated, load_text, Class, WorldDb};
+use walkedit_engine::database::{load_generated, load_text, Class, Loaded};
 use walkedit_engine::generate::{generate, Preset};
 use walkedit_engine::physics::decompose::MAX_PIECES;
 use walkedit_engine::physics::mass::piece_mass;
@@ -49,7 +49,7 @@ fn check_class(preset: Preset, c: &Class) {
 }
 
 /// The piano, concave and of many parts, is split into several pieces far tighter than its box.
-fn check_piano(db: &WorldDb) {
+fn check_piano(db: &Loaded) {
     let piano = db
         .classes
         .iter()

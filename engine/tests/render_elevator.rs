@@ -26,7 +26,7 @@ fn the_car_is_drawn_at_its_height_and_culled_when_out_of_view() {
             ..FrameInput::default()
         };
         let image = renderer
-            .render_frame(&db, &camera, 96, 64, &input)
+            .render_frame(&db, &db.instances, &camera, 96, 64, &input)
             .expect("frame");
         (image, renderer.last_frame_stats().triangles)
     };
@@ -44,7 +44,7 @@ fn the_car_is_drawn_at_its_height_and_culled_when_out_of_view() {
     assert!(down != gone, "the car below the eye is not drawn");
     assert!(up == gone, "a car out of view changed the frame");
     let default = renderer
-        .render_frame(&db, &camera, 96, 64, &FrameInput::default())
+        .render_frame(&db, &db.instances, &camera, 96, 64, &FrameInput::default())
         .expect("frame");
     assert!(
         default == down,
@@ -54,6 +54,7 @@ fn the_car_is_drawn_at_its_height_and_culled_when_out_of_view() {
     let err = renderer
         .render_frame(
             &db,
+            &db.instances,
             &camera,
             96,
             64,

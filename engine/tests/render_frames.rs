@@ -10,7 +10,7 @@ mod render_support;
 
 use glam::Vec3;
 use render_support::{check_validation, context, room, save, whiteboard};
-use walkedit_engine::database::WorldDb;
+use walkedit_engine::database::Loaded;
 use walkedit_engine::render::{render_offscreen, GpuContext, Image, OffscreenRenderer};
 use walkedit_engine::view::{Camera, FrameInput, SelectionDisplay, TRANSPARENT_ALPHA};
 
@@ -45,7 +45,9 @@ fn frames_in_flight_survive_deletions_and_new_classes() {
     let input = FrameInput::default();
     // Frames in flight, each deleting an object the frames before it still draw.
     for _ in 0..4 {
-        renderer.submit_frame(&db, &camera, W, H, &input).unwrap();
+        renderer
+            .submit_frame(&db, &db.instances, &camera, W, H, &input)
+            .unwrap();
         db.instances.remove(0);
     }
     // A new class while two frames are in flight: the shared buffers are rebuilt and the
@@ -70,7 +72,9 @@ fn frames_in_flight_survive_deletions_and_new_classes() {
     red.class = new_class;
     db.instances.push(red);
     for _ in 0..2 {
-        renderer.submit_frame(&db, &camera, W, H, &input).unwrap();
+        renderer
+            .submit_frame(&db, &db.instances, &camera, W, H, &input)
+            .unwrap();
     }
     assert_eq!(
         renderer.pending_deletions(),
@@ -78,13 +82,13 @@ fn frames_in_flight_survive_deletions_and_new_classes() {
         "two frames later the deletion queues are empty"
     );
     assert_eq!(renderer.frames_submitted(), 6);
-    let last = renderer.render(&db, &camera, W, H).unwrap();
+    let last = renderer.render(&db, &db.instances, &camera, W, H).unwrap();
     let centre = last.pixel(W / 2, H / 2);
     assert!(
         centre[0] > 2 * centre[1] && centre[0] > 2 * centre[2],
         "the red board is not in front: {centre:?}"
     );
-    let fresh = render_offscreen(&ctx, &db, &camera, W, H).unwrap();
+    let fresh = render_offscreen(&ctx, &db, &db.instances, &camera, W, H).unwrap();
     assert!(
         last == fresh,
         "the grown buffers draw another frame than a fresh renderer"
@@ -99,20 +103,20 @@ fn replacing_all_geometry_in_flight_is_safe() {
     let ctx = context();
     let camera = facing_the_whiteboard();
     let mut renderer = OffscreenRenderer::new(&ctx, &db).unwrap();
-    let first = renderer.render(&db, &camera, W, H).unwrap();
+    let first = renderer.render(&db, &db.instances, &camera, W, H).unwrap();
     renderer
-        .submit_frame(&db, &camera, W, H, &FrameInput::default())
+        .submit_frame(&db, &db.instances, &camera, W, H, &FrameInput::default())
         .unwrap();
     renderer.replace_geometry(&db).unwrap();
     assert_eq!(renderer.pending_deletions(), 1);
     // A new size in flight retires the old targets too.
     renderer
-        .submit_frame(&db, &camera, 64, 48, &FrameInput::default())
+        .submit_frame(&db, &db.instances, &camera, 64, 48, &FrameInput::default())
         .unwrap();
     assert_eq!(renderer.pending_deletions(), 2);
     renderer.wait_idle().unwrap();
     assert_eq!(renderer.pending_deletions(), 0);
-    let again = renderer.render(&db, &camera, W, H).unwrap();
+    let again = renderer.render(&db, &db.instances, &camera, W, H).unwrap();
     assert!(first == again, "new geometry draws another frame");
     drop(renderer);
     check_validation(ctx);
@@ -124,13 +128,13 @@ fn the_same_frame_twice_is_byte_identical_and_a_deleted_object_is_gone() {
     let ctx = context();
     let camera = facing_the_whiteboard();
     let mut renderer = OffscreenRenderer::new(&ctx, &db).unwrap();
-    let once = renderer.render(&db, &camera, W, H).unwrap();
+    let once = renderer.render(&db, &db.instances, &camera, W, H).unwrap();
     for _ in 0..3 {
         renderer
-            .submit_frame(&db, &camera, W, H, &FrameInput::default())
+            .submit_frame(&db, &db.instances, &camera, W, H, &FrameInput::default())
             .unwrap();
     }
-    let twice = renderer.render(&db, &camera, W, H).unwrap();
+    let twice = renderer.render(&db, &db.instances, &camera, W, H).unwrap();
     assert!(once == twice, "the same frame differs");
     let stats = renderer.last_frame_stats();
     assert!(stats.cpu_ms > 0.0, "CPU time measured");
@@ -150,6 +154,7 @@ fn the_same_frame_twice_is_byte_identical_and_a_deleted_object_is_gone() {
     let without = renderer
         .render_frame(
             &db,
+            &db.instances,
             &camera,
             W,
             H,
@@ -163,9 +168,9 @@ fn the_same_frame_twice_is_byte_identical_and_a_deleted_object_is_gone() {
     assert_eq!(renderer.last_frame_stats().culled, 0);
     db.instances.remove(board);
     renderer
-        .submit_frame(&db, &camera, W, H, &FrameInput::default())
+        .submit_frame(&db, &db.instances, &camera, W, H, &FrameInput::default())
         .unwrap();
-    let deleted = renderer.render(&db, &camera, W, H).unwrap();
+    let deleted = renderer.render(&db, &db.instances, &camera, W, H).unwrap();
     assert_ne!(
         once.pixel(W / 2, H / 2),
         deleted.pixel(W / 2, H / 2),
@@ -191,13 +196,15 @@ fn the_selection_is_shown_solid_transparent_wireframe_or_as_its_box() {
             selection_display: display,
             ..FrameInput::default()
         };
-        renderer.render_frame(&db, &camera, W, H, &input).unwrap()
+        renderer
+            .render_frame(&db, &db.instances, &camera, W, H, &input)
+            .unwrap()
     };
     let solid = frame(SelectionDisplay::Solid);
     let boxed = frame(SelectionDisplay::Box);
     let transparent = frame(SelectionDisplay::Transparent);
     let wireframe = frame(SelectionDisplay::Wireframe);
-    let plain = renderer.render(&db, &camera, W, H).unwrap();
+    let plain = renderer.render(&db, &db.instances, &camera, W, H).unwrap();
     for (name, image) in [
         ("solid", &solid),
         ("box", &boxed),
@@ -211,7 +218,7 @@ fn the_selection_is_shown_solid_transparent_wireframe_or_as_its_box() {
     // As its box: the board is not drawn, the wall behind it shows.
     let mut gone = room();
     gone.instances.remove(board);
-    let behind = render_offscreen(&ctx, &gone, &camera, W, H).unwrap();
+    let behind = render_offscreen(&ctx, &gone, &gone.instances, &camera, W, H).unwrap();
     assert!(
         boxed == behind,
         "the boxed selection is still drawn as a mesh"
@@ -263,7 +270,7 @@ fn the_selection_is_shown_solid_transparent_wireframe_or_as_its_box() {
 }
 
 /// Whether the device draws wireframes.
-fn renderer_supports_wireframe(ctx: &GpuContext, db: &WorldDb) -> bool {
+fn renderer_supports_wireframe(ctx: &GpuContext, db: &Loaded) -> bool {
     OffscreenRenderer::new(ctx, db)
         .unwrap()
         .wireframe_supported()
@@ -276,12 +283,14 @@ fn a_hovered_object_is_drawn_lighter() {
     let camera = facing_the_whiteboard();
     let board = whiteboard(&db) as u32;
     let mut renderer = OffscreenRenderer::new(&ctx, &db).unwrap();
-    let plain = renderer.render(&db, &camera, W, H).unwrap();
+    let plain = renderer.render(&db, &db.instances, &camera, W, H).unwrap();
     let input = FrameInput {
         hovered: Some(board),
         ..FrameInput::default()
     };
-    let hovered = renderer.render_frame(&db, &camera, W, H, &input).unwrap();
+    let hovered = renderer
+        .render_frame(&db, &db.instances, &camera, W, H, &input)
+        .unwrap();
     let (old, new) = (plain.pixel(W / 2, H / 2), hovered.pixel(W / 2, H / 2));
     assert!((0..3).all(|c| new[c] > old[c]), "{old:?} -> {new:?}");
     // Out-of-range indices are errors, not panics.
@@ -289,14 +298,18 @@ fn a_hovered_object_is_drawn_lighter() {
         hovered: Some(db.instances.len() as u32),
         ..FrameInput::default()
     };
-    assert!(renderer.render_frame(&db, &camera, W, H, &bad).is_err());
+    assert!(renderer
+        .render_frame(&db, &db.instances, &camera, W, H, &bad)
+        .is_err());
     let bad_set = [u32::MAX];
     let bad = FrameInput {
         visible_instances: Some(&bad_set),
         ..FrameInput::default()
     };
-    assert!(renderer.submit_frame(&db, &camera, W, H, &bad).is_err());
-    renderer.render(&db, &camera, W, H).unwrap();
+    assert!(renderer
+        .submit_frame(&db, &db.instances, &camera, W, H, &bad)
+        .is_err());
+    renderer.render(&db, &db.instances, &camera, W, H).unwrap();
     drop(renderer);
     check_validation(ctx);
 }

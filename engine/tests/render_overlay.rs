@@ -156,7 +156,14 @@ fn the_hover_box_is_white_and_changes_nothing_else() {
     let ctx = context();
     let camera = facing_the_whiteboard();
     let board = whiteboard(&db);
-    let lines = overlays_for(&db, Some(board), &[], None, &options(&camera));
+    let lines = overlays_for(
+        &db,
+        &db.instances,
+        Some(board),
+        &[],
+        None,
+        &options(&camera),
+    );
     assert_eq!(lines.world.vertices.len(), 24, "the hover box");
     assert!(lines.see_through.is_empty() && lines.screen.is_empty());
     // The class's local box under the placement: the board's world box, grown by the margin.
@@ -166,21 +173,21 @@ fn the_hover_box_is_white_and_changes_nothing_else() {
     assert!((span.max - (bounds.max + BOX_MARGIN)).abs().max_element() < 1e-4);
 
     let mut renderer = OffscreenRenderer::new(&ctx, &db).unwrap();
-    let plain = renderer.render(&db, &camera, W, H).unwrap();
+    let plain = renderer.render(&db, &db.instances, &camera, W, H).unwrap();
     let with = renderer
-        .render_with_overlays(&db, &camera, W, H, &lines)
+        .render_with_overlays(&db, &db.instances, &camera, W, H, &lines)
         .unwrap();
     save("overlay-hover", &with);
     let changed = check_box_frame(&camera, &plain, &with, &lines.world.vertices, WHITE);
     assert!(changed > 200, "only {changed} pixels changed");
     // The same overlay frame again is byte-identical.
     let again = renderer
-        .render_with_overlays(&db, &camera, W, H, &lines)
+        .render_with_overlays(&db, &db.instances, &camera, W, H, &lines)
         .unwrap();
     assert!(again == with, "the same overlay frame differs");
     // Empty overlays draw the plain frame.
     let empty = renderer
-        .render_with_overlays(&db, &camera, W, H, &OverlayLines::new())
+        .render_with_overlays(&db, &db.instances, &camera, W, H, &OverlayLines::new())
         .unwrap();
     assert!(empty == plain, "empty overlays changed the frame");
     drop(renderer);
@@ -194,14 +201,21 @@ fn the_selection_box_is_black() {
     let camera = facing_the_whiteboard();
     let board = whiteboard(&db);
     // Hovering the selected object adds no white box.
-    let lines = overlays_for(&db, Some(board), &[board], None, &options(&camera));
+    let lines = overlays_for(
+        &db,
+        &db.instances,
+        Some(board),
+        &[board],
+        None,
+        &options(&camera),
+    );
     assert!(lines.world.is_empty());
     assert_eq!(lines.see_through.vertices.len(), 24, "the selection box");
 
     let mut renderer = OffscreenRenderer::new(&ctx, &db).unwrap();
-    let plain = renderer.render(&db, &camera, W, H).unwrap();
+    let plain = renderer.render(&db, &db.instances, &camera, W, H).unwrap();
     let with = renderer
-        .render_with_overlays(&db, &camera, W, H, &lines)
+        .render_with_overlays(&db, &db.instances, &camera, W, H, &lines)
         .unwrap();
     save("overlay-selection", &with);
     let changed = check_box_frame(&camera, &plain, &with, &lines.see_through.vertices, BLACK);
@@ -229,7 +243,14 @@ fn the_octahedron_marks_the_selection_point_at_a_constant_size() {
     let mut heights = Vec::new();
     for eye_x in [0.5, 2.5] {
         let camera = Camera::new(Vec3::new(eye_x, 2.5, 1.5), 0.0, 0.0);
-        let lines = overlays_for(&db, None, &[], Some(point), &options(&camera));
+        let lines = overlays_for(
+            &db,
+            &db.instances,
+            None,
+            &[],
+            Some(point),
+            &options(&camera),
+        );
         assert_eq!(lines.see_through.vertices.len(), 24, "the octahedron");
         let radius = octahedron_radius(camera.eye, point, camera.fov_y_deg, H, 10.0);
         assert!(lines
@@ -237,9 +258,9 @@ fn the_octahedron_marks_the_selection_point_at_a_constant_size() {
             .vertices
             .iter()
             .all(|v| (v.position.distance(point) - radius).abs() < 1e-5));
-        let plain = renderer.render(&db, &camera, W, H).unwrap();
+        let plain = renderer.render(&db, &db.instances, &camera, W, H).unwrap();
         let with = renderer
-            .render_with_overlays(&db, &camera, W, H, &lines)
+            .render_with_overlays(&db, &db.instances, &camera, W, H, &lines)
             .unwrap();
         save(&format!("overlay-octahedron-{eye_x}"), &with);
         let changed = differences(&plain, &with);
@@ -277,12 +298,12 @@ fn a_box_behind_a_wall_is_hidden_unless_it_is_see_through() {
     // East of the east wall (x 3.5..3.7), outside the room.
     let behind = Aabb::from_corners(Vec3::new(4.2, 2.0, 1.0), Vec3::new(5.0, 3.0, 2.0));
     let mut renderer = OffscreenRenderer::new(&ctx, &db).unwrap();
-    let plain = renderer.render(&db, &camera, W, H).unwrap();
+    let plain = renderer.render(&db, &db.instances, &camera, W, H).unwrap();
 
     let mut world = OverlayLines::new();
     world.push_box(&behind, [1.0, 1.0, 1.0, 1.0]);
     let hidden = renderer
-        .render_with_overlays(&db, &camera, W, H, &world)
+        .render_with_overlays(&db, &db.instances, &camera, W, H, &world)
         .unwrap();
     assert!(
         hidden == plain,
@@ -294,7 +315,7 @@ fn a_box_behind_a_wall_is_hidden_unless_it_is_see_through() {
         .see_through
         .push_box(&behind, [0.0, 0.0, 0.0, 1.0]);
     let faded = renderer
-        .render_with_overlays(&db, &camera, W, H, &see_through)
+        .render_with_overlays(&db, &db.instances, &camera, W, H, &see_through)
         .unwrap();
     save("overlay-see-through", &faded);
     let changed = differences(&plain, &faded);
@@ -320,7 +341,7 @@ fn hint_lines_and_the_portal_rectangle_are_drawn() {
     let point = Vec3::new(1.8, 3.0, 1.2);
     let mut opts = options(&camera);
     opts.hint_lines = true;
-    let mut lines = overlays_for(&db, None, &[], Some(point), &opts);
+    let mut lines = overlays_for(&db, &db.instances, None, &[], Some(point), &opts);
     assert_eq!(lines.world.vertices.len(), 6, "three hint lines");
     // A portal seen through the middle half of the screen (no polygon).
     lines.push_portal_debug(
@@ -329,7 +350,7 @@ fn hint_lines_and_the_portal_rectangle_are_drawn() {
     );
     let mut renderer = OffscreenRenderer::new(&ctx, &db).unwrap();
     let with = renderer
-        .render_with_overlays(&db, &camera, W, H, &lines)
+        .render_with_overlays(&db, &db.instances, &camera, W, H, &lines)
         .unwrap();
     save("overlay-hints", &with);
     let to_byte = |c: [f32; 4]| c.map(|v| (v * 255.0).round() as u8);

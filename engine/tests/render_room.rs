@@ -9,7 +9,7 @@ mod render_support;
 
 use glam::{Affine3A, Vec3, Vec4};
 use render_support::{check_validation, context, room, save};
-use walkedit_engine::database::WorldDb;
+use walkedit_engine::database::Loaded;
 use walkedit_engine::geom::{ray_triangle, Aabb, Ray};
 use walkedit_engine::mesh::MeshData;
 use walkedit_engine::render::{
@@ -48,7 +48,7 @@ fn pixel_ray(camera: &Camera, x: u32, y: u32) -> Ray {
 
 /// The nearest surface along `ray` (structure and instances): distance, vertex colour of the
 /// triangle's first corner and its world-space unit normal.
-fn cast(db: &WorldDb, ray: &Ray) -> Option<(f32, [f32; 3], Vec3)> {
+fn cast(db: &Loaded, ray: &Ray) -> Option<(f32, [f32; 3], Vec3)> {
     let mut best: Option<(f32, [f32; 3], Vec3)> = None;
     let mut consider = |mesh: &MeshData, placement: Affine3A| {
         let inverse = placement.inverse();
@@ -82,7 +82,7 @@ fn cast(db: &WorldDb, ray: &Ray) -> Option<(f32, [f32; 3], Vec3)> {
 /// The colour the renderer should give pixel (`x`, `y`): the surface a CPU ray cast finds,
 /// lit by ambient light plus the key light on its side facing the eye; the clear colour if
 /// the ray hits nothing.
-fn expected_pixel(db: &WorldDb, camera: &Camera, x: u32, y: u32) -> [u8; 4] {
+fn expected_pixel(db: &Loaded, camera: &Camera, x: u32, y: u32) -> [u8; 4] {
     let ray = pixel_ray(camera, x, y);
     let Some((_, colour, normal)) = cast(db, &ray) else {
         return CLEAR_COLOR;
@@ -102,7 +102,7 @@ fn pixels_match_a_cpu_ray_cast() {
     let db = room();
     let ctx = context();
     let camera = Camera::new(Vec3::new(1.0, 1.0, 1.6), 30.0, -10.0);
-    let image = render_offscreen(&ctx, &db, &camera, W, H).unwrap();
+    let image = render_offscreen(&ctx, &db, &db.instances, &camera, W, H).unwrap();
     // A grid of pixels; a few may sit on an edge between two surfaces.
     let mut checked = 0;
     let mut matching = 0;
@@ -129,7 +129,7 @@ fn pixels_match_a_cpu_ray_cast() {
 fn the_room_renders_lit_walls_floor_and_ceiling() {
     let db = room();
     let ctx = context();
-    let image = render_offscreen(&ctx, &db, &looking_at_east_wall(), W, H).unwrap();
+    let image = render_offscreen(&ctx, &db, &db.instances, &looking_at_east_wall(), W, H).unwrap();
     save("render-room-east-wall", &image);
     assert_eq!(image.pixels.len(), (W * H * 4) as usize);
 
@@ -156,7 +156,7 @@ fn the_room_renders_lit_walls_floor_and_ceiling() {
     // centre pixel shows the ceiling (facing down: ambient light only), the bottom centre
     // pixel the floor (facing up: ambient plus most of the key light).
     let along = Camera::new(Vec3::new(1.8, 0.3, 1.6), 90.0, 0.0);
-    let long_view = render_offscreen(&ctx, &db, &along, W, H).unwrap();
+    let long_view = render_offscreen(&ctx, &db, &db.instances, &along, W, H).unwrap();
     save("render-room-along", &long_view);
     let top = long_view.pixel(W / 2, 0);
     let bottom = long_view.pixel(W / 2, H - 1);
@@ -187,15 +187,17 @@ fn the_same_frame_is_byte_identical() {
     let camera = Camera::new(Vec3::new(1.0, 1.0, 1.6), 30.0, -10.0);
     let once = {
         let mut renderer = OffscreenRenderer::new(&ctx, &db).unwrap();
-        let first = renderer.render(&db, &camera, W, H).unwrap();
+        let first = renderer.render(&db, &db.instances, &camera, W, H).unwrap();
         // Another size in between rebuilds the targets; the frame must not change.
-        renderer.render(&db, &camera, 64, 64).unwrap();
-        let second = renderer.render(&db, &camera, W, H).unwrap();
+        renderer
+            .render(&db, &db.instances, &camera, 64, 64)
+            .unwrap();
+        let second = renderer.render(&db, &db.instances, &camera, W, H).unwrap();
         assert!(first == second, "two frames of one renderer differ");
         first
     };
     save("render-room-corner", &once);
-    let fresh = render_offscreen(&ctx, &db, &camera, W, H).unwrap();
+    let fresh = render_offscreen(&ctx, &db, &db.instances, &camera, W, H).unwrap();
     assert!(once == fresh, "a fresh renderer draws a different frame");
     check_validation(ctx);
 }
@@ -206,14 +208,14 @@ fn looking_out_into_nothing_shows_the_clear_colour() {
     let ctx = context();
     // West of the building, looking further west and up.
     let camera = Camera::new(Vec3::new(-3.0, 2.0, 1.6), 180.0, 10.0);
-    let image = render_offscreen(&ctx, &db, &camera, W, H).unwrap();
+    let image = render_offscreen(&ctx, &db, &db.instances, &camera, W, H).unwrap();
     assert!(
         image.pixels.chunks_exact(4).all(|p| p == CLEAR_COLOR),
         "something drawn in an empty direction"
     );
     // Turned round, the same eye sees the building.
     let back = Camera::new(Vec3::new(-3.0, 2.0, 1.6), 0.0, 0.0);
-    let image = render_offscreen(&ctx, &db, &back, W, H).unwrap();
+    let image = render_offscreen(&ctx, &db, &db.instances, &back, W, H).unwrap();
     assert_ne!(
         image.pixel(W / 2, H / 2),
         CLEAR_COLOR,
@@ -228,7 +230,7 @@ fn moving_an_instance_changes_the_next_frame() {
     let ctx = context();
     let camera = looking_at_east_wall();
     let mut renderer = OffscreenRenderer::new(&ctx, &db).unwrap();
-    let before = renderer.render(&db, &camera, W, H).unwrap();
+    let before = renderer.render(&db, &db.instances, &camera, W, H).unwrap();
     // Put the whiteboard straight in front of the eye.
     let board = db
         .instances
@@ -239,7 +241,7 @@ fn moving_an_instance_changes_the_next_frame() {
     let moved = &mut db.instances[board];
     moved.placement = Affine3A::from_translation(shift) * moved.placement;
     moved.bounds = Aabb::from_corners(moved.bounds.min + shift, moved.bounds.max + shift);
-    let after = renderer.render(&db, &camera, W, H).unwrap();
+    let after = renderer.render(&db, &db.instances, &camera, W, H).unwrap();
     save("render-room-moved-whiteboard", &after);
     assert_ne!(before.pixel(W / 2, H / 2), after.pixel(W / 2, H / 2));
     drop(renderer);
@@ -252,19 +254,27 @@ fn bad_sizes_and_worlds_are_errors() {
     let ctx = context();
     let mut renderer = OffscreenRenderer::new(&ctx, &db).unwrap();
     let camera = looking_at_east_wall();
-    let err = renderer.render(&db, &camera, 0, 10).unwrap_err();
+    let err = renderer
+        .render(&db, &db.instances, &camera, 0, 10)
+        .unwrap_err();
     assert!(
         matches!(err, RenderError::ImageSize { width: 0, .. }),
         "{err}"
     );
-    let err = renderer.render(&db, &camera, 10, 1 << 20).unwrap_err();
+    let err = renderer
+        .render(&db, &db.instances, &camera, 10, 1 << 20)
+        .unwrap_err();
     assert!(matches!(err, RenderError::ImageSize { .. }), "{err}");
     let mut other = room();
     other.classes.pop();
-    let err = renderer.render(&other, &camera, 10, 10).unwrap_err();
+    let err = renderer
+        .render(&other, &other.instances, &camera, 10, 10)
+        .unwrap_err();
     assert!(matches!(err, RenderError::Geometry(_)), "{err}");
     // The renderer still works after errors.
-    renderer.render(&db, &camera, 10, 10).unwrap();
+    renderer
+        .render(&db, &db.instances, &camera, 10, 10)
+        .unwrap();
     drop(renderer);
     check_validation(ctx);
 }
@@ -281,10 +291,10 @@ fn frustum_culling_leaves_the_frame_unchanged() {
         Camera::new(Vec3::new(1.8, 0.3, 1.6), 90.0, 0.0),
     ] {
         renderer.set_frustum_culling(true);
-        let culled = renderer.render(&db, &camera, W, H).unwrap();
+        let culled = renderer.render(&db, &db.instances, &camera, W, H).unwrap();
         let stats = renderer.last_frame_stats();
         renderer.set_frustum_culling(false);
-        let all = renderer.render(&db, &camera, W, H).unwrap();
+        let all = renderer.render(&db, &db.instances, &camera, W, H).unwrap();
         let all_stats = renderer.last_frame_stats();
         assert!(culled == all, "culling changed the frame from {camera:?}");
         assert_eq!(all_stats.culled, 0);
@@ -303,7 +313,7 @@ fn zero_normals_are_lit_as_facing_up_not_black() {
     let ctx = context();
     // Looking east at the middle of the whiteboard, whose face looks west (no key light).
     let camera = Camera::new(Vec3::new(1.0, 2.5, 1.5), 0.0, 0.0);
-    let before = render_offscreen(&ctx, &db, &camera, W, H).unwrap();
+    let before = render_offscreen(&ctx, &db, &db.instances, &camera, W, H).unwrap();
     let board = db
         .instances
         .iter()
@@ -313,7 +323,7 @@ fn zero_normals_are_lit_as_facing_up_not_black() {
     for normal in &mut db.classes[board].mesh.normals {
         *normal = Vec3::ZERO;
     }
-    let after = render_offscreen(&ctx, &db, &camera, W, H).unwrap();
+    let after = render_offscreen(&ctx, &db, &db.instances, &camera, W, H).unwrap();
     let (old, new) = (before.pixel(W / 2, H / 2), after.pixel(W / 2, H / 2));
     // Facing up, the board now gets most of the key light: brighter in every channel.
     assert!((0..3).all(|c| new[c] > old[c]), "{old:?} -> {new:?}");

@@ -12,7 +12,7 @@ use std::sync::Arc;
 
 use glam::Vec3;
 use raw_window_handle::HasDisplayHandle;
-use walkedit_engine::database::{load_generated, WorldDb};
+use walkedit_engine::database::{load_generated, Loaded};
 use walkedit_engine::generate::{generate, Preset};
 use walkedit_engine::progress::Silent;
 use walkedit_engine::render::{
@@ -104,7 +104,7 @@ struct Harness<'c> {
     window: Option<Arc<Window>>,
     renderer: Option<WindowRenderer<'c>>,
     /// The room and its scene renderer (whose frames the window presents).
-    db: WorldDb,
+    db: Loaded,
     scene: Option<OffscreenRenderer<'c>>,
     /// The eye, and the instance under the cursor (drawn lighter, with its hover box).
     camera: Camera,
@@ -165,7 +165,14 @@ impl<'c> Harness<'c> {
     /// The frame's input: the hovered object lighter, its hover box as an overlay line.
     fn overlays(&self, height: u32) -> walkedit_engine::view::OverlayLines {
         let options = OverlayOptions::new(self.camera.eye, self.camera.fov_y_deg, height);
-        overlays_for(&self.db, Some(self.hovered), &[], None, &options)
+        overlays_for(
+            &self.db,
+            &self.db.instances,
+            Some(self.hovered),
+            &[],
+            None,
+            &options,
+        )
     }
 
     /// Renders the frame the window drew last offscreen (the same input and size).
@@ -178,7 +185,14 @@ impl<'c> Harness<'c> {
         };
         let scene = self.scene.as_mut().ok_or("no scene renderer")?;
         scene
-            .render_frame(&self.db, &self.camera, size[0], size[1], &input)
+            .render_frame(
+                &self.db,
+                &self.db.instances,
+                &self.camera,
+                size[0],
+                size[1],
+                &input,
+            )
             .map_err(|e| e.to_string())
     }
 
@@ -200,9 +214,15 @@ impl<'c> Harness<'c> {
                 overlays: Some(&lines),
                 ..FrameInput::default()
             };
-            return renderer
-                .draw_scene(scene, &self.db, &self.camera, &input, size, None)
-                .map_err(|e| e.to_string());
+            return draw_world(
+                renderer,
+                scene,
+                (&self.db, &self.camera),
+                &input,
+                size,
+                None,
+            )
+            .map_err(|e| e.to_string());
         }
         let input = state.take_egui_input(window);
         let mut output = self.egui_ctx.run_ui(input, |ui| {
@@ -222,7 +242,7 @@ impl<'c> Harness<'c> {
                 overlays: Some(&lines),
                 ..FrameInput::default()
             };
-            renderer.draw_scene(scene, &self.db, &self.camera, &input, size, ui)
+            draw_world(renderer, scene, (&self.db, &self.camera), &input, size, ui)
         } else {
             renderer.draw_frame(size, ui)
         };
@@ -371,6 +391,18 @@ impl<'c> Harness<'c> {
         self.egui_state = None;
         self.window = None;
     }
+}
+
+/// Draws the room of `db` from `camera` with `input` through `renderer` on `scene`.
+fn draw_world<'c>(
+    renderer: &mut WindowRenderer<'c>,
+    scene: &mut OffscreenRenderer<'c>,
+    (db, camera): (&Loaded, &Camera),
+    input: &FrameInput<'_>,
+    size: [u32; 2],
+    ui: Option<EguiFrame<'_>>,
+) -> Result<FrameStatus, walkedit_engine::render::RenderError> {
+    renderer.draw_scene(scene, db, &db.instances, camera, input, size, ui)
 }
 
 impl ApplicationHandler for Harness<'_> {

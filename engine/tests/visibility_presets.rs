@@ -6,7 +6,7 @@ use std::sync::OnceLock;
 use walkedit_engine::generate::rng::Rng;
 
 use glam::{Vec2, Vec4};
-use walkedit_engine::database::{load_generated, ProbeTarget, WorldDb};
+use walkedit_engine::database::{load_generated, Loaded, ProbeTarget};
 use walkedit_engine::generate::{generate, Preset};
 use walkedit_engine::geom::Ray;
 use walkedit_engine::progress::Silent;
@@ -18,20 +18,20 @@ const ASPECT: f32 = 16.0 / 9.0;
 /// Pixel rays per camera: a grid of this many columns and rows.
 const GRID: (u32, u32) = (40, 24);
 
-fn load(preset: Preset) -> WorldDb {
+fn load(preset: Preset) -> Loaded {
     load_generated(&generate(preset, 1), &mut Silent)
         .unwrap_or_else(|e| panic!("{preset} does not load: {e}"))
         .0
 }
 
-fn hall() -> &'static WorldDb {
-    static HALL: OnceLock<WorldDb> = OnceLock::new();
+fn hall() -> &'static Loaded {
+    static HALL: OnceLock<Loaded> = OnceLock::new();
     HALL.get_or_init(|| load(Preset::Hall))
 }
 
 /// `n` random cameras in random room cells of `db`: a random point of a random plan triangle,
 /// 0.3–2.6 m above the floor, random yaw, pitch within ±45°.
-fn random_cameras(db: &WorldDb, n: usize, seed: u64) -> Vec<Camera> {
+fn random_cameras(db: &Loaded, n: usize, seed: u64) -> Vec<Camera> {
     let rooms: Vec<usize> = (0..db.cells.cells.len())
         .filter(|&c| !db.cells.cells[c].outdoors && !db.cells.cells[c].triangles.is_empty())
         .collect();
@@ -52,7 +52,7 @@ fn random_cameras(db: &WorldDb, n: usize, seed: u64) -> Vec<Camera> {
 }
 
 /// What the pixel rays of `camera` hit first.
-fn ray_hits(db: &WorldDb, camera: &Camera) -> Vec<ProbeTarget> {
+fn ray_hits(db: &Loaded, camera: &Camera) -> Vec<ProbeTarget> {
     let inverse = camera.view_projection(ASPECT).inverse();
     let mut hits = Vec::new();
     for y in 0..GRID.1 {
@@ -72,8 +72,8 @@ fn ray_hits(db: &WorldDb, camera: &Camera) -> Vec<ProbeTarget> {
 /// Checks every camera: all ray hits are in the portal set, the portal set is in the
 /// frustum set, and a second computation gives the same set. Returns (cameras that walked
 /// portals, hits checked).
-fn check_conservative(db: &WorldDb, cameras: &[Camera], what: &str) -> (usize, usize) {
-    let vis = Visibility::new(db);
+fn check_conservative(db: &Loaded, cameras: &[Camera], what: &str) -> (usize, usize) {
+    let vis = Visibility::new(db, &db.instances);
     let (mut set, mut again, mut frustum) =
         (VisibleSet::new(), VisibleSet::new(), VisibleSet::new());
     let (mut walked, mut checked) = (0, 0);
@@ -220,7 +220,7 @@ fn median(mut v: Vec<f64>) -> f64 {
 #[test]
 fn hall_walk_draws_a_fraction_of_the_frustum_triangles() {
     let db = hall();
-    let vis = Visibility::new(db);
+    let vis = Visibility::new(db, &db.instances);
     let (mut portal, mut frustum) = (VisibleSet::new(), VisibleSet::new());
     let path = walk_path(db, 1, 1200);
     let mut ratios = Vec::new();
@@ -230,7 +230,10 @@ fn hall_walk_draws_a_fraction_of_the_frustum_triangles() {
         let stats = vis.compute(db, camera, ASPECT, &mut portal);
         assert_eq!(stats.fallback, None, "{camera:?}");
         vis.compute_frustum_only(db, camera, ASPECT, &mut frustum);
-        let (p, f) = (portal.triangles(db), frustum.triangles(db));
+        let (p, f) = (
+            portal.triangles(db, &db.instances),
+            frustum.triangles(db, &db.instances),
+        );
         assert!(p <= f);
         ratios.push(p as f64 / f.max(1) as f64);
         portal_tris.push(p as f64);

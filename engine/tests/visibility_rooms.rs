@@ -5,7 +5,7 @@
 use std::path::Path;
 
 use glam::Vec3;
-use walkedit_engine::database::{load_scene, LoadReport, WorldDb};
+use walkedit_engine::database::{load_scene, LoadReport, Loaded};
 use walkedit_engine::progress::Silent;
 use walkedit_engine::scene::load_scene_with;
 use walkedit_engine::view::Camera;
@@ -33,7 +33,7 @@ instance west_ahead crate translate 4 5.5 0
 instance east_ahead crate translate 6 5.5 0
 ";
 
-fn two_rooms() -> WorldDb {
+fn two_rooms() -> Loaded {
     let scene = load_scene_with(Path::new("/v/two.walk"), &mut |_| Ok(TWO_ROOMS.to_string()))
         .expect("the scene parses");
     let db = load_scene(scene, None, &mut Silent, &mut LoadReport::default()).expect("loads");
@@ -41,7 +41,7 @@ fn two_rooms() -> WorldDb {
     db
 }
 
-fn index_of(db: &WorldDb, name: &str) -> u32 {
+fn index_of(db: &Loaded, name: &str) -> u32 {
     db.instances
         .iter()
         .position(|i| i.name == name)
@@ -53,8 +53,8 @@ struct Seen {
     frustum: VisibleSet,
 }
 
-fn look(db: &WorldDb, camera: Camera) -> Seen {
-    let vis = Visibility::new(db);
+fn look(db: &Loaded, camera: Camera) -> Seen {
+    let vis = Visibility::new(db, &db.instances);
     let mut portal = VisibleSet::new();
     let stats = vis.compute(db, &camera, ASPECT, &mut portal);
     assert_eq!(stats.fallback, None, "{stats:?}");
@@ -64,7 +64,7 @@ fn look(db: &WorldDb, camera: Camera) -> Seen {
     Seen { portal, frustum }
 }
 
-fn has(set: &VisibleSet, db: &WorldDb, name: &str) -> bool {
+fn has(set: &VisibleSet, db: &Loaded, name: &str) -> bool {
     set.instances.contains(&index_of(db, name))
 }
 
@@ -151,7 +151,7 @@ fn an_eye_in_the_doorway_sees_both_rooms() {
 #[test]
 fn the_portal_set_is_in_the_frustum_set_and_deterministic() {
     let db = two_rooms();
-    let vis = Visibility::new(&db);
+    let vis = Visibility::new(&db, &db.instances);
     let mut a = VisibleSet::new();
     let mut b = VisibleSet::new();
     let mut f = VisibleSet::new();
@@ -175,8 +175,8 @@ fn the_portal_set_is_in_the_frustum_set_and_deterministic() {
 
 #[test]
 fn moved_and_removed_instances_are_refiled() {
-    let mut db = two_rooms();
-    let mut vis = Visibility::new(&db);
+    let db = two_rooms();
+    let mut vis = Visibility::new(&db, &db.instances);
     let camera = Camera::new(Vec3::new(1.0, 1.0, 1.6), -30.0, 0.0);
     let hidden = index_of(&db, "hidden") as usize;
     let mut set = VisibleSet::new();
@@ -184,13 +184,11 @@ fn moved_and_removed_instances_are_refiled() {
     assert!(!set.instances.contains(&(hidden as u32)));
     // Carry the crate into the west room, in view.
     let offset = Vec3::new(-5.0, 0.0, 0.0);
-    let moved = &mut db.instances[hidden];
-    moved.bounds = walkedit_engine::geom::Aabb::from_corners(
-        moved.bounds.min + offset,
-        moved.bounds.max + offset,
-    );
-    moved.cells = db.cells.cells_touching(&moved.bounds);
-    vis.update_instance(hidden, &db.instances[hidden]);
+    let before = db.instances[hidden].bounds;
+    let bounds =
+        walkedit_engine::geom::Aabb::from_corners(before.min + offset, before.max + offset);
+    let cells = db.cells.cells_touching(&bounds);
+    vis.update_instance(hidden, &cells, bounds);
     vis.compute(&db, &camera, ASPECT, &mut set);
     assert!(set.instances.contains(&(hidden as u32)));
     vis.remove_instance(hidden);
@@ -200,7 +198,7 @@ fn moved_and_removed_instances_are_refiled() {
         stats.instances_visible + stats.instances_culled,
         db.instances.len() - 1
     );
-    vis.add_instance(hidden, &db.instances[hidden]);
+    vis.add_instance(hidden, &cells, bounds);
     vis.compute(&db, &camera, ASPECT, &mut set);
     assert!(set.instances.contains(&(hidden as u32)));
 }
@@ -208,7 +206,7 @@ fn moved_and_removed_instances_are_refiled() {
 #[test]
 fn an_eye_outside_every_storey_or_in_a_wall_falls_back_to_the_frustum() {
     let db = two_rooms();
-    let vis = Visibility::new(&db);
+    let vis = Visibility::new(&db, &db.instances);
     let mut set = VisibleSet::new();
     let above = Camera::new(Vec3::new(5.0, 3.0, 20.0), 0.0, -80.0);
     let stats = vis.compute(&db, &above, ASPECT, &mut set);

@@ -9,7 +9,7 @@ use std::time::SystemTime;
 
 use glam::{Affine3A, Quat, Vec3};
 use proptest::prelude::*;
-use walkedit_engine::database::{load_path, WorldDb};
+use walkedit_engine::database::{load_path, Loaded};
 use walkedit_engine::progress::Silent;
 use walkedit_engine::scene::consolidate::{
     compose, consolidate, consolidate_exact, placements_match,
@@ -60,23 +60,23 @@ fn scene_folder(test: &str) -> PathBuf {
     dir.join("main.walk")
 }
 
-fn load(path: &Path) -> WorldDb {
+fn load(path: &Path) -> Loaded {
     load_path(path, &mut Silent).expect("the scene loads").0
 }
 
-fn index(db: &WorldDb, name: &str) -> usize {
+fn index(db: &Loaded, name: &str) -> usize {
     db.instances
         .iter()
         .position(|i| i.name == name)
         .unwrap_or_else(|| panic!("no instance {name}"))
 }
 
-fn class_name(db: &WorldDb, i: usize) -> String {
+fn class_name(db: &Loaded, i: usize) -> String {
     db.classes[db.instances[i].class].name.clone()
 }
 
 /// The change for instance `name`: its statement and `copies` as (name, placement).
-fn change(db: &WorldDb, name: &str, copies: &[(&str, Affine3A)]) -> InstanceChange {
+fn change(db: &Loaded, name: &str, copies: &[(&str, Affine3A)]) -> InstanceChange {
     let i = index(db, name);
     InstanceChange {
         statement: Some(db.instances[i].at),
@@ -92,14 +92,14 @@ fn change(db: &WorldDb, name: &str, copies: &[(&str, Affine3A)]) -> InstanceChan
 }
 
 /// Instance `name` turned about its own origin and moved by `by`.
-fn moved(db: &WorldDb, name: &str, by: Vec3, turn_deg: f32) -> Affine3A {
+fn moved(db: &Loaded, name: &str, by: Vec3, turn_deg: f32) -> Affine3A {
     Affine3A::from_translation(by)
         * db.instances[index(db, name)].placement
         * Affine3A::from_rotation_z(turn_deg.to_radians())
 }
 
 /// The session's edits: move three objects, rename one, copy one, delete one.
-fn edits(db: &WorldDb) -> (Vec<InstanceChange>, BTreeMap<String, Affine3A>) {
+fn edits(db: &Loaded) -> (Vec<InstanceChange>, BTreeMap<String, Affine3A>) {
     let desk1 = moved(db, "desk1", Vec3::new(0.5, -0.25, 0.0), 30.0);
     let chair1 = moved(db, "chair1", Vec3::new(-1.0, 2.0, 0.0), -90.0);
     let shelf1 = moved(db, "shelf1", Vec3::new(0.0, 0.0, 0.75), 12.5);
@@ -136,7 +136,7 @@ fn edits(db: &WorldDb) -> (Vec<InstanceChange>, BTreeMap<String, Affine3A>) {
 }
 
 /// Every instance of `db` is in `expected` at the same pose within 1e-5, and none is missing.
-fn assert_poses(db: &WorldDb, expected: &BTreeMap<String, Affine3A>) {
+fn assert_poses(db: &Loaded, expected: &BTreeMap<String, Affine3A>) {
     assert_eq!(db.instances.len(), expected.len(), "instance count");
     for i in &db.instances {
         let want = expected

@@ -15,14 +15,14 @@ use glam::Vec3;
 use libfuzzer_sys::fuzz_target;
 use walkedit::app::App;
 use walkedit::input::{Button, CameraMode, CameraPose, Event, Mods};
-use walkedit_engine::database::{load_text, WorldDb};
+use walkedit_engine::database::{load_text, Loaded};
 use walkedit_script::{Limits, LoadOptions, ScriptPlugin};
 
 const SCENE: &str = "storey g 0 3\nwall 0 0 6 0\nwall 6 0 6 6\nwall 6 6 0 6\nwall 0 6 0 0\n\
                      slab 0 0 6 6\nbox crate 0.5 0.5 0.5\nbox table 1 1 0.75\n\
                      instance t table translate 2 3 0\ninstance a crate translate 3 3 0\n";
 
-fn db() -> WorldDb {
+fn db() -> Loaded {
     load_text(Path::new("fuzz.walk"), SCENE).expect("the fuzz scene loads")
 }
 

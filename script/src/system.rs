@@ -25,12 +25,12 @@ use std::sync::{Arc, Mutex, PoisonError};
 
 use glam::{Affine3A, Vec3};
 use mlua::{Function, Table, UserData, UserDataMethods, Value};
-use walkedit_ecs::{System, World};
+use walkedit_ecs::{Entity, System, World};
 use walkedit_engine::building::plan::OpeningKind;
 use walkedit_engine::database::WorldDb;
-use walkedit_systems::frame::{
-    ObjectEntities, PendingPlacements, PlacementEpoch, Presences, Stowed, Warnings,
-};
+use walkedit_engine::geom::Aabb;
+use walkedit_systems::frame::{PendingPlacements, PlacementEpoch, Presences, Warnings};
+use walkedit_systems::objects::{reads_objects, Objects};
 use walkedit_systems::plugin::Point;
 
 use crate::host::{intern, ScriptHost};
@@ -92,18 +92,14 @@ impl Access {
             system = system.reads_resource::<WorldDb>();
         }
         if self.objects {
-            system = system
-                .reads::<Stowed>()
-                .reads_resource::<ObjectEntities>()
-                .reads_resource::<PlacementEpoch>();
+            system = reads_objects(system).reads_resource::<PlacementEpoch>();
         }
         if self.warnings {
             system = system.writes_resource::<Warnings>();
         }
         if self.placements {
-            system = system
-                .writes_resource::<PendingPlacements>()
-                .reads_resource::<ObjectEntities>();
+            // `place` reads the object's placement to keep what the script leaves out.
+            system = reads_objects(system).writes_resource::<PendingPlacements>();
         }
         system
     }
@@ -197,24 +193,35 @@ impl WorldView<'_> {
         }
     }
 
-    fn object_table(&self, lua: &mlua::Lua, index: usize) -> mlua::Result<Table> {
-        let db = self.world.resource::<WorldDb>();
-        let instance = &db.instances[index];
+    fn object_table(&self, lua: &mlua::Lua, object: Entity) -> mlua::Result<Table> {
+        let objects = Objects::of_world(self.world);
         let t = lua.create_table_with_capacity(0, 6)?;
-        t.raw_set("name", instance.name.as_str())?;
+        t.raw_set("name", objects.name(object))?;
         t.raw_set(
             "class",
-            db.classes
-                .get(instance.class)
-                .map_or("", |c| c.name.as_str()),
+            objects.class(object).map_or("", |c| c.name.as_str()),
         )?;
-        let placement = placement_table(lua, &instance.placement)?;
+        let at = objects.placement(object).unwrap_or(Affine3A::IDENTITY);
+        let placement = placement_table(lua, &at)?;
         for key in ["position", "rotation", "scale"] {
             t.raw_set(key, placement.raw_get::<Value>(key)?)?;
         }
-        t.raw_set("bounds", bounds_table(lua, &instance.bounds)?)?;
-        t.raw_set("stowed", Presences::of_world(self.world).is_stowed(index))?;
+        let bounds = objects.bounds(object).unwrap_or(Aabb::EMPTY);
+        t.raw_set("bounds", bounds_table(lua, &bounds)?)?;
+        let stowed = objects
+            .row(object)
+            .is_some_and(|row| Presences::of_world(self.world).is_stowed(row));
+        t.raw_set("stowed", stowed)?;
         Ok(t)
+    }
+
+    /// The object named `name` that exists (placed or stowed).
+    fn named(&self, name: &str) -> Option<Entity> {
+        let objects = Objects::of_world(self.world);
+        let presences = Presences::of_world(self.world);
+        objects.iter().find(|&o| {
+            objects.name(o) == name && objects.row(o).is_some_and(|row| presences.exists(row))
+        })
     }
 }
 
@@ -225,11 +232,12 @@ impl UserData for WorldView<'_> {
                 view.system.access.objects,
                 "objects (reads = { \"objects\" })",
             )?;
-            let count = view.world.resource::<WorldDb>().instances.len();
-            let list = lua.create_table_with_capacity(count, 0)?;
-            for index in 0..count {
-                if Presences::of_world(view.world).exists(index) {
-                    list.raw_push(view.object_table(lua, index)?)?;
+            let objects = Objects::of_world(view.world);
+            let presences = Presences::of_world(view.world);
+            let list = lua.create_table_with_capacity(objects.len(), 0)?;
+            for row in (0..objects.len()).filter(|&row| presences.exists(row)) {
+                if let Some(object) = objects.entity(row) {
+                    list.raw_push(view.object_table(lua, object)?)?;
                 }
             }
             Ok(list)
@@ -239,12 +247,9 @@ impl UserData for WorldView<'_> {
                 view.system.access.objects,
                 "objects (reads = { \"objects\" })",
             )?;
-            let db = view.world.resource::<WorldDb>();
-            match db.instances.iter().position(|i| i.name == name) {
-                Some(index) if Presences::of_world(view.world).exists(index) => {
-                    view.object_table(lua, index).map(Some)
-                }
-                _ => Ok(None),
+            match view.named(&name) {
+                Some(object) => view.object_table(lua, object).map(Some),
+                None => Ok(None),
             }
         });
         methods.add_method("changed", |_, view, ()| {
@@ -314,21 +319,19 @@ impl UserData for WorldView<'_> {
                     view.system.access.placements,
                     "placements (writes = { \"placements\" })",
                 )?;
-                let db = view.world.resource::<WorldDb>();
-                let Some(index) = db.instances.iter().position(|i| i.name == name) else {
+                let objects = Objects::of_world(view.world);
+                let Some(object) = objects.iter().find(|&o| objects.name(o) == name) else {
                     return Err(mlua::Error::runtime(format!("no object is named `{name}`")));
                 };
-                let (scale, current, _) = db.instances[index]
-                    .placement
+                let (scale, current, _) = objects
+                    .placement(object)
+                    .unwrap_or(Affine3A::IDENTITY)
                     .to_scale_rotation_translation();
                 let position: Vec3 = vec3(position);
                 let rotation = rotation.map_or(current, |q| q.0);
                 if !position.is_finite() || !rotation.is_finite() {
                     return Err(mlua::Error::runtime("a placement must be finite"));
                 }
-                let Some(object) = view.world.resource::<ObjectEntities>().of(index) else {
-                    return Err(mlua::Error::runtime(format!("`{name}` has no entity")));
-                };
                 view.world.resource_mut::<PendingPlacements>().push(
                     object,
                     Affine3A::from_scale_rotation_translation(scale, rotation, position),

@@ -8,7 +8,7 @@ use std::path::Path;
 
 use glam::{Affine3A, EulerRot, Quat, Vec3};
 use walkedit_ecs::Entity;
-use walkedit_engine::database::{load_text, WorldDb};
+use walkedit_engine::database::{load_text, ObjectTable};
 use walkedit_plugin_offset_from_wall::OffsetFromWallPlugin;
 use walkedit_systems::association::{Behavior, DragMode, Manipulation, PointerDrag, Registry};
 use walkedit_systems::frame::world_of;
@@ -47,10 +47,9 @@ fn behavior(association: &str) -> Behavior {
     }
 }
 
-fn index(db: &WorldDb, name: &str) -> usize {
-    db.instances
-        .iter()
-        .position(|i| i.name == name)
+fn index(objects: &Objects<'_>, name: &str) -> usize {
+    (0..objects.len())
+        .find(|&r| objects.entity(r).is_some_and(|e| objects.name(e) == name))
         .expect("object")
 }
 
@@ -70,7 +69,6 @@ fn targets(grab: Vec3) -> Vec<Vec3> {
 fn the_luau_offset_from_wall_gives_the_rust_poses_and_links_on_the_same_drags() {
     let db = load_text(Path::new("walls.walk"), SCENE).expect("scene loads");
     let world = world_of(db);
-    let db = world.resource::<WorldDb>();
     let objects = Objects::of_world(&world);
     let entities = objects.entities();
     let registry = registry();
@@ -78,8 +76,8 @@ fn the_luau_offset_from_wall_gives_the_rust_poses_and_links_on_the_same_drags() 
     let mut compared = 0;
     let mut moved_by_the_wall = 0;
     for name in ["chair1", "chair2"] {
-        let chair = index(db, name);
-        let centre = db.instances[chair].bounds.center();
+        let chair = index(&objects, name);
+        let centre = objects.bounds_of(chair).expect("placed").center();
         let grab = Vec3::new(centre.x, centre.y - 0.25, 0.45);
         let eye = grab + eye_offset;
         let mut rust = Manipulation::alone(
@@ -144,11 +142,10 @@ fn the_luau_offset_from_wall_gives_the_rust_poses_and_links_on_the_same_drags() 
 fn grid_snap_keeps_a_dragged_chair_on_a_ten_centimetre_grid_turned_by_fifteen_degrees() {
     let db = load_text(Path::new("walls.walk"), SCENE).expect("scene loads");
     let world = world_of(db);
-    let db = world.resource::<WorldDb>();
     let objects = Objects::of_world(&world);
     let entities = objects.entities();
     let registry = registry();
-    let chair = index(db, "chair2");
+    let chair = index(&objects, "chair2");
     let grab = Vec3::new(14.0, 4.75, 0.45);
     let snap = Behavior {
         relocation: "on-horizontal".into(),

@@ -43,14 +43,13 @@ use std::time::{Duration, Instant};
 use criterion::{criterion_group, criterion_main, Criterion};
 use glam::{Vec2, Vec3};
 use walkedit_ecs::World;
-use walkedit_engine::database::{load_generated, WorldDb};
+use walkedit_engine::database::{load_generated, Loaded};
 use walkedit_engine::generate::{generate, Preset};
 use walkedit_engine::geom::Ray;
 use walkedit_engine::progress::Silent;
 use walkedit_engine::visibility::Visibility;
 use walkedit_plugin_offset_from_wall::OffsetFromWallPlugin;
 use walkedit_systems::association::{Behavior, DragMode, Manipulation, PointerDrag, Registry};
-use walkedit_systems::entity_index::ObjectEntities;
 use walkedit_systems::frame::{apply_pending, spawn_entities, PendingPlacements, PlacementEpoch};
 use walkedit_systems::objects::Objects;
 
@@ -201,11 +200,12 @@ impl Frame {
             associations: chain.iter().map(|s| (*s).to_owned()).collect(),
         };
         let mut world = World::new();
-        world.insert_resource(Visibility::new(&db));
+        world.insert_resource(Visibility::new(&db, &db.instances));
+        let Loaded { db, instances } = db;
         world.insert_resource(db);
         world.insert_resource(PendingPlacements::default());
         world.insert_resource(PlacementEpoch::default());
-        spawn_entities(&mut world);
+        spawn_entities(&mut world, instances);
         let objects = Objects::of_world(&world);
         let entities = objects.entities();
         let drag = Manipulation::begin(
@@ -270,11 +270,6 @@ impl Frame {
         self.world.resource_mut::<PendingPlacements>().extend(poses);
         apply_pending(&mut self.world)
     }
-
-    /// The world database.
-    fn db(&self) -> &WorldDb {
-        self.world.resource::<WorldDb>()
-    }
 }
 
 fn percentile(sorted: &[f64], p: f64) -> f64 {
@@ -306,13 +301,11 @@ fn report(frame: &mut Frame, chain: &[&str]) {
     for v in [&mut us, &mut step_us, &mut place_us] {
         v.sort_by(f64::total_cmp);
     }
-    let entities = frame.world.resource::<ObjectEntities>();
-    let desk = entities.row_of(frame.drag.focal()).expect("the desk's row");
     println!(
         "drag frame on hall: desk {:?} grasped at {:.2}, seen from {:.2}, group of {} objects, chain {RELOCATION} + {}\n  \
          {TIMED_FRAMES} frames: median {:.1} us, p99 {:.1} us, max {:.1} us; {:.1} objects moved a frame, all of them in {full} frames; links {:?}\n  \
          of which relocation + chain: median {:.1} us, p99 {:.1} us; placing the group: median {:.1} us, p99 {:.1} us",
-        frame.db().instances[desk].name,
+        Objects::of_world(&frame.world).name(frame.drag.focal()),
         frame.grab,
         frame.eye,
         frame.drag.group().len(),

@@ -24,7 +24,7 @@ use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
 use glam::{Affine3A, Vec3};
-use walkedit_engine::database::{load_generated, load_text, WorldDb};
+use walkedit_engine::database::{load_generated, load_text, ObjectTable, WorldDb};
 use walkedit_engine::generate::{generate, Preset};
 use walkedit_engine::progress::Silent;
 use walkedit_engine::visibility::Visibility;
@@ -74,7 +74,7 @@ fn desk(c: &mut Criterion) {
     let registry = Registry::with_builtins();
     let db = ecs.resource::<WorldDb>();
     let behaviors = behaviors(db, &registry);
-    let visibility = Visibility::new(db);
+    let visibility = ecs.resource::<Visibility>().clone();
     let desk = Objects::of_world(&ecs)
         .entity(0)
         .expect("the desk's entity");
@@ -94,7 +94,6 @@ fn desk(c: &mut Criterion) {
         links.finish()
     };
     writes.apply(&mut ecs);
-    let db = ecs.resource::<WorldDb>();
     let objects = Objects::of_world(&ecs);
     let world = GatherWorld {
         objects: &objects,
@@ -123,8 +122,7 @@ fn desk(c: &mut Criterion) {
     });
 
     let cw = CollideWorld {
-        db,
-        entities: objects.entities(),
+        objects: &objects,
         visibility: &visibility,
     };
     let mut collide = Collide::new();
@@ -139,7 +137,7 @@ fn desk(c: &mut Criterion) {
             .map(|m| {
                 (
                     m,
-                    Affine3A::from_translation(by) * db.instances[m].placement,
+                    Affine3A::from_translation(by) * objects.placement_of(m).expect("placed"),
                 )
             })
             .collect()
@@ -173,7 +171,7 @@ fn hall(c: &mut Criterion) {
     let db = ecs.resource::<WorldDb>();
     let registry = Registry::with_builtins();
     let behaviors = behaviors(db, &registry);
-    let visibility = Visibility::new(db);
+    let visibility = ecs.resource::<Visibility>().clone();
     let objects = Objects::of_world(&ecs);
     let world = GatherWorld {
         objects: &objects,

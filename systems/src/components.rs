@@ -6,16 +6,25 @@
 //! ([`Transform`], [`WorldBounds`], [`CellSpan`]) and what it is ([`ClassRef`] for an object,
 //! [`Structure`] for a wall, slab, stairs, door or window, [`Platform`] for an elevator car,
 //! [`UserAvatar`] for the avatar), and the [`Selected`] and [`Focal`] markers while it is
-//! selected. Objects also carry their [`ObjectIndex`], their place in
-//! the world database's instance table, which the spatial index, the visibility index and the
-//! renderer still address them by, and their [`CachedLinks`], the association cache, whose
-//! links name other entities by handle; `sync_spatial` is the one writer of an object's
-//! placement and keeps the components and the table in step (`frame/entities.rs`).
+//! selected. Objects also carry their [`ObjectIndex`], the row the spatial index, the
+//! visibility index and the renderer address them by, their [`SpatialSlot`] in the spatial
+//! index, the [`Statement`] writeback replaces, and their [`CachedLinks`], the association
+//! cache, whose links name other entities by handle. The components are where an object is
+//! kept: the world database holds no instance table. `sync_spatial` is the one writer of an
+//! object's placement, and keeps the indexes in step with it (`frame/entities.rs`).
 
 use glam::Affine3A;
 use walkedit_ecs::{Entity, EntityRefs, StateHash, StateHasher};
 use walkedit_engine::building::{CellId, PieceKind};
 use walkedit_engine::geom::Aabb;
+
+/// The statement of an object that was in no scene file when the session began (loaded into
+/// the knapsack): writeback appends it.
+pub const NO_STATEMENT: walkedit_engine::scene::SourcePos = walkedit_engine::scene::SourcePos {
+    file: walkedit_engine::scene::FileId(0),
+    line: 0,
+    column: 0,
+};
 
 /// The unique name of the thing (on disk and in the state JSON).
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -29,9 +38,19 @@ pub struct Transform(pub Affine3A);
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct ClassRef(pub usize);
 
-/// The object's index in the world database's instance table.
+/// The object's row: the id the spatial index, the visibility index and the renderer know it
+/// by ([`walkedit_engine::database::ObjectTable`]). Rows are given in order and never reused.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub struct ObjectIndex(pub usize);
+
+/// The object's entry in the world database's spatial index.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SpatialSlot(pub walkedit_engine::spatial::InstanceSlot);
+
+/// The `instance` statement the object was loaded from, which writeback replaces (a copy:
+/// its source's; an object made in the session: [`NO_STATEMENT`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub struct Statement(pub walkedit_engine::scene::SourcePos);
 
 /// The world-space bounds.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -5,18 +5,36 @@
 //! simulation name every object, structure piece and car by its [`Entity`] and read what they
 //! need of it — an object's placement, class, world bounds, cells and name, whether it is
 //! tangible — through this one copyable view, together with the shared tables (classes,
-//! structure, cells, the spatial index) of the world database. The view turns an entity into
-//! the address the database and its indexes know it by ([`ObjectEntities`]) and reads the
-//! record there; a procedure never indexes the database's instance table itself, so where an
-//! object's data is kept is this module's business alone.
+//! structure, cells, the spatial index) of the world database. It reads an object's components
+//! through [`View`]s, and turns an entity into the row the spatial and visibility indexes know
+//! it by ([`ObjectEntities`]) and back. The engine's services (the renderer, the visibility
+//! index, the overlays) read the objects through the same view, as an [`ObjectTable`] by row.
 
 use glam::Affine3A;
-use walkedit_ecs::{Entity, View, World};
+use walkedit_ecs::{Entity, System, View, World};
 use walkedit_engine::building::CellId;
-use walkedit_engine::database::{Class, WorldDb};
+use walkedit_engine::database::{Class, Instance, ObjectTable, WorldDb};
 use walkedit_engine::geom::Aabb;
 
-use crate::components::{CellSpan, ClassRef, Name, Stowed, Transform, WorldBounds};
+use crate::components::{
+    CellSpan, ClassRef, Name, SpatialSlot, Statement, Stowed, Transform, WorldBounds,
+};
+
+/// `system` declaring what an [`Objects`] reads: the database, the entity map and the
+/// components it reads (every system that makes one declares this; the access checker holds
+/// it to that).
+#[must_use]
+pub fn reads_objects(system: System) -> System {
+    system
+        .reads_resource::<WorldDb>()
+        .reads_resource::<ObjectEntities>()
+        .reads::<Transform>()
+        .reads::<ClassRef>()
+        .reads::<WorldBounds>()
+        .reads::<CellSpan>()
+        .reads::<Name>()
+        .reads::<Stowed>()
+}
 use crate::entity_index::ObjectEntities;
 
 /// Read-only access to the things of the world by entity, and to the shared tables.
@@ -42,7 +60,7 @@ impl std::fmt::Debug for Objects<'_> {
 impl<'w> Objects<'w> {
     /// The objects of `world`: its [`WorldDb`] and [`ObjectEntities`] resources and the
     /// components of its entities (a system that makes one reads them all:
-    /// `frame::schedule`'s `reads_objects`).
+    /// [`reads_objects`]).
     #[must_use]
     pub fn of_world(world: &'w World) -> Self {
         Self {
@@ -151,4 +169,57 @@ impl<'w> Objects<'w> {
         let entities = self.entities;
         (0..entities.len()).filter_map(move |row| entities.of(row))
     }
+}
+
+impl ObjectTable for Objects<'_> {
+    fn rows(&self) -> usize {
+        self.entities.len()
+    }
+
+    #[inline]
+    fn class_of(&self, row: usize) -> Option<usize> {
+        self.class_index(self.entities.of(row)?)
+    }
+
+    #[inline]
+    fn placement_of(&self, row: usize) -> Option<Affine3A> {
+        self.placement(self.entities.of(row)?)
+    }
+
+    #[inline]
+    fn bounds_of(&self, row: usize) -> Option<Aabb> {
+        self.bounds(self.entities.of(row)?)
+    }
+
+    fn cells_of(&self, row: usize) -> &[CellId] {
+        self.entities.of(row).map_or(&[], |e| self.cells(e))
+    }
+}
+
+/// The object at `row` of `world` as an engine instance record (a snapshot; none for a
+/// vacant row): what writeback and tools that read objects as a table take.
+#[must_use]
+pub fn instance_record(world: &World, row: usize) -> Option<Instance> {
+    let objects = Objects::of_world(world);
+    let object = objects.entity(row)?;
+    Some(Instance {
+        name: objects.name(object).to_owned(),
+        class: objects.class_index(object)?,
+        placement: objects.placement(object)?,
+        bounds: objects.bounds(object)?,
+        cells: objects.cells(object).to_vec(),
+        slot: world.get::<SpatialSlot>(object).map(|s| s.0),
+        at: world.get::<Statement>(object)?.0,
+    })
+}
+
+/// A snapshot of the objects in `world` (neither stowed nor gone) as engine instance records,
+/// in row order: what writeback takes.
+#[must_use]
+pub fn placed_instances(world: &World) -> Vec<Instance> {
+    let objects = Objects::of_world(world);
+    (0..objects.len())
+        .filter(|&row| objects.entity(row).is_some_and(|o| objects.is_tangible(o)))
+        .filter_map(|row| instance_record(world, row))
+        .collect()
 }

@@ -1,44 +1,64 @@
 //! Moving objects (DESIGN §3 step 10, `sync_spatial`): a new placement updates an object's
-//! world bounds, its cells, its entry in the spatial index and its filing in the visibility
-//! index, so the next frame's probes and visible set see it where it is.
+//! [`Transform`], its [`WorldBounds`] and [`CellSpan`], its entry in the spatial index and its
+//! filing in the visibility index, so the next frame's probes and visible set see it where it
+//! is.
 
 use glam::Affine3A;
+use walkedit_ecs::{Entity, World};
+use walkedit_engine::building::CellId;
 use walkedit_engine::database::WorldDb;
 use walkedit_engine::visibility::Visibility;
 
-/// Places each `(object, placement)` and updates the spatial index once at the end. A
-/// placement the index refuses (not finite or not invertible) leaves that object where it
-/// was. Returns how many objects moved.
+use crate::components::{CellSpan, ClassRef, ObjectIndex, SpatialSlot, Transform, WorldBounds};
+
+/// Places each `(object, placement)` of `poses`, whose entities are `handles` (the same
+/// order), and updates the spatial index once at the end. An object already there is left
+/// alone; a placement the index refuses (not finite or not invertible) leaves that object where
+/// it was; an entity that is no object is skipped. `cells` is a buffer. Returns how many
+/// objects moved.
 pub fn place_objects(
-    db: &mut WorldDb,
-    visibility: &mut Visibility,
-    poses: impl IntoIterator<Item = (usize, Affine3A)>,
+    world: &mut World,
+    poses: &[(Entity, Affine3A)],
+    handles: &mut Vec<Entity>,
+    cells: &mut Vec<CellId>,
 ) -> usize {
-    let mut moved = 0;
-    let mut cells = Vec::new();
-    for (object, placement) in poses {
-        let Some(instance) = db.instances.get(object) else {
-            continue;
-        };
-        if instance.placement == placement {
-            continue;
-        }
-        if let Some(slot) = instance.slot {
-            if db.spatial.set_placement(slot, placement).is_err() {
-                continue;
-            }
-        }
-        let bounds = db.classes[instance.class].bounds.transformed(&placement);
-        db.cells.cells_touching_into(&bounds, &mut cells);
-        let instance = &mut db.instances[object];
-        instance.placement = placement;
-        instance.bounds = bounds;
-        if instance.cells != cells {
-            std::mem::swap(&mut instance.cells, &mut cells);
-            visibility.update_instance(object, instance);
-        }
-        moved += 1;
-    }
-    db.spatial.update();
-    moved
+    handles.clear();
+    handles.extend(poses.iter().map(|(e, _)| *e));
+    world.resource_scope(|world, visibility: &mut Visibility| {
+        world.resource_scope(|world, db: &mut WorldDb| {
+            let mut moved = 0;
+            world.query_each::<(
+                &ObjectIndex,
+                &ClassRef,
+                &SpatialSlot,
+                &mut Transform,
+                &mut WorldBounds,
+                &mut CellSpan,
+            )>(
+                handles,
+                |at, (row, class, slot, transform, bounds, span)| {
+                    let placement = poses[at].1;
+                    if transform.0 == placement
+                        || db.spatial.set_placement(slot.0, placement).is_err()
+                    {
+                        return;
+                    }
+                    let Some(class) = db.classes.get(class.0) else {
+                        return;
+                    };
+                    let world_bounds = class.bounds.transformed(&placement);
+                    db.cells.cells_touching_into(&world_bounds, cells);
+                    transform.0 = placement;
+                    bounds.0 = world_bounds;
+                    if span.0 != *cells {
+                        std::mem::swap(&mut span.0, cells);
+                    }
+                    visibility.update_instance(row.0, &span.0, world_bounds);
+                    moved += 1;
+                },
+            );
+            db.spatial.update();
+            moved
+        })
+    })
 }

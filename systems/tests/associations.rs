@@ -11,7 +11,7 @@ use std::path::Path;
 
 use glam::{Affine3A, Vec3};
 use walkedit_ecs::{Entity, World};
-use walkedit_engine::database::{load_text, WorldDb};
+use walkedit_engine::database::{load_text, Loaded, ObjectTable};
 use walkedit_engine::geom::Aabb;
 use walkedit_systems::association::{
     Behavior, DragMode, Manipulation, PointerDrag, Probe, Registry, TargetKind,
@@ -41,14 +41,13 @@ const EAST: f32 = 5.9;
 const CEILING: f32 = 2.8;
 const EPS: f32 = 1e-4;
 
-fn scene(extra: &str) -> WorldDb {
+fn scene(extra: &str) -> Loaded {
     load_text(Path::new("room.walk"), &format!("{ROOM}{extra}")).expect("scene loads")
 }
 
-fn object(db: &WorldDb, name: &str) -> usize {
-    db.instances
-        .iter()
-        .position(|i| i.name == name)
+fn object(db: &Objects<'_>, name: &str) -> usize {
+    (0..db.len())
+        .find(|&r| db.entity(r).is_some_and(|e| db.name(e) == name))
         .unwrap_or_else(|| panic!("no instance {name}"))
 }
 
@@ -61,7 +60,6 @@ const ON_WALL: [&str; 2] = ["on-wall", "pseudo-gravity"];
 
 /// A translate drag of one object under `on-horizontal` and `chain`.
 struct Drag<'a> {
-    db: &'a WorldDb,
     objects: Objects<'a>,
     registry: Registry,
     manipulation: Manipulation,
@@ -72,8 +70,7 @@ struct Drag<'a> {
 
 impl<'a> Drag<'a> {
     fn begin(world: &'a World, name: &str, grab: Vec3, eye: Vec3, chain: &[&str]) -> Self {
-        let db = world.resource::<WorldDb>();
-        let object = object(db, name);
+        let object = object(&Objects::of_world(world), name);
         let behavior = Behavior {
             relocation: "on-horizontal".into(),
             associations: chain.iter().map(|s| (*s).to_owned()).collect(),
@@ -86,7 +83,6 @@ impl<'a> Drag<'a> {
             Manipulation::alone(&objects, focal, grab, behavior, DragMode::Translate)
                 .expect("a manipulation");
         Self {
-            db,
             objects,
             registry,
             manipulation,
@@ -108,8 +104,8 @@ impl<'a> Drag<'a> {
 
     /// The world bounds of the object at `pose`.
     fn bounds(&self, pose: Affine3A) -> Aabb {
-        let class = self.db.instances[self.object].class;
-        self.db.classes[class].bounds.transformed(&pose)
+        let class = self.objects.class_of(self.object).expect("an object");
+        self.objects.db().classes[class].bounds.transformed(&pose)
     }
 
     /// The selection point of the latest frame.
@@ -153,7 +149,7 @@ fn fig14_bookcase_stays_on_the_wall_and_the_floor() {
     let world = world_of(scene(
         "instance bookcase1 bookcase rotate z 180 translate 3 5.75 0\n",
     ));
-    let db = world.resource::<WorldDb>();
+    let db = Objects::of_world(&world);
     let grab = Vec3::new(3.0, 5.6, 1.0);
     let eye = Vec3::new(3.0, 1.0, 1.6);
     let mut drag = Drag::begin(&world, "bookcase1", grab, eye, &ON_WALL);
@@ -184,7 +180,7 @@ fn fig14_bookcase_stays_on_the_wall_and_the_floor() {
     assert_eq!(drag.links(), ["ground.slab0"]);
     // Back to the grab: the grab pose.
     let pose = drag.to(grab);
-    assert!(pose.abs_diff_eq(db.instances[drag.object].placement, EPS));
+    assert!(pose.abs_diff_eq(db.placement_of(drag.object).expect("placed"), EPS));
 }
 
 #[test]
@@ -193,8 +189,8 @@ fn fig11_a_turned_bookcase_turns_its_back_flush_to_the_wall() {
     let world = world_of(scene(
         "instance bookcase1 bookcase rotate z 190 translate 3 5.4 0\n",
     ));
-    let db = world.resource::<WorldDb>();
-    let placement = db.instances[object(db, "bookcase1")].placement;
+    let db = Objects::of_world(&world);
+    let placement = db.placement_of(object(&db, "bookcase1")).expect("placed");
     let grab = placement.transform_point3(Vec3::new(0.0, 0.15, 1.0));
     let eye = Vec3::new(3.0, 1.0, 1.6);
     let mut drag = Drag::begin(&world, "bookcase1", grab, eye, &ON_WALL);
@@ -221,8 +217,8 @@ fn on_wall_with_no_wall_in_reach_leaves_the_object_where_it_is() {
     let world = world_of(scene(
         "instance bookcase1 bookcase rotate z 190 translate 3 3 0\n",
     ));
-    let db = world.resource::<WorldDb>();
-    let placement = db.instances[object(db, "bookcase1")].placement;
+    let db = Objects::of_world(&world);
+    let placement = db.placement_of(object(&db, "bookcase1")).expect("placed");
     let grab = placement.transform_point3(Vec3::new(0.0, 0.15, 1.0));
     let mut drag = Drag::begin(
         &world,
@@ -273,7 +269,7 @@ instance lowcab1 lowcabinet rotate z 180 translate 3 5.45 0
 #[test]
 fn stop_at_wall_furniture_pushed_past_a_wall_stops_against_it() {
     let world = world_of(scene("instance desk1 desk translate 3 4 0\n"));
-    let db = world.resource::<WorldDb>();
+    let db = Objects::of_world(&world);
     let grab = Vec3::new(3.0, 4.0, 0.75);
     let eye = Vec3::new(3.0, 1.0, 1.6);
     let chain = ["stop-at-wall", "pseudo-gravity"];
@@ -305,7 +301,7 @@ fn stop_at_wall_furniture_pushed_past_a_wall_stops_against_it() {
         }
     }
     // Back to the grab: exactly the grab pose.
-    assert_eq!(drag.to(grab), db.instances[drag.object].placement);
+    assert_eq!(drag.to(grab), db.placement_of(drag.object).expect("placed"));
     // Without stop-at-wall the same drag goes through.
     let mut free = Drag::begin(&world, "desk1", grab, eye, &chain[1..]);
     let pose = free.to(Vec3::new(3.0, 7.0, 0.75));
@@ -319,10 +315,10 @@ fn stop_at_wall_keeps_the_selection_point_in_view() {
     let world = world_of(scene(
         "wall 2 3 4 3\ninstance crate1 crate translate 4.8 4 0\n",
     ));
-    let db = world.resource::<WorldDb>();
+    let db = Objects::of_world(&world);
     let objects = Objects::of_world(&world);
     let entities = objects.entities();
-    let crate1 = object(db, "crate1");
+    let crate1 = object(&db, "crate1");
     let grab = Vec3::new(4.8, 4.0, 0.4);
     let eye = Vec3::new(3.0, 1.0, 1.6);
     let chain = ["stop-at-wall", "pseudo-gravity"];
@@ -355,8 +351,8 @@ fn in_corner_a_cabinet_pushed_into_a_corner_touches_both_walls() {
     let world = world_of(scene(
         "instance cabinet1 cabinet rotate z 195 translate 5.2 5.2 0\n",
     ));
-    let db = world.resource::<WorldDb>();
-    let placement = db.instances[object(db, "cabinet1")].placement;
+    let db = Objects::of_world(&world);
+    let placement = db.placement_of(object(&db, "cabinet1")).expect("placed");
     let grab = placement.transform_point3(Vec3::new(0.0, 0.25, 0.5));
     let eye = Vec3::new(3.0, 1.0, 1.6);
     let mut drag = Drag::begin(
@@ -392,8 +388,8 @@ fn in_corner_with_one_wall_in_reach_is_on_wall() {
     let world = world_of(scene(
         "instance bookcase1 bookcase rotate z 190 translate 3 5.4 0\n",
     ));
-    let db = world.resource::<WorldDb>();
-    let placement = db.instances[object(db, "bookcase1")].placement;
+    let db = Objects::of_world(&world);
+    let placement = db.placement_of(object(&db, "bookcase1")).expect("placed");
     let grab = placement.transform_point3(Vec3::new(0.0, 0.15, 1.0));
     let eye = Vec3::new(3.0, 1.0, 1.6);
     let target = grab + Vec3::new(0.3, 0.1, 0.0);

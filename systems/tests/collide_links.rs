@@ -13,17 +13,19 @@ use std::path::Path;
 
 use glam::{Affine3A, Vec3};
 use walkedit_ecs::World;
-use walkedit_engine::database::{load_text, WorldDb};
+use walkedit_engine::database::{load_text, ObjectTable, WorldDb};
+use walkedit_engine::geom::Aabb;
+use walkedit_engine::physics::convex::ConvexPiece;
 use walkedit_engine::physics::gjk::{object_distance, PairCache};
 use walkedit_engine::visibility::Visibility;
 use walkedit_systems::association::{ClassBehaviors, Registry};
 use walkedit_systems::collide::{
     collide_step, Collide, CollideStats, CollideWorld, CollisionLinks,
 };
-use walkedit_systems::frame::{spawn_entities, sync_objects};
+use walkedit_systems::components::{Presence, Stowed};
+use walkedit_systems::frame::{place_now, world_of};
 use walkedit_systems::grouping::{GatherWorld, Gathering, GatheringOptions, LinkCache};
 use walkedit_systems::objects::Objects;
-use walkedit_systems::placement::place_objects;
 
 const SCENE: &str = "\
 storey ground 0 3
@@ -53,7 +55,6 @@ instance block7 block translate 9 3 0
 ";
 
 struct Fixture {
-    db: WorldDb,
     registry: Registry,
     behaviors: ClassBehaviors,
     visibility: Visibility,
@@ -68,12 +69,9 @@ impl Fixture {
         let db = load_text(Path::new("grouping-cells.walk"), SCENE).expect("scene loads");
         let registry = Registry::with_builtins();
         let behaviors = ClassBehaviors::from_db(&db, &registry).expect("behaviours");
-        let visibility = Visibility::new(&db);
-        let mut links = World::new();
-        links.insert_resource(load_text(Path::new("grouping-cells.walk"), SCENE).expect("loads"));
-        spawn_entities(&mut links);
+        let links = world_of(db);
+        let visibility = links.resource::<Visibility>().clone();
         Self {
-            db,
             registry,
             behaviors,
             visibility,
@@ -83,12 +81,50 @@ impl Fixture {
         }
     }
 
+    fn objects(&self) -> Objects<'_> {
+        Objects::of_world(&self.links)
+    }
+
     fn id(&self, name: &str) -> usize {
-        self.db
-            .instances
-            .iter()
-            .position(|i| i.name == name)
+        let objects = self.objects();
+        (0..objects.len())
+            .find(|&o| objects.entity(o).is_some_and(|e| objects.name(e) == name))
             .unwrap_or_else(|| panic!("no instance {name}"))
+    }
+
+    fn placement(&self, object: usize) -> Affine3A {
+        self.objects().placement_of(object).expect("placed")
+    }
+
+    fn bounds(&self, object: usize) -> Aabb {
+        self.objects().bounds_of(object).expect("placed")
+    }
+
+    fn cells(&self, object: usize) -> Vec<walkedit_engine::building::CellId> {
+        self.objects().cells_of(object).to_vec()
+    }
+
+    fn name(&self, object: usize) -> String {
+        let objects = self.objects();
+        objects
+            .entity(object)
+            .map(|e| objects.name(e).to_owned())
+            .expect("an object")
+    }
+
+    fn pieces(&self, object: usize) -> &[ConvexPiece] {
+        let class = self.objects().class_of(object).expect("an object");
+        &self.links.resource::<WorldDb>().classes[class]
+            .physics
+            .pieces
+    }
+
+    /// Takes `object` out of the world (stowed: intangible).
+    fn stow(&mut self, object: usize) {
+        let entity = self.objects().entity(object).expect("an object");
+        self.links
+            .insert_one(entity, Stowed(Presence::Stowed))
+            .expect("alive");
     }
 
     /// Starts a gathering of `seeds`.
@@ -139,24 +175,19 @@ impl Fixture {
         writes.apply(&mut self.links);
     }
 
-    /// Moves `object` to `pose`, in the collide model's database and in the gathering's world
-    /// (its database and the entity's components); how many objects moved.
+    /// Moves `object` to `pose` as `sync_spatial` does; how many objects moved.
     fn place(&mut self, object: usize, pose: Affine3A) -> usize {
-        let mut visibility = Visibility::new(self.links.resource::<WorldDb>());
-        place_objects(
-            self.links.resource_mut::<WorldDb>(),
-            &mut visibility,
-            [(object, pose)],
-        );
-        sync_objects(&mut self.links, &[object]);
-        place_objects(&mut self.db, &mut self.visibility, [(object, pose)])
+        let entity = self.objects().entity(object).expect("an object");
+        let moved = place_now(&mut self.links, entity, pose);
+        self.visibility = self.links.resource::<Visibility>().clone();
+        moved
     }
 
     /// One frame of the collide step with the group's poses of this frame.
     fn collide(&mut self, moving: &[(usize, Affine3A)]) -> CollideStats {
+        let objects = Objects::of_world(&self.links);
         let world = CollideWorld {
-            db: &self.db,
-            entities: self.links.resource(),
+            objects: &objects,
             visibility: &self.visibility,
         };
         collide_step(&mut self.collide, world, &self.gathering, moving)
@@ -181,12 +212,7 @@ impl Fixture {
     fn group_moved(&self, by: Vec3) -> Vec<(usize, Affine3A)> {
         self.members()
             .into_iter()
-            .map(|m| {
-                (
-                    m,
-                    Affine3A::from_translation(by) * self.db.instances[m].placement,
-                )
-            })
+            .map(|m| (m, Affine3A::from_translation(by) * self.placement(m)))
             .collect()
     }
 
@@ -196,10 +222,7 @@ impl Fixture {
 }
 
 fn names(f: &Fixture, objects: &[usize]) -> Vec<String> {
-    objects
-        .iter()
-        .map(|&o| f.db.instances[o].name.clone())
-        .collect()
+    objects.iter().map(|&o| f.name(o)).collect()
 }
 
 #[test]
@@ -218,11 +241,7 @@ fn the_objects_the_gathering_meets_are_linked_to_the_group_and_an_unexplored_cel
     f.select(&[table]);
     f.finish();
     assert_eq!(f.members(), [table, b2, b3]);
-    let mut touched: Vec<_> = f
-        .members()
-        .iter()
-        .flat_map(|&m| f.db.instances[m].cells.clone())
-        .collect();
+    let mut touched: Vec<_> = f.members().iter().flat_map(|&m| f.cells(m)).collect();
     touched.sort_unstable();
     touched.dedup();
     assert_eq!(touched.len(), 3, "A, B and C");
@@ -232,7 +251,7 @@ fn the_objects_the_gathering_meets_are_linked_to_the_group_and_an_unexplored_cel
         met, touched,
         "the search met each cell the group touches, once"
     );
-    let d = f.db.instances[b7].cells[0];
+    let d = f.cells(b7)[0];
     assert!(
         !f.gathering.met_cells().contains(&d),
         "the search never enters D"
@@ -398,10 +417,10 @@ fn the_distances_kept_agree_with_a_cold_query_at_the_same_poses() {
                 .iter()
                 .rev()
                 .find(|m| m.0 == a)
-                .map_or(f.db.instances[a].placement, |m| m.1);
+                .map_or(f.placement(a), |m| m.1);
             assert_eq!(pa, expected, "the pose of this frame");
-            let pieces_a = &f.db.classes[f.db.instances[a].class].physics.pieces;
-            let pieces_b = &f.db.classes[f.db.instances[b].class].physics.pieces;
+            let pieces_a = f.pieces(a);
+            let pieces_b = f.pieces(b);
             let mut fresh = PairCache::default();
             let cold = object_distance(pieces_a, &pa, pieces_b, &pb, &mut fresh)
                 .expect("both have pieces")
@@ -478,8 +497,8 @@ fn a_link_answers_in_the_callers_order_from_one_cache() {
     assert_eq!(links.len(), 1);
     assert_eq!(links.links_of(a), [b]);
     assert_eq!(links.links_of(b), [a]);
-    let pieces = |o: usize| &f.db.classes[f.db.instances[o].class].physics.pieces;
-    let pose = |o: usize| f.db.instances[o].placement;
+    let pieces = |o: usize| f.pieces(o);
+    let pose = |o: usize| f.placement(o);
 
     let mut forward = links.cache_mut(a, b).expect("linked");
     assert!(forward.swapped(), "block4 comes after block1");
@@ -494,12 +513,7 @@ fn a_link_answers_in_the_callers_order_from_one_cache() {
     assert_eq!(ab.closest.distance, ba.closest.distance);
     assert_eq!(ab.closest.point_a, ba.closest.point_b);
     assert_eq!(ab.closest.normal, -ba.closest.normal);
-    assert!(
-        ab.closest
-            .point_a
-            .distance(f.db.instances[a].bounds.center())
-            < 0.2
-    );
+    assert!(ab.closest.point_a.distance(f.bounds(a).center()) < 0.2);
     assert!(
         ba.iterations <= ab.iterations,
         "the second query starts warm"
@@ -528,8 +542,7 @@ fn an_object_moved_or_stowed_while_the_group_holds_still_updates_only_its_own_li
     let before = f.collide.links().distance(table, b4);
 
     // Block 1 slides within room A: its two links are asked again, no other.
-    let nudged =
-        Affine3A::from_translation(Vec3::new(0.1, 0.0, 0.0)) * f.db.instances[b1].placement;
+    let nudged = Affine3A::from_translation(Vec3::new(0.1, 0.0, 0.0)) * f.placement(b1);
     f.place(b1, nudged);
     let stats = f.collide(&[]);
     assert_eq!((stats.queries, stats.unlinked), (2, 0), "{stats:?}");
@@ -537,9 +550,8 @@ fn an_object_moved_or_stowed_while_the_group_holds_still_updates_only_its_own_li
     let link = f.collide.links().get(table, b1).expect("still linked");
     assert_eq!(link.poses.map(|p| p.1), Some(nudged));
 
-    // Block 4 is stowed (disabled in the spatial index): it is intangible, so unlinked.
-    let slot = f.db.instances[b4].slot.expect("indexed");
-    f.db.spatial.set_enabled(slot, false).expect("a live slot");
+    // Block 4 is stowed: it is intangible, so unlinked.
+    f.stow(b4);
     let stats = f.collide(&[]);
     assert_eq!((stats.queries, stats.unlinked), (0, 2), "{stats:?}");
     assert!(f.collide.links().links_of(b4).is_empty());

@@ -5,7 +5,7 @@ use std::path::Path;
 
 use glam::Vec3;
 use walkedit_ecs::Entity;
-use walkedit_engine::database::{load_text, WorldDb};
+use walkedit_engine::database::load_text;
 use walkedit_systems::association::{Behavior, DragMode, Manipulation, PointerDrag, Registry};
 use walkedit_systems::frame::world_of;
 use walkedit_systems::objects::Objects;
@@ -33,12 +33,12 @@ fn names(objects: &Objects<'_>, targets: &[Entity]) -> Vec<String> {
 #[test]
 fn a_cup_dragged_off_the_table_falls_to_the_floor_and_comes_back() {
     let db = load_text(Path::new("cup.walk"), SCENE).expect("scene loads");
+    let cup = db.row("cup1").unwrap();
+    let start = db.instances[cup].placement;
     let world = world_of(db);
-    let db = world.resource::<WorldDb>();
     let objects = Objects::of_world(&world);
     let entities = objects.entities();
     let registry = Registry::with_builtins();
-    let cup = db.instances.iter().position(|i| i.name == "cup1").unwrap();
     let grab = Vec3::new(5.0, 5.0, 0.85);
     let eye = Vec3::new(5.0, 2.0, 1.6);
     let behavior = Behavior::default();
@@ -73,7 +73,7 @@ fn a_cup_dragged_off_the_table_falls_to_the_floor_and_comes_back() {
     // Back where it started: the grab pose exactly.
     drag.step(&objects, &registry, &pointer_at(eye, grab, grab));
     let (_, pose) = drag.poses().next().unwrap();
-    assert_eq!(pose, db.instances[cup].placement);
+    assert_eq!(pose, start);
     let (poses, links) = drag.release();
     assert_eq!(poses.len(), 1);
     assert_eq!(names(&objects, &links.rests_on), ["table1"]);

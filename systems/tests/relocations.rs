@@ -7,7 +7,7 @@ use std::f32::consts::FRAC_PI_2;
 use std::path::Path;
 
 use glam::{Affine3A, Mat3A, Quat, Vec2, Vec3};
-use walkedit_engine::database::{load_text, WorldDb};
+use walkedit_engine::database::{load_text, Loaded, ObjectTable};
 use walkedit_engine::geom::Aabb;
 use walkedit_systems::association::{Behavior, DragMode, Manipulation, PointerDrag, Registry};
 use walkedit_systems::frame::world_of;
@@ -52,14 +52,13 @@ const CRATE_EYE: Vec3 = Vec3::new(5.0, 1.0, 1.6);
 /// The pointer at grab time, pixels.
 const GRAB_PIXEL: Vec2 = Vec2::new(480.0, 270.0);
 
-fn load(name: &str, text: &str) -> WorldDb {
+fn load(name: &str, text: &str) -> Loaded {
     load_text(Path::new(name), text).expect("scene loads")
 }
 
-fn object(db: &WorldDb, name: &str) -> usize {
-    db.instances
-        .iter()
-        .position(|i| i.name == name)
+fn object(db: &Objects<'_>, name: &str) -> usize {
+    (0..db.len())
+        .find(|&r| db.entity(r).is_some_and(|e| db.name(e) == name))
         .expect("the object is in the scene")
 }
 
@@ -99,15 +98,15 @@ fn pose(drag: &Manipulation) -> Affine3A {
 }
 
 /// The object's world bounds at `placement`.
-fn bounds(db: &WorldDb, object: usize, placement: Affine3A) -> Aabb {
-    db.classes[db.instances[object].class]
+fn bounds(db: &Objects<'_>, object: usize, placement: Affine3A) -> Aabb {
+    db.db().classes[db.class_of(object).expect("an object")]
         .bounds
         .transformed(&placement)
 }
 
 /// The rotation from the grab pose to `placement`.
-fn turn(db: &WorldDb, object: usize, placement: Affine3A) -> Mat3A {
-    placement.matrix3 * db.instances[object].placement.matrix3.inverse()
+fn turn(db: &Objects<'_>, object: usize, placement: Affine3A) -> Mat3A {
+    placement.matrix3 * db.placement_of(object).expect("placed").matrix3.inverse()
 }
 
 /// How far `point` lies from the line of `pointer`'s cursor ray.
@@ -124,11 +123,11 @@ fn near(a: Vec3, b: Vec3) -> bool {
 fn fig9_picture_slides_along_a_wall_at_the_same_distance_and_unrotated() {
     let db = load("outside.walk", OUTSIDE_CORNER);
     let world = world_of(db);
-    let db = world.resource::<WorldDb>();
+    let db = Objects::of_world(&world);
     let objects = Objects::of_world(&world);
     let entities = objects.entities();
     let registry = Registry::with_builtins();
-    let pic = object(db, "pic1");
+    let pic = object(&db, "pic1");
     let eye = Vec3::new(7.0, -4.0, 1.4);
     let mut drag = Manipulation::alone(
         &objects,
@@ -138,7 +137,7 @@ fn fig9_picture_slides_along_a_wall_at_the_same_distance_and_unrotated() {
         DragMode::Translate,
     )
     .expect("a manipulation");
-    let grab = db.instances[pic].placement;
+    let grab = db.placement_of(pic).expect("placed");
     for target in [Vec3::new(3.5, -0.1, 1.4), Vec3::new(1.0, -0.1, 1.9)] {
         let pointer = towards(eye, PICTURE_GRAB, target);
         drag.step(&objects, &registry, &pointer);
@@ -150,7 +149,7 @@ fn fig9_picture_slides_along_a_wall_at_the_same_distance_and_unrotated() {
             "the selection point follows the cursor"
         );
         assert!((s.y + 0.14).abs() < 1e-5, "{s}");
-        let b = bounds(db, pic, now);
+        let b = bounds(&db, pic, now);
         assert!(
             (b.max.y + 0.1).abs() < 1e-5,
             "still flush: back at {}",
@@ -163,13 +162,13 @@ fn fig9_picture_slides_along_a_wall_at_the_same_distance_and_unrotated() {
 fn fig5_picture_turns_round_an_outside_wall_corner() {
     let db = load("outside.walk", OUTSIDE_CORNER);
     let world = world_of(db);
-    let db = world.resource::<WorldDb>();
+    let db = Objects::of_world(&world);
     let objects = Objects::of_world(&world);
     let entities = objects.entities();
     let registry = Registry::with_builtins();
-    let pic = object(db, "pic1");
+    let pic = object(&db, "pic1");
     let eye = Vec3::new(7.0, -4.0, 1.4);
-    let grab = db.instances[pic].placement;
+    let grab = db.placement_of(pic).expect("placed");
     let mut drag = Manipulation::alone(
         &objects,
         entities.of(pic).expect("an entity"),
@@ -183,12 +182,12 @@ fn fig5_picture_turns_round_an_outside_wall_corner() {
     drag.step(&objects, &registry, &pointer);
     let now = pose(&drag);
     let quarter = Mat3A::from_quat(Quat::from_rotation_z(FRAC_PI_2));
-    assert!(turn(db, pic, now).abs_diff_eq(quarter, 1e-5), "{now:?}");
+    assert!(turn(&db, pic, now).abs_diff_eq(quarter, 1e-5), "{now:?}");
     assert!(
         near(now.transform_vector3(Vec3::NEG_Y), Vec3::NEG_X),
         "back to the new wall"
     );
-    let b = bounds(db, pic, now);
+    let b = bounds(&db, pic, now);
     assert!(
         (b.min.x - 5.1).abs() < 1e-4,
         "flush: back at x = {}",
@@ -210,7 +209,7 @@ fn fig5_picture_turns_round_an_outside_wall_corner() {
             (Vec3::new(5.1, 6.0 * (t - 0.5), 1.4), true)
         };
         drag.step(&objects, &registry, &towards(eye, PICTURE_GRAB, target));
-        let b = bounds(db, pic, pose(&drag));
+        let b = bounds(&db, pic, pose(&drag));
         let back = if turned { b.min.x - 5.1 } else { b.max.y + 0.1 };
         assert!(
             back.abs() < 1e-4,
@@ -241,13 +240,13 @@ fn fig5_picture_turns_round_an_outside_wall_corner() {
 fn fig8_picture_turns_into_an_inside_wall_corner() {
     let db = load("inside.walk", INSIDE_CORNER);
     let world = world_of(db);
-    let db = world.resource::<WorldDb>();
+    let db = Objects::of_world(&world);
     let objects = Objects::of_world(&world);
     let entities = objects.entities();
     let registry = Registry::with_builtins();
-    let pic = object(db, "pic1");
+    let pic = object(&db, "pic1");
     let eye = Vec3::new(2.5, -4.0, 1.4);
-    let grab = db.instances[pic].placement;
+    let grab = db.placement_of(pic).expect("placed");
     let mut drag = Manipulation::alone(
         &objects,
         entities.of(pic).expect("an entity"),
@@ -261,12 +260,12 @@ fn fig8_picture_turns_into_an_inside_wall_corner() {
     drag.step(&objects, &registry, &pointer);
     let now = pose(&drag);
     let quarter = Mat3A::from_quat(Quat::from_rotation_z(-FRAC_PI_2));
-    assert!(turn(db, pic, now).abs_diff_eq(quarter, 1e-5), "{now:?}");
+    assert!(turn(&db, pic, now).abs_diff_eq(quarter, 1e-5), "{now:?}");
     assert!(
         near(now.transform_vector3(Vec3::NEG_Y), Vec3::X),
         "back to the new wall"
     );
-    let b = bounds(db, pic, now);
+    let b = bounds(&db, pic, now);
     assert!(
         (b.max.x - 4.9).abs() < 1e-4,
         "flush: back at x = {}",
@@ -294,14 +293,14 @@ fn fig8_picture_turns_into_an_inside_wall_corner() {
 fn on_surface_rotate_spins_the_picture_on_its_wall() {
     let db = load("outside.walk", OUTSIDE_CORNER);
     let world = world_of(db);
-    let db = world.resource::<WorldDb>();
+    let db = Objects::of_world(&world);
     let objects = Objects::of_world(&world);
     let entities = objects.entities();
     let registry = Registry::with_builtins();
-    let pic = object(db, "pic1");
+    let pic = object(&db, "pic1");
     let eye = Vec3::new(7.0, -4.0, 1.4);
-    let grab = db.instances[pic].placement;
-    let centre = bounds(db, pic, grab).center();
+    let grab = db.placement_of(pic).expect("placed");
+    let centre = bounds(&db, pic, grab).center();
     let mut drag = Manipulation::alone(
         &objects,
         entities.of(pic).expect("an entity"),
@@ -319,8 +318,8 @@ fn on_surface_rotate_spins_the_picture_on_its_wall() {
     let now = pose(&drag);
     // About the wall's normal (towards the eye, −Y), rightwards clockwise as seen.
     let spin = Mat3A::from_axis_angle(Vec3::NEG_Y, -offset.x * RADIANS_PER_PIXEL);
-    assert!(turn(db, pic, now).abs_diff_eq(spin, 1e-5), "{now:?}");
-    assert!(near(bounds(db, pic, now).center(), centre));
+    assert!(turn(&db, pic, now).abs_diff_eq(spin, 1e-5), "{now:?}");
+    assert!(near(bounds(&db, pic, now).center(), centre));
     drag.step(
         &objects,
         &registry,
@@ -333,12 +332,12 @@ fn on_surface_rotate_spins_the_picture_on_its_wall() {
 fn fig3_major_axis_planes_keep_their_third_coordinate() {
     let db = load("crate.walk", CRATE);
     let world = world_of(db);
-    let db = world.resource::<WorldDb>();
+    let db = Objects::of_world(&world);
     let objects = Objects::of_world(&world);
     let entities = objects.entities();
     let registry = Registry::with_builtins();
-    let crate1 = object(db, "crate1");
-    let grab = db.instances[crate1].placement;
+    let crate1 = object(&db, "crate1");
+    let grab = db.placement_of(crate1).expect("placed");
     let west_eye = Vec3::new(2.0, 5.0, 1.6);
     let west_grab = Vec3::new(4.75, 5.0, 0.3);
     for (name, axis, eye, point, target) in [
@@ -389,7 +388,7 @@ fn fig3_major_axis_planes_keep_their_third_coordinate() {
         assert_eq!(pose(&drag), grab, "{name} back at the grab pose");
     }
     // Rotate: about the plane normal through the bounds centre.
-    let centre = bounds(db, crate1, grab).center();
+    let centre = bounds(&db, crate1, grab).center();
     let mut drag = Manipulation::alone(
         &objects,
         entities.of(crate1).expect("an entity"),
@@ -406,21 +405,21 @@ fn fig3_major_axis_planes_keep_their_third_coordinate() {
     );
     let now = pose(&drag);
     let spin = Mat3A::from_axis_angle(Vec3::X, -offset.x * RADIANS_PER_PIXEL);
-    assert!(turn(db, crate1, now).abs_diff_eq(spin, 1e-5), "{now:?}");
-    assert!(near(bounds(db, crate1, now).center(), centre));
+    assert!(turn(&db, crate1, now).abs_diff_eq(spin, 1e-5), "{now:?}");
+    assert!(near(bounds(&db, crate1, now).center(), centre));
 }
 
 #[test]
 fn fig2_crystal_ball_turns_about_the_view_axes_through_the_centre() {
     let db = load("crate.walk", CRATE);
     let world = world_of(db);
-    let db = world.resource::<WorldDb>();
+    let db = Objects::of_world(&world);
     let objects = Objects::of_world(&world);
     let entities = objects.entities();
     let registry = Registry::with_builtins();
-    let crate1 = object(db, "crate1");
-    let grab = db.instances[crate1].placement;
-    let centre = bounds(db, crate1, grab).center();
+    let crate1 = object(&db, "crate1");
+    let grab = db.placement_of(crate1).expect("placed");
+    let centre = bounds(&db, crate1, grab).center();
     let mut drag = Manipulation::alone(
         &objects,
         entities.of(crate1).expect("an entity"),
@@ -445,8 +444,11 @@ fn fig2_crystal_ball_turns_about_the_view_axes_through_the_centre() {
     assert!(up.y > 0.1, "{up}");
     let now = step(&mut drag, Vec2::new(100.0, 0.0), DragMode::Translate);
     let about_up = Mat3A::from_axis_angle(up, 100.0 * RADIANS_PER_PIXEL);
-    assert!(turn(db, crate1, now).abs_diff_eq(about_up, 1e-5), "{now:?}");
-    assert!(near(bounds(db, crate1, now).center(), centre));
+    assert!(
+        turn(&db, crate1, now).abs_diff_eq(about_up, 1e-5),
+        "{now:?}"
+    );
+    assert!(near(bounds(&db, crate1, now).center(), centre));
     // The front of the ball (towards the eye) went right.
     let front = centre - forward * 0.25;
     let moved = (now * grab.inverse()).transform_point3(front);
@@ -455,14 +457,14 @@ fn fig2_crystal_ball_turns_about_the_view_axes_through_the_centre() {
     let now = step(&mut drag, Vec2::new(0.0, -100.0), DragMode::Translate);
     let about_left = Mat3A::from_axis_angle(-right, 100.0 * RADIANS_PER_PIXEL);
     assert!(
-        turn(db, crate1, now).abs_diff_eq(about_left, 1e-5),
+        turn(&db, crate1, now).abs_diff_eq(about_left, 1e-5),
         "{now:?}"
     );
     // The middle button spins about the view axis, rightwards clockwise as seen.
     let now = step(&mut drag, Vec2::new(100.0, 0.0), DragMode::Rotate);
     let spin = Mat3A::from_axis_angle(forward, 100.0 * RADIANS_PER_PIXEL);
-    assert!(turn(db, crate1, now).abs_diff_eq(spin, 1e-5), "{now:?}");
-    assert!(near(bounds(db, crate1, now).center(), centre));
+    assert!(turn(&db, crate1, now).abs_diff_eq(spin, 1e-5), "{now:?}");
+    assert!(near(bounds(&db, crate1, now).center(), centre));
     assert_eq!(step(&mut drag, Vec2::ZERO, DragMode::Rotate), grab);
 }
 
@@ -470,12 +472,12 @@ fn fig2_crystal_ball_turns_about_the_view_axes_through_the_centre() {
 fn fig2_scale_grows_about_the_bottom_centre() {
     let db = load("crate.walk", CRATE);
     let world = world_of(db);
-    let db = world.resource::<WorldDb>();
+    let db = Objects::of_world(&world);
     let objects = Objects::of_world(&world);
     let entities = objects.entities();
     let registry = Registry::with_builtins();
-    let crate1 = object(db, "crate1");
-    let grab = db.instances[crate1].placement;
+    let crate1 = object(&db, "crate1");
+    let grab = db.placement_of(crate1).expect("placed");
     let mut drag = Manipulation::alone(
         &objects,
         entities.of(crate1).expect("an entity"),
@@ -502,15 +504,15 @@ fn fig2_scale_grows_about_the_bottom_centre() {
     assert!(now
         .matrix3
         .abs_diff_eq(grab.matrix3 * Mat3A::from_diagonal(Vec3::splat(2.0)), 1e-4));
-    let b = bounds(db, crate1, now);
+    let b = bounds(&db, crate1, now);
     assert!(near(b.min, Vec3::new(4.5, 4.5, 0.0)), "{b:?}");
     assert!(near(b.max, Vec3::new(5.5, 5.5, 1.0)), "{b:?}");
     // Dragging down shrinks, still standing on the floor at the same spot.
-    let b = bounds(db, crate1, step(-double));
+    let b = bounds(&db, crate1, step(-double));
     assert!(near(b.min, Vec3::new(4.875, 4.875, 0.0)), "{b:?}");
     assert!(near(b.max, Vec3::new(5.125, 5.125, 0.25)), "{b:?}");
     // A very long drag stops at twenty times the size.
-    let b = bounds(db, crate1, step(-1.0e5));
+    let b = bounds(&db, crate1, step(-1.0e5));
     assert!((b.size().z - 10.0).abs() < 1e-3, "{b:?}");
     assert_eq!(step(0.0), grab);
 }
@@ -519,12 +521,12 @@ fn fig2_scale_grows_about_the_bottom_centre() {
 fn every_relocation_returns_to_the_grab_pose_with_the_pointer() {
     let db = load("crate.walk", CRATE);
     let world = world_of(db);
-    let db = world.resource::<WorldDb>();
+    let db = Objects::of_world(&world);
     let objects = Objects::of_world(&world);
     let entities = objects.entities();
     let registry = Registry::with_builtins();
-    let crate1 = object(db, "crate1");
-    let grab = db.instances[crate1].placement;
+    let crate1 = object(&db, "crate1");
+    let grab = db.placement_of(crate1).expect("placed");
     // Off to one side, so that no major-axis plane through the grab point holds the eye.
     let eye = Vec3::new(3.0, 1.0, 1.6);
     for name in [

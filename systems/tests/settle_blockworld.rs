@@ -10,7 +10,7 @@ use walkedit_systems::frame::world_of;
 use walkedit_systems::objects::Objects;
 
 use glam::{Affine3A, Quat, Vec3};
-use walkedit_engine::database::{load_generated, WorldDb};
+use walkedit_engine::database::{load_generated, Instance, WorldDb};
 use walkedit_engine::generate::{generate, Preset};
 use walkedit_engine::physics::convex::ConvexPiece;
 use walkedit_engine::physics::gjk::{object_distance, PairCache};
@@ -20,8 +20,8 @@ use walkedit_systems::associations::simulate;
 
 /// The least distance from `object` at `pose` to every other object and to the structure
 /// (negative when they intersect).
-fn clearance(db: &WorldDb, object: usize, pose: &Affine3A) -> f32 {
-    let mine = &db.classes[db.instances[object].class].physics.pieces;
+fn clearance(db: &WorldDb, instances: &[Instance], object: usize, pose: &Affine3A) -> f32 {
+    let mine = &db.classes[instances[object].class].physics.pieces;
     let near = |theirs: &[ConvexPiece], at: &Affine3A| {
         object_distance(mine, pose, theirs, at, &mut PairCache::default()).map_or(
             f32::INFINITY,
@@ -34,8 +34,7 @@ fn clearance(db: &WorldDb, object: usize, pose: &Affine3A) -> f32 {
             },
         )
     };
-    let objects = db
-        .instances
+    let objects = instances
         .iter()
         .enumerate()
         .filter(|(i, _)| *i != object)
@@ -53,14 +52,15 @@ fn every_block_lifted_and_tipped_settles_clear_of_everything() {
     let (db, _) =
         load_generated(&generate(Preset::Blockworld, 1), &mut Silent).expect("blockworld loads");
     let params = SettleParams::default();
+    // The loaded table, as it stays: the simulation moves nothing.
+    let instances = db.instances.clone();
     let world = world_of(db);
     let db = world.resource::<WorldDb>();
     let objects = Objects::of_world(&world);
     let entities = objects.entities();
     let mut rng = Rng::new(10);
     let mut settled = 0;
-    for object in 0..db.instances.len() {
-        let instance = &db.instances[object];
+    for (object, instance) in instances.iter().enumerate() {
         let centre = instance.bounds.center();
         let axis = Quat::from_rotation_z(rng.range(0.0, std::f32::consts::TAU)) * Vec3::X;
         let tip = Quat::from_axis_angle(axis, rng.range(10f32, 35.0).to_radians());
@@ -69,7 +69,7 @@ fn every_block_lifted_and_tipped_settles_clear_of_everything() {
             * Affine3A::from_quat(tip)
             * Affine3A::from_translation(-centre)
             * instance.placement;
-        if clearance(db, object, &start) < 2.0 * params.epsilon {
+        if clearance(db, &instances, object, &start) < 2.0 * params.epsilon {
             // Something stands on it or beside it: this pose would enter it.
             continue;
         }
@@ -85,7 +85,7 @@ fn every_block_lifted_and_tipped_settles_clear_of_everything() {
         .expect("a known object");
         let name = &instance.name;
         assert_eq!(out.outcome, Outcome::Rest, "{name}: {out:?}");
-        let gap = clearance(db, object, &out.pose);
+        let gap = clearance(db, &instances, object, &out.pose);
         assert!(
             gap >= params.epsilon * 0.5,
             "{name} ends {gap} from the rest"

@@ -7,7 +7,7 @@
 use std::path::Path;
 
 use glam::{Affine3A, Vec3};
-use walkedit_engine::database::{load_text, WorldDb};
+use walkedit_engine::database::{load_text, Loaded, WorldDb};
 use walkedit_systems::association::{
     Behavior, BehaviorOf, ClassBehaviors, DragMode, Manipulation, PointerDrag, Registry,
 };
@@ -26,7 +26,7 @@ box crate 0.4 0.4 0.4
 behave crate on-horizontal settle
 ";
 
-fn scene(crate_at: Vec3) -> WorldDb {
+fn scene(crate_at: Vec3) -> Loaded {
     let text = format!(
         "{ROOM}instance crate1 crate translate {} {} {}\n",
         crate_at.x, crate_at.y, crate_at.z
@@ -38,7 +38,6 @@ fn scene(crate_at: Vec3) -> WorldDb {
 /// its pose and the names it rests on after the last.
 fn hold(crate_at: Vec3, grab: Vec3, target: Vec3, frames: usize) -> (Affine3A, Vec<String>) {
     let world = world_of(scene(crate_at));
-    let db = world.resource::<WorldDb>();
     let objects = Objects::of_world(&world);
     let entities = objects.entities();
     let registry = Registry::with_builtins();
@@ -55,7 +54,9 @@ fn hold(crate_at: Vec3, grab: Vec3, target: Vec3, frames: usize) -> (Affine3A, V
     )
     .expect("a manipulation");
     let eye = Vec3::new(3.0, 1.0, 1.6);
-    let mut pose = db.instances[0].placement;
+    let mut pose = objects
+        .placement(entities.of(0).expect("an entity"))
+        .expect("placed");
     for _ in 0..frames {
         m.step(&objects, &registry, &PointerDrag::aimed(eye, grab, target));
         pose = m.poses().next().expect("the crate").1;
@@ -104,10 +105,13 @@ fn a_query_of_an_object_whose_chain_holds_settle_simulates_nothing() {
     let entities = objects.entities();
     let registry = Registry::with_builtins();
     let behaviors = ClassBehaviors::from_db(db, &registry).expect("behaviours");
-    assert_eq!(behaviors.behavior_of(db, 0).associations, ["settle"]);
+    let crate1 = entities.of(0).expect("an entity");
+    assert_eq!(
+        behaviors.behavior_of(&objects, crate1).associations,
+        ["settle"]
+    );
     // In a manipulation the crate in the air falls onto the slab and rests on it; asked by the
     // gathering where it rests, it is where it stands: on nothing.
-    let crate1 = entities.of(0).expect("an entity");
     let links = query_links(
         &objects,
         &registry,

@@ -12,7 +12,7 @@
 use glam::{Affine3A, Vec3};
 use walkedit::app::App;
 use walkedit::input::{Button, CameraMode, CameraPose, Event, Mods};
-use walkedit_engine::database::{load_generated, WorldDb};
+use walkedit_engine::database::{load_generated, ObjectTable, WorldDb};
 use walkedit_engine::generate::rng::Rng;
 use walkedit_engine::generate::{generate, Preset};
 use walkedit_engine::geom::Aabb;
@@ -53,9 +53,9 @@ fn shift() -> Mods {
 
 /// One random drag (see the module docs).
 pub fn random_drag(app: &mut App, rng: &mut Rng) {
-    let db = app.db();
-    let object = rng.index(db.instances.len());
-    let b = db.instances[object].bounds;
+    let objects = app.objects();
+    let object = rng.index(objects.len());
+    let b = objects.bounds_of(object).expect("placed");
     let grab = Vec3::new(b.center().x, b.center().y, b.max.z);
     let button = if rng.unit() < 0.2 {
         Button::Middle
@@ -73,16 +73,33 @@ pub fn random_drag(app: &mut App, rng: &mut Rng) {
     app.step(&[Event::Up(button, Mods::default())]);
 }
 
-/// The placed pieces of every object.
-fn placed(db: &WorldDb) -> Vec<Vec<PlacedPiece>> {
-    db.instances
+/// Every object as the harness reads it: name, class, placement, world bounds, by row.
+fn table(app: &App) -> Vec<(String, usize, Affine3A, Aabb)> {
+    let objects = app.objects();
+    objects
         .iter()
-        .map(|o| {
-            db.classes[o.class]
+        .filter_map(|o| {
+            let name = objects.name(o).to_owned();
+            Some((
+                name,
+                objects.class_index(o)?,
+                objects.placement(o)?,
+                objects.bounds(o)?,
+            ))
+        })
+        .collect()
+}
+
+/// The placed pieces of every object of `table`.
+fn placed(db: &WorldDb, table: &[(String, usize, Affine3A, Aabb)]) -> Vec<Vec<PlacedPiece>> {
+    table
+        .iter()
+        .map(|(_, class, placement, _)| {
+            db.classes[*class]
                 .physics
                 .pieces
                 .iter()
-                .map(|p| PlacedPiece::new(p, &o.placement))
+                .map(|p| PlacedPiece::new(p, placement))
                 .collect()
         })
         .collect()
@@ -91,8 +108,10 @@ fn placed(db: &WorldDb) -> Vec<Vec<PlacedPiece>> {
 /// The pairs with an object of `changed` (all when `None`) that interpenetrate deeper than
 /// [`TOLERANCE`], named, with their depth.
 #[must_use]
-pub fn interpenetrating(db: &WorldDb, changed: Option<&[bool]>) -> Vec<(String, String, f32)> {
-    let pieces = placed(db);
+pub fn interpenetrating(app: &App, changed: Option<&[bool]>) -> Vec<(String, String, f32)> {
+    let db = app.db();
+    let objects = table(app);
+    let pieces = placed(db, &objects);
     let changed = |i: usize| changed.is_none_or(|c| c[i]);
     let mut found = Vec::new();
     let deepest = |a: &[PlacedPiece], b: &[PlacedPiece]| {
@@ -100,18 +119,18 @@ pub fn interpenetrating(db: &WorldDb, changed: Option<&[bool]>) -> Vec<(String, 
             .flat_map(|pa| b.iter().map(move |pb| depth(pa, pb)))
             .fold(f32::NEG_INFINITY, f32::max)
     };
-    for i in 0..db.instances.len() {
-        let (a, pa) = (&db.instances[i], &pieces[i]);
-        for (j, (b, pb)) in db.instances.iter().zip(&pieces).enumerate().skip(i + 1) {
-            if !(changed(i) || changed(j)) || !a.bounds.overlaps(&b.bounds, 0.0) {
+    for i in 0..objects.len() {
+        let (a, pa) = (&objects[i], &pieces[i]);
+        for (j, (b, pb)) in objects.iter().zip(&pieces).enumerate().skip(i + 1) {
+            if !(changed(i) || changed(j)) || !a.3.overlaps(&b.3, 0.0) {
                 continue;
             }
             let mut cache = PairCache::default();
             let apart = object_distance(
-                &db.classes[a.class].physics.pieces,
-                &a.placement,
-                &db.classes[b.class].physics.pieces,
-                &b.placement,
+                &db.classes[a.1].physics.pieces,
+                &a.2,
+                &db.classes[b.1].physics.pieces,
+                &b.2,
                 &mut cache,
             )
             .is_some_and(|c| !c.closest.intersecting);
@@ -120,19 +139,19 @@ pub fn interpenetrating(db: &WorldDb, changed: Option<&[bool]>) -> Vec<(String, 
             }
             let d = deepest(pa, pb);
             if d > TOLERANCE {
-                found.push((a.name.clone(), b.name.clone(), d));
+                found.push((a.0.clone(), b.0.clone(), d));
             }
         }
         if !changed(i) {
             continue;
         }
-        for s in db.convex_structure.meeting(&a.bounds, 0.0) {
+        for s in db.convex_structure.meeting(&a.3, 0.0) {
             let solid = &db.convex_structure.solids[s];
             let sp = PlacedPiece::new(&solid.piece, &Affine3A::IDENTITY);
             let d = deepest(pa, std::slice::from_ref(&sp));
             if d > TOLERANCE {
                 let owner = &db.structure.pieces[solid.owner].name;
-                found.push((a.name.clone(), owner.clone(), d));
+                found.push((a.0.clone(), owner.clone(), d));
             }
         }
     }
@@ -141,27 +160,33 @@ pub fn interpenetrating(db: &WorldDb, changed: Option<&[bool]>) -> Vec<(String, 
 
 /// The placements of every object.
 #[must_use]
-pub fn poses(db: &WorldDb) -> Vec<Affine3A> {
-    db.instances.iter().map(|o| o.placement).collect()
+pub fn poses(app: &App) -> Vec<Affine3A> {
+    table(app).into_iter().map(|o| o.2).collect()
 }
 
 /// Which objects stand elsewhere than in `before`.
 #[must_use]
-pub fn changed(before: &[Affine3A], db: &WorldDb) -> Vec<bool> {
+pub fn changed(before: &[Affine3A], app: &App) -> Vec<bool> {
     before
         .iter()
-        .zip(&db.instances)
-        .map(|(b, o)| *b != o.placement)
+        .zip(table(app))
+        .map(|(b, o)| *b != o.2)
         .collect()
+}
+
+/// The world bounds of every object.
+#[must_use]
+pub fn all_bounds(app: &App) -> Vec<Aabb> {
+    table(app).into_iter().map(|o| o.3).collect()
 }
 
 /// How many objects moved from their start, in total over the run.
 #[must_use]
-pub fn moved(before: &[Aabb], db: &WorldDb) -> usize {
+pub fn moved(before: &[Aabb], app: &App) -> usize {
     before
         .iter()
-        .zip(&db.instances)
-        .filter(|(b, o)| (b.center() - o.bounds.center()).length() > 1e-3)
+        .zip(table(app))
+        .filter(|(b, o)| (b.center() - o.3.center()).length() > 1e-3)
         .count()
 }
 
@@ -170,23 +195,23 @@ pub fn moved(before: &[Aabb], db: &WorldDb) -> usize {
 /// at the end that more than half of the drags moved something and that nothing at all
 /// interpenetrates.
 pub fn drags_never_interpenetrate(app: &mut App, rng: &mut Rng, drags: usize) {
-    let start = interpenetrating(app.db(), None);
+    let start = interpenetrating(app, None);
     assert!(
         start.is_empty(),
         "blockworld starts interpenetrating: {start:?}"
     );
     let mut moving_drags = 0;
     for drag in 0..drags {
-        let before = poses(app.db());
+        let before = poses(app);
         random_drag(app, rng);
-        let changed = changed(&before, app.db());
+        let changed = changed(&before, app);
         moving_drags += usize::from(changed.contains(&true));
-        let bad = interpenetrating(app.db(), Some(&changed));
+        let bad = interpenetrating(app, Some(&changed));
         assert!(bad.is_empty(), "after drag {drag}: {bad:?}");
     }
     assert!(
         moving_drags * 2 > drags,
         "only {moving_drags} drags moved anything"
     );
-    assert!(interpenetrating(app.db(), None).is_empty());
+    assert!(interpenetrating(app, None).is_empty());
 }

@@ -9,12 +9,12 @@ use walkedit::app::App;
 use walkedit::replay::state_now;
 use walkedit::session::state::{ObjectState, StateDoc};
 use walkedit::session::Session;
-use walkedit_engine::database::{load_path, WorldDb};
+use walkedit_engine::database::{load_path, Loaded};
 use walkedit_engine::progress::Silent;
 
 /// The scene `tests/scenes/<name>`, loaded.
 #[must_use]
-pub fn scene(name: &str) -> WorldDb {
+pub fn scene(name: &str) -> Loaded {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("scenes")
         .join(name);
@@ -82,7 +82,7 @@ pub fn drag(button: &str, mods: &[&str], from: Vec3, through: &[Vec3]) -> Vec<St
 
 /// The app on `db` after replaying the session `json`, as `walkedit replay` runs it.
 #[must_use]
-pub fn replay(db: WorldDb, json: &str) -> App {
+pub fn replay(db: Loaded, json: &str) -> App {
     let session = Session::parse(json, "scenario.json")
         .unwrap_or_else(|e| panic!("the scenario's session: {e}\n{json}"));
     let mut app = App::builder(db, session.viewport, session.camera)

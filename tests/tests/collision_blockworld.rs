@@ -15,7 +15,7 @@
 use walkedit_engine::generate::rng::Rng;
 use walkedit_engine::geom::Aabb;
 use walkedit_tests::blockworld::{
-    app, drags_never_interpenetrate, interpenetrating, moved, random_drag,
+    all_bounds, app, drags_never_interpenetrate, interpenetrating, moved, random_drag,
 };
 
 /// Drags of the main run.
@@ -26,11 +26,11 @@ const UNCHECKED_DRAGS: usize = 300;
 #[test]
 fn ten_thousand_collision_checked_drags_never_interpenetrate() {
     let mut app = app("option.collision=on");
-    let before: Vec<Aabb> = app.db().instances.iter().map(|o| o.bounds).collect();
+    let before: Vec<Aabb> = all_bounds(&app);
     drags_never_interpenetrate(&mut app, &mut Rng::new(0x5eed_b10c), DRAGS);
     // The drags did move things: most objects are somewhere else now.
-    let n = app.db().instances.len();
-    assert!(moved(&before, app.db()) * 2 > n, "too few objects moved");
+    let n = before.len();
+    assert!(moved(&before, &app) * 2 > n, "too few objects moved");
 }
 
 #[test]
@@ -40,7 +40,7 @@ fn without_collision_checking_the_same_drags_interpenetrate() {
     let mut bad = 0;
     for _ in 0..UNCHECKED_DRAGS {
         random_drag(&mut app, &mut rng);
-        bad += usize::from(!interpenetrating(app.db(), None).is_empty());
+        bad += usize::from(!interpenetrating(&app, None).is_empty());
     }
     assert!(bad > 0, "no drag ever interpenetrated without solid");
 }

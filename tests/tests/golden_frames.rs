@@ -11,7 +11,7 @@
 //! must stay clean.
 
 use glam::Vec3;
-use walkedit_engine::database::{load_generated, WorldDb};
+use walkedit_engine::database::{load_generated, Loaded};
 use walkedit_engine::generate::{generate, Preset};
 use walkedit_engine::progress::Silent;
 use walkedit_engine::render::{EguiFrame, GpuContext, Image, OffscreenEgui, OffscreenRenderer};
@@ -29,7 +29,7 @@ fn context() -> GpuContext {
     GpuContext::from_env().unwrap_or_else(|err| panic!("cannot set up Vulkan: {err}"))
 }
 
-fn world(preset: Preset) -> WorldDb {
+fn world(preset: Preset) -> Loaded {
     load_generated(&generate(preset, 1), &mut Silent)
         .expect("the preset loads")
         .0
@@ -38,16 +38,16 @@ fn world(preset: Preset) -> WorldDb {
 /// Renders `db` from `camera` with `input` twice (they must be identical) and returns it.
 fn frame(
     renderer: &mut OffscreenRenderer<'_>,
-    db: &WorldDb,
+    db: &Loaded,
     camera: &Camera,
     input: &FrameInput<'_>,
     name: &str,
 ) -> Image {
     let frame = renderer
-        .render_frame(db, camera, SIZE.0, SIZE.1, input)
+        .render_frame(db, &db.instances, camera, SIZE.0, SIZE.1, input)
         .expect("frame");
     let again = renderer
-        .render_frame(db, camera, SIZE.0, SIZE.1, input)
+        .render_frame(db, &db.instances, camera, SIZE.0, SIZE.1, input)
         .expect("frame");
     assert!(
         frame == again,
@@ -134,7 +134,7 @@ fn desk_view() -> Camera {
 }
 
 /// The index of the instance called `name`.
-fn instance(db: &WorldDb, name: &str) -> u32 {
+fn instance(db: &Loaded, name: &str) -> u32 {
     db.instances
         .iter()
         .position(|i| i.name == name)
@@ -154,6 +154,7 @@ fn room_selection_overlays_and_the_four_selection_displays() {
     options.hint_lines = true;
     let lines = overlays_for(
         &db,
+        &db.instances,
         Some(desk as usize),
         &[chair as usize],
         Some(seat),
@@ -193,7 +194,7 @@ fn storeys_portal_debug_view() {
     let camera = Camera::new(Vec3::new(0.6, 0.6, 1.7), 30.0, -10.0);
     let mut set = VisibleSet::new();
     let aspect = SIZE.0 as f32 / SIZE.1 as f32;
-    let stats = Visibility::new(&db).compute(&db, &camera, aspect, &mut set);
+    let stats = Visibility::new(&db, &db.instances).compute(&db, &camera, aspect, &mut set);
     assert!(stats.portals_passed > 0, "{stats:?}");
     let mut lines = OverlayLines::new();
     push_visibility_debug(&mut lines, &db, &set, stats.eye_cell);

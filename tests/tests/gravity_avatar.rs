@@ -12,14 +12,14 @@ use std::path::Path;
 use glam::Vec3;
 use walkedit::app::{App, FRAME_SECONDS, WALK_RADIUS};
 use walkedit::session::Session;
-use walkedit_engine::database::{load_generated, load_text, WorldDb};
+use walkedit_engine::database::{load_generated, load_text, Loaded};
 use walkedit_engine::generate::{generate, Preset};
 use walkedit_engine::progress::Silent;
 
 /// The set eye height of these sessions: the distance found under the starting eye.
 const EYE: f32 = 1.6;
 
-fn storeys() -> WorldDb {
+fn storeys() -> Loaded {
     load_generated(&generate(Preset::Storeys, 1), &mut Silent)
         .expect("the storeys preset loads")
         .0
@@ -55,7 +55,7 @@ fn command(name: &str) -> String {
 }
 
 /// Replays `json` on `db` and returns the app and the eye after every frame.
-fn replay_curve(db: WorldDb, json: &str) -> (App, Vec<Vec3>) {
+fn replay_curve(db: Loaded, json: &str) -> (App, Vec<Vec3>) {
     let session =
         Session::parse(json, "gravity.json").unwrap_or_else(|e| panic!("the session: {e}\n{json}"));
     let mut app = App::builder(db, session.viewport, session.camera)

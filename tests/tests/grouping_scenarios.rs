@@ -40,10 +40,7 @@ fn position(app: &App, name: &str) -> Vec3 {
 }
 
 fn index(app: &App, name: &str) -> usize {
-    app.db()
-        .instances
-        .iter()
-        .position(|i| i.name == name)
+    app.object_row(name)
         .unwrap_or_else(|| panic!("no object {name}"))
 }
 
@@ -176,8 +173,10 @@ fn fig17_the_cell_search_reaches_block_3_through_block_2_and_never_checks_cell_d
     assert_eq!(selected.selection().objects, [index(&selected, "table")]);
     let gathering = job(&selected).gathering();
     assert!(gathering.is_done());
-    let db = selected.db();
-    let cell = |name: &str| db.instances[index(&selected, name)].cells.clone();
+    let cell = |name: &str| {
+        let row = index(&selected, name);
+        selected.object_record(row).expect("an object").cells
+    };
     let (a, d) = (cell("table")[0], cell("block7")[0]);
     assert_eq!(cell("block2").len(), 2, "block 2 lies in cells A and B");
     assert_eq!(cell("block3").len(), 2, "block 3 lies in cells B and C");
@@ -295,7 +294,7 @@ fn a_loaded_desk_moved_one_query_a_frame_gathers_everything_on_it_some_of_it_lat
     for name in ["bin1", "bin2", "bin3"] {
         let i = index(&app, name);
         assert_eq!(
-            app.db().instances[i].placement,
+            app.object_record(i).expect("an object").placement,
             scene(DESK).instances[i].placement,
             "{name} on the floor stays"
         );
@@ -304,9 +303,10 @@ fn a_loaded_desk_moved_one_query_a_frame_gathers_everything_on_it_some_of_it_lat
     assert_eq!(app.edit_log().done[0].ops.len(), 1 + ON_DESK.len());
     app.step(&[walkedit::input::Event::Command("undo".to_owned())]);
     let original = scene(DESK);
-    for (i, instance) in app.db().instances.iter().enumerate() {
+    for (i, expected) in original.instances.iter().enumerate() {
+        let instance = app.object_record(i).expect("an object");
         assert_eq!(
-            instance.placement, original.instances[i].placement,
+            instance.placement, expected.placement,
             "{} back where it was",
             instance.name
         );

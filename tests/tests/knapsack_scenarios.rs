@@ -125,7 +125,7 @@ fn what_is_cut_is_invisible_and_intangible() {
     let pixel = world_to_pixel(&app.camera(), app.viewport(), TABLE_TOP).expect("in view");
     for by in [SelectBy::Faces, SelectBy::Boxes] {
         let hit = pick_at(
-            app.db(),
+            &app.objects(),
             app.world().resource(),
             app.viewport(),
             Some(pixel),
@@ -142,7 +142,7 @@ fn what_is_cut_is_invisible_and_intangible() {
         &session(TABLE_EYE, 90.0, -25.0, &loaded_table_selected()),
     );
     let hit = pick_at(
-        app.db(),
+        &app.objects(),
         app.world().resource(),
         app.viewport(),
         Some(pixel),
@@ -249,7 +249,7 @@ fn renaming_refuses_a_taken_name_and_deleting_an_item_keeps_its_objects_stowed()
     frames.push(frame(&[command("knapsack.rename=cup2")]));
     let app = replay(scene(ROOM), &session(TABLE_EYE, 90.0, -25.0, &frames));
     assert!(app.notice().is_some_and(|n| n.contains("taken")));
-    assert_eq!(app.db().instances[0].name, "table1");
+    assert_eq!(app.object_record(0).expect("an object").name, "table1");
     frames.push(frame(&[command("knapsack.rename=desk7")]));
     frames.push(frame(&[command("knapsack.delete")]));
     let app = replay(scene(ROOM), &session(TABLE_EYE, 90.0, -25.0, &frames));
@@ -260,7 +260,7 @@ fn renaming_refuses_a_taken_name_and_deleting_an_item_keeps_its_objects_stowed()
     frames.push(frame(&[command("undo")]));
     let app = replay(scene(ROOM), &session(TABLE_EYE, 90.0, -25.0, &frames));
     assert_eq!(app.knapsack().items.len(), 1);
-    assert_eq!(app.db().instances[0].name, "table1");
+    assert_eq!(app.object_record(0).expect("an object").name, "table1");
 }
 
 #[test]

@@ -145,7 +145,7 @@ fn one_undo_takes_back_one_gesture_of_several_nodes() {
     command(&mut app, "knapsack.copy");
     // Each copy (of the table and what the grouping found on it) is a copy node and a delete
     // (stow) node, all closed by one chunk mark.
-    let copies = app.db().instances.len() - 6;
+    let copies = app.objects().len() - 6;
     assert!(copies >= 1);
     let log = app.edit_log();
     assert_eq!(log.done.len(), 1);

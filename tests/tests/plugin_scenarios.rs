@@ -8,11 +8,11 @@ use std::path::PathBuf;
 
 use glam::{EulerRot, Vec3};
 use walkedit::app::App;
-use walkedit_engine::database::{load_path, WorldDb};
+use walkedit_engine::database::{load_path, Loaded};
 use walkedit_engine::progress::Silent;
 use walkedit_tests::scenario::{assert_near, drag, object, replay, session, state};
 
-fn examples() -> WorldDb {
+fn examples() -> Loaded {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../plugins/examples.walk");
     load_path(&path, &mut Silent)
         .unwrap_or_else(|e| panic!("{}: {e}", path.display()))

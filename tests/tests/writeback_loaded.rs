@@ -9,6 +9,7 @@ use walkedit::input::{CameraMode, CameraPose, Event};
 use walkedit::save::Saver;
 use walkedit_engine::database::load_path;
 use walkedit_engine::progress::Silent;
+use walkedit_systems::objects::placed_instances;
 
 #[test]
 fn a_pasted_obj_loaded_into_the_knapsack_is_saved_with_its_class_and_reloads() {
@@ -43,17 +44,16 @@ fn a_pasted_obj_loaded_into_the_knapsack_is_saved_with_its_class_and_reloads() {
         Event::Command("knapsack.paste".into()),
     ]);
     assert_eq!(app.notice(), None);
-    let pasted = app.db().instances.len() - 1;
-    let name = app.db().instances[pasted].name.clone();
-    let placement = app.db().instances[pasted].placement;
+    let pasted = app.objects().len() - 1;
+    let name = app.object_record(pasted).expect("an object").name.clone();
+    let placement = app.object_record(pasted).expect("an object").placement;
     let mut saver = Saver::default();
     saver
         .options
         .new_classes
         .clone_from(&app.loaded_classes().0);
-    let stowed = app.stowed();
     let line = saver
-        .save(app.db(), &|i| !stowed.is_placed(i))
+        .save(app.db(), &placed_instances(app.world()))
         .expect("the save is written");
     assert!(line.contains("1 added") || line.contains("added"), "{line}");
     let text = std::fs::read_to_string(&scene).unwrap();

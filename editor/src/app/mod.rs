@@ -7,14 +7,14 @@
 //! # Design
 //! [`App`] owns a [`World`] whose entities are the objects, structure pieces, openings,
 //! elevator cars and the avatar ([`spawn_entities`]) and whose resources are the rest of the
-//! editor state: the [`WorldDb`] (the objects' table, which the spatial index, the visibility
-//! index and the renderer still address them by; every placement reaches it and the
-//! entities through the [`PendingPlacements`] queue), the [`Visibility`] index, the
+//! editor state: the [`WorldDb`] (what the objects share: classes, structure, cells and the
+//! spatial index; every placement reaches the entities and the indexes through the
+//! [`PendingPlacements`] queue), the [`Visibility`] index, the
 //! [`Avatar`] and [`Viewport`], the frame's [`InputFrame`], the [`Selection`], the [`Hover`],
 //! the [`ViewOptions`] and [`Settings`], the [`VisibleSet`] with its [`VisibilityStats`], the
 //! [`FramePacket`], and the editing state: the operation log ([`EditLog`], thesis §3.3), where
-//! each object is ([`Stowed`]: placed, stowed or gone — objects are never removed from
-//! `WorldDb::instances` during a session, so indices stay stable), the [`Knapsack`] (thesis
+//! each object is ([`Stowed`]: placed, stowed or gone — objects are despawned only when the
+//! session ends, so their rows stay stable), the [`Knapsack`] (thesis
 //! §3.4) and the seeded generator of copy names ([`CopyNames`]). A step sends the frame's
 //! [`Event`]s into the world and runs the schedule ([`frame_schedule`]): `input` folds the
 //! events into the [`InputFrame`], `camera` walks or flies the avatar (no walking through
@@ -34,12 +34,14 @@
 mod plugins;
 mod scripting;
 
+use glam::Affine3A;
 use walkedit_ecs::{Schedule, StateHasher, World};
-use walkedit_engine::database::WorldDb;
+use walkedit_engine::database::{Instance, Loaded, WorldDb};
 use walkedit_engine::view::{Camera, FrameInput};
 use walkedit_engine::visibility::{Visibility, VisibilityStats, VisibleSet};
 use walkedit_systems::association::{ClassBehaviors, Plugin, Registry, RegistryError};
 use walkedit_systems::components::CachedLinks;
+use walkedit_systems::objects::{instance_record, Objects};
 use walkedit_systems::plugin::PluginSystems;
 
 pub use plugins::{plugin_files, plugins_in, user_plugin_dir, LoadedPlugin, Reload, ScriptPlugins};
@@ -57,7 +59,7 @@ pub struct App {
 
 /// Builds an [`App`]: the database, the view, and the procedures plug-ins add.
 pub struct AppBuilder {
-    db: WorldDb,
+    db: Loaded,
     viewport: (u32, u32),
     camera: CameraPose,
     registry: Registry,
@@ -94,7 +96,7 @@ impl AppBuilder {
 
     /// The database the app will run on.
     #[must_use]
-    pub fn db(&self) -> &WorldDb {
+    pub fn db(&self) -> &Loaded {
         &self.db
     }
 
@@ -130,7 +132,7 @@ impl App {
     /// A builder for the editor on `db`, drawing `viewport` (width, height) pixels, the avatar
     /// at `camera`, with the built-in procedures.
     #[must_use]
-    pub fn builder(db: WorldDb, viewport: (u32, u32), camera: CameraPose) -> AppBuilder {
+    pub fn builder(db: Loaded, viewport: (u32, u32), camera: CameraPose) -> AppBuilder {
         let registry = Registry::with_builtins();
         let mut origins = plugins::Origins::default();
         origins.note(&registry, "the built-in procedures");
@@ -148,7 +150,7 @@ impl App {
     /// The editor on `db` with the built-in procedures. A `behave` line naming an unknown
     /// procedure gets the default behaviour; use [`App::builder`] to have it refused instead.
     #[must_use]
-    pub fn new(db: WorldDb, viewport: (u32, u32), camera: CameraPose) -> Self {
+    pub fn new(db: Loaded, viewport: (u32, u32), camera: CameraPose) -> Self {
         let registry = Registry::with_builtins();
         let behaviors = ClassBehaviors::from_db(&db, &registry)
             .unwrap_or_else(|_| ClassBehaviors(vec![Default::default(); db.classes.len()]));
@@ -156,7 +158,7 @@ impl App {
     }
 
     fn assemble(
-        db: WorldDb,
+        db: Loaded,
         viewport: (u32, u32),
         camera: CameraPose,
         registry: Registry,
@@ -166,11 +168,14 @@ impl App {
         let viewport = Viewport::new(viewport.0, viewport.1);
         let avatar = Avatar::new(camera);
         world.insert_resource(DroppedLinks::default());
-        world.insert_resource(CopyNames::for_scene(&db));
+        world.insert_resource(CopyNames::for_scene(
+            db.instances.iter().map(|i| i.name.as_str()),
+        ));
         world.insert_resource(Knapsack::default());
-        world.insert_resource(Visibility::new(&db));
+        world.insert_resource(Visibility::new(&db, &db.instances));
         world.insert_resource(Elevators::for_db(&db));
         world.insert_resource(Gravity::default());
+        let Loaded { db, instances } = db;
         world.insert_resource(db);
         world.insert_resource(registry);
         world.insert_resource(behaviors);
@@ -195,7 +200,7 @@ impl App {
         world.insert_resource(VisibleSet::new());
         world.insert_resource(VisibilityStats::default());
         world.insert_resource(FramePacket::new(avatar.camera(), viewport));
-        spawn_entities(&mut world);
+        spawn_entities(&mut world, instances);
         world.add_event::<Event>();
         world.hash_resource::<Avatar>();
         world.hash_resource::<Gravity>();
@@ -251,12 +256,13 @@ impl App {
     pub fn state_hash(&self) -> u64 {
         let mut hasher = StateHasher::default();
         hasher.add(&self.world.state_hash());
-        let db = self.db();
-        hasher.add(&db.instances.len());
-        for instance in &db.instances {
-            hasher.add(&instance.name);
-            hasher.add(&instance.class);
-            hasher.add(&instance.placement.to_cols_array());
+        let objects = self.objects();
+        hasher.add(&objects.len());
+        for object in objects.iter() {
+            hasher.add(&objects.name(object).to_owned());
+            hasher.add(&objects.class_index(object).unwrap_or(usize::MAX));
+            let placement = objects.placement(object).unwrap_or(Affine3A::IDENTITY);
+            hasher.add(&placement.to_cols_array());
         }
         hasher.finish()
     }
@@ -288,6 +294,25 @@ impl App {
     #[must_use]
     pub fn db(&self) -> &WorldDb {
         self.world.resource::<WorldDb>()
+    }
+
+    /// The objects, read from their entities.
+    #[must_use]
+    pub fn objects(&self) -> Objects<'_> {
+        Objects::of_world(&self.world)
+    }
+
+    /// The object at `row` as an engine instance record (a snapshot; none for a vacant row).
+    #[must_use]
+    pub fn object_record(&self, row: usize) -> Option<Instance> {
+        instance_record(&self.world, row)
+    }
+
+    /// The row of the object called `name`.
+    #[must_use]
+    pub fn object_row(&self, name: &str) -> Option<usize> {
+        let objects = self.objects();
+        (0..objects.len()).find(|&row| objects.entity(row).is_some_and(|e| objects.name(e) == name))
     }
 
     /// The avatar's pose.

@@ -151,7 +151,7 @@ impl AppBuilder {
     /// not load, or a procedure name already registered, is an error naming the file (and the
     /// other registrant).
     pub fn script_plugins(mut self, files: &[PathBuf]) -> Result<Self, String> {
-        let mut seeds = CopyNames::for_scene(&self.db);
+        let mut seeds = CopyNames::for_scene(self.db.instances.iter().map(|i| i.name.as_str()));
         for file in files {
             let options = LoadOptions {
                 seed: seeds.next_u64(),

@@ -15,8 +15,8 @@
 use std::collections::BTreeMap;
 
 use walkedit_ecs::{Entity, World};
-use walkedit_engine::database::WorldDb;
 use walkedit_systems::association::Links;
+use walkedit_systems::objects::Objects;
 
 use crate::script::{Script, ScriptOp};
 use crate::session::SessionError;
@@ -35,9 +35,8 @@ pub fn script_of(world: &World, log: &EditLog) -> Script {
 /// save: the gestures since). The log names objects by entity; `world` gives each its row.
 #[must_use]
 pub fn script_from(world: &World, log: &EditLog, first: usize) -> Script {
-    let db = world.resource::<WorldDb>();
     let done = log.done.get(first..).unwrap_or(&[]);
-    let mut names: Vec<String> = db.instances.iter().map(|i| i.name.clone()).collect();
+    let mut names: Vec<String> = names_by_row(world);
     let mut loaded = vec![false; names.len()];
     let row = |e: Entity| object_row(world, e).unwrap_or(usize::MAX);
     for chunk in &log.done {
@@ -127,17 +126,17 @@ enum Seen {
 /// Checks `script` against the world's objects without changing anything: the first problem
 /// with its line (`lines[i]` is the line of `script.ops[i]`).
 fn check(world: &World, script: &Script, lines: &[u32], file: &str) -> Result<(), SessionError> {
-    let db = world.resource::<WorldDb>();
     let stowed = Presences::of_world(world);
     let mut objects: BTreeMap<String, Seen> = BTreeMap::new();
-    for (i, instance) in db.instances.iter().enumerate() {
+    let taken = names_by_row(world);
+    for (i, name) in taken.iter().enumerate() {
         match stowed.of(i) {
-            Presence::Placed => objects.insert(instance.name.clone(), Seen::Placed),
-            Presence::Stowed => objects.insert(instance.name.clone(), Seen::Stowed),
+            Presence::Placed => objects.insert(name.clone(), Seen::Placed),
+            Presence::Stowed => objects.insert(name.clone(), Seen::Stowed),
             Presence::Gone => None,
         };
     }
-    let taken: Vec<&str> = db.instances.iter().map(|i| i.name.as_str()).collect();
+    let taken: Vec<&str> = taken.iter().map(String::as_str).collect();
     for (index, op) in script.ops.iter().enumerate() {
         let line = lines.get(index).copied().unwrap_or(1);
         let fail = |message: String| Err(SessionError::in_file(file, line, 1, message));
@@ -185,15 +184,26 @@ fn check(world: &World, script: &Script, lines: &[u32], file: &str) -> Result<()
     Ok(())
 }
 
+/// Every object's name by row (empty for a despawned object's row).
+fn names_by_row(world: &World) -> Vec<String> {
+    let objects = Objects::of_world(world);
+    (0..objects.len())
+        .map(|row| {
+            objects
+                .entity(row)
+                .map_or("", |e| objects.name(e))
+                .to_owned()
+        })
+        .collect()
+}
+
 /// The index and entity of the live (not gone) object called `name`.
 fn find(world: &World, name: &str) -> Option<(usize, Entity)> {
     let stowed = Presences::of_world(world);
-    let index = world
-        .resource::<WorldDb>()
-        .instances
-        .iter()
-        .enumerate()
-        .position(|(i, inst)| inst.name == name && stowed.exists(i))?;
+    let objects = Objects::of_world(world);
+    let index = (0..objects.len()).find(|&row| {
+        stowed.exists(row) && objects.entity(row).is_some_and(|e| objects.name(e) == name)
+    })?;
     Some((index, object_entity(world, index)?))
 }
 
@@ -201,8 +211,8 @@ fn find(world: &World, name: &str) -> Option<(usize, Entity)> {
 /// spawned bare for its node).
 fn operation(world: &mut World, op: &ScriptOp) -> Option<Operation> {
     if let ScriptOp::Copy { source, name } = op {
-        let (index, source) = find(world, source)?;
-        let placement = world.resource::<WorldDb>().instances[index].placement;
+        let (_, source) = find(world, source)?;
+        let placement = Objects::of_world(world).placement(source)?;
         return Some(Operation::Copy {
             source,
             object: world.spawn(()),
@@ -211,15 +221,15 @@ fn operation(world: &mut World, op: &ScriptOp) -> Option<Operation> {
             links: Links::none(),
         });
     }
-    let db = world.resource::<WorldDb>();
+    let objects = Objects::of_world(world);
     let links = LinkCache::new(world);
     Some(match op {
         ScriptOp::Move { name, placement } => {
-            let (index, object) = find(world, name)?;
+            let (_, object) = find(world, name)?;
             let current = links.links(object);
             Operation::Transform(ObjectEdit {
                 object,
-                before: db.instances[index].placement,
+                before: objects.placement(object)?,
                 after: *placement,
                 links_before: current.clone(),
                 links_after: current,

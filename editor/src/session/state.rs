@@ -18,7 +18,8 @@
 //! equally on every machine, and a state read back from its JSON hashes to the same value.
 
 use glam::{Affine3A, Quat, Vec3};
-use walkedit_engine::database::WorldDb;
+use walkedit_engine::database::Loaded;
+use walkedit_systems::objects::Objects;
 
 use super::error::{shown, Spot};
 use super::json::{self, array_of, bool_of, floats_of, str_of, strings_of, u64_of, Fields, Node};
@@ -140,17 +141,47 @@ fn pose_of(placement: &Affine3A) -> (Vec3, Quat, Scale) {
     (position, rotation, Scale::from_vec3(scale))
 }
 
-/// The class name of `instance` as the state writes it (empty for an unknown class).
-fn class_name<'a>(db: &'a WorldDb, instance: &walkedit_engine::database::Instance) -> &'a str {
-    db.classes
-        .get(instance.class)
-        .map_or("", |c| c.name.as_str())
+/// The objects a state is made of, by row: a loaded scene's instance table, or the app's
+/// entities ([`Objects`]).
+pub trait StateObjects {
+    /// How many rows there are.
+    fn rows(&self) -> usize;
+    /// The name, class name (empty for an unknown class) and placement of the object at
+    /// `row` (none for a vacant row).
+    fn object(&self, row: usize) -> Option<(&str, &str, Affine3A)>;
+}
+
+impl StateObjects for Loaded {
+    fn rows(&self) -> usize {
+        self.instances.len()
+    }
+
+    fn object(&self, row: usize) -> Option<(&str, &str, Affine3A)> {
+        let instance = self.instances.get(row)?;
+        let class = self
+            .classes
+            .get(instance.class)
+            .map_or("", |c| c.name.as_str());
+        Some((instance.name.as_str(), class, instance.placement))
+    }
+}
+
+impl StateObjects for Objects<'_> {
+    fn rows(&self) -> usize {
+        self.len()
+    }
+
+    fn object(&self, row: usize) -> Option<(&str, &str, Affine3A)> {
+        let object = self.entity(row)?;
+        let class = self.class(object).map_or("", |c| c.name.as_str());
+        Some((self.name(object), class, self.placement(object)?))
+    }
 }
 
 /// The hash [`state_of`] would give (its `hash` field) without building the document: what a
 /// replay computes after every frame.
 #[must_use]
-pub fn state_hash_of(db: &WorldDb, avatar: AvatarState, selection: &[usize]) -> u64 {
+pub fn state_hash_of(db: &dyn StateObjects, avatar: AvatarState, selection: &[usize]) -> u64 {
     state_hash_with(db, avatar, selection, &|_| Vec::new())
 }
 
@@ -164,7 +195,7 @@ pub type StowedOf<'a> = &'a dyn Fn(usize) -> Option<bool>;
 /// [`state_hash_of`] with each object's `rests_on` from `rests_on`.
 #[must_use]
 pub fn state_hash_with(
-    db: &WorldDb,
+    db: &dyn StateObjects,
     avatar: AvatarState,
     selection: &[usize],
     rests_on: RestsOn<'_>,
@@ -176,24 +207,25 @@ pub fn state_hash_with(
 /// the scene are left out).
 #[must_use]
 pub fn state_hash_stowed(
-    db: &WorldDb,
+    db: &dyn StateObjects,
     avatar: AvatarState,
     selection: &[usize],
     rests_on: RestsOn<'_>,
     stowed: StowedOf<'_>,
 ) -> u64 {
-    let present = (0..db.instances.len())
-        .filter(|&i| stowed(i).is_some())
+    let present = (0..db.rows())
+        .filter(|&i| db.object(i).is_some() && stowed(i).is_some())
         .count();
     let mut h = StateHasher::new(present);
-    for (index, instance) in db.instances.iter().enumerate() {
-        let Some(is_stowed) = stowed(index) else {
+    for index in 0..db.rows() {
+        let (Some((name, class, placement)), Some(is_stowed)) = (db.object(index), stowed(index))
+        else {
             continue;
         };
-        let (position, rotation, scale) = pose_of(&instance.placement);
+        let (position, rotation, scale) = pose_of(&placement);
         h.object_parts(
-            &instance.name,
-            class_name(db, instance),
+            name,
+            class,
             (position, rotation, scale),
             &rests_on(index),
             is_stowed,
@@ -202,7 +234,7 @@ pub fn state_hash_stowed(
     h.avatar(&avatar);
     let names: Vec<&str> = selection
         .iter()
-        .filter_map(|&i| db.instances.get(i).map(|inst| inst.name.as_str()))
+        .filter_map(|&i| db.object(i).map(|(name, _, _)| name))
         .collect();
     h.selection(&names);
     h.finish()
@@ -211,14 +243,19 @@ pub fn state_hash_stowed(
 /// The state of the objects as `db` placed them, with the given frame, avatar and selection
 /// (indices into `db.instances`; indices past the end are skipped). The hash is computed.
 #[must_use]
-pub fn state_of(db: &WorldDb, frame: u64, avatar: AvatarState, selection: &[usize]) -> StateDoc {
+pub fn state_of(
+    db: &dyn StateObjects,
+    frame: u64,
+    avatar: AvatarState,
+    selection: &[usize],
+) -> StateDoc {
     state_with(db, frame, avatar, selection, &|_| Vec::new())
 }
 
 /// [`state_of`] with each object's `rests_on` from `rests_on`.
 #[must_use]
 pub fn state_with(
-    db: &WorldDb,
+    db: &dyn StateObjects,
     frame: u64,
     avatar: AvatarState,
     selection: &[usize],
@@ -231,20 +268,18 @@ pub fn state_with(
 /// scene are left out).
 #[must_use]
 pub fn state_stowed(
-    db: &WorldDb,
+    db: &dyn StateObjects,
     frame: u64,
     avatar: AvatarState,
     selection: &[usize],
     rests_on: RestsOn<'_>,
     stowed: StowedOf<'_>,
 ) -> StateDoc {
-    let objects = db
-        .instances
-        .iter()
-        .enumerate()
-        .filter_map(|(index, i)| {
+    let objects = (0..db.rows())
+        .filter_map(|index| {
+            let (name, class, placement) = db.object(index)?;
             let is_stowed = stowed(index)?;
-            let mut object = ObjectState::from_placement(&i.name, class_name(db, i), &i.placement);
+            let mut object = ObjectState::from_placement(name, class, &placement);
             object.rests_on = rests_on(index).into_iter().map(str::to_owned).collect();
             object.stowed = is_stowed;
             Some(object)
@@ -252,7 +287,7 @@ pub fn state_stowed(
         .collect();
     let selection = selection
         .iter()
-        .filter_map(|&i| db.instances.get(i).map(|inst| inst.name.clone()))
+        .filter_map(|&i| db.object(i).map(|(name, _, _)| name.to_owned()))
         .collect();
     let mut doc = StateDoc {
         frame,

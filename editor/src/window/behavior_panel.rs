@@ -43,15 +43,14 @@ impl BehaviorView {
     pub fn of(app: &App) -> Option<Self> {
         let selection = app.selection();
         let focal = selection.focal?;
-        let db = app.db();
-        let instance = db.instances.get(focal)?;
+        let objects = app.objects();
+        let object = objects.entity(focal)?;
         let behavior = app.behaviors().of(focal);
         let registry = app.registry();
         Some(Self {
-            name: instance.name.clone(),
-            class: db
-                .classes
-                .get(instance.class)
+            name: objects.name(object).to_owned(),
+            class: objects
+                .class(object)
                 .map_or_else(String::new, |c| c.name.clone()),
             relocation: behavior.relocation,
             chain: behavior.associations,
@@ -336,12 +335,7 @@ mod tests {
         let mut app = App::builder(db, (320, 180), pose).build().unwrap();
         app.step(&[]);
         assert_eq!(BehaviorView::of(&app), None);
-        let lamp = app
-            .db()
-            .instances
-            .iter()
-            .position(|i| i.name == "lamp1")
-            .unwrap();
+        let lamp = app.object_row("lamp1").unwrap();
         app.world_mut()
             .resource_mut::<crate::app::Selection>()
             .select_only(lamp, Vec3::new(5.0, 4.0, 2.9));

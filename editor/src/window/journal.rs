@@ -215,8 +215,8 @@ mod tests {
         let mut fresh = crate_app();
         fresh.redo_script(&text, "j.walk.journal").unwrap();
         assert_eq!(
-            fresh.db().instances[0].placement,
-            app.db().instances[0].placement
+            fresh.object_record(0).expect("an object").placement,
+            app.object_record(0).expect("an object").placement
         );
         // Undone, nothing is unsaved: the journal goes.
         app.step(&[Event::Command("undo".into())]);

@@ -28,7 +28,7 @@ impl KnapsackView {
     /// The knapsack of `app`'s last frame.
     #[must_use]
     pub fn of(app: &App) -> Self {
-        let db = app.db();
+        let objects = app.objects();
         let knapsack = app.knapsack();
         Self {
             items: knapsack
@@ -37,8 +37,8 @@ impl KnapsackView {
                 .map(|item| {
                     let name = item
                         .objects(app.world())
-                        .and_then(|(focal, _)| db.instances.get(focal))
-                        .map_or_else(String::new, |i| i.name.clone());
+                        .and_then(|(focal, _)| objects.entity(focal))
+                        .map_or_else(String::new, |o| objects.name(o).to_owned());
                     (name, item.group.len())
                 })
                 .collect(),

@@ -8,6 +8,7 @@
 
 use glam::{Vec2, Vec3};
 use walkedit_engine::building::{CellId, PortalKind};
+use walkedit_engine::database::ObjectTable;
 use walkedit_engine::visibility::VisibleSet;
 
 use crate::app::App;
@@ -50,6 +51,7 @@ impl MinimapView {
     #[must_use]
     pub fn of(app: &App) -> Self {
         let db = app.db();
+        let objects = app.objects();
         let pose = app.pose();
         let graph = &db.cells;
         let eye_cell = graph.cell_at(pose.eye);
@@ -109,8 +111,8 @@ impl MinimapView {
             view.portals.push([a, b]);
         }
         for &index in &app.selection().objects {
-            if let Some(instance) = db.instances.get(index) {
-                let centre = instance.bounds.center();
+            if let Some(bounds) = objects.bounds_of(index) {
+                let centre = bounds.center();
                 if storey_below(db, centre) == storey {
                     view.selection.push(centre.truncate());
                 }

@@ -41,7 +41,7 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use raw_window_handle::HasDisplayHandle;
-use walkedit_engine::database::{load_generated, load_path, WorldDb};
+use walkedit_engine::database::{load_generated, load_path, Loaded};
 use walkedit_engine::generate::{generate, Preset};
 use walkedit_engine::progress::Silent;
 use walkedit_engine::render::{
@@ -50,6 +50,7 @@ use walkedit_engine::render::{
 };
 use walkedit_engine::visibility::VisibilityStats;
 use walkedit_systems::components::Name;
+use walkedit_systems::objects::placed_instances;
 use winit::application::ApplicationHandler;
 use winit::dpi::PhysicalSize;
 use winit::event::{ElementState, MouseButton, WindowEvent};
@@ -230,7 +231,7 @@ fn fail(status: u8, error: &dyn std::fmt::Display) -> ExitCode {
 struct Editor<'c> {
     ctx: &'c GpuContext,
     /// The scene until the window exists and the app is made on it.
-    db: Option<WorldDb>,
+    db: Option<Loaded>,
     app: Option<App>,
     start: crate::input::CameraPose,
     session: Option<Session>,
@@ -269,7 +270,7 @@ struct Editor<'c> {
 }
 
 impl<'c> Editor<'c> {
-    fn new(ctx: &'c GpuContext, db: WorldDb, options: &Options) -> Self {
+    fn new(ctx: &'c GpuContext, db: Loaded, options: &Options) -> Self {
         let start = start::start_pose(&db);
         Self {
             ctx,
@@ -422,12 +423,11 @@ impl<'c> Editor<'c> {
             return;
         };
         // Stowed objects (deleted, or in the knapsack) and undone copies are not written.
-        let stowed = app.stowed();
         self.saver
             .options
             .new_classes
             .clone_from(&app.loaded_classes().0);
-        self.ui.message = match self.saver.save(app.db(), &|i| !stowed.is_placed(i)) {
+        self.ui.message = match self.saver.save(app.db(), &placed_instances(app.world())) {
             Ok(line) => match self.journal.saved(app) {
                 Ok(()) => line,
                 Err(e) => format!(
@@ -511,8 +511,8 @@ impl<'c> Editor<'c> {
 
     /// The status line for the app's last frame.
     fn status_line(&self, app: &App) -> String {
-        let db = app.db();
-        let name = |i: usize| db.instances.get(i).map_or("?", |o| o.name.as_str());
+        let objects = app.objects();
+        let name = |i: usize| objects.entity(i).map_or("?", |o| objects.name(o));
         let hover = app
             .hover()
             .map_or("nothing".to_owned(), |i| name(i).to_owned());
@@ -591,6 +591,7 @@ impl<'c> Editor<'c> {
             .draw_scene(
                 scene,
                 app.db(),
+                &app.objects(),
                 &app.camera(),
                 &app.frame_input(),
                 size,

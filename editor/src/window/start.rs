@@ -1,7 +1,7 @@
 //! Where the window starts: an eye inside the building, walking, with a 60° field of view.
 
 use glam::Vec3;
-use walkedit_engine::database::WorldDb;
+use walkedit_engine::database::Loaded;
 use walkedit_engine::visibility::walk_path;
 
 use crate::input::{CameraMode, CameraPose};
@@ -12,7 +12,7 @@ pub const START_FOV_DEG: f32 = 60.0;
 /// The start pose: the first camera of the scripted walk through storey 0 for plan buildings,
 /// else a point outside the objects' bounds looking at their centre; walk mode.
 #[must_use]
-pub fn start_pose(db: &WorldDb) -> CameraPose {
+pub fn start_pose(db: &Loaded) -> CameraPose {
     if let Some(camera) = walk_path(db, 0, 1).first() {
         return CameraPose {
             eye: camera.eye,

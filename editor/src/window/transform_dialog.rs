@@ -82,11 +82,12 @@ impl TransformView {
     pub fn of(app: &App) -> Option<Self> {
         let selection = app.selection();
         let focal = selection.focal.or(selection.objects.last().copied())?;
-        let instance = app.db().instances.get(focal)?;
+        let objects = app.objects();
+        let object = objects.entity(focal)?;
         Some(Self {
             selected: selection.objects.len(),
-            focal: instance.name.clone(),
-            position: Vec3::from(instance.placement.translation),
+            focal: objects.name(object).to_owned(),
+            position: Vec3::from(objects.placement(object)?.translation),
         })
     }
 }
@@ -261,12 +262,7 @@ mod tests {
         let mut app = App::new(db, (320, 180), pose);
         app.step(&[]);
         assert_eq!(TransformView::of(&app), None);
-        let table = app
-            .db()
-            .instances
-            .iter()
-            .position(|i| i.name == "table1")
-            .unwrap();
+        let table = app.object_row("table1").unwrap();
         app.world_mut()
             .resource_mut::<crate::app::Selection>()
             .select_only(table, Vec3::new(5.0, 4.0, 0.75));

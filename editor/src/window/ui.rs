@@ -664,7 +664,14 @@ mod tests {
         let mut state = UiState::default();
         state.refresh(&app);
         let mut h = Harness::new();
-        let position = |app: &App| Vec3::from(app.db().instances[0].placement.translation);
+        let position = |app: &App| {
+            Vec3::from(
+                app.object_record(0)
+                    .expect("an object")
+                    .placement
+                    .translation,
+            )
+        };
 
         // Edit → "move or turn the selection by numbers" opens the dialog; it moves the table.
         let got = clicks(

@@ -4,7 +4,7 @@
 use glam::Vec3;
 use walkedit::app::App;
 use walkedit::input::{Button, CameraMode, CameraPose, Event, Mods};
-use walkedit_engine::database::{load_generated, load_text, WorldDb};
+use walkedit_engine::database::{load_generated, load_text, Loaded};
 use walkedit_engine::generate::{generate, Preset};
 use walkedit_engine::progress::Silent;
 
@@ -12,7 +12,7 @@ use walkedit_engine::progress::Silent;
 pub const VIEWPORT: (u32, u32) = (320, 180);
 
 /// The `room` preset, seed 1.
-pub fn room() -> WorldDb {
+pub fn room() -> Loaded {
     load_generated(&generate(Preset::Room, 1), &mut Silent)
         .expect("the room preset loads")
         .0
@@ -30,7 +30,7 @@ pub fn pose(eye: Vec3, yaw_deg: f32, pitch_deg: f32, mode: CameraMode) -> Camera
 }
 
 /// A scene given as text, as if read from `file`.
-pub fn scene(file: &str, text: &str) -> WorldDb {
+pub fn scene(file: &str, text: &str) -> Loaded {
     load_text(std::path::Path::new(file), text).expect("the scene loads")
 }
 
@@ -66,16 +66,13 @@ pub fn app_in_room() -> App {
 /// The index of the object named `ground_office_<name>`.
 pub fn object(app: &App, name: &str) -> usize {
     let full = format!("ground_office_{name}");
-    app.db()
-        .instances
-        .iter()
-        .position(|i| i.name == full)
+    app.object_row(&full)
         .unwrap_or_else(|| panic!("the room has no {full}"))
 }
 
 /// The centre of an object's world box.
 pub fn centre(app: &App, index: usize) -> Vec3 {
-    app.db().instances[index].bounds.center()
+    app.object_record(index).expect("an object").bounds.center()
 }
 
 /// Shift held.

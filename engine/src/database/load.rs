@@ -8,7 +8,8 @@ use glam::Affine3A;
 
 use crate::building::{Platform, Structure};
 use crate::database::{
-    build_classes, Class, Instance, LoadError, MeshOverride, ProbeTarget, WorldDb, GRID_CELL_SIZE,
+    build_classes, Class, Instance, LoadError, Loaded, MeshOverride, ProbeTarget, WorldDb,
+    GRID_CELL_SIZE,
 };
 use crate::generate::{self, Generated};
 use crate::geom::Aabb;
@@ -37,7 +38,7 @@ impl LoadReport {
 pub fn load_path(
     path: &Path,
     progress: &mut dyn Progress,
-) -> Result<(WorldDb, LoadReport), LoadError> {
+) -> Result<(Loaded, LoadReport), LoadError> {
     let mut report = LoadReport::default();
     let scene = stage(progress, &mut report.stages, "parse scene", |_| {
         scene::load_scene(path)
@@ -54,7 +55,7 @@ pub const EMBEDDED_ROOT: &str = "/walkedit-embedded";
 pub fn load_generated(
     generated: &Generated,
     progress: &mut dyn Progress,
-) -> Result<(WorldDb, LoadReport), LoadError> {
+) -> Result<(Loaded, LoadReport), LoadError> {
     let root = Path::new(EMBEDDED_ROOT).join(generated.preset.name());
     let files: BTreeMap<PathBuf, &str> = generated
         .files
@@ -85,7 +86,7 @@ pub fn load_generated(
 
 /// Loads a scene held in memory as if it were the file `path` (a scene without `include`s or
 /// OBJ meshes: primitives and plans only) — for tests and tools that write scenes on the fly.
-pub fn load_text(path: &Path, text: &str) -> Result<WorldDb, LoadError> {
+pub fn load_text(path: &Path, text: &str) -> Result<Loaded, LoadError> {
     let mut report = LoadReport::default();
     let target = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
     let target = scene::load::normalize(&target);
@@ -108,7 +109,7 @@ pub fn load_scene(
     meshes: Option<MeshOverride<'_>>,
     progress: &mut dyn Progress,
     report: &mut LoadReport,
-) -> Result<WorldDb, LoadError> {
+) -> Result<Loaded, LoadError> {
     let (classes, mut warnings) = stage(progress, &mut report.stages, "classes", |p| {
         build_classes(&scene, meshes, &mut |done, total| p.advance(done, total))
     })?;
@@ -191,17 +192,17 @@ pub fn load_scene(
     let convex_structure = stage(progress, &mut report.stages, "convex structure", |_| {
         crate::physics::structure::ConvexStructure::build(&structure)
     });
-    Ok(WorldDb {
+    let db = WorldDb {
         scene,
         classes,
-        instances,
         structure,
         platforms,
         cells,
         spatial,
         convex_structure,
         warnings,
-    })
+    };
+    Ok(Loaded { db, instances })
 }
 
 /// One BVH per class and per structure piece and elevator car, and the top level over all.

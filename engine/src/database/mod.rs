@@ -4,16 +4,21 @@
 //! the object classes (OBJ files or primitives), place the instances, extrude the structure
 //! from the floor plans, build cells and portals, then the spatial index. Every failure is a
 //! [`LoadError`] naming `file:line:column`.
+//!
+//! The database keeps what every object shares; the objects themselves come out of a load as
+//! the [`Loaded`] instance table, which the app turns into entities ([`ObjectTable`]).
 
 mod class;
 mod error;
 mod load;
+mod objects;
 
 use glam::Affine3A;
 
 pub use class::{build_classes, Class, MeshOverride};
 pub use error::LoadError;
 pub use load::{load_generated, load_path, load_scene, load_text, LoadReport, EMBEDDED_ROOT};
+pub use objects::{Loaded, ObjectTable};
 
 use crate::building::{CellGraph, CellId, Platform, Structure};
 use crate::geom::Aabb;
@@ -26,7 +31,7 @@ pub const GRID_CELL_SIZE: f32 = 8.0;
 /// What a probe hit: the id the spatial index reports, decoded.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ProbeTarget {
-    /// An object: index into [`WorldDb::instances`].
+    /// An object: its row (see [`ObjectTable`]).
     Object(usize),
     /// A structure piece: index into [`Structure::pieces`].
     Structure(usize),
@@ -107,14 +112,13 @@ impl Counts {
     }
 }
 
-/// A loaded scene: classes, instances, and where everything came from.
+/// What a loaded scene's objects share: classes and meshes, the scene's files, the structure,
+/// the cells and the spatial index (the objects themselves: [`Loaded`]).
 pub struct WorldDb {
     /// The parsed scene: its files and statements.
     pub scene: Scene,
     /// Object classes in declaration order.
     pub classes: Vec<Class>,
-    /// Instances in statement order.
-    pub instances: Vec<Instance>,
     /// Immovable structure extruded from the floor plans (walls, slabs, stairs, shafts).
     pub structure: Structure,
     /// Elevator cars: movable platforms with their stops.
@@ -133,23 +137,23 @@ impl std::fmt::Debug for WorldDb {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("WorldDb")
             .field("root_dir", &self.scene.root_dir)
-            .field("counts", &self.counts())
+            .field("classes", &self.classes.len())
             .field("warnings", &self.warnings.len())
             .finish_non_exhaustive()
     }
 }
 
 impl WorldDb {
-    /// What the database holds.
+    /// What the database holds with the objects of `objects` placed in it.
     #[must_use]
-    pub fn counts(&self) -> Counts {
+    pub fn counts(&self, objects: &dyn ObjectTable) -> Counts {
+        let rows = (0..objects.rows()).filter_map(|row| objects.class_of(row));
         Counts {
-            objects: self.instances.len(),
+            objects: rows.clone().count(),
             classes: self.classes.len(),
-            object_triangles: self
-                .instances
-                .iter()
-                .map(|i| self.classes[i.class].mesh.triangle_count())
+            object_triangles: rows
+                .filter_map(|class| self.classes.get(class))
+                .map(|c| c.mesh.triangle_count())
                 .sum(),
             structure_triangles: self.structure.triangle_count(),
             storeys: self.scene.ast.storeys.len(),

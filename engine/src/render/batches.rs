@@ -13,7 +13,7 @@ use glam::{Affine3A, Mat3};
 use super::error::RenderError;
 use super::pipeline::{InstanceFlags, MeshStyle, INSTANCE_FLOATS};
 use super::scene::{Draw, MeshRange};
-use crate::database::WorldDb;
+use crate::database::{ObjectTable, WorldDb};
 use crate::geom::Aabb;
 use crate::view::{FrameInput, Frustum, SelectionDisplay, TRANSPARENT_ALPHA};
 
@@ -83,13 +83,14 @@ fn check_indices(set: &[u32], len: usize, what: &str) -> Result<(), RenderError>
 /// the wireframe style (else the selection is drawn solid).
 pub(crate) fn frame_batches(
     db: &WorldDb,
+    objects: &dyn ObjectTable,
     meshes: MeshTable<'_>,
     input: &FrameInput<'_>,
     frustum: Option<&Frustum>,
     wireframe: bool,
 ) -> Result<FrameBatches, RenderError> {
     let classes = meshes.classes.len();
-    let count = db.instances.len();
+    let count = objects.rows();
     let pieces = meshes.pieces.len();
     if u32::try_from(count + pieces).is_err() {
         return Err(RenderError::Geometry(format!(
@@ -106,7 +107,11 @@ pub(crate) fn frame_batches(
         }
         None => {
             let kept: Vec<usize> = (0..count)
-                .filter(|&i| frustum.is_none_or(|f| f.intersects(&db.instances[i].bounds)))
+                .filter(|&i| {
+                    objects
+                        .bounds_of(i)
+                        .is_some_and(|b| frustum.is_none_or(|f| f.intersects(&b)))
+                })
                 .collect();
             culled += (count - kept.len()) as u32;
             kept
@@ -131,19 +136,20 @@ pub(crate) fn frame_batches(
     let mut opaque: Vec<Vec<usize>> = vec![Vec::new(); classes];
     let mut apart: Vec<Vec<usize>> = vec![Vec::new(); classes];
     for index in candidates {
-        let instance = &db.instances[index];
-        if instance.class >= classes {
+        let Some(class) = objects.class_of(index) else {
+            continue;
+        };
+        if class >= classes {
             return Err(RenderError::Geometry(format!(
-                "instance {:?} is of class {} but the renderer has {classes} classes",
-                instance.name, instance.class
+                "instance {index} is of class {class} but the renderer has {classes} classes"
             )));
         }
         if selected[index] && style.is_some() {
             if draw_selection {
-                apart[instance.class].push(index);
+                apart[class].push(index);
             }
         } else {
-            opaque[instance.class].push(index);
+            opaque[class].push(index);
         }
     }
     let flags_of = |index: usize| {
@@ -165,7 +171,8 @@ pub(crate) fn frame_batches(
         let start = first(words);
         for &index in list {
             let tint = [1.0, 1.0, 1.0, alpha];
-            push_instance(words, &db.instances[index].placement, tint, flags_of(index));
+            let placement = objects.placement_of(index).unwrap_or(Affine3A::IDENTITY);
+            push_instance(words, &placement, tint, flags_of(index));
         }
         Draw {
             mesh: meshes.classes[class],
@@ -280,7 +287,12 @@ mod tests {
     use crate::progress::Silent;
 
     /// The room preset and a mesh table with one mesh per class and piece.
-    fn room() -> (WorldDb, Vec<MeshRange>, Vec<MeshRange>, Vec<Aabb>) {
+    fn room() -> (
+        crate::database::Loaded,
+        Vec<MeshRange>,
+        Vec<MeshRange>,
+        Vec<Aabb>,
+    ) {
         let db = load_generated(&generate(Preset::Room, 1), &mut Silent)
             .expect("the room preset loads")
             .0;
@@ -329,13 +341,15 @@ mod tests {
             ..FrameInput::default()
         };
         let drawn = |b: &FrameBatches| -> u32 { b.passes.iter().map(|(_, d)| count(d).0).sum() };
+        let batches = |display, wireframe| {
+            frame_batches(&db, &db.instances, table, &with(display), None, wireframe).unwrap()
+        };
 
-        let solid = frame_batches(&db, table, &with(SelectionDisplay::Solid), None, true).unwrap();
+        let solid = batches(SelectionDisplay::Solid, true);
         assert_eq!(solid.passes.len(), 1);
         assert_eq!(drawn(&solid), all);
 
-        let transparent =
-            frame_batches(&db, table, &with(SelectionDisplay::Transparent), None, true).unwrap();
+        let transparent = batches(SelectionDisplay::Transparent, true);
         let (style, draws) = &transparent.passes[1];
         assert_eq!(*style, MeshStyle::Transparent);
         assert_eq!(count(draws).0, 1);
@@ -346,15 +360,13 @@ mod tests {
         // The hovered instance (0, of the first class) comes first.
         assert_eq!(instance(&transparent, 0), (InstanceFlags::HOVERED.0, 1.0));
 
-        let wire =
-            frame_batches(&db, table, &with(SelectionDisplay::Wireframe), None, true).unwrap();
+        let wire = batches(SelectionDisplay::Wireframe, true);
         assert_eq!(wire.passes[1].0, MeshStyle::Wireframe);
-        let fallback =
-            frame_batches(&db, table, &with(SelectionDisplay::Wireframe), None, false).unwrap();
+        let fallback = batches(SelectionDisplay::Wireframe, false);
         assert_eq!(fallback.passes.len(), 1, "no wireframe: drawn solid");
         assert_eq!(drawn(&fallback), all);
 
-        let boxed = frame_batches(&db, table, &with(SelectionDisplay::Box), None, true).unwrap();
+        let boxed = batches(SelectionDisplay::Box, true);
         assert_eq!(boxed.passes.len(), 1);
         assert_eq!(drawn(&boxed), all - 1, "the boxed selection is not drawn");
     }
@@ -375,7 +387,7 @@ mod tests {
             visible_pieces: Some(&no_pieces),
             ..FrameInput::default()
         };
-        let batches = frame_batches(&db, table, &input, None, true).unwrap();
+        let batches = frame_batches(&db, &db.instances, table, &input, None, true).unwrap();
         assert_eq!(count(&batches.passes[0].1).0, 2);
         assert_eq!(batches.words.len(), 2 * INSTANCE_FLOATS);
         let bad = [db.instances.len() as u32];
@@ -395,7 +407,7 @@ mod tests {
             },
         ] {
             assert!(matches!(
-                frame_batches(&db, table, &input, None, true),
+                frame_batches(&db, &db.instances, table, &input, None, true),
                 Err(RenderError::Geometry(_))
             ));
         }

@@ -51,7 +51,7 @@
 //! let ctx = GpuContext::from_env()?;
 //! let mut renderer = OffscreenRenderer::new(&ctx, &db)?;
 //! let camera = Camera::new(Vec3::new(1.0, 1.0, 1.6), 30.0, -10.0);
-//! let frame = renderer.render(&db, &camera, 1280, 720)?;
+//! let frame = renderer.render(&db, &db.instances, &camera, 1280, 720)?;
 //! write_png("/tmp/room.png".as_ref(), &frame).unwrap();
 //! # Ok::<(), walkedit_engine::render::RenderError>(())
 //! ```

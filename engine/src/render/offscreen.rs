@@ -40,7 +40,7 @@ use super::resource::{
 use super::scene::{
     record_scene, to_attachment_barriers, AttachmentTarget, FrameTarget, MeshRange, SceneDraws,
 };
-use crate::database::WorldDb;
+use crate::database::{ObjectTable, WorldDb};
 use crate::geom::Aabb;
 use crate::mesh::MeshData;
 use crate::view::Camera;
@@ -405,11 +405,12 @@ impl<'c> OffscreenRenderer<'c> {
     pub fn render(
         &mut self,
         db: &WorldDb,
+        objects: &dyn ObjectTable,
         camera: &Camera,
         width: u32,
         height: u32,
     ) -> Result<Image, RenderError> {
-        self.render_frame(db, camera, width, height, &FrameInput::default())
+        self.render_frame(db, objects, camera, width, height, &FrameInput::default())
     }
 
     /// Renders a frame with `input` (visible set, selection, hover, selection display),
@@ -417,12 +418,13 @@ impl<'c> OffscreenRenderer<'c> {
     pub fn render_frame(
         &mut self,
         db: &WorldDb,
+        objects: &dyn ObjectTable,
         camera: &Camera,
         width: u32,
         height: u32,
         input: &FrameInput<'_>,
     ) -> Result<Image, RenderError> {
-        self.render_frame_with(db, camera, width, height, input, &mut |_| {})
+        self.render_frame_with(db, objects, camera, width, height, input, &mut |_| {})
     }
 
     /// Renders a frame with `overlays` drawn over the meshes (see [`OverlayLines`] for the
@@ -430,6 +432,7 @@ impl<'c> OffscreenRenderer<'c> {
     pub fn render_with_overlays(
         &mut self,
         db: &WorldDb,
+        objects: &dyn ObjectTable,
         camera: &Camera,
         width: u32,
         height: u32,
@@ -439,22 +442,34 @@ impl<'c> OffscreenRenderer<'c> {
             overlays: Some(overlays),
             ..FrameInput::default()
         };
-        self.render_frame(db, camera, width, height, &input)
+        self.render_frame(db, objects, camera, width, height, &input)
     }
 
     /// [`Self::render_frame`] with `extra` recording more commands inside the scene pass
     /// after the meshes (overlay lines, egui: pipelines made for [`COLOR_FORMAT`] and
     /// [`DEPTH_FORMAT`]; everything they use must outlive the call, which waits).
+    // The world is two inputs since objects left the database (`ObjectTable`); the rest
+    // are the frame's own. A struct for one call site each would only rename them.
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn render_frame_with(
         &mut self,
         db: &WorldDb,
+        objects: &dyn ObjectTable,
         camera: &Camera,
         width: u32,
         height: u32,
         input: &FrameInput<'_>,
         extra: &mut dyn FnMut(vk::CommandBuffer),
     ) -> Result<Image, RenderError> {
-        let frame = self.submit(db, camera, (width, height), input, Readback::Yes, extra)?;
+        let frame = self.submit(
+            db,
+            objects,
+            camera,
+            (width, height),
+            input,
+            Readback::Yes,
+            extra,
+        )?;
         self.frames.wait_for(frame)?;
         self.stats.gpu_ms = self.gpu_ms();
         let target = self.target.as_ref().expect("made by the frame");
@@ -471,6 +486,7 @@ impl<'c> OffscreenRenderer<'c> {
     pub fn submit_frame(
         &mut self,
         db: &WorldDb,
+        objects: &dyn ObjectTable,
         camera: &Camera,
         width: u32,
         height: u32,
@@ -478,6 +494,7 @@ impl<'c> OffscreenRenderer<'c> {
     ) -> Result<u64, RenderError> {
         self.submit(
             db,
+            objects,
             camera,
             (width, height),
             input,
@@ -519,9 +536,13 @@ impl<'c> OffscreenRenderer<'c> {
 
     /// Builds, records and submits one frame into the offscreen targets; `extra` records
     /// inside the scene pass after the meshes.
+    // The world is two inputs since objects left the database (`ObjectTable`); the rest
+    // are the frame's own. A struct for one call site each would only rename them.
+    #[allow(clippy::too_many_arguments)]
     fn submit(
         &mut self,
         db: &WorldDb,
+        objects: &dyn ObjectTable,
         camera: &Camera,
         (width, height): (u32, u32),
         input: &FrameInput<'_>,
@@ -582,7 +603,7 @@ impl<'c> OffscreenRenderer<'c> {
         // SAFETY: the closures record valid commands on this renderer's live targets, which
         // outlive the frame (owned by the renderer, which waits on drop, or retired into a
         // deletion queue when replaced); no semaphores.
-        unsafe { self.submit_to_target(db, camera, input, target) }
+        unsafe { self.submit_to_target(db, objects, camera, input, target) }
     }
 
     /// Builds the frame's instances into the next frame slot, records `target.before`, the
@@ -600,6 +621,7 @@ impl<'c> OffscreenRenderer<'c> {
     pub(crate) unsafe fn submit_to_target(
         &mut self,
         db: &WorldDb,
+        objects: &dyn ObjectTable,
         camera: &Camera,
         input: &FrameInput<'_>,
         target: FrameTarget<'_>,
@@ -626,6 +648,7 @@ impl<'c> OffscreenRenderer<'c> {
             .then(|| Frustum::from_view_projection(&view_proj));
         let batches = frame_batches(
             db,
+            objects,
             self.geometry.table(),
             input,
             frustum.as_ref(),
@@ -804,11 +827,12 @@ unsafe fn record_copy(
 pub fn render_offscreen(
     ctx: &GpuContext,
     db: &WorldDb,
+    objects: &dyn ObjectTable,
     camera: &Camera,
     width: u32,
     height: u32,
 ) -> Result<Image, RenderError> {
-    OffscreenRenderer::new(ctx, db)?.render(db, camera, width, height)
+    OffscreenRenderer::new(ctx, db)?.render(db, objects, camera, width, height)
 }
 
 /// Appends `meshes` to the interleaved vertex and index arrays; returns each mesh's range.

@@ -61,7 +61,7 @@ use super::resource::{copy_to_host_barrier, image_barrier, whole, whole_color_co
 use super::scene::{begin_cleared_pass, to_attachment_barriers, AttachmentTarget, FrameTarget};
 use super::surface::{PresentTarget, Surface};
 use super::swapchain::{choose_format, Acquired, PresentMode, Swapchain};
-use crate::database::WorldDb;
+use crate::database::{ObjectTable, WorldDb};
 use crate::view::Camera;
 use crate::view::FrameInput;
 
@@ -167,6 +167,8 @@ struct SceneCall<'r, 'c> {
     renderer: &'r mut OffscreenRenderer<'c>,
     /// The world it was made for.
     db: &'r WorldDb,
+    /// The objects it draws.
+    objects: &'r dyn ObjectTable,
     /// The eye.
     camera: &'r Camera,
     /// Visible set, selection, hover, display style and overlay lines.
@@ -326,10 +328,14 @@ impl<'c> WindowRenderer<'c> {
     /// `scene`, and `ui` (egui) over it. The frame is `scene`'s next frame (its frames in
     /// flight, instance buffers and deletion queues); `scene` must be made on this window's
     /// context. See the module docs for the steps.
+    // The world is two inputs since objects left the database (`ObjectTable`); the rest
+    // are the frame's own. A struct for one call site each would only rename them.
+    #[allow(clippy::too_many_arguments)]
     pub fn draw_scene(
         &mut self,
         scene: &mut OffscreenRenderer<'c>,
         db: &WorldDb,
+        objects: &dyn ObjectTable,
         camera: &Camera,
         input: &FrameInput<'_>,
         size: [u32; 2],
@@ -343,6 +349,7 @@ impl<'c> WindowRenderer<'c> {
         let call = SceneCall {
             renderer: scene,
             db,
+            objects,
             camera,
             input,
         };
@@ -485,8 +492,13 @@ impl<'c> WindowRenderer<'c> {
                     // has a pending signal from this acquire, and the image's render-finished
                     // semaphore is unsignalled (its last present waited on it).
                     let number = unsafe {
-                        call.renderer
-                            .submit_to_target(call.db, call.camera, call.input, target)
+                        call.renderer.submit_to_target(
+                            call.db,
+                            call.objects,
+                            call.camera,
+                            call.input,
+                            target,
+                        )
                     }?;
                     FrameId {
                         ring: call.renderer.frames_mut().id(),

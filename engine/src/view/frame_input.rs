@@ -25,7 +25,7 @@ pub enum SelectionDisplay {
 /// frustum does not cull, with nothing selected or hovered.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct FrameInput<'a> {
-    /// The instances to draw (indices into `WorldDb::instances`, ascending), as the
+    /// The instances to draw (object rows, ascending), as the
     /// visibility system found them; `None` frustum-culls all instances.
     pub visible_instances: Option<&'a [u32]>,
     /// The structure pieces to draw (indices into `WorldDb::structure.pieces`, ascending);

@@ -25,7 +25,7 @@
 use glam::{Affine3A, Vec2, Vec3};
 
 use crate::building::CellId;
-use crate::database::WorldDb;
+use crate::database::{ObjectTable, WorldDb};
 use crate::geom::Aabb;
 use crate::visibility::VisibleSet;
 
@@ -346,12 +346,13 @@ pub fn octahedron_radius(
 
 /// The standard overlay set of a frame: the white box of the `hovered` object (left out when
 /// it is selected: its black box marks it already), the black box of each selected object
-/// (instance indices into `db.instances`; its class's local box under its placement), the
+/// (rows of `objects`; its class's local box under its placement), the
 /// octahedron at `selection_point` and, when `options` ask for them, the hint lines through
 /// it. Indices outside the world are ignored.
 #[must_use]
 pub fn overlays_for(
     db: &WorldDb,
+    objects: &dyn ObjectTable,
     hovered: Option<usize>,
     selection: &[usize],
     selection_point: Option<Vec3>,
@@ -359,9 +360,8 @@ pub fn overlays_for(
 ) -> OverlayLines {
     let mut lines = OverlayLines::new();
     let local_box = |index: usize| {
-        let instance = db.instances.get(index)?;
-        let class = db.classes.get(instance.class)?;
-        Some((class.bounds, instance.placement))
+        let class = db.classes.get(objects.class_of(index)?)?;
+        Some((class.bounds, objects.placement_of(index)?))
     };
     if let Some(index) = hovered.filter(|h| !selection.contains(h)) {
         if let Some((bounds, placement)) = local_box(index) {
@@ -609,7 +609,7 @@ mod tests {
         assert!(octahedron_radius(eye, eye, 60.0, 0, 10.0).is_finite());
     }
 
-    fn room() -> WorldDb {
+    fn room() -> crate::database::Loaded {
         crate::database::load_generated(
             &crate::generate::generate(crate::generate::Preset::Room, 1),
             &mut crate::progress::Silent,
@@ -624,7 +624,7 @@ mod tests {
         let eye = Vec3::new(1.0, 1.0, 1.6);
         let mut options = OverlayOptions::new(eye, 60.0, 720);
         let point = Vec3::new(2.0, 2.0, 1.0);
-        let lines = overlays_for(&db, Some(0), &[1, 2], Some(point), &options);
+        let lines = overlays_for(&db, &db.instances, Some(0), &[1, 2], Some(point), &options);
         assert_eq!(lines.world.vertices.len(), 24, "the hover box");
         assert!(lines.world.vertices.iter().all(|v| v.color == HOVER_COLOR));
         assert_eq!(
@@ -644,11 +644,18 @@ mod tests {
             .iter()
             .all(|v| (v.position.distance(point) - radius).abs() < 1e-5));
         options.hint_lines = true;
-        let with_hints = overlays_for(&db, None, &[], Some(point), &options);
+        let with_hints = overlays_for(&db, &db.instances, None, &[], Some(point), &options);
         assert_eq!(with_hints.world.vertices.len(), 6);
         assert_eq!(with_hints.see_through.vertices.len(), 24);
         // Indices outside the world are ignored; no point, no octahedron.
-        let none = overlays_for(&db, Some(usize::MAX), &[db.instances.len()], None, &options);
+        let none = overlays_for(
+            &db,
+            &db.instances,
+            Some(usize::MAX),
+            &[db.instances.len()],
+            None,
+            &options,
+        );
         assert!(none.is_empty());
     }
 
@@ -661,7 +668,7 @@ mod tests {
         let turn = Affine3A::from_rotation_z(30f32.to_radians());
         db.instances[index].placement = turn * db.instances[index].placement;
         let options = OverlayOptions::new(Vec3::ZERO, 60.0, 720);
-        let lines = overlays_for(&db, None, &[index], None, &options);
+        let lines = overlays_for(&db, &db.instances, None, &[index], None, &options);
         let mut expected = LineSet::default();
         expected.push_oriented_box(
             &db.classes[class].bounds,
@@ -719,7 +726,7 @@ mod tests {
         let (db, _) = load_generated(&generate(Preset::Room, 1), &mut Silent).unwrap();
         let camera = Camera::new(Vec3::new(2.0, 3.0, 1.6), -90.0, 0.0);
         let mut set = VisibleSet::new();
-        let stats = Visibility::new(&db).compute(&db, &camera, 16.0 / 9.0, &mut set);
+        let stats = Visibility::new(&db, &db.instances).compute(&db, &camera, 16.0 / 9.0, &mut set);
         let cell = stats.eye_cell.expect("the eye is in the office");
         let mut lines = OverlayLines::new();
         push_visibility_debug(&mut lines, &db, &set, Some(cell));

@@ -4,7 +4,7 @@
 use glam::Vec3;
 
 use crate::building::{CellGraph, CellId};
-use crate::database::{Instance, WorldDb};
+use crate::database::{ObjectTable, WorldDb};
 use crate::geom::Aabb;
 use crate::view::NEAR_PLANE;
 
@@ -24,10 +24,11 @@ pub(super) struct PortalGeometry {
     pub near_box: Aabb,
 }
 
-/// The cells' contents for visibility: built once from a database, kept up to date with
-/// [`Visibility::update_instance`] when objects move.
+/// The cells' contents for visibility: built once from a database and its objects, kept up to
+/// date with [`Visibility::update_instance`] when objects move.
 ///
-/// Instances are named by their index in [`WorldDb::instances`], which must stay stable: the
+/// Instances are named by their row ([`ObjectTable`]), which must stay stable, and the index
+/// keeps each one's world bounds, so the walk reads nothing but the index itself: the
 /// editor removes an object from the visible sets with [`Visibility::remove_instance`] (deleted,
 /// or stowed in the knapsack) and files it again with [`Visibility::add_instance`]; when the
 /// database renumbers its instances, build a new `Visibility`. Structure is immovable and filed
@@ -41,6 +42,8 @@ pub struct Visibility {
     pub(super) cell_pieces: Vec<Vec<u32>>,
     /// Per instance: the cells it is filed in (`None`: removed).
     pub(super) filed: Vec<Option<Vec<CellId>>>,
+    /// Per instance: its world bounds when last filed or moved.
+    pub(super) instance_bounds: Vec<Aabb>,
     /// Instances filed in no cell (outside every storey): always frustum culled. Ascending.
     pub(super) unplaced_instances: Vec<u32>,
     /// Pieces touching no cell: always frustum culled. Ascending.
@@ -61,16 +64,17 @@ fn index_u32(i: usize) -> u32 {
 }
 
 impl Visibility {
-    /// The index of `db`: its instances by their `cells`, its structure pieces by the cells
-    /// their boxes touch, its portals' planes.
+    /// The index of `db` and its `objects`: the objects by their cells, the structure pieces
+    /// by the cells their boxes touch, the portals' planes.
     #[must_use]
-    pub fn new(db: &WorldDb) -> Self {
+    pub fn new(db: &WorldDb, objects: &dyn ObjectTable) -> Self {
         let graph = &db.cells;
         let n = graph.cells.len();
         let mut vis = Self {
             cell_instances: vec![Vec::new(); n],
             cell_pieces: vec![Vec::new(); n],
-            filed: Vec::with_capacity(db.instances.len()),
+            filed: Vec::with_capacity(objects.rows()),
+            instance_bounds: Vec::with_capacity(objects.rows()),
             portals: portal_geometry(graph),
             outdoors: (0..n)
                 .filter(|&c| graph.cells[c].outdoors)
@@ -84,8 +88,10 @@ impl Visibility {
                 .collect(),
             ..Self::default()
         };
-        for (i, instance) in db.instances.iter().enumerate() {
-            vis.add_instance(i, instance);
+        for row in 0..objects.rows() {
+            if let Some(bounds) = objects.bounds_of(row) {
+                vis.add_instance(row, objects.cells_of(row), bounds);
+            }
         }
         for (j, bounds) in vis.piece_bounds.iter().enumerate() {
             let cells = graph.cells_touching(bounds);
@@ -100,16 +106,17 @@ impl Visibility {
         vis
     }
 
-    /// Files instance `index` in the cells `instance.cells` lists (replacing what it was filed
-    /// under, if anything); the index may be one past the last known instance.
-    pub fn add_instance(&mut self, index: usize, instance: &Instance) {
+    /// Files instance `index`, whose world bounds are `bounds`, in `cells` (replacing what it
+    /// was filed under, if anything); the index may be past the last known instance.
+    pub fn add_instance(&mut self, index: usize, cells: &[CellId], bounds: Aabb) {
         self.remove_instance(index);
         if self.filed.len() <= index {
             self.filed.resize(index + 1, None);
+            self.instance_bounds.resize(index + 1, Aabb::EMPTY);
         }
+        self.instance_bounds[index] = bounds;
         let id = index_u32(index);
-        let cells: Vec<CellId> = instance
-            .cells
+        let cells: Vec<CellId> = cells
             .iter()
             .copied()
             .filter(|c| c.index() < self.cell_instances.len())
@@ -124,9 +131,28 @@ impl Visibility {
         self.live += 1;
     }
 
-    /// Re-files instance `index` after it moved (its `cells` changed).
-    pub fn update_instance(&mut self, index: usize, instance: &Instance) {
-        self.add_instance(index, instance);
+    /// Instance `index` moved: it now has world bounds `bounds` and touches `cells`. It is
+    /// filed again only when its cells changed (a removed instance stays removed).
+    pub fn update_instance(&mut self, index: usize, cells: &[CellId], bounds: Aabb) {
+        let Some(Some(filed)) = self.filed.get(index) else {
+            return;
+        };
+        let n = self.cell_instances.len();
+        if filed
+            .iter()
+            .copied()
+            .eq(cells.iter().copied().filter(|c| c.index() < n))
+        {
+            self.instance_bounds[index] = bounds;
+        } else {
+            self.add_instance(index, cells, bounds);
+        }
+    }
+
+    /// The world bounds instance `index` was last filed or moved with.
+    #[must_use]
+    pub fn instance_bounds(&self, index: usize) -> Option<Aabb> {
+        self.instance_bounds.get(index).copied()
     }
 
     /// Takes instance `index` out of every cell: it is in no visible set until added again.

@@ -25,7 +25,7 @@
 //! use walkedit_engine::visibility::{Visibility, VisibleSet};
 //!
 //! let (db, _) = load_generated(&generate(Preset::Room, 1), &mut Silent).unwrap();
-//! let visibility = Visibility::new(&db);
+//! let visibility = Visibility::new(&db, &db.instances);
 //! let mut set = VisibleSet::new();
 //! let camera = Camera::new(Vec3::new(1.0, 1.0, 1.6), 30.0, -10.0);
 //! let stats = visibility.compute(&db, &camera, 16.0 / 9.0, &mut set);

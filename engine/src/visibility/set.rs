@@ -2,7 +2,7 @@
 //! from frame to frame, and [`VisibilityStats`], its per-frame figures.
 
 use crate::building::{CellId, PortalId};
-use crate::database::WorldDb;
+use crate::database::{ObjectTable, WorldDb};
 
 use super::rect::ScreenRect;
 
@@ -50,7 +50,7 @@ pub struct VisibilityStats {
 pub struct VisibleSet {
     /// Visible cells, ascending.
     pub cells: Vec<CellId>,
-    /// Visible instances (indices into [`WorldDb::instances`]), ascending.
+    /// Visible instances (rows, see [`crate::database::ObjectTable`]), ascending.
     pub instances: Vec<u32>,
     /// Visible structure pieces (indices into the structure's pieces), ascending.
     pub pieces: Vec<u32>,
@@ -119,14 +119,14 @@ impl VisibleSet {
     }
 
     /// The triangles the set draws: each visible instance's class mesh and each visible piece.
-    /// Indices that are not in `db` count nothing.
+    /// Indices that are not in `db` or `objects` count nothing.
     #[must_use]
-    pub fn triangles(&self, db: &WorldDb) -> usize {
+    pub fn triangles(&self, db: &WorldDb, objects: &dyn ObjectTable) -> usize {
         let objects: usize = self
             .instances
             .iter()
-            .filter_map(|&i| db.instances.get(i as usize))
-            .filter_map(|inst| db.classes.get(inst.class))
+            .filter_map(|&i| objects.class_of(i as usize))
+            .filter_map(|class| db.classes.get(class))
             .map(|c| c.mesh.triangle_count())
             .sum();
         let pieces: usize = self

@@ -146,7 +146,7 @@ impl Visibility {
             _ => false,
         };
         if walked {
-            self.cull_seen_cells(db, &view, out);
+            self.cull_seen_cells(&view, out);
         } else {
             stats.fallback = fallback.or(Some(Fallback::TraversalBound));
             self.cull_everything(db, &view, out);
@@ -277,7 +277,7 @@ impl Visibility {
     }
 
     /// Fills `out` from the cells the walk saw.
-    fn cull_seen_cells(&self, db: &WorldDb, view: &View, out: &mut VisibleSet) {
+    fn cull_seen_cells(&self, view: &View, out: &mut VisibleSet) {
         let s = &mut out.scratch;
         let stamp = s.stamp;
         for (c, rect) in s.cell_rects.iter().enumerate() {
@@ -286,13 +286,13 @@ impl Visibility {
             }
             out.cells.push(CellId(u32::try_from(c).unwrap_or(u32::MAX)));
             for &i in &self.cell_instances[c] {
-                let (Some(mark), Some(instance)) = (
+                let (Some(mark), Some(bounds)) = (
                     s.instance_marks.get_mut(i as usize),
-                    db.instances.get(i as usize),
+                    self.instance_bounds.get(i as usize),
                 ) else {
                     continue;
                 };
-                if *mark != stamp && view.keeps(&instance.bounds, rect) {
+                if *mark != stamp && view.keeps(bounds, rect) {
                     *mark = stamp;
                     out.instances.push(i);
                 }
@@ -310,7 +310,7 @@ impl Visibility {
                 }
             }
         }
-        self.cull_unplaced(db, view, out);
+        self.cull_unplaced(view, out);
         for (p, rect) in out.scratch.portal_rects.iter().enumerate() {
             if !rect.is_empty() {
                 out.portals
@@ -320,10 +320,10 @@ impl Visibility {
     }
 
     /// Frustum culls the instances and pieces that are in no cell.
-    fn cull_unplaced(&self, db: &WorldDb, view: &View, out: &mut VisibleSet) {
+    fn cull_unplaced(&self, view: &View, out: &mut VisibleSet) {
         for &i in &self.unplaced_instances {
-            if let Some(instance) = db.instances.get(i as usize) {
-                if view.frustum.intersects(&instance.bounds) {
+            if let Some(bounds) = self.instance_bounds.get(i as usize) {
+                if view.frustum.intersects(bounds) {
                     out.instances.push(i);
                 }
             }
@@ -344,8 +344,8 @@ impl Visibility {
             if filed.is_none() {
                 continue;
             }
-            if let Some(instance) = db.instances.get(i) {
-                if view.frustum.intersects(&instance.bounds) {
+            if let Some(bounds) = self.instance_bounds.get(i) {
+                if view.frustum.intersects(bounds) {
                     out.instances.push(u32::try_from(i).unwrap_or(u32::MAX));
                 }
             }

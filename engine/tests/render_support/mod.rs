@@ -2,7 +2,7 @@
 //! frames saved for a look.
 #![allow(dead_code)]
 
-use walkedit_engine::database::{load_generated, WorldDb};
+use walkedit_engine::database::{load_generated, Loaded};
 use walkedit_engine::generate::{generate, Preset};
 use walkedit_engine::progress::Silent;
 use walkedit_engine::render::{validation_layer_available, write_png, GpuContext, Image};
@@ -13,14 +13,14 @@ pub fn context() -> GpuContext {
 }
 
 /// The `room` preset, seed 1.
-pub fn room() -> WorldDb {
+pub fn room() -> Loaded {
     load_generated(&generate(Preset::Room, 1), &mut Silent)
         .expect("the room preset loads")
         .0
 }
 
 /// The index of the room's whiteboard.
-pub fn whiteboard(db: &WorldDb) -> usize {
+pub fn whiteboard(db: &Loaded) -> usize {
     db.instances
         .iter()
         .position(|i| i.name.ends_with("whiteboard1"))

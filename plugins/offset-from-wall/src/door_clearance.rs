@@ -23,7 +23,8 @@ use walkedit_ecs::{System, World};
 use walkedit_engine::building::plan::OpeningKind;
 use walkedit_engine::database::WorldDb;
 use walkedit_engine::geom::Aabb;
-use walkedit_systems::frame::{ObjectEntities, PlacementEpoch, Presences, Stowed, Warnings};
+use walkedit_systems::frame::{PlacementEpoch, Warnings};
+use walkedit_systems::objects::{reads_objects, Objects};
 
 /// The system's (and the check's) name.
 pub const CHECK: &str = "door_clearance";
@@ -111,16 +112,19 @@ pub fn clear_ways(db: &WorldDb) -> Vec<ClearWay> {
 /// The warnings for `db` as it stands: `(object, message)` for each placed object in each
 /// door's clear way, sorted by object, then message.
 #[must_use]
-pub fn door_warnings(db: &WorldDb, stowed: Presences<'_>) -> Vec<(String, String)> {
-    let ways = clear_ways(db);
+pub fn door_warnings(objects: &Objects<'_>) -> Vec<(String, String)> {
+    let ways = clear_ways(objects.db());
     let mut found = Vec::new();
-    for (index, instance) in db.instances.iter().enumerate() {
-        if !stowed.is_placed(index) || !is_finite(&instance.bounds) {
+    for object in objects.iter() {
+        let Some(bounds) = objects.bounds(object) else {
+            continue;
+        };
+        if !objects.is_tangible(object) || !is_finite(&bounds) {
             continue;
         }
-        for way in ways.iter().filter(|w| w.holds(&instance.bounds)) {
+        for way in ways.iter().filter(|w| w.holds(&bounds)) {
             found.push((
-                instance.name.clone(),
+                objects.name(object).to_owned(),
                 format!("stands in the clear way of door {}", way.door),
             ));
         }
@@ -146,7 +150,7 @@ pub fn door_clearance_system(world: &mut World) {
     if !epoch.changed_since(world.resource::<DoorClearance>().seen) {
         return;
     }
-    let found = door_warnings(world.resource::<WorldDb>(), Presences::of_world(world));
+    let found = door_warnings(&Objects::of_world(world));
     world.resource_mut::<Warnings>().replace(CHECK, found);
     world.resource_mut::<DoorClearance>().seen = Some(epoch.get());
 }
@@ -154,11 +158,8 @@ pub fn door_clearance_system(world: &mut World) {
 /// The system's schedule entry with its declared access.
 #[must_use]
 pub fn door_clearance() -> System {
-    System::new(CHECK, door_clearance_system)
+    reads_objects(System::new(CHECK, door_clearance_system))
         .reads_resource::<PlacementEpoch>()
-        .reads_resource::<WorldDb>()
-        .reads::<Stowed>()
-        .reads_resource::<ObjectEntities>()
         .writes_resource::<DoorClearance>()
         .writes_resource::<Warnings>()
 }

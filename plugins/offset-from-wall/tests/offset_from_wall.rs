@@ -6,13 +6,12 @@ use std::path::Path;
 
 use glam::Vec3;
 use walkedit_ecs::Entity;
-use walkedit_engine::database::{load_text, WorldDb};
+use walkedit_engine::database::{load_text, ObjectTable};
 use walkedit_plugin_offset_from_wall::{
     OffsetFromWall, OffsetFromWallPlugin, DEFAULT_DISTANCE, NAME, REACH,
 };
 use walkedit_systems::association::{
-    Behavior, BehaviorOf, ClassBehaviors, DragMode, Manipulation, PointerDrag, Registry,
-    RegistryError,
+    Behavior, ClassBehaviors, DragMode, Manipulation, PointerDrag, Registry, RegistryError,
 };
 use walkedit_systems::frame::world_of;
 use walkedit_systems::objects::Objects;
@@ -85,7 +84,7 @@ fn a_behave_line_may_name_it_once_the_plugin_is_registered() {
     let db = load_text(Path::new("behave.walk"), &scene).expect("scene loads");
     let behaviors = ClassBehaviors::from_db(&db, &registry()).expect("every name is registered");
     assert_eq!(
-        behaviors.behavior_of(&db, 0).associations,
+        behaviors.of_class(db.instances[0].class).associations,
         ["pseudo-gravity", "offset-from-wall"]
     );
     let err = ClassBehaviors::from_db(&db, &Registry::with_builtins()).unwrap_err();
@@ -99,14 +98,12 @@ fn a_behave_line_may_name_it_once_the_plugin_is_registered() {
 fn a_chair_dragged_to_the_wall_stops_half_a_metre_out_and_follows_the_pointer_beyond_reach() {
     let db = load_text(Path::new("chair.walk"), SCENE).expect("scene loads");
     let world = world_of(db);
-    let db = world.resource::<WorldDb>();
+    let db = Objects::of_world(&world);
     let objects = Objects::of_world(&world);
     let entities = objects.entities();
     let registry = registry();
-    let chair = db
-        .instances
-        .iter()
-        .position(|i| i.name == "chair1")
+    let chair = (0..db.len())
+        .find(|&r| db.entity(r).is_some_and(|e| db.name(e) == "chair1"))
         .unwrap();
     // Grabbed on its front face (towards the eye), half way up.
     let grab = Vec3::new(5.0, 5.0 - HALF_DEPTH, 0.45);
@@ -116,7 +113,7 @@ fn a_chair_dragged_to_the_wall_stops_half_a_metre_out_and_follows_the_pointer_be
         associations: vec!["pseudo-gravity".into(), NAME.into()],
     };
     let mut drag = translate(&objects, chair, grab, behavior);
-    let bounds = db.classes[db.instances[chair].class].bounds;
+    let bounds = db.db().classes[db.class_of(chair).expect("an object")].bounds;
 
     // Pushed into the wall (its back would be 0.1 m inside it), and left 1.4 m short of it:
     // both end with the back exactly 0.5 m out from the wall's face, on the floor.
@@ -140,7 +137,7 @@ fn a_chair_dragged_to_the_wall_stops_half_a_metre_out_and_follows_the_pointer_be
         assert!(p.z.abs() < 1e-4, "on the floor: {p}");
         assert!(
             pose.matrix3
-                .abs_diff_eq(db.instances[chair].placement.matrix3, 1e-6),
+                .abs_diff_eq(db.placement_of(chair).expect("placed").matrix3, 1e-6),
             "not turned"
         );
         assert_eq!(
@@ -166,7 +163,7 @@ fn a_chair_dragged_to_the_wall_stops_half_a_metre_out_and_follows_the_pointer_be
         poses,
         [(
             entities.of(chair).expect("an entity"),
-            db.instances[chair].placement
+            db.placement_of(chair).expect("placed")
         )]
     );
     assert_eq!(names(&objects, &links.rests_on), ["ground.slab0"]);
@@ -186,15 +183,13 @@ instance chair1 chair rotate z 30 translate 6 9 0
 ";
     let db = load_text(Path::new("turned.walk"), scene).expect("scene loads");
     let world = world_of(db);
-    let db = world.resource::<WorldDb>();
+    let db = Objects::of_world(&world);
     let objects = Objects::of_world(&world);
     let registry = registry();
-    let chair = db
-        .instances
-        .iter()
-        .position(|i| i.name == "chair1")
+    let chair = (0..db.len())
+        .find(|&r| db.entity(r).is_some_and(|e| db.name(e) == "chair1"))
         .unwrap();
-    let placement = db.instances[chair].placement;
+    let placement = db.placement_of(chair).expect("placed");
     let grab = placement.transform_point3(Vec3::new(0.0, 0.0, 0.45));
     let eye = grab + Vec3::new(0.0, -3.0, 1.2);
     let behavior = Behavior {
@@ -209,7 +204,7 @@ instance chair1 chair rotate z 30 translate 6 9 0
     let along = Vec3::new(10.0, 5.773503, 0.0).normalize();
     let normal = Vec3::new(along.y, -along.x, 0.0);
     let face = Vec3::new(2.0, 8.0, 0.0) + normal * 0.1;
-    let nearest = bounds_gap(db, chair, pose, face, normal);
+    let nearest = bounds_gap(&db, chair, pose, face, normal);
     assert!(
         (nearest - DEFAULT_DISTANCE).abs() < 1e-3,
         "the world bounds keep {nearest} m from the wall"
@@ -221,8 +216,14 @@ instance chair1 chair rotate z 30 translate 6 9 0
     );
 }
 
-fn bounds_gap(db: &WorldDb, object: usize, pose: glam::Affine3A, face: Vec3, normal: Vec3) -> f32 {
-    db.classes[db.instances[object].class]
+fn bounds_gap(
+    db: &Objects<'_>,
+    object: usize,
+    pose: glam::Affine3A,
+    face: Vec3,
+    normal: Vec3,
+) -> f32 {
+    db.db().classes[db.class_of(object).expect("an object")]
         .bounds
         .transformed(&pose)
         .corners()

@@ -7,7 +7,10 @@
 //! [`BehaviorEdit`]) carries one on its entity, and every other object behaves as its class
 //! (`crate::frame::ObjectBehaviors`).
 
+use walkedit_ecs::Entity;
 use walkedit_engine::database::WorldDb;
+
+use crate::objects::Objects;
 
 use super::{Registry, RegistryError};
 
@@ -125,8 +128,8 @@ pub struct ClassBehaviors(pub Vec<Behavior>);
 
 /// Where the models get an object's behaviour.
 pub trait BehaviorOf {
-    /// The behaviour of `object` (an index into `db.instances`).
-    fn behavior_of(&self, db: &WorldDb, object: usize) -> Behavior;
+    /// The behaviour of object `object`.
+    fn behavior_of(&self, objects: &Objects<'_>, object: Entity) -> Behavior;
 }
 
 impl ClassBehaviors {
@@ -160,10 +163,10 @@ impl ClassBehaviors {
 }
 
 impl BehaviorOf for ClassBehaviors {
-    fn behavior_of(&self, db: &WorldDb, object: usize) -> Behavior {
-        db.instances
-            .get(object)
-            .map(|i| self.of_class(i.class))
+    fn behavior_of(&self, objects: &Objects<'_>, object: Entity) -> Behavior {
+        objects
+            .class_index(object)
+            .map(|class| self.of_class(class))
             .unwrap_or_default()
     }
 }

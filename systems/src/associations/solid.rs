@@ -395,17 +395,16 @@ mod tests {
     use std::path::Path;
 
     use glam::{Affine3A, Quat, Vec3};
-    use walkedit_engine::database::{load_text, WorldDb};
+    use walkedit_engine::database::load_text;
     use walkedit_engine::generate::rng::Rng;
     use walkedit_engine::physics::sweep::depth;
-    use walkedit_engine::visibility::Visibility;
 
     use super::{placed, DEPTH};
     use crate::association::{Behavior, DragMode, Manipulation, PointerDrag, Registry};
-    use crate::frame::{sync_objects, world_of};
+    use crate::frame::{apply_pending, queue, world_of};
     use crate::objects::Objects;
-    use crate::placement::place_objects;
-    use walkedit_ecs::World;
+    use walkedit_ecs::{Entity, World};
+    use walkedit_engine::database::ObjectTable;
 
     /// A plank and a crate far from the origin (where `f32` rounds coordinates to about a
     /// micrometre), both turned by the same odd angle.
@@ -431,27 +430,30 @@ instance crate1 crate rotate z 73 translate 2 2 0
             .fold(f32::NEG_INFINITY, f32::max)
     }
 
-    /// Places objects as `sync_spatial` does: the database, its indexes and the entities.
-    fn place(world: &mut World, visibility: &mut Visibility, poses: Vec<(usize, Affine3A)>) {
-        let rows: Vec<usize> = poses.iter().map(|&(o, _)| o).collect();
-        place_objects(world.resource_mut::<WorldDb>(), visibility, poses);
-        sync_objects(world, &rows);
+    /// Places objects as `sync_spatial` does: the entities and the indexes.
+    fn place(world: &mut World, poses: Vec<(Entity, Affine3A)>) {
+        for (object, pose) in poses {
+            queue(world, object, pose);
+        }
+        apply_pending(world);
     }
 
     #[test]
     fn a_pair_deeper_than_the_allowance_never_ends_a_drag_deeper() {
         let mut world = world_of(load_text(Path::new("depth.walk"), SCENE).expect("scene loads"));
-        let mut visibility = Visibility::new(world.resource::<WorldDb>());
-        let db = world.resource::<WorldDb>();
-        let row = |name: &str| db.instances.iter().position(|o| o.name == name);
+        let objects = Objects::of_world(&world);
+        let row = |name: &str| {
+            (0..objects.len()).find(|&r| objects.entity(r).is_some_and(|e| objects.name(e) == name))
+        };
         let (plank, crate_) = (row("plank1").unwrap_or(1), row("crate1").unwrap_or(0));
+        let crate_entity = objects.entity(crate_).expect("an entity");
         // The crate against the plank's east end, 3 allowances deep along the plank.
         let turn = Quat::from_rotation_z(73f32.to_radians());
         let along = turn * Vec3::X;
         let across = turn * Vec3::Y;
-        let start = db.instances[plank].placement
+        let start = objects.placement_of(plank).expect("placed")
             * Affine3A::from_translation(Vec3::new(0.8 - 3.0 * DEPTH, 0.05, 0.0));
-        place(&mut world, &mut visibility, vec![(crate_, start)]);
+        place(&mut world, vec![(crate_entity, start)]);
         let first = pair_depth(&world, crate_, plank);
         assert!(first > 2.0 * DEPTH, "{first}");
         let registry = Registry::with_builtins();
@@ -462,15 +464,14 @@ instance crate1 crate rotate z 73 translate 2 2 0
         let mut rng = Rng::new(0xdee9);
         let (mut slid_deep, mut stayed_deep) = (0, 0);
         for drag in 0..300 {
-            let db = world.resource::<WorldDb>();
-            let before = db.instances[crate_].placement;
+            let objects = Objects::of_world(&world);
+            let before = objects.placement_of(crate_).expect("placed");
             let d0 = pair_depth(&world, crate_, plank);
             let grab = before.transform_point3(Vec3::new(0.0, 0.0, 0.4));
             let eye = grab + Vec3::new(0.0, 0.0, 3.0);
             // Where the crate is across the plank's end; slides keep it on the end face.
-            let off = (db.instances[crate_].bounds.center() - db.instances[plank].bounds.center())
-                .dot(across);
-            let objects = Objects::of_world(&world);
+            let center = |row| objects.bounds_of(row).expect("placed").center();
+            let off = (center(crate_) - center(plank)).dot(across);
             let mut manipulation = Manipulation::alone(
                 &objects,
                 objects.entity(crate_).expect("an entity"),
@@ -488,15 +489,10 @@ instance crate1 crate rotate z 73 translate 2 2 0
                 manipulation.step(&objects, &registry, &PointerDrag::aimed(eye, grab, target));
             }
             let (poses, _) = manipulation.release();
-            let entities = objects.entities();
-            let poses: Vec<_> = poses
-                .into_iter()
-                .filter_map(|(e, pose)| Some((entities.row_of(e)?, pose)))
-                .collect();
-            place(&mut world, &mut visibility, poses);
+            place(&mut world, poses);
             let d1 = pair_depth(&world, crate_, plank);
             if d0 > DEPTH {
-                if world.resource::<WorldDb>().instances[crate_].placement == before {
+                if Objects::of_world(&world).placement_of(crate_) == Some(before) {
                     stayed_deep += 1;
                 } else {
                     slid_deep += 1;

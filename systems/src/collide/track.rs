@@ -24,14 +24,14 @@ use std::collections::BTreeMap;
 
 use glam::Affine3A;
 use walkedit_engine::building::CellId;
-use walkedit_engine::database::WorldDb;
+use walkedit_engine::database::ObjectTable;
 use walkedit_engine::visibility::Visibility;
 
 use walkedit_engine::physics::gjk::object_distance;
 
 use super::links::{CollisionLinks, Link};
-use crate::entity_index::ObjectEntities;
 use crate::grouping::Gathering;
+use crate::objects::Objects;
 
 /// What one frame of the collide step did.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -102,20 +102,25 @@ impl Collide {
 /// What the collide step reads: the world and the objects filed in each cell.
 #[derive(Clone, Copy)]
 pub struct CollideWorld<'a> {
-    /// The world database (placements, cells, classes' convex pieces).
-    pub db: &'a WorldDb,
-    /// The entity of each object (the gathering names its members by entity).
-    pub entities: &'a ObjectEntities,
+    /// The objects (placements, cells, classes' convex pieces; the gathering names its
+    /// members by entity, this step by row).
+    pub objects: &'a Objects<'a>,
     /// The objects filed in each cell.
     pub visibility: &'a Visibility,
 }
 
 /// Whether the object is in the world: it exists and is not stowed (disabled in the spatial
 /// index).
-fn tangible(db: &WorldDb, object: usize) -> bool {
-    db.instances
-        .get(object)
-        .is_some_and(|inst| inst.slot.and_then(|s| db.spatial.is_enabled(s)) != Some(false))
+fn tangible(objects: &Objects<'_>, object: usize) -> bool {
+    objects
+        .entity(object)
+        .is_some_and(|e| objects.is_tangible(e))
+}
+
+/// The class and cells of the object at row `object`.
+fn class_and_cells<'w>(objects: &Objects<'w>, object: usize) -> Option<(usize, &'w [CellId])> {
+    let entity = objects.entity(object)?;
+    Some((objects.class_index(entity)?, objects.cells(entity)))
 }
 
 /// Whether two ascending cell lists share a cell.
@@ -145,12 +150,12 @@ fn link_in_cell(
     let mut made = 0;
     for &m in filed {
         let m = m as usize;
-        if !is_member(m) || only.is_some_and(|x| x != m) || !tangible(world.db, m) {
+        if !is_member(m) || only.is_some_and(|x| x != m) || !tangible(world.objects, m) {
             continue;
         }
         for &o in filed {
             let o = o as usize;
-            if !is_member(o) && tangible(world.db, o) && links.link(m, o) {
+            if !is_member(o) && tangible(world.objects, o) && links.link(m, o) {
                 made += 1;
             }
         }
@@ -167,7 +172,8 @@ pub fn collide_step(
     gathering: &Gathering,
     moving: &[(usize, Affine3A)],
 ) -> CollideStats {
-    let db = world.db;
+    let objects = world.objects;
+    let db = objects.db();
     let mut stats = CollideStats::default();
     let restarted = state.run != Some(gathering.runs());
     if restarted {
@@ -179,7 +185,7 @@ pub fn collide_step(
     let mut members: Vec<usize> = gathering
         .members()
         .iter()
-        .filter_map(|&e| world.entities.row_of(e))
+        .filter_map(|&e| objects.row(e))
         .collect();
     members.sort_unstable();
     let members = members.as_slice();
@@ -198,10 +204,10 @@ pub fn collide_step(
         if state.members.binary_search(&m).is_ok() {
             continue;
         }
-        let Some(instance) = db.instances.get(m) else {
+        let Some((_, cells)) = class_and_cells(objects, m) else {
             continue;
         };
-        for &c in &instance.cells {
+        for &c in cells {
             if state.is_met(c) && !fresh_cells.contains(&c) {
                 stats.linked += link_in_cell(&mut state.links, world, members, c, Some(m));
             }
@@ -219,23 +225,23 @@ pub fn collide_step(
         let last = poses.partition_point(|p| p.0 <= o);
         match last.checked_sub(1).map(|k| poses[k]) {
             Some((x, pose)) if x == o => pose,
-            _ => db.instances[o].placement,
+            _ => objects
+                .entity(o)
+                .and_then(|e| objects.placement(e))
+                .unwrap_or(Affine3A::IDENTITY),
         }
     };
     // The objects whose placement, class, presence or cells changed since the last step.
     let mut changed = Vec::new();
     for o in state.links.objects() {
-        let Some(instance) = db.instances.get(o) else {
+        let Some((class, cells)) = class_and_cells(objects, o) else {
             changed.push(o);
             continue;
         };
         let pose = pose_of(o);
-        let tangible = tangible(db, o);
+        let tangible = tangible(objects, o);
         let same = state.seen.get(&o).is_some_and(|s| {
-            s.pose == pose
-                && s.class == instance.class
-                && s.tangible == tangible
-                && s.cells == instance.cells
+            s.pose == pose && s.class == class && s.tangible == tangible && s.cells == cells
         });
         if !same {
             changed.push(o);
@@ -243,9 +249,9 @@ pub fn collide_step(
                 o,
                 Seen {
                     pose,
-                    class: instance.class,
+                    class,
                     tangible,
-                    cells: instance.cells.clone(),
+                    cells: cells.to_vec(),
                 },
             );
         }
@@ -255,9 +261,9 @@ pub fn collide_step(
     let mut gone = Vec::new();
     let mut update = |(a, b): (usize, usize), link: &mut Link| {
         let keep = is_member(a) != is_member(b)
-            && tangible(db, a)
-            && tangible(db, b)
-            && share_cell(&db.instances[a].cells, &db.instances[b].cells);
+            && tangible(objects, a)
+            && tangible(objects, b)
+            && share_cell(objects.cells_of(a), objects.cells_of(b));
         if !keep {
             gone.push((a, b));
             return;
@@ -266,8 +272,11 @@ pub fn collide_step(
         if link.poses == Some(poses) {
             return;
         }
-        let pieces_a = &db.classes[db.instances[a].class].physics.pieces;
-        let pieces_b = &db.classes[db.instances[b].class].physics.pieces;
+        let pieces = |o: usize| {
+            let class = objects.class_of(o).and_then(|c| db.classes.get(c));
+            class.map_or(&[][..], |c| c.physics.pieces.as_slice())
+        };
+        let (pieces_a, pieces_b) = (pieces(a), pieces(b));
         link.closest = object_distance(pieces_a, &poses.0, pieces_b, &poses.1, &mut link.cache);
         link.poses = Some(poses);
         if let Some(found) = link.closest {

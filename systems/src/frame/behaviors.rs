@@ -8,11 +8,11 @@
 //! behaviour as one. Systems that read behaviours declare the `Behavior` component and the
 //! `ClassBehaviors` and `ObjectEntities` resources.
 
-use walkedit_ecs::World;
-use walkedit_engine::database::WorldDb;
+use walkedit_ecs::{Entity, World};
 
 use super::entities::object_entity;
 use crate::association::{Behavior, BehaviorOf, ClassBehaviors};
+use crate::objects::Objects;
 
 /// Each object's behaviour, read from the world (see the module docs).
 #[derive(Clone, Copy)]
@@ -30,7 +30,19 @@ impl<'w> ObjectBehaviors<'w> {
     /// The behaviour of `object`: its override, else its class's, else the default.
     #[must_use]
     pub fn of(&self, object: usize) -> Behavior {
-        self.behavior_of(self.world.resource::<WorldDb>(), object)
+        match self.own(object) {
+            Some(b) => b.clone(),
+            None => self.class_default(object_entity(self.world, object)),
+        }
+    }
+
+    /// The behaviour of `object`'s class (the default for no object).
+    fn class_default(&self, object: Option<Entity>) -> Behavior {
+        let class = object.and_then(|e| self.world.get::<crate::components::ClassRef>(e));
+        match (self.world.get_resource::<ClassBehaviors>(), class) {
+            (Some(behaviors), Some(class)) => behaviors.of_class(class.0),
+            _ => Behavior::default(),
+        }
     }
 
     /// The override of `object`, if it has one.
@@ -41,13 +53,13 @@ impl<'w> ObjectBehaviors<'w> {
 }
 
 impl BehaviorOf for ObjectBehaviors<'_> {
-    fn behavior_of(&self, db: &WorldDb, object: usize) -> Behavior {
-        match self.own(object) {
+    fn behavior_of(&self, objects: &Objects<'_>, object: Entity) -> Behavior {
+        match self.world.get::<Behavior>(object) {
             Some(b) => b.clone(),
             None => self
                 .world
                 .get_resource::<ClassBehaviors>()
-                .map(|c| c.behavior_of(db, object))
+                .map(|c| c.behavior_of(objects, object))
                 .unwrap_or_default(),
         }
     }

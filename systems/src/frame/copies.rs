@@ -1,6 +1,6 @@
-//! Copies (thesis §3.4.1–3.4.2): a copy is a new instance appended to `WorldDb::instances` —
-//! same class, a given placement — filed in the spatial index and the visibility index and
-//! given its entity, with the links and the behaviour of its own the copy carries.
+//! Copies (thesis §3.4.1–3.4.2): a copy is a new object at the next row — same class, a given
+//! placement — filed in the spatial index and the visibility index and given its entity
+//! ([`add_object`]), with the links and the behaviour of its own the copy carries.
 //!
 //! Its name is the source's name, `_`, and a random suffix: the thesis's answer to the naming
 //! problem (no counters to rebuild when a script from another session is loaded; a large
@@ -11,12 +11,12 @@
 use crate::association::Links;
 use glam::Affine3A;
 use walkedit_ecs::{Entity, StateHash, StateHasher, World};
-use walkedit_engine::database::{ProbeTarget, WorldDb};
-use walkedit_engine::visibility::Visibility;
 
 use super::behaviors::{set_behavior, ObjectBehaviors};
-use super::entities::{give_entity, spawn_new_objects};
+use super::entities::{add_object, NewObject};
 use super::links::with_links;
+use crate::components::{SpatialSlot, Statement};
+use crate::objects::Objects;
 
 /// Letters of a copy's suffix.
 const SUFFIX_LETTERS: &[u8] = b"abcdefghijklmnopqrstuvwxyz0123456789";
@@ -39,10 +39,10 @@ impl CopyNames {
 
     /// A generator seeded from the scene: FNV-1a over its object names in order.
     #[must_use]
-    pub fn for_scene(db: &WorldDb) -> Self {
+    pub fn for_scene<'a>(names: impl IntoIterator<Item = &'a str>) -> Self {
         let mut h = StateHasher::default();
-        for instance in &db.instances {
-            h.add(&instance.name);
+        for name in names {
+            h.add(&name);
         }
         Self::new(h.finish())
     }
@@ -56,8 +56,8 @@ impl CopyNames {
         z ^ (z >> 31)
     }
 
-    /// A name for a copy of `source`: `<source>_<suffix>`, taken by no object of `db`.
-    pub fn name_for(&mut self, db: &WorldDb, source: &str) -> String {
+    /// A name for a copy of `source`: `<source>_<suffix>`, for which `taken` is false.
+    pub fn name_for(&mut self, taken: &dyn Fn(&str) -> bool, source: &str) -> String {
         loop {
             let mut bits = self.next_u64();
             let suffix: String = (0..SUFFIX_LEN)
@@ -68,7 +68,7 @@ impl CopyNames {
                 })
                 .collect();
             let name = format!("{source}_{suffix}");
-            if !name_taken(db, &name) {
+            if !taken(&name) {
                 return name;
             }
         }
@@ -81,10 +81,11 @@ impl StateHash for CopyNames {
     }
 }
 
-/// Whether an object of `db` (in the world, stowed or an undone copy) is called `name`.
+/// Whether an object of `world` (in the world, stowed or an undone copy) is called `name`.
 #[must_use]
-pub fn name_taken(db: &WorldDb, name: &str) -> bool {
-    db.instances.iter().any(|i| i.name == name)
+pub fn name_taken(world: &World, name: &str) -> bool {
+    let objects = Objects::of_world(world);
+    objects.iter().any(|o| objects.name(o) == name)
 }
 
 /// Appends a copy of `source` called `name` at `placement` resting on `links`, placed in the
@@ -98,28 +99,20 @@ pub fn append_copy(
     placement: Affine3A,
     links: Links,
 ) -> Option<usize> {
-    let object = world.resource_scope(|world, visibility: &mut Visibility| {
-        let db = world.resource_mut::<WorldDb>();
-        let mut instance = db.instances.get(source)?.clone();
-        let object = db.instances.len();
-        let class = db.spatial.class_of(instance.slot?)?;
-        let slot = db
-            .spatial
-            .add_instance(ProbeTarget::Object(object).id(), class, placement)
-            .ok()?;
-        db.spatial.update();
-        instance.name = name.to_owned();
-        instance.placement = placement;
-        instance.bounds = db.classes[instance.class].bounds.transformed(&placement);
-        instance.cells = db.cells.cells_touching(&instance.bounds);
-        instance.slot = Some(slot);
-        visibility.add_instance(object, &instance);
-        db.instances.push(instance);
-        Some(object)
-    })?;
-    if !give_entity(world, object, entity) {
-        spawn_new_objects(world);
-    }
+    let objects = Objects::of_world(world);
+    let from = objects.entity(source)?;
+    let spatial_class = world
+        .get::<SpatialSlot>(from)
+        .and_then(|slot| objects.db().spatial.class_of(slot.0))?;
+    let new = NewObject {
+        name: name.to_owned(),
+        class: objects.class_index(from)?,
+        spatial_class,
+        placement,
+        statement: world.get::<Statement>(from)?.0,
+        placed: true,
+    };
+    let (object, entity) = add_object(world, new, Some(entity))?;
     with_links(world, |c| c.set_links(entity, &links));
     if let Some(own) = ObjectBehaviors::of_world(world).own(source).cloned() {
         set_behavior(world, object, own);

@@ -42,7 +42,7 @@ use crate::association::{
 use crate::associations::{simulate, Simulation};
 use glam::{Affine3A, Vec2, Vec3};
 use walkedit_ecs::{Entity, World};
-use walkedit_engine::database::WorldDb;
+use walkedit_engine::database::ObjectTable;
 use walkedit_engine::physics::settle::{Outcome, SettleParams};
 
 use crate::objects::Objects;
@@ -65,20 +65,20 @@ use super::sync_spatial::PendingPlacements;
 /// The chunk of moving `group` from where it is by `motion`, the focal object's links
 /// becoming `focal_links`.
 fn moved_chunk(
-    db: &WorldDb,
+    objects: &Objects<'_>,
     links: &LinkCache<'_>,
     label: &str,
     group: &[usize],
     motion: Affine3A,
     focal: Option<(usize, Links)>,
 ) -> Chunk {
-    Chunk::transforms(label, group_edits(db, links, group, motion, focal))
+    Chunk::transforms(label, group_edits(objects, links, group, motion, focal))
 }
 
 /// The edits of moving `group` from where it is by `motion`, the focal object's links
 /// becoming `focal_links`.
 fn group_edits(
-    db: &WorldDb,
+    objects: &Objects<'_>,
     links: &LinkCache<'_>,
     group: &[usize],
     motion: Affine3A,
@@ -90,7 +90,7 @@ fn group_edits(
     group
         .iter()
         .filter_map(|&object| {
-            let before = db.instances[object].placement;
+            let before = objects.placement_of(object)?;
             let entity = links.entity(object)?;
             let links_before = links.links(entity);
             Some(ObjectEdit::member(
@@ -105,7 +105,6 @@ fn group_edits(
 
 /// Everything the drag system changes, taken out of the world for the frame.
 struct Edit<'w> {
-    db: &'w WorldDb,
     objects: Objects<'w>,
     registry: &'w Registry,
     job: &'w GroupJob,
@@ -190,7 +189,10 @@ impl Edit<'_> {
             &Command::Rotate { axis, degrees } => {
                 let motion = match self.selection.focal {
                     Some(focal) => {
-                        let c = self.db.instances[focal].bounds.center();
+                        let c = self
+                            .objects
+                            .bounds_of(focal)
+                            .map_or(Vec3::ZERO, |b| b.center());
                         Ok(Affine3A::from_translation(c)
                             * Affine3A::from_quat(rotation(axis, degrees))
                             * Affine3A::from_translation(-c))
@@ -238,8 +240,10 @@ impl Edit<'_> {
                     .into_iter()
                     .filter(|&m| !rode(&moved, m))
                     .collect();
-            let start = self.db.instances[object].placement;
             let (Some(entity), moving) = (entities.of(object), entities.of_rows(&group)) else {
+                continue;
+            };
+            let Some(start) = self.objects.placement(entity) else {
                 continue;
             };
             let Some((settled, links)) =
@@ -247,14 +251,19 @@ impl Edit<'_> {
             else {
                 continue;
             };
-            let motion = settled.pose * self.db.instances[object].placement.inverse();
-            let group_moves =
-                group_edits(self.db, &self.links, &group, motion, Some((object, links)));
+            let motion = settled.pose * start.inverse();
+            let group_moves = group_edits(
+                &self.objects,
+                &self.links,
+                &group,
+                motion,
+                Some((object, links)),
+            );
             for edit in &group_moves {
                 moved.insert(edit.object, edit.after);
             }
             edits.extend(group_moves);
-            let name = &self.db.instances[object].name;
+            let name = self.objects.name(entity);
             report.push(match settled.outcome {
                 Outcome::Rest => format!("{name} settled in {} steps", settled.iterations),
                 Outcome::Stuck => format!(
@@ -267,8 +276,11 @@ impl Edit<'_> {
             });
         }
         if let Some(focal) = self.selection.focal {
-            if let Some(after) = entities.of(focal).and_then(|e| moved.get(&e)) {
-                let motion = *after * self.db.instances[focal].placement.inverse();
+            let at = entities
+                .of(focal)
+                .and_then(|e| Some((moved.get(&e)?, self.objects.placement(e)?)));
+            if let Some((after, before)) = at {
+                let motion = *after * before.inverse();
                 self.move_selection_point(motion);
             }
         }
@@ -300,7 +312,7 @@ impl Edit<'_> {
         };
         let group = self.group();
         let label = command.to_string();
-        let chunk = moved_chunk(self.db, &self.links, &label, &group, motion, None);
+        let chunk = moved_chunk(&self.objects, &self.links, &label, &group, motion, None);
         self.commit(chunk);
         self.move_selection_point(motion);
     }
@@ -423,7 +435,7 @@ impl Edit<'_> {
             return self.say("warp: nothing under the cursor");
         };
         let chunk = moved_chunk(
-            self.db,
+            &self.objects,
             &self.links,
             "warp",
             &group,
@@ -455,7 +467,6 @@ pub fn drag_system(world: &mut World) {
     drag.adp = None;
     let settings = world.resource::<Settings>();
     let mut edit = Edit {
-        db: world.resource::<WorldDb>(),
         objects: Objects::of_world(world),
         registry: world.resource::<Registry>(),
         job: world.resource::<GroupJob>(),

@@ -23,17 +23,17 @@
 use crate::association::Links;
 use glam::Affine3A;
 use walkedit_ecs::{Entity, StateHash, StateHasher, World};
-use walkedit_engine::database::WorldDb;
 use walkedit_engine::visibility::Visibility;
 
 use super::copies::append_copy;
-use super::entities::{object_row, sync_name};
+use super::entities::object_row;
 use super::knapsack::Knapsack;
 use super::links::with_links;
 use super::placement_epoch::PlacementEpoch;
 use super::selection::Selection;
 use super::stowed::{set_presence, Presence, Presences};
 use super::sync_spatial::{apply_pending, queue};
+use crate::components::Name;
 
 /// One object's move in a chunk: a transform node.
 #[derive(Clone, Debug, PartialEq)]
@@ -327,10 +327,9 @@ pub fn apply_operation(world: &mut World, op: &Operation, undo: bool) {
         }
         Operation::Rename { from, to, .. } => {
             let name = if undo { from } else { to };
-            if let Some(instance) = world.resource_mut::<WorldDb>().instances.get_mut(object) {
-                instance.name.clone_from(name);
+            if let Some(n) = world.get_mut::<Name>(entity) {
+                n.0.clone_from(name);
             }
-            sync_name(world, object);
         }
     }
 }

@@ -1,36 +1,38 @@
 //! The world's entities (DESIGN §4): one per object instance, structure piece, door and window
-//! opening, elevator car, and the local user's avatar, spawned from the world database when
-//! the app is assembled ([`spawn_entities`]).
+//! opening, elevator car, and the local user's avatar, spawned from a loaded scene when the
+//! app is assembled ([`spawn_entities`]).
 //!
 //! # Design
-//! [`ObjectEntities`] names the entity of each object by its index in the instance table, the
-//! index the spatial index, the visibility index and the renderer address objects by (and of
+//! The entities are where objects live: the world database keeps no instance table. The
+//! loader's table ([`Loaded::instances`]) is consumed here, each row becoming the components of
+//! one entity, and an object made during a session (a copy, a loaded object) is spawned by
+//! [`add_object`] at the next row. [`ObjectEntities`] names the entity of each object by that
+//! row, the id the spatial index, the visibility index and the renderer address it by (and of
 //! each structure piece and car by theirs). Every object entity carries its [`CachedLinks`],
 //! the association cache, from the start, so recording links never moves it between
-//! archetypes. The components of an object ([`Transform`], [`WorldBounds`], [`CellSpan`],
-//! [`Name`]) are written in one place each: placements by `sync_spatial` draining the placement
-//! queue ([`super::sync_spatial`]), names by the log's rename node, and the entities of objects
-//! made during a session (copies, loads) by [`spawn_new_objects`] as they are made.
+//! archetypes. An object's [`Transform`], [`WorldBounds`] and [`CellSpan`] are written by
+//! `sync_spatial` alone, draining the placement queue ([`super::sync_spatial`]).
 
+use glam::Affine3A;
 use walkedit_ecs::{Entity, World};
 use walkedit_engine::building::plan::OpeningKind;
-use walkedit_engine::database::WorldDb;
+use walkedit_engine::database::{Instance, Loaded, ProbeTarget, WorldDb};
+use walkedit_engine::scene::SourcePos;
+use walkedit_engine::spatial::{ClassId, InstanceSlot};
+use walkedit_engine::visibility::Visibility;
 
 pub use crate::entity_index::ObjectEntities;
 
 use crate::components::{
-    CachedLinks, CellSpan, ClassRef, Name, ObjectIndex, PieceIndex, Platform, Structure,
-    StructureKind, Transform, UserAvatar, WorldBounds,
+    CachedLinks, CellSpan, ClassRef, Name, ObjectIndex, PieceIndex, Platform, SpatialSlot,
+    Statement, Structure, StructureKind, Transform, UserAvatar, WorldBounds,
 };
 
 /// The user name of the avatar at this workstation.
 pub const LOCAL_USER: &str = "local";
 
-/// The bundle of an object's entity, from its row of the instance table.
-fn object_bundle(
-    db: &WorldDb,
-    index: usize,
-) -> (
+/// The components of an object's entity.
+type ObjectBundle = (
     ObjectIndex,
     Name,
     ClassRef,
@@ -38,26 +40,36 @@ fn object_bundle(
     WorldBounds,
     CellSpan,
     CachedLinks,
-) {
-    let instance = &db.instances[index];
-    (
-        ObjectIndex(index),
-        Name(instance.name.clone()),
+    SpatialSlot,
+    Statement,
+);
+
+/// The bundle of the object at `row`, from its row of a loaded instance table (an instance the
+/// spatial index never took has none).
+fn object_bundle(row: usize, instance: Instance) -> Option<ObjectBundle> {
+    Some((
+        ObjectIndex(row),
+        Name(instance.name),
         ClassRef(instance.class),
         Transform(instance.placement),
         WorldBounds(instance.bounds),
-        CellSpan(instance.cells.clone()),
+        CellSpan(instance.cells),
         CachedLinks::default(),
-    )
+        SpatialSlot(instance.slot?),
+        Statement(instance.at),
+    ))
 }
 
-/// Spawns the entities of the world database in `world` (objects, structure pieces,
-/// openings, elevator cars, the avatar) and inserts [`ObjectEntities`].
-pub fn spawn_entities(world: &mut World) {
-    let db = world.resource::<WorldDb>();
-    let objects: Vec<_> = (0..db.instances.len())
-        .map(|i| object_bundle(db, i))
+/// Spawns the entities of the world database in `world` and of `instances`, the objects
+/// loaded with it (objects, structure pieces, openings, elevator cars, the avatar), and
+/// inserts [`ObjectEntities`].
+pub fn spawn_entities(world: &mut World, instances: Vec<Instance>) {
+    let objects: Vec<_> = instances
+        .into_iter()
+        .enumerate()
+        .filter_map(|(row, instance)| object_bundle(row, instance))
         .collect();
+    let db = world.resource::<WorldDb>();
     let pieces: Vec<_> = db
         .structure
         .pieces
@@ -109,130 +121,105 @@ pub fn spawn_entities(world: &mut World) {
     world.insert_resource(ObjectEntities::new(objects, pieces, platforms));
 }
 
-/// A world holding `db` and the entities spawned from it (for models driven without the
-/// app's schedule: tests, benchmarks, tools).
+/// A world holding `loaded`'s database and the entities spawned from it (for models driven
+/// without the app's schedule: tests, benchmarks, tools), with its visibility index.
 #[must_use]
-pub fn world_of(db: WorldDb) -> World {
+pub fn world_of(loaded: Loaded) -> World {
+    let Loaded { db, instances } = loaded;
     let mut world = World::new();
+    world.insert_resource(Visibility::new(&db, &instances));
     world.insert_resource(db);
-    spawn_entities(&mut world);
+    spawn_entities(&mut world, instances);
     world
 }
 
-/// Spawns the entities of the objects added to the instance table since the last spawn
-/// (copies, loads); returns how many.
-pub fn spawn_new_objects(world: &mut World) -> usize {
-    let Some(known) = world
-        .get_resource::<ObjectEntities>()
-        .map(ObjectEntities::len)
-    else {
-        return 0;
-    };
-    let db = world.resource::<WorldDb>();
-    let bundles: Vec<_> = (known..db.instances.len())
-        .map(|i| object_bundle(db, i))
-        .collect();
-    let spawned = world.spawn_batch(bundles);
-    let count = spawned.len();
-    world
-        .resource_mut::<ObjectEntities>()
-        .extend_objects(spawned);
-    count
+/// An object made during a session: a copy, or an object loaded from another scene.
+#[derive(Clone, Debug)]
+pub struct NewObject {
+    /// Its unique name.
+    pub name: String,
+    /// Its class (index into `WorldDb::classes`).
+    pub class: usize,
+    /// Its class's geometry in the spatial index.
+    pub spatial_class: ClassId,
+    /// Where it stands.
+    pub placement: Affine3A,
+    /// The statement writeback replaces ([`Statement`]).
+    pub statement: SourcePos,
+    /// Whether it enters the world placed: tangible in the spatial index and filed in the
+    /// visibility index (a loaded object enters stowed, and is neither).
+    pub placed: bool,
 }
 
-/// Gives object `index`, the next row of the instance table without an entity, the entity
-/// `entity` spawned bare for it (a copy's, made when its log node was); false, and nothing
-/// done, when `index` is not that row or `entity` is not alive.
-pub fn give_entity(world: &mut World, index: usize, entity: Entity) -> bool {
-    let Some(known) = world
-        .get_resource::<ObjectEntities>()
-        .map(ObjectEntities::len)
-    else {
-        return false;
+/// Adds `object` at the next row: its entry in the spatial index and, when placed, its filing
+/// in the visibility index, and its entity — `entity` when given (spawned bare when a copy's
+/// log node was made) and alive, else a new one. Returns its row and entity; `None`, and
+/// nothing done, for a placement the spatial index refuses.
+pub fn add_object(
+    world: &mut World,
+    object: NewObject,
+    entity: Option<Entity>,
+) -> Option<(usize, Entity)> {
+    let row = world.resource::<ObjectEntities>().len();
+    let db = world.resource_mut::<WorldDb>();
+    let slot: InstanceSlot = db
+        .spatial
+        .add_instance(
+            ProbeTarget::Object(row).id(),
+            object.spatial_class,
+            object.placement,
+        )
+        .ok()?;
+    if !object.placed {
+        let _ = db.spatial.set_enabled(slot, false);
+    }
+    db.spatial.update();
+    let bounds = db
+        .classes
+        .get(object.class)?
+        .bounds
+        .transformed(&object.placement);
+    let cells = db.cells.cells_touching(&bounds);
+    if object.placed {
+        if let Some(visibility) = world.get_resource_mut::<Visibility>() {
+            visibility.add_instance(row, &cells, bounds);
+        }
+    }
+    let bundle = (
+        ObjectIndex(row),
+        Name(object.name),
+        ClassRef(object.class),
+        Transform(object.placement),
+        WorldBounds(bounds),
+        CellSpan(cells),
+        CachedLinks::default(),
+        SpatialSlot(slot),
+        Statement(object.statement),
+    );
+    let entity = match entity.filter(|&e| world.contains(e)) {
+        Some(entity) => {
+            world
+                .insert(entity, bundle)
+                .expect("an entity alive a moment ago takes the bundle");
+            entity
+        }
+        None => world.spawn(bundle),
     };
-    let db = world.resource::<WorldDb>();
-    if known != index || index >= db.instances.len() {
-        return false;
-    }
-    let bundle = object_bundle(db, index);
-    if world.insert(entity, bundle).is_err() {
-        return false;
-    }
     world
         .resource_mut::<ObjectEntities>()
         .extend_objects([entity]);
-    true
+    Some((row, entity))
 }
 
-/// The row of the instance table that `entity` is (none for a copy's entity not yet given its
-/// row, or a despawned object).
+/// The row of object `entity` (none for a copy's entity not yet given its row, or a despawned
+/// object).
 #[must_use]
 pub fn object_row(world: &World, entity: Entity) -> Option<usize> {
     world.get::<ObjectIndex>(entity).map(|i| i.0)
 }
 
-/// The entity of object `index`, if the world has entities.
+/// The entity of the object at `row`, if the world has entities.
 #[must_use]
-pub fn object_entity(world: &World, index: usize) -> Option<Entity> {
-    world.get_resource::<ObjectEntities>()?.of(index)
-}
-
-/// Writes the placement, bounds and cells of each object of `objects` from the instance table
-/// into its entity (what `sync_spatial` does for the objects it moved): one query over all of
-/// them ([`World::query_each`]), and the cells copied only when they changed.
-pub fn sync_objects(world: &mut World, objects: &[usize]) {
-    sync_objects_with(world, objects, &mut (Vec::new(), Vec::new()));
-}
-
-/// [`sync_objects`] with buffers kept by the caller for the objects that have entities and
-/// those entities, so a caller that syncs every frame allocates nothing.
-pub(crate) fn sync_objects_with(
-    world: &mut World,
-    objects: &[usize],
-    (indices, handles): &mut (Vec<usize>, Vec<Entity>),
-) {
-    let Some(entities) = world.get_resource::<ObjectEntities>() else {
-        return;
-    };
-    indices.clear();
-    handles.clear();
-    for &index in objects {
-        if let Some(entity) = entities.of(index) {
-            indices.push(index);
-            handles.push(entity);
-        }
-    }
-    world.resource_scope(|world, db: &mut WorldDb| {
-        world.query_each::<(&mut Transform, &mut WorldBounds, &mut CellSpan)>(
-            handles,
-            |at, (t, b, c)| {
-                let Some(instance) = db.instances.get(indices[at]) else {
-                    return;
-                };
-                t.0 = instance.placement;
-                b.0 = instance.bounds;
-                if c.0 != instance.cells {
-                    c.0.clone_from(&instance.cells);
-                }
-            },
-        );
-    });
-}
-
-/// Writes object `index`'s name from the instance table into its entity.
-pub fn sync_name(world: &mut World, index: usize) {
-    let Some(entity) = object_entity(world, index) else {
-        return;
-    };
-    let Some(name) = world
-        .resource::<WorldDb>()
-        .instances
-        .get(index)
-        .map(|i| i.name.clone())
-    else {
-        return;
-    };
-    if let Some(n) = world.get_mut::<Name>(entity) {
-        n.0 = name;
-    }
+pub fn object_entity(world: &World, row: usize) -> Option<Entity> {
+    world.get_resource::<ObjectEntities>()?.of(row)
 }

@@ -23,9 +23,9 @@
 //! first; it first applies what they left pending, so the two compose.
 
 use crate::association::{warp, Links, Probe, Registry};
-use glam::Affine3A;
+use glam::{Affine3A, Vec3};
 use walkedit_ecs::{Entity, World};
-use walkedit_engine::database::WorldDb;
+use walkedit_engine::database::ObjectTable;
 
 use crate::entity_index::ObjectEntities;
 use crate::objects::Objects;
@@ -179,7 +179,7 @@ impl Run<'_> {
         focal: usize,
         group: &[usize],
     ) -> (Vec<Operation>, Vec<(usize, Entity)>, usize) {
-        let first = self.world.resource::<WorldDb>().instances.len();
+        let first = self.world.resource::<ObjectEntities>().len();
         let index_of = |o: usize| first + group.binary_search(&o).unwrap_or(0);
         let entities = self.world.resource::<ObjectEntities>();
         let source_entities: Option<Vec<Entity>> = group.iter().map(|&s| entities.of(s)).collect();
@@ -204,14 +204,16 @@ impl Run<'_> {
             .zip(&source_entities)
             .map(|(&s, &e)| (s, e, links_inside(&links.links(e), &sorted, &copy_of)))
             .collect();
-        for (k, ((source, source_entity, links), &object)) in
+        for (k, ((_, source_entity, links), &object)) in
             sources.into_iter().zip(&copy_entities).enumerate()
         {
-            let db = self.world.resource::<WorldDb>();
-            let instance = &db.instances[source];
-            let placement = instance.placement;
+            let objects = Objects::of_world(self.world);
+            let Some(placement) = objects.placement(source_entity) else {
+                continue;
+            };
+            let taken_in_world = |n: &str| objects.iter().any(|o| objects.name(o) == n);
             let name = loop {
-                let name = names.name_for(db, &instance.name);
+                let name = names.name_for(&taken_in_world, objects.name(source_entity));
                 if !taken.contains(&name) {
                     break name;
                 }
@@ -325,12 +327,14 @@ impl Run<'_> {
             (ops, objects, item_focal)
         };
         let links = LinkCache::new(self.world);
-        let db = self.world.resource::<WorldDb>();
+        let view = Objects::of_world(self.world);
         let Some(focal_entity) = objects.iter().find(|&&(i, _)| i == focal).map(|&(_, e)| e) else {
             return self.say(format!("{label}: the item's objects are gone"));
         };
         for (&(_, entity), &source) in objects.iter().zip(&item_group) {
-            let before = db.instances[source].placement;
+            let Some(before) = view.placement_of(source) else {
+                continue;
+            };
             let links_before = if copy {
                 match ops.iter().find(|op| op.object() == entity) {
                     Some(Operation::Copy { links, .. }) => links.clone(),
@@ -346,7 +350,9 @@ impl Run<'_> {
                 Some((focal_entity, &focal_links)),
             )));
         }
-        let center = db.instances[item_focal].bounds.center();
+        let center = view
+            .bounds_of(item_focal)
+            .map_or(Vec3::ZERO, |b| b.center());
         let mut selection = Selection::default();
         selection.select_only(focal, motion.transform_point3(center));
         let mut after = knapsack.clone();
@@ -381,12 +387,11 @@ impl Run<'_> {
         let Some(entity) = LinkCache::new(self.world).entity(object) else {
             return self.say("knapsack.rename: the item's objects are gone");
         };
-        let db = self.world.resource::<WorldDb>();
-        let from = db.instances[object].name.clone();
+        let from = Objects::of_world(self.world).name(entity).to_owned();
         if from == name {
             return;
         }
-        if name_taken(db, name) {
+        if name_taken(self.world, name) {
             return self.say(format!("knapsack.rename: the name {name:?} is taken"));
         }
         edit_log::commit(

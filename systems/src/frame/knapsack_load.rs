@@ -12,29 +12,25 @@
 //! log's [`Operation::Load`] nodes make it gone on undo and stowed again on redo. The classes
 //! stay when the load is undone (nothing refers to them then).
 
+use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
 use crate::association::{Behavior, Registry};
 use walkedit_ecs::World;
-use walkedit_engine::database::{load_path, load_text, Instance, ProbeTarget, WorldDb};
+use walkedit_engine::database::{load_path, load_text, Loaded, WorldDb};
 use walkedit_engine::progress::Silent;
 use walkedit_engine::scene::write::{behavior_line, class_line};
 use walkedit_engine::scene::writeback::NewClass;
-use walkedit_engine::scene::{ClassSource, FileId, SourcePos};
+use walkedit_engine::scene::ClassSource;
 
 use super::behaviors::set_behavior;
-use super::copies::{name_taken, CopyNames};
+use super::copies::CopyNames;
 use super::edit_log::{Chunk, Operation};
-use super::entities::{object_entity, spawn_new_objects};
+use super::entities::{add_object, object_entity, NewObject};
 use super::knapsack::{Item, Knapsack};
 use super::stowed::{mark_presence, Presence};
-
-/// Where a loaded object's statement is: none (line 0), until writeback gives it one.
-const NO_STATEMENT: SourcePos = SourcePos {
-    file: FileId(0),
-    line: 0,
-    column: 0,
-};
+use crate::components::NO_STATEMENT;
+use crate::objects::Objects;
 
 /// The file `path` names: as given when it exists, else beside the scene.
 fn resolve(db: &WorldDb, path: &str) -> PathBuf {
@@ -69,7 +65,7 @@ fn class_name_of(path: &Path) -> String {
 }
 
 /// The scene `path` holds (an OBJ file becomes one class and one instance of it).
-fn load_file(path: &Path) -> Result<WorldDb, String> {
+fn load_file(path: &Path) -> Result<Loaded, String> {
     let is_obj = path
         .extension()
         .and_then(|e| e.to_str())
@@ -139,10 +135,10 @@ fn declaration(loaded: &WorldDb, original: &str, name: &str, root: &Path) -> Opt
     Some(lines)
 }
 
-/// A name not taken in `db`: `name`, else `name_<suffix>`.
-fn free_name(db: &WorldDb, names: &mut CopyNames, name: &str) -> String {
-    if name_taken(db, name) {
-        names.name_for(db, name)
+/// A name not in `taken`: `name`, else `name_<suffix>`.
+fn free_name(taken: &BTreeSet<String>, names: &mut CopyNames, name: &str) -> String {
+    if taken.contains(name) {
+        names.name_for(&|n| taken.contains(n), name)
     } else {
         name.to_owned()
     }
@@ -173,6 +169,8 @@ pub fn load_into_knapsack(world: &mut World, path: &str) -> Result<Chunk, String
         })
         .collect();
     let mut names = *world.resource::<CopyNames>();
+    let objects = Objects::of_world(world);
+    let mut taken: BTreeSet<String> = objects.iter().map(|o| objects.name(o).to_owned()).collect();
     let mut declarations = Vec::new();
     let db = world.resource_mut::<WorldDb>();
     let mut class_ids = Vec::with_capacity(loaded.classes.len());
@@ -185,7 +183,7 @@ pub fn load_into_knapsack(world: &mut World, path: &str) -> Result<Chunk, String
         let original = class.name.clone();
         let mut class = class.clone();
         if db.classes.iter().any(|c| c.name == class.name) {
-            let suffix = names.name_for(db, &class.name);
+            let suffix = names.name_for(&|n| taken.contains(n), &class.name);
             class.name = suffix;
         }
         if let Some(lines) = declaration(&loaded, &original, &class.name, &db.scene.root_dir) {
@@ -201,35 +199,23 @@ pub fn load_into_knapsack(world: &mut World, path: &str) -> Result<Chunk, String
     }
     let mut objects = Vec::with_capacity(loaded.instances.len());
     for source in &loaded.instances {
-        let object = db.instances.len();
-        let class = class_index[source.class];
-        let slot = db
-            .spatial
-            .add_instance(
-                ProbeTarget::Object(object).id(),
-                class_ids[source.class],
-                source.placement,
-            )
-            .map_err(|e| e.to_string())?;
-        // Stowed from the start: intangible and filed in no cell.
-        let _ = db.spatial.set_enabled(slot, false);
-        let bounds = db.classes[class].bounds.transformed(&source.placement);
-        let name = free_name(db, &mut names, &source.name);
-        db.instances.push(Instance {
+        let name = free_name(&taken, &mut names, &source.name);
+        taken.insert(name.clone());
+        let new = NewObject {
             name,
-            class,
+            class: class_index[source.class],
+            spatial_class: class_ids[source.class],
             placement: source.placement,
-            bounds,
-            cells: db.cells.cells_touching(&bounds),
-            slot: Some(slot),
-            at: NO_STATEMENT,
-        });
+            statement: NO_STATEMENT,
+            // Stowed from the start: intangible and filed in no cell.
+            placed: false,
+        };
+        let (object, _) = add_object(world, new, None)
+            .ok_or_else(|| format!("{}: a placement the spatial index refuses", file.display()))?;
         objects.push((object, behaviors[source.class].clone()));
     }
-    db.spatial.update();
     *world.resource_mut::<CopyNames>() = names;
     world.resource_mut::<LoadedClasses>().0.extend(declarations);
-    spawn_new_objects(world);
     for (object, behavior) in &objects {
         mark_presence(world, *object, Presence::Gone);
         // The loaded class's `behave` line, as the object's own behaviour.

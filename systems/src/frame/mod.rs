@@ -82,8 +82,8 @@ pub use edit_log::{
 };
 pub use end_session::end_session;
 pub use entities::{
-    give_entity, object_entity, object_row, spawn_entities, spawn_new_objects, sync_name,
-    sync_objects, world_of, ObjectEntities, LOCAL_USER,
+    add_object, object_entity, object_row, spawn_entities, world_of, NewObject, ObjectEntities,
+    LOCAL_USER,
 };
 pub use gravity::{
     avatar_gravity_system, car_under, floor_below, gravity_params, toe_hold_below, Elevators,
@@ -111,7 +111,7 @@ pub use selection::{Hover, Selection};
 pub use selection_markers::{mark_selection_system, MarkedSelection};
 pub use settings::{check_setting, RedoMode, SelectBy, SettingError, Settings};
 pub use stowed::{mark_presence, set_presence, Presence, Presences, Stowed};
-pub use sync_spatial::{apply_pending, queue, sync_spatial_system, PendingPlacements};
+pub use sync_spatial::{apply_pending, place_now, queue, sync_spatial_system, PendingPlacements};
 pub use undo::undo_system;
 pub use visible::visibility_system;
 pub use warnings::{Warning, Warnings};

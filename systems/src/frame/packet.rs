@@ -19,6 +19,7 @@ use super::gravity::Elevators;
 use super::input_frame::InputFrame;
 use super::options::ViewOptions;
 use super::selection::{Hover, Selection};
+use crate::objects::Objects;
 
 /// What one frame draws (resource, filled by the `render` system).
 #[derive(Clone, Debug)]
@@ -90,7 +91,8 @@ fn existing(index: usize, count: usize) -> Option<u32> {
 /// Fills `packet` from the frame's resources.
 pub fn fill_packet(world: &World, packet: &mut FramePacket) {
     let db = world.resource::<WorldDb>();
-    let count = db.instances.len();
+    let objects = Objects::of_world(world);
+    let count = objects.len();
     let camera = world.resource::<Avatar>().camera();
     let viewport = *world.resource::<Viewport>();
     let set = world.resource::<VisibleSet>();
@@ -128,7 +130,7 @@ pub fn fill_packet(world: &World, packet: &mut FramePacket) {
     let mut options = OverlayOptions::new(camera.eye, camera.fov_y_deg, viewport.height);
     options.hint_lines = view.hint_lines;
     let point = selection.point.filter(|_| packet.focal.is_some());
-    packet.overlays = overlays_for(db, shown_hover, &selected, point, &options);
+    packet.overlays = overlays_for(db, &objects, shown_hover, &selected, point, &options);
     if view.portals {
         let eye_cell = world.resource::<VisibilityStats>().eye_cell;
         push_visibility_debug(&mut packet.overlays, db, set, eye_cell);

@@ -14,7 +14,7 @@
 //! nothing. Shift wins when both are held. Last, the hover is picked at the final pointer.
 
 use walkedit_ecs::World;
-use walkedit_engine::database::{ProbeTarget, WorldDb};
+use walkedit_engine::database::ProbeTarget;
 use walkedit_engine::geom::Ray;
 use walkedit_engine::spatial::exclude_none;
 
@@ -27,15 +27,17 @@ use super::picked::Picked;
 use super::projection::pixel_ray;
 use super::selection::{Hover, Selection};
 use super::settings::{SelectBy, Settings};
+use crate::objects::Objects;
 
 /// The object `ray` picks (see the module docs), if any.
 #[must_use]
-pub fn pick(db: &WorldDb, ray: &Ray, by: SelectBy) -> Option<Picked> {
+pub fn pick(objects: &Objects<'_>, ray: &Ray, by: SelectBy) -> Option<Picked> {
+    let db = objects.db();
     match by {
         SelectBy::Faces => {
             let hit = db.spatial.first_hit(ray, f32::MAX, &exclude_none)?;
             match ProbeTarget::from_id(hit.id) {
-                ProbeTarget::Object(object) if object < db.instances.len() => Some(Picked {
+                ProbeTarget::Object(object) if objects.entity(object).is_some() => Some(Picked {
                     object,
                     point: hit.point,
                 }),
@@ -49,12 +51,16 @@ pub fn pick(db: &WorldDb, ray: &Ray, by: SelectBy) -> Option<Picked> {
                 .first_hit(ray, f32::MAX, &not_objects)
                 .map_or(f32::MAX, |hit| hit.t);
             let mut best: Option<(f32, usize)> = None;
-            for (object, instance) in db.instances.iter().enumerate() {
-                let stowed = instance.slot.and_then(|s| db.spatial.is_enabled(s)) == Some(false);
-                if stowed || instance.bounds.is_empty() || instance.bounds.contains(ray.origin) {
+            for (object, entity) in (0..objects.len()).filter_map(|r| Some((r, objects.entity(r)?)))
+            {
+                let Some(bounds) = objects.bounds(entity) else {
+                    continue;
+                };
+                if !objects.is_tangible(entity) || bounds.is_empty() || bounds.contains(ray.origin)
+                {
                     continue;
                 }
-                if let Some((near, _)) = instance.bounds.ray_interval(ray, 0.0, wall) {
+                if let Some((near, _)) = bounds.ray_interval(ray, 0.0, wall) {
                     if best.is_none_or(|(t, _)| near < t) {
                         best = Some((near, object));
                     }
@@ -71,14 +77,14 @@ pub fn pick(db: &WorldDb, ray: &Ray, by: SelectBy) -> Option<Picked> {
 /// The pick at `pixel` from the avatar's eye, if any.
 #[must_use]
 pub fn pick_at(
-    db: &WorldDb,
+    objects: &Objects<'_>,
     avatar: &Avatar,
     viewport: Viewport,
     pixel: Option<[f32; 2]>,
     by: SelectBy,
 ) -> Option<Picked> {
     let ray = pixel_ray(&avatar.camera(), viewport, pixel?)?;
-    pick(db, &ray, by)
+    pick(objects, &ray, by)
 }
 
 /// The `pick` system (see the module docs).
@@ -94,13 +100,13 @@ pub fn pick_system(world: &mut World) {
             apply_view_command(&mut view, &mut settings, command);
         }
     }
-    let db = world.resource::<WorldDb>();
+    let objects = Objects::of_world(world);
     let avatar = *world.resource::<Avatar>();
     let viewport = *world.resource::<Viewport>();
     // Each press is picked once, here; `drag` and `group` read the hit off the click.
     let mut pressed = frame.pressed.clone();
     for click in &mut pressed {
-        click.hit = pick_at(db, &avatar, viewport, click.pointer, view.select_by);
+        click.hit = pick_at(&objects, &avatar, viewport, click.pointer, view.select_by);
     }
     for click in &pressed {
         let selects = match click.button {
@@ -118,9 +124,10 @@ pub fn pick_system(world: &mut World) {
             (false, None) => {}
         }
     }
-    selection.retain_existing(db.instances.len());
-    let hover =
-        Hover(pick_at(db, &avatar, viewport, frame.pointer, view.select_by).map(|p| p.object));
+    selection.retain_existing(objects.len());
+    let hover = Hover(
+        pick_at(&objects, &avatar, viewport, frame.pointer, view.select_by).map(|p| p.object),
+    );
     *world.resource_mut::<Selection>() = selection;
     *world.resource_mut::<ViewOptions>() = view;
     *world.resource_mut::<Settings>() = settings;

@@ -18,7 +18,8 @@ use crate::association::{Behavior, ClassBehaviors, Registry};
 use walkedit_ecs::{Schedule, System};
 
 use crate::components::{
-    CachedLinks, CellSpan, ClassRef, Focal, Name, ObjectIndex, Selected, Transform, WorldBounds,
+    CachedLinks, CellSpan, ClassRef, Focal, Name, ObjectIndex, Selected, SpatialSlot, Statement,
+    Transform, WorldBounds,
 };
 use walkedit_engine::database::WorldDb;
 use walkedit_engine::visibility::{Visibility, VisibilityStats, VisibleSet};
@@ -51,6 +52,7 @@ use super::stowed::Stowed;
 use super::sync_spatial::{sync_spatial_system, PendingPlacements};
 use super::undo::undo_system;
 use super::visible::visibility_system;
+use crate::objects::reads_objects;
 
 /// The access of a system that reads and writes the association cache through a
 /// [`LinkCache`](super::links::LinkCache): the objects' links, what lost one, and what each
@@ -62,20 +64,6 @@ fn uses_links(system: System) -> System {
         .reads::<ObjectIndex>()
 }
 
-/// The access of a system that reads the objects through [`Objects`]: the database, the
-/// entity map and the components it reads.
-fn reads_objects(system: System) -> System {
-    system
-        .reads_resource::<WorldDb>()
-        .reads_resource::<ObjectEntities>()
-        .reads::<Transform>()
-        .reads::<ClassRef>()
-        .reads::<WorldBounds>()
-        .reads::<CellSpan>()
-        .reads::<Name>()
-        .reads::<Stowed>()
-}
-
 /// The access of a system that applies nodes of the operation log (undo, redo, the knapsack):
 /// placements through the queue and its apply point, the objects' entities, presence, links,
 /// behaviours, copies, the selection and the knapsack the chunks carry.
@@ -84,6 +72,8 @@ fn applies_the_log(system: System) -> System {
         .writes_resource::<PendingPlacements>()
         .writes_resource::<ObjectEntities>()
         .writes::<ObjectIndex>()
+        .writes::<SpatialSlot>()
+        .writes::<Statement>()
         .writes::<ClassRef>()
         .writes::<Transform>()
         .writes::<WorldBounds>()
@@ -131,7 +121,7 @@ pub fn frame_schedule() -> Schedule {
                 .writes_resource::<Elevators>(),
         )
         .with(
-            System::new("pick", pick_system)
+            reads_objects(System::new("pick", pick_system))
                 .writes_resource::<InputFrame>()
                 .reads_resource::<WorldDb>()
                 .reads_resource::<Avatar>()
@@ -219,6 +209,9 @@ pub fn frame_schedule() -> Schedule {
             System::new("sync_spatial", sync_spatial_system)
                 .writes_resource::<PendingPlacements>()
                 .reads_resource::<ObjectEntities>()
+                .reads::<ObjectIndex>()
+                .reads::<ClassRef>()
+                .reads::<SpatialSlot>()
                 .writes::<Transform>()
                 .writes::<WorldBounds>()
                 .writes::<CellSpan>()
@@ -244,8 +237,7 @@ pub fn frame_schedule() -> Schedule {
                 .writes_resource::<VisibilityStats>(),
         )
         .with(
-            System::new("render", render_system)
-                .reads_resource::<WorldDb>()
+            reads_objects(System::new("render", render_system))
                 .reads_resource::<Avatar>()
                 .reads_resource::<Viewport>()
                 .reads_resource::<VisibleSet>()

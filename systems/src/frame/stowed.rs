@@ -15,6 +15,7 @@ use walkedit_engine::database::WorldDb;
 use walkedit_engine::visibility::Visibility;
 
 use super::entities::object_entity;
+use crate::components::{CellSpan, SpatialSlot, WorldBounds};
 pub use crate::components::{Presence, Stowed};
 
 /// Where each object is, read from the [`Stowed`] components of the world's object entities.
@@ -90,22 +91,26 @@ pub fn mark_presence(world: &mut World, object: usize, presence: Presence) {
 /// index brought up to date), its visibility filing added or removed, its [`Stowed`]
 /// component set ([`mark_presence`]). An unknown object is ignored.
 pub fn set_presence(world: &mut World, object: usize, presence: Presence) {
-    if object >= world.resource::<WorldDb>().instances.len() {
+    let Some(entity) = object_entity(world, object) else {
         return;
-    }
+    };
+    let (Some(slot), Some(bounds), Some(cells)) = (
+        world.get::<SpatialSlot>(entity).copied(),
+        world.get::<WorldBounds>(entity).map(|b| b.0),
+        world.get::<CellSpan>(entity).map(|c| c.0.clone()),
+    ) else {
+        return;
+    };
     let placed = presence == Presence::Placed;
-    world.resource_scope(|world, visibility: &mut Visibility| {
-        let db = world.resource_mut::<WorldDb>();
-        if let Some(slot) = db.instances[object].slot {
-            // The slot is the instance's own: the index cannot refuse it.
-            let _ = db.spatial.set_enabled(slot, placed);
-            db.spatial.update();
-        }
-        if placed {
-            visibility.add_instance(object, &db.instances[object]);
-        } else {
-            visibility.remove_instance(object);
-        }
-    });
+    let db = world.resource_mut::<WorldDb>();
+    // The slot is the object's own: the index cannot refuse it.
+    let _ = db.spatial.set_enabled(slot.0, placed);
+    db.spatial.update();
+    let visibility = world.resource_mut::<Visibility>();
+    if placed {
+        visibility.add_instance(object, &cells, bounds);
+    } else {
+        visibility.remove_instance(object);
+    }
     mark_presence(world, object, presence);
 }

@@ -4,35 +4,30 @@
 //! [`Entity`], and only [`apply_pending`], the body of the `sync_spatial` system, drains it.
 //!
 //! # Design
-//! Draining writes the placement into the world database's instance table, the object's world
-//! bounds and cells, its entry in the spatial index and its filing in the visibility index
-//! ([`crate::placement::place_objects`]), then the object entity's components
-//! ([`super::entities::sync_objects`]), and counts a move on the [`PlacementEpoch`]. The
+//! Draining writes the placement into the object's [`Transform`](crate::components::Transform),
+//! its world bounds and cells, its entry in the spatial index and its filing in the visibility
+//! index ([`crate::placement::place_objects`]), and counts a move on the [`PlacementEpoch`]. The
 //! `sync_spatial` system drains what the frame's manipulation queued; the log's transform node
 //! and the knapsack, which must see the placements they just made before their next step, drain
 //! at once through the same function (an apply point, like the ECS's command apply points).
 
 use glam::Affine3A;
 use walkedit_ecs::{Entity, StateHash, StateHasher, World};
-use walkedit_engine::database::WorldDb;
-use walkedit_engine::visibility::Visibility;
+use walkedit_engine::building::CellId;
 
-use super::entities::{sync_objects_with, ObjectEntities};
 use super::placement_epoch::PlacementEpoch;
 use crate::placement::place_objects;
 
 /// The placements waiting to be applied, in the order given (resource).
 ///
-/// Draining keeps its buffers between frames (the queue it swaps out, the objects whose
-/// placement changes and their entities), so a drag frame allocates nothing to place its group.
+/// Draining keeps its buffers between frames (the queue it swaps out, the entities placed and
+/// a cell list), so a drag frame allocates nothing to place its group.
 #[derive(Clone, Debug, Default)]
 pub struct PendingPlacements {
     queue: Vec<(Entity, Affine3A)>,
     draining: Vec<(Entity, Affine3A)>,
-    /// The draining placements by instance row (an entity that is no object left out).
-    rows: Vec<(usize, Affine3A)>,
-    changed: Vec<usize>,
-    synced: (Vec<usize>, Vec<Entity>),
+    handles: Vec<Entity>,
+    cells: Vec<CellId>,
 }
 
 impl PartialEq for PendingPlacements {
@@ -50,6 +45,13 @@ pub fn queue(world: &mut World, object: Entity, placement: Affine3A) {
     world
         .resource_mut::<PendingPlacements>()
         .push(object, placement);
+}
+
+/// Queues `object` to stand at `placement` and drains the queue at once (an apply point for
+/// code outside the schedule: tools and tests); returns how many objects moved.
+pub fn place_now(world: &mut World, object: Entity, placement: Affine3A) -> usize {
+    queue(world, object, placement);
+    apply_pending(world)
 }
 
 impl PendingPlacements {
@@ -91,36 +93,13 @@ pub fn apply_pending(world: &mut World) -> usize {
     }
     let mut pending = std::mem::take(queue);
     std::mem::swap(&mut pending.queue, &mut pending.draining);
-    let Some(entities) = world.get_resource::<ObjectEntities>() else {
-        pending.draining.clear();
-        *world.resource_mut::<PendingPlacements>() = pending;
-        return 0;
-    };
-    pending.rows.clear();
-    pending.rows.extend(
-        pending
-            .draining
-            .drain(..)
-            .filter_map(|(e, p)| Some((entities.row_of(e)?, p))),
+    let moved = place_objects(
+        world,
+        &pending.draining,
+        &mut pending.handles,
+        &mut pending.cells,
     );
-    // Only the objects whose placement changes have entities to write.
-    let db = world.resource::<WorldDb>();
-    pending.changed.clear();
-    pending.changed.extend(
-        pending
-            .rows
-            .iter()
-            .filter(|(o, p)| db.instances.get(*o).is_some_and(|i| i.placement != *p))
-            .map(|(o, _)| *o),
-    );
-    let moved = world.resource_scope(|world, visibility: &mut Visibility| {
-        place_objects(
-            world.resource_mut::<WorldDb>(),
-            visibility,
-            pending.rows.drain(..),
-        )
-    });
-    sync_objects_with(world, &pending.changed, &mut pending.synced);
+    pending.draining.clear();
     // Placements queued while draining (none today) stay queued behind the kept buffers.
     let queue = world.resource_mut::<PendingPlacements>();
     pending.queue.append(&mut queue.queue);

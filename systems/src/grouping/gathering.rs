@@ -506,7 +506,7 @@ instance cupB cup translate 5.2 5 1.05
             let db = load_text(Path::new("fig6.walk"), SCENE).expect("scene loads");
             let registry = Registry::with_builtins();
             let behaviors = ClassBehaviors::from_db(&db, &registry).expect("behaviours");
-            let visibility = Visibility::new(&db);
+            let visibility = Visibility::new(&db, &db.instances);
             Self {
                 ecs: crate::frame::world_of(db),
                 registry,

@@ -28,11 +28,7 @@ pub fn query_links(
     frame: Affine3A,
     also_blind: &[Entity],
 ) -> Links {
-    let (Some(row), Some(placement), Some(class)) = (
-        objects.row(object),
-        objects.placement(object),
-        objects.class(object),
-    ) else {
+    let (Some(placement), Some(class)) = (objects.placement(object), objects.class(object)) else {
         return Links::none();
     };
     let placement = frame * placement;
@@ -54,7 +50,7 @@ pub fn query_links(
     }
     let moving: &[Entity] = if blind.is_empty() { &alone } else { &blind };
     let probe = Probe::new(objects, point, moving);
-    let behavior = behaviors.behavior_of(objects.db(), row);
+    let behavior = behaviors.behavior_of(objects, object);
     run_chain(
         registry,
         &behavior.associations,

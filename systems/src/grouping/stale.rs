@@ -59,13 +59,11 @@ mod tests {
 
     use glam::{Affine3A, Vec3};
     use walkedit_ecs::World;
-    use walkedit_engine::database::{load_text, ProbeTarget, WorldDb};
-    use walkedit_engine::visibility::Visibility;
+    use walkedit_engine::database::{load_text, ProbeTarget};
 
     use super::*;
     use crate::components::{Presence, Stowed};
-    use crate::frame::{sync_objects, world_of};
-    use crate::placement::place_objects;
+    use crate::frame::{place_now, world_of};
 
     #[test]
     fn a_link_is_stale_once_its_reference_moved_away_or_was_stowed() {
@@ -77,7 +75,6 @@ mod tests {
             )
             .expect("scene loads"),
         );
-        let mut visibility = Visibility::new(world.resource::<WorldDb>());
         let (table, cup, slab) = {
             let objects = Objects::of_world(&world);
             let slab = objects.entities().of_target(ProbeTarget::Structure(0));
@@ -91,15 +88,10 @@ mod tests {
         assert!(!stale(&world), "the cup stands on the table");
         let objects = Objects::of_world(&world);
         assert!(is_stale(&objects, cup, slab), "no object to rest on");
-        let mut place = |world: &mut World, pose| {
-            place_objects(
-                world.resource_mut::<WorldDb>(),
-                &mut visibility,
-                [(0, pose)],
-            );
-            sync_objects(world, &[0]);
+        let place = |world: &mut World, pose| {
+            place_now(world, table, pose);
         };
-        let at = world.resource::<WorldDb>().instances[0].placement;
+        let at = objects.placement(table).expect("the table stands");
         place(
             &mut world,
             Affine3A::from_translation(Vec3::new(0.5, 0.0, 0.0)) * at,
