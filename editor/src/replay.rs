@@ -71,7 +71,7 @@ pub fn state_now(app: &App) -> StateDoc {
         &objects,
         app.frame_number(),
         avatar_of(app),
-        &app.selection().objects,
+        &app.selected_rows(),
         &|object| {
             links
                 .entity(object)
@@ -98,7 +98,7 @@ pub fn state_hash_now(app: &App) -> u64 {
     state_hash_stowed(
         &objects,
         avatar_of(app),
-        &app.selection().objects,
+        &app.selected_rows(),
         &|object| {
             links
                 .entity(object)

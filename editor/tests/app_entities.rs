@@ -182,7 +182,7 @@ fn the_selected_and_focal_markers_follow_the_selection() {
         Event::Down(Button::Left, ALT),
     ]);
     app.step(&[Event::Up(Button::Left, ALT)]);
-    assert_eq!(app.selection().objects, [0, 1], "the crate joined");
+    assert_eq!(app.selected_rows(), [0, 1], "the crate joined");
     assert_eq!(marked::<Selected>(&app), [0, 1]);
     assert_eq!(
         marked::<Focal>(&app),
@@ -201,7 +201,7 @@ fn the_selected_and_focal_markers_follow_the_selection() {
     assert!(app.selection().objects.is_empty());
     assert!(marked::<Selected>(&app).is_empty() && marked::<Focal>(&app).is_empty());
     app.step(&[Event::Command("undo".into())]);
-    assert_eq!(app.selection().objects, [0, 1]);
+    assert_eq!(app.selected_rows(), [0, 1]);
     assert_eq!(
         (marked::<Selected>(&app), marked::<Focal>(&app)),
         (vec![0, 1], vec![1])
@@ -213,19 +213,19 @@ fn the_selected_and_focal_markers_follow_the_selection() {
 fn a_behaviour_edit_and_a_deletion_are_components_of_the_object() {
     let mut app = app();
     select_table(&mut app);
-    assert_eq!(app.selection().objects, [0], "the table is selected");
+    assert_eq!(app.selected_rows(), [0], "the table is selected");
     assert!(!has::<Behavior>(&app, 0), "the table behaves as its class");
     app.step(&[Event::Command("behavior.add=anti-gravity".into())]);
     assert!(has::<Behavior>(&app, 0), "the edit is the table's own");
     assert!(!has::<Behavior>(&app, 1), "the crate keeps its class's");
     assert!(app
         .behaviors()
-        .of(0)
+        .of(app.objects().entity(0).expect("an object"))
         .associations
         .contains(&"anti-gravity".to_owned()));
     assert!(!app
         .behaviors()
-        .of(1)
+        .of(app.objects().entity(1).expect("an object"))
         .associations
         .contains(&"anti-gravity".to_owned()));
 
@@ -234,7 +234,12 @@ fn a_behaviour_edit_and_a_deletion_are_components_of_the_object() {
     app.step(&[Event::PointerWorld(Vec3::new(1.5, 3.0, 0.0))]);
     app.step(&[Event::Command("knapsack.paste".into())]);
     let copy = app.objects().len() - 1;
-    assert_eq!(app.behaviors().of(copy), app.behaviors().of(0));
+    assert_eq!(
+        app.behaviors()
+            .of(app.objects().entity(copy).expect("an object")),
+        app.behaviors()
+            .of(app.objects().entity(0).expect("an object"))
+    );
 
     // Deleting puts `Stowed` on the entity; undo takes it off.
     app.step(&[Event::Command("delete".into())]);

@@ -16,10 +16,9 @@ fn shift_click_selects_the_object_under_the_pointer_with_focal_and_point() {
     let chair = object(&app, "chair1");
     let at = centre(&app, chair);
     app.step(&click_at(at, SHIFT));
-    let selection = app.selection();
-    assert_eq!(selection.objects, vec![chair]);
-    assert_eq!(selection.focal, Some(chair));
-    let point = selection.point.expect("a selection point");
+    assert_eq!(app.selected_rows(), vec![chair]);
+    assert_eq!(app.focal_row(), Some(chair));
+    let point = app.selection().point.expect("a selection point");
     let bounds = app.object_record(chair).expect("an object").bounds;
     let grown = walkedit_engine::geom::Aabb::from_corners(
         bounds.min - Vec3::splat(1e-3),
@@ -44,7 +43,7 @@ fn shift_click_selects_the_object_under_the_pointer_with_focal_and_point() {
     // Re-grasping the same object elsewhere moves the selection point.
     let seat = Vec3::new(at.x, at.y, bounds.min.z + 0.45);
     app.step(&click_at(seat, SHIFT));
-    assert_eq!(app.selection().objects, vec![chair]);
+    assert_eq!(app.selected_rows(), vec![chair]);
     assert_ne!(app.selection().point, Some(point));
 }
 
@@ -58,24 +57,24 @@ fn alt_click_toggles_a_second_object_and_the_focal_object_follows() {
     // The desk top, right of the chair as seen from the eye.
     let desk_top = Vec3::new(1.5, 4.1, 0.75);
     app.step(&click_at(desk_top, ALT));
-    assert_eq!(app.selection().objects, vec![chair, desk]);
-    assert_eq!(app.selection().focal, Some(desk));
+    assert_eq!(app.selected_rows(), vec![chair, desk]);
+    assert_eq!(app.focal_row(), Some(desk));
     let desk_point = app.selection().point.expect("a point on the desk");
     assert!(desk_point.distance(desk_top) < 0.05, "{desk_point}");
     assert_eq!(app.frame_input().selected.len(), 2);
     // Alt-click the focal desk again: out, and the chair is focal with its own point.
     app.step(&click_at(desk_top, ALT));
-    assert_eq!(app.selection().objects, vec![chair]);
-    assert_eq!(app.selection().focal, Some(chair));
+    assert_eq!(app.selected_rows(), vec![chair]);
+    assert_eq!(app.focal_row(), Some(chair));
     assert_eq!(app.selection().point, chair_point);
     // In again, then the chair out: the desk stays focal.
     app.step(&click_at(desk_top, ALT));
     app.step(&click_at(centre(&app, chair), ALT));
-    assert_eq!(app.selection().objects, vec![desk]);
-    assert_eq!(app.selection().focal, Some(desk));
+    assert_eq!(app.selected_rows(), vec![desk]);
+    assert_eq!(app.focal_row(), Some(desk));
     // Shift-click selects alone.
     app.step(&click_at(centre(&app, chair), SHIFT));
-    assert_eq!(app.selection().objects, vec![chair]);
+    assert_eq!(app.selected_rows(), vec![chair]);
 }
 
 #[test]
@@ -87,7 +86,7 @@ fn shift_click_on_the_floor_or_a_wall_clears_and_alt_click_on_nothing_keeps() {
     // Alt-click on the floor changes nothing.
     let floor = Vec3::new(2.2, 2.5, 0.0);
     app.step(&click_at(floor, ALT));
-    assert_eq!(app.selection().objects, vec![chair]);
+    assert_eq!(app.selected_rows(), vec![chair]);
     app.step(&click_at(floor, SHIFT));
     assert_eq!(*app.selection(), Selection::default());
     assert!(app.frame_input().selected.is_empty());
@@ -152,7 +151,7 @@ fn selection_by_boxes_picks_an_object_whose_box_the_ray_enters_between_its_faces
     );
     app.step(&[Event::Command("option.select_by=boxes".into())]);
     app.step(&click_at(under, SHIFT));
-    assert_eq!(app.selection().objects, vec![desk]);
+    assert_eq!(app.selected_rows(), vec![desk]);
     let point = app.selection().point.unwrap();
     let bounds = app.object_record(desk).expect("an object").bounds;
     assert!(
@@ -186,10 +185,13 @@ fn display_commands_reach_the_packet() {
 #[test]
 fn unknown_object_indices_never_panic() {
     let mut app = app_in_room();
-    let count = app.objects().len();
+    // An entity that is no object, and a handle whose entity is gone.
+    let bare = app.world_mut().spawn(());
+    let dead = app.world_mut().spawn(());
+    app.world_mut().despawn(dead).expect("alive");
     *app.world_mut().resource_mut::<Selection>() = Selection {
-        objects: vec![count + 5, usize::MAX],
-        focal: Some(usize::MAX),
+        objects: vec![bare, dead],
+        focal: Some(dead),
         point: Some(Vec3::ONE),
         grasps: vec![Vec3::ONE],
     };

@@ -61,9 +61,10 @@ fn a_cut_object_leaves_the_frame_and_a_loaded_obj_is_drawn_where_it_is_pasted() 
             .expect("a frame")
     };
     let plain = draw(&app, &mut renderer);
+    let crate1 = app.objects().entity(0).expect("an object");
     app.world_mut()
         .resource_mut::<Selection>()
-        .select_only(0, Vec3::new(5.0, 5.0, 0.6));
+        .select_only(crate1, Vec3::new(5.0, 5.0, 0.6));
     app.step(&[Event::Command("knapsack.cut".into())]);
     let cut = draw(&app, &mut renderer);
     assert!(changed(&plain, &cut) > 100, "the crate left the frame");

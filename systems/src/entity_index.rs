@@ -2,8 +2,8 @@
 //! index of each such entity.
 //!
 //! # Design
-//! The spatial index, the visibility index and the renderer address objects by their row of
-//! `WorldDb::instances`, structure pieces by their row of the structure's pieces and elevator
+//! The spatial index, the visibility index and the renderer address objects by their row (the
+//! `ObjectIndex` component, given in order as objects are made), structure pieces by their row of the structure's pieces and elevator
 //! cars by their row of the platforms; the spatial index reports a hit as that address
 //! ([`ProbeTarget`]). Everything above it — probes, the ADP, links, the gathering, the undo
 //! log — names things by [`Entity`]; this resource turns an address into its entity
@@ -120,7 +120,7 @@ impl ObjectEntities {
         out
     }
 
-    /// Adds the entities of objects appended to the instance table (copies, loads).
+    /// Adds the entities of objects made at the next rows (copies, loads).
     pub fn extend_objects(&mut self, spawned: impl IntoIterator<Item = Entity>) {
         for entity in spawned {
             self.set_id(entity, ProbeTarget::Object(self.objects.len()));

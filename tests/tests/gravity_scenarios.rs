@@ -372,7 +372,11 @@ fn behaviour_commands_change_the_chain_of_the_selected_object_at_run_time() {
     ];
     frames.extend(drag("left", &["shift"], cup_top, &off_table));
     let app = replay(scene(ROOM), &session(TABLE_EYE, 90.0, -25.0, &frames));
-    assert!(app.behaviors().of(1).associations.is_empty());
+    assert!(app
+        .behaviors()
+        .of(app.objects().entity(1).expect("an object"))
+        .associations
+        .is_empty());
     let s = state(&app);
     assert_near(
         "floating",
@@ -414,7 +418,12 @@ fn an_unknown_procedure_is_refused_with_a_notice_and_changes_nothing() {
     assert!(app
         .notice()
         .is_some_and(|n| n.contains("unknown association `levitate`")));
-    assert_eq!(app.behaviors().of(1).associations, ["pseudo-gravity"]);
+    assert_eq!(
+        app.behaviors()
+            .of(app.objects().entity(1).expect("an object"))
+            .associations,
+        ["pseudo-gravity"]
+    );
 }
 
 #[test]

@@ -145,7 +145,7 @@ fn fig16_moving_the_bottom_block_carries_the_blocks_above_it_but_not_the_table()
     let to = Vec3::new(5.3, 2.7, 0.85);
     let frames = drag("left", &["shift"], grab, &path(grab, to, 4));
     let app = replay(scene(ROOM), &session(BLOCKS_EYE, 90.0, -25.0, &frames));
-    assert_eq!(app.selection().objects, [index(&app, "block1")]);
+    assert_eq!(app.selected_rows(), [index(&app, "block1")]);
     let d = Vec3::new(0.0, -0.2, 0.0);
     for (name, at) in [
         ("block1", Vec3::new(5.3, 3.0, 0.75)),
@@ -170,7 +170,7 @@ fn fig17_the_cell_search_reaches_block_3_through_block_2_and_never_checks_cell_d
     let mut frames = vec![click(&["shift"], Vec3::new(3.0, 1.5, 0.75))];
     frames.extend(idle(3));
     let selected = replay(scene(CELLS), &session(eye, 0.0, -30.0, &frames));
-    assert_eq!(selected.selection().objects, [index(&selected, "table")]);
+    assert_eq!(selected.selected_rows(), [index(&selected, "table")]);
     let gathering = job(&selected).gathering();
     assert!(gathering.is_done());
     let cell = |name: &str| {
@@ -422,7 +422,7 @@ fn a_pendant_lamp_under_a_table_does_not_lock_the_table_to_it() {
         scene(CYCLES),
         &session(Vec3::new(2.0, 1.0, 0.45), 90.0, 0.0, &frames),
     );
-    assert_eq!(app.selection().objects, [index(&app, "lamp1")]);
+    assert_eq!(app.selected_rows(), [index(&app, "lamp1")]);
     assert_near(
         "the lamp",
         position(&app, "lamp1"),
@@ -445,7 +445,7 @@ fn two_wedges_resting_on_each_other_do_not_lock_each_other() {
     frames.extend(idle(2));
     frames.push(frame(&[command("selection.offset=0,-1,0")]));
     let app = replay(scene(CYCLES), &session(eye, 90.0, -30.0, &frames));
-    assert_eq!(app.selection().objects, [index(&app, "base1")]);
+    assert_eq!(app.selected_rows(), [index(&app, "base1")]);
     let s = state(&app);
     assert!(
         object(&s, "base1").rests_on.is_empty(),
@@ -469,7 +469,7 @@ fn two_wedges_resting_on_each_other_do_not_lock_each_other() {
     frames.extend(idle(2));
     frames.push(frame(&[command("selection.offset=0,0,0.3")]));
     let app = replay(scene(CYCLES), &session(eye, 90.0, -30.0, &frames));
-    assert_eq!(app.selection().objects, [index(&app, "cap1")]);
+    assert_eq!(app.selected_rows(), [index(&app, "cap1")]);
     assert_near(
         "the cap",
         position(&app, "cap1"),
@@ -492,7 +492,7 @@ fn back_to_back_on_wall_objects_do_not_lock_each_other() {
     let mut frames = vec![click(&["shift"], Vec3::new(4.5, 1.6, 1.0))]; // the case's east side
     frames.extend(idle(2));
     let selected = replay(scene(CYCLES), &session(eye, 180.0, -10.0, &frames));
-    assert_eq!(selected.selection().objects, [index(&selected, "case1")]);
+    assert_eq!(selected.selected_rows(), [index(&selected, "case1")]);
     let s = state(&selected);
     assert_eq!(
         object(&s, "case1").rests_on,
@@ -519,7 +519,7 @@ fn back_to_back_on_wall_objects_do_not_lock_each_other() {
     frames.extend(idle(2));
     frames.push(frame(&[command("selection.offset=0,-0.5,0")]));
     let app = replay(scene(CYCLES), &session(eye, 180.0, -10.0, &frames));
-    assert_eq!(app.selection().objects, [index(&app, "locker1")]);
+    assert_eq!(app.selected_rows(), [index(&app, "locker1")]);
     assert_near(
         "the locker",
         position(&app, "locker1"),
@@ -541,7 +541,7 @@ fn alt_click_takes_a_member_and_what_rests_on_it_out_of_the_group() {
     frames.extend(idle(2));
     frames.push(frame(&[command("selection.offset=0,0.5,0")]));
     let app = replay(scene(ROOM), &session(TABLE_EYE, 90.0, -25.0, &frames));
-    assert_eq!(app.selection().objects, [index(&app, "tableT")]);
+    assert_eq!(app.selected_rows(), [index(&app, "tableT")]);
     assert_eq!(job(&app).excluded(), [entity(&app, "boxC")]);
     assert_near(
         "the table",
@@ -563,7 +563,7 @@ fn alt_click_adds_an_object_with_its_dependents() {
     frames.push(frame(&[command("selection.offset=0.5,0,0")]));
     let app = replay(scene(ROOM), &session(TABLE_EYE, 90.0, -25.0, &frames));
     assert_eq!(
-        app.selection().objects,
+        app.selected_rows(),
         [index(&app, "cupA"), index(&app, "boxC")]
     );
     let d = Vec3::new(0.5, 0.0, 0.0);

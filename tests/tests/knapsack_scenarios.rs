@@ -132,7 +132,7 @@ fn what_is_cut_is_invisible_and_intangible() {
             by,
         );
         assert!(
-            hit.is_none_or(|h| h.object > 2),
+            hit.is_none_or(|h| app.objects().row(h.object).is_some_and(|r| r > 2)),
             "{by:?}: the pick saw a stowed object: {hit:?}"
         );
     }
@@ -148,7 +148,7 @@ fn what_is_cut_is_invisible_and_intangible() {
         Some(pixel),
         SelectBy::Faces,
     );
-    assert_eq!(hit.map(|h| h.object), Some(0));
+    assert_eq!(hit.and_then(|h| app.objects().row(h.object)), Some(0));
 }
 
 #[test]
@@ -352,5 +352,10 @@ fn a_walk_files_instances_each_become_an_item_and_a_missing_file_is_refused() {
     );
     assert!(s.objects[6].stowed && s.objects[7].stowed);
     assert_eq!(app.knapsack().items.len(), 2);
-    assert_eq!(app.behaviors().of(7).associations, ["pseudo-gravity"]);
+    assert_eq!(
+        app.behaviors()
+            .of(app.objects().entity(7).expect("an object"))
+            .associations,
+        ["pseudo-gravity"]
+    );
 }

@@ -98,7 +98,7 @@ proptest! {
         steps in prop::collection::vec(step(), 1..24)
     ) {
         let mut app = start();
-        prop_assert_eq!(app.selection().objects.clone(), vec![0]);
+        prop_assert_eq!(app.selected_rows(), vec![0]);
         let original = state_hash_now(&app);
         let original_doc = state_now(&app);
         for s in &steps {

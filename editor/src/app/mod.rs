@@ -344,10 +344,28 @@ impl App {
         self.world.resource::<Selection>()
     }
 
-    /// The object under the pointer.
+    /// The row of the object under the pointer.
     #[must_use]
     pub fn hover(&self) -> Option<usize> {
-        self.world.resource::<Hover>().0
+        self.objects().row(self.world.resource::<Hover>().0?)
+    }
+
+    /// The rows of the selected objects, in the order they were clicked.
+    #[must_use]
+    pub fn selected_rows(&self) -> Vec<usize> {
+        let objects = self.objects();
+        let selection = self.selection();
+        selection
+            .objects
+            .iter()
+            .filter_map(|&o| objects.row(o))
+            .collect()
+    }
+
+    /// The row of the focal object.
+    #[must_use]
+    pub fn focal_row(&self) -> Option<usize> {
+        self.objects().row(self.selection().focal?)
     }
 
     /// The view options.

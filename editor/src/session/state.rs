@@ -241,7 +241,7 @@ pub fn state_hash_stowed(
 }
 
 /// The state of the objects as `db` placed them, with the given frame, avatar and selection
-/// (indices into `db.instances`; indices past the end are skipped). The hash is computed.
+/// (rows of `db`; rows without an object are skipped). The hash is computed.
 #[must_use]
 pub fn state_of(
     db: &dyn StateObjects,

@@ -42,10 +42,9 @@ impl BehaviorView {
     #[must_use]
     pub fn of(app: &App) -> Option<Self> {
         let selection = app.selection();
-        let focal = selection.focal?;
+        let object = selection.focal?;
         let objects = app.objects();
-        let object = objects.entity(focal)?;
-        let behavior = app.behaviors().of(focal);
+        let behavior = app.behaviors().of(object);
         let registry = app.registry();
         Some(Self {
             name: objects.name(object).to_owned(),
@@ -58,12 +57,7 @@ impl BehaviorView {
             associations: registry.association_names(),
             rests_on: {
                 let links = app.links();
-                links
-                    .entity(focal)
-                    .map_or_else(Vec::new, |e| links.names(e))
-                    .into_iter()
-                    .map(str::to_owned)
-                    .collect()
+                links.names(object).into_iter().map(str::to_owned).collect()
             },
             selected: selection.objects.len(),
         })
@@ -336,9 +330,10 @@ mod tests {
         app.step(&[]);
         assert_eq!(BehaviorView::of(&app), None);
         let lamp = app.object_row("lamp1").unwrap();
+        let selected = app.objects().entity(lamp).expect("an object");
         app.world_mut()
             .resource_mut::<crate::app::Selection>()
-            .select_only(lamp, Vec3::new(5.0, 4.0, 2.9));
+            .select_only(selected, Vec3::new(5.0, 4.0, 2.9));
         let v = BehaviorView::of(&app).expect("a focal object");
         assert_eq!((v.name.as_str(), v.class.as_str()), ("lamp1", "lamp"));
         assert_eq!(v.relocation, "on-horizontal");

@@ -209,9 +209,10 @@ mod tests {
         let mut app = App::builder(db, (320, 180), pose).build().unwrap();
         app.step(&[]);
         assert_eq!(KnapsackView::of(&app), KnapsackView::default());
+        let selected = app.objects().entity(0).expect("an object");
         app.world_mut()
             .resource_mut::<crate::app::Selection>()
-            .select_only(0, Vec3::new(5.0, 4.0, 0.7));
+            .select_only(selected, Vec3::new(5.0, 4.0, 0.7));
         app.step(&[Event::Command("knapsack.copy".to_owned())]);
         let v = KnapsackView::of(&app);
         assert_eq!(v.items.len(), 1);

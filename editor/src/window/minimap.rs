@@ -8,7 +8,6 @@
 
 use glam::{Vec2, Vec3};
 use walkedit_engine::building::{CellId, PortalKind};
-use walkedit_engine::database::ObjectTable;
 use walkedit_engine::visibility::VisibleSet;
 
 use crate::app::App;
@@ -110,8 +109,8 @@ impl MinimapView {
             let (a, b) = extreme_pair(&corners);
             view.portals.push([a, b]);
         }
-        for &index in &app.selection().objects {
-            if let Some(bounds) = objects.bounds_of(index) {
+        for &object in &app.selection().objects {
+            if let Some(bounds) = objects.bounds(object) {
                 let centre = bounds.center();
                 if storey_below(db, centre) == storey {
                     view.selection.push(centre.truncate());

@@ -41,6 +41,7 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use raw_window_handle::HasDisplayHandle;
+use walkedit_ecs::Entity;
 use walkedit_engine::database::{load_generated, load_path, Loaded};
 use walkedit_engine::generate::{generate, Preset};
 use walkedit_engine::progress::Silent;
@@ -512,15 +513,21 @@ impl<'c> Editor<'c> {
     /// The status line for the app's last frame.
     fn status_line(&self, app: &App) -> String {
         let objects = app.objects();
-        let name = |i: usize| objects.entity(i).map_or("?", |o| objects.name(o));
+        let name = |o: Entity| {
+            Some(objects.name(o))
+                .filter(|n| !n.is_empty())
+                .unwrap_or("?")
+        };
         let hover = app
-            .hover()
-            .map_or("nothing".to_owned(), |i| name(i).to_owned());
+            .world()
+            .resource::<walkedit_systems::frame::Hover>()
+            .0
+            .map_or("nothing".to_owned(), |o| name(o).to_owned());
         let selection = app.selection();
         let selected = if selection.objects.is_empty() {
             "none".to_owned()
         } else {
-            let names: Vec<&str> = selection.objects.iter().map(|&i| name(i)).collect();
+            let names: Vec<&str> = selection.objects.iter().map(|&o| name(o)).collect();
             let focal = selection.focal.map_or("none", name);
             format!("{} (focal {focal})", names.join(", "))
         };

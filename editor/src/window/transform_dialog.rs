@@ -83,7 +83,7 @@ impl TransformView {
         let selection = app.selection();
         let focal = selection.focal.or(selection.objects.last().copied())?;
         let objects = app.objects();
-        let object = objects.entity(focal)?;
+        let object = focal;
         Some(Self {
             selected: selection.objects.len(),
             focal: objects.name(object).to_owned(),
@@ -263,9 +263,10 @@ mod tests {
         app.step(&[]);
         assert_eq!(TransformView::of(&app), None);
         let table = app.object_row("table1").unwrap();
+        let selected = app.objects().entity(table).expect("an object");
         app.world_mut()
             .resource_mut::<crate::app::Selection>()
-            .select_only(table, Vec3::new(5.0, 4.0, 0.75));
+            .select_only(selected, Vec3::new(5.0, 4.0, 0.75));
         let view = TransformView::of(&app).expect("a selection");
         assert_eq!(view.focal, "table1");
         assert_eq!(view.selected, 1);

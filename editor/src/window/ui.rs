@@ -658,9 +658,10 @@ mod tests {
         };
         let mut app = App::new(db, (320, 180), pose);
         app.step(&[]);
+        let selected = app.objects().entity(0).expect("an object");
         app.world_mut()
             .resource_mut::<crate::app::Selection>()
-            .select_only(0, Vec3::new(5.0, 4.0, 0.75));
+            .select_only(selected, Vec3::new(5.0, 4.0, 0.75));
         let mut state = UiState::default();
         state.refresh(&app);
         let mut h = Harness::new();

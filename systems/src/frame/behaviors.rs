@@ -10,7 +10,6 @@
 
 use walkedit_ecs::{Entity, World};
 
-use super::entities::object_entity;
 use crate::association::{Behavior, BehaviorOf, ClassBehaviors};
 use crate::objects::Objects;
 
@@ -29,16 +28,16 @@ impl<'w> ObjectBehaviors<'w> {
 
     /// The behaviour of `object`: its override, else its class's, else the default.
     #[must_use]
-    pub fn of(&self, object: usize) -> Behavior {
+    pub fn of(&self, object: Entity) -> Behavior {
         match self.own(object) {
             Some(b) => b.clone(),
-            None => self.class_default(object_entity(self.world, object)),
+            None => self.class_default(object),
         }
     }
 
     /// The behaviour of `object`'s class (the default for no object).
-    fn class_default(&self, object: Option<Entity>) -> Behavior {
-        let class = object.and_then(|e| self.world.get::<crate::components::ClassRef>(e));
+    fn class_default(&self, object: Entity) -> Behavior {
+        let class = self.world.get::<crate::components::ClassRef>(object);
         match (self.world.get_resource::<ClassBehaviors>(), class) {
             (Some(behaviors), Some(class)) => behaviors.of_class(class.0),
             _ => Behavior::default(),
@@ -47,29 +46,19 @@ impl<'w> ObjectBehaviors<'w> {
 
     /// The override of `object`, if it has one.
     #[must_use]
-    pub fn own(&self, object: usize) -> Option<&'w Behavior> {
-        object_entity(self.world, object).and_then(|e| self.world.get::<Behavior>(e))
+    pub fn own(&self, object: Entity) -> Option<&'w Behavior> {
+        self.world.get::<Behavior>(object)
     }
 }
 
 impl BehaviorOf for ObjectBehaviors<'_> {
-    fn behavior_of(&self, objects: &Objects<'_>, object: Entity) -> Behavior {
-        match self.world.get::<Behavior>(object) {
-            Some(b) => b.clone(),
-            None => self
-                .world
-                .get_resource::<ClassBehaviors>()
-                .map(|c| c.behavior_of(objects, object))
-                .unwrap_or_default(),
-        }
+    fn behavior_of(&self, _: &Objects<'_>, object: Entity) -> Behavior {
+        self.of(object)
     }
 }
 
 /// Gives `object` its own `behavior` (a [`Behavior`] component on its entity).
-pub fn set_behavior(world: &mut World, object: usize, behavior: Behavior) {
-    let Some(entity) = object_entity(world, object) else {
-        return;
-    };
+pub fn set_behavior(world: &mut World, entity: Entity, behavior: Behavior) {
     match world.get_mut::<Behavior>(entity) {
         Some(b) => *b = behavior,
         None => {

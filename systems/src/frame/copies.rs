@@ -114,8 +114,8 @@ pub fn append_copy(
     };
     let (object, entity) = add_object(world, new, Some(entity))?;
     with_links(world, |c| c.set_links(entity, &links));
-    if let Some(own) = ObjectBehaviors::of_world(world).own(source).cloned() {
-        set_behavior(world, object, own);
+    if let Some(own) = ObjectBehaviors::of_world(world).own(from).cloned() {
+        set_behavior(world, entity, own);
     }
     Some(object)
 }

@@ -42,7 +42,6 @@ use crate::association::{
 use crate::associations::{simulate, Simulation};
 use glam::{Affine3A, Vec2, Vec3};
 use walkedit_ecs::{Entity, World};
-use walkedit_engine::database::ObjectTable;
 use walkedit_engine::physics::settle::{Outcome, SettleParams};
 
 use crate::objects::Objects;
@@ -68,9 +67,9 @@ fn moved_chunk(
     objects: &Objects<'_>,
     links: &LinkCache<'_>,
     label: &str,
-    group: &[usize],
+    group: &[Entity],
     motion: Affine3A,
-    focal: Option<(usize, Links)>,
+    focal: Option<(Entity, Links)>,
 ) -> Chunk {
     Chunk::transforms(label, group_edits(objects, links, group, motion, focal))
 }
@@ -80,18 +79,15 @@ fn moved_chunk(
 fn group_edits(
     objects: &Objects<'_>,
     links: &LinkCache<'_>,
-    group: &[usize],
+    group: &[Entity],
     motion: Affine3A,
-    focal: Option<(usize, Links)>,
+    focal: Option<(Entity, Links)>,
 ) -> Vec<ObjectEdit> {
-    let focal = focal
-        .as_ref()
-        .and_then(|(f, l)| Some((links.entity(*f)?, l)));
+    let focal = focal.as_ref().map(|(f, l)| (*f, l));
     group
         .iter()
-        .filter_map(|&object| {
-            let before = objects.placement_of(object)?;
-            let entity = links.entity(object)?;
+        .filter_map(|&entity| {
+            let before = objects.placement(entity)?;
             let links_before = links.links(entity);
             Some(ObjectEdit::member(
                 entity,
@@ -121,7 +117,7 @@ struct Edit<'w> {
     log: EditLog,
     behaviors: ObjectBehaviors<'w>,
     /// The behaviours this frame's commands changed, written to the entities after the frame.
-    edited: BTreeMap<usize, Behavior>,
+    edited: BTreeMap<Entity, Behavior>,
     notice: Notice,
     /// The placements this frame's gestures queue.
     pending: Vec<(Entity, Affine3A)>,
@@ -129,7 +125,7 @@ struct Edit<'w> {
 
 impl Edit<'_> {
     /// The moving group of the selection (see [`moving_group`]).
-    fn group(&mut self) -> Vec<usize> {
+    fn group(&mut self) -> Vec<Entity> {
         moving_group(
             self.job,
             &mut self.links,
@@ -139,7 +135,7 @@ impl Edit<'_> {
     }
 
     /// The behaviour of `object`, with this frame's edits.
-    fn behavior(&self, object: usize) -> Behavior {
+    fn behavior(&self, object: Entity) -> Behavior {
         match self.edited.get(&object) {
             Some(b) => b.clone(),
             None => self.behaviors.of(object),
@@ -191,7 +187,7 @@ impl Edit<'_> {
                     Some(focal) => {
                         let c = self
                             .objects
-                            .bounds_of(focal)
+                            .bounds(focal)
                             .map_or(Vec3::ZERO, |b| b.center());
                         Ok(Affine3A::from_translation(c)
                             * Affine3A::from_quat(rotation(axis, degrees))
@@ -226,28 +222,23 @@ impl Edit<'_> {
         let mut moved: BTreeMap<Entity, Affine3A> = BTreeMap::new();
         let mut edits = Vec::new();
         let mut report = Vec::new();
-        let entities = self.objects.entities();
-        let rode = |moved: &BTreeMap<Entity, Affine3A>, o: usize| {
-            entities.of(o).is_some_and(|e| moved.contains_key(&e))
-        };
-        for &object in &self.selection.objects.clone() {
-            if rode(&moved, object) {
+        let rode = |moved: &BTreeMap<Entity, Affine3A>, o: Entity| moved.contains_key(&o);
+        for &entity in &self.selection.objects.clone() {
+            if rode(&moved, entity) {
                 // It rode on an object settled before it.
                 continue;
             }
-            let group: Vec<usize> =
-                moving_group(self.job, &mut self.links, &[object], self.grouping)
+            let group: Vec<Entity> =
+                moving_group(self.job, &mut self.links, &[entity], self.grouping)
                     .into_iter()
                     .filter(|&m| !rode(&moved, m))
                     .collect();
-            let (Some(entity), moving) = (entities.of(object), entities.of_rows(&group)) else {
-                continue;
-            };
+            let moving = &group;
             let Some(start) = self.objects.placement(entity) else {
                 continue;
             };
             let Some((settled, links)) =
-                simulate(&self.objects, entity, start, &moving, &moved, &params)
+                simulate(&self.objects, entity, start, moving, &moved, &params)
             else {
                 continue;
             };
@@ -257,7 +248,7 @@ impl Edit<'_> {
                 &self.links,
                 &group,
                 motion,
-                Some((object, links)),
+                Some((entity, links)),
             );
             for edit in &group_moves {
                 moved.insert(edit.object, edit.after);
@@ -276,9 +267,7 @@ impl Edit<'_> {
             });
         }
         if let Some(focal) = self.selection.focal {
-            let at = entities
-                .of(focal)
-                .and_then(|e| Some((moved.get(&e)?, self.objects.placement(e)?)));
+            let at = moved.get(&focal).zip(self.objects.placement(focal));
             if let Some((after, before)) = at {
                 let motion = *after * before.inverse();
                 self.move_selection_point(motion);
@@ -341,7 +330,7 @@ impl Edit<'_> {
 
     fn begin(
         &mut self,
-        focal: usize,
+        focal: Entity,
         point: Vec3,
         mode: DragMode,
         button: Button,
@@ -362,10 +351,8 @@ impl Edit<'_> {
         let Some(grab_ray) = pixel_ray(&self.avatar.camera(), self.viewport, pixel) else {
             return;
         };
-        let group = self.objects.entities().of_rows(&self.group());
-        let Some(entity) = self.objects.entities().of(focal) else {
-            return;
-        };
+        let group = self.group();
+        let entity = focal;
         let Some(mut manipulation) =
             Manipulation::begin(&self.objects, entity, point, group, behavior, mode)
         else {
@@ -425,11 +412,8 @@ impl Edit<'_> {
             return;
         };
         let group = self.group();
-        let moving = self.objects.entities().of_rows(&group);
-        let Some(entity) = self.objects.entities().of(focal) else {
-            return;
-        };
-        let probe = Probe::new(&self.objects, camera.eye, &moving);
+        let entity = focal;
+        let probe = Probe::new(&self.objects, camera.eye, &group);
         let chain = self.behavior(focal).associations;
         let Some((motion, links)) = warp(self.registry, &chain, entity, &probe, &ray) else {
             return self.say("warp: nothing under the cursor");

@@ -80,7 +80,7 @@ pub enum Operation {
     /// The object moved (and its links changed).
     Transform(ObjectEdit),
     /// `object` (an entity spawned bare when the node is made, given its components and its
-    /// row of `WorldDb::instances` when first done) was made as a copy of `source`, called
+    /// row when first done) was made as a copy of `source`, called
     /// `name`, placed at `placement`, resting on `links`.
     Copy {
         /// The object copied.

@@ -7,9 +7,9 @@
 //! world (a [`Stowed`] component: stowed, or an undone copy) is despawned: its entity is gone
 //! (its handle no longer resolves, so [`Presences`](super::Presences) reports it gone and
 //! `World::stale_refs` would find any link still naming it), its links are dropped and every
-//! link naming it is taken out of its dependents. Its row of the instance table stays, disabled
-//! in the spatial index and out of the visibility index, so the indices of the other objects
-//! keep meaning what they meant.
+//! link naming it is taken out of its dependents. Its row stays taken, its spatial entry
+//! disabled and out of the visibility index, so the rows of the other objects keep meaning what
+//! they meant.
 
 use walkedit_ecs::{Entity, World};
 
@@ -44,7 +44,7 @@ pub fn end_session(world: &mut World) -> Vec<usize> {
     if selection
         .objects
         .iter()
-        .any(|o| objects.binary_search(o).is_ok())
+        .any(|o| out.iter().any(|&(_, e)| e == *o))
     {
         *selection = Selection::default();
     }

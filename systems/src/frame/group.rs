@@ -21,7 +21,6 @@
 //! reference, no insertion" assumption: every gathering searches its cells afresh.
 
 use crate::association::Registry;
-use crate::entity_index::ObjectEntities;
 use crate::grouping::{GatherWorld, Gathering, GatheringOptions, LinkCache};
 use crate::objects::Objects;
 use glam::Affine3A;
@@ -72,15 +71,17 @@ impl StateHash for GroupJob {
 
 /// The group that moves with `selection` now: with grouping on, its cached closure (stale and
 /// loop-closing links dropped), without the objects taken out by hand, plus what the running
-/// gathering of this selection found; the selection alone with grouping off. By instance
-/// row, ascending.
+/// gathering of this selection found; the selection alone with grouping off. Objects only,
+/// by entity, ascending.
 pub fn moving_group(
     job: &GroupJob,
     links: &mut LinkCache<'_>,
-    selection: &[usize],
+    selection: &[Entity],
     grouping: bool,
-) -> Vec<usize> {
-    let seeds = links.objects().entities().of_rows(selection);
+) -> Vec<Entity> {
+    let mut seeds = selection.to_vec();
+    seeds.sort_unstable();
+    seeds.dedup();
     let mut group = if grouping {
         links.closure(&seeds, &job.excluded)
     } else {
@@ -93,9 +94,8 @@ pub fn moving_group(
             }
         }
     }
-    let mut rows: Vec<usize> = group.iter().filter_map(|&e| links.object(e)).collect();
-    rows.sort_unstable();
-    rows
+    group.retain(|&e| links.object(e).is_some());
+    group
 }
 
 /// The late members of the manipulation in progress that this frame's gathering found, each
@@ -116,12 +116,11 @@ fn options_of(settings: &Settings) -> GatheringOptions {
 fn manual_grouping(world: &World, job: &mut GroupJob, selection: &mut Selection) -> bool {
     let before = job.excluded.clone();
     let frame = world.resource::<InputFrame>();
-    let entities = world.resource::<ObjectEntities>();
     for click in &frame.pressed {
         if click.button != Button::Left || !click.mods.alt || click.mods.shift {
             continue;
         }
-        let Some((p, e)) = click.hit.and_then(|p| Some((p, entities.of(p.object)?))) else {
+        let Some((p, e)) = click.hit.map(|p| (p, p.object)) else {
             continue;
         };
         let implicit = job.gathering.members().binary_search(&e).is_ok()
@@ -162,7 +161,9 @@ pub fn group_system(world: &mut World) {
     let drag = world.resource::<Drag>();
     let dragging = drag.is_active();
     let mid_drag = dragging && job.dragging;
-    let seeds = objects.entities().of_rows(&selection.objects);
+    let mut seeds = selection.objects.clone();
+    seeds.sort_unstable();
+    seeds.dedup();
     if !grouping || seeds.is_empty() {
         job.gathering.stop();
         job.seeds.clear();

@@ -79,23 +79,32 @@ impl Run<'_> {
     fn selected_group(&mut self) -> Option<(usize, Vec<usize>)> {
         let selection = self.world.resource::<Selection>();
         let stowed = Presences::of_world(self.world);
-        let objects: Vec<usize> = selection
+        let entities = self.world.resource::<ObjectEntities>();
+        let placed = |o: Entity| entities.row_of(o).filter(|&r| stowed.is_placed(r));
+        let objects: Vec<Entity> = selection
             .objects
             .iter()
             .copied()
-            .filter(|&o| stowed.is_placed(o))
+            .filter(|&o| placed(o).is_some())
             .collect();
         let focal = selection
             .focal
             .filter(|f| objects.contains(f))
             .or_else(|| objects.first().copied())?;
+        let focal = placed(focal)?;
         let grouping = self.grouping();
         let world = &mut *self.world;
         let mut links = LinkCache::new(world);
         let group = moving_group(world.resource::<GroupJob>(), &mut links, &objects, grouping);
         links.finish().apply(world);
         let stowed = Presences::of_world(self.world);
-        let group = group.into_iter().filter(|&o| stowed.is_placed(o)).collect();
+        let entities = self.world.resource::<ObjectEntities>();
+        let mut group: Vec<usize> = group
+            .into_iter()
+            .filter_map(|o| entities.row_of(o))
+            .filter(|&r| stowed.is_placed(r))
+            .collect();
+        group.sort_unstable();
         Some((focal, group))
     }
 
@@ -288,7 +297,9 @@ impl Run<'_> {
         let entity = entities.of(focal).ok_or("the object has no entity")?;
         let objects = Objects::of_world(self.world);
         let probe = Probe::new(&objects, camera.eye, &moving);
-        let chain = ObjectBehaviors::of_world(self.world).of(focal).associations;
+        let chain = ObjectBehaviors::of_world(self.world)
+            .of(entity)
+            .associations;
         let registry = self.world.resource::<Registry>();
         warp(registry, &chain, entity, &probe, &ray)
             .ok_or_else(|| "nothing under the cursor".to_owned())
@@ -354,7 +365,7 @@ impl Run<'_> {
             .bounds_of(item_focal)
             .map_or(Vec3::ZERO, |b| b.center());
         let mut selection = Selection::default();
-        selection.select_only(focal, motion.transform_point3(center));
+        selection.select_only(focal_entity, motion.transform_point3(center));
         let mut after = knapsack.clone();
         if !copy {
             after.items.remove(at);

@@ -26,7 +26,7 @@ use walkedit_engine::scene::ClassSource;
 use super::behaviors::set_behavior;
 use super::copies::CopyNames;
 use super::edit_log::{Chunk, Operation};
-use super::entities::{add_object, object_entity, NewObject};
+use super::entities::{add_object, NewObject};
 use super::knapsack::{Item, Knapsack};
 use super::stowed::{mark_presence, Presence};
 use crate::components::NO_STATEMENT;
@@ -210,34 +210,30 @@ pub fn load_into_knapsack(world: &mut World, path: &str) -> Result<Chunk, String
             // Stowed from the start: intangible and filed in no cell.
             placed: false,
         };
-        let (object, _) = add_object(world, new, None)
+        let (object, entity) = add_object(world, new, None)
             .ok_or_else(|| format!("{}: a placement the spatial index refuses", file.display()))?;
-        objects.push((object, behaviors[source.class].clone()));
+        objects.push((object, entity, behaviors[source.class].clone()));
     }
     *world.resource_mut::<CopyNames>() = names;
     world.resource_mut::<LoadedClasses>().0.extend(declarations);
-    for (object, behavior) in &objects {
+    for (object, entity, behavior) in &objects {
         mark_presence(world, *object, Presence::Gone);
         // The loaded class's `behave` line, as the object's own behaviour.
-        set_behavior(world, *object, behavior.clone());
+        set_behavior(world, *entity, behavior.clone());
     }
     let knapsack = world.resource::<Knapsack>().clone();
     let mut after = knapsack.clone();
     after.items.extend(
         objects
             .iter()
-            .filter_map(|&(object, _)| Item::of_objects(world, object, &[object])),
+            .filter_map(|&(object, _, _)| Item::of_objects(world, object, &[object])),
     );
     after.selected = None;
     Ok(Chunk {
         label: "knapsack.load".to_owned(),
         ops: objects
             .iter()
-            .filter_map(|&(object, _)| {
-                Some(Operation::Load {
-                    object: object_entity(world, object)?,
-                })
-            })
+            .map(|&(_, object, _)| Operation::Load { object })
             .collect(),
         selection: None,
         knapsack: Some((knapsack, after)),

@@ -6,7 +6,7 @@
 //! Only existing objects reach the packet (unknown indices are dropped, so the renderer never
 //! refuses a frame). The hover box is shown only while shift or alt is held.
 
-use walkedit_ecs::World;
+use walkedit_ecs::{Entity, World};
 use walkedit_engine::database::WorldDb;
 use walkedit_engine::view::{
     overlays_for, push_visibility_debug, Camera, FrameInput, OverlayLines, OverlayOptions,
@@ -83,16 +83,16 @@ impl FramePacket {
     }
 }
 
-/// `index` as an instance index of a world with `count` instances, if it is one.
-fn existing(index: usize, count: usize) -> Option<u32> {
-    (index < count).then(|| u32::try_from(index).ok()).flatten()
+/// The row of `object` as the renderer names it, if it is an object that exists.
+fn existing(objects: &Objects<'_>, object: Entity) -> Option<u32> {
+    objects.class_index(object)?;
+    u32::try_from(objects.row(object)?).ok()
 }
 
 /// Fills `packet` from the frame's resources.
 pub fn fill_packet(world: &World, packet: &mut FramePacket) {
     let db = world.resource::<WorldDb>();
     let objects = Objects::of_world(world);
-    let count = objects.len();
     let camera = world.resource::<Avatar>().camera();
     let viewport = *world.resource::<Viewport>();
     let set = world.resource::<VisibleSet>();
@@ -103,18 +103,21 @@ pub fn fill_packet(world: &World, packet: &mut FramePacket) {
         .resource::<Hover>()
         .0
         .filter(|_| mods.shift || mods.alt)
-        .filter(|&h| h < count);
+        .and_then(|h| existing(&objects, h));
     packet.filled = true;
     packet.camera = camera;
     packet.viewport = viewport;
     packet.visible_instances.clone_from(&set.instances);
     packet.visible_pieces.clone_from(&set.pieces);
     packet.selected.clear();
-    packet
-        .selected
-        .extend(selection.objects.iter().filter_map(|&o| existing(o, count)));
-    packet.hovered = shown_hover.and_then(|h| existing(h, count));
-    packet.focal = selection.focal.and_then(|f| existing(f, count));
+    packet.selected.extend(
+        selection
+            .objects
+            .iter()
+            .filter_map(|&o| existing(&objects, o)),
+    );
+    packet.hovered = shown_hover;
+    packet.focal = selection.focal.and_then(|f| existing(&objects, f));
     packet.selection_display = view.selection_display;
     let heights = world.resource::<Elevators>().heights();
     packet.platform_heights = if heights.len() == db.platforms.len() {
@@ -130,7 +133,8 @@ pub fn fill_packet(world: &World, packet: &mut FramePacket) {
     let mut options = OverlayOptions::new(camera.eye, camera.fov_y_deg, viewport.height);
     options.hint_lines = view.hint_lines;
     let point = selection.point.filter(|_| packet.focal.is_some());
-    packet.overlays = overlays_for(db, &objects, shown_hover, &selected, point, &options);
+    let hovered = shown_hover.map(|h| h as usize);
+    packet.overlays = overlays_for(db, &objects, hovered, &selected, point, &options);
     if view.portals {
         let eye_cell = world.resource::<VisibilityStats>().eye_cell;
         push_visibility_debug(&mut packet.overlays, db, set, eye_cell);

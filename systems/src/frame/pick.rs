@@ -13,7 +13,7 @@
 //! selection. Alt-click toggles the object (the last clicked is focal); on nothing it does
 //! nothing. Shift wins when both are held. Last, the hover is picked at the final pointer.
 
-use walkedit_ecs::World;
+use walkedit_ecs::{Entity, World};
 use walkedit_engine::database::ProbeTarget;
 use walkedit_engine::geom::Ray;
 use walkedit_engine::spatial::exclude_none;
@@ -37,8 +37,8 @@ pub fn pick(objects: &Objects<'_>, ray: &Ray, by: SelectBy) -> Option<Picked> {
         SelectBy::Faces => {
             let hit = db.spatial.first_hit(ray, f32::MAX, &exclude_none)?;
             match ProbeTarget::from_id(hit.id) {
-                ProbeTarget::Object(object) if objects.entity(object).is_some() => Some(Picked {
-                    object,
+                ProbeTarget::Object(row) => Some(Picked {
+                    object: objects.entity(row)?,
                     point: hit.point,
                 }),
                 _ => None,
@@ -50,9 +50,8 @@ pub fn pick(objects: &Objects<'_>, ray: &Ray, by: SelectBy) -> Option<Picked> {
                 .spatial
                 .first_hit(ray, f32::MAX, &not_objects)
                 .map_or(f32::MAX, |hit| hit.t);
-            let mut best: Option<(f32, usize)> = None;
-            for (object, entity) in (0..objects.len()).filter_map(|r| Some((r, objects.entity(r)?)))
-            {
+            let mut best: Option<(f32, Entity)> = None;
+            for entity in objects.iter() {
                 let Some(bounds) = objects.bounds(entity) else {
                     continue;
                 };
@@ -62,7 +61,7 @@ pub fn pick(objects: &Objects<'_>, ray: &Ray, by: SelectBy) -> Option<Picked> {
                 }
                 if let Some((near, _)) = bounds.ray_interval(ray, 0.0, wall) {
                     if best.is_none_or(|(t, _)| near < t) {
-                        best = Some((near, object));
+                        best = Some((near, entity));
                     }
                 }
             }
@@ -124,7 +123,7 @@ pub fn pick_system(world: &mut World) {
             (false, None) => {}
         }
     }
-    selection.retain_existing(objects.len());
+    selection.retain_existing(|o| objects.class_index(o).is_some());
     let hover = Hover(
         pick_at(&objects, &avatar, viewport, frame.pointer, view.select_by).map(|p| p.object),
     );

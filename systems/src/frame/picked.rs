@@ -3,12 +3,13 @@
 //! read the same hit instead of casting the ray again.
 
 use glam::Vec3;
+use walkedit_ecs::Entity;
 
 /// What a pick found: the object and the point on it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Picked {
-    /// Index into `WorldDb::instances`.
-    pub object: usize,
+    /// The object.
+    pub object: Entity,
     /// Where the ray met it (its face, or its box when picking by boxes).
     pub point: Vec3,
 }

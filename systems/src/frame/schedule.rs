@@ -222,7 +222,6 @@ pub fn frame_schedule() -> Schedule {
         .with(
             System::new("mark_selection", mark_selection_system)
                 .reads_resource::<Selection>()
-                .reads_resource::<ObjectEntities>()
                 .writes_resource::<MarkedSelection>()
                 .writes::<Selected>()
                 .writes::<Focal>(),

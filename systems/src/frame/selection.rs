@@ -2,17 +2,17 @@
 //! point is, and what lies under the pointer (thesis §2.3.1).
 
 use glam::Vec3;
-use walkedit_ecs::{StateHash, StateHasher};
+use walkedit_ecs::{Entity, StateHash, StateHasher};
 
 /// The selected objects (resource). Shift-click selects one object alone; alt-click toggles
 /// one in or out; the last object clicked is the focal object, and the selection point (the
 /// octahedron) is where the focal object was grasped.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Selection {
-    /// Selected objects (indices into `WorldDb::instances`), in the order they were clicked.
-    pub objects: Vec<usize>,
+    /// Selected objects, in the order they were clicked.
+    pub objects: Vec<Entity>,
     /// The focal object: the last one clicked that is still selected.
-    pub focal: Option<usize>,
+    pub focal: Option<Entity>,
     /// The selection point: where the focal object was grasped.
     pub point: Option<Vec3>,
     /// Where each object of [`Self::objects`] was grasped, in the same order (the focal one's
@@ -23,7 +23,7 @@ pub struct Selection {
 impl Selection {
     /// Whether `object` is selected.
     #[must_use]
-    pub fn contains(&self, object: usize) -> bool {
+    pub fn contains(&self, object: Entity) -> bool {
         self.objects.contains(&object)
     }
 
@@ -33,7 +33,7 @@ impl Selection {
     }
 
     /// Selects `object` alone, grasped at `point` (shift-click).
-    pub fn select_only(&mut self, object: usize, point: Vec3) {
+    pub fn select_only(&mut self, object: Entity, point: Vec3) {
         self.objects = vec![object];
         self.grasps = vec![point];
         self.focal = Some(object);
@@ -42,7 +42,7 @@ impl Selection {
 
     /// Toggles `object` (alt-click at `point`): added, it becomes focal, grasped at `point`;
     /// removed, the focal object is the last one still selected if it was the one removed.
-    pub fn toggle(&mut self, object: usize, point: Vec3) {
+    pub fn toggle(&mut self, object: Entity, point: Vec3) {
         if let Some(at) = self.objects.iter().position(|&o| o == object) {
             self.objects.remove(at);
             if at < self.grasps.len() {
@@ -61,7 +61,7 @@ impl Selection {
     }
 
     /// Makes `object` (already selected) the focal object, grasped at `point`.
-    pub fn focus(&mut self, object: usize, point: Vec3) {
+    pub fn focus(&mut self, object: Entity, point: Vec3) {
         if self.contains(object) {
             self.focal = Some(object);
             self.regrasp(point);
@@ -81,21 +81,21 @@ impl Selection {
         }
     }
 
-    /// Drops every object index not below `count` (objects that do not exist).
-    pub fn retain_existing(&mut self, count: usize) {
-        if self.objects.iter().all(|&o| o < count) && self.focal.is_none_or(|f| f < count) {
+    /// Drops every object for which `exists` is false (despawned, or no object).
+    pub fn retain_existing(&mut self, exists: impl Fn(Entity) -> bool) {
+        if self.objects.iter().all(|&o| exists(o)) && self.focal.is_none_or(&exists) {
             return;
         }
-        let keep: Vec<bool> = self.objects.iter().map(|&o| o < count).collect();
+        let keep: Vec<bool> = self.objects.iter().map(|&o| exists(o)).collect();
         let mut i = 0;
         self.grasps.retain(|_| {
             i += 1;
             keep.get(i - 1).copied().unwrap_or(false)
         });
-        self.objects.retain(|&o| o < count);
+        self.objects.retain(|&o| exists(o));
         if self
             .focal
-            .is_some_and(|f| f >= count || !self.objects.contains(&f))
+            .is_some_and(|f| !exists(f) || !self.objects.contains(&f))
         {
             self.focal = self.objects.last().copied();
             self.point = self.focal.and(self.grasps.last().copied());
@@ -116,7 +116,7 @@ impl StateHash for Selection {
 /// The object under the pointer, as a shift-click would pick it now (resource). The frame
 /// shows its box only while shift or alt is held; the status line names it always.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct Hover(pub Option<usize>);
+pub struct Hover(pub Option<Entity>);
 
 impl StateHash for Hover {
     fn state_hash(&self, hasher: &mut StateHasher) {
@@ -128,28 +128,33 @@ impl StateHash for Hover {
 mod tests {
     use super::*;
 
+    /// A stand-in object entity `n`.
+    fn e(n: u32) -> Entity {
+        Entity::from_bits((1 << 32) | u64::from(n)).expect("a valid handle")
+    }
+
     #[test]
     fn toggling_keeps_the_focal_object_and_point_with_the_last_clicked() {
         let mut s = Selection::default();
-        s.select_only(3, Vec3::X);
-        s.toggle(5, Vec3::Y);
+        s.select_only(e(3), Vec3::X);
+        s.toggle(e(5), Vec3::Y);
         assert_eq!(
             (s.objects.clone(), s.focal, s.point),
-            (vec![3, 5], Some(5), Some(Vec3::Y))
+            (vec![e(3), e(5)], Some(e(5)), Some(Vec3::Y))
         );
-        s.toggle(5, Vec3::Z);
+        s.toggle(e(5), Vec3::Z);
         assert_eq!(
             (s.objects.clone(), s.focal, s.point),
-            (vec![3], Some(3), Some(Vec3::X))
+            (vec![e(3)], Some(e(3)), Some(Vec3::X))
         );
-        s.toggle(3, Vec3::Z);
+        s.toggle(e(3), Vec3::Z);
         assert_eq!(s, Selection::default());
-        s.select_only(9, Vec3::ONE);
-        s.toggle(2, Vec3::Z);
-        s.retain_existing(5);
+        s.select_only(e(9), Vec3::ONE);
+        s.toggle(e(2), Vec3::Z);
+        s.retain_existing(|o| o.index() < 5);
         assert_eq!(
             (s.objects.clone(), s.focal, s.grasps.clone()),
-            (vec![2], Some(2), vec![Vec3::Z])
+            (vec![e(2)], Some(e(2)), vec![Vec3::Z])
         );
     }
 }

@@ -4,7 +4,7 @@
 //! # Design
 //! The selection resource keeps what markers cannot: the order the objects were clicked in
 //! and where each was grasped. The markers are its view for queries: a plug-in system asks
-//! `With<Selected>` instead of reading the resource and turning its indices into entities.
+//! `With<Selected>` instead of reading the resource.
 //! Every system that changes the selection (`pick`, `drag`, `group`, `commit`, `undo`,
 //! `knapsack`) runs before this one, so from here to the end of the frame the markers and the
 //! resource agree. [`MarkedSelection`] remembers what was marked: a frame whose selection did
@@ -13,7 +13,6 @@
 
 use walkedit_ecs::{Entity, World};
 
-use super::entities::ObjectEntities;
 use super::selection::Selection;
 use crate::components::{Focal, Selected};
 
@@ -43,13 +42,10 @@ pub fn mark_selection_system(world: &mut World) {
     if !world.contains_resource::<MarkedSelection>() {
         world.insert_resource(MarkedSelection::default());
     }
-    let (Some(entities), Some(selection)) = (
-        world.get_resource::<ObjectEntities>(),
-        world.get_resource::<Selection>(),
-    ) else {
+    let Some(selection) = world.get_resource::<Selection>() else {
         return;
     };
-    let live = |o: &usize| entities.of(*o).filter(|&e| world.contains(e));
+    let live = |o: &Entity| Some(*o).filter(|&e| world.contains(e));
     let marked = world.resource::<MarkedSelection>();
     let focal = selection.focal.as_ref().and_then(live);
     if marked.focal == focal

@@ -1,8 +1,8 @@
 //! [`Stowed`]: the component of an object out of the world — stowed or gone (thesis §3.3,
 //! §3.4.2) — and [`Presences`], where each object is.
 //!
-//! Deleting or cutting an object never removes it from `WorldDb::instances` during a session
-//! (indices stay stable, so the log's nodes keep meaning the same object): its entity gets the
+//! Deleting or cutting an object never despawns it during a session (rows stay stable, and the
+//! log's nodes keep naming the same entity): its entity gets the
 //! [`Stowed`] component — tagged invisible (taken out of the visibility index, so it is in no
 //! visible set and not drawn) and intangible (disabled in the spatial index, so no probe, pick
 //! or association sees it). Undo takes the component off again. An undone copy is *gone*:
