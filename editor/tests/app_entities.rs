@@ -101,7 +101,21 @@ fn the_world_has_an_entity_for_every_object_piece_opening_and_the_avatar() {
     assert!(world.len() >= objects + db.structure.pieces.len() + 2);
     for index in 0..objects {
         assert_in_step(&app, index);
+        assert_body_of_class(&app, index);
     }
+}
+
+/// Object `index`'s `Body` is its class's physical data, shared.
+fn assert_body_of_class(app: &App, index: usize) {
+    let objects = app.objects();
+    let object = objects.entity(index).expect("an entity");
+    let class = objects.class(object).expect("a class");
+    let body = objects.body(object).expect("a body");
+    assert!(
+        std::sync::Arc::ptr_eq(body, &class.physics),
+        "object {index}'s body is its class's"
+    );
+    assert!(!body.pieces.is_empty(), "at least one convex piece");
 }
 
 #[test]
@@ -234,6 +248,7 @@ fn a_behaviour_edit_and_a_deletion_are_components_of_the_object() {
     app.step(&[Event::PointerWorld(Vec3::new(1.5, 3.0, 0.0))]);
     app.step(&[Event::Command("knapsack.paste".into())]);
     let copy = app.objects().len() - 1;
+    assert_body_of_class(&app, copy);
     assert_eq!(
         app.behaviors()
             .of(app.objects().entity(copy).expect("an object")),

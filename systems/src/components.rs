@@ -8,7 +8,7 @@
 //! [`UserAvatar`] for the avatar), and the [`Selected`] and [`Focal`] markers while it is
 //! selected. Objects also carry their [`ObjectIndex`], the row the spatial index, the
 //! visibility index and the renderer address them by, their [`SpatialSlot`] in the spatial
-//! index, the [`Statement`] writeback replaces, and their [`CachedLinks`], the association
+//! index, the [`Statement`] writeback replaces, their [`Body`], and their [`CachedLinks`], the association
 //! cache, whose links name other entities by handle. The components are where an object is
 //! kept: the world database holds no instance table. `sync_spatial` is the one writer of an
 //! object's placement, and keeps the indexes in step with it (`frame/entities.rs`).
@@ -42,6 +42,18 @@ pub struct ClassRef(pub usize);
 /// by ([`walkedit_engine::database::ObjectTable`]). Rows are given in order and never reused.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub struct ObjectIndex(pub usize);
+
+/// The thing's body (DESIGN §4 `Body`): its convex pieces and mass properties in its own
+/// frame, what collision-checked motion, the simulation and the collide step read. An object's
+/// is its class's, shared; a part of an articulated object will carry its own pieces.
+#[derive(Clone, Debug)]
+pub struct Body(pub std::sync::Arc<walkedit_engine::physics::pieces::PolyObject>);
+
+impl PartialEq for Body {
+    fn eq(&self, other: &Self) -> bool {
+        std::sync::Arc::ptr_eq(&self.0, &other.0) || *self.0 == *other.0
+    }
+}
 
 /// The object's entry in the world database's spatial index.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -3,7 +3,7 @@
 //! # Design
 //! The probes, the association procedures, the manipulation, the grouping queries and the
 //! simulation name every object, structure piece and car by its [`Entity`] and read what they
-//! need of it — an object's placement, class, world bounds, cells and name, whether it is
+//! need of it — an object's placement, class, body, world bounds, cells and name, whether it is
 //! tangible — through this one copyable view, together with the shared tables (classes,
 //! structure, cells, the spatial index) of the world database. It reads an object's components
 //! through [`View`]s, and turns an entity into the row the spatial and visibility indexes know
@@ -11,13 +11,15 @@
 //! index, the overlays) read the objects through the same view, as an [`ObjectTable`] by row.
 
 use glam::Affine3A;
+use std::sync::Arc;
 use walkedit_ecs::{Entity, System, View, World};
 use walkedit_engine::building::CellId;
 use walkedit_engine::database::{Class, Instance, ObjectTable, WorldDb};
 use walkedit_engine::geom::Aabb;
+use walkedit_engine::physics::pieces::PolyObject;
 
 use crate::components::{
-    CellSpan, ClassRef, Name, SpatialSlot, Statement, Stowed, Transform, WorldBounds,
+    Body, CellSpan, ClassRef, Name, SpatialSlot, Statement, Stowed, Transform, WorldBounds,
 };
 
 /// `system` declaring what an [`Objects`] reads: the database, the entity map and the
@@ -34,6 +36,7 @@ pub fn reads_objects(system: System) -> System {
         .reads::<CellSpan>()
         .reads::<Name>()
         .reads::<Stowed>()
+        .reads::<Body>()
 }
 use crate::entity_index::ObjectEntities;
 
@@ -47,6 +50,7 @@ pub struct Objects<'w> {
     cells: View<'w, CellSpan>,
     names: View<'w, Name>,
     stowed: View<'w, Stowed>,
+    bodies: View<'w, Body>,
 }
 
 impl std::fmt::Debug for Objects<'_> {
@@ -72,6 +76,7 @@ impl<'w> Objects<'w> {
             cells: world.view(),
             names: world.view(),
             stowed: world.view(),
+            bodies: world.view(),
         }
     }
 
@@ -121,6 +126,13 @@ impl<'w> Objects<'w> {
     #[inline]
     pub fn class(&self, object: Entity) -> Option<&'w Class> {
         self.db.classes.get(self.class_index(object)?)
+    }
+
+    /// Object `object`'s body: its convex pieces and mass properties in its own frame.
+    #[must_use]
+    #[inline]
+    pub fn body(&self, object: Entity) -> Option<&'w Arc<PolyObject>> {
+        self.bodies.get(object).map(|b| &b.0)
     }
 
     /// Object `object`'s world bounds.

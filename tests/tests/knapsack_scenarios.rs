@@ -351,6 +351,19 @@ fn a_walk_files_instances_each_become_an_item_and_a_missing_file_is_refused() {
         ("stool1", "stool2")
     );
     assert!(s.objects[6].stowed && s.objects[7].stowed);
+    // A loaded object's body is its loaded class's physical data.
+    let objects = app.objects();
+    let stool = objects.entity(7).expect("an object");
+    let body = objects.body(stool).expect("a body");
+    assert!(std::sync::Arc::ptr_eq(
+        body,
+        &objects.class(stool).expect("its class").physics
+    ));
+    assert!(
+        (body.mass.volume - 0.4 * 0.4 * 0.45).abs() < 1e-4,
+        "{:?}",
+        body.mass
+    );
     assert_eq!(app.knapsack().items.len(), 2);
     assert_eq!(
         app.behaviors()

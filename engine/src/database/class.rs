@@ -9,6 +9,7 @@ use crate::geom::Aabb;
 use crate::mesh::MeshData;
 use crate::physics::pieces::{self, Fallback, PolyObject, Shape};
 use crate::scene::{BehaviorDef, ClassDef, ClassSource, Scene, SourcePos};
+use std::sync::Arc;
 
 /// One object class.
 #[derive(Clone, Debug)]
@@ -23,8 +24,9 @@ pub struct Class {
     pub behavior: Option<BehaviorDef>,
     /// Where the class is declared.
     pub at: SourcePos,
-    /// Its physical data: convex pieces and mass properties (DESIGN §11, thesis §4.2).
-    pub physics: PolyObject,
+    /// Its physical data: convex pieces and mass properties (DESIGN §11, thesis §4.2), shared
+    /// with the bodies of its objects.
+    pub physics: Arc<PolyObject>,
 }
 
 /// Supplies meshes that are already in memory (a generated building), by OBJ path.
@@ -53,7 +55,7 @@ pub fn build_classes(
             bounds,
             behavior: behaviors.get(def.name.as_str()).map(|b| (*b).clone()),
             at: def.at,
-            physics,
+            physics: Arc::new(physics),
         });
         on_class(i + 1, total);
     }

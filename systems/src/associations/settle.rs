@@ -97,20 +97,16 @@ impl Compound {
     /// `object` at `pose` carrying the other objects of `group` where they stand.
     fn of(probe: &Probe, object: Entity, pose: Affine3A) -> Option<Self> {
         let objects = probe.objects();
-        let own = &objects.class(object)?.physics;
+        let own = objects.body(object)?;
         let into_local = pose.inverse();
         let riders: Vec<ConvexPiece> = probe
             .moving()
             .iter()
             .filter(|&&m| m != object)
-            .filter_map(|&m| Some((objects.placement(m)?, objects.class(m)?)))
-            .flat_map(|(placement, class)| {
+            .filter_map(|&m| Some((objects.placement(m)?, objects.body(m)?)))
+            .flat_map(|(placement, body)| {
                 let frame = into_local * placement;
-                class
-                    .physics
-                    .pieces
-                    .iter()
-                    .map(move |p| p.transformed(&frame))
+                body.pieces.iter().map(move |p| p.transformed(&frame))
             })
             .collect();
         let (pieces, mass) = if riders.is_empty() {
@@ -167,7 +163,7 @@ pub struct Settle;
 /// pieces, as keys (ascending: objects, then structure) with their pieces and poses.
 fn obstacles_near<'a>(
     db: &'a WorldDb,
-    probe: &Probe<'_>,
+    probe: &Probe<'a>,
     reach: &Aabb,
     moved: &BTreeMap<Entity, Affine3A>,
 ) -> Vec<(Key, &'a [ConvexPiece], Affine3A, Aabb)> {
@@ -199,7 +195,7 @@ fn obstacles_near<'a>(
         .into_iter()
         .filter(|(o, _)| !probe.is_moving(*o) && probe.is_tangible(*o))
         .filter_map(|(o, pose)| {
-            let physics = &db.classes[all.class_index(o)?].physics;
+            let physics = all.body(o)?;
             let bounds = physics.bounds().transformed(&pose);
             Some((Key::Object(o), physics.pieces.as_slice(), pose, bounds))
         })
@@ -333,7 +329,7 @@ fn supports(probe: &Probe, near: &[Key], settled: &Settled, weight: f64) -> Link
 
 /// The weight of `object` under `params`' gravity (density 1).
 fn weight(objects: &Objects<'_>, object: Entity, params: &SettleParams) -> f64 {
-    let volume = objects.class(object).map_or(0.0, |c| c.physics.mass.volume);
+    let volume = objects.body(object).map_or(0.0, |b| b.mass.volume);
     f64::from(volume) * f64::from(params.gravity.length())
 }
 
@@ -348,10 +344,10 @@ impl Association for Settle {
         }
         let db = probe.db();
         let object = adp.object();
-        let Some(class) = probe.objects().class(object) else {
+        let Some(body) = probe.objects().body(object) else {
             return Links::none();
         };
-        let mass = class.physics.mass;
+        let mass = body.mass;
         let start = adp.initial_placement();
         let target = adp.placement();
         let grasp = start.inverse().transform_point3(adp.initial_point());

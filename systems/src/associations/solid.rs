@@ -53,12 +53,14 @@
 
 use std::collections::btree_map::Entry;
 use std::collections::BTreeMap;
+use std::sync::Arc;
 
 use glam::{Affine3A, Vec3};
 use walkedit_ecs::Entity;
 use walkedit_engine::database::ProbeTarget;
 use walkedit_engine::geom::Aabb;
 use walkedit_engine::physics::advance::RigidMotion;
+use walkedit_engine::physics::pieces::PolyObject;
 pub use walkedit_engine::physics::sweep::DEPTH;
 use walkedit_engine::physics::sweep::{
     allowance, deeper_than, depth, first_penetration_cached, PairAxes, PlacedPiece,
@@ -70,8 +72,8 @@ use crate::objects::Objects;
 /// A member of the moving group: its grab pose and its placed pieces there.
 struct Member {
     grab: Affine3A,
-    /// Its class (an index into the database's classes), for its local pieces.
-    class: Option<usize>,
+    /// Its body, for its local pieces.
+    body: Option<Arc<PolyObject>>,
     pieces: Vec<PlacedPiece>,
 }
 
@@ -80,7 +82,7 @@ impl Member {
     fn new(objects: &Objects<'_>, object: Entity, grab: Affine3A) -> Self {
         Self {
             grab,
-            class: objects.class_index(object),
+            body: objects.body(object).cloned(),
             pieces: placed(objects, object, &grab),
         }
     }
@@ -134,10 +136,8 @@ fn rigid_motion(start: Affine3A, end: Affine3A, c0: Vec3) -> Option<RigidMotion>
 
 /// The placed pieces of object `object` at `pose`.
 fn placed(objects: &Objects<'_>, object: Entity, pose: &Affine3A) -> Vec<PlacedPiece> {
-    objects.class(object).map_or_else(Vec::new, |class| {
-        class
-            .physics
-            .pieces
+    objects.body(object).map_or_else(Vec::new, |body| {
+        body.pieces
             .iter()
             .map(|p| PlacedPiece::new(p, pose))
             .collect()
@@ -264,14 +264,12 @@ fn first_contact<'m>(
 /// its swept box, so an obstacle the sweep never met cannot be reached, and no index is asked
 /// again. A member the sweep did not reach is not committed (the motion stopped before it).
 fn committed_within_allowance<'m>(
-    probe: &Probe,
     members: impl Iterator<Item = (&'m Entity, &'m Member)>,
     objects: &BTreeMap<Entity, Vec<PlacedPiece>>,
     structure: &BTreeMap<usize, PlacedPiece>,
     met: &[Met],
     motion: Affine3A,
 ) -> bool {
-    let db = probe.db();
     for (&m, member) in members {
         let Some(found) = met.iter().find(|f| f.member == Some(m)) else {
             continue;
@@ -280,10 +278,10 @@ fn committed_within_allowance<'m>(
             continue;
         }
         let pose = motion * member.grab;
-        let Some(class) = member.class.and_then(|c| db.classes.get(c)) else {
+        let Some(body) = &member.body else {
             continue;
         };
-        let local = &class.physics.pieces;
+        let local = &body.pieces;
         let reaches: Vec<Aabb> = member
             .pieces
             .iter()
@@ -377,9 +375,7 @@ impl Association for Solid {
             let count = moving().count();
             let within = match *checked {
                 Some((motion, n, within)) if motion == committed && n == count => within,
-                _ => {
-                    committed_within_allowance(probe, moving(), objects, structure, &met, committed)
-                }
+                _ => committed_within_allowance(moving(), objects, structure, &met, committed),
             };
             *checked = Some((committed, count, within));
             if !within {

@@ -173,7 +173,6 @@ pub fn collide_step(
     moving: &[(usize, Affine3A)],
 ) -> CollideStats {
     let objects = world.objects;
-    let db = objects.db();
     let mut stats = CollideStats::default();
     let restarted = state.run != Some(gathering.runs());
     if restarted {
@@ -273,8 +272,8 @@ pub fn collide_step(
             return;
         }
         let pieces = |o: usize| {
-            let class = objects.class_of(o).and_then(|c| db.classes.get(c));
-            class.map_or(&[][..], |c| c.physics.pieces.as_slice())
+            let body = objects.entity(o).and_then(|e| objects.body(e));
+            body.map_or(&[][..], |b| b.pieces.as_slice())
         };
         let (pieces_a, pieces_b) = (pieces(a), pieces(b));
         link.closest = object_distance(pieces_a, &poses.0, pieces_b, &poses.1, &mut link.cache);

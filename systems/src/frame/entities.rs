@@ -24,7 +24,7 @@ use walkedit_engine::visibility::Visibility;
 pub use crate::entity_index::ObjectEntities;
 
 use crate::components::{
-    CachedLinks, CellSpan, ClassRef, Name, ObjectIndex, PieceIndex, Platform, SpatialSlot,
+    Body, CachedLinks, CellSpan, ClassRef, Name, ObjectIndex, PieceIndex, Platform, SpatialSlot,
     Statement, Structure, StructureKind, Transform, UserAvatar, WorldBounds,
 };
 
@@ -42,11 +42,14 @@ type ObjectBundle = (
     CachedLinks,
     SpatialSlot,
     Statement,
+    Body,
 );
 
-/// The bundle of the object at `row`, from its row of a loaded instance table (an instance the
-/// spatial index never took has none).
-fn object_bundle(row: usize, instance: Instance) -> Option<ObjectBundle> {
+/// The bundle of the object at `row`, from its row of a loaded instance table and its class's
+/// physical data (an instance the spatial index never took, or of an unknown class, has
+/// none).
+fn object_bundle(db: &WorldDb, row: usize, instance: Instance) -> Option<ObjectBundle> {
+    let body = Body(db.classes.get(instance.class)?.physics.clone());
     Some((
         ObjectIndex(row),
         Name(instance.name),
@@ -57,6 +60,7 @@ fn object_bundle(row: usize, instance: Instance) -> Option<ObjectBundle> {
         CachedLinks::default(),
         SpatialSlot(instance.slot?),
         Statement(instance.at),
+        body,
     ))
 }
 
@@ -64,12 +68,12 @@ fn object_bundle(row: usize, instance: Instance) -> Option<ObjectBundle> {
 /// loaded with it (objects, structure pieces, openings, elevator cars, the avatar), and
 /// inserts [`ObjectEntities`].
 pub fn spawn_entities(world: &mut World, instances: Vec<Instance>) {
+    let db = world.resource::<WorldDb>();
     let objects: Vec<_> = instances
         .into_iter()
         .enumerate()
-        .filter_map(|(row, instance)| object_bundle(row, instance))
+        .filter_map(|(row, instance)| object_bundle(db, row, instance))
         .collect();
-    let db = world.resource::<WorldDb>();
     let pieces: Vec<_> = db
         .structure
         .pieces
@@ -154,7 +158,7 @@ pub struct NewObject {
 /// Adds `object` at the next row: its entry in the spatial index and, when placed, its filing
 /// in the visibility index, and its entity — `entity` when given (spawned bare when a copy's
 /// log node was made) and alive, else a new one. Returns its row and entity; `None`, and
-/// nothing done, for a placement the spatial index refuses.
+/// nothing done, for an unknown class or a placement the spatial index refuses.
 pub fn add_object(
     world: &mut World,
     object: NewObject,
@@ -162,6 +166,9 @@ pub fn add_object(
 ) -> Option<(usize, Entity)> {
     let row = world.resource::<ObjectEntities>().len();
     let db = world.resource_mut::<WorldDb>();
+    let class = db.classes.get(object.class)?;
+    let bounds = class.bounds.transformed(&object.placement);
+    let body = Body(class.physics.clone());
     let slot: InstanceSlot = db
         .spatial
         .add_instance(
@@ -174,11 +181,6 @@ pub fn add_object(
         let _ = db.spatial.set_enabled(slot, false);
     }
     db.spatial.update();
-    let bounds = db
-        .classes
-        .get(object.class)?
-        .bounds
-        .transformed(&object.placement);
     let cells = db.cells.cells_touching(&bounds);
     if object.placed {
         if let Some(visibility) = world.get_resource_mut::<Visibility>() {
@@ -195,6 +197,7 @@ pub fn add_object(
         CachedLinks::default(),
         SpatialSlot(slot),
         Statement(object.statement),
+        body,
     );
     let entity = match entity.filter(|&e| world.contains(e)) {
         Some(entity) => {

@@ -18,8 +18,8 @@ use crate::association::{Behavior, ClassBehaviors, Registry};
 use walkedit_ecs::{Schedule, System};
 
 use crate::components::{
-    CachedLinks, CellSpan, ClassRef, Focal, Name, ObjectIndex, Selected, SpatialSlot, Statement,
-    Transform, WorldBounds,
+    Body, CachedLinks, CellSpan, ClassRef, Focal, Name, ObjectIndex, Selected, SpatialSlot,
+    Statement, Transform, WorldBounds,
 };
 use walkedit_engine::database::WorldDb;
 use walkedit_engine::visibility::{Visibility, VisibilityStats, VisibleSet};
@@ -74,6 +74,7 @@ fn applies_the_log(system: System) -> System {
         .writes::<ObjectIndex>()
         .writes::<SpatialSlot>()
         .writes::<Statement>()
+        .writes::<Body>()
         .writes::<ClassRef>()
         .writes::<Transform>()
         .writes::<WorldBounds>()
