@@ -97,7 +97,8 @@ fuzz_target!(|data: &[u8]| {
     app.step(&[Event::Up(Button::Left, shift)]);
     app.step(&[]);
     app.step(&[]);
-    for instance in &app.db().instances {
+    let objects = app.objects();
+    for instance in (0..objects.len()).filter_map(|row| app.object_record(row)) {
         assert!(
             instance.placement.is_finite(),
             "{} left at {:?}",
