@@ -4,7 +4,7 @@
 //! The probes, the association procedures, the manipulation, the grouping queries and the
 //! simulation name every object, structure piece and car by its [`Entity`] and read what they
 //! need of it — an object's placement, class, body, world bounds, cells and name, whether it is
-//! tangible — through this one copyable view, together with the shared tables (classes,
+//! tangible — through this one view, together with the shared tables (classes,
 //! structure, cells, the spatial index) of the world database. It reads an object's components
 //! through [`View`]s, and turns an entity into the row the spatial and visibility indexes know
 //! it by ([`ObjectEntities`]) and back. The engine's services (the renderer, the visibility
@@ -213,7 +213,11 @@ impl ObjectTable for Objects<'_> {
 #[must_use]
 pub fn instance_record(world: &World, row: usize) -> Option<Instance> {
     let objects = Objects::of_world(world);
-    let object = objects.entity(row)?;
+    record(world, &objects, objects.entity(row)?)
+}
+
+/// `object`'s record, read through `objects` (of `world`).
+fn record(world: &World, objects: &Objects<'_>, object: Entity) -> Option<Instance> {
     Some(Instance {
         name: objects.name(object).to_owned(),
         class: objects.class_index(object)?,
@@ -230,8 +234,9 @@ pub fn instance_record(world: &World, row: usize) -> Option<Instance> {
 #[must_use]
 pub fn placed_instances(world: &World) -> Vec<Instance> {
     let objects = Objects::of_world(world);
-    (0..objects.len())
-        .filter(|&row| objects.entity(row).is_some_and(|o| objects.is_tangible(o)))
-        .filter_map(|row| instance_record(world, row))
+    objects
+        .iter()
+        .filter(|&o| objects.is_tangible(o))
+        .filter_map(|o| record(world, &objects, o))
         .collect()
 }
