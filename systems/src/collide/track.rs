@@ -23,8 +23,10 @@
 use std::collections::BTreeMap;
 
 use glam::Affine3A;
+use std::sync::Arc;
 use walkedit_engine::building::CellId;
-use walkedit_engine::database::ObjectTable;
+use walkedit_engine::physics::convex::ConvexPiece;
+use walkedit_engine::physics::pieces::PolyObject;
 use walkedit_engine::visibility::Visibility;
 
 use walkedit_engine::physics::gjk::object_distance;
@@ -67,6 +69,7 @@ struct Seen {
     class: usize,
     tangible: bool,
     cells: Vec<CellId>,
+    body: Option<Arc<PolyObject>>,
 }
 
 impl Collide {
@@ -121,6 +124,11 @@ fn tangible(objects: &Objects<'_>, object: usize) -> bool {
 fn class_and_cells<'w>(objects: &Objects<'w>, object: usize) -> Option<(usize, &'w [CellId])> {
     let entity = objects.entity(object)?;
     Some((objects.class_index(entity)?, objects.cells(entity)))
+}
+
+/// The convex pieces of a linked object's body (none without one).
+fn pieces_of(seen: &Seen) -> &[ConvexPiece] {
+    seen.body.as_ref().map_or(&[], |b| b.pieces.as_slice())
 }
 
 /// Whether two ascending cell lists share a cell.
@@ -234,6 +242,7 @@ pub fn collide_step(
     let mut changed = Vec::new();
     for o in state.links.objects() {
         let Some((class, cells)) = class_and_cells(objects, o) else {
+            state.seen.remove(&o);
             changed.push(o);
             continue;
         };
@@ -251,31 +260,35 @@ pub fn collide_step(
                     class,
                     tangible,
                     cells: cells.to_vec(),
+                    body: objects.entity(o).and_then(|e| objects.body(e)).cloned(),
                 },
             );
         }
     }
+    // What the links read of each linked object this step, looked up once above: its pose,
+    // presence, cells and body (an object that is gone has no entry).
+    let seen = &state.seen;
     // The links to look at: all after a change of the group or a move of one of its members
     // (then nearly every link is due), else those of the changed objects.
     let mut gone = Vec::new();
     let mut update = |(a, b): (usize, usize), link: &mut Link| {
+        let (Some(sa), Some(sb)) = (seen.get(&a), seen.get(&b)) else {
+            gone.push((a, b));
+            return;
+        };
         let keep = is_member(a) != is_member(b)
-            && tangible(objects, a)
-            && tangible(objects, b)
-            && share_cell(objects.cells_of(a), objects.cells_of(b));
+            && sa.tangible
+            && sb.tangible
+            && share_cell(&sa.cells, &sb.cells);
         if !keep {
             gone.push((a, b));
             return;
         }
-        let poses = (pose_of(a), pose_of(b));
+        let poses = (sa.pose, sb.pose);
         if link.poses == Some(poses) {
             return;
         }
-        let pieces = |o: usize| {
-            let body = objects.entity(o).and_then(|e| objects.body(e));
-            body.map_or(&[][..], |b| b.pieces.as_slice())
-        };
-        let (pieces_a, pieces_b) = (pieces(a), pieces(b));
+        let (pieces_a, pieces_b) = (pieces_of(sa), pieces_of(sb));
         link.closest = object_distance(pieces_a, &poses.0, pieces_b, &poses.1, &mut link.cache);
         link.poses = Some(poses);
         if let Some(found) = link.closest {
