@@ -192,6 +192,9 @@ fn moved_and_removed_instances_are_refiled() {
     vis.compute(&db, &camera, ASPECT, &mut set);
     assert!(set.instances.contains(&(hidden as u32)));
     vis.remove_instance(hidden);
+    // A removed object that moves (a stowed one carried along) stays removed.
+    vis.update_instance(hidden, &cells, bounds);
+    assert_eq!(vis.instance_cells(hidden), None);
     let stats = vis.compute(&db, &camera, ASPECT, &mut set);
     assert!(!set.instances.contains(&(hidden as u32)));
     assert_eq!(

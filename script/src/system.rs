@@ -219,9 +219,10 @@ impl WorldView<'_> {
     fn named(&self, name: &str) -> Option<Entity> {
         let objects = Objects::of_world(self.world);
         let presences = Presences::of_world(self.world);
-        objects.iter().find(|&o| {
+        let found = objects.iter().find(|&o| {
             objects.name(o) == name && objects.row(o).is_some_and(|row| presences.exists(row))
-        })
+        });
+        found
     }
 }
 
@@ -320,7 +321,7 @@ impl UserData for WorldView<'_> {
                     "placements (writes = { \"placements\" })",
                 )?;
                 let objects = Objects::of_world(view.world);
-                let Some(object) = objects.iter().find(|&o| objects.name(o) == name) else {
+                let Some(object) = objects.named(&name) else {
                     return Err(mlua::Error::runtime(format!("no object is named `{name}`")));
                 };
                 let (scale, current, _) = objects

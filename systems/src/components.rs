@@ -8,10 +8,10 @@
 //! [`UserAvatar`] for the avatar), and the [`Selected`] and [`Focal`] markers while it is
 //! selected. Objects also carry their [`ObjectIndex`], the row the spatial index, the
 //! visibility index and the renderer address them by, their [`SpatialSlot`] in the spatial
-//! index, the [`Statement`] writeback replaces, their [`Body`], and their [`CachedLinks`], the association
-//! cache, whose links name other entities by handle. The components are where an object is
-//! kept: the world database holds no instance table. `sync_spatial` is the one writer of an
-//! object's placement, and keeps the indexes in step with it (`frame/entities.rs`).
+//! index, the [`Statement`] writeback replaces, their [`Body`], and their [`CachedLinks`], the
+//! association cache, whose links name other entities by handle. The components are where an
+//! object is kept: the world database holds no instance table. `sync_spatial` is the one writer
+//! of an object's placement, and keeps the indexes in step with it (`placement.rs`).
 
 use glam::Affine3A;
 use walkedit_ecs::{Entity, EntityRefs, StateHash, StateHasher};

@@ -164,7 +164,7 @@ impl<'w> Objects<'w> {
         self.names.get(thing).map_or("", |n| n.0.as_str())
     }
 
-    /// How many objects there are.
+    /// How many rows there are (objects ever made this session, despawned ones included).
     #[must_use]
     pub fn len(&self) -> usize {
         self.entities.len()
@@ -176,10 +176,18 @@ impl<'w> Objects<'w> {
         self.entities.is_empty()
     }
 
-    /// Every object, in address order.
-    pub fn iter(&self) -> impl Iterator<Item = Entity> + 'w {
-        let entities = self.entities;
-        (0..entities.len()).filter_map(move |row| entities.of(row))
+    /// Every object that exists (placed, stowed or gone, not despawned), in row order.
+    pub fn iter(&self) -> impl Iterator<Item = Entity> + '_ {
+        let (entities, classes) = (self.entities, &self.classes);
+        (0..entities.len())
+            .filter_map(move |row| entities.of(row))
+            .filter(move |&e| classes.get(e).is_some())
+    }
+
+    /// The first object that exists called `name`.
+    #[must_use]
+    pub fn named(&self, name: &str) -> Option<Entity> {
+        self.iter().find(|&o| self.name(o) == name)
     }
 }
 

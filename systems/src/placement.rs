@@ -38,14 +38,14 @@ pub fn place_objects(
                 handles,
                 |at, (row, class, slot, transform, bounds, span)| {
                     let placement = poses[at].1;
+                    let Some(class) = db.classes.get(class.0) else {
+                        return;
+                    };
                     if transform.0 == placement
                         || db.spatial.set_placement(slot.0, placement).is_err()
                     {
                         return;
                     }
-                    let Some(class) = db.classes.get(class.0) else {
-                        return;
-                    };
                     let world_bounds = class.bounds.transformed(&placement);
                     db.cells.cells_touching_into(&world_bounds, cells);
                     transform.0 = placement;

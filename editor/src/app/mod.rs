@@ -259,7 +259,7 @@ impl App {
         let objects = self.objects();
         hasher.add(&objects.len());
         for object in objects.iter() {
-            hasher.add(&objects.name(object).to_owned());
+            hasher.add(objects.name(object));
             hasher.add(&objects.class_index(object).unwrap_or(usize::MAX));
             let placement = objects.placement(object).unwrap_or(Affine3A::IDENTITY);
             hasher.add(&placement.to_cols_array());
@@ -312,7 +312,7 @@ impl App {
     #[must_use]
     pub fn object_row(&self, name: &str) -> Option<usize> {
         let objects = self.objects();
-        (0..objects.len()).find(|&row| objects.entity(row).is_some_and(|e| objects.name(e) == name))
+        objects.row(objects.named(name)?)
     }
 
     /// The avatar's pose.

@@ -27,12 +27,11 @@ pub(super) struct PortalGeometry {
 /// The cells' contents for visibility: built once from a database and its objects, kept up to
 /// date with [`Visibility::update_instance`] when objects move.
 ///
-/// Instances are named by their row ([`ObjectTable`]), which must stay stable, and the index
-/// keeps each one's world bounds, so the walk reads nothing but the index itself: the
-/// editor removes an object from the visible sets with [`Visibility::remove_instance`] (deleted,
-/// or stowed in the knapsack) and files it again with [`Visibility::add_instance`]; when the
-/// database renumbers its instances, build a new `Visibility`. Structure is immovable and filed
-/// once. Everything is kept in ascending order, so the index built from the same database is
+/// Instances are named by their row ([`ObjectTable`]; rows are never reused), and the index
+/// keeps each one's world bounds, so the walk reads nothing but the index itself. The editor
+/// removes an object from the visible sets with [`Visibility::remove_instance`] (deleted, or
+/// stowed in the knapsack) and files it again with [`Visibility::add_instance`]; a removed
+/// object that moves stays removed. Structure is immovable and filed once. Everything is kept in ascending order, so the index built from the same database is
 /// the same whatever its history of edits.
 #[derive(Clone, Debug, Default)]
 pub struct Visibility {
@@ -240,4 +239,38 @@ fn portal_geometry(graph: &CellGraph) -> Vec<PortalGeometry> {
             }
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::database::load_generated;
+    use crate::generate::{generate, Preset};
+    use crate::progress::Silent;
+
+    #[test]
+    fn a_move_within_its_cells_keeps_the_filing_and_takes_the_new_bounds() {
+        let (db, _) = load_generated(&generate(Preset::Room, 1), &mut Silent).expect("loads");
+        let mut vis = Visibility::new(&db, &db.instances);
+        let (row, cells) = (0..db.instances.len())
+            .map(|r| (r, vis.instance_cells(r).map(<[CellId]>::to_vec)))
+            .find_map(|(r, c)| Some((r, c.filter(|c| !c.is_empty())?)))
+            .expect("an object filed in a cell");
+        let before = vis.instance_bounds(row).expect("filed");
+        assert_eq!(before, db.instances[row].bounds);
+        let nudged = Aabb::from_corners(before.min + Vec3::X * 0.01, before.max + Vec3::X * 0.01);
+        vis.update_instance(row, &cells, nudged);
+        assert_eq!(vis.instance_bounds(row), Some(nudged));
+        assert_eq!(vis.instance_cells(row), Some(cells.as_slice()));
+        for c in &cells {
+            assert!(vis.cell_instances(*c).contains(&(row as u32)));
+        }
+        // Into no cell at all: filed as unplaced, frustum culled only.
+        vis.update_instance(row, &[], nudged);
+        assert_eq!(vis.instance_cells(row), Some(&[][..]));
+        assert!(vis.unplaced_instances.contains(&(row as u32)));
+        for c in &cells {
+            assert!(!vis.cell_instances(*c).contains(&(row as u32)));
+        }
+    }
 }

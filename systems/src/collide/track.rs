@@ -105,8 +105,8 @@ impl Collide {
 /// What the collide step reads: the world and the objects filed in each cell.
 #[derive(Clone, Copy)]
 pub struct CollideWorld<'a> {
-    /// The objects (placements, cells, classes' convex pieces; the gathering names its
-    /// members by entity, this step by row).
+    /// The objects (placements, cells, bodies; the gathering names its members by entity,
+    /// this step by row).
     pub objects: &'a Objects<'a>,
     /// The objects filed in each cell.
     pub visibility: &'a Visibility,
@@ -238,8 +238,10 @@ pub fn collide_step(
                 .unwrap_or(Affine3A::IDENTITY),
         }
     };
-    // The objects whose placement, class, presence or cells changed since the last step.
+    // The objects whose placement, class, body, presence or cells changed since the last step,
+    // and those of them whose shape changed (their distances are stale at any pose).
     let mut changed = Vec::new();
+    let mut reshaped = Vec::new();
     for o in state.links.objects() {
         let Some((class, cells)) = class_and_cells(objects, o) else {
             state.seen.remove(&o);
@@ -248,8 +250,21 @@ pub fn collide_step(
         };
         let pose = pose_of(o);
         let tangible = tangible(objects, o);
-        let same = state.seen.get(&o).is_some_and(|s| {
-            s.pose == pose && s.class == class && s.tangible == tangible && s.cells == cells
+        let body = objects.entity(o).and_then(|e| objects.body(e));
+        let same_shape = |s: &Seen| {
+            s.class == class
+                && match (&s.body, body) {
+                    (Some(a), Some(b)) => Arc::ptr_eq(a, b),
+                    (None, None) => true,
+                    _ => false,
+                }
+        };
+        let seen = state.seen.get(&o);
+        if seen.is_some_and(|s| !same_shape(s)) {
+            reshaped.push(o);
+        }
+        let same = seen.is_some_and(|s| {
+            s.pose == pose && same_shape(s) && s.tangible == tangible && s.cells == cells
         });
         if !same {
             changed.push(o);
@@ -260,7 +275,7 @@ pub fn collide_step(
                     class,
                     tangible,
                     cells: cells.to_vec(),
-                    body: objects.entity(o).and_then(|e| objects.body(e)).cloned(),
+                    body: body.cloned(),
                 },
             );
         }
@@ -268,6 +283,7 @@ pub fn collide_step(
     // What the links read of each linked object this step, looked up once above: its pose,
     // presence, cells and body (an object that is gone has no entry).
     let seen = &state.seen;
+    reshaped.sort_unstable();
     // The links to look at: all after a change of the group or a move of one of its members
     // (then nearly every link is due), else those of the changed objects.
     let mut gone = Vec::new();
@@ -285,7 +301,9 @@ pub fn collide_step(
             return;
         }
         let poses = (sa.pose, sb.pose);
-        if link.poses == Some(poses) {
+        let same_shapes =
+            reshaped.binary_search(&a).is_err() && reshaped.binary_search(&b).is_err();
+        if link.poses == Some(poses) && same_shapes {
             return;
         }
         let (pieces_a, pieces_b) = (pieces_of(sa), pieces_of(sb));

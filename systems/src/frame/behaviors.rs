@@ -5,8 +5,8 @@
 //! Behaviours are per class by default (the `behave` lines); a behaviour edit puts a
 //! [`Behavior`] component on the entities of the objects it changes ([`set_behavior`]), a copy
 //! takes its source's override, and an object loaded into the knapsack gets its loaded class's
-//! behaviour as one. Systems that read behaviours declare the `Behavior` component and the
-//! `ClassBehaviors` and `ObjectEntities` resources.
+//! behaviour as one. Systems that read behaviours declare the `Behavior` and `ClassRef`
+//! components and the `ClassBehaviors` resource.
 
 use walkedit_ecs::{Entity, World};
 

@@ -84,8 +84,7 @@ impl StateHash for CopyNames {
 /// Whether an object of `world` (in the world, stowed or an undone copy) is called `name`.
 #[must_use]
 pub fn name_taken(world: &World, name: &str) -> bool {
-    let objects = Objects::of_world(world);
-    objects.iter().any(|o| objects.name(o) == name)
+    Objects::of_world(world).named(name).is_some()
 }
 
 /// Appends a copy of `source` called `name` at `placement` resting on `links`, placed in the

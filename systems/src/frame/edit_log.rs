@@ -23,7 +23,6 @@
 use crate::association::Links;
 use glam::Affine3A;
 use walkedit_ecs::{Entity, StateHash, StateHasher, World};
-use walkedit_engine::visibility::Visibility;
 
 use super::copies::append_copy;
 use super::entities::object_row;
@@ -31,7 +30,7 @@ use super::knapsack::Knapsack;
 use super::links::with_links;
 use super::placement_epoch::PlacementEpoch;
 use super::selection::Selection;
-use super::stowed::{set_presence, Presence, Presences};
+use super::stowed::{set_presence, Presence};
 use super::sync_spatial::{apply_pending, queue};
 use crate::components::Name;
 
@@ -287,12 +286,10 @@ pub fn apply_operation(world: &mut World, op: &Operation, undo: bool) {
             } else {
                 (e.after, &e.links_after)
             };
+            // A stowed object moved stays out of the visible sets (`Visibility::update_instance`
+            // leaves a removed object removed).
             queue(world, entity, pose);
             apply_pending(world);
-            // A stowed object moved stays out of the visible sets.
-            if !Presences::of_world(world).is_placed(object) {
-                world.resource_mut::<Visibility>().remove_instance(object);
-            }
             with_links(world, |c| c.set_links(entity, links));
         }
         Operation::Copy { .. } => {}

@@ -10,8 +10,10 @@
 //! row, the id the spatial index, the visibility index and the renderer address it by (and of
 //! each structure piece and car by theirs). Every object entity carries its [`CachedLinks`],
 //! the association cache, from the start, so recording links never moves it between
-//! archetypes. An object's [`Transform`], [`WorldBounds`] and [`CellSpan`] are written by
-//! `sync_spatial` alone, draining the placement queue ([`super::sync_spatial`]).
+//! archetypes. After an object is made, its [`Transform`], [`WorldBounds`] and [`CellSpan`]
+//! are written by `sync_spatial` alone, draining the placement queue ([`super::sync_spatial`]).
+//! An object made out of the world ([`NewObject::placed`] false) is [`Stowed`] as gone from the
+//! start.
 
 use glam::Affine3A;
 use walkedit_ecs::{Entity, World};
@@ -24,8 +26,8 @@ use walkedit_engine::visibility::Visibility;
 pub use crate::entity_index::ObjectEntities;
 
 use crate::components::{
-    Body, CachedLinks, CellSpan, ClassRef, Name, ObjectIndex, PieceIndex, Platform, SpatialSlot,
-    Statement, Structure, StructureKind, Transform, UserAvatar, WorldBounds,
+    Body, CachedLinks, CellSpan, ClassRef, Name, ObjectIndex, PieceIndex, Platform, Presence,
+    SpatialSlot, Statement, Stowed, Structure, StructureKind, Transform, UserAvatar, WorldBounds,
 };
 
 /// The user name of the avatar at this workstation.
@@ -46,11 +48,19 @@ type ObjectBundle = (
 );
 
 /// The bundle of the object at `row`, from its row of a loaded instance table and its class's
-/// physical data (an instance the spatial index never took, or of an unknown class, has
-/// none).
-fn object_bundle(db: &WorldDb, row: usize, instance: Instance) -> Option<ObjectBundle> {
-    let body = Body(db.classes.get(instance.class)?.physics.clone());
-    Some((
+/// physical data. The loader gives every instance a known class and a spatial entry (it fails
+/// otherwise); a table that breaks that is a programming error, and would shift every later
+/// row onto the wrong entity, so it stops here.
+fn object_bundle(db: &WorldDb, row: usize, instance: Instance) -> ObjectBundle {
+    let class = db
+        .classes
+        .get(instance.class)
+        .expect("a loaded instance's class exists");
+    let body = Body(class.physics.clone());
+    let slot = instance
+        .slot
+        .expect("a loaded instance has its spatial entry");
+    (
         ObjectIndex(row),
         Name(instance.name),
         ClassRef(instance.class),
@@ -58,10 +68,10 @@ fn object_bundle(db: &WorldDb, row: usize, instance: Instance) -> Option<ObjectB
         WorldBounds(instance.bounds),
         CellSpan(instance.cells),
         CachedLinks::default(),
-        SpatialSlot(instance.slot?),
+        SpatialSlot(slot),
         Statement(instance.at),
         body,
-    ))
+    )
 }
 
 /// Spawns the entities of the world database in `world` and of `instances`, the objects
@@ -72,7 +82,7 @@ pub fn spawn_entities(world: &mut World, instances: Vec<Instance>) {
     let objects: Vec<_> = instances
         .into_iter()
         .enumerate()
-        .filter_map(|(row, instance)| object_bundle(db, row, instance))
+        .map(|(row, instance)| object_bundle(db, row, instance))
         .collect();
     let pieces: Vec<_> = db
         .structure
@@ -208,6 +218,11 @@ pub fn add_object(
         }
         None => world.spawn(bundle),
     };
+    if !object.placed {
+        world
+            .insert_one(entity, Stowed(Presence::Gone))
+            .expect("the entity was just made");
+    }
     world
         .resource_mut::<ObjectEntities>()
         .extend_objects([entity]);

@@ -14,7 +14,10 @@ use super::edit_log::EditLog;
 use super::links::DroppedLinks;
 use super::placement_epoch::PlacementEpoch;
 use super::stowed::Stowed;
-use crate::components::{CachedLinks, CellSpan, Transform, WorldBounds};
+use crate::components::{
+    Body, CachedLinks, CellSpan, ClassRef, ObjectIndex, SpatialSlot, Statement, Transform,
+    WorldBounds,
+};
 
 /// The resources a plug-in system may read but never write, with their short names: where
 /// objects are and what they rest on, which change only through the core systems.
@@ -30,11 +33,18 @@ pub fn reserved_resources() -> [(TypeId, &'static str); 5] {
 }
 
 /// The components a plug-in system may read but never write, with their short names: an
-/// object's placement and presence, which change only through the placement queue and the log.
+/// object's placement and presence, which change only through the placement queue and the log,
+/// and what ties its entity to the indexes and the scene files (its row, spatial entry,
+/// statement, class and body).
 #[must_use]
-pub fn reserved_components() -> [(TypeId, &'static str); 5] {
+pub fn reserved_components() -> [(TypeId, &'static str); 10] {
     [
         (TypeId::of::<CachedLinks>(), "CachedLinks"),
+        (TypeId::of::<ObjectIndex>(), "ObjectIndex"),
+        (TypeId::of::<SpatialSlot>(), "SpatialSlot"),
+        (TypeId::of::<Statement>(), "Statement"),
+        (TypeId::of::<ClassRef>(), "ClassRef"),
+        (TypeId::of::<Body>(), "Body"),
         (TypeId::of::<Transform>(), "Transform"),
         (TypeId::of::<WorldBounds>(), "WorldBounds"),
         (TypeId::of::<CellSpan>(), "CellSpan"),

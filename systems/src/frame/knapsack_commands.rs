@@ -196,6 +196,16 @@ impl Run<'_> {
         let Some(source_entities) = source_entities else {
             return (Vec::new(), Vec::new(), focal);
         };
+        let objects = Objects::of_world(self.world);
+        let placements: Option<Vec<Affine3A>> = source_entities
+            .iter()
+            .map(|&e| objects.placement(e))
+            .collect();
+        // Every source stands somewhere: one that does not copies nothing (before any entity
+        // is made, so none is left behind and the copies' rows stay consecutive).
+        let Some(placements) = placements else {
+            return (Vec::new(), Vec::new(), focal);
+        };
         let copy_entities: Vec<Entity> = group.iter().map(|_| self.world.spawn(())).collect();
         let mut names = *self.world.resource::<CopyNames>();
         let mut ops = Vec::with_capacity(group.len());
@@ -213,14 +223,14 @@ impl Run<'_> {
             .zip(&source_entities)
             .map(|(&s, &e)| (s, e, links_inside(&links.links(e), &sorted, &copy_of)))
             .collect();
-        for (k, ((_, source_entity, links), &object)) in
-            sources.into_iter().zip(&copy_entities).enumerate()
+        for (k, (((_, source_entity, links), &object), &placement)) in sources
+            .into_iter()
+            .zip(&copy_entities)
+            .zip(&placements)
+            .enumerate()
         {
             let objects = Objects::of_world(self.world);
-            let Some(placement) = objects.placement(source_entity) else {
-                continue;
-            };
-            let taken_in_world = |n: &str| objects.iter().any(|o| objects.name(o) == n);
+            let taken_in_world = |n: &str| objects.named(n).is_some();
             let name = loop {
                 let name = names.name_for(&taken_in_world, objects.name(source_entity));
                 if !taken.contains(&name) {

@@ -124,7 +124,6 @@ pub fn frame_schedule() -> Schedule {
         .with(
             reads_objects(System::new("pick", pick_system))
                 .writes_resource::<InputFrame>()
-                .reads_resource::<WorldDb>()
                 .reads_resource::<Avatar>()
                 .reads_resource::<Viewport>()
                 .writes_resource::<Selection>()
@@ -152,15 +151,11 @@ pub fn frame_schedule() -> Schedule {
         )
         .with(
             reads_objects(System::new("relocate", relocate_system))
-                .reads_resource::<WorldDb>()
-                .reads_resource::<ObjectEntities>()
                 .reads_resource::<Registry>()
                 .writes_resource::<Drag>(),
         )
         .with(
             reads_objects(System::new("associate", associate_system))
-                .reads_resource::<WorldDb>()
-                .reads_resource::<ObjectEntities>()
                 .reads_resource::<Registry>()
                 .writes_resource::<Drag>()
                 .writes_resource::<PendingPlacements>()
@@ -209,7 +204,6 @@ pub fn frame_schedule() -> Schedule {
         .with(
             System::new("sync_spatial", sync_spatial_system)
                 .writes_resource::<PendingPlacements>()
-                .reads_resource::<ObjectEntities>()
                 .reads::<ObjectIndex>()
                 .reads::<ClassRef>()
                 .reads::<SpatialSlot>()
