@@ -134,7 +134,6 @@ pub fn frame_schedule() -> Schedule {
         .with(
             uses_links(System::new("drag", drag_system))
                 .reads_resource::<InputFrame>()
-                .reads_resource::<WorldDb>()
                 .reads_resource::<Registry>()
                 .reads_resource::<Avatar>()
                 .reads_resource::<Viewport>()
@@ -146,7 +145,6 @@ pub fn frame_schedule() -> Schedule {
                 .writes_resource::<EditLog>()
                 .writes::<Behavior>()
                 .reads_resource::<ClassBehaviors>()
-                .reads_resource::<ObjectEntities>()
                 .writes_resource::<Notice>(),
         )
         .with(
@@ -164,11 +162,9 @@ pub fn frame_schedule() -> Schedule {
         .with(
             uses_links(System::new("group", group_system))
                 .reads_resource::<InputFrame>()
-                .reads_resource::<WorldDb>()
                 .reads_resource::<Registry>()
                 .reads::<Behavior>()
                 .reads_resource::<ClassBehaviors>()
-                .reads_resource::<ObjectEntities>()
                 .reads_resource::<Visibility>()
                 .reads_resource::<Settings>()
                 .reads_resource::<EditLog>()
