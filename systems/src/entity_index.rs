@@ -4,8 +4,8 @@
 //! # Design
 //! The spatial index, the visibility index and the renderer address objects by their row (the
 //! `ObjectIndex` component, given in order as objects are made), structure pieces by their row
-//! of the structure's pieces and elevator cars by their row of the platforms; the spatial index reports a hit as that address
-//! ([`ProbeTarget`]). Everything above it — probes, the ADP, links, the gathering, the undo
+//! of the structure's pieces and elevator cars by their row of the platforms; the spatial index
+//! reports a hit as that address ([`ProbeTarget`]). Everything above it — probes, the ADP, links, the gathering, the undo
 //! log — names things by [`Entity`]; this resource turns an address into its entity
 //! ([`of_target`](ObjectEntities::of_target), one array read) and an entity back into its
 //! address ([`target_of`](ObjectEntities::target_of), one array read by the entity's slot,

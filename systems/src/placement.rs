@@ -11,11 +11,10 @@ use walkedit_engine::visibility::Visibility;
 
 use crate::components::{CellSpan, ClassRef, ObjectIndex, SpatialSlot, Transform, WorldBounds};
 
-/// Places each `(object, placement)` of `poses`, whose entities are `handles` (the same
-/// order), and updates the spatial index once at the end. An object already there is left
-/// alone; a placement the index refuses (not finite or not invertible) leaves that object where
-/// it was; an entity that is no object is skipped. `cells` is a buffer. Returns how many
-/// objects moved.
+/// Places each `(object, placement)` of `poses` and updates the spatial index once at the end.
+/// An object already there is left alone; a placement the index refuses (not finite or not
+/// invertible) leaves that object where it was; an entity that is no object is skipped.
+/// `handles` and `cells` are buffers the caller keeps. Returns how many objects moved.
 pub fn place_objects(
     world: &mut World,
     poses: &[(Entity, Affine3A)],

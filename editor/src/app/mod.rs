@@ -34,7 +34,6 @@
 mod plugins;
 mod scripting;
 
-use glam::Affine3A;
 use walkedit_ecs::{Schedule, StateHasher, World};
 use walkedit_engine::database::{Instance, Loaded, WorldDb};
 use walkedit_engine::view::{Camera, FrameInput};
@@ -260,9 +259,8 @@ impl App {
         hasher.add(&objects.len());
         for object in objects.iter() {
             hasher.add(objects.name(object));
-            hasher.add(&objects.class_index(object).unwrap_or(usize::MAX));
-            let placement = objects.placement(object).unwrap_or(Affine3A::IDENTITY);
-            hasher.add(&placement.to_cols_array());
+            hasher.add(&objects.class_index(object));
+            hasher.add(&objects.placement(object).map(|p| p.to_cols_array()));
         }
         hasher.finish()
     }

@@ -31,8 +31,9 @@ pub(super) struct PortalGeometry {
 /// keeps each one's world bounds, so the walk reads nothing but the index itself. The editor
 /// removes an object from the visible sets with [`Visibility::remove_instance`] (deleted, or
 /// stowed in the knapsack) and files it again with [`Visibility::add_instance`]; a removed
-/// object that moves stays removed. Structure is immovable and filed once. Everything is kept in ascending order, so the index built from the same database is
-/// the same whatever its history of edits.
+/// object that moves stays removed. Structure is immovable and filed once. Everything is kept
+/// in ascending order, so the index built from the same database is the same whatever its
+/// history of edits.
 #[derive(Clone, Debug, Default)]
 pub struct Visibility {
     /// Per cell: the instances filed in it, ascending.

@@ -47,10 +47,11 @@ type ObjectBundle = (
     Body,
 );
 
-/// The bundle of the object at `row`, from its row of a loaded instance table and its class's
-/// physical data. The loader gives every instance a known class and a spatial entry (it fails
-/// otherwise); a table that breaks that is a programming error, and would shift every later
-/// row onto the wrong entity, so it stops here.
+/// The bundle of the object at `row`, from its instance record (a row of a loaded table, or an
+/// object made in the session) and its class's physical data. The loader gives every instance
+/// a known class and a spatial entry (it fails otherwise), and [`add_object`] checks both
+/// first; a table that breaks that is a programming error, and would shift every later row
+/// onto the wrong entity, so it stops here.
 fn object_bundle(db: &WorldDb, row: usize, instance: Instance) -> ObjectBundle {
     let class = db
         .classes
@@ -176,9 +177,11 @@ pub fn add_object(
 ) -> Option<(usize, Entity)> {
     let row = world.resource::<ObjectEntities>().len();
     let db = world.resource_mut::<WorldDb>();
-    let class = db.classes.get(object.class)?;
-    let bounds = class.bounds.transformed(&object.placement);
-    let body = Body(class.physics.clone());
+    let bounds = db
+        .classes
+        .get(object.class)?
+        .bounds
+        .transformed(&object.placement);
     let slot: InstanceSlot = db
         .spatial
         .add_instance(
@@ -197,18 +200,16 @@ pub fn add_object(
             visibility.add_instance(row, &cells, bounds);
         }
     }
-    let bundle = (
-        ObjectIndex(row),
-        Name(object.name),
-        ClassRef(object.class),
-        Transform(object.placement),
-        WorldBounds(bounds),
-        CellSpan(cells),
-        CachedLinks::default(),
-        SpatialSlot(slot),
-        Statement(object.statement),
-        body,
-    );
+    let instance = Instance {
+        name: object.name,
+        class: object.class,
+        placement: object.placement,
+        bounds,
+        cells,
+        slot: Some(slot),
+        at: object.statement,
+    };
+    let bundle = object_bundle(world.resource::<WorldDb>(), row, instance);
     let entity = match entity.filter(|&e| world.contains(e)) {
         Some(entity) => {
             world

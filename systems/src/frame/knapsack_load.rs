@@ -28,7 +28,6 @@ use super::copies::CopyNames;
 use super::edit_log::{Chunk, Operation};
 use super::entities::{add_object, NewObject};
 use super::knapsack::{Item, Knapsack};
-use super::stowed::{mark_presence, Presence};
 use crate::components::NO_STATEMENT;
 use crate::objects::Objects;
 
@@ -216,8 +215,8 @@ pub fn load_into_knapsack(world: &mut World, path: &str) -> Result<Chunk, String
     }
     *world.resource_mut::<CopyNames>() = names;
     world.resource_mut::<LoadedClasses>().0.extend(declarations);
-    for (object, entity, behavior) in &objects {
-        mark_presence(world, *object, Presence::Gone);
+    // Each is gone until the chunk's `Load` node stows it (`add_object` made it so).
+    for (_, entity, behavior) in &objects {
         // The loaded class's `behave` line, as the object's own behaviour.
         set_behavior(world, *entity, behavior.clone());
     }
