@@ -25,7 +25,8 @@ use std::path::Path;
 
 use walkedit_engine::database::{Instance, WorldDb, EMBEDDED_ROOT};
 use walkedit_engine::scene::writeback::{
-    write_back, InstanceChange, InstanceCopy, WritebackError, WritebackOptions, WritebackReport,
+    joints_match, write_back, InstanceChange, InstanceCopy, WritebackError, WritebackOptions,
+    WritebackReport,
 };
 use walkedit_engine::scene::SourcePos;
 
@@ -42,6 +43,10 @@ pub fn changes_of(db: &WorldDb, live: &[Instance]) -> Vec<InstanceChange> {
         .collect();
     let mut new = Vec::new();
     for (i, instance) in live.iter().enumerate() {
+        if instance.part.is_some() {
+            // A part is written as its object's `joint` operation.
+            continue;
+        }
         match copies.get_mut(&instance.at) {
             Some(list) => list.push(i),
             None => new.push(i),
@@ -56,6 +61,7 @@ pub fn changes_of(db: &WorldDb, live: &[Instance]) -> Vec<InstanceChange> {
                 .get(instance.class)
                 .map_or_else(String::new, |c| c.name.clone()),
             placement: instance.placement,
+            joints: instance.joints.clone(),
         }
     };
     let mut changes = Vec::new();
@@ -63,7 +69,10 @@ pub fn changes_of(db: &WorldDb, live: &[Instance]) -> Vec<InstanceChange> {
         let list = copies.get(&def.at).map_or(&[][..], Vec::as_slice);
         if let [only] = list {
             let instance = &live[*only];
-            if instance.name == def.name && instance.placement == def.placement() {
+            if instance.name == def.name
+                && instance.placement == def.placement()
+                && joints_match(def, &instance.joints)
+            {
                 continue;
             }
         }

@@ -96,6 +96,7 @@ fn changes(db: &Loaded, step: f32) -> Vec<InstanceChange> {
                     name: i.name.clone(),
                     class: db.classes[i.class].name.clone(),
                     placement,
+                    joints: Vec::new(),
                 }],
             }
         })

@@ -92,6 +92,60 @@ impl MeshData {
             })
             .count()
     }
+
+    /// The triangles `keep` admits (by triangle index), with only the vertices they use.
+    #[must_use]
+    pub fn subset(&self, keep: impl Fn(usize) -> bool) -> MeshData {
+        let mut out = MeshData::default();
+        let mut remap = vec![u32::MAX; self.positions.len()];
+        for t in (0..self.triangle_count()).filter(|&t| keep(t)) {
+            for &i in &self.indices[t * 3..t * 3 + 3] {
+                let i = i as usize;
+                if remap[i] == u32::MAX {
+                    remap[i] = u32::try_from(out.positions.len())
+                        .expect("a subset is no larger than its mesh");
+                    out.positions.push(self.positions[i]);
+                    out.normals.push(self.normals[i]);
+                    out.colors.push(self.colors[i]);
+                }
+                out.indices.push(remap[i]);
+            }
+        }
+        out
+    }
+}
+
+/// The named groups of a mesh's triangles (OBJ `o`/`g` names): what a `joint` names as a part.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct MeshGroups {
+    /// The group names, in the order first met.
+    pub names: Vec<String>,
+    /// The group (index into `names`) of each triangle; empty when the mesh has no groups.
+    pub of_triangle: Vec<u32>,
+}
+
+impl MeshGroups {
+    /// The index of the group called `name`.
+    #[must_use]
+    pub fn index(&self, name: &str) -> Option<usize> {
+        self.names.iter().position(|n| n == name)
+    }
+
+    /// The group of triangle `t` (none for a mesh without groups).
+    #[must_use]
+    pub fn of(&self, t: usize) -> Option<usize> {
+        self.of_triangle.get(t).map(|&g| g as usize)
+    }
+
+    /// Adds `count` triangles of group `name` (made when first met).
+    pub fn push(&mut self, name: &str, count: usize) {
+        let g = self.index(name).unwrap_or_else(|| {
+            self.names.push(name.to_owned());
+            self.names.len() - 1
+        });
+        let g = u32::try_from(g).expect("fewer than 2^32 groups");
+        self.of_triangle.extend(std::iter::repeat_n(g, count));
+    }
 }
 
 #[cfg(test)]

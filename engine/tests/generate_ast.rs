@@ -240,6 +240,7 @@ impl Reader<'_> {
                         name: t[1].into(),
                         class: t[2].into(),
                         ops,
+                        joints: Vec::new(),
                         at,
                     });
                 }

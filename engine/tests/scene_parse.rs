@@ -9,8 +9,8 @@ use walkedit_engine::building::plan::{
 };
 use walkedit_engine::scene::parse::{NameKind, NameSite};
 use walkedit_engine::scene::{
-    parse_file, Axis, BehaviorDef, ClassDef, ClassSource, FileId, InstanceDef, ParsedFile,
-    PluginDef, SceneAst, SourcePos, TransformOp, UpAxis,
+    parse_file, Axis, BehaviorDef, ClassDef, ClassSource, FileId, InstanceDef, JointDef,
+    JointKind, JointValue, ParsedFile, PluginDef, SceneAst, SourcePos, TransformOp, UpAxis,
 };
 
 fn parse(text: &str) -> ParsedFile {
@@ -56,8 +56,10 @@ wedge ramp 1 2 0.5
 behave chair on-horizontal pseudo-gravity stop-at-wall
 behave lamp on-surface
 instance chair1 chair
-instance desk:1 desk-3.12 translate 1 2 0 rotate z 90 rotate x -5 scale 2 scale 1 2 3 mirror y translate 0 0 0.5
+instance desk:1 desk-3.12 translate 1 2 0 rotate z 90 rotate x -5 scale 2 scale 1 2 3 mirror y translate 0 0 0.5 joint drawer 0.25 joint door -30
 plugin "plugins/grid snap.luau"
+joint desk-3.12 drawer slide y 0 0.4
+joint desk-3.12 door hinge z 0.4 -0.3 0 -90 0
 "#;
 
 #[test]
@@ -215,11 +217,34 @@ fn every_statement_parses_into_the_expected_ast() {
                 at: at(22, 1),
             },
         ],
+        joints: vec![
+            JointDef {
+                class: "desk-3.12".into(),
+                part: "drawer".into(),
+                kind: JointKind::Slide,
+                axis: Axis::Y,
+                min: 0.0,
+                max: 0.4,
+                at: at(26, 1),
+            },
+            JointDef {
+                class: "desk-3.12".into(),
+                part: "door".into(),
+                kind: JointKind::Hinge {
+                    pivot: Vec3::new(0.4, -0.3, 0.0),
+                },
+                axis: Axis::Z,
+                min: -90.0,
+                max: 0.0,
+                at: at(27, 1),
+            },
+        ],
         instances: vec![
             InstanceDef {
                 name: "chair1".into(),
                 class: "chair".into(),
                 ops: vec![],
+                joints: Vec::new(),
                 at: at(23, 1),
             },
             InstanceDef {
@@ -234,6 +259,18 @@ fn every_statement_parses_into_the_expected_ast() {
                     TransformOp::Mirror(Axis::Y),
                     TransformOp::Translate(Vec3::new(0.0, 0.0, 0.5)),
                 ],
+                joints: vec![
+                    JointValue {
+                        part: "drawer".into(),
+                        value: 0.25,
+                        at: at(24, 120),
+                    },
+                    JointValue {
+                        part: "door".into(),
+                        value: -30.0,
+                        at: at(24, 138),
+                    },
+                ],
                 at: at(24, 1),
             },
         ],
@@ -243,6 +280,7 @@ fn every_statement_parses_into_the_expected_ast() {
     assert_eq!(parsed.ast.storeys, expected.storeys);
     assert_eq!(parsed.ast.classes, expected.classes);
     assert_eq!(parsed.ast.behaviors, expected.behaviors);
+    assert_eq!(parsed.ast.joints, expected.joints);
     assert_eq!(parsed.ast.instances, expected.instances);
     assert_eq!(parsed.ast, expected);
     assert!(parsed.includes.is_empty());

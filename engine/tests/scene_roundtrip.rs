@@ -9,10 +9,11 @@ use walkedit_engine::building::plan::{
     Direction, Elevator, Opening, OpeningKind, Rect, Stairs, Storey, Wall,
 };
 use walkedit_engine::scene::write::{
-    behavior_line, class_line, instance_line, plugin_line, storey_block,
+    behavior_line, class_line, instance_line, joint_line, plugin_line, storey_block,
 };
 use walkedit_engine::scene::{
-    parse_file, Axis, BehaviorDef, ClassDef, ClassSource, FileId, InstanceDef, PluginDef, SceneAst,
+    parse_file, Axis, BehaviorDef, ClassDef, ClassSource, FileId, InstanceDef, JointDef, JointKind,
+    PluginDef, SceneAst,
     SourcePos, TransformOp, UpAxis,
 };
 
@@ -38,6 +39,10 @@ fn write(ast: &SceneAst) -> String {
     }
     for b in &ast.behaviors {
         text.push_str(&behavior_line(b));
+        text.push('\n');
+    }
+    for j in &ast.joints {
+        text.push_str(&joint_line(j));
         text.push('\n');
     }
     for i in &ast.instances {
@@ -70,6 +75,7 @@ fn number_lines(ast: &mut SceneAst) {
     }
     ast.classes.iter_mut().for_each(|c| c.at = next());
     ast.behaviors.iter_mut().for_each(|b| b.at = next());
+    ast.joints.iter_mut().for_each(|j| j.at = next());
     ast.instances.iter_mut().for_each(|i| i.at = next());
 }
 
@@ -234,11 +240,34 @@ fn a_varied_scene_round_trips() {
                 at: NOWHERE,
             },
         ],
+        joints: vec![
+            JointDef {
+                class: "chair".into(),
+                part: "seat.back".into(),
+                kind: JointKind::Hinge {
+                    pivot: Vec3::new(0.0, 0.2, 0.45),
+                },
+                axis: Axis::X,
+                min: -15.0,
+                max: 30.5,
+                at: NOWHERE,
+            },
+            JointDef {
+                class: "desk".into(),
+                part: "drawer".into(),
+                kind: JointKind::Slide,
+                axis: Axis::Y,
+                min: -0.4,
+                max: 0.0,
+                at: NOWHERE,
+            },
+        ],
         instances: vec![
             InstanceDef {
                 name: "chair1".into(),
                 class: "chair".into(),
                 ops: vec![],
+                joints: Vec::new(),
                 at: NOWHERE,
             },
             InstanceDef {
@@ -253,6 +282,7 @@ fn a_varied_scene_round_trips() {
                     TransformOp::Mirror(Axis::X),
                     TransformOp::Translate(Vec3::ZERO),
                 ],
+                joints: Vec::new(),
                 at: NOWHERE,
             },
         ],
@@ -418,6 +448,30 @@ fn behavior() -> impl Strategy<Value = BehaviorDef> {
     )
 }
 
+fn joint() -> impl Strategy<Value = JointDef> {
+    let slide = Just(JointKind::Slide);
+    let hinge = (finite(), finite(), finite()).prop_map(|(x, y, z)| JointKind::Hinge {
+        pivot: Vec3::new(x, y, z),
+    });
+    (
+        name(),
+        name(),
+        prop_oneof![slide, hinge],
+        axis(),
+        finite(),
+        finite(),
+    )
+        .prop_map(|(class, part, kind, axis, a, b)| JointDef {
+            class,
+            part,
+            kind,
+            axis,
+            min: a.min(b),
+            max: a.max(b),
+            at: NOWHERE,
+        })
+}
+
 fn op() -> impl Strategy<Value = TransformOp> {
     prop_oneof![
         (finite(), finite(), finite())
@@ -435,6 +489,7 @@ fn instance() -> impl Strategy<Value = InstanceDef> {
         name,
         class,
         ops,
+        joints: Vec::new(),
         at: NOWHERE,
     })
 }
@@ -444,13 +499,15 @@ fn scene() -> impl Strategy<Value = SceneAst> {
         prop::collection::vec(storey(), 0..3),
         prop::collection::vec(class(), 0..5),
         prop::collection::vec(behavior(), 0..3),
+        prop::collection::vec(joint(), 0..3),
         prop::collection::vec(instance(), 0..5),
     )
-        .prop_map(|(storeys, classes, behaviors, instances)| SceneAst {
+        .prop_map(|(storeys, classes, behaviors, joints, instances)| SceneAst {
             plugins: vec![],
             storeys,
             classes,
             behaviors,
+            joints,
             instances,
             warnings: vec![],
         })

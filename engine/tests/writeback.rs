@@ -86,6 +86,7 @@ fn change(db: &Loaded, name: &str, copies: &[(&str, Affine3A)]) -> InstanceChang
                 name: (*n).to_string(),
                 class: class_name(db, i),
                 placement: *p,
+                joints: Vec::new(),
             })
             .collect(),
     }
@@ -468,6 +469,7 @@ fn unchanged_objects_write_nothing_and_new_objects_go_to_the_root_file() {
             name: "visitor".into(),
             class: "lamp".into(),
             placement: Affine3A::from_translation(Vec3::new(1.0, 2.0, 0.0)),
+            joints: Vec::new(),
         }],
     };
     let report = write_back(&db.scene, &[new], &WritebackOptions::default()).unwrap();
@@ -567,6 +569,7 @@ proptest! {
             name: "x".into(),
             class: "c".into(),
             ops,
+            joints: Vec::new(),
             at: SourcePos { file: FileId(0), line: 1, column: 1 },
         };
         let line = instance_line(&def);

@@ -55,6 +55,43 @@ impl PartialEq for Body {
     }
 }
 
+/// A part of an articulated object (DESIGN §4 `Part`; thesis §5.2): the whole object it
+/// belongs to and what it hangs on (the whole, or the enclosing part), and which of the owner
+/// class's parts it is. A part is an object of its own (its row, class, body, placement), so
+/// it is drawn, probed and collided at its joint pose.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Part {
+    /// The whole object.
+    pub owner: Entity,
+    /// What it hangs on: the whole object or the enclosing part.
+    pub parent: Entity,
+    /// Which of the owner class's parts it is.
+    pub index: usize,
+}
+
+impl EntityRefs for Part {
+    fn for_each_ref(&self, f: &mut dyn FnMut(Entity)) {
+        f(self.owner);
+        f(self.parent);
+    }
+}
+
+/// How a part moves against what it hangs on (DESIGN §4 `Joint`): slide or hinge, axis and
+/// limits. Its value is read back from the two placements (`Objects::joint_value`), so it is
+/// always the value of the pose drawn.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Joint(pub walkedit_engine::database::Joint);
+
+/// The parts that hang directly on an object or on a part, in part order.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Parts(pub Vec<Entity>);
+
+impl EntityRefs for Parts {
+    fn for_each_ref(&self, f: &mut dyn FnMut(Entity)) {
+        self.0.iter().for_each(|&e| f(e));
+    }
+}
+
 /// The object's entry in the world database's spatial index.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct SpatialSlot(pub walkedit_engine::spatial::InstanceSlot);

@@ -14,12 +14,13 @@ use glam::Affine3A;
 use std::sync::Arc;
 use walkedit_ecs::{Entity, System, View, World};
 use walkedit_engine::building::CellId;
-use walkedit_engine::database::{Class, Instance, ObjectTable, WorldDb};
+use walkedit_engine::database::{Class, Instance, ObjectTable, PartOf, WorldDb};
 use walkedit_engine::geom::Aabb;
 use walkedit_engine::physics::pieces::PolyObject;
 
 use crate::components::{
-    Body, CellSpan, ClassRef, Name, SpatialSlot, Statement, Stowed, Transform, WorldBounds,
+    Body, CellSpan, ClassRef, Joint, Name, Part, Parts, SpatialSlot, Statement, Stowed, Transform,
+    WorldBounds,
 };
 
 /// `system` declaring what an [`Objects`] reads: the database, the entity map and the
@@ -37,6 +38,9 @@ pub fn reads_objects(system: System) -> System {
         .reads::<Name>()
         .reads::<Stowed>()
         .reads::<Body>()
+        .reads::<Part>()
+        .reads::<Joint>()
+        .reads::<Parts>()
 }
 use crate::entity_index::ObjectEntities;
 
@@ -51,6 +55,9 @@ pub struct Objects<'w> {
     names: View<'w, Name>,
     stowed: View<'w, Stowed>,
     bodies: View<'w, Body>,
+    parts: View<'w, Part>,
+    joints: View<'w, Joint>,
+    children: View<'w, Parts>,
 }
 
 impl std::fmt::Debug for Objects<'_> {
@@ -77,6 +84,9 @@ impl<'w> Objects<'w> {
             names: world.view(),
             stowed: world.view(),
             bodies: world.view(),
+            parts: world.view(),
+            joints: world.view(),
+            children: world.view(),
         }
     }
 
@@ -184,6 +194,73 @@ impl<'w> Objects<'w> {
             .filter(move |&e| classes.get(e).is_some())
     }
 
+    /// What part `object` is of what (none for an object that is no part).
+    #[must_use]
+    #[inline]
+    pub fn part(&self, object: Entity) -> Option<Part> {
+        self.parts.get(object).copied()
+    }
+
+    /// Part `object`'s joint.
+    #[must_use]
+    #[inline]
+    pub fn joint(&self, object: Entity) -> Option<walkedit_engine::database::Joint> {
+        self.joints.get(object).map(|j| j.0)
+    }
+
+    /// The parts hanging directly on `object` (an object or a part), in part order.
+    #[must_use]
+    #[inline]
+    pub fn parts(&self, object: Entity) -> &'w [Entity] {
+        self.children.get(object).map_or(&[], |p| p.0.as_slice())
+    }
+
+    /// `object`'s parts and theirs, depth first (none for a rigid object).
+    #[must_use]
+    pub fn all_parts(&self, object: Entity) -> Vec<Entity> {
+        let mut out = Vec::new();
+        let mut stack: Vec<Entity> = self.parts(object).iter().rev().copied().collect();
+        while let Some(p) = stack.pop() {
+            out.push(p);
+            stack.extend(self.parts(p).iter().rev());
+        }
+        out
+    }
+
+    /// The whole object `object` is a part of (itself when it is no part).
+    #[must_use]
+    #[inline]
+    pub fn whole(&self, object: Entity) -> Entity {
+        self.part(object).map_or(object, |p| p.owner)
+    }
+
+    /// Part `object`'s joint value, read back from its placement and its parent's.
+    #[must_use]
+    pub fn joint_value(&self, object: Entity) -> Option<f32> {
+        let joint = self.joint(object)?;
+        let parent = self.placement(self.part(object)?.parent)?;
+        Some(joint.value_of(parent.inverse() * self.placement(object)?))
+    }
+
+    /// The name of part `object` in its owner's class (`drawer`), as `joint` names it.
+    #[must_use]
+    pub fn part_name(&self, object: Entity) -> Option<&'w str> {
+        let part = self.part(object)?;
+        let class = self.class(part.owner)?;
+        class.parts.get(part.index).map(|p| p.name.as_str())
+    }
+
+    /// The joint values of `object`'s parts (name, value), in its class's part order.
+    #[must_use]
+    pub fn joint_values(&self, object: Entity) -> Vec<(String, f32)> {
+        let mut parts = self.all_parts(object);
+        parts.sort_by_key(|&p| self.part(p).map(|p| p.index));
+        parts
+            .into_iter()
+            .filter_map(|p| Some((self.part_name(p)?.to_owned(), self.joint_value(p)?)))
+            .collect()
+    }
+
     /// The first object that exists called `name`.
     #[must_use]
     pub fn named(&self, name: &str) -> Option<Entity> {
@@ -234,6 +311,14 @@ fn record(world: &World, objects: &Objects<'_>, object: Entity) -> Option<Instan
         cells: objects.cells(object).to_vec(),
         slot: world.get::<SpatialSlot>(object).map(|s| s.0),
         at: world.get::<Statement>(object)?.0,
+        part: objects.part(object).and_then(|p| {
+            Some(PartOf {
+                owner: objects.row(p.owner)?,
+                parent: objects.row(p.parent)?,
+                index: p.index,
+            })
+        }),
+        joints: objects.joint_values(object),
     })
 }
 

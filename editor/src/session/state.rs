@@ -70,6 +70,9 @@ pub struct ObjectState {
     pub rests_on: Vec<String>,
     /// Whether it is in the knapsack (deleted or cut, kept until the session ends).
     pub stowed: bool,
+    /// Its parts' joint values (part, metres or degrees), in its class's part order; written
+    /// as `"joints": {"drawer": 0.25}` after `stowed`, and only for an articulated object.
+    pub joints: Vec<(String, f32)>,
 }
 
 /// An object's scale: one factor, or one per axis.
@@ -126,6 +129,7 @@ impl ObjectState {
             scale,
             rests_on: Vec::new(),
             stowed: false,
+            joints: Vec::new(),
         }
     }
 }
@@ -149,6 +153,11 @@ pub trait StateObjects {
     /// The name, class name (empty for an unknown class) and placement of the object at
     /// `row` (none for a vacant row).
     fn object(&self, row: usize) -> Option<(&str, &str, Affine3A)>;
+    /// Whether the object at `row` is a part of an articulated object: the state lists it
+    /// among its object's `joints`, not as an object.
+    fn is_part(&self, row: usize) -> bool;
+    /// The joint values of the object at `row`'s parts (none for a rigid object).
+    fn joints(&self, row: usize) -> Vec<(String, f32)>;
 }
 
 impl StateObjects for Loaded {
@@ -164,6 +173,16 @@ impl StateObjects for Loaded {
             .map_or("", |c| c.name.as_str());
         Some((instance.name.as_str(), class, instance.placement))
     }
+
+    fn is_part(&self, row: usize) -> bool {
+        self.instances.get(row).is_some_and(|i| i.part.is_some())
+    }
+
+    fn joints(&self, row: usize) -> Vec<(String, f32)> {
+        self.instances
+            .get(row)
+            .map_or_else(Vec::new, |i| i.joints.clone())
+    }
 }
 
 impl StateObjects for Objects<'_> {
@@ -175,6 +194,15 @@ impl StateObjects for Objects<'_> {
         let object = self.entity(row)?;
         let class = self.class(object).map_or("", |c| c.name.as_str());
         Some((self.name(object), class, self.placement(object)?))
+    }
+
+    fn is_part(&self, row: usize) -> bool {
+        self.entity(row).is_some_and(|e| self.part(e).is_some())
+    }
+
+    fn joints(&self, row: usize) -> Vec<(String, f32)> {
+        self.entity(row)
+            .map_or_else(Vec::new, |e| self.joint_values(e))
     }
 }
 
@@ -214,7 +242,7 @@ pub fn state_hash_stowed(
     stowed: StowedOf<'_>,
 ) -> u64 {
     let present = (0..db.rows())
-        .filter(|&i| db.object(i).is_some() && stowed(i).is_some())
+        .filter(|&i| db.object(i).is_some() && stowed(i).is_some() && !db.is_part(i))
         .count();
     let mut h = StateHasher::new(present);
     for index in 0..db.rows() {
@@ -222,6 +250,9 @@ pub fn state_hash_stowed(
         else {
             continue;
         };
+        if db.is_part(index) {
+            continue;
+        }
         let (position, rotation, scale) = pose_of(&placement);
         h.object_parts(
             name,
@@ -229,6 +260,7 @@ pub fn state_hash_stowed(
             (position, rotation, scale),
             &rests_on(index),
             is_stowed,
+            &db.joints(index),
         );
     }
     h.avatar(&avatar);
@@ -279,9 +311,13 @@ pub fn state_stowed(
         .filter_map(|index| {
             let (name, class, placement) = db.object(index)?;
             let is_stowed = stowed(index)?;
+            if db.is_part(index) {
+                return None;
+            }
             let mut object = ObjectState::from_placement(name, class, &placement);
             object.rests_on = rests_on(index).into_iter().map(str::to_owned).collect();
             object.stowed = is_stowed;
+            object.joints = db.joints(index);
             Some(object)
         })
         .collect();
@@ -340,7 +376,8 @@ impl StateHasher {
     }
 
     /// Feeds one object: name, class, position, rotation x y z w, scale x y z, the count and
-    /// names of `rests_on`, then `stowed` as one byte.
+    /// names of `rests_on`, `stowed` as one byte, then for an articulated object the count of
+    /// its joints and each part's name and value (nothing for a rigid one).
     pub fn object(&mut self, o: &ObjectState) {
         self.object_parts(
             &o.name,
@@ -348,6 +385,7 @@ impl StateHasher {
             (o.position, o.rotation, o.scale),
             &o.rests_on,
             o.stowed,
+            &o.joints,
         );
     }
 
@@ -359,6 +397,7 @@ impl StateHasher {
         (position, rotation, scale): (Vec3, Quat, Scale),
         rests_on: &[S],
         stowed: bool,
+        joints: &[(String, f32)],
     ) {
         self.text(name);
         self.text(class);
@@ -370,6 +409,13 @@ impl StateHasher {
             self.text(r.as_ref());
         }
         self.bytes(&[u8::from(stowed)]);
+        if !joints.is_empty() {
+            self.count(joints.len());
+            for (part, value) in joints {
+                self.text(part);
+                self.floats(&[*value]);
+            }
+        }
     }
 
     /// Feeds the avatar: eye x y z, then the mode's name.
@@ -434,6 +480,16 @@ impl StateDoc {
             push_strings(&mut out, &o.rests_on);
             out.push_str(", \"stowed\": ");
             out.push_str(if o.stowed { "true" } else { "false" });
+            if !o.joints.is_empty() {
+                out.push_str(", \"joints\": {");
+                for (k, (part, value)) in o.joints.iter().enumerate() {
+                    out.push_str(if k == 0 { " " } else { ", " });
+                    push_str(&mut out, part);
+                    out.push_str(": ");
+                    push_f32(&mut out, *value);
+                }
+                out.push_str(" }");
+            }
             out.push_str(" }");
         }
         out.push_str(if self.objects.is_empty() {
@@ -550,9 +606,13 @@ fn object(node: &Node<'_>) -> Result<ObjectState, Spot> {
         node,
         what,
         &[
-            "name", "class", "position", "rotation", "scale", "rests_on", "stowed",
+            "name", "class", "position", "rotation", "scale", "rests_on", "stowed", "joints",
         ],
     )?;
+    let joints = match f.get("joints") {
+        None => Vec::new(),
+        Some(node) => joints_of(node)?,
+    };
     let scale_node = f.require("scale", what)?;
     let scale = match scale_node.value {
         json::Value::Number(_) => Scale::Uniform(json::f32_of(scale_node, "scale")?),
@@ -578,7 +638,22 @@ fn object(node: &Node<'_>) -> Result<ObjectState, Spot> {
         scale,
         rests_on: strings_of(f.require("rests_on", what)?, "rests_on")?,
         stowed: bool_of(f.require("stowed", what)?, "stowed")?,
+        joints,
     })
+}
+
+/// `{"<part>": <value>, ...}`: an object's joint values, in the order written.
+fn joints_of(node: &Node<'_>) -> Result<Vec<(String, f32)>, Spot> {
+    let json::Value::Object(members) = &node.value else {
+        return Err(node.spot(format!(
+            "joints must be an object {{\"<part>\": <value>}}, not {}",
+            node.kind()
+        )));
+    };
+    members
+        .iter()
+        .map(|m| Ok((m.key.clone(), json::f32_of(&m.value, "a joint value")?)))
+        .collect()
 }
 
 #[cfg(test)]

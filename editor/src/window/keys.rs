@@ -158,6 +158,7 @@ pub fn shortcut(key: &str, mods: Mods) -> Option<&'static str> {
         "H" => "view.hint_lines",
         "M" => "view.minimap",
         "E" => "elevator.ride",
+        "U" => "selection.whole",
         _ => return None,
     })
 }

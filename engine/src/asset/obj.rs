@@ -10,7 +10,7 @@ use std::path::Path;
 
 use glam::Vec3;
 
-use crate::mesh::MeshData;
+use crate::mesh::{MeshData, MeshGroups};
 use crate::scene::UpAxis;
 
 /// The colour of faces without a material (or whose MTL could not be loaded).
@@ -54,6 +54,8 @@ pub struct LoadedObj {
     pub mesh: MeshData,
     /// Non-fatal problems (missing MTL, dropped degenerate triangles).
     pub warnings: Vec<String>,
+    /// The `o`/`g` group of each triangle (a file without names has one group, `unnamed_object`).
+    pub groups: MeshGroups,
 }
 
 /// Loads an OBJ file as one class mesh.
@@ -88,6 +90,7 @@ pub fn load_obj(path: &Path, up: UpAxis, scale: f32) -> Result<LoadedObj, ObjErr
         p * scale
     };
     let mut mesh = MeshData::default();
+    let mut groups = MeshGroups::default();
     let mut dropped = 0usize;
     for model in &models {
         let m = &model.mesh;
@@ -129,6 +132,7 @@ pub fn load_obj(path: &Path, up: UpAxis, scale: f32) -> Result<LoadedObj, ObjErr
             }
             indices.extend(tri.iter().map(|&i| i + base));
         }
+        groups.push(&model.name, indices.len() / 3);
         mesh.positions.extend(positions);
         mesh.normals.extend(normals);
         mesh.colors
@@ -150,7 +154,11 @@ pub fn load_obj(path: &Path, up: UpAxis, scale: f32) -> Result<LoadedObj, ObjErr
             *n = Vec3::Z;
         }
     }
-    Ok(LoadedObj { mesh, warnings })
+    Ok(LoadedObj {
+        mesh,
+        warnings,
+        groups,
+    })
 }
 
 /// Area-weighted vertex normals for the vertices from `first` on.

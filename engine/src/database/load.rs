@@ -8,8 +8,8 @@ use glam::Affine3A;
 
 use crate::building::{Platform, Structure};
 use crate::database::{
-    build_classes, Class, Instance, LoadError, Loaded, MeshOverride, ProbeTarget, WorldDb,
-    GRID_CELL_SIZE,
+    build_classes, joint, Class, Instance, LoadError, Loaded, MeshOverride, PartOf, ProbeTarget,
+    WorldDb, GRID_CELL_SIZE,
 };
 use crate::generate::{self, Generated};
 use crate::geom::Aabb;
@@ -79,7 +79,11 @@ pub fn load_generated(
                 })
         })
     })?;
-    let lookup = |path: &Path| meshes.get(path).map(|m| (*m).clone());
+    let lookup = |path: &Path| {
+        meshes
+            .get(path)
+            .map(|m| ((*m).clone(), crate::mesh::MeshGroups::default()))
+    };
     let db = load_scene(scene, Some(&lookup), progress, &mut report)?;
     Ok((db, report))
 }
@@ -121,32 +125,7 @@ pub fn load_scene(
             .map(|w| format!("{}: {}", scene.located(w.at), w.message)),
     );
     let instances = stage(progress, &mut report.stages, "instances", |_| {
-        let by_name: BTreeMap<&str, usize> = classes
-            .iter()
-            .enumerate()
-            .map(|(i, c)| (c.name.as_str(), i))
-            .collect();
-        scene
-            .ast
-            .instances
-            .iter()
-            .map(|def| {
-                let class = *by_name.get(def.class.as_str()).ok_or_else(|| LoadError {
-                    location: scene.located(def.at).to_string(),
-                    message: format!("unknown class `{}`", def.class),
-                })?;
-                let placement = def.placement();
-                Ok(Instance {
-                    name: def.name.clone(),
-                    class,
-                    placement,
-                    bounds: classes[class].bounds.transformed(&placement),
-                    cells: Vec::new(),
-                    slot: None,
-                    at: def.at,
-                })
-            })
-            .collect::<Result<Vec<_>, LoadError>>()
+        place_instances(&scene, &classes, &mut warnings)
     })?;
     let BuiltBuilding {
         structure,
@@ -203,6 +182,99 @@ pub fn load_scene(
         warnings,
     };
     Ok(Loaded { db, instances })
+}
+
+/// The instance table: a row per `instance` statement, in statement order, then a row per
+/// part of each articulated one (in the same order, parents first) at its joint's value.
+fn place_instances(
+    scene: &Scene,
+    classes: &[Class],
+    warnings: &mut Vec<String>,
+) -> Result<Vec<Instance>, LoadError> {
+    let by_name: BTreeMap<&str, usize> = classes
+        .iter()
+        .enumerate()
+        .map(|(i, c)| (c.name.as_str(), i))
+        .collect();
+    let mut rows = Vec::with_capacity(scene.ast.instances.len());
+    for def in &scene.ast.instances {
+        let class = *by_name.get(def.class.as_str()).ok_or_else(|| LoadError {
+            location: scene.located(def.at).to_string(),
+            message: format!("unknown class `{}`", def.class),
+        })?;
+        let placement = def.placement();
+        rows.push(Instance {
+            name: def.name.clone(),
+            class,
+            placement,
+            bounds: classes[class].bounds.transformed(&placement),
+            cells: Vec::new(),
+            slot: None,
+            at: def.at,
+            part: None,
+            joints: Vec::new(),
+        });
+    }
+    for (owner, def) in scene.ast.instances.iter().enumerate() {
+        let class = &classes[rows[owner].class];
+        if let Some(value) = def
+            .joints
+            .iter()
+            .find(|v| !class.parts.iter().any(|p| p.name == v.part))
+        {
+            let known: Vec<&str> = class.parts.iter().map(|p| p.name.as_str()).collect();
+            return Err(LoadError {
+                location: scene.located(value.at).to_string(),
+                message: if known.is_empty() {
+                    format!("class `{}` has no parts (give it a `joint`)", class.name)
+                } else {
+                    format!(
+                        "class `{}` has no part `{}` (its parts: {})",
+                        class.name,
+                        value.part,
+                        known.join(", ")
+                    )
+                },
+            });
+        }
+        let first = rows.len();
+        let mut values = Vec::with_capacity(class.parts.len());
+        for (index, part) in class.parts.iter().enumerate() {
+            let written = def.joints.iter().find(|v| v.part == part.name);
+            let mut value = written.map_or(0.0, |v| v.value);
+            if let Some(v) = written.filter(|v| part.joint.clamp(v.value) != v.value) {
+                value = part.joint.clamp(v.value);
+                warnings.push(format!(
+                    "{}: part `{}` of `{}` is held to its joint's limits ({} .. {}): {value}",
+                    scene.located(v.at),
+                    part.name,
+                    def.name,
+                    part.joint.min,
+                    part.joint.max
+                ));
+            }
+            values.push((part.name.clone(), value));
+            let parent = part.parent.map_or(owner, |p| first + p);
+            let placement = rows[parent].placement * part.joint.motion(value);
+            rows.push(Instance {
+                name: joint::part_name(&def.name, &part.name),
+                class: part.class,
+                placement,
+                bounds: classes[part.class].bounds.transformed(&placement),
+                cells: Vec::new(),
+                slot: None,
+                at: def.at,
+                part: Some(PartOf {
+                    owner,
+                    parent,
+                    index,
+                }),
+                joints: Vec::new(),
+            });
+        }
+        rows[owner].joints = values;
+    }
+    Ok(rows)
 }
 
 /// One BVH per class and per structure piece and elevator car, and the top level over all.

@@ -10,12 +10,14 @@
 
 mod class;
 mod error;
+pub mod joint;
 mod load;
 mod objects;
 
 use glam::Affine3A;
 
-pub use class::{build_classes, Class, MeshOverride};
+pub use class::{build_classes, Class, MeshOverride, JOINT_RELOCATION};
+pub use joint::{ClassPart, Joint, PartOf};
 pub use error::LoadError;
 pub use load::{load_generated, load_path, load_scene, load_text, LoadReport, EMBEDDED_ROOT};
 pub use objects::{Loaded, ObjectTable};
@@ -83,6 +85,11 @@ pub struct Instance {
     pub slot: Option<InstanceSlot>,
     /// The `instance` statement (writeback replaces it).
     pub at: SourcePos,
+    /// For a part of an articulated object: what it hangs on (none for a whole object).
+    pub part: Option<PartOf>,
+    /// For an articulated object: its parts' joint values (part name, value), in its class's
+    /// part order.
+    pub joints: Vec<(String, f32)>,
 }
 
 /// Counts of what a database holds.

@@ -245,6 +245,7 @@ pub fn assemble(preset: Preset, seed: u64, model: Model) -> Generated {
                 name: p.name.clone(),
                 class: model.catalogue.get(p.class).name.clone(),
                 ops: p.pose.ops(),
+                joints: Vec::new(),
                 at: UNPLACED,
             };
             inst.at = f.statement(&write::instance_line(&inst));

@@ -117,6 +117,48 @@ pub enum TransformOp {
     Mirror(Axis),
 }
 
+/// How a part moves against what it hangs on (thesis §5.2): along an axis, or about one.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum JointKind {
+    /// Sliding along the axis; values in metres.
+    Slide,
+    /// Turning about the axis through `pivot` (class-local); values in degrees.
+    Hinge {
+        /// A point of the hinge's axis.
+        pivot: Vec3,
+    },
+}
+
+/// A `joint` statement: part `part` of class `class` moves on one degree of freedom.
+#[derive(Clone, Debug, PartialEq)]
+pub struct JointDef {
+    /// The class.
+    pub class: String,
+    /// The part: an OBJ `o`/`g` group of the class's mesh.
+    pub part: String,
+    /// Slide or hinge.
+    pub kind: JointKind,
+    /// The class-local axis.
+    pub axis: Axis,
+    /// The least value (metres or degrees).
+    pub min: f32,
+    /// The greatest value.
+    pub max: f32,
+    /// Where the statement is.
+    pub at: SourcePos,
+}
+
+/// A `joint <part> <value>` operation of an `instance` statement.
+#[derive(Clone, Debug, PartialEq)]
+pub struct JointValue {
+    /// The part.
+    pub part: String,
+    /// Its value (metres or degrees).
+    pub value: f32,
+    /// Where the part's name is.
+    pub at: SourcePos,
+}
+
 /// An `instance` statement.
 #[derive(Clone, Debug, PartialEq)]
 pub struct InstanceDef {
@@ -126,6 +168,8 @@ pub struct InstanceDef {
     pub class: String,
     /// Transform operations in the order written.
     pub ops: Vec<TransformOp>,
+    /// The values of its parts' joints, in the order written (after the transforms).
+    pub joints: Vec<JointValue>,
     /// Where the statement is (writeback replaces this line).
     pub at: SourcePos,
 }
@@ -159,6 +203,8 @@ pub struct SceneAst {
     pub classes: Vec<ClassDef>,
     /// Behaviour statements in the order written.
     pub behaviors: Vec<BehaviorDef>,
+    /// Joint statements in the order written.
+    pub joints: Vec<JointDef>,
     /// Instances in the order written.
     pub instances: Vec<InstanceDef>,
     /// Warnings, in the order found.

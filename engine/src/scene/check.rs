@@ -24,7 +24,7 @@ pub(crate) fn check_scene(
             NameKind::Elevator => "elevator",
             NameKind::Class => "class",
             NameKind::Instance => "instance",
-            NameKind::InstanceClass | NameKind::BehaviorClass => continue,
+            NameKind::InstanceClass | NameKind::BehaviorClass | NameKind::JointClass => continue,
         };
         if let Some(first) = declared.get(&(site.kind, site.name.as_str())) {
             errors.push((
@@ -43,6 +43,7 @@ pub(crate) fn check_scene(
         let user = match site.kind {
             NameKind::InstanceClass => "instance",
             NameKind::BehaviorClass => "behave",
+            NameKind::JointClass => "joint",
             _ => continue,
         };
         if !declared.contains_key(&(NameKind::Class, site.name.as_str())) {

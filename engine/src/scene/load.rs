@@ -183,6 +183,7 @@ impl<'r> Loader<'r> {
         let mut storeys = ast.storeys.into_iter();
         let mut classes = ast.classes.into_iter();
         let mut behaviors = ast.behaviors.into_iter();
+        let mut joints = ast.joints.into_iter();
         let mut instances = ast.instances.into_iter();
         let mut warnings = ast.warnings.into_iter();
         let mut names = names.into_iter();
@@ -205,6 +206,11 @@ impl<'r> Loader<'r> {
                 b.behaviors.saturating_sub(done.behaviors),
             );
             move_items(
+                &mut joints,
+                &mut self.ast.joints,
+                b.joints.saturating_sub(done.joints),
+            );
+            move_items(
                 &mut instances,
                 &mut self.ast.instances,
                 b.instances.saturating_sub(done.instances),
@@ -225,6 +231,7 @@ impl<'r> Loader<'r> {
         self.ast.storeys.extend(storeys);
         self.ast.classes.extend(classes);
         self.ast.behaviors.extend(behaviors);
+        self.ast.joints.extend(joints);
         self.ast.instances.extend(instances);
         self.ast.warnings.extend(warnings);
         self.names.extend(names);

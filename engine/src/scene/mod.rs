@@ -22,8 +22,8 @@ pub mod writeback;
 use std::path::PathBuf;
 
 pub use ast::{
-    Axis, BehaviorDef, ClassDef, ClassSource, InstanceDef, PluginDef, SceneAst, SceneWarning,
-    TransformOp, UpAxis,
+    Axis, BehaviorDef, ClassDef, ClassSource, InstanceDef, JointDef, JointKind, JointValue,
+    PluginDef, SceneAst, SceneWarning, TransformOp, UpAxis,
 };
 pub use error::SceneError;
 pub use load::{load_scene, load_scene_with};

@@ -22,8 +22,8 @@ use crate::building::plan::{
 use crate::scene::error::shown;
 use crate::scene::lexer::{tokenize, Token, TokenKind};
 use crate::scene::{
-    Axis, BehaviorDef, ClassDef, ClassSource, FileId, InstanceDef, PluginDef, SceneAst, SceneError,
-    SourcePos, TransformOp, UpAxis,
+    Axis, BehaviorDef, ClassDef, ClassSource, FileId, InstanceDef, JointDef, JointKind, JointValue,
+    PluginDef, SceneAst, SceneError, SourcePos, TransformOp, UpAxis,
 };
 
 /// The default number of sides of a `cylinder`.
@@ -37,7 +37,7 @@ pub const MAX_ELEVATOR_STOPS: usize = 256;
 
 /// Every statement keyword, for messages.
 const STATEMENTS: &str =
-    "include, plugin, storey, wall, door, window, slab, hole, stairs, elevator, mesh, box, cylinder, wedge, behave, instance";
+    "include, plugin, storey, wall, door, window, slab, hole, stairs, elevator, mesh, box, cylinder, wedge, behave, joint, instance";
 
 /// What a name in the source declares or refers to.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
@@ -54,6 +54,8 @@ pub enum NameKind {
     InstanceClass,
     /// A class named by a `behave` line.
     BehaviorClass,
+    /// A class named by a `joint` line.
+    JointClass,
 }
 
 /// A name token in the source: what it is, its text and where it is.
@@ -76,6 +78,8 @@ pub struct StatementCounts {
     pub classes: usize,
     /// Behaviour lines.
     pub behaviors: usize,
+    /// Joint lines.
+    pub joints: usize,
     /// Instances.
     pub instances: usize,
     /// Name sites.
@@ -186,6 +190,7 @@ impl FileParser {
             }
             "mesh" | "box" | "cylinder" | "wedge" => self.class(&mut args, at),
             "behave" => self.behave(&mut args, at),
+            "joint" => self.joint(&mut args, at),
             "instance" => self.instance(&mut args, at),
             other => fail(
                 at.column,
@@ -203,6 +208,7 @@ impl FileParser {
             storeys: ast.storeys.len(),
             classes: ast.classes.len(),
             behaviors: ast.behaviors.len(),
+            joints: ast.joints.len(),
             instances: ast.instances.len(),
             names: self.out.names.len(),
             warnings: ast.warnings.len(),
@@ -437,11 +443,86 @@ impl FileParser {
         Ok(())
     }
 
+    fn joint(&mut self, args: &mut Args, at: SourcePos) -> LineResult<()> {
+        let (class, class_at) = args.name("a class name")?;
+        let (part, _) = args.name("a part name (an OBJ group of the class)")?;
+        let kind_token = args.positional("`slide` or `hinge`")?;
+        let kind = match kind_token.word() {
+            Some("slide") => JointKind::Slide,
+            Some("hinge") => JointKind::Hinge { pivot: Vec3::ZERO },
+            other => {
+                return fail(
+                    kind_token.column,
+                    format!(
+                        "expected `slide` or `hinge`, found `{}`",
+                        shown(other.unwrap_or("\"...\""))
+                    ),
+                )
+            }
+        };
+        let word = if kind == JointKind::Slide { "slide" } else { "hinge" };
+        let axis = args.axis(word)?;
+        let kind = match kind {
+            JointKind::Slide => kind,
+            JointKind::Hinge { .. } => JointKind::Hinge {
+                pivot: Vec3::new(
+                    args.number("the hinge point x")?,
+                    args.number("the hinge point y")?,
+                    args.number("the hinge point z")?,
+                ),
+            },
+        };
+        let min = args.number("the least value")?;
+        let max_column = args.peek().map_or(args.end_column, |t| t.column);
+        let max = args.number("the greatest value")?;
+        args.finish()?;
+        if min > max {
+            return fail(
+                max_column,
+                format!("the joint's least value {min} is above its greatest {max}"),
+            );
+        }
+        self.site(NameKind::JointClass, &class, class_at);
+        self.out.ast.joints.push(JointDef {
+            class,
+            part,
+            kind,
+            axis,
+            min,
+            max,
+            at,
+        });
+        Ok(())
+    }
+
     fn instance(&mut self, args: &mut Args, at: SourcePos) -> LineResult<()> {
         let (name, name_at) = args.name("an instance name")?;
         let (class, class_at) = args.name("a class name")?;
         let mut ops = Vec::new();
+        let mut joints: Vec<JointValue> = Vec::new();
         while let Some(token) = args.take() {
+            if token.word() == Some("joint") {
+                let (part, part_at) = args.name("a part name after `joint`")?;
+                if joints.iter().any(|j| j.part == part) {
+                    return fail(
+                        part_at.column,
+                        format!("part `{part}` is given a joint value twice"),
+                    );
+                }
+                let value = args.number("the joint's value")?;
+                joints.push(JointValue {
+                    part,
+                    value,
+                    at: part_at,
+                });
+                continue;
+            }
+            if !joints.is_empty() {
+                return fail(
+                    token.column,
+                    "expected `joint <part> <value>` (the transform operations come first)",
+                );
+            }
             let op = match token.word() {
                 Some("translate") => TransformOp::Translate(Vec3::new(
                     args.number("translate x")?,
@@ -474,7 +555,7 @@ impl FileParser {
                     return fail(
                         token.column,
                         format!(
-                            "unknown transform operation `{}` (expected translate, rotate, scale or mirror)",
+                            "unknown transform operation `{}` (expected translate, rotate, scale, mirror or joint)",
                             shown(w)
                         ),
                     )
@@ -494,6 +575,7 @@ impl FileParser {
             name,
             class,
             ops,
+            joints,
             at,
         });
         Ok(())

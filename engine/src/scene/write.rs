@@ -9,7 +9,8 @@ use crate::building::plan::{
     Direction, Elevator, Opening, OpeningKind, Rect, Stairs, Storey, Wall,
 };
 use crate::scene::ast::{
-    Axis, BehaviorDef, ClassDef, ClassSource, InstanceDef, TransformOp, UpAxis,
+    Axis, BehaviorDef, ClassDef, ClassSource, InstanceDef, JointDef, JointKind, TransformOp,
+    UpAxis,
 };
 
 /// A float as the shortest text that reads back to the same value.
@@ -213,6 +214,29 @@ pub fn behavior_line(b: &BehaviorDef) -> String {
     line
 }
 
+/// `joint <class> <part> slide <axis> <min> <max>` or
+/// `joint <class> <part> hinge <axis> <px> <py> <pz> <min> <max>`.
+#[must_use]
+pub fn joint_line(j: &JointDef) -> String {
+    let motion = match j.kind {
+        JointKind::Slide => format!("slide {}", axis(j.axis)),
+        JointKind::Hinge { pivot } => format!(
+            "hinge {} {} {} {}",
+            axis(j.axis),
+            Num(pivot.x),
+            Num(pivot.y),
+            Num(pivot.z)
+        ),
+    };
+    format!(
+        "joint {} {} {motion} {} {}",
+        j.class,
+        j.part,
+        Num(j.min),
+        Num(j.max)
+    )
+}
+
 /// One transform operation as written in an `instance` statement.
 #[must_use]
 pub fn op_text(op: &TransformOp) -> String {
@@ -232,6 +256,9 @@ pub fn instance_line(i: &InstanceDef) -> String {
     for op in &i.ops {
         line.push(' ');
         line.push_str(&op_text(op));
+    }
+    for j in &i.joints {
+        let _ = write!(line, " joint {} {}", j.part, Num(j.value));
     }
     line
 }

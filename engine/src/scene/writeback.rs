@@ -46,7 +46,14 @@ use glam::Affine3A;
 use crate::scene::consolidate::{consolidate, consolidate_exact, placements_match};
 use crate::scene::parse::is_valid_name;
 use crate::scene::write::instance_line;
-use crate::scene::{FileId, InstanceDef, Scene, SourcePos, TransformOp};
+use crate::scene::{FileId, InstanceDef, JointValue, Scene, SourcePos, TransformOp};
+
+/// Where appended statements are said to be.
+const APPENDED: SourcePos = SourcePos {
+    file: FileId(0),
+    line: APPEND,
+    column: 1,
+};
 
 /// How close a copy's placement must stay to its statement's to leave the line untouched.
 const UNMOVED_TOLERANCE: f32 = 1e-6;
@@ -60,6 +67,8 @@ pub struct InstanceCopy {
     pub class: String,
     /// World from local.
     pub placement: Affine3A,
+    /// The values of its parts' joints (part name, value), in the class's part order.
+    pub joints: Vec<(String, f32)>,
 }
 
 /// What became of one object of the scene since it was loaded (thesis §3.6.3).
@@ -483,11 +492,8 @@ fn plan(
                     name: copy.name.clone(),
                     class: copy.class.clone(),
                     ops: consolidate(&copy.placement),
-                    at: SourcePos {
-                        file: FileId(0),
-                        line: APPEND,
-                        column: 1,
-                    },
+                    joints: joint_values(copy, APPENDED),
+                    at: APPENDED,
                 }));
             }
             plan.added += change.copies.len();
@@ -503,6 +509,7 @@ fn plan(
             if copy.name == def.name
                 && copy.class == def.class
                 && placements_match(&copy.placement, &def.placement(), UNMOVED_TOLERANCE)
+                && joints_match(def, &copy.joints)
             {
                 continue; // untouched: the line stays as it is
             }
@@ -586,8 +593,44 @@ fn copy_line(def: &InstanceDef, copy: &InstanceCopy, consolidated: bool) -> Stri
         name: copy.name.clone(),
         class: copy.class.clone(),
         ops,
+        joints: joint_values(copy, def.at),
         at: def.at,
     })
+}
+
+/// How close a joint's value must stay to its statement's to count as unchanged, and the
+/// step values are written at (metres or degrees).
+const JOINT_TOLERANCE: f32 = 1e-5;
+
+/// The value of `part` a statement gives (0 when it names none).
+fn written_value(def: &InstanceDef, part: &str) -> f32 {
+    def.joints
+        .iter()
+        .find(|j| j.part == part)
+        .map_or(0.0, |j| j.value)
+}
+
+/// Whether joint values `joints` (part, value) are those statement `def` gives (to
+/// [`JOINT_TOLERANCE`]; a part it does not name is at 0).
+#[must_use]
+pub fn joints_match(def: &InstanceDef, joints: &[(String, f32)]) -> bool {
+    joints
+        .iter()
+        .all(|(part, v)| (written_value(def, part) - v).abs() <= JOINT_TOLERANCE)
+}
+
+/// The `joint` operations written for `copy`: each part not at 0, at the written step.
+fn joint_values(copy: &InstanceCopy, at: SourcePos) -> Vec<JointValue> {
+    copy.joints
+        .iter()
+        .map(|(part, v)| (part, (v / JOINT_TOLERANCE).round() * JOINT_TOLERANCE))
+        .filter(|(_, v)| *v != 0.0)
+        .map(|(part, value)| JointValue {
+            part: part.clone(),
+            value,
+            at,
+        })
+        .collect()
 }
 
 /// `loaded` with `edits` made: each edited line replaced, new lines appended, the rest as is.
@@ -777,6 +820,7 @@ mod tests {
             name: name.to_owned(),
             class: "c".to_owned(),
             placement,
+            joints: Vec::new(),
         }
     }
 

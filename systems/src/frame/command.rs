@@ -88,6 +88,17 @@ pub enum Command {
     Simulate,
     /// `selection.clear`.
     ClearSelection,
+    /// `selection.whole`: each selected part gives way to what it hangs on (up to the whole
+    /// object).
+    SelectWhole,
+    /// `joint.<part>=<value>`: the selected objects' part `part` at `value` (metres or degrees,
+    /// held to the joint's limits).
+    Joint {
+        /// The part, as the class's `joint` names it.
+        part: String,
+        /// The value.
+        value: f32,
+    },
     /// `view.walk`, `view.fly` or `view.toggle_mode`.
     Mode(ModeChange),
     /// A view command.
@@ -146,6 +157,7 @@ const PLAIN: &[(&str, Command)] = &[
     ("delete", Command::Delete),
     ("simulate", Command::Simulate),
     ("selection.clear", Command::ClearSelection),
+    ("selection.whole", Command::SelectWhole),
     (
         "view.walk",
         Command::Mode(ModeChange::Set(CameraMode::Walk)),
@@ -213,6 +225,9 @@ impl Command {
         if let Some(edit) = BehaviorEdit::parse(text) {
             return edit.map(Self::Behavior).map_err(argument);
         }
+        if let Some(rest) = text.strip_prefix("joint.") {
+            return parse_joint(rest).map_err(argument);
+        }
         if let Some((verb, arg)) = text.split_once('=') {
             return match verb {
                 "selection.offset" => parse_offset(arg).map(Self::Offset),
@@ -257,6 +272,7 @@ impl fmt::Display for Command {
             Self::ElevatorCall(stop) => write!(f, "elevator.call={stop}"),
             Self::Option { name, value } => write!(f, "option.{name}={value}"),
             Self::Offset(v) => write!(f, "selection.offset={},{},{}", v.x, v.y, v.z),
+            Self::Joint { part, value } => write!(f, "joint.{part}={value}"),
             Self::Rotate { axis, degrees } => {
                 write!(f, "selection.rotate={},{degrees}", letter(*axis))
             }
@@ -275,6 +291,20 @@ impl fmt::Display for Command {
             other => write!(f, "{other:?}"),
         }
     }
+}
+
+/// `<part>=<value>` of `joint.<part>=<value>`.
+fn parse_joint(arg: &str) -> Result<Command, String> {
+    let bad = || format!("{arg:?} is not <part>=<value> (metres or degrees)");
+    let (part, value) = arg.split_once('=').ok_or_else(bad)?;
+    let value: f32 = value.trim().parse().map_err(|_| bad())?;
+    if part.is_empty() || part.contains(char::is_whitespace) || !value.is_finite() {
+        return Err(bad());
+    }
+    Ok(Command::Joint {
+        part: part.to_owned(),
+        value,
+    })
 }
 
 /// `<dx>,<dy>,<dz>` in metres.
@@ -355,6 +385,8 @@ mod tests {
             "knapsack.load=models/chair.obj",
             "elevator.call=2",
             "option.eye_height=1.63",
+            "joint.drawer=0.25",
+            "joint.door.leaf=-30",
         ] {
             assert_eq!(Command::parse(text).unwrap().to_string(), text);
         }
@@ -378,6 +410,9 @@ mod tests {
             ("option.colour=red", "unknown option"),
             ("option.grouping", "<name>=<value>"),
             ("frobnicate=1", "unknown command"),
+            ("joint.drawer=far", "<part>=<value>"),
+            ("joint.drawer", "<part>=<value>"),
+            ("joint.=1", "<part>=<value>"),
         ] {
             let e = Command::parse(text).unwrap_err().to_string();
             assert!(e.contains(says), "{text}: {e}");

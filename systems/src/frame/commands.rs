@@ -84,6 +84,11 @@ pub const COMMANDS: &[CommandInfo] = &[
         "let the selection settle under gravity (each object with its group riding on it)",
     ),
     command("selection.clear", Some("Esc"), "clear the selection"),
+    command(
+        "selection.whole",
+        Some("U"),
+        "step up from a selected part (a drawer, a door) to what it hangs on, up to the whole object",
+    ),
     command("view.walk", None, "walk at eye height"),
     command("view.fly", None, "fly freely"),
     command(
@@ -159,6 +164,10 @@ pub const COMMANDS: &[CommandInfo] = &[
 
 /// The commands that take an argument after `=`: their form and what they do.
 pub const EDIT_COMMANDS: &[(&str, &str)] = &[
+    (
+        "joint.<part>=<value>",
+        "set the selected objects' part (a drawer, a door) to a value in metres or degrees",
+    ),
     (
         "selection.offset=<dx>,<dy>,<dz>",
         "move the selection and its group by an offset in metres",

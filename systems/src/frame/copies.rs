@@ -13,7 +13,8 @@ use glam::Affine3A;
 use walkedit_ecs::{Entity, StateHash, StateHasher, World};
 
 use super::behaviors::{set_behavior, ObjectBehaviors};
-use super::entities::{add_object, NewObject};
+use super::entities::{add_object, attach_part, NewObject};
+use walkedit_engine::database::joint::part_name;
 use super::links::with_links;
 use crate::components::{SpatialSlot, Statement};
 use crate::objects::Objects;
@@ -112,11 +113,37 @@ pub fn append_copy(
         placed: true,
     };
     let (object, entity) = add_object(world, new, Some(entity))?;
+    if let Some((owner, parent, index)) = copied_part_of(world, from, name) {
+        attach_part(world, entity, owner, parent, index);
+    }
     with_links(world, |c| c.set_links(entity, &links));
     if let Some(own) = ObjectBehaviors::of_world(world).own(from).cloned() {
         set_behavior(world, entity, own);
     }
     Some(object)
+}
+
+/// The name of the copy of `source` when the copy of its owner is called `owner_copy`: the
+/// owner's copy's name with the part's (`<owner copy>:<part>`), so the copy hangs on the copy.
+#[must_use]
+pub fn part_copy_name(objects: &Objects<'_>, source: Entity, owner_copy: &str) -> Option<String> {
+    Some(part_name(owner_copy, objects.part_name(source)?))
+}
+
+/// What the copy called `name` of part `source` hangs on: the copy of the source's owner (the
+/// object called `name` without its `:<part>`) and of its parent; none when the source is no
+/// part or was copied without its owner (the copy is then an object of its own).
+fn copied_part_of(world: &World, source: Entity, name: &str) -> Option<(Entity, Entity, usize)> {
+    let objects = Objects::of_world(world);
+    let part = objects.part(source)?;
+    let owner_copy = name.strip_suffix(objects.part_name(source)?)?.strip_suffix(':')?;
+    let owner = objects.named(owner_copy)?;
+    let parent = if part.parent == part.owner {
+        owner
+    } else {
+        objects.named(&part_copy_name(&objects, part.parent, owner_copy)?)?
+    };
+    Some((owner, parent, part.index))
 }
 
 #[cfg(test)]

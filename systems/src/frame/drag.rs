@@ -134,6 +134,25 @@ impl Edit<'_> {
         )
     }
 
+    /// The moving group of the whole objects of the selection: a selected part stands for its
+    /// object (what moves by numbers or settles keeps its parts on their joints).
+    fn whole_group(&mut self) -> Vec<Entity> {
+        let wholes = self.wholes();
+        moving_group(self.job, &mut self.links, &wholes, self.grouping)
+    }
+
+    /// The whole objects of the selection, in selection order, each once.
+    fn wholes(&self) -> Vec<Entity> {
+        let mut wholes: Vec<Entity> = Vec::new();
+        for &o in &self.selection.objects {
+            let whole = self.objects.whole(o);
+            if !wholes.contains(&whole) {
+                wholes.push(whole);
+            }
+        }
+        wholes
+    }
+
     /// The behaviour of `object`, with this frame's edits.
     fn behavior(&self, object: Entity) -> Behavior {
         match self.edited.get(&object) {
@@ -182,6 +201,7 @@ impl Edit<'_> {
                 self.numeric(command, Ok(Affine3A::from_translation(*offset)));
             }
             Command::Simulate => self.simulate(),
+            Command::Joint { part, value } => self.set_joint(command, part, *value),
             &Command::Rotate { axis, degrees } => {
                 let motion = match self.selection.focal {
                     Some(focal) => {
@@ -199,6 +219,54 @@ impl Edit<'_> {
             }
             _ => {}
         }
+    }
+
+    /// `joint.<part>=<value>`: part `part` of every selected object (or of the object a selected
+    /// part belongs to) at `value`, held to its limits; what rests on the part moves with it.
+    /// One gesture.
+    fn set_joint(&mut self, command: &Command, part: &str, value: f32) {
+        if self.drag.active.is_some() {
+            return self.say(format!("{command}: finish the drag first"));
+        }
+        if self.selection.objects.is_empty() {
+            return self.say(format!("{command}: nothing is selected"));
+        }
+        let mut edits = Vec::new();
+        for whole in self.wholes() {
+            let found = self
+                .objects
+                .all_parts(whole)
+                .into_iter()
+                .find(|&p| self.objects.part_name(p) == Some(part));
+            let Some(entity) = found else {
+                continue;
+            };
+            let (Some(joint), Some(parent), Some(now)) = (
+                self.objects.joint(entity),
+                self.objects
+                    .part(entity)
+                    .and_then(|p| self.objects.placement(p.parent)),
+                self.objects.placement(entity),
+            ) else {
+                continue;
+            };
+            let target = parent * joint.motion(joint.clamp(value));
+            let group = moving_group(self.job, &mut self.links, &[entity], self.grouping);
+            let motion = target * now.inverse();
+            edits.extend(group_edits(
+                &self.objects,
+                &self.links,
+                &group,
+                motion,
+                None,
+            ));
+        }
+        if edits.is_empty() {
+            return self.say(format!(
+                "{command}: no selected object has a part `{part}`"
+            ));
+        }
+        self.commit(Chunk::transforms(&command.to_string(), edits));
     }
 
     /// The simulation's parameters under the options.
@@ -223,7 +291,7 @@ impl Edit<'_> {
         let mut edits = Vec::new();
         let mut report = Vec::new();
         let rode = |moved: &BTreeMap<Entity, Affine3A>, o: Entity| moved.contains_key(&o);
-        for &entity in &self.selection.objects.clone() {
+        for entity in self.wholes() {
             if rode(&moved, entity) {
                 // It rode on an object settled before it.
                 continue;
@@ -299,7 +367,7 @@ impl Edit<'_> {
             Ok(_) => return self.say(format!("{command}: nothing is selected")),
             Err(e) => return self.say(format!("{command}: {e}")),
         };
-        let group = self.group();
+        let group = self.whole_group();
         let label = command.to_string();
         let chunk = moved_chunk(&self.objects, &self.links, &label, &group, motion, None);
         self.commit(chunk);
@@ -337,6 +405,13 @@ impl Edit<'_> {
         pixel: [f32; 2],
     ) {
         let mut behavior = self.behavior(focal);
+        if self.objects.joint(focal).is_some() {
+            // A part moves along its joint whatever behaviour it was given.
+            behavior = Behavior {
+                relocation: walkedit_engine::database::JOINT_RELOCATION.to_owned(),
+                associations: Vec::new(),
+            };
+        }
         let holds = |b: &Behavior, name: &str| b.associations.iter().any(|a| a == name);
         if self.simulation && !holds(&behavior, "settle") {
             // Simulation while held: the chain's result pulls the object, which settles.
@@ -407,6 +482,9 @@ impl Edit<'_> {
         let Some(focal) = self.selection.focal else {
             return;
         };
+        if self.objects.part(focal).is_some() {
+            return self.say("warp: a part moves only along its joint (U selects the whole object)");
+        }
         let camera = self.avatar.camera();
         let Some(ray) = pixel_ray(&camera, self.viewport, pixel) else {
             return;

@@ -18,7 +18,7 @@
 use glam::Affine3A;
 use walkedit_ecs::{Entity, World};
 use walkedit_engine::building::plan::OpeningKind;
-use walkedit_engine::database::{Instance, Loaded, ProbeTarget, WorldDb};
+use walkedit_engine::database::{Instance, Loaded, PartOf, ProbeTarget, WorldDb};
 use walkedit_engine::scene::SourcePos;
 use walkedit_engine::spatial::{ClassId, InstanceSlot};
 use walkedit_engine::visibility::Visibility;
@@ -26,8 +26,9 @@ use walkedit_engine::visibility::Visibility;
 pub use crate::entity_index::ObjectEntities;
 
 use crate::components::{
-    Body, CachedLinks, CellSpan, ClassRef, Name, ObjectIndex, PieceIndex, Platform, Presence,
-    SpatialSlot, Statement, Stowed, Structure, StructureKind, Transform, UserAvatar, WorldBounds,
+    Body, CachedLinks, CellSpan, ClassRef, Joint, Name, ObjectIndex, Part, Parts, PieceIndex,
+    Platform, Presence, SpatialSlot, Statement, Stowed, Structure, StructureKind, Transform,
+    UserAvatar, WorldBounds,
 };
 
 /// The user name of the avatar at this workstation.
@@ -80,6 +81,11 @@ fn object_bundle(db: &WorldDb, row: usize, instance: Instance) -> ObjectBundle {
 /// inserts [`ObjectEntities`].
 pub fn spawn_entities(world: &mut World, instances: Vec<Instance>) {
     let db = world.resource::<WorldDb>();
+    let part_rows: Vec<(usize, PartOf)> = instances
+        .iter()
+        .enumerate()
+        .filter_map(|(row, i)| Some((row, i.part?)))
+        .collect();
     let objects: Vec<_> = instances
         .into_iter()
         .enumerate()
@@ -124,6 +130,15 @@ pub fn spawn_entities(world: &mut World, instances: Vec<Instance>) {
         .map(|(i, p)| (Name(p.name.clone()), Platform(i)))
         .collect();
     let objects = world.spawn_batch(objects);
+    for (row, part) in part_rows {
+        attach_part(
+            world,
+            objects[row],
+            objects[part.owner],
+            objects[part.parent],
+            part.index,
+        );
+    }
     let pieces = world.spawn_batch(pieces);
     world.spawn_batch(openings);
     let platforms = world.spawn_batch(platforms);
@@ -134,6 +149,36 @@ pub fn spawn_entities(world: &mut World, instances: Vec<Instance>) {
         },
     ));
     world.insert_resource(ObjectEntities::new(objects, pieces, platforms));
+}
+
+/// Makes object `entity` part `index` of `owner`'s class, hanging on `parent` (the owner or an
+/// enclosing part): its [`Part`] and [`Joint`], and its place in the parent's [`Parts`].
+pub fn attach_part(world: &mut World, entity: Entity, owner: Entity, parent: Entity, index: usize) {
+    let joint = world
+        .get::<ClassRef>(owner)
+        .and_then(|c| world.resource::<WorldDb>().classes.get(c.0))
+        .and_then(|c| c.parts.get(index))
+        .map(|p| p.joint);
+    let Some(joint) = joint else {
+        return;
+    };
+    let part = Part {
+        owner,
+        parent,
+        index,
+    };
+    if world.insert(entity, (part, Joint(joint))).is_err() {
+        return;
+    }
+    let index_of = |w: &World, e: Entity| w.get::<Part>(e).map_or(usize::MAX, |p| p.index);
+    let mut siblings = world
+        .get::<Parts>(parent)
+        .map_or_else(Vec::new, |p| p.0.clone());
+    if !siblings.contains(&entity) {
+        siblings.push(entity);
+    }
+    siblings.sort_by_key(|&e| index_of(world, e));
+    let _ = world.insert_one(parent, Parts(siblings));
 }
 
 /// A world holding `loaded`'s database and the entities spawned from it (for models driven
@@ -208,6 +253,8 @@ pub fn add_object(
         cells,
         slot: Some(slot),
         at: object.statement,
+        part: None,
+        joints: Vec::new(),
     };
     let bundle = object_bundle(world.resource::<WorldDb>(), row, instance);
     let entity = match entity.filter(|&e| world.contains(e)) {

@@ -69,29 +69,58 @@ impl StateHash for GroupJob {
     }
 }
 
+/// What a gathering of `selection`'s group starts from: the selected objects and their parts
+/// (what rests in a drawer belongs to the group of its cabinet), ascending, each once.
+#[must_use]
+pub fn group_seeds(objects: &Objects<'_>, selection: &[Entity]) -> Vec<Entity> {
+    let mut seeds = selection.to_vec();
+    for &s in selection {
+        seeds.extend(objects.all_parts(s));
+    }
+    seeds.sort_unstable();
+    seeds.dedup();
+    seeds
+}
+
 /// The group that moves with `selection` now: with grouping on, its cached closure (stale and
 /// loop-closing links dropped), without the objects taken out by hand, plus what the running
-/// gathering of this selection found; the selection alone with grouping off. Objects only,
-/// by entity, ascending.
+/// gathering of this selection found; the selection alone with grouping off. The parts of
+/// every member come along whatever the options (a part goes where its object goes), and with
+/// grouping on so does what rests on them. Objects only, by entity, ascending.
 pub fn moving_group(
     job: &GroupJob,
     links: &mut LinkCache<'_>,
     selection: &[Entity],
     grouping: bool,
 ) -> Vec<Entity> {
-    let mut seeds = selection.to_vec();
-    seeds.sort_unstable();
-    seeds.dedup();
-    let mut group = if grouping {
-        links.closure(&seeds, &job.excluded)
-    } else {
-        seeds.clone()
-    };
-    if grouping && job.seeds == seeds {
-        for &m in job.gathering.members() {
-            if let Err(at) = group.binary_search(&m) {
-                group.insert(at, m);
+    let seeds = group_seeds(links.objects(), selection);
+    let gathered = grouping && job.seeds == seeds;
+    let mut group = seeds;
+    loop {
+        if grouping {
+            group = links.closure(&group, &job.excluded);
+        }
+        if gathered {
+            for &m in job.gathering.members() {
+                if let Err(at) = group.binary_search(&m) {
+                    group.insert(at, m);
+                }
             }
+        }
+        let parts: Vec<Entity> = group
+            .iter()
+            .flat_map(|&m| links.objects().all_parts(m))
+            .collect();
+        let mut added = false;
+        for p in parts {
+            if let Err(at) = group.binary_search(&p) {
+                group.insert(at, p);
+                added = true;
+            }
+        }
+        // The parts' parts came with them; what rests on new parts needs one more closure.
+        if !(added && grouping) {
+            break;
         }
     }
     group.retain(|&e| links.object(e).is_some());
@@ -161,9 +190,7 @@ pub fn group_system(world: &mut World) {
     let drag = world.resource::<Drag>();
     let dragging = drag.is_active();
     let mid_drag = dragging && job.dragging;
-    let mut seeds = selection.objects.clone();
-    seeds.sort_unstable();
-    seeds.dedup();
+    let seeds = group_seeds(&objects, &selection.objects);
     if !grouping || seeds.is_empty() {
         job.gathering.stop();
         job.seeds.clear();

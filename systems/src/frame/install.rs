@@ -15,8 +15,8 @@ use super::links::DroppedLinks;
 use super::placement_epoch::PlacementEpoch;
 use super::stowed::Stowed;
 use crate::components::{
-    Body, CachedLinks, CellSpan, ClassRef, ObjectIndex, SpatialSlot, Statement, Transform,
-    WorldBounds,
+    Body, CachedLinks, CellSpan, ClassRef, Joint, ObjectIndex, Part, Parts, SpatialSlot,
+    Statement, Transform, WorldBounds,
 };
 
 /// The resources a plug-in system may read but never write, with their short names: where
@@ -35,9 +35,9 @@ pub fn reserved_resources() -> [(TypeId, &'static str); 5] {
 /// The components a plug-in system may read but never write, with their short names: an
 /// object's placement and presence, which change only through the placement queue and the log,
 /// and what ties its entity to the indexes and the scene files (its row, spatial entry,
-/// statement, class and body).
+/// statement, class and body, and for a part what it hangs on and its joint).
 #[must_use]
-pub fn reserved_components() -> [(TypeId, &'static str); 10] {
+pub fn reserved_components() -> [(TypeId, &'static str); 13] {
     [
         (TypeId::of::<CachedLinks>(), "CachedLinks"),
         (TypeId::of::<ObjectIndex>(), "ObjectIndex"),
@@ -49,6 +49,9 @@ pub fn reserved_components() -> [(TypeId, &'static str); 10] {
         (TypeId::of::<WorldBounds>(), "WorldBounds"),
         (TypeId::of::<CellSpan>(), "CellSpan"),
         (TypeId::of::<Stowed>(), "Stowed"),
+        (TypeId::of::<Part>(), "Part"),
+        (TypeId::of::<Joint>(), "Joint"),
+        (TypeId::of::<Parts>(), "Parts"),
     ]
 }
 

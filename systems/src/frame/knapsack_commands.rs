@@ -22,6 +22,8 @@
 //! `commit` and `undo`, so in one frame the drag system's commands and a drag's release come
 //! first; it first applies what they left pending, so the two compose.
 
+use std::collections::BTreeMap;
+
 use crate::association::{warp, Links, Probe, Registry};
 use glam::{Affine3A, Vec3};
 use walkedit_ecs::{Entity, World};
@@ -33,7 +35,7 @@ use crate::objects::Objects;
 use super::avatar::{Avatar, Viewport};
 use super::behaviors::ObjectBehaviors;
 use super::command::{check_name, Command, KnapsackCommand};
-use super::copies::{name_taken, CopyNames};
+use super::copies::{name_taken, part_copy_name, CopyNames};
 use super::edit_log::{self, Chunk, EditLog, ObjectEdit, Operation};
 use super::group::{moving_group, GroupJob};
 use super::input_frame::InputFrame;
@@ -81,14 +83,23 @@ impl Run<'_> {
         let stowed = Presences::of_world(self.world);
         let entities = self.world.resource::<ObjectEntities>();
         let placed = |o: Entity| entities.row_of(o).filter(|&r| stowed.is_placed(r));
-        let objects: Vec<Entity> = selection
+        // A selected part stands for its whole object: parts go where their object goes.
+        let whole = Objects::of_world(self.world);
+        let mut objects: Vec<Entity> = selection
             .objects
             .iter()
-            .copied()
+            .map(|&o| whole.whole(o))
             .filter(|&o| placed(o).is_some())
             .collect();
+        let mut seen = Vec::with_capacity(objects.len());
+        objects.retain(|&o| {
+            let first = !seen.contains(&o);
+            seen.push(o);
+            first
+        });
         let focal = selection
             .focal
+            .map(|f| whole.whole(f))
             .filter(|f| objects.contains(f))
             .or_else(|| objects.first().copied())?;
         let focal = placed(focal)?;
@@ -211,6 +222,7 @@ impl Run<'_> {
         let mut ops = Vec::with_capacity(group.len());
         let mut copies = Vec::with_capacity(group.len());
         let mut taken: Vec<String> = Vec::new();
+        let mut copy_names: BTreeMap<usize, String> = BTreeMap::new();
         let links = LinkCache::new(self.world);
         let mut sorted = source_entities.clone();
         sorted.sort_unstable();
@@ -231,12 +243,24 @@ impl Run<'_> {
         {
             let objects = Objects::of_world(self.world);
             let taken_in_world = |n: &str| objects.named(n).is_some();
-            let name = loop {
-                let name = names.name_for(&taken_in_world, objects.name(source_entity));
-                if !taken.contains(&name) {
-                    break name;
-                }
+            // A part's copy is named after its owner's copy, which comes first (lower row).
+            let owner_copy = objects.part(source_entity).and_then(|p| {
+                let at = source_entities.iter().position(|&s| s == p.owner)?;
+                copy_names.get(&at).cloned()
+            });
+            let name = match owner_copy
+                .and_then(|owner| part_copy_name(&objects, source_entity, &owner))
+                .filter(|n| !taken_in_world(n) && !taken.contains(n))
+            {
+                Some(name) => name,
+                None => loop {
+                    let name = names.name_for(&taken_in_world, objects.name(source_entity));
+                    if !taken.contains(&name) {
+                        break name;
+                    }
+                },
             };
+            copy_names.insert(k, name.clone());
             taken.push(name.clone());
             copies.push((first + k, object));
             ops.push(Operation::Copy {

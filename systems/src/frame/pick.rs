@@ -73,6 +73,21 @@ pub fn pick(objects: &Objects<'_>, ray: &Ray, by: SelectBy) -> Option<Picked> {
     }
 }
 
+/// What a press on `hit` grasps: the nearest selected object that `hit` is a part of (its
+/// parent, its parent's parent … its whole object), so after stepping up to the whole object a
+/// press on its drawer moves the whole; else `hit` itself.
+#[must_use]
+pub fn selected_holder(objects: &Objects<'_>, selection: &Selection, hit: Entity) -> Entity {
+    let mut at = hit;
+    while let Some(part) = objects.part(at) {
+        if selection.contains(part.parent) {
+            return part.parent;
+        }
+        at = part.parent;
+    }
+    hit
+}
+
 /// The pick at `pixel` from the avatar's eye, if any.
 #[must_use]
 pub fn pick_at(
@@ -92,14 +107,18 @@ pub fn pick_system(world: &mut World) {
     let mut selection = world.resource::<Selection>().clone();
     let mut view = *world.resource::<ViewOptions>();
     let mut settings = world.resource::<Settings>().clone();
+    let objects = Objects::of_world(world);
     for command in &frame.commands {
-        if *command == Command::ClearSelection {
-            selection.clear();
-        } else {
-            apply_view_command(&mut view, &mut settings, command);
+        match command {
+            Command::ClearSelection => selection.clear(),
+            Command::SelectWhole => {
+                selection.step_up(|o| objects.part(o).map_or(o, |p| p.parent));
+            }
+            _ => {
+                apply_view_command(&mut view, &mut settings, command);
+            }
         }
     }
-    let objects = Objects::of_world(world);
     let avatar = *world.resource::<Avatar>();
     let viewport = *world.resource::<Viewport>();
     // Each press is picked once, here; `drag` and `group` read the hit off the click.
@@ -107,7 +126,10 @@ pub fn pick_system(world: &mut World) {
     for click in &mut pressed {
         click.hit = pick_at(&objects, &avatar, viewport, click.pointer, view.select_by);
     }
-    for click in &pressed {
+    for click in &mut pressed {
+        if let Some(hit) = click.hit.as_mut() {
+            hit.object = selected_holder(&objects, &selection, hit.object);
+        }
         let selects = match click.button {
             Button::Left => click.mods.shift || click.mods.alt,
             Button::Middle => click.mods.shift,
@@ -116,6 +138,7 @@ pub fn pick_system(world: &mut World) {
         if !selects {
             continue;
         }
+        let click = &*click;
         match (click.mods.shift, click.hit) {
             (true, Some(p)) => selection.select_only(p.object, p.point),
             (true, None) => selection.clear(),

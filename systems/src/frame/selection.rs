@@ -81,6 +81,26 @@ impl Selection {
         }
     }
 
+    /// Replaces each selected object by what `holder` gives (a part by what it hangs on, for
+    /// `selection.whole`), keeping the grasps; an object named twice is kept once, where first
+    /// met. True when anything changed.
+    pub fn step_up(&mut self, holder: impl Fn(Entity) -> Entity) -> bool {
+        let before = self.clone();
+        let mut objects: Vec<Entity> = Vec::with_capacity(self.objects.len());
+        let mut grasps = Vec::with_capacity(self.grasps.len());
+        for (k, &o) in self.objects.iter().enumerate() {
+            let up = holder(o);
+            if !objects.contains(&up) {
+                objects.push(up);
+                grasps.extend(self.grasps.get(k).copied());
+            }
+        }
+        self.objects = objects;
+        self.grasps = grasps;
+        self.focal = self.focal.map(&holder);
+        *self != before
+    }
+
     /// Drops every object for which `exists` is false (despawned, or no object).
     pub fn retain_existing(&mut self, exists: impl Fn(Entity) -> bool) {
         if self.objects.iter().all(|&o| exists(o)) && self.focal.is_none_or(&exists) {

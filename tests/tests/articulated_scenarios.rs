@@ -1,0 +1,199 @@
+//! Articulated objects (thesis §5.2, §5.3): a cabinet whose drawer slides and whose door turns,
+//! replayed as sessions on `tests/scenes/articulated-room.walk`. The drawer starts 0.3 m out
+//! with a cup standing in it; a second cup stands on the cabinet's top.
+
+use glam::Vec3;
+use walkedit::session::state::StateDoc;
+use walkedit_tests::scenario::{
+    assert_near, command, down, drag, frame, object, pointer, replay, scene, session, state, up,
+};
+
+const ROOM: &str = "articulated-room.walk";
+
+/// In front of the cabinet (north of it), looking south and down at its front.
+const FRONT_EYE: Vec3 = Vec3::new(1.7, 2.6, 1.3);
+const FRONT_YAW: f32 = -90.0;
+const FRONT_PITCH: f32 = -20.0;
+
+/// A point of the drawer's front panel (left of its handle) with the drawer at `value`.
+fn drawer_front(value: f32) -> Vec3 {
+    Vec3::new(1.55, 1.2 - 0.3 + value, 0.6)
+}
+
+/// The points from `a` to `b` in `n` equal steps (`b` last).
+fn path(a: Vec3, b: Vec3, n: usize) -> Vec<Vec3> {
+    (1..=n).map(|i| a.lerp(b, i as f32 / n as f32)).collect()
+}
+
+/// Object `name`'s joint `part` in `s`.
+fn joint(s: &StateDoc, name: &str, part: &str) -> f32 {
+    object(s, name)
+        .joints
+        .iter()
+        .find(|(p, _)| p == part)
+        .map(|(_, v)| *v)
+        .unwrap_or_else(|| panic!("{name} has no joint {part}: {:?}", object(s, name).joints))
+}
+
+fn run(frames: &[String]) -> StateDoc {
+    state(&replay(
+        scene(ROOM),
+        &session(FRONT_EYE, FRONT_YAW, FRONT_PITCH, frames),
+    ))
+}
+
+/// A shift-click over `at`: selects what is there.
+fn click(at: Vec3) -> String {
+    frame(&[pointer(at), down("left", &["shift"]), up("left")])
+}
+
+#[test]
+fn the_scene_loads_parts_at_their_joint_values_and_lists_them_as_joints() {
+    let s = run(&[]);
+    let names: Vec<&str> = s.objects.iter().map(|o| o.name.as_str()).collect();
+    assert_eq!(names, ["cab", "cupD", "cupT", "chairF"], "parts are no objects");
+    assert_eq!(
+        object(&s, "cab").joints,
+        [("drawer".to_owned(), 0.3), ("door".to_owned(), 0.0)]
+    );
+    assert!(object(&s, "cupD").joints.is_empty());
+}
+
+#[test]
+fn dragging_the_drawer_front_opens_it_to_its_limit_and_closes_it_again() {
+    let grab = drawer_front(0.3);
+    let far_out = grab + Vec3::new(0.0, 0.6, 0.0);
+    let mut frames = drag("left", &["shift"], grab, &path(grab, far_out, 8));
+    let opened = run(&frames);
+    assert!(
+        (joint(&opened, "cab", "drawer") - 0.45).abs() < 1e-4,
+        "held at its limit: {}",
+        joint(&opened, "cab", "drawer")
+    );
+    assert_near(
+        "the cabinet stays",
+        object(&opened, "cab").position,
+        Vec3::new(2.0, 0.6, 0.0),
+        1e-6,
+    );
+    assert_near(
+        "the cup in the drawer rides out with it",
+        object(&opened, "cupD").position,
+        Vec3::new(1.7, 1.05, 0.52),
+        1e-4,
+    );
+    assert_near(
+        "the cup on the top stays",
+        object(&opened, "cupT").position,
+        Vec3::new(2.3, 0.7, 0.75),
+        1e-6,
+    );
+    assert_eq!(object(&opened, "cupD").rests_on, ["cab:drawer"]);
+    // Pushing it back in past closed holds it at 0.
+    let front = drawer_front(0.45);
+    let far_in = front - Vec3::new(0.0, 0.9, 0.0);
+    frames.extend(drag("left", &["shift"], front, &path(front, far_in, 8)));
+    let closed = run(&frames);
+    assert!(joint(&closed, "cab", "drawer").abs() < 1e-4);
+    assert_near(
+        "the cup rides in with it",
+        object(&closed, "cupD").position,
+        Vec3::new(1.7, 0.6, 0.52),
+        1e-4,
+    );
+}
+
+#[test]
+fn moving_the_pointer_back_restores_the_grab_value_exactly() {
+    let grab = drawer_front(0.3);
+    let out = grab + Vec3::new(0.0, 0.1, 0.0);
+    let mut through = path(grab, out, 4);
+    through.extend(path(out, grab, 4));
+    let s = run(&drag("left", &["shift"], grab, &through));
+    assert!((joint(&s, "cab", "drawer") - 0.3).abs() < 1e-5);
+}
+
+#[test]
+fn the_joint_command_sets_the_value_and_undo_and_redo_carry_it() {
+    let select = click(drawer_front(0.3));
+    let set = frame(&[command("joint.drawer=0.1")]);
+    let s = run(&[select.clone(), set.clone()]);
+    assert!((joint(&s, "cab", "drawer") - 0.1).abs() < 1e-5);
+    assert_near(
+        "the cup rides",
+        object(&s, "cupD").position,
+        Vec3::new(1.7, 0.7, 0.52),
+        1e-4,
+    );
+    let beyond = frame(&[command("joint.drawer=2")]);
+    let s = run(&[select.clone(), beyond.clone()]);
+    assert!((joint(&s, "cab", "drawer") - 0.45).abs() < 1e-5, "held");
+    let undo = frame(&[command("undo")]);
+    let s = run(&[select.clone(), set.clone(), undo.clone()]);
+    assert!((joint(&s, "cab", "drawer") - 0.3).abs() < 1e-5);
+    assert_near(
+        "the cup back",
+        object(&s, "cupD").position,
+        Vec3::new(1.7, 0.9, 0.52),
+        1e-4,
+    );
+    let s = run(&[select, set, undo, frame(&[command("redo")])]);
+    assert!((joint(&s, "cab", "drawer") - 0.1).abs() < 1e-5);
+}
+
+#[test]
+fn the_door_turns_about_its_hinge_within_its_limits() {
+    // The door's front face is at y = 0.9, its hinge at x = 2.04; grab it near its free edge.
+    let grab = Vec3::new(2.5, 0.9, 0.4);
+    // Swing the pointer round the hinge, past 100 degrees.
+    let hinge = Vec3::new(2.04, 0.9, 0.4);
+    let r = grab.x - hinge.x;
+    let arc: Vec<Vec3> = (1..=8)
+        .map(|i| {
+            let a = (i as f32 * 15.0).to_radians();
+            hinge + Vec3::new(r * a.cos(), r * a.sin(), 0.0)
+        })
+        .collect();
+    let s = run(&drag("left", &["shift"], grab, &arc));
+    let v = joint(&s, "cab", "door");
+    assert!((v - 100.0).abs() < 1e-3, "the door stops at 100 degrees: {v}");
+    let half: Vec<Vec3> = arc[..3].to_vec();
+    let s = run(&drag("left", &["shift"], grab, &half));
+    let v = joint(&s, "cab", "door");
+    assert!((v - 45.0).abs() < 0.5, "the door follows the pointer: {v}");
+}
+
+#[test]
+fn stepping_up_to_the_whole_object_moves_it_with_its_parts_and_their_contents() {
+    let select = click(drawer_front(0.3));
+    let whole = frame(&[command("selection.whole")]);
+    let grab = drawer_front(0.3);
+    let to = grab + Vec3::new(1.0, 0.0, 0.0);
+    let mut frames = vec![select, whole];
+    frames.extend(drag("left", &["shift"], grab, &path(grab, to, 6)));
+    let app = replay(
+        scene(ROOM),
+        &session(FRONT_EYE, FRONT_YAW, FRONT_PITCH, &frames),
+    );
+    let s = state(&app);
+    assert_near(
+        "the cabinet moved",
+        object(&s, "cab").position,
+        Vec3::new(3.0, 0.6, 0.0),
+        1e-3,
+    );
+    assert!((joint(&s, "cab", "drawer") - 0.3).abs() < 1e-4, "still open");
+    assert_near(
+        "the cup in the drawer came along",
+        object(&s, "cupD").position,
+        Vec3::new(2.7, 0.9, 0.52),
+        1e-3,
+    );
+    assert_near(
+        "the cup on the top came along",
+        object(&s, "cupT").position,
+        Vec3::new(3.3, 0.7, 0.75),
+        1e-3,
+    );
+    assert_eq!(s.selection, ["cab"]);
+}
