@@ -453,3 +453,147 @@ fn documented_example_loads() {
     assert_eq!(scene.ast.classes.len(), 6);
     assert!(scene.ast.warnings.is_empty());
 }
+
+#[test]
+fn joint_statements_are_checked() {
+    assert_parse_error("joint desk drawer slide w 0 1\n", 1, 25, "axis x, y or z");
+    assert_parse_error(
+        "joint desk drawer turn z 0 1\n",
+        1,
+        19,
+        "`slide` or `hinge`",
+    );
+    assert_parse_error(
+        "joint desk drawer slide y 0.5 0.1\n",
+        1,
+        31,
+        "least value 0.5 is above its greatest 0.1",
+    );
+    assert_parse_error("joint desk door hinge z 0 0 0 1\n", 1, 33, "greatest value");
+    assert_parse_error(
+        "instance d desk joint drawer 0.1 translate 1 0 0\n",
+        1,
+        34,
+        "transform operations come first",
+    );
+    assert_parse_error(
+        "instance d desk joint drawer 0.1 joint drawer 0.2\n",
+        1,
+        40,
+        "given a joint value twice",
+    );
+    assert_load_error(
+        &[("main.walk", "box b 1 1 1\njoint bb lid hinge x 0 0 1 0 90\n")],
+        "main.walk:2:7: unknown class `bb` in `joint` (declare it with mesh, box, cylinder or wedge)",
+    );
+}
+
+/// A scene of its own folder with an articulated OBJ class and `extra` statements.
+fn articulated(name: &str, extra: &str) -> Result<walkedit_engine::database::Loaded, String> {
+    let dir = std::env::temp_dir().join(format!("walkedit-joints-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let quad = |x: f32| {
+        format!(
+            "v {x} 0 0\nv {} 0 0\nv {} 1 0\nv {x} 1 0\n",
+            x + 1.0,
+            x + 1.0
+        )
+    };
+    let obj = format!(
+        "g body\n{}f 1 2 3 4\ng lid\n{}f 5 6 7 8\ng lid.knob\n{}f 9 10 11 12\n",
+        quad(0.0),
+        quad(2.0),
+        quad(4.0)
+    );
+    std::fs::write(dir.join("chest.obj"), obj).unwrap();
+    std::fs::write(
+        dir.join("main.walk"),
+        format!("mesh chest \"chest.obj\"\n{extra}"),
+    )
+    .unwrap();
+    let out = walkedit_engine::database::load_path(
+        &dir.join("main.walk"),
+        &mut walkedit_engine::progress::Silent,
+    )
+    .map(|(l, _)| l)
+    .map_err(|e| e.to_string().replace(&format!("{}/", dir.display()), ""));
+    std::fs::remove_dir_all(&dir).unwrap();
+    out
+}
+
+#[test]
+fn joints_name_parts_the_mesh_has() {
+    let e = articulated("nopart", "joint chest drawer slide y 0 1\n").unwrap_err();
+    assert_eq!(
+        e,
+        "main.walk:2:1: class `chest` has no part `drawer` (its groups: body, lid, lid.knob)"
+    );
+    let e = articulated(
+        "twice",
+        "joint chest lid hinge x 0 0 0 0 90\njoint chest lid slide y 0 1\n",
+    )
+    .unwrap_err();
+    assert_eq!(
+        e,
+        "main.walk:3:1: class `chest`: part `lid` is given a joint twice"
+    );
+    let e = articulated(
+        "value",
+        "joint chest lid hinge x 0 0 0 0 90\ninstance c chest joint lit 10\n",
+    )
+    .unwrap_err();
+    assert_eq!(
+        e,
+        "main.walk:3:24: class `chest` has no part `lit` (its parts: lid)"
+    );
+    let e = articulated("box", "box b 1 1 1\njoint b lid slide z 0 1\n").unwrap_err();
+    assert_eq!(
+        e,
+        "main.walk:3:1: class `b` has no part `lid` (its mesh has no OBJ `o`/`g` groups)"
+    );
+}
+
+#[test]
+fn parts_nest_by_name_and_take_their_joint_values() {
+    let loaded = articulated(
+        "nest",
+        "joint chest lid hinge x 0 0 0 0 90\njoint chest lid.knob slide z 0 0.1\n\
+         instance c chest translate 10 0 0 joint lid 90 joint lid.knob 0.5\n",
+    )
+    .unwrap();
+    let chest = &loaded.classes[0];
+    assert_eq!(
+        chest.mesh.triangle_count(),
+        2,
+        "the body keeps group `body`"
+    );
+    let names: Vec<&str> = chest.parts.iter().map(|p| p.name.as_str()).collect();
+    assert_eq!(names, ["lid", "lid.knob"]);
+    assert_eq!(chest.parts[1].parent, Some(0), "the knob hangs on the lid");
+    assert_eq!(loaded.classes[chest.parts[0].class].name, "chest:lid");
+    let rows: Vec<&str> = loaded.instances.iter().map(|i| i.name.as_str()).collect();
+    assert_eq!(rows, ["c", "c:lid", "c:lid.knob"]);
+    // The knob's value was held to its limit (with a warning), and rides on the turned lid.
+    assert_eq!(
+        loaded.instances[0].joints,
+        [("lid".to_owned(), 90.0), ("lid.knob".to_owned(), 0.1)]
+    );
+    assert!(
+        loaded
+            .warnings
+            .iter()
+            .any(|w| w.contains("held to its joint's limits")),
+        "{:?}",
+        loaded.warnings
+    );
+    let knob = &loaded.instances[2];
+    assert_eq!(knob.part.map(|p| p.parent), Some(1));
+    // The lid turned 90° about x: the knob's slide along local z points along world −y.
+    let p = knob
+        .placement
+        .transform_point3(glam::Vec3::new(4.0, 0.0, 0.0));
+    assert!(
+        (p - glam::Vec3::new(14.0, -0.1, 0.0)).length() < 1e-5,
+        "{p}"
+    );
+}

@@ -9,8 +9,8 @@ use walkedit_engine::building::plan::{
 };
 use walkedit_engine::scene::parse::{NameKind, NameSite};
 use walkedit_engine::scene::{
-    parse_file, Axis, BehaviorDef, ClassDef, ClassSource, FileId, InstanceDef, JointDef,
-    JointKind, JointValue, ParsedFile, PluginDef, SceneAst, SourcePos, TransformOp, UpAxis,
+    parse_file, Axis, BehaviorDef, ClassDef, ClassSource, FileId, InstanceDef, JointDef, JointKind,
+    JointValue, ParsedFile, PluginDef, SceneAst, SourcePos, TransformOp, UpAxis,
 };
 
 fn parse(text: &str) -> ParsedFile {

@@ -13,8 +13,7 @@ use walkedit_engine::scene::write::{
 };
 use walkedit_engine::scene::{
     parse_file, Axis, BehaviorDef, ClassDef, ClassSource, FileId, InstanceDef, JointDef, JointKind,
-    PluginDef, SceneAst,
-    SourcePos, TransformOp, UpAxis,
+    PluginDef, SceneAst, SourcePos, TransformOp, UpAxis,
 };
 
 const NOWHERE: SourcePos = SourcePos {
@@ -502,15 +501,17 @@ fn scene() -> impl Strategy<Value = SceneAst> {
         prop::collection::vec(joint(), 0..3),
         prop::collection::vec(instance(), 0..5),
     )
-        .prop_map(|(storeys, classes, behaviors, joints, instances)| SceneAst {
-            plugins: vec![],
-            storeys,
-            classes,
-            behaviors,
-            joints,
-            instances,
-            warnings: vec![],
-        })
+        .prop_map(
+            |(storeys, classes, behaviors, joints, instances)| SceneAst {
+                plugins: vec![],
+                storeys,
+                classes,
+                behaviors,
+                joints,
+                instances,
+                warnings: vec![],
+            },
+        )
 }
 
 proptest! {

@@ -51,7 +51,11 @@ fn click(at: Vec3) -> String {
 fn the_scene_loads_parts_at_their_joint_values_and_lists_them_as_joints() {
     let s = run(&[]);
     let names: Vec<&str> = s.objects.iter().map(|o| o.name.as_str()).collect();
-    assert_eq!(names, ["cab", "cupD", "cupT", "chairF"], "parts are no objects");
+    assert_eq!(
+        names,
+        ["cab", "cupD", "cupT", "chairF"],
+        "parts are no objects"
+    );
     assert_eq!(
         object(&s, "cab").joints,
         [("drawer".to_owned(), 0.3), ("door".to_owned(), 0.0)]
@@ -156,7 +160,10 @@ fn the_door_turns_about_its_hinge_within_its_limits() {
         .collect();
     let s = run(&drag("left", &["shift"], grab, &arc));
     let v = joint(&s, "cab", "door");
-    assert!((v - 100.0).abs() < 1e-3, "the door stops at 100 degrees: {v}");
+    assert!(
+        (v - 100.0).abs() < 1e-3,
+        "the door stops at 100 degrees: {v}"
+    );
     let half: Vec<Vec3> = arc[..3].to_vec();
     let s = run(&drag("left", &["shift"], grab, &half));
     let v = joint(&s, "cab", "door");
@@ -182,7 +189,10 @@ fn stepping_up_to_the_whole_object_moves_it_with_its_parts_and_their_contents() 
         Vec3::new(3.0, 0.6, 0.0),
         1e-3,
     );
-    assert!((joint(&s, "cab", "drawer") - 0.3).abs() < 1e-4, "still open");
+    assert!(
+        (joint(&s, "cab", "drawer") - 0.3).abs() < 1e-4,
+        "still open"
+    );
     assert_near(
         "the cup in the drawer came along",
         object(&s, "cupD").position,
@@ -196,4 +206,92 @@ fn stepping_up_to_the_whole_object_moves_it_with_its_parts_and_their_contents() 
         1e-3,
     );
     assert_eq!(s.selection, ["cab"]);
+}
+
+#[test]
+fn joint_values_are_written_back_and_reload() {
+    use walkedit::save::Saver;
+    use walkedit_engine::database::load_path;
+    use walkedit_engine::progress::Silent;
+    use walkedit_systems::objects::placed_instances;
+    let scenes = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    let dir = std::env::temp_dir().join(format!("walkedit-wb-joints-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(dir.join("models")).unwrap();
+    for file in [ROOM, "models/cabinet.obj", "models/cabinet.mtl"] {
+        std::fs::copy(scenes.join(file), dir.join(file)).unwrap();
+    }
+    let path = dir.join(ROOM);
+    let db = load_path(&path, &mut Silent).unwrap().0;
+    let frames = [
+        click(drawer_front(0.3)),
+        frame(&[command("joint.drawer=0.05")]),
+        click(Vec3::new(2.5, 0.9, 0.4)),
+        frame(&[command("joint.door=30")]),
+    ];
+    let app = replay(db, &session(FRONT_EYE, FRONT_YAW, FRONT_PITCH, &frames));
+    assert_eq!(app.notice(), None);
+    // Nothing changed is written as it was: only the cabinet's and the drawer cup's lines.
+    let line = Saver::default()
+        .save(app.db(), &placed_instances(app.world()))
+        .expect("the save is written");
+    assert!(line.contains("2 statement(s) replaced"), "{line}");
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(
+        text.lines().any(|l| l.starts_with("instance cab cabinet")
+            && l.ends_with("joint drawer 0.05 joint door 30")),
+        "{text}"
+    );
+    let reloaded = load_path(&path, &mut Silent)
+        .expect("the saved scene reloads")
+        .0;
+    let s = walkedit::session::state::state_of(
+        &reloaded,
+        0,
+        walkedit::session::state::AvatarState {
+            eye: FRONT_EYE,
+            mode: walkedit::input::CameraMode::Fly,
+        },
+        &[],
+    );
+    assert!((joint(&s, "cab", "drawer") - 0.05).abs() < 1e-6);
+    assert!((joint(&s, "cab", "door") - 30.0).abs() < 1e-4);
+    assert_near(
+        "the cup saved where the drawer took it",
+        object(&s, "cupD").position,
+        Vec3::new(1.7, 0.65, 0.52),
+        1e-4,
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_knapsack_copy_of_the_cabinet_copies_its_parts_at_their_values() {
+    let select = click(drawer_front(0.3));
+    let copy = frame(&[command("knapsack.copy")]);
+    let spot = Vec3::new(4.0, 3.0, 0.0);
+    let paste = frame(&[pointer(spot), command("knapsack.paste")]);
+    let app = replay(
+        scene(ROOM),
+        &session(FRONT_EYE, FRONT_YAW, FRONT_PITCH, &[select, copy, paste]),
+    );
+    assert_eq!(app.notice(), None);
+    let s = state(&app);
+    let copies: Vec<_> = s
+        .objects
+        .iter()
+        .filter(|o| o.name.starts_with("cab_") && !o.stowed)
+        .collect();
+    assert_eq!(copies.len(), 1, "one whole copy: {:?}", s.objects);
+    let names: Vec<&str> = copies[0].joints.iter().map(|(p, _)| p.as_str()).collect();
+    assert_eq!(names, ["drawer", "door"], "the copy's parts hang on it");
+    assert!((joint(&s, &copies[0].name, "drawer") - 0.3).abs() < 1e-5);
+    assert!(joint(&s, &copies[0].name, "door").abs() < 1e-4);
+    let drawer_copy = format!("{}:drawer", copies[0].name);
+    let cup = s
+        .objects
+        .iter()
+        .find(|o| o.name.starts_with("cupD_") && !o.stowed)
+        .expect("the cup in the drawer was copied with it");
+    assert_eq!(cup.rests_on, [drawer_copy]);
 }

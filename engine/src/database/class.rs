@@ -4,9 +4,9 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use crate::asset::{self, primitive::PRIMITIVE_COLOR};
+use crate::database::joint::{part_name, ClassPart, Joint};
 use crate::database::LoadError;
 use crate::geom::Aabb;
-use crate::database::joint::{part_name, ClassPart, Joint};
 use crate::mesh::{MeshData, MeshGroups};
 use crate::physics::pieces::{self, Fallback, PolyObject, Shape};
 use crate::scene::{BehaviorDef, ClassDef, ClassSource, JointDef, Scene, SourcePos};
@@ -161,7 +161,10 @@ fn cut_parts(
         if names[..k].contains(&j.part.as_str()) {
             return Err(located(
                 j.at,
-                format!("class `{}`: part `{}` is given a joint twice", def.name, j.part),
+                format!(
+                    "class `{}`: part `{}` is given a joint twice",
+                    def.name, j.part
+                ),
             ));
         }
         let found = groups

@@ -131,10 +131,15 @@ mod tests {
             max: 100.0,
         };
         for deg in [-90.0, -10.0, 0.0, 45.0, 100.0] {
-            assert!((hinge.value_of(hinge.motion(deg)) - deg).abs() < 1e-3, "{deg}");
+            assert!(
+                (hinge.value_of(hinge.motion(deg)) - deg).abs() < 1e-3,
+                "{deg}"
+            );
         }
         // The pivot stays where it is.
-        let p = hinge.motion(60.0).transform_point3(Vec3::new(0.4, -0.3, 0.5));
+        let p = hinge
+            .motion(60.0)
+            .transform_point3(Vec3::new(0.4, -0.3, 0.5));
         assert!((p - Vec3::new(0.4, -0.3, 0.5)).length() < 1e-6);
         assert_eq!(slide.clamp(0.9), 0.4);
         assert_eq!(slide.clamp(-0.2), 0.0);

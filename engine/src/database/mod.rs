@@ -17,8 +17,8 @@ mod objects;
 use glam::Affine3A;
 
 pub use class::{build_classes, Class, MeshOverride, JOINT_RELOCATION};
-pub use joint::{ClassPart, Joint, PartOf};
 pub use error::LoadError;
+pub use joint::{ClassPart, Joint, PartOf};
 pub use load::{load_generated, load_path, load_scene, load_text, LoadReport, EMBEDDED_ROOT};
 pub use objects::{Loaded, ObjectTable};
 

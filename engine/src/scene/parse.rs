@@ -460,7 +460,11 @@ impl FileParser {
                 )
             }
         };
-        let word = if kind == JointKind::Slide { "slide" } else { "hinge" };
+        let word = if kind == JointKind::Slide {
+            "slide"
+        } else {
+            "hinge"
+        };
         let axis = args.axis(word)?;
         let kind = match kind {
             JointKind::Slide => kind,

@@ -9,8 +9,7 @@ use crate::building::plan::{
     Direction, Elevator, Opening, OpeningKind, Rect, Stairs, Storey, Wall,
 };
 use crate::scene::ast::{
-    Axis, BehaviorDef, ClassDef, ClassSource, InstanceDef, JointDef, JointKind, TransformOp,
-    UpAxis,
+    Axis, BehaviorDef, ClassDef, ClassSource, InstanceDef, JointDef, JointKind, TransformOp, UpAxis,
 };
 
 /// A float as the shortest text that reads back to the same value.

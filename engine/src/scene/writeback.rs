@@ -602,6 +602,9 @@ fn copy_line(def: &InstanceDef, copy: &InstanceCopy, consolidated: bool) -> Stri
 /// step values are written at (metres or degrees).
 const JOINT_TOLERANCE: f32 = 1e-5;
 
+/// The step joint values are written at, exactly ([`JOINT_TOLERANCE`] in f64).
+const JOINT_STEP: f64 = 1e-5;
+
 /// The value of `part` a statement gives (0 when it names none).
 fn written_value(def: &InstanceDef, part: &str) -> f32 {
     def.joints
@@ -623,7 +626,11 @@ pub fn joints_match(def: &InstanceDef, joints: &[(String, f32)]) -> bool {
 fn joint_values(copy: &InstanceCopy, at: SourcePos) -> Vec<JointValue> {
     copy.joints
         .iter()
-        .map(|(part, v)| (part, (v / JOINT_TOLERANCE).round() * JOINT_TOLERANCE))
+        .map(|(part, v)| {
+            let step = JOINT_STEP;
+            // Rounded in f64, so the f32 written is the one nearest the rounded decimal.
+            (part, ((f64::from(*v) / step).round() * step) as f32)
+        })
         .filter(|(_, v)| *v != 0.0)
         .map(|(part, value)| JointValue {
             part: part.clone(),

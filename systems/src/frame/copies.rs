@@ -14,10 +14,10 @@ use walkedit_ecs::{Entity, StateHash, StateHasher, World};
 
 use super::behaviors::{set_behavior, ObjectBehaviors};
 use super::entities::{add_object, attach_part, NewObject};
-use walkedit_engine::database::joint::part_name;
 use super::links::with_links;
 use crate::components::{SpatialSlot, Statement};
 use crate::objects::Objects;
+use walkedit_engine::database::joint::part_name;
 
 /// Letters of a copy's suffix.
 const SUFFIX_LETTERS: &[u8] = b"abcdefghijklmnopqrstuvwxyz0123456789";
@@ -136,7 +136,9 @@ pub fn part_copy_name(objects: &Objects<'_>, source: Entity, owner_copy: &str) -
 fn copied_part_of(world: &World, source: Entity, name: &str) -> Option<(Entity, Entity, usize)> {
     let objects = Objects::of_world(world);
     let part = objects.part(source)?;
-    let owner_copy = name.strip_suffix(objects.part_name(source)?)?.strip_suffix(':')?;
+    let owner_copy = name
+        .strip_suffix(objects.part_name(source)?)?
+        .strip_suffix(':')?;
     let owner = objects.named(owner_copy)?;
     let parent = if part.parent == part.owner {
         owner

@@ -262,9 +262,7 @@ impl Edit<'_> {
             ));
         }
         if edits.is_empty() {
-            return self.say(format!(
-                "{command}: no selected object has a part `{part}`"
-            ));
+            return self.say(format!("{command}: no selected object has a part `{part}`"));
         }
         self.commit(Chunk::transforms(&command.to_string(), edits));
     }
@@ -483,7 +481,8 @@ impl Edit<'_> {
             return;
         };
         if self.objects.part(focal).is_some() {
-            return self.say("warp: a part moves only along its joint (U selects the whole object)");
+            return self
+                .say("warp: a part moves only along its joint (U selects the whole object)");
         }
         let camera = self.avatar.camera();
         let Some(ray) = pixel_ray(&camera, self.viewport, pixel) else {

@@ -15,8 +15,8 @@ use super::links::DroppedLinks;
 use super::placement_epoch::PlacementEpoch;
 use super::stowed::Stowed;
 use crate::components::{
-    Body, CachedLinks, CellSpan, ClassRef, Joint, ObjectIndex, Part, Parts, SpatialSlot,
-    Statement, Transform, WorldBounds,
+    Body, CachedLinks, CellSpan, ClassRef, Joint, ObjectIndex, Part, Parts, SpatialSlot, Statement,
+    Transform, WorldBounds,
 };
 
 /// The resources a plug-in system may read but never write, with their short names: where

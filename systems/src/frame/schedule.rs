@@ -18,8 +18,8 @@ use crate::association::{Behavior, ClassBehaviors, Registry};
 use walkedit_ecs::{Schedule, System};
 
 use crate::components::{
-    Body, CachedLinks, CellSpan, ClassRef, Focal, Name, ObjectIndex, Selected, SpatialSlot,
-    Statement, Transform, WorldBounds,
+    Body, CachedLinks, CellSpan, ClassRef, Focal, Joint, Name, ObjectIndex, Part, Parts, Selected,
+    SpatialSlot, Statement, Transform, WorldBounds,
 };
 use walkedit_engine::database::WorldDb;
 use walkedit_engine::visibility::{Visibility, VisibilityStats, VisibleSet};
@@ -80,6 +80,9 @@ fn applies_the_log(system: System) -> System {
         .writes::<WorldBounds>()
         .writes::<CellSpan>()
         .writes::<Name>()
+        .writes::<Part>()
+        .writes::<Joint>()
+        .writes::<Parts>()
         .writes_resource::<WorldDb>()
         .writes_resource::<Visibility>()
         .writes_resource::<Selection>()

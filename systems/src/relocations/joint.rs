@@ -128,7 +128,11 @@ mod tests {
         // A parent turned a quarter about Z: the axis turns with it.
         let turned = Affine3A::from_rotation_z(std::f32::consts::FRAC_PI_2);
         let grab2 = turned.transform_point3(grab);
-        let p = pointer(grab2, eye, grab2 + turned.transform_vector3(Vec3::NEG_Y * 0.1));
+        let p = pointer(
+            grab2,
+            eye,
+            grab2 + turned.transform_vector3(Vec3::NEG_Y * 0.1),
+        );
         let v = pointer_value(&joint, turned, &p).unwrap();
         assert!((v - 0.1).abs() < 1e-4, "{v}");
     }
