@@ -469,7 +469,7 @@ fn joint_statements_are_checked() {
         31,
         "least value 0.5 is above its greatest 0.1",
     );
-    assert_parse_error("joint desk door hinge z 0 0 0 1\n", 1, 33, "greatest value");
+    assert_parse_error("joint desk door hinge z 0 0 0 1\n", 1, 32, "greatest value");
     assert_parse_error(
         "instance d desk joint drawer 0.1 translate 1 0 0\n",
         1,

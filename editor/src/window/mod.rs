@@ -529,7 +529,14 @@ impl<'c> Editor<'c> {
         } else {
             let names: Vec<&str> = selection.objects.iter().map(|&o| name(o)).collect();
             let focal = selection.focal.map_or("none", name);
-            format!("{} (focal {focal})", names.join(", "))
+            // A selected part says how to reach its whole object.
+            let part = selection
+                .focal
+                .and_then(|f| objects.part(f))
+                .map_or_else(String::new, |p| {
+                    format!(", a part of {}: U selects what it hangs on", name(p.owner))
+                });
+            format!("{} (focal {focal}{part})", names.join(", "))
         };
         let fps = self
             .frame_ms
