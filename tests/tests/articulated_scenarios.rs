@@ -295,3 +295,75 @@ fn a_knapsack_copy_of_the_cabinet_copies_its_parts_at_their_values() {
         .expect("the cup in the drawer was copied with it");
     assert_eq!(cup.rests_on, [drawer_copy]);
 }
+
+/// The blocked room: the articulated room with a block before the drawer and a cabinet by the
+/// east wall.
+const BLOCKED: &str = "articulated-blocked.walk";
+
+#[test]
+fn with_collision_on_the_drawer_stops_at_what_is_in_front_of_it() {
+    let collide = frame(&[command("option.collision=on")]);
+    let grab = drawer_front(0.3);
+    let out = grab + Vec3::new(0.0, 0.15, 0.0);
+    let mut frames = vec![collide];
+    frames.extend(drag("left", &["shift"], grab, &path(grab, out, 6)));
+    let app = replay(
+        scene(BLOCKED),
+        &session(FRONT_EYE, FRONT_YAW, FRONT_PITCH, &frames),
+    );
+    let s = state(&app);
+    // The bottom of the drawer's front (y = 1.2 at 0.3, z from 0.5) meets the low block's face
+    // at y = 1.25: the drawer stops 5 cm further out, not at the 0.45 the pointer asks.
+    let v = joint(&s, "cab", "drawer");
+    assert!(
+        (v - 0.35).abs() < 0.005,
+        "the drawer stops at the block: {v}"
+    );
+    assert_near(
+        "the block stays",
+        object(&s, "blockF").position,
+        Vec3::new(1.7, 1.4, 0.0),
+        1e-6,
+    );
+    // Without collision checking it passes through.
+    let s = state(&replay(
+        scene(BLOCKED),
+        &session(
+            FRONT_EYE,
+            FRONT_YAW,
+            FRONT_PITCH,
+            &drag("left", &["shift"], grab, &path(grab, out, 6)),
+        ),
+    ));
+    assert!((joint(&s, "cab", "drawer") - 0.45).abs() < 1e-4);
+}
+
+#[test]
+fn with_collision_on_a_cabinet_door_stops_at_the_wall() {
+    // cab2's door: hinge at (4.04, 4.6), its front face at y = 4.6, the wall's at 4.9; grab it
+    // near its free end from above and swing the pointer round the hinge, to 90 degrees.
+    let hinge = Vec3::new(4.04, 4.6, 0.4);
+    let grab = Vec3::new(4.5, 4.6, 0.4);
+    let arc: Vec<Vec3> = (1..=9)
+        .map(|i| {
+            let a = (i as f32 * 10.0).to_radians();
+            hinge + 0.46 * Vec3::new(a.cos(), a.sin(), 0.0)
+        })
+        .collect();
+    let (eye, yaw, pitch) = (Vec3::new(4.3, 4.85, 2.5), -90.0, -80.0);
+    let mut frames = vec![frame(&[command("option.collision=on")])];
+    frames.extend(drag("left", &["shift"], grab, &arc));
+    let s = state(&replay(scene(BLOCKED), &session(eye, yaw, pitch, &frames)));
+    let v = joint(&s, "cab2", "door");
+    // The free edge (0.52 m from the hinge) reaches the wall face 0.3 m out at asin(0.3 / 0.52).
+    assert!((v - 35.2).abs() < 1.0, "the door stops at the wall: {v}");
+    let s = state(&replay(
+        scene(BLOCKED),
+        &session(eye, yaw, pitch, &drag("left", &["shift"], grab, &arc)),
+    ));
+    let v = joint(&s, "cab2", "door");
+    assert!(
+        (v - 90.0).abs() < 0.5,
+        "without collision it swings on: {v}"
+    );
+}

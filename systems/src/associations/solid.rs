@@ -6,7 +6,8 @@
 //! # The motion
 //! The motion the chain has made so far (grab pose → current pose of the focal object) is taken
 //! as one rigid motion over t ∈ [0, 1]: a rotation about the focal object's bounds centre at
-//! grab time and the translation of that centre. Every member of the moving group makes the
+//! grab time (a part on a hinge: about its hinge, so it sweeps its true arc and stops on its
+//! joint) and the translation of that centre. Every member of the moving group makes the
 //! same rigid motion from its own grab pose (the group's poses are always `motion × grab`), so
 //! each member is swept from its grab pose and the group stops at the first contact of any
 //! member: the largest t at which no member has entered anything. A member's grab pose is its
@@ -46,7 +47,8 @@
 //! reach and kept for the manipulation, and a frame costs one dot product per axis (the thesis
 //! keeps the closest features of every linked pair for the same reason, §4.2.2).
 //!
-//! A motion that changes the object's scale is not checked; elevator cars are not obstacles.
+//! A motion that changes the object's scale is not checked; elevator cars are not obstacles,
+//! nor are an articulated object's own body and parts to a part of it (or to it).
 //! `stop-at-wall` is independent of this. Put `solid` last in a chain so it checks the whole
 //! motion; the editor appends it to every manipulated object's chain while
 //! `option.collision=on`.
@@ -171,6 +173,15 @@ fn swept_box(piece: &PlacedPiece, motion: &RigidMotion, radius: f32, t: f32) -> 
     }
 }
 
+/// Where the hinge of part `object` is in the world (none for an object on no hinge).
+fn hinge_pivot(objects: &Objects<'_>, object: Entity) -> Option<Vec3> {
+    let walkedit_engine::scene::JointKind::Hinge { pivot } = objects.joint(object)?.kind else {
+        return None;
+    };
+    let parent = objects.placement(objects.part(object)?.parent)?;
+    Some(parent.transform_point3(pivot))
+}
+
 /// The objects whose boxes meet `reach` that the group may hit: tangible (the spatial index
 /// reports only enabled instances, and a stowed object is disabled there) and not moving.
 fn obstacles_meeting<'p>(probe: &'p Probe, reach: &Aabb) -> impl Iterator<Item = Entity> + 'p {
@@ -225,7 +236,10 @@ fn first_contact<'m>(
             member: Some(m),
             ..Met::default()
         };
-        for o in obstacles_meeting(probe, &reach) {
+        // The parts of one object do not collide with it or with each other: a drawer runs in
+        // its own carcass.
+        let whole = all.whole(m);
+        for o in obstacles_meeting(probe, &reach).filter(|&o| all.whole(o) != whole) {
             found.objects.push(o);
             let theirs = objects.entry(o).or_insert_with(|| {
                 all.placement(o)
@@ -331,7 +345,9 @@ impl Association for Solid {
             return Links::none();
         }
         let local = adp.local_bounds();
-        let c0 = start.transform_point3(local.center());
+        // A part on a hinge turns about its hinge, so the sweep follows the door's arc.
+        let c0 =
+            hinge_pivot(objects, focal).unwrap_or_else(|| start.transform_point3(local.center()));
         let Some(motion) = rigid_motion(start, end, c0) else {
             return Links::none();
         };
