@@ -129,6 +129,7 @@ impl Reader<'_> {
                         a: Vec2::new(num(t[1]), num(t[2])),
                         b: Vec2::new(num(t[3]), num(t[4])),
                         kind,
+                        leaf: None,
                         at,
                     };
                     self.storey().openings.push(o);

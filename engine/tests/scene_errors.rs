@@ -597,3 +597,32 @@ fn parts_nest_by_name_and_take_their_joint_values() {
         "{p}"
     );
 }
+
+#[test]
+fn door_leaves_are_checked() {
+    let plan = "storey g 0 3\nwall 0 0 4 0\n";
+    assert_parse_error(
+        &format!("{plan}door 1 0 2 0 leaf=middle\n"),
+        3,
+        14,
+        "leaf must be `start` or `end`",
+    );
+    assert_parse_error(
+        &format!("{plan}door 1 0 2 0 leaf=start swing=up\n"),
+        3,
+        25,
+        "swing must be `left` or `right`",
+    );
+    assert_parse_error(
+        &format!("{plan}door 1 0 2 0 leaf=end open=120\n"),
+        3,
+        23,
+        "open must be from 0 to 100 degrees",
+    );
+    assert_parse_error(
+        &format!("{plan}door 1 0 2 0 open=30\n"),
+        3,
+        14,
+        "needs a door leaf",
+    );
+}

@@ -96,12 +96,14 @@ fn every_statement_parses_into_the_expected_ast() {
                         kind: OpeningKind::Door {
                             head: DEFAULT_DOOR_HEAD,
                         },
+                        leaf: None,
                         at: at(5, 1),
                     },
                     Opening {
                         a: Vec2::new(10.0, 2.0),
                         b: Vec2::new(10.0, 3.0),
                         kind: OpeningKind::Door { head: 2.4 },
+                        leaf: None,
                         at: at(6, 1),
                     },
                     Opening {
@@ -111,6 +113,7 @@ fn every_statement_parses_into_the_expected_ast() {
                             sill: 0.9,
                             head: 2.1,
                         },
+                        leaf: None,
                         at: at(7, 1),
                     },
                 ],

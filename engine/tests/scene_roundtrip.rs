@@ -128,6 +128,18 @@ fn a_varied_scene_round_trips() {
             a: Vec2::new(1.0, 0.0),
             b: Vec2::new(2.0, 0.0),
             kind: OpeningKind::Door { head: 2.1 },
+            leaf: None,
+            at: NOWHERE,
+        },
+        Opening {
+            a: Vec2::new(2.5, 0.0),
+            b: Vec2::new(3.4, 0.0),
+            kind: OpeningKind::Door { head: 2.0 },
+            leaf: Some(walkedit_engine::building::plan::DoorLeaf {
+                hinge: walkedit_engine::building::plan::LeafEnd::End,
+                swing: walkedit_engine::building::plan::Swing::Right,
+                open: 37.5,
+            }),
             at: NOWHERE,
         },
         Opening {
@@ -137,6 +149,7 @@ fn a_varied_scene_round_trips() {
                 sill: 0.0,
                 head: 1.0 / 3.0,
             },
+            leaf: None,
             at: NOWHERE,
         },
     ];
@@ -358,6 +371,7 @@ fn opening() -> impl Strategy<Value = Opening> {
         a,
         b,
         kind,
+        leaf: None,
         at: NOWHERE,
     })
 }

@@ -82,6 +82,11 @@ impl EntityRefs for Part {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Joint(pub walkedit_engine::database::Joint);
 
+/// A door leaf (thesis §5.3): which of the world database's door leaves this part is. It hangs
+/// on its opening's entity.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct DoorLeaf(pub usize);
+
 /// The parts that hang directly on an object or on a part, in part order.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Parts(pub Vec<Entity>);

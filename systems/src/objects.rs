@@ -19,8 +19,8 @@ use walkedit_engine::geom::Aabb;
 use walkedit_engine::physics::pieces::PolyObject;
 
 use crate::components::{
-    Body, CellSpan, ClassRef, Joint, Name, Part, Parts, SpatialSlot, Statement, Stowed, Transform,
-    WorldBounds,
+    Body, CellSpan, ClassRef, DoorLeaf, Joint, Name, Part, Parts, SpatialSlot, Statement, Stowed,
+    Transform, WorldBounds,
 };
 
 /// `system` declaring what an [`Objects`] reads: the database, the entity map and the
@@ -41,6 +41,7 @@ pub fn reads_objects(system: System) -> System {
         .reads::<Part>()
         .reads::<Joint>()
         .reads::<Parts>()
+        .reads::<DoorLeaf>()
 }
 use crate::entity_index::ObjectEntities;
 
@@ -58,6 +59,7 @@ pub struct Objects<'w> {
     parts: View<'w, Part>,
     joints: View<'w, Joint>,
     children: View<'w, Parts>,
+    leaves: View<'w, DoorLeaf>,
 }
 
 impl std::fmt::Debug for Objects<'_> {
@@ -87,6 +89,7 @@ impl<'w> Objects<'w> {
             parts: world.view(),
             joints: world.view(),
             children: world.view(),
+            leaves: world.view(),
         }
     }
 
@@ -227,6 +230,13 @@ impl<'w> Objects<'w> {
         out
     }
 
+    /// Which of the database's door leaves `object` is (none for anything else).
+    #[must_use]
+    #[inline]
+    pub fn door_leaf(&self, object: Entity) -> Option<usize> {
+        self.leaves.get(object).map(|l| l.0)
+    }
+
     /// The whole object `object` is a part of (itself when it is no part).
     #[must_use]
     #[inline]
@@ -323,13 +333,30 @@ fn record(world: &World, objects: &Objects<'_>, object: Entity) -> Option<Instan
 }
 
 /// A snapshot of the objects in `world` (neither stowed nor gone) as engine instance records,
-/// in row order: what writeback takes.
+/// in row order: what writeback takes. Door leaves are structure, written with their `door`
+/// statements ([`door_leaf_values`]), not here.
 #[must_use]
 pub fn placed_instances(world: &World) -> Vec<Instance> {
     let objects = Objects::of_world(world);
     objects
         .iter()
-        .filter(|&o| objects.is_tangible(o))
+        .filter(|&o| objects.is_tangible(o) && objects.door_leaf(o).is_none())
         .filter_map(|o| record(world, &objects, o))
+        .collect()
+}
+
+/// How far each door leaf of `world` stands open, degrees, by leaf (index into the database's
+/// door leaves; none for a leaf whose entity is gone).
+#[must_use]
+pub fn door_leaf_values(world: &World) -> Vec<Option<f32>> {
+    let objects = Objects::of_world(world);
+    objects
+        .db()
+        .door_leaves
+        .iter()
+        .map(|l| {
+            let placement = objects.placement(objects.entity(l.row)?)?;
+            Some(l.value_at(placement))
+        })
         .collect()
 }

@@ -1,7 +1,7 @@
 //! Moving objects (DESIGN §3 step 10, `sync_spatial`): a new placement updates an object's
 //! [`Transform`], its [`WorldBounds`] and [`CellSpan`], its entry in the spatial index and its
 //! filing in the visibility index, so the next frame's probes and visible set see it where it
-//! is.
+//! is; a door leaf also opens or closes its portals for the visibility walk.
 
 use glam::Affine3A;
 use walkedit_ecs::{Entity, World};
@@ -53,6 +53,9 @@ pub fn place_objects(
                         std::mem::swap(&mut span.0, cells);
                     }
                     visibility.update_instance(row.0, &span.0, world_bounds);
+                    if let Some(leaf) = db.door_leaf_of_row(row.0) {
+                        visibility.set_leaf(db, leaf, placement);
+                    }
                     moved += 1;
                 },
             );

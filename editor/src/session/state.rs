@@ -42,6 +42,77 @@ pub struct StateDoc {
     pub selection: Vec<String>,
     /// What the checks found, sorted by object, then message (not hashed).
     pub warnings: Vec<WarningState>,
+    /// The structure: every wall, door, window, slab and stairs of the plans, storey by
+    /// storey (hashed only for door leaves: their `open_deg`).
+    pub structure: Vec<StructureState>,
+}
+
+/// One piece of structure as the state writes it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StructureState {
+    /// Its name (`ground.wall3`, `ground.door0`).
+    pub name: String,
+    /// `wall`, `door`, `window`, `slab` or `stairs`.
+    pub kind: String,
+    /// Its storey's name.
+    pub storey: String,
+    /// Plan coordinates: a wall's or an opening's two ends, a slab's or stairs' two corners.
+    pub plan: [[f32; 2]; 2],
+    /// For a door with a leaf: how far it stands open, degrees.
+    pub open_deg: Option<f32>,
+}
+
+/// The structure of `db`'s plans, each door leaf open by what `open` gives for it (by index
+/// into the database's door leaves).
+#[must_use]
+pub fn structure_of(
+    db: &walkedit_engine::database::WorldDb,
+    open: &dyn Fn(usize) -> Option<f32>,
+) -> Vec<StructureState> {
+    use walkedit_engine::building::plan::OpeningKind;
+    let mut out = Vec::new();
+    for (si, storey) in db.scene.ast.storeys.iter().enumerate() {
+        let entry = |name: String, kind: &str, plan: [[f32; 2]; 2]| StructureState {
+            name: format!("{}.{name}", storey.name),
+            kind: kind.to_owned(),
+            storey: storey.name.clone(),
+            plan,
+            open_deg: None,
+        };
+        for (i, w) in storey.walls.iter().enumerate() {
+            out.push(entry(format!("wall{i}"), "wall", [w.a.into(), w.b.into()]));
+        }
+        let (mut doors, mut windows) = (0, 0);
+        for (oi, o) in storey.openings.iter().enumerate() {
+            let (kind, count) = match o.kind {
+                OpeningKind::Door { .. } => ("door", &mut doors),
+                OpeningKind::Window { .. } => ("window", &mut windows),
+            };
+            let mut e = entry(format!("{kind}{count}"), kind, [o.a.into(), o.b.into()]);
+            *count += 1;
+            e.open_deg = db
+                .door_leaves
+                .iter()
+                .position(|l| l.storey == si && l.opening == oi)
+                .and_then(open);
+            out.push(e);
+        }
+        for (i, r) in storey.slabs.iter().enumerate() {
+            out.push(entry(
+                format!("slab{i}"),
+                "slab",
+                [r.min.into(), r.max.into()],
+            ));
+        }
+        for (i, st) in storey.stairs.iter().enumerate() {
+            out.push(entry(
+                format!("stairs{i}"),
+                "stairs",
+                [st.rect.min.into(), st.rect.max.into()],
+            ));
+        }
+    }
+    out
 }
 
 /// One warning as the state writes it.
@@ -158,6 +229,8 @@ pub trait StateObjects {
     fn is_part(&self, row: usize) -> bool;
     /// The joint values of the object at `row`'s parts (none for a rigid object).
     fn joints(&self, row: usize) -> Vec<(String, f32)>;
+    /// The structure of the plans, with the door leaves where these objects put them.
+    fn structure(&self) -> Vec<StructureState>;
 }
 
 impl StateObjects for Loaded {
@@ -183,6 +256,13 @@ impl StateObjects for Loaded {
             .get(row)
             .map_or_else(Vec::new, |i| i.joints.clone())
     }
+
+    fn structure(&self) -> Vec<StructureState> {
+        structure_of(&self.db, &|leaf| {
+            let def = self.db.door_leaves.get(leaf)?;
+            Some(def.value_at(self.instances.get(def.row)?.placement))
+        })
+    }
 }
 
 impl StateObjects for Objects<'_> {
@@ -203,6 +283,13 @@ impl StateObjects for Objects<'_> {
     fn joints(&self, row: usize) -> Vec<(String, f32)> {
         self.entity(row)
             .map_or_else(Vec::new, |e| self.joint_values(e))
+    }
+
+    fn structure(&self) -> Vec<StructureState> {
+        structure_of(self.db(), &|leaf| {
+            let def = self.db().door_leaves.get(leaf)?;
+            Some(def.value_at(self.placement(self.entity(def.row)?)?))
+        })
     }
 }
 
@@ -269,6 +356,7 @@ pub fn state_hash_stowed(
         .filter_map(|&i| db.object(i).map(|(name, _, _)| name))
         .collect();
     h.selection(&names);
+    h.doors(&db.structure());
     h.finish()
 }
 
@@ -332,6 +420,7 @@ pub fn state_stowed(
         avatar,
         selection,
         warnings: Vec::new(),
+        structure: db.structure(),
     };
     doc.hash = doc.compute_hash();
     doc
@@ -432,6 +521,23 @@ impl StateHasher {
         }
     }
 
+    /// Feeds the door leaves of `structure`: when there is any, their count, then each one's
+    /// name and `open_deg` (nothing for a building without leaves).
+    pub fn doors(&mut self, structure: &[StructureState]) {
+        let leaves: Vec<(&str, f32)> = structure
+            .iter()
+            .filter_map(|s| Some((s.name.as_str(), s.open_deg?)))
+            .collect();
+        if leaves.is_empty() {
+            return;
+        }
+        self.count(leaves.len());
+        for (name, open) in leaves {
+            self.text(name);
+            self.floats(&[open]);
+        }
+    }
+
     /// The hash of what was fed.
     #[must_use]
     pub fn finish(self) -> u64 {
@@ -449,6 +555,7 @@ impl StateDoc {
         }
         h.avatar(&self.avatar);
         h.selection(&self.selection);
+        h.doors(&self.structure);
         h.finish()
     }
 
@@ -513,10 +620,34 @@ impl StateDoc {
             out.push_str(" }");
         }
         out.push_str(if self.warnings.is_empty() {
-            "]\n}\n"
+            "]"
         } else {
-            "\n  ]\n}\n"
+            "\n  ]"
         });
+        if !self.structure.is_empty() {
+            out.push_str(",\n  \"structure\": [");
+            for (i, p) in self.structure.iter().enumerate() {
+                out.push_str(if i == 0 { "\n    " } else { ",\n    " });
+                out.push_str("{ \"name\": ");
+                push_str(&mut out, &p.name);
+                out.push_str(", \"kind\": ");
+                push_str(&mut out, &p.kind);
+                out.push_str(", \"storey\": ");
+                push_str(&mut out, &p.storey);
+                out.push_str(", \"plan\": [");
+                push_floats(&mut out, &p.plan[0]);
+                out.push_str(", ");
+                push_floats(&mut out, &p.plan[1]);
+                out.push(']');
+                if let Some(open) = p.open_deg {
+                    out.push_str(", \"open_deg\": ");
+                    push_f32(&mut out, open);
+                }
+                out.push_str(" }");
+            }
+            out.push_str("\n  ]");
+        }
+        out.push_str("\n}\n");
         out
     }
 
@@ -545,6 +676,7 @@ fn read(text: &str) -> Result<StateDoc, Spot> {
             "avatar",
             "selection",
             "warnings",
+            "structure",
         ],
     )?;
     let frame = u64_of(top.require("frame", what)?, "frame", u64::MAX)?;
@@ -581,6 +713,13 @@ fn read(text: &str) -> Result<StateDoc, Spot> {
             .map(warning)
             .collect::<Result<_, _>>()?,
     };
+    let structure = match top.get("structure") {
+        None => Vec::new(),
+        Some(node) => array_of(node, "structure")?
+            .iter()
+            .map(structure_entry)
+            .collect::<Result<_, _>>()?,
+    };
     Ok(StateDoc {
         frame,
         hash,
@@ -588,6 +727,30 @@ fn read(text: &str) -> Result<StateDoc, Spot> {
         avatar,
         selection,
         warnings,
+        structure,
+    })
+}
+
+fn structure_entry(node: &Node<'_>) -> Result<StructureState, Spot> {
+    let what = "a piece of structure";
+    let f = Fields::of(node, what, &["name", "kind", "storey", "plan", "open_deg"])?;
+    let plan_node = f.require("plan", what)?;
+    let corners = array_of(plan_node, "plan")?;
+    let [a, b] = corners else {
+        return Err(plan_node.spot("plan must be two points [[x, y], [x, y]]"));
+    };
+    Ok(StructureState {
+        name: str_of(f.require("name", what)?, "name")?.to_string(),
+        kind: str_of(f.require("kind", what)?, "kind")?.to_string(),
+        storey: str_of(f.require("storey", what)?, "storey")?.to_string(),
+        plan: [
+            floats_of::<2>(a, "plan", "[x, y]")?,
+            floats_of::<2>(b, "plan", "[x, y]")?,
+        ],
+        open_deg: f
+            .get("open_deg")
+            .map(|n| json::f32_of(n, "open_deg"))
+            .transpose()?,
     })
 }
 
@@ -686,6 +849,22 @@ mod tests {
                 object: "desk1".into(),
                 message: "stands in the clear way of door ground.door0".into(),
             }],
+            structure: vec![
+                StructureState {
+                    name: "ground.wall0".into(),
+                    kind: "wall".into(),
+                    storey: "ground".into(),
+                    plan: [[0.0, 0.0], [4.0, 0.0]],
+                    open_deg: None,
+                },
+                StructureState {
+                    name: "ground.door0".into(),
+                    kind: "door".into(),
+                    storey: "ground".into(),
+                    plan: [[1.0, 0.0], [2.0, 0.0]],
+                    open_deg: Some(30.5),
+                },
+            ],
         };
         doc.hash = doc.compute_hash();
         doc

@@ -159,6 +159,7 @@ pub fn shortcut(key: &str, mods: Mods) -> Option<&'static str> {
         "M" => "view.minimap",
         "E" => "elevator.ride",
         "U" => "selection.whole",
+        "O" => "door.toggle",
         _ => return None,
     })
 }

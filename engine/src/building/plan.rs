@@ -97,6 +97,38 @@ pub enum OpeningKind {
     },
 }
 
+/// Which end of its opening a door leaf is hinged at.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LeafEnd {
+    /// At `a`, the opening's first point.
+    Start,
+    /// At `b`.
+    End,
+}
+
+/// Which side of its wall a door leaf swings to, looking along the opening from `a` to `b`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Swing {
+    /// To the left.
+    Left,
+    /// To the right.
+    Right,
+}
+
+/// A door leaf in a door opening (`leaf=… swing=… open=…`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DoorLeaf {
+    /// The end it is hinged at.
+    pub hinge: LeafEnd,
+    /// The side it swings to.
+    pub swing: Swing,
+    /// How far it stands open, degrees (0 closed, at most [`MAX_DOOR_OPEN`]).
+    pub open: f32,
+}
+
+/// The furthest a door leaf opens, degrees.
+pub const MAX_DOOR_OPEN: f32 = 100.0;
+
 /// A door or window: a segment on a wall's centre line.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Opening {
@@ -106,6 +138,8 @@ pub struct Opening {
     pub b: Vec2,
     /// Door or window, with heights.
     pub kind: OpeningKind,
+    /// The door's leaf, if it has one (doors only).
+    pub leaf: Option<DoorLeaf>,
     /// Where the statement is.
     pub at: SourcePos,
 }

@@ -114,7 +114,7 @@ pub fn load_scene(
     progress: &mut dyn Progress,
     report: &mut LoadReport,
 ) -> Result<Loaded, LoadError> {
-    let (classes, mut warnings) = stage(progress, &mut report.stages, "classes", |p| {
+    let (mut classes, mut warnings) = stage(progress, &mut report.stages, "classes", |p| {
         build_classes(&scene, meshes, &mut |done, total| p.advance(done, total))
     })?;
     warnings.extend(
@@ -148,6 +148,12 @@ pub fn load_scene(
     })?;
     warnings.extend(plan_warnings.iter().map(|w| w.render(&scene.files)));
     let mut instances = instances;
+    let door_leaves = crate::database::door_leaf::make_leaves(
+        &scene.ast.storeys,
+        &cells,
+        &mut classes,
+        &mut instances,
+    );
     stage(progress, &mut report.stages, "cell membership", |p| {
         if scene.ast.storeys.is_empty() {
             let bounds = instances.iter().fold(Aabb::EMPTY, |b, i| b.union(i.bounds));
@@ -180,6 +186,7 @@ pub fn load_scene(
         spatial,
         convex_structure,
         warnings,
+        door_leaves,
     };
     Ok(Loaded { db, instances })
 }

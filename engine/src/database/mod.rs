@@ -9,6 +9,7 @@
 //! the [`Loaded`] instance table, which the app turns into entities ([`ObjectTable`]).
 
 mod class;
+pub mod door_leaf;
 mod error;
 pub mod joint;
 mod load;
@@ -138,6 +139,9 @@ pub struct WorldDb {
     pub convex_structure: crate::physics::structure::ConvexStructure,
     /// Non-fatal problems met while loading, as `file:line:column: reason`.
     pub warnings: Vec<String>,
+    /// The door leaves, storey by storey in plan order; leaf `i`'s object row is
+    /// [`DoorLeafDef`]'s `row`.
+    pub door_leaves: Vec<door_leaf::DoorLeafDef>,
 }
 
 impl std::fmt::Debug for WorldDb {
@@ -151,6 +155,12 @@ impl std::fmt::Debug for WorldDb {
 }
 
 impl WorldDb {
+    /// The door leaf (index into [`WorldDb::door_leaves`]) whose object row is `row`.
+    #[must_use]
+    pub fn door_leaf_of_row(&self, row: usize) -> Option<usize> {
+        self.door_leaves.binary_search_by_key(&row, |l| l.row).ok()
+    }
+
     /// What the database holds with the objects of `objects` placed in it.
     #[must_use]
     pub fn counts(&self, objects: &dyn ObjectTable) -> Counts {

@@ -76,6 +76,7 @@ impl Plan {
             kind: OpeningKind::Door {
                 head: DEFAULT_DOOR_HEAD,
             },
+            leaf: None,
             at: UNPLACED,
         });
     }
@@ -89,6 +90,7 @@ impl Plan {
                 sill: mm(sill),
                 head: mm(head),
             },
+            leaf: None,
             at: UNPLACED,
         });
     }

@@ -16,8 +16,8 @@ use std::path::PathBuf;
 use glam::{Vec2, Vec3};
 
 use crate::building::plan::{
-    Direction, Elevator, Opening, OpeningKind, Rect, Stairs, Storey, Wall, DEFAULT_DOOR_HEAD,
-    DEFAULT_WALL_THICKNESS,
+    Direction, DoorLeaf, Elevator, LeafEnd, Opening, OpeningKind, Rect, Stairs, Storey, Swing,
+    Wall, DEFAULT_DOOR_HEAD, DEFAULT_WALL_THICKNESS, MAX_DOOR_OPEN,
 };
 use crate::scene::error::shown;
 use crate::scene::lexer::{tokenize, Token, TokenKind};
@@ -299,12 +299,13 @@ impl FileParser {
             }
             "door" => {
                 let (a, b) = args.segment(at)?;
-                let opts = args.options(&["head"])?;
+                let opts = args.options(&["head", "leaf", "swing", "open"])?;
                 let head = opts.positive("head")?.unwrap_or(DEFAULT_DOOR_HEAD);
                 PlanItem::Opening(Opening {
                     a,
                     b,
                     kind: OpeningKind::Door { head },
+                    leaf: door_leaf(&opts)?,
                     at,
                 })
             }
@@ -326,6 +327,7 @@ impl FileParser {
                     a,
                     b,
                     kind: OpeningKind::Window { sill, head },
+                    leaf: None,
                     at,
                 })
             }
@@ -584,6 +586,50 @@ impl FileParser {
         });
         Ok(())
     }
+}
+
+/// The leaf of a `door` statement's options: `leaf=start|end` (required for a leaf),
+/// `swing=left|right` (left) and `open=<deg>` (0, at most [`MAX_DOOR_OPEN`]).
+fn door_leaf(opts: &Opts<'_>) -> LineResult<Option<DoorLeaf>> {
+    let Some((hinge, column)) = opts.get("leaf") else {
+        for key in ["swing", "open"] {
+            if opts.get(key).is_some() {
+                return fail(
+                    opts.column(key),
+                    format!("`{key}=` needs a door leaf: give `leaf=start` or `leaf=end`"),
+                );
+            }
+        }
+        return Ok(None);
+    };
+    let hinge = match hinge {
+        "start" => LeafEnd::Start,
+        "end" => LeafEnd::End,
+        other => {
+            return fail(
+                column,
+                format!("leaf must be `start` or `end`, not `{}`", shown(other)),
+            )
+        }
+    };
+    let swing = match opts.get("swing") {
+        None | Some(("left", _)) => Swing::Left,
+        Some(("right", _)) => Swing::Right,
+        Some((other, column)) => {
+            return fail(
+                column,
+                format!("swing must be `left` or `right`, not `{}`", shown(other)),
+            )
+        }
+    };
+    let open = opts.optional("open", Opts::number)?.unwrap_or(0.0);
+    if !(0.0..=MAX_DOOR_OPEN).contains(&open) {
+        return fail(
+            opts.column("open"),
+            format!("open must be from 0 to {MAX_DOOR_OPEN} degrees, not {open}"),
+        );
+    }
+    Ok(Some(DoorLeaf { hinge, swing, open }))
 }
 
 enum PlanItem {

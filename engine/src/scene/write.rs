@@ -6,7 +6,7 @@
 use std::fmt::{self, Write as _};
 
 use crate::building::plan::{
-    Direction, Elevator, Opening, OpeningKind, Rect, Stairs, Storey, Wall,
+    Direction, Elevator, LeafEnd, Opening, OpeningKind, Rect, Stairs, Storey, Swing, Wall,
 };
 use crate::scene::ast::{
     Axis, BehaviorDef, ClassDef, ClassSource, InstanceDef, JointDef, JointKind, TransformOp, UpAxis,
@@ -85,14 +85,28 @@ pub fn wall_line(w: &Wall) -> String {
 pub fn opening_line(o: &Opening) -> String {
     let (a, b) = (o.a, o.b);
     match o.kind {
-        OpeningKind::Door { head } => format!(
-            "door {} {} {} {} head={}",
-            Num(a.x),
-            Num(a.y),
-            Num(b.x),
-            Num(b.y),
-            Num(head)
-        ),
+        OpeningKind::Door { head } => {
+            let mut line = format!(
+                "door {} {} {} {} head={}",
+                Num(a.x),
+                Num(a.y),
+                Num(b.x),
+                Num(b.y),
+                Num(head)
+            );
+            if let Some(leaf) = o.leaf {
+                let hinge = match leaf.hinge {
+                    LeafEnd::Start => "start",
+                    LeafEnd::End => "end",
+                };
+                let swing = match leaf.swing {
+                    Swing::Left => "left",
+                    Swing::Right => "right",
+                };
+                let _ = write!(line, " leaf={hinge} swing={swing} open={}", Num(leaf.open));
+            }
+            line
+        }
         OpeningKind::Window { sill, head } => format!(
             "window {} {} {} {} sill={} head={}",
             Num(a.x),

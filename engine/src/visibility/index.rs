@@ -56,6 +56,8 @@ pub struct Visibility {
     pub(super) piece_bounds: Vec<Aabb>,
     /// The number of instances filed (not removed).
     pub(super) live: usize,
+    /// Per portal: whether a closed door leaf blocks it (the walk does not pass it).
+    pub(super) blocked: Vec<bool>,
 }
 
 /// The index as `u32` (database sizes are bounded far below that).
@@ -93,6 +95,12 @@ impl Visibility {
                 vis.add_instance(row, objects.cells_of(row), bounds);
             }
         }
+        vis.blocked = vec![false; vis.portals.len()];
+        for (leaf, def) in db.door_leaves.iter().enumerate() {
+            if let Some(placement) = objects.placement_of(def.row) {
+                vis.set_leaf(db, leaf, placement);
+            }
+        }
         for (j, bounds) in vis.piece_bounds.iter().enumerate() {
             let cells = graph.cells_touching(bounds);
             let cells: Vec<CellId> = cells.into_iter().filter(|c| c.index() < n).collect();
@@ -104,6 +112,27 @@ impl Visibility {
             }
         }
         vis
+    }
+
+    /// Door leaf `leaf` of `db` stands at `placement`: closed, it blocks its portals; open, it
+    /// lets the walk through them (the whole opening: conservative, as a ray may pass beside
+    /// the leaf at any angle it stands at).
+    pub fn set_leaf(&mut self, db: &WorldDb, leaf: usize, placement: glam::Affine3A) {
+        let Some(def) = db.door_leaves.get(leaf) else {
+            return;
+        };
+        let closed = crate::database::door_leaf::DoorLeafDef::closes_at(def.value_at(placement));
+        for p in &def.portals {
+            if let Some(b) = self.blocked.get_mut(p.index()) {
+                *b = closed;
+            }
+        }
+    }
+
+    /// Whether a closed door leaf blocks `portal`.
+    #[must_use]
+    pub fn is_blocked(&self, portal: crate::building::PortalId) -> bool {
+        self.blocked.get(portal.index()).copied().unwrap_or(false)
     }
 
     /// Files instance `index`, whose world bounds are `bounds`, in `cells` (replacing what it

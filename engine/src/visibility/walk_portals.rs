@@ -16,6 +16,8 @@
 //!    rectangle. An eye within [`PORTAL_NEAR_REACH`](super::PORTAL_NEAR_REACH) of the portal's box (standing in a doorway,
 //!    or about to pass one) skips both tests: the portal passes `d`'s whole rectangle.
 //!
+//! A portal that a closed door leaf blocks ([`Visibility::is_blocked`]) is not passed at all.
+//!
 //! A non-empty result is united into `c`'s rectangle; if that grew, `c` goes on the stack.
 //! A cell reached by several paths thus sees the union (the bounding rectangle) of the
 //! rectangles of all of them, and is walked again only when the union grows. The result is
@@ -225,7 +227,7 @@ impl Visibility {
                 ) else {
                     continue;
                 };
-                if c.index() >= s.cell_rects.len() || c == d {
+                if c.index() >= s.cell_rects.len() || c == d || self.is_blocked(pid) {
                     continue;
                 }
                 stats.portals_tested += 1;

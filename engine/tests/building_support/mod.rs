@@ -79,6 +79,7 @@ impl Plan {
             a: Vec2::new(x1, y1),
             b: Vec2::new(x2, y2),
             kind: OpeningKind::Door { head },
+            leaf: None,
             at,
         });
         at
@@ -99,6 +100,7 @@ impl Plan {
             a: Vec2::new(x1, y1),
             b: Vec2::new(x2, y2),
             kind: OpeningKind::Window { sill, head },
+            leaf: None,
             at,
         });
         at

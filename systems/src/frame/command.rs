@@ -88,6 +88,8 @@ pub enum Command {
     Simulate,
     /// `selection.clear`.
     ClearSelection,
+    /// `door.toggle`: the door in front of the avatar opens, or closes.
+    ToggleDoor,
     /// `selection.whole`: each selected part gives way to what it hangs on (up to the whole
     /// object).
     SelectWhole,
@@ -158,6 +160,7 @@ const PLAIN: &[(&str, Command)] = &[
     ("simulate", Command::Simulate),
     ("selection.clear", Command::ClearSelection),
     ("selection.whole", Command::SelectWhole),
+    ("door.toggle", Command::ToggleDoor),
     (
         "view.walk",
         Command::Mode(ModeChange::Set(CameraMode::Walk)),

@@ -85,6 +85,11 @@ pub const COMMANDS: &[CommandInfo] = &[
     ),
     command("selection.clear", Some("Esc"), "clear the selection"),
     command(
+        "door.toggle",
+        Some("O"),
+        "open the door in front of you (within 2.5 m), or close it",
+    ),
+    command(
         "selection.whole",
         Some("U"),
         "step up from a selected part (a drawer, a door) to what it hangs on, up to the whole object",

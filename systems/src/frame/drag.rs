@@ -61,6 +61,12 @@ use super::selection::Selection;
 use super::settings::{RedoMode, Settings};
 use super::sync_spatial::PendingPlacements;
 
+/// How far from the eye (along the floor) `door.toggle` reaches for a door, metres.
+pub const DOOR_REACH: f32 = 2.5;
+
+/// How far `door.toggle` opens a closed door, degrees.
+pub const DOOR_OPENED: f32 = 90.0;
+
 /// The chunk of moving `group` from where it is by `motion`, the focal object's links
 /// becoming `focal_links`.
 fn moved_chunk(
@@ -202,6 +208,7 @@ impl Edit<'_> {
             }
             Command::Simulate => self.simulate(),
             Command::Joint { part, value } => self.set_joint(command, part, *value),
+            Command::ToggleDoor => self.toggle_door(command),
             &Command::Rotate { axis, degrees } => {
                 let motion = match self.selection.focal {
                     Some(focal) => {
@@ -221,6 +228,26 @@ impl Edit<'_> {
         }
     }
 
+    /// The edits of part `entity` going to `value` (held to its limits), what rests on it
+    /// riding along; none for an entity that is no part.
+    fn joint_edits(&mut self, entity: Entity, value: f32) -> Option<Vec<ObjectEdit>> {
+        let joint = self.objects.joint(entity)?;
+        let parent = self
+            .objects
+            .part(entity)
+            .and_then(|p| self.objects.placement(p.parent))?;
+        let now = self.objects.placement(entity)?;
+        let target = parent * joint.motion(joint.clamp(value));
+        let group = moving_group(self.job, &mut self.links, &[entity], self.grouping);
+        Some(group_edits(
+            &self.objects,
+            &self.links,
+            &group,
+            target * now.inverse(),
+            None,
+        ))
+    }
+
     /// `joint.<part>=<value>`: part `part` of every selected object (or of the object a selected
     /// part belongs to) at `value`, held to its limits; what rests on the part moves with it.
     /// One gesture.
@@ -238,33 +265,52 @@ impl Edit<'_> {
                 .all_parts(whole)
                 .into_iter()
                 .find(|&p| self.objects.part_name(p) == Some(part));
-            let Some(entity) = found else {
-                continue;
-            };
-            let (Some(joint), Some(parent), Some(now)) = (
-                self.objects.joint(entity),
-                self.objects
-                    .part(entity)
-                    .and_then(|p| self.objects.placement(p.parent)),
-                self.objects.placement(entity),
-            ) else {
-                continue;
-            };
-            let target = parent * joint.motion(joint.clamp(value));
-            let group = moving_group(self.job, &mut self.links, &[entity], self.grouping);
-            let motion = target * now.inverse();
-            edits.extend(group_edits(
-                &self.objects,
-                &self.links,
-                &group,
-                motion,
-                None,
-            ));
+            if let Some(more) = found.and_then(|entity| self.joint_edits(entity, value)) {
+                edits.extend(more);
+            }
         }
         if edits.is_empty() {
             return self.say(format!("{command}: no selected object has a part `{part}`"));
         }
         self.commit(Chunk::transforms(&command.to_string(), edits));
+    }
+
+    /// `door.toggle`: the door leaf nearest the eye in front of it (within [`DOOR_REACH`])
+    /// opens to [`DOOR_OPENED`] when closed, and closes when open. One gesture.
+    fn toggle_door(&mut self, command: &Command) {
+        if self.drag.active.is_some() {
+            return self.say(format!("{command}: finish the drag first"));
+        }
+        let camera = self.avatar.camera();
+        let ahead = (camera.forward() * Vec3::new(1.0, 1.0, 0.0)).normalize_or_zero();
+        let db = self.objects.db();
+        let mut best: Option<(f32, Entity, f32)> = None;
+        for leaf in &db.door_leaves {
+            let Some(entity) = self.objects.entity(leaf.row) else {
+                continue;
+            };
+            let (Some(class), Some(placement)) =
+                (db.classes.get(leaf.class), self.objects.placement(entity))
+            else {
+                continue;
+            };
+            // Where the closed leaf stands: the doorway.
+            let to = (class.bounds.center() - camera.eye) * Vec3::new(1.0, 1.0, 0.0);
+            let distance = to.length();
+            if distance > DOOR_REACH || to.dot(ahead) <= 0.0 {
+                continue;
+            }
+            if best.is_none_or(|(d, _, _)| distance < d) {
+                best = Some((distance, entity, leaf.value_at(placement)));
+            }
+        }
+        let Some((_, entity, value)) = best else {
+            return self.say(format!("{command}: no door in front of you"));
+        };
+        let target = if value < 1.0 { DOOR_OPENED } else { 0.0 };
+        if let Some(edits) = self.joint_edits(entity, target) {
+            self.commit(Chunk::transforms(&command.to_string(), edits));
+        }
     }
 
     /// The simulation's parameters under the options.

@@ -26,9 +26,9 @@ use walkedit_engine::visibility::Visibility;
 pub use crate::entity_index::ObjectEntities;
 
 use crate::components::{
-    Body, CachedLinks, CellSpan, ClassRef, Joint, Name, ObjectIndex, Part, Parts, PieceIndex,
-    Platform, Presence, SpatialSlot, Statement, Stowed, Structure, StructureKind, Transform,
-    UserAvatar, WorldBounds,
+    Body, CachedLinks, CellSpan, ClassRef, DoorLeaf, Joint, Name, ObjectIndex, Part, Parts,
+    PieceIndex, Platform, Presence, SpatialSlot, Statement, Stowed, Structure, StructureKind,
+    Transform, UserAvatar, WorldBounds,
 };
 
 /// The user name of the avatar at this workstation.
@@ -109,9 +109,11 @@ pub fn spawn_entities(world: &mut World, instances: Vec<Instance>) {
         })
         .collect();
     let mut openings = Vec::new();
+    let mut opening_keys = Vec::new();
     for (storey, plan) in db.scene.ast.storeys.iter().enumerate() {
         let (mut doors, mut windows) = (0, 0);
-        for opening in &plan.openings {
+        for (oi, opening) in plan.openings.iter().enumerate() {
+            opening_keys.push((storey, oi));
             let (kind, word, count) = match opening.kind {
                 OpeningKind::Door { .. } => (StructureKind::Door, "door", &mut doors),
                 OpeningKind::Window { .. } => (StructureKind::Window, "window", &mut windows),
@@ -119,6 +121,8 @@ pub fn spawn_entities(world: &mut World, instances: Vec<Instance>) {
             openings.push((
                 Name(format!("{}.{word}{count}", plan.name)),
                 Structure { kind, storey },
+                // What a door leaf hangs on: the opening, where the plan put it.
+                Transform(Affine3A::IDENTITY),
             ));
             *count += 1;
         }
@@ -139,8 +143,22 @@ pub fn spawn_entities(world: &mut World, instances: Vec<Instance>) {
             part.index,
         );
     }
+    let leaves: Vec<(usize, usize, usize, walkedit_engine::database::Joint)> = world
+        .resource::<WorldDb>()
+        .door_leaves
+        .iter()
+        .map(|l| (l.row, l.storey, l.opening, l.joint))
+        .collect();
     let pieces = world.spawn_batch(pieces);
-    world.spawn_batch(openings);
+    let openings = world.spawn_batch(openings);
+    for (leaf, (row, storey, opening, joint)) in leaves.into_iter().enumerate() {
+        let Some(at) = opening_keys.iter().position(|&k| k == (storey, opening)) else {
+            continue;
+        };
+        let (entity, hinge) = (objects[row], openings[at]);
+        attach(world, entity, hinge, hinge, 0, joint);
+        let _ = world.insert_one(entity, DoorLeaf(leaf));
+    }
     let platforms = world.spawn_batch(platforms);
     world.spawn((
         Name(LOCAL_USER.to_owned()),
@@ -159,9 +177,20 @@ pub fn attach_part(world: &mut World, entity: Entity, owner: Entity, parent: Ent
         .and_then(|c| world.resource::<WorldDb>().classes.get(c.0))
         .and_then(|c| c.parts.get(index))
         .map(|p| p.joint);
-    let Some(joint) = joint else {
-        return;
-    };
+    if let Some(joint) = joint {
+        attach(world, entity, owner, parent, index, joint);
+    }
+}
+
+/// Gives `entity` its [`Part`] and [`Joint`] and files it in `parent`'s [`Parts`].
+fn attach(
+    world: &mut World,
+    entity: Entity,
+    owner: Entity,
+    parent: Entity,
+    index: usize,
+    joint: walkedit_engine::database::Joint,
+) {
     let part = Part {
         owner,
         parent,

@@ -15,8 +15,8 @@ use super::links::DroppedLinks;
 use super::placement_epoch::PlacementEpoch;
 use super::stowed::Stowed;
 use crate::components::{
-    Body, CachedLinks, CellSpan, ClassRef, Joint, ObjectIndex, Part, Parts, SpatialSlot, Statement,
-    Transform, WorldBounds,
+    Body, CachedLinks, CellSpan, ClassRef, DoorLeaf, Joint, ObjectIndex, Part, Parts, SpatialSlot,
+    Statement, Transform, WorldBounds,
 };
 
 /// The resources a plug-in system may read but never write, with their short names: where
@@ -37,7 +37,7 @@ pub fn reserved_resources() -> [(TypeId, &'static str); 5] {
 /// and what ties its entity to the indexes and the scene files (its row, spatial entry,
 /// statement, class and body, and for a part what it hangs on and its joint).
 #[must_use]
-pub fn reserved_components() -> [(TypeId, &'static str); 13] {
+pub fn reserved_components() -> [(TypeId, &'static str); 14] {
     [
         (TypeId::of::<CachedLinks>(), "CachedLinks"),
         (TypeId::of::<ObjectIndex>(), "ObjectIndex"),
@@ -52,6 +52,7 @@ pub fn reserved_components() -> [(TypeId, &'static str); 13] {
         (TypeId::of::<Part>(), "Part"),
         (TypeId::of::<Joint>(), "Joint"),
         (TypeId::of::<Parts>(), "Parts"),
+        (TypeId::of::<DoorLeaf>(), "DoorLeaf"),
     ]
 }
 

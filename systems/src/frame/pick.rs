@@ -112,7 +112,14 @@ pub fn pick_system(world: &mut World) {
         match command {
             Command::ClearSelection => selection.clear(),
             Command::SelectWhole => {
-                selection.step_up(|o| objects.part(o).map_or(o, |p| p.parent));
+                // Up to the parent when it is an object (a door leaf hangs on its opening).
+                selection.step_up(|o| {
+                    objects
+                        .part(o)
+                        .map(|p| p.parent)
+                        .filter(|&p| objects.class_index(p).is_some())
+                        .unwrap_or(o)
+                });
             }
             _ => {
                 apply_view_command(&mut view, &mut settings, command);
