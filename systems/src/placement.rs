@@ -47,13 +47,17 @@ pub fn place_objects(
                     }
                     let world_bounds = class.bounds.transformed(&placement);
                     db.cells.cells_touching_into(&world_bounds, cells);
+                    let leaf = db.door_leaf_of_row(row.0);
+                    if let Some(leaf) = leaf {
+                        db.add_leaf_cells(leaf, cells);
+                    }
                     transform.0 = placement;
                     bounds.0 = world_bounds;
                     if span.0 != *cells {
                         std::mem::swap(&mut span.0, cells);
                     }
                     visibility.update_instance(row.0, &span.0, world_bounds);
-                    if let Some(leaf) = db.door_leaf_of_row(row.0) {
+                    if let Some(leaf) = leaf {
                         visibility.set_leaf(db, leaf, placement);
                     }
                     moved += 1;

@@ -63,6 +63,19 @@ impl DoorLeafDef {
         value < CLOSED_BELOW
     }
 
+    /// Adds to `cells` (ascending) the cells on both sides of its portals in `graph`.
+    pub fn add_portal_cells(&self, graph: &CellGraph, cells: &mut Vec<crate::building::CellId>) {
+        for p in &self.portals {
+            if let Some(portal) = graph.portals.get(p.index()) {
+                for c in [portal.a, portal.b] {
+                    if let Err(at) = cells.binary_search(&c) {
+                        cells.insert(at, c);
+                    }
+                }
+            }
+        }
+    }
+
     /// How far open a leaf placed at `placement` stands, degrees.
     #[must_use]
     pub fn value_at(&self, placement: glam::Affine3A) -> f32 {

@@ -162,6 +162,9 @@ pub fn load_scene(
         let total = instances.len();
         for (n, instance) in instances.iter_mut().enumerate() {
             instance.cells = cells.cells_touching(&instance.bounds);
+            if let Ok(leaf) = door_leaves.binary_search_by_key(&n, |l| l.row) {
+                door_leaves[leaf].add_portal_cells(&cells, &mut instance.cells);
+            }
             if n % 1024 == 0 {
                 p.advance(n, total);
             }

@@ -155,6 +155,14 @@ impl std::fmt::Debug for WorldDb {
 }
 
 impl WorldDb {
+    /// Adds to `cells` (ascending) the cells on both sides of door leaf `leaf`'s portals: a
+    /// leaf is seen from either room through its opening, whichever room its box is in.
+    pub fn add_leaf_cells(&self, leaf: usize, cells: &mut Vec<CellId>) {
+        if let Some(def) = self.door_leaves.get(leaf) {
+            def.add_portal_cells(&self.cells, cells);
+        }
+    }
+
     /// The door leaf (index into [`WorldDb::door_leaves`]) whose object row is `row`.
     #[must_use]
     pub fn door_leaf_of_row(&self, row: usize) -> Option<usize> {
