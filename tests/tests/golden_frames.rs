@@ -66,12 +66,17 @@ fn check(ctx: &GpuContext, name: &str, image: &Image) {
 
 /// Renders `preset` (seed 1) from `eye`, `yaw`, `pitch` and compares it with golden `name`.
 fn golden(name: &str, preset: Preset, eye: Vec3, yaw: f32, pitch: f32) {
+    golden_of(name, &world(preset), eye, yaw, pitch);
+}
+
+/// Renders `db` from `eye`, `yaw`, `pitch` and compares it with golden `name`.
+fn golden_of(name: &str, db: &Loaded, eye: Vec3, yaw: f32, pitch: f32) {
     let ctx = context();
-    let db = world(preset);
+    let db = db;
     let mut renderer = OffscreenRenderer::new(&ctx, &db).expect("renderer");
     let image = frame(
         &mut renderer,
-        &db,
+        db,
         &Camera::new(eye, yaw, pitch),
         &FrameInput::default(),
         name,
@@ -126,6 +131,42 @@ fn storeys_stairs_from_the_ground_floor() {
 #[test]
 fn ramp_and_boxes() {
     golden("ramp", Preset::Ramp, Vec3::new(0.5, 0.5, 1.8), 45.0, -20.0);
+}
+
+/// `db` with part `part` (a row) at `value` on its joint: placed at its parent's placement
+/// times the joint's motion, its bounds with it.
+fn set_part(db: &mut Loaded, part: &str, value: f32) {
+    let row = db.row(part).unwrap_or_else(|| panic!("no part {part}"));
+    let of = db.instances[row].part.expect("a part");
+    let owner_class = &db.classes[db.instances[of.owner].class];
+    let joint = owner_class.parts[of.index].joint;
+    let placement = db.instances[of.parent].placement * joint.motion(value);
+    let bounds = db.classes[db.instances[row].class]
+        .bounds
+        .transformed(&placement);
+    db.instances[row].placement = placement;
+    db.instances[row].bounds = bounds;
+}
+
+#[test]
+fn an_opened_cabinet() {
+    // The articulated room's cabinet, its drawer 0.3 m out (with the cup in it) and its door
+    // turned 70° open, seen from the north-east and above.
+    let mut db = walkedit_tests::scenario::scene("articulated-room.walk");
+    set_part(&mut db, "cab:door", 70.0);
+    golden_of("cabinet-open", &db, Vec3::new(3.3, 2.4, 1.7), -130.0, -32.0);
+}
+
+#[test]
+fn a_half_open_door_between_corridor_and_office() {
+    // The doors room with its leaf 45° open, seen from the corridor: the office shows through
+    // the part of the doorway the leaf leaves free.
+    let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenes/doors-room.walk");
+    let text = std::fs::read_to_string(&path)
+        .expect("the doors room")
+        .replace("open=0", "open=45");
+    let db = walkedit_engine::database::load_text(&path, &text).expect("the doors room loads");
+    golden_of("door-half-open", &db, Vec3::new(2.2, 4.2, 1.6), -20.0, -8.0);
 }
 
 /// The office's desk corner, seen from the middle of the room.
