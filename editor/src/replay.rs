@@ -24,7 +24,6 @@ use crate::atomic_write::refuse_input;
 use crate::session::hashes::{self, FrameHash};
 use crate::session::state::{state_hash_stowed, state_stowed, AvatarState, StateDoc, WarningState};
 use crate::session::Session;
-use walkedit_systems::objects::placed_instances;
 
 /// What `replay` loads.
 #[derive(Clone, Debug)]
@@ -178,7 +177,7 @@ pub fn run(replay: &Replay) -> ExitCode {
                 .options
                 .new_classes
                 .clone_from(&app.loaded_classes().0);
-            match saver.save(app.db(), &placed_instances(app.world())) {
+            match saver.save_world(app.world()) {
                 Ok(line) => eprintln!("walkedit: frame {}: {line}", app.frame_number()),
                 Err(line) => eprintln!("walkedit: frame {}: save: {line}", app.frame_number()),
             }

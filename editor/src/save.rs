@@ -150,6 +150,24 @@ pub struct Saver {
 }
 
 impl Saver {
+    /// [`Saver::save`] of the objects in `world` (its [`WorldDb`] and
+    /// [`placed_instances`](walkedit_systems::objects::placed_instances)), its door leaves
+    /// written with their `door` statements.
+    ///
+    /// # Errors
+    /// As [`save`].
+    pub fn save_world(&mut self, world: &walkedit_ecs::World) -> Result<String, String> {
+        let db = world.resource::<WorldDb>();
+        let values = walkedit_systems::objects::door_leaf_values(world);
+        self.options.doors = db
+            .door_leaves
+            .iter()
+            .zip(values)
+            .filter_map(|(leaf, v)| Some((leaf.at, v?)))
+            .collect();
+        self.save(db, &walkedit_systems::objects::placed_instances(world))
+    }
+
     /// [`save`] with the texts of the earlier saves; the status line on success. The texts
     /// of the files written are remembered, also when a later file of the same save failed.
     ///

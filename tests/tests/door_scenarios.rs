@@ -123,3 +123,44 @@ fn a_shift_drag_on_the_leaf_swings_it_about_its_hinge() {
     ));
     assert!(open_deg(&s).abs() < 1e-3, "{}", open_deg(&s));
 }
+
+#[test]
+fn a_door_opened_in_the_session_is_written_back_with_its_angle() {
+    use walkedit::save::Saver;
+    use walkedit_engine::database::load_path;
+    use walkedit_engine::progress::Silent;
+    let scenes = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    let dir = std::env::temp_dir().join(format!("walkedit-wb-doors-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::copy(scenes.join(ROOM), dir.join(ROOM)).unwrap();
+    let path = dir.join(ROOM);
+    let db = load_path(&path, &mut Silent).unwrap().0;
+    let toggle = frame(&[command("door.toggle")]);
+    let app = replay(db, &session(Vec3::new(3.5, 3.0, 1.6), 0.0, 0.0, &[toggle]));
+    let line = Saver::default()
+        .save_world(app.world())
+        .expect("the save is written");
+    assert!(line.contains("1 statement(s) replaced"), "{line}");
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(
+        text.lines()
+            .any(|l| l == "door 5 2.5 5 3.5 head=2.1 leaf=start swing=right open=90"),
+        "{text}"
+    );
+    assert!(
+        !text.contains("instance ground.door0"),
+        "a leaf is no instance: {text}"
+    );
+    let reloaded = load_path(&path, &mut Silent)
+        .expect("the saved scene reloads")
+        .0;
+    let leaf = &reloaded.door_leaves[0];
+    let open = leaf.value_at(reloaded.instances[leaf.row].placement);
+    assert!((open - 90.0).abs() < 1e-3, "{open}");
+    // Saving again with nothing changed writes nothing.
+    let app = replay(reloaded, &session(Vec3::new(3.5, 3.0, 1.6), 0.0, 0.0, &[]));
+    let line = Saver::default().save_world(app.world()).expect("saved");
+    assert!(line.contains("nothing to write"), "{line}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -51,7 +51,6 @@ use walkedit_engine::render::{
 };
 use walkedit_engine::visibility::VisibilityStats;
 use walkedit_systems::components::Name;
-use walkedit_systems::objects::placed_instances;
 use winit::application::ApplicationHandler;
 use winit::dpi::PhysicalSize;
 use winit::event::{ElementState, MouseButton, WindowEvent};
@@ -428,7 +427,7 @@ impl<'c> Editor<'c> {
             .options
             .new_classes
             .clone_from(&app.loaded_classes().0);
-        self.ui.message = match self.saver.save(app.db(), &placed_instances(app.world())) {
+        self.ui.message = match self.saver.save_world(app.world()) {
             Ok(line) => match self.journal.saved(app) {
                 Ok(()) => line,
                 Err(e) => format!(

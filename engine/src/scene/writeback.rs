@@ -82,7 +82,7 @@ pub struct InstanceChange {
 }
 
 /// How to write back.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct WritebackOptions {
     /// Rewrite each changed statement's operations as its consolidated placement (thesis
     /// §3.7); off, keep its operations and append the motion. On by default.
@@ -94,6 +94,9 @@ pub struct WritebackOptions {
     /// Classes the scene does not declare (loaded into the editor at run time), with the
     /// statements that declare them; those an appended object uses are appended first.
     pub new_classes: Vec<NewClass>,
+    /// Door leaves as they stand (the `door` statement, degrees open): a statement whose
+    /// `open=` differs (by more than [`JOINT_TOLERANCE`]) is rewritten with the new angle.
+    pub doors: Vec<(SourcePos, f32)>,
 }
 
 /// A class to declare in the root file, before the objects appended there that use it.
@@ -111,6 +114,7 @@ impl Default for WritebackOptions {
             consolidate: true,
             written_before: BTreeMap::new(),
             new_classes: Vec::new(),
+            doors: Vec::new(),
         }
     }
 }
@@ -530,6 +534,37 @@ fn plan(
             .or_default()
             .insert(at.line, LineEdit { at, lines });
     }
+    for &(at, open) in &options.doors {
+        let Some(opening) = scene
+            .ast
+            .storeys
+            .iter()
+            .flat_map(|st| st.openings.iter())
+            .find(|o| o.at == at)
+        else {
+            return Err(WritebackError::NoStatement { at: located(at) });
+        };
+        let Some(leaf) = opening.leaf else {
+            return Err(WritebackError::NoStatement { at: located(at) });
+        };
+        if (leaf.open - open).abs() <= JOINT_TOLERANCE {
+            continue;
+        }
+        let step = JOINT_STEP;
+        let open = ((f64::from(open) / step).round() * step) as f32;
+        let written = crate::building::plan::Opening {
+            leaf: Some(crate::building::plan::DoorLeaf { open, ..leaf }),
+            ..*opening
+        };
+        plan.replaced += 1;
+        plan.edits.entry(at.file).or_default().insert(
+            at.line,
+            LineEdit {
+                at,
+                lines: vec![crate::scene::write::opening_line(&written)],
+            },
+        );
+    }
     check_names(scene, changes, &changed)?;
     if !appended.is_empty() {
         plan.edits.entry(FileId(0)).or_default().insert(
@@ -717,12 +752,15 @@ fn replace_line(
         None => return None,
     };
     let statement = &body[start..];
-    let after_keyword = statement.strip_prefix("instance")?;
+    // An `instance` line, or a `door` line whose leaf's angle changed.
+    let after_keyword = statement
+        .strip_prefix("instance")
+        .or_else(|| statement.strip_prefix("door"))?;
     if !after_keyword.is_empty() && !after_keyword.starts_with(char::is_whitespace) {
         return None;
     }
     let indent = &body[bom..start];
-    // A trailing comment, with the spaces before it (an instance line holds no quoted string).
+    // A trailing comment, with the spaces before it (neither line holds a quoted string).
     let comment = statement.find('#').map_or("", |hash| {
         let before = statement[..hash].trim_end().len();
         &statement[before..]
