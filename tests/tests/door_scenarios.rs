@@ -77,7 +77,7 @@ fn door_toggle_opens_and_closes_the_door_in_front_and_undo_takes_it_back() {
     assert_eq!(open_deg(&s), 0.0, "closed at load");
     let s = state(&replay(
         scene(ROOM),
-        &session(eye, 0.0, 0.0, &[toggle.clone()]),
+        &session(eye, 0.0, 0.0, std::slice::from_ref(&toggle)),
     ));
     assert!((open_deg(&s) - 90.0).abs() < 1e-3);
     let s = state(&replay(

@@ -72,8 +72,7 @@ fn golden(name: &str, preset: Preset, eye: Vec3, yaw: f32, pitch: f32) {
 /// Renders `db` from `eye`, `yaw`, `pitch` and compares it with golden `name`.
 fn golden_of(name: &str, db: &Loaded, eye: Vec3, yaw: f32, pitch: f32) {
     let ctx = context();
-    let db = db;
-    let mut renderer = OffscreenRenderer::new(&ctx, &db).expect("renderer");
+    let mut renderer = OffscreenRenderer::new(&ctx, db).expect("renderer");
     let image = frame(
         &mut renderer,
         db,

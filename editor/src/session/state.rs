@@ -920,7 +920,31 @@ mod tests {
 
     #[test]
     fn warnings_are_written_last_and_may_be_missing() {
-        let doc = sample();
+        let with_structure = sample();
+        let text = with_structure.to_json();
+        assert!(
+            text.ends_with(
+                "  \"structure\": [\n    { \"name\": \"ground.wall0\", \"kind\": \"wall\", \"storey\": \"ground\", \"plan\": [[0, 0], [4, 0]] },\n    { \"name\": \"ground.door0\", \"kind\": \"door\", \"storey\": \"ground\", \"plan\": [[1, 0], [2, 0]], \"open_deg\": 30.5 }\n  ]\n}\n"
+            ),
+            "the structure comes after the warnings: {text}"
+        );
+        assert_eq!(StateDoc::parse(&text, "s.json").unwrap(), with_structure);
+        let mut leaves_shut = with_structure.clone();
+        leaves_shut.structure[1].open_deg = Some(0.0);
+        assert_ne!(
+            leaves_shut.compute_hash(),
+            with_structure.hash,
+            "leaves are hashed"
+        );
+        let mut walls_moved = with_structure.clone();
+        walls_moved.structure[0].plan[1] = [5.0, 0.0];
+        assert_eq!(
+            walls_moved.compute_hash(),
+            with_structure.hash,
+            "the plan is not"
+        );
+        let mut doc = sample();
+        doc.structure.clear();
         let text = doc.to_json();
         assert!(
             text.ends_with(
