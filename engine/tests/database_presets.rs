@@ -9,8 +9,19 @@ fn load(preset: Preset, seed: u64) -> Loaded {
     let generated = generate(preset, seed);
     let (db, _) = load_generated(&generated, &mut Silent)
         .unwrap_or_else(|e| panic!("{preset} does not load: {e}"));
-    assert_eq!(db.instances.len(), generated.ast.instances.len());
-    assert_eq!(db.classes.len(), generated.ast.classes.len());
+    // A row per instance statement, then one per part of each articulated instance and one per
+    // door leaf; a class per class statement, then one per part and one per leaf.
+    let parts = db.instances.iter().filter(|i| i.part.is_some()).count();
+    let leaves = db.door_leaves.len();
+    assert_eq!(
+        db.instances.len(),
+        generated.ast.instances.len() + parts + leaves
+    );
+    let part_classes: usize = db.classes.iter().map(|c| c.parts.len()).sum();
+    assert_eq!(
+        db.classes.len(),
+        generated.ast.classes.len() + part_classes + leaves
+    );
     db
 }
 
@@ -102,6 +113,28 @@ fn the_hall_loads_at_full_size() {
         "{counts:?}"
     );
     assert_eq!(db.platforms.len(), 2, "two elevators");
+    // Its office doors have leaves, three in four open; its desks and file cabinets drawers.
+    let leaves = db.door_leaves.len();
+    let open = db
+        .door_leaves
+        .iter()
+        .filter(|l| l.value_at(db.instances[l.row].placement) > 45.0)
+        .count();
+    assert!(leaves >= 300, "{leaves} door leaves");
+    assert!(
+        open * 5 > leaves * 3 && open < leaves,
+        "{open} of {leaves} open"
+    );
+    for (class, drawers) in [("desk_drawers", 3), ("file_cabinet_drawers", 4)] {
+        let c = db.classes.iter().find(|c| c.name == class).expect(class);
+        assert_eq!(c.parts.len(), drawers, "{class}");
+    }
+    let drawer_rows: Vec<_> = db.instances.iter().filter_map(|i| i.part).collect();
+    assert!(drawer_rows.len() >= 1000, "{} drawers", drawer_rows.len());
+    for p in &drawer_rows {
+        let owner = &db.classes[db.instances[p.owner].class];
+        assert!(owner.name.ends_with("_drawers"), "{}", owner.name);
+    }
     check_rooms_and_cells(Preset::Hall, &db);
 }
 

@@ -7,12 +7,12 @@ use std::path::PathBuf;
 
 use glam::{Vec2, Vec3};
 use walkedit_engine::building::plan::{
-    Direction, Elevator, Opening, OpeningKind, Rect, Stairs, Storey, Wall,
+    Direction, DoorLeaf, Elevator, LeafEnd, Opening, OpeningKind, Rect, Stairs, Storey, Swing, Wall,
 };
 use walkedit_engine::generate::{generate, Generated, Preset};
 use walkedit_engine::scene::{
-    Axis, BehaviorDef, ClassDef, ClassSource, FileId, InstanceDef, SceneAst, SourcePos,
-    TransformOp, UpAxis,
+    Axis, BehaviorDef, ClassDef, ClassSource, FileId, InstanceDef, JointDef, JointKind, SceneAst,
+    SourcePos, TransformOp, UpAxis,
 };
 
 struct Reader<'a> {
@@ -125,11 +125,23 @@ impl Reader<'_> {
                             head: num(key(t[6], "head")),
                         }
                     };
+                    // `leaf=<start|end> swing=<left|right> open=<deg>` after the head.
+                    let leaf = (t[0] == "door" && t.len() > 6).then(|| DoorLeaf {
+                        hinge: match key(t[6], "leaf") {
+                            "start" => LeafEnd::Start,
+                            _ => LeafEnd::End,
+                        },
+                        swing: match key(t[7], "swing") {
+                            "left" => Swing::Left,
+                            _ => Swing::Right,
+                        },
+                        open: num(key(t[8], "open")),
+                    });
                     let o = Opening {
                         a: Vec2::new(num(t[1]), num(t[2])),
                         b: Vec2::new(num(t[3]), num(t[4])),
                         kind,
-                        leaf: None,
+                        leaf,
                         at,
                     };
                     self.storey().openings.push(o);
@@ -205,6 +217,15 @@ impl Reader<'_> {
                         h: num(t[3]),
                         sides: key(t[4], "sides").parse().unwrap(),
                     },
+                    at,
+                }),
+                "joint" => self.ast.joints.push(JointDef {
+                    class: t[1].into(),
+                    part: t[2].into(),
+                    kind: JointKind::Slide,
+                    axis: axis(t[4]),
+                    min: num(t[5]),
+                    max: num(t[6]),
                     at,
                 }),
                 "behave" => self.ast.behaviors.push(BehaviorDef {

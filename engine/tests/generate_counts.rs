@@ -56,13 +56,13 @@ fn the_hall_is_soda_hall_sized() {
         assert!(g.mesh(&c.name).is_some());
     }
     for kind in [
-        "desk",
+        "desk_drawers",
         "chair",
         "monitor",
         "keyboard",
         "cup",
         "bookcase",
-        "file_cabinet",
+        "file_cabinet_drawers",
         "whiteboard",
         "ceiling_light",
         "plant",

@@ -14,6 +14,13 @@ fn all_meshes() -> Vec<(String, MeshData)> {
             .into_iter()
             .filter(|(n, _)| n == "table"),
     );
+    // The rigid desk and file cabinet (the room's; the hall's have drawers).
+    v.extend(
+        generate(Preset::Room, 1)
+            .meshes
+            .into_iter()
+            .filter(|(n, _)| n == "desk" || n == "file_cabinet"),
+    );
     v
 }
 
@@ -65,6 +72,8 @@ fn meshes_have_real_sizes_and_polygon_counts() {
         ("cup", [0.107, 0.08, 0.1], 0.003, (100, 300)),
         ("bookcase", [0.9, 0.35, 1.9], 1e-6, (50, 500)),
         ("file_cabinet", [0.47, 0.65, 1.32], 0.01, (50, 1000)),
+        ("desk_drawers", [1.6, 0.8, 0.75], 1e-6, (50, 1000)),
+        ("file_cabinet_drawers", [0.47, 0.63, 1.32], 0.01, (50, 1500)),
         ("picture_a", [0.6, 0.03, 0.45], 1e-6, (20, 500)),
         ("whiteboard", [1.8, 0.04, 1.2], 1e-6, (20, 500)),
         ("plant", [0.7, 0.7, 1.0], 0.2, (2000, 4000)),

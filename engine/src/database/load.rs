@@ -62,10 +62,15 @@ pub fn load_generated(
         .iter()
         .map(|f| (root.join(&f.path), f.text.as_str()))
         .collect();
-    let meshes: BTreeMap<PathBuf, &MeshData> = generated
+    let meshes: BTreeMap<PathBuf, (&MeshData, Option<&crate::mesh::MeshGroups>)> = generated
         .meshes
         .iter()
-        .map(|(class, mesh)| (root.join(generate::model_path(class)), mesh))
+        .map(|(class, mesh)| {
+            (
+                root.join(generate::model_path(class)),
+                (mesh, generated.groups(class)),
+            )
+        })
         .collect();
     let mut report = LoadReport::default();
     let root_file = root.join(&generated.files[0].path);
@@ -82,7 +87,7 @@ pub fn load_generated(
     let lookup = |path: &Path| {
         meshes
             .get(path)
-            .map(|m| ((*m).clone(), crate::mesh::MeshGroups::default()))
+            .map(|(m, g)| ((*m).clone(), g.cloned().unwrap_or_default()))
     };
     let db = load_scene(scene, Some(&lookup), progress, &mut report)?;
     Ok((db, report))

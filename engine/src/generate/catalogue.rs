@@ -7,11 +7,11 @@
 //! stick flush to walls; ceiling fixtures hang from ceilings.
 
 use crate::geom::Aabb;
-use crate::mesh::MeshData;
-use crate::scene::{ClassSource, UpAxis};
+use crate::mesh::{MeshData, MeshGroups};
+use crate::scene::{ClassSource, JointDef, UpAxis};
 
 use super::primitive::primitive_bounds;
-use super::{furniture, piano};
+use super::{drawers, furniture, piano};
 
 /// How a class behaves when manipulated (its `behave` line).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -88,6 +88,10 @@ pub enum Kind {
     Piano,
     /// Plain table.
     Table,
+    /// Office desk whose three drawers slide out (the `hall`'s).
+    DrawerDesk,
+    /// File cabinet whose four drawers slide out (the `hall`'s).
+    DrawerCabinet,
 }
 
 impl Kind {
@@ -113,6 +117,8 @@ impl Kind {
             Kind::CoffeeTable => "coffee_table".into(),
             Kind::Piano => "piano".into(),
             Kind::Table => "table".into(),
+            Kind::DrawerDesk => "desk_drawers".into(),
+            Kind::DrawerCabinet => "file_cabinet_drawers".into(),
         }
     }
 
@@ -165,6 +171,18 @@ impl Kind {
             Kind::CoffeeTable => furniture::coffee_table(),
             Kind::Piano => piano::piano(),
             Kind::Table => furniture::table(),
+            Kind::DrawerDesk | Kind::DrawerCabinet => self.articulated().0,
+        }
+    }
+
+    /// Its mesh, the groups of its triangles and the joints of its parts (none for a rigid
+    /// class).
+    #[must_use]
+    pub fn articulated(self) -> (MeshData, MeshGroups, Vec<JointDef>) {
+        match self {
+            Kind::DrawerDesk => drawers::drawer_desk(&self.name()),
+            Kind::DrawerCabinet => drawers::drawer_cabinet(&self.name()),
+            rigid => (rigid.mesh(), MeshGroups::default(), Vec::new()),
         }
     }
 }
@@ -186,6 +204,10 @@ pub struct ClassSpec {
     pub behaviour: Behaviour,
     /// Its local bounds.
     pub bounds: Aabb,
+    /// The groups of a mesh class's triangles (empty for a rigid class).
+    pub groups: MeshGroups,
+    /// The joints of its parts (none for a rigid class).
+    pub joints: Vec<JointDef>,
 }
 
 /// The classes of one preset, in declaration order.
@@ -202,7 +224,7 @@ impl Catalogue {
         if let Some((_, id)) = self.kinds.iter().find(|(k, _)| *k == kind) {
             return *id;
         }
-        let mesh = kind.mesh();
+        let (mesh, groups, joints) = kind.articulated();
         let name = kind.name();
         let id = ClassId(self.classes.len());
         self.classes.push(ClassSpec {
@@ -215,6 +237,8 @@ impl Catalogue {
             bounds: mesh.bounds(),
             mesh: Some(mesh),
             behaviour: kind.behaviour(),
+            groups,
+            joints,
         });
         self.kinds.push((kind, id));
         id
@@ -230,6 +254,8 @@ impl Catalogue {
             mesh: None,
             bounds,
             behaviour,
+            groups: MeshGroups::default(),
+            joints: Vec::new(),
         });
         id
     }

@@ -5,7 +5,8 @@
 use glam::Vec2;
 
 use crate::building::plan::{
-    Direction, Elevator, Opening, OpeningKind, Rect, Stairs, Storey, Wall, DEFAULT_DOOR_HEAD,
+    Direction, DoorLeaf, Elevator, Opening, OpeningKind, Rect, Stairs, Storey, Wall,
+    DEFAULT_DOOR_HEAD,
 };
 
 use super::layout::UNPLACED;
@@ -79,6 +80,14 @@ impl Plan {
             leaf: None,
             at: UNPLACED,
         });
+    }
+
+    /// A door (head at the default 2.1 m) with a leaf.
+    pub fn door_with_leaf(&mut self, x1: i32, y1: i32, x2: i32, y2: i32, leaf: DoorLeaf) {
+        self.door(x1, y1, x2, y2);
+        if let Some(o) = self.storey.openings.last_mut() {
+            o.leaf = Some(leaf);
+        }
     }
 
     /// A window from `sill` to `head` above the floor.

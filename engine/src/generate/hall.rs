@@ -9,7 +9,7 @@
 //! lounge two modules wide. Fifty offices per storey. A `roof` storey (only a slab) closes the
 //! top. Offices are furnished by [`office::furnish_office`], each from its own random stream.
 
-use crate::building::plan::Direction;
+use crate::building::plan::{Direction, DoorLeaf, LeafEnd, Swing};
 
 use super::catalogue::Catalogue;
 use super::floor::{rect, Plan};
@@ -51,6 +51,18 @@ const HEAD: i32 = 2400;
 const STAIR_Y0: i32 = 8600;
 /// …to here (20 treads of 0.28 m for 20 risers of 0.18 m).
 const STAIR_Y1: i32 = 14_200;
+
+/// The leaf of office door `k` on storey `i`, swinging into its office (`swing`, seen along
+/// the door from west to east): hinged at its west end, and open 90° but for one door in four,
+/// which is closed (the same ones whatever the seed, so the random streams stay as they were).
+fn office_leaf(i: i32, k: i32, swing: Swing) -> DoorLeaf {
+    let closed = (i * 7 + k) % 4 == 0;
+    DoorLeaf {
+        hinge: LeafEnd::Start,
+        swing,
+        open: if closed { 0.0 } else { 90.0 },
+    }
+}
 
 fn storey_name(i: i32) -> String {
     if i == 0 {
@@ -120,16 +132,16 @@ fn plan(i: i32) -> Plan {
     p.wall(0, Y[5], L, Y[5], CORRIDOR);
     for k in 0..N {
         let (a, b) = office_door(k);
-        p.door(a, Y[1], b, Y[1]);
-        p.door(a, Y[5], b, Y[5]);
+        p.door_with_leaf(a, Y[1], b, Y[1], office_leaf(i, k, Swing::Right));
+        p.door_with_leaf(a, Y[5], b, Y[5], office_leaf(i, k + N, Swing::Left));
     }
     let (ix0, ix1) = (M, M * (N - 1));
     p.wall(ix0, Y[2], ix1, Y[2], CORRIDOR);
     p.wall(ix0, Y[4], ix1, Y[4], CORRIDOR);
     for k in INNER_OFFICES {
         let (a, b) = office_door(k);
-        p.door(a, Y[2], b, Y[2]);
-        p.door(a, Y[4], b, Y[4]);
+        p.door_with_leaf(a, Y[2], b, Y[2], office_leaf(i, k + 2 * N, Swing::Left));
+        p.door_with_leaf(a, Y[4], b, Y[4], office_leaf(i, k + 3 * N, Swing::Right));
     }
     for k in STAIRWELLS {
         p.door(M * k + 1350, Y[2], M * k + 2250, Y[2]);
@@ -195,7 +207,7 @@ fn plan(i: i32) -> Plan {
 /// Builds the hall.
 pub fn hall(seed: u64) -> Model {
     let mut cat = Catalogue::default();
-    let kit = Kit::declare(&mut cat);
+    let kit = Kit::declare_articulated(&mut cat);
     let lounge_kit = LoungeKit::declare(&mut cat);
     let base = Rng::new(seed);
     let mut model = Model::default();

@@ -221,6 +221,11 @@ pub fn assemble(preset: Preset, seed: u64, model: Model) -> Generated {
         b.at = classes.statement(&write::behavior_line(&b));
         ast.classes.push(def);
         ast.behaviors.push(b);
+        for j in &c.joints {
+            let mut j = j.clone();
+            j.at = classes.statement(&write::joint_line(&j));
+            ast.joints.push(j);
+        }
     }
     files.push(GeneratedFile {
         path: CLASSES_FILE.into(),
@@ -257,6 +262,13 @@ pub fn assemble(preset: Preset, seed: u64, model: Model) -> Generated {
         });
     }
 
+    let groups = model
+        .catalogue
+        .classes
+        .iter()
+        .filter(|c| !c.groups.of_triangle.is_empty())
+        .map(|c| (c.name.clone(), c.groups.clone()))
+        .collect();
     let meshes = model
         .catalogue
         .classes
@@ -268,6 +280,7 @@ pub fn assemble(preset: Preset, seed: u64, model: Model) -> Generated {
         seed,
         files,
         meshes,
+        groups,
         ast,
     }
 }
@@ -303,7 +316,7 @@ pub fn write_all(g: &Generated, dir: &Path) -> io::Result<PathBuf> {
             })
             .unwrap_or(crate::scene::UpAxis::Z);
         let mtl = format!("{name}.mtl");
-        let text = obj_files(mesh, name, &mtl, up);
+        let text = obj_files(mesh, g.groups(name), name, &mtl, up);
         write_atomic(
             &dir.join("models").join(format!("{name}.obj")),
             text.obj.as_bytes(),

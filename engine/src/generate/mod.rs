@@ -20,6 +20,7 @@
 //! [`invariants::check`] proves it for a generated scene.
 
 mod catalogue;
+mod drawers;
 mod floor;
 mod furniture;
 mod hall;
@@ -146,6 +147,8 @@ pub struct Generated {
     /// Class name and mesh (local coordinates, Z up) of every `mesh` class, in class order;
     /// `write_to` writes each as `models/<class>.obj` with the same triangles.
     pub meshes: Vec<(String, MeshData)>,
+    /// The groups of the triangles of each mesh class that has parts (class name, groups).
+    pub groups: Vec<(String, crate::mesh::MeshGroups)>,
     /// What parsing `files` gives: the same statements with the same source positions.
     pub ast: SceneAst,
 }
@@ -164,6 +167,12 @@ impl Generated {
     #[must_use]
     pub fn mesh(&self, class: &str) -> Option<&MeshData> {
         self.meshes.iter().find(|(n, _)| n == class).map(|(_, m)| m)
+    }
+
+    /// The groups of a mesh class's triangles (none for a class without parts).
+    #[must_use]
+    pub fn groups(&self, class: &str) -> Option<&crate::mesh::MeshGroups> {
+        self.groups.iter().find(|(n, _)| n == class).map(|(_, g)| g)
     }
 }
 

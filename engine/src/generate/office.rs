@@ -63,8 +63,19 @@ pub struct LoungeKit {
 impl Kit {
     /// Declares the office classes in `cat`.
     pub fn declare(cat: &mut Catalogue) -> Kit {
+        Self::declare_with(cat, Kind::Desk, Kind::FileCabinet)
+    }
+
+    /// Declares the office classes in `cat` with a desk and a file cabinet whose drawers slide
+    /// (the `hall`'s).
+    pub fn declare_articulated(cat: &mut Catalogue) -> Kit {
+        Self::declare_with(cat, Kind::DrawerDesk, Kind::DrawerCabinet)
+    }
+
+    /// Declares the office classes in `cat`, with `desk` and `cabinet` for those two.
+    fn declare_with(cat: &mut Catalogue, desk: Kind, cabinet: Kind) -> Kit {
         Kit {
-            desk: cat.kind(Kind::Desk),
+            desk: cat.kind(desk),
             chair: cat.kind(Kind::Chair),
             monitor: cat.kind(Kind::Monitor),
             keyboard: cat.kind(Kind::Keyboard),
@@ -73,7 +84,7 @@ impl Kit {
                 .collect(),
             cup: cat.kind(Kind::Cup),
             bookcase: cat.kind(Kind::Bookcase),
-            cabinet: cat.kind(Kind::FileCabinet),
+            cabinet: cat.kind(cabinet),
             pictures: (0..furniture::PICTURES.len() as u8)
                 .map(|i| cat.kind(Kind::Picture(i)))
                 .collect(),
