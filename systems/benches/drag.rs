@@ -25,6 +25,10 @@
 //! `option.simulation=on` does): the desk is pulled towards where the chain puts it and runs
 //! up to 48 iterations of the pseudo-static loop a frame among what is around it.
 //!
+//! `hall_frame_part` drags the desk's lowest drawer along its joint instead (the
+//! articulated-objects issue: p99 < 1 ms): the `joint` relocation alone, the drawer's pose
+//! placed.
+//!
 //! `hall_frame_offset_rust` and `hall_frame_offset_luau` move the [`GROUP`] objects under
 //! `on-horizontal` + `pseudo-gravity` + the example plug-in's `offset-from-wall`: the Rust
 //! association, then its Luau port (`plugins/offset-from-wall.luau`, run-time plug-in issue),
@@ -105,6 +109,8 @@ enum Group {
     /// The desk and what stands on it, directly or on something that does (bottom within 1 cm
     /// of the top below, centre over it): the group the editor's gathering finds.
     OnTheDesk,
+    /// The desk's lowest drawer alone, along its joint (a part drag).
+    Drawer,
 }
 
 impl Frame {
@@ -131,7 +137,11 @@ impl Frame {
         let desk = db
             .instances
             .iter()
-            .position(|i| db.classes[i.class].name == "desk" && i.bounds.min.z < GROUND_TOP)
+            .position(|i| {
+                // The hall's desks have drawers (the articulated-objects issue); before, `desk`.
+                let name = &db.classes[i.class].name;
+                (name == "desk_drawers" || name == "desk") && i.bounds.min.z < GROUND_TOP
+            })
             .expect("hall has a desk on the ground floor");
         let centre = db.instances[desk].bounds.center();
         let mut near: Vec<(f32, usize)> = db
@@ -142,7 +152,12 @@ impl Frame {
             .map(|(i, o)| (o.bounds.center().distance_squared(centre), i))
             .collect();
         near.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let drawer = db
+            .instances
+            .iter()
+            .position(|i| i.part.is_some_and(|p| p.owner == desk && p.index == 0));
         let mut group: Vec<usize> = match grouping {
+            Group::Drawer => Vec::new(),
             Group::Nearest => near.iter().take(GROUP - 1).map(|&(_, i)| i).collect(),
             Group::OnTheDesk => {
                 // What stands on the desk, and on what stands on it, and so on.
@@ -170,11 +185,18 @@ impl Frame {
                 found
             }
         };
-        group.push(desk);
+        let focal = match grouping {
+            Group::Drawer => drawer.expect("the hall's desk has drawers"),
+            _ => desk,
+        };
+        group.push(focal);
         group.sort_unstable();
 
         let bounds = db.instances[desk].bounds;
-        let grab = Vec3::new(centre.x, centre.y, bounds.max.z);
+        let grab = match grouping {
+            Group::Drawer => db.instances[focal].bounds.center(),
+            _ => Vec3::new(centre.x, centre.y, bounds.max.z),
+        };
         // The eye stands in front of the desk, in the desk's room if one of the four sides
         // allows it (the first that does, in the order of the desk's local +Y — its front, the
         // back of a furniture class facing −Y —, −X, +X, −Y).
@@ -196,7 +218,12 @@ impl Frame {
         let across = Vec3::new(-front.y, front.x, 0.0);
 
         let behavior = Behavior {
-            relocation: RELOCATION.to_owned(),
+            relocation: if grouping == Group::Drawer {
+                walkedit_engine::database::JOINT_RELOCATION
+            } else {
+                RELOCATION
+            }
+            .to_owned(),
             associations: chain.iter().map(|s| (*s).to_owned()).collect(),
         };
         let mut world = World::new();
@@ -210,7 +237,7 @@ impl Frame {
         let entities = objects.entities();
         let drag = Manipulation::begin(
             &objects,
-            entities.of(desk).expect("an entity"),
+            entities.of(focal).expect("an entity"),
             grab,
             entities.of_rows(&group),
             behavior,
@@ -347,6 +374,7 @@ fn benches(c: &mut Criterion) {
         ),
         ("hall_frame_offset_rust", OFFSET_RUST_CHAIN, Group::Nearest),
         ("hall_frame_offset_luau", OFFSET_LUAU_CHAIN, Group::Nearest),
+        ("hall_frame_part", &[], Group::Drawer),
     ] {
         let mut frame = Frame::new(chain, grouping);
         if grouping == Group::Nearest {
