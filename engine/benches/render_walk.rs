@@ -9,6 +9,10 @@
 //! N − 2). Frustum-only culling renders every [`FRUSTUM_EVERY`]th camera of the same walk (its
 //! frames are slow on a CPU rasteriser); its triangle counts come from every camera.
 //!
+//! It also counts, at every camera, the triangles the portal walk keeps with the hall's door
+//! leaves as they stand and with every one open (the articulated-objects issue: closed doors
+//! cull).
+//!
 //! Run with `cargo bench -p walkedit-engine --bench render_walk` (release; set
 //! `WALKEDIT_VALIDATION=1` to render under the validation layer). It prints medians and the
 //! 95th percentile; `docs/benchmarks.md` records them.
@@ -113,6 +117,28 @@ fn main() {
         frustum_triangles.push(f);
     }
 
+    // The same cameras with every door leaf open (none in a hall without leaves): what the
+    // closed doors cull.
+    let mut open_rows = db.instances.clone();
+    for leaf in &db.door_leaves {
+        let placement = leaf.joint.motion(90.0);
+        open_rows[leaf.row].placement = placement;
+        open_rows[leaf.row].bounds = db.classes[leaf.class].bounds.transformed(&placement);
+    }
+    let open_visibility = Visibility::new(&db, &open_rows);
+    let closed = db
+        .door_leaves
+        .iter()
+        .filter(|l| l.value_at(db.instances[l.row].placement) < 1.0)
+        .count();
+    let (mut with_doors, mut all_open) = (Vec::new(), Vec::new());
+    for camera in &path {
+        visibility.compute(&db, camera, aspect, &mut set);
+        with_doors.push(set.triangles(&db, &db.instances) as f64);
+        open_visibility.compute(&db, camera, aspect, &mut set);
+        all_open.push(set.triangles(&db, &open_rows) as f64);
+    }
+
     let mut walk = |every: usize, portal: bool| -> Walk {
         let mut out = Walk::default();
         let mut last: Option<Instant> = None;
@@ -167,6 +193,14 @@ fn main() {
         median(&ratios),
         1.0 / median(&ratios).max(f64::MIN_POSITIVE),
         percentile(&ratios, 0.95),
+    );
+    println!(
+        "door leaves: {} ({closed} closed); portal triangles median {:.0} as they stand, {:.0}          with every door open (sum over the walk: {:.0} vs {:.0})",
+        db.door_leaves.len(),
+        median(&with_doors),
+        median(&all_open),
+        with_doors.iter().sum::<f64>(),
+        all_open.iter().sum::<f64>(),
     );
     drop(renderer);
     assert_eq!(ctx.validation_errors(), 0, "validation errors");
