@@ -26,8 +26,9 @@
 //! up to 48 iterations of the pseudo-static loop a frame among what is around it.
 //!
 //! `hall_frame_part` drags the desk's lowest drawer along its joint instead (the
-//! articulated-objects issue: p99 < 1 ms): the `joint` relocation alone, the drawer's pose
-//! placed.
+//! articulated-objects issue: p99 < 1 ms): the cursor aims at points going out and back along
+//! the drawer's slide, past both of its limits; the `joint` relocation alone, the drawer's
+//! pose placed.
 //!
 //! `hall_frame_offset_rust` and `hall_frame_offset_luau` move the [`GROUP`] objects under
 //! `on-horizontal` + `pseudo-gravity` + the example plug-in's `offset-from-wall`: the Rust
@@ -99,6 +100,8 @@ struct Frame {
     floor: Vec3,
     /// Horizontal unit vector across the desk's front.
     across: Vec3,
+    /// For a part drag: the world direction its joint slides along.
+    slide: Option<Vec3>,
 }
 
 /// Which objects move with the desk.
@@ -244,12 +247,14 @@ impl Frame {
             DragMode::Translate,
         )
         .expect("a manipulation");
+        let slide = (grouping == Group::Drawer).then(|| placement.transform_vector3(Vec3::Y));
         Self {
             world,
             registry,
             drag,
             eye,
             grab,
+            slide,
             floor,
             across,
         }
@@ -260,9 +265,15 @@ impl Frame {
     fn pointer(&self, i: usize) -> PointerDrag {
         let phase = (i % SWEEP) as f32 / SWEEP as f32;
         let toward = Vec3::new(self.across.y, -self.across.x, 0.0);
-        let target = self.floor
-            + self.across * (1.5 * (phase * TAU).sin())
-            + toward * (0.5 * (phase * TAU).cos());
+        let target = match self.slide {
+            // Out and back along the drawer's slide, past both of its limits.
+            Some(axis) => self.grab + axis * (0.175 + 0.25 * (phase * TAU).sin()),
+            None => {
+                self.floor
+                    + self.across * (1.5 * (phase * TAU).sin())
+                    + toward * (0.5 * (phase * TAU).cos())
+            }
+        };
         let grab_direction = (self.grab - self.eye).normalize();
         PointerDrag {
             pixel: VIEWPORT * 0.5 + Vec2::new(400.0 * (phase * TAU).sin(), 200.0),
