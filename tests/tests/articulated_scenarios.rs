@@ -367,3 +367,108 @@ fn with_collision_on_a_cabinet_door_stops_at_the_wall() {
         "without collision it swings on: {v}"
     );
 }
+
+#[test]
+fn pseudo_gravity_drops_a_cup_into_the_open_drawer() {
+    // The cup on the cabinet's top, slid off its front edge over the drawer standing 0.3 m out
+    // (its inside: x 1.46..1.94, y 0.9..1.18 beyond the carcass, bottom at z 0.52).
+    let grab = Vec3::new(2.3, 0.7, 0.85);
+    let over = Vec3::new(1.8, 1.05, 0.85);
+    // Seen from above the drawer, so its bottom is in sight over its front.
+    let s = state(&replay(
+        scene(ROOM),
+        &session(
+            Vec3::new(1.8, 2.2, 2.4),
+            -90.0,
+            -50.0,
+            &drag("left", &["shift"], grab, &path(grab, over, 8)),
+        ),
+    ));
+    let cup = object(&s, "cupT");
+    assert!(
+        (cup.position.z - 0.52).abs() < 1e-3,
+        "the cup fell into the drawer: {}",
+        cup.position
+    );
+    assert_eq!(cup.rests_on, ["cab:drawer"]);
+}
+
+#[test]
+fn simulate_settles_the_whole_cabinet_with_its_parts_fixed_at_their_values() {
+    let lift = frame(&[command("selection.offset=0,0,0.2")]);
+    let frames = [
+        click(drawer_front(0.3)),
+        frame(&[command("selection.whole")]),
+        lift,
+        frame(&[command("simulate")]),
+    ];
+    let s = run(&frames);
+    let cab = object(&s, "cab");
+    assert!(
+        cab.position.z.abs() < 0.01,
+        "it settled on the floor: {}",
+        cab.position
+    );
+    assert!(
+        (joint(&s, "cab", "drawer") - 0.3).abs() < 1e-4,
+        "the drawer held"
+    );
+    assert!(joint(&s, "cab", "door").abs() < 1e-3, "the door held");
+}
+
+#[test]
+fn an_edit_script_carries_joint_values_and_copies_of_the_cabinet() {
+    let grab = drawer_front(0.3);
+    let mut frames = drag(
+        "left",
+        &["shift"],
+        grab,
+        &path(grab, grab + Vec3::Y * 0.1, 4),
+    );
+    frames.push(click(Vec3::new(2.5, 0.9, 0.4)));
+    frames.push(frame(&[command("joint.door=45")]));
+    frames.push(frame(&[command("selection.whole")]));
+    frames.push(frame(&[command("knapsack.copy")]));
+    frames.push(frame(&[
+        pointer(Vec3::new(4.0, 3.0, 0.0)),
+        command("knapsack.paste"),
+    ]));
+    let edited = replay(
+        scene(ROOM),
+        &session(FRONT_EYE, FRONT_YAW, FRONT_PITCH, &frames),
+    );
+    let after = state(&edited);
+    assert!((joint(&after, "cab", "drawer") - 0.4).abs() < 1e-4);
+    assert!((joint(&after, "cab", "door") - 45.0).abs() < 1e-3);
+    let text = edited.script().to_text();
+    let mut again = replay(
+        scene(ROOM),
+        &session(FRONT_EYE, FRONT_YAW, FRONT_PITCH, &[]),
+    );
+    again
+        .redo_script(&text, "joints.script")
+        .unwrap_or_else(|e| panic!("the script redoes: {e}\n{text}"));
+    let redone = state(&again);
+    for o in &after.objects {
+        let r = object(&redone, &o.name);
+        assert!(
+            (r.position - o.position).length() < 1e-4,
+            "{}: {} vs {}",
+            o.name,
+            r.position,
+            o.position
+        );
+        assert_eq!(r.joints.len(), o.joints.len(), "{}", o.name);
+        for ((p, a), (q, b)) in r.joints.iter().zip(&o.joints) {
+            assert_eq!(p, q);
+            assert!((a - b).abs() < 1e-3, "{}: {p} {a} vs {b}", o.name);
+        }
+    }
+    assert!(
+        redone
+            .objects
+            .iter()
+            .any(|o| o.name.starts_with("cab_") && !o.joints.is_empty()),
+        "the copy is articulated"
+    );
+}
