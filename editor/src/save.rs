@@ -11,6 +11,10 @@
 //! ([`placed_instances`](walkedit_systems::objects::placed_instances)). Unchanged objects give
 //! no modification.
 //!
+//! An articulated object's parts are not instances: their joint values are written as the
+//! object's `joint <part> <value>` operations (an object whose values changed is changed), and
+//! door leaves rewrite their `door` statements' `open=` ([`Saver::save_world`]).
+//!
 //! [`save`] writes the modifications back with [`write_back`], which edits the texts the
 //! scene was loaded with: every save rewrites the files from that same base, so the caller
 //! keeps the texts each save wrote ([`Saver`] does) and passes them to the next one as what

@@ -45,7 +45,8 @@ pub struct ObjectIndex(pub usize);
 
 /// The thing's body (DESIGN §4 `Body`): its convex pieces and mass properties in its own
 /// frame, what collision-checked motion, the simulation and the collide step read. An object's
-/// is its class's, shared; a part of an articulated object will carry its own pieces.
+/// is its class's, shared; a part of an articulated object is an object of its own class, so it
+/// carries the pieces of its part alone.
 #[derive(Clone, Debug)]
 pub struct Body(pub std::sync::Arc<walkedit_engine::physics::pieces::PolyObject>);
 
