@@ -229,8 +229,24 @@ pub trait StateObjects {
     fn is_part(&self, row: usize) -> bool;
     /// The joint values of the object at `row`'s parts (none for a rigid object).
     fn joints(&self, row: usize) -> Vec<(String, f32)>;
+    /// The database the objects belong to.
+    fn database(&self) -> &walkedit_engine::database::WorldDb;
+    /// How far door leaf `leaf` (index into the database's door leaves) stands open, degrees.
+    fn leaf_open(&self, leaf: usize) -> Option<f32>;
+
     /// The structure of the plans, with the door leaves where these objects put them.
-    fn structure(&self) -> Vec<StructureState>;
+    fn structure(&self) -> Vec<StructureState> {
+        structure_of(self.database(), &|leaf| self.leaf_open(leaf))
+    }
+
+    /// Each door leaf's name and how far it stands open, in plan order (what the hash takes;
+    /// the structure's entries with an `open_deg`, without building the rest).
+    fn door_leaves(&self) -> Vec<(&str, f32)> {
+        let db = self.database();
+        (0..db.door_leaves.len())
+            .filter_map(|leaf| Some((db.door_leaves[leaf].name.as_str(), self.leaf_open(leaf)?)))
+            .collect()
+    }
 }
 
 impl StateObjects for Loaded {
@@ -257,11 +273,13 @@ impl StateObjects for Loaded {
             .map_or_else(Vec::new, |i| i.joints.clone())
     }
 
-    fn structure(&self) -> Vec<StructureState> {
-        structure_of(&self.db, &|leaf| {
-            let def = self.db.door_leaves.get(leaf)?;
-            Some(def.value_at(self.instances.get(def.row)?.placement))
-        })
+    fn database(&self) -> &walkedit_engine::database::WorldDb {
+        &self.db
+    }
+
+    fn leaf_open(&self, leaf: usize) -> Option<f32> {
+        let def = self.db.door_leaves.get(leaf)?;
+        Some(def.value_at(self.instances.get(def.row)?.placement))
     }
 }
 
@@ -285,11 +303,13 @@ impl StateObjects for Objects<'_> {
             .map_or_else(Vec::new, |e| self.joint_values(e))
     }
 
-    fn structure(&self) -> Vec<StructureState> {
-        structure_of(self.db(), &|leaf| {
-            let def = self.db().door_leaves.get(leaf)?;
-            Some(def.value_at(self.placement(self.entity(def.row)?)?))
-        })
+    fn database(&self) -> &walkedit_engine::database::WorldDb {
+        self.db()
+    }
+
+    fn leaf_open(&self, leaf: usize) -> Option<f32> {
+        let def = self.db().door_leaves.get(leaf)?;
+        Some(def.value_at(self.placement(self.entity(def.row)?)?))
     }
 }
 
@@ -356,7 +376,7 @@ pub fn state_hash_stowed(
         .filter_map(|&i| db.object(i).map(|(name, _, _)| name))
         .collect();
     h.selection(&names);
-    h.doors(&db.structure());
+    h.doors(&db.door_leaves());
     h.finish()
 }
 
@@ -521,20 +541,16 @@ impl StateHasher {
         }
     }
 
-    /// Feeds the door leaves of `structure`: when there is any, their count, then each one's
-    /// name and `open_deg` (nothing for a building without leaves).
-    pub fn doors(&mut self, structure: &[StructureState]) {
-        let leaves: Vec<(&str, f32)> = structure
-            .iter()
-            .filter_map(|s| Some((s.name.as_str(), s.open_deg?)))
-            .collect();
+    /// Feeds the door leaves (name, `open_deg`, in plan order): when there is any, their
+    /// count, then each one's name and angle (nothing for a building without leaves).
+    pub fn doors(&mut self, leaves: &[(&str, f32)]) {
         if leaves.is_empty() {
             return;
         }
         self.count(leaves.len());
         for (name, open) in leaves {
             self.text(name);
-            self.floats(&[open]);
+            self.floats(&[*open]);
         }
     }
 
@@ -555,7 +571,12 @@ impl StateDoc {
         }
         h.avatar(&self.avatar);
         h.selection(&self.selection);
-        h.doors(&self.structure);
+        let leaves: Vec<(&str, f32)> = self
+            .structure
+            .iter()
+            .filter_map(|s| Some((s.name.as_str(), s.open_deg?)))
+            .collect();
+        h.doors(&leaves);
         h.finish()
     }
 
@@ -892,6 +913,24 @@ mod tests {
                 "{selection:?}"
             );
         }
+        // With door leaves, one of them open.
+        let doors = walkedit_engine::database::load_text(
+            std::path::Path::new("/v/doors.walk"),
+            "storey g 0 3\nwall 0 0 8 0\nwall 8 0 8 4\nwall 8 4 0 4\nwall 0 4 0 0\n\
+             wall 4 0 4 4\ndoor 4 1 4 2 leaf=start swing=left open=30\n\
+             door 0 1 0 2 leaf=end swing=right\nslab 0 0 8 4\n",
+        )
+        .expect("the doors scene loads");
+        assert_eq!(doors.door_leaves.len(), 2);
+        let doc = state_of(&doors, 1, avatar, &[]);
+        assert!(
+            doc.structure
+                .iter()
+                .filter(|s| s.open_deg.is_some())
+                .count()
+                == 2
+        );
+        assert_eq!(state_hash_of(&doors, avatar, &[]), doc.hash);
     }
 
     #[test]
