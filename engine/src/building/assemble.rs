@@ -12,7 +12,7 @@ use super::plan::Storey;
 use super::planar::PRect;
 use super::rooms::storey_cells;
 use super::structure::{build_structure, Structure};
-use super::validate::{check_statements, StoreyOrder};
+use super::validate::{check_layout, check_statements, StoreyOrder};
 use crate::scene::SourcePos;
 
 /// How far the frame of the plan triangulation reaches beyond everything in the plans.
@@ -52,10 +52,27 @@ pub(crate) struct Prepared<'a> {
 /// # Errors
 /// The first statement that cannot be built.
 pub(crate) fn prepare(storeys: &[Storey]) -> Result<Prepared<'_>, PlanError> {
+    prepare_only(storeys, None)
+}
+
+/// [`prepare`], building the wall network of storey `only` alone when given (the others are
+/// left empty: a storey's rebuild reads no other storey's walls); every statement is checked
+/// either way.
+///
+/// # Errors
+/// The first statement that cannot be built.
+pub(crate) fn prepare_only(
+    storeys: &[Storey],
+    only: Option<usize>,
+) -> Result<Prepared<'_>, PlanError> {
     let mut warnings = check_statements(storeys)?;
     let order = StoreyOrder::new(storeys);
     let mut networks = Vec::with_capacity(storeys.len());
-    for s in storeys {
+    for (i, s) in storeys.iter().enumerate() {
+        if only.is_some_and(|o| o != i) {
+            networks.push(Network::default());
+            continue;
+        }
         let (net, w) = Network::build(s)?;
         networks.push(net);
         warnings.extend(w);
@@ -72,6 +89,11 @@ pub(crate) fn prepare(storeys: &[Storey]) -> Result<Prepared<'_>, PlanError> {
                     shafts[u].push((PRect::of(&e.rect), e.rect.at));
                 }
             }
+        }
+    }
+    for (s, net) in networks.iter().enumerate() {
+        if only.is_none_or(|o| o == s) {
+            check_layout(&storeys[s], net, &shafts[s])?;
         }
     }
     let mut lo = DVec2::splat(f64::INFINITY);

@@ -54,6 +54,41 @@ impl CellId {
     }
 }
 
+/// How cell ids moved when one storey's cells were rebuilt ([`CellGraph::replace_storey`]):
+/// the storey's cells were `start..old_end` and are `start..new_end`; later ids moved by the
+/// difference, earlier ones stayed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct CellShift {
+    /// The storey's first cell, before and after.
+    pub start: u32,
+    /// One past its last cell before.
+    pub old_end: u32,
+    /// One past its last cell after.
+    pub new_end: u32,
+}
+
+impl CellShift {
+    /// What old cell `c` is now: `None` for a cell of the rebuilt storey (it is gone; what was
+    /// in it must be located again).
+    #[must_use]
+    pub fn map(&self, c: CellId) -> Option<CellId> {
+        if c.0 < self.start {
+            Some(c)
+        } else if c.0 < self.old_end {
+            None
+        } else {
+            Some(CellId(c.0 - self.old_end + self.new_end))
+        }
+    }
+
+    /// Whether this shift moved or dropped any id at or past `c` (nothing changed before
+    /// `start`).
+    #[must_use]
+    pub fn touches(&self, c: CellId) -> bool {
+        c.0 >= self.start
+    }
+}
+
 /// A cell: a room of a storey, a storey's outdoors, or a box of a grid.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Cell {
@@ -115,6 +150,74 @@ impl CellGraph {
             layers,
             adjacency,
         }
+    }
+
+    /// Replaces storey `s`'s cells, layer and portals by `rooms` (numbered from the storey's
+    /// first cell) and the building's vertical portals by what `vertical` finds through the new
+    /// layers; the other storeys' cells
+    /// keep their order and are renumbered after `s`. The graph is then the one a whole build
+    /// of the same plans makes. Returns how the ids moved.
+    pub(crate) fn replace_storey(
+        &mut self,
+        s: usize,
+        rooms: super::rooms::StoreyRooms,
+        vertical: impl FnOnce(&[Layer]) -> Vec<Portal>,
+    ) -> CellShift {
+        let index = |i: usize| u32::try_from(i).unwrap_or(u32::MAX);
+        let start = self
+            .cells
+            .iter()
+            .position(|c| c.storey >= s)
+            .unwrap_or(self.cells.len());
+        let end = start
+            + self.cells[start..]
+                .iter()
+                .take_while(|c| c.storey == s)
+                .count();
+        let shift = CellShift {
+            start: index(start),
+            old_end: index(end),
+            new_end: index(start + rooms.cells.len()),
+        };
+        let renumber = |c: CellId| shift.map(c).unwrap_or(c);
+        let mut cells = std::mem::take(&mut self.cells);
+        cells.splice(start..end, rooms.cells);
+        let mut portals = Vec::with_capacity(self.portals.len());
+        let mut new_portals = Some(rooms.portals);
+        for mut p in std::mem::take(&mut self.portals) {
+            if p.kind == super::PortalKind::Vertical {
+                continue;
+            }
+            let old = p.a.index();
+            if (start..end).contains(&old) {
+                continue;
+            }
+            if old >= end {
+                portals.extend(new_portals.take().unwrap_or_default());
+            }
+            p.a = renumber(p.a);
+            p.b = renumber(p.b);
+            portals.push(p);
+        }
+        portals.extend(new_portals.take().unwrap_or_default());
+        let mut layers = std::mem::take(&mut self.layers);
+        for (t, layer) in layers.iter_mut().enumerate() {
+            if t != s {
+                layer.renumber(renumber);
+            }
+        }
+        if let Some(layer) = layers.get_mut(s) {
+            *layer = rooms.layer;
+        }
+        portals.extend(vertical(&layers));
+        *self = Self::assemble(cells, portals, layers);
+        shift
+    }
+
+    /// The plan frame the layers are binned over (`None` for a graph without layers).
+    #[must_use]
+    pub(crate) fn frame(&self) -> Option<(Vec2, Vec2)> {
+        self.layers.first().map(Layer::extent)
     }
 
     /// The cells and portals of a building's plans, and the plans' warnings.

@@ -150,6 +150,21 @@ impl Layer {
         &self.items[self.starts[k] as usize..self.starts[k + 1] as usize]
     }
 
+    /// The binned extent: the frame of a plan layer.
+    #[must_use]
+    pub fn extent(&self) -> (Vec2, Vec2) {
+        (self.min, self.max)
+    }
+
+    /// Renumbers the cells the layer names through `map` (after another storey's cells were
+    /// rebuilt and the later ids moved).
+    pub fn renumber(&mut self, map: impl Fn(CellId) -> CellId) {
+        for (_, c) in &mut self.tris {
+            *c = map(*c);
+        }
+        self.outdoors = self.outdoors.map(&map);
+    }
+
     /// Whether height `z` is in the layer (`[z0, z1)`).
     #[must_use]
     pub fn holds_z(&self, z: f32) -> bool {

@@ -12,6 +12,7 @@ mod locate;
 mod network;
 mod planar;
 pub mod portals;
+pub mod rebuild;
 mod rooms;
 pub mod slabs;
 pub mod stairs;
@@ -21,8 +22,9 @@ pub mod validate;
 pub mod walls;
 
 pub use assemble::{build, BuiltBuilding};
-pub use cells::{Cell, CellGraph, CellId};
+pub use cells::{Cell, CellGraph, CellId, CellShift};
 pub use elevator::Platform;
 pub use error::{PlanError, PlanWarning};
 pub use portals::{Portal, PortalId, PortalKind};
+pub use rebuild::{rebuild_storey, StoreyRebuild};
 pub use structure::{PieceKind, Structure, StructurePiece};

@@ -152,7 +152,7 @@ pub(crate) struct NetOpening {
 }
 
 /// The wall network of a storey.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Default)]
 pub(crate) struct Network {
     /// Wall pieces.
     pub subs: Vec<SubSeg>,

@@ -124,6 +124,34 @@ impl PRect {
             && o.min.y + eps < self.max.y
     }
 
+    /// Whether the segment `a`–`b` passes through the interior shrunk by `eps` (a segment
+    /// along an edge or ending on it does not).
+    #[must_use]
+    pub fn crossed_by(&self, a: DVec2, b: DVec2, eps: f64) -> bool {
+        let (lo, hi) = (self.min + DVec2::splat(eps), self.max - DVec2::splat(eps));
+        if lo.x >= hi.x || lo.y >= hi.y {
+            return false;
+        }
+        // Liang–Barsky: clip the parameter range to the slab of each axis.
+        let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
+        let d = b - a;
+        for (p, dp, l, h) in [(a.x, d.x, lo.x, hi.x), (a.y, d.y, lo.y, hi.y)] {
+            if dp.abs() < 1e-12 {
+                if p <= l || p >= h {
+                    return false;
+                }
+                continue;
+            }
+            let (mut u, mut v) = ((l - p) / dp, (h - p) / dp);
+            if u > v {
+                std::mem::swap(&mut u, &mut v);
+            }
+            t0 = t0.max(u);
+            t1 = t1.min(v);
+        }
+        (t1 - t0) * d.length() > eps
+    }
+
     /// The centre.
     #[must_use]
     pub fn center(&self) -> DVec2 {

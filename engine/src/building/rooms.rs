@@ -157,6 +157,19 @@ fn under_walls(
     })
 }
 
+/// The rooms of one storey: its cells (numbered from the `base` given to [`storey_rooms`]),
+/// its point-location layer, its door, window and open-edge portals, and its warnings.
+pub(crate) struct StoreyRooms {
+    /// The storey's cells: its rooms, then its outdoors.
+    pub cells: Vec<Cell>,
+    /// Its point-location layer.
+    pub layer: Layer,
+    /// Its portals (vertical portals are the building's: [`vertical_portals`]).
+    pub portals: Vec<Portal>,
+    /// What looked wrong.
+    pub warnings: Vec<PlanWarning>,
+}
+
 /// The cells and portals of all storeys.
 ///
 /// # Errors
@@ -166,9 +179,37 @@ pub(crate) fn storey_cells(p: &mut Prepared<'_>) -> Result<CellGraph, PlanError>
     let mut portals: Vec<Portal> = Vec::new();
     let mut layers: Vec<Layer> = Vec::new();
     let mut warnings: Vec<PlanWarning> = Vec::new();
+    for s in 0..p.storeys.len() {
+        let rooms = storey_rooms(p, s, cells.len())?;
+        cells.extend(rooms.cells);
+        layers.push(rooms.layer);
+        portals.extend(rooms.portals);
+        warnings.extend(rooms.warnings);
+    }
+    let (vertical, more) = vertical_portals(p, &layers);
+    portals.extend(vertical);
+    warnings.extend(more);
+    p.warnings.extend(warnings);
+    Ok(CellGraph::assemble(cells, portals, layers))
+}
+
+/// The rooms of storey `s`, its cells numbered from `base`.
+///
+/// # Errors
+/// A storey that cannot be triangulated (coordinates spade refuses; validation prevents it).
+pub(crate) fn storey_rooms(
+    p: &Prepared<'_>,
+    s: usize,
+    base: usize,
+) -> Result<StoreyRooms, PlanError> {
+    let mut cells: Vec<Cell> = Vec::new();
+    let mut portals: Vec<Portal> = Vec::new();
+    let mut warnings: Vec<PlanWarning> = Vec::new();
     let frame_min = p.frame.min.as_vec2();
     let frame_max = p.frame.max.as_vec2();
-    for (s, st) in p.storeys.iter().enumerate() {
+    let layer;
+    {
+        let st = &p.storeys[s];
         let net = &p.networks[s];
         let planar = triangulate(&storey_segments(p, s)).map_err(|e| {
             PlanError::new(
@@ -231,7 +272,6 @@ pub(crate) fn storey_cells(p: &mut Prepared<'_>) -> Result<CellGraph, PlanError>
             !(members.iter().any(|&fi| exterior[fi])
                 && under_walls(&planar, net, members, &handle, &centroid, max_half))
         });
-        let base = cells.len();
         let z0 = st.z;
         let z1 = st.z + st.height;
         let mut face_cell = vec![None; nf];
@@ -255,7 +295,7 @@ pub(crate) fn storey_cells(p: &mut Prepared<'_>) -> Result<CellGraph, PlanError>
                 outdoors: false,
             });
         }
-        let outdoors = cell_id(cells.len());
+        let outdoors = cell_id(base + cells.len());
         let mut out_tris = Vec::new();
         for f in cdt.inner_faces() {
             let fi = f.fix().index();
@@ -276,14 +316,7 @@ pub(crate) fn storey_cells(p: &mut Prepared<'_>) -> Result<CellGraph, PlanError>
         let layer_tris: Vec<([Vec2; 3], CellId)> = (0..nf)
             .filter_map(|fi| Some((tri[fi]?, face_cell[fi]?)))
             .collect();
-        layers.push(Layer::new(
-            z0,
-            z1,
-            layer_tris,
-            Some(outdoors),
-            frame_min,
-            frame_max,
-        ));
+        layer = Layer::new(z0, z1, layer_tris, Some(outdoors), frame_min, frame_max);
 
         // Door and window portals.
         let mut sides: Vec<Option<(CellId, CellId, DVec2)>> = vec![None; st.openings.len()];
@@ -437,7 +470,22 @@ pub(crate) fn storey_cells(p: &mut Prepared<'_>) -> Result<CellGraph, PlanError>
         }
     }
 
-    // Vertical portals: holes, then elevator shafts, storey by storey.
+    Ok(StoreyRooms {
+        cells,
+        layer,
+        portals,
+        warnings,
+    })
+}
+
+/// The vertical portals of the building, through the storeys' `layers`: holes, then elevator
+/// shafts, storey by storey; and their warnings.
+pub(crate) fn vertical_portals(
+    p: &Prepared<'_>,
+    layers: &[Layer],
+) -> (Vec<Portal>, Vec<PlanWarning>) {
+    let mut portals = Vec::new();
+    let mut warnings = Vec::new();
     for (u, st) in p.storeys.iter().enumerate() {
         let mut rects: Vec<(PRect, crate::scene::SourcePos, bool)> = st
             .holes
@@ -472,6 +520,5 @@ pub(crate) fn storey_cells(p: &mut Prepared<'_>) -> Result<CellGraph, PlanError>
             });
         }
     }
-    p.warnings.extend(warnings);
-    Ok(CellGraph::assemble(cells, portals, layers))
+    (portals, warnings)
 }

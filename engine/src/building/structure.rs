@@ -99,6 +99,26 @@ fn in_floor(p: &Prepared<'_>, s: usize, q: DVec2) -> bool {
         && !p.shafts[s].iter().any(|(r, _)| r.contains(q, 0.0))
 }
 
+/// The wall pieces of storey `s` of a prepared plan, in statement order (a wall whose solid
+/// comes out empty makes none).
+#[must_use]
+pub(crate) fn wall_pieces(p: &Prepared<'_>, s: usize) -> Vec<StructurePiece> {
+    let st = &p.storeys[s];
+    let top = f64::from(st.height) - f64::from(SLAB_THICKNESS);
+    wall_meshes(&p.networks[s], st.walls.len(), f64::from(st.z), top)
+        .into_iter()
+        .enumerate()
+        .filter(|(_, mesh)| mesh.triangle_count() > 0)
+        .map(|(i, mesh)| StructurePiece {
+            name: format!("{}.wall{i}", st.name),
+            kind: PieceKind::Wall,
+            storey: s,
+            mesh,
+            at: st.walls[i].at,
+        })
+        .collect()
+}
+
 /// Builds the structure and the elevator platforms of a prepared plan.
 #[must_use]
 pub(crate) fn build_structure(p: &Prepared<'_>) -> (Structure, Vec<Platform>) {
@@ -124,16 +144,7 @@ pub(crate) fn build_structure(p: &Prepared<'_>) -> (Structure, Vec<Platform>) {
                 });
             }
         };
-        let walls = wall_meshes(&p.networks[s], st.walls.len(), z, height - t);
-        for (i, mesh) in walls.into_iter().enumerate() {
-            add(
-                &mut pieces,
-                format!("{name}.wall{i}"),
-                PieceKind::Wall,
-                mesh,
-                st.walls[i].at,
-            );
-        }
+        pieces.extend(wall_pieces(p, s));
         let slabs: Vec<PRect> = st.slabs.iter().map(PRect::of).collect();
         let mut cut: Vec<PRect> = st.holes.iter().map(PRect::of).collect();
         cut.extend(p.shafts[s].iter().map(|(r, _)| *r));

@@ -9,11 +9,15 @@
 //! [`MAX_RISER`], holes not inside a slab.
 //!
 //! Checks that need the wall network (crossing walls, openings off their wall) are in
-//! the `network` module.
+//! the `network` module; [`check_layout`] then finds openings overlapping each other on their
+//! wall and walls crossing a flight of stairs, a hole or an elevator shaft. The loader and
+//! live structure editing run the same checks, so an edit can never make a plan that would
+//! not load.
 
 use glam::Vec2;
 
 use super::error::{describe, PlanError, PlanWarning};
+use super::network::Network;
 use super::plan::{OpeningKind, Rect, Storey};
 use super::planar::{rect_covered, PRect, EPS_PLAN};
 use super::slabs::SLAB_THICKNESS;
@@ -318,6 +322,59 @@ fn check_storey(s: &Storey) -> Result<(), PlanError> {
     }
     for e in &s.elevators {
         check_rect(&e.rect, "elevator")?;
+    }
+    Ok(())
+}
+
+/// Checks of storey `st` that need its wall network `net`: two openings overlapping on one
+/// wall, and a wall crossing the storey's stairs, holes or the elevator shafts through it
+/// (`shafts`).
+///
+/// # Errors
+/// The first such opening or wall.
+pub(crate) fn check_layout(
+    st: &Storey,
+    net: &Network,
+    shafts: &[(PRect, SourcePos)],
+) -> Result<(), PlanError> {
+    let word = |k: OpeningKind| match k {
+        OpeningKind::Door { .. } => "door",
+        OpeningKind::Window { .. } => "window",
+    };
+    for (j, b) in net.openings.iter().enumerate() {
+        for (i, a) in net.openings[..j].iter().enumerate() {
+            if a.sub == b.sub && a.t0.max(b.t0) + EPS_PLAN < a.t1.min(b.t1) {
+                let (oa, ob) = (&st.openings[i], &st.openings[j]);
+                return Err(PlanError::with_related(
+                    ob.at,
+                    oa.at,
+                    format!(
+                        "{} overlaps the {} at {} on their wall",
+                        word(ob.kind),
+                        word(oa.kind),
+                        describe(oa.at, ob.at)
+                    ),
+                ));
+            }
+        }
+    }
+    let mut voids: Vec<(PRect, SourcePos, &str)> = Vec::new();
+    voids.extend(
+        st.stairs
+            .iter()
+            .map(|t| (PRect::of(&t.rect), t.rect.at, "stairs")),
+    );
+    voids.extend(st.holes.iter().map(|h| (PRect::of(h), h.at, "hole")));
+    voids.extend(shafts.iter().map(|&(r, at)| (r, at, "elevator shaft")));
+    for w in &st.walls {
+        let (a, b) = (super::planar::d2(w.a), super::planar::d2(w.b));
+        if let Some((_, at, what)) = voids.iter().find(|(r, _, _)| r.crossed_by(a, b, EPS_PLAN)) {
+            return Err(PlanError::with_related(
+                w.at,
+                *at,
+                format!("wall crosses the {what} at {}", describe(*at, w.at)),
+            ));
+        }
     }
     Ok(())
 }
