@@ -215,3 +215,56 @@ fn an_edit_that_breaks_the_plan_is_refused_and_changes_nothing() {
         assert_eq!(built.cells.portals, before.2);
     }
 }
+
+#[test]
+fn moving_a_wall_stretches_the_walls_joined_to_it_and_carries_its_openings() {
+    use walkedit_engine::building::PlanEdit;
+    let plans = building();
+    let ground = &plans[0];
+    // The room's walls go south, east, north, west (Plan::room), then the partition.
+    let east = ground.walls[1];
+    let moved = PlanEdit::MoveWall {
+        wall: 1,
+        a: east.a + Vec2::new(1.0, 0.0),
+        b: east.b + Vec2::new(1.0, 0.0),
+    }
+    .apply(ground);
+    assert_eq!(moved.walls[1].a, east.a + Vec2::X);
+    // The south and north walls stretch to the new corner; the west wall stays.
+    let ends = |w: &walkedit_engine::building::plan::Wall| [w.a, w.b];
+    assert!(
+        ends(&moved.walls[0]).contains(&Vec2::new(11.0, 0.0)),
+        "{:?}",
+        moved.walls[0]
+    );
+    assert!(
+        ends(&moved.walls[2]).contains(&Vec2::new(11.0, 6.0)),
+        "{:?}",
+        moved.walls[2]
+    );
+    assert_eq!(moved.walls[3], ground.walls[3]);
+    // The door in the south wall keeps its place (the wall's fixed end is the west one).
+    assert_eq!(moved.openings, ground.openings);
+    // The partition moves 1 m east: its door goes with it, its ends slide along the outer walls.
+    let part = ground.walls[4];
+    let moved = PlanEdit::MoveWall {
+        wall: 4,
+        a: part.a + Vec2::X,
+        b: part.b + Vec2::X,
+    }
+    .apply(ground);
+    assert_eq!(moved.openings[0].a, ground.openings[0].a + Vec2::X);
+    assert_eq!(moved.openings[0].b, ground.openings[0].b + Vec2::X);
+    assert_eq!(
+        moved.walls[0], ground.walls[0],
+        "a T-junction end is not a wall end"
+    );
+    let mut edited = plans.clone();
+    edited[0] = moved;
+    rebuilt_matches_whole(build(&plans).unwrap(), &edited, 0);
+    // Deleting the partition deletes its door.
+    let deleted = PlanEdit::DeleteWall(4).apply(ground);
+    assert_eq!(deleted.walls.len(), 4);
+    assert_eq!(deleted.openings.len(), ground.openings.len() - 1);
+    assert_eq!(deleted.openings[0], ground.openings[1]);
+}

@@ -4,6 +4,7 @@ pub mod plan;
 
 pub mod assemble;
 pub mod cells;
+pub mod edit;
 pub mod elevator;
 mod emit;
 pub mod error;
@@ -23,6 +24,7 @@ pub mod walls;
 
 pub use assemble::{build, BuiltBuilding};
 pub use cells::{Cell, CellGraph, CellId, CellShift};
+pub use edit::PlanEdit;
 pub use elevator::Platform;
 pub use error::{PlanError, PlanWarning};
 pub use portals::{Portal, PortalId, PortalKind};

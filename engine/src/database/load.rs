@@ -195,6 +195,7 @@ pub fn load_scene(
         convex_structure,
         warnings,
         door_leaves,
+        structure_epoch: 0,
     };
     Ok(Loaded { db, instances })
 }

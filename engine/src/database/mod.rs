@@ -14,6 +14,7 @@ mod error;
 pub mod joint;
 mod load;
 mod objects;
+mod restructure;
 
 use glam::Affine3A;
 
@@ -142,6 +143,9 @@ pub struct WorldDb {
     /// The door leaves, storey by storey in plan order; leaf `i`'s object row is
     /// [`DoorLeafDef`]'s `row`.
     pub door_leaves: Vec<door_leaf::DoorLeafDef>,
+    /// How many times the structure was edited ([`WorldDb::restructure`]): the renderer takes
+    /// the new structure meshes when it changes.
+    pub structure_epoch: u64,
 }
 
 impl std::fmt::Debug for WorldDb {

@@ -186,18 +186,26 @@ impl ConvexStructure {
     /// The convex pieces of `structure` and their grid.
     #[must_use]
     pub fn build(structure: &Structure) -> Self {
-        let mut solids = Vec::new();
-        for (owner, piece) in structure.pieces.iter().enumerate() {
-            for p in prisms_of(&piece.mesh) {
-                let bounds = p.bounds();
-                solids.push(StructureSolid {
-                    piece: p,
-                    bounds,
-                    owner,
-                });
-            }
-        }
+        let solids = structure
+            .pieces
+            .iter()
+            .enumerate()
+            .flat_map(|(owner, piece)| Self::piece_solids(owner, &piece.mesh))
+            .collect();
         Self::with_solids(solids)
+    }
+
+    /// The convex pieces of one structure piece's `mesh`, owned by piece `owner`.
+    #[must_use]
+    pub fn piece_solids(owner: usize, mesh: &crate::mesh::MeshData) -> Vec<StructureSolid> {
+        prisms_of(mesh)
+            .into_iter()
+            .map(|piece| StructureSolid {
+                bounds: piece.bounds(),
+                piece,
+                owner,
+            })
+            .collect()
     }
 
     /// The grid over `solids`.

@@ -142,6 +142,19 @@ impl SpatialIndex {
         Ok(())
     }
 
+    /// Gives an instance a new caller's id (its owner was renumbered); probes report it at once.
+    ///
+    /// # Errors
+    /// A stale slot.
+    pub fn set_id(&mut self, slot: InstanceSlot, id: u32) -> Result<(), SpatialError> {
+        let inst = self.instances.get_mut(slot)?;
+        inst.id = id;
+        if let Some(leaf) = self.top.leaf_mut(inst.leaf) {
+            leaf.id = id;
+        }
+        Ok(())
+    }
+
     /// Removes an instance, returning its id; the slot may be reused under a new generation.
     /// Probes stop seeing it at once.
     ///
