@@ -195,6 +195,10 @@ pub fn run(replay: &Replay) -> ExitCode {
                 if let Err(e) = renderer.learn_classes(app.db()) {
                     return fail(1, &e);
                 }
+                // An edited structure gets its new meshes.
+                if let Err(e) = renderer.sync_structure(app.db()) {
+                    return fail(1, &e);
+                }
                 let image = match renderer.render_frame(
                     app.db(),
                     &app.objects(),

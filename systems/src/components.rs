@@ -135,6 +135,21 @@ pub struct Structure {
     pub storey: usize,
 }
 
+/// A wall's or an opening's index among its storey's wall or opening statements (what a plan
+/// edit names it by; kept in step with the plan by live structure editing).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub struct PlanIndex(pub usize);
+
+/// Where an opening lay when it was made (loaded or drawn), in plan: its [`Transform`] is the
+/// motion from there to where it lies now, which a door leaf hanging on it follows.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OpeningOrigin {
+    /// Its first end then.
+    pub a: glam::Vec2,
+    /// Its second end then.
+    pub b: glam::Vec2,
+}
+
 /// A structure piece's index in the world database's structure pieces.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub struct PieceIndex(pub usize);

@@ -54,6 +54,26 @@ impl ObjectEntities {
         self.ids[slot] = target.id();
     }
 
+    /// The entity of each structure piece, by piece index.
+    #[must_use]
+    pub fn pieces(&self) -> &[Entity] {
+        &self.pieces
+    }
+
+    /// Names the structure pieces anew (after structure editing renumbered them): `pieces[i]`
+    /// is piece `i`'s entity; entities that are no longer pieces lose their address.
+    pub fn set_pieces(&mut self, pieces: Vec<Entity>) {
+        for e in std::mem::take(&mut self.pieces) {
+            if let Some(id) = self.ids.get_mut(e.index() as usize) {
+                *id = NONE;
+            }
+        }
+        for (i, &e) in pieces.iter().enumerate() {
+            self.set_id(e, ProbeTarget::Structure(i));
+        }
+        self.pieces = pieces;
+    }
+
     /// The entity of object `index`.
     #[must_use]
     #[inline]

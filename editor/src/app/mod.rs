@@ -193,6 +193,7 @@ impl App {
         world.insert_resource(InputFrame::default());
         world.insert_resource(Selection::default());
         world.insert_resource(MarkedSelection::default());
+        world.insert_resource(StructureEdit::default());
         world.insert_resource(Hover::default());
         world.insert_resource(ViewOptions::default());
         world.insert_resource(Settings::default());
@@ -219,6 +220,7 @@ impl App {
         world.hash_resource::<Notice>();
         world.hash_resource::<PendingPlacements>();
         world.hash_resource::<ObjectEntities>();
+        world.hash_resource::<StructureEdit>();
         Self {
             world,
             schedule: frame_schedule(),

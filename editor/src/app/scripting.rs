@@ -20,9 +20,12 @@ use walkedit_systems::objects::Objects;
 
 use crate::script::{Script, ScriptOp};
 use crate::session::SessionError;
+use walkedit_engine::building::plan::Storey;
+use walkedit_engine::building::{check_storey, PlanEdit};
+use walkedit_engine::database::WorldDb;
 use walkedit_systems::frame::{
-    apply_operation, object_entity, object_row, Chunk, EditLog, LinkCache, ObjectEdit, Operation,
-    Presence, Presences,
+    apply_operation, next_drawn, object_entity, object_row, plan_change, Chunk, EditLog,
+    LinkCache, ObjectEdit, Operation, Presence, Presences,
 };
 
 /// The log's chunks done, as a script.
@@ -59,7 +62,7 @@ pub fn script_from(world: &World, log: &EditLog, first: usize) -> Script {
     for chunk in done {
         let before = ops.len();
         for op in &chunk.ops {
-            if loaded.get(row(op.object())).copied().unwrap_or(false) {
+            if op.object().is_some_and(|o| loaded.get(row(o)).copied().unwrap_or(false)) {
                 continue;
             }
             let name = |e: Entity, names: &[String]| names.get(row(e)).cloned().unwrap_or_default();
@@ -98,6 +101,14 @@ pub fn script_from(world: &World, log: &EditLog, first: usize) -> Script {
                     name: name(*object, &names),
                 }),
                 Operation::Load { .. } => {}
+                Operation::Plan(change) => {
+                    for edit in &change.edits {
+                        ops.push(ScriptOp::Structure {
+                            storey: change.before.name.clone(),
+                            edit: edit.clone(),
+                        });
+                    }
+                }
                 Operation::Rename { object, from, to } => {
                     ops.push(ScriptOp::Rename {
                         from: from.clone(),
@@ -137,6 +148,7 @@ fn check(world: &World, script: &Script, lines: &[u32], file: &str) -> Result<()
         };
     }
     let taken: Vec<&str> = taken.iter().map(String::as_str).collect();
+    let mut plans: Option<Vec<Storey>> = None;
     for (index, op) in script.ops.iter().enumerate() {
         let line = lines.get(index).copied().unwrap_or(1);
         let fail = |message: String| Err(SessionError::in_file(file, line, 1, message));
@@ -177,6 +189,18 @@ fn check(world: &World, script: &Script, lines: &[u32], file: &str) -> Result<()
                 }
                 objects.remove(from);
                 objects.insert(to.clone(), seen);
+            }
+            ScriptOp::Structure { storey, edit } => {
+                let plans = plans.get_or_insert_with(|| {
+                    world.resource::<WorldDb>().scene.ast.storeys.clone()
+                });
+                let Some(s) = plans.iter().position(|p| p.name == *storey) else {
+                    return fail(format!("the building has no storey `{storey}`"));
+                };
+                plans[s] = edit.apply(&plans[s]);
+                if let Err(e) = check_storey(plans, s) {
+                    return fail(format!("the structure edit cannot be built: {}", e.message));
+                }
             }
             ScriptOp::Chunk => {}
         }
@@ -221,6 +245,22 @@ fn operation(world: &mut World, op: &ScriptOp) -> Option<Operation> {
             links: Links::none(),
         });
     }
+    if let ScriptOp::Structure { storey, edit } = op {
+        let s = world
+            .resource::<WorldDb>()
+            .scene
+            .ast
+            .storeys
+            .iter()
+            .position(|p| p.name == *storey)?;
+        let mut edit = edit.clone();
+        match &mut edit {
+            PlanEdit::AddWall(w) => w.at = next_drawn(world),
+            PlanEdit::AddOpening(o) => o.at = next_drawn(world),
+            _ => {}
+        }
+        return plan_change(world, s, vec![edit]).map(|c| Operation::Plan(Box::new(c)));
+    }
     let objects = Objects::of_world(world);
     let links = LinkCache::new(world);
     Some(match op {
@@ -251,7 +291,7 @@ fn operation(world: &mut World, op: &ScriptOp) -> Option<Operation> {
             from: from.clone(),
             to: to.clone(),
         },
-        ScriptOp::Copy { .. } | ScriptOp::Chunk => return None,
+        ScriptOp::Copy { .. } | ScriptOp::Structure { .. } | ScriptOp::Chunk => return None,
     })
 }
 

@@ -4,8 +4,8 @@
 //!
 //! # Design
 //! A [`Script`] is a list of [`ScriptOp`]s — `move` (the object's placement after the
-//! operation, as its 3×4 matrix, exactly), `copy`, `delete`, `restore`, `rename` — with `chunk`
-//! marks
+//! operation, as its 3×4 matrix, exactly), `copy`, `delete`, `restore`, `rename`, and the
+//! structure edits of a storey's plan (`move-wall`, `add-wall`, …) — with `chunk` marks
 //! closing each gesture. [`Script::parse`] reads the text with `file:line:column` errors (the
 //! session's error type) and never panics; [`Script::to_text`] writes the canonical text, which
 //! reads back to the same script (floats in their shortest exact form).
@@ -52,6 +52,15 @@ pub enum ScriptOp {
         from: String,
         /// The new name.
         to: String,
+    },
+    /// A structure edit of storey `storey`'s plan (`move-wall`, `add-wall`, `delete-wall`,
+    /// `add-door`, `add-window`, `move-opening`, `delete-opening`). An added statement's
+    /// position is not written: redone, it is drawn anew.
+    Structure {
+        /// The storey's name.
+        storey: String,
+        /// The edit.
+        edit: walkedit_engine::building::PlanEdit,
     },
     /// The end of one gesture: undo and redo step from mark to mark.
     Chunk,

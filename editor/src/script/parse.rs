@@ -129,15 +129,94 @@ fn op(tokens: &[Token], end: u32) -> Result<ScriptOp, (u32, String)> {
             want(0, "nothing")?;
             ScriptOp::Chunk
         }
+        "move-wall" | "add-wall" | "delete-wall" | "add-door" | "add-window" | "move-opening"
+        | "delete-opening" => structure(verb, args, end)?,
         _ => {
             return Err((
                 *at,
                 format!(
-                    "unknown operation `{verb}` (expected move, copy, delete, restore, rename or chunk)"
+                    "unknown operation `{verb}` (expected move, copy, delete, restore, rename, \
+                     chunk, move-wall, add-wall, delete-wall, add-door, add-window, \
+                     move-opening or delete-opening)"
                 ),
             ))
         }
     })
+}
+
+/// A structure edit's line (see [`ScriptOp::Structure`]).
+fn structure(verb: &str, args: &[Token], end: u32) -> Result<ScriptOp, (u32, String)> {
+    use glam::Vec2;
+    use walkedit_engine::building::plan::{drawn_at, Opening, OpeningKind, Wall};
+    use walkedit_engine::building::PlanEdit;
+    let (indexed, count, form) = match verb {
+        "move-wall" => (true, 4, "a storey, a wall index and x1 y1 x2 y2"),
+        "add-wall" => (false, 5, "a storey and x1 y1 x2 y2 thickness"),
+        "delete-wall" => (true, 0, "a storey and a wall index"),
+        "add-door" => (false, 5, "a storey and x1 y1 x2 y2 head"),
+        "add-window" => (false, 6, "a storey and x1 y1 x2 y2 sill head"),
+        "move-opening" => (true, 4, "a storey, an opening index and x1 y1 x2 y2"),
+        _ => (true, 0, "a storey and an opening index"),
+    };
+    let n = 1 + usize::from(indexed) + count;
+    if args.len() != n {
+        let column = args.get(n).map_or(end, |t| t.1);
+        return Err((column, format!("`{verb}` takes {form}")));
+    }
+    let storey = args[0].0.clone();
+    if storey.is_empty() {
+        return Err((args[0].1, "a storey name may not be empty".into()));
+    }
+    let index = if indexed {
+        let (text, column) = &args[1];
+        Some(
+            text.parse::<usize>()
+                .map_err(|_| (*column, format!("`{text}` is not an index (0, 1, …)")))?,
+        )
+    } else {
+        None
+    };
+    let first = 1 + usize::from(indexed);
+    let mut v = Vec::with_capacity(count);
+    for (text, column) in &args[first..] {
+        v.push(
+            text.parse::<f32>()
+                .ok()
+                .filter(|x| x.is_finite())
+                .ok_or_else(|| (*column, format!("`{text}` is not a finite number")))?,
+        );
+    }
+    let i = index.unwrap_or(0);
+    let (a, b) = if v.len() >= 4 {
+        (Vec2::new(v[0], v[1]), Vec2::new(v[2], v[3]))
+    } else {
+        (Vec2::ZERO, Vec2::ZERO)
+    };
+    let opening = |kind| Opening {
+        a,
+        b,
+        kind,
+        leaf: None,
+        at: drawn_at(0),
+    };
+    let edit = match verb {
+        "move-wall" => PlanEdit::MoveWall { wall: i, a, b },
+        "add-wall" => PlanEdit::AddWall(Wall {
+            a,
+            b,
+            thickness: v[4],
+            at: drawn_at(0),
+        }),
+        "delete-wall" => PlanEdit::DeleteWall(i),
+        "add-door" => PlanEdit::AddOpening(opening(OpeningKind::Door { head: v[4] })),
+        "add-window" => PlanEdit::AddOpening(opening(OpeningKind::Window {
+            sill: v[4],
+            head: v[5],
+        })),
+        "move-opening" => PlanEdit::MoveOpening { opening: i, a, b },
+        _ => PlanEdit::DeleteOpening(i),
+    };
+    Ok(ScriptOp::Structure { storey, edit })
 }
 
 impl Script {

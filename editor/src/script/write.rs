@@ -44,6 +44,43 @@ fn matrix(out: &mut String, m: &Affine3A) {
     }
 }
 
+/// A structure edit's line: `<verb> <storey> [<index>] <numbers>…`.
+fn structure(out: &mut String, storey: &str, edit: &walkedit_engine::building::PlanEdit) {
+    use walkedit_engine::building::plan::OpeningKind;
+    use walkedit_engine::building::PlanEdit;
+    let (verb, index, numbers): (&str, Option<usize>, Vec<f32>) = match edit {
+        PlanEdit::MoveWall { wall, a, b } => ("move-wall", Some(*wall), vec![a.x, a.y, b.x, b.y]),
+        PlanEdit::AddWall(w) => (
+            "add-wall",
+            None,
+            vec![w.a.x, w.a.y, w.b.x, w.b.y, w.thickness],
+        ),
+        PlanEdit::DeleteWall(i) => ("delete-wall", Some(*i), Vec::new()),
+        PlanEdit::AddOpening(o) => match o.kind {
+            OpeningKind::Door { head } => ("add-door", None, vec![o.a.x, o.a.y, o.b.x, o.b.y, head]),
+            OpeningKind::Window { sill, head } => (
+                "add-window",
+                None,
+                vec![o.a.x, o.a.y, o.b.x, o.b.y, sill, head],
+            ),
+        },
+        PlanEdit::MoveOpening { opening, a, b } => {
+            ("move-opening", Some(*opening), vec![a.x, a.y, b.x, b.y])
+        }
+        PlanEdit::DeleteOpening(k) => ("delete-opening", Some(*k), Vec::new()),
+    };
+    out.push_str(verb);
+    out.push(' ');
+    name(out, storey);
+    if let Some(i) = index {
+        let _ = write!(out, " {i}");
+    }
+    for v in numbers {
+        out.push(' ');
+        number(out, v);
+    }
+}
+
 impl Script {
     /// The canonical text: the header, then one operation per line.
     #[must_use]
@@ -77,6 +114,7 @@ impl Script {
                     out.push(' ');
                     name(&mut out, to);
                 }
+                ScriptOp::Structure { storey, edit } => structure(&mut out, storey, edit),
                 ScriptOp::Chunk => out.push_str("chunk"),
             }
             out.push('\n');

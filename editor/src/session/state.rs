@@ -43,8 +43,11 @@ pub struct StateDoc {
     /// What the checks found, sorted by object, then message (not hashed).
     pub warnings: Vec<WarningState>,
     /// The structure: every wall, door, window, slab and stairs of the plans, storey by
-    /// storey (hashed only for door leaves: their `open_deg`).
+    /// storey (the walls', doors' and windows' plans and the door leaves' `open_deg` are
+    /// hashed).
     pub structure: Vec<StructureState>,
+    /// The number of cells (rooms and each storey's outdoors; hashed).
+    pub cells: usize,
 }
 
 /// One piece of structure as the state writes it.
@@ -377,6 +380,19 @@ pub fn state_hash_stowed(
         .collect();
     h.selection(&names);
     h.doors(&db.door_leaves());
+    let world = db.database();
+    h.plan(world.scene.ast.storeys.iter().flat_map(|storey| {
+        let walls = storey.walls.iter().map(|w| (b'w', [w.a.x, w.a.y, w.b.x, w.b.y]));
+        let openings = storey.openings.iter().map(|o| {
+            let kind = match o.kind {
+                walkedit_engine::building::plan::OpeningKind::Door { .. } => b'd',
+                walkedit_engine::building::plan::OpeningKind::Window { .. } => b'n',
+            };
+            (kind, [o.a.x, o.a.y, o.b.x, o.b.y])
+        });
+        walls.chain(openings)
+    }));
+    h.count(world.cells.cells.len());
     h.finish()
 }
 
@@ -441,6 +457,7 @@ pub fn state_stowed(
         selection,
         warnings: Vec::new(),
         structure: db.structure(),
+        cells: db.database().cells.cells.len(),
     };
     doc.hash = doc.compute_hash();
     doc
@@ -554,6 +571,18 @@ impl StateHasher {
         }
     }
 
+    /// Feeds the walls, doors and windows of the plans, storey by storey, walls then openings
+    /// (kind `w`, `d` or `n`, and the two ends' x, y): their count, then each one's kind byte
+    /// and coordinates.
+    pub fn plan(&mut self, items: impl Iterator<Item = (u8, [f32; 4])>) {
+        let items: Vec<(u8, [f32; 4])> = items.collect();
+        self.count(items.len());
+        for (kind, coords) in items {
+            self.bytes(&[kind]);
+            self.floats(&coords);
+        }
+    }
+
     /// The hash of what was fed.
     #[must_use]
     pub fn finish(self) -> u64 {
@@ -577,6 +606,17 @@ impl StateDoc {
             .filter_map(|s| Some((s.name.as_str(), s.open_deg?)))
             .collect();
         h.doors(&leaves);
+        h.plan(self.structure.iter().filter_map(|s| {
+            let kind = match s.kind.as_str() {
+                "wall" => b'w',
+                "door" => b'd',
+                "window" => b'n',
+                _ => return None,
+            };
+            let [a, b] = s.plan;
+            Some((kind, [a[0], a[1], b[0], b[1]]))
+        }));
+        h.count(self.cells);
         h.finish()
     }
 
@@ -645,6 +685,8 @@ impl StateDoc {
         } else {
             "\n  ]"
         });
+        out.push_str(",\n  \"cells\": ");
+        out.push_str(&self.cells.to_string());
         if !self.structure.is_empty() {
             out.push_str(",\n  \"structure\": [");
             for (i, p) in self.structure.iter().enumerate() {
@@ -697,6 +739,7 @@ fn read(text: &str) -> Result<StateDoc, Spot> {
             "avatar",
             "selection",
             "warnings",
+            "cells",
             "structure",
         ],
     )?;
@@ -734,6 +777,10 @@ fn read(text: &str) -> Result<StateDoc, Spot> {
             .map(warning)
             .collect::<Result<_, _>>()?,
     };
+    let cells = match top.get("cells") {
+        None => 0,
+        Some(node) => usize::try_from(u64_of(node, "cells", u64::from(u32::MAX))?).unwrap_or(0),
+    };
     let structure = match top.get("structure") {
         None => Vec::new(),
         Some(node) => array_of(node, "structure")?
@@ -749,6 +796,7 @@ fn read(text: &str) -> Result<StateDoc, Spot> {
         selection,
         warnings,
         structure,
+        cells,
     })
 }
 

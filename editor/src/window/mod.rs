@@ -600,6 +600,8 @@ impl<'c> Editor<'c> {
         };
         // Classes loaded at run time (knapsack.load) get their meshes first.
         scene.learn_classes(app.db()).map_err(|e| e.to_string())?;
+        // An edited structure gets its new meshes (the old ones wait for the frames in flight).
+        scene.sync_structure(app.db()).map_err(|e| e.to_string())?;
         let status = renderer
             .draw_scene(
                 scene,

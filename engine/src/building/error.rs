@@ -90,7 +90,9 @@ impl PlanWarning {
 /// a second statement.
 #[must_use]
 pub(crate) fn describe(pos: SourcePos, here: SourcePos) -> String {
-    if pos.file == here.file {
+    if pos.file == super::plan::DRAWN_FILE {
+        format!("the one drawn in this session (#{})", pos.line)
+    } else if pos.file == here.file {
         format!("line {}, column {}", pos.line, pos.column)
     } else {
         format!(

@@ -10,6 +10,26 @@ use crate::scene::SourcePos;
 pub const DEFAULT_WALL_THICKNESS: f32 = 0.2;
 /// The default door head height above the storey floor, in metres.
 pub const DEFAULT_DOOR_HEAD: f32 = 2.1;
+/// The default window sill height above the storey floor for a window drawn in the editor,
+/// in metres.
+pub const DEFAULT_WINDOW_SILL: f32 = 0.9;
+/// The default window head height above the storey floor for a window drawn in the editor,
+/// in metres.
+pub const DEFAULT_WINDOW_HEAD: f32 = 2.1;
+
+/// The file of the statements drawn in a session (walls, doors and windows added by live
+/// structure editing): in no scene file until writeback appends them.
+pub const DRAWN_FILE: crate::scene::FileId = crate::scene::FileId(u32::MAX);
+
+/// The position that names the `n`-th statement drawn in a session.
+#[must_use]
+pub fn drawn_at(n: u32) -> SourcePos {
+    SourcePos {
+        file: DRAWN_FILE,
+        line: n,
+        column: 1,
+    }
+}
 
 /// One storey: a floor level, its height and its plan.
 #[derive(Clone, Debug, PartialEq)]

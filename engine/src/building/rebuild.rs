@@ -147,3 +147,16 @@ pub fn rebuild_storey(
     *cells = graph;
     Ok(rebuild)
 }
+
+/// Whether storey `s` of `storeys` builds: the checks and the storey's cells, as
+/// [`rebuild_storey`] would run them, without building anything to keep.
+///
+/// # Errors
+/// The first statement that cannot be built.
+pub fn check_storey(storeys: &[Storey], s: usize) -> Result<(), PlanError> {
+    if s >= storeys.len() {
+        return Ok(());
+    }
+    let prepared = prepare_only(storeys, Some(s))?;
+    storey_rooms(&prepared, s, 0).map(|_| ())
+}

@@ -256,6 +256,8 @@ pub struct OffscreenRenderer<'c> {
     stats: FrameStats,
     /// The mesh pipelines, one set per colour format asked for.
     pipelines: Vec<MeshPipelines<'c>>,
+    /// The [`WorldDb::structure_epoch`] of the structure meshes uploaded.
+    structure_epoch: u64,
     /// The overlay line pipelines and per-slot buffers, one per colour format, made with the
     /// first frame of that format that has overlays.
     overlays: Vec<(vk::Format, OverlayRenderer<'c>)>,
@@ -307,6 +309,7 @@ impl<'c> OffscreenRenderer<'c> {
             stats: FrameStats::default(),
             pipelines,
             overlays: Vec::new(),
+            structure_epoch: db.structure_epoch,
         })
     }
 
@@ -382,6 +385,18 @@ impl<'c> OffscreenRenderer<'c> {
         let old = std::mem::replace(&mut self.geometry, geometry);
         self.frames.retire(old);
         Ok(())
+    }
+
+    /// Takes `db`'s structure meshes when they changed since they were uploaded (structure
+    /// editing bumped [`WorldDb::structure_epoch`]): the geometry is replaced, the old buffers
+    /// retired to the deletion queues, so no frame in flight is stalled. Returns whether it did.
+    pub fn sync_structure(&mut self, db: &WorldDb) -> Result<bool, RenderError> {
+        if self.structure_epoch == db.structure_epoch {
+            return Ok(false);
+        }
+        self.replace_geometry(db)?;
+        self.structure_epoch = db.structure_epoch;
+        Ok(true)
     }
 
     /// The context the renderer draws with.

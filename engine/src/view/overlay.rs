@@ -47,6 +47,9 @@ pub const HINT_Z_COLOR: [f32; 4] = [0.0, 0.0, 1.0, 1.0];
 /// Portal outlines in the debug view (yellow).
 pub const PORTAL_COLOR: [f32; 4] = [1.0, 0.85, 0.0, 1.0];
 
+/// The colour of the line a dragged wall snaps to.
+pub const GUIDE_COLOR: [f32; 4] = [1.0, 0.45, 0.0, 1.0];
+
 /// The screen rectangle each portal was seen through, in the debug view (magenta).
 pub const PORTAL_RECT_COLOR: [f32; 4] = [1.0, 0.0, 1.0, 1.0];
 

@@ -11,7 +11,7 @@
 
 use std::fmt;
 
-use glam::{Quat, Vec3};
+use glam::{Quat, Vec2, Vec3};
 
 use super::commands::{find, OPTIONS};
 use super::events::CameraMode;
@@ -71,6 +71,29 @@ pub enum KnapsackCommand {
     Load(String),
 }
 
+/// What a structure command draws (thesis §5.1): a wall, or an opening cut into a wall.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StructureItem {
+    /// `structure.wall=…`.
+    Wall,
+    /// `structure.door=…`.
+    Door,
+    /// `structure.window=…`.
+    Window,
+}
+
+impl StructureItem {
+    /// Its word in the command (`wall`, `door`, `window`).
+    #[must_use]
+    pub fn word(self) -> &'static str {
+        match self {
+            Self::Wall => "wall",
+            Self::Door => "door",
+            Self::Window => "window",
+        }
+    }
+}
+
 /// A UI command, checked (see the module docs).
 #[derive(Clone, Debug, PartialEq)]
 pub enum Command {
@@ -118,6 +141,16 @@ pub enum Command {
     },
     /// `selection.offset=<dx>,<dy>,<dz>` in metres.
     Offset(Vec3),
+    /// `structure.wall|door|window=<x1>,<y1>,<x2>,<y2>`: a wall drawn, or an opening cut, on
+    /// the eye's storey along the plan segment from `a` to `b` (metres).
+    Structure {
+        /// What is drawn.
+        item: StructureItem,
+        /// The segment's first end.
+        a: Vec2,
+        /// Its second end.
+        b: Vec2,
+    },
     /// `selection.rotate=<x|y|z>,<degrees>`.
     Rotate {
         /// The axis.
@@ -237,6 +270,14 @@ impl Command {
                 "selection.rotate" => {
                     parse_rotation(arg).map(|(axis, degrees)| Self::Rotate { axis, degrees })
                 }
+                "structure.wall" | "structure.door" | "structure.window" => {
+                    let item = match verb {
+                        "structure.wall" => StructureItem::Wall,
+                        "structure.door" => StructureItem::Door,
+                        _ => StructureItem::Window,
+                    };
+                    parse_segment(arg).map(|(a, b)| Self::Structure { item, a, b })
+                }
                 "elevator.call" => arg.trim().parse().map(Self::ElevatorCall).map_err(|_| {
                     format!("elevator.call takes a stop index (0, 1, …), not {arg:?}")
                 }),
@@ -275,6 +316,9 @@ impl fmt::Display for Command {
             Self::ElevatorCall(stop) => write!(f, "elevator.call={stop}"),
             Self::Option { name, value } => write!(f, "option.{name}={value}"),
             Self::Offset(v) => write!(f, "selection.offset={},{},{}", v.x, v.y, v.z),
+            Self::Structure { item, a, b } => {
+                write!(f, "structure.{}={},{},{},{}", item.word(), a.x, a.y, b.x, b.y)
+            }
             Self::Joint { part, value } => write!(f, "joint.{part}={value}"),
             Self::Rotate { axis, degrees } => {
                 write!(f, "selection.rotate={},{degrees}", letter(*axis))
@@ -321,6 +365,21 @@ fn parse_offset(arg: &str) -> Result<Vec3, String> {
 }
 
 /// `<x|y|z>,<degrees>`.
+fn parse_segment(arg: &str) -> Result<(Vec2, Vec2), String> {
+    let numbers: Result<Vec<f32>, _> = arg.split(',').map(|p| p.trim().parse::<f32>()).collect();
+    match numbers {
+        Ok(v) if v.len() == 4 && v.iter().all(|x| x.is_finite()) => {
+            let (a, b) = (Vec2::new(v[0], v[1]), Vec2::new(v[2], v[3]));
+            if a == b {
+                Err(format!("{arg:?} has both ends at one point"))
+            } else {
+                Ok((a, b))
+            }
+        }
+        _ => Err(format!("{arg:?} is not <x1>,<y1>,<x2>,<y2> in metres")),
+    }
+}
+
 fn parse_rotation(arg: &str) -> Result<(Axis, f32), String> {
     let bad = || format!("{arg:?} is not <x|y|z>,<degrees>");
     let (axis, degrees) = arg.split_once(',').ok_or_else(bad)?;
@@ -390,6 +449,9 @@ mod tests {
             "option.eye_height=1.63",
             "joint.drawer=0.25",
             "joint.door.leaf=-30",
+            "structure.wall=1,2,3.5,2",
+            "structure.door=0,-1,0,0",
+            "structure.window=2,0,3,0",
         ] {
             assert_eq!(Command::parse(text).unwrap().to_string(), text);
         }

@@ -210,6 +210,18 @@ pub const EDIT_COMMANDS: &[(&str, &str)] = &[
         "load objects from an OBJ or .walk file into the knapsack",
     ),
     (
+        "structure.wall=<x1>,<y1>,<x2>,<y2>",
+        "draw a wall on the eye's storey along a centre line (metres)",
+    ),
+    (
+        "structure.door=<x1>,<y1>,<x2>,<y2>",
+        "cut a door into the wall under that line on the eye's storey",
+    ),
+    (
+        "structure.window=<x1>,<y1>,<x2>,<y2>",
+        "cut a window into the wall under that line on the eye's storey",
+    ),
+    (
         "elevator.call=<stop index>",
         "send the elevator car you stand on (else the nearest) to a stop",
     ),

@@ -25,6 +25,9 @@ use glam::Affine3A;
 use walkedit_ecs::{Entity, StateHash, StateHasher, World};
 
 use super::copies::append_copy;
+use super::restructure::{apply_plan, PlanEntities};
+use walkedit_engine::building::plan::Storey;
+use walkedit_engine::building::PlanEdit;
 use super::entities::object_row;
 use super::knapsack::Knapsack;
 use super::links::with_links;
@@ -114,6 +117,8 @@ pub enum Operation {
         /// The object.
         object: Entity,
     },
+    /// A storey's plan was edited (walls, doors, windows): see [`PlanChange`].
+    Plan(Box<PlanChange>),
     /// The object was renamed.
     Rename {
         /// The object.
@@ -125,17 +130,36 @@ pub enum Operation {
     },
 }
 
+/// A structure edit (thesis §5.1): storey `storey`'s plan and the entities of its walls and
+/// openings before and after, and the plan edits that made it (what an edit script says).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlanChange {
+    /// The storey (index).
+    pub storey: usize,
+    /// The edits, in order: `after` is `before` with each applied.
+    pub edits: Vec<PlanEdit>,
+    /// The plan before.
+    pub before: Storey,
+    /// The plan after.
+    pub after: Storey,
+    /// The walls' and openings' entities before.
+    pub entities_before: PlanEntities,
+    /// And after.
+    pub entities_after: PlanEntities,
+}
+
 impl Operation {
-    /// The object the node operates on.
+    /// The object the node operates on (none for a plan edit).
     #[must_use]
-    pub fn object(&self) -> Entity {
+    pub fn object(&self) -> Option<Entity> {
         match self {
-            Self::Transform(e) => e.object,
+            Self::Transform(e) => Some(e.object),
             Self::Copy { object, .. }
             | Self::Delete { object, .. }
             | Self::Restore { object }
             | Self::Load { object }
-            | Self::Rename { object, .. } => *object,
+            | Self::Rename { object, .. } => Some(*object),
+            Self::Plan(_) => None,
         }
     }
 
@@ -145,6 +169,7 @@ impl Operation {
         match self {
             Self::Transform(e) => e.before != e.after || e.links_before != e.links_after,
             Self::Rename { from, to, .. } => from != to,
+            Self::Plan(change) => change.before != change.after,
             _ => true,
         }
     }
@@ -275,7 +300,20 @@ pub fn apply_operation(world: &mut World, op: &Operation, undo: bool) {
         }
         return;
     }
-    let entity = op.object();
+    if let Operation::Plan(change) = op {
+        let (plan, entities) = if undo {
+            (&change.before, &change.entities_before)
+        } else {
+            (&change.after, &change.entities_after)
+        };
+        // The plan was built before (it is the log's): it builds again.
+        let built = apply_plan(world, change.storey, plan.clone(), entities);
+        debug_assert!(built.is_ok(), "a logged plan rebuilds: {built:?}");
+        return;
+    }
+    let Some(entity) = op.object() else {
+        return;
+    };
     let Some(object) = object_row(world, entity) else {
         return;
     };
@@ -292,7 +330,7 @@ pub fn apply_operation(world: &mut World, op: &Operation, undo: bool) {
             apply_pending(world);
             with_links(world, |c| c.set_links(entity, links));
         }
-        Operation::Copy { .. } => {}
+        Operation::Copy { .. } | Operation::Plan(_) => {}
         Operation::Delete {
             links_before,
             links_after,

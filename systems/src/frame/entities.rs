@@ -18,6 +18,7 @@
 use glam::Affine3A;
 use walkedit_ecs::{Entity, World};
 use walkedit_engine::building::plan::OpeningKind;
+use walkedit_engine::building::PieceKind;
 use walkedit_engine::database::{Instance, Loaded, PartOf, ProbeTarget, WorldDb};
 use walkedit_engine::scene::SourcePos;
 use walkedit_engine::spatial::{ClassId, InstanceSlot};
@@ -26,9 +27,9 @@ use walkedit_engine::visibility::Visibility;
 pub use crate::entity_index::ObjectEntities;
 
 use crate::components::{
-    Body, CachedLinks, CellSpan, ClassRef, DoorLeaf, Joint, Name, ObjectIndex, Part, Parts,
-    PieceIndex, Platform, Presence, SpatialSlot, Statement, Stowed, Structure, StructureKind,
-    Transform, UserAvatar, WorldBounds,
+    Body, CachedLinks, CellSpan, ClassRef, DoorLeaf, Joint, Name, ObjectIndex, OpeningOrigin,
+    Part, Parts, PieceIndex, PlanIndex, Platform, Presence, SpatialSlot, Statement, Stowed,
+    Structure, StructureKind, Transform, UserAvatar, WorldBounds,
 };
 
 /// The user name of the avatar at this workstation.
@@ -108,23 +109,47 @@ pub fn spawn_entities(world: &mut World, instances: Vec<Instance>) {
             )
         })
         .collect();
+    // Walls are addressed by statement too (structure editing names them so); a wall whose
+    // solid came out empty has no piece, only that.
+    let mut wall_index = Vec::new();
+    let mut bare_walls = Vec::new();
+    for (storey, plan) in db.scene.ast.storeys.iter().enumerate() {
+        for (k, wall) in plan.walls.iter().enumerate() {
+            let piece = db.structure.pieces.iter().position(|p| {
+                p.storey == storey && p.kind == PieceKind::Wall && p.at == wall.at
+            });
+            match piece {
+                Some(i) => wall_index.push((i, k)),
+                None => bare_walls.push((
+                    Name(format!("{}.wall{k}", plan.name)),
+                    Structure {
+                        kind: StructureKind::Piece(PieceKind::Wall),
+                        storey,
+                    },
+                    PlanIndex(k),
+                )),
+            }
+        }
+    }
     let mut openings = Vec::new();
     let mut opening_keys = Vec::new();
     for (storey, plan) in db.scene.ast.storeys.iter().enumerate() {
-        let (mut doors, mut windows) = (0, 0);
         for (oi, opening) in plan.openings.iter().enumerate() {
             opening_keys.push((storey, oi));
-            let (kind, word, count) = match opening.kind {
-                OpeningKind::Door { .. } => (StructureKind::Door, "door", &mut doors),
-                OpeningKind::Window { .. } => (StructureKind::Window, "window", &mut windows),
-            };
             openings.push((
-                Name(format!("{}.{word}{count}", plan.name)),
-                Structure { kind, storey },
+                Name(opening_name(plan, oi)),
+                Structure {
+                    kind: opening_kind(opening),
+                    storey,
+                },
                 // What a door leaf hangs on: the opening, where the plan put it.
                 Transform(Affine3A::IDENTITY),
+                PlanIndex(oi),
+                OpeningOrigin {
+                    a: opening.a,
+                    b: opening.b,
+                },
             ));
-            *count += 1;
         }
     }
     let platforms: Vec<_> = db
@@ -150,6 +175,10 @@ pub fn spawn_entities(world: &mut World, instances: Vec<Instance>) {
         .map(|l| (l.row, l.storey, l.opening, l.joint))
         .collect();
     let pieces = world.spawn_batch(pieces);
+    for (i, k) in wall_index {
+        let _ = world.insert_one(pieces[i], PlanIndex(k));
+    }
+    world.spawn_batch(bare_walls);
     let openings = world.spawn_batch(openings);
     for (leaf, (row, storey, opening, joint)) in leaves.into_iter().enumerate() {
         let Some(at) = opening_keys.iter().position(|&k| k == (storey, opening)) else {
@@ -167,6 +196,35 @@ pub fn spawn_entities(world: &mut World, instances: Vec<Instance>) {
         },
     ));
     world.insert_resource(ObjectEntities::new(objects, pieces, platforms));
+}
+
+/// The name of opening `k` of `plan`: `<storey>.door<n>` or `<storey>.window<n>`, counting
+/// the storey's doors and windows apart.
+#[must_use]
+pub fn opening_name(plan: &walkedit_engine::building::plan::Storey, k: usize) -> String {
+    let Some(opening) = plan.openings.get(k) else {
+        return String::new();
+    };
+    let kind = opening_kind(opening);
+    let n = plan.openings[..k]
+        .iter()
+        .filter(|o| opening_kind(o) == kind)
+        .count();
+    let word = if kind == StructureKind::Door {
+        "door"
+    } else {
+        "window"
+    };
+    format!("{}.{word}{n}", plan.name)
+}
+
+/// Whether an opening is a door or a window.
+#[must_use]
+pub fn opening_kind(opening: &walkedit_engine::building::plan::Opening) -> StructureKind {
+    match opening.kind {
+        OpeningKind::Door { .. } => StructureKind::Door,
+        OpeningKind::Window { .. } => StructureKind::Window,
+    }
 }
 
 /// Makes object `entity` part `index` of `owner`'s class, hanging on `parent` (the owner or an

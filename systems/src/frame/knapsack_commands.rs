@@ -381,7 +381,7 @@ impl Run<'_> {
                 continue;
             };
             let links_before = if copy {
-                match ops.iter().find(|op| op.object() == entity) {
+                match ops.iter().find(|op| op.object() == Some(entity)) {
                     Some(Operation::Copy { links, .. }) => links.clone(),
                     _ => Links::none(),
                 }

@@ -54,11 +54,13 @@ mod pick;
 mod picked;
 mod placement_epoch;
 mod projection;
+mod restructure;
 mod schedule;
 mod selection;
 mod selection_markers;
 mod settings;
 mod stowed;
+mod structure_edit;
 mod sync_spatial;
 mod undo;
 mod visible;
@@ -72,13 +74,14 @@ pub use camera::{
 };
 pub use command::{
     check_command, check_name, rotation, Command, CommandError, KnapsackCommand, ModeChange,
-    ViewCommand,
+    StructureItem, ViewCommand,
 };
 pub use commit::commit_system;
 pub use copies::{append_copy, name_taken, CopyNames};
 pub use drag::{associate_system, drag_system, relocate_system};
 pub use edit_log::{
     apply_chunk, apply_operation, commit, redo, undo, Chunk, EditLog, ObjectEdit, Operation,
+    PlanChange,
 };
 pub use end_session::end_session;
 pub use entities::{
@@ -110,6 +113,12 @@ pub use schedule::frame_schedule;
 pub use selection::{Hover, Selection};
 pub use selection_markers::{mark_selection_system, MarkedSelection};
 pub use settings::{check_setting, RedoMode, SelectBy, SettingError, Settings};
+pub use restructure::{
+    apply_plan, forget_change, plan_change, plan_entities, plan_motion, PlanEntities,
+};
+pub use structure_edit::{
+    eye_storey, next_drawn, pick_structure, structure_system, StructureEdit,
+};
 pub use stowed::{mark_presence, set_presence, Presence, Presences, Stowed};
 pub use sync_spatial::{apply_pending, place_now, queue, sync_spatial_system, PendingPlacements};
 pub use undo::undo_system;

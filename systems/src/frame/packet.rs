@@ -8,9 +8,13 @@
 
 use walkedit_ecs::{Entity, World};
 use walkedit_engine::database::WorldDb;
+use glam::{Affine3A, Quat, Vec3};
+use walkedit_engine::building::plan::OpeningKind;
+use walkedit_engine::building::PieceKind;
+use walkedit_engine::geom::Aabb;
 use walkedit_engine::view::{
     overlays_for, push_visibility_debug, Camera, FrameInput, OverlayLines, OverlayOptions,
-    SelectionDisplay,
+    SelectionDisplay, GUIDE_COLOR, HOVER_COLOR, SELECTION_COLOR,
 };
 use walkedit_engine::visibility::{VisibilityStats, VisibleSet};
 
@@ -19,6 +23,8 @@ use super::gravity::Elevators;
 use super::input_frame::InputFrame;
 use super::options::ViewOptions;
 use super::selection::{Hover, Selection};
+use super::structure_edit::StructureEdit;
+use crate::components::{PieceIndex, PlanIndex, Structure, StructureKind};
 use crate::objects::Objects;
 
 /// What one frame draws (resource, filled by the `render` system).
@@ -138,6 +144,61 @@ pub fn fill_packet(world: &World, packet: &mut FramePacket) {
     if view.portals {
         let eye_cell = world.resource::<VisibilityStats>().eye_cell;
         push_visibility_debug(&mut packet.overlays, db, set, eye_cell);
+    }
+    if let Some(edit) = world.get_resource::<StructureEdit>() {
+        if let Some(h) = edit.hover.filter(|_| mods.shift && edit.selected != edit.hover) {
+            push_structure(&mut packet.overlays, world, h, HOVER_COLOR);
+        }
+        if let Some(selected) = edit.selected {
+            push_structure(&mut packet.overlays, world, selected, SELECTION_COLOR);
+        }
+        if let Some([a, b]) = edit.guide {
+            packet.overlays.push_line(a, b, GUIDE_COLOR);
+        }
+    }
+}
+
+/// Pushes the outline of the wall, opening or stairs `entity`: a box along a wall's centre
+/// line through its thickness and height, an opening's cut through its wall, a piece's box.
+fn push_structure(overlays: &mut OverlayLines, world: &World, entity: Entity, color: [f32; 4]) {
+    let db = world.resource::<WorldDb>();
+    let (Some(s), index) = (world.get::<Structure>(entity), world.get::<PlanIndex>(entity)) else {
+        return;
+    };
+    let Some(plan) = db.scene.ast.storeys.get(s.storey) else {
+        return;
+    };
+    let top = plan.height - walkedit_engine::building::slabs::SLAB_THICKNESS;
+    let segment = match (s.kind, index) {
+        (StructureKind::Piece(PieceKind::Wall), Some(k)) => plan
+            .walls
+            .get(k.0)
+            .map(|w| (w.a, w.b, w.thickness, 0.0, top)),
+        (StructureKind::Door | StructureKind::Window, Some(k)) => plan.openings.get(k.0).map(|o| {
+            let (z0, z1) = match o.kind {
+                OpeningKind::Door { head } => (0.0, head),
+                OpeningKind::Window { sill, head } => (sill, head),
+            };
+            (o.a, o.b, plan.host_thickness(o.a, o.b), z0, z1.min(top))
+        }),
+        _ => None,
+    };
+    if let Some((a, b, thickness, z0, z1)) = segment {
+        let d = b - a;
+        let local = Aabb::from_corners(
+            Vec3::new(0.0, -thickness * 0.5, z0),
+            Vec3::new(d.length(), thickness * 0.5, z1),
+        );
+        let placement = Affine3A::from_rotation_translation(
+            Quat::from_rotation_z(d.to_angle()),
+            a.extend(plan.z),
+        );
+        overlays.push_oriented_box(&local, &placement, color);
+    } else if let Some(piece) = world
+        .get::<PieceIndex>(entity)
+        .and_then(|i| db.structure.pieces.get(i.0))
+    {
+        overlays.push_box(&piece.mesh.bounds(), color);
     }
 }
 

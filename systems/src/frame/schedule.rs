@@ -18,8 +18,9 @@ use crate::association::{Behavior, ClassBehaviors, Registry};
 use walkedit_ecs::{Schedule, System};
 
 use crate::components::{
-    Body, CachedLinks, CellSpan, ClassRef, Focal, Joint, Name, ObjectIndex, Part, Parts, Selected,
-    SpatialSlot, Statement, Transform, WorldBounds,
+    Body, CachedLinks, CellSpan, ClassRef, Focal, Joint, Name, ObjectIndex, OpeningOrigin, Part,
+    Parts, PieceIndex, PlanIndex, Selected, SpatialSlot, Statement, Structure, Transform,
+    WorldBounds,
 };
 use walkedit_engine::database::WorldDb;
 use walkedit_engine::visibility::{Visibility, VisibilityStats, VisibleSet};
@@ -49,6 +50,7 @@ use super::selection::{Hover, Selection};
 use super::selection_markers::{mark_selection_system, MarkedSelection};
 use super::settings::Settings;
 use super::stowed::Stowed;
+use super::structure_edit::{structure_system, StructureEdit};
 use super::sync_spatial::{sync_spatial_system, PendingPlacements};
 use super::undo::undo_system;
 use super::visible::visibility_system;
@@ -94,6 +96,12 @@ fn applies_the_log(system: System) -> System {
         .writes_resource::<CopyNames>()
         .writes_resource::<Notice>()
         .writes_resource::<PlacementEpoch>()
+        .writes::<Structure>()
+        .writes::<PlanIndex>()
+        .writes::<PieceIndex>()
+        .writes::<OpeningOrigin>()
+        .writes_resource::<Avatar>()
+        .reads_resource::<Settings>()
 }
 
 /// The systems of one frame, in order.
@@ -149,6 +157,12 @@ pub fn frame_schedule() -> Schedule {
                 .writes::<Behavior>()
                 .reads_resource::<ClassBehaviors>()
                 .writes_resource::<Notice>(),
+        )
+        .with(
+            applies_the_log(System::new("structure", structure_system))
+                .reads_resource::<InputFrame>()
+                .reads_resource::<Viewport>()
+                .writes_resource::<StructureEdit>(),
         )
         .with(
             reads_objects(System::new("relocate", relocate_system))
@@ -231,6 +245,10 @@ pub fn frame_schedule() -> Schedule {
         )
         .with(
             reads_objects(System::new("render", render_system))
+                .reads_resource::<StructureEdit>()
+                .reads::<Structure>()
+                .reads::<PlanIndex>()
+                .reads::<PieceIndex>()
                 .reads_resource::<Avatar>()
                 .reads_resource::<Viewport>()
                 .reads_resource::<VisibleSet>()
