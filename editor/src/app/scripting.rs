@@ -24,8 +24,8 @@ use walkedit_engine::building::plan::Storey;
 use walkedit_engine::building::{check_storey, PlanEdit};
 use walkedit_engine::database::WorldDb;
 use walkedit_systems::frame::{
-    apply_operation, next_drawn, object_entity, object_row, plan_change, Chunk, EditLog,
-    LinkCache, ObjectEdit, Operation, Presence, Presences,
+    apply_operation, next_drawn, object_entity, object_row, plan_change, Chunk, EditLog, LinkCache,
+    ObjectEdit, Operation, Presence, Presences,
 };
 
 /// The log's chunks done, as a script.
@@ -62,7 +62,10 @@ pub fn script_from(world: &World, log: &EditLog, first: usize) -> Script {
     for chunk in done {
         let before = ops.len();
         for op in &chunk.ops {
-            if op.object().is_some_and(|o| loaded.get(row(o)).copied().unwrap_or(false)) {
+            if op
+                .object()
+                .is_some_and(|o| loaded.get(row(o)).copied().unwrap_or(false))
+            {
                 continue;
             }
             let name = |e: Entity, names: &[String]| names.get(row(e)).cloned().unwrap_or_default();
@@ -191,9 +194,8 @@ fn check(world: &World, script: &Script, lines: &[u32], file: &str) -> Result<()
                 objects.insert(to.clone(), seen);
             }
             ScriptOp::Structure { storey, edit } => {
-                let plans = plans.get_or_insert_with(|| {
-                    world.resource::<WorldDb>().scene.ast.storeys.clone()
-                });
+                let plans = plans
+                    .get_or_insert_with(|| world.resource::<WorldDb>().scene.ast.storeys.clone());
                 let Some(s) = plans.iter().position(|p| p.name == *storey) else {
                     return fail(format!("the building has no storey `{storey}`"));
                 };

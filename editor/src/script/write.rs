@@ -57,7 +57,9 @@ fn structure(out: &mut String, storey: &str, edit: &walkedit_engine::building::P
         ),
         PlanEdit::DeleteWall(i) => ("delete-wall", Some(*i), Vec::new()),
         PlanEdit::AddOpening(o) => match o.kind {
-            OpeningKind::Door { head } => ("add-door", None, vec![o.a.x, o.a.y, o.b.x, o.b.y, head]),
+            OpeningKind::Door { head } => {
+                ("add-door", None, vec![o.a.x, o.a.y, o.b.x, o.b.y, head])
+            }
             OpeningKind::Window { sill, head } => (
                 "add-window",
                 None,

@@ -382,7 +382,10 @@ pub fn state_hash_stowed(
     h.doors(&db.door_leaves());
     let world = db.database();
     h.plan(world.scene.ast.storeys.iter().flat_map(|storey| {
-        let walls = storey.walls.iter().map(|w| (b'w', [w.a.x, w.a.y, w.b.x, w.b.y]));
+        let walls = storey
+            .walls
+            .iter()
+            .map(|w| (b'w', [w.a.x, w.a.y, w.b.x, w.b.y]));
         let openings = storey.openings.iter().map(|o| {
             let kind = match o.kind {
                 walkedit_engine::building::plan::OpeningKind::Door { .. } => b'd',

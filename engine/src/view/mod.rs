@@ -18,7 +18,7 @@ pub use frame_input::{FrameInput, SelectionDisplay, TRANSPARENT_ALPHA};
 pub use frustum::Frustum;
 pub use overlay::{
     octahedron_radius, overlays_for, push_visibility_debug, LineSet, LineVertex, OverlayLines,
-    OverlayOptions, PortalDebug, BOX_MARGIN, CELL_COLOR, GUIDE_COLOR, CELL_OUTLINE_LIFT, HINT_X_COLOR,
-    HINT_Y_COLOR, HINT_Z_COLOR, HOVER_COLOR, LINE_VERTEX_FLOATS, PORTAL_COLOR, PORTAL_RECT_COLOR,
-    SEE_THROUGH_ALPHA, SELECTION_COLOR,
+    OverlayOptions, PortalDebug, BOX_MARGIN, CELL_COLOR, CELL_OUTLINE_LIFT, GUIDE_COLOR,
+    HINT_X_COLOR, HINT_Y_COLOR, HINT_Z_COLOR, HOVER_COLOR, LINE_VERTEX_FLOATS, PORTAL_COLOR,
+    PORTAL_RECT_COLOR, SEE_THROUGH_ALPHA, SELECTION_COLOR,
 };

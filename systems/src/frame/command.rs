@@ -317,7 +317,15 @@ impl fmt::Display for Command {
             Self::Option { name, value } => write!(f, "option.{name}={value}"),
             Self::Offset(v) => write!(f, "selection.offset={},{},{}", v.x, v.y, v.z),
             Self::Structure { item, a, b } => {
-                write!(f, "structure.{}={},{},{},{}", item.word(), a.x, a.y, b.x, b.y)
+                write!(
+                    f,
+                    "structure.{}={},{},{},{}",
+                    item.word(),
+                    a.x,
+                    a.y,
+                    b.x,
+                    b.y
+                )
             }
             Self::Joint { part, value } => write!(f, "joint.{part}={value}"),
             Self::Rotate { axis, degrees } => {

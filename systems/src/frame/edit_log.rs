@@ -25,17 +25,17 @@ use glam::Affine3A;
 use walkedit_ecs::{Entity, StateHash, StateHasher, World};
 
 use super::copies::append_copy;
-use super::restructure::{apply_plan, PlanEntities};
-use walkedit_engine::building::plan::Storey;
-use walkedit_engine::building::PlanEdit;
 use super::entities::object_row;
 use super::knapsack::Knapsack;
 use super::links::with_links;
 use super::placement_epoch::PlacementEpoch;
+use super::restructure::{apply_plan, PlanEntities};
 use super::selection::Selection;
 use super::stowed::{set_presence, Presence};
 use super::sync_spatial::{apply_pending, queue};
 use crate::components::Name;
+use walkedit_engine::building::plan::Storey;
+use walkedit_engine::building::PlanEdit;
 
 /// One object's move in a chunk: a transform node.
 #[derive(Clone, Debug, PartialEq)]

@@ -27,9 +27,9 @@ use walkedit_engine::visibility::Visibility;
 pub use crate::entity_index::ObjectEntities;
 
 use crate::components::{
-    Body, CachedLinks, CellSpan, ClassRef, DoorLeaf, Joint, Name, ObjectIndex, OpeningOrigin,
-    Part, Parts, PieceIndex, PlanIndex, Platform, Presence, SpatialSlot, Statement, Stowed,
-    Structure, StructureKind, Transform, UserAvatar, WorldBounds,
+    Body, CachedLinks, CellSpan, ClassRef, DoorLeaf, Joint, Name, ObjectIndex, OpeningOrigin, Part,
+    Parts, PieceIndex, PlanIndex, Platform, Presence, SpatialSlot, Statement, Stowed, Structure,
+    StructureKind, Transform, UserAvatar, WorldBounds,
 };
 
 /// The user name of the avatar at this workstation.
@@ -115,9 +115,10 @@ pub fn spawn_entities(world: &mut World, instances: Vec<Instance>) {
     let mut bare_walls = Vec::new();
     for (storey, plan) in db.scene.ast.storeys.iter().enumerate() {
         for (k, wall) in plan.walls.iter().enumerate() {
-            let piece = db.structure.pieces.iter().position(|p| {
-                p.storey == storey && p.kind == PieceKind::Wall && p.at == wall.at
-            });
+            let piece =
+                db.structure.pieces.iter().position(|p| {
+                    p.storey == storey && p.kind == PieceKind::Wall && p.at == wall.at
+                });
             match piece {
                 Some(i) => wall_index.push((i, k)),
                 None => bare_walls.push((

@@ -126,7 +126,11 @@ impl Run<'_> {
             Command::Program(name) => name.starts_with("knapsack."),
             _ => false,
         };
-        if !ours {
+        let structure = self
+            .world
+            .get_resource::<super::structure_edit::StructureEdit>()
+            .is_some_and(|s| s.took_delete);
+        if !ours || (structure && *command == Command::Delete) {
             return;
         }
         let label = command.to_string();

@@ -109,17 +109,15 @@ pub use pick::{pick, pick_at, pick_system};
 pub use picked::Picked;
 pub use placement_epoch::PlacementEpoch;
 pub use projection::{pixel_ray, world_to_pixel};
+pub use restructure::{
+    apply_plan, forget_change, plan_change, plan_entities, plan_motion, PlanEntities,
+};
 pub use schedule::frame_schedule;
 pub use selection::{Hover, Selection};
 pub use selection_markers::{mark_selection_system, MarkedSelection};
 pub use settings::{check_setting, RedoMode, SelectBy, SettingError, Settings};
-pub use restructure::{
-    apply_plan, forget_change, plan_change, plan_entities, plan_motion, PlanEntities,
-};
-pub use structure_edit::{
-    eye_storey, next_drawn, pick_structure, structure_system, StructureEdit,
-};
 pub use stowed::{mark_presence, set_presence, Presence, Presences, Stowed};
+pub use structure_edit::{eye_storey, next_drawn, pick_structure, structure_system, StructureEdit};
 pub use sync_spatial::{apply_pending, place_now, queue, sync_spatial_system, PendingPlacements};
 pub use undo::undo_system;
 pub use visible::visibility_system;

@@ -6,11 +6,11 @@
 //! Only existing objects reach the packet (unknown indices are dropped, so the renderer never
 //! refuses a frame). The hover box is shown only while shift or alt is held.
 
-use walkedit_ecs::{Entity, World};
-use walkedit_engine::database::WorldDb;
 use glam::{Affine3A, Quat, Vec3};
+use walkedit_ecs::{Entity, World};
 use walkedit_engine::building::plan::OpeningKind;
 use walkedit_engine::building::PieceKind;
+use walkedit_engine::database::WorldDb;
 use walkedit_engine::geom::Aabb;
 use walkedit_engine::view::{
     overlays_for, push_visibility_debug, Camera, FrameInput, OverlayLines, OverlayOptions,
@@ -146,7 +146,10 @@ pub fn fill_packet(world: &World, packet: &mut FramePacket) {
         push_visibility_debug(&mut packet.overlays, db, set, eye_cell);
     }
     if let Some(edit) = world.get_resource::<StructureEdit>() {
-        if let Some(h) = edit.hover.filter(|_| mods.shift && edit.selected != edit.hover) {
+        if let Some(h) = edit
+            .hover
+            .filter(|_| mods.shift && edit.selected != edit.hover)
+        {
             push_structure(&mut packet.overlays, world, h, HOVER_COLOR);
         }
         if let Some(selected) = edit.selected {
@@ -162,7 +165,10 @@ pub fn fill_packet(world: &World, packet: &mut FramePacket) {
 /// line through its thickness and height, an opening's cut through its wall, a piece's box.
 fn push_structure(overlays: &mut OverlayLines, world: &World, entity: Entity, color: [f32; 4]) {
     let db = world.resource::<WorldDb>();
-    let (Some(s), index) = (world.get::<Structure>(entity), world.get::<PlanIndex>(entity)) else {
+    let (Some(s), index) = (
+        world.get::<Structure>(entity),
+        world.get::<PlanIndex>(entity),
+    ) else {
         return;
     };
     let Some(plan) = db.scene.ast.storeys.get(s.storey) else {

@@ -16,8 +16,8 @@
 
 use glam::{Affine3A, Quat, Vec2, Vec3};
 use walkedit_ecs::{Entity, World};
-use walkedit_engine::building::plan::Storey;
 use walkedit_engine::building::edit::openings_of;
+use walkedit_engine::building::plan::Storey;
 use walkedit_engine::building::{PieceKind, PlanEdit, PlanError, StoreyRebuild};
 use walkedit_engine::database::WorldDb;
 use walkedit_engine::visibility::Visibility;
@@ -156,10 +156,13 @@ pub fn apply_plan(
     world.resource_mut::<ObjectEntities>().set_pieces(pieces);
     for (k, &e) in openings.iter().enumerate() {
         let opening = &plan.openings[k];
-        let origin = world.get::<OpeningOrigin>(e).copied().unwrap_or(OpeningOrigin {
-            a: opening.a,
-            b: opening.b,
-        });
+        let origin = world
+            .get::<OpeningOrigin>(e)
+            .copied()
+            .unwrap_or(OpeningOrigin {
+                a: opening.a,
+                b: opening.b,
+            });
         let _ = world.insert(
             e,
             (
@@ -300,7 +303,13 @@ fn entities_after(
 /// openings get bare entities; nothing else changes until the node is done). `None` for a
 /// storey the building lacks.
 pub fn plan_change(world: &mut World, storey: usize, edits: Vec<PlanEdit>) -> Option<PlanChange> {
-    let before = world.resource::<WorldDb>().scene.ast.storeys.get(storey)?.clone();
+    let before = world
+        .resource::<WorldDb>()
+        .scene
+        .ast
+        .storeys
+        .get(storey)?
+        .clone();
     let entities_before = plan_entities(world, storey);
     let mut plan = before.clone();
     let mut entities = entities_before.clone();
@@ -327,7 +336,12 @@ pub fn forget_change(world: &mut World, change: &PlanChange) {
         .chain(&change.entities_before.openings)
         .copied()
         .collect();
-    for &e in change.entities_after.walls.iter().chain(&change.entities_after.openings) {
+    for &e in change
+        .entities_after
+        .walls
+        .iter()
+        .chain(&change.entities_after.openings)
+    {
         if !old.contains(&e) && world.get::<Structure>(e).is_none() {
             let _ = world.despawn(e);
         }

@@ -205,6 +205,7 @@ pub fn frame_schedule() -> Schedule {
         )
         .with(
             applies_the_log(System::new("knapsack", knapsack_system))
+                .reads_resource::<StructureEdit>()
                 .reads_resource::<InputFrame>()
                 .reads_resource::<GroupJob>()
                 .reads_resource::<Registry>()

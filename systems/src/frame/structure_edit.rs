@@ -100,6 +100,9 @@ pub struct StructureEdit {
     pub guide: Option<[Vec3; 2]>,
     /// How many walls and openings were drawn in the session (each names its statement).
     pub drawn: u32,
+    /// Whether this frame's `delete` was taken by a wall, door or window (the object
+    /// selection's `delete` then does nothing).
+    pub took_delete: bool,
     drag: Option<WallDrag>,
 }
 
@@ -190,9 +193,13 @@ pub fn pick_structure(world: &World, ray: &Ray) -> Option<(Entity, Vec3)> {
         .filter(|(t, _)| *t < t_hit)
         .min_by(|a, b| a.0.total_cmp(&b.0));
     if let Some((t, at)) = opening {
-        let (storey, k) = db.scene.ast.storeys.iter().enumerate().find_map(|(s, plan)| {
-            Some((s, plan.openings.iter().position(|o| o.at == at)?))
-        })?;
+        let (storey, k) = db
+            .scene
+            .ast
+            .storeys
+            .iter()
+            .enumerate()
+            .find_map(|(s, plan)| Some((s, plan.openings.iter().position(|o| o.at == at)?)))?;
         let entity = *plan_entities(world, storey).openings.get(k)?;
         return Some((entity, ray.at(t)));
     }
@@ -229,6 +236,7 @@ pub fn structure_system(world: &mut World) {
         edit: world.resource::<StructureEdit>().clone(),
         notice: None,
     };
+    frame.edit.took_delete = false;
     for command in &input.commands {
         match command {
             Command::Structure { item, a, b } => draw(world, &mut frame, *item, *a, *b),
@@ -380,7 +388,8 @@ fn onto_wall(plan: &Storey, a: Vec2, b: Vec2) -> Option<(Vec2, Vec2)> {
         .iter()
         .filter_map(|w| {
             let d = w.b - w.a;
-            let t = ((mid - w.a).dot(d) / d.length_squared().max(f32::MIN_POSITIVE)).clamp(0.0, 1.0);
+            let t =
+                ((mid - w.a).dot(d) / d.length_squared().max(f32::MIN_POSITIVE)).clamp(0.0, 1.0);
             let dist = (w.a + d * t - mid).length();
             (dist <= w.thickness * 0.5 + 0.05).then_some((w, dist))
         })
@@ -395,6 +404,7 @@ fn delete(world: &mut World, frame: &mut Frame) {
     let Some(entity) = frame.edit.selected else {
         return;
     };
+    frame.edit.took_delete = true;
     let (Some(s), Some(k)) = (
         world.get::<Structure>(entity).copied(),
         world.get::<PlanIndex>(entity).copied(),
@@ -408,9 +418,11 @@ fn delete(world: &mut World, frame: &mut Frame) {
             openings_of(&plan, k.0),
             "structure.delete_wall",
         ),
-        StructureKind::Door | StructureKind::Window => {
-            (PlanEdit::DeleteOpening(k.0), vec![k.0], "structure.delete_opening")
-        }
+        StructureKind::Door | StructureKind::Window => (
+            PlanEdit::DeleteOpening(k.0),
+            vec![k.0],
+            "structure.delete_opening",
+        ),
         StructureKind::Piece(_) => {
             frame.notice = Some("delete: stairs cannot be deleted".to_owned());
             return;
@@ -421,7 +433,12 @@ fn delete(world: &mut World, frame: &mut Frame) {
     let leaves: Vec<Operation> = openings
         .iter()
         .filter_map(|&o| entities.openings.get(o))
-        .flat_map(|&o| world.get::<Parts>(o).map(|p| p.0.clone()).unwrap_or_default())
+        .flat_map(|&o| {
+            world
+                .get::<Parts>(o)
+                .map(|p| p.0.clone())
+                .unwrap_or_default()
+        })
         .map(|leaf| Operation::Delete {
             object: leaf,
             links_before: crate::association::Links::none(),
@@ -436,7 +453,13 @@ fn delete(world: &mut World, frame: &mut Frame) {
 /// The drag of the wall `entity` grabbed at `point`, if it is a wall.
 fn begin_drag(world: &World, entity: Entity, point: Vec3) -> Option<WallDrag> {
     let (storey, wall) = wall_of(world, entity)?;
-    let before = world.resource::<WorldDb>().scene.ast.storeys.get(storey)?.clone();
+    let before = world
+        .resource::<WorldDb>()
+        .scene
+        .ast
+        .storeys
+        .get(storey)?
+        .clone();
     let w = *before.walls.get(wall)?;
     let normal = (w.b - w.a).perp().normalize_or_zero();
     if normal == Vec2::ZERO {
@@ -493,14 +516,7 @@ fn wall_dependents(
         let (along, across) = plan_interval(&bounds, w.a, dir, normal);
         let on_face = (across.0 - half).abs() <= ON_FACE || (across.1 + half).abs() <= ON_FACE;
         let within = along.0 >= -ON_FACE && along.1 <= len + ON_FACE;
-        if on_face
-            && within
-            && behaviors
-                .of(e)
-                .associations
-                .iter()
-                .any(|a| a == "on-wall")
-        {
+        if on_face && within && behaviors.of(e).associations.iter().any(|a| a == "on-wall") {
             seeds.push(e);
         }
     }
@@ -658,6 +674,49 @@ fn furniture_limit(world: &World, drag: &WallDrag, wanted: f32) -> (f32, Option<
     (limit, blocker)
 }
 
+/// The furthest the dragged wall's centre line may sweep from its current offset towards
+/// `wanted` without passing over a flight of stairs, a hole or an elevator shaft of its storey
+/// (it stops on the near edge), and what it stopped at.
+fn void_limit(db: &WorldDb, drag: &WallDrag, wanted: f32) -> (f32, Option<&'static str>) {
+    let plan = &drag.before;
+    let w = plan.walls[drag.wall];
+    let dir = (w.b - w.a).normalize_or_zero();
+    let len = (w.b - w.a).length();
+    let mut voids: Vec<(Aabb, &'static str)> = Vec::new();
+    let flat = |r: &walkedit_engine::building::plan::Rect| {
+        Aabb::from_corners(r.min.extend(0.0), r.max.extend(0.0))
+    };
+    voids.extend(plan.stairs.iter().map(|t| (flat(&t.rect), "stairs")));
+    voids.extend(plan.holes.iter().map(|h| (flat(h), "hole")));
+    for other in &db.scene.ast.storeys {
+        for e in &other.elevators {
+            let lo = e.stops.iter().copied().fold(f32::INFINITY, f32::min);
+            let hi = e.stops.iter().copied().fold(f32::NEG_INFINITY, f32::max);
+            if plan.z > lo + 1e-3 && plan.z <= hi + 1e-3 {
+                voids.push((flat(&e.rect), "elevator shaft"));
+            }
+        }
+    }
+    const EPS: f32 = 1e-3;
+    let mut limit = wanted;
+    let mut what = None;
+    for (r, name) in voids {
+        let (along, across) = plan_interval(&r, w.a, dir, drag.normal);
+        if along.1 <= EPS || along.0 >= len - EPS || across.1 - across.0 <= 2.0 * EPS {
+            continue;
+        }
+        if wanted > drag.offset && across.0 >= drag.offset - EPS && across.0 < limit {
+            limit = across.0;
+            what = Some(name);
+        }
+        if wanted < drag.offset && across.1 <= drag.offset + EPS && across.1 > limit {
+            limit = across.1;
+            what = Some(name);
+        }
+    }
+    (limit, what)
+}
+
 /// One frame of a wall drag: towards the offset the pointer asks, as far as the plan and (with
 /// collision on) the furniture allow.
 fn drag_to(world: &mut World, frame: &mut Frame, ray: &Ray) {
@@ -668,6 +727,11 @@ fn drag_to(world: &mut World, frame: &mut Frame, ray: &Ray) {
         return;
     };
     frame.edit.guide = guide;
+    let (limit, void) = void_limit(world.resource::<WorldDb>(), &drag, wanted);
+    if let Some(what) = void {
+        frame.notice = Some(format!("the wall stops: it would cross the {what}"));
+        wanted = limit;
+    }
     if world.resource::<Settings>().collision {
         let (limit, blocker) = furniture_limit(world, &drag, wanted);
         if let Some(name) = blocker {
@@ -679,7 +743,12 @@ fn drag_to(world: &mut World, frame: &mut Frame, ray: &Ray) {
         return;
     }
     let mut drag = drag;
-    let target = match apply_plan(world, drag.storey, moved_plan(&drag, wanted), &drag.entities_now) {
+    let target = match apply_plan(
+        world,
+        drag.storey,
+        moved_plan(&drag, wanted),
+        &drag.entities_now,
+    ) {
         Ok((_, entities)) => {
             drag.entities_now = entities;
             Some(wanted)
@@ -708,12 +777,17 @@ fn drag_to(world: &mut World, frame: &mut Frame, ray: &Ray) {
                 }
             }
             found.and_then(|offset| {
-                apply_plan(world, drag.storey, moved_plan(&drag, offset), &drag.entities_now)
-                    .ok()
-                    .map(|(_, entities)| {
-                        drag.entities_now = entities;
-                        offset
-                    })
+                apply_plan(
+                    world,
+                    drag.storey,
+                    moved_plan(&drag, offset),
+                    &drag.entities_now,
+                )
+                .ok()
+                .map(|(_, entities)| {
+                    drag.entities_now = entities;
+                    offset
+                })
             })
         }
     };

@@ -1,0 +1,265 @@
+//! Live structure editing (thesis §5.1) replayed on `tests/scenes/structure-room.walk`: a wall
+//! dragged with its joins, openings and the picture on it, the chair on the floor staying; walls
+//! drawn and deleted, doors cut, cells splitting and merging; invalid drags stopped with a
+//! notice; undo and redo; the visible sets staying conservative after the edit.
+
+use glam::{Vec3, Vec4};
+use walkedit::app::App;
+use walkedit::session::state::StateDoc;
+use walkedit_engine::database::ProbeTarget;
+use walkedit_engine::geom::Ray;
+use walkedit_engine::spatial::exclude_none;
+use walkedit_engine::view::Camera;
+use walkedit_engine::visibility::{Visibility, VisibleSet};
+use walkedit_tests::scenario::{
+    assert_near, command, drag, frame, object, replay, scene, session, state,
+};
+
+const ROOM: &str = "structure-room.walk";
+
+/// The plan of `name` in `s`.
+fn plan(s: &StateDoc, name: &str) -> [[f32; 2]; 2] {
+    s.structure
+        .iter()
+        .find(|p| p.name == name)
+        .unwrap_or_else(|| panic!("no {name} in the state"))
+        .plan
+}
+
+/// The cell of the app's building at `p`, and its area.
+fn cell_area(app: &App, p: Vec3) -> f32 {
+    let cells = &app.db().cells;
+    let c = cells.cell_at(p).expect("a cell there");
+    cells.cells[c.index()].area()
+}
+
+/// The frames of a shift-drag of the east wall 1 m east, grabbed at its inner face from the
+/// east room.
+fn east_wall_out() -> Vec<String> {
+    let grab = Vec3::new(9.9, 1.5, 1.5);
+    let through: Vec<Vec3> = (1..=10)
+        .map(|i| grab + Vec3::X * (i as f32 * 0.1))
+        .collect();
+    drag("left", &["shift"], grab, &through)
+}
+
+const EYE: Vec3 = Vec3::new(7.0, 1.5, 1.6);
+
+#[test]
+fn dragging_a_wall_out_grows_its_room_stretches_its_joins_and_carries_the_picture() {
+    let before = state(&replay(scene(ROOM), &session(EYE, 0.0, 0.0, &[])));
+    let app = replay(scene(ROOM), &session(EYE, 0.0, 0.0, &east_wall_out()));
+    let after = state(&app);
+    assert_eq!(app.notice(), None);
+    assert_eq!(plan(&after, "ground.wall1"), [[11.0, 0.0], [11.0, 6.0]]);
+    // The south and north walls stretch to the new corners; the partition stays.
+    assert_eq!(plan(&after, "ground.wall0"), [[0.0, 0.0], [11.0, 0.0]]);
+    assert_eq!(plan(&after, "ground.wall2"), [[11.0, 6.0], [0.0, 6.0]]);
+    assert_eq!(plan(&after, "ground.wall4"), plan(&before, "ground.wall4"));
+    // The east room's cell grows by 1 m × 6 m.
+    let grown = cell_area(&app, Vec3::new(8.0, 1.0, 1.0));
+    assert!((grown - 36.0).abs() < 1e-3, "east room area {grown}");
+    assert_eq!(after.cells, before.cells);
+    // The picture went with the wall; the chair stayed.
+    assert_near(
+        "picture",
+        object(&after, "east_picture").position,
+        object(&before, "east_picture").position + Vec3::X,
+        1e-4,
+    );
+    assert_eq!(
+        object(&after, "chair").position,
+        object(&before, "chair").position
+    );
+    // Probes meet the wall where it is now.
+    let ray = Ray::new(Vec3::new(8.0, 1.0, 1.0), Vec3::X);
+    let hit = app
+        .db()
+        .spatial
+        .first_hit(&ray, f32::MAX, &exclude_none)
+        .unwrap();
+    assert!(
+        (hit.point.x - 10.9).abs() < 1e-4,
+        "the wall's face: {}",
+        hit.point
+    );
+    conservative_from_around(&app, 50);
+}
+
+/// Checks the portal walk is conservative from `n` eyes in and around the east room: every
+/// object and piece a pixel ray hits is in the visible set.
+fn conservative_from_around(app: &App, n: usize) {
+    let db = app.db();
+    let vis = app.world().resource::<Visibility>();
+    let mut set = VisibleSet::new();
+    let aspect = 16.0 / 9.0;
+    for k in 0..n {
+        let f = k as f32 / n as f32;
+        let eye = Vec3::new(
+            5.6 + 5.0 * f,
+            0.6 + 4.8 * ((k * 7 % n) as f32 / n as f32),
+            1.6,
+        );
+        let camera = Camera::new(
+            eye,
+            360.0 * ((k * 11 % n) as f32 / n as f32),
+            -20.0 + 40.0 * f,
+        );
+        vis.compute(db, &camera, aspect, &mut set);
+        let inverse = camera.view_projection(aspect).inverse();
+        for y in 0..18 {
+            for x in 0..32 {
+                let ndc = Vec4::new(
+                    (x as f32 + 0.5) / 16.0 - 1.0,
+                    (y as f32 + 0.5) / 9.0 - 1.0,
+                    0.5,
+                    1.0,
+                );
+                let far = inverse * ndc;
+                let ray = Ray::new(eye, far.truncate() / far.w - eye);
+                let Some(hit) = db.spatial.first_hit(&ray, f32::MAX, &exclude_none) else {
+                    continue;
+                };
+                match ProbeTarget::from_id(hit.id) {
+                    ProbeTarget::Object(i) => assert!(
+                        set.instances.binary_search(&(i as u32)).is_ok(),
+                        "eye {k} {eye}: object {i} hit but not visible"
+                    ),
+                    ProbeTarget::Structure(p) => assert!(
+                        set.pieces.binary_search(&(p as u32)).is_ok(),
+                        "eye {k} {eye}: piece {} hit but not visible",
+                        db.structure.pieces[p].name
+                    ),
+                    ProbeTarget::Platform(_) => {}
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn undo_and_redo_of_a_wall_drag_restore_each_state_exactly() {
+    let before = state(&replay(scene(ROOM), &session(EYE, 0.0, 0.0, &[])));
+    let moved = state(&replay(
+        scene(ROOM),
+        &session(EYE, 0.0, 0.0, &east_wall_out()),
+    ));
+    let mut frames = east_wall_out();
+    frames.push(frame(&[command("undo")]));
+    let undone = state(&replay(scene(ROOM), &session(EYE, 0.0, 0.0, &frames)));
+    assert_eq!(undone.structure, before.structure);
+    assert_eq!(undone.objects, before.objects);
+    assert_eq!(undone.hash, before.hash);
+    frames.push(frame(&[command("redo")]));
+    let redone = state(&replay(scene(ROOM), &session(EYE, 0.0, 0.0, &frames)));
+    assert_eq!(redone.structure, moved.structure);
+    assert_eq!(redone.objects, moved.objects);
+    assert_eq!(redone.hash, moved.hash);
+    assert_ne!(moved.hash, before.hash);
+}
+
+#[test]
+fn a_drawn_wall_splits_a_room_a_door_cut_into_it_lets_the_walker_through_beside_it_not() {
+    let split = frame(&[command("structure.wall=5,4.5,10,4.5")]);
+    let door = frame(&[command("structure.door=7,4.5,8,4.5")]);
+    let before = state(&replay(scene(ROOM), &session(EYE, 0.0, 0.0, &[])));
+    let app = replay(
+        scene(ROOM),
+        &session(EYE, 0.0, 0.0, std::slice::from_ref(&split)),
+    );
+    assert_eq!(app.notice(), None);
+    let after = state(&app);
+    assert_eq!(after.cells, before.cells + 1, "the east room is split");
+    assert_eq!(plan(&after, "ground.wall5"), [[5.0, 4.5], [10.0, 4.5]]);
+    let south = app.db().cells.cell_at(Vec3::new(8.0, 2.0, 1.0));
+    let north = app.db().cells.cell_at(Vec3::new(8.0, 5.0, 1.0));
+    assert_ne!(south, north);
+    // The door joins them again by a portal.
+    let app = replay(
+        scene(ROOM),
+        &session(EYE, 0.0, 0.0, &[split.clone(), door.clone()]),
+    );
+    assert_eq!(app.notice(), None);
+    let s = state(&app);
+    assert_eq!(plan(&s, "ground.door1"), [[7.0, 4.5], [8.0, 4.5]]);
+    let cells = &app.db().cells;
+    let (south, north) = (
+        cells.cell_at(Vec3::new(8.0, 2.0, 1.0)).unwrap(),
+        cells.cell_at(Vec3::new(8.0, 5.0, 1.0)).unwrap(),
+    );
+    assert!(
+        cells.neighbours(south).any(|(_, c)| c == north),
+        "a portal joins them"
+    );
+    // A walker heading north through the door gets through; one beside it is stopped.
+    let walk = |x: f32| {
+        let mut frames = vec![split.clone(), door.clone(), frame(&[command("view.walk")])];
+        let step = "{ \"walk\": { \"forward\": 2.0, \"strafe\": 0.0, \"turn_deg\": 0.0, \"pitch_deg\": 0.0 } }";
+        frames.extend((0..128).map(|_| frame(&[step.to_owned()])));
+        replay(
+            scene(ROOM),
+            &session(Vec3::new(x, 2.0, 1.6), 90.0, 0.0, &frames),
+        )
+        .pose()
+        .eye
+    };
+    let through = walk(7.5);
+    assert!(through.y > 5.0, "through the door: {through}");
+    let beside = walk(6.0);
+    assert!(beside.y < 4.4, "stopped by the wall: {beside}");
+}
+
+#[test]
+fn deleting_the_partition_merges_the_rooms_and_undo_splits_them_again() {
+    let before = state(&replay(scene(ROOM), &session(EYE, 180.0, 0.0, &[])));
+    let select = frame(&[
+        walkedit_tests::scenario::pointer(Vec3::new(5.1, 1.0, 1.5)),
+        walkedit_tests::scenario::down("left", &["shift"]),
+    ]);
+    let release = frame(&[walkedit_tests::scenario::up("left")]);
+    let frames = vec![select, release, frame(&[command("delete")])];
+    let app = replay(scene(ROOM), &session(EYE, 180.0, 0.0, &frames));
+    assert_eq!(app.notice(), None);
+    let after = state(&app);
+    assert_eq!(after.cells, before.cells - 1, "the rooms merged");
+    assert!(
+        after.structure.iter().all(|p| p.name != "ground.door0"),
+        "its door went too"
+    );
+    assert!(after.structure.iter().all(|p| p.name != "ground.wall4"));
+    let cells = &app.db().cells;
+    assert_eq!(
+        cells.cell_at(Vec3::new(3.0, 1.0, 1.0)),
+        cells.cell_at(Vec3::new(8.0, 1.0, 1.0))
+    );
+    let mut undo = frames.clone();
+    undo.push(frame(&[command("undo")]));
+    let undone = state(&replay(scene(ROOM), &session(EYE, 180.0, 0.0, &undo)));
+    assert_eq!(undone.structure, before.structure);
+    assert_eq!(undone.cells, before.cells);
+    assert_eq!(undone.hash, before.hash);
+}
+
+#[test]
+fn a_wall_dragged_into_the_stairwell_stops_at_its_edge_with_a_notice() {
+    // The partition (x = 5) dragged 4 m west, across the stairs (x 1 .. 2.5).
+    let grab = Vec3::new(5.1, 1.0, 1.5);
+    let through: Vec<Vec3> = (1..=8).map(|i| grab - Vec3::X * (i as f32 * 0.5)).collect();
+    let app = replay(
+        scene(ROOM),
+        &session(EYE, 180.0, 0.0, &drag("left", &["shift"], grab, &through)),
+    );
+    let notice = app.notice().unwrap_or_default().to_owned();
+    assert!(notice.contains("stairs"), "{notice}");
+    let s = state(&app);
+    let [a, b] = plan(&s, "ground.wall4");
+    assert_eq!(a[0], b[0]);
+    assert!(
+        (a[0] - 2.5).abs() <= 0.011,
+        "stopped at the stairs' edge, not {}",
+        a[0]
+    );
+    // Its door went with it.
+    let [d0, _] = plan(&s, "ground.door0");
+    assert_eq!(d0[0], a[0]);
+}
