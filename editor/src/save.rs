@@ -169,6 +169,12 @@ impl Saver {
             .zip(values)
             .filter_map(|(leaf, v)| Some((leaf.at, v?)))
             .collect();
+        // The plans as loaded, when live structure editing changed them.
+        self.options.loaded_plans = if db.loaded_storeys == db.scene.ast.storeys {
+            Vec::new()
+        } else {
+            db.loaded_storeys.clone()
+        };
         self.save(db, &walkedit_systems::objects::placed_instances(world))
     }
 

@@ -263,3 +263,126 @@ fn a_wall_dragged_into_the_stairwell_stops_at_its_edge_with_a_notice() {
     let [d0, _] = plan(&s, "ground.door0");
     assert_eq!(d0[0], a[0]);
 }
+
+/// The frames of every kind of structure edit: the east wall dragged out, a wall drawn, a door
+/// cut into it, the partition selected and deleted.
+fn every_edit() -> Vec<String> {
+    let mut frames = east_wall_out();
+    frames.push(frame(&[command("structure.wall=6,4.5,11,4.5")]));
+    frames.push(frame(&[command("structure.door=8,4.5,9,4.5")]));
+    frames.push(frame(&[command("selection.clear")]));
+    frames.push(frame(&[
+        command("view.fly"),
+        format!(
+            "{{ \"camera\": {{ \"eye\": [7, 1.5, 1.6], \"yaw_deg\": 180, \"pitch_deg\": 0, \"fov_y_deg\": 60, \"mode\": \"fly\" }} }}"
+        ),
+    ]));
+    frames.push(frame(&[
+        walkedit_tests::scenario::pointer(Vec3::new(5.1, 1.0, 1.5)),
+        walkedit_tests::scenario::down("left", &["shift"]),
+    ]));
+    frames.push(frame(&[walkedit_tests::scenario::up("left")]));
+    frames.push(frame(&[command("delete")]));
+    frames
+}
+
+#[test]
+fn saved_structure_edits_reload_to_the_same_structure_and_touch_only_their_lines() {
+    let scenes = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    let dir = std::env::temp_dir().join(format!("walkedit-structure-wb-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join(ROOM);
+    std::fs::copy(scenes.join(ROOM), &file).unwrap();
+    let original = std::fs::read_to_string(&file).unwrap();
+    let load = || {
+        walkedit_engine::database::load_path(&file, &mut walkedit_engine::progress::Silent)
+            .unwrap()
+            .0
+    };
+    let app = replay(load(), &session(EYE, 0.0, 0.0, &every_edit()));
+    let edited = state(&app);
+    let line = walkedit::save::Saver::default()
+        .save_world(app.world())
+        .expect("the save is written");
+    assert!(
+        line.contains("4 statement(s) replaced, 2 added, 2 removed"),
+        "{line}"
+    );
+    let text = std::fs::read_to_string(&file).unwrap();
+    // Moved walls rewritten in place, the deleted partition and its door gone, the new wall
+    // and door after the ground storey's last statement; every other line as it was.
+    let lines: Vec<&str> = text.lines().collect();
+    let old: Vec<&str> = original.lines().collect();
+    assert_eq!(lines[..5], old[..5], "the comments and the storey line");
+    assert_eq!(lines[5], "wall 0 0 11 0 thickness=0.2");
+    assert_eq!(lines[6], "wall 11 0 11 6 thickness=0.2");
+    assert_eq!(lines[7], "wall 11 6 0 6 thickness=0.2");
+    assert_eq!(lines[8], old[8], "the west wall");
+    assert_eq!(lines[9], old[11], "the slab (partition and door removed)");
+    assert_eq!(lines[10], old[12], "the stairs");
+    assert_eq!(lines[11], "wall 6 4.5 11 4.5 thickness=0.2");
+    assert_eq!(lines[12], "door 8 4.5 9 4.5 head=2.1");
+    let n = old.len();
+    assert_eq!(lines.len(), n);
+    assert_eq!(
+        lines[13..n - 2],
+        old[13..n - 2],
+        "the upper storey and the classes"
+    );
+    assert_eq!(
+        lines[n - 2],
+        "instance east_picture picture rotate z 90 translate 10.885 3 1.2",
+        "the picture moved with the wall"
+    );
+    assert_eq!(lines[n - 1], old[n - 1], "the chair stayed");
+    let again = state(&replay(load(), &session(EYE, 0.0, 0.0, &[])));
+    let planned = |s: &StateDoc| -> Vec<(String, [[f32; 2]; 2])> {
+        s.structure
+            .iter()
+            .map(|p| (p.name.clone(), p.plan))
+            .collect()
+    };
+    assert_eq!(planned(&again), planned(&edited));
+    assert_eq!(again.cells, edited.cells);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn an_edit_script_of_structure_edits_redone_onto_a_fresh_load_gives_the_same_state() {
+    let app = replay(scene(ROOM), &session(EYE, 0.0, 0.0, &every_edit()));
+    let edited = state(&app);
+    let log = app.world().resource::<walkedit::app::EditLog>();
+    let script = walkedit::app::script_of(app.world(), log);
+    let text = script.to_text();
+    assert!(text.contains("move-wall ground 1 11 0 11 6"), "{text}");
+    assert!(text.contains("add-wall ground 6 4.5 11 4.5 0.2"), "{text}");
+    assert!(text.contains("add-door ground 8 4.5 9 4.5 2.1"), "{text}");
+    assert!(text.contains("delete-wall ground 4"), "{text}");
+    let (parsed, lines) =
+        walkedit::script::Script::parse_with_lines(&text, "s.walkscript").unwrap();
+    assert_eq!(parsed, script);
+    let mut fresh = replay(scene(ROOM), &session(EYE, 0.0, 0.0, &[]));
+    walkedit::app::redo_script(fresh.world_mut(), &parsed, &lines, "s.walkscript").unwrap();
+    let redone = state(&fresh);
+    assert_eq!(redone.structure, edited.structure);
+    assert_eq!(redone.objects, edited.objects);
+    assert_eq!(redone.cells, edited.cells);
+    // The avatar and selection differ (the script moves neither); the plan and objects agree.
+    let mut same = redone.clone();
+    same.avatar = edited.avatar;
+    same.selection.clone_from(&edited.selection);
+    assert_eq!(same.compute_hash(), edited.compute_hash());
+    // A script whose structure edit cannot be built is refused before anything changes.
+    let bad = walkedit::script::Script::parse(
+        "walkedit-script 1\nmove-wall ground 4 2 0 2 6\nchunk\n",
+        "bad",
+    )
+    .unwrap();
+    let mut fresh = replay(scene(ROOM), &session(EYE, 0.0, 0.0, &[]));
+    let e = walkedit::app::redo_script(fresh.world_mut(), &bad, &[2, 3], "bad").unwrap_err();
+    assert!(
+        e.to_string().contains("bad:2:1") && e.to_string().contains("stairs"),
+        "{e}"
+    );
+}

@@ -20,7 +20,7 @@ use walkedit_systems::objects::Objects;
 
 use crate::script::{Script, ScriptOp};
 use crate::session::SessionError;
-use walkedit_engine::building::plan::Storey;
+use walkedit_engine::building::plan::{drawn_at, Storey};
 use walkedit_engine::building::{check_storey, PlanEdit};
 use walkedit_engine::database::WorldDb;
 use walkedit_systems::frame::{
@@ -106,9 +106,16 @@ pub fn script_from(world: &World, log: &EditLog, first: usize) -> Script {
                 Operation::Load { .. } => {}
                 Operation::Plan(change) => {
                     for edit in &change.edits {
+                        // A drawn statement's position is the session's, not the script's.
+                        let mut edit = edit.clone();
+                        match &mut edit {
+                            PlanEdit::AddWall(w) => w.at = drawn_at(0),
+                            PlanEdit::AddOpening(o) => o.at = drawn_at(0),
+                            _ => {}
+                        }
                         ops.push(ScriptOp::Structure {
                             storey: change.before.name.clone(),
-                            edit: edit.clone(),
+                            edit,
                         });
                     }
                 }

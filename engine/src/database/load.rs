@@ -186,6 +186,7 @@ pub fn load_scene(
         crate::physics::structure::ConvexStructure::build(&structure)
     });
     let db = WorldDb {
+        loaded_storeys: scene.ast.storeys.clone(),
         scene,
         classes,
         structure,

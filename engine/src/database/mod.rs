@@ -143,6 +143,9 @@ pub struct WorldDb {
     /// The door leaves, storey by storey in plan order; leaf `i`'s object row is
     /// [`DoorLeafDef`]'s `row`.
     pub door_leaves: Vec<door_leaf::DoorLeafDef>,
+    /// The storeys' plans as loaded (`scene.ast.storeys` holds them as they stand after live
+    /// structure editing): what writeback compares them with.
+    pub loaded_storeys: Vec<crate::building::plan::Storey>,
     /// How many times the structure was edited ([`WorldDb::restructure`]): the renderer takes
     /// the new structure meshes when it changes.
     pub structure_epoch: u64,

@@ -97,6 +97,13 @@ pub struct WritebackOptions {
     /// Door leaves as they stand (the `door` statement, degrees open): a statement whose
     /// `open=` differs (by more than [`JOINT_TOLERANCE`]) is rewritten with the new angle.
     pub doors: Vec<(SourcePos, f32)>,
+    /// The storeys' plans as the scene was loaded, when live structure editing changed the
+    /// scene's plans (`scene.ast.storeys` then holds them as they stand; empty: no plan
+    /// edits). Each wall, door and window statement is matched by its position: a moved one's
+    /// line is rewritten in place, a deleted one's removed, and the statements drawn in the
+    /// session ([`crate::building::plan::DRAWN_FILE`]) are appended after the storey's last
+    /// plan statement, walls then openings, in plan order.
+    pub loaded_plans: Vec<crate::building::plan::Storey>,
 }
 
 /// A class to declare in the root file, before the objects appended there that use it.
@@ -115,6 +122,7 @@ impl Default for WritebackOptions {
             written_before: BTreeMap::new(),
             new_classes: Vec::new(),
             doors: Vec::new(),
+            loaded_plans: Vec::new(),
         }
     }
 }
@@ -429,11 +437,13 @@ pub fn write_back_with(
     Ok(report)
 }
 
-/// What to do at one line: the statements that take its place (none: it goes).
+/// What to do at one line: the statements that take its place (none: it goes), or, with
+/// `keep`, the statements written after it (the line itself stays as it is).
 #[derive(Debug)]
 struct LineEdit {
     at: SourcePos,
     lines: Vec<String>,
+    keep: bool,
 }
 
 /// The edits of every file, and the counts for the report.
@@ -529,12 +539,20 @@ fn plan(
             plan.replaced += 1;
             plan.added += lines.len() - 1;
         }
-        plan.edits
-            .entry(at.file)
-            .or_default()
-            .insert(at.line, LineEdit { at, lines });
+        plan.edits.entry(at.file).or_default().insert(
+            at.line,
+            LineEdit {
+                at,
+                lines,
+                keep: false,
+            },
+        );
     }
+    let handled = plan_statements(scene, options, &mut plan)?;
     for &(at, open) in &options.doors {
+        if handled.contains(&at) {
+            continue;
+        }
         let Some(opening) = scene
             .ast
             .storeys
@@ -562,6 +580,7 @@ fn plan(
             LineEdit {
                 at,
                 lines: vec![crate::scene::write::opening_line(&written)],
+                keep: false,
             },
         );
     }
@@ -576,10 +595,118 @@ fn plan(
                     column: 1,
                 },
                 lines: appended,
+                keep: false,
             },
         );
     }
     Ok(plan)
+}
+
+/// The line edits of live structure editing (see [`WritebackOptions::loaded_plans`]): the
+/// openings handled (the door loop leaves them alone).
+fn plan_statements(
+    scene: &Scene,
+    options: &WritebackOptions,
+    plan: &mut Plan,
+) -> Result<BTreeSet<SourcePos>, WritebackError> {
+    use crate::building::plan::DRAWN_FILE;
+    use crate::scene::write::{opening_line, wall_line};
+    let mut handled = BTreeSet::new();
+    if options.loaded_plans.is_empty() {
+        return Ok(handled);
+    }
+    let located = |at: SourcePos| scene.located(at).to_string();
+    let open_of = |at: SourcePos| options.doors.iter().find(|d| d.0 == at).map(|d| d.1);
+    let edit = |plan: &mut Plan, at: SourcePos, lines: Vec<String>| {
+        if lines.is_empty() {
+            plan.removed += 1;
+        } else {
+            plan.replaced += 1;
+        }
+        plan.edits.entry(at.file).or_default().insert(
+            at.line,
+            LineEdit {
+                at,
+                lines,
+                keep: false,
+            },
+        );
+    };
+    for (loaded, now) in options.loaded_plans.iter().zip(&scene.ast.storeys) {
+        for w in &loaded.walls {
+            match now.walls.iter().find(|x| x.at == w.at) {
+                None => edit(plan, w.at, Vec::new()),
+                Some(x) if x != w => edit(plan, w.at, vec![wall_line(x)]),
+                Some(_) => {}
+            }
+        }
+        for o in &loaded.openings {
+            handled.insert(o.at);
+            let Some(x) = now.openings.iter().find(|x| x.at == o.at) else {
+                edit(plan, o.at, Vec::new());
+                continue;
+            };
+            let mut x = *x;
+            let mut leaf_moved = false;
+            if let (Some(leaf), Some(open)) = (x.leaf.as_mut(), open_of(o.at)) {
+                if (leaf.open - open).abs() > JOINT_TOLERANCE {
+                    leaf.open = ((f64::from(open) / JOINT_STEP).round() * JOINT_STEP) as f32;
+                    leaf_moved = true;
+                }
+            }
+            if x.a != o.a || x.b != o.b || x.kind != o.kind || leaf_moved {
+                edit(plan, o.at, vec![opening_line(&x)]);
+            }
+        }
+        let mut drawn: Vec<String> = now
+            .walls
+            .iter()
+            .filter(|w| w.at.file == DRAWN_FILE)
+            .map(wall_line)
+            .collect();
+        drawn.extend(
+            now.openings
+                .iter()
+                .filter(|o| o.at.file == DRAWN_FILE)
+                .map(opening_line),
+        );
+        if drawn.is_empty() {
+            continue;
+        }
+        // After the storey's last statement in its own file.
+        let file = loaded.at.file;
+        let anchor = std::iter::once(loaded.at)
+            .chain(loaded.walls.iter().map(|w| w.at))
+            .chain(loaded.openings.iter().map(|o| o.at))
+            .chain(loaded.slabs.iter().map(|r| r.at))
+            .chain(loaded.holes.iter().map(|r| r.at))
+            .chain(loaded.stairs.iter().map(|t| t.rect.at))
+            .chain(loaded.elevators.iter().map(|e| e.rect.at))
+            .filter(|at| at.file == file)
+            .max()
+            .unwrap_or(loaded.at);
+        if scene.files.get(file.0 as usize).is_none() {
+            return Err(WritebackError::NoStatement {
+                at: located(anchor),
+            });
+        }
+        plan.added += drawn.len();
+        let lines = plan.edits.entry(file).or_default();
+        match lines.get_mut(&anchor.line) {
+            Some(e) => e.lines.extend(drawn),
+            None => {
+                lines.insert(
+                    anchor.line,
+                    LineEdit {
+                        at: anchor,
+                        lines: drawn,
+                        keep: true,
+                    },
+                );
+            }
+        }
+    }
+    Ok(handled)
 }
 
 /// Fails when a name would be declared twice in the written scene.
@@ -727,6 +854,11 @@ fn edit_text(
     Ok(out)
 }
 
+/// The statements writeback edits in place (the first word of the line at the edit's column).
+const EDITABLE: &[&str] = &[
+    "instance", "door", "window", "wall", "slab", "hole", "stairs", "elevator", "storey",
+];
+
 /// Writes into `out` what takes the place of line `raw` (with its line ending; lines added
 /// after a last line without one end in `file_ending`); `None` when the line holds no
 /// `instance` statement at the edit's column.
@@ -752,14 +884,34 @@ fn replace_line(
         None => return None,
     };
     let statement = &body[start..];
-    // An `instance` line, or a `door` line whose leaf's angle changed.
-    let after_keyword = statement
-        .strip_prefix("instance")
-        .or_else(|| statement.strip_prefix("door"))?;
+    // An `instance` line, a plan statement edited live, or a door whose leaf's angle changed.
+    let after_keyword = EDITABLE
+        .iter()
+        .find_map(|keyword| statement.strip_prefix(keyword))?;
     if !after_keyword.is_empty() && !after_keyword.starts_with(char::is_whitespace) {
         return None;
     }
     let indent = &body[bom..start];
+    if edit.keep {
+        out.push_str(raw);
+        if ending.is_empty() {
+            out.push_str(file_ending);
+        }
+        for line in &edit.lines {
+            out.push_str(indent);
+            out.push_str(line);
+            out.push_str(if ending.is_empty() {
+                file_ending
+            } else {
+                ending
+            });
+        }
+        // A last line without an ending stays without one after what follows it.
+        if ending.is_empty() && out.ends_with(file_ending) {
+            out.truncate(out.len() - file_ending.len());
+        }
+        return Some(());
+    }
     // A trailing comment, with the spaces before it (neither line holds a quoted string).
     let comment = statement.find('#').map_or("", |hash| {
         let before = statement[..hash].trim_end().len();
