@@ -112,6 +112,7 @@ fn the_schedule_runs_its_systems_in_design_order() {
             "avatar_gravity",
             "pick",
             "drag",
+            "structure",
             "relocate",
             "associate",
             "group",

@@ -173,7 +173,8 @@ fn bad_statements_are_errors_or_warnings_with_their_positions() {
     assert!(e.message.contains("outside the building"), "{}", e.message);
 
     let mut p = base();
-    let hole = p.hole(7.0, 3.0, 9.0, 5.0);
+    // Beside the building: off the slab, and crossed by no wall (that is an error).
+    let hole = p.hole(8.5, 1.0, 9.5, 2.0);
     let steep = p.stairs(1.0, 1.0, 2.0, 2.0, Direction::PosX, 5);
     let outside = p.stairs(20.0, 1.0, 22.0, 2.0, Direction::PosY, 15);
     let b = build(&[p.done()]).expect("warnings only");

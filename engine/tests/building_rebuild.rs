@@ -25,6 +25,9 @@ fn storey(name: &str, z: f32, first_line: u32, upper: bool) -> Storey {
     p.done()
 }
 
+/// An edit of a storey's plan, in place.
+type Edit = Box<dyn Fn(&mut Storey)>;
+
 fn building() -> Vec<Storey> {
     vec![
         storey("ground", 0.0, 1, false),
@@ -158,7 +161,7 @@ fn an_edit_that_breaks_the_plan_is_refused_and_changes_nothing() {
         built.cells.cells.clone(),
         built.cells.portals.clone(),
     );
-    let cases: Vec<(Box<dyn Fn(&mut Storey)>, &str)> = vec![
+    let cases: Vec<(Edit, &str)> = vec![
         (
             Box::new(|s: &mut Storey| {
                 s.walls[4].a.x = 2.5;

@@ -273,9 +273,8 @@ fn every_edit() -> Vec<String> {
     frames.push(frame(&[command("selection.clear")]));
     frames.push(frame(&[
         command("view.fly"),
-        format!(
-            "{{ \"camera\": {{ \"eye\": [7, 1.5, 1.6], \"yaw_deg\": 180, \"pitch_deg\": 0, \"fov_y_deg\": 60, \"mode\": \"fly\" }} }}"
-        ),
+        r#"{ "camera": { "eye": [7, 1.5, 1.6], "yaw_deg": 180, "pitch_deg": 0, "fov_y_deg": 60, "mode": "fly" } }"#
+            .to_owned(),
     ]));
     frames.push(frame(&[
         walkedit_tests::scenario::pointer(Vec3::new(5.1, 1.0, 1.5)),
@@ -384,5 +383,152 @@ fn an_edit_script_of_structure_edits_redone_onto_a_fresh_load_gives_the_same_sta
     assert!(
         e.to_string().contains("bad:2:1") && e.to_string().contains("stairs"),
         "{e}"
+    );
+}
+
+/// The frames of a drag with `button` and shift, grabbed at `grab`, the pointer going in
+/// `steps` equal steps to `to`.
+fn drag_to(button: &str, grab: Vec3, to: Vec3, steps: usize) -> Vec<String> {
+    let through: Vec<Vec3> = (1..=steps)
+        .map(|i| grab + (to - grab) * (i as f32 / steps as f32))
+        .collect();
+    drag(button, &["shift"], grab, &through)
+}
+
+#[test]
+fn a_drag_near_an_end_moves_that_end_and_snaps_to_the_wall_it_meets() {
+    // The partition's north end (5, 6), gripped near it from the east room, goes 1 m east
+    // along the north wall (the pointer 3 cm off the way: the end snaps onto the wall).
+    let grab = Vec3::new(5.1, 5.8, 1.5);
+    let frames = drag_to("left", grab, Vec3::new(6.1, 5.77, 1.5), 10);
+    let app = replay(scene(ROOM), &session(EYE, 90.0, 0.0, &frames));
+    assert_eq!(app.notice(), None);
+    let s = state(&app);
+    assert_eq!(plan(&s, "ground.wall4"), [[5.0, 0.0], [6.0, 6.0]]);
+    // Its door stays as far from the fixed end, on the new line.
+    let [a, b] = plan(&s, "ground.door0");
+    let dir = Vec3::new(1.0, 6.0, 0.0).normalize();
+    for (p, t) in [(a, 2.5), (b, 3.5)] {
+        assert_near(
+            "door end",
+            Vec3::new(p[0], p[1], 0.0),
+            Vec3::new(5.0, 0.0, 0.0) + dir * t,
+            1e-4,
+        );
+    }
+    // Pulled off the north wall the end would open the rooms into each other: it stops.
+    let frames = drag_to("left", grab, Vec3::new(5.1, 4.5, 1.5), 4);
+    let app = replay(scene(ROOM), &session(EYE, 90.0, 0.0, &frames));
+    assert!(
+        app.notice().is_some_and(|n| n.contains("join two rooms")),
+        "{:?}",
+        app.notice()
+    );
+    // It stops while the wall network still joins it to the north wall (within half its
+    // thickness of the centre line).
+    let [a, b] = plan(&state(&app), "ground.wall4");
+    assert_eq!(a, [5.0, 0.0]);
+    assert!(b[0] == 5.0 && b[1] >= 5.9 - 1e-4 && b[1] <= 6.0, "{b:?}");
+}
+
+#[test]
+fn a_middle_drag_turns_a_wall_about_its_middle_and_snaps_to_a_right_angle() {
+    // A free-standing wall drawn in the east room, x 7 .. 9 at y = 1.5, turned by a pointer
+    // going round its middle (8, 1.5) by 88°: it snaps to 90°.
+    let drawn = frame(&[command("structure.wall=7,1.5,9,1.5")]);
+    let middle = Vec3::new(8.0, 1.5, 1.5);
+    let grab = Vec3::new(8.8, 1.6, 1.5);
+    let round: Vec<Vec3> = (1..=8)
+        .map(|i| {
+            let angle = (i as f32 * 11.0).to_radians();
+            middle + glam::Quat::from_rotation_z(angle) * (grab - middle)
+        })
+        .collect();
+    let mut frames = vec![drawn];
+    frames.extend(drag("middle", &["shift"], grab, &round));
+    let eye = Vec3::new(8.0, 4.5, 2.5);
+    let app = replay(scene(ROOM), &session(eye, -90.0, -30.0, &frames));
+    assert_eq!(app.notice(), None);
+    let [a, b] = plan(&state(&app), "ground.wall5");
+    assert!(
+        (a[0] - 8.0).abs() < 1e-4 && (b[0] - 8.0).abs() < 1e-4,
+        "upright: {a:?} {b:?}"
+    );
+    assert!(
+        (a[1] - 0.5).abs() < 1e-4 && (b[1] - 2.5).abs() < 1e-4,
+        "about its middle: {a:?} {b:?}"
+    );
+}
+
+#[test]
+fn a_door_slides_along_its_wall_and_stops_at_the_wall_end() {
+    // Grabbed through its hole from the east room and slid north.
+    let grab = Vec3::new(5.0, 3.0, 1.0);
+    let app = replay(
+        scene(ROOM),
+        &session(EYE, 180.0, -5.0, &drag_to("left", grab, grab + Vec3::Y, 5)),
+    );
+    assert_eq!(app.notice(), None);
+    let s = state(&app);
+    assert_eq!(plan(&s, "ground.door0"), [[5.0, 3.5], [5.0, 4.5]]);
+    assert_eq!(
+        plan(&s, "ground.wall4"),
+        [[5.0, 0.0], [5.0, 6.0]],
+        "the wall stays"
+    );
+    let app = replay(
+        scene(ROOM),
+        &session(
+            EYE,
+            180.0,
+            -5.0,
+            &drag_to("left", grab, grab + Vec3::Y * 5.0, 5),
+        ),
+    );
+    assert_eq!(
+        plan(&state(&app), "ground.door0"),
+        [[5.0, 5.0], [5.0, 6.0]],
+        "stopped at the end"
+    );
+}
+
+#[test]
+fn with_collision_on_a_wall_stops_at_the_chair_it_would_cut_through() {
+    // The east wall dragged 3 m west, into the room, past the chair (x 7.75 .. 8.25).
+    let grab = Vec3::new(9.9, 1.5, 1.5);
+    let mut frames = vec![frame(&[command("option.collision=on")])];
+    frames.extend(drag_to("left", grab, grab - Vec3::X * 3.0, 6));
+    let app = replay(
+        scene(ROOM),
+        &session(Vec3::new(6.0, 1.5, 1.6), 0.0, 0.0, &frames),
+    );
+    assert!(
+        app.notice().is_some_and(|n| n.contains("chair")),
+        "{:?}",
+        app.notice()
+    );
+    let [a, _] = plan(&state(&app), "ground.wall1");
+    assert!(
+        (a[0] - 8.351).abs() < 2e-3,
+        "its face at the chair's: {}",
+        a[0]
+    );
+}
+
+#[test]
+fn a_wall_moved_onto_the_walking_avatar_pushes_it_out() {
+    // Walking in the east room at x = 9.2, the user drags the east wall 2 m west past
+    // themselves (collision off): they end up west of its new face.
+    let eye = Vec3::new(9.2, 1.5, 1.6);
+    let grab = Vec3::new(9.9, 2.5, 1.5);
+    let mut frames = vec![frame(&[command("view.walk")])];
+    frames.extend(drag_to("left", grab, grab - Vec3::X * 2.0, 20));
+    let app = replay(scene(ROOM), &session(eye, 20.0, 0.0, &frames));
+    let [a, _] = plan(&state(&app), "ground.wall1");
+    assert!((a[0] - 8.0).abs() < 1e-3, "the wall moved: {}", a[0]);
+    let eye = app.pose().eye;
+    assert!(
+        eye.x < 7.9 - walkedit::app::WALK_RADIUS + 2e-3,
+        "pushed out: {eye}"
     );
 }

@@ -937,6 +937,7 @@ mod tests {
                     open_deg: Some(30.5),
                 },
             ],
+            cells: 3,
         };
         doc.hash = doc.compute_hash();
         doc
@@ -1028,23 +1029,32 @@ mod tests {
         );
         let mut walls_moved = with_structure.clone();
         walls_moved.structure[0].plan[1] = [5.0, 0.0];
-        assert_eq!(
+        assert_ne!(
             walls_moved.compute_hash(),
             with_structure.hash,
-            "the plan is not"
+            "the walls' plans are hashed"
+        );
+        let mut more_cells = with_structure.clone();
+        more_cells.cells += 1;
+        assert_ne!(
+            more_cells.compute_hash(),
+            with_structure.hash,
+            "cells are hashed"
         );
         let mut doc = sample();
         doc.structure.clear();
         let text = doc.to_json();
         assert!(
             text.ends_with(
-                "\"warnings\": [\n    { \"object\": \"desk1\", \"message\": \"stands in the clear way of door ground.door0\" }\n  ]\n}\n"
+                "\"warnings\": [\n    { \"object\": \"desk1\", \"message\": \"stands in the clear way of door ground.door0\" }\n  ],\n  \"cells\": 3\n}\n"
             ),
             "{text}"
         );
         let mut none = doc.clone();
         none.warnings.clear();
-        assert!(none.to_json().ends_with("\"warnings\": []\n}\n"));
+        assert!(none
+            .to_json()
+            .ends_with("\"warnings\": [],\n  \"cells\": 3\n}\n"));
         let old = none.to_json().replace(",\n  \"warnings\": []", "");
         assert_eq!(StateDoc::parse(&old, "old.json").unwrap(), none);
     }

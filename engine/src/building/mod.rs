@@ -28,5 +28,5 @@ pub use edit::PlanEdit;
 pub use elevator::Platform;
 pub use error::{PlanError, PlanWarning};
 pub use portals::{Portal, PortalId, PortalKind};
-pub use rebuild::{check_storey, rebuild_storey, StoreyRebuild};
+pub use rebuild::{check_storey, rebuild_storey, Openness, StoreyRebuild};
 pub use structure::{PieceKind, Structure, StructurePiece};

@@ -148,15 +148,63 @@ pub fn rebuild_storey(
     Ok(rebuild)
 }
 
-/// Whether storey `s` of `storeys` builds: the checks and the storey's cells, as
-/// [`rebuild_storey`] would run them, without building anything to keep.
+/// How storey `s`'s rooms stand: how many there are, and how many of them are open to the
+/// outdoors (a portal of kind [`super::PortalKind::Open`]: a slab edge with no wall).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Openness {
+    /// The storey's rooms (its cells but the outdoors).
+    pub rooms: usize,
+    /// Those of them open to the outdoors.
+    pub open: usize,
+}
+
+impl Openness {
+    /// How storey `s`'s rooms stand in `cells`.
+    #[must_use]
+    pub fn of_graph(cells: &CellGraph, s: usize) -> Self {
+        let rooms: Vec<usize> = (0..cells.cells.len())
+            .filter(|&c| cells.cells[c].storey == s && !cells.cells[c].outdoors)
+            .collect();
+        let open = rooms
+            .iter()
+            .filter(|&&c| {
+                cells.portals.iter().any(|p| {
+                    p.kind == super::PortalKind::Open && (p.a.index() == c || p.b.index() == c)
+                })
+            })
+            .count();
+        Self {
+            rooms: rooms.len(),
+            open,
+        }
+    }
+}
+
+/// Whether storey `s` of `storeys` builds, and how its rooms stand: the checks and the storey's
+/// cells, as [`rebuild_storey`] would run them, without building anything to keep.
 ///
 /// # Errors
 /// The first statement that cannot be built.
-pub fn check_storey(storeys: &[Storey], s: usize) -> Result<(), PlanError> {
+pub fn check_storey(storeys: &[Storey], s: usize) -> Result<Openness, PlanError> {
     if s >= storeys.len() {
-        return Ok(());
+        return Ok(Openness { rooms: 0, open: 0 });
     }
     let prepared = prepare_only(storeys, Some(s))?;
-    storey_rooms(&prepared, s, 0).map(|_| ())
+    let rooms = storey_rooms(&prepared, s, 0)?;
+    let outdoors = rooms.cells.iter().position(|c| c.outdoors);
+    let room_ids: Vec<usize> = (0..rooms.cells.len())
+        .filter(|&c| Some(c) != outdoors)
+        .collect();
+    let open = room_ids
+        .iter()
+        .filter(|&&c| {
+            rooms.portals.iter().any(|p| {
+                p.kind == super::PortalKind::Open && (p.a.index() == c || p.b.index() == c)
+            })
+        })
+        .count();
+    Ok(Openness {
+        rooms: room_ids.len(),
+        open,
+    })
 }

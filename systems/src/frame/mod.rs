@@ -60,6 +60,7 @@ mod selection;
 mod selection_markers;
 mod settings;
 mod stowed;
+mod structure_drag;
 mod structure_edit;
 mod sync_spatial;
 mod undo;
@@ -117,6 +118,9 @@ pub use selection::{Hover, Selection};
 pub use selection_markers::{mark_selection_system, MarkedSelection};
 pub use settings::{check_setting, RedoMode, SelectBy, SettingError, Settings};
 pub use stowed::{mark_presence, set_presence, Presence, Presences, Stowed};
+pub use structure_drag::{
+    plan_interval, Grip, StructureDrag, END_REACH, ON_FACE, SNAP, SNAP_DEGREES, SNAP_STEP,
+};
 pub use structure_edit::{eye_storey, next_drawn, pick_structure, structure_system, StructureEdit};
 pub use sync_spatial::{apply_pending, place_now, queue, sync_spatial_system, PendingPlacements};
 pub use undo::undo_system;

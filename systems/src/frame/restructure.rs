@@ -88,7 +88,8 @@ pub fn apply_plan(
     entities: &PlanEntities,
 ) -> Result<(StoreyRebuild, PlanEntities), PlanError> {
     let plan_copy = plan.clone();
-    let rebuild = world.resource_mut::<WorldDb>().restructure(storey, plan)?;
+    let mut rebuild = world.resource_mut::<WorldDb>().restructure(storey, plan)?;
+    let mut clock = std::time::Instant::now();
     let plan = plan_copy;
     let before = plan_entities(world, storey);
     let mut walls = entities.walls.clone();
@@ -177,7 +178,15 @@ pub fn apply_plan(
             ),
         );
     }
+    rebuild
+        .stages
+        .push(("entities", clock.elapsed().as_secs_f64()));
+    clock = std::time::Instant::now();
     refile_objects(world, &rebuild);
+    rebuild.stages.push((
+        "objects' cells and visibility",
+        clock.elapsed().as_secs_f64(),
+    ));
     push_avatar_out(world, storey);
     Ok((rebuild, PlanEntities { walls, openings }))
 }
