@@ -1,9 +1,9 @@
 //! Benchmark of one wall-drag frame on a storey of `hall` (preset `hall`, seed 1), the figure of
 //! the live-structure-editing issue: median < 8 ms, p99 < 16 ms, so a wall drags at 60 Hz.
 //!
-//! The app runs its whole frame schedule, as the editor does. The wall is the longest wall of
-//! the ground storey that an eye 2.5 m in front of it, in a room, sees first at its middle; it is
-//! grabbed there with shift and the pointer then goes back and forth across it, up to
+//! The app runs its whole frame schedule, as the editor does. The wall is the longest interior
+//! wall (rooms on both sides) of the ground storey that an eye 2.5 m in front of it sees first at
+//! its middle; it is grabbed there with shift and the pointer then goes back and forth across it, up to
 //! [`REACH`] metres either way, in [`SWEEP`] steps, so every frame moves it (by at least 1 cm)
 //! and rebuilds the storey: the checks and wall network, the triangulation, cells and portals,
 //! the wall meshes, the spatial index entries, the convex prisms, the entities and the objects'
@@ -65,17 +65,20 @@ fn grabbed() -> (App, Vec3, Vec3) {
         let w = plan.walls[k];
         let mid = (w.a + w.b) * 0.5;
         let normal = (w.b - w.a).perp().normalize();
-        for side in [normal, -normal] {
-            let eye = (mid + side * 2.5).extend(plan.z + 1.6);
-            let grab = (mid + side * (w.thickness * 0.5)).extend(plan.z + 1.2);
-            let indoors = app
-                .db()
+        // An interior wall: rooms on both sides.
+        let indoors = |p: Vec3| {
+            app.db()
                 .cells
-                .cell_at(eye)
-                .is_some_and(|c| !app.db().cells.cells[c.index()].outdoors);
-            if !indoors {
-                continue;
-            }
+                .cell_at(p)
+                .is_some_and(|c| !app.db().cells.cells[c.index()].outdoors)
+        };
+        let at = |side: Vec2| (mid + side * 2.5).extend(plan.z + 1.6);
+        if !indoors(at(normal)) || !indoors(at(-normal)) {
+            continue;
+        }
+        for side in [normal, -normal] {
+            let eye = at(side);
+            let grab = (mid + side * (w.thickness * 0.5)).extend(plan.z + 1.2);
             let ray = Ray::new(eye, grab - eye);
             let Some((entity, _)) = pick_structure(app.world(), &ray) else {
                 continue;

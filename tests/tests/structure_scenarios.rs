@@ -91,6 +91,9 @@ fn dragging_a_wall_out_grows_its_room_stretches_its_joins_and_carries_the_pictur
 fn conservative_from_around(app: &App, n: usize) {
     let db = app.db();
     let vis = app.world().resource::<Visibility>();
+    // The index brought along by the edits sees what one built afresh sees.
+    let fresh = Visibility::new(db, &app.objects());
+    let mut again = VisibleSet::new();
     let mut set = VisibleSet::new();
     let aspect = 16.0 / 9.0;
     for k in 0..n {
@@ -106,6 +109,15 @@ fn conservative_from_around(app: &App, n: usize) {
             -20.0 + 40.0 * f,
         );
         vis.compute(db, &camera, aspect, &mut set);
+        fresh.compute(db, &camera, aspect, &mut again);
+        assert_eq!(
+            set.instances, again.instances,
+            "eye {k}: the same objects as a fresh index"
+        );
+        assert_eq!(
+            set.pieces, again.pieces,
+            "eye {k}: the same pieces as a fresh index"
+        );
         let inverse = camera.view_projection(aspect).inverse();
         for y in 0..18 {
             for x in 0..32 {

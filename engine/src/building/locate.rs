@@ -33,6 +33,8 @@ pub(crate) struct Layer {
     starts: Vec<u32>,
     /// Triangle indices, bin by bin.
     items: Vec<u32>,
+    /// The lowest cell id the triangles name, and how many ids from it they span.
+    cell_ids: (u32, u32),
 }
 
 fn orient(a: Vec2, b: Vec2, c: Vec2) -> f32 {
@@ -106,7 +108,15 @@ impl Layer {
             n,
             starts: Vec::new(),
             items: Vec::new(),
+            cell_ids: (0, 0),
         };
+        let (lo, hi) = layer
+            .tris
+            .iter()
+            .fold((u32::MAX, 0), |(lo, hi), (_, c)| (lo.min(c.0), hi.max(c.0)));
+        if lo <= hi {
+            layer.cell_ids = (lo, hi - lo + 1);
+        }
         let mut bins: Vec<Vec<u32>> = vec![Vec::new(); n[0] * n[1]];
         for (i, (t, _)) in layer.tris.iter().enumerate() {
             let lo = layer.bin(t[0].min(t[1]).min(t[2]));
@@ -163,6 +173,11 @@ impl Layer {
             *c = map(*c);
         }
         self.outdoors = self.outdoors.map(&map);
+        let (lo, hi) = self
+            .tris
+            .iter()
+            .fold((u32::MAX, 0), |(lo, hi), (_, c)| (lo.min(c.0), hi.max(c.0)));
+        self.cell_ids = if lo <= hi { (lo, hi - lo + 1) } else { (0, 0) };
     }
 
     /// Whether height `z` is in the layer (`[z0, z1)`).
@@ -197,11 +212,27 @@ impl Layer {
     pub fn touching(&self, min: Vec2, max: Vec2, out: &mut Vec<CellId>) {
         let [x0, y0] = self.bin(min);
         let [x1, y1] = self.bin(max);
+        // A cell found is not tested again (a large box meets most cells many times over).
+        let (lo, span) = self.cell_ids;
+        let words = (span as usize).div_ceil(64);
+        let mut stack = [0u64; 8];
+        let mut heap = Vec::new();
+        let found: &mut [u64] = if words <= stack.len() {
+            &mut stack[..words]
+        } else {
+            heap.resize(words, 0);
+            &mut heap
+        };
         for y in y0..=y1 {
             for x in x0..=x1 {
                 for &i in self.bin_items(x, y) {
                     let (t, c) = &self.tris[i as usize];
+                    let bit = (c.0 - lo) as usize;
+                    if found[bit / 64] & (1 << (bit % 64)) != 0 {
+                        continue;
+                    }
                     if touches(t, min, max) {
+                        found[bit / 64] |= 1 << (bit % 64);
                         out.push(*c);
                     }
                 }

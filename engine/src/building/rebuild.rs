@@ -39,6 +39,8 @@ pub struct StoreyRebuild {
     pub warnings: Vec<PlanWarning>,
     /// Seconds per stage, in order.
     pub stages: Vec<(&'static str, f64)>,
+    /// The storey's wall pieces before (what `old_walls` held).
+    pub replaced: Vec<super::structure::StructurePiece>,
 }
 
 impl StoreyRebuild {
@@ -130,8 +132,9 @@ pub fn rebuild_storey(
             .take_while(|p| p.storey == s && p.kind == PieceKind::Wall)
             .count();
     let new_end = start + walls.len();
-    structure.pieces.splice(start..old_end, walls);
+    let replaced: Vec<_> = structure.pieces.splice(start..old_end, walls).collect();
     let rebuild = StoreyRebuild {
+        replaced,
         storey: s,
         old_walls: start..old_end,
         new_walls: start..new_end,

@@ -39,15 +39,6 @@ impl WorldDb {
             ));
         };
         let old_plan = std::mem::replace(slot, plan);
-        // The storey's walls before (the rebuild replaces them): kept when they come out the
-        // same.
-        let old_walls: Vec<_> = self
-            .structure
-            .pieces
-            .iter()
-            .filter(|p| p.storey == storey && p.kind == crate::building::PieceKind::Wall)
-            .map(|p| (p.name.clone(), p.mesh.clone()))
-            .collect();
         let rebuilt = rebuild_storey(
             &self.scene.ast.storeys,
             storey,
@@ -73,10 +64,10 @@ impl WorldDb {
             .old_walls
             .clone()
             .map(|i| {
-                let (name, mesh) = &old_walls[i - rebuild.old_walls.start];
+                let old = &rebuild.replaced[i - rebuild.old_walls.start];
                 rebuild.new_walls.clone().find(|&j| {
                     let new = &self.structure.pieces[j];
-                    new.name == *name && new.mesh == *mesh
+                    new.name == old.name && new.mesh == old.mesh
                 })
             })
             .collect();
@@ -97,11 +88,20 @@ impl WorldDb {
                 _ => None,
             })
             .collect();
+        // Old walls that were not kept hand their slots to the new walls of their names (a
+        // refit); the rest are removed, or added.
+        let mut spare: Vec<(crate::spatial::InstanceSlot, String)> = Vec::new();
         for (slot, i) in structure_slots {
             let result = match now(i) {
                 Some(j) if j == i => Ok(()),
                 Some(j) => self.spatial.set_id(slot, ProbeTarget::Structure(j).id()),
-                None => self.spatial.remove_instance(slot).map(|_| ()),
+                None => {
+                    spare.push((
+                        slot,
+                        rebuild.replaced[i - rebuild.old_walls.start].name.clone(),
+                    ));
+                    Ok(())
+                }
             };
             debug_assert!(result.is_ok(), "a live structure slot: {result:?}");
         }
@@ -109,37 +109,38 @@ impl WorldDb {
             if !fresh[k] {
                 continue;
             }
-            let mesh = &self.structure.pieces[j].mesh;
+            let piece = &self.structure.pieces[j];
+            let id = ProbeTarget::Structure(j).id();
             // A wall mesh is finite and whole triangles (the plan's checks bound every
             // coordinate), so the index takes it.
-            if let Ok(class) = self.spatial.add_class(mesh) {
-                let _ = self.spatial.add_instance(
-                    ProbeTarget::Structure(j).id(),
-                    class,
-                    Affine3A::IDENTITY,
-                );
+            match spare.iter().position(|(_, name)| *name == piece.name) {
+                Some(at) => {
+                    let (slot, _) = spare.swap_remove(at);
+                    let _ = self.spatial.reshape(slot, &piece.mesh);
+                    let _ = self.spatial.set_id(slot, id);
+                }
+                None => {
+                    if let Ok(class) = self.spatial.add_live_class(&piece.mesh) {
+                        let _ = self.spatial.add_instance(id, class, Affine3A::IDENTITY);
+                    }
+                }
             }
+        }
+        for (slot, _) in spare {
+            let _ = self.spatial.remove_instance(slot);
         }
         self.spatial.update();
         lap(&mut stages, "spatial index");
-        let mut solids = std::mem::take(&mut self.convex_structure.solids);
-        solids.retain_mut(|s| match now(s.owner) {
-            Some(j) => {
-                s.owner = j;
-                true
-            }
-            None => false,
-        });
+        let mut added = Vec::new();
         for (k, j) in rebuild.new_walls.clone().enumerate() {
             if fresh[k] {
-                solids.extend(ConvexStructure::piece_solids(
+                added.extend(ConvexStructure::piece_solids(
                     j,
                     &self.structure.pieces[j].mesh,
                 ));
             }
         }
-        solids.sort_by_key(|s| s.owner);
-        self.convex_structure = ConvexStructure::with_solids(solids);
+        self.convex_structure.replace_pieces(now, added);
         lap(&mut stages, "convex prisms");
         for leaf in &mut self.door_leaves {
             leaf.portals = door_leaf::portals_of(&self.cells, leaf.at);

@@ -53,10 +53,14 @@ pub struct StructureSolid {
     pub owner: usize,
 }
 
+/// The owner of an empty solid slot (its piece was rebuilt away by structure editing).
+const GONE: usize = usize::MAX;
+
 /// The structure's convex pieces and the plan grid that finds them.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ConvexStructure {
-    /// The pieces, structure piece by structure piece in order.
+    /// The pieces, structure piece by structure piece in order as built (structure editing
+    /// reuses the indices of the pieces it rebuilt; an empty slot has no bounds and no cell).
     pub solids: Vec<StructureSolid>,
     origin: Vec3,
     cell: Vec3,
@@ -252,6 +256,83 @@ impl ConvexStructure {
         }
         grid.solids = solids;
         grid
+    }
+
+    /// Brings the solids along after structure editing: each solid's piece becomes what
+    /// `renumber` says (`None`: the piece is gone or was rebuilt, and the solid with it), and
+    /// `added` (the rebuilt pieces' solids) are filed in. The other solids keep their indices and
+    /// their grid cells; a gone solid's index is taken by an added one, or left empty (no cell
+    /// names it). Solids beyond the grid are filed in its border cells, where queries beyond it
+    /// look too.
+    pub fn replace_pieces(
+        &mut self,
+        renumber: impl Fn(usize) -> Option<usize>,
+        added: Vec<StructureSolid>,
+    ) {
+        if self.cells.is_empty() {
+            let mut solids: Vec<StructureSolid> = std::mem::take(&mut self.solids)
+                .into_iter()
+                .filter_map(|mut s| {
+                    s.owner = renumber(s.owner)?;
+                    Some(s)
+                })
+                .collect();
+            solids.extend(added);
+            *self = Self::with_solids(solids);
+            return;
+        }
+        let mut free = Vec::new();
+        for i in 0..self.solids.len() {
+            if self.solids[i].owner == GONE {
+                free.push(i);
+                continue;
+            }
+            match renumber(self.solids[i].owner) {
+                Some(j) => self.solids[i].owner = j,
+                None => {
+                    let (lo, hi) = self.span(&self.solids[i].bounds);
+                    let id = i as u32;
+                    for z in lo[2]..=hi[2] {
+                        for y in lo[1]..=hi[1] {
+                            for x in lo[0]..=hi[0] {
+                                let k = self.index(x, y, z);
+                                if let Ok(at) = self.cells[k].binary_search(&id) {
+                                    self.cells[k].remove(at);
+                                }
+                            }
+                        }
+                    }
+                    self.solids[i].owner = GONE;
+                    self.solids[i].bounds = Aabb::EMPTY;
+                    free.push(i);
+                }
+            }
+        }
+        free.reverse();
+        for solid in added {
+            let i = match free.pop() {
+                Some(i) => {
+                    self.solids[i] = solid;
+                    i
+                }
+                None => {
+                    self.solids.push(solid);
+                    self.solids.len() - 1
+                }
+            };
+            let (lo, hi) = self.span(&self.solids[i].bounds);
+            let id = i as u32;
+            for z in lo[2]..=hi[2] {
+                for y in lo[1]..=hi[1] {
+                    for x in lo[0]..=hi[0] {
+                        let k = self.index(x, y, z);
+                        if let Err(at) = self.cells[k].binary_search(&id) {
+                            self.cells[k].insert(at, id);
+                        }
+                    }
+                }
+            }
+        }
     }
 
     /// The index of grid cell `(x, y, z)`.

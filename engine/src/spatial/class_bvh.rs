@@ -23,6 +23,10 @@ use crate::mesh::MeshData;
 /// Build settings of class BVHs: built once per class, so a slower, better build pays off.
 const CLASS_BUILD: BvhBuildParams = BvhBuildParams::very_slow_build();
 
+/// How the BVHs of meshes rebuilt while the user edits (structure dragged live) are built: fast,
+/// as the frame waits for them (they are small; probes pay little for the looser tree).
+pub(crate) const LIVE_BUILD: BvhBuildParams = BvhBuildParams::fast_build();
+
 /// A ray as `obvhs` takes it. Negative zeros in the direction become positive: `obvhs` takes
 /// the octant from `d < 0` but the inverse from the sign bit, and a `-0.0` component makes
 /// `CwBvh` nodes miss rays they should hit. The inverse direction is `obvhs`'s
@@ -314,6 +318,18 @@ impl ClassArena {
     /// # Errors
     /// A partial triangle, an out-of-range vertex index or a non-finite vertex position.
     pub fn add(&mut self, mesh: &MeshData) -> Result<ClassBvh, SpatialError> {
+        self.add_with(mesh, CLASS_BUILD)
+    }
+
+    /// [`Self::add`], the BVH built with `params`.
+    ///
+    /// # Errors
+    /// As [`Self::add`].
+    pub fn add_with(
+        &mut self,
+        mesh: &MeshData,
+        params: BvhBuildParams,
+    ) -> Result<ClassBvh, SpatialError> {
         if !mesh.indices.len().is_multiple_of(3) {
             return Err(SpatialError::PartialTriangle {
                 len: mesh.indices.len(),
@@ -379,7 +395,7 @@ impl ClassArena {
                 v2: c.into(),
             })
             .collect();
-        let bvh = build_cwbvh_from_tris(&tris, CLASS_BUILD, &mut Duration::default());
+        let bvh = build_cwbvh_from_tris(&tris, params, &mut Duration::default());
         let root = u32::try_from(self.nodes.len()).expect("arena over u32::MAX nodes");
         let first = u32::try_from(self.packed.len()).expect("arena over u32::MAX triangles");
         self.nodes.extend(bvh.nodes.iter().map(|n| CwBvhNode {

@@ -54,6 +54,18 @@ impl SpatialIndex {
         Ok(id)
     }
 
+    /// [`Self::add_class`] for a mesh made while the user edits (a wall drawn or rebuilt live):
+    /// its BVH is built fast.
+    ///
+    /// # Errors
+    /// As [`Self::add_class`].
+    pub fn add_live_class(&mut self, mesh: &MeshData) -> Result<ClassId, SpatialError> {
+        let bvh = self.arena.add_with(mesh, super::class_bvh::LIVE_BUILD)?;
+        let id = ClassId(u32::try_from(self.classes.len()).expect("more than u32::MAX classes"));
+        self.classes.push(bvh);
+        Ok(id)
+    }
+
     /// The prepared class mesh.
     #[must_use]
     pub fn class(&self, class: ClassId) -> Option<&ClassBvh> {
@@ -138,6 +150,32 @@ impl SpatialIndex {
         let root = self.classes[inst.class.index()].root;
         if let Some(leaf) = self.top.leaf_mut(inst.leaf) {
             leaf.root = if enabled { root } else { NO_ROOT };
+        }
+        Ok(())
+    }
+
+    /// Gives the instance in `slot` new geometry: its class, which must be its own (no other
+    /// instance uses it, as for a structure piece), takes `mesh`. The top level follows at the
+    /// next [`update`](Self::update), as for a move (a refit).
+    ///
+    /// # Errors
+    /// A stale slot, or a mesh [`add_class`](Self::add_class) refuses.
+    pub fn reshape(&mut self, slot: InstanceSlot, mesh: &MeshData) -> Result<(), SpatialError> {
+        let class = self.instances.get(slot)?.class;
+        let bvh = self.arena.add_with(mesh, super::class_bvh::LIVE_BUILD)?;
+        let class_bounds = bvh.bounds();
+        self.classes[class.index()] = bvh;
+        let inst = self.instances.get_mut(slot)?;
+        inst.bounds = class_bounds.transformed(&inst.placement);
+        if inst.leaf == LeafRef::None {
+            if !inst.bounds.is_empty() {
+                let leaf = inst.top_leaf(slot, &self.classes[class.index()]);
+                inst.leaf = self.top.add(leaf, &inst.bounds);
+                self.edited = true;
+            }
+        } else if !inst.moved {
+            inst.moved = true;
+            self.moved.push(slot.index);
         }
         Ok(())
     }

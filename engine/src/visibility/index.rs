@@ -58,6 +58,8 @@ pub struct Visibility {
     pub(super) live: usize,
     /// Per portal: whether a closed door leaf blocks it (the walk does not pass it).
     pub(super) blocked: Vec<bool>,
+    /// Per structure piece: the cells it touches, ascending (what `cell_pieces` is made of).
+    pub(super) piece_cells: Vec<Vec<CellId>>,
 }
 
 /// The index as `u32` (database sizes are bounded far below that).
@@ -101,17 +103,112 @@ impl Visibility {
                 vis.set_leaf(db, leaf, placement);
             }
         }
-        for (j, bounds) in vis.piece_bounds.iter().enumerate() {
-            let cells = graph.cells_touching(bounds);
-            let cells: Vec<CellId> = cells.into_iter().filter(|c| c.index() < n).collect();
+        vis.piece_cells = vis
+            .piece_bounds
+            .iter()
+            .map(|bounds| {
+                let mut cells = graph.cells_touching(bounds);
+                cells.retain(|c| c.index() < n);
+                cells
+            })
+            .collect();
+        vis.file_pieces();
+        vis
+    }
+
+    /// Files the pieces in the cells of `piece_cells`.
+    fn file_pieces(&mut self) {
+        for list in &mut self.cell_pieces {
+            list.clear();
+        }
+        self.unplaced_pieces.clear();
+        for (j, cells) in self.piece_cells.iter().enumerate() {
             if cells.is_empty() {
-                vis.unplaced_pieces.push(index_u32(j));
+                self.unplaced_pieces.push(index_u32(j));
             }
             for c in cells {
-                vis.cell_pieces[c.index()].push(index_u32(j));
+                self.cell_pieces[c.index()].push(index_u32(j));
             }
         }
-        vis
+    }
+
+    /// Brings the index along after structure editing rebuilt a storey of `db` (`rebuild`):
+    /// the portals, the outdoors cells and the door leaves' blocking are made anew, the pieces
+    /// are renumbered and those in the storey's height filed again, and the instances of `rows`
+    /// (whose cells changed) are filed again from `objects`, the others keeping theirs. When the
+    /// cells were renumbered (a storey's cell count changed, so later ids moved) the whole index
+    /// is rebuilt. Removed instances stay removed either way.
+    pub fn restructure(
+        &mut self,
+        db: &WorldDb,
+        objects: &dyn ObjectTable,
+        rows: &[usize],
+        rebuild: &crate::building::StoreyRebuild,
+    ) {
+        let graph = &db.cells;
+        let n = graph.cells.len();
+        let shift = rebuild.cells;
+        if shift.old_end != shift.new_end || self.cell_instances.len() != n {
+            let removed: Vec<usize> = (0..self.filed.len())
+                .filter(|&i| self.filed[i].is_none())
+                .collect();
+            *self = Self::new(db, objects);
+            for row in removed {
+                self.remove_instance(row);
+            }
+            return;
+        }
+        for &row in rows {
+            if let Some(bounds) = objects.bounds_of(row) {
+                self.update_instance(row, objects.cells_of(row), bounds);
+            }
+        }
+        self.portals = portal_geometry(graph);
+        self.outdoors = (0..n)
+            .filter(|&c| graph.cells[c].outdoors)
+            .map(|c| CellId(index_u32(c)))
+            .collect();
+        let pieces = &db.structure.pieces;
+        let mut piece_cells = vec![Vec::new(); pieces.len()];
+        let mut piece_bounds = vec![Aabb::EMPTY; pieces.len()];
+        let mut known = vec![false; pieces.len()];
+        let old_bounds = std::mem::take(&mut self.piece_bounds);
+        for (i, cells) in std::mem::take(&mut self.piece_cells)
+            .into_iter()
+            .enumerate()
+        {
+            if let Some(j) = rebuild.piece(i) {
+                piece_cells[j] = cells;
+                piece_bounds[j] = old_bounds.get(i).copied().unwrap_or(Aabb::EMPTY);
+                known[j] = true;
+            }
+        }
+        for j in rebuild.new_walls.clone() {
+            piece_bounds[j] = pieces[j].mesh.bounds();
+        }
+        // What reaches into the storey's height is located again (its cells changed shape).
+        let (z0, z1) = db
+            .scene
+            .ast
+            .storeys
+            .get(rebuild.storey)
+            .map_or((f32::MIN, f32::MAX), |s| (s.z, s.z + s.height));
+        self.piece_bounds = piece_bounds;
+        for (j, bounds) in self.piece_bounds.iter().enumerate() {
+            if !known[j] || (bounds.min.z < z1 && bounds.max.z >= z0) {
+                let mut cells = graph.cells_touching(bounds);
+                cells.retain(|c| c.index() < n);
+                piece_cells[j] = cells;
+            }
+        }
+        self.piece_cells = piece_cells;
+        self.file_pieces();
+        self.blocked = vec![false; self.portals.len()];
+        for (leaf, def) in db.door_leaves.iter().enumerate() {
+            if let Some(placement) = objects.placement_of(def.row) {
+                self.set_leaf(db, leaf, placement);
+            }
+        }
     }
 
     /// Door leaf `leaf` of `db` stands at `placement`: closed, it blocks its portals; open, it

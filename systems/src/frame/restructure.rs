@@ -27,10 +27,9 @@ use super::edit_log::PlanChange;
 use super::entities::{opening_kind, opening_name, ObjectEntities};
 use super::events::CameraMode;
 use super::settings::Settings;
-use super::stowed::Presence;
 use crate::components::{
-    CellSpan, Name, ObjectIndex, OpeningOrigin, PieceIndex, PlanIndex, Stowed, Structure,
-    StructureKind, Transform, WorldBounds,
+    CellSpan, Name, ObjectIndex, OpeningOrigin, PieceIndex, PlanIndex, Structure, StructureKind,
+    Transform, WorldBounds,
 };
 use crate::objects::Objects;
 
@@ -191,38 +190,37 @@ pub fn apply_plan(
     Ok((rebuild, PlanEntities { walls, openings }))
 }
 
-/// Files every object in the cells it is in after `rebuild`, and rebuilds the visibility index
-/// (an object out of the world stays out of it).
+/// Files every object whose cells the rebuild touched in the cells it is in now (an object
+/// of the rebuilt storey is located again, one of a later storey renumbered), and brings the
+/// visibility index along (an object out of the world stays out of it).
 fn refile_objects(world: &mut World, rebuild: &StoreyRebuild) {
+    let shift = rebuild.cells;
+    let renumbered = shift.old_end != shift.new_end;
+    let mut rows = Vec::new();
     world.resource_scope(|world, db: &mut WorldDb| {
         let mut cells = Vec::new();
         for (row, bounds, span) in world.query::<(&ObjectIndex, &WorldBounds, &mut CellSpan)>() {
-            let mapped: Option<Vec<_>> = span.0.iter().map(|&c| rebuild.cells.map(c)).collect();
-            match mapped {
-                Some(m) if !m.is_empty() => span.0 = m,
-                _ => {
-                    db.cells.cells_touching_into(&bounds.0, &mut cells);
-                    if let Some(leaf) = db.door_leaf_of_row(row.0) {
-                        db.add_leaf_cells(leaf, &mut cells);
-                    }
-                    std::mem::swap(&mut span.0, &mut cells);
+            let lost = span.0.is_empty() || span.0.iter().any(|&c| shift.map(c).is_none());
+            if lost {
+                db.cells.cells_touching_into(&bounds.0, &mut cells);
+                if let Some(leaf) = db.door_leaf_of_row(row.0) {
+                    db.add_leaf_cells(leaf, &mut cells);
                 }
+                std::mem::swap(&mut span.0, &mut cells);
+                rows.push(row.0);
+            } else if renumbered && span.0.iter().any(|&c| shift.touches(c)) {
+                for c in &mut span.0 {
+                    *c = shift.map(*c).unwrap_or(*c);
+                }
+                rows.push(row.0);
             }
         }
     });
-    let out: Vec<usize> = world
-        .query_ref::<(&ObjectIndex, &Stowed)>()
-        .filter(|(_, s)| s.0 != Presence::Placed)
-        .map(|(row, _)| row.0)
-        .collect();
-    let mut visibility = {
+    rows.sort_unstable();
+    world.resource_scope(|world, visibility: &mut Visibility| {
         let objects = Objects::of_world(world);
-        Visibility::new(world.resource::<WorldDb>(), &objects)
-    };
-    for row in out {
-        visibility.remove_instance(row);
-    }
-    *world.resource_mut::<Visibility>() = visibility;
+        visibility.restructure(world.resource::<WorldDb>(), &objects, &rows, rebuild);
+    });
 }
 
 /// Pushes the walking avatar's eye out of the walls of storey `storey` it is inside (closer to
