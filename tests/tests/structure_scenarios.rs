@@ -544,3 +544,96 @@ fn a_wall_moved_onto_the_walking_avatar_pushes_it_out() {
         "pushed out: {eye}"
     );
 }
+
+/// The frames of a plain left click (no modifier) over the world point `p`.
+fn click(p: Vec3) -> Vec<String> {
+    vec![
+        frame(&[
+            walkedit_tests::scenario::pointer(p),
+            walkedit_tests::scenario::down("left", &[]),
+        ]),
+        frame(&[walkedit_tests::scenario::up("left")]),
+    ]
+}
+
+#[test]
+fn the_wall_tool_draws_click_move_click_snapping_and_the_door_tool_cuts_a_door_where_clicked() {
+    // From above the east room: the wall tool's clicks on the floor at (5.03, 4.5) and
+    // (9.98, 4.52) draw a wall from the partition to the east wall (both ends snapped onto
+    // them, the second square to the first), then Escape's command stops the tool.
+    let eye = Vec3::new(7.5, 3.0, 2.6);
+    let mut frames = vec![frame(&[command("structure.tool=wall")])];
+    frames.extend(click(Vec3::new(5.03, 4.5, 0.0)));
+    frames.extend(click(Vec3::new(9.98, 4.52, 0.0)));
+    frames.push(frame(&[command("structure.tool=select")]));
+    let app = replay(scene(ROOM), &session(eye, 90.0, -80.0, &frames));
+    assert_eq!(app.notice(), None);
+    let s = state(&app);
+    assert_eq!(plan(&s, "ground.wall5"), [[5.0, 4.5], [10.0, 4.5]]);
+    assert_eq!(
+        s.cells,
+        state(&replay(scene(ROOM), &session(eye, 90.0, -80.0, &[]))).cells + 1
+    );
+    // The door tool: a click on the new wall cuts a door of the width set (1 m) centred there.
+    frames.push(frame(&[command("option.door_width=1")]));
+    frames.push(frame(&[command("structure.tool=door")]));
+    frames.extend(click(Vec3::new(7.5, 4.4, 1.0)));
+    let app = replay(scene(ROOM), &session(eye, 90.0, -80.0, &frames));
+    assert_eq!(app.notice(), None);
+    assert_eq!(plan(&state(&app), "ground.door1"), [[7.0, 4.5], [8.0, 4.5]]);
+    // A click beside any wall cuts nothing and says so.
+    let mut frames = vec![frame(&[command("structure.tool=window")])];
+    frames.extend(click(Vec3::new(7.5, 3.0, 0.0)));
+    let app = replay(scene(ROOM), &session(eye, 90.0, -80.0, &frames));
+    assert!(
+        app.notice().is_some_and(|n| n.contains("click on a wall")),
+        "{:?}",
+        app.notice()
+    );
+}
+
+#[test]
+fn structure_commands_cut_at_a_point_move_a_wall_by_numbers_and_select_a_wall() {
+    let frames = vec![
+        frame(&[command("structure.window_at=2,0.05")]),
+        frame(&[command("structure.set_wall=1,10.5,0,10.5,6")]),
+        frame(&[command("structure.select=4")]),
+    ];
+    let app = replay(scene(ROOM), &session(EYE, 0.0, 0.0, &frames));
+    assert_eq!(app.notice(), None);
+    let s = state(&app);
+    assert_eq!(plan(&s, "ground.window0"), [[1.4, 0.0], [2.6, 0.0]]);
+    assert_eq!(plan(&s, "ground.wall1"), [[10.5, 0.0], [10.5, 6.0]]);
+    assert_eq!(
+        plan(&s, "ground.wall0"),
+        [[0.0, 0.0], [10.5, 0.0]],
+        "the south wall stretched"
+    );
+    assert_near(
+        "the picture went with the wall",
+        object(&s, "east_picture").position,
+        Vec3::new(10.385, 3.0, 1.2),
+        1e-4,
+    );
+    let edit = app.world().resource::<walkedit::app::StructureEdit>();
+    assert_eq!(
+        edit.selected.map(|e| app.objects().name(e).to_owned()),
+        Some("ground.wall4".to_owned())
+    );
+    // Each is one gesture.
+    let mut undo = frames.clone();
+    undo.push(frame(&[command("undo")]));
+    let s = state(&replay(scene(ROOM), &session(EYE, 0.0, 0.0, &undo)));
+    assert_eq!(plan(&s, "ground.wall1"), [[10.0, 0.0], [10.0, 6.0]]);
+    assert!(s.structure.iter().any(|p| p.name == "ground.window0"));
+    // A window too wide for its wall, and a wall the storey lacks, are refused.
+    let refused = |c: &str| {
+        let app = replay(
+            scene(ROOM),
+            &session(EYE, 0.0, 0.0, &[frame(&[command(c)])]),
+        );
+        app.notice().unwrap_or_default().to_owned()
+    };
+    assert!(refused("structure.set_wall=99,0,0,1,0").contains("no wall 99"));
+    assert!(refused("structure.door_at=30,30").contains("no wall there"));
+}

@@ -194,6 +194,7 @@ impl App {
         world.insert_resource(Selection::default());
         world.insert_resource(MarkedSelection::default());
         world.insert_resource(StructureEdit::default());
+        world.insert_resource(DrawnStatements::default());
         world.insert_resource(Hover::default());
         world.insert_resource(ViewOptions::default());
         world.insert_resource(Settings::default());
@@ -221,6 +222,7 @@ impl App {
         world.hash_resource::<PendingPlacements>();
         world.hash_resource::<ObjectEntities>();
         world.hash_resource::<StructureEdit>();
+        world.hash_resource::<DrawnStatements>();
         Self {
             world,
             schedule: frame_schedule(),

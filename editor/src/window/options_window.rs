@@ -100,6 +100,24 @@ const OPTION_HELP: &[(&str, &str)] = &[
         "elevator_speed",
         "how fast elevator cars move, metres per second",
     ),
+    (
+        "wall_thickness",
+        "how thick the wall tool and structure.wall draw walls, metres",
+    ),
+    ("door_width", "how wide the door tool cuts doors, metres"),
+    (
+        "door_head",
+        "how high above the floor new doors reach, metres",
+    ),
+    ("window_width", "how wide the window tool cuts windows, metres"),
+    (
+        "window_sill",
+        "how high above the floor new windows begin, metres",
+    ),
+    (
+        "window_head",
+        "how high above the floor new windows reach, metres",
+    ),
 ];
 
 /// The height of the scrolled list of options, points (the collision panel above it and the view

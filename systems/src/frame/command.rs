@@ -94,6 +94,33 @@ impl StructureItem {
     }
 }
 
+/// A structure tool (thesis §5.1): what a plain click in the view does.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum StructureTool {
+    /// Clicks do nothing to the structure (shift-click selects, as for objects).
+    #[default]
+    Select,
+    /// Click, move, click draws a wall on the eye's storey (and goes on from its end).
+    Wall,
+    /// A click on a wall cuts a door into it.
+    Door,
+    /// A click on a wall cuts a window into it.
+    Window,
+}
+
+impl StructureTool {
+    /// Its word in `structure.tool=…`.
+    #[must_use]
+    pub fn word(self) -> &'static str {
+        match self {
+            Self::Select => "select",
+            Self::Wall => "wall",
+            Self::Door => "door",
+            Self::Window => "window",
+        }
+    }
+}
+
 /// A UI command, checked (see the module docs).
 #[derive(Clone, Debug, PartialEq)]
 pub enum Command {
@@ -151,6 +178,29 @@ pub enum Command {
         /// Its second end.
         b: Vec2,
     },
+    /// `structure.door_at|window_at=<x>,<y>`: a door or window of the default width (options
+    /// `door_width`, `window_width`) cut into the wall of the eye's storey under that plan point,
+    /// centred on it.
+    CutAt {
+        /// A door or a window.
+        item: StructureItem,
+        /// The plan point.
+        at: Vec2,
+    },
+    /// `structure.set_wall=<k>,<x1>,<y1>,<x2>,<y2>`: wall `k` of the eye's storey moved to that
+    /// centre line, the walls joined to it and what hangs on it following.
+    SetWall {
+        /// The wall (index into the storey's walls).
+        wall: usize,
+        /// Its new first end.
+        a: Vec2,
+        /// Its new second end.
+        b: Vec2,
+    },
+    /// `structure.select=<k>`: wall `k` of the eye's storey selected.
+    SelectWall(usize),
+    /// `structure.tool=select|wall|door|window`.
+    Tool(StructureTool),
     /// `selection.rotate=<x|y|z>,<degrees>`.
     Rotate {
         /// The axis.
@@ -270,6 +320,39 @@ impl Command {
                 "selection.rotate" => {
                     parse_rotation(arg).map(|(axis, degrees)| Self::Rotate { axis, degrees })
                 }
+                "structure.door_at" | "structure.window_at" => {
+                    let item = if verb == "structure.door_at" {
+                        StructureItem::Door
+                    } else {
+                        StructureItem::Window
+                    };
+                    parse_numbers::<2>(arg, "<x>,<y> in metres").map(|v| Self::CutAt {
+                        item,
+                        at: Vec2::new(v[0], v[1]),
+                    })
+                }
+                "structure.set_wall" => {
+                    let (index, rest) = arg.split_once(',').unwrap_or((arg, ""));
+                    let wall = index
+                        .trim()
+                        .parse::<usize>()
+                        .map_err(|_| format!("{arg:?} is not <wall index>,<x1>,<y1>,<x2>,<y2>"));
+                    wall.and_then(|wall| {
+                        parse_segment(rest).map(|(a, b)| Self::SetWall { wall, a, b })
+                    })
+                }
+                "structure.select" => arg
+                    .trim()
+                    .parse()
+                    .map(Self::SelectWall)
+                    .map_err(|_| format!("{arg:?} is not a wall index (0, 1, …)")),
+                "structure.tool" => match arg.trim() {
+                    "select" => Ok(Self::Tool(StructureTool::Select)),
+                    "wall" => Ok(Self::Tool(StructureTool::Wall)),
+                    "door" => Ok(Self::Tool(StructureTool::Door)),
+                    "window" => Ok(Self::Tool(StructureTool::Window)),
+                    _ => Err(format!("{arg:?} is not select, wall, door or window")),
+                },
                 "structure.wall" | "structure.door" | "structure.window" => {
                     let item = match verb {
                         "structure.wall" => StructureItem::Wall,
@@ -373,6 +456,18 @@ fn parse_offset(arg: &str) -> Result<Vec3, String> {
 }
 
 /// `<x|y|z>,<degrees>`.
+fn parse_numbers<const N: usize>(arg: &str, form: &str) -> Result<[f32; N], String> {
+    let numbers: Result<Vec<f32>, _> = arg.split(',').map(|p| p.trim().parse::<f32>()).collect();
+    match numbers {
+        Ok(v) if v.len() == N && v.iter().all(|x| x.is_finite()) => {
+            let mut out = [0.0; N];
+            out.copy_from_slice(&v);
+            Ok(out)
+        }
+        _ => Err(format!("{arg:?} is not {form}")),
+    }
+}
+
 fn parse_segment(arg: &str) -> Result<(Vec2, Vec2), String> {
     let numbers: Result<Vec<f32>, _> = arg.split(',').map(|p| p.trim().parse::<f32>()).collect();
     match numbers {
@@ -460,6 +555,12 @@ mod tests {
             "structure.wall=1,2,3.5,2",
             "structure.door=0,-1,0,0",
             "structure.window=2,0,3,0",
+            "structure.door_at=1.5,0",
+            "structure.window_at=2,0.5",
+            "structure.set_wall=3,0,0,4,0",
+            "structure.select=2",
+            "structure.tool=wall",
+            "structure.tool=select",
         ] {
             assert_eq!(Command::parse(text).unwrap().to_string(), text);
         }

@@ -222,6 +222,23 @@ pub const EDIT_COMMANDS: &[(&str, &str)] = &[
         "cut a window into the wall under that line on the eye's storey",
     ),
     (
+        "structure.door_at=<x>,<y>",
+        "cut a door of the default width into the wall under that plan point",
+    ),
+    (
+        "structure.window_at=<x>,<y>",
+        "cut a window of the default width into the wall under that plan point",
+    ),
+    (
+        "structure.set_wall=<k>,<x1>,<y1>,<x2>,<y2>",
+        "move wall k of the eye's storey to that centre line (joined walls follow)",
+    ),
+    ("structure.select=<k>", "select wall k of the eye's storey"),
+    (
+        "structure.tool=<select|wall|door|window>",
+        "what a plain click does: nothing, draw walls, cut doors, cut windows",
+    ),
+    (
         "elevator.call=<stop index>",
         "send the elevator car you stand on (else the nearest) to a stop",
     ),
@@ -448,6 +465,60 @@ pub const OPTIONS: &[OptionInfo] = &[
         number: Some(NumberRange {
             min: 0.0,
             max: 1e-3,
+            whole: false,
+        }),
+    },
+    OptionInfo {
+        name: "wall_thickness",
+        values: &["0.2", "0.1", "0.3"],
+        number: Some(NumberRange {
+            min: 0.02,
+            max: 2.0,
+            whole: false,
+        }),
+    },
+    OptionInfo {
+        name: "door_width",
+        values: &["0.9", "0.8", "1.2"],
+        number: Some(NumberRange {
+            min: 0.3,
+            max: 5.0,
+            whole: false,
+        }),
+    },
+    OptionInfo {
+        name: "door_head",
+        values: &["2.1", "2", "2.4"],
+        number: Some(NumberRange {
+            min: 0.5,
+            max: 10.0,
+            whole: false,
+        }),
+    },
+    OptionInfo {
+        name: "window_width",
+        values: &["1.2", "0.8", "2"],
+        number: Some(NumberRange {
+            min: 0.2,
+            max: 10.0,
+            whole: false,
+        }),
+    },
+    OptionInfo {
+        name: "window_sill",
+        values: &["0.9", "0.6", "1.2"],
+        number: Some(NumberRange {
+            min: 0.0,
+            max: 5.0,
+            whole: false,
+        }),
+    },
+    OptionInfo {
+        name: "window_head",
+        values: &["2.1", "1.8", "2.4"],
+        number: Some(NumberRange {
+            min: 0.1,
+            max: 10.0,
             whole: false,
         }),
     },

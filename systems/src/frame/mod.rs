@@ -62,6 +62,7 @@ mod settings;
 mod stowed;
 mod structure_drag;
 mod structure_edit;
+mod structure_tools;
 mod sync_spatial;
 mod undo;
 mod visible;
@@ -75,7 +76,7 @@ pub use camera::{
 };
 pub use command::{
     check_command, check_name, rotation, Command, CommandError, KnapsackCommand, ModeChange,
-    StructureItem, ViewCommand,
+    StructureItem, StructureTool, ViewCommand,
 };
 pub use commit::commit_system;
 pub use copies::{append_copy, name_taken, CopyNames};
@@ -111,7 +112,7 @@ pub use picked::Picked;
 pub use placement_epoch::PlacementEpoch;
 pub use projection::{pixel_ray, world_to_pixel};
 pub use restructure::{
-    apply_plan, forget_change, plan_change, plan_entities, plan_motion, PlanEntities,
+    apply_plan, commit_plan, forget_change, plan_change, plan_entities, plan_motion, PlanEntities,
 };
 pub use schedule::frame_schedule;
 pub use selection::{Hover, Selection};
@@ -121,7 +122,8 @@ pub use stowed::{mark_presence, set_presence, Presence, Presences, Stowed};
 pub use structure_drag::{
     plan_interval, Grip, StructureDrag, END_REACH, ON_FACE, SNAP, SNAP_DEGREES, SNAP_STEP,
 };
-pub use structure_edit::{eye_storey, next_drawn, pick_structure, structure_system, StructureEdit};
+pub use structure_edit::{eye_storey, pick_structure, structure_system, StructureEdit};
+pub use structure_tools::{cut_at, floor_point, next_drawn, set_wall, snap_point, DrawnStatements};
 pub use sync_spatial::{apply_pending, place_now, queue, sync_spatial_system, PendingPlacements};
 pub use undo::undo_system;
 pub use visible::visibility_system;

@@ -23,7 +23,7 @@ use walkedit_engine::database::WorldDb;
 use walkedit_engine::visibility::Visibility;
 
 use super::avatar::Avatar;
-use super::edit_log::PlanChange;
+use super::edit_log::{apply_operation, Chunk, EditLog, Operation, PlanChange};
 use super::entities::{opening_kind, opening_name, ObjectEntities};
 use super::events::CameraMode;
 use super::settings::Settings;
@@ -351,6 +351,43 @@ pub fn forget_change(world: &mut World, change: &PlanChange) {
     {
         if !old.contains(&e) && world.get::<Structure>(e).is_none() {
             let _ = world.despawn(e);
+        }
+    }
+}
+
+/// A one-chunk structure gesture labelled `label`: `edits` done to storey `storey`'s plan,
+/// then the `more` nodes (what went with it). Returns the walls' and openings' entities after;
+/// on error (a plan that would not load) nothing changes and the message says why.
+///
+/// # Errors
+/// The edited plan cannot be built.
+pub fn commit_plan(
+    world: &mut World,
+    label: &str,
+    storey: usize,
+    edits: Vec<PlanEdit>,
+    more: Vec<Operation>,
+) -> Result<PlanEntities, String> {
+    let change = plan_change(world, storey, edits)
+        .ok_or_else(|| format!("{label}: there is no storey {storey}"))?;
+    match apply_plan(world, storey, change.after.clone(), &change.entities_after) {
+        Ok(_) => {
+            let entities = change.entities_after.clone();
+            for op in &more {
+                apply_operation(world, op, false);
+            }
+            let mut ops = vec![Operation::Plan(Box::new(change))];
+            ops.extend(more);
+            world.resource_mut::<EditLog>().push(Chunk {
+                label: label.to_owned(),
+                ops,
+                ..Chunk::default()
+            });
+            Ok(entities)
+        }
+        Err(e) => {
+            forget_change(world, &change);
+            Err(format!("{label}: {}", e.message))
         }
     }
 }

@@ -51,6 +51,7 @@ use super::selection_markers::{mark_selection_system, MarkedSelection};
 use super::settings::Settings;
 use super::stowed::Stowed;
 use super::structure_edit::{structure_system, StructureEdit};
+use super::structure_tools::DrawnStatements;
 use super::sync_spatial::{sync_spatial_system, PendingPlacements};
 use super::undo::undo_system;
 use super::visible::visibility_system;
@@ -102,6 +103,7 @@ fn applies_the_log(system: System) -> System {
         .writes::<OpeningOrigin>()
         .writes_resource::<Avatar>()
         .reads_resource::<Settings>()
+        .writes_resource::<DrawnStatements>()
 }
 
 /// The systems of one frame, in order.

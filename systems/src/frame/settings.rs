@@ -103,6 +103,20 @@ pub struct Settings {
     pub simulation: bool,
     /// The settling repulsion constant, m³/s² (`repulsion`).
     pub repulsion: f32,
+    /// A drawn wall's thickness, metres (`wall_thickness`).
+    pub wall_thickness: f32,
+    /// A door cut with the door tool: its width, metres (`door_width`).
+    pub door_width: f32,
+    /// A door cut with the door tool or `structure.door`: its head, metres above the floor
+    /// (`door_head`).
+    pub door_head: f32,
+    /// A window cut with the window tool: its width, metres (`window_width`).
+    pub window_width: f32,
+    /// A window cut with the window tool or `structure.window`: its sill, metres above the
+    /// floor (`window_sill`).
+    pub window_sill: f32,
+    /// And its head (`window_head`).
+    pub window_head: f32,
 }
 
 impl Default for Settings {
@@ -127,6 +141,12 @@ impl Default for Settings {
             elevator_speed: 1.5,
             simulation: false,
             repulsion: 1e-7,
+            wall_thickness: 0.2,
+            door_width: 0.9,
+            door_head: 2.1,
+            window_width: 1.2,
+            window_sill: 0.9,
+            window_head: 2.1,
         };
         // The table's first presets are the defaults; setting them keeps the two in step.
         for option in OPTIONS {
@@ -208,6 +228,12 @@ impl Settings {
             "elevator_speed" => self.elevator_speed = n,
             "simulation" => self.simulation = on,
             "repulsion" => self.repulsion = n,
+            "wall_thickness" => self.wall_thickness = n,
+            "door_width" => self.door_width = n,
+            "door_head" => self.door_head = n,
+            "window_width" => self.window_width = n,
+            "window_sill" => self.window_sill = n,
+            "window_head" => self.window_head = n,
             other => unreachable!("option {other} is in OPTIONS but has no field"),
         }
         Ok(())
@@ -252,6 +278,12 @@ impl Settings {
             "elevator_speed" => number_text(self.elevator_speed),
             "simulation" => switch(self.simulation).to_owned(),
             "repulsion" => number_text(self.repulsion),
+            "wall_thickness" => number_text(self.wall_thickness),
+            "door_width" => number_text(self.door_width),
+            "door_head" => number_text(self.door_head),
+            "window_width" => number_text(self.window_width),
+            "window_sill" => number_text(self.window_sill),
+            "window_head" => number_text(self.window_head),
             _ => return None,
         };
         Some(text)

@@ -568,7 +568,7 @@ impl StructureDrag {
 /// What moves with wall `k` (entity `entity`) of `plan`: the objects resting on it (its
 /// links) and the on-wall objects against its faces, what rests on those and their parts, and
 /// the door leaves in its openings.
-fn wall_dependents(
+pub(super) fn wall_dependents(
     world: &World,
     entity: Entity,
     k: usize,

@@ -25,26 +25,23 @@
 
 use glam::{Vec2, Vec3};
 use walkedit_ecs::{Entity, StateHash, StateHasher, World};
-use walkedit_engine::building::edit::{host_wall, openings_of};
-use walkedit_engine::building::plan::{
-    drawn_at, Opening, OpeningKind, Storey, Wall, DEFAULT_DOOR_HEAD, DEFAULT_WALL_THICKNESS,
-    DEFAULT_WINDOW_HEAD, DEFAULT_WINDOW_SILL,
-};
+use walkedit_engine::building::edit::openings_of;
 use walkedit_engine::building::{PieceKind, PlanEdit, PortalKind};
 use walkedit_engine::database::{ProbeTarget, WorldDb};
 use walkedit_engine::geom::Ray;
 use walkedit_engine::spatial::exclude_none;
 
 use super::avatar::{Avatar, Viewport};
-use super::command::{Command, StructureItem};
-use super::edit_log::{apply_operation, Chunk, EditLog, Operation};
+use super::command::{Command, StructureItem, StructureTool};
+use super::edit_log::Operation;
 use super::entities::ObjectEntities;
-use super::events::Button;
+use super::events::{Button, Mods};
 use super::input_frame::InputFrame;
 use super::notice::Notice;
 use super::projection::pixel_ray;
-use super::restructure::{apply_plan, forget_change, plan_change, plan_entities, PlanEntities};
+use super::restructure::{commit_plan, plan_entities};
 use super::structure_drag::{drag_to, release, StructureDrag};
+use super::structure_tools::{cut_at, draw, floor_point, set_wall, snap_point};
 use crate::components::{Parts, PlanIndex, Structure, StructureKind};
 
 /// Live structure editing's state (resource): the selected and hovered wall, opening or
@@ -57,13 +54,15 @@ pub struct StructureEdit {
     pub hover: Option<Entity>,
     /// The line the dragged wall snapped to (world points), while it does.
     pub guide: Option<[Vec3; 2]>,
-    /// How many walls and openings were drawn in the session (each names its statement).
-    pub drawn: u32,
     /// Whether this frame's `delete` was taken by a wall, door or window (the object
     /// selection's `delete` then does nothing).
     pub took_delete: bool,
     /// The stages of the last rebuild and their seconds (for the figures; not state).
     pub stages: Vec<(&'static str, f64)>,
+    /// What a plain click does.
+    pub tool: StructureTool,
+    /// The wall tool's first click (the start of the wall it draws next), plan metres.
+    pub wall_start: Option<Vec2>,
     drag: Option<(StructureDrag, Button, Option<[f32; 2]>)>,
 }
 
@@ -78,20 +77,10 @@ impl StructureEdit {
 impl StateHash for StructureEdit {
     fn state_hash(&self, hasher: &mut StateHasher) {
         hasher.add(&self.selected);
-        hasher.add(&self.drawn);
         hasher.add(&self.drag.is_some());
+        hasher.add(&self.tool.word());
+        hasher.add(&self.wall_start.map(|p| [p.x.to_bits(), p.y.to_bits()]));
     }
-}
-
-/// The position naming the next statement drawn in the session (counted in
-/// [`StructureEdit::drawn`]).
-pub fn next_drawn(world: &mut World) -> walkedit_engine::scene::SourcePos {
-    if !world.contains_resource::<StructureEdit>() {
-        world.insert_resource(StructureEdit::default());
-    }
-    let edit = world.resource_mut::<StructureEdit>();
-    edit.drawn += 1;
-    drawn_at(edit.drawn)
 }
 
 /// The storey the eye is on: the highest floor at or below it (the lowest storey when the eye
@@ -191,16 +180,109 @@ pub fn structure_system(world: &mut World) {
         notice: None,
     };
     frame.edit.took_delete = false;
-    for command in &input.commands {
-        match command {
-            Command::Structure { item, a, b } => draw(world, &mut frame, *item, *a, *b),
-            Command::Delete => delete(world, &mut frame),
-            _ => {}
-        }
-    }
     let avatar = *world.resource::<Avatar>();
     let viewport = *world.resource::<Viewport>();
     let ray_at = |pixel: Option<[f32; 2]>| pixel_ray(&avatar.camera(), viewport, pixel?);
+    let storey = eye_storey(world.resource::<WorldDb>(), avatar.pose.eye);
+    for command in &input.commands {
+        let done = match (command, storey) {
+            (Command::Delete, _) => {
+                delete(world, &mut frame);
+                Ok(None)
+            }
+            (Command::Tool(tool), _) => {
+                frame.edit.tool = *tool;
+                frame.edit.wall_start = None;
+                Ok(None)
+            }
+            (Command::Structure { item, a, b }, Some(s)) => draw(world, s, *item, *a, *b),
+            (Command::CutAt { item, at }, Some(s)) => cut_at(world, s, *item, *at),
+            (Command::SetWall { wall, a, b }, Some(s)) => {
+                set_wall(world, s, *wall, *a, *b).map(|()| None)
+            }
+            (Command::SelectWall(k), Some(s)) => match plan_entities(world, s).walls.get(*k) {
+                Some(&e) => Ok(Some(e)),
+                None => Err(format!("{command}: the storey has no wall {k}")),
+            },
+            (
+                Command::Structure { .. }
+                | Command::CutAt { .. }
+                | Command::SetWall { .. }
+                | Command::SelectWall(_),
+                None,
+            ) => Err(format!("{command}: the building has no storeys")),
+            _ => Ok(None),
+        };
+        match done {
+            Ok(Some(e)) => frame.edit.selected = Some(e),
+            Ok(None) => {}
+            Err(e) => frame.notice = Some(e),
+        }
+    }
+    // A tool's plain click.
+    for click in &input.pressed {
+        if click.button != Button::Left || click.mods != Mods::NONE {
+            continue;
+        }
+        let (Some(s), Some(ray)) = (storey, ray_at(click.pointer)) else {
+            continue;
+        };
+        let done = match frame.edit.tool {
+            StructureTool::Select => Ok(None),
+            StructureTool::Wall => match floor_point(world.resource::<WorldDb>(), s, &ray) {
+                None => Ok(None),
+                Some(q) => {
+                    let plan = &world.resource::<WorldDb>().scene.ast.storeys[s];
+                    let (p, _) = snap_point(plan, q, frame.edit.wall_start);
+                    match frame.edit.wall_start.replace(p) {
+                        None => Ok(None),
+                        Some(start) if (p - start).length() < 0.05 => {
+                            frame.edit.wall_start = Some(start);
+                            Ok(None)
+                        }
+                        Some(start) => draw(world, s, StructureItem::Wall, start, p),
+                    }
+                }
+            },
+            StructureTool::Door | StructureTool::Window => {
+                let item = if frame.edit.tool == StructureTool::Door {
+                    StructureItem::Door
+                } else {
+                    StructureItem::Window
+                };
+                match pick_structure(world, &ray) {
+                    Some((e, point))
+                        if world.get::<Structure>(e).map(|s| s.kind)
+                            == Some(StructureKind::Piece(PieceKind::Wall)) =>
+                    {
+                        cut_at(world, s, item, point.truncate())
+                    }
+                    _ => Err(format!(
+                        "the {} tool: click on a wall to cut a {} into it",
+                        item.word(),
+                        item.word()
+                    )),
+                }
+            }
+        };
+        match done {
+            Ok(Some(e)) => frame.edit.selected = Some(e),
+            Ok(None) => {}
+            Err(e) => frame.notice = Some(e),
+        }
+    }
+    // The wall tool's line from its start to the pointer.
+    if let (StructureTool::Wall, Some(start), Some(s)) =
+        (frame.edit.tool, frame.edit.wall_start, storey)
+    {
+        let db = world.resource::<WorldDb>();
+        if let Some(q) = ray_at(input.pointer).and_then(|r| floor_point(db, s, &r)) {
+            let plan = &db.scene.ast.storeys[s];
+            let (p, _) = snap_point(plan, q, Some(start));
+            let z = plan.z + 0.01;
+            frame.edit.guide = Some([start.extend(z), p.extend(z)]);
+        }
+    }
     for click in &input.pressed {
         let selects = matches!(click.button, Button::Left | Button::Middle) && click.mods.shift;
         if !selects {
@@ -258,115 +340,6 @@ pub fn structure_system(world: &mut World) {
     }
 }
 
-/// A one-chunk structure gesture: `edits` applied to storey `storey`'s plan, with `more`
-/// nodes after the plan's; on error the notice says why and nothing changes. Returns the
-/// walls' and openings' entities after.
-fn commit_plan(
-    world: &mut World,
-    frame: &mut Frame,
-    label: &str,
-    storey: usize,
-    edits: Vec<PlanEdit>,
-    more: Vec<Operation>,
-) -> Option<PlanEntities> {
-    let change = plan_change(world, storey, edits)?;
-    match apply_plan(world, storey, change.after.clone(), &change.entities_after) {
-        Ok(_) => {
-            let entities = change.entities_after.clone();
-            for op in &more {
-                apply_operation(world, op, false);
-            }
-            let mut ops = vec![Operation::Plan(Box::new(change))];
-            ops.extend(more);
-            world.resource_mut::<EditLog>().push(Chunk {
-                label: label.to_owned(),
-                ops,
-                ..Chunk::default()
-            });
-            Some(entities)
-        }
-        Err(e) => {
-            forget_change(world, &change);
-            frame.notice = Some(format!("{label}: {}", e.message));
-            None
-        }
-    }
-}
-
-/// `structure.wall|door|window=…` (see the module docs).
-fn draw(world: &mut World, frame: &mut Frame, item: StructureItem, a: Vec2, b: Vec2) {
-    let eye = world.resource::<Avatar>().pose.eye;
-    let label = format!("structure.{}", item.word());
-    let Some(storey) = eye_storey(world.resource::<WorldDb>(), eye) else {
-        frame.notice = Some(format!("{label}: the building has no storeys"));
-        return;
-    };
-    frame.edit.drawn += 1;
-    let at = drawn_at(frame.edit.drawn);
-    let plan = world.resource::<WorldDb>().scene.ast.storeys[storey].clone();
-    let edit = match item {
-        StructureItem::Wall => PlanEdit::AddWall(Wall {
-            a,
-            b,
-            thickness: DEFAULT_WALL_THICKNESS,
-            at,
-        }),
-        StructureItem::Door | StructureItem::Window => {
-            let Some((wa, wb)) = onto_wall(&plan, a, b) else {
-                frame.notice = Some(format!("{label}: there is no wall under that line"));
-                return;
-            };
-            let kind = if item == StructureItem::Door {
-                OpeningKind::Door {
-                    head: DEFAULT_DOOR_HEAD,
-                }
-            } else {
-                OpeningKind::Window {
-                    sill: DEFAULT_WINDOW_SILL,
-                    head: DEFAULT_WINDOW_HEAD,
-                }
-            };
-            PlanEdit::AddOpening(Opening {
-                a: wa,
-                b: wb,
-                kind,
-                leaf: None,
-                at,
-            })
-        }
-    };
-    let Some(entities) = commit_plan(world, frame, &label, storey, vec![edit], Vec::new()) else {
-        return;
-    };
-    frame.edit.selected = match item {
-        StructureItem::Wall => entities.walls.last().copied(),
-        _ => entities.openings.last().copied(),
-    };
-}
-
-/// The segment `a`–`b` put onto the centre line of the wall of `plan` it lies over (within the
-/// wall's thickness of its line), if any.
-fn onto_wall(plan: &Storey, a: Vec2, b: Vec2) -> Option<(Vec2, Vec2)> {
-    if host_wall(plan, a, b).is_some() {
-        return Some((a, b));
-    }
-    let mid = (a + b) * 0.5;
-    let (w, _) = plan
-        .walls
-        .iter()
-        .filter_map(|w| {
-            let d = w.b - w.a;
-            let t =
-                ((mid - w.a).dot(d) / d.length_squared().max(f32::MIN_POSITIVE)).clamp(0.0, 1.0);
-            let dist = (w.a + d * t - mid).length();
-            (dist <= w.thickness * 0.5 + 0.05).then_some((w, dist))
-        })
-        .min_by(|x, y| x.1.total_cmp(&y.1))?;
-    let d = w.b - w.a;
-    let onto = |p: Vec2| w.a + d * ((p - w.a).dot(d) / d.length_squared());
-    Some((onto(a), onto(b)))
-}
-
 /// `delete` with structure selected (see the module docs).
 fn delete(world: &mut World, frame: &mut Frame) {
     let Some(entity) = frame.edit.selected else {
@@ -413,7 +386,8 @@ fn delete(world: &mut World, frame: &mut Frame) {
             links_after: crate::association::Links::none(),
         })
         .collect();
-    if commit_plan(world, frame, label, s.storey, vec![edit], leaves).is_some() {
-        frame.edit.selected = None;
+    match commit_plan(world, label, s.storey, vec![edit], leaves) {
+        Ok(_) => frame.edit.selected = None,
+        Err(e) => frame.notice = Some(e),
     }
 }
