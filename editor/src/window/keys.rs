@@ -160,6 +160,9 @@ pub fn shortcut(key: &str, mods: Mods) -> Option<&'static str> {
         "E" => "elevator.ride",
         "U" => "selection.whole",
         "O" => "door.toggle",
+        "B" => "structure.tool=wall",
+        "N" => "structure.tool=door",
+        "I" => "structure.tool=window",
         _ => return None,
     })
 }

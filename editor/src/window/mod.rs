@@ -140,6 +140,7 @@ fn app_implements(name: &str) -> bool {
         || name.starts_with("selection.")
         || name.starts_with("behavior.")
         || name.starts_with("knapsack.")
+        || name.starts_with("structure.")
         || name == "undo"
         || name == "redo"
         || name == "delete"
@@ -517,26 +518,33 @@ impl<'c> Editor<'c> {
                 .filter(|n| !n.is_empty())
                 .unwrap_or("?")
         };
+        let structure = app
+            .world()
+            .resource::<walkedit_systems::frame::StructureEdit>();
         let hover = app
             .world()
             .resource::<walkedit_systems::frame::Hover>()
             .0
+            .or(structure.hover)
             .map_or("nothing".to_owned(), |o| name(o).to_owned());
         let selection = app.selection();
-        let selected = if selection.objects.is_empty() {
-            "none".to_owned()
-        } else {
-            let names: Vec<&str> = selection.objects.iter().map(|&o| name(o)).collect();
-            let focal = selection.focal.map_or("none", name);
-            // A selected part says how to reach its whole object.
-            let part = selection
-                .focal
-                .and_then(|f| objects.part(f))
-                .map_or_else(String::new, |p| {
-                    format!(", a part of {}: U selects what it hangs on", name(p.owner))
-                });
-            format!("{} (focal {focal}{part})", names.join(", "))
-        };
+        let selected =
+            if let Some(piece) = structure.selected.filter(|_| selection.objects.is_empty()) {
+                ui::structure_status(name(piece), structure.dragging())
+            } else if selection.objects.is_empty() {
+                "none".to_owned()
+            } else {
+                let names: Vec<&str> = selection.objects.iter().map(|&o| name(o)).collect();
+                let focal = selection.focal.map_or("none", name);
+                // A selected part says how to reach its whole object.
+                let part = selection
+                    .focal
+                    .and_then(|f| objects.part(f))
+                    .map_or_else(String::new, |p| {
+                        format!(", a part of {}: U selects what it hangs on", name(p.owner))
+                    });
+                format!("{} (focal {focal}{part})", names.join(", "))
+            };
         let fps = self
             .frame_ms
             .iter()
@@ -557,8 +565,9 @@ impl<'c> Editor<'c> {
                 .map_or("?", |n| n.0.as_str());
             format!("{} | ", ui::drag_status(focal, m.group().len()))
         });
+        let tool = ui::tool_status(structure.tool);
         format!(
-            "{drag}under cursor: {hover} | selected: {selected} | {} | {fps:.0} fps | visible: {} \
+            "{drag}{tool}under cursor: {hover} | selected: {selected} | {} | {fps:.0} fps | visible: {} \
              cells, {} objects, {} triangles",
             app.pose().mode.name(),
             vis.cells_visited,

@@ -42,6 +42,8 @@ pub struct UiState {
     pub behavior: bool,
     /// The floor-plan minimap of this frame, when it is shown.
     pub minimap: Option<MinimapView>,
+    /// Plan editing in the minimap, kept between frames.
+    pub minimap_edit: minimap::MinimapEdit,
     /// The app's option settings this frame.
     pub settings: Settings,
     /// The app's view options this frame.
@@ -143,6 +145,22 @@ pub const MOUSE_BINDINGS: &[(&str, &str)] = &[
         "moving back to where the drag began restores the pose exactly",
     ),
     ("Shift + click on nothing", "clear the selection"),
+    (
+        "Shift + click on a wall, door or window",
+        "select it (Delete deletes it)",
+    ),
+    (
+        "Shift + left-drag on a wall",
+        "move it across itself (joined walls stretch, what hangs on it follows); near an end, move that end",
+    ),
+    (
+        "Shift + middle-drag on a wall",
+        "turn it about its middle",
+    ),
+    (
+        "Shift + left-drag on a door or window",
+        "slide it along its wall",
+    ),
     ("Right-drag", "look around (turn and pitch)"),
     (
         "W A S D, arrows",
@@ -166,6 +184,16 @@ const MENUS: &[(&str, &[&str])] = &[
     (
         "Edit",
         &["undo", "redo", "edit.transform", "simulate", "edit.options"],
+    ),
+    (
+        "Structure",
+        &[
+            "structure.tool=wall",
+            "structure.tool=door",
+            "structure.tool=window",
+            "structure.tool=select",
+            "delete",
+        ],
     ),
     (
         "View",
@@ -198,6 +226,32 @@ pub fn warnings_status(warnings: &[String]) -> Option<String> {
         1 => format!("⚠ {first}"),
         n => format!("⚠ {first} (+{} more)", n - 1),
     })
+}
+
+/// The status line's words for a selected wall, door, window or stairs called `name`, while it
+/// is dragged (`dragging`) or not.
+#[must_use]
+pub fn structure_status(name: &str, dragging: bool) -> String {
+    if dragging {
+        format!("{name} (moving: the storey is rebuilt as it goes)")
+    } else {
+        format!(
+            "{name} (shift-drag moves it, near an end moves the end, shift-middle-drag turns it, \
+             Delete deletes it)"
+        )
+    }
+}
+
+/// The status line's words for the structure tool in use (nothing for the select tool).
+#[must_use]
+pub fn tool_status(tool: walkedit_systems::frame::StructureTool) -> &'static str {
+    use walkedit_systems::frame::StructureTool;
+    match tool {
+        StructureTool::Select => "",
+        StructureTool::Wall => "wall tool: click, move, click (Escape stops) | ",
+        StructureTool::Door => "door tool: click on a wall | ",
+        StructureTool::Window => "window tool: click on a wall | ",
+    }
 }
 
 /// The status line's words for a drag of `focal` with a moving group of `group` objects (the
@@ -286,7 +340,9 @@ pub fn draw(ui: &mut egui::Ui, state: &mut UiState) -> Vec<String> {
             .id(egui::Id::new("minimap"))
             .default_pos([10.0, 40.0])
             .resizable(false)
-            .show(&ctx, |ui| minimap::draw(ui, view, 240.0));
+            .show(&ctx, |ui| {
+                clicked.extend(minimap::draw(ui, view, 240.0, &mut state.minimap_edit));
+            });
     }
     if let Some(offer) = &state.recovery {
         egui::Window::new("Recover unsaved edits?")
@@ -526,6 +582,15 @@ mod tests {
             assert!(h.shows(binding), "help lacks {binding}");
         }
         assert!(h.shows("edit.transform") && h.shows("view.behavior"));
+    }
+
+    #[test]
+    fn the_status_line_names_the_structure_selected_and_the_tool() {
+        use walkedit_systems::frame::StructureTool;
+        assert!(structure_status("ground.wall3", false).starts_with("ground.wall3 (shift-drag"));
+        assert!(structure_status("ground.wall3", true).contains("rebuilt"));
+        assert_eq!(tool_status(StructureTool::Select), "");
+        assert!(tool_status(StructureTool::Wall).starts_with("wall tool"));
     }
 
     #[test]

@@ -70,7 +70,7 @@ pub const COMMANDS: &[CommandInfo] = &[
     command(
         "delete",
         Some("Del"),
-        "delete the selection (stowed until the session ends)",
+        "delete the selection (stowed until the session ends), or the selected wall, door or window",
     ),
     command(
         "edit.transform",
@@ -157,6 +157,26 @@ pub const COMMANDS: &[CommandInfo] = &[
         "knapsack.paste_copy",
         None,
         "paste a copy of the knapsack's item",
+    ),
+    command(
+        "structure.tool=wall",
+        Some("B"),
+        "draw walls: click where one begins, click where it ends (Escape stops)",
+    ),
+    command(
+        "structure.tool=door",
+        Some("N"),
+        "cut doors: click on a wall (width and head in the options)",
+    ),
+    command(
+        "structure.tool=window",
+        Some("I"),
+        "cut windows: click on a wall (width, sill and head in the options)",
+    ),
+    command(
+        "structure.tool=select",
+        None,
+        "stop drawing: clicks select and drag again",
     ),
     command("knapsack.rename", None, "rename the knapsack's item"),
     command("knapsack.delete", None, "delete the knapsack's item"),

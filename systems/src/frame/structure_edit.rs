@@ -195,6 +195,13 @@ pub fn structure_system(world: &mut World) {
                 frame.edit.wall_start = None;
                 Ok(None)
             }
+            // Escape: nothing selected, no tool.
+            (Command::ClearSelection, _) => {
+                frame.edit.tool = StructureTool::Select;
+                frame.edit.wall_start = None;
+                frame.edit.selected = None;
+                Ok(None)
+            }
             (Command::Structure { item, a, b }, Some(s)) => draw(world, s, *item, *a, *b),
             (Command::CutAt { item, at }, Some(s)) => cut_at(world, s, *item, *at),
             (Command::SetWall { wall, a, b }, Some(s)) => {
