@@ -91,6 +91,7 @@ impl ConvexPiece {
 
     /// The bounding box of the vertices.
     #[must_use]
+    #[inline]
     pub fn bounds(&self) -> Aabb {
         Aabb::from_points(self.vertices.iter().copied())
     }
