@@ -637,3 +637,31 @@ fn structure_commands_cut_at_a_point_move_a_wall_by_numbers_and_select_a_wall() 
     assert!(refused("structure.set_wall=99,0,0,1,0").contains("no wall 99"));
     assert!(refused("structure.door_at=30,30").contains("no wall there"));
 }
+
+#[test]
+fn an_undo_during_a_wall_drag_ends_the_drag_and_takes_it_back() {
+    let before = state(&replay(scene(ROOM), &session(EYE, 0.0, 0.0, &[])));
+    let mut frames = east_wall_out();
+    let release = frames.pop().expect("the release frame");
+    frames.push(frame(&[command("undo")]));
+    // The pointer goes on moving and the button is let go later: nothing more happens.
+    frames.push(frame(&[walkedit_tests::scenario::pointer(Vec3::new(
+        11.5, 1.5, 1.5,
+    ))]));
+    frames.push(release);
+    let app = replay(scene(ROOM), &session(EYE, 0.0, 0.0, &frames));
+    let s = state(&app);
+    assert_eq!(s.structure, before.structure);
+    assert_eq!(s.objects, before.objects);
+    assert!(!app
+        .world()
+        .resource::<walkedit::app::StructureEdit>()
+        .dragging());
+    assert_eq!(
+        app.world()
+            .resource::<walkedit::app::EditLog>()
+            .undone
+            .len(),
+        1
+    );
+}

@@ -184,6 +184,17 @@ pub fn structure_system(world: &mut World) {
     let viewport = *world.resource::<Viewport>();
     let ray_at = |pixel: Option<[f32; 2]>| pixel_ray(&avatar.camera(), viewport, pixel?);
     let storey = eye_storey(world.resource::<WorldDb>(), avatar.pose.eye);
+    // An undo or redo during a drag first ends it: it is the gesture the undo takes back.
+    let undoes = input
+        .commands
+        .iter()
+        .any(|c| matches!(c, Command::Undo | Command::Redo));
+    if undoes {
+        if let Some((drag, _, _)) = frame.edit.drag.take() {
+            release(world, drag);
+            frame.edit.guide = None;
+        }
+    }
     for command in &input.commands {
         let done = match (command, storey) {
             (Command::Delete, _) => {
