@@ -300,6 +300,7 @@ mod tests {
             first_index: n as u32 * 3,
             index_count: 3,
             vertex_offset: 0,
+            structure: false,
         };
         let classes = (0..db.classes.len()).map(mesh).collect();
         let pieces = (0..db.structure.pieces.len()).map(mesh).collect();

@@ -145,12 +145,17 @@ pub struct FrameStats {
     pub gpu_ms: Option<f64>,
 }
 
-/// The shared geometry: buffers and the CPU copy they were filled from.
+/// The shared geometry: buffers and the CPU copy they were filled from. The structure pieces
+/// have buffers of their own, so structure editing replaces them alone.
 struct Geometry<'c> {
-    /// All vertices: position, normal, colour.
+    /// The classes' and cars' vertices: position, normal, colour.
     vertices: HostBuffer<'c>,
-    /// All indices, each mesh's relative to its own first vertex.
+    /// Their indices, each mesh's relative to its own first vertex.
     indices: HostBuffer<'c>,
+    /// The structure pieces' vertices.
+    structure_vertices: HostBuffer<'c>,
+    /// Their indices.
+    structure_indices: HostBuffer<'c>,
     /// The CPU copy of the vertex data.
     vertex_data: Vec<f32>,
     /// The CPU copy of the index data.
@@ -173,24 +178,21 @@ impl<'c> Geometry<'c> {
         let (mut vertex_data, mut index_data) = (Vec::new(), Vec::new());
         let class_meshes: Vec<&MeshData> = db.classes.iter().map(|c| &c.mesh).collect();
         let classes = append_meshes(&mut vertex_data, &mut index_data, &class_meshes)?;
-        let piece_meshes: Vec<&MeshData> = db.structure.pieces.iter().map(|p| &p.mesh).collect();
-        let pieces = append_meshes(&mut vertex_data, &mut index_data, &piece_meshes)?;
         let car_meshes: Vec<&MeshData> = db.platforms.iter().map(|p| &p.car).collect();
         let platforms = append_meshes(&mut vertex_data, &mut index_data, &car_meshes)?;
         let (vertices, indices) = upload(ctx, &vertex_data, &index_data)?;
+        let (structure_vertices, structure_indices, pieces, piece_bounds) =
+            upload_structure(ctx, db)?;
         Ok(Self {
             vertices,
             indices,
+            structure_vertices,
+            structure_indices,
             vertex_data,
             index_data,
             classes,
             pieces,
-            piece_bounds: db
-                .structure
-                .pieces
-                .iter()
-                .map(|p| p.mesh.bounds())
-                .collect(),
+            piece_bounds,
             platforms,
             platform_bounds: db.platforms.iter().map(|p| p.car.bounds()).collect(),
         })
@@ -206,6 +208,35 @@ impl<'c> Geometry<'c> {
             platform_bounds: &self.platform_bounds,
         }
     }
+}
+
+/// The structure pieces' buffers, ranges and bounds.
+type StructureBuffers<'c> = (HostBuffer<'c>, HostBuffer<'c>, Vec<MeshRange>, Vec<Aabb>);
+
+/// Uploads `db`'s structure pieces into buffers of their own.
+fn upload_structure<'c>(
+    ctx: &'c GpuContext,
+    db: &WorldDb,
+) -> Result<StructureBuffers<'c>, RenderError> {
+    let (mut vertex_data, mut index_data) = (Vec::new(), Vec::new());
+    let piece_meshes: Vec<&MeshData> = db.structure.pieces.iter().map(|p| &p.mesh).collect();
+    let mut pieces = append_meshes(&mut vertex_data, &mut index_data, &piece_meshes)?;
+    for range in &mut pieces {
+        range.structure = true;
+    }
+    // An empty structure still binds a buffer: one vertex and one index, never drawn.
+    if vertex_data.is_empty() {
+        vertex_data = vec![0.0; VERTEX_FLOATS];
+        index_data = vec![0];
+    }
+    let (vertices, indices) = upload(ctx, &vertex_data, &index_data)?;
+    let bounds = db
+        .structure
+        .pieces
+        .iter()
+        .map(|p| p.mesh.bounds())
+        .collect();
+    Ok((vertices, indices, pieces, bounds))
 }
 
 /// New vertex and index buffers holding `vertex_data` and `index_data`.
@@ -394,7 +425,12 @@ impl<'c> OffscreenRenderer<'c> {
         if self.structure_epoch == db.structure_epoch {
             return Ok(false);
         }
-        self.replace_geometry(db)?;
+        let (vertices, indices, pieces, bounds) = upload_structure(self.ctx, db)?;
+        let old_vertices = std::mem::replace(&mut self.geometry.structure_vertices, vertices);
+        let old_indices = std::mem::replace(&mut self.geometry.structure_indices, indices);
+        self.frames.retire((old_vertices, old_indices));
+        self.geometry.pieces = pieces;
+        self.geometry.piece_bounds = bounds;
         self.structure_epoch = db.structure_epoch;
         Ok(true)
     }
@@ -677,9 +713,11 @@ impl<'c> OffscreenRenderer<'c> {
             ambient: AMBIENT_LIGHT,
             encode_srgb: encode_in_shader(format),
         };
-        let (vertices, indices) = (
+        let (vertices, indices, structure_vertices, structure_indices) = (
             self.geometry.vertices.handle(),
             self.geometry.indices.handle(),
+            self.geometry.structure_vertices.handle(),
+            self.geometry.structure_indices.handle(),
         );
         let overlay = match input.overlays {
             Some(lines) if !lines.is_empty() => Some((
@@ -724,6 +762,8 @@ impl<'c> OffscreenRenderer<'c> {
             pipelines,
             vertices,
             indices,
+            structure_vertices,
+            structure_indices,
             instances: instances.handle(),
             push,
             passes: &batches.passes,
@@ -888,6 +928,7 @@ fn append_meshes(
             first_index: indices.len() as u32,
             index_count: mesh.indices.len() as u32,
             vertex_offset: (vertices.len() / VERTEX_FLOATS) as i32,
+            structure: false,
         });
         for ((p, normal), c) in mesh.positions.iter().zip(&mesh.normals).zip(&mesh.colors) {
             vertices.extend_from_slice(&p.to_array());

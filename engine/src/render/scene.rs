@@ -56,6 +56,9 @@ pub(crate) struct MeshRange {
     pub(crate) index_count: u32,
     /// Its first vertex in the vertex buffer (added to each of its indices).
     pub(crate) vertex_offset: i32,
+    /// Whether it lies in the structure's buffers (which structure editing replaces alone)
+    /// rather than the classes'.
+    pub(crate) structure: bool,
 }
 
 /// One instanced indexed draw: a mesh and its range of instances in the instance buffer.
@@ -71,10 +74,14 @@ pub(crate) struct Draw {
 pub(crate) struct SceneDraws<'a> {
     /// The pipelines (of the target's colour format).
     pub(crate) pipelines: &'a MeshPipelines<'a>,
-    /// The shared vertex buffer.
+    /// The shared vertex buffer of the classes and cars.
     pub(crate) vertices: vk::Buffer,
-    /// The shared index buffer.
+    /// Their shared index buffer.
     pub(crate) indices: vk::Buffer,
+    /// The vertex buffer of the structure pieces.
+    pub(crate) structure_vertices: vk::Buffer,
+    /// Their index buffer.
+    pub(crate) structure_indices: vk::Buffer,
     /// This frame's instance buffer.
     pub(crate) instances: vk::Buffer,
     /// Camera and light.
@@ -141,9 +148,19 @@ pub(crate) unsafe fn record_scene(
                 0,
                 &push,
             );
-            device.cmd_bind_vertex_buffers(cmd, 0, &[scene.vertices, scene.instances], &[0, 0]);
-            device.cmd_bind_index_buffer(cmd, scene.indices, 0, vk::IndexType::UINT32);
+            let mut bound = None;
             for draw in draws {
+                // Each draw's mesh is in the classes' buffers or the structure's.
+                if bound != Some(draw.mesh.structure) {
+                    let (vertices, indices) = if draw.mesh.structure {
+                        (scene.structure_vertices, scene.structure_indices)
+                    } else {
+                        (scene.vertices, scene.indices)
+                    };
+                    device.cmd_bind_vertex_buffers(cmd, 0, &[vertices, scene.instances], &[0, 0]);
+                    device.cmd_bind_index_buffer(cmd, indices, 0, vk::IndexType::UINT32);
+                    bound = Some(draw.mesh.structure);
+                }
                 device.cmd_draw_indexed(
                     cmd,
                     draw.mesh.index_count,
