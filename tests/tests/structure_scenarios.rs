@@ -665,3 +665,69 @@ fn an_undo_during_a_wall_drag_ends_the_drag_and_takes_it_back() {
         1
     );
 }
+
+#[test]
+fn drawing_a_wall_and_cutting_a_door_are_undone_and_redone_one_gesture_at_a_time() {
+    let before = state(&replay(scene(ROOM), &session(EYE, 0.0, 0.0, &[])));
+    let drawn = vec![
+        frame(&[command("structure.wall=5,4.5,10,4.5")]),
+        frame(&[command("structure.door=7,4.5,8,4.5")]),
+    ];
+    let both = state(&replay(scene(ROOM), &session(EYE, 0.0, 0.0, &drawn)));
+    let mut frames = drawn.clone();
+    frames.push(frame(&[command("undo")]));
+    let wall_only = state(&replay(scene(ROOM), &session(EYE, 0.0, 0.0, &frames)));
+    assert!(wall_only.structure.iter().all(|p| p.name != "ground.door1"));
+    assert!(wall_only.structure.iter().any(|p| p.name == "ground.wall5"));
+    frames.push(frame(&[command("undo")]));
+    let none = state(&replay(scene(ROOM), &session(EYE, 0.0, 0.0, &frames)));
+    assert_eq!(none.structure, before.structure);
+    assert_eq!(none.cells, before.cells);
+    assert_eq!(none.hash, before.hash);
+    frames.push(frame(&[command("redo")]));
+    frames.push(frame(&[command("redo")]));
+    let again = state(&replay(scene(ROOM), &session(EYE, 0.0, 0.0, &frames)));
+    assert_eq!(again.structure, both.structure);
+    assert_eq!(again.cells, both.cells);
+    assert_eq!(again.hash, both.hash);
+}
+
+#[test]
+fn a_selected_wall_shows_its_box_and_one_under_the_pointer_with_shift_its_hover_box() {
+    let plain = replay(scene(ROOM), &session(EYE, 0.0, 0.0, &[frame(&[])]));
+    let lines = |app: &App| app.packet().overlays.vertex_count();
+    let base = lines(&plain);
+    let select = vec![
+        frame(&[
+            walkedit_tests::scenario::pointer(Vec3::new(9.9, 1.5, 1.5)),
+            walkedit_tests::scenario::down("left", &["shift"]),
+        ]),
+        frame(&[walkedit_tests::scenario::up("left")]),
+        frame(&[]),
+    ];
+    let selected = replay(scene(ROOM), &session(EYE, 0.0, 0.0, &select));
+    assert_eq!(
+        selected
+            .world()
+            .resource::<walkedit::app::StructureEdit>()
+            .selected
+            .map(|e| selected.objects().name(e).to_owned()),
+        Some("ground.wall1".to_owned())
+    );
+    assert_eq!(lines(&selected), base + 24, "the wall's box: 12 edges");
+    // With shift held over the partition, its hover box too.
+    let mut hover = select.clone();
+    hover.push(frame(&[
+        walkedit_tests::scenario::pointer(Vec3::new(5.1, 2.0, 1.5)),
+        r#"{ "key": "Shift", "mods": ["shift"] }"#.to_owned(),
+    ]));
+    let hovering = replay(
+        scene(ROOM),
+        &session(Vec3::new(7.0, 1.5, 1.6), 180.0, 0.0, &hover),
+    );
+    let edit = hovering.world().resource::<walkedit::app::StructureEdit>();
+    assert_eq!(
+        edit.hover.map(|e| hovering.objects().name(e).to_owned()),
+        Some("ground.wall4".to_owned())
+    );
+}
