@@ -29,6 +29,17 @@ impl PlanError {
         }
     }
 
+    /// The error of an edit naming storey `storey`, which the building lacks.
+    #[must_use]
+    pub fn no_storey(storey: usize) -> Self {
+        let at = SourcePos {
+            file: crate::scene::FileId(0),
+            line: 0,
+            column: 0,
+        };
+        Self::new(at, format!("there is no storey {storey}"))
+    }
+
     /// An error at `at` that also involves the statement at `related`.
     #[must_use]
     pub fn with_related(at: SourcePos, related: SourcePos, message: impl Into<String>) -> Self {

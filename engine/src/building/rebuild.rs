@@ -76,14 +76,7 @@ pub fn rebuild_storey(
         clock = Instant::now();
     };
     if s >= storeys.len() {
-        return Err(PlanError::new(
-            crate::scene::SourcePos {
-                file: crate::scene::FileId(0),
-                line: 0,
-                column: 0,
-            },
-            format!("there is no storey {s}"),
-        ));
+        return Err(PlanError::no_storey(s));
     }
     let mut prepared = prepare_only(storeys, Some(s))?;
     lap(&mut stages, "checks and wall network");
@@ -168,10 +161,15 @@ impl Openness {
         let rooms: Vec<usize> = (0..cells.cells.len())
             .filter(|&c| cells.cells[c].storey == s && !cells.cells[c].outdoors)
             .collect();
+        Self::of_rooms(&rooms, &cells.portals)
+    }
+
+    /// How the cells `rooms` stand among `portals`.
+    fn of_rooms(rooms: &[usize], portals: &[super::Portal]) -> Self {
         let open = rooms
             .iter()
             .filter(|&&c| {
-                cells.portals.iter().any(|p| {
+                portals.iter().any(|p| {
                     p.kind == super::PortalKind::Open && (p.a.index() == c || p.b.index() == c)
                 })
             })
@@ -198,16 +196,5 @@ pub fn check_storey(storeys: &[Storey], s: usize) -> Result<Openness, PlanError>
     let room_ids: Vec<usize> = (0..rooms.cells.len())
         .filter(|&c| Some(c) != outdoors)
         .collect();
-    let open = room_ids
-        .iter()
-        .filter(|&&c| {
-            rooms.portals.iter().any(|p| {
-                p.kind == super::PortalKind::Open && (p.a.index() == c || p.b.index() == c)
-            })
-        })
-        .count();
-    Ok(Openness {
-        rooms: room_ids.len(),
-        open,
-    })
+    Ok(Openness::of_rooms(&room_ids, &rooms.portals))
 }

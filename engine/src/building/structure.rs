@@ -82,6 +82,12 @@ impl Structure {
         self.pieces.iter().map(|p| p.mesh.triangle_count()).sum()
     }
 
+    /// The box of each piece, in order.
+    #[must_use]
+    pub fn piece_bounds(&self) -> Vec<Aabb> {
+        self.pieces.iter().map(|p| p.mesh.bounds()).collect()
+    }
+
     /// The box around all pieces.
     #[must_use]
     pub fn bounds(&self) -> Aabb {

@@ -29,14 +29,7 @@ impl WorldDb {
     /// The first statement of the edited plan that cannot be built.
     pub fn restructure(&mut self, storey: usize, plan: Storey) -> Result<StoreyRebuild, PlanError> {
         let Some(slot) = self.scene.ast.storeys.get_mut(storey) else {
-            return Err(PlanError::new(
-                crate::scene::SourcePos {
-                    file: crate::scene::FileId(0),
-                    line: 0,
-                    column: 0,
-                },
-                format!("there is no storey {storey}"),
-            ));
+            return Err(PlanError::no_storey(storey));
         };
         let old_plan = std::mem::replace(slot, plan);
         let rebuilt = rebuild_storey(

@@ -290,16 +290,10 @@ impl ConvexStructure {
             match renumber(self.solids[i].owner) {
                 Some(j) => self.solids[i].owner = j,
                 None => {
-                    let (lo, hi) = self.span(&self.solids[i].bounds);
                     let id = i as u32;
-                    for z in lo[2]..=hi[2] {
-                        for y in lo[1]..=hi[1] {
-                            for x in lo[0]..=hi[0] {
-                                let k = self.index(x, y, z);
-                                if let Ok(at) = self.cells[k].binary_search(&id) {
-                                    self.cells[k].remove(at);
-                                }
-                            }
+                    for k in self.grid_cells(&self.solids[i].bounds) {
+                        if let Ok(at) = self.cells[k].binary_search(&id) {
+                            self.cells[k].remove(at);
                         }
                     }
                     self.solids[i].owner = GONE;
@@ -320,19 +314,27 @@ impl ConvexStructure {
                     self.solids.len() - 1
                 }
             };
-            let (lo, hi) = self.span(&self.solids[i].bounds);
             let id = i as u32;
-            for z in lo[2]..=hi[2] {
-                for y in lo[1]..=hi[1] {
-                    for x in lo[0]..=hi[0] {
-                        let k = self.index(x, y, z);
-                        if let Err(at) = self.cells[k].binary_search(&id) {
-                            self.cells[k].insert(at, id);
-                        }
-                    }
+            for k in self.grid_cells(&self.solids[i].bounds) {
+                if let Err(at) = self.cells[k].binary_search(&id) {
+                    self.cells[k].insert(at, id);
                 }
             }
         }
+    }
+
+    /// The indices of the grid cells box `b` covers (clamped to the grid).
+    fn grid_cells(&self, b: &Aabb) -> Vec<usize> {
+        let (lo, hi) = self.span(b);
+        let mut out = Vec::new();
+        for z in lo[2]..=hi[2] {
+            for y in lo[1]..=hi[1] {
+                for x in lo[0]..=hi[0] {
+                    out.push(self.index(x, y, z));
+                }
+            }
+        }
+        out
     }
 
     /// The index of grid cell `(x, y, z)`.

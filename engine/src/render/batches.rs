@@ -304,12 +304,7 @@ mod tests {
         };
         let classes = (0..db.classes.len()).map(mesh).collect();
         let pieces = (0..db.structure.pieces.len()).map(mesh).collect();
-        let bounds = db
-            .structure
-            .pieces
-            .iter()
-            .map(|p| p.mesh.bounds())
-            .collect();
+        let bounds = db.structure.piece_bounds();
         (db, classes, pieces, bounds)
     }
 

@@ -230,13 +230,7 @@ fn upload_structure<'c>(
         index_data = vec![0];
     }
     let (vertices, indices) = upload(ctx, &vertex_data, &index_data)?;
-    let bounds = db
-        .structure
-        .pieces
-        .iter()
-        .map(|p| p.mesh.bounds())
-        .collect();
-    Ok((vertices, indices, pieces, bounds))
+    Ok((vertices, indices, pieces, db.structure.piece_bounds()))
 }
 
 /// New vertex and index buffers holding `vertex_data` and `index_data`.

@@ -456,6 +456,26 @@ struct Plan {
     removed: usize,
 }
 
+impl Plan {
+    /// Line `at` gives way to `lines` (none: it goes), counted as replaced, added or removed.
+    fn replace(&mut self, at: SourcePos, lines: Vec<String>) {
+        if lines.is_empty() {
+            self.removed += 1;
+        } else {
+            self.replaced += 1;
+            self.added += lines.len() - 1;
+        }
+        self.edits.entry(at.file).or_default().insert(
+            at.line,
+            LineEdit {
+                at,
+                lines,
+                keep: false,
+            },
+        );
+    }
+}
+
 /// Pseudo line number of the lines appended to the root file.
 const APPEND: u32 = u32::MAX;
 
@@ -533,20 +553,7 @@ fn plan(
             .iter()
             .map(|copy| copy_line(def, copy, options.consolidate))
             .collect();
-        if lines.is_empty() {
-            plan.removed += 1;
-        } else {
-            plan.replaced += 1;
-            plan.added += lines.len() - 1;
-        }
-        plan.edits.entry(at.file).or_default().insert(
-            at.line,
-            LineEdit {
-                at,
-                lines,
-                keep: false,
-            },
-        );
+        plan.replace(at, lines);
     }
     let handled = plan_statements(scene, options, &mut plan)?;
     for &(at, open) in &options.doors {
@@ -568,21 +575,14 @@ fn plan(
         if (leaf.open - open).abs() <= JOINT_TOLERANCE {
             continue;
         }
-        let step = JOINT_STEP;
-        let open = ((f64::from(open) / step).round() * step) as f32;
         let written = crate::building::plan::Opening {
-            leaf: Some(crate::building::plan::DoorLeaf { open, ..leaf }),
+            leaf: Some(crate::building::plan::DoorLeaf {
+                open: joint_step(open),
+                ..leaf
+            }),
             ..*opening
         };
-        plan.replaced += 1;
-        plan.edits.entry(at.file).or_default().insert(
-            at.line,
-            LineEdit {
-                at,
-                lines: vec![crate::scene::write::opening_line(&written)],
-                keep: false,
-            },
-        );
+        plan.replace(at, vec![crate::scene::write::opening_line(&written)]);
     }
     check_names(scene, changes, &changed)?;
     if !appended.is_empty() {
@@ -617,21 +617,7 @@ fn plan_statements(
     }
     let located = |at: SourcePos| scene.located(at).to_string();
     let open_of = |at: SourcePos| options.doors.iter().find(|d| d.0 == at).map(|d| d.1);
-    let edit = |plan: &mut Plan, at: SourcePos, lines: Vec<String>| {
-        if lines.is_empty() {
-            plan.removed += 1;
-        } else {
-            plan.replaced += 1;
-        }
-        plan.edits.entry(at.file).or_default().insert(
-            at.line,
-            LineEdit {
-                at,
-                lines,
-                keep: false,
-            },
-        );
-    };
+    let edit = |plan: &mut Plan, at: SourcePos, lines: Vec<String>| plan.replace(at, lines);
     for (loaded, now) in options.loaded_plans.iter().zip(&scene.ast.storeys) {
         for w in &loaded.walls {
             match now.walls.iter().find(|x| x.at == w.at) {
@@ -650,7 +636,7 @@ fn plan_statements(
             let mut leaf_moved = false;
             if let (Some(leaf), Some(open)) = (x.leaf.as_mut(), open_of(o.at)) {
                 if (leaf.open - open).abs() > JOINT_TOLERANCE {
-                    leaf.open = ((f64::from(open) / JOINT_STEP).round() * JOINT_STEP) as f32;
+                    leaf.open = joint_step(open);
                     leaf_moved = true;
                 }
             }
@@ -767,6 +753,12 @@ const JOINT_TOLERANCE: f32 = 1e-5;
 /// The step joint values are written at, exactly ([`JOINT_TOLERANCE`] in f64).
 const JOINT_STEP: f64 = 1e-5;
 
+/// A joint value (or a door leaf's angle) at the written step: rounded in f64, so the f32
+/// written is the one nearest the rounded decimal.
+fn joint_step(v: f32) -> f32 {
+    ((f64::from(v) / JOINT_STEP).round() * JOINT_STEP) as f32
+}
+
 /// The value of `part` a statement gives (0 when it names none).
 fn written_value(def: &InstanceDef, part: &str) -> f32 {
     def.joints
@@ -788,11 +780,7 @@ pub fn joints_match(def: &InstanceDef, joints: &[(String, f32)]) -> bool {
 fn joint_values(copy: &InstanceCopy, at: SourcePos) -> Vec<JointValue> {
     copy.joints
         .iter()
-        .map(|(part, v)| {
-            let step = JOINT_STEP;
-            // Rounded in f64, so the f32 written is the one nearest the rounded decimal.
-            (part, ((f64::from(*v) / step).round() * step) as f32)
-        })
+        .map(|(part, v)| (part, joint_step(*v)))
         .filter(|(_, v)| *v != 0.0)
         .map(|(part, value)| JointValue {
             part: part.clone(),

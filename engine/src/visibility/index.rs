@@ -84,12 +84,7 @@ impl Visibility {
                 .filter(|&c| graph.cells[c].outdoors)
                 .map(|c| CellId(index_u32(c)))
                 .collect(),
-            piece_bounds: db
-                .structure
-                .pieces
-                .iter()
-                .map(|p| p.mesh.bounds())
-                .collect(),
+            piece_bounds: db.structure.piece_bounds(),
             ..Self::default()
         };
         for row in 0..objects.rows() {

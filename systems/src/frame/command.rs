@@ -399,6 +399,18 @@ impl fmt::Display for Command {
             Self::ElevatorCall(stop) => write!(f, "elevator.call={stop}"),
             Self::Option { name, value } => write!(f, "option.{name}={value}"),
             Self::Offset(v) => write!(f, "selection.offset={},{},{}", v.x, v.y, v.z),
+            Self::CutAt { item, at } => {
+                write!(f, "structure.{}_at={},{}", item.word(), at.x, at.y)
+            }
+            Self::SetWall { wall, a, b } => {
+                write!(
+                    f,
+                    "structure.set_wall={wall},{},{},{},{}",
+                    a.x, a.y, b.x, b.y
+                )
+            }
+            Self::SelectWall(k) => write!(f, "structure.select={k}"),
+            Self::Tool(t) => write!(f, "structure.tool={}", t.word()),
             Self::Structure { item, a, b } => {
                 write!(
                     f,
