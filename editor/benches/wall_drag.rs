@@ -1,9 +1,10 @@
 //! Benchmark of one wall-drag frame on a storey of `hall` (preset `hall`, seed 1), the figure of
 //! the live-structure-editing issue: median < 8 ms, p99 < 16 ms, so a wall drags at 60 Hz.
 //!
-//! The app runs its whole frame schedule, as the editor does. The wall is the longest interior
-//! wall (rooms on both sides) of the ground storey that an eye 2.5 m in front of it sees first at
-//! its middle; it is grabbed there with shift and the pointer then goes back and forth across it, up to
+//! The app runs its whole frame schedule with the bundled plug-in, as the editor does. The wall
+//! is the longest interior wall (rooms on both sides) of the ground storey that an eye 2.5 m in
+//! front of it sees first at its middle; it is grabbed there with shift and the pointer then
+//! goes back and forth across it, up to
 //! [`REACH`] metres either way, in [`SWEEP`] steps, so every frame moves it (by at least 1 cm)
 //! and rebuilds the storey: the checks and wall network, the triangulation, cells and portals,
 //! the wall meshes, the spatial index entries, the convex prisms, the entities and the objects'
@@ -58,8 +59,11 @@ fn grabbed() -> (App, Vec3, Vec3) {
         fov_y_deg: 60.0,
         mode: CameraMode::Fly,
     };
+    // As the editor runs it: with the bundled plug-in's systems (the door-clearance check).
     let mut app = App::builder(loaded, VIEWPORT, pose)
-        .build()
+        .bundled_plugins()
+        .scene_plugins(&[])
+        .and_then(walkedit::app::AppBuilder::build)
         .expect("the app builds");
     for k in walls {
         let w = plan.walls[k];

@@ -21,7 +21,7 @@
 use glam::Vec2;
 use walkedit_ecs::{System, World};
 use walkedit_engine::building::plan::OpeningKind;
-use walkedit_engine::database::WorldDb;
+use walkedit_engine::database::{ProbeTarget, WorldDb};
 use walkedit_engine::geom::Aabb;
 use walkedit_systems::frame::{PlacementEpoch, Warnings};
 use walkedit_systems::objects::{reads_objects, Objects};
@@ -79,6 +79,19 @@ impl ClearWay {
                 offset.dot(axis).abs() < box_reach + way_reach - OVERLAP
             })
     }
+
+    /// The world box around the clear way: what the objects standing in it meet.
+    #[must_use]
+    pub fn bounds(&self) -> Aabb {
+        let reach = Vec2::new(
+            self.half_width * self.along.x.abs() + self.half_depth * self.across.x.abs(),
+            self.half_width * self.along.y.abs() + self.half_depth * self.across.y.abs(),
+        );
+        Aabb::from_corners(
+            (self.centre - reach).extend(self.floor),
+            (self.centre + reach).extend(self.head),
+        )
+    }
 }
 
 /// Every door's clear way, storey by storey, doors in statement order.
@@ -113,20 +126,27 @@ pub fn clear_ways(db: &WorldDb) -> Vec<ClearWay> {
 /// door's clear way, sorted by object, then message.
 #[must_use]
 pub fn door_warnings(objects: &Objects<'_>) -> Vec<(String, String)> {
-    let ways = clear_ways(objects.db());
+    let db = objects.db();
     let mut found = Vec::new();
-    for object in objects.iter() {
-        let Some(bounds) = objects.bounds(object) else {
-            continue;
-        };
-        if !objects.is_tangible(object) || !is_finite(&bounds) {
-            continue;
-        }
-        for way in ways.iter().filter(|w| w.holds(&bounds)) {
-            found.push((
-                objects.name(object).to_owned(),
-                format!("stands in the clear way of door {}", way.door),
-            ));
+    // Each door asks the spatial index for the objects whose boxes meet its clear way's box
+    // (what is in the world: stowed objects are not in the index's answers).
+    for way in clear_ways(db) {
+        for id in db.spatial.overlapping(&way.bounds()) {
+            let ProbeTarget::Object(row) = ProbeTarget::from_id(id) else {
+                continue;
+            };
+            let Some(object) = objects.entity(row) else {
+                continue;
+            };
+            let Some(bounds) = objects.bounds(object) else {
+                continue;
+            };
+            if objects.is_tangible(object) && is_finite(&bounds) && way.holds(&bounds) {
+                found.push((
+                    objects.name(object).to_owned(),
+                    format!("stands in the clear way of door {}", way.door),
+                ));
+            }
         }
     }
     found.sort();

@@ -15,29 +15,34 @@ use super::links::DroppedLinks;
 use super::placement_epoch::PlacementEpoch;
 use super::stowed::Stowed;
 use crate::components::{
-    Body, CachedLinks, CellSpan, ClassRef, DoorLeaf, Joint, ObjectIndex, Part, Parts, SpatialSlot,
-    Statement, Transform, WorldBounds,
+    Body, CachedLinks, CellSpan, ClassRef, DoorLeaf, Joint, ObjectIndex, OpeningOrigin, Part,
+    Parts, PieceIndex, PlanIndex, SpatialSlot, Statement, Structure, Transform, WorldBounds,
 };
 
 /// The resources a plug-in system may read but never write, with their short names: where
 /// objects are and what they rest on, which change only through the core systems.
 #[must_use]
-pub fn reserved_resources() -> [(TypeId, &'static str); 5] {
+pub fn reserved_resources() -> [(TypeId, &'static str); 6] {
     [
         (TypeId::of::<WorldDb>(), "WorldDb"),
         (TypeId::of::<Visibility>(), "Visibility"),
         (TypeId::of::<DroppedLinks>(), "DroppedLinks"),
         (TypeId::of::<EditLog>(), "EditLog"),
         (TypeId::of::<PlacementEpoch>(), "PlacementEpoch"),
+        (
+            TypeId::of::<super::structure_tools::DrawnStatements>(),
+            "DrawnStatements",
+        ),
     ]
 }
 
 /// The components a plug-in system may read but never write, with their short names: an
 /// object's placement and presence, which change only through the placement queue and the log,
 /// and what ties its entity to the indexes and the scene files (its row, spatial entry,
-/// statement, class and body, and for a part what it hangs on and its joint).
+/// statement, class and body, and for a part what it hangs on and its joint), and what ties a
+/// wall's or opening's entity to the plan (structure editing's alone).
 #[must_use]
-pub fn reserved_components() -> [(TypeId, &'static str); 14] {
+pub fn reserved_components() -> [(TypeId, &'static str); 18] {
     [
         (TypeId::of::<CachedLinks>(), "CachedLinks"),
         (TypeId::of::<ObjectIndex>(), "ObjectIndex"),
@@ -53,6 +58,10 @@ pub fn reserved_components() -> [(TypeId, &'static str); 14] {
         (TypeId::of::<Joint>(), "Joint"),
         (TypeId::of::<Parts>(), "Parts"),
         (TypeId::of::<DoorLeaf>(), "DoorLeaf"),
+        (TypeId::of::<Structure>(), "Structure"),
+        (TypeId::of::<PlanIndex>(), "PlanIndex"),
+        (TypeId::of::<PieceIndex>(), "PieceIndex"),
+        (TypeId::of::<OpeningOrigin>(), "OpeningOrigin"),
     ]
 }
 

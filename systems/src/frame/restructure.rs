@@ -187,6 +187,10 @@ pub fn apply_plan(
         clock.elapsed().as_secs_f64(),
     ));
     push_avatar_out(world, storey);
+    // What depends on where things stand (the door-clearance check) looks again.
+    if let Some(epoch) = world.get_resource_mut::<super::placement_epoch::PlacementEpoch>() {
+        epoch.bump();
+    }
     Ok((rebuild, PlanEntities { walls, openings }))
 }
 
