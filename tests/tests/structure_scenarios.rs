@@ -736,10 +736,20 @@ fn a_selected_wall_shows_its_box_and_one_under_the_pointer_with_shift_its_hover_
 fn a_door_moved_with_its_wall_is_checked_again_for_what_stands_in_its_way() {
     // The partition (and its door) dragged 2.5 m east: the door's clear way reaches the chair.
     let grab = Vec3::new(5.1, 1.0, 1.5);
-    let before = state(&replay(scene(ROOM), &session(EYE, 180.0, 0.0, &[frame(&[])])));
-    assert!(before.warnings.iter().all(|w| w.object != "chair"), "{:?}", before.warnings);
+    let before = state(&replay(
+        scene(ROOM),
+        &session(EYE, 180.0, 0.0, &[frame(&[])]),
+    ));
+    assert!(
+        before.warnings.iter().all(|w| w.object != "chair"),
+        "{:?}",
+        before.warnings
+    );
     let frames = drag_to("left", grab, grab + Vec3::X * 2.5, 10);
-    let app = replay(scene(ROOM), &session(Vec3::new(9.0, 1.0, 1.6), 180.0, 0.0, &frames));
+    let app = replay(
+        scene(ROOM),
+        &session(Vec3::new(9.0, 1.0, 1.6), 180.0, 0.0, &frames),
+    );
     let s = state(&app);
     assert_eq!(plan(&s, "ground.door0"), [[7.5, 2.5], [7.5, 3.5]]);
     assert!(
