@@ -3,7 +3,8 @@
 //!
 //! The app runs its whole frame schedule with the bundled plug-in, as the editor does. The wall
 //! is the longest interior wall (rooms on both sides) of the ground storey that an eye 2.5 m in
-//! front of it sees first at its middle; it is grabbed there with shift and the pointer then
+//! front of it, clear of every wall, sees first near its middle (the eye steps along the wall
+//! off the walls that meet it there); it is grabbed there with shift and the pointer then
 //! goes back and forth across it, up to
 //! [`REACH`] metres either way, in [`SWEEP`] steps, so every frame moves it (by at least 1 cm)
 //! and rebuilds the storey: the checks and wall network, the triangulation, cells and portals,
@@ -67,22 +68,38 @@ fn grabbed() -> (App, Vec3, Vec3) {
         .expect("the app builds");
     for k in walls {
         let w = plan.walls[k];
-        let mid = (w.a + w.b) * 0.5;
         let normal = (w.b - w.a).perp().normalize();
-        // An interior wall: rooms on both sides.
+        // An interior wall: rooms on both sides of its middle.
         let indoors = |p: Vec3| {
             app.db()
                 .cells
                 .cell_at(p)
                 .is_some_and(|c| !app.db().cells.cells[c.index()].outdoors)
         };
-        let at = |side: Vec2| (mid + side * 2.5).extend(plan.z + 1.6);
-        if !indoors(at(normal)) || !indoors(at(-normal)) {
+        let at =
+            |along: f32, side: Vec2| (w.a + (w.b - w.a) * along + side * 2.5).extend(plan.z + 1.6);
+        if !indoors(at(0.5, normal)) || !indoors(at(0.5, -normal)) {
             continue;
         }
-        for side in [normal, -normal] {
-            let eye = at(side);
-            let grab = (mid + side * (w.thickness * 0.5)).extend(plan.z + 1.2);
+        // An eye clear of every wall: in front of the middle of a corridor wall often stands
+        // the end of a wall between two offices, so the eye steps along the wall from there.
+        let clear = |p: Vec3| {
+            plan.walls.iter().all(|o| {
+                let d = o.b - o.a;
+                let q = p.truncate();
+                let t =
+                    ((q - o.a).dot(d) / d.length_squared().max(f32::MIN_POSITIVE)).clamp(0.0, 1.0);
+                (o.a + d * t - q).length() > o.thickness * 0.5 + 0.4
+            })
+        };
+        let spots = [0.5, 0.47, 0.53, 0.44, 0.56, 0.41, 0.59];
+        for (along, side) in spots.iter().flat_map(|&f| [(f, normal), (f, -normal)]) {
+            let eye = at(along, side);
+            if !clear(eye) || !indoors(eye) {
+                continue;
+            }
+            let grab =
+                (w.a + (w.b - w.a) * along + side * (w.thickness * 0.5)).extend(plan.z + 1.2);
             let ray = Ray::new(eye, grab - eye);
             let Some((entity, _)) = pick_structure(app.world(), &ray) else {
                 continue;
@@ -135,6 +152,7 @@ fn report(app: &mut App, grab: Vec3, out: Vec3) {
     let mut frames = Vec::with_capacity(TIMED_FRAMES);
     let mut stages: Vec<(&'static str, Vec<f64>)> = Vec::new();
     let mut refused = 0;
+    let mut fallbacks = 0;
     for i in 0..TIMED_FRAMES {
         let events = events(app, grab, out, i);
         let start = Instant::now();
@@ -142,6 +160,14 @@ fn report(app: &mut App, grab: Vec3, out: Vec3) {
         frames.push(start.elapsed().as_secs_f64() * 1e3);
         if app.notice().is_some_and(|n| n.contains("stops")) {
             refused += 1;
+        }
+        if app
+            .world()
+            .resource::<walkedit_engine::visibility::VisibilityStats>()
+            .fallback
+            .is_some()
+        {
+            fallbacks += 1;
         }
         let edit = app.world().resource::<StructureEdit>();
         assert!(edit.dragging(), "the wall is still held");
@@ -154,7 +180,7 @@ fn report(app: &mut App, grab: Vec3, out: Vec3) {
     }
     frames.sort_by(f64::total_cmp);
     println!(
-        "wall_drag frame: median {:.3} ms, p99 {:.3} ms, max {:.3} ms over {TIMED_FRAMES} frames ({refused} refused)",
+        "wall_drag frame: median {:.3} ms, p99 {:.3} ms, max {:.3} ms over {TIMED_FRAMES} frames ({refused} refused, {fallbacks} frustum-only)",
         percentile(&frames, 0.5),
         percentile(&frames, 0.99),
         frames[frames.len() - 1]
