@@ -266,9 +266,7 @@ fn wall_under(view: &MinimapView, p: Vec2, slack: f32) -> Option<PlanWall> {
     view.walls
         .iter()
         .filter_map(|w| {
-            let d = w.b - w.a;
-            let t = ((p - w.a).dot(d) / d.length_squared().max(f32::MIN_POSITIVE)).clamp(0.0, 1.0);
-            let dist = (w.a + d * t - p).length();
+            let dist = (walkedit_engine::building::edit::closest(p, w.a, w.b).1 - p).length();
             (dist <= w.thickness * 0.5 + slack).then_some((*w, dist))
         })
         .min_by(|a, b| a.1.total_cmp(&b.1))

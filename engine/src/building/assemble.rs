@@ -5,7 +5,7 @@
 use glam::DVec2;
 
 use super::cells::CellGraph;
-use super::elevator::{sorted_stops, Platform};
+use super::elevator::Platform;
 use super::error::{PlanError, PlanWarning};
 use super::network::Network;
 use super::plan::Storey;
@@ -80,12 +80,8 @@ pub(crate) fn prepare_only(
     let mut shafts = vec![Vec::new(); storeys.len()];
     for s in storeys {
         for e in &s.elevators {
-            let stops = sorted_stops(&e.stops);
-            let (Some(&lo), Some(&hi)) = (stops.first(), stops.last()) else {
-                continue;
-            };
             for (u, other) in storeys.iter().enumerate() {
-                if other.z > lo + 1e-3 && other.z <= hi + 1e-3 {
+                if e.cuts_floor_at(other.z) {
                     shafts[u].push((PRect::of(&e.rect), e.rect.at));
                 }
             }

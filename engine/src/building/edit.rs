@@ -51,6 +51,30 @@ pub enum PlanEdit {
     DeleteOpening(usize),
 }
 
+/// The point of the segment `a`–`b` nearest `p`, and where it lies along it (0 at `a`, 1 at
+/// `b`; `a` for a segment of no length).
+#[must_use]
+pub fn closest(p: Vec2, a: Vec2, b: Vec2) -> (f32, Vec2) {
+    let d = b - a;
+    let t = ((p - a).dot(d) / d.length_squared().max(f32::MIN_POSITIVE)).clamp(0.0, 1.0);
+    (t, a + d * t)
+}
+
+/// The wall of `plan` whose body holds plan point `p` (within half its thickness of its centre
+/// line, and `slack` metres more), the nearest.
+#[must_use]
+pub fn wall_under(plan: &Storey, p: Vec2, slack: f32) -> Option<usize> {
+    plan.walls
+        .iter()
+        .enumerate()
+        .filter_map(|(i, w)| {
+            let dist = (closest(p, w.a, w.b).1 - p).length();
+            (dist <= w.thickness * 0.5 + slack).then_some((i, dist))
+        })
+        .min_by(|x, y| x.1.total_cmp(&y.1))
+        .map(|(i, _)| i)
+}
+
 /// Where `p` lies along `a`–`b` (0 at `a`, 1 at `b`) if it is within [`JOIN`] of the segment.
 #[must_use]
 pub fn along(p: Vec2, a: Vec2, b: Vec2) -> Option<f32> {
@@ -122,13 +146,8 @@ impl PlanEdit {
             PlanEdit::AddWall(w) => out.walls.push(w),
             PlanEdit::DeleteWall(wall) => {
                 if wall < out.walls.len() {
-                    let on = openings_of(&out, wall);
-                    let mut k = 0;
-                    out.openings.retain(|_| {
-                        k += 1;
-                        !on.contains(&(k - 1))
-                    });
-                    out.walls.remove(wall);
+                    let w = out.walls.remove(wall);
+                    out.openings.retain(|o| !on_line(o, w.a, w.b));
                 }
             }
             PlanEdit::AddOpening(o) => out.openings.push(o),

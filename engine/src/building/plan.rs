@@ -10,12 +10,6 @@ use crate::scene::SourcePos;
 pub const DEFAULT_WALL_THICKNESS: f32 = 0.2;
 /// The default door head height above the storey floor, in metres.
 pub const DEFAULT_DOOR_HEAD: f32 = 2.1;
-/// The default window sill height above the storey floor for a window drawn in the editor,
-/// in metres.
-pub const DEFAULT_WINDOW_SILL: f32 = 0.9;
-/// The default window head height above the storey floor for a window drawn in the editor,
-/// in metres.
-pub const DEFAULT_WINDOW_HEAD: f32 = 2.1;
 
 /// The file of the statements drawn in a session (walls, doors and windows added by live
 /// structure editing): in no scene file until writeback appends them.
@@ -200,4 +194,15 @@ pub struct Elevator {
     pub rect: Rect,
     /// Floor heights the car stops at, ascending.
     pub stops: Vec<f32>,
+}
+
+impl Elevator {
+    /// Whether its shaft is cut through the floor at height `z`: above its lowest stop and at
+    /// or below its highest (within 1 mm). False without stops.
+    #[must_use]
+    pub fn cuts_floor_at(&self, z: f32) -> bool {
+        let lo = self.stops.iter().copied().fold(f32::INFINITY, f32::min);
+        let hi = self.stops.iter().copied().fold(f32::NEG_INFINITY, f32::max);
+        lo <= hi && z > lo + 1e-3 && z <= hi + 1e-3
+    }
 }

@@ -81,7 +81,8 @@ pub fn rebuild_storey(
     let mut prepared = prepare_only(storeys, Some(s))?;
     lap(&mut stages, "checks and wall network");
     let frame = (prepared.frame.min.as_vec2(), prepared.frame.max.as_vec2());
-    let (graph, shift) = if cells.frame() == Some(frame) {
+    // What can fail comes first; the graph is changed in place only once nothing can.
+    let shift = if cells.frame() == Some(frame) {
         let base = cells
             .cells
             .iter()
@@ -89,15 +90,14 @@ pub fn rebuild_storey(
             .unwrap_or(cells.cells.len());
         let rooms = storey_rooms(&prepared, s, base)?;
         prepared.warnings.extend(rooms.warnings.iter().cloned());
-        let mut graph = cells.clone();
         let mut vertical_warnings = Vec::new();
-        let shift = graph.replace_storey(s, rooms, |layers| {
+        let shift = cells.replace_storey(s, rooms, |layers| {
             let (portals, w) = vertical_portals(&prepared, layers);
             vertical_warnings = w;
             portals
         });
         prepared.warnings.extend(vertical_warnings);
-        (graph, shift)
+        shift
     } else {
         // The frame moved: every storey's outdoors changes; build them all.
         let mut whole = super::assemble::prepare(storeys)?;
@@ -109,7 +109,8 @@ pub fn rebuild_storey(
             old_end: count(cells),
             new_end: count(&graph),
         };
-        (graph, shift)
+        *cells = graph;
+        shift
     };
     lap(&mut stages, "triangulation, cells and portals");
     let walls = wall_pieces(&prepared, s);
@@ -140,7 +141,6 @@ pub fn rebuild_storey(
             *piece = rebuild.piece(*piece).unwrap_or(*piece);
         }
     }
-    *cells = graph;
     Ok(rebuild)
 }
 

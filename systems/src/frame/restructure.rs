@@ -16,7 +16,7 @@
 
 use glam::{Affine3A, Quat, Vec2, Vec3};
 use walkedit_ecs::{Entity, World};
-use walkedit_engine::building::edit::openings_of;
+use walkedit_engine::building::edit::{closest, openings_of};
 use walkedit_engine::building::plan::Storey;
 use walkedit_engine::building::{PieceKind, PlanEdit, PlanError, StoreyRebuild};
 use walkedit_engine::database::WorldDb;
@@ -251,12 +251,10 @@ fn push_avatar_out(world: &mut World, storey: usize) {
     let mut p = eye.truncate();
     for w in &plan.walls {
         let d = w.b - w.a;
-        let len2 = d.length_squared();
-        if len2 <= f32::MIN_POSITIVE {
+        if d.length_squared() <= f32::MIN_POSITIVE {
             continue;
         }
-        let t = ((p - w.a).dot(d) / len2).clamp(0.0, 1.0);
-        let off = p - (w.a + d * t);
+        let off = p - closest(p, w.a, w.b).1;
         let reach = w.thickness * 0.5 + radius;
         let dist = off.length();
         if dist < reach {

@@ -27,7 +27,7 @@
 
 use glam::{Affine3A, Vec2, Vec3};
 use walkedit_ecs::{Entity, World};
-use walkedit_engine::building::edit::{openings_of, JOIN};
+use walkedit_engine::building::edit::{closest, openings_of, JOIN};
 use walkedit_engine::building::plan::{Rect, Storey, Wall};
 use walkedit_engine::building::{check_storey, Openness, PieceKind, PlanEdit};
 use walkedit_engine::database::WorldDb;
@@ -375,16 +375,15 @@ impl StructureDrag {
                     })
                     .filter_map(|(_, o)| {
                         let d = o.b - o.a;
-                        let t = ((q - o.a).dot(d) / d.length_squared().max(f32::MIN_POSITIVE))
-                            .clamp(0.0, 1.0);
-                        let gap = (o.a + d * t - q).length();
+                        let (t, near) = closest(q, o.a, o.b);
+                        let gap = (near - q).length();
                         // On an axis-aligned line the other coordinate keeps its 1 cm step.
                         let p = if d.y == 0.0 && t > 0.0 && t < 1.0 {
                             Vec2::new(snapped.x, o.a.y)
                         } else if d.x == 0.0 && t > 0.0 && t < 1.0 {
                             Vec2::new(o.a.x, snapped.y)
                         } else {
-                            o.a + d * t
+                            near
                         };
                         (gap <= SNAP).then_some((gap, p, line(o.a, o.b)))
                     })
@@ -462,14 +461,9 @@ impl StructureDrag {
         let mut voids: Vec<(Aabb, &'static str)> = Vec::new();
         voids.extend(plan.stairs.iter().map(|t| (flat(&t.rect), "stairs")));
         voids.extend(plan.holes.iter().map(|h| (flat(h), "hole")));
-        for other in &db.scene.ast.storeys {
-            for e in &other.elevators {
-                let lo = e.stops.iter().copied().fold(f32::INFINITY, f32::min);
-                let hi = e.stops.iter().copied().fold(f32::NEG_INFINITY, f32::max);
-                if plan.z > lo + EPS && plan.z <= hi + EPS {
-                    voids.push((flat(&e.rect), "elevator shaft"));
-                }
-            }
+        let elevators = db.scene.ast.storeys.iter().flat_map(|o| &o.elevators);
+        for e in elevators.filter(|e| e.cuts_floor_at(plan.z)) {
+            voids.push((flat(&e.rect), "elevator shaft"));
         }
         let now = self.value.x;
         let (mut limit, mut what) = (wanted, None);
@@ -686,6 +680,7 @@ pub fn drag_to(world: &mut World, drag: &mut StructureDrag, ray: &Ray) -> DragFr
         // The last valid pose on the way: halve the step until it builds.
         let (mut good, mut bad) = (drag.value, wanted);
         let mut found = None;
+        let mut storeys = world.resource::<WorldDb>().scene.ast.storeys.clone();
         for _ in 0..BISECTIONS {
             let mut mid = (good + bad) * 0.5;
             if drag.grip != Grip::Turn {
@@ -694,7 +689,6 @@ pub fn drag_to(world: &mut World, drag: &mut StructureDrag, ray: &Ray) -> DragFr
             if mid == good || mid == bad {
                 break;
             }
-            let mut storeys = world.resource::<WorldDb>().scene.ast.storeys.clone();
             storeys[drag.storey] = drag.plan_at(mid);
             let closed = check_storey(&storeys, drag.storey).is_ok_and(|o| o == drag.openness);
             if closed && blocked(world, drag, mid).is_none() {

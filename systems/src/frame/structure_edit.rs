@@ -176,7 +176,8 @@ struct Frame {
 pub fn structure_system(world: &mut World) {
     let input = world.resource::<InputFrame>().clone();
     let mut frame = Frame {
-        edit: world.resource::<StructureEdit>().clone(),
+        // Taken for the frame (the drag holds the storey's plan), put back at the end.
+        edit: std::mem::take(world.resource_mut::<StructureEdit>()),
         notice: None,
     };
     frame.edit.took_delete = false;

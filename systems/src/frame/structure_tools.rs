@@ -14,7 +14,7 @@
 
 use glam::{Affine3A, Vec2};
 use walkedit_ecs::{Entity, World};
-use walkedit_engine::building::edit::host_wall;
+use walkedit_engine::building::edit::{closest, host_wall, wall_under};
 use walkedit_engine::building::plan::{drawn_at, Opening, OpeningKind, Storey, Wall};
 use walkedit_engine::building::PlanEdit;
 use walkedit_engine::database::WorldDb;
@@ -82,14 +82,14 @@ pub fn snap_point(plan: &Storey, q: Vec2, from: Option<Vec2>) -> (Vec2, Option<[
         .iter()
         .filter_map(|w| {
             let d = w.b - w.a;
-            let t = ((q - w.a).dot(d) / d.length_squared().max(f32::MIN_POSITIVE)).clamp(0.0, 1.0);
-            let gap = (w.a + d * t - q).length();
+            let (t, near) = closest(q, w.a, w.b);
+            let gap = (near - q).length();
             let p = if d.y == 0.0 {
                 Vec2::new(snapped.x, w.a.y)
             } else if d.x == 0.0 {
                 Vec2::new(w.a.x, snapped.y)
             } else {
-                w.a + d * t
+                near
             };
             (gap <= SNAP && t > 0.0 && t < 1.0).then_some((gap, p, [w.a, w.b]))
         })
@@ -202,19 +202,10 @@ fn onto_wall(plan: &Storey, a: Vec2, b: Vec2) -> Option<(Vec2, Vec2)> {
     Some((onto(a), onto(b)))
 }
 
-/// The wall of `plan` whose body holds plan point `p` (within its thickness of its centre
-/// line, and 5 cm more), the nearest.
+/// The wall of `plan` under plan point `p` (within its thickness of its centre line, and 5 cm
+/// more).
 fn nearest_wall(plan: &Storey, p: Vec2) -> Option<&Wall> {
-    plan.walls
-        .iter()
-        .filter_map(|w| {
-            let d = w.b - w.a;
-            let t = ((p - w.a).dot(d) / d.length_squared().max(f32::MIN_POSITIVE)).clamp(0.0, 1.0);
-            let dist = (w.a + d * t - p).length();
-            (dist <= w.thickness * 0.5 + 0.05).then_some((w, dist))
-        })
-        .min_by(|x, y| x.1.total_cmp(&y.1))
-        .map(|(w, _)| w)
+    wall_under(plan, p, 0.05).map(|i| &plan.walls[i])
 }
 
 /// `structure.door_at|window_at=<x>,<y>` and the door and window tools' clicks: an opening of
