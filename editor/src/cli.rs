@@ -25,9 +25,39 @@ pub struct Cli {
     /// Load this run-time plug-in (a `.luau` file) besides the scene's own; may be repeated.
     #[arg(long = "plugin", value_name = "FILE")]
     pub plugins: Vec<PathBuf>,
+    /// Edit together with others through a collaboration server.
+    #[command(flatten)]
+    pub join: JoinArgs,
     /// A subcommand instead of opening the window.
     #[command(subcommand)]
     pub command: Option<Command>,
+}
+
+/// `--join URL --user NAME [--token T]`: several users in one building (`cargo xtask serve`
+/// runs the server).
+#[derive(Clone, Debug, Default, clap::Args)]
+pub struct JoinArgs {
+    /// Join the shared building at this address: ws://HOST:PORT/DOC (or wss://).
+    #[arg(long, value_name = "URL", requires = "user")]
+    pub join: Option<String>,
+    /// With --join: the user's name, shown to the others.
+    #[arg(long, value_name = "NAME", requires = "join")]
+    pub user: Option<String>,
+    /// With --join: the token the server checks.
+    #[arg(long, value_name = "T", requires = "join")]
+    pub token: Option<String>,
+}
+
+impl JoinArgs {
+    /// The join, when `--join` was given.
+    #[must_use]
+    pub fn to_join(&self) -> Option<crate::collab::Join> {
+        Some(crate::collab::Join {
+            url: self.join.clone()?,
+            user: self.user.clone().unwrap_or_default(),
+            token: self.token.clone(),
+        })
+    }
 }
 
 /// The subcommands.
@@ -86,6 +116,12 @@ pub enum Command {
         /// Write the state hash of every frame to this file.
         #[arg(long)]
         hashes: Option<PathBuf>,
+        /// Join a shared building as a headless client (the session runs in real time).
+        #[command(flatten)]
+        join: JoinArgs,
+        /// With --join: wait until this many other users are present before playing.
+        #[arg(long, default_value_t = 0, requires = "join")]
+        peers: usize,
     },
     /// Print the frame schedule as a table: every system in order, what it reads and writes,
     /// and which plug-in added it.
@@ -157,11 +193,14 @@ pub fn run(args: &[String]) -> ExitCode {
         }
     };
     if cli.command.is_some()
-        && (cli.exit_after.is_some() || cli.record.is_some() || !cli.plugins.is_empty())
+        && (cli.exit_after.is_some()
+            || cli.record.is_some()
+            || !cli.plugins.is_empty()
+            || cli.join.join.is_some())
     {
         eprintln!(
-            "walkedit: --exit-after, --record and --plugin before a subcommand are options of the \
-             window (replay takes its own --plugin)"
+            "walkedit: --exit-after, --record, --plugin and --join before a subcommand are \
+             options of the window (replay takes its own --plugin and --join)"
         );
         return ExitCode::from(2);
     }
@@ -236,6 +275,8 @@ pub fn run(args: &[String]) -> ExitCode {
             frames,
             every,
             hashes,
+            join,
+            peers,
         }) => {
             let (scene, session) = match (paths.as_slice(), preset) {
                 ([scene, session], None) => (crate::replay::Source::File(scene.clone()), session),
@@ -259,6 +300,8 @@ pub fn run(args: &[String]) -> ExitCode {
                 frames,
                 every,
                 hashes,
+                join: join.to_join(),
+                peers,
             })
         }
         None => crate::window::run(&crate::window::Options {
@@ -266,6 +309,7 @@ pub fn run(args: &[String]) -> ExitCode {
             exit_after: cli.exit_after,
             record: cli.record,
             plugins: cli.plugins,
+            join: cli.join.to_join(),
         }),
     }
 }

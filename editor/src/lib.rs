@@ -8,6 +8,7 @@
 pub mod app;
 pub mod atomic_write;
 pub mod cli;
+pub mod collab;
 pub mod progress_bar;
 pub mod render;
 pub mod replay;

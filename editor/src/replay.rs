@@ -13,6 +13,7 @@
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::time::{Duration, Instant};
 
 use walkedit_engine::database::{load_generated, load_path};
 use walkedit_engine::generate::{generate, Preset};
@@ -21,6 +22,7 @@ use walkedit_engine::render::{write_png, GpuContext, OffscreenRenderer};
 
 use crate::app::App;
 use crate::atomic_write::refuse_input;
+use crate::collab::{Collaboration, Join};
 use crate::session::hashes::{self, FrameHash};
 use crate::session::state::{state_hash_stowed, state_stowed, AvatarState, StateDoc, WarningState};
 use crate::session::Session;
@@ -51,7 +53,19 @@ pub struct Replay {
     pub every: u32,
     /// Where to write the state hash of every frame.
     pub hashes: Option<PathBuf>,
+    /// A shared building to join as a headless client.
+    pub join: Option<Join>,
+    /// With `join`: how many other users to wait for before playing.
+    pub peers: usize,
 }
+
+/// How long a joined replay waits for its first sync, its peers, and at the end for everyone
+/// to finish and converge.
+const JOIN_PATIENCE: Duration = Duration::from_secs(120);
+
+/// How long a joined replay must hear nothing from its peers, at the end, before it makes
+/// sure it caught up.
+const QUIET: Duration = Duration::from_millis(300);
 
 /// The avatar as the state writes it.
 fn avatar_of(app: &App) -> AvatarState {
@@ -164,10 +178,34 @@ pub fn run(replay: &Replay) -> ExitCode {
             Err(e) => return fail(1, &e),
         },
     };
+    let mut collab = match &replay.join {
+        None => None,
+        Some(join) => match Collaboration::start(join, &mut app)
+            .and_then(|c| joined(c, &mut app, replay.peers))
+        {
+            Ok(c) => Some(c),
+            Err(e) => return fail(2, &e),
+        },
+    };
     let mut frame_hashes = Vec::new();
     let mut saver = crate::save::Saver::default();
     for (index, events) in session.frames_expanded().enumerate() {
+        let started = Instant::now();
+        if let Some(c) = collab.as_mut() {
+            if let Err(e) = c.before_frame(&mut app) {
+                return fail(2, &e);
+            }
+        }
         app.step(events);
+        if let Some(c) = collab.as_mut() {
+            c.after_frame(&mut app, true);
+            say(c);
+            // A joined replay runs in real time, so that its gestures meet its peers'.
+            let frame = Duration::from_secs_f32(walkedit_systems::frame::FRAME_SECONDS);
+            while started.elapsed() < frame {
+                c.wait(frame.saturating_sub(started.elapsed()));
+            }
+        }
         if events
             .iter()
             .any(|e| matches!(e, crate::input::Event::Command(c) if c == "save"))
@@ -223,7 +261,23 @@ pub fn run(replay: &Replay) -> ExitCode {
             return fail(2, &format!("cannot write {}: {e}", path.display()));
         }
     }
-    let state = state_now(&app);
+    if let Some(c) = collab.as_mut() {
+        if let Err(e) = converge(c, &mut app) {
+            return fail(1, &e);
+        }
+    }
+    let mut state = state_now(&app);
+    if let Some(c) = &collab {
+        state.shared_hash = Some(state.shared_hash());
+        state.peers = c
+            .peers()
+            .into_iter()
+            .map(|p| crate::session::state::PeerState {
+                user: p.presence.user,
+                eye: glam::Vec3::from_array(p.presence.eye),
+            })
+            .collect();
+    }
     if let Some(path) = &replay.state {
         if let Err(e) = state.save(path) {
             return fail(2, &format!("cannot write {}: {e}", path.display()));
@@ -237,6 +291,84 @@ pub fn run(replay: &Replay) -> ExitCode {
     // The state names what was stowed; then the session ends and destroys it.
     app.end_session();
     ExitCode::SUCCESS
+}
+
+/// Prints the collaboration's log lines.
+fn say(c: &mut Collaboration) {
+    for line in c.take_log() {
+        eprintln!("walkedit: shared: {line}");
+    }
+}
+
+/// Waits until the shared building is in the world and `peers` other users are present;
+/// frames run meanwhile (without events), so the first sync enters the world.
+fn joined(mut c: Collaboration, app: &mut App, peers: usize) -> Result<Collaboration, String> {
+    let start = Instant::now();
+    loop {
+        c.before_frame(app)?;
+        if c.is_installed() {
+            app.step(&[]);
+            c.after_frame(app, true);
+        }
+        say(&mut c);
+        if c.is_installed() && c.is_settled() && c.peers().len() >= peers {
+            return Ok(c);
+        }
+        if start.elapsed() > JOIN_PATIENCE {
+            return Err(format!(
+                "could not join {} within {} s ({}; {} of {peers} peers present)",
+                c.status_line(),
+                JOIN_PATIENCE.as_secs(),
+                c.status().word(),
+                c.peers().len()
+            ));
+        }
+        c.wait(Duration::from_millis(5));
+    }
+}
+
+/// After the session: runs frames until everything sent is acknowledged, no peer is still
+/// playing, the peers have been quiet for [`QUIET`] and a last sync brought nothing new.
+fn converge(c: &mut Collaboration, app: &mut App) -> Result<(), String> {
+    let start = Instant::now();
+    let mut check: Option<Instant> = None;
+    loop {
+        c.before_frame(app)?;
+        app.step(&[]);
+        c.after_frame(app, false);
+        say(c);
+        let busy = c.peers().iter().any(|p| p.presence.busy);
+        match check {
+            None => {
+                if c.is_settled() && !busy && c.quiet_for() >= QUIET {
+                    c.resync();
+                    check = Some(Instant::now());
+                }
+            }
+            Some(at) => {
+                if c.is_settled() {
+                    let pending = !app
+                        .world()
+                        .resource::<walkedit_systems::frame::SharedSync>()
+                        .inbox
+                        .is_empty();
+                    // Nothing arrived since the last sync was asked for: caught up.
+                    if !busy && !pending && c.quiet_for() >= at.elapsed() {
+                        return Ok(());
+                    }
+                    check = None;
+                }
+            }
+        }
+        if start.elapsed() > JOIN_PATIENCE {
+            return Err(format!(
+                "the shared building did not settle within {} s ({})",
+                JOIN_PATIENCE.as_secs(),
+                c.status_line()
+            ));
+        }
+        c.wait(Duration::from_millis(5));
+    }
 }
 
 /// Prints `error` and returns `status`.

@@ -48,6 +48,20 @@ pub struct StateDoc {
     pub structure: Vec<StructureState>,
     /// The number of cells (rooms and each storey's outdoors; hashed).
     pub cells: usize,
+    /// The other users of a shared building (a client joined with `--join`; not hashed).
+    pub peers: Vec<PeerState>,
+    /// For a joined client, [`StateDoc::shared_hash`]: what every client of one shared
+    /// document must agree on (not hashed).
+    pub shared_hash: Option<u64>,
+}
+
+/// Another user of a shared building as the state writes it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PeerState {
+    /// The user's name.
+    pub user: String,
+    /// Where the user's eye is.
+    pub eye: Vec3,
 }
 
 /// One piece of structure as the state writes it.
@@ -461,6 +475,8 @@ pub fn state_stowed(
         warnings: Vec::new(),
         structure: db.structure(),
         cells: db.database().cells.cells.len(),
+        peers: Vec::new(),
+        shared_hash: None,
     };
     doc.hash = doc.compute_hash();
     doc
@@ -623,6 +639,26 @@ impl StateDoc {
         h.finish()
     }
 
+    /// The hash of the objects alone (count first, then each as [`Self::compute_hash`] feeds
+    /// it, without `rests_on`): the shared document's part of the state, the same on every
+    /// client of it. Avatars and selections differ between clients, and so may the
+    /// references each client's association cache has found so far.
+    #[must_use]
+    pub fn shared_hash(&self) -> u64 {
+        let mut h = StateHasher::new(self.objects.len());
+        for o in &self.objects {
+            h.object_parts(
+                &o.name,
+                &o.class,
+                (o.position, o.rotation, o.scale),
+                &[] as &[&str],
+                o.stowed,
+                &o.joints,
+            );
+        }
+        h.finish()
+    }
+
     /// The JSON text: fixed key order, one object per line, shortest round-trip floats.
     #[must_use]
     pub fn to_json(&self) -> String {
@@ -713,6 +749,19 @@ impl StateDoc {
             }
             out.push_str("\n  ]");
         }
+        if let Some(shared) = self.shared_hash {
+            out.push_str(&format!(",\n  \"shared_hash\": \"{shared:016x}\""));
+            out.push_str(",\n  \"peers\": [");
+            for (i, p) in self.peers.iter().enumerate() {
+                out.push_str(if i == 0 { "\n    " } else { ",\n    " });
+                out.push_str("{ \"user\": ");
+                push_str(&mut out, &p.user);
+                out.push_str(", \"eye\": ");
+                push_floats(&mut out, &p.eye.to_array());
+                out.push_str(" }");
+            }
+            out.push_str(if self.peers.is_empty() { "]" } else { "\n  ]" });
+        }
         out.push_str("\n}\n");
         out
     }
@@ -744,6 +793,8 @@ fn read(text: &str) -> Result<StateDoc, Spot> {
             "warnings",
             "cells",
             "structure",
+            "shared_hash",
+            "peers",
         ],
     )?;
     let frame = u64_of(top.require("frame", what)?, "frame", u64::MAX)?;
@@ -791,6 +842,33 @@ fn read(text: &str) -> Result<StateDoc, Spot> {
             .map(structure_entry)
             .collect::<Result<_, _>>()?,
     };
+    let shared_hash = top
+        .get("shared_hash")
+        .map(|node| {
+            let text = str_of(node, "shared_hash")?;
+            (text.len() == 16)
+                .then(|| u64::from_str_radix(text, 16).ok())
+                .flatten()
+                .ok_or_else(|| node.spot("shared_hash must be 16 hex digits"))
+        })
+        .transpose()?;
+    let peers = match top.get("peers") {
+        None => Vec::new(),
+        Some(node) => array_of(node, "peers")?
+            .iter()
+            .map(|p| {
+                let f = Fields::of(p, "a peer", &["user", "eye"])?;
+                Ok(PeerState {
+                    user: str_of(f.require("user", "a peer")?, "user")?.to_string(),
+                    eye: Vec3::from_array(floats_of::<3>(
+                        f.require("eye", "a peer")?,
+                        "eye",
+                        "[x, y, z]",
+                    )?),
+                })
+            })
+            .collect::<Result<_, Spot>>()?,
+    };
     Ok(StateDoc {
         frame,
         hash,
@@ -800,6 +878,8 @@ fn read(text: &str) -> Result<StateDoc, Spot> {
         warnings,
         structure,
         cells,
+        peers,
+        shared_hash,
     })
 }
 
@@ -938,6 +1018,11 @@ mod tests {
                 },
             ],
             cells: 3,
+            peers: vec![PeerState {
+                user: "ada".into(),
+                eye: Vec3::new(1.0, 2.0, 1.7),
+            }],
+            shared_hash: Some(0x0123_4567_89ab_cdef),
         };
         doc.hash = doc.compute_hash();
         doc

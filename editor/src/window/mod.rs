@@ -79,6 +79,8 @@ pub struct Options {
     pub record: Option<PathBuf>,
     /// Run-time plug-ins to load besides the scene's own and the user's plug-in folder's.
     pub plugins: Vec<PathBuf>,
+    /// A shared building to join.
+    pub join: Option<crate::collab::Join>,
 }
 
 /// How many app frames pass between two looks at the run-time plug-ins' files (half a second).

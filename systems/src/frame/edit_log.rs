@@ -253,6 +253,25 @@ impl EditLog {
         self.done.last()
     }
 
+    /// Forgets every move, stow, restore and rename of `objects` (a peer's change moved them
+    /// since): undo and redo then leave them where the peer put them. Copies and loads stay
+    /// (they make the object); a chunk left with nothing to do is dropped.
+    pub fn forget(&mut self, objects: &[Entity]) {
+        if objects.is_empty() {
+            return;
+        }
+        let keep = |op: &Operation| match op {
+            Operation::Copy { .. } | Operation::Load { .. } | Operation::Plan(_) => true,
+            _ => op.object().is_none_or(|o| !objects.contains(&o)),
+        };
+        for chunks in [&mut self.done, &mut self.undone] {
+            for chunk in chunks.iter_mut() {
+                chunk.ops.retain(keep);
+            }
+            chunks.retain(Chunk::changes);
+        }
+    }
+
     /// The number of nodes done (every chunk's operations).
     #[must_use]
     pub fn nodes(&self) -> usize {

@@ -59,6 +59,9 @@ mod schedule;
 mod selection;
 mod selection_markers;
 mod settings;
+mod shared;
+mod shared_publish;
+mod shared_receive;
 mod stowed;
 mod structure_drag;
 mod structure_edit;
@@ -118,6 +121,11 @@ pub use schedule::frame_schedule;
 pub use selection::{Hover, Selection};
 pub use selection_markers::{mark_selection_system, MarkedSelection};
 pub use settings::{check_setting, RedoMode, SelectBy, SettingError, Settings};
+pub use shared::{
+    shared_objects, world_poses, LogMark, SharedChange, SharedObject, SharedSync, SAME_POSE,
+};
+pub use shared_publish::{publish_changes, shared_publish_system};
+pub use shared_receive::{apply_changes, place_with_parts, shared_receive_system};
 pub use stowed::{mark_presence, set_presence, Presence, Presences, Stowed};
 pub use structure_drag::{
     plan_interval, Grip, StructureDrag, END_REACH, ON_FACE, SNAP, SNAP_DEGREES, SNAP_STEP,

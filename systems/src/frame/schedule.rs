@@ -2,8 +2,9 @@
 //! what it reads and writes.
 //!
 //! Built now: 1 `input`, 2 `camera`, 3 `avatar_gravity`, 4 `pick`, 5 `drag`, 6 `relocate`,
-//! 7 `associate`, 9 `group`, then `commit`, `undo` and `knapsack`, 10 `sync_spatial`,
-//! 11 `visibility`, 12 `render`.
+//! 7 `associate`, 9 `group`, then `commit`, `undo` and `knapsack`, `shared_receive` (a
+//! peer's changes, when joined to a shared document), 10 `sync_spatial`, `shared_publish`
+//! (the gestures committed, for the peers), 11 `visibility`, 12 `render`.
 //!
 //! Two departures from DESIGN §3's table. `commit` joins the late members `group` published
 //! and closes a released drag, after `group` so that data flows one way (the release is an
@@ -49,6 +50,9 @@ use super::placement_epoch::PlacementEpoch;
 use super::selection::{Hover, Selection};
 use super::selection_markers::{mark_selection_system, MarkedSelection};
 use super::settings::Settings;
+use super::shared::SharedSync;
+use super::shared_publish::shared_publish_system;
+use super::shared_receive::shared_receive_system;
 use super::stowed::Stowed;
 use super::structure_edit::{structure_system, StructureEdit};
 use super::structure_tools::DrawnStatements;
@@ -218,6 +222,11 @@ pub fn frame_schedule() -> Schedule {
                 .writes_resource::<Drag>(),
         )
         .with(
+            applies_the_log(System::new("shared_receive", shared_receive_system))
+                .reads_resource::<Drag>()
+                .writes_resource::<SharedSync>(),
+        )
+        .with(
             System::new("sync_spatial", sync_spatial_system)
                 .writes_resource::<PendingPlacements>()
                 .reads::<ObjectIndex>()
@@ -229,6 +238,16 @@ pub fn frame_schedule() -> Schedule {
                 .writes_resource::<WorldDb>()
                 .writes_resource::<Visibility>()
                 .writes_resource::<PlacementEpoch>(),
+        )
+        .with(
+            uses_links(System::new("shared_publish", shared_publish_system))
+                .reads::<Behavior>()
+                .reads::<Stowed>()
+                .reads_resource::<ClassBehaviors>()
+                .reads_resource::<EditLog>()
+                .reads_resource::<Drag>()
+                .writes_resource::<PendingPlacements>()
+                .writes_resource::<SharedSync>(),
         )
         .with(
             System::new("mark_selection", mark_selection_system)

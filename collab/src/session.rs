@@ -1,0 +1,343 @@
+//! [`Session`]: the client's side of the Hocuspocus protocol, with no network of its own —
+//! bytes in, bytes out — so that it can be tested and fuzzed alone.
+//!
+//! On every open socket it sends its token; once the server says authenticated it sends its
+//! state vector (sync step 1) and its presence. The server answers with what the client lacks
+//! (step 2: the client is then *synced*) and its own state vector, which the client answers
+//! with what the server lacks — the edits made while offline. Each gesture is one update; each
+//! update and step 2 the client sends is acknowledged by one `SyncStatus`, so the client knows
+//! when everything it sent has arrived ([`Session::unacked`]). A refused token ends the
+//! session: the client closes and never retries.
+//!
+//! A message from the server that does not decode, is for another document, or carries a
+//! malformed update, presence or record is rejected, logged ([`Session::take_log`]) and
+//! otherwise ignored.
+
+use std::collections::BTreeMap;
+
+use walkedit_systems::frame::SharedChange;
+use yrs::sync::{Awareness, AwarenessUpdate, SyncMessage};
+use yrs::updates::decoder::Decode;
+use yrs::updates::encoder::Encode;
+use yrs::{ClientID, Doc};
+
+use crate::document::SharedDoc;
+use crate::presence::{Peer, Presence};
+use crate::protocol::{Auth, Body, Frame};
+
+/// Where the session stands, as the status line says it.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Status {
+    /// Connecting for the first time.
+    Connecting,
+    /// Authenticated and exchanging updates.
+    Connected,
+    /// The socket was lost; edits go on locally and merge when it is back.
+    Reconnecting(String),
+    /// The server refused us (a bad token, different scene files): no retry.
+    Refused(String),
+}
+
+impl Status {
+    /// The status line's word.
+    #[must_use]
+    pub fn word(&self) -> &'static str {
+        match self {
+            Self::Connecting => "connecting",
+            Self::Connected => "connected",
+            Self::Reconnecting(_) => "reconnecting",
+            Self::Refused(_) => "offline",
+        }
+    }
+}
+
+/// The client's protocol state (see the module docs).
+pub struct Session {
+    doc_name: String,
+    token: String,
+    /// The shared document.
+    pub doc: SharedDoc,
+    awareness: Awareness,
+    status: Status,
+    synced: bool,
+    ever_synced: bool,
+    unacked: usize,
+    log: Vec<String>,
+    rejected: usize,
+}
+
+impl std::fmt::Debug for Session {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Session")
+            .field("doc", &self.doc_name)
+            .field("status", &self.status)
+            .field("synced", &self.synced)
+            .field("unacked", &self.unacked)
+            .finish_non_exhaustive()
+    }
+}
+
+impl Session {
+    /// A session on document `doc_name` with `token`, as client `client_id`.
+    #[must_use]
+    pub fn new(doc_name: &str, token: &str, client_id: u64) -> Self {
+        Self {
+            doc_name: doc_name.to_owned(),
+            token: token.to_owned(),
+            doc: SharedDoc::new(client_id),
+            awareness: Awareness::new(Doc::with_client_id(client_id)),
+            status: Status::Connecting,
+            synced: false,
+            ever_synced: false,
+            unacked: 0,
+            log: Vec::new(),
+            rejected: 0,
+        }
+    }
+
+    /// The status.
+    #[must_use]
+    pub fn status(&self) -> &Status {
+        &self.status
+    }
+
+    /// Whether the document has caught up with the server since the last open socket (or
+    /// the last [`Self::resync`]).
+    #[must_use]
+    pub fn is_synced(&self) -> bool {
+        self.synced
+    }
+
+    /// Whether the document was ever synced (the first sync decides seeding).
+    #[must_use]
+    pub fn ever_synced(&self) -> bool {
+        self.ever_synced
+    }
+
+    /// How many of the updates sent on this socket the server has not acknowledged.
+    #[must_use]
+    pub fn unacked(&self) -> usize {
+        self.unacked
+    }
+
+    /// How many messages were rejected as malformed.
+    #[must_use]
+    pub fn rejected(&self) -> usize {
+        self.rejected
+    }
+
+    /// The log lines since the last call (rejected messages, status changes).
+    pub fn take_log(&mut self) -> Vec<String> {
+        std::mem::take(&mut self.log)
+    }
+
+    fn frame(&self, body: Body) -> Vec<u8> {
+        Frame::new(&self.doc_name, body).encode()
+    }
+
+    /// A socket opened: the token goes first.
+    pub fn on_open(&mut self) -> Vec<Vec<u8>> {
+        if matches!(self.status, Status::Refused(_)) {
+            return Vec::new();
+        }
+        self.synced = false;
+        self.unacked = 0;
+        vec![self.frame(Body::Auth(Auth::Token(self.token.clone())))]
+    }
+
+    /// The socket was lost.
+    pub fn on_closed(&mut self, why: &str) {
+        self.synced = false;
+        self.unacked = 0;
+        if !matches!(self.status, Status::Refused(_)) {
+            if self.status == Status::Connected {
+                self.log.push(format!("lost the server: {why}"));
+            }
+            self.status = Status::Reconnecting(why.to_owned());
+        }
+    }
+
+    /// Refuses the session for good (the client closes the socket).
+    pub fn refuse(&mut self, why: &str) {
+        self.status = Status::Refused(why.to_owned());
+        self.log.push(why.to_owned());
+    }
+
+    /// Asks the server again for what the document lacks (answered by a step 2, after which
+    /// the session is synced again): how a headless client makes sure it caught up.
+    pub fn resync(&mut self) -> Option<Vec<u8>> {
+        if self.status != Status::Connected {
+            return None;
+        }
+        self.synced = false;
+        Some(self.frame(Body::Sync(SyncMessage::SyncStep1(self.doc.state_vector()))))
+    }
+
+    /// One message from the server; returns the replies to send.
+    pub fn receive(&mut self, bytes: &[u8]) -> Vec<Vec<u8>> {
+        match self.handle(bytes) {
+            Ok(replies) => replies,
+            Err(why) => {
+                self.rejected += 1;
+                self.log.push(format!(
+                    "rejected a message of {} bytes: {why}",
+                    bytes.len()
+                ));
+                Vec::new()
+            }
+        }
+    }
+
+    fn handle(&mut self, bytes: &[u8]) -> Result<Vec<Vec<u8>>, String> {
+        if matches!(self.status, Status::Refused(_)) {
+            return Ok(Vec::new());
+        }
+        let frame = Frame::decode(bytes).map_err(|e| e.to_string())?;
+        if frame.doc != self.doc_name {
+            return Err(format!("it is for document `{}`", frame.doc));
+        }
+        let authenticated = self.status == Status::Connected;
+        match frame.body {
+            Body::Auth(Auth::Authenticated(_)) => {
+                self.status = Status::Connected;
+                let mut out =
+                    vec![self.frame(Body::Sync(SyncMessage::SyncStep1(self.doc.state_vector())))];
+                out.extend(self.presence_frame());
+                Ok(out)
+            }
+            Body::Auth(Auth::PermissionDenied(reason)) => {
+                let reason = if reason.is_empty() {
+                    "permission denied".to_owned()
+                } else {
+                    reason
+                };
+                self.refuse(&format!("the server refused the token: {reason}"));
+                Ok(Vec::new())
+            }
+            Body::Auth(Auth::Token(_)) => Err("a token from the server".into()),
+            // Nothing but authentication is believed before it.
+            _ if !authenticated => Err("a message before authentication".into()),
+            Body::Sync(m) | Body::SyncReply(m) => self.sync(m),
+            Body::Awareness(update) => {
+                let update = AwarenessUpdate::decode_v1(&update)
+                    .map_err(|e| format!("bad awareness: {e}"))?;
+                let own = ClientID::new(self.doc.client_id());
+                let mut update = update;
+                update.clients.remove(&own);
+                self.awareness
+                    .apply_update(update)
+                    .map_err(|e| format!("bad awareness: {e}"))?;
+                Ok(Vec::new())
+            }
+            Body::QueryAwareness => Ok(self.presence_frame().into_iter().collect()),
+            Body::SyncStatus(applied) => {
+                self.unacked = self.unacked.saturating_sub(1);
+                if !applied {
+                    self.log
+                        .push("the server refused an update (read-only document)".into());
+                }
+                Ok(Vec::new())
+            }
+            Body::Stateless(_) => Ok(Vec::new()),
+            Body::Close => {
+                self.on_closed("the server closed the session");
+                Ok(Vec::new())
+            }
+        }
+    }
+
+    fn sync(&mut self, message: SyncMessage) -> Result<Vec<Vec<u8>>, String> {
+        match message {
+            SyncMessage::SyncStep1(state) => {
+                let update = self.doc.diff(&state);
+                self.unacked += 1;
+                Ok(vec![self.frame(Body::Sync(SyncMessage::SyncStep2(update)))])
+            }
+            SyncMessage::SyncStep2(update) => {
+                self.doc.apply_remote(&update)?;
+                self.synced = true;
+                self.ever_synced = true;
+                Ok(Vec::new())
+            }
+            SyncMessage::Update(update) => {
+                self.doc.apply_remote(&update)?;
+                Ok(Vec::new())
+            }
+        }
+    }
+
+    /// The changes peers made since the last call (malformed records logged).
+    pub fn take_remote_changes(&mut self) -> Vec<SharedChange> {
+        let (changes, errors) = self.doc.take_remote_changes();
+        for e in errors {
+            self.rejected += 1;
+            self.log.push(format!("rejected a peer's record: {e}"));
+        }
+        changes
+    }
+
+    /// Writes one gesture as one transaction; returns the message to send when connected
+    /// (offline, the next sync carries it).
+    pub fn gesture(&mut self, changes: &[SharedChange]) -> Option<Vec<u8>> {
+        let update = self.doc.write(changes);
+        self.send_update(update)
+    }
+
+    /// Seeds the empty document ([`SharedDoc::seed`]); returns the message to send.
+    ///
+    /// # Errors
+    /// A seed that does not apply (it always should).
+    pub fn seed(
+        &mut self,
+        files: &BTreeMap<String, String>,
+        records: &[SharedChange],
+    ) -> Result<Option<Vec<u8>>, String> {
+        let update = self.doc.seed(files, records)?;
+        Ok(self.send_update(update))
+    }
+
+    fn send_update(&mut self, update: Vec<u8>) -> Option<Vec<u8>> {
+        if self.status != Status::Connected {
+            return None;
+        }
+        self.unacked += 1;
+        Some(self.frame(Body::Sync(SyncMessage::Update(update))))
+    }
+
+    /// Sets this user's presence; returns the message to send when connected.
+    pub fn set_presence(&mut self, presence: &Presence) -> Option<Vec<u8>> {
+        if self.awareness.set_local_state(presence).is_err() {
+            return None;
+        }
+        self.presence_frame()
+    }
+
+    fn presence_frame(&self) -> Option<Vec<u8>> {
+        if self.status != Status::Connected {
+            return None;
+        }
+        let own = self.awareness.client_id();
+        let update = self.awareness.update_with_clients([own]).ok()?;
+        Some(self.frame(Body::Awareness(update.encode_v1())))
+    }
+
+    /// The other users present, by client id (malformed presences left out).
+    #[must_use]
+    pub fn peers(&self) -> Vec<Peer> {
+        let own = self.awareness.client_id();
+        let mut peers: Vec<Peer> = self
+            .awareness
+            .iter()
+            .filter(|(id, _)| *id != own)
+            .filter_map(|(id, state)| {
+                let presence: Presence = serde_json::from_str(state.data.as_deref()?).ok()?;
+                presence.is_valid().then_some(Peer {
+                    client: id.get(),
+                    presence,
+                })
+            })
+            .collect();
+        peers.sort_by_key(|p| p.client);
+        peers
+    }
+}
