@@ -121,13 +121,15 @@ pub fn state_hash_now(app: &App) -> u64 {
     )
 }
 
-/// Runs the replay: exit 0 on success, 2 on bad input (session, scene, output paths), 1 when
-/// the machine cannot render the asked-for frames (no Vulkan driver, a device error).
-#[must_use]
-pub fn run(replay: &Replay) -> ExitCode {
+/// Plays the replay (see the module docs) and returns what it leaves, or why it failed.
+///
+/// # Errors
+/// Bad input (status 2), no Vulkan driver for `--frames`, or a joined replay that cannot
+/// converge (status 1).
+pub fn play(replay: &Replay) -> Result<Played, Failure> {
     let session = match Session::load(&replay.session) {
         Ok(session) => session,
-        Err(e) => return fail(2, &e),
+        Err(e) => return Err(failure(2, &e)),
     };
     let mut inputs: Vec<&Path> = vec![&replay.session];
     if let Source::File(path) = &replay.scene {
@@ -135,11 +137,11 @@ pub fn run(replay: &Replay) -> ExitCode {
     }
     for output in [&replay.state, &replay.hashes].into_iter().flatten() {
         if let Err(e) = refuse_input(output, &inputs) {
-            return fail(2, &e);
+            return Err(failure(2, &e));
         }
     }
     if replay.every == 0 {
-        return fail(2, &"--every must be at least 1");
+        return Err(failure(2, &"--every must be at least 1"));
     }
     let loaded = match &replay.scene {
         Source::File(path) => load_path(path, &mut Silent),
@@ -147,20 +149,20 @@ pub fn run(replay: &Replay) -> ExitCode {
     };
     let db = match loaded {
         Ok((db, _)) => db,
-        Err(e) => return fail(2, &e),
+        Err(e) => return Err(failure(2, &e)),
     };
     for w in &db.warnings {
         eprintln!("warning: {w}");
     }
     if let Some(dir) = &replay.frames {
         if let Err(e) = std::fs::create_dir_all(dir) {
-            return fail(2, &format!("cannot create {}: {e}", dir.display()));
+            return Err(failure(2, &format!("cannot create {}: {e}", dir.display())));
         }
     }
     let ctx = match replay.frames.as_ref().map(|_| GpuContext::from_env()) {
         None => None,
         Some(Ok(ctx)) => Some(ctx),
-        Some(Err(e)) => return fail(1, &e),
+        Some(Err(e)) => return Err(failure(1, &e)),
     };
     let (width, height) = session.viewport;
     let mut app = match App::builder(db, session.viewport, session.camera)
@@ -169,13 +171,13 @@ pub fn run(replay: &Replay) -> ExitCode {
         .and_then(crate::app::AppBuilder::build)
     {
         Ok(app) => app,
-        Err(e) => return fail(2, &e),
+        Err(e) => return Err(failure(2, &e)),
     };
     let mut renderer = match &ctx {
         None => None,
         Some(ctx) => match OffscreenRenderer::new(ctx, app.db()) {
             Ok(renderer) => Some(renderer),
-            Err(e) => return fail(1, &e),
+            Err(e) => return Err(failure(1, &e)),
         },
     };
     let mut collab = match &replay.join {
@@ -184,7 +186,7 @@ pub fn run(replay: &Replay) -> ExitCode {
             .and_then(|c| joined(c, &mut app, replay.peers))
         {
             Ok(c) => Some(c),
-            Err(e) => return fail(2, &e),
+            Err(e) => return Err(failure(2, &e)),
         },
     };
     let mut frame_hashes = Vec::new();
@@ -193,7 +195,7 @@ pub fn run(replay: &Replay) -> ExitCode {
         let started = Instant::now();
         if let Some(c) = collab.as_mut() {
             if let Err(e) = c.before_frame(&mut app) {
-                return fail(2, &e);
+                return Err(failure(2, &e));
             }
         }
         app.step(events);
@@ -231,11 +233,11 @@ pub fn run(replay: &Replay) -> ExitCode {
             if index % replay.every as usize == 0 {
                 // Classes loaded at run time (knapsack.load) get their meshes first.
                 if let Err(e) = renderer.learn_classes(app.db()) {
-                    return fail(1, &e);
+                    return Err(failure(1, &e));
                 }
                 // An edited structure gets its new meshes.
                 if let Err(e) = renderer.sync_structure(app.db()) {
-                    return fail(1, &e);
+                    return Err(failure(1, &e));
                 }
                 let image = match renderer.render_frame(
                     app.db(),
@@ -246,24 +248,19 @@ pub fn run(replay: &Replay) -> ExitCode {
                     &app.frame_input(),
                 ) {
                     Ok(image) => image,
-                    Err(e) => return fail(1, &e),
+                    Err(e) => return Err(failure(1, &e)),
                 };
                 let path = dir.join(format!("frame-{frame:06}.png"));
                 if let Err(e) = write_png(&path, &image) {
-                    return fail(2, &format!("cannot write {}: {e}", path.display()));
+                    return Err(failure(2, &format!("cannot write {}: {e}", path.display())));
                 }
             }
         }
     }
     drop(renderer);
-    if let Some(path) = &replay.hashes {
-        if let Err(e) = hashes::save(path, &frame_hashes) {
-            return fail(2, &format!("cannot write {}: {e}", path.display()));
-        }
-    }
     if let Some(c) = collab.as_mut() {
         if let Err(e) = converge(c, &mut app) {
-            return fail(1, &e);
+            return Err(failure(1, &e));
         }
     }
     let mut state = state_now(&app);
@@ -277,6 +274,52 @@ pub fn run(replay: &Replay) -> ExitCode {
                 eye: glam::Vec3::from_array(p.presence.eye),
             })
             .collect();
+    }
+    Ok(Played {
+        app,
+        state,
+        frame_hashes,
+    })
+}
+
+/// What a replay leaves: the app after its last frame, its state, and every frame's hash
+/// (when `--hashes` asked for them).
+pub struct Played {
+    /// The app.
+    pub app: App,
+    /// The state after the last frame (with `shared_hash` and `peers` when joined).
+    pub state: StateDoc,
+    /// The hash after every frame.
+    pub frame_hashes: Vec<FrameHash>,
+}
+
+/// Why a replay failed: the exit status (2 bad input, 1 the machine or the server) and the
+/// message.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Failure(pub u8, pub String);
+
+/// A [`Failure`] with `status`.
+fn failure(status: u8, error: &dyn std::fmt::Display) -> Failure {
+    Failure(status, error.to_string())
+}
+
+/// Runs the replay: exit 0 on success, 2 on bad input (session, scene, output paths), 1 when
+/// the machine cannot render the asked-for frames (no Vulkan driver, a device error) or a
+/// joined replay cannot converge.
+#[must_use]
+pub fn run(replay: &Replay) -> ExitCode {
+    let Played {
+        mut app,
+        state,
+        frame_hashes,
+    } = match play(replay) {
+        Ok(played) => played,
+        Err(Failure(status, e)) => return fail(status, &e),
+    };
+    if let Some(path) = &replay.hashes {
+        if let Err(e) = hashes::save(path, &frame_hashes) {
+            return fail(2, &format!("cannot write {}: {e}", path.display()));
+        }
     }
     if let Some(path) = &replay.state {
         if let Err(e) = state.save(path) {

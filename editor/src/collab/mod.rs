@@ -21,7 +21,9 @@ use std::collections::BTreeMap;
 use std::time::Duration;
 
 use walkedit_collab::{colour_of, Client, Peer, Presence, Status};
-use walkedit_systems::frame::{shared_objects, CopyNames, SharedChange, SharedSync};
+use walkedit_systems::frame::{
+    find_all_links, shared_objects, CopyNames, PeerView, Peers, SharedChange, SharedSync,
+};
 
 use crate::app::App;
 
@@ -81,7 +83,9 @@ impl Collaboration {
             ));
         }
         let id = client_id(&join.user);
-        // The scene as loaded, before any frame: what a seed holds.
+        // The scene as loaded, before any frame, every object's references found: what a
+        // seed holds.
+        find_all_links(app.world_mut());
         let seed = shared_objects(app.world())
             .into_iter()
             .map(|(_, name, record)| SharedChange::set(&name, record))
@@ -257,4 +261,21 @@ impl Collaboration {
     pub fn resync(&mut self) {
         self.client.resync();
     }
+}
+
+/// Puts the peers' presences in the app's [`Peers`] resource, for the frame's overlays, the
+/// window's name labels and the minimap.
+pub fn show_peers(collab: &Collaboration, app: &mut App) {
+    let peers = collab
+        .peers()
+        .into_iter()
+        .map(|p| PeerView {
+            user: p.presence.user,
+            colour: p.presence.colour,
+            eye: glam::Vec3::from_array(p.presence.eye),
+            yaw_deg: p.presence.yaw,
+            selection: p.presence.selection,
+        })
+        .collect();
+    app.world_mut().insert_resource(Peers(peers));
 }

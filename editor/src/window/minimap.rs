@@ -73,6 +73,8 @@ pub struct MinimapView {
     pub heading: Vec2,
     /// The plan centres of the selected objects on this storey.
     pub selection: Vec<Vec2>,
+    /// The other users of a shared building: name, colour, where their eye is on the plan.
+    pub peers: Vec<(String, [u8; 3], Vec2)>,
     /// The storey's walls.
     pub walls: Vec<PlanWall>,
     /// The selected wall (index), if it is on this storey.
@@ -110,6 +112,15 @@ impl MinimapView {
                 .map_or_else(String::new, |s| s.name.clone()),
             eye: pose.eye.truncate(),
             heading: Vec2::from_angle(pose.yaw_deg.to_radians()),
+            peers: app
+                .world()
+                .get_resource::<walkedit_systems::frame::Peers>()
+                .map(|p| {
+                    p.0.iter()
+                        .map(|v| (v.user.clone(), v.colour, v.eye.truncate()))
+                        .collect()
+                })
+                .unwrap_or_default(),
             ..Self::default()
         };
         let (mut min, mut max) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
@@ -434,6 +445,17 @@ pub fn draw(
             3.5,
             selection,
             egui::Stroke::new(1.0, egui::Color32::WHITE),
+        );
+    }
+    for (user, [r, g, b], at) in &view.peers {
+        let colour = egui::Color32::from_rgb(*r, *g, *b);
+        painter.circle_filled(to_screen(*at), 4.0, colour);
+        painter.text(
+            to_screen(*at) + egui::vec2(6.0, -6.0),
+            egui::Align2::LEFT_BOTTOM,
+            user,
+            egui::FontId::proportional(11.0),
+            colour,
         );
     }
     let eye = to_screen(view.eye);

@@ -270,6 +270,10 @@ struct Editor<'c> {
     journal: journal::Journal,
     /// A journal an unfinished session left: its text, offered for recovery.
     recovery: Option<String>,
+    /// The shared building to join (`--join`), until the app is made.
+    join: Option<crate::collab::Join>,
+    /// The shared building joined.
+    collab: Option<crate::collab::Collaboration>,
 }
 
 impl<'c> Editor<'c> {
@@ -303,6 +307,8 @@ impl<'c> Editor<'c> {
             scene_path: options.scene.clone(),
             journal: journal::Journal::new(journal::journal_path(options.scene.as_deref())),
             recovery: None,
+            join: options.join.clone(),
+            collab: None,
         }
     }
 
@@ -357,6 +363,10 @@ impl<'c> Editor<'c> {
                 self.journal.path().display()
             ));
             self.recovery = Some(text);
+        }
+        let mut app = app;
+        if let Some(join) = &self.join {
+            self.collab = Some(crate::collab::Collaboration::start(join, &mut app)?);
         }
         self.app = Some(app);
         self.window = Some(window);
@@ -487,7 +497,21 @@ impl<'c> Editor<'c> {
         }
         for _ in 0..steps {
             let events = self.input.take_frame();
+            if let Some(collab) = self.collab.as_mut() {
+                if let Err(e) = collab.before_frame(app) {
+                    self.error = Some(e);
+                    return true;
+                }
+            }
             app.step(&events);
+            if let Some(collab) = self.collab.as_mut() {
+                collab.after_frame(app, false);
+                for line in collab.take_log() {
+                    eprintln!("walkedit: shared: {line}");
+                    self.ui.message = line;
+                }
+                crate::collab::show_peers(collab, app);
+            }
             if let Some(session) = self.session.as_mut() {
                 session.push_frame(events);
             }
@@ -568,8 +592,12 @@ impl<'c> Editor<'c> {
             format!("{} | ", ui::drag_status(focal, m.group().len()))
         });
         let tool = ui::tool_status(structure.tool);
+        let shared = self
+            .collab
+            .as_ref()
+            .map_or_else(String::new, |c| format!("{} | ", c.status_line()));
         format!(
-            "{drag}{tool}under cursor: {hover} | selected: {selected} | {} | {fps:.0} fps | visible: {} \
+            "{shared}{drag}{tool}under cursor: {hover} | selected: {selected} | {} | {fps:.0} fps | visible: {} \
              cells, {} objects, {} triangles",
             app.pose().mode.name(),
             vis.cells_visited,

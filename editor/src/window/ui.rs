@@ -42,6 +42,8 @@ pub struct UiState {
     pub behavior: bool,
     /// The floor-plan minimap of this frame, when it is shown.
     pub minimap: Option<MinimapView>,
+    /// The other users' name labels: name, colour, where on the screen (pixels) their eye is.
+    pub peer_labels: Vec<(String, [u8; 3], [f32; 2])>,
     /// Plan editing in the minimap, kept between frames.
     pub minimap_edit: minimap::MinimapEdit,
     /// The app's option settings this frame.
@@ -73,6 +75,7 @@ impl UiState {
     /// the window writes with its frame timings).
     pub fn refresh(&mut self, app: &App) {
         self.minimap = app.options().minimap.then(|| MinimapView::of(app));
+        self.peer_labels = peer_labels(app);
         self.notice = app.notice().map(str::to_owned);
         self.warnings = app
             .warnings()
@@ -261,9 +264,42 @@ pub fn drag_status(focal: &str, group: usize) -> String {
     format!("moving {focal} (+{} in its group)", group.saturating_sub(1))
 }
 
+/// The other users' name labels for `app`'s view: those whose eye is in front of the camera.
+fn peer_labels(app: &App) -> Vec<(String, [u8; 3], [f32; 2])> {
+    let Some(peers) = app.world().get_resource::<walkedit_systems::frame::Peers>() else {
+        return Vec::new();
+    };
+    let camera = app.camera();
+    peers
+        .0
+        .iter()
+        .filter_map(|p| {
+            let at =
+                crate::app::world_to_pixel(&camera, app.viewport(), p.eye + glam::Vec3::Z * 0.3)?;
+            Some((p.user.clone(), p.colour, at))
+        })
+        .collect()
+}
+
+/// Draws the other users' names over their figures.
+fn draw_peer_labels(ui: &egui::Ui, labels: &[(String, [u8; 3], [f32; 2])]) {
+    let painter = ui.ctx().layer_painter(egui::LayerId::background());
+    let scale = ui.ctx().pixels_per_point();
+    for (user, [r, g, b], [x, y]) in labels {
+        painter.text(
+            egui::pos2(x / scale, y / scale),
+            egui::Align2::CENTER_BOTTOM,
+            user,
+            egui::FontId::proportional(14.0),
+            egui::Color32::from_rgb(*r, *g, *b),
+        );
+    }
+}
+
 /// Draws the UI into `ui` and returns the commands clicked this frame.
 pub fn draw(ui: &mut egui::Ui, state: &mut UiState) -> Vec<String> {
     let mut clicked = Vec::new();
+    draw_peer_labels(ui, &state.peer_labels);
     egui::Panel::top("menu").show(ui, |ui| {
         egui::MenuBar::new().ui(ui, |ui| {
             for (title, names) in MENUS {

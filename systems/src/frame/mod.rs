@@ -50,6 +50,7 @@ mod manipulation;
 mod notice;
 mod options;
 mod packet;
+mod peers;
 mod pick;
 mod picked;
 mod placement_epoch;
@@ -110,6 +111,7 @@ pub use manipulation::Drag;
 pub use notice::Notice;
 pub use options::{apply_option_command, apply_view_command, ViewOptions};
 pub use packet::{fill_packet, render_system, FramePacket};
+pub use peers::{push_peers, PeerView, Peers};
 pub use pick::{pick, pick_at, pick_system};
 pub use picked::Picked;
 pub use placement_epoch::PlacementEpoch;
@@ -122,7 +124,8 @@ pub use selection::{Hover, Selection};
 pub use selection_markers::{mark_selection_system, MarkedSelection};
 pub use settings::{check_setting, RedoMode, SelectBy, SettingError, Settings};
 pub use shared::{
-    shared_objects, world_poses, LogMark, SharedChange, SharedObject, SharedSync, SAME_POSE,
+    find_all_links, shared_objects, world_poses, LogMark, SharedChange, SharedObject, SharedSync,
+    SAME_POSE,
 };
 pub use shared_publish::{publish_changes, shared_publish_system};
 pub use shared_receive::{apply_changes, place_with_parts, shared_receive_system};

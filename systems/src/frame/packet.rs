@@ -22,6 +22,7 @@ use super::avatar::{Avatar, Viewport};
 use super::gravity::Elevators;
 use super::input_frame::InputFrame;
 use super::options::ViewOptions;
+use super::peers::{push_peers, Peers};
 use super::selection::{Hover, Selection};
 use super::structure_edit::StructureEdit;
 use crate::components::{PieceIndex, PlanIndex, Structure, StructureKind};
@@ -158,6 +159,9 @@ pub fn fill_packet(world: &World, packet: &mut FramePacket) {
         if let Some([a, b]) = edit.guide {
             packet.overlays.push_line(a, b, GUIDE_COLOR);
         }
+    }
+    if let Some(peers) = world.get_resource::<Peers>() {
+        push_peers(&mut packet.overlays, peers, &objects);
     }
 }
 

@@ -45,6 +45,7 @@ use super::manipulation::Drag;
 use super::notice::Notice;
 use super::options::ViewOptions;
 use super::packet::{render_system, FramePacket};
+use super::peers::Peers;
 use super::pick::pick_system;
 use super::placement_epoch::PlacementEpoch;
 use super::selection::{Hover, Selection};
@@ -280,6 +281,7 @@ pub fn frame_schedule() -> Schedule {
                 .reads_resource::<ViewOptions>()
                 .reads_resource::<InputFrame>()
                 .reads_resource::<Elevators>()
+                .reads_resource::<Peers>()
                 .writes_resource::<FramePacket>(),
         )
 }

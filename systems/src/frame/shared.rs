@@ -28,6 +28,7 @@ use walkedit_ecs::{Entity, StateHash, StateHasher, World};
 use super::behaviors::ObjectBehaviors;
 use super::links::LinkCache;
 use super::stowed::{Presence, Presences};
+use crate::grouping::{gather_all, GatherWorld};
 use crate::objects::Objects;
 
 /// How far two records' placements may differ (metres, or the matrix's unitless entries) and
@@ -245,4 +246,32 @@ fn world_pose(
     };
     placed.insert(name.to_owned(), pose);
     Some(pose)
+}
+
+/// Finds every object's references from scratch ([`gather_all`]): what a seed of the shared
+/// document holds, so that it is the same for every client that seeds it, and so that the
+/// first gesture on a table does not rewrite the records of the cups on it.
+pub fn find_all_links(world: &mut World) {
+    let writes = {
+        let mut links = LinkCache::new(world);
+        let objects = Objects::of_world(world);
+        let behaviors = ObjectBehaviors::of_world(world);
+        let (Some(registry), Some(visibility)) = (
+            world.get_resource::<crate::association::Registry>(),
+            world.get_resource::<walkedit_engine::visibility::Visibility>(),
+        ) else {
+            return;
+        };
+        gather_all(
+            GatherWorld {
+                objects: &objects,
+                registry,
+                behaviors: &behaviors,
+                visibility,
+            },
+            &mut links,
+        );
+        links.finish()
+    };
+    writes.apply(world);
 }
