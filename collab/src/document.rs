@@ -87,7 +87,8 @@ impl SharedDoc {
     /// # Errors
     /// An update that does not decode or apply (nothing of it is kept).
     pub fn apply_remote(&mut self, update: &[u8]) -> Result<(), String> {
-        let update = Update::decode_v1(update).map_err(|e| format!("bad update: {e}"))?;
+        let update = crate::protocol::guarded(|| Update::decode_v1(update))
+            .map_err(|e| format!("bad update: {e}"))?;
         let doc = &self.doc;
         // A malformed update must not take the editor down: yrs may panic on one.
         std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {

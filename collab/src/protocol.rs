@@ -91,6 +91,20 @@ pub enum ProtocolError {
     UnknownType(u64),
 }
 
+/// Runs a `yrs` decoder on a peer's bytes. yrs debug-asserts that a client id fits 53 bits
+/// (`ClientID::new`), and a peer may send any number, so a debug build would panic on it:
+/// such a panic is this message's error, never the editor's crash.
+pub fn guarded<T>(
+    decode: impl FnOnce() -> Result<T, yrs::encoding::read::Error>,
+) -> Result<T, ProtocolError> {
+    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(decode)) {
+        Ok(result) => result.map_err(ProtocolError::from),
+        Err(_) => Err(ProtocolError::Malformed(
+            "a client id over 53 bits, or another value yrs refuses".into(),
+        )),
+    }
+}
+
 impl From<yrs::encoding::read::Error> for ProtocolError {
     fn from(e: yrs::encoding::read::Error) -> Self {
         Self::Malformed(e.to_string())
@@ -162,8 +176,8 @@ impl Frame {
         let kind: u64 = cursor.read_var()?;
         let rest = &bytes[cursor.next..];
         let body = match u8::try_from(kind).unwrap_or(u8::MAX) {
-            kind::SYNC => Body::Sync(SyncMessage::decode_v1(rest)?),
-            kind::SYNC_REPLY => Body::SyncReply(SyncMessage::decode_v1(rest)?),
+            kind::SYNC => Body::Sync(guarded(|| SyncMessage::decode_v1(rest))?),
+            kind::SYNC_REPLY => Body::SyncReply(guarded(|| SyncMessage::decode_v1(rest))?),
             kind::AWARENESS => Body::Awareness(cursor.read_buf()?.to_vec()),
             kind::AUTH => {
                 let sub: u64 = cursor.read_var()?;

@@ -16,8 +16,9 @@
 use std::collections::BTreeMap;
 
 use walkedit_systems::frame::SharedChange;
+use yrs::encoding::read::{Cursor, Read};
+use yrs::sync::awareness::AwarenessUpdateEntry;
 use yrs::sync::{Awareness, AwarenessUpdate, SyncMessage};
-use yrs::updates::decoder::Decode;
 use yrs::updates::encoder::Encode;
 use yrs::{ClientID, Doc};
 
@@ -219,10 +220,8 @@ impl Session {
             _ if !authenticated => Err("a message before authentication".into()),
             Body::Sync(m) | Body::SyncReply(m) => self.sync(m),
             Body::Awareness(update) => {
-                let update = AwarenessUpdate::decode_v1(&update)
-                    .map_err(|e| format!("bad awareness: {e}"))?;
+                let mut update = read_awareness(&update)?;
                 let own = ClientID::new(self.doc.client_id());
-                let mut update = update;
                 update.clients.remove(&own);
                 self.awareness
                     .apply_update(update)
@@ -339,5 +338,111 @@ impl Session {
             .collect();
         peers.sort_by_key(|p| p.client);
         peers
+    }
+}
+
+/// The largest client id Yjs uses (53 bits, a JavaScript safe integer).
+const MAX_CLIENT: u64 = (1 << 53) - 1;
+
+/// The most users one awareness update may name.
+const MAX_AWARENESS_CLIENTS: usize = 4096;
+
+/// Reads an awareness update (a count, then each client's id, clock and JSON state), refusing
+/// client ids over 53 bits and more than [`MAX_AWARENESS_CLIENTS`] entries.
+fn read_awareness(bytes: &[u8]) -> Result<AwarenessUpdate, String> {
+    let bad = |e: yrs::encoding::read::Error| format!("bad awareness: {e}");
+    let mut cursor = Cursor::new(bytes);
+    let count: u64 = cursor.read_var().map_err(bad)?;
+    if count > MAX_AWARENESS_CLIENTS as u64 {
+        return Err(format!("bad awareness: {count} clients"));
+    }
+    let mut update = AwarenessUpdate {
+        clients: std::collections::HashMap::new(),
+    };
+    for _ in 0..count {
+        let client: u64 = cursor.read_var().map_err(bad)?;
+        let clock: u32 = cursor.read_var().map_err(bad)?;
+        let json = cursor.read_string().map_err(bad)?;
+        if client > MAX_CLIENT {
+            return Err(format!("bad awareness: client id {client} is over 53 bits"));
+        }
+        update.clients.insert(
+            ClientID::new(client),
+            AwarenessUpdateEntry {
+                clock,
+                json: json.into(),
+            },
+        );
+    }
+    Ok(update)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use yrs::encoding::write::Write;
+
+    fn authenticated() -> Session {
+        let mut s = Session::new("hall", "t", 7);
+        let _ = s.on_open();
+        let _ = s.receive(
+            &Frame::new("hall", Body::Auth(Auth::Authenticated("read-write".into()))).encode(),
+        );
+        assert_eq!(s.status(), &Status::Connected);
+        s
+    }
+
+    #[test]
+    fn an_awareness_naming_a_client_over_53_bits_is_rejected_not_a_crash() {
+        let mut s = authenticated();
+        let mut update = Vec::new();
+        update.write_var(1u32);
+        update.write_var(u64::MAX);
+        update.write_var(1u32);
+        update.write_string("{}");
+        let replies = s.receive(&Frame::new("hall", Body::Awareness(update)).encode());
+        assert!(replies.is_empty());
+        assert_eq!(s.rejected(), 1);
+        assert!(s.take_log()[0].contains("53 bits"));
+    }
+
+    #[test]
+    fn nothing_but_authentication_is_believed_before_it_and_a_denial_ends_the_session() {
+        let mut s = Session::new("hall", "t", 7);
+        let _ = s.on_open();
+        let _ = s.receive(&Frame::new("hall", Body::SyncStatus(true)).encode());
+        assert_eq!(s.rejected(), 1);
+        let _ = s.receive(
+            &Frame::new(
+                "hall",
+                Body::Auth(Auth::PermissionDenied("permission-denied".into())),
+            )
+            .encode(),
+        );
+        assert!(matches!(s.status(), Status::Refused(why) if why.contains("refused the token")));
+        assert!(
+            s.on_open().is_empty(),
+            "a refused session never sends its token again"
+        );
+    }
+
+    #[test]
+    fn a_step1_is_answered_with_what_the_server_lacks_and_counted_until_acknowledged() {
+        let mut s = authenticated();
+        let replies = s.receive(
+            &Frame::new(
+                "hall",
+                Body::Sync(SyncMessage::SyncStep1(yrs::StateVector::default())),
+            )
+            .encode(),
+        );
+        assert_eq!(replies.len(), 1);
+        assert!(matches!(
+            Frame::decode(&replies[0]).map(|f| f.body),
+            Ok(Body::Sync(SyncMessage::SyncStep2(_)))
+        ));
+        assert_eq!(s.unacked(), 1);
+        let _ = s.receive(&Frame::new("hall", Body::SyncStatus(true)).encode());
+        assert_eq!(s.unacked(), 0);
     }
 }

@@ -247,6 +247,8 @@ pub fn frame_schedule() -> Schedule {
                 .reads_resource::<ClassBehaviors>()
                 .reads_resource::<EditLog>()
                 .reads_resource::<Drag>()
+                .reads_resource::<InputFrame>()
+                .reads_resource::<Selection>()
                 .writes_resource::<PendingPlacements>()
                 .writes_resource::<SharedSync>(),
         )

@@ -155,9 +155,13 @@ impl LogMark {
     }
 }
 
-/// The frame object of an object resting on `rests_on`: the first that is an object.
+/// The frame object of an object resting on `rests_on`: the first that is an object with a
+/// record (a whole, not a part).
 fn frame_of(objects: &Objects<'_>, rests_on: &[Entity]) -> Option<Entity> {
-    rests_on.iter().copied().find(|&e| objects.row(e).is_some())
+    rests_on
+        .iter()
+        .copied()
+        .find(|&e| objects.row(e).is_some() && objects.part(e).is_none())
 }
 
 /// Every object of the scene (parts left out) with its row, its name and its record, in row

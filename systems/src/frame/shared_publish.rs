@@ -32,14 +32,38 @@ pub fn shared_publish_system(world: &mut World) {
     };
     let mark = LogMark::of(world);
     let Some(before) = sync.mark else {
-        // The first frame joined: the world holds the document; nothing was done yet.
-        world.resource_mut::<SharedSync>().mark = Some(mark);
+        // The first frame joined: the world holds the document; nothing was done yet. Every
+        // object's name is noted, so a later rename is known as one.
+        let names = shared_objects(world)
+            .into_iter()
+            .map(|(row, name, _)| (row, name))
+            .collect();
+        let sync = world.resource_mut::<SharedSync>();
+        sync.names = names;
+        sync.mark = Some(mark);
         return;
     };
-    if before == mark || world.get_resource::<Drag>().is_some_and(Drag::is_active) {
+    if world.get_resource::<Drag>().is_some_and(Drag::is_active) {
         return;
     }
-    let touched = touched_objects(world, before, mark);
+    // A behaviour edit is no chunk of the log: it changes the selected objects' records.
+    let behaviour = world
+        .get_resource::<super::input_frame::InputFrame>()
+        .is_some_and(|i| {
+            i.commands
+                .iter()
+                .any(|c| matches!(c, super::command::Command::Behavior(_)))
+        });
+    if before == mark && !behaviour {
+        return;
+    }
+    let mut touched = touched_objects(world, before, mark);
+    if behaviour {
+        let objects = Objects::of_world(world);
+        if let Some(selection) = world.get_resource::<super::selection::Selection>() {
+            touched.extend(selection.objects.iter().map(|&e| objects.whole(e)));
+        }
+    }
     let changes = publish_changes(world, &touched);
     world.resource_mut::<SharedSync>().mark = Some(mark);
     if changes.is_empty() {
