@@ -1,11 +1,20 @@
-//! Project automation: `cargo xtask run` and `cargo xtask test`.
+//! Project automation: `cargo xtask run`, `cargo xtask test` and `cargo xtask serve`.
 //!
 //! Each command first sets the machine up, so the README's two commands work on a fresh
 //! Debian machine: it installs the system packages WalkEdit needs when they are missing (the
 //! Vulkan loader, Mesa's lavapipe driver, the validation layer, Xvfb and xdotool, and a C++
 //! compiler for the Luau interpreter of the run-time plug-ins), points
 //! `XDG_RUNTIME_DIR` and `MESA_SHADER_CACHE_DIR` into `target/`, and, for the tests, starts a
-//! private Xvfb display when there is none. Then it hands over to cargo.
+//! private Xvfb display when there is none. Then it hands over to cargo. `setup` and `test`
+//! also install the commands the collaboration tests run, when they are missing: Node.js and
+//! npm (and Python and make, with which `npm ci` builds the server's `sqlite3` module) and
+//! `redis-server`.
+//!
+//! `cargo xtask serve [--port P] [--redis URL] [ARGS]` runs the collaboration server,
+//! `server/server.mjs` (Hocuspocus): it installs Node.js and npm when the `node` or `npm`
+//! command is missing (and Python, make and g++ for `npm ci`), runs `npm ci` in `server/`
+//! when `server/node_modules` is missing or older than `server/package-lock.json`, then
+//! becomes `node server/server.mjs ARGS`, so the server's signals and exit status are its own.
 
 use std::env;
 use std::path::{Path, PathBuf};
@@ -22,21 +31,42 @@ const PACKAGES: &[&str] = &[
     "xdotool",
 ];
 
+/// Commands the collaboration server needs, each with the Debian package that provides it; a
+/// package is installed only when its command is missing (this machine's `node` may come from
+/// elsewhere, with its own `npm`, and Debian's `npm` would conflict with it). `npm ci` builds
+/// the `sqlite3` module from source (its prebuilt binary is a download), with `node-gyp`:
+/// Python, make and a C++ compiler.
+const SERVER_COMMANDS: &[(&str, &str)] = &[
+    ("node", "nodejs"),
+    ("npm", "npm"),
+    ("python3", "python3"),
+    ("make", "make"),
+    ("g++", "g++"),
+];
+
+/// Commands only the tests need, in the same form as [`SERVER_COMMANDS`].
+const TEST_COMMANDS: &[(&str, &str)] = &[("redis-server", "redis-server")];
+
 const USAGE: &str = "usage: cargo xtask <command> [args...]
 
 commands:
   run [ARGS]    set up, then run the editor (`walkedit ARGS`)
   test [ARGS]   set up, then run every test of the workspace (`cargo test --workspace ARGS`)
-  setup         only install what is missing and print the environment";
+  setup         only install what is missing and print the environment
+  serve [--port P] [--redis URL] [ARGS]
+                run the collaboration server (`node server/server.mjs ARGS`; settings in
+                server/config.json, tokens in server/tokens.txt, `TOKEN [USER]` a line;
+                other flags: --config F --host H --sqlite F --tokens F --debounce MS)";
 
 fn main() -> ExitCode {
     let mut args = env::args().skip(1);
     let command = args.next();
     let rest: Vec<String> = args.collect();
     let result = match command.as_deref() {
-        Some("run") => setup(false).and_then(|env| run_editor(&env, &rest)),
-        Some("test") => setup(true).and_then(|env| run_tests(&env, &rest)),
-        Some("setup") => setup(false).map(|env| {
+        Some("run") => setup(false, &[]).and_then(|env| run_editor(&env, &rest)),
+        Some("test") => setup(true, &test_commands()).and_then(|env| run_tests(&env, &rest)),
+        Some("serve") => serve(&rest),
+        Some("setup") => setup(false, &test_commands()).map(|env| {
             for (key, value) in &env.vars {
                 println!("{key}={value}");
             }
@@ -85,8 +115,17 @@ fn cargo() -> Command {
     command
 }
 
-fn setup(want_display: bool) -> Result<RunEnv, String> {
-    install_missing_packages()?;
+/// What the tests need besides [`PACKAGES`]: the server's commands and the tests' own.
+fn test_commands() -> Vec<(&'static str, &'static str)> {
+    SERVER_COMMANDS
+        .iter()
+        .chain(TEST_COMMANDS)
+        .copied()
+        .collect()
+}
+
+fn setup(want_display: bool, commands: &[(&str, &str)]) -> Result<RunEnv, String> {
+    install_missing_packages(PACKAGES, commands)?;
     let target = root().join("target");
     let mut vars = Vec::new();
     if env::var_os("XDG_RUNTIME_DIR").is_none() {
@@ -129,7 +168,35 @@ fn is_installed(package: &str) -> bool {
         .is_ok_and(|out| String::from_utf8_lossy(&out.stdout).contains("install ok installed"))
 }
 
-fn install_missing_packages() -> Result<(), String> {
+/// Whether `name` is an executable file in one of `PATH`'s folders (as `command -v` finds it).
+fn command_exists(name: &str) -> bool {
+    let Some(path) = env::var_os("PATH") else {
+        return false;
+    };
+    env::split_paths(&path).any(|dir| {
+        let file = dir.join(name);
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            file.metadata()
+                .is_ok_and(|m| m.is_file() && m.permissions().mode() & 0o111 != 0)
+        }
+        #[cfg(not(unix))]
+        {
+            file.is_file()
+        }
+    })
+}
+
+/// Installs with apt-get each of `packages` that dpkg does not list as installed, and the
+/// package of each of `commands` (`(command, package)`) whose command is not on `PATH`.
+fn install_missing_packages(packages: &[&str], commands: &[(&str, &str)]) -> Result<(), String> {
+    let mut missing: Vec<&str> = Vec::new();
+    for &(command, package) in commands {
+        if !command_exists(command) && !missing.contains(&package) {
+            missing.push(package);
+        }
+    }
     if Command::new("dpkg-query")
         .arg("--version")
         .stdout(Stdio::null())
@@ -140,13 +207,16 @@ fn install_missing_packages() -> Result<(), String> {
             "xtask: not a Debian-based system; make sure a Vulkan loader and driver \
              (e.g. Mesa lavapipe), the Khronos validation layer and Xvfb are installed"
         );
+        if !missing.is_empty() {
+            eprintln!("xtask: also install: {}", missing.join(" "));
+        }
         return Ok(());
     }
-    let missing: Vec<&str> = PACKAGES
-        .iter()
-        .copied()
-        .filter(|p| !is_installed(p))
-        .collect();
+    for &package in packages {
+        if !missing.contains(&package) && !is_installed(package) {
+            missing.push(package);
+        }
+    }
     if missing.is_empty() {
         return Ok(());
     }
@@ -214,6 +284,53 @@ fn start_xvfb() -> Result<(String, Child), String> {
     Err(format!("Xvfb did not open display {display}"))
 }
 
+/// `cargo xtask serve ARGS`: Node.js and the server's modules, then `node server/server.mjs ARGS`.
+fn serve(args: &[String]) -> Result<ExitCode, String> {
+    install_missing_packages(&[], SERVER_COMMANDS)?;
+    let server = root().join("server");
+    if modules_stale(&server) {
+        eprintln!("xtask: installing the collaboration server's modules (npm ci in server/)");
+        let status = Command::new("npm")
+            .args(["ci", "--no-audit", "--no-fund"])
+            .current_dir(&server)
+            .status()
+            .map_err(|e| format!("cannot run npm (apt-get install nodejs npm): {e}"))?;
+        if !status.success() {
+            return Err(format!("npm ci in {} failed ({status})", server.display()));
+        }
+    }
+    let mut command = Command::new("node");
+    command.arg(server.join("server.mjs")).args(args);
+    #[cfg(unix)]
+    {
+        // Become the server, so that Ctrl+C and SIGTERM reach it alone and it exits with its
+        // own status once it has stored its documents.
+        use std::os::unix::process::CommandExt;
+        let error = command.exec();
+        Err(format!("cannot run node (apt-get install nodejs): {error}"))
+    }
+    #[cfg(not(unix))]
+    {
+        let status = command
+            .status()
+            .map_err(|e| format!("cannot run node: {e}"))?;
+        Ok(exit_code(status))
+    }
+}
+
+/// Whether `npm ci` must run in `server`: no `node_modules/.package-lock.json` (npm writes it
+/// at each install), or one older than `package-lock.json`.
+fn modules_stale(server: &Path) -> bool {
+    let modified = |file: PathBuf| std::fs::metadata(file).and_then(|m| m.modified()).ok();
+    match (
+        modified(server.join("node_modules/.package-lock.json")),
+        modified(server.join("package-lock.json")),
+    ) {
+        (Some(installed), Some(lock)) => installed < lock,
+        _ => true,
+    }
+}
+
 fn run_editor(env: &RunEnv, args: &[String]) -> Result<ExitCode, String> {
     let mut command = cargo();
     command
@@ -235,9 +352,13 @@ fn finish(mut command: Command, env: &RunEnv) -> Result<ExitCode, String> {
     let status = command
         .status()
         .map_err(|e| format!("cannot run cargo: {e}"))?;
-    Ok(match status.code() {
+    Ok(exit_code(status))
+}
+
+fn exit_code(status: std::process::ExitStatus) -> ExitCode {
+    match status.code() {
         Some(0) => ExitCode::SUCCESS,
         Some(code) => ExitCode::from(u8::try_from(code).unwrap_or(1)),
         None => ExitCode::FAILURE,
-    })
+    }
 }
