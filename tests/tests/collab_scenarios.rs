@@ -24,6 +24,7 @@ const DESK: Vec3 = Vec3::new(3.7, 3.0, 0.75);
 const CUP1: Vec3 = Vec3::new(2.4, 2.8, 0.85);
 const BIN2: Vec3 = Vec3::new(6.0, 5.0, 0.4);
 const BIN1: Vec3 = Vec3::new(1.0, 1.0, 0.4);
+const BIN3: Vec3 = Vec3::new(5.0, 1.0, 0.4);
 
 /// A scratch folder for one test.
 fn scratch(name: &str) -> PathBuf {
@@ -96,10 +97,23 @@ fn client(
     eye: Vec3,
     frames: &[String],
 ) -> JoinHandle<Result<Played, Failure>> {
+    client_on(&scene(), dir, url, (user, token), peers, eye, frames)
+}
+
+/// [`client`] on another scene file.
+fn client_on(
+    scene: &Path,
+    dir: &Path,
+    url: &str,
+    (user, token): (&str, &str),
+    peers: usize,
+    eye: Vec3,
+    frames: &[String],
+) -> JoinHandle<Result<Played, Failure>> {
     let path = dir.join(format!("{user}.json"));
     std::fs::write(&path, session(eye, 90.0, -35.0, frames)).expect("a session file");
     let replay = Replay {
-        scene: Source::File(scene()),
+        scene: Source::File(scene.to_path_buf()),
         session: path,
         state: None,
         plugins: Vec::new(),
@@ -330,6 +344,50 @@ fn a_client_with_a_bad_token_is_refused_and_receives_nothing() {
 }
 
 #[test]
+fn a_client_whose_scene_files_differ_is_refused_with_the_files_named() {
+    let dir = scratch("files");
+    let server = server(&dir, None);
+    let url = server.url("desk");
+    let ours = dir.join("ours");
+    let theirs = dir.join("theirs");
+    let text = std::fs::read_to_string(scene()).expect("the scene");
+    for (folder, text) in [
+        (&ours, text.clone()),
+        (
+            &theirs,
+            text.replace("bin3 bin translate 5 1 0", "bin3 bin translate 5 2 0"),
+        ),
+    ] {
+        std::fs::create_dir_all(folder).expect("a folder");
+        std::fs::write(folder.join("grouping-desk.walk"), text).expect("the copy");
+    }
+    let ada = client_on(
+        &ours.join("grouping-desk.walk"),
+        &dir,
+        &url,
+        ("ada", "ada-token"),
+        0,
+        eye_for(BIN2),
+        &[frame(&[])],
+    );
+    finished("ada", ada);
+    let bob = client_on(
+        &theirs.join("grouping-desk.walk"),
+        &dir,
+        &url,
+        ("bob", "bob-token"),
+        0,
+        eye_for(BIN2),
+        &[frame(&[])],
+    );
+    let Err(Failure(status, why)) = bob.join().expect("the thread ends") else {
+        panic!("a client with other files was let in");
+    };
+    assert_eq!(status, 2);
+    assert!(why.contains("grouping-desk.walk: differs"), "{why}");
+}
+
+#[test]
 fn undo_undoes_only_ones_own_gestures_when_interleaved_with_a_peers() {
     let dir = scratch("undo");
     let server = server(&dir, None);
@@ -394,15 +452,16 @@ fn a_server_killed_mid_session_and_restarted_from_sqlite_loses_no_committed_gest
     let mut server = server(&dir, None);
     let url = server.url("desk");
     let port = server.port();
-    // ada moves bin1 at once, then bin2 four seconds later (after the server was killed and
-    // came back).
-    let mut frames = gestures(2, BIN1, &["selection.offset=0.5,0,0"], 256);
+    // ada moves bin1 at once, bin3 while the server is down (2.5 s to 3.5 s), then bin2
+    // after it came back.
+    let mut frames = gestures(2, BIN1, &["selection.offset=0.5,0,0"], 180);
+    frames.extend(gestures(0, BIN3, &["selection.offset=0,0.5,0"], 150));
     frames.extend(gestures(0, BIN2, &["selection.offset=-1,0,0"], 20));
     let ada = client(&dir, &url, "ada", "ada-token", 0, eye_for(BIN1), &frames);
     std::thread::sleep(std::time::Duration::from_millis(2500));
     server.kill9();
     let tokens = dir.join("tokens.txt");
-    std::thread::sleep(std::time::Duration::from_millis(500));
+    std::thread::sleep(std::time::Duration::from_millis(1000));
     let mut server = HocuspocusServer::start(&ServerOptions {
         port: Some(port),
         sqlite: dir.join("walkedit.sqlite"),
