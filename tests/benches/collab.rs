@@ -13,7 +13,7 @@
 //! Every client runs its frames at 64 Hz on its own thread, as the editor does. Run with
 //! `cargo bench -p walkedit-tests --bench collab`.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::mpsc::{channel, Sender};
 use std::sync::{Arc, Barrier};
 use std::time::{Duration, Instant};
@@ -152,16 +152,56 @@ fn percentiles(samples: &mut [f64]) -> (f64, f64) {
     (at(0.5), at(0.99))
 }
 
-/// A committer: selects `object` and moves it back and forth `per_second` times a second
-/// for `seconds`, telling `commits` when each gesture was sent.
+/// Who a client is: its user number and its eye.
+#[derive(Clone)]
+struct Who {
+    scene: PathBuf,
+    url: String,
+    user: usize,
+    eye: Vec3,
+}
+
+impl Who {
+    fn join(&self) -> Client {
+        Client::join(
+            &self.scene,
+            &self.url,
+            &format!("u{}", self.user),
+            &format!("t{}", self.user),
+            self.eye,
+        )
+    }
+}
+
+/// Runs frames until the client is settled and its peers have been quiet for half a second;
+/// returns its shared hash.
+fn settle(client: &mut Client) -> u64 {
+    let start = Instant::now();
+    loop {
+        let t = Instant::now();
+        client.frame(&[]);
+        if client.collab.is_settled() && client.collab.quiet_for() > Duration::from_millis(500) {
+            return state_now(&client.app).shared_hash();
+        }
+        assert!(
+            start.elapsed() < Duration::from_secs(60),
+            "a client did not settle"
+        );
+        client.pace(t);
+    }
+}
+
+/// A committer, on its own thread: joins, selects `object` and moves it back and forth
+/// `per_second` times a second for `seconds`, telling `commits` when each gesture was sent;
+/// then settles and returns its shared hash.
 fn committer(
-    mut client: Client,
+    who: &Who,
     object: (String, [f32; 3]),
-    per_second: f64,
-    seconds: f64,
+    (per_second, seconds): (f64, f64),
     commits: &Sender<(String, Vec3, Instant)>,
-    start: &Barrier,
-) -> Client {
+    (start, done): (&Barrier, &Barrier),
+) -> u64 {
+    let mut client = who.join();
     client.select(object.1);
     start.wait();
     let begun = Instant::now();
@@ -183,7 +223,9 @@ fn committer(
         }
         client.pace(t);
     }
-    client
+    // Every client settles once all have stopped committing.
+    done.wait();
+    settle(&mut client)
 }
 
 fn main() {
@@ -212,15 +254,19 @@ fn main() {
         .and_then(|s| s.parse().ok())
         .unwrap_or(60.0);
     let eye = Vec3::new(6.0, 0.5, 2.0);
-    let join = |url: &str, i: usize, eye: Vec3| {
-        Client::join(&scene, url, &format!("u{i}"), &format!("t{i}"), eye)
+    let who = |url: &str, user: usize, eye: Vec3| Who {
+        scene: scene.clone(),
+        url: url.to_owned(),
+        user,
+        eye,
     };
+    let join = |url: &str, user: usize, eye: Vec3| who(url, user, eye).join();
 
     // 1. Latency between two clients.
     let url = server.url("latency");
     let observer = join(&url, 0, eye);
     let (name, at, mover_eye) = mover(0);
-    let moving = join(&url, 1, mover_eye);
+    let moving = who(&url, 1, mover_eye);
     let (mut latency, mut own, mut whole) =
         measure(observer, vec![(moving, (name, at))], 5.0, 40.0);
     let (median, p99) = percentiles(&mut latency);
@@ -255,10 +301,10 @@ fn main() {
     // 2. 16 clients, 2 gestures a second each.
     let url = server.url("load");
     let observer = join(&url, 3, eye);
-    let movers: Vec<(Client, (String, [f32; 3]))> = (0..16)
+    let movers: Vec<(Who, (String, [f32; 3]))> = (0..16)
         .map(|i| {
             let (name, at, eye) = mover(i);
-            (join(&url, i + 4, eye), (name, at))
+            (who(&url, i + 4, eye), (name, at))
         })
         .collect();
     let (mut latency, mut own, mut whole) = measure(observer, movers, 2.0, load_seconds);
@@ -280,19 +326,26 @@ fn main() {
 /// and whole frame times (ms). Checks that every client converged to one shared hash.
 fn measure(
     mut observer: Client,
-    movers: Vec<(Client, (String, [f32; 3]))>,
+    movers: Vec<(Who, (String, [f32; 3]))>,
     per_second: f64,
     seconds: f64,
 ) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     let (commits, committed) = channel();
     let start = Arc::new(Barrier::new(movers.len() + 1));
+    let done = Arc::new(Barrier::new(movers.len() + 1));
     let handles: Vec<_> = movers
         .into_iter()
-        .map(|(client, object)| {
+        .map(|(who, object)| {
             let commits = commits.clone();
-            let start = Arc::clone(&start);
+            let (start, done) = (Arc::clone(&start), Arc::clone(&done));
             std::thread::spawn(move || {
-                committer(client, object, per_second, seconds, &commits, &start)
+                committer(
+                    &who,
+                    object,
+                    (per_second, seconds),
+                    &commits,
+                    (&start, &done),
+                )
             })
         })
         .collect();
@@ -318,40 +371,16 @@ fn measure(
         });
         observer.pace(t);
     }
-    let mut clients: Vec<Client> = handles
-        .into_iter()
-        .map(|h| h.join().expect("a mover"))
-        .collect();
-    clients.push(observer);
-    // Everyone settles, then all must agree.
-    let settle = Instant::now();
-    loop {
-        for c in &mut clients {
-            c.frame(&[]);
-        }
-        let calm = clients
-            .iter()
-            .all(|c| c.collab.is_settled() && c.collab.quiet_for() > Duration::from_millis(500));
-        if calm {
-            break;
-        }
-        assert!(
-            settle.elapsed() < Duration::from_secs(60),
-            "the clients did not settle"
-        );
-        std::thread::sleep(Duration::from_millis(5));
-    }
-    let hashes: Vec<u64> = clients
-        .iter()
-        .map(|c| state_now(&c.app).shared_hash())
-        .collect();
+    done.wait();
+    let mut hashes = vec![settle(&mut observer)];
+    hashes.extend(handles.into_iter().map(|h| h.join().expect("a mover")));
     assert!(
         hashes.windows(2).all(|w| w[0] == w[1]),
         "the clients differ: {hashes:x?}"
     );
     println!(
         "{} clients converged to shared hash {:016x}",
-        clients.len(),
+        hashes.len(),
         hashes[0]
     );
     (latency, own, whole)

@@ -138,7 +138,7 @@ impl Collaboration {
 
     fn install(&mut self, app: &mut App) -> Result<(), String> {
         let doc = &self.client.session.doc;
-        if doc.files().is_none() && doc.len() == 0 {
+        if doc.is_empty() {
             self.client.seed(&self.files, &self.seed)?;
             self.log
                 .push("the shared building was empty: seeded it from this scene".into());
