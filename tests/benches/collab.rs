@@ -56,6 +56,17 @@ fn mover(i: usize) -> (String, [f32; 3], Vec3) {
     (format!("crate{i}"), [x, y, 0.4], Vec3::new(x, y - 1.2, 1.6))
 }
 
+/// The camera at `eye`, looking along +Y and 35° down.
+fn pose(eye: Vec3) -> CameraPose {
+    CameraPose {
+        eye,
+        yaw_deg: 90.0,
+        pitch_deg: -35.0,
+        fov_y_deg: 60.0,
+        mode: CameraMode::Fly,
+    }
+}
+
 /// A client: the app and its collaboration.
 struct Client {
     app: App,
@@ -66,14 +77,7 @@ impl Client {
     /// Loads the scene and joins `url` as `user`, once installed and settled.
     fn join(scene: &Path, url: &str, user: &str, token: &str, eye: Vec3) -> Self {
         let (db, _) = load_path(scene, &mut Silent).expect("the scene loads");
-        let camera = CameraPose {
-            eye,
-            yaw_deg: 90.0,
-            pitch_deg: -35.0,
-            fov_y_deg: 60.0,
-            mode: CameraMode::Fly,
-        };
-        let mut app = App::builder(db, (320, 240), camera)
+        let mut app = App::builder(db, (320, 240), pose(eye))
             .bundled_plugins()
             .build()
             .expect("the app builds");
@@ -280,7 +284,24 @@ fn main() {
         "observer receiving 5 gestures/s: own {own_median:.3} ms, frame {frame_median:.3} ms (medians)"
     );
 
-    // 3. Cost per frame with nothing arriving.
+    // 3. Cost per frame: a client that never joined (the baseline), then one joined with
+    // nothing arriving.
+    let (db, _) = load_path(&scene, &mut Silent).expect("the scene loads");
+    let mut alone = App::builder(db, (320, 240), pose(eye))
+        .bundled_plugins()
+        .build()
+        .expect("the app builds");
+    let mut whole = Vec::new();
+    for _ in 0..640 {
+        let t = Instant::now();
+        alone.step(&[]);
+        whole.push(t.elapsed().as_secs_f64() * 1e3);
+        while t.elapsed() < FRAME {
+            std::thread::sleep(Duration::from_micros(200));
+        }
+    }
+    let (frame_median, _) = percentiles(&mut whole);
+    println!("unjoined client (640 frames): frame {frame_median:.3} ms (median)");
     let url = server.url("idle");
     let mut idle = join(&url, 2, eye);
     let mut own = Vec::new();

@@ -215,3 +215,39 @@ fn a_peers_copy_and_rename_are_made_here() {
     let warnings = &app.world().resource::<SharedSync>().warnings;
     assert!(warnings.iter().any(|w| w.contains("sofa1")), "{warnings:?}");
 }
+
+#[test]
+fn the_other_users_are_drawn_at_their_eyes_with_their_selections_in_their_colour() {
+    use walkedit_systems::frame::{PeerView, Peers};
+    let mut app = joined();
+    app.step(&[]);
+    let before = app.packet().overlays.clone();
+    let peer = PeerView {
+        user: "bob".into(),
+        colour: [255, 0, 0],
+        eye: Vec3::new(6.0, 3.0, 1.7),
+        yaw_deg: 90.0,
+        selection: vec!["desk1".into()],
+    };
+    app.world_mut().insert_resource(Peers(vec![peer]));
+    app.step(&[]);
+    let after = &app.packet().overlays;
+    // The figure (a turned box, the line it looks along) in the world layer, its head and
+    // the desk's box see-through.
+    assert_eq!(after.world.line_count(), before.world.line_count() + 12 + 1);
+    assert_eq!(
+        after.see_through.line_count(),
+        before.see_through.line_count() + 12 + 12
+    );
+    let red = after
+        .see_through
+        .vertices
+        .iter()
+        .filter(|v| v.color == [1.0, 0.0, 0.0, 1.0])
+        .count();
+    assert_eq!(
+        red,
+        2 * (12 + 12),
+        "the head and the desk's box in bob's colour"
+    );
+}
