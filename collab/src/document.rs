@@ -28,6 +28,9 @@ pub struct SharedDoc {
     scene: MapRef,
     /// Keys of `objects` changed by remote transactions since last taken.
     remote: Arc<Mutex<BTreeSet<String>>>,
+    /// yrs panicked while applying an update: the document may be half-changed, and is not
+    /// to be trusted again.
+    poisoned: bool,
 }
 
 impl std::fmt::Debug for SharedDoc {
@@ -61,7 +64,14 @@ impl SharedDoc {
             objects,
             scene,
             remote,
+            poisoned: false,
         }
+    }
+
+    /// Whether yrs panicked applying an update (see [`Self::apply_remote`]).
+    #[must_use]
+    pub fn is_poisoned(&self) -> bool {
+        self.poisoned
     }
 
     /// This client's id in the document.
@@ -85,17 +95,25 @@ impl SharedDoc {
     /// Applies a peer's update.
     ///
     /// # Errors
-    /// An update that does not decode or apply (nothing of it is kept).
+    /// An update that does not decode or apply. A malformed update must not take the editor
+    /// down, and yrs 0.28.2 panics on some (an index out of bounds in `apply_delete`, found by
+    /// the fuzzer): the panic is caught, and the document is then poisoned
+    /// ([`Self::is_poisoned`]) — the session replaces it with a fresh one synced from the
+    /// server.
     pub fn apply_remote(&mut self, update: &[u8]) -> Result<(), String> {
         let update = crate::protocol::guarded(|| Update::decode_v1(update))
             .map_err(|e| format!("bad update: {e}"))?;
         let doc = &self.doc;
-        // A malformed update must not take the editor down: yrs may panic on one.
-        std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        let applied = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
             doc.transact_mut().apply_update(update)
-        }))
-        .map_err(|_| "the update could not be applied".to_owned())?
-        .map_err(|e| format!("bad update: {e}"))
+        }));
+        match applied {
+            Ok(result) => result.map_err(|e| format!("bad update: {e}")),
+            Err(_) => {
+                self.poisoned = true;
+                Err("the update made yrs panic; the document is synced again".to_owned())
+            }
+        }
     }
 
     /// The records peers changed since the last call, as changes (a removed key reads as a

@@ -65,6 +65,8 @@ pub struct Session {
     unacked: usize,
     log: Vec<String>,
     rejected: usize,
+    /// The document was replaced after a poisoned update: ask for everything again.
+    resync_pending: bool,
 }
 
 impl std::fmt::Debug for Session {
@@ -93,6 +95,7 @@ impl Session {
             unacked: 0,
             log: Vec::new(),
             rejected: 0,
+            resync_pending: false,
         }
     }
 
@@ -253,16 +256,31 @@ impl Session {
                 Ok(vec![self.frame(Body::Sync(SyncMessage::SyncStep2(update)))])
             }
             SyncMessage::SyncStep2(update) => {
-                self.doc.apply_remote(&update)?;
+                self.apply(&update)?;
                 self.synced = true;
                 self.ever_synced = true;
                 Ok(Vec::new())
             }
             SyncMessage::Update(update) => {
-                self.doc.apply_remote(&update)?;
+                self.apply(&update)?;
                 Ok(Vec::new())
             }
         }
+    }
+
+    /// Applies a peer's update; when it poisoned the document, the document is replaced by an
+    /// empty one under a new client id (a client id's clock must never restart) and a full
+    /// sync is asked for: the error is returned after the request is queued.
+    fn apply(&mut self, update: &[u8]) -> Result<(), String> {
+        let result = self.doc.apply_remote(update);
+        if self.doc.is_poisoned() {
+            let id = self.doc.client_id();
+            let fresh = (id.wrapping_mul(0x9e37_79b9) >> 7) % (1 << 32);
+            self.doc = SharedDoc::new(fresh.max(2));
+            self.synced = false;
+            self.resync_pending = true;
+        }
+        result
     }
 
     /// The changes peers made since the last call (malformed records logged).
@@ -444,5 +462,41 @@ mod tests {
         assert_eq!(s.unacked(), 1);
         let _ = s.receive(&Frame::new("hall", Body::SyncStatus(true)).encode());
         assert_eq!(s.unacked(), 0);
+    }
+}
+
+#[cfg(test)]
+mod hostile {
+    use super::*;
+
+    /// An input the fuzzer found: an update on which yrs 0.28.2 indexes out of bounds.
+    const APPLY_DELETE_PANIC: &[u8] =
+        include_bytes!("../../fuzz/corpus/collab_messages/seed-yrs-apply-delete-panic");
+
+    #[test]
+    fn an_update_that_makes_yrs_panic_is_rejected_and_the_document_synced_again() {
+        let mut s = Session::new("hall", "t", 7);
+        let _ = s.on_open();
+        let _ = s.receive(
+            &Frame::new("hall", Body::Auth(Auth::Authenticated("read-write".into()))).encode(),
+        );
+        let mut replies = Vec::new();
+        for part in APPLY_DELETE_PANIC.split(|&b| b == 0) {
+            replies.extend(s.receive(part));
+            let mut framed = vec![4, b'h', b'a', b'l', b'l'];
+            framed.extend_from_slice(part);
+            replies.extend(s.receive(&framed));
+        }
+        assert!(s.rejected() > 0);
+        assert!(!s.doc.is_poisoned(), "a poisoned document is never kept");
+        // The session still works: a step 1 is answered.
+        let answer = s.receive(
+            &Frame::new(
+                "hall",
+                Body::Sync(SyncMessage::SyncStep1(yrs::StateVector::default())),
+            )
+            .encode(),
+        );
+        assert_eq!(answer.len(), 1);
     }
 }

@@ -2,8 +2,8 @@
 //! pretending to be one) sends. A session is authenticated first, then fed each input split
 //! at its NUL bytes into several messages; every message is also fed whole with the document
 //! name prepended, so the envelope's inner messages (sync steps, updates, awareness, auth,
-//! acknowledgements) are reached. Fails on any panic; afterwards every record the document
-//! holds must read, and every peer's presence must be valid.
+//! acknowledgements) are reached. Fails on any panic that escapes the client; afterwards every
+//! record the document holds must read, and every peer's presence must be valid.
 
 #![no_main]
 
@@ -12,6 +12,11 @@ use walkedit_collab::protocol::{Auth, Body, Frame};
 use walkedit_collab::Session;
 
 fuzz_target!(|data: &[u8]| {
+    // The client catches the panics yrs raises on some malformed updates (and replaces its
+    // document); libFuzzer's hook would abort on those caught panics, so it is silenced:
+    // a panic that escapes the client still aborts the run.
+    static QUIET: std::sync::Once = std::sync::Once::new();
+    QUIET.call_once(|| std::panic::set_hook(Box::new(|_| {})));
     let mut session = Session::new("hall", "token", 7);
     let _ = session.on_open();
     let _ = session.receive(&Frame::new("hall", Body::Auth(Auth::Authenticated("read-write".into()))).encode());

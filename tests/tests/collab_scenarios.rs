@@ -539,3 +539,27 @@ fn clients_on_two_hocuspocus_instances_behind_one_redis_converge() {
         Vec3::new(5.0, 5.0, 0.0)
     );
 }
+
+#[test]
+fn a_wss_url_speaks_tls_and_says_why_it_cannot_connect_to_a_plain_server() {
+    let dir = scratch("wss");
+    let server = server(&dir, None);
+    let url = format!("wss://127.0.0.1:{}/desk", server.port());
+    let mut client = walkedit_collab::Client::join(&url, "ada-token", 7).expect("a wss URL");
+    let start = std::time::Instant::now();
+    let why = loop {
+        client.pump();
+        if let walkedit_collab::Status::Reconnecting(why) = client.status() {
+            break why.clone();
+        }
+        assert!(
+            start.elapsed().as_secs() < 20,
+            "no answer from the TLS handshake"
+        );
+        client.wait(std::time::Duration::from_millis(20));
+    };
+    assert!(
+        why.contains("handshake") || why.contains("TLS") || why.contains("tls"),
+        "{why}"
+    );
+}
