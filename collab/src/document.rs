@@ -105,7 +105,14 @@ impl SharedDoc {
             .map_err(|e| format!("bad update: {e}"))?;
         let doc = &self.doc;
         let applied = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-            doc.transact_mut().apply_update(update)
+            // A transaction dropped while yrs unwinds commits, and its commit panics again on
+            // the half-applied state: a panic in a panic aborts. So the transaction is only
+            // dropped (committed) when the apply returned; after a panic it is leaked with
+            // the poisoned document.
+            let mut txn = std::mem::ManuallyDrop::new(doc.transact_mut());
+            let result = txn.apply_update(update);
+            drop(std::mem::ManuallyDrop::into_inner(txn));
+            result
         }));
         match applied {
             Ok(result) => result.map_err(|e| format!("bad update: {e}")),

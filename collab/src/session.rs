@@ -469,34 +469,60 @@ mod tests {
 mod hostile {
     use super::*;
 
-    /// An input the fuzzer found: an update on which yrs 0.28.2 indexes out of bounds.
-    const APPLY_DELETE_PANIC: &[u8] =
-        include_bytes!("../../fuzz/corpus/collab_messages/seed-yrs-apply-delete-panic");
-
-    #[test]
-    fn an_update_that_makes_yrs_panic_is_rejected_and_the_document_synced_again() {
+    /// Feeds one fuzz input as the fuzz target does; returns the session.
+    fn feed(input: &[u8]) -> Session {
         let mut s = Session::new("hall", "t", 7);
         let _ = s.on_open();
         let _ = s.receive(
             &Frame::new("hall", Body::Auth(Auth::Authenticated("read-write".into()))).encode(),
         );
-        let mut replies = Vec::new();
-        for part in APPLY_DELETE_PANIC.split(|&b| b == 0) {
-            replies.extend(s.receive(part));
+        for part in input.split(|&b| b == 0) {
+            let _ = s.receive(part);
             let mut framed = vec![4, b'h', b'a', b'l', b'l'];
             framed.extend_from_slice(part);
-            replies.extend(s.receive(&framed));
+            let _ = s.receive(&framed);
         }
-        assert!(s.rejected() > 0);
-        assert!(!s.doc.is_poisoned(), "a poisoned document is never kept");
-        // The session still works: a step 1 is answered.
-        let answer = s.receive(
-            &Frame::new(
-                "hall",
-                Body::Sync(SyncMessage::SyncStep1(yrs::StateVector::default())),
-            )
-            .encode(),
-        );
-        assert_eq!(answer.len(), 1);
+        s
+    }
+
+    #[test]
+    fn every_committed_fuzz_seed_is_survived_and_leaves_a_working_session() {
+        let dir =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../fuzz/corpus/collab_messages");
+        let mut seeds: Vec<_> = std::fs::read_dir(&dir)
+            .expect("the committed corpus")
+            .filter_map(Result::ok)
+            .map(|e| e.path())
+            .filter(|p| {
+                p.file_name()
+                    .is_some_and(|n| n.to_string_lossy().starts_with("seed-"))
+            })
+            .collect();
+        seeds.sort();
+        assert!(seeds.len() >= 10, "{seeds:?}");
+        for seed in seeds {
+            let input = std::fs::read(&seed).expect("a seed");
+            let mut s = feed(&input);
+            assert!(
+                !s.doc.is_poisoned(),
+                "{}: a poisoned document is kept",
+                seed.display()
+            );
+            let answer = s.receive(
+                &Frame::new(
+                    "hall",
+                    Body::Sync(SyncMessage::SyncStep1(yrs::StateVector::default())),
+                )
+                .encode(),
+            );
+            // A session the input closed answers nothing until it is authenticated again.
+            let expected = usize::from(s.status() == &Status::Connected);
+            assert_eq!(
+                answer.len(),
+                expected,
+                "{}: the session stops answering",
+                seed.display()
+            );
+        }
     }
 }

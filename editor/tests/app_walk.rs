@@ -119,7 +119,9 @@ fn the_schedule_runs_its_systems_in_design_order() {
             "commit",
             "undo",
             "knapsack",
+            "shared_receive",
             "sync_spatial",
+            "shared_publish",
             "mark_selection",
             "visibility",
             "render"

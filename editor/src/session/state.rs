@@ -1018,11 +1018,8 @@ mod tests {
                 },
             ],
             cells: 3,
-            peers: vec![PeerState {
-                user: "ada".into(),
-                eye: Vec3::new(1.0, 2.0, 1.7),
-            }],
-            shared_hash: Some(0x0123_4567_89ab_cdef),
+            peers: Vec::new(),
+            shared_hash: None,
         };
         doc.hash = doc.compute_hash();
         doc
@@ -1092,6 +1089,38 @@ mod tests {
         let mut unwarned = doc.clone();
         unwarned.warnings.clear();
         assert_eq!(unwarned.compute_hash(), doc.hash, "warnings are not hashed");
+    }
+
+    #[test]
+    fn a_joined_state_writes_its_shared_hash_and_peers_last_and_reads_them_back() {
+        let mut joined = sample();
+        joined.peers = vec![PeerState {
+            user: "ada".into(),
+            eye: Vec3::new(1.0, 2.0, 1.7),
+        }];
+        joined.shared_hash = Some(joined.shared_hash());
+        let text = joined.to_json();
+        assert!(
+            text.ends_with(&format!(
+                "  \"shared_hash\": \"{:016x}\",\n  \"peers\": [\n    {{ \"user\": \"ada\", \"eye\": [1, 2, 1.7] }}\n  ]\n}}\n",
+                joined.shared_hash()
+            )),
+            "{text}"
+        );
+        assert_eq!(StateDoc::parse(&text, "s.json").unwrap(), joined);
+        assert_eq!(
+            joined.compute_hash(),
+            sample().compute_hash(),
+            "neither is hashed"
+        );
+        // The shared hash leaves the avatar, the selection and the references out.
+        let mut other = joined.clone();
+        other.avatar.eye.x += 1.0;
+        other.selection.clear();
+        other.objects[0].rests_on.clear();
+        assert_eq!(other.shared_hash(), joined.shared_hash());
+        other.objects[0].position.x += 0.001;
+        assert_ne!(other.shared_hash(), joined.shared_hash());
     }
 
     #[test]
