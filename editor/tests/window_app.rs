@@ -127,3 +127,40 @@ fn without_a_display_the_program_points_to_replay_and_render() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_window_joined_to_a_server_that_is_not_there_keeps_editing_and_says_so() {
+    require_display();
+    let dir = scratch("join-offline");
+    let generated = walkedit(&dir, &["generate", "--preset", "room", "--out", "."]);
+    assert!(generated.status.success(), "{generated:?}");
+    // Nothing listens on port 9 of 127.0.0.1: the client reconnects with backoff while the
+    // window runs its frames.
+    let run = walkedit(
+        &dir,
+        &[
+            "room.walk",
+            "--join",
+            "ws://127.0.0.1:9/room",
+            "--user",
+            "ada",
+            "--exit-after",
+            "60",
+        ],
+    );
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(run.status.success(), "{stderr}");
+    // A bad URL is refused before any window opens.
+    let bad = walkedit(
+        &dir,
+        &["room.walk", "--join", "http://x/room", "--user", "ada"],
+    );
+    assert_eq!(bad.status.code(), Some(2), "{bad:?}");
+    assert!(
+        String::from_utf8_lossy(&bad.stderr).contains("not a ws:// or wss:// URL"),
+        "{bad:?}"
+    );
+    // --join needs --user.
+    let anonymous = walkedit(&dir, &["room.walk", "--join", "ws://127.0.0.1:9/room"]);
+    assert_eq!(anonymous.status.code(), Some(2), "{anonymous:?}");
+}

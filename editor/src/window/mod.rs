@@ -163,6 +163,12 @@ pub fn run(options: &Options) -> ExitCode {
     for w in &db.warnings {
         eprintln!("warning: {w}");
     }
+    if let Some(join) = &options.join {
+        // A malformed address is bad input, said before any window opens.
+        if let Err(e) = walkedit_collab::connection::ServerUrl::parse(&join.url) {
+            return fail(2, &e);
+        }
+    }
     if let Some(record) = &options.record {
         let inputs: Vec<&Path> = options.scene.iter().map(PathBuf::as_path).collect();
         if let Err(e) = crate::atomic_write::refuse_input(record, &inputs) {
