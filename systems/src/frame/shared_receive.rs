@@ -246,34 +246,47 @@ fn place_touched(
     if touched.is_empty() {
         return;
     }
-    let records = world.resource::<SharedSync>().baseline.clone();
-    let poses = world_poses(&records);
-    // Everything whose frame chain meets a touched record moves with it.
-    let mut moved: BTreeSet<String> = touched.clone();
-    loop {
-        let before = moved.len();
-        for (name, record) in &records {
-            if !moved.contains(name) && record.on.iter().any(|n| moved.contains(n)) {
-                moved.insert(name.clone());
+    // What moves, read from the records without copying them all.
+    let placed: Vec<(String, Affine3A, SharedObject)> = {
+        let records = &world.resource::<SharedSync>().baseline;
+        let poses = world_poses(records);
+        // Everything whose frame chain meets a touched record moves with it.
+        let mut moved: BTreeSet<&str> = touched.iter().map(String::as_str).collect();
+        loop {
+            let before = moved.len();
+            for (name, record) in records {
+                if !moved.contains(name.as_str())
+                    && record.on.iter().any(|n| moved.contains(n.as_str()))
+                {
+                    moved.insert(name);
+                }
+            }
+            if moved.len() == before {
+                break;
             }
         }
-        if moved.len() == before {
-            break;
-        }
-    }
+        moved
+            .into_iter()
+            .filter_map(|name| {
+                Some((
+                    name.to_owned(),
+                    *poses.get(name)?,
+                    records.get(name)?.clone(),
+                ))
+            })
+            .collect()
+    };
     let mut forget = Vec::new();
-    for name in &moved {
-        let (Some(&entity), Some(&pose), Some(record)) =
-            (by_name.get(name), poses.get(name), records.get(name))
-        else {
+    for (name, pose, record) in &placed {
+        let Some(&entity) = by_name.get(name) else {
             continue;
         };
-        let unmoved = Objects::of_world(world).placement(entity) == Some(pose);
+        let unmoved = Objects::of_world(world).placement(entity) == Some(*pose);
         if unmoved && !touched.contains(name) {
             continue;
         }
         forget.push(entity);
-        place_with_parts(world, entity, pose, record, &mut forget);
+        place_with_parts(world, entity, *pose, record, &mut forget);
     }
     if let Some(log) = world.get_resource_mut::<EditLog>() {
         log.forget(&forget);
