@@ -67,7 +67,13 @@ pub struct Session {
     rejected: usize,
     /// The document was replaced after a poisoned update: ask for everything again.
     resync_pending: bool,
+    /// How many documents were poisoned (and leaked).
+    poisonings: usize,
 }
+
+/// How many poisoned documents a session survives before it gives up on the server (each is
+/// leaked: see [`Session::receive`]).
+const MAX_POISONINGS: usize = 8;
 
 impl std::fmt::Debug for Session {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -96,6 +102,7 @@ impl Session {
             log: Vec::new(),
             rejected: 0,
             resync_pending: false,
+            poisonings: 0,
         }
     }
 
@@ -276,9 +283,17 @@ impl Session {
         if self.doc.is_poisoned() {
             let id = self.doc.client_id();
             let fresh = (id.wrapping_mul(0x9e37_79b9) >> 7) % (1 << 32);
-            self.doc = SharedDoc::new(fresh.max(2));
+            let poisoned = std::mem::replace(&mut self.doc, SharedDoc::new(fresh.max(2)));
+            // Dropping a document yrs left half-integrated walks its broken block lists and
+            // corrupts the heap (the fuzzer saw `malloc(): invalid size`): it is leaked.
+            std::mem::forget(poisoned);
+            self.poisonings += 1;
             self.synced = false;
-            self.resync_pending = true;
+            if self.poisonings >= MAX_POISONINGS {
+                self.refuse("the server keeps sending updates the document cannot apply");
+            } else {
+                self.resync_pending = true;
+            }
         }
         result
     }
