@@ -299,6 +299,24 @@ fn serve(args: &[String]) -> Result<ExitCode, String> {
             return Err(format!("npm ci in {} failed ({status})", server.display()));
         }
     }
+    let tokens = server.join("tokens.txt");
+    let own_tokens = args
+        .iter()
+        .any(|a| a == "--tokens" || a.starts_with("--tokens=") || a == "--config");
+    if !own_tokens && !tokens.exists() {
+        let token = new_token()?;
+        std::fs::write(
+            &tokens,
+            format!(
+                "# TOKEN [USER], one a line (written by cargo xtask serve)\n{token} walkedit\n"
+            ),
+        )
+        .map_err(|e| format!("cannot write {}: {e}", tokens.display()))?;
+        eprintln!(
+            "xtask: wrote {} with one token; join with --token {token}",
+            tokens.display()
+        );
+    }
     let mut command = Command::new("node");
     command.arg(server.join("server.mjs")).args(args);
     #[cfg(unix)]
@@ -316,6 +334,16 @@ fn serve(args: &[String]) -> Result<ExitCode, String> {
             .map_err(|e| format!("cannot run node: {e}"))?;
         Ok(exit_code(status))
     }
+}
+
+/// A new random token: 16 bytes of the system's randomness, as hex.
+fn new_token() -> Result<String, String> {
+    use std::io::Read;
+    let mut bytes = [0u8; 16];
+    std::fs::File::open("/dev/urandom")
+        .and_then(|mut f| f.read_exact(&mut bytes))
+        .map_err(|e| format!("cannot read /dev/urandom for a token: {e}"))?;
+    Ok(bytes.iter().map(|b| format!("{b:02x}")).collect())
 }
 
 /// Whether `npm ci` must run in `server`: no `node_modules/.package-lock.json` (npm writes it
