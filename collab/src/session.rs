@@ -382,7 +382,7 @@ const MAX_AWARENESS_CLIENTS: usize = 4096;
 
 /// Reads an awareness update (a count, then each client's id, clock and JSON state), refusing
 /// client ids over 53 bits and more than [`MAX_AWARENESS_CLIENTS`] entries.
-fn read_awareness(bytes: &[u8]) -> Result<AwarenessUpdate, String> {
+pub fn read_awareness(bytes: &[u8]) -> Result<AwarenessUpdate, String> {
     let bad = |e: yrs::encoding::read::Error| format!("bad awareness: {e}");
     let mut cursor = Cursor::new(bytes);
     let count: u64 = cursor.read_var().map_err(bad)?;
