@@ -44,14 +44,11 @@ fn client_id(user: &str) -> u32 {
     let nanos = std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)
         .map_or(0, |d| d.as_nanos());
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in user
-        .bytes()
-        .chain(std::process::id().to_le_bytes())
-        .chain(nanos.to_le_bytes())
-    {
-        h = (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3);
-    }
+    let mut hasher = walkedit_ecs::StateHasher::default();
+    hasher.write(user.as_bytes());
+    hasher.write(&std::process::id().to_le_bytes());
+    hasher.write(&nanos.to_le_bytes());
+    let h = hasher.finish();
     let id = (h ^ (h >> 32)) as u32;
     // Never the seed's client id.
     id.max(2)

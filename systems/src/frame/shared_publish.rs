@@ -73,6 +73,13 @@ pub fn shared_publish_system(world: &mut World) {
     canonical_places(world, &touched);
 }
 
+/// The chunks added to a list that went from `was` to `is` chunks: those past `was`, or, for a
+/// list that shrank and grew again in one frame, its last one.
+fn grown(list: &[super::edit_log::Chunk], was: usize, is: usize) -> &[super::edit_log::Chunk] {
+    let from = if is > was { was } else { is.saturating_sub(1) };
+    &list[from.min(list.len())..]
+}
+
 /// The objects (wholes) of the chunks done, undone or redone between marks `before` and
 /// `now`: the chunks added at the end of the done list, and those added to the undone list.
 fn touched_objects(world: &World, before: LogMark, now: LogMark) -> BTreeSet<Entity> {
@@ -80,12 +87,7 @@ fn touched_objects(world: &World, before: LogMark, now: LogMark) -> BTreeSet<Ent
     let Some(log) = world.get_resource::<EditLog>() else {
         return BTreeSet::new();
     };
-    let grown = |list: &[super::edit_log::Chunk], was: usize, is: usize| {
-        // A list that shrank and grew again in one frame: its last chunk is new.
-        let from = if is > was { was } else { is.saturating_sub(1) };
-        list[from.min(list.len())..].to_vec()
-    };
-    let mut chunks = Vec::new();
+    let mut chunks: Vec<&super::edit_log::Chunk> = Vec::new();
     if (now.0, now.2) != (before.0, before.2) {
         chunks.extend(grown(&log.done, before.0, now.0));
     }
@@ -93,7 +95,7 @@ fn touched_objects(world: &World, before: LogMark, now: LogMark) -> BTreeSet<Ent
         chunks.extend(grown(&log.undone, before.1, now.1));
     }
     chunks
-        .iter()
+        .into_iter()
         .flat_map(|c| &c.ops)
         .filter_map(Operation::object)
         .map(|e| objects.whole(e))

@@ -38,6 +38,10 @@ pub fn shared_receive_system(world: &mut World) {
     let Some(sync) = world.get_resource_mut::<SharedSync>() else {
         return;
     };
+    if sync.inbox.is_empty() && sync.deferred.is_empty() {
+        // The common frame: nothing arrived and nothing waits.
+        return;
+    }
     let inbox = std::mem::take(&mut sync.inbox);
     let dragged = dragged_names(world);
     let mark = LogMark::of(world);
